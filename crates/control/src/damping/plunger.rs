@@ -31,6 +31,14 @@ pub struct PlungerParams {
     pub travel_m: f64,
     /// Maximum step rate \[steps/s\]: 2000. SPEC §1, assumed.
     pub max_rate_steps_per_s: f64,
+    /// Step-rate acceleration limit \[steps/s²\]: 20 000 (`stepper.accel_steps_per_s2`,
+    /// assumed, the twin's pulse-generator ramp). Without a ramp, a jump from rest to the
+    /// maximum rate in one 1 ms tick needs 0.094 N·m of rotor torque alone, more than the
+    /// 0.083 N·m holding torque (App. N): the stepper stalls (found in the SIL).
+    pub accel_steps_per_s2: f64,
+    /// Start/stop rate \[steps/s\]: 500. Assumed (the homing rate): the rate may jump
+    /// between 0 and this in one tick (a 0.024 N·m inertia torque at 1 kHz).
+    pub start_stop_rate_steps_per_s: f64,
     /// Homing step rate \[steps/s\]: 500. Assumed: a quarter of the maximum, well inside the
     /// stepper's self-start range, so the stall at the stop is gentle.
     pub homing_rate_steps_per_s: f64,
@@ -50,6 +58,8 @@ impl PlungerParams {
             steps_per_rev: 200,
             travel_m: 0.0025,
             max_rate_steps_per_s: 2000.0,
+            accel_steps_per_s2: 20_000.0,
+            start_stop_rate_steps_per_s: 500.0,
             homing_rate_steps_per_s: 500.0,
             homing_margin_steps: 50,
             monitor_period_steps: 4,
@@ -113,6 +123,7 @@ pub struct StepperDrive {
     phase: Phase,
     position_steps: i32,
     budget_steps: f64,
+    rate_steps_per_s: f64,
     last_pulses: u16,
     learned_phase: Option<u32>,
     mismatch_ticks: u16,
@@ -127,6 +138,7 @@ impl StepperDrive {
             phase: Phase::Homing { remaining: None },
             position_steps: 0,
             budget_steps: 0.0,
+            rate_steps_per_s: 0.0,
             last_pulses: 0,
             learned_phase: None,
             mismatch_ticks: 0,
@@ -178,6 +190,7 @@ impl StepperDrive {
             self.phase = Phase::Disabled;
             self.last_pulses = 0;
             self.budget_steps = 0.0;
+            self.rate_steps_per_s = 0.0;
             return StepperCommand::default();
         }
         match self.phase {
@@ -219,8 +232,19 @@ impl StepperDrive {
                 self.check_monitor(monitor);
                 let target = target_steps.clamp(0, p.travel_steps());
                 let diff = target - self.position_steps;
-                let n = self.take_budget(p.max_rate_steps_per_s, dt, diff.unsigned_abs());
-                let closing = diff > 0;
+                let v = self.next_rate(diff, dt);
+                self.rate_steps_per_s = v;
+                // Still moving the other way (braking after a target reversal) or towards
+                // the target: pulses go in the direction of the rate.
+                let closing = v > 0.0 || (v == 0.0 && diff > 0);
+                let wanted = if (v > 0.0) == (diff > 0) && diff != 0 {
+                    diff.unsigned_abs()
+                } else if v != 0.0 {
+                    u32::from(u16::MAX)
+                } else {
+                    0
+                };
+                let n = self.take_budget(libm::fabs(v), dt, wanted);
                 if closing {
                     self.position_steps += n as i32;
                 } else {
@@ -230,10 +254,48 @@ impl StepperDrive {
                 StepperCommand {
                     pulses: n as u16,
                     closing,
-                    rate_steps_per_s: if n > 0 { p.max_rate_steps_per_s } else { 0.0 },
+                    // The pulse-train frequency runs while the motor moves, also in a tick
+                    // that happens to carry no whole pulse.
+                    rate_steps_per_s: libm::fabs(v),
                     enable: true,
                 }
             }
+        }
+    }
+
+    /// The signed step rate for this tick: towards the rate that stops exactly at the
+    /// target (`√(2·a·|diff|)`, at least the start/stop rate, at most the maximum), changed
+    /// by at most `a·dt` — except inside the start/stop band, where it may jump.
+    fn next_rate(&self, diff: i32, dt: f64) -> f64 {
+        let p = self.params;
+        let vss = p.start_stop_rate_steps_per_s.min(p.max_rate_steps_per_s);
+        let d = diff as f64;
+        let goal = if diff == 0 {
+            0.0
+        } else {
+            let mag = libm::sqrt(2.0 * p.accel_steps_per_s2 * libm::fabs(d))
+                .clamp(vss, p.max_rate_steps_per_s);
+            if d > 0.0 { mag } else { -mag }
+        };
+        let v = self.rate_steps_per_s;
+        let dv = p.accel_steps_per_s2 * dt;
+        let ramped = goal.clamp(v - dv, v + dv);
+        // A reversal passes through rest (one tick at 0): no jump across zero.
+        let (lo, hi) = if v > 0.0 {
+            (0.0, vss)
+        } else if v < 0.0 {
+            (-vss, 0.0)
+        } else {
+            (-vss, vss)
+        };
+        let banded = goal.clamp(lo, hi);
+        // The band is reachable when ramping can get into it this tick; then the rate may
+        // take any value in it. The closest reachable rate to the goal wins.
+        let band_reachable = v - dv <= vss && v + dv >= -vss;
+        if band_reachable && libm::fabs(goal - banded) < libm::fabs(goal - ramped) {
+            banded
+        } else {
+            ramped
         }
     }
 
@@ -326,23 +388,80 @@ mod tests {
         assert_eq!(s.position_steps(), 0);
     }
 
+    /// A rate change the profile allows: at most a·dt, or into the start/stop band from
+    /// within a·dt of it without crossing zero.
+    fn allowed(p: &PlungerParams, from: f64, to: f64) -> bool {
+        let dv = p.accel_steps_per_s2 * DT + 1e-9;
+        let vss = p.start_stop_rate_steps_per_s;
+        let same_side = to * from >= 0.0;
+        (to - from).abs() <= dv || (same_side && to.abs() <= vss && from.abs() <= vss + dv)
+    }
+
     #[test]
-    fn full_travel_is_rate_limited_to_125_ms() {
+    fn full_travel_follows_the_trapezoidal_rate_profile() {
+        let p = PlungerParams::thesis_default();
         let mut s = homed();
         let mut ticks = 0;
-        let mut window = [0u16; 1000];
+        let mut prev_rate = 0.0;
+        let mut total = 0u32;
         while s.position_steps() < 250 {
             let c = s.update(250, true, false, DT);
             assert!(c.closing && c.pulses <= 3);
-            window[ticks % 1000] = c.pulses;
+            // Outside the start/stop band the rate changes by at most a·dt per tick.
+            assert!(
+                allowed(&p, prev_rate, c.rate_steps_per_s),
+                "{prev_rate} → {c:?}"
+            );
+            assert!(c.rate_steps_per_s <= p.max_rate_steps_per_s);
+            prev_rate = c.rate_steps_per_s;
+            total += u32::from(c.pulses);
             ticks += 1;
+            assert!(ticks < 1000);
         }
-        assert!((ticks as f64 * DT - 0.125).abs() <= 2.0 * DT, "{ticks}");
-        // Never more than 2000 steps/s (+1 carried step) over any window.
-        assert!(window.iter().map(|&p| p as u32).sum::<u32>() <= 251);
-        // And back.
+        assert_eq!(total, 250);
+        // Closed form: jump to 500, ramp to 2000 at 20 000 steps/s² (93.75 steps,
+        // 75 ms), cruise 62.5 steps (31.25 ms), ramp down (75 ms): 181.25 ms.
+        let (vss, vmax, a): (f64, f64, f64) = (500.0, 2000.0, 20_000.0);
+        let ramp_steps = (vmax * vmax - vss * vss) / (2.0 * a);
+        let t = 2.0 * (vmax - vss) / a + (250.0 - 2.0 * ramp_steps) / vmax;
+        assert!((t - 0.18125).abs() < 1e-12);
+        // The discrete profile decides each tick's rate from the distance left at its
+        // start, so it brakes slightly early: within 5 % (+2 ticks) of the closed form.
+        let took = ticks as f64 * DT;
+        assert!(took >= t - 2.0 * DT && took <= 1.05 * t + 2.0 * DT, "{ticks}");
+        // And back: starting again from rest inside the start/stop band.
         let c = s.update(0, true, false, DT);
-        assert!(!c.closing && c.pulses == 2);
+        assert!(!c.closing && c.rate_steps_per_s <= p.start_stop_rate_steps_per_s);
+    }
+
+    #[test]
+    fn a_target_reversal_brakes_before_turning() {
+        let p = PlungerParams::thesis_default();
+        let mut s = homed();
+        // Get up to speed towards 250.
+        let mut c = StepperCommand::default();
+        for _ in 0..60 {
+            c = s.update(250, true, false, DT);
+        }
+        assert!(c.closing && c.rate_steps_per_s > 1500.0, "{c:?}");
+        let mut prev = c.rate_steps_per_s;
+        let at_reversal = s.position_steps();
+        let mut max_pos = at_reversal;
+        // Now back to 0: the rate falls at the acceleration limit, through the band, and
+        // only then do pulses go the other way.
+        for _ in 0..400 {
+            c = s.update(0, true, false, DT);
+            let signed = if c.closing {
+                c.rate_steps_per_s
+            } else {
+                -c.rate_steps_per_s
+            };
+            assert!(allowed(&p, prev, signed), "{prev} → {signed}");
+            prev = signed;
+            max_pos = max_pos.max(s.position_steps());
+        }
+        assert!(max_pos > at_reversal, "it overshoots while braking");
+        assert_eq!(s.position_steps(), 0);
     }
 
     #[test]
