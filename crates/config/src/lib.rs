@@ -1,6 +1,7 @@
 //! Unit configuration: the embedded thesis default, `--config FILE` overlays, `--set key=value`
 //! overrides, validation against the key [`schema`], and the conversion into the plain
-//! parameter structs of `sdu-model`.
+//! parameter structs of `sdu-model` ([`to_model`]), the design tools ([`to_design`]) and the
+//! controller ([`Config::to_control`]).
 //!
 //! Why a schema-driven flat map instead of serde structs: every key must come with a unit, a
 //! range and a source that `sdu config schema` can print, and every error must name the file,
@@ -9,19 +10,24 @@
 //!
 //! Layering: defaults (embedded `configs/thesis-unit.toml`) ← file (`--config`) ← `--set`.
 //! A file may give any subset of keys.
+//!
+//! Values are numbers, whole numbers, choices (a name out of a fixed set, e.g.
+//! `control.damping.law = "sh-add"`; `--set control.damping.law=sh-add` takes the bare name)
+//! and booleans (`control.accel.fitted = false`); see [`Kind`].
 
 // A ConfigError is built at most once per failed load, never in a hot path; keeping the
 // variants unboxed keeps them easy to match in callers and tests.
 #![allow(clippy::result_large_err)]
 
 pub mod schema;
+mod to_control;
 mod to_design;
 mod to_model;
 
 use std::collections::BTreeMap;
 use std::path::Path;
 
-pub use schema::{KeyDef, Kind, Range, SCHEMA};
+pub use schema::{DAMPING_LAWS, KeyDef, Kind, Range, SCHEMA};
 pub use to_design::to_design;
 pub use to_model::to_model;
 
@@ -149,6 +155,18 @@ pub enum ConfigError {
         /// Unit.
         unit: &'static str,
     },
+    /// A choice key given a name that is not one of its choices.
+    #[error("{at}: key `{key}` = \"{found}\" is not allowed; allowed: {range}")]
+    BadChoice {
+        /// Where.
+        at: Location,
+        /// The key.
+        key: String,
+        /// The name as written.
+        found: String,
+        /// The allowed names ([`Range::choices`]).
+        range: Range,
+    },
     /// Outside the allowed range.
     #[error("{at}: key `{key}` = {value} [{unit}] is out of range; allowed: {range} [{unit}]")]
     OutOfRange {
@@ -169,6 +187,17 @@ pub enum ConfigError {
         /// Where the last of the keys was set.
         at: Location,
         /// The keys involved.
+        keys: Vec<&'static str>,
+        /// What is wrong and what is allowed.
+        message: String,
+    },
+    /// The controller (`sdu_control`) rejects the parameters built from these keys
+    /// ([`Config::to_control`]); the message names the key(s) and what is allowed.
+    #[error("{at}: {message}")]
+    Controller {
+        /// Where the key with the highest precedence among `keys` was set.
+        at: Location,
+        /// The configuration keys the rejected parameter is built from.
         keys: Vec<&'static str>,
         /// What is wrong and what is allowed.
         message: String,
@@ -255,15 +284,22 @@ impl Config {
                 hint: schema::suggest(key),
             });
         };
-        let parsed = toml::de::DeValue::parse(value_text).map_err(|_| ConfigError::WrongType {
-            at: at.clone(),
-            key: key.to_string(),
-            expected: expected_text(def.kind),
-            found: format!("`{value_text}`"),
-            unit: def.unit,
-            range: def.range,
-        })?;
-        let v = number_of(def, parsed.get_ref(), &at)?;
+        let bare_name = def.kind == Kind::Choice && !value_text.starts_with(['"', '\'']);
+        let v = if bare_name {
+            // `--set control.damping.law=sh-add`: a bare name needs no TOML quotes.
+            choice_index(def, value_text, &at)?
+        } else {
+            let parsed =
+                toml::de::DeValue::parse(value_text).map_err(|_| ConfigError::WrongType {
+                    at: at.clone(),
+                    key: key.to_string(),
+                    expected: expected_text(def.kind),
+                    found: format!("`{value_text}`"),
+                    unit: def.unit,
+                    range: def.range,
+                })?;
+            value_of(def, parsed.get_ref(), &at)?
+        };
         let mut next = self.clone();
         next.values.insert(
             def.key,
@@ -277,12 +313,43 @@ impl Config {
         Ok(())
     }
 
-    /// The value of `key`.
+    /// The value of `key` as a number (a [`Kind::Choice`] key: the index of its name in
+    /// [`Range::choices`]; a [`Kind::Boolean`] key: 0 or 1).
     pub fn get(&self, key: &'static str) -> Result<f64, ConfigError> {
         self.values
             .get(key)
             .map(|e| e.value)
             .ok_or(ConfigError::Missing(key))
+    }
+
+    /// The name a [`Kind::Choice`] key is set to (`Missing` when `key` is not a choice key).
+    pub fn choice(&self, key: &'static str) -> Result<&'static str, ConfigError> {
+        let def = schema::find(key)
+            .filter(|d| d.kind == Kind::Choice)
+            .ok_or(ConfigError::Missing(key))?;
+        def.range
+            .name_of(self.get(key)?)
+            .ok_or(ConfigError::Missing(key))
+    }
+
+    /// The value of a [`Kind::Boolean`] key (`Missing` when `key` is not a boolean key).
+    pub fn flag(&self, key: &'static str) -> Result<bool, ConfigError> {
+        schema::find(key)
+            .filter(|d| d.kind == Kind::Boolean)
+            .ok_or(ConfigError::Missing(key))?;
+        Ok(self.get(key)? != 0.0)
+    }
+
+    /// The value of `key` as written in TOML (`250.0`, `200`, `"on-off-skyhook"`, `true`).
+    pub fn value_text(&self, key: &str) -> Option<String> {
+        let def = schema::find(key)?;
+        let v = self.values.get(def.key)?.value;
+        Some(match def.kind {
+            Kind::Integer => format!("{}", v as i64),
+            Kind::Real => toml_float(v),
+            Kind::Choice => format!("\"{}\"", def.range.name_of(v)?),
+            Kind::Boolean => def.range.name_of(v)?.to_string(),
+        })
     }
 
     /// Where the value of `key` came from.
@@ -306,12 +373,8 @@ impl Config {
                 out.push_str(&format!("\n[{sec}]\n"));
                 section = sec;
             }
-            let Some(e) = self.values.get(d.key) else {
+            let (Some(e), Some(val)) = (self.values.get(d.key), self.value_text(d.key)) else {
                 continue;
-            };
-            let val = match d.kind {
-                Kind::Integer => format!("{}", e.value as i64),
-                Kind::Real => toml_float(e.value),
             };
             let origin = match &e.origin {
                 Origin::Default => String::new(),
@@ -353,7 +416,7 @@ impl Config {
                     key,
                 });
             };
-            let v = number_of(def, &value, &at)?;
+            let v = value_of(def, &value, &at)?;
             let origin = if name == EMBEDDED_NAME {
                 Origin::Default
             } else {
@@ -378,6 +441,20 @@ impl Config {
         }
     }
 
+    /// Where to report a problem involving `keys`: the key set with the highest precedence
+    /// (`--set`, then a file, then the default); among equals the first of `keys`.
+    fn blame(&self, keys: &[&'static str]) -> Location {
+        let rank = |k: &&'static str| match self.origin(k) {
+            Some(Origin::Set(_)) => 2,
+            Some(Origin::File { .. }) => 1,
+            _ => 0,
+        };
+        keys.iter()
+            .rev() // among equals, the first key
+            .max_by_key(|k| rank(k))
+            .map_or(Location::Effective, |k| self.location_of(k))
+    }
+
     /// Cross-key checks: geometric and physical consistency.
     fn check_consistency(&self) -> Result<(), ConfigError> {
         // Before the defaults are complete (while loading them) skip the checks.
@@ -389,20 +466,8 @@ impl Config {
             if ok {
                 return Ok(());
             }
-            // Blame the key set with the highest precedence (--set, then a file, then default).
-            let rank = |k: &&'static str| match self.origin(k) {
-                Some(Origin::Set(_)) => 2,
-                Some(Origin::File { .. }) => 1,
-                _ => 0,
-            };
-            let last = keys
-                .iter()
-                .copied()
-                .rev() // among equals, the rule's first key
-                .max_by_key(|k| rank(k))
-                .unwrap_or(keys[0]);
             Err(ConfigError::Inconsistent {
-                at: self.location_of(last),
+                at: self.blame(keys),
                 keys: keys.to_vec(),
                 message,
             })
@@ -449,6 +514,8 @@ fn expected_text(kind: Kind) -> &'static str {
     match kind {
         Kind::Real => "a number",
         Kind::Integer => "a whole number",
+        Kind::Choice => "a name (TOML string)",
+        Kind::Boolean => "true or false",
     }
 }
 
@@ -538,6 +605,42 @@ fn parse_number_text(s: &str, integer: bool, radix: u32) -> Option<f64> {
         Some(if neg { -v } else { v })
     } else {
         clean.parse::<f64>().ok()
+    }
+}
+
+/// The index of `name` among the choices of `def`, or an error that lists them.
+fn choice_index(def: &KeyDef, name: &str, at: &Location) -> Result<f64, ConfigError> {
+    def.range
+        .index_of(name)
+        .map(|i| i as f64)
+        .ok_or_else(|| ConfigError::BadChoice {
+            at: at.clone(),
+            key: def.key.to_string(),
+            found: name.to_string(),
+            range: def.range,
+        })
+}
+
+/// The value of a TOML value for key `def`, checked against its kind and range.
+fn value_of(def: &KeyDef, v: &toml::de::DeValue<'_>, at: &Location) -> Result<f64, ConfigError> {
+    let wrong = |found: &toml::de::DeValue<'_>| ConfigError::WrongType {
+        at: at.clone(),
+        key: def.key.to_string(),
+        expected: expected_text(def.kind),
+        found: type_name(found).to_string(),
+        unit: def.unit,
+        range: def.range,
+    };
+    match def.kind {
+        Kind::Choice => match v {
+            toml::de::DeValue::String(s) => choice_index(def, s, at),
+            other => Err(wrong(other)),
+        },
+        Kind::Boolean => match v {
+            toml::de::DeValue::Boolean(b) => Ok(if *b { 1.0 } else { 0.0 }),
+            other => Err(wrong(other)),
+        },
+        Kind::Real | Kind::Integer => number_of(def, v, at),
     }
 }
 
@@ -637,8 +740,26 @@ mod tests {
     #[test]
     fn show_round_trips() {
         let mut c = Config::thesis_default().expect("default");
-        c.set("unit.sprung_mass_kg=180").expect("set");
+        for s in [
+            "unit.sprung_mass_kg=180",
+            "control.damping.law=sh-add",
+            "control.accel.fitted=false",
+            "control.wheel.reverse_mounting=true",
+            "control.hall.window_periods=8",
+            "vehicle.cg_offset_x_m=0.05",
+        ] {
+            c.set(s).unwrap_or_else(|e| panic!("{s}: {e}"));
+        }
         let text = c.to_toml();
+        for line in [
+            "law = \"sh-add\"",
+            "fitted = false",
+            "reverse_mounting = true",
+            "window_periods = 8",
+        ] {
+            assert!(text.contains(line), "show lacks `{line}`");
+        }
+        // From the shown text alone (a fresh default overlaid, and the text as the only file).
         let mut d = Config::thesis_default().expect("default");
         d.overlay_str("shown.toml", &text)
             .expect("shown config must load back");
@@ -648,7 +769,135 @@ mod tests {
                 Some(v),
                 "{k}"
             );
+            assert_eq!(d.value_text(k), c.value_text(k), "{k}");
         }
+        assert_eq!(d.choice("control.damping.law").ok(), Some("sh-add"));
+        assert_eq!(d.flag("control.accel.fitted").ok(), Some(false));
+    }
+
+    #[test]
+    fn choice_and_boolean_values() {
+        let mut c = Config::thesis_default().expect("default");
+        assert_eq!(c.choice("control.damping.law").ok(), Some("on-off-skyhook"));
+        assert_eq!(c.get("control.damping.law").ok(), Some(2.0));
+        assert_eq!(c.flag("control.accel.fitted").ok(), Some(true));
+        // Quoted on --set works as well as bare.
+        c.set("control.damping.law=\"groundhook\"")
+            .expect("quoted name");
+        assert_eq!(c.choice("control.damping.law").ok(), Some("groundhook"));
+        c.set("control.damping.law=add").expect("bare name");
+        assert_eq!(c.choice("control.damping.law").ok(), Some("add"));
+        // Accessors of the wrong kind are refused, not guessed.
+        assert!(c.choice("control.accel.fitted").is_err());
+        assert!(c.flag("control.damping.law").is_err());
+        assert!(c.choice("vehicle.mass_kg").is_err());
+        // Every choice key's range lists its names.
+        let d = schema::find("control.damping.law").expect("key");
+        assert_eq!(
+            d.range.to_string(),
+            "one of passive, limited-relative-displacement, on-off-skyhook, continuous-skyhook, modified-skyhook, groundhook, add, sh-add"
+        );
+    }
+
+    #[test]
+    fn a_bad_choice_names_the_place_the_key_and_the_allowed_names() {
+        let mut c = Config::thesis_default().expect("default");
+        let e = c
+            .overlay_str(
+                "my.toml",
+                "[control]\n\n[control.damping]\nlaw = \"skyhook\"\n",
+            )
+            .expect_err("not a law");
+        let m = e.to_string();
+        assert!(matches!(e, ConfigError::BadChoice { .. }), "{m}");
+        assert!(
+            m.starts_with("my.toml:4: key `control.damping.law` = \"skyhook\" is not allowed")
+                && m.contains(
+                    "allowed: one of passive, limited-relative-displacement, on-off-skyhook"
+                )
+                && m.contains("sh-add"),
+            "{m}"
+        );
+        let e = c.set("control.damping.law=skyhook").expect_err("not a law");
+        let m = e.to_string();
+        assert!(
+            m.starts_with("--set control.damping.law=skyhook: key `control.damping.law`")
+                && m.contains("on-off-skyhook"),
+            "{m}"
+        );
+        // A number is not a name, and a law is not a number.
+        let e = c
+            .overlay_str("my.toml", "[control.damping]\nlaw = 2\n")
+            .expect_err("a number");
+        let m = e.to_string();
+        assert!(
+            m.contains("my.toml:2") && m.contains("must be a name") && m.contains("sh-add"),
+            "{m}"
+        );
+        let e = c.set("control.accel.fitted=1").expect_err("not a boolean");
+        let m = e.to_string();
+        assert!(
+            m.contains("`control.accel.fitted` must be true or false"),
+            "{m}"
+        );
+        let e = c
+            .set("control.damping.high_n_s_per_m=\"high\"")
+            .expect_err("a string");
+        assert!(e.to_string().contains("must be a number"), "{e}");
+        // The failed calls left the configuration unchanged.
+        assert_eq!(c.choice("control.damping.law").ok(), Some("on-off-skyhook"));
+    }
+
+    #[test]
+    fn an_out_of_range_control_value_names_the_key_and_the_range() {
+        let mut c = Config::thesis_default().expect("default");
+        let e = c
+            .set("control.rates.tick_period_s=0.5")
+            .expect_err("2 Hz is too slow");
+        let m = e.to_string();
+        assert!(
+            m.starts_with("--set control.rates.tick_period_s=0.5: key `control.rates.tick_period_s` = 0.5 [s] is out of range")
+                && m.contains("1e-5 <= value <= 0.1"),
+            "{m}"
+        );
+        let e = c
+            .overlay_str("v.toml", "[vehicle]\nslip_utilisation = 1.5\n")
+            .expect_err("above 1");
+        let m = e.to_string();
+        assert!(
+            m.starts_with("v.toml:2: key `vehicle.slip_utilisation` = 1.5")
+                && m.contains("0 < value <= 1"),
+            "{m}"
+        );
+        let e = c
+            .set("control.hall.window_periods=9")
+            .expect_err("above HALL_WINDOW_MAX");
+        assert!(e.to_string().contains("1 <= value <= 8"), "{e}");
+    }
+
+    #[test]
+    fn twin_keys_reach_the_model() {
+        let mut c = Config::thesis_default().expect("default");
+        for s in [
+            "vehicle.cg_offset_y_m=-0.1",
+            "vehicle.body_width_m=0.9",
+            "unit.wheel_inertia_kg_m2=0.03",
+            "unit.static_friction=0.5",
+            "drive.gearbox.blend_speed_rad_s=0.2",
+            "drive.motor.rotor_inertia_kg_m2=2e-3",
+        ] {
+            c.set(s).unwrap_or_else(|e| panic!("{s}: {e}"));
+        }
+        let p = to_model(&c).expect("converts");
+        assert_eq!(p.vehicle.cg_offset_y_m, -0.1);
+        assert_eq!(p.vehicle.body_width_m, 0.9);
+        assert_eq!(p.wheel.inertia_kg_m2, 0.03);
+        assert_eq!(p.wheel.static_friction, 0.5);
+        assert_eq!(p.drive.gearbox_blend_speed_rad_s, 0.2);
+        assert_eq!(p.drive.motor_rotor_inertia_kg_m2, 2e-3);
+        // Untouched keys keep their defaults.
+        assert_eq!(p.vehicle.cg_offset_x_m, 0.0);
+        assert_eq!(p.drive.gearbox_ratio, 20.0);
     }
 
     #[test]

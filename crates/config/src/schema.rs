@@ -4,17 +4,26 @@
 //! that are not here, values outside their range, and values of the wrong kind; `sdu config
 //! schema` prints it. Default *values* live in the embedded `configs/thesis-unit.toml`; a test
 //! checks that the two name exactly the same keys.
+//!
+//! Every value is held as a number: a [`Kind::Choice`] key by the index of its name in
+//! [`Range::choices`], a [`Kind::Boolean`] key as 0 (false) or 1 (true). So every key has a
+//! numeric range (`0 ..= n − 1` for a choice), and [`Range`]'s `Display` lists the names.
 
-/// What kind of number a key holds.
+/// What kind of value a key holds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kind {
     /// A finite real number (TOML float or integer).
     Real,
     /// A whole number (TOML integer, or a float with no fractional part).
     Integer,
+    /// One name out of [`Range::choices`] (a TOML string; on `--set` the bare name is
+    /// accepted too). Held as the name's index.
+    Choice,
+    /// `true` or `false` (a TOML boolean). Held as 0 or 1.
+    Boolean,
 }
 
-/// Allowed interval of a key's value.
+/// Allowed values of a key: an interval, or (for choice and boolean keys) a set of names.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Range {
     /// Lower bound.
@@ -23,7 +32,13 @@ pub struct Range {
     pub min_exclusive: bool,
     /// Upper bound (inclusive).
     pub max: f64,
+    /// The allowed names of a [`Kind::Choice`] / [`Kind::Boolean`] key, in index order
+    /// (`min` = 0, `max` = len − 1); empty for numbers.
+    pub choices: &'static [&'static str],
 }
+
+/// The names of a [`Kind::Boolean`] key, in value order (false = 0, true = 1).
+pub const BOOLEAN_NAMES: &[&str] = &["false", "true"];
 
 impl Range {
     /// `min <= value <= max`.
@@ -32,6 +47,7 @@ impl Range {
             min,
             min_exclusive: false,
             max,
+            choices: &[],
         }
     }
     /// `min < value <= max`.
@@ -40,7 +56,28 @@ impl Range {
             min,
             min_exclusive: true,
             max,
+            choices: &[],
         }
+    }
+    /// One of `names` (at least two), held as its index `0 ..= names.len() − 1`.
+    pub const fn one_of(names: &'static [&'static str]) -> Self {
+        Self {
+            min: 0.0,
+            min_exclusive: false,
+            max: (names.len() - 1) as f64,
+            choices: names,
+        }
+    }
+    /// The index of `name` among the choices.
+    pub fn index_of(&self, name: &str) -> Option<usize> {
+        self.choices.iter().position(|c| *c == name)
+    }
+    /// The choice that value `v` (an index) stands for, if any.
+    pub fn name_of(&self, v: f64) -> Option<&'static str> {
+        if v.fract() != 0.0 || v < 0.0 {
+            return None;
+        }
+        self.choices.get(v as usize).copied()
     }
     /// Whether `v` lies in the range.
     pub fn contains(&self, v: f64) -> bool {
@@ -55,6 +92,9 @@ impl Range {
 
 impl core::fmt::Display for Range {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        if !self.choices.is_empty() {
+            return write!(f, "one of {}", self.choices.join(", "));
+        }
         let op = if self.min_exclusive { "<" } else { "<=" };
         write!(
             f,
@@ -125,6 +165,46 @@ const fn int(
     }
 }
 
+const fn choice(
+    key: &'static str,
+    names: &'static [&'static str],
+    source: &'static str,
+    doc: &'static str,
+) -> KeyDef {
+    KeyDef {
+        key,
+        unit: "-",
+        kind: Kind::Choice,
+        range: Range::one_of(names),
+        source,
+        doc,
+    }
+}
+
+const fn boolean(key: &'static str, source: &'static str, doc: &'static str) -> KeyDef {
+    KeyDef {
+        key,
+        unit: "-",
+        kind: Kind::Boolean,
+        range: Range::one_of(BOOLEAN_NAMES),
+        source,
+        doc,
+    }
+}
+
+/// The names of `control.damping.law`, in the order of
+/// `sdu_control::damping::DampingLaw::ALL_DEFAULTS`.
+pub const DAMPING_LAWS: &[&str] = &[
+    "passive",
+    "limited-relative-displacement",
+    "on-off-skyhook",
+    "continuous-skyhook",
+    "modified-skyhook",
+    "groundhook",
+    "add",
+    "sh-add",
+];
+
 /// Every key, in the order of the default file.
 pub static SCHEMA: &[KeyDef] = &[
     // vehicle
@@ -191,6 +271,41 @@ pub static SCHEMA: &[KeyDef] = &[
         "assumed",
         "height of the inertia box",
     ),
+    real(
+        "vehicle.cg_offset_x_m",
+        "m",
+        Range::closed(-10.0, 10.0),
+        "assumed: centred load",
+        "CG ahead of the centre of the wheel rectangle (full-vehicle twin)",
+    ),
+    real(
+        "vehicle.cg_offset_y_m",
+        "m",
+        Range::closed(-10.0, 10.0),
+        "assumed: centred load",
+        "CG left of the centre of the wheel rectangle (full-vehicle twin)",
+    ),
+    real(
+        "vehicle.slip_reference_velocity_m_s",
+        "m/s",
+        Range::above(0.0, 1.0),
+        "assumed: stiff polyurethane roller",
+        "roller-axis slip velocity at which the traction reaches tanh(1) of mu·N",
+    ),
+    real(
+        "vehicle.rolling_smoothing_velocity_m_s",
+        "m/s",
+        Range::above(0.0, 1.0),
+        "assumed",
+        "speed over which the rolling resistance builds up from zero at rest",
+    ),
+    real(
+        "vehicle.slip_utilisation",
+        "-",
+        Range::above(0.0, 1.0),
+        "assumed",
+        "traction utilisation |F|/(mu·N) from which a wheel is reported as slipping",
+    ),
     // unit
     real(
         "unit.sprung_mass_kg",
@@ -233,6 +348,13 @@ pub static SCHEMA: &[KeyDef] = &[
         Range::above(0.0, 3.0),
         "thesis App. I",
         "static friction coefficient wheel-concrete",
+    ),
+    real(
+        "unit.wheel_inertia_kg_m2",
+        "kg·m²",
+        Range::closed(0.0, 100.0),
+        "assumed: ≈ 4.4 kg disc of r = 0.095 m",
+        "spin inertia of the mecanum wheel (hub + rollers) about its axle",
     ),
     real(
         "unit.motion_ratio",
@@ -862,6 +984,13 @@ pub static SCHEMA: &[KeyDef] = &[
         "motor supply voltage",
     ),
     real(
+        "drive.motor.rotor_inertia_kg_m2",
+        "kg·m²",
+        Range::closed(0.0, 10.0),
+        "assumed: App. Q gives none; typical of a 3 kW BLDC motor",
+        "motor rotor inertia",
+    ),
+    real(
         "drive.gearbox.ratio",
         "-",
         Range::above(0.0, 1e4),
@@ -890,11 +1019,476 @@ pub static SCHEMA: &[KeyDef] = &[
         "gearbox service factor",
     ),
     real(
+        "drive.gearbox.inertia_kg_m2",
+        "kg·m²",
+        Range::closed(0.0, 10.0),
+        "thesis App. R Table R.2",
+        "gearbox inertia at its input",
+    ),
+    real(
+        "drive.gearbox.blend_speed_rad_s",
+        "rad/s",
+        Range::above(0.0, 100.0),
+        "assumed",
+        "back-driving output speed over which the driving law blends into the back-driving law",
+    ),
+    real(
         "drive.controller.throttle_max_v",
         "V",
         Range::above(0.0, 100.0),
         "thesis §7.3.1, App. Q",
         "VEC200 throttle input full scale",
+    ),
+    // controller (sdu-control; docs/controller.md)
+    real(
+        "control.command_timeout_s",
+        "s",
+        Range::closed(0.001, 60.0),
+        "assumed (issue default; ros2_controllers reference timeout)",
+        "no valid command for this long: controlled stop",
+    ),
+    int(
+        "control.stepper_alarm_samples",
+        "-",
+        Range::closed(1.0, 65535.0),
+        "assumed",
+        "consecutive stepper-alarm samples before the StepperAlarm fault",
+    ),
+    real(
+        "control.rates.tick_period_s",
+        "s",
+        Range::closed(1e-05, 0.1),
+        "assumed: damping-law rate, 2 plunger steps per tick",
+        "nominal controller tick period (1 kHz)",
+    ),
+    int(
+        "control.rates.drive_divider",
+        "-",
+        Range::closed(1.0, 1000.0),
+        "assumed",
+        "drive tasks (hall speed, wheel PI, kinematics, odometry) every this many ticks",
+    ),
+    int(
+        "control.rates.levelling_divider",
+        "-",
+        Range::closed(1.0, 100000.0),
+        "assumed",
+        "levelling decisions every this many ticks",
+    ),
+    real(
+        "control.rates.overrun_factor",
+        "-",
+        Range::closed(1.0, 100.0),
+        "assumed",
+        "a tick longer than this multiple of the period is an overrun",
+    ),
+    int(
+        "control.rates.persistent_overruns",
+        "-",
+        Range::closed(1.0, 1000000.0),
+        "assumed",
+        "consecutive overruns that make a persistent overrun (controlled stop)",
+    ),
+    real(
+        "control.pot.zero_stroke_v",
+        "V",
+        Range::closed(0.0, 10.0),
+        "assumed: compression raises the voltage",
+        "stroke-pot voltage at zero stroke (fully extended)",
+    ),
+    real(
+        "control.pot.open_below_v",
+        "V",
+        Range::closed(0.0, 24.0),
+        "SPEC §4.5",
+        "below this the pot wiper or supply is open (wire break); <= short_above_v",
+    ),
+    real(
+        "control.pot.short_above_v",
+        "V",
+        Range::closed(0.0, 24.0),
+        "SPEC §4.5",
+        "above this the pot is shorted to the supply; >= open_below_v",
+    ),
+    int(
+        "control.pot.window_samples",
+        "-",
+        Range::closed(1.0, 65535.0),
+        "assumed: rejects single-sample glitches",
+        "consecutive out-of-window samples before PotOpen / PotShort",
+    ),
+    real(
+        "control.pot.max_stroke_rate_m_s",
+        "m/s",
+        Range::closed(0.01, 100.0),
+        "assumed: 3x the peak stroke rate of the thesis bump",
+        "fastest plausible stroke rate (jump check)",
+    ),
+    real(
+        "control.pot.jump_noise_m",
+        "m",
+        Range::closed(0.0, 1.0),
+        "assumed: 1 % linearity of 50 mm (thesis App. S)",
+        "noise allowance of the jump check",
+    ),
+    int(
+        "control.pot.implausible_samples",
+        "-",
+        Range::closed(1.0, 65535.0),
+        "assumed",
+        "consecutive rejected jumps before PotImplausible",
+    ),
+    real(
+        "control.pot.rate_filter_tau_s",
+        "s",
+        Range::closed(0.0, 1.0),
+        "assumed: above the 22 Hz wheel-hop mode",
+        "time constant of the stroke-rate derivative filter",
+    ),
+    boolean(
+        "control.accel.fitted",
+        "assumed (SPEC §4.1: optional sensor)",
+        "the body accelerometer is fitted (needed by every law except passive and limited-relative-displacement)",
+    ),
+    real(
+        "control.accel.zero_v",
+        "V",
+        Range::closed(0.0, 24.0),
+        "assumed: ±2 g sensor centred in 0-10 V",
+        "accelerometer output at 0 m/s²",
+    ),
+    real(
+        "control.accel.sensitivity_v_per_m_s2",
+        "V/(m/s²)",
+        Range::closed(1e-06, 100.0),
+        "assumed: ±2 g over ±5 V = 5/(2·9.81)",
+        "accelerometer sensitivity",
+    ),
+    real(
+        "control.accel.window_low_v",
+        "V",
+        Range::closed(0.0, 24.0),
+        "assumed, as the pot (SPEC §4.5)",
+        "accelerometer plausibility window, low edge",
+    ),
+    real(
+        "control.accel.window_high_v",
+        "V",
+        Range::closed(0.0, 24.0),
+        "assumed, as the pot (SPEC §4.5)",
+        "accelerometer plausibility window, high edge",
+    ),
+    int(
+        "control.accel.window_samples",
+        "-",
+        Range::closed(1.0, 65535.0),
+        "assumed",
+        "consecutive out-of-window samples before AccelOutOfRange",
+    ),
+    real(
+        "control.accel.high_pass_tau_s",
+        "s",
+        Range::closed(0.001, 100.0),
+        "assumed: 0.5 Hz (Rao et al. via thesis §3.2.5)",
+        "high-pass time constant removing gravity and offset drift",
+    ),
+    real(
+        "control.accel.jerk_tau_s",
+        "s",
+        Range::closed(0.0, 1.0),
+        "assumed: ≈ 32 Hz",
+        "roll-off of the jerk derivative",
+    ),
+    real(
+        "control.accel.velocity_tau_s",
+        "s",
+        Range::closed(0.001, 100.0),
+        "assumed: 0.32 Hz, under the body mode",
+        "forgetting time of the body-velocity leaky integrator",
+    ),
+    int(
+        "control.hall.edges_per_motor_rev",
+        "-",
+        Range::closed(1.0, 10000.0),
+        "assumed: 4 pole pairs x 6 edges (pole count not in thesis App. Q)",
+        "hall edges per motor revolution",
+    ),
+    int(
+        "control.hall.window_periods",
+        "-",
+        Range::closed(1.0, 8.0),
+        "assumed: 50 ms at 100 Hz",
+        "hall speed window in drive periods (at most 8)",
+    ),
+    choice(
+        "control.damping.law",
+        DAMPING_LAWS,
+        "thesis §3.2.5 (on-off skyhook chosen for industrial use)",
+        "semi-active damping law of every unit",
+    ),
+    real(
+        "control.damping.fail_safe_opening",
+        "-",
+        Range::above(0.0, 1.0),
+        "assumed: full open is the softest setting",
+        "fail-safe orifice opening, fraction of the full area (>= plunger.min_area_fraction)",
+    ),
+    real(
+        "control.damping.passive_opening",
+        "-",
+        Range::above(0.0, 1.0),
+        "thesis Table 4.7 (full 5 mm orifice)",
+        "orifice opening of the passive law (>= plunger.min_area_fraction)",
+    ),
+    real(
+        "control.damping.high_n_s_per_m",
+        "N·s/m",
+        Range::closed(0.0, 10000000.0),
+        "assumed: ≈ critical for 94.7 kN/m and 250 kg",
+        "high damping state B_max of the on-off laws, at the wheel",
+    ),
+    real(
+        "control.damping.low_n_s_per_m",
+        "N·s/m",
+        Range::closed(0.0, 10000000.0),
+        "thesis eq. 3.7, 3.8 (as close to zero as possible)",
+        "low damping state B_min (continuous skyhook: lowest coefficient); <= high / max",
+    ),
+    real(
+        "control.damping.threshold_m",
+        "m",
+        Range::closed(0.0, 0.1),
+        "assumed: half the 10 mm deviation (thesis §2.4 obj. 3)",
+        "set value alpha of limited relative displacement (eq. 3.7)",
+    ),
+    real(
+        "control.damping.sky_n_s_per_m",
+        "N·s/m",
+        Range::closed(0.0, 10000000.0),
+        "assumed: zeta ≈ 0.5 of the body mode",
+        "skyhook gain B_sky of continuous skyhook (eq. 3.12)",
+    ),
+    real(
+        "control.damping.max_n_s_per_m",
+        "N·s/m",
+        Range::closed(0.0, 10000000.0),
+        "assumed: 2x the on-off high state",
+        "highest coefficient of continuous skyhook",
+    ),
+    real(
+        "control.damping.crossover_hz",
+        "Hz",
+        Range::closed(0.01, 1000.0),
+        "assumed: body mode (Savaresi & Spelta 2007)",
+        "SH-ADD crossover frequency",
+    ),
+    real(
+        "control.plunger.homing_rate_steps_per_s",
+        "steps/s",
+        Range::closed(1.0, 1000000.0),
+        "assumed: a quarter of the maximum rate",
+        "plunger homing step rate",
+    ),
+    real(
+        "control.plunger.start_stop_rate_steps_per_s",
+        "steps/s",
+        Range::closed(0.0, 1e6),
+        "assumed: the homing rate",
+        "step rate the plunger stepper may jump to from rest (and back) in one tick",
+    ),
+    int(
+        "control.plunger.homing_margin_steps",
+        "steps",
+        Range::closed(0.0, 1000000.0),
+        "assumed: 20 % of the travel",
+        "extra homing steps beyond the full travel",
+    ),
+    int(
+        "control.plunger.monitor_period_steps",
+        "steps",
+        Range::closed(0.0, 10000.0),
+        "assumed: 2-phase full step (0 disables the check)",
+        "full steps per phase-origin monitor pulse (thesis App. O)",
+    ),
+    int(
+        "control.plunger.monitor_mismatch_ticks",
+        "-",
+        Range::closed(1.0, 65535.0),
+        "assumed: 20 ms",
+        "at-rest samples of monitor disagreement before StepperPositionLost",
+    ),
+    real(
+        "control.levelling.filter_tau_s",
+        "s",
+        Range::closed(0.0, 100.0),
+        "assumed: a twentieth of the body mode",
+        "stroke low-pass time constant of the levelling",
+    ),
+    real(
+        "control.levelling.deadband_m",
+        "m",
+        Range::closed(0.0, 0.05),
+        "assumed: 4 % of the travel",
+        "deadband half-width: start correcting beyond it",
+    ),
+    real(
+        "control.levelling.settle_band_m",
+        "m",
+        Range::closed(0.0, 0.05),
+        "assumed: hysteresis",
+        "settle band half-width: stop correcting inside it (<= deadband_m)",
+    ),
+    real(
+        "control.levelling.confirm_s",
+        "s",
+        Range::closed(0.0, 600.0),
+        "assumed",
+        "time the error must stay beyond the deadband before a correction",
+    ),
+    real(
+        "control.levelling.fill_s_per_m",
+        "s/m",
+        Range::closed(0.0, 10000.0),
+        "assumed: 75 % of ≈ 11 s/m at a 3 g/s restrictor",
+        "fill pulse length per metre of error",
+    ),
+    real(
+        "control.levelling.vent_s_per_m",
+        "s/m",
+        Range::closed(0.0, 10000.0),
+        "assumed: as fill",
+        "vent pulse length per metre of error",
+    ),
+    real(
+        "control.levelling.min_on_s",
+        "s",
+        Range::closed(0.0, 60.0),
+        "assumed: above the 20 ms switching-on time (thesis App. T)",
+        "minimum valve on time (<= max_on_s)",
+    ),
+    real(
+        "control.levelling.max_on_s",
+        "s",
+        Range::closed(0.0, 60.0),
+        "assumed",
+        "maximum single valve pulse",
+    ),
+    real(
+        "control.levelling.min_off_s",
+        "s",
+        Range::closed(0.0, 600.0),
+        "assumed: 3 filter time constants",
+        "minimum valve off time between pulses",
+    ),
+    real(
+        "control.levelling.timeout_s",
+        "s",
+        Range::closed(0.1, 3600.0),
+        "assumed",
+        "a correction not settled after this long is a LevellingTimeout",
+    ),
+    real(
+        "control.wheel.max_wheel_speed_rad_s",
+        "rad/s",
+        Range::closed(0.1, 1000.0),
+        "thesis Table 7.4, App. R: 3000 rpm / 20",
+        "highest wheel speed (wheel saturation)",
+    ),
+    real(
+        "control.wheel.kp_per_rad_s",
+        "1/(rad/s)",
+        Range::closed(0.0, 100.0),
+        "assumed: ≈ 10 rad/s speed loop",
+        "wheel speed PI proportional gain, throttle fraction per rad/s",
+    ),
+    real(
+        "control.wheel.ki_per_rad",
+        "1/rad",
+        Range::closed(0.0, 1000.0),
+        "assumed: PI zero at 3 rad/s",
+        "wheel speed PI integral gain, throttle fraction per rad",
+    ),
+    real(
+        "control.wheel.rolling_feedforward",
+        "-",
+        Range::closed(0.0, 1.0),
+        "assumed: 0.06·250 kg·9.8 at r through 20 x 0.82 over 14.2 N·m",
+        "rolling-resistance feed-forward, throttle fraction",
+    ),
+    real(
+        "control.wheel.standstill_rad_s",
+        "rad/s",
+        Range::closed(0.0, 100.0),
+        "assumed: ≈ one hall edge per 50 ms",
+        "below this wheel speed the wheel is at rest",
+    ),
+    real(
+        "control.wheel.brake_threshold",
+        "-",
+        Range::closed(0.0, 1.0),
+        "assumed",
+        "braking demand (throttle fraction) that applies brake LOW",
+    ),
+    boolean(
+        "control.wheel.reverse_mounting",
+        "assumed",
+        "the motor's forward turns the wheel backwards (mirrored mounting)",
+    ),
+    real(
+        "control.blink.min_phase_s",
+        "s",
+        Range::above(0.0, 60.0),
+        "assumed: glitch filter",
+        "shortest accepted VEC200 LED on or off phase",
+    ),
+    real(
+        "control.blink.burst_gap_s",
+        "s",
+        Range::above(0.0, 60.0),
+        "assumed: between the 0.5 s blink gap and the 2 s burst pause",
+        "an LED off phase this long ends a burst of blinks",
+    ),
+    real(
+        "control.blink.steady_on_s",
+        "s",
+        Range::above(0.0, 60.0),
+        "assumed",
+        "LED lit this long without blinking: steadily lit",
+    ),
+    real(
+        "control.blink.clear_after_s",
+        "s",
+        Range::above(0.0, 60.0),
+        "assumed: one pause plus one blink",
+        "no blink for this long: the code is gone",
+    ),
+    real(
+        "control.limits.stop_decel_m_s2",
+        "m/s²",
+        Range::closed(0.001, 20.0),
+        "assumed: as the acceleration (thesis Table 5.1)",
+        "linear deceleration of a controlled stop",
+    ),
+    real(
+        "control.limits.max_yaw_rate_rad_s",
+        "rad/s",
+        Range::closed(0.0, 10.0),
+        "assumed",
+        "maximum yaw rate",
+    ),
+    real(
+        "control.limits.yaw_accel_rad_s2",
+        "rad/s²",
+        Range::closed(0.001, 20.0),
+        "assumed: 0.65 m/s² at the 1 m lever",
+        "yaw acceleration limit",
+    ),
+    real(
+        "control.limits.degraded_speed_m_s",
+        "m/s",
+        Range::closed(0.0, 10.0),
+        "assumed: walking pace / 4",
+        "linear speed limit while degraded (<= vehicle.max_speed_m_s)",
     ),
     // design tools (sdu design; docs/design.md)
     real(

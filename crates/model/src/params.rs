@@ -2,7 +2,9 @@
 //!
 //! These carry no defaults of their own: the defaults are the thesis unit in the embedded
 //! configuration (`configs/thesis-unit.toml`), converted by `sdu-config`. Each field's unit
-//! is in its name; meaning and source are documented in the configuration schema.
+//! is in its name; meaning and source are documented in the configuration schema (the
+//! fields of [`VehicleParams`], [`WheelParams`] and [`DrivetrainParams`] also name their
+//! key, default, range and source here).
 
 /// Everything one suspension-drive unit needs for the quarter-car simulations.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -17,6 +19,8 @@ pub struct UnitParams {
     pub motion_ratio: f64,
     /// Roller-floor contact of the 2-DOF frame.
     pub roller: RollerParams,
+    /// Mecanum wheel: radius, spin inertia, friction (`unit.*` keys).
+    pub wheel: WheelParams,
     /// Ambient absolute pressure [Pa].
     pub atmosphere_abs_pa: f64,
     /// Hydraulic oil.
@@ -33,8 +37,11 @@ pub struct UnitParams {
     pub hydropneumatic: HydroParams,
     /// Concept (e): oleo strut.
     pub oleo: OleoParams,
-    /// Vehicle-level values (used by later full-vehicle and design work).
+    /// Vehicle-level values (full-vehicle twin, design tools).
     pub vehicle: VehicleParams,
+    /// Drive train of one unit: motor, gearbox (`drive.*` keys; the motor's torque table is
+    /// `sdu_model::motor::HPM3000B_FULL_THROTTLE`).
+    pub drive: DrivetrainParams,
     /// Orifice plunger actuator (stepper + lead screw).
     pub plunger: crate::plunger::PlungerParams,
     /// Ride-height pneumatics (valves, reservoir).
@@ -216,13 +223,89 @@ pub struct OleoParams {
     pub thesis_fit_samples: usize,
 }
 
-/// Vehicle-level values.
+/// Vehicle-level values (thesis §2.4, Table 5.1; SPEC §1). Ranges are those of the
+/// configuration schema; cross-checks (e.g. the CG above the wheel centre) are the
+/// full-vehicle twin's (`sdu_sim::vehicle::VehicleTwinParams::validate`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct VehicleParams {
-    /// Maximum vehicle mass [kg].
+    /// Maximum vehicle mass incl. payload and the four units [kg]: 1000, `vehicle.mass_kg`,
+    /// range (0, 1e5]. Thesis §2.4 obj. 1.
     pub mass_kg: f64,
-    /// Maximum speed [m/s].
+    /// Maximum speed [m/s]: 1.3, `vehicle.max_speed_m_s`, range (0, 20]. Thesis Table 5.1.
     pub max_speed_m_s: f64,
-    /// Time 0 -> max speed [s].
+    /// Time 0 -> max speed [s]: 2, `vehicle.accel_time_s`, range (0, 600]. Thesis Table 5.1.
     pub accel_time_s: f64,
+    /// Front–rear axle distance [m]: 1.2, `vehicle.wheelbase_m`, range (0, 20]. Assumed
+    /// (SPEC §1).
+    pub wheelbase_m: f64,
+    /// Left–right wheel distance [m]: 0.8, `vehicle.track_m`, range (0, 20]. Assumed (SPEC §1).
+    pub track_m: f64,
+    /// Height of the vehicle's centre of gravity above the floor [m]: 0.4,
+    /// `vehicle.cg_height_m`, range [0, 10]. Assumed.
+    pub cg_height_m: f64,
+    /// CG ahead of the centre of the wheel rectangle [m]: 0, `vehicle.cg_offset_x_m`, range
+    /// [-10, 10]. Assumed (a centred load).
+    pub cg_offset_x_m: f64,
+    /// CG left of the centre of the wheel rectangle [m]: 0, `vehicle.cg_offset_y_m`, range
+    /// [-10, 10]. Assumed (a centred load).
+    pub cg_offset_y_m: f64,
+    /// Length of the box used for the pitch/roll/yaw inertia [m]: 1.6,
+    /// `vehicle.body_length_m`, range (0, 20]. Assumed (SPEC §1).
+    pub body_length_m: f64,
+    /// Width of the inertia box [m]: 1.0, `vehicle.body_width_m`, range (0, 20]. Assumed.
+    pub body_width_m: f64,
+    /// Height of the inertia box [m]: 0.6, `vehicle.body_height_m`, range (0, 20]. Assumed.
+    pub body_height_m: f64,
+    /// Slip velocity along the roller axis at which the traction reaches tanh(1) = 76 % of
+    /// μ·N [m/s]: 0.02, `vehicle.slip_reference_velocity_m_s`, range (0, 1]. Assumed (a stiff
+    /// polyurethane roller: 96 % of μ·N at 4 cm/s).
+    pub slip_reference_velocity_m_s: f64,
+    /// Speed over which the rolling resistance builds up from zero at rest [m/s]: 0.01,
+    /// `vehicle.rolling_smoothing_velocity_m_s`, range (0, 1]. Assumed
+    /// (`F = Crr·N·v/√(v² + v₀²)`, 98 % of Crr·N at 5 cm/s).
+    pub rolling_smoothing_velocity_m_s: f64,
+    /// Traction utilisation |F|/(μ·N) from which a wheel is reported as slipping [-]: 0.95,
+    /// `vehicle.slip_utilisation`, range (0, 1]. Assumed.
+    pub slip_utilisation: f64,
+}
+
+/// The mecanum wheel of one unit and its contact with the floor.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WheelParams {
+    /// Wheel radius [m]: 0.095, `unit.wheel_radius_m`, range (0, 5]. Thesis §5, Table 5.1
+    /// (its "95 mm diameter" is a radius).
+    pub radius_m: f64,
+    /// Spin inertia of the wheel (hub + rollers) about its axle [kg·m²]: 0.02,
+    /// `unit.wheel_inertia_kg_m2`, range [0, 100]. Assumed (≈ 4.4 kg disc of r = 0.095 m).
+    pub inertia_kg_m2: f64,
+    /// Static friction coefficient wheel–concrete, the friction limit μ of the roller force
+    /// [-]: 0.7, `unit.static_friction`, range (0, 3]. Thesis App. I (Table 5.1's 0.07 is a
+    /// typo).
+    pub static_friction: f64,
+    /// Rolling-resistance coefficient wheel–concrete [-]: 0.06, `unit.rolling_friction`, range
+    /// [0, 1]. Thesis Table 5.1, App. I.
+    pub rolling_friction: f64,
+}
+
+/// The drive train of one unit: HPM3000B motor and worm gearbox (thesis App. Q, R).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DrivetrainParams {
+    /// Motor supply (battery bus) voltage [V]: 48, `drive.motor.voltage_v`, range (0, 1000].
+    /// Thesis App. Q.
+    pub motor_voltage_v: f64,
+    /// Motor rotor inertia [kg·m²]: 1.0e-3, `drive.motor.rotor_inertia_kg_m2`, range [0, 10].
+    /// Assumed (App. Q gives none; typical of a 3 kW BLDC motor).
+    pub motor_rotor_inertia_kg_m2: f64,
+    /// Gearbox reduction ratio, input turns per output turn [-]: 20, `drive.gearbox.ratio`,
+    /// range (0, 1e4]. Thesis App. R.
+    pub gearbox_ratio: f64,
+    /// Gearbox efficiency [-]: 0.82, `drive.gearbox.efficiency`, range (0, 1]. Thesis App. R.
+    pub gearbox_efficiency: f64,
+    /// Gearbox inertia at its input [kg·m²]: 1.07e-4, `drive.gearbox.inertia_kg_m2`, range
+    /// [0, 10]. Thesis App. R Table R.2.
+    pub gearbox_inertia_kg_m2: f64,
+    /// Back-driving output speed over which the gearbox's driving law blends into the
+    /// back-driving law [rad/s]: 0.1, `drive.gearbox.blend_speed_rad_s`, range (0, 100].
+    /// Assumed (`sdu_model::motor::Gearbox`).
+    pub gearbox_blend_speed_rad_s: f64,
 }

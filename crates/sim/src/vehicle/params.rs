@@ -1,9 +1,10 @@
 //! Parameters of the full-vehicle twin, with the thesis defaults.
 //!
-//! The configuration keys for these values come in a later step (`docs/vehicle.md` lists
-//! them); until then [`VehicleTwinParams::thesis_default`] builds them from
-//! [`sdu_model::UnitParams`] (masses, gravity, roller contact, struts, motion ratio) plus the
-//! defaults of `configs/thesis-unit.toml` and the assumptions marked below.
+//! [`VehicleTwinParams::thesis_default`] builds them from [`sdu_model::UnitParams`]: masses,
+//! gravity, roller contact, struts and motion ratio, and its `vehicle`, `wheel` and `drive`
+//! parts, each from a configuration key (`vehicle.*`, `unit.wheel_*`, `drive.*`; defaults in
+//! `configs/thesis-unit.toml`, listed in `docs/vehicle.md`). Only the motor's full-throttle
+//! table is fixed: [`MotorCurve::hpm3000b`] (the same rows as `configs/design/hpm3000b.toml`).
 
 use super::VehicleError;
 use sdu_model::UnitParams;
@@ -18,28 +19,34 @@ pub struct MecanumParams {
     /// Rolling-resistance coefficient [-]: 0.06, `unit.rolling_friction` (Table 5.1, App. I).
     pub rolling_friction: f64,
     /// Slip velocity along the roller axis at which the traction reaches tanh(1) = 76 % of μ·N
-    /// [m/s]: 0.02, assumed (a stiff polyurethane roller: 96 % of μ·N at 4 cm/s).
+    /// [m/s]: 0.02, `vehicle.slip_reference_velocity_m_s`, assumed (a stiff polyurethane
+    /// roller: 96 % of μ·N at 4 cm/s).
     pub slip_reference_velocity_m_s: f64,
     /// Speed over which the rolling resistance builds up from zero at rest [m/s]: 0.01,
-    /// assumed (`F = Crr·N·v/√(v² + v₀²)`, 98 % of Crr·N at 5 cm/s).
+    /// `vehicle.rolling_smoothing_velocity_m_s`, assumed (`F = Crr·N·v/√(v² + v₀²)`, 98 % of
+    /// Crr·N at 5 cm/s).
     pub rolling_smoothing_velocity_m_s: f64,
-    /// Traction utilisation |F|/(μ·N) from which a wheel is reported as slipping [-]: 0.95.
+    /// Traction utilisation |F|/(μ·N) from which a wheel is reported as slipping [-]: 0.95,
+    /// `vehicle.slip_utilisation`, assumed.
     pub slip_utilisation: f64,
 }
 
 /// Drive train of one unit: motor, gearbox, spinning inertia, battery.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DriveParams {
-    /// Full-throttle motor curve (HPM3000B, thesis App. Q).
+    /// Full-throttle motor curve (HPM3000B, thesis App. Q; fixed, not a configuration key).
     pub motor: MotorCurve,
-    /// Gearbox (1:20, η = 0.82, `drive.gearbox.*`, thesis App. R).
+    /// Gearbox (1:20, η = 0.82, thesis App. R; blended over 0.1 rad/s, assumed):
+    /// `drive.gearbox.ratio`, `drive.gearbox.efficiency`, `drive.gearbox.blend_speed_rad_s`.
     pub gearbox: Gearbox,
-    /// Motor rotor inertia [kg·m²]: 1.0e-3, assumed (App. Q gives none; typical of a 3 kW
-    /// BLDC motor).
+    /// Motor rotor inertia [kg·m²]: 1.0e-3, `drive.motor.rotor_inertia_kg_m2`, assumed (App. Q
+    /// gives none; typical of a 3 kW BLDC motor).
     pub rotor_inertia_kg_m2: f64,
-    /// Gearbox inertia at its input [kg·m²]: 1.07e-4, thesis App. R Table R.2.
+    /// Gearbox inertia at its input [kg·m²]: 1.07e-4, `drive.gearbox.inertia_kg_m2`, thesis
+    /// App. R Table R.2.
     pub gearbox_inertia_kg_m2: f64,
-    /// Wheel (hub + rollers) spin inertia [kg·m²]: 0.02, assumed (≈ 4.4 kg disc of r = 0.095 m).
+    /// Wheel (hub + rollers) spin inertia [kg·m²]: 0.02, `unit.wheel_inertia_kg_m2`, assumed
+    /// (≈ 4.4 kg disc of r = 0.095 m).
     pub wheel_inertia_kg_m2: f64,
     /// Battery bus voltage [V]: 48, `drive.motor.voltage_v` (App. Q).
     pub bus_voltage_v: f64,
@@ -70,10 +77,10 @@ pub struct VehicleTwinParams {
     /// Height of the vehicle's (total) centre of gravity above the floor [m]: 0.4,
     /// `vehicle.cg_height_m` (assumed).
     pub cg_height_m: f64,
-    /// CG ahead of the centre of the wheel rectangle [m]: 0 (assumed; the lever rule sets the
-    /// front/rear split).
+    /// CG ahead of the centre of the wheel rectangle [m]: 0, `vehicle.cg_offset_x_m` (assumed;
+    /// the lever rule sets the front/rear split).
     pub cg_offset_x_m: f64,
-    /// CG left of the centre of the wheel rectangle [m]: 0 (assumed).
+    /// CG left of the centre of the wheel rectangle [m]: 0, `vehicle.cg_offset_y_m` (assumed).
     pub cg_offset_y_m: f64,
     /// Inertia box length [m]: 1.6, `vehicle.body_length_m` (SPEC §1, assumed).
     pub box_length_m: f64,
@@ -90,34 +97,42 @@ pub struct VehicleTwinParams {
 }
 
 impl VehicleTwinParams {
-    /// The thesis vehicle around the unit `unit` (see the field docs for sources).
+    /// The vehicle around the unit `unit`: every value from `unit` (its `vehicle`, `wheel`
+    /// and `drive` parts; the configuration keys are named in the field docs), the motor
+    /// table from [`MotorCurve::hpm3000b`]. With the embedded configuration this is the
+    /// thesis vehicle.
     pub fn thesis_default(unit: &UnitParams) -> Self {
+        let (v, w, d) = (&unit.vehicle, &unit.wheel, &unit.drive);
         Self {
             unit: *unit,
-            mass_kg: unit.vehicle.mass_kg,
-            wheelbase_m: 1.2,
-            track_m: 0.8,
-            cg_height_m: 0.4,
-            cg_offset_x_m: 0.0,
-            cg_offset_y_m: 0.0,
-            box_length_m: 1.6,
-            box_width_m: 1.0,
-            box_height_m: 0.6,
-            wheel_radius_m: 0.095,
+            mass_kg: v.mass_kg,
+            wheelbase_m: v.wheelbase_m,
+            track_m: v.track_m,
+            cg_height_m: v.cg_height_m,
+            cg_offset_x_m: v.cg_offset_x_m,
+            cg_offset_y_m: v.cg_offset_y_m,
+            box_length_m: v.body_length_m,
+            box_width_m: v.body_width_m,
+            box_height_m: v.body_height_m,
+            wheel_radius_m: w.radius_m,
             mecanum: MecanumParams {
-                static_friction: 0.7,
-                rolling_friction: 0.06,
-                slip_reference_velocity_m_s: 0.02,
-                rolling_smoothing_velocity_m_s: 0.01,
-                slip_utilisation: 0.95,
+                static_friction: w.static_friction,
+                rolling_friction: w.rolling_friction,
+                slip_reference_velocity_m_s: v.slip_reference_velocity_m_s,
+                rolling_smoothing_velocity_m_s: v.rolling_smoothing_velocity_m_s,
+                slip_utilisation: v.slip_utilisation,
             },
             drive: DriveParams {
                 motor: MotorCurve::hpm3000b(),
-                gearbox: Gearbox::thesis_default(),
-                rotor_inertia_kg_m2: 1.0e-3,
-                gearbox_inertia_kg_m2: 1.07e-4,
-                wheel_inertia_kg_m2: 0.02,
-                bus_voltage_v: 48.0,
+                gearbox: Gearbox {
+                    ratio: d.gearbox_ratio,
+                    efficiency: d.gearbox_efficiency,
+                    blend_speed_rad_s: d.gearbox_blend_speed_rad_s,
+                },
+                rotor_inertia_kg_m2: d.motor_rotor_inertia_kg_m2,
+                gearbox_inertia_kg_m2: d.gearbox_inertia_kg_m2,
+                wheel_inertia_kg_m2: w.inertia_kg_m2,
+                bus_voltage_v: d.motor_voltage_v,
             },
         }
     }
@@ -251,5 +266,114 @@ impl VehicleTwinParams {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn config_unit(sets: &[&str]) -> UnitParams {
+        let mut c = sdu_config::Config::thesis_default().expect("embedded default loads");
+        for s in sets {
+            c.set(s).unwrap_or_else(|e| panic!("{s}: {e}"));
+        }
+        sdu_config::to_model(&c).expect("converts")
+    }
+
+    #[test]
+    fn the_embedded_configuration_gives_the_thesis_vehicle() {
+        let unit = config_unit(&[]);
+        // The values this function hard-coded before the keys existed.
+        let thesis = VehicleTwinParams {
+            unit,
+            mass_kg: 1000.0,
+            wheelbase_m: 1.2,
+            track_m: 0.8,
+            cg_height_m: 0.4,
+            cg_offset_x_m: 0.0,
+            cg_offset_y_m: 0.0,
+            box_length_m: 1.6,
+            box_width_m: 1.0,
+            box_height_m: 0.6,
+            wheel_radius_m: 0.095,
+            mecanum: MecanumParams {
+                static_friction: 0.7,
+                rolling_friction: 0.06,
+                slip_reference_velocity_m_s: 0.02,
+                rolling_smoothing_velocity_m_s: 0.01,
+                slip_utilisation: 0.95,
+            },
+            drive: DriveParams {
+                motor: MotorCurve::hpm3000b(),
+                gearbox: Gearbox::thesis_default(),
+                rotor_inertia_kg_m2: 1.0e-3,
+                gearbox_inertia_kg_m2: 1.07e-4,
+                wheel_inertia_kg_m2: 0.02,
+                bus_voltage_v: 48.0,
+            },
+        };
+        let p = VehicleTwinParams::thesis_default(&unit);
+        assert_eq!(p, thesis);
+        assert!(p.validate().is_ok());
+    }
+
+    #[test]
+    fn every_twin_value_follows_its_key() {
+        let p = VehicleTwinParams::thesis_default(&config_unit(&[
+            "vehicle.mass_kg=900",
+            "vehicle.wheelbase_m=1.3",
+            "vehicle.track_m=0.7",
+            "vehicle.cg_height_m=0.5",
+            "vehicle.cg_offset_x_m=0.1",
+            "vehicle.cg_offset_y_m=-0.05",
+            "vehicle.body_length_m=1.5",
+            "vehicle.body_width_m=0.9",
+            "vehicle.body_height_m=0.7",
+            "vehicle.slip_reference_velocity_m_s=0.03",
+            "vehicle.rolling_smoothing_velocity_m_s=0.02",
+            "vehicle.slip_utilisation=0.9",
+            "unit.wheel_radius_m=0.1",
+            "unit.wheel_inertia_kg_m2=0.03",
+            "unit.static_friction=0.6",
+            "unit.rolling_friction=0.05",
+            "drive.motor.voltage_v=36",
+            "drive.motor.rotor_inertia_kg_m2=2e-3",
+            "drive.gearbox.ratio=25",
+            "drive.gearbox.efficiency=0.8",
+            "drive.gearbox.inertia_kg_m2=2e-4",
+            "drive.gearbox.blend_speed_rad_s=0.2",
+        ]));
+        let got = [
+            p.mass_kg,
+            p.wheelbase_m,
+            p.track_m,
+            p.cg_height_m,
+            p.cg_offset_x_m,
+            p.cg_offset_y_m,
+            p.box_length_m,
+            p.box_width_m,
+            p.box_height_m,
+            p.mecanum.slip_reference_velocity_m_s,
+            p.mecanum.rolling_smoothing_velocity_m_s,
+            p.mecanum.slip_utilisation,
+            p.wheel_radius_m,
+            p.drive.wheel_inertia_kg_m2,
+            p.mecanum.static_friction,
+            p.mecanum.rolling_friction,
+            p.drive.bus_voltage_v,
+            p.drive.rotor_inertia_kg_m2,
+            p.drive.gearbox.ratio,
+            p.drive.gearbox.efficiency,
+            p.drive.gearbox_inertia_kg_m2,
+            p.drive.gearbox.blend_speed_rad_s,
+        ];
+        let want = [
+            900.0, 1.3, 0.7, 0.5, 0.1, -0.05, 1.5, 0.9, 0.7, 0.03, 0.02, 0.9, 0.1, 0.03, 0.6, 0.05,
+            36.0, 2e-3, 25.0, 0.8, 2e-4, 0.2,
+        ];
+        assert_eq!(got, want);
+        assert_eq!(p.drive.motor, MotorCurve::hpm3000b());
+        assert!(p.validate().is_ok());
     }
 }
