@@ -69,10 +69,12 @@ fn law_inverse_plunger_chain_matches_the_closed_form() {
 #[test]
 fn plunger_moves_at_the_rate_limit_in_the_right_direction() {
     let mut u = unit(DampingLaw::Passive(Passive { opening: 0.1 }), false);
-    // Homing: 300 open pulses at 500 steps/s = 0.6 s, then 250 closing pulses at 2 per tick.
+    // Homing: 300 open pulses at 500 steps/s = 0.6 s, then 250 closing pulses on the
+    // trapezoidal profile (start at 500, ramp at 20 000 steps/s² to 2000, ramp down).
     let mut closing = 0u32;
     let mut opening = 0u32;
     let mut ticks_closing = 0;
+    let mut peak_rate: f64 = 0.0;
     for _ in 0..1000 {
         let o = u.step(&UnitInputs::at_rest(5.0), &UnitDemand::IDLE, DT);
         assert!(o.stepper_enable);
@@ -80,7 +82,8 @@ fn plunger_moves_at_the_rate_limit_in_the_right_direction() {
             if o.stepper_closing {
                 closing += o.stepper_pulses as u32;
                 ticks_closing += 1;
-                assert!(o.stepper_pulses <= 2 && o.stepper_rate_steps_per_s == 2000.0);
+                assert!(o.stepper_pulses <= 3 && o.stepper_rate_steps_per_s <= 2000.0);
+                peak_rate = peak_rate.max(o.stepper_rate_steps_per_s);
             } else {
                 opening += o.stepper_pulses as u32;
                 assert_eq!(o.stepper_rate_steps_per_s, 500.0);
@@ -89,7 +92,10 @@ fn plunger_moves_at_the_rate_limit_in_the_right_direction() {
     }
     assert_eq!(opening, 300, "homing");
     assert_eq!(closing, 250, "full travel");
-    assert_eq!(ticks_closing, 125, "125 ms at 2000 steps/s");
+    assert_eq!(peak_rate, 2000.0, "reaches the maximum rate");
+    // Closed form 181.25 ms (see `damping::plunger` tests); ticks with pulses are at most
+    // that, at least the 125 ms it would take at the full rate throughout.
+    assert!((125..=192).contains(&ticks_closing), "{ticks_closing}");
     assert_eq!(u.state(), UnitState::Ready);
 }
 
