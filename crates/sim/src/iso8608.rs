@@ -362,6 +362,49 @@ pub struct Iso8608Profile {
     wavenumbers_rad_per_m: Vec<f64>,
     /// Phases `φ_i` [rad].
     phases_rad: Vec<f64>,
+    /// Optional cubic Hermite table of the realisation over a stretch of path.
+    table: Option<HermiteTable>,
+}
+
+/// Height and slope of a profile at equally spaced nodes; evaluated by cubic Hermite
+/// interpolation (C¹, error ≈ (k·dx)⁴/384 of the amplitude of a harmonic of wavenumber k).
+#[derive(Clone, Debug)]
+struct HermiteTable {
+    x0_m: f64,
+    dx_m: f64,
+    /// `(z, dz/dx)` at `x0 + j·dx`.
+    nodes: Vec<(f64, f64)>,
+}
+
+impl HermiteTable {
+    /// `(z, dz/dx, d²z/dx²)` at `x`, or `None` outside the table.
+    fn eval(&self, x: f64) -> Option<(f64, f64, f64)> {
+        let u = (x - self.x0_m) / self.dx_m;
+        if !(u >= 0.0 && u < (self.nodes.len() - 1) as f64) {
+            return None;
+        }
+        let j = u.floor() as usize;
+        let t = u - j as f64;
+        let h = self.dx_m;
+        let (z0, m0) = self.nodes[j];
+        let (z1, m1) = self.nodes[j + 1];
+        let (t2, t3) = (t * t, t * t * t);
+        let z = (2.0 * t3 - 3.0 * t2 + 1.0) * z0
+            + (t3 - 2.0 * t2 + t) * h * m0
+            + (-2.0 * t3 + 3.0 * t2) * z1
+            + (t3 - t2) * h * m1;
+        let dz = ((6.0 * t2 - 6.0 * t) * z0
+            + (3.0 * t2 - 4.0 * t + 1.0) * h * m0
+            + (-6.0 * t2 + 6.0 * t) * z1
+            + (3.0 * t2 - 2.0 * t) * h * m1)
+            / h;
+        let d2z = ((12.0 * t - 6.0) * z0
+            + (6.0 * t - 4.0) * h * m0
+            + (-12.0 * t + 6.0) * z1
+            + (6.0 * t - 2.0) * h * m1)
+            / (h * h);
+        Some((z, dz, d2z))
+    }
 }
 
 impl Iso8608Profile {
@@ -404,7 +447,41 @@ impl Iso8608Profile {
             amplitudes_m,
             wavenumbers_rad_per_m,
             phases_rad,
+            table: None,
         })
+    }
+
+    /// Tabulate the realisation over `[x_min_m, x_max_m]` (height and slope at nodes 1/64 of
+    /// the shortest wavelength apart), so that [`Self::derivatives`] costs one cubic
+    /// instead of a sum over every harmonic there; outside the stretch it stays analytic.
+    /// The interpolation error is below 3·10⁻⁷ of each harmonic's amplitude (Hermite
+    /// remainder `(k·dx)⁴/384` with `k·dx ≤ 2π/64`). A stretch that is empty, not finite or
+    /// longer than 10 km leaves the profile untabulated.
+    pub fn tabulate(&mut self, x_min_m: f64, x_max_m: f64) {
+        let dx = self.shortest_wavelength_m() / 64.0;
+        let len = x_max_m - x_min_m;
+        if !(len.is_finite() && len > 0.0 && len <= 1e4 && dx > 0.0) {
+            self.table = None;
+            return;
+        }
+        let count = (len / dx).ceil() as usize + 2;
+        self.table = None;
+        let nodes = (0..count)
+            .map(|j| {
+                let (z, dz, _) = self.derivatives(x_min_m + j as f64 * dx);
+                (z, dz)
+            })
+            .collect();
+        self.table = Some(HermiteTable {
+            x0_m: x_min_m,
+            dx_m: dx,
+            nodes,
+        });
+    }
+
+    /// Whether a stretch is tabulated.
+    pub fn is_tabulated(&self) -> bool {
+        self.table.is_some()
     }
 
     /// The roughness class the profile was built for.
@@ -428,8 +505,12 @@ impl Iso8608Profile {
     }
 
     /// Height z [m] at distance `x_m` [m] and its first and second spatial derivatives:
-    /// `(z [m], dz/dx [-], d²z/dx² [1/m])`, evaluated analytically. Does not allocate.
+    /// `(z [m], dz/dx [-], d²z/dx² [1/m])`, evaluated analytically — or, inside a stretch
+    /// prepared by [`Self::tabulate`], from its cubic table. Does not allocate.
     pub fn derivatives(&self, x_m: f64) -> (f64, f64, f64) {
+        if let Some(v) = self.table.as_ref().and_then(|t| t.eval(x_m)) {
+            return v;
+        }
         let mut z = 0.0;
         let mut dz = 0.0;
         let mut d2z = 0.0;
@@ -725,6 +806,42 @@ impl Fft {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn tabulated_profile_matches_the_harmonic_sum() {
+        let spec = Iso8608Spec::new(RoughnessClass::B, 11);
+        let exact = Iso8608Profile::new(&spec).expect("profile");
+        let mut table = exact.clone();
+        table.tabulate(-1.0, 30.0);
+        assert!(table.is_tabulated());
+        let rms = exact.rms_height_m();
+        // Largest slope amplitude: Σ a·k bounds |dz/dx|.
+        let slope_scale: f64 = exact
+            .amplitudes_m
+            .iter()
+            .zip(&exact.wavenumbers_rad_per_m)
+            .map(|(a, k)| a * k)
+            .sum();
+        let (mut ez, mut es) = (0.0f64, 0.0f64);
+        for i in 0..20_000 {
+            let x = -1.0 + 31.0 * (i as f64 + 0.37) / 20_000.0;
+            let (z, dz, _) = exact.derivatives(x);
+            let (zt, dzt, _) = table.derivatives(x);
+            ez = ez.max((z - zt).abs());
+            es = es.max((dz - dzt).abs());
+        }
+        // Hermite remainder (k·dx)⁴/384 per harmonic summed over the amplitudes: < 3e-7 of
+        // Σa; far below 1e-5 of the RMS height.
+        assert!(ez < 1e-5 * rms, "height error {ez:e} (rms {rms:e})");
+        assert!(
+            es < 1e-3 * slope_scale,
+            "slope error {es:e} ({slope_scale:e})"
+        );
+        // Outside the stretch it is the harmonic sum itself.
+        assert_eq!(table.derivatives(40.0), exact.derivatives(40.0));
+        table.tabulate(5.0, f64::NAN);
+        assert!(!table.is_tabulated());
+    }
 
     #[test]
     fn fft_matches_direct_dft() {

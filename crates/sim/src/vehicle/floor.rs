@@ -245,6 +245,17 @@ impl FloorFeature {
         })
     }
 
+    /// Tabulate the ISO 8608 tracks of this feature over `x_min_m..x_max_m` (a stretch of
+    /// path the vehicle covers), so that sampling costs one cubic per track instead of a sum
+    /// over every harmonic ([`Iso8608Profile::tabulate`]); other features are unchanged.
+    pub fn tabulated(mut self, x_min_m: f64, x_max_m: f64) -> Self {
+        if let FloorFeature::Iso8608 { left, right, .. } = &mut self {
+            left.tabulate(x_min_m, x_max_m);
+            right.tabulate(x_min_m, x_max_m);
+        }
+        self
+    }
+
     /// Check the numbers.
     pub fn validate(&self) -> Result<(), VehicleError> {
         let err = |m: &str| Err(VehicleError::InvalidFloor(m.to_string()));

@@ -1,0 +1,35 @@
+//! Software-in-the-loop for the SDU: the controller crates (`sdu-control`, unchanged, at
+//! their own rates) drive the full-vehicle twin (`sdu_sim::vehicle`) through the hardware
+//! frames of `sdu-hal`, with models of the sensors (12-bit input, noise, pot linearity), the
+//! actuators (valve delays, stepper, VEC200 throttle/brake/e-lock) and a scripted world
+//! (commands, load changes, injected faults); and the named scenarios of the thesis
+//! objectives (SPEC §5), each with stated pass criteria and measured figures.
+//!
+//! Layout: [`sensors`], [`vec200`] and [`strut_io`] are the hardware models; [`corner`]
+//! puts one unit's hardware behind [`sdu_hal::UnitIo`]; [`rig`] is the loop; [`record`]
+//! the recorded trace; [`scenario`] the scenarios and their verdicts.
+
+pub mod corner;
+pub mod record;
+pub mod rig;
+pub mod scenario;
+pub mod sensors;
+pub mod strut_io;
+pub mod vec200;
+
+pub use rig::{Action, Rig, Scheduled, SilSetup};
+pub use scenario::{Criterion, Mode, ScenarioName, ScenarioOutcome};
+
+/// What can go wrong in a run.
+#[derive(Debug, thiserror::Error)]
+pub enum SilError {
+    /// The twin rejected its parameters or failed to integrate.
+    #[error("vehicle twin: {0}")]
+    Twin(#[from] sdu_sim::vehicle::VehicleError),
+    /// The controller rejected its parameters.
+    #[error("controller parameters: {0:?}")]
+    Control(sdu_control::ConfigError),
+    /// The run's own setup is inconsistent.
+    #[error("setup: {0}")]
+    Setup(String),
+}

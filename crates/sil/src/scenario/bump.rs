@@ -1,0 +1,167 @@
+//! `bump`: the thesis bump (`road.bump.*`, §5) under the left wheel track at 1.3 m/s, the
+//! controller running its damping law; the rigid vehicle over the same floor beside it.
+//! Checks road holding (both left wheels keep contact), the gas pressure against the
+//! valves' rating (App. T), the strut travel (no end stop), and that the suspension lowers
+//! the body acceleration at the corner compared with the rigid vehicle.
+
+use sdu_model::floor::FloorProfile;
+use sdu_sim::vehicle::{Floor, FloorFeature, InitialConditions, Suspension, VehicleEventKind};
+
+use super::common::{Ctx, Stat, T_START_S, drive_script, forward};
+use super::{Criterion, Mode, RecordedRun, Relation, ScenarioOutcome};
+use crate::SilError;
+
+/// Where the bump starts \[m\]: the front wheel reaches it 0.5 s after the ramp to 1.3 m/s
+/// ends (the CG starts at x = 0, the front axle 0.6 m ahead).
+const BUMP_X_M: f64 = 2.6;
+const END_S: f64 = 5.5;
+
+pub fn planned_s(_mode: Mode) -> f64 {
+    2.0 * END_S
+}
+
+#[derive(Default)]
+struct Figures {
+    min_contact_n: [f64; 4],
+    peak_gas_pa: f64,
+    corner_az: Stat,
+    pitch: Stat,
+    end_stops: usize,
+    lift_offs: usize,
+    faults: String,
+}
+
+pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError> {
+    let mut setup = ctx.setup.clone();
+    let unit = setup.twin.unit;
+    let v = setup.control.limits.max_speed_m_s;
+    let half_track = 0.5 * setup.twin.track_m;
+    let floor = Floor::flat().with(FloorFeature::track(
+        FloorProfile::Bump {
+            start_m: BUMP_X_M,
+            height_m: unit.bump.height_m,
+            length_m: unit.bump.length_m,
+        },
+        half_track,
+        0.1,
+        0.05,
+    ))?;
+    setup.sim.h_max_s = setup.sim.h_max_s.min(floor.step_cap_s(v));
+    // The bump window: from the front wheel's arrival until the rear wheel has left it by
+    // 0.5 s (t = 0 at rest; the ramp ends at T_START + v/a).
+    let t_ramp_end = T_START_S + v / setup.control.limits.accel_m_s2;
+    let x_front_at_ramp_end =
+        0.5 * setup.twin.wheelbase_m + 0.5 * v * (v / setup.control.limits.accel_m_s2);
+    let t_front = t_ramp_end + (BUMP_X_M - x_front_at_ramp_end) / v;
+    let window = (t_front - 0.2, END_S);
+    let mut figs = Vec::new();
+    for (name, susp) in [
+        ("oleo", Suspension::default()),
+        ("rigid", Suspension::Rigid),
+    ] {
+        let mut f = Figures {
+            min_contact_n: [f64::INFINITY; 4],
+            ..Figures::default()
+        };
+        let (trace, summary) = ctx.run(
+            &setup,
+            susp,
+            &floor,
+            &InitialConditions::default(),
+            drive_script(forward(v), T_START_S),
+            END_S,
+            1,
+            |rig| {
+                let s = rig.signals();
+                if s.t_s < window.0 || s.t_s > window.1 {
+                    return;
+                }
+                for (m, c) in f.min_contact_n.iter_mut().zip(&s.corners) {
+                    *m = m.min(c.contact_force_n);
+                }
+                for c in &s.corners {
+                    if c.gas_pressure_gauge_pa.is_finite() {
+                        f.peak_gas_pa = f.peak_gas_pa.max(c.gas_pressure_gauge_pa);
+                    }
+                }
+                f.corner_az.add(s.corners[0].body_corner_az_m_s2);
+                f.pitch.add(s.attitude_rad[1]);
+            },
+        )?;
+        f.end_stops = summary.count(VehicleEventKind::EndStopContact);
+        f.lift_offs = summary.count(VehicleEventKind::ContactLost);
+        f.faults = summary.faults_text();
+        out.metric(&format!("{name}_min_contact_fl_n"), f.min_contact_n[0]);
+        out.metric(&format!("{name}_min_contact_rl_n"), f.min_contact_n[2]);
+        out.metric(
+            &format!("{name}_peak_body_az_fl_m_s2"),
+            f.corner_az.abs_max(),
+        );
+        out.metric(&format!("{name}_rms_body_az_fl_m_s2"), f.corner_az.rms());
+        out.metric(&format!("{name}_peak_pitch_rad"), f.pitch.abs_max());
+        out.metric(&format!("{name}_lift_offs"), f.lift_offs as f64);
+        if name == "oleo" {
+            out.metric("oleo_peak_gas_pressure_gauge_bar", f.peak_gas_pa / 1e5);
+            out.metric("oleo_end_stop_contacts", f.end_stops as f64);
+        }
+        out.note(format!("{name}: faults seen: {}", f.faults));
+        out.runs.push(RecordedRun {
+            name: name.to_string(),
+            trace,
+        });
+        figs.push(f);
+    }
+    let (o, r) = (&figs[0], &figs[1]);
+    let bump_txt = format!(
+        "{:.0} mm × {:.0} mm bump",
+        unit.bump.height_m * 1e3,
+        unit.bump.length_m * 1e3
+    );
+    for (i, wheel) in [(0, "FL"), (2, "RL")] {
+        out.check(
+            Criterion::new(
+                format!("{wheel} keeps contact over the {bump_txt} (minimum contact force)"),
+                Relation::Above,
+                0.0,
+                o.min_contact_n[i],
+                "N",
+                "thesis objective 3 (§2.4): every wheel keeps contact",
+            )
+            .because("the strut is too stiff at this bump velocity: the wheel leaves the floor"),
+        );
+    }
+    out.check(
+        Criterion::new(
+            "peak gas pressure within the valve rating",
+            Relation::AtMost,
+            ctx.ratings.valve_max_pressure_gauge_pa / 1e5,
+            o.peak_gas_pa / 1e5,
+            "bar",
+            "App. T: valve medium pressure 0–22 bar",
+        )
+        .because("the strut's gas pressure exceeds what the valves are rated for"),
+    );
+    out.check(
+        Criterion::new(
+            "strut end-stop contacts",
+            Relation::AtMost,
+            0.0,
+            o.end_stops as f64,
+            "-",
+            "the bump is absorbed within the strut's travel (strut.oleo.stroke_max_m)",
+        )
+        .because("the strut runs out of travel"),
+    );
+    out.check(
+        Criterion::new(
+            "peak body acceleration at FL, suspended ≤ rigid",
+            Relation::AtMost,
+            r.corner_az.abs_max(),
+            o.corner_az.abs_max(),
+            "m/s²",
+            "assumed requirement: a suspension must isolate the body better than the rigid vehicle on its compliant rollers",
+        )
+        .because("over this bump the oleo strut transmits more than the compliant rollers alone"),
+    );
+    Ok(())
+}

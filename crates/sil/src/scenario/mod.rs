@@ -1,0 +1,325 @@
+//! The named scenarios (SPEC §5, the thesis objectives of §2.4): each runs the controller
+//! against the twin, measures figures and checks them against stated bounds.
+//!
+//! Honest outcomes: a bound states a requirement (from the thesis, a standard, a component
+//! rating or — said so — an assumption) and is never chosen to make the thesis design
+//! pass; where the design fails, the criterion fails and its note says why.
+//!
+//! Every scenario has a reduced form (short distances and durations, for CI) and a full
+//! form ([`Mode::Full`]); both check the same criteria.
+
+mod accelerate;
+mod bump;
+mod common;
+mod faults;
+mod iso_floor;
+mod lateral_drift;
+mod load_change;
+mod twist;
+
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+use serde::Serialize;
+
+use crate::SilError;
+use crate::record::Trace;
+use crate::rig::SilSetup;
+
+pub use common::Ratings;
+
+/// The scenarios.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum ScenarioName {
+    /// Bump under one wheel at 1.3 m/s: comfort, pressures, contact.
+    Bump,
+    /// ±10 mm under one wheel, standing and moving: all wheels keep contact (objective 3).
+    Twist,
+    /// 600 → 1000 kg: levelling restores the ride height.
+    LoadChange,
+    /// 0 → 1.3 m/s in 2 s, forward / lateral / diagonal: torques against the ratings.
+    Accelerate,
+    /// 10 m sideways over an uneven floor, suspended and rigid (VWSA, §2.3).
+    LateralDrift,
+    /// ISO 8608 class B at 1.3 m/s: ISO 2631-1 comfort and road holding per damping law.
+    IsoFloor,
+    /// Pot wire break, motor-controller fault, lost commands.
+    Faults,
+}
+
+impl ScenarioName {
+    /// All, in report order.
+    pub const ALL: [ScenarioName; 7] = [
+        ScenarioName::Bump,
+        ScenarioName::Twist,
+        ScenarioName::LoadChange,
+        ScenarioName::Accelerate,
+        ScenarioName::LateralDrift,
+        ScenarioName::IsoFloor,
+        ScenarioName::Faults,
+    ];
+
+    /// The CLI name.
+    pub const fn name(self) -> &'static str {
+        match self {
+            ScenarioName::Bump => "bump",
+            ScenarioName::Twist => "twist",
+            ScenarioName::LoadChange => "load-change",
+            ScenarioName::Accelerate => "accelerate",
+            ScenarioName::LateralDrift => "lateral-drift",
+            ScenarioName::IsoFloor => "iso-floor",
+            ScenarioName::Faults => "faults",
+        }
+    }
+
+    /// From the CLI name.
+    pub fn parse(s: &str) -> Option<Self> {
+        Self::ALL.iter().copied().find(|n| n.name() == s)
+    }
+
+    /// What it checks, in one sentence.
+    pub const fn summary(self) -> &'static str {
+        match self {
+            ScenarioName::Bump => {
+                "the thesis bump under the left wheels at 1.3 m/s: contact, gas pressure, body acceleration against the rigid vehicle"
+            }
+            ScenarioName::Twist => {
+                "±10 mm under one wheel, standing and driving: every wheel keeps contact (objective 3); the rigid vehicle beside it"
+            }
+            ScenarioName::LoadChange => {
+                "a 400 kg payload on a 600 kg vehicle: levelling restores the ride height"
+            }
+            ScenarioName::Accelerate => {
+                "0 → 1.3 m/s in 2 s at 1000 kg forward, lateral and diagonal: speed reached, torques and currents against the ratings, slip"
+            }
+            ScenarioName::LateralDrift => {
+                "sideways over an uneven floor: heading and cross-track error, suspended against rigid (the VWSA problem)"
+            }
+            ScenarioName::IsoFloor => {
+                "ISO 8608 class B at 1.3 m/s: ISO 2631-1 Wk comfort, road holding and stepper load for each damping law"
+            }
+            ScenarioName::Faults => {
+                "pot wire break, motor-controller fault and lost commands while driving: detection, reaction, stopping distance"
+            }
+        }
+    }
+}
+
+/// Reduced (CI) or full length.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// Short distances and durations.
+    Reduced,
+    /// The full scenario.
+    Full,
+}
+
+/// How a value is compared with its bound.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum Relation {
+    /// value ≤ bound.
+    #[serde(rename = "<=")]
+    AtMost,
+    /// value ≥ bound.
+    #[serde(rename = ">=")]
+    AtLeast,
+    /// value > bound.
+    #[serde(rename = ">")]
+    Above,
+}
+
+impl Relation {
+    /// The symbol.
+    pub const fn symbol(self) -> &'static str {
+        match self {
+            Relation::AtMost => "≤",
+            Relation::AtLeast => "≥",
+            Relation::Above => ">",
+        }
+    }
+}
+
+/// One pass/fail check.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Criterion {
+    /// What is checked.
+    pub name: String,
+    /// The bound.
+    pub bound: f64,
+    /// How the value must compare with the bound.
+    pub relation: Relation,
+    /// The measured value.
+    pub value: f64,
+    /// Unit of value and bound.
+    pub unit: String,
+    /// Whether it holds (a non-finite value fails).
+    pub pass: bool,
+    /// Where the bound comes from.
+    pub source: String,
+    /// Why it fails (empty when it passes).
+    #[serde(skip_serializing_if = "String::is_empty")]
+    pub why: String,
+}
+
+impl Criterion {
+    /// Check `value` against `bound`.
+    pub fn new(
+        name: impl Into<String>,
+        relation: Relation,
+        bound: f64,
+        value: f64,
+        unit: &str,
+        source: &str,
+    ) -> Self {
+        let pass = value.is_finite()
+            && match relation {
+                Relation::AtMost => value <= bound,
+                Relation::AtLeast => value >= bound,
+                Relation::Above => value > bound,
+            };
+        Self {
+            name: name.into(),
+            bound,
+            relation,
+            value,
+            unit: unit.to_string(),
+            pass,
+            source: source.to_string(),
+            why: String::new(),
+        }
+    }
+
+    /// The explanation shown when it fails.
+    pub fn because(mut self, why: impl Into<String>) -> Self {
+        if !self.pass {
+            self.why = why.into();
+        }
+        self
+    }
+}
+
+/// One recorded run of a scenario (a scenario may have several: suspended and rigid, one
+/// per direction or law).
+#[derive(Clone, Debug)]
+pub struct RecordedRun {
+    /// Short name (`oleo`, `rigid`, `forward`, `skyhook`, …).
+    pub name: String,
+    /// The trace.
+    pub trace: Trace,
+}
+
+/// The result of one scenario.
+#[derive(Clone, Debug, Serialize)]
+pub struct ScenarioOutcome {
+    /// The scenario's name.
+    pub scenario: String,
+    /// Reduced or full.
+    pub mode: &'static str,
+    /// All criteria hold.
+    pub pass: bool,
+    /// The checks.
+    pub criteria: Vec<Criterion>,
+    /// Measured figures, unit-suffixed keys.
+    pub metrics: BTreeMap<String, f64>,
+    /// Findings in words.
+    pub notes: Vec<String>,
+    /// Simulated time over all runs \[s\].
+    pub simulated_s: f64,
+    /// Wall-clock time \[s\] (not deterministic).
+    pub wall_s: f64,
+    /// Simulated over wall time.
+    pub real_time_factor: f64,
+    /// The recorded runs.
+    #[serde(skip)]
+    pub runs: Vec<RecordedRun>,
+}
+
+impl ScenarioOutcome {
+    fn new(name: ScenarioName, mode: Mode) -> Self {
+        Self {
+            scenario: name.name().to_string(),
+            mode: match mode {
+                Mode::Reduced => "reduced",
+                Mode::Full => "full",
+            },
+            pass: false,
+            criteria: Vec::new(),
+            metrics: BTreeMap::new(),
+            notes: Vec::new(),
+            simulated_s: 0.0,
+            wall_s: 0.0,
+            real_time_factor: 0.0,
+            runs: Vec::new(),
+        }
+    }
+
+    fn metric(&mut self, key: &str, value: f64) {
+        self.metrics.insert(key.to_string(), value);
+    }
+
+    fn check(&mut self, c: Criterion) {
+        self.criteria.push(c);
+    }
+
+    fn note(&mut self, s: impl Into<String>) {
+        self.notes.push(s.into());
+    }
+}
+
+/// Progress: the scenario and the simulated time done so far out of the planned total.
+pub trait Progress {
+    /// Called now and then during a run.
+    fn update(&mut self, scenario: ScenarioName, done_s: f64, total_s: f64);
+}
+
+/// No progress display.
+pub struct NoProgress;
+
+impl Progress for NoProgress {
+    fn update(&mut self, _: ScenarioName, _: f64, _: f64) {}
+}
+
+/// Run one scenario on `setup` (the twin, controller, sensors and seed), checking the
+/// design's `ratings`.
+pub fn run(
+    name: ScenarioName,
+    setup: &SilSetup,
+    ratings: &Ratings,
+    mode: Mode,
+    progress: &mut dyn Progress,
+) -> Result<ScenarioOutcome, SilError> {
+    let start = Instant::now();
+    let mut out = ScenarioOutcome::new(name, mode);
+    let mut ctx = common::Ctx::new(name, setup, ratings, mode, progress);
+    match name {
+        ScenarioName::Bump => bump::run(&mut ctx, &mut out)?,
+        ScenarioName::Twist => twist::run(&mut ctx, &mut out)?,
+        ScenarioName::LoadChange => load_change::run(&mut ctx, &mut out)?,
+        ScenarioName::Accelerate => accelerate::run(&mut ctx, &mut out)?,
+        ScenarioName::LateralDrift => lateral_drift::run(&mut ctx, &mut out)?,
+        ScenarioName::IsoFloor => iso_floor::run(&mut ctx, &mut out)?,
+        ScenarioName::Faults => faults::run(&mut ctx, &mut out)?,
+    }
+    out.pass = !out.criteria.is_empty() && out.criteria.iter().all(|c| c.pass);
+    out.simulated_s = ctx.simulated_s;
+    out.wall_s = start.elapsed().as_secs_f64();
+    out.real_time_factor = if out.wall_s > 0.0 {
+        out.simulated_s / out.wall_s
+    } else {
+        f64::INFINITY
+    };
+    Ok(out)
+}
+
+/// The planned simulated time of a scenario \[s\] (for progress bars).
+pub fn planned_s(name: ScenarioName, mode: Mode) -> f64 {
+    match name {
+        ScenarioName::Bump => bump::planned_s(mode),
+        ScenarioName::Twist => twist::planned_s(mode),
+        ScenarioName::LoadChange => load_change::planned_s(mode),
+        ScenarioName::Accelerate => accelerate::planned_s(mode),
+        ScenarioName::LateralDrift => lateral_drift::planned_s(mode),
+        ScenarioName::IsoFloor => iso_floor::planned_s(mode),
+        ScenarioName::Faults => faults::planned_s(mode),
+    }
+}

@@ -1,0 +1,197 @@
+//! Every scenario in its reduced (CI) form: it runs, its verdict is the conjunction of its
+//! criteria, each criterion's verdict follows from its value and bound, the JSON has the
+//! documented shape, and the figures agree with independent cross-checks (hand formulas,
+//! the rigid vehicle beside the suspended one). The full forms are `--ignored`:
+//! `cargo test --release -p sdu-sil --test scenarios -- --ignored --nocapture`.
+
+mod common;
+
+use sdu_sil::scenario::{self, Mode, NoProgress, Relation, ScenarioName, ScenarioOutcome};
+
+fn run(name: ScenarioName, mode: Mode) -> ScenarioOutcome {
+    scenario::run(
+        name,
+        &common::setup(),
+        &common::ratings(),
+        mode,
+        &mut NoProgress,
+    )
+    .unwrap_or_else(|e| panic!("{} runs: {e}", name.name()))
+}
+
+fn metric(o: &ScenarioOutcome, key: &str) -> f64 {
+    *o.metrics
+        .get(key)
+        .unwrap_or_else(|| panic!("{}: metric {key} missing", o.scenario))
+}
+
+/// The structural checks every outcome must pass.
+fn well_formed(o: &ScenarioOutcome) {
+    assert!(!o.criteria.is_empty(), "{}", o.scenario);
+    assert_eq!(o.pass, o.criteria.iter().all(|c| c.pass), "{}", o.scenario);
+    for c in &o.criteria {
+        let holds = c.value.is_finite()
+            && match c.relation {
+                Relation::AtMost => c.value <= c.bound,
+                Relation::AtLeast => c.value >= c.bound,
+                Relation::Above => c.value > c.bound,
+            };
+        assert_eq!(c.pass, holds, "{}: {}", o.scenario, c.name);
+        assert!(
+            !c.source.is_empty(),
+            "{}: every bound names its source",
+            c.name
+        );
+        assert!(
+            c.pass || !c.why.is_empty(),
+            "{}: a failure says why",
+            c.name
+        );
+    }
+    assert!(!o.runs.is_empty());
+    for r in &o.runs {
+        assert!(
+            r.trace.rows.len() > 10,
+            "{}/{} recorded",
+            o.scenario,
+            r.name
+        );
+    }
+    assert!(o.simulated_s > 0.0 && o.real_time_factor > 0.0);
+    let v: serde_json::Value = serde_json::to_value(o).expect("serialises");
+    for k in ["scenario", "pass", "criteria", "metrics"] {
+        assert!(v.get(k).is_some(), "JSON key {k}");
+    }
+    for c in v["criteria"].as_array().expect("criteria list") {
+        for k in ["name", "bound", "value", "unit", "pass"] {
+            assert!(c.get(k).is_some(), "criterion key {k}");
+        }
+    }
+    println!(
+        "{}: {} ({} criteria, {:.1} s simulated, real-time factor {:.0})",
+        o.scenario,
+        if o.pass { "PASS" } else { "FAIL" },
+        o.criteria.len(),
+        o.simulated_s,
+        o.real_time_factor
+    );
+    for c in o.criteria.iter().filter(|c| !c.pass) {
+        println!(
+            "  FAIL {}: {} (bound {}) — {}",
+            c.name, c.value, c.bound, c.why
+        );
+    }
+}
+
+#[test]
+fn bump() {
+    let o = run(ScenarioName::Bump, Mode::Reduced);
+    well_formed(&o);
+    // The suspension halves the RMS body acceleration at the corner over the rigid vehicle
+    // even where the orifice locks (the peak).
+    assert!(metric(&o, "oleo_rms_body_az_fl_m_s2") < metric(&o, "rigid_rms_body_az_fl_m_s2"));
+    // Static gas pressure 5.60 bar gauge at the 220 kg corner load (docs/vehicle.md); the
+    // bump raises it.
+    assert!(metric(&o, "oleo_peak_gas_pressure_gauge_bar") > 5.6);
+}
+
+#[test]
+fn twist() {
+    let o = run(ScenarioName::Twist, Mode::Reduced);
+    well_formed(&o);
+    // Objective 3 in the suspended vehicle; the rigid one loses about half its load on the
+    // unloaded diagonal (±k·d/4 = ±1250 N of 2450 N, docs/vehicle.md).
+    for dir in ["up", "down"] {
+        let s = metric(&o, &format!("static_{dir}_oleo_min_load_ratio"));
+        let r = metric(&o, &format!("static_{dir}_rigid_min_load_ratio"));
+        assert!(s > 0.85 && r < 0.55 && r > 0.4, "{dir}: {s} {r}");
+    }
+    // A rigid lift needs 4·N/k = 19.6 mm: at 20 mm two wheels leave the floor.
+    assert!(metric(&o, "static_up20_rigid_contact_losses") >= 1.0);
+    assert_eq!(metric(&o, "static_up_oleo_contact_losses"), 0.0);
+}
+
+#[test]
+fn load_change() {
+    let o = run(ScenarioName::LoadChange, Mode::Reduced);
+    well_formed(&o);
+    // The payload first sinks the body (the gas spring compresses) by more than the
+    // deadband, so levelling had to act.
+    assert!(metric(&o, "load_peak_height_error_mm") > 2.0);
+    assert!(metric(&o, "load_valve_pulses") >= 4.0);
+}
+
+#[test]
+fn accelerate() {
+    let o = run(ScenarioName::Accelerate, Mode::Reduced);
+    well_formed(&o);
+    // Quasi-static wheel torque of the forward launch, (m·a + Crr·m·g)·r/4 plus the spin
+    // inertia J·a/r: a lower bound for the peak the PI produces.
+    let (m, a, g, crr, r, j) = (1000.0, 0.65, 9.8, 0.06, 0.095, 0.463);
+    let quasi = (m * a + crr * m * g) * r / 4.0 + j * a / r;
+    let peak = metric(&o, "forward_peak_wheel_torque_n_m");
+    assert!(peak > quasi && peak < 2.0 * quasi, "{peak} vs {quasi}");
+    // Diagonal: two wheels carry it, so about twice the forward torque.
+    assert!(metric(&o, "diagonal_peak_wheel_torque_n_m") > 1.3 * peak);
+}
+
+#[test]
+fn lateral_drift() {
+    let o = run(ScenarioName::LateralDrift, Mode::Reduced);
+    well_formed(&o);
+    // The VWSA observation: the rigid vehicle drifts more than the suspended one.
+    assert!(metric(&o, "rigid_max_cross_track_m") > metric(&o, "oleo_max_cross_track_m"));
+    assert!(metric(&o, "rigid_contact_losses") > 0.0);
+}
+
+#[test]
+fn iso_floor() {
+    let o = run(ScenarioName::IsoFloor, Mode::Reduced);
+    well_formed(&o);
+    // Road holding: the suspension lowers the dynamic wheel load of the rigid vehicle.
+    assert!(metric(&o, "passive_dynamic_load_ratio") < metric(&o, "rigid_dynamic_load_ratio"));
+    // A fixed opening does not move the plunger.
+    assert_eq!(metric(&o, "passive_stepper_pulses_per_unit_s"), 0.0);
+}
+
+#[test]
+fn faults() {
+    let o = run(ScenarioName::Faults, Mode::Reduced);
+    well_formed(&o);
+    // Coasting from v on rolling resistance: a = Crr·m·g/(m + 4J/r²) (docs/vehicle.md
+    // coast-down), so the immediate stop needs v²/(2a), longer than the controlled stop.
+    let v = metric(&o, "motor_speed_at_detection_m_s");
+    let a = 0.06 * 1000.0 * 9.8 / (1000.0 + 4.0 * 0.463 / (0.095f64 * 0.095));
+    let d = metric(&o, "motor_stopping_distance_m");
+    assert!(
+        (d - v * v / (2.0 * a)).abs() < 0.15 * d,
+        "{d} vs {}",
+        v * v / (2.0 * a)
+    );
+}
+
+#[test]
+fn names_round_trip() {
+    for n in ScenarioName::ALL {
+        assert_eq!(ScenarioName::parse(n.name()), Some(n));
+        assert!(scenario::planned_s(n, Mode::Full) >= scenario::planned_s(n, Mode::Reduced));
+    }
+    assert_eq!(ScenarioName::parse("nope"), None);
+}
+
+#[test]
+#[ignore = "full scenarios: minutes; run with --release -- --ignored --nocapture"]
+fn full_scenarios() {
+    let start = std::time::Instant::now();
+    let mut simulated = 0.0;
+    for n in ScenarioName::ALL {
+        let o = run(n, Mode::Full);
+        well_formed(&o);
+        simulated += o.simulated_s;
+    }
+    let wall = start.elapsed().as_secs_f64();
+    println!(
+        "all scenarios, full: {simulated:.1} s simulated in {wall:.1} s wall (real-time factor {:.1})",
+        simulated / wall
+    );
+}
