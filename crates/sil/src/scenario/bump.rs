@@ -29,6 +29,7 @@ struct Figures {
     end_stops: usize,
     lift_offs: usize,
     faults: String,
+    accel_faults: usize,
 }
 
 pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError> {
@@ -91,6 +92,13 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
         f.end_stops = summary.count(VehicleEventKind::EndStopContact);
         f.lift_offs = summary.count(VehicleEventKind::ContactLost);
         f.faults = summary.faults_text();
+        let code = sdu_control::fault::FaultCode::AccelOutOfRange as usize;
+        f.accel_faults = summary
+            .faults
+            .unit_first_s
+            .iter()
+            .filter(|u| u[code].is_some())
+            .count();
         out.metric(&format!("{name}_min_contact_fl_n"), f.min_contact_n[0]);
         out.metric(&format!("{name}_min_contact_rl_n"), f.min_contact_n[2]);
         out.metric(
@@ -151,6 +159,28 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             "the bump is absorbed within the strut's travel (strut.oleo.stroke_max_m)",
         )
         .because("the strut runs out of travel"),
+    );
+    let a = ctx.setup.control.units[0].accel;
+    out.check(
+        Criterion::new(
+            "units whose accelerometer left its range over the bump",
+            Relation::AtMost,
+            0.0,
+            o.accel_faults as f64,
+            "-",
+            "SPEC §4.5: the sensors the damping law needs stay valid in normal driving",
+        )
+        .because(match a {
+            Some(a) => format!(
+                "the accelerometer ({:.2} V per g, {:.1} V at 0 g, window {:.2}–{:.2} V) reads +1 g at rest, so it has only {:.2} g of headroom upwards; the bump exceeds it, the fault latches and the law falls back to fail-safe damping — a ±5 g sensor would do",
+                a.sensitivity_v_per_m_s2 * 9.81,
+                a.zero_v,
+                a.window_low_v,
+                a.window_high_v,
+                (a.window_high_v - a.zero_v) / (a.sensitivity_v_per_m_s2 * 9.81) - 1.0
+            ),
+            None => "no accelerometer fitted".to_string(),
+        }),
     );
     out.check(
         Criterion::new(

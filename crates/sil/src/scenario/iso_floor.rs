@@ -70,6 +70,8 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
         let mut az = Vec::with_capacity(((end - t0) / dt) as usize + 2);
         let mut min_contact = f64::INFINITY;
         let mut pulses = 0u64;
+        let mut lag_sum = 0.0;
+        let mut lag_n = 0u64;
         let (trace, _summary) = ctx.run(
             &setup,
             susp,
@@ -86,6 +88,14 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 az.push(s.acceleration_m_s2[2]);
                 for c in &s.corners {
                     min_contact = min_contact.min(c.contact_force_n);
+                }
+                for k in 0..4 {
+                    if let Some(u) = rig.controller().unit(k) {
+                        let st = u.status();
+                        lag_sum +=
+                            f64::from((st.plunger_target_steps - st.plunger_steps).unsigned_abs());
+                        lag_n += 1;
+                    }
                 }
                 pulses += rig
                     .unit_outputs()
@@ -105,7 +115,14 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 stalls += 1;
             }
         }
+        let lag = if lag_n > 0 {
+            lag_sum / lag_n as f64
+        } else {
+            0.0
+        };
+        let travel = f64::from(base.control.units[0].plunger.travel_steps());
         let key = name.replace('-', "_");
+        out.metric(&format!("{key}_plunger_lag_mean_steps"), lag);
         out.metric(&format!("{key}_wk_rms_m_s2"), wk);
         out.metric(&format!("{key}_dynamic_load_ratio"), dyn_ratio);
         out.metric(&format!("{key}_min_contact_n"), min_contact);
@@ -117,14 +134,14 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
         table.push((
             name.clone(),
             wk,
-            dyn_ratio,
             min_contact,
             stalls,
+            lag / travel,
             law.is_some(),
         ));
         out.runs.push(RecordedRun { name, trace });
     }
-    for (name, wk, _dyn, min_contact, stalls, suspended) in &table {
+    for (name, wk, min_contact, stalls, lag, suspended) in &table {
         if !suspended {
             out.note(format!(
                 "rigid: Wk RMS {wk:.3} m/s², least contact force {min_contact:.0} N"
@@ -163,6 +180,17 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 "App. N: the BS1D200P10 must follow the law's plunger demand",
             )
             .because("the plunger stepper cannot follow this law's switching (bandwidth, load)"),
+        );
+        out.check(
+            Criterion::new(
+                format!("{name}: mean plunger lag behind the law's target (of the travel)"),
+                Relation::AtMost,
+                10.0,
+                100.0 * lag,
+                "%",
+                "assumed requirement: the law gets the opening it asks for within 10 % of the plunger travel on average",
+            )
+            .because("the stepper's rate and acceleration limits (full travel ≈ 0.18 s) are too slow for this law's switching: it spends its time travelling between the extremes"),
         );
     }
     Ok(())
