@@ -4,9 +4,11 @@
 //! Orifice area vs plunger travel x (SPEC §1, law assumed): linear from the full area at
 //! x = 0 (plunger retracted) to `min_area_fraction` of it at x = `travel_m`, never closed:
 //! `A/A_full = 1 − (1 − f_min)·x/travel`. Lead screw 2 mm/rev and 200 steps/rev give
-//! 0.01 mm per step, 250 steps over the 2.5 mm travel; at 2000 steps/s the full travel takes
-//! 125 ms — longer than a wheel-hop period (≈ 45 ms) and ≈ 0.4 of a body-mode period
-//! (≈ 320 ms). That is the plunger's bandwidth limit.
+//! 0.01 mm per step, 250 steps over the 2.5 mm travel. The step rate follows a trapezoidal
+//! profile (jump to the 500 steps/s start/stop rate, then 20 000 steps/s² up to 2000 steps/s,
+//! reversals through rest), because a stepper asked to jump to its maximum rate stalls: the
+//! full travel takes ≈ 181 ms — four wheel-hop periods (≈ 45 ms) and ≈ 0.6 of a body-mode
+//! period (≈ 320 ms). That is the plunger's bandwidth limit.
 //!
 //! The position is counted open-loop from the emitted pulses, after homing: at start (and
 //! after a reset that follows a stepper alarm or a lost position) the plunger is driven
