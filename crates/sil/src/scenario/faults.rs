@@ -43,6 +43,10 @@ struct Run {
     summary: RunSummary,
     speed_at_fault: f64,
     min_contact_n: f64,
+    /// Largest lateral deviation while the vehicle is still driving (before any stop
+    /// reaction) \[m\].
+    max_lateral_driving_m: f64,
+    /// … and over the whole run after the fault, the stop included \[m\].
     max_lateral_m: f64,
     fl_valve_openings: u32,
     reaction_after: Reaction,
@@ -58,6 +62,7 @@ fn drive(ctx: &mut Ctx<'_>, fault: Option<Action>, end_s: f64) -> Result<Run, Si
     let mut speed_at_fault = f64::NAN;
     let mut min_contact_n = f64::INFINITY;
     let mut max_lateral_m: f64 = 0.0;
+    let mut max_lateral_driving_m: f64 = 0.0;
     let mut fl_valve_openings = 0;
     let mut prev_open = false;
     let mut reaction_after = Reaction::None;
@@ -81,6 +86,9 @@ fn drive(ctx: &mut Ctx<'_>, fault: Option<Action>, end_s: f64) -> Result<Run, Si
                 min_contact_n = min_contact_n.min(c.contact_force_n);
             }
             max_lateral_m = max_lateral_m.max(s.position_m[1].abs());
+            if rig.status().reaction < Reaction::ControlledStop {
+                max_lateral_driving_m = max_lateral_driving_m.max(s.position_m[1].abs());
+            }
             let hw = rig.corner(Corner::Fl);
             let open = hw.strut.fill_open() || hw.strut.vent_open();
             if open && !prev_open {
@@ -95,6 +103,7 @@ fn drive(ctx: &mut Ctx<'_>, fault: Option<Action>, end_s: f64) -> Result<Run, Si
         summary,
         speed_at_fault,
         min_contact_n,
+        max_lateral_driving_m,
         max_lateral_m,
         fl_valve_openings,
         reaction_after,
@@ -240,6 +249,14 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
         "motor_stopping_time_s",
         stop_t - detected.unwrap_or(f64::NAN),
     );
+    let yaw_at_detect = detected
+        .and_then(|t0| value_at(&r.trace, "yaw_rad", t0))
+        .unwrap_or(f64::NAN);
+    out.metric("motor_yaw_at_detection_deg", yaw_at_detect.to_degrees());
+    out.metric(
+        "motor_max_lateral_deviation_driving_m",
+        r.max_lateral_driving_m,
+    );
     out.metric("motor_max_lateral_deviation_m", r.max_lateral_m);
     out.check(
         Criterion::new(
@@ -268,11 +285,14 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             "VEC200 over-current: stays in its lane on three wheels until detected",
             Relation::AtMost,
             LANE_M,
-            r.max_lateral_m,
+            r.max_lateral_driving_m,
             "m",
             "assumed lane tolerance ±0.1 m",
         )
-        .because("the vehicle drifts off its lane on three driven wheels"),
+        .because(format!(
+            "when the FL torque drops, the wheel-speed loops need a moment to take over its share; the vehicle yaws ({:.1}° at detection) and, with no heading feedback in the unit controller (the navigation's job), the path drifts",
+            yaw_at_detect.to_degrees()
+        )),
     );
     out.check(
         Criterion::new(
@@ -357,6 +377,12 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
         record(out, "estop", r);
     }
     Ok(())
+}
+
+fn value_at(trace: &Trace, column: &str, t0: f64) -> Option<f64> {
+    let t = trace.column("t_s");
+    let i = t.iter().position(|&ti| ti >= t0)?;
+    trace.column(column).get(i).copied()
 }
 
 fn speed_at(trace: &Trace, t0: f64) -> Option<f64> {
