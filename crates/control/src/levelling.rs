@@ -25,7 +25,7 @@
 
 use crate::filter::LowPass;
 
-/// Levelling parameters (all need `control.levelling.*` configuration keys).
+/// Levelling parameters (configuration keys `control.levelling.*`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LevellingParams {
     /// Target stroke (ride height) \[m\]: 0.025, mid travel (`strut.oleo.static_stroke_m`,

@@ -23,8 +23,8 @@ use crate::rates::{LoopTimer, Rates, Schedule};
 use crate::supervisor::{SupervisorInputs, UnitState, next_state};
 use crate::{ConfigError, check_range};
 
-/// Everything one unit needs (each field documents its sources; all need `control.*`
-/// configuration keys except where they mirror an existing key, see `docs/controller.md`).
+/// Everything one unit needs (each field documents its sources; the `control.*`
+/// configuration keys and the keys they mirror are listed in `docs/controller.md`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct UnitParams {
     /// Loop rates (used by the standalone [`UnitController::step`]).

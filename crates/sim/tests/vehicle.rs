@@ -69,7 +69,7 @@ fn slope(x: &[f64], y: &[f64]) -> f64 {
 
 #[test]
 fn defaults_match_the_embedded_configuration() {
-    // The twin's defaults are the configuration's values until the keys are wired (later step).
+    // The twin's parameters are read from the configuration's values.
     let c = sdu_config::Config::thesis_default().expect("embedded default loads");
     let p = params();
     let key = |k: &'static str| c.get(k).expect(k);

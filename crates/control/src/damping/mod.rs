@@ -46,8 +46,8 @@
 //! (6.37 bar gauge, 30 mm column), so the body mode of a 250 kg corner is ≈ 3.1 Hz and its
 //! critical damping `2·√(k·m)` ≈ 9.7 kN·s/m. The defaults: high state 10 kN·s/m
 //! (≈ critical), low state 0 (the thesis' "as close to zero as possible" — the orifice
-//! clips it to full open), skyhook/groundhook gain 5 kN·s/m (ζ ≈ 0.5). All assumed; they
-//! need `control.damping.*` configuration keys.
+//! clips it to full open), skyhook/groundhook gain 5 kN·s/m (ζ ≈ 0.5). All assumed;
+//! configured by the `control.damping.*` keys.
 
 mod inverse;
 mod laws;
