@@ -3,7 +3,7 @@
 use crate::cmd_simulate::{check_numbers, parse_frame, parse_road};
 use crate::output::{ensure_dir, metrics_json, write_atomic};
 use crate::{Failure, Format, GlobalOpts, load_config, plots};
-use clap::Args;
+use clap::{Args, Parser};
 use sdu_sim::compare::{CompareSpec, compare};
 use sdu_sim::{Form, FrameKind, RoadSpec, RunResult};
 use std::path::PathBuf;
@@ -36,16 +36,34 @@ pub struct CompareArgs {
     pub format: Format,
 }
 
-struct Col {
-    head: &'static str,
-    get: fn(&RunResult) -> String,
+/// Only to read the defaults of `sdu compare` from its own argument definitions.
+#[derive(Parser, Debug)]
+struct DefaultCompare {
+    #[command(flatten)]
+    args: CompareArgs,
+}
+
+/// The arguments `sdu compare` runs with when given none (what `sdu report` compares).
+pub fn default_args() -> Result<CompareArgs, Failure> {
+    DefaultCompare::try_parse_from(["compare"])
+        .map(|d| d.args)
+        .map_err(|e| Failure::run(anyhow::anyhow!("internal: the compare defaults: {e}")))
+}
+
+/// One column of the comparison table.
+pub struct Col {
+    /// Heading (with unit).
+    pub head: &'static str,
+    /// The cell of a run.
+    pub get: fn(&RunResult) -> String,
 }
 
 fn opt(v: Option<f64>, scale: f64, d: usize) -> String {
     v.map_or("-".into(), |x| format!("{:.*}", d, x * scale))
 }
 
-fn columns() -> Vec<Col> {
+/// The columns of the comparison table.
+pub fn columns() -> Vec<Col> {
     vec![
         Col {
             head: "concept",
@@ -182,9 +200,22 @@ fn table_markdown(runs: &[RunResult]) -> String {
     s
 }
 
-pub fn run(g: &GlobalOpts, a: &CompareArgs) -> Result<(), Failure> {
-    let cfg = load_config(g)?;
-    let p = sdu_config::to_model(&cfg).map_err(Failure::run)?;
+/// A comparison: every run, per form, and the title line.
+pub struct Compared {
+    /// Title line (frame, floor, speed, duration), ending in a newline.
+    pub title: String,
+    /// Floor label.
+    pub road_label: String,
+    /// Travel speed [m/s].
+    pub speed_m_s: f64,
+    /// The runs of each form, in concept order.
+    pub per_form: Vec<(Form, Vec<RunResult>)>,
+    /// All runs, form by form.
+    pub all: Vec<RunResult>,
+}
+
+/// Run the comparison `a` describes for the unit `p`.
+pub fn compute(p: &sdu_model::UnitParams, a: &CompareArgs) -> Result<Compared, Failure> {
     let speed = a.speed.unwrap_or(p.vehicle.max_speed_m_s);
     check_numbers(speed, a.duration, a.sample_rate, 1e-8)?;
     let forms: Vec<Form> = match a.form.as_str() {
@@ -203,7 +234,7 @@ pub fn run(g: &GlobalOpts, a: &CompareArgs) -> Result<(), Failure> {
             duration_s: a.duration,
             sample_rate_hz: a.sample_rate,
         };
-        let runs = compare(&p, &spec).map_err(|e| match e {
+        let runs = compare(p, &spec).map_err(|e| match e {
             sdu_sim::SimError::Road(_)
             | sdu_sim::SimError::Model { .. }
             | sdu_sim::SimError::Spec(_) => Failure::input(e),
@@ -212,7 +243,7 @@ pub fn run(g: &GlobalOpts, a: &CompareArgs) -> Result<(), Failure> {
         all.extend(runs.iter().cloned());
         per_form.push((form, runs));
     }
-    let road_label = a.road.label(&p);
+    let road_label = a.road.label(p);
     let title = format!(
         "Five spring-damper concepts (thesis §4), {} frame, {} at {} m/s, {} s\n",
         a.frame.name(),
@@ -220,6 +251,25 @@ pub fn run(g: &GlobalOpts, a: &CompareArgs) -> Result<(), Failure> {
         speed,
         a.duration
     );
+    Ok(Compared {
+        title,
+        road_label,
+        speed_m_s: speed,
+        per_form,
+        all,
+    })
+}
+
+pub fn run(g: &GlobalOpts, a: &CompareArgs) -> Result<(), Failure> {
+    let cfg = load_config(g)?;
+    let p = sdu_config::to_model(&cfg).map_err(Failure::run)?;
+    let Compared {
+        title,
+        road_label,
+        speed_m_s: speed,
+        per_form,
+        all,
+    } = compute(&p, a)?;
     let text = format!("{title}{}", table_text(&all));
     let md = format!("### {title}\n{}", table_markdown(&all));
     let json = serde_json::json!({

@@ -3,7 +3,7 @@
 
 use crate::{Failure, Format, GlobalOpts, load_config};
 use anyhow::anyhow;
-use clap::Args;
+use clap::{Args, Parser};
 use sdu_design::{Calc, DesignData, External, Method, Report, Status, Value};
 use std::path::PathBuf;
 
@@ -123,10 +123,23 @@ fn bump_pressures(cfg: &sdu_config::Config) -> Result<External, Failure> {
     })
 }
 
-/// Run `sdu design`.
-pub fn run(g: &GlobalOpts, a: &DesignArgs) -> Result<(), Failure> {
-    let cfg = load_config(g)?;
-    let inp = sdu_config::to_design(&cfg).map_err(Failure::run)?;
+/// Only to read the defaults of `sdu design all` from its own argument definitions.
+#[derive(Parser, Debug)]
+struct DefaultDesign {
+    #[command(flatten)]
+    args: DesignArgs,
+}
+
+/// The arguments of `sdu design all` with nothing else given (what `sdu report` computes).
+pub fn default_all_args() -> Result<DesignArgs, Failure> {
+    DefaultDesign::try_parse_from(["design", "all"])
+        .map(|d| d.args)
+        .map_err(|e| Failure::run(anyhow!("internal: the design defaults: {e}")))
+}
+
+/// Compute the reports `a` asks for on the configuration `cfg`.
+pub fn compute(cfg: &sdu_config::Config, a: &DesignArgs) -> Result<Vec<Report>, Failure> {
+    let inp = sdu_config::to_design(cfg).map_err(Failure::run)?;
     let data = load_data(a)?;
     let calcs: Vec<Calc> = match a.calc {
         Selection::One(c) => vec![c],
@@ -138,7 +151,7 @@ pub fn run(g: &GlobalOpts, a: &DesignArgs) -> Result<(), Failure> {
             .iter()
             .any(|c| matches!(c, Calc::Checks | Calc::Stepper));
     let ext = if needs_sim {
-        bump_pressures(&cfg)?
+        bump_pressures(cfg)?
     } else {
         External::default()
     };
@@ -146,6 +159,13 @@ pub fn run(g: &GlobalOpts, a: &DesignArgs) -> Result<(), Failure> {
     for c in calcs {
         reports.push(sdu_design::run(c, a.method, &inp, &data, &ext).map_err(Failure::input)?);
     }
+    Ok(reports)
+}
+
+/// Run `sdu design`.
+pub fn run(g: &GlobalOpts, a: &DesignArgs) -> Result<(), Failure> {
+    let cfg = load_config(g)?;
+    let reports = compute(&cfg, a)?;
     let out = match a.format {
         Format::Json => {
             let v = if a.calc == Selection::All {
@@ -183,7 +203,8 @@ pub fn run(g: &GlobalOpts, a: &DesignArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-fn fmt_value(v: &Value, digits: usize) -> String {
+/// A value rounded to `digits` decimals (half away from zero), `-` for NaN.
+pub fn fmt_value(v: &Value, digits: usize) -> String {
     match v {
         Value::Num(x) if x.is_nan() => "-".into(),
         Value::Num(x) if x.is_infinite() => if *x > 0.0 { "inf" } else { "-inf" }.into(),
@@ -199,7 +220,8 @@ fn fmt_value(v: &Value, digits: usize) -> String {
     }
 }
 
-fn fmt_margin(m: Option<f64>) -> String {
+/// A margin in percent with its sign, `-` when there is none.
+pub fn fmt_margin(m: Option<f64>) -> String {
     m.map_or("-".into(), |m| format!("{m:+.1} %"))
 }
 

@@ -7,11 +7,14 @@
 mod cmd_compare;
 mod cmd_config;
 mod cmd_design;
+mod cmd_report;
+mod cmd_sil;
 mod cmd_simulate;
 mod cmd_strut;
 mod cmd_sweep;
 mod output;
 mod plots;
+mod sil_plots;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -22,7 +25,9 @@ use std::process::ExitCode;
 /// Simulates the five spring-damper concepts of the thesis (coil-over, air spring, servo,
 /// hydro-pneumatic, oleo strut) in their published (`thesis`) and physically correct
 /// (`physical`) forms, on quarter-car frames over floor inputs. The default unit is the
-/// thesis unit, embedded; `sdu config show` prints it.
+/// thesis unit, embedded; `sdu config show` prints it. `sdu sil` runs the controller against
+/// the full-vehicle twin in named scenarios with pass criteria; `sdu report` puts the
+/// comparison, the design tools and every scenario into one self-contained HTML file.
 ///
 /// Concepts (--concept): coilover, airspring, servo, hydropneumatic, oleo.
 /// Forms (--form): thesis (as published), physical (default).
@@ -40,6 +45,8 @@ use std::process::ExitCode;
 ///        --load "0.2s:+100kg" --actuate "1s:fill=on; 1.04s:fill=off" --out out/fill
 ///   sdu strut static --load 150..350kg          ride height vs load, gas charge
 ///   sdu config schema                           every key with unit, range and source
+///   sdu sil --scenario twist --out out/sil      SIL scenario: ±10 mm, all wheels in contact
+///   sdu report --out out                        everything above in out/report.html
 #[derive(Parser, Debug)]
 #[command(name = "sdu", version, about, long_about, verbatim_doc_comment)]
 struct Cli {
@@ -87,6 +94,10 @@ enum Command {
     Design(cmd_design::DesignArgs),
     /// Grid or random sweeps over configuration keys, in parallel, to one CSV; `sdu sweep merge` joins shards.
     Sweep(cmd_sweep::SweepArgs),
+    /// Software-in-the-loop scenarios (controller against the vehicle twin) with pass criteria; a FAIL exits 1.
+    Sil(cmd_sil::SilArgs),
+    /// Comparison, design tools and every SIL scenario in one self-contained HTML report.
+    Report(cmd_report::ReportArgs),
 }
 
 /// An error with its exit code.
@@ -143,6 +154,8 @@ fn main() -> ExitCode {
         Command::Strut(c) => cmd_strut::run(&cli.global, &c),
         Command::Design(a) => cmd_design::run(&cli.global, &a),
         Command::Sweep(a) => cmd_sweep::run(&cli.global, &a),
+        Command::Sil(a) => cmd_sil::run(&cli.global, &a),
+        Command::Report(a) => cmd_report::run(&cli.global, &a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -245,10 +245,20 @@ fn overlay(
 
 /// Write the comparison overlays into `dir`.
 pub fn write_compare(dir: &Path, runs: &[RunResult]) -> anyhow::Result<Vec<String>> {
+    let mut written = Vec::new();
+    for (file, svg) in compare_figures(runs)? {
+        write_atomic(&dir.join(&file), svg.as_bytes())?;
+        written.push(file);
+    }
+    Ok(written)
+}
+
+/// The comparison overlays as (file name, SVG document), in order.
+pub fn compare_figures(runs: &[RunResult]) -> anyhow::Result<Vec<(String, String)>> {
     if runs.is_empty() {
         return Ok(Vec::new());
     }
-    let mut written = Vec::new();
+    let mut figures = Vec::new();
     let figs = [
         (
             "body_displacement.svg",
@@ -278,8 +288,7 @@ pub fn write_compare(dir: &Path, runs: &[RunResult]) -> anyhow::Result<Vec<Strin
             overlay(runs, name, what, unit, scale, true),
         ])
         .with_context(|| format!("plotting {file}"))?;
-        write_atomic(&dir.join(file), svg.as_bytes())?;
-        written.push(file.to_string());
+        figures.push((file.to_string(), svg));
     }
     let gas: Vec<RunResult> = runs
         .iter()
@@ -295,8 +304,7 @@ pub fn write_compare(dir: &Path, runs: &[RunResult]) -> anyhow::Result<Vec<Strin
             1e-5,
             false,
         );
-        write_atomic(&dir.join("pressure.svg"), render_svg(&c)?.as_bytes())?;
-        written.push("pressure.svg".into());
+        figures.push(("pressure.svg".to_string(), render_svg(&c)?));
     }
-    Ok(written)
+    Ok(figures)
 }

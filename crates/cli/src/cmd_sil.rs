@@ -1,0 +1,641 @@
+//! `sdu sil`: the named software-in-the-loop scenarios (SPEC §5, the thesis objectives of
+//! §2.4) — the controller (`sdu-control`, at its own rates) against the full-vehicle twin
+//! through the hardware models of `sdu-sil` — with their pass criteria, measured figures,
+//! CSV traces and plots.
+
+use crate::output::{ensure_dir, write_atomic};
+use crate::{Failure, GlobalOpts, load_config, sil_plots};
+use anyhow::{Context, anyhow};
+use clap::{Args, ValueEnum};
+use sdu_sil::scenario::{self, Criterion, Mode, Progress, Ratings, ScenarioName, ScenarioOutcome};
+use sdu_sil::{SilError, SilSetup};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Output format of `sdu sil` on stdout.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SilFormat {
+    /// Human-readable: per scenario a criteria table, metrics and notes.
+    Text,
+    /// One JSON object: `{"scenarios": [...], "pass", "simulated_s", "wall_s", ...}`.
+    Json,
+}
+
+fn scenario_help() -> String {
+    let mut s = String::from("Scenarios:\n");
+    let w = ScenarioName::ALL
+        .iter()
+        .map(|n| n.name().len())
+        .max()
+        .unwrap_or(0);
+    for n in ScenarioName::ALL {
+        s.push_str(&format!("  {:<w$}  {}\n", n.name(), n.summary()));
+    }
+    s.push_str(&format!("  {:<w$}  every scenario, in this order\n", "all"));
+    s.push_str(
+        "\nOutput (--out DIR): DIR/<scenario>/<run>.csv (trace, units in the column names),
+DIR/<scenario>/<run>.svg (stacked plots), DIR/<scenario>/summary.json (the outcome).
+Earlier *.csv and *.svg files in DIR/<scenario>/ that this run did not write are removed.
+
+Exit codes: 0 every scenario passed; 1 a scenario failed a criterion or could not run (the
+others are still run and written); 2 bad input.
+
+Examples:
+  sdu sil --scenario twist --out out/sil
+  sdu sil --scenario all --full --out out/sil-full
+  sdu sil --scenario bump --format json --out out/sil --set control.damping.law=passive",
+    );
+    s
+}
+
+/// Arguments of `sdu sil`.
+#[derive(Args, Debug)]
+#[command(after_help = scenario_help())]
+pub struct SilArgs {
+    /// Scenario (see the list below), or `all`.
+    #[arg(long, value_name = "NAME|all")]
+    pub scenario: Option<String>,
+    /// Output directory (required): traces, plots and summaries per scenario.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Format of the results on stdout.
+    #[arg(long, value_enum, default_value_t = SilFormat::Text)]
+    pub format: SilFormat,
+    /// Run the full-length scenarios (default: the reduced form — shorter runs, the same criteria).
+    #[arg(long)]
+    pub full: bool,
+    /// Seed of the sensor noise and the per-unit pot errors (a run is deterministic for a seed).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+/// A configuration error: bad input, except an internal missing key.
+pub fn config_error(e: sdu_config::ConfigError) -> Failure {
+    match e {
+        sdu_config::ConfigError::Missing(_) => Failure::run(e),
+        other => Failure::input(other),
+    }
+}
+
+/// The SIL setup (twin, controller, default sensors and motor controllers, `seed`) and the
+/// design's ratings, from the configuration.
+pub fn build_setup(cfg: &sdu_config::Config, seed: u64) -> Result<(SilSetup, Ratings), Failure> {
+    let unit = sdu_config::to_model(cfg).map_err(config_error)?;
+    let twin = sdu_sim::vehicle::VehicleTwinParams::thesis_default(&unit);
+    let control = cfg.to_control().map_err(config_error)?;
+    let mut setup = SilSetup::new(twin, control);
+    setup.seed = seed;
+    let ratings = Ratings::from_design(&sdu_config::to_design(cfg).map_err(config_error)?);
+    Ok((setup, ratings))
+}
+
+/// The valid names, for messages.
+pub fn valid_names() -> String {
+    let mut v: Vec<&str> = ScenarioName::ALL.iter().map(|n| n.name()).collect();
+    v.push("all");
+    v.join(", ")
+}
+
+/// The scenarios `--scenario` names.
+pub fn select(name: Option<&str>) -> Result<Vec<ScenarioName>, Failure> {
+    let Some(raw) = name else {
+        return Err(Failure::input(anyhow!(
+            "--scenario NAME|all is required; scenarios: {}",
+            valid_names()
+        )));
+    };
+    let s = raw.trim().to_ascii_lowercase();
+    if s == "all" {
+        return Ok(ScenarioName::ALL.to_vec());
+    }
+    ScenarioName::parse(&s).map(|n| vec![n]).ok_or_else(|| {
+        Failure::input(anyhow!(
+            "--scenario {raw:?}: no such scenario; valid: {}",
+            valid_names()
+        ))
+    })
+}
+
+/// The mode `--full` selects.
+pub fn mode(full: bool) -> Mode {
+    if full { Mode::Full } else { Mode::Reduced }
+}
+
+/// The name of a mode as the outcomes spell it.
+pub fn mode_name(m: Mode) -> &'static str {
+    match m {
+        Mode::Reduced => "reduced",
+        Mode::Full => "full",
+    }
+}
+
+/// A progress bar over the planned simulated time of a list of scenarios, on stderr; hidden
+/// when stderr is not a terminal or when asked to be.
+pub struct Bar {
+    bar: indicatif::ProgressBar,
+    mode: Mode,
+    offset_s: f64,
+}
+
+fn millis(s: f64) -> u64 {
+    (s.max(0.0) * 1e3).round() as u64
+}
+
+impl Bar {
+    /// A bar for `names` in `mode`; `visible = false` hides it.
+    pub fn new(names: &[ScenarioName], mode: Mode, visible: bool) -> Self {
+        let total: f64 = names.iter().map(|&n| scenario::planned_s(n, mode)).sum();
+        let bar = if visible && std::io::stderr().is_terminal() {
+            let b = indicatif::ProgressBar::with_draw_target(
+                Some(millis(total)),
+                indicatif::ProgressDrawTarget::stderr(),
+            );
+            if let Ok(st) = indicatif::ProgressStyle::with_template(
+                "{prefix:>13} {bar:40} {percent:>3}%  {msg}  eta {eta}",
+            ) {
+                b.set_style(st);
+            }
+            b
+        } else {
+            indicatif::ProgressBar::hidden()
+        };
+        Self {
+            bar,
+            mode,
+            offset_s: 0.0,
+        }
+    }
+
+    /// Show a stage of work that is not a scenario.
+    pub fn stage(&self, what: &str) {
+        self.bar.set_prefix(what.to_string());
+        self.bar.set_message("");
+        self.bar.tick();
+    }
+
+    /// A scenario is over (finished or failed): move to the next one's share.
+    pub fn scenario_done(&mut self, name: ScenarioName) {
+        self.offset_s += scenario::planned_s(name, self.mode);
+        self.bar.set_position(millis(self.offset_s));
+    }
+
+    /// Remove the bar.
+    pub fn clear(&self) {
+        self.bar.finish_and_clear();
+    }
+}
+
+impl Progress for Bar {
+    fn update(&mut self, scenario: ScenarioName, done_s: f64, total_s: f64) {
+        self.bar.set_prefix(scenario.name());
+        self.bar
+            .set_message(format!("{done_s:.1}/{total_s:.1} s simulated"));
+        let done = if total_s > 0.0 {
+            done_s.clamp(0.0, total_s)
+        } else {
+            0.0
+        };
+        self.bar.set_position(millis(self.offset_s + done));
+    }
+}
+
+/// One scenario's result.
+pub struct Ran {
+    /// Which.
+    pub name: ScenarioName,
+    /// Its outcome, or why it could not run.
+    pub result: Result<ScenarioOutcome, SilError>,
+}
+
+/// Run `names` one after the other (a scenario that cannot run does not stop the others).
+pub fn run_scenarios(
+    names: &[ScenarioName],
+    setup: &SilSetup,
+    ratings: &Ratings,
+    mode: Mode,
+    bar: &mut Bar,
+) -> Vec<Ran> {
+    let mut out = Vec::with_capacity(names.len());
+    for &name in names {
+        let result = scenario::run(name, setup, ratings, mode, bar);
+        bar.scenario_done(name);
+        out.push(Ran { name, result });
+    }
+    out
+}
+
+/// Totals over the scenarios that ran.
+#[derive(Clone, Copy, Debug)]
+pub struct Totals {
+    /// Simulated time [s].
+    pub simulated_s: f64,
+    /// Wall time [s] (of all scenarios, those that failed to run included).
+    pub wall_s: f64,
+    /// Simulated over wall time.
+    pub real_time_factor: f64,
+    /// Every scenario ran and passed.
+    pub pass: bool,
+}
+
+/// Totals of `ran`, with `wall_s` measured around the runs.
+pub fn totals(ran: &[Ran], wall_s: f64) -> Totals {
+    let simulated_s = ran
+        .iter()
+        .filter_map(|r| r.result.as_ref().ok())
+        .map(|o| o.simulated_s)
+        .sum();
+    Totals {
+        simulated_s,
+        wall_s,
+        real_time_factor: if wall_s > 0.0 {
+            simulated_s / wall_s
+        } else {
+            f64::INFINITY
+        },
+        pass: !ran.is_empty() && ran.iter().all(|r| r.result.as_ref().is_ok_and(|o| o.pass)),
+    }
+}
+
+/// The error that ends a command whose scenarios did not all run: exit 2 when the
+/// controller rejected its parameters (bad input), else exit 1.
+pub fn run_errors(ran: &[Ran]) -> Option<Failure> {
+    let errs: Vec<(ScenarioName, &SilError)> = ran
+        .iter()
+        .filter_map(|r| r.result.as_ref().err().map(|e| (r.name, e)))
+        .collect();
+    if errs.is_empty() {
+        return None;
+    }
+    let text = errs
+        .iter()
+        .map(|(n, e)| format!("scenario {} could not run: {e}", n.name()))
+        .collect::<Vec<_>>()
+        .join("; ");
+    let input = errs.iter().all(|(_, e)| matches!(e, SilError::Control(_)));
+    Some(if input {
+        Failure::input(anyhow!(text))
+    } else {
+        Failure::run(anyhow!(text))
+    })
+}
+
+/// A number with about four significant digits; integers as integers.
+pub fn num(v: f64) -> String {
+    if v.is_nan() {
+        return "NaN".into();
+    }
+    if v.is_infinite() {
+        return if v > 0.0 { "inf" } else { "-inf" }.into();
+    }
+    let a = v.abs();
+    if v.fract() == 0.0 && a < 1e7 {
+        return format!("{v:.0}");
+    }
+    if !(1e-3..1e6).contains(&a) {
+        return format!("{v:.3e}");
+    }
+    let digits = (3 - a.log10().floor() as i32).clamp(0, 6) as usize;
+    let s = format!("{v:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// `≤ 22` — the relation and the bound of a criterion.
+pub fn bound_text(c: &Criterion) -> String {
+    format!("{} {}", c.relation.symbol(), num(c.bound))
+}
+
+fn verdict(pass: bool) -> &'static str {
+    if pass { "PASS" } else { "FAIL" }
+}
+
+/// Text rendering of one outcome.
+pub fn outcome_text(o: &ScenarioOutcome, summary: &str) -> String {
+    let held = o.criteria.iter().filter(|c| c.pass).count();
+    let mut s = format!(
+        "== {} ({}): {} — {held}/{} criteria hold\n   {summary}\n",
+        o.scenario,
+        o.mode,
+        verdict(o.pass),
+        o.criteria.len()
+    );
+    let rows: Vec<[String; 5]> = o
+        .criteria
+        .iter()
+        .map(|c| {
+            [
+                c.name.clone(),
+                num(c.value),
+                bound_text(c),
+                c.unit.clone(),
+                verdict(c.pass).to_string(),
+            ]
+        })
+        .collect();
+    let heads = ["criterion", "value", "bound", "unit", "verdict"];
+    let w: Vec<usize> = (0..5)
+        .map(|i| {
+            rows.iter()
+                .map(|r| r[i].chars().count())
+                .max()
+                .unwrap_or(0)
+                .max(heads[i].chars().count())
+        })
+        .collect();
+    let line = |v: [&str; 5]| -> String {
+        format!(
+            "  {:<w0$}  {:>w1$}  {:<w2$}  {:<w3$}  {}\n",
+            v[0],
+            v[1],
+            v[2],
+            v[3],
+            v[4],
+            w0 = w[0],
+            w1 = w[1],
+            w2 = w[2],
+            w3 = w[3]
+        )
+    };
+    s.push_str(&line(heads));
+    for (r, c) in rows.iter().zip(&o.criteria) {
+        s.push_str(&line([&r[0], &r[1], &r[2], &r[3], &r[4]]));
+        if !c.pass && !c.why.is_empty() {
+            s.push_str(&format!("      why: {}\n", c.why));
+        }
+    }
+    if !o.metrics.is_empty() {
+        s.push_str("  metrics:\n");
+        let kw = o.metrics.keys().map(String::len).max().unwrap_or(0);
+        for (k, v) in &o.metrics {
+            s.push_str(&format!("    {k:<kw$}  {}\n", num(*v)));
+        }
+    }
+    if !o.notes.is_empty() {
+        s.push_str("  notes:\n");
+        for n in &o.notes {
+            s.push_str(&format!("    - {n}\n"));
+        }
+    }
+    s.push_str(&format!(
+        "  simulated {:.1} s in {:.2} s wall ({}× real time)\n",
+        o.simulated_s,
+        o.wall_s,
+        num(o.real_time_factor)
+    ));
+    s
+}
+
+/// The final line of the text output.
+pub fn totals_text(ran: &[Ran], t: &Totals) -> String {
+    let passed = ran
+        .iter()
+        .filter(|r| r.result.as_ref().is_ok_and(|o| o.pass))
+        .count();
+    let errored = ran.iter().filter(|r| r.result.is_err()).count();
+    let failed = ran.len() - passed - errored;
+    let mut s = format!(
+        "total: {} scenario(s): {passed} PASS, {failed} FAIL",
+        ran.len()
+    );
+    if errored > 0 {
+        s.push_str(&format!(", {errored} could not run"));
+    }
+    s.push_str(&format!(
+        "; simulated {:.1} s in {:.2} s wall ({}× real time)\n",
+        t.simulated_s,
+        t.wall_s,
+        num(t.real_time_factor)
+    ));
+    s
+}
+
+/// The JSON document of `sdu sil --format json`.
+pub fn json_doc(ran: &[Ran], t: &Totals, mode: Mode, seed: u64) -> serde_json::Value {
+    let scenarios: Vec<&ScenarioOutcome> =
+        ran.iter().filter_map(|r| r.result.as_ref().ok()).collect();
+    let errors: Vec<serde_json::Value> = ran
+        .iter()
+        .filter_map(|r| {
+            r.result
+                .as_ref()
+                .err()
+                .map(|e| serde_json::json!({"scenario": r.name.name(), "error": e.to_string()}))
+        })
+        .collect();
+    serde_json::json!({
+        "mode": mode_name(mode),
+        "seed": seed,
+        "scenarios": scenarios,
+        "errors": errors,
+        "pass": t.pass,
+        "simulated_s": t.simulated_s,
+        "wall_s": t.wall_s,
+        "real_time_factor": t.real_time_factor,
+    })
+}
+
+/// A run name as a file name (anything but `[A-Za-z0-9._-]` becomes `_`).
+fn file_stem(name: &str) -> String {
+    let s: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if s.is_empty() || s.starts_with('.') {
+        format!("run{s}")
+    } else {
+        s
+    }
+}
+
+/// Write one outcome into `dir/<scenario>/`: `<run>.csv`, `<run>.svg`, `summary.json`;
+/// remove `*.csv` / `*.svg` there that this outcome did not write (an earlier, longer run).
+pub fn write_outcome(dir: &Path, o: &ScenarioOutcome) -> anyhow::Result<()> {
+    let sub = dir.join(file_stem(&o.scenario));
+    ensure_dir(&sub)?;
+    let mut written: Vec<String> = Vec::new();
+    for r in &o.runs {
+        let stem = file_stem(&r.name);
+        let csv = format!("{stem}.csv");
+        r.trace
+            .write_csv(&sub.join(&csv))
+            .with_context(|| format!("cannot write {}", sub.join(&csv).display()))?;
+        written.push(csv);
+        if let Some(svg) = sil_plots::run_figure(&o.scenario, r, None)
+            .with_context(|| format!("plotting {} / {}", o.scenario, r.name))?
+        {
+            let file = format!("{stem}.svg");
+            write_atomic(&sub.join(&file), svg.as_bytes())?;
+            written.push(file);
+        }
+    }
+    let json = serde_json::to_string_pretty(o)?;
+    write_atomic(&sub.join("summary.json"), format!("{json}\n").as_bytes())?;
+    let entries =
+        std::fs::read_dir(&sub).with_context(|| format!("cannot list {}", sub.display()))?;
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let ours = name.ends_with(".csv") || name.ends_with(".svg");
+        if ours && !written.contains(&name) && e.path().is_file() {
+            std::fs::remove_file(e.path())
+                .with_context(|| format!("cannot remove stale {}", e.path().display()))?;
+        }
+    }
+    Ok(())
+}
+
+/// Run `sdu sil`.
+pub fn run(g: &GlobalOpts, a: &SilArgs) -> Result<(), Failure> {
+    let cfg = load_config(g)?;
+    let (setup, ratings) = build_setup(&cfg, a.seed)?;
+    let names = select(a.scenario.as_deref())?;
+    let Some(dir) = a.out.as_ref() else {
+        return Err(Failure::input(anyhow!(
+            "--out DIR is required (traces, plots and summaries are written there)"
+        )));
+    };
+    ensure_dir(dir).map_err(Failure::run)?;
+    let mode = mode(a.full);
+    let mut bar = Bar::new(&names, mode, a.format == SilFormat::Text);
+    let mut wall_s = 0.0;
+    let mut ran = Vec::with_capacity(names.len());
+    let mut write_error = None;
+    for &name in &names {
+        let started = Instant::now();
+        let mut one = run_scenarios(&[name], &setup, &ratings, mode, &mut bar);
+        wall_s += started.elapsed().as_secs_f64();
+        if let Some(Ran { result: Ok(o), .. }) = one.first()
+            && let Err(e) = write_outcome(dir, o)
+            && write_error.is_none()
+        {
+            write_error = Some(e);
+        }
+        ran.append(&mut one);
+    }
+    bar.clear();
+    let t = totals(&ran, wall_s);
+    match a.format {
+        SilFormat::Json => {
+            let doc = json_doc(&ran, &t, mode, a.seed);
+            let text = serde_json::to_string_pretty(&doc).map_err(Failure::run)?;
+            println!("{text}");
+        }
+        SilFormat::Text => {
+            for r in &ran {
+                match &r.result {
+                    Ok(o) => print!("{}", outcome_text(o, r.name.summary())),
+                    Err(e) => println!(
+                        "== {} ({}): ERROR — could not run: {e}",
+                        r.name.name(),
+                        mode_name(mode)
+                    ),
+                }
+                println!();
+            }
+            print!("{}", totals_text(&ran, &t));
+            println!("written to {}", dir.display());
+        }
+    }
+    if let Some(e) = write_error {
+        return Err(Failure::run(e));
+    }
+    if let Some(f) = run_errors(&ran) {
+        return Err(f);
+    }
+    if !t.pass {
+        let failed: Vec<&str> = ran
+            .iter()
+            .filter(|r| r.result.as_ref().is_ok_and(|o| !o.pass))
+            .map(|r| r.name.name())
+            .collect();
+        return Err(Failure::run(anyhow!(
+            "{} scenario(s) failed: {}",
+            failed.len(),
+            failed.join(", ")
+        )));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn wip(name: ScenarioName) -> Ran {
+        Ran {
+            name,
+            result: Err(SilError::Setup("WIP".into())),
+        }
+    }
+
+    #[test]
+    fn a_scenario_that_cannot_run_is_a_run_failure_named_in_every_output() {
+        let ran = vec![wip(ScenarioName::Faults)];
+        let t = totals(&ran, 0.5);
+        assert!(!t.pass);
+        assert_eq!(t.simulated_s, 0.0);
+        let f = run_errors(&ran).expect("an error");
+        assert_eq!(f.code, 1);
+        assert_eq!(
+            f.error.to_string(),
+            "scenario faults could not run: setup: WIP"
+        );
+        let j = json_doc(&ran, &t, Mode::Reduced, 7);
+        assert_eq!(j["scenarios"].as_array().map(Vec::len), Some(0));
+        assert_eq!(j["errors"][0]["scenario"], "faults");
+        assert_eq!(j["errors"][0]["error"], "setup: WIP");
+        assert_eq!(j["pass"], false);
+        assert_eq!(j["seed"], 7);
+        assert!(totals_text(&ran, &t).contains("0 PASS, 0 FAIL, 1 could not run"));
+        assert!(run_errors(&[]).is_none());
+        assert!(!totals(&[], 1.0).pass, "nothing run is no pass");
+    }
+
+    #[test]
+    fn numbers_have_four_significant_digits() {
+        assert_eq!(num(0.0), "0");
+        assert_eq!(num(22.0), "22");
+        assert_eq!(num(2213.246), "2213");
+        assert_eq!(num(5.9481), "5.948");
+        assert_eq!(num(0.004), "0.004");
+        assert_eq!(num(0.50612), "0.5061");
+        assert_eq!(num(-17.851), "-17.85");
+        assert_eq!(num(1.5e-5), "1.500e-5");
+        assert_eq!(num(f64::INFINITY), "inf");
+        assert_eq!(num(f64::NAN), "NaN");
+    }
+
+    #[test]
+    fn scenario_names_parse_and_list() {
+        assert_eq!(
+            select(Some("Twist")).ok().map(|v| v.len()),
+            Some(1),
+            "case-insensitive"
+        );
+        assert_eq!(
+            select(Some("all")).ok().map(|v| v.len()),
+            Some(ScenarioName::ALL.len())
+        );
+        let e = select(Some("nope")).expect_err("rejected");
+        assert_eq!(e.code, 2);
+        assert!(e.error.to_string().contains(&valid_names()));
+        assert_eq!(select(None).err().map(|e| e.code), Some(2));
+    }
+
+    #[test]
+    fn run_names_become_safe_file_names() {
+        assert_eq!(file_stem("static_up_oleo"), "static_up_oleo");
+        assert_eq!(file_stem("a/b c"), "a_b_c");
+        assert_eq!(file_stem(".."), "run..");
+        assert_eq!(file_stem(""), "run");
+    }
+}

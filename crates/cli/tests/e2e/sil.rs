@@ -1,0 +1,286 @@
+//! `sdu sil` and `sdu report`: the JSON shape of a scenario outcome, the exit code following
+//! the verdict, the CSV traces (units in the header), plots and summaries on disk, bad input
+//! (exit 2), and the self-contained HTML report with its stable section ids.
+
+use super::common::*;
+use serde_json::Value;
+use std::path::Path;
+
+/// The fields of one criterion and one outcome (`sdu_sil::ScenarioOutcome`).
+const CRITERION_FIELDS: [&str; 7] = [
+    "name", "bound", "relation", "value", "unit", "pass", "source",
+];
+const OUTCOME_FIELDS: [&str; 9] = [
+    "scenario",
+    "mode",
+    "pass",
+    "criteria",
+    "metrics",
+    "notes",
+    "simulated_s",
+    "wall_s",
+    "real_time_factor",
+];
+
+fn check_outcome(o: &Value, scenario: &str) {
+    for f in OUTCOME_FIELDS {
+        assert!(o.get(f).is_some(), "outcome has no `{f}`: {o}");
+    }
+    assert_eq!(o["scenario"], scenario);
+    assert_eq!(o["mode"], "reduced");
+    assert!(o.get("runs").is_none(), "the traces are not serialised");
+    let criteria = o["criteria"].as_array().expect("criteria");
+    assert!(!criteria.is_empty());
+    for c in criteria {
+        for f in CRITERION_FIELDS {
+            assert!(c.get(f).is_some(), "criterion has no `{f}`: {c}");
+        }
+        assert!(["<=", ">=", ">"].contains(&c["relation"].as_str().unwrap_or("?")));
+        if c["pass"] == false {
+            assert!(
+                !c["why"].as_str().unwrap_or("").is_empty(),
+                "a failed criterion says why: {c}"
+            );
+        }
+    }
+    let all = criteria.iter().all(|c| c["pass"] == true);
+    assert_eq!(o["pass"], all, "pass = every criterion holds");
+    assert!(o["metrics"].is_object() && !o["metrics"].as_object().expect("m").is_empty());
+    assert!(o["notes"].is_array());
+    assert!(o["simulated_s"].as_f64().expect("simulated_s") > 0.0);
+    assert!(o["wall_s"].as_f64().expect("wall_s") > 0.0);
+}
+
+/// Every `<run>.csv` of a scenario directory: header with units, rows as wide as it; and
+/// the run's SVG beside it. Returns the run names.
+fn check_run_files(dir: &Path) -> Vec<String> {
+    let mut runs = Vec::new();
+    for e in std::fs::read_dir(dir).expect("scenario dir").flatten() {
+        let p = e.path();
+        if p.extension().and_then(|x| x.to_str()) != Some("csv") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&p).expect("csv");
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+        for col in ["t_s", "fl_contact_force_n", "rr_gas_pressure_gauge_pa"] {
+            assert!(header.contains(&col), "{}: no column {col}", p.display());
+        }
+        let mut n = 0;
+        for l in lines {
+            assert_eq!(l.split(',').count(), header.len(), "{}", p.display());
+            n += 1;
+        }
+        assert!(n > 10, "{}: {n} rows", p.display());
+        let svg = std::fs::read_to_string(p.with_extension("svg")).expect("the run's SVG");
+        assert!(svg.contains("<svg") && svg.contains("contact forces"));
+        runs.push(p.file_stem().expect("stem").to_string_lossy().into_owned());
+    }
+    runs
+}
+
+/// Run one scenario with JSON output and check everything it writes.
+fn sil_json(scenario: &str) {
+    let t = TempDir::new(&format!("sil-{scenario}"));
+    let r = sdu(&[
+        "sil",
+        "--scenario",
+        scenario,
+        "--format",
+        "json",
+        "--out",
+        &t.arg(""),
+    ]);
+    let j = r.json();
+    let pass = j["pass"].as_bool().expect("pass");
+    // The exit code follows the verdict: 0 all pass, 1 a criterion failed.
+    if pass {
+        r.expect_code(0);
+    } else {
+        r.expect_code(1).stderr_has(&[scenario, "failed"]);
+    }
+    let list = j["scenarios"].as_array().expect("scenarios");
+    assert_eq!(list.len(), 1, "one scenario is still a list");
+    check_outcome(&list[0], scenario);
+    assert_eq!(list[0]["pass"], pass);
+    assert_eq!(j["errors"].as_array().map(Vec::len), Some(0));
+    for f in ["simulated_s", "wall_s", "real_time_factor"] {
+        assert!(j[f].as_f64().is_some_and(|v| v > 0.0), "{f}: {}", j[f]);
+    }
+    let dir = t.0.join(scenario);
+    let summary: Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("summary.json")).expect("summary.json"),
+    )
+    .expect("summary.json is JSON");
+    check_outcome(&summary, scenario);
+    assert_eq!(summary["criteria"], list[0]["criteria"]);
+    let runs = check_run_files(&dir);
+    assert!(!runs.is_empty(), "no run traces in {}", dir.display());
+}
+
+#[test]
+fn sil_twist_json_has_the_outcome_shape_and_writes_traces_plots_summary() {
+    sil_json("twist");
+}
+
+#[test]
+fn sil_bump_exit_code_follows_its_verdict() {
+    sil_json("bump");
+}
+
+#[test]
+fn sil_text_shows_the_criteria_table_and_the_totals() {
+    let t = TempDir::new("sil-text");
+    let r = sdu(&["sil", "--scenario", "twist", "--out", &t.arg("")]);
+    assert!(r.code == 0 || r.code == 1, "exit {}", r.code);
+    r.stdout_has(&[
+        "== twist (reduced):",
+        "criterion",
+        "verdict",
+        "metrics:",
+        "total: 1 scenario(s)",
+        "real time",
+    ]);
+}
+
+#[test]
+fn sil_rejects_an_unknown_scenario_listing_the_valid_names() {
+    let t = TempDir::new("sil-nope");
+    for args in [
+        vec!["sil", "--scenario", "nope"],
+        vec![
+            "sil",
+            "--scenario",
+            "nope",
+            "--out",
+            &t.0.to_str().expect("utf-8"),
+        ],
+    ] {
+        bad_input(
+            &args,
+            &[
+                "nope",
+                "bump",
+                "twist",
+                "load-change",
+                "accelerate",
+                "lateral-drift",
+                "iso-floor",
+                "faults",
+                "all",
+            ],
+        );
+    }
+    bad_input(&["sil", "--out", &t.arg("")], &["--scenario", "twist"]);
+    bad_input(&["sil", "--scenario", "twist"], &["--out"]);
+}
+
+#[test]
+fn sil_rejects_a_bad_configuration_naming_the_key() {
+    let t = TempDir::new("sil-badkey");
+    bad_input(
+        &["sil", "--set", "control.damping.law=bogus"],
+        &["control.damping.law", "bogus", "skyhook"],
+    );
+    bad_input(
+        &[
+            "sil",
+            "--scenario",
+            "twist",
+            "--out",
+            &t.arg(""),
+            "--set",
+            "control.damping.law=bogus",
+        ],
+        &["control.damping.law"],
+    );
+    // Nothing was run or written.
+    assert!(!t.0.join("twist").exists());
+    bad_input(
+        &[
+            "sil",
+            "--scenario",
+            "twist",
+            "--format",
+            "markdown",
+            "--out",
+            &t.arg(""),
+        ],
+        &["markdown"],
+    );
+}
+
+/// The section ids `sdu report` promises.
+const SECTIONS: [&str; 7] = [
+    "summary",
+    "claims",
+    "comparison",
+    "design",
+    "scenarios",
+    "assumptions",
+    "reproduce",
+];
+
+#[test]
+fn report_writes_one_self_contained_html_file() {
+    let t = TempDir::new("report");
+    let r = sdu(&["report", "--out", &t.arg("")]);
+    // 0: written, whatever the verdicts; 1 only when a scenario could not run (the report
+    // is still written and shows the error).
+    if r.code != 0 {
+        r.expect_code(1).stderr_has(&["could not run"]);
+    }
+    r.stdout_has(&["report written to", "total: 7 scenario(s)"]);
+    let path = t.0.join("report.html");
+    let html = std::fs::read_to_string(&path).expect("report.html");
+    assert!(html.starts_with("<!DOCTYPE html>"));
+    for id in SECTIONS {
+        assert!(html.contains(&format!("id=\"{id}\"")), "no section {id}");
+    }
+    for s in [
+        "bump",
+        "twist",
+        "load-change",
+        "accelerate",
+        "lateral-drift",
+        "iso-floor",
+        "faults",
+    ] {
+        assert!(
+            html.contains(&format!("id=\"{s}\"")),
+            "no scenario section {s}"
+        );
+        assert!(r.stdout.contains(s), "stdout does not list {s}");
+    }
+    assert!(html.contains("<svg"), "no inline figure");
+    assert!(
+        !html.contains("http://") && !html.contains("https://"),
+        "the report must not reference anything outside itself"
+    );
+    assert!(!html.contains("<script") && !html.contains("<link") && !html.contains("<img"));
+    // The claims table carries measured numbers and verdicts; the assumptions come from the docs.
+    assert!(html.contains("1000 kg") && html.contains("PASS"));
+    assert!(html.contains("Roll and pitch are small angles"));
+    assert!(html.contains("24 edges per motor revolution"));
+    assert!(html.contains("sdu report --out"));
+    // Only the report is written.
+    let files: Vec<_> = std::fs::read_dir(&t.0).expect("dir").flatten().collect();
+    assert_eq!(files.len(), 1, "{files:?}");
+}
+
+#[test]
+fn report_rejects_bad_input() {
+    let t = TempDir::new("report-bad");
+    bad_input(
+        &[
+            "report",
+            "--out",
+            &t.arg(""),
+            "--set",
+            "control.damping.law=bogus",
+        ],
+        &["control.damping.law"],
+    );
+    assert!(!t.0.join("report.html").exists());
+    bad_input(&["report"], &["--out"]);
+}
