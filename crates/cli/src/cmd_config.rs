@@ -22,17 +22,38 @@ pub fn run(g: &GlobalOpts, cmd: &ConfigCmd) -> Result<(), Failure> {
         ConfigCmd::Show => print!("{}", c.to_toml()),
         ConfigCmd::Schema { format } => {
             let value = |k: &'static str| c.get(k).unwrap_or(f64::NAN);
+            // The value as a user writes it: a number, a choice's name, true/false.
+            let shown = |k: &'static str| {
+                c.value_text(k)
+                    .map(|t| t.trim_matches('"').to_string())
+                    .unwrap_or_else(|| fmt_num(value(k)))
+            };
             match format {
                 Format::Json => {
                     let keys: Vec<_> = SCHEMA
                         .iter()
                         .map(|d| {
-                            serde_json::json!({
-                                "key": d.key, "unit": d.unit,
-                                "kind": if d.kind == Kind::Integer { "integer" } else { "real" },
-                                "min": d.range.min, "min_exclusive": d.range.min_exclusive, "max": d.range.max,
-                                "value": value(d.key), "source": d.source, "doc": d.doc,
-                            })
+                            let mut j = serde_json::json!({
+                                "key": d.key, "unit": d.unit, "source": d.source, "doc": d.doc,
+                            });
+                            let extra = match d.kind {
+                                Kind::Real | Kind::Integer => serde_json::json!({
+                                    "kind": if d.kind == Kind::Integer { "integer" } else { "real" },
+                                    "min": d.range.min, "min_exclusive": d.range.min_exclusive,
+                                    "max": d.range.max, "value": value(d.key),
+                                }),
+                                Kind::Choice => serde_json::json!({
+                                    "kind": "choice", "choices": d.range.choices,
+                                    "value": shown(d.key),
+                                }),
+                                Kind::Boolean => serde_json::json!({
+                                    "kind": "boolean", "value": value(d.key) != 0.0,
+                                }),
+                            };
+                            if let (Some(o), Some(e)) = (j.as_object_mut(), extra.as_object()) {
+                                o.extend(e.clone());
+                            }
+                            j
                         })
                         .collect();
                     println!(
@@ -51,7 +72,7 @@ pub fn run(g: &GlobalOpts, cmd: &ConfigCmd) -> Result<(), Failure> {
                             d.key,
                             d.unit,
                             d.range,
-                            fmt_num(value(d.key)),
+                            shown(d.key),
                             d.source,
                             d.doc
                         );
@@ -64,7 +85,7 @@ pub fn run(g: &GlobalOpts, cmd: &ConfigCmd) -> Result<(), Failure> {
                             d.key,
                             d.unit,
                             d.range,
-                            fmt_num(value(d.key)),
+                            shown(d.key),
                             d.doc,
                             d.source
                         );

@@ -569,25 +569,46 @@ fn config_schema_json_lists_every_key_with_unit_range_and_source() {
         assert!(!unit.is_empty(), "{name}: no unit");
         let source = k["source"].as_str().unwrap_or("");
         assert!(!source.is_empty(), "{name}: no source");
-        let min = k["min"]
-            .as_f64()
-            .unwrap_or_else(|| panic!("{name}: min not a number"));
-        let max = k["max"]
-            .as_f64()
-            .unwrap_or_else(|| panic!("{name}: max not a number"));
-        assert!(min <= max, "{name}: min {min} > max {max}");
-        let value = k["value"]
-            .as_f64()
-            .unwrap_or_else(|| panic!("{name}: value not a number"));
-        assert!(
-            (min..=max).contains(&value),
-            "{name}: value {value} outside {min}..{max}"
-        );
-        assert!(
-            matches!(k["kind"].as_str(), Some("real" | "integer")),
-            "{name}"
-        );
+        match k["kind"].as_str() {
+            Some("real" | "integer") => {
+                let min = k["min"]
+                    .as_f64()
+                    .unwrap_or_else(|| panic!("{name}: min not a number"));
+                let max = k["max"]
+                    .as_f64()
+                    .unwrap_or_else(|| panic!("{name}: max not a number"));
+                assert!(min <= max, "{name}: min {min} > max {max}");
+                let value = k["value"]
+                    .as_f64()
+                    .unwrap_or_else(|| panic!("{name}: value not a number"));
+                assert!(
+                    (min..=max).contains(&value),
+                    "{name}: value {value} outside {min}..{max}"
+                );
+            }
+            Some("choice") => {
+                let choices: Vec<&str> = k["choices"]
+                    .as_array()
+                    .unwrap_or_else(|| panic!("{name}: no choices"))
+                    .iter()
+                    .filter_map(|c| c.as_str())
+                    .collect();
+                assert!(choices.len() >= 2, "{name}");
+                let value = k["value"].as_str().unwrap_or("");
+                assert!(
+                    choices.contains(&value),
+                    "{name}: {value} not in {choices:?}"
+                );
+            }
+            Some("boolean") => assert!(k["value"].is_boolean(), "{name}"),
+            other => panic!("{name}: kind {other:?}"),
+        }
     }
+    let law = keys
+        .iter()
+        .find(|k| k["key"] == "control.damping.law")
+        .expect("schema has control.damping.law");
+    assert_eq!(law["value"], "on-off-skyhook");
     let sprung = keys
         .iter()
         .find(|k| k["key"] == "unit.sprung_mass_kg")
