@@ -430,7 +430,10 @@ mod tests {
         // The discrete profile decides each tick's rate from the distance left at its
         // start, so it brakes slightly early: within 5 % (+2 ticks) of the closed form.
         let took = ticks as f64 * DT;
-        assert!(took >= t - 2.0 * DT && took <= 1.05 * t + 2.0 * DT, "{ticks}");
+        assert!(
+            took >= t - 2.0 * DT && took <= 1.05 * t + 2.0 * DT,
+            "{ticks}"
+        );
         // And back: starting again from rest inside the start/stop band.
         let c = s.update(0, true, false, DT);
         assert!(!c.closing && c.rate_steps_per_s <= p.start_stop_rate_steps_per_s);
