@@ -299,71 +299,49 @@ fn summary(
     s
 }
 
-/// Which criteria of a scenario bear on a claim.
-#[derive(Clone, Copy)]
-enum Pick {
-    All,
-    NameContains(&'static str),
-}
-
-impl Pick {
-    fn matches(self, c: &Criterion) -> bool {
-        match self {
-            Pick::All => true,
-            Pick::NameContains(s) => c.name.contains(s),
-        }
-    }
-}
-
-/// A thesis objective and the scenario criteria that measure it (empty: not checkable in
-/// software).
+/// A thesis objective (its evidence: every scenario criterion tagged with its number,
+/// `Criterion::objective`), or why software cannot check it.
 struct Claim {
+    number: u8,
     objective: &'static str,
-    evidence: &'static [(ScenarioName, Pick)],
     unchecked_why: &'static str,
 }
 
 /// The seven objectives of thesis §2.4 (claimed fulfilled in §9.2).
 const CLAIMS: [Claim; 7] = [
     Claim {
+        number: 1,
         objective: "1. The AGV weighs up to 1000 kg: each of the four units handles 250 kg (§2.4, §9.2)",
-        evidence: &[
-            (ScenarioName::LoadChange, Pick::All),
-            (ScenarioName::Bump, Pick::NameContains("gas pressure")),
-        ],
         unchecked_why: "",
     },
     Claim {
+        number: 2,
         objective: "2. The drive unit is modular and detachable (§2.4, §9.2)",
-        evidence: &[],
         unchecked_why: "mechanical design: not checkable in software",
     },
     Claim {
+        number: 3,
         objective: "3. Fully loaded, the suspension handles a 10 mm deviation of the driving plane with all wheels in contact (§2.4, §9.2)",
-        evidence: &[
-            (ScenarioName::Twist, Pick::All),
-            (ScenarioName::Bump, Pick::NameContains("keeps contact")),
-        ],
         unchecked_why: "",
     },
     Claim {
+        number: 4,
         objective: "4. The maximum speed of the drive train is 1.3 m/s (§2.4, §9.2)",
-        evidence: &[(ScenarioName::Accelerate, Pick::All)],
         unchecked_why: "",
     },
     Claim {
+        number: 5,
         objective: "5. The system is safe to use in a factory (§2.4, §9.2)",
-        evidence: &[(ScenarioName::Faults, Pick::All)],
         unchecked_why: "",
     },
     Claim {
+        number: 6,
         objective: "6. A unit can be removed from the AGV in under 5 min (§2.4, §9.2)",
-        evidence: &[],
         unchecked_why: "a handling time: not checkable in software",
     },
     Claim {
+        number: 7,
         objective: "7. The unit runs off the 24 V DC and 48 V DC on the AGV (§2.4, §9.2)",
-        evidence: &[],
         unchecked_why: "electrical supply: not simulated (the twin's motor runs at 48 V)",
     },
 ];
@@ -384,19 +362,22 @@ fn criterion_clause(c: &Criterion) -> String {
 
 /// The finding and the verdict cell of one claim, from the measured criteria.
 fn claim_row(claim: &Claim, ran: &[Ran]) -> (String, Cell) {
-    if claim.evidence.is_empty() {
+    if !claim.unchecked_why.is_empty() {
         return (claim.unchecked_why.to_string(), Cell::text("not checked"));
     }
     let mut parts = Vec::new();
     let mut all_pass = true;
     let mut not_run = false;
     let mut any = false;
-    for &(name, pick) in claim.evidence {
-        match ran.iter().find(|r| r.name == name).map(|r| &r.result) {
-            Some(Ok(o)) => {
-                let cs: Vec<&Criterion> = o.criteria.iter().filter(|c| pick.matches(c)).collect();
+    for r in ran {
+        match &r.result {
+            Ok(o) => {
+                let cs: Vec<&Criterion> = o
+                    .criteria
+                    .iter()
+                    .filter(|c| c.objective == Some(claim.number))
+                    .collect();
                 if cs.is_empty() {
-                    parts.push(format!("{}: no matching criterion", name.name()));
                     continue;
                 }
                 any = true;
@@ -410,24 +391,21 @@ fn claim_row(claim: &Claim, ran: &[Ran]) -> (String, Cell) {
                 clauses.extend(cs.iter().filter(|c| c.pass).map(|c| criterion_clause(c)));
                 parts.push(format!(
                     "{} ({held}/{} hold): {}",
-                    name.name(),
+                    r.name.name(),
                     cs.len(),
                     clauses.join("; ")
                 ));
             }
-            Some(Err(e)) => {
+            Err(e) => {
                 not_run = true;
-                parts.push(format!("{}: could not run ({e})", name.name()));
-            }
-            None => {
-                not_run = true;
-                parts.push(format!("{}: not run", name.name()));
+                parts.push(format!("{}: could not run ({e})", r.name.name()));
             }
         }
     }
     let cell = if not_run {
         Cell::text("NOT RUN")
     } else if !any {
+        parts.push("no scenario measures it in this run".to_string());
         Cell::text("not checked")
     } else {
         Cell::pass(all_pass)
@@ -918,8 +896,49 @@ mod tests {
         assert!(finding.contains("not checkable"));
         assert_eq!(cell.text, "not checked");
         let (finding, cell) = claim_row(&CLAIMS[3], &[]);
-        assert_eq!(finding, "accelerate: not run");
-        assert_eq!(cell.text, "NOT RUN");
+        assert_eq!(finding, "no scenario measures it in this run");
+        assert_eq!(cell.text, "not checked");
+    }
+
+    #[test]
+    fn a_claim_takes_exactly_the_criteria_tagged_with_its_objective() {
+        use sdu_sil::scenario::Relation;
+        let tagged = Criterion::new(
+            "a wheel keeps contact",
+            Relation::Above,
+            0.0,
+            -1.0,
+            "N",
+            "s",
+        )
+        .because("lifted")
+        .objective(3);
+        let other = Criterion::new("comfort", Relation::AtMost, 1.0, 9.0, "m/s²", "s");
+        let outcome = sdu_sil::ScenarioOutcome {
+            scenario: "twist".into(),
+            mode: "reduced",
+            pass: false,
+            criteria: vec![tagged, other],
+            metrics: Default::default(),
+            notes: vec![],
+            simulated_s: 1.0,
+            wall_s: 1.0,
+            real_time_factor: 1.0,
+            runs: vec![],
+        };
+        let ran = vec![Ran {
+            name: ScenarioName::Twist,
+            result: Ok(outcome),
+        }];
+        let (finding, cell) = claim_row(&CLAIMS[2], &ran);
+        assert!(
+            finding.starts_with("twist (0/1 hold): FAIL a wheel keeps contact"),
+            "{finding}"
+        );
+        assert!(!finding.contains("comfort"));
+        assert_eq!(cell.text, Cell::pass(false).text);
+        let (_, cell) = claim_row(&CLAIMS[3], &ran);
+        assert_eq!(cell.text, "not checked", "no criterion of objective 4 ran");
     }
 
     #[test]

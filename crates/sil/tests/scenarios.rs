@@ -108,6 +108,8 @@ fn twist() {
     }
     // A rigid lift needs 4·N/k = 19.6 mm: at 20 mm two wheels leave the floor.
     assert!(metric(&o, "static_up20_rigid_contact_losses") >= 1.0);
+    // All of it is evidence for objective 3 (the report's claims table picks by this tag).
+    assert!(o.criteria.iter().all(|c| c.objective == Some(3)));
     assert_eq!(metric(&o, "static_up_oleo_contact_losses"), 0.0);
 }
 
@@ -158,6 +160,7 @@ fn iso_floor() {
 fn faults() {
     let o = run(ScenarioName::Faults, Mode::Reduced);
     well_formed(&o);
+    assert!(o.criteria.iter().all(|c| c.objective == Some(5)), "objective 5: safety");
     // Coasting from v on rolling resistance: a = Crr·m·g/(m + 4J/r²) (docs/vehicle.md
     // coast-down), so the immediate stop needs v²/(2a), longer than the controlled stop.
     let v = metric(&o, "motor_speed_at_detection_m_s");

@@ -106,7 +106,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 max_until(&trace, T_START_S + accel_s + 0.5),
                 "m/s",
                 "95 % of the 1.3 m/s of thesis objective 4 (§2.4), Table 5.1",
-            )
+            ).objective(4)
             .because(if v_cap < v {
                 format!(
                     "the wheel speed limit ({:.0} rpm at the motor) caps this direction at {:.3} m/s (|vx| + |vy| ≤ ω_max·r)",
@@ -127,6 +127,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 "N·m",
                 "App. R rated output torque",
             )
+            .objective(4)
             .because("the worm gearbox is under-rated for this manoeuvre"),
         );
         out.check(
@@ -138,6 +139,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 "s",
                 "HPM3000B curve, Table Q.1/Q.2: the demand stays inside it",
             )
+            .objective(4)
             .because("the demand exceeded the motor's available torque"),
         );
         out.check(
@@ -149,6 +151,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 "A",
                 "Table Q.3 rated current",
             )
+            .objective(4)
             .because("the motor controller would current-limit"),
         );
         out.check(
@@ -160,6 +163,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 "rpm",
                 "App. R rated input speed",
             )
+            .objective(4)
             .because("the motor runs the worm faster than rated"),
         );
         out.check(
@@ -171,6 +175,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 "s",
                 "no slip: traction below the friction limit μ·N (μ = 0.7)",
             )
+            .objective(4)
             .because("a wheel's traction reached the friction limit"),
         );
         out.runs.push(RecordedRun {

@@ -135,6 +135,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 "N",
                 "thesis objective 3 (§2.4): every wheel keeps contact",
             )
+            .objective(3)
             .because("the strut is too stiff at this bump velocity: the wheel leaves the floor"),
         );
     }
@@ -147,6 +148,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             "bar",
             "App. T: valve medium pressure 0–22 bar",
         )
+        .objective(1)
         .because("the strut's gas pressure exceeds what the valves are rated for"),
     );
     out.check(

@@ -168,6 +168,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             "s",
             "SPEC §4.5; control.pot.window_samples samples + 1 tick",
         )
+        .objective(5)
         .because("the wire break was not seen in time"),
     );
     out.check(
@@ -178,7 +179,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             slow_s,
             "s",
             "SPEC §4.5 degrade: speed limit control.limits.degraded_speed_m_s, reached at control.limits.stop_decel_m_s2 (+0.1 s tracking, assumed)",
-        )
+        ).objective(5)
         .because("the vehicle did not slow to the degraded limit"),
     );
     out.check(
@@ -190,6 +191,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             "-",
             "SPEC §4.3/§4.5: no levelling on a unit without its height sensor",
         )
+        .objective(5)
         .because("levelling acted on a broken sensor"),
     );
     out.check(
@@ -200,7 +202,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             fl_steps,
             "steps",
             "SPEC §4.5 degrade: fail-safe damping on the faulty unit (control.damping.fail_safe_opening = 1)",
-        )
+        ).objective(5)
         .because("the faulty unit's orifice did not go to its fail-safe opening"),
     );
     out.check(
@@ -212,6 +214,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             "N",
             "thesis objective 3 (§2.4)",
         )
+        .objective(3)
         .because("a wheel lost contact"),
     );
     record(out, "pot_wire_break", r);
@@ -267,6 +270,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             "s",
             "docs/controller.md blink decoder: a code is confirmed by two agreeing bursts",
         )
+        .objective(5)
         .because("the blink code was not decoded"),
     );
     out.check(
@@ -278,6 +282,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             "level",
             "docs/controller.md Table: code 3 (phase short) → immediate stop",
         )
+        .objective(5)
         .because("the reaction was weaker than specified"),
     );
     out.check(
@@ -288,7 +293,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             r.max_lateral_driving_m,
             "m",
             "assumed lane tolerance ±0.1 m",
-        )
+        ).objective(5)
         .because(format!(
             "when the FL torque drops, the wheel-speed loops need a moment to take over its share; the vehicle yaws ({:.1}° at detection) and, with no heading feedback in the unit controller (the navigation's job), the path drifts",
             yaw_at_detect.to_degrees()
@@ -302,7 +307,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             stop_d,
             "m",
             "assumed requirement: an immediate stop stops no longer than a controlled stop (v²/2a at control.limits.stop_decel_m_s2)",
-        )
+        ).objective(5)
         .because("the immediate stop switches the VEC200s off (e-lock): the vehicle coasts on rolling resistance alone — the unit has no parking brake and the worm gearbox is not self-locking"),
     );
     record(out, "motor_fault", r);
@@ -330,6 +335,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             "s",
             "control.command_timeout_s after the last command (sent every command period)",
         )
+        .objective(5)
         .because("the timeout did not trip"),
     );
     out.check(
@@ -341,6 +347,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             "level",
             "SPEC §4.5 / docs/controller.md: command timeout → controlled stop",
         )
+        .objective(5)
         .because("the vehicle kept driving"),
     );
     out.check(
@@ -352,6 +359,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             "m",
             "v·(timeout + command period + 0.1 s tracking) + v²/(2·stop deceleration)",
         )
+        .objective(5)
         .because("the controlled stop took longer than its ramp"),
     );
     record(out, "lost_commands", r);
@@ -371,7 +379,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 stop_d,
                 "m",
                 "assumed requirement: an immediate stop stops no longer than a controlled stop",
-            )
+            ).objective(5)
             .because("with the e-lock off the VEC200s cannot brake and there is no parking brake: the vehicle coasts"),
         );
         record(out, "estop", r);

@@ -168,6 +168,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 "N",
                 "thesis objective 3 (§2.4)",
             )
+            .objective(3)
             .because("a wheel leaves the floor"),
         );
         out.check(

@@ -134,7 +134,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 settle_s,
                 "s",
                 "SPEC §4.3 levelling deadband and timeout (control.levelling.*)",
-            )
+            ).objective(1)
             .because("levelling did not bring every corner back into its deadband"),
         );
         out.check(
@@ -146,6 +146,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 "mm",
                 "SPEC §4.3 levelling deadband",
             )
+            .objective(1)
             .because("a corner is left outside the deadband"),
         );
         out.check(
@@ -157,6 +158,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 "-",
                 "SPEC §4.5: a levelling timeout means the correction failed",
             )
+            .objective(1)
             .because("the levelling gave up (timeout)"),
         );
         out.runs.push(RecordedRun {

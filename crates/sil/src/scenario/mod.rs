@@ -159,6 +159,9 @@ pub struct Criterion {
     /// Why it fails (empty when it passes).
     #[serde(skip_serializing_if = "String::is_empty")]
     pub why: String,
+    /// The thesis objective (§2.4, numbered 1–7) this criterion measures, if any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub objective: Option<u8>,
 }
 
 impl Criterion {
@@ -186,7 +189,14 @@ impl Criterion {
             pass,
             source: source.to_string(),
             why: String::new(),
+            objective: None,
         }
+    }
+
+    /// Mark it as evidence for thesis objective `n` (§2.4).
+    pub fn objective(mut self, n: u8) -> Self {
+        self.objective = Some(n);
+        self
     }
 
     /// The explanation shown when it fails.

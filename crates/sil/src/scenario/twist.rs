@@ -177,6 +177,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 "N",
                 "thesis objective 3 (§2.4)",
             )
+            .objective(3)
             .because("a wheel lost contact with the floor"),
         );
         out.check(
@@ -188,6 +189,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 "-",
                 "thesis objective 3 (§2.4)",
             )
+            .objective(3)
             .because("a wheel left the floor"),
         );
     }
@@ -265,6 +267,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             "N",
             "thesis objective 3 (§2.4)",
         )
+        .objective(3)
         .because("a wheel lost contact with the floor"),
     );
     out.check(
@@ -276,6 +279,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             "-",
             "thesis objective 3 (§2.4)",
         )
+        .objective(3)
         .because("a wheel left the floor"),
     );
     Ok(())
