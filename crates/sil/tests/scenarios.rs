@@ -160,7 +160,12 @@ fn iso_floor() {
 fn faults() {
     let o = run(ScenarioName::Faults, Mode::Reduced);
     well_formed(&o);
-    assert!(o.criteria.iter().all(|c| c.objective == Some(5)), "objective 5: safety");
+    // Safety evidence (objective 5), and wheel contact during a fault (objective 3).
+    assert!(
+        o.criteria
+            .iter()
+            .all(|c| c.objective == Some(5) || c.objective == Some(3) && c.name.contains("contact"))
+    );
     // Coasting from v on rolling resistance: a = Crr·m·g/(m + 4J/r²) (docs/vehicle.md
     // coast-down), so the immediate stop needs v²/(2a), longer than the controlled stop.
     let v = metric(&o, "motor_speed_at_detection_m_s");
