@@ -116,6 +116,19 @@ impl SwitchingValve {
             switch_at_s: f64::INFINITY,
         }
     }
+    /// A closed valve of the unit's type (`pneumatics.valve_*`: ISO 6358 conductance from
+    /// the nominal flow, switching delays), venting against `atmosphere_abs_pa`.
+    pub fn from_params(p: &crate::params::PneumaticsParams, atmosphere_abs_pa: f64) -> Self {
+        Self::new(
+            Iso6358::from_nominal_flow(
+                p.valve_nominal_flow_l_min,
+                p.valve_critical_ratio,
+                atmosphere_abs_pa,
+            ),
+            p.valve_on_delay_s,
+            p.valve_off_delay_s,
+        )
+    }
     /// Command on/off at time `t_s`.
     pub fn command(&mut self, t_s: f64, on: bool) {
         if on != self.commanded {

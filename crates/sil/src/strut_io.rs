@@ -9,7 +9,7 @@
 use sdu_hal::UnitOutputs;
 use sdu_model::UnitParams;
 use sdu_model::plunger::{PlungerDrive, PlungerParams, StepCommand};
-use sdu_model::pneumatics::{Iso6358, SwitchingValve};
+use sdu_model::pneumatics::SwitchingValve;
 
 /// Full steps per phase-origin monitor pulse \[-\]: 4, 2-phase full-step excitation (the
 /// controller's assumption, `sdu_control::damping::PlungerParams::monitor_period_steps`).
@@ -33,16 +33,7 @@ pub struct StrutActuators {
 impl StrutActuators {
     /// The unit's valves and plunger, the plunger at `start_steps` from the open end.
     pub fn new(p: &UnitParams, start_steps: i64) -> Self {
-        let flow = Iso6358::from_nominal_flow(
-            p.pneumatics.valve_nominal_flow_l_min,
-            p.pneumatics.valve_critical_ratio,
-            p.atmosphere_abs_pa,
-        );
-        let valve = SwitchingValve::new(
-            flow,
-            p.pneumatics.valve_on_delay_s,
-            p.pneumatics.valve_off_delay_s,
-        );
+        let valve = SwitchingValve::from_params(&p.pneumatics, p.atmosphere_abs_pa);
         Self {
             fill: valve,
             vent: valve,

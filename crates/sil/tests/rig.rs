@@ -2,46 +2,17 @@
 //! (odometry vs truth within 1 % over 10 m, issue 6), determinism under a seed, and a
 //! tick that allocates nothing.
 
-// The allocation test needs a counting `GlobalAlloc` (`unsafe impl`); it only forwards to
-// the system allocator.
-#![allow(unsafe_code)]
-
 mod common;
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 
 use sdu_control::drive::Twist;
 use sdu_sil::record::Trace;
 use sdu_sil::{Action, Rig, Scheduled, SilSetup};
 use sdu_sim::vehicle::{Floor, InitialConditions, Suspension};
 
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-// SAFETY: forwards to the system allocator unchanged; only counts calls in a
-// const-initialised thread-local without destructor (no allocation, no re-entrancy).
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: sdu_testkit::CountingAllocator = sdu_testkit::CountingAllocator;
 
-fn allocations() -> usize {
-    ALLOCATIONS.with(Cell::get)
-}
+use sdu_testkit::allocations;
 
 const START_S: f64 = 1.0;
 

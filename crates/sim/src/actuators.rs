@@ -7,7 +7,7 @@ use crate::actuation::{ActuatorAction, ActuatorCommand, LoadChange, LoadStep};
 use crate::frame::QuarterCar;
 use sdu_model::UnitParams;
 use sdu_model::plunger::{PlungerDrive, PlungerParams, PulseGenerator, StepCommand};
-use sdu_model::pneumatics::{Iso6358, SwitchingValve};
+use sdu_model::pneumatics::SwitchingValve;
 use sdu_model::strut::actuated::{RESERVOIR_MASS, VENTED_MASS};
 
 /// Update period of the stepper pulse generator [s] (a PLC pulse-train output updated every
@@ -54,16 +54,7 @@ impl Actuators {
         actuated: bool,
         initial_area_fraction: f64,
     ) -> Self {
-        let flow = Iso6358::from_nominal_flow(
-            p.pneumatics.valve_nominal_flow_l_min,
-            p.pneumatics.valve_critical_ratio,
-            p.atmosphere_abs_pa,
-        );
-        let valve = SwitchingValve::new(
-            flow,
-            p.pneumatics.valve_on_delay_s,
-            p.pneumatics.valve_off_delay_s,
-        );
+        let valve = SwitchingValve::from_params(&p.pneumatics, p.atmosphere_abs_pa);
         let pl = p.plunger;
         let x = ((1.0 - initial_area_fraction) / (1.0 - pl.min_area_fraction)).clamp(0.0, 1.0);
         let start = (x * pl.travel_steps() as f64).round() as i64;

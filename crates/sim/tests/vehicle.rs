@@ -3,10 +3,6 @@
 //! an allocation-free integration loop. Numbers are printed (`--nocapture`) and quoted in
 //! `docs/vehicle.md`.
 
-// The allocation test needs a counting `GlobalAlloc` (`unsafe impl`); it only forwards to
-// the system allocator.
-#![allow(unsafe_code)]
-
 mod common;
 
 use common::thesis_unit;
@@ -15,38 +11,11 @@ use sdu_sim::vehicle::{
     Corner, Floor, FloorFeature, InitialConditions, Suspension, VehicleModel, VehicleSignals,
     VehicleSim, VehicleSimOptions, VehicleTwinParams,
 };
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
-// ---------------------------------------------------------------------------------------
-// Allocation counting per thread (tests run in parallel threads).
-
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-// SAFETY: forwards to the system allocator unchanged; only counts calls in a const-initialised
-// thread-local without destructor (no allocation, no re-entrancy).
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: sdu_testkit::CountingAllocator = sdu_testkit::CountingAllocator;
 
-fn allocations() -> usize {
-    ALLOCATIONS.with(Cell::get)
-}
+use sdu_testkit::allocations;
 
 // ---------------------------------------------------------------------------------------
 
