@@ -284,3 +284,45 @@ fn report_rejects_bad_input() {
     assert!(!t.0.join("report.html").exists());
     bad_input(&["report"], &["--out"]);
 }
+
+/// The report renders in a browser: `scripts/check-report-html.sh` loads it in headless
+/// Chromium (network blocked) and finds every section in the DOM and every figure as an
+/// `<svg>`. Needs Debian's `chromium`; run with
+/// `cargo test -p sdu-cli --test e2e -- --ignored report_opens_in_headless_chromium`.
+#[test]
+#[ignore = "needs /usr/bin/chromium (apt-get install chromium)"]
+fn report_opens_in_headless_chromium() {
+    let t = TempDir::new("report-chromium");
+    let r = sdu(&["report", "--out", &t.arg("")]);
+    assert!(r.code == 0 || r.code == 1, "report written");
+    let html = t.0.join("report.html");
+    let script =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scripts/check-report-html.sh");
+    let mut args: Vec<String> = vec![html.display().to_string()];
+    args.extend(SECTIONS.iter().map(|s| s.to_string()));
+    args.extend(
+        [
+            "bump",
+            "twist",
+            "load-change",
+            "accelerate",
+            "lateral-drift",
+            "iso-floor",
+            "faults",
+        ]
+        .iter()
+        .map(|s| s.to_string()),
+    );
+    let out = std::process::Command::new("bash")
+        .arg(&script)
+        .args(&args)
+        .output()
+        .expect("the check script runs");
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    println!("{text}");
+    assert!(out.status.success(), "Chromium check failed:\n{text}");
+}
