@@ -81,7 +81,7 @@ impl ScenarioName {
     pub const fn summary(self) -> &'static str {
         match self {
             ScenarioName::Bump => {
-                "the thesis bump under the left wheels at 1.3 m/s: contact, gas pressure, body acceleration against the rigid vehicle"
+                "the thesis bump under the left wheels at 1.3 m/s: contact, gas pressure, strut travel, accelerometer range, body acceleration against the rigid vehicle"
             }
             ScenarioName::Twist => {
                 "±10 mm under one wheel, standing and driving: every wheel keeps contact (objective 3); the rigid vehicle beside it"
@@ -96,7 +96,7 @@ impl ScenarioName {
                 "sideways over an uneven floor: heading and cross-track error, suspended against rigid (the VWSA problem)"
             }
             ScenarioName::IsoFloor => {
-                "ISO 8608 class B at 1.3 m/s: ISO 2631-1 Wk comfort, road holding and stepper load for each damping law"
+                "ISO 8608 class B at 1.3 m/s: ISO 2631-1 Wk comfort, road holding, stepper stalls and plunger lag for each damping law"
             }
             ScenarioName::Faults => {
                 "pot wire break, motor-controller fault and lost commands while driving: detection, reaction, stopping distance"
