@@ -726,51 +726,51 @@ fn sil_assumptions(setup: &SilSetup) -> Vec<String> {
     let mut out = Vec::new();
     match &s.adc {
         Some(adc) => out.push(format!(
-            "PLC analogue input: {} bit over 0–{} V ({:.2} mV per code); outside the span clips (sensors.rs)",
+            "PLC analogue input: {} bit over 0–{} V ({:.2} mV per code; sil.adc.bits, design.divider.plc_input_max_v); outside the span clips",
             adc.bits,
             adc.full_scale_v,
             adc.lsb_v() * 1e3
         )),
-        None => out.push("PLC analogue input: ideal (no quantisation)".into()),
+        None => out.push("PLC analogue input: ideal (no quantisation; sil.adc.bits = 0)".into()),
     }
     out.push(format!(
-        "Stroke pot noise: σ = {} mV (assumed ≈ 1 LSB); linearity error bound ±{} % of full scale (LP-50FP datasheet, App. S), sign and size drawn per unit from the seed",
+        "Stroke pot noise: σ = {} mV (sil.pot.noise_v; assumed ≈ 1 LSB); linearity error bound ±{} % of full scale (pot.linearity_pct; LP-50FP datasheet, App. S), sign and size drawn per unit from the seed",
         num(s.pot_noise_v * 1e3),
         num(s.pot_linearity * 100.0)
     ));
     out.push(format!(
-        "Accelerometer noise: σ = {} mV (assumed, a typical analogue MEMS sensor)",
+        "Accelerometer noise: σ = {} mV (sil.accel.noise_v; assumed, a typical analogue MEMS sensor)",
         num(s.accel_noise_v * 1e3)
     ));
     out.push(format!(
-        "VEC200 throttle: {} V at the PLC is full scale = {} N·m motor torque (HPM3000B peak, Table Q.2); torque time constant {} ms (assumed)",
+        "VEC200 throttle: {} V at the PLC is full scale (2 × drive.controller.throttle_max_v) = {} N·m motor torque (HPM3000B peak, Table Q.2, configs/design/hpm3000b.toml); torque time constant {} ms (sil.vec200.torque_time_constant_s; assumed)",
         num(v.throttle_full_scale_v),
         num(v.peak_torque_n_m),
         num(v.torque_time_constant_s * 1e3)
     ));
     out.push(format!(
-        "VEC200 brake: LOW {} N·m, HIGH {} N·m, fading to zero below {} rad/s motor speed (assumed)",
+        "VEC200 brake: LOW {} N·m, HIGH {} N·m, fading to zero below {} rad/s motor speed (sil.vec200.brake_low_n_m, brake_high_n_m, brake_fade_rad_s; assumed)",
         num(v.brake_low_n_m),
         num(v.brake_high_n_m),
         num(v.brake_fade_rad_s)
     ));
     out.push(format!(
-        "VEC200 fault LED: {} s on / {} s off per blink, {} s between bursts (assumed)",
+        "VEC200 fault LED: {} s on / {} s off per blink, {} s between bursts (sil.vec200.blink_phase_s, blink_pause_s; assumed)",
         num(v.blink_phase_s),
         num(v.blink_phase_s),
         num(v.blink_pause_s)
     ));
     out.push(format!(
-        "Navigation commands every {} s ({} Hz) (assumed)",
+        "Navigation commands every {} s ({} Hz) (sil.command_period_s; assumed)",
         num(setup.command_period_s),
         num(1.0 / setup.command_period_s)
     ));
     out.push(format!(
-        "Plunger position at power-up: {} steps from the open end (assumed; homing finds the end)",
+        "Plunger position at power-up: {} steps from the open end (sil.plunger_start_steps; assumed; homing finds the end)",
         setup.plunger_start_steps
     ));
     out.push(format!(
-        "Twin integrator: {:?}, rtol {:e}, atol {:e}, step cap {} ms (tightened per scenario for short floor features)",
+        "Twin integrator: {:?}, rtol {:e}, atol {:e}, step cap {} ms (code defaults, no keys; tightened per scenario for short floor features)",
         setup.sim.method,
         setup.sim.tol.rtol,
         setup.sim.tol.atol,
@@ -804,7 +804,7 @@ fn assumptions(setup: &SilSetup) -> Section {
         .with_subsection(
             Section::new(
                 "assumptions-sil-values",
-                "SIL hardware model values in this run (sdu-sil: sensors, VEC200, rig)",
+                "SIL hardware model values in this run (the sil.* configuration keys; sdu-sil: sensors, VEC200, rig)",
             )
             .with_block(Block::List(sil_assumptions(setup))),
         )

@@ -506,6 +506,46 @@ impl Config {
             &["strut.oleo.orifice_length_m"],
             "orifice length must be positive".into(),
         )?;
+        // SIL hardware models (sdu-sil): what the rig would reject or silently clamp.
+        rule(
+            g("sil.command_period_s") >= g("control.rates.tick_period_s"),
+            &["sil.command_period_s", "control.rates.tick_period_s"],
+            format!(
+                "the navigation's command period must be at least one controller tick ({} s)",
+                schema::fmt_num(g("control.rates.tick_period_s"))
+            ),
+        )?;
+        rule(
+            g("sil.command_period_s") < g("control.command_timeout_s"),
+            &["sil.command_period_s", "control.command_timeout_s"],
+            format!(
+                "the navigation's command period must be shorter than the command timeout ({} s), or every period would be a lost link",
+                schema::fmt_num(g("control.command_timeout_s"))
+            ),
+        )?;
+        let travel_steps =
+            (g("plunger.travel_m") / (g("plunger.lead_m") / g("stepper.steps_per_rev")) + 1e-9)
+                .floor();
+        rule(
+            g("sil.plunger_start_steps") <= travel_steps,
+            &[
+                "sil.plunger_start_steps",
+                "plunger.travel_m",
+                "plunger.lead_m",
+                "stepper.steps_per_rev",
+            ],
+            format!(
+                "the plunger's power-up position must lie on its travel, 0 ..= {travel_steps} steps (plunger.travel_m / plunger.lead_m x stepper.steps_per_rev)"
+            ),
+        )?;
+        rule(
+            g("sil.vec200.brake_low_n_m") <= g("sil.vec200.brake_high_n_m"),
+            &["sil.vec200.brake_low_n_m", "sil.vec200.brake_high_n_m"],
+            format!(
+                "brake LOW must not brake harder than brake HIGH ({} N·m)",
+                schema::fmt_num(g("sil.vec200.brake_high_n_m"))
+            ),
+        )?;
         Ok(())
     }
 }

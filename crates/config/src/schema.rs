@@ -1490,6 +1490,91 @@ pub static SCHEMA: &[KeyDef] = &[
         "assumed: walking pace / 4",
         "linear speed limit while degraded (<= vehicle.max_speed_m_s)",
     ),
+    // software-in-the-loop hardware models (sdu sil, sdu report; docs/sil.md). Derived, not
+    // keys: the PLC input span (`design.divider.plc_input_max_v`), the pot linearity
+    // (`pot.linearity_pct`), the VEC200 throttle full scale (2 x
+    // `drive.controller.throttle_max_v`) and its peak torque (the largest torque of
+    // configs/design/hpm3000b.toml).
+    real(
+        "sil.command_period_s",
+        "s",
+        Range::closed(0.001, 1.0),
+        "assumed: 20 Hz navigation",
+        "period of the navigation's twist commands, rounded to whole controller ticks \
+         (>= control.rates.tick_period_s, < control.command_timeout_s)",
+    ),
+    int(
+        "sil.plunger_start_steps",
+        "steps",
+        Range::closed(0.0, 100000.0),
+        "assumed: unknown at power-up; homing must find the open end",
+        "plunger position at power-up, full steps from the open end \
+         (<= the travel, plunger.travel_m / plunger.lead_m x stepper.steps_per_rev)",
+    ),
+    int(
+        "sil.adc.bits",
+        "bit",
+        Range::closed(0.0, 24.0),
+        "assumed: issue 6, S7-1200 SM 1231 class input (12 bit)",
+        "resolution of the PLC analogue inputs over 0 ..= design.divider.plc_input_max_v, \
+         rounded to the nearest code, clipped at the ends; 0 = ideal (no quantisation, no clipping)",
+    ),
+    real(
+        "sil.pot.noise_v",
+        "V",
+        Range::closed(0.0, 1.0),
+        "assumed: ≈ 1 LSB of the 12-bit input (wiper noise and pickup on a 10 V span)",
+        "stroke-pot output noise, standard deviation (white, Gaussian, seeded)",
+    ),
+    real(
+        "sil.accel.noise_v",
+        "V",
+        Range::closed(0.0, 1.0),
+        "assumed: a typical analogue MEMS sensor over a 1 kHz band (≈ 0.04 m/s²)",
+        "accelerometer output noise, standard deviation (white, Gaussian, seeded)",
+    ),
+    real(
+        "sil.vec200.torque_time_constant_s",
+        "s",
+        Range::closed(0.0, 1.0),
+        "assumed: current loop and throttle filter of a hobby-class BLDC controller",
+        "first-order lag of the VEC200 torque response (0 = none)",
+    ),
+    real(
+        "sil.vec200.brake_low_n_m",
+        "N·m",
+        Range::closed(0.0, 100.0),
+        "assumed: 30 % of the 14.2 N·m peak (regenerative)",
+        "motor torque of brake LOW against the motor speed (<= brake_high_n_m)",
+    ),
+    real(
+        "sil.vec200.brake_high_n_m",
+        "N·m",
+        Range::closed(0.0, 100.0),
+        "assumed: 100 % of the 14.2 N·m peak",
+        "motor torque of brake HIGH against the motor speed",
+    ),
+    real(
+        "sil.vec200.brake_fade_rad_s",
+        "rad/s",
+        Range::above(0.0, 1000.0),
+        "assumed: regenerative braking fades with the back-EMF (≈ 290 rpm)",
+        "motor speed below which the brake torque fades linearly to zero",
+    ),
+    real(
+        "sil.vec200.blink_phase_s",
+        "s",
+        Range::above(0.0, 60.0),
+        "assumed: the fault decoder's assumption (docs/controller.md)",
+        "fault LED on time and off time of one blink",
+    ),
+    real(
+        "sil.vec200.blink_pause_s",
+        "s",
+        Range::closed(0.0, 60.0),
+        "assumed: the fault decoder's assumption (docs/controller.md)",
+        "fault LED dark pause between two bursts of blinks",
+    ),
     // design tools (sdu design; docs/design.md)
     real(
         "drive.gearbox.rating.requested_power_w",

@@ -210,6 +210,47 @@ fn sil_rejects_a_bad_configuration_naming_the_key() {
     );
 }
 
+#[test]
+fn sil_hardware_model_keys_are_checked_and_reach_the_run() {
+    let t = TempDir::new("sil-hw-keys");
+    // Out of range: exit 2, the message names the key, the value and the allowed range.
+    bad_input(
+        &[
+            "sil",
+            "--scenario",
+            "twist",
+            "--out",
+            &t.arg(""),
+            "--set",
+            "sil.pot.noise_v=-1",
+        ],
+        &[
+            "--set sil.pot.noise_v=-1",
+            "`sil.pot.noise_v`",
+            "out of range",
+            "0 <= value <= 1 [V]",
+        ],
+    );
+    assert!(!t.0.join("twist").exists(), "nothing was run or written");
+    // A valid value runs the scenario (its verdict decides 0 or 1, never 2).
+    let r = sdu(&[
+        "sil",
+        "--scenario",
+        "twist",
+        "--format",
+        "json",
+        "--out",
+        &t.arg(""),
+        "--set",
+        "sil.command_period_s=0.1",
+    ]);
+    assert!(r.code == 0 || r.code == 1, "exit {}: {}", r.code, r.stderr);
+    let j = r.json();
+    assert_eq!(j["errors"].as_array().map(Vec::len), Some(0), "{j}");
+    assert_eq!(j["scenarios"].as_array().map(Vec::len), Some(1));
+    assert!(t.0.join("twist").join("summary.json").is_file());
+}
+
 /// The section ids `sdu report` promises.
 const SECTIONS: [&str; 7] = [
     "summary",
