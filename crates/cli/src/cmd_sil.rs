@@ -102,6 +102,8 @@ pub fn sil_setup(cfg: &sdu_config::Config, seed: u64) -> Result<SilSetup, Failur
     let g = |k: &'static str| cfg.get(k).map_err(config_error);
     let unit = sdu_config::to_model(cfg).map_err(config_error)?;
     let twin = sdu_sim::vehicle::VehicleTwinParams::thesis_default(&unit);
+    // A twin the configuration cannot build is bad input (exit 2), not a failed run.
+    twin.validate().map_err(Failure::input)?;
     let control = cfg.to_control().map_err(config_error)?;
     let throttle_full_scale_v = control.units[0].wheel.throttle_full_scale_v;
     let motor_table = sdu_design::data::parse_motor_table(
@@ -296,11 +298,12 @@ pub struct Totals {
 
 /// Totals of `ran`, with `wall_s` measured around the runs.
 pub fn totals(ran: &[Ran], wall_s: f64) -> Totals {
+    // Folded from +0.0: an empty float `sum()` is −0.0, which would print as "-0".
     let simulated_s = ran
         .iter()
         .filter_map(|r| r.result.as_ref().ok())
         .map(|o| o.simulated_s)
-        .sum();
+        .fold(0.0, |a, b| a + b);
     Totals {
         simulated_s,
         wall_s,
@@ -625,6 +628,13 @@ pub fn run(g: &GlobalOpts, a: &SilArgs) -> Result<(), Failure> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn totals_of_nothing_are_zero_not_negative_zero() {
+        let t = totals(&[], 1.0);
+        assert!(t.simulated_s == 0.0 && t.simulated_s.is_sign_positive());
+        assert!(!t.pass);
+    }
 
     fn wip(name: ScenarioName) -> Ran {
         Ran {

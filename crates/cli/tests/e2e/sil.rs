@@ -196,6 +196,20 @@ fn sil_rejects_a_bad_configuration_naming_the_key() {
     );
     // Nothing was run or written.
     assert!(!t.0.join("twist").exists());
+    // A vehicle the twin cannot be built for is bad input too, named by its key.
+    bad_input(
+        &[
+            "sil",
+            "--scenario",
+            "twist",
+            "--out",
+            &t.arg(""),
+            "--set",
+            "vehicle.mass_kg=100",
+        ],
+        &["vehicle.mass_kg", "unsprung"],
+    );
+    assert!(!t.0.join("twist").exists());
     bad_input(
         &[
             "sil",
