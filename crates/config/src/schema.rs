@@ -1154,14 +1154,14 @@ pub static SCHEMA: &[KeyDef] = &[
         "control.accel.zero_v",
         "V",
         Range::closed(0.0, 24.0),
-        "assumed: ±2 g sensor centred in 0-10 V",
+        "assumed: ±5 g sensor centred in 0-10 V",
         "accelerometer output at 0 m/s²",
     ),
     real(
         "control.accel.sensitivity_v_per_m_s2",
         "V/(m/s²)",
         Range::closed(1e-06, 100.0),
-        "assumed: ±2 g over ±5 V = 5/(2·9.81)",
+        "assumed: ±5 g over ±5 V = 5/(5·9.81); a ±2 g part saturates on the thesis bump (docs/sil.md)",
         "accelerometer sensitivity",
     ),
     real(

@@ -197,9 +197,11 @@ impl PotConditioner {
 /// Body vertical accelerometer (optional, SPEC §4.1) and the filters of eq. 3.17.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AccelParams {
-    /// Output at 0 m/s² \[V\]: 5. Assumed: a ±2 g analogue sensor centred in 0–10 V.
+    /// Output at 0 m/s² \[V\]: 5. Assumed: a ±5 g analogue sensor centred in 0–10 V.
     pub zero_v: f64,
-    /// Sensitivity \[V per m/s²\]: 5 V / (2·9.81 m/s²) = 0.2548. Assumed (±2 g over ±5 V).
+    /// Sensitivity \[V per m/s²\]: 5 V / (5·9.81 m/s²) = 0.1019. Assumed (±5 g over ±5 V): the
+    /// sensor also reads gravity (+1 g at rest), and the ±2 g part first assumed left its
+    /// window on the thesis bump at 1.3 m/s (SIL `bump` scenario, `docs/sil.md`).
     pub sensitivity_v_per_m_s2: f64,
     /// Plausibility window low / high \[V\]: 0.25 / 9.75. Assumed, as the pot (SPEC §4.5).
     pub window_low_v: f64,
@@ -220,11 +222,11 @@ pub struct AccelParams {
 }
 
 impl AccelParams {
-    /// A ±2 g, 0–10 V sensor with the filter values above (all assumed).
+    /// A ±5 g, 0–10 V sensor with the filter values above (all assumed).
     pub const fn thesis_default() -> Self {
         Self {
             zero_v: 5.0,
-            sensitivity_v_per_m_s2: 5.0 / (2.0 * 9.81),
+            sensitivity_v_per_m_s2: 5.0 / (5.0 * 9.81),
             window_low_v: 0.25,
             window_high_v: 9.75,
             window_samples: 5,

@@ -2,6 +2,7 @@
 //! fail-safe damping on a pot fault, parameter validation, robustness to garbage inputs.
 
 use proptest::prelude::*;
+use sdu_control::conditioning::AccelParams;
 use sdu_control::damping::{
     ContinuousSkyhook, DampingLaw, LimitedRelativeDisplacement, OrificeParams, Passive,
     PlungerParams,
@@ -125,7 +126,9 @@ fn continuous_skyhook_in_the_loop_follows_eq_3_12() {
         DampingLaw::ContinuousSkyhook(ContinuousSkyhook::thesis_default()),
         true,
     );
-    let g_v = 5.0 + 9.81 * 5.0 / (2.0 * 9.81);
+    // +1 g at rest on the default sensor (it reads specific force).
+    let a = AccelParams::thesis_default();
+    let g_v = a.zero_v + 9.81 * a.sensitivity_v_per_m_s2;
     let mut i = UnitInputs::at_rest(5.0);
     i.accel_v = Some(g_v);
     for _ in 0..1000 {
