@@ -1530,7 +1530,7 @@ pub static SCHEMA: &[KeyDef] = &[
         "sil.accel.noise_v",
         "V",
         Range::closed(0.0, 1.0),
-        "assumed: a typical analogue MEMS sensor over a 1 kHz band (≈ 0.04 m/s²)",
+        "assumed: a typical analogue MEMS sensor over a 1 kHz band (≈ 0.1 m/s² at the default ±5 g scale)",
         "accelerometer output noise, standard deviation (white, Gaussian, seeded)",
     ),
     real(

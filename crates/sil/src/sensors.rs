@@ -98,8 +98,8 @@ pub struct SensorSpec {
     /// Pot independent linearity, bound of the error as a fraction of full scale \[-\]: 0.01.
     /// LP-50FP datasheet (thesis App. S): ±1 %.
     pub pot_linearity: f64,
-    /// Accelerometer output noise, standard deviation \[V\]: 0.01 (≈ 0.04 m/s² at
-    /// 0.255 V per m/s²). Assumed, a typical analogue MEMS sensor over a 1 kHz band.
+    /// Accelerometer output noise, standard deviation \[V\]: 0.01 (≈ 0.1 m/s² at the default
+    /// 0.102 V per m/s², ±5 g). Assumed, a typical analogue MEMS sensor over a 1 kHz band.
     pub accel_noise_v: f64,
 }
 
