@@ -9,8 +9,11 @@ use sdu_hal::UnitOutputs;
 pub const DT: f64 = 1e-3;
 /// Pot voltage at the 25 mm ride height (eq. 7.2).
 pub const POT_MID_V: f64 = 5.0;
-/// Accelerometer output at rest (+1 g, z up) with the default ±5 g / 0–10 V sensor.
-pub const ACCEL_1G_V: f64 = 5.0 + 9.81 * 5.0 / (5.0 * 9.81);
+/// Accelerometer output at rest (+1 g, z up) with the default sensor (±5 g over 0–10 V).
+pub const ACCEL_1G_V: f64 = {
+    let a = sdu_control::conditioning::AccelParams::thesis_default();
+    a.zero_v + 9.81 * a.sensitivity_v_per_m_s2
+};
 
 /// One wheel: ω' = 103·u − rolling − brakes, with no sign reversal from friction.
 #[derive(Clone, Copy, Debug, Default)]
