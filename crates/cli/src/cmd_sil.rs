@@ -440,12 +440,18 @@ pub fn outcome_text(o: &ScenarioOutcome, summary: &str) -> String {
         }
     }
     s.push_str(&format!(
-        "  simulated {:.1} s in {:.2} s wall ({}× real time)\n",
-        o.simulated_s,
-        o.wall_s,
-        num(o.real_time_factor)
+        "  {}\n",
+        timing_text(o.simulated_s, o.wall_s, o.real_time_factor)
     ));
     s
+}
+
+/// `simulated … s in … s wall (…× real time)`.
+fn timing_text(simulated_s: f64, wall_s: f64, real_time_factor: f64) -> String {
+    format!(
+        "simulated {simulated_s:.1} s in {wall_s:.2} s wall ({}× real time)",
+        num(real_time_factor)
+    )
 }
 
 /// The final line of the text output.
@@ -464,10 +470,8 @@ pub fn totals_text(ran: &[Ran], t: &Totals) -> String {
         s.push_str(&format!(", {errored} could not run"));
     }
     s.push_str(&format!(
-        "; simulated {:.1} s in {:.2} s wall ({}× real time)\n",
-        t.simulated_s,
-        t.wall_s,
-        num(t.real_time_factor)
+        "; {}\n",
+        timing_text(t.simulated_s, t.wall_s, t.real_time_factor)
     ));
     s
 }

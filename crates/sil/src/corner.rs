@@ -132,14 +132,7 @@ impl CornerIo {
         let torque = self
             .vec200
             .torque_n_m(o.t_s, self.tick_s, o.motor_speed_rad_s);
-        (
-            torque,
-            StrutActuation {
-                fill_open: self.strut.fill_open(),
-                vent_open: self.strut.vent_open(),
-                orifice_area_fraction: self.strut.area_fraction(),
-            },
-        )
+        (torque, self.strut_actuation())
     }
 
     /// The strut actuation now (after valves switched between ticks).

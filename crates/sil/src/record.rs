@@ -4,6 +4,7 @@
 
 use std::io::Write;
 use std::path::Path;
+use std::sync::OnceLock;
 
 use sdu_sim::vehicle::Corner;
 
@@ -71,13 +72,16 @@ impl Trace {
     }
 
     /// Column names with units.
-    pub fn names() -> Vec<String> {
-        let mut v: Vec<String> = VEHICLE_COLUMNS.iter().map(|s| (*s).to_string()).collect();
-        for c in Corner::ALL {
-            let p = c.name().to_ascii_lowercase();
-            v.extend(CORNER_COLUMNS.iter().map(|s| format!("{p}_{s}")));
-        }
-        v
+    pub fn names() -> &'static [String] {
+        static NAMES: OnceLock<Vec<String>> = OnceLock::new();
+        NAMES.get_or_init(|| {
+            let mut v: Vec<String> = VEHICLE_COLUMNS.iter().map(|s| (*s).to_string()).collect();
+            for c in Corner::ALL {
+                let p = c.name().to_ascii_lowercase();
+                v.extend(CORNER_COLUMNS.iter().map(|s| format!("{p}_{s}")));
+            }
+            v
+        })
     }
 
     /// Index of a column by name.

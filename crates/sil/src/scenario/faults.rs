@@ -299,16 +299,11 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             yaw_at_detect.to_degrees()
         )),
     );
-    out.check(
-        Criterion::new(
-            "VEC200 over-current: immediate-stop distance within the controlled-stop distance",
-            Relation::AtMost,
-            controlled_d,
-            stop_d,
-            "m",
-            "assumed requirement: an immediate stop stops no longer than a controlled stop (v²/2a at control.limits.stop_decel_m_s2)",
-        ).objective(5)
-        .because("the immediate stop switches the VEC200s off (e-lock): the vehicle coasts on rolling resistance alone — the unit has no parking brake and the worm gearbox is not self-locking"),
+    check_immediate_stop(
+        out,
+        "VEC200 over-current: immediate-stop distance within the controlled-stop distance",
+        controlled_d,
+        stop_d,
     );
     record(out, "motor_fault", r);
 
@@ -371,20 +366,31 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             stopping(&r.trace, T_FAULT_S, V_STOPPED_M_S).unwrap_or((f64::INFINITY, 0.0));
         let controlled_d = r.speed_at_fault * r.speed_at_fault / (2.0 * a_stop);
         out.metric("estop_stopping_distance_m", stop_d);
-        out.check(
-            Criterion::new(
-                "e-stop: stopping distance within the controlled-stop distance",
-                Relation::AtMost,
-                controlled_d,
-                stop_d,
-                "m",
-                "assumed requirement: an immediate stop stops no longer than a controlled stop",
-            ).objective(5)
-            .because("with the e-lock off the VEC200s cannot brake and there is no parking brake: the vehicle coasts"),
+        check_immediate_stop(
+            out,
+            "e-stop: stopping distance within the controlled-stop distance",
+            controlled_d,
+            stop_d,
         );
         record(out, "estop", r);
     }
     Ok(())
+}
+
+/// An immediate stop (e-lock off) must stop within the controlled-stop distance.
+fn check_immediate_stop(out: &mut ScenarioOutcome, name: &str, controlled_d: f64, stop_d: f64) {
+    out.check(
+        Criterion::new(
+            name,
+            Relation::AtMost,
+            controlled_d,
+            stop_d,
+            "m",
+            "assumed requirement: an immediate stop stops no longer than a controlled stop (v²/2a at control.limits.stop_decel_m_s2)",
+        )
+        .objective(5)
+        .because("the immediate stop switches the VEC200s off (e-lock): they cannot brake, and the vehicle coasts on rolling resistance alone — the unit has no parking brake and the worm gearbox is not self-locking"),
+    );
 }
 
 fn value_at(trace: &Trace, column: &str, t0: f64) -> Option<f64> {

@@ -65,6 +65,8 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 u.law = l;
             }
         }
+        // Step cap 2 ms: ≈ 25 steps per wheel-hop period (≈ 20 Hz on the roller), which
+        // this floor excites; its own shortest wavelength would allow 34 ms at 1.3 m/s.
         setup.sim.h_max_s = setup.sim.h_max_s.min(0.002);
         let dt = setup.control.rates.tick_period_s;
         let mut az = Vec::with_capacity(((end - t0) / dt) as usize + 2);

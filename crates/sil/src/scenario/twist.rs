@@ -72,6 +72,7 @@ fn one(
     setup.sim.h_max_s = setup.sim.h_max_s.min(floor.step_cap_s(MOVING_SPEED_M_S));
     let mut min_n = [f64::INFINITY; 4];
     let mut static_n = [f64::NAN; 4];
+    let mut final_n = [f64::NAN; 4];
     let (trace, summary) = ctx.run(
         &setup,
         susp,
@@ -92,19 +93,11 @@ fn one(
                     *m = m.min(c.contact_force_n);
                 }
             }
+            for (f, c) in final_n.iter_mut().zip(&s.corners) {
+                *f = c.contact_force_n;
+            }
         },
     )?;
-    let last = trace.rows.last().copied();
-    let final_n = core::array::from_fn(|k| {
-        last.map_or(f64::NAN, |r| {
-            let i = crate::record::Trace::index(&format!(
-                "{}_contact_force_n",
-                ["fl", "fr", "rl", "rr"][k]
-            ))
-            .unwrap_or(0);
-            r[i]
-        })
-    });
     let r = Result1 {
         min_n,
         static_n,
@@ -132,6 +125,35 @@ fn one(
         trace,
     });
     Ok(r)
+}
+
+/// Objective 3 for one case: the least contact force stays positive and no wheel leaves
+/// the floor.
+fn check_contact(out: &mut ScenarioOutcome, case: &str, r: &Result1) {
+    out.check(
+        Criterion::new(
+            format!("{case}: every wheel keeps contact (least contact force)"),
+            Relation::Above,
+            0.0,
+            r.min_force(),
+            "N",
+            "thesis objective 3 (§2.4)",
+        )
+        .objective(3)
+        .because("a wheel lost contact with the floor"),
+    );
+    out.check(
+        Criterion::new(
+            format!("{case}: contact losses"),
+            Relation::AtMost,
+            0.0,
+            r.lost as f64,
+            "-",
+            "thesis objective 3 (§2.4)",
+        )
+        .objective(3)
+        .because("a wheel left the floor"),
+    );
 }
 
 pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError> {
@@ -166,32 +188,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
         }
     }
     for (label, r) in &suspended_static {
-        out.check(
-            Criterion::new(
-                format!(
-                    "standing, FL {label} 10 mm: every wheel keeps contact (least contact force)"
-                ),
-                Relation::Above,
-                0.0,
-                r.min_force(),
-                "N",
-                "thesis objective 3 (§2.4)",
-            )
-            .objective(3)
-            .because("a wheel lost contact with the floor"),
-        );
-        out.check(
-            Criterion::new(
-                format!("standing, FL {label} 10 mm: contact losses"),
-                Relation::AtMost,
-                0.0,
-                r.lost as f64,
-                "-",
-                "thesis objective 3 (§2.4)",
-            )
-            .objective(3)
-            .because("a wheel left the floor"),
-        );
+        check_contact(out, &format!("standing, FL {label} 10 mm"), r);
     }
     // Lift-off of the rigid vehicle: twice the deviation.
     let floor20 = Floor::flat().with(FloorFeature::twist_under(
@@ -248,7 +245,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
         end,
         T_START_S,
     )?;
-    let _mr = one(
+    one(
         ctx,
         out,
         "moving_rigid",
@@ -258,29 +255,6 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
         end,
         T_START_S,
     )?;
-    out.check(
-        Criterion::new(
-            "driving over a ±10 mm plate and pit: every wheel keeps contact (least contact force)",
-            Relation::Above,
-            0.0,
-            mo.min_force(),
-            "N",
-            "thesis objective 3 (§2.4)",
-        )
-        .objective(3)
-        .because("a wheel lost contact with the floor"),
-    );
-    out.check(
-        Criterion::new(
-            "driving over a ±10 mm plate and pit: contact losses",
-            Relation::AtMost,
-            0.0,
-            mo.lost as f64,
-            "-",
-            "thesis objective 3 (§2.4)",
-        )
-        .objective(3)
-        .because("a wheel left the floor"),
-    );
+    check_contact(out, "driving over a ±10 mm plate and pit", &mo);
     Ok(())
 }
