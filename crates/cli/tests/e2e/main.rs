@@ -3,4 +3,5 @@
 mod common;
 mod core;
 mod design;
+mod golden;
 mod sil;
