@@ -52,7 +52,10 @@ fn differences(path: &str, got: &Value, want: &Value, out: &mut Vec<String>, lim
 }
 
 fn check(name: &str, stdout_json: Value) {
-    let file = format!("{}/tests/e2e/golden/{name}.json", env!("CARGO_MANIFEST_DIR"));
+    let file = format!(
+        "{}/tests/e2e/golden/{name}.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
     let text = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{file}: {e}"));
     let want: Value = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{file}: {e}"));
     let got = strip(&stdout_json);
@@ -84,7 +87,15 @@ fn design_all_is_unchanged() {
 fn sil_all_is_unchanged() {
     let dir = TempDir::new("golden-sil");
     let out = dir.path("sil");
-    let r = sdu(&["sil", "--scenario", "all", "--format", "json", "--out", &out]);
+    let r = sdu(&[
+        "sil",
+        "--scenario",
+        "all",
+        "--format",
+        "json",
+        "--out",
+        &out,
+    ]);
     // Four scenarios fail for the thesis unit (docs/sil.md): exit 1 with the summary.
     r.expect_code(1);
     check("sil", r.json());

@@ -1,0 +1,237 @@
+//! The derive against hand-written expectations: keys, kinds, ranges, get/set by key,
+//! range checks of a whole tree, choices.
+
+use sdu_params::{
+    Choice, Item, Kind, Params, Range, Schema, SetError, Value, check_ranges, get, is_table,
+    lookup, set, visit, visit_schema,
+};
+
+/// A law.
+#[derive(Clone, Copy, Debug, PartialEq, Default, Choice)]
+enum Law {
+    /// Fixed.
+    #[default]
+    Passive,
+    /// On-off skyhook.
+    OnOffSkyhook,
+    /// Renamed.
+    #[choice(name = "sh-add")]
+    ShAdd,
+}
+
+/// A wheel.
+#[derive(Clone, Copy, Debug, PartialEq, Default, Params)]
+struct Wheel {
+    /// Radius.
+    #[param(
+        key = "wheel_radius_m",
+        unit = "m",
+        range = "(0, 5]",
+        source = "thesis §5"
+    )]
+    radius_m: f64,
+    /// Edges.
+    #[param(unit = "-", range = "[1, 10000]", source = "assumed")]
+    edges: u16,
+}
+
+/// Motor section with dotted keys.
+#[derive(Clone, Copy, Debug, PartialEq, Default, Params)]
+struct Drive {
+    /// Voltage.
+    #[param(
+        key = "motor.voltage_v",
+        unit = "V",
+        range = "(0, 1000]",
+        source = "App. Q"
+    )]
+    motor_voltage_v: f64,
+    /// Ratio.
+    #[param(
+        key = "gearbox.ratio",
+        unit = "-",
+        range = "(0, 1e4)",
+        source = "App. R"
+    )]
+    gearbox_ratio: f64,
+}
+
+/// The root.
+#[derive(Clone, Copy, Debug, PartialEq, Default, Params)]
+struct Root {
+    /// Mass.
+    #[param(
+        key = "unit.sprung_mass_kg",
+        unit = "kg",
+        range = "(0, 1e4]",
+        source = "thesis Table 4.2",
+        renamed_from = "old.mass_kg"
+    )]
+    mass_kg: f64,
+    /// The wheel, in the unit table.
+    #[param(group, key = "unit")]
+    wheel: Wheel,
+    /// Drive train.
+    #[param(group)]
+    drive: Drive,
+    /// Law.
+    #[param(choice, source = "thesis §3.2.5")]
+    law: Law,
+    /// Fitted.
+    #[param(source = "assumed")]
+    fitted: bool,
+    /// Not a parameter.
+    #[param(skip)]
+    scratch: f64,
+}
+
+fn keys() -> Vec<String> {
+    let mut v = Vec::new();
+    visit_schema(Root::FIELDS, &mut |p, _, _| v.push(p.to_string()));
+    v
+}
+
+#[test]
+fn keys_follow_the_declarations() {
+    assert_eq!(
+        keys(),
+        [
+            "unit.sprung_mass_kg",
+            "unit.wheel_radius_m",
+            "unit.edges",
+            "drive.motor.voltage_v",
+            "drive.gearbox.ratio",
+            "law",
+            "fitted"
+        ]
+    );
+    let (path, field, leaf) = lookup(Root::FIELDS, "drive.gearbox.ratio").expect("declared");
+    assert!(path.is("drive.gearbox.ratio"));
+    assert_eq!(field.name, "gearbox_ratio");
+    assert_eq!(field.doc, "Ratio.");
+    assert_eq!(leaf.unit, "-");
+    assert_eq!(leaf.source, "App. R");
+    assert_eq!(
+        leaf.range,
+        Range {
+            min: 0.0,
+            min_exclusive: true,
+            max: 1e4,
+            max_exclusive: true
+        }
+    );
+    assert_eq!(leaf.range.to_string(), "0 < value < 10000");
+    let (_, f, l) = lookup(Root::FIELDS, "unit.sprung_mass_kg").expect("declared");
+    assert_eq!(f.renamed_from, ["old.mass_kg"]);
+    assert_eq!(l.range.to_string(), "0 < value <= 10000");
+    for missing in [
+        "unit",
+        "drive.motor",
+        "unit.scratch",
+        "scratch",
+        "law.x",
+        "",
+        ".",
+    ] {
+        assert!(lookup(Root::FIELDS, missing).is_none(), "{missing}");
+    }
+    assert!(is_table(Root::FIELDS, "drive"));
+    assert!(is_table(Root::FIELDS, "drive.motor"));
+    assert!(is_table(Root::FIELDS, "unit"));
+    assert!(!is_table(Root::FIELDS, "drive.motor.voltage_v"));
+    assert!(!is_table(Root::FIELDS, "driv"));
+    assert!(matches!(Root::FIELDS[1].item, Item::Group(_)));
+}
+
+#[test]
+fn kinds_come_from_the_types() {
+    let kind = |k: &str| lookup(Root::FIELDS, k).map(|(_, _, l)| l.kind);
+    assert_eq!(kind("unit.wheel_radius_m"), Some(Kind::Real));
+    assert_eq!(kind("unit.edges"), Some(Kind::Integer));
+    assert_eq!(kind("fitted"), Some(Kind::Boolean));
+    assert_eq!(
+        kind("law"),
+        Some(Kind::Choice(&["passive", "on-off-skyhook", "sh-add"]))
+    );
+    let (_, _, l) = lookup(Root::FIELDS, "law").expect("law");
+    assert_eq!(
+        l.allowed().to_string(),
+        "one of passive, on-off-skyhook, sh-add"
+    );
+    assert_eq!(l.unit, "-");
+    assert_eq!(Law::DOCS[1], "On-off skyhook.");
+    assert_eq!(Law::ShAdd.name(), "sh-add");
+    assert_eq!(Law::from_index(1), Some(Law::OnOffSkyhook));
+    assert_eq!(Law::from_index(3), None);
+}
+
+#[test]
+fn set_and_get_by_key_are_checked_against_the_declaration() {
+    let mut r = Root::default();
+    set(&mut r, "unit.sprung_mass_kg", Value::Real(250.0)).expect("in range");
+    set(&mut r, "unit.wheel_radius_m", Value::Real(0.095)).expect("in range");
+    set(&mut r, "unit.edges", Value::Integer(24)).expect("in range");
+    set(&mut r, "drive.gearbox.ratio", Value::Real(20.0)).expect("in range");
+    set(&mut r, "law", Value::Choice(2)).expect("a name");
+    set(&mut r, "fitted", Value::Boolean(true)).expect("bool");
+    assert_eq!(r.mass_kg, 250.0);
+    assert_eq!(r.wheel.radius_m, 0.095);
+    assert_eq!(r.wheel.edges, 24);
+    assert_eq!(r.drive.gearbox_ratio, 20.0);
+    assert_eq!(r.law, Law::ShAdd);
+    assert!(r.fitted);
+    assert_eq!(get(&r, "unit.edges"), Some(Value::Integer(24)));
+    assert_eq!(get(&r, "law"), Some(Value::Choice(2)));
+    assert_eq!(get(&r, "drive.motor"), None);
+
+    let before = r;
+    let out = |e: Result<(), SetError>| matches!(e, Err(SetError::OutOfRange { .. }));
+    assert!(out(set(&mut r, "drive.gearbox.ratio", Value::Real(1e4))));
+    assert!(out(set(&mut r, "unit.sprung_mass_kg", Value::Real(0.0))));
+    assert!(out(set(&mut r, "unit.edges", Value::Integer(0))));
+    assert!(out(set(&mut r, "law", Value::Choice(3))));
+    assert!(matches!(
+        set(&mut r, "unit.wheel_radius_m", Value::Real(f64::NAN)),
+        Err(SetError::NotFinite { .. })
+    ));
+    assert!(matches!(
+        set(&mut r, "unit.edges", Value::Real(3.0)),
+        Err(SetError::WrongKind { .. })
+    ));
+    assert_eq!(
+        set(&mut r, "unit.scratch", Value::Real(1.0)),
+        Err(SetError::UnknownKey)
+    );
+    assert_eq!(r, before, "a refused value leaves the tree unchanged");
+}
+
+#[test]
+fn a_tree_built_in_code_is_held_to_the_same_ranges() {
+    let mut r = Root {
+        mass_kg: 250.0,
+        wheel: Wheel {
+            radius_m: 0.095,
+            edges: 24,
+        },
+        drive: Drive {
+            motor_voltage_v: 48.0,
+            gearbox_ratio: 20.0,
+        },
+        law: Law::Passive,
+        fitted: false,
+        scratch: f64::NAN,
+    };
+    assert_eq!(check_ranges(&r), Ok(()), "skipped fields are not checked");
+    r.drive.motor_voltage_v = 2000.0;
+    r.wheel.edges = 0;
+    let e = check_ranges(&r).expect_err("two values out of range");
+    assert!(e.key.is("unit.edges"), "the first in declaration order");
+    assert_eq!(
+        e.to_string(),
+        "`unit.edges` = 0 [-] is out of range; allowed: 1 <= value <= 10000"
+    );
+    let mut n = 0;
+    visit(&r, &mut |_, _, _, _| n += 1);
+    assert_eq!(n, 7);
+    assert_eq!(r.fields().len(), 5, "skip leaves no field");
+}
