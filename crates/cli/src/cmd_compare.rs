@@ -262,7 +262,7 @@ pub fn compute(p: &sdu_model::UnitParams, a: &CompareArgs) -> Result<Compared, F
 
 pub fn run(g: &GlobalOpts, a: &CompareArgs) -> Result<(), Failure> {
     let cfg = load_config(g)?;
-    let p = sdu_config::to_model(&cfg).map_err(Failure::run)?;
+    let p = *cfg.unit();
     let Compared {
         title,
         road_label,

@@ -107,7 +107,7 @@ pub fn load_data(a: &DesignArgs) -> Result<DesignData, Failure> {
 
 /// The oleo strut's peak pressures over the thesis bump (physical form, 2-DOF).
 fn bump_pressures(cfg: &sdu_config::Config) -> Result<External, Failure> {
-    let p = sdu_config::to_model(cfg).map_err(Failure::run)?;
+    let p = *cfg.unit();
     let mut spec = sdu_sim::RunSpec::thesis_bump(
         sdu_sim::Concept::Oleo,
         sdu_sim::Form::Physical,
@@ -139,7 +139,7 @@ pub fn default_all_args() -> Result<DesignArgs, Failure> {
 
 /// Compute the reports `a` asks for on the configuration `cfg`.
 pub fn compute(cfg: &sdu_config::Config, a: &DesignArgs) -> Result<Vec<Report>, Failure> {
-    let inp = sdu_config::to_design(cfg).map_err(Failure::run)?;
+    let inp = cfg.design_inputs();
     let data = load_data(a)?;
     let calcs: Vec<Calc> = match a.calc {
         Selection::One(c) => vec![c],

@@ -71,7 +71,7 @@ pub struct ReportArgs {
 /// Run `sdu report`.
 pub fn run(g: &GlobalOpts, a: &ReportArgs) -> Result<(), Failure> {
     let cfg = load_config(g)?;
-    let unit = sdu_config::to_model(&cfg).map_err(cmd_sil::config_error)?;
+    let unit = *cfg.unit();
     let (setup, ratings) = cmd_sil::build_setup(&cfg, a.seed)?;
     let mode = cmd_sil::mode(a.full);
     ensure_dir(&a.out).map_err(Failure::run)?;
@@ -271,11 +271,10 @@ fn summary(
     let changed: Vec<Vec<Cell>> = ctx
         .cfg
         .iter()
-        .filter_map(|(key, _)| {
+        .filter_map(|key| {
             let origin = match ctx.cfg.origin(key)? {
                 sdu_config::Origin::Default => return None,
-                sdu_config::Origin::File { path, line } => format!("{path}:{line}"),
-                sdu_config::Origin::Set(arg) => format!("--set {arg}"),
+                o => o.to_string(),
             };
             Some(vec![
                 Cell::text(key),

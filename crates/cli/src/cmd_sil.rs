@@ -8,8 +8,6 @@ use crate::{Failure, GlobalOpts, load_config, sil_plots};
 use anyhow::{Context, anyhow};
 use clap::{Args, ValueEnum};
 use sdu_sil::scenario::{self, Criterion, Mode, Progress, Ratings, ScenarioName, ScenarioOutcome};
-use sdu_sil::sensors::{Adc, SensorSpec};
-use sdu_sil::vec200::Vec200Params;
 use sdu_sil::{SilError, SilSetup};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -80,71 +78,18 @@ pub fn config_error(e: sdu_config::ConfigError) -> Failure {
     }
 }
 
-/// The SIL setup from the configuration: the twin, the controller, the hardware models of
-/// `sdu-sil` and the noise `seed`. The one place where `sdu sil` and `sdu report` build it.
-///
-/// The hardware models come from the `sil.*` keys and from keys that already hold the same
-/// figure (no duplicate keys):
-///
-/// | `SilSetup` field | from |
-/// |---|---|
-/// | `sensors.adc` | `sil.adc.bits` (0 = `None`, an ideal input) over `0 ..= design.divider.plc_input_max_v` |
-/// | `sensors.pot_noise_v` | `sil.pot.noise_v` |
-/// | `sensors.pot_linearity` | `pot.linearity_pct` / 100 (LP-50FP, App. S) |
-/// | `sensors.accel_noise_v` | `sil.accel.noise_v` |
-/// | `vec200.throttle_full_scale_v` | the controller's throttle full scale, 2 × `drive.controller.throttle_max_v` |
-/// | `vec200.peak_torque_n_m` | the largest torque of the embedded HPM3000B table (configs/design/hpm3000b.toml, Table Q.2) |
-/// | `vec200.*` (the rest) | `sil.vec200.*` |
-/// | `command_period_s`, `plunger_start_steps` | `sil.command_period_s`, `sil.plunger_start_steps` |
-///
-/// The twin's integrator options (`sim`) keep their code defaults.
+/// The SIL setup from the configuration ([`sdu_config::Config::sil_setup`]); a twin the
+/// configuration cannot build is bad input (exit 2), not a failed run.
 pub fn sil_setup(cfg: &sdu_config::Config, seed: u64) -> Result<SilSetup, Failure> {
-    let g = |k: &'static str| cfg.get(k).map_err(config_error);
-    let unit = sdu_config::to_model(cfg).map_err(config_error)?;
-    let twin = sdu_sim::vehicle::VehicleTwinParams::thesis_default(&unit);
-    // A twin the configuration cannot build is bad input (exit 2), not a failed run.
-    twin.validate().map_err(Failure::input)?;
-    let control = cfg.to_control().map_err(config_error)?;
-    let throttle_full_scale_v = control.units[0].wheel.throttle_full_scale_v;
-    let motor_table = sdu_design::data::parse_motor_table(
-        "<embedded configs/design/hpm3000b.toml>",
-        sdu_design::data::MOTOR_TABLE_TOML,
-    )
-    .map_err(Failure::run)?;
-    let mut setup = SilSetup::new(twin, control);
-    let adc = match g("sil.adc.bits")? as u32 {
-        0 => None,
-        bits => Some(Adc {
-            bits,
-            full_scale_v: g("design.divider.plc_input_max_v")?,
-        }),
-    };
-    setup.sensors = SensorSpec {
-        adc,
-        pot_noise_v: g("sil.pot.noise_v")?,
-        pot_linearity: g("pot.linearity_pct")? / 100.0,
-        accel_noise_v: g("sil.accel.noise_v")?,
-    };
-    setup.vec200 = Vec200Params {
-        throttle_full_scale_v,
-        peak_torque_n_m: motor_table.max_torque_n_m(),
-        torque_time_constant_s: g("sil.vec200.torque_time_constant_s")?,
-        brake_low_n_m: g("sil.vec200.brake_low_n_m")?,
-        brake_high_n_m: g("sil.vec200.brake_high_n_m")?,
-        brake_fade_rad_s: g("sil.vec200.brake_fade_rad_s")?,
-        blink_phase_s: g("sil.vec200.blink_phase_s")?,
-        blink_pause_s: g("sil.vec200.blink_pause_s")?,
-    };
-    setup.command_period_s = g("sil.command_period_s")?;
-    setup.plunger_start_steps = g("sil.plunger_start_steps")? as i64;
-    setup.seed = seed;
+    let setup = cfg.sil_setup(seed).map_err(config_error)?;
+    setup.twin.validate().map_err(Failure::input)?;
     Ok(setup)
 }
 
 /// The SIL setup ([`sil_setup`]) and the design's ratings, from the configuration.
 pub fn build_setup(cfg: &sdu_config::Config, seed: u64) -> Result<(SilSetup, Ratings), Failure> {
     let setup = sil_setup(cfg, seed)?;
-    let ratings = Ratings::from_design(&sdu_config::to_design(cfg).map_err(config_error)?);
+    let ratings = Ratings::from_design(&cfg.design_inputs());
     Ok((setup, ratings))
 }
 
@@ -699,120 +644,6 @@ mod tests {
         assert_eq!(e.code, 2);
         assert!(e.error.to_string().contains(&valid_names()));
         assert_eq!(select(None).err().map(|e| e.code), Some(2));
-    }
-
-    fn setup_with(sets: &[&str]) -> SilSetup {
-        let mut c = sdu_config::Config::thesis_default().expect("embedded default");
-        for s in sets {
-            c.set(s).unwrap_or_else(|e| panic!("{s}: {e}"));
-        }
-        sil_setup(&c, 7).unwrap_or_else(|e| panic!("{}", e.error))
-    }
-
-    #[test]
-    fn the_embedded_config_maps_to_exactly_the_code_defaults_of_sdu_sil() {
-        // The library's defaults (its tests use them) and the embedded configuration must
-        // not drift apart: equality, not closeness.
-        let s = setup_with(&[]);
-        assert_eq!(s.sensors, SensorSpec::thesis_default());
-        assert_eq!(s.vec200, Vec200Params::thesis_default());
-        let c = sdu_config::Config::thesis_default().expect("default");
-        let unit = sdu_config::to_model(&c).expect("model");
-        let d = SilSetup::new(
-            sdu_sim::vehicle::VehicleTwinParams::thesis_default(&unit),
-            c.to_control().expect("control"),
-        );
-        assert_eq!(s.command_period_s, d.command_period_s);
-        assert_eq!(s.plunger_start_steps, d.plunger_start_steps);
-        assert_eq!(
-            s.sim, d.sim,
-            "the integrator options keep their code defaults"
-        );
-        assert_eq!(s.seed, 7);
-    }
-
-    #[test]
-    fn every_sil_key_and_every_derived_key_reaches_the_setup() {
-        let s = setup_with(&[
-            "sil.command_period_s=0.1",
-            "sil.plunger_start_steps=0",
-            "sil.adc.bits=16",
-            "design.divider.plc_input_max_v=5",
-            "sil.pot.noise_v=0.005",
-            "pot.linearity_pct=2",
-            "sil.accel.noise_v=0.02",
-            "sil.vec200.torque_time_constant_s=0.01",
-            "sil.vec200.brake_low_n_m=3",
-            "sil.vec200.brake_high_n_m=12",
-            "sil.vec200.brake_fade_rad_s=40",
-            "sil.vec200.blink_phase_s=0.25",
-            "sil.vec200.blink_pause_s=1.5",
-            "drive.controller.throttle_max_v=4",
-        ]);
-        assert_eq!(
-            s.sensors,
-            SensorSpec {
-                adc: Some(Adc {
-                    bits: 16,
-                    full_scale_v: 5.0
-                }),
-                pot_noise_v: 0.005,
-                pot_linearity: 0.02,
-                accel_noise_v: 0.02,
-            }
-        );
-        assert_eq!(
-            s.vec200,
-            Vec200Params {
-                throttle_full_scale_v: 8.0,
-                peak_torque_n_m: 14.2,
-                torque_time_constant_s: 0.01,
-                brake_low_n_m: 3.0,
-                brake_high_n_m: 12.0,
-                brake_fade_rad_s: 40.0,
-                blink_phase_s: 0.25,
-                blink_pause_s: 1.5,
-            }
-        );
-        assert_eq!(s.command_period_s, 0.1);
-        assert_eq!(s.plunger_start_steps, 0);
-        assert_eq!(
-            setup_with(&["sil.adc.bits=0"]).sensors.adc,
-            None,
-            "0 = ideal"
-        );
-    }
-
-    #[test]
-    fn sil_values_the_rig_would_reject_or_clamp_are_bad_input_naming_the_keys() {
-        let mut c = sdu_config::Config::thesis_default().expect("default");
-        for (set, needles) in [
-            (
-                "sil.pot.noise_v=-1",
-                &["sil.pot.noise_v", "0 <= value <= 1"][..],
-            ),
-            (
-                "sil.command_period_s=0.5",
-                &["sil.command_period_s", "control.command_timeout_s"][..],
-            ),
-            (
-                "sil.plunger_start_steps=251",
-                &["sil.plunger_start_steps", "0 ..= 250 steps"][..],
-            ),
-            (
-                "sil.vec200.brake_low_n_m=20",
-                &["sil.vec200.brake_low_n_m", "sil.vec200.brake_high_n_m"][..],
-            ),
-            ("sil.adc.bits=12.5", &["sil.adc.bits", "whole number"][..]),
-            ("sil.vec200.brake_fade_rad_s=0", &["0 < value <= 1000"][..]),
-        ] {
-            let e = c.set(set).expect_err(set).to_string();
-            for n in needles {
-                assert!(e.contains(n), "{set}: `{e}` lacks `{n}`");
-            }
-        }
-        c.set("control.rates.tick_period_s=0.1")
-            .expect_err("the 50 ms command period is shorter than a 100 ms tick");
     }
 
     #[test]

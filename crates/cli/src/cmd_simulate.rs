@@ -229,7 +229,7 @@ pub fn summary_text(r: &RunResult) -> String {
 
 pub fn run(g: &GlobalOpts, a: &SimulateArgs) -> Result<(), Failure> {
     let cfg = load_config(g)?;
-    let p = sdu_config::to_model(&cfg).map_err(Failure::run)?;
+    let p = *cfg.unit();
     let speed = a.speed.unwrap_or(p.vehicle.max_speed_m_s);
     check_numbers(speed, a.duration, a.sample_rate, a.rtol)?;
     let spec = RunSpec {

@@ -63,7 +63,7 @@ fn parse_loads(text: &str, points: usize) -> Result<Vec<f64>, String> {
 pub fn run(g: &GlobalOpts, cmd: &StrutCmd) -> Result<(), Failure> {
     let StrutCmd::Static(a) = cmd;
     let cfg = load_config(g)?;
-    let p = sdu_config::to_model(&cfg).map_err(Failure::run)?;
+    let p = *cfg.unit();
     let loads = parse_loads(&a.load, a.points).map_err(|m| Failure::input(anyhow::anyhow!(m)))?;
     let target = a.height.unwrap_or(p.oleo.static_stroke_m);
     if !(target.is_finite() && target >= 0.0 && target <= p.oleo.stroke_max_m) {

@@ -200,16 +200,6 @@ fn tmp_path(out: &std::path::Path) -> PathBuf {
     out.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
 }
 
-/// A TOML literal for a configuration value.
-fn toml_value(v: f64) -> String {
-    let s = format!("{v:?}");
-    if s.contains('.') || s.contains('e') {
-        s
-    } else {
-        format!("{s}.0")
-    }
-}
-
 struct Parsed {
     concepts: Vec<Concept>,
     forms: Vec<Form>,
@@ -257,11 +247,11 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
     let mut params = Vec::new();
     for s in &a.params {
         let p = sweep::parse_param(s).map_err(Failure::input)?;
-        let Some(def) = sdu_config::schema::find(&p.key) else {
+        let Some(def) = sdu_config::keys::find(&p.key) else {
             return Err(Failure::input(anyhow!(
                 "--param {s}: unknown key `{}`{}; `sdu config schema` lists the keys",
                 p.key,
-                sdu_config::schema::suggest(&p.key)
+                sdu_config::keys::suggest(&p.key)
                     .map(|h| format!(" (did you mean `{h}`?)"))
                     .unwrap_or_default()
             )));
@@ -274,12 +264,22 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
                 v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
             ),
         };
-        if !def.range.contains(lo) || !def.range.contains(hi) {
+        if !matches!(
+            def.leaf.kind,
+            sdu_config::Kind::Real | sdu_config::Kind::Integer
+        ) {
+            return Err(Failure::input(anyhow!(
+                "--param {s}: `{}` is not a number ({}); a sweep axis takes numeric keys",
+                def.key,
+                def.leaf.allowed()
+            )));
+        }
+        if !def.leaf.range.contains(lo) || !def.leaf.range.contains(hi) {
             return Err(Failure::input(anyhow!(
                 "--param {s}: values {lo}..{hi} [{}] leave the allowed range of `{}`: {}",
-                def.unit,
+                def.leaf.unit,
                 def.key,
-                def.range
+                def.leaf.range
             )));
         }
         params.push(p);
@@ -364,14 +364,15 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
         let pt = plan.point(index);
         let mut cfg = base.clone();
         for (p, v) in plan.params.iter().zip(&pt.values) {
-            let v = match sdu_config::schema::find(&p.key).map(|d| d.kind) {
+            let v = match sdu_config::keys::find(&p.key).map(|d| d.leaf.kind) {
                 Some(sdu_config::Kind::Integer) => v.round(),
                 _ => *v,
             };
-            cfg.set(&format!("{}={}", p.key, toml_value(v)))
+            // A typed field set through the same checks as --set (no text round trip).
+            cfg.set_number(&p.key, v, &format!("--param {}={v}", p.key))
                 .map_err(|e| e.to_string())?;
         }
-        let model = sdu_config::to_model(&cfg).map_err(|e| e.to_string())?;
+        let model = *cfg.unit();
         let speed = a.speed.unwrap_or(model.vehicle.max_speed_m_s);
         sdu_sim::simulate(&model, &spec_of(&pt, speed)).map_err(|e| {
             let mut s = e.to_string();

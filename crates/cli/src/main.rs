@@ -135,6 +135,9 @@ pub fn load_config(g: &GlobalOpts) -> Result<sdu_config::Config, Failure> {
     for s in &g.set {
         c.set(s).map_err(Failure::input)?;
     }
+    for w in c.warnings() {
+        eprintln!("warning: {w}");
+    }
     Ok(c)
 }
 

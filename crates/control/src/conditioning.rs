@@ -3,31 +3,61 @@
 //! velocity (eq. 3.17 remark), hall edges → wheel speed.
 
 use crate::filter::{Derivative, HighPass, LeakyIntegrator};
+use sdu_params::Params;
 
 /// Stroke potentiometer LP-50FP and its plausibility checks.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct PotParams {
-    /// Stroke per volt \[m/V\]: 0.005 (d\[mm\] = 5·V). Thesis eq. 7.2. Range > 0.
+    /// The controller's pot calibration: stroke per volt (the sensor as it is: pot.*).
+    #[param(
+        unit = "m/V",
+        range = "[1e-06, 1]",
+        source = "thesis eq. 7.2: d[mm] = 5·V (LP-50FP, 50 mm over 10 V)"
+    )]
     pub stroke_per_volt_m_per_v: f64,
-    /// Voltage at zero stroke (fully extended) \[V\]: 0. Assumed: pot mounted so that
-    /// compression raises the voltage (stroke + compression). Range 0–10.
+    /// Stroke-pot voltage at zero stroke (fully extended).
+    #[param(
+        unit = "V",
+        range = "[0, 10]",
+        source = "assumed: compression raises the voltage"
+    )]
     pub zero_stroke_v: f64,
-    /// Below this the wiper or supply is open (wire break) \[V\]: 0.25. SPEC §4.5.
+    /// Below this the pot wiper or supply is open (wire break); <= short_above_v.
+    #[param(unit = "V", range = "[0, 24]", source = "SPEC §4.5")]
     pub open_below_v: f64,
-    /// Above this the pot is shorted to the supply \[V\]: 9.75. SPEC §4.5.
+    /// Above this the pot is shorted to the supply; >= open_below_v.
+    #[param(unit = "V", range = "[0, 24]", source = "SPEC §4.5")]
     pub short_above_v: f64,
-    /// Consecutive out-of-window samples before open/short is declared \[-\]: 5 (5 ms at
-    /// 1 kHz). Assumed: rejects single-sample glitches, reacts within one wheel-hop cycle.
+    /// Consecutive out-of-window samples before PotOpen / PotShort.
+    #[param(
+        unit = "-",
+        range = "[1, 65535]",
+        source = "assumed: rejects single-sample glitches"
+    )]
     pub window_samples: u16,
-    /// Fastest physically possible stroke rate \[m/s\]: 5. Assumed: 3× the peak stroke rate of
-    /// the thesis bump at 1.3 m/s (≈ 1.6 m/s). A larger jump between two samples is rejected.
+    /// Fastest plausible stroke rate (jump check).
+    #[param(
+        unit = "m/s",
+        range = "[0.01, 100]",
+        source = "assumed: 3x the peak stroke rate of the thesis bump"
+    )]
     pub max_stroke_rate_m_s: f64,
-    /// Noise allowance on the jump check \[m\]: 0.5 mm (1 % linearity of 50 mm, App. S). Assumed.
+    /// Noise allowance of the jump check.
+    #[param(
+        unit = "m",
+        range = "[0, 1]",
+        source = "assumed: 1 % linearity of 50 mm (thesis App. S)"
+    )]
     pub jump_noise_m: f64,
-    /// Consecutive rejected jumps before "implausible" is declared \[-\]: 5. Assumed.
+    /// Consecutive rejected jumps before PotImplausible.
+    #[param(unit = "-", range = "[1, 65535]", source = "assumed")]
     pub implausible_samples: u16,
-    /// Time constant of the stroke-rate derivative filter \[s\]: 0.003 (≈ 53 Hz, above the
-    /// ≈ 22 Hz wheel-hop mode of the 2-DOF unit). Assumed.
+    /// Time constant of the stroke-rate derivative filter.
+    #[param(
+        unit = "s",
+        range = "[0, 1]",
+        source = "assumed: above the 22 Hz wheel-hop mode"
+    )]
     pub rate_filter_tau_s: f64,
 }
 
@@ -195,29 +225,55 @@ impl PotConditioner {
 }
 
 /// Body vertical accelerometer (optional, SPEC §4.1) and the filters of eq. 3.17.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct AccelParams {
-    /// Output at 0 m/s² \[V\]: 5. Assumed: a ±5 g analogue sensor centred in 0–10 V.
+    /// Accelerometer output at 0 m/s².
+    #[param(
+        unit = "V",
+        range = "[0, 24]",
+        source = "assumed: ±5 g sensor centred in 0-10 V"
+    )]
     pub zero_v: f64,
-    /// Sensitivity \[V per m/s²\]: 5 V / (5·9.81 m/s²) = 0.1019. Assumed (±5 g over ±5 V): the
-    /// sensor also reads gravity (+1 g at rest), and the ±2 g part first assumed left its
-    /// window on the thesis bump at 1.3 m/s (SIL `bump` scenario, `docs/sil.md`).
+    /// Accelerometer sensitivity.
+    #[param(
+        unit = "V/(m/s²)",
+        range = "[1e-06, 100]",
+        source = "assumed: ±5 g over ±5 V = 5/(5·9.81); a ±2 g part saturates on the thesis bump (docs/sil.md)"
+    )]
     pub sensitivity_v_per_m_s2: f64,
-    /// Plausibility window low / high \[V\]: 0.25 / 9.75. Assumed, as the pot (SPEC §4.5).
+    /// Accelerometer plausibility window, low edge.
+    #[param(
+        unit = "V",
+        range = "[0, 24]",
+        source = "assumed, as the pot (SPEC §4.5)"
+    )]
     pub window_low_v: f64,
-    /// See `window_low_v`.
+    /// Accelerometer plausibility window, high edge.
+    #[param(
+        unit = "V",
+        range = "[0, 24]",
+        source = "assumed, as the pot (SPEC §4.5)"
+    )]
     pub window_high_v: f64,
-    /// Consecutive out-of-window samples before "out of range" \[-\]: 5. Assumed.
+    /// Consecutive out-of-window samples before AccelOutOfRange.
+    #[param(unit = "-", range = "[1, 65535]", source = "assumed")]
     pub window_samples: u16,
-    /// High-pass time constant removing gravity and offset drift \[s\]: 0.32 (0.5 Hz). Rao et
-    /// al. via thesis §3.2.5 (eq. 3.17 remark: high-pass before differentiating); value assumed,
-    /// below the ≈ 3 Hz body mode of the oleo unit.
+    /// High-pass time constant removing gravity and offset drift.
+    #[param(
+        unit = "s",
+        range = "[0.001, 100]",
+        source = "assumed: 0.5 Hz (Rao et al. via thesis §3.2.5)"
+    )]
     pub high_pass_tau_s: f64,
-    /// Jerk derivative roll-off \[s\]: 0.005 (≈ 32 Hz). Assumed.
+    /// Roll-off of the jerk derivative.
+    #[param(unit = "s", range = "[0, 1]", source = "assumed: ≈ 32 Hz")]
     pub jerk_tau_s: f64,
-    /// Forgetting time of the body-velocity leaky integrator \[s\]: 0.5 (0.32 Hz). Assumed.
-    /// The thesis (after Rao) warns that integrating acceleration drifts; the leak bounds it,
-    /// at the price of phase error below ≈ 0.5 Hz — well under the body mode.
+    /// Forgetting time of the body-velocity leaky integrator.
+    #[param(
+        unit = "s",
+        range = "[0.001, 100]",
+        source = "assumed: 0.32 Hz, under the body mode"
+    )]
     pub velocity_tau_s: f64,
 }
 
@@ -305,15 +361,21 @@ impl AccelConditioner {
 }
 
 /// Hall pulses → wheel speed.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct HallParams {
-    /// Hall edges per motor revolution \[-\]: 24. Assumed: 4 pole pairs × 6 edges per
-    /// electrical revolution of three hall sensors (HPM3000B pole count not in App. Q).
+    /// Hall edges per motor revolution.
+    #[param(
+        integer,
+        unit = "-",
+        range = "[1, 10000]",
+        source = "assumed: 4 pole pairs x 6 edges (pole count not in thesis App. Q)"
+    )]
     pub edges_per_motor_rev: f64,
     /// Gearbox ratio motor:wheel \[-\]: 20. Thesis App. R (1:20 worm gearbox).
+    #[param(skip)]
     pub gear_ratio: f64,
-    /// Speed window in drive periods \[-\]: 5 (50 ms at 100 Hz; ≈ 2 % resolution at 1.3 m/s).
-    /// Assumed. Range 1–[`HALL_WINDOW_MAX`].
+    /// Hall speed window in drive periods (at most 8).
+    #[param(unit = "-", range = "[1, 8]", source = "assumed: 50 ms at 100 Hz")]
     pub window_periods: usize,
 }
 

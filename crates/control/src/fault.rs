@@ -46,6 +46,7 @@
 //! | 13 | motor over-heat | controlled stop |
 //! | other, or steadily lit | unrecognised | immediate stop |
 
+use sdu_params::Params;
 /// How the vehicle reacts to a fault, ordered from mild to severe.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Reaction {
@@ -445,16 +446,27 @@ impl FaultSet {
 }
 
 /// Timing of the VEC200 fault LED (not published: assumed).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct BlinkParams {
-    /// Shortest accepted LED on or off phase \[s\]: 0.05 (glitch filter). Assumed.
+    /// Shortest accepted VEC200 LED on or off phase.
+    #[param(unit = "s", range = "(0, 60]", source = "assumed: glitch filter")]
     pub min_phase_s: f64,
-    /// An off phase this long ends a burst of blinks \[s\]: 1.2. Assumed: longer than the
-    /// ≈ 0.5 s off phase between blinks, shorter than the ≈ 2 s pause between bursts.
+    /// An LED off phase this long ends a burst of blinks.
+    #[param(
+        unit = "s",
+        range = "(0, 60]",
+        source = "assumed: between the 0.5 s blink gap and the 2 s burst pause"
+    )]
     pub burst_gap_s: f64,
-    /// Lit this long without blinking: "steadily lit" \[s\]: 3.0. Assumed.
+    /// LED lit this long without blinking: steadily lit.
+    #[param(unit = "s", range = "(0, 60]", source = "assumed")]
     pub steady_on_s: f64,
-    /// No blink for this long: the code is gone \[s\]: 4.0. Assumed (one pause plus one blink).
+    /// No blink for this long: the code is gone.
+    #[param(
+        unit = "s",
+        range = "(0, 60]",
+        source = "assumed: one pause plus one blink"
+    )]
     pub clear_after_s: f64,
 }
 

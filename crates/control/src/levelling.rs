@@ -24,38 +24,60 @@
 //! vent.
 
 use crate::filter::LowPass;
+use sdu_params::Params;
 
 /// Levelling parameters (configuration keys `control.levelling.*`).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct LevellingParams {
     /// Target stroke (ride height) \[m\]: 0.025, mid travel (`strut.oleo.static_stroke_m`,
     /// assumed). Range 0–0.05.
+    #[param(skip)]
     pub target_stroke_m: f64,
-    /// Stroke low-pass time constant \[s\]: 1.0 (0.16 Hz, a twentieth of the body mode). Assumed.
+    /// Stroke low-pass time constant of the levelling.
+    #[param(
+        unit = "s",
+        range = "[0, 100]",
+        source = "assumed: a twentieth of the body mode"
+    )]
     pub filter_tau_s: f64,
-    /// Deadband half-width: start correcting beyond it \[m\]: 0.002. Assumed (4 % of travel,
-    /// 4× the pot's 1 % linearity).
+    /// Deadband half-width: start correcting beyond it.
+    #[param(unit = "m", range = "[0, 0.05]", source = "assumed: 4 % of the travel")]
     pub deadband_m: f64,
-    /// Settle band half-width: stop correcting inside it \[m\]: 0.0012. Assumed (hysteresis;
-    /// more than half the ≈ 2.2 mm that the shortest pulse moves at ≈ 3 g/s).
+    /// Settle band half-width: stop correcting inside it (<= deadband_m).
+    #[param(unit = "m", range = "[0, 0.05]", source = "assumed: hysteresis")]
     pub settle_band_m: f64,
-    /// Time the error must stay beyond the deadband before a correction starts \[s\]: 1.0. Assumed.
+    /// Time the error must stay beyond the deadband before a correction.
+    #[param(unit = "s", range = "[0, 600]", source = "assumed")]
     pub confirm_s: f64,
-    /// Fill pulse length per metre of error \[s/m\]: 8.0 (16 ms for 2 mm; 75 % of the
-    /// ≈ 11 s/m of the module docs). Assumed.
+    /// Fill pulse length per metre of error.
+    #[param(
+        unit = "s/m",
+        range = "[0, 10000]",
+        source = "assumed: 75 % of ≈ 11 s/m at a 3 g/s restrictor"
+    )]
     pub fill_s_per_m: f64,
-    /// Vent pulse length per metre of error \[s/m\]: 8.0. Assumed (same as fill).
+    /// Vent pulse length per metre of error.
+    #[param(unit = "s/m", range = "[0, 10000]", source = "assumed: as fill")]
     pub vent_s_per_m: f64,
-    /// Minimum valve on time \[s\]: 0.025. Assumed: above the valve's 20 ms switching-on time
-    /// (thesis App. T), so every pulse opens it.
+    /// Minimum valve on time (<= max_on_s).
+    #[param(
+        unit = "s",
+        range = "[0, 60]",
+        source = "assumed: above the 20 ms switching-on time (thesis App. T)"
+    )]
     pub min_on_s: f64,
-    /// Maximum single pulse \[s\]: 0.3. Assumed (≈ 0.9 g at 3 g/s: a 600 → 1000 kg load change
-    /// needs ≈ 0.35 g per unit).
+    /// Maximum single valve pulse.
+    #[param(unit = "s", range = "[0, 60]", source = "assumed")]
     pub max_on_s: f64,
-    /// Minimum valve off time between pulses \[s\]: 3.0 (3 filter time constants). Assumed.
+    /// Minimum valve off time between pulses.
+    #[param(
+        unit = "s",
+        range = "[0, 600]",
+        source = "assumed: 3 filter time constants"
+    )]
     pub min_off_s: f64,
-    /// A correction that has not reached the settle band after this long is a fault (leak,
-    /// empty reservoir, stuck valve) \[s\]: 30. Assumed.
+    /// A correction not settled after this long is a LevellingTimeout.
+    #[param(unit = "s", range = "[0.1, 3600]", source = "assumed")]
     pub timeout_s: f64,
 }
 

@@ -25,6 +25,7 @@
 #![no_std]
 
 pub mod conditioning;
+pub mod config;
 pub mod damping;
 pub mod drive;
 pub mod fault;
@@ -60,6 +61,18 @@ pub enum ConfigError {
         /// The law's name.
         law: &'static str,
     },
+    /// A value outside the range declared for it (`sdu-params`): the same range the
+    /// configuration loader applies to the key `control.<group>.<key>`.
+    Declared {
+        /// The group of [`config::ControlParams`] (`pot`, `rates`, ...).
+        group: &'static str,
+        /// The field's key in its group.
+        key: &'static str,
+        /// The value.
+        value: f64,
+        /// The declaration (unit, range, source).
+        leaf: &'static sdu_params::Leaf,
+    },
     /// Parameters that contradict each other.
     Inconsistent {
         /// What is wrong.
@@ -76,6 +89,19 @@ impl core::fmt::Display for ConfigError {
                 min,
                 max,
             } => write!(f, "{name} = {value} is outside {min} ..= {max}"),
+            ConfigError::Declared {
+                group,
+                key,
+                value,
+                leaf,
+            } => write!(
+                f,
+                "{group}{}{key} = {} [{}] is out of range; allowed: {}",
+                if group.is_empty() { "" } else { "." },
+                sdu_params::Num(*value),
+                leaf.unit,
+                leaf.allowed()
+            ),
             ConfigError::LawNeedsAccelerometer { law } => {
                 write!(
                     f,
@@ -88,6 +114,45 @@ impl core::fmt::Display for ConfigError {
 }
 
 impl core::error::Error for ConfigError {}
+
+/// Every declared field of `params`, the group `group` of [`config::ControlParams`], within
+/// its declared range.
+pub(crate) fn check_declared(
+    group: &'static str,
+    params: &dyn sdu_params::Params,
+) -> Result<(), ConfigError> {
+    sdu_params::check_ranges(params).map_err(|e| ConfigError::Declared {
+        group,
+        key: e.key.segments().last().copied().unwrap_or(""),
+        value: e.value,
+        leaf: e.leaf,
+    })
+}
+
+/// `value` within the range declared for `key` in `fields` (the group `group`): for values
+/// the runtime structs hold in another shape than the declaration (the damping laws).
+pub(crate) fn check_leaf(
+    group: &'static str,
+    fields: &'static [sdu_params::Field],
+    key: &'static str,
+    value: f64,
+) -> Result<(), ConfigError> {
+    let Some((_, _, leaf)) = sdu_params::lookup(fields, key) else {
+        return Err(ConfigError::Inconsistent {
+            what: "internal: a checked parameter has no declaration",
+        });
+    };
+    if value.is_finite() && leaf.range.contains(value) {
+        Ok(())
+    } else {
+        Err(ConfigError::Declared {
+            group,
+            key,
+            value,
+            leaf,
+        })
+    }
+}
 
 /// `Ok` when `value` is finite and in `min..=max`.
 pub(crate) fn check_range(

@@ -12,19 +12,28 @@
 //! Safety reactions (immediate stop, hold) take effect on the tick they are decided, not at
 //! the next drive tick.
 
+use sdu_params::Params;
 /// Loop rates.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct Rates {
-    /// Nominal tick period \[s\]: 0.001 (1 kHz). Assumed: the damping-law rate; the plunger's
-    /// 2000 steps/s gives 2 steps per tick.
+    /// Nominal controller tick period (1 kHz).
+    #[param(
+        unit = "s",
+        range = "[1e-05, 0.1]",
+        source = "assumed: damping-law rate, 2 plunger steps per tick"
+    )]
     pub tick_period_s: f64,
-    /// Drive tasks every this many ticks \[-\]: 10 (100 Hz). Assumed.
+    /// Drive tasks (hall speed, wheel PI, kinematics, odometry) every this many ticks.
+    #[param(unit = "-", range = "[1, 1000]", source = "assumed")]
     pub drive_divider: u32,
-    /// Levelling decisions every this many ticks \[-\]: 100 (10 Hz). Assumed.
+    /// Levelling decisions every this many ticks.
+    #[param(unit = "-", range = "[1, 100000]", source = "assumed")]
     pub levelling_divider: u32,
-    /// A tick longer than this multiple of the period is an overrun \[-\]: 1.5. Assumed.
+    /// A tick longer than this multiple of the period is an overrun.
+    #[param(unit = "-", range = "[1, 100]", source = "assumed")]
     pub overrun_factor: f64,
-    /// Consecutive overruns that make a persistent overrun \[-\]: 5. Assumed.
+    /// Consecutive overruns that make a persistent overrun (controlled stop).
+    #[param(unit = "-", range = "[1, 1000000.0]", source = "assumed")]
     pub persistent_overruns: u32,
 }
 

@@ -9,9 +9,10 @@
 use sdu_hal::{Channel, UnitInputs, UnitOutputs};
 
 use crate::conditioning::{
-    AccelConditioner, AccelParams, BodyMotion, HALL_WINDOW_MAX, HallParams, PotConditioner,
-    PotParams, StrokeEstimate, WheelSpeedEstimator,
+    AccelConditioner, AccelParams, BodyMotion, HallParams, PotConditioner, PotParams,
+    StrokeEstimate, WheelSpeedEstimator,
 };
+use crate::config::{ControlParams, DampingConfig};
 use crate::damping::{
     DampingInputs, DampingLaw, DampingRequest, InverseStrut, OpeningCommand, OrificeParams,
     PlungerParams, Saturation, StepperDrive,
@@ -21,7 +22,8 @@ use crate::fault::{BlinkDecoder, BlinkParams, FaultCode, FaultSet, Reaction};
 use crate::levelling::{Levelling, LevellingParams, ValveCommand};
 use crate::rates::{LoopTimer, Rates, Schedule};
 use crate::supervisor::{SupervisorInputs, UnitState, next_state};
-use crate::{ConfigError, check_range};
+use crate::{ConfigError, check_declared, check_leaf, check_range};
+use sdu_params::Schema;
 
 /// Everything one unit needs (each field documents its sources; the `control.*`
 /// configuration keys and the keys they mirror are listed in `docs/controller.md`).
@@ -79,62 +81,24 @@ impl UnitParams {
         }
     }
 
-    /// Check ranges and consistency.
+    /// Check ranges and consistency. The controller's own values are held to their declared
+    /// ranges (the same the configuration applies, `crate::config`); the values it takes
+    /// from the hardware ([`crate::config::PlantValues`]) to what its models need.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        let r = &self.rates;
-        check_range("rates.tick_period_s", r.tick_period_s, 1e-5, 0.1)?;
-        check_range("rates.drive_divider", r.drive_divider as f64, 1.0, 1000.0)?;
-        check_range(
-            "rates.levelling_divider",
-            r.levelling_divider as f64,
-            1.0,
-            100_000.0,
-        )?;
-        check_range("rates.overrun_factor", r.overrun_factor, 1.0, 100.0)?;
+        check_declared("rates", &self.rates)?;
         let p = &self.pot;
-        check_range(
-            "pot.stroke_per_volt_m_per_v",
-            p.stroke_per_volt_m_per_v,
-            1e-6,
-            1.0,
-        )?;
+        check_declared("pot", p)?;
         check_range("pot.open_below_v", p.open_below_v, 0.0, p.short_above_v)?;
-        check_range("pot.short_above_v", p.short_above_v, p.open_below_v, 24.0)?;
-        check_range(
-            "pot.max_stroke_rate_m_s",
-            p.max_stroke_rate_m_s,
-            0.01,
-            100.0,
-        )?;
-        check_range("pot.rate_filter_tau_s", p.rate_filter_tau_s, 0.0, 1.0)?;
         if let Some(a) = &self.accel {
-            check_range(
-                "accel.sensitivity_v_per_m_s2",
-                a.sensitivity_v_per_m_s2,
-                1e-6,
-                100.0,
-            )?;
-            check_range("accel.high_pass_tau_s", a.high_pass_tau_s, 1e-3, 100.0)?;
-            check_range("accel.velocity_tau_s", a.velocity_tau_s, 1e-3, 100.0)?;
+            check_declared("accel", a)?;
         } else if self.law.needs_accelerometer() {
             return Err(ConfigError::LawNeedsAccelerometer {
                 law: self.law.name(),
             });
         }
         let h = &self.hall;
-        check_range(
-            "hall.edges_per_motor_rev",
-            h.edges_per_motor_rev,
-            1.0,
-            10_000.0,
-        )?;
+        check_declared("hall", h)?;
         check_range("hall.gear_ratio", h.gear_ratio, 0.01, 1000.0)?;
-        check_range(
-            "hall.window_periods",
-            h.window_periods as f64,
-            1.0,
-            HALL_WINDOW_MAX as f64,
-        )?;
         let o = &self.orifice;
         check_range("orifice.piston_radius_m", o.piston_radius_m, 1e-3, 1.0)?;
         check_range(
@@ -164,6 +128,7 @@ impl UnitParams {
         )?;
         check_range("orifice.min_area_fraction", o.min_area_fraction, 0.01, 0.99)?;
         let pl = &self.plunger;
+        check_declared("plunger", pl)?;
         check_range("plunger.lead_m", pl.lead_m, 1e-5, 0.1)?;
         check_range(
             "plunger.steps_per_rev",
@@ -184,11 +149,11 @@ impl UnitParams {
             1.0,
             1e6,
         )?;
-        check_range(
-            "plunger.homing_rate_steps_per_s",
-            pl.homing_rate_steps_per_s,
-            1.0,
-            1e6,
+        check_leaf(
+            "damping",
+            DampingConfig::FIELDS,
+            "fail_safe_opening",
+            self.fail_safe_opening,
         )?;
         check_range(
             "fail_safe_opening",
@@ -198,6 +163,7 @@ impl UnitParams {
         )?;
         check_range("motion_ratio", self.motion_ratio, 0.1, 10.0)?;
         let l = &self.levelling;
+        check_declared("levelling", l)?;
         check_range("levelling.target_stroke_m", l.target_stroke_m, 0.0, 0.2)?;
         check_range(
             "levelling.settle_band_m",
@@ -206,49 +172,54 @@ impl UnitParams {
             l.deadband_m,
         )?;
         check_range("levelling.min_on_s", l.min_on_s, 0.0, l.max_on_s)?;
-        check_range("levelling.timeout_s", l.timeout_s, 0.1, 3600.0)?;
         let w = &self.wheel;
-        check_range(
-            "wheel.max_wheel_speed_rad_s",
-            w.max_wheel_speed_rad_s,
-            0.1,
-            1000.0,
-        )?;
+        check_declared("wheel", w)?;
         check_range(
             "wheel.throttle_full_scale_v",
             w.throttle_full_scale_v,
             0.1,
             10.0,
         )?;
-        check_range("wheel.kp_per_rad_s", w.kp_per_rad_s, 0.0, 100.0)?;
-        check_range("wheel.ki_per_rad", w.ki_per_rad, 0.0, 1000.0)?;
+        check_declared("blink", &self.blink)?;
+        check_leaf(
+            "",
+            ControlParams::FIELDS,
+            "stepper_alarm_samples",
+            self.stepper_alarm_samples as f64,
+        )?;
+        let law = |key, v| check_leaf("damping", DampingConfig::FIELDS, key, v);
         match self.law {
             DampingLaw::Passive(p) => {
+                law("passive_opening", p.opening)?;
                 check_range("law.opening", p.opening, o.min_area_fraction, 1.0)
             }
             DampingLaw::LimitedRelativeDisplacement(l) => {
-                check_range("law.threshold_m", l.threshold_m, 0.0, 0.1)?;
+                law("threshold_m", l.threshold_m)?;
                 check_coefficients(l.low_n_s_per_m, l.high_n_s_per_m)
             }
             DampingLaw::OnOffSkyhook(l) => check_coefficients(l.low_n_s_per_m, l.high_n_s_per_m),
             DampingLaw::ContinuousSkyhook(l) => {
-                check_range("law.sky_n_s_per_m", l.sky_n_s_per_m, 0.0, 1e7)?;
-                check_coefficients(l.min_n_s_per_m, l.max_n_s_per_m)
+                law("sky_n_s_per_m", l.sky_n_s_per_m)?;
+                law("max_n_s_per_m", l.max_n_s_per_m)?;
+                law("low_n_s_per_m", l.min_n_s_per_m)?;
+                check_range("law.min_n_s_per_m", l.min_n_s_per_m, 0.0, l.max_n_s_per_m)
             }
             DampingLaw::ModifiedSkyhook(l) => check_coefficients(l.low_n_s_per_m, l.high_n_s_per_m),
             DampingLaw::Groundhook(l) => check_coefficients(l.low_n_s_per_m, l.high_n_s_per_m),
             DampingLaw::Add(l) => check_coefficients(l.low_n_s_per_m, l.high_n_s_per_m),
             DampingLaw::ShAdd(l) => {
-                check_range("law.crossover_hz", l.crossover_hz, 0.01, 1000.0)?;
+                law("crossover_hz", l.crossover_hz)?;
                 check_coefficients(l.low_n_s_per_m, l.high_n_s_per_m)
             }
         }
     }
 }
 
+/// The two states of an on-off law: each within its declaration, low not above high.
 fn check_coefficients(low: f64, high: f64) -> Result<(), ConfigError> {
-    check_range("law.low_n_s_per_m", low, 0.0, high)?;
-    check_range("law.high_n_s_per_m", high, low, 1e7)
+    check_leaf("damping", DampingConfig::FIELDS, "low_n_s_per_m", low)?;
+    check_leaf("damping", DampingConfig::FIELDS, "high_n_s_per_m", high)?;
+    check_range("law.low_n_s_per_m", low, 0.0, high)
 }
 
 /// What the vehicle asks of a unit this tick.

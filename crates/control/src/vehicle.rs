@@ -10,6 +10,7 @@
 
 use sdu_hal::{UnitInputs, UnitOutputs};
 
+use crate::config::ControlParams;
 use crate::drive::{
     MecanumGeometry, Odometry, Twist, TwistLimits, TwistRamp, clamp_twist, saturate_wheels,
 };
@@ -17,7 +18,8 @@ use crate::fault::{FaultCode, FaultSet, Reaction};
 use crate::rates::{LoopTimer, Rates};
 use crate::supervisor::UnitState;
 use crate::unit::{UnitController, UnitDemand, UnitParams};
-use crate::{ConfigError, check_range};
+use crate::{ConfigError, check_declared, check_leaf, check_range};
+use sdu_params::Schema;
 
 /// Vehicle parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -54,18 +56,21 @@ impl VehicleParams {
         check_range("geometry.wheelbase_m", g.wheelbase_m, 0.01, 20.0)?;
         check_range("geometry.track_m", g.track_m, 0.01, 20.0)?;
         let l = &self.limits;
+        check_declared("limits", l)?;
         check_range("limits.max_speed_m_s", l.max_speed_m_s, 0.0, 10.0)?;
         check_range("limits.accel_m_s2", l.accel_m_s2, 1e-3, 10.0)?;
-        check_range("limits.stop_decel_m_s2", l.stop_decel_m_s2, 1e-3, 20.0)?;
-        check_range("limits.max_yaw_rate_rad_s", l.max_yaw_rate_rad_s, 0.0, 10.0)?;
-        check_range("limits.yaw_accel_rad_s2", l.yaw_accel_rad_s2, 1e-3, 20.0)?;
         check_range(
             "limits.degraded_speed_m_s",
             l.degraded_speed_m_s,
             0.0,
             l.max_speed_m_s,
         )?;
-        check_range("command_timeout_s", self.command_timeout_s, 1e-3, 60.0)?;
+        check_leaf(
+            "",
+            ControlParams::FIELDS,
+            "command_timeout_s",
+            self.command_timeout_s,
+        )?;
         for u in &self.units {
             u.validate()?;
             if u.rates != self.rates {

@@ -1,184 +1,363 @@
 //! Inputs of the design calculations: plain structs in SI units (angles in degrees, speeds
-//! of rotation in rpm where the thesis states them so), built from the unit configuration by
-//! `sdu_config::to_design`. Each field names the configuration key it comes from.
+//! of rotation in rpm where the thesis states them so).
+//!
+//! The design tools' own parameters (ratings, design targets, divider tolerances) are
+//! declared here, each once with its unit, range and source (`#[param(...)]`); the values
+//! the calculations share with the twin (masses, geometry, gearbox ratio, pot travel) are
+//! *not* parameters of the design tools (`#[param(skip)]`): [`DesignInputs::with_unit`]
+//! copies them from the unit's model parameters, so each quantity has one truth.
 //!
 //! Every calculation validates what it uses ([`DesignInputs::validate`]); an invalid value is
 //! a [`DesignError::Invalid`] naming the key and what is allowed, never a panic.
 
 use crate::DesignError;
 use sdu_model::UnitParams;
+use sdu_params::Params;
 
 /// The vehicle and its wheels.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct VehicleInputs {
     /// `vehicle.mass_kg`: total mass incl. payload [kg].
+    #[param(skip)]
     pub mass_kg: f64,
     /// `vehicle.max_speed_m_s`: travel speed [m/s] (0 allowed in the library: at rest).
+    #[param(skip)]
     pub max_speed_m_s: f64,
     /// `vehicle.accel_time_s`: time 0 → max speed [s].
+    #[param(skip)]
     pub accel_time_s: f64,
     /// `vehicle.wheelbase_m` [m].
+    #[param(skip)]
     pub wheelbase_m: f64,
     /// `vehicle.track_m` [m].
+    #[param(skip)]
     pub track_m: f64,
     /// `vehicle.cg_height_m` [m].
+    #[param(skip)]
     pub cg_height_m: f64,
     /// `unit.gravity_m_s2` [m/s²] (the thesis uses 9.8).
+    #[param(skip)]
     pub gravity_m_s2: f64,
     /// `unit.wheel_radius_m` [m].
+    #[param(skip)]
     pub wheel_radius_m: f64,
     /// `unit.rolling_friction` [-].
+    #[param(skip)]
     pub rolling_friction: f64,
     /// `unit.static_friction` [-].
+    #[param(skip)]
     pub static_friction: f64,
-    /// `design.drive.diagonal_constant_duration_s`: duration printed for diagonal constant
-    /// motion [s] (the App. I code's `tim4 = 30`).
+    /// Duration printed for diagonal constant motion.
+    #[param(
+        key = "design.drive.diagonal_constant_duration_s",
+        unit = "s",
+        range = "(0, 1e6]",
+        source = "thesis Table 5.4 (App. I code: tim4 = 30)"
+    )]
     pub diagonal_constant_duration_s: f64,
 }
 
 /// The worm gearbox (App. R).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct GearboxInputs {
     /// `drive.gearbox.ratio` [-].
+    #[param(skip)]
     pub ratio: f64,
     /// `drive.gearbox.efficiency` [-].
+    #[param(skip)]
     pub efficiency: f64,
-    /// `drive.gearbox.rated_output_torque_n_m` [N·m].
+    /// Gearbox rated output torque.
+    #[param(unit = "N·m", range = "(0, 100000]", source = "thesis App. R")]
     pub rated_output_torque_n_m: f64,
-    /// `drive.gearbox.service_factor` [-].
+    /// Gearbox service factor.
+    #[param(unit = "-", range = "(0, 100]", source = "thesis App. R")]
     pub service_factor: f64,
-    /// `drive.gearbox.rating.requested_power_w`: the input power the rating is stated for [W].
+    /// Input power the gearbox rating is stated for (design checks).
+    #[param(
+        key = "rating.requested_power_w",
+        unit = "W",
+        range = "(0, 1e7]",
+        source = "thesis App. R Table R.1"
+    )]
     pub requested_power_w: f64,
-    /// `drive.gearbox.rating.thermal_power_w` [W].
+    /// Gearbox thermal power rating (design checks).
+    #[param(
+        key = "rating.thermal_power_w",
+        unit = "W",
+        range = "(0, 1e7]",
+        source = "thesis App. R Table R.1"
+    )]
     pub thermal_power_w: f64,
-    /// `drive.gearbox.rating.input_speed_rpm`: rated input speed [rpm].
+    /// Gearbox rated input speed (design checks).
+    #[param(
+        key = "rating.input_speed_rpm",
+        unit = "rpm",
+        range = "(0, 100000]",
+        source = "thesis App. R Table R.1"
+    )]
     pub input_speed_rpm: f64,
 }
 
 /// Motor and controller ratings beyond the motor table.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct MotorInputs {
     /// `drive.motor.voltage_v` [V].
+    #[param(skip)]
     pub voltage_v: f64,
-    /// `drive.controller.rating.rated_current_a`: VEC200 rated current [A] (Table Q.3).
+    /// Motor controller rated current (design checks).
+    #[param(
+        key = "drive.controller.rating.rated_current_a",
+        unit = "A",
+        range = "(0, 10000]",
+        source = "thesis App. Q Table Q.3"
+    )]
     pub controller_rated_current_a: f64,
 }
 
 /// Hydraulic coupling (App. K).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct HydraulicInputs {
-    /// `design.hydraulic.efficiency` [-].
+    /// Hydraulic coupling efficiency e of eq. K.2.
+    #[param(
+        unit = "-",
+        range = "(0, 1]",
+        source = "SPEC §3 (reproduces thesis Table 5.8)"
+    )]
     pub efficiency: f64,
-    /// `design.hydraulic.pressure_loss_pa` [Pa].
+    /// Hydraulic fluid-friction pressure loss.
+    #[param(
+        unit = "Pa",
+        range = "[0, 1e8]",
+        source = "SPEC §3 (reproduces thesis Table 5.8)"
+    )]
     pub pressure_loss_pa: f64,
-    /// `design.hydraulic.motor_displacement_m3`: hydraulic motor displacement [m³/rev].
+    /// Hydraulic motor displacement (89 cc).
+    #[param(unit = "m³/rev", range = "(0, 1]", source = "thesis Table 5.8")]
     pub motor_displacement_m3: f64,
-    /// `design.hydraulic.pump_speed_rpm`: electric motor = pump speed [rpm].
+    /// Electric motor = hydraulic pump speed.
+    #[param(unit = "rpm", range = "(0, 100000]", source = "thesis Table 5.8")]
     pub pump_speed_rpm: f64,
 }
 
 /// Basic ratings of one bearing.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct BearingRating {
-    /// Basic dynamic load rating C [N].
+    /// Basic dynamic load rating C.
+    #[param(
+        unit = "N",
+        range = "(0, 1e8]",
+        source = "assumed: SKF product data (bearing A: YAR 204-2F insert of FY 20 TF; bearing B: YAR 205-2F of FY 25 TF; units named in thesis §7.2.2)"
+    )]
     pub dynamic_rating_n: f64,
-    /// Basic static load rating C0 [N].
+    /// Basic static load rating C0.
+    #[param(
+        unit = "N",
+        range = "(0, 1e8]",
+        source = "assumed: SKF product data (YAR 204-2F / YAR 205-2F)"
+    )]
     pub static_rating_n: f64,
-    /// SKF calculation factor f0 [-].
+    /// SKF calculation factor f0.
+    #[param(
+        unit = "-",
+        range = "(0, 100]",
+        source = "assumed: SKF product data (YAR 204-2F / YAR 205-2F)"
+    )]
     pub calc_factor_f0: f64,
 }
 
 /// Wheel-shaft bearings (§7.2.2, App. P).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct BearingInputs {
-    /// `design.bearings.wheel_plane_from_a_m`: axial distance bearing A → wheel plane [m].
+    /// Axial distance from bearing A to the wheel plane.
+    #[param(
+        key = "design.bearings.wheel_plane_from_a_m",
+        unit = "m",
+        range = "(0, 10]",
+        source = "derived from thesis Table 7.2 (docs/design.md)"
+    )]
     pub wheel_plane_from_a_m: f64,
-    /// `design.bearings.spacing_m`: axial distance A → B [m].
+    /// Axial distance between the wheel-shaft bearings A and B.
+    #[param(
+        key = "design.bearings.spacing_m",
+        unit = "m",
+        range = "(0, 10]",
+        source = "derived from thesis Table 7.2 (docs/design.md)"
+    )]
     pub spacing_m: f64,
-    /// `design.bearings.static_safety_factor_min` [-].
+    /// Required static safety C0/P0 of the wheel-shaft bearings.
+    #[param(
+        key = "design.bearings.static_safety_factor_min",
+        unit = "-",
+        range = "(0, 100]",
+        source = "assumed: SKF s0 >= 1 for normal demands"
+    )]
     pub static_safety_factor_min: f64,
     /// `bearings.radial.*`: bearing A, FY 20 TF (YAR 204-2F insert).
+    #[param(group, key = "bearings.radial")]
     pub radial: BearingRating,
     /// `bearings.thrust.*`: bearing B, FY 25 TF (YAR 205-2F insert).
+    #[param(group, key = "bearings.thrust")]
     pub thrust: BearingRating,
 }
 
 /// Plunger stepper (App. M).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct StepperInputs {
-    /// `design.stepper.fluid_velocity_m_s`: fluid velocity at the plunger head [m/s].
+    /// Fluid velocity at the plunger head for the drag load.
+    #[param(unit = "m/s", range = "[0, 100]", source = "thesis App. M (Fig. 4.29)")]
     pub fluid_velocity_m_s: f64,
-    /// `design.stepper.thesis_efficiency_factor`: the `e` of eq. M.14 [-].
+    /// E of the (1 + e) torque multiplier of the thesis method.
+    #[param(unit = "-", range = "[0, 10]", source = "thesis App. M eq. M.14")]
     pub thesis_efficiency_factor: f64,
 }
 
 /// Pot voltage divider (eq. 7.3/7.4).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct DividerInputs {
-    /// `design.divider.supply_v` [V].
+    /// Pot voltage-divider supply.
+    #[param(unit = "V", range = "(0, 1000]", source = "thesis §7.3.1")]
     pub supply_v: f64,
-    /// `design.divider.plc_input_max_v`: top of the PLC analogue input range [V].
+    /// Top of the PLC analogue input range.
+    #[param(unit = "V", range = "(0, 1000]", source = "thesis §7.3.1")]
     pub plc_input_max_v: f64,
-    /// `design.divider.sensor_resistance_ohm` [Ω].
+    /// Stroke-pot total resistance.
+    #[param(unit = "Ω", range = "(0, 1e9]", source = "thesis App. S")]
     pub sensor_resistance_ohm: f64,
-    /// `design.divider.supply_tolerance_pct` [%].
+    /// Divider supply tolerance.
+    #[param(
+        unit = "%",
+        range = "[0, 50]",
+        source = "assumed: industrial 24 V supply ±5 %"
+    )]
     pub supply_tolerance_pct: f64,
-    /// `design.divider.resistor_tolerance_pct` [%].
+    /// Series resistor tolerance.
+    #[param(
+        unit = "%",
+        range = "[0, 50]",
+        source = "assumed: 1 % metal-film resistor"
+    )]
     pub resistor_tolerance_pct: f64,
-    /// `design.divider.sensor_resistance_tolerance_pct` [%].
+    /// Pot total-resistance tolerance.
+    #[param(
+        unit = "%",
+        range = "[0, 50]",
+        source = "assumed: typical conductive-plastic pot (not in App. S)"
+    )]
     pub sensor_resistance_tolerance_pct: f64,
-    /// `design.divider.pot_rated_dissipation_w` [W].
+    /// Stroke-pot rated dissipation.
+    #[param(unit = "W", range = "(0, 10000]", source = "thesis App. S")]
     pub pot_rated_dissipation_w: f64,
     /// `pot.travel_m`: electrical travel of the pot [m].
+    #[param(skip)]
     pub pot_travel_m: f64,
 }
 
 /// Orifice sizing targets.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct OrificeInputs {
-    /// `design.orifice.damping_ratio_min` [-].
+    /// Low edge of the target damping-ratio band.
+    #[param(
+        unit = "-",
+        range = "(0, 100]",
+        source = "assumed: ride-comfort range 0.2-0.4"
+    )]
     pub damping_ratio_min: f64,
-    /// `design.orifice.damping_ratio_max` [-].
+    /// High edge of the target damping-ratio band.
+    #[param(
+        unit = "-",
+        range = "(0, 100]",
+        source = "assumed: ride-comfort range 0.2-0.4"
+    )]
     pub damping_ratio_max: f64,
-    /// `design.orifice.stroke_velocity_min_m_s` [m/s].
+    /// Slowest stroke velocity the orifice must damp.
+    #[param(
+        unit = "m/s",
+        range = "(0, 100]",
+        source = "assumed: slow floor undulation"
+    )]
     pub stroke_velocity_min_m_s: f64,
-    /// `design.orifice.stroke_velocity_max_m_s` [m/s].
+    /// Fastest stroke velocity the orifice must damp.
+    #[param(
+        unit = "m/s",
+        range = "(0, 100]",
+        source = "assumed: ≈ π·h·v/L = 2.04 m/s of the thesis bump at 1.3 m/s"
+    )]
     pub stroke_velocity_max_m_s: f64,
 }
 
 /// Inputs of the rating checks not held elsewhere.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct CheckInputs {
-    /// `design.checks.thesis_peak_pressure_gauge_pa`: the strut peak pressure the thesis
-    /// expects (§7.2.3, 9.17 bar) [Pa].
+    /// Strut peak pressure the thesis expects (9.17 bar), thesis-method valve check.
+    #[param(unit = "Pa", range = "[0, 1e9]", source = "thesis §7.2.3")]
     pub thesis_peak_pressure_gauge_pa: f64,
 }
 
 /// Everything the design calculations read.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct DesignInputs {
     /// Vehicle and wheels.
+    #[param(group, key = "")]
     pub vehicle: VehicleInputs,
     /// Gearbox.
+    #[param(group, key = "drive.gearbox")]
     pub gearbox: GearboxInputs,
     /// Motor and controller ratings.
+    #[param(group, key = "")]
     pub motor: MotorInputs,
     /// Hydraulic coupling.
+    #[param(group, key = "design.hydraulic")]
     pub hydraulic: HydraulicInputs,
     /// Bearings.
+    #[param(group, key = "")]
     pub bearings: BearingInputs,
     /// Stepper.
+    #[param(group, key = "design.stepper")]
     pub stepper: StepperInputs,
     /// Divider.
+    #[param(group, key = "design.divider")]
     pub divider: DividerInputs,
     /// Orifice sizing.
+    #[param(group, key = "design.orifice")]
     pub orifice: OrificeInputs,
     /// Check inputs.
+    #[param(group, key = "design.checks")]
     pub checks: CheckInputs,
     /// The unit's model parameters (strut, plunger, stepper, valves, pot, deviation).
+    #[param(skip)]
     pub unit: UnitParams,
-    /// `unit.deviation_to_absorb_m`: ± floor deviation, so the stroke is twice it [m].
+    /// Floor deviation the suspension must absorb.
+    #[param(
+        key = "unit.deviation_to_absorb_m",
+        unit = "m",
+        range = "(0, 1]",
+        source = "thesis §2.4 obj. 3"
+    )]
     pub deviation_to_absorb_m: f64,
+}
+
+impl DesignInputs {
+    /// These design parameters for `unit`: the shared quantities (the `#[param(skip)]`
+    /// fields) taken from the unit's model parameters.
+    pub fn with_unit(mut self, unit: &UnitParams) -> Self {
+        let v = &mut self.vehicle;
+        v.mass_kg = unit.vehicle.mass_kg;
+        v.max_speed_m_s = unit.vehicle.max_speed_m_s;
+        v.accel_time_s = unit.vehicle.accel_time_s;
+        v.wheelbase_m = unit.vehicle.wheelbase_m;
+        v.track_m = unit.vehicle.track_m;
+        v.cg_height_m = unit.vehicle.cg_height_m;
+        v.gravity_m_s2 = unit.gravity_m_s2;
+        v.wheel_radius_m = unit.wheel.radius_m;
+        v.rolling_friction = unit.wheel.rolling_friction;
+        v.static_friction = unit.wheel.static_friction;
+        self.gearbox.ratio = unit.drive.gearbox_ratio;
+        self.gearbox.efficiency = unit.drive.gearbox_efficiency;
+        self.motor.voltage_v = unit.drive.motor_voltage_v;
+        self.divider.pot_travel_m = unit.pot.travel_m;
+        self.unit = *unit;
+        self
+    }
 }
 
 /// `value` must satisfy `ok`; otherwise an error naming `key` and `allowed`.

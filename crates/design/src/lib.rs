@@ -4,7 +4,7 @@
 //! design-space sweep engine (feature `sweep`).
 //!
 //! Each calculation takes [`DesignInputs`] (built from the unit configuration by
-//! `sdu_config::to_design`) and, where it needs tables, [`data::DesignData`] (motor list,
+//! `sdu_config::Config::design_inputs`) and, where it needs tables, [`data::DesignData`] (motor list,
 //! motor table, merit tables: editable TOML files, embedded by default), and returns a
 //! [`Report`]: rows (key, value, unit, thesis reference, the printed thesis value beside
 //! ours) and checks (demand vs capacity, PASS/FAIL, margin).

@@ -11,7 +11,7 @@ fn config(sets: &[&str]) -> DesignInputs {
     for s in sets {
         c.set(s).expect("valid --set");
     }
-    sdu_config::to_design(&c).expect("design inputs")
+    c.design_inputs()
 }
 
 fn close(a: f64, b: f64, tol: f64) -> bool {

@@ -9,7 +9,7 @@ use sdu_design::{Calc, DesignData, DesignInputs, External, Method, Report, run};
 
 fn inputs() -> DesignInputs {
     let c = sdu_config::Config::thesis_default().expect("default config");
-    sdu_config::to_design(&c).expect("design inputs")
+    c.design_inputs()
 }
 
 fn report(calc: Calc) -> Report {

@@ -1,311 +1,551 @@
-//! Plain parameter structs of the unit, in SI units named in every field.
+//! The parameters of the unit's hardware and of the quarter-car models, in SI units named
+//! in every field.
 //!
-//! These carry no defaults of their own: the defaults are the thesis unit in the embedded
-//! configuration (`configs/thesis-unit.toml`), converted by `sdu-config`. Each field's unit
-//! is in its name; meaning and source are documented in the configuration schema (the
-//! fields of [`VehicleParams`], [`WheelParams`] and [`DrivetrainParams`] also name their
-//! key, default, range and source here).
+//! Each field is declared once, here: its doc, unit, allowed range and the source of its
+//! default (`#[param(...)]`, `sdu-params`); the configuration key is the path of the field
+//! (`#[param(key = ...)]` where the key is not the field name). The schema that `sdu config
+//! schema` prints, the loader's checks and the docs all come from these declarations. The
+//! default values are the thesis unit in the embedded `configs/thesis-unit.toml` (one line
+//! per field), loaded by `sdu-config`.
+
+use sdu_params::Params;
 
 /// Everything one suspension-drive unit needs for the quarter-car simulations.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct UnitParams {
-    /// Sprung mass carried by the unit (quarter car) [kg].
+    /// Sprung mass carried by one unit (quarter car).
+    #[param(
+        key = "unit.sprung_mass_kg",
+        unit = "kg",
+        range = "[1, 100000]",
+        source = "thesis Table 4.2"
+    )]
     pub sprung_mass_kg: f64,
-    /// Unsprung mass: wheel, gearbox, motor, arm [kg].
+    /// Wheel, gearbox, motor and arm.
+    #[param(
+        key = "unit.unsprung_mass_kg",
+        unit = "kg",
+        range = "(0, 10000]",
+        source = "assumed"
+    )]
     pub unsprung_mass_kg: f64,
-    /// Gravitational acceleration [m/s²].
+    /// Gravitational acceleration (the thesis uses 9.8).
+    #[param(
+        key = "unit.gravity_m_s2",
+        unit = "m/s²",
+        range = "(0, 100]",
+        source = "thesis App. I"
+    )]
     pub gravity_m_s2: f64,
-    /// Strut stroke per unit of wheel travel [-].
+    /// Strut stroke per unit of wheel travel.
+    #[param(
+        key = "unit.motion_ratio",
+        unit = "-",
+        range = "(0, 10]",
+        source = "assumed: thesis quarter car is 1:1 (§3.2.2)"
+    )]
     pub motion_ratio: f64,
     /// Roller-floor contact of the 2-DOF frame.
+    #[param(group, key = "unit.roller")]
     pub roller: RollerParams,
     /// Mecanum wheel: radius, spin inertia, friction (`unit.*` keys).
+    #[param(group, key = "unit")]
     pub wheel: WheelParams,
-    /// Ambient absolute pressure [Pa].
+    /// Ambient absolute pressure.
+    #[param(
+        key = "atmosphere.pressure_abs_pa",
+        unit = "Pa",
+        range = "(0, 200000]",
+        source = "ISO 2533"
+    )]
     pub atmosphere_abs_pa: f64,
     /// Hydraulic oil.
+    #[param(group)]
     pub oil: OilParams,
     /// Thesis bump dimensions.
+    #[param(group, key = "road.bump")]
     pub bump: BumpParams,
     /// Concept (a): coil-over.
+    #[param(group, key = "strut.coilover")]
     pub coilover: LinearStrutParams,
     /// Concept (b): air spring.
+    #[param(group, key = "strut.airspring")]
     pub airspring: AirspringParams,
     /// Concept (c): servo-actuated spring.
+    #[param(group, key = "strut.servo")]
     pub servo: ServoParams,
     /// Concept (d): hydro-pneumatic.
+    #[param(group, key = "strut.hydropneumatic")]
     pub hydropneumatic: HydroParams,
     /// Concept (e): oleo strut.
+    #[param(group, key = "strut.oleo")]
     pub oleo: OleoParams,
     /// Vehicle-level values (full-vehicle twin, design tools).
+    #[param(group)]
     pub vehicle: VehicleParams,
     /// Drive train of one unit: motor, gearbox (`drive.*` keys; the motor's torque table is
     /// `sdu_model::motor::HPM3000B_FULL_THROTTLE`).
+    #[param(group)]
     pub drive: DrivetrainParams,
     /// Orifice plunger actuator (stepper + lead screw).
+    #[param(group, key = "")]
     pub plunger: crate::plunger::PlungerParams,
     /// Ride-height pneumatics (valves, reservoir).
+    #[param(group, key = "")]
     pub pneumatics: PneumaticsParams,
+    /// Stroke potentiometer (LP-50FP): the sensor hardware as it is.
+    #[param(group)]
+    pub pot: PotParams,
+}
+
+/// The stroke potentiometer of one strut (LP-50FP, thesis §7.2.3, App. S): the hardware as
+/// it is. The controller's belief about it is its own calibration (`control.pot.*`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+pub struct PotParams {
+    /// Potentiometer electrical travel.
+    #[param(unit = "m", range = "(0, 10]", source = "thesis §7.2.3, App. S")]
+    pub travel_m: f64,
+    /// Output at full travel.
+    #[param(unit = "V", range = "(0, 100]", source = "thesis eq. 7.2")]
+    pub full_scale_v: f64,
+    /// Independent linearity.
+    #[param(unit = "%", range = "[0, 100]", source = "thesis App. S")]
+    pub linearity_pct: f64,
 }
 
 /// Valves and reservoir of the ride-height system (thesis App. T, SPEC §1, §2.5).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct PneumaticsParams {
-    /// Standard nominal flow of each valve [l/min ANR].
+    /// Standard nominal flow of the solenoid valves.
+    #[param(
+        key = "valve.nominal_flow_l_min",
+        unit = "l/min (ANR)",
+        range = "(0, 100000]",
+        source = "thesis App. T"
+    )]
     pub valve_nominal_flow_l_min: f64,
-    /// ISO 6358 critical pressure ratio b [-].
+    /// ISO 6358 critical pressure ratio b.
+    #[param(
+        key = "valve.critical_pressure_ratio",
+        unit = "-",
+        range = "(0, 0.999]",
+        source = "SPEC §2.5; assumed"
+    )]
     pub valve_critical_ratio: f64,
-    /// Switching-on delay [s].
+    /// Switching-on time.
+    #[param(
+        key = "valve.on_delay_s",
+        unit = "s",
+        range = "[0, 10]",
+        source = "thesis App. T"
+    )]
     pub valve_on_delay_s: f64,
-    /// Switching-off delay [s].
+    /// Switching-off time.
+    #[param(
+        key = "valve.off_delay_s",
+        unit = "s",
+        range = "[0, 10]",
+        source = "thesis App. T"
+    )]
     pub valve_off_delay_s: f64,
-    /// Valve medium pressure rating, gauge [Pa].
+    /// Valve medium pressure rating.
+    #[param(
+        key = "valve.max_pressure_gauge_pa",
+        unit = "Pa",
+        range = "(0, 1e8]",
+        source = "thesis App. T"
+    )]
     pub valve_max_pressure_gauge_pa: f64,
-    /// Initial reservoir pressure, gauge [Pa].
+    /// Initial reservoir pressure.
+    #[param(
+        key = "reservoir.pressure_gauge_pa",
+        unit = "Pa",
+        range = "[0, 1e8]",
+        source = "assumed: above the 9.2 bar strut peak"
+    )]
     pub reservoir_pressure_gauge_pa: f64,
-    /// Reservoir volume [m³].
+    /// Reservoir volume.
+    #[param(
+        key = "reservoir.volume_m3",
+        unit = "m³",
+        range = "(0, 10]",
+        source = "assumed"
+    )]
     pub reservoir_volume_m3: f64,
-    /// Gas and ambient temperature [K].
+    /// Ambient and gas temperature at rest.
+    #[param(
+        key = "atmosphere.temperature_k",
+        unit = "K",
+        range = "[200, 400]",
+        source = "assumed: factory at 20 °C"
+    )]
     pub temperature_k: f64,
 }
 
 /// Roller-floor contact (unilateral spring-damper).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct RollerParams {
-    /// Contact stiffness [N/m].
+    /// Roller-floor contact stiffness (2-DOF frame).
+    #[param(
+        unit = "N/m",
+        range = "(0, 1e10]",
+        source = "assumed: polyurethane roller"
+    )]
     pub contact_stiffness_n_per_m: f64,
-    /// Contact damping [N·s/m].
+    /// Roller-floor contact damping (2-DOF frame).
+    #[param(unit = "N·s/m", range = "[0, 1e8]", source = "assumed")]
     pub contact_damping_n_s_per_m: f64,
 }
 
 /// Hydraulic oil properties.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct OilParams {
-    /// Density [kg/m³].
+    /// Hydraulic oil density (ISO VG 32).
+    #[param(unit = "kg/m³", range = "(0, 5000]", source = "thesis Tables 4.6, 4.7")]
     pub density_kg_m3: f64,
-    /// Kinematic viscosity [m²/s] (dynamic viscosity μ = ρ·ν).
+    /// Hydraulic oil kinematic viscosity.
+    #[param(unit = "m²/s", range = "(0, 1]", source = "thesis Tables 4.6, 4.7")]
     pub kinematic_viscosity_m2_s: f64,
 }
 
 /// The thesis worst-case bump (Table 4.1).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct BumpParams {
-    /// Height [m].
+    /// Height of the 1-cos bump.
+    #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.1")]
     pub height_m: f64,
-    /// Length along the path [m].
+    /// Length of the 1-cos bump.
+    #[param(unit = "m", range = "(0, 100]", source = "thesis Table 4.1")]
     pub length_m: f64,
 }
 
 /// A linear spring and viscous damper in parallel.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct LinearStrutParams {
-    /// Spring rate [N/m].
+    /// Spring rate.
+    #[param(unit = "N/m", range = "(0, 1e9]", source = "thesis Table 4.3")]
     pub stiffness_n_per_m: f64,
-    /// Damping coefficient [N·s/m].
+    /// Damping coefficient.
+    #[param(unit = "N·s/m", range = "[0, 1e8]", source = "thesis Table 4.3")]
     pub damping_n_s_per_m: f64,
 }
 
 /// Air spring (Continental SK 37-8) with a parallel damper.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct AirspringParams {
-    /// Linear rate used by the thesis form [N/m].
+    /// Linear spring rate (thesis form).
+    #[param(unit = "N/m", range = "(0, 1e9]", source = "thesis Table 4.4")]
     pub stiffness_n_per_m: f64,
-    /// Parallel damper [N·s/m].
+    /// Parallel damper coefficient.
+    #[param(unit = "N·s/m", range = "[0, 1e8]", source = "thesis Table 4.4")]
     pub damping_n_s_per_m: f64,
-    /// Static (design) height of the bellows [m].
+    /// Static height of the SK 37-8 (inside its table, 65-95 mm).
+    #[param(unit = "m", range = "[0.065, 0.095]", source = "thesis App. B")]
     pub design_height_m: f64,
-    /// Gas polytropic exponent of the physical form [-].
+    /// Gas polytropic exponent (physical form).
+    #[param(unit = "-", range = "[1, 1.4]", source = "SPEC §1; assumed")]
     pub polytropic_exponent: f64,
 }
 
 /// Servo-actuated spring (thesis §4.4, App. D, Table 4.5).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct ServoParams {
-    /// Parallel mechanical spring [N/m].
+    /// Parallel mechanical spring.
+    #[param(unit = "N/m", range = "(0, 1e9]", source = "thesis Table 4.5")]
     pub spring_stiffness_n_per_m: f64,
-    /// Motor viscous friction B_m [N·m·s/rad].
+    /// Motor viscous friction B_m.
+    #[param(unit = "N·m·s/rad", range = "[0, 10]", source = "thesis Table 4.5")]
     pub motor_damping_n_m_s_per_rad: f64,
-    /// Rotor inertia J_m [kg·m²].
+    /// Rotor inertia J_m.
+    #[param(unit = "kg·m²", range = "[0, 10]", source = "thesis Table 4.5")]
     pub motor_inertia_kg_m2: f64,
-    /// Armature inductance [H].
+    /// Armature inductance L_a.
+    #[param(unit = "H", range = "(0, 10]", source = "thesis Table 4.5")]
     pub armature_inductance_h: f64,
-    /// Armature resistance [Ω].
+    /// Armature resistance R_a.
+    #[param(unit = "Ω", range = "(0, 10000]", source = "thesis Table 4.5")]
     pub armature_resistance_ohm: f64,
-    /// Torque constant [N·m/A].
+    /// Motor torque constant K_m.
+    #[param(unit = "N·m/A", range = "(0, 100]", source = "thesis Table 4.5")]
     pub torque_constant_n_m_per_a: f64,
-    /// Back-EMF constant [V·s/rad].
+    /// Back-EMF constant K_b.
+    #[param(unit = "V·s/rad", range = "[0, 100]", source = "thesis Table 4.5")]
     pub back_emf_v_s_per_rad: f64,
-    /// Amplifier gain [V/V].
+    /// Power amplifier gain K_amp.
+    #[param(unit = "V/V", range = "(0, 1000]", source = "thesis Table 4.5")]
     pub amplifier_gain: f64,
-    /// Armature current clamp [A].
+    /// Armature current clamp.
+    #[param(unit = "A", range = "(0, 1000]", source = "thesis Table 4.5")]
     pub current_limit_a: f64,
-    /// PLC output saturation ±[V].
+    /// PLC analogue output saturation ±V.
+    #[param(unit = "V", range = "(0, 1000]", source = "thesis App. D")]
     pub plc_voltage_limit_v: f64,
-    /// Stroke sensor gain [V/m].
+    /// Stroke sensor gain.
+    #[param(unit = "V/m", range = "(0, 1e6]", source = "thesis Table 4.5")]
     pub pot_gain_v_per_m: f64,
-    /// Pinion radius [m].
+    /// Rack-and-pinion pinion radius.
+    #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.5")]
     pub pinion_radius_m: f64,
-    /// PID proportional gain [-].
+    /// PID proportional gain.
+    #[param(unit = "-", range = "[0, 1e7]", source = "thesis Table 4.5")]
     pub kp: f64,
-    /// PID integral gain [1/s].
+    /// PID integral gain.
+    #[param(unit = "1/s", range = "[0, 1e7]", source = "thesis Table 4.5")]
     pub ki: f64,
-    /// PID derivative gain [s].
+    /// PID derivative gain.
+    #[param(unit = "s", range = "[0, 1e7]", source = "thesis Table 4.5")]
     pub kd: f64,
-    /// Derivative filter time constant of the physical form [s].
+    /// First-order filter on the D term (physical form).
+    #[param(unit = "s", range = "(0, 1]", source = "assumed")]
     pub derivative_filter_time_s: f64,
 }
 
 /// Hydro-pneumatic strut (thesis §4.5, App. F, Table 4.6).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct HydroParams {
-    /// Air bladder spring constant [N/m].
+    /// Air bladder spring constant.
+    #[param(unit = "N/m", range = "(0, 1e9]", source = "thesis Table 4.6")]
     pub bladder_stiffness_n_per_m: f64,
-    /// Hydraulic cylinder radius [m].
+    /// Hydraulic cylinder radius.
+    #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.6")]
     pub cylinder_radius_m: f64,
-    /// Air bladder cylinder radius [m].
+    /// Air bladder cylinder radius.
+    #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.6")]
     pub bladder_cylinder_radius_m: f64,
-    /// Open throttling reservoir radius [m].
+    /// Open throttling reservoir radius.
+    #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.6")]
     pub reservoir_radius_m: f64,
-    /// Pipe l1 length [m].
+    /// Bladder-cylinder pipe length l1.
+    #[param(unit = "m", range = "[0, 10]", source = "thesis Table 4.6")]
     pub pipe1_length_m: f64,
-    /// Pipe l2 length [m].
+    /// Reservoir-cylinder pipe length l2.
+    #[param(unit = "m", range = "[0, 10]", source = "thesis Table 4.6")]
     pub pipe2_length_m: f64,
-    /// Pipe l1 radius [m].
+    /// Radius of pipe l1.
+    #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.6")]
     pub pipe1_radius_m: f64,
-    /// Pipe l2 radius [m].
+    /// Radius of pipe l2.
+    #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.6")]
     pub pipe2_radius_m: f64,
-    /// Throttle coefficient R of Δp = R·(ρq)^n, as printed (units of the thesis).
+    /// Throttle coefficient R in Δp = R·(ρq)^n.
+    #[param(
+        unit = "N·s/m⁵ (as printed)",
+        range = "[0, 1e12]",
+        source = "thesis Table 4.6, eq. F.19"
+    )]
     pub throttle_resistance: f64,
-    /// Bladder gas polytropic exponent (physical form) [-].
+    /// Bladder gas exponent (physical form).
+    #[param(unit = "-", range = "[1, 1.4]", source = "SPEC §1; assumed")]
     pub polytropic_exponent: f64,
 }
 
 /// Oleo-pneumatic strut (thesis §4.6, App. H, Table 4.7; SPEC §2.4).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct OleoParams {
-    /// Internal radius of the outer cylinder [m].
+    /// Internal radius of the outer cylinder.
+    #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.7")]
     pub outer_radius_m: f64,
-    /// Internal radius of the inner cylinder = load-bearing and gas area [m].
+    /// Internal radius of the inner cylinder (load-bearing area).
+    #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.7")]
     pub inner_radius_m: f64,
-    /// Gas column length at static load [m].
+    /// Gas column length at static load.
+    #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.7")]
     pub gas_column_m: f64,
-    /// Orifice radius at full opening [m].
+    /// Orifice radius (full opening).
+    #[param(unit = "m", range = "(0, 0.5]", source = "thesis Table 4.7")]
     pub orifice_radius_m: f64,
-    /// Orifice length [m].
+    /// Orifice length.
+    #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.7")]
     pub orifice_length_m: f64,
-    /// Shock-loss flow-type coefficient α (thesis form) [-].
+    /// Α of the shock-loss term (thesis form).
+    #[param(unit = "-", range = "(0, 10]", source = "thesis Table 4.7")]
     pub flow_type_coefficient: f64,
-    /// Discharge coefficient Cd (physical form) [-].
+    /// Orifice discharge coefficient Cd (physical form).
+    #[param(unit = "-", range = "(0, 1]", source = "SPEC §1; assumed")]
     pub discharge_coefficient: f64,
-    /// Gas polytropic exponent [-].
+    /// Gas polytropic exponent.
+    #[param(unit = "-", range = "[1, 1.4]", source = "SPEC §1; App. C")]
     pub polytropic_exponent: f64,
-    /// Coulomb seal friction [N].
+    /// Coulomb seal friction.
+    #[param(unit = "N", range = "[0, 100000]", source = "SPEC §1; assumed")]
     pub seal_friction_n: f64,
-    /// tanh smoothing velocity of the seal friction [m/s].
+    /// Tanh smoothing velocity of the seal friction.
+    #[param(unit = "m/s", range = "(0, 1]", source = "assumed")]
     pub friction_smoothing_velocity_m_s: f64,
-    /// Usable stroke between the end stops [m].
+    /// Usable stroke between the end stops.
+    #[param(unit = "m", range = "(0, 1]", source = "thesis §7.2.3 (LP-50FP)")]
     pub stroke_max_m: f64,
-    /// Stroke at static load [m].
+    /// Stroke at static load (must lie inside the stroke).
+    #[param(unit = "m", range = "(0, 1]", source = "assumed: mid travel")]
     pub static_stroke_m: f64,
-    /// End-stop stiffness [N/m].
+    /// End-stop contact stiffness.
+    #[param(unit = "N/m", range = "(0, 1e11]", source = "assumed")]
     pub end_stop_stiffness_n_per_m: f64,
-    /// End-stop damping [N·s/m].
+    /// End-stop contact damping.
+    #[param(unit = "N·s/m", range = "[0, 1e9]", source = "assumed")]
     pub end_stop_damping_n_s_per_m: f64,
-    /// Lowest absolute pressure of the load chamber (cavitation) [Pa].
+    /// Lowest rebound-chamber pressure (cavitation clamp).
+    #[param(unit = "Pa", range = "[0, 100000]", source = "assumed")]
     pub vapour_pressure_abs_pa: f64,
-    /// Fixed orifice opening as a fraction of the full area [-].
+    /// Fixed orifice opening as a fraction of the full area.
+    #[param(unit = "-", range = "[0.1, 1]", source = "SPEC §1, thesis §7.2.1")]
     pub orifice_opening: f64,
-    /// Linearisation point `a` of the thesis gas spring (eq. H.15) [m].
+    /// Linearisation point a of eq. H.9-H.15.
+    #[param(
+        unit = "m",
+        range = "[-0.1, 0.1]",
+        source = "assumed: thesis code not published"
+    )]
     pub thesis_linearisation_point_m: f64,
-    /// Trend-line fit range ±v of the thesis damping terms (eq. H.24-H.57) [m/s].
+    /// Trend-line fit range ±v of eq. H.24-H.35.
+    #[param(
+        unit = "m/s",
+        range = "(0, 100]",
+        source = "assumed: VelSetUp.mdl not published"
+    )]
     pub thesis_fit_velocity_max_m_s: f64,
-    /// Samples of the trend-line fits [-].
+    /// Samples n of the trend-line fits.
+    #[param(unit = "-", range = "[2, 1e6]", source = "assumed")]
     pub thesis_fit_samples: usize,
 }
 
 /// Vehicle-level values (thesis §2.4, Table 5.1; SPEC §1). Ranges are those of the
 /// configuration schema; cross-checks (e.g. the CG above the wheel centre) are the
 /// full-vehicle twin's (`sdu_sim::vehicle::VehicleTwinParams::validate`).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct VehicleParams {
-    /// Maximum vehicle mass incl. payload and the four units [kg]: 1000, `vehicle.mass_kg`,
-    /// range (0, 1e5]. Thesis §2.4 obj. 1.
+    /// Maximum vehicle mass including payload.
+    #[param(unit = "kg", range = "(0, 100000]", source = "thesis §2.4 obj. 1")]
     pub mass_kg: f64,
-    /// Maximum speed [m/s]: 1.3, `vehicle.max_speed_m_s`, range (0, 20]. Thesis Table 5.1.
+    /// Maximum travel speed.
+    #[param(unit = "m/s", range = "(0, 20]", source = "thesis Table 5.1")]
     pub max_speed_m_s: f64,
-    /// Time 0 -> max speed [s]: 2, `vehicle.accel_time_s`, range (0, 600]. Thesis Table 5.1.
+    /// Time to accelerate from 0 to max speed.
+    #[param(unit = "s", range = "(0, 600]", source = "thesis Table 5.1")]
     pub accel_time_s: f64,
-    /// Front–rear axle distance [m]: 1.2, `vehicle.wheelbase_m`, range (0, 20]. Assumed
-    /// (SPEC §1).
+    /// Front-rear wheel distance.
+    #[param(unit = "m", range = "(0, 20]", source = "assumed")]
     pub wheelbase_m: f64,
-    /// Left–right wheel distance [m]: 0.8, `vehicle.track_m`, range (0, 20]. Assumed (SPEC §1).
+    /// Left-right wheel distance.
+    #[param(unit = "m", range = "(0, 20]", source = "assumed")]
     pub track_m: f64,
-    /// Height of the vehicle's centre of gravity above the floor [m]: 0.4,
-    /// `vehicle.cg_height_m`, range [0, 10]. Assumed.
+    /// Centre of gravity above the floor.
+    #[param(unit = "m", range = "[0, 10]", source = "assumed")]
     pub cg_height_m: f64,
-    /// CG ahead of the centre of the wheel rectangle [m]: 0, `vehicle.cg_offset_x_m`, range
-    /// [-10, 10]. Assumed (a centred load).
+    /// CG ahead of the centre of the wheel rectangle (full-vehicle twin).
+    #[param(unit = "m", range = "[-10, 10]", source = "assumed: centred load")]
     pub cg_offset_x_m: f64,
-    /// CG left of the centre of the wheel rectangle [m]: 0, `vehicle.cg_offset_y_m`, range
-    /// [-10, 10]. Assumed (a centred load).
+    /// CG left of the centre of the wheel rectangle (full-vehicle twin).
+    #[param(unit = "m", range = "[-10, 10]", source = "assumed: centred load")]
     pub cg_offset_y_m: f64,
-    /// Length of the box used for the pitch/roll/yaw inertia [m]: 1.6,
-    /// `vehicle.body_length_m`, range (0, 20]. Assumed (SPEC §1).
+    /// Length of the inertia box.
+    #[param(unit = "m", range = "(0, 20]", source = "assumed")]
     pub body_length_m: f64,
-    /// Width of the inertia box [m]: 1.0, `vehicle.body_width_m`, range (0, 20]. Assumed.
+    /// Width of the inertia box.
+    #[param(unit = "m", range = "(0, 20]", source = "assumed")]
     pub body_width_m: f64,
-    /// Height of the inertia box [m]: 0.6, `vehicle.body_height_m`, range (0, 20]. Assumed.
+    /// Height of the inertia box.
+    #[param(unit = "m", range = "(0, 20]", source = "assumed")]
     pub body_height_m: f64,
-    /// Slip velocity along the roller axis at which the traction reaches tanh(1) = 76 % of
-    /// μ·N [m/s]: 0.02, `vehicle.slip_reference_velocity_m_s`, range (0, 1]. Assumed (a stiff
-    /// polyurethane roller: 96 % of μ·N at 4 cm/s).
+    /// Roller-axis slip velocity at which the traction reaches tanh(1) of mu·N.
+    #[param(
+        unit = "m/s",
+        range = "(0, 1]",
+        source = "assumed: stiff polyurethane roller"
+    )]
     pub slip_reference_velocity_m_s: f64,
-    /// Speed over which the rolling resistance builds up from zero at rest [m/s]: 0.01,
-    /// `vehicle.rolling_smoothing_velocity_m_s`, range (0, 1]. Assumed
-    /// (`F = Crr·N·v/√(v² + v₀²)`, 98 % of Crr·N at 5 cm/s).
+    /// Speed over which the rolling resistance builds up from zero at rest.
+    #[param(unit = "m/s", range = "(0, 1]", source = "assumed")]
     pub rolling_smoothing_velocity_m_s: f64,
-    /// Traction utilisation |F|/(μ·N) from which a wheel is reported as slipping [-]: 0.95,
-    /// `vehicle.slip_utilisation`, range (0, 1]. Assumed.
+    /// Traction utilisation |F|/(mu·N) from which a wheel is reported as slipping.
+    #[param(unit = "-", range = "(0, 1]", source = "assumed")]
     pub slip_utilisation: f64,
 }
 
 /// The mecanum wheel of one unit and its contact with the floor.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct WheelParams {
-    /// Wheel radius [m]: 0.095, `unit.wheel_radius_m`, range (0, 5]. Thesis §5, Table 5.1
-    /// (its "95 mm diameter" is a radius).
+    /// Mecanum wheel radius.
+    #[param(
+        key = "wheel_radius_m",
+        unit = "m",
+        range = "(0, 5]",
+        source = "thesis §5, Table 5.1"
+    )]
     pub radius_m: f64,
-    /// Spin inertia of the wheel (hub + rollers) about its axle [kg·m²]: 0.02,
-    /// `unit.wheel_inertia_kg_m2`, range [0, 100]. Assumed (≈ 4.4 kg disc of r = 0.095 m).
+    /// Spin inertia of the mecanum wheel (hub + rollers) about its axle.
+    #[param(
+        key = "wheel_inertia_kg_m2",
+        unit = "kg·m²",
+        range = "[0, 100]",
+        source = "assumed: ≈ 4.4 kg disc of r = 0.095 m"
+    )]
     pub inertia_kg_m2: f64,
-    /// Static friction coefficient wheel–concrete, the friction limit μ of the roller force
-    /// [-]: 0.7, `unit.static_friction`, range (0, 3]. Thesis App. I (Table 5.1's 0.07 is a
-    /// typo).
+    /// Static friction coefficient wheel-concrete.
+    #[param(unit = "-", range = "(0, 3]", source = "thesis App. I")]
     pub static_friction: f64,
-    /// Rolling-resistance coefficient wheel–concrete [-]: 0.06, `unit.rolling_friction`, range
-    /// [0, 1]. Thesis Table 5.1, App. I.
+    /// Rolling resistance coefficient wheel-concrete.
+    #[param(unit = "-", range = "[0, 1]", source = "thesis Table 5.1, App. I")]
     pub rolling_friction: f64,
 }
 
 /// The drive train of one unit: HPM3000B motor and worm gearbox (thesis App. Q, R).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct DrivetrainParams {
-    /// Motor supply (battery bus) voltage [V]: 48, `drive.motor.voltage_v`, range (0, 1000].
-    /// Thesis App. Q.
+    /// Motor supply voltage.
+    #[param(
+        key = "motor.voltage_v",
+        unit = "V",
+        range = "(0, 1000]",
+        source = "thesis App. Q"
+    )]
     pub motor_voltage_v: f64,
-    /// Motor rotor inertia [kg·m²]: 1.0e-3, `drive.motor.rotor_inertia_kg_m2`, range [0, 10].
-    /// Assumed (App. Q gives none; typical of a 3 kW BLDC motor).
+    /// Motor rotor inertia.
+    #[param(
+        key = "motor.rotor_inertia_kg_m2",
+        unit = "kg·m²",
+        range = "[0, 10]",
+        source = "assumed: App. Q gives none; typical of a 3 kW BLDC motor"
+    )]
     pub motor_rotor_inertia_kg_m2: f64,
-    /// Gearbox reduction ratio, input turns per output turn [-]: 20, `drive.gearbox.ratio`,
-    /// range (0, 1e4]. Thesis App. R.
+    /// Gearbox reduction ratio.
+    #[param(
+        key = "gearbox.ratio",
+        unit = "-",
+        range = "(0, 10000]",
+        source = "thesis App. R"
+    )]
     pub gearbox_ratio: f64,
-    /// Gearbox efficiency [-]: 0.82, `drive.gearbox.efficiency`, range (0, 1]. Thesis App. R.
+    /// Gearbox efficiency.
+    #[param(
+        key = "gearbox.efficiency",
+        unit = "-",
+        range = "(0, 1]",
+        source = "thesis App. R"
+    )]
     pub gearbox_efficiency: f64,
-    /// Gearbox inertia at its input [kg·m²]: 1.07e-4, `drive.gearbox.inertia_kg_m2`, range
-    /// [0, 10]. Thesis App. R Table R.2.
+    /// Gearbox inertia at its input.
+    #[param(
+        key = "gearbox.inertia_kg_m2",
+        unit = "kg·m²",
+        range = "[0, 10]",
+        source = "thesis App. R Table R.2"
+    )]
     pub gearbox_inertia_kg_m2: f64,
-    /// Back-driving output speed over which the gearbox's driving law blends into the
-    /// back-driving law [rad/s]: 0.1, `drive.gearbox.blend_speed_rad_s`, range (0, 100].
-    /// Assumed (`sdu_model::motor::Gearbox`).
+    /// Back-driving output speed over which the driving law blends into the back-driving law.
+    #[param(
+        key = "gearbox.blend_speed_rad_s",
+        unit = "rad/s",
+        range = "(0, 100]",
+        source = "assumed"
+    )]
     pub gearbox_blend_speed_rad_s: f64,
+    /// VEC200 throttle input full scale.
+    #[param(
+        key = "controller.throttle_max_v",
+        unit = "V",
+        range = "(0, 100]",
+        source = "thesis §7.3.1, App. Q"
+    )]
+    pub controller_throttle_max_v: f64,
 }

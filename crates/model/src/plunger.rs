@@ -24,40 +24,139 @@
 
 use core::f64::consts::PI;
 
+use sdu_params::Params;
+
 /// Parameters of the plunger actuator.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct PlungerParams {
-    /// Lead-screw lead [m/rev] (App. M).
+    /// Lead-screw lead.
+    #[param(
+        key = "plunger.lead_m",
+        unit = "m/rev",
+        range = "(0, 0.1]",
+        source = "thesis App. M"
+    )]
     pub lead_m: f64,
-    /// Lead-screw major diameter [m] (App. M).
+    /// Lead-screw major diameter.
+    #[param(
+        key = "plunger.screw_major_diameter_m",
+        unit = "m",
+        range = "(0, 0.1]",
+        source = "thesis App. M"
+    )]
     pub screw_major_diameter_m: f64,
-    /// Thread friction coefficient [-] (App. M).
+    /// Thread friction coefficient.
+    #[param(
+        key = "plunger.screw_friction",
+        unit = "-",
+        range = "[0, 1]",
+        source = "thesis App. M"
+    )]
     pub screw_friction: f64,
-    /// Plunger travel from full to minimum orifice area [m].
+    /// Plunger travel from full to minimum orifice area.
+    #[param(
+        key = "plunger.travel_m",
+        unit = "m",
+        range = "(0, 0.1]",
+        source = "SPEC §1; law assumed"
+    )]
     pub travel_m: f64,
-    /// Orifice area at full travel / full area [-].
+    /// Orifice area at full travel over full area.
+    #[param(
+        key = "plunger.min_area_fraction",
+        unit = "-",
+        range = "(0, 1]",
+        source = "SPEC §1; assumed"
+    )]
     pub min_area_fraction: f64,
-    /// Full steps per revolution (App. N).
+    /// Full steps per revolution.
+    #[param(
+        key = "stepper.steps_per_rev",
+        integer,
+        unit = "steps/rev",
+        range = "[1, 100000]",
+        source = "thesis App. N"
+    )]
     pub steps_per_rev: f64,
-    /// Holding torque [N·m] (App. N).
+    /// Holding torque.
+    #[param(
+        key = "stepper.holding_torque_n_m",
+        unit = "N·m",
+        range = "(0, 100]",
+        source = "thesis App. N"
+    )]
     pub holding_torque_n_m: f64,
-    /// Step-rate limit of the pulse generator [steps/s].
+    /// Maximum step rate.
+    #[param(
+        key = "stepper.max_rate_steps_per_s",
+        unit = "steps/s",
+        range = "(0, 1e6]",
+        source = "assumed"
+    )]
     pub max_rate_steps_per_s: f64,
-    /// Acceleration ramp of the pulse generator [steps/s²].
+    /// Pulse-generator acceleration ramp.
+    #[param(
+        key = "stepper.accel_steps_per_s2",
+        unit = "steps/s²",
+        range = "(0, 1e8]",
+        source = "assumed"
+    )]
     pub accel_steps_per_s2: f64,
-    /// Step rate at which the pull-out torque reaches zero [steps/s].
+    /// Step rate where the pull-out torque reaches zero.
+    #[param(
+        key = "stepper.pull_out_zero_rate_steps_per_s",
+        unit = "steps/s",
+        range = "(0, 1e6]",
+        source = "assumed: Fig. N.1 not in text"
+    )]
     pub pull_out_zero_rate_steps_per_s: f64,
-    /// Rotor + coupling inertia [kg·m²] (App. N: rotor 0.015e-4).
+    /// Rotor inertia.
+    #[param(
+        key = "stepper.inertia_kg_m2",
+        unit = "kg·m²",
+        range = "[0, 1]",
+        source = "thesis App. N Table N.1"
+    )]
     pub inertia_kg_m2: f64,
-    /// Moving mass of plunger [kg] (App. M: 0.12).
+    /// Moving plunger mass.
+    #[param(
+        key = "plunger.mass_kg",
+        unit = "kg",
+        range = "[0, 100]",
+        source = "thesis App. M eq. M.8"
+    )]
     pub plunger_mass_kg: f64,
-    /// Mass of the free-floating motor [kg] (App. M: 0.086).
+    /// Motor mass moved with the plunger.
+    #[param(
+        key = "stepper.mass_kg",
+        unit = "kg",
+        range = "[0, 100]",
+        source = "thesis App. N, eq. M.7"
+    )]
     pub motor_mass_kg: f64,
-    /// Plunger head diameter [m] (App. M: 24 mm).
+    /// Plunger head diameter (drag area).
+    #[param(
+        key = "plunger.head_diameter_m",
+        unit = "m",
+        range = "[0, 0.5]",
+        source = "thesis App. M"
+    )]
     pub head_diameter_m: f64,
-    /// Drag coefficient of the head [-] (App. M, Table M.1: 1.1).
+    /// Drag coefficient of the head.
+    #[param(
+        key = "plunger.drag_coefficient",
+        unit = "-",
+        range = "[0, 10]",
+        source = "thesis App. M Table M.1"
+    )]
     pub drag_coefficient: f64,
-    /// Plunger rod diameter through the gas chamber [m].
+    /// Rod diameter loaded by the gas pressure.
+    #[param(
+        key = "plunger.rod_diameter_m",
+        unit = "m",
+        range = "[0, 0.1]",
+        source = "assumed: MWC20-5-5 coupling bore"
+    )]
     pub rod_diameter_m: f64,
 }
 

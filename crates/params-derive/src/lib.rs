@@ -16,7 +16,8 @@
 //! - `renamed_from = "old.full.key"` (repeatable): keys users may still write.
 //! - `skip`: not a parameter (computed or runtime state).
 //!
-//! Integer fields are any of the primitive integer types; the value must be whole and fit.
+//! Integer fields are any of the primitive integer types (the value must be whole and fit),
+//! or an `f64` marked `#[param(integer)]` (a whole number the model computes with as a real).
 
 use proc_macro::TokenStream;
 use proc_macro2::{Span, TokenStream as TokenStream2};
@@ -54,6 +55,7 @@ struct FieldAttrs {
     renamed_from: Vec<String>,
     group: bool,
     choice: bool,
+    integer: bool,
     skip: bool,
 }
 
@@ -104,11 +106,13 @@ fn field_attrs(field: &syn::Field) -> syn::Result<FieldAttrs> {
                 out.group = true;
             } else if m.path.is_ident("choice") {
                 out.choice = true;
+            } else if m.path.is_ident("integer") {
+                out.integer = true;
             } else if m.path.is_ident("skip") {
                 out.skip = true;
             } else {
                 return Err(m.error(
-                    "unknown param attribute; allowed: unit, range, source, key, renamed_from, group, choice, skip",
+                    "unknown param attribute; allowed: unit, range, source, key, renamed_from, group, choice, integer, skip",
                 ));
             }
             Ok(())
@@ -157,6 +161,8 @@ fn parse_range(text: &str, span: Span) -> syn::Result<(f64, bool, f64, bool)> {
 
 enum Class {
     Real,
+    /// An `f64` field that holds a whole number (`#[param(integer)]`).
+    WholeReal,
     Integer,
     Boolean,
     Choice,
@@ -178,6 +184,7 @@ fn classify(ty: &Type, a: &FieldAttrs) -> Option<Class> {
         return Some(Class::Choice);
     }
     match type_ident(ty)?.as_str() {
+        "f64" if a.integer => Some(Class::WholeReal),
         "f64" => Some(Class::Real),
         "bool" => Some(Class::Boolean),
         "u8" | "u16" | "u32" | "u64" | "usize" | "i8" | "i16" | "i32" | "i64" | "isize" => {
@@ -264,7 +271,7 @@ fn params(input: &DeriveInput) -> syn::Result<TokenStream2> {
                 children_mut.push(quote! { #i => ::core::option::Option::Some(&mut self.#ident) });
                 quote! { ::sdu_params::Item::Group(<#ty as ::sdu_params::Schema>::FIELDS) }
             }
-            Class::Real | Class::Integer => {
+            Class::Real | Class::Integer | Class::WholeReal => {
                 let unit = a.unit.clone().ok_or_else(|| {
                     Error::new_spanned(
                         ident,
@@ -293,6 +300,17 @@ fn params(input: &DeriveInput) -> syn::Result<TokenStream2> {
                         }
                     });
                     leaf(quote! { ::sdu_params::Kind::Real }, range, unit)?
+                } else if matches!(class, Class::WholeReal) {
+                    gets.push(quote! {
+                        #i => ::core::option::Option::Some(::sdu_params::Value::Integer(self.#ident as i64))
+                    });
+                    sets.push(quote! {
+                        #i => match value {
+                            ::sdu_params::Value::Integer(v) => { self.#ident = v as f64; Ok(()) }
+                            _ => Err(::sdu_params::ValueError::WrongKind),
+                        }
+                    });
+                    leaf(quote! { ::sdu_params::Kind::Integer }, range, unit)?
                 } else {
                     gets.push(quote! {
                         #i => ::core::option::Option::Some(::sdu_params::Value::Integer(self.#ident as i64))

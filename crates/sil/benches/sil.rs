@@ -16,7 +16,7 @@ use sdu_sim::vehicle::{Floor, FloorFeature, InitialConditions, Suspension, Vehic
 
 fn setup() -> SilSetup {
     let c = sdu_config::Config::thesis_default().expect("embedded default");
-    let unit = sdu_config::to_model(&c).expect("converts");
+    let unit = *c.unit();
     let control = c.to_control().expect("controller parameters");
     SilSetup::new(VehicleTwinParams::thesis_default(&unit), control)
 }

@@ -6,7 +6,7 @@
 //! This is the only place where the twin and the controller meet (ARCHITECTURE.md: "the
 //! twin and the controller meet only through hal").
 
-use sdu_control::conditioning::{AccelParams, HallParams, PotParams};
+use crate::params::PlantAccel;
 use sdu_hal::{ChannelSet, UnitInputs, UnitIo, UnitOutputs};
 use sdu_sim::vehicle::{CornerSignals, StrutActuation};
 
@@ -48,6 +48,17 @@ impl Observation {
     }
 }
 
+/// A stroke pot as built: gain, zero and travel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PotHardware {
+    /// Stroke per volt of output \[m/V\].
+    pub stroke_per_volt_m_per_v: f64,
+    /// Output at zero stroke \[V\].
+    pub zero_stroke_v: f64,
+    /// Electrical travel \[m\].
+    pub travel_m: f64,
+}
+
 /// One corner's sensors and actuators.
 #[derive(Clone, Debug)]
 pub struct CornerIo {
@@ -67,14 +78,14 @@ pub struct CornerIo {
 }
 
 impl CornerIo {
-    /// Hardware for one unit: the controller's sensor scales (`pot`, `accel`, `hall`) are
-    /// the nominal ones of the sensors; `seed` makes this corner's noise and pot error.
+    /// Hardware for one unit, as built: the pot's gain and zero, the accelerometer's zero
+    /// and sensitivity (`None`: not fitted), the hall edges per motor turn; `seed` makes
+    /// this corner's noise and pot error.
     #[allow(clippy::too_many_arguments)] // one argument per piece of hardware, all distinct
     pub fn new(
-        pot: &PotParams,
-        pot_travel_m: f64,
-        accel: Option<&AccelParams>,
-        hall: &HallParams,
+        pot: &PotHardware,
+        accel: Option<&PlantAccel>,
+        hall_edges_per_motor_rev: f64,
         sensors: &SensorSpec,
         vec200: Vec200Params,
         strut: StrutActuators,
@@ -87,7 +98,7 @@ impl CornerIo {
             pot: PotSensor::new(
                 pot.stroke_per_volt_m_per_v,
                 pot.zero_stroke_v,
-                pot_travel_m,
+                pot.travel_m,
                 sensors,
                 seed.wrapping_mul(2).wrapping_add(1),
             ),
@@ -100,7 +111,7 @@ impl CornerIo {
                     seed.wrapping_mul(2).wrapping_add(2),
                 )
             }),
-            hall: HallCounter::new(hall.edges_per_motor_rev),
+            hall: HallCounter::new(hall_edges_per_motor_rev),
             vec200: Vec200::new(vec200),
             strut,
             tick_s,

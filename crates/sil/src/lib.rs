@@ -10,6 +10,7 @@
 //! the recorded trace; [`scenario`] the scenarios and their verdicts.
 
 pub mod corner;
+pub mod params;
 pub mod record;
 pub mod rig;
 pub mod scenario;
@@ -17,6 +18,7 @@ pub mod sensors;
 pub mod strut_io;
 pub mod vec200;
 
+pub use params::{PlantParams, SilParams};
 pub use rig::{Action, Rig, Scheduled, SilSetup};
 pub use scenario::{Criterion, Mode, ScenarioName, ScenarioOutcome};
 

@@ -23,7 +23,8 @@ use sdu_sim::vehicle::{
 };
 
 use crate::SilError;
-use crate::corner::{CornerIo, Observation};
+use crate::corner::{CornerIo, Observation, PotHardware};
+use crate::params::{PlantAccel, PlantHall, PlantParams, PlantPot, PlantStepper};
 use crate::sensors::SensorSpec;
 use crate::strut_io::StrutActuators;
 use crate::vec200::{InjectedMotorFault, Vec200Params};
@@ -48,12 +49,36 @@ pub struct SilSetup {
     pub plunger_start_steps: i64,
     /// Integrator settings of the twin.
     pub sim: VehicleSimOptions,
+    /// The sensors as built (the controller's calibration is its belief about them).
+    pub plant: PlantParams,
 }
 
 impl SilSetup {
     /// A setup for a twin and a controller, with default sensors and VEC200s.
+    /// The sensors are built as the controller believes them to be (`plant` = its
+    /// calibration).
     pub fn new(twin: VehicleTwinParams, control: sdu_control::vehicle::VehicleParams) -> Self {
+        let u = &control.units[0];
+        let accel = u
+            .accel
+            .unwrap_or(sdu_control::conditioning::AccelParams::thesis_default());
+        let plant = PlantParams {
+            pot: PlantPot {
+                zero_stroke_v: u.pot.zero_stroke_v,
+            },
+            accel: PlantAccel {
+                zero_v: accel.zero_v,
+                sensitivity_v_per_m_s2: accel.sensitivity_v_per_m_s2,
+            },
+            hall: PlantHall {
+                edges_per_motor_rev: u.hall.edges_per_motor_rev,
+            },
+            stepper: PlantStepper {
+                monitor_period_steps: u.plunger.monitor_period_steps,
+            },
+        };
         Self {
+            plant,
             twin,
             control,
             sensors: SensorSpec::thesis_default(),
@@ -189,15 +214,23 @@ impl<'a> Rig<'a> {
         let dt_s = setup.control.rates.tick_period_s;
         let unit = &twin.unit;
         let corners = core::array::from_fn(|i| {
-            let u = &setup.control.units[i];
+            let plant = &setup.plant;
+            let pot = PotHardware {
+                stroke_per_volt_m_per_v: unit.pot.travel_m / unit.pot.full_scale_v,
+                zero_stroke_v: plant.pot.zero_stroke_v,
+                travel_m: unit.pot.travel_m,
+            };
             CornerIo::new(
-                &u.pot,
-                10.0 * u.pot.stroke_per_volt_m_per_v,
-                u.accel.as_ref(),
-                &u.hall,
+                &pot,
+                setup.control.units[i].accel.map(|_| &plant.accel),
+                plant.hall.edges_per_motor_rev,
                 &setup.sensors,
                 setup.vec200,
-                StrutActuators::new(unit, setup.plunger_start_steps),
+                StrutActuators::new(
+                    unit,
+                    setup.plunger_start_steps,
+                    plant.stepper.monitor_period_steps,
+                ),
                 unit.gravity_m_s2,
                 dt_s,
                 setup.seed.wrapping_mul(16).wrapping_add(i as u64),

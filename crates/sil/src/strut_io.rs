@@ -11,10 +11,6 @@ use sdu_model::UnitParams;
 use sdu_model::plunger::{PlungerDrive, PlungerParams, StepCommand};
 use sdu_model::pneumatics::SwitchingValve;
 
-/// Full steps per phase-origin monitor pulse \[-\]: 4, 2-phase full-step excitation (the
-/// controller's assumption, `sdu_control::damping::PlungerParams::monitor_period_steps`).
-pub const MONITOR_PERIOD_STEPS: i64 = 4;
-
 /// Valves and stepper of one strut.
 #[derive(Clone, Debug)]
 pub struct StrutActuators {
@@ -28,11 +24,14 @@ pub struct StrutActuators {
     pub end_stop_pulses: u64,
     /// Valve stuck closed (fault injection): commands are ignored.
     pub valves_stuck_closed: bool,
+    monitor_period_steps: i64,
 }
 
 impl StrutActuators {
     /// The unit's valves and plunger, the plunger at `start_steps` from the open end.
-    pub fn new(p: &UnitParams, start_steps: i64) -> Self {
+    /// `monitor_period_steps`: full steps per phase-origin monitor pulse of the driver (0: it
+    /// has no monitor output).
+    pub fn new(p: &UnitParams, start_steps: i64, monitor_period_steps: u32) -> Self {
         let valve = SwitchingValve::from_params(&p.pneumatics, p.atmosphere_abs_pa);
         Self {
             fill: valve,
@@ -46,6 +45,7 @@ impl StrutActuators {
             gravity_m_s2: p.gravity_m_s2,
             end_stop_pulses: 0,
             valves_stuck_closed: false,
+            monitor_period_steps: i64::from(monitor_period_steps),
         }
     }
 
@@ -148,9 +148,15 @@ impl StrutActuators {
         self.drive.alarm
     }
 
-    /// The phase-origin monitor output (active every [`MONITOR_PERIOD_STEPS`] steps).
+    /// The phase-origin monitor output (active every `monitor_period_steps` steps; never
+    /// when the driver has none).
     pub fn monitor(&self) -> bool {
-        self.drive.position_steps.rem_euclid(MONITOR_PERIOD_STEPS) == 0
+        self.monitor_period_steps > 0
+            && self
+                .drive
+                .position_steps
+                .rem_euclid(self.monitor_period_steps)
+                == 0
     }
 
     /// Pulses the driver lost to stalls.
@@ -165,7 +171,7 @@ mod tests {
 
     fn thesis_unit() -> UnitParams {
         let c = sdu_config::Config::thesis_default().expect("embedded default");
-        sdu_config::to_model(&c).expect("converts")
+        *c.unit()
     }
 
     fn pulses(n: u16, closing: bool) -> UnitOutputs {
@@ -181,7 +187,7 @@ mod tests {
     #[test]
     fn homing_stops_at_the_open_end_without_an_alarm() {
         let p = thesis_unit();
-        let mut a = StrutActuators::new(&p, 120);
+        let mut a = StrutActuators::new(&p, 120, 4);
         for _ in 0..600 {
             a.write(&pulses(1, false), 0.0, 1e-3, 0.0, 5e5);
         }
@@ -197,7 +203,7 @@ mod tests {
     #[test]
     fn valves_open_after_their_delay() {
         let p = thesis_unit();
-        let mut a = StrutActuators::new(&p, 0);
+        let mut a = StrutActuators::new(&p, 0, 4);
         let on = UnitOutputs {
             fill_valve: true,
             ..UnitOutputs::OFF

@@ -9,31 +9,60 @@
 
 use sdu_control::fault::Vec200Fault;
 use sdu_hal::UnitOutputs;
+use sdu_params::Params;
 
 /// VEC200 behaviour the datasheet does not give (all assumed).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Params)]
 pub struct Vec200Params {
     /// Throttle full scale at the PLC output \[V\]: 10 (the VEC200 sees half, 5 V; thesis
     /// §7.3.1).
+    #[param(skip)]
     pub throttle_full_scale_v: f64,
     /// Torque at full throttle \[N·m\]: 14.2, the HPM3000B's peak (Table Q.2; the
     /// controller's own assumption, `docs/controller.md`).
+    #[param(skip)]
     pub peak_torque_n_m: f64,
-    /// Torque response time constant \[s\]: 0.005. Assumed: current loop and throttle
-    /// filter of a hobby-class BLDC controller.
+    /// First-order lag of the VEC200 torque response (0 = none).
+    #[param(
+        unit = "s",
+        range = "[0, 1]",
+        source = "assumed: current loop and throttle filter of a hobby-class BLDC controller"
+    )]
     pub torque_time_constant_s: f64,
-    /// Brake LOW (regenerative) torque \[N·m\]: 4.26 (30 % of peak). Assumed.
+    /// Motor torque of brake LOW against the motor speed (<= brake_high_n_m).
+    #[param(
+        unit = "N·m",
+        range = "[0, 100]",
+        source = "assumed: 30 % of the 14.2 N·m peak (regenerative)"
+    )]
     pub brake_low_n_m: f64,
-    /// Brake HIGH torque \[N·m\]: 14.2 (100 % of peak). Assumed.
+    /// Motor torque of brake HIGH against the motor speed.
+    #[param(
+        unit = "N·m",
+        range = "[0, 100]",
+        source = "assumed: 100 % of the 14.2 N·m peak"
+    )]
     pub brake_high_n_m: f64,
-    /// Motor speed below which the brake torque fades linearly to zero \[rad/s\]: 30
-    /// (≈ 290 rpm). Assumed: regenerative braking fades with the back-EMF. It also keeps
-    /// the brake, applied once per 1 ms tick, stable (`J·ω_fade/T_brake ≥ 2.4 ms`).
+    /// Motor speed below which the brake torque fades linearly to zero.
+    #[param(
+        unit = "rad/s",
+        range = "(0, 1000]",
+        source = "assumed: regenerative braking fades with the back-EMF (≈ 290 rpm)"
+    )]
     pub brake_fade_rad_s: f64,
-    /// LED on and off time of one blink \[s\]: 0.5 each; pause between bursts 2 s. Assumed,
-    /// the decoder's assumption (`docs/controller.md`).
+    /// Fault LED on time and off time of one blink.
+    #[param(
+        unit = "s",
+        range = "(0, 60]",
+        source = "assumed: the fault decoder's assumption (docs/controller.md)"
+    )]
     pub blink_phase_s: f64,
-    /// Pause between blink bursts \[s\]: 2.
+    /// Fault LED dark pause between two bursts of blinks.
+    #[param(
+        unit = "s",
+        range = "[0, 60]",
+        source = "assumed: the fault decoder's assumption (docs/controller.md)"
+    )]
     pub blink_pause_s: f64,
 }
 

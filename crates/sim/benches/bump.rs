@@ -47,7 +47,7 @@ const TIGHT_TOL: Tolerances = Tolerances {
 fn unit() -> UnitParams {
     let cfg =
         sdu_config::Config::thesis_default().expect("the embedded thesis configuration must load");
-    sdu_config::to_model(&cfg).expect("the embedded thesis configuration must map to the model")
+    *cfg.unit()
 }
 
 /// The thesis bump run at the benchmark tolerances with DOPRI5.

@@ -9,7 +9,7 @@ use sdu_sim::{Concept, Form, FrameKind, RunSpec, simulate};
 
 fn thesis_unit() -> Result<UnitParams, String> {
     let c = sdu_config::Config::thesis_default().map_err(|e| e.to_string())?;
-    sdu_config::to_model(&c).map_err(|e| e.to_string())
+    Ok(*c.unit())
 }
 
 fn main() {

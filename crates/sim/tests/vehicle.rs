@@ -41,7 +41,7 @@ fn defaults_match_the_embedded_configuration() {
     // The twin's parameters are read from the configuration's values.
     let c = sdu_config::Config::thesis_default().expect("embedded default loads");
     let p = params();
-    let key = |k: &'static str| c.get(k).expect(k);
+    let key = |k: &'static str| c.number(k).expect(k);
     for (k, v) in [
         ("vehicle.mass_kg", p.mass_kg),
         ("vehicle.wheelbase_m", p.wheelbase_m),

@@ -486,13 +486,22 @@ fn set_is_applied_and_shown_as_set() {
     let value = rest.split_whitespace().next().expect("a value");
     assert_eq!(value.parse::<f64>().ok(), Some(180.0), "line: {rest}");
     assert!(rest.contains("set by --set"), "not marked as set: {rest}");
-    // Other keys keep their defaults and are not marked.
+    // One truth: the vehicle mass follows (four quarter cars), marked as derived.
     let (_, vehicle) = keys
         .iter()
         .find(|(k, _)| k == "vehicle.mass_kg")
         .expect("config show lists vehicle.mass_kg");
-    assert!(vehicle.starts_with("1000"), "{vehicle}");
-    assert!(!vehicle.contains("set by"), "{vehicle}");
+    assert!(vehicle.starts_with("720"), "{vehicle}");
+    assert!(
+        vehicle.contains("derived from unit.sprung_mass_kg"),
+        "{vehicle}"
+    );
+    // Other keys keep their defaults and are not marked.
+    let (_, track) = keys
+        .iter()
+        .find(|(k, _)| k == "vehicle.track_m")
+        .expect("config show lists vehicle.track_m");
+    assert!(!track.contains(';'), "{track}");
     // Without --set the default is shown.
     let r = sdu(&["config", "show"]);
     r.expect_code(0).stdout_has(&["sprung_mass_kg = 250"]);

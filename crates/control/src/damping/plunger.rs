@@ -22,33 +22,58 @@
 //! position for `monitor_mismatch_ticks` samples means lost steps ("position lost").
 //! A monitor that never becomes active (e.g. not wired) leaves the check disarmed.
 
+use sdu_params::Params;
 /// Plunger, lead screw and stepper (thesis App. M, N; SPEC §1).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct PlungerParams {
     /// Lead-screw lead \[m/rev\]: 0.002. Thesis App. M.
+    #[param(skip)]
     pub lead_m: f64,
     /// Full steps per revolution \[-\]: 200. Thesis App. N.
+    #[param(skip)]
     pub steps_per_rev: u32,
     /// Plunger travel from full to minimum area \[m\]: 0.0025. SPEC §1 (law assumed).
+    #[param(skip)]
     pub travel_m: f64,
     /// Maximum step rate \[steps/s\]: 2000. SPEC §1, assumed.
+    #[param(skip)]
     pub max_rate_steps_per_s: f64,
     /// Step-rate acceleration limit \[steps/s²\]: 20 000 (`stepper.accel_steps_per_s2`,
     /// assumed, the twin's pulse-generator ramp). Without a ramp, a jump from rest to the
     /// maximum rate in one 1 ms tick needs 0.094 N·m of rotor torque alone, more than the
     /// 0.083 N·m holding torque (App. N): the stepper stalls (found in the SIL).
+    #[param(skip)]
     pub accel_steps_per_s2: f64,
-    /// Start/stop rate \[steps/s\]: 500. Assumed (the homing rate): the rate may jump
-    /// between 0 and this in one tick (a 0.024 N·m inertia torque at 1 kHz).
+    /// Step rate the plunger stepper may jump to from rest (and back) in one tick.
+    #[param(
+        unit = "steps/s",
+        range = "[0, 1000000.0]",
+        source = "assumed: the homing rate"
+    )]
     pub start_stop_rate_steps_per_s: f64,
-    /// Homing step rate \[steps/s\]: 500. Assumed: a quarter of the maximum, well inside the
-    /// stepper's self-start range, so the stall at the stop is gentle.
+    /// Plunger homing step rate.
+    #[param(
+        unit = "steps/s",
+        range = "[1, 1000000.0]",
+        source = "assumed: a quarter of the maximum rate"
+    )]
     pub homing_rate_steps_per_s: f64,
-    /// Extra homing steps beyond the full travel \[steps\]: 50. Assumed (20 % margin).
+    /// Extra homing steps beyond the full travel.
+    #[param(
+        unit = "steps",
+        range = "[0, 1000000.0]",
+        source = "assumed: 20 % of the travel"
+    )]
     pub homing_margin_steps: u32,
-    /// Full steps per phase-origin monitor pulse \[-\]: 4. Assumed (2-phase full step).
+    /// Full steps per phase-origin monitor pulse (thesis App. O).
+    #[param(
+        unit = "steps",
+        range = "[0, 10000]",
+        source = "assumed: 2-phase full step (0 disables the check)"
+    )]
     pub monitor_period_steps: u32,
-    /// At-rest samples of monitor disagreement before "position lost" \[-\]: 20 (20 ms). Assumed.
+    /// At-rest samples of monitor disagreement before StepperPositionLost.
+    #[param(unit = "-", range = "[1, 65535]", source = "assumed: 20 ms")]
     pub monitor_mismatch_ticks: u16,
 }
 

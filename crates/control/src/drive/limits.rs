@@ -8,23 +8,37 @@
 //! 0→1.3 m/s step takes 2 s, never less.
 
 use super::Twist;
+use sdu_params::Params;
 
 /// Twist limits.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct TwistLimits {
     /// Maximum linear speed \[m/s\]: 1.3. Thesis Table 5.1 (`vehicle.max_speed_m_s`).
+    #[param(skip)]
     pub max_speed_m_s: f64,
     /// Linear acceleration limit \[m/s²\]: 0.65 = 1.3 m/s / 2 s. Thesis Table 5.1
     /// (`vehicle.accel_time_s`).
+    #[param(skip)]
     pub accel_m_s2: f64,
-    /// Linear deceleration of a controlled stop \[m/s²\]: 0.65. Assumed: the same as the
-    /// acceleration; the rolling resistance alone decelerates ≈ 0.59 m/s² (0.06·9.8).
+    /// Linear deceleration of a controlled stop.
+    #[param(
+        unit = "m/s²",
+        range = "[0.001, 20]",
+        source = "assumed: as the acceleration (thesis Table 5.1)"
+    )]
     pub stop_decel_m_s2: f64,
-    /// Maximum yaw rate \[rad/s\]: 1.0. Assumed (the wheel-speed saturation also acts).
+    /// Maximum yaw rate.
+    #[param(unit = "rad/s", range = "[0, 10]", source = "assumed")]
     pub max_yaw_rate_rad_s: f64,
-    /// Yaw acceleration limit \[rad/s²\]: 0.65. Assumed: 0.65 m/s² at the 1 m lever `k`.
+    /// Yaw acceleration limit.
+    #[param(
+        unit = "rad/s²",
+        range = "[0.001, 20]",
+        source = "assumed: 0.65 m/s² at the 1 m lever"
+    )]
     pub yaw_accel_rad_s2: f64,
-    /// Linear speed limit while degraded \[m/s\]: 0.3. Assumed (walking pace ÷ 4).
+    /// Linear speed limit while degraded (<= vehicle.max_speed_m_s).
+    #[param(unit = "m/s", range = "[0, 10]", source = "assumed: walking pace / 4")]
     pub degraded_speed_m_s: f64,
 }
 

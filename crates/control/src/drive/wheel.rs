@@ -21,30 +21,54 @@
 //! mechanical parking brake, which the thesis unit does not have (worm gearbox 1:20 with
 //! 0.82 efficiency is not self-locking).
 
+use sdu_params::Params;
 /// Wheel drive parameters.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 pub struct WheelDriveParams {
-    /// Highest wheel speed \[rad/s\]: 15.708 = 3000 rpm motor / 20. Thesis Table 7.4 (HPM3000B
-    /// 3000 rpm), App. R (150 rpm output). ≈ 1.49 m/s at the 0.095 m wheel.
+    /// Highest wheel speed (wheel saturation).
+    #[param(
+        unit = "rad/s",
+        range = "[0.1, 1000]",
+        source = "thesis Table 7.4, App. R: 3000 rpm / 20"
+    )]
     pub max_wheel_speed_rad_s: f64,
     /// Throttle full scale at the PLC output \[V\]: 10 (the VEC200 sees 5 V through the ½
     /// divider). Thesis §7.3.1.
+    #[param(skip)]
     pub throttle_full_scale_v: f64,
-    /// Proportional gain \[throttle fraction per rad/s\]: 0.1. Assumed: a ≈ 10 rad/s speed
-    /// loop on a 250 kg corner (≈ 103 rad/s² per unit throttle with 14.2 N·m peak motor
-    /// torque, Table Q.2, × 20 × 0.82 over 250 kg·(0.095 m)²).
+    /// Wheel speed PI proportional gain, throttle fraction per rad/s.
+    #[param(
+        unit = "1/(rad/s)",
+        range = "[0, 100]",
+        source = "assumed: ≈ 10 rad/s speed loop"
+    )]
     pub kp_per_rad_s: f64,
-    /// Integral gain \[throttle fraction per rad\]: 0.3. Assumed (PI zero at 3 rad/s).
+    /// Wheel speed PI integral gain, throttle fraction per rad.
+    #[param(
+        unit = "1/rad",
+        range = "[0, 1000]",
+        source = "assumed: PI zero at 3 rad/s"
+    )]
     pub ki_per_rad: f64,
-    /// Rolling-resistance feed-forward \[throttle fraction\]: 0.06. Assumed: 0.06·250 kg·9.8
-    /// (Table 5.1, App. I) at r = 0.095 m through 20 × 0.82 (App. R) over 14.2 N·m.
+    /// Rolling-resistance feed-forward, throttle fraction.
+    #[param(
+        unit = "-",
+        range = "[0, 1]",
+        source = "assumed: 0.06·250 kg·9.8 at r through 20 x 0.82 over 14.2 N·m"
+    )]
     pub rolling_feedforward: f64,
-    /// Below this wheel speed the wheel is "at rest" \[rad/s\]: 0.3 (≈ 2.9 cm/s; about one
-    /// hall edge per 50 ms window). Assumed.
+    /// Below this wheel speed the wheel is at rest.
+    #[param(
+        unit = "rad/s",
+        range = "[0, 100]",
+        source = "assumed: ≈ one hall edge per 50 ms"
+    )]
     pub standstill_rad_s: f64,
-    /// Braking demand that applies brake LOW \[throttle fraction\]: 0.05. Assumed.
+    /// Braking demand (throttle fraction) that applies brake LOW.
+    #[param(unit = "-", range = "[0, 1]", source = "assumed")]
     pub brake_threshold: f64,
-    /// The motor's "forward" turns the wheel backwards (mirrored mounting) \[-\]: false. Assumed.
+    /// The motor's forward turns the wheel backwards (mirrored mounting).
+    #[param(source = "assumed")]
     pub reverse_mounting: bool,
 }
 

@@ -29,7 +29,7 @@ pub struct Ratings {
 }
 
 impl Ratings {
-    /// From the design inputs (`sdu config` → `to_design`).
+    /// From the design inputs (`sdu_config::Config::design_inputs`).
     pub fn from_design(d: &DesignInputs) -> Self {
         Self {
             gearbox_rated_output_torque_n_m: d.gearbox.rated_output_torque_n_m,

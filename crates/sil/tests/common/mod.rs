@@ -8,7 +8,7 @@ use sdu_sim::vehicle::VehicleTwinParams;
 /// The embedded default configuration as a SIL setup.
 pub fn setup() -> SilSetup {
     let c = sdu_config::Config::thesis_default().expect("embedded default loads");
-    let unit = sdu_config::to_model(&c).expect("default converts");
+    let unit = *c.unit();
     SilSetup::new(
         VehicleTwinParams::thesis_default(&unit),
         sdu_control::vehicle::VehicleParams::thesis_default(),
@@ -18,5 +18,5 @@ pub fn setup() -> SilSetup {
 /// The design ratings of the embedded default.
 pub fn ratings() -> Ratings {
     let c = sdu_config::Config::thesis_default().expect("embedded default loads");
-    Ratings::from_design(&sdu_config::to_design(&c).expect("design inputs"))
+    Ratings::from_design(&c.design_inputs())
 }

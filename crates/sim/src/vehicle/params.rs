@@ -278,7 +278,7 @@ mod tests {
         for s in sets {
             c.set(s).unwrap_or_else(|e| panic!("{s}: {e}"));
         }
-        sdu_config::to_model(&c).expect("converts")
+        *c.unit()
     }
 
     #[test]
@@ -339,6 +339,7 @@ mod tests {
             "unit.rolling_friction=0.05",
             "drive.motor.voltage_v=36",
             "drive.motor.rotor_inertia_kg_m2=2e-3",
+            "control.wheel.max_wheel_speed_rad_s=12",
             "drive.gearbox.ratio=25",
             "drive.gearbox.efficiency=0.8",
             "drive.gearbox.inertia_kg_m2=2e-4",

@@ -6,5 +6,5 @@ use sdu_model::UnitParams;
 /// Parameters of the embedded default configuration.
 pub fn thesis_unit() -> UnitParams {
     let c = sdu_config::Config::thesis_default().expect("embedded default loads");
-    sdu_config::to_model(&c).expect("default converts")
+    *c.unit()
 }

@@ -1,0 +1,276 @@
+//! The controller's parameters and the SIL setup from the effective configuration.
+//!
+//! The controller's own values are the `control.*` section of the tree
+//! ([`sdu_control::config::ControlParams`]); what it takes from the hardware
+//! ([`PlantValues`]) is read here from the unit's parameters — one truth, no key strings.
+//! [`VehicleParams::validate`](sdu_control::VehicleParams::validate) then checks the
+//! result; a rejection is mapped back onto the key(s) a parameter comes from: a declared
+//! controller value is `control.<group>.<key>` by construction, a value from the hardware
+//! is named in [`PLANT_KEYS`].
+
+use sdu_control::config::PlantValues;
+use sdu_control::damping::OrificeParams;
+use sdu_control::drive::MecanumGeometry;
+use sdu_control::{ConfigError as ControlError, VehicleParams};
+
+use crate::{Config, ConfigError, Location, Num, keys};
+
+/// The keys of the controller parameters that come from the unit's hardware (or from a
+/// rule between the controller's own keys), by the name `validate` gives them; the first
+/// key is the value itself, the others bound it.
+const PLANT_KEYS: &[(&str, &[&str])] = &[
+    (
+        "pot.open_below_v",
+        &["control.pot.open_below_v", "control.pot.short_above_v"],
+    ),
+    ("hall.gear_ratio", &["drive.gearbox.ratio"]),
+    ("orifice.piston_radius_m", &["strut.oleo.inner_radius_m"]),
+    (
+        "orifice.orifice_radius_m",
+        &["strut.oleo.orifice_radius_m", "strut.oleo.inner_radius_m"],
+    ),
+    ("orifice.orifice_length_m", &["strut.oleo.orifice_length_m"]),
+    (
+        "orifice.discharge_coefficient",
+        &["strut.oleo.discharge_coefficient"],
+    ),
+    ("orifice.oil_density_kg_m3", &["oil.density_kg_m3"]),
+    (
+        "orifice.oil_kinematic_viscosity_m2_s",
+        &["oil.kinematic_viscosity_m2_s"],
+    ),
+    ("orifice.min_area_fraction", &["plunger.min_area_fraction"]),
+    ("plunger.lead_m", &["plunger.lead_m"]),
+    ("plunger.steps_per_rev", &["stepper.steps_per_rev"]),
+    ("plunger.travel_m", &["plunger.travel_m"]),
+    (
+        "plunger.travel_steps",
+        &[
+            "plunger.travel_m",
+            "plunger.lead_m",
+            "stepper.steps_per_rev",
+        ],
+    ),
+    (
+        "plunger.max_rate_steps_per_s",
+        &["stepper.max_rate_steps_per_s"],
+    ),
+    (
+        "fail_safe_opening",
+        &[
+            "control.damping.fail_safe_opening",
+            "plunger.min_area_fraction",
+        ],
+    ),
+    ("motion_ratio", &["unit.motion_ratio"]),
+    ("levelling.target_stroke_m", &["strut.oleo.static_stroke_m"]),
+    (
+        "levelling.settle_band_m",
+        &[
+            "control.levelling.settle_band_m",
+            "control.levelling.deadband_m",
+        ],
+    ),
+    (
+        "levelling.min_on_s",
+        &["control.levelling.min_on_s", "control.levelling.max_on_s"],
+    ),
+    (
+        "wheel.throttle_full_scale_v",
+        &["drive.controller.throttle_max_v"],
+    ),
+    (
+        "law.opening",
+        &[
+            "control.damping.passive_opening",
+            "plunger.min_area_fraction",
+        ],
+    ),
+    (
+        "law.min_n_s_per_m",
+        &[
+            "control.damping.low_n_s_per_m",
+            "control.damping.max_n_s_per_m",
+        ],
+    ),
+    (
+        "law.low_n_s_per_m",
+        &[
+            "control.damping.low_n_s_per_m",
+            "control.damping.high_n_s_per_m",
+        ],
+    ),
+    ("geometry.wheel_radius_m", &["unit.wheel_radius_m"]),
+    ("geometry.wheelbase_m", &["vehicle.wheelbase_m"]),
+    ("geometry.track_m", &["vehicle.track_m"]),
+    ("limits.max_speed_m_s", &["vehicle.max_speed_m_s"]),
+    (
+        "limits.accel_m_s2",
+        &["vehicle.max_speed_m_s", "vehicle.accel_time_s"],
+    ),
+    (
+        "limits.degraded_speed_m_s",
+        &["control.limits.degraded_speed_m_s", "vehicle.max_speed_m_s"],
+    ),
+];
+
+impl Config {
+    /// What the controller takes from the unit's hardware.
+    pub fn plant_values(&self) -> PlantValues {
+        let u = self.unit();
+        PlantValues {
+            geometry: MecanumGeometry {
+                wheel_radius_m: u.wheel.radius_m,
+                wheelbase_m: u.vehicle.wheelbase_m,
+                track_m: u.vehicle.track_m,
+            },
+            max_speed_m_s: u.vehicle.max_speed_m_s,
+            accel_time_s: u.vehicle.accel_time_s,
+            gear_ratio: u.drive.gearbox_ratio,
+            throttle_max_v: u.drive.controller_throttle_max_v,
+            motion_ratio: u.motion_ratio,
+            static_stroke_m: u.oleo.static_stroke_m,
+            orifice: OrificeParams {
+                piston_radius_m: u.oleo.inner_radius_m,
+                orifice_radius_m: u.oleo.orifice_radius_m,
+                orifice_length_m: u.oleo.orifice_length_m,
+                discharge_coefficient: u.oleo.discharge_coefficient,
+                oil_density_kg_m3: u.oil.density_kg_m3,
+                oil_kinematic_viscosity_m2_s: u.oil.kinematic_viscosity_m2_s,
+                min_area_fraction: u.plunger.min_area_fraction,
+            },
+            lead_m: u.plunger.lead_m,
+            // A whole number in 1 ..= 1e5 by its declaration.
+            steps_per_rev: u.plunger.steps_per_rev as u32,
+            travel_m: u.plunger.travel_m,
+            max_rate_steps_per_s: u.plunger.max_rate_steps_per_s,
+            accel_steps_per_s2: u.plunger.accel_steps_per_s2,
+        }
+    }
+
+    /// The controller parameters: four identical units from the `control.*` keys and the
+    /// hardware values ([`Config::plant_values`]), checked with
+    /// [`VehicleParams::validate`]. A rejected value is reported as
+    /// [`ConfigError::Controller`] naming the key(s) it comes from, where they were set, and
+    /// what is allowed.
+    pub fn to_control(&self) -> Result<VehicleParams, ConfigError> {
+        let p = self.params.control.vehicle_params(&self.plant_values());
+        p.validate().map_err(|e| self.controller_error(&e))?;
+        Ok(p)
+    }
+
+    /// The SIL setup of a run with noise seed `seed`: the twin from the unit, the
+    /// controller ([`Config::to_control`]), the world (`sil.*`) and the sensors as built
+    /// (`plant.*`). The PLC input span is the pot divider's `design.divider.plc_input_max_v`.
+    pub fn sil_setup(&self, seed: u64) -> Result<sdu_sil::SilSetup, ConfigError> {
+        let control = self.to_control()?;
+        Ok(sdu_sil::SilSetup::from_params(
+            self.unit(),
+            control,
+            &self.params.sil,
+            &self.params.plant,
+            self.params.design.divider.plc_input_max_v,
+            seed,
+        ))
+    }
+
+    fn controller_error(&self, e: &ControlError) -> ConfigError {
+        let quoted = |keys: &[&str]| {
+            keys.iter()
+                .map(|k| format!("`{k}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        match *e {
+            ControlError::Declared {
+                group,
+                key,
+                value,
+                leaf,
+            } => {
+                let full = if group.is_empty() {
+                    format!("control.{key}")
+                } else {
+                    format!("control.{group}.{key}")
+                };
+                let k = keys::find(&full).map(|i| i.key.as_str());
+                ConfigError::Controller {
+                    at: k.map_or(Location::Effective, |k| self.location_of(k)),
+                    keys: k.into_iter().collect(),
+                    message: format!(
+                        "key `{full}` = {} [{}] is out of range for the controller; allowed: {} [{}]",
+                        Num(value),
+                        leaf.unit,
+                        leaf.allowed(),
+                        leaf.unit
+                    ),
+                }
+            }
+            ControlError::OutOfRange {
+                name,
+                value,
+                min,
+                max,
+            } => {
+                let keys: Vec<&'static str> = PLANT_KEYS
+                    .iter()
+                    .find(|(n, _)| *n == name)
+                    .map(|(_, ks)| {
+                        ks.iter()
+                            .filter_map(|k| keys::find(k).map(|i| i.key.as_str()))
+                            .collect()
+                    })
+                    .unwrap_or_default();
+                let allowed = format!("{} <= value <= {}", Num(min), Num(max));
+                let message = match keys.first() {
+                    // The parameter is the value of the first key itself: name it with its unit.
+                    Some(k) if self.number(k) == Some(value) => {
+                        let unit = keys::find(k).map_or("-", |i| i.leaf.unit);
+                        format!(
+                            "key `{k}` = {} [{unit}] is out of range for the controller; allowed: {allowed} [{unit}] (controller parameter `{name}`{})",
+                            Num(value),
+                            if keys.len() > 1 {
+                                format!(", bound by {}", quoted(&keys[1..]))
+                            } else {
+                                String::new()
+                            }
+                        )
+                    }
+                    Some(_) => format!(
+                        "the controller parameter `{name}` = {} built from {} is out of range; allowed: {allowed}",
+                        Num(value),
+                        quoted(&keys)
+                    ),
+                    None => format!(
+                        "the controller parameter `{name}` = {} is out of range; allowed: {allowed}",
+                        Num(value)
+                    ),
+                };
+                ConfigError::Controller {
+                    at: self.blame(&keys),
+                    keys,
+                    message,
+                }
+            }
+            ControlError::LawNeedsAccelerometer { law } => {
+                let keys = vec!["control.damping.law", "control.accel.fitted"]
+                    .into_iter()
+                    .filter_map(|k| keys::find(k).map(|i| i.key.as_str()))
+                    .collect::<Vec<_>>();
+                ConfigError::Controller {
+                    at: self.blame(&keys),
+                    keys,
+                    message: format!(
+                        "key `control.damping.law` = \"{}\" needs the body accelerometer, but `control.accel.fitted` = false; allowed without it: passive, limited-relative-displacement",
+                        law.replace('_', "-")
+                    ),
+                }
+            }
+            ControlError::Inconsistent { what } => ConfigError::Controller {
+                at: Location::Effective,
+                keys: Vec::new(),
+                message: format!("the controller rejects the parameters: {what}"),
+            },
+        }
+    }
+}

@@ -1,0 +1,212 @@
+//! Cross-key rules, in one place: values that are each inside their declared range but
+//! contradict each other, and the quantities that have one truth.
+//!
+//! One truth per quantity:
+//! - **Sprung mass.** The vehicle's mass is the truth (`vehicle.mass_kg`; the thesis's
+//!   quarter car carries a quarter of it, Table 4.2: 250 kg of 1000 kg). The quarter-car
+//!   key `unit.sprung_mass_kg` is that quarter: set only one of the two and the other
+//!   follows (its origin reads "derived from ..."); set both and they must agree, or the
+//!   configuration is refused naming both. So `sdu sil --set unit.sprung_mass_kg=180` runs
+//!   a 720 kg vehicle, as `simulate` runs a 180 kg quarter car.
+//! - **Wheel speed limit.** The controller's `control.wheel.max_wheel_speed_rad_s` may not
+//!   exceed the gearbox's rated input speed through its ratio
+//!   (`drive.gearbox.rating.input_speed_rpm / drive.gearbox.ratio`, thesis Table 7.4): a
+//!   changed ratio without a new limit is refused.
+//! - The wheel radius, the gearbox ratio, the orifice and oil, the plunger and stepper and
+//!   the levelling target are single keys the controller reads as they are
+//!   ([`crate::Config::to_control`]); the HPM3000B table has one source
+//!   (`sdu_model::motor`, tied to `configs/design/hpm3000b.toml` by a test).
+
+use crate::{Config, ConfigError, Origin, Value, keys};
+
+/// The relative tolerance of "agree" for a derived pair.
+const AGREE_REL: f64 = 1e-9;
+
+/// The quarter-car sprung mass per kilogram of vehicle (thesis Table 4.2: 250 of 1000 kg).
+const CORNERS: f64 = 4.0;
+
+/// Apply the derivations and check the rules on the effective configuration.
+pub(crate) fn resolve(c: &mut Config) -> Result<(), ConfigError> {
+    // Before the defaults are complete (while loading them) there is nothing to resolve.
+    if keys::all()
+        .iter()
+        .any(|k| !c.origins.contains_key(k.key.as_str()))
+    {
+        return Ok(());
+    }
+    derive_pair(c, "vehicle.mass_kg", "unit.sprung_mass_kg", CORNERS)?;
+    check(c)
+}
+
+/// `whole = per_part × parts`: the one set explicitly determines the other; both set must
+/// agree.
+fn derive_pair(
+    c: &mut Config,
+    whole: &'static str,
+    part: &'static str,
+    parts: f64,
+) -> Result<(), ConfigError> {
+    let explicit = |c: &Config, k| c.origin(k).is_some_and(Origin::is_explicit);
+    let (w, p) = (num(c, whole), num(c, part));
+    match (explicit(c, whole), explicit(c, part)) {
+        (true, true) | (false, false) => {
+            if (w - p * parts).abs() > AGREE_REL * w.abs().max(1.0) {
+                return Err(ConfigError::Inconsistent {
+                    at: c.blame(&[part, whole]),
+                    keys: vec![part, whole],
+                    message: format!(
+                        "`{part}` ({}) must be 1/{parts} of `{whole}` ({}): the quarter car carries a quarter of the vehicle (thesis Table 4.2); set one of them and the other follows",
+                        crate::Num(p),
+                        crate::Num(w)
+                    ),
+                });
+            }
+            Ok(())
+        }
+        (true, false) => set_derived(c, part, w / parts, whole),
+        (false, true) => set_derived(c, whole, p * parts, part),
+    }
+}
+
+fn set_derived(
+    c: &mut Config,
+    key: &'static str,
+    v: f64,
+    from: &'static str,
+) -> Result<(), ConfigError> {
+    let info = keys::find(key).ok_or(ConfigError::Missing(key))?;
+    let at = c.location_of(from);
+    c.store(info, Value::Real(v), Origin::Derived { from }, &at)
+        .map_err(|e| match e {
+            ConfigError::OutOfRange {
+                at,
+                key,
+                value,
+                allowed,
+                unit,
+            } => ConfigError::Inconsistent {
+                at,
+                keys: vec![from, info.key.as_str()],
+                message: format!(
+                    "`{from}` makes `{key}` = {} [{unit}], outside its allowed {allowed} [{unit}]",
+                    crate::Num(value)
+                ),
+            },
+            other => other,
+        })
+}
+
+fn num(c: &Config, key: &'static str) -> f64 {
+    c.number(key).unwrap_or(f64::NAN)
+}
+
+/// The rules between keys that are each valid.
+fn check(c: &Config) -> Result<(), ConfigError> {
+    let g = |k: &'static str| num(c, k);
+    let rule = |ok: bool, keys: &[&'static str], message: String| -> Result<(), ConfigError> {
+        if ok {
+            return Ok(());
+        }
+        Err(ConfigError::Inconsistent {
+            at: c.blame(keys),
+            keys: keys.to_vec(),
+            message,
+        })
+    };
+    let n = crate::Num;
+    rule(
+        g("strut.oleo.inner_radius_m") < g("strut.oleo.outer_radius_m"),
+        &["strut.oleo.inner_radius_m", "strut.oleo.outer_radius_m"],
+        "the inner cylinder radius must be smaller than the outer cylinder radius".into(),
+    )?;
+    rule(
+        g("strut.oleo.orifice_radius_m") < g("strut.oleo.inner_radius_m"),
+        &["strut.oleo.orifice_radius_m", "strut.oleo.inner_radius_m"],
+        "the orifice radius must be smaller than the inner cylinder radius".into(),
+    )?;
+    rule(
+        g("strut.oleo.static_stroke_m") < g("strut.oleo.stroke_max_m"),
+        &["strut.oleo.static_stroke_m", "strut.oleo.stroke_max_m"],
+        "the static stroke must lie inside the usable stroke (0 < static < max)".into(),
+    )?;
+    rule(
+        g("strut.oleo.stroke_max_m") - g("strut.oleo.static_stroke_m")
+            < g("strut.oleo.gas_column_m"),
+        &[
+            "strut.oleo.gas_column_m",
+            "strut.oleo.stroke_max_m",
+            "strut.oleo.static_stroke_m",
+        ],
+        format!(
+            "the gas column ({} m) must be longer than the compression travel to the end stop (stroke_max - static = {} m), or the gas would be compressed to zero volume",
+            n(g("strut.oleo.gas_column_m")),
+            n(g("strut.oleo.stroke_max_m") - g("strut.oleo.static_stroke_m"))
+        ),
+    )?;
+    // The controller's wheel-speed limit against the gearbox rating (one truth, module docs).
+    let rated_wheel_rad_s = g("drive.gearbox.rating.input_speed_rpm") * core::f64::consts::TAU
+        / 60.0
+        / g("drive.gearbox.ratio");
+    rule(
+        g("control.wheel.max_wheel_speed_rad_s") <= rated_wheel_rad_s * (1.0 + AGREE_REL),
+        &[
+            "control.wheel.max_wheel_speed_rad_s",
+            "drive.gearbox.ratio",
+            "drive.gearbox.rating.input_speed_rpm",
+        ],
+        format!(
+            "the controller's wheel-speed limit ({} rad/s) exceeds the gearbox's rated input speed through its ratio ({} rad/s = drive.gearbox.rating.input_speed_rpm × 2π/60 / drive.gearbox.ratio)",
+            n(g("control.wheel.max_wheel_speed_rad_s")),
+            n(rated_wheel_rad_s)
+        ),
+    )?;
+    rule(
+        g("control.accel.window_low_v") < g("control.accel.window_high_v"),
+        &["control.accel.window_low_v", "control.accel.window_high_v"],
+        format!(
+            "the accelerometer window low edge ({} V) must be below its high edge ({} V)",
+            n(g("control.accel.window_low_v")),
+            n(g("control.accel.window_high_v"))
+        ),
+    )?;
+    // SIL hardware models (sdu-sil): what the rig would reject or silently clamp.
+    rule(
+        g("sil.command_period_s") >= g("control.rates.tick_period_s"),
+        &["sil.command_period_s", "control.rates.tick_period_s"],
+        format!(
+            "the navigation's command period must be at least one controller tick ({} s)",
+            n(g("control.rates.tick_period_s"))
+        ),
+    )?;
+    rule(
+        g("sil.command_period_s") < g("control.command_timeout_s"),
+        &["sil.command_period_s", "control.command_timeout_s"],
+        format!(
+            "the navigation's command period must be shorter than the command timeout ({} s), or every period would be a lost link",
+            n(g("control.command_timeout_s"))
+        ),
+    )?;
+    let travel_steps =
+        (g("plunger.travel_m") / (g("plunger.lead_m") / g("stepper.steps_per_rev")) + 1e-9).floor();
+    rule(
+        g("sil.plunger_start_steps") <= travel_steps,
+        &[
+            "sil.plunger_start_steps",
+            "plunger.travel_m",
+            "plunger.lead_m",
+            "stepper.steps_per_rev",
+        ],
+        format!(
+            "the plunger's power-up position must lie on its travel, 0 ..= {travel_steps} steps (plunger.travel_m / plunger.lead_m x stepper.steps_per_rev)"
+        ),
+    )?;
+    rule(
+        g("sil.vec200.brake_low_n_m") <= g("sil.vec200.brake_high_n_m"),
+        &["sil.vec200.brake_low_n_m", "sil.vec200.brake_high_n_m"],
+        format!(
+            "brake LOW must not brake harder than brake HIGH ({} N·m)",
+            n(g("sil.vec200.brake_high_n_m"))
+        ),
+    )?;
+    Ok(())
+}

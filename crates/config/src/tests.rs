@@ -1,0 +1,553 @@
+//! Loader tests: defaults, layering, messages, the controller built from the tree.
+
+use super::*;
+use sdu_control::VehicleParams;
+use sdu_control::damping::{DampingLaw, Passive, ShAdd};
+
+#[test]
+fn default_has_every_schema_key_and_nothing_else() {
+    let c = Config::thesis_default().expect("embedded default must load");
+    assert_eq!(c.origins.len(), keys::all().len());
+    assert_eq!(c.number("unit.sprung_mass_kg"), Some(250.0));
+    assert_eq!(c.origin("unit.sprung_mass_kg"), Some(&Origin::Default));
+}
+
+#[test]
+fn every_default_line_names_its_source() {
+    // Each value line of the embedded file carries a comment with the unit and the source.
+    for line in THESIS_UNIT_TOML.lines() {
+        let l = line.trim();
+        if l.is_empty() || l.starts_with('#') || l.starts_with('[') {
+            continue;
+        }
+        let comment = l.split_once('#').map(|(_, c)| c).unwrap_or("");
+        assert!(
+            comment.contains("thesis")
+                || comment.contains("assumed")
+                || comment.contains("SPEC")
+                || comment.contains("ISO"),
+            "line without source: {l}"
+        );
+    }
+}
+
+#[test]
+fn show_round_trips() {
+    let mut c = Config::thesis_default().expect("default");
+    for s in [
+        "unit.sprung_mass_kg=180",
+        "control.damping.law=sh-add",
+        "control.accel.fitted=false",
+        "control.wheel.reverse_mounting=true",
+        "control.hall.window_periods=8",
+        "vehicle.cg_offset_x_m=0.05",
+    ] {
+        c.set(s).unwrap_or_else(|e| panic!("{s}: {e}"));
+    }
+    let text = c.to_toml(false);
+    for line in [
+        "law = \"sh-add\"",
+        "fitted = false",
+        "reverse_mounting = true",
+        "window_periods = 8",
+    ] {
+        assert!(text.contains(line), "show lacks `{line}`");
+    }
+    // From the shown text alone (a fresh default overlaid, and the text as the only file).
+    let mut d = Config::thesis_default().expect("default");
+    d.overlay_str("shown.toml", &text)
+        .expect("shown config must load back");
+    for k in c.iter() {
+        assert_eq!(d.get(k), c.get(k), "{k}");
+        assert_eq!(d.value_text(k), c.value_text(k), "{k}");
+    }
+    assert_eq!(d.params(), c.params());
+    assert_eq!(
+        d.value_text("control.damping.law").as_deref(),
+        Some("\"sh-add\"")
+    );
+    assert_eq!(d.get("control.accel.fitted"), Some(Value::Boolean(false)));
+}
+
+#[test]
+fn choice_and_boolean_values() {
+    let mut c = Config::thesis_default().expect("default");
+    assert_eq!(c.choice("control.damping.law"), Some("on-off-skyhook"));
+    assert_eq!(c.get("control.damping.law"), Some(Value::Choice(2)));
+    assert_eq!(c.flag("control.accel.fitted"), Some(true));
+    // Quoted on --set works as well as bare.
+    c.set("control.damping.law=\"groundhook\"")
+        .expect("quoted name");
+    assert_eq!(c.choice("control.damping.law"), Some("groundhook"));
+    c.set("control.damping.law=add").expect("bare name");
+    assert_eq!(c.choice("control.damping.law"), Some("add"));
+    // Accessors of the wrong kind are refused, not guessed.
+    assert!(c.choice("control.accel.fitted").is_none());
+    assert!(c.flag("control.damping.law").is_none());
+    assert!(c.choice("vehicle.mass_kg").is_none());
+    // Every choice key's range lists its names.
+    let d = keys::find("control.damping.law").expect("key");
+    assert_eq!(
+        d.leaf.allowed().to_string(),
+        "one of passive, limited-relative-displacement, on-off-skyhook, continuous-skyhook, modified-skyhook, groundhook, add, sh-add"
+    );
+}
+
+#[test]
+fn a_bad_choice_names_the_place_the_key_and_the_allowed_names() {
+    let mut c = Config::thesis_default().expect("default");
+    let e = c
+        .overlay_str(
+            "my.toml",
+            "[control]\n\n[control.damping]\nlaw = \"skyhook\"\n",
+        )
+        .expect_err("not a law");
+    let m = e.to_string();
+    assert!(matches!(e, ConfigError::BadChoice { .. }), "{m}");
+    assert!(
+        m.starts_with("my.toml:4: key `control.damping.law` = \"skyhook\" is not allowed")
+            && m.contains("allowed: one of passive, limited-relative-displacement, on-off-skyhook")
+            && m.contains("sh-add"),
+        "{m}"
+    );
+    let e = c.set("control.damping.law=skyhook").expect_err("not a law");
+    let m = e.to_string();
+    assert!(
+        m.starts_with("--set control.damping.law=skyhook: key `control.damping.law`")
+            && m.contains("on-off-skyhook"),
+        "{m}"
+    );
+    // A number is not a name, and a law is not a number.
+    let e = c
+        .overlay_str("my.toml", "[control.damping]\nlaw = 2\n")
+        .expect_err("a number");
+    let m = e.to_string();
+    assert!(
+        m.contains("my.toml:2") && m.contains("must be a name") && m.contains("sh-add"),
+        "{m}"
+    );
+    let e = c.set("control.accel.fitted=1").expect_err("not a boolean");
+    let m = e.to_string();
+    assert!(
+        m.contains("`control.accel.fitted` must be true or false"),
+        "{m}"
+    );
+    let e = c
+        .set("control.damping.high_n_s_per_m=\"high\"")
+        .expect_err("a string");
+    assert!(e.to_string().contains("must be a number"), "{e}");
+    // The failed calls left the configuration unchanged.
+    assert_eq!(c.choice("control.damping.law"), Some("on-off-skyhook"));
+}
+
+#[test]
+fn an_out_of_range_control_value_names_the_key_and_the_range() {
+    let mut c = Config::thesis_default().expect("default");
+    let e = c
+        .set("control.rates.tick_period_s=0.5")
+        .expect_err("2 Hz is too slow");
+    let m = e.to_string();
+    assert!(
+            m.starts_with("--set control.rates.tick_period_s=0.5: key `control.rates.tick_period_s` = 0.5 [s] is out of range")
+                && m.contains("1e-5 <= value <= 0.1"),
+            "{m}"
+        );
+    let e = c
+        .overlay_str("v.toml", "[vehicle]\nslip_utilisation = 1.5\n")
+        .expect_err("above 1");
+    let m = e.to_string();
+    assert!(
+        m.starts_with("v.toml:2: key `vehicle.slip_utilisation` = 1.5")
+            && m.contains("0 < value <= 1"),
+        "{m}"
+    );
+    let e = c
+        .set("control.hall.window_periods=9")
+        .expect_err("above HALL_WINDOW_MAX");
+    assert!(e.to_string().contains("1 <= value <= 8"), "{e}");
+}
+
+#[test]
+fn twin_keys_reach_the_model() {
+    let mut c = Config::thesis_default().expect("default");
+    for s in [
+        "vehicle.cg_offset_y_m=-0.1",
+        "vehicle.body_width_m=0.9",
+        "unit.wheel_inertia_kg_m2=0.03",
+        "unit.static_friction=0.5",
+        "drive.gearbox.blend_speed_rad_s=0.2",
+        "drive.motor.rotor_inertia_kg_m2=2e-3",
+    ] {
+        c.set(s).unwrap_or_else(|e| panic!("{s}: {e}"));
+    }
+    let p = c.unit();
+    assert_eq!(p.vehicle.cg_offset_y_m, -0.1);
+    assert_eq!(p.vehicle.body_width_m, 0.9);
+    assert_eq!(p.wheel.inertia_kg_m2, 0.03);
+    assert_eq!(p.wheel.static_friction, 0.5);
+    assert_eq!(p.drive.gearbox_blend_speed_rad_s, 0.2);
+    assert_eq!(p.drive.motor_rotor_inertia_kg_m2, 2e-3);
+    // Untouched keys keep their defaults.
+    assert_eq!(p.vehicle.cg_offset_x_m, 0.0);
+    assert_eq!(p.drive.gearbox_ratio, 20.0);
+}
+
+#[test]
+fn number_texts() {
+    assert_eq!(parse_number_text("43_200", true, 10), Some(43200.0));
+    assert_eq!(parse_number_text("10", true, 16), Some(16.0));
+    assert_eq!(parse_number_text("1F4", true, 16), Some(500.0));
+    assert_eq!(parse_number_text("17", true, 8), Some(15.0));
+    assert_eq!(
+        parse_number_text("99999999999999999999", true, 10),
+        Some(1e20)
+    );
+    assert_eq!(parse_number_text("-5", true, 10), Some(-5.0));
+    assert_eq!(parse_number_text("3.2e-5", false, 10), Some(3.2e-5));
+    assert!(parse_number_text("nan", false, 10).is_some_and(f64::is_nan));
+    assert!(parse_number_text("+inf", false, 10).is_some_and(f64::is_infinite));
+}
+
+fn default() -> Config {
+    Config::thesis_default().expect("default")
+}
+
+fn with(sets: &[&str]) -> Config {
+    let mut c = default();
+    for s in sets {
+        c.set(s).unwrap_or_else(|e| panic!("{s}: {e}"));
+    }
+    c
+}
+
+#[test]
+fn defaults_equal_the_thesis_controller() {
+    let p = default().to_control().expect("default converts");
+    assert_eq!(p, VehicleParams::thesis_default());
+}
+
+#[test]
+fn every_law_name_builds_its_law_with_the_thesis_values() {
+    assert_eq!(
+        <sdu_control::config::LawName as sdu_params::Choice>::NAMES.len(),
+        DampingLaw::ALL_DEFAULTS.len()
+    );
+    for (name, expected) in <sdu_control::config::LawName as sdu_params::Choice>::NAMES
+        .iter()
+        .zip(DampingLaw::ALL_DEFAULTS)
+    {
+        let p = with(&[&format!("control.damping.law={name}")])
+            .to_control()
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        for u in &p.units {
+            assert_eq!(u.law, expected, "{name}");
+        }
+        // The config name is the controller's name with hyphens.
+        assert_eq!(name.replace('-', "_"), expected.name());
+    }
+}
+
+#[test]
+fn set_and_overlay_change_the_right_fields() {
+    let c = with(&[
+        "control.damping.law=sh-add",
+        "control.damping.crossover_hz=2.5",
+        "control.damping.high_n_s_per_m=8000",
+        "control.wheel.reverse_mounting=true",
+        "control.rates.drive_divider=20",
+        "vehicle.max_speed_m_s=1.0",
+        "vehicle.accel_time_s=4",
+        "control.wheel.max_wheel_speed_rad_s=12",
+        "drive.gearbox.ratio=25",
+        "drive.controller.throttle_max_v=4",
+        "strut.oleo.static_stroke_m=0.03",
+        "stepper.steps_per_rev=400",
+    ]);
+    let p = c.to_control().expect("valid");
+    let t = VehicleParams::thesis_default();
+    assert_eq!(p.rates.drive_divider, 20);
+    assert_eq!(p.limits.max_speed_m_s, 1.0);
+    assert_eq!(p.limits.accel_m_s2, 0.25);
+    for u in &p.units {
+        assert_eq!(u.rates, p.rates);
+        assert_eq!(
+            u.law,
+            DampingLaw::ShAdd(ShAdd {
+                high_n_s_per_m: 8000.0,
+                low_n_s_per_m: 0.0,
+                crossover_hz: 2.5
+            })
+        );
+        assert!(u.wheel.reverse_mounting);
+        assert_eq!(u.hall.gear_ratio, 25.0);
+        assert_eq!(u.wheel.throttle_full_scale_v, 8.0);
+        assert_eq!(u.levelling.target_stroke_m, 0.03);
+        assert_eq!(u.plunger.steps_per_rev, 400);
+        // Untouched fields keep the thesis values.
+        assert_eq!(u.pot, t.units[0].pot);
+        assert_eq!(u.orifice, t.units[0].orifice);
+        assert_eq!(u.blink, t.units[0].blink);
+    }
+    // A file overlay: a table of control keys.
+    let mut c = default();
+    c.overlay_str(
+            "ctl.toml",
+            "[control.damping]\nlaw = \"passive\"\npassive_opening = 0.5\n\n[control.accel]\nfitted = false\n\n[control.levelling]\ntimeout_s = 60.0\n",
+        )
+        .expect("overlay loads");
+    let p = c.to_control().expect("valid");
+    for u in &p.units {
+        assert_eq!(u.law, DampingLaw::Passive(Passive { opening: 0.5 }));
+        assert_eq!(u.accel, None);
+        assert_eq!(u.levelling.timeout_s, 60.0);
+    }
+}
+
+#[test]
+fn a_value_the_controller_rejects_names_the_key_and_the_allowed_range() {
+    // Inside the schema's range, above the controller's bound short_above_v.
+    let e = with(&["control.pot.open_below_v=9.9"])
+        .to_control()
+        .expect_err("open above short");
+    let m = e.to_string();
+    assert!(
+        m.contains("--set control.pot.open_below_v=9.9")
+            && m.contains("key `control.pot.open_below_v` = 9.9 [V]")
+            && m.contains("0 <= value <= 9.75"),
+        "{m}"
+    );
+    // A derived value names the key it comes from.
+    let e = with(&["drive.controller.throttle_max_v=6"])
+        .to_control()
+        .expect_err("12 V at the PLC");
+    let m = e.to_string();
+    assert!(
+        m.contains("--set drive.controller.throttle_max_v=6")
+            && m.contains("`wheel.throttle_full_scale_v` = 12")
+            && m.contains("`drive.controller.throttle_max_v`")
+            && m.contains("0.1 <= value <= 10"),
+        "{m}"
+    );
+    // Continuous skyhook: the low state is bound by the ceiling `max_n_s_per_m`.
+    let e = with(&[
+        "control.damping.law=continuous-skyhook",
+        "control.damping.max_n_s_per_m=5000",
+        "control.damping.low_n_s_per_m=6000",
+    ])
+    .to_control()
+    .expect_err("low above max");
+    let m = e.to_string();
+    assert!(
+        m.contains("--set control.damping.low_n_s_per_m=6000")
+            && m.contains("`control.damping.low_n_s_per_m` = 6000")
+            && m.contains("`control.damping.max_n_s_per_m`"),
+        "{m}"
+    );
+    // The speed limit of the twin's key, above the controller's 10 m/s.
+    let e = with(&["vehicle.max_speed_m_s=15"])
+        .to_control()
+        .expect_err("too fast for the controller");
+    assert!(
+        e.to_string().contains("key `vehicle.max_speed_m_s` = 15"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_law_without_its_accelerometer_names_both_keys() {
+    let e = with(&["control.accel.fitted=false"])
+        .to_control()
+        .expect_err("on-off skyhook needs the accelerometer");
+    let m = e.to_string();
+    assert!(
+        m.contains("--set control.accel.fitted=false")
+            && m.contains("`control.damping.law` = \"on-off-skyhook\"")
+            && m.contains("passive, limited-relative-displacement"),
+        "{m}"
+    );
+    let p = with(&[
+        "control.accel.fitted=false",
+        "control.damping.law=limited-relative-displacement",
+    ])
+    .to_control()
+    .expect("no accelerometer needed");
+    assert!(p.units.iter().all(|u| u.accel.is_none()));
+}
+
+#[test]
+fn a_crossed_accelerometer_window_is_rejected() {
+    let e = default()
+        .set("control.accel.window_low_v=9.8")
+        .expect_err("low above high");
+    assert!(
+        matches!(&e, ConfigError::Inconsistent { keys, .. } if keys.contains(&"control.accel.window_high_v")),
+        "{e}"
+    );
+}
+
+#[test]
+fn every_control_key_is_used() {
+    // Changing a control.* key to another allowed value changes the parameters.
+    let base = default().to_control().expect("default");
+    for d in keys::all().iter().filter(|d| d.key.starts_with("control.")) {
+        let v = default().number(&d.key).expect("key");
+        let r = d.leaf.range;
+        let other = match d.leaf.kind {
+            Kind::Boolean => 1.0 - v,
+            Kind::Choice(names) => (v + 1.0) % names.len() as f64,
+            Kind::Integer if r.contains(v + 1.0) => v + 1.0,
+            Kind::Integer => v - 1.0,
+            _ if v != 0.0 && r.contains(v * 0.5) => v * 0.5,
+            _ if r.contains(v + 1.0) => v + 1.0,
+            _ => r.min + if r.min_exclusive { 1e-3 } else { 0.0 },
+        };
+        let mut c = default();
+        c.set_number(&d.key, other, "test")
+            .unwrap_or_else(|e| panic!("{}: {e}", d.key));
+        // Law-specific values only matter for their law.
+        let law = match d.key.as_str() {
+            "control.damping.threshold_m" => Some("limited-relative-displacement"),
+            "control.damping.sky_n_s_per_m" | "control.damping.max_n_s_per_m" => {
+                Some("continuous-skyhook")
+            }
+            "control.damping.crossover_hz" => Some("sh-add"),
+            "control.damping.passive_opening" => Some("passive"),
+            _ => None,
+        };
+        let (changed, reference) = match law {
+            Some(l) => {
+                c.set(&format!("control.damping.law={l}")).expect("law");
+                let r = with(&[&format!("control.damping.law={l}")])
+                    .to_control()
+                    .expect("law");
+                (c.to_control(), r)
+            }
+            None => (c.to_control(), base),
+        };
+        match changed {
+            Ok(p) => assert!(p != reference, "{} has no effect", d.key),
+            // A value the controller rejects is used too.
+            Err(ConfigError::Controller { .. }) => {}
+            Err(e) => panic!("{}: {e}", d.key),
+        }
+    }
+}
+
+// The SIL setup (`Config::sil_setup`).
+use sdu_sil::SilSetup;
+use sdu_sil::sensors::{Adc, SensorSpec};
+use sdu_sil::vec200::Vec200Params;
+
+fn setup_with(sets: &[&str]) -> SilSetup {
+    let mut c = Config::thesis_default().expect("embedded default");
+    for s in sets {
+        c.set(s).unwrap_or_else(|e| panic!("{s}: {e}"));
+    }
+    c.sil_setup(7).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn the_embedded_config_maps_to_exactly_the_code_defaults_of_sdu_sil() {
+    // The library's defaults (its tests use them) and the embedded configuration must
+    // not drift apart: equality, not closeness.
+    let s = setup_with(&[]);
+    assert_eq!(s.sensors, SensorSpec::thesis_default());
+    assert_eq!(s.vec200, Vec200Params::thesis_default());
+    let c = Config::thesis_default().expect("default");
+    let unit = *c.unit();
+    let d = SilSetup::new(
+        sdu_sim::vehicle::VehicleTwinParams::thesis_default(&unit),
+        c.to_control().expect("control"),
+    );
+    assert_eq!(s.command_period_s, d.command_period_s);
+    assert_eq!(s.plunger_start_steps, d.plunger_start_steps);
+    assert_eq!(
+        s.sim, d.sim,
+        "the integrator options keep their code defaults"
+    );
+    assert_eq!(s.seed, 7);
+}
+
+#[test]
+fn every_sil_key_and_every_derived_key_reaches_the_setup() {
+    let s = setup_with(&[
+        "sil.command_period_s=0.1",
+        "sil.plunger_start_steps=0",
+        "sil.adc.bits=16",
+        "design.divider.plc_input_max_v=5",
+        "sil.pot.noise_v=0.005",
+        "pot.linearity_pct=2",
+        "sil.accel.noise_v=0.02",
+        "sil.vec200.torque_time_constant_s=0.01",
+        "sil.vec200.brake_low_n_m=3",
+        "sil.vec200.brake_high_n_m=12",
+        "sil.vec200.brake_fade_rad_s=40",
+        "sil.vec200.blink_phase_s=0.25",
+        "sil.vec200.blink_pause_s=1.5",
+        "drive.controller.throttle_max_v=4",
+    ]);
+    assert_eq!(
+        s.sensors,
+        SensorSpec {
+            adc: Some(Adc {
+                bits: 16,
+                full_scale_v: 5.0
+            }),
+            pot_noise_v: 0.005,
+            pot_linearity: 0.02,
+            accel_noise_v: 0.02,
+        }
+    );
+    assert_eq!(
+        s.vec200,
+        Vec200Params {
+            throttle_full_scale_v: 8.0,
+            peak_torque_n_m: 14.2,
+            torque_time_constant_s: 0.01,
+            brake_low_n_m: 3.0,
+            brake_high_n_m: 12.0,
+            brake_fade_rad_s: 40.0,
+            blink_phase_s: 0.25,
+            blink_pause_s: 1.5,
+        }
+    );
+    assert_eq!(s.command_period_s, 0.1);
+    assert_eq!(s.plunger_start_steps, 0);
+    assert_eq!(
+        setup_with(&["sil.adc.bits=0"]).sensors.adc,
+        None,
+        "0 = ideal"
+    );
+}
+
+#[test]
+fn sil_values_the_rig_would_reject_or_clamp_are_bad_input_naming_the_keys() {
+    let mut c = Config::thesis_default().expect("default");
+    for (set, needles) in [
+        (
+            "sil.pot.noise_v=-1",
+            &["sil.pot.noise_v", "0 <= value <= 1"][..],
+        ),
+        (
+            "sil.command_period_s=0.5",
+            &["sil.command_period_s", "control.command_timeout_s"][..],
+        ),
+        (
+            "sil.plunger_start_steps=251",
+            &["sil.plunger_start_steps", "0 ..= 250 steps"][..],
+        ),
+        (
+            "sil.vec200.brake_low_n_m=20",
+            &["sil.vec200.brake_low_n_m", "sil.vec200.brake_high_n_m"][..],
+        ),
+        ("sil.adc.bits=12.5", &["sil.adc.bits", "whole number"][..]),
+        ("sil.vec200.brake_fade_rad_s=0", &["0 < value <= 1000"][..]),
+    ] {
+        let e = c.set(set).expect_err(set).to_string();
+        for n in needles {
+            assert!(e.contains(n), "{set}: `{e}` lacks `{n}`");
+        }
+    }
+    c.set("control.rates.tick_period_s=0.1")
+        .expect_err("the 50 ms command period is shorter than a 100 ms tick");
+}
