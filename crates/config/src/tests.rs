@@ -551,3 +551,230 @@ fn sil_values_the_rig_would_reject_or_clamp_are_bad_input_naming_the_keys() {
     c.set("control.rates.tick_period_s=0.1")
         .expect_err("the 50 ms command period is shorter than a 100 ms tick");
 }
+
+// One truth per quantity (`rules`).
+
+#[test]
+fn the_sprung_mass_and_the_vehicle_mass_are_one_quantity() {
+    // Set the quarter car's mass: the vehicle (and so the SIL twin) follows.
+    let c = with(&["unit.sprung_mass_kg=180"]);
+    assert_eq!(c.number("vehicle.mass_kg"), Some(720.0));
+    assert_eq!(
+        c.origin("vehicle.mass_kg"),
+        Some(&Origin::Derived {
+            from: "unit.sprung_mass_kg"
+        })
+    );
+    let s = c.sil_setup(1).expect("setup");
+    assert_eq!(s.twin.mass_kg, 720.0, "sdu sil runs the lighter vehicle");
+    assert_eq!(c.design_inputs().vehicle.mass_kg, 720.0);
+    // Set the vehicle's mass: the quarter car follows.
+    let c = with(&["vehicle.mass_kg=800"]);
+    assert_eq!(c.number("unit.sprung_mass_kg"), Some(200.0));
+    // Both, agreeing: accepted; both, contradicting: refused naming both keys.
+    with(&["vehicle.mass_kg=800", "unit.sprung_mass_kg=200"]);
+    let mut c = with(&["vehicle.mass_kg=800"]);
+    let e = c.set("unit.sprung_mass_kg=180").expect_err("contradicts");
+    let m = e.to_string();
+    assert!(
+        m.contains("--set unit.sprung_mass_kg=180")
+            && m.contains("`unit.sprung_mass_kg` (180) must be 1/4 of `vehicle.mass_kg` (800)"),
+        "{m}"
+    );
+    // In one file as well.
+    let e = default()
+        .overlay_str(
+            "m.toml",
+            "[vehicle]\nmass_kg = 800.0\n\n[unit]\nsprung_mass_kg = 250.0\n",
+        )
+        .expect_err("contradicts");
+    assert!(
+        matches!(&e, ConfigError::Inconsistent { keys, .. } if keys == &["unit.sprung_mass_kg", "vehicle.mass_kg"]),
+        "{e}"
+    );
+    // A derived value outside its own range is refused naming the key that caused it.
+    let e = default()
+        .set("unit.sprung_mass_kg=50000")
+        .expect_err("vehicle above 1e5 kg");
+    assert!(e.to_string().contains("vehicle.mass_kg"), "{e}");
+}
+
+#[test]
+fn the_wheel_radius_and_the_gear_ratio_have_one_truth_for_twin_and_controller() {
+    let c = with(&[
+        "unit.wheel_radius_m=0.1",
+        "drive.gearbox.ratio=15",
+        "drive.gearbox.rating.input_speed_rpm=3000",
+    ]);
+    let p = c.to_control().expect("valid");
+    let s = c.sil_setup(1).expect("setup");
+    assert_eq!(p.geometry.wheel_radius_m, 0.1);
+    assert_eq!(s.twin.wheel_radius_m, 0.1);
+    assert_eq!(c.design_inputs().vehicle.wheel_radius_m, 0.1);
+    for u in &p.units {
+        assert_eq!(u.hall.gear_ratio, 15.0);
+    }
+    assert_eq!(s.twin.drive.gearbox.ratio, 15.0);
+    assert_eq!(c.design_inputs().gearbox.ratio, 15.0);
+    // The controller's wheel-speed limit may not exceed the gearbox's rated speed.
+    let e = default()
+        .set("drive.gearbox.ratio=25")
+        .expect_err("limit too high");
+    let m = e.to_string();
+    assert!(
+        m.contains("control.wheel.max_wheel_speed_rad_s") && m.contains("drive.gearbox.ratio"),
+        "{m}"
+    );
+    with(&[
+        "control.wheel.max_wheel_speed_rad_s=12",
+        "drive.gearbox.ratio=25",
+    ]);
+}
+
+#[test]
+fn the_sensors_as_built_default_to_the_controllers_calibration() {
+    let c = default();
+    let s = c.sil_setup(1).expect("setup");
+    let u = &s.control.units[0];
+    let a = u.accel.expect("fitted");
+    assert_eq!(s.plant.pot.zero_stroke_v, u.pot.zero_stroke_v);
+    assert_eq!(s.plant.accel.zero_v, a.zero_v);
+    assert_eq!(
+        s.plant.accel.sensitivity_v_per_m_s2,
+        a.sensitivity_v_per_m_s2
+    );
+    assert_eq!(s.plant.hall.edges_per_motor_rev, u.hall.edges_per_motor_rev);
+    assert_eq!(
+        s.plant.stepper.monitor_period_steps,
+        u.plunger.monitor_period_steps
+    );
+    assert_eq!(
+        c.unit().pot.travel_m / c.unit().pot.full_scale_v,
+        u.pot.stroke_per_volt_m_per_v
+    );
+    // ... and are set apart from it.
+    let s = with(&[
+        "plant.stepper.monitor_period_steps=8",
+        "plant.accel.zero_v=5.1",
+    ])
+    .sil_setup(1)
+    .expect("setup");
+    assert_eq!(s.plant.stepper.monitor_period_steps, 8);
+    assert_eq!(s.control.units[0].plunger.monitor_period_steps, 4);
+    assert_eq!(s.plant.accel.zero_v, 5.1);
+    assert_eq!(s.control.units[0].accel.map(|a| a.zero_v), Some(5.0));
+}
+
+/// Every range of the controller's own values is the declared one: a value just outside
+/// the declaration is rejected by `VehicleParams::validate` (not only by the loader), and
+/// the loader's message names the key. (A value inside may still break a cross-key rule.)
+#[test]
+fn the_controllers_validation_applies_the_declared_ranges() {
+    use sdu_params::{Schema, Value as V};
+    let base = default();
+    let mut checked = 0;
+    for k in keys::all().iter().filter(|k| k.key.starts_with("control.")) {
+        let rel = &k.key["control.".len()..];
+        let r = k.leaf.range;
+        let outside = [
+            if r.max_exclusive {
+                r.max
+            } else {
+                r.max + r.max.abs().max(1.0) * 1e-3
+            },
+            if r.min_exclusive {
+                r.min
+            } else {
+                r.min - r.min.abs().max(1.0) * 1e-3
+            },
+        ];
+        let law = match rel {
+            "damping.threshold_m" => {
+                Some(sdu_control::config::LawName::LimitedRelativeDisplacement)
+            }
+            "damping.sky_n_s_per_m" | "damping.max_n_s_per_m" => {
+                Some(sdu_control::config::LawName::ContinuousSkyhook)
+            }
+            "damping.crossover_hz" => Some(sdu_control::config::LawName::ShAdd),
+            "damping.passive_opening" => Some(sdu_control::config::LawName::Passive),
+            _ => None,
+        };
+        for v in outside {
+            let value = match k.leaf.kind {
+                Kind::Real => V::Real(v),
+                Kind::Integer if v.fract() == 0.0 => V::Integer(v as i64),
+                Kind::Integer => V::Integer(if v > r.max { v.ceil() } else { v.floor() } as i64),
+                _ => continue,
+            };
+            let mut cp = base.params().control;
+            if let Some(l) = law {
+                cp.damping.law = l;
+            }
+            if sdu_params::set_unchecked(&mut cp, rel, value).is_err() {
+                continue; // beyond the field's integer type: cannot be built at all
+            }
+            let p = cp.vehicle_params(&base.plant_values());
+            assert!(
+                p.validate().is_err(),
+                "{} = {value:?} (outside {}) passes the controller's validation",
+                k.key,
+                k.leaf.allowed()
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 100, "{checked}");
+    assert!(
+        sdu_control::config::ControlParams::FIELDS.len() > 10,
+        "the controller's tree is declared"
+    );
+    // A declared-range rejection names the key through the controller's own error.
+    let mut cp = base.params().control;
+    cp.rates.tick_period_s = 0.5;
+    let e = cp
+        .vehicle_params(&base.plant_values())
+        .validate()
+        .expect_err("2 Hz");
+    assert!(
+        matches!(
+            e,
+            sdu_control::ConfigError::Declared {
+                group: "rates",
+                key: "tick_period_s",
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+}
+
+#[test]
+fn a_renamed_key_still_works_with_a_warning_naming_the_new_key() {
+    let mut c = default();
+    assert!(c.warnings().is_empty());
+    c.set("unit.deviation_to_absorb_m=0.02")
+        .expect("old name accepted");
+    assert_eq!(c.number("design.deviation_to_absorb_m"), Some(0.02));
+    assert_eq!(c.design_inputs().deviation_to_absorb_m, 0.02);
+    assert_eq!(
+        c.warnings(),
+        [
+            "--set unit.deviation_to_absorb_m=0.02: key `unit.deviation_to_absorb_m` is now `design.deviation_to_absorb_m`; the old name is accepted for one release"
+        ]
+    );
+    // In a file too, where the line is named.
+    let mut c = default();
+    c.overlay_str("old.toml", "[unit]\ndeviation_to_absorb_m = 0.03\n")
+        .expect("old name accepted");
+    assert_eq!(c.number("design.deviation_to_absorb_m"), Some(0.03));
+    assert!(c.warnings()[0].starts_with("old.toml:2: key `unit.deviation_to_absorb_m` is now"));
+    // The schema lists the rename.
+    assert!(
+        crate::schema::text(&c)
+            .contains("unit.deviation_to_absorb_m  renamed: now design.deviation_to_absorb_m")
+    );
+    assert_eq!(
+        crate::schema::json(&c)["renames"][0]["to"],
+        "design.deviation_to_absorb_m"
+    );
+}

@@ -32,7 +32,7 @@ pub const MAX_JOINT_ANGLE_DEG: f64 = 22.5;
 /// The `cv-joint` report.
 pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError> {
     let dev = inp.deviation_to_absorb_m;
-    require(dev > 0.0, "unit.deviation_to_absorb_m", dev, "> 0")?;
+    require(dev > 0.0, "design.deviation_to_absorb_m", dev, "> 0")?;
     let stroke = 2.0 * dev;
     let max = MAX_JOINT_ANGLE_DEG;
     let (h, x, d) = lengths(stroke, max, method);

@@ -326,9 +326,10 @@ pub struct DesignInputs {
     /// The unit's model parameters (strut, plunger, stepper, valves, pot, deviation).
     #[param(skip)]
     pub unit: UnitParams,
-    /// Floor deviation the suspension must absorb.
+    /// Floor deviation the suspension must absorb (a design target, not a property of the unit).
     #[param(
-        key = "unit.deviation_to_absorb_m",
+        key = "design.deviation_to_absorb_m",
+        renamed_from = "unit.deviation_to_absorb_m",
         unit = "m",
         range = "(0, 1]",
         source = "thesis §2.4 obj. 3"

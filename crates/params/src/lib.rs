@@ -536,6 +536,32 @@ pub fn set(root: &mut dyn Params, key: &str, value: Value) -> Result<(), SetErro
     Err(SetError::UnknownKey)
 }
 
+/// Store `value` in leaf `key` without the range check (the kind must still fit): for
+/// building a tree in code that [`check_ranges`] or a validation is to reject, e.g. in a
+/// test. Loaded values go through [`set`].
+pub fn set_unchecked(root: &mut dyn Params, key: &str, value: Value) -> Result<(), SetError> {
+    for (i, f) in root.fields().iter().enumerate() {
+        let Some(rest) = below(key, f.key) else {
+            continue;
+        };
+        match &f.item {
+            Item::Leaf(leaf) if rest.is_empty() && !f.key.is_empty() => {
+                return root.set(i, value).map_err(|e| match e {
+                    ValueError::DoesNotFit => SetError::OutOfRange { leaf },
+                    _ => SetError::WrongKind { leaf },
+                });
+            }
+            Item::Group(g) if !rest.is_empty() && lookup(g, rest).is_some() => {
+                if let Some(c) = root.child_mut(i) {
+                    return set_unchecked(c, rest, value);
+                }
+            }
+            _ => {}
+        }
+    }
+    Err(SetError::UnknownKey)
+}
+
 /// Whether `value` is of the kind of `leaf` and inside its range.
 pub fn check(leaf: &'static Leaf, value: Value) -> Result<(), SetError> {
     let kind_ok = matches!(
