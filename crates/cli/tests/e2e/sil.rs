@@ -265,6 +265,53 @@ fn sil_hardware_model_keys_are_checked_and_reach_the_run() {
     assert!(t.0.join("twist").join("summary.json").is_file());
 }
 
+/// `sdu sil --set unit.sprung_mass_kg=180` runs a lighter vehicle (one truth: the vehicle
+/// mass follows the quarter car's), and contradicting both masses is bad input naming both.
+#[test]
+fn sil_sprung_mass_changes_the_twin_and_a_contradiction_is_refused() {
+    let t = TempDir::new("sil-sprung");
+    let run = |sets: &[&str], dir: &str| {
+        let mut args = vec!["sil", "--scenario", "load-change", "--format", "json"];
+        let out = t.arg(dir);
+        args.extend(["--out", out.as_str()]);
+        for s in sets {
+            args.extend(["--set", s]);
+        }
+        let r = sdu(&args);
+        assert!(r.code == 0 || r.code == 1, "exit {}: {}", r.code, r.stderr);
+        r.json()["scenarios"][0]["metrics"].clone()
+    };
+    let default = run(&[], "a");
+    let light = run(&["unit.sprung_mass_kg=180"], "b");
+    assert_ne!(
+        default, light,
+        "the twin must change with unit.sprung_mass_kg"
+    );
+    bad_input(
+        &[
+            "sil",
+            "--scenario",
+            "load-change",
+            "--out",
+            &t.arg("c"),
+            "--set",
+            "vehicle.mass_kg=800",
+            "--set",
+            "unit.sprung_mass_kg=180",
+        ],
+        &["unit.sprung_mass_kg", "vehicle.mass_kg", "must be 1/4"],
+    );
+    // `config show --origins` says the vehicle mass was derived.
+    let r = sdu(&["config", "show", "--origins", "--set", "unit.sprung_mass_kg=180"]);
+    r.expect_code(0).stdout_has(&[
+        "mass_kg = 720.0",
+        "derived from unit.sprung_mass_kg",
+        "sprung_mass_kg = 180.0",
+        "set by --set unit.sprung_mass_kg=180",
+        "; default",
+    ]);
+}
+
 /// The section ids `sdu report` promises.
 const SECTIONS: [&str; 7] = [
     "summary",
