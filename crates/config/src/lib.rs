@@ -358,8 +358,19 @@ impl Config {
                 })?;
             value_of(info, parsed.get_ref(), &at)?
         };
+        self.apply(info, v, arg, &at)
+    }
+
+    /// Store `v` as set by `arg`, resolve the rules, and keep the result only if it holds.
+    fn apply(
+        &mut self,
+        info: &'static KeyInfo,
+        v: Value,
+        arg: &str,
+        at: &Location,
+    ) -> Result<(), ConfigError> {
         let mut next = self.clone();
-        next.store(info, v, Origin::Set(arg.to_string()), &at)?;
+        next.store(info, v, Origin::Set(arg.to_string()), at)?;
         rules::resolve(&mut next)?;
         *self = next;
         Ok(())
@@ -373,11 +384,7 @@ impl Config {
             arg: origin.to_string(),
         };
         let info = self.resolve_key(key, &at)?;
-        let mut next = self.clone();
-        next.store(info, value, Origin::Set(origin.to_string()), &at)?;
-        rules::resolve(&mut next)?;
-        *self = next;
-        Ok(())
+        self.apply(info, value, origin, &at)
     }
 
     /// Set `key` to the number `v` in its kind (an integer key takes a whole number, a

@@ -302,7 +302,13 @@ fn sil_sprung_mass_changes_the_twin_and_a_contradiction_is_refused() {
         &["unit.sprung_mass_kg", "vehicle.mass_kg", "must be 1/4"],
     );
     // `config show --origins` says the vehicle mass was derived.
-    let r = sdu(&["config", "show", "--origins", "--set", "unit.sprung_mass_kg=180"]);
+    let r = sdu(&[
+        "config",
+        "show",
+        "--origins",
+        "--set",
+        "unit.sprung_mass_kg=180",
+    ]);
     r.expect_code(0).stdout_has(&[
         "mass_kg = 720.0",
         "derived from unit.sprung_mass_kg",
