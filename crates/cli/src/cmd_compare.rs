@@ -1,11 +1,11 @@
 //! `sdu compare`: the five concepts side by side (thesis §4), in one or both model forms.
 
-use crate::cmd_simulate::{check_numbers, parse_frame, parse_road};
+use crate::cmd_simulate::{RoadArg, check_numbers, parse_frame, parse_road, sim_failure};
 use crate::output::{ensure_dir, metrics_json, write_atomic};
 use crate::{Failure, Format, GlobalOpts, load_config, plots};
 use clap::{Args, Parser};
 use sdu_sim::compare::{CompareSpec, compare};
-use sdu_sim::{Form, FrameKind, RoadSpec, RunResult};
+use sdu_sim::{Form, FrameKind, RunResult};
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -18,7 +18,7 @@ pub struct CompareArgs {
     pub frame: FrameKind,
     /// Floor (see `sdu simulate --help`).
     #[arg(long, value_parser = parse_road, default_value = "bump")]
-    pub road: RoadSpec,
+    pub road: RoadArg,
     /// Travel speed [m/s]; default `vehicle.max_speed_m_s`.
     #[arg(long, allow_negative_numbers = true)]
     pub speed: Option<f64>,
@@ -229,21 +229,16 @@ pub fn compute(p: &sdu_model::UnitParams, a: &CompareArgs) -> Result<Compared, F
         let spec = CompareSpec {
             form,
             frame: a.frame,
-            road: a.road.clone(),
+            road: a.road.spec.clone(),
             speed_m_s: speed,
             duration_s: a.duration,
             sample_rate_hz: a.sample_rate,
         };
-        let runs = compare(p, &spec).map_err(|e| match e {
-            sdu_sim::SimError::Road(_)
-            | sdu_sim::SimError::Model { .. }
-            | sdu_sim::SimError::Spec(_) => Failure::input(e),
-            other => Failure::run(other),
-        })?;
+        let runs = compare(p, &spec).map_err(|e| sim_failure(e, &a.road))?;
         all.extend(runs.iter().cloned());
         per_form.push((form, runs));
     }
-    let road_label = a.road.label(p);
+    let road_label = a.road.spec.label(p);
     let title = format!(
         "Five spring-damper concepts (thesis §4), {} frame, {} at {} m/s, {} s\n",
         a.frame.name(),

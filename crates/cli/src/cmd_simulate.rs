@@ -4,7 +4,7 @@ use crate::output::{csv, ensure_dir, metrics_json, write_atomic};
 use crate::{Failure, Format, GlobalOpts, load_config, plots};
 use clap::Args;
 use sdu_ode::Tolerances;
-use sdu_sim::{Concept, Form, FrameKind, RoadSpec, RunResult, RunSpec, simulate};
+use sdu_sim::{Concept, Form, FrameKind, RoadSpec, RunResult, RunSpec, SimError, simulate};
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -20,7 +20,7 @@ pub struct SimulateArgs {
     pub frame: FrameKind,
     /// Floor: bump[:H[:L]], step[:H[:RISE]], ramp[:H[:L]], sine[:A[:WAVELENGTH]], iso8608:A..H[:SEED], flat (metres).
     #[arg(long, value_parser = parse_road, default_value = "bump")]
-    pub road: RoadSpec,
+    pub road: RoadArg,
     /// Travel speed [m/s]; default `vehicle.max_speed_m_s` (1.3 m/s).
     #[arg(long, allow_negative_numbers = true)]
     pub speed: Option<f64>,
@@ -64,9 +64,44 @@ pub fn parse_frame(s: &str) -> Result<FrameKind, String> {
 pub fn parse_method(s: &str) -> Result<sdu_sim::method::Method, String> {
     s.parse()
 }
-pub fn parse_road(s: &str) -> Result<RoadSpec, String> {
+
+/// A `--road` value: the text as given (for messages) and the floor it describes.
+#[derive(Clone, Debug)]
+pub struct RoadArg {
+    /// The argument as given.
+    pub text: String,
+    /// The parsed floor.
+    pub spec: RoadSpec,
+}
+
+/// Parse a `--road` value; the error omits the value, which clap names with the option.
+pub fn parse_road(s: &str) -> Result<RoadArg, String> {
     s.parse()
-        .map_err(|e: sdu_sim::road::RoadError| e.to_string())
+        .map(|spec| RoadArg {
+            text: s.to_string(),
+            spec,
+        })
+        .map_err(|e: sdu_sim::road::RoadError| e.detail())
+}
+
+/// A failed simulation as the user sees it: bad input (exit 2) names the option and value it
+/// came from; a run that failed exits 1.
+pub fn sim_failure(e: SimError, road: &RoadArg) -> Failure {
+    match e {
+        SimError::Road(r) => {
+            Failure::input(anyhow::anyhow!("--road `{}`: {}", road.text, r.detail()))
+        }
+        SimError::NotActuated { .. } => Failure::input(
+            anyhow::Error::new(e).context("--actuate needs --concept oleo --form physical"),
+        ),
+        SimError::Model { .. } | SimError::Spec(_) => Failure::input(e),
+        other => Failure::run(other),
+    }
+}
+
+/// A script option's error: the option and its value, then where and what is wrong.
+fn script_failure(option: &str, e: sdu_sim::actuation::ScriptError) -> Failure {
+    Failure::input(anyhow::anyhow!("{option} \"{}\": {}", e.input, e.detail()))
 }
 
 /// Check the numeric options (errors are bad input, exit 2).
@@ -236,7 +271,7 @@ pub fn run(g: &GlobalOpts, a: &SimulateArgs) -> Result<(), Failure> {
         concept: a.concept,
         form: a.form,
         frame: a.frame,
-        road: a.road.clone(),
+        road: a.road.spec.clone(),
         speed_m_s: speed,
         duration_s: a.duration,
         sample_rate_hz: a.sample_rate,
@@ -247,20 +282,17 @@ pub fn run(g: &GlobalOpts, a: &SimulateArgs) -> Result<(), Failure> {
         method: a.method,
         actuation: match &a.actuate {
             Some(text) => sdu_sim::actuation::parse_actuation(text, p.plunger.travel_steps())
-                .map_err(Failure::input)?,
+                .map_err(|e| script_failure("--actuate", e))?,
             None => Vec::new(),
         },
         load_steps: match &a.load {
-            Some(text) => sdu_sim::actuation::parse_load(text).map_err(Failure::input)?,
+            Some(text) => {
+                sdu_sim::actuation::parse_load(text).map_err(|e| script_failure("--load", e))?
+            }
             None => Vec::new(),
         },
     };
-    let r = simulate(&p, &spec).map_err(|e| match e {
-        sdu_sim::SimError::Road(_)
-        | sdu_sim::SimError::Model { .. }
-        | sdu_sim::SimError::Spec(_) => Failure::input(e),
-        other => Failure::run(other),
-    })?;
+    let r = simulate(&p, &spec).map_err(|e| sim_failure(e, &a.road))?;
     let json = metrics_json(&r);
     if let Some(dir) = &a.out {
         ensure_dir(dir).map_err(Failure::run)?;

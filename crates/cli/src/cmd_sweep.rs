@@ -222,6 +222,21 @@ fn parse_list<T>(
     Ok(out)
 }
 
+/// A sweep that cannot be set up, as the user sees it: bad input names the option (and the
+/// value) it came from; reading or writing failed exits 1.
+fn sweep_failure(e: sweep::SweepError) -> Failure {
+    use sweep::SweepError as E;
+    Failure::input(match e {
+        E::BadParam { arg, why } => anyhow!("--param {arg}: {why}"),
+        E::BadShard { arg, why } => anyhow!("--shard {arg}: {why}"),
+        E::BadConstraint { arg, why } => anyhow!("--constraint {arg}: {why}"),
+        E::NoRandomRuns => anyhow!("--random 0: {e}"),
+        E::TooManyRuns => anyhow!("{e} (--random N)"),
+        E::Io { .. } => return Failure::run(e),
+        other => anyhow!(other),
+    })
+}
+
 /// The value of one metric from the metrics JSON (booleans as 0/1; NaN when absent).
 fn metric_values(m: &serde_json::Map<String, serde_json::Value>, names: &[String]) -> Vec<f64> {
     names
@@ -246,7 +261,7 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
     // Plan.
     let mut params = Vec::new();
     for s in &a.params {
-        let p = sweep::parse_param(s).map_err(Failure::input)?;
+        let p = sweep::parse_param(s).map_err(sweep_failure)?;
         let Some(def) = sdu_config::keys::find(&p.key) else {
             return Err(Failure::input(anyhow!(
                 "--param {s}: unknown key `{}`{}; `sdu config schema` lists the keys",
@@ -288,7 +303,7 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
         concepts: parse_list("concept", &a.concept, parse_concept)?,
         forms: parse_list("form", &a.form, parse_form)?,
         frames: parse_list("frame", &a.frame, parse_frame)?,
-        roads: parse_list("road", &a.road, parse_road)?,
+        roads: parse_list("road", &a.road, |s| parse_road(s).map(|r| r.spec))?,
     };
     let categories = vec![
         Category {
@@ -321,9 +336,9 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
         params,
         sampling,
     };
-    let total = plan.validate().map_err(Failure::input)?;
+    let total = plan.validate().map_err(sweep_failure)?;
     let shard = match &a.shard {
-        Some(s) => Shard::parse(s).map_err(Failure::input)?,
+        Some(s) => Shard::parse(s).map_err(sweep_failure)?,
         None => Shard::ALL,
     };
     let range = shard.range(total);
@@ -334,7 +349,7 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
         .iter()
         .map(|c| Constraint::parse(c))
         .collect::<Result<Vec<_>, _>>()
-        .map_err(Failure::input)?;
+        .map_err(sweep_failure)?;
     let objective = a.objective.as_ref().map(|m| Objective {
         metric: m.clone(),
         maximize: a.maximize,
@@ -375,6 +390,10 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
         let model = *cfg.unit();
         let speed = a.speed.unwrap_or(model.vehicle.max_speed_m_s);
         sdu_sim::simulate(&model, &spec_of(&pt, speed)).map_err(|e| {
+            if let sdu_sim::SimError::Road(r) = &e {
+                // Name the option and the value the floor came from.
+                return format!("--road {}: {}", a.road[pt.categories[3]].trim(), r.detail());
+            }
             let mut s = e.to_string();
             let mut src = std::error::Error::source(&e);
             while let Some(x) = src {

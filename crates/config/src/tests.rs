@@ -778,3 +778,15 @@ fn a_renamed_key_still_works_with_a_warning_naming_the_new_key() {
         "design.deviation_to_absorb_m"
     );
 }
+
+#[test]
+fn the_typed_tree_round_trips_through_serde() {
+    let c = with(&[
+        "control.damping.law=sh-add",
+        "strut.oleo.orifice_radius_m=0.003",
+    ]);
+    let text = serde_json::to_string(c.params()).expect("serialises");
+    assert!(text.contains("\"law\":\"sh-add\""), "choices by name");
+    let back: SduParams = serde_json::from_str(&text).expect("deserialises");
+    assert_eq!(&back, c.params());
+}

@@ -9,7 +9,7 @@
 use sdu_params::Params;
 
 /// Every parameter of SDU.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct SduParams {
     /// The unit's hardware and the quarter-car models (`unit`, `vehicle`, `strut`, `drive`, ...).
     #[param(group, key = "")]

@@ -7,6 +7,7 @@ use sdu_params::Params;
 
 /// Stroke potentiometer LP-50FP and its plausibility checks.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PotParams {
     /// The controller's pot calibration: stroke per volt (the sensor as it is: pot.*).
     #[param(
@@ -226,6 +227,7 @@ impl PotConditioner {
 
 /// Body vertical accelerometer (optional, SPEC §4.1) and the filters of eq. 3.17.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct AccelParams {
     /// Accelerometer output at 0 m/s².
     #[param(
@@ -362,6 +364,7 @@ impl AccelConditioner {
 
 /// Hall pulses → wheel speed.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct HallParams {
     /// Hall edges per motor revolution.
     #[param(

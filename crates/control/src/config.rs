@@ -32,6 +32,8 @@ pub const THROTTLE_DIVIDER: f64 = 2.0;
 /// The semi-active damping laws of SPEC §4.3 by name (`control.damping.law`), in the order
 /// of [`DampingLaw::ALL_DEFAULTS`].
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Choice)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum LawName {
     /// Fixed orifice opening (thesis §3.2.5 passive reference).
     Passive,
@@ -54,6 +56,7 @@ pub enum LawName {
 
 /// The damping law of every unit and its coefficients (`control.damping.*`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DampingConfig {
     /// Semi-active damping law of every unit.
     #[param(
@@ -166,6 +169,7 @@ impl DampingConfig {
 
 /// The body accelerometer: whether it is fitted, and its calibration (`control.accel.*`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct AccelConfig {
     /// The body accelerometer is fitted (every law except passive and limited relative displacement needs it).
     #[param(source = "assumed (SPEC §4.1: optional sensor)")]
@@ -177,6 +181,7 @@ pub struct AccelConfig {
 
 /// Every parameter that is the controller's own (`control.*`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ControlParams {
     /// No valid command for this long: controlled stop.
     #[param(

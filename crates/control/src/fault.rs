@@ -447,6 +447,7 @@ impl FaultSet {
 
 /// Timing of the VEC200 fault LED (not published: assumed).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct BlinkParams {
     /// Shortest accepted VEC200 LED on or off phase.
     #[param(unit = "s", range = "(0, 60]", source = "assumed: glitch filter")]

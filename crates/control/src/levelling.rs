@@ -28,6 +28,7 @@ use sdu_params::Params;
 
 /// Levelling parameters (configuration keys `control.levelling.*`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct LevellingParams {
     /// Target stroke (ride height) \[m\]: 0.025, mid travel (`strut.oleo.static_stroke_m`,
     /// assumed). Range 0–0.05.

@@ -43,9 +43,10 @@ pub use unit::{UnitController, UnitDemand, UnitParams, UnitStatus};
 pub use vehicle::{VehicleController, VehicleInputs, VehicleOutputs, VehicleParams, VehicleStatus};
 
 /// A parameter set the controller cannot run with.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 pub enum ConfigError {
     /// A value outside its allowed range (or not finite).
+    #[error("{name} = {value} is outside {min} ..= {max}")]
     OutOfRange {
         /// Parameter path, e.g. `pot.open_below_v`.
         name: &'static str,
@@ -57,12 +58,20 @@ pub enum ConfigError {
         max: f64,
     },
     /// The damping law needs the body accelerometer, which is not fitted.
+    #[error("damping law {law} needs the body accelerometer, which is not fitted")]
     LawNeedsAccelerometer {
         /// The law's name.
         law: &'static str,
     },
     /// A value outside the range declared for it (`sdu-params`): the same range the
     /// configuration loader applies to the key `control.<group>.<key>`.
+    #[error(
+        "{group}{}{key} = {} [{}] is out of range; allowed: {}",
+        if .group.is_empty() { "" } else { "." },
+        sdu_params::Num(*.value),
+        .leaf.unit,
+        .leaf.allowed()
+    )]
     Declared {
         /// The group of [`config::ControlParams`] (`pot`, `rates`, ...).
         group: &'static str,
@@ -74,46 +83,12 @@ pub enum ConfigError {
         leaf: &'static sdu_params::Leaf,
     },
     /// Parameters that contradict each other.
+    #[error("inconsistent parameters: {what}")]
     Inconsistent {
         /// What is wrong.
         what: &'static str,
     },
 }
-
-impl core::fmt::Display for ConfigError {
-    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        match self {
-            ConfigError::OutOfRange {
-                name,
-                value,
-                min,
-                max,
-            } => write!(f, "{name} = {value} is outside {min} ..= {max}"),
-            ConfigError::Declared {
-                group,
-                key,
-                value,
-                leaf,
-            } => write!(
-                f,
-                "{group}{}{key} = {} [{}] is out of range; allowed: {}",
-                if group.is_empty() { "" } else { "." },
-                sdu_params::Num(*value),
-                leaf.unit,
-                leaf.allowed()
-            ),
-            ConfigError::LawNeedsAccelerometer { law } => {
-                write!(
-                    f,
-                    "damping law {law} needs the body accelerometer, which is not fitted"
-                )
-            }
-            ConfigError::Inconsistent { what } => write!(f, "inconsistent parameters: {what}"),
-        }
-    }
-}
-
-impl core::error::Error for ConfigError {}
 
 /// Every declared field of `params`, the group `group` of [`config::ControlParams`], within
 /// its declared range.

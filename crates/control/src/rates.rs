@@ -15,6 +15,7 @@
 use sdu_params::Params;
 /// Loop rates.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Rates {
     /// Nominal controller tick period (1 kHz).
     #[param(

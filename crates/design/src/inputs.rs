@@ -15,7 +15,7 @@ use sdu_model::UnitParams;
 use sdu_params::Params;
 
 /// The vehicle and its wheels.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct VehicleInputs {
     /// `vehicle.mass_kg`: total mass incl. payload [kg].
     #[param(skip)]
@@ -58,7 +58,7 @@ pub struct VehicleInputs {
 }
 
 /// The worm gearbox (App. R).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct GearboxInputs {
     /// `drive.gearbox.ratio` [-].
     #[param(skip)]
@@ -99,7 +99,7 @@ pub struct GearboxInputs {
 }
 
 /// Motor and controller ratings beyond the motor table.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct MotorInputs {
     /// `drive.motor.voltage_v` [V].
     #[param(skip)]
@@ -115,7 +115,7 @@ pub struct MotorInputs {
 }
 
 /// Hydraulic coupling (App. K).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct HydraulicInputs {
     /// Hydraulic coupling efficiency e of eq. K.2.
     #[param(
@@ -140,7 +140,7 @@ pub struct HydraulicInputs {
 }
 
 /// Basic ratings of one bearing.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct BearingRating {
     /// Basic dynamic load rating C.
     #[param(
@@ -166,7 +166,7 @@ pub struct BearingRating {
 }
 
 /// Wheel-shaft bearings (§7.2.2, App. P).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct BearingInputs {
     /// Axial distance from bearing A to the wheel plane.
     #[param(
@@ -201,7 +201,7 @@ pub struct BearingInputs {
 }
 
 /// Plunger stepper (App. M).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct StepperInputs {
     /// Fluid velocity at the plunger head for the drag load.
     #[param(unit = "m/s", range = "[0, 100]", source = "thesis App. M (Fig. 4.29)")]
@@ -212,7 +212,7 @@ pub struct StepperInputs {
 }
 
 /// Pot voltage divider (eq. 7.3/7.4).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct DividerInputs {
     /// Pot voltage-divider supply.
     #[param(unit = "V", range = "(0, 1000]", source = "thesis §7.3.1")]
@@ -253,7 +253,7 @@ pub struct DividerInputs {
 }
 
 /// Orifice sizing targets.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct OrificeInputs {
     /// Low edge of the target damping-ratio band.
     #[param(
@@ -286,7 +286,7 @@ pub struct OrificeInputs {
 }
 
 /// Inputs of the rating checks not held elsewhere.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct CheckInputs {
     /// Strut peak pressure the thesis expects (9.17 bar), thesis-method valve check.
     #[param(unit = "Pa", range = "[0, 1e9]", source = "thesis §7.2.3")]
@@ -294,7 +294,7 @@ pub struct CheckInputs {
 }
 
 /// Everything the design calculations read.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct DesignInputs {
     /// Vehicle and wheels.
     #[param(group, key = "")]

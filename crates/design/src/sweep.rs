@@ -24,25 +24,38 @@ use std::ops::Range;
 /// A sweep that cannot be set up or run.
 #[derive(Debug, thiserror::Error)]
 pub enum SweepError {
-    /// A `--param` argument that cannot be parsed.
-    #[error("--param {arg}: {why}")]
+    /// A swept parameter that cannot be parsed or swept.
+    #[error("sweep parameter `{arg}`: {why}")]
     BadParam {
-        /// The argument.
+        /// The argument (or, from [`Plan::validate`], the key).
         arg: String,
         /// What is wrong and what is allowed.
         why: String,
     },
-    /// A bad `--shard`.
-    #[error("--shard {arg}: {why}")]
+    /// A bad shard.
+    #[error("shard `{arg}`: {why}")]
     BadShard {
         /// The argument.
         arg: String,
         /// What is wrong.
         why: String,
     },
-    /// A bad `--constraint` or `--objective`.
-    #[error("{0}")]
-    BadSelection(String),
+    /// A constraint that cannot be parsed.
+    #[error("constraint `{arg}`: {why}")]
+    BadConstraint {
+        /// The argument.
+        arg: String,
+        /// What is wrong and what is allowed.
+        why: String,
+    },
+    /// A random sweep of no runs.
+    #[error("a random sweep needs at least 1 run")]
+    NoRandomRuns,
+    /// More than [`MAX_RUNS`] runs.
+    #[error(
+        "the sweep has more than {MAX_RUNS} runs; split it into smaller sweeps or sample it at random"
+    )]
+    TooManyRuns,
     /// The plan is empty or too large.
     #[error("{0}")]
     BadPlan(String),
@@ -260,20 +273,19 @@ impl Plan {
             }
         }
         if let Sampling::Random { runs: 0, .. } = self.sampling {
-            return Err(SweepError::BadPlan("--random needs at least 1 run".into()));
+            return Err(SweepError::NoRandomRuns);
         }
-        let too_many = || {
-            SweepError::BadPlan(format!(
-                "the sweep has more than {MAX_RUNS} runs; split it or use --random"
-            ))
-        };
         let mut n: u64 = 1;
         for c in &self.categories {
-            n = n.checked_mul(c.values.len() as u64).ok_or_else(too_many)?;
+            n = n
+                .checked_mul(c.values.len() as u64)
+                .ok_or(SweepError::TooManyRuns)?;
         }
-        n = n.checked_mul(self.numeric_len()?).ok_or_else(too_many)?;
+        n = n
+            .checked_mul(self.numeric_len()?)
+            .ok_or(SweepError::TooManyRuns)?;
         if n > MAX_RUNS {
-            return Err(too_many());
+            return Err(SweepError::TooManyRuns);
         }
         Ok(n)
     }
@@ -536,11 +548,9 @@ impl Constraint {
     pub fn parse(arg: &str) -> Result<Self, SweepError> {
         for (tok, op) in [("<=", Op::Le), (">=", Op::Ge), ("<", Op::Lt), (">", Op::Gt)] {
             if let Some((m, v)) = arg.split_once(tok) {
-                let value: f64 = v.trim().parse().map_err(|_| {
-                    SweepError::BadSelection(format!(
-                        "--constraint {arg}: `{}` is not a number",
-                        v.trim()
-                    ))
+                let value: f64 = v.trim().parse().map_err(|_| SweepError::BadConstraint {
+                    arg: arg.to_string(),
+                    why: format!("`{}` is not a number", v.trim()),
                 })?;
                 let metric = m.trim().to_string();
                 if metric.is_empty() {
@@ -549,9 +559,10 @@ impl Constraint {
                 return Ok(Constraint { metric, op, value });
             }
         }
-        Err(SweepError::BadSelection(format!(
-            "--constraint {arg}: expected METRIC<=VALUE (or >=, <, >), e.g. max_stroke_m<=0.01"
-        )))
+        Err(SweepError::BadConstraint {
+            arg: arg.to_string(),
+            why: "expected METRIC<=VALUE (or >=, <, >), e.g. max_stroke_m<=0.01".into(),
+        })
     }
     /// Whether `v` satisfies it (NaN never does).
     pub fn holds(&self, v: f64) -> bool {
@@ -803,6 +814,43 @@ mod tests {
         }
         let e = parse_param("a.b=1..2:0").expect_err("no points");
         assert!(e.to_string().contains("no points"), "{e}");
+    }
+
+    #[test]
+    fn errors_name_the_thing_not_an_option() {
+        let e = parse_param("a.b=x").expect_err("not a number");
+        assert_eq!(
+            e.to_string(),
+            "sweep parameter `a.b=x`: `x` is not a number"
+        );
+        let e = Shard::parse("4/3").expect_err("beyond");
+        assert_eq!(e.to_string(), "shard `4/3`: need 1 <= I <= N");
+        let e = Constraint::parse("max_stroke_m=3").expect_err("no comparison");
+        assert_eq!(
+            e.to_string(),
+            "constraint `max_stroke_m=3`: expected METRIC<=VALUE (or >=, <, >), e.g. max_stroke_m<=0.01"
+        );
+        let e = Constraint::parse("max_stroke_m<=x").expect_err("not a number");
+        assert_eq!(
+            e.to_string(),
+            "constraint `max_stroke_m<=x`: `x` is not a number"
+        );
+        let plan = |runs| Plan {
+            categories: vec![],
+            params: vec![parse_param("x=0..1:1048576").expect("x")],
+            sampling: runs,
+        };
+        let e = plan(Sampling::Random { runs: 0, seed: 1 })
+            .validate()
+            .expect_err("no runs");
+        assert!(matches!(e, SweepError::NoRandomRuns), "{e:?}");
+        assert_eq!(e.to_string(), "a random sweep needs at least 1 run");
+        let mut big = plan(Sampling::Grid);
+        big.params.push(parse_param("y=0..1:1048576").expect("y"));
+        big.params.push(parse_param("z=0..1:2").expect("z"));
+        let e = big.validate().expect_err("too many");
+        assert!(matches!(e, SweepError::TooManyRuns), "{e:?}");
+        assert!(!e.to_string().contains("--"), "{e}");
     }
 
     #[test]

@@ -18,9 +18,10 @@ pub mod strut;
 pub use params::UnitParams;
 
 /// A model that cannot be built from its parameters.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 pub enum ModelError {
     /// A value falls outside a datasheet table the model interpolates.
+    #[error("{what} {value} {unit} is outside the datasheet table ({min:.0} .. {max:.0} {unit})")]
     OutOfTable {
         /// What was looked up.
         what: &'static str,
@@ -34,27 +35,6 @@ pub enum ModelError {
         unit: &'static str,
     },
     /// A floor profile parameter is invalid.
+    #[error("invalid floor profile: {0}")]
     InvalidFloor(&'static str),
 }
-
-impl core::fmt::Display for ModelError {
-    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        match self {
-            ModelError::OutOfTable {
-                what,
-                value,
-                min,
-                max,
-                unit,
-            } => {
-                write!(
-                    f,
-                    "{what} {value} {unit} is outside the datasheet table ({min:.0} .. {max:.0} {unit})"
-                )
-            }
-            ModelError::InvalidFloor(m) => write!(f, "invalid floor profile: {m}"),
-        }
-    }
-}
-
-impl core::error::Error for ModelError {}

@@ -107,38 +107,18 @@ pub const GEARBOX_EFFICIENCY: f64 = 0.82;
 pub const MAX_MOTOR_POINTS: usize = 32;
 
 /// Why a motor table was rejected.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 pub enum MotorCurveError {
     /// Fewer than 2 or more than [`MAX_MOTOR_POINTS`] rows.
+    #[error("motor table has {0} rows; allowed 2 to {MAX_MOTOR_POINTS}")]
     RowCount(usize),
     /// Row `index` has a non-finite, negative or zero value where a positive one is needed.
+    #[error("motor table row {}: voltage, current, torque and speed must be finite and > 0", .0 + 1)]
     InvalidRow(usize),
     /// Speeds must fall strictly from row to row (the load test's order); row `index` does not.
+    #[error("motor table row {}: speeds must fall strictly from row to row", .0 + 1)]
     NotDecreasingSpeed(usize),
 }
-
-impl core::fmt::Display for MotorCurveError {
-    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        match self {
-            MotorCurveError::RowCount(n) => write!(
-                f,
-                "motor table has {n} rows; allowed 2 to {MAX_MOTOR_POINTS}"
-            ),
-            MotorCurveError::InvalidRow(i) => write!(
-                f,
-                "motor table row {}: voltage, current, torque and speed must be finite and > 0",
-                i + 1
-            ),
-            MotorCurveError::NotDecreasingSpeed(i) => write!(
-                f,
-                "motor table row {}: speeds must fall strictly from row to row",
-                i + 1
-            ),
-        }
-    }
-}
-
-impl core::error::Error for MotorCurveError {}
 
 /// A full-throttle torque–speed–current curve (fixed storage, `Copy`, no allocation).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -12,6 +12,7 @@ use sdu_params::Params;
 
 /// Everything one suspension-drive unit needs for the quarter-car simulations.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct UnitParams {
     /// Sprung mass carried by one unit (quarter car).
     #[param(
@@ -101,6 +102,7 @@ pub struct UnitParams {
 /// The stroke potentiometer of one strut (LP-50FP, thesis §7.2.3, App. S): the hardware as
 /// it is. The controller's belief about it is its own calibration (`control.pot.*`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PotParams {
     /// Potentiometer electrical travel.
     #[param(unit = "m", range = "(0, 10]", source = "thesis §7.2.3, App. S")]
@@ -115,6 +117,7 @@ pub struct PotParams {
 
 /// Valves and reservoir of the ride-height system (thesis App. T, SPEC §1, §2.5).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PneumaticsParams {
     /// Standard nominal flow of the solenoid valves.
     #[param(
@@ -184,6 +187,7 @@ pub struct PneumaticsParams {
 
 /// Roller-floor contact (unilateral spring-damper).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct RollerParams {
     /// Roller-floor contact stiffness (2-DOF frame).
     #[param(
@@ -199,6 +203,7 @@ pub struct RollerParams {
 
 /// Hydraulic oil properties.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct OilParams {
     /// Hydraulic oil density (ISO VG 32).
     #[param(unit = "kg/m³", range = "(0, 5000]", source = "thesis Tables 4.6, 4.7")]
@@ -210,6 +215,7 @@ pub struct OilParams {
 
 /// The thesis worst-case bump (Table 4.1).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct BumpParams {
     /// Height of the 1-cos bump.
     #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.1")]
@@ -221,6 +227,7 @@ pub struct BumpParams {
 
 /// A linear spring and viscous damper in parallel.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct LinearStrutParams {
     /// Spring rate.
     #[param(unit = "N/m", range = "(0, 1e9]", source = "thesis Table 4.3")]
@@ -232,6 +239,7 @@ pub struct LinearStrutParams {
 
 /// Air spring (Continental SK 37-8) with a parallel damper.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct AirspringParams {
     /// Linear spring rate (thesis form).
     #[param(unit = "N/m", range = "(0, 1e9]", source = "thesis Table 4.4")]
@@ -249,6 +257,7 @@ pub struct AirspringParams {
 
 /// Servo-actuated spring (thesis §4.4, App. D, Table 4.5).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ServoParams {
     /// Parallel mechanical spring.
     #[param(unit = "N/m", range = "(0, 1e9]", source = "thesis Table 4.5")]
@@ -302,6 +311,7 @@ pub struct ServoParams {
 
 /// Hydro-pneumatic strut (thesis §4.5, App. F, Table 4.6).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct HydroParams {
     /// Air bladder spring constant.
     #[param(unit = "N/m", range = "(0, 1e9]", source = "thesis Table 4.6")]
@@ -341,6 +351,7 @@ pub struct HydroParams {
 
 /// Oleo-pneumatic strut (thesis §4.6, App. H, Table 4.7; SPEC §2.4).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct OleoParams {
     /// Internal radius of the outer cylinder.
     #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.7")]
@@ -413,6 +424,7 @@ pub struct OleoParams {
 /// configuration schema; cross-checks (e.g. the CG above the wheel centre) are the
 /// full-vehicle twin's (`sdu_sim::vehicle::VehicleTwinParams::validate`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct VehicleParams {
     /// Maximum vehicle mass including payload.
     #[param(unit = "kg", range = "(0, 100000]", source = "thesis §2.4 obj. 1")]
@@ -464,6 +476,7 @@ pub struct VehicleParams {
 
 /// The mecanum wheel of one unit and its contact with the floor.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct WheelParams {
     /// Mecanum wheel radius.
     #[param(
@@ -491,6 +504,7 @@ pub struct WheelParams {
 
 /// The drive train of one unit: HPM3000B motor and worm gearbox (thesis App. Q, R).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DrivetrainParams {
     /// Motor supply voltage.
     #[param(

@@ -28,6 +28,7 @@ use sdu_params::Params;
 
 /// Parameters of the plunger actuator.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PlungerParams {
     /// Lead-screw lead.
     #[param(

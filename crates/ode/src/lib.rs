@@ -174,8 +174,6 @@
 // The numerical kernels index several arrays with one index; iterator chains would obscure them.
 #![allow(clippy::needless_range_loop)]
 
-use core::fmt;
-
 mod dop853;
 mod dopri5;
 mod driver;
@@ -415,9 +413,10 @@ pub struct Stats {
 }
 
 /// Failure of an integration.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 pub enum OdeError {
     /// The step size fell below `h_min_s` (or below floating-point resolution) at `t`.
+    #[error("step size underflow at t = {t} s (h = {h} s)")]
     StepSizeUnderflow {
         /// Time at which the step failed.
         t: f64,
@@ -425,47 +424,25 @@ pub enum OdeError {
         h: f64,
     },
     /// More than `max_steps` steps were attempted; integration stopped at `t`.
+    #[error("too many steps (stopped at t = {t} s)")]
     TooManySteps {
         /// Time reached.
         t: f64,
     },
     /// NaN or infinity in the state, the right-hand side or an event function near `t`.
+    #[error("non-finite value in state, right-hand side or event at t = {t} s")]
     NonFinite {
         /// Time of the last good state (or of the failing evaluation).
         t: f64,
     },
     /// `t_end <= t0`, or `t0`/`t_end` not finite.
+    #[error("invalid integration interval (t_end must be finite and > t0)")]
     InvalidInterval,
     /// An option is out of range (see [`Dopri5Options::validate`]), or the system declares
     /// more than [`MAX_EVENTS`] event functions.
+    #[error("invalid integrator options")]
     InvalidOptions,
 }
-
-impl fmt::Display for OdeError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match *self {
-            OdeError::StepSizeUnderflow { t, h } => {
-                write!(f, "step size underflow at t = {t} s (h = {h} s)")
-            }
-            OdeError::TooManySteps { t } => write!(f, "too many steps (stopped at t = {t} s)"),
-            OdeError::NonFinite { t } => {
-                write!(
-                    f,
-                    "non-finite value in state, right-hand side or event at t = {t} s"
-                )
-            }
-            OdeError::InvalidInterval => {
-                write!(
-                    f,
-                    "invalid integration interval (t_end must be finite and > t0)"
-                )
-            }
-            OdeError::InvalidOptions => write!(f, "invalid integrator options"),
-        }
-    }
-}
-
-impl core::error::Error for OdeError {}
 
 /// Factor applied to the step after a step with non-finite values.
 const NONFINITE_SHRINK: f64 = 0.1;

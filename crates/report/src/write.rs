@@ -1,17 +1,15 @@
 //! Writing the report atomically.
 
-use std::fs::{self, File};
-use std::io::{self, Write};
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::io::Write;
+use std::path::Path;
 
 use crate::{Report, ReportError, render_html};
 
 /// Renders `report` and writes it to `path` atomically: the page goes to a
-/// temporary file in the same directory (`.NAME.tmp-PID-N`), is flushed to
-/// disk and then renamed over `path`. A reader sees the old file or the whole
-/// new one, never a part; on any error the temporary file is removed, `path`
-/// is left as it was, and the error names `path`. The directory must exist.
+/// temporary file in the same directory (`tempfile`), is flushed to disk and
+/// then renamed over `path`. A reader sees the old file or the whole new one,
+/// never a part; on any error the temporary file is removed, `path` is left as
+/// it was, and the error names `path`. The directory must exist.
 ///
 /// # Errors
 ///
@@ -34,34 +32,17 @@ pub fn write_html(report: &Report, path: &Path) -> Result<(), ReportError> {
         path: path.to_path_buf(),
         source,
     };
-    let (tmp_path, mut file) = create_temp(dir, &name.to_string_lossy()).map_err(io_err)?;
-    let result = file
-        .write_all(html.as_bytes())
-        .and_then(|()| file.sync_all())
-        .and_then(|()| {
-            drop(file);
-            fs::rename(&tmp_path, path)
-        });
-    if let Err(source) = result {
-        // Best effort: the error that matters is the one above.
-        let _ = fs::remove_file(&tmp_path);
-        return Err(io_err(source));
-    }
+    let mut tmp = tempfile::Builder::new()
+        .prefix(&format!(".{}.", name.to_string_lossy()))
+        .suffix(".tmp")
+        .tempfile_in(dir)
+        .map_err(io_err)?;
+    tmp.write_all(html.as_bytes())
+        .and_then(|()| tmp.as_file().sync_all())
+        .map_err(io_err)?;
+    // On failure the temporary file is dropped, which removes it.
+    tmp.persist(path).map_err(|e| io_err(e.error))?;
     Ok(())
-}
-
-/// Creates a new temporary file next to the destination.
-fn create_temp(dir: &Path, name: &str) -> io::Result<(PathBuf, File)> {
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    loop {
-        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-        let tmp = dir.join(format!(".{name}.tmp-{}-{n}", std::process::id()));
-        match File::create_new(&tmp) {
-            Ok(file) => return Ok((tmp, file)),
-            Err(e) if e.kind() == io::ErrorKind::AlreadyExists => {}
-            Err(e) => return Err(e),
-        }
-    }
 }
 
 #[cfg(test)]

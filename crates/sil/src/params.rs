@@ -21,7 +21,7 @@ use crate::vec200::Vec200Params;
 use sdu_sim::vehicle::VehicleTwinParams;
 
 /// The PLC's analogue input (`sil.adc.*`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct AdcParams {
     /// PLC analogue input resolution over 0 ..= design.divider.plc_input_max_v; 0 = ideal (no quantisation).
     #[param(
@@ -33,7 +33,7 @@ pub struct AdcParams {
 }
 
 /// Noise of one analogue sensor.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct NoiseParams {
     /// Output noise, standard deviation.
     #[param(
@@ -45,7 +45,7 @@ pub struct NoiseParams {
 }
 
 /// The world around the controller in a SIL run (`sil.*`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct SilParams {
     /// Navigation twist command period, rounded to whole ticks (at least one controller tick, below control.command_timeout_s).
     #[param(unit = "s", range = "[0.001, 1]", source = "assumed: 20 Hz navigation")]
@@ -72,7 +72,7 @@ pub struct SilParams {
 }
 
 /// The stroke pot's electrical zero as built.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct PlantPot {
     /// Pot output at zero stroke (fully extended); its gain is pot.full_scale_v / pot.travel_m.
     #[param(
@@ -84,7 +84,7 @@ pub struct PlantPot {
 }
 
 /// The body accelerometer as built.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct PlantAccel {
     /// Accelerometer output at 0 m/s².
     #[param(
@@ -103,7 +103,7 @@ pub struct PlantAccel {
 }
 
 /// The motor's hall sensors as built.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct PlantHall {
     /// Hall edges per motor revolution.
     #[param(
@@ -116,7 +116,7 @@ pub struct PlantHall {
 }
 
 /// The stepper driver's phase-origin monitor as built.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct PlantStepper {
     /// Full steps per phase-origin monitor pulse (thesis App. O; 0: the driver has no monitor output).
     #[param(
@@ -128,7 +128,7 @@ pub struct PlantStepper {
 }
 
 /// The twin's sensor hardware as it is (`plant.*`), apart from the controller's belief.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct PlantParams {
     /// Stroke pot.
     #[param(group)]

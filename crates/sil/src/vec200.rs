@@ -12,7 +12,7 @@ use sdu_hal::UnitOutputs;
 use sdu_params::Params;
 
 /// VEC200 behaviour the datasheet does not give (all assumed).
-#[derive(Clone, Copy, Debug, PartialEq, Params)]
+#[derive(Clone, Copy, Debug, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct Vec200Params {
     /// Throttle full scale at the PLC output \[V\]: 10 (the VEC200 sees half, 5 V; thesis
     /// §7.3.1).

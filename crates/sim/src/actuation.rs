@@ -67,10 +67,10 @@ pub struct LoadStep {
 
 /// A script that does not follow its grammar.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("{option} \"{input}\": at column {column}: {message}\n  {input}\n  {caret}")]
+#[error("{what} \"{input}\": {}", self.detail())]
 pub struct ScriptError {
-    /// `--actuate` or `--load`.
-    pub option: &'static str,
+    /// Which script: `actuation script` or `load script`.
+    pub what: &'static str,
     /// The whole string.
     pub input: String,
     /// 1-based column of the problem.
@@ -81,10 +81,21 @@ pub struct ScriptError {
     pub caret: String,
 }
 
-fn error(option: &'static str, input: &str, byte: usize, message: String) -> ScriptError {
+impl ScriptError {
+    /// Where and what is wrong, with the string and a caret under the column, without naming
+    /// the script: for a caller that names it itself (the binary names its option).
+    pub fn detail(&self) -> String {
+        format!(
+            "at column {}: {}\n  {}\n  {}",
+            self.column, self.message, self.input, self.caret
+        )
+    }
+}
+
+fn error(what: &'static str, input: &str, byte: usize, message: String) -> ScriptError {
     let column = input[..byte.min(input.len())].chars().count() + 1;
     ScriptError {
-        option,
+        what,
         input: input.to_string(),
         column,
         message,
@@ -107,14 +118,14 @@ fn pieces(s: &str, base: usize, sep: char) -> Vec<(usize, &str)> {
     out
 }
 
-fn parse_time(option: &'static str, input: &str, at: usize, t: &str) -> Result<f64, ScriptError> {
+fn parse_time(what: &'static str, input: &str, at: usize, t: &str) -> Result<f64, ScriptError> {
     let (num, scale) = if let Some(n) = t.strip_suffix("ms") {
         (n, 1e-3)
     } else if let Some(n) = t.strip_suffix('s') {
         (n, 1.0)
     } else {
         return Err(error(
-            option,
+            what,
             input,
             at,
             format!("time `{t}` needs a unit: e.g. 0.5s or 250ms"),
@@ -123,7 +134,7 @@ fn parse_time(option: &'static str, input: &str, at: usize, t: &str) -> Result<f
     match num.trim().parse::<f64>() {
         Ok(v) if v.is_finite() && v >= 0.0 => Ok(v * scale),
         _ => Err(error(
-            option,
+            what,
             input,
             at,
             format!("time `{t}` is not a non-negative number of seconds"),
@@ -131,12 +142,12 @@ fn parse_time(option: &'static str, input: &str, at: usize, t: &str) -> Result<f
     }
 }
 
-fn on_off(option: &'static str, input: &str, at: usize, v: &str) -> Result<bool, ScriptError> {
+fn on_off(what: &'static str, input: &str, at: usize, v: &str) -> Result<bool, ScriptError> {
     match v {
         "on" => Ok(true),
         "off" => Ok(false),
         _ => Err(error(
-            option,
+            what,
             input,
             at,
             format!("expected `on` or `off`, found `{v}`"),
@@ -149,7 +160,7 @@ pub fn parse_actuation(
     input: &str,
     travel_steps: i64,
 ) -> Result<Vec<ActuatorCommand>, ScriptError> {
-    const OPT: &str = "--actuate";
+    const WHAT: &str = "actuation script";
     let mut out = Vec::new();
     for (at, item) in pieces(input, 0, ';') {
         if item.is_empty() {
@@ -157,17 +168,17 @@ pub fn parse_actuation(
         }
         let Some(colon) = item.find(':') else {
             return Err(error(
-                OPT,
+                WHAT,
                 input,
                 at,
                 "expected TIME:ACTION, e.g. 0.5s:fill=on".into(),
             ));
         };
-        let t = parse_time(OPT, input, at, item[..colon].trim())?;
+        let t = parse_time(WHAT, input, at, item[..colon].trim())?;
         for (a_at, action) in pieces(&item[colon + 1..], at + colon + 1, ',') {
             let Some(eq) = action.find('=') else {
                 return Err(error(
-                    OPT,
+                    WHAT,
                     input,
                     a_at,
                     format!(
@@ -180,14 +191,14 @@ pub fn parse_actuation(
             let v_at =
                 a_at + eq + 1 + (action[eq + 1..].len() - action[eq + 1..].trim_start().len());
             let act = match key {
-                "fill" => ActuatorAction::Fill(on_off(OPT, input, v_at, value)?),
-                "vent" => ActuatorAction::Vent(on_off(OPT, input, v_at, value)?),
-                "stepper" => ActuatorAction::Stepper(on_off(OPT, input, v_at, value)?),
+                "fill" => ActuatorAction::Fill(on_off(WHAT, input, v_at, value)?),
+                "vent" => ActuatorAction::Vent(on_off(WHAT, input, v_at, value)?),
+                "stepper" => ActuatorAction::Stepper(on_off(WHAT, input, v_at, value)?),
                 "plunger" => match value.parse::<i64>() {
                     Ok(n) if (0..=travel_steps).contains(&n) => ActuatorAction::Plunger(n),
                     Ok(n) => {
                         return Err(error(
-                            OPT,
+                            WHAT,
                             input,
                             v_at,
                             format!(
@@ -197,7 +208,7 @@ pub fn parse_actuation(
                     }
                     Err(_) => {
                         return Err(error(
-                            OPT,
+                            WHAT,
                             input,
                             v_at,
                             format!(
@@ -208,7 +219,7 @@ pub fn parse_actuation(
                 },
                 other => {
                     return Err(error(
-                        OPT,
+                        WHAT,
                         input,
                         a_at,
                         format!(
@@ -229,7 +240,7 @@ pub fn parse_actuation(
 
 /// Parse a `--load` script.
 pub fn parse_load(input: &str) -> Result<Vec<LoadStep>, ScriptError> {
-    const OPT: &str = "--load";
+    const WHAT: &str = "load script";
     let mut out = Vec::new();
     for (at, item) in pieces(input, 0, ';') {
         if item.is_empty() {
@@ -237,19 +248,19 @@ pub fn parse_load(input: &str) -> Result<Vec<LoadStep>, ScriptError> {
         }
         let Some(colon) = item.find(':') else {
             return Err(error(
-                OPT,
+                WHAT,
                 input,
                 at,
                 "expected TIME:±MASSkg, e.g. 1s:+100kg".into(),
             ));
         };
-        let t = parse_time(OPT, input, at, item[..colon].trim())?;
+        let t = parse_time(WHAT, input, at, item[..colon].trim())?;
         let rest = item[colon + 1..].trim();
         let r_at =
             at + colon + 1 + (item[colon + 1..].len() - item[colon + 1..].trim_start().len());
         let Some(num) = rest.strip_suffix("kg") else {
             return Err(error(
-                OPT,
+                WHAT,
                 input,
                 r_at,
                 format!("`{rest}` needs the unit kg, e.g. +100kg"),
@@ -261,7 +272,7 @@ pub fn parse_load(input: &str) -> Result<Vec<LoadStep>, ScriptError> {
             Some('=') => ('=', &num[1..]),
             _ => {
                 return Err(error(
-                    OPT,
+                    WHAT,
                     input,
                     r_at,
                     format!("`{rest}`: start with + (add), - (remove) or = (set)"),
@@ -272,7 +283,7 @@ pub fn parse_load(input: &str) -> Result<Vec<LoadStep>, ScriptError> {
             Ok(v) if v.is_finite() && v >= 0.0 => v,
             _ => {
                 return Err(error(
-                    OPT,
+                    WHAT,
                     input,
                     r_at + 1,
                     format!("`{digits}` is not a non-negative mass in kg"),
@@ -327,6 +338,26 @@ mod tests {
                 .contains("allowed: fill, vent, plunger, stepper")
         );
         assert!(parse_actuation("1s fill=on", 250).is_err());
+    }
+
+    #[test]
+    fn errors_name_the_script_not_an_option() {
+        let e = parse_actuation("0.5s:fill=onn", 250).expect_err("bad");
+        assert_eq!(
+            e.to_string(),
+            "actuation script \"0.5s:fill=onn\": at column 11: expected `on` or `off`, found `onn`\n  0.5s:fill=onn\n            ^"
+        );
+        assert_eq!(
+            e.detail(),
+            "at column 11: expected `on` or `off`, found `onn`\n  0.5s:fill=onn\n            ^"
+        );
+        let e = parse_load("1s:100kg").expect_err("sign");
+        assert!(
+            e.to_string()
+                .starts_with("load script \"1s:100kg\": at column 4"),
+            "{e}"
+        );
+        assert!(!e.to_string().contains("--"), "{e}");
     }
 
     #[test]

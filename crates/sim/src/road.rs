@@ -38,13 +38,14 @@ pub enum RoadSpec {
     Iso8608(RoughnessClass, u64),
 }
 
+/// The road grammar, as error messages list it.
+pub const GRAMMAR: &str = "bump[:H[:L]], step[:H[:RISE]], ramp[:H[:L]], sine[:A[:WAVELENGTH]], iso8608:A..H[:SEED], flat (metres)";
+
 /// What went wrong with a road argument.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum RoadError {
     /// The text does not follow the grammar.
-    #[error(
-        "--road `{input}`: {message}; allowed: bump[:H[:L]], step[:H[:RISE]], ramp[:H[:L]], sine[:A[:WAVELENGTH]], iso8608:A..H[:SEED], flat (metres)"
-    )]
+    #[error("road `{input}`: {message}; allowed: {GRAMMAR}")]
     Syntax {
         /// The argument.
         input: String,
@@ -52,8 +53,19 @@ pub enum RoadError {
         message: String,
     },
     /// The profile's numbers are invalid.
-    #[error("--road: {0}")]
+    #[error("road: {0}")]
     Invalid(String),
+}
+
+impl RoadError {
+    /// What is wrong and what is allowed, without naming the road: for a caller that names
+    /// it itself (the binary names its command-line option and the value given).
+    pub fn detail(&self) -> String {
+        match self {
+            RoadError::Syntax { message, .. } => format!("{message}; allowed: {GRAMMAR}"),
+            RoadError::Invalid(why) => why.clone(),
+        }
+    }
 }
 
 impl core::str::FromStr for RoadSpec {
@@ -349,5 +361,27 @@ mod tests {
             let e = bad.parse::<RoadSpec>();
             assert!(matches!(e, Err(RoadError::Syntax { .. })), "{bad}: {e:?}");
         }
+    }
+
+    #[test]
+    fn errors_name_the_road_not_an_option() {
+        let e = "bump:x".parse::<RoadSpec>().expect_err("bad");
+        assert_eq!(
+            e.to_string(),
+            format!("road `bump:x`: parameter 1 `x` is not a finite number; allowed: {GRAMMAR}")
+        );
+        assert_eq!(
+            e.detail(),
+            format!("parameter 1 `x` is not a finite number; allowed: {GRAMMAR}")
+        );
+        let p = *sdu_config::Config::thesis_default()
+            .expect("embedded default loads")
+            .unit();
+        let e = RoadSpec::Bump(Some(0.01), Some(0.0))
+            .build(&p, 1.0)
+            .expect_err("zero length");
+        assert!(e.to_string().starts_with("road: "), "{e}");
+        assert!(e.detail().contains("bump length must be > 0"), "{e}");
+        assert!(!e.to_string().contains("--"), "{e}");
     }
 }

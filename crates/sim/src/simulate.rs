@@ -83,6 +83,17 @@ pub enum SimError {
     /// Invalid run settings.
     #[error("{0}")]
     Spec(String),
+    /// Actuator commands for a strut without valves or plunger (all but the oleo strut in
+    /// the physical form).
+    #[error(
+        "the {concept} strut ({form} form) has no valves or plunger to actuate; only the oleo strut in the physical form has them"
+    )]
+    NotActuated {
+        /// Concept name.
+        concept: &'static str,
+        /// Form name.
+        form: &'static str,
+    },
     /// The integrator failed.
     #[error("integration failed at t = {t:.6} s")]
     Ode {
@@ -190,13 +201,13 @@ const MAX_EVENTS: usize = 100_000;
 pub fn simulate(p: &UnitParams, spec: &RunSpec) -> Result<RunResult, SimError> {
     if !(spec.speed_m_s > 0.0 && spec.speed_m_s.is_finite()) {
         return Err(SimError::Spec(format!(
-            "--speed must be > 0 m/s, got {}",
+            "speed must be > 0 m/s, got {}",
             spec.speed_m_s
         )));
     }
     if !(spec.duration_s > 0.0 && spec.duration_s <= 3600.0) {
         return Err(SimError::Spec(format!(
-            "--duration must be in (0, 3600] s, got {}",
+            "duration must be in (0, 3600] s, got {}",
             spec.duration_s
         )));
     }
@@ -253,9 +264,10 @@ fn simulate_n<const N: usize>(
         .ok_or_else(|| SimError::Spec("internal: state length mismatch".into()))?;
     let event_names = sys.event_names();
     if !spec.actuation.is_empty() && sys.strut.actuated().is_none() {
-        return Err(SimError::Spec(
-            "--actuate drives the oleo strut's valves and plunger: use --concept oleo --form physical".into(),
-        ));
+        return Err(SimError::NotActuated {
+            concept: spec.concept.name(),
+            form: spec.form.name(),
+        });
     }
     let initial_area = sys.strut.actuated().map_or(1.0, |a| a.area_fraction);
     let mut act = Actuators::new(

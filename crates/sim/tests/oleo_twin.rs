@@ -235,3 +235,34 @@ fn the_plunger_changes_the_orifice_and_the_damping() {
         + a_p * a_p * 128.0 * mu * p.oleo.orifice_length_m * v / (std::f64::consts::PI * d.powi(4));
     assert!((f_open / expect - 1.0).abs() < 1e-12);
 }
+
+#[test]
+fn run_setting_errors_name_the_setting_not_an_option() {
+    let p = thesis_unit();
+    let mut s = RunSpec::thesis_bump(Concept::Coilover, Form::Physical, FrameKind::TwoDof);
+    s.duration_s = 0.1;
+    s.actuation = parse_actuation("0.05s:fill=on", p.plunger.travel_steps()).expect("script");
+    let e = simulate(&p, &s).expect_err("a coilover has no valves");
+    assert!(
+        matches!(
+            e,
+            sdu_sim::SimError::NotActuated {
+                concept: "coilover",
+                form: "physical"
+            }
+        ),
+        "{e:?}"
+    );
+    assert_eq!(
+        e.to_string(),
+        "the coilover strut (physical form) has no valves or plunger to actuate; only the oleo strut in the physical form has them"
+    );
+    s.actuation.clear();
+    s.speed_m_s = 0.0;
+    let e = simulate(&p, &s).expect_err("no speed");
+    assert_eq!(e.to_string(), "speed must be > 0 m/s, got 0");
+    s.speed_m_s = 1.0;
+    s.duration_s = 4000.0;
+    let e = simulate(&p, &s).expect_err("too long");
+    assert_eq!(e.to_string(), "duration must be in (0, 3600] s, got 4000");
+}

@@ -25,6 +25,7 @@
 use sdu_params::Params;
 /// Plunger, lead screw and stepper (thesis App. M, N; SPEC §1).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PlungerParams {
     /// Lead-screw lead \[m/rev\]: 0.002. Thesis App. M.
     #[param(skip)]

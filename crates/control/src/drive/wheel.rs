@@ -24,6 +24,7 @@
 use sdu_params::Params;
 /// Wheel drive parameters.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct WheelDriveParams {
     /// Highest wheel speed (wheel saturation).
     #[param(
