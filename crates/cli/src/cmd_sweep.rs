@@ -2,8 +2,9 @@
 //! frames and floors, on all cores, streamed to one CSV; `sdu sweep merge` joins shards.
 
 use crate::cmd_simulate::{check_numbers, parse_concept, parse_form, parse_frame, parse_road};
+use crate::output::{persist, temp_beside};
 use crate::{Failure, Format, GlobalOpts, load_config};
-use anyhow::{Context, anyhow};
+use anyhow::anyhow;
 use clap::{Args, Subcommand};
 use sdu_design::sweep::{
     self, Axis, Candidate, Category, Constraint, CsvLayout, Objective, Plan, Sampling, Shard, TopK,
@@ -160,24 +161,20 @@ fn merge(m: &MergeArgs) -> Result<(), Failure> {
             .map_err(|e| Failure::input(anyhow!("cannot read {}: {e}", p.display())))?;
         inputs.push((p.display().to_string(), BufReader::new(f)));
     }
-    let tmp = tmp_path(&m.out);
-    let f = std::fs::File::create(&tmp)
-        .with_context(|| format!("cannot write {}", tmp.display()))
-        .map_err(Failure::run)?;
-    let res = sweep::merge(inputs, BufWriter::new(f));
+    // A temporary file beside the output, renamed over it only when the merge succeeded;
+    // removed on every error (when dropped).
+    let mut tmp = temp_beside(&m.out).map_err(Failure::run)?;
+    let res = sweep::merge(inputs, BufWriter::new(tmp.as_file_mut()));
     let st = match res {
         Ok(st) => st,
         Err(e) => {
-            let _ = std::fs::remove_file(&tmp);
             return Err(match e {
                 sweep::SweepError::Io { .. } => Failure::run(e),
                 other => Failure::input(other),
             });
         }
     };
-    std::fs::rename(&tmp, &m.out)
-        .with_context(|| format!("cannot replace {}", m.out.display()))
-        .map_err(Failure::run)?;
+    persist(tmp, &m.out).map_err(Failure::run)?;
     let range = match (st.first, st.last) {
         (Some(a), Some(b)) => format!("runs {a}..={b}"),
         _ => "no runs".into(),
@@ -190,14 +187,6 @@ fn merge(m: &MergeArgs) -> Result<(), Failure> {
         m.out.display()
     );
     Ok(())
-}
-
-fn tmp_path(out: &std::path::Path) -> PathBuf {
-    let name = out
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "sweep.csv".into());
-    out.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
 }
 
 struct Parsed {
@@ -442,13 +431,12 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
         metrics: metric_names.clone(),
     };
 
-    // Output file (temporary, renamed at the end).
-    let tmp = tmp_path(&out_path);
-    let file = std::fs::File::create(&tmp)
-        .with_context(|| format!("cannot write {}", tmp.display()))
-        .map_err(Failure::run)?;
-    let mut w = BufWriter::with_capacity(1 << 20, file);
-    let io_err = |e: std::io::Error| Failure::run(anyhow!("cannot write {}: {e}", tmp.display()));
+    // Output file: a temporary file beside it, renamed over it at the end (removed, when
+    // dropped, on every error).
+    let mut tmp = temp_beside(&out_path).map_err(Failure::run)?;
+    let mut w = BufWriter::with_capacity(1 << 20, tmp.as_file_mut());
+    let io_err =
+        |e: std::io::Error| Failure::run(anyhow!("cannot write {}: {e}", out_path.display()));
     w.write_all(layout.header().as_bytes()).map_err(io_err)?;
 
     let n = range.end - range.start;
@@ -548,14 +536,9 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
         })
     });
     bar.finish_and_clear();
-    if let Err(e) = res.and_then(|()| w.flush().map_err(io_err)) {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(e);
-    }
+    res.and_then(|()| w.flush().map_err(io_err))?;
     drop(w);
-    std::fs::rename(&tmp, &out_path)
-        .with_context(|| format!("cannot replace {}", out_path.display()))
-        .map_err(Failure::run)?;
+    persist(tmp, &out_path).map_err(Failure::run)?;
     let secs = started.elapsed().as_secs_f64();
     let rate = if secs > 0.0 { n as f64 / secs } else { 0.0 };
 

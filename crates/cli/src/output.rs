@@ -1,15 +1,14 @@
 //! Writing results: atomic file writes, CSV time series, metrics JSON.
 
 use anyhow::Context;
+use sdu_model::CsvNumber;
 use sdu_sim::RunResult;
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// Write `bytes` to `path` via a temporary file in the same directory (`tempfile`) and a
-/// rename, so that a failure never leaves a half-written file in place of an earlier good
-/// one, and the temporary file is removed on every error.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    use std::io::Write as _;
+/// A temporary file beside `path` (same directory, so that [`persist`] is a rename), named
+/// `.NAME.XXXXXX.tmp`; it is removed when dropped unless persisted.
+pub fn temp_beside(path: &Path) -> anyhow::Result<tempfile::NamedTempFile> {
     let dir = path
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
@@ -18,18 +17,33 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let mut tmp = tempfile::Builder::new()
+    tempfile::Builder::new()
         .prefix(&format!(".{name}."))
         .suffix(".tmp")
         .tempfile_in(dir)
-        .with_context(|| format!("cannot write in {}", dir.display()))?;
-    tmp.write_all(bytes)
-        .and_then(|()| tmp.as_file().sync_all())
+        .with_context(|| format!("cannot write in {}", dir.display()))
+}
+
+/// Sync a temporary file from [`temp_beside`] and rename it to `path`.
+pub fn persist(tmp: tempfile::NamedTempFile, path: &Path) -> anyhow::Result<()> {
+    tmp.as_file()
+        .sync_all()
         .with_context(|| format!("cannot write {}", path.display()))?;
     tmp.persist(path)
         .map_err(|e| e.error)
         .with_context(|| format!("cannot replace {}", path.display()))?;
     Ok(())
+}
+
+/// Write `bytes` to `path` via a temporary file in the same directory (`tempfile`) and a
+/// rename, so that a failure never leaves a half-written file in place of an earlier good
+/// one, and the temporary file is removed on every error.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    use std::io::Write as _;
+    let mut tmp = temp_beside(path)?;
+    tmp.write_all(bytes)
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    persist(tmp, path)
 }
 
 /// Create the output directory.
@@ -38,25 +52,33 @@ pub fn ensure_dir(dir: &Path) -> anyhow::Result<()> {
         .with_context(|| format!("cannot create output directory {}", dir.display()))
 }
 
-/// The time series as CSV (header: column names with units).
+/// The time series as CSV (header: column names with units; every number as
+/// [`CsvNumber`], the one number format of SDU's CSVs: shortest round-trip text, an empty
+/// cell for a non-finite value).
 pub fn csv(r: &RunResult) -> String {
-    let s = &r.series;
-    let mut out = String::with_capacity(s.len() * s.names.len() * 14);
-    out.push_str(&s.names.join(","));
-    out.push('\n');
-    for i in 0..s.len() {
-        for (j, c) in s.columns.iter().enumerate() {
-            if j > 0 {
-                out.push(',');
-            }
-            let v = c[i];
-            if v.is_finite() {
-                let _ = write!(out, "{v:.9e}");
-            }
+    series_csv(&r.series.names, &r.series.columns)
+}
+
+/// Columns (each as long as the first) as CSV, written with the `csv` crate.
+fn series_csv(names: &[String], columns: &[Vec<f64>]) -> String {
+    let rows = columns.first().map_or(0, Vec::len);
+    let mut w = csv::Writer::from_writer(Vec::with_capacity((rows + 1) * names.len() * 20));
+    let mut cell = String::with_capacity(32);
+    // Writing to memory cannot fail.
+    let _ = w.write_record(names);
+    for i in 0..rows {
+        for c in columns {
+            cell.clear();
+            let _ = write!(cell, "{}", CsvNumber(c[i]));
+            let _ = w.write_field(&cell);
         }
-        out.push('\n');
+        let _ = w.write_record(None::<&[u8]>);
     }
-    out
+    // Names and numbers are text, so the bytes are UTF-8.
+    w.into_inner()
+        .ok()
+        .and_then(|b| String::from_utf8(b).ok())
+        .unwrap_or_default()
 }
 
 /// The metrics JSON object of a run: what was run, then every metric.
@@ -80,4 +102,40 @@ pub fn metrics_json(r: &RunResult) -> serde_json::Value {
         serde_json::to_value(r.stats).unwrap_or_default(),
     );
     serde_json::Value::Object(obj)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn time_series_uses_csv_number_and_quotes_names() {
+        let vals = vec![
+            0.1,
+            1e-300,
+            123456789.123,
+            -0.0,
+            3.0,
+            f64::NAN,
+            f64::NEG_INFINITY,
+        ];
+        let names = vec!["t_s".to_string(), "odd, \"name\"_m".to_string()];
+        let text = series_csv(&names, &[vals.clone(), vals.clone()]);
+        let mut lines = text.lines();
+        assert_eq!(lines.next(), Some(r#"t_s,"odd, ""name""_m""#));
+        for (line, &v) in lines.zip(&vals) {
+            let n = CsvNumber(v).to_string();
+            assert_eq!(line, format!("{n},{n}"));
+        }
+        assert_eq!(
+            text.lines()
+                .skip(1)
+                .map(|l| &l[..l.find(',').unwrap_or(0)])
+                .collect::<Vec<_>>(),
+            ["0.1", "1e-300", "123456789.123", "-0", "3", "", ""]
+        );
+        let mut r = csv::Reader::from_reader(text.as_bytes());
+        assert_eq!(r.headers().expect("header").get(1), Some(names[1].as_str()));
+        assert_eq!(r.records().count(), vals.len());
+    }
 }

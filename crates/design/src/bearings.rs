@@ -29,7 +29,7 @@
 //! keys `bearings.radial.*` / `bearings.thrust.*`.
 
 use crate::drive::{self, MotionState, WHEELS};
-use crate::inputs::{BearingRating, DesignInputs, positive};
+use crate::inputs::{BearingRating, DesignInputs};
 use crate::report::Report;
 use crate::{DesignError, Method, r2};
 
@@ -172,11 +172,7 @@ fn governing_of(
 /// Compute the bearing loads.
 pub fn bearings(inp: &DesignInputs, method: Method) -> Result<BearingResult, DesignError> {
     let g = &inp.bearings;
-    positive("design.bearings.spacing_m", g.spacing_m)?;
-    positive(
-        "design.bearings.wheel_plane_from_a_m",
-        g.wheel_plane_from_a_m,
-    )?;
+    inp.validate()?;
     let rad = inp.vehicle.wheel_radius_m;
     let (d, l) = (g.wheel_plane_from_a_m, g.spacing_m);
     let dr = drive::drive(&inp.vehicle, method)?;

@@ -11,7 +11,7 @@
 //! either way: `h = (stroke/2)/sin(max)`, `x = h·cos(max)`, `Δ = h − x` — the same joint
 //! angle with half the shaft length and half the plunge.
 
-use crate::inputs::{DesignInputs, require};
+use crate::inputs::DesignInputs;
 use crate::report::Report;
 use crate::{DesignError, Method};
 
@@ -32,7 +32,7 @@ pub const MAX_JOINT_ANGLE_DEG: f64 = 22.5;
 /// The `cv-joint` report.
 pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError> {
     let dev = inp.deviation_to_absorb_m;
-    require(dev > 0.0, "design.deviation_to_absorb_m", dev, "> 0")?;
+    inp.validate()?;
     let stroke = 2.0 * dev;
     let max = MAX_JOINT_ANGLE_DEG;
     let (h, x, d) = lengths(stroke, max, method);

@@ -12,7 +12,7 @@
 //! top of the input range, so any upward tolerance drives the full-stroke reading past it.
 //! The calibration `d = 5·V` (eq. 7.2) also shifts with the full-scale voltage.
 
-use crate::inputs::{DesignInputs, positive, require};
+use crate::inputs::{DesignInputs, require};
 use crate::report::Report;
 use crate::{DesignError, Method};
 
@@ -36,12 +36,7 @@ pub struct Divider {
 /// Compute the divider.
 pub fn divider(inp: &DesignInputs) -> Result<Divider, DesignError> {
     let d = &inp.divider;
-    positive("design.divider.supply_v", d.supply_v)?;
-    positive("design.divider.plc_input_max_v", d.plc_input_max_v)?;
-    positive(
-        "design.divider.sensor_resistance_ohm",
-        d.sensor_resistance_ohm,
-    )?;
+    inp.validate()?;
     require(
         d.supply_v >= d.plc_input_max_v,
         "design.divider.supply_v",

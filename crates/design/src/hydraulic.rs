@@ -14,7 +14,7 @@
 //! by the efficiency (`p = 2π·T/(V_m·e)`) at the physical design point.
 
 use crate::gearbox::design_point;
-use crate::inputs::{DesignInputs, positive, require};
+use crate::inputs::DesignInputs;
 use crate::report::Report;
 use crate::{DesignError, Method, r2};
 use core::f64::consts::PI;
@@ -61,23 +61,7 @@ pub fn coupling(inp: &DesignInputs, t: f64, n: f64, method: Method) -> Coupling 
 /// The `hydraulic` report.
 pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError> {
     let h = &inp.hydraulic;
-    require(
-        h.efficiency > 0.0 && h.efficiency <= 1.0,
-        "design.hydraulic.efficiency",
-        h.efficiency,
-        "0 < value <= 1",
-    )?;
-    require(
-        h.pressure_loss_pa >= 0.0,
-        "design.hydraulic.pressure_loss_pa",
-        h.pressure_loss_pa,
-        ">= 0",
-    )?;
-    positive(
-        "design.hydraulic.motor_displacement_m3",
-        h.motor_displacement_m3,
-    )?;
-    positive("design.hydraulic.pump_speed_rpm", h.pump_speed_rpm)?;
+    inp.validate()?;
     let p = design_point(inp, method)?;
     let c = coupling(inp, p.wheel_torque_n_m, p.wheel_rpm, method);
     let mut r = Report::new(

@@ -7,8 +7,12 @@
 //! *not* parameters of the design tools (`#[param(skip)]`): [`DesignInputs::with_unit`]
 //! copies them from the unit's model parameters, so each quantity has one truth.
 //!
-//! Every calculation validates what it uses ([`DesignInputs::validate`]); an invalid value is
-//! a [`DesignError::Invalid`] naming the key and what is allowed, never a panic.
+//! Every calculation first checks its inputs ([`DesignInputs::validate`]): each value against
+//! its declared range — the same the configuration loader applies, so a value built in code
+//! meets the same limit as one loaded from a file — and the shared values against the unit's.
+//! A value outside is a [`DesignError::OutOfRange`] naming the key and the declared range;
+//! a rule between values (e.g. `damping_ratio_max > damping_ratio_min`) a
+//! [`DesignError::Invalid`]; never a panic.
 
 use crate::DesignError;
 use sdu_model::UnitParams;
@@ -384,62 +388,86 @@ pub(crate) fn positive(key: &'static str, v: f64) -> Result<(), DesignError> {
 }
 
 impl VehicleInputs {
-    /// Check the values the drive calculation uses.
+    /// Check the values the drive calculation uses against their declarations (the shared
+    /// ones against the unit's, [`DesignInputs::with_unit`]).
     pub fn validate(&self) -> Result<(), DesignError> {
-        positive("vehicle.mass_kg", self.mass_kg)?;
-        require(
-            self.max_speed_m_s >= 0.0,
-            "vehicle.max_speed_m_s",
-            self.max_speed_m_s,
-            ">= 0",
-        )?;
-        positive("vehicle.accel_time_s", self.accel_time_s)?;
-        positive("vehicle.wheelbase_m", self.wheelbase_m)?;
-        positive("vehicle.track_m", self.track_m)?;
-        require(
-            self.cg_height_m >= 0.0,
-            "vehicle.cg_height_m",
-            self.cg_height_m,
-            ">= 0",
-        )?;
-        positive("unit.gravity_m_s2", self.gravity_m_s2)?;
-        positive("unit.wheel_radius_m", self.wheel_radius_m)?;
-        require(
-            self.rolling_friction >= 0.0,
-            "unit.rolling_friction",
-            self.rolling_friction,
-            ">= 0",
-        )?;
-        positive("unit.static_friction", self.static_friction)?;
-        positive(
-            "design.drive.diagonal_constant_duration_s",
-            self.diagonal_constant_duration_s,
-        )?;
-        Ok(())
+        for (key, v) in [
+            ("vehicle.mass_kg", self.mass_kg),
+            ("vehicle.max_speed_m_s", self.max_speed_m_s),
+            ("vehicle.accel_time_s", self.accel_time_s),
+            ("vehicle.wheelbase_m", self.wheelbase_m),
+            ("vehicle.track_m", self.track_m),
+            ("vehicle.cg_height_m", self.cg_height_m),
+            ("unit.gravity_m_s2", self.gravity_m_s2),
+            ("unit.wheel_radius_m", self.wheel_radius_m),
+            ("unit.rolling_friction", self.rolling_friction),
+            ("unit.static_friction", self.static_friction),
+        ] {
+            unit_declared(key, v)?;
+        }
+        sdu_params::check_ranges(self).map_err(declared)
     }
 }
 
 impl GearboxInputs {
-    /// Check the gearbox values.
+    /// Check the gearbox values against their declarations.
     pub fn validate(&self) -> Result<(), DesignError> {
-        positive("drive.gearbox.ratio", self.ratio)?;
-        require(
-            self.efficiency > 0.0 && self.efficiency <= 1.0,
-            "drive.gearbox.efficiency",
-            self.efficiency,
-            "0 < value <= 1",
-        )?;
-        positive(
-            "drive.gearbox.rated_output_torque_n_m",
-            self.rated_output_torque_n_m,
-        )?;
-        positive("drive.gearbox.service_factor", self.service_factor)?;
-        positive(
-            "drive.gearbox.rating.requested_power_w",
-            self.requested_power_w,
-        )?;
-        positive("drive.gearbox.rating.thermal_power_w", self.thermal_power_w)?;
-        positive("drive.gearbox.rating.input_speed_rpm", self.input_speed_rpm)?;
+        unit_declared("drive.gearbox.ratio", self.ratio)?;
+        unit_declared("drive.gearbox.efficiency", self.efficiency)?;
+        sdu_params::check_ranges(self).map_err(declared)
+    }
+}
+
+impl DesignInputs {
+    /// Check every input against its declared range — the design tools' own and the unit's
+    /// — and that the shared values are the unit's ([`DesignInputs::with_unit`]). The rules
+    /// between values are the calculations' own.
+    pub fn validate(&self) -> Result<(), DesignError> {
+        // The shared values first: a wrong one is named by its key, not as a mismatch.
+        self.vehicle.validate()?;
+        self.gearbox.validate()?;
+        sdu_params::check_ranges(self).map_err(declared)?;
+        sdu_params::check_ranges(&self.unit).map_err(declared)?;
+        if self.with_unit(&self.unit) != *self {
+            return Err(DesignError::Invalid {
+                key: "design inputs",
+                value: f64::NAN,
+                allowed: "the shared values (vehicle, wheel, gearbox ratio and efficiency, motor voltage, pot travel) equal to the unit's: build them with DesignInputs::with_unit",
+            });
+        }
         Ok(())
+    }
+}
+
+/// A declared-range violation as a design error (the key is the full configuration key:
+/// the design and unit trees sit at the root of the configuration).
+fn declared(e: sdu_params::RangeError) -> DesignError {
+    DesignError::OutOfRange {
+        key: e.key.to_string(),
+        value: e.value,
+        unit: e.leaf.unit,
+        allowed: e.leaf.allowed().to_string(),
+    }
+}
+
+/// `v` within the declaration of the unit's key `key`.
+fn unit_declared(key: &'static str, v: f64) -> Result<(), DesignError> {
+    use sdu_params::Schema;
+    let Some((_, _, leaf)) = sdu_params::lookup(UnitParams::FIELDS, key) else {
+        return Err(DesignError::Invalid {
+            key,
+            value: v,
+            allowed: "internal: the unit declares no such key",
+        });
+    };
+    if v.is_finite() && leaf.range.contains(v) {
+        Ok(())
+    } else {
+        Err(DesignError::OutOfRange {
+            key: key.to_string(),
+            value: v,
+            unit: leaf.unit,
+            allowed: leaf.allowed().to_string(),
+        })
     }
 }

@@ -167,6 +167,19 @@ pub enum DesignError {
         /// What is allowed.
         allowed: &'static str,
     },
+    /// An input outside the range declared for its key (`sdu-params`): the same range the
+    /// configuration loader applies.
+    #[error("`{key}` = {} [{unit}] is not allowed; allowed: {allowed}", sdu_params::Num(*.value))]
+    OutOfRange {
+        /// The configuration key.
+        key: String,
+        /// The value.
+        value: f64,
+        /// Unit.
+        unit: &'static str,
+        /// The declared range.
+        allowed: String,
+    },
     /// A data file that cannot be used.
     #[error("{file}: {message}")]
     Data {
@@ -195,6 +208,7 @@ pub fn run(
     data: &DesignData,
     ext: &External,
 ) -> Result<Report, DesignError> {
+    inp.validate()?;
     match calc {
         Calc::Drive => drive::report(&inp.vehicle, method),
         Calc::Gearbox => gearbox::report(inp, data, method),

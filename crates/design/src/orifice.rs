@@ -16,7 +16,7 @@
 //!   plunger must span (`A(ζ_mid, v_min)/A(ζ_mid, v_max) ≈ √(v_min/v_max)`), against the
 //!   plunger's `min_area_fraction`.
 
-use crate::inputs::{DesignInputs, positive, require};
+use crate::inputs::{DesignInputs, require};
 use crate::report::{Check, Report};
 use crate::{DesignError, Method};
 use core::f64::consts::PI;
@@ -68,16 +68,12 @@ pub fn radius_for(inp: &DesignInputs, zeta: f64, v: f64) -> f64 {
 /// The `orifice` report.
 pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError> {
     let o = &inp.orifice;
-    positive("design.orifice.damping_ratio_min", o.damping_ratio_min)?;
+    inp.validate()?;
     require(
         o.damping_ratio_max > o.damping_ratio_min,
         "design.orifice.damping_ratio_max",
         o.damping_ratio_max,
         "> design.orifice.damping_ratio_min",
-    )?;
-    positive(
-        "design.orifice.stroke_velocity_min_m_s",
-        o.stroke_velocity_min_m_s,
     )?;
     require(
         o.stroke_velocity_max_m_s > o.stroke_velocity_min_m_s,
@@ -85,7 +81,6 @@ pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError>
         o.stroke_velocity_max_m_s,
         "> design.orifice.stroke_velocity_min_m_s",
     )?;
-    positive("unit.sprung_mass_kg", inp.unit.sprung_mass_kg)?;
     let (zl, zh) = (o.damping_ratio_min, o.damping_ratio_max);
     let zm = 0.5 * (zl + zh);
     let (vl, vh) = (o.stroke_velocity_min_m_s, o.stroke_velocity_max_m_s);

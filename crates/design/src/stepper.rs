@@ -40,8 +40,7 @@ pub fn demand(
     ext: &External,
 ) -> Result<StepperDemand, DesignError> {
     let p = &inp.unit.plunger;
-    positive("plunger.lead_m", p.lead_m)?;
-    positive("plunger.screw_major_diameter_m", p.screw_major_diameter_m)?;
+    inp.validate()?;
     let rho = inp.unit.oil.density_kg_m3;
     let g = inp.unit.gravity_m_s2;
     let v = inp.stepper.fluid_velocity_m_s;

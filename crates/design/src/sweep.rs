@@ -21,6 +21,8 @@
 use std::io::{BufRead, Write};
 use std::ops::Range;
 
+use sdu_model::CsvNumber;
+
 /// A sweep that cannot be set up or run.
 #[derive(Debug, thiserror::Error)]
 pub enum SweepError {
@@ -70,11 +72,6 @@ pub enum SweepError {
     /// Files that cannot be merged.
     #[error("{0}")]
     Merge(String),
-}
-
-fn io(what: impl Into<String>) -> impl FnOnce(std::io::Error) -> SweepError {
-    let what = what.into();
-    move |source| SweepError::Io { what, source }
 }
 
 /// The values one parameter takes.
@@ -437,27 +434,11 @@ where
     Ok(())
 }
 
-/// A number for a CSV cell: shortest round-trip text, empty for NaN.
-pub fn fmt_cell(v: f64) -> String {
-    if v.is_nan() {
-        String::new()
-    } else {
-        format!("{v:?}")
-    }
-}
-
-/// A text cell without separators or line breaks.
-pub fn clean_cell(s: &str) -> String {
-    s.chars()
-        .map(|c| match c {
-            ',' => ';',
-            '\n' | '\r' | '"' => ' ',
-            c => c,
-        })
-        .collect()
-}
-
 /// The CSV columns: `run`, categories, parameters, `status`, metrics.
+///
+/// Rows are written with the `csv` crate (a cell with a comma, quote or line break is
+/// quoted, so category values and error messages read back exactly) and every number as
+/// [`CsvNumber`] (shortest round-trip text, empty for NaN).
 #[derive(Clone, Debug, PartialEq)]
 pub struct CsvLayout {
     /// Category column names.
@@ -468,17 +449,34 @@ pub struct CsvLayout {
     pub metrics: Vec<String>,
 }
 
+/// One CSV record (with its line end) as text.
+fn csv_line<I, T>(fields: I) -> String
+where
+    I: IntoIterator<Item = T>,
+    T: AsRef<[u8]>,
+{
+    let mut w = csv::WriterBuilder::new()
+        .buffer_capacity(256)
+        .from_writer(Vec::with_capacity(256));
+    // Writing to memory cannot fail; the fields are text, so the bytes are UTF-8.
+    if w.write_record(fields).is_err() {
+        return String::new();
+    }
+    w.into_inner()
+        .ok()
+        .and_then(|b| String::from_utf8(b).ok())
+        .unwrap_or_default()
+}
+
 impl CsvLayout {
     /// The header line (with newline).
     pub fn header(&self) -> String {
-        let mut cols = vec!["run".to_string()];
-        cols.extend(self.categories.iter().cloned());
-        cols.extend(self.params.iter().cloned());
-        cols.push("status".into());
-        cols.extend(self.metrics.iter().cloned());
-        let mut s = cols.join(",");
-        s.push('\n');
-        s
+        let cols = std::iter::once("run")
+            .chain(self.categories.iter().map(String::as_str))
+            .chain(self.params.iter().map(String::as_str))
+            .chain(std::iter::once("status"))
+            .chain(self.metrics.iter().map(String::as_str));
+        csv_line(cols)
     }
     /// One row (with newline).
     pub fn row(
@@ -489,24 +487,13 @@ impl CsvLayout {
         status: &str,
         metrics: &[f64],
     ) -> String {
-        let mut s = String::with_capacity(32 + 24 * (params.len() + metrics.len()));
-        s.push_str(&run.to_string());
-        for c in cats {
-            s.push(',');
-            s.push_str(&clean_cell(c));
-        }
-        for &p in params {
-            s.push(',');
-            s.push_str(&fmt_cell(p));
-        }
-        s.push(',');
-        s.push_str(&clean_cell(status));
-        for &m in metrics {
-            s.push(',');
-            s.push_str(&fmt_cell(m));
-        }
-        s.push('\n');
-        s
+        let num = |v: &f64| CsvNumber(*v).to_string();
+        let cells = std::iter::once(run.to_string())
+            .chain(cats.iter().map(|c| (*c).to_string()))
+            .chain(params.iter().map(num))
+            .chain(std::iter::once(status.to_string()))
+            .chain(metrics.iter().map(num));
+        csv_line(cells)
     }
 }
 
@@ -652,11 +639,80 @@ pub struct MergeStats {
     pub gaps: u64,
 }
 
+/// A reader that remembers where its line ends are, for the line numbers of
+/// [`merge`]'s messages: the `csv` crate's own `Position::line` lags behind blank lines
+/// and CRLF line ends (rust-csv issues 208 and 395), its byte offsets do not.
+///
+/// It keeps the runs of `\r`/`\n` bytes from the last asked-for offset on (asked-for
+/// offsets only grow), so its memory is bounded by what the CSV reader reads ahead.
+struct LineIndex<R> {
+    inner: R,
+    /// Bytes handed out so far.
+    offset: u64,
+    /// Line ends (`\n`) handed out so far.
+    newlines: u64,
+    /// Line ends before the first kept run.
+    base: u64,
+    /// Runs of line-end bytes: start, end (exclusive), line ends up to its end.
+    runs: std::collections::VecDeque<(u64, u64, u64)>,
+}
+
+impl<R> LineIndex<R> {
+    fn new(inner: R) -> Self {
+        Self {
+            inner,
+            offset: 0,
+            newlines: 0,
+            base: 0,
+            runs: std::collections::VecDeque::new(),
+        }
+    }
+    /// The line (from 1) of the record the CSV reader says starts at byte `pos`: csv
+    /// reports the first byte after the previous record, so skip the line ends there.
+    fn line_at(&mut self, pos: u64) -> u64 {
+        while let Some(&(_, end, n)) = self.runs.front() {
+            if end > pos {
+                break;
+            }
+            self.base = n;
+            self.runs.pop_front();
+        }
+        match self.runs.front() {
+            Some(&(start, _, n)) if start <= pos => n + 1,
+            _ => self.base + 1,
+        }
+    }
+}
+
+impl<R: std::io::Read> std::io::Read for LineIndex<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        for &b in &buf[..n] {
+            if b == b'\n' || b == b'\r' {
+                self.newlines += u64::from(b == b'\n');
+                match self.runs.back_mut() {
+                    Some(run) if run.1 == self.offset => {
+                        run.1 += 1;
+                        run.2 = self.newlines;
+                    }
+                    _ => self
+                        .runs
+                        .push_back((self.offset, self.offset + 1, self.newlines)),
+                }
+            }
+            self.offset += 1;
+        }
+        Ok(n)
+    }
+}
+
 /// Merge sweep CSVs (each sorted by run, as `sdu sweep` writes them) into one, by run
-/// index, streaming. Headers must be identical; a run index may appear only once.
+/// index, streaming. Headers must be identical; a run index may appear only once; every row
+/// must have as many fields as the header (a shard cut mid-row is refused, naming the file
+/// and line). Read and written with the `csv` crate, so quoted cells pass through intact.
 pub fn merge<R: BufRead, W: Write>(
     inputs: Vec<(String, R)>,
-    mut out: W,
+    out: W,
 ) -> Result<MergeStats, SweepError> {
     if inputs.is_empty() {
         return Err(SweepError::Merge(
@@ -665,58 +721,88 @@ pub fn merge<R: BufRead, W: Write>(
     }
     struct Src<R> {
         name: String,
-        reader: R,
-        line: String,
+        reader: csv::Reader<LineIndex<R>>,
+        record: csv::ByteRecord,
         run: Option<u64>,
-        lineno: u64,
+    }
+    /// `name:line` of the record that starts at `pos` (csv's own line numbers lag behind
+    /// blank lines and CRLF line ends).
+    fn at<R: BufRead>(s: &mut Src<R>, pos: Option<&csv::Position>) -> String {
+        match pos {
+            Some(p) => format!("{}:{}", s.name, s.reader.get_mut().line_at(p.byte())),
+            None => s.name.clone(),
+        }
+    }
+    /// A reading error, naming the file (and the line where the reader knows it).
+    fn read_error<R: BufRead>(s: &mut Src<R>, e: csv::Error) -> SweepError {
+        let at = at(s, e.position());
+        match e.kind() {
+            csv::ErrorKind::UnequalLengths {
+                expected_len, len, ..
+            } => SweepError::Merge(format!(
+                "{at}: {len} field(s) where the header has {expected_len}; \
+                 the file is cut short (a row cut off?) or not a sweep CSV"
+            )),
+            csv::ErrorKind::Io(_) => match e.into_kind() {
+                csv::ErrorKind::Io(source) => SweepError::Io {
+                    what: format!("cannot read {}", s.name),
+                    source,
+                },
+                _ => SweepError::Merge(format!("cannot read {}", s.name)),
+            },
+            _ => SweepError::Merge(format!("{at}: {e}")),
+        }
     }
     fn advance<R: BufRead>(s: &mut Src<R>) -> Result<(), SweepError> {
         let prev = s.run;
-        loop {
-            s.line.clear();
-            let n = s
-                .reader
-                .read_line(&mut s.line)
-                .map_err(io(format!("cannot read {}", s.name)))?;
-            s.lineno += 1;
-            if n == 0 {
-                s.run = None;
-                return Ok(());
-            }
-            if s.line.trim().is_empty() {
-                continue;
-            }
-            let first = s.line.split(',').next().unwrap_or("").trim();
-            let run: u64 = first.parse().map_err(|_| {
-                SweepError::Merge(format!(
-                    "{}:{}: first column `{first}` is not a run index",
-                    s.name, s.lineno
-                ))
-            })?;
-            if let Some(p) = prev
-                && run <= p
-            {
-                return Err(SweepError::Merge(format!(
-                    "{}:{}: run {run} after run {p}; the file is not sorted by run (or repeats one)",
-                    s.name, s.lineno
-                )));
-            }
-            s.run = Some(run);
-            if !s.line.ends_with('\n') {
-                s.line.push('\n');
-            }
+        let more = match s.reader.read_byte_record(&mut s.record) {
+            Ok(more) => more,
+            Err(e) => return Err(read_error(s, e)),
+        };
+        if !more {
+            s.run = None;
             return Ok(());
         }
+        let pos = s.record.position().cloned();
+        let first = String::from_utf8_lossy(s.record.get(0).unwrap_or_default())
+            .trim()
+            .to_string();
+        let Ok(run) = first.parse::<u64>() else {
+            return Err(SweepError::Merge(format!(
+                "{}: first column `{first}` is not a run index",
+                at(s, pos.as_ref())
+            )));
+        };
+        if let Some(p) = prev
+            && run <= p
+        {
+            return Err(SweepError::Merge(format!(
+                "{}: run {run} after run {p}; the file is not sorted by run (or repeats one)",
+                at(s, pos.as_ref())
+            )));
+        }
+        s.run = Some(run);
+        Ok(())
     }
     let mut srcs = Vec::with_capacity(inputs.len());
-    let mut header: Option<(String, String)> = None;
-    for (name, mut reader) in inputs {
-        let mut h = String::new();
-        reader
-            .read_line(&mut h)
-            .map_err(io(format!("cannot read {name}")))?;
-        let h = h.trim_end().to_string();
-        if h.is_empty() {
+    let mut header: Option<(String, csv::ByteRecord)> = None;
+    for (name, reader) in inputs {
+        let reader = csv::ReaderBuilder::new()
+            .has_headers(true)
+            .flexible(false)
+            .from_reader(LineIndex::new(reader));
+        let mut s = Src {
+            name,
+            reader,
+            record: csv::ByteRecord::new(),
+            run: None,
+        };
+        let h = match s.reader.byte_headers() {
+            Ok(h) => h.clone(),
+            Err(e) => return Err(read_error(&mut s, e)),
+        };
+        let name = s.name.clone();
+        if h.is_empty() || (h.len() == 1 && h[0].trim_ascii().is_empty()) {
             return Err(SweepError::Merge(format!("{name}: empty file (no header)")));
         }
         match &header {
@@ -729,22 +815,21 @@ pub fn merge<R: BufRead, W: Write>(
                 }
             }
         }
-        let mut s = Src {
-            name,
-            reader,
-            line: String::new(),
-            run: None,
-            lineno: 1,
-        };
         advance(&mut s)?;
         srcs.push(s);
     }
     let Some((_, h)) = header else {
         return Err(SweepError::Merge("no header".into()));
     };
-    out.write_all(h.as_bytes())
-        .and_then(|_| out.write_all(b"\n"))
-        .map_err(io("cannot write the merged CSV"))?;
+    let write_error = |e: csv::Error| SweepError::Io {
+        what: "cannot write the merged CSV".into(),
+        source: match e.into_kind() {
+            csv::ErrorKind::Io(source) => source,
+            other => std::io::Error::other(format!("{other:?}")),
+        },
+    };
+    let mut out = csv::WriterBuilder::new().flexible(false).from_writer(out);
+    out.write_byte_record(&h).map_err(write_error)?;
     let mut stats = MergeStats {
         rows: 0,
         first: None,
@@ -774,8 +859,8 @@ pub fn merge<R: BufRead, W: Write>(
         }
         let Some(b) = best else { break };
         let run = srcs[b].run.unwrap_or(0);
-        out.write_all(srcs[b].line.as_bytes())
-            .map_err(io("cannot write the merged CSV"))?;
+        out.write_byte_record(&srcs[b].record)
+            .map_err(write_error)?;
         if let Some(l) = stats.last {
             stats.gaps += run - l - 1;
         }
@@ -784,7 +869,10 @@ pub fn merge<R: BufRead, W: Write>(
         stats.rows += 1;
         advance(&mut srcs[b])?;
     }
-    out.flush().map_err(io("cannot write the merged CSV"))?;
+    out.flush().map_err(|e| SweepError::Io {
+        what: "cannot write the merged CSV".into(),
+        source: e,
+    })?;
     Ok(stats)
 }
 
@@ -999,5 +1087,120 @@ mod tests {
             Vec::new(),
         );
         assert!(hdr.expect_err("hdr").to_string().contains("header"));
+    }
+
+    fn layout() -> CsvLayout {
+        CsvLayout {
+            categories: vec!["road".into()],
+            params: vec!["a.b".into()],
+            metrics: vec!["m_x".into(), "m_y".into()],
+        }
+    }
+
+    #[test]
+    fn cells_with_commas_and_quotes_are_quoted_and_read_back_equal() {
+        let l = layout();
+        let road = r#"iso8608:C,"wet" 2.5"#;
+        let status = "error: --road x: bad, very bad\nsecond line";
+        let text = l.header() + &l.row(7, &[road], &[0.1], status, &[1e-300, f64::NAN]);
+        assert!(text.contains(r#""iso8608:C,""wet"" 2.5""#), "{text}");
+        let mut r = csv::Reader::from_reader(text.as_bytes());
+        let h: Vec<String> = r
+            .headers()
+            .expect("header")
+            .iter()
+            .map(String::from)
+            .collect();
+        assert_eq!(h, ["run", "road", "a.b", "status", "m_x", "m_y"]);
+        let rows: Vec<csv::StringRecord> = r.records().collect::<Result<_, _>>().expect("rows");
+        assert_eq!(rows.len(), 1);
+        let cells: Vec<&str> = rows[0].iter().collect();
+        assert_eq!(cells, ["7", road, "0.1", status, "1e-300", ""]);
+        // And a merge passes them through unchanged.
+        let mut out = Vec::new();
+        merge(vec![("a".into(), text.as_bytes())], &mut out).expect("merge");
+        assert_eq!(String::from_utf8(out).expect("utf8"), text);
+    }
+
+    #[test]
+    fn rows_write_numbers_as_csv_number() {
+        let l = layout();
+        let vals = [0.1, 1e-300, 123456789.123, -0.0, 20000.0, 1.5e-7];
+        for v in vals {
+            let row = l.row(0, &["r"], &[v], "ok", &[v, f64::INFINITY]);
+            let n = CsvNumber(v).to_string();
+            assert_eq!(row, format!("0,r,{n},ok,{n},\n"));
+            assert_eq!(n.parse::<f64>().map(f64::to_bits), Ok(v.to_bits()));
+        }
+    }
+
+    #[test]
+    fn merge_refuses_a_shard_cut_mid_row() {
+        let a = "run,x,y\n0,a,1\n2,c,3\n";
+        let cut = "run,x,y\n1,b,2\n3,d";
+        let e = merge(
+            vec![
+                ("part1.csv".into(), a.as_bytes()),
+                ("part2.csv".into(), cut.as_bytes()),
+            ],
+            Vec::new(),
+        )
+        .expect_err("cut");
+        assert!(matches!(e, SweepError::Merge(_)), "{e:?}");
+        let msg = e.to_string();
+        assert!(
+            msg.starts_with("part2.csv:3: 2 field(s) where the header has 3"),
+            "{msg}"
+        );
+        // A short row in the middle, too.
+        let e = merge(
+            vec![("mid.csv".into(), "run,x,y\n0,a,1\n1,b\n2,c,3\n".as_bytes())],
+            Vec::new(),
+        )
+        .expect_err("short");
+        assert!(e.to_string().starts_with("mid.csv:3:"), "{e}");
+        // Unsorted rows and an empty file are still named.
+        let e = merge(
+            vec![("u.csv".into(), "run,x\n3,a\n\n2,b\n".as_bytes())],
+            Vec::new(),
+        )
+        .expect_err("unsorted");
+        assert!(
+            e.to_string().starts_with("u.csv:4: run 2 after run 3"),
+            "{e}"
+        );
+        // Line numbers count blank lines and CRLF line ends (the csv crate's own lag).
+        let e = merge(
+            vec![(
+                "w.csv".into(),
+                "run,x\r\n0,a\r\n\r\n1,b\r\n2\r\n".as_bytes(),
+            )],
+            Vec::new(),
+        )
+        .expect_err("short, CRLF");
+        assert!(e.to_string().starts_with("w.csv:5: 1 field(s)"), "{e}");
+        let e = merge(
+            vec![(
+                "q.csv".into(),
+                "run,x\n0,\"a\nb\"\n\n\n1,\"c\"\n1,d\n".as_bytes(),
+            )],
+            Vec::new(),
+        )
+        .expect_err("repeat");
+        assert!(
+            e.to_string().starts_with("q.csv:7: run 1 after run 1"),
+            "{e}"
+        );
+        let e = merge(vec![("e.csv".into(), "".as_bytes())], Vec::new()).expect_err("empty");
+        assert_eq!(e.to_string(), "e.csv: empty file (no header)");
+        let e = merge(
+            vec![("n.csv".into(), "run,x\nx,a\n".as_bytes())],
+            Vec::new(),
+        )
+        .expect_err("not a run");
+        assert_eq!(
+            e.to_string(),
+            "n.csv:2: first column `x` is not a run index"
+        );
     }
 }

@@ -19,19 +19,20 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
 }
 
 #[test]
-fn a_vehicle_at_rest_needs_no_torque() {
+fn a_vehicle_at_rest_stands_on_its_static_loads() {
     let mut inp = config(&[]);
-    inp.vehicle.max_speed_m_s = 0.0; // the library accepts rest; the configuration does not
+    // A nanometre per second: rest in all but name (0 is outside the declared
+    // `vehicle.max_speed_m_s` range, which the library applies as the loader does).
+    inp.vehicle.max_speed_m_s = 1e-9;
     let d = drive(&inp.vehicle, Method::Physical).expect("drive");
     for s in &d.states {
-        assert_eq!(s.wheel_torque_n_m, 0.0, "{:?}", s.state);
-        assert_eq!(s.wheel_rpm, 0.0);
-        for w in &s.wheels {
-            assert_eq!(w.traction_n, 0.0);
-        }
+        assert!(s.wheel_rpm.abs() < 1e-6, "{:?}", s.state);
         // At rest the normal forces are the static quarter loads.
-        assert!(s.wheels.iter().all(|w| close(w.normal_n, 2450.0, 1e-12)));
+        assert!(s.wheels.iter().all(|w| close(w.normal_n, 2450.0, 1e-9)));
     }
+    inp.vehicle.max_speed_m_s = 0.0;
+    let e = drive(&inp.vehicle, Method::Physical).expect_err("outside the declaration");
+    assert!(e.to_string().contains("`vehicle.max_speed_m_s` = 0"), "{e}");
 }
 
 #[test]
@@ -256,7 +257,7 @@ fn invalid_inputs_are_errors_naming_the_key() {
     )
     .expect_err("negative mass");
     assert!(
-        e.to_string().contains("vehicle.mass_kg") && e.to_string().contains("> 0"),
+        e.to_string().contains("vehicle.mass_kg") && e.to_string().contains("0 < value <= 100000"),
         "{e}"
     );
 }
@@ -366,4 +367,30 @@ fn bearing_physical_case_includes_the_adverse_thrust_sign() {
     let bx = -0.221 * fd / 0.28;
     assert!(close(r.num("b.force_y").expect("by"), by, 1e-12));
     assert!(close(r.num("b.radial").expect("br"), bx.hypot(by), 1e-12));
+}
+
+#[test]
+fn the_library_holds_its_inputs_to_the_declared_ranges_and_the_units_values() {
+    let data = DesignData::embedded().expect("data");
+    let ext = External::default();
+    // A design value outside its declaration, built in code (no loader involved).
+    let mut inp = config(&[]);
+    inp.hydraulic.efficiency = 1.5;
+    let e = run(Calc::Hydraulic, Method::Physical, &inp, &data, &ext).expect_err("e > 1");
+    assert!(
+        e.to_string().contains(
+            "`design.hydraulic.efficiency` = 1.5 [-] is not allowed; allowed: 0 < value <= 1"
+        ),
+        "{e}"
+    );
+    // A shared value that is not the unit's: one truth, refused.
+    let mut inp = config(&[]);
+    inp.gearbox.ratio = 25.0;
+    let e = run(Calc::Gearbox, Method::Physical, &inp, &data, &ext).expect_err("two ratios");
+    assert!(e.to_string().contains("DesignInputs::with_unit"), "{e}");
+    // The same change through the unit is accepted.
+    let mut unit = inp.unit;
+    unit.drive.gearbox_ratio = 25.0;
+    let inp = inp.with_unit(&unit);
+    run(Calc::Gearbox, Method::Physical, &inp, &data, &ext).expect("one ratio");
 }

@@ -7,6 +7,7 @@
 //! SAE J670 (z down) — converted where results are compared.
 #![cfg_attr(not(feature = "std"), no_std)]
 
+mod csv_number;
 pub mod floor;
 mod math;
 pub mod motor;
@@ -15,6 +16,7 @@ pub mod plunger;
 pub mod pneumatics;
 pub mod strut;
 
+pub use csv_number::CsvNumber;
 pub use params::UnitParams;
 
 /// A model that cannot be built from its parameters.

@@ -2,10 +2,11 @@
 //! valve states, wheel speeds and torques, controller state and faults, one row per record
 //! period, with units in the column names (CSV).
 
-use std::io::Write;
+use std::fmt::Write as _;
 use std::path::Path;
 use std::sync::OnceLock;
 
+use sdu_model::CsvNumber;
 use sdu_sim::vehicle::Corner;
 
 use crate::rig::Rig;
@@ -158,18 +159,85 @@ impl Trace {
         self.rows.push(r);
     }
 
-    /// Write as CSV (header with units), atomically (temp file, then rename).
+    /// Write as CSV (header with units; every number as [`CsvNumber`], the one number
+    /// format of SDU's CSVs), atomically: a temporary file in the same directory
+    /// (`tempfile`), then a rename, so that a failure never leaves a half-written trace in
+    /// place of an earlier one, and the temporary file is removed on every error.
     pub fn write_csv(&self, path: &Path) -> std::io::Result<()> {
-        let tmp = path.with_extension("csv.tmp");
+        let dir = path
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let mut tmp = tempfile::Builder::new()
+            .prefix(&format!(".{name}."))
+            .suffix(".tmp")
+            .tempfile_in(dir)?;
         {
-            let mut w = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
-            writeln!(w, "{}", Self::names().join(","))?;
+            let mut w = csv::Writer::from_writer(tmp.as_file_mut());
+            w.write_record(Self::names())?;
+            let mut cell = String::with_capacity(32);
             for r in &self.rows {
-                let line: Vec<String> = r.iter().map(|v| format!("{v}")).collect();
-                writeln!(w, "{}", line.join(","))?;
+                for &v in r {
+                    cell.clear();
+                    let _ = write!(cell, "{}", CsvNumber(v));
+                    w.write_field(&cell)?;
+                }
+                w.write_record(None::<&[u8]>)?;
             }
             w.flush()?;
         }
-        std::fs::rename(&tmp, path)
+        tmp.as_file().sync_all()?;
+        tmp.persist(path).map_err(|e| e.error)?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn write_csv_uses_csv_number_and_replaces_atomically() {
+        let dir = tempfile::tempdir().expect("dir");
+        let path = dir.path().join("run.csv");
+        std::fs::write(&path, "old").expect("old file");
+        let vals = [
+            0.1,
+            1e-300,
+            123456789.123,
+            -0.0,
+            3.0,
+            f64::NAN,
+            f64::INFINITY,
+        ];
+        let mut t = Trace::default();
+        let mut row = [0.0; TRACE_COLUMNS];
+        row[..vals.len()].copy_from_slice(&vals);
+        t.rows.push(row);
+        t.write_csv(&path).expect("write");
+        let text = std::fs::read_to_string(&path).expect("read");
+        let mut lines = text.lines();
+        assert_eq!(lines.next(), Some(Trace::names().join(",").as_str()));
+        let cells: Vec<&str> = lines.next().expect("row").split(',').collect();
+        assert_eq!(cells.len(), TRACE_COLUMNS);
+        let want: Vec<String> = vals.iter().map(|&v| CsvNumber(v).to_string()).collect();
+        assert_eq!(&cells[..vals.len()], want.as_slice());
+        assert_eq!(
+            &cells[..vals.len()],
+            ["0.1", "1e-300", "123456789.123", "-0", "3", "", ""]
+        );
+        assert_eq!(lines.next(), None);
+        // Only the trace is left in the directory (no temporary file).
+        let names: Vec<String> = std::fs::read_dir(dir.path())
+            .expect("list")
+            .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(names, ["run.csv"]);
+        // A directory that does not exist: an error, nothing written.
+        assert!(t.write_csv(&dir.path().join("missing/run.csv")).is_err());
     }
 }

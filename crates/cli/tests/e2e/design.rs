@@ -211,18 +211,18 @@ fn an_edited_motor_list_changes_the_pairing() {
     assert!((row(&j, "test_motor.output_torque") - 180.0).abs() < 1e-9);
 }
 
-/// Parse a sweep CSV into (header, rows).
+/// Parse a sweep CSV into (header, rows), with a CSV reader (cells may be quoted).
 fn read_csv(path: &str) -> (Vec<String>, Vec<Vec<String>>) {
-    let text = std::fs::read_to_string(path).expect("csv");
-    let mut lines = text.lines();
-    let header = lines
-        .next()
+    let mut r = csv::Reader::from_path(path).expect("csv");
+    let header = r
+        .headers()
         .expect("header")
-        .split(',')
+        .iter()
         .map(str::to_string)
         .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(str::to_string).collect())
+    let rows = r
+        .records()
+        .map(|rec| rec.expect("row").iter().map(str::to_string).collect())
         .collect();
     (header, rows)
 }
@@ -375,6 +375,29 @@ fn shards_merge_to_the_unsharded_sweep_and_random_is_reproducible() {
         &d.path("dup.csv"),
     ]);
     r.expect_code(2).stderr_has(&["appears in both"]);
+    // A shard whose last row was cut off mid-row (a copy that stopped short) is refused,
+    // naming the file and the line; the output is not written and no temporary file is left.
+    let text = std::fs::read_to_string(&parts[1]).expect("part 2");
+    let last = text.trim_end().rfind('\n').expect("two lines") + 1;
+    let cut_at = last + (text.len() - last) / 2;
+    let lines = text.lines().count();
+    let cut = d.file_arg("cut.csv", &text[..cut_at]);
+    let out = d.path("cut-merged.csv");
+    let r = sdu(&["sweep", "merge", &parts[0], &cut, &parts[2], "--out", &out]);
+    r.expect_code(2).stderr_has(&[
+        &format!("cut.csv:{lines}: "),
+        "field(s) where the header has",
+    ]);
+    assert!(
+        !std::path::Path::new(&out).exists(),
+        "a refused merge writes no CSV"
+    );
+    let left: Vec<String> = std::fs::read_dir(d.arg(""))
+        .expect("dir")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".tmp"))
+        .collect();
+    assert!(left.is_empty(), "temporary files left: {left:?}");
 }
 
 #[test]
