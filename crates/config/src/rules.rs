@@ -4,9 +4,10 @@
 //! One truth per quantity:
 //! - **Sprung mass.** The vehicle's mass is the truth (`vehicle.mass_kg`; the thesis's
 //!   quarter car carries a quarter of it, Table 4.2: 250 kg of 1000 kg). The quarter-car
-//!   key `unit.sprung_mass_kg` is that quarter: set only one of the two and the other
-//!   follows (its origin reads "derived from ..."); set both and they must agree, or the
-//!   configuration is refused naming both. So `sdu sil --set unit.sprung_mass_kg=180` runs
+//!   key `unit.sprung_mass_kg` is that quarter: the one set at the higher layer (`--set`
+//!   over a file over the default) determines the other (its origin reads "derived from
+//!   ..."); two set at the same layer must agree, or the configuration is refused naming
+//!   both. (A file written by `config show` holds both; a `--set` of one then wins.) So `sdu sil --set unit.sprung_mass_kg=180` runs
 //!   a 720 kg vehicle, as `simulate` runs a 180 kg quarter car.
 //! - **Wheel speed limit.** The controller's `control.wheel.max_wheel_speed_rad_s` may not
 //!   exceed the gearbox's rated input speed through its ratio
@@ -38,34 +39,39 @@ pub(crate) fn resolve(c: &mut Config) -> Result<(), ConfigError> {
     check(c)
 }
 
-/// `whole = per_part × parts`: the one set explicitly determines the other; both set must
-/// agree.
+/// `whole = per_part × parts`: the one set at the higher layer (`--set` over a file over
+/// the default) determines the other; two set at the same layer must agree.
 fn derive_pair(
     c: &mut Config,
     whole: &'static str,
     part: &'static str,
     parts: f64,
 ) -> Result<(), ConfigError> {
-    let explicit = |c: &Config, k| c.origin(k).is_some_and(Origin::is_explicit);
+    let rank = |c: &Config, k| match c.origin(k) {
+        Some(Origin::Set(_)) => 2,
+        Some(Origin::File { .. }) => 1,
+        _ => 0,
+    };
     let (w, p) = (num(c, whole), num(c, part));
-    match (explicit(c, whole), explicit(c, part)) {
-        (true, true) | (false, false) => {
-            if (w - p * parts).abs() > AGREE_REL * w.abs().max(1.0) {
-                return Err(ConfigError::Inconsistent {
-                    at: c.blame(&[part, whole]),
-                    keys: vec![part, whole],
-                    message: format!(
-                        "`{part}` ({}) must be 1/{parts} of `{whole}` ({}): the quarter car carries a quarter of the vehicle (thesis Table 4.2); set one of them and the other follows",
-                        crate::Num(p),
-                        crate::Num(w)
-                    ),
-                });
-            }
-            Ok(())
-        }
-        (true, false) => set_derived(c, part, w / parts, whole),
-        (false, true) => set_derived(c, whole, p * parts, part),
+    let (rw, rp) = (rank(c, whole), rank(c, part));
+    if rw > rp {
+        return set_derived(c, part, w / parts, whole);
     }
+    if rp > rw {
+        return set_derived(c, whole, p * parts, part);
+    }
+    if (w - p * parts).abs() > AGREE_REL * w.abs().max(1.0) {
+        return Err(ConfigError::Inconsistent {
+            at: c.blame(&[part, whole]),
+            keys: vec![part, whole],
+            message: format!(
+                "`{part}` ({}) must be 1/{parts} of `{whole}` ({}): the quarter car carries a quarter of the vehicle (thesis Table 4.2); set one of them and the other follows",
+                crate::Num(p),
+                crate::Num(w)
+            ),
+        });
+    }
+    Ok(())
 }
 
 fn set_derived(

@@ -581,7 +581,17 @@ fn the_sprung_mass_and_the_vehicle_mass_are_one_quantity() {
             && m.contains("`unit.sprung_mass_kg` (180) must be 1/4 of `vehicle.mass_kg` (800)"),
         "{m}"
     );
-    // In one file as well.
+    // A higher layer wins: a file holding both (as `config show` writes it) and a --set.
+    let mut c = default();
+    c.overlay_str(
+        "full.toml",
+        "[vehicle]\nmass_kg = 1000.0\n\n[unit]\nsprung_mass_kg = 250.0\n",
+    )
+    .expect("agree");
+    c.set("unit.sprung_mass_kg=180")
+        .expect("--set over the file");
+    assert_eq!(c.number("vehicle.mass_kg"), Some(720.0));
+    // In one file they must agree.
     let e = default()
         .overlay_str(
             "m.toml",
