@@ -6,7 +6,7 @@
 //! [`VehicleParams::validate`](sdu_control::VehicleParams::validate) then checks the
 //! result; a rejection is mapped back onto the key(s) a parameter comes from: a declared
 //! controller value is `control.<group>.<key>` by construction, a value from the hardware
-//! is named in [`PLANT_KEYS`].
+//! is named in [`PLANT_FIELD_KEYS`], a rule between values in `RULE_KEYS`.
 
 use sdu_control::config::PlantValues;
 use sdu_control::damping::OrificeParams;
@@ -15,34 +15,46 @@ use sdu_control::{ConfigError as ControlError, VehicleParams};
 
 use crate::{Config, ConfigError, Location, Num, keys};
 
-/// The keys of the controller parameters that come from the unit's hardware (or from a
-/// rule between the controller's own keys), by the name `validate` gives them; the first
-/// key is the value itself, the others bound it.
-const PLANT_KEYS: &[(&str, &[&str])] = &[
+/// The unit's key of every value the controller takes from the hardware, by its field in
+/// [`PlantValues`] (the declarations there and the unit's are equal: a test).
+pub const PLANT_FIELD_KEYS: &[(&str, &str)] = &[
+    ("wheel_radius_m", "unit.wheel_radius_m"),
+    ("wheelbase_m", "vehicle.wheelbase_m"),
+    ("track_m", "vehicle.track_m"),
+    ("max_speed_m_s", "vehicle.max_speed_m_s"),
+    ("accel_time_s", "vehicle.accel_time_s"),
+    ("gear_ratio", "drive.gearbox.ratio"),
+    ("throttle_max_v", "drive.controller.throttle_max_v"),
+    ("motion_ratio", "unit.motion_ratio"),
+    ("static_stroke_m", "strut.oleo.static_stroke_m"),
+    ("piston_radius_m", "strut.oleo.inner_radius_m"),
+    ("orifice_radius_m", "strut.oleo.orifice_radius_m"),
+    ("orifice_length_m", "strut.oleo.orifice_length_m"),
+    ("discharge_coefficient", "strut.oleo.discharge_coefficient"),
+    ("oil_density_kg_m3", "oil.density_kg_m3"),
+    (
+        "oil_kinematic_viscosity_m2_s",
+        "oil.kinematic_viscosity_m2_s",
+    ),
+    ("min_area_fraction", "plunger.min_area_fraction"),
+    ("lead_m", "plunger.lead_m"),
+    ("steps_per_rev", "stepper.steps_per_rev"),
+    ("travel_m", "plunger.travel_m"),
+    ("max_rate_steps_per_s", "stepper.max_rate_steps_per_s"),
+    ("accel_steps_per_s2", "stepper.accel_steps_per_s2"),
+];
+
+/// The keys of the controller's rules between values (by the name `validate` gives them);
+/// the first key is the value itself, the others bound it.
+const RULE_KEYS: &[(&str, &[&str])] = &[
     (
         "pot.open_below_v",
         &["control.pot.open_below_v", "control.pot.short_above_v"],
     ),
-    ("hall.gear_ratio", &["drive.gearbox.ratio"]),
-    ("orifice.piston_radius_m", &["strut.oleo.inner_radius_m"]),
     (
         "orifice.orifice_radius_m",
         &["strut.oleo.orifice_radius_m", "strut.oleo.inner_radius_m"],
     ),
-    ("orifice.orifice_length_m", &["strut.oleo.orifice_length_m"]),
-    (
-        "orifice.discharge_coefficient",
-        &["strut.oleo.discharge_coefficient"],
-    ),
-    ("orifice.oil_density_kg_m3", &["oil.density_kg_m3"]),
-    (
-        "orifice.oil_kinematic_viscosity_m2_s",
-        &["oil.kinematic_viscosity_m2_s"],
-    ),
-    ("orifice.min_area_fraction", &["plunger.min_area_fraction"]),
-    ("plunger.lead_m", &["plunger.lead_m"]),
-    ("plunger.steps_per_rev", &["stepper.steps_per_rev"]),
-    ("plunger.travel_m", &["plunger.travel_m"]),
     (
         "plunger.travel_steps",
         &[
@@ -52,18 +64,12 @@ const PLANT_KEYS: &[(&str, &[&str])] = &[
         ],
     ),
     (
-        "plunger.max_rate_steps_per_s",
-        &["stepper.max_rate_steps_per_s"],
-    ),
-    (
         "fail_safe_opening",
         &[
             "control.damping.fail_safe_opening",
             "plunger.min_area_fraction",
         ],
     ),
-    ("motion_ratio", &["unit.motion_ratio"]),
-    ("levelling.target_stroke_m", &["strut.oleo.static_stroke_m"]),
     (
         "levelling.settle_band_m",
         &[
@@ -74,10 +80,6 @@ const PLANT_KEYS: &[(&str, &[&str])] = &[
     (
         "levelling.min_on_s",
         &["control.levelling.min_on_s", "control.levelling.max_on_s"],
-    ),
-    (
-        "wheel.throttle_full_scale_v",
-        &["drive.controller.throttle_max_v"],
     ),
     (
         "law.opening",
@@ -100,10 +102,6 @@ const PLANT_KEYS: &[(&str, &[&str])] = &[
             "control.damping.high_n_s_per_m",
         ],
     ),
-    ("geometry.wheel_radius_m", &["unit.wheel_radius_m"]),
-    ("geometry.wheelbase_m", &["vehicle.wheelbase_m"]),
-    ("geometry.track_m", &["vehicle.track_m"]),
-    ("limits.max_speed_m_s", &["vehicle.max_speed_m_s"]),
     (
         "limits.accel_m_s2",
         &["vehicle.max_speed_m_s", "vehicle.accel_time_s"],
@@ -188,10 +186,13 @@ impl Config {
                 value,
                 leaf,
             } => {
-                let full = if group.is_empty() {
-                    format!("control.{key}")
-                } else {
-                    format!("control.{group}.{key}")
+                let full = match group {
+                    "" => format!("control.{key}"),
+                    "plant" => PLANT_FIELD_KEYS
+                        .iter()
+                        .find(|(f, _)| *f == key)
+                        .map_or(format!("control.plant.{key}"), |(_, k)| k.to_string()),
+                    _ => format!("control.{group}.{key}"),
                 };
                 let k = keys::find(&full).map(|i| i.key.as_str());
                 ConfigError::Controller {
@@ -212,7 +213,7 @@ impl Config {
                 min,
                 max,
             } => {
-                let keys: Vec<&'static str> = PLANT_KEYS
+                let keys: Vec<&'static str> = RULE_KEYS
                     .iter()
                     .find(|(n, _)| *n == name)
                     .map(|(_, ks)| {

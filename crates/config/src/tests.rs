@@ -316,17 +316,37 @@ fn a_value_the_controller_rejects_names_the_key_and_the_allowed_range() {
             && m.contains("0 <= value <= 9.75"),
         "{m}"
     );
-    // A derived value names the key it comes from.
-    let e = with(&["drive.controller.throttle_max_v=6"])
-        .to_control()
-        .expect_err("12 V at the PLC");
-    let m = e.to_string();
+    // A hardware value outside what the controller needs is refused at load, by the one
+    // declared range (12 V at the PLC through the ½ divider).
+    let e = default()
+        .set("drive.controller.throttle_max_v=6")
+        .expect_err("above 5 V");
+    assert!(e.to_string().contains("0.05 <= value <= 5 [V]"), "{e}");
+    // Built in code, the controller's own validation holds it to the same range.
+    let c = default();
+    let mut plant = c.plant_values();
+    plant.orifice.discharge_coefficient = 0.05;
+    let err = c
+        .params()
+        .control
+        .vehicle_params(&plant)
+        .validate()
+        .expect_err("Cd below 0.1");
     assert!(
-        m.contains("--set drive.controller.throttle_max_v=6")
-            && m.contains("`wheel.throttle_full_scale_v` = 12")
-            && m.contains("`drive.controller.throttle_max_v`")
-            && m.contains("0.1 <= value <= 10"),
-        "{m}"
+        matches!(
+            err,
+            sdu_control::ConfigError::Declared {
+                group: "plant",
+                key: "discharge_coefficient",
+                ..
+            }
+        ),
+        "{err:?}"
+    );
+    assert!(
+        default()
+            .set("strut.oleo.discharge_coefficient=0.05")
+            .is_err()
     );
     // Continuous skyhook: the low state is bound by the ceiling `max_n_s_per_m`.
     let e = with(&[
@@ -343,12 +363,14 @@ fn a_value_the_controller_rejects_names_the_key_and_the_allowed_range() {
             && m.contains("`control.damping.max_n_s_per_m`"),
         "{m}"
     );
-    // The speed limit of the twin's key, above the controller's 10 m/s.
-    let e = with(&["vehicle.max_speed_m_s=15"])
-        .to_control()
+    // The speed limit: one range for the twin and the controller.
+    let e = default()
+        .set("vehicle.max_speed_m_s=15")
         .expect_err("too fast for the controller");
     assert!(
-        e.to_string().contains("key `vehicle.max_speed_m_s` = 15"),
+        e.to_string().contains(
+            "key `vehicle.max_speed_m_s` = 15 [m/s] is out of range; allowed: 0 < value <= 10"
+        ),
         "{e}"
     );
 }
@@ -799,4 +821,33 @@ fn the_typed_tree_round_trips_through_serde() {
     assert!(text.contains("\"law\":\"sh-add\""), "choices by name");
     let back: SduParams = serde_json::from_str(&text).expect("deserialises");
     assert_eq!(&back, c.params());
+}
+
+/// What the controller needs of a hardware value is what the unit declares for it: one
+/// range, whichever path the value takes (the loader, `simulate`, the controller).
+#[test]
+fn the_controllers_needs_of_the_hardware_equal_the_units_declarations() {
+    use sdu_params::Schema;
+    let mut n = 0;
+    sdu_params::visit_schema(
+        sdu_control::config::PlantValues::FIELDS,
+        &mut |path, field, leaf| {
+            let key = crate::control::PLANT_FIELD_KEYS
+                .iter()
+                .find(|(f, _)| *f == field.name)
+                .map(|(_, k)| *k)
+                .unwrap_or_else(|| panic!("{path}: no unit key"));
+            let unit = keys::find(key).unwrap_or_else(|| panic!("{key}: not a key"));
+            assert_eq!(
+                unit.leaf.range,
+                leaf.range,
+                "{key}: the unit declares {}, the controller needs {}",
+                unit.leaf.allowed(),
+                leaf.allowed()
+            );
+            assert_eq!(unit.leaf.unit, leaf.unit, "{key}");
+            n += 1;
+        },
+    );
+    assert_eq!(n, crate::control::PLANT_FIELD_KEYS.len());
 }

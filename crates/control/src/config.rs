@@ -227,35 +227,74 @@ pub struct ControlParams {
 
 /// The values the controller takes from the unit's hardware: one truth, the unit's own
 /// parameters (in SDU: the `unit.*`, `vehicle.*`, `drive.*`, `strut.oleo.*`, `oil.*`,
-/// `plunger.*`, `stepper.*` keys).
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// `plunger.*`, `stepper.*` keys). The ranges declared here are what the controller's
+/// models need of the hardware; [`VehicleParams::validate`] holds a built parameter set to
+/// them, and the unit's own declarations of the same quantities are equal (a test in
+/// `sdu-config` walks both).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PlantValues {
     /// Mecanum geometry.
+    #[param(group, key = "")]
     pub geometry: MecanumGeometry,
-    /// Top speed of the vehicle \[m/s\].
+    /// Top speed of the vehicle.
+    #[param(unit = "m/s", range = "(0, 10]", source = "thesis Table 5.1")]
     pub max_speed_m_s: f64,
-    /// Time from rest to top speed \[s\] (the acceleration limit is their ratio).
+    /// Time from rest to top speed (the acceleration limit is their ratio).
+    #[param(unit = "s", range = "(0, 600]", source = "thesis Table 5.1")]
     pub accel_time_s: f64,
-    /// Gearbox ratio, motor turns per wheel turn \[-\].
+    /// Gearbox ratio, motor turns per wheel turn.
+    #[param(unit = "-", range = "[0.01, 1000]", source = "thesis App. R")]
     pub gear_ratio: f64,
-    /// VEC200 throttle input at full throttle \[V\].
+    /// VEC200 throttle input at full throttle (the PLC's 0–10 V through the ½ divider).
+    #[param(unit = "V", range = "[0.05, 5]", source = "thesis §7.3.1, App. Q")]
     pub throttle_max_v: f64,
-    /// Strut stroke per wheel travel \[-\].
+    /// Strut stroke per wheel travel.
+    #[param(unit = "-", range = "[0.1, 10]", source = "thesis §3.2.2; assumed")]
     pub motion_ratio: f64,
-    /// Stroke at static load, the levelling target \[m\].
+    /// Stroke at static load, the levelling target.
+    #[param(unit = "m", range = "(0, 0.2]", source = "assumed: mid travel")]
     pub static_stroke_m: f64,
     /// Orifice and oil of the inverse strut model.
+    #[param(group, key = "")]
     pub orifice: OrificeParams,
-    /// Lead-screw lead \[m/rev\].
+    /// Lead-screw lead.
+    #[param(unit = "m/rev", range = "[1e-5, 0.1]", source = "thesis App. M")]
     pub lead_m: f64,
-    /// Stepper full steps per revolution \[-\].
+    /// Stepper full steps per revolution.
+    #[param(unit = "steps/rev", range = "[1, 100000]", source = "thesis App. N")]
     pub steps_per_rev: u32,
-    /// Plunger travel \[m\].
+    /// Plunger travel.
+    #[param(unit = "m", range = "[1e-5, 0.1]", source = "SPEC §1; law assumed")]
     pub travel_m: f64,
-    /// Highest step rate of the pulse generator \[steps/s\].
+    /// Highest step rate of the pulse generator.
+    #[param(unit = "steps/s", range = "[1, 1e6]", source = "assumed")]
     pub max_rate_steps_per_s: f64,
-    /// Step-rate ramp \[steps/s²\].
+    /// Step-rate ramp.
+    #[param(unit = "steps/s²", range = "(0, 1e8]", source = "assumed")]
     pub accel_steps_per_s2: f64,
+}
+
+impl PlantValues {
+    /// The hardware values one unit of `p` was built with (the inverse of
+    /// [`ControlParams::vehicle_params`]).
+    pub fn of(p: &VehicleParams, u: &UnitParams) -> Self {
+        Self {
+            geometry: p.geometry,
+            max_speed_m_s: p.limits.max_speed_m_s,
+            accel_time_s: p.limits.max_speed_m_s / p.limits.accel_m_s2,
+            gear_ratio: u.hall.gear_ratio,
+            throttle_max_v: u.wheel.throttle_full_scale_v / THROTTLE_DIVIDER,
+            motion_ratio: u.motion_ratio,
+            static_stroke_m: u.levelling.target_stroke_m,
+            orifice: u.orifice,
+            lead_m: u.plunger.lead_m,
+            steps_per_rev: u.plunger.steps_per_rev,
+            travel_m: u.plunger.travel_m,
+            max_rate_steps_per_s: u.plunger.max_rate_steps_per_s,
+            accel_steps_per_s2: u.plunger.accel_steps_per_s2,
+        }
+    }
 }
 
 impl ControlParams {

@@ -12,7 +12,7 @@ use crate::conditioning::{
     AccelConditioner, AccelParams, BodyMotion, HallParams, PotConditioner, PotParams,
     StrokeEstimate, WheelSpeedEstimator,
 };
-use crate::config::{ControlParams, DampingConfig};
+use crate::config::{ControlParams, DampingConfig, PlantValues, THROTTLE_DIVIDER};
 use crate::damping::{
     DampingInputs, DampingLaw, DampingRequest, InverseStrut, OpeningCommand, OrificeParams,
     PlungerParams, Saturation, StepperDrive,
@@ -98,56 +98,35 @@ impl UnitParams {
         }
         let h = &self.hall;
         check_declared("hall", h)?;
-        check_range("hall.gear_ratio", h.gear_ratio, 0.01, 1000.0)?;
+        // The values from the hardware, against what the controller's models need of them.
+        let plant = |key, v| check_leaf("plant", PlantValues::FIELDS, key, v);
+        plant("gear_ratio", h.gear_ratio)?;
         let o = &self.orifice;
-        check_range("orifice.piston_radius_m", o.piston_radius_m, 1e-3, 1.0)?;
+        check_declared("plant", o)?;
         check_range(
             "orifice.orifice_radius_m",
             o.orifice_radius_m,
             1e-5,
             o.piston_radius_m,
         )?;
-        check_range("orifice.orifice_length_m", o.orifice_length_m, 1e-4, 1.0)?;
-        check_range(
-            "orifice.discharge_coefficient",
-            o.discharge_coefficient,
-            0.1,
-            1.0,
-        )?;
-        check_range(
-            "orifice.oil_density_kg_m3",
-            o.oil_density_kg_m3,
-            100.0,
-            2000.0,
-        )?;
-        check_range(
-            "orifice.oil_kinematic_viscosity_m2_s",
-            o.oil_kinematic_viscosity_m2_s,
-            1e-7,
-            1e-2,
-        )?;
-        check_range("orifice.min_area_fraction", o.min_area_fraction, 0.01, 0.99)?;
         let pl = &self.plunger;
         check_declared("plunger", pl)?;
-        check_range("plunger.lead_m", pl.lead_m, 1e-5, 0.1)?;
-        check_range(
-            "plunger.steps_per_rev",
-            pl.steps_per_rev as f64,
-            1.0,
-            100_000.0,
-        )?;
-        check_range("plunger.travel_m", pl.travel_m, 1e-5, 0.1)?;
+        plant("lead_m", pl.lead_m)?;
+        plant("steps_per_rev", f64::from(pl.steps_per_rev))?;
+        plant("travel_m", pl.travel_m)?;
+        plant("max_rate_steps_per_s", pl.max_rate_steps_per_s)?;
+        plant("accel_steps_per_s2", pl.accel_steps_per_s2)?;
         check_range(
             "plunger.travel_steps",
             pl.travel_steps() as f64,
             1.0,
             60_000.0,
         )?;
-        check_range(
-            "plunger.max_rate_steps_per_s",
-            pl.max_rate_steps_per_s,
-            1.0,
-            1e6,
+        plant("motion_ratio", self.motion_ratio)?;
+        plant("static_stroke_m", self.levelling.target_stroke_m)?;
+        plant(
+            "throttle_max_v",
+            self.wheel.throttle_full_scale_v / THROTTLE_DIVIDER,
         )?;
         check_leaf(
             "damping",
@@ -161,10 +140,8 @@ impl UnitParams {
             o.min_area_fraction,
             1.0,
         )?;
-        check_range("motion_ratio", self.motion_ratio, 0.1, 10.0)?;
         let l = &self.levelling;
         check_declared("levelling", l)?;
-        check_range("levelling.target_stroke_m", l.target_stroke_m, 0.0, 0.2)?;
         check_range(
             "levelling.settle_band_m",
             l.settle_band_m,
@@ -174,12 +151,6 @@ impl UnitParams {
         check_range("levelling.min_on_s", l.min_on_s, 0.0, l.max_on_s)?;
         let w = &self.wheel;
         check_declared("wheel", w)?;
-        check_range(
-            "wheel.throttle_full_scale_v",
-            w.throttle_full_scale_v,
-            0.1,
-            10.0,
-        )?;
         check_declared("blink", &self.blink)?;
         check_leaf(
             "",

@@ -10,7 +10,7 @@
 
 use sdu_hal::{UnitInputs, UnitOutputs};
 
-use crate::config::ControlParams;
+use crate::config::{ControlParams, PlantValues};
 use crate::drive::{
     MecanumGeometry, Odometry, Twist, TwistLimits, TwistRamp, clamp_twist, saturate_wheels,
 };
@@ -51,13 +51,15 @@ impl VehicleParams {
 
     /// Check ranges and consistency.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        let g = &self.geometry;
-        check_range("geometry.wheel_radius_m", g.wheel_radius_m, 0.01, 1.0)?;
-        check_range("geometry.wheelbase_m", g.wheelbase_m, 0.01, 20.0)?;
-        check_range("geometry.track_m", g.track_m, 0.01, 20.0)?;
+        check_declared("plant", &self.geometry)?;
         let l = &self.limits;
         check_declared("limits", l)?;
-        check_range("limits.max_speed_m_s", l.max_speed_m_s, 0.0, 10.0)?;
+        check_leaf(
+            "plant",
+            PlantValues::FIELDS,
+            "max_speed_m_s",
+            l.max_speed_m_s,
+        )?;
         check_range("limits.accel_m_s2", l.accel_m_s2, 1e-3, 10.0)?;
         check_range(
             "limits.degraded_speed_m_s",

@@ -42,7 +42,7 @@ pub struct UnitParams {
     #[param(
         key = "unit.motion_ratio",
         unit = "-",
-        range = "(0, 10]",
+        range = "[0.1, 10]",
         source = "assumed: thesis quarter car is 1:1 (§3.2.2)"
     )]
     pub motion_ratio: f64,
@@ -206,10 +206,18 @@ pub struct RollerParams {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct OilParams {
     /// Hydraulic oil density (ISO VG 32).
-    #[param(unit = "kg/m³", range = "(0, 5000]", source = "thesis Tables 4.6, 4.7")]
+    #[param(
+        unit = "kg/m³",
+        range = "[100, 2000]",
+        source = "thesis Tables 4.6, 4.7"
+    )]
     pub density_kg_m3: f64,
     /// Hydraulic oil kinematic viscosity.
-    #[param(unit = "m²/s", range = "(0, 1]", source = "thesis Tables 4.6, 4.7")]
+    #[param(
+        unit = "m²/s",
+        range = "[1e-7, 1e-2]",
+        source = "thesis Tables 4.6, 4.7"
+    )]
     pub kinematic_viscosity_m2_s: f64,
 }
 
@@ -357,22 +365,22 @@ pub struct OleoParams {
     #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.7")]
     pub outer_radius_m: f64,
     /// Internal radius of the inner cylinder (load-bearing area).
-    #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.7")]
+    #[param(unit = "m", range = "[1e-3, 1]", source = "thesis Table 4.7")]
     pub inner_radius_m: f64,
     /// Gas column length at static load.
     #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.7")]
     pub gas_column_m: f64,
     /// Orifice radius (full opening).
-    #[param(unit = "m", range = "(0, 0.5]", source = "thesis Table 4.7")]
+    #[param(unit = "m", range = "[1e-5, 0.5]", source = "thesis Table 4.7")]
     pub orifice_radius_m: f64,
     /// Orifice length.
-    #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.7")]
+    #[param(unit = "m", range = "[1e-4, 1]", source = "thesis Table 4.7")]
     pub orifice_length_m: f64,
     /// Α of the shock-loss term (thesis form).
     #[param(unit = "-", range = "(0, 10]", source = "thesis Table 4.7")]
     pub flow_type_coefficient: f64,
     /// Orifice discharge coefficient Cd (physical form).
-    #[param(unit = "-", range = "(0, 1]", source = "SPEC §1; assumed")]
+    #[param(unit = "-", range = "[0.1, 1]", source = "SPEC §1; assumed")]
     pub discharge_coefficient: f64,
     /// Gas polytropic exponent.
     #[param(unit = "-", range = "[1, 1.4]", source = "SPEC §1; App. C")]
@@ -387,7 +395,7 @@ pub struct OleoParams {
     #[param(unit = "m", range = "(0, 1]", source = "thesis §7.2.3 (LP-50FP)")]
     pub stroke_max_m: f64,
     /// Stroke at static load (must lie inside the stroke).
-    #[param(unit = "m", range = "(0, 1]", source = "assumed: mid travel")]
+    #[param(unit = "m", range = "(0, 0.2]", source = "assumed: mid travel")]
     pub static_stroke_m: f64,
     /// End-stop contact stiffness.
     #[param(unit = "N/m", range = "(0, 1e11]", source = "assumed")]
@@ -430,16 +438,16 @@ pub struct VehicleParams {
     #[param(unit = "kg", range = "(0, 100000]", source = "thesis §2.4 obj. 1")]
     pub mass_kg: f64,
     /// Maximum travel speed.
-    #[param(unit = "m/s", range = "(0, 20]", source = "thesis Table 5.1")]
+    #[param(unit = "m/s", range = "(0, 10]", source = "thesis Table 5.1")]
     pub max_speed_m_s: f64,
     /// Time to accelerate from 0 to max speed.
     #[param(unit = "s", range = "(0, 600]", source = "thesis Table 5.1")]
     pub accel_time_s: f64,
     /// Front-rear wheel distance.
-    #[param(unit = "m", range = "(0, 20]", source = "assumed")]
+    #[param(unit = "m", range = "[0.01, 20]", source = "assumed")]
     pub wheelbase_m: f64,
     /// Left-right wheel distance.
-    #[param(unit = "m", range = "(0, 20]", source = "assumed")]
+    #[param(unit = "m", range = "[0.01, 20]", source = "assumed")]
     pub track_m: f64,
     /// Centre of gravity above the floor.
     #[param(unit = "m", range = "[0, 10]", source = "assumed")]
@@ -482,7 +490,7 @@ pub struct WheelParams {
     #[param(
         key = "wheel_radius_m",
         unit = "m",
-        range = "(0, 5]",
+        range = "[0.01, 1]",
         source = "thesis §5, Table 5.1"
     )]
     pub radius_m: f64,
@@ -526,7 +534,7 @@ pub struct DrivetrainParams {
     #[param(
         key = "gearbox.ratio",
         unit = "-",
-        range = "(0, 10000]",
+        range = "[0.01, 1000]",
         source = "thesis App. R"
     )]
     pub gearbox_ratio: f64,
@@ -558,7 +566,7 @@ pub struct DrivetrainParams {
     #[param(
         key = "controller.throttle_max_v",
         unit = "V",
-        range = "(0, 100]",
+        range = "[0.05, 5]",
         source = "thesis §7.3.1, App. Q"
     )]
     pub controller_throttle_max_v: f64,

@@ -34,7 +34,7 @@ pub struct PlungerParams {
     #[param(
         key = "plunger.lead_m",
         unit = "m/rev",
-        range = "(0, 0.1]",
+        range = "[1e-5, 0.1]",
         source = "thesis App. M"
     )]
     pub lead_m: f64,
@@ -58,7 +58,7 @@ pub struct PlungerParams {
     #[param(
         key = "plunger.travel_m",
         unit = "m",
-        range = "(0, 0.1]",
+        range = "[1e-5, 0.1]",
         source = "SPEC §1; law assumed"
     )]
     pub travel_m: f64,
@@ -66,7 +66,7 @@ pub struct PlungerParams {
     #[param(
         key = "plunger.min_area_fraction",
         unit = "-",
-        range = "(0, 1]",
+        range = "[0.01, 0.99]",
         source = "SPEC §1; assumed"
     )]
     pub min_area_fraction: f64,
@@ -91,7 +91,7 @@ pub struct PlungerParams {
     #[param(
         key = "stepper.max_rate_steps_per_s",
         unit = "steps/s",
-        range = "(0, 1e6]",
+        range = "[1, 1e6]",
         source = "assumed"
     )]
     pub max_rate_steps_per_s: f64,

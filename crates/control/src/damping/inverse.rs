@@ -18,25 +18,39 @@
 //! area multiplies it by 100: the achievable band is narrow in the sense that at bump
 //! velocities even full open is very firm (SPEC §2.4: the strut nearly locks).
 
+use sdu_params::Params;
+
 use super::DampingRequest;
 
-/// Orifice and oil, as the twin's physical strut (thesis Table 4.7, SPEC §1).
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Orifice and oil, as the twin's physical strut (thesis Table 4.7, SPEC §1). The ranges
+/// are what the inverse model needs of the hardware (`crate::config::PlantValues`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct OrificeParams {
-    /// Inner-cylinder (load-bearing) radius \[m\]: 0.035. Thesis Table 4.7.
+    /// Inner-cylinder (load-bearing) radius: 0.035 m.
+    #[param(unit = "m", range = "[1e-3, 1]", source = "thesis Table 4.7")]
     pub piston_radius_m: f64,
-    /// Orifice radius at full opening \[m\]: 0.0025. Thesis Table 4.7.
+    /// Orifice radius at full opening: 0.0025 m.
+    #[param(unit = "m", range = "[1e-5, 0.5]", source = "thesis Table 4.7")]
     pub orifice_radius_m: f64,
-    /// Orifice length \[m\]: 0.010. Thesis Table 4.7.
+    /// Orifice length: 0.010 m.
+    #[param(unit = "m", range = "[1e-4, 1]", source = "thesis Table 4.7")]
     pub orifice_length_m: f64,
-    /// Discharge coefficient Cd \[-\]: 0.7. SPEC §1, assumed.
+    /// Discharge coefficient Cd: 0.7 (below 0.1 the sharp-edged orifice model does not hold).
+    #[param(unit = "-", range = "[0.1, 1]", source = "SPEC §1, assumed")]
     pub discharge_coefficient: f64,
-    /// Oil density \[kg/m³\]: 868 (ISO VG 32). Thesis Table 4.7.
+    /// Oil density: 868 kg/m³ (ISO VG 32).
+    #[param(unit = "kg/m³", range = "[100, 2000]", source = "thesis Table 4.7")]
     pub oil_density_kg_m3: f64,
-    /// Oil kinematic viscosity \[m²/s\]: 32.2e-6 (ISO VG 32, 40 °C). Thesis Table 4.7.
+    /// Oil kinematic viscosity: 32.2e-6 m²/s (ISO VG 32, 40 °C).
+    #[param(unit = "m²/s", range = "[1e-7, 1e-2]", source = "thesis Table 4.7")]
     pub oil_kinematic_viscosity_m2_s: f64,
-    /// Smallest orifice area at full plunger travel, fraction of full \[-\]: 0.1 (never
-    /// closed). SPEC §1, §7.2.1, App. M; law assumed.
+    /// Smallest orifice area at full plunger travel, fraction of full: 0.1 (never closed, never full).
+    #[param(
+        unit = "-",
+        range = "[0.01, 0.99]",
+        source = "SPEC §1, §7.2.1, App. M; law assumed"
+    )]
     pub min_area_fraction: f64,
 }
 

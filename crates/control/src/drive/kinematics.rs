@@ -80,14 +80,19 @@ pub const RL: usize = 2;
 /// Rear right.
 pub const RR: usize = 3;
 
-/// Geometry of the mecanum base.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Geometry of the mecanum base (the ranges: what the kinematics accept of the hardware,
+/// `crate::config::PlantValues`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, sdu_params::Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct MecanumGeometry {
-    /// Wheel radius r \[m\]: 0.095. Thesis §5, Table 5.1 (its "95 mm diameter" is a radius).
+    /// Wheel radius r: 0.095 m (the thesis's "95 mm diameter" is a radius).
+    #[param(unit = "m", range = "[0.01, 1]", source = "thesis §5, Table 5.1")]
     pub wheel_radius_m: f64,
-    /// Wheelbase, front–rear axle distance \[m\]: 1.2. SPEC §1, assumed.
+    /// Wheelbase, front–rear axle distance: 1.2 m.
+    #[param(unit = "m", range = "[0.01, 20]", source = "SPEC §1, assumed")]
     pub wheelbase_m: f64,
-    /// Track, left–right wheel distance \[m\]: 0.8. SPEC §1, assumed.
+    /// Track, left–right wheel distance: 0.8 m.
+    #[param(unit = "m", range = "[0.01, 20]", source = "SPEC §1, assumed")]
     pub track_m: f64,
 }
 
