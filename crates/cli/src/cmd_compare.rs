@@ -1,6 +1,6 @@
 //! `sdu compare`: the five concepts side by side (thesis §4), in one or both model forms.
 
-use crate::cmd_simulate::{RoadArg, check_numbers, parse_frame, parse_road, sim_failure};
+use crate::args::{RoadArg, check_numbers, parse_frame, parse_road, sim_failure};
 use crate::output::{ensure_dir, metrics_json, write_atomic};
 use crate::{Failure, Format, GlobalOpts, load_config, plots};
 use clap::{Args, Parser};

@@ -1,10 +1,14 @@
 //! `sdu simulate`: one concept, one floor.
 
+use crate::args::{
+    RoadArg, check_numbers, parse_concept, parse_form, parse_frame, parse_method, parse_road,
+    sim_failure,
+};
 use crate::output::{csv, ensure_dir, metrics_json, write_atomic};
 use crate::{Failure, Format, GlobalOpts, load_config, plots};
 use clap::Args;
 use sdu_ode::Tolerances;
-use sdu_sim::{Concept, Form, FrameKind, RoadSpec, RunResult, RunSpec, SimError, simulate};
+use sdu_sim::{Concept, Form, FrameKind, RunResult, RunSpec, simulate};
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -52,89 +56,9 @@ pub struct SimulateArgs {
     pub format: Format,
 }
 
-pub fn parse_concept(s: &str) -> Result<Concept, String> {
-    s.parse()
-}
-pub fn parse_form(s: &str) -> Result<Form, String> {
-    s.parse()
-}
-pub fn parse_frame(s: &str) -> Result<FrameKind, String> {
-    s.parse()
-}
-pub fn parse_method(s: &str) -> Result<sdu_sim::method::Method, String> {
-    s.parse()
-}
-
-/// A `--road` value: the text as given (for messages) and the floor it describes.
-#[derive(Clone, Debug)]
-pub struct RoadArg {
-    /// The argument as given.
-    pub text: String,
-    /// The parsed floor.
-    pub spec: RoadSpec,
-}
-
-/// Parse a `--road` value; the error omits the value, which clap names with the option.
-pub fn parse_road(s: &str) -> Result<RoadArg, String> {
-    s.parse()
-        .map(|spec| RoadArg {
-            text: s.to_string(),
-            spec,
-        })
-        .map_err(|e: sdu_sim::road::RoadError| e.detail())
-}
-
-/// A failed simulation as the user sees it: bad input (exit 2) names the option and value it
-/// came from; a run that failed exits 1.
-pub fn sim_failure(e: SimError, road: &RoadArg) -> Failure {
-    match e {
-        SimError::Road(r) => {
-            Failure::input(anyhow::anyhow!("--road `{}`: {}", road.text, r.detail()))
-        }
-        SimError::NotActuated { .. } => Failure::input(
-            anyhow::Error::new(e).context("--actuate needs --concept oleo --form physical"),
-        ),
-        SimError::Model { .. } | SimError::Spec(_) => Failure::input(e),
-        other => Failure::run(other),
-    }
-}
-
 /// A script option's error: the option and its value, then where and what is wrong.
 fn script_failure(option: &str, e: sdu_sim::actuation::ScriptError) -> Failure {
     Failure::input(anyhow::anyhow!("{option} \"{}\": {}", e.input, e.detail()))
-}
-
-/// Check the numeric options (errors are bad input, exit 2).
-pub fn check_numbers(
-    speed: f64,
-    duration: f64,
-    sample_rate: f64,
-    rtol: f64,
-) -> Result<(), Failure> {
-    let bad = |m: String| Err(Failure::input(anyhow::anyhow!(m)));
-    if !(speed.is_finite() && speed > 0.0 && speed <= 20.0) {
-        return bad(format!("--speed {speed}: allowed 0 < speed <= 20 m/s"));
-    }
-    if !(duration.is_finite() && duration > 0.0 && duration <= 3600.0) {
-        return bad(format!(
-            "--duration {duration}: allowed 0 < duration <= 3600 s"
-        ));
-    }
-    if !(sample_rate.is_finite() && (10.0..=1e6).contains(&sample_rate)) {
-        return bad(format!(
-            "--sample-rate {sample_rate}: allowed 10 ..= 1e6 Hz"
-        ));
-    }
-    if duration * sample_rate > 2e7 {
-        return bad(format!(
-            "--duration × --sample-rate = {} samples: at most 2e7",
-            duration * sample_rate
-        ));
-    }
-    if !(rtol.is_finite() && (1e-13..=1e-2).contains(&rtol)) {
-        return bad(format!("--rtol {rtol}: allowed 1e-13 ..= 1e-2"));
-    }
-    Ok(())
 }
 
 fn fmt_opt(v: Option<f64>, scale: f64, digits: usize) -> String {

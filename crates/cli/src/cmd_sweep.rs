@@ -1,7 +1,7 @@
 //! `sdu sweep`: grid or seeded random sweeps over configuration keys × concepts, forms,
 //! frames and floors, on all cores, streamed to one CSV; `sdu sweep merge` joins shards.
 
-use crate::cmd_simulate::{check_numbers, parse_concept, parse_form, parse_frame, parse_road};
+use crate::args::{check_numbers, parse_concept, parse_form, parse_frame, parse_road};
 use crate::output::{persist, temp_beside};
 use crate::{Failure, Format, GlobalOpts, load_config};
 use anyhow::anyhow;

@@ -4,6 +4,7 @@
 //! Exit codes: 0 success; 1 a run failed (integration error, I/O); 2 bad input (arguments,
 //! configuration, road grammar). Errors go to stderr; a panic is a bug.
 
+mod args;
 mod cmd_compare;
 mod cmd_config;
 mod cmd_design;
