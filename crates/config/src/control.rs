@@ -44,19 +44,23 @@ pub const PLANT_FIELD_KEYS: &[(&str, &str)] = &[
     ("accel_steps_per_s2", "stepper.accel_steps_per_s2"),
 ];
 
-/// The keys of the controller's rules between values (by the name `validate` gives them);
-/// the first key is the value itself, the others bound it.
-const RULE_KEYS: &[(&str, &[&str])] = &[
+/// The keys of the controller's rules between values (by the name `validate` gives them):
+/// whether the parameter is the first key's value itself (else it is computed from the
+/// keys), and the keys; the others bound it.
+const RULE_KEYS: &[(&str, bool, &[&str])] = &[
     (
         "pot.open_below_v",
+        true,
         &["control.pot.open_below_v", "control.pot.short_above_v"],
     ),
     (
         "orifice.orifice_radius_m",
+        true,
         &["strut.oleo.orifice_radius_m", "strut.oleo.inner_radius_m"],
     ),
     (
         "plunger.travel_steps",
+        false,
         &[
             "plunger.travel_m",
             "plunger.lead_m",
@@ -65,6 +69,7 @@ const RULE_KEYS: &[(&str, &[&str])] = &[
     ),
     (
         "fail_safe_opening",
+        true,
         &[
             "control.damping.fail_safe_opening",
             "plunger.min_area_fraction",
@@ -72,6 +77,7 @@ const RULE_KEYS: &[(&str, &[&str])] = &[
     ),
     (
         "levelling.settle_band_m",
+        true,
         &[
             "control.levelling.settle_band_m",
             "control.levelling.deadband_m",
@@ -79,10 +85,12 @@ const RULE_KEYS: &[(&str, &[&str])] = &[
     ),
     (
         "levelling.min_on_s",
+        true,
         &["control.levelling.min_on_s", "control.levelling.max_on_s"],
     ),
     (
         "law.opening",
+        true,
         &[
             "control.damping.passive_opening",
             "plunger.min_area_fraction",
@@ -90,6 +98,7 @@ const RULE_KEYS: &[(&str, &[&str])] = &[
     ),
     (
         "law.min_n_s_per_m",
+        true,
         &[
             "control.damping.low_n_s_per_m",
             "control.damping.max_n_s_per_m",
@@ -97,6 +106,7 @@ const RULE_KEYS: &[(&str, &[&str])] = &[
     ),
     (
         "law.low_n_s_per_m",
+        true,
         &[
             "control.damping.low_n_s_per_m",
             "control.damping.high_n_s_per_m",
@@ -104,10 +114,12 @@ const RULE_KEYS: &[(&str, &[&str])] = &[
     ),
     (
         "limits.accel_m_s2",
+        false,
         &["vehicle.max_speed_m_s", "vehicle.accel_time_s"],
     ),
     (
         "limits.degraded_speed_m_s",
+        true,
         &["control.limits.degraded_speed_m_s", "vehicle.max_speed_m_s"],
     ),
 ];
@@ -213,10 +225,10 @@ impl Config {
                 min,
                 max,
             } => {
-                let keys: Vec<&'static str> = RULE_KEYS
-                    .iter()
-                    .find(|(n, _)| *n == name)
-                    .map(|(_, ks)| {
+                let rule = RULE_KEYS.iter().find(|(n, _, _)| *n == name);
+                let is_value = rule.is_some_and(|(_, v, _)| *v);
+                let keys: Vec<&'static str> = rule
+                    .map(|(_, _, ks)| {
                         ks.iter()
                             .filter_map(|k| keys::find(k).map(|i| i.key.as_str()))
                             .collect()
@@ -224,8 +236,9 @@ impl Config {
                     .unwrap_or_default();
                 let allowed = format!("{} <= value <= {}", Num(min), Num(max));
                 let message = match keys.first() {
-                    // The parameter is the value of the first key itself: name it with its unit.
-                    Some(k) if self.number(k) == Some(value) => {
+                    // The parameter is the value of the first key itself (same name, same
+                    // value): name it with its unit.
+                    Some(k) if is_value && self.number(k) == Some(value) => {
                         let unit = keys::find(k).map_or("-", |i| i.leaf.unit);
                         format!(
                             "key `{k}` = {} [{unit}] is out of range for the controller; allowed: {allowed} [{unit}] (controller parameter `{name}`{})",

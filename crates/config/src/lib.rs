@@ -257,6 +257,11 @@ pub enum ConfigError {
 pub struct Config {
     params: SduParams,
     origins: BTreeMap<&'static str, Origin>,
+    /// The overlay (1, 2, ... in load order) each file value came from; a later file is a
+    /// higher layer for the derived pairs ([`rules`]).
+    file_layers: BTreeMap<&'static str, u32>,
+    /// Overlays loaded so far.
+    overlays: u32,
     warnings: Vec<String>,
 }
 
@@ -266,6 +271,8 @@ impl Config {
         let mut c = Config {
             params: SduParams::default(),
             origins: BTreeMap::new(),
+            file_layers: BTreeMap::new(),
+            overlays: 0,
             warnings: Vec::new(),
         };
         c.overlay_toml(EMBEDDED_NAME, THESIS_UNIT_TOML)?;
@@ -318,6 +325,7 @@ impl Config {
     /// Overlay TOML text, named `name` in messages. On error `self` is unchanged.
     pub fn overlay_str(&mut self, name: &str, text: &str) -> Result<(), ConfigError> {
         let mut next = self.clone();
+        next.overlays += 1;
         next.overlay_toml(name, text)?;
         rules::resolve(&mut next)?;
         *self = next;
@@ -341,7 +349,8 @@ impl Config {
         let at = Location::Set {
             arg: arg.to_string(),
         };
-        let info = self.resolve_key(key, &at)?;
+        let resolved = self.resolve_key(key, &at)?;
+        let info = resolved.0;
         let bare_name =
             matches!(info.leaf.kind, Kind::Choice(_)) && !value_text.starts_with(['"', '\'']);
         let v = if bare_name {
@@ -358,19 +367,19 @@ impl Config {
                 })?;
             value_of(info, parsed.get_ref(), &at)?
         };
-        self.apply(info, v, arg, &at)
+        self.apply(resolved, v, arg, &at)
     }
 
     /// Store `v` as set by `arg`, resolve the rules, and keep the result only if it holds.
     fn apply(
         &mut self,
-        info: &'static KeyInfo,
+        resolved: Resolved,
         v: Value,
         arg: &str,
         at: &Location,
     ) -> Result<(), ConfigError> {
         let mut next = self.clone();
-        next.store(info, v, Origin::Set(arg.to_string()), at)?;
+        next.store_resolved(resolved, v, Origin::Set(arg.to_string()), at)?;
         rules::resolve(&mut next)?;
         *self = next;
         Ok(())
@@ -383,8 +392,8 @@ impl Config {
         let at = Location::Set {
             arg: origin.to_string(),
         };
-        let info = self.resolve_key(key, &at)?;
-        self.apply(info, value, origin, &at)
+        let resolved = self.resolve_key(key, &at)?;
+        self.apply(resolved, value, origin, &at)
     }
 
     /// Set `key` to the number `v` in its kind (an integer key takes a whole number, a
@@ -393,7 +402,8 @@ impl Config {
         let at = Location::Set {
             arg: origin.to_string(),
         };
-        let info = self.resolve_key(key, &at)?;
+        let resolved = self.resolve_key(key, &at)?;
+        let info = resolved.0;
         let value = Value::from_f64(info.leaf.kind, v).ok_or_else(|| ConfigError::WrongType {
             at: at.clone(),
             key: info.key.clone(),
@@ -402,7 +412,7 @@ impl Config {
             unit: info.leaf.unit,
             allowed: info.leaf.allowed().to_string(),
         })?;
-        self.set_value(key, value, origin)
+        self.apply(resolved, value, origin, &at)
     }
 
     /// The typed tree.
@@ -510,22 +520,35 @@ impl Config {
     }
 
     /// The declaration of `key`, or of the key it was renamed to (with a warning).
-    fn resolve_key(&mut self, key: &str, at: &Location) -> Result<&'static KeyInfo, ConfigError> {
+    fn resolve_key(&self, key: &str, at: &Location) -> Result<Resolved, ConfigError> {
         if let Some(info) = keys::find(key) {
-            return Ok(info);
+            return Ok((info, None));
         }
         if let Some(info) = keys::renamed(key) {
-            self.warnings.push(format!(
+            let warning = format!(
                 "{at}: key `{key}` is now `{}`; the old name is accepted for one release",
                 info.key
-            ));
-            return Ok(info);
+            );
+            return Ok((info, Some(warning)));
         }
         Err(ConfigError::UnknownKey {
             at: at.clone(),
             key: cut(key),
             hint: keys::suggest(key),
         })
+    }
+
+    /// Store a resolved key's value; a rename's warning is kept with the value.
+    fn store_resolved(
+        &mut self,
+        (info, warning): Resolved,
+        v: Value,
+        origin: Origin,
+        at: &Location,
+    ) -> Result<(), ConfigError> {
+        self.store(info, v, origin, at)?;
+        self.warnings.extend(warning);
+        Ok(())
     }
 
     fn store(
@@ -559,6 +582,9 @@ impl Config {
                 allowed: info.leaf.allowed().to_string(),
             },
         })?;
+        if matches!(origin, Origin::File { .. }) {
+            self.file_layers.insert(static_key(info), self.overlays);
+        }
         self.origins.insert(static_key(info), origin);
         Ok(())
     }
@@ -579,8 +605,8 @@ impl Config {
                 path: name.to_string(),
                 line,
             };
-            let info = self.resolve_key(&key, &at)?;
-            let v = value_of(info, &value, &at)?;
+            let resolved = self.resolve_key(&key, &at)?;
+            let v = value_of(resolved.0, &value, &at)?;
             let origin = if name == EMBEDDED_NAME {
                 Origin::Default
             } else {
@@ -589,9 +615,19 @@ impl Config {
                     line,
                 }
             };
-            self.store(info, v, origin, &at)?;
+            self.store_resolved(resolved, v, origin, &at)?;
         }
         Ok(())
+    }
+
+    /// The layer a value was set at: 0 default or derived, 1, 2, ... the files in load
+    /// order, above them every `--set` (one layer: the command line).
+    fn layer(&self, key: &str) -> u32 {
+        match self.origins.get(key) {
+            Some(Origin::Set(_)) => u32::MAX,
+            Some(Origin::File { .. }) => self.file_layers.get(key).copied().unwrap_or(1),
+            _ => 0,
+        }
     }
 
     fn location_of(&self, key: &str) -> Location {
@@ -619,6 +655,9 @@ impl Config {
             .map_or(Location::Effective, |k| self.location_of(k))
     }
 }
+
+/// A key's declaration and, for a renamed key, the warning to keep with its value.
+type Resolved = (&'static KeyInfo, Option<String>);
 
 /// The key of `info` with the index's lifetime.
 fn static_key(info: &'static KeyInfo) -> &'static str {

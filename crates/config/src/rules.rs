@@ -39,21 +39,17 @@ pub(crate) fn resolve(c: &mut Config) -> Result<(), ConfigError> {
     check(c)
 }
 
-/// `whole = per_part × parts`: the one set at the higher layer (`--set` over a file over
-/// the default) determines the other; two set at the same layer must agree.
+/// `whole = per_part × parts`: the one set at the higher layer (`--set` over a later file
+/// over an earlier one over the default) determines the other; two set at the same layer
+/// must agree.
 fn derive_pair(
     c: &mut Config,
     whole: &'static str,
     part: &'static str,
     parts: f64,
 ) -> Result<(), ConfigError> {
-    let rank = |c: &Config, k| match c.origin(k) {
-        Some(Origin::Set(_)) => 2,
-        Some(Origin::File { .. }) => 1,
-        _ => 0,
-    };
     let (w, p) = (num(c, whole), num(c, part));
-    let (rw, rp) = (rank(c, whole), rank(c, part));
+    let (rw, rp) = (c.layer(whole), c.layer(part));
     if rw > rp {
         return set_derived(c, part, w / parts, whole);
     }

@@ -613,6 +613,13 @@ fn the_sprung_mass_and_the_vehicle_mass_are_one_quantity() {
     c.set("unit.sprung_mass_kg=180")
         .expect("--set over the file");
     assert_eq!(c.number("vehicle.mass_kg"), Some(720.0));
+    // A later file is a higher layer too.
+    let mut c = default();
+    c.overlay_str("a.toml", "[vehicle]\nmass_kg = 1000.0\n")
+        .expect("a");
+    c.overlay_str("b.toml", "[unit]\nsprung_mass_kg = 300.0\n")
+        .expect("the later file wins");
+    assert_eq!(c.number("vehicle.mass_kg"), Some(1200.0));
     // In one file they must agree.
     let e = default()
         .overlay_str(

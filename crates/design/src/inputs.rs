@@ -414,7 +414,21 @@ impl GearboxInputs {
     pub fn validate(&self) -> Result<(), DesignError> {
         unit_declared("drive.gearbox.ratio", self.ratio)?;
         unit_declared("drive.gearbox.efficiency", self.efficiency)?;
-        sdu_params::check_ranges(self).map_err(declared)
+        // The gearbox's keys sit under `drive.gearbox` (`DesignInputs`' field).
+        sdu_params::check_ranges(self).map_err(|e| match declared(e) {
+            DesignError::OutOfRange {
+                key,
+                value,
+                unit,
+                allowed,
+            } => DesignError::OutOfRange {
+                key: format!("drive.gearbox.{key}"),
+                value,
+                unit,
+                allowed,
+            },
+            other => other,
+        })
     }
 }
 

@@ -383,6 +383,14 @@ fn the_library_holds_its_inputs_to_the_declared_ranges_and_the_units_values() {
         ),
         "{e}"
     );
+    // A gearbox rating is named by its full key.
+    let mut inp = config(&[]);
+    inp.gearbox.service_factor = 0.0;
+    let e = run(Calc::Gearbox, Method::Physical, &inp, &data, &ext).expect_err("zero");
+    assert!(
+        e.to_string().contains("`drive.gearbox.service_factor` = 0"),
+        "{e}"
+    );
     // A shared value that is not the unit's: one truth, refused.
     let mut inp = config(&[]);
     inp.gearbox.ratio = 25.0;

@@ -301,8 +301,9 @@ fn params(input: &DeriveInput) -> syn::Result<TokenStream2> {
                     });
                     leaf(quote! { ::sdu_params::Kind::Real }, range, unit)?
                 } else if matches!(class, Class::WholeReal) {
+                    // A fraction built in code shows as a real, which the integer kind refuses.
                     gets.push(quote! {
-                        #i => ::core::option::Option::Some(::sdu_params::Value::Integer(self.#ident as i64))
+                        #i => ::core::option::Option::Some(::sdu_params::Value::whole_or_real(self.#ident))
                     });
                     sets.push(quote! {
                         #i => match value {

@@ -206,6 +206,16 @@ impl Value {
         }
     }
 
+    /// `v` as a whole number when it is one, else as a real (for an `f64` field that holds
+    /// a whole number: a fraction then fails the integer kind's check).
+    pub fn whole_or_real(v: f64) -> Value {
+        if whole(v) {
+            Value::Integer(v as i64)
+        } else {
+            Value::Real(v)
+        }
+    }
+
     /// The value `v` as the kind `kind` holds it, when it is one: a whole number for an
     /// integer, 0/1 for a boolean, an index for a choice.
     pub fn from_f64(kind: Kind, v: f64) -> Option<Value> {
@@ -376,7 +386,8 @@ fn below<'k>(key: &'k str, seg: &str) -> Option<&'k str> {
     if rest.is_empty() {
         Some(rest)
     } else {
-        rest.strip_prefix('.')
+        // `seg.` with nothing after the dot is no key.
+        rest.strip_prefix('.').filter(|r| !r.is_empty())
     }
 }
 

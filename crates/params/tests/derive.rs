@@ -128,6 +128,9 @@ fn keys_follow_the_declarations() {
         "unit",
         "drive.motor",
         "unit.scratch",
+        "law.",
+        "drive.gearbox.ratio.",
+        "unit.",
         "scratch",
         "law.x",
         "",
@@ -234,4 +237,34 @@ fn a_tree_built_in_code_is_held_to_the_same_ranges() {
     visit(&r, &mut |_, _, _, _| n += 1);
     assert_eq!(n, 7);
     assert_eq!(r.fields().len(), 5, "skip leaves no field");
+}
+
+/// A whole number held as f64.
+#[derive(Clone, Copy, Debug, PartialEq, Default, Params)]
+struct Steps {
+    /// Steps per revolution.
+    #[param(integer, unit = "-", range = "[1, 1000]", source = "assumed")]
+    steps_per_rev: f64,
+}
+
+#[test]
+fn a_fraction_in_an_integer_field_built_in_code_is_refused() {
+    assert!(
+        check_ranges(&Steps {
+            steps_per_rev: 200.0
+        })
+        .is_ok()
+    );
+    assert!(
+        check_ranges(&Steps {
+            steps_per_rev: 200.5
+        })
+        .is_err()
+    );
+    assert!(
+        check_ranges(&Steps {
+            steps_per_rev: 1000.7
+        })
+        .is_err()
+    );
 }
