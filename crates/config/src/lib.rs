@@ -32,7 +32,7 @@ pub use sdu_params::{Kind, Leaf, Num, Range, Value};
 pub use tree::SduParams;
 
 /// The embedded default configuration text (the thesis unit).
-pub const THESIS_UNIT_TOML: &str = include_str!("../../../configs/thesis-unit.toml");
+pub const THESIS_UNIT_TOML: &str = include_str!("../thesis-unit.toml");
 
 /// The name used for the embedded default in messages.
 pub const EMBEDDED_NAME: &str = "<embedded thesis-unit.toml>";

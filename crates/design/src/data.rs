@@ -10,11 +10,11 @@ use crate::DesignError;
 use serde::Deserialize;
 
 /// Embedded `configs/design/motors.toml`.
-pub const MOTORS_TOML: &str = include_str!("../../../configs/design/motors.toml");
+pub const MOTORS_TOML: &str = include_str!("../data/motors.toml");
 /// Embedded `configs/design/hpm3000b.toml`.
-pub const MOTOR_TABLE_TOML: &str = include_str!("../../../configs/design/hpm3000b.toml");
+pub const MOTOR_TABLE_TOML: &str = include_str!("../data/hpm3000b.toml");
 /// Embedded `configs/design/merit.toml`.
-pub const MERIT_TOML: &str = include_str!("../../../configs/design/merit.toml");
+pub const MERIT_TOML: &str = include_str!("../data/merit.toml");
 
 /// A candidate drive motor (Table 7.4).
 #[derive(Clone, Debug, PartialEq, Deserialize)]
