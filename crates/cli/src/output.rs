@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 /// A temporary file beside `path` (same directory, so that [`persist`] is a rename), named
-/// `.NAME.XXXXXX.tmp`; it is removed when dropped unless persisted.
+/// `.NAME.<random>.tmp`; it is removed when dropped unless persisted.
 pub fn temp_beside(path: &Path) -> anyhow::Result<tempfile::NamedTempFile> {
     let dir = path
         .parent()

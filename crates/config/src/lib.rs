@@ -356,15 +356,14 @@ impl Config {
         let v = if bare_name {
             choice_value(info, value_text, &at)?
         } else {
-            let parsed =
-                toml::de::DeValue::parse(value_text).map_err(|_| ConfigError::WrongType {
-                    at: at.clone(),
-                    key: info.key.clone(),
-                    expected: info.leaf.kind.expected(),
-                    found: format!("`{value_text}`"),
-                    unit: info.leaf.unit,
-                    allowed: info.leaf.allowed().to_string(),
-                })?;
+            let parsed = toml::de::DeValue::parse(value_text).map_err(|_| {
+                wrong_type(
+                    info,
+                    &at,
+                    info.leaf.kind.expected(),
+                    format!("`{value_text}`"),
+                )
+            })?;
             value_of(info, parsed.get_ref(), &at)?
         };
         self.apply(resolved, v, arg, &at)
@@ -404,14 +403,8 @@ impl Config {
         };
         let resolved = self.resolve_key(key, &at)?;
         let info = resolved.0;
-        let value = Value::from_f64(info.leaf.kind, v).ok_or_else(|| ConfigError::WrongType {
-            at: at.clone(),
-            key: info.key.clone(),
-            expected: info.leaf.kind.expected(),
-            found: Num(v).to_string(),
-            unit: info.leaf.unit,
-            allowed: info.leaf.allowed().to_string(),
-        })?;
+        let value = Value::from_f64(info.leaf.kind, v)
+            .ok_or_else(|| wrong_type(info, &at, info.leaf.kind.expected(), Num(v).to_string()))?;
         self.apply(resolved, value, origin, &at)
     }
 
@@ -559,28 +552,11 @@ impl Config {
         at: &Location,
     ) -> Result<(), ConfigError> {
         sdu_params::set(&mut self.params, &info.key, v).map_err(|e| match e {
-            sdu_params::SetError::OutOfRange { .. } => ConfigError::OutOfRange {
-                at: at.clone(),
-                key: info.key.clone(),
-                value: v.as_f64(),
-                allowed: info.leaf.allowed().to_string(),
-                unit: info.leaf.unit,
-            },
-            sdu_params::SetError::NotFinite { .. } => ConfigError::NotFinite {
-                at: at.clone(),
-                key: info.key.clone(),
-                value: Num(v.as_f64()).to_string(),
-                allowed: info.leaf.allowed().to_string(),
-                unit: info.leaf.unit,
-            },
-            _ => ConfigError::WrongType {
-                at: at.clone(),
-                key: info.key.clone(),
-                expected: info.leaf.kind.expected(),
-                found: format!("{v:?}"),
-                unit: info.leaf.unit,
-                allowed: info.leaf.allowed().to_string(),
-            },
+            sdu_params::SetError::OutOfRange { .. } => out_of_range(info, at, v.as_f64()),
+            sdu_params::SetError::NotFinite { .. } => {
+                not_finite(info, at, Num(v.as_f64()).to_string())
+            }
+            _ => wrong_type(info, at, info.leaf.kind.expected(), format!("{v:?}")),
         })?;
         if matches!(origin, Origin::File { .. }) {
             self.file_layers.insert(static_key(info), self.overlays);
@@ -662,6 +638,40 @@ type Resolved = (&'static KeyInfo, Option<String>);
 /// The key of `info` with the index's lifetime.
 fn static_key(info: &'static KeyInfo) -> &'static str {
     info.key.as_str()
+}
+
+/// `key` must be `expected`, found `found` (the key's unit and allowed values named).
+fn wrong_type(info: &KeyInfo, at: &Location, expected: &'static str, found: String) -> ConfigError {
+    ConfigError::WrongType {
+        at: at.clone(),
+        key: info.key.clone(),
+        expected,
+        found,
+        unit: info.leaf.unit,
+        allowed: info.leaf.allowed().to_string(),
+    }
+}
+
+/// `key` = `value` is outside its declared range.
+fn out_of_range(info: &KeyInfo, at: &Location, value: f64) -> ConfigError {
+    ConfigError::OutOfRange {
+        at: at.clone(),
+        key: info.key.clone(),
+        value,
+        allowed: info.leaf.allowed().to_string(),
+        unit: info.leaf.unit,
+    }
+}
+
+/// `key` was given NaN or infinity (`text` as written).
+fn not_finite(info: &KeyInfo, at: &Location, text: String) -> ConfigError {
+    ConfigError::NotFinite {
+        at: at.clone(),
+        key: info.key.clone(),
+        value: text,
+        allowed: info.leaf.allowed().to_string(),
+        unit: info.leaf.unit,
+    }
 }
 
 /// A long text cut for messages, with its length.
@@ -747,17 +757,12 @@ fn flatten<'i>(
                     // A table that is a key (`vehicle = { ... }` for `vehicle.mass_kg` is a
                     // table; `[vehicle.mass_kg]` is a key written as a table).
                     if let Some(info) = keys::find(&key) {
-                        return Err(ConfigError::WrongType {
-                            at: Location::File {
-                                path: name.to_string(),
-                                line,
-                            },
-                            key,
-                            expected: info.leaf.kind.expected(),
-                            found: "a table".into(),
-                            unit: info.leaf.unit,
-                            allowed: info.leaf.allowed().to_string(),
-                        });
+                        let at = Location::File {
+                            path: name.to_string(),
+                            line,
+                        };
+                        let expected = info.leaf.kind.expected();
+                        return Err(wrong_type(info, &at, expected, "a table".into()));
                     }
                     return Err(ConfigError::UnknownTable {
                         at: Location::File {
@@ -822,14 +827,12 @@ fn parse_number_text(s: &str, integer: bool, radix: u32) -> Option<f64> {
 /// The choice `name` of key `info`, or an error that lists the names.
 fn choice_value(info: &KeyInfo, name: &str, at: &Location) -> Result<Value, ConfigError> {
     let Kind::Choice(names) = info.leaf.kind else {
-        return Err(ConfigError::WrongType {
-            at: at.clone(),
-            key: info.key.clone(),
-            expected: info.leaf.kind.expected(),
-            found: "a name".into(),
-            unit: info.leaf.unit,
-            allowed: info.leaf.allowed().to_string(),
-        });
+        return Err(wrong_type(
+            info,
+            at,
+            info.leaf.kind.expected(),
+            "a name".into(),
+        ));
     };
     names
         .iter()
@@ -849,14 +852,7 @@ fn value_of(
     v: &toml::de::DeValue<'_>,
     at: &Location,
 ) -> Result<Value, ConfigError> {
-    let wrong = |found: String| ConfigError::WrongType {
-        at: at.clone(),
-        key: info.key.clone(),
-        expected: info.leaf.kind.expected(),
-        found,
-        unit: info.leaf.unit,
-        allowed: info.leaf.allowed().to_string(),
-    };
+    let wrong = |found: String| wrong_type(info, at, info.leaf.kind.expected(), found);
     let leaf = info.leaf;
     match leaf.kind {
         Kind::Choice(_) => match v {
@@ -883,32 +879,13 @@ fn value_of(
                 return Err(wrong(format!("`{}`", cut(&text))));
             };
             if !value.is_finite() {
-                return Err(ConfigError::NotFinite {
-                    at: at.clone(),
-                    key: info.key.clone(),
-                    value: cut(&text),
-                    allowed: leaf.allowed().to_string(),
-                    unit: leaf.unit,
-                });
+                return Err(not_finite(info, at, cut(&text)));
             }
             if leaf.kind == Kind::Integer && value.fract() != 0.0 {
-                return Err(ConfigError::WrongType {
-                    at: at.clone(),
-                    key: info.key.clone(),
-                    expected: "a whole number",
-                    found: cut(&text),
-                    unit: leaf.unit,
-                    allowed: leaf.allowed().to_string(),
-                });
+                return Err(wrong_type(info, at, "a whole number", cut(&text)));
             }
             if !leaf.range.contains(value) {
-                return Err(ConfigError::OutOfRange {
-                    at: at.clone(),
-                    key: info.key.clone(),
-                    value,
-                    allowed: leaf.allowed().to_string(),
-                    unit: leaf.unit,
-                });
+                return Err(out_of_range(info, at, value));
             }
             Ok(if leaf.kind == Kind::Integer {
                 Value::Integer(value as i64)
