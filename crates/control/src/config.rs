@@ -275,28 +275,6 @@ pub struct PlantValues {
     pub accel_steps_per_s2: f64,
 }
 
-impl PlantValues {
-    /// The hardware values one unit of `p` was built with (the inverse of
-    /// [`ControlParams::vehicle_params`]).
-    pub fn of(p: &VehicleParams, u: &UnitParams) -> Self {
-        Self {
-            geometry: p.geometry,
-            max_speed_m_s: p.limits.max_speed_m_s,
-            accel_time_s: p.limits.max_speed_m_s / p.limits.accel_m_s2,
-            gear_ratio: u.hall.gear_ratio,
-            throttle_max_v: u.wheel.throttle_full_scale_v / THROTTLE_DIVIDER,
-            motion_ratio: u.motion_ratio,
-            static_stroke_m: u.levelling.target_stroke_m,
-            orifice: u.orifice,
-            lead_m: u.plunger.lead_m,
-            steps_per_rev: u.plunger.steps_per_rev,
-            travel_m: u.plunger.travel_m,
-            max_rate_steps_per_s: u.plunger.max_rate_steps_per_s,
-            accel_steps_per_s2: u.plunger.accel_steps_per_s2,
-        }
-    }
-}
-
 impl ControlParams {
     /// The vehicle parameters: four identical units from these parameters and the unit's
     /// hardware values. Check them with [`VehicleParams::validate`].

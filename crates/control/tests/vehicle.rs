@@ -387,3 +387,20 @@ mod garbage {
         }
     }
 }
+
+#[test]
+fn the_status_reports_the_tick_just_run_and_the_last_valid_command() {
+    let mut h = Harness::thesis();
+    h.start();
+    let before = h.ctl.status().tick;
+    let cmd = Twist::new(0.4, -0.1, 0.2);
+    h.tick(Some(cmd));
+    assert_eq!(h.ctl.status().tick, before + 1, "one tick later");
+    assert_eq!(h.ctl.status().command, cmd);
+    // No new command: the last valid one is kept; an invalid one is not taken.
+    h.tick(None);
+    assert_eq!(h.ctl.status().tick, before + 2);
+    assert_eq!(h.ctl.status().command, cmd);
+    h.tick(Some(Twist::new(f64::NAN, 0.0, 0.0)));
+    assert_eq!(h.ctl.status().command, cmd, "NaN is not a valid command");
+}
