@@ -175,7 +175,7 @@ pub fn bearings(inp: &DesignInputs, method: Method) -> Result<BearingResult, Des
     inp.validate()?;
     let rad = inp.vehicle.wheel_radius_m;
     let (d, l) = (g.wheel_plane_from_a_m, g.spacing_m);
-    let dr = drive::drive(&inp.vehicle, method)?;
+    let dr = drive::drive(inp, method)?;
     let sc = dr.state(MotionState::StraightConstant);
     let scw = sc.wheels[sc.reported_wheel];
     match method {
@@ -281,7 +281,7 @@ pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError>
     )
     .note("derived from Table 7.2: L = rad·F_slip/(d/L·F_g − 1562.74)");
     if method == Method::Thesis {
-        let s = drive::drive(&inp.vehicle, method)?;
+        let s = drive::drive(inp, method)?;
         let s = s.state(MotionState::DiagonalAccelerating);
         r.push(
             "input.thrust",

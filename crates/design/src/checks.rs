@@ -36,9 +36,9 @@ pub fn report(
     ext: &External,
 ) -> Result<Report, DesignError> {
     let gb = &inp.gearbox;
-    gb.validate()?;
+    inp.validate()?;
     let p = design_point(inp, method)?;
-    let dr = drive::drive(&inp.vehicle, method)?;
+    let dr = drive::drive(inp, method)?;
     let mut r = Report::new(
         "checks",
         method,

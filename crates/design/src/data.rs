@@ -108,25 +108,12 @@ impl MotorTable {
     }
 }
 
-/// Linear interpolation in points `(x, y)` (any order; x distinct); `None` outside.
+/// Linear interpolation in points `(x, y)` (any order; x distinct); `None` outside
+/// ([`sdu_model::table::interpolate`] on the points sorted by `x`).
 fn interpolate(points: impl Iterator<Item = (f64, f64)>, x: f64) -> Option<f64> {
     let mut pts: Vec<(f64, f64)> = points.collect();
     pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let first = pts.first()?;
-    let last = pts.last()?;
-    if !(x >= first.0 && x <= last.0) {
-        return None;
-    }
-    for w in pts.windows(2) {
-        let (a, b) = (w[0], w[1]);
-        if x >= a.0 && x <= b.0 {
-            if b.0 == a.0 {
-                return Some(a.1);
-            }
-            return Some(a.1 + (b.1 - a.1) * (x - a.0) / (b.0 - a.0));
-        }
-    }
-    Some(last.1)
+    sdu_model::table::interpolate(pts.len(), |i| pts[i], x, sdu_model::table::Outside::Refuse)
 }
 
 /// One criterion of an order-of-merit table.

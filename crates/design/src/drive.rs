@@ -38,7 +38,7 @@
 
 use crate::inputs::VehicleInputs;
 use crate::report::{Check, Report};
-use crate::{DesignError, Method};
+use crate::{DesignError, DesignInputs, Method};
 use core::f64::consts::{FRAC_1_SQRT_2, PI};
 
 /// Wheel names in the order FL, FR, RL, RR.
@@ -238,8 +238,9 @@ pub fn normal_forces(v: &VehicleInputs, a_x: f64, a_y: f64) -> [f64; 4] {
 }
 
 /// Compute the four states.
-pub fn drive(v: &VehicleInputs, method: Method) -> Result<DriveResult, DesignError> {
-    v.validate()?;
+pub fn drive(inp: &DesignInputs, method: Method) -> Result<DriveResult, DesignError> {
+    inp.validate()?;
+    let v = &inp.vehicle;
     Ok(match method {
         Method::Thesis => thesis(v),
         Method::Physical => physical(v),
@@ -462,8 +463,8 @@ fn diagonal_state(v: &VehicleInputs, s: MotionState, acc: f64, moving: bool) -> 
 }
 
 /// The `drive` report.
-pub fn report(v: &VehicleInputs, method: Method) -> Result<Report, DesignError> {
-    let d = drive(v, method)?;
+pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError> {
+    let d = drive(inp, method)?;
     let mut r = Report::new(
         "drive",
         method,

@@ -38,7 +38,7 @@ pub struct DesignPoint {
 
 /// The design point of `method` (see the module docs).
 pub fn design_point(inp: &DesignInputs, method: Method) -> Result<DesignPoint, DesignError> {
-    let d = drive::drive(&inp.vehicle, method)?;
+    let d = drive::drive(inp, method)?;
     Ok(match method {
         Method::Thesis => {
             let s = d.state(MotionState::DiagonalAccelerating);
@@ -93,7 +93,7 @@ pub fn report(
     data: &DesignData,
     method: Method,
 ) -> Result<Report, DesignError> {
-    inp.gearbox.validate()?;
+    inp.validate()?;
     let p = design_point(inp, method)?;
     let eta = inp.gearbox.efficiency;
     let mut r = Report::new(
@@ -267,7 +267,7 @@ pub fn pairing_report(
     data: &DesignData,
     method: Method,
 ) -> Result<Report, DesignError> {
-    inp.gearbox.validate()?;
+    inp.validate()?;
     let p = design_point(inp, method)?;
     let eta = inp.gearbox.efficiency;
     let mut r = Report::new(

@@ -341,28 +341,45 @@ pub struct DesignInputs {
     pub deviation_to_absorb_m: f64,
 }
 
-impl DesignInputs {
-    /// These design parameters for `unit`: the shared quantities (the `#[param(skip)]`
-    /// fields) taken from the unit's model parameters.
-    pub fn with_unit(mut self, unit: &UnitParams) -> Self {
-        let v = &mut self.vehicle;
-        v.mass_kg = unit.vehicle.mass_kg;
-        v.max_speed_m_s = unit.vehicle.max_speed_m_s;
-        v.accel_time_s = unit.vehicle.accel_time_s;
-        v.wheelbase_m = unit.vehicle.wheelbase_m;
-        v.track_m = unit.vehicle.track_m;
-        v.cg_height_m = unit.vehicle.cg_height_m;
-        v.gravity_m_s2 = unit.gravity_m_s2;
-        v.wheel_radius_m = unit.wheel.radius_m;
-        v.rolling_friction = unit.wheel.rolling_friction;
-        v.static_friction = unit.wheel.static_friction;
-        self.gearbox.ratio = unit.drive.gearbox_ratio;
-        self.gearbox.efficiency = unit.drive.gearbox_efficiency;
-        self.motor.voltage_v = unit.drive.motor_voltage_v;
-        self.divider.pot_travel_m = unit.pot.travel_m;
-        self.unit = *unit;
-        self
-    }
+/// The shared quantities: each `#[param(skip)]` field of the design inputs and the unit's
+/// field that is its one truth, listed once and copied either way.
+macro_rules! shared_with_unit {
+    ($( $($inp:ident).+ = $($unit:ident).+ ;)*) => {
+        impl DesignInputs {
+            /// These design parameters for `unit`: the shared quantities (the
+            /// `#[param(skip)]` fields) taken from the unit's model parameters.
+            pub fn with_unit(mut self, unit: &UnitParams) -> Self {
+                $( self.$($inp).+ = unit.$($unit).+; )*
+                self.unit = *unit;
+                self
+            }
+
+            /// `unit` with the shared quantities these inputs hold (the inverse of
+            /// [`DesignInputs::with_unit`]): what the unit would be if these values were
+            /// its own, to check them against the unit's declarations.
+            fn shared_into(&self, mut unit: UnitParams) -> UnitParams {
+                $( unit.$($unit).+ = self.$($inp).+; )*
+                unit
+            }
+        }
+    };
+}
+
+shared_with_unit! {
+    vehicle.mass_kg = vehicle.mass_kg;
+    vehicle.max_speed_m_s = vehicle.max_speed_m_s;
+    vehicle.accel_time_s = vehicle.accel_time_s;
+    vehicle.wheelbase_m = vehicle.wheelbase_m;
+    vehicle.track_m = vehicle.track_m;
+    vehicle.cg_height_m = vehicle.cg_height_m;
+    vehicle.gravity_m_s2 = gravity_m_s2;
+    vehicle.wheel_radius_m = wheel.radius_m;
+    vehicle.rolling_friction = wheel.rolling_friction;
+    vehicle.static_friction = wheel.static_friction;
+    gearbox.ratio = drive.gearbox_ratio;
+    gearbox.efficiency = drive.gearbox_efficiency;
+    motor.voltage_v = drive.motor_voltage_v;
+    divider.pot_travel_m = pot.travel_m;
 }
 
 /// `value` must satisfy `ok`; otherwise an error naming `key` and `allowed`.
@@ -387,67 +404,28 @@ pub(crate) fn positive(key: &'static str, v: f64) -> Result<(), DesignError> {
     require(v > 0.0, key, v, "> 0")
 }
 
-impl VehicleInputs {
-    /// Check the values the drive calculation uses against their declarations (the shared
-    /// ones against the unit's, [`DesignInputs::with_unit`]).
-    pub fn validate(&self) -> Result<(), DesignError> {
-        for (key, v) in [
-            ("vehicle.mass_kg", self.mass_kg),
-            ("vehicle.max_speed_m_s", self.max_speed_m_s),
-            ("vehicle.accel_time_s", self.accel_time_s),
-            ("vehicle.wheelbase_m", self.wheelbase_m),
-            ("vehicle.track_m", self.track_m),
-            ("vehicle.cg_height_m", self.cg_height_m),
-            ("unit.gravity_m_s2", self.gravity_m_s2),
-            ("unit.wheel_radius_m", self.wheel_radius_m),
-            ("unit.rolling_friction", self.rolling_friction),
-            ("unit.static_friction", self.static_friction),
-        ] {
-            unit_declared(key, v)?;
-        }
-        sdu_params::check_ranges(self).map_err(declared)
-    }
-}
-
-impl GearboxInputs {
-    /// Check the gearbox values against their declarations.
-    pub fn validate(&self) -> Result<(), DesignError> {
-        unit_declared("drive.gearbox.ratio", self.ratio)?;
-        unit_declared("drive.gearbox.efficiency", self.efficiency)?;
-        // The gearbox's keys sit under `drive.gearbox` (`DesignInputs`' field).
-        sdu_params::check_ranges(self).map_err(|e| match declared(e) {
-            DesignError::OutOfRange {
-                key,
-                value,
-                unit,
-                allowed,
-            } => DesignError::OutOfRange {
-                key: format!("drive.gearbox.{key}"),
-                value,
-                unit,
-                allowed,
-            },
-            other => other,
-        })
-    }
-}
-
 impl DesignInputs {
     /// Check every input against its declared range — the design tools' own and the unit's
     /// — and that the shared values are the unit's ([`DesignInputs::with_unit`]). The rules
     /// between values are the calculations' own.
     pub fn validate(&self) -> Result<(), DesignError> {
-        // The shared values first: a wrong one is named by its key, not as a mismatch.
-        self.vehicle.validate()?;
-        self.gearbox.validate()?;
+        // The shared values first, against the unit's declarations of them: a wrong one is
+        // named by its key, not as a mismatch.
+        let shared = self.shared_into(self.unit);
+        sdu_params::check_ranges(&shared).map_err(declared)?;
         sdu_params::check_ranges(self).map_err(declared)?;
         sdu_params::check_ranges(&self.unit).map_err(declared)?;
-        if self.with_unit(&self.unit) != *self {
-            return Err(DesignError::Invalid {
-                key: "design inputs",
-                value: f64::NAN,
-                allowed: "the shared values (vehicle, wheel, gearbox ratio and efficiency, motor voltage, pot travel) equal to the unit's: build them with DesignInputs::with_unit",
+        if shared != self.unit {
+            let mut first: Option<(String, f64, f64)> = None;
+            sdu_params::visit(&shared, &mut |key, _, _, v| {
+                let unit = sdu_params::get(&self.unit, &key.to_string());
+                if first.is_none() && unit != Some(v) {
+                    let n = |x: Option<sdu_params::Value>| x.map_or(f64::NAN, |x| x.as_f64());
+                    first = Some((key.to_string(), v.as_f64(), n(unit)));
+                }
             });
+            let (key, value, unit) = first.unwrap_or_default();
+            return Err(DesignError::NotTheUnits { key, value, unit });
         }
         Ok(())
     }
@@ -461,27 +439,5 @@ fn declared(e: sdu_params::RangeError) -> DesignError {
         value: e.value,
         unit: e.leaf.unit,
         allowed: e.leaf.allowed().to_string(),
-    }
-}
-
-/// `v` within the declaration of the unit's key `key`.
-fn unit_declared(key: &'static str, v: f64) -> Result<(), DesignError> {
-    use sdu_params::Schema;
-    let Some((_, _, leaf)) = sdu_params::lookup(UnitParams::FIELDS, key) else {
-        return Err(DesignError::Invalid {
-            key,
-            value: v,
-            allowed: "internal: the unit declares no such key",
-        });
-    };
-    if v.is_finite() && leaf.range.contains(v) {
-        Ok(())
-    } else {
-        Err(DesignError::OutOfRange {
-            key: key.to_string(),
-            value: v,
-            unit: leaf.unit,
-            allowed: leaf.allowed().to_string(),
-        })
     }
 }

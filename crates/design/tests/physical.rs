@@ -20,27 +20,34 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
 
 #[test]
 fn a_vehicle_at_rest_stands_on_its_static_loads() {
-    let mut inp = config(&[]);
     // A nanometre per second: rest in all but name (0 is outside the declared
     // `vehicle.max_speed_m_s` range, which the library applies as the loader does).
-    inp.vehicle.max_speed_m_s = 1e-9;
-    let d = drive(&inp.vehicle, Method::Physical).expect("drive");
+    let mut inp = config(&["vehicle.max_speed_m_s=1e-9"]);
+    let d = drive(&inp, Method::Physical).expect("drive");
     for s in &d.states {
         assert!(s.wheel_rpm.abs() < 1e-6, "{:?}", s.state);
         // At rest the normal forces are the static quarter loads.
         assert!(s.wheels.iter().all(|w| close(w.normal_n, 2450.0, 1e-9)));
     }
     inp.vehicle.max_speed_m_s = 0.0;
-    let e = drive(&inp.vehicle, Method::Physical).expect_err("outside the declaration");
+    let e = drive(&inp, Method::Physical).expect_err("outside the declaration");
     assert!(e.to_string().contains("`vehicle.max_speed_m_s` = 0"), "{e}");
+    // Inside the declaration but not the unit's value: refused, naming the unit's key.
+    inp.vehicle.max_speed_m_s = 1.0;
+    let e = drive(&inp, Method::Physical).expect_err("not the unit's value");
+    assert!(
+        e.to_string()
+            .contains("`vehicle.max_speed_m_s` = 1 in the design inputs but 1e-9 in the unit"),
+        "{e}"
+    );
 }
 
 #[test]
 fn torque_is_linear_in_mass_at_fixed_acceleration() {
     let a = config(&[]);
     let b = config(&["vehicle.mass_kg=2500"]);
-    let da = drive(&a.vehicle, Method::Physical).expect("a");
-    let db = drive(&b.vehicle, Method::Physical).expect("b");
+    let da = drive(&a, Method::Physical).expect("a");
+    let db = drive(&b, Method::Physical).expect("b");
     for (x, y) in da.states.iter().zip(&db.states) {
         assert!(
             close(y.wheel_torque_n_m, 2.5 * x.wheel_torque_n_m, 1e-12),
@@ -65,7 +72,7 @@ fn load_transfer_sums_to_the_weight_and_matches_the_moment_balance() {
     let roll = (n[0] + n[2] - n[1] - n[3]) * v.track_m / 2.0;
     assert!(close(roll, -v.mass_kg * ay * v.cg_height_m, 1e-12));
     // And in the drive states.
-    for s in &drive(v, Method::Physical).expect("drive").states {
+    for s in &drive(&inp, Method::Physical).expect("drive").states {
         assert!(close(
             s.wheels.iter().map(|w| w.normal_n).sum::<f64>(),
             w,
@@ -77,7 +84,7 @@ fn load_transfer_sums_to_the_weight_and_matches_the_moment_balance() {
 #[test]
 fn diagonal_acceleration_by_hand() {
     let inp = config(&[]);
-    let d = drive(&inp.vehicle, Method::Physical).expect("drive");
+    let d = drive(&inp, Method::Physical).expect("drive");
     let s = d.state(MotionState::DiagonalAccelerating);
     // m = 1000, g = 9.8, μr = 0.06, a = 1.3/2; two driven wheels share μr·m·g + m·a along
     // their roller axes; torque = share·cos 45°·r; wheel speed √2·v/r.
@@ -97,7 +104,7 @@ fn diagonal_acceleration_by_hand() {
     assert_eq!(s.wheels[3].torque_n_m, 0.0);
     assert!(s.wheels[1].driving && s.wheels[2].driving);
     // The thesis's demand (static friction of the idle wheels) is 3.5× ours:
-    let t = drive(&inp.vehicle, Method::Thesis).expect("thesis");
+    let t = drive(&inp, Method::Thesis).expect("thesis");
     let ts = t.state(MotionState::DiagonalAccelerating);
     assert!(ts.wheel_torque_n_m > 3.0 * s.wheel_torque_n_m);
 }
@@ -267,7 +274,7 @@ fn physical_gearbox_hydraulic_cv_stepper_divider_by_hand() {
     let inp = config(&[]);
     let data = DesignData::embedded().expect("data");
     let ext = External::default();
-    let d = drive(&inp.vehicle, Method::Physical).expect("drive");
+    let d = drive(&inp, Method::Physical).expect("drive");
     let t = d.worst().wheel_torque_n_m;
     let n = d.max_rpm();
     // Hydraulic: p = 2π·T/(V·e), q = V·n.
@@ -401,4 +408,25 @@ fn the_library_holds_its_inputs_to_the_declared_ranges_and_the_units_values() {
     unit.drive.gearbox_ratio = 25.0;
     let inp = inp.with_unit(&unit);
     run(Calc::Gearbox, Method::Physical, &inp, &data, &ext).expect("one ratio");
+}
+
+#[test]
+fn every_shared_value_is_the_units_and_a_different_one_is_refused_by_its_key() {
+    let inp = config(&[]);
+    inp.validate().expect("the default is consistent");
+    type Field = fn(&mut DesignInputs) -> &mut f64;
+    let shared: [(&str, Field); 5] = [
+        ("vehicle.mass_kg", |d| &mut d.vehicle.mass_kg),
+        ("unit.wheel_radius_m", |d| &mut d.vehicle.wheel_radius_m),
+        ("drive.gearbox.ratio", |d| &mut d.gearbox.ratio),
+        ("drive.motor.voltage_v", |d| &mut d.motor.voltage_v),
+        ("pot.travel_m", |d| &mut d.divider.pot_travel_m),
+    ];
+    for (key, field) in shared {
+        let mut d = inp;
+        *field(&mut d) *= 1.01;
+        let e = d.validate().expect_err(key).to_string();
+        assert!(e.starts_with(&format!("`{key}` = ")), "{key}: {e}");
+        assert!(e.contains("in the unit"), "{key}: {e}");
+    }
 }

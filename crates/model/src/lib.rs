@@ -15,6 +15,7 @@ pub mod params;
 pub mod plunger;
 pub mod pneumatics;
 pub mod strut;
+pub mod table;
 
 pub use csv_number::CsvNumber;
 pub use params::UnitParams;

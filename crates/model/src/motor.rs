@@ -194,14 +194,12 @@ impl MotorCurve {
     /// Linear interpolation of `f(row)` in speed inside the table; `None` outside it.
     fn interpolate(&self, speed_rpm: f64, f: impl Fn(&MotorPoint) -> f64) -> Option<f64> {
         let pts = self.points();
-        for w in pts.windows(2) {
-            let (hi, lo) = (&w[0], &w[1]);
-            if speed_rpm <= hi.speed_rpm && speed_rpm >= lo.speed_rpm {
-                let u = (speed_rpm - lo.speed_rpm) / (hi.speed_rpm - lo.speed_rpm);
-                return Some(f(lo) + u * (f(hi) - f(lo)));
-            }
-        }
-        None
+        crate::table::interpolate(
+            pts.len(),
+            |i| (pts[i].speed_rpm, f(&pts[i])),
+            speed_rpm,
+            crate::table::Outside::Refuse,
+        )
     }
 
     /// Torque available at full throttle at `speed_rpm` (either sign) [N·m].

@@ -41,18 +41,12 @@ pub const DATASHEET_DYNAMIC_RATE: [(f64, f64); 6] = [
     (3000.0, 61500.0),
 ];
 
-/// Piecewise-linear interpolation in an ascending table, linear extrapolation outside.
+/// Piecewise-linear interpolation in an ascending table, linear extrapolation outside
+/// ([`crate::table::interpolate`]).
 pub fn interp1(xs: &[f64], ys: &[f64], x: f64) -> f64 {
-    let n = xs.len();
-    if n < 2 {
-        return ys.first().copied().unwrap_or(f64::NAN);
-    }
-    let mut i = 0;
-    while i + 2 < n && x > xs[i + 1] {
-        i += 1;
-    }
-    let t = (x - xs[i]) / (xs[i + 1] - xs[i]);
-    ys[i] + t * (ys[i + 1] - ys[i])
+    let n = xs.len().min(ys.len());
+    crate::table::interpolate(n, |i| (xs[i], ys[i]), x, crate::table::Outside::Extend)
+        .unwrap_or(f64::NAN)
 }
 
 /// Effective area `A_e = F/p` [m²] at height `h_m` and gauge pressure `p_pa`: bilinear in the
