@@ -8,6 +8,7 @@ mod args;
 mod cmd_compare;
 mod cmd_config;
 mod cmd_design;
+mod cmd_io;
 mod cmd_report;
 mod cmd_sil;
 mod cmd_simulate;
@@ -48,6 +49,7 @@ use std::process::ExitCode;
 ///   sdu config schema                           every key with unit, range and source
 ///   sdu sil --scenario twist --out out/sil      SIL scenario: ±10 mm, all wheels in contact
 ///   sdu report --out out                        everything above in out/report.html
+///   sdu io map                                  the PLC register map (Modbus TCP)
 #[derive(Parser, Debug)]
 #[command(name = "sdu", version, about, long_about, verbatim_doc_comment)]
 struct Cli {
@@ -99,6 +101,9 @@ enum Command {
     Sil(cmd_sil::SilArgs),
     /// Comparison, design tools and every SIL scenario in one self-contained HTML report.
     Report(cmd_report::ReportArgs),
+    /// The controller's real I/O: the PLC register map (`sdu io map`).
+    #[command(subcommand)]
+    Io(cmd_io::IoCmd),
 }
 
 /// An error with its exit code.
@@ -160,6 +165,7 @@ fn main() -> ExitCode {
         Command::Sweep(a) => cmd_sweep::run(&cli.global, &a),
         Command::Sil(a) => cmd_sil::run(&cli.global, &a),
         Command::Report(a) => cmd_report::run(&cli.global, &a),
+        Command::Io(c) => cmd_io::run(&cli.global, &c),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -104,6 +104,19 @@ pub fn metrics_json(r: &RunResult) -> serde_json::Value {
     serde_json::Value::Object(obj)
 }
 
+/// Write `text` to stdout; a reader that went away (`sdu … | head`) ends the output
+/// quietly, as a closed pipe is not a failure of the command.
+pub fn stdout(text: &str) -> Result<(), crate::Failure> {
+    use std::io::Write as _;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(crate::Failure::run(
+            anyhow::Error::new(e).context("cannot write to stdout"),
+        )),
+        _ => Ok(()),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -418,6 +418,12 @@ impl Config {
         &self.params.unit
     }
 
+    /// The controller's real I/O: the Modbus link and the PLC's register map (validated
+    /// with the other rules when the configuration loads).
+    pub fn io(&self) -> &sdu_io::IoParams {
+        &self.params.io
+    }
+
     /// The design tools' inputs: their own parameters with the unit's shared values.
     pub fn design_inputs(&self) -> sdu_design::inputs::DesignInputs {
         self.params.design.with_unit(&self.params.unit)

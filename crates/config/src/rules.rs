@@ -210,5 +210,26 @@ fn check(c: &Config) -> Result<(), ConfigError> {
             n(g("sil.vec200.brake_high_n_m"))
         ),
     )?;
+    // The register map as a whole (sdu-io): every point in the register space, none on
+    // another, the images apart.
+    if let Err(e) = c.params.io.map.validate() {
+        let map_keys: Vec<&'static str> = keys::all()
+            .iter()
+            .map(|k| k.key.as_str())
+            .filter(|k| k.starts_with("io.map."))
+            .collect();
+        // Name the map keys this configuration changed (all of them if none was).
+        let changed: Vec<&'static str> = map_keys
+            .iter()
+            .copied()
+            .filter(|k| c.origin(k) != Some(&Origin::Default))
+            .collect();
+        let keys = if changed.is_empty() {
+            map_keys
+        } else {
+            changed
+        };
+        rule(false, &keys, format!("the register map cannot work: {e}"))?;
+    }
     Ok(())
 }

@@ -25,7 +25,9 @@ fn every_default_line_names_its_source() {
             comment.contains("thesis")
                 || comment.contains("assumed")
                 || comment.contains("SPEC")
-                || comment.contains("ISO"),
+                || comment.contains("ISO")
+                || comment.contains("Modbus")
+                || comment.contains("S7-1200"),
             "line without source: {l}"
         );
     }

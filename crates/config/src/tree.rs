@@ -3,7 +3,8 @@
 //! Nothing is declared here but where each crate's parameters sit: the unit's hardware and
 //! the quarter-car models (`sdu-model`), the design tools' ratings and targets
 //! (`sdu-design`), the controller's own parameters (`sdu-control`, under `control`), the
-//! SIL's world (`sdu-sil`, `sil`) and the sensors as built (`sdu-sil`, `plant`). A key is
+//! SIL's world (`sdu-sil`, `sil`), the sensors as built (`sdu-sil`, `plant`) and the
+//! controller's real I/O (`sdu-io`, `io`). A key is
 //! the path of its field; [`KEYS`](crate::keys) lists them.
 
 use sdu_params::Params;
@@ -26,4 +27,7 @@ pub struct SduParams {
     /// The sensors as built (the controller's calibration is its belief about them).
     #[param(group)]
     pub plant: sdu_sil::PlantParams,
+    /// The controller's real I/O: the Modbus TCP link and the PLC's register map.
+    #[param(group)]
+    pub io: sdu_io::IoParams,
 }

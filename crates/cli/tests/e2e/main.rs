@@ -4,4 +4,5 @@ mod common;
 mod core;
 mod design;
 mod golden;
+mod io;
 mod sil;

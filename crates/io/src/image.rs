@@ -1,0 +1,348 @@
+//! The I/O image codec: the four units' frames and the vehicle words to and from the
+//! registers of the map, with no protocol in sight (the Modbus client moves the words; the
+//! HIL server and the tests use the same codec from the PLC's side).
+//!
+//! Fail-safe decoding: an analogue raw value above `raw_max_valid` (the S7 overflow 32767
+//! is what a wire break reads as) or below 0 gives `NaN` and the channel in `io_errors`, as
+//! does a channel the PLC flags in the unit's diagnostics word. Encoding refuses what the
+//! PLC cannot represent (a throttle outside 0..full scale, a pulse rate beyond 65535) by
+//! writing the safe value (0) and reporting the channel.
+
+use crate::map::{RegisterMap, UNITS};
+use sdu_hal::{Channel, ChannelSet, UnitInputs, UnitOutputs};
+
+/// The vehicle-level inputs the PLC serves beside the units'.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct PanelInputs {
+    /// The e-stop chain is open.
+    pub estop_open: bool,
+    /// Start request.
+    pub start: bool,
+    /// Stop request.
+    pub stop: bool,
+    /// Fault reset request.
+    pub reset: bool,
+}
+
+/// The PLC's own state, from the input image.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct PlcState {
+    /// The PLC's watchdog has tripped: it holds the outputs at zero.
+    pub watchdog_tripped: bool,
+    /// The last heartbeat the PLC saw.
+    pub heartbeat_echo: u16,
+}
+
+/// Everything the input image holds, decoded.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Inputs {
+    /// The four units' frames, FL, FR, RL, RR.
+    pub units: [UnitInputs; UNITS],
+    /// Operator panel and safety relay.
+    pub panel: PanelInputs,
+    /// The PLC's state.
+    pub plc: PlcState,
+}
+
+fn bit(word: u16, b: u8) -> bool {
+    word & (1 << (b & 15)) != 0
+}
+
+fn set_bit(word: &mut u16, b: u8, on: bool) {
+    if on {
+        *word |= 1 << (b & 15);
+    } else {
+        *word &= !(1 << (b & 15));
+    }
+}
+
+impl RegisterMap {
+    /// Volts of an S7 analogue raw value; `None` when it is no measurement.
+    pub fn raw_to_v(&self, raw: u16) -> Option<f64> {
+        let r = raw as i16;
+        if r < 0 || raw > self.analog.raw_max_valid {
+            return None;
+        }
+        Some(f64::from(r) * self.analog.full_scale_v / f64::from(self.analog.raw_full_scale))
+    }
+
+    /// The S7 raw value of `v` volts (rounded to the nearest count); `None` outside 0..=full
+    /// scale or not finite.
+    pub fn v_to_raw(&self, v: f64) -> Option<u16> {
+        let fs = self.analog.full_scale_v;
+        if !(0.0..=fs).contains(&v) {
+            return None;
+        }
+        Some((v / fs * f64::from(self.analog.raw_full_scale)).round() as u16)
+    }
+
+    /// Decode the input image `regs` (starting at register `start`). `accel_fitted`: read
+    /// the accelerometer (else `accel_v` is `None`). A register outside `regs` reads as a
+    /// failed channel.
+    pub fn decode_inputs(&self, start: u16, regs: &[u16], accel_fitted: bool) -> Inputs {
+        let word = |addr: u32| -> Option<u16> {
+            let i = addr.checked_sub(u32::from(start))? as usize;
+            regs.get(i).copied()
+        };
+        let vi = &self.vehicle_inputs;
+        let b = &self.bits;
+        let vin = |off: u16| word(u32::from(self.inputs_start) + u32::from(off));
+        let status = vin(vi.plc_status).unwrap_or(0);
+        let panel_word = vin(vi.panel);
+        let panel = match panel_word {
+            Some(w) => PanelInputs {
+                estop_open: bit(w, b.estop_open),
+                start: bit(w, b.start),
+                stop: bit(w, b.stop),
+                reset: bit(w, b.reset),
+            },
+            // Unreadable panel: the e-stop chain counts as open (fail safe).
+            None => PanelInputs {
+                estop_open: true,
+                ..PanelInputs::default()
+            },
+        };
+        let plc = PlcState {
+            watchdog_tripped: bit(status, b.watchdog_tripped),
+            heartbeat_echo: vin(vi.heartbeat_echo).unwrap_or(0),
+        };
+        let ui = &self.unit_inputs;
+        let mut units = [UnitInputs::at_rest(f64::NAN); UNITS];
+        for (u, f) in units.iter_mut().enumerate() {
+            let w = |off| word(self.unit_input(u, off));
+            let mut errors = match w(ui.diagnostics) {
+                Some(d) => ChannelSet(d),
+                None => ChannelSet::EMPTY,
+            };
+            let mut analog = |off, c: Channel| match w(off).and_then(|r| self.raw_to_v(r)) {
+                Some(v) if !errors.contains(c) => v,
+                _ => {
+                    errors.insert(c);
+                    f64::NAN
+                }
+            };
+            f.pot_v = analog(ui.pot, Channel::Pot);
+            f.accel_v = accel_fitted.then(|| analog(ui.accel, Channel::Accel));
+            if !accel_fitted {
+                // A channel that is not there has no fault.
+                errors = ChannelSet(errors.0 & !ChannelSet::EMPTY.with(Channel::Accel).0);
+            }
+            match (w(ui.hall), w(ui.hall.wrapping_add(1))) {
+                (Some(hi), Some(lo)) => {
+                    f.hall_count = ((u32::from(hi) << 16) | u32::from(lo)) as i32
+                }
+                _ => errors.insert(Channel::Hall),
+            }
+            match w(ui.status) {
+                Some(s) => {
+                    f.stepper_monitor = bit(s, b.stepper_monitor);
+                    f.stepper_alarm = bit(s, b.stepper_alarm);
+                    f.motor_fault_led = bit(s, b.motor_fault_led);
+                }
+                None => {
+                    // Unreadable: the alarm lines read active (fail safe).
+                    f.stepper_alarm = true;
+                    f.motor_fault_led = true;
+                    errors.insert(Channel::StepperMonitor);
+                    errors.insert(Channel::StepperAlarm);
+                    errors.insert(Channel::MotorFaultLed);
+                }
+            }
+            f.io_errors = errors;
+        }
+        Inputs { units, panel, plc }
+    }
+
+    /// Encode the four units' outputs and the heartbeat into the output image `regs`
+    /// (starting at register `start`, already sized to the image). Returns, per unit, the
+    /// channels that could not be represented (written as 0 instead).
+    pub fn encode_outputs(
+        &self,
+        start: u16,
+        regs: &mut [u16],
+        outputs: &[UnitOutputs; UNITS],
+        heartbeat: u16,
+    ) -> [ChannelSet; UNITS] {
+        let mut put = |addr: u32, v: u16| {
+            if let Some(r) = addr
+                .checked_sub(u32::from(start))
+                .and_then(|i| regs.get_mut(i as usize))
+            {
+                *r = v;
+            }
+        };
+        put(
+            u32::from(self.outputs_start) + u32::from(self.vehicle_outputs.heartbeat),
+            heartbeat,
+        );
+        let uo = &self.unit_outputs;
+        let b = &self.bits;
+        let mut failed = [ChannelSet::EMPTY; UNITS];
+        for (u, o) in outputs.iter().enumerate() {
+            let throttle = self.v_to_raw(o.throttle_v).unwrap_or_else(|| {
+                failed[u].insert(Channel::Throttle);
+                0
+            });
+            let rate = o.stepper_rate_steps_per_s.round();
+            let (pulses, rate) = if (0.0..=65535.0).contains(&rate) {
+                (o.stepper_pulses, rate as u16)
+            } else {
+                failed[u].insert(Channel::StepperPulses);
+                (0, 0)
+            };
+            let mut control = 0u16;
+            for (on, bit) in [
+                (o.stepper_closing, b.stepper_closing),
+                (o.stepper_enable, b.stepper_enable),
+                (o.fill_valve, b.fill_valve),
+                (o.vent_valve, b.vent_valve),
+                (o.motor_reverse, b.motor_reverse),
+                (o.brake_low, b.brake_low),
+                (o.brake_high, b.brake_high),
+                (o.e_lock, b.e_lock),
+            ] {
+                set_bit(&mut control, bit, on);
+            }
+            put(self.unit_output(u, uo.throttle), throttle);
+            put(self.unit_output(u, uo.pulses), pulses);
+            put(self.unit_output(u, uo.rate), rate);
+            put(self.unit_output(u, uo.control), control);
+        }
+        failed
+    }
+
+    /// Decode an output image (the PLC's side: what the HIL server and a test peer apply).
+    pub fn decode_outputs(&self, start: u16, regs: &[u16]) -> ([UnitOutputs; UNITS], u16) {
+        let word = |addr: u32| -> u16 {
+            addr.checked_sub(u32::from(start))
+                .and_then(|i| regs.get(i as usize))
+                .copied()
+                .unwrap_or(0)
+        };
+        let heartbeat =
+            word(u32::from(self.outputs_start) + u32::from(self.vehicle_outputs.heartbeat));
+        let uo = &self.unit_outputs;
+        let b = &self.bits;
+        let mut out = [UnitOutputs::OFF; UNITS];
+        for (u, o) in out.iter_mut().enumerate() {
+            let c = word(self.unit_output(u, uo.control));
+            let raw = word(self.unit_output(u, uo.throttle));
+            o.throttle_v = self.raw_to_v(raw).unwrap_or(0.0);
+            o.stepper_pulses = word(self.unit_output(u, uo.pulses));
+            o.stepper_rate_steps_per_s = f64::from(word(self.unit_output(u, uo.rate)));
+            o.stepper_closing = bit(c, b.stepper_closing);
+            o.stepper_enable = bit(c, b.stepper_enable);
+            o.fill_valve = bit(c, b.fill_valve);
+            o.vent_valve = bit(c, b.vent_valve);
+            o.motor_reverse = bit(c, b.motor_reverse);
+            o.brake_low = bit(c, b.brake_low);
+            o.brake_high = bit(c, b.brake_high);
+            o.e_lock = bit(c, b.e_lock);
+        }
+        (out, heartbeat)
+    }
+
+    /// Encode an input image (the PLC's side).
+    pub fn encode_inputs(&self, start: u16, regs: &mut [u16], inputs: &Inputs) {
+        let mut put = |addr: u32, v: u16| {
+            if let Some(r) = addr
+                .checked_sub(u32::from(start))
+                .and_then(|i| regs.get_mut(i as usize))
+            {
+                *r = v;
+            }
+        };
+        let vi = &self.vehicle_inputs;
+        let b = &self.bits;
+        let vin = |off: u16| u32::from(self.inputs_start) + u32::from(off);
+        let mut status = 0;
+        set_bit(&mut status, b.watchdog_tripped, inputs.plc.watchdog_tripped);
+        put(vin(vi.plc_status), status);
+        put(vin(vi.heartbeat_echo), inputs.plc.heartbeat_echo);
+        let mut panel = 0;
+        set_bit(&mut panel, b.estop_open, inputs.panel.estop_open);
+        set_bit(&mut panel, b.start, inputs.panel.start);
+        set_bit(&mut panel, b.stop, inputs.panel.stop);
+        set_bit(&mut panel, b.reset, inputs.panel.reset);
+        put(vin(vi.panel), panel);
+        let ui = &self.unit_inputs;
+        // What a wire break reads as on an S7 analogue input.
+        const OVERFLOW: u16 = 32767;
+        for (u, f) in inputs.units.iter().enumerate() {
+            let raw = |v: f64| self.v_to_raw(v.max(0.0)).unwrap_or(OVERFLOW);
+            put(self.unit_input(u, ui.pot), raw(f.pot_v));
+            put(
+                self.unit_input(u, ui.accel),
+                f.accel_v.map_or(OVERFLOW, raw),
+            );
+            let h = f.hall_count as u32;
+            put(self.unit_input(u, ui.hall), (h >> 16) as u16);
+            put(self.unit_input(u, ui.hall.wrapping_add(1)), h as u16);
+            let mut s = 0;
+            set_bit(&mut s, b.stepper_monitor, f.stepper_monitor);
+            set_bit(&mut s, b.stepper_alarm, f.stepper_alarm);
+            set_bit(&mut s, b.motor_fault_led, f.motor_fault_led);
+            put(self.unit_input(u, ui.status), s);
+            put(self.unit_input(u, ui.diagnostics), f.io_errors.0);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn map() -> RegisterMap {
+        let mut m = RegisterMap::default();
+        m.analog.raw_full_scale = 27648;
+        m.analog.full_scale_v = 10.0;
+        m.analog.raw_max_valid = 32511;
+        m
+    }
+
+    #[test]
+    fn s7_analogue_values() {
+        let m = map();
+        assert_eq!(m.raw_to_v(27648), Some(10.0));
+        assert_eq!(m.raw_to_v(0), Some(0.0));
+        assert_eq!(m.raw_to_v(13824), Some(5.0));
+        assert!(m.raw_to_v(32511).is_some_and(|v| v > 11.75 && v < 11.76));
+        assert_eq!(m.raw_to_v(32767), None, "overflow / wire break");
+        assert_eq!(m.raw_to_v(0xFFFF), None, "negative");
+        assert_eq!(m.v_to_raw(10.0), Some(27648));
+        assert_eq!(m.v_to_raw(2.5), Some(6912));
+        assert_eq!(m.v_to_raw(10.001), None);
+        assert_eq!(m.v_to_raw(-0.1), None);
+        assert_eq!(m.v_to_raw(f64::NAN), None);
+    }
+
+    #[test]
+    fn a_channel_the_plc_flags_is_a_failed_channel_with_its_safe_value() {
+        let m = map();
+        // Every offset 0 of a map of zeros is one register: build a real layout instead.
+        let mut m2 = m;
+        m2.unit_inputs_first = 4;
+        m2.unit_inputs_stride = 8;
+        m2.vehicle_inputs.heartbeat_echo = 1;
+        m2.vehicle_inputs.panel = 2;
+        m2.unit_inputs.accel = 1;
+        m2.unit_inputs.hall = 2;
+        m2.unit_inputs.status = 4;
+        m2.unit_inputs.diagnostics = 5;
+        let mut regs = [0u16; 40];
+        regs[4] = 13824; // fl pot = 5 V
+        regs[4 + 5] = ChannelSet::EMPTY.with(Channel::Pot).0; // ... flagged by the PLC
+        regs[12] = 32767; // fr pot: wire break
+        let got = m2.decode_inputs(0, &regs, false);
+        assert!(got.units[0].pot_v.is_nan());
+        assert!(got.units[0].io_errors.contains(Channel::Pot));
+        assert!(got.units[1].pot_v.is_nan());
+        assert!(got.units[1].io_errors.contains(Channel::Pot));
+        assert_eq!(got.units[2].pot_v, 0.0);
+        assert!(got.units[2].io_errors.is_empty());
+        // Registers missing from the image: failed, alarms active, e-stop chain open.
+        let short = m2.decode_inputs(0, &regs[..2], false);
+        assert!(short.panel.estop_open);
+        assert!(short.units[3].stepper_alarm && short.units[3].io_errors.contains(Channel::Hall));
+    }
+}
