@@ -19,7 +19,7 @@ pub mod strut_io;
 pub mod vec200;
 
 pub use params::{PlantParams, SilParams};
-pub use rig::{Action, Rig, Scheduled, SilSetup};
+pub use rig::{Action, Plant, Rig, Scheduled, SilSetup};
 pub use scenario::{Criterion, Mode, ScenarioName, ScenarioOutcome};
 
 /// What can go wrong in a run.

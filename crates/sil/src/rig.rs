@@ -172,13 +172,11 @@ impl FaultLog {
     }
 }
 
-/// The rig.
+/// The rig: the plant ([`Plant`]: the twin and its hardware) and the controller, with the
+/// script and the navigation between them.
 pub struct Rig<'a> {
-    sim: VehicleSim<'a>,
-    corners: [CornerIo; 4],
+    plant: Plant<'a>,
     controller: VehicleController,
-    static_stroke_m: f64,
-    gear_ratio: f64,
     dt_s: f64,
     tick: u64,
     script: Vec<Scheduled>,
@@ -189,29 +187,38 @@ pub struct Rig<'a> {
     command_every: u64,
     edges: (bool, bool, bool),
     estop: bool,
-    payload_kg: f64,
-    signals: VehicleSignals,
     inputs: ControlInputs,
     outputs: [UnitOutputs; 4],
     faults: FaultLog,
 }
 
-impl<'a> Rig<'a> {
-    /// A rig on `floor` with `suspension`, starting at rest (or moving: `initial`) at
-    /// static equilibrium, the controller powered up in `Init`. `script` is sorted by time.
+/// The plant: the full-vehicle twin behind its four corners' hardware (sensors, VEC200s,
+/// valves, stepper), stepped tick by tick from outside. The SIL's [`Rig`] drives it with
+/// the controller in the same process; the HIL server drives it from the PLC's registers.
+pub struct Plant<'a> {
+    sim: VehicleSim<'a>,
+    corners: [CornerIo; 4],
+    static_stroke_m: f64,
+    gear_ratio: f64,
+    payload_kg: f64,
+    signals: VehicleSignals,
+    plant_inputs: PlantInputs,
+}
+
+impl<'a> Plant<'a> {
+    /// The plant of `setup` on `floor` with `suspension`, at static equilibrium (or moving:
+    /// `initial`); `dt_s` is the tick its hardware models sample at.
     pub fn new(
         setup: &'a SilSetup,
         suspension: Suspension,
         floor: &'a Floor,
         initial: &InitialConditions,
-        mut script: Vec<Scheduled>,
+        dt_s: f64,
     ) -> Result<Self, SilError> {
         let twin = &setup.twin;
         let model = VehicleModel::new(twin, suspension, floor)?;
         let y0 = model.initial_state_with(initial);
         let sim = VehicleSim::with_state(model, setup.sim, 0.0, y0)?;
-        let controller = VehicleController::new(setup.control).map_err(SilError::Control)?;
-        let dt_s = setup.control.rates.tick_period_s;
         let unit = &twin.unit;
         let corners = core::array::from_fn(|i| {
             let plant = &setup.plant;
@@ -236,6 +243,139 @@ impl<'a> Rig<'a> {
                 setup.seed.wrapping_mul(16).wrapping_add(i as u64),
             )
         });
+        let signals = sim.signals();
+        let plant_inputs = sim.inputs();
+        Ok(Self {
+            sim,
+            corners,
+            static_stroke_m: unit.oleo.static_stroke_m,
+            gear_ratio: twin.drive.gearbox.ratio,
+            payload_kg: 0.0,
+            signals,
+            plant_inputs,
+        })
+    }
+
+    /// Observe the twin at `t_s` (its time now) through every corner's sensors: the four
+    /// units' input frames.
+    pub fn sense(&mut self, t_s: f64) -> [UnitInputs; 4] {
+        self.signals = self.sim.signals();
+        let mut out = [UnitInputs::at_rest(0.0); 4];
+        for (k, c) in self.corners.iter_mut().enumerate() {
+            c.observe(Observation::from_signals(
+                t_s,
+                &self.signals.corners[k],
+                self.static_stroke_m,
+                self.gear_ratio,
+            ));
+            out[k] = c.read_inputs();
+        }
+        out
+    }
+
+    /// Apply the four units' outputs to the hardware (VEC200 lines, valves, stepper) and
+    /// the resulting torques and strut actuation to the twin.
+    pub fn actuate(&mut self, outputs: &[UnitOutputs; 4]) -> Result<(), SilError> {
+        let mut plant = PlantInputs {
+            payload_change_kg: self.payload_kg,
+            ..self.sim.inputs()
+        };
+        for (k, c) in self.corners.iter_mut().enumerate() {
+            // A write never fails in the twin (`CornerIo` has no failing channel).
+            let _ = c.write_outputs(&outputs[k]);
+            let (torque, strut) = c.plant_inputs();
+            plant.motor_torque_cmd_n_m[k] = torque;
+            plant.struts[k] = strut;
+        }
+        self.sim.set_inputs(&plant)?;
+        self.plant_inputs = plant;
+        Ok(())
+    }
+
+    /// Integrate the twin to `t_next_s` with the actuation held, stopping where a valve
+    /// switches.
+    pub fn advance_to(&mut self, t_next_s: f64) -> Result<(), SilError> {
+        loop {
+            let ts = self
+                .corners
+                .iter()
+                .map(|c| c.strut.next_switch_s())
+                .fold(f64::INFINITY, f64::min);
+            if ts >= t_next_s {
+                break;
+            }
+            if ts > self.sim.time_s() {
+                self.sim.advance_to(ts)?;
+            }
+            for (k, c) in self.corners.iter_mut().enumerate() {
+                c.strut.update_valves(ts);
+                self.plant_inputs.struts[k] = c.strut_actuation();
+            }
+            self.sim.set_inputs(&self.plant_inputs)?;
+        }
+        self.sim.advance_to(t_next_s)?;
+        Ok(())
+    }
+
+    /// Apply a script action that acts on the plant (payload, wire break, motor fault,
+    /// lost accelerometer, stuck valves) at `t_s`; the others (buttons, commands) are not
+    /// the plant's: `false`.
+    pub fn apply(&mut self, a: Action, t_s: f64) -> bool {
+        match a {
+            Action::Payload(kg) => self.payload_kg = kg,
+            Action::PotWireBreak(c) => self.corners[c.index()].set_pot_wire_broken(true),
+            Action::MotorFault {
+                corner,
+                fault,
+                permanent,
+            } => self.corners[corner.index()]
+                .vec200
+                .inject(InjectedMotorFault {
+                    from_s: t_s,
+                    fault,
+                    permanent,
+                }),
+            Action::AccelLost(c) => self.corners[c.index()].accel_lost = true,
+            Action::ValvesStuck(c) => self.corners[c.index()].strut.valves_stuck_closed = true,
+            _ => return false,
+        }
+        true
+    }
+
+    /// The twin's signals at the last [`Plant::sense`].
+    pub fn signals(&self) -> &VehicleSignals {
+        &self.signals
+    }
+
+    /// A corner's hardware.
+    pub fn corner(&self, c: Corner) -> &CornerIo {
+        &self.corners[c.index()]
+    }
+
+    /// The twin.
+    pub fn sim(&self) -> &VehicleSim<'a> {
+        &self.sim
+    }
+
+    /// The payload change now \[kg\].
+    pub fn payload_kg(&self) -> f64 {
+        self.payload_kg
+    }
+}
+
+impl<'a> Rig<'a> {
+    /// A rig on `floor` with `suspension`, starting at rest (or moving: `initial`) at
+    /// static equilibrium, the controller powered up in `Init`. `script` is sorted by time.
+    pub fn new(
+        setup: &'a SilSetup,
+        suspension: Suspension,
+        floor: &'a Floor,
+        initial: &InitialConditions,
+        mut script: Vec<Scheduled>,
+    ) -> Result<Self, SilError> {
+        let controller = VehicleController::new(setup.control).map_err(SilError::Control)?;
+        let dt_s = setup.control.rates.tick_period_s;
+        let plant = Plant::new(setup, suspension, floor, initial, dt_s)?;
         if !(setup.command_period_s.is_finite() && setup.command_period_s >= dt_s) {
             return Err(SilError::Setup(format!(
                 "command period must be ≥ the tick period {dt_s} s, got {} s",
@@ -243,13 +383,9 @@ impl<'a> Rig<'a> {
             )));
         }
         script.sort_by(|a, b| a.t_s.total_cmp(&b.t_s));
-        let signals = sim.signals();
         Ok(Self {
-            sim,
-            corners,
+            plant,
             controller,
-            static_stroke_m: unit.oleo.static_stroke_m,
-            gear_ratio: twin.drive.gearbox.ratio,
             dt_s,
             tick: 0,
             script,
@@ -260,8 +396,6 @@ impl<'a> Rig<'a> {
             command_every: (setup.command_period_s / dt_s).round().max(1.0) as u64,
             edges: (false, false, false),
             estop: false,
-            payload_kg: 0.0,
-            signals,
             inputs: ControlInputs::at_rest(0.0),
             outputs: [UnitOutputs::OFF; 4],
             faults: FaultLog::default(),
@@ -280,7 +414,7 @@ impl<'a> Rig<'a> {
 
     /// The twin's signals at the start of the last tick.
     pub fn signals(&self) -> &VehicleSignals {
-        &self.signals
+        self.plant.signals()
     }
 
     /// The controller.
@@ -305,12 +439,17 @@ impl<'a> Rig<'a> {
 
     /// A corner's hardware.
     pub fn corner(&self, c: Corner) -> &CornerIo {
-        &self.corners[c.index()]
+        self.plant.corner(c)
     }
 
     /// The twin.
     pub fn sim(&self) -> &VehicleSim<'a> {
-        &self.sim
+        self.plant.sim()
+    }
+
+    /// The plant.
+    pub fn plant(&self) -> &Plant<'a> {
+        &self.plant
     }
 
     /// When each fault first appeared.
@@ -320,10 +459,13 @@ impl<'a> Rig<'a> {
 
     /// The payload change now \[kg\].
     pub fn payload_kg(&self) -> f64 {
-        self.payload_kg
+        self.plant.payload_kg()
     }
 
     fn apply(&mut self, a: Action) {
+        if self.plant.apply(a, self.time_s()) {
+            return;
+        }
         match a {
             Action::Start => self.edges.0 = true,
             Action::Stop => self.edges.1 = true,
@@ -334,21 +476,12 @@ impl<'a> Rig<'a> {
                 self.next_command_tick = self.tick;
             }
             Action::CommandsLost(lost) => self.commands_lost = lost,
-            Action::Payload(kg) => self.payload_kg = kg,
-            Action::PotWireBreak(c) => self.corners[c.index()].set_pot_wire_broken(true),
-            Action::MotorFault {
-                corner,
-                fault,
-                permanent,
-            } => self.corners[corner.index()]
-                .vec200
-                .inject(InjectedMotorFault {
-                    from_s: self.time_s(),
-                    fault,
-                    permanent,
-                }),
-            Action::AccelLost(c) => self.corners[c.index()].accel_lost = true,
-            Action::ValvesStuck(c) => self.corners[c.index()].strut.valves_stuck_closed = true,
+            // The plant's own (applied above).
+            Action::Payload(_)
+            | Action::PotWireBreak(_)
+            | Action::MotorFault { .. }
+            | Action::AccelLost(_)
+            | Action::ValvesStuck(_) => {}
         }
     }
 
@@ -367,16 +500,7 @@ impl<'a> Rig<'a> {
             self.next_action += 1;
         }
         // 2. Sense.
-        self.signals = self.sim.signals();
-        for (k, c) in self.corners.iter_mut().enumerate() {
-            c.observe(Observation::from_signals(
-                t,
-                &self.signals.corners[k],
-                self.static_stroke_m,
-                self.gear_ratio,
-            ));
-            self.inputs.units[k] = c.read_inputs();
-        }
+        self.inputs.units = self.plant.sense(t);
         let send = !self.commands_lost && self.tick >= self.next_command_tick;
         self.inputs.command = match self.command {
             Some(c) if send => {
@@ -395,38 +519,9 @@ impl<'a> Rig<'a> {
         self.outputs = out.units;
         self.log_faults(t);
         // 4. Actuate.
-        let mut plant = PlantInputs {
-            payload_change_kg: self.payload_kg,
-            ..self.sim.inputs()
-        };
-        for (k, c) in self.corners.iter_mut().enumerate() {
-            // A write never fails in the twin (`CornerIo` has no failing channel).
-            let _ = c.write_outputs(&out.units[k]);
-            let (torque, strut) = c.plant_inputs();
-            plant.motor_torque_cmd_n_m[k] = torque;
-            plant.struts[k] = strut;
-        }
-        self.sim.set_inputs(&plant)?;
+        self.plant.actuate(&out.units)?;
         // 5. Integrate, stopping where a valve switches.
-        loop {
-            let ts = self
-                .corners
-                .iter()
-                .map(|c| c.strut.next_switch_s())
-                .fold(f64::INFINITY, f64::min);
-            if ts >= t_next {
-                break;
-            }
-            if ts > self.sim.time_s() {
-                self.sim.advance_to(ts)?;
-            }
-            for (k, c) in self.corners.iter_mut().enumerate() {
-                c.strut.update_valves(ts);
-                plant.struts[k] = c.strut_actuation();
-            }
-            self.sim.set_inputs(&plant)?;
-        }
-        self.sim.advance_to(t_next)?;
+        self.plant.advance_to(t_next)?;
         self.tick += 1;
         Ok(())
     }
