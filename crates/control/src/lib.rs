@@ -37,7 +37,7 @@ pub mod unit;
 pub mod vehicle;
 
 pub use fault::{FaultCode, FaultSet, Reaction, Vec200Fault};
-pub use rates::{Rates, Schedule};
+pub use rates::{RateError, Rates, Schedule};
 pub use supervisor::UnitState;
 pub use unit::{UnitController, UnitDemand, UnitParams, UnitStatus};
 pub use vehicle::{VehicleController, VehicleInputs, VehicleOutputs, VehicleParams, VehicleStatus};

@@ -50,6 +50,45 @@ impl Rates {
         }
     }
 
+    /// These rates with the tick at `rate_hz`, the slower tasks keeping their periods (the
+    /// drive tasks every `tick_period_s × drive_divider`, 10 ms by default; levelling every
+    /// `tick_period_s × levelling_divider`, 100 ms): what a runtime on a slower link (or a
+    /// faster machine) runs. Refused when a task period is not a whole number of ticks, or
+    /// the tick leaves the declared range of `tick_period_s`.
+    pub fn at_rate_hz(&self, rate_hz: f64) -> Result<Rates, RateError> {
+        let err = RateError {
+            rate_hz,
+            drive_period_s: self.tick_period_s * self.drive_divider as f64,
+            levelling_period_s: self.tick_period_s * self.levelling_divider as f64,
+        };
+        if !(rate_hz.is_finite() && rate_hz > 0.0) {
+            return Err(err);
+        }
+        let tick = 1.0 / rate_hz;
+        let (lo, hi) = (1e-5, 0.1); // the declared range of `tick_period_s`
+        if !(lo..=hi).contains(&tick) {
+            return Err(err);
+        }
+        let divider = |period_s: f64| -> Option<u32> {
+            let n = period_s / tick;
+            if !(0.5..=u32::MAX as f64).contains(&n) {
+                return None;
+            }
+            let whole = (n + 0.5) as u32;
+            let off = whole as f64 * tick - period_s;
+            (off.abs() <= 1e-9 * period_s).then_some(whole)
+        };
+        match (divider(err.drive_period_s), divider(err.levelling_period_s)) {
+            (Some(d), Some(l)) => Ok(Rates {
+                tick_period_s: tick,
+                drive_divider: d,
+                levelling_divider: l,
+                ..*self
+            }),
+            _ => Err(err),
+        }
+    }
+
     /// Which tasks run at `tick`.
     pub const fn schedule(&self, tick: u64) -> Schedule {
         Schedule {
@@ -59,6 +98,24 @@ impl Rates {
                 || tick.is_multiple_of(self.levelling_divider as u64),
         }
     }
+}
+
+/// A tick rate the controller cannot run at.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+#[error(
+    "the controller cannot tick at {} Hz: its drive period ({} s) and levelling period ({} s) must be whole numbers of ticks, and the tick within 1e-05 ..= 0.1 s (rates that work: multiples of {} Hz)",
+    sdu_params::Num(*.rate_hz),
+    sdu_params::Num(*.drive_period_s),
+    sdu_params::Num(*.levelling_period_s),
+    sdu_params::Num(1.0 / *.drive_period_s)
+)]
+pub struct RateError {
+    /// The rate asked for \[Hz\].
+    pub rate_hz: f64,
+    /// The drive tasks' period \[s\].
+    pub drive_period_s: f64,
+    /// The levelling decision's period \[s\].
+    pub levelling_period_s: f64,
 }
 
 /// The tasks due in one tick.
@@ -132,6 +189,23 @@ impl LoopTimer {
 #[cfg(test)]
 mod tests {
     use super::*;
+    extern crate std;
+    use std::format;
+
+    #[test]
+    fn another_tick_rate_keeps_the_task_periods_or_is_refused() {
+        let base = Rates::thesis_default();
+        let r = base.at_rate_hz(100.0).expect("100 Hz");
+        assert_eq!((r.drive_divider, r.levelling_divider), (1, 10));
+        assert!((r.tick_period_s - 0.01).abs() < 1e-15);
+        let r = base.at_rate_hz(500.0).expect("500 Hz");
+        assert_eq!((r.drive_divider, r.levelling_divider), (5, 50));
+        assert_eq!(base.at_rate_hz(1000.0), Ok(base));
+        for bad in [50.0, 150.0, 333.0, 0.0, -100.0, f64::NAN, 1e6] {
+            let e = base.at_rate_hz(bad).expect_err("refused");
+            assert!(format!("{e}").contains("multiples of 100 Hz"), "{e}");
+        }
+    }
 
     #[test]
     fn schedule_dividers() {

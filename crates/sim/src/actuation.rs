@@ -65,94 +65,11 @@ pub struct LoadStep {
     pub change: LoadChange,
 }
 
-/// A script that does not follow its grammar.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("{what} \"{input}\": {}", self.detail())]
-pub struct ScriptError {
-    /// Which script: `actuation script` or `load script`.
-    pub what: &'static str,
-    /// The whole string.
-    pub input: String,
-    /// 1-based column of the problem.
-    pub column: usize,
-    /// What is wrong and what is allowed.
-    pub message: String,
-    /// A caret under the column.
-    pub caret: String,
-}
-
-impl ScriptError {
-    /// Where and what is wrong, with the string and a caret under the column, without naming
-    /// the script: for a caller that names it itself (the binary names its option).
-    pub fn detail(&self) -> String {
-        format!(
-            "at column {}: {}\n  {}\n  {}",
-            self.column, self.message, self.input, self.caret
-        )
-    }
-}
+pub use sdu_script::ScriptError;
+use sdu_script::{on_off, parse_time, pieces};
 
 fn error(what: &'static str, input: &str, byte: usize, message: String) -> ScriptError {
-    let column = input[..byte.min(input.len())].chars().count() + 1;
-    ScriptError {
-        what,
-        input: input.to_string(),
-        column,
-        message,
-        caret: format!("{}^", " ".repeat(column - 1)),
-    }
-}
-
-/// Split `s` at `sep`, returning (byte offset, piece) with surrounding whitespace trimmed.
-fn pieces(s: &str, base: usize, sep: char) -> Vec<(usize, &str)> {
-    let mut out = Vec::new();
-    let mut start = 0;
-    for (i, c) in s.char_indices().chain(core::iter::once((s.len(), sep))) {
-        if c == sep {
-            let raw = &s[start..i];
-            let lead = raw.len() - raw.trim_start().len();
-            out.push((base + start + lead, raw.trim()));
-            start = i + c.len_utf8();
-        }
-    }
-    out
-}
-
-fn parse_time(what: &'static str, input: &str, at: usize, t: &str) -> Result<f64, ScriptError> {
-    let (num, scale) = if let Some(n) = t.strip_suffix("ms") {
-        (n, 1e-3)
-    } else if let Some(n) = t.strip_suffix('s') {
-        (n, 1.0)
-    } else {
-        return Err(error(
-            what,
-            input,
-            at,
-            format!("time `{t}` needs a unit: e.g. 0.5s or 250ms"),
-        ));
-    };
-    match num.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v * scale),
-        _ => Err(error(
-            what,
-            input,
-            at,
-            format!("time `{t}` is not a non-negative number of seconds"),
-        )),
-    }
-}
-
-fn on_off(what: &'static str, input: &str, at: usize, v: &str) -> Result<bool, ScriptError> {
-    match v {
-        "on" => Ok(true),
-        "off" => Ok(false),
-        _ => Err(error(
-            what,
-            input,
-            at,
-            format!("expected `on` or `off`, found `{v}`"),
-        )),
-    }
+    ScriptError::at(what, input, byte, message)
 }
 
 /// Parse an `--actuate` script; plunger targets must lie in `0..=travel_steps`.

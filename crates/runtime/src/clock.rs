@@ -1,0 +1,87 @@
+//! Time for the loop, injected: the loop asks a [`Clock`] for the time and to sleep until a
+//! deadline; the real one is the kernel's monotonic clock with absolute-deadline sleeps
+//! (`clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME)`), so a late wake-up never shifts the
+//! following deadlines; a test's clock advances by itself.
+
+use std::time::Duration;
+
+/// A monotonic clock the loop sleeps on.
+pub trait Clock {
+    /// Time since the clock's origin.
+    fn now(&mut self) -> Duration;
+    /// Return at `deadline` or later (at once if it has passed).
+    fn sleep_until(&mut self, deadline: Duration);
+}
+
+/// The kernel's `CLOCK_MONOTONIC`, with absolute-deadline sleeps.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct MonotonicClock;
+
+impl Clock for MonotonicClock {
+    fn now(&mut self) -> Duration {
+        use nix::time::{ClockId, clock_gettime};
+        // CLOCK_MONOTONIC cannot fail on Linux for a valid clock id; zero if it ever did.
+        clock_gettime(ClockId::CLOCK_MONOTONIC).map_or(Duration::ZERO, Duration::from)
+    }
+
+    fn sleep_until(&mut self, deadline: Duration) {
+        use nix::errno::Errno;
+        use nix::sys::time::TimeSpec;
+        use nix::time::{ClockId, ClockNanosleepFlags, clock_nanosleep};
+        let at = TimeSpec::from(deadline);
+        loop {
+            match clock_nanosleep(
+                ClockId::CLOCK_MONOTONIC,
+                ClockNanosleepFlags::TIMER_ABSTIME,
+                &at,
+            ) {
+                // A signal woke it: the deadline is absolute, sleep again.
+                Err(Errno::EINTR) => continue,
+                _ => return,
+            }
+        }
+    }
+}
+
+/// A clock that jumps to each deadline (and `lag` past it): a loop on it runs as fast as
+/// the machine allows, for tests and replays.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SteppedClock {
+    /// Now.
+    pub now: Duration,
+    /// How late each wake-up is.
+    pub lag: Duration,
+}
+
+impl Clock for SteppedClock {
+    fn now(&mut self) -> Duration {
+        self.now
+    }
+
+    fn sleep_until(&mut self, deadline: Duration) {
+        if deadline > self.now {
+            self.now = deadline + self.lag;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_monotonic_clock_sleeps_until_an_absolute_deadline() {
+        let mut c = MonotonicClock;
+        let t0 = c.now();
+        let deadline = t0 + Duration::from_millis(5);
+        c.sleep_until(deadline);
+        let t1 = c.now();
+        assert!(
+            t1 >= deadline,
+            "woke before the deadline: {t1:?} < {deadline:?}"
+        );
+        // A passed deadline returns at once.
+        c.sleep_until(t0);
+        assert!(c.now() - t1 < Duration::from_millis(50));
+    }
+}

@@ -1,0 +1,21 @@
+//! The SDU controller's runtime: the controller (`sdu-control`, unchanged) on real I/O in a
+//! periodic loop on absolute deadlines.
+//!
+//! Why a crate apart from the controller: the controller is `no_std` and knows no clock, no
+//! thread and no protocol; the runtime owns exactly those (ros2_control's split): the
+//! clock ([`clock`]: `clock_nanosleep` on `CLOCK_MONOTONIC` with `TIMER_ABSTIME`), the loop
+//! ([`runloop`]: read every input, step, write every output), the command sources
+//! ([`commands`]: a timed script, loopback UDP JSON), the statistics ([`stats`]: wake-up
+//! latency histogram, overruns) and the real-time setup ([`realtime`]: SCHED_FIFO,
+//! `mlockall`, CPU pinning; never required).
+
+pub mod clock;
+pub mod commands;
+pub mod realtime;
+pub mod runloop;
+pub mod stats;
+
+pub use clock::{Clock, MonotonicClock, SteppedClock};
+pub use commands::{CommandScript, CommandSource, Polled, UdpCommands};
+pub use runloop::{Ended, Frame, Runtime, TickRecord, VehicleIo};
+pub use stats::LoopStats;

@@ -1,0 +1,191 @@
+//! The loop (ros2_control's read → update → write, with the loop owning the clock): at
+//! each absolute deadline `k × period` it reads every input, steps the controller with the
+//! time measured since the previous tick, and writes every output. A tick that runs past
+//! the next deadline is an overrun; deadlines it ran past are skipped (a late controller
+//! does not catch up with bursts of ticks). On a stop request (SIGINT/SIGTERM, or the
+//! caller's flag) it writes the immediate-stop outputs, waits one period, writes
+//! everything off, and returns.
+
+use crate::clock::Clock;
+use crate::commands::CommandSource;
+use crate::stats::LoopStats;
+use sdu_control::vehicle::{VehicleController, VehicleInputs, VehicleStatus};
+use sdu_hal::{UnitInputs, UnitOutputs};
+use sdu_io::{ModbusUnitIo, PanelInputs};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
+
+/// The deadline of tick `k`: `k × period`, exact in nanoseconds (584 years of ticks).
+fn tick_time(period: Duration, k: u64) -> Duration {
+    let ns = u64::try_from(period.as_nanos()).unwrap_or(u64::MAX);
+    Duration::from_nanos(ns.saturating_mul(k))
+}
+
+/// One read of the whole vehicle's inputs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frame {
+    /// The four units' frames, FL, FR, RL, RR.
+    pub units: [UnitInputs; 4],
+    /// The operator panel and the safety relay.
+    pub panel: PanelInputs,
+}
+
+/// The vehicle's I/O as the loop uses it: all inputs at once, all outputs at once. A
+/// failure is not an error here: it is in the frames (`io_errors`, fail-safe values).
+pub trait VehicleIo {
+    /// Read every input.
+    fn read(&mut self) -> Frame;
+    /// Write every output.
+    fn write(&mut self, outputs: &[UnitOutputs; 4]);
+}
+
+impl VehicleIo for ModbusUnitIo {
+    fn read(&mut self) -> Frame {
+        let i = self.read_all();
+        Frame {
+            units: i.units,
+            panel: i.panel,
+        }
+    }
+
+    fn write(&mut self, outputs: &[UnitOutputs; 4]) {
+        for (u, o) in outputs.iter().enumerate() {
+            self.stage(u, o);
+        }
+        // A failed write is reported in the next read's `io_errors`.
+        let _ = self.write_all();
+    }
+}
+
+/// What one tick did, for a recorder or a monitor.
+#[derive(Clone, Copy, Debug)]
+pub struct TickRecord<'a> {
+    /// The tick's deadline since the run's start.
+    pub deadline: Duration,
+    /// When it woke.
+    pub woke: Duration,
+    /// The controller's inputs.
+    pub inputs: &'a VehicleInputs,
+    /// Its outputs.
+    pub outputs: &'a [UnitOutputs; 4],
+    /// Its status after the tick.
+    pub status: &'a VehicleStatus,
+}
+
+/// Why the loop ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ended {
+    /// The run's duration was over.
+    Duration,
+    /// A stop was requested (signal or flag).
+    StopRequested,
+}
+
+/// The runtime: the controller, its I/O and its clock.
+pub struct Runtime<C: Clock, I: VehicleIo> {
+    /// The controller.
+    pub controller: VehicleController,
+    /// The I/O.
+    pub io: I,
+    clock: C,
+    period: Duration,
+    stop: Arc<AtomicBool>,
+    /// Latency and overrun counters.
+    pub stats: LoopStats,
+}
+
+impl<C: Clock, I: VehicleIo> Runtime<C, I> {
+    /// A runtime ticking every `period` (the controller's `control.rates.tick_period_s`).
+    pub fn new(controller: VehicleController, io: I, clock: C, period: Duration) -> Self {
+        Self {
+            controller,
+            io,
+            clock,
+            period,
+            stop: Arc::new(AtomicBool::new(false)),
+            stats: LoopStats::default(),
+        }
+    }
+
+    /// The flag that ends the loop (set it from another thread, or register it for
+    /// SIGINT/SIGTERM with [`Runtime::stop_on_signals`]).
+    pub fn stop_flag(&self) -> Arc<AtomicBool> {
+        self.stop.clone()
+    }
+
+    /// End the loop on SIGINT and SIGTERM (the safe outputs are still written).
+    pub fn stop_on_signals(&self) -> std::io::Result<()> {
+        for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+            signal_hook::flag::register(sig, self.stop.clone())?;
+        }
+        Ok(())
+    }
+
+    /// Run until `duration` (none: until stopped), calling `each` after every tick.
+    pub fn run(
+        &mut self,
+        commands: &mut dyn CommandSource,
+        duration: Option<Duration>,
+        mut each: impl FnMut(&TickRecord<'_>),
+    ) -> Ended {
+        let origin = self.clock.now();
+        let mut k: u64 = 0;
+        let mut prev_woke: Option<Duration> = None;
+        let mut inputs = VehicleInputs::at_rest(0.0);
+        let ended = loop {
+            if self.stop.load(Ordering::Relaxed) {
+                break Ended::StopRequested;
+            }
+            let deadline = tick_time(self.period, k);
+            if duration.is_some_and(|d| deadline >= d) {
+                break Ended::Duration;
+            }
+            self.clock.sleep_until(origin + deadline);
+            let woke = self.clock.now().saturating_sub(origin);
+            self.stats.wake(woke.saturating_sub(deadline));
+            let dt = match prev_woke {
+                Some(p) => woke.saturating_sub(p),
+                None => self.period,
+            };
+            prev_woke = Some(woke);
+            let frame = self.io.read();
+            let polled = commands.poll(deadline);
+            inputs.units = frame.units;
+            inputs.command = polled.command;
+            inputs.estop = frame.panel.estop_open || polled.estop_open;
+            inputs.start = frame.panel.start || polled.start;
+            inputs.stop = frame.panel.stop || polled.stop;
+            inputs.reset = frame.panel.reset || polled.reset;
+            let out = self.controller.step(&inputs, dt.as_secs_f64());
+            self.io.write(&out.units);
+            each(&TickRecord {
+                deadline,
+                woke,
+                inputs: &inputs,
+                outputs: &out.units,
+                status: self.controller.status(),
+            });
+            // Next deadline: the first one still ahead (an overrun skips the ones missed).
+            let done = self.clock.now().saturating_sub(origin);
+            k += 1;
+            if done > tick_time(self.period, k) {
+                self.stats.overruns += 1;
+                let period_ns = self.period.as_nanos().max(1);
+                let ahead = u64::try_from(done.as_nanos() / period_ns + 1).unwrap_or(u64::MAX);
+                self.stats.skipped += ahead - k;
+                k = ahead;
+            }
+        };
+        self.shutdown();
+        ended
+    }
+
+    /// The immediate-stop outputs, one period, then everything off.
+    pub fn shutdown(&mut self) {
+        self.io.write(&[UnitOutputs::IMMEDIATE_STOP; 4]);
+        let now = self.clock.now();
+        self.clock.sleep_until(now + self.period);
+        self.io.write(&[UnitOutputs::OFF; 4]);
+    }
+}

@@ -1,0 +1,186 @@
+//! The timed-script grammar every SDU script shares, and its errors:
+//!
+//! ```text
+//! script := item (';' item)*
+//! item   := TIME ':' action (',' action)*
+//! TIME   := number ('s' | 'ms')          e.g. 0.5s, 250ms
+//! action := KEY ('=' VALUE)?             what a key means is the script's own
+//! ```
+//!
+//! Why a crate: the twin's actuator and load scripts (`sdu simulate --actuate/--load`) and
+//! the runtime's command script (`sdu run --commands`) are one grammar with one error
+//! format (the 1-based column and a caret under it); each script gives meaning to its keys.
+
+/// A script that does not follow its grammar.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{what} \"{input}\": {}", self.detail())]
+pub struct ScriptError {
+    /// Which script, e.g. `actuation script`.
+    pub what: &'static str,
+    /// The whole string.
+    pub input: String,
+    /// 1-based column of the problem.
+    pub column: usize,
+    /// What is wrong and what is allowed.
+    pub message: String,
+    /// A caret under the column.
+    pub caret: String,
+}
+
+impl ScriptError {
+    /// An error in `input` at byte offset `byte`.
+    pub fn at(what: &'static str, input: &str, byte: usize, message: String) -> Self {
+        let column = input[..byte.min(input.len())].chars().count() + 1;
+        ScriptError {
+            what,
+            input: input.to_string(),
+            column,
+            message,
+            caret: format!("{}^", " ".repeat(column - 1)),
+        }
+    }
+
+    /// Where and what is wrong, with the string and a caret under the column, without naming
+    /// the script: for a caller that names it itself (the binary names its option).
+    pub fn detail(&self) -> String {
+        format!(
+            "at column {}: {}\n  {}\n  {}",
+            self.column, self.message, self.input, self.caret
+        )
+    }
+}
+
+/// Split `s` at `sep`: (byte offset from `base`, piece) with surrounding whitespace trimmed.
+pub fn pieces(s: &str, base: usize, sep: char) -> Vec<(usize, &str)> {
+    let mut out = Vec::new();
+    let mut start = 0;
+    for (i, c) in s.char_indices().chain(core::iter::once((s.len(), sep))) {
+        if c == sep {
+            let raw = &s[start..i];
+            let lead = raw.len() - raw.trim_start().len();
+            out.push((base + start + lead, raw.trim()));
+            start = i + c.len_utf8();
+        }
+    }
+    out
+}
+
+/// A `TIME` (`0.5s`, `250ms`) in seconds.
+pub fn parse_time(what: &'static str, input: &str, at: usize, t: &str) -> Result<f64, ScriptError> {
+    let (num, scale) = if let Some(n) = t.strip_suffix("ms") {
+        (n, 1e-3)
+    } else if let Some(n) = t.strip_suffix('s') {
+        (n, 1.0)
+    } else {
+        return Err(ScriptError::at(
+            what,
+            input,
+            at,
+            format!("time `{t}` needs a unit: e.g. 0.5s or 250ms"),
+        ));
+    };
+    match num.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v * scale),
+        _ => Err(ScriptError::at(
+            what,
+            input,
+            at,
+            format!("time `{t}` is not a non-negative number of seconds"),
+        )),
+    }
+}
+
+/// `on` or `off`.
+pub fn on_off(what: &'static str, input: &str, at: usize, v: &str) -> Result<bool, ScriptError> {
+    match v {
+        "on" => Ok(true),
+        "off" => Ok(false),
+        _ => Err(ScriptError::at(
+            what,
+            input,
+            at,
+            format!("expected `on` or `off`, found `{v}`"),
+        )),
+    }
+}
+
+/// One action of an item: its key and value, each with its byte offset in the script.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Action<'s> {
+    /// Offset of the key.
+    pub at: usize,
+    /// The key.
+    pub key: &'s str,
+    /// The value after `=` and its offset, if there is one.
+    pub value: Option<(usize, &'s str)>,
+}
+
+/// Every item of `input`: its time and its actions (empty items are skipped). `example` is
+/// what a malformed item is told to look like.
+pub fn items<'s>(
+    what: &'static str,
+    input: &'s str,
+    example: &str,
+) -> Result<Vec<(f64, usize, Vec<Action<'s>>)>, ScriptError> {
+    let mut out = Vec::new();
+    for (at, item) in pieces(input, 0, ';') {
+        if item.is_empty() {
+            continue;
+        }
+        let Some(colon) = item.find(':') else {
+            return Err(ScriptError::at(
+                what,
+                input,
+                at,
+                format!("expected TIME:ACTION, e.g. {example}"),
+            ));
+        };
+        let t = parse_time(what, input, at, item[..colon].trim())?;
+        let actions = pieces(&item[colon + 1..], at + colon + 1, ',')
+            .into_iter()
+            .map(|(a_at, action)| match action.find('=') {
+                Some(eq) => {
+                    let raw = &action[eq + 1..];
+                    let v_at = a_at + eq + 1 + (raw.len() - raw.trim_start().len());
+                    Action {
+                        at: a_at,
+                        key: action[..eq].trim(),
+                        value: Some((v_at, raw.trim())),
+                    }
+                }
+                None => Action {
+                    at: a_at,
+                    key: action,
+                    value: None,
+                },
+            })
+            .collect();
+        out.push((t, at, actions));
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn items_keys_values_and_columns() {
+        let s = "0.5s:fill=on; 250ms: start , vx = 0.3";
+        let it = items("script", s, "1s:x").expect("valid");
+        assert_eq!(it.len(), 2);
+        assert_eq!(it[0].0, 0.5);
+        assert_eq!(it[0].2[0].key, "fill");
+        assert_eq!(it[0].2[0].value, Some((10, "on")));
+        assert!((it[1].0 - 0.25).abs() < 1e-15);
+        assert_eq!(it[1].2[0].key, "start");
+        assert_eq!(it[1].2[0].value, None);
+        assert_eq!(it[1].2[1].key, "vx");
+        assert_eq!(it[1].2[1].value.map(|v| v.1), Some("0.3"));
+        let e = items("script", "1s:a; 2x:b", "1s:x").expect_err("no unit");
+        assert_eq!(e.column, 7, "{e}");
+        assert!(e.detail().contains("needs a unit"));
+        let e = items("script", "oops", "1s:start").expect_err("no colon");
+        assert!(e.message.contains("e.g. 1s:start"));
+    }
+}
