@@ -11,6 +11,8 @@
 //!
 //! - [`map`]: the register map, typed configuration (`io.*`), validated, printable
 //!   (`sdu io map`).
+//! - [`plc`]: the PLC program's behaviour SDU assumes (watchdog, pulse release), as a
+//!   model the HIL server runs.
 //! - [`image`]: the codec between frames and registers (both sides: the controller's, and
 //!   the PLC's that the HIL server and the test peers play).
 //! - `modbus` (feature `modbus`, on by default): [`ModbusUnitIo`], the Modbus TCP client.
@@ -24,10 +26,12 @@ pub mod image;
 pub mod map;
 #[cfg(feature = "modbus")]
 pub mod modbus;
+pub mod plc;
 #[cfg(feature = "server")]
 pub mod server;
 
 pub use image::{Inputs, PanelInputs, PlcState};
-pub use map::{Direction, Format, IoParams, MapError, ModbusParams, Point, RegisterMap};
+pub use map::{Direction, Format, IoParams, MapError, ModbusParams, PlcParams, Point, RegisterMap};
 #[cfg(feature = "modbus")]
 pub use modbus::{LinkError, LinkStats, ModbusUnitIo, UnitPort};
+pub use plc::PlcProgram;

@@ -377,12 +377,34 @@ pub struct RegisterMap {
     pub bits: Bits,
 }
 
+/// What SDU assumes of the PLC program (`io.plc.*`, docs/io.md); the HIL server plays it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
+pub struct PlcParams {
+    /// PLC cycle: the input image is refreshed and the outputs applied once per cycle.
+    #[param(
+        unit = "s",
+        range = "[0.0001, 0.1]",
+        source = "assumed: an S7-1200 cycle of about 1 ms with a small program"
+    )]
+    pub cycle_s: f64,
+    /// The PLC zeroes the outputs (safe state) when the controller's heartbeat has not changed for this long.
+    #[param(
+        unit = "s",
+        range = "[0.001, 10]",
+        source = "assumed: a few controller ticks at 100 Hz, well below the controller's command timeout"
+    )]
+    pub watchdog_timeout_s: f64,
+}
+
 /// Everything about the controller's I/O (`io.*`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct IoParams {
     /// The Modbus TCP link.
     #[param(group)]
     pub modbus: ModbusParams,
+    /// The PLC program's behaviour.
+    #[param(group)]
+    pub plc: PlcParams,
     /// The register map.
     #[param(group)]
     pub map: RegisterMap,

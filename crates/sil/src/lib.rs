@@ -20,7 +20,7 @@ pub mod vec200;
 
 pub use params::{PlantParams, SilParams};
 pub use rig::{Action, Plant, Rig, Scheduled, SilSetup};
-pub use scenario::{Criterion, Mode, ScenarioName, ScenarioOutcome};
+pub use scenario::{Criterion, Mode, ScenarioName, ScenarioOutcome, World};
 
 /// What can go wrong in a run.
 #[derive(Debug, thiserror::Error)]

@@ -33,6 +33,27 @@ pub fn planned_s(mode: Mode) -> f64 {
     }
 }
 
+/// The script of one case: hold still, start, set the payload change down at 2 s.
+fn script(change_kg: f64) -> Vec<Scheduled> {
+    vec![
+        Scheduled::at(0.0, Action::Command(Twist::ZERO)),
+        Scheduled::at(T_START_S, Action::Start),
+        Scheduled::at(LOAD_AT_S, Action::Payload(change_kg)),
+    ]
+}
+
+/// The load case as a world (the HIL server plays it; `run` below runs the same).
+pub fn world(setup: &crate::SilSetup, mode: Mode) -> super::World {
+    super::World {
+        name: "load-change (400 kg set down on the 600 kg vehicle)",
+        floor: Floor::flat(),
+        mass_kg: setup.twin.mass_kg - PAYLOAD_KG,
+        script: script(PAYLOAD_KG),
+        duration_s: end_s(mode),
+        step_cap_s: f64::INFINITY,
+    }
+}
+
 pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError> {
     let full_mass = ctx.setup.twin.mass_kg;
     let mut cases = vec![("load", full_mass - PAYLOAD_KG, PAYLOAD_KG)];
@@ -46,11 +67,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
     for (name, start_mass, change) in cases {
         let mut setup = ctx.setup.clone();
         setup.twin.mass_kg = start_mass;
-        let script = vec![
-            Scheduled::at(0.0, Action::Command(Twist::ZERO)),
-            Scheduled::at(T_START_S, Action::Start),
-            Scheduled::at(LOAD_AT_S, Action::Payload(change)),
-        ];
+        let script = script(change);
         let mut peak_err: f64 = 0.0;
         let mut last_outside = LOAD_AT_S;
         let mut final_err = [0.0; 4];

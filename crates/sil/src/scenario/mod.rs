@@ -105,6 +105,69 @@ impl ScenarioName {
     }
 }
 
+/// A scenario's world without its controller: the floor, the vehicle's mass at the start,
+/// the script (the plant's events and the navigation's and the operator's actions) and how
+/// long it lasts. The SIL runs it with the controller in process; the HIL server plays the
+/// plant's part and [`World::command_script`] gives `sdu run` the rest.
+#[derive(Clone, Debug)]
+pub struct World {
+    /// What it is.
+    pub name: &'static str,
+    /// The floor.
+    pub floor: sdu_sim::vehicle::Floor,
+    /// Vehicle mass at the start \[kg\].
+    pub mass_kg: f64,
+    /// The script.
+    pub script: Vec<crate::rig::Scheduled>,
+    /// Duration \[s\].
+    pub duration_s: f64,
+    /// The integrator's step cap for the floor's features \[s\].
+    pub step_cap_s: f64,
+}
+
+impl World {
+    /// The script's navigation and operator actions in the runtime's command-script
+    /// grammar (`sdu run --commands`; docs/io.md): commands, buttons, the e-stop chain,
+    /// the command link. The plant's events are not in it.
+    pub fn command_script(&self) -> String {
+        use crate::rig::Action;
+        let mut lines = Vec::new();
+        for s in &self.script {
+            let t = format!("{}s", sdu_params::Num(s.t_s));
+            let what = match s.action {
+                Action::Command(c) => format!(
+                    "vx={}, vy={}, wz={}",
+                    sdu_params::Num(c.vx_m_s),
+                    sdu_params::Num(c.vy_m_s),
+                    sdu_params::Num(c.wz_rad_s)
+                ),
+                Action::Start => "start".into(),
+                Action::Stop => "stop".into(),
+                Action::Reset => "reset".into(),
+                Action::EStop(open) => format!("estop={}", if open { "on" } else { "off" }),
+                Action::CommandsLost(lost) => {
+                    format!("commands={}", if lost { "off" } else { "on" })
+                }
+                _ => continue,
+            };
+            lines.push(format!("{t}:{what}"));
+        }
+        lines.join("\n") + "\n"
+    }
+}
+
+/// The worlds the HIL server can play (the others need the SIL's in-process access).
+pub fn world(name: ScenarioName, setup: &SilSetup, mode: Mode) -> Result<World, SilError> {
+    match name {
+        ScenarioName::LoadChange => Ok(load_change::world(setup, mode)),
+        ScenarioName::Twist => twist::world(setup, mode),
+        other => Err(SilError::Setup(format!(
+            "scenario {} has no HIL world yet; worlds: load-change, twist",
+            other.name()
+        ))),
+    }
+}
+
 /// Reduced (CI) or full length.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Mode {

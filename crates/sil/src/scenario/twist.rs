@@ -156,6 +156,46 @@ fn check_contact(out: &mut ScenarioOutcome, case: &str, r: &Result1) {
     );
 }
 
+/// The moving case's floor: a 10 mm plate (1–2 m) and a 10 mm pit (3–4 m) under the left
+/// track, 0.3 m wide, 0.2 m ramps.
+fn moving_floor(t: &sdu_sim::vehicle::VehicleTwinParams) -> Result<Floor, SilError> {
+    let (fl_x, fl_y) = (
+        0.5 * t.wheelbase_m - t.cg_offset_x_m,
+        0.5 * t.track_m - t.cg_offset_y_m,
+    );
+    let (y0, y1) = (fl_y - 0.15, fl_y + 0.15);
+    Ok(Floor::flat()
+        .with(FloorFeature::plate(
+            1.0 + fl_x,
+            2.0 + fl_x,
+            y0,
+            y1,
+            DEVIATION_M,
+            0.2,
+        ))?
+        .with(FloorFeature::pit(
+            3.0 + fl_x,
+            4.0 + fl_x,
+            y0,
+            y1,
+            DEVIATION_M,
+            0.2,
+        ))?)
+}
+
+/// The moving case as a world (the HIL server plays it; `run` below runs the same).
+pub fn world(setup: &crate::SilSetup, mode: Mode) -> Result<super::World, SilError> {
+    let floor = moving_floor(&setup.twin)?;
+    Ok(super::World {
+        name: "twist (moving over a plate and a pit)",
+        step_cap_s: floor.step_cap_s(MOVING_SPEED_M_S),
+        floor,
+        mass_kg: setup.twin.mass_kg,
+        script: drive_script(forward(MOVING_SPEED_M_S), T_START_S),
+        duration_s: moving_end(mode),
+    })
+}
+
 pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError> {
     let t = ctx.setup.twin;
     let (fl_x, fl_y) = (
@@ -215,24 +255,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
         4.0 * r20.static_n[1] / t.unit.roller.contact_stiffness_n_per_m * 1e3
     ));
     // Moving over a plate and a pit under the left track.
-    let (y0, y1) = (fl_y - 0.15, fl_y + 0.15);
-    let floor = Floor::flat()
-        .with(FloorFeature::plate(
-            1.0 + fl_x,
-            2.0 + fl_x,
-            y0,
-            y1,
-            DEVIATION_M,
-            0.2,
-        ))?
-        .with(FloorFeature::pit(
-            3.0 + fl_x,
-            4.0 + fl_x,
-            y0,
-            y1,
-            DEVIATION_M,
-            0.2,
-        ))?;
+    let floor = moving_floor(&t)?;
     let end = moving_end(ctx.mode);
     let script = drive_script(forward(MOVING_SPEED_M_S), T_START_S);
     let mo = one(

@@ -1,0 +1,292 @@
+//! Hardware in the loop without hardware: the full-vehicle twin, paced to wall-clock time,
+//! behind the same register map as the PLC, served over Modbus TCP — so that `sdu run`, the
+//! controller as it will run on the vehicle, can be tested end to end on one machine.
+//!
+//! Why the twin stands where the PLC stands: the controller's process, its Modbus client,
+//! its clock and its command sources are then the real ones; only the PLC and the unit are
+//! simulated. The PLC part is the behaviour SDU assumes of the PLC program (`sdu_io::plc`:
+//! the heartbeat watchdog, the pulse release); the unit part is the SIL's plant (the same
+//! sensor, VEC200, valve and stepper models as `sdu sil`).
+//!
+//! One PLC cycle (`io.plc.cycle_s`) at `t_k = k × cycle`: the scenario's plant events due at
+//! `t_k`; read the output image → the PLC program → actuate the twin; integrate to
+//! `t_{k+1}`; sense → write the input image. The cycles are paced to the monotonic clock
+//! (absolute deadlines); a cycle that runs late is counted.
+
+use sdu_hal::UnitOutputs;
+use sdu_io::map::ImageSpan;
+use sdu_io::server::RegisterBank;
+use sdu_io::{Inputs, IoParams, PanelInputs, PlcProgram, PlcState, RegisterMap};
+use sdu_runtime::{Clock, LoopStats};
+use sdu_sil::{Plant, Scheduled, SilError, SilSetup, World};
+use sdu_sim::vehicle::{Corner, InitialConditions, Suspension};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
+
+/// Why the HIL could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum HilError {
+    /// The twin or its hardware could not be built or integrated.
+    #[error(transparent)]
+    Sil(#[from] SilError),
+    /// The register map cannot work.
+    #[error("register map: {0}")]
+    Map(#[from] sdu_io::MapError),
+    /// The ground-truth log could not be written.
+    #[error("ground-truth log: {0}")]
+    Log(#[from] csv::Error),
+}
+
+/// The ground truth of one cycle (what the twin is, not what the sensors say).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Truth {
+    /// Time since the start \[s\].
+    pub t_s: f64,
+    /// Body position, world frame, x forward, y left \[m\].
+    pub position_m: [f64; 2],
+    /// Yaw \[rad\], counter-clockwise.
+    pub yaw_rad: f64,
+    /// Forward and leftward body velocity \[m/s\].
+    pub body_velocity_m_s: [f64; 2],
+    /// Stroke from the static stroke, FL, FR, RL, RR \[m\] (positive: compressed).
+    pub stroke_m: [f64; 4],
+    /// Wheel contact force \[N\].
+    pub contact_n: [f64; 4],
+    /// Plunger position \[steps from the open end\].
+    pub plunger_steps: [i64; 4],
+    /// Payload change applied \[kg\].
+    pub payload_kg: f64,
+    /// The PLC watchdog holds the outputs safe.
+    pub watchdog_tripped: bool,
+    /// The heartbeat the PLC last saw.
+    pub heartbeat: u16,
+}
+
+/// The HIL: the plant, the PLC program and the registers.
+pub struct Hil<'a> {
+    plant: Plant<'a>,
+    plc: PlcProgram,
+    map: RegisterMap,
+    bank: RegisterBank,
+    inputs_span: ImageSpan,
+    outputs_span: ImageSpan,
+    script: Vec<Scheduled>,
+    next_action: usize,
+    cycle_s: f64,
+    k: u64,
+    applied: [UnitOutputs; 4],
+}
+
+impl<'a> Hil<'a> {
+    /// The twin of `setup` in `world` (its floor; `setup`'s mass must be the world's, see
+    /// [`world_setup`]) behind `io`'s map on `bank`. The input image is filled at once, so
+    /// a controller that connects sees the unit at rest.
+    pub fn new(
+        setup: &'a SilSetup,
+        world: &'a World,
+        io: &IoParams,
+        bank: RegisterBank,
+    ) -> Result<Self, HilError> {
+        io.map.validate()?;
+        let cycle_s = io.plc.cycle_s;
+        let plant = Plant::new(
+            setup,
+            Suspension::default(),
+            &world.floor,
+            &InitialConditions::default(),
+            cycle_s,
+        )?;
+        let (inputs_span, outputs_span) = io.map.images();
+        let mut script = world.script.clone();
+        script.sort_by(|a, b| a.t_s.total_cmp(&b.t_s));
+        let mut hil = Self {
+            plant,
+            plc: PlcProgram::new(io.plc),
+            map: io.map,
+            bank,
+            inputs_span,
+            outputs_span,
+            script,
+            next_action: 0,
+            cycle_s,
+            k: 0,
+            applied: [UnitOutputs::OFF; 4],
+        };
+        let units = hil.plant.sense(0.0);
+        hil.publish(units);
+        Ok(hil)
+    }
+
+    fn publish(&mut self, units: [sdu_hal::UnitInputs; 4]) {
+        let inputs = Inputs {
+            units,
+            panel: PanelInputs::default(),
+            plc: PlcState {
+                watchdog_tripped: self.plc.tripped(),
+                heartbeat_echo: self.plc.heartbeat_echo(),
+            },
+        };
+        let span = self.inputs_span;
+        let map = self.map;
+        self.bank.with(|regs| {
+            let at = usize::from(span.start);
+            if let Some(r) = regs.get_mut(at..at + span.count as usize) {
+                map.encode_inputs(span.start, r, &inputs);
+            }
+        });
+    }
+
+    /// Time of the next cycle \[s\].
+    pub fn time_s(&self) -> f64 {
+        self.k as f64 * self.cycle_s
+    }
+
+    /// One PLC cycle (see the crate docs).
+    pub fn cycle(&mut self) -> Result<(), HilError> {
+        let t = self.time_s();
+        while let Some(s) = self
+            .script
+            .get(self.next_action)
+            .copied()
+            .filter(|s| s.t_s <= t + 1e-12)
+        {
+            // Buttons and commands are the controller side's (`World::command_script`).
+            self.plant.apply(s.action, t);
+            self.next_action += 1;
+        }
+        let span = self.outputs_span;
+        let map = self.map;
+        let (written, heartbeat) = self.bank.with(|regs| {
+            let at = usize::from(span.start);
+            let r = regs.get(at..at + span.count as usize).unwrap_or(&[]);
+            map.decode_outputs(span.start, r)
+        });
+        self.applied = self.plc.cycle(t, &written, heartbeat);
+        self.plant.actuate(&self.applied)?;
+        self.k += 1;
+        let t_next = self.time_s();
+        self.plant.advance_to(t_next)?;
+        let units = self.plant.sense(t_next);
+        self.publish(units);
+        Ok(())
+    }
+
+    /// The ground truth now.
+    pub fn truth(&self) -> Truth {
+        let s = self.plant.signals();
+        let p = &self.plant;
+        Truth {
+            t_s: s.t_s,
+            position_m: [s.position_m[0], s.position_m[1]],
+            yaw_rad: s.attitude_rad[2],
+            body_velocity_m_s: s.body_velocity_m_s,
+            stroke_m: core::array::from_fn(|i| s.corners[i].stroke_m),
+            contact_n: core::array::from_fn(|i| s.corners[i].contact_force_n),
+            plunger_steps: core::array::from_fn(|i| {
+                p.corner(Corner::ALL[i]).strut.position_steps()
+            }),
+            payload_kg: p.payload_kg(),
+            watchdog_tripped: self.plc.tripped(),
+            heartbeat: self.plc.heartbeat_echo(),
+        }
+    }
+
+    /// The outputs the PLC applied in the last cycle.
+    pub fn applied(&self) -> &[UnitOutputs; 4] {
+        &self.applied
+    }
+
+    /// Times the PLC watchdog tripped.
+    pub fn watchdog_trips(&self) -> u64 {
+        self.plc.trips
+    }
+
+    /// Run cycles paced to `clock` until `duration_s` or `stop`, logging the truth every
+    /// `log_every` cycles with `log`. Returns the pacing statistics.
+    pub fn run_paced(
+        &mut self,
+        clock: &mut impl Clock,
+        duration_s: f64,
+        stop: &Arc<AtomicBool>,
+        log_every: u64,
+        mut log: impl FnMut(&Truth) -> Result<(), HilError>,
+    ) -> Result<LoopStats, HilError> {
+        let mut stats = LoopStats::default();
+        let origin = clock.now();
+        let period = Duration::from_secs_f64(self.cycle_s);
+        let period_ns = u64::try_from(period.as_nanos()).unwrap_or(u64::MAX).max(1);
+        log(&self.truth())?;
+        while self.time_s() < duration_s - 0.5 * self.cycle_s && !stop.load(Ordering::Relaxed) {
+            let deadline = Duration::from_nanos(period_ns.saturating_mul(self.k));
+            clock.sleep_until(origin + deadline);
+            let woke = clock.now().saturating_sub(origin);
+            stats.wake(woke.saturating_sub(deadline));
+            self.cycle()?;
+            if log_every > 0 && self.k.is_multiple_of(log_every) {
+                log(&self.truth())?;
+            }
+            let done = clock.now().saturating_sub(origin);
+            if done > Duration::from_nanos(period_ns.saturating_mul(self.k)) {
+                // The twin runs behind the wall clock here; it does not skip (the plant's
+                // time is the truth), it catches up over the next cycles.
+                stats.overruns += 1;
+            }
+        }
+        Ok(stats)
+    }
+}
+
+/// `setup` for `world`: its starting mass and the step cap its floor needs.
+pub fn world_setup(setup: &SilSetup, world: &World) -> SilSetup {
+    let mut s = setup.clone();
+    s.twin.mass_kg = world.mass_kg;
+    s.sim.h_max_s = s.sim.h_max_s.min(world.step_cap_s);
+    s
+}
+
+/// The ground-truth log's header (CSV, units in the names).
+pub const TRUTH_HEADER: [&str; 21] = [
+    "t_s",
+    "x_m",
+    "y_m",
+    "yaw_rad",
+    "vx_m_s",
+    "vy_m_s",
+    "stroke_fl_m",
+    "stroke_fr_m",
+    "stroke_rl_m",
+    "stroke_rr_m",
+    "contact_fl_n",
+    "contact_fr_n",
+    "contact_rl_n",
+    "contact_rr_n",
+    "plunger_fl_steps",
+    "plunger_fr_steps",
+    "plunger_rl_steps",
+    "plunger_rr_steps",
+    "payload_kg",
+    "watchdog_tripped",
+    "heartbeat",
+];
+
+/// One row of the ground-truth log.
+pub fn truth_row(t: &Truth) -> Vec<String> {
+    use sdu_model::CsvNumber;
+    let n = |v: f64| CsvNumber(v).to_string();
+    let mut r = vec![
+        n(t.t_s),
+        n(t.position_m[0]),
+        n(t.position_m[1]),
+        n(t.yaw_rad),
+        n(t.body_velocity_m_s[0]),
+        n(t.body_velocity_m_s[1]),
+    ];
+    r.extend(t.stroke_m.iter().map(|v| n(*v)));
+    r.extend(t.contact_n.iter().map(|v| n(*v)));
+    r.extend(t.plunger_steps.iter().map(|v| v.to_string()));
+    r.push(n(t.payload_kg));
+    r.push(u8::from(t.watchdog_tripped).to_string());
+    r.push(t.heartbeat.to_string());
+    r
+}
