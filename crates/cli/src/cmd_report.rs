@@ -11,14 +11,15 @@
 //! assumption lists come from the docs (`docs/vehicle.md`, `docs/controller.md`, embedded
 //! at build time) and from the SIL setup's parameter values.
 
-use crate::cmd_sil::{self, Bar, Ran, bound_text, num};
 use crate::output::ensure_dir;
+use crate::sil_run::{self, Bar};
 use crate::{Failure, GlobalOpts, cmd_compare, cmd_design, load_config, plots, sil_plots};
 use clap::Args;
 use sdu_design::Status;
 use sdu_report::{Block, Cell, Report, Section, Table};
 use sdu_sil::SilSetup;
-use sdu_sil::scenario::{Criterion, Mode, ScenarioName, ScenarioOutcome};
+use sdu_sil::campaign::{self, Ran, Totals};
+use sdu_sil::scenario::{Criterion, Mode, ScenarioName, ScenarioOutcome, num};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -72,8 +73,8 @@ pub struct ReportArgs {
 pub fn run(g: &GlobalOpts, a: &ReportArgs) -> Result<(), Failure> {
     let cfg = load_config(g)?;
     let unit = *cfg.unit();
-    let (setup, ratings) = cmd_sil::build_setup(&cfg, a.seed)?;
-    let mode = cmd_sil::mode(a.full);
+    let (setup, ratings) = sil_run::build_setup(&cfg, a.seed)?;
+    let mode = sil_run::mode(a.full);
     ensure_dir(&a.out).map_err(Failure::run)?;
     let names = ScenarioName::ALL;
     let mut bar = Bar::new(&names, mode, true);
@@ -87,8 +88,8 @@ pub fn run(g: &GlobalOpts, a: &ReportArgs) -> Result<(), Failure> {
     let design = cmd_design::compute(&cfg, &design_args)?;
 
     let started = Instant::now();
-    let ran = cmd_sil::run_scenarios(&names, &setup, &ratings, mode, &mut bar);
-    let totals = cmd_sil::totals(&ran, started.elapsed().as_secs_f64());
+    let ran = campaign::run_scenarios(&names, &setup, &ratings, mode, &mut bar);
+    let totals = campaign::totals(&ran, started.elapsed().as_secs_f64());
     bar.clear();
 
     let ctx = Context {
@@ -114,9 +115,9 @@ pub fn run(g: &GlobalOpts, a: &ReportArgs) -> Result<(), Failure> {
             Err(e) => println!("{:<13}  ERROR  could not run: {e}", r.name.name()),
         }
     }
-    print!("{}", cmd_sil::totals_text(&ran, &totals));
+    print!("{}", sil_run::totals_text(&ran, &totals));
     println!("report written to {}", path.display());
-    match cmd_sil::run_errors(&ran) {
+    match sil_run::run_errors(&ran) {
         Some(f) => Err(f),
         None => Ok(()),
     }
@@ -135,12 +136,12 @@ fn build(
     compared: &cmd_compare::Compared,
     design: &[sdu_design::Report],
     ran: &[Ran],
-    totals: &cmd_sil::Totals,
+    totals: &Totals,
 ) -> anyhow::Result<Report> {
     let subtitle = format!(
         "{} — SIL {} mode, seed {} — sdu {}",
         config_origin(ctx.g),
-        cmd_sil::mode_name(ctx.mode),
+        ctx.mode.name(),
         ctx.a.seed,
         env!("CARGO_PKG_VERSION")
     );
@@ -202,7 +203,7 @@ fn summary(
     ctx: &Context<'_>,
     design: &[sdu_design::Report],
     ran: &[Ran],
-    totals: &cmd_sil::Totals,
+    totals: &Totals,
 ) -> Section {
     let mut s = Section::new("summary", "Summary");
     for r in ran {
@@ -255,7 +256,7 @@ fn summary(
         pass: totals.pass,
         text: format!(
             "{overall} ({} mode; {:.1} s simulated in {:.1} s, {}× real time)",
-            cmd_sil::mode_name(ctx.mode),
+            ctx.mode.name(),
             totals.simulated_s,
             totals.wall_s,
             num(totals.real_time_factor)
@@ -355,7 +356,7 @@ fn criterion_clause(c: &Criterion) -> String {
         if c.pass { "" } else { "FAIL " },
         c.name,
         num(c.value),
-        bound_text(c),
+        c.bound_text(),
     )
 }
 
@@ -617,7 +618,7 @@ fn scenario_section(name: ScenarioName, o: &ScenarioOutcome) -> anyhow::Result<S
                 vec![
                     Cell::text(&c.name),
                     Cell::num(num(c.value)),
-                    Cell::num(bound_text(c)),
+                    Cell::num(c.bound_text()),
                     Cell::text(&c.unit),
                     Cell::pass(c.pass),
                     Cell::text(&c.source),
@@ -659,12 +660,12 @@ fn scenario_section(name: ScenarioName, o: &ScenarioOutcome) -> anyhow::Result<S
     ))))
 }
 
-fn scenarios(ctx: &Context<'_>, ran: &[Ran], totals: &cmd_sil::Totals) -> anyhow::Result<Section> {
+fn scenarios(ctx: &Context<'_>, ran: &[Ran], totals: &Totals) -> anyhow::Result<Section> {
     let mut s = Section::new("scenarios", "SIL scenarios").with_block(Block::Paragraph(format!(
         "The controller (sdu-control, at its own rates) drives the full-vehicle twin through the \
          modelled sensors, VEC200 motor controllers, valves and stepper (sdu-sil); {} mode, \
          seed {}. {:.1} s simulated in {:.1} s ({}× real time).",
-        cmd_sil::mode_name(ctx.mode),
+        ctx.mode.name(),
         ctx.a.seed,
         totals.simulated_s,
         totals.wall_s,

@@ -4,12 +4,12 @@
 //! CSV traces and plots.
 
 use crate::output::{ensure_dir, write_atomic};
+use crate::sil_run::{Bar, build_setup, mode, run_errors, timing_text, totals_text};
 use crate::{Failure, GlobalOpts, load_config, sil_plots};
 use anyhow::{Context, anyhow};
 use clap::{Args, ValueEnum};
-use sdu_sil::scenario::{self, Criterion, Mode, Progress, Ratings, ScenarioName, ScenarioOutcome};
-use sdu_sil::{SilError, SilSetup};
-use std::io::IsTerminal;
+use sdu_sil::campaign::{Ran, Totals, run_scenarios, totals};
+use sdu_sil::scenario::{Mode, ScenarioName, ScenarioOutcome, num};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -70,29 +70,6 @@ pub struct SilArgs {
     pub seed: u64,
 }
 
-/// A configuration error: bad input, except an internal missing key.
-pub fn config_error(e: sdu_config::ConfigError) -> Failure {
-    match e {
-        sdu_config::ConfigError::Missing(_) => Failure::run(e),
-        other => Failure::input(other),
-    }
-}
-
-/// The SIL setup from the configuration ([`sdu_config::Config::sil_setup`]); a twin the
-/// configuration cannot build is bad input (exit 2), not a failed run.
-pub fn sil_setup(cfg: &sdu_config::Config, seed: u64) -> Result<SilSetup, Failure> {
-    let setup = cfg.sil_setup(seed).map_err(config_error)?;
-    setup.twin.validate().map_err(Failure::input)?;
-    Ok(setup)
-}
-
-/// The SIL setup ([`sil_setup`]) and the design's ratings, from the configuration.
-pub fn build_setup(cfg: &sdu_config::Config, seed: u64) -> Result<(SilSetup, Ratings), Failure> {
-    let setup = sil_setup(cfg, seed)?;
-    let ratings = Ratings::from_design(&cfg.design_inputs());
-    Ok((setup, ratings))
-}
-
 /// The valid names, for messages.
 pub fn valid_names() -> String {
     let mut v: Vec<&str> = ScenarioName::ALL.iter().map(|n| n.name()).collect();
@@ -120,206 +97,13 @@ pub fn select(name: Option<&str>) -> Result<Vec<ScenarioName>, Failure> {
     })
 }
 
-/// The mode `--full` selects.
-pub fn mode(full: bool) -> Mode {
-    if full { Mode::Full } else { Mode::Reduced }
-}
-
-/// The name of a mode as the outcomes spell it.
-pub fn mode_name(m: Mode) -> &'static str {
-    match m {
-        Mode::Reduced => "reduced",
-        Mode::Full => "full",
-    }
-}
-
-/// A progress bar over the planned simulated time of a list of scenarios, on stderr; hidden
-/// when stderr is not a terminal or when asked to be.
-pub struct Bar {
-    bar: indicatif::ProgressBar,
-    mode: Mode,
-    offset_s: f64,
-}
-
-fn millis(s: f64) -> u64 {
-    (s.max(0.0) * 1e3).round() as u64
-}
-
-impl Bar {
-    /// A bar for `names` in `mode`; `visible = false` hides it.
-    pub fn new(names: &[ScenarioName], mode: Mode, visible: bool) -> Self {
-        let total: f64 = names.iter().map(|&n| scenario::planned_s(n, mode)).sum();
-        let bar = if visible && std::io::stderr().is_terminal() {
-            let b = indicatif::ProgressBar::with_draw_target(
-                Some(millis(total)),
-                indicatif::ProgressDrawTarget::stderr(),
-            );
-            if let Ok(st) = indicatif::ProgressStyle::with_template(
-                "{prefix:>13} {bar:40} {percent:>3}%  {msg}  eta {eta}",
-            ) {
-                b.set_style(st);
-            }
-            b
-        } else {
-            indicatif::ProgressBar::hidden()
-        };
-        Self {
-            bar,
-            mode,
-            offset_s: 0.0,
-        }
-    }
-
-    /// Show a stage of work that is not a scenario.
-    pub fn stage(&self, what: &str) {
-        self.bar.set_prefix(what.to_string());
-        self.bar.set_message("");
-        self.bar.tick();
-    }
-
-    /// A scenario is over (finished or failed): move to the next one's share.
-    pub fn scenario_done(&mut self, name: ScenarioName) {
-        self.offset_s += scenario::planned_s(name, self.mode);
-        self.bar.set_position(millis(self.offset_s));
-    }
-
-    /// Remove the bar.
-    pub fn clear(&self) {
-        self.bar.finish_and_clear();
-    }
-}
-
-impl Progress for Bar {
-    fn update(&mut self, scenario: ScenarioName, done_s: f64, total_s: f64) {
-        self.bar.set_prefix(scenario.name());
-        self.bar
-            .set_message(format!("{done_s:.1}/{total_s:.1} s simulated"));
-        let done = if total_s > 0.0 {
-            done_s.clamp(0.0, total_s)
-        } else {
-            0.0
-        };
-        self.bar.set_position(millis(self.offset_s + done));
-    }
-}
-
-/// One scenario's result.
-pub struct Ran {
-    /// Which.
-    pub name: ScenarioName,
-    /// Its outcome, or why it could not run.
-    pub result: Result<ScenarioOutcome, SilError>,
-}
-
-/// Run `names` one after the other (a scenario that cannot run does not stop the others).
-pub fn run_scenarios(
-    names: &[ScenarioName],
-    setup: &SilSetup,
-    ratings: &Ratings,
-    mode: Mode,
-    bar: &mut Bar,
-) -> Vec<Ran> {
-    let mut out = Vec::with_capacity(names.len());
-    for &name in names {
-        let result = scenario::run(name, setup, ratings, mode, bar);
-        bar.scenario_done(name);
-        out.push(Ran { name, result });
-    }
-    out
-}
-
-/// Totals over the scenarios that ran.
-#[derive(Clone, Copy, Debug)]
-pub struct Totals {
-    /// Simulated time [s].
-    pub simulated_s: f64,
-    /// Wall time [s] (of all scenarios, those that failed to run included).
-    pub wall_s: f64,
-    /// Simulated over wall time.
-    pub real_time_factor: f64,
-    /// Every scenario ran and passed.
-    pub pass: bool,
-}
-
-/// Totals of `ran`, with `wall_s` measured around the runs.
-pub fn totals(ran: &[Ran], wall_s: f64) -> Totals {
-    // Folded from +0.0: an empty float `sum()` is −0.0, which would print as "-0".
-    let simulated_s = ran
-        .iter()
-        .filter_map(|r| r.result.as_ref().ok())
-        .map(|o| o.simulated_s)
-        .fold(0.0, |a, b| a + b);
-    Totals {
-        simulated_s,
-        wall_s,
-        real_time_factor: if wall_s > 0.0 {
-            simulated_s / wall_s
-        } else {
-            f64::INFINITY
-        },
-        pass: !ran.is_empty() && ran.iter().all(|r| r.result.as_ref().is_ok_and(|o| o.pass)),
-    }
-}
-
-/// The error that ends a command whose scenarios did not all run: exit 2 when the
-/// controller rejected its parameters (bad input), else exit 1.
-pub fn run_errors(ran: &[Ran]) -> Option<Failure> {
-    let errs: Vec<(ScenarioName, &SilError)> = ran
-        .iter()
-        .filter_map(|r| r.result.as_ref().err().map(|e| (r.name, e)))
-        .collect();
-    if errs.is_empty() {
-        return None;
-    }
-    let text = errs
-        .iter()
-        .map(|(n, e)| format!("scenario {} could not run: {e}", n.name()))
-        .collect::<Vec<_>>()
-        .join("; ");
-    let input = errs.iter().all(|(_, e)| matches!(e, SilError::Control(_)));
-    Some(if input {
-        Failure::input(anyhow!(text))
-    } else {
-        Failure::run(anyhow!(text))
-    })
-}
-
-/// A number with about four significant digits; integers as integers.
-pub fn num(v: f64) -> String {
-    if v.is_nan() {
-        return "NaN".into();
-    }
-    if v.is_infinite() {
-        return if v > 0.0 { "inf" } else { "-inf" }.into();
-    }
-    let a = v.abs();
-    if v.fract() == 0.0 && a < 1e7 {
-        return format!("{v:.0}");
-    }
-    if !(1e-3..1e6).contains(&a) {
-        return format!("{v:.3e}");
-    }
-    let digits = (3 - a.log10().floor() as i32).clamp(0, 6) as usize;
-    let s = format!("{v:.digits$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    }
-}
-
-/// `≤ 22` — the relation and the bound of a criterion.
-pub fn bound_text(c: &Criterion) -> String {
-    format!("{} {}", c.relation.symbol(), num(c.bound))
-}
-
 fn verdict(pass: bool) -> &'static str {
     if pass { "PASS" } else { "FAIL" }
 }
 
 /// Text rendering of one outcome.
 pub fn outcome_text(o: &ScenarioOutcome, summary: &str) -> String {
-    let held = o.criteria.iter().filter(|c| c.pass).count();
+    let held = o.held();
     let mut s = format!(
         "== {} ({}): {} — {held}/{} criteria hold\n   {summary}\n",
         o.scenario,
@@ -334,7 +118,7 @@ pub fn outcome_text(o: &ScenarioOutcome, summary: &str) -> String {
             [
                 c.name.clone(),
                 num(c.value),
-                bound_text(c),
+                c.bound_text(),
                 c.unit.clone(),
                 verdict(c.pass).to_string(),
             ]
@@ -391,36 +175,6 @@ pub fn outcome_text(o: &ScenarioOutcome, summary: &str) -> String {
     s
 }
 
-/// `simulated … s in … s wall (…× real time)`.
-fn timing_text(simulated_s: f64, wall_s: f64, real_time_factor: f64) -> String {
-    format!(
-        "simulated {simulated_s:.1} s in {wall_s:.2} s wall ({}× real time)",
-        num(real_time_factor)
-    )
-}
-
-/// The final line of the text output.
-pub fn totals_text(ran: &[Ran], t: &Totals) -> String {
-    let passed = ran
-        .iter()
-        .filter(|r| r.result.as_ref().is_ok_and(|o| o.pass))
-        .count();
-    let errored = ran.iter().filter(|r| r.result.is_err()).count();
-    let failed = ran.len() - passed - errored;
-    let mut s = format!(
-        "total: {} scenario(s): {passed} PASS, {failed} FAIL",
-        ran.len()
-    );
-    if errored > 0 {
-        s.push_str(&format!(", {errored} could not run"));
-    }
-    s.push_str(&format!(
-        "; {}\n",
-        timing_text(t.simulated_s, t.wall_s, t.real_time_factor)
-    ));
-    s
-}
-
 /// The JSON document of `sdu sil --format json`.
 pub fn json_doc(ran: &[Ran], t: &Totals, mode: Mode, seed: u64) -> serde_json::Value {
     let scenarios: Vec<&ScenarioOutcome> =
@@ -435,7 +189,7 @@ pub fn json_doc(ran: &[Ran], t: &Totals, mode: Mode, seed: u64) -> serde_json::V
         })
         .collect();
     serde_json::json!({
-        "mode": mode_name(mode),
+        "mode": mode.name(),
         "seed": seed,
         "scenarios": scenarios,
         "errors": errors,
@@ -544,7 +298,7 @@ pub fn run(g: &GlobalOpts, a: &SilArgs) -> Result<(), Failure> {
                     Err(e) => println!(
                         "== {} ({}): ERROR — could not run: {e}",
                         r.name.name(),
-                        mode_name(mode)
+                        mode.name()
                     ),
                 }
                 println!();
@@ -577,56 +331,21 @@ pub fn run(g: &GlobalOpts, a: &SilArgs) -> Result<(), Failure> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use sdu_sil::SilError;
 
     #[test]
-    fn totals_of_nothing_are_zero_not_negative_zero() {
-        let t = totals(&[], 1.0);
-        assert!(t.simulated_s == 0.0 && t.simulated_s.is_sign_positive());
-        assert!(!t.pass);
-    }
-
-    fn wip(name: ScenarioName) -> Ran {
-        Ran {
-            name,
+    fn a_scenario_that_cannot_run_is_named_in_the_json() {
+        let ran = vec![Ran {
+            name: ScenarioName::Faults,
             result: Err(SilError::Setup("WIP".into())),
-        }
-    }
-
-    #[test]
-    fn a_scenario_that_cannot_run_is_a_run_failure_named_in_every_output() {
-        let ran = vec![wip(ScenarioName::Faults)];
+        }];
         let t = totals(&ran, 0.5);
-        assert!(!t.pass);
-        assert_eq!(t.simulated_s, 0.0);
-        let f = run_errors(&ran).expect("an error");
-        assert_eq!(f.code, 1);
-        assert_eq!(
-            f.error.to_string(),
-            "scenario faults could not run: setup: WIP"
-        );
         let j = json_doc(&ran, &t, Mode::Reduced, 7);
         assert_eq!(j["scenarios"].as_array().map(Vec::len), Some(0));
         assert_eq!(j["errors"][0]["scenario"], "faults");
         assert_eq!(j["errors"][0]["error"], "setup: WIP");
         assert_eq!(j["pass"], false);
         assert_eq!(j["seed"], 7);
-        assert!(totals_text(&ran, &t).contains("0 PASS, 0 FAIL, 1 could not run"));
-        assert!(run_errors(&[]).is_none());
-        assert!(!totals(&[], 1.0).pass, "nothing run is no pass");
-    }
-
-    #[test]
-    fn numbers_have_four_significant_digits() {
-        assert_eq!(num(0.0), "0");
-        assert_eq!(num(22.0), "22");
-        assert_eq!(num(2213.246), "2213");
-        assert_eq!(num(5.9481), "5.948");
-        assert_eq!(num(0.004), "0.004");
-        assert_eq!(num(0.50612), "0.5061");
-        assert_eq!(num(-17.851), "-17.85");
-        assert_eq!(num(1.5e-5), "1.500e-5");
-        assert_eq!(num(f64::INFINITY), "inf");
-        assert_eq!(num(f64::NAN), "NaN");
     }
 
     #[test]

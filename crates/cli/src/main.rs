@@ -16,6 +16,7 @@ mod cmd_sweep;
 mod output;
 mod plots;
 mod sil_plots;
+mod sil_run;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;

@@ -7,8 +7,10 @@
 //!
 //! Layout: [`sensors`], [`vec200`] and [`strut_io`] are the hardware models; [`corner`]
 //! puts one unit's hardware behind [`sdu_hal::UnitIo`]; [`rig`] is the loop; [`record`]
-//! the recorded trace; [`scenario`] the scenarios and their verdicts.
+//! the recorded trace; [`scenario`] the scenarios and their verdicts; [`campaign`] a list of
+//! scenarios run one after the other, with totals.
 
+pub mod campaign;
 pub mod corner;
 pub mod params;
 pub mod record;

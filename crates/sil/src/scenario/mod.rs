@@ -114,6 +114,16 @@ pub enum Mode {
     Full,
 }
 
+impl Mode {
+    /// `reduced` or `full`, as the outcomes spell it.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Mode::Reduced => "reduced",
+            Mode::Full => "full",
+        }
+    }
+}
+
 /// How a value is compared with its bound.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub enum Relation {
@@ -206,6 +216,36 @@ impl Criterion {
         }
         self
     }
+
+    /// `≤ 22` — the relation and the bound, as the outcome tables print them.
+    pub fn bound_text(&self) -> String {
+        format!("{} {}", self.relation.symbol(), num(self.bound))
+    }
+}
+
+/// A measured figure as the outcome tables and the report print it: about four
+/// significant digits, integers as integers, `1.500e-5` outside `[1e-3, 1e6)`.
+pub fn num(v: f64) -> String {
+    if v.is_nan() {
+        return "NaN".into();
+    }
+    if v.is_infinite() {
+        return if v > 0.0 { "inf" } else { "-inf" }.into();
+    }
+    let a = v.abs();
+    if v.fract() == 0.0 && a < 1e7 {
+        return format!("{v:.0}");
+    }
+    if !(1e-3..1e6).contains(&a) {
+        return format!("{v:.3e}");
+    }
+    let digits = (3 - a.log10().floor() as i32).clamp(0, 6) as usize;
+    let s = format!("{v:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
 }
 
 /// One recorded run of a scenario (a scenario may have several: suspended and rigid, one
@@ -248,10 +288,7 @@ impl ScenarioOutcome {
     fn new(name: ScenarioName, mode: Mode) -> Self {
         Self {
             scenario: name.name().to_string(),
-            mode: match mode {
-                Mode::Reduced => "reduced",
-                Mode::Full => "full",
-            },
+            mode: mode.name(),
             pass: false,
             criteria: Vec::new(),
             metrics: BTreeMap::new(),
@@ -261,6 +298,11 @@ impl ScenarioOutcome {
             real_time_factor: 0.0,
             runs: Vec::new(),
         }
+    }
+
+    /// How many criteria hold.
+    pub fn held(&self) -> usize {
+        self.criteria.iter().filter(|c| c.pass).count()
     }
 
     fn metric(&mut self, key: &str, value: f64) {
@@ -280,6 +322,10 @@ impl ScenarioOutcome {
 pub trait Progress {
     /// Called now and then during a run.
     fn update(&mut self, scenario: ScenarioName, done_s: f64, total_s: f64);
+
+    /// A scenario is over, finished or failed ([`crate::campaign::run_scenarios`] calls it
+    /// after each); a display over several scenarios moves on to the next one's share.
+    fn scenario_done(&mut self, _scenario: ScenarioName) {}
 }
 
 /// No progress display.
@@ -331,5 +377,30 @@ pub fn planned_s(name: ScenarioName, mode: Mode) -> f64 {
         ScenarioName::LateralDrift => lateral_drift::planned_s(mode),
         ScenarioName::IsoFloor => iso_floor::planned_s(mode),
         ScenarioName::Faults => faults::planned_s(mode),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_have_four_significant_digits() {
+        assert_eq!(num(0.0), "0");
+        assert_eq!(num(22.0), "22");
+        assert_eq!(num(2213.246), "2213");
+        assert_eq!(num(5.9481), "5.948");
+        assert_eq!(num(0.004), "0.004");
+        assert_eq!(num(0.50612), "0.5061");
+        assert_eq!(num(-17.851), "-17.85");
+        assert_eq!(num(1.5e-5), "1.500e-5");
+        assert_eq!(num(f64::INFINITY), "inf");
+        assert_eq!(num(f64::NAN), "NaN");
+    }
+
+    #[test]
+    fn a_bound_prints_its_relation_and_number() {
+        let c = Criterion::new("comfort", Relation::AtMost, 22.0, 9.0, "m/s²", "s");
+        assert_eq!(c.bound_text(), "≤ 22");
     }
 }

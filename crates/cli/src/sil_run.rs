@@ -1,0 +1,180 @@
+//! What `sdu sil` and `sdu report` share around a campaign of SIL scenarios
+//! (`sdu_sil::campaign`): the setup from the configuration, the `--full` mode, the progress
+//! bar on stderr, the totals line and the exit code of scenarios that could not run — one
+//! place, so that neither command imports the other.
+
+use crate::Failure;
+use anyhow::anyhow;
+use sdu_sil::campaign::{Ran, Totals};
+use sdu_sil::scenario::{self, Mode, Progress, Ratings, ScenarioName, num};
+use sdu_sil::{SilError, SilSetup};
+use std::io::IsTerminal;
+
+/// A configuration error: bad input, except an internal missing key.
+pub fn config_error(e: sdu_config::ConfigError) -> Failure {
+    match e {
+        sdu_config::ConfigError::Missing(_) => Failure::run(e),
+        other => Failure::input(other),
+    }
+}
+
+/// The SIL setup from the configuration ([`sdu_config::Config::sil_setup`]); a twin the
+/// configuration cannot build is bad input (exit 2), not a failed run.
+pub fn sil_setup(cfg: &sdu_config::Config, seed: u64) -> Result<SilSetup, Failure> {
+    let setup = cfg.sil_setup(seed).map_err(config_error)?;
+    setup.twin.validate().map_err(Failure::input)?;
+    Ok(setup)
+}
+
+/// The SIL setup ([`sil_setup`]) and the design's ratings, from the configuration.
+pub fn build_setup(cfg: &sdu_config::Config, seed: u64) -> Result<(SilSetup, Ratings), Failure> {
+    let setup = sil_setup(cfg, seed)?;
+    let ratings = Ratings::from_design(&cfg.design_inputs());
+    Ok((setup, ratings))
+}
+
+/// The mode `--full` selects.
+pub fn mode(full: bool) -> Mode {
+    if full { Mode::Full } else { Mode::Reduced }
+}
+
+/// A progress bar over the planned simulated time of a list of scenarios, on stderr; hidden
+/// when stderr is not a terminal or when asked to be.
+pub struct Bar {
+    bar: indicatif::ProgressBar,
+    mode: Mode,
+    offset_s: f64,
+}
+
+fn millis(s: f64) -> u64 {
+    (s.max(0.0) * 1e3).round() as u64
+}
+
+impl Bar {
+    /// A bar for `names` in `mode`; `visible = false` hides it.
+    pub fn new(names: &[ScenarioName], mode: Mode, visible: bool) -> Self {
+        let total: f64 = names.iter().map(|&n| scenario::planned_s(n, mode)).sum();
+        let bar = if visible && std::io::stderr().is_terminal() {
+            let b = indicatif::ProgressBar::with_draw_target(
+                Some(millis(total)),
+                indicatif::ProgressDrawTarget::stderr(),
+            );
+            if let Ok(st) = indicatif::ProgressStyle::with_template(
+                "{prefix:>13} {bar:40} {percent:>3}%  {msg}  eta {eta}",
+            ) {
+                b.set_style(st);
+            }
+            b
+        } else {
+            indicatif::ProgressBar::hidden()
+        };
+        Self {
+            bar,
+            mode,
+            offset_s: 0.0,
+        }
+    }
+
+    /// Show a stage of work that is not a scenario.
+    pub fn stage(&self, what: &str) {
+        self.bar.set_prefix(what.to_string());
+        self.bar.set_message("");
+        self.bar.tick();
+    }
+
+    /// Remove the bar.
+    pub fn clear(&self) {
+        self.bar.finish_and_clear();
+    }
+}
+
+impl Progress for Bar {
+    fn update(&mut self, scenario: ScenarioName, done_s: f64, total_s: f64) {
+        self.bar.set_prefix(scenario.name());
+        self.bar
+            .set_message(format!("{done_s:.1}/{total_s:.1} s simulated"));
+        let done = if total_s > 0.0 {
+            done_s.clamp(0.0, total_s)
+        } else {
+            0.0
+        };
+        self.bar.set_position(millis(self.offset_s + done));
+    }
+
+    fn scenario_done(&mut self, name: ScenarioName) {
+        self.offset_s += scenario::planned_s(name, self.mode);
+        self.bar.set_position(millis(self.offset_s));
+    }
+}
+
+/// The error that ends a command whose scenarios did not all run: exit 2 when the
+/// controller rejected its parameters (bad input), else exit 1.
+pub fn run_errors(ran: &[Ran]) -> Option<Failure> {
+    let errs: Vec<(ScenarioName, &SilError)> = ran
+        .iter()
+        .filter_map(|r| r.result.as_ref().err().map(|e| (r.name, e)))
+        .collect();
+    if errs.is_empty() {
+        return None;
+    }
+    let text = errs
+        .iter()
+        .map(|(n, e)| format!("scenario {} could not run: {e}", n.name()))
+        .collect::<Vec<_>>()
+        .join("; ");
+    let input = errs.iter().all(|(_, e)| matches!(e, SilError::Control(_)));
+    Some(if input {
+        Failure::input(anyhow!(text))
+    } else {
+        Failure::run(anyhow!(text))
+    })
+}
+
+/// `simulated … s in … s wall (…× real time)`.
+pub fn timing_text(simulated_s: f64, wall_s: f64, real_time_factor: f64) -> String {
+    format!(
+        "simulated {simulated_s:.1} s in {wall_s:.2} s wall ({}× real time)",
+        num(real_time_factor)
+    )
+}
+
+/// The final line of the text output.
+pub fn totals_text(ran: &[Ran], t: &Totals) -> String {
+    let mut s = format!(
+        "total: {} scenario(s): {} PASS, {} FAIL",
+        ran.len(),
+        t.passed,
+        t.failed
+    );
+    if t.not_run > 0 {
+        s.push_str(&format!(", {} could not run", t.not_run));
+    }
+    s.push_str(&format!(
+        "; {}\n",
+        timing_text(t.simulated_s, t.wall_s, t.real_time_factor)
+    ));
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sdu_sil::campaign::totals;
+
+    #[test]
+    fn a_scenario_that_cannot_run_is_a_run_failure_named_in_the_totals() {
+        let ran = vec![Ran {
+            name: ScenarioName::Faults,
+            result: Err(SilError::Setup("WIP".into())),
+        }];
+        let t = totals(&ran, 0.5);
+        let f = run_errors(&ran).expect("an error");
+        assert_eq!(f.code, 1);
+        assert_eq!(
+            f.error.to_string(),
+            "scenario faults could not run: setup: WIP"
+        );
+        assert!(totals_text(&ran, &t).contains("0 PASS, 0 FAIL, 1 could not run"));
+        assert!(run_errors(&[]).is_none());
+    }
+}
