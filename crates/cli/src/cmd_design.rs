@@ -4,7 +4,7 @@
 use crate::{Failure, Format, GlobalOpts, load_config};
 use anyhow::anyhow;
 use clap::{Args, Parser};
-use sdu_design::{Calc, DesignData, External, Method, Report, Status, Value};
+use sdu_design::{Calc, DesignData, External, Method, Report, Status};
 use std::path::PathBuf;
 
 /// Which calculation(s).
@@ -186,10 +186,7 @@ pub fn run(g: &GlobalOpts, a: &DesignArgs) -> Result<(), Failure> {
         Format::Markdown => reports.iter().map(markdown).collect::<Vec<_>>().join("\n"),
     };
     print!("{out}");
-    let failed: Vec<&str> = reports
-        .iter()
-        .filter(|r| r.calc == "checks")
-        .flat_map(|r| r.checks.iter())
+    let failed: Vec<&str> = sdu_design::rating_checks(&reports)
         .filter(|c| c.status == Status::Fail)
         .map(|c| c.key.as_str())
         .collect();
@@ -201,28 +198,6 @@ pub fn run(g: &GlobalOpts, a: &DesignArgs) -> Result<(), Failure> {
         )));
     }
     Ok(())
-}
-
-/// A value rounded to `digits` decimals (half away from zero), `-` for NaN.
-pub fn fmt_value(v: &Value, digits: usize) -> String {
-    match v {
-        Value::Num(x) if x.is_nan() => "-".into(),
-        Value::Num(x) if x.is_infinite() => if *x > 0.0 { "inf" } else { "-inf" }.into(),
-        Value::Num(x) => {
-            // Round half away from zero, forgiving the binary representation of a printed
-            // half (13.965 is stored as 13.96499…; the thesis prints 13.97).
-            let f = 10f64.powi(digits as i32);
-            let r = (x * f * (1.0 + 1e-12 * x.signum())).round() / f;
-            format!("{r:.digits$}")
-        }
-        Value::Text(s) => s.clone(),
-        Value::Bool(b) => if *b { "yes" } else { "no" }.into(),
-    }
-}
-
-/// A margin in percent with its sign, `-` when there is none.
-pub fn fmt_margin(m: Option<f64>) -> String {
-    m.map_or("-".into(), |m| format!("{m:+.1} %"))
 }
 
 /// Text rendering of one report.
@@ -237,11 +212,11 @@ pub fn text(r: &Report) -> String {
         let th = row
             .thesis
             .as_ref()
-            .map_or(String::new(), |t| fmt_value(t, row.digits));
+            .map_or(String::new(), |t| t.rounded(row.digits));
         s.push_str(&format!(
             "  {:<kw$}  {:>14}  {:<6}  {:>12}  {}{}\n",
             row.key,
-            fmt_value(&row.value, row.digits),
+            row.value.rounded(row.digits),
             row.unit,
             th,
             row.reference,
@@ -260,7 +235,7 @@ pub fn text(r: &Report) -> String {
                 c.key,
                 c.demand,
                 c.capacity,
-                fmt_margin(c.margin_pct),
+                c.margin_text(),
                 c.reference,
                 c.note.as_ref().map_or(String::new(), |n| format!(" ({n})")),
                 u = c.unit,
@@ -289,16 +264,13 @@ pub fn markdown(r: &Report) -> String {
         let th = row
             .thesis
             .as_ref()
-            .map_or(String::new(), |t| fmt_value(t, row.digits));
-        let label = match &row.note {
-            Some(n) => format!("{} ({})", row.label, n),
-            None => row.label.clone(),
-        };
+            .map_or(String::new(), |t| t.rounded(row.digits));
+        let label = row.label_text();
         s.push_str(&format!(
             "| `{}` | {} | {} | {} | {} | {} |\n",
             row.key,
             md(&label),
-            md(&fmt_value(&row.value, row.digits)),
+            md(&row.value.rounded(row.digits)),
             md(&row.unit),
             md(&th),
             md(&row.reference)
@@ -308,10 +280,7 @@ pub fn markdown(r: &Report) -> String {
         s.push_str("\n| check | | demand | capacity | unit | margin | ref |\n|---|---|---:|---:|---|---:|---|\n");
         for c in &r.checks {
             let d = c.digits;
-            let label = match &c.note {
-                Some(n) => format!("{} ({})", c.label, n),
-                None => c.label.clone(),
-            };
+            let label = c.label_text();
             s.push_str(&format!(
                 "| **{}** `{}` | {} | {:.d$} | {:.d$} | {} | {} | {} |\n",
                 c.status.name(),
@@ -320,7 +289,7 @@ pub fn markdown(r: &Report) -> String {
                 c.demand,
                 c.capacity,
                 md(&c.unit),
-                fmt_margin(c.margin_pct),
+                c.margin_text(),
                 md(&c.reference)
             ));
         }

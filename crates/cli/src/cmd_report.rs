@@ -192,11 +192,7 @@ fn passed(o: &ScenarioOutcome) -> usize {
 }
 
 fn rating_checks(design: &[sdu_design::Report]) -> Vec<&sdu_design::Check> {
-    design
-        .iter()
-        .filter(|r| r.calc == "checks")
-        .flat_map(|r| r.checks.iter())
-        .collect()
+    sdu_design::rating_checks(design).collect()
 }
 
 fn summary(
@@ -432,7 +428,7 @@ fn claims(ran: &[Ran], design: &[sdu_design::Report]) -> Section {
                 "demand {:.d$} {u}, capacity {:.d$} {u}, margin {}{}",
                 c.demand,
                 c.capacity,
-                cmd_design::fmt_margin(c.margin_pct),
+                c.margin_text(),
                 c.note.as_ref().map_or(String::new(), |n| format!(" — {n}")),
                 u = c.unit
             )),
@@ -516,33 +512,31 @@ fn design_section(design: &[sdu_design::Report]) -> Section {
             format!("{} — {} (method: {})", r.calc, r.title, r.method.name()),
         );
         if !r.rows.is_empty() {
-            sub =
-                sub.with_block(Block::Table(Table {
-                    caption: String::new(),
-                    headers: ["key", "quantity", "value", "unit", "thesis", "ref"]
-                        .map(String::from)
-                        .to_vec(),
-                    rows: r
-                        .rows
-                        .iter()
-                        .map(|row| {
-                            let label = match &row.note {
-                                Some(n) => format!("{} ({n})", row.label),
-                                None => row.label.clone(),
-                            };
-                            vec![
-                                Cell::text(&row.key),
-                                Cell::text(label),
-                                Cell::num(cmd_design::fmt_value(&row.value, row.digits)),
-                                Cell::text(&row.unit),
-                                Cell::num(row.thesis.as_ref().map_or(String::new(), |t| {
-                                    cmd_design::fmt_value(t, row.digits)
-                                })),
-                                Cell::text(&row.reference),
-                            ]
-                        })
-                        .collect(),
-                }));
+            sub = sub.with_block(Block::Table(Table {
+                caption: String::new(),
+                headers: ["key", "quantity", "value", "unit", "thesis", "ref"]
+                    .map(String::from)
+                    .to_vec(),
+                rows: r
+                    .rows
+                    .iter()
+                    .map(|row| {
+                        let label = row.label_text();
+                        vec![
+                            Cell::text(&row.key),
+                            Cell::text(label),
+                            Cell::num(row.value.rounded(row.digits)),
+                            Cell::text(&row.unit),
+                            Cell::num(
+                                row.thesis
+                                    .as_ref()
+                                    .map_or(String::new(), |t| t.rounded(row.digits)),
+                            ),
+                            Cell::text(&row.reference),
+                        ]
+                    })
+                    .collect(),
+            }));
         }
         if !r.checks.is_empty() {
             sub = sub.with_block(Block::Table(Table {
@@ -557,10 +551,7 @@ fn design_section(design: &[sdu_design::Report]) -> Section {
                     .iter()
                     .map(|c| {
                         let d = c.digits;
-                        let label = match &c.note {
-                            Some(n) => format!("{} ({n})", c.label),
-                            None => c.label.clone(),
-                        };
+                        let label = c.label_text();
                         vec![
                             Cell::pass(c.status == Status::Pass),
                             Cell::text(&c.key),
@@ -568,7 +559,7 @@ fn design_section(design: &[sdu_design::Report]) -> Section {
                             Cell::num(format!("{:.d$}", c.demand)),
                             Cell::num(format!("{:.d$}", c.capacity)),
                             Cell::text(&c.unit),
-                            Cell::num(cmd_design::fmt_margin(c.margin_pct)),
+                            Cell::num(c.margin_text()),
                             Cell::text(&c.reference),
                         ]
                     })

@@ -41,7 +41,7 @@ pub mod sweep;
 
 pub use data::DesignData;
 pub use inputs::DesignInputs;
-pub use report::{Check, Report, Row, Status, Value};
+pub use report::{Check, Report, Row, Status, Value, rating_checks};
 
 use serde::Serialize;
 

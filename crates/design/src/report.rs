@@ -28,6 +28,24 @@ impl Value {
             _ => None,
         }
     }
+
+    /// As the tables print it: a number rounded to `digits` decimals (half away from zero;
+    /// `-` for NaN, `inf`), a text as it is, a flag as `yes` / `no`.
+    pub fn rounded(&self, digits: usize) -> String {
+        match self {
+            Value::Num(x) if x.is_nan() => "-".into(),
+            Value::Num(x) if x.is_infinite() => if *x > 0.0 { "inf" } else { "-inf" }.into(),
+            Value::Num(x) => {
+                // Round half away from zero, forgiving the binary representation of a printed
+                // half (13.965 is stored as 13.96499…; the thesis prints 13.97).
+                let f = 10f64.powi(digits as i32);
+                let r = (x * f * (1.0 + 1e-12 * x.signum())).round() / f;
+                format!("{r:.digits$}")
+            }
+            Value::Text(s) => s.clone(),
+            Value::Bool(b) => if *b { "yes" } else { "no" }.into(),
+        }
+    }
 }
 
 impl From<f64> for Value {
@@ -86,6 +104,17 @@ impl Row {
     pub fn note(&mut self, n: impl Into<String>) -> &mut Self {
         self.note = Some(n.into());
         self
+    }
+    /// The label with its remark in parentheses, as the tables print it.
+    pub fn label_text(&self) -> String {
+        with_note(&self.label, self.note.as_deref())
+    }
+}
+
+fn with_note(label: &str, note: Option<&str>) -> String {
+    match note {
+        Some(n) => format!("{label} ({n})"),
+        None => label.to_string(),
     }
 }
 
@@ -175,6 +204,22 @@ impl Check {
         self.note = Some(n.into());
         self
     }
+    /// The label with its remark in parentheses, as the tables print it.
+    pub fn label_text(&self) -> String {
+        with_note(&self.label, self.note.as_deref())
+    }
+    /// The margin in percent with its sign (`+12.3 %`), `-` when there is none.
+    pub fn margin_text(&self) -> String {
+        self.margin_pct.map_or("-".into(), |m| format!("{m:+.1} %"))
+    }
+}
+
+/// The rating checks among `reports`: those of the `checks` calculation.
+pub fn rating_checks(reports: &[Report]) -> impl Iterator<Item = &Check> {
+    reports
+        .iter()
+        .filter(|r| r.calc == crate::Calc::Checks.name())
+        .flat_map(|r| r.checks.iter())
 }
 
 /// The document of one calculation.
@@ -268,5 +313,20 @@ mod tests {
             Status::Fail
         );
         assert_eq!(Check::new("k", "l", 0.0, 2.0, "-", 2, "").margin_pct, None);
+        assert_eq!(
+            Check::new("k", "l", 0.0, 2.0, "-", 2, "").margin_text(),
+            "-"
+        );
+        assert_eq!(ok.margin_text(), "+100.0 %");
+        assert_eq!(ok.with_note("n").label_text(), "l (n)");
+    }
+
+    #[test]
+    fn values_round_half_away_from_zero_as_the_thesis_prints() {
+        assert_eq!(Value::Num(13.965).rounded(2), "13.97");
+        assert_eq!(Value::Num(f64::NAN).rounded(2), "-");
+        assert_eq!(Value::Num(f64::NEG_INFINITY).rounded(2), "-inf");
+        assert_eq!(Value::Bool(true).rounded(2), "yes");
+        assert_eq!(Value::from("continuous").rounded(2), "continuous");
     }
 }
