@@ -13,7 +13,7 @@
 
 use crate::output::ensure_dir;
 use crate::sil_run::{self, Bar};
-use crate::{Failure, GlobalOpts, cmd_compare, cmd_design, load_config, plots, sil_plots};
+use crate::{Failure, GlobalOpts, cmd_design, compare_args, load_config, plots, sil_plots};
 use clap::Args;
 use sdu_design::Status;
 use sdu_report::{Block, Cell, Report, Section, Table};
@@ -80,8 +80,8 @@ pub fn run(g: &GlobalOpts, a: &ReportArgs) -> Result<(), Failure> {
     let mut bar = Bar::new(&names, mode, true);
 
     bar.stage("comparison");
-    let compare_args = cmd_compare::default_args()?;
-    let compared = cmd_compare::compute(&unit, &compare_args)?;
+    let compare_args = compare_args::default_args()?;
+    let compared = compare_args::compute(&unit, &compare_args)?;
 
     bar.stage("design");
     let design_args = cmd_design::default_all_args()?;
@@ -133,7 +133,7 @@ struct Context<'a> {
 
 fn build(
     ctx: &Context<'_>,
-    compared: &cmd_compare::Compared,
+    compared: &sdu_sim::compare::Compared,
     design: &[sdu_design::Report],
     ran: &[Ran],
     totals: &Totals,
@@ -454,8 +454,8 @@ fn claims(ran: &[Ran], design: &[sdu_design::Report]) -> Section {
         }))
 }
 
-fn comparison(c: &cmd_compare::Compared) -> anyhow::Result<Section> {
-    let cols = cmd_compare::columns();
+fn comparison(c: &sdu_sim::compare::Compared) -> anyhow::Result<Section> {
+    let cols = sdu_sim::compare::columns();
     let rows = c
         .all
         .iter()

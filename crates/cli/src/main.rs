@@ -13,6 +13,7 @@ mod cmd_sil;
 mod cmd_simulate;
 mod cmd_strut;
 mod cmd_sweep;
+mod compare_args;
 mod output;
 mod plots;
 mod sil_plots;
@@ -85,7 +86,7 @@ enum Command {
     /// Simulate one concept over a floor input; writes timeseries.csv, metrics.json and SVG plots.
     Simulate(cmd_simulate::SimulateArgs),
     /// Run all five concepts and write one comparison table (text, Markdown, JSON) and overlay plots.
-    Compare(cmd_compare::CompareArgs),
+    Compare(compare_args::CompareArgs),
     /// Oleo strut calculations (static ride height, gas charge).
     #[command(subcommand)]
     Strut(cmd_strut::StrutCmd),
