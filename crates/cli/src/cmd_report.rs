@@ -23,16 +23,17 @@ use sdu_sil::scenario::{Criterion, Mode, ScenarioName, ScenarioOutcome, num};
 use std::path::PathBuf;
 use std::time::Instant;
 
-/// The twin's assumptions (docs/vehicle.md, "## Assumptions").
-const VEHICLE_MD: &str = include_str!("../../../docs/vehicle.md");
-/// The controller's assumptions (docs/controller.md, "## Assumptions (not in the thesis or SPEC)").
-const CONTROLLER_MD: &str = include_str!("../../../docs/controller.md");
-/// The SIL's own assumptions (docs/sil.md, "## Assumptions (besides the twin's, …)").
-const SIL_MD: &str = include_str!("../../../docs/sil.md");
-/// The headings of the assumption sections (a heading that starts with one of these).
-const VEHICLE_HEADING: &str = "## Assumptions";
-const CONTROLLER_HEADING: &str = "## Assumptions (not in the thesis or SPEC)";
-const SIL_HEADING: &str = "## Assumptions (besides";
+/// The heading of the assumption list in each crate's `ASSUMPTIONS.md`.
+const ASSUMPTIONS_HEADING: &str = "## Assumptions";
+/// The twin's assumptions (`crates/sim/ASSUMPTIONS.md`).
+const VEHICLE_MD: &str = sdu_sim::ASSUMPTIONS_MD;
+/// The controller's assumptions (`crates/control/ASSUMPTIONS.md`).
+const CONTROLLER_MD: &str = sdu_control::ASSUMPTIONS_MD;
+/// The SIL's own assumptions (`crates/sil/ASSUMPTIONS.md`).
+const SIL_MD: &str = sdu_sil::ASSUMPTIONS_MD;
+const VEHICLE_HEADING: &str = ASSUMPTIONS_HEADING;
+const CONTROLLER_HEADING: &str = ASSUMPTIONS_HEADING;
+const SIL_HEADING: &str = ASSUMPTIONS_HEADING;
 
 /// Points per series of a plot in the report (min/max decimation keeps the peaks): keeps
 /// the page at a few MB (the full-resolution plots are what `sdu sil --out` writes).

@@ -38,6 +38,12 @@ pub mod vehicle;
 
 pub use fault::{FaultCode, FaultSet, Reaction, Vec200Fault};
 pub use rates::{Rates, Schedule};
+
+/// What the controller assumes that is not in the thesis or the SPEC: the Markdown of
+/// `crates/control/ASSUMPTIONS.md` (its `## Assumptions` list is what the engineering report
+/// shows; `docs/controller.md` points at the file).
+pub const ASSUMPTIONS_MD: &str = include_str!("../ASSUMPTIONS.md");
+
 pub use supervisor::UnitState;
 pub use unit::{UnitController, UnitDemand, UnitParams, UnitStatus};
 pub use vehicle::{VehicleController, VehicleInputs, VehicleOutputs, VehicleParams, VehicleStatus};

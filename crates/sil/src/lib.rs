@@ -24,6 +24,11 @@ pub use params::{PlantParams, SilParams};
 pub use rig::{Action, Rig, Scheduled, SilSetup};
 pub use scenario::{Criterion, Mode, ScenarioName, ScenarioOutcome};
 
+/// What the software-in-the-loop assumes besides the twin and the controller: the Markdown
+/// of `crates/sil/ASSUMPTIONS.md` (its `## Assumptions` list is what the engineering report
+/// shows; `docs/sil.md` points at the file).
+pub const ASSUMPTIONS_MD: &str = include_str!("../ASSUMPTIONS.md");
+
 /// What can go wrong in a run.
 #[derive(Debug, thiserror::Error)]
 pub enum SilError {

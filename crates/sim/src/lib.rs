@@ -22,3 +22,8 @@ pub use metrics::Metrics;
 pub use road::RoadSpec;
 pub use simulate::{RunResult, RunSpec, SimError, simulate};
 pub mod method;
+
+/// What the full-vehicle twin assumes where the thesis and the SPEC are silent: the Markdown
+/// of `crates/sim/ASSUMPTIONS.md` (its `## Assumptions` list is what the engineering report
+/// shows; `docs/vehicle.md` points at the file).
+pub const ASSUMPTIONS_MD: &str = include_str!("../ASSUMPTIONS.md");
