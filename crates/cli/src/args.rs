@@ -1,6 +1,6 @@
 //! The argument grammar the commands share (concept, form, frame, road, the numeric run
-//! options) and how a failed simulation is reported: one place, so that no command imports
-//! another.
+//! options) and how a failed simulation or design computation is reported: one place, so
+//! that no command imports another.
 
 use crate::Failure;
 use sdu_sim::{Concept, Form, FrameKind, RoadSpec, SimError};
@@ -49,6 +49,15 @@ pub fn sim_failure(e: SimError, road: &RoadArg) -> Failure {
         ),
         SimError::Model { .. } | SimError::Spec(_) => Failure::input(e),
         other => Failure::run(other),
+    }
+}
+
+/// Failed design reports as the user sees them: a calculation that rejects its inputs is
+/// bad input (exit 2); a failed bump simulation is a failed run (exit 1).
+pub fn design_failure(e: sdu_assessment::design::DesignRunError) -> Failure {
+    match e {
+        sdu_assessment::design::DesignRunError::Design(_) => Failure::input(e),
+        sdu_assessment::design::DesignRunError::Simulation(_) => Failure::run(e),
     }
 }
 

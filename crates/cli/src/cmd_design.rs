@@ -1,10 +1,12 @@
 //! `sdu design <calc>`: the sizing calculations of the thesis, reproduced (`--method
 //! thesis`) or corrected (`--method physical`), and the rating checks.
 
+use crate::args::design_failure;
 use crate::{Failure, Format, GlobalOpts, load_config};
 use anyhow::anyhow;
-use clap::{Args, Parser};
-use sdu_design::{Calc, DesignData, External, Method, Report, Status};
+use clap::Args;
+use sdu_assessment::design::DesignRequest;
+use sdu_design::{Calc, DesignData, Method, Report, Status};
 use std::path::PathBuf;
 
 /// Which calculation(s).
@@ -62,7 +64,7 @@ pub struct DesignArgs {
     #[arg(value_parser = parse_selection, value_name = "CALC")]
     pub calc: Selection,
     /// `physical` (default: corrected physics) or `thesis` (the published method).
-    #[arg(long, value_parser = parse_method, default_value = "physical")]
+    #[arg(long, value_parser = parse_method, default_value = Method::default().name())]
     pub method: Method,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
@@ -105,67 +107,20 @@ pub fn load_data(a: &DesignArgs) -> Result<DesignData, Failure> {
     Ok(d)
 }
 
-/// The oleo strut's peak pressures over the thesis bump (physical form, 2-DOF).
-fn bump_pressures(cfg: &sdu_config::Config) -> Result<External, Failure> {
-    let p = *cfg.unit();
-    let mut spec = sdu_sim::RunSpec::thesis_bump(
-        sdu_sim::Concept::Oleo,
-        sdu_sim::Form::Physical,
-        sdu_sim::FrameKind::TwoDof,
-    );
-    spec.speed_m_s = p.vehicle.max_speed_m_s;
-    spec.duration_s = 1.0;
-    let r = sdu_sim::simulate(&p, &spec)
-        .map_err(|e| Failure::run(anyhow!("bump simulation for the pressure check: {e}")))?;
-    Ok(External {
-        strut_peak_gas_pressure_gauge_pa: r.metrics.max_gas_pressure_bar.map(|b| b * 1e5),
-        strut_peak_oil_pressure_gauge_pa: r.metrics.max_pressure_bar.map(|b| b * 1e5),
-    })
-}
-
-/// Only to read the defaults of `sdu design all` from its own argument definitions.
-#[derive(Parser, Debug)]
-struct DefaultDesign {
-    #[command(flatten)]
-    args: DesignArgs,
-}
-
-/// The arguments of `sdu design all` with nothing else given (what `sdu report` computes).
-pub fn default_all_args() -> Result<DesignArgs, Failure> {
-    DefaultDesign::try_parse_from(["design", "all"])
-        .map(|d| d.args)
-        .map_err(|e| Failure::run(anyhow!("internal: the design defaults: {e}")))
-}
-
-/// Compute the reports `a` asks for on the configuration `cfg`.
-pub fn compute(cfg: &sdu_config::Config, a: &DesignArgs) -> Result<Vec<Report>, Failure> {
-    let inp = cfg.design_inputs();
-    let data = load_data(a)?;
-    let calcs: Vec<Calc> = match a.calc {
-        Selection::One(c) => vec![c],
-        Selection::All => Calc::ALL.to_vec(),
-    };
-    let needs_sim = a.method == Method::Physical
-        && !a.no_simulation
-        && calcs
-            .iter()
-            .any(|c| matches!(c, Calc::Checks | Calc::Stepper));
-    let ext = if needs_sim {
-        bump_pressures(cfg)?
-    } else {
-        External::default()
-    };
-    let mut reports = Vec::new();
-    for c in calcs {
-        reports.push(sdu_design::run(c, a.method, &inp, &data, &ext).map_err(Failure::input)?);
-    }
-    Ok(reports)
-}
-
 /// Run `sdu design`.
 pub fn run(g: &GlobalOpts, a: &DesignArgs) -> Result<(), Failure> {
     let cfg = load_config(g)?;
-    let reports = compute(&cfg, a)?;
+    let request = DesignRequest {
+        calcs: match a.calc {
+            Selection::One(c) => vec![c],
+            Selection::All => Calc::ALL.to_vec(),
+        },
+        method: a.method,
+        simulate_bump: !a.no_simulation,
+    };
+    let reports =
+        sdu_assessment::design::compute(&request, &cfg.design_inputs(), cfg.unit(), &load_data(a)?)
+            .map_err(design_failure)?;
     let out = match a.format {
         Format::Json => {
             let v = if a.calc == Selection::All {

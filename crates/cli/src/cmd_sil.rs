@@ -5,9 +5,10 @@
 
 use crate::output::{ensure_dir, write_atomic};
 use crate::sil_run::{Bar, build_setup, mode, run_errors, timing_text, totals_text};
-use crate::{Failure, GlobalOpts, load_config, sil_plots};
+use crate::{Failure, GlobalOpts, load_config};
 use anyhow::{Context, anyhow};
 use clap::{Args, ValueEnum};
+use sdu_assessment::figures::sil_run_figure;
 use sdu_sil::campaign::{Ran, Totals, run_scenarios, totals};
 use sdu_sil::scenario::{Mode, ScenarioName, ScenarioOutcome, num};
 use std::path::{Path, PathBuf};
@@ -232,9 +233,7 @@ pub fn write_outcome(dir: &Path, o: &ScenarioOutcome) -> anyhow::Result<()> {
             .write_csv(&sub.join(&csv))
             .with_context(|| format!("cannot write {}", sub.join(&csv).display()))?;
         written.push(csv);
-        if let Some(svg) = sil_plots::run_figure(&o.scenario, r, None)
-            .with_context(|| format!("plotting {} / {}", o.scenario, r.name))?
-        {
+        if let Some(svg) = sil_run_figure(&o.scenario, r, None)? {
             let file = format!("{stem}.svg");
             write_atomic(&sub.join(&file), svg.as_bytes())?;
             written.push(file);

@@ -16,7 +16,6 @@ mod cmd_sweep;
 mod compare_args;
 mod output;
 mod plots;
-mod sil_plots;
 mod sil_run;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};

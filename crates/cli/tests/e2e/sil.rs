@@ -366,7 +366,8 @@ fn report_writes_one_self_contained_html_file() {
         "the report must not reference anything outside itself"
     );
     assert!(!html.contains("<script") && !html.contains("<link") && !html.contains("<img"));
-    // The claims table carries measured numbers and verdicts; the assumptions come from the docs.
+    // The claims table carries measured numbers and verdicts; the assumption lists come from
+    // the crates' ASSUMPTIONS.md files.
     assert!(html.contains("1000 kg") && html.contains("PASS"));
     assert!(html.contains("Roll and pitch are small angles"));
     assert!(html.contains("24 edges per motor revolution"));
