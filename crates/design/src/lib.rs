@@ -194,7 +194,7 @@ pub enum DesignError {
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct External {
     /// Peak gas (valve-side) pressure of the oleo strut over the thesis bump, gauge [Pa],
-    /// from a physical-form simulation (the `sdu` binary runs it for `checks`).
+    /// from a physical-form simulation (`sdu_assessment::design` runs it for `checks`).
     pub strut_peak_gas_pressure_gauge_pa: Option<f64>,
     /// Peak oil (load-chamber) pressure from the same run, gauge [Pa].
     pub strut_peak_oil_pressure_gauge_pa: Option<f64>,

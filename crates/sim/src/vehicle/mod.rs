@@ -12,7 +12,8 @@
 //! - [`VehicleSim`] — the integration loop: advance to a time (optionally sampling), locate
 //!   contact and end-stop events, change inputs in between.
 //!
-//! Equations, coordinates and assumptions: `docs/vehicle.md` and [`model`].
+//! Equations and coordinates: `docs/vehicle.md` and [`model`]; assumptions:
+//! `crates/sim/ASSUMPTIONS.md` ([`crate::ASSUMPTIONS_MD`]).
 //!
 //! Coordinates: world x forward (at the start), y left, z up (REP 103); body roll about x
 //! (+ lifts the left side), pitch about y (+ nose down), yaw about z (+ counter-clockwise

@@ -1,5 +1,5 @@
-//! The full-vehicle equations (SPEC §2.6, §2.7). Derivation and assumptions in
-//! `docs/vehicle.md`; summary:
+//! The full-vehicle equations (SPEC §2.6, §2.7). Derivation in `docs/vehicle.md`,
+//! assumptions in `crates/sim/ASSUMPTIONS.md`; summary:
 //!
 //! ## Bodies and coordinates
 //! - **Body** (sprung mass `m_b = m − 4·m_u`): world position of its CG `(X, Y, Z)`, roll φ,
