@@ -148,81 +148,74 @@ pub fn run_figures(r: &RunResult) -> Result<Vec<(String, String)>, FigureError> 
     }
     if r.series.column("gas_mass_kg").is_some() {
         let name = r.spec.concept.name();
-        let scaled = |c: &str, k: f64| -> Vec<f64> { col(r, c).iter().map(|v| v * k).collect() };
+        // A series of column `c` scaled by `k`.
+        let line = |label: &str, c: &str, k: f64, style: LineStyle| {
+            let y = col(r, c).iter().map(|v| v * k).collect();
+            Series::new(label, t.clone(), y).with_style(style)
+        };
         let height = Chart::new(
             format!("{name} — stroke (ride height) and load"),
             "time [s]",
             "stroke [mm] / mass [kg]/10",
         )
-        .with_series(Series::new(
+        .with_series(line(
             "absolute stroke [mm]",
-            t.clone(),
-            scaled("absolute_stroke_m", 1e3),
+            "absolute_stroke_m",
+            1e3,
+            LineStyle::Solid,
         ))
-        .with_series(
-            Series::new(
-                "sprung mass [kg]/10",
-                t.clone(),
-                scaled("sprung_mass_kg", 0.1),
-            )
-            .with_style(LineStyle::Dashed),
-        );
+        .with_series(line(
+            "sprung mass [kg]/10",
+            "sprung_mass_kg",
+            0.1,
+            LineStyle::Dashed,
+        ));
         let gas = Chart::new(
             format!("{name} — gas"),
             "time [s]",
             "gas mass [g] / pressure [bar]",
         )
-        .with_series(Series::new(
-            "gas mass [g]",
-            t.clone(),
-            scaled("gas_mass_kg", 1e3),
+        .with_series(line("gas mass [g]", "gas_mass_kg", 1e3, LineStyle::Solid))
+        .with_series(line(
+            "gas pressure, gauge [bar]",
+            "gas_pressure_gauge_pa",
+            1e-5,
+            LineStyle::Dashed,
         ))
-        .with_series(
-            Series::new(
-                "gas pressure, gauge [bar]",
-                t.clone(),
-                scaled("gas_pressure_gauge_pa", 1e-5),
-            )
-            .with_style(LineStyle::Dashed),
-        )
-        .with_series(
-            Series::new(
-                "reservoir pressure, gauge [bar]",
-                t.clone(),
-                scaled("reservoir_pressure_gauge_pa", 1e-5),
-            )
-            .with_style(LineStyle::Dotted),
-        );
+        .with_series(line(
+            "reservoir pressure, gauge [bar]",
+            "reservoir_pressure_gauge_pa",
+            1e-5,
+            LineStyle::Dotted,
+        ));
         let act = Chart::new(
             format!("{name} — actuators"),
             "time [s]",
             "plunger [steps] / valve state ×100",
         )
-        .with_series(Series::new(
+        .with_series(line(
             "plunger position [steps]",
-            t.clone(),
-            col(r, "plunger_position_steps"),
+            "plunger_position_steps",
+            1.0,
+            LineStyle::Solid,
         ))
-        .with_series(
-            Series::new(
-                "fill valve open ×100",
-                t.clone(),
-                scaled("fill_valve_open", 100.0),
-            )
-            .with_style(LineStyle::Dashed),
-        )
-        .with_series(
-            Series::new(
-                "vent valve open ×100",
-                t.clone(),
-                scaled("vent_valve_open", 100.0),
-            )
-            .with_style(LineStyle::Dotted),
-        )
-        .with_series(Series::new(
+        .with_series(line(
+            "fill valve open ×100",
+            "fill_valve_open",
+            100.0,
+            LineStyle::Dashed,
+        ))
+        .with_series(line(
+            "vent valve open ×100",
+            "vent_valve_open",
+            100.0,
+            LineStyle::Dotted,
+        ))
+        .with_series(line(
             "stepper alarm ×100",
-            t.clone(),
-            scaled("stepper_alarm", 100.0),
+            "stepper_alarm",
+            100.0,
+            LineStyle::Solid,
         ));
         put("strut_state.svg", render_svg_stack(&[height, gas, act]))?;
     }

@@ -333,18 +333,26 @@ mod tests {
     use sdu_sil::SilError;
 
     #[test]
-    fn a_scenario_that_cannot_run_is_named_in_the_json() {
+    fn a_scenario_that_cannot_run_is_a_run_failure_named_in_every_output() {
         let ran = vec![Ran {
             name: ScenarioName::Faults,
             result: Err(SilError::Setup("WIP".into())),
         }];
         let t = totals(&ran, 0.5);
+        let f = run_errors(&ran).expect("an error");
+        assert_eq!(f.code, 1);
+        assert_eq!(
+            f.error.to_string(),
+            "scenario faults could not run: setup: WIP"
+        );
         let j = json_doc(&ran, &t, Mode::Reduced, 7);
         assert_eq!(j["scenarios"].as_array().map(Vec::len), Some(0));
         assert_eq!(j["errors"][0]["scenario"], "faults");
         assert_eq!(j["errors"][0]["error"], "setup: WIP");
         assert_eq!(j["pass"], false);
         assert_eq!(j["seed"], 7);
+        assert!(totals_text(&ran, &t).contains("0 PASS, 0 FAIL, 1 could not run"));
+        assert!(run_errors(&[]).is_none());
     }
 
     #[test]

@@ -155,26 +155,3 @@ pub fn totals_text(ran: &[Ran], t: &Totals) -> String {
     ));
     s
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use sdu_sil::campaign::totals;
-
-    #[test]
-    fn a_scenario_that_cannot_run_is_a_run_failure_named_in_the_totals() {
-        let ran = vec![Ran {
-            name: ScenarioName::Faults,
-            result: Err(SilError::Setup("WIP".into())),
-        }];
-        let t = totals(&ran, 0.5);
-        let f = run_errors(&ran).expect("an error");
-        assert_eq!(f.code, 1);
-        assert_eq!(
-            f.error.to_string(),
-            "scenario faults could not run: setup: WIP"
-        );
-        assert!(totals_text(&ran, &t).contains("0 PASS, 0 FAIL, 1 could not run"));
-        assert!(run_errors(&[]).is_none());
-    }
-}
