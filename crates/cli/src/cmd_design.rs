@@ -1,10 +1,12 @@
 //! `sdu design <calc>`: the sizing calculations of the thesis, reproduced (`--method
 //! thesis`) or corrected (`--method physical`), and the rating checks.
 
+use crate::args::design_failure;
 use crate::{Failure, Format, GlobalOpts, load_config};
 use anyhow::anyhow;
-use clap::{Args, Parser};
-use sdu_design::{Calc, DesignData, External, Method, Report, Status, Value};
+use clap::Args;
+use sdu_assessment::design::DesignRequest;
+use sdu_design::{Calc, DesignData, Method, Report, Status};
 use std::path::PathBuf;
 
 /// Which calculation(s).
@@ -62,7 +64,7 @@ pub struct DesignArgs {
     #[arg(value_parser = parse_selection, value_name = "CALC")]
     pub calc: Selection,
     /// `physical` (default: corrected physics) or `thesis` (the published method).
-    #[arg(long, value_parser = parse_method, default_value = "physical")]
+    #[arg(long, value_parser = parse_method, default_value = Method::default().name())]
     pub method: Method,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
@@ -105,67 +107,20 @@ pub fn load_data(a: &DesignArgs) -> Result<DesignData, Failure> {
     Ok(d)
 }
 
-/// The oleo strut's peak pressures over the thesis bump (physical form, 2-DOF).
-fn bump_pressures(cfg: &sdu_config::Config) -> Result<External, Failure> {
-    let p = *cfg.unit();
-    let mut spec = sdu_sim::RunSpec::thesis_bump(
-        sdu_sim::Concept::Oleo,
-        sdu_sim::Form::Physical,
-        sdu_sim::FrameKind::TwoDof,
-    );
-    spec.speed_m_s = p.vehicle.max_speed_m_s;
-    spec.duration_s = 1.0;
-    let r = sdu_sim::simulate(&p, &spec)
-        .map_err(|e| Failure::run(anyhow!("bump simulation for the pressure check: {e}")))?;
-    Ok(External {
-        strut_peak_gas_pressure_gauge_pa: r.metrics.max_gas_pressure_bar.map(|b| b * 1e5),
-        strut_peak_oil_pressure_gauge_pa: r.metrics.max_pressure_bar.map(|b| b * 1e5),
-    })
-}
-
-/// Only to read the defaults of `sdu design all` from its own argument definitions.
-#[derive(Parser, Debug)]
-struct DefaultDesign {
-    #[command(flatten)]
-    args: DesignArgs,
-}
-
-/// The arguments of `sdu design all` with nothing else given (what `sdu report` computes).
-pub fn default_all_args() -> Result<DesignArgs, Failure> {
-    DefaultDesign::try_parse_from(["design", "all"])
-        .map(|d| d.args)
-        .map_err(|e| Failure::run(anyhow!("internal: the design defaults: {e}")))
-}
-
-/// Compute the reports `a` asks for on the configuration `cfg`.
-pub fn compute(cfg: &sdu_config::Config, a: &DesignArgs) -> Result<Vec<Report>, Failure> {
-    let inp = cfg.design_inputs();
-    let data = load_data(a)?;
-    let calcs: Vec<Calc> = match a.calc {
-        Selection::One(c) => vec![c],
-        Selection::All => Calc::ALL.to_vec(),
-    };
-    let needs_sim = a.method == Method::Physical
-        && !a.no_simulation
-        && calcs
-            .iter()
-            .any(|c| matches!(c, Calc::Checks | Calc::Stepper));
-    let ext = if needs_sim {
-        bump_pressures(cfg)?
-    } else {
-        External::default()
-    };
-    let mut reports = Vec::new();
-    for c in calcs {
-        reports.push(sdu_design::run(c, a.method, &inp, &data, &ext).map_err(Failure::input)?);
-    }
-    Ok(reports)
-}
-
 /// Run `sdu design`.
 pub fn run(g: &GlobalOpts, a: &DesignArgs) -> Result<(), Failure> {
     let cfg = load_config(g)?;
-    let reports = compute(&cfg, a)?;
+    let request = DesignRequest {
+        calcs: match a.calc {
+            Selection::One(c) => vec![c],
+            Selection::All => Calc::ALL.to_vec(),
+        },
+        method: a.method,
+        simulate_bump: !a.no_simulation,
+    };
+    let reports =
+        sdu_assessment::design::compute(&request, &cfg.design_inputs(), cfg.unit(), &load_data(a)?)
+            .map_err(design_failure)?;
     let out = match a.format {
         Format::Json => {
             let v = if a.calc == Selection::All {
@@ -186,10 +141,7 @@ pub fn run(g: &GlobalOpts, a: &DesignArgs) -> Result<(), Failure> {
         Format::Markdown => reports.iter().map(markdown).collect::<Vec<_>>().join("\n"),
     };
     print!("{out}");
-    let failed: Vec<&str> = reports
-        .iter()
-        .filter(|r| r.calc == "checks")
-        .flat_map(|r| r.checks.iter())
+    let failed: Vec<&str> = sdu_design::rating_checks(&reports)
         .filter(|c| c.status == Status::Fail)
         .map(|c| c.key.as_str())
         .collect();
@@ -201,28 +153,6 @@ pub fn run(g: &GlobalOpts, a: &DesignArgs) -> Result<(), Failure> {
         )));
     }
     Ok(())
-}
-
-/// A value rounded to `digits` decimals (half away from zero), `-` for NaN.
-pub fn fmt_value(v: &Value, digits: usize) -> String {
-    match v {
-        Value::Num(x) if x.is_nan() => "-".into(),
-        Value::Num(x) if x.is_infinite() => if *x > 0.0 { "inf" } else { "-inf" }.into(),
-        Value::Num(x) => {
-            // Round half away from zero, forgiving the binary representation of a printed
-            // half (13.965 is stored as 13.96499…; the thesis prints 13.97).
-            let f = 10f64.powi(digits as i32);
-            let r = (x * f * (1.0 + 1e-12 * x.signum())).round() / f;
-            format!("{r:.digits$}")
-        }
-        Value::Text(s) => s.clone(),
-        Value::Bool(b) => if *b { "yes" } else { "no" }.into(),
-    }
-}
-
-/// A margin in percent with its sign, `-` when there is none.
-pub fn fmt_margin(m: Option<f64>) -> String {
-    m.map_or("-".into(), |m| format!("{m:+.1} %"))
 }
 
 /// Text rendering of one report.
@@ -237,11 +167,11 @@ pub fn text(r: &Report) -> String {
         let th = row
             .thesis
             .as_ref()
-            .map_or(String::new(), |t| fmt_value(t, row.digits));
+            .map_or(String::new(), |t| t.rounded(row.digits));
         s.push_str(&format!(
             "  {:<kw$}  {:>14}  {:<6}  {:>12}  {}{}\n",
             row.key,
-            fmt_value(&row.value, row.digits),
+            row.value.rounded(row.digits),
             row.unit,
             th,
             row.reference,
@@ -260,7 +190,7 @@ pub fn text(r: &Report) -> String {
                 c.key,
                 c.demand,
                 c.capacity,
-                fmt_margin(c.margin_pct),
+                c.margin_text(),
                 c.reference,
                 c.note.as_ref().map_or(String::new(), |n| format!(" ({n})")),
                 u = c.unit,
@@ -289,16 +219,13 @@ pub fn markdown(r: &Report) -> String {
         let th = row
             .thesis
             .as_ref()
-            .map_or(String::new(), |t| fmt_value(t, row.digits));
-        let label = match &row.note {
-            Some(n) => format!("{} ({})", row.label, n),
-            None => row.label.clone(),
-        };
+            .map_or(String::new(), |t| t.rounded(row.digits));
+        let label = row.label_text();
         s.push_str(&format!(
             "| `{}` | {} | {} | {} | {} | {} |\n",
             row.key,
             md(&label),
-            md(&fmt_value(&row.value, row.digits)),
+            md(&row.value.rounded(row.digits)),
             md(&row.unit),
             md(&th),
             md(&row.reference)
@@ -308,10 +235,7 @@ pub fn markdown(r: &Report) -> String {
         s.push_str("\n| check | | demand | capacity | unit | margin | ref |\n|---|---|---:|---:|---|---:|---|\n");
         for c in &r.checks {
             let d = c.digits;
-            let label = match &c.note {
-                Some(n) => format!("{} ({})", c.label, n),
-                None => c.label.clone(),
-            };
+            let label = c.label_text();
             s.push_str(&format!(
                 "| **{}** `{}` | {} | {:.d$} | {:.d$} | {} | {} | {} |\n",
                 c.status.name(),
@@ -320,7 +244,7 @@ pub fn markdown(r: &Report) -> String {
                 c.demand,
                 c.capacity,
                 md(&c.unit),
-                fmt_margin(c.margin_pct),
+                c.margin_text(),
                 md(&c.reference)
             ));
         }

@@ -7,8 +7,10 @@
 //!
 //! Layout: [`sensors`], [`vec200`] and [`strut_io`] are the hardware models; [`corner`]
 //! puts one unit's hardware behind [`sdu_hal::UnitIo`]; [`rig`] is the loop; [`record`]
-//! the recorded trace; [`scenario`] the scenarios and their verdicts.
+//! the recorded trace; [`scenario`] the scenarios and their verdicts; [`campaign`] a list of
+//! scenarios run one after the other, with totals.
 
+pub mod campaign;
 pub mod corner;
 pub mod params;
 pub mod record;
@@ -21,6 +23,11 @@ pub mod vec200;
 pub use params::{PlantParams, SilParams};
 pub use rig::{Action, Plant, Rig, Scheduled, SilSetup};
 pub use scenario::{Criterion, Mode, ScenarioName, ScenarioOutcome, World};
+
+/// What the software-in-the-loop assumes besides the twin and the controller: the Markdown
+/// of `crates/sil/ASSUMPTIONS.md` (its `## Assumptions` list is what the engineering report
+/// shows; `docs/sil.md` points at the file).
+pub const ASSUMPTIONS_MD: &str = include_str!("../ASSUMPTIONS.md");
 
 /// What can go wrong in a run.
 #[derive(Debug, thiserror::Error)]
