@@ -8,8 +8,10 @@ mod args;
 mod cmd_compare;
 mod cmd_config;
 mod cmd_design;
+mod cmd_hil;
 mod cmd_io;
 mod cmd_report;
+mod cmd_run;
 mod cmd_sil;
 mod cmd_simulate;
 mod cmd_strut;
@@ -105,6 +107,11 @@ enum Command {
     /// The controller's real I/O: the PLC register map (`sdu io map`).
     #[command(subcommand)]
     Io(cmd_io::IoCmd),
+    /// The controller daemon on real I/O (Modbus TCP to the PLC), until SIGINT/SIGTERM.
+    Run(cmd_run::RunArgs),
+    /// Hardware in the loop without hardware: the twin behind the register map (`sdu hil serve`).
+    #[command(subcommand)]
+    Hil(cmd_hil::HilCmd),
 }
 
 /// An error with its exit code.
@@ -167,6 +174,8 @@ fn main() -> ExitCode {
         Command::Sil(a) => cmd_sil::run(&cli.global, &a),
         Command::Report(a) => cmd_report::run(&cli.global, &a),
         Command::Io(c) => cmd_io::run(&cli.global, &c),
+        Command::Run(a) => cmd_run::run(&cli.global, &a),
+        Command::Hil(c) => cmd_hil::run(&cli.global, &c),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

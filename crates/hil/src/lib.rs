@@ -55,6 +55,10 @@ pub struct Truth {
     pub contact_n: [f64; 4],
     /// Plunger position \[steps from the open end\].
     pub plunger_steps: [i64; 4],
+    /// Fill valve open (as the valve is, after its switching delay), FL, FR, RL, RR.
+    pub fill_open: [bool; 4],
+    /// Vent valve open.
+    pub vent_open: [bool; 4],
     /// Payload change applied \[kg\].
     pub payload_kg: f64,
     /// The PLC watchdog holds the outputs safe.
@@ -186,6 +190,8 @@ impl<'a> Hil<'a> {
             plunger_steps: core::array::from_fn(|i| {
                 p.corner(Corner::ALL[i]).strut.position_steps()
             }),
+            fill_open: core::array::from_fn(|i| p.corner(Corner::ALL[i]).strut.fill_open()),
+            vent_open: core::array::from_fn(|i| p.corner(Corner::ALL[i]).strut.vent_open()),
             payload_kg: p.payload_kg(),
             watchdog_tripped: self.plc.tripped(),
             heartbeat: self.plc.heartbeat_echo(),
@@ -246,7 +252,7 @@ pub fn world_setup(setup: &SilSetup, world: &World) -> SilSetup {
 }
 
 /// The ground-truth log's header (CSV, units in the names).
-pub const TRUTH_HEADER: [&str; 21] = [
+pub const TRUTH_HEADER: [&str; 29] = [
     "t_s",
     "x_m",
     "y_m",
@@ -265,6 +271,14 @@ pub const TRUTH_HEADER: [&str; 21] = [
     "plunger_fr_steps",
     "plunger_rl_steps",
     "plunger_rr_steps",
+    "fill_fl",
+    "fill_fr",
+    "fill_rl",
+    "fill_rr",
+    "vent_fl",
+    "vent_fr",
+    "vent_rl",
+    "vent_rr",
     "payload_kg",
     "watchdog_tripped",
     "heartbeat",
@@ -285,6 +299,8 @@ pub fn truth_row(t: &Truth) -> Vec<String> {
     r.extend(t.stroke_m.iter().map(|v| n(*v)));
     r.extend(t.contact_n.iter().map(|v| n(*v)));
     r.extend(t.plunger_steps.iter().map(|v| v.to_string()));
+    r.extend(t.fill_open.iter().map(|v| u8::from(*v).to_string()));
+    r.extend(t.vent_open.iter().map(|v| u8::from(*v).to_string()));
     r.push(n(t.payload_kg));
     r.push(u8::from(t.watchdog_tripped).to_string());
     r.push(t.heartbeat.to_string());

@@ -183,7 +183,8 @@ impl RegisterMap {
                 failed[u].insert(Channel::Throttle);
                 0
             });
-            let rate = o.stepper_rate_steps_per_s.round();
+            // The direction is its own bit: the rate goes out as a magnitude.
+            let rate = o.stepper_rate_steps_per_s.abs().round();
             let (pulses, rate) = if (0.0..=65535.0).contains(&rate) {
                 (o.stepper_pulses, rate as u16)
             } else {

@@ -394,6 +394,20 @@ pub struct PlcParams {
         source = "assumed: a few controller ticks at 100 Hz, well below the controller's command timeout"
     )]
     pub watchdog_timeout_s: f64,
+    /// The pulse-train outputs ramp between frequencies at this rate (a burst asked faster than the output runs waits in its queue).
+    #[param(
+        unit = "steps/s²",
+        range = "(0, 10000000]",
+        source = "assumed: the controller's own ramp (control.plunger.accel_steps_per_s2), as an S7-1200 axis configured alike"
+    )]
+    pub pulse_accel_steps_per_s2: f64,
+    /// From rest (or at a reversal) a pulse-train output starts at no more than this frequency, then ramps.
+    #[param(
+        unit = "steps/s",
+        range = "(0, 1000000]",
+        source = "assumed: the stepper's start/stop rate as the controller has it (control.plunger.start_stop_rate_steps_per_s), as an S7-1200 axis configured alike"
+    )]
+    pub pulse_start_stop_rate_steps_per_s: f64,
 }
 
 /// Everything about the controller's I/O (`io.*`).

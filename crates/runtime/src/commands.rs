@@ -266,11 +266,14 @@ impl CommandSource for UdpCommands {
 }
 
 /// Several sources as one: the last command of the tick wins (in the order given), buttons
-/// and the e-stop add up.
-impl CommandSource for [&mut dyn CommandSource] {
+/// and the e-stop add up. None at all: no command ever (the vehicle stands).
+#[derive(Default)]
+pub struct AllOf<'a>(pub Vec<&'a mut dyn CommandSource>);
+
+impl CommandSource for AllOf<'_> {
     fn poll(&mut self, t: Duration) -> Polled {
         let mut out = Polled::default();
-        for s in self.iter_mut() {
+        for s in self.0.iter_mut() {
             let p = s.poll(t);
             out.command = p.command.or(out.command);
             out.start |= p.start;

@@ -16,6 +16,6 @@ pub mod runloop;
 pub mod stats;
 
 pub use clock::{Clock, MonotonicClock, SteppedClock};
-pub use commands::{CommandScript, CommandSource, Polled, UdpCommands};
+pub use commands::{AllOf, CommandScript, CommandSource, Polled, UdpCommands};
 pub use runloop::{Ended, Frame, Runtime, TickRecord, VehicleIo};
 pub use stats::LoopStats;

@@ -4,5 +4,6 @@ mod common;
 mod core;
 mod design;
 mod golden;
+mod hil;
 mod io;
 mod sil;

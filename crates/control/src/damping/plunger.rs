@@ -272,6 +272,15 @@ impl StepperDrive {
                 } else {
                     0
                 };
+                // An overshoot (braking past the target, which a long tick cannot avoid)
+                // stops at the travel's ends: pulses beyond them would stall against the
+                // stop and be lost, and the count would no longer be the position.
+                let room = if closing {
+                    p.travel_steps() - self.position_steps
+                } else {
+                    self.position_steps
+                };
+                let wanted = wanted.min(room.max(0).unsigned_abs());
                 let n = self.take_budget(libm::fabs(v), dt, wanted);
                 if closing {
                     self.position_steps += n as i32;
@@ -279,12 +288,20 @@ impl StepperDrive {
                     self.position_steps -= n as i32;
                 }
                 self.last_pulses = n as u16;
+                // The pulse-train frequency runs while the motor moves, also in a tick that
+                // happens to carry no whole pulse; a pulse from rest (the budget's carried
+                // step at a reversal) goes out at the start/stop rate — a pulse train at
+                // 0 Hz emits nothing.
+                let vss = p.start_stop_rate_steps_per_s.min(p.max_rate_steps_per_s);
+                let rate = if n > 0 {
+                    libm::fabs(v).max(vss)
+                } else {
+                    libm::fabs(v)
+                };
                 StepperCommand {
                     pulses: n as u16,
                     closing,
-                    // The pulse-train frequency runs while the motor moves, also in a tick
-                    // that happens to carry no whole pulse.
-                    rate_steps_per_s: libm::fabs(v),
+                    rate_steps_per_s: rate,
                     enable: true,
                 }
             }
@@ -505,6 +522,33 @@ mod tests {
         assert_eq!(c.pulses, 0, "no motion until re-homed");
         s.start_homing();
         assert!(s.is_homing());
+    }
+
+    #[test]
+    fn braking_past_a_target_never_runs_into_the_travel_ends() {
+        // A 10 ms tick (100 Hz) cannot brake from the approach rate to rest at the target:
+        // the planner overshoots, but not past the open end (nor the closed one).
+        for dt in [0.001, 0.01] {
+            let mut d = homed();
+            let travel = d.params.travel_steps();
+            let mut min_pos = i32::MAX;
+            let mut max_pos = i32::MIN;
+            let vss = d.params.start_stop_rate_steps_per_s;
+            for target in [travel, 0, travel, 0, 120, 118, 130, 0] {
+                for _ in 0..(2.0 / dt) as usize {
+                    let c = d.update(target, true, false, dt);
+                    // A pulse train emits at its frequency: pulses never go out at 0 Hz.
+                    assert!(c.pulses == 0 || c.rate_steps_per_s >= vss, "{c:?}");
+                    min_pos = min_pos.min(d.position_steps());
+                    max_pos = max_pos.max(d.position_steps());
+                }
+                assert_eq!(d.position_steps(), target, "dt {dt}: reaches {target}");
+            }
+            assert!(
+                min_pos >= 0 && max_pos <= travel,
+                "dt {dt}: {min_pos}..{max_pos}"
+            );
+        }
     }
 
     #[test]

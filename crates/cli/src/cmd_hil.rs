@@ -1,0 +1,194 @@
+//! `sdu hil serve`: hardware in the loop without hardware — the full-vehicle twin, paced to
+//! wall-clock time, behind the PLC's register map as a Modbus TCP server (`sdu-hil`), with
+//! the PLC program's watchdog; `--scenario` plays a scenario's floor and plant events and
+//! writes the matching command script for `sdu run`.
+
+use crate::output::write_atomic;
+use crate::sil_run::{mode, sil_setup};
+use crate::{Failure, GlobalOpts, load_config};
+use anyhow::anyhow;
+use clap::{Args, Subcommand};
+use sdu_hil::{Hil, HilError, TRUTH_HEADER, truth_row, world_setup};
+use sdu_io::server::RegisterBank;
+use sdu_sil::{ScenarioName, World};
+use std::io::Write as _;
+use std::net::SocketAddr;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+#[derive(Subcommand, Debug)]
+pub enum HilCmd {
+    /// Serve the twin behind the register map over Modbus TCP, paced to wall-clock time.
+    Serve(ServeArgs),
+}
+
+/// Arguments of `sdu hil serve`.
+#[derive(Args, Debug)]
+#[command(after_help = "\
+The twin runs one PLC cycle (io.plc.cycle_s) per cycle of wall-clock time: it reads the
+output image, applies it through the PLC program's model (the heartbeat watchdog zeroes the
+outputs when the heartbeat stops for io.plc.watchdog_timeout_s; stepper pulses are released
+once per new heartbeat), integrates, and writes the sensors' readings into the input image —
+the same sensor, VEC200, valve and stepper models as `sdu sil`.
+
+The first line on stdout is `listening on ADDR` (with --listen 127.0.0.1:0 the port the
+system chose). Scenarios with a HIL world: load-change, twist (its moving case).
+
+Exit codes: 0 the world's duration (or --duration) is over, or SIGINT/SIGTERM; 1 the twin
+failed; 2 bad input (address in use, unknown scenario).
+
+Examples:
+  sdu hil serve --listen 127.0.0.1:5020 --scenario load-change --commands-out lc.txt --log truth.csv
+  sdu run --io modbus://127.0.0.1:5020 --commands lc.txt --duration 27")]
+pub struct ServeArgs {
+    /// Address to serve on (loopback by default).
+    #[arg(long, default_value = "127.0.0.1:5020", value_name = "ADDR")]
+    pub listen: SocketAddr,
+    /// Play this scenario's world (floor, starting mass, plant events).
+    #[arg(long, value_name = "NAME")]
+    pub scenario: Option<String>,
+    /// The scenario's full-length form.
+    #[arg(long)]
+    pub full: bool,
+    /// Seed of the sensor noise.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Stop after this long [s] (default: the scenario's duration; without one, until a signal).
+    #[arg(long, value_name = "S")]
+    pub duration: Option<f64>,
+    /// Write the ground truth (CSV, units in the names) here while running.
+    #[arg(long, value_name = "FILE")]
+    pub log: Option<PathBuf>,
+    /// Ground-truth rows per second of the log.
+    #[arg(long, default_value_t = 100.0, value_name = "HZ")]
+    pub log_rate_hz: f64,
+    /// Write the scenario's command script for `sdu run --commands` here.
+    #[arg(long, value_name = "FILE")]
+    pub commands_out: Option<PathBuf>,
+}
+
+pub fn run(g: &GlobalOpts, cmd: &HilCmd) -> Result<(), Failure> {
+    let HilCmd::Serve(a) = cmd;
+    let cfg = load_config(g)?;
+    let io = *cfg.io();
+    let base = sil_setup(&cfg, a.seed)?;
+    let world = match &a.scenario {
+        Some(name) => {
+            let n = ScenarioName::parse(name.trim()).ok_or_else(|| {
+                Failure::input(anyhow!(
+                    "--scenario {name:?}: no such scenario; with a HIL world: load-change, twist"
+                ))
+            })?;
+            sdu_sil::scenario::world(n, &base, mode(a.full))
+                .map_err(|e| Failure::input(anyhow!("--scenario {name}: {e}")))?
+        }
+        None => World {
+            name: "flat floor, no events",
+            floor: sdu_sim::vehicle::Floor::flat(),
+            mass_kg: base.twin.mass_kg,
+            script: Vec::new(),
+            duration_s: f64::INFINITY,
+            step_cap_s: f64::INFINITY,
+        },
+    };
+    let duration_s = a.duration.unwrap_or(world.duration_s);
+    if duration_s.is_nan() || duration_s <= 0.0 {
+        return Err(Failure::input(anyhow!(
+            "--duration {duration_s}: must be a positive number of seconds"
+        )));
+    }
+    if !(a.log_rate_hz.is_finite() && a.log_rate_hz > 0.0) {
+        return Err(Failure::input(anyhow!(
+            "--log-rate-hz {}: must be a positive rate",
+            a.log_rate_hz
+        )));
+    }
+    if let Some(p) = &a.commands_out {
+        write_atomic(p, world.command_script().as_bytes()).map_err(Failure::run)?;
+    }
+    let setup = world_setup(&base, &world);
+    let bank = RegisterBank::default();
+    let mut hil = Hil::new(&setup, &world, &io, bank.clone()).map_err(|e| match e {
+        HilError::Map(_) => Failure::input(e),
+        other => Failure::run(other),
+    })?;
+    let listener = std::net::TcpListener::bind(a.listen)
+        .and_then(|l| l.set_nonblocking(true).map(|()| l))
+        .map_err(|e| Failure::input(anyhow!("--listen {}: {e}", a.listen)))?;
+    let addr = listener.local_addr().map_err(Failure::run)?;
+    let stop = Arc::new(AtomicBool::new(false));
+    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register(sig, stop.clone()).map_err(Failure::run)?;
+    }
+    let (server_stop, server_stopped) = tokio::sync::oneshot::channel::<()>();
+    let server = std::thread::spawn(move || -> std::io::Result<()> {
+        let rt = tokio::runtime::Builder::new_multi_thread()
+            .worker_threads(1)
+            .enable_all()
+            .build()?;
+        rt.block_on(async move {
+            let listener = tokio::net::TcpListener::from_std(listener)?;
+            sdu_io::server::serve(listener, bank, async move {
+                let _ = server_stopped.await;
+            })
+            .await
+        })
+    });
+    println!("listening on {addr}");
+    println!("world: {}; {} s", world.name, sdu_params::Num(duration_s));
+    let _ = std::io::stdout().flush();
+    let mut log = match &a.log {
+        Some(p) => Some(
+            csv::Writer::from_path(p)
+                .map_err(|e| Failure::input(anyhow!("--log {}: {e}", p.display())))?,
+        ),
+        None => None,
+    };
+    if let Some(w) = log.as_mut() {
+        w.write_record(TRUTH_HEADER).map_err(Failure::run)?;
+    }
+    let log_every = ((1.0 / a.log_rate_hz) / io.plc.cycle_s).round().max(1.0) as u64;
+    let result = hil.run_paced(
+        &mut sdu_runtime::MonotonicClock,
+        duration_s,
+        &stop,
+        log_every,
+        |t| {
+            if let Some(w) = log.as_mut() {
+                w.write_record(truth_row(t))?;
+            }
+            Ok(())
+        },
+    );
+    // The log first: what was written is kept whatever follows.
+    if let Some(mut w) = log.take() {
+        w.flush().map_err(Failure::run)?;
+    }
+    let _ = server_stop.send(());
+    stop.store(true, Ordering::Relaxed);
+    let served = server
+        .join()
+        .map_err(|_| Failure::run(anyhow!("the Modbus server thread panicked")))?;
+    let stats = result.map_err(Failure::run)?;
+    served.map_err(|e| Failure::run(anyhow!("Modbus server: {e}")))?;
+    let t = hil.truth();
+    print!("{}", stats.text());
+    println!(
+        "twin at t = {:.3} s: x = {:.3} m, y = {:.3} m, strokes from static [mm] FL {:.1} FR {:.1} RL {:.1} RR {:.1}; PLC watchdog tripped {} time(s), now {}",
+        t.t_s,
+        t.position_m[0],
+        t.position_m[1],
+        t.stroke_m[0] * 1e3,
+        t.stroke_m[1] * 1e3,
+        t.stroke_m[2] * 1e3,
+        t.stroke_m[3] * 1e3,
+        hil.watchdog_trips(),
+        if t.watchdog_tripped {
+            "tripped"
+        } else {
+            "released"
+        }
+    );
+    Ok(())
+}

@@ -1,0 +1,215 @@
+//! `sdu run`: the controller daemon on real I/O (Modbus TCP to the PLC), on absolute
+//! deadlines, until SIGINT/SIGTERM or `--duration`; the safe outputs are written before it
+//! exits, then the loop's latency and overrun figures are printed.
+
+use crate::sil_run::config_error;
+use crate::{Failure, GlobalOpts, load_config};
+use anyhow::anyhow;
+use clap::Args;
+use sdu_runtime::{AllOf, CommandScript, MonotonicClock, Runtime, UdpCommands};
+use std::net::{SocketAddr, ToSocketAddrs};
+use std::path::PathBuf;
+use std::time::Duration;
+
+/// Arguments of `sdu run`.
+#[derive(Args, Debug)]
+#[command(after_help = "\
+The controller (sdu-control) runs in a periodic loop: read the whole I/O image from the PLC,
+step, write the whole output image (with the heartbeat the PLC's watchdog watches). A link
+fault puts the channels into the controller's io_errors and its fault reactions apply; after
+the link is back the vehicle needs a reset and a new command (no automatic restart).
+
+Commands: --commands FILE (a timed script: `0s:vx=0; 1s:start; 2s:vx=0.5; 6s:vx=0`; see
+docs/io.md) and/or --udp ADDR (JSON twists {\"vx_m_s\":0.5,\"vy_m_s\":0,\"wz_rad_s\":0}, loopback
+only: the endpoint is not authenticated). Without either the vehicle gets no command: it
+stands (the command timeout holds it).
+
+Rates: the controller's own (control.rates.tick_period_s, 1 kHz) unless --rate-hz; rates
+that work keep the drive (100 Hz) and levelling (10 Hz) periods whole: multiples of 100 Hz.
+Two exchanges per tick must fit: 2 × io.modbus.timeout_s < the tick.
+
+Exit codes: 0 stopped (signal or --duration); 1 a run failure; 2 bad input (URL, unreachable
+host, invalid map, rate, script).
+
+Examples:
+  sdu run --io modbus://192.168.0.10:502 --rate-hz 100 --set io.modbus.timeout_s=0.004
+  sdu run --io modbus://127.0.0.1:5020 --commands drive.txt --duration 20
+  sdu run --io modbus://127.0.0.1:5020 --udp 127.0.0.1:7010 --realtime --cpu 1")]
+pub struct RunArgs {
+    /// The PLC: modbus://HOST:PORT.
+    #[arg(long, value_name = "URL")]
+    pub io: String,
+    /// Controller tick rate [Hz] (default: the configuration's control.rates.tick_period_s).
+    #[arg(long, value_name = "HZ")]
+    pub rate_hz: Option<f64>,
+    /// SCHED_FIFO, mlockall (and --cpu pinning) for the loop; reported if refused, never required.
+    #[arg(long)]
+    pub realtime: bool,
+    /// Pin the loop to this CPU (with --realtime).
+    #[arg(long, value_name = "N", requires = "realtime")]
+    pub cpu: Option<usize>,
+    /// A timed command script (the grammar of --actuate; docs/io.md).
+    #[arg(long, value_name = "FILE")]
+    pub commands: Option<PathBuf>,
+    /// A loopback UDP address taking JSON twists.
+    #[arg(long, value_name = "ADDR")]
+    pub udp: Option<SocketAddr>,
+    /// Stop after this long [s] (default: until SIGINT/SIGTERM).
+    #[arg(long, value_name = "S")]
+    pub duration: Option<f64>,
+}
+
+/// `modbus://HOST:PORT` → the first address it resolves to.
+fn parse_url(url: &str) -> Result<SocketAddr, Failure> {
+    let rest = url.strip_prefix("modbus://").ok_or_else(|| {
+        Failure::input(anyhow!(
+            "--io {url:?}: expected modbus://HOST:PORT (the only transport is Modbus TCP)"
+        ))
+    })?;
+    let rest = rest.trim_end_matches('/');
+    if !rest.contains(':') {
+        return Err(Failure::input(anyhow!(
+            "--io {url:?}: the port is missing (modbus://HOST:PORT; a PLC's MB_SERVER listens on 502)"
+        )));
+    }
+    rest.to_socket_addrs()
+        .map_err(|e| Failure::input(anyhow!("--io {url:?}: {e}")))?
+        .next()
+        .ok_or_else(|| Failure::input(anyhow!("--io {url:?}: the host resolves to no address")))
+}
+
+/// Run `sdu run`.
+pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
+    let mut cfg = load_config(g)?;
+    let addr = parse_url(&a.io)?;
+    if let Some(hz) = a.rate_hz {
+        let rates = cfg
+            .params()
+            .control
+            .rates
+            .at_rate_hz(hz)
+            .map_err(|e| Failure::input(anyhow!("--rate-hz {hz}: {e}")))?;
+        use sdu_params::Value;
+        for (key, v) in [
+            (
+                "control.rates.tick_period_s",
+                Value::Real(rates.tick_period_s),
+            ),
+            (
+                "control.rates.drive_divider",
+                Value::Integer(i64::from(rates.drive_divider)),
+            ),
+            (
+                "control.rates.levelling_divider",
+                Value::Integer(i64::from(rates.levelling_divider)),
+            ),
+        ] {
+            cfg.set_value(key, v, &format!("--rate-hz {hz}"))
+                .map_err(Failure::input)?;
+        }
+    }
+    let params = cfg.to_control().map_err(config_error)?;
+    let io = *cfg.io();
+    let tick_s = params.rates.tick_period_s;
+    if 2.0 * io.modbus.timeout_s >= tick_s {
+        return Err(Failure::input(anyhow!(
+            "io.modbus.timeout_s = {} s: two exchanges per tick (read, write) may take {} s, not less than the tick of {} s; lower the timeout below {} s or the rate (--rate-hz) to at most {} Hz",
+            sdu_params::Num(io.modbus.timeout_s),
+            sdu_params::Num(2.0 * io.modbus.timeout_s),
+            sdu_params::Num(tick_s),
+            sdu_params::Num(tick_s / 2.0),
+            sdu_params::Num((0.5 / io.modbus.timeout_s).floor())
+        )));
+    }
+    if let Some(d) = a.duration
+        && !(d.is_finite() && d > 0.0)
+    {
+        return Err(Failure::input(anyhow!(
+            "--duration {d}: must be a positive number of seconds"
+        )));
+    }
+    let mut script = match &a.commands {
+        Some(p) => {
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| Failure::input(anyhow!("--commands {}: {e}", p.display())))?;
+            Some(CommandScript::parse(&text).map_err(|e| {
+                Failure::input(anyhow!("--commands {}: {}", p.display(), e.detail()))
+            })?)
+        }
+        None => None,
+    };
+    let mut udp = match a.udp {
+        Some(u) if !u.ip().is_loopback() => {
+            return Err(Failure::input(anyhow!(
+                "--udp {u}: the command endpoint is not authenticated; it binds to loopback only (127.0.0.1 or ::1)"
+            )));
+        }
+        Some(u) => {
+            Some(UdpCommands::bind(u).map_err(|e| Failure::input(anyhow!("--udp {u}: {e}")))?)
+        }
+        None => None,
+    };
+    let controller = sdu_control::vehicle::VehicleController::new(params)
+        .map_err(|e| Failure::input(anyhow!("the controller's parameters: {e}")))?;
+    let link =
+        sdu_io::ModbusUnitIo::connect(addr, io.modbus, io.map, params.units[0].accel.is_some())
+            .map_err(|e| Failure::input(anyhow!("--io {}: {e}", a.io)))?;
+    if a.realtime {
+        eprintln!("{}", sdu_runtime::realtime::setup(a.cpu).text());
+    }
+    let period = Duration::from_secs_f64(tick_s);
+    let mut rt = Runtime::new(controller, link, MonotonicClock, period);
+    rt.stop_on_signals().map_err(Failure::run)?;
+    eprintln!(
+        "sdu run: {} at {} Hz{}{}",
+        addr,
+        sdu_params::Num(1.0 / tick_s),
+        a.commands.as_ref().map_or(String::new(), |p| format!(
+            ", commands from {}",
+            p.display()
+        )),
+        udp.as_ref()
+            .and_then(|u| u.local_addr().ok())
+            .map_or(String::new(), |u| format!(", UDP commands on {u}"))
+    );
+    let mut sources = AllOf::default();
+    if let Some(s) = script.as_mut() {
+        sources.0.push(s);
+    }
+    if let Some(u) = udp.as_mut() {
+        sources.0.push(u);
+    }
+    let ended = rt.run(
+        &mut sources,
+        a.duration.map(Duration::from_secs_f64),
+        |_| {},
+    );
+    let s = rt.controller.status();
+    let link = rt.io.stats();
+    let mut faults: Vec<String> = rt
+        .controller
+        .faults()
+        .active()
+        .map(|c| format!("{c:?}"))
+        .collect();
+    for (k, name) in sdu_io::map::UNIT_NAMES.iter().enumerate() {
+        if let Some(u) = rt.controller.unit(k) {
+            faults.extend(u.faults().active().map(|c| format!("{name}.{c:?}")));
+        }
+    }
+    print!("{}", rt.stats.text());
+    println!(
+        "ended: {ended:?}; controller: state {:?}, reaction {:?}, faults [{}], {} overruns seen; link: {} exchanges, {} failed, {} reconnects{}",
+        s.state,
+        s.reaction,
+        faults.join(", "),
+        s.overruns,
+        link.exchanges,
+        link.failures,
+        link.reconnects,
+        rt.io
+            .last_error()
+            .map_or(String::new(), |e| format!(", last error: {e}"))
+    );
+    Ok(())
+}

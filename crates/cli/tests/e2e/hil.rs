@@ -1,0 +1,201 @@
+//! Hardware in the loop over loopback TCP: `sdu hil serve` (the twin behind the register
+//! map) and `sdu run` (the controller daemon with its Modbus client, clock and command
+//! script) as two processes, for the load-change and twist worlds. The criteria are those
+//! of `sdu sil` for the same scenarios, judged on the HIL's ground-truth log.
+//!
+//! Differences from the in-process SIL, and why the bounds still apply: the controller
+//! ticks at 100 Hz here (a rate a real S7-1200 link sustains; `sdu sil` at 100 Hz passes both
+//! scenarios, docs/io.md), its ticks are not synchronous with the PLC cycles (1 kHz), and
+//! each exchange adds a loopback round trip of latency. The runs are shorter than the
+//! reduced SIL forms where the criterion is decided earlier (levelling settles within 7 s
+//! of the 27 s).
+
+use crate::common::{TempDir, sdu};
+use std::io::{BufRead, BufReader};
+use std::process::{Child, Command, Stdio};
+
+/// Start `sdu hil serve` on a free loopback port; returns the child and its address.
+fn serve(args: &[&str]) -> (Child, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_sdu"))
+        .args(["hil", "serve", "--listen", "127.0.0.1:0"])
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start sdu hil serve");
+    let mut out = BufReader::new(child.stdout.take().expect("stdout"));
+    let mut line = String::new();
+    out.read_line(&mut line).expect("first line");
+    let addr = line
+        .trim()
+        .strip_prefix("listening on ")
+        .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
+        .to_string();
+    // Keep draining stdout so the server never blocks on a full pipe.
+    std::thread::spawn(move || for _ in out.lines() {});
+    (child, addr)
+}
+
+fn finish(mut child: Child) {
+    let status = child.wait().expect("hil exit");
+    let mut err = String::new();
+    if let Some(mut e) = child.stderr.take() {
+        use std::io::Read;
+        let _ = e.read_to_string(&mut err);
+    }
+    assert!(status.success(), "sdu hil serve: {status:?}\n{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+/// The ground-truth log: header and rows.
+fn truth(path: &str) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut rd = csv::Reader::from_path(path).expect("truth log");
+    let header: Vec<String> = rd
+        .headers()
+        .expect("header")
+        .iter()
+        .map(String::from)
+        .collect();
+    let rows = rd
+        .records()
+        .map(|r| {
+            r.expect("row")
+                .iter()
+                .map(|c| c.parse::<f64>().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    (header, rows)
+}
+
+fn col(header: &[String], name: &str) -> usize {
+    header
+        .iter()
+        .position(|h| h == name)
+        .unwrap_or_else(|| panic!("no column {name}"))
+}
+
+const CORNERS: [&str; 4] = ["fl", "fr", "rl", "rr"];
+
+/// `sdu run` against `addr` for `duration_s` at 100 Hz; checks a clean end.
+fn run_controller(addr: &str, commands: &str, duration_s: &str) {
+    let r = sdu(&[
+        "run",
+        "--io",
+        &format!("modbus://{addr}"),
+        "--commands",
+        commands,
+        "--duration",
+        duration_s,
+        "--rate-hz",
+        "100",
+        "--set",
+        "io.modbus.timeout_s=0.004",
+    ]);
+    r.expect_code(0)
+        .stdout_has(&["ended: Duration", "faults [],", " 0 failed"]);
+    assert!(
+        !r.stdout.contains("state Fault"),
+        "the controller ended in a fault:\n{}",
+        r.stdout
+    );
+}
+
+#[test]
+fn load_change_levels_over_modbus_as_in_the_sil() {
+    let d = TempDir::new("hil-load-change");
+    let (cmds, log) = (d.path("lc.txt"), d.path("truth.csv"));
+    let (hil, addr) = serve(&[
+        "--scenario",
+        "load-change",
+        "--commands-out",
+        &cmds,
+        "--log",
+        &log,
+        "--duration",
+        "13",
+    ]);
+    run_controller(&addr, &cmds, "12");
+    finish(hil);
+    let (h, rows) = truth(&log);
+    let (t, payload) = (col(&h, "t_s"), col(&h, "payload_kg"));
+    let strokes: Vec<usize> = CORNERS
+        .iter()
+        .map(|c| col(&h, &format!("stroke_{c}_m")))
+        .collect();
+    // The 400 kg went on (the world's plant event).
+    assert!(rows.iter().any(|r| r[payload] == 400.0));
+    let cfg = sdu_config::Config::thesis_default().expect("default");
+    let deadband = cfg
+        .number("control.levelling.deadband_m")
+        .expect("deadband");
+    let timeout = cfg.number("control.levelling.timeout_s").expect("timeout");
+    // The SIL's criteria: settled inside the deadband within the levelling timeout, and the
+    // final error inside the deadband — every corner.
+    let last = rows.last().expect("rows");
+    for &s in &strokes {
+        assert!(last[s].abs() <= deadband, "final error {} m", last[s]);
+    }
+    let load_at = rows
+        .iter()
+        .find(|r| r[payload] == 400.0)
+        .map(|r| r[t])
+        .expect("load time");
+    let last_outside = rows
+        .iter()
+        .filter(|r| strokes.iter().any(|&s| r[s].abs() > deadband))
+        .map(|r| r[t])
+        .fold(load_at, f64::max);
+    let settle = last_outside - load_at;
+    assert!(settle <= timeout, "settled after {settle} s");
+    // And it did have something to do: the load compressed the struts beyond the deadband.
+    assert!(last_outside > load_at, "the load never left the deadband");
+    // The PLC watchdog held the outputs safe until the controller's heartbeat came, released
+    // them while it ran, and zeroed them again once `sdu run` had ended (its last second).
+    let wd = col(&h, "watchdog_tripped");
+    assert_eq!(rows[0][wd], 1.0, "safe before the first heartbeat");
+    assert!(
+        rows.iter()
+            .filter(|r| (1.0..11.0).contains(&r[t]))
+            .all(|r| r[wd] == 0.0),
+        "released while the controller ran"
+    );
+    assert_eq!(
+        last[col(&h, "watchdog_tripped")],
+        1.0,
+        "tripped after it stopped"
+    );
+}
+
+#[test]
+fn twist_every_wheel_keeps_contact_over_modbus_as_in_the_sil() {
+    let d = TempDir::new("hil-twist");
+    let (cmds, log) = (d.path("tw.txt"), d.path("truth.csv"));
+    let (hil, addr) = serve(&[
+        "--scenario",
+        "twist",
+        "--commands-out",
+        &cmds,
+        "--log",
+        &log,
+        "--log-rate-hz",
+        "1000",
+        "--duration",
+        "13",
+    ]);
+    run_controller(&addr, &cmds, "12.2");
+    finish(hil);
+    let (h, rows) = truth(&log);
+    let x = col(&h, "x_m");
+    let last = rows.last().expect("rows");
+    // It drove over both features (plate 1–2 m, pit 3–4 m ahead of the FL wheel).
+    assert!(last[x] > 4.5, "drove {} m", last[x]);
+    for c in CORNERS {
+        let f = col(&h, &format!("contact_{c}_n"));
+        let min = rows.iter().map(|r| r[f]).fold(f64::INFINITY, f64::min);
+        assert!(
+            min > 0.0,
+            "{c}: a wheel left the floor (least contact force {min} N)"
+        );
+    }
+}
