@@ -24,24 +24,26 @@ docs/io.md) and/or --udp ADDR (JSON twists {\"vx_m_s\":0.5,\"vy_m_s\":0,\"wz_rad
 only: the endpoint is not authenticated). Without either the vehicle gets no command: it
 stands (the command timeout holds it).
 
-Rates: the controller's own (control.rates.tick_period_s, 1 kHz) unless --rate-hz; rates
-that work keep the drive (100 Hz) and levelling (10 Hz) periods whole: multiples of 100 Hz.
-Two exchanges per tick must fit: 2 × io.modbus.timeout_s < the tick.
+Rates: --rate-hz (default 100 Hz) sets the controller's tick (control.rates.tick_period_s);
+rates that work keep the drive (100 Hz) and levelling (10 Hz) periods whole: multiples of
+100 Hz. Two exchanges per tick must fit: 2 × io.modbus.timeout_s < the tick (1 kHz needs a
+timeout below 0.5 ms: a loopback HIL, not a PLC).
 
 Exit codes: 0 stopped (signal or --duration); 1 a run failure; 2 bad input (URL, unreachable
 host, invalid map, rate, script).
 
 Examples:
-  sdu run --io modbus://192.168.0.10:502 --rate-hz 100 --set io.modbus.timeout_s=0.004
+  sdu run --io modbus://192.168.0.10:502
   sdu run --io modbus://127.0.0.1:5020 --commands drive.txt --duration 20
   sdu run --io modbus://127.0.0.1:5020 --udp 127.0.0.1:7010 --realtime --cpu 1")]
 pub struct RunArgs {
     /// The PLC: modbus://HOST:PORT.
     #[arg(long, value_name = "URL")]
     pub io: String,
-    /// Controller tick rate [Hz] (default: the configuration's control.rates.tick_period_s).
-    #[arg(long, value_name = "HZ")]
-    pub rate_hz: Option<f64>,
+    /// Controller tick rate [Hz]: a multiple of 100 Hz; 100 Hz is what an S7-1200's Modbus
+    /// server sustains (the SIL scenarios pass at 100 Hz, docs/io.md).
+    #[arg(long, value_name = "HZ", default_value_t = 100.0)]
+    pub rate_hz: f64,
     /// SCHED_FIFO, mlockall (and --cpu pinning) for the loop; reported if refused, never required.
     #[arg(long)]
     pub realtime: bool,
@@ -82,7 +84,8 @@ fn parse_url(url: &str) -> Result<SocketAddr, Failure> {
 pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
     let mut cfg = load_config(g)?;
     let addr = parse_url(&a.io)?;
-    if let Some(hz) = a.rate_hz {
+    {
+        let hz = a.rate_hz;
         let rates = cfg
             .params()
             .control
@@ -112,13 +115,24 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
     let io = *cfg.io();
     let tick_s = params.rates.tick_period_s;
     if 2.0 * io.modbus.timeout_s >= tick_s {
+        let fits_hz = (0.5 / io.modbus.timeout_s / 100.0).floor() * 100.0;
         return Err(Failure::input(anyhow!(
-            "io.modbus.timeout_s = {} s: two exchanges per tick (read, write) may take {} s, not less than the tick of {} s; lower the timeout below {} s or the rate (--rate-hz) to at most {} Hz",
-            sdu_params::Num(io.modbus.timeout_s),
+            "--rate-hz {}: two exchanges per tick (read, write) may take 2 × io.modbus.timeout_s = {} s, not less than the tick of {} s; {}",
+            sdu_params::Num(a.rate_hz),
             sdu_params::Num(2.0 * io.modbus.timeout_s),
             sdu_params::Num(tick_s),
-            sdu_params::Num(tick_s / 2.0),
-            sdu_params::Num((0.5 / io.modbus.timeout_s).floor())
+            if fits_hz >= 100.0 {
+                format!(
+                    "run at --rate-hz {} or lower, or set io.modbus.timeout_s below {} s",
+                    sdu_params::Num(fits_hz),
+                    sdu_params::Num(tick_s / 2.0)
+                )
+            } else {
+                format!(
+                    "set io.modbus.timeout_s below {} s",
+                    sdu_params::Num(tick_s / 2.0)
+                )
+            }
         )));
     }
     if let Some(d) = a.duration

@@ -12,9 +12,13 @@ use std::net::{SocketAddr, TcpListener as StdListener};
 use std::time::{Duration, Instant};
 
 fn defaults() -> IoParams {
-    *sdu_config::Config::thesis_default()
+    let mut io = *sdu_config::Config::thesis_default()
         .expect("default configuration")
-        .io()
+        .io();
+    // A generous timeout where a test is not about timeouts: a loaded test machine must not
+    // turn a round trip into a fault.
+    io.modbus.timeout_s = 0.5;
+    io
 }
 
 /// A PLC stand-in on its own thread and runtime; dropping it (or [`Plc::kill`]) ends the

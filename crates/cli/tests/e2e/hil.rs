@@ -4,7 +4,7 @@
 //! of `sdu sil` for the same scenarios, judged on the HIL's ground-truth log.
 //!
 //! Differences from the in-process SIL, and why the bounds still apply: the controller
-//! ticks at 100 Hz here (a rate a real S7-1200 link sustains; `sdu sil` at 100 Hz passes both
+//! ticks at 100 Hz here (`sdu run`'s default, a rate a real S7-1200 link sustains; `sdu sil` at 100 Hz passes both
 //! scenarios, docs/io.md), its ticks are not synchronous with the PLC cycles (1 kHz), and
 //! each exchange adds a loopback round trip of latency. The runs are shorter than the
 //! reduced SIL forms where the criterion is decided earlier (levelling settles within 7 s
@@ -87,10 +87,6 @@ fn run_controller(addr: &str, commands: &str, duration_s: &str) {
         commands,
         "--duration",
         duration_s,
-        "--rate-hz",
-        "100",
-        "--set",
-        "io.modbus.timeout_s=0.004",
     ]);
     r.expect_code(0)
         .stdout_has(&["ended: Duration", "faults [],", " 0 failed"]);
@@ -198,4 +194,129 @@ fn twist_every_wheel_keeps_contact_over_modbus_as_in_the_sil() {
             "{c}: a wheel left the floor (least contact force {min} N)"
         );
     }
+}
+
+#[test]
+fn sdu_run_refuses_what_cannot_work_naming_the_flag() {
+    use crate::common::bad_input;
+    bad_input(&["run", "--io", "tcp://127.0.0.1:502"], &["--io", "modbus://HOST:PORT"]);
+    bad_input(&["run", "--io", "modbus://127.0.0.1"], &["--io", "port is missing"]);
+    bad_input(
+        &["run", "--io", "modbus://no-such-host.invalid:502"],
+        &["--io"],
+    );
+    // Nothing listens on a port just freed: unreachable is bad input, not a crash.
+    let free = std::net::TcpListener::bind("127.0.0.1:0")
+        .and_then(|l| l.local_addr())
+        .expect("a free port");
+    bad_input(
+        &["run", "--io", &format!("modbus://{free}")],
+        &["--io", "cannot connect"],
+    );
+    bad_input(
+        &["run", "--io", "modbus://127.0.0.1:502", "--rate-hz", "150"],
+        &["--rate-hz 150", "multiples of 100 Hz"],
+    );
+    bad_input(
+        &["run", "--io", "modbus://127.0.0.1:502", "--rate-hz", "1000"],
+        &["--rate-hz 1000", "io.modbus.timeout_s", "--rate-hz 100 or lower"],
+    );
+    bad_input(
+        &[
+            "run",
+            "--io",
+            "modbus://127.0.0.1:502",
+            "--rate-hz",
+            "100",
+            "--udp",
+            "0.0.0.0:7010",
+        ],
+        &["--udp", "loopback only"],
+    );
+    let d = TempDir::new("run-bad-script");
+    let script = d.file_arg("bad.txt", "0s:vx=0\n1s:jump\n");
+    bad_input(
+        &[
+            "run",
+            "--io",
+            "modbus://127.0.0.1:502",
+            "--rate-hz",
+            "100",
+            "--commands",
+            &script,
+        ],
+        &["--commands", "unknown action `jump`", "column"],
+    );
+    bad_input(
+        &["hil", "serve", "--scenario", "bump"],
+        &["--scenario bump", "no HIL world yet"],
+    );
+    bad_input(&["hil", "serve", "--scenario", "nope"], &["no such scenario"]);
+}
+
+#[test]
+fn sigterm_writes_the_safe_outputs_then_everything_off_and_exits_0() {
+    use sdu_hal::UnitOutputs;
+    use sdu_io::server::RegisterBank;
+    let io = *sdu_config::Config::thesis_default().expect("default").io();
+    let bank = RegisterBank::default();
+    // The PLC's side in this process: a plain register bank, so the test reads what the
+    // controller wrote last.
+    let listener = std::net::TcpListener::bind("127.0.0.1:0").expect("bind");
+    listener.set_nonblocking(true).expect("nonblocking");
+    let addr = listener.local_addr().expect("addr");
+    let b = bank.clone();
+    let (stop_tx, stop_rx) = tokio::sync::oneshot::channel::<()>();
+    let server = std::thread::spawn(move || {
+        let rt = tokio::runtime::Builder::new_multi_thread()
+            .worker_threads(1)
+            .enable_all()
+            .build()
+            .expect("runtime");
+        rt.block_on(async move {
+            let l = tokio::net::TcpListener::from_std(listener).expect("listener");
+            sdu_io::server::serve(l, b, async move {
+                let _ = stop_rx.await;
+            })
+            .await
+            .expect("serve");
+        });
+    });
+    let child = Command::new(env!("CARGO_BIN_EXE_sdu"))
+        .args([
+            "run",
+            "--io",
+            &format!("modbus://{addr}"),
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start sdu run");
+    let (_, ospan) = io.map.images();
+    let heartbeat = || {
+        bank.with(|r| {
+            let at = usize::from(ospan.start);
+            io.map
+                .decode_outputs(ospan.start, &r[at..at + ospan.count as usize])
+        })
+    };
+    // Running: the heartbeat moves.
+    let t0 = std::time::Instant::now();
+    while heartbeat().1 < 20 {
+        assert!(t0.elapsed().as_secs() < 10, "the controller never wrote");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let killed = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .expect("kill");
+    assert!(killed.success());
+    let out = child.wait_with_output().expect("exit");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.contains("ended: StopRequested"), "{stdout}");
+    let (last, _) = heartbeat();
+    assert_eq!(last, [UnitOutputs::OFF; 4], "everything off at the end");
+    let _ = stop_tx.send(());
+    server.join().expect("server");
 }
