@@ -3,7 +3,9 @@
 //! that no command imports another.
 
 use crate::Failure;
+use anyhow::anyhow;
 use sdu_sim::{Concept, Form, FrameKind, RoadSpec, SimError};
+use std::net::SocketAddr;
 
 pub fn parse_concept(s: &str) -> Result<Concept, String> {
     s.parse()
@@ -92,4 +94,23 @@ pub fn check_numbers(
         return bad(format!("--rtol {rtol}: allowed 1e-13 ..= 1e-2"));
     }
     Ok(())
+}
+
+/// `--io modbus://HOST:PORT` → the first address it resolves to.
+pub fn parse_modbus_url(url: &str) -> Result<SocketAddr, Failure> {
+    let rest = url.strip_prefix("modbus://").ok_or_else(|| {
+        Failure::input(anyhow!(
+            "--io {url:?}: expected modbus://HOST:PORT (the only transport is Modbus TCP)"
+        ))
+    })?;
+    let rest = rest.trim_end_matches('/');
+    if !rest.contains(':') {
+        return Err(Failure::input(anyhow!(
+            "--io {url:?}: the port is missing (modbus://HOST:PORT; a PLC's MB_SERVER listens on 502)"
+        )));
+    }
+    std::net::ToSocketAddrs::to_socket_addrs(rest)
+        .map_err(|e| Failure::input(anyhow!("--io {url:?}: {e}")))?
+        .next()
+        .ok_or_else(|| Failure::input(anyhow!("--io {url:?}: the host resolves to no address")))
 }

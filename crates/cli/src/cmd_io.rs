@@ -33,6 +33,20 @@ Examples:
         #[arg(long, value_enum, default_value_t = MapFormat::Text)]
         format: MapFormat,
     },
+    /// Read the PLC's input image once and print it decoded by the map: each unit's
+    /// frame, the panel word, the PLC's state (commissioning: is every wire where the map
+    /// says?). Writes nothing. A failed read exits 1 with the link's error.
+    #[command(after_help = "Examples:
+  sdu io read --io modbus://192.168.0.10:502
+  sdu io read --io modbus://127.0.0.1:5020 --format json")]
+    Read {
+        /// The PLC: modbus://HOST:PORT.
+        #[arg(long, value_name = "URL")]
+        io: String,
+        /// Output format (text or JSON).
+        #[arg(long, value_enum, default_value_t = MapFormat::Text)]
+        format: MapFormat,
+    },
 }
 
 const HEADERS: [&str; 8] = [
@@ -100,8 +114,96 @@ fn csv(rows: &[[String; 8]]) -> Result<String, Failure> {
 }
 
 pub fn run(g: &GlobalOpts, cmd: &IoCmd) -> Result<(), Failure> {
+    match cmd {
+        IoCmd::Map { format } => map(g, *format),
+        IoCmd::Read { io, format } => read(g, io, *format),
+    }
+}
+
+fn read(g: &GlobalOpts, url: &str, format: MapFormat) -> Result<(), Failure> {
     let cfg = load_config(g)?;
-    let IoCmd::Map { format } = cmd;
+    let addr = crate::args::parse_modbus_url(url)?;
+    let io = *cfg.io();
+    let accel = cfg.params().control.accel.fitted;
+    let mut link = sdu_io::ModbusUnitIo::connect(addr, io.modbus, io.map, accel)
+        .map_err(|e| Failure::input(anyhow::anyhow!("--io {url}: {e}")))?;
+    let inputs = *link.read_all();
+    if link.stats().failures > 0 {
+        return Err(Failure::run(anyhow::anyhow!(
+            "--io {url}: the read failed: {}",
+            link.last_error().unwrap_or("unknown")
+        )));
+    }
+    let out = match format {
+        MapFormat::Json => {
+            let units: Vec<serde_json::Value> = inputs
+                .units
+                .iter()
+                .zip(sdu_io::map::UNIT_NAMES)
+                .map(|(u, name)| {
+                    serde_json::json!({
+                        "unit": name,
+                        "pot_v": u.pot_v,
+                        "accel_v": u.accel_v,
+                        "hall_count": u.hall_count,
+                        "stepper_monitor": u.stepper_monitor,
+                        "stepper_alarm": u.stepper_alarm,
+                        "motor_fault_led": u.motor_fault_led,
+                        "io_errors": u.io_errors.iter().map(|c| c.name()).collect::<Vec<_>>(),
+                    })
+                })
+                .collect();
+            serde_json::to_string_pretty(&serde_json::json!({
+                "units": units,
+                "panel": inputs.panel,
+                "plc": inputs.plc,
+            }))
+            .map_err(Failure::run)?
+                + "\n"
+        }
+        _ => {
+            let mut s = format!(
+                "panel: e-stop chain {}, start {}, stop {}, reset {}; PLC: watchdog {}, heartbeat echo {}\n",
+                if inputs.panel.estop_open {
+                    "OPEN"
+                } else {
+                    "closed"
+                },
+                inputs.panel.start,
+                inputs.panel.stop,
+                inputs.panel.reset,
+                if inputs.plc.watchdog_tripped {
+                    "TRIPPED"
+                } else {
+                    "ok"
+                },
+                inputs.plc.heartbeat_echo
+            );
+            for (u, name) in inputs.units.iter().zip(sdu_io::map::UNIT_NAMES) {
+                let errs: Vec<&str> = u.io_errors.iter().map(|c| c.name()).collect();
+                s.push_str(&format!(
+                    "{name}: pot {:.4} V, accel {}, hall {}, stepper monitor {}, alarm {}, VEC200 LED {}{}\n",
+                    u.pot_v,
+                    u.accel_v.map_or("not fitted".to_string(), |v| format!("{v:.4} V")),
+                    u.hall_count,
+                    u.stepper_monitor,
+                    u.stepper_alarm,
+                    u.motor_fault_led,
+                    if errs.is_empty() {
+                        String::new()
+                    } else {
+                        format!("; failed: {}", errs.join(", "))
+                    }
+                ));
+            }
+            s
+        }
+    };
+    stdout(&out)
+}
+
+fn map(g: &GlobalOpts, format: MapFormat) -> Result<(), Failure> {
+    let cfg = load_config(g)?;
     let map = &cfg.io().map;
     let points = map.points();
     let rows: Vec<[String; 8]> = points.iter().map(row).collect();

@@ -2,12 +2,13 @@
 //! deadlines, until SIGINT/SIGTERM or `--duration`; the safe outputs are written before it
 //! exits, then the loop's latency and overrun figures are printed.
 
+use crate::args::parse_modbus_url;
 use crate::sil_run::config_error;
 use crate::{Failure, GlobalOpts, load_config};
 use anyhow::anyhow;
 use clap::Args;
 use sdu_runtime::{AllOf, CommandScript, MonotonicClock, Runtime, UdpCommands};
-use std::net::{SocketAddr, ToSocketAddrs};
+use std::net::SocketAddr;
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -61,29 +62,10 @@ pub struct RunArgs {
     pub duration: Option<f64>,
 }
 
-/// `modbus://HOST:PORT` → the first address it resolves to.
-fn parse_url(url: &str) -> Result<SocketAddr, Failure> {
-    let rest = url.strip_prefix("modbus://").ok_or_else(|| {
-        Failure::input(anyhow!(
-            "--io {url:?}: expected modbus://HOST:PORT (the only transport is Modbus TCP)"
-        ))
-    })?;
-    let rest = rest.trim_end_matches('/');
-    if !rest.contains(':') {
-        return Err(Failure::input(anyhow!(
-            "--io {url:?}: the port is missing (modbus://HOST:PORT; a PLC's MB_SERVER listens on 502)"
-        )));
-    }
-    rest.to_socket_addrs()
-        .map_err(|e| Failure::input(anyhow!("--io {url:?}: {e}")))?
-        .next()
-        .ok_or_else(|| Failure::input(anyhow!("--io {url:?}: the host resolves to no address")))
-}
-
 /// Run `sdu run`.
 pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
     let mut cfg = load_config(g)?;
-    let addr = parse_url(&a.io)?;
+    let addr = parse_modbus_url(&a.io)?;
     {
         let hz = a.rate_hz;
         let rates = cfg

@@ -55,6 +55,9 @@ pub struct Truth {
     pub contact_n: [f64; 4],
     /// Plunger position \[steps from the open end\].
     pub plunger_steps: [i64; 4],
+    /// The stroke pots' output as the PLC's input sees it, FL, FR, RL, RR \[V\] (the
+    /// sensor model: gain, zero, linearity error, noise).
+    pub pot_v: [f64; 4],
     /// Fill valve open (as the valve is, after its switching delay), FL, FR, RL, RR.
     pub fill_open: [bool; 4],
     /// Vent valve open.
@@ -80,6 +83,7 @@ pub struct Hil<'a> {
     cycle_s: f64,
     k: u64,
     applied: [UnitOutputs; 4],
+    sensed: [sdu_hal::UnitInputs; 4],
 }
 
 impl<'a> Hil<'a> {
@@ -116,6 +120,7 @@ impl<'a> Hil<'a> {
             cycle_s,
             k: 0,
             applied: [UnitOutputs::OFF; 4],
+            sensed: [sdu_hal::UnitInputs::at_rest(0.0); 4],
         };
         let units = hil.plant.sense(0.0);
         hil.publish(units);
@@ -123,6 +128,7 @@ impl<'a> Hil<'a> {
     }
 
     fn publish(&mut self, units: [sdu_hal::UnitInputs; 4]) {
+        self.sensed = units;
         let inputs = Inputs {
             units,
             panel: PanelInputs::default(),
@@ -190,6 +196,7 @@ impl<'a> Hil<'a> {
             plunger_steps: core::array::from_fn(|i| {
                 p.corner(Corner::ALL[i]).strut.position_steps()
             }),
+            pot_v: core::array::from_fn(|i| self.sensed[i].pot_v),
             fill_open: core::array::from_fn(|i| p.corner(Corner::ALL[i]).strut.fill_open()),
             vent_open: core::array::from_fn(|i| p.corner(Corner::ALL[i]).strut.vent_open()),
             payload_kg: p.payload_kg(),
@@ -252,7 +259,7 @@ pub fn world_setup(setup: &SilSetup, world: &World) -> SilSetup {
 }
 
 /// The ground-truth log's header (CSV, units in the names).
-pub const TRUTH_HEADER: [&str; 29] = [
+pub const TRUTH_HEADER: [&str; 33] = [
     "t_s",
     "x_m",
     "y_m",
@@ -271,6 +278,10 @@ pub const TRUTH_HEADER: [&str; 29] = [
     "plunger_fr_steps",
     "plunger_rl_steps",
     "plunger_rr_steps",
+    "pot_fl_v",
+    "pot_fr_v",
+    "pot_rl_v",
+    "pot_rr_v",
     "fill_fl",
     "fill_fr",
     "fill_rl",
@@ -299,6 +310,7 @@ pub fn truth_row(t: &Truth) -> Vec<String> {
     r.extend(t.stroke_m.iter().map(|v| n(*v)));
     r.extend(t.contact_n.iter().map(|v| n(*v)));
     r.extend(t.plunger_steps.iter().map(|v| v.to_string()));
+    r.extend(t.pot_v.iter().map(|v| n(*v)));
     r.extend(t.fill_open.iter().map(|v| u8::from(*v).to_string()));
     r.extend(t.vent_open.iter().map(|v| u8::from(*v).to_string()));
     r.push(n(t.payload_kg));

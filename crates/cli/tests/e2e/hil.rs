@@ -199,8 +199,14 @@ fn twist_every_wheel_keeps_contact_over_modbus_as_in_the_sil() {
 #[test]
 fn sdu_run_refuses_what_cannot_work_naming_the_flag() {
     use crate::common::bad_input;
-    bad_input(&["run", "--io", "tcp://127.0.0.1:502"], &["--io", "modbus://HOST:PORT"]);
-    bad_input(&["run", "--io", "modbus://127.0.0.1"], &["--io", "port is missing"]);
+    bad_input(
+        &["run", "--io", "tcp://127.0.0.1:502"],
+        &["--io", "modbus://HOST:PORT"],
+    );
+    bad_input(
+        &["run", "--io", "modbus://127.0.0.1"],
+        &["--io", "port is missing"],
+    );
     bad_input(
         &["run", "--io", "modbus://no-such-host.invalid:502"],
         &["--io"],
@@ -219,7 +225,11 @@ fn sdu_run_refuses_what_cannot_work_naming_the_flag() {
     );
     bad_input(
         &["run", "--io", "modbus://127.0.0.1:502", "--rate-hz", "1000"],
-        &["--rate-hz 1000", "io.modbus.timeout_s", "--rate-hz 100 or lower"],
+        &[
+            "--rate-hz 1000",
+            "io.modbus.timeout_s",
+            "--rate-hz 100 or lower",
+        ],
     );
     bad_input(
         &[
@@ -251,7 +261,10 @@ fn sdu_run_refuses_what_cannot_work_naming_the_flag() {
         &["hil", "serve", "--scenario", "bump"],
         &["--scenario bump", "no HIL world yet"],
     );
-    bad_input(&["hil", "serve", "--scenario", "nope"], &["no such scenario"]);
+    bad_input(
+        &["hil", "serve", "--scenario", "nope"],
+        &["no such scenario"],
+    );
 }
 
 #[test]
@@ -283,11 +296,7 @@ fn sigterm_writes_the_safe_outputs_then_everything_off_and_exits_0() {
         });
     });
     let child = Command::new(env!("CARGO_BIN_EXE_sdu"))
-        .args([
-            "run",
-            "--io",
-            &format!("modbus://{addr}"),
-        ])
+        .args(["run", "--io", &format!("modbus://{addr}")])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
@@ -313,7 +322,12 @@ fn sigterm_writes_the_safe_outputs_then_everything_off_and_exits_0() {
     assert!(killed.success());
     let out = child.wait_with_output().expect("exit");
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert_eq!(out.status.code(), Some(0), "{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(stdout.contains("ended: StopRequested"), "{stdout}");
     let (last, _) = heartbeat();
     assert_eq!(last, [UnitOutputs::OFF; 4], "everything off at the end");

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# The independent Modbus peers against SDU (CI runs this): pymodbus (pinned, in a virtual
+# environment this script creates from PyPI) as a client of `sdu hil serve` and as a server
+# standing in for the PLC under `sdu io read` and `sdu run`.
+#
+#   scripts/peers/run.sh [SDU_BINARY]     # default: target/release/sdu, built if missing
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+sdu=${1:-$root/target/release/sdu}
+if [[ ! -x $sdu ]]; then
+    (cd "$root" && cargo build --release -p sdu-cli >&2)
+fi
+python=$("$here/setup.sh")
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$here"
+echo "== pymodbus client against sdu hil serve"
+"$python" hil_client.py "$sdu" "$work"
+echo "== pymodbus server standing in for the PLC"
+"$python" plc_stand_in.py "$sdu"
