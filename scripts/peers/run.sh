@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The independent Modbus peers against SDU (CI runs this): pymodbus (pinned, in a virtual
-# environment this script creates from PyPI) as a client of `sdu hil serve` and as a server
-# standing in for the PLC under `sdu io read` and `sdu run`.
+# The independent peers of SDU (CI runs this), pinned, in a virtual environment this script
+# creates from PyPI: pymodbus as a client of `sdu hil serve` and as a server standing in for
+# the PLC under `sdu io read` and `sdu run`; the MCAP reader on a recording of `sdu sil`.
 #
 #   scripts/peers/run.sh [SDU_BINARY]     # default: target/release/sdu, built if missing
 set -euo pipefail
@@ -19,3 +19,5 @@ echo "== pymodbus client against sdu hil serve"
 "$python" hil_client.py "$sdu" "$work"
 echo "== pymodbus server standing in for the PLC"
 "$python" plc_stand_in.py "$sdu"
+echo "== the MCAP reader Foxglove publishes, on a recording of sdu sil --record"
+"$python" mcap_check.py "$sdu" "$work"

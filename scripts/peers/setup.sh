@@ -14,7 +14,7 @@ python=${PYTHON:-python3}
 if [[ ! -x $venv/bin/python ]]; then
     "$python" -m venv "$venv" >&2
 fi
-if ! "$venv/bin/python" -c 'import pymodbus, sys; sys.exit(pymodbus.__version__ != "3.16.1")' 2>/dev/null; then
+if ! "$venv/bin/python" -c "import pymodbus, mcap, zstandard, sys; sys.exit(pymodbus.__version__ != \"3.16.1\")" 2>/dev/null; then
     "$venv/bin/python" -m pip install --quiet --disable-pip-version-check -r "$here/requirements.txt" >&2
 fi
 echo "$venv/bin/python"

@@ -60,6 +60,9 @@ pub struct RunArgs {
     /// Stop after this long [s] (default: until SIGINT/SIGTERM).
     #[arg(long, value_name = "S")]
     pub duration: Option<f64>,
+    /// Record every tick (inputs, command, outputs) to this MCAP file; `sdu replay FILE`.
+    #[arg(long, value_name = "FILE")]
+    pub record: Option<PathBuf>,
 }
 
 /// Run `sdu run`.
@@ -175,11 +178,26 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
     if let Some(u) = udp.as_mut() {
         sources.0.push(u);
     }
-    let ended = rt.run(
-        &mut sources,
-        a.duration.map(Duration::from_secs_f64),
-        |_| {},
-    );
+    let mut recorder = match &a.record {
+        Some(p) => Some(
+            sdu_record::Recorder::create(p, &cfg.to_toml(false), &format!("sdu run --io {}", a.io))
+                .map_err(|e| Failure::input(anyhow!("--record: {e}")))?,
+        ),
+        None => None,
+    };
+    let mut record_error = None;
+    let ended = rt.run(&mut sources, a.duration.map(Duration::from_secs_f64), |t| {
+        if let Some(r) = recorder.as_mut() {
+            let ns = u64::try_from(t.deadline.as_nanos()).unwrap_or(u64::MAX);
+            if let Err(e) = r.tick(t.tick, ns, t.dt_s, t.inputs, t.outputs) {
+                record_error.get_or_insert(e);
+                recorder = None;
+            }
+        }
+    });
+    if let Some(r) = recorder {
+        r.finish().map_err(Failure::run)?;
+    }
     let s = rt.controller.status();
     let link = rt.io.stats();
     let mut faults: Vec<String> = rt
@@ -207,5 +225,8 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
             .last_error()
             .map_or(String::new(), |e| format!(", last error: {e}"))
     );
+    if let Some(e) = record_error {
+        return Err(Failure::run(anyhow!("--record: {e}")));
+    }
     Ok(())
 }

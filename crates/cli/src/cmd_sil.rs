@@ -69,6 +69,10 @@ pub struct SilArgs {
     /// Seed of the sensor noise and the per-unit pot errors (a run is deterministic for a seed).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Record every tick of every run (the controller's inputs, command, outputs) to
+    /// DIR/<scenario>/run-<k>.mcap; `sdu replay FILE` replays one.
+    #[arg(long)]
+    pub record: bool,
 }
 
 /// The valid names, for messages.
@@ -267,12 +271,17 @@ pub fn run(g: &GlobalOpts, a: &SilArgs) -> Result<(), Failure> {
     ensure_dir(dir).map_err(Failure::run)?;
     let mode = mode(a.full);
     let mut bar = Bar::new(&names, mode, a.format == SilFormat::Text);
+    let mut rec = crate::sil_run::Recording::new(&mut bar, dir, cfg.to_toml(false));
     let mut wall_s = 0.0;
     let mut ran = Vec::with_capacity(names.len());
     let mut write_error = None;
     for &name in &names {
         let started = Instant::now();
-        let mut one = run_scenarios(&[name], &setup, &ratings, mode, &mut bar);
+        let mut one = if a.record {
+            run_scenarios(&[name], &setup, &ratings, mode, &mut rec)
+        } else {
+            run_scenarios(&[name], &setup, &ratings, mode, &mut *rec.inner)
+        };
         wall_s += started.elapsed().as_secs_f64();
         if let Some(Ran { result: Ok(o), .. }) = one.first()
             && let Err(e) = write_outcome(dir, o)
@@ -282,6 +291,7 @@ pub fn run(g: &GlobalOpts, a: &SilArgs) -> Result<(), Failure> {
         }
         ran.append(&mut one);
     }
+    let (record_error, recorded) = (rec.error.take(), std::mem::take(&mut rec.files));
     bar.clear();
     let t = totals(&ran, wall_s);
     match a.format {
@@ -304,9 +314,15 @@ pub fn run(g: &GlobalOpts, a: &SilArgs) -> Result<(), Failure> {
             }
             print!("{}", totals_text(&ran, &t));
             println!("written to {}", dir.display());
+            if !recorded.is_empty() {
+                println!("recorded {} run(s) (MCAP; sdu replay FILE)", recorded.len());
+            }
         }
     }
     if let Some(e) = write_error {
+        return Err(Failure::run(e));
+    }
+    if let Some(e) = record_error {
         return Err(Failure::run(e));
     }
     if let Some(f) = run_errors(&ran) {

@@ -10,6 +10,7 @@ mod cmd_config;
 mod cmd_design;
 mod cmd_hil;
 mod cmd_io;
+mod cmd_replay;
 mod cmd_report;
 mod cmd_run;
 mod cmd_sil;
@@ -112,6 +113,8 @@ enum Command {
     /// Hardware in the loop without hardware: the twin behind the register map (`sdu hil serve`).
     #[command(subcommand)]
     Hil(cmd_hil::HilCmd),
+    /// Replay a recording (MCAP) against the controller; the first tick whose outputs differ.
+    Replay(cmd_replay::ReplayArgs),
 }
 
 /// An error with its exit code.
@@ -176,6 +179,7 @@ fn main() -> ExitCode {
         Command::Io(c) => cmd_io::run(&cli.global, &c),
         Command::Run(a) => cmd_run::run(&cli.global, &a),
         Command::Hil(c) => cmd_hil::run(&cli.global, &c),
+        Command::Replay(a) => cmd_replay::run(&cli.global, &a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

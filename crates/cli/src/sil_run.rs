@@ -155,3 +155,90 @@ pub fn totals_text(ran: &[Ran], t: &Totals) -> String {
     ));
     s
 }
+
+/// A progress display that also records every run tick by tick (`sdu sil --record`):
+/// DIR/<scenario>/run-<k>.mcap, `k` the run's number within its scenario. A file that cannot
+/// be written ends the recording of that run; the first such error is kept for the end.
+pub struct Recording<'a, P: Progress> {
+    /// The display it wraps.
+    pub inner: &'a mut P,
+    dir: std::path::PathBuf,
+    config_toml: String,
+    current: Option<(sdu_record::Recorder<std::io::BufWriter<std::fs::File>>, u64)>,
+    /// The first error.
+    pub error: Option<sdu_record::RecordError>,
+    /// The files written.
+    pub files: Vec<std::path::PathBuf>,
+}
+
+impl<'a, P: Progress> Recording<'a, P> {
+    /// Record under `dir` with the effective configuration `config_toml`.
+    pub fn new(inner: &'a mut P, dir: &std::path::Path, config_toml: String) -> Self {
+        Self {
+            inner,
+            dir: dir.to_path_buf(),
+            config_toml,
+            current: None,
+            error: None,
+            files: Vec::new(),
+        }
+    }
+
+    fn keep(&mut self, e: sdu_record::RecordError) {
+        if self.error.is_none() {
+            self.error = Some(e);
+        }
+    }
+}
+
+impl<P: Progress> Progress for Recording<'_, P> {
+    fn update(&mut self, scenario: ScenarioName, done_s: f64, total_s: f64) {
+        self.inner.update(scenario, done_s, total_s);
+    }
+
+    fn scenario_done(&mut self, scenario: ScenarioName) {
+        self.inner.scenario_done(scenario);
+    }
+
+    fn run_begins(&mut self, scenario: ScenarioName, index: usize) {
+        let dir = self.dir.join(scenario.name());
+        if let Err(source) = std::fs::create_dir_all(&dir) {
+            self.keep(sdu_record::RecordError::Io {
+                path: dir.display().to_string(),
+                source,
+            });
+            return;
+        }
+        let path = dir.join(format!("run-{index}.mcap"));
+        let source = format!("sdu sil --scenario {} (run {index})", scenario.name());
+        match sdu_record::Recorder::create(&path, &self.config_toml, &source) {
+            Ok(r) => {
+                self.files.push(path);
+                self.current = Some((r, 0));
+            }
+            Err(e) => self.keep(e),
+        }
+    }
+
+    fn tick(&mut self, rig: &sdu_sil::Rig<'_>) {
+        let Some((rec, k)) = self.current.as_mut() else {
+            return;
+        };
+        let dt = rig.tick_s();
+        let t_ns = (*k as f64 * dt * 1e9).round() as u64;
+        let r = rec.tick(*k, t_ns, dt, rig.controller_inputs(), rig.unit_outputs());
+        *k += 1;
+        if let Err(e) = r {
+            self.current = None;
+            self.keep(e);
+        }
+    }
+
+    fn run_ends(&mut self) {
+        if let Some((rec, _)) = self.current.take()
+            && let Err(e) = rec.finish()
+        {
+            self.keep(e);
+        }
+    }
+}

@@ -61,6 +61,10 @@ impl VehicleIo for ModbusUnitIo {
 /// What one tick did, for a recorder or a monitor.
 #[derive(Clone, Copy, Debug)]
 pub struct TickRecord<'a> {
+    /// The tick's number (deadlines skipped by an overrun are not counted).
+    pub tick: u64,
+    /// The time step the controller was given \[s\].
+    pub dt_s: f64,
     /// The tick's deadline since the run's start.
     pub deadline: Duration,
     /// When it woke.
@@ -160,6 +164,8 @@ impl<C: Clock, I: VehicleIo> Runtime<C, I> {
             let out = self.controller.step(&inputs, dt.as_secs_f64());
             self.io.write(&out.units);
             each(&TickRecord {
+                tick: self.stats.ticks - 1,
+                dt_s: dt.as_secs_f64(),
                 deadline,
                 woke,
                 inputs: &inputs,

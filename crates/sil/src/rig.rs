@@ -427,6 +427,11 @@ impl<'a> Rig<'a> {
         self.controller.status()
     }
 
+    /// Everything the controller was given in the last tick (units, command, buttons).
+    pub fn controller_inputs(&self) -> &ControlInputs {
+        &self.inputs
+    }
+
     /// The inputs the controller read in the last tick.
     pub fn unit_inputs(&self) -> &[UnitInputs; 4] {
         &self.inputs.units

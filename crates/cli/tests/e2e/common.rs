@@ -62,8 +62,32 @@ impl Run {
     }
 }
 
+/// Runs of the binary share the machine, except while a test that runs against the wall
+/// clock (the HIL's two processes, a daemon's signal handling) holds it alone: its timing
+/// is what it tests, and the other tests' simulations would steal its CPU.
+static GATE: std::sync::RwLock<()> = std::sync::RwLock::new(());
+
+thread_local! {
+    static ALONE: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Run `f` with no other test's `sdu` process running (see [`GATE`]).
+pub fn alone<T>(f: impl FnOnce() -> T) -> T {
+    let _g = GATE
+        .write()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    ALONE.set(true);
+    let r = f();
+    ALONE.set(false);
+    r
+}
+
 /// Run `sdu args…`; checks it exited normally and did not panic.
 pub fn sdu<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> Run {
+    let _shared = (!ALONE.get()).then(|| {
+        GATE.read()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+    });
     let out = Command::new(env!("CARGO_BIN_EXE_sdu"))
         .args(args)
         .output()

@@ -77,8 +77,9 @@ fn col(header: &[String], name: &str) -> usize {
 
 const CORNERS: [&str; 4] = ["fl", "fr", "rl", "rr"];
 
-/// `sdu run` against `addr` for `duration_s` at 100 Hz; checks a clean end.
-fn run_controller(addr: &str, commands: &str, duration_s: &str) {
+/// `sdu run` against `addr` for `duration_s` at 100 Hz, recording to `record`; checks a
+/// clean end.
+fn run_controller(addr: &str, commands: &str, duration_s: &str, record: &str) {
     let r = sdu(&[
         "run",
         "--io",
@@ -87,6 +88,8 @@ fn run_controller(addr: &str, commands: &str, duration_s: &str) {
         commands,
         "--duration",
         duration_s,
+        "--record",
+        record,
     ]);
     r.expect_code(0)
         .stdout_has(&["ended: Duration", "faults [],", " 0 failed"]);
@@ -99,101 +102,111 @@ fn run_controller(addr: &str, commands: &str, duration_s: &str) {
 
 #[test]
 fn load_change_levels_over_modbus_as_in_the_sil() {
-    let d = TempDir::new("hil-load-change");
-    let (cmds, log) = (d.path("lc.txt"), d.path("truth.csv"));
-    let (hil, addr) = serve(&[
-        "--scenario",
-        "load-change",
-        "--commands-out",
-        &cmds,
-        "--log",
-        &log,
-        "--duration",
-        "13",
-    ]);
-    run_controller(&addr, &cmds, "12");
-    finish(hil);
-    let (h, rows) = truth(&log);
-    let (t, payload) = (col(&h, "t_s"), col(&h, "payload_kg"));
-    let strokes: Vec<usize> = CORNERS
-        .iter()
-        .map(|c| col(&h, &format!("stroke_{c}_m")))
-        .collect();
-    // The 400 kg went on (the world's plant event).
-    assert!(rows.iter().any(|r| r[payload] == 400.0));
-    let cfg = sdu_config::Config::thesis_default().expect("default");
-    let deadband = cfg
-        .number("control.levelling.deadband_m")
-        .expect("deadband");
-    let timeout = cfg.number("control.levelling.timeout_s").expect("timeout");
-    // The SIL's criteria: settled inside the deadband within the levelling timeout, and the
-    // final error inside the deadband — every corner.
-    let last = rows.last().expect("rows");
-    for &s in &strokes {
-        assert!(last[s].abs() <= deadband, "final error {} m", last[s]);
-    }
-    let load_at = rows
-        .iter()
-        .find(|r| r[payload] == 400.0)
-        .map(|r| r[t])
-        .expect("load time");
-    let last_outside = rows
-        .iter()
-        .filter(|r| strokes.iter().any(|&s| r[s].abs() > deadband))
-        .map(|r| r[t])
-        .fold(load_at, f64::max);
-    let settle = last_outside - load_at;
-    assert!(settle <= timeout, "settled after {settle} s");
-    // And it did have something to do: the load compressed the struts beyond the deadband.
-    assert!(last_outside > load_at, "the load never left the deadband");
-    // The PLC watchdog held the outputs safe until the controller's heartbeat came, released
-    // them while it ran, and zeroed them again once `sdu run` had ended (its last second).
-    let wd = col(&h, "watchdog_tripped");
-    assert_eq!(rows[0][wd], 1.0, "safe before the first heartbeat");
-    assert!(
-        rows.iter()
-            .filter(|r| (1.0..11.0).contains(&r[t]))
-            .all(|r| r[wd] == 0.0),
-        "released while the controller ran"
-    );
-    assert_eq!(
-        last[col(&h, "watchdog_tripped")],
-        1.0,
-        "tripped after it stopped"
-    );
+    crate::common::alone(|| {
+        let d = TempDir::new("hil-load-change");
+        let (cmds, log) = (d.path("lc.txt"), d.path("truth.csv"));
+        let (hil, addr) = serve(&[
+            "--scenario",
+            "load-change",
+            "--commands-out",
+            &cmds,
+            "--log",
+            &log,
+            "--duration",
+            "13",
+        ]);
+        let rec = d.path("run.mcap");
+        run_controller(&addr, &cmds, "12", &rec);
+        finish(hil);
+        // The run replays: the controller on the recorded inputs and time steps writes what it
+        // wrote on the vehicle, tick by tick.
+        sdu(&["replay", &rec])
+            .expect_code(0)
+            .stdout_has(&["ticks replayed", "every output as recorded"]);
+        let (h, rows) = truth(&log);
+        let (t, payload) = (col(&h, "t_s"), col(&h, "payload_kg"));
+        let strokes: Vec<usize> = CORNERS
+            .iter()
+            .map(|c| col(&h, &format!("stroke_{c}_m")))
+            .collect();
+        // The 400 kg went on (the world's plant event).
+        assert!(rows.iter().any(|r| r[payload] == 400.0));
+        let cfg = sdu_config::Config::thesis_default().expect("default");
+        let deadband = cfg
+            .number("control.levelling.deadband_m")
+            .expect("deadband");
+        let timeout = cfg.number("control.levelling.timeout_s").expect("timeout");
+        // The SIL's criteria: settled inside the deadband within the levelling timeout, and the
+        // final error inside the deadband — every corner.
+        let last = rows.last().expect("rows");
+        for &s in &strokes {
+            assert!(last[s].abs() <= deadband, "final error {} m", last[s]);
+        }
+        let load_at = rows
+            .iter()
+            .find(|r| r[payload] == 400.0)
+            .map(|r| r[t])
+            .expect("load time");
+        let last_outside = rows
+            .iter()
+            .filter(|r| strokes.iter().any(|&s| r[s].abs() > deadband))
+            .map(|r| r[t])
+            .fold(load_at, f64::max);
+        let settle = last_outside - load_at;
+        assert!(settle <= timeout, "settled after {settle} s");
+        // And it did have something to do: the load compressed the struts beyond the deadband.
+        assert!(last_outside > load_at, "the load never left the deadband");
+        // The PLC watchdog held the outputs safe until the controller's heartbeat came, released
+        // them while it ran, and zeroed them again once `sdu run` had ended (its last second).
+        let wd = col(&h, "watchdog_tripped");
+        assert_eq!(rows[0][wd], 1.0, "safe before the first heartbeat");
+        assert!(
+            rows.iter()
+                .filter(|r| (1.0..11.0).contains(&r[t]))
+                .all(|r| r[wd] == 0.0),
+            "released while the controller ran"
+        );
+        assert_eq!(
+            last[col(&h, "watchdog_tripped")],
+            1.0,
+            "tripped after it stopped"
+        );
+    })
 }
 
 #[test]
 fn twist_every_wheel_keeps_contact_over_modbus_as_in_the_sil() {
-    let d = TempDir::new("hil-twist");
-    let (cmds, log) = (d.path("tw.txt"), d.path("truth.csv"));
-    let (hil, addr) = serve(&[
-        "--scenario",
-        "twist",
-        "--commands-out",
-        &cmds,
-        "--log",
-        &log,
-        "--log-rate-hz",
-        "1000",
-        "--duration",
-        "13",
-    ]);
-    run_controller(&addr, &cmds, "12.2");
-    finish(hil);
-    let (h, rows) = truth(&log);
-    let x = col(&h, "x_m");
-    let last = rows.last().expect("rows");
-    // It drove over both features (plate 1–2 m, pit 3–4 m ahead of the FL wheel).
-    assert!(last[x] > 4.5, "drove {} m", last[x]);
-    for c in CORNERS {
-        let f = col(&h, &format!("contact_{c}_n"));
-        let min = rows.iter().map(|r| r[f]).fold(f64::INFINITY, f64::min);
-        assert!(
-            min > 0.0,
-            "{c}: a wheel left the floor (least contact force {min} N)"
-        );
-    }
+    crate::common::alone(|| {
+        let d = TempDir::new("hil-twist");
+        let (cmds, log) = (d.path("tw.txt"), d.path("truth.csv"));
+        let (hil, addr) = serve(&[
+            "--scenario",
+            "twist",
+            "--commands-out",
+            &cmds,
+            "--log",
+            &log,
+            "--log-rate-hz",
+            "1000",
+            "--duration",
+            "13",
+        ]);
+        run_controller(&addr, &cmds, "12.2", &d.path("run.mcap"));
+        finish(hil);
+        let (h, rows) = truth(&log);
+        let x = col(&h, "x_m");
+        let last = rows.last().expect("rows");
+        // It drove over both features (plate 1–2 m, pit 3–4 m ahead of the FL wheel).
+        assert!(last[x] > 4.5, "drove {} m", last[x]);
+        for c in CORNERS {
+            let f = col(&h, &format!("contact_{c}_n"));
+            let min = rows.iter().map(|r| r[f]).fold(f64::INFINITY, f64::min);
+            assert!(
+                min > 0.0,
+                "{c}: a wheel left the floor (least contact force {min} N)"
+            );
+        }
+    })
 }
 
 #[test]
@@ -269,68 +282,94 @@ fn sdu_run_refuses_what_cannot_work_naming_the_flag() {
 
 #[test]
 fn sigterm_writes_the_safe_outputs_then_everything_off_and_exits_0() {
-    use sdu_hal::UnitOutputs;
-    use sdu_io::server::RegisterBank;
-    let io = *sdu_config::Config::thesis_default().expect("default").io();
-    let bank = RegisterBank::default();
-    // The PLC's side in this process: a plain register bank, so the test reads what the
-    // controller wrote last.
-    let listener = std::net::TcpListener::bind("127.0.0.1:0").expect("bind");
-    listener.set_nonblocking(true).expect("nonblocking");
-    let addr = listener.local_addr().expect("addr");
-    let b = bank.clone();
-    let (stop_tx, stop_rx) = tokio::sync::oneshot::channel::<()>();
-    let server = std::thread::spawn(move || {
-        let rt = tokio::runtime::Builder::new_multi_thread()
-            .worker_threads(1)
-            .enable_all()
-            .build()
-            .expect("runtime");
-        rt.block_on(async move {
-            let l = tokio::net::TcpListener::from_std(listener).expect("listener");
-            sdu_io::server::serve(l, b, async move {
-                let _ = stop_rx.await;
-            })
-            .await
-            .expect("serve");
+    crate::common::alone(|| {
+        use sdu_hal::UnitOutputs;
+        use sdu_io::server::RegisterBank;
+        let io = *sdu_config::Config::thesis_default().expect("default").io();
+        let bank = RegisterBank::default();
+        // The PLC's side in this process: a plain register bank, so the test reads what the
+        // controller wrote last.
+        let listener = std::net::TcpListener::bind("127.0.0.1:0").expect("bind");
+        listener.set_nonblocking(true).expect("nonblocking");
+        let addr = listener.local_addr().expect("addr");
+        let b = bank.clone();
+        let (stop_tx, stop_rx) = tokio::sync::oneshot::channel::<()>();
+        let server = std::thread::spawn(move || {
+            let rt = tokio::runtime::Builder::new_multi_thread()
+                .worker_threads(1)
+                .enable_all()
+                .build()
+                .expect("runtime");
+            rt.block_on(async move {
+                let l = tokio::net::TcpListener::from_std(listener).expect("listener");
+                sdu_io::server::serve(l, b, async move {
+                    let _ = stop_rx.await;
+                })
+                .await
+                .expect("serve");
+            });
         });
-    });
-    let child = Command::new(env!("CARGO_BIN_EXE_sdu"))
-        .args(["run", "--io", &format!("modbus://{addr}")])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("start sdu run");
-    let (_, ospan) = io.map.images();
-    let heartbeat = || {
-        bank.with(|r| {
-            let at = usize::from(ospan.start);
-            io.map
-                .decode_outputs(ospan.start, &r[at..at + ospan.count as usize])
-        })
-    };
-    // Running: the heartbeat moves.
-    let t0 = std::time::Instant::now();
-    while heartbeat().1 < 20 {
-        assert!(t0.elapsed().as_secs() < 10, "the controller never wrote");
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
-    let killed = Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
-        .status()
-        .expect("kill");
-    assert!(killed.success());
-    let out = child.wait_with_output().expect("exit");
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{stdout}\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(stdout.contains("ended: StopRequested"), "{stdout}");
-    let (last, _) = heartbeat();
-    assert_eq!(last, [UnitOutputs::OFF; 4], "everything off at the end");
-    let _ = stop_tx.send(());
-    server.join().expect("server");
+        let child = Command::new(env!("CARGO_BIN_EXE_sdu"))
+            .args(["run", "--io", &format!("modbus://{addr}")])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("start sdu run");
+        let (_, ospan) = io.map.images();
+        let heartbeat = || {
+            bank.with(|r| {
+                let at = usize::from(ospan.start);
+                io.map
+                    .decode_outputs(ospan.start, &r[at..at + ospan.count as usize])
+            })
+        };
+        // Running: the heartbeat moves.
+        let t0 = std::time::Instant::now();
+        while heartbeat().1 < 20 {
+            assert!(t0.elapsed().as_secs() < 10, "the controller never wrote");
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        let killed = Command::new("kill")
+            .args(["-TERM", &child.id().to_string()])
+            .status()
+            .expect("kill");
+        assert!(killed.success());
+        let out = child.wait_with_output().expect("exit");
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{stdout}\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(stdout.contains("ended: StopRequested"), "{stdout}");
+        let (last, _) = heartbeat();
+        assert_eq!(last, [UnitOutputs::OFF; 4], "everything off at the end");
+        let _ = stop_tx.send(());
+        server.join().expect("server");
+    })
+}
+
+#[test]
+fn a_sil_recording_replays_identically_and_another_parameter_set_differs() {
+    let d = TempDir::new("sil-record");
+    sdu(&[
+        "sil",
+        "--scenario",
+        "load-change",
+        "--record",
+        "--out",
+        &d.arg(""),
+    ])
+    .expect_code(0)
+    .stdout_has(&["recorded 1 run(s)"]);
+    let file = d.path("load-change/run-0.mcap");
+    sdu(&["replay", &file])
+        .expect_code(0)
+        .stdout_has(&["27000 ticks replayed", "every output as recorded"]);
+    // Another damping law acts differently on the same inputs.
+    sdu(&["replay", &file, "--set", "control.damping.law=passive"])
+        .expect_code(1)
+        .stdout_has(&["first difference at tick"]);
+    crate::common::bad_input(&["replay", &d.file_arg("x.mcap", "not mcap")], &["x.mcap"]);
 }

@@ -50,6 +50,7 @@ pub struct Ctx<'p> {
     progress: &'p mut dyn Progress,
     pub simulated_s: f64,
     planned_s: f64,
+    runs: usize,
 }
 
 impl<'p> Ctx<'p> {
@@ -68,6 +69,7 @@ impl<'p> Ctx<'p> {
             progress,
             simulated_s: 0.0,
             planned_s: super::planned_s(name, mode),
+            runs: 0,
         }
     }
 
@@ -90,8 +92,14 @@ impl<'p> Ctx<'p> {
         let mut trace = Trace::with_capacity((ticks / record_every.max(1)) as usize + 2);
         let base = self.simulated_s;
         let mut k: u64 = 0;
+        self.progress.run_begins(self.name, self.runs);
+        self.runs += 1;
         while rig.time_s() < t_end_s - 0.5 * rig.tick_s() {
-            rig.step()?;
+            if let Err(e) = rig.step() {
+                self.progress.run_ends();
+                return Err(e);
+            }
+            self.progress.tick(&rig);
             each(&rig);
             if k.is_multiple_of(record_every.max(1)) {
                 trace.push(&rig);
@@ -102,6 +110,7 @@ impl<'p> Ctx<'p> {
                     .update(self.name, base + rig.time_s(), self.planned_s);
             }
         }
+        self.progress.run_ends();
         self.simulated_s = base + rig.time_s();
         self.progress
             .update(self.name, self.simulated_s, self.planned_s);

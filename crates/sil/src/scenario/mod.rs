@@ -389,6 +389,16 @@ pub trait Progress {
     /// A scenario is over, finished or failed ([`crate::campaign::run_scenarios`] calls it
     /// after each); a display over several scenarios moves on to the next one's share.
     fn scenario_done(&mut self, _scenario: ScenarioName) {}
+
+    /// A run of a scenario begins (`index`: its number within the scenario, from 0) — a
+    /// recorder opens its file.
+    fn run_begins(&mut self, _scenario: ScenarioName, _index: usize) {}
+
+    /// A tick of the run is over (what the controller read and wrote: `rig`).
+    fn tick(&mut self, _rig: &crate::Rig<'_>) {}
+
+    /// The run is over.
+    fn run_ends(&mut self) {}
 }
 
 /// No progress display.

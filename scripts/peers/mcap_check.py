@@ -1,0 +1,72 @@
+"""The MCAP reader Foxglove's team publishes (PyPI `mcap`), not SDU's, on a recording
+`sdu sil --record` wrote: the three documented channels with JSON messages and JSON-schema
+schemas, one message per tick on each, every message carrying exactly its schema's
+properties, the `sdu` metadata with the configuration; and `sdu replay` of the same file
+finds no difference.
+
+  python mcap_check.py SDU_BINARY WORKDIR"""
+
+import json
+import os
+import subprocess
+import sys
+
+from mcap.reader import make_reader
+
+from common import Fail, check
+
+
+def main(sdu, work):
+    out = os.path.join(work, "sil")
+    r = subprocess.run([sdu, "sil", "--scenario", "load-change", "--out", out, "--record"],
+                       capture_output=True, text=True)
+    check(r.returncode == 0, f"sdu sil --record exited 0 ({r.stderr.strip()[-200:]})")
+    path = os.path.join(out, "load-change", "run-0.mcap")
+    with open(path, "rb") as f:
+        reader = make_reader(f)
+        summary = reader.get_summary()
+        channels = {c.topic: c for c in summary.channels.values()}
+        check(sorted(channels) == ["/sdu/command", "/sdu/inputs", "/sdu/outputs"],
+              f"the documented channels: {sorted(channels)}")
+        schemas = {}
+        for topic, c in channels.items():
+            s = summary.schemas[c.schema_id]
+            check(c.message_encoding == "json" and s.encoding == "jsonschema",
+                  f"{topic}: JSON messages, JSON-schema schema {s.name}")
+            schemas[topic] = json.loads(s.data)
+        counts = summary.statistics.channel_message_counts
+        n = set(counts.values())
+        check(len(n) == 1, f"one message per tick on each channel: {counts}")
+        meta = {m.name: m.metadata for m in reader.iter_metadata()}
+        check("sdu" in meta and meta["sdu"]["schema_version"] == "1"
+              and "[control" in meta["sdu"]["config"], "the sdu metadata with the configuration")
+        last = {}
+        for _, channel, message in reader.iter_messages():
+            d = json.loads(message.data)
+            props = schemas[channel.topic]["properties"]
+            if set(d) != set(props):
+                raise Fail(f"{channel.topic}: keys {sorted(d)} are not the schema's {sorted(props)}")
+            if "units" in d:
+                unit_props = set(props["units"]["items"]["properties"])
+                for u in d["units"]:
+                    if set(u) != unit_props:
+                        raise Fail(f"{channel.topic}: unit keys {sorted(u)}")
+            t = last.get(channel.topic, -1)
+            if d["tick"] != t + 1:
+                raise Fail(f"{channel.topic}: tick {d['tick']} after {t}")
+            last[channel.topic] = d["tick"]
+        ticks = counts[next(iter(counts))]
+        check(all(v == ticks - 1 for v in last.values()),
+              f"ticks 0..{ticks - 1} in order on every channel")
+    r = subprocess.run([sdu, "replay", path], capture_output=True, text=True)
+    check(r.returncode == 0 and "every output as recorded" in r.stdout,
+          f"sdu replay: {r.stdout.strip()}")
+
+
+if __name__ == "__main__":
+    try:
+        main(sys.argv[1], sys.argv[2])
+    except Fail as e:
+        print(f"FAIL: {e}")
+        sys.exit(1)
+    print("mcap_check: all checks passed")
