@@ -11,6 +11,7 @@ sdu=${1:-$root/target/release/sdu}
 if [[ ! -x $sdu ]]; then
     (cd "$root" && cargo build --release -p sdu-cli >&2)
 fi
+sdu=$(cd "$(dirname "$sdu")" && pwd)/$(basename "$sdu")
 python=$("$here/setup.sh")
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT

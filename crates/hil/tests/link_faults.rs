@@ -1,0 +1,172 @@
+//! The controller through a link fault, end to end and against the wall clock: the runtime
+//! (`sdu-runtime`, as `sdu run` runs it) with `ModbusUnitIo` over loopback TCP to the HIL
+//! (the twin behind the register map), driving at 0.3 m/s when the PLC stalls for 200 ms.
+//!
+//! What must happen (docs/io.md, the controller's fault table): the tick that sees the
+//! failed exchange reacts with the immediate stop; every tick of the outage writes the
+//! safe outputs again; the link comes back by itself; the vehicle does not drive again until
+//! a reset and a start (ISO 3691-4: no automatic restart), though the navigation keeps
+//! commanding 0.3 m/s throughout; after them it drives.
+
+use sdu_control::fault::Reaction;
+use sdu_control::vehicle::VehicleController;
+use sdu_hal::UnitOutputs;
+use sdu_hil::{Hil, world_setup};
+use sdu_io::ModbusUnitIo;
+use sdu_io::server::{LinkFaults, RegisterBank, serve};
+use sdu_runtime::{CommandScript, MonotonicClock, Runtime};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
+
+const STALL_FROM_S: f64 = 4.0;
+const STALL_S: f64 = 0.2;
+const RESET_AT_S: f64 = 8.0;
+const END_S: f64 = 11.0;
+
+#[derive(Clone, Copy, Debug)]
+struct Seen {
+    t_s: f64,
+    io_failed: bool,
+    reaction: Reaction,
+    outputs: [UnitOutputs; 4],
+}
+
+fn safe(o: &UnitOutputs) -> bool {
+    o.throttle_v == 0.0 && o.brake_high && !o.e_lock
+}
+
+#[test]
+fn a_200_ms_stall_stops_the_vehicle_at_once_and_it_waits_for_reset_and_start() {
+    let mut cfg = sdu_config::Config::thesis_default().expect("default");
+    let r = cfg
+        .params()
+        .control
+        .rates
+        .at_rate_hz(100.0)
+        .expect("100 Hz");
+    cfg.set(&format!("control.rates.tick_period_s={}", r.tick_period_s))
+        .expect("tick");
+    cfg.set(&format!("control.rates.drive_divider={}", r.drive_divider))
+        .expect("drive");
+    cfg.set(&format!(
+        "control.rates.levelling_divider={}",
+        r.levelling_divider
+    ))
+    .expect("lev");
+    let io = *cfg.io();
+    let base = cfg.sil_setup(1).expect("setup");
+    let control = base.control;
+    let bank = RegisterBank::default();
+    let stop = Arc::new(AtomicBool::new(false));
+
+    // The PLC's side: the server on its own runtime, the twin paced on its own thread.
+    let listener = std::net::TcpListener::bind("127.0.0.1:0").expect("bind");
+    listener.set_nonblocking(true).expect("nonblocking");
+    let addr = listener.local_addr().expect("addr");
+    let (stop_server, server_stopped) = tokio::sync::oneshot::channel::<()>();
+    let b = bank.clone();
+    let server = std::thread::spawn(move || {
+        let rt = tokio::runtime::Builder::new_multi_thread()
+            .worker_threads(1)
+            .enable_all()
+            .build()
+            .expect("runtime");
+        rt.block_on(async move {
+            let l = tokio::net::TcpListener::from_std(listener).expect("listener");
+            serve(l, b, async move {
+                let _ = server_stopped.await;
+            })
+            .await
+            .expect("serve");
+        });
+    });
+    let (b, s) = (bank.clone(), stop.clone());
+    let twin = std::thread::spawn(move || {
+        let world = sdu_sil::World {
+            name: "flat",
+            floor: sdu_sim::vehicle::Floor::flat(),
+            mass_kg: base.twin.mass_kg,
+            script: Vec::new(),
+            duration_s: END_S + 2.0,
+            step_cap_s: f64::INFINITY,
+        };
+        let setup = world_setup(&base, &world);
+        let mut hil = Hil::new(&setup, &world, &io, b).expect("hil");
+        hil.run_paced(&mut MonotonicClock, world.duration_s, &s, 0, |_| Ok(()))
+            .expect("twin");
+    });
+
+    // The controller's side, as `sdu run` runs it.
+    let link = ModbusUnitIo::connect(addr, io.modbus, io.map, true).expect("connect");
+    let controller = VehicleController::new(control).expect("controller");
+    let mut rt = Runtime::new(controller, link, MonotonicClock, Duration::from_millis(10));
+    let mut script = CommandScript::parse(&format!(
+        "0s:vx=0; 1s:start; 1.5s:vx=0.3; {RESET_AT_S}s:reset; {}s:start",
+        RESET_AT_S + 0.5
+    ))
+    .expect("script");
+    let mut seen: Vec<Seen> = Vec::new();
+    rt.run(&mut script, Some(Duration::from_secs_f64(END_S)), |t| {
+        let t_s = t.deadline.as_secs_f64();
+        if (STALL_FROM_S..STALL_FROM_S + 0.011).contains(&t_s) {
+            bank.set_faults(LinkFaults {
+                stall: Some(Duration::from_millis(200)),
+                ..LinkFaults::default()
+            });
+        }
+        if (STALL_FROM_S + STALL_S..STALL_FROM_S + STALL_S + 0.011).contains(&t_s) {
+            bank.set_faults(LinkFaults::default());
+        }
+        seen.push(Seen {
+            t_s,
+            io_failed: t.inputs.units.iter().any(|u| !u.io_errors.is_empty()),
+            reaction: t.status.reaction,
+            outputs: *t.outputs,
+        });
+    });
+    stop.store(true, Ordering::Relaxed);
+    twin.join().expect("twin thread");
+    let _ = stop_server.send(());
+    server.join().expect("server thread");
+
+    let drove = |from: f64, to: f64| {
+        seen.iter()
+            .filter(|s| (from..to).contains(&s.t_s))
+            .any(|s| s.outputs.iter().any(|o| o.throttle_v > 0.05))
+    };
+    assert!(drove(2.0, STALL_FROM_S), "it drove before the stall");
+    let first_failed = seen
+        .iter()
+        .position(|s| s.t_s >= STALL_FROM_S && s.io_failed)
+        .expect("the stall was seen");
+    let first = seen[first_failed];
+    assert!(
+        first.t_s < STALL_FROM_S + 0.05,
+        "seen at {} s (the stall began at {STALL_FROM_S} s)",
+        first.t_s
+    );
+    // The tick that sees it stops: immediate stop, safe outputs, on that very tick.
+    assert_eq!(first.reaction, Reaction::ImmediateStop, "{first:?}");
+    assert!(first.outputs.iter().all(safe), "{first:?}");
+    // Every tick from then until the reset writes the safe outputs (and nothing drives),
+    // while the navigation keeps sending 0.3 m/s.
+    for s in seen
+        .iter()
+        .filter(|s| (first.t_s..RESET_AT_S).contains(&s.t_s))
+    {
+        assert!(s.outputs.iter().all(safe), "not safe at {} s: {s:?}", s.t_s);
+    }
+    // The link came back by itself.
+    assert!(
+        seen.iter()
+            .filter(|s| (STALL_FROM_S + 1.0..RESET_AT_S).contains(&s.t_s))
+            .all(|s| !s.io_failed),
+        "the link did not recover"
+    );
+    // After reset and start it drives again.
+    assert!(
+        drove(RESET_AT_S + 0.6, END_S),
+        "it did not drive after reset and start"
+    );
+}
