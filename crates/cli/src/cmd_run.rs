@@ -63,6 +63,10 @@ pub struct RunArgs {
     /// Record every tick (inputs, command, outputs) to this MCAP file; `sdu replay FILE`.
     #[arg(long, value_name = "FILE")]
     pub record: Option<PathBuf>,
+    /// At the end, write the loop's figures (wake-up latency, read and write times as
+    /// histograms, overruns) to this JSON file.
+    #[arg(long, value_name = "FILE")]
+    pub stats: Option<PathBuf>,
 }
 
 /// Run `sdu run`.
@@ -225,6 +229,13 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
             .last_error()
             .map_or(String::new(), |e| format!(", last error: {e}"))
     );
+    if let Some(p) = &a.stats {
+        let mut doc = rt.stats.json();
+        doc["rate_hz"] = serde_json::json!(1.0 / tick_s);
+        doc["link"] = serde_json::json!(link);
+        let text = serde_json::to_string_pretty(&doc).map_err(Failure::run)? + "\n";
+        crate::output::write_atomic(p, text.as_bytes()).map_err(Failure::run)?;
+    }
     if let Some(e) = record_error {
         return Err(Failure::run(anyhow!("--record: {e}")));
     }

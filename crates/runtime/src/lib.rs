@@ -18,4 +18,4 @@ pub mod stats;
 pub use clock::{Clock, MonotonicClock, SteppedClock};
 pub use commands::{AllOf, CommandScript, CommandSource, Polled, UdpCommands};
 pub use runloop::{Ended, Frame, Runtime, TickRecord, VehicleIo};
-pub use stats::LoopStats;
+pub use stats::{Histogram, LoopStats};

@@ -153,7 +153,11 @@ impl<C: Clock, I: VehicleIo> Runtime<C, I> {
                 None => self.period,
             };
             prev_woke = Some(woke);
+            let read_from = self.clock.now();
             let frame = self.io.read();
+            self.stats
+                .read
+                .add(self.clock.now().saturating_sub(read_from));
             let polled = commands.poll(deadline);
             inputs.units = frame.units;
             inputs.command = polled.command;
@@ -162,7 +166,11 @@ impl<C: Clock, I: VehicleIo> Runtime<C, I> {
             inputs.stop = frame.panel.stop || polled.stop;
             inputs.reset = frame.panel.reset || polled.reset;
             let out = self.controller.step(&inputs, dt.as_secs_f64());
+            let write_from = self.clock.now();
             self.io.write(&out.units);
+            self.stats
+                .write
+                .add(self.clock.now().saturating_sub(write_from));
             each(&TickRecord {
                 tick: self.stats.ticks - 1,
                 dt_s: dt.as_secs_f64(),

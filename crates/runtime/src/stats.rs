@@ -1,6 +1,7 @@
-//! Wake-up latency (how late the loop woke after its deadline) and overruns, counted
-//! without allocating in the loop: a fixed histogram of 10 µs bins up to 10 ms, one bin
-//! beyond.
+//! What the loop measures of itself, counted without allocating in the loop: the wake-up
+//! latency (how late it woke after its deadline), how long the read and the write of the
+//! I/O image took (on Modbus: one round trip each), and the overruns. Each duration goes
+//! into a fixed histogram of 10 µs bins up to 10 ms, one bin beyond.
 
 use std::time::Duration;
 
@@ -9,70 +10,62 @@ pub const BIN: Duration = Duration::from_micros(10);
 /// Number of bins below the overflow bin (10 µs × 1000 = 10 ms).
 pub const BINS: usize = 1000;
 
-/// Wake-up latency histogram and loop counters.
+/// A histogram of durations (10 µs bins, one overflow bin), with count, sum and maximum.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct LoopStats {
-    /// Ticks run.
-    pub ticks: u64,
-    /// Ticks that ended after the next deadline (the next tick then starts late; deadlines
-    /// missed entirely are skipped, not caught up).
-    pub overruns: u64,
-    /// Deadlines skipped because a tick ran past them.
-    pub skipped: u64,
-    /// Largest wake-up latency.
-    pub max_latency: Duration,
-    /// Sum of latencies (for the mean).
-    pub sum_latency: Duration,
+pub struct Histogram {
+    /// Durations counted.
+    pub count: u64,
+    /// Their sum.
+    pub sum: Duration,
+    /// The largest.
+    pub max: Duration,
     bins: Box<[u64; BINS + 1]>,
 }
 
-impl Default for LoopStats {
+impl Default for Histogram {
     fn default() -> Self {
         Self {
-            ticks: 0,
-            overruns: 0,
-            skipped: 0,
-            max_latency: Duration::ZERO,
-            sum_latency: Duration::ZERO,
+            count: 0,
+            sum: Duration::ZERO,
+            max: Duration::ZERO,
             bins: Box::new([0; BINS + 1]),
         }
     }
 }
 
-impl LoopStats {
-    /// Count one wake-up `latency` late.
-    pub fn wake(&mut self, latency: Duration) {
-        self.ticks += 1;
-        self.max_latency = self.max_latency.max(latency);
-        self.sum_latency += latency;
-        let i = (latency.as_nanos() / BIN.as_nanos()).min(BINS as u128) as usize;
+impl Histogram {
+    /// Count `d`.
+    pub fn add(&mut self, d: Duration) {
+        self.count += 1;
+        self.sum += d;
+        self.max = self.max.max(d);
+        let i = (d.as_nanos() / BIN.as_nanos()).min(BINS as u128) as usize;
         self.bins[i] += 1;
     }
 
-    /// The latency below which a fraction `q` of the wake-ups fall (bin upper edge; the
-    /// maximum for the overflow bin).
+    /// The duration below which a fraction `q` of the counted ones fall (bin upper edge;
+    /// the maximum for the overflow bin).
     pub fn quantile(&self, q: f64) -> Duration {
-        let n = self.bins.iter().sum::<u64>();
-        if n == 0 {
+        if self.count == 0 {
             return Duration::ZERO;
         }
-        let want = (q.clamp(0.0, 1.0) * n as f64).ceil().max(1.0) as u64;
+        let want = (q.clamp(0.0, 1.0) * self.count as f64).ceil().max(1.0) as u64;
         let mut seen = 0;
         for (i, c) in self.bins.iter().enumerate() {
             seen += c;
             if seen >= want {
                 return if i == BINS {
-                    self.max_latency
+                    self.max
                 } else {
                     BIN * (i as u32 + 1)
                 };
             }
         }
-        self.max_latency
+        self.max
     }
 
     /// The non-empty bins: (lower edge, count).
-    pub fn histogram(&self) -> Vec<(Duration, u64)> {
+    pub fn bins(&self) -> Vec<(Duration, u64)> {
         self.bins
             .iter()
             .enumerate()
@@ -81,35 +74,112 @@ impl LoopStats {
             .collect()
     }
 
-    /// The mean latency.
-    pub fn mean_latency(&self) -> Duration {
-        if self.ticks == 0 {
+    /// The mean.
+    pub fn mean(&self) -> Duration {
+        if self.count == 0 {
             Duration::ZERO
         } else {
-            self.sum_latency / self.ticks.min(u64::from(u32::MAX)) as u32
+            Duration::from_secs_f64(self.sum.as_secs_f64() / self.count as f64)
         }
+    }
+
+    /// One line: mean, p50, p99, p99.9, max [µs].
+    pub fn summary(&self) -> String {
+        let us = |d: Duration| d.as_secs_f64() * 1e6;
+        format!(
+            "mean {:.1} µs, p50 ≤ {:.0} µs, p99 ≤ {:.0} µs, p99.9 ≤ {:.0} µs, max {:.1} µs",
+            us(self.mean()),
+            us(self.quantile(0.5)),
+            us(self.quantile(0.99)),
+            us(self.quantile(0.999)),
+            us(self.max)
+        )
+    }
+
+    /// As JSON: the summary figures [µs] and the non-empty bins (lower edge µs, count).
+    pub fn json(&self) -> serde_json::Value {
+        let us = |d: Duration| d.as_secs_f64() * 1e6;
+        serde_json::json!({
+            "count": self.count,
+            "mean_us": us(self.mean()),
+            "p50_us": us(self.quantile(0.5)),
+            "p99_us": us(self.quantile(0.99)),
+            "p999_us": us(self.quantile(0.999)),
+            "max_us": us(self.max),
+            "bin_us": us(BIN),
+            "bins": self.bins().iter().map(|(e, c)| (us(*e), *c)).collect::<Vec<_>>(),
+        })
+    }
+}
+
+/// The loop's counters and histograms.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct LoopStats {
+    /// Ticks run.
+    pub ticks: u64,
+    /// Ticks that ended after the next deadline (the next tick then starts late; deadlines
+    /// missed entirely are skipped, not caught up).
+    pub overruns: u64,
+    /// Deadlines skipped because a tick ran past them.
+    pub skipped: u64,
+    /// Wake-up latency.
+    pub wake: Histogram,
+    /// Time to read the input image.
+    pub read: Histogram,
+    /// Time to write the output image.
+    pub write: Histogram,
+}
+
+impl LoopStats {
+    /// Count one wake-up `latency` late.
+    pub fn wake(&mut self, latency: Duration) {
+        self.ticks += 1;
+        self.wake.add(latency);
+    }
+
+    /// The largest wake-up latency.
+    pub fn max_latency(&self) -> Duration {
+        self.wake.max
     }
 
     /// A few lines for the end of a run.
     pub fn text(&self) -> String {
         let us = |d: Duration| d.as_secs_f64() * 1e6;
         let mut s = format!(
-            "{} ticks, {} overruns, {} deadlines skipped; wake-up latency: mean {:.1} µs, p50 ≤ {:.0} µs, p99 ≤ {:.0} µs, p99.9 ≤ {:.0} µs, max {:.1} µs\n",
+            "{} ticks, {} overruns, {} deadlines skipped\nwake-up latency: {}\n",
             self.ticks,
             self.overruns,
             self.skipped,
-            us(self.mean_latency()),
-            us(self.quantile(0.5)),
-            us(self.quantile(0.99)),
-            us(self.quantile(0.999)),
-            us(self.max_latency)
+            self.wake.summary()
         );
-        s.push_str("latency histogram (lower edge µs: count):");
-        for (edge, c) in self.histogram().iter().take(40) {
+        if self.read.count > 0 {
+            s.push_str(&format!(
+                "read of the input image: {}\n",
+                self.read.summary()
+            ));
+            s.push_str(&format!(
+                "write of the output image: {}\n",
+                self.write.summary()
+            ));
+        }
+        s.push_str("wake-up latency histogram (lower edge µs: count):");
+        for (edge, c) in self.wake.bins().iter().take(40) {
             s.push_str(&format!(" {:.0}:{c}", us(*edge)));
         }
         s.push('\n');
         s
+    }
+
+    /// As JSON (`sdu run --stats`).
+    pub fn json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "ticks": self.ticks,
+            "overruns": self.overruns,
+            "skipped": self.skipped,
+            "wake_latency": self.wake.json(),
+            "read": self.read.json(),
+            "write": self.write.json(),
+        })
     }
 }
 
@@ -124,14 +194,17 @@ mod tests {
             s.wake(Duration::from_micros(us));
         }
         assert_eq!(s.ticks, 6);
-        assert_eq!(s.quantile(0.5), Duration::from_micros(20));
-        assert_eq!(s.quantile(0.8), Duration::from_micros(100));
+        let h = &s.wake;
+        assert_eq!(h.quantile(0.5), Duration::from_micros(20));
+        assert_eq!(h.quantile(0.8), Duration::from_micros(100));
         assert_eq!(
-            s.quantile(1.0),
+            h.quantile(1.0),
             Duration::from_millis(20),
             "overflow bin: the max"
         );
-        assert_eq!(s.histogram()[0], (Duration::ZERO, 1));
+        assert_eq!(h.bins()[0], (Duration::ZERO, 1));
         assert!(s.text().contains("6 ticks"));
+        assert_eq!(s.json()["wake_latency"]["count"], 6);
+        assert_eq!(h.mean(), Duration::from_secs_f64(20_155e-6 / 6.0));
     }
 }

@@ -122,7 +122,7 @@ fn late_wake_ups_are_counted_and_missed_deadlines_skipped_not_caught_up() {
     let mut script = CommandScript::parse("0s:vx=0").expect("script");
     rt.run(&mut script, Some(Duration::from_millis(100)), |_| {});
     assert!(rt.stats.overruns > 0);
-    assert_eq!(rt.stats.max_latency, Duration::from_micros(2500));
+    assert_eq!(rt.stats.max_latency(), Duration::from_micros(2500));
     // 100 deadlines, each tick covering three of them.
     assert!(rt.stats.ticks < 40, "{} ticks", rt.stats.ticks);
     let covered = rt.stats.ticks + rt.stats.skipped;
