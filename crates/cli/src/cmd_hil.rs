@@ -114,27 +114,13 @@ pub fn run(g: &GlobalOpts, cmd: &HilCmd) -> Result<(), Failure> {
         other => Failure::run(other),
     })?;
     let listener = std::net::TcpListener::bind(a.listen)
-        .and_then(|l| l.set_nonblocking(true).map(|()| l))
         .map_err(|e| Failure::input(anyhow!("--listen {}: {e}", a.listen)))?;
-    let addr = listener.local_addr().map_err(Failure::run)?;
+    let server = sdu_io::server::Background::start(listener, bank).map_err(Failure::run)?;
+    let addr = server.addr();
     let stop = Arc::new(AtomicBool::new(false));
     for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
         signal_hook::flag::register(sig, stop.clone()).map_err(Failure::run)?;
     }
-    let (server_stop, server_stopped) = tokio::sync::oneshot::channel::<()>();
-    let server = std::thread::spawn(move || -> std::io::Result<()> {
-        let rt = tokio::runtime::Builder::new_multi_thread()
-            .worker_threads(1)
-            .enable_all()
-            .build()?;
-        rt.block_on(async move {
-            let listener = tokio::net::TcpListener::from_std(listener)?;
-            sdu_io::server::serve(listener, bank, async move {
-                let _ = server_stopped.await;
-            })
-            .await
-        })
-    });
     println!("listening on {addr}");
     println!("world: {}; {} s", world.name, sdu_params::Num(duration_s));
     let _ = std::io::stdout().flush();
@@ -165,11 +151,8 @@ pub fn run(g: &GlobalOpts, cmd: &HilCmd) -> Result<(), Failure> {
     if let Some(mut w) = log.take() {
         w.flush().map_err(Failure::run)?;
     }
-    let _ = server_stop.send(());
     stop.store(true, Ordering::Relaxed);
-    let served = server
-        .join()
-        .map_err(|_| Failure::run(anyhow!("the Modbus server thread panicked")))?;
+    let served = server.stop();
     let stats = result.map_err(Failure::run)?;
     served.map_err(|e| Failure::run(anyhow!("Modbus server: {e}")))?;
     let t = hil.truth();

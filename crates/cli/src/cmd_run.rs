@@ -73,33 +73,8 @@ pub struct RunArgs {
 pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
     let mut cfg = load_config(g)?;
     let addr = parse_modbus_url(&a.io)?;
-    {
-        let hz = a.rate_hz;
-        let rates = cfg
-            .params()
-            .control
-            .rates
-            .at_rate_hz(hz)
-            .map_err(|e| Failure::input(anyhow!("--rate-hz {hz}: {e}")))?;
-        use sdu_params::Value;
-        for (key, v) in [
-            (
-                "control.rates.tick_period_s",
-                Value::Real(rates.tick_period_s),
-            ),
-            (
-                "control.rates.drive_divider",
-                Value::Integer(i64::from(rates.drive_divider)),
-            ),
-            (
-                "control.rates.levelling_divider",
-                Value::Integer(i64::from(rates.levelling_divider)),
-            ),
-        ] {
-            cfg.set_value(key, v, &format!("--rate-hz {hz}"))
-                .map_err(Failure::input)?;
-        }
-    }
+    cfg.set_control_rate_hz(a.rate_hz, &format!("--rate-hz {}", a.rate_hz))
+        .map_err(|e| Failure::input(anyhow!("--rate-hz {}: {e}", a.rate_hz)))?;
     let params = cfg.to_control().map_err(config_error)?;
     let io = *cfg.io();
     let tick_s = params.rates.tick_period_s;

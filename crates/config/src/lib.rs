@@ -418,6 +418,37 @@ impl Config {
         &self.params.unit
     }
 
+    /// Run the controller at `rate_hz`: its tick (`control.rates.tick_period_s`) and the
+    /// dividers that keep the drive and levelling periods
+    /// ([`sdu_control::Rates::at_rate_hz`]), set as `origin` says (e.g. `--rate-hz 100`)
+    /// and checked with every other rule.
+    pub fn set_control_rate_hz(&mut self, rate_hz: f64, origin: &str) -> Result<(), RateOrConfig> {
+        let rates = self
+            .params
+            .control
+            .rates
+            .at_rate_hz(rate_hz)
+            .map_err(RateOrConfig::Rate)?;
+        for (key, v) in [
+            (
+                "control.rates.tick_period_s",
+                Value::Real(rates.tick_period_s),
+            ),
+            (
+                "control.rates.drive_divider",
+                Value::Integer(i64::from(rates.drive_divider)),
+            ),
+            (
+                "control.rates.levelling_divider",
+                Value::Integer(i64::from(rates.levelling_divider)),
+            ),
+        ] {
+            self.set_value(key, v, origin)
+                .map_err(RateOrConfig::Config)?;
+        }
+        Ok(())
+    }
+
     /// The controller's real I/O: the Modbus link and the PLC's register map (validated
     /// with the other rules when the configuration loads).
     pub fn io(&self) -> &sdu_io::IoParams {
@@ -636,6 +667,18 @@ impl Config {
             .max_by_key(|k| rank(k))
             .map_or(Location::Effective, |k| self.location_of(k))
     }
+}
+
+/// Why a rate cannot be set: the controller cannot run at it, or the configuration's rules
+/// refuse the tick it needs.
+#[derive(Debug, thiserror::Error)]
+pub enum RateOrConfig {
+    /// Not a rate the controller's schedule fits.
+    #[error(transparent)]
+    Rate(sdu_control::RateError),
+    /// A rule between keys refuses it.
+    #[error(transparent)]
+    Config(ConfigError),
 }
 
 /// A key's declaration and, for a renamed key, the warning to keep with its value.

@@ -13,7 +13,7 @@ use sdu_control::vehicle::VehicleController;
 use sdu_hal::UnitOutputs;
 use sdu_hil::{Hil, world_setup};
 use sdu_io::ModbusUnitIo;
-use sdu_io::server::{LinkFaults, RegisterBank, serve};
+use sdu_io::server::{LinkFaults, RegisterBank};
 use sdu_runtime::{CommandScript, MonotonicClock, Runtime};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -39,21 +39,7 @@ fn safe(o: &UnitOutputs) -> bool {
 #[test]
 fn a_200_ms_stall_stops_the_vehicle_at_once_and_it_waits_for_reset_and_start() {
     let mut cfg = sdu_config::Config::thesis_default().expect("default");
-    let r = cfg
-        .params()
-        .control
-        .rates
-        .at_rate_hz(100.0)
-        .expect("100 Hz");
-    cfg.set(&format!("control.rates.tick_period_s={}", r.tick_period_s))
-        .expect("tick");
-    cfg.set(&format!("control.rates.drive_divider={}", r.drive_divider))
-        .expect("drive");
-    cfg.set(&format!(
-        "control.rates.levelling_divider={}",
-        r.levelling_divider
-    ))
-    .expect("lev");
+    cfg.set_control_rate_hz(100.0, "test").expect("rate");
     let io = *cfg.io();
     let base = cfg.sil_setup(1).expect("setup");
     let control = base.control;
@@ -62,25 +48,8 @@ fn a_200_ms_stall_stops_the_vehicle_at_once_and_it_waits_for_reset_and_start() {
 
     // The PLC's side: the server on its own runtime, the twin paced on its own thread.
     let listener = std::net::TcpListener::bind("127.0.0.1:0").expect("bind");
-    listener.set_nonblocking(true).expect("nonblocking");
-    let addr = listener.local_addr().expect("addr");
-    let (stop_server, server_stopped) = tokio::sync::oneshot::channel::<()>();
-    let b = bank.clone();
-    let server = std::thread::spawn(move || {
-        let rt = tokio::runtime::Builder::new_multi_thread()
-            .worker_threads(1)
-            .enable_all()
-            .build()
-            .expect("runtime");
-        rt.block_on(async move {
-            let l = tokio::net::TcpListener::from_std(listener).expect("listener");
-            serve(l, b, async move {
-                let _ = server_stopped.await;
-            })
-            .await
-            .expect("serve");
-        });
-    });
+    let server = sdu_io::server::Background::start(listener, bank.clone()).expect("serve");
+    let addr = server.addr();
     let (b, s) = (bank.clone(), stop.clone());
     let twin = std::thread::spawn(move || {
         let world = sdu_sil::World {
@@ -127,8 +96,7 @@ fn a_200_ms_stall_stops_the_vehicle_at_once_and_it_waits_for_reset_and_start() {
     });
     stop.store(true, Ordering::Relaxed);
     twin.join().expect("twin thread");
-    let _ = stop_server.send(());
-    server.join().expect("server thread");
+    server.stop().expect("server");
 
     let drove = |from: f64, to: f64| {
         seen.iter()

@@ -17,21 +17,8 @@ fn run(
     cycle_s: f64,
 ) -> (VehicleController, Vec<String>) {
     let mut cfg = sdu_config::Config::thesis_default().expect("default");
-    let r = cfg
-        .params()
-        .control
-        .rates
-        .at_rate_hz(rate_hz)
-        .expect("rate");
-    cfg.set(&format!("control.rates.tick_period_s={}", r.tick_period_s))
-        .expect("tick");
-    cfg.set(&format!("control.rates.drive_divider={}", r.drive_divider))
-        .expect("d");
-    cfg.set(&format!(
-        "control.rates.levelling_divider={}",
-        r.levelling_divider
-    ))
-    .expect("l");
+    cfg.set_control_rate_hz(rate_hz, "test").expect("rate");
+    let r = cfg.params().control.rates;
     cfg.set(&format!("io.plc.cycle_s={cycle_s}"))
         .expect("cycle");
     let io = *cfg.io();

@@ -135,3 +135,69 @@ pub async fn serve(
         .await
         .map(|_| ())
 }
+
+/// A server on its own thread and runtime (what `sdu hil serve` and the tests run): serves
+/// `bank` on `listener` until [`Background::stop`] (or drop), which also ends every
+/// connection.
+#[derive(Debug)]
+pub struct Background {
+    addr: SocketAddr,
+    stop: Option<tokio::sync::oneshot::Sender<()>>,
+    thread: Option<std::thread::JoinHandle<std::io::Result<()>>>,
+}
+
+impl Background {
+    /// Serve `bank` on `listener` (bound by the caller, so that a bad address is the
+    /// caller's error to report).
+    pub fn start(listener: std::net::TcpListener, bank: RegisterBank) -> std::io::Result<Self> {
+        listener.set_nonblocking(true)?;
+        let addr = listener.local_addr()?;
+        let (tx, rx) = tokio::sync::oneshot::channel::<()>();
+        let thread = std::thread::spawn(move || -> std::io::Result<()> {
+            let rt = tokio::runtime::Builder::new_multi_thread()
+                .worker_threads(1)
+                .enable_all()
+                .build()?;
+            rt.block_on(async move {
+                let listener = TcpListener::from_std(listener)?;
+                serve(listener, bank, async move {
+                    let _ = rx.await;
+                })
+                .await
+            })
+            // Dropping the runtime here ends the connections' tasks: their sockets close.
+        });
+        Ok(Self {
+            addr,
+            stop: Some(tx),
+            thread: Some(thread),
+        })
+    }
+
+    /// The address served.
+    pub fn addr(&self) -> SocketAddr {
+        self.addr
+    }
+
+    /// Stop serving and close every connection; the server's own error, if it failed.
+    pub fn stop(mut self) -> std::io::Result<()> {
+        self.shutdown()
+    }
+
+    fn shutdown(&mut self) -> std::io::Result<()> {
+        if let Some(tx) = self.stop.take() {
+            let _ = tx.send(());
+        }
+        match self.thread.take().map(std::thread::JoinHandle::join) {
+            Some(Ok(r)) => r,
+            Some(Err(_)) => Err(std::io::Error::other("the Modbus server thread panicked")),
+            None => Ok(()),
+        }
+    }
+}
+
+impl Drop for Background {
+    fn drop(&mut self) {
+        let _ = self.shutdown();
+    }
+}

@@ -5,7 +5,7 @@
 //! hang or a panic, and the link must recover.
 
 use sdu_hal::{Channel, ChannelSet, UnitInputs, UnitIo, UnitOutputs};
-use sdu_io::server::{LinkFaults, RegisterBank, serve};
+use sdu_io::server::{Background, LinkFaults, RegisterBank};
 use sdu_io::{Inputs, IoParams, LinkError, ModbusUnitIo, PanelInputs, PlcState};
 use std::io::{Read, Write};
 use std::net::{SocketAddr, TcpListener as StdListener};
@@ -26,55 +26,24 @@ fn defaults() -> IoParams {
 struct Plc {
     addr: SocketAddr,
     bank: RegisterBank,
-    stop: Option<tokio::sync::oneshot::Sender<()>>,
-    thread: Option<std::thread::JoinHandle<()>>,
+    server: Option<Background>,
 }
 
 impl Plc {
     fn start(addr: SocketAddr, bank: RegisterBank) -> Plc {
-        let (tx, rx) = tokio::sync::oneshot::channel::<()>();
-        let (ready_tx, ready_rx) = std::sync::mpsc::channel();
-        let b = bank.clone();
-        let thread = std::thread::spawn(move || {
-            let rt = tokio::runtime::Builder::new_multi_thread()
-                .worker_threads(1)
-                .enable_all()
-                .build()
-                .expect("runtime");
-            rt.block_on(async move {
-                let listener = tokio::net::TcpListener::bind(addr).await.expect("bind");
-                ready_tx
-                    .send(listener.local_addr().expect("addr"))
-                    .expect("ready");
-                let stop = async move {
-                    let _ = rx.await;
-                };
-                serve(listener, b, stop).await.expect("serve");
-            });
-            // Dropping the runtime here ends the connections' tasks: their sockets close.
-        });
-        let addr = ready_rx.recv().expect("server address");
+        let listener = StdListener::bind(addr).expect("bind");
+        let server = Background::start(listener, bank.clone()).expect("serve");
         Plc {
-            addr,
+            addr: server.addr(),
             bank,
-            stop: Some(tx),
-            thread: Some(thread),
+            server: Some(server),
         }
     }
 
     fn kill(&mut self) {
-        if let Some(tx) = self.stop.take() {
-            let _ = tx.send(());
+        if let Some(s) = self.server.take() {
+            s.stop().expect("server");
         }
-        if let Some(t) = self.thread.take() {
-            t.join().expect("server thread");
-        }
-    }
-}
-
-impl Drop for Plc {
-    fn drop(&mut self) {
-        self.kill();
     }
 }
 

@@ -290,25 +290,8 @@ fn sigterm_writes_the_safe_outputs_then_everything_off_and_exits_0() {
         // The PLC's side in this process: a plain register bank, so the test reads what the
         // controller wrote last.
         let listener = std::net::TcpListener::bind("127.0.0.1:0").expect("bind");
-        listener.set_nonblocking(true).expect("nonblocking");
-        let addr = listener.local_addr().expect("addr");
-        let b = bank.clone();
-        let (stop_tx, stop_rx) = tokio::sync::oneshot::channel::<()>();
-        let server = std::thread::spawn(move || {
-            let rt = tokio::runtime::Builder::new_multi_thread()
-                .worker_threads(1)
-                .enable_all()
-                .build()
-                .expect("runtime");
-            rt.block_on(async move {
-                let l = tokio::net::TcpListener::from_std(listener).expect("listener");
-                sdu_io::server::serve(l, b, async move {
-                    let _ = stop_rx.await;
-                })
-                .await
-                .expect("serve");
-            });
-        });
+        let server = sdu_io::server::Background::start(listener, bank.clone()).expect("serve");
+        let addr = server.addr();
         let child = Command::new(env!("CARGO_BIN_EXE_sdu"))
             .args(["run", "--io", &format!("modbus://{addr}")])
             .stdout(Stdio::piped())
@@ -345,8 +328,7 @@ fn sigterm_writes_the_safe_outputs_then_everything_off_and_exits_0() {
         assert!(stdout.contains("ended: StopRequested"), "{stdout}");
         let (last, _) = heartbeat();
         assert_eq!(last, [UnitOutputs::OFF; 4], "everything off at the end");
-        let _ = stop_tx.send(());
-        server.join().expect("server");
+        server.stop().expect("server");
     })
 }
 
