@@ -61,9 +61,7 @@ impl Rates {
             drive_period_s: self.tick_period_s * self.drive_divider as f64,
             levelling_period_s: self.tick_period_s * self.levelling_divider as f64,
         };
-        if !(rate_hz.is_finite() && rate_hz > 0.0) {
-            return Err(err);
-        }
+        // A rate that is not positive and finite gives a tick outside the range too.
         let tick = 1.0 / rate_hz;
         let (lo, hi) = (1e-5, 0.1); // the declared range of `tick_period_s`
         if !(lo..=hi).contains(&tick) {
@@ -201,7 +199,18 @@ mod tests {
         let r = base.at_rate_hz(500.0).expect("500 Hz");
         assert_eq!((r.drive_divider, r.levelling_divider), (5, 50));
         assert_eq!(base.at_rate_hz(1000.0), Ok(base));
-        for bad in [50.0, 150.0, 333.0, 0.0, -100.0, f64::NAN, 1e6] {
+        // Not a whole number of ticks per drive period by a hair: still refused.
+        assert!(base.at_rate_hz(100.0001).is_err());
+        for bad in [
+            50.0,
+            150.0,
+            333.0,
+            0.0,
+            -100.0,
+            f64::NAN,
+            f64::INFINITY,
+            1e6,
+        ] {
             let e = base.at_rate_hz(bad).expect_err("refused");
             assert!(format!("{e}").contains("multiples of 100 Hz"), "{e}");
         }

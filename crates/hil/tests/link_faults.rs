@@ -1,6 +1,8 @@
 //! The controller through a link fault, end to end and against the wall clock: the runtime
 //! (`sdu-runtime`, as `sdu run` runs it) with `ModbusUnitIo` over loopback TCP to the HIL
-//! (the twin behind the register map), driving at 0.3 m/s when the PLC stalls for 200 ms.
+//! (the twin behind the register map), driving at 0.3 m/s when, for 200 ms, the PLC stalls,
+//! answers every request with an exception, or its server is killed (and then restarted on
+//! the same port). One at a time: each runs against the wall clock.
 //!
 //! What must happen (docs/io.md, the controller's fault table): the tick that sees the
 //! failed exchange reacts with the immediate stop; every tick of the outage writes the
@@ -36,8 +38,35 @@ fn safe(o: &UnitOutputs) -> bool {
     o.throttle_v == 0.0 && o.brake_high && !o.e_lock
 }
 
+/// The fault for 200 ms from 4 s.
+#[derive(Clone, Copy, Debug)]
+enum Fault {
+    Stall,
+    Exception,
+    ServerKilled,
+}
+
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 #[test]
 fn a_200_ms_stall_stops_the_vehicle_at_once_and_it_waits_for_reset_and_start() {
+    through(Fault::Stall);
+}
+
+#[test]
+fn exception_responses_stop_the_vehicle_at_once_and_it_waits_for_reset_and_start() {
+    through(Fault::Exception);
+}
+
+#[test]
+fn a_killed_server_stops_the_vehicle_at_once_and_after_its_restart_it_waits_for_reset_and_start() {
+    through(Fault::ServerKilled);
+}
+
+fn through(fault: Fault) {
+    let _alone = ONE_AT_A_TIME
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
     let mut cfg = sdu_config::Config::thesis_default().expect("default");
     cfg.set_control_rate_hz(100.0, "test").expect("rate");
     let io = *cfg.io();
@@ -48,8 +77,9 @@ fn a_200_ms_stall_stops_the_vehicle_at_once_and_it_waits_for_reset_and_start() {
 
     // The PLC's side: the server on its own runtime, the twin paced on its own thread.
     let listener = std::net::TcpListener::bind("127.0.0.1:0").expect("bind");
-    let server = sdu_io::server::Background::start(listener, bank.clone()).expect("serve");
-    let addr = server.addr();
+    let mut server =
+        Some(sdu_io::server::Background::start(listener, bank.clone()).expect("serve"));
+    let addr = server.as_ref().map(|s| s.addr()).expect("addr");
     let (b, s) = (bank.clone(), stop.clone());
     let twin = std::thread::spawn(move || {
         let world = sdu_sil::World {
@@ -79,13 +109,28 @@ fn a_200_ms_stall_stops_the_vehicle_at_once_and_it_waits_for_reset_and_start() {
     rt.run(&mut script, Some(Duration::from_secs_f64(END_S)), |t| {
         let t_s = t.deadline.as_secs_f64();
         if (STALL_FROM_S..STALL_FROM_S + 0.011).contains(&t_s) {
-            bank.set_faults(LinkFaults {
-                stall: Some(Duration::from_millis(200)),
-                ..LinkFaults::default()
-            });
+            match fault {
+                Fault::Stall => bank.set_faults(LinkFaults {
+                    stall: Some(Duration::from_millis(200)),
+                    ..LinkFaults::default()
+                }),
+                Fault::Exception => bank.set_faults(LinkFaults {
+                    exception: Some(tokio_modbus::ExceptionCode::ServerDeviceFailure),
+                    ..LinkFaults::default()
+                }),
+                Fault::ServerKilled => {
+                    if let Some(s) = server.take() {
+                        s.stop().expect("server");
+                    }
+                }
+            }
         }
         if (STALL_FROM_S + STALL_S..STALL_FROM_S + STALL_S + 0.011).contains(&t_s) {
             bank.set_faults(LinkFaults::default());
+            if server.is_none() {
+                let l = std::net::TcpListener::bind(addr).expect("rebind the port");
+                server = Some(sdu_io::server::Background::start(l, bank.clone()).expect("serve"));
+            }
         }
         seen.push(Seen {
             t_s,
@@ -96,7 +141,9 @@ fn a_200_ms_stall_stops_the_vehicle_at_once_and_it_waits_for_reset_and_start() {
     });
     stop.store(true, Ordering::Relaxed);
     twin.join().expect("twin thread");
-    server.stop().expect("server");
+    if let Some(s) = server {
+        s.stop().expect("server");
+    }
 
     let drove = |from: f64, to: f64| {
         seen.iter()
@@ -111,11 +158,15 @@ fn a_200_ms_stall_stops_the_vehicle_at_once_and_it_waits_for_reset_and_start() {
     let first = seen[first_failed];
     assert!(
         first.t_s < STALL_FROM_S + 0.05,
-        "seen at {} s (the stall began at {STALL_FROM_S} s)",
+        "{fault:?}: seen at {} s (it began at {STALL_FROM_S} s)",
         first.t_s
     );
     // The tick that sees it stops: immediate stop, safe outputs, on that very tick.
-    assert_eq!(first.reaction, Reaction::ImmediateStop, "{first:?}");
+    assert_eq!(
+        first.reaction,
+        Reaction::ImmediateStop,
+        "{fault:?}: {first:?}"
+    );
     assert!(first.outputs.iter().all(safe), "{first:?}");
     // Every tick from then until the reset writes the safe outputs (and nothing drives),
     // while the navigation keeps sending 0.3 m/s.
@@ -123,14 +174,18 @@ fn a_200_ms_stall_stops_the_vehicle_at_once_and_it_waits_for_reset_and_start() {
         .iter()
         .filter(|s| (first.t_s..RESET_AT_S).contains(&s.t_s))
     {
-        assert!(s.outputs.iter().all(safe), "not safe at {} s: {s:?}", s.t_s);
+        assert!(
+            s.outputs.iter().all(safe),
+            "{fault:?}: not safe at {} s: {s:?}",
+            s.t_s
+        );
     }
     // The link came back by itself.
     assert!(
         seen.iter()
             .filter(|s| (STALL_FROM_S + 1.0..RESET_AT_S).contains(&s.t_s))
             .all(|s| !s.io_failed),
-        "the link did not recover"
+        "{fault:?}: the link did not recover"
     );
     // After reset and start it drives again.
     assert!(

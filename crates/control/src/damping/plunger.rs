@@ -525,6 +525,33 @@ mod tests {
     }
 
     #[test]
+    fn a_pulse_always_goes_out_at_a_pulse_train_frequency() {
+        // Targets that jump about (a damping law's): rates from √(2·a·d) are not whole
+        // steps per tick, so the budget carries fractions, and a reversal tick (rate 0)
+        // can carry a step — which a pulse train can only emit at a frequency (the
+        // start/stop rate). Deterministic pseudo-random targets, 10 ms ticks.
+        let dt = 0.01;
+        let mut d = homed();
+        let vss = d.params.start_stop_rate_steps_per_s;
+        let travel = d.params.travel_steps() as u64;
+        let mut x: u64 = 12345;
+        let mut target = 0;
+        for k in 0..5000 {
+            if k % 7 == 0 {
+                x = x
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                target = ((x >> 33) % (travel + 1)) as i32;
+            }
+            let c = d.update(target, true, false, dt);
+            assert!(
+                c.pulses == 0 || c.rate_steps_per_s >= vss,
+                "tick {k}: {c:?}"
+            );
+        }
+    }
+
+    #[test]
     fn braking_past_a_target_never_runs_into_the_travel_ends() {
         // A 10 ms tick (100 Hz) cannot brake from the approach rate to rest at the target:
         // the planner overshoots, but not past the open end (nor the closed one).
