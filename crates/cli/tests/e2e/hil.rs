@@ -6,9 +6,8 @@
 //! Differences from the in-process SIL, and why the bounds still apply: the controller
 //! ticks at 100 Hz here (`sdu run`'s default, a rate a real S7-1200 link sustains; `sdu sil` at 100 Hz passes both
 //! scenarios, docs/io.md), its ticks are not synchronous with the PLC cycles (1 kHz), and
-//! each exchange adds a loopback round trip of latency. The runs are shorter than the
-//! reduced SIL forms where the criterion is decided earlier (levelling settles within 7 s
-//! of the 27 s).
+//! each exchange adds a loopback round trip of latency. The load-change run lasts 20 s of
+//! the reduced form's 27 (levelling settles within about 5 s of the load).
 
 use crate::common::{TempDir, sdu};
 use std::io::{BufRead, BufReader};
@@ -113,10 +112,11 @@ fn load_change_levels_over_modbus_as_in_the_sil() {
             "--log",
             &log,
             "--duration",
-            "13",
+            "21",
         ]);
         let rec = d.path("run.mcap");
-        run_controller(&addr, &cmds, "12", &rec);
+        // 20 s of the reduced form's 27: room for a second correction after an overshoot.
+        run_controller(&addr, &cmds, "20", &rec);
         finish(hil);
         // The run replays: the controller on the recorded inputs and time steps writes what it
         // wrote on the vehicle, tick by tick.
@@ -140,7 +140,17 @@ fn load_change_levels_over_modbus_as_in_the_sil() {
         // final error inside the deadband — every corner.
         let last = rows.last().expect("rows");
         for &s in &strokes {
-            assert!(last[s].abs() <= deadband, "final error {} m", last[s]);
+            let timeline: Vec<String> = rows
+                .iter()
+                .step_by(100)
+                .map(|r| format!("{:.0}s:{:.1}mm", r[t], r[s] * 1e3))
+                .collect();
+            assert!(
+                last[s].abs() <= deadband,
+                "final error {} m; {}",
+                last[s],
+                timeline.join(" ")
+            );
         }
         let load_at = rows
             .iter()
@@ -162,7 +172,7 @@ fn load_change_levels_over_modbus_as_in_the_sil() {
         assert_eq!(rows[0][wd], 1.0, "safe before the first heartbeat");
         assert!(
             rows.iter()
-                .filter(|r| (1.0..11.0).contains(&r[t]))
+                .filter(|r| (1.0..19.0).contains(&r[t]))
                 .all(|r| r[wd] == 0.0),
             "released while the controller ran"
         );
