@@ -1,6 +1,8 @@
-//! The wake-up latency figure of docs/io.md: for each rate, the fraction of wake-ups later
-//! than x — `sdu run` (from its `--stats` JSON) beside `cyclictest` (its `--histfile`) run
-//! alongside on the same machine. `scripts/latency.sh` measures and calls this.
+//! The timing figures of docs/io.md, from `sdu run --stats` JSON and `cyclictest
+//! --histfile`: OUT.svg, for each rate the fraction of wake-ups later than x, `sdu run`
+//! beside `cyclictest` run alongside on the same machine; and OUT-roundtrip.svg, the
+//! fraction of image reads and writes (one Modbus round trip each) longer than x.
+//! `scripts/latency.sh` measures and calls this.
 //!
 //!   cargo run --release -p sdu-runtime --example latency_figure -- OUT.svg \
 //!       RATE_HZ SDU_STATS.json CYCLICTEST.hist [RATE_HZ SDU_STATS.json CYCLICTEST.hist ...]
@@ -21,10 +23,10 @@ fn exceedance(bins: &[(f64, f64)], bin_us: f64) -> (Vec<f64>, Vec<f64>) {
     (x, y)
 }
 
-fn sdu_bins(path: &str) -> Result<(Vec<(f64, f64)>, f64), String> {
+fn sdu_bins(path: &str, which: &str) -> Result<(Vec<(f64, f64)>, f64), String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
     let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("{path}: {e}"))?;
-    let w = &v["wake_latency"];
+    let w = &v[which];
     let bin = w["bin_us"].as_f64().ok_or(format!("{path}: no bin_us"))?;
     let bins = w["bins"]
         .as_array()
@@ -55,11 +57,30 @@ fn main() -> Result<(), String> {
         return Err("usage: latency_figure OUT.svg (RATE_HZ SDU.json CYCLIC.hist)...".into());
     };
     let mut charts = Vec::new();
+    let mut trips = Vec::new();
     for triple in rest.chunks(3) {
         let [rate, sdu, cyc] = triple else {
             return Err("arguments come in threes: RATE_HZ SDU.json CYCLIC.hist".into());
         };
-        let (bins, bin_us) = sdu_bins(sdu)?;
+        let (read, rb) = sdu_bins(sdu, "read")?;
+        let (write, wb) = sdu_bins(sdu, "write")?;
+        let (xr, yr) = exceedance(&read, rb);
+        let (xw, yw) = exceedance(&write, wb);
+        let x_max = xr.iter().chain(&xw).copied().fold(0.0, f64::max);
+        trips.push(
+            Chart::new(
+                format!("Modbus round trip on loopback, {rate} Hz loop, 60 s"),
+                "duration [µs]",
+                "log10(fraction longer)",
+            )
+            .with_series(Series::new("read the input image (function 3)", xr, yr))
+            .with_series(
+                Series::new("write the output image (function 16)", xw, yw)
+                    .with_style(LineStyle::Dashed),
+            )
+            .x_range(0.0, x_max.max(1.0)),
+        );
+        let (bins, bin_us) = sdu_bins(sdu, "wake_latency")?;
         let (xs, ys) = exceedance(&bins, bin_us);
         let (xc, yc) = exceedance(&cyclictest_bins(cyc)?, 1.0);
         let x_max = xs.iter().chain(&xc).copied().fold(0.0, f64::max);
@@ -79,6 +100,9 @@ fn main() -> Result<(), String> {
     }
     let svg = render_svg_stack(&charts).map_err(|e| e.to_string())?;
     std::fs::write(out, svg).map_err(|e| format!("{out}: {e}"))?;
-    println!("wrote {out}");
+    let trip_path = out.strip_suffix(".svg").unwrap_or(out).to_string() + "-roundtrip.svg";
+    let svg = render_svg_stack(&trips).map_err(|e| e.to_string())?;
+    std::fs::write(&trip_path, svg).map_err(|e| format!("{trip_path}: {e}"))?;
+    println!("wrote {out} and {trip_path}");
     Ok(())
 }
