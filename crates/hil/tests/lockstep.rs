@@ -102,3 +102,30 @@ fn load_change_at_200_hz_has_no_faults() {
     let (_ctl, notes) = run(ScenarioName::LoadChange, 200.0, 12.0, 0.001);
     assert!(notes.is_empty(), "{notes:?}");
 }
+
+#[test]
+fn bump_accelerate_and_iso_floor_at_100_hz_behind_the_plc_have_no_faults() {
+    for name in [
+        ScenarioName::Bump,
+        ScenarioName::Accelerate,
+        ScenarioName::IsoFloor,
+    ] {
+        let (ctl, notes) = run(name, 100.0, 6.0, 0.001);
+        assert!(notes.is_empty(), "{name:?}: {notes:?}");
+        assert!(
+            ctl.status().odometry.pose.x_m > 2.0,
+            "{name:?}: drove {:?}",
+            ctl.status().odometry.pose
+        );
+    }
+}
+
+#[test]
+fn the_faults_world_breaks_the_fl_pot_wire_and_only_fl_sees_it() {
+    let (_ctl, notes) = run(ScenarioName::Faults, 100.0, 6.0, 0.001);
+    assert!(notes.iter().any(|n| n.ends_with("0:PotOpen")), "{notes:?}");
+    assert!(
+        notes.iter().all(|n| n.contains(" 0:")),
+        "a fault at another unit: {notes:?}"
+    );
+}

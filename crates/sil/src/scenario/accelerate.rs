@@ -24,6 +24,26 @@ fn duration(mode: Mode) -> f64 {
     }
 }
 
+/// The forward case as a world (the HIL server plays it; `run` below runs the same).
+pub fn world(setup: &crate::SilSetup, mode: Mode) -> super::World {
+    let v = setup.control.limits.max_speed_m_s;
+    super::World {
+        name: "accelerate (0 to full speed forward at 1000 kg)",
+        floor: Floor::flat(),
+        mass_kg: setup.twin.mass_kg,
+        script: drive_script(
+            Twist {
+                vx_m_s: v,
+                vy_m_s: 0.0,
+                wz_rad_s: 0.0,
+            },
+            T_START_S,
+        ),
+        duration_s: duration(mode),
+        step_cap_s: f64::INFINITY,
+    }
+}
+
 pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError> {
     let setup = ctx.setup.clone();
     let v = setup.control.limits.max_speed_m_s;

@@ -32,21 +32,40 @@ struct Figures {
     accel_faults: usize,
 }
 
-pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError> {
-    let mut setup = ctx.setup.clone();
+/// The thesis bump (Table 4.1) under the left track, BUMP_X_M ahead of the CG's start.
+fn bump_floor(setup: &crate::SilSetup) -> Result<Floor, SilError> {
     let unit = setup.twin.unit;
-    let v = setup.control.limits.max_speed_m_s;
-    let half_track = 0.5 * setup.twin.track_m;
-    let floor = Floor::flat().with(FloorFeature::track(
+    Ok(Floor::flat().with(FloorFeature::track(
         FloorProfile::Bump {
             start_m: BUMP_X_M,
             height_m: unit.bump.height_m,
             length_m: unit.bump.length_m,
         },
-        half_track,
+        0.5 * setup.twin.track_m,
         0.1,
         0.05,
-    ))?;
+    ))?)
+}
+
+/// The suspended run as a world (the HIL server plays it; `run` below runs the same).
+pub fn world(setup: &crate::SilSetup) -> Result<super::World, SilError> {
+    let v = setup.control.limits.max_speed_m_s;
+    let floor = bump_floor(setup)?;
+    Ok(super::World {
+        name: "bump (the thesis bump under the left wheels at full speed)",
+        step_cap_s: floor.step_cap_s(v),
+        floor,
+        mass_kg: setup.twin.mass_kg,
+        script: drive_script(forward(v), T_START_S),
+        duration_s: END_S,
+    })
+}
+
+pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError> {
+    let mut setup = ctx.setup.clone();
+    let unit = setup.twin.unit;
+    let v = setup.control.limits.max_speed_m_s;
+    let floor = bump_floor(&setup)?;
     setup.sim.h_max_s = setup.sim.h_max_s.min(floor.step_cap_s(v));
     // The bump window: from the front wheel's arrival until the rear wheel has left it by
     // 0.5 s (t = 0 at rest; the ramp ends at T_START + v/a).

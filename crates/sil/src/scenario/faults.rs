@@ -52,13 +52,31 @@ struct Run {
     reaction_after: Reaction,
 }
 
-fn drive(ctx: &mut Ctx<'_>, fault: Option<Action>, end_s: f64) -> Result<Run, SilError> {
-    let setup = ctx.setup.clone();
+/// Driving at full speed with `fault` at T_FAULT_S.
+fn script(setup: &crate::SilSetup, fault: Option<Action>) -> Vec<Scheduled> {
     let v = setup.control.limits.max_speed_m_s;
     let mut script = drive_script(forward(v), T_START_S);
     if let Some(a) = fault {
         script.push(Scheduled::at(T_FAULT_S, a));
     }
+    script
+}
+
+/// The pot-wire-break case as a world (the HIL server plays it; the fault is the plant's).
+pub fn world(setup: &crate::SilSetup, mode: Mode) -> super::World {
+    super::World {
+        name: "faults (the FL pot wire breaks while driving at full speed)",
+        floor: Floor::flat(),
+        mass_kg: setup.twin.mass_kg,
+        script: script(setup, Some(Action::PotWireBreak(Corner::Fl))),
+        duration_s: ends(mode)[0],
+        step_cap_s: f64::INFINITY,
+    }
+}
+
+fn drive(ctx: &mut Ctx<'_>, fault: Option<Action>, end_s: f64) -> Result<Run, SilError> {
+    let setup = ctx.setup.clone();
+    let script = script(&setup, fault);
     let mut speed_at_fault = f64::NAN;
     let mut min_contact_n = f64::INFINITY;
     let mut max_lateral_m: f64 = 0.0;

@@ -40,17 +40,39 @@ pub fn planned_s(mode: Mode) -> f64 {
     9.0 * end_s(mode)
 }
 
+/// The ISO 8608 class B floor under both tracks, tabulated over the path the wheels cover
+/// in `end_s` (the CG from 0 to at most v·end, the axles 0.6 m either side).
+fn iso_floor(setup: &crate::SilSetup, end_s: f64) -> Result<Floor, SilError> {
+    let v = setup.control.limits.max_speed_m_s;
+    let half_track = 0.5 * setup.twin.track_m;
+    Ok(Floor::flat().with(
+        FloorFeature::iso8608(RoughnessClass::B, SEEDS.0, SEEDS.1, half_track, -half_track)?
+            .tabulated(-2.0, v * end_s + 2.0),
+    )?)
+}
+
+/// The run with the configured damping law as a world (the HIL server plays it).
+pub fn world(setup: &crate::SilSetup, mode: Mode) -> Result<super::World, SilError> {
+    let v = setup.control.limits.max_speed_m_s;
+    let end = end_s(mode);
+    Ok(super::World {
+        name: "iso-floor (ISO 8608 class B at full speed)",
+        floor: iso_floor(setup, end)?,
+        mass_kg: setup.twin.mass_kg,
+        script: drive_script(forward(v), T_START_S),
+        duration_s: end,
+        // As `run` below: ≈ 25 steps per wheel-hop period.
+        step_cap_s: 0.002,
+    })
+}
+
 pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError> {
     let base = ctx.setup.clone();
     let v = base.control.limits.max_speed_m_s;
-    let half_track = 0.5 * base.twin.track_m;
     let end = end_s(ctx.mode);
     // Tabulated over the path the wheels cover (the CG from 0 to at most v·end, the axles
     // 0.6 m either side).
-    let floor = Floor::flat().with(
-        FloorFeature::iso8608(RoughnessClass::B, SEEDS.0, SEEDS.1, half_track, -half_track)?
-            .tabulated(-2.0, v * end + 2.0),
-    )?;
+    let floor = iso_floor(&base, end)?;
     let t0 = t_measure_s();
     let mut cases: Vec<(String, Suspension, Option<DampingLaw>)> = DampingLaw::ALL_DEFAULTS
         .iter()
