@@ -33,8 +33,8 @@ once per new heartbeat), integrates, and writes the sensors' readings into the i
 the same sensor, VEC200, valve and stepper models as `sdu sil`.
 
 The first line on stdout is `listening on ADDR` (with --listen 127.0.0.1:0 the port the
-system chose). Scenarios with a HIL world (their main run): load-change, twist (moving),
-bump, accelerate (forward), iso-floor, faults (the pot wire break).
+system chose). --scenario plays a scenario's main run: load-change, twist (moving), bump,
+accelerate (forward), lateral-drift, iso-floor, faults (the pot wire break).
 
 Exit codes: 0 the world's duration (or --duration) is over, or SIGINT/SIGTERM; 1 the twin
 failed; 2 bad input (address in use, unknown scenario).
@@ -78,7 +78,7 @@ pub fn run(g: &GlobalOpts, cmd: &HilCmd) -> Result<(), Failure> {
         Some(name) => {
             let n = ScenarioName::parse(name.trim()).ok_or_else(|| {
                 Failure::input(anyhow!(
-                    "--scenario {name:?}: no such scenario; with a HIL world: load-change, twist, bump, accelerate, iso-floor, faults"
+                    "--scenario {name:?}: no such scenario; scenarios: bump, twist, load-change, accelerate, lateral-drift, iso-floor, faults"
                 ))
             })?;
             sdu_sil::scenario::world(n, &base, mode(a.full))

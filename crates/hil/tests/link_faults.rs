@@ -39,11 +39,71 @@ fn safe(o: &UnitOutputs) -> bool {
 }
 
 /// The fault for 200 ms from 4 s.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 enum Fault {
     Stall,
     Exception,
     ServerKilled,
+    WrongUnitId,
+    Malformed,
+}
+
+/// How the proxy passes the server's responses on: 0 as they are, 1 with the unit id
+/// changed, 2 with a length field that promises ten bytes more than come.
+type ProxyMode = Arc<std::sync::atomic::AtomicU8>;
+
+/// A Modbus TCP proxy on a loopback port in front of `server` that alters responses as
+/// `mode` says (the client's side of a faulty gateway).
+fn proxy(server: std::net::SocketAddr, mode: ProxyMode) -> std::net::SocketAddr {
+    use std::io::{Read, Write};
+    let l = std::net::TcpListener::bind("127.0.0.1:0").expect("bind");
+    let addr = l.local_addr().expect("addr");
+    std::thread::spawn(move || {
+        for client in l.incoming().flatten() {
+            let Ok(upstream) = std::net::TcpStream::connect(server) else {
+                continue;
+            };
+            // No Nagle delay in either direction: a frame goes on at once, as without us.
+            let _ = upstream.set_nodelay(true);
+            let _ = client.set_nodelay(true);
+            let (mut c_in, mut u_out) = (
+                client.try_clone().expect("clone"),
+                upstream.try_clone().expect("clone"),
+            );
+            // Requests pass as they are.
+            std::thread::spawn(move || {
+                let _ = std::io::copy(&mut c_in, &mut u_out);
+            });
+            let (mut u_in, mut c_out) = (upstream, client);
+            let mode = mode.clone();
+            std::thread::spawn(move || {
+                loop {
+                    let mut head = [0u8; 7];
+                    if u_in.read_exact(&mut head).is_err() {
+                        break;
+                    }
+                    let len = usize::from(u16::from_be_bytes([head[4], head[5]]));
+                    let mut pdu = vec![0u8; len.saturating_sub(1)];
+                    if u_in.read_exact(&mut pdu).is_err() {
+                        break;
+                    }
+                    match mode.load(Ordering::Relaxed) {
+                        1 => head[6] = head[6].wrapping_add(1),
+                        2 => head[5] = head[5].wrapping_add(10),
+                        _ => {}
+                    }
+                    if c_out
+                        .write_all(&head)
+                        .and_then(|()| c_out.write_all(&pdu))
+                        .is_err()
+                    {
+                        break;
+                    }
+                }
+            });
+        }
+    });
+    addr
 }
 
 static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
@@ -56,6 +116,16 @@ fn a_200_ms_stall_stops_the_vehicle_at_once_and_it_waits_for_reset_and_start() {
 #[test]
 fn exception_responses_stop_the_vehicle_at_once_and_it_waits_for_reset_and_start() {
     through(Fault::Exception);
+}
+
+#[test]
+fn responses_for_another_unit_id_stop_the_vehicle_at_once_and_it_waits_for_reset_and_start() {
+    through(Fault::WrongUnitId);
+}
+
+#[test]
+fn malformed_responses_stop_the_vehicle_at_once_and_it_waits_for_reset_and_start() {
+    through(Fault::Malformed);
 }
 
 #[test]
@@ -96,12 +166,21 @@ fn through(fault: Fault) {
             .expect("twin");
     });
 
-    // The controller's side, as `sdu run` runs it.
-    let link = ModbusUnitIo::connect(addr, io.modbus, io.map, true).expect("connect");
+    // The controller's side, as `sdu run` runs it (through the proxy for the faults that
+    // alter responses).
+    let mode: ProxyMode = Arc::new(std::sync::atomic::AtomicU8::new(0));
+    let via = if matches!(fault, Fault::WrongUnitId | Fault::Malformed) {
+        proxy(addr, mode.clone())
+    } else {
+        addr
+    };
+    let link = ModbusUnitIo::connect(via, io.modbus, io.map, true).expect("connect");
     let controller = VehicleController::new(control).expect("controller");
     let mut rt = Runtime::new(controller, link, MonotonicClock, Duration::from_millis(10));
     let mut script = CommandScript::parse(&format!(
-        "0s:vx=0; 1s:start; 1.5s:vx=0.3; {RESET_AT_S}s:reset; {}s:start",
+        // A reset before the start, as an operator's start sequence has it: whatever the
+        // connection's first exchanges met is cleared.
+        "0s:vx=0; 0.9s:reset; 1s:start; 1.5s:vx=0.3; {RESET_AT_S}s:reset; {}s:start",
         RESET_AT_S + 0.5
     ))
     .expect("script");
@@ -123,10 +202,13 @@ fn through(fault: Fault) {
                         s.stop().expect("server");
                     }
                 }
+                Fault::WrongUnitId => mode.store(1, Ordering::Relaxed),
+                Fault::Malformed => mode.store(2, Ordering::Relaxed),
             }
         }
         if (STALL_FROM_S + STALL_S..STALL_FROM_S + STALL_S + 0.011).contains(&t_s) {
             bank.set_faults(LinkFaults::default());
+            mode.store(0, Ordering::Relaxed);
             if server.is_none() {
                 let l = std::net::TcpListener::bind(addr).expect("rebind the port");
                 server = Some(sdu_io::server::Background::start(l, bank.clone()).expect("serve"));
@@ -150,7 +232,12 @@ fn through(fault: Fault) {
             .filter(|s| (from..to).contains(&s.t_s))
             .any(|s| s.outputs.iter().any(|o| o.throttle_v > 0.05))
     };
-    assert!(drove(2.0, STALL_FROM_S), "it drove before the stall");
+    assert!(
+        drove(2.0, STALL_FROM_S),
+        "{fault:?}: it did not drive before the fault; first failed exchange at {:?} s, reaction at 3 s {:?}",
+        seen.iter().find(|s| s.io_failed).map(|s| s.t_s),
+        seen.iter().find(|s| s.t_s >= 3.0).map(|s| s.reaction)
+    );
     let first_failed = seen
         .iter()
         .position(|s| s.t_s >= STALL_FROM_S && s.io_failed)

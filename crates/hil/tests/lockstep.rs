@@ -104,19 +104,17 @@ fn load_change_at_200_hz_has_no_faults() {
 }
 
 #[test]
-fn bump_accelerate_and_iso_floor_at_100_hz_behind_the_plc_have_no_faults() {
+fn bump_accelerate_iso_floor_and_lateral_drift_at_100_hz_behind_the_plc_have_no_faults() {
     for name in [
         ScenarioName::Bump,
         ScenarioName::Accelerate,
         ScenarioName::IsoFloor,
+        ScenarioName::LateralDrift,
     ] {
         let (ctl, notes) = run(name, 100.0, 6.0, 0.001);
         assert!(notes.is_empty(), "{name:?}: {notes:?}");
-        assert!(
-            ctl.status().odometry.pose.x_m > 2.0,
-            "{name:?}: drove {:?}",
-            ctl.status().odometry.pose
-        );
+        let p = ctl.status().odometry.pose;
+        assert!(p.x_m.hypot(p.y_m) > 2.0, "{name:?}: drove {p:?}");
     }
 }
 

@@ -281,10 +281,6 @@ fn sdu_run_refuses_what_cannot_work_naming_the_flag() {
         &["--commands", "unknown action `jump`", "column"],
     );
     bad_input(
-        &["hil", "serve", "--scenario", "lateral-drift"],
-        &["--scenario lateral-drift", "no HIL world yet"],
-    );
-    bad_input(
         &["hil", "serve", "--scenario", "nope"],
         &["no such scenario"],
     );

@@ -67,6 +67,38 @@ fn floor(d: f64, wheelbase: f64, track: f64) -> Result<Floor, SilError> {
     Ok(f)
 }
 
+/// Sideways (+y) at `v` from the start, zero from `t_zero_s`.
+fn script(v: f64, t_zero_s: f64) -> Vec<Scheduled> {
+    let cmd = Twist {
+        vx_m_s: 0.0,
+        vy_m_s: v,
+        wz_rad_s: 0.0,
+    };
+    vec![
+        Scheduled::at(0.0, Action::Command(Twist::ZERO)),
+        Scheduled::at(T_START_S, Action::Start),
+        Scheduled::at(T_START_S, Action::Command(cmd)),
+        Scheduled::at(t_zero_s, Action::Command(Twist::ZERO)),
+    ]
+}
+
+/// The suspended run as a world (the HIL server plays it; `run` below runs the same).
+pub fn world(setup: &crate::SilSetup, mode: Mode) -> Result<super::World, SilError> {
+    let c = setup.control;
+    let v = c.limits.max_speed_m_s;
+    let d = distance_m(mode);
+    let (t_zero, t_end) = timing(d, v, c.limits.accel_m_s2);
+    let floor = floor(d, setup.twin.wheelbase_m, setup.twin.track_m)?;
+    Ok(super::World {
+        name: "lateral-drift (sideways over an uneven floor)",
+        step_cap_s: floor.step_cap_s(v),
+        floor,
+        mass_kg: setup.twin.mass_kg,
+        script: script(v, t_zero),
+        duration_s: t_end,
+    })
+}
+
 pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError> {
     let mut setup = ctx.setup.clone();
     let c = setup.control;
@@ -75,17 +107,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
     let (t_zero, t_end) = timing(d, v, c.limits.accel_m_s2);
     let floor = floor(d, setup.twin.wheelbase_m, setup.twin.track_m)?;
     setup.sim.h_max_s = setup.sim.h_max_s.min(floor.step_cap_s(v));
-    let cmd = Twist {
-        vx_m_s: 0.0,
-        vy_m_s: v,
-        wz_rad_s: 0.0,
-    };
-    let script = vec![
-        Scheduled::at(0.0, Action::Command(Twist::ZERO)),
-        Scheduled::at(T_START_S, Action::Start),
-        Scheduled::at(T_START_S, Action::Command(cmd)),
-        Scheduled::at(t_zero, Action::Command(Twist::ZERO)),
-    ];
+    let script = script(v, t_zero);
     let mut results = Vec::new();
     for (name, susp) in [
         ("oleo", Suspension::default()),

@@ -158,20 +158,17 @@ impl World {
 
 /// A scenario's world for the HIL server: its main run (load-change: the load; twist:
 /// driving over the plate and the pit; bump: the suspended vehicle; accelerate: forward;
-/// iso-floor: the configured damping law; faults: the pot wire break). Lateral-drift has
-/// none yet: its floor is tabulated per run from the path.
+/// iso-floor: the configured damping law; faults: the pot wire break; lateral-drift: the
+/// suspended vehicle).
 pub fn world(name: ScenarioName, setup: &SilSetup, mode: Mode) -> Result<World, SilError> {
     match name {
+        ScenarioName::LateralDrift => lateral_drift::world(setup, mode),
         ScenarioName::LoadChange => Ok(load_change::world(setup, mode)),
         ScenarioName::Twist => twist::world(setup, mode),
         ScenarioName::Bump => bump::world(setup),
         ScenarioName::Accelerate => Ok(accelerate::world(setup, mode)),
         ScenarioName::IsoFloor => iso_floor::world(setup, mode),
         ScenarioName::Faults => Ok(faults::world(setup, mode)),
-        other => Err(SilError::Setup(format!(
-            "scenario {} has no HIL world yet; worlds: load-change, twist, bump, accelerate, iso-floor, faults",
-            other.name()
-        ))),
     }
 }
 
