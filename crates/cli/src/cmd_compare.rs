@@ -96,12 +96,12 @@ pub fn run(g: &GlobalOpts, a: &CompareArgs) -> Result<(), Failure> {
         }
     }
     match a.format {
-        Format::Text => print!("{text}"),
-        Format::Markdown => print!("{md}"),
-        Format::Json => println!("{json_text}"),
+        Format::Text => out!("{text}"),
+        Format::Markdown => out!("{md}"),
+        Format::Json => outln!("{json_text}"),
     }
     if let Some(dir) = a.out.as_ref().filter(|_| a.format != Format::Json) {
-        println!("written to {}", dir.display());
+        outln!("written to {}", dir.display());
     }
     Ok(())
 }

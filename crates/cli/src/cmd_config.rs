@@ -22,15 +22,15 @@ pub enum ConfigCmd {
 pub fn run(g: &GlobalOpts, cmd: &ConfigCmd) -> Result<(), Failure> {
     let c = load_config(g)?;
     match cmd {
-        ConfigCmd::Show { origins } => print!("{}", c.to_toml(*origins)),
+        ConfigCmd::Show { origins } => out!("{}", c.to_toml(*origins)),
         ConfigCmd::Schema { format } => match format {
-            Format::Json => println!(
+            Format::Json => outln!(
                 "{}",
                 serde_json::to_string_pretty(&sdu_config::schema::json(&c))
                     .map_err(Failure::run)?
             ),
-            Format::Markdown => print!("{}", sdu_config::schema::markdown(&c)),
-            Format::Text => print!("{}", sdu_config::schema::text(&c)),
+            Format::Markdown => out!("{}", sdu_config::schema::markdown(&c)),
+            Format::Text => out!("{}", sdu_config::schema::text(&c)),
         },
     }
     Ok(())

@@ -140,7 +140,7 @@ pub fn run(g: &GlobalOpts, a: &DesignArgs) -> Result<(), Failure> {
         Format::Text => reports.iter().map(text).collect::<Vec<_>>().join("\n"),
         Format::Markdown => reports.iter().map(markdown).collect::<Vec<_>>().join("\n"),
     };
-    print!("{out}");
+    out!("{out}");
     let failed: Vec<&str> = sdu_design::rating_checks(&reports)
         .filter(|c| c.status == Status::Fail)
         .map(|c| c.key.as_str())

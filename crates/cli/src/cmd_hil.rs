@@ -122,8 +122,8 @@ pub fn run(g: &GlobalOpts, cmd: &HilCmd) -> Result<(), Failure> {
     for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
         signal_hook::flag::register(sig, stop.clone()).map_err(Failure::run)?;
     }
-    println!("listening on {addr}");
-    println!("world: {}; {} s", world.name, sdu_params::Num(duration_s));
+    outln!("listening on {addr}");
+    outln!("world: {}; {} s", world.name, sdu_params::Num(duration_s));
     let _ = std::io::stdout().flush();
     let mut log = match &a.log {
         Some(p) => Some(
@@ -157,8 +157,8 @@ pub fn run(g: &GlobalOpts, cmd: &HilCmd) -> Result<(), Failure> {
     let stats = result.map_err(Failure::run)?;
     served.map_err(|e| Failure::run(anyhow!("Modbus server: {e}")))?;
     let t = hil.truth();
-    print!("{}", stats.text());
-    println!(
+    out!("{}", stats.text());
+    outln!(
         "twin at t = {:.3} s: x = {:.3} m, y = {:.3} m, strokes from static [mm] FL {:.1} FR {:.1} RL {:.1} RR {:.1}; PLC watchdog tripped {} time(s), now {}",
         t.t_s,
         t.position_m[0],

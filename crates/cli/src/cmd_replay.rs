@@ -45,7 +45,7 @@ pub fn run(g: &GlobalOpts, a: &ReplayArgs) -> Result<(), Failure> {
     let n = rec.ticks.len();
     match sdu_record::replay(&rec, &mut controller) {
         None => {
-            println!(
+            outln!(
                 "{}: {n} ticks replayed ({}): every output as recorded",
                 a.file.display(),
                 rec.source
@@ -53,7 +53,7 @@ pub fn run(g: &GlobalOpts, a: &ReplayArgs) -> Result<(), Failure> {
             Ok(())
         }
         Some(d) => {
-            println!(
+            outln!(
                 "{}: first difference at tick {} ({} of {n}), unit {}:\n  recorded {:?}\n  replayed {:?}",
                 a.file.display(),
                 d.tick,

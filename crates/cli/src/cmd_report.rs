@@ -95,18 +95,18 @@ pub fn run(g: &GlobalOpts, a: &ReportArgs) -> Result<(), Failure> {
 
     for r in &ran {
         match &r.result {
-            Ok(o) => println!(
+            Ok(o) => outln!(
                 "{:<13}  {}  {}/{} criteria hold",
                 r.name.name(),
                 if o.pass { "PASS" } else { "FAIL" },
                 o.held(),
                 o.criteria.len()
             ),
-            Err(e) => println!("{:<13}  ERROR  could not run: {e}", r.name.name()),
+            Err(e) => outln!("{:<13}  ERROR  could not run: {e}", r.name.name()),
         }
     }
-    print!("{}", sil_run::totals_text(&ran, &totals));
-    println!("report written to {}", path.display());
+    out!("{}", sil_run::totals_text(&ran, &totals));
+    outln!("report written to {}", path.display());
     match sil_run::run_errors(&ran) {
         Some(f) => Err(f),
         None => Ok(()),

@@ -133,13 +133,13 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
         sdu_io::ModbusUnitIo::connect(addr, io.modbus, io.map, params.units[0].accel.is_some())
             .map_err(|e| Failure::input(anyhow!("--io {}: {e}", a.io)))?;
     if a.realtime {
-        eprintln!("{}", sdu_runtime::realtime::setup(a.cpu).text());
+        crate::output::stderr(&(sdu_runtime::realtime::setup(a.cpu).text() + "\n"));
     }
     let period = Duration::from_secs_f64(tick_s);
     let mut rt = Runtime::new(controller, link, MonotonicClock, period);
     rt.stop_on_signals().map_err(Failure::run)?;
-    eprintln!(
-        "sdu run: {} at {} Hz{}{}",
+    crate::output::stderr(&format!(
+        "sdu run: {} at {} Hz{}{}\n",
         addr,
         sdu_params::Num(1.0 / tick_s),
         a.commands.as_ref().map_or(String::new(), |p| format!(
@@ -149,7 +149,7 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
         udp.as_ref()
             .and_then(|u| u.local_addr().ok())
             .map_or(String::new(), |u| format!(", UDP commands on {u}"))
-    );
+    ));
     let mut sources = AllOf::default();
     if let Some(s) = script.as_mut() {
         sources.0.push(s);
@@ -190,8 +190,8 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
             faults.extend(u.faults().active().map(|c| format!("{name}.{c:?}")));
         }
     }
-    print!("{}", rt.stats.text());
-    println!(
+    out!("{}", rt.stats.text());
+    outln!(
         "ended: {ended:?}; controller: state {:?}, reaction {:?}, faults [{}], {} overruns seen; link: {} exchanges, {} failed, {} reconnects{}",
         s.state,
         s.reaction,

@@ -298,24 +298,24 @@ pub fn run(g: &GlobalOpts, a: &SilArgs) -> Result<(), Failure> {
         SilFormat::Json => {
             let doc = json_doc(&ran, &t, mode, a.seed);
             let text = serde_json::to_string_pretty(&doc).map_err(Failure::run)?;
-            println!("{text}");
+            outln!("{text}");
         }
         SilFormat::Text => {
             for r in &ran {
                 match &r.result {
-                    Ok(o) => print!("{}", outcome_text(o, r.name.summary())),
-                    Err(e) => println!(
+                    Ok(o) => out!("{}", outcome_text(o, r.name.summary())),
+                    Err(e) => outln!(
                         "== {} ({}): ERROR — could not run: {e}",
                         r.name.name(),
                         mode.name()
                     ),
                 }
-                println!();
+                outln!();
             }
-            print!("{}", totals_text(&ran, &t));
-            println!("written to {}", dir.display());
+            out!("{}", totals_text(&ran, &t));
+            outln!("written to {}", dir.display());
             if !recorded.is_empty() {
-                println!("recorded {} run(s) (MCAP; sdu replay FILE)", recorded.len());
+                outln!("recorded {} run(s) (MCAP; sdu replay FILE)", recorded.len());
             }
         }
     }

@@ -227,14 +227,14 @@ pub fn run(g: &GlobalOpts, a: &SimulateArgs) -> Result<(), Failure> {
         plots::write_run(dir, &r).map_err(Failure::run)?;
     }
     match a.format {
-        Format::Json => println!(
+        Format::Json => outln!(
             "{}",
             serde_json::to_string_pretty(&json).map_err(Failure::run)?
         ),
         Format::Text | Format::Markdown => {
-            print!("{}", summary_text(&r));
+            out!("{}", summary_text(&r));
             if let Some(dir) = &a.out {
-                println!("  written to {}", dir.display());
+                outln!("  written to {}", dir.display());
             }
         }
     }

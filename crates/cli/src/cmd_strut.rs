@@ -118,13 +118,13 @@ pub fn run(g: &GlobalOpts, cmd: &StrutCmd) -> Result<(), Failure> {
         "rows": rows,
     });
     match a.format {
-        Format::Json => println!(
+        Format::Json => outln!(
             "{}",
             serde_json::to_string_pretty(&doc).map_err(Failure::run)?
         ),
         Format::Text | Format::Markdown => {
             let md = a.format == Format::Markdown;
-            println!(
+            outln!(
                 "Oleo strut at rest: gas charge {:.4} g ({}); target ride height {:.1} mm",
                 charge * 1e3,
                 if a.gas_mass.is_some() {
@@ -139,13 +139,16 @@ pub fn run(g: &GlobalOpts, cmd: &StrutCmd) -> Result<(), Failure> {
                 target * 1e3
             );
             if md {
-                println!(
+                outln!(
                     "\n| load [kg] | ride height [mm] | pressure, gauge [bar] | gas for target [g] | note |\n|---:|---:|---:|---:|---|"
                 );
             } else {
-                println!(
+                outln!(
                     "{:>10} {:>17} {:>22} {:>19}  note",
-                    "load [kg]", "ride height [mm]", "pressure, gauge [bar]", "gas for target [g]"
+                    "load [kg]",
+                    "ride height [mm]",
+                    "pressure, gauge [bar]",
+                    "gas for target [g]"
                 );
             }
             for r in &rows {
@@ -158,9 +161,9 @@ pub fn run(g: &GlobalOpts, cmd: &StrutCmd) -> Result<(), Failure> {
                 );
                 let note = r["status"].as_str().unwrap_or("");
                 if md {
-                    println!("| {l:.1} | {h:.2} | {pr:.3} | {gm:.4} | {note} |");
+                    outln!("| {l:.1} | {h:.2} | {pr:.3} | {gm:.4} | {note} |");
                 } else {
-                    println!("{l:>10.1} {h:>17.2} {pr:>22.3} {gm:>19.4}  {note}");
+                    outln!("{l:>10.1} {h:>17.2} {pr:>22.3} {gm:>19.4}  {note}");
                 }
             }
         }

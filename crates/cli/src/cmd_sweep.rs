@@ -179,7 +179,7 @@ fn merge(m: &MergeArgs) -> Result<(), Failure> {
         (Some(a), Some(b)) => format!("runs {a}..={b}"),
         _ => "no runs".into(),
     };
-    println!(
+    outln!(
         "merged {} file(s): {} rows, {range}, {} missing in between → {}",
         m.inputs.len(),
         st.rows,
@@ -577,13 +577,13 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
                 "constraints": a.constraints,
                 "best": best_json,
             });
-            println!(
+            outln!(
                 "{}",
                 serde_json::to_string_pretty(&v).map_err(Failure::run)?
             );
         }
         Format::Text | Format::Markdown => {
-            println!(
+            outln!(
                 "sweep: {n} of {total} runs (shard {}/{}) on {threads} thread(s) in {secs:.2} s = {rate:.1} runs/s; {failed} failed → {}",
                 shard.index + 1,
                 shard.count,
@@ -591,7 +591,7 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
             );
             if let Some(o) = &objective {
                 let md = a.format == Format::Markdown;
-                println!(
+                outln!(
                     "best {} by {} ({}){}:",
                     best.len(),
                     o.metric,
@@ -618,10 +618,10 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
                 head.extend(plan.params.iter().map(|p| p.key.clone()));
                 head.extend(metric_cols.iter().cloned());
                 if md {
-                    println!("| {} |", head.join(" | "));
-                    println!("|{}", "---|".repeat(head.len()));
+                    outln!("| {} |", head.join(" | "));
+                    outln!("|{}", "---|".repeat(head.len()));
                 } else {
-                    println!("  {}", head.join("  "));
+                    outln!("  {}", head.join("  "));
                 }
                 for c in best {
                     let mut cells = vec![c.run.to_string()];
@@ -637,9 +637,9 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
                         }
                     }
                     if md {
-                        println!("| {} |", cells.join(" | "));
+                        outln!("| {} |", cells.join(" | "));
                     } else {
-                        println!("  {}", cells.join("  "));
+                        outln!("  {}", cells.join("  "));
                     }
                 }
             }

@@ -4,6 +4,8 @@
 //! Exit codes: 0 success; 1 a run failed (integration error, I/O); 2 bad input (arguments,
 //! configuration, road grammar). Errors go to stderr; a panic is a bug.
 
+#[macro_use]
+mod output;
 mod args;
 mod cmd_compare;
 mod cmd_config;
@@ -18,7 +20,6 @@ mod cmd_simulate;
 mod cmd_strut;
 mod cmd_sweep;
 mod compare_args;
-mod output;
 mod plots;
 mod sil_run;
 
@@ -120,7 +121,7 @@ enum Command {
 /// An error with its exit code.
 #[derive(Debug)]
 pub struct Failure {
-    /// 1 run failure, 2 bad input.
+    /// 1 run failure, 2 bad input; 0 for a reader that went away (nothing to say).
     pub code: u8,
     /// What to print.
     pub error: anyhow::Error,
@@ -141,6 +142,14 @@ impl Failure {
             error: e.into(),
         }
     }
+    /// Stdout's reader went away (`sdu … | head`): the command ends quietly, exit 0, with
+    /// whatever files it already wrote complete.
+    pub fn closed_pipe() -> Self {
+        Self {
+            code: 0,
+            error: anyhow::anyhow!("stdout closed"),
+        }
+    }
 }
 
 /// Load the effective configuration from the global options.
@@ -153,7 +162,7 @@ pub fn load_config(g: &GlobalOpts) -> Result<sdu_config::Config, Failure> {
         c.set(s).map_err(Failure::input)?;
     }
     for w in c.warnings() {
-        eprintln!("warning: {w}");
+        output::stderr(&format!("warning: {w}\n"));
     }
     Ok(c)
 }
@@ -183,8 +192,9 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(f) if f.code == 0 => ExitCode::SUCCESS,
         Err(f) => {
-            eprintln!("error: {:#}", f.error);
+            output::stderr(&format!("error: {:#}\n", f.error));
             ExitCode::from(f.code)
         }
     }

@@ -104,17 +104,42 @@ pub fn metrics_json(r: &RunResult) -> serde_json::Value {
     serde_json::Value::Object(obj)
 }
 
-/// Write `text` to stdout; a reader that went away (`sdu … | head`) ends the output
-/// quietly, as a closed pipe is not a failure of the command.
+/// Write `text` to stdout. A reader that went away (`sdu … | head`) ends the command
+/// quietly ([`crate::Failure::closed_pipe`], exit 0); any other failure to write (a full
+/// disk behind `> file`) is a one-line error, exit 1. Never a panic (`print!` panics).
 pub fn stdout(text: &str) -> Result<(), crate::Failure> {
     use std::io::Write as _;
     let mut out = std::io::stdout().lock();
     match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(crate::Failure::run(
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Err(crate::Failure::closed_pipe()),
+        Err(e) => Err(crate::Failure::run(
             anyhow::Error::new(e).context("cannot write to stdout"),
         )),
-        _ => Ok(()),
     }
+}
+
+/// Write `text` to stderr, if it can be written (a message about a failure must not fail).
+pub fn stderr(text: &str) {
+    use std::io::Write as _;
+    let _ = std::io::stderr().lock().write_all(text.as_bytes());
+}
+
+/// `print!` through [`stdout`]: `?`-returns the failure.
+macro_rules! out {
+    ($($t:tt)*) => {
+        $crate::output::stdout(&format!($($t)*))?
+    };
+}
+
+/// `println!` through [`stdout`].
+macro_rules! outln {
+    () => {
+        $crate::output::stdout("\n")?
+    };
+    ($($t:tt)*) => {
+        $crate::output::stdout(&(format!($($t)*) + "\n"))?
+    };
 }
 
 #[cfg(test)]

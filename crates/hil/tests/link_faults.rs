@@ -277,6 +277,16 @@ fn through(fault: Fault) {
     // After reset and start it drives again.
     assert!(
         drove(RESET_AT_S + 0.6, END_S),
-        "it did not drive after reset and start"
+        "{fault:?}: it did not drive after reset and start; failed exchanges after the reset at {:?} s, reactions {:?}",
+        seen.iter()
+            .filter(|s| s.t_s >= RESET_AT_S && s.io_failed)
+            .map(|s| s.t_s)
+            .take(5)
+            .collect::<Vec<_>>(),
+        seen.iter()
+            .filter(|s| s.t_s >= RESET_AT_S)
+            .step_by(50)
+            .map(|s| s.reaction)
+            .collect::<Vec<_>>()
     );
 }

@@ -6,4 +6,5 @@ mod design;
 mod golden;
 mod hil;
 mod io;
+mod output;
 mod sil;
