@@ -137,6 +137,12 @@ fn through(fault: Fault) {
     let _alone = ONE_AT_A_TIME
         .lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner);
+    // Memory locked, as `sdu run --realtime` does: a freshly built test binary otherwise
+    // takes page faults of several ms the first time a code path runs, longer than the
+    // link's 4 ms timeout. Where the machine refuses, the test runs without.
+    if let Err(e) = sdu_runtime::realtime::lock_memory() {
+        eprintln!("memory not locked: {e}");
+    }
     let mut cfg = sdu_config::Config::thesis_default().expect("default");
     cfg.set_control_rate_hz(100.0, "test").expect("rate");
     let io = *cfg.io();

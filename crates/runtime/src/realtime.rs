@@ -33,11 +33,16 @@ impl RealtimeReport {
     }
 }
 
+/// Lock the process's memory, now and from now on (no page faults in the loop: a code
+/// path run for the first time otherwise faults its pages in, for milliseconds).
+pub fn lock_memory() -> Result<(), String> {
+    use nix::sys::mman::{MlockAllFlags, mlockall};
+    mlockall(MlockAllFlags::MCL_CURRENT | MlockAllFlags::MCL_FUTURE).map_err(|e| e.to_string())
+}
+
 /// Lock memory, pin the calling thread to `cpu` (if given) and make it SCHED_FIFO.
 pub fn setup(cpu: Option<usize>) -> RealtimeReport {
-    use nix::sys::mman::{MlockAllFlags, mlockall};
-    let locked =
-        mlockall(MlockAllFlags::MCL_CURRENT | MlockAllFlags::MCL_FUTURE).map_err(|e| e.to_string());
+    let locked = lock_memory();
     let pinned = cpu.map(|c| {
         let mut set = nix::sched::CpuSet::new();
         set.set(c)
