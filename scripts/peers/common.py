@@ -45,3 +45,13 @@ def check(ok, what):
     if not ok:
         raise Fail(what)
     print(f"  ok: {what}")
+
+
+def run_main(main, *args):
+    """Run a check's `main`: a failed check prints FAIL and exits 1."""
+    import sys
+    try:
+        main(*args)
+    except Fail as e:
+        print(f"FAIL: {e}")
+        sys.exit(1)

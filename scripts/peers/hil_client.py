@@ -16,7 +16,7 @@ import time
 
 from pymodbus.client import ModbusTcpClient
 
-from common import Fail, bit, check, free_port, raw_to_v, sdu_map
+from common import Fail, run_main, bit, check, free_port, raw_to_v, sdu_map
 
 
 def main(sdu, work):
@@ -111,9 +111,5 @@ def main(sdu, work):
 
 
 if __name__ == "__main__":
-    try:
-        main(sys.argv[1], sys.argv[2])
-    except Fail as e:
-        print(f"FAIL: {e}")
-        sys.exit(1)
+    run_main(main, sys.argv[1], sys.argv[2])
     print("hil_client: all checks passed")

@@ -13,7 +13,7 @@ import sys
 
 from mcap.reader import make_reader
 
-from common import Fail, check
+from common import Fail, run_main, check
 
 
 def main(sdu, work):
@@ -64,9 +64,5 @@ def main(sdu, work):
 
 
 if __name__ == "__main__":
-    try:
-        main(sys.argv[1], sys.argv[2])
-    except Fail as e:
-        print(f"FAIL: {e}")
-        sys.exit(1)
+    run_main(main, sys.argv[1], sys.argv[2])
     print("mcap_check: all checks passed")

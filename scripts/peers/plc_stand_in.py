@@ -15,7 +15,7 @@ from pymodbus.client import ModbusTcpClient
 from pymodbus.datastore import ModbusDeviceContext, ModbusSequentialDataBlock, ModbusServerContext
 from pymodbus.server import StartTcpServer
 
-from common import Fail, check, free_port, sdu_map
+from common import Fail, run_main, check, free_port, sdu_map
 
 UNITS = ("fl", "fr", "rl", "rr")
 
@@ -85,9 +85,5 @@ def main(sdu):
 
 
 if __name__ == "__main__":
-    try:
-        main(sys.argv[1])
-    except Fail as e:
-        print(f"FAIL: {e}")
-        sys.exit(1)
+    run_main(main, sys.argv[1])
     print("plc_stand_in: all checks passed")
