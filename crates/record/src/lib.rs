@@ -308,6 +308,8 @@ pub struct Recorder<W: Write + Seek> {
     out: mcap::Writer<W>,
     channels: [u16; 3],
     sequence: u32,
+    /// One message's JSON, reused tick after tick (no allocation per tick once grown).
+    buf: Vec<u8>,
 }
 
 impl Recorder<std::io::BufWriter<std::fs::File>> {
@@ -366,6 +368,7 @@ impl<W: Write + Seek> Recorder<W> {
             out,
             channels,
             sequence: 0,
+            buf: Vec::with_capacity(2048),
         })
     }
 
@@ -379,12 +382,12 @@ impl<W: Write + Seek> Recorder<W> {
         inputs: &VehicleInputs,
         outputs: &[UnitOutputs; 4],
     ) -> Result<(), RecordError> {
-        let i = InputsMsg {
+        let inputs_msg = InputsMsg {
             tick,
             dt_s,
             units: inputs.units.each_ref().map(UnitInputsMsg::from),
         };
-        let c = CommandMsg {
+        let command_msg = CommandMsg {
             tick,
             command: inputs.command.map(|t| TwistMsg {
                 vx_m_s: t.vx_m_s,
@@ -396,18 +399,18 @@ impl<W: Write + Seek> Recorder<W> {
             stop: inputs.stop,
             reset: inputs.reset,
         };
-        let o = OutputsMsg {
+        let outputs_msg = OutputsMsg {
             tick,
             units: outputs.each_ref().map(UnitOutputsMsg::from),
         };
-        let bodies = [
-            serde_json::to_vec(&i),
-            serde_json::to_vec(&c),
-            serde_json::to_vec(&o),
-        ];
-        for (ch, body) in self.channels.into_iter().zip(bodies) {
-            // Plain data with finite-or-null numbers: serialising cannot fail.
-            let data = body.unwrap_or_default();
+        for (i, ch) in self.channels.into_iter().enumerate() {
+            self.buf.clear();
+            // Plain data with finite-or-null numbers into a Vec: serialising cannot fail.
+            let _ = match i {
+                0 => serde_json::to_writer(&mut self.buf, &inputs_msg),
+                1 => serde_json::to_writer(&mut self.buf, &command_msg),
+                _ => serde_json::to_writer(&mut self.buf, &outputs_msg),
+            };
             self.out
                 .write_to_known_channel(
                     &mcap::records::MessageHeader {
@@ -416,7 +419,7 @@ impl<W: Write + Seek> Recorder<W> {
                         log_time: t_ns,
                         publish_time: t_ns,
                     },
-                    &data,
+                    &self.buf,
                 )
                 .map_err(|source| RecordError::Mcap {
                     path: self.path.clone(),
