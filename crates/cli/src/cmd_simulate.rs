@@ -58,7 +58,11 @@ pub struct SimulateArgs {
 
 /// A script option's error: the option and its value, then where and what is wrong.
 fn script_failure(option: &str, e: sdu_sim::actuation::ScriptError) -> Failure {
-    Failure::input(anyhow::anyhow!("{option} \"{}\": {}", e.input, e.detail()))
+    Failure::input(anyhow::anyhow!(
+        "{option} \"{}\": {}",
+        e.excerpt,
+        e.detail()
+    ))
 }
 
 fn fmt_opt(v: Option<f64>, scale: f64, digits: usize) -> String {

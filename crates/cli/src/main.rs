@@ -20,6 +20,7 @@ mod cmd_simulate;
 mod cmd_strut;
 mod cmd_sweep;
 mod compare_args;
+mod message;
 mod plots;
 mod sil_run;
 
@@ -171,9 +172,13 @@ fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
-            let code = if e.use_stderr() { 2 } else { 0 };
-            let _ = e.print();
-            return ExitCode::from(code);
+            if !e.use_stderr() {
+                // --help and --version: to stdout, a closed pipe is not an error.
+                let _ = output::stdout(&e.render().to_string());
+                return ExitCode::SUCCESS;
+            }
+            output::stderr(&message::tidy(&e.render().to_string()));
+            return ExitCode::from(2);
         }
     };
     let result = match cli.command {
@@ -194,7 +199,7 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(f) if f.code == 0 => ExitCode::SUCCESS,
         Err(f) => {
-            output::stderr(&format!("error: {:#}\n", f.error));
+            output::stderr(&message::tidy(&format!("error: {:#}\n", f.error)));
             ExitCode::from(f.code)
         }
     }

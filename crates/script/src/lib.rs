@@ -13,7 +13,7 @@
 
 /// A script that does not follow its grammar.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("{what} \"{input}\": {}", self.detail())]
+#[error("{what} \"{}\": {}", self.excerpt, self.detail())]
 pub struct ScriptError {
     /// Which script, e.g. `actuation script`.
     pub what: &'static str,
@@ -23,20 +23,52 @@ pub struct ScriptError {
     pub column: usize,
     /// What is wrong and what is allowed.
     pub message: String,
-    /// A caret under the column.
+    /// The part of the string shown in messages: all of it when short, else a window of
+    /// [`EXCERPT_CHARS`] characters around the column, cut ends marked `…`.
+    pub excerpt: String,
+    /// A caret under the column, aligned with [`ScriptError::excerpt`].
     pub caret: String,
+}
+
+/// Characters of a script a message shows at most (a longer one is cut around the column,
+/// so a 50 MB argument is not echoed into the terminal).
+pub const EXCERPT_CHARS: usize = 80;
+
+/// The window of `input` shown for a problem at 1-based `column` and the caret's offset in
+/// it (in characters).
+fn excerpt(input: &str, column: usize) -> (String, usize) {
+    let total = input.chars().count();
+    if total <= EXCERPT_CHARS {
+        return (input.to_string(), column - 1);
+    }
+    let half = EXCERPT_CHARS / 2;
+    let first = (column - 1).saturating_sub(half).min(total - EXCERPT_CHARS);
+    let last = first + EXCERPT_CHARS;
+    let mut shown = String::new();
+    let mut caret = column - 1 - first;
+    if first > 0 {
+        shown.push('…');
+        caret += 1;
+    }
+    shown.extend(input.chars().skip(first).take(EXCERPT_CHARS));
+    if last < total {
+        shown.push('…');
+    }
+    (shown, caret)
 }
 
 impl ScriptError {
     /// An error in `input` at byte offset `byte`.
     pub fn at(what: &'static str, input: &str, byte: usize, message: String) -> Self {
         let column = input[..byte.min(input.len())].chars().count() + 1;
+        let (excerpt, caret_at) = excerpt(input, column);
         ScriptError {
             what,
             input: input.to_string(),
             column,
             message,
-            caret: format!("{}^", " ".repeat(column - 1)),
+            excerpt,
+            caret: format!("{}^", " ".repeat(caret_at)),
         }
     }
 
@@ -45,7 +77,7 @@ impl ScriptError {
     pub fn detail(&self) -> String {
         format!(
             "at column {}: {}\n  {}\n  {}",
-            self.column, self.message, self.input, self.caret
+            self.column, self.message, self.excerpt, self.caret
         )
     }
 }
@@ -182,5 +214,33 @@ mod tests {
         assert!(e.detail().contains("needs a unit"));
         let e = items("script", "oops", "1s:start").expect_err("no colon");
         assert!(e.message.contains("e.g. 1s:start"));
+    }
+
+    #[test]
+    fn a_long_script_is_shown_as_a_window_with_the_caret_under_the_column() {
+        // 2000 well-formed items, then a bad one: the message shows 80 characters around it.
+        let good = "1s:a;".repeat(2000);
+        let input = format!("{good}2x:b;{good}");
+        let e = items("script", &input, "1s:x").expect_err("no unit");
+        assert_eq!(e.column, good.len() + 1);
+        let shown: Vec<char> = e.excerpt.chars().collect();
+        assert!(shown.len() <= EXCERPT_CHARS + 2, "{}", e.excerpt);
+        assert_eq!(shown[0], '…');
+        assert_eq!(*shown.last().expect("chars"), '…');
+        // The caret points at the `2` of `2x`.
+        let caret = e.caret.chars().count() - 1;
+        assert_eq!(shown[caret], '2', "{}\n{}", e.excerpt, e.caret);
+        assert_eq!(shown[caret + 1], 'x');
+        assert!(e.to_string().len() < 400, "{e}");
+        // A short script is shown whole.
+        let e = items("script", "1s:a; 2x:b", "1s:x").expect_err("no unit");
+        assert_eq!(e.excerpt, "1s:a; 2x:b");
+        assert_eq!(e.caret, "      ^");
+        // At the very end of a long one, the window ends there (no trailing mark).
+        let input = format!("{good}2x");
+        let e = items("script", &input, "1s:x").expect_err("no unit");
+        assert!(!e.excerpt.ends_with('…'), "{}", e.excerpt);
+        let shown: Vec<char> = e.excerpt.chars().collect();
+        assert_eq!(shown[e.caret.chars().count() - 1], '2');
     }
 }
