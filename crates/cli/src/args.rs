@@ -49,6 +49,21 @@ pub fn sim_failure(e: SimError, road: &RoadArg) -> Failure {
         SimError::NotActuated { .. } => Failure::input(
             anyhow::Error::new(e).context("--actuate needs --concept oleo --form physical"),
         ),
+        SimError::Schedule(s) => {
+            use sdu_sim::actuation::ScheduleError;
+            let flag = match s {
+                ScheduleError::SameTime { .. }
+                | ScheduleError::AfterEnd {
+                    what: "actuator command",
+                    ..
+                } => "--actuate",
+                _ => "--load",
+            };
+            Failure::input(anyhow::anyhow!("{flag}: {s}"))
+        }
+        SimError::Setting { .. } | SimError::Memory { .. } => {
+            setting_failure(&e).unwrap_or_else(|| Failure::input(e))
+        }
         SimError::Model { .. } | SimError::Spec(_) => Failure::input(e),
         other => Failure::run(other),
     }
@@ -63,37 +78,55 @@ pub fn design_failure(e: sdu_assessment::design::DesignRunError) -> Failure {
     }
 }
 
-/// Check the numeric options (errors are bad input, exit 2).
+/// Check the numeric options against the run settings' declarations (`sdu_sim::simulate`;
+/// errors are bad input, exit 2, naming the option).
 pub fn check_numbers(
     speed: f64,
     duration: f64,
     sample_rate: f64,
     rtol: f64,
 ) -> Result<(), Failure> {
-    let bad = |m: String| Err(Failure::input(anyhow::anyhow!(m)));
-    if !(speed.is_finite() && speed > 0.0 && speed <= 20.0) {
-        return bad(format!("--speed {speed}: allowed 0 < speed <= 20 m/s"));
+    sdu_sim::simulate::check_settings(speed, duration, sample_rate, rtol)
+        .map_err(|e| setting_failure(&e).unwrap_or_else(|| Failure::input(e)))
+}
+
+/// The option that sets a run setting.
+fn flag_of(setting: &sdu_sim::simulate::Setting) -> &'static str {
+    use sdu_sim::simulate::{DURATION, RTOL, SAMPLE_RATE, SPEED};
+    [
+        (&SPEED, "--speed"),
+        (&DURATION, "--duration"),
+        (&SAMPLE_RATE, "--sample-rate"),
+        (&RTOL, "--rtol"),
+    ]
+    .into_iter()
+    .find(|(s, _)| std::ptr::eq(*s, setting))
+    .map_or("a run setting", |(_, f)| f)
+}
+
+/// A run setting's error as bad input naming its option; `None` for other errors.
+fn setting_failure(e: &SimError) -> Option<Failure> {
+    match e {
+        SimError::Setting { setting, value } => Some(Failure::input(anyhow::anyhow!(
+            "{} {}: allowed {} [{}] ({})",
+            flag_of(setting),
+            sdu_params::Num(*value),
+            setting.range,
+            setting.unit,
+            setting.name
+        ))),
+        SimError::Memory {
+            bytes,
+            samples,
+            max_sample_rate_hz,
+        } => Some(Failure::input(anyhow::anyhow!(
+            "the time series would take {:.2} GB ({samples} samples), over the budget of {:.2} GB: lower --sample-rate (at most {:.0} Hz for this --duration) or --duration",
+            *bytes as f64 / 1e9,
+            sdu_sim::simulate::SERIES_BUDGET_BYTES as f64 / 1e9,
+            max_sample_rate_hz.floor()
+        ))),
+        _ => None,
     }
-    if !(duration.is_finite() && duration > 0.0 && duration <= 3600.0) {
-        return bad(format!(
-            "--duration {duration}: allowed 0 < duration <= 3600 s"
-        ));
-    }
-    if !(sample_rate.is_finite() && (10.0..=1e6).contains(&sample_rate)) {
-        return bad(format!(
-            "--sample-rate {sample_rate}: allowed 10 ..= 1e6 Hz"
-        ));
-    }
-    if duration * sample_rate > 2e7 {
-        return bad(format!(
-            "--duration × --sample-rate = {} samples: at most 2e7",
-            duration * sample_rate
-        ));
-    }
-    if !(rtol.is_finite() && (1e-13..=1e-2).contains(&rtol)) {
-        return bad(format!("--rtol {rtol}: allowed 1e-13 ..= 1e-2"));
-    }
-    Ok(())
 }
 
 /// `--io modbus://HOST:PORT` → the first address it resolves to.
@@ -108,6 +141,15 @@ pub fn parse_modbus_url(url: &str) -> Result<SocketAddr, Failure> {
         return Err(Failure::input(anyhow!(
             "--io {url:?}: the port is missing (modbus://HOST:PORT; a PLC's MB_SERVER listens on 502)"
         )));
+    }
+    let port = rest.rsplit_once(':').map_or("", |(_, p)| p);
+    match port.parse::<u16>() {
+        Ok(p) if p >= 1 => {}
+        _ => {
+            return Err(Failure::input(anyhow!(
+                "--io {url:?}: port `{port}` is not a TCP port; allowed: 1 ..= 65535 (a PLC's MB_SERVER listens on 502)"
+            )));
+        }
     }
     std::net::ToSocketAddrs::to_socket_addrs(rest)
         .map_err(|e| Failure::input(anyhow!("--io {url:?}: {e}")))?

@@ -145,12 +145,27 @@ pub fn run(g: &GlobalOpts, a: &DesignArgs) -> Result<(), Failure> {
         .filter(|c| c.status == Status::Fail)
         .map(|c| c.key.as_str())
         .collect();
-    if !failed.is_empty() {
-        return Err(Failure::run(anyhow!(
-            "{} rating check(s) failed: {}",
-            failed.len(),
-            failed.join(", ")
-        )));
+    let unchecked: Vec<&str> = sdu_design::rating_checks(&reports)
+        .filter(|c| c.status == Status::NotCheckable)
+        .map(|c| c.key.as_str())
+        .collect();
+    if !failed.is_empty() || !unchecked.is_empty() {
+        let mut parts = Vec::new();
+        if !failed.is_empty() {
+            parts.push(format!(
+                "{} rating check(s) failed: {}",
+                failed.len(),
+                failed.join(", ")
+            ));
+        }
+        if !unchecked.is_empty() {
+            parts.push(format!(
+                "{} could not be checked: {}",
+                unchecked.len(),
+                unchecked.join(", ")
+            ));
+        }
+        return Err(Failure::run(anyhow!("{}", parts.join("; "))));
     }
     Ok(())
 }

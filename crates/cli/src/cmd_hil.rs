@@ -53,16 +53,21 @@ pub struct ServeArgs {
     #[arg(long)]
     pub full: bool,
     /// Seed of the sensor noise.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     pub seed: u64,
     /// Stop after this long [s] (default: the scenario's duration; without one, until a signal).
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub duration: Option<f64>,
     /// Write the ground truth (CSV, units in the names) here while running.
     #[arg(long, value_name = "FILE")]
     pub log: Option<PathBuf>,
     /// Ground-truth rows per second of the log.
-    #[arg(long, default_value_t = 100.0, value_name = "HZ")]
+    #[arg(
+        long,
+        default_value_t = 100.0,
+        value_name = "HZ",
+        allow_negative_numbers = true
+    )]
     pub log_rate_hz: f64,
     /// Write the scenario's command script for `sdu run --commands` here.
     #[arg(long, value_name = "FILE")]

@@ -43,7 +43,7 @@ pub struct ReportArgs {
     #[arg(long)]
     pub full: bool,
     /// Seed of the SIL sensor noise.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     pub seed: u64,
 }
 

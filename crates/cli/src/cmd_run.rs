@@ -43,13 +43,23 @@ pub struct RunArgs {
     pub io: String,
     /// Controller tick rate [Hz]: a multiple of 100 Hz; 100 Hz is what an S7-1200's Modbus
     /// server sustains (the SIL scenarios pass at 100 Hz, docs/io.md).
-    #[arg(long, value_name = "HZ", default_value_t = 100.0)]
+    #[arg(
+        long,
+        value_name = "HZ",
+        default_value_t = 100.0,
+        allow_negative_numbers = true
+    )]
     pub rate_hz: f64,
     /// SCHED_FIFO, mlockall (and --cpu pinning) for the loop; reported if refused, never required.
     #[arg(long)]
     pub realtime: bool,
     /// Pin the loop to this CPU (with --realtime).
-    #[arg(long, value_name = "N", requires = "realtime")]
+    #[arg(
+        long,
+        value_name = "N",
+        requires = "realtime",
+        allow_negative_numbers = true
+    )]
     pub cpu: Option<usize>,
     /// A timed command script (the grammar of --actuate; docs/io.md).
     #[arg(long, value_name = "FILE")]
@@ -58,7 +68,7 @@ pub struct RunArgs {
     #[arg(long, value_name = "ADDR")]
     pub udp: Option<SocketAddr>,
     /// Stop after this long [s] (default: until SIGINT/SIGTERM).
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub duration: Option<f64>,
     /// Record every tick (inputs, command, outputs) to this MCAP file; `sdu replay FILE`.
     #[arg(long, value_name = "FILE")]

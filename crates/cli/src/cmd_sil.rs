@@ -67,7 +67,7 @@ pub struct SilArgs {
     #[arg(long)]
     pub full: bool,
     /// Seed of the sensor noise and the per-unit pot errors (a run is deterministic for a seed).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     pub seed: u64,
     /// Record every tick of every run (the controller's inputs, command, outputs) to
     /// DIR/<scenario>/run-<k>.mcap; `sdu replay FILE` replays one.

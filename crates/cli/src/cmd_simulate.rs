@@ -4,7 +4,7 @@ use crate::args::{
     RoadArg, check_numbers, parse_concept, parse_form, parse_frame, parse_method, parse_road,
     sim_failure,
 };
-use crate::output::{csv, ensure_dir, metrics_json, write_atomic};
+use crate::output::{ensure_dir, metrics_json, write_atomic, write_csv};
 use crate::{Failure, Format, GlobalOpts, load_config, plots};
 use clap::Args;
 use sdu_ode::Tolerances;
@@ -224,7 +224,7 @@ pub fn run(g: &GlobalOpts, a: &SimulateArgs) -> Result<(), Failure> {
     let json = metrics_json(&r);
     if let Some(dir) = &a.out {
         ensure_dir(dir).map_err(Failure::run)?;
-        write_atomic(&dir.join("timeseries.csv"), csv(&r).as_bytes()).map_err(Failure::run)?;
+        write_csv(&dir.join("timeseries.csv"), &r).map_err(Failure::run)?;
         let text = serde_json::to_string_pretty(&json).map_err(Failure::run)?;
         write_atomic(&dir.join("metrics.json"), format!("{text}\n").as_bytes())
             .map_err(Failure::run)?;

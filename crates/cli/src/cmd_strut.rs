@@ -17,10 +17,10 @@ pub struct StaticArgs {
     #[arg(long, default_value = "150..350kg")]
     pub load: String,
     /// Number of loads in the range.
-    #[arg(long, default_value_t = 9)]
+    #[arg(long, default_value_t = 9, allow_negative_numbers = true)]
     pub points: usize,
     /// Target ride height (absolute stroke from full extension) [m]; default `strut.oleo.static_stroke_m`.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub height: Option<f64>,
     /// Gas charge [kg] to evaluate instead of the configured one (sized for
     /// `unit.sprung_mass_kg` at `strut.oleo.static_stroke_m`).
@@ -31,17 +31,31 @@ pub struct StaticArgs {
     pub format: Format,
 }
 
-fn parse_loads(text: &str, points: usize) -> Result<Vec<f64>, String> {
+/// The loads of `--load`, each inside the declared range of `unit.sprung_mass_kg` (`mass`).
+fn parse_loads(
+    text: &str,
+    points: usize,
+    mass: &'static sdu_params::Leaf,
+) -> Result<Vec<f64>, String> {
     let t = text.trim();
     let num = t
         .strip_suffix("kg")
         .ok_or_else(|| format!("--load `{text}`: give kg, e.g. 150..350kg or 250kg"))?;
     let parse = |s: &str| -> Result<f64, String> {
-        s.trim()
+        let v = s
+            .trim()
             .parse::<f64>()
             .ok()
-            .filter(|v| v.is_finite() && *v > 0.0)
-            .ok_or_else(|| format!("--load `{text}`: `{s}` is not a positive mass"))
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("--load `{text}`: `{s}` is not a number of kg"))?;
+        if !mass.range.contains(v) {
+            return Err(format!(
+                "--load `{text}`: {} kg is outside the range of a unit's sprung mass; allowed: {} [kg] (`unit.sprung_mass_kg`)",
+                sdu_params::Num(v),
+                mass.allowed()
+            ));
+        }
+        Ok(v)
     };
     match num.split_once("..") {
         Some((a, b)) => {
@@ -64,7 +78,11 @@ pub fn run(g: &GlobalOpts, cmd: &StrutCmd) -> Result<(), Failure> {
     let StrutCmd::Static(a) = cmd;
     let cfg = load_config(g)?;
     let p = *cfg.unit();
-    let loads = parse_loads(&a.load, a.points).map_err(|m| Failure::input(anyhow::anyhow!(m)))?;
+    let mass = sdu_params::lookup(sdu_params::Params::fields(&p), "unit.sprung_mass_kg")
+        .ok_or_else(|| Failure::run(anyhow::anyhow!("unit.sprung_mass_kg is not declared")))?
+        .2;
+    let loads =
+        parse_loads(&a.load, a.points, mass).map_err(|m| Failure::input(anyhow::anyhow!(m)))?;
     let target = a.height.unwrap_or(p.oleo.static_stroke_m);
     if !(target.is_finite() && target >= 0.0 && target <= p.oleo.stroke_max_m) {
         return Err(Failure::input(anyhow::anyhow!(

@@ -17,10 +17,17 @@ pub fn temp_beside(path: &Path) -> anyhow::Result<tempfile::NamedTempFile> {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    tempfile::Builder::new()
-        .prefix(&format!(".{name}."))
-        .suffix(".tmp")
-        .tempfile_in(dir)
+    let prefix = format!(".{name}.");
+    let mut b = tempfile::Builder::new();
+    b.prefix(&prefix).suffix(".tmp");
+    // A result file is an ordinary file: rw for all less the umask (as `File::create`
+    // makes it), not tempfile's private 0600.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt as _;
+        b.permissions(std::fs::Permissions::from_mode(0o666));
+    }
+    b.tempfile_in(dir)
         .with_context(|| format!("cannot write in {}", dir.display()))
 }
 
@@ -52,33 +59,38 @@ pub fn ensure_dir(dir: &Path) -> anyhow::Result<()> {
         .with_context(|| format!("cannot create output directory {}", dir.display()))
 }
 
-/// The time series as CSV (header: column names with units; every number as
-/// [`CsvNumber`], the one number format of SDU's CSVs: shortest round-trip text, an empty
-/// cell for a non-finite value).
-pub fn csv(r: &RunResult) -> String {
-    series_csv(&r.series.names, &r.series.columns)
+/// Write the time series as CSV to `path` (atomically; header: column names with units;
+/// every number as [`CsvNumber`], the one number format of SDU's CSVs: shortest round-trip
+/// text, an empty cell for a non-finite value). Streamed: the text is never held whole.
+pub fn write_csv(path: &Path, r: &RunResult) -> anyhow::Result<()> {
+    let mut tmp = temp_beside(path)?;
+    {
+        let w = std::io::BufWriter::with_capacity(1 << 16, tmp.as_file_mut());
+        write_series_csv(w, &r.series.names, &r.series.columns)?;
+    }
+    persist(tmp, path)
 }
 
-/// Columns (each as long as the first) as CSV, written with the `csv` crate.
-fn series_csv(names: &[String], columns: &[Vec<f64>]) -> String {
+/// Columns (each as long as the first) as CSV to `out`, written with the `csv` crate.
+fn write_series_csv<W: std::io::Write>(
+    out: W,
+    names: &[String],
+    columns: &[Vec<f64>],
+) -> anyhow::Result<()> {
     let rows = columns.first().map_or(0, Vec::len);
-    let mut w = csv::Writer::from_writer(Vec::with_capacity((rows + 1) * names.len() * 20));
+    let mut w = csv::Writer::from_writer(out);
     let mut cell = String::with_capacity(32);
-    // Writing to memory cannot fail.
-    let _ = w.write_record(names);
+    w.write_record(names)?;
     for i in 0..rows {
         for c in columns {
             cell.clear();
             let _ = write!(cell, "{}", CsvNumber(c[i]));
-            let _ = w.write_field(&cell);
+            w.write_field(&cell)?;
         }
-        let _ = w.write_record(None::<&[u8]>);
+        w.write_record(None::<&[u8]>)?;
     }
-    // Names and numbers are text, so the bytes are UTF-8.
-    w.into_inner()
-        .ok()
-        .and_then(|b| String::from_utf8(b).ok())
-        .unwrap_or_default()
+    w.flush()?;
+    Ok(())
 }
 
 /// The metrics JSON object of a run: what was run, then every metric.
@@ -158,7 +170,9 @@ mod tests {
             f64::NEG_INFINITY,
         ];
         let names = vec!["t_s".to_string(), "odd, \"name\"_m".to_string()];
-        let text = series_csv(&names, &[vals.clone(), vals.clone()]);
+        let mut bytes = Vec::new();
+        write_series_csv(&mut bytes, &names, &[vals.clone(), vals.clone()]).expect("to memory");
+        let text = String::from_utf8(bytes).expect("UTF-8");
         let mut lines = text.lines();
         assert_eq!(lines.next(), Some(r#"t_s,"odd, ""name""_m""#));
         for (line, &v) in lines.zip(&vals) {

@@ -127,6 +127,10 @@ pub enum Status {
     /// Demand above the rating.
     #[serde(rename = "FAIL")]
     Fail,
+    /// Demand or capacity has no value (e.g. the demand lies outside the data it is read
+    /// from): neither a pass nor a failure; the note says which datum is missing.
+    #[serde(rename = "NOT CHECKABLE")]
+    NotCheckable,
 }
 
 impl Status {
@@ -135,6 +139,7 @@ impl Status {
         match self {
             Status::Pass => "PASS",
             Status::Fail => "FAIL",
+            Status::NotCheckable => "NOT CHECKABLE",
         }
     }
 }
@@ -146,9 +151,10 @@ pub struct Check {
     pub key: String,
     /// What is checked.
     pub label: String,
-    /// What the design asks for.
+    /// What the design asks for (`null` in JSON when it has no value: then the status is
+    /// `NOT CHECKABLE` and the note says why).
     pub demand: f64,
-    /// What the component is rated for (or can deliver).
+    /// What the component is rated for (or can deliver); `null` as `demand`.
     pub capacity: f64,
     /// Unit of demand and capacity.
     pub unit: String,
@@ -179,8 +185,14 @@ impl Check {
         digits: usize,
         reference: &str,
     ) -> Self {
-        // A NaN demand or capacity is a failed check, never a pass.
-        let ok = demand <= capacity;
+        // A demand or capacity without a finite value cannot be compared: never a pass.
+        let status = if !(demand.is_finite() && capacity.is_finite()) {
+            Status::NotCheckable
+        } else if demand <= capacity {
+            Status::Pass
+        } else {
+            Status::Fail
+        };
         let margin_pct = if demand != 0.0 && demand.is_finite() && capacity.is_finite() {
             Some((capacity / demand - 1.0) * 100.0)
         } else {
@@ -192,7 +204,7 @@ impl Check {
             demand,
             capacity,
             unit: unit.to_string(),
-            status: if ok { Status::Pass } else { Status::Fail },
+            status,
             margin_pct,
             reference: reference.to_string(),
             note: None,
@@ -290,9 +302,9 @@ impl Report {
     pub fn check(&self, key: &str) -> Option<&Check> {
         self.checks.iter().find(|c| c.key == key)
     }
-    /// Whether any check failed.
+    /// Whether any check failed or could not be checked.
     pub fn any_failed(&self) -> bool {
-        self.checks.iter().any(|c| c.status == Status::Fail)
+        self.checks.iter().any(|c| c.status != Status::Pass)
     }
 }
 
@@ -308,10 +320,18 @@ mod tests {
         assert!((m - (61.53 / 146.91 - 1.0) * 100.0).abs() < 1e-12);
         let ok = Check::new("k", "l", 1.0, 2.0, "-", 2, "");
         assert_eq!(ok.status, Status::Pass);
-        assert_eq!(
-            Check::new("k", "l", f64::NAN, 2.0, "-", 2, "").status,
-            Status::Fail
-        );
+        // Without a value on either side there is no verdict, and never a pass.
+        for (d, c) in [
+            (f64::NAN, 2.0),
+            (f64::INFINITY, 2.0),
+            (1.0, f64::NAN),
+            (1.0, f64::INFINITY),
+        ] {
+            assert_eq!(
+                Check::new("k", "l", d, c, "-", 2, "").status,
+                Status::NotCheckable
+            );
+        }
         assert_eq!(Check::new("k", "l", 0.0, 2.0, "-", 2, "").margin_pct, None);
         assert_eq!(
             Check::new("k", "l", 0.0, 2.0, "-", 2, "").margin_text(),

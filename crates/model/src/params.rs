@@ -66,6 +66,15 @@ pub struct UnitParams {
     /// Thesis bump dimensions.
     #[param(group, key = "road.bump")]
     pub bump: BumpParams,
+    /// Default floor step (`--road step`).
+    #[param(group, key = "road.step")]
+    pub step: StepParams,
+    /// Default floor ramp (`--road ramp`).
+    #[param(group, key = "road.ramp")]
+    pub ramp: RampParams,
+    /// Default sinusoidal floor (`--road sine`).
+    #[param(group, key = "road.sine")]
+    pub sine: SineParams,
     /// Concept (a): coil-over.
     #[param(group, key = "strut.coilover")]
     pub coilover: LinearStrutParams,
@@ -231,6 +240,56 @@ pub struct BumpParams {
     /// Length of the 1-cos bump.
     #[param(unit = "m", range = "(0, 100]", source = "thesis Table 4.1")]
     pub length_m: f64,
+}
+
+/// A raised-cosine floor step (a floor-plate edge, a threshold): the default of `--road
+/// step`, and the range any step height or rise is checked against.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct StepParams {
+    /// Step height (negative: a step down).
+    #[param(
+        unit = "m",
+        range = "[-0.1, 0.1]",
+        source = "the unit's deviation to absorb, 10 mm (thesis §2.4 obj. 3); range assumed: \
+                  ±0.1 m is past any floor an AGV of 25 mm ride height crosses"
+    )]
+    pub height_m: f64,
+    /// Horizontal length over which the step rises.
+    #[param(
+        unit = "m",
+        range = "[1e-4, 10]",
+        source = "assumed: a sharp floor-plate edge, 5 mm"
+    )]
+    pub rise_m: f64,
+}
+
+/// A constant-grade floor ramp with blended corners (blend = 10 % of the length).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct RampParams {
+    /// Height gained over the ramp (negative: down).
+    #[param(
+        unit = "m",
+        range = "[-1, 1]",
+        source = "assumed: 10 mm, a levelling test; ±1 m bounds a factory ramp"
+    )]
+    pub height_m: f64,
+    /// Horizontal length of the ramp.
+    #[param(unit = "m", range = "[1e-3, 1000]", source = "assumed: 0.5 m")]
+    pub length_m: f64,
+}
+
+/// A sinusoidal floor `A·(1 − cos(2πx/λ))`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct SineParams {
+    /// Amplitude A (the floor rises 0 … 2A).
+    #[param(unit = "m", range = "(0, 0.5]", source = "assumed: 5 mm, a worn floor")]
+    pub amplitude_m: f64,
+    /// Wavelength λ.
+    #[param(unit = "m", range = "[1e-3, 1000]", source = "assumed: 0.5 m")]
+    pub wavelength_m: f64,
 }
 
 /// A linear spring and viscous damper in parallel.

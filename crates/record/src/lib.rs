@@ -39,7 +39,7 @@ pub const SCHEMA_VERSION: u32 = 1;
 #[derive(Debug, thiserror::Error)]
 pub enum RecordError {
     /// The file.
-    #[error("{path}: {source}")]
+    #[error("{path}")]
     Io {
         /// Which.
         path: String,
@@ -47,7 +47,7 @@ pub enum RecordError {
         source: std::io::Error,
     },
     /// MCAP.
-    #[error("{path}: MCAP: {source}")]
+    #[error("{path}: not a readable MCAP recording")]
     Mcap {
         /// Which.
         path: String,

@@ -218,9 +218,189 @@ pub fn parse_load(input: &str) -> Result<Vec<LoadStep>, ScriptError> {
     Ok(out)
 }
 
+/// Scripts that parse but cannot apply to the run they are given to.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum ScheduleError {
+    /// A load step would leave a sprung mass outside the declared range.
+    #[error(
+        "load step at {t_s} s: the sprung mass would be {mass_kg} kg; allowed: {allowed} (`unit.sprung_mass_kg`)",
+        t_s = sdu_params::Num(*t_s),
+        mass_kg = sdu_params::Num(*mass_kg)
+    )]
+    Mass {
+        /// When [s].
+        t_s: f64,
+        /// The mass it would leave [kg].
+        mass_kg: f64,
+        /// The declared range, as printed.
+        allowed: String,
+    },
+    /// An event after the end of the run (it would be silently ignored).
+    #[error(
+        "{what} at {t_s} s is after the end of the run ({duration_s} s); lengthen the run or drop it",
+        t_s = sdu_params::Num(*t_s),
+        duration_s = sdu_params::Num(*duration_s)
+    )]
+    AfterEnd {
+        /// `load step` or `actuator command`.
+        what: &'static str,
+        /// When [s].
+        t_s: f64,
+        /// The run's duration [s].
+        duration_s: f64,
+    },
+    /// Two commands for one actuator at one instant (which one wins is not defined).
+    #[error(
+        "two `{actuator}` commands at {t_s} s; give each actuator one command per instant",
+        t_s = sdu_params::Num(*t_s)
+    )]
+    SameTime {
+        /// `fill`, `vent`, `plunger` or `stepper`.
+        actuator: &'static str,
+        /// When [s].
+        t_s: f64,
+    },
+    /// Two load steps at one instant.
+    #[error(
+        "two load steps at {t_s} s; combine them into one",
+        t_s = sdu_params::Num(*t_s)
+    )]
+    SameTimeLoad {
+        /// When [s].
+        t_s: f64,
+    },
+}
+
+impl ActuatorAction {
+    /// The actuator's name in the grammar.
+    pub fn actuator(&self) -> &'static str {
+        match self {
+            ActuatorAction::Fill(_) => "fill",
+            ActuatorAction::Vent(_) => "vent",
+            ActuatorAction::Plunger(_) => "plunger",
+            ActuatorAction::Stepper(_) => "stepper",
+        }
+    }
+}
+
+/// Check parsed (time-sorted) scripts against the run: every event inside `0..=duration_s`,
+/// one command per actuator and one load step per instant, and the sprung mass after each
+/// load step (from `base_mass_kg`) inside the declared range `mass`.
+pub fn check_schedule(
+    commands: &[ActuatorCommand],
+    loads: &[LoadStep],
+    base_mass_kg: f64,
+    mass: &'static sdu_params::Leaf,
+    duration_s: f64,
+) -> Result<(), ScheduleError> {
+    for (i, c) in commands.iter().enumerate() {
+        if c.t_s > duration_s {
+            return Err(ScheduleError::AfterEnd {
+                what: "actuator command",
+                t_s: c.t_s,
+                duration_s,
+            });
+        }
+        let twin = commands[..i]
+            .iter()
+            .any(|o| o.t_s == c.t_s && o.action.actuator() == c.action.actuator());
+        if twin {
+            return Err(ScheduleError::SameTime {
+                actuator: c.action.actuator(),
+                t_s: c.t_s,
+            });
+        }
+    }
+    let mut m = base_mass_kg;
+    for (i, l) in loads.iter().enumerate() {
+        if l.t_s > duration_s {
+            return Err(ScheduleError::AfterEnd {
+                what: "load step",
+                t_s: l.t_s,
+                duration_s,
+            });
+        }
+        if i > 0 && loads[i - 1].t_s == l.t_s {
+            return Err(ScheduleError::SameTimeLoad { t_s: l.t_s });
+        }
+        m = match l.change {
+            LoadChange::Add(dm) => m + dm,
+            LoadChange::Set(v) => v,
+        };
+        if !(m.is_finite() && mass.range.contains(m)) {
+            return Err(ScheduleError::Mass {
+                t_s: l.t_s,
+                mass_kg: m,
+                allowed: format!("{} [{}]", mass.allowed(), mass.unit),
+            });
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn mass_leaf() -> &'static sdu_params::Leaf {
+        use sdu_params::Params;
+        let p = sdu_model::UnitParams::default();
+        sdu_params::lookup(p.fields(), "unit.sprung_mass_kg")
+            .expect("declared")
+            .2
+    }
+
+    #[test]
+    fn a_schedule_that_cannot_apply_is_refused() {
+        let leaf = mass_leaf();
+        let (lo, hi) = (leaf.range.min, leaf.range.max);
+        let ok = |a: &str, l: &str| {
+            let a = parse_actuation(a, 250).expect("grammar");
+            let l = parse_load(l).expect("grammar");
+            check_schedule(&a, &l, 250.0, leaf, 2.0)
+        };
+        assert_eq!(
+            ok(
+                "0.1s:fill=on; 0.1s:vent=on; 2s:fill=off",
+                "1s:+100kg; 2s:=250kg"
+            ),
+            Ok(())
+        );
+        // Removing more than is there: the issue's −1000 kg on 250 kg.
+        let e = ok("", "0.1s:-1000kg").expect_err("negative mass");
+        assert_eq!(
+            e,
+            ScheduleError::Mass {
+                t_s: 0.1,
+                mass_kg: -750.0,
+                allowed: format!("{} [kg]", leaf.allowed())
+            }
+        );
+        // The range is the declaration's, at both ends (checked cumulatively).
+        assert!(ok("", &format!("1s:={hi}kg")).is_ok());
+        assert!(ok("", &format!("1s:={hi}kg; 1.5s:+1kg")).is_err());
+        assert!(ok("", &format!("1s:={lo}kg")).is_ok());
+        assert!(ok("", &format!("1s:={}kg", lo * 0.5)).is_err());
+        assert!(ok("", "1s:+1e308kg; 1.5s:+1e308kg").is_err());
+        // Past the end.
+        let e = ok("2.5s:fill=on", "").expect_err("late");
+        assert!(
+            e.to_string().contains("after the end of the run (2 s)"),
+            "{e}"
+        );
+        assert!(ok("", "3s:+1kg").is_err());
+        // Two commands for one actuator at one instant; different actuators are fine.
+        let e = ok("0.5s:fill=on, fill=off", "").expect_err("twice");
+        assert_eq!(
+            e,
+            ScheduleError::SameTime {
+                actuator: "fill",
+                t_s: 0.5
+            }
+        );
+        assert!(ok("0.5s:fill=on; 500ms:fill=off", "").is_err());
+        assert!(ok("", "1s:+1kg; 1s:+2kg").is_err());
+    }
 
     #[test]
     fn parses_the_documented_example() {

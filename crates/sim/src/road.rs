@@ -187,36 +187,57 @@ impl RoadSpec {
         }
     }
 
-    /// Build the floor for travel at `speed_m_s`.
+    /// Build the floor for travel at `speed_m_s`. Every dimension given in the argument is
+    /// checked against the declaration of the configuration key that holds its default
+    /// (`road.bump.height_m`, …), so `--road bump:10` is refused as `--set
+    /// road.bump.height_m=10` is.
     pub fn build(&self, p: &UnitParams, speed_m_s: f64) -> Result<Road, RoadError> {
         let start_m = speed_m_s * LEAD_IN_S;
         let profile = match *self {
             RoadSpec::Flat => FloorProfile::Flat,
-            RoadSpec::Bump(h, l) => FloorProfile::Bump {
-                start_m,
-                height_m: h.unwrap_or(p.bump.height_m),
-                length_m: l.unwrap_or(p.bump.length_m),
-            },
-            // Default 5 mm rise: a sharp plate edge (assumed).
-            RoadSpec::Step(h, r) => FloorProfile::Step {
-                start_m,
-                height_m: h.unwrap_or(0.01),
-                rise_m: r.unwrap_or(0.005),
-            },
-            RoadSpec::Ramp(h, l) => {
-                let length_m = l.unwrap_or(0.5);
-                FloorProfile::Ramp {
+            RoadSpec::Bump(h, l) => {
+                let mut b = p.bump;
+                given(&mut b, "road.bump", [("height_m", h), ("length_m", l)])?;
+                FloorProfile::Bump {
                     start_m,
-                    height_m: h.unwrap_or(0.01),
-                    length_m,
-                    blend_m: 0.1 * length_m,
+                    height_m: b.height_m,
+                    length_m: b.length_m,
                 }
             }
-            RoadSpec::Sine(a, w) => FloorProfile::Sine {
-                start_m,
-                amplitude_m: a.unwrap_or(0.005),
-                wavelength_m: w.unwrap_or(0.5),
-            },
+            RoadSpec::Step(h, r) => {
+                let mut s = p.step;
+                given(&mut s, "road.step", [("height_m", h), ("rise_m", r)])?;
+                FloorProfile::Step {
+                    start_m,
+                    height_m: s.height_m,
+                    rise_m: s.rise_m,
+                }
+            }
+            RoadSpec::Ramp(h, l) => {
+                let mut r = p.ramp;
+                given(&mut r, "road.ramp", [("height_m", h), ("length_m", l)])?;
+                FloorProfile::Ramp {
+                    start_m,
+                    height_m: r.height_m,
+                    length_m: r.length_m,
+                    // The corner blend, 10 % of the length (assumed: smooth enough for the
+                    // integrator, short enough to keep the grade).
+                    blend_m: 0.1 * r.length_m,
+                }
+            }
+            RoadSpec::Sine(a, w) => {
+                let mut s = p.sine;
+                given(
+                    &mut s,
+                    "road.sine",
+                    [("amplitude_m", a), ("wavelength_m", w)],
+                )?;
+                FloorProfile::Sine {
+                    start_m,
+                    amplitude_m: s.amplitude_m,
+                    wavelength_m: s.wavelength_m,
+                }
+            }
             RoadSpec::Iso8608(class, seed) => {
                 let prof = Iso8608Profile::new(&Iso8608Spec::new(class, seed))
                     .map_err(|e| RoadError::Invalid(e.to_string()))?;
@@ -228,6 +249,34 @@ impl RoadSpec {
             .map_err(|e| RoadError::Invalid(e.to_string()))?;
         Ok(Road::Analytic(profile))
     }
+}
+
+/// Set the dimensions given in a `--road` argument on a copy of the configured defaults,
+/// each checked against its key's declared range.
+fn given<const N: usize>(
+    group: &mut dyn sdu_params::Params,
+    prefix: &str,
+    values: [(&str, Option<f64>); N],
+) -> Result<(), RoadError> {
+    for (key, v) in values {
+        let Some(v) = v else { continue };
+        sdu_params::set(group, key, sdu_params::Value::Real(v)).map_err(|e| {
+            let allowed = match e {
+                sdu_params::SetError::OutOfRange { leaf }
+                | sdu_params::SetError::NotFinite { leaf }
+                | sdu_params::SetError::WrongKind { leaf } => {
+                    format!("{} [{}]", leaf.allowed(), leaf.unit)
+                }
+                sdu_params::SetError::UnknownKey => "a declared key".into(),
+            };
+            RoadError::Invalid(format!(
+                "{} = {} m is outside the range of `{prefix}.{key}`; allowed: {allowed}",
+                key.trim_end_matches("_m"),
+                sdu_params::Num(v)
+            ))
+        })?;
+    }
+    Ok(())
 }
 
 /// A floor along the path.
@@ -381,7 +430,78 @@ mod tests {
             .build(&p, 1.0)
             .expect_err("zero length");
         assert!(e.to_string().starts_with("road: "), "{e}");
-        assert!(e.detail().contains("bump length must be > 0"), "{e}");
+        assert!(
+            e.detail()
+                .contains("outside the range of `road.bump.length_m`"),
+            "{e}"
+        );
         assert!(!e.to_string().contains("--"), "{e}");
+    }
+
+    /// The range a dimension given on the command line is held to is the declaration of the
+    /// configuration key holding its default — read here from the declaration itself.
+    #[test]
+    fn every_given_dimension_is_held_to_its_keys_declared_range() {
+        let p = *sdu_config::Config::thesis_default()
+            .expect("embedded default loads")
+            .unit();
+        let range = |key: &str| {
+            let mut found = None;
+            sdu_params::visit(&p, &mut |path, _, leaf, _| {
+                if path.is(key) {
+                    found = Some(leaf.range);
+                }
+            });
+            found.unwrap_or_else(|| panic!("{key} is declared"))
+        };
+        type Make = fn(Option<f64>, Option<f64>) -> RoadSpec;
+        let cases: [(Make, &str, &str); 4] = [
+            (RoadSpec::Bump, "road.bump.height_m", "road.bump.length_m"),
+            (RoadSpec::Step, "road.step.height_m", "road.step.rise_m"),
+            (RoadSpec::Ramp, "road.ramp.height_m", "road.ramp.length_m"),
+            (
+                RoadSpec::Sine,
+                "road.sine.amplitude_m",
+                "road.sine.wavelength_m",
+            ),
+        ];
+        for (make, first, second) in cases {
+            for (slot, key) in [(0, first), (1, second)] {
+                let r = range(key);
+                let at = |v: f64| {
+                    if slot == 0 {
+                        make(Some(v), None)
+                    } else {
+                        make(None, Some(v))
+                    }
+                };
+                // Just inside both ends builds; just outside is refused naming the key.
+                let inside = [r.min + 1e-9 * r.min.abs().max(1.0), r.max];
+                for v in inside {
+                    at(v)
+                        .build(&p, 1.0)
+                        .unwrap_or_else(|e| panic!("{key} = {v}: {e}"));
+                }
+                for v in [
+                    r.max * (1.0 + 1e-9) + 1e-12,
+                    r.min - 1e-9 * r.min.abs().max(1.0),
+                    1e308,
+                ] {
+                    let e = at(v).build(&p, 1.0).expect_err("outside");
+                    assert!(
+                        e.to_string().contains(&format!("`{key}`")),
+                        "{key} = {v}: {e}"
+                    );
+                }
+            }
+            // Not given: the configured default.
+            assert!(make(None, None).build(&p, 1.0).is_ok());
+        }
+        // The case: a 10 m bump.
+        let e = "bump:10"
+            .parse::<RoadSpec>()
+            .expect("grammar")
+            .build(&p, 1.3);
+        assert!(e.is_err());
     }
 }

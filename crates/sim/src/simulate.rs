@@ -66,6 +66,101 @@ impl RunSpec {
     }
 }
 
+/// A setting of a run (not a unit parameter): what it is, its unit and allowed range,
+/// declared once here and checked by [`simulate`] and by every command that takes it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Setting {
+    /// Name, e.g. `speed`.
+    pub name: &'static str,
+    /// Unit (SI).
+    pub unit: &'static str,
+    /// Allowed values.
+    pub range: sdu_params::Range,
+    /// Why these bounds.
+    pub source: &'static str,
+}
+
+impl Setting {
+    /// `Ok` when `v` is allowed, else the error naming this setting.
+    pub fn check(&'static self, v: f64) -> Result<(), SimError> {
+        if self.range.contains(v) {
+            Ok(())
+        } else {
+            Err(SimError::Setting {
+                setting: self,
+                value: v,
+            })
+        }
+    }
+}
+
+/// Travel speed over the floor.
+pub static SPEED: Setting = Setting {
+    name: "speed",
+    unit: "m/s",
+    range: sdu_params::Range {
+        min: 0.0,
+        min_exclusive: true,
+        max: 20.0,
+        max_exclusive: false,
+    },
+    source: "assumed: 20 m/s is far past any AGV (the thesis unit: 1.3 m/s)",
+};
+
+/// Simulated time.
+pub static DURATION: Setting = Setting {
+    name: "duration",
+    unit: "s",
+    range: sdu_params::Range {
+        min: 0.0,
+        min_exclusive: true,
+        max: 3600.0,
+        max_exclusive: false,
+    },
+    source: "assumed: an hour of floor at 10 kHz is past any single-run study",
+};
+
+/// Output sample rate.
+pub static SAMPLE_RATE: Setting = Setting {
+    name: "sample rate",
+    unit: "Hz",
+    range: sdu_params::Range::closed(10.0, 1e6),
+    source: "assumed: 10 Hz resolves the body mode; 1 MHz is beyond the contact mode",
+};
+
+/// Relative integration tolerance.
+pub static RTOL: Setting = Setting {
+    name: "relative tolerance",
+    unit: "-",
+    range: sdu_params::Range::closed(1e-13, 1e-2),
+    source: "1e-13: a few ulps of f64 above which DOPRI5 still converges; 1e-2: coarser \
+             gives no usable peaks (assumed)",
+};
+
+/// Check the settings of a run against their declarations.
+pub fn check_settings(
+    speed_m_s: f64,
+    duration_s: f64,
+    sample_rate_hz: f64,
+    rtol: f64,
+) -> Result<(), SimError> {
+    SPEED.check(speed_m_s)?;
+    DURATION.check(duration_s)?;
+    SAMPLE_RATE.check(sample_rate_hz)?;
+    RTOL.check(rtol)?;
+    let n_samples = (duration_s * sample_rate_hz).floor() as usize + 1;
+    let bytes = series_bytes(n_samples);
+    if bytes > SERIES_BUDGET_BYTES {
+        return Err(SimError::Memory {
+            bytes,
+            samples: n_samples,
+            max_sample_rate_hz: ((SERIES_BUDGET_BYTES / (8 * MAX_COLUMNS)) as f64 - 1.0)
+                / duration_s,
+        });
+    }
+    Ok(())
+}
+
 /// A run that could not be done.
 #[derive(Debug, thiserror::Error)]
 pub enum SimError {
@@ -102,6 +197,39 @@ pub enum SimError {
         /// Why.
         source: OdeError,
     },
+    /// A run setting outside its declared range.
+    #[error(
+        "{} {} [{}]: allowed {} [{}]",
+        setting.name,
+        sdu_params::Num(*value),
+        setting.unit,
+        setting.range,
+        setting.unit
+    )]
+    Setting {
+        /// Which.
+        setting: &'static Setting,
+        /// The value given.
+        value: f64,
+    },
+    /// The time series would not fit the memory budget ([`SERIES_BUDGET_BYTES`]).
+    #[error(
+        "the time series would take {:.2} GB ({samples} samples of up to {MAX_COLUMNS} columns), over the budget of {:.2} GB; lower the sample rate (at most {:.0} Hz for this duration) or the duration",
+        *bytes as f64 / 1e9,
+        SERIES_BUDGET_BYTES as f64 / 1e9,
+        max_sample_rate_hz.floor()
+    )]
+    Memory {
+        /// Estimated size of the series [bytes].
+        bytes: u64,
+        /// Samples it would hold.
+        samples: usize,
+        /// The highest sample rate that fits for the run's duration [Hz].
+        max_sample_rate_hz: f64,
+    },
+    /// The actuator or load script cannot apply to this run.
+    #[error(transparent)]
+    Schedule(#[from] crate::actuation::ScheduleError),
     /// Events keep firing (chattering contact).
     #[error(
         "more than {0} events located; the contact is chattering — check the roller parameters"
@@ -197,32 +325,39 @@ pub const BASE_COLUMNS: [&str; 18] = [
 
 const MAX_EVENTS: usize = 100_000;
 
+/// The most memory one run's time series may take [bytes]: 1 GiB. Assumed: an engineering
+/// laptop of 8 GB runs a sweep of a few such runs at once; a longer record than fits is a
+/// recording job (`sdu sil --record`), not a time series held in memory.
+pub const SERIES_BUDGET_BYTES: u64 = 1 << 30;
+
+/// The most columns a run's series has: the base columns, three strut-specific ones and the
+/// actuator columns.
+pub const MAX_COLUMNS: u64 = (BASE_COLUMNS.len() + 3 + crate::actuators::COLUMNS.len()) as u64;
+
+/// Upper bound of the memory a series of `n_samples` takes [bytes], before it is allocated.
+pub fn series_bytes(n_samples: usize) -> u64 {
+    (n_samples as u64).saturating_mul(8 * MAX_COLUMNS)
+}
+
 /// Simulate one run.
 pub fn simulate(p: &UnitParams, spec: &RunSpec) -> Result<RunResult, SimError> {
-    if !(spec.speed_m_s > 0.0 && spec.speed_m_s.is_finite()) {
-        return Err(SimError::Spec(format!(
-            "speed must be > 0 m/s, got {}",
-            spec.speed_m_s
-        )));
-    }
-    if !(spec.duration_s > 0.0 && spec.duration_s <= 3600.0) {
-        return Err(SimError::Spec(format!(
-            "duration must be in (0, 3600] s, got {}",
-            spec.duration_s
-        )));
-    }
-    if !(spec.sample_rate_hz >= 10.0 && spec.sample_rate_hz <= 1e6) {
-        return Err(SimError::Spec(format!(
-            "sample rate must be in [10, 1e6] Hz, got {}",
-            spec.sample_rate_hz
-        )));
-    }
+    check_settings(
+        spec.speed_m_s,
+        spec.duration_s,
+        spec.sample_rate_hz,
+        spec.tol.rtol,
+    )?;
     let n_samples = (spec.duration_s * spec.sample_rate_hz).floor() as usize + 1;
-    if n_samples > 20_000_000 {
-        return Err(SimError::Spec(format!(
-            "{n_samples} samples is too many; lower the sample rate or the duration"
-        )));
-    }
+    let mass = sdu_params::lookup(sdu_params::Params::fields(p), "unit.sprung_mass_kg")
+        .ok_or_else(|| SimError::Spec("internal: unit.sprung_mass_kg is not declared".into()))?
+        .2;
+    crate::actuation::check_schedule(
+        &spec.actuation,
+        &spec.load_steps,
+        p.sprung_mass_kg,
+        mass,
+        spec.duration_s,
+    )?;
     let road = spec.road.build(p, spec.speed_m_s)?;
     let strut =
         StrutModel::build(spec.concept, spec.form, p).map_err(|source| SimError::Model {

@@ -689,7 +689,7 @@ fn bad_road_grammar_shows_the_grammar() {
     // Grammatical, but the profile is invalid (checked by the library).
     bad_input(
         &simulate_args(&["--concept", "oleo", "--road", "bump:0.01:0"]),
-        &["--road", "bump length must be > 0"],
+        &["--road", "outside the range of `road.bump.length_m`"],
     );
     let mut args = vec!["compare", "--road", "pothole"];
     args.extend_from_slice(FAST);
@@ -700,11 +700,11 @@ fn bad_road_grammar_shows_the_grammar() {
 fn bad_numbers_name_the_option_and_the_range() {
     bad_input(
         &simulate_args(&["--concept", "oleo", "--speed=-1"]),
-        &["--speed -1", "allowed 0 < speed <= 20 m/s"],
+        &["--speed -1", "allowed 0 < value <= 20 [m/s]"],
     );
     bad_input(
         &simulate_args(&["--concept", "oleo", "--speed", "0"]),
-        &["--speed 0", "allowed 0 < speed <= 20 m/s"],
+        &["--speed 0", "allowed 0 < value <= 20 [m/s]"],
     );
     bad_input(
         &["simulate", "--concept", "oleo", "--duration", "0"],
@@ -745,7 +745,7 @@ fn bad_numbers_name_the_option_and_the_range() {
 fn negative_speed_with_space_names_the_range() {
     bad_input(
         &simulate_args(&["--concept", "oleo", "--speed", "-1"]),
-        &["--speed", "0 < speed <= 20 m/s"],
+        &["--speed", "0 < value <= 20 [m/s]"],
     );
 }
 
@@ -1095,7 +1095,7 @@ fn rejected_run_keeps_earlier_files() {
         out.as_str(),
     ];
     bad_road.extend_from_slice(FAST);
-    bad_input(&bad_road, &["bump length"]);
+    bad_input(&bad_road, &["outside the range of `road.bump.length_m`"]);
     assert!(
         before == snapshot(Path::new(&out)),
         "files changed after a bad --road"
