@@ -708,7 +708,7 @@ fn bad_numbers_name_the_option_and_the_range() {
     );
     bad_input(
         &["simulate", "--concept", "oleo", "--duration", "0"],
-        &["--duration 0", "allowed 0 < duration <= 3600 s"],
+        &["--duration 0", "allowed 0 < value <= 3600 [s]"],
     );
     bad_input(
         &[
@@ -720,11 +720,11 @@ fn bad_numbers_name_the_option_and_the_range() {
             "--sample-rate",
             "1",
         ],
-        &["--sample-rate 1", "allowed 10 ..= 1e6 Hz"],
+        &["--sample-rate 1", "allowed 10 <= value <= 1e6 [Hz]"],
     );
     bad_input(
         &simulate_args(&["--concept", "oleo", "--rtol", "0"]),
-        &["--rtol 0", "allowed 1e-13 ..= 1e-2"],
+        &["--rtol 0", "allowed 1e-13 <= value <= 0.01"],
     );
     bad_input(
         &simulate_args(&["--concept", "oleo", "--speed", "abc"]),
@@ -732,7 +732,7 @@ fn bad_numbers_name_the_option_and_the_range() {
     );
     bad_input(
         &["compare", "--duration", "0", "--sample-rate", "2000"],
-        &["--duration 0", "allowed 0 < duration <= 3600 s"],
+        &["--duration 0", "allowed 0 < value <= 3600 [s]"],
     );
     // `--speed -1` with a space is rejected too (by the argument parser).
     bad_input(
