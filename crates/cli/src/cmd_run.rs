@@ -137,6 +137,12 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
         }
         None => None,
     };
+    // The recording's place is checked before the PLC is touched (the file itself is made
+    // once the link is up, so a refused connection leaves nothing behind).
+    if let Some(p) = &a.record {
+        crate::output::check_output_file(p)
+            .map_err(|e| Failure::input(anyhow!("--record {}: {e}", p.display())))?;
+    }
     let controller = sdu_control::vehicle::VehicleController::new(params)
         .map_err(|e| Failure::input(anyhow!("the controller's parameters: {e}")))?;
     let link =

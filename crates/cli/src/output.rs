@@ -31,6 +31,22 @@ pub fn temp_beside(path: &Path) -> anyhow::Result<tempfile::NamedTempFile> {
         .with_context(|| format!("cannot write in {}", dir.display()))
 }
 
+/// Whether a file can be written at `path` (checked before a long job, so that it is not
+/// found out at the end): not a directory, and in a directory that exists.
+pub fn check_output_file(path: &Path) -> Result<(), String> {
+    if path.is_dir() {
+        return Err("is a directory; give a file name".into());
+    }
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    if !dir.is_dir() {
+        return Err(format!("the directory {} does not exist", dir.display()));
+    }
+    Ok(())
+}
+
 /// Sync a temporary file from [`temp_beside`] and rename it to `path`.
 pub fn persist(tmp: tempfile::NamedTempFile, path: &Path) -> anyhow::Result<()> {
     tmp.as_file()

@@ -92,9 +92,16 @@ pub fn sdu<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> Run {
         .args(args)
         .output()
         .expect("the sdu binary must start");
+    // Arguments as failure messages show them: a long one cut, with its length.
     let shown: Vec<String> = args
         .iter()
-        .map(|a| a.as_ref().to_string_lossy().into_owned())
+        .map(|a| {
+            let a = a.as_ref().to_string_lossy();
+            match a.char_indices().nth(200) {
+                Some((cut, _)) => format!("{}…({} bytes)", &a[..cut], a.len()),
+                None => a.into_owned(),
+            }
+        })
         .collect();
     let run = Run {
         code: out.status.code().unwrap_or(-1),

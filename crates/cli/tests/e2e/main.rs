@@ -1,5 +1,6 @@
 //! The end-to-end test binary of the `sdu` CLI (one binary, one module per command family).
 
+mod bad_input;
 mod common;
 mod core;
 mod design;

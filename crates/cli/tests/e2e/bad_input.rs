@@ -1,0 +1,991 @@
+//! The bad-input matrix: every subcommand given input it must refuse. Each case must exit 2
+//! with nothing on stdout, one `error:` message that names the place (file and line, key,
+//! option) and the allowed values, a message of bounded length (no value echoed whole), and
+//! nothing written: the case's directory holds afterwards exactly the files it held before.
+//!
+//! `{D}` in an argument is the case's own temporary directory, prepared with the files of
+//! [`prepare`].
+
+use crate::common::{TempDir, sdu};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// One case: the arguments and the texts the message must contain.
+struct Case {
+    args: &'static [&'static str],
+    needles: &'static [&'static str],
+}
+
+const fn case(args: &'static [&'static str], needles: &'static [&'static str]) -> Case {
+    Case { args, needles }
+}
+
+/// The inputs the cases refer to, written into each case's directory.
+fn prepare(d: &TempDir) {
+    d.file(
+        "unknown.toml",
+        "[unit]\nsprung_mass_kg = 250.0\nnonsense_kg = 1.0\n",
+    );
+    d.file("wrongtype.toml", "vehicle = [1, 2]\n");
+    d.file("range.toml", "[unit]\nsprung_mass_kg = 0.5\n");
+    d.file("syntax.toml", "[unit\nsprung_mass_kg = 1\n");
+    d.file(
+        "dup.toml",
+        "[unit]\nsprung_mass_kg = 200.0\nsprung_mass_kg = 210.0\n",
+    );
+    d.file("string.toml", "[unit]\nsprung_mass_kg = \"heavy\"\n");
+    d.file("choice.toml", "[control.damping]\nlaw = \"soft\"\n");
+    d.file("big.toml", &"# padding\n".repeat(120_000));
+    std::fs::write(d.0.join("nonutf8.toml"), b"\xff\xfe[unit]\n").expect("write");
+    d.file("notmcap.mcap", "not an MCAP file");
+    d.file("badcmd.txt", "1s:start; 2x:stop\n");
+    d.file("lostcmd.txt", "1s:jump\n");
+    std::fs::create_dir_all(d.0.join("adir")).expect("mkdir");
+}
+
+/// Every file under `dir` with its contents.
+fn snapshot(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    let mut out = BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(p) = stack.pop() {
+        for e in std::fs::read_dir(&p).expect("read dir").flatten() {
+            let path = e.path();
+            if path.is_dir() {
+                out.insert(format!("{}/", path.display()), Vec::new());
+                stack.push(path);
+            } else {
+                out.insert(
+                    path.display().to_string(),
+                    std::fs::read(&path).unwrap_or_default(),
+                );
+            }
+        }
+    }
+    out
+}
+
+const CASES: &[Case] = &[
+    // --- configuration files (every command loads them the same way; `config show` here)
+    case(
+        &["config", "show", "--config", "{D}/missing.toml"],
+        &["{D}/missing.toml", "cannot read"],
+    ),
+    case(
+        &["config", "show", "--config", "{D}/adir"],
+        &["{D}/adir", "is a directory", "at most 1048576 bytes"],
+    ),
+    case(
+        &["config", "show", "--config", "{D}/nonutf8.toml"],
+        &["nonutf8.toml:1", "not UTF-8"],
+    ),
+    case(
+        &["config", "show", "--config", "{D}/big.toml"],
+        &["big.toml", "at most 1048576 bytes"],
+    ),
+    case(
+        &["config", "show", "--config", "/dev/zero"],
+        &["/dev/zero", "at most 1048576 bytes"],
+    ),
+    case(
+        &["config", "show", "--config", "{D}/unknown.toml"],
+        &["unknown.toml:3", "`unit.nonsense_kg`", "sdu config schema"],
+    ),
+    case(
+        &["config", "show", "--config", "{D}/wrongtype.toml"],
+        &[
+            "wrongtype.toml:1",
+            "`vehicle` must be a table",
+            "found an array",
+        ],
+    ),
+    case(
+        &["config", "show", "--config", "{D}/range.toml"],
+        &[
+            "range.toml:2",
+            "`unit.sprung_mass_kg`",
+            "1 <= value <= 100000 [kg]",
+        ],
+    ),
+    case(
+        &["config", "show", "--config", "{D}/syntax.toml"],
+        &["syntax.toml:1", "TOML syntax error"],
+    ),
+    case(
+        &["config", "show", "--config", "{D}/dup.toml"],
+        &["dup.toml:3", "duplicate key"],
+    ),
+    case(
+        &["config", "show", "--config", "{D}/string.toml"],
+        &["string.toml:2", "must be a number [kg]", "found a string"],
+    ),
+    case(
+        &["config", "show", "--config", "{D}/choice.toml"],
+        &[
+            "choice.toml:2",
+            "`control.damping.law`",
+            "passive",
+            "sh-add",
+        ],
+    ),
+    // --- --set (every command; the grammar and the checks are one)
+    case(
+        &["config", "show", "--set", "unit.sprung_mass_kg"],
+        &["--set unit.sprung_mass_kg", "expected key=value"],
+    ),
+    case(
+        &["config", "show", "--set", "unit.nonsense=1"],
+        &["--set unit.nonsense=1", "unknown key", "sdu config schema"],
+    ),
+    case(
+        &["config", "show", "--set", "unit.sprung_mass_kg=0"],
+        &["--set unit.sprung_mass_kg=0", "1 <= value <= 100000 [kg]"],
+    ),
+    case(
+        &["config", "show", "--set", "unit.sprung_mass_kg=NaN"],
+        &["--set unit.sprung_mass_kg=NaN", "1 <= value <= 100000"],
+    ),
+    case(
+        &["config", "show", "--set", "unit.sprung_mass_kg=inf"],
+        &[
+            "--set unit.sprung_mass_kg=inf",
+            "finite",
+            "1 <= value <= 100000",
+        ],
+    ),
+    case(
+        &["config", "show", "--set", "unit.sprung_mass_kg=true"],
+        &[
+            "`unit.sprung_mass_kg` must be a number [kg]",
+            "found a boolean",
+        ],
+    ),
+    case(
+        &["config", "show", "--set", "control.damping.law=soft"],
+        &["`control.damping.law`", "passive", "sh-add"],
+    ),
+    case(
+        &["config", "show", "--set", "control.damping.law=3"],
+        &["`control.damping.law`", "passive"],
+    ),
+    case(
+        &["config", "show", "--set", "control.accel.fitted=2"],
+        &["`control.accel.fitted`", "false, true"],
+    ),
+    case(
+        &["design", "all", "--set", "vehicle.mass_kg=1e-300"],
+        &[
+            "--set vehicle.mass_kg=1e-300",
+            "unit.sprung_mass_kg",
+            "1 <= value <= 100000",
+        ],
+    ),
+    case(
+        &[
+            "sil",
+            "--scenario",
+            "bump",
+            "--out",
+            "{D}/sil",
+            "--set",
+            "sil.adc.bits=99",
+        ],
+        &["--set sil.adc.bits=99", "0 <= value <= 24 [bit]"],
+    ),
+    case(
+        &[
+            "report",
+            "--out",
+            "{D}/rep",
+            "--set",
+            "unit.sprung_mass_kg=0",
+        ],
+        &["--set unit.sprung_mass_kg=0", "1 <= value <= 100000"],
+    ),
+    case(
+        &["report", "--out", "{D}/rep", "--config", "{D}/missing.toml"],
+        &["{D}/missing.toml"],
+    ),
+    // --- simulate: options, the floor grammar and its ranges
+    case(
+        &["simulate", "--concept", "bogus"],
+        &[
+            "--concept",
+            "bogus",
+            "coilover, airspring, servo, hydropneumatic, oleo",
+        ],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--road", "bump:10"],
+        &[
+            "--road `bump:10`",
+            "`road.bump.height_m`",
+            "0 < value <= 1 [m]",
+        ],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--road", "bump:1e308"],
+        &[
+            "--road `bump:1e308`",
+            "`road.bump.height_m`",
+            "0 < value <= 1 [m]",
+        ],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--road", "bump:0.01:0"],
+        &["`road.bump.length_m`", "0 < value <= 100 [m]"],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--road", "step:-0.5"],
+        &["`road.step.height_m`", "-0.1 <= value <= 0.1 [m]"],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--road", "step:0.01:0"],
+        &["`road.step.rise_m`", "1e-4 <= value <= 10 [m]"],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--road", "sine:0"],
+        &["`road.sine.amplitude_m`", "0 < value <= 0.5 [m]"],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--road", "sine:0.005:1e9"],
+        &["`road.sine.wavelength_m`", "0.001 <= value <= 1000 [m]"],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--road", "ramp:1:0"],
+        &["`road.ramp.length_m`", "0.001 <= value <= 1000 [m]"],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--road", "ramp:5"],
+        &["`road.ramp.height_m`", "-1 <= value <= 1 [m]"],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--road", "iso8608:Z"],
+        &["--road", "iso8608:Z", "classes A, B, C, D, E, F, G, H"],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--road", "iso8608:B:-1"],
+        &["--road", "seed `-1`", "non-negative integer"],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--road", "cobbles"],
+        &["--road", "unknown road kind `cobbles`", "bump[:H[:L]]"],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--road", "bump:x"],
+        &["--road", "parameter 1 `x`", "bump[:H[:L]]"],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--road", "bump:1:2:3"],
+        &["--road", "at most 2 parameters"],
+    ),
+    // --- simulate: the load and actuator scripts
+    case(
+        &["simulate", "--concept", "oleo", "--load", "0.1s:-1000kg"],
+        &[
+            "--load",
+            "-750 kg",
+            "1 <= value <= 100000 [kg]",
+            "unit.sprung_mass_kg",
+        ],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--load", "0.1s:+1e308kg"],
+        &["--load", "1e308 kg", "1 <= value <= 100000 [kg]"],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--load", "0.1s:=0kg"],
+        &["--load", "0 kg", "1 <= value <= 100000 [kg]"],
+    ),
+    case(
+        &[
+            "simulate",
+            "--concept",
+            "oleo",
+            "--duration",
+            "1",
+            "--load",
+            "5s:+1kg",
+        ],
+        &["--load", "at 5 s", "after the end of the run (1 s)"],
+    ),
+    case(
+        &[
+            "simulate",
+            "--concept",
+            "oleo",
+            "--load",
+            "0.1s:+1kg;0.1s:+2kg",
+        ],
+        &["--load", "two load steps at 0.1 s"],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--load", "0.1s:100kg"],
+        &["--load", "column 6", "+ (add), - (remove) or = (set)"],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--load", "0.1s:+100lb"],
+        &["--load", "column 6", "needs the unit kg"],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--load", "1:+100kg"],
+        &["--load", "column 1", "needs a unit"],
+    ),
+    case(
+        &[
+            "simulate",
+            "--concept",
+            "oleo",
+            "--actuate",
+            "0.1s:fill=on,fill=off",
+        ],
+        &["--actuate", "two `fill` commands at 0.1 s"],
+    ),
+    case(
+        &[
+            "simulate",
+            "--concept",
+            "oleo",
+            "--actuate",
+            "0.1s:vent=on;100ms:vent=off",
+        ],
+        &["--actuate", "two `vent` commands at 0.1 s"],
+    ),
+    case(
+        &[
+            "simulate",
+            "--concept",
+            "oleo",
+            "--duration",
+            "1",
+            "--actuate",
+            "3s:fill=on",
+        ],
+        &["--actuate", "at 3 s", "after the end of the run (1 s)"],
+    ),
+    case(
+        &[
+            "simulate",
+            "--concept",
+            "oleo",
+            "--actuate",
+            "0.1s:plunger=100000",
+        ],
+        &["--actuate", "column 14", "allowed 0 ..= 250 steps"],
+    ),
+    case(
+        &[
+            "simulate",
+            "--concept",
+            "oleo",
+            "--actuate",
+            "0.1s:valve=on",
+        ],
+        &[
+            "--actuate",
+            "unknown actuator `valve`",
+            "fill, vent, plunger, stepper",
+        ],
+    ),
+    case(
+        &[
+            "simulate",
+            "--concept",
+            "oleo",
+            "--actuate",
+            "0.1s:fill=maybe",
+        ],
+        &["--actuate", "expected `on` or `off`"],
+    ),
+    case(
+        &[
+            "simulate",
+            "--concept",
+            "coilover",
+            "--actuate",
+            "0.1s:fill=on",
+        ],
+        &["--actuate needs --concept oleo --form physical"],
+    ),
+    case(
+        &[
+            "simulate",
+            "--concept",
+            "oleo",
+            "--form",
+            "thesis",
+            "--actuate",
+            "0.1s:fill=on",
+        ],
+        &[
+            "--actuate needs --concept oleo --form physical",
+            "thesis form",
+        ],
+    ),
+    // --- simulate: run settings (declared once in sdu-sim)
+    case(
+        &["simulate", "--concept", "oleo", "--speed", "0"],
+        &["--speed 0", "0 < value <= 20 [m/s]"],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--speed", "1e308"],
+        &["--speed 1e308", "0 < value <= 20 [m/s]"],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--speed", "NaN"],
+        &["--speed NaN", "0 < value <= 20 [m/s]"],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--duration", "0"],
+        &["--duration 0", "0 < value <= 3600 [s]"],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--duration", "-1"],
+        &["--duration -1", "0 < value <= 3600 [s]"],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--duration", "1e9"],
+        &["--duration 1e9", "0 < value <= 3600 [s]"],
+    ),
+    case(
+        &[
+            "simulate",
+            "--concept",
+            "oleo",
+            "--sample-rate",
+            "1e6",
+            "--duration",
+            "20",
+        ],
+        &[
+            "4.48 GB",
+            "budget of 1.07 GB",
+            "--sample-rate",
+            "--duration",
+            "239674 Hz",
+        ],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--sample-rate", "1"],
+        &["--sample-rate 1", "10 <= value <= 1e6 [Hz]"],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--rtol", "0"],
+        &["--rtol 0", "1e-13 <= value <= 0.01"],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--frame", "3dof"],
+        &["--frame", "3dof", "1dof, 2dof"],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--form", "bogus"],
+        &["--form", "thesis, physical"],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--method", "bogus"],
+        &["--method", "dopri5, dop853"],
+    ),
+    case(
+        &[
+            "simulate",
+            "--concept",
+            "oleo",
+            "--out",
+            "{D}/sim",
+            "--road",
+            "bump:10",
+        ],
+        &["`road.bump.height_m`"],
+    ),
+    // --- compare
+    case(
+        &["compare", "--road", "bump:10"],
+        &["--road `bump:10`", "`road.bump.height_m`"],
+    ),
+    case(
+        &["compare", "--duration", "1e9"],
+        &["--duration 1e9", "0 < value <= 3600 [s]"],
+    ),
+    case(&["compare", "--frame", "bogus"], &["--frame", "1dof, 2dof"]),
+    case(
+        &["compare", "--speed", "-1"],
+        &["--speed -1", "0 < value <= 20 [m/s]"],
+    ),
+    case(
+        &["compare", "--out", "{D}/cmp", "--sample-rate", "5"],
+        &["--sample-rate 5", "10 <= value <= 1e6 [Hz]"],
+    ),
+    // --- strut static
+    case(
+        &["strut", "static", "--load", "1e308kg"],
+        &[
+            "--load `1e308kg`",
+            "1 <= value <= 100000 [kg]",
+            "unit.sprung_mass_kg",
+        ],
+    ),
+    case(
+        &["strut", "static", "--load", "0kg"],
+        &["--load `0kg`", "1 <= value <= 100000 [kg]"],
+    ),
+    case(
+        &["strut", "static", "--load", "150..1e6kg"],
+        &["--load `150..1e6kg`", "1 <= value <= 100000 [kg]"],
+    ),
+    case(
+        &["strut", "static", "--load", "350..150kg"],
+        &["--load `350..150kg`", "must rise"],
+    ),
+    case(
+        &["strut", "static", "--load", "150..350kg", "--points", "1"],
+        &["--points 1", "2 ..= 1000"],
+    ),
+    case(
+        &["strut", "static", "--height", "1"],
+        &["--height 1", "strut.oleo.stroke_max_m"],
+    ),
+    case(
+        &["strut", "static", "--height", "-1"],
+        &["--height -1", "strut.oleo.stroke_max_m"],
+    ),
+    case(
+        &["strut", "static", "--gas-mass", "-1"],
+        &["--gas-mass -1", "0 < value <= 1 kg"],
+    ),
+    case(
+        &["strut", "static", "--load", "250"],
+        &["--load `250`", "give kg"],
+    ),
+    // --- design
+    case(
+        &["design", "bogus"],
+        &["bogus", "drive, gearbox", "checks, all"],
+    ),
+    case(
+        &["design", "all", "--method", "bogus"],
+        &["--method", "thesis, physical"],
+    ),
+    case(
+        &["design", "all", "--motors", "{D}/missing.csv"],
+        &["{D}/missing.csv"],
+    ),
+    case(
+        &["design", "all", "--merit", "{D}/missing.csv"],
+        &["{D}/missing.csv"],
+    ),
+    case(
+        &["design", "all", "--motor-table", "{D}/badcmd.txt"],
+        &["{D}/badcmd.txt", "line 1"],
+    ),
+    // --- sweep (grid, options; the merge and its shards have their own tests)
+    case(
+        &[
+            "sweep",
+            "--concept",
+            "oleo",
+            "--out",
+            "{D}/s.csv",
+            "--param",
+            "nonsense",
+        ],
+        &["--param nonsense", "KEY=LO..HI:N or KEY=A,B,C"],
+    ),
+    case(
+        &[
+            "sweep",
+            "--concept",
+            "oleo",
+            "--out",
+            "{D}/s.csv",
+            "--param",
+            "unit.nonsense_kg=1..2:3",
+        ],
+        &["--param unit.nonsense_kg=1..2:3", "unknown key"],
+    ),
+    case(
+        &[
+            "sweep",
+            "--concept",
+            "oleo",
+            "--out",
+            "{D}/s.csv",
+            "--param",
+            "unit.sprung_mass_kg=300..200:3",
+        ],
+        &[
+            "--param unit.sprung_mass_kg=300..200:3",
+            "HI must not be below LO",
+        ],
+    ),
+    case(
+        &[
+            "sweep",
+            "--concept",
+            "oleo",
+            "--out",
+            "{D}/s.csv",
+            "--param",
+            "unit.sprung_mass_kg=200..300:0",
+        ],
+        &["N must be >= 1"],
+    ),
+    case(
+        &[
+            "sweep",
+            "--concept",
+            "oleo",
+            "--out",
+            "{D}/s.csv",
+            "--param",
+            "unit.sprung_mass_kg=0..300:3",
+        ],
+        &["`unit.sprung_mass_kg`", "1 <= value <= 100000"],
+    ),
+    case(
+        &[
+            "sweep",
+            "--concept",
+            "oleo",
+            "--out",
+            "{D}/s.csv",
+            "--param",
+            "road.bump.height_m=0.01..10:3",
+        ],
+        &["`road.bump.height_m`", "0 < value <= 1"],
+    ),
+    case(
+        &[
+            "sweep",
+            "--concept",
+            "oleo",
+            "--out",
+            "{D}/s.csv",
+            "--param",
+            "unit.sprung_mass_kg=200..300:3",
+            "--shard",
+            "0/4",
+        ],
+        &["--shard 0/4", "1 <= I <= N"],
+    ),
+    case(
+        &[
+            "sweep",
+            "--concept",
+            "oleo",
+            "--out",
+            "{D}/s.csv",
+            "--param",
+            "unit.sprung_mass_kg=200..300:3",
+            "--shard",
+            "5/4",
+        ],
+        &["--shard 5/4", "1 <= I <= N"],
+    ),
+    case(
+        &[
+            "sweep",
+            "--concept",
+            "oleo",
+            "--out",
+            "{D}/s.csv",
+            "--param",
+            "unit.sprung_mass_kg=200..300:3",
+            "--constraint",
+            "bogus",
+        ],
+        &["--constraint bogus", "METRIC<=VALUE"],
+    ),
+    case(
+        &[
+            "sweep",
+            "--concept",
+            "oleo",
+            "--out",
+            "{D}/s.csv",
+            "--param",
+            "unit.sprung_mass_kg=200..300:3",
+            "--objective",
+            "bogus",
+        ],
+        &["unknown metric `bogus`", "peak_body_acceleration_m_s2"],
+    ),
+    case(
+        &[
+            "sweep",
+            "--concept",
+            "oleo",
+            "--out",
+            "{D}/s.csv",
+            "--random",
+            "0",
+            "--param",
+            "unit.sprung_mass_kg=200..300:3",
+        ],
+        &["--random 0", "at least 1 run"],
+    ),
+    case(
+        &[
+            "sweep",
+            "--concept",
+            "oleo",
+            "--out",
+            "{D}/s.csv",
+            "--param",
+            "unit.sprung_mass_kg=200..300:3",
+            "--road",
+            "bump:10",
+        ],
+        &["--road bump:10", "`road.bump.height_m`"],
+    ),
+    case(
+        &[
+            "sweep",
+            "--concept",
+            "oleo",
+            "--out",
+            "{D}/s.csv",
+            "--param",
+            "unit.sprung_mass_kg=200..300:3",
+            "--duration",
+            "0",
+        ],
+        &["--duration 0", "0 < value <= 3600 [s]"],
+    ),
+    case(
+        &[
+            "sweep",
+            "merge",
+            "--out",
+            "{D}/merged.csv",
+            "{D}/missing.csv",
+        ],
+        &["{D}/missing.csv"],
+    ),
+    // --- sil, report
+    case(
+        &["sil", "--scenario", "bogus", "--out", "{D}/sil"],
+        &["--scenario \"bogus\"", "bump, twist, load-change"],
+    ),
+    case(
+        &[
+            "sil",
+            "--scenario",
+            "bump",
+            "--seed",
+            "-1",
+            "--out",
+            "{D}/sil",
+        ],
+        &["--seed", "-1"],
+    ),
+    // --- io, run, hil, replay
+    case(
+        &["io", "map", "--format", "bogus"],
+        &["--format", "text, markdown, json, csv"],
+    ),
+    case(
+        &["io", "read", "--io", "http://localhost:502"],
+        &["--io \"http://localhost:502\"", "modbus://HOST:PORT"],
+    ),
+    case(
+        &["io", "read", "--io", "modbus://localhost:notaport"],
+        &["port `notaport`", "1 ..= 65535"],
+    ),
+    case(
+        &["io", "read", "--io", "modbus://localhost:99999"],
+        &["port `99999`", "1 ..= 65535"],
+    ),
+    case(
+        &["io", "read", "--io", "modbus://localhost"],
+        &["the port is missing", "modbus://HOST:PORT"],
+    ),
+    case(
+        &["run", "--io", "modbus://127.0.0.1:1", "--rate-hz", "150"],
+        &["--rate-hz 150", "multiples of 100 Hz"],
+    ),
+    case(
+        &["run", "--io", "modbus://127.0.0.1:1", "--rate-hz", "0"],
+        &["--rate-hz 0", "multiples of 100 Hz"],
+    ),
+    case(
+        &[
+            "run",
+            "--io",
+            "modbus://127.0.0.1:1",
+            "--udp",
+            "0.0.0.0:5000",
+        ],
+        &["--udp 0.0.0.0:5000", "loopback only"],
+    ),
+    case(
+        &[
+            "run",
+            "--io",
+            "modbus://127.0.0.1:1",
+            "--commands",
+            "{D}/missing.txt",
+        ],
+        &["--commands {D}/missing.txt"],
+    ),
+    case(
+        &[
+            "run",
+            "--io",
+            "modbus://127.0.0.1:1",
+            "--commands",
+            "{D}/badcmd.txt",
+        ],
+        &["--commands {D}/badcmd.txt", "column 11", "needs a unit"],
+    ),
+    case(
+        &[
+            "run",
+            "--io",
+            "modbus://127.0.0.1:1",
+            "--commands",
+            "{D}/lostcmd.txt",
+        ],
+        &["--commands {D}/lostcmd.txt", "jump"],
+    ),
+    case(
+        &["run", "--io", "modbus://127.0.0.1:1", "--duration", "-1"],
+        &["--duration -1", "positive"],
+    ),
+    case(
+        &[
+            "run",
+            "--io",
+            "modbus://127.0.0.1:1",
+            "--record",
+            "{D}/adir",
+        ],
+        &["--record {D}/adir", "is a directory"],
+    ),
+    case(
+        &[
+            "run",
+            "--io",
+            "modbus://127.0.0.1:1",
+            "--record",
+            "{D}/nowhere/run.mcap",
+        ],
+        &["--record {D}/nowhere/run.mcap", "does not exist"],
+    ),
+    case(
+        &["hil", "serve", "--scenario", "bogus"],
+        &["--scenario \"bogus\"", "bump, twist, load-change"],
+    ),
+    case(
+        &["hil", "serve", "--log-rate-hz", "0"],
+        &["--log-rate-hz 0", "positive"],
+    ),
+    case(
+        &["hil", "serve", "--duration", "0"],
+        &["--duration 0", "positive"],
+    ),
+    case(
+        &["hil", "serve", "--listen", "notanaddress"],
+        &["--listen", "notanaddress"],
+    ),
+    case(
+        &["replay", "{D}/missing.mcap"],
+        &["{D}/missing.mcap", "No such file"],
+    ),
+    case(
+        &["replay", "{D}/notmcap.mcap"],
+        &["{D}/notmcap.mcap", "not a readable MCAP recording"],
+    ),
+];
+
+/// The longest message a case may print: a value the user gave is echoed cut, not whole.
+const MAX_MESSAGE_BYTES: usize = 1200;
+
+#[test]
+fn every_bad_input_is_refused_naming_the_place_and_the_allowed_values() {
+    assert!(CASES.len() >= 80, "the matrix has {} cases", CASES.len());
+    let mut failures = Vec::new();
+    for (i, c) in CASES.iter().enumerate() {
+        let d = TempDir::new(&format!("bad-input-{i}"));
+        prepare(&d);
+        let before = snapshot(&d.0);
+        let dir = d.0.display().to_string();
+        let args: Vec<String> = c.args.iter().map(|a| a.replace("{D}", &dir)).collect();
+        let r = sdu(&args);
+        let mut why = Vec::new();
+        if r.code != 2 {
+            why.push(format!("exit {} (expected 2)", r.code));
+        }
+        if !r.stdout.is_empty() {
+            why.push(format!("stdout not empty: {:?}", r.stdout));
+        }
+        if !r.stderr.starts_with("error: ") {
+            why.push("stderr does not start with `error: `".to_string());
+        }
+        if r.stderr.len() > MAX_MESSAGE_BYTES {
+            why.push(format!("message of {} bytes", r.stderr.len()));
+        }
+        for n in c.needles {
+            let n = n.replace("{D}", &dir);
+            if !r.stderr.contains(&n) {
+                why.push(format!("message lacks {n:?}"));
+            }
+        }
+        if snapshot(&d.0) != before {
+            why.push("files were written or changed".into());
+        }
+        if !why.is_empty() {
+            failures.push(format!(
+                "`sdu {}`: {}\n  stderr: {}",
+                r.args,
+                why.join("; "),
+                r.stderr.trim_end()
+            ));
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{} of {} cases failed:\n{}",
+        failures.len(),
+        CASES.len(),
+        failures.join("\n")
+    );
+}
+
+/// A value of any length is echoed cut, with its length; a long number in short form.
+#[test]
+fn long_values_are_echoed_cut_and_long_numbers_short() {
+    let long = "x".repeat(100_000);
+    let r = sdu(&[
+        "config",
+        "show",
+        "--set",
+        &format!("unit.sprung_mass_kg={long}"),
+    ]);
+    r.expect_code(2).stderr_has(&[
+        "(100020 characters)",
+        "(100002 characters)",
+        "unit.sprung_mass_kg",
+    ]);
+    assert!(r.stderr.len() < MAX_MESSAGE_BYTES, "{}", r.stderr);
+    let r = sdu(&["simulate", "--concept", "oleo", "--road", &long]);
+    r.expect_code(2).stderr_has(&["characters)", "--road"]);
+    assert!(r.stderr.len() < MAX_MESSAGE_BYTES, "{}", r.stderr);
+    let r = sdu(&[
+        "simulate",
+        "--concept",
+        "oleo",
+        "--load",
+        &format!("1s:+1kg;{long}"),
+    ]);
+    r.expect_code(2).stderr_has(&["--load", "column 9"]);
+    assert!(r.stderr.len() < MAX_MESSAGE_BYTES, "{}", r.stderr);
+    let big = format!("1{}", "0".repeat(308));
+    let r = sdu(&[
+        "config",
+        "show",
+        "--set",
+        &format!("unit.sprung_mass_kg={big}"),
+    ]);
+    r.expect_code(2)
+        .stderr_has(&["unit.sprung_mass_kg=1e308", "1 <= value <= 100000"]);
+    assert!(r.stderr.len() < 300, "{}", r.stderr);
+}
