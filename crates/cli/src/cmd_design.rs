@@ -85,8 +85,8 @@ pub struct DesignArgs {
 }
 
 fn read(path: &PathBuf) -> Result<String, Failure> {
-    std::fs::read_to_string(path)
-        .map_err(|e| Failure::input(anyhow!("cannot read {}: {e}", path.display())))
+    sdu_files::read_text(path, sdu_files::MAX_TEXT_BYTES, "a design data file")
+        .map_err(|e| Failure::input(anyhow!("cannot read {e}")))
 }
 
 /// Load the tabular data (embedded, or the files given).

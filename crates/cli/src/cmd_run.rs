@@ -118,8 +118,8 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
     }
     let mut script = match &a.commands {
         Some(p) => {
-            let text = std::fs::read_to_string(p)
-                .map_err(|e| Failure::input(anyhow!("--commands {}: {e}", p.display())))?;
+            let text = sdu_files::read_text(p, sdu_files::MAX_TEXT_BYTES, "a command script")
+                .map_err(|e| Failure::input(anyhow!("--commands {e}")))?;
             Some(CommandScript::parse(&text).map_err(|e| {
                 Failure::input(anyhow!("--commands {}: {}", p.display(), e.detail()))
             })?)

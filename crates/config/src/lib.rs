@@ -37,8 +37,9 @@ pub const THESIS_UNIT_TOML: &str = include_str!("../thesis-unit.toml");
 /// The name used for the embedded default in messages.
 pub const EMBEDDED_NAME: &str = "<embedded thesis-unit.toml>";
 
-/// The largest configuration file read (bigger ones are refused before parsing).
-pub const MAX_FILE_BYTES: u64 = 1 << 20;
+/// The largest configuration file read (bigger ones are refused before parsing): the
+/// limit of every text input, [`sdu_files::MAX_TEXT_BYTES`].
+pub const MAX_FILE_BYTES: u64 = sdu_files::MAX_TEXT_BYTES;
 
 /// Where a value came from.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -288,37 +289,30 @@ impl Config {
 
     /// Overlay a configuration file (any subset of keys); at most [`MAX_FILE_BYTES`].
     pub fn load_file(&mut self, path: &Path) -> Result<(), ConfigError> {
-        use std::io::Read;
+        use sdu_files::ReadError;
         let name = path.display().to_string();
-        let io = |source| ConfigError::Io {
-            path: name.clone(),
-            source,
-        };
-        let file = std::fs::File::open(path).map_err(io)?;
-        let meta = file.metadata().map_err(io)?;
-        if meta.is_dir() {
-            return Err(ConfigError::TooLarge {
-                path: name,
-                what: "is a directory".into(),
-            });
-        }
-        let mut bytes = Vec::new();
-        file.take(MAX_FILE_BYTES + 1)
-            .read_to_end(&mut bytes)
-            .map_err(io)?;
-        if bytes.len() as u64 > MAX_FILE_BYTES {
-            return Err(ConfigError::TooLarge {
-                path: name,
-                what: format!("more than {MAX_FILE_BYTES} bytes"),
-            });
-        }
-        let text = String::from_utf8(bytes).map_err(|e| ConfigError::Syntax {
-            at: Location::File {
-                path: name.clone(),
-                line: line_of_bytes(e.as_bytes(), e.utf8_error().valid_up_to()),
-            },
-            message: "not UTF-8 text".into(),
-        })?;
+        let text =
+            sdu_files::read_text(path, MAX_FILE_BYTES, "a configuration").map_err(|e| match e {
+                ReadError::Io { source, .. } => ConfigError::Io {
+                    path: name.clone(),
+                    source,
+                },
+                ReadError::Directory { .. } => ConfigError::TooLarge {
+                    path: name.clone(),
+                    what: "is a directory".into(),
+                },
+                ReadError::TooLarge { .. } => ConfigError::TooLarge {
+                    path: name.clone(),
+                    what: format!("more than {MAX_FILE_BYTES} bytes"),
+                },
+                ReadError::NotText { line, .. } => ConfigError::Syntax {
+                    at: Location::File {
+                        path: name.clone(),
+                        line,
+                    },
+                    message: "not UTF-8 text".into(),
+                },
+            })?;
         self.overlay_str(&name, &text)
     }
 

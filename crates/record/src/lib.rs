@@ -66,6 +66,9 @@ pub enum RecordError {
         /// Why.
         source: serde_json::Error,
     },
+    /// The file could not be read (missing, a directory, over the size limit).
+    #[error(transparent)]
+    File(#[from] sdu_files::ReadError),
     /// Not a recording of this format.
     #[error("{path}: {message}")]
     Format {
@@ -464,13 +467,30 @@ pub struct Recording {
     pub ticks: Vec<RecordedTick>,
 }
 
-/// Read a recording.
+/// The largest recording [`read`] takes [bytes]: 2 GiB, held in memory whole (assumed:
+/// far past a day's bench run of compressed JSON, and within an engineering laptop's memory).
+pub const MAX_RECORDING_BYTES: u64 = 2 << 30;
+
+/// Read a recording (at most [`MAX_RECORDING_BYTES`]).
 pub fn read(path: &Path) -> Result<Recording, RecordError> {
     let p = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|source| RecordError::Io {
-        path: p.clone(),
-        source,
-    })?;
+    // The magic first, so that a wrong file (or `/dev/zero`) is refused before it is read.
+    let mut magic = [0u8; 8];
+    std::io::Read::read_exact(
+        &mut std::fs::File::open(path).map_err(|source| RecordError::Io {
+            path: p.clone(),
+            source,
+        })?,
+        &mut magic,
+    )
+    .ok();
+    if &magic != mcap::MAGIC && !path.is_dir() {
+        return Err(RecordError::Format {
+            path: p,
+            message: "not an MCAP recording (it does not start with the MCAP magic)".into(),
+        });
+    }
+    let bytes = sdu_files::read_bytes(path, MAX_RECORDING_BYTES, "a recording")?;
     read_bytes(&bytes, &p)
 }
 

@@ -892,7 +892,38 @@ const CASES: &[Case] = &[
     ),
     case(
         &["replay", "{D}/notmcap.mcap"],
-        &["{D}/notmcap.mcap", "not a readable MCAP recording"],
+        &["{D}/notmcap.mcap", "not an MCAP recording"],
+    ),
+    case(
+        &["replay", "/dev/zero"],
+        &["/dev/zero", "not an MCAP recording"],
+    ),
+    case(&["replay", "{D}/adir"], &["{D}/adir", "is a directory"]),
+    // --- every input file has a size limit
+    case(
+        &["design", "all", "--motors", "/dev/zero"],
+        &["/dev/zero", "a design data file is at most 1048576 bytes"],
+    ),
+    case(
+        &["design", "all", "--motor-table", "{D}/big.toml"],
+        &["big.toml", "at most 1048576 bytes"],
+    ),
+    case(
+        &[
+            "run",
+            "--io",
+            "modbus://127.0.0.1:1",
+            "--commands",
+            "/dev/zero",
+        ],
+        &[
+            "--commands /dev/zero",
+            "a command script is at most 1048576 bytes",
+        ],
+    ),
+    case(
+        &["design", "all", "--merit", "{D}/nonutf8.toml"],
+        &["nonutf8.toml:1", "not UTF-8"],
     ),
 ];
 
