@@ -484,7 +484,7 @@ pub fn read(path: &Path) -> Result<Recording, RecordError> {
         &mut magic,
     )
     .ok();
-    if &magic != mcap::MAGIC && !path.is_dir() {
+    if magic != *mcap::MAGIC && !path.is_dir() {
         return Err(RecordError::Format {
             path: p,
             message: "not an MCAP recording (it does not start with the MCAP magic)".into(),
