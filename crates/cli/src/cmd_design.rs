@@ -84,7 +84,7 @@ pub struct DesignArgs {
     pub no_simulation: bool,
 }
 
-fn read(path: &PathBuf) -> Result<String, Failure> {
+fn read(path: &std::path::Path) -> Result<String, Failure> {
     sdu_files::read_text(path, sdu_files::MAX_TEXT_BYTES, "a design data file")
         .map_err(|e| Failure::input(anyhow!("cannot read {e}")))
 }
