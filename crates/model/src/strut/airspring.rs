@@ -188,7 +188,7 @@ mod tests {
         // 2450 N at 75 mm lies between 6 bar (2210 N) and 7 bar (2600 N).
         let pg = a.static_pressure_gauge_pa().unwrap_or(0.0);
         assert!(pg > 6e5 && pg < 7e5, "{pg}");
-        assert!(a.spring_force_n(0.0).0 - 2450.0 < 1e-6);
+        assert!((a.spring_force_n(0.0).0 - 2450.0).abs() < 1e-6);
         let f = a.evaluate(StrutMotion::default(), &[], &mut []);
         assert!(f.force_n.abs() < 1e-6);
     }

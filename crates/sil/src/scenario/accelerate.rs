@@ -56,6 +56,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
     ];
     let floor = Floor::flat();
     let t_end = duration(ctx.mode);
+    let mut diagonal = (f64::NAN, f64::NAN, f64::NAN);
     let r = ctx.ratings;
     let gb = &setup.twin.drive.gearbox;
     for (name, cx, cy) in cases {
@@ -138,6 +139,28 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 "the drive could not follow the 0.65 m/s² ramp".to_string()
             }),
         );
+        // The speed the vehicle may reach in this direction: the commanded limit, or less where
+        // the wheel speed limit caps it.
+        let v_allowed = v.min(v_cap);
+        out.check(
+            Criterion::new(
+                format!("{name}: peak speed within the speed limit"),
+                Relation::AtMost,
+                v_allowed,
+                speed.max,
+                "m/s",
+                "control.limits.max_speed_m_s (thesis objective 4), or the wheel speed limit \
+                 ω_max·r/(|cx| + |cy|) where lower: a maximum, not a target",
+            )
+            .objective(4)
+            .because(format!(
+                "the speed loop overshoots the limit by {:.1} %",
+                (speed.max / v_allowed - 1.0) * 100.0
+            )),
+        );
+        if name == "diagonal" {
+            diagonal = (v_cap, speed.max, motor_rpm.abs_max());
+        }
         out.check(
             Criterion::new(
                 format!("{name}: peak wheel torque within the gearbox rating"),
@@ -203,10 +226,12 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             trace,
         });
     }
+    let (cap, peak, rpm) = diagonal;
+    let wheel_rpm_limit = setup.control.units[0].wheel.max_wheel_speed_rad_s * gb.ratio * 60.0
+        / std::f64::consts::TAU;
     out.note(format!(
-        "Diagonal travel uses two wheels; FR and RL turn at (|vx| + |vy|)/r, so the wheel limit caps a 45° diagonal at {:.3} m/s.",
-        setup.control.units[0].wheel.max_wheel_speed_rad_s * setup.control.geometry.wheel_radius_m
-            / (2.0 * d)
+        "Diagonal travel uses two wheels; FR and RL turn at (|vx| + |vy|)/r, so the wheel speed limit ({wheel_rpm_limit:.0} rpm at the motor) bounds a 45° diagonal at {cap:.3} m/s. Measured: {peak:.3} m/s at a peak motor speed of {rpm:.0} rpm — the wheel speed loop overshoots its limit by {:.1} %.",
+        (rpm / wheel_rpm_limit - 1.0) * 100.0
     ));
     Ok(())
 }
