@@ -238,7 +238,12 @@ pub struct BumpParams {
     #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.1")]
     pub height_m: f64,
     /// Length of the 1-cos bump.
-    #[param(unit = "m", range = "(0, 100]", source = "thesis Table 4.1")]
+    #[param(
+        unit = "m",
+        range = "[1e-3, 100]",
+        source = "thesis Table 4.1; range assumed: below 1 mm a bump is shorter than the \
+                  roller's contact patch (and its edges than any integrator step)"
+    )]
     pub length_m: f64,
 }
 

@@ -232,7 +232,7 @@ const CASES: &[Case] = &[
     ),
     case(
         &["simulate", "--concept", "oleo", "--road", "bump:0.01:0"],
-        &["`road.bump.length_m`", "0 < value <= 100 [m]"],
+        &["`road.bump.length_m`", "0.001 <= value <= 100 [m]"],
     ),
     case(
         &["simulate", "--concept", "oleo", "--road", "step:-0.5"],
