@@ -27,7 +27,7 @@ pub const PLANT_FIELD_KEYS: &[(&str, &str)] = &[
     ("throttle_max_v", "drive.controller.throttle_max_v"),
     ("motion_ratio", "unit.motion_ratio"),
     ("static_stroke_m", "strut.oleo.static_stroke_m"),
-    ("piston_radius_m", "strut.oleo.inner_radius_m"),
+    ("piston_radius_m", "strut.oleo.outer_radius_m"),
     ("orifice_radius_m", "strut.oleo.orifice_radius_m"),
     ("orifice_length_m", "strut.oleo.orifice_length_m"),
     ("discharge_coefficient", "strut.oleo.discharge_coefficient"),
@@ -56,7 +56,7 @@ const RULE_KEYS: &[(&str, bool, &[&str])] = &[
     (
         "orifice.orifice_radius_m",
         true,
-        &["strut.oleo.orifice_radius_m", "strut.oleo.inner_radius_m"],
+        &["strut.oleo.orifice_radius_m", "strut.oleo.outer_radius_m"],
     ),
     (
         "plunger.travel_steps",
@@ -141,7 +141,8 @@ impl Config {
             motion_ratio: u.motion_ratio,
             static_stroke_m: u.oleo.static_stroke_m,
             orifice: OrificeParams {
-                piston_radius_m: u.oleo.inner_radius_m,
+                // The load-bearing, oil-displacing piston is the outer bore (SPEC §2.4).
+                piston_radius_m: u.oleo.outer_radius_m,
                 orifice_radius_m: u.oleo.orifice_radius_m,
                 orifice_length_m: u.oleo.orifice_length_m,
                 discharge_coefficient: u.oleo.discharge_coefficient,

@@ -1,17 +1,19 @@
 //! Ride-height levelling (SPEC §4.3): low-pass-filtered stroke, deadband with confirmation
 //! time, pulse-width valve control with minimum on/off times, fill vs vent, timeout.
 //!
-//! Why pulses: the strut holds very little gas. At 6.37 bar gauge its 30 mm × 38.5 cm²
-//! column is ≈ 115 cm³ at 7.4 bar absolute, ≈ 1.0 g of air. Raising the body by e changes
-//! the column by e at (nearly) constant pressure, so Δm/m = e/l: 2 mm is ≈ 0.07 g. The
+//! Why pulses: the strut holds very little gas. At 3.85 bar gauge (the load on the 45 mm
+//! bore, SPEC §2.4) its 30 mm × 38.5 cm² column is ≈ 115 cm³ at 4.9 bar absolute, ≈ 0.67 g
+//! of air. Raising the body by e moves the floating piston by (45/35)²·e = 1.65·e at (nearly)
+//! constant pressure, so Δm/m = 1.65·e/l: 2 mm is ≈ 0.07 g. The
 //! 170 l/min (standard) valve of App. T has a sonic conductance C ≈ 6.7e-9 m³/(s·Pa)
 //! (ISO 6358 from its nominal flow at 7 → 6 bar abs, b = 0.3), so from a 12 bar reservoir
 //! into the strut it passes ≈ 10 g/s: 2 mm in ≈ 7 ms, and its own 20 ms switching time
-//! (App. T) lets through ≈ 0.2 g ≈ 6 mm per shortest pulse — more than the deadband. The
+//! (App. T) lets through ≈ 0.2 g ≈ 5 mm per shortest pulse — more than the deadband. The
 //! defaults here therefore assume a flow restrictor that limits the fill and vent flow to
 //! ≈ 3 g/s (assumed; a design item for the SIL and design issues), for which 2 mm takes
-//! ≈ 22 ms (11 s/m). The valve is opened for a pulse proportional to the error
-//! (`fill_s_per_m`, 75 % of that: it under-corrects and iterates), then held shut for
+//! ≈ 25 ms (12 s/m; ≈ 11 s/m when the twin still carried the load on the inner cylinder,
+//! which the default was set from). The valve is opened for a pulse proportional to the
+//! error (`fill_s_per_m` 8 s/m, ≈ 2/3 of that: it under-corrects and iterates), then held shut for
 //! `min_off_s` while the filtered stroke settles, then the error is evaluated again.
 //! Decisions run at the levelling rate (10 Hz); the pulse itself is timed at tick (1 kHz)
 //! resolution.

@@ -59,11 +59,11 @@ proptest! {
         let inv = inverse();
         // A coefficient the orifice can produce at this rate (from the model itself).
         let m = oleo(fraction);
-        let c_req = m.orifice_dp_pa(rate) * m.piston_area_m2 / rate;
+        let c_req = m.orifice.force_n(rate) / rate;
         let cmd = inv.command(DampingRequest::Coefficient(c_req), rate, 1.0);
         prop_assert_eq!(cmd.saturation, Saturation::None);
         let m2 = oleo(cmd.fraction);
-        let force = m2.orifice_dp_pa(rate) * m2.piston_area_m2;
+        let force = m2.orifice.force_n(rate);
         prop_assert!((force / (c_req * rate) - 1.0).abs() < 0.01,
             "force {} vs {}", force, c_req * rate);
         // In fact the inversion is closed-form: far tighter than 1 %.
@@ -85,7 +85,7 @@ proptest! {
         let step_fraction = 0.9 / pl.travel_steps() as f64;
         prop_assert!((f - cmd.fraction).abs() <= 0.5 * step_fraction + 1e-12);
         let m = oleo(f);
-        let force = m.orifice_dp_pa(rate) * m.piston_area_m2;
+        let force = m.orifice.force_n(rate);
         let achieved = inv.force_n(f * inv.full_area_m2, rate);
         prop_assert!((force / achieved - 1.0).abs() < 1e-9);
         if cmd.saturation == Saturation::None {
@@ -105,7 +105,7 @@ fn range_ends_match_the_model() {
         (0.1, Saturation::None, Saturation::Firmest),
     ] {
         let m = oleo(opening);
-        let c = m.orifice_dp_pa(0.3) * m.piston_area_m2 / 0.3;
+        let c = m.orifice.force_n(0.3) / 0.3;
         let below = inv.command(DampingRequest::Coefficient(c * 0.9), 0.3, 1.0);
         let above = inv.command(DampingRequest::Coefficient(c * 1.1), 0.3, 1.0);
         assert_eq!(below.saturation, sat_below);
@@ -114,4 +114,15 @@ fn range_ends_match_the_model() {
         let own = inv.coefficient_n_s_per_m(opening * inv.full_area_m2, 0.3);
         assert!((own / c - 1.0).abs() < 1e-9, "{own} vs {c}");
     }
+}
+
+#[test]
+fn the_controllers_piston_is_the_twins_outer_bore() {
+    // One area (SPEC §2.4): the controller's inverse law inverts the twin's orifice law on the
+    // 45 mm outer bore, not on the 35 mm gas chamber.
+    let inv = inverse();
+    let m = oleo(1.0);
+    assert!((inv.piston_area_m2 / m.areas.piston_m2 - 1.0).abs() < 1e-15);
+    assert!((inv.piston_area_m2 - core::f64::consts::PI * 0.045 * 0.045).abs() < 1e-15);
+    assert!(m.areas.gas_m2 < inv.piston_area_m2);
 }

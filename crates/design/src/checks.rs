@@ -26,7 +26,7 @@ use crate::drive::{self, MotionState};
 use crate::gearbox::design_point;
 use crate::report::{Check, Report};
 use crate::{DesignData, DesignError, DesignInputs, External, Method, stepper};
-use core::f64::consts::PI;
+use sdu_model::strut::OleoAreas;
 
 /// The `checks` report.
 pub fn report(
@@ -262,8 +262,9 @@ pub fn report(
     ));
 
     // Valves.
-    let a_in = PI * inp.unit.oleo.inner_radius_m * inp.unit.oleo.inner_radius_m;
-    let static_gauge = inp.unit.sprung_mass_kg * inp.unit.gravity_m_s2 / a_in;
+    // The load on the outer bore (SPEC §2.4), the twin's areas.
+    let static_gauge = OleoAreas::of(&inp.unit.oleo)
+        .static_gauge_pa(inp.unit.sprung_mass_kg * inp.unit.gravity_m_s2);
     let (peak, note) = match method {
         Method::Thesis => (
             inp.checks.thesis_peak_pressure_gauge_pa,
@@ -276,7 +277,7 @@ pub fn report(
             ),
             None => (
                 static_gauge,
-                "no simulation given: static pressure m·g/A only".to_string(),
+                "no simulation given: static pressure m·g/A_outer only".to_string(),
             ),
         },
     };

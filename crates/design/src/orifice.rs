@@ -4,10 +4,14 @@
 //! (Table 4.7) is evaluated against the same band.
 //!
 //! Definitions (the same for both methods — this calculation has only a physical form):
-//! - Gas-spring rate at the static point `k = A_p·dp_gas/ds` (numerically from the model);
-//!   sprung mass `m` = `unit.sprung_mass_kg`; motion ratio `MR` = `unit.motion_ratio`.
+//! - Areas from the hardware (SPEC §2.4, `sdu_model::strut::OleoAreas`, the twin's): the
+//!   piston A_p = A_outer = π·`outer_radius_m`² carries the load and displaces the oil, the
+//!   gas sits under the floating piston A_inner = π·`inner_radius_m`².
+//! - Gas-spring rate at the static point `k = A_p·dp_gas/ds` (numerically from the model;
+//!   `n·p_abs·A_outer²/(A_inner·l)`); sprung mass `m` = `unit.sprung_mass_kg`; motion ratio
+//!   `MR` = `unit.motion_ratio`; body mode on that spring `√(k/m)/(2π)`.
 //! - Orifice force at stroke velocity `v`: `F(v) = Δp(v)·A_p = K·v·|v| + c_lam·v` with
-//!   `K = ρ·A_p³/(2·Cd²·A_o²)`. Equivalent (secant) damping `c(v) = F(v)/v`, damping ratio
+//!   `Q = A_p·v`, `K = ρ·A_p³/(2·Cd²·A_o²)`. Equivalent (secant) damping `c(v) = F(v)/v`, damping ratio
 //!   `ζ(v) = c(v)·MR/(2·√(k·m))`.
 //! - A quadratic orifice's ζ grows in proportion to v, so one fixed orifice holds ζ inside
 //!   a band `[ζ_min, ζ_max]` only over a velocity ratio `ζ_max/ζ_min`. We give the orifice
@@ -39,19 +43,20 @@ fn strut(inp: &DesignInputs, r: f64) -> OleoPhysical {
 pub fn gas_rate_n_per_m(inp: &DesignInputs) -> f64 {
     let s = strut(inp, inp.unit.oleo.orifice_radius_m);
     let h = 1e-6 * inp.unit.oleo.gas_column_m;
-    (s.gas_pressure_abs_pa(h) - s.gas_pressure_abs_pa(-h)) / (2.0 * h) * s.piston_area_m2
+    (s.gas_pressure_abs_pa(h) - s.gas_pressure_abs_pa(-h)) / (2.0 * h) * s.areas.piston_m2
 }
 
 /// Damping ratio at stroke velocity `v` [m/s] with orifice radius `r` [m].
 pub fn damping_ratio(inp: &DesignInputs, r: f64, v: f64) -> f64 {
     let s = strut(inp, r);
-    let c = s.orifice_dp_pa(v) * s.piston_area_m2 / v;
+    let c = s.orifice.force_n(v) / v;
     let k = gas_rate_n_per_m(inp);
     c * inp.unit.motion_ratio / (2.0 * (k * inp.unit.sprung_mass_kg).sqrt())
 }
 
 /// Orifice radius [m] giving damping ratio `zeta` at velocity `v` (bisection; ζ falls
-/// monotonically with the radius).
+/// monotonically with the radius; the orifice plate closes the inner cylinder, so its radius
+/// stays below `inner_radius_m`).
 pub fn radius_for(inp: &DesignInputs, zeta: f64, v: f64) -> f64 {
     let (mut lo, mut hi) = (1e-5, inp.unit.oleo.inner_radius_m * 0.999);
     for _ in 0..200 {
@@ -106,6 +111,14 @@ pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError>
         2.0 * (k * m).sqrt(),
         "N·s/m",
         0,
+        t,
+    );
+    r.push(
+        "natural_frequency",
+        "body mode on the gas spring √(k/m)/(2π)",
+        (k / m).sqrt() / (2.0 * PI),
+        "Hz",
+        2,
         t,
     );
     r.push(
@@ -174,7 +187,7 @@ pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError>
     r.push(
         "thesis_orifice.force_at_vmax",
         "thesis orifice: damping force at the high velocity",
-        s0.orifice_dp_pa(vh) * s0.piston_area_m2,
+        s0.orifice.force_n(vh),
         "N",
         0,
         t,

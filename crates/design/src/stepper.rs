@@ -14,13 +14,14 @@
 //! - The plunger rod passes the floating piston into the gas chamber; the gas pressure
 //!   acting on the rod area loads the screw too (App. M omits it). We use the peak gas
 //!   pressure of a bump simulation when the caller has one, else the static pressure
-//!   `m·g/A_inner`.
+//!   `m·g/A_outer` (the load sits on the outer bore, SPEC §2.4; `sdu_model::strut::OleoAreas`).
 //! - The same load model the twin uses (`sdu_model::plunger::PlungerParams`).
 
 use crate::inputs::{DesignInputs, positive};
 use crate::report::Report;
 use crate::{DesignError, External, Method, r2};
 use core::f64::consts::PI;
+use sdu_model::strut::OleoAreas;
 
 /// Stepper demand.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -60,10 +61,9 @@ pub fn demand(
             }
         }
         Method::Physical => {
-            let a_in = PI * inp.unit.oleo.inner_radius_m * inp.unit.oleo.inner_radius_m;
-            let p_gas = ext
-                .strut_peak_gas_pressure_gauge_pa
-                .unwrap_or(inp.unit.sprung_mass_kg * g / a_in);
+            let p_gas = ext.strut_peak_gas_pressure_gauge_pa.unwrap_or(
+                OleoAreas::of(&inp.unit.oleo).static_gauge_pa(inp.unit.sprung_mass_kg * g),
+            );
             let load = p.load_n(v, p_gas, rho, g);
             StepperDemand {
                 load_n: load,
@@ -132,7 +132,7 @@ pub fn report(inp: &DesignInputs, method: Method, ext: &External) -> Result<Repo
         .note(if ext.strut_peak_gas_pressure_gauge_pa.is_some() {
             "peak gas pressure of the physical bump simulation"
         } else {
-            "static m·g/A_inner (no simulation given)"
+            "static m·g/A_outer (no simulation given)"
         });
         r.push(
             "rod_pressure_force",

@@ -298,7 +298,8 @@ fn physical_gearbox_hydraulic_cv_stepper_divider_by_hand() {
     // Stepper: Shigley with π·d_m − f·l, load = drag + weights + p_static·A_rod.
     let s = run(Calc::Stepper, Method::Physical, &inp, &data, &ext).expect("s");
     let drag = 1.1 * 0.5 * 868.0 * 9.0 * PI * 0.024f64.powi(2) / 4.0;
-    let p_static = 250.0 * 9.8 / (PI * 0.035f64.powi(2));
+    // The gas (and oil) pressure at rest carries the load on the 45 mm outer bore (SPEC §2.4).
+    let p_static = 250.0 * 9.8 / (PI * 0.045f64.powi(2));
     let load = drag + (0.086 + 0.12) * 9.8 + p_static * PI * 0.005f64.powi(2) / 4.0;
     let dm = 0.009;
     let torque = load * dm / 2.0 * (0.002 + PI * 0.35 * dm) / (PI * dm - 0.35 * 0.002);
@@ -322,23 +323,30 @@ fn orifice_damping_ratio_by_hand_and_the_sized_orifice() {
         &External::default(),
     )
     .expect("o");
-    // Hand: A_p = π·0.035², p_abs = 250·9.8/A_p + 101325, k = p_abs·A_p/0.03 (isothermal),
+    // Hand (SPEC §2.4): A_p = A_outer = π·0.045² carries the load and pushes the oil, the gas
+    // sits under A_inner = π·0.035²; p_abs = 250·9.8/A_p + 101325, k = p_abs·A_p²/(A_inner·0.03)
+    // (isothermal; the floating piston moves A_p/A_inner per unit stroke),
     // at v = 2 m/s: c = ρ·A_p³/(2·Cd²·A_o²)·v + A_p²·128·μ·l/(π·d⁴).
-    let ap = PI * 0.035f64.powi(2);
-    let k = (250.0 * 9.8 / ap + 101_325.0) * ap / 0.03;
+    let ap = PI * 0.045f64.powi(2);
+    let a_gas = PI * 0.035f64.powi(2);
+    let k = (250.0 * 9.8 / ap + 101_325.0) * ap * ap / (a_gas * 0.03);
     let ao = PI * 0.0025f64.powi(2);
     let mu = 868.0 * 32.2e-6;
     let c = 868.0 * ap.powi(3) / (2.0 * 0.49 * ao * ao) * 2.0
         + ap * ap * 128.0 * mu * 0.01 / (PI * 0.005f64.powi(4));
     let zeta = c / (2.0 * (k * 250.0).sqrt());
     assert!(close(r.num("gas_rate").expect("k"), k, 1e-6));
+    // The body mode on it: √(k/m)/(2π) ≈ 4.16 Hz (3.10 Hz with the load on A_inner).
+    let f = (k / 250.0).sqrt() / (2.0 * PI);
+    assert!(close(r.num("natural_frequency").expect("f"), f, 1e-6));
+    assert!((f - 4.16).abs() < 0.01, "{f}");
     assert!(close(
         r.num("thesis_orifice.damping_ratio_at_vmax").expect("z"),
         zeta,
         1e-6
     ));
-    // The 5 mm orifice is far off: ζ ≈ 27 at 2 m/s against a 0.2–0.4 band.
-    assert!(zeta > 20.0);
+    // The 5 mm orifice is far off: ζ ≈ 91 at 2 m/s against a 0.2–0.4 band.
+    assert!(zeta > 50.0, "{zeta}");
     assert_eq!(
         r.check("thesis_orifice.zeta_at_vmax").map(|c| c.status),
         Some(Status::Fail)

@@ -361,13 +361,17 @@ pub struct HydroParams {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct OleoParams {
-    /// Internal radius of the outer cylinder.
+    /// Internal radius of the outer cylinder: its bore holds the seal, so the inner
+    /// cylinder's end is a piston of this radius — the load-bearing, oil-displacing area
+    /// A_outer (SPEC §2.4, thesis §7.2.1, Fig. 7.3–7.5).
     #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.7")]
     pub outer_radius_m: f64,
-    /// Internal radius of the inner cylinder (load-bearing area).
+    /// Internal radius of the inner cylinder: the gas chamber and floating piston, area
+    /// A_inner; a stroke s moves the floating piston by (A_outer/A_inner)·s (SPEC §2.4).
     #[param(unit = "m", range = "[1e-3, 1]", source = "thesis Table 4.7")]
     pub inner_radius_m: f64,
-    /// Gas column length at static load.
+    /// Gas column length at static load (at `static_stroke_m`), in the gas chamber of area
+    /// A_inner: the static gas volume is A_inner·gas_column_m.
     #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.7")]
     pub gas_column_m: f64,
     /// Orifice radius (full opening).

@@ -55,18 +55,27 @@ fn every_concept_rests_in_static_equilibrium_on_a_flat_floor() {
 }
 
 #[test]
-fn oleo_static_pressure_is_6_37_bar_at_250_kg_in_both_forms() {
+fn oleo_static_pressure_is_6_37_bar_thesis_and_3_85_bar_physical_at_250_kg() {
+    // Thesis eq. H.4: m·g/A_inner = 6.37 bar; SPEC §2.4: the load sits on the outer bore,
+    // m·g/A_outer = 3.85 bar. Both from 250 kg, g = 9.8 and the radii, by hand.
     let p = thesis_unit();
-    for form in [Form::Thesis, Form::Physical] {
+    let w = 250.0 * 9.8;
+    for (form, radius, printed) in [(Form::Thesis, 0.035, 6.37), (Form::Physical, 0.045, 3.85)] {
         let r = simulate(
             &p,
             &spec(Concept::Oleo, form, FrameKind::TwoDof, RoadSpec::Flat, 0.1),
         )
         .expect("runs");
         let bar = r.metrics.static_pressure_bar.expect("gas strut");
+        let hand = w / (std::f64::consts::PI * radius * radius) / 1e5;
         assert!(
-            (bar - 6.37).abs() < 0.005,
-            "{}: {bar} bar (thesis §4.6.3: 6.37)",
+            (bar - hand).abs() < 1e-9,
+            "{}: {bar} vs {hand}",
+            form.name()
+        );
+        assert!(
+            (bar - printed).abs() < 0.01,
+            "{}: {bar} bar (printed {printed})",
             form.name()
         );
     }

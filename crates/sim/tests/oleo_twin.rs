@@ -24,12 +24,21 @@ fn last(r: &RunResult, col: &str) -> f64 {
     *r.series.column(col).and_then(|c| c.last()).expect("column")
 }
 
-/// Ideal gas at rest: the strut stroke that carries `mass_kg` with `gas_kg` of gas.
+/// The areas by hand (SPEC §2.4): the load and the oil on the outer bore, the gas under the
+/// floating piston in the inner cylinder.
+fn areas(p: &UnitParams) -> (f64, f64) {
+    let a = |r: f64| std::f64::consts::PI * r * r;
+    (a(p.oleo.outer_radius_m), a(p.oleo.inner_radius_m))
+}
+
+/// Ideal gas at rest: the strut stroke that carries `mass_kg` with `gas_kg` of gas. The gas
+/// column is `gas_column_m` at the static stroke and loses `A_outer/A_inner` per unit stroke.
 fn closed_form_stroke(p: &UnitParams, mass_kg: f64, gas_kg: f64) -> f64 {
-    let a = std::f64::consts::PI * p.oleo.inner_radius_m.powi(2);
-    let pressure = mass_kg * p.gravity_m_s2 / a + p.atmosphere_abs_pa;
+    let (a_outer, a_inner) = areas(p);
+    let pressure = mass_kg * p.gravity_m_s2 / a_outer + p.atmosphere_abs_pa;
     let volume = gas_kg * R_AIR * p.pneumatics.temperature_k / pressure;
-    p.oleo.gas_column_m + p.oleo.static_stroke_m - volume / a
+    let column = volume / a_inner;
+    p.oleo.static_stroke_m + (p.oleo.gas_column_m - column) * a_inner / a_outer
 }
 
 #[test]
@@ -104,9 +113,9 @@ fn refill_from_600_to_1000_kg_restores_the_ride_height() {
     // bring the ride height back to 25 mm, and check that against ISO 6358 bounds.
     let mut p = thesis_unit();
     p.sprung_mass_kg = 150.0;
-    let a = std::f64::consts::PI * p.oleo.inner_radius_m.powi(2);
+    let (a, a_inner) = areas(&p); // the load on A_outer, the gas volume in A_inner
     let t = p.pneumatics.temperature_k;
-    let column = a * p.oleo.gas_column_m; // gas volume at the 25 mm ride height
+    let column = a_inner * p.oleo.gas_column_m; // gas volume at the 25 mm ride height
     let m_for =
         |mass: f64| (mass * p.gravity_m_s2 / a + p.atmosphere_abs_pa) * column / (R_AIR * t);
     let dm = m_for(250.0) - m_for(150.0);
@@ -224,8 +233,9 @@ fn the_plunger_changes_the_orifice_and_the_damping() {
         (f_closed / f_open - 100.0).abs() < 1e-9,
         "{f_open} N -> {f_closed} N"
     );
-    // And the full-open force is the closed form ρ·A_p³·v²/(2·Cd²·A_o²) + laminar.
-    let a_p = std::f64::consts::PI * p.oleo.inner_radius_m.powi(2);
+    // And the full-open force is the closed form ρ·A_p³·v²/(2·Cd²·A_o²) + laminar, with the
+    // flow Q = A_p·v of the outer bore (SPEC §2.4).
+    let a_p = areas(&p).0;
     let a_o = std::f64::consts::PI * p.oleo.orifice_radius_m.powi(2);
     let rho = p.oil.density_kg_m3;
     let mu = rho * p.oil.kinematic_viscosity_m2_s;

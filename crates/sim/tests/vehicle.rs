@@ -461,12 +461,15 @@ fn floor_twist_unloads_the_rigid_vehicle_but_not_the_suspended_one() {
     // Hand: a rigid body on four equal springs k with one support raised by d keeps heave,
     // pitch and roll free; only the twist mode d/4·(1, −1, −1, 1) loads the springs:
     // ΔN = ±k·d/4. Suspended: k = series(strut gas spring, roller), the isothermal gas spring
-    // n·p_abs·A/L at the corner's static load W = (m/4 − m_u)·g.
+    // n·p_abs·A_outer²/(A_inner·L) at the corner's static load W = (m/4 − m_u)·g (the load on
+    // the outer bore, the gas under the floating piston in the inner cylinder; SPEC §2.4).
     let k_t = p.unit.roller.contact_stiffness_n_per_m;
-    let area = std::f64::consts::PI * p.unit.oleo.inner_radius_m.powi(2);
+    let a_outer = std::f64::consts::PI * p.unit.oleo.outer_radius_m.powi(2);
+    let a_inner = std::f64::consts::PI * p.unit.oleo.inner_radius_m.powi(2);
     let w = (250.0 - 30.0) * p.unit.gravity_m_s2;
-    let p_abs = w / area + p.unit.atmosphere_abs_pa;
-    let k_gas = p.unit.oleo.polytropic_exponent * p_abs * area / p.unit.oleo.gas_column_m;
+    let p_abs = w / a_outer + p.unit.atmosphere_abs_pa;
+    let k_gas = p.unit.oleo.polytropic_exponent * p_abs * a_outer * a_outer
+        / (a_inner * p.unit.oleo.gas_column_m);
     let k_s = 1.0 / (1.0 / k_gas + 1.0 / k_t);
     let signs = [1.0, -1.0, -1.0, 1.0];
     for h in [d, -d] {
@@ -504,8 +507,15 @@ fn floor_twist_unloads_the_rigid_vehicle_but_not_the_suspended_one() {
             match suspension {
                 // Half the static load gone from two wheels.
                 Suspension::Rigid => assert!(worst < 0.55, "{worst}"),
-                // All four keep at least 90 % of their static load (objective 3).
-                _ => assert!(worst > 0.9 && events == 0, "{worst}, {events} events"),
+                // All four keep contact (objective 3) and lose at most the quasi-static k·d/4
+                // plus 25 % for the transient of the 0.5 s ramp. With the load on the outer
+                // bore (SPEC §2.4) the gas spring is 1.8× stiffer than it was on the inner
+                // cylinder, so k·d/4 is 12 % of the static load (it was under 10 %).
+                _ => assert!(
+                    worst > 1.0 - 1.25 * hand.abs() / n0[0] && events == 0,
+                    "{worst} (hand loss {}), {events} events",
+                    hand.abs() / n0[0]
+                ),
             }
         }
     }

@@ -957,9 +957,15 @@ fn simulate_2dof_oleo_reports_contact_and_pressure() {
         "contact_lost: {}",
         v["contact_lost"]
     );
-    // 250 kg · 9.8 m/s² on π·(35 mm)² = 6.37 bar gauge.
+    // The physical form carries the load on the outer bore (SPEC §2.4):
+    // 250 kg · 9.8 m/s² on π·(45 mm)² = 3.85 bar gauge.
     let p0 = num("static_pressure_bar");
-    assert!((p0 - 6.37).abs() < 0.01, "static pressure {p0} bar");
+    let hand = 250.0 * 9.8 / (std::f64::consts::PI * 0.045f64.powi(2)) / 1e5;
+    assert!(
+        (p0 - hand).abs() < 1e-9,
+        "static pressure {p0} bar vs {hand}"
+    );
+    assert!((p0 - 3.85).abs() < 0.01, "static pressure {p0} bar");
     let (pmin, pmax) = (num("min_pressure_bar"), num("max_pressure_bar"));
     assert!(pmin < p0 && p0 < pmax, "{pmin} < {p0} < {pmax}");
     let dir = Path::new(&out);
@@ -1304,7 +1310,9 @@ fn strut_static_prints_ride_height_vs_load() {
     let mid = &rows[2];
     assert!((mid["load_kg"].as_f64().expect("kg") - 250.0).abs() < 1e-9);
     assert!((mid["ride_height_m"].as_f64().expect("h") - 0.025).abs() < 1e-9);
-    assert!((mid["pressure_bar"].as_f64().expect("p") - 6.366).abs() < 0.001);
+    // 250 kg · 9.8 m/s² on the outer bore π·(45 mm)² (SPEC §2.4): 3.851 bar gauge.
+    let hand = 250.0 * 9.8 / (std::f64::consts::PI * 0.045f64.powi(2)) / 1e5;
+    assert!((mid["pressure_bar"].as_f64().expect("p") - hand).abs() < 1e-9);
     bad_input(
         &["strut", "static", "--load", "350..150kg"],
         &["--load", "must rise"],

@@ -2,7 +2,9 @@
 //!
 //! The orifice law of the physical strut model (SPEC §2.4, `sdu-model` `OleoPhysical`):
 //!
-//! `Δp = ρ·Q·|Q| / (2·Cd²·A_o²) + 128·μ·l·Q / (π·d⁴)`, `Q = A_p·ṡ`, `d = 2·√(A_o/π)`, `μ = ρ·ν`.
+//! `Δp = ρ·Q·|Q| / (2·Cd²·A_o²) + 128·μ·l·Q / (π·d⁴)`, `Q = A_p·ṡ`, `d = 2·√(A_o/π)`, `μ = ρ·ν`,
+//! where `A_p` is the load-bearing, oil-displacing area: the outer cylinder's bore, in which
+//! the seal sits (SPEC §2.4, `sdu_model::strut::OleoAreas::piston_m2`).
 //!
 //! With `d⁴ = 16·A_o²/π²` the laminar term is `8·π·μ·l·Q / A_o²`, so *both* terms scale with
 //! `1/A_o²` and the law inverts in closed form. The strut force `F = Δp·A_p` over the
@@ -13,10 +15,10 @@
 //!
 //! The coefficient is finite at `ṡ = 0` (laminar limit), so no division by a vanishing
 //! stroke rate occurs. The oil inertance (a mass, not a damping) and the gas spring are not
-//! part of the damping request and are left out. With the thesis orifice the full-open
-//! coefficient is ≈ 270 + 130 900·|ṡ| N·s/m (13.4 kN·s/m at 0.1 m/s) and the plunger's 10 %
-//! area multiplies it by 100: the achievable band is narrow in the sense that at bump
-//! velocities even full open is very firm (SPEC §2.4: the strut nearly locks).
+//! part of the damping request and are left out. With the thesis orifice under the 45 mm
+//! bore the full-open coefficient is ≈ 737 + 591 500·|ṡ| N·s/m (59.9 kN·s/m at 0.1 m/s) and
+//! the plunger's 10 % area multiplies it by 100: the achievable band is narrow in the sense
+//! that at bump velocities even full open is very firm (SPEC §2.4: the strut nearly locks).
 
 use sdu_params::Params;
 
@@ -27,8 +29,13 @@ use super::DampingRequest;
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct OrificeParams {
-    /// Inner-cylinder (load-bearing) radius: 0.035 m.
-    #[param(unit = "m", range = "[1e-3, 1]", source = "thesis Table 4.7")]
+    /// Radius of the load-bearing, oil-displacing piston — the outer cylinder's bore, where
+    /// the seal sits (`strut.oleo.outer_radius_m`): 0.045 m.
+    #[param(
+        unit = "m",
+        range = "(0, 1]",
+        source = "thesis Table 4.7, §7.2.1; SPEC §2.4"
+    )]
     pub piston_radius_m: f64,
     /// Orifice radius at full opening: 0.0025 m.
     #[param(unit = "m", range = "[1e-5, 0.5]", source = "thesis Table 4.7")]
@@ -58,7 +65,7 @@ impl OrificeParams {
     /// The thesis strut.
     pub const fn thesis_default() -> Self {
         Self {
-            piston_radius_m: 0.035,
+            piston_radius_m: 0.045,
             orifice_radius_m: 0.0025,
             orifice_length_m: 0.01,
             discharge_coefficient: 0.7,
@@ -94,7 +101,7 @@ pub struct OpeningCommand {
 /// The inverse orifice model.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct InverseStrut {
-    /// Load-bearing area A_p \[m²\].
+    /// Load-bearing, oil-displacing area A_p (the outer bore) \[m²\].
     pub piston_area_m2: f64,
     /// Full orifice area \[m²\].
     pub full_area_m2: f64,
@@ -195,16 +202,17 @@ mod tests {
     #[test]
     fn closed_form_numbers_of_the_thesis_orifice() {
         let s = InverseStrut::new(&OrificeParams::thesis_default());
-        // A_p/A_o = (35/2.5)² = 196.
-        assert!((s.piston_area_m2 / s.full_area_m2 - 196.0).abs() < 1e-9);
-        // Full open at 0.1 m/s: A_p²/A_o²·(ρ·A_p·0.1/(2·0.49) + 8π·ρν·l).
-        let a_p = s.piston_area_m2;
-        let expect = 196.0f64
-            * 196.0
+        // A_p/A_o = (45/2.5)² = 324 (the outer bore over the orifice, SPEC §2.4).
+        assert!((s.piston_area_m2 / s.full_area_m2 - 324.0).abs() < 1e-9);
+        // Full open at 0.1 m/s: A_p²/A_o²·(ρ·A_p·0.1/(2·0.49) + 8π·ρν·l), with A_p = π·45².
+        let a_p = core::f64::consts::PI * 0.045 * 0.045;
+        let expect = 324.0f64
+            * 324.0
             * (868.0 * a_p * 0.1 / 0.98 + 8.0 * core::f64::consts::PI * 868.0 * 32.2e-6 * 0.01);
         let c = s.coefficient_n_s_per_m(s.full_area_m2, 0.1);
         assert!((c / expect - 1.0).abs() < 1e-12, "{c} vs {expect}");
-        assert!((c - 13_363.0).abs() < 5.0, "{c}");
+        // By hand: 324²·(0.5635 + 0.0070) = 59 890 N·s/m.
+        assert!((c - 59_890.0).abs() < 10.0, "{c}");
         // 10 % area: 100× the coefficient.
         let c10 = s.coefficient_n_s_per_m(0.1 * s.full_area_m2, 0.1);
         assert!((c10 / c - 100.0).abs() < 1e-9);

@@ -42,12 +42,14 @@
 //! [`StepperDrive`] moves the plunger there at the stepper's rate limit.
 //!
 //! ## Default coefficients
-//! The oleo strut's gas spring at the static point is `k = n·p_abs·A_p/l` ≈ 94.7 kN/m
-//! (6.37 bar gauge, 30 mm column), so the body mode of a 250 kg corner is ≈ 3.1 Hz and its
-//! critical damping `2·√(k·m)` ≈ 9.7 kN·s/m. The defaults: high state 10 kN·s/m
-//! (≈ critical), low state 0 (the thesis' "as close to zero as possible" — the orifice
-//! clips it to full open), skyhook/groundhook gain 5 kN·s/m (ζ ≈ 0.5). All assumed;
-//! configured by the `control.damping.*` keys.
+//! The oleo strut's gas spring at the static point is `k = n·p_abs·A_outer²/(A_inner·l)`
+//! ≈ 170.5 kN/m (load on the 45 mm bore at 3.85 bar gauge, floating piston in the 35 mm
+//! inner cylinder with a 30 mm column; SPEC §2.4), so the body mode of a 250 kg corner is
+//! ≈ 4.2 Hz and its critical damping `2·√(k·m)` ≈ 13.1 kN·s/m. The defaults were chosen when
+//! the twin carried the load on the inner cylinder (94.7 kN/m, 3.1 Hz, 9.7 kN·s/m) and are
+//! kept: high state 10 kN·s/m (≈ 0.77 of critical now), low state 0 (the thesis' "as close
+//! to zero as possible" — the orifice clips it to full open), skyhook/groundhook gain
+//! 5 kN·s/m (ζ ≈ 0.38). All assumed; configured by the `control.damping.*` keys.
 
 mod inverse;
 mod laws;

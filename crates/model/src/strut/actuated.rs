@@ -12,20 +12,25 @@
 //! open volume, `dp/dt = (n/V)·(R·T_in·ṁ_in − R·T_g·ṁ_out) − n·p·V̇/V`, with `T_g = p·V/(m·R)`
 //! and inflow at the reservoir temperature. For n = 1 and equal temperatures this is exactly
 //! `p = m·R·T/V`; with ṁ = 0 it is exactly `p·Vⁿ = const`.
-//! Gas volume: `V = A_p·(L − s_abs)`, where `L = gas_column_m + static_stroke_m` is the column at
-//! full extension (so the configured column is reached at the configured static stroke).
+//! Areas as in [`super::oleo`] ([`OleoAreas`]): the load sits on the outer bore A_outer, the
+//! gas in the inner cylinder under the floating piston of area A_inner, and a stroke moves the
+//! floating piston by `r·s`, `r = A_outer/A_inner`. Gas volume: `V = A_inner·(L − r·s_abs)`,
+//! where `L = gas_column_m + r·static_stroke_m` is the column at full extension (so the
+//! configured column is reached at the configured static stroke); `V̇ = −A_outer·ṡ`.
 //!
 //! ## Ride height
-//! At rest (friction zero, thermal equilibrium at T0) the gas carries the load:
-//! `p = W/A_p + p_atm`, `V = m·R·T0/p`, so the static stroke is `s = L − m·R·T0/(p·A_p)`
-//! ([`ActuatedOleo::static_stroke_m`]); the gas mass for a target stroke is its inverse
-//! ([`ActuatedOleo::gas_mass_for_stroke_kg`]).
+//! At rest (friction zero, thermal equilibrium at T0) the gas carries the load on the piston:
+//! `p = W/A_outer + p_atm`, `V = m·R·T0/p`, so the static stroke is
+//! `s = (L − m·R·T0/(p·A_inner))/r` ([`ActuatedOleo::static_stroke_m`]); the gas mass for a
+//! target stroke is its inverse ([`ActuatedOleo::gas_mass_for_stroke_kg`]).
+//! The orifice law is [`OrificeLaw`] on A_outer at the plunger's opening.
 //!
 //! ## Inputs and outputs
 //! The discrete inputs (fill/vent valve open, plunger area fraction) are fields the
 //! co-simulation loop sets between integration segments; valve switching delays and the
 //! stepper live in [`crate::pneumatics`] and [`crate::plunger`].
 
+use super::oleo::{OleoAreas, OrificeLaw};
 use super::{Strut, StrutForce, StrutMotion, circle_area_m2};
 use crate::params::{OilParams, OleoParams};
 use crate::pneumatics::{Iso6358, R_AIR_J_PER_KG_K, Reservoir};
@@ -61,7 +66,7 @@ pub struct ActuatedOleo {
     oil: OilParams,
     pn: PneumaticParams,
     atmosphere_abs_pa: f64,
-    piston_area_m2: f64,
+    areas: OleoAreas,
     full_orifice_area_m2: f64,
     column_full_extension_m: f64,
     static_force_n: f64,
@@ -83,15 +88,16 @@ impl ActuatedOleo {
         static_force_n: f64,
         atmosphere_abs_pa: f64,
     ) -> Self {
-        let a_p = circle_area_m2(p.inner_radius_m);
+        let areas = OleoAreas::of(p);
         let mut s = Self {
             p: *p,
             oil: *oil,
             pn: *pn,
             atmosphere_abs_pa,
-            piston_area_m2: a_p,
+            areas,
             full_orifice_area_m2: circle_area_m2(p.orifice_radius_m),
-            column_full_extension_m: p.gas_column_m + p.static_stroke_m,
+            column_full_extension_m: p.gas_column_m
+                + areas.floating_piston_ratio() * p.static_stroke_m,
             static_force_n,
             initial_gas_mass_kg: 0.0,
             fill_open: false,
@@ -102,9 +108,17 @@ impl ActuatedOleo {
         s
     }
 
-    /// Load-bearing area A_p [m²].
+    /// Load-bearing, oil-displacing area A_outer [m²].
     pub fn piston_area_m2(&self) -> f64 {
-        self.piston_area_m2
+        self.areas.piston_m2
+    }
+    /// Piston and gas-chamber areas.
+    pub fn areas(&self) -> OleoAreas {
+        self.areas
+    }
+    /// Gas column length at full extension `L` [m].
+    pub fn column_full_extension_m(&self) -> f64 {
+        self.column_full_extension_m
     }
     /// Initial gas charge [kg].
     pub fn initial_gas_mass_kg(&self) -> f64 {
@@ -114,26 +128,33 @@ impl ActuatedOleo {
     pub fn static_force_n(&self) -> f64 {
         self.static_force_n
     }
-    /// Gas volume at absolute stroke `s_abs_m` [m³].
+    /// Gas volume at absolute stroke `s_abs_m` [m³]: `A_inner·(L − r·s_abs)`, the column
+    /// floored at 10⁻³ of the static one.
     pub fn gas_volume_m3(&self, s_abs_m: f64) -> f64 {
-        self.piston_area_m2
-            * (self.column_full_extension_m - s_abs_m).max(1e-3 * self.p.gas_column_m)
+        self.areas.gas_m2
+            * self
+                .areas
+                .gas_column_after_m(self.column_full_extension_m, s_abs_m)
+                .max(1e-3 * self.p.gas_column_m)
     }
     /// Static absolute stroke [m] of `gas_mass_kg` under `load_n` (isothermal at T0).
     pub fn static_stroke_m(&self, load_n: f64, gas_mass_kg: f64) -> f64 {
-        let p = load_n / self.piston_area_m2 + self.atmosphere_abs_pa;
+        let p = self.areas.static_gauge_pa(load_n) + self.atmosphere_abs_pa;
         let v = gas_mass_kg * R_AIR_J_PER_KG_K * self.pn.temperature_k / p;
-        self.column_full_extension_m - v / self.piston_area_m2
+        (self.column_full_extension_m - v / self.areas.gas_m2) / self.areas.floating_piston_ratio()
     }
     /// Gas mass [kg] that puts `load_n` at absolute stroke `s_abs_m`.
     pub fn gas_mass_for_stroke_kg(&self, load_n: f64, s_abs_m: f64) -> f64 {
-        let p = load_n / self.piston_area_m2 + self.atmosphere_abs_pa;
-        p * self.piston_area_m2 * (self.column_full_extension_m - s_abs_m)
+        let p = self.areas.static_gauge_pa(load_n) + self.atmosphere_abs_pa;
+        p * self.areas.gas_m2
+            * self
+                .areas
+                .gas_column_after_m(self.column_full_extension_m, s_abs_m)
             / (R_AIR_J_PER_KG_K * self.pn.temperature_k)
     }
-    /// Static gauge pressure under `load_n` [Pa] (independent of the charge).
+    /// Static gauge pressure under `load_n` [Pa] (independent of the charge): `W/A_outer`.
     pub fn static_gauge_pa(&self, load_n: f64) -> f64 {
-        load_n / self.piston_area_m2
+        self.areas.static_gauge_pa(load_n)
     }
     /// Reservoir absolute pressure [Pa] for a reservoir mass.
     pub fn reservoir_pressure_abs_pa(&self, mass_kg: f64) -> f64 {
@@ -148,30 +169,20 @@ impl ActuatedOleo {
         &self.oil
     }
 
-    /// Quadratic and laminar orifice coefficients at the current area fraction.
-    fn orifice_dp_pa(&self, rate_m_s: f64) -> f64 {
+    /// The orifice law at the current area fraction (on A_outer).
+    pub fn orifice(&self) -> OrificeLaw {
         let a_o = self.full_orifice_area_m2 * self.area_fraction.clamp(1e-3, 1.0);
-        let a_p = self.piston_area_m2;
-        let rho = self.oil.density_kg_m3;
-        let mu = rho * self.oil.kinematic_viscosity_m2_s;
-        let d = 2.0 * crate::math::sqrt(a_o / core::f64::consts::PI);
-        let cd = self.p.discharge_coefficient;
-        let q = a_p * rate_m_s;
-        rho * q * crate::math::fabs(q) / (2.0 * cd * cd * a_o * a_o)
-            + 128.0 * mu * self.p.orifice_length_m * q
-                / (core::f64::consts::PI * crate::math::pow(d, 4.0))
-    }
-
-    /// Oil inertance on the stroke at the current opening [kg].
-    fn inertance_kg(&self) -> f64 {
-        let a_o = self.full_orifice_area_m2 * self.area_fraction.clamp(1e-3, 1.0);
-        self.oil.density_kg_m3 * self.p.orifice_length_m * self.piston_area_m2 * self.piston_area_m2
-            / a_o
+        OrificeLaw::new(&self.p, &self.oil, self.areas.piston_m2, a_o)
     }
 
     /// Damping force of the orifice at `rate_m_s` with the current opening [N].
     pub fn orifice_force_n(&self, rate_m_s: f64) -> f64 {
-        self.orifice_dp_pa(rate_m_s) * self.piston_area_m2
+        self.orifice().force_n(rate_m_s)
+    }
+
+    /// Static absolute gas pressure [Pa] that carries the configured load.
+    fn static_abs_pa(&self) -> f64 {
+        self.areas.static_gauge_pa(self.static_force_n) + self.atmosphere_abs_pa
     }
 }
 
@@ -182,7 +193,7 @@ impl Strut for ActuatedOleo {
     fn init_internal(&self, x: &mut [f64]) {
         x[GAS_MASS] = self.initial_gas_mass_kg;
         // Exactly the static pressure (the charge was computed from it): no W − W residue.
-        x[GAS_PRESSURE] = self.static_force_n / self.piston_area_m2 + self.atmosphere_abs_pa;
+        x[GAS_PRESSURE] = self.static_abs_pa();
         x[RESERVOIR_MASS] = self
             .pn
             .reservoir
@@ -190,9 +201,10 @@ impl Strut for ActuatedOleo {
         x[VENTED_MASS] = 0.0;
     }
     fn evaluate(&self, m: StrutMotion, x: &[f64], dx: &mut [f64]) -> StrutForce {
-        let a = self.piston_area_m2;
+        let a = self.areas.piston_m2;
         let s_abs = self.p.static_stroke_m + m.stroke_m;
         let v = self.gas_volume_m3(s_abs);
+        // V = A_inner·(L − r·s_abs): V̇ = −A_inner·r·ṡ = −A_outer·ṡ (the oil displaced).
         let v_dot = -a * m.stroke_rate_m_s;
         let (m_g, p_g, m_r) = (x[GAS_MASS].max(1e-12), x[GAS_PRESSURE], x[RESERVOIR_MASS]);
         let t_g = p_g * v / (m_g * R_AIR_J_PER_KG_K);
@@ -226,17 +238,18 @@ impl Strut for ActuatedOleo {
         dx[GAS_PRESSURE] = n / v * (R_AIR_J_PER_KG_K * (h_in - h_vent) - p_g * v_dot);
         dx[RESERVOIR_MASS] = -fill;
         dx[VENTED_MASS] = vent;
-        let p_chamber = p_g + self.orifice_dp_pa(m.stroke_rate_m_s);
+        let orifice = self.orifice();
+        let p_chamber = p_g + orifice.dp_pa(m.stroke_rate_m_s);
         let friction = self.p.seal_friction_n
             * crate::math::tanh(m.stroke_rate_m_s / self.p.friction_smoothing_velocity_m_s);
         let (stop, in_stop) = end_stop(&self.p, s_abs, m.stroke_rate_m_s);
         let others = friction + stop;
         // Relative to the static pressure, which carries the static load exactly.
-        let p_static = self.static_force_n / a + self.atmosphere_abs_pa;
+        let p_static = self.static_abs_pa();
         let f = (p_chamber - p_static) * a + others;
         let p_min_gauge = self.p.vapour_pressure_abs_pa - self.atmosphere_abs_pa;
         let mut out = StrutForce::plain(f);
-        out.inertance_kg = self.inertance_kg();
+        out.inertance_kg = orifice.inertance_kg;
         out.min_force_n = (self.p.vapour_pressure_abs_pa - p_static) * a + others;
         out.pressure_gauge_pa = Some(p_chamber - self.atmosphere_abs_pa);
         out.pressure_area_m2 = a;
@@ -356,14 +369,21 @@ mod tests {
         x
     }
 
+    /// Independent areas from the Table 4.7 radii.
+    const A_OUTER: f64 = core::f64::consts::PI * 0.045 * 0.045;
+    const A_INNER: f64 = core::f64::consts::PI * 0.035 * 0.035;
+
     #[test]
     fn isothermal_and_adiabatic_compression_follow_p_v_n() {
         for n in [1.0, 1.4] {
             let s = strut(n);
-            let p1 = 2450.0 / s.piston_area_m2() + 101_325.0;
+            // The load on the outer bore: p1 = W/A_outer + p_atm (SPEC §2.4).
+            let p1 = 2450.0 / A_OUTER + 101_325.0;
             let x = compress(&s, 0.01, 0.5);
-            // Closed form: p2 = p1·(V1/V2)ⁿ with V = A·l, l from 30 mm to 20 mm.
-            let expect = p1 * libm::pow(0.03 / 0.02, n);
+            // Closed form: p2 = p1·(V1/V2)ⁿ with V = A_inner·l; 10 mm of stroke moves the
+            // floating piston (45/35)²·10 = 16.5 mm: l from 30 mm to 13.5 mm.
+            let l2 = 0.03 - A_OUTER / A_INNER * 0.01;
+            let expect = p1 * libm::pow(0.03 / l2, n);
             assert!(
                 (x[GAS_PRESSURE] / expect - 1.0).abs() < 1e-9,
                 "n = {n}: {} vs {expect}",
@@ -378,10 +398,55 @@ mod tests {
     }
 
     #[test]
+    fn gas_volume_falls_by_the_oil_the_outer_bore_displaces() {
+        let s = strut(1.0);
+        // At the static stroke the configured 30 mm column in the inner cylinder.
+        assert!((s.gas_volume_m3(0.025) - A_INNER * 0.03).abs() < 1e-15);
+        // Per metre of stroke the gas loses A_outer of volume (the floating piston moves
+        // A_outer/A_inner as far).
+        for (a, b) in [(0.0, 0.01), (0.02, 0.03), (0.01, 0.04)] {
+            let dv = s.gas_volume_m3(a) - s.gas_volume_m3(b);
+            assert!((dv - A_OUTER * (b - a)).abs() < 1e-15, "{a}..{b}: {dv}");
+        }
+        // Full extension holds L = 30 mm + (45/35)²·25 mm of column; it closes at L·A_i/A_o
+        // = 43.1 mm of absolute stroke, inside the 50 mm stroke (the config rule only asks
+        // the column to exceed the 25 mm travel, see docs/models.md).
+        let l = 0.03 + A_OUTER / A_INNER * 0.025;
+        assert!((s.column_full_extension_m() - l).abs() < 1e-15);
+        assert!((l * A_INNER / A_OUTER - 0.043_148).abs() < 1e-6);
+    }
+
+    #[test]
+    fn static_stroke_is_the_ideal_gas_closed_form_on_the_two_areas() {
+        let s = strut(1.0);
+        let m = s.initial_gas_mass_kg();
+        // Charge: p·V/(R·T) with p = W/A_outer + p_atm, V = A_inner·30 mm.
+        let p = 2450.0 / A_OUTER + 101_325.0;
+        let expect = p * A_INNER * 0.03 / (R_AIR_J_PER_KG_K * T_REF_K);
+        assert!((m / expect - 1.0).abs() < 1e-12, "{m} vs {expect}");
+        // 350 kg on the same charge: V = m·R·T/p', column l = V/A_inner, stroke
+        // s = (L − l)/r.
+        let w = 350.0 * 9.8;
+        let p2 = w / A_OUTER + 101_325.0;
+        let l = m * R_AIR_J_PER_KG_K * T_REF_K / p2 / A_INNER;
+        let r = A_OUTER / A_INNER;
+        let s_cf = (0.03 + r * 0.025 - l) / r;
+        assert!((s.static_stroke_m(w, m) - s_cf).abs() < 1e-12);
+        assert!((s.static_gauge_pa(w) - w / A_OUTER).abs() < 1e-9);
+        // At rest the evaluated force is zero.
+        let mut x = [0.0; 4];
+        s.init_internal(&mut x);
+        let f = s.evaluate(StrutMotion::default(), &x, &mut [0.0; 4]);
+        assert_eq!(f.force_n, 0.0);
+        assert!((f.pressure_gauge_pa.unwrap_or(f64::NAN) - 2450.0 / A_OUTER).abs() < 1e-6);
+    }
+
+    #[test]
     fn ride_height_round_trip() {
         let s = strut(1.0);
+        // Up to 40 mm: the column closes at 43.1 mm (above).
         for load in [1000.0, 2450.0, 4000.0] {
-            for stroke in [0.005, 0.025, 0.045] {
+            for stroke in [0.005, 0.025, 0.04] {
                 let m = s.gas_mass_for_stroke_kg(load, stroke);
                 assert!(m > 0.0);
                 assert!((s.static_stroke_m(load, m) - stroke).abs() < 1e-12);

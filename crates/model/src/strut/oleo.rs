@@ -1,36 +1,152 @@
-//! Concept (e): the oleo-pneumatic strut (thesis §4.6, App. H, Table 4.7; SPEC §2.4).
+//! Concept (e): the oleo-pneumatic strut (thesis §4.6, §7.2.1, App. H, Table 4.7; SPEC §2.4).
 //!
-//! Oil and gas share the inner cylinder; stroking the strut pushes oil through the orifice
-//! and compresses the gas column.
+//! ## The hardware and its areas ([`OleoAreas`]; thesis §7.2.1, Fig. 7.3–7.5)
+//! The outer cylinder slides over the inner one; the seal sits in the outer cylinder's bore
+//! (radius `outer_radius_m`, 45 mm). The inner cylinder's end is therefore a piston of the
+//! *bore's* area `A_outer = π·45² mm²` = 6.362·10⁻³ m²: it carries the load and displaces oil
+//! at `Q = A_outer·ṡ` through the orifice plate into the inner cylinder, where the oil pushes
+//! the floating piston (area `A_inner = π·35² mm²` = 3.848·10⁻³ m², the gas chamber's) into
+//! the gas. A stroke `s` moves the floating piston by `(A_outer/A_inner)·s` = 1.653·s.
 //!
 //! ## `thesis` form ([`OleoThesis`]) — eq. H.58–H.62 as published
 //! - Gas spring (H.8) linearised about `a` (H.15) with the *gauge* pressure P1 = m·g/A_inner
-//!   in Boyle's law (the physical law needs absolute pressure).
+//!   (eq. H.4: 6.37 bar at 250 kg) in Boyle's law (the physical law needs absolute
+//!   pressure), and the floating piston moving with the stroke (`Δl = z`, H.6).
 //! - Shock loss (H.18–H.23) `F3 = ½·ρ·K_L·A_outer·ż|ż|` with the *piston* velocity ż — the
-//!   jet in the orifice is `A_p/A_o` = 196 times faster, so the published term is 196² ≈ 38 000
-//!   times too small; `K_L` is the contraction + squared-expansion sum of H.18.
-//! - Laminar friction (H.40–H.45) `ΔP5 = R·(ρ·q)²` — the Hagen–Poiseuille loss is *linear* in
-//!   q; the thesis squared it (and used the kinematic viscosity for μ).
+//!   jet in the orifice is `A_outer/A_o` = 324 times faster, so the published term is
+//!   324² ≈ 105 000 times too small; `K_L` is the contraction + squared-expansion sum of H.18.
+//! - Laminar friction (H.40–H.45) `ΔP5 = R·(ρ·q)²`, `q = A_outer·ż` — the Hagen–Poiseuille
+//!   loss is *linear* in q; the thesis squared it (and used the kinematic viscosity for μ).
 //! - Both damping terms are replaced by least-squares trend lines over ±v (H.24–H.57, using
 //!   the formula of the thesis' code, Fig. H.14, which has the `n·Σv²` the printed H.29
 //!   lacks). The fit range and `a` are not published (VelSetUp.mdl, Fig. H.18): configuration
 //!   keys, marked assumed.
 //! - Orifice oil inertance `F4 = (ρ·l/A_o)·A_outer²·z̈` (H.39).
+//! - The published model is inconsistent in its areas: the spring carries the load on
+//!   A_inner (P1 = m·g/A_inner, rate P1·A_inner/l1 = m·g/l1 = 81.7 kN/m at 250 kg), while the
+//!   orifice flow and the inertance use A_outer (H.22–H.45). One consistent piston of area
+//!   A_outer carries the load at m·g/A_outer = 3.85 bar and, with the floating piston moving
+//!   1.653·z, has the gauge-Boyle rate m·g·(A_outer/A_inner)/l1 = 135 kN/m (170.5 kN/m with
+//!   absolute pressure, the physical form). The thesis form keeps the published areas.
 //!
 //! ## `physical` form ([`OleoPhysical`]) — SPEC §2.4
-//! - Gas: polytropic `p·Vⁿ = const` on *absolute* pressure; gas area = A_inner, column
-//!   `gas_column_m` at static load; the static pressure is `m·g/A_inner` gauge (6.37 bar for
-//!   250 kg, §4.6.3).
-//! - Orifice: `Δp = ρ·Q·|Q|/(2·Cd²·A_o²) + 128·μ·l·Q/(π·d⁴)` with `Q = A_p·ṡ`, `μ = ρ·ν`,
-//!   plus the oil inertance `ρ·l/A_o` on `Q̇` (effective mass `ρ·l·A_p²/A_o`).
-//! - The load chamber cannot go below the vapour pressure (cavitation clamp, flagged).
+//! - Gas: polytropic `p·Vⁿ = const` on *absolute* pressure in the gas chamber of area
+//!   A_inner; `gas_column_m` is the gas column length in that chamber at the static point;
+//!   a stroke `s` shortens it to `l1 − (A_outer/A_inner)·s` (gas volume
+//!   `A_inner·l1 − A_outer·s`). The static pressure is `m·g/A_outer` gauge (3.85 bar for
+//!   250 kg), the static gas-spring rate `n·p_abs·A_outer²/(A_inner·l1)`.
+//! - Orifice: `Δp = ρ·Q·|Q|/(2·Cd²·A_o²) + 128·μ·l·Q/(π·d⁴)` with `Q = A_outer·ṡ`, `μ = ρ·ν`,
+//!   plus the oil inertance `ρ·l/A_o` on `Q̇` (effective mass `ρ·l·A_outer²/A_o`), the force
+//!   on the stroke `Δp·A_outer` ([`OrificeLaw`]).
+//! - The load chamber (the outer cylinder's oil) cannot go below the vapour pressure
+//!   (cavitation clamp on `A_outer`, flagged).
 //! - Seal friction (tanh-smoothed Coulomb) and stiff end stops at 0 and `stroke_max_m`.
+//!   With the thesis unit the gas column closes at `l1·A_inner/A_outer` = 18.1 mm of
+//!   compression from the static point, before the bump stop 25 mm away: the gas pressure
+//!   rises without bound first (the column is floored at 10⁻³·l1 so the model never divides
+//!   by zero).
 //!
 //! With the 5 mm orifice the strut nearly locks at bump velocities: at ṡ = 1 m/s the orifice
-//! Δp is ≈ 340 bar. The roller compliance then carries the bump (2-DOF frame).
+//! Δp is ≈ 930 bar (`ρ·(A_outer/A_o)²/(2·Cd²)`). The roller compliance then carries the bump
+//! (2-DOF frame).
 
 use super::{Strut, StrutForce, StrutMotion, circle_area_m2};
 use crate::params::{OilParams, OleoParams};
+
+/// The areas of the oleo strut from its hardware (SPEC §2.4; thesis §7.2.1, Fig. 7.3–7.5):
+/// the one declaration the twin, the design tools and the controller's configuration use.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OleoAreas {
+    /// Load-bearing and oil-displacing area A_outer = π·`outer_radius_m`² [m²] (the seal
+    /// sits in the outer cylinder's bore).
+    pub piston_m2: f64,
+    /// Gas-chamber (floating piston) area A_inner = π·`inner_radius_m`² [m²].
+    pub gas_m2: f64,
+}
+
+impl OleoAreas {
+    /// The areas of a strut.
+    pub fn of(p: &OleoParams) -> Self {
+        Self {
+            piston_m2: circle_area_m2(p.outer_radius_m),
+            gas_m2: circle_area_m2(p.inner_radius_m),
+        }
+    }
+
+    /// Floating-piston travel per unit stroke, A_outer/A_inner [-] (1.653 for 45/35 mm).
+    pub fn floating_piston_ratio(&self) -> f64 {
+        self.piston_m2 / self.gas_m2
+    }
+
+    /// Gauge pressure [Pa] that carries `load_n` on the piston: `load/A_outer`.
+    pub fn static_gauge_pa(&self, load_n: f64) -> f64 {
+        load_n / self.piston_m2
+    }
+
+    /// The thesis' static gauge pressure P1 = `load/A_inner` [Pa] (eq. H.4).
+    pub fn thesis_static_gauge_pa(&self, load_n: f64) -> f64 {
+        load_n / self.gas_m2
+    }
+
+    /// Gas column length [m] after a compression `stroke_m` from a point where the column is
+    /// `column_m`: `column − (A_outer/A_inner)·stroke` (not floored).
+    pub fn gas_column_after_m(&self, column_m: f64, stroke_m: f64) -> f64 {
+        column_m - self.floating_piston_ratio() * stroke_m
+    }
+
+    /// Gas-spring rate on the stroke [N/m] of a column `column_m` at absolute pressure
+    /// `p_abs_pa`, polytropic exponent `n`: `n·p·A_outer²/(A_inner·l)`.
+    pub fn gas_rate_n_per_m(&self, n: f64, p_abs_pa: f64, column_m: f64) -> f64 {
+        n * p_abs_pa * self.piston_m2 * self.piston_m2 / (self.gas_m2 * column_m)
+    }
+}
+
+/// The physical orifice law on the stroke (SPEC §2.4): oil flow `Q = A_p·ṡ` through the
+/// orifice area `A_o`, `Δp = ρ·Q·|Q|/(2·Cd²·A_o²) + 128·μ·l·Q/(π·d⁴)` with
+/// `d = 2·√(A_o/π)`, `μ = ρ·ν`, the force `Δp·A_p`, and the oil inertance `ρ·l/A_o` on `Q̇`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OrificeLaw {
+    /// Piston (oil-displacing) area A_p [m²].
+    pub piston_m2: f64,
+    /// Orifice area A_o [m²].
+    pub orifice_m2: f64,
+    /// Quadratic coefficient ρ·A_p³/(2·Cd²·A_o²) [N·s²/m²].
+    pub quadratic_n_s2_per_m2: f64,
+    /// Laminar coefficient A_p²·128·μ·l/(π·d⁴) [N·s/m].
+    pub laminar_n_s_per_m: f64,
+    /// Oil inertance on the stroke ρ·l·A_p²/A_o [kg].
+    pub inertance_kg: f64,
+}
+
+impl OrificeLaw {
+    /// The law of orifice area `orifice_m2` under a piston of area `piston_m2`.
+    pub fn new(p: &OleoParams, oil: &OilParams, piston_m2: f64, orifice_m2: f64) -> Self {
+        let (a_p, a_o) = (piston_m2, orifice_m2);
+        let rho = oil.density_kg_m3;
+        let mu = rho * oil.kinematic_viscosity_m2_s;
+        let d = 2.0 * crate::math::sqrt(a_o / core::f64::consts::PI);
+        let cd = p.discharge_coefficient;
+        Self {
+            piston_m2: a_p,
+            orifice_m2: a_o,
+            quadratic_n_s2_per_m2: rho * a_p * a_p * a_p / (2.0 * cd * cd * a_o * a_o),
+            laminar_n_s_per_m: a_p * a_p * 128.0 * mu * p.orifice_length_m
+                / (core::f64::consts::PI * crate::math::pow(d, 4.0)),
+            inertance_kg: rho * p.orifice_length_m * a_p * a_p / a_o,
+        }
+    }
+
+    /// Orifice force on the stroke [N] at stroke rate `rate_m_s` (no inertance).
+    pub fn force_n(&self, rate_m_s: f64) -> f64 {
+        self.quadratic_n_s2_per_m2 * rate_m_s * crate::math::fabs(rate_m_s)
+            + self.laminar_n_s_per_m * rate_m_s
+    }
+
+    /// Orifice pressure drop [Pa] at stroke rate `rate_m_s` (no inertance).
+    pub fn dp_pa(&self, rate_m_s: f64) -> f64 {
+        self.force_n(rate_m_s) / self.piston_m2
+    }
+}
 
 /// Least-squares straight line `F ≈ grad·v + intercept` through `n` samples of `f` over
 /// `v ∈ [-v_max, v_max]`, with the formula of the thesis' code (Fig. H.14).
@@ -63,7 +179,7 @@ pub fn thesis_shock_loss_coefficient(p: &OleoParams) -> f64 {
 pub struct OleoThesis {
     /// Static gauge pressure P1 = m·g/A_inner [Pa] (eq. H.4).
     pub p1_gauge_pa: f64,
-    /// Inner cylinder area [m²].
+    /// Inner cylinder area A_inner [m²], on which the thesis carries the load.
     pub inner_area_m2: f64,
     /// Linearised gas-spring rate (H.15) [N/m].
     pub stiffness_n_per_m: f64,
@@ -82,11 +198,13 @@ pub struct OleoThesis {
 impl OleoThesis {
     /// Build from parameters, static force W = m·g.
     pub fn new(p: &OleoParams, oil: &OilParams, static_force_n: f64) -> Self {
-        let a_in = circle_area_m2(p.inner_radius_m);
-        let a_out = circle_area_m2(p.outer_radius_m);
+        // The published areas (see the module docs): the spring on A_inner (H.3, H.4), the
+        // orifice flow and the inertance on A_outer (H.22–H.45).
+        let areas = OleoAreas::of(p);
+        let (a_in, a_out) = (areas.gas_m2, areas.piston_m2);
         let a_o = circle_area_m2(p.orifice_radius_m);
         let rho = oil.density_kg_m3;
-        let p1 = static_force_n / a_in;
+        let p1 = areas.thesis_static_gauge_pa(static_force_n);
         let l1 = p.gas_column_m;
         let a = p.thesis_linearisation_point_m;
         let k = p1 * a_in * l1 / ((l1 - a) * (l1 - a));
@@ -131,20 +249,14 @@ impl Strut for OleoThesis {
 /// The oleo strut with nonlinear physics (fixed orifice opening, fixed gas mass).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct OleoPhysical {
-    /// Load-bearing (inner) area A_p [m²].
-    pub piston_area_m2: f64,
-    /// Orifice area at the configured opening [m²].
-    pub orifice_area_m2: f64,
-    /// Static gas pressure, absolute [Pa].
+    /// Piston (A_outer) and gas-chamber (A_inner) areas.
+    pub areas: OleoAreas,
+    /// Orifice law at the configured opening, on the piston area A_outer.
+    pub orifice: OrificeLaw,
+    /// Static gas pressure, absolute [Pa]: `W/A_outer + p_atm`.
     pub gas_static_abs_pa: f64,
     /// Static load [N].
     pub static_force_n: f64,
-    /// Quadratic orifice coefficient ρ·A_p³/(2·Cd²·A_o²) [N·s²/m²].
-    pub quadratic_n_s2_per_m2: f64,
-    /// Laminar orifice coefficient A_p²·128·μ·l/(π·d⁴) [N·s/m].
-    pub laminar_n_s_per_m: f64,
-    /// Oil inertance on the stroke ρ·l·A_p²/A_o [kg].
-    pub inertance_kg: f64,
     p: OleoParams,
     atmosphere_abs_pa: f64,
 }
@@ -157,77 +269,64 @@ impl OleoPhysical {
         static_force_n: f64,
         atmosphere_abs_pa: f64,
     ) -> Self {
-        let a_p = circle_area_m2(p.inner_radius_m);
+        let areas = OleoAreas::of(p);
         let a_o = circle_area_m2(p.orifice_radius_m) * p.orifice_opening;
-        let rho = oil.density_kg_m3;
-        let mu = rho * oil.kinematic_viscosity_m2_s;
-        let d = 2.0 * crate::math::sqrt(a_o / core::f64::consts::PI);
-        let cd = p.discharge_coefficient;
         Self {
-            piston_area_m2: a_p,
-            orifice_area_m2: a_o,
-            gas_static_abs_pa: static_force_n / a_p + atmosphere_abs_pa,
+            areas,
+            orifice: OrificeLaw::new(p, oil, areas.piston_m2, a_o),
+            gas_static_abs_pa: areas.static_gauge_pa(static_force_n) + atmosphere_abs_pa,
             static_force_n,
-            quadratic_n_s2_per_m2: rho * a_p * a_p * a_p / (2.0 * cd * cd * a_o * a_o),
-            laminar_n_s_per_m: a_p * a_p * 128.0 * mu * p.orifice_length_m
-                / (core::f64::consts::PI * crate::math::pow(d, 4.0)),
-            inertance_kg: rho * p.orifice_length_m * a_p * a_p / a_o,
             p: *p,
             atmosphere_abs_pa,
         }
     }
 
+    /// Gas column length [m] at compression deviation `stroke_m` (floored at 10⁻³ of the
+    /// static column so the volume stays positive).
+    pub fn gas_column_m(&self, stroke_m: f64) -> f64 {
+        let l1 = self.p.gas_column_m;
+        self.areas.gas_column_after_m(l1, stroke_m).max(1e-3 * l1)
+    }
+
+    /// Gas volume [m³] at compression deviation `stroke_m`: `A_inner·l`.
+    pub fn gas_volume_m3(&self, stroke_m: f64) -> f64 {
+        self.areas.gas_m2 * self.gas_column_m(stroke_m)
+    }
+
     /// Gas pressure, absolute [Pa], at compression deviation `stroke_m`.
     pub fn gas_pressure_abs_pa(&self, stroke_m: f64) -> f64 {
         let l1 = self.p.gas_column_m;
-        let l = (l1 - stroke_m).max(1e-3 * l1);
-        self.gas_static_abs_pa * crate::math::pow(l1 / l, self.p.polytropic_exponent)
+        self.gas_static_abs_pa
+            * crate::math::pow(l1 / self.gas_column_m(stroke_m), self.p.polytropic_exponent)
     }
 
     /// Orifice pressure drop [Pa] at stroke rate `rate_m_s` (quadratic + laminar, no inertance).
     pub fn orifice_dp_pa(&self, rate_m_s: f64) -> f64 {
-        (self.quadratic_n_s2_per_m2 * rate_m_s * crate::math::fabs(rate_m_s)
-            + self.laminar_n_s_per_m * rate_m_s)
-            / self.piston_area_m2
+        self.orifice.dp_pa(rate_m_s)
     }
 
     /// Absolute stroke [m] (0 = fully extended) for a deviation from static.
     pub fn absolute_stroke_m(&self, stroke_m: f64) -> f64 {
         self.p.static_stroke_m + stroke_m
     }
-
-    fn end_stop_n(&self, s_abs: f64, rate: f64) -> (f64, bool) {
-        let k = self.p.end_stop_stiffness_n_per_m;
-        let c = self.p.end_stop_damping_n_s_per_m;
-        if s_abs < 0.0 {
-            ((k * s_abs + c * rate).min(0.0), true)
-        } else if s_abs > self.p.stroke_max_m {
-            (
-                (k * (s_abs - self.p.stroke_max_m) + c * rate).max(0.0),
-                true,
-            )
-        } else {
-            (0.0, false)
-        }
-    }
 }
 
 impl Strut for OleoPhysical {
     fn evaluate(&self, m: StrutMotion, _i: &[f64], _d: &mut [f64]) -> StrutForce {
-        let a = self.piston_area_m2;
+        let a = self.areas.piston_m2;
         let p_gas = self.gas_pressure_abs_pa(m.stroke_m);
         let p_chamber = p_gas + self.orifice_dp_pa(m.stroke_rate_m_s);
         let friction = self.p.seal_friction_n
             * crate::math::tanh(m.stroke_rate_m_s / self.p.friction_smoothing_velocity_m_s);
         let s_abs = self.absolute_stroke_m(m.stroke_m);
-        let (stop, in_stop) = self.end_stop_n(s_abs, m.stroke_rate_m_s);
+        let (stop, in_stop) = super::actuated::end_stop(&self.p, s_abs, m.stroke_rate_m_s);
         let others = friction + stop;
         // Relative to the static gas pressure, which carries the static load exactly: this
         // keeps the force at rest exactly zero (no W − W rounding residue).
         let f = (p_chamber - self.gas_static_abs_pa) * a + others;
         let p_min_gauge = self.p.vapour_pressure_abs_pa - self.atmosphere_abs_pa;
         let mut out = StrutForce::plain(f);
-        out.inertance_kg = self.inertance_kg;
+        out.inertance_kg = self.orifice.inertance_kg;
         out.min_force_n = (self.p.vapour_pressure_abs_pa - self.gas_static_abs_pa) * a + others;
         out.pressure_gauge_pa = Some(p_chamber - self.atmosphere_abs_pa);
         out.pressure_area_m2 = a;
@@ -288,18 +387,170 @@ mod tests {
         )
     }
 
+    /// Independent areas from the Table 4.7 radii (not through [`OleoAreas`]).
+    fn a_outer() -> f64 {
+        core::f64::consts::PI * 0.045 * 0.045
+    }
+    fn a_inner() -> f64 {
+        core::f64::consts::PI * 0.035 * 0.035
+    }
+    const G: f64 = 9.8; // thesis App. I, SPEC §1
+    const ATM: f64 = 101_325.0;
+
+    fn force(s: &OleoPhysical, stroke_m: f64, rate_m_s: f64) -> f64 {
+        s.evaluate(
+            StrutMotion {
+                stroke_m,
+                stroke_rate_m_s: rate_m_s,
+            },
+            &[],
+            &mut [],
+        )
+        .force_n
+    }
+
     #[test]
-    fn static_pressure_is_6_37_bar_at_250_kg() {
-        // Thesis §4.6.3: 6.37 bar static pressure at 250 kg (g = 9.8).
+    fn physical_static_pressure_is_m_g_over_the_outer_bore_3_85_bar() {
+        // SPEC §2.4: the load sits on A_outer = π·45² mm²: 250·9.8/A_outer = 3.85 bar.
         let (p, oil) = table_4_7();
-        let s = OleoPhysical::new(&p, &oil, 250.0 * 9.8, 101325.0);
+        let w = 250.0 * G;
+        let s = OleoPhysical::new(&p, &oil, w, ATM);
         let bar = s.static_pressure_gauge_pa().unwrap_or(0.0) / 1e5;
-        assert!((bar - 6.37).abs() < 0.005, "{bar}");
-        let t = OleoThesis::new(&p, &oil, 250.0 * 9.8);
-        assert!((t.p1_gauge_pa / 1e5 - 6.37).abs() < 0.005);
-        // And the physical strut is in equilibrium at rest.
+        assert!((bar - 3.85).abs() < 0.01, "{bar}");
+        assert!((bar - w / a_outer() / 1e5).abs() < 1e-12, "{bar}");
+        // In equilibrium at rest: no force, the chamber at the static pressure.
         let f = s.evaluate(StrutMotion::default(), &[], &mut []);
-        assert!(f.force_n.abs() < 1e-9, "{}", f.force_n);
+        assert_eq!(f.force_n, 0.0);
+        let chamber = f.pressure_gauge_pa.unwrap_or(f64::NAN);
+        assert!((chamber - w / a_outer()).abs() < 1e-6, "{chamber}");
+        // The static gauge pressure times the piston area is the load again.
+        assert!(((s.gas_static_abs_pa - ATM) * a_outer() - w).abs() < 1e-9 * w);
+        // The gas chamber's total force (on the smaller floating piston) is less: the oil
+        // pressure is the same on both pistons, the areas differ.
+        assert!((s.gas_static_abs_pa - ATM) * a_inner() < 0.7 * w);
+    }
+
+    #[test]
+    fn thesis_static_pressure_stays_6_37_bar_at_250_kg() {
+        // Thesis §4.6.3, eq. H.4: P1 = m·g/A_inner = 6.37 bar at 250 kg (g = 9.8).
+        let (p, oil) = table_4_7();
+        let t = OleoThesis::new(&p, &oil, 250.0 * G);
+        assert!(
+            (t.p1_gauge_pa / 1e5 - 6.37).abs() < 0.005,
+            "{}",
+            t.p1_gauge_pa
+        );
+        assert_eq!(t.static_pressure_gauge_pa(), Some(t.p1_gauge_pa));
+        // Its spring (H.15 at a = 0) is P1·A_inner/l1 = m·g/l1: the load on A_inner.
+        assert!((t.stiffness_n_per_m - 250.0 * G / 0.03).abs() < 1e-6);
+        // The same load on the physical piston: the pressure ratio is the area ratio.
+        let s = OleoPhysical::new(&p, &oil, 250.0 * G, ATM);
+        let ratio = t.p1_gauge_pa / s.static_pressure_gauge_pa().unwrap_or(f64::NAN);
+        assert!((ratio - (45.0f64 / 35.0).powi(2)).abs() < 1e-12, "{ratio}");
+    }
+
+    #[test]
+    fn a_stroke_moves_the_floating_piston_by_the_area_ratio() {
+        // The oil displaced by the 45 mm piston fills the 35 mm inner cylinder: the gas volume
+        // falls by A_outer·s, the column by (A_outer/A_inner)·s = (45/35)²·s.
+        let (p, oil) = table_4_7();
+        let s = OleoPhysical::new(&p, &oil, 250.0 * G, ATM);
+        assert!((s.areas.floating_piston_ratio() - 2025.0 / 1225.0).abs() < 1e-12);
+        let v0 = s.gas_volume_m3(0.0);
+        assert!((v0 - a_inner() * 0.03).abs() < 1e-15);
+        for stroke in [-0.01, 0.002, 0.01] {
+            let dv = v0 - s.gas_volume_m3(stroke);
+            assert!((dv - a_outer() * stroke).abs() < 1e-15, "{stroke}: {dv}");
+            let dl = 0.03 - s.gas_column_m(stroke);
+            assert!(
+                (dl - 2025.0 / 1225.0 * stroke).abs() < 1e-15,
+                "{stroke}: {dl}"
+            );
+        }
+        // The column closes at l1·A_inner/A_outer = 18.1 mm of compression: floored there.
+        let closing: f64 = 0.03 * 1225.0 / 2025.0;
+        assert!((closing - 0.018_148).abs() < 1e-6);
+        assert_eq!(s.gas_column_m(closing + 1e-3), 1e-3 * 0.03);
+    }
+
+    #[test]
+    fn static_gas_rate_is_n_p_abs_a_outer_squared_over_a_inner_l() {
+        // Closed form: F = (p(s) − p1)·A_outer with p(s) = p1·(l1/(l1 − r·s))ⁿ, r = A_o/A_i:
+        // dF/ds at 0 = n·p1·r·A_outer/l1 = n·p1·A_outer²/(A_inner·l1), against a central
+        // difference of the model's force (friction is odd in the rate, zero at rest).
+        let (mut p, oil) = table_4_7();
+        let w = 250.0 * G;
+        for n in [1.0, 1.4] {
+            p.polytropic_exponent = n;
+            let s = OleoPhysical::new(&p, &oil, w, ATM);
+            let p_abs = w / a_outer() + ATM;
+            let k = n * p_abs * a_outer() * a_outer() / (a_inner() * 0.03);
+            let h = 1e-7;
+            let k_fd = (force(&s, h, 0.0) - force(&s, -h, 0.0)) / (2.0 * h);
+            assert!((k_fd / k - 1.0).abs() < 1e-6, "n = {n}: {k_fd} vs {k}");
+            let k_areas = s.areas.gas_rate_n_per_m(n, p_abs, 0.03);
+            assert!((k_areas / k - 1.0).abs() < 1e-12);
+        }
+        // Isothermal: 170.5 kN/m, 2.09× the thesis' m·g/l1 = 81.7 kN/m.
+        let k1 = (w / a_outer() + ATM) * a_outer() * a_outer() / (a_inner() * 0.03);
+        assert!((k1 / 1e3 - 170.5).abs() < 0.05, "{k1}");
+        assert!(
+            (k1 / (w / 0.03) - 2.088).abs() < 0.001,
+            "{}",
+            k1 / (w / 0.03)
+        );
+    }
+
+    #[test]
+    fn isothermal_gas_spring_obeys_boyle() {
+        let (p, oil) = table_4_7();
+        let s = OleoPhysical::new(&p, &oil, 250.0 * G, ATM);
+        // Half the column -> twice the absolute pressure; the floating piston travels r·s, so
+        // half the 30 mm column is a stroke of 15 mm·A_inner/A_outer.
+        let stroke = 0.015 * a_inner() / a_outer();
+        let p2 = s.gas_pressure_abs_pa(stroke);
+        assert!((p2 / s.gas_static_abs_pa - 2.0).abs() < 1e-12, "{p2}");
+    }
+
+    #[test]
+    fn orifice_drop_is_the_closed_form_with_the_outer_bore_flow() {
+        // Q = A_outer·ṡ; Δp = ρ·Q|Q|/(2·Cd²·A_o²) + 128·μ·l·Q/(π·d⁴), μ = ρ·ν; F = Δp·A_outer.
+        let (p, oil) = table_4_7();
+        let s = OleoPhysical::new(&p, &oil, 250.0 * G, ATM);
+        let a_o = core::f64::consts::PI * 0.0025 * 0.0025;
+        let mu = 868.0 * 32.2e-6;
+        for v in [-1.0, -0.1, 0.1, 1.0] {
+            let q = a_outer() * v;
+            let dp = 868.0 * q * q.abs() / (2.0 * 0.49 * a_o * a_o)
+                + 128.0 * mu * 0.01 * q / (core::f64::consts::PI * 0.005f64.powi(4));
+            assert!((s.orifice_dp_pa(v) / dp - 1.0).abs() < 1e-12, "{v}");
+            // The strut force at the static point is that drop on A_outer, plus friction.
+            let friction = 40.0 * libm::tanh(v / 0.002);
+            let f = force(&s, 0.0, v);
+            assert!(
+                (f - dp * a_outer() - friction).abs() < 1e-9 * f.abs(),
+                "{v}: {f}"
+            );
+        }
+        // Hundreds of bar at 1 m/s: the jet is (45/2.5)² = 324 times the piston velocity.
+        let jet = 868.0 * 324.0f64.powi(2) / (2.0 * 0.49);
+        assert!((jet / 1e5 - 929.8).abs() < 0.1, "{}", jet / 1e5);
+        assert!(s.orifice_dp_pa(1.0) / 1e5 > 900.0);
+    }
+
+    #[test]
+    fn physical_inertance_is_the_thesis_h39_inertance() {
+        // Both now use A_outer: ρ·l·A_outer²/A_o = 17.9 kg (H.39).
+        let (p, oil) = table_4_7();
+        let s = OleoPhysical::new(&p, &oil, 250.0 * G, ATM);
+        let t = OleoThesis::new(&p, &oil, 250.0 * G);
+        let a_o = core::f64::consts::PI * 0.0025 * 0.0025;
+        let expect = 868.0 * 0.01 * a_outer() * a_outer() / a_o;
+        assert!((s.orifice.inertance_kg / expect - 1.0).abs() < 1e-12);
+        assert!((t.inertance_kg / expect - 1.0).abs() < 1e-12);
+        assert!((expect - 17.89).abs() < 0.01, "{expect}");
+        let f = s.evaluate(StrutMotion::default(), &[], &mut []);
+        assert_eq!(f.pressure_area_m2, s.areas.piston_m2);
     }
 
     #[test]
@@ -315,44 +566,23 @@ mod tests {
     }
 
     #[test]
-    fn orifice_drop_is_hundreds_of_bar_at_one_metre_per_second() {
-        let (p, oil) = table_4_7();
-        let s = OleoPhysical::new(&p, &oil, 2450.0, 101325.0);
-        // Closed form: Q = A_p·1 m/s; Δp = ρQ²/(2Cd²A_o²) = ρ(A_p/A_o)²/(2·0.49).
-        let ratio: f64 = (0.035f64 / 0.0025).powi(2);
-        let expect = 868.0 * ratio * ratio / (2.0 * 0.49);
-        let dp = s.orifice_dp_pa(1.0);
-        let laminar = s.laminar_n_s_per_m / s.piston_area_m2;
-        assert!(((dp - laminar) / expect - 1.0).abs() < 1e-12);
-        assert!(dp / 1e5 > 300.0, "{} bar", dp / 1e5);
-    }
-
-    #[test]
     fn thesis_shock_term_is_far_below_the_jet_velocity_term() {
         // The published F3 uses the piston velocity: at 1 m/s it is ~3 N, the jet-velocity
-        // orifice force (same area, Cd = 1 for a like-for-like comparison) is ~10⁵ N.
+        // orifice force (same area, Cd = 0.7) is ~6·10⁵ N.
         let (p, oil) = table_4_7();
         let kl = thesis_shock_loss_coefficient(&p);
         let a_out = circle_area_m2(p.outer_radius_m);
         let f3 = 0.5 * 868.0 * kl * a_out;
         assert!(f3 > 2.0 && f3 < 4.0, "{f3}");
-        let s = OleoPhysical::new(&p, &oil, 2450.0, 101325.0);
-        assert!(s.quadratic_n_s2_per_m2 / f3 > 1e4);
+        let s = OleoPhysical::new(&p, &oil, 250.0 * G, ATM);
+        assert!(s.orifice.quadratic_n_s2_per_m2 / f3 > 1e5);
     }
 
     #[test]
-    fn isothermal_gas_spring_obeys_boyle() {
+    fn cavitation_floor_is_the_vapour_pressure_on_the_outer_bore() {
         let (p, oil) = table_4_7();
-        let s = OleoPhysical::new(&p, &oil, 2450.0, 101325.0);
-        // Half the column -> twice the absolute pressure.
-        let p2 = s.gas_pressure_abs_pa(0.015);
-        assert!((p2 / s.gas_static_abs_pa - 2.0).abs() < 1e-12);
-    }
-
-    #[test]
-    fn cavitation_floor_is_the_vapour_pressure() {
-        let (p, oil) = table_4_7();
-        let s = OleoPhysical::new(&p, &oil, 2450.0, 101325.0);
+        let w = 250.0 * G;
+        let s = OleoPhysical::new(&p, &oil, w, ATM);
         let f = s.evaluate(
             StrutMotion {
                 stroke_m: 0.0,
@@ -365,32 +595,29 @@ mod tests {
             f.force_n < f.min_force_n,
             "fast extension demands more pull than the oil can give"
         );
+        // The floor: the chamber at 2 kPa abs instead of W/A_outer + p_atm, on A_outer,
+        // plus the (full, −40 N) seal friction.
+        let floor = (2000.0 - (w / a_outer() + ATM)) * a_outer() - 40.0 * libm::tanh(500.0);
+        assert!(
+            (f.min_force_n - floor).abs() < 1e-9 * w,
+            "{}",
+            f.min_force_n
+        );
+        assert!((f.min_pressure_gauge_pa - (2000.0 - ATM)).abs() < 1e-9);
     }
 
     #[test]
-    fn small_stroke_rates_absolute_vs_gauge_boyle() {
-        // Closed form: a polytropic column of length l at absolute pressure p has the rate
-        // n·p·A/l. The thesis used the gauge P1 in Boyle's law, so its rate is P1·A/l1.
+    fn absolute_pressure_makes_the_physical_spring_stiffer_than_gauge_boyle() {
+        // Same hardware areas, gauge vs absolute pressure in Boyle's law: the rate ratio is
+        // p_abs/p_gauge = 1.263 at 3.85 bar gauge (the thesis' own 1.16 was at 6.37 bar).
         let (p, oil) = table_4_7();
-        let s = OleoPhysical::new(&p, &oil, 2450.0, 101325.0);
-        let f = |x: f64| {
-            s.evaluate(
-                StrutMotion {
-                    stroke_m: x,
-                    stroke_rate_m_s: 0.0,
-                },
-                &[],
-                &mut [],
-            )
-            .force_n
-        };
-        let k_phys = (f(1e-7) - f(-1e-7)) / 2e-7;
-        let a = circle_area_m2(0.035);
-        let p_abs = 2450.0 / a + 101325.0;
-        assert!((k_phys / (p_abs * a / 0.03) - 1.0).abs() < 1e-6, "{k_phys}");
-        let t = OleoThesis::new(&p, &oil, 2450.0);
-        assert!((t.stiffness_n_per_m - 2450.0 / 0.03).abs() < 1e-6);
-        // Absolute pressure makes the real spring 16 % stiffer than the published one.
-        assert!((k_phys / t.stiffness_n_per_m - p_abs / (2450.0 / a)).abs() < 1e-6);
+        let w = 250.0 * G;
+        let s = OleoPhysical::new(&p, &oil, w, ATM);
+        let k_phys = (force(&s, 1e-7, 0.0) - force(&s, -1e-7, 0.0)) / 2e-7;
+        let p_gauge = w / a_outer();
+        let k_gauge_boyle = p_gauge * a_outer() * a_outer() / (a_inner() * 0.03);
+        let ratio = k_phys / k_gauge_boyle;
+        assert!((ratio - (p_gauge + ATM) / p_gauge).abs() < 1e-6, "{ratio}");
+        assert!((ratio - 1.263).abs() < 0.001, "{ratio}");
     }
 }
