@@ -111,19 +111,17 @@ pub fn run(g: &GlobalOpts, cmd: &StrutCmd) -> Result<(), Failure> {
         .iter()
         .map(|&m| {
             let w = m * p.gravity_m_s2 / p.motion_ratio;
-            let s = strut.static_stroke_m(w, charge);
-            let status = if s < 0.0 {
-                "top-out stop"
-            } else if s > p.oleo.stroke_max_m {
-                "bump stop"
-            } else {
-                "in stroke"
+            let rest = strut.at_rest(w, charge);
+            let status = match rest.stop {
+                Some(sdu_model::strut::actuated::RestStop::TopOut) => "top-out stop",
+                Some(sdu_model::strut::actuated::RestStop::Compression) => "compression stop",
+                None => "in stroke",
             };
             serde_json::json!({
                 "load_kg": m,
-                "ride_height_m": s,
+                "ride_height_m": rest.ride_height_m,
                 "status": status,
-                "pressure_bar": strut.static_gauge_pa(w) / 1e5,
+                "pressure_bar": rest.gas_pressure_gauge_pa / 1e5,
                 "gas_mass_for_target_kg": strut.gas_mass_for_stroke_kg(w, target),
             })
         })

@@ -131,20 +131,9 @@ fn check(c: &Config) -> Result<(), ConfigError> {
         &["strut.oleo.static_stroke_m", "strut.oleo.stroke_max_m"],
         "the static stroke must lie inside the usable stroke (0 < static < max)".into(),
     )?;
-    rule(
-        g("strut.oleo.stroke_max_m") - g("strut.oleo.static_stroke_m")
-            < g("strut.oleo.gas_column_m"),
-        &[
-            "strut.oleo.gas_column_m",
-            "strut.oleo.stroke_max_m",
-            "strut.oleo.static_stroke_m",
-        ],
-        format!(
-            "the gas column ({} m) must be longer than the compression travel to the end stop (stroke_max - static = {} m), or the gas would be compressed to zero volume",
-            n(g("strut.oleo.gas_column_m")),
-            n(g("strut.oleo.stroke_max_m") - g("strut.oleo.static_stroke_m"))
-        ),
-    )?;
+    // A gas column shorter than the travel to the bump stop is no contradiction: the floating
+    // piston then closes the chamber first and the strut stops there (a hydraulic stop,
+    // `sdu_model::strut::actuated::compression_stop_m`), as the thesis unit's does.
     // The controller's wheel-speed limit against the gearbox rating (one truth, module docs).
     let rated_wheel_rad_s = g("drive.gearbox.rating.input_speed_rpm") * core::f64::consts::TAU
         / 60.0

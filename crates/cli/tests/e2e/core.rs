@@ -201,20 +201,6 @@ fn config_file_inconsistent_keys_name_both_keys_and_the_rule() {
             "strut.oleo.outer_radius_m",
         ],
     );
-    // Each value in range, but the gas column is shorter than the travel to the end stop.
-    bad_config_file(
-        &d,
-        "gas.toml",
-        "# short gas column\n[strut.oleo]\ngas_column_m = 0.02\n",
-        3,
-        &[
-            "inconsistent values",
-            "gas column",
-            "strut.oleo.gas_column_m",
-            "strut.oleo.stroke_max_m",
-            "strut.oleo.static_stroke_m",
-        ],
-    );
 }
 
 #[test]

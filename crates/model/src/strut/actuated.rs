@@ -156,6 +156,31 @@ impl ActuatedOleo {
     pub fn static_gauge_pa(&self, load_n: f64) -> f64 {
         self.areas.static_gauge_pa(load_n)
     }
+    /// The strut at rest under `load_n` with `gas_mass_kg`: where it stands, on which stop if
+    /// any, and the gas pressure. On a stop the gas carries what it can at the stop's stroke
+    /// and the stop the rest; the ride height is the stop's, never beyond the strut.
+    pub fn at_rest(&self, load_n: f64, gas_mass_kg: f64) -> AtRest {
+        let free = self.static_stroke_m(load_n, gas_mass_kg);
+        let s_max = compression_stop_m(&self.p);
+        let (stroke, stop) = if free < 0.0 {
+            (0.0, Some(RestStop::TopOut))
+        } else if free > s_max {
+            (s_max, Some(RestStop::Compression))
+        } else {
+            (free, None)
+        };
+        let gas_abs = match stop {
+            None => self.areas.static_gauge_pa(load_n) + self.atmosphere_abs_pa,
+            Some(_) => {
+                gas_mass_kg * R_AIR_J_PER_KG_K * self.pn.temperature_k / self.gas_volume_m3(stroke)
+            }
+        };
+        AtRest {
+            ride_height_m: stroke,
+            stop,
+            gas_pressure_gauge_pa: gas_abs - self.atmosphere_abs_pa,
+        }
+    }
     /// Reservoir absolute pressure [Pa] for a reservoir mass.
     pub fn reservoir_pressure_abs_pa(&self, mass_kg: f64) -> f64 {
         self.pn.reservoir.pressure_abs_pa(mass_kg)
@@ -271,20 +296,54 @@ impl Strut for ActuatedOleo {
         }
         let s_abs = self.p.static_stroke_m + m.stroke_m;
         out[0] = s_abs;
-        out[1] = self.p.stroke_max_m - s_abs;
+        out[1] = compression_stop_m(&self.p) - s_abs;
         2
     }
 }
 
-/// End-stop force at absolute stroke `s_abs` [N] (top-out at 0, bump stop at the maximum),
-/// and whether a stop is in contact.
+/// Which stop a strut at rest sits on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RestStop {
+    /// Fully extended: the gas pushes harder than the load.
+    TopOut,
+    /// At the compression stop ([`compression_stop_m`]): the gas cannot carry the load.
+    Compression,
+}
+
+/// A strut at rest ([`ActuatedOleo::at_rest`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AtRest {
+    /// Absolute stroke from full extension [m], within `0 ..= compression_stop_m`.
+    pub ride_height_m: f64,
+    /// The stop it sits on, if any.
+    pub stop: Option<RestStop>,
+    /// Gas pressure, gauge [Pa].
+    pub gas_pressure_gauge_pa: f64,
+}
+
+/// The absolute stroke [m] at which compression stops: the bump stop at `stroke_max_m`, or
+/// sooner where the floating piston reaches the end of the gas chamber first. The chamber is
+/// `gas_column_m` long at `static_stroke_m` and shortens by A_outer/A_inner per unit stroke
+/// (SPEC §2.4), so it closes at `static + column·A_inner/A_outer`; past that the oil is
+/// locked between the piston and the closed chamber (a hydraulic stop, modelled as stiff as
+/// the bump stop). The thesis unit's 30 mm column closes at 43.1 mm, 6.9 mm before its
+/// 50 mm stop (`docs/models.md`).
+pub fn compression_stop_m(p: &OleoParams) -> f64 {
+    let ratio = super::oleo::OleoAreas::of(p).floating_piston_ratio();
+    p.stroke_max_m
+        .min(p.static_stroke_m + p.gas_column_m / ratio)
+}
+
+/// End-stop force at absolute stroke `s_abs` [N] (top-out at 0, the compression stop of
+/// [`compression_stop_m`]), and whether a stop is in contact.
 pub fn end_stop(p: &OleoParams, s_abs: f64, rate: f64) -> (f64, bool) {
     let k = p.end_stop_stiffness_n_per_m;
     let c = p.end_stop_damping_n_s_per_m;
+    let s_max = compression_stop_m(p);
     if s_abs < 0.0 {
         ((k * s_abs + c * rate).min(0.0), true)
-    } else if s_abs > p.stroke_max_m {
-        ((k * (s_abs - p.stroke_max_m) + c * rate).max(0.0), true)
+    } else if s_abs > s_max {
+        ((k * (s_abs - s_max) + c * rate).max(0.0), true)
     } else {
         (0.0, false)
     }
@@ -293,6 +352,33 @@ pub fn end_stop(p: &OleoParams, s_abs: f64, rate: f64) -> (f64, bool) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn compression_stops_where_the_floating_piston_closes_the_gas_chamber() {
+        let p = OleoParams {
+            outer_radius_m: 0.045,
+            inner_radius_m: 0.035,
+            gas_column_m: 0.03,
+            static_stroke_m: 0.025,
+            stroke_max_m: 0.05,
+            end_stop_stiffness_n_per_m: 5e6,
+            end_stop_damping_n_s_per_m: 0.0,
+            ..Default::default()
+        };
+        // 30 mm of column over (45/35)² = 1.653 per unit stroke: 18.15 mm past static.
+        let closes = 0.025 + 0.03 * (35.0f64 / 45.0).powi(2);
+        assert!((compression_stop_m(&p) - closes).abs() < 1e-15);
+        assert!((closes - 0.043148).abs() < 1e-6, "{closes}");
+        assert_eq!(end_stop(&p, closes - 1e-6, 0.0), (0.0, false));
+        let (f, on) = end_stop(&p, closes + 1e-3, 0.0);
+        assert!(on && (f - 5e6 * 1e-3).abs() < 1e-6, "{f}");
+        // A column long enough leaves the bump stop at stroke_max.
+        let long = OleoParams {
+            gas_column_m: 0.1,
+            ..p
+        };
+        assert_eq!(compression_stop_m(&long), 0.05);
+    }
     use crate::pneumatics::{Iso6358, Reservoir, T_REF_K};
 
     fn strut(n: f64) -> ActuatedOleo {

@@ -348,7 +348,7 @@ impl Strut for OleoPhysical {
         }
         let s_abs = self.absolute_stroke_m(m.stroke_m);
         out[0] = s_abs; // top-out stop contact
-        out[1] = self.p.stroke_max_m - s_abs; // bump stop contact
+        out[1] = super::actuated::compression_stop_m(&self.p) - s_abs; // compression stop
         2
     }
 }
