@@ -152,6 +152,16 @@ impl FloorProfile {
 
     /// Height and derivatives at distance `x_m`.
     pub fn at(&self, x_m: f64) -> FloorPoint {
+        self.at_on_branch(x_m, x_m)
+    }
+
+    /// Height and derivatives at distance `x_m` of the branch (the smooth piece between two
+    /// [breakpoints](Self::breakpoints)) that holds at `branch_x_m`, extended beyond the
+    /// piece's ends by its own formula. An integrator that stops at every breakpoint
+    /// evaluates each piece on its own branch, so that at a breakpoint it sees the one-sided
+    /// value of the piece it integrates (the curvature jumps there) whatever side the rounding
+    /// of `x` falls on. `at(x)` is `at_on_branch(x, x)`.
+    pub fn at_on_branch(&self, x_m: f64, branch_x_m: f64) -> FloorPoint {
         match *self {
             FloorProfile::Flat => FloorPoint::default(),
             FloorProfile::Bump {
@@ -160,7 +170,8 @@ impl FloorProfile {
                 length_m,
             } => {
                 let xi = x_m - start_m;
-                if xi <= 0.0 || xi >= length_m {
+                let xb = branch_x_m - start_m;
+                if xb <= 0.0 || xb >= length_m {
                     return FloorPoint::default();
                 }
                 let k = 2.0 * PI / length_m;
@@ -176,10 +187,11 @@ impl FloorProfile {
                 rise_m,
             } => {
                 let xi = x_m - start_m;
-                if xi <= 0.0 {
+                let xb = branch_x_m - start_m;
+                if xb <= 0.0 {
                     return FloorPoint::default();
                 }
-                if xi >= rise_m {
+                if xb >= rise_m {
                     return FloorPoint {
                         z_m: height_m,
                         ..FloorPoint::default()
@@ -199,23 +211,24 @@ impl FloorProfile {
                 blend_m,
             } => {
                 let xi = x_m - start_m;
+                let xb = branch_x_m - start_m;
                 let s = height_m / (length_m - blend_m);
                 let c = s / blend_m;
-                if xi <= 0.0 {
+                if xb <= 0.0 {
                     FloorPoint::default()
-                } else if xi < blend_m {
+                } else if xb < blend_m {
                     FloorPoint {
                         z_m: 0.5 * c * xi * xi,
                         slope: c * xi,
                         curvature_per_m: c,
                     }
-                } else if xi <= length_m - blend_m {
+                } else if xb <= length_m - blend_m {
                     FloorPoint {
                         z_m: s * (xi - 0.5 * blend_m),
                         slope: s,
                         curvature_per_m: 0.0,
                     }
-                } else if xi < length_m {
+                } else if xb < length_m {
                     let r = length_m - xi;
                     FloorPoint {
                         z_m: height_m - 0.5 * c * r * r,
@@ -235,7 +248,7 @@ impl FloorProfile {
                 wavelength_m,
             } => {
                 let xi = x_m - start_m;
-                if xi <= 0.0 {
+                if branch_x_m - start_m <= 0.0 {
                     return FloorPoint::default();
                 }
                 let k = 2.0 * PI / wavelength_m;
@@ -372,6 +385,73 @@ mod tests {
         for corner in [0.1, 0.15, 0.55, 0.6] {
             assert!((ramp.at(corner - e).slope - ramp.at(corner + e).slope).abs() < 1e-6);
         }
+    }
+
+    #[test]
+    fn each_branch_gives_the_one_sided_limits_at_its_breakpoints() {
+        let (h, l) = (0.01, 0.02);
+        let k = 2.0 * PI / l;
+        let profiles = [
+            FloorProfile::Bump {
+                start_m: 0.1,
+                height_m: h,
+                length_m: l,
+            },
+            FloorProfile::Step {
+                start_m: 0.1,
+                height_m: h,
+                rise_m: 0.005,
+            },
+            FloorProfile::Ramp {
+                start_m: 0.1,
+                height_m: 0.02,
+                length_m: 0.5,
+                blend_m: 0.05,
+            },
+            FloorProfile::Sine {
+                start_m: 0.1,
+                amplitude_m: 0.005,
+                wavelength_m: 0.5,
+            },
+        ];
+        let (d, e) = (1e-9, 1e-7);
+        for p in profiles {
+            let mut bp = [0.0; 4];
+            let n = p.breakpoints(&mut bp);
+            assert!(n >= 1, "{p:?}");
+            for &b in &bp[..n] {
+                let left = p.at_on_branch(b, b - d);
+                let right = p.at_on_branch(b, b + d);
+                // C¹: height and slope agree from both sides.
+                assert!((left.z_m - right.z_m).abs() < 1e-15, "{p:?} at {b}");
+                assert!((left.slope - right.slope).abs() < 1e-12, "{p:?} at {b}");
+                // Each side's curvature is the limit of the pointwise curvature from that side.
+                let (l_lim, r_lim) = (p.at(b - e), p.at(b + e));
+                let tol =
+                    1e-3 * (1.0 + l_lim.curvature_per_m.abs().max(r_lim.curvature_per_m.abs()));
+                assert!(
+                    (left.curvature_per_m - l_lim.curvature_per_m).abs() < tol,
+                    "{p:?} at {b}"
+                );
+                assert!(
+                    (right.curvature_per_m - r_lim.curvature_per_m).abs() < tol,
+                    "{p:?} at {b}"
+                );
+                // And the two differ: it is a breakpoint.
+                assert!(
+                    (left.curvature_per_m - right.curvature_per_m).abs() > 1e-3,
+                    "{p:?} at {b}"
+                );
+            }
+        }
+        // The bump's edges in closed form: the curvature jumps from 0 to h/2·(2π/L)² going in
+        // and from h/2·(2π/L)² to 0 coming out.
+        let bump = profiles[0];
+        let jump = 0.5 * h * k * k;
+        assert_eq!(bump.at_on_branch(0.1, 0.1 - d).curvature_per_m, 0.0);
+        assert!((bump.at_on_branch(0.1, 0.1 + d).curvature_per_m - jump).abs() < 1e-9 * jump);
+        assert!((bump.at_on_branch(0.12, 0.12 - d).curvature_per_m - jump).abs() < 1e-9 * jump);
+        assert_eq!(bump.at_on_branch(0.12, 0.12 + d).curvature_per_m, 0.0);
     }
 
     #[test]

@@ -358,6 +358,37 @@ impl<const N: usize> Dop853<N> {
         )
     }
 
+    /// Integrate from (t0, y0) towards t_end piece by piece between the `breakpoints`,
+    /// exactly as [`Dopri5::solve_piecewise`](crate::Dopri5::solve_piecewise): no step
+    /// straddles a breakpoint, the integration restarts at each one after
+    /// [`OdeSystem::enter_piece`], and [`OdeSystem::piece_h_max_s`] caps the steps of each
+    /// piece.
+    ///
+    /// # Errors
+    ///
+    /// Those of [`Dopri5::solve_piecewise`](crate::Dopri5::solve_piecewise).
+    pub fn solve_piecewise<S: OdeSystem<N>, F: FnMut(&DenseStep<'_, N>) -> Control>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        y0: &[f64; N],
+        t_end: f64,
+        breakpoints: &[f64],
+        observer: F,
+    ) -> Result<Solution<N>, OdeError> {
+        driver::solve_piecewise(
+            &mut self.stepper,
+            &mut self.work,
+            self.options,
+            sys,
+            t0,
+            y0,
+            t_end,
+            breakpoints,
+            observer,
+        )
+    }
+
     /// Take one DOP853 step of size `h` from `(t, y)` without error control (the 8th-order
     /// solution replaces `y`) and return the combined 5th/3rd-order error estimate (with the
     /// tolerances of the options; the quantity the controller compares with 1). Costs twelve

@@ -156,6 +156,51 @@ impl<const N: usize> Dopri5<N> {
         )
     }
 
+    /// Integrate from (t0, y0) towards t_end piece by piece between the `breakpoints` (times
+    /// where the right-hand side or one of its derivatives is discontinuous, sorted ascending;
+    /// those outside `(t0, t_end)` are ignored, so the same slice can be passed again after
+    /// an event). No step straddles a breakpoint: the step before it is cut to land on it
+    /// exactly, and the integration restarts there (`f` evaluated afresh at the breakpoint,
+    /// after [`OdeSystem::enter_piece`] of the new piece, with the step the controller
+    /// proposed last as its first step). Before each piece the system's
+    /// [`OdeSystem::enter_piece`] is called and its [`OdeSystem::piece_h_max_s`] caps the
+    /// steps of that piece. Without the stop, an adaptive step that straddles a jump is
+    /// rejected and shrunk until it is small enough that the jump's error passes the test,
+    /// which costs steps and leaves an error of the order of the tolerance times the jump.
+    ///
+    /// Returns like [`solve`](Self::solve): at `t_end`, at the first located event (call it
+    /// again from the returned `t`, `y` with the same breakpoints to go on), or when the
+    /// observer returns Stop. [`Stats`] are the totals over the pieces of this call. Event
+    /// functions are evaluated afresh at each breakpoint: a jump of an event function across
+    /// zero exactly at a breakpoint is not reported.
+    ///
+    /// # Errors
+    ///
+    /// Those of [`solve`](Self::solve), and [`OdeError::InvalidBreakpoints`] when the
+    /// breakpoints are not finite and sorted ascending, [`OdeError::InvalidOptions`] when a
+    /// piece's cap is not positive.
+    pub fn solve_piecewise<S: OdeSystem<N>, F: FnMut(&DenseStep<'_, N>) -> Control>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        y0: &[f64; N],
+        t_end: f64,
+        breakpoints: &[f64],
+        observer: F,
+    ) -> Result<Solution<N>, OdeError> {
+        driver::solve_piecewise(
+            &mut self.stepper,
+            &mut self.work,
+            self.options,
+            sys,
+            t0,
+            y0,
+            t_end,
+            breakpoints,
+            observer,
+        )
+    }
+
     /// Take one DOPRI5 step of size `h` from `(t, y)` without error control (the 5th-order
     /// solution replaces `y`) and return the weighted RMS norm of the embedded error estimate
     /// (with the tolerances of the options). Costs seven RHS evaluations (no FSAL reuse).

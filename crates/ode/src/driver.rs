@@ -1,7 +1,8 @@
 //! The adaptive driver shared by [`Dopri5`](crate::Dopri5) and [`Dop853`](crate::Dop853):
 //! step-size control, the `h_max`/`h_min`/`max_steps` guards, the retry after non-finite
 //! values, initial step selection, event detection and location on the dense output, observer
-//! calls and landing on `t_end`. The methods plug in through the private [`Method`] trait.
+//! calls and landing on `t_end`; and the piecewise driver that integrates between breakpoints.
+//! The methods plug in through the private [`Method`] trait.
 
 use crate::{
     Control, DenseStep, Dopri5Options, MAX_EVENTS, MAX_NONFINITE_RETRIES, NONFINITE_SHRINK,
@@ -342,6 +343,72 @@ where
                 stats: w.stats,
             });
         }
+    }
+}
+
+/// Integrate from (t0, y0) to t_end piece by piece between `breakpoints`: the common body of
+/// [`Dopri5::solve_piecewise`](crate::Dopri5::solve_piecewise) and
+/// [`Dop853::solve_piecewise`](crate::Dop853::solve_piecewise), whose documentation describes
+/// the behaviour. Each piece is one call of [`solve`] that lands on the breakpoint exactly;
+/// the next piece restarts there (stage 1 evaluated afresh, after
+/// [`OdeSystem::enter_piece`]) with the step the controller proposed last. No step straddles
+/// a breakpoint.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn solve_piecewise<const N: usize, M, S, F>(
+    m: &mut M,
+    w: &mut Workspace<N>,
+    opts: Dopri5Options,
+    sys: &mut S,
+    t0: f64,
+    y0: &[f64; N],
+    t_end: f64,
+    breakpoints: &[f64],
+    mut observer: F,
+) -> Result<Solution<N>, OdeError>
+where
+    M: Method<N>,
+    S: OdeSystem<N>,
+    F: FnMut(&DenseStep<'_, N>) -> Control,
+{
+    if !breakpoints.iter().all(|b| b.is_finite()) || breakpoints.windows(2).any(|p| p[1] < p[0]) {
+        return Err(OdeError::InvalidBreakpoints);
+    }
+    let mut total = Stats::default();
+    let mut t = t0;
+    let mut y = *y0;
+    let mut h_initial = opts.h_initial_s;
+    let mut next = 0;
+    loop {
+        while next < breakpoints.len() && breakpoints[next] <= t {
+            next += 1;
+        }
+        let stop = match breakpoints.get(next) {
+            Some(&b) if b < t_end => b,
+            _ => t_end,
+        };
+        sys.enter_piece(t, stop);
+        let cap = sys.piece_h_max_s(t, stop);
+        if cap.is_nan() || cap <= 0.0 {
+            return Err(OdeError::InvalidOptions);
+        }
+        let piece = Dopri5Options {
+            h_max_s: opts.h_max_s.min(cap),
+            h_initial_s: h_initial,
+            ..opts
+        };
+        let result = solve(m, w, piece, sys, t, &y, stop, &mut observer);
+        total.rhs_evals += w.stats.rhs_evals;
+        total.accepted += w.stats.accepted;
+        total.rejected += w.stats.rejected;
+        w.stats = total;
+        let mut sol = result?;
+        sol.stats = total;
+        if sol.reason != StopReason::ReachedEnd || stop >= t_end {
+            return Ok(sol);
+        }
+        t = stop;
+        y = sol.y;
+        h_initial = (w.h_next.is_finite() && w.h_next > 0.0).then_some(w.h_next);
     }
 }
 

@@ -170,6 +170,20 @@
 //! An event function that is exactly zero at `t0` is not reported there: its sign is taken from
 //! its first nonzero value. Two sign changes of the same `g_i` within one step cancel and are
 //! not seen; use `h_max_s` to bound the step where that matters.
+//!
+//! # Breakpoints (both methods)
+//!
+//! Where the right-hand side (or one of its low derivatives) jumps at known times — a floor
+//! profile's edges under a wheel at constant speed, a switched input — `solve_piecewise`
+//! ([`Dopri5::solve_piecewise`], [`Dop853::solve_piecewise`]) integrates piece by piece: the
+//! step before a breakpoint is cut to land on it exactly and the integration restarts there
+//! (`f` evaluated afresh, the controller's last proposal as the first step), so no step
+//! straddles a discontinuity. Before each piece the system's [`OdeSystem::enter_piece`] lets
+//! it select the branch of its forcing that holds on the piece (so the stages at the piece's
+//! ends see one-sided values) and [`OdeSystem::piece_h_max_s`] caps the piece's steps. A step
+//! that straddles a jump is otherwise rejected and shrunk until the jump's error passes the
+//! test: more work, and a dense output that cannot follow the kink (the `breakpoints` test
+//! measures both).
 #![cfg_attr(not(feature = "std"), no_std)]
 // The numerical kernels index several arrays with one index; iterator chains would obscure them.
 #![allow(clippy::needless_range_loop)]
@@ -201,6 +215,19 @@ pub trait OdeSystem<const N: usize> {
     }
     /// Write g_i(t, y) into g[..event_count()]. Default: nothing.
     fn events(&mut self, _t: f64, _y: &[f64; N], _g: &mut [f64]) {}
+    /// Called by the piecewise drivers ([`Dopri5::solve_piecewise`],
+    /// [`Dop853::solve_piecewise`]) before they integrate the piece `[t_start, t_end]` between
+    /// two breakpoints. A system whose forcing is discontinuous at the breakpoints selects here
+    /// the branch that holds on this piece, so that every stage of the piece, those at its
+    /// two ends included, sees the one-sided values of the piece (the branch extended
+    /// smoothly up to the end points). Default: nothing.
+    fn enter_piece(&mut self, _t_start: f64, _t_end: f64) {}
+    /// A step-size cap for the piece `[t_start, t_end]` [s] (the smaller of it and
+    /// [`Dopri5Options::h_max_s`] holds on the piece), e.g. to resolve a short feature of the
+    /// forcing. Default: `f64::INFINITY` (no cap of its own).
+    fn piece_h_max_s(&self, _t_start: f64, _t_end: f64) -> f64 {
+        f64::INFINITY
+    }
 }
 
 /// Scalar error tolerances: component `i` is weighted by `atol + rtol·|y_i|`.
@@ -439,9 +466,13 @@ pub enum OdeError {
     #[error("invalid integration interval (t_end must be finite and > t0)")]
     InvalidInterval,
     /// An option is out of range (see [`Dopri5Options::validate`]), or the system declares
-    /// more than [`MAX_EVENTS`] event functions.
+    /// more than [`MAX_EVENTS`] event functions, or a piece's step cap
+    /// ([`OdeSystem::piece_h_max_s`]) is not positive.
     #[error("invalid integrator options")]
     InvalidOptions,
+    /// The breakpoints given to a piecewise driver are not finite and sorted ascending.
+    #[error("invalid breakpoints (they must be finite and sorted ascending)")]
+    InvalidBreakpoints,
 }
 
 /// Factor applied to the step after a step with non-finite values.

@@ -13,6 +13,18 @@
 //!   is positive, else 0 (the floor can only push). Lift-off and landing are located as
 //!   events (`δ = 0` and `k_t·δ + c_t·δ̇ = 0`).
 //!
+//! **Start**: every run starts in static equilibrium *on the floor under the wheel at t = 0*:
+//! body and wheel displaced by the floor height there and moving with the floor's vertical
+//! velocity (no relative motion), the strut at its static stroke, the contact at its static
+//! penetration, so strut and contact forces are the static ones at t = 0 on any floor (an
+//! ISO 8608 floor is not at 0 under the wheel at t = 0, nor is a floor that starts on a step).
+//!
+//! **Breakpoints**: the floor's breakpoints (where its curvature jumps, as times at the travel
+//! speed) are the stop points of the piecewise integration
+//! ([`sdu_ode::Dopri5::solve_piecewise`]); on each piece the frame evaluates the floor on the
+//! branch of that piece ([`OdeSystem::enter_piece`], [`Road::at_time_on`]) and caps the step
+//! inside the floor's feature ([`OdeSystem::piece_h_max_s`]).
+//!
 //! The state is a fixed-size array `[f64; N]`: `[z_b, v_b, (z_w, v_w,) internal…]` — the
 //! wheel states only in the 2-DOF frame (1-DOF reads the wheel from the floor), then the
 //! strut's internal states. `N` is a const generic chosen per run ([`state_len`]), so a
@@ -124,6 +136,14 @@ pub struct QuarterCar<'a, const N: usize> {
     gravity_m_s2: f64,
     /// Sprung mass added since the start (load steps) [kg]; its weight acts on the body.
     pub extra_sprung_mass_kg: f64,
+    /// The floor's breakpoints as times [s], sorted (the first `n_breakpoints`).
+    breakpoints_s: [f64; 4],
+    n_breakpoints: usize,
+    /// Step cap inside the floor's feature [s] (everywhere on random and periodic floors).
+    feature_cap_s: f64,
+    /// The floor branch in use: the time whose branch holds on the piece being integrated
+    /// (`None`: the branch at the evaluation time itself).
+    branch_t_s: Option<f64>,
 }
 
 impl<'a, const N: usize> QuarterCar<'a, N> {
@@ -139,7 +159,13 @@ impl<'a, const N: usize> QuarterCar<'a, N> {
             return None;
         }
         let static_contact_n = (p.sprung_mass_kg + p.unsprung_mass_kg) * p.gravity_m_s2;
+        let mut breakpoints_s = [0.0; 4];
+        let n_breakpoints = road.breakpoint_times_into(speed_m_s, &mut breakpoints_s);
         Some(Self {
+            breakpoints_s,
+            n_breakpoints,
+            feature_cap_s: road.feature_step_cap_s(speed_m_s),
+            branch_t_s: None,
             off: internal_offset(frame),
             n_int: strut.internal_len(),
             gravity_m_s2: p.gravity_m_s2,
@@ -163,9 +189,32 @@ impl<'a, const N: usize> QuarterCar<'a, N> {
         self.static_contact_n
     }
 
-    /// Initial state: static equilibrium.
+    /// The floor's breakpoints as times [s], sorted: the stop points of the integration.
+    pub fn breakpoints_s(&self) -> &[f64] {
+        &self.breakpoints_s[..self.n_breakpoints]
+    }
+
+    /// A time on the first integration piece (between t = 0 and the first breakpoint after
+    /// it): the floor branch that holds from t = 0 on.
+    pub fn start_branch_t_s(&self) -> f64 {
+        let first = self.breakpoints_s().iter().copied().find(|&b| b > 0.0);
+        0.5 * first.unwrap_or(1.0)
+    }
+
+    /// Initial state: static equilibrium on the floor under the wheel at t = 0 (module
+    /// docs): body and wheel at the floor height there, moving with the floor's vertical
+    /// velocity, the strut internals at their static values.
     pub fn initial_state(&self) -> [f64; N] {
         let mut y = [0.0; N];
+        let floor = self
+            .road
+            .at_time_on(0.0, self.start_branch_t_s(), self.speed_m_s);
+        y[0] = floor.z_m;
+        y[1] = floor.v_m_s;
+        if let (FrameKind::TwoDof, [_, _, zw, vw, ..]) = (self.frame, y.as_mut_slice()) {
+            *zw = floor.z_m;
+            *vw = floor.v_m_s;
+        }
         self.strut
             .init_internal(&mut y[self.off..self.off + self.n_int]);
         y
@@ -177,10 +226,19 @@ impl<'a, const N: usize> QuarterCar<'a, N> {
         (delta, raw)
     }
 
-    /// Evaluate derivatives and all signals at (t, y).
+    /// Evaluate derivatives and all signals at (t, y), with the floor on the branch of the
+    /// piece being integrated (the last [`OdeSystem::enter_piece`]; before any, the branch
+    /// at `t`).
     #[inline]
     pub fn evaluate(&self, t: f64, y: &[f64; N], dy: &mut [f64; N]) -> Signals {
-        let floor = self.road.at_time(t, self.speed_m_s);
+        self.evaluate_on(t, y, dy, self.branch_t_s.unwrap_or(t))
+    }
+
+    /// Evaluate derivatives and all signals at (t, y) with the floor on the branch that holds
+    /// at `branch_t_s` (e.g. the middle of the integration step that `t` belongs to).
+    #[inline]
+    pub fn evaluate_on(&self, t: f64, y: &[f64; N], dy: &mut [f64; N], branch_t_s: f64) -> Signals {
+        let floor = self.road.at_time_on(t, branch_t_s, self.speed_m_s);
         let (zb, vb) = (y[0], y[1]);
         let (zw, vw) = match self.frame {
             FrameKind::OneDof => (floor.z_m, floor.v_m_s),
@@ -290,6 +348,25 @@ impl<const N: usize> OdeSystem<N> for QuarterCar<'_, N> {
     fn rhs(&mut self, t: f64, y: &[f64; N], dydt: &mut [f64; N]) {
         self.evaluate(t, y, dydt);
     }
+    fn enter_piece(&mut self, t_start: f64, t_end: f64) {
+        self.branch_t_s = Some(0.5 * (t_start + t_end));
+    }
+    /// The feature cap on random and periodic floors everywhere, on the other floors on the
+    /// pieces between the feature's first and last breakpoint; no cap elsewhere.
+    fn piece_h_max_s(&self, t_start: f64, t_end: f64) -> f64 {
+        let b = self.breakpoints_s();
+        let in_feature = match (b.first(), b.last()) {
+            (Some(&first), Some(&last)) => {
+                last > first && t_start >= first - 1e-12 && t_end <= last + 1e-12
+            }
+            _ => false,
+        };
+        if self.road.cap_everywhere() || in_feature {
+            self.feature_cap_s
+        } else {
+            f64::INFINITY
+        }
+    }
     fn event_count(&self) -> usize {
         let mut buf = [0.0; 4];
         let contact = if self.frame == FrameKind::TwoDof {
@@ -301,7 +378,9 @@ impl<const N: usize> OdeSystem<N> for QuarterCar<'_, N> {
     }
     fn events(&mut self, t: f64, y: &[f64; N], g: &mut [f64]) {
         let mut k = 0;
-        let floor = self.road.at_time(t, self.speed_m_s);
+        let floor = self
+            .road
+            .at_time_on(t, self.branch_t_s.unwrap_or(t), self.speed_m_s);
         let (zw, vw) = match self.frame {
             FrameKind::OneDof => (floor.z_m, floor.v_m_s),
             FrameKind::TwoDof => wheel_states(y),

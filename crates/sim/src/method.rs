@@ -82,4 +82,21 @@ impl<const N: usize> Solver<N> {
             Solver::Dop853(s) => s.solve(sys, t0, y0, t_end, observer),
         }
     }
+
+    /// Integrate piece by piece between `breakpoints` (see
+    /// `sdu_ode::Dopri5::solve_piecewise`).
+    pub fn solve_piecewise<S: OdeSystem<N>, F: FnMut(&DenseStep<'_, N>) -> Control>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        y0: &[f64; N],
+        t_end: f64,
+        breakpoints: &[f64],
+        observer: F,
+    ) -> Result<Solution<N>, OdeError> {
+        match self {
+            Solver::Dopri5(s) => s.solve_piecewise(sys, t0, y0, t_end, breakpoints, observer),
+            Solver::Dop853(s) => s.solve_piecewise(sys, t0, y0, t_end, breakpoints, observer),
+        }
+    }
 }

@@ -1,7 +1,18 @@
-//! Metrics of one run (SPEC §3), computed from the uniformly sampled time series.
+//! Metrics of one run (SPEC §3).
 //!
-//! Definitions (all from the samples at the run's sample rate; z up; body/wheel quantities are
-//! deviations from static equilibrium):
+//! **Where they come from.** Peaks, extrema, the RMS and the airborne time are accumulated
+//! over the integration itself ([`StepMetrics`]), not over the output samples, so they do not
+//! depend on `--sample-rate`: at the start of every piece between floor breakpoints (on the
+//! new piece's branch, so a jump of the wheel acceleration at a bump edge counts), at the
+//! middle and the end of every accepted step, and at the interior maxima located from the
+//! dense output (where the parabola through the three values of a step puts a maximum above
+//! the running one, the signals are evaluated there). The RMS is the integral
+//! `sqrt(∫ a_body² dt / T)` by Simpson's rule on each step. Two metrics need the uniform
+//! samples and stay sample-based: the ISO 2631-1 Wk-weighted RMS (a digital filter at the
+//! sample rate) and the settling time (resolved to one sample interval).
+//!
+//! Definitions (z up; body/wheel quantities are deviations from the static equilibrium on a
+//! flat floor):
 //! - `peak_body_displacement_m` = max |z_body(t)|; likewise wheel, velocity, acceleration.
 //! - `isolation_*_pct` = (1 − peak_body / peak_wheel)·100 — the thesis' "reduction %"
 //!   (§4.2.3, §4.6.3). Negative means amplification.
@@ -10,23 +21,26 @@
 //!   sample time at which |z_body − z_ref| exceeds the band, minus the time the feature
 //!   starts. Absent for random or periodic floors. `settled` is false when the body is
 //!   still outside the band at the last sample (the settling time is then a lower bound).
-//! - `rms_body_acceleration_m_s2` = sqrt(mean(a_body²)) over the whole run;
-//!   `wk_rms_body_acceleration_m_s2` the same after the ISO 2631-1 Wk weighting
-//!   ([`crate::comfort`]).
+//! - `rms_body_acceleration_m_s2` = sqrt(∫ a_body² dt / T) over the whole run;
+//!   `wk_rms_body_acceleration_m_s2` the RMS of the samples after the ISO 2631-1 Wk
+//!   weighting ([`crate::comfort`]).
 //! - `max_stroke_m` = max |s| (suspension travel used, either direction, from static);
 //!   `max_compression_m` = max(s), `max_extension_m` = max(−s).
 //! - 2-DOF: `min_contact_force_n`, `max_contact_force_n` (total, incl. static weight), their
-//!   ratios to the static contact force, `contact_lost` (any sample or located event with
-//!   zero contact force) and `airborne_time_s` (time with zero contact force).
+//!   ratios to the static contact force, `contact_lost` (zero contact force at any evaluated
+//!   instant, or a located contact-loss event) and `airborne_time_s` (the total length of the
+//!   steps with zero contact force: lift-off and landing are located events, so the contact
+//!   state does not change inside a step).
 //! - Gas struts: `static_pressure_bar`, `max_pressure_bar`, `min_pressure_bar` of the
 //!   load-carrying chamber, gauge; `max_gas_pressure_bar`, `min_gas_pressure_bar` of the gas.
-//! - `cavitation` (oleo physical: rebound chamber at vapour pressure at any sample),
-//!   `end_stop_contact`.
+//! - `cavitation` (oleo physical: rebound chamber at vapour pressure at any evaluated
+//!   instant), `end_stop_contact`.
 //! - Servo: peak motor torque, speed and current.
 //! - Oleo physical (the actuated plant): final absolute stroke, gas mass at start and end,
 //!   final reservoir pressure, whether the stepper alarm was raised, and whether the gas
 //!   pressure exceeded the valves' 22 bar rating.
 
+use crate::frame::Signals;
 use serde::Serialize;
 
 /// The metrics of a run. `None` fields are omitted from JSON.
@@ -153,17 +167,202 @@ pub struct MetricContext {
     pub servo: bool,
 }
 
-fn peak_abs(v: &[f64]) -> f64 {
-    v.iter()
-        .fold(0.0, |m, x| if x.abs() > m { x.abs() } else { m })
+/// Number of quantities [`StepMetrics`] tracks the maximum of.
+const NQ: usize = 18;
+
+/// Index of each tracked quantity in [`quantities`] (each one a value whose maximum is kept;
+/// minima are kept as maxima of the negated value).
+mod q {
+    pub const BODY: [usize; 3] = [0, 1, 2];
+    pub const WHEEL: [usize; 3] = [3, 4, 5];
+    pub const COMPRESSION: usize = 6;
+    pub const EXTENSION: usize = 7;
+    pub const STRUT_FORCE: usize = 8;
+    pub const CONTACT_MAX: usize = 9;
+    pub const CONTACT_MIN: usize = 10;
+    pub const PRESSURE_MAX: usize = 11;
+    pub const PRESSURE_MIN: usize = 12;
+    pub const GAS_MAX: usize = 13;
+    pub const GAS_MIN: usize = 14;
+    pub const AUX: [usize; 3] = [15, 16, 17];
 }
 
-fn min_max(v: &[f64]) -> (f64, f64) {
-    v.iter()
-        .filter(|x| x.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
-            (a.min(x), b.max(x))
-        })
+/// The tracked quantities of one instant (NaN where a signal is absent, e.g. no pressure).
+fn quantities(s: &Signals) -> [f64; NQ] {
+    [
+        s.body[0].abs(),
+        s.body[1].abs(),
+        s.body[2].abs(),
+        s.wheel[0].abs(),
+        s.wheel[1].abs(),
+        s.wheel[2].abs(),
+        s.stroke[0],
+        -s.stroke[0],
+        s.strut_force_n.abs(),
+        s.contact_force_n,
+        -s.contact_force_n,
+        s.pressure_gauge_pa,
+        -s.pressure_gauge_pa,
+        s.gas_pressure_gauge_pa,
+        -s.gas_pressure_gauge_pa,
+        s.aux[0].abs(),
+        s.aux[1].abs(),
+        s.aux[2].abs(),
+    ]
+}
+
+/// Iterations of the successive parabolic interpolation that locates an interior maximum
+/// inside a step (it converges superlinearly; assumed: 6 are ample from the first parabola
+/// through the step's three values, which already has the vertex to a fraction of the step).
+const REFINE_ITERATIONS: usize = 6;
+
+/// Width (as a fraction of the step) below which the location of a maximum is not refined
+/// further (assumed: far below what changes the value at the tolerances of a run).
+const REFINE_THETA_TOL: f64 = 1e-9;
+
+/// Vertex of the parabola through three points `(x, f)` (NaN when they are collinear).
+fn parabola_vertex(a: (f64, f64), b: (f64, f64), c: (f64, f64)) -> f64 {
+    let (p, q) = ((b.0 - a.0) * (b.1 - c.1), (b.0 - c.0) * (b.1 - a.1));
+    let den = p - q;
+    b.0 - 0.5 * ((b.0 - a.0) * p - (b.0 - c.0) * q) / den
+}
+
+/// Metrics accumulated over the integration (module docs): running maxima of the tracked
+/// quantities, `∫ a_body² dt`, the integrated time and the airborne time. Fixed size; no
+/// allocation.
+#[derive(Clone, Debug)]
+pub struct StepMetrics {
+    max: [f64; NQ],
+    a2_integral_m2_s3: f64,
+    time_s: f64,
+    airborne_s: f64,
+    cavitation: bool,
+    end_stop: bool,
+}
+
+impl Default for StepMetrics {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl StepMetrics {
+    /// Nothing accumulated yet.
+    pub fn new() -> Self {
+        Self {
+            max: [f64::NEG_INFINITY; NQ],
+            a2_integral_m2_s3: 0.0,
+            time_s: 0.0,
+            airborne_s: 0.0,
+            cavitation: false,
+            end_stop: false,
+        }
+    }
+
+    /// Include the signals of one instant in the extrema (the start of a piece, a step end,
+    /// a located interior maximum). Non-finite values (absent signals) are skipped.
+    pub fn include(&mut self, s: &Signals) {
+        for (m, v) in self.max.iter_mut().zip(quantities(s)) {
+            if v.is_finite() && v > *m {
+                *m = v;
+            }
+        }
+        self.cavitation |= s.cavitating;
+        self.end_stop |= s.end_stop;
+    }
+
+    /// Include an accepted step of length `h_s` from its signals at the start, the middle and
+    /// the end (all three on the step's floor branch): the extrema of the three, Simpson's
+    /// rule for `∫ a_body² dt`, and the step as airborne when the contact force is zero in
+    /// its middle. Then, for each quantity whose parabola through the three values has its
+    /// maximum inside the step and above the running maximum, the maximum is located by
+    /// successive parabolic interpolation, evaluating the signals with `eval_at(θ)` at
+    /// fractions `θ ∈ (0, 1)` of the step (the caller's dense output), and included. (A
+    /// maximum just outside the step is inside the neighbouring one, whose parabola finds it;
+    /// one at a step boundary is a step point.)
+    pub fn step<E: FnMut(f64) -> Signals>(
+        &mut self,
+        s0: &Signals,
+        sm: &Signals,
+        s1: &Signals,
+        h_s: f64,
+        mut eval_at: E,
+    ) {
+        self.include(s0);
+        self.include(sm);
+        self.include(s1);
+        let (a0, am, a1) = (s0.body[2], sm.body[2], s1.body[2]);
+        self.a2_integral_m2_s3 += h_s / 6.0 * (a0 * a0 + 4.0 * am * am + a1 * a1);
+        self.time_s += h_s;
+        if sm.contact_force_n <= 0.0 {
+            self.airborne_s += h_s;
+        }
+        let (q0, qm, q1) = (quantities(s0), quantities(sm), quantities(s1));
+        for i in 0..NQ {
+            let (f0, fm, f1) = (q0[i], qm[i], q1[i]);
+            if !(f0.is_finite() && fm.is_finite() && f1.is_finite()) {
+                continue;
+            }
+            // p(θ) = a·θ² + b·θ + f0 through (0, f0), (½, fm), (1, f1): a maximum inside the
+            // step when a < 0 and the vertex −b/(2a) lies in (0, 1).
+            let a = 2.0 * (f0 - 2.0 * fm + f1);
+            let b = 4.0 * fm - 3.0 * f0 - f1;
+            let mut theta = -b / (2.0 * a);
+            if !(a < 0.0 && theta > 0.0 && theta < 1.0 && f0 - b * b / (4.0 * a) > self.max[i]) {
+                continue;
+            }
+            // Successive parabolic interpolation: add the vertex, keep the best point and its
+            // two neighbours; stop when the best is an end of the step (the maximum is there,
+            // or beyond it in the neighbouring step) or the vertex no longer moves.
+            let mut pts = [(0.0, f0), (0.5, fm), (1.0, f1)];
+            for _ in 0..REFINE_ITERATIONS {
+                let s = eval_at(theta);
+                self.include(&s);
+                let f = quantities(&s)[i];
+                if !f.is_finite() {
+                    break;
+                }
+                let mut four = [pts[0], pts[1], pts[2], (theta, f)];
+                four.sort_by(|x, y| x.0.total_cmp(&y.0));
+                let best = (0..4).fold(0, |k, j| if four[j].1 > four[k].1 { j } else { k });
+                if best == 0 || best == 3 {
+                    break;
+                }
+                pts = [four[best - 1], four[best], four[best + 1]];
+                let next = parabola_vertex(pts[0], pts[1], pts[2]);
+                if !(next > pts[0].0 && next < pts[2].0)
+                    || (next - pts[1].0).abs() < REFINE_THETA_TOL
+                {
+                    break;
+                }
+                theta = next;
+            }
+        }
+    }
+
+    /// `sqrt(∫ a_body² dt / T)` over the integrated time T [m/s²] (0 before any step).
+    pub fn rms_body_acceleration_m_s2(&self) -> f64 {
+        if self.time_s > 0.0 {
+            (self.a2_integral_m2_s3 / self.time_s).sqrt()
+        } else {
+            0.0
+        }
+    }
+
+    /// Running maximum of |body displacement|, |velocity|, |acceleration| [m, m/s, m/s²].
+    pub fn peak_body(&self) -> [f64; 3] {
+        q::BODY.map(|i| self.max[i].max(0.0))
+    }
+
+    /// Running maximum of |wheel displacement|, |velocity|, |acceleration|.
+    pub fn peak_wheel(&self) -> [f64; 3] {
+        q::WHEEL.map(|i| self.max[i].max(0.0))
+    }
+
+    /// (min, max) of the contact force [N] (±∞ before any instant).
+    pub fn contact_range_n(&self) -> (f64, f64) {
+        (-self.max[q::CONTACT_MIN], self.max[q::CONTACT_MAX])
+    }
 }
 
 fn isolation(body: f64, wheel: f64) -> f64 {
@@ -188,47 +387,21 @@ pub fn settling_time(t: &[f64], z: &[f64], z_ref: f64, start_s: f64) -> (f64, bo
     }
 }
 
-/// Borrowed sample columns for [`compute`].
+/// The uniform samples that the sample-based metrics need (module docs).
 pub struct Samples<'a> {
     /// Time [s].
     pub t: &'a [f64],
-    /// Body displacement, velocity, acceleration.
-    pub body: [&'a [f64]; 3],
-    /// Wheel displacement, velocity, acceleration.
-    pub wheel: [&'a [f64]; 3],
-    /// Stroke [m].
-    pub stroke: &'a [f64],
-    /// Strut force [N].
-    pub strut_force: &'a [f64],
-    /// Contact force [N].
-    pub contact: &'a [f64],
-    /// Chamber pressure, gauge [Pa].
-    pub pressure: &'a [f64],
-    /// Gas pressure, gauge [Pa].
-    pub gas_pressure: &'a [f64],
-    /// Cavitation flags (0/1).
-    pub cavitating: &'a [f64],
-    /// End-stop flags (0/1).
-    pub end_stop: &'a [f64],
-    /// Aux columns.
-    pub aux: [&'a [f64]; 3],
+    /// Body displacement [m] (settling).
+    pub body_z: &'a [f64],
+    /// Body acceleration [m/s²] (Wk-weighted RMS).
+    pub body_a: &'a [f64],
 }
 
-/// Compute all metrics.
-pub fn compute(s: &Samples<'_>, ctx: &MetricContext) -> Metrics {
-    let pb = [
-        peak_abs(s.body[0]),
-        peak_abs(s.body[1]),
-        peak_abs(s.body[2]),
-    ];
-    let pw = [
-        peak_abs(s.wheel[0]),
-        peak_abs(s.wheel[1]),
-        peak_abs(s.wheel[2]),
-    ];
-    let n = s.t.len().max(1) as f64;
-    let rms = (s.body[2].iter().map(|a| a * a).sum::<f64>() / n).sqrt();
-    let (smin, smax) = min_max(s.stroke);
+/// Compute all metrics from the accumulated integration and the samples.
+pub fn compute(acc: &StepMetrics, s: &Samples<'_>, ctx: &MetricContext) -> Metrics {
+    let pb = acc.peak_body();
+    let pw = acc.peak_wheel();
+    let mx = |i: usize| acc.max[i];
     let mut m = Metrics {
         peak_body_displacement_m: pb[0],
         peak_wheel_displacement_m: pw[0],
@@ -239,39 +412,37 @@ pub fn compute(s: &Samples<'_>, ctx: &MetricContext) -> Metrics {
         isolation_displacement_pct: isolation(pb[0], pw[0]),
         isolation_velocity_pct: isolation(pb[1], pw[1]),
         isolation_acceleration_pct: isolation(pb[2], pw[2]),
-        rms_body_acceleration_m_s2: rms,
+        rms_body_acceleration_m_s2: acc.rms_body_acceleration_m_s2(),
         wk_rms_body_acceleration_m_s2: if s.t.len() > 1 {
-            crate::comfort::wk_weighted_rms(s.body[2], s.t[1] - s.t[0])
+            crate::comfort::wk_weighted_rms(s.body_a, s.t[1] - s.t[0])
         } else {
             0.0
         },
-        max_stroke_m: peak_abs(s.stroke),
-        max_compression_m: smax.max(0.0),
-        max_extension_m: (-smin).max(0.0),
-        peak_strut_force_n: peak_abs(s.strut_force),
-        cavitation: s.cavitating.iter().any(|&c| c > 0.5),
-        end_stop_contact: s.end_stop.iter().any(|&c| c > 0.5),
+        max_stroke_m: mx(q::COMPRESSION).max(mx(q::EXTENSION)).max(0.0),
+        max_compression_m: mx(q::COMPRESSION).max(0.0),
+        max_extension_m: mx(q::EXTENSION).max(0.0),
+        peak_strut_force_n: mx(q::STRUT_FORCE).max(0.0),
+        cavitation: acc.cavitation,
+        end_stop_contact: acc.end_stop,
         ..Metrics::default()
     };
     if let Some(z_ref) = ctx.settle_reference_m {
-        let (ts, ok) = settling_time(s.t, s.body[0], z_ref, ctx.feature_start_s);
+        let (ts, ok) = settling_time(s.t, s.body_z, z_ref, ctx.feature_start_s);
         m.settling_time_s = Some(ts);
         m.settled = Some(ok);
     }
     if ctx.two_dof {
-        let (cmin, cmax) = min_max(s.contact);
-        let dt = if s.t.len() > 1 { s.t[1] - s.t[0] } else { 0.0 };
-        let airborne = s.contact.iter().filter(|&&c| c <= 0.0).count() as f64 * dt;
+        let (cmin, cmax) = acc.contact_range_n();
         m.min_contact_force_n = Some(cmin);
         m.max_contact_force_n = Some(cmax);
         m.min_contact_force_ratio = Some(cmin / ctx.static_contact_n);
         m.max_contact_force_ratio = Some(cmax / ctx.static_contact_n);
         m.contact_lost = Some(cmin <= 0.0 || ctx.contact_loss_event);
-        m.airborne_time_s = Some(airborne);
+        m.airborne_time_s = Some(acc.airborne_s);
     }
     if let Some(p0) = ctx.static_pressure_gauge_pa {
-        let (pmin, pmax) = min_max(s.pressure);
-        let (gmin, gmax) = min_max(s.gas_pressure);
+        let (pmin, pmax) = (-mx(q::PRESSURE_MIN), mx(q::PRESSURE_MAX));
+        let (gmin, gmax) = (-mx(q::GAS_MIN), mx(q::GAS_MAX));
         m.static_pressure_bar = Some(p0 / 1e5);
         m.max_pressure_bar = Some(pmax / 1e5);
         m.min_pressure_bar = Some(pmin / 1e5);
@@ -281,9 +452,10 @@ pub fn compute(s: &Samples<'_>, ctx: &MetricContext) -> Metrics {
         }
     }
     if ctx.servo {
-        m.peak_motor_torque_n_m = Some(peak_abs(s.aux[0]));
-        m.peak_motor_speed_rpm = Some(peak_abs(s.aux[1]));
-        m.peak_motor_current_a = Some(peak_abs(s.aux[2]));
+        let [a0, a1, a2] = q::AUX.map(|i| mx(i).max(0.0));
+        m.peak_motor_torque_n_m = Some(a0);
+        m.peak_motor_speed_rpm = Some(a1);
+        m.peak_motor_current_a = Some(a2);
     }
     m
 }

@@ -253,10 +253,18 @@ pub struct WheelPath {
 impl Road {
     /// Floor under the wheel at time `t_s` for travel at `speed_m_s` from x = 0.
     pub fn at_time(&self, t_s: f64, speed_m_s: f64) -> WheelPath {
+        self.at_time_on(t_s, t_s, speed_m_s)
+    }
+
+    /// Floor under the wheel at time `t_s` on the branch of the profile that holds at
+    /// `branch_t_s` (see [`FloorProfile::at_on_branch`]): an integration piece between two
+    /// breakpoints is evaluated on its own branch up to and including its ends. An ISO 8608
+    /// floor is smooth and has a single branch.
+    pub fn at_time_on(&self, t_s: f64, branch_t_s: f64, speed_m_s: f64) -> WheelPath {
         let x = speed_m_s * t_s;
         let (z, dz, d2z) = match self {
             Road::Analytic(p) => {
-                let f = p.at(x);
+                let f = p.at_on_branch(x, speed_m_s * branch_t_s);
                 (f.z_m, f.slope, f.curvature_per_m)
             }
             Road::Iso(p) => p.derivatives(x),
@@ -280,18 +288,6 @@ impl Road {
                 n
             }
             Road::Iso(_) => 0,
-        }
-    }
-
-    /// Stop times where the profile's curvature jumps [s] (sorted).
-    pub fn breakpoint_times(&self, speed_m_s: f64) -> Vec<f64> {
-        match self {
-            Road::Analytic(p) => {
-                let mut b = [0.0; 4];
-                let n = p.breakpoints(&mut b);
-                b[..n].iter().map(|x| x / speed_m_s).collect()
-            }
-            Road::Iso(_) => Vec::new(),
         }
     }
 

@@ -1,5 +1,6 @@
-//! One quarter-car run: build the strut, integrate with DOPRI5 between the floor's
-//! breakpoints, locate events, sample on a uniform grid, compute the metrics.
+//! One quarter-car run: build the strut, integrate with DOPRI5 piece by piece between the
+//! floor's breakpoints (no step straddles one), locate events, accumulate the metrics over
+//! the accepted steps ([`StepMetrics`]), sample on a uniform grid for the outputs.
 //!
 //! Allocation: the sample columns are reserved for the whole run at setup; the integration
 //! loop itself (right-hand side, dense output, event location) allocates nothing. Event
@@ -8,9 +9,9 @@
 use crate::actuation::{ActuatorCommand, LoadStep};
 use crate::actuators::{self, Actuators};
 use crate::concept::{Concept, Form, StrutModel};
-use crate::frame::{FrameKind, QuarterCar, state_len};
+use crate::frame::{FrameKind, QuarterCar, Signals, state_len};
 use crate::method::{Method, Solver};
-use crate::metrics::{self, MetricContext, Metrics, Samples};
+use crate::metrics::{self, MetricContext, Metrics, Samples, StepMetrics};
 use crate::road::{Road, RoadError, RoadSpec};
 use sdu_model::UnitParams;
 use sdu_model::strut::Strut;
@@ -298,19 +299,11 @@ fn simulate_n<const N: usize>(
     let dt = 1.0 / spec.sample_rate_hz;
     let mut next_k: usize = 1;
 
-    let breakpoints: Vec<f64> = road
-        .breakpoint_times(spec.speed_m_s)
-        .into_iter()
-        .filter(|&t| t > 0.0 && t < spec.duration_s)
-        .collect();
-    let cap = road.feature_step_cap_s(spec.speed_m_s);
-    let feature = {
-        let b = road.breakpoint_times(spec.speed_m_s);
-        (
-            b.first().copied().unwrap_or(0.0),
-            b.last().copied().unwrap_or(0.0),
-        )
-    };
+    // The floor's breakpoints (copied: `sys` is lent to the solver), once per run.
+    let mut bp_store = [0.0; 4];
+    let nb = sys.breakpoints_s().len();
+    bp_store[..nb].copy_from_slice(sys.breakpoints_s());
+    let breakpoints = &bp_store[..nb];
     let base_opts = Dopri5Options {
         tol: spec.tol,
         ..Dopri5Options::default()
@@ -319,49 +312,67 @@ fn simulate_n<const N: usize>(
     let mut t = 0.0;
     let mut y = sys.initial_state();
     act.advance(0.0, &mut sys, &y);
-    record(&sys, act.row(&sys, &y), 0.0, &y, &mut cols, n_aux);
+    let start_branch = sys.start_branch_t_s();
+    record(
+        &sys,
+        act.row(&sys, &y),
+        0.0,
+        &y,
+        start_branch,
+        &mut cols,
+        n_aux,
+    );
     let mut events = Vec::new();
     let mut stats = SolverStats::default();
     let mut contact_loss_event = false;
+    let mut acc = StepMetrics::new();
     while t < spec.duration_s {
-        // The next stop: a floor breakpoint, a discrete actuator instant, or the end.
-        let next_bp = breakpoints
-            .iter()
-            .copied()
-            .find(|&b| b > t)
-            .unwrap_or(f64::INFINITY);
+        // The next discrete instant of the actuators, or the end; the floor's breakpoints
+        // are the stops of the piecewise integration inside.
         let next_act = act.next_time(t);
-        let stop = next_bp.min(spec.duration_s).min(if next_act > t {
+        let stop = spec.duration_s.min(if next_act > t {
             next_act
         } else {
             f64::INFINITY
         });
-        let in_feature =
-            feature.1 > feature.0 && t >= feature.0 - 1e-12 && stop <= feature.1 + 1e-12;
-        let h_max = if road.cap_everywhere() || in_feature {
-            cap
-        } else {
-            f64::INFINITY
-        };
-        solver.set_options(Dopri5Options {
-            h_max_s: h_max,
-            ..base_opts
-        });
-        // The discrete state is constant until `stop`: record with this snapshot.
+        // The discrete state is constant until `stop`: evaluate with this snapshot.
         let snapshot = sys.clone();
         let discrete = act.discrete(&sys);
+        // The signals at the end of the last step, valid as the start of the next one while
+        // it continues on the same branch of the floor.
+        let mut carry: Option<(f64, Signals)> = None;
         while t < stop {
             let sol = solver
-                .solve(&mut sys, t, &y, stop, |d| {
+                .solve_piecewise(&mut sys, t, &y, stop, breakpoints, |d| {
+                    let (t0, t1) = (d.t_start(), d.t_end());
+                    // Steps never straddle a breakpoint: the middle fixes the floor branch.
+                    let branch = 0.5 * (t0 + t1);
+                    let mut scratch = [0.0; N];
+                    let mut yk = [0.0; N];
+                    let s0 = match carry {
+                        Some((tc, s)) if tc == t0 && !breakpoints.contains(&t0) => s,
+                        _ => {
+                            d.eval(t0, &mut yk);
+                            snapshot.evaluate_on(t0, &yk, &mut scratch, branch)
+                        }
+                    };
+                    d.eval(branch, &mut yk);
+                    let sm = snapshot.evaluate_on(branch, &yk, &mut scratch, branch);
+                    let s1 = snapshot.evaluate_on(t1, d.y_end(), &mut scratch, branch);
+                    acc.step(&s0, &sm, &s1, t1 - t0, |theta| {
+                        let tr = t0 + theta * (t1 - t0);
+                        d.eval(tr, &mut yk);
+                        snapshot.evaluate_on(tr, &yk, &mut scratch, branch)
+                    });
+                    carry = Some((t1, s1));
                     while next_k < n_samples {
                         let tk = next_k as f64 * dt;
-                        if tk > d.t_end() {
+                        if tk > t1 {
                             break;
                         }
-                        let mut yk = [0.0; N];
-                        d.eval(tk.max(d.t_start()), &mut yk);
+                        d.eval(tk.max(t0), &mut yk);
                         let row = Actuators::row_from(discrete, &snapshot, &yk);
-                        record(&snapshot, row, tk, &yk, &mut cols, n_aux);
+                        record(&snapshot, row, tk, &yk, branch, &mut cols, n_aux);
                         next_k += 1;
                     }
                     Control::Continue
@@ -404,6 +415,7 @@ fn simulate_n<const N: usize>(
             act.row(&sys, &y),
             next_k as f64 * dt,
             &y,
+            t,
             &mut cols,
             n_aux,
         );
@@ -415,23 +427,10 @@ fn simulate_n<const N: usize>(
         columns: cols,
     };
     let col = |n: &str| series.column(n).unwrap_or(&[]);
-    let empty: &[f64] = &[];
-    let aux_col = |i: usize| {
-        let n = aux_names[i];
-        if n.is_empty() { empty } else { col(n) }
-    };
     let samples = Samples {
         t: col("time_s"),
-        body: [col("body_z_m"), col("body_v_m_s"), col("body_a_m_s2")],
-        wheel: [col("wheel_z_m"), col("wheel_v_m_s"), col("wheel_a_m_s2")],
-        stroke: col("stroke_m"),
-        strut_force: col("strut_force_n"),
-        contact: col("contact_force_n"),
-        pressure: col("pressure_gauge_pa"),
-        gas_pressure: col("gas_pressure_gauge_pa"),
-        cavitating: col("cavitating"),
-        end_stop: col("end_stop"),
-        aux: [aux_col(0), aux_col(1), aux_col(2)],
+        body_z: col("body_z_m"),
+        body_a: col("body_a_m_s2"),
     };
     let ctx = MetricContext {
         settle_reference_m: road.final_height_m(),
@@ -446,7 +445,7 @@ fn simulate_n<const N: usize>(
         contact_loss_event,
         servo: spec.concept == Concept::Servo,
     };
-    let mut metrics = metrics::compute(&samples, &ctx);
+    let mut metrics = metrics::compute(&acc, &samples, &ctx);
     if act.actuated() {
         let first = |n: &str| series.column(n).and_then(|c| c.first().copied());
         let lastv = |n: &str| series.column(n).and_then(|c| c.last().copied());
@@ -472,17 +471,19 @@ fn simulate_n<const N: usize>(
     })
 }
 
-/// Append one sample row (model signals, then the aux and actuator columns).
+/// Append one sample row (model signals, with the floor on the branch that holds at
+/// `branch_t_s`, then the aux and actuator columns).
 fn record<const N: usize>(
     model: &QuarterCar<'_, N>,
     act_row: [f64; 7],
     t: f64,
     y: &[f64; N],
+    branch_t_s: f64,
     cols: &mut [Vec<f64>],
     n_aux: usize,
 ) {
     let mut scratch = [0.0; N];
-    let s = model.evaluate(t, y, &mut scratch);
+    let s = model.evaluate_on(t, y, &mut scratch, branch_t_s);
     let row = [
         t,
         s.floor.z_m,
@@ -542,18 +543,9 @@ fn integrate_only_n<const N: usize>(
 ) -> Result<([f64; 2], SolverStats), SimError> {
     let mut sys = QuarterCar::<N>::new(p, strut, spec.frame, road, spec.speed_m_s)
         .ok_or_else(|| SimError::Spec("internal: state length mismatch".into()))?;
-    let mut stops = [0.0; 5];
-    let mut bps = [0.0; 4];
-    let nb = road.breakpoint_times_into(spec.speed_m_s, &mut bps);
-    let mut n = 0;
-    for &b in &bps[..nb] {
-        if b > 0.0 && b < spec.duration_s {
-            stops[n] = b;
-            n += 1;
-        }
-    }
-    stops[n] = spec.duration_s;
-    let cap = road.feature_step_cap_s(spec.speed_m_s);
+    let mut bp_store = [0.0; 4];
+    let nb = sys.breakpoints_s().len();
+    bp_store[..nb].copy_from_slice(sys.breakpoints_s());
     let base = Dopri5Options {
         tol: spec.tol,
         ..Dopri5Options::default()
@@ -562,33 +554,23 @@ fn integrate_only_n<const N: usize>(
     solver.set_dense_output(false); // nothing is sampled here
     let (mut t, mut y) = (0.0, sys.initial_state());
     let mut stats = SolverStats::default();
-    for (i, &stop) in stops[..=n].iter().enumerate() {
-        let in_feature = i > 0 && i < n;
-        let h_max = if road.cap_everywhere() || in_feature {
-            cap
-        } else {
-            f64::INFINITY
-        };
-        solver.set_options(Dopri5Options {
-            h_max_s: h_max,
-            ..base
-        });
-        while t < stop {
-            let sol = solver
-                .solve(&mut sys, t, &y, stop, |_| Control::Continue)
-                .map_err(|source| SimError::Ode { t, source })?;
-            let st = solver.stats();
-            stats.rhs_evals += st.rhs_evals;
-            stats.accepted_steps += st.accepted;
-            stats.rejected_steps += st.rejected;
-            t = sol.t;
-            y = sol.y;
-            if matches!(
-                sol.reason,
-                StopReason::ReachedEnd | StopReason::ObserverStop
-            ) {
-                break;
-            }
+    while t < spec.duration_s {
+        let sol = solver
+            .solve_piecewise(&mut sys, t, &y, spec.duration_s, &bp_store[..nb], |_| {
+                Control::Continue
+            })
+            .map_err(|source| SimError::Ode { t, source })?;
+        let st = solver.stats();
+        stats.rhs_evals += st.rhs_evals;
+        stats.accepted_steps += st.accepted;
+        stats.rejected_steps += st.rejected;
+        t = sol.t;
+        y = sol.y;
+        if matches!(
+            sol.reason,
+            StopReason::ReachedEnd | StopReason::ObserverStop
+        ) {
+            break;
         }
     }
     Ok(([y[0], y[1]], stats))

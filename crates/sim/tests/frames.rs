@@ -4,6 +4,12 @@
 mod common;
 
 use common::thesis_unit;
+use sdu_model::floor::FloorProfile;
+use sdu_sim::concept::StrutModel;
+use sdu_sim::frame::{QuarterCar, Signals, state_len};
+use sdu_sim::iso8608::{Iso8608Profile, Iso8608Spec, RoughnessClass};
+use sdu_sim::road::Road;
+use sdu_sim::simulate::integrate_only;
 use sdu_sim::{Concept, Form, FrameKind, RoadSpec, RunSpec, simulate};
 
 fn spec(
@@ -309,4 +315,168 @@ fn iso8608_run_is_deterministic_and_seed_dependent() {
         "no settling on a random floor"
     );
     assert!(a.metrics.rms_body_acceleration_m_s2 > 0.0);
+}
+
+/// Signals at t = 0 from the initial state of `concept`/`form` in `frame` on `road`.
+fn signals_at_start(
+    p: &sdu_model::UnitParams,
+    concept: Concept,
+    form: Form,
+    frame: FrameKind,
+    road: &Road,
+) -> Signals {
+    fn at<const N: usize>(
+        p: &sdu_model::UnitParams,
+        strut: StrutModel,
+        frame: FrameKind,
+        road: &Road,
+    ) -> Signals {
+        let car = QuarterCar::<N>::new(p, strut, frame, road, 1.3).expect("state length");
+        let y = car.initial_state();
+        car.evaluate(0.0, &y, &mut [0.0; N])
+    }
+    let strut = StrutModel::build(concept, form, p).expect("builds");
+    match state_len(frame, &strut) {
+        2 => at::<2>(p, strut, frame, road),
+        3 => at::<3>(p, strut, frame, road),
+        4 => at::<4>(p, strut, frame, road),
+        5 => at::<5>(p, strut, frame, road),
+        6 => at::<6>(p, strut, frame, road),
+        7 => at::<7>(p, strut, frame, road),
+        8 => at::<8>(p, strut, frame, road),
+        n => panic!("unexpected state length {n}"),
+    }
+}
+
+/// Floors that are not at 0 under the wheel at t = 0: ISO 8608 class B seed 7 (5.7 mm, and
+/// sloping), a 10 mm plate whose edge was 1 m back, and a step whose rise is under the wheel.
+fn floors_not_at_zero() -> Vec<(&'static str, Road)> {
+    let iso = Iso8608Profile::new(&Iso8608Spec::new(RoughnessClass::B, 7)).expect("profile");
+    vec![
+        ("iso8608:B:7", Road::Iso(Box::new(iso))),
+        (
+            "on a plate",
+            Road::Analytic(FloorProfile::Step {
+                start_m: -1.0,
+                height_m: 0.01,
+                rise_m: 0.005,
+            }),
+        ),
+        (
+            "on a step's rise",
+            Road::Analytic(FloorProfile::Step {
+                start_m: -0.002,
+                height_m: 0.01,
+                rise_m: 0.005,
+            }),
+        ),
+    ]
+}
+
+#[test]
+fn every_frame_starts_in_static_equilibrium_on_the_floor_under_the_wheel() {
+    let p = thesis_unit();
+    // The static corner load, m·g of the quarter car.
+    let static_n = (p.sprung_mass_kg + p.unsprung_mass_kg) * p.gravity_m_s2;
+    for (name, road) in floors_not_at_zero() {
+        let floor = road.at_time(0.0, 1.3);
+        assert!(floor.z_m.abs() > 1e-3, "{name}: floor at {} m", floor.z_m);
+        for frame in [FrameKind::OneDof, FrameKind::TwoDof] {
+            for form in [Form::Thesis, Form::Physical] {
+                for c in Concept::ALL {
+                    let what = format!("{name}, {} {} {}", c.name(), form.name(), frame.name());
+                    let s = signals_at_start(&p, c, form, frame, &road);
+                    assert_eq!(s.wheel[0], floor.z_m, "{what}: wheel");
+                    assert_eq!(s.body[0], floor.z_m, "{what}: body");
+                    assert_eq!(s.stroke[..2], [0.0, 0.0], "{what}: stroke");
+                    assert!(
+                        (s.contact_force_n - static_n).abs() <= 1e-9 * static_n,
+                        "{what}: contact {} N at t = 0, static {static_n} N",
+                        s.contact_force_n
+                    );
+                    if frame == FrameKind::TwoDof {
+                        // Nothing out of balance: no strut force beyond the static preload,
+                        // so neither mass accelerates.
+                        assert!(s.strut_force_n.abs() < 1e-9 * static_n, "{what}");
+                        assert!(s.body[2].abs() < 1e-9 && s.wheel[2].abs() < 1e-9, "{what}");
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn a_unit_started_on_a_plate_stays_there() {
+    // The plate is a constant floor 10 mm up: started on it, every concept must rest there
+    // (as on the flat floor, to the round-off of its static preload), not fall onto it.
+    let p = thesis_unit();
+    let road = Road::Analytic(FloorProfile::Step {
+        start_m: -1.0,
+        height_m: 0.01,
+        rise_m: 0.005,
+    });
+    for frame in [FrameKind::OneDof, FrameKind::TwoDof] {
+        for form in [Form::Thesis, Form::Physical] {
+            for c in Concept::ALL {
+                let mut s = RunSpec::thesis_bump(c, form, frame);
+                s.duration_s = 1.0;
+                let ([z, v], _) = integrate_only(&p, &s, &road).expect("integrates");
+                assert!(
+                    (z - 0.01).abs() < 1e-9 && v.abs() < 1e-9,
+                    "{} {} {}: body at {z} m, {v} m/s",
+                    c.name(),
+                    form.name(),
+                    frame.name()
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn an_iso_floor_run_starts_at_the_static_contact_force_and_the_start_sets_no_peak() {
+    let p = thesis_unit();
+    let static_n = (p.sprung_mass_kg + p.unsprung_mass_kg) * p.gravity_m_s2;
+    for c in Concept::ALL {
+        let road: RoadSpec = "iso8608:B:7".parse().expect("road");
+        let r = simulate(&p, &spec(c, Form::Physical, FrameKind::TwoDof, road, 3.0)).expect("runs");
+        let fc = r.series.column("contact_force_n").expect("contact");
+        assert!(
+            (fc[0] - static_n).abs() <= 1e-9 * static_n,
+            "{}: contact {} N at t = 0, static {static_n} N",
+            c.name(),
+            fc[0]
+        );
+        // The unbalanced start gave 2.05× static at t = 0; on the floor itself class B at
+        // 1.3 m/s stays far below that.
+        let ratio = r.metrics.max_contact_force_ratio.expect("2-DOF");
+        assert!(ratio < 1.3, "{}: max contact {ratio} × static", c.name());
+    }
+}
+
+#[test]
+fn a_flat_started_floor_starts_at_zero_and_its_rms_is_that_of_the_samples() {
+    // The thesis bump starts after a flat lead-in: the start state is the flat-floor
+    // equilibrium (all zero), as before the start moved onto the floor.
+    let p = thesis_unit();
+    let road = RoadSpec::Bump(None, None).build(&p, 1.3).expect("road");
+    for frame in [FrameKind::OneDof, FrameKind::TwoDof] {
+        let s = signals_at_start(&p, Concept::Oleo, Form::Physical, frame, &road);
+        assert_eq!([s.body[0], s.body[1], s.wheel[0], s.wheel[1]], [0.0; 4]);
+    }
+    // The RMS is now the integral over the run; on this floor the 10 kHz samples resolve
+    // the bump (15 ms), so the mean of the squared samples gives the same value.
+    for c in Concept::ALL {
+        let spec = RunSpec::thesis_bump(c, Form::Physical, FrameKind::TwoDof);
+        let r = simulate(&p, &spec).expect("runs");
+        let a = r.series.column("body_a_m_s2").expect("a");
+        let sampled = (a.iter().map(|x| x * x).sum::<f64>() / a.len() as f64).sqrt();
+        let integral = r.metrics.rms_body_acceleration_m_s2;
+        assert!(
+            (integral - sampled).abs() < 1e-3 * sampled,
+            "{}: RMS {integral} (integral) against {sampled} (samples)",
+            c.name()
+        );
+    }
 }

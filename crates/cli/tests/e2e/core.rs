@@ -980,6 +980,146 @@ fn simulate_2dof_oleo_reports_contact_and_pressure() {
 }
 
 // ---------------------------------------------------------------------------------------------
+// 6b. Metrics from the integration, not the samples; the start on the floor.
+// ---------------------------------------------------------------------------------------------
+
+/// The metrics that come from the integration (every key but the sample-based Wk RMS and
+/// settling time, and the run's description).
+const INTEGRATED_METRICS: &[&str] = &[
+    "peak_body_displacement_m",
+    "peak_wheel_displacement_m",
+    "peak_body_velocity_m_s",
+    "peak_wheel_velocity_m_s",
+    "peak_body_acceleration_m_s2",
+    "peak_wheel_acceleration_m_s2",
+    "rms_body_acceleration_m_s2",
+    "max_stroke_m",
+    "max_compression_m",
+    "max_extension_m",
+    "peak_strut_force_n",
+];
+
+#[test]
+fn a_1_mm_bump_gives_the_same_peaks_at_100_1000_and_10000_hz() {
+    // The case: a 10 mm × 1 mm bump crossed in 0.77 ms, sampled every 10 ms, 1 ms or
+    // 0.1 ms. Before, 1 kHz samples gave a peak body acceleration of 0.008 m/s² against
+    // 164 m/s² at 10 kHz.
+    let (h_m, l_m, v_m_s) = (0.01, 0.001, 1.3);
+    let runs: Vec<Value> = ["100", "1000", "10000"]
+        .iter()
+        .map(|rate| {
+            let r = sdu(&[
+                "simulate",
+                "--concept",
+                "coilover",
+                "--form",
+                "thesis",
+                "--frame",
+                "1dof",
+                "--road",
+                "bump:0.01:0.001",
+                "--speed",
+                "1.3",
+                "--duration",
+                "0.3",
+                "--sample-rate",
+                rate,
+                "--format",
+                "json",
+            ]);
+            r.expect_code(0);
+            json_of(&r.stdout, "simulate --format json stdout")
+        })
+        .collect();
+    let num = |v: &Value, k: &str| -> f64 {
+        v[k].as_f64()
+            .unwrap_or_else(|| panic!("`{k}` is not a number: {}", v[k]))
+    };
+    for k in INTEGRATED_METRICS {
+        let reference = num(&runs[2], k);
+        for (run, rate) in runs.iter().zip(["100", "1000"]) {
+            let x = num(run, k);
+            assert!(
+                (x - reference).abs() <= 1e-9 * reference.abs(),
+                "{k}: {x} at {rate} Hz against {reference} at 10 kHz"
+            );
+        }
+    }
+    // Independent truth: the 1-DOF wheel follows the floor, whose largest acceleration is at
+    // the bump's edges, h/2·(2π/L)²·v² — found whatever the sample interval.
+    let k = 2.0 * std::f64::consts::PI / l_m;
+    let a_edge = 0.5 * h_m * k * k * v_m_s * v_m_s;
+    let aw = num(&runs[0], "peak_wheel_acceleration_m_s2");
+    assert!((aw - a_edge).abs() < 1e-9 * a_edge, "{aw} vs {a_edge} m/s²");
+    // Likewise its peak height h and peak velocity h/2·(2π/L)·v.
+    let zw = num(&runs[0], "peak_wheel_displacement_m");
+    assert!((zw - h_m).abs() < 1e-9 * h_m, "{zw} m");
+    let vw = num(&runs[0], "peak_wheel_velocity_m_s");
+    let v_peak = 0.5 * h_m * k * v_m_s;
+    assert!((vw - v_peak).abs() < 1e-9 * v_peak, "{vw} vs {v_peak} m/s");
+    // The body feels the bump at 100 Hz too (its peak is that of the 10 kHz run, above).
+    assert!(num(&runs[0], "peak_body_acceleration_m_s2") > 100.0);
+}
+
+#[test]
+fn an_iso_floor_run_starts_at_the_static_contact_force() {
+    // ISO 8608 class B, seed 7 puts the floor 5.7 mm above 0 under the wheel at t = 0; the
+    // unit starts on it, so the contact force is the static corner load there. Masses set
+    // here so that the load is not the default one: (240 + 35) kg · 9.81 m/s².
+    let d = TempDir::new("sim-iso-start");
+    let out = d.arg("iso");
+    let r = sdu(&[
+        "--set",
+        "unit.sprung_mass_kg=240",
+        "--set",
+        "unit.unsprung_mass_kg=35",
+        "--set",
+        "unit.gravity_m_s2=9.81",
+        "simulate",
+        "--concept",
+        "coilover",
+        "--road",
+        "iso8608:B:7",
+        "--duration",
+        "0.5",
+        "--sample-rate",
+        "1000",
+        "--out",
+        out.as_str(),
+        "--format",
+        "json",
+    ]);
+    r.expect_code(0);
+    let static_n = (240.0 + 35.0) * 9.81;
+    let text = read(&Path::new(&out).join("timeseries.csv"));
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let first: Vec<&str> = lines.next().expect("a first row").split(',').collect();
+    let col = |n: &str| -> f64 {
+        let cell = first[header.iter().position(|h| *h == n).expect("column")];
+        cell.parse()
+            .unwrap_or_else(|_| panic!("{n} = `{cell}` is not a number"))
+    };
+    assert_eq!(col("time_s"), 0.0);
+    assert!(
+        col("floor_z_m").abs() > 1e-3,
+        "the floor is not at 0 at t = 0"
+    );
+    assert_eq!(col("wheel_z_m"), col("floor_z_m"));
+    assert_eq!(col("body_z_m"), col("floor_z_m"));
+    let fc = col("contact_force_n");
+    assert!(
+        (fc - static_n).abs() <= 1e-9 * static_n,
+        "contact force {fc} N at t = 0, static {static_n} N"
+    );
+    // Nothing at the start sets the peaks: the largest contact force is a ride load, well
+    // below the 2× static the unbalanced start gave.
+    let v = json_of(&r.stdout, "simulate --format json stdout");
+    let ratio = v["max_contact_force_ratio"].as_f64().expect("2-DOF ratio");
+    assert!(ratio < 1.3, "max contact force {ratio} × static");
+}
+
+// ---------------------------------------------------------------------------------------------
 // 7. compare.
 // ---------------------------------------------------------------------------------------------
 
