@@ -355,6 +355,7 @@ impl<const N: usize> OdeSystem<N> for QuarterCar<'_, N> {
     /// pieces between the feature's first and last breakpoint; no cap elsewhere.
     fn piece_h_max_s(&self, t_start: f64, t_end: f64) -> f64 {
         let b = self.breakpoints_s();
+        // 1e-12 s: a rounding margin on the piece ends, which are breakpoints or stop times.
         let in_feature = match (b.first(), b.last()) {
             (Some(&first), Some(&last)) => {
                 last > first && t_start >= first - 1e-12 && t_end <= last + 1e-12
