@@ -119,9 +119,7 @@ pub fn run(g: &GlobalOpts, cmd: &HilCmd) -> Result<(), Failure> {
     let server = sdu_io::server::Background::start(listener, bank).map_err(Failure::run)?;
     let addr = server.addr();
     let stop = Arc::new(AtomicBool::new(false));
-    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
-        signal_hook::flag::register(sig, stop.clone()).map_err(Failure::run)?;
-    }
+    sdu_runtime::stop_on_signals(&stop).map_err(Failure::run)?;
     outln!("listening on {addr}");
     outln!("world: {}; {} s", world.name, sdu_params::Num(duration_s));
     let _ = std::io::stdout().flush();

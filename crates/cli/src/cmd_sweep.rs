@@ -7,12 +7,15 @@ use crate::{Failure, Format, GlobalOpts, load_config};
 use anyhow::anyhow;
 use clap::{Args, Subcommand};
 use sdu_design::sweep::{
-    self, Axis, Candidate, Category, Constraint, CsvLayout, Objective, Plan, Sampling, Shard, TopK,
+    self, Axis, Candidate, Category, Completion, Constraint, CsvLayout, Executed, Objective, Plan,
+    Sampling, Shard, ShardHeader, SweepId, TopK,
 };
 use sdu_ode::Tolerances;
 use sdu_sim::{Concept, Form, FrameKind, RoadSpec, RunSpec};
 use std::io::{BufReader, BufWriter, Write};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 /// Arguments of `sdu sweep`.
@@ -26,15 +29,27 @@ Parameters (--param, repeatable): any configuration key (`sdu config schema`):
   KEY=A,B,C      these values (grid) or a uniform choice (--random)
 Categories (comma lists, crossed with the parameters): --concept, --form, --frame, --road.
 
-Output: a CSV with one row per run, in run order: run, the categories, the parameters,
-status (ok or the error), then every metric of `sdu simulate` (SI, unit in the name).
+Output: a CSV whose first line is a comment that identifies it,
+  # sdu-sweep format=1 sweep=<16 hex digits> shard=I/N runs=A..B total=T state=complete
+(skip it: pandas `read_csv(f, skiprows=1)`, pyarrow `ReadOptions(skip_rows=1)`), then the
+header and one row per run, in run order: run, the categories, the parameters, status (ok
+or the error), then every metric of `sdu simulate` (SI, unit in the name). `sweep` is a
+hash of everything that determines the runs (parameters, sampling and seed, categories,
+run options, the whole configuration, the sdu version); runs=A..B are runs A to B-1.
 Results stream to the file as they complete; memory does not grow with the run count.
+--out is checked before the first run (a directory, or a missing directory, is refused).
+
+SIGINT/SIGTERM: the sweep stops after the runs in progress, writes the finished rows (a
+gapless prefix of the runs) to --out with `state=interrupted done=A..C` in its first line,
+removes its temporary file and exits 130.
 
 Threads: all cores by default; --threads N or RAYON_NUM_THREADS=N.
 Several machines: run `--shard I/N` (1-based; e.g. I=$SLURM_ARRAY_TASK_ID) on each, then
-`sdu sweep merge shard-*.csv --out all.csv`; the merge equals the unsharded sweep.
+`sdu sweep merge shard-*.csv --out all.csv`; the merge equals the unsharded sweep, byte for
+byte, or is refused (`sdu sweep merge --help`).
 
-Exit codes: 0 every run ok; 1 some run failed (its row says why); 2 bad input.
+Exit codes: 0 every run ok; 1 some run failed (its row says why); 2 bad input; 130
+interrupted (the finished rows are kept, marked).
 
 Examples:
   sdu sweep --concept coilover --frame 1dof \\
@@ -56,12 +71,38 @@ pub struct SweepArgs {
 /// `sdu sweep merge`.
 #[derive(Subcommand, Debug)]
 pub enum SweepCmd {
-    /// Join shard CSVs of one sweep (same header) into one, ordered by run.
+    /// Join the shard CSVs of one sweep into the CSV of the whole sweep (byte for byte what the unsharded sweep writes).
     Merge(MergeArgs),
+}
+
+/// The help text after the options of `sdu sweep merge`.
+fn merge_help() -> String {
+    format!(
+        "\
+The shards (any order) must be complete shards of one sweep that together hold every run
+exactly once; the merge streams them row by row into --out. Refused (exit 2, --out not
+written), naming the file, the line and the run indices:
+  - a file that is not a sweep CSV (no `# sdu-sweep` first line), a directory, text that
+    is not UTF-8, a line longer than {max} bytes (1 MiB; sweep rows are a few hundred);
+  - shards of different sweeps (another `sweep=` hash: other parameters, sampling, seed,
+    categories, run options, configuration or sdu version);
+  - a missing shard (runs in no file), a duplicate (runs in two files), an interrupted
+    shard (`state=interrupted`);
+  - a truncated shard: fewer rows than its first line promises, a row cut off (too few
+    fields, or no line end), rows out of order.
+
+Exit codes: 0 merged; 1 a file could not be read or written; 2 bad input (above); 130
+interrupted by SIGINT/SIGTERM (--out not written, no temporary file left).
+
+Example:
+  sdu sweep merge oleo-1.csv oleo-2.csv oleo-3.csv oleo-4.csv --out oleo.csv",
+        max = sweep::MAX_ROW_BYTES
+    )
 }
 
 /// Arguments of `sdu sweep merge`.
 #[derive(Args, Debug)]
+#[command(after_help = merge_help())]
 pub struct MergeArgs {
     /// Shard CSVs, any order.
     #[arg(required = true)]
@@ -154,39 +195,110 @@ pub fn run(g: &GlobalOpts, a: &SweepArgs) -> Result<(), Failure> {
     }
 }
 
+/// Check `--out FILE` before any work and make the temporary file beside it (removed when
+/// dropped, renamed over FILE by [`persist`]): a directory, a name ending in `/`, or a
+/// directory that does not exist or cannot be written is bad input (exit 2).
+fn out_file(path: &Path) -> Result<tempfile::NamedTempFile, Failure> {
+    let text = path.display().to_string();
+    if path.is_dir() || text.ends_with('/') {
+        return Err(Failure::input(anyhow!(
+            "--out {text}: is a directory; give the CSV file's name, e.g. --out {}",
+            path.join("sweep.csv").display()
+        )));
+    }
+    temp_beside(path).map_err(|e| Failure::input(anyhow!("--out {text}: {e:#}")))
+}
+
+/// The flag SIGINT/SIGTERM raise from now on (the process no longer ends on them).
+fn stop_flag() -> Result<Arc<AtomicBool>, Failure> {
+    let stop = Arc::new(AtomicBool::new(false));
+    sdu_runtime::stop_on_signals(&stop)
+        .map_err(|e| Failure::run(anyhow!("cannot handle SIGINT/SIGTERM: {e}")))?;
+    Ok(stop)
+}
+
 fn merge(m: &MergeArgs) -> Result<(), Failure> {
     let mut inputs = Vec::new();
     for p in &m.inputs {
+        if p.is_dir() {
+            return Err(Failure::input(anyhow!(
+                "{}: is a directory; give the shard CSV files (e.g. {}/shard-*.csv)",
+                p.display(),
+                p.display()
+            )));
+        }
         let f = std::fs::File::open(p)
             .map_err(|e| Failure::input(anyhow!("cannot read {}: {e}", p.display())))?;
         inputs.push((p.display().to_string(), BufReader::new(f)));
     }
+    let stop = stop_flag()?;
     // A temporary file beside the output, renamed over it only when the merge succeeded;
-    // removed on every error (when dropped).
-    let mut tmp = temp_beside(&m.out).map_err(Failure::run)?;
-    let res = sweep::merge(inputs, BufWriter::new(tmp.as_file_mut()));
+    // removed on every error and on an interrupt (when dropped).
+    let mut tmp = out_file(&m.out)?;
+    let res = sweep::merge(inputs, BufWriter::new(tmp.as_file_mut()), &stop);
     let st = match res {
         Ok(st) => st,
         Err(e) => {
             return Err(match e {
                 sweep::SweepError::Io { .. } => Failure::run(e),
+                sweep::SweepError::Interrupted => {
+                    Failure::interrupted(anyhow!("{e}; {} not written", m.out.display()))
+                }
                 other => Failure::input(other),
             });
         }
     };
     persist(tmp, &m.out).map_err(Failure::run)?;
-    let range = match (st.first, st.last) {
-        (Some(a), Some(b)) => format!("runs {a}..={b}"),
-        _ => "no runs".into(),
-    };
     outln!(
-        "merged {} file(s): {} rows, {range}, {} missing in between → {}",
-        m.inputs.len(),
-        st.rows,
-        st.gaps,
+        "merged {} file(s): {} of sweep {} → {}",
+        st.files,
+        sweep::runs_text(&(0..st.rows)),
+        st.sweep,
         m.out.display()
     );
     Ok(())
+}
+
+/// The identity of the sweep: its plan, the run options, every configuration value and
+/// the sdu version (the things that determine the runs' results).
+fn sweep_id(plan: &Plan, a: &SweepRunArgs, base: &sdu_config::Config) -> SweepId {
+    let mut d = format!("sdu {}\n", env!("CARGO_PKG_VERSION"));
+    d.push_str(&plan.describe());
+    let bits = |v: f64| format!("{:016x}", v.to_bits());
+    d.push_str(&format!(
+        "speed {}\nduration {}\nsample_rate {}\nrtol {}\n",
+        a.speed.map_or("vehicle.max_speed_m_s".into(), bits),
+        bits(a.duration),
+        bits(a.sample_rate),
+        bits(a.rtol)
+    ));
+    for key in base.iter() {
+        if let Some(v) = base.value_text(key) {
+            d.push_str(&format!("config {key}={v}\n"));
+        }
+    }
+    SweepId::of(&d)
+}
+
+/// Keep the finished rows of an interrupted sweep: `header` (marked interrupted) and the
+/// rows of `tmp` after its first `skip` bytes (its own first line) go to `out` through a
+/// second temporary file; both temporary files are gone afterwards.
+fn keep_interrupted(
+    mut tmp: tempfile::NamedTempFile,
+    skip: u64,
+    header: &ShardHeader,
+    out: &Path,
+) -> anyhow::Result<()> {
+    use anyhow::Context;
+    use std::io::{Seek, SeekFrom};
+    let mut kept = temp_beside(out)?;
+    let what = || format!("cannot write {}", out.display());
+    kept.write_all(header.line().as_bytes())
+        .with_context(what)?;
+    let f = tmp.as_file_mut();
+    f.seek(SeekFrom::Start(skip)).with_context(what)?;
+    std::io::copy(f, kept.as_file_mut()).with_context(what)?;
+    persist(kept, out)
 }
 
 struct Parsed {
@@ -346,6 +458,11 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
     let Some(out_path) = a.out.clone() else {
         return Err(Failure::input(anyhow!("--out FILE.csv is required")));
     };
+    // From here on SIGINT/SIGTERM stop the sweep cleanly; --out is checked (and its
+    // temporary file made) before the first run.
+    let stop = stop_flag()?;
+    let mut tmp = out_file(&out_path)?;
+    let id = sweep_id(&plan, a, &base);
 
     let spec_of = |pt: &sweep::Point, speed: f64| RunSpec {
         concept: parsed.concepts[pt.categories[0]],
@@ -431,12 +548,14 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
         metrics: metric_names.clone(),
     };
 
-    // Output file: a temporary file beside it, renamed over it at the end (removed, when
+    // Output file: the temporary file beside it, renamed over it at the end (removed, when
     // dropped, on every error).
-    let mut tmp = temp_beside(&out_path).map_err(Failure::run)?;
+    let header = ShardHeader::new(id, shard, total);
+    let first_line = header.line();
     let mut w = BufWriter::with_capacity(1 << 20, tmp.as_file_mut());
     let io_err =
         |e: std::io::Error| Failure::run(anyhow!("cannot write {}: {e}", out_path.display()));
+    w.write_all(first_line.as_bytes()).map_err(io_err)?;
     w.write_all(layout.header().as_bytes()).map_err(io_err)?;
 
     let n = range.end - range.start;
@@ -520,24 +639,50 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
             candidate,
         }
     };
-    let res: Result<(), Failure> = pool.install(|| {
-        sweep::execute(range.clone(), chunk, eval_row, |index, ev: Evaluated| {
-            if let Some(e) = ev.error {
-                failed += 1;
-                if first_error.is_none() {
-                    first_error = Some((index, e));
+    let res: Result<Executed, Failure> = pool.install(|| {
+        sweep::execute(
+            range.clone(),
+            chunk,
+            &stop,
+            eval_row,
+            |index, ev: Evaluated| {
+                if let Some(e) = ev.error {
+                    failed += 1;
+                    if first_error.is_none() {
+                        first_error = Some((index, e));
+                    }
                 }
-            }
-            w.write_all(ev.line.as_bytes()).map_err(io_err)?;
-            if let Some(c) = ev.candidate {
-                top.offer(c);
-            }
-            Ok(())
-        })
+                w.write_all(ev.line.as_bytes()).map_err(io_err)?;
+                // The file grows chunk by chunk (`execute`'s chunks start at the range's start).
+                if (index + 1 - range.start) % chunk as u64 == 0 {
+                    w.flush().map_err(io_err)?;
+                }
+                if let Some(c) = ev.candidate {
+                    top.offer(c);
+                }
+                Ok(())
+            },
+        )
     });
     bar.finish_and_clear();
-    res.and_then(|()| w.flush().map_err(io_err))?;
+    let ended = res?;
+    w.flush().map_err(io_err)?;
     drop(w);
+    if let Executed::Stopped { next } = ended {
+        let kept = ShardHeader {
+            completion: Completion::Interrupted { next },
+            ..header
+        };
+        keep_interrupted(tmp, first_line.len() as u64, &kept, &out_path).map_err(Failure::run)?;
+        return Err(Failure::interrupted(anyhow!(
+            "interrupted (SIGINT/SIGTERM): {} of the {} finished, kept in {} (its first line \
+             says state=interrupted); {} not run",
+            sweep::runs_text(&kept.held()),
+            sweep::runs_text(&range),
+            out_path.display(),
+            sweep::runs_text(&(next..range.end))
+        )));
+    }
     persist(tmp, &out_path).map_err(Failure::run)?;
     let secs = started.elapsed().as_secs_f64();
     let rate = if secs > 0.0 { n as f64 / secs } else { 0.0 };

@@ -2,7 +2,9 @@
 //!
 //! Glue only: parse → load and validate the configuration → call a library → render.
 //! Exit codes: 0 success; 1 a run failed (integration error, I/O); 2 bad input (arguments,
-//! configuration, road grammar). Errors go to stderr; a panic is a bug.
+//! configuration, road grammar, input files); 130 interrupted by SIGINT/SIGTERM (`sweep`,
+//! `sweep merge`: what was finished is kept, temporary files are removed). Errors go to
+//! stderr; a panic is a bug.
 
 #[macro_use]
 mod output;
@@ -41,7 +43,7 @@ use std::process::ExitCode;
 /// Frames (--frame): 1dof (wheel follows the floor), 2dof (roller contact, default).
 /// Floors (--road, metres): bump[:H[:L]], step[:H[:RISE]], ramp[:H[:L]],
 ///   sine[:A[:WAVELENGTH]], iso8608:A..H[:SEED], flat.
-/// Exit codes: 0 success, 1 a run failed, 2 bad input.
+/// Exit codes: 0 success, 1 a run failed, 2 bad input, 130 interrupted (SIGINT/SIGTERM).
 ///
 /// Examples:
 ///   sdu compare --out out                       five concepts over the thesis bump
@@ -121,7 +123,8 @@ enum Command {
 /// An error with its exit code.
 #[derive(Debug)]
 pub struct Failure {
-    /// 1 run failure, 2 bad input; 0 for a reader that went away (nothing to say).
+    /// 1 run failure, 2 bad input, 130 interrupted; 0 for a reader that went away
+    /// (nothing to say).
     pub code: u8,
     /// What to print.
     pub error: anyhow::Error,
@@ -139,6 +142,14 @@ impl Failure {
     pub fn run(e: impl Into<anyhow::Error>) -> Self {
         Self {
             code: 1,
+            error: e.into(),
+        }
+    }
+    /// Stopped by SIGINT/SIGTERM (exit 130, the shell's 128 + SIGINT), after keeping what
+    /// was finished and removing temporary files.
+    pub fn interrupted(e: impl Into<anyhow::Error>) -> Self {
+        Self {
+            code: 130,
             error: e.into(),
         }
     }

@@ -20,6 +20,7 @@
 
 use std::io::{BufRead, Write};
 use std::ops::Range;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use sdu_model::CsvNumber;
 
@@ -72,6 +73,9 @@ pub enum SweepError {
     /// Files that cannot be merged.
     #[error("{0}")]
     Merge(String),
+    /// Stopped by SIGINT/SIGTERM (the stop flag).
+    #[error("interrupted (SIGINT/SIGTERM)")]
+    Interrupted,
 }
 
 /// The values one parameter takes.
@@ -412,9 +416,33 @@ impl Shard {
     }
 }
 
+/// How [`execute`] ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Executed {
+    /// Every run of the range was handed to the sink.
+    All,
+    /// The stop flag was raised: the runs from the range's start up to `next` (exclusive)
+    /// were handed to the sink, in order; none after.
+    Stopped {
+        /// The first run not handed to the sink.
+        next: u64,
+    },
+}
+
 /// Evaluate runs `range` in parallel, `chunk` at a time, and hand each result to `sink`
 /// in run order. Memory holds one chunk of results at most.
-pub fn execute<R, E, S, X>(range: Range<u64>, chunk: usize, eval: E, mut sink: S) -> Result<(), X>
+///
+/// `stop` (e.g. raised by SIGINT/SIGTERM) is looked at before each run: once it is raised,
+/// the runs not yet begun are skipped, the finished runs of the current chunk are handed to
+/// the sink up to the first skipped one (so the sink always sees a gapless prefix of the
+/// range), and [`Executed::Stopped`] says where the prefix ends.
+pub fn execute<R, E, S, X>(
+    range: Range<u64>,
+    chunk: usize,
+    stop: &AtomicBool,
+    eval: E,
+    mut sink: S,
+) -> Result<Executed, X>
 where
     R: Send,
     E: Fn(u64) -> R + Sync,
@@ -424,14 +452,286 @@ where
     let chunk = chunk.max(1) as u64;
     let mut start = range.start;
     while start < range.end {
+        if stop.load(Ordering::Relaxed) {
+            return Ok(Executed::Stopped { next: start });
+        }
         let end = start.saturating_add(chunk).min(range.end);
-        let results: Vec<R> = (start..end).into_par_iter().map(&eval).collect();
+        let results: Vec<Option<R>> = (start..end)
+            .into_par_iter()
+            .map(|i| (!stop.load(Ordering::Relaxed)).then(|| eval(i)))
+            .collect();
         for (k, r) in results.into_iter().enumerate() {
-            sink(start + k as u64, r)?;
+            let index = start + k as u64;
+            match r {
+                Some(r) => sink(index, r)?,
+                None => return Ok(Executed::Stopped { next: index }),
+            }
         }
         start = end;
     }
-    Ok(())
+    Ok(Executed::All)
+}
+
+/// The identity of a sweep: the 64-bit FNV-1a hash of a text that describes everything
+/// that determines its runs (see [`Plan::describe`]; the caller appends the run options,
+/// the configuration and the program version). Shown as 16 hex digits. Two shards with the
+/// same id come from the same sweep; FNV-1a is not a cryptographic hash (it guards against
+/// mistakes, not against forgery).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct SweepId(pub u64);
+
+impl SweepId {
+    /// The id of the sweep `description` describes.
+    pub fn of(description: &str) -> Self {
+        // FNV-1a, 64 bit: offset basis and prime of the FNV specification (IETF
+        // draft-eastlake-fnv).
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for &b in description.as_bytes() {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+        SweepId(h)
+    }
+}
+
+impl std::fmt::Display for SweepId {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{:016x}", self.0)
+    }
+}
+
+impl Plan {
+    /// A canonical text of the plan (categories with their values, parameters with their
+    /// axes as exact bit patterns, the sampling with its seed), one item per line: the
+    /// plan's part of a [`SweepId`].
+    pub fn describe(&self) -> String {
+        let mut s = String::new();
+        for c in &self.categories {
+            s.push_str(&format!("category {:?}", c.name));
+            for v in &c.values {
+                s.push_str(&format!(" {v:?}"));
+            }
+            s.push('\n');
+        }
+        for p in &self.params {
+            match &p.axis {
+                Axis::Range { lo, hi, n } => s.push_str(&format!(
+                    "param {:?} range {:016x} {:016x} {n}\n",
+                    p.key,
+                    lo.to_bits(),
+                    hi.to_bits()
+                )),
+                Axis::List(v) => {
+                    s.push_str(&format!("param {:?} list", p.key));
+                    for x in v {
+                        s.push_str(&format!(" {:016x}", x.to_bits()));
+                    }
+                    s.push('\n');
+                }
+            }
+        }
+        match self.sampling {
+            Sampling::Grid => s.push_str("sampling grid\n"),
+            Sampling::Random { runs, seed } => {
+                s.push_str(&format!("sampling random {runs} seed {seed}\n"));
+            }
+        }
+        s
+    }
+}
+
+/// Whether a sweep file holds all its runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Completion {
+    /// Every run of the file's range is in it.
+    Complete,
+    /// The sweep was interrupted (SIGINT/SIGTERM): the file holds the runs from its
+    /// range's start up to `next` (exclusive).
+    Interrupted {
+        /// The first run that is not in the file.
+        next: u64,
+    },
+}
+
+/// The first line of every sweep CSV, a `#` comment that identifies the file:
+///
+/// ```text
+/// # sdu-sweep format=1 sweep=9f3a0c1d2e4b5a67 shard=2/3 runs=33..66 total=100 state=complete
+/// # sdu-sweep format=1 sweep=9f3a0c1d2e4b5a67 shard=2/3 runs=33..66 total=100 state=interrupted done=33..51
+/// ```
+///
+/// `runs=A..B` are the run indices A to B − 1 (a half-open range, as the shard's slice of
+/// `total`); `done=A..C` (interrupted files only) the ones the file holds. The column
+/// header follows on line 2. An unsharded sweep is `shard=1/1 runs=0..total`, and so is a
+/// merge, so that the two are byte-identical.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ShardHeader {
+    /// The sweep.
+    pub sweep: SweepId,
+    /// Which slice.
+    pub shard: Shard,
+    /// Its runs (`shard.range(total)`).
+    pub runs: Range<u64>,
+    /// Runs of the whole sweep.
+    pub total: u64,
+    /// Whether the file holds all of `runs`.
+    pub completion: Completion,
+}
+
+/// The start of a sweep CSV's first line.
+pub const HEADER_TAG: &str = "# sdu-sweep";
+
+/// The version of the sweep CSV layout [`ShardHeader`] writes and reads.
+pub const FORMAT: u32 = 1;
+
+/// `run A` or `runs A..=B` for messages (`no runs` when empty).
+pub fn runs_text(r: &Range<u64>) -> String {
+    if r.is_empty() {
+        "no runs".into()
+    } else if r.end - r.start == 1 {
+        format!("run {}", r.start)
+    } else {
+        format!("runs {}..={}", r.start, r.end - 1)
+    }
+}
+
+/// [`runs_text`] with a verb in its number: `run 5 is`, `runs 3..=5 are`.
+fn runs_verb(r: &Range<u64>, one: &str, many: &str) -> String {
+    let verb = if r.end - r.start == 1 { one } else { many };
+    format!("{} {verb}", runs_text(r))
+}
+
+impl ShardHeader {
+    /// The header of shard `shard` of a sweep of `total` runs, complete.
+    pub fn new(sweep: SweepId, shard: Shard, total: u64) -> Self {
+        Self {
+            sweep,
+            shard,
+            runs: shard.range(total),
+            total,
+            completion: Completion::Complete,
+        }
+    }
+
+    /// The runs the file holds.
+    pub fn held(&self) -> Range<u64> {
+        match self.completion {
+            Completion::Complete => self.runs.clone(),
+            Completion::Interrupted { next } => self.runs.start..next,
+        }
+    }
+
+    /// The line, with its line end.
+    pub fn line(&self) -> String {
+        let state = match self.completion {
+            Completion::Complete => "state=complete".to_string(),
+            Completion::Interrupted { next } => {
+                format!("state=interrupted done={}..{next}", self.runs.start)
+            }
+        };
+        format!(
+            "{HEADER_TAG} format={FORMAT} sweep={} shard={}/{} runs={}..{} total={} {state}\n",
+            self.sweep,
+            self.shard.index + 1,
+            self.shard.count,
+            self.runs.start,
+            self.runs.end,
+            self.total
+        )
+    }
+
+    /// Parse a first line (without its line end); the error says what is wrong.
+    pub fn parse(line: &str) -> Result<Self, String> {
+        let not_ours = || {
+            format!(
+                "not a sweep CSV of sdu: the first line must be `{HEADER_TAG} format={FORMAT} …` \
+                 (sdu sweep writes it)"
+            )
+        };
+        let Some(rest) = line.strip_prefix(HEADER_TAG) else {
+            return Err(not_ours());
+        };
+        let mut fields = std::collections::BTreeMap::new();
+        for kv in rest.split_ascii_whitespace() {
+            let Some((k, v)) = kv.split_once('=') else {
+                return Err(format!("`{kv}` in the first line is not KEY=VALUE"));
+            };
+            if fields.insert(k, v).is_some() {
+                return Err(format!("`{k}` twice in the first line"));
+            }
+        }
+        let get = |k: &str| {
+            fields
+                .get(k)
+                .copied()
+                .ok_or_else(|| format!("the first line has no `{k}=`"))
+        };
+        let number = |k: &str| -> Result<u64, String> {
+            let v = get(k)?;
+            v.parse()
+                .map_err(|_| format!("`{k}={v}` in the first line is not a whole number"))
+        };
+        let range = |k: &str| -> Result<Range<u64>, String> {
+            let v = get(k)?;
+            let bad = || format!("`{k}={v}` in the first line is not a range A..B");
+            let (a, b) = v.split_once("..").ok_or_else(bad)?;
+            let (a, b): (u64, u64) = (a.parse().map_err(|_| bad())?, b.parse().map_err(|_| bad())?);
+            if b < a {
+                return Err(bad());
+            }
+            Ok(a..b)
+        };
+        let format = number("format")?;
+        if format != u64::from(FORMAT) {
+            return Err(format!(
+                "sweep CSV format {format}; this sdu reads format {FORMAT}"
+            ));
+        }
+        let sweep_text = get("sweep")?;
+        let sweep = match u64::from_str_radix(sweep_text, 16) {
+            Ok(v) if sweep_text.len() == 16 => SweepId(v),
+            _ => return Err(format!("`sweep={sweep_text}` is not 16 hex digits")),
+        };
+        let shard = Shard::parse(get("shard")?).map_err(|e| format!("in the first line: {e}"))?;
+        let runs = range("runs")?;
+        let total = number("total")?;
+        if shard.range(total) != runs {
+            return Err(format!(
+                "`runs={}..{}` is not shard {}/{} of {total} runs ({}..{})",
+                runs.start,
+                runs.end,
+                shard.index + 1,
+                shard.count,
+                shard.range(total).start,
+                shard.range(total).end
+            ));
+        }
+        let completion = match get("state")? {
+            "complete" => Completion::Complete,
+            "interrupted" => {
+                let done = range("done")?;
+                if done.start != runs.start || done.end > runs.end {
+                    return Err(format!(
+                        "`done={}..{}` is not a part of runs {}..{} from its start",
+                        done.start, done.end, runs.start, runs.end
+                    ));
+                }
+                Completion::Interrupted { next: done.end }
+            }
+            other => {
+                return Err(format!(
+                    "`state={other}` in the first line; expected complete or interrupted"
+                ));
+            }
+        };
+        Ok(Self {
+            sweep,
+            shard,
+            runs,
+            total,
+            completion,
+        })
+    }
 }
 
 /// The CSV columns: `run`, categories, parameters, `status`, metrics.
@@ -629,46 +929,71 @@ impl TopK {
 /// What a merge did.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct MergeStats {
-    /// Rows written.
+    /// Files merged.
+    pub files: usize,
+    /// Rows written: every run of the sweep, `0..rows`.
     pub rows: u64,
-    /// Lowest run index.
-    pub first: Option<u64>,
-    /// Highest run index.
-    pub last: Option<u64>,
-    /// Run indices missing between `first` and `last`.
-    pub gaps: u64,
+    /// The sweep.
+    pub sweep: SweepId,
 }
+
+/// The longest line (and the longest row, with its line end) [`merge`] reads: 1 MiB. A
+/// sweep row is a few hundred bytes (≈ 30 numbers and a status); an error message in the
+/// status column a few hundred more. Assumed: 1000× that, so no row sdu writes comes near,
+/// while a file that is not a sweep CSV (`/dev/zero`, a binary file) is refused after at
+/// most this many bytes instead of filling the memory.
+pub const MAX_ROW_BYTES: usize = 1 << 20;
+
+/// What the CSV reader of [`merge`] reads ahead of the row it returns (its buffer).
+const CSV_BUFFER_BYTES: usize = 64 << 10;
+
+/// The error [`LineIndex`] reads when a row grows past [`MAX_ROW_BYTES`].
+#[derive(Debug, thiserror::Error)]
+#[error("a row longer than {MAX_ROW_BYTES} bytes")]
+struct RowTooLong;
 
 /// A reader that remembers where its line ends are, for the line numbers of
 /// [`merge`]'s messages: the `csv` crate's own `Position::line` lags behind blank lines
 /// and CRLF line ends (rust-csv issues 208 and 395), its byte offsets do not.
 ///
-/// It keeps the runs of `\r`/`\n` bytes from the last asked-for offset on (asked-for
-/// offsets only grow), so its memory is bounded by what the CSV reader reads ahead.
+/// It keeps the runs of `\r`/`\n` bytes from the start of the current row on ([`line_at`]
+/// forgets those before it; rows only move forward), and refuses to read more than
+/// [`MAX_ROW_BYTES`] (plus the CSV reader's buffer) past the current row's start, so its
+/// memory, and the CSV reader's, stays bounded whatever the input.
+///
+/// [`line_at`]: LineIndex::line_at
 struct LineIndex<R> {
     inner: R,
     /// Bytes handed out so far.
     offset: u64,
-    /// Line ends (`\n`) handed out so far.
+    /// Line ends (`\n`) handed out so far, plus the lines read before this reader.
     newlines: u64,
     /// Line ends before the first kept run.
     base: u64,
     /// Runs of line-end bytes: start, end (exclusive), line ends up to its end.
     runs: std::collections::VecDeque<(u64, u64, u64)>,
+    /// Where the current row starts.
+    row_start: u64,
+    /// The last byte handed out.
+    last: Option<u8>,
 }
 
 impl<R> LineIndex<R> {
-    fn new(inner: R) -> Self {
+    /// A reader over `inner`, whose first byte is on line `lines_before + 1`.
+    fn new(inner: R, lines_before: u64) -> Self {
         Self {
             inner,
             offset: 0,
-            newlines: 0,
-            base: 0,
+            newlines: lines_before,
+            base: lines_before,
             runs: std::collections::VecDeque::new(),
+            row_start: 0,
+            last: None,
         }
     }
     /// The line (from 1) of the record the CSV reader says starts at byte `pos`: csv
     /// reports the first byte after the previous record, so skip the line ends there.
+    /// Forgets the line ends before `pos`.
     fn line_at(&mut self, pos: u64) -> u64 {
         while let Some(&(_, end, n)) = self.runs.front() {
             if end > pos {
@@ -686,7 +1011,17 @@ impl<R> LineIndex<R> {
 
 impl<R: std::io::Read> std::io::Read for LineIndex<R> {
     fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
-        let n = self.inner.read(buf)?;
+        let ahead = self.offset - self.row_start;
+        let allowed = (MAX_ROW_BYTES + CSV_BUFFER_BYTES) as u64;
+        if ahead > allowed {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                RowTooLong,
+            ));
+        }
+        let room = usize::try_from(allowed + 1 - ahead).unwrap_or(usize::MAX);
+        let n = buf.len().min(room);
+        let n = self.inner.read(&mut buf[..n])?;
         for &b in &buf[..n] {
             if b == b'\n' || b == b'\r' {
                 self.newlines += u64::from(b == b'\n');
@@ -702,17 +1037,60 @@ impl<R: std::io::Read> std::io::Read for LineIndex<R> {
             }
             self.offset += 1;
         }
+        if n > 0 {
+            self.last = Some(buf[n - 1]);
+        }
         Ok(n)
     }
 }
 
-/// Merge sweep CSVs (each sorted by run, as `sdu sweep` writes them) into one, by run
-/// index, streaming. Headers must be identical; a run index may appear only once; every row
-/// must have as many fields as the header (a shard cut mid-row is refused, naming the file
-/// and line). Read and written with the `csv` crate, so quoted cells pass through intact.
+/// Read the first line of `r` (at most [`MAX_ROW_BYTES`]), without its line end.
+fn first_line<R: BufRead>(name: &str, r: &mut R) -> Result<String, SweepError> {
+    let mut buf = Vec::new();
+    std::io::Read::take(&mut *r, MAX_ROW_BYTES as u64 + 1)
+        .read_until(b'\n', &mut buf)
+        .map_err(|source| SweepError::Io {
+            what: format!("cannot read {name}"),
+            source,
+        })?;
+    if buf.is_empty() {
+        return Err(SweepError::Merge(format!("{name}: empty file")));
+    }
+    if buf.last() != Some(&b'\n') {
+        return Err(SweepError::Merge(if buf.len() > MAX_ROW_BYTES {
+            format!(
+                "{name}:1: the first line is longer than {MAX_ROW_BYTES} bytes; not a sweep CSV"
+            )
+        } else {
+            format!("{name}:1: the file ends in its first line; not a sweep CSV")
+        }));
+    }
+    buf.pop();
+    if buf.last() == Some(&b'\r') {
+        buf.pop();
+    }
+    String::from_utf8(buf)
+        .map_err(|_| SweepError::Merge(format!("{name}:1: not UTF-8 text; not a sweep CSV")))
+}
+
+/// Merge the shard CSVs of one sweep (as `sdu sweep --shard I/N` writes them, any order)
+/// into the CSV of the whole sweep, byte for byte what the unsharded sweep writes, streaming
+/// one row at a time.
+///
+/// Refused, before any row is written, with the run indices named: a file without a
+/// [`ShardHeader`]; an interrupted shard ([`Completion::Interrupted`]); shards of different
+/// sweeps ([`SweepId`]); runs in no file (a missing shard) or in two (a duplicate); column
+/// headers that differ. Refused while reading, naming the file and line: a row with another
+/// number of fields than the header or without its line end (a file cut mid-row); a row
+/// that is not the next run (unsorted, a repeat, or rows missing from a truncated file);
+/// text that is not UTF-8; a row longer than [`MAX_ROW_BYTES`]. `stop` (raised by
+/// SIGINT/SIGTERM) ends the merge with [`SweepError::Interrupted`].
+///
+/// Read and written with the `csv` crate, so quoted cells pass through intact.
 pub fn merge<R: BufRead, W: Write>(
     inputs: Vec<(String, R)>,
     out: W,
+    stop: &AtomicBool,
 ) -> Result<MergeStats, SweepError> {
     if inputs.is_empty() {
         return Err(SweepError::Merge(
@@ -721,106 +1099,224 @@ pub fn merge<R: BufRead, W: Write>(
     }
     struct Src<R> {
         name: String,
+        header: ShardHeader,
         reader: csv::Reader<LineIndex<R>>,
         record: csv::ByteRecord,
-        run: Option<u64>,
+        /// Where the last record read starts.
+        last_start: u64,
     }
-    /// `name:line` of the record that starts at `pos` (csv's own line numbers lag behind
-    /// blank lines and CRLF line ends).
+    /// `name:line` of the record that starts at `pos`.
     fn at<R: BufRead>(s: &mut Src<R>, pos: Option<&csv::Position>) -> String {
         match pos {
             Some(p) => format!("{}:{}", s.name, s.reader.get_mut().line_at(p.byte())),
             None => s.name.clone(),
         }
     }
-    /// A reading error, naming the file (and the line where the reader knows it).
-    fn read_error<R: BufRead>(s: &mut Src<R>, e: csv::Error) -> SweepError {
-        let at = at(s, e.position());
-        match e.kind() {
-            csv::ErrorKind::UnequalLengths {
-                expected_len, len, ..
-            } => SweepError::Merge(format!(
-                "{at}: {len} field(s) where the header has {expected_len}; \
-                 the file is cut short (a row cut off?) or not a sweep CSV"
-            )),
-            csv::ErrorKind::Io(_) => match e.into_kind() {
-                csv::ErrorKind::Io(source) => SweepError::Io {
-                    what: format!("cannot read {}", s.name),
-                    source,
-                },
-                _ => SweepError::Merge(format!("cannot read {}", s.name)),
-            },
-            _ => SweepError::Merge(format!("{at}: {e}")),
-        }
-    }
-    fn advance<R: BufRead>(s: &mut Src<R>) -> Result<(), SweepError> {
-        let prev = s.run;
+    /// Read the next record into `s.record`, checked: `Ok(false)` at the end of the file.
+    fn next_record<R: BufRead>(s: &mut Src<R>, fields: Option<usize>) -> Result<bool, SweepError> {
         let more = match s.reader.read_byte_record(&mut s.record) {
             Ok(more) => more,
-            Err(e) => return Err(read_error(s, e)),
+            Err(e) => {
+                let at = match e.position() {
+                    Some(p) => at(s, Some(p)),
+                    // An I/O error has no position: the row it was in started here.
+                    None => {
+                        let row = s.reader.get_ref().row_start;
+                        format!("{}:{}", s.name, s.reader.get_mut().line_at(row))
+                    }
+                };
+                let text = e.to_string();
+                return Err(match e.into_kind() {
+                    csv::ErrorKind::Io(source)
+                        if source.get_ref().is_some_and(|x| x.is::<RowTooLong>()) =>
+                    {
+                        SweepError::Merge(format!(
+                            "{at}: a row longer than {MAX_ROW_BYTES} bytes; not a sweep CSV"
+                        ))
+                    }
+                    csv::ErrorKind::Io(source) => SweepError::Io {
+                        what: format!("cannot read {}", s.name),
+                        source,
+                    },
+                    _ => SweepError::Merge(format!("{at}: {text}")),
+                });
+            }
         };
         if !more {
-            s.run = None;
-            return Ok(());
+            if s.reader.get_ref().last.is_some_and(|b| b != b'\n') {
+                // The last row of the file has no line end: it was cut off (sdu ends every
+                // row with one).
+                let line = s.reader.get_mut().line_at(s.last_start);
+                return Err(SweepError::Merge(format!(
+                    "{}:{line}: the last row has no line end; the file is cut short mid-row",
+                    s.name
+                )));
+            }
+            return Ok(false);
         }
         let pos = s.record.position().cloned();
-        let first = String::from_utf8_lossy(s.record.get(0).unwrap_or_default())
-            .trim()
-            .to_string();
-        let Ok(run) = first.parse::<u64>() else {
+        let start = pos.as_ref().map_or(0, csv::Position::byte);
+        let next = s.reader.position().byte();
+        if next - start > MAX_ROW_BYTES as u64 {
             return Err(SweepError::Merge(format!(
-                "{}: first column `{first}` is not a run index",
+                "{}: a row longer than {MAX_ROW_BYTES} bytes; not a sweep CSV",
                 at(s, pos.as_ref())
             )));
-        };
-        if let Some(p) = prev
-            && run <= p
+        }
+        if let Some(n) = fields
+            && s.record.len() != n
         {
             return Err(SweepError::Merge(format!(
-                "{}: run {run} after run {p}; the file is not sorted by run (or repeats one)",
+                "{}: {} field(s) where the header has {n}; the file is cut short (a row cut \
+                 off?) or not a sweep CSV",
+                at(s, pos.as_ref()),
+                s.record.len()
+            )));
+        }
+        if s.record.iter().any(|f| std::str::from_utf8(f).is_err()) {
+            return Err(SweepError::Merge(format!(
+                "{}: not UTF-8 text; a sweep CSV is UTF-8",
                 at(s, pos.as_ref())
             )));
         }
-        s.run = Some(run);
-        Ok(())
+        // The line ends before this row are no longer needed; the limit counts from here.
+        s.reader.get_mut().line_at(start);
+        s.last_start = start;
+        s.reader.get_mut().row_start = next;
+        Ok(true)
     }
-    let mut srcs = Vec::with_capacity(inputs.len());
-    let mut header: Option<(String, csv::ByteRecord)> = None;
-    for (name, reader) in inputs {
+
+    // Every file's first line, then its column header.
+    let mut srcs: Vec<Src<R>> = Vec::with_capacity(inputs.len());
+    for (name, mut r) in inputs {
+        let line = first_line(&name, &mut r)?;
+        let header = ShardHeader::parse(&line)
+            .map_err(|why| SweepError::Merge(format!("{name}:1: {why}")))?;
+        if let Completion::Interrupted { next } = header.completion {
+            return Err(SweepError::Merge(format!(
+                "{name}: shard {}/{} was interrupted: it holds {} of its {}; {} not run \
+                 (run `sdu sweep … --shard {}/{}` again)",
+                header.shard.index + 1,
+                header.shard.count,
+                runs_text(&header.held()),
+                runs_text(&header.runs),
+                runs_verb(&(next..header.runs.end), "was", "were"),
+                header.shard.index + 1,
+                header.shard.count,
+            )));
+        }
+        if let Some(first) = srcs.first()
+            && (first.header.sweep != header.sweep || first.header.total != header.total)
+        {
+            return Err(SweepError::Merge(format!(
+                "{name} is from another sweep than {} (sweep {} of {} runs, not {} of {}): only \
+                 the shards of one sweep — the same parameters, sampling and seed, categories, \
+                 run options, configuration and sdu version — can be merged",
+                first.name, header.sweep, header.total, first.header.sweep, first.header.total
+            )));
+        }
         let reader = csv::ReaderBuilder::new()
-            .has_headers(true)
-            .flexible(false)
-            .from_reader(LineIndex::new(reader));
+            .has_headers(false)
+            .flexible(true)
+            .buffer_capacity(CSV_BUFFER_BYTES)
+            .from_reader(LineIndex::new(r, 1));
         let mut s = Src {
             name,
+            header,
             reader,
             record: csv::ByteRecord::new(),
-            run: None,
+            last_start: 0,
         };
-        let h = match s.reader.byte_headers() {
-            Ok(h) => h.clone(),
-            Err(e) => return Err(read_error(&mut s, e)),
-        };
-        let name = s.name.clone();
-        if h.is_empty() || (h.len() == 1 && h[0].trim_ascii().is_empty()) {
-            return Err(SweepError::Merge(format!("{name}: empty file (no header)")));
+        if !next_record(&mut s, None)? {
+            return Err(SweepError::Merge(format!(
+                "{}:2: no column header after the first line; the file is cut short",
+                s.name
+            )));
         }
-        match &header {
-            None => header = Some((name.clone(), h)),
-            Some((first, fh)) => {
-                if *fh != h {
-                    return Err(SweepError::Merge(format!(
-                        "{name}: header differs from {first}'s; only shards of the same sweep can be merged"
-                    )));
-                }
-            }
+        if let Some(first) = srcs.first()
+            && first.record != s.record
+        {
+            // Fewer columns that begin like the first file's (the last one maybe cut): a
+            // file cut short in its header.
+            let n = s.record.len();
+            let cut = n < first.record.len()
+                && (0..n).all(|i| {
+                    let (a, b) = (&first.record[i], &s.record[i]);
+                    a == b || (i + 1 == n && a.starts_with(b))
+                });
+            return Err(SweepError::Merge(if cut {
+                format!(
+                    "{}:2: the column header is cut short ({n} of {} columns); the file is \
+                     truncated",
+                    s.name,
+                    first.record.len()
+                )
+            } else {
+                format!(
+                    "{}:2: the column header differs from {}'s; only shards of the same sweep \
+                     can be merged",
+                    s.name, first.name
+                )
+            }));
         }
-        advance(&mut s)?;
         srcs.push(s);
     }
-    let Some((_, h)) = header else {
-        return Err(SweepError::Merge("no header".into()));
+    // The files' runs must tile the sweep's: none missing, none twice.
+    srcs.sort_by_key(|s| (s.header.runs.start, s.header.runs.end));
+    let total = srcs[0].header.total;
+    let sweep = srcs[0].header.sweep;
+    let missing = |gap: Range<u64>, srcs: &[Src<R>]| {
+        // Name the missing shards when every file is a shard of the same split.
+        let count = srcs[0].header.shard.count;
+        let mut hint = String::new();
+        if srcs.iter().all(|s| s.header.shard.count == count) {
+            let gone: Vec<String> = (0..count)
+                .filter(|&i| !srcs.iter().any(|s| s.header.shard.index == i))
+                .map(|i| format!("{}/{count}", i + 1))
+                .collect();
+            if !gone.is_empty() {
+                hint = format!(" (missing: shard {})", gone.join(", "));
+            }
+        }
+        SweepError::Merge(format!(
+            "{} of the sweep's {total} {} in none of the files{hint}; merge every shard",
+            runs_text(&gap),
+            if gap.end - gap.start == 1 {
+                "is"
+            } else {
+                "are"
+            }
+        ))
     };
+    let mut covered = 0;
+    for (k, s) in srcs.iter().enumerate() {
+        let r = &s.header.runs;
+        if r.is_empty() {
+            continue;
+        }
+        if r.start > covered {
+            return Err(missing(covered..r.start, &srcs));
+        }
+        if r.start < covered {
+            let other = srcs[..k]
+                .iter()
+                .rev()
+                .find(|o| o.header.runs.end > r.start)
+                .map_or("another file", |o| o.name.as_str());
+            return Err(SweepError::Merge(format!(
+                "{} in both {other} and {}: a shard given twice, or shards of two splits \
+                 that overlap",
+                runs_verb(&(r.start..covered.min(r.end)), "is", "are"),
+                s.name
+            )));
+        }
+        covered = r.end;
+    }
+    if covered < total {
+        return Err(missing(covered..total, &srcs));
+    }
+
+    // Stream the rows, file after file in run order.
     let write_error = |e: csv::Error| SweepError::Io {
         what: "cannot write the merged CSV".into(),
         source: match e.into_kind() {
@@ -828,52 +1324,77 @@ pub fn merge<R: BufRead, W: Write>(
             other => std::io::Error::other(format!("{other:?}")),
         },
     };
+    let mut out = out;
+    out.write_all(ShardHeader::new(sweep, Shard::ALL, total).line().as_bytes())
+        .map_err(|source| SweepError::Io {
+            what: "cannot write the merged CSV".into(),
+            source,
+        })?;
     let mut out = csv::WriterBuilder::new().flexible(false).from_writer(out);
-    out.write_byte_record(&h).map_err(write_error)?;
-    let mut stats = MergeStats {
-        rows: 0,
-        first: None,
-        last: None,
-        gaps: 0,
-    };
-    loop {
-        let mut best: Option<usize> = None;
-        for (i, s) in srcs.iter().enumerate() {
-            if let Some(r) = s.run {
-                match best {
-                    None => best = Some(i),
-                    Some(b) => {
-                        let rb = srcs[b].run.unwrap_or(u64::MAX);
-                        if r == rb {
-                            return Err(SweepError::Merge(format!(
-                                "run {r} appears in both {} and {}",
-                                srcs[b].name, s.name
-                            )));
-                        }
-                        if r < rb {
-                            best = Some(i);
-                        }
-                    }
-                }
+    let columns = srcs[0].record.clone();
+    out.write_byte_record(&columns).map_err(write_error)?;
+    let n_fields = columns.len();
+    let files = srcs.len();
+    let mut rows = 0;
+    for s in &mut srcs {
+        let mut expect = s.header.runs.start;
+        while next_record(s, Some(n_fields))? {
+            if stop.load(Ordering::Relaxed) {
+                return Err(SweepError::Interrupted);
             }
+            let pos = s.record.position().cloned();
+            let first = String::from_utf8_lossy(s.record.get(0).unwrap_or_default())
+                .trim()
+                .to_string();
+            let Ok(run) = first.parse::<u64>() else {
+                return Err(SweepError::Merge(format!(
+                    "{}: first column `{first}` is not a run index",
+                    at(s, pos.as_ref())
+                )));
+            };
+            if run != expect {
+                let why = if run >= s.header.runs.end {
+                    format!(
+                        "run {run} is not one of the file's {}",
+                        runs_text(&s.header.runs)
+                    )
+                } else if run < expect {
+                    format!(
+                        "run {run} after run {}; the file is not sorted by run (or repeats one)",
+                        expect.saturating_sub(1)
+                    )
+                } else {
+                    format!(
+                        "run {run} where run {expect} was expected: {} missing",
+                        runs_verb(&(expect..run), "is", "are")
+                    )
+                };
+                return Err(SweepError::Merge(format!("{}: {why}", at(s, pos.as_ref()))));
+            }
+            out.write_byte_record(&s.record).map_err(write_error)?;
+            expect += 1;
+            rows += 1;
         }
-        let Some(b) = best else { break };
-        let run = srcs[b].run.unwrap_or(0);
-        out.write_byte_record(&srcs[b].record)
-            .map_err(write_error)?;
-        if let Some(l) = stats.last {
-            stats.gaps += run - l - 1;
+        if expect < s.header.runs.end {
+            return Err(SweepError::Merge(format!(
+                "{}: the file ends after {} but its first line promises {}: {} missing \
+                 (the file is truncated)",
+                s.name,
+                if expect == s.header.runs.start {
+                    "its column header".to_string()
+                } else {
+                    format!("run {}", expect - 1)
+                },
+                runs_text(&s.header.runs),
+                runs_verb(&(expect..s.header.runs.end), "is", "are")
+            )));
         }
-        stats.first.get_or_insert(run);
-        stats.last = Some(run);
-        stats.rows += 1;
-        advance(&mut srcs[b])?;
     }
     out.flush().map_err(|e| SweepError::Io {
         what: "cannot write the merged CSV".into(),
         source: e,
     })?;
-    Ok(stats)
+    Ok(MergeStats { files, rows, sweep })
 }
 
 #[cfg(test)]
@@ -1018,9 +1539,10 @@ mod tests {
     #[test]
     fn execute_keeps_run_order() {
         let mut seen = Vec::new();
-        execute(
+        let ended = execute(
             3..40,
             4,
+            &AtomicBool::new(false),
             |i| i * i,
             |i, r| -> Result<(), ()> {
                 seen.push((i, r));
@@ -1028,9 +1550,161 @@ mod tests {
             },
         )
         .expect("runs");
+        assert_eq!(ended, Executed::All);
         assert_eq!(seen.len(), 37);
         assert!(seen.iter().all(|&(i, r)| r == i * i));
         assert!(seen.windows(2).all(|w| w[0].0 + 1 == w[1].0));
+    }
+
+    #[test]
+    fn execute_stops_on_the_flag_with_a_gapless_prefix() {
+        for stop_at in [3u64, 5, 13, 17, 39] {
+            let stop = AtomicBool::new(false);
+            let mut seen = Vec::new();
+            let ended = execute(
+                3..40,
+                8,
+                &stop,
+                |i| {
+                    if i == stop_at {
+                        stop.store(true, Ordering::Relaxed);
+                    }
+                    i
+                },
+                |i, r| -> Result<(), ()> {
+                    seen.push((i, r));
+                    Ok(())
+                },
+            )
+            .expect("runs");
+            let next = match ended {
+                Executed::Stopped { next } => next,
+                // Raised in the last chunk, after its other runs began: all ran.
+                Executed::All if stop_at >= 35 => 40,
+                Executed::All => panic!("stop at {stop_at}: all ran"),
+            };
+            // Every run handed over is the next one; the run that raised the flag finished,
+            // so the prefix reaches at least the start of its chunk and at most its end.
+            let want: Vec<(u64, u64)> = (3..next).map(|i| (i, i)).collect();
+            assert_eq!(seen, want, "stop at {stop_at}");
+            let chunk_start = 3 + (stop_at - 3) / 8 * 8;
+            assert!(
+                (chunk_start..=(chunk_start + 8).min(40)).contains(&next),
+                "stop at {stop_at}: next {next}"
+            );
+        }
+        // Raised before the start: nothing runs.
+        let mut calls = 0;
+        let ended = execute(
+            0..10,
+            4,
+            &AtomicBool::new(true),
+            |i| i,
+            |_, _| -> Result<(), ()> {
+                calls += 1;
+                Ok(())
+            },
+        );
+        assert_eq!(ended, Ok(Executed::Stopped { next: 0 }));
+        assert_eq!(calls, 0);
+    }
+
+    #[test]
+    fn sweep_ids_are_fnv1a_of_the_description() {
+        // Test vectors of the FNV specification (FNV-1a, 64 bit).
+        assert_eq!(SweepId::of("").0, 0xcbf2_9ce4_8422_2325);
+        assert_eq!(SweepId::of("a").0, 0xaf63_dc4c_8601_ec8c);
+        assert_eq!(SweepId::of("foobar").0, 0x8594_4171_f739_67e8);
+        assert_eq!(SweepId(0xab).to_string(), "00000000000000ab");
+        // Everything in the plan changes the description.
+        let plan = Plan {
+            categories: vec![Category {
+                name: "concept".into(),
+                values: vec!["oleo".into()],
+            }],
+            params: vec![parse_param("x=0..1:3").expect("x")],
+            sampling: Sampling::Random { runs: 5, seed: 1 },
+        };
+        let mut variants = vec![plan.clone()];
+        let mut p = plan.clone();
+        p.sampling = Sampling::Random { runs: 5, seed: 2 };
+        variants.push(p);
+        let mut p = plan.clone();
+        p.sampling = Sampling::Random { runs: 6, seed: 1 };
+        variants.push(p);
+        let mut p = plan.clone();
+        p.sampling = Sampling::Grid;
+        variants.push(p);
+        let mut p = plan.clone();
+        p.params[0] = parse_param("x=0..1.0000000001:3").expect("x");
+        variants.push(p);
+        let mut p = plan.clone();
+        p.params[0] = parse_param("y=0..1:3").expect("y");
+        variants.push(p);
+        let mut p = plan.clone();
+        p.categories[0].values[0] = "coilover".into();
+        variants.push(p);
+        let ids: Vec<SweepId> = variants
+            .iter()
+            .map(|p| SweepId::of(&p.describe()))
+            .collect();
+        for (i, a) in ids.iter().enumerate() {
+            for b in &ids[i + 1..] {
+                assert_ne!(a, b, "{variants:#?}");
+            }
+        }
+        assert_eq!(ids[0], SweepId::of(&plan.clone().describe()));
+    }
+
+    #[test]
+    fn shard_headers_read_back_and_bad_ones_are_named() {
+        let h = ShardHeader::new(
+            SweepId(0x9f3a_0c1d_2e4b_5a67),
+            Shard { index: 1, count: 3 },
+            100,
+        );
+        assert_eq!(h.runs, 33..66);
+        assert_eq!(
+            h.line(),
+            "# sdu-sweep format=1 sweep=9f3a0c1d2e4b5a67 shard=2/3 runs=33..66 total=100 state=complete\n"
+        );
+        assert_eq!(ShardHeader::parse(h.line().trim_end()), Ok(h.clone()));
+        let cut = ShardHeader {
+            completion: Completion::Interrupted { next: 51 },
+            ..h
+        };
+        assert!(cut.line().ends_with(" state=interrupted done=33..51\n"));
+        assert_eq!(ShardHeader::parse(cut.line().trim_end()), Ok(cut.clone()));
+        assert_eq!(cut.held(), 33..51);
+        let line =
+            |tail: &str| format!("# sdu-sweep format=1 sweep=9f3a0c1d2e4b5a67 shard=2/3 {tail}");
+        for (text, why) in [
+            ("run,x".to_string(), "not a sweep CSV of sdu"),
+            (line("runs=33..66 total=100"), "no `state=`"),
+            (
+                line("runs=33..67 total=100 state=complete"),
+                "is not shard 2/3 of 100 runs (33..66)",
+            ),
+            (line("runs=33..66 total=100 state=done"), "`state=done`"),
+            (
+                line("runs=33..66 total=100 state=interrupted done=0..5"),
+                "not a part of",
+            ),
+            (line("runs=33..66 total=x state=complete"), "`total=x`"),
+            (line("runs=66..33 total=100 state=complete"), "not a range"),
+            (
+                "# sdu-sweep format=2 sweep=9f3a0c1d2e4b5a67".to_string(),
+                "format 2; this sdu reads format 1",
+            ),
+            (
+                "# sdu-sweep format=1 sweep=9f3a shard=1/1 runs=0..1 total=1 state=complete"
+                    .to_string(),
+                "not 16 hex digits",
+            ),
+        ] {
+            let e = ShardHeader::parse(&text).expect_err(&text);
+            assert!(e.contains(why), "{text}: {e}");
+        }
     }
 
     #[test]
@@ -1051,42 +1725,6 @@ mod tests {
         }
         let runs: Vec<u64> = t.items().iter().map(|c| c.run).collect();
         assert_eq!(runs, vec![1, 4]);
-    }
-
-    #[test]
-    fn merge_interleaves_and_checks() {
-        let a = "run,x\n0,a\n1,b\n4,e\n";
-        let b = "run,x\n2,c\n3,d\n";
-        let mut out = Vec::new();
-        let st = merge(
-            vec![("a".into(), a.as_bytes()), ("b".into(), b.as_bytes())],
-            &mut out,
-        )
-        .expect("merge");
-        assert_eq!(
-            String::from_utf8(out).expect("utf8"),
-            "run,x\n0,a\n1,b\n2,c\n3,d\n4,e\n"
-        );
-        assert_eq!(
-            (st.rows, st.first, st.last, st.gaps),
-            (5, Some(0), Some(4), 0)
-        );
-        let dup = merge(
-            vec![
-                ("a".into(), a.as_bytes()),
-                ("c".into(), "run,x\n1,z\n".as_bytes()),
-            ],
-            Vec::new(),
-        );
-        assert!(dup.expect_err("dup").to_string().contains("run 1"));
-        let hdr = merge(
-            vec![
-                ("a".into(), a.as_bytes()),
-                ("c".into(), "run,y\n7,z\n".as_bytes()),
-            ],
-            Vec::new(),
-        );
-        assert!(hdr.expect_err("hdr").to_string().contains("header"));
     }
 
     fn layout() -> CsvLayout {
@@ -1117,9 +1755,12 @@ mod tests {
         let cells: Vec<&str> = rows[0].iter().collect();
         assert_eq!(cells, ["7", road, "0.1", status, "1e-300", ""]);
         // And a merge passes them through unchanged.
-        let mut out = Vec::new();
-        merge(vec![("a".into(), text.as_bytes())], &mut out).expect("merge");
-        assert_eq!(String::from_utf8(out).expect("utf8"), text);
+        let file = ShardHeader::new(SweepId(1), Shard::ALL, 8).line() + &text;
+        let file = file.replace("\n7,", "\n0,");
+        let file = (1..8).fold(file, |f, r| {
+            f + &l.row(r, &[road], &[0.1], status, &[1e-300, f64::NAN])
+        });
+        assert_eq!(merge_texts(&[("a", &file)]).expect("merge"), file);
     }
 
     #[test]
@@ -1134,73 +1775,268 @@ mod tests {
         }
     }
 
+    /// A sweep file of sweep `id`: shard `i`/`n` of `total` runs, with rows `run,v<run>`
+    /// for `held` (default: the shard's runs).
+    fn shard_file(id: u64, i: u64, n: u64, total: u64, held: Option<Range<u64>>) -> String {
+        let shard = Shard {
+            index: i - 1,
+            count: n,
+        };
+        let mut h = ShardHeader::new(SweepId(id), shard, total);
+        let held = held.unwrap_or(h.runs.clone());
+        if held != h.runs {
+            h.completion = Completion::Interrupted { next: held.end };
+        }
+        let mut s = h.line() + "run,x\n";
+        for r in held {
+            s.push_str(&format!("{r},v{r}\n"));
+        }
+        s
+    }
+
+    fn merge_texts(files: &[(&str, &str)]) -> Result<String, SweepError> {
+        let mut out = Vec::new();
+        merge(
+            files
+                .iter()
+                .map(|(n, t)| ((*n).to_string(), t.as_bytes()))
+                .collect(),
+            &mut out,
+            &AtomicBool::new(false),
+        )?;
+        Ok(String::from_utf8(out).expect("utf8"))
+    }
+
     #[test]
-    fn merge_refuses_a_shard_cut_mid_row() {
-        let a = "run,x,y\n0,a,1\n2,c,3\n";
-        let cut = "run,x,y\n1,b,2\n3,d";
-        let e = merge(
-            vec![
-                ("part1.csv".into(), a.as_bytes()),
-                ("part2.csv".into(), cut.as_bytes()),
-            ],
-            Vec::new(),
-        )
-        .expect_err("cut");
-        assert!(matches!(e, SweepError::Merge(_)), "{e:?}");
-        let msg = e.to_string();
-        assert!(
-            msg.starts_with("part2.csv:3: 2 field(s) where the header has 3"),
-            "{msg}"
+    fn merged_shards_equal_the_whole_sweep_in_any_order() {
+        let whole = shard_file(7, 1, 1, 10, None);
+        let parts: Vec<String> = (1..=3).map(|i| shard_file(7, i, 3, 10, None)).collect();
+        let m =
+            merge_texts(&[("c", &parts[2]), ("a", &parts[0]), ("b", &parts[1])]).expect("merge");
+        assert_eq!(m, whole);
+        // The whole sweep merged alone is itself; more shards than runs leave empty shards.
+        assert_eq!(merge_texts(&[("w", &whole)]).expect("alone"), whole);
+        let tiny: Vec<String> = (1..=4).map(|i| shard_file(7, i, 4, 2, None)).collect();
+        let refs: Vec<(&str, &str)> = tiny.iter().map(|t| ("t", t.as_str())).collect();
+        assert_eq!(
+            merge_texts(&refs).expect("tiny"),
+            shard_file(7, 1, 1, 2, None)
         );
-        // A short row in the middle, too.
-        let e = merge(
-            vec![("mid.csv".into(), "run,x,y\n0,a,1\n1,b\n2,c,3\n".as_bytes())],
-            Vec::new(),
-        )
-        .expect_err("short");
-        assert!(e.to_string().starts_with("mid.csv:3:"), "{e}");
-        // Unsorted rows and an empty file are still named.
-        let e = merge(
-            vec![("u.csv".into(), "run,x\n3,a\n\n2,b\n".as_bytes())],
-            Vec::new(),
-        )
-        .expect_err("unsorted");
-        assert!(
-            e.to_string().starts_with("u.csv:4: run 2 after run 3"),
-            "{e}"
-        );
-        // Line numbers count blank lines and CRLF line ends (the csv crate's own lag).
-        let e = merge(
-            vec![(
-                "w.csv".into(),
-                "run,x\r\n0,a\r\n\r\n1,b\r\n2\r\n".as_bytes(),
-            )],
-            Vec::new(),
-        )
-        .expect_err("short, CRLF");
-        assert!(e.to_string().starts_with("w.csv:5: 1 field(s)"), "{e}");
-        let e = merge(
-            vec![(
-                "q.csv".into(),
-                "run,x\n0,\"a\nb\"\n\n\n1,\"c\"\n1,d\n".as_bytes(),
-            )],
-            Vec::new(),
-        )
-        .expect_err("repeat");
-        assert!(
-            e.to_string().starts_with("q.csv:7: run 1 after run 1"),
-            "{e}"
-        );
-        let e = merge(vec![("e.csv".into(), "".as_bytes())], Vec::new()).expect_err("empty");
-        assert_eq!(e.to_string(), "e.csv: empty file (no header)");
-        let e = merge(
-            vec![("n.csv".into(), "run,x\nx,a\n".as_bytes())],
-            Vec::new(),
-        )
-        .expect_err("not a run");
+    }
+
+    #[test]
+    fn merge_refuses_missing_duplicate_mismatched_and_interrupted_shards_naming_the_runs() {
+        let p = |i| shard_file(7, i, 3, 10, None);
+        let (p1, p2, p3) = (p(1), p(2), p(3));
+        // Shard 2/3 holds runs 3..=5 (10 · 1/3 = 3 to 10 · 2/3 = 6, exclusive).
+        let e = merge_texts(&[("p1", &p1), ("p3", &p3)]).expect_err("missing");
         assert_eq!(
             e.to_string(),
-            "n.csv:2: first column `x` is not a run index"
+            "runs 3..=5 of the sweep's 10 are in none of the files (missing: shard 2/3); merge every shard"
         );
+        let e = merge_texts(&[("p1", &p1), ("p2", &p2)]).expect_err("missing tail");
+        assert!(
+            e.to_string().starts_with("runs 6..=9 of the sweep's 10"),
+            "{e}"
+        );
+        let e =
+            merge_texts(&[("p1", &p1), ("p2", &p2), ("again", &p2), ("p3", &p3)]).expect_err("dup");
+        assert!(
+            e.to_string()
+                .starts_with("runs 3..=5 are in both p2 and again"),
+            "{e}"
+        );
+        let other = shard_file(8, 2, 3, 10, None);
+        let e = merge_texts(&[("p1", &p1), ("x", &other), ("p3", &p3)]).expect_err("mismatch");
+        assert!(
+            e.to_string().starts_with(
+                "x is from another sweep than p1 (sweep 0000000000000008 of 10 runs, not 0000000000000007 of 10)"
+            ),
+            "{e}"
+        );
+        let cut = shard_file(7, 2, 3, 10, Some(3..4));
+        let e = merge_texts(&[("p1", &p1), ("cut", &cut), ("p3", &p3)]).expect_err("cut");
+        assert_eq!(
+            e.to_string(),
+            "cut: shard 2/3 was interrupted: it holds run 3 of its runs 3..=5; runs 4..=5 were \
+             not run (run `sdu sweep … --shard 2/3` again)"
+        );
+        let cols = p2.replace("run,x", "run,y");
+        let e = merge_texts(&[("p1", &p1), ("c", &cols), ("p3", &p3)]).expect_err("columns");
+        assert!(
+            e.to_string()
+                .starts_with("c:2: the column header differs from p1's"),
+            "{e}"
+        );
+        let e = merge_texts(&[("n", "run,x\n0,a\n")]).expect_err("no header");
+        assert!(
+            e.to_string().starts_with("n:1: not a sweep CSV of sdu"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn merge_refuses_a_shard_cut_short_naming_file_line_and_runs() {
+        let p1 = shard_file(7, 1, 2, 6, None);
+        let p2 = shard_file(7, 2, 2, 6, None); // runs 3..=5, lines 3..=5
+        let merge2 = |b: &str| merge_texts(&[("p1.csv", &p1), ("p2.csv", b)]);
+        // Cut at a row boundary: the rows it promises are missing.
+        let at_row = &p2[..p2.find("5,v5").expect("row 5")];
+        let e = merge2(at_row).expect_err("truncated");
+        assert_eq!(
+            e.to_string(),
+            "p2.csv: the file ends after run 4 but its first line promises runs 3..=5: run 5 is \
+             missing (the file is truncated)"
+        );
+        // Cut inside the last cell: the same number of fields, but no line end.
+        let e = merge2(&p2[..p2.len() - 2]).expect_err("mid-cell");
+        assert_eq!(
+            e.to_string(),
+            "p2.csv:5: the last row has no line end; the file is cut short mid-row"
+        );
+        // Cut after the first field: too few fields.
+        let e = merge2(&p2[..p2.len() - 4]).expect_err("mid-row");
+        assert!(
+            e.to_string()
+                .starts_with("p2.csv:5: 1 field(s) where the header has 2"),
+            "{e}"
+        );
+        // Cut in the column header, or right after the first line.
+        let e = merge2(&p2[..p2.find("run,x").expect("cols") + 3]).expect_err("in header");
+        assert!(
+            e.to_string()
+                .starts_with("p2.csv:2: the column header is cut short (1 of 2 columns)"),
+            "{e}"
+        );
+        // Alone (nothing to compare the header with), the missing line end is found.
+        let whole = shard_file(7, 1, 1, 3, None);
+        let e = merge_texts(&[("p2.csv", &whole[..whole.find("run,x").expect("cols") + 3])])
+            .expect_err("alone");
+        assert!(
+            e.to_string()
+                .starts_with("p2.csv:2: the last row has no line end"),
+            "{e}"
+        );
+        let e = merge2(&p2[..p2.find("run,x").expect("cols")]).expect_err("no columns");
+        assert!(
+            e.to_string().starts_with("p2.csv:2: no column header"),
+            "{e}"
+        );
+        let e = merge2(&p2[..20]).expect_err("in line 1");
+        assert!(
+            e.to_string()
+                .starts_with("p2.csv:1: the file ends in its first line"),
+            "{e}"
+        );
+        let e = merge2("").expect_err("empty");
+        assert_eq!(e.to_string(), "p2.csv: empty file");
+        // A row missing in the middle, a repeat, an unsorted file, a row from elsewhere.
+        let e = merge2(&p2.replace("4,v4\n", "")).expect_err("gap");
+        assert_eq!(
+            e.to_string(),
+            "p2.csv:4: run 5 where run 4 was expected: run 4 is missing"
+        );
+        let e = merge2(&p2.replace("4,v4\n", "3,v3\n")).expect_err("repeat");
+        assert!(
+            e.to_string().starts_with("p2.csv:4: run 3 after run 3"),
+            "{e}"
+        );
+        let e = merge2(&p2.replace("5,v5\n", "9,v9\n")).expect_err("outside");
+        assert!(
+            e.to_string()
+                .starts_with("p2.csv:5: run 9 is not one of the file's runs 3..=5"),
+            "{e}"
+        );
+        let e = merge2(&p2.replace("4,v4", "x,v4")).expect_err("not a run");
+        assert_eq!(
+            e.to_string(),
+            "p2.csv:4: first column `x` is not a run index"
+        );
+        // Line numbers count blank lines and CRLF line ends (the csv crate's own lag).
+        let crlf = p2
+            .replace("run,x\n", "run,x\r\n\r\n")
+            .replace("5,v5\n", "5\r\n");
+        let e = merge2(&crlf).expect_err("short, CRLF");
+        assert!(e.to_string().starts_with("p2.csv:6: 1 field(s)"), "{e}");
+    }
+
+    #[test]
+    fn merge_refuses_text_that_is_not_utf8_or_rows_without_end_in_bounded_memory() {
+        use std::io::Read as _;
+        let p = shard_file(7, 1, 1, 2, None);
+        let mut bytes = p.clone().into_bytes();
+        let at = p.find("v1").expect("v1");
+        bytes[at] = 0xff;
+        let e = merge(
+            vec![("b.csv".to_string(), bytes.as_slice())],
+            Vec::new(),
+            &AtomicBool::new(false),
+        )
+        .expect_err("not utf-8");
+        assert_eq!(
+            e.to_string(),
+            "b.csv:4: not UTF-8 text; a sweep CSV is UTF-8"
+        );
+        let mut first = p.clone().into_bytes();
+        first[3] = 0xc3;
+        let e = merge(
+            vec![("f.csv".to_string(), first.as_slice())],
+            Vec::new(),
+            &AtomicBool::new(false),
+        )
+        .expect_err("first line");
+        assert_eq!(e.to_string(), "f.csv:1: not UTF-8 text; not a sweep CSV");
+        // Endless input (`/dev/zero`): refused after about MAX_ROW_BYTES, in the first line
+        // or in a row. `take` makes a test that regresses fail instead of running forever.
+        let endless = || std::io::BufReader::new(std::io::repeat(0).take(1 << 30));
+        let e = merge(
+            vec![("zero".to_string(), endless())],
+            Vec::new(),
+            &AtomicBool::new(false),
+        )
+        .expect_err("endless");
+        assert_eq!(
+            e.to_string(),
+            format!("zero:1: the first line is longer than {MAX_ROW_BYTES} bytes; not a sweep CSV")
+        );
+        let head = p[..p.find("0,v0").expect("row 0")].to_string();
+        let e = merge(
+            vec![(
+                "z".to_string(),
+                std::io::BufReader::new(
+                    std::io::Cursor::new(head).chain(std::io::repeat(b'7').take(1 << 30)),
+                ),
+            )],
+            Vec::new(),
+            &AtomicBool::new(false),
+        )
+        .expect_err("endless row");
+        assert_eq!(
+            e.to_string(),
+            format!("z:3: a row longer than {MAX_ROW_BYTES} bytes; not a sweep CSV")
+        );
+        // A row of exactly the limit is read.
+        let long = "y".repeat(MAX_ROW_BYTES - 3);
+        let ok = p.replace("v0", &long);
+        assert_eq!(ok.lines().nth(2).map(|l| l.len() + 1), Some(MAX_ROW_BYTES));
+        assert_eq!(merge_texts(&[("ok", &ok)]).expect("at the limit"), ok);
+        let over = p.replace("v0", &format!("{long}y"));
+        let e = merge_texts(&[("over", &over)]).expect_err("over the limit");
+        assert!(
+            e.to_string().starts_with("over:3: a row longer than"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn merge_stops_on_the_flag() {
+        let p = shard_file(7, 1, 1, 3, None);
+        let e = merge(
+            vec![("p".to_string(), p.as_bytes())],
+            Vec::new(),
+            &AtomicBool::new(true),
+        )
+        .expect_err("stopped");
+        assert!(matches!(e, SweepError::Interrupted), "{e:?}");
     }
 }

@@ -17,5 +17,5 @@ pub mod stats;
 
 pub use clock::{Clock, MonotonicClock, SteppedClock};
 pub use commands::{AllOf, CommandScript, CommandSource, Polled, UdpCommands};
-pub use runloop::{Ended, Frame, Runtime, TickRecord, VehicleIo};
+pub use runloop::{Ended, Frame, Runtime, TickRecord, VehicleIo, stop_on_signals};
 pub use stats::{Histogram, LoopStats};

@@ -99,6 +99,17 @@ pub struct Runtime<C: Clock, I: VehicleIo> {
     pub stats: LoopStats,
 }
 
+/// Raise `flag` on SIGINT and SIGTERM instead of ending the process: the one way every
+/// long-running `sdu` command (the daemon, the HIL server, sweeps and merges) learns it
+/// should stop, so that it can stop cleanly (write its safe outputs, keep its finished
+/// results, remove its temporary files). The handlers stay for the rest of the process.
+pub fn stop_on_signals(flag: &Arc<AtomicBool>) -> std::io::Result<()> {
+    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register(sig, flag.clone())?;
+    }
+    Ok(())
+}
+
 impl<C: Clock, I: VehicleIo> Runtime<C, I> {
     /// A runtime ticking every `period` (the controller's `control.rates.tick_period_s`).
     pub fn new(controller: VehicleController, io: I, clock: C, period: Duration) -> Self {
@@ -120,10 +131,7 @@ impl<C: Clock, I: VehicleIo> Runtime<C, I> {
 
     /// End the loop on SIGINT and SIGTERM (the safe outputs are still written).
     pub fn stop_on_signals(&self) -> std::io::Result<()> {
-        for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
-            signal_hook::flag::register(sig, self.stop.clone())?;
-        }
-        Ok(())
+        stop_on_signals(&self.stop)
     }
 
     /// Run until `duration` (none: until stopped), calling `each` after every tick.

@@ -82,6 +82,17 @@ pub fn alone<T>(f: impl FnOnce() -> T) -> T {
     r
 }
 
+/// Run `f`, which starts `sdu` processes itself (not through [`sdu`]), as one of the tests
+/// that share the machine: it waits while a test runs [`alone`], and such a test waits for
+/// it.
+pub fn shared<T>(f: impl FnOnce() -> T) -> T {
+    let _shared = (!ALONE.get()).then(|| {
+        GATE.read()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+    });
+    f()
+}
+
 /// Run `sdu args…`; checks it exited normally and did not panic.
 pub fn sdu<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> Run {
     let _shared = (!ALONE.get()).then(|| {

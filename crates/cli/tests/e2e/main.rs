@@ -8,3 +8,4 @@ mod hil;
 mod io;
 mod output;
 mod sil;
+mod sweep;
