@@ -125,8 +125,9 @@ pub fn claim_row(claim: &Claim, ran: &[Ran]) -> (String, Cell) {
     (parts.join(" | "), cell)
 }
 
-/// The `claims` section: the seven objectives, then the design tools' rating checks.
-pub fn section(ran: &[Ran], design: &[sdu_design::Report]) -> Section {
+/// The `claims` section: the seven objectives, then the design tools' rating checks (one
+/// FAIL row when the design tools could not be computed: `design` is `None`).
+pub fn section(ran: &[Ran], design: Option<&[sdu_design::Report]>) -> Section {
     let mut rows: Vec<Vec<Cell>> = CLAIMS
         .iter()
         .map(|c| {
@@ -134,7 +135,14 @@ pub fn section(ran: &[Ran], design: &[sdu_design::Report]) -> Section {
             vec![Cell::text(c.objective), Cell::text(finding), verdict]
         })
         .collect();
-    for c in sdu_design::rating_checks(design) {
+    if design.is_none() {
+        rows.push(vec![
+            Cell::text("The chosen parts are rated for their demands"),
+            Cell::text("not checked: the design tools could not be computed (see Design tools)"),
+            Cell::pass(false),
+        ]);
+    }
+    for c in sdu_design::rating_checks(design.unwrap_or_default()) {
         let d = c.digits;
         rows.push(vec![
             Cell::text(format!(

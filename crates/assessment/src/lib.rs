@@ -58,18 +58,20 @@ pub struct Inputs<'a> {
     pub config: &'a sdu_config::Config,
     /// The SIL setup the scenarios ran on (the assumptions list its model values).
     pub setup: &'a SilSetup,
-    /// The five-concept comparison.
-    pub compared: &'a Compared,
-    /// The design reports ([`design::compute`]).
-    pub design: &'a [sdu_design::Report],
+    /// The five-concept comparison, or why it could not be computed (the error text).
+    pub compared: Result<&'a Compared, String>,
+    /// The design reports ([`design::compute`]), or why they could not be computed.
+    pub design: Result<&'a [sdu_design::Report], String>,
     /// The SIL scenarios, in order.
     pub ran: &'a [Ran],
     /// Their totals.
     pub totals: &'a Totals,
 }
 
-/// The engineering report of `inputs`: every section, in order.
-pub fn build(inputs: &Inputs<'_>) -> Result<Report, FigureError> {
+/// The engineering report of `inputs`: every section, in order. It never fails: a part
+/// that could not be computed (or a figure that could not be drawn) is shown in its place
+/// as failed, with the error text ([`sections::failed`]), and counts in the summary.
+pub fn build(inputs: &Inputs<'_>) -> Report {
     let inv = inputs.invocation;
     let subtitle = format!(
         "{} — SIL {} mode, seed {} — sdu {}",
@@ -78,16 +80,22 @@ pub fn build(inputs: &Inputs<'_>) -> Result<Report, FigureError> {
         inv.seed,
         inv.version
     );
-    Ok(
-        Report::new("SDU suspension-drive unit — engineering report", subtitle)
-            .with_section(sections::summary(inputs))
-            .with_section(claims::section(inputs.ran, inputs.design))
-            .with_section(sections::comparison(inputs.compared)?)
-            .with_section(sections::design(inputs.design))
-            .with_section(sections::scenarios(inputs)?)
-            .with_section(assumptions::section(inputs.setup))
-            .with_section(sections::reproduce(inv)),
-    )
+    let comparison = match &inputs.compared {
+        Ok(c) => sections::comparison(c),
+        Err(e) => sections::failed("comparison", "Five-concept comparison", e),
+    };
+    let design = match &inputs.design {
+        Ok(d) => sections::design(d),
+        Err(e) => sections::failed("design", "Design tools", e),
+    };
+    Report::new("SDU suspension-drive unit — engineering report", subtitle)
+        .with_section(sections::summary(inputs))
+        .with_section(claims::section(inputs.ran, inputs.design.as_deref().ok()))
+        .with_section(comparison)
+        .with_section(design)
+        .with_section(sections::scenarios(inputs))
+        .with_section(assumptions::section(inputs.setup))
+        .with_section(sections::reproduce(inv))
 }
 
 /// The command line as run, shell-quoted where needed (`sdu` for the program).

@@ -35,15 +35,31 @@ pub fn summary(i: &Inputs<'_>) -> Section {
             },
         });
     }
-    let checks: Vec<&sdu_design::Check> = sdu_design::rating_checks(i.design).collect();
-    let checks_ok = checks.iter().filter(|c| c.status == Status::Pass).count();
-    s = s.with_block(Block::Verdict {
-        pass: checks_ok == checks.len(),
-        text: format!(
-            "design rating checks (sdu design checks): {checks_ok}/{} hold",
-            checks.len()
-        ),
-    });
+    match &i.design {
+        Ok(design) => {
+            let checks: Vec<&sdu_design::Check> = sdu_design::rating_checks(design).collect();
+            let checks_ok = checks.iter().filter(|c| c.status == Status::Pass).count();
+            s = s.with_block(Block::Verdict {
+                pass: checks_ok == checks.len(),
+                text: format!(
+                    "design rating checks (sdu design checks): {checks_ok}/{} hold",
+                    checks.len()
+                ),
+            });
+        }
+        Err(e) => {
+            s = s.with_block(Block::Verdict {
+                pass: false,
+                text: format!("design tools: could not be computed — {e}"),
+            });
+        }
+    }
+    if let Err(e) = &i.compared {
+        s = s.with_block(Block::Verdict {
+            pass: false,
+            text: format!("five-concept comparison: could not be computed — {e}"),
+        });
+    }
     let overall = if totals.pass {
         format!("overall: all {} SIL scenarios pass", ran.len())
     } else {
@@ -106,8 +122,25 @@ pub fn summary(i: &Inputs<'_>) -> Section {
     s
 }
 
+/// A section whose part could not be computed: the title says so and a FAIL verdict
+/// carries the error text (plain text, escaped like every string of the report).
+pub fn failed(id: &str, title: &str, error: &str) -> Section {
+    Section::new(id, format!("{title} — could not be computed")).with_block(Block::Verdict {
+        pass: false,
+        text: format!("could not be computed: {error}"),
+    })
+}
+
+/// In place of a figure that could not be drawn: a FAIL verdict saying why.
+fn figure_failure(e: &FigureError, what: &str) -> Block {
+    Block::Verdict {
+        pass: false,
+        text: format!("the figure {what} could not be drawn: {e}"),
+    }
+}
+
 /// The `comparison` section: the table of every concept and form, and the overlays.
-pub fn comparison(c: &Compared) -> Result<Section, FigureError> {
+pub fn comparison(c: &Compared) -> Section {
     let cols = columns();
     let rows = c
         .all
@@ -136,7 +169,15 @@ pub fn comparison(c: &Compared) -> Result<Section, FigureError> {
             rows,
         }));
     for (form, runs) in &c.per_form {
-        for (file, svg) in compare_figures(runs)? {
+        let figures = match compare_figures(runs) {
+            Ok(f) => f,
+            Err(e) => {
+                let what = format!("of the {} form", form.name());
+                s = s.with_block(figure_failure(&e, &what));
+                continue;
+            }
+        };
+        for (file, svg) in figures {
             let what = file.trim_end_matches(".svg").replace('_', " ");
             s = s.with_block(Block::Figure {
                 svg,
@@ -149,7 +190,7 @@ pub fn comparison(c: &Compared) -> Result<Section, FigureError> {
             });
         }
     }
-    Ok(s)
+    s
 }
 
 /// The `design` section: one subsection per calculation, rows and rating checks.
@@ -228,7 +269,7 @@ pub fn design(design: &[sdu_design::Report]) -> Section {
     s
 }
 
-fn scenario(name: ScenarioName, o: &ScenarioOutcome) -> Result<Section, FigureError> {
+fn scenario(name: ScenarioName, o: &ScenarioOutcome) -> Section {
     let mut s = Section::new(
         name.name(),
         format!("{} — {}", name.name(), if o.pass { "PASS" } else { "FAIL" }),
@@ -287,27 +328,35 @@ fn scenario(name: ScenarioName, o: &ScenarioOutcome) -> Result<Section, FigureEr
         s = s.with_block(Block::List(o.notes.clone()));
     }
     for r in &o.runs {
-        if let Some(svg) = sil_run_figure(&o.scenario, r, Some(REPORT_MAX_POINTS))? {
-            s = s.with_block(Block::Figure {
+        let figure = sil_run_figure(&o.scenario, r, Some(REPORT_MAX_POINTS)).map(|svg| {
+            svg.map(|svg| Block::Figure {
                 svg,
                 caption: format!(
                     "{} / {}: body motion, contact forces, gas pressures, plunger and valves, wheel speeds, motor torques, faults",
                     o.scenario, r.name
                 ),
-            });
+            })
+        });
+        match figure {
+            Ok(Some(b)) => s = s.with_block(b),
+            Ok(None) => {}
+            Err(e) => {
+                let what = format!("of {} / {}", o.scenario, r.name);
+                s = s.with_block(figure_failure(&e, &what));
+            }
         }
     }
-    Ok(s.with_block(Block::Paragraph(format!(
+    s.with_block(Block::Paragraph(format!(
         "Simulated {:.1} s in {:.2} s wall ({}× real time).",
         o.simulated_s,
         o.wall_s,
         num(o.real_time_factor)
-    ))))
+    )))
 }
 
 /// The `scenarios` section: one subsection per scenario (id = its name), criteria,
 /// metrics, notes and the figure of each recorded run.
-pub fn scenarios(i: &Inputs<'_>) -> Result<Section, FigureError> {
+pub fn scenarios(i: &Inputs<'_>) -> Section {
     let (ran, totals) = (i.ran, i.totals);
     let mut s = Section::new("scenarios", "SIL scenarios").with_block(Block::Paragraph(format!(
         "The controller (sdu-control, at its own rates) drives the full-vehicle twin through the \
@@ -321,7 +370,7 @@ pub fn scenarios(i: &Inputs<'_>) -> Result<Section, FigureError> {
     )));
     for r in ran {
         s = s.with_subsection(match &r.result {
-            Ok(o) => scenario(r.name, o)?,
+            Ok(o) => scenario(r.name, o),
             Err(e) => Section::new(r.name.name(), format!("{} — could not run", r.name.name()))
                 .with_block(Block::Paragraph(format!("{}.", r.name.summary())))
                 .with_block(Block::Verdict {
@@ -330,7 +379,7 @@ pub fn scenarios(i: &Inputs<'_>) -> Result<Section, FigureError> {
                 }),
         });
     }
-    Ok(s)
+    s
 }
 
 /// The `reproduce` section: this report's command line, the commands of its parts, the
@@ -375,4 +424,30 @@ pub fn reproduce(inv: &Invocation) -> Section {
              cargo test --workspace",
             shell_quote(&inv.report_path.display().to_string())
         )))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_failed_part_is_a_visible_fail_with_its_error_escaped() {
+        let error = "integration failed at t = 0 s: <h> & \"step\" underflow";
+        let report = sdu_report::Report::new("t", "s").with_section(failed(
+            "comparison",
+            "Five-concept comparison",
+            error,
+        ));
+        let html = sdu_report::render_html(&report);
+        assert!(html.contains("id=\"comparison\""), "{html}");
+        assert!(html.contains("Five-concept comparison — could not be computed"));
+        assert!(html.contains("FAIL"));
+        assert!(
+            html.contains(
+                "could not be computed: integration failed at t = 0 s: &lt;h&gt; &amp; &quot;step&quot; underflow"
+            ),
+            "{html}"
+        );
+        assert!(!html.contains("<h>"));
+    }
 }

@@ -26,9 +26,14 @@ DIR/report.html — one self-contained file (inline CSS and SVG; no scripts, fon
 Sections: summary, claims (the thesis objectives against what we measure), comparison,
 design, scenarios (one subsection per scenario), assumptions, reproduce.
 
-Exit codes: 0 the report was written (even when scenarios or checks fail: the report shows
-it); 1 a scenario could not run (the report is still written, showing the error) or the
-file could not be written; 2 bad input.
+The report is written whenever the configuration loads: a part that cannot be computed
+(the comparison, the design tools, a scenario: an integration that fails, a model the
+configuration cannot build) is shown as failed in its place, with the error.
+
+Exit codes: 0 the report was written and every part computed (even when scenarios or checks
+fail: the report shows it); 1 a part could not be computed (the report is still written,
+showing the error) or the file could not be written; 2 bad input (arguments, configuration;
+also a part that rejects the configuration — the report is still written).
 
 Examples:
   sdu report --out out
@@ -57,14 +62,22 @@ pub fn run(g: &GlobalOpts, a: &ReportArgs) -> Result<(), Failure> {
     let names = ScenarioName::ALL;
     let mut bar = Bar::new(&names, mode, true);
 
+    // Each part is kept with its error: the report shows a failed part in its place.
     bar.stage("comparison");
-    let compared = compare_args::compute(&unit, &compare_args::default_args()?)?;
+    let compared = compare_args::default_args().and_then(|d| compare_args::compute(&unit, &d));
 
     bar.stage("design");
-    let data = sdu_design::DesignData::embedded().map_err(Failure::run)?;
-    let design =
-        sdu_assessment::design::compute(&DesignRequest::all(), &cfg.design_inputs(), &unit, &data)
-            .map_err(design_failure)?;
+    let design = sdu_design::DesignData::embedded()
+        .map_err(Failure::run)
+        .and_then(|data| {
+            sdu_assessment::design::compute(
+                &DesignRequest::all(),
+                &cfg.design_inputs(),
+                &unit,
+                &data,
+            )
+            .map_err(design_failure)
+        });
 
     let started = Instant::now();
     let ran = campaign::run_scenarios(&names, &setup, &ratings, mode, &mut bar);
@@ -81,16 +94,16 @@ pub fn run(g: &GlobalOpts, a: &ReportArgs) -> Result<(), Failure> {
         seed: a.seed,
         report_path: path.clone(),
     };
+    let text = |f: &Failure| format!("{:#}", f.error);
     let report = sdu_assessment::build(&Inputs {
         invocation: &invocation,
         config: &cfg,
         setup: &setup,
-        compared: &compared,
-        design: &design,
+        compared: compared.as_ref().map_err(text),
+        design: design.as_ref().map(Vec::as_slice).map_err(text),
         ran: &ran,
         totals: &totals,
-    })
-    .map_err(Failure::run)?;
+    });
     sdu_report::write_html(&report, &path).map_err(Failure::run)?;
 
     for r in &ran {
@@ -105,10 +118,36 @@ pub fn run(g: &GlobalOpts, a: &ReportArgs) -> Result<(), Failure> {
             Err(e) => outln!("{:<13}  ERROR  could not run: {e}", r.name.name()),
         }
     }
+    let mut failed: Vec<Failure> = Vec::new();
+    for (part, r) in [
+        ("comparison", compared.err()),
+        ("design tools", design.err()),
+    ] {
+        if let Some(f) = r {
+            outln!("{part:<13}  ERROR  could not be computed: {:#}", f.error);
+            failed.push(Failure {
+                code: f.code,
+                error: f.error.context(format!("{part} could not be computed")),
+            });
+        }
+    }
     out!("{}", sil_run::totals_text(&ran, &totals));
     outln!("report written to {}", path.display());
-    match sil_run::run_errors(&ran) {
-        Some(f) => Err(f),
+    failed.extend(sil_run::run_errors(&ran));
+    // Bad input (2) outranks a failed run (1): the configuration needs fixing first.
+    let code = failed.iter().map(|f| f.code).max();
+    match code {
         None => Ok(()),
+        Some(code) => Err(Failure {
+            code,
+            error: anyhow::anyhow!(
+                "{}",
+                failed
+                    .iter()
+                    .map(|f| format!("{:#}", f.error))
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            ),
+        }),
     }
 }

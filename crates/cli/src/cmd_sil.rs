@@ -4,6 +4,7 @@
 //! CSV traces and plots.
 
 use crate::output::{ensure_dir, write_atomic};
+use crate::owned::{self, MANIFEST, Owned};
 use crate::sil_run::{Bar, build_setup, mode, run_errors, timing_text, totals_text};
 use crate::{Failure, GlobalOpts, load_config};
 use anyhow::{Context, anyhow};
@@ -11,6 +12,7 @@ use clap::{Args, ValueEnum};
 use sdu_assessment::figures::sil_run_figure;
 use sdu_sil::campaign::{Ran, Totals, run_scenarios, totals};
 use sdu_sil::scenario::{Mode, ScenarioName, ScenarioOutcome, num};
+use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -37,10 +39,14 @@ fn scenario_help() -> String {
     s.push_str(
         "\nOutput (--out DIR): DIR/<scenario>/<run>.csv (trace, units in the column names),
 DIR/<scenario>/<run>.svg (stacked plots), DIR/<scenario>/summary.json (the outcome).
-Earlier *.csv and *.svg files in DIR/<scenario>/ that this run did not write are removed.
+sdu sil writes only files it owns: it lists them in DIR/<scenario>/sdu-written.txt, and
+replaces or removes (an earlier, longer run's) only the files listed there. A scenario
+directory that holds anything else (your notes, a file of an older sdu) is refused before
+any scenario runs (exit 2, naming the file): move it away or choose another --out.
 
 Exit codes: 0 every scenario passed; 1 a scenario failed a criterion or could not run (the
-others are still run and written); 2 bad input.
+others are still run and written); 2 bad input (also a scenario directory holding files
+sdu sil did not write).
 
 Examples:
   sdu sil --scenario twist --out out/sil
@@ -224,38 +230,76 @@ fn file_stem(name: &str) -> String {
     }
 }
 
-/// Write one outcome into `dir/<scenario>/`: `<run>.csv`, `<run>.svg`, `summary.json`;
-/// remove `*.csv` / `*.svg` there that this outcome did not write (an earlier, longer run).
-pub fn write_outcome(dir: &Path, o: &ScenarioOutcome) -> anyhow::Result<()> {
-    let sub = dir.join(file_stem(&o.scenario));
-    ensure_dir(&sub)?;
-    let mut written: Vec<String> = Vec::new();
-    for r in &o.runs {
-        let stem = file_stem(&r.name);
-        let csv = format!("{stem}.csv");
-        r.trace
-            .write_csv(&sub.join(&csv))
-            .with_context(|| format!("cannot write {}", sub.join(&csv).display()))?;
-        written.push(csv);
-        if let Some(svg) = sil_run_figure(&o.scenario, r, None)? {
-            let file = format!("{stem}.svg");
-            write_atomic(&sub.join(&file), svg.as_bytes())?;
-            written.push(file);
-        }
-    }
-    let json = serde_json::to_string_pretty(o)?;
-    write_atomic(&sub.join("summary.json"), format!("{json}\n").as_bytes())?;
-    let entries =
-        std::fs::read_dir(&sub).with_context(|| format!("cannot list {}", sub.display()))?;
-    for e in entries.flatten() {
-        let name = e.file_name().to_string_lossy().into_owned();
-        let ours = name.ends_with(".csv") || name.ends_with(".svg");
-        if ours && !written.contains(&name) && e.path().is_file() {
-            std::fs::remove_file(e.path())
-                .with_context(|| format!("cannot remove stale {}", e.path().display()))?;
+/// The directory of a scenario's files under `--out DIR`.
+pub fn scenario_dir(dir: &Path, scenario: &str) -> PathBuf {
+    dir.join(file_stem(scenario))
+}
+
+/// Refuse (exit 2), before anything runs, a scenario directory that holds files `sdu sil`
+/// did not write ([`owned::foreign`]), naming them.
+fn check_owned(dir: &Path, names: &[ScenarioName]) -> Result<(), Failure> {
+    for n in names {
+        let sub = scenario_dir(dir, n.name());
+        let foreign = owned::foreign(&sub).map_err(Failure::run)?;
+        if let Some(first) = foreign.first() {
+            let more = match foreign.len() {
+                1 => String::new(),
+                k => format!(" (and {} more)", k - 1),
+            };
+            return Err(Failure::input(anyhow!(
+                "--out {}: {}{more} was not written by sdu sil (it is not listed in {}); sdu \
+                 sil writes only its own files there: move it away or choose another --out",
+                dir.display(),
+                first.display(),
+                sub.join(MANIFEST).display()
+            )));
         }
     }
     Ok(())
+}
+
+/// Write one outcome into `dir/<scenario>/`: `<run>.csv`, `<run>.svg`, `summary.json`;
+/// `recorded` are the names of the recordings this run made there. Files of an earlier
+/// run there that this run did not write again are removed — only files listed in the
+/// directory's manifest ([`owned`]): a user's file is never touched.
+pub fn write_outcome(dir: &Path, o: &ScenarioOutcome, recorded: &[String]) -> anyhow::Result<()> {
+    let sub = scenario_dir(dir, &o.scenario);
+    /// What goes in a file.
+    enum Body<'a> {
+        Trace(&'a sdu_sil::record::Trace),
+        Svg(String),
+    }
+    // Every file's name and content, first.
+    let mut files: Vec<(String, Body<'_>)> = Vec::new();
+    for r in &o.runs {
+        let stem = file_stem(&r.name);
+        files.push((format!("{stem}.csv"), Body::Trace(&r.trace)));
+        if let Some(svg) = sil_run_figure(&o.scenario, r, None)? {
+            files.push((format!("{stem}.svg"), Body::Svg(svg)));
+        }
+    }
+    let mut owned = Owned::open(&sub)?;
+    owned.claim(
+        files
+            .iter()
+            .map(|(n, _)| n.as_str())
+            .chain(std::iter::once("summary.json")),
+    )?;
+    let mut written: BTreeSet<String> = recorded.iter().cloned().collect();
+    for (name, body) in &files {
+        let path = sub.join(name);
+        match body {
+            Body::Trace(trace) => trace
+                .write_csv(&path)
+                .with_context(|| format!("cannot write {}", path.display()))?,
+            Body::Svg(svg) => write_atomic(&path, svg.as_bytes())?,
+        }
+        written.insert(name.clone());
+    }
+    let json = serde_json::to_string_pretty(o)?;
+    write_atomic(&sub.join("summary.json"), format!("{json}\n").as_bytes())?;
+    written.insert("summary.json".into());
+    owned.finish(&written)
 }
 
 /// Run `sdu sil`.
@@ -269,6 +313,7 @@ pub fn run(g: &GlobalOpts, a: &SilArgs) -> Result<(), Failure> {
         )));
     };
     ensure_dir(dir).map_err(Failure::run)?;
+    check_owned(dir, &names)?;
     let mode = mode(a.full);
     let mut bar = Bar::new(&names, mode, a.format == SilFormat::Text);
     let mut rec = crate::sil_run::Recording::new(&mut bar, dir, cfg.to_toml(false));
@@ -283,8 +328,15 @@ pub fn run(g: &GlobalOpts, a: &SilArgs) -> Result<(), Failure> {
             run_scenarios(&[name], &setup, &ratings, mode, &mut *rec.inner)
         };
         wall_s += started.elapsed().as_secs_f64();
+        let sub = scenario_dir(dir, name.name());
+        let recorded: Vec<String> = rec
+            .files
+            .iter()
+            .filter(|p| p.parent() == Some(sub.as_path()))
+            .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
+            .collect();
         if let Some(Ran { result: Ok(o), .. }) = one.first()
-            && let Err(e) = write_outcome(dir, o)
+            && let Err(e) = write_outcome(dir, o, &recorded)
             && write_error.is_none()
         {
             write_error = Some(e);

@@ -22,6 +22,7 @@ mod cmd_simulate;
 mod cmd_strut;
 mod cmd_sweep;
 mod compare_args;
+mod owned;
 mod plots;
 mod sil_run;
 

@@ -157,7 +157,8 @@ pub fn totals_text(ran: &[Ran], t: &Totals) -> String {
 }
 
 /// A progress display that also records every run tick by tick (`sdu sil --record`):
-/// DIR/<scenario>/run-<k>.mcap, `k` the run's number within its scenario. A file that cannot
+/// DIR/<scenario>/run-<k>.mcap, `k` the run's number within its scenario (listed in the
+/// directory's manifest, `crate::owned`). A file that cannot
 /// be written ends the recording of that run; the first such error is kept for the end.
 pub struct Recording<'a, P: Progress> {
     /// The display it wraps.
@@ -201,15 +202,18 @@ impl<P: Progress> Progress for Recording<'_, P> {
     }
 
     fn run_begins(&mut self, scenario: ScenarioName, index: usize) {
-        let dir = self.dir.join(scenario.name());
-        if let Err(source) = std::fs::create_dir_all(&dir) {
+        let dir = crate::cmd_sil::scenario_dir(&self.dir, scenario.name());
+        let name = format!("run-{index}.mcap");
+        // Listed in the directory's manifest before it is created (`crate::owned`).
+        let claimed = crate::owned::Owned::open(&dir).and_then(|mut o| o.claim([name.as_str()]));
+        if let Err(e) = claimed {
             self.keep(sdu_record::RecordError::Io {
                 path: dir.display().to_string(),
-                source,
+                source: std::io::Error::other(format!("{e:#}")),
             });
             return;
         }
-        let path = dir.join(format!("run-{index}.mcap"));
+        let path = dir.join(name);
         let source = format!("sdu sil --scenario {} (run {index})", scenario.name());
         match sdu_record::Recorder::create(&path, &self.config_toml, &source) {
             Ok(r) => {

@@ -394,6 +394,127 @@ fn report_rejects_bad_input() {
     bad_input(&["report"], &["--out"]);
 }
 
+/// A configuration whose quarter-car integration fails (a hydro-pneumatic bladder
+/// cylinder of 1 µm radius: the step size collapses and the integrator gives up after its
+/// step limit) while the SIL, on the oleo strut, runs: the report is still written, the
+/// comparison shown as failed with its error, and the exit code is 1 as documented.
+#[test]
+fn report_with_a_failing_integration_is_written_showing_the_failed_part() {
+    let t = TempDir::new("report-failed-part");
+    let r = sdu(&[
+        "report",
+        "--out",
+        &t.arg(""),
+        "--set",
+        "strut.hydropneumatic.bladder_cylinder_radius_m=1e-6",
+    ]);
+    r.expect_code(1)
+        .stderr_has(&["comparison could not be computed", "integration failed"])
+        .stdout_has(&[
+            "comparison     ERROR  could not be computed: integration failed",
+            "report written to",
+        ]);
+    let html = std::fs::read_to_string(t.0.join("report.html")).expect("report.html written");
+    for id in SECTIONS {
+        assert!(html.contains(&format!("id=\"{id}\"")), "no section {id}");
+    }
+    // The comparison section: a heading that says so and a FAIL verdict with the error.
+    let at = html
+        .find("<section id=\"comparison\">")
+        .expect("comparison");
+    let section = &html[at..at + html[at..].find("</section>").expect("end")];
+    assert!(
+        section.contains("Five-concept comparison — could not be computed</h2>"),
+        "{section}"
+    );
+    assert!(section.contains("verdict-fail"), "{section}");
+    assert!(
+        section.contains("could not be computed: integration failed at t = "),
+        "{section}"
+    );
+    // The summary counts it; the other parts are there.
+    assert!(html.contains("five-concept comparison: could not be computed — integration failed"));
+    assert!(html.contains("id=\"twist\"") && html.contains("id=\"design-drive\""));
+    let files: Vec<_> = std::fs::read_dir(&t.0).expect("dir").flatten().collect();
+    assert_eq!(files.len(), 1, "only the report: {files:?}");
+}
+
+/// `sdu sil --out DIR` writes only files it owns: a user's file in a scenario directory
+/// makes it refuse (exit 2, naming the file) before anything runs, and survives; files
+/// beside the scenario directories are never touched; a listed file of an earlier run that
+/// this run does not write again is removed.
+#[test]
+fn sil_out_never_touches_a_users_files() {
+    let t = TempDir::new("sil-owned");
+    let mine = t.file("keep.txt", "mine, beside the scenario directories");
+    let run = || sdu(&["sil", "--scenario", "twist", "--out", &t.arg("")]);
+    let r = run();
+    assert!(r.code == 0 || r.code == 1, "exit {}: {}", r.code, r.stderr);
+    let dir = t.0.join("twist");
+    let listed = |dir: &Path| -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_to_string(dir.join("sdu-written.txt"))
+            .expect("manifest")
+            .lines()
+            .map(String::from)
+            .collect();
+        v.sort();
+        v
+    };
+    let on_disk = |dir: &Path| -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .expect("dir")
+            .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+            .filter(|n| n != "sdu-written.txt")
+            .collect();
+        v.sort();
+        v
+    };
+    // The manifest lists exactly what is there: summary, traces and plots.
+    let written = listed(&dir);
+    assert_eq!(written, on_disk(&dir));
+    assert!(written.contains(&"summary.json".to_string()));
+    assert!(
+        written.iter().any(|n| n.ends_with(".csv")) && written.iter().any(|n| n.ends_with(".svg"))
+    );
+    // A user's file in the scenario directory: refused, naming it; nothing changes.
+    let notes = t.file("twist/notes.csv", "my own analysis");
+    let before: Vec<(String, Vec<u8>)> = on_disk(&dir)
+        .into_iter()
+        .map(|n| (n.clone(), std::fs::read(dir.join(&n)).expect("file")))
+        .collect();
+    bad_input(
+        &["sil", "--scenario", "twist", "--out", &t.arg("")],
+        &["notes.csv", "was not written by sdu sil", "sdu-written.txt"],
+    );
+    let after: Vec<(String, Vec<u8>)> = on_disk(&dir)
+        .into_iter()
+        .map(|n| (n.clone(), std::fs::read(dir.join(&n)).expect("file")))
+        .collect();
+    assert!(before == after, "a refused run changes nothing");
+    assert_eq!(
+        std::fs::read_to_string(&notes).expect("notes"),
+        "my own analysis"
+    );
+    // Without it, a run removes the stale files of an earlier run (listed) only.
+    std::fs::remove_file(&notes).expect("rm");
+    std::fs::write(dir.join("old-run.csv"), "stale").expect("stale");
+    let mut m = std::fs::read_to_string(dir.join("sdu-written.txt")).expect("manifest");
+    m.push_str("old-run.csv\n");
+    std::fs::write(dir.join("sdu-written.txt"), m).expect("manifest");
+    let r = run();
+    assert!(r.code == 0 || r.code == 1, "exit {}: {}", r.code, r.stderr);
+    assert!(
+        !dir.join("old-run.csv").exists(),
+        "the earlier run's file is removed"
+    );
+    assert_eq!(listed(&dir), written);
+    assert_eq!(on_disk(&dir), written);
+    assert_eq!(
+        std::fs::read_to_string(&mine).expect("keep.txt"),
+        "mine, beside the scenario directories"
+    );
+}
+
 /// The report renders in a browser: `scripts/check-report-html.sh` loads it in headless
 /// Chromium (network blocked) and finds every section in the DOM and every figure as an
 /// `<svg>`. Needs Debian's `chromium`; run with
