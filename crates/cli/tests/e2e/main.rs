@@ -9,3 +9,4 @@ mod hil;
 mod io;
 mod output;
 mod sil;
+mod sweep;
