@@ -362,7 +362,47 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
     // Plan.
     let mut params = Vec::new();
     for s in &a.params {
-        let p = sweep::parse_param(s).map_err(sweep_failure)?;
+        // A key that cannot be swept is said so before its values are read (a choice key's
+        // names are not "not a number": the key is not numeric).
+        if let Some(def) = s
+            .split_once('=')
+            .and_then(|(k, _)| sdu_config::keys::find(k.trim()))
+            .filter(|d| {
+                !matches!(
+                    d.leaf.kind,
+                    sdu_config::Kind::Real | sdu_config::Kind::Integer
+                )
+            })
+        {
+            return Err(Failure::input(anyhow!(
+                "--param {s}: `{}` is a {} key ({}); a sweep axis takes real or integer keys — set a choice with --set, one sweep per value",
+                def.key,
+                match def.leaf.kind {
+                    sdu_config::Kind::Boolean => "boolean",
+                    _ => "choice",
+                },
+                def.leaf.allowed()
+            )));
+        }
+        let p = sweep::parse_param(s).map_err(|e| match (&e, s.split_once('=')) {
+            (sweep::SweepError::BadParam { why, .. }, Some((k, _))) => {
+                match sdu_config::keys::find(k.trim()) {
+                    // A value that is not a number for a numeric key: name the key's type.
+                    Some(def) => Failure::input(anyhow!(
+                        "--param {s}: {why}; `{}` takes {} numbers [{}], {}",
+                        def.key,
+                        match def.leaf.kind {
+                            sdu_config::Kind::Integer => "whole",
+                            _ => "real",
+                        },
+                        def.leaf.unit,
+                        def.leaf.range
+                    )),
+                    None => sweep_failure(e),
+                }
+            }
+            _ => sweep_failure(e),
+        })?;
         let Some(def) = sdu_config::keys::find(&p.key) else {
             return Err(Failure::input(anyhow!(
                 "--param {s}: unknown key `{}`{}; `sdu config schema` lists the keys",
@@ -380,16 +420,6 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
                 v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
             ),
         };
-        if !matches!(
-            def.leaf.kind,
-            sdu_config::Kind::Real | sdu_config::Kind::Integer
-        ) {
-            return Err(Failure::input(anyhow!(
-                "--param {s}: `{}` is not a number ({}); a sweep axis takes numeric keys",
-                def.key,
-                def.leaf.allowed()
-            )));
-        }
         if !def.leaf.range.contains(lo) || !def.leaf.range.contains(hi) {
             return Err(Failure::input(anyhow!(
                 "--param {s}: values {lo}..{hi} [{}] leave the allowed range of `{}`: {}",
