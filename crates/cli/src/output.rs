@@ -6,29 +6,15 @@ use sdu_sim::RunResult;
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// A temporary file beside `path` (same directory, so that [`persist`] is a rename), named
-/// `.NAME.<random>.tmp`; it is removed when dropped unless persisted.
+/// A temporary file beside `path` ([`sdu_files::temp_beside`]), its error naming the place.
 pub fn temp_beside(path: &Path) -> anyhow::Result<tempfile::NamedTempFile> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let prefix = format!(".{name}.");
-    let mut b = tempfile::Builder::new();
-    b.prefix(&prefix).suffix(".tmp");
-    // A result file is an ordinary file: rw for all less the umask (as `File::create`
-    // makes it), not tempfile's private 0600.
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt as _;
-        b.permissions(std::fs::Permissions::from_mode(0o666));
-    }
-    b.tempfile_in(dir)
-        .with_context(|| format!("cannot write in {}", dir.display()))
+    sdu_files::temp_beside(path).with_context(|| {
+        let dir = path
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        format!("cannot write in {}", dir.display())
+    })
 }
 
 /// Whether a file can be written at `path` (checked before a long job, so that it is not
@@ -49,13 +35,7 @@ pub fn check_output_file(path: &Path) -> Result<(), String> {
 
 /// Sync a temporary file from [`temp_beside`] and rename it to `path`.
 pub fn persist(tmp: tempfile::NamedTempFile, path: &Path) -> anyhow::Result<()> {
-    tmp.as_file()
-        .sync_all()
-        .with_context(|| format!("cannot write {}", path.display()))?;
-    tmp.persist(path)
-        .map_err(|e| e.error)
-        .with_context(|| format!("cannot replace {}", path.display()))?;
-    Ok(())
+    sdu_files::persist(tmp, path).with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// Write `bytes` to `path` via a temporary file in the same directory (`tempfile`) and a

@@ -1,9 +1,12 @@
-//! Reading an input file with a size limit.
+//! Input files read with a size limit, output files written whole or not at all.
 //!
 //! Why a crate: every command reads files the user names (a configuration, design data, a
 //! command script, a recording, sweep shards), and each must be refused, not read, when it
 //! is a directory, a device that never ends (`/dev/zero`) or simply far larger than such a
 //! file can be. One function, one error, one set of limits listed in `docs/limits.md`.
+//! And every result file (CSV, JSON, HTML, SVG, recordings' siblings) is written to a
+//! temporary file beside it and renamed into place, so a failure never leaves a half-written
+//! file where a good one was: [`temp_beside`] and [`persist`].
 
 use std::io::Read;
 use std::path::Path;
@@ -95,6 +98,45 @@ pub fn read_text(path: &Path, limit: u64, what: &'static str) -> Result<String, 
     })
 }
 
+/// A temporary file beside `path` (same directory, so that [`persist`] is a rename), named
+/// `.NAME.<random>.tmp`, with the permissions of an ordinary new file (`0666` less the
+/// umask, as `File::create` makes it, not tempfile's private `0600`); removed when dropped
+/// unless persisted.
+pub fn temp_beside(path: &Path) -> std::io::Result<tempfile::NamedTempFile> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let prefix = format!(".{name}.");
+    let mut b = tempfile::Builder::new();
+    b.prefix(&prefix).suffix(".tmp");
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt as _;
+        b.permissions(std::fs::Permissions::from_mode(0o666));
+    }
+    b.tempfile_in(dir)
+}
+
+/// Sync a temporary file from [`temp_beside`] to disk and rename it to `path`.
+pub fn persist(tmp: tempfile::NamedTempFile, path: &Path) -> std::io::Result<()> {
+    tmp.as_file().sync_all()?;
+    tmp.persist(path).map_err(|e| e.error)?;
+    Ok(())
+}
+
+/// Write `bytes` to `path` through [`temp_beside`] and [`persist`].
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    use std::io::Write as _;
+    let mut tmp = temp_beside(path)?;
+    tmp.write_all(bytes)?;
+    persist(tmp, path)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -103,6 +145,33 @@ mod tests {
         let p = std::env::temp_dir().join(format!("sdu-files-{}-{name}", std::process::id()));
         std::fs::write(&p, bytes).expect("write");
         p
+    }
+
+    #[test]
+    fn an_output_file_is_whole_ordinary_and_leaves_no_temporary_file() {
+        let dir = std::env::temp_dir().join(format!("sdu-files-out-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("dir");
+        let p = dir.join("result.csv");
+        write_atomic(&p, b"a,b\n1,2\n").expect("write");
+        assert_eq!(std::fs::read(&p).expect("read"), b"a,b\n1,2\n");
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt as _;
+            // Group and others may read it unless the umask forbids (022 here: 0644).
+            let mode = std::fs::metadata(&p).expect("meta").permissions().mode() & 0o777;
+            assert_eq!(mode & 0o600, 0o600, "{mode:o}");
+            assert_ne!(mode, 0o600, "tempfile's private mode leaked: {mode:o}");
+        }
+        // A failed write (the target is a directory) leaves the directory as it was.
+        std::fs::create_dir_all(dir.join("taken")).expect("dir");
+        assert!(write_atomic(&dir.join("taken"), b"x").is_err());
+        let names: Vec<_> = std::fs::read_dir(&dir)
+            .expect("list")
+            .flatten()
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .collect();
+        assert!(names.iter().all(|n| !n.ends_with(".tmp")), "{names:?}");
+        std::fs::remove_dir_all(dir).ok();
     }
 
     #[test]

@@ -1,6 +1,5 @@
 //! Writing the report atomically.
 
-use std::io::Write;
 use std::path::Path;
 
 use crate::{Report, ReportError, render_html};
@@ -18,31 +17,18 @@ use crate::{Report, ReportError, render_html};
 /// (missing directory, no permission, disk full) or cannot be renamed
 /// (e.g. `path` is a directory).
 pub fn write_html(report: &Report, path: &Path) -> Result<(), ReportError> {
-    let Some(name) = path.file_name() else {
+    if path.file_name().is_none() {
         return Err(ReportError::NotAFile {
             path: path.to_path_buf(),
         });
-    };
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
+    }
     let html = render_html(report);
     let io_err = |source| ReportError::Io {
         path: path.to_path_buf(),
         source,
     };
-    let mut tmp = tempfile::Builder::new()
-        .prefix(&format!(".{}.", name.to_string_lossy()))
-        .suffix(".tmp")
-        .tempfile_in(dir)
-        .map_err(io_err)?;
-    tmp.write_all(html.as_bytes())
-        .and_then(|()| tmp.as_file().sync_all())
-        .map_err(io_err)?;
     // On failure the temporary file is dropped, which removes it.
-    tmp.persist(path).map_err(|e| io_err(e.error))?;
-    Ok(())
+    sdu_files::write_atomic(path, html.as_bytes()).map_err(io_err)
 }
 
 #[cfg(test)]

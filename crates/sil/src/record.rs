@@ -164,18 +164,7 @@ impl Trace {
     /// (`tempfile`), then a rename, so that a failure never leaves a half-written trace in
     /// place of an earlier one, and the temporary file is removed on every error.
     pub fn write_csv(&self, path: &Path) -> std::io::Result<()> {
-        let dir = path
-            .parent()
-            .filter(|p| !p.as_os_str().is_empty())
-            .unwrap_or(Path::new("."));
-        let name = path
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let mut tmp = tempfile::Builder::new()
-            .prefix(&format!(".{name}."))
-            .suffix(".tmp")
-            .tempfile_in(dir)?;
+        let mut tmp = sdu_files::temp_beside(path)?;
         {
             let mut w = csv::Writer::from_writer(tmp.as_file_mut());
             w.write_record(Self::names())?;
@@ -190,9 +179,7 @@ impl Trace {
             }
             w.flush()?;
         }
-        tmp.as_file().sync_all()?;
-        tmp.persist(path).map_err(|e| e.error)?;
-        Ok(())
+        sdu_files::persist(tmp, path)
     }
 }
 
