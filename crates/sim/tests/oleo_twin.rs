@@ -270,9 +270,18 @@ fn run_setting_errors_name_the_setting_not_an_option() {
     s.actuation.clear();
     s.speed_m_s = 0.0;
     let e = simulate(&p, &s).expect_err("no speed");
-    assert_eq!(e.to_string(), "speed must be > 0 m/s, got 0");
+    assert_eq!(
+        e.to_string(),
+        "speed 0 [m/s]: allowed 0 < value <= 20 [m/s]"
+    );
+    assert!(
+        matches!(e, sdu_sim::SimError::Setting { setting, value: 0.0 } if std::ptr::eq(setting, &sdu_sim::simulate::SPEED))
+    );
     s.speed_m_s = 1.0;
     s.duration_s = 4000.0;
     let e = simulate(&p, &s).expect_err("too long");
-    assert_eq!(e.to_string(), "duration must be in (0, 3600] s, got 4000");
+    assert_eq!(
+        e.to_string(),
+        "duration 4000 [s]: allowed 0 < value <= 3600 [s]"
+    );
 }
