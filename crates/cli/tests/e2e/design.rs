@@ -209,3 +209,43 @@ fn an_edited_motor_list_changes_the_pairing() {
     assert!((row(&j, "test_motor.output_rpm") - 4000.0 / 30.0).abs() < 1e-9);
     assert!((row(&j, "test_motor.output_torque") - 180.0).abs() < 1e-9);
 }
+
+/// A check whose demand has no value (here the motor torque of a 1 kg unit lies below the
+/// motor table's first point) is NOT CHECKABLE with the reason, never a pass, and `design`
+/// exits 1 naming it.
+#[test]
+fn a_check_without_a_value_is_not_checkable_and_named() {
+    let r = sdu(&[
+        "design",
+        "all",
+        "--no-simulation",
+        "--format",
+        "json",
+        "--set",
+        "unit.sprung_mass_kg=1",
+    ]);
+    r.expect_code(1)
+        .stderr_has(&["could not be checked: controller.current"]);
+    let doc = r.json();
+    let checks = doc["reports"]
+        .as_array()
+        .expect("reports")
+        .iter()
+        .find(|r| r["calc"] == "checks")
+        .expect("the checks report");
+    let c = check(checks, "controller.current");
+    assert_eq!(c["status"], "NOT CHECKABLE", "{c}");
+    assert!(c["demand"].is_null(), "{c}");
+    assert!(
+        c["note"]
+            .as_str()
+            .is_some_and(|n| n.contains("outside the motor table")),
+        "{c}"
+    );
+    // At the default unit the same check has a value and a verdict.
+    let r = sdu(&["design", "checks", "--no-simulation", "--format", "json"]);
+    let doc = r.json();
+    let c = check(&doc, "controller.current");
+    assert!(c["demand"].is_f64(), "{c}");
+    assert!(c["status"] == "PASS" || c["status"] == "FAIL", "{c}");
+}
