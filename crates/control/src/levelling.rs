@@ -282,3 +282,170 @@ impl Levelling {
         self.phase = Phase::Idle { confirm_s: None };
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Tick length \[s\]: a binary fraction, so that sums of ticks are exact.
+    const DT_S: f64 = 0.25;
+    /// Target stroke \[m\]: 1/32, binary-exact like every length below, so that an error of
+    /// exactly the deadband is representable.
+    const TARGET_M: f64 = 0.031_25;
+    /// Deadband \[m\]: 1/512.
+    const DEADBAND_M: f64 = 0.001_953_125;
+
+    /// Levelling with exact parameters: no filter lag (τ = 0 passes the stroke through), a
+    /// pulse of 64 s/m × error between 0.25 and 1 s, 0.5 s off, 0.5 s confirmation, 30 s
+    /// timeout.
+    fn exact() -> Levelling {
+        Levelling::new(LevellingParams {
+            target_stroke_m: TARGET_M,
+            filter_tau_s: 0.0,
+            deadband_m: DEADBAND_M,
+            settle_band_m: DEADBAND_M / 2.0,
+            confirm_s: 0.5,
+            fill_s_per_m: 64.0,
+            vent_s_per_m: 64.0,
+            min_on_s: 0.25,
+            max_on_s: 1.0,
+            min_off_s: 0.5,
+            timeout_s: 30.0,
+        })
+    }
+
+    /// One tick, a levelling decision every tick, stroke valid, levelling enabled.
+    fn tick(l: &mut Levelling, stroke_m: f64) -> ValveCommand {
+        l.update(stroke_m, true, true, true, DT_S, DT_S)
+    }
+
+    const SHUT: ValveCommand = ValveCommand {
+        fill: false,
+        vent: false,
+    };
+    const FILL: ValveCommand = ValveCommand {
+        fill: true,
+        vent: false,
+    };
+
+    #[test]
+    fn an_error_of_exactly_the_deadband_is_inside_it() {
+        // "Start correcting beyond it": |e| = deadband never opens a valve, on either side.
+        for stroke in [TARGET_M + DEADBAND_M, TARGET_M - DEADBAND_M] {
+            let mut l = exact();
+            for k in 0..40 {
+                assert_eq!(tick(&mut l, stroke), SHUT, "stroke {stroke}, tick {k}");
+            }
+            assert!(!l.correcting());
+            assert_eq!(l.pulses(), 0);
+        }
+        // Twice the deadband (sagging): fill after the 0.5 s confirmation, i.e. at the
+        // third decision (0, 0.25, 0.5 s).
+        let mut l = exact();
+        assert_eq!(tick(&mut l, TARGET_M + 2.0 * DEADBAND_M), SHUT);
+        assert_eq!(tick(&mut l, TARGET_M + 2.0 * DEADBAND_M), SHUT);
+        assert_eq!(tick(&mut l, TARGET_M + 2.0 * DEADBAND_M), FILL);
+    }
+
+    #[test]
+    fn a_correction_reports_itself_and_counts_its_pulses() {
+        let mut l = exact();
+        let sag = TARGET_M + 4.0 * DEADBAND_M;
+        // Confirmation: 2 ticks shut, then a 64 s/m × 4/512 m = 0.5 s pulse (2 ticks),
+        // 0.5 s off (2 ticks), one tick to the next decision.
+        let expect = [SHUT, SHUT, FILL, FILL, SHUT, SHUT, SHUT];
+        for (k, want) in expect.iter().enumerate() {
+            assert_eq!(tick(&mut l, sag), *want, "tick {k}");
+            assert_eq!(l.correcting(), k >= 2, "tick {k}");
+        }
+        assert_eq!(l.pulses(), 1);
+        // Still sagging at the decision: a second pulse, at once (no new confirmation).
+        assert_eq!(tick(&mut l, sag), FILL);
+        assert_eq!(l.pulses(), 2);
+        // Levelled: the pulse and the off time run out, then the decision inside the settle
+        // band ends the correction.
+        let mut opened = 1;
+        for _ in 0..4 {
+            opened += usize::from(tick(&mut l, TARGET_M).fill);
+        }
+        assert_eq!(opened, 2, "the second pulse is 0.5 s too");
+        assert!(l.correcting());
+        assert_eq!(tick(&mut l, TARGET_M), SHUT);
+        assert!(!l.correcting(), "settled");
+        assert_eq!(l.pulses(), 2);
+    }
+
+    #[test]
+    fn a_correction_times_out_once_it_has_lasted_longer_than_the_timeout() {
+        let mut l = Levelling::new(LevellingParams {
+            confirm_s: 0.0,
+            timeout_s: 1.0,
+            ..exact().params
+        });
+        // The strut does not respond (empty reservoir). The correction starts at tick 0;
+        // after tick k it has lasted k·0.25 s: at tick 4 exactly the 1 s timeout, not
+        // beyond it.
+        let sag = TARGET_M + 4.0 * DEADBAND_M;
+        assert_eq!(tick(&mut l, sag), FILL);
+        for k in 1..=4 {
+            tick(&mut l, sag);
+            assert!(!l.timed_out(), "tick {k}: {} s", k as f64 * DT_S);
+        }
+        assert_eq!(tick(&mut l, sag), SHUT);
+        assert!(l.timed_out(), "1.25 s > 1 s");
+        assert!(!l.correcting());
+        // The timeout holds the valves shut by itself (enabled, valid stroke, still
+        // sagging) until a reset.
+        for k in 0..40 {
+            assert_eq!(tick(&mut l, sag), SHUT, "tick {k} after the timeout");
+            assert!(l.timed_out());
+        }
+        l.reset();
+        assert!(!l.timed_out());
+        assert_eq!(tick(&mut l, sag), FILL, "corrects again after the reset");
+    }
+
+    #[test]
+    fn disabled_levelling_shuts_the_valves_and_abandons_the_correction() {
+        let mut l = Levelling::new(LevellingParams {
+            confirm_s: 0.0,
+            ..exact().params
+        });
+        let sag = TARGET_M + 4.0 * DEADBAND_M;
+        assert_eq!(tick(&mut l, sag), FILL);
+        assert!(l.correcting());
+        // Disabled (a fault forbids levelling) with the stroke valid and still sagging.
+        for k in 0..40 {
+            assert_eq!(
+                l.update(sag, true, false, true, DT_S, DT_S),
+                SHUT,
+                "tick {k}"
+            );
+            assert!(!l.correcting(), "tick {k}");
+        }
+        // Enabled again: a new correction starts from scratch.
+        assert_eq!(tick(&mut l, sag), FILL);
+        assert_eq!(l.pulses(), 2);
+    }
+
+    #[test]
+    fn an_invalid_stroke_shuts_the_valves_whatever_the_filter_last_saw() {
+        let mut l = Levelling::new(LevellingParams {
+            confirm_s: 0.0,
+            ..exact().params
+        });
+        let sag = TARGET_M + 4.0 * DEADBAND_M;
+        assert_eq!(tick(&mut l, sag), FILL);
+        // The pot fails: the filter keeps the sagging value, but nothing is done with it.
+        for k in 0..40 {
+            assert_eq!(
+                l.update(sag, false, true, true, DT_S, DT_S),
+                SHUT,
+                "tick {k}"
+            );
+            assert!(!l.correcting(), "tick {k}");
+        }
+        assert_eq!(l.filtered_stroke_m(), sag, "the last valid stroke");
+        assert_eq!(l.pulses(), 1);
+    }
+}

@@ -169,6 +169,46 @@ mod tests {
         }
     }
 
+    /// Every state, in declaration order.
+    const ALL: [UnitState; 7] = [Init, Ready, Running, Degraded, Stopping, Stopped, Fault];
+
+    #[test]
+    fn names_are_the_snake_case_variant_names() {
+        extern crate std;
+        use std::format;
+        for s in ALL {
+            assert_eq!(s.name(), format!("{s:?}").to_lowercase());
+        }
+    }
+
+    #[test]
+    fn only_running_degraded_and_stopping_drive_the_wheel() {
+        // The state docs: Init, Ready and Stopped hold the motor, Fault is an immediate
+        // stop; Running and Degraded drive, Stopping drives the twist down to zero.
+        for s in [Init, Ready, Stopped, Fault] {
+            assert!(!s.drives(), "{s:?} holds the motor");
+        }
+        for s in [Running, Degraded, Stopping] {
+            assert!(s.drives(), "{s:?} drives");
+        }
+    }
+
+    #[test]
+    fn severity_orders_the_states_from_running_to_fault() {
+        // The vehicle reports its worst unit: a fault anywhere is a vehicle fault, a unit
+        // still homing keeps the vehicle in Init, a unit stopping outweighs one stopped,
+        // a stopped or waiting unit outweighs a driving one, degraded outweighs running.
+        let worse = [Running, Degraded, Ready, Stopped, Stopping, Init, Fault];
+        for w in worse.windows(2) {
+            assert!(
+                w[0].severity() < w[1].severity(),
+                "{:?} is milder than {:?}",
+                w[0],
+                w[1]
+            );
+        }
+    }
+
     #[test]
     fn nominal_path() {
         let i = inp(Reaction::None, false);

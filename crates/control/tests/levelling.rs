@@ -189,7 +189,19 @@ fn bumps_and_vibration_are_ignored() {
         r.fill.iter().chain(r.vent.iter()).all(|&v| !v),
         "no valve for bumps"
     );
-    assert!(u.status().filtered_stroke_m - 0.025 < 0.0005);
+    // Nor does the filtered stroke stray: the levelling's 1 s low-pass (`filter_tau_s`) is
+    // in its periodic steady state, each bump adding its area A = 5 mm × d (the mean of
+    // 1 − cos is 1) that decays as e^(−t/τ). At the last sample, t = 0.499 s − d/2 after
+    // the last bump's centre, the sum over all past bumps is
+    // A/τ · e^(−t/τ) / (1 − e^(−0.5 s/τ)) ≈ 0.12 mm above the ride height.
+    let d = 0.02 / 1.3;
+    let t = 0.499 - d / 2.0;
+    let expect = 0.005 * d * libm::exp(-t) / (1.0 - libm::exp(-0.5));
+    let f = u.status().filtered_stroke_m - 0.025;
+    assert!(
+        (f - expect).abs() < 5e-6,
+        "filtered stroke {f} m above the ride height, expected {expect} m"
+    );
     // ±5 mm at 3 Hz (body mode) and ±3 mm at 22 Hz (wheel hop) for 60 s.
     let vib = |t: f64| {
         let w = 2.0 * core::f64::consts::PI;

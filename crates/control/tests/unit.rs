@@ -150,6 +150,48 @@ fn continuous_skyhook_in_the_loop_follows_eq_3_12() {
 }
 
 #[test]
+fn a_ready_or_stopped_unit_holds_its_motor_whatever_wheel_speed_is_demanded() {
+    // Ready and Stopped hold the motor (supervisor docs): throttle 0, brake LOW, e-lock on
+    // (the hold row of the VEC200 table), even when a wheel speed arrives without a run
+    // request. A running unit given the same demand drives (throttle > 0).
+    let mut u = unit(DampingLaw::Passive(Passive::thesis_default()), false);
+    settle(&mut u, 5.0, 1.2);
+    assert_eq!(u.state(), UnitState::Ready);
+    let fast = UnitDemand {
+        wheel_speed_rad_s: 10.0,
+        ..UnitDemand::IDLE
+    };
+    let held = |u: &mut UnitController, d: &UnitDemand, what: &str| {
+        for _ in 0..200 {
+            let o = u.step(&UnitInputs::at_rest(5.0), d, DT);
+            assert_eq!(o.throttle_v, 0.0, "{what}: no torque");
+            assert!(
+                o.brake_low && !o.brake_high && o.e_lock,
+                "{what}: hold: {o:?}"
+            );
+        }
+    };
+    held(&mut u, &fast, "ready");
+    assert_eq!(u.state(), UnitState::Ready);
+    // Run: the same demand drives the wheel.
+    let run = UnitDemand { run: true, ..fast };
+    let o = u.step(&UnitInputs::at_rest(5.0), &run, DT);
+    assert_eq!(u.state(), UnitState::Running);
+    let mut throttle = o.throttle_v;
+    for _ in 0..20 {
+        throttle = throttle.max(u.step(&UnitInputs::at_rest(5.0), &run, DT).throttle_v);
+    }
+    assert!(throttle > 0.0, "running drives");
+    // Stop: the wheel is at rest (hall count unchanged), so Stopping → Stopped once the
+    // target is zero; then the demanded speed is again ignored.
+    u.step(&UnitInputs::at_rest(5.0), &UnitDemand::IDLE, DT);
+    u.step(&UnitInputs::at_rest(5.0), &UnitDemand::IDLE, DT);
+    assert_eq!(u.state(), UnitState::Stopped);
+    held(&mut u, &fast, "stopped");
+    assert_eq!(u.state(), UnitState::Stopped);
+}
+
+#[test]
 fn invalid_parameters_are_typed_errors() {
     let d = UnitParams::thesis_default();
     let bad_pot = UnitParams {

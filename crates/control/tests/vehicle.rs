@@ -289,6 +289,30 @@ fn degraded_unit_limits_the_speed_until_reset() {
 }
 
 #[test]
+fn the_vehicle_reports_its_worst_unit() {
+    // A stepper alarm on RR at power-up ends its Init at once (homing is impossible) while
+    // the other three still home: the vehicle stays in Init, the state of the worst unit,
+    // not in RR's Ready.
+    let mut h = Harness::thesis();
+    h.inputs.units[3].stepper_alarm = true;
+    h.run_for(0.1, Some(Twist::ZERO));
+    let s = h.ctl.status();
+    assert_eq!(
+        s.unit_states[3],
+        UnitState::Ready,
+        "RR: {:?}",
+        s.unit_states
+    );
+    assert_eq!(
+        s.unit_states[0],
+        UnitState::Init,
+        "FL homes: {:?}",
+        s.unit_states
+    );
+    assert_eq!(s.state, UnitState::Init);
+}
+
+#[test]
 fn wheel_saturation_scales_the_twist_in_the_loop() {
     let mut h = Harness::thesis();
     h.start();
