@@ -636,6 +636,180 @@ mod tests {
         assert_eq!(out, Some(Vec200Fault::Unrecognised(0)));
     }
 
+    extern crate std;
+    use std::string::String;
+
+    /// `CamelCase` → `camel_case`.
+    fn snake(camel: &str) -> String {
+        let mut out = String::new();
+        for (k, c) in camel.chars().enumerate() {
+            if c.is_ascii_uppercase() && k > 0 {
+                out.push('_');
+            }
+            out.push(c.to_ascii_lowercase());
+        }
+        out
+    }
+
+    #[test]
+    fn reaction_names_are_the_snake_case_variant_names() {
+        use Reaction::*;
+        for r in [None, Warn, Degrade, ControlledStop, ImmediateStop] {
+            assert_eq!(r.name(), snake(&std::format!("{r:?}")));
+        }
+    }
+
+    #[test]
+    fn descriptions_are_those_of_tables_q4_q5() {
+        use Vec200Fault::*;
+        // Thesis App. Q, Tables Q.4 and Q.5, "Description" column.
+        let table = [
+            (OverVoltage, "Battery voltage is higher than default value"),
+            (UnderVoltage, "Battery voltage is lower than default value"),
+            (
+                MotorOverCurrent,
+                "Motor phase is short-circuited or phase to ground is short-circuited",
+            ),
+            (
+                MotorOverheat,
+                "Motor temperature is higher than default value",
+            ),
+            (Stalling, "Motor stalling time is over default value"),
+            (Hall, "HALL input is abnormal"),
+            (Mosfet, "MOSFET self-checking is abnormal"),
+            (
+                SelfCheck,
+                "System internal power-on self-checking is abnormal",
+            ),
+            (
+                ControllerOverheat,
+                "Controller operation temperature is higher than default value",
+            ),
+            (Throttle, "Throttle input is abnormal"),
+        ];
+        for (f, text) in table {
+            assert!(
+                f.description().eq_ignore_ascii_case(text),
+                "{f:?}: {:?}",
+                f.description()
+            );
+        }
+        // The table's "One of the motor phase is disconnected", grammar mended.
+        assert!(
+            PhaseDisconnect
+                .description()
+                .contains("motor phases is disconnected")
+        );
+        let other = Unrecognised(8).description();
+        assert!(!other.is_empty() && table.iter().all(|(f, _)| f.description() != other));
+    }
+
+    #[test]
+    fn presence_latch_and_activity_are_reported_separately() {
+        use FaultCode::*;
+        let mut f = FaultSet::new();
+        assert!(f.is_clear());
+        for c in FaultCode::ALL {
+            assert!(
+                !f.is_present(c) && !f.is_latched(c) && !f.is_active(c),
+                "{c:?}"
+            );
+        }
+        // A latching fault: present, latched and active while its condition holds...
+        f.set(PotOpen, true);
+        assert!(f.is_present(PotOpen) && f.is_latched(PotOpen) && f.is_active(PotOpen));
+        assert!(!f.is_clear());
+        // ...then latched and active, no longer present.
+        f.set(PotOpen, false);
+        assert!(!f.is_present(PotOpen) && f.is_latched(PotOpen) && f.is_active(PotOpen));
+        assert!(!f.is_clear(), "a latch alone is a fault");
+        // A self-clearing fault is never latched.
+        f.set(LoopOverrun, true);
+        assert!(f.is_present(LoopOverrun) && !f.is_latched(LoopOverrun));
+        f.set(LoopOverrun, false);
+        assert!(!f.is_active(LoopOverrun));
+        // Other codes untouched.
+        for c in FaultCode::ALL.into_iter().filter(|&c| c != PotOpen) {
+            assert!(
+                !f.is_present(c) && !f.is_latched(c) && !f.is_active(c),
+                "{c:?}"
+            );
+        }
+        f.reset();
+        assert!(f.is_clear());
+        // A self-clearing condition alone is a fault too, while present.
+        f.set(CommandTimeout, true);
+        assert!(!f.is_clear());
+    }
+
+    #[test]
+    fn occurrences_count_each_appearance_of_a_condition() {
+        use FaultCode::*;
+        let mut f = FaultSet::new();
+        assert_eq!(f.occurrences(PotShort), 0);
+        // Three appearances, each held for a few ticks.
+        for _ in 0..3 {
+            for _ in 0..4 {
+                f.set(PotShort, true);
+            }
+            f.set(PotShort, false);
+        }
+        assert_eq!(f.occurrences(PotShort), 3);
+        assert_eq!(f.occurrences(PotOpen), 0);
+        // A reset clears the latch, not the count.
+        f.reset();
+        assert_eq!(f.occurrences(PotShort), 3);
+    }
+
+    #[test]
+    fn a_reset_while_the_vec200_still_blinks_keeps_its_code() {
+        let mut f = FaultSet::new();
+        f.set_motor(Some(Vec200Fault::Stalling));
+        let cleared = f.reset();
+        assert!(
+            cleared.is_clear(),
+            "nothing cleared: the code is still present"
+        );
+        assert_eq!(f.motor_fault(), Some(Vec200Fault::Stalling));
+        // Its own (controlled-stop) reaction, not the class's worst case (immediate stop).
+        assert_eq!(f.reaction(), Reaction::ControlledStop);
+        // Once gone, the reset clears it.
+        f.set_motor(None);
+        assert!(f.reset().is_active(FaultCode::MotorController));
+        assert_eq!((f.motor_fault(), f.reaction()), (None, Reaction::None));
+    }
+
+    #[test]
+    fn a_led_phase_counts_from_the_minimum_phase_length_on() {
+        // 10 ms samples, 50 ms minimum phase: blinks of 5 samples on and 5 off are blinks,
+        // of 4 on and 4 off glitches. Bursts of 3, then a 2 s pause; two bursts confirm.
+        let p = BlinkParams::thesis_default();
+        let dt = 0.01;
+        let samples = libm::round(p.min_phase_s / dt) as usize;
+        assert_eq!(samples, 5);
+        for (len, expect) in [
+            (samples, Some(Vec200Fault::MotorOverCurrent)),
+            (samples - 1, None),
+        ] {
+            let mut d = BlinkDecoder::new(p);
+            let mut out = None;
+            for _ in 0..2 {
+                for _ in 0..3 {
+                    for _ in 0..len {
+                        out = d.update(true, dt);
+                    }
+                    for _ in 0..len {
+                        out = d.update(false, dt);
+                    }
+                }
+                for _ in 0..200 {
+                    out = d.update(false, dt);
+                }
+            }
+            assert_eq!(out, expect, "phases of {len} samples");
+        }
+    }
+
     #[test]
     fn latching_and_reset_rules() {
         let mut f = FaultSet::new();

@@ -144,3 +144,26 @@ fn saturation_below_the_limit_is_a_no_op() {
     assert_eq!(s, 0.5);
     assert_eq!(w, [5.0, -10.0, 2.5, 0.0]);
 }
+
+#[test]
+fn yaw_scales_with_half_the_wheelbase_plus_track() {
+    // The thesis base has lx + ly = 0.6 + 0.4 = 1 m, where k and 1/k cannot be told apart;
+    // a 1.0 m × 0.6 m base on 0.1 m wheels has k = 0.5 + 0.3 = 0.8 m.
+    let g = MecanumGeometry {
+        wheel_radius_m: 0.1,
+        wheelbase_m: 1.0,
+        track_m: 0.6,
+    };
+    assert!((g.k_m() - 0.8).abs() < 1e-15);
+    // Pure yaw at 1 rad/s: every wheel at k·ωz/r = 8 rad/s, left back, right forward.
+    let w = g.inverse(&Twist::new(0.0, 0.0, 1.0));
+    for (k, expect) in [-8.0, 8.0, -8.0, 8.0].iter().enumerate() {
+        assert!((w[k] - expect).abs() < 1e-12, "wheel {k}: {}", w[k]);
+    }
+    // And back: 8 rad/s on the right, −8 on the left is ωz = r·8/k = 1 rad/s.
+    let t = g.forward(&[-8.0, 8.0, -8.0, 8.0]);
+    assert!(close(&t, &Twist::new(0.0, 0.0, 1.0), 1e-12), "{t:?}");
+    // A mixed twist round trip on this base.
+    let t = Twist::new(0.4, -0.2, 0.7);
+    assert!(close(&g.forward(&g.inverse(&t)), &t, 1e-12));
+}

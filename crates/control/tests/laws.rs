@@ -221,3 +221,39 @@ fn passive_gives_its_opening_and_every_law_has_a_name() {
     names.dedup();
     assert_eq!(names.len(), 8);
 }
+
+#[test]
+fn at_zero_relative_velocity_the_non_strict_laws_are_high_and_the_strict_ones_low() {
+    // v_rel = 0 (the strut momentarily at rest) makes every switching product zero:
+    // eq. 3.8, eq. 3.17 and the groundhook switch high on "≥ 0", ADD and both branches of
+    // SH-ADD only on "> 0" — whatever the sign of the body signal.
+    let i = |zs_dot: f64, zs_ddot: f64, jerk: f64| DampingInputs {
+        rel_velocity_m_s: 0.0,
+        body_velocity_m_s: Some(zs_dot),
+        body_accel_m_s2: Some(zs_ddot),
+        body_jerk_m_s3: Some(jerk),
+        ..DampingInputs::default()
+    };
+    let on_off = DampingLaw::OnOffSkyhook(OnOffSkyhook::thesis_default());
+    let modified = DampingLaw::ModifiedSkyhook(ModifiedSkyhook::thesis_default());
+    let ground = DampingLaw::Groundhook(Groundhook::thesis_default());
+    let add = DampingLaw::Add(Add::thesis_default());
+    let sh_add = ShAdd::thesis_default();
+    let w = 1.0 / sh_add.alpha_s();
+    let sh_add = DampingLaw::ShAdd(sh_add);
+    for s in [1.0, -1.0, 0.0] {
+        // Body (and, with v_rel = 0, wheel) velocity ±0.2 m/s or 0.
+        let slow = i(0.2 * s, 0.2 * s * w / 10.0, 3.0 * s);
+        let fast = i(0.2 * s, 0.2 * s * w * 10.0, 3.0 * s);
+        assert_eq!(coeff(&on_off, &slow), HIGH, "eq. 3.8, ż_s = {}", 0.2 * s);
+        assert_eq!(coeff(&modified, &slow), HIGH, "eq. 3.17, jerk {}", 3.0 * s);
+        assert_eq!(coeff(&ground, &slow), HIGH, "groundhook, ż_u = {}", 0.2 * s);
+        assert_eq!(coeff(&add, &fast), 0.0, "ADD, z̈_s = {}", 0.2 * s * w * 10.0);
+        assert_eq!(
+            coeff(&sh_add, &slow),
+            0.0,
+            "SH-ADD skyhook branch, sign {s}"
+        );
+        assert_eq!(coeff(&sh_add, &fast), 0.0, "SH-ADD ADD branch, sign {s}");
+    }
+}
