@@ -245,14 +245,13 @@ impl StepperDrive {
                     }
                 };
                 self.last_pulses = n as u16;
+                // The homing pulse train runs at its rate throughout, also in a tick that
+                // carries no whole pulse (500 steps/s at 1 ms is a pulse every other tick):
+                // the motor keeps turning, as in the Ready phase below.
                 StepperCommand {
                     pulses: n as u16,
                     closing: false,
-                    rate_steps_per_s: if n > 0 {
-                        p.homing_rate_steps_per_s
-                    } else {
-                        0.0
-                    },
+                    rate_steps_per_s: p.homing_rate_steps_per_s,
                     enable: true,
                 }
             }
@@ -576,6 +575,222 @@ mod tests {
                 "dt {dt}: {min_pos}..{max_pos}"
             );
         }
+    }
+
+    /// Drive to `target` with ticks of `dt` until at rest on it; returns the ticks
+    /// (pulses, rate, closing) of the move.
+    fn move_to(d: &mut StepperDrive, target: i32, dt: f64) -> Vec<StepperCommand> {
+        let mut ticks = Vec::new();
+        loop {
+            let c = d.update(target, true, false, dt);
+            let at_rest = c.pulses == 0 && c.rate_steps_per_s == 0.0;
+            if at_rest && d.position_steps() == target {
+                return ticks;
+            }
+            ticks.push(c);
+            assert!(ticks.len() < 10_000, "reaches {target}");
+        }
+    }
+
+    extern crate std;
+    use std::vec::Vec;
+
+    #[test]
+    fn homing_reports_itself_and_its_pulse_train_runs_at_the_homing_rate() {
+        let p = PlungerParams::thesis_default();
+        let mut s = StepperDrive::new(p);
+        assert!(s.is_homing() && !s.is_homed());
+        let mut pulses = 0u32;
+        while !s.is_homed() {
+            assert!(s.is_homing());
+            let c = s.update(0, true, false, DT);
+            // 500 steps/s at 1 ms: a pulse every other tick, the train running throughout.
+            assert!(c.pulses <= 1 && !c.closing && c.enable, "{c:?}");
+            assert_eq!(c.rate_steps_per_s, p.homing_rate_steps_per_s, "{c:?}");
+            pulses += u32::from(c.pulses);
+        }
+        assert_eq!(pulses, 300);
+        assert!(!s.is_homing(), "homed");
+        s.update(0, false, false, DT);
+        assert!(!s.is_homing() && !s.is_homed(), "disabled");
+    }
+
+    #[test]
+    fn a_re_enabled_driver_holds_energised_until_homing_is_requested() {
+        let mut s = homed();
+        s.update(100, false, false, DT);
+        // The alarm has cleared: the driver is enabled (holding torque) but nothing moves
+        // and the position is not trusted until homing.
+        for _ in 0..100 {
+            let c = s.update(100, true, false, DT);
+            assert_eq!(
+                c,
+                StepperCommand {
+                    enable: true,
+                    ..StepperCommand::default()
+                }
+            );
+            assert!(!s.is_homed() && !s.is_homing());
+        }
+    }
+
+    #[test]
+    fn opening_and_closing_moves_are_mirror_images() {
+        // The profile knows no preferred direction: from the same state at mid travel, a move
+        // k steps closing and one k steps opening emit the same pulses at the same rates,
+        // and both land on the target. At 1 ms (sub-step budgets) and 10 ms (several steps
+        // per tick), short moves inside the start/stop band and long ones at the full rate.
+        for dt in [DT, 0.01] {
+            let mut mid = homed();
+            move_to(&mut mid, 125, dt);
+            for k in [1, 2, 3, 5, 9, 30, 60, 124] {
+                let (mut close, mut open) = (mid, mid);
+                let c = move_to(&mut close, 125 + k, dt);
+                let o = move_to(&mut open, 125 - k, dt);
+                assert_eq!(c.len(), o.len(), "dt {dt}, ±{k}: ticks");
+                for (n, (a, b)) in c.iter().zip(o.iter()).enumerate() {
+                    assert_eq!(
+                        (a.pulses, a.rate_steps_per_s),
+                        (b.pulses, b.rate_steps_per_s),
+                        "dt {dt}, ±{k}, tick {n}"
+                    );
+                    assert!(a.pulses == 0 || a.closing, "dt {dt}, +{k}, tick {n}: {a:?}");
+                    assert!(
+                        b.pulses == 0 || !b.closing,
+                        "dt {dt}, −{k}, tick {n}: {b:?}"
+                    );
+                }
+                let total: u32 = c.iter().map(|t| u32::from(t.pulses)).sum();
+                assert_eq!(total, k as u32, "dt {dt}, ±{k}: no overshoot from rest");
+            }
+        }
+    }
+
+    #[test]
+    fn a_move_within_one_tick_of_the_start_stop_rate_lands_in_that_tick() {
+        // 10 ms at 500 steps/s is 5 steps: a target up to 5 steps away is reached in the
+        // first tick, with exactly the steps needed, and the plunger stops there.
+        let dt = 0.01;
+        let mut mid = homed();
+        move_to(&mut mid, 125, dt);
+        for k in [-5, -3, -1, 1, 3, 5] {
+            let mut d = mid;
+            let c = d.update(125 + k, true, false, dt);
+            assert_eq!(i32::from(c.pulses), k.abs(), "{k}: {c:?}");
+            assert_eq!(c.closing, k > 0);
+            assert_eq!(d.position_steps(), 125 + k);
+            for _ in 0..10 {
+                assert_eq!(d.update(125 + k, true, false, dt).pulses, 0, "{k}: stays");
+            }
+            assert_eq!(d.position_steps(), 125 + k);
+        }
+    }
+
+    #[test]
+    fn reversals_either_way_brake_through_rest_and_turn_the_direction_line_first() {
+        // Up to speed one way, then a target the other way: the signed rate falls at the
+        // acceleration limit, passes through a tick at rest — in which the direction line
+        // already points at the new target — and only then do pulses go the other way.
+        let p = PlungerParams::thesis_default();
+        for (start, away, back) in [(0, 250, 0), (250, 0, 250)] {
+            let mut s = homed();
+            move_to(&mut s, start, DT);
+            let mut c = StepperCommand::default();
+            for _ in 0..60 {
+                c = s.update(away, true, false, DT);
+            }
+            let towards_away = away > start;
+            assert!(
+                c.closing == towards_away && c.rate_steps_per_s > 1500.0,
+                "{start} → {away}: {c:?}"
+            );
+            let signed = |c: &StepperCommand| {
+                if c.closing {
+                    c.rate_steps_per_s
+                } else {
+                    -c.rate_steps_per_s
+                }
+            };
+            let mut prev = signed(&c);
+            let mut rest_ticks = 0;
+            let mut turned = false;
+            for _ in 0..400 {
+                let c = s.update(back, true, false, DT);
+                let v = signed(&c);
+                assert!(
+                    allowed(&p, prev, v),
+                    "{start} → {away} → {back}: {prev} → {v}"
+                );
+                if c.pulses > 0 {
+                    // Pulses go in the direction of the rate: still away while braking.
+                    assert_eq!(c.closing, prev > 0.0 || (prev == 0.0 && back > away));
+                }
+                if v == 0.0 && !turned {
+                    rest_ticks += 1;
+                    turned = true;
+                    assert_eq!(
+                        c.closing,
+                        back > away,
+                        "{start} → {away} → {back}: rest tick"
+                    );
+                }
+                prev = v;
+            }
+            assert_eq!(rest_ticks, 1, "{start} → {away} → {back}");
+            assert_eq!(s.position_steps(), back);
+        }
+    }
+
+    #[test]
+    fn at_100_hz_a_running_pulse_train_carries_pulses_in_every_tick() {
+        // 10 ms ticks: at or above the 500 steps/s start/stop rate a tick is worth ≥ 5
+        // steps, so a tick that reports such a rate emits pulses — also when braking past a
+        // target it reached with speed left (the motor cannot stop within the tick) — except
+        // against the ends of the travel. Targets jump about inside the travel.
+        let dt = 0.01;
+        let mut d = homed();
+        let vss = d.params.start_stop_rate_steps_per_s;
+        let travel = d.params.travel_steps();
+        let mut x: u64 = 987_654_321;
+        let mut target = 125;
+        let mut overshoots = 0;
+        for k in 0..3000 {
+            if k % 9 == 0 {
+                x = x
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                target = 20 + ((x >> 33) % 211) as i32;
+            }
+            let before = d.position_steps();
+            let c = d.update(target, true, false, dt);
+            if c.rate_steps_per_s >= vss && before > 0 && before < travel {
+                assert!(c.pulses > 0, "tick {k}: {c:?} at {before} → {target}");
+            }
+            if before == target && c.pulses > 0 {
+                overshoots += 1;
+            }
+        }
+        assert!(overshoots > 0, "the sequence brakes past a reached target");
+    }
+
+    #[test]
+    fn a_zero_monitor_period_disables_the_position_check() {
+        // `monitor_period_steps = 0` disables the check: whatever the monitor line says at
+        // rest, the position is never "lost" (and nothing divides by the zero period).
+        let p = PlungerParams {
+            monitor_period_steps: 0,
+            ..PlungerParams::thesis_default()
+        };
+        let mut s = StepperDrive::new(p);
+        while !s.is_homed() {
+            s.update(0, true, false, DT);
+        }
+        move_to(&mut s, 2, DT);
+        for k in 0..200 {
+            s.update(2, true, k % 3 == 0, DT);
+            s.update(2, true, true, DT);
+        }
+        assert!(!s.position_lost());
     }
 
     #[test]
