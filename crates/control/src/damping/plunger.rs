@@ -262,9 +262,11 @@ impl StepperDrive {
                 let v = self.next_rate(diff, dt);
                 self.rate_steps_per_s = v;
                 // Still moving the other way (braking after a target reversal) or towards
-                // the target: pulses go in the direction of the rate.
+                // the target: pulses go in the direction of the rate. At rest (the tick a
+                // reversal passes through) towards the target, either way: a step carried
+                // in the budget may go out (at the start/stop rate, below).
                 let closing = v > 0.0 || (v == 0.0 && diff > 0);
-                let wanted = if (v > 0.0) == (diff > 0) && diff != 0 {
+                let wanted = if diff != 0 && (v == 0.0 || (v > 0.0) == (diff > 0)) {
                     diff.unsigned_abs()
                 } else if v != 0.0 {
                     u32::from(u16::MAX)
@@ -738,6 +740,41 @@ mod tests {
             }
             assert_eq!(rest_ticks, 1, "{start} → {away} → {back}");
             assert_eq!(s.position_steps(), back);
+        }
+    }
+
+    #[test]
+    fn reversals_are_mirror_images_too() {
+        // From the same state at mid travel, away k steps and back, in both directions, with
+        // the target turning while the plunger still moves: the same pulses at the same
+        // rates, mirrored (the steps carried over a reversal included). 10 ms ticks carry
+        // several steps and a fraction; 1 ms ticks less than two.
+        for dt in [DT, 0.004, 0.01] {
+            let mut mid = homed();
+            move_to(&mut mid, 125, dt);
+            for (k, ticks_away) in [(60, 3), (100, 7), (100, 12), (30, 5), (124, 20)] {
+                let (mut close, mut open) = (mid, mid);
+                for n in 0..ticks_away + 300 {
+                    let (tc, to) = if n < ticks_away {
+                        (125 + k, 125 - k)
+                    } else {
+                        (125 - k / 2, 125 + k / 2)
+                    };
+                    let a = close.update(tc, true, false, dt);
+                    let b = open.update(to, true, false, dt);
+                    assert_eq!(
+                        (a.pulses, a.rate_steps_per_s),
+                        (b.pulses, b.rate_steps_per_s),
+                        "dt {dt}, ±{k}, turning after {ticks_away} ticks, tick {n}"
+                    );
+                    assert!(
+                        a.pulses == 0 || a.closing != b.closing,
+                        "tick {n}: {a:?} {b:?}"
+                    );
+                    assert_eq!(close.position_steps() - 125, 125 - open.position_steps());
+                }
+                assert_eq!(close.position_steps(), 125 - k / 2, "dt {dt}, ±{k}");
+            }
         }
     }
 
