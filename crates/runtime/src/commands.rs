@@ -24,7 +24,7 @@
 //! stop coming. A datagram that is not such an object is counted and dropped.
 
 use sdu_control::drive::Twist;
-use sdu_script::{ScriptError, on_off};
+use sdu_script::{ScriptError, on_off, token};
 use std::net::{SocketAddr, UdpSocket};
 use std::time::Duration;
 
@@ -102,7 +102,12 @@ impl CommandScript {
                         .ok()
                         .filter(|x| x.is_finite())
                         .ok_or_else(|| {
-                            ScriptError::at(WHAT, &joined, at, format!("`{s}` is not a number"))
+                            ScriptError::at(
+                                WHAT,
+                                &joined,
+                                at,
+                                format!("`{}` is not a number", token(s)),
+                            )
                         })
                 };
                 let flag = |v: Option<(usize, &str)>| -> Result<bool, ScriptError> {
@@ -142,7 +147,8 @@ impl CommandScript {
                             &joined,
                             a.at,
                             format!(
-                                "unknown action `{other}`; allowed: vx=, vy=, wz=, start, stop, reset, estop=on|off, commands=on|off"
+                                "unknown action `{}`; allowed: vx=, vy=, wz=, start, stop, reset, estop=on|off, commands=on|off",
+                                token(other)
                             ),
                         ));
                     }

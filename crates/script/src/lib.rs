@@ -34,6 +34,22 @@ pub struct ScriptError {
 /// so a 50 MB argument is not echoed into the terminal).
 pub const EXCERPT_CHARS: usize = 80;
 
+/// Characters of one token (a time, a key, a value) a message quotes at most: a longer one
+/// is cut and its length given (the excerpt already shows where it stands), so a message
+/// stays short however long the token (assumed: 32 characters hold every valid token).
+pub const TOKEN_CHARS: usize = 32;
+
+/// `token` as a message quotes it: whole when at most [`TOKEN_CHARS`] characters, else its
+/// first [`TOKEN_CHARS`] characters, `…` and its length.
+pub fn token(token: &str) -> std::borrow::Cow<'_, str> {
+    let n = token.chars().count();
+    if n <= TOKEN_CHARS {
+        return std::borrow::Cow::Borrowed(token);
+    }
+    let head: String = token.chars().take(TOKEN_CHARS).collect();
+    std::borrow::Cow::Owned(format!("{head}… ({n} characters)"))
+}
+
 /// The window of `input` shown for a problem at 1-based `column` and the caret's offset in
 /// it (in characters).
 fn excerpt(input: &str, column: usize) -> (String, usize) {
@@ -108,7 +124,7 @@ pub fn parse_time(what: &'static str, input: &str, at: usize, t: &str) -> Result
             what,
             input,
             at,
-            format!("time `{t}` needs a unit: e.g. 0.5s or 250ms"),
+            format!("time `{}` needs a unit: e.g. 0.5s or 250ms", token(t)),
         ));
     };
     match num.trim().parse::<f64>() {
@@ -117,7 +133,10 @@ pub fn parse_time(what: &'static str, input: &str, at: usize, t: &str) -> Result
             what,
             input,
             at,
-            format!("time `{t}` is not a non-negative number of seconds"),
+            format!(
+                "time `{}` is not a non-negative number of seconds",
+                token(t)
+            ),
         )),
     }
 }
@@ -131,7 +150,7 @@ pub fn on_off(what: &'static str, input: &str, at: usize, v: &str) -> Result<boo
             what,
             input,
             at,
-            format!("expected `on` or `off`, found `{v}`"),
+            format!("expected `on` or `off`, found `{}`", token(v)),
         )),
     }
 }
@@ -214,6 +233,23 @@ mod tests {
         assert!(e.detail().contains("needs a unit"));
         let e = items("script", "oops", "1s:start").expect_err("no colon");
         assert!(e.message.contains("e.g. 1s:start"));
+    }
+
+    #[test]
+    fn a_long_token_is_quoted_cut_with_its_length() {
+        assert_eq!(token("0.5s"), "0.5s");
+        let exact = "é".repeat(TOKEN_CHARS);
+        assert_eq!(token(&exact), exact.as_str(), "at the limit: whole");
+        let long = format!("{exact}x");
+        assert_eq!(
+            token(&long),
+            format!("{exact}… ({} characters)", TOKEN_CHARS + 1)
+        );
+        // In a message: a 10 000-character time is not echoed whole.
+        let input = format!("{}x:a", "9".repeat(10_000));
+        let e = items("script", &input, "1s:x").expect_err("no unit");
+        assert!(e.to_string().chars().count() < 400, "{e}");
+        assert!(e.message.contains("(10001 characters)"), "{}", e.message);
     }
 
     #[test]

@@ -66,7 +66,7 @@ pub struct LoadStep {
 }
 
 pub use sdu_script::ScriptError;
-use sdu_script::{on_off, parse_time, pieces};
+use sdu_script::{on_off, parse_time, pieces, token};
 
 fn error(what: &'static str, input: &str, byte: usize, message: String) -> ScriptError {
     ScriptError::at(what, input, byte, message)
@@ -99,7 +99,8 @@ pub fn parse_actuation(
                     input,
                     a_at,
                     format!(
-                        "expected KEY=VALUE, found `{action}`; keys: fill, vent, plunger, stepper"
+                        "expected KEY=VALUE, found `{}`; keys: fill, vent, plunger, stepper",
+                        token(action)
                     ),
                 ));
             };
@@ -129,7 +130,8 @@ pub fn parse_actuation(
                             input,
                             v_at,
                             format!(
-                                "plunger target `{value}` is not a whole number of steps (0 ..= {travel_steps})"
+                                "plunger target `{}` is not a whole number of steps (0 ..= {travel_steps})",
+                                token(value)
                             ),
                         ));
                     }
@@ -140,7 +142,8 @@ pub fn parse_actuation(
                         input,
                         a_at,
                         format!(
-                            "unknown actuator `{other}`; allowed: fill, vent, plunger, stepper"
+                            "unknown actuator `{}`; allowed: fill, vent, plunger, stepper",
+                            token(other)
                         ),
                     ));
                 }
@@ -180,7 +183,7 @@ pub fn parse_load(input: &str) -> Result<Vec<LoadStep>, ScriptError> {
                 WHAT,
                 input,
                 r_at,
-                format!("`{rest}` needs the unit kg, e.g. +100kg"),
+                format!("`{}` needs the unit kg, e.g. +100kg", token(rest)),
             ));
         };
         let (kind, digits) = match num.chars().next() {
@@ -192,7 +195,10 @@ pub fn parse_load(input: &str) -> Result<Vec<LoadStep>, ScriptError> {
                     WHAT,
                     input,
                     r_at,
-                    format!("`{rest}`: start with + (add), - (remove) or = (set)"),
+                    format!(
+                        "`{}`: start with + (add), - (remove) or = (set)",
+                        token(rest)
+                    ),
                 ));
             }
         };
@@ -203,7 +209,7 @@ pub fn parse_load(input: &str) -> Result<Vec<LoadStep>, ScriptError> {
                     WHAT,
                     input,
                     r_at + 1,
-                    format!("`{digits}` is not a non-negative mass in kg"),
+                    format!("`{}` is not a non-negative mass in kg", token(digits)),
                 ));
             }
         };

@@ -17,6 +17,7 @@
 use crate::iso8608::{Iso8608Profile, Iso8608Spec, RoughnessClass};
 use sdu_model::UnitParams;
 use sdu_model::floor::FloorProfile;
+use sdu_script::token;
 
 /// Time of travel before an analytic feature starts [s].
 pub const LEAD_IN_S: f64 = 0.01;
@@ -88,8 +89,9 @@ impl core::str::FromStr for RoadSpec {
                 Some(s) => match s.parse::<f64>() {
                     Ok(v) if v.is_finite() => Ok(Some(v)),
                     _ => Err(err(format!(
-                        "parameter {} `{s}` is not a finite number",
-                        i + 1
+                        "parameter {} `{}` is not a finite number",
+                        i + 1,
+                        token(s)
                     ))),
                 },
             }
@@ -130,18 +132,18 @@ impl core::str::FromStr for RoadSpec {
                 let class: RoughnessClass = class_text.parse().map_err(|_| {
                     err(format!(
                         "unknown ISO 8608 class `{}`: classes A, B, C, D, E, F, G, H",
-                        original.get(1).unwrap_or(class_text)
+                        token(original.get(1).unwrap_or(class_text))
                     ))
                 })?;
                 let seed = match rest.get(1) {
                     None => 1,
-                    Some(s) => s
-                        .parse::<u64>()
-                        .map_err(|_| err(format!("seed `{s}` is not a non-negative integer")))?,
+                    Some(s) => s.parse::<u64>().map_err(|_| {
+                        err(format!("seed `{}` is not a non-negative integer", token(s)))
+                    })?,
                 };
                 Ok(RoadSpec::Iso8608(class, seed))
             }
-            other => Err(err(format!("unknown road kind `{other}`"))),
+            other => Err(err(format!("unknown road kind `{}`", token(other)))),
         }
     }
 }

@@ -14,10 +14,14 @@
 //! ```
 //!
 //! Counting is per thread (tests run on parallel threads), so other tests do not disturb it.
+//!
+//! [`strings`] holds the input strategies of the grammar property tests.
 
 // The one `unsafe impl GlobalAlloc` of the workspace's tests: it forwards to the system
 // allocator unchanged.
 #![allow(unsafe_code)]
+
+pub mod strings;
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
