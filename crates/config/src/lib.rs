@@ -103,7 +103,8 @@ impl core::fmt::Display for Location {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
             Location::File { path, line } => write!(f, "{path}:{line}"),
-            Location::Set { arg } => write!(f, "--set {arg}"),
+            // Cut: the message names the key itself; a long argument is not echoed whole.
+            Location::Set { arg } => write!(f, "--set {}", cut(arg)),
             Location::Effective => write!(f, "configuration"),
         }
     }
@@ -243,7 +244,10 @@ pub enum ConfigError {
         message: String,
     },
     /// A `--set` argument without `key=value` shape.
-    #[error("--set {arg}: expected key=value, e.g. --set unit.sprung_mass_kg=180")]
+    #[error(
+        "--set {}: expected key=value, e.g. --set unit.sprung_mass_kg=180",
+        cut(arg)
+    )]
     BadSet {
         /// The argument.
         arg: String,
@@ -355,7 +359,7 @@ impl Config {
                     info,
                     &at,
                     info.leaf.kind.expected(),
-                    format!("`{value_text}`"),
+                    format!("`{}`", cut(value_text)),
                 )
             })?;
             value_of(info, parsed.get_ref(), &at)?

@@ -104,8 +104,11 @@ impl Axis {
             Axis::Range { lo, hi, n } => {
                 if *n <= 1 {
                     *lo
+                } else if i + 1 >= *n {
+                    // The last point is HI itself, not HI give or take a rounding.
+                    *hi
                 } else {
-                    lo + (hi - lo) * (i as f64) / ((*n - 1) as f64)
+                    lerp(*lo, *hi, (i as f64) / ((*n - 1) as f64))
                 }
             }
             Axis::List(v) => v[i.min(v.len().saturating_sub(1))],
@@ -114,13 +117,40 @@ impl Axis {
     /// The value for a uniform variate `u ∈ [0, 1)`.
     pub fn random_value(&self, u: f64) -> f64 {
         match self {
-            Axis::Range { lo, hi, .. } => lo + (hi - lo) * u,
+            Axis::Range { lo, hi, .. } => lerp(*lo, *hi, u),
             Axis::List(v) => {
                 let k = ((u * v.len() as f64) as usize).min(v.len().saturating_sub(1));
                 v[k]
             }
         }
     }
+}
+
+/// `lo + (hi − lo)·f` for `f ∈ [0, 1]`: inside `[lo, hi]` whatever the rounding (a range
+/// ending at a key's declared limit must not step past it), and finite when `hi − lo`
+/// overflows (`-1e308..1e308`).
+fn lerp(lo: f64, hi: f64, f: f64) -> f64 {
+    let span = hi - lo;
+    let v = if span.is_finite() {
+        lo + span * f
+    } else {
+        // Opposite signs (the span overflowed): neither product overflows.
+        lo * (1.0 - f) + hi * f
+    };
+    // max/min, not clamp: clamp panics on an axis built with lo > hi.
+    v.max(lo).min(hi)
+}
+
+/// A token of an argument as a reason quotes it: whole up to 32 characters, else cut with
+/// its length (the argument is echoed beside the reason; a long one must not come twice).
+fn token(s: &str) -> String {
+    const MAX: usize = 32;
+    let n = s.chars().count();
+    if n <= MAX {
+        return s.to_string();
+    }
+    let head: String = s.chars().take(MAX).collect();
+    format!("{head}… ({n} characters)")
 }
 
 /// One swept parameter (a configuration key).
@@ -152,7 +182,7 @@ pub fn parse_param(arg: &str) -> Result<Param, SweepError> {
         let v: f64 = s
             .trim()
             .parse()
-            .map_err(|_| bad(&format!("`{}` is not a number", s.trim())))?;
+            .map_err(|_| bad(&format!("`{}` is not a number", token(s.trim()))))?;
         if v.is_finite() {
             Ok(v)
         } else {
@@ -170,10 +200,12 @@ pub fn parse_param(arg: &str) -> Result<Param, SweepError> {
         };
         let lo = num(range)?;
         let hi = num(hi)?;
-        let n: usize = n
-            .trim()
-            .parse()
-            .map_err(|_| bad(&format!("`{}` is not a whole number of points", n.trim())))?;
+        let n: usize = n.trim().parse().map_err(|_| {
+            bad(&format!(
+                "`{}` is not a whole number of points",
+                token(n.trim())
+            ))
+        })?;
         if n == 0 {
             return Err(bad("the range has no points (N = 0); N must be >= 1"));
         }
@@ -537,8 +569,15 @@ impl Constraint {
             if let Some((m, v)) = arg.split_once(tok) {
                 let value: f64 = v.trim().parse().map_err(|_| SweepError::BadConstraint {
                     arg: arg.to_string(),
-                    why: format!("`{}` is not a number", v.trim()),
+                    why: format!("`{}` is not a number", token(v.trim())),
                 })?;
+                if value.is_nan() {
+                    // NaN compares false with everything: every run would fail it.
+                    return Err(SweepError::BadConstraint {
+                        arg: arg.to_string(),
+                        why: "the bound is NaN; give a number, e.g. max_stroke_m<=0.01".into(),
+                    });
+                }
                 let metric = m.trim().to_string();
                 if metric.is_empty() {
                     break;
@@ -902,6 +941,48 @@ mod tests {
         }
         let e = parse_param("a.b=1..2:0").expect_err("no points");
         assert!(e.to_string().contains("no points"), "{e}");
+    }
+
+    /// Regressions found by the sweep grammar properties (tests/sweep_grammar_props.rs).
+    #[test]
+    fn a_range_stays_inside_its_ends_and_refusals_stay_short() {
+        // The last grid point was LO + (HI − LO)·1 = 3.5e-46 for HI = 0: past HI, so a range
+        // ending at a key's declared limit stepped outside it.
+        let lo = -2.973146068157913e-30;
+        let axis = Axis::Range { lo, hi: 0.0, n: 8 };
+        assert_eq!(axis.grid_value(7), 0.0);
+        for i in 0..8 {
+            let v = axis.grid_value(i);
+            assert!((lo..=0.0).contains(&v), "{i}: {v}");
+        }
+        // -1e308..1e308: HI − LO overflows; the points were ±inf and NaN.
+        let wide = Axis::Range {
+            lo: -1e308,
+            hi: 1e308,
+            n: 3,
+        };
+        assert_eq!(
+            [wide.grid_value(0), wide.grid_value(1), wide.grid_value(2)],
+            [-1e308, 0.0, 1e308]
+        );
+        assert_eq!(wide.random_value(0.5), 0.0);
+        assert_eq!(wide.random_value(0.75), 0.5e308);
+        // A NaN bound was accepted (and then failed every run).
+        let e = Constraint::parse("max_stroke_m<=NaN").expect_err("NaN");
+        assert!(e.to_string().contains("NaN"), "{e}");
+        assert!(
+            Constraint::parse("max_stroke_m<=inf").is_ok(),
+            "an infinite bound is a bound"
+        );
+        // A 2 000-character token was quoted whole in the reason.
+        let long = "0=".repeat(1_000);
+        match parse_param(&format!("k={long}")).expect_err("not a number") {
+            SweepError::BadParam { why, .. } => {
+                assert!(why.chars().count() < 100, "{why}");
+                assert!(why.contains("(2000 characters)"), "{why}");
+            }
+            other => panic!("{other}"),
+        }
     }
 
     #[test]
