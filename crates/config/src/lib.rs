@@ -103,8 +103,7 @@ impl core::fmt::Display for Location {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
             Location::File { path, line } => write!(f, "{path}:{line}"),
-            // Cut: the message names the key itself; a long argument is not echoed whole.
-            Location::Set { arg } => write!(f, "--set {}", cut(arg)),
+            Location::Set { arg } => write!(f, "--set {arg}"),
             Location::Effective => write!(f, "configuration"),
         }
     }

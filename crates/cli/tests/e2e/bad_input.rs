@@ -993,7 +993,8 @@ fn long_values_are_echoed_cut_and_long_numbers_short() {
     ]);
     r.expect_code(2).stderr_has(&[
         "(100020 characters)",
-        "(100002 characters)",
+        // The value as found, cut by the loader (its own length, without the quotes).
+        "(100000 characters)",
         "unit.sprung_mass_kg",
     ]);
     assert!(r.stderr.len() < MAX_MESSAGE_BYTES, "{}", r.stderr);
