@@ -243,7 +243,10 @@ pub enum ConfigError {
         message: String,
     },
     /// A `--set` argument without `key=value` shape.
-    #[error("--set {arg}: expected key=value, e.g. --set unit.sprung_mass_kg=180")]
+    #[error(
+        "--set {}: expected key=value, e.g. --set unit.sprung_mass_kg=180",
+        cut(arg)
+    )]
     BadSet {
         /// The argument.
         arg: String,
@@ -355,7 +358,7 @@ impl Config {
                     info,
                     &at,
                     info.leaf.kind.expected(),
-                    format!("`{value_text}`"),
+                    format!("`{}`", cut(value_text)),
                 )
             })?;
             value_of(info, parsed.get_ref(), &at)?
