@@ -160,8 +160,7 @@ fn rule_naming(e: &ConfigError, keys: &[&str]) -> bool {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(128))]
-
+    // 256 cases each (proptest's default; PROPTEST_CASES=N runs N).
     #[test]
     fn any_toml_text_loads_or_is_refused_leaving_the_configuration_unchanged(
         text in grammar_input(TOML_TOKENS),

@@ -54,8 +54,7 @@ fn on_axis(axis: &Axis, v: f64) -> bool {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
-
+    // 256 cases each (proptest's default; PROPTEST_CASES=N runs N).
     #[test]
     fn any_param_text_parses_to_a_finite_axis_or_is_refused(input in grammar_input(PARAM_TOKENS)) {
         match parse_param(&input) {

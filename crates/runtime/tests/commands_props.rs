@@ -32,8 +32,7 @@ const TOKENS: &[&str] = &[
 ];
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
-
+    // 256 cases each (proptest's default; PROPTEST_CASES=N runs N).
     #[test]
     fn any_file_text_parses_or_names_a_column_inside_the_script(input in grammar_input(TOKENS)) {
         match CommandScript::parse(&input) {

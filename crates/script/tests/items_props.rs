@@ -23,8 +23,7 @@ fn check_error(e: &ScriptError, input: &str) -> Result<(), TestCaseError> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
-
+    // 256 cases each (proptest's default; PROPTEST_CASES=N runs N).
     #[test]
     fn any_text_splits_into_items_whose_offsets_point_at_their_keys(
         input in grammar_input(TOKENS),

@@ -91,8 +91,7 @@ fn check_script_error(e: &ScriptError, input: &str) -> Result<(), TestCaseError>
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
-
+    // 256 cases each (proptest's default; PROPTEST_CASES=N runs N).
     #[test]
     fn any_road_text_parses_or_is_refused_and_a_parsed_one_builds_or_is_refused(
         input in grammar_input(ROAD_TOKENS),
