@@ -191,9 +191,13 @@ fn through(fault: Fault) {
     ))
     .expect("script");
     let mut seen: Vec<Seen> = Vec::new();
+    // The fault begins and ends once, at the first tick at or after its time: a tick whose
+    // deadline was skipped (a loaded machine) must not skip the fault's end.
+    let (mut began, mut ended) = (false, false);
     rt.run(&mut script, Some(Duration::from_secs_f64(END_S)), |t| {
         let t_s = t.deadline.as_secs_f64();
-        if (STALL_FROM_S..STALL_FROM_S + 0.011).contains(&t_s) {
+        if !began && t_s >= STALL_FROM_S {
+            began = true;
             match fault {
                 Fault::Stall => bank.set_faults(LinkFaults {
                     stall: Some(Duration::from_millis(200)),
@@ -212,7 +216,8 @@ fn through(fault: Fault) {
                 Fault::Malformed => mode.store(2, Ordering::Relaxed),
             }
         }
-        if (STALL_FROM_S + STALL_S..STALL_FROM_S + STALL_S + 0.011).contains(&t_s) {
+        if !ended && t_s >= STALL_FROM_S + STALL_S {
+            ended = true;
             bank.set_faults(LinkFaults::default());
             mode.store(0, Ordering::Relaxed);
             if server.is_none() {
