@@ -100,7 +100,7 @@ fn run_controller(addr: &str, commands: &str, duration_s: &str, record: &str) {
 }
 
 #[test]
-#[ignore = "wall-clock HIL over Modbus TCP, flaky since the stiffer oleo twin (failed 4 ms exchanges on a 2-core machine, even in release); run alone: cargo test --release -p sdu-cli --test e2e -- --ignored hil::"]
+#[ignore = "wall-clock HIL over Modbus TCP, flaky on a 2-core machine (failed 4 ms exchanges, seen in release builds too; cause not yet found); run alone: cargo test --release -p sdu-cli --test e2e -- --ignored hil::"]
 fn load_change_levels_over_modbus_as_in_the_sil() {
     crate::common::alone(|| {
         let d = TempDir::new("hil-load-change");
@@ -186,7 +186,7 @@ fn load_change_levels_over_modbus_as_in_the_sil() {
 }
 
 #[test]
-#[ignore = "wall-clock HIL over Modbus TCP, flaky since the stiffer oleo twin (failed 4 ms exchanges on a 2-core machine, even in release); run alone: cargo test --release -p sdu-cli --test e2e -- --ignored hil::"]
+#[ignore = "wall-clock HIL over Modbus TCP, flaky on a 2-core machine (failed 4 ms exchanges, seen in release builds too; cause not yet found); run alone: cargo test --release -p sdu-cli --test e2e -- --ignored hil::"]
 fn twist_every_wheel_keeps_contact_over_modbus_as_in_the_sil() {
     crate::common::alone(|| {
         let d = TempDir::new("hil-twist");
