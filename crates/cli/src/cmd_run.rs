@@ -208,13 +208,14 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
     }
     out!("{}", rt.stats.text());
     outln!(
-        "ended: {ended:?}; controller: state {:?}, reaction {:?}, faults [{}], {} overruns seen; link: {} exchanges, {} failed, {} reconnects{}",
+        "ended: {ended:?}; controller: state {:?}, reaction {:?}, faults [{}], {} overruns seen; link: {} exchanges, {} failed ({} bridged), {} reconnects{}",
         s.state,
         s.reaction,
         faults.join(", "),
         s.overruns,
         link.exchanges,
         link.failures,
+        link.bridged,
         link.reconnects,
         rt.io
             .last_error()

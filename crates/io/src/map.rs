@@ -55,6 +55,13 @@ pub struct ModbusParams {
         source = "assumed: a few controller ticks, so a dead PLC does not cost a connect attempt every tick"
     )]
     pub reconnect_period_s: f64,
+    /// For this long after the last good exchange a failed one is bridged: the controller reads the last good input image, the outputs go out again with the next tick's write, and the link reconnects at once; past it every failure is reported (0: at once).
+    #[param(
+        unit = "s",
+        range = "[0, 0.05]",
+        source = "assumed: 0 by default, the conservative choice (a lost frame stops the vehicle); at most the PLC watchdog's default 50 ms, beyond which the PLC zeroes the outputs anyway (docs/io.md)"
+    )]
+    pub hold_s: f64,
 }
 
 /// The analogue format (`io.map.analog.*`): S7 raw integers for a 0–10 V channel.

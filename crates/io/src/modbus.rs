@@ -14,6 +14,14 @@
 //! `io.modbus.reconnect_period_s` later and keeps writing what the controller writes
 //! (after a fault: its safe outputs). Whether the vehicle drives again is the controller's
 //! decision (it needs a reset and a new command; ISO 3691-4 allows no automatic restart).
+//!
+//! Bridging (`io.modbus.hold_s`, 0 by default): a link on a loaded host, or a PLC whose
+//! communication runs in a busy cycle, loses a frame now and then. For `hold_s` after the
+//! last good read (write) a failed one is not reported: the controller reads the last
+//! good image again, the next tick's write carries the whole output image, and the link
+//! reconnects at the next exchange. The price is inputs up to `hold_s` old, the e-stop
+//! chain's included (the hard-wired e-stop does not wait for them); past it the failure is
+//! reported as above.
 
 use crate::image::{Inputs, PanelInputs, PlcState};
 use crate::map::{
@@ -92,6 +100,8 @@ pub struct LinkStats {
     pub reconnects: u64,
     /// Modbus requests sent.
     pub requests: u64,
+    /// Of the failed exchanges, bridged by `io.modbus.hold_s` (not reported to the controller).
+    pub bridged: u64,
 }
 
 /// The four units' I/O over Modbus TCP (see the module docs).
@@ -113,6 +123,9 @@ pub struct ModbusUnitIo {
     heartbeat: u16,
     stats: LinkStats,
     last_error: Option<String>,
+    /// When the input image was last read, and the output image last written, in full.
+    last_read: Option<Instant>,
+    last_write: Option<Instant>,
 }
 
 impl core::fmt::Debug for ModbusUnitIo {
@@ -203,6 +216,8 @@ impl ModbusUnitIo {
             heartbeat: 0,
             stats: LinkStats::default(),
             last_error: None,
+            last_read: None,
+            last_write: None,
         };
         io.ctx = Some(io.open()?);
         Ok(io)
@@ -240,12 +255,30 @@ impl ModbusUnitIo {
         self.ctx.as_mut().ok_or(LinkError::NotConnected)
     }
 
-    fn fail(&mut self, e: LinkError) {
+    /// Whether a failure now, `last` being the last success of its kind, is bridged
+    /// (`io.modbus.hold_s`).
+    fn bridges(&self, last: Option<Instant>, now: Instant) -> bool {
+        self.link.hold_s > 0.0
+            && last.is_some_and(|t| {
+                now.saturating_duration_since(t) <= Duration::from_secs_f64(self.link.hold_s)
+            })
+    }
+
+    /// Count a failed exchange and drop the connection; a bridged one reconnects at the
+    /// next exchange, any other no sooner than the reconnect period.
+    fn fail(&mut self, e: LinkError, bridged: bool) {
         self.stats.failures += 1;
+        if bridged {
+            self.stats.bridged += 1;
+        }
         self.last_error = Some(e.to_string());
         if self.ctx.take().is_some() {
-            self.next_connect =
-                Instant::now() + Duration::from_secs_f64(self.link.reconnect_period_s);
+            let now = Instant::now();
+            self.next_connect = if bridged {
+                now
+            } else {
+                now + Duration::from_secs_f64(self.link.reconnect_period_s)
+            };
         }
     }
 
@@ -321,19 +354,22 @@ impl ModbusUnitIo {
     }
 
     /// Read the whole input image (once per tick, before the controller steps). On failure
-    /// every unit reads its fail-safe inputs with every channel in `io_errors`.
+    /// every unit reads its fail-safe inputs with every channel in `io_errors` — unless
+    /// the failure is bridged (`io.modbus.hold_s`): then the last good image stands.
     pub fn read_all(&mut self) -> &Inputs {
         self.stats.exchanges += 1;
         match self.read_image() {
             Ok(()) => {
+                self.last_read = Some(Instant::now());
                 self.inputs = self.map.decode_inputs(
                     self.input_span.start,
                     &self.input_regs,
                     self.accel_fitted,
                 );
             }
+            Err(e) if self.bridges(self.last_read, Instant::now()) => self.fail(e, true),
             Err(e) => {
-                self.fail(e);
+                self.fail(e, false);
                 for u in &mut self.inputs.units {
                     *u = lost_inputs(self.accel_fitted, u.hall_count);
                 }
@@ -362,9 +398,17 @@ impl ModbusUnitIo {
         );
         let result = self.write_image();
         self.write_failed = match result {
-            Ok(()) => self.unencodable,
+            Ok(()) => {
+                self.last_write = Some(Instant::now());
+                self.unencodable
+            }
+            // The next tick's write carries the whole image again.
+            Err(e) if self.bridges(self.last_write, Instant::now()) => {
+                self.fail(e, true);
+                self.unencodable
+            }
             Err(e) => {
-                self.fail(e);
+                self.fail(e, false);
                 [output_channels(); UNITS]
             }
         };

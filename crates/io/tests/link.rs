@@ -257,6 +257,61 @@ fn an_exception_response_fails_every_channel_and_the_link_recovers() {
 }
 
 #[test]
+fn within_hold_s_a_failed_exchange_is_bridged_and_past_it_reported() {
+    let mut io = defaults();
+    io.modbus.hold_s = 0.03;
+    // A long reconnect period: a bridged failure reconnects at once all the same.
+    io.modbus.reconnect_period_s = 10.0;
+    let plc = Plc::start(localhost(), RegisterBank::default());
+    load(&plc.bank, &io, &plc_inputs());
+    let mut link = ModbusUnitIo::connect(plc.addr, io.modbus, io.map, true).expect("connect");
+    let good = *link.read_all();
+    link.write_all().expect("write");
+    assert!(!good.panel.estop_open && good.units.iter().all(|u| u.io_errors.is_empty()));
+    // One lost frame: the last good image stands, the write is retried by the next one.
+    plc.bank.set_faults(LinkFaults {
+        exception: Some(tokio_modbus::ExceptionCode::ServerDeviceBusy),
+        ..LinkFaults::default()
+    });
+    assert_eq!(*link.read_all(), good, "bridged: the last good image");
+    link.write_all().expect("a bridged write is not reported");
+    let s = link.stats();
+    assert_eq!((s.failures, s.bridged), (2, 2), "{s:?}");
+    // The PLC answers again: the link is back on the next tick, without the 10 s wait.
+    plc.bank.set_faults(LinkFaults::default());
+    let back = *link.read_all();
+    assert!(
+        back.units.iter().all(|u| u.io_errors.is_empty()),
+        "{back:?}"
+    );
+    link.write_all().expect("write");
+    assert!(link.is_connected());
+    // A lasting failure: bridged until hold_s after the last good exchange, then reported.
+    plc.bank.set_faults(LinkFaults {
+        exception: Some(tokio_modbus::ExceptionCode::ServerDeviceBusy),
+        ..LinkFaults::default()
+    });
+    let t0 = Instant::now();
+    let mut reported = None;
+    while t0.elapsed() < Duration::from_millis(200) {
+        let lost = link.read_all().panel.estop_open;
+        let failed = link.write_all().is_err();
+        if lost {
+            assert!(failed, "the write is past its hold too");
+            reported = Some(t0.elapsed());
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let after = reported.expect("reported within 200 ms");
+    assert!(
+        after >= Duration::from_millis(25),
+        "reported after {after:?}, before hold_s"
+    );
+    assert_lost(link.inputs(), true);
+}
+
+#[test]
 fn a_200_ms_stall_costs_one_timeout_not_the_loop() {
     let mut io = defaults();
     io.modbus.timeout_s = 0.02;

@@ -8,6 +8,13 @@
 //! scenarios, docs/io.md), its ticks are not synchronous with the PLC cycles (1 kHz), and
 //! each exchange adds a loopback round trip of latency. The load-change run lasts 20 s of
 //! the reduced form's 27 (levelling settles within about 5 s of the load).
+//!
+//! The link bridges single lost frames (`io.modbus.hold_s` = 50 ms, the PLC watchdog's
+//! time; the default 0 stops the vehicle at the first). On a shared 2-core machine
+//! (CI, a build running beside) an exchange now and then misses its 4 ms timeout because
+//! one of the two processes was not scheduled; without the hold each one stopped the
+//! vehicle for good (17 faults, 88–109 failed exchanges of 4000, with a release build
+//! running beside). What a lasting outage does is tested in `crates/hil/tests/link_faults.rs`.
 
 use crate::common::{TempDir, sdu};
 use std::io::{BufRead, BufReader};
@@ -89,9 +96,19 @@ fn run_controller(addr: &str, commands: &str, duration_s: &str, record: &str) {
         duration_s,
         "--record",
         record,
+        "--set",
+        "io.modbus.hold_s=0.05",
     ]);
     r.expect_code(0)
-        .stdout_has(&["ended: Duration", "faults [],", " 0 failed"]);
+        .stdout_has(&["ended: Duration", "faults [],"]);
+    // Every failed exchange was bridged: "…, F failed (B bridged), …" with F = B.
+    let counts = r
+        .stdout
+        .split_once(" exchanges, ")
+        .and_then(|(_, rest)| rest.split_once(" bridged)"))
+        .and_then(|(c, _)| c.split_once(" failed ("))
+        .unwrap_or_else(|| panic!("no link counters in:\n{}", r.stdout));
+    assert_eq!(counts.0, counts.1, "unbridged link failures:\n{}", r.stdout);
     assert!(
         !r.stdout.contains("state Fault"),
         "the controller ended in a fault:\n{}",
@@ -100,7 +117,6 @@ fn run_controller(addr: &str, commands: &str, duration_s: &str, record: &str) {
 }
 
 #[test]
-#[ignore = "wall-clock HIL over Modbus TCP, flaky on a 2-core machine (failed 4 ms exchanges, seen in release builds too; cause not yet found); run alone: cargo test --release -p sdu-cli --test e2e -- --ignored hil::"]
 fn load_change_levels_over_modbus_as_in_the_sil() {
     crate::common::alone(|| {
         let d = TempDir::new("hil-load-change");
@@ -186,7 +202,6 @@ fn load_change_levels_over_modbus_as_in_the_sil() {
 }
 
 #[test]
-#[ignore = "wall-clock HIL over Modbus TCP, flaky on a 2-core machine (failed 4 ms exchanges, seen in release builds too; cause not yet found); run alone: cargo test --release -p sdu-cli --test e2e -- --ignored hil::"]
 fn twist_every_wheel_keeps_contact_over_modbus_as_in_the_sil() {
     crate::common::alone(|| {
         let d = TempDir::new("hil-twist");
