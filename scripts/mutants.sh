@@ -5,6 +5,7 @@
 # then a table of mutants / caught / missed / unviable / timeout per file and the score.
 #
 #   scripts/mutants.sh [FILE...]     # default: the seven files below (paths in crates/control/src)
+#   scripts/mutants.sh crates/model/src/strut/*.rs   # any crate's files, from the root: its own tests
 #
 # Not in CI: it takes about an hour on the 2-core VM (558 mutants, ~5 s each).
 # Needs cargo-mutants (`cargo install cargo-mutants --locked`; 27.1 used).
@@ -36,14 +37,20 @@ rows=()
 status=0
 tot_n=0 tot_c=0 tot_m=0 tot_u=0 tot_t=0
 for f in "${files[@]}"; do
-    src=crates/control/src/$f
+    case $f in
+        crates/*) src=$f ;;
+        *) src=crates/control/src/$f ;;
+    esac
     if [ ! -f "$root/$src" ]; then
-        echo "mutants: no such file $src (give paths below crates/control/src)" >&2
+        echo "mutants: no such file $src (give paths below crates/control/src, or from the root)" >&2
         exit 2
     fi
+    # The file's own crate: its tests are the ones that must catch the mutant.
+    crate_dir=$root/$(echo "$src" | cut -d/ -f1-2)
+    pkg=$(sed -n 's/^name = "\(.*\)"/\1/p' "$crate_dir/Cargo.toml" | head -1)
     dir=$out/$(echo "$f" | tr / _ | sed 's/\.rs$//')
-    echo "== $src -> $dir/mutants.out" >&2
-    (cd "$root" && cargo mutants -p sdu-control --test-package sdu-control --file "$src" \
+    echo "== $src ($pkg) -> $dir/mutants.out" >&2
+    (cd "$root" && cargo mutants -p "$pkg" --test-package "$pkg" --file "$src" \
         -j "$jobs" --timeout-multiplier "$mult" --minimum-test-timeout "$min_timeout" \
         --output "$dir" >&2)
     rc=$?

@@ -143,16 +143,16 @@ pub fn section(ran: &[Ran], design: Option<&[sdu_design::Report]>) -> Section {
         ]);
     }
     for c in sdu_design::rating_checks(design.unwrap_or_default()) {
-        let d = c.digits;
         rows.push(vec![
             Cell::text(format!(
                 "The chosen part is rated for its demand: {} ({})",
                 c.label, c.reference
             )),
             Cell::text(format!(
-                "demand {:.d$} {u}, capacity {:.d$} {u}, margin {}{}",
-                c.demand,
-                c.capacity,
+                "{}: demand {} {u}, capacity {} {u}, margin {}{}",
+                c.basis_text(),
+                c.demand_text(),
+                c.capacity_text(),
                 c.margin_text(),
                 c.note.as_ref().map_or(String::new(), |n| format!(" — {n}")),
                 u = c.unit

@@ -237,7 +237,15 @@ pub fn design(design: &[sdu_design::Report]) -> Section {
             sub = sub.with_block(Block::Table(Table {
                 caption: "Rating checks".into(),
                 headers: [
-                    "verdict", "check", "", "demand", "capacity", "unit", "margin", "ref",
+                    "verdict",
+                    "check",
+                    "",
+                    "case; basis",
+                    "demand",
+                    "capacity",
+                    "unit",
+                    "margin",
+                    "ref",
                 ]
                 .map(String::from)
                 .to_vec(),
@@ -245,14 +253,14 @@ pub fn design(design: &[sdu_design::Report]) -> Section {
                     .checks
                     .iter()
                     .map(|c| {
-                        let d = c.digits;
                         let label = c.label_text();
                         vec![
                             Cell::pass(c.status == Status::Pass),
                             Cell::text(&c.key),
                             Cell::text(label),
-                            Cell::num(format!("{:.d$}", c.demand)),
-                            Cell::num(format!("{:.d$}", c.capacity)),
+                            Cell::text(c.basis_text()),
+                            Cell::num(c.demand_text()),
+                            Cell::num(c.capacity_text()),
                             Cell::text(&c.unit),
                             Cell::num(c.margin_text()),
                             Cell::text(&c.reference),

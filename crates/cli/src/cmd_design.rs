@@ -198,16 +198,16 @@ pub fn text(r: &Report) -> String {
     if !r.checks.is_empty() {
         s.push_str("  checks:\n");
         for c in &r.checks {
-            let d = c.digits;
             s.push_str(&format!(
-                "    {}  {}: demand {:.d$} {u}, capacity {:.d$} {u}, margin {}  [{}]{}\n",
+                "    {}  {}: demand {} {u}, capacity {} {u}, margin {}  [{}]{}\n      case {}\n",
                 c.status.name(),
                 c.key,
-                c.demand,
-                c.capacity,
+                c.demand_text(),
+                c.capacity_text(),
                 c.margin_text(),
                 c.reference,
                 c.note.as_ref().map_or(String::new(), |n| format!(" ({n})")),
+                c.basis_text(),
                 u = c.unit,
             ));
         }
@@ -247,17 +247,17 @@ pub fn markdown(r: &Report) -> String {
         ));
     }
     if !r.checks.is_empty() {
-        s.push_str("\n| check | | demand | capacity | unit | margin | ref |\n|---|---|---:|---:|---|---:|---|\n");
+        s.push_str("\n| check | | case; basis | demand | capacity | unit | margin | ref |\n|---|---|---|---:|---:|---|---:|---|\n");
         for c in &r.checks {
-            let d = c.digits;
             let label = c.label_text();
             s.push_str(&format!(
-                "| **{}** `{}` | {} | {:.d$} | {:.d$} | {} | {} | {} |\n",
+                "| **{}** `{}` | {} | {} | {} | {} | {} | {} | {} |\n",
                 c.status.name(),
                 c.key,
                 md(&label),
-                c.demand,
-                c.capacity,
+                md(&c.basis_text()),
+                c.demand_text(),
+                c.capacity_text(),
                 md(&c.unit),
                 c.margin_text(),
                 md(&c.reference)

@@ -454,7 +454,12 @@ impl Config {
 
     /// The design tools' inputs: their own parameters with the unit's shared values.
     pub fn design_inputs(&self) -> sdu_design::inputs::DesignInputs {
-        self.params.design.with_unit(&self.params.unit)
+        let mut d = self.params.design.with_unit(&self.params.unit);
+        // The rotation state turns at the controller's limits: one truth for both.
+        let limits = &self.params.control.limits;
+        d.vehicle.yaw_rate_rad_s = limits.max_yaw_rate_rad_s;
+        d.vehicle.yaw_accel_rad_s2 = limits.yaw_accel_rad_s2;
+        d
     }
 
     /// The value of `key`.

@@ -131,12 +131,17 @@ pub struct Governing {
 /// Everything the report and the checks use.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BearingResult {
-    /// The loads of the reported case (thesis: Table 7.2; physical: the governing case of B).
+    /// The loads of B's governing case (thesis: Table 7.2, one case for both).
     pub loads: BearingLoads,
-    /// Governing case of A.
+    /// The loads of A's governing case (thesis: Table 7.2).
+    pub loads_a: BearingLoads,
+    /// Governing case of A (largest P0).
     pub a: Governing,
-    /// Governing case of B.
+    /// Governing case of B (largest P0).
     pub b: Governing,
+    /// B's case with the largest axial load (the axial limits' case; it need not be the
+    /// one with the largest P0).
+    pub b_axial: Governing,
     /// Continuous (straight, constant speed) loads, for the L10 life.
     pub continuous: BearingLoads,
     /// Wheel speed at constant speed [rpm].
@@ -169,6 +174,19 @@ fn governing_of(
     )
 }
 
+/// The key of a drive case: its state, with the direction where the state has two
+/// (`straight_accelerating.lateral`).
+pub fn case_key(st: &drive::StateResult) -> &'static str {
+    use MotionState::*;
+    match (st.state, st.direction) {
+        (StraightConstant, "forward") => "straight_constant.forward",
+        (StraightConstant, _) => "straight_constant.lateral",
+        (StraightAccelerating, "forward") => "straight_accelerating.forward",
+        (StraightAccelerating, _) => "straight_accelerating.lateral",
+        (s, _) => s.key(),
+    }
+}
+
 /// Compute the bearing loads.
 pub fn bearings(inp: &DesignInputs, method: Method) -> Result<BearingResult, DesignError> {
     let g = &inp.bearings;
@@ -190,8 +208,10 @@ pub fn bearings(inp: &DesignInputs, method: Method) -> Result<BearingResult, Des
             let (a, b) = governing_of(&ld, "diagonal_accelerating", "fr");
             Ok(BearingResult {
                 loads: ld,
+                loads_a: ld,
                 a,
                 b,
+                b_axial: b,
                 continuous: loads(
                     sc.radial_horizontal_n,
                     sc.radial_vertical_n,
@@ -204,26 +224,30 @@ pub fn bearings(inp: &DesignInputs, method: Method) -> Result<BearingResult, Des
             })
         }
         Method::Physical => {
-            let mut best_a: Option<Governing> = None;
+            let mut best_a: Option<(Governing, BearingLoads)> = None;
             let mut best_b: Option<(Governing, BearingLoads)> = None;
-            for st in &dr.states {
+            let mut best_axial: Option<Governing> = None;
+            for st in &dr.cases {
                 for (i, w) in st.wheels.iter().enumerate() {
                     for sd in [1.0, -1.0] {
                         for ss in [1.0, -1.0] {
                             let ld =
                                 loads(sd * w.drive_force_n, w.normal_n, ss * w.thrust_n, rad, d, l);
-                            let (a, b) = governing_of(&ld, st.state.key(), WHEELS[i]);
-                            if best_a.is_none_or(|x| a.p0_n > x.p0_n) {
-                                best_a = Some(a);
+                            let (a, b) = governing_of(&ld, case_key(st), WHEELS[i]);
+                            if best_a.is_none_or(|x| a.p0_n > x.0.p0_n) {
+                                best_a = Some((a, ld));
                             }
                             if best_b.is_none_or(|x| b.p0_n > x.0.p0_n) {
                                 best_b = Some((b, ld));
+                            }
+                            if best_axial.is_none_or(|x| b.axial_n > x.axial_n) {
+                                best_axial = Some(b);
                             }
                         }
                     }
                 }
             }
-            let (Some(a), Some((b, ld))) = (best_a, best_b) else {
+            let (Some((a, la)), Some((b, ld)), Some(b_axial)) = (best_a, best_b, best_axial) else {
                 return Err(DesignError::Invalid {
                     key: "design.bearings",
                     value: f64::NAN,
@@ -234,8 +258,10 @@ pub fn bearings(inp: &DesignInputs, method: Method) -> Result<BearingResult, Des
             let cont = loads(scw.drive_force_n, scw.normal_n, -scw.thrust_n, rad, d, l);
             Ok(BearingResult {
                 loads: ld,
+                loads_a: la,
                 a,
                 b,
+                b_axial,
                 continuous: cont,
                 continuous_rpm: sc.wheel_rpm,
             })
@@ -327,12 +353,29 @@ pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError>
             0,
             t,
         );
+        r.push(
+            "governing.b_axial.case",
+            "bearing B largest axial load: case",
+            format!("{} ({})", res.b_axial.case, res.b_axial.wheel),
+            "",
+            0,
+            t,
+        );
+        r.push(
+            "b.axial_max",
+            "bearing B largest axial load",
+            res.b_axial.axial_n,
+            "N",
+            2,
+            t,
+        );
     }
-    let l = &res.loads;
+    // Each bearing's forces in its own governing case (the case rows above name it).
+    let (la, lb) = (&res.loads_a, &res.loads);
     let printed_a = [-230.42, -887.26, 0.0, 916.69, 0.0];
     let printed_b = [-863.08, -1562.74, 1093.50, 1785.24, 1093.50];
-    let vals_a = [l.a[0], l.a[1], l.a[2], l.a_radial(), 0.0];
-    let vals_b = [l.b[0], l.b[1], l.b[2], l.b_radial(), l.b[2].abs()];
+    let vals_a = [la.a[0], la.a[1], la.a[2], la.a_radial(), 0.0];
+    let vals_b = [lb.b[0], lb.b[1], lb.b[2], lb.b_radial(), lb.b[2].abs()];
     let names = [
         ("force_x", "force in the x direction"),
         ("force_y", "force in the y direction"),
@@ -415,7 +458,7 @@ pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError>
     .note("straight motion at constant speed, continuously");
     match method {
         Method::Thesis => r.note("Thesis: the forces of Table 7.1 (Table 5.5 as printed) and the geometry derived from Table 7.2 (rad = 0.095 m, d = 0.221 m, L = 0.280 m)."),
-        Method::Physical => r.note("Physical: every wheel of every physical drive state, both signs of the drive force and the thrust (reverse motion and the other side flip them; App. P used the favourable thrust sign); per bearing the case with the largest SKF P0 = 0.6·Fr + 0.5·Fa."),
+        Method::Physical => r.note("Physical: every wheel of every physical drive case (forward, lateral, diagonal, rotation; constant and accelerating), both signs of the drive force and the thrust (reverse motion and the other side flip them; App. P used the favourable thrust sign); per bearing the case with the largest SKF P0 = 0.6·Fr + 0.5·Fa, each bearing's forces printed for its own case, and B's largest axial load on its own."),
     }
     Ok(r)
 }

@@ -1,32 +1,95 @@
 //! Rating checks the thesis did not make: each chosen component's rating against the
-//! demand of the chosen method, PASS/FAIL with the margin `capacity/demand − 1`.
+//! demand of the chosen method, PASS / FAIL / NOT CHECKABLE with the margin
+//! `capacity/demand − 1`.
 //!
-//! - Gearbox (App. R): rated output torque 61.53 N·m (and × the service factor 1.8);
-//!   the torque the motor can push through it at stall; input power against the
-//!   requested power (peak) and the thermal power (longest constant-speed state); input
-//!   speed against the rated 3000 rpm.
-//! - Motor (App. Q, Tables Q.1/Q.2 interpolated): torque available at the required motor
-//!   speed, through the gearbox ratio and efficiency, against the wheel torque; the required
-//!   speed inside the tested range; the supply current at the required motor torque against
-//!   the VEC200's rated 70 A (Table Q.3).
-//! - Bearings (SKF FY 20 TF / FY 25 TF): static equivalent load against `C0/s0`; axial
-//!   load against `0.25·C0` and against the grub-screw locking's `≈ 0.2·C` (SKF).
-//! - Valves (App. T): the strut's peak gas pressure (thesis: 9.17 bar, §7.2.3; physical:
-//!   the bump simulation the caller passes in [`External`]) and the reservoir pressure
-//!   against the 22 bar medium-pressure rating.
-//! - Stepper (App. N): the App. M torque demand against the holding torque (and, physical,
-//!   against the pull-out torque at the pulse-rate limit).
-//! - Pot (eq. 7.3, App. S): full-stroke voltage within the PLC's input range, nominal and
-//!   with tolerances; pot dissipation; pot travel against the strut stroke.
-//! - Wheel slip: the most-loaded driven wheel's traction against μ_s·N.
+//! Every check states its demand's case (the motion state and the wheel or bearing it
+//! comes from), the demand's basis (continuous, short-time with its duration, peak,
+//! static), the capacity's basis (rated, rated at an operating point, selection point,
+//! test point, limit, derived) and its source. A check compares like with like or says it
+//! cannot (`NOT CHECKABLE`, naming the missing datum) — it never passes or fails by
+//! accident:
+//!
+//! - **Governing cases are searched**, not assumed: every case of the drive model
+//!   (forward, lateral, diagonal, rotation; constant and accelerating), every wheel, for
+//!   bearings every load component and sign ([`governing`]).
+//! - **Speed-dependent ratings** hold where the datasheet quotes them: the gearbox's
+//!   (App. R) are quoted at 3000 rpm input. Below that speed they are taken as they are
+//!   (worm-gear torque ratings fall with speed, so the 3000 rpm figure is the lower one;
+//!   assumed); above it a check is not checkable.
+//! - **Continuous ratings against continuous demands**: the gearbox's thermal power and
+//!   the controller's rated current against the duty cycle's mean power and RMS current
+//!   ([`crate::duty`]). A short-time demand within a continuous rating passes (the rating
+//!   is conservative for it); above it the check is not checkable without a short-time
+//!   rating.
+//! - The 1.1 kW the gearbox was selected for is a selection point, not a rating; the motor's
+//!   stall torque is not in its data (App. Q's lowest tested speed is 2135 rpm). Both are
+//!   reported as not checkable. A check of the pot's travel against the strut's stroke
+//!   would pass by construction (the stroke is the pot's travel, `pot.travel_m`), and so
+//!   would the nominal pot voltage against the PLC's range (the divider is sized to it):
+//!   neither is a check; the pot's tolerances are.
 
 use crate::bearings::{self, static_equivalent};
 use crate::divider::divider;
-use crate::drive::{self, MotionState};
+use crate::drive::{self, DriveResult, StateResult, WHEELS, WheelLoad};
 use crate::gearbox::design_point;
-use crate::report::{Check, Report};
-use crate::{DesignData, DesignError, DesignInputs, External, Method, stepper};
+use crate::report::{CapacityBasis, Check, DemandBasis, Report};
+use crate::{DesignData, DesignError, DesignInputs, External, Method, duty, stepper};
+use core::f64::consts::PI;
 use sdu_model::strut::OleoAreas;
+
+/// The governing one of `items` for `margin` (capacity/demand, smallest first): the first
+/// with the smallest finite margin, else the first whose margin is not finite.
+pub fn governing<T: Copy>(
+    items: impl IntoIterator<Item = T>,
+    margin: impl Fn(&T) -> f64,
+) -> Option<T> {
+    let mut best: Option<(T, f64)> = None;
+    for it in items {
+        let m = margin(&it);
+        let m = if m.is_nan() { f64::NEG_INFINITY } else { m };
+        if best.is_none_or(|(_, b)| m < b) {
+            best = Some((it, m));
+        }
+    }
+    best.map(|(t, _)| t)
+}
+
+/// One wheel in one drive case.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WheelCase {
+    /// The case.
+    pub case: StateResult,
+    /// The wheel (FL, FR, RL, RR = 0..4).
+    pub wheel: usize,
+}
+
+impl WheelCase {
+    /// The wheel's loads.
+    pub fn load(&self) -> WheelLoad {
+        self.case.wheels[self.wheel]
+    }
+    /// `diagonal_accelerating (FR)`.
+    pub fn name(&self) -> String {
+        format!(
+            "{} ({})",
+            bearings::case_key(&self.case),
+            WHEELS[self.wheel].to_uppercase()
+        )
+    }
+    /// How long the case lasts.
+    pub fn basis(&self) -> DemandBasis {
+        self.case
+            .duration_s
+            .map_or(DemandBasis::Continuous, DemandBasis::ShortTime)
+    }
+}
+
+/// Every wheel of every case of `d`.
+pub fn wheel_cases(d: &DriveResult) -> impl Iterator<Item = WheelCase> + '_ {
+    d.cases
+        .iter()
+        .flat_map(|c| (0..4).map(|wheel| WheelCase { case: *c, wheel }))
+}
 
 /// The `checks` report.
 pub fn report(
@@ -48,6 +111,14 @@ pub fn report(
     let i = gb.ratio;
     let tbl = &data.motor_table;
     let motor = tbl.designation.as_str();
+    let volts = inp.motor.voltage_v;
+    let rating_rpm = gb.input_speed_rpm;
+    let rated_at = CapacityBasis::RatedAt("3000 rpm input (App. R)");
+    let above = |rpm: f64| {
+        format!(
+            "the datasheet quotes the gearbox's ratings at {rating_rpm:.0} rpm input; this case runs it at {rpm:.0} rpm, where its rating is not given"
+        )
+    };
 
     // Demand rows.
     r.push(
@@ -74,12 +145,10 @@ pub fn report(
         2,
         "eq. 5.1",
     );
-    let n_motor = i * p.wheel_rpm;
-    let t_motor = p.wheel_torque_n_m / (i * eta);
     r.push(
         "demand.motor_rpm",
         "motor speed i·n",
-        n_motor,
+        i * p.wheel_rpm,
         "rpm",
         1,
         "eq. 5.3",
@@ -87,130 +156,276 @@ pub fn report(
     r.push(
         "demand.motor_torque",
         "motor torque T/(i·η)",
-        t_motor,
+        p.wheel_torque_n_m / (i * eta),
         "N·m",
         3,
         "eq. 5.2",
     );
 
-    // Gearbox.
-    r.checks.push(Check::new(
-        "gearbox.output_torque",
-        "gearbox rated output torque ≥ wheel torque",
-        p.wheel_torque_n_m,
+    // Gearbox: the output torque of the case with the largest one.
+    let torque_case =
+        governing(wheel_cases(&dr), |w| -w.load().torque_n_m).ok_or(DesignError::Invalid {
+            key: "design.drive",
+            value: f64::NAN,
+            allowed: "at least one drive case",
+        })?;
+    let tw = torque_case.load();
+    let t_rpm = tw.wheel_rpm.max(torque_case.case.wheel_rpm) * i;
+    for (key, label, capacity, note) in [
+        (
+            "gearbox.output_torque",
+            "gearbox rated output torque ≥ wheel shaft torque".to_string(),
+            gb.rated_output_torque_n_m,
+            None,
+        ),
+        (
+            "gearbox.output_torque_service_factor",
+            "rated output torque × service factor ≥ wheel shaft torque".to_string(),
+            gb.rated_output_torque_n_m * gb.service_factor,
+            Some(
+                "the most the datasheet allows, if 61.53 N·m is the application torque at fs = 1.8 (open: 1.1 kW at 0.82 gives 57.4 N·m at 150 rpm)",
+            ),
+        ),
+    ] {
+        let mut c = Check::new(
+            key,
+            label,
+            tw.torque_n_m,
+            capacity,
+            "N·m",
+            2,
+            "App. R, App. I",
+        )
+        .on(torque_case.name(), torque_case.basis(), rated_at);
+        if let Some(n) = note {
+            c = c.with_note(n);
+        }
+        if t_rpm > rating_rpm {
+            c = c.not_checkable(above(t_rpm));
+        }
+        r.checks.push(c);
+    }
+    let max_rpm = dr
+        .cases
+        .iter()
+        .flat_map(|c| c.wheels.iter().map(|w| w.wheel_rpm))
+        .fold(0.0, f64::max)
+        * i;
+    let mut c = Check::new(
+        "gearbox.rating_speed",
+        "the gearbox's ratings hold at the highest motor speed (quoted at the rating speed)",
+        max_rpm,
+        rating_rpm,
+        "rpm",
+        0,
+        "App. R",
+    )
+    .on("the fastest case", DemandBasis::Peak, rated_at);
+    if max_rpm > rating_rpm {
+        c = c.not_checkable(format!(
+            "the gearbox's ratings at {max_rpm:.0} rpm input (App. R quotes them at {rating_rpm:.0} rpm)"
+        ));
+    }
+    r.checks.push(c);
+    let (peak_t, peak_n) = tbl.peak_torque_point();
+    let mut c = Check::new(
+        "gearbox.motor_peak_torque",
+        format!("gearbox rated output torque ≥ {motor} highest tested torque × i × η"),
+        peak_t * i * eta,
         gb.rated_output_torque_n_m,
         "N·m",
         2,
-        "App. R, Table 5.5",
-    ));
-    r.checks.push(
-        Check::new(
-            "gearbox.output_torque_service_factor",
-            "rated output torque × service factor ≥ wheel torque",
-            p.wheel_torque_n_m,
-            gb.rated_output_torque_n_m * gb.service_factor,
-            "N·m",
-            2,
-            "App. R",
-        )
-        .with_note(
-            "the most the datasheet allows, if 61.53 N·m is the application torque at fs = 1.8",
-        ),
-    );
-    let stall = tbl.max_torque_n_m() * i * eta;
+        "App. Q (Table Q.2), App. R",
+    )
+    .on(
+        format!("{motor} full throttle, {peak_t} N·m at {peak_n:.0} rpm"),
+        DemandBasis::Peak,
+        rated_at,
+    )
+    .with_note("the motor running at full throttle against a load that holds it there; needs a controller current limit");
+    if peak_n > rating_rpm {
+        c = c.not_checkable(above(peak_n));
+    }
+    r.checks.push(c);
     r.checks.push(
         Check::new(
             "gearbox.motor_stall_torque",
-            format!("gearbox rated output torque ≥ {motor} peak torque × i × η"),
-            stall,
+            format!("gearbox rated output torque ≥ {motor} stall torque × i × η (a blocked wheel)"),
+            f64::NAN,
             gb.rated_output_torque_n_m,
             "N·m",
             2,
             "App. Q, App. R",
         )
-        .with_note("a blocked wheel at full throttle; needs a controller current limit"),
+        .on("a blocked wheel at full throttle", DemandBasis::Peak, rated_at)
+        .not_checkable(format!(
+            "the motor's stall torque (App. Q's lowest tested speed is {:.0} rpm) and the gearbox's starting efficiency",
+            tbl.speed_range().0
+        )),
     );
-    r.checks.push(Check::new(
-        "gearbox.input_power",
-        "gearbox requested (rated) input power ≥ wheel power / η",
-        p.wheel_power_w / eta,
-        gb.requested_power_w,
-        "W",
-        1,
-        "App. R",
-    ));
-    let continuous_w = dr
-        .states
-        .iter()
-        .filter(|s| {
-            matches!(
-                s.state,
-                MotionState::StraightConstant | MotionState::DiagonalConstant
-            )
-        })
-        .map(drive::StateResult::power_w)
-        .fold(0.0, f64::max);
+    let power_case = governing(wheel_cases(&dr), |w| {
+        -(w.load().motor_torque_n_m * w.load().wheel_rpm * i * 2.0 * PI / 60.0)
+    });
+    let (pw, pname, pbasis) = power_case.map_or((0.0, String::new(), DemandBasis::Peak), |w| {
+        let l = w.load();
+        (
+            l.motor_torque_n_m * l.wheel_rpm * i * 2.0 * PI / 60.0,
+            w.name(),
+            w.basis(),
+        )
+    });
     r.checks.push(
         Check::new(
-            "gearbox.thermal_power",
-            "gearbox thermal power ≥ constant-speed wheel power / η",
-            continuous_w / eta,
-            gb.thermal_power_w,
+            "gearbox.input_power",
+            "gearbox input power rating ≥ motor shaft power",
+            pw,
+            gb.requested_power_w,
             "W",
             1,
-            "App. R",
+            "App. R Table R.1",
         )
-        .with_note("the larger constant-speed state (diagonal: 30 s, Table 5.4)"),
+        .on(pname, pbasis, CapacityBasis::SelectionPoint)
+        .not_checkable(
+            "a rated input power: App. R's 1.1 kW is the power the gearbox was selected for (\"requested power\"), not a rating",
+        ),
     );
-    r.checks.push(Check::new(
-        "gearbox.input_speed",
-        "gearbox rated input speed ≥ motor speed",
-        n_motor,
-        gb.input_speed_rpm,
-        "rpm",
-        1,
-        "App. R",
-    ));
-
-    // Motor.
-    let (lo, hi) = tbl.speed_range();
-    let available = tbl.torque_at_speed(n_motor);
+    let du = duty::duty(inp, &dr, tbl);
     let mut c = Check::new(
-        "motor.torque_at_speed",
-        format!("{motor} torque at the required speed × i × η ≥ wheel torque"),
-        p.wheel_torque_n_m,
-        available.map_or(0.0, |t| t * i * eta),
-        "N·m",
-        2,
-        "App. Q (Tables Q.1/Q.2)",
+        "gearbox.thermal_power",
+        "gearbox thermal power ≥ mean input power over the duty cycle",
+        du.mean_input_power_w,
+        gb.thermal_power_w,
+        "W",
+        1,
+        "App. R Table R.1, design.duty",
+    )
+    .on(
+        format!(
+            "duty cycle of {:.0} s ({})",
+            du.cycle_s,
+            WHEELS[du.power_wheel].to_uppercase()
+        ),
+        DemandBasis::Continuous,
+        rated_at,
     );
-    if available.is_none() {
-        c = c.with_note(format!(
-            "{n_motor:.0} rpm is outside the tested {lo:.0}–{hi:.0} rpm"
-        ));
+    if du.max_motor_rpm > rating_rpm {
+        c = c.not_checkable(above(du.max_motor_rpm));
     }
     r.checks.push(c);
-    r.checks.push(Check::new(
-        "motor.speed",
-        format!("{motor} highest tested speed ≥ motor speed"),
-        n_motor,
-        hi,
-        "rpm",
-        0,
-        "App. Q",
-    ));
-    let current = tbl.current_at_torque(t_motor);
+    r.push(
+        "demand.duty_cycle",
+        "duty cycle (forward, lateral, diagonal, rotation, standstill)",
+        du.cycle_s,
+        "s",
+        1,
+        "design.duty",
+    );
+    r.push(
+        "demand.duty_mean_input_power",
+        "mean gearbox input power over the duty cycle (most loaded wheel)",
+        du.mean_input_power_w,
+        "W",
+        1,
+        "design.duty",
+    );
+
+    // Motor: torque available at each case's speed against the motor torque it needs.
+    let (lo, hi) = tbl.speed_range();
+    let avail = |w: &WheelCase| {
+        let l = w.load();
+        if l.motor_torque_n_m <= 0.0 {
+            return f64::INFINITY;
+        }
+        tbl.torque_at_speed_or_slower(l.wheel_rpm * i)
+            .map_or(f64::NAN, |t| t / l.motor_torque_n_m)
+    };
+    if let Some(w) = governing(wheel_cases(&dr), avail) {
+        let l = w.load();
+        let n = l.wheel_rpm * i;
+        let available = tbl.torque_at_speed_or_slower(n);
+        let mut c = Check::new(
+            "motor.torque_at_speed",
+            format!("{motor} full-throttle torque at the case's speed ≥ motor torque"),
+            l.motor_torque_n_m,
+            available.unwrap_or(f64::NAN),
+            "N·m",
+            3,
+            "App. Q (Tables Q.1/Q.2)",
+        )
+        .on(w.name(), w.basis(), CapacityBasis::TestPoint);
+        if available.is_none() {
+            c = c.with_note(format!(
+                "{n:.0} rpm is above the tested {lo:.0}–{hi:.0} rpm"
+            ));
+        } else if n < lo {
+            c = c.with_note(format!(
+                "{n:.0} rpm is below the tested {lo:.0}–{hi:.0} rpm: the {lo:.0} rpm point's torque (assumed: no less as the motor slows under its current limit)"
+            ));
+        }
+        r.checks.push(c);
+    }
+    r.checks.push(
+        Check::new(
+            "motor.speed",
+            format!("{motor} highest tested speed (full throttle, lightest load) ≥ motor speed"),
+            max_rpm,
+            hi,
+            "rpm",
+            0,
+            "App. Q",
+        )
+        .on(
+            "the fastest case",
+            DemandBasis::Peak,
+            CapacityBasis::TestPoint,
+        ),
+    );
+    let current = |w: &WheelCase| {
+        let l = w.load();
+        duty::supply_current_a(tbl, l.motor_torque_n_m, l.wheel_rpm * i, volts)
+    };
+    let rated_a = inp.motor.controller_rated_current_a;
+    let missing_current = "a short-time supply-current rating of the VEC200 (Table Q.3 gives the rated 70 A and a 200 A maximum phase current)";
+    if let Some(w) = governing(wheel_cases(&dr), |w| {
+        current(w).map_or(f64::NAN, |a| rated_a / a)
+    }) {
+        let a = current(&w);
+        let mut c = Check::new(
+            "controller.peak_current",
+            "VEC200 rated current ≥ motor supply current in the governing case, at its speed",
+            a.unwrap_or(f64::NAN),
+            rated_a,
+            "A",
+            1,
+            "App. Q (Tables Q.1–Q.3)",
+        )
+        .on(w.name(), w.basis(), CapacityBasis::Rated)
+        .against_continuous_rating(missing_current);
+        if a.is_none() {
+            c = c.with_note("the motor torque is above the motor table");
+        }
+        r.checks.push(c);
+    }
     let mut c = Check::new(
         "controller.current",
-        "VEC200 rated current ≥ motor current at the required torque",
-        current.unwrap_or(f64::INFINITY),
-        inp.motor.controller_rated_current_a,
+        "VEC200 rated current ≥ RMS motor supply current over the duty cycle",
+        du.rms_current_a.unwrap_or(f64::NAN),
+        rated_a,
         "A",
         1,
-        "App. Q (Tables Q.1–Q.3)",
+        "App. Q (Tables Q.1–Q.3), design.duty",
+    )
+    .on(
+        format!(
+            "duty cycle of {:.0} s ({})",
+            du.cycle_s,
+            WHEELS[du.current_wheel].to_uppercase()
+        ),
+        DemandBasis::Continuous,
+        CapacityBasis::Rated,
     );
-    if current.is_none() {
-        c = c.with_note("the required motor torque is outside the motor table");
+    if du.rms_current_a.is_none() {
+        c = c.with_note("a motor torque of the duty cycle is above the motor table");
     }
     r.checks.push(c);
 
@@ -218,6 +433,14 @@ pub fn report(
     let b = bearings::bearings(inp, method)?;
     let bi = &inp.bearings;
     let s0 = bi.static_safety_factor_min;
+    let bcase = |g: &bearings::Governing| format!("{} ({})", g.case, g.wheel.to_uppercase());
+    let short = |case: &str| {
+        if case.contains("accelerating") {
+            DemandBasis::ShortTime(inp.vehicle.accel_time_s)
+        } else {
+            DemandBasis::Peak
+        }
+    };
     r.checks.push(
         Check::new(
             "bearings.a.static",
@@ -228,7 +451,7 @@ pub fn report(
             1,
             "Table 7.2, SKF",
         )
-        .with_note(format!("{} ({})", b.a.case, b.a.wheel)),
+        .on(bcase(&b.a), short(b.a.case), CapacityBasis::Rated),
     );
     r.checks.push(
         Check::new(
@@ -240,44 +463,63 @@ pub fn report(
             1,
             "Table 7.2, SKF",
         )
-        .with_note(format!("{} ({})", b.b.case, b.b.wheel)),
+        .on(bcase(&b.b), short(b.b.case), CapacityBasis::Rated),
     );
-    r.checks.push(Check::new(
-        "bearings.b.axial",
-        "FY 25 TF (B): 0.25·C0 ≥ axial load",
-        b.b.axial_n,
-        0.25 * bi.thrust.static_rating_n,
-        "N",
-        1,
-        "SKF",
-    ));
-    r.checks.push(Check::new(
-        "bearings.b.axial_locking",
-        "FY 25 TF (B): grub-screw locking ≈ 0.2·C ≥ axial load",
-        b.b.axial_n,
-        0.2 * bi.thrust.dynamic_rating_n,
-        "N",
-        1,
-        "SKF",
-    ));
-
+    r.checks.push(
+        Check::new(
+            "bearings.b.axial",
+            "FY 25 TF (B): 0.25·C0 ≥ largest axial load",
+            b.b_axial.axial_n,
+            0.25 * bi.thrust.static_rating_n,
+            "N",
+            1,
+            "SKF",
+        )
+        .on(
+            bcase(&b.b_axial),
+            short(b.b_axial.case),
+            CapacityBasis::Derived("SKF's Fa ≤ 0.25·C0 for Y-bearings"),
+        ),
+    );
+    r.checks.push(
+        Check::new(
+            "bearings.b.axial_locking",
+            "FY 25 TF (B): grub-screw locking ≈ 0.2·C ≥ largest axial load",
+            b.b_axial.axial_n,
+            0.2 * bi.thrust.dynamic_rating_n,
+            "N",
+            1,
+            "SKF",
+        )
+        .on(
+            bcase(&b.b_axial),
+            short(b.b_axial.case),
+            CapacityBasis::Derived("SKF's ≈ 0.2·C for grub-screw locking"),
+        ),
+    );
     // Valves.
     // The load on the outer bore (SPEC §2.4), the twin's areas.
     let static_gauge = OleoAreas::of(&inp.unit.oleo)
         .static_gauge_pa(inp.unit.sprung_mass_kg * inp.unit.gravity_m_s2);
-    let (peak, note) = match method {
+    let (peak, note, case, basis) = match method {
         Method::Thesis => (
             inp.checks.thesis_peak_pressure_gauge_pa,
             "the thesis's expected maximum dynamic pressure (§7.2.3)".to_string(),
+            "the thesis's expected bump",
+            DemandBasis::Peak,
         ),
         Method::Physical => match ext.strut_peak_gas_pressure_gauge_pa {
             Some(pk) => (
                 pk,
                 "peak gas pressure of the physical bump simulation (2-DOF)".to_string(),
+                "the thesis bump at 1.3 m/s, 2-DOF",
+                DemandBasis::Peak,
             ),
             None => (
                 static_gauge,
                 "no simulation given: static pressure m·g/A_outer only".to_string(),
+                "at rest under the sprung mass",
+                DemandBasis::Static,
             ),
         },
     };
@@ -292,17 +534,25 @@ pub fn report(
             2,
             "App. T, §7.2.3",
         )
+        .on(case, basis, CapacityBasis::Rated)
         .with_note(note),
     );
-    r.checks.push(Check::new(
-        "valve.reservoir_pressure",
-        "fill-valve medium pressure rating ≥ reservoir pressure",
-        inp.unit.pneumatics.reservoir_pressure_gauge_pa / 1e5,
-        vmax / 1e5,
-        "bar",
-        2,
-        "App. T",
-    ));
+    r.checks.push(
+        Check::new(
+            "valve.reservoir_pressure",
+            "fill-valve medium pressure rating ≥ reservoir pressure",
+            inp.unit.pneumatics.reservoir_pressure_gauge_pa / 1e5,
+            vmax / 1e5,
+            "bar",
+            2,
+            "App. T",
+        )
+        .on(
+            "the regulated reservoir",
+            DemandBasis::Continuous,
+            CapacityBasis::Rated,
+        ),
+    );
     if let Some(oil) = ext.strut_peak_oil_pressure_gauge_pa {
         r.push(
             "demand.strut_peak_oil_pressure",
@@ -317,15 +567,22 @@ pub fn report(
     // Stepper.
     let sd = stepper::demand(inp, method, ext)?;
     let pl = &inp.unit.plunger;
-    r.checks.push(Check::new(
-        "stepper.holding_torque",
-        "SS2421 holding torque ≥ App. M torque demand",
-        sd.torque_n_m,
-        pl.holding_torque_n_m,
-        "N·m",
-        4,
-        "App. M, App. N",
-    ));
+    r.checks.push(
+        Check::new(
+            "stepper.holding_torque",
+            "SS2421 holding torque ≥ App. M torque demand",
+            sd.torque_n_m,
+            pl.holding_torque_n_m,
+            "N·m",
+            4,
+            "App. M, App. N",
+        )
+        .on(
+            "the plunger against the orifice flow (App. M)",
+            DemandBasis::Peak,
+            CapacityBasis::Rated,
+        ),
+    );
     if method == Method::Physical {
         r.checks.push(
             Check::new(
@@ -337,22 +594,28 @@ pub fn report(
                 4,
                 "App. N",
             )
-            .with_note("linear pull-out model (assumed)"),
+            .on(
+                "the plunger against the orifice flow, at the pulse-rate limit",
+                DemandBasis::Peak,
+                CapacityBasis::Derived("linear pull-out model (assumed)"),
+            ),
         );
     }
 
     // Pot.
     let dv = divider(inp)?;
     let plc = inp.divider.plc_input_max_v;
-    r.checks.push(Check::new(
-        "pot.plc_range_nominal",
-        "PLC input range ≥ pot full-stroke voltage (nominal)",
+    // The nominal divider is sized to put the full stroke at the top of the PLC's range
+    // (R1 from eq. 7.3): compared with it, it would pass by construction. A row, not a
+    // check; the tolerances are what can fail.
+    r.push(
+        "demand.pot_full_stroke_nominal",
+        "pot full-stroke voltage, nominal (the divider is sized to the PLC's range)",
         dv.v_out_v,
-        plc,
         "V",
         3,
         "eq. 7.3",
-    ));
+    );
     r.checks.push(
         Check::new(
             "pot.plc_range_worst_case",
@@ -363,42 +626,54 @@ pub fn report(
             3,
             "eq. 7.3, App. S",
         )
+        .on(
+            "the pot at full stroke",
+            DemandBasis::Static,
+            CapacityBasis::Limit,
+        )
         .with_note("the nominal design sits exactly at the top of the range"),
     );
-    r.checks.push(Check::new(
-        "pot.dissipation",
-        "LP-50FP rated dissipation ≥ pot dissipation (worst case)",
-        dv.pot_power_max_w,
-        inp.divider.pot_rated_dissipation_w,
-        "W",
-        3,
-        "App. S",
-    ));
-    r.checks.push(Check::new(
-        "pot.travel",
-        "pot electrical travel ≥ strut usable stroke",
-        inp.unit.oleo.stroke_max_m * 1e3,
-        inp.divider.pot_travel_m * 1e3,
-        "mm",
-        1,
-        "§7.2.3, App. S",
-    ));
-
-    // Wheel slip in the design state.
-    let w = dr.worst();
-    let wl = w.wheels[w.reported_wheel];
-    r.checks.push(Check::new(
-        "drive.slip",
-        format!(
-            "friction limit μs·N ≥ traction of the driven wheel ({})",
-            w.state.key()
+    r.checks.push(
+        Check::new(
+            "pot.dissipation",
+            "LP-50FP rated dissipation ≥ pot dissipation (worst case)",
+            dv.pot_power_max_w,
+            inp.divider.pot_rated_dissipation_w,
+            "W",
+            3,
+            "App. S",
+        )
+        .on(
+            "the pot at the worst-case supply",
+            DemandBasis::Continuous,
+            CapacityBasis::Rated,
         ),
-        wl.traction_n,
-        wl.friction_limit_n,
-        "N",
-        1,
-        w.state.table(),
-    ));
+    );
+
+    // Wheel slip: the wheel with the smallest friction margin in any case.
+    let slip = |w: &WheelCase| {
+        let l = w.load();
+        if l.traction_n > 0.0 {
+            l.friction_limit_n / l.traction_n
+        } else {
+            f64::INFINITY
+        }
+    };
+    if let Some(w) = governing(wheel_cases(&dr), slip) {
+        let l = w.load();
+        r.checks.push(
+            Check::new(
+                "drive.slip",
+                "friction limit μs·N ≥ contact force of the wheel with the smallest margin",
+                l.traction_n,
+                l.friction_limit_n,
+                "N",
+                1,
+                w.case.state.table(),
+            )
+            .on(w.name(), w.basis(), CapacityBasis::Limit),
+        );
+    }
 
     r.note(match method {
         Method::Thesis => "Demands of the thesis method (Table 5.5 as printed: 146.91 N·m at 130.67 rpm); the ratings are the datasheets'. Power and current demands include the gearbox efficiency.",

@@ -85,11 +85,34 @@ impl MotorTable {
             speed_rpm,
         )
     }
+    /// Highest torque available at `speed_rpm`, below the tested speeds the lowest-speed
+    /// point's (assumed: a BLDC motor under its controller's current limit gives no less
+    /// torque as it slows, down to standstill); `None` above the tested speeds.
+    pub fn torque_at_speed_or_slower(&self, speed_rpm: f64) -> Option<f64> {
+        let (lo, _) = self.speed_range();
+        self.torque_at_speed(speed_rpm.max(lo))
+    }
     /// Supply current at shaft torque `torque_n_m` (linear in torque); `None` outside.
     pub fn current_at_torque(&self, torque_n_m: f64) -> Option<f64> {
         interpolate(
             self.points.iter().map(|p| (p.torque_n_m, p.current_a)),
             torque_n_m,
+        )
+    }
+    /// Electrical losses at shaft torque `torque_n_m` (input − output power of the test
+    /// point, linear in torque) [W]; below the lowest tested torque the lowest point's
+    /// (the losses of a lightly loaded motor are mostly its no-load losses); `None` above
+    /// the highest.
+    pub fn loss_at_torque(&self, torque_n_m: f64) -> Option<f64> {
+        let lowest = self
+            .points
+            .iter()
+            .min_by(|a, b| a.torque_n_m.total_cmp(&b.torque_n_m))?;
+        interpolate(
+            self.points
+                .iter()
+                .map(|p| (p.torque_n_m, p.power_in_w - p.power_out_w)),
+            torque_n_m.max(lowest.torque_n_m),
         )
     }
     /// Lowest and highest tested speed [rpm].
@@ -101,6 +124,13 @@ impl MotorTable {
             .fold(f64::INFINITY, f64::min);
         let hi = self.points.iter().map(|p| p.speed_rpm).fold(0.0, f64::max);
         (lo, hi)
+    }
+    /// The test point with the largest torque: (torque [N·m], speed [rpm]).
+    pub fn peak_torque_point(&self) -> (f64, f64) {
+        self.points
+            .iter()
+            .max_by(|a, b| a.torque_n_m.total_cmp(&b.torque_n_m))
+            .map_or((0.0, 0.0), |p| (p.torque_n_m, p.speed_rpm))
     }
     /// Largest tested torque [N·m].
     pub fn max_torque_n_m(&self) -> f64 {

@@ -37,7 +37,7 @@
 //!   (a failed check).
 
 use crate::inputs::VehicleInputs;
-use crate::report::{Check, Report};
+use crate::report::{CapacityBasis, Check, DemandBasis, Report};
 use crate::{DesignError, DesignInputs, Method};
 use core::f64::consts::{FRAC_1_SQRT_2, PI};
 
@@ -55,15 +55,29 @@ pub enum MotionState {
     DiagonalConstant,
     /// Diagonal while accelerating (Table 5.5).
     DiagonalAccelerating,
+    /// Rotation in place at the controller's yaw-rate limit (not in the thesis; physical
+    /// method only).
+    RotationConstant,
+    /// Rotation in place, accelerating at the controller's yaw-acceleration limit.
+    RotationAccelerating,
 }
 
 impl MotionState {
-    /// All four, in table order.
-    pub const ALL: [MotionState; 4] = [
+    /// The thesis's four, in table order.
+    pub const THESIS: [MotionState; 4] = [
         MotionState::StraightConstant,
         MotionState::StraightAccelerating,
         MotionState::DiagonalConstant,
         MotionState::DiagonalAccelerating,
+    ];
+    /// All six (the physical method's): the thesis's four and the rotation.
+    pub const ALL: [MotionState; 6] = [
+        MotionState::StraightConstant,
+        MotionState::StraightAccelerating,
+        MotionState::DiagonalConstant,
+        MotionState::DiagonalAccelerating,
+        MotionState::RotationConstant,
+        MotionState::RotationAccelerating,
     ];
     /// Key prefix.
     pub fn key(self) -> &'static str {
@@ -72,6 +86,8 @@ impl MotionState {
             MotionState::StraightAccelerating => "straight_accelerating",
             MotionState::DiagonalConstant => "diagonal_constant",
             MotionState::DiagonalAccelerating => "diagonal_accelerating",
+            MotionState::RotationConstant => "rotation_constant",
+            MotionState::RotationAccelerating => "rotation_accelerating",
         }
     }
     /// Human name.
@@ -81,6 +97,8 @@ impl MotionState {
             MotionState::StraightAccelerating => "straight/lateral, accelerating",
             MotionState::DiagonalConstant => "diagonal, constant speed",
             MotionState::DiagonalAccelerating => "diagonal, accelerating",
+            MotionState::RotationConstant => "rotation in place, constant yaw rate",
+            MotionState::RotationAccelerating => "rotation in place, accelerating",
         }
     }
     /// The thesis table.
@@ -90,12 +108,24 @@ impl MotionState {
             MotionState::StraightAccelerating => "Table 5.3",
             MotionState::DiagonalConstant => "Table 5.4",
             MotionState::DiagonalAccelerating => "Table 5.5",
+            MotionState::RotationConstant | MotionState::RotationAccelerating => {
+                "SDU: rotation, not in the thesis"
+            }
         }
     }
-    fn accelerating(self) -> bool {
+    /// Whether the vehicle accelerates in this state.
+    pub fn accelerating(self) -> bool {
         matches!(
             self,
-            MotionState::StraightAccelerating | MotionState::DiagonalAccelerating
+            MotionState::StraightAccelerating
+                | MotionState::DiagonalAccelerating
+                | MotionState::RotationAccelerating
+        )
+    }
+    fn rotation(self) -> bool {
+        matches!(
+            self,
+            MotionState::RotationConstant | MotionState::RotationAccelerating
         )
     }
     fn diagonal(self) -> bool {
@@ -124,6 +154,7 @@ impl MotionState {
                 Some(2450.00),
                 Some(1093.50),
             ],
+            MotionState::RotationConstant | MotionState::RotationAccelerating => [None; 5],
         }
     }
 }
@@ -135,8 +166,15 @@ pub struct WheelLoad {
     pub normal_n: f64,
     /// Whether the wheel is driven in this state.
     pub driving: bool,
-    /// Wheel torque [N·m].
+    /// Torque at the wheel shaft (the gearbox output) [N·m]: the contact force's, plus the
+    /// wheel's own spin inertia when accelerating; for an idle wheel the torque that holds
+    /// it against its rollers' rolling resistance.
     pub torque_n_m: f64,
+    /// Torque at the motor shaft [N·m]: `torque/(i·η)` plus the rotor and gearbox inertia
+    /// when accelerating (the thesis method: `torque/(i·η)`).
+    pub motor_torque_n_m: f64,
+    /// Wheel speed at the end of the state (an accelerating state: its top speed) [rpm].
+    pub wheel_rpm: f64,
     /// Horizontal radial force on the shaft, in the wheel plane [N].
     pub drive_force_n: f64,
     /// Axial force on the shaft [N].
@@ -152,7 +190,7 @@ pub struct WheelLoad {
 pub struct StateResult {
     /// Which state.
     pub state: MotionState,
-    /// `forward`, `lateral` or `diagonal`.
+    /// `forward`, `lateral`, `diagonal` or `rotation`.
     pub direction: &'static str,
     /// Speed of the driven wheels [rpm].
     pub wheel_rpm: f64,
@@ -181,19 +219,26 @@ impl StateResult {
     }
 }
 
-/// The four states.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The motion states of a method.
+#[derive(Clone, Debug, PartialEq)]
 pub struct DriveResult {
     /// Method used.
     pub method: Method,
-    /// In [`MotionState::ALL`] order.
-    pub states: [StateResult; 4],
+    /// In [`MotionState::ALL`] order: the thesis method's four, the physical method's six
+    /// (straight: the worse of forward and lateral).
+    pub states: Vec<StateResult>,
+    /// Every case the governing-case searches look at: the states, and for the physical
+    /// method forward and lateral each (eight cases).
+    pub cases: Vec<StateResult>,
 }
 
 impl DriveResult {
-    /// The result of `s`.
+    /// The result of `s` (the first state when the method has no such state).
     pub fn state(&self, s: MotionState) -> &StateResult {
-        &self.states[MotionState::ALL.iter().position(|&x| x == s).unwrap_or(0)]
+        self.states
+            .iter()
+            .find(|x| x.state == s)
+            .unwrap_or(&self.states[0])
     }
     /// The state with the largest wheel torque (the design case).
     pub fn worst(&self) -> &StateResult {
@@ -237,34 +282,65 @@ pub fn normal_forces(v: &VehicleInputs, a_x: f64, a_y: f64) -> [f64; 4] {
     ]
 }
 
-/// Compute the four states.
+/// Compute the motion states.
 pub fn drive(inp: &DesignInputs, method: Method) -> Result<DriveResult, DesignError> {
     inp.validate()?;
-    let v = &inp.vehicle;
     Ok(match method {
-        Method::Thesis => thesis(v),
-        Method::Physical => physical(v),
+        Method::Thesis => thesis(&inp.vehicle, inp.gearbox.ratio * inp.gearbox.efficiency),
+        Method::Physical => physical(inp),
     })
 }
 
 fn duration(v: &VehicleInputs, s: MotionState) -> Option<f64> {
     match s {
-        MotionState::StraightConstant => None,
+        MotionState::StraightConstant | MotionState::RotationConstant => None,
         MotionState::StraightAccelerating | MotionState::DiagonalAccelerating => {
             Some(v.accel_time_s)
         }
         MotionState::DiagonalConstant => Some(v.diagonal_constant_duration_s),
+        MotionState::RotationAccelerating => Some(v.yaw_rate_rad_s / v.yaw_accel_rad_s2),
     }
 }
 
-fn thesis(v: &VehicleInputs) -> DriveResult {
+/// The drive train seen from the wheel: ratio, efficiency and the spinning inertias.
+#[derive(Clone, Copy, Debug)]
+struct Train {
+    ratio: f64,
+    efficiency: f64,
+    /// Wheel (hub + rollers) spin inertia [kg·m²].
+    wheel_j: f64,
+    /// Rotor and gearbox inertia at the motor shaft [kg·m²].
+    motor_j: f64,
+}
+
+impl Train {
+    fn of(inp: &DesignInputs) -> Self {
+        let d = &inp.unit.drive;
+        Self {
+            ratio: inp.gearbox.ratio,
+            efficiency: inp.gearbox.efficiency,
+            wheel_j: inp.unit.wheel.inertia_kg_m2,
+            motor_j: d.motor_rotor_inertia_kg_m2 + d.gearbox_inertia_kg_m2,
+        }
+    }
+    /// Gearbox output and motor torque [N·m] of a wheel whose contact needs `contact_n_m`
+    /// while it spins up at `alpha` [rad/s²]. The rotor and gearbox spin at `i·α`; their
+    /// torque is not reduced by the gearbox efficiency (it acts before the mesh).
+    fn torques(&self, contact_n_m: f64, alpha: f64) -> (f64, f64) {
+        let out = contact_n_m + self.wheel_j * alpha;
+        let motor = out / (self.ratio * self.efficiency) + self.motor_j * self.ratio * alpha;
+        (out, motor)
+    }
+}
+
+fn thesis(v: &VehicleInputs, i_eta: f64) -> DriveResult {
     let n = v.mass_kg * v.gravity_m_s2 / 4.0;
     let ff = v.rolling_friction * n;
     let fsr = v.static_friction * n;
     let fma = v.mass_kg * v.max_speed_m_s / v.accel_time_s;
     let rpm = rpm_of(v.max_speed_m_s, v.wheel_radius_m);
     let limit = v.static_friction * n;
-    let states = MotionState::ALL.map(|s| {
+    let states = MotionState::THESIS.map(|s| {
         let inertia = if s.accelerating() { fma } else { 0.0 };
         // Force of one driven wheel in its driving direction and the torque.
         let (f_wheel, torque) = if s.diagonal() {
@@ -282,6 +358,8 @@ fn thesis(v: &VehicleInputs) -> DriveResult {
                 normal_n: n,
                 driving,
                 torque_n_m: if driving { torque } else { 0.0 },
+                motor_torque_n_m: if driving { torque / i_eta } else { 0.0 },
+                wheel_rpm: if driving { rpm } else { 0.0 },
                 drive_force_n: if driving { horizontal } else { 0.0 },
                 thrust_n: if driving { horizontal } else { 0.0 },
                 // The thesis's idle wheels hold with static friction: at the limit.
@@ -305,31 +383,49 @@ fn thesis(v: &VehicleInputs) -> DriveResult {
     });
     DriveResult {
         method: Method::Thesis,
-        states,
+        states: states.to_vec(),
+        cases: states.to_vec(),
     }
 }
 
-fn physical(v: &VehicleInputs) -> DriveResult {
+fn physical(inp: &DesignInputs) -> DriveResult {
+    let v = &inp.vehicle;
+    let train = Train::of(inp);
     let a = v.max_speed_m_s / v.accel_time_s;
     let moving = v.max_speed_m_s > 0.0;
-    let states = MotionState::ALL.map(|s| {
+    let mut states = Vec::with_capacity(6);
+    let mut cases = Vec::with_capacity(8);
+    for s in MotionState::ALL {
         let acc = if s.accelerating() { a } else { 0.0 };
         if s.diagonal() {
-            diagonal_state(v, s, acc, moving)
+            let d = diagonal_state(v, &train, s, acc, moving);
+            states.push(d);
+            cases.push(d);
+        } else if s.rotation() {
+            let yaw_acc = if s.accelerating() {
+                v.yaw_accel_rad_s2
+            } else {
+                0.0
+            };
+            let r = rotation_state(inp, &train, s, yaw_acc);
+            states.push(r);
+            cases.push(r);
         } else {
-            let fwd = straight_state(v, s, acc, moving, false);
-            let lat = straight_state(v, s, acc, moving, true);
+            let fwd = straight_state(v, &train, s, acc, moving, false);
+            let lat = straight_state(v, &train, s, acc, moving, true);
             // The direction with the smaller friction margin is the design case.
-            if worst_slip_ratio(&lat) > worst_slip_ratio(&fwd) + 1e-12 {
+            states.push(if worst_slip_ratio(&lat) > worst_slip_ratio(&fwd) + 1e-12 {
                 lat
             } else {
                 fwd
-            }
+            });
+            cases.extend([fwd, lat]);
         }
-    });
+    }
     DriveResult {
         method: Method::Physical,
         states,
+        cases,
     }
 }
 
@@ -381,8 +477,33 @@ fn finish(
     }
 }
 
+/// A driven wheel whose contact carries `in_plane` [N] in the wheel plane (and as much
+/// along the axle: 45° rollers) while spinning up at `alpha`.
+fn driven(
+    v: &VehicleInputs,
+    train: &Train,
+    n: f64,
+    in_plane: f64,
+    alpha: f64,
+    rpm: f64,
+) -> WheelLoad {
+    let (torque, motor) = train.torques(in_plane * v.wheel_radius_m, alpha);
+    WheelLoad {
+        normal_n: n,
+        driving: true,
+        torque_n_m: torque,
+        motor_torque_n_m: motor,
+        wheel_rpm: rpm,
+        drive_force_n: in_plane,
+        thrust_n: in_plane, // tan 45° = 1
+        traction_n: in_plane / FRAC_1_SQRT_2,
+        friction_limit_n: v.static_friction * n,
+    }
+}
+
 fn straight_state(
     v: &VehicleInputs,
+    train: &Train,
     s: MotionState,
     acc: f64,
     moving: bool,
@@ -396,70 +517,98 @@ fn straight_state(
         0.0
     };
     // Each wheel's share of the force along the motion, equal for identical motors.
-    let share = (rolling + v.mass_kg * acc) / 4.0;
     // 45° rollers: in-plane component = share (forward) or share·cot 45° (lateral) — equal.
-    let in_plane = share;
-    let traction = in_plane / FRAC_1_SQRT_2;
-    let wheels = normals.map(|n| WheelLoad {
-        normal_n: n,
-        driving: true,
-        torque_n_m: in_plane * v.wheel_radius_m,
-        drive_force_n: in_plane,
-        thrust_n: in_plane, // tan 45° = 1
-        traction_n: traction,
-        friction_limit_n: v.static_friction * n,
-    });
+    let in_plane = (rolling + v.mass_kg * acc) / 4.0;
+    // Forward and lateral alike, the wheels turn at v/r.
+    let rpm = rpm_of(v.max_speed_m_s, v.wheel_radius_m);
+    let alpha = acc / v.wheel_radius_m;
+    let wheels = normals.map(|n| driven(v, train, n, in_plane, alpha, rpm));
     finish(
         v,
         s,
         if lateral { "lateral" } else { "forward" },
-        rpm_of(v.max_speed_m_s, v.wheel_radius_m),
+        rpm,
         wheels,
     )
 }
 
-fn diagonal_state(v: &VehicleInputs, s: MotionState, acc: f64, moving: bool) -> StateResult {
+fn diagonal_state(
+    v: &VehicleInputs,
+    train: &Train,
+    s: MotionState,
+    acc: f64,
+    moving: bool,
+) -> StateResult {
     let ad = acc * FRAC_1_SQRT_2;
     let normals = normal_forces(v, ad, ad);
-    let rolling: f64 = if moving {
-        normals.iter().map(|n| v.rolling_friction * n).sum()
-    } else {
-        0.0
-    };
-    // FR and RL drive; their roller axes lie along the motion, so each carries half of
-    // the total resistance plus inertia as a roller-axis force.
-    let f = (rolling + v.mass_kg * acc) / 2.0;
-    let mut wheels = [WheelLoad::default(); 4];
-    for (i, w) in wheels.iter_mut().enumerate() {
-        let n = normals[i];
-        let driving = i == 1 || i == 2;
-        *w = if driving {
-            WheelLoad {
-                normal_n: n,
-                driving,
-                torque_n_m: f * FRAC_1_SQRT_2 * v.wheel_radius_m,
-                drive_force_n: f * FRAC_1_SQRT_2,
-                thrust_n: f * FRAC_1_SQRT_2,
-                traction_n: f,
-                friction_limit_n: v.static_friction * n,
-            }
+    // FR and RL drive; FL and RR stand still and their rollers carry the motion alone,
+    // so they resist with the rollers' rolling coefficient.
+    let driving = |i: usize| i == 1 || i == 2;
+    let mu = |i: usize| {
+        if !moving {
+            0.0
+        } else if driving(i) {
+            v.rolling_friction
         } else {
-            // Rolling resistance along the motion, split into the shaft's two directions.
-            let rr = if moving { v.rolling_friction * n } else { 0.0 };
+            v.roller_rolling_friction
+        }
+    };
+    let rolling: f64 = (0..4).map(|i| mu(i) * normals[i]).sum();
+    // The driven wheels' roller axes lie along the motion, so each carries half of the
+    // total resistance plus inertia as a roller-axis force.
+    let f = (rolling + v.mass_kg * acc) / 2.0;
+    // v_x = v_y = v/√2 -> driven wheels at (v_x + v_y)/r = √2·v/r.
+    let rpm = rpm_of(v.max_speed_m_s * 2.0f64.sqrt(), v.wheel_radius_m);
+    let alpha = acc * 2.0f64.sqrt() / v.wheel_radius_m;
+    let wheels: [WheelLoad; 4] = core::array::from_fn(|i| {
+        let n = normals[i];
+        if driving(i) {
+            driven(v, train, n, f * FRAC_1_SQRT_2, alpha, rpm)
+        } else {
+            // The rollers' rolling resistance along the motion, split into the shaft's two
+            // directions; its in-plane half would turn the wheel: the motor holds it.
+            let rr = mu(i) * n;
+            let hold = rr * FRAC_1_SQRT_2 * v.wheel_radius_m;
             WheelLoad {
                 normal_n: n,
-                driving,
-                torque_n_m: 0.0,
+                driving: false,
+                torque_n_m: hold,
+                // Holding through the gearbox as if driving (conservative: a back-driven
+                // worm needs less).
+                motor_torque_n_m: hold / (train.ratio * train.efficiency),
+                wheel_rpm: 0.0,
                 drive_force_n: rr * FRAC_1_SQRT_2,
                 thrust_n: rr * FRAC_1_SQRT_2,
                 traction_n: rr,
                 friction_limit_n: v.static_friction * n,
             }
         }
-    }
-    // v_x = v_y = v/√2 -> driven wheels at (v_x + v_y)/r = √2·v/r.
-    let rpm = rpm_of(v.max_speed_m_s * 2.0f64.sqrt(), v.wheel_radius_m);
+    });
     finish(v, s, "diagonal", rpm, wheels)
+}
+
+/// Rotation in place about the wheel rectangle's centre at the yaw-rate limit, spinning up
+/// at `yaw_acc`: every wheel turns at `(a + b)·ψ̇/r` (mecanum inverse kinematics, `a`, `b`
+/// half the wheelbase and track); by virtual work each wheel's in-plane force `F` gives the
+/// moment `F·(a + b)`, so `4·F·(a + b) = J_z·ψ̈ + Σ μr·N·√(a² + b²)` (rolling resistance
+/// against each hub's motion, tangential at `√(a² + b²)`).
+fn rotation_state(inp: &DesignInputs, train: &Train, s: MotionState, yaw_acc: f64) -> StateResult {
+    let v = &inp.vehicle;
+    let (a, b) = (v.wheelbase_m / 2.0, v.track_m / 2.0);
+    let normals = normal_forces(v, 0.0, 0.0);
+    let moving = v.yaw_rate_rad_s > 0.0;
+    let rolling_moment: f64 = if moving {
+        normals.iter().map(|n| v.rolling_friction * n).sum::<f64>() * a.hypot(b)
+    } else {
+        0.0
+    };
+    let moment = inp.unit.vehicle.yaw_inertia_kg_m2() * yaw_acc + rolling_moment;
+    let in_plane = moment / (4.0 * (a + b));
+    let omega = (a + b) * v.yaw_rate_rad_s / v.wheel_radius_m;
+    let rpm = omega * 60.0 / (2.0 * PI);
+    let alpha = (a + b) * yaw_acc / v.wheel_radius_m;
+    let wheels = normals.map(|n| driven(v, train, n, in_plane, alpha, rpm));
+    finish(v, s, "rotation", rpm, wheels)
 }
 
 /// The `drive` report.
@@ -636,6 +785,12 @@ pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError>
                 "N",
                 1,
                 t,
+            )
+            .on(
+                format!("{k} ({})", wn.to_uppercase()),
+                st.duration_s
+                    .map_or(DemandBasis::Continuous, DemandBasis::ShortTime),
+                CapacityBasis::Limit,
             );
             if method == Method::Thesis && s.diagonal() {
                 c = c.with_note(

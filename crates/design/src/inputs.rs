@@ -59,6 +59,52 @@ pub struct VehicleInputs {
         source = "thesis Table 5.4 (App. I code: tim4 = 30)"
     )]
     pub diagonal_constant_duration_s: f64,
+    /// Rolling resistance coefficient of the small rollers, where they alone carry the
+    /// motion (the idle wheels in diagonal motion).
+    #[param(
+        key = "design.drive.roller_rolling_friction",
+        unit = "-",
+        range = "[0, 1]",
+        source = "assumed: the wheel's coefficient (unit.rolling_friction, thesis Table 5.1); no datum for the rollers"
+    )]
+    pub roller_rolling_friction: f64,
+    /// `control.limits.max_yaw_rate_rad_s`: the rotation state's yaw rate [rad/s].
+    #[param(skip)]
+    pub yaw_rate_rad_s: f64,
+    /// `control.limits.yaw_accel_rad_s2`: the rotation state's yaw acceleration [rad/s²].
+    #[param(skip)]
+    pub yaw_accel_rad_s2: f64,
+}
+
+/// The duty cycle the continuous ratings are checked over: one mission, each motion
+/// segment accelerating from rest, running at full speed for its time and braking to rest
+/// (braking counted as the accelerating state: the same inertia, conservative).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
+pub struct DutyInputs {
+    /// Time at full speed forward.
+    #[param(
+        unit = "s",
+        range = "[0, 1e5]",
+        source = "assumed: a 100 m leg at 1.3 m/s"
+    )]
+    pub forward_s: f64,
+    /// Time at full speed sideways.
+    #[param(unit = "s", range = "[0, 1e5]", source = "assumed: docking moves")]
+    pub lateral_s: f64,
+    /// Time rotating in place at the yaw-rate limit.
+    #[param(
+        unit = "s",
+        range = "[0, 1e5]",
+        source = "assumed: two half turns at 1 rad/s"
+    )]
+    pub rotation_s: f64,
+    /// Time at rest (loading, waiting), drawing no drive power.
+    #[param(
+        unit = "s",
+        range = "[0, 1e6]",
+        source = "assumed: loading and unloading"
+    )]
+    pub standstill_s: f64,
 }
 
 /// The worm gearbox (App. R).
@@ -327,6 +373,9 @@ pub struct DesignInputs {
     /// Check inputs.
     #[param(group, key = "design.checks")]
     pub checks: CheckInputs,
+    /// The duty cycle (the diagonal segment: `design.drive.diagonal_constant_duration_s`).
+    #[param(group, key = "design.duty")]
+    pub duty: DutyInputs,
     /// The unit's model parameters (strut, plunger, stepper, valves, pot, deviation).
     #[param(skip)]
     pub unit: UnitParams,
@@ -427,6 +476,17 @@ impl DesignInputs {
             let (key, value, unit) = first.unwrap_or_default();
             return Err(DesignError::NotTheUnits { key, value, unit });
         }
+        // The controller's limits (Config::design_inputs copies them).
+        require(
+            self.vehicle.yaw_rate_rad_s >= 0.0,
+            "control.limits.max_yaw_rate_rad_s",
+            self.vehicle.yaw_rate_rad_s,
+            ">= 0 (the controller's yaw-rate limit)",
+        )?;
+        positive(
+            "control.limits.yaw_accel_rad_s2",
+            self.vehicle.yaw_accel_rad_s2,
+        )?;
         Ok(())
     }
 }

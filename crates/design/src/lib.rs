@@ -29,6 +29,7 @@ pub mod cv_joint;
 pub mod data;
 pub mod divider;
 pub mod drive;
+pub mod duty;
 pub mod gearbox;
 pub mod hydraulic;
 pub mod inputs;

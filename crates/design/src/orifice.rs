@@ -21,7 +21,7 @@
 //!   plunger's `min_area_fraction`.
 
 use crate::inputs::{DesignInputs, require};
-use crate::report::{Check, Report};
+use crate::report::{CapacityBasis, Check, DemandBasis, Report};
 use crate::{DesignError, Method};
 use core::f64::consts::PI;
 use sdu_model::strut::OleoPhysical;
@@ -311,35 +311,61 @@ pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError>
             2,
             "Table 4.7",
         )
+        .on(
+            "the stroke velocity design.orifice.stroke_velocity_max_m_s",
+            DemandBasis::Peak,
+            CapacityBasis::Limit,
+        )
         .with_note("the strut nearly locks at bump velocities"),
     );
-    r.checks.push(Check::new(
-        "thesis_orifice.zeta_at_vmin",
-        "thesis 5 mm orifice: ζ at the low velocity within ζ_max",
-        z0l,
-        zh,
-        "-",
-        2,
-        "Table 4.7",
-    ));
-    r.checks.push(Check::new(
-        "thesis_orifice.zeta_min_at_vmin",
-        "thesis 5 mm orifice: ζ at the low velocity reaches ζ_min",
-        zl,
-        z0l,
-        "-",
-        2,
-        "Table 4.7",
-    ));
-    r.checks.push(Check::new(
-        "plunger.area_range",
-        "plunger area range covers the band (needed full/min area ratio ≤ 1/min_area_fraction)",
-        1.0 / frac,
-        1.0 / inp.unit.plunger.min_area_fraction,
-        "-",
-        2,
-        "§7.2.1",
-    ));
+    r.checks.push(
+        Check::new(
+            "thesis_orifice.zeta_at_vmin",
+            "thesis 5 mm orifice: ζ at the low velocity within ζ_max",
+            z0l,
+            zh,
+            "-",
+            2,
+            "Table 4.7",
+        )
+        .on(
+            "the stroke velocity design.orifice.stroke_velocity_min_m_s",
+            DemandBasis::Continuous,
+            CapacityBasis::Limit,
+        ),
+    );
+    r.checks.push(
+        Check::new(
+            "thesis_orifice.zeta_min_at_vmin",
+            "thesis 5 mm orifice: ζ at the low velocity reaches ζ_min",
+            zl,
+            z0l,
+            "-",
+            2,
+            "Table 4.7",
+        )
+        .on(
+            "the stroke velocity design.orifice.stroke_velocity_min_m_s",
+            DemandBasis::Continuous,
+            CapacityBasis::Limit,
+        ),
+    );
+    r.checks.push(
+        Check::new(
+            "plunger.area_range",
+            "plunger area range covers the band (needed full/min area ratio ≤ 1/min_area_fraction)",
+            1.0 / frac,
+            1.0 / inp.unit.plunger.min_area_fraction,
+            "-",
+            2,
+            "§7.2.1",
+        )
+        .on(
+            "the damping band over the stroke velocities",
+            DemandBasis::Continuous,
+            CapacityBasis::Limit,
+        ),
+    );
     r.note("ζ(v) = c(v)·MR/(2·√(k·m)) with the secant damping c(v) = F(v)/v of the quadratic + laminar orifice law; a quadratic orifice's ζ grows ∝ v, so a fixed orifice covers only a velocity ratio ζ_max/ζ_min — the plunger has to open it with speed.");
     if method == Method::Thesis {
         r.note("The thesis has no orifice sizing; this calculation uses the physical model for both methods.");

@@ -144,6 +144,64 @@ impl Status {
     }
 }
 
+/// What kind of demand a check compares: how long it lasts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum DemandBasis {
+    /// Sustained indefinitely (a constant-speed state, a duty cycle's mean or RMS).
+    Continuous,
+    /// Lasting this long \[s\] (an acceleration, a timed state).
+    ShortTime(f64),
+    /// The highest instantaneous value (a bump, a test point, a blocked wheel).
+    Peak,
+    /// At rest or quasi-static (a full-stroke voltage, a dissipation).
+    Static,
+}
+
+impl core::fmt::Display for DemandBasis {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            DemandBasis::Continuous => f.write_str("continuous"),
+            DemandBasis::ShortTime(s) => write!(f, "short-time {s} s"),
+            DemandBasis::Peak => f.write_str("peak"),
+            DemandBasis::Static => f.write_str("static"),
+        }
+    }
+}
+
+/// What kind of figure a check's capacity is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CapacityBasis {
+    /// A datasheet rating (continuous unless it says otherwise).
+    Rated,
+    /// A datasheet rating quoted at an operating point (e.g. "at 3000 rpm input").
+    RatedAt(&'static str),
+    /// The point a component was selected for: not a rating.
+    SelectionPoint,
+    /// A measured test point (e.g. the motor's full-throttle load test).
+    TestPoint,
+    /// A limit of the system (an input range, a friction limit μs·N).
+    Limit,
+    /// A rating derived by a stated rule (a manufacturer's rule of thumb, a model).
+    Derived(&'static str),
+}
+
+impl core::fmt::Display for CapacityBasis {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            CapacityBasis::Rated => f.write_str("rated"),
+            CapacityBasis::RatedAt(at) => write!(f, "rated at {at}"),
+            CapacityBasis::SelectionPoint => f.write_str("selection point"),
+            CapacityBasis::TestPoint => f.write_str("test point"),
+            CapacityBasis::Limit => f.write_str("limit"),
+            CapacityBasis::Derived(how) => write!(f, "derived: {how}"),
+        }
+    }
+}
+
+fn as_text<T: core::fmt::Display, S: serde::Serializer>(v: &T, s: S) -> Result<S::Ok, S::Error> {
+    s.collect_str(v)
+}
+
 /// A rating check: `demand <= capacity`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Check {
@@ -166,6 +224,15 @@ pub struct Check {
     /// Where the rating and the demand come from.
     #[serde(rename = "ref")]
     pub reference: String,
+    /// The demand's case: the motion state and the wheel or bearing it comes from (the
+    /// governing one where several were searched), or what else sets it.
+    pub case: String,
+    /// How long the demand lasts.
+    #[serde(serialize_with = "as_text")]
+    pub demand_basis: DemandBasis,
+    /// What kind of figure the capacity is.
+    #[serde(serialize_with = "as_text")]
+    pub capacity_basis: CapacityBasis,
     /// Remark.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub note: Option<String>,
@@ -207,8 +274,43 @@ impl Check {
             status,
             margin_pct,
             reference: reference.to_string(),
+            case: String::new(),
+            demand_basis: DemandBasis::Peak,
+            capacity_basis: CapacityBasis::Rated,
             note: None,
             digits,
+        }
+    }
+    /// The demand's case and basis, and the capacity's basis (every check states them).
+    pub fn on(
+        mut self,
+        case: impl Into<String>,
+        demand_basis: DemandBasis,
+        capacity_basis: CapacityBasis,
+    ) -> Self {
+        self.case = case.into();
+        self.demand_basis = demand_basis;
+        self.capacity_basis = capacity_basis;
+        self
+    }
+    /// This comparison cannot be made (unlike bases, a missing datum): `NOT CHECKABLE`,
+    /// whatever the numbers; `missing` says what is missing and goes into the note.
+    pub fn not_checkable(mut self, missing: impl Into<String>) -> Self {
+        self.status = Status::NotCheckable;
+        self.margin_pct = None;
+        self.note = Some(match self.note.take() {
+            Some(n) => format!("{}; {n}", missing.into()),
+            None => missing.into(),
+        });
+        self
+    }
+    /// A short-time or peak demand against a continuous rating: within it, a pass (the
+    /// rating is conservative for it); above it, not checkable without a short-time rating.
+    pub fn against_continuous_rating(self, missing: impl Into<String>) -> Self {
+        if self.status == Status::Fail {
+            self.not_checkable(missing)
+        } else {
+            self
         }
     }
     /// Attach a remark.
@@ -219,6 +321,21 @@ impl Check {
     /// The label with its remark in parentheses, as the tables print it.
     pub fn label_text(&self) -> String {
         with_note(&self.label, self.note.as_deref())
+    }
+    /// The demand as the tables print it (`-` when it has no value).
+    pub fn demand_text(&self) -> String {
+        Value::Num(self.demand).rounded(self.digits)
+    }
+    /// The capacity as the tables print it.
+    pub fn capacity_text(&self) -> String {
+        Value::Num(self.capacity).rounded(self.digits)
+    }
+    /// The case and the bases: `diagonal_accelerating (FR); short-time 2 s vs rated`.
+    pub fn basis_text(&self) -> String {
+        format!(
+            "{}; {} vs {}",
+            self.case, self.demand_basis, self.capacity_basis
+        )
     }
     /// The margin in percent with its sign (`+12.3 %`), `-` when there is none.
     pub fn margin_text(&self) -> String {

@@ -22,7 +22,10 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
 fn a_vehicle_at_rest_stands_on_its_static_loads() {
     // A nanometre per second: rest in all but name (0 is outside the declared
     // `vehicle.max_speed_m_s` range, which the library applies as the loader does).
-    let mut inp = config(&["vehicle.max_speed_m_s=1e-9"]);
+    let mut inp = config(&[
+        "vehicle.max_speed_m_s=1e-9",
+        "control.limits.max_yaw_rate_rad_s=0",
+    ]);
     let d = drive(&inp, Method::Physical).expect("drive");
     for s in &d.states {
         assert!(s.wheel_rpm.abs() < 1e-6, "{:?}", s.state);
@@ -44,16 +47,38 @@ fn a_vehicle_at_rest_stands_on_its_static_loads() {
 
 #[test]
 fn torque_is_linear_in_mass_at_fixed_acceleration() {
-    let a = config(&[]);
-    let b = config(&["vehicle.mass_kg=2500"]);
+    // Without the wheel's own spin inertia (which does not scale with the vehicle).
+    let a = config(&["unit.wheel_inertia_kg_m2=0"]);
+    let b = config(&["unit.wheel_inertia_kg_m2=0", "vehicle.mass_kg=2500"]);
     let da = drive(&a, Method::Physical).expect("a");
     let db = drive(&b, Method::Physical).expect("b");
-    for (x, y) in da.states.iter().zip(&db.states) {
+    for (x, y) in da.cases.iter().zip(&db.cases) {
         assert!(
             close(y.wheel_torque_n_m, 2.5 * x.wheel_torque_n_m, 1e-12),
             "{:?}",
             x.state
         );
+    }
+    // The spin inertia adds J·α at the wheel shaft and (J_rotor + J_gearbox)·i·α at the
+    // motor, α the wheel's angular acceleration: a/r straight, √2·a/r diagonal.
+    let full = drive(&config(&[]), Method::Physical).expect("with inertia");
+    let (jw, jm, i, eta, r, acc) = (0.02, 1.0e-3 + 1.07e-4, 20.0, 0.82, 0.095, 1.3 / 2.0);
+    for (s, alpha) in [
+        (MotionState::StraightAccelerating, acc / r),
+        (MotionState::DiagonalAccelerating, 2f64.sqrt() * acc / r),
+    ] {
+        let (x, y) = (da.state(s), full.state(s));
+        let k = y.reported_wheel;
+        assert!(close(
+            y.wheel_torque_n_m,
+            x.wheel_torque_n_m + jw * alpha,
+            1e-12
+        ));
+        assert!(close(
+            y.wheels[k].motor_torque_n_m,
+            y.wheels[k].torque_n_m / (i * eta) + jm * i * alpha,
+            1e-12
+        ));
     }
 }
 
@@ -88,10 +113,12 @@ fn diagonal_acceleration_by_hand() {
     let s = d.state(MotionState::DiagonalAccelerating);
     // m = 1000, g = 9.8, μr = 0.06, a = 1.3/2; two driven wheels share μr·m·g + m·a along
     // their roller axes; torque = share·cos 45°·r; wheel speed √2·v/r.
+    // Plus the wheel's spin inertia 0.02 kg·m² at α = √2·a/r.
     let share = (0.06 * 1000.0 * 9.8 + 1000.0 * 0.65) / 2.0;
+    let alpha = 2f64.sqrt() * 0.65 / 0.095;
     assert!(close(
         s.wheel_torque_n_m,
-        share * FRAC_1_SQRT_2 * 0.095,
+        share * FRAC_1_SQRT_2 * 0.095 + 0.02 * alpha,
         1e-12
     ));
     assert!(close(
@@ -99,10 +126,30 @@ fn diagonal_acceleration_by_hand() {
         2f64.sqrt() * 1.3 / 0.095 * 60.0 / (2.0 * PI),
         1e-12
     ));
-    // Idle wheels (FL, RR) carry no torque; driven FR, RL each the same.
-    assert_eq!(s.wheels[0].torque_n_m, 0.0);
-    assert_eq!(s.wheels[3].torque_n_m, 0.0);
+    // Idle wheels (FL, RR) are held against their rollers' rolling resistance: the
+    // in-plane half μr·N·cos 45° at the radius (μr of the rollers, 0.06 by default);
+    // driven FR, RL each the same torque.
+    for k in [0, 3] {
+        let w = s.wheels[k];
+        assert!(!w.driving);
+        assert!(close(
+            w.torque_n_m,
+            0.06 * w.normal_n * FRAC_1_SQRT_2 * 0.095,
+            1e-12
+        ));
+    }
+    // About 9.9 N·m at the static quarter load.
+    assert!((0.06 * 2450.0 * FRAC_1_SQRT_2 * 0.095 - 9.88).abs() < 0.01);
     assert!(s.wheels[1].driving && s.wheels[2].driving);
+    assert!(close(s.wheels[1].torque_n_m, s.wheels[2].torque_n_m, 1e-12));
+    // The rollers' coefficient is its own key: doubling it doubles the holding torque.
+    let rr = drive(
+        &config(&["design.drive.roller_rolling_friction=0.12"]),
+        Method::Physical,
+    )
+    .expect("drive");
+    let h = rr.state(MotionState::DiagonalAccelerating).wheels[0];
+    assert!(close(h.torque_n_m, 2.0 * s.wheels[0].torque_n_m, 1e-12));
     // The thesis's demand (static friction of the idle wheels) is 3.5× ours:
     let t = drive(&inp, Method::Thesis).expect("thesis");
     let ts = t.state(MotionState::DiagonalAccelerating);
@@ -196,13 +243,15 @@ fn another_vehicle_changes_the_answers() {
         &External::default(),
     )
     .expect("p");
-    let p_sa = (0.06 * 2000.0 * 9.8 + 2000.0 * a) / 4.0 * r;
+    // The wheel's spin inertia 0.02 kg·m² at α = a/r (straight), √2·a/r (diagonal).
+    let p_sa = (0.06 * 2000.0 * 9.8 + 2000.0 * a) / 4.0 * r + 0.02 * a / r;
     assert!(close(
         p.num("straight_accelerating.wheel_torque").expect("t"),
         p_sa,
         1e-12
     ));
-    let p_da = (0.06 * 2000.0 * 9.8 + 2000.0 * a) / 2.0 * FRAC_1_SQRT_2 * r;
+    let p_da =
+        (0.06 * 2000.0 * 9.8 + 2000.0 * a) / 2.0 * FRAC_1_SQRT_2 * r + 0.02 * 2f64.sqrt() * a / r;
     assert!(close(
         p.num("diagonal_accelerating.wheel_torque").expect("t"),
         p_da,

@@ -550,6 +550,20 @@ pub struct VehicleParams {
     pub slip_utilisation: f64,
 }
 
+impl VehicleParams {
+    /// Yaw inertia of the whole vehicle about its CG \[kg·m²\]: a uniform box of the
+    /// inertia box's length and width, `m·(l² + w²)/12` (SPEC §1, assumed) — the
+    /// full-vehicle twin's and the design tools' rotation.
+    pub fn yaw_inertia_kg_m2(&self) -> f64 {
+        box_yaw_inertia_kg_m2(self.mass_kg, self.body_length_m, self.body_width_m)
+    }
+}
+
+/// Yaw inertia of a uniform box of mass `mass_kg`, length and width \[kg·m²\]: `m·(l² + w²)/12`.
+pub fn box_yaw_inertia_kg_m2(mass_kg: f64, length_m: f64, width_m: f64) -> f64 {
+    mass_kg * (length_m * length_m + width_m * width_m) / 12.0
+}
+
 /// The mecanum wheel of one unit and its contact with the floor.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]

@@ -60,17 +60,26 @@ fn checks_fail_with_exit_1_and_name_the_failures() {
     let j = r.json();
     let c = check(&j, "gearbox.output_torque");
     assert_eq!(c["status"], "FAIL");
-    assert_eq!(c["demand"], 146.91);
+    let demand = c["demand"].as_f64().expect("demand");
+    assert!((demand - 146.91).abs() < 0.005, "{c}");
     assert_eq!(c["capacity"], 61.53);
+    assert_eq!(c["case"], "diagonal_accelerating (FR)");
+    assert_eq!(c["demand_basis"], "short-time 2 s");
+    assert_eq!(c["capacity_basis"], "rated at 3000 rpm input (App. R)");
     // margin = capacity/demand − 1
-    assert!((c["margin_pct"].as_f64().expect("m") - (61.53 / 146.91 - 1.0) * 100.0).abs() < 1e-9);
+    assert!((c["margin_pct"].as_f64().expect("m") - (61.53 / demand - 1.0) * 100.0).abs() < 1e-9);
     assert_eq!(check(&j, "valve.strut_pressure")["status"], "PASS");
     // Physical method: the bump simulation supplies the strut pressure.
     let p = sdu(&["design", "checks", "--format", "json"]);
     p.expect_code(1);
     let j = p.json();
-    assert_eq!(check(&j, "gearbox.output_torque")["status"], "PASS");
-    assert_eq!(check(&j, "gearbox.input_speed")["status"], "FAIL");
+    // The diagonal runs the gearbox at 3696 rpm, above the 3000 rpm its ratings are
+    // quoted at: its torque check cannot be made.
+    assert_eq!(
+        check(&j, "gearbox.output_torque")["status"],
+        "NOT CHECKABLE"
+    );
+    assert_eq!(check(&j, "gearbox.rating_speed")["status"], "NOT CHECKABLE");
     let note = check(&j, "valve.strut_pressure")["note"]
         .as_str()
         .unwrap_or("")
@@ -210,9 +219,9 @@ fn an_edited_motor_list_changes_the_pairing() {
     assert!((row(&j, "test_motor.output_torque") - 180.0).abs() < 1e-9);
 }
 
-/// A check whose demand has no value (here the motor torque of a 1 kg unit lies below the
-/// motor table's first point) is NOT CHECKABLE with the reason, never a pass, and `design`
-/// exits 1 naming it.
+/// A check whose capacity has no value (here the motor's torque at the 5686 rpm the
+/// diagonal needs at 2 m/s, above the motor table's 4757 rpm) is NOT CHECKABLE with the
+/// reason, never a pass, and `design` exits 1 naming it.
 #[test]
 fn a_check_without_a_value_is_not_checkable_and_named() {
     let r = sdu(&[
@@ -222,10 +231,10 @@ fn a_check_without_a_value_is_not_checkable_and_named() {
         "--format",
         "json",
         "--set",
-        "unit.sprung_mass_kg=1",
+        "vehicle.max_speed_m_s=2",
     ]);
     r.expect_code(1)
-        .stderr_has(&["could not be checked: controller.current"]);
+        .stderr_has(&["could not be checked:", "motor.torque_at_speed"]);
     let doc = r.json();
     let checks = doc["reports"]
         .as_array()
@@ -233,19 +242,19 @@ fn a_check_without_a_value_is_not_checkable_and_named() {
         .iter()
         .find(|r| r["calc"] == "checks")
         .expect("the checks report");
-    let c = check(checks, "controller.current");
+    let c = check(checks, "motor.torque_at_speed");
     assert_eq!(c["status"], "NOT CHECKABLE", "{c}");
-    assert!(c["demand"].is_null(), "{c}");
+    assert!(c["capacity"].is_null(), "{c}");
     assert!(
         c["note"]
             .as_str()
-            .is_some_and(|n| n.contains("outside the motor table")),
+            .is_some_and(|n| n.contains("above the tested")),
         "{c}"
     );
     // At the default unit the same check has a value and a verdict.
     let r = sdu(&["design", "checks", "--no-simulation", "--format", "json"]);
     let doc = r.json();
-    let c = check(&doc, "controller.current");
-    assert!(c["demand"].is_f64(), "{c}");
+    let c = check(&doc, "motor.torque_at_speed");
+    assert!(c["capacity"].is_f64(), "{c}");
     assert!(c["status"] == "PASS" || c["status"] == "FAIL", "{c}");
 }

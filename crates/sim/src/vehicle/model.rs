@@ -393,7 +393,7 @@ impl<'a> VehicleModel<'a> {
             m_b,
             ixx: scale * m_total * (bw * bw + bh * bh) / 12.0,
             iyy: scale * m_total * (bl * bl + bh * bh) / 12.0,
-            izz: m_total * (bl * bl + bw * bw) / 12.0,
+            izz: sdu_model::params::box_yaw_inertia_kg_m2(m_total, bl, bw),
             h,
             h_b,
             r_w,
