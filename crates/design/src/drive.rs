@@ -665,15 +665,17 @@ pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError>
                 row.note("the worse of forward and lateral (friction margin)");
             }
         }
-        r.push(
+        let row = r.push(
             format!("{k}.wheel_rpm"),
             format!("{}: wheel speed", s.label()),
             st.wheel_rpm,
             "rpm",
             2,
             t,
-        )
-        .thesis(130.67);
+        );
+        if !s.rotation() {
+            row.thesis(130.67);
+        }
         let row = r.push(
             format!("{k}.wheel_torque"),
             format!(

@@ -138,7 +138,7 @@ pub struct GearboxInputs {
         source = "thesis App. R Table R.1"
     )]
     pub thermal_power_w: f64,
-    /// Gearbox rated input speed (design checks).
+    /// Input speed the gearbox's ratings are quoted at (design checks: above it they are not checkable).
     #[param(
         key = "rating.input_speed_rpm",
         unit = "rpm",
