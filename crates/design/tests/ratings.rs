@@ -179,6 +179,15 @@ fn the_motor_and_its_controller_at_the_demand_speed_and_over_the_duty_cycle() {
     let p = checks(Method::Physical, &[]);
     verdict(check(&p, "motor.torque_at_speed"), Status::Pass);
     verdict(check(&p, "motor.speed"), Status::Pass);
+    // Accelerating in 0.3 s the diagonal needs more motor torque than the motor gives at
+    // 3696 rpm.
+    let c = check(
+        &checks(Method::Physical, &["vehicle.accel_time_s=0.3"]),
+        "motor.torque_at_speed",
+    )
+    .clone();
+    verdict(&c, Status::Fail);
+    assert!(c.case.starts_with("diagonal_accelerating"), "{}", c.case);
     // At 2 m/s the diagonal needs 5686 rpm: beyond the motor's 4757 rpm.
     let fast = checks(Method::Physical, &["vehicle.max_speed_m_s=2.0"]);
     let c = check(&fast, "motor.speed");
@@ -240,8 +249,10 @@ fn bearings_valves_stepper_pot_and_slip_each_pass_and_fail() {
         "bearings.b.static",
         "bearings.b.axial",
         "bearings.b.axial_locking",
+        "valve.strut_pressure",
         "valve.reservoir_pressure",
         "stepper.holding_torque",
+        "stepper.pull_out_at_max_rate",
         "pot.dissipation",
         "drive.slip",
     ] {
@@ -274,8 +285,10 @@ fn bearings_valves_stepper_pot_and_slip_each_pass_and_fail() {
         "bearings.b.static",
         "bearings.b.axial",
         "bearings.b.axial_locking",
+        "valve.strut_pressure",
         "valve.reservoir_pressure",
         "stepper.holding_torque",
+        "stepper.pull_out_at_max_rate",
         "pot.dissipation",
         "drive.slip",
     ] {
