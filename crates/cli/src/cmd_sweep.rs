@@ -11,6 +11,7 @@ use sdu_design::sweep::{
     Sampling, Shard, ShardHeader, SweepId, TopK,
 };
 use sdu_ode::Tolerances;
+use sdu_sim::simulate::{MetricsScratch, simulate_metrics};
 use sdu_sim::{Concept, Form, FrameKind, RoadSpec, RunSpec};
 use std::io::{BufReader, BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -338,23 +339,10 @@ fn sweep_failure(e: sweep::SweepError) -> Failure {
     })
 }
 
-/// The value of one metric from the metrics JSON (booleans as 0/1; NaN when absent).
-fn metric_values(m: &serde_json::Map<String, serde_json::Value>, names: &[String]) -> Vec<f64> {
-    names
-        .iter()
-        .map(|n| match m.get(n) {
-            Some(serde_json::Value::Number(x)) => x.as_f64().unwrap_or(f64::NAN),
-            Some(serde_json::Value::Bool(b)) => f64::from(u8::from(*b)),
-            _ => f64::NAN,
-        })
-        .collect()
-}
-
-fn metrics_map(r: &sdu_sim::RunResult) -> serde_json::Map<String, serde_json::Value> {
-    match serde_json::to_value(&r.metrics) {
-        Ok(serde_json::Value::Object(m)) => m,
-        _ => serde_json::Map::new(),
-    }
+thread_local! {
+    /// Each worker's scratch memory for its runs (grown once to the longest run, reused).
+    static SCRATCH: std::cell::RefCell<MetricsScratch> =
+        std::cell::RefCell::new(MetricsScratch::default());
 }
 
 fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
@@ -510,22 +498,37 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
         actuation: Vec::new(),
         load_steps: Vec::new(),
     };
-    // One evaluation: configuration → model → simulate.
-    let evaluate = |index: u64| -> Result<sdu_sim::RunResult, String> {
+    // The swept keys, resolved once; each run sets their typed fields on the base tree
+    // (the declared ranges and the rules checked, as --set would; no configuration built).
+    let keys: Vec<&str> = plan.params.iter().map(|p| p.key.as_str()).collect();
+    let swept = base
+        .sweep_keys(&keys)
+        .map_err(|e| Failure::input(anyhow!("{e}")))?;
+    let integer: Vec<bool> = plan
+        .params
+        .iter()
+        .map(|p| {
+            matches!(
+                sdu_config::keys::find(&p.key).map(|d| d.leaf.kind),
+                Some(sdu_config::Kind::Integer)
+            )
+        })
+        .collect();
+    // One evaluation: typed tree → model → the run's metrics, its samples streamed.
+    let evaluate = |index: u64,
+                    scratch: &mut MetricsScratch|
+     -> Result<sdu_sim::simulate::MetricsRun, String> {
         let pt = plan.point(index);
-        let mut cfg = base.clone();
-        for (p, v) in plan.params.iter().zip(&pt.values) {
-            let v = match sdu_config::keys::find(&p.key).map(|d| d.leaf.kind) {
-                Some(sdu_config::Kind::Integer) => v.round(),
-                _ => *v,
-            };
-            // A typed field set through the same checks as --set (no text round trip).
-            cfg.set_number(&p.key, v, &format!("--param {}={v}", p.key))
-                .map_err(|e| e.to_string())?;
-        }
-        let model = *cfg.unit();
+        let values: Vec<f64> = pt
+            .values
+            .iter()
+            .zip(&integer)
+            .map(|(v, &int)| if int { v.round() } else { *v })
+            .collect();
+        let params = base.swept(&swept, &values).map_err(|e| e.to_string())?;
+        let model = params.unit;
         let speed = a.speed.unwrap_or(model.vehicle.max_speed_m_s);
-        sdu_sim::simulate(&model, &spec_of(&pt, speed)).map_err(|e| {
+        simulate_metrics(&model, &spec_of(&pt, speed), scratch).map_err(|e| {
             if let sdu_sim::SimError::Road(r) = &e {
                 // Name the option and the value the floor came from.
                 return format!("--road {}: {}", a.road[pt.categories[3]].trim(), r.detail());
@@ -544,18 +547,21 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
     let nl = plan.numeric_len().map_err(Failure::input)?.max(1);
     let combos = total / nl;
     let mut metric_names: Vec<String> = Vec::new();
+    let mut probe = MetricsScratch::default();
     for c in 0..combos {
-        if let Ok(r) = evaluate(c * nl) {
-            for k in metrics_map(&r).keys() {
-                if !metric_names.contains(k) {
-                    metric_names.push(k.clone());
+        if let Ok(r) = evaluate(c * nl, &mut probe) {
+            r.metrics.for_each(|k, _| {
+                if !metric_names.iter().any(|m| m == k) {
+                    metric_names.push(k.to_string());
                 }
-            }
+            });
         }
     }
+    // Alphabetical, as the columns have always been (a shard of an older sweep merges).
+    metric_names.sort_unstable();
     if metric_names.is_empty() {
         // Every probe failed: say why with the first.
-        let why = evaluate(0).err().unwrap_or_default();
+        let why = evaluate(0, &mut probe).err().unwrap_or_default();
         return Err(Failure::input(anyhow!(
             "the first run of the sweep fails: {why}"
         )));
@@ -627,10 +633,24 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
     let chunk = (64 * threads).max(256);
     // Everything per run happens on the workers (simulation, metrics, the CSV line); the
     // writer thread only appends the finished lines in run order.
+    let column_of: std::collections::HashMap<&str, usize> = metric_names
+        .iter()
+        .enumerate()
+        .map(|(i, n)| (n.as_str(), i))
+        .collect();
     let eval_row = |index: u64| -> Evaluated {
-        let (metrics, status) = match evaluate(index) {
-            Ok(r) => (metric_values(&metrics_map(&r), &metric_names), Ok(())),
-            Err(e) => (vec![f64::NAN; metric_names.len()], Err(e)),
+        let run = SCRATCH.with(|s| evaluate(index, &mut s.borrow_mut()));
+        let mut metrics = vec![f64::NAN; metric_names.len()];
+        let status = match run {
+            Ok(r) => {
+                r.metrics.for_each(|k, v| {
+                    if let Some(&i) = column_of.get(k) {
+                        metrics[i] = v;
+                    }
+                });
+                Ok(())
+            }
+            Err(e) => Err(e),
         };
         let pt = plan.point(index);
         let cats: Vec<&str> = plan

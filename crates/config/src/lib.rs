@@ -269,6 +269,19 @@ pub struct Config {
     warnings: Vec<String>,
 }
 
+/// The resolved keys of a sweep ([`Config::sweep_keys`]).
+#[derive(Clone, Debug)]
+pub struct SweepKeys {
+    keys: Vec<&'static KeyInfo>,
+}
+
+impl SweepKeys {
+    /// The keys, in order.
+    pub fn keys(&self) -> impl Iterator<Item = &'static str> + '_ {
+        self.keys.iter().map(|k| k.key.as_str())
+    }
+}
+
 impl Config {
     /// The embedded thesis unit.
     pub fn thesis_default() -> Result<Self, ConfigError> {
@@ -403,6 +416,52 @@ impl Config {
         let value = Value::from_f64(info.leaf.kind, v)
             .ok_or_else(|| wrong_type(info, &at, info.leaf.kind.expected(), Num(v).to_string()))?;
         self.apply(resolved, value, origin, &at)
+    }
+
+    /// Resolve the keys of a sweep (`sdu sweep --param KEY=…`) once, for
+    /// [`Config::swept`]: unknown keys are refused as by `--set`.
+    pub fn sweep_keys(&self, keys: &[&str]) -> Result<SweepKeys, ConfigError> {
+        let mut out = Vec::with_capacity(keys.len());
+        for k in keys {
+            let at = Location::Set {
+                arg: format!("--param {k}"),
+            };
+            out.push(self.resolve_key(k, &at)?.0);
+        }
+        Ok(SweepKeys { keys: out })
+    }
+
+    /// The typed tree of one run of a sweep: this configuration with the swept keys set to
+    /// `values` (in the order of [`Config::sweep_keys`]), each checked against its declaration,
+    /// the derived pair (sprung mass, vehicle mass) following the swept one, and the rules
+    /// between keys checked — what `--set` of the same values would give, without building a
+    /// configuration per run. An error names the swept values.
+    pub fn swept(&self, keys: &SweepKeys, values: &[f64]) -> Result<SduParams, ConfigError> {
+        let mut p = self.params;
+        let at = || Location::Set {
+            arg: keys
+                .keys
+                .iter()
+                .zip(values)
+                .map(|(k, v)| format!("--param {}={}", k.key, Num(*v)))
+                .collect::<Vec<_>>()
+                .join(" "),
+        };
+        for (info, &v) in keys.keys.iter().zip(values) {
+            let value = Value::from_f64(info.leaf.kind, v).ok_or_else(|| {
+                wrong_type(info, &at(), info.leaf.kind.expected(), Num(v).to_string())
+            })?;
+            sdu_params::set(&mut p, &info.key, value).map_err(|e| match e {
+                sdu_params::SetError::OutOfRange { .. } => out_of_range(info, &at(), v),
+                sdu_params::SetError::NotFinite { .. } => {
+                    not_finite(info, &at(), Num(v).to_string())
+                }
+                _ => wrong_type(info, &at(), info.leaf.kind.expected(), Num(v).to_string()),
+            })?;
+        }
+        rules::derive_swept(&mut p, keys, &at)?;
+        rules::check_swept(&p, &at())?;
+        Ok(p)
     }
 
     /// The typed tree.

@@ -18,7 +18,7 @@
 //!   ([`crate::Config::to_control`]); the HPM3000B table has one source
 //!   (`sdu_model::motor`, tied to `configs/design/hpm3000b.toml` by a test).
 
-use crate::{Config, ConfigError, Origin, Value, keys};
+use crate::{Config, ConfigError, Location, Origin, SduParams, Value, keys};
 
 /// The relative tolerance of "agree" for a derived pair.
 const AGREE_REL: f64 = 1e-9;
@@ -102,15 +102,125 @@ fn num(c: &Config, key: &'static str) -> f64 {
     c.number(key).unwrap_or(f64::NAN)
 }
 
-/// The rules between keys that are each valid.
+/// A broken rule between keys that are each valid: the keys and why.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum Violation {
+    /// A rule between these keys.
+    Rule {
+        /// The keys the rule is between.
+        keys: Vec<&'static str>,
+        /// What is wrong.
+        message: String,
+    },
+    /// The register map as a whole (its keys are named by what the configuration changed).
+    Map(String),
+}
+
+/// The rules between keys that are each valid, on the effective configuration.
 fn check(c: &Config) -> Result<(), ConfigError> {
-    let g = |k: &'static str| num(c, k);
-    let rule = |ok: bool, keys: &[&'static str], message: String| -> Result<(), ConfigError> {
+    match check_params(&c.params) {
+        Ok(()) => Ok(()),
+        Err(Violation::Rule { keys, message }) => Err(ConfigError::Inconsistent {
+            at: c.blame(&keys),
+            keys,
+            message,
+        }),
+        Err(Violation::Map(e)) => {
+            let map_keys: Vec<&'static str> = keys::all()
+                .iter()
+                .map(|k| k.key.as_str())
+                .filter(|k| k.starts_with("io.map."))
+                .collect();
+            // Name the map keys this configuration changed (all of them if none was).
+            let changed: Vec<&'static str> = map_keys
+                .iter()
+                .copied()
+                .filter(|k| c.origin(k) != Some(&Origin::Default))
+                .collect();
+            let keys = if changed.is_empty() {
+                map_keys
+            } else {
+                changed
+            };
+            Err(ConfigError::Inconsistent {
+                at: c.blame(&keys),
+                keys,
+                message: format!("the register map cannot work: {e}"),
+            })
+        }
+    }
+}
+
+/// A sweep's run: the swept key of a derived pair determines the other (a `--param` is the
+/// highest layer); both swept must agree.
+pub(crate) fn derive_swept(
+    p: &mut SduParams,
+    keys: &crate::SweepKeys,
+    at: &dyn Fn() -> Location,
+) -> Result<(), ConfigError> {
+    let (whole, part) = ("vehicle.mass_kg", "unit.sprung_mass_kg");
+    let swept = |k: &str| keys.keys().any(|x| x == k);
+    let get = |p: &SduParams, k: &str| sdu_params::get(p, k).map_or(f64::NAN, |v| v.as_f64());
+    let (w, q) = (get(p, whole), get(p, part));
+    let (key, v, from) = match (swept(whole), swept(part)) {
+        (true, true) => {
+            if (w - q * CORNERS).abs() > AGREE_REL * w.abs().max(1.0) {
+                return Err(ConfigError::Inconsistent {
+                    at: at(),
+                    keys: vec![part, whole],
+                    message: format!(
+                        "`{part}` ({}) must be 1/{CORNERS} of `{whole}` ({}): sweep one of them",
+                        crate::Num(q),
+                        crate::Num(w)
+                    ),
+                });
+            }
+            return Ok(());
+        }
+        (true, false) => (part, w / CORNERS, whole),
+        (false, true) => (whole, q * CORNERS, part),
+        (false, false) => return Ok(()),
+    };
+    sdu_params::set(p, key, Value::Real(v)).map_err(|_| {
+        let (unit, allowed) = keys::find(key).map_or(("", String::new()), |i| {
+            (i.leaf.unit, i.leaf.allowed().to_string())
+        });
+        ConfigError::Inconsistent {
+            at: at(),
+            keys: vec![from, key],
+            message: format!(
+                "`{from}` makes `{key}` = {} [{unit}], outside its allowed {allowed} [{unit}]",
+                crate::Num(v)
+            ),
+        }
+    })
+}
+
+/// A sweep's run (`sdu sweep --param`): the rules on its typed tree, an error located at
+/// `at` (the swept values).
+pub(crate) fn check_swept(p: &SduParams, at: &Location) -> Result<(), ConfigError> {
+    check_params(p).map_err(|v| match v {
+        Violation::Rule { keys, message } => ConfigError::Inconsistent {
+            at: at.clone(),
+            keys,
+            message,
+        },
+        Violation::Map(e) => ConfigError::Inconsistent {
+            at: at.clone(),
+            keys: Vec::new(),
+            message: format!("the register map cannot work: {e}"),
+        },
+    })
+}
+
+/// The rules between keys, on a typed tree (one declaration for the loader and the sweeps).
+pub(crate) fn check_params(p: &SduParams) -> Result<(), Violation> {
+    let g = |k: &'static str| sdu_params::get(p, k).map_or(f64::NAN, |v| v.as_f64());
+    let rule = |ok: bool, keys: &[&'static str], message: String| -> Result<(), Violation> {
         if ok {
             return Ok(());
         }
-        Err(ConfigError::Inconsistent {
-            at: c.blame(keys),
+        Err(Violation::Rule {
             keys: keys.to_vec(),
             message,
         })
@@ -201,24 +311,8 @@ fn check(c: &Config) -> Result<(), ConfigError> {
     )?;
     // The register map as a whole (sdu-io): every point in the register space, none on
     // another, the images apart.
-    if let Err(e) = c.params.io.map.validate() {
-        let map_keys: Vec<&'static str> = keys::all()
-            .iter()
-            .map(|k| k.key.as_str())
-            .filter(|k| k.starts_with("io.map."))
-            .collect();
-        // Name the map keys this configuration changed (all of them if none was).
-        let changed: Vec<&'static str> = map_keys
-            .iter()
-            .copied()
-            .filter(|k| c.origin(k) != Some(&Origin::Default))
-            .collect();
-        let keys = if changed.is_empty() {
-            map_keys
-        } else {
-            changed
-        };
-        rule(false, &keys, format!("the register map cannot work: {e}"))?;
+    if let Err(e) = p.io.map.validate() {
+        return Err(Violation::Map(e.to_string()));
     }
     Ok(())
 }

@@ -125,33 +125,69 @@ impl Biquad {
     }
 }
 
+/// The Wk weighting filter at sample period `dt_s`, one sample at a time, with the running
+/// mean square of its output: what [`wk_weighted_rms`] computes, without holding the signal
+/// (a sweep run streams its samples through it).
+#[derive(Clone, Copy, Debug)]
+pub struct WkFilter {
+    sections: [Biquad; 4],
+    sum_sq: f64,
+    n: u64,
+}
+
+impl WkFilter {
+    /// The filter at rest.
+    pub fn new(dt_s: f64) -> Self {
+        let (w1, w2, w3, w4, w5, w6) = wk_omegas();
+        let q1 = core::f64::consts::FRAC_1_SQRT_2;
+        Self {
+            sections: [
+                Biquad::bilinear([1.0, 0.0, 0.0], [1.0, w1 / q1, w1 * w1], dt_s),
+                Biquad::bilinear([0.0, 0.0, w2 * w2], [1.0, w2 / q1, w2 * w2], dt_s),
+                Biquad::bilinear(
+                    [0.0, w4 * w4 / w3, w4 * w4],
+                    [1.0, w4 / 0.63, w4 * w4],
+                    dt_s,
+                ),
+                Biquad::bilinear([1.0, w5 / 0.91, w5 * w5], [1.0, w6 / 0.91, w6 * w6], dt_s),
+            ],
+            sum_sq: 0.0,
+            n: 0,
+        }
+    }
+
+    /// Filter one sample; returns the weighted value.
+    #[inline]
+    pub fn push(&mut self, x: f64) -> f64 {
+        let w = self.sections.iter_mut().fold(x, |v, s| s.step(v));
+        self.sum_sq += w * w;
+        self.n += 1;
+        w
+    }
+
+    /// RMS of the weighted samples so far (0 before any).
+    pub fn rms(&self) -> f64 {
+        if self.n == 0 {
+            0.0
+        } else {
+            (self.sum_sq / self.n as f64).sqrt()
+        }
+    }
+}
+
 /// Wk-weight a uniformly sampled acceleration signal (sample period `dt_s`).
 pub fn wk_filter(signal: &[f64], dt_s: f64) -> Vec<f64> {
-    let (w1, w2, w3, w4, w5, w6) = wk_omegas();
-    let q1 = core::f64::consts::FRAC_1_SQRT_2;
-    let mut sections = [
-        Biquad::bilinear([1.0, 0.0, 0.0], [1.0, w1 / q1, w1 * w1], dt_s),
-        Biquad::bilinear([0.0, 0.0, w2 * w2], [1.0, w2 / q1, w2 * w2], dt_s),
-        Biquad::bilinear(
-            [0.0, w4 * w4 / w3, w4 * w4],
-            [1.0, w4 / 0.63, w4 * w4],
-            dt_s,
-        ),
-        Biquad::bilinear([1.0, w5 / 0.91, w5 * w5], [1.0, w6 / 0.91, w6 * w6], dt_s),
-    ];
-    signal
-        .iter()
-        .map(|&x| sections.iter_mut().fold(x, |v, s| s.step(v)))
-        .collect()
+    let mut f = WkFilter::new(dt_s);
+    signal.iter().map(|&x| f.push(x)).collect()
 }
 
 /// ISO 2631-1 weighted RMS acceleration a_w [m/s²] of a sampled vertical acceleration.
 pub fn wk_weighted_rms(signal: &[f64], dt_s: f64) -> f64 {
-    if signal.is_empty() {
-        return 0.0;
+    let mut f = WkFilter::new(dt_s);
+    for &x in signal {
+        f.push(x);
     }
-    let w = wk_filter(signal, dt_s);
-    (w.iter().map(|a| a * a).sum::<f64>() / w.len() as f64).sqrt()
+    f.rms()
 }
 
 #[cfg(test)]

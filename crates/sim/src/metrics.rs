@@ -148,6 +148,250 @@ pub struct Metrics {
     pub peak_motor_current_a: Option<f64>,
 }
 
+impl Metrics {
+    /// Each metric that has a value, by name (the JSON field names, in declaration order),
+    /// as a number (a flag as 0 or 1) — what a sweep writes per run, without building a JSON
+    /// value. Absent metrics (`None`) are left out, as in JSON.
+    pub fn for_each(&self, f: impl FnMut(&'static str, f64)) {
+        // Serialization only calls the collector: it cannot fail.
+        let _ = self.serialize(&mut named::Collect(f));
+    }
+}
+
+/// A `serde` serializer that hands each numeric field of a flat struct to a closure.
+mod named {
+    use serde::ser::{self, Impossible, Serialize};
+
+    #[derive(Debug)]
+    pub(super) struct Unsupported;
+    impl core::fmt::Display for Unsupported {
+        fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+            f.write_str("not a flat struct of numbers")
+        }
+    }
+    impl std::error::Error for Unsupported {}
+    impl ser::Error for Unsupported {
+        fn custom<T: core::fmt::Display>(_: T) -> Self {
+            Unsupported
+        }
+    }
+
+    pub(super) struct Collect<F>(pub F);
+
+    /// The number a field holds (`None`: none).
+    struct Number;
+
+    macro_rules! unsupported {
+        ($($f:ident($($t:ty),*)),* $(,)?) => {
+            $(fn $f(self, $(_: $t),*) -> Result<Self::Ok, Self::Error> { Err(Unsupported) })*
+        };
+    }
+
+    impl ser::Serializer for Number {
+        type Ok = Option<f64>;
+        type Error = Unsupported;
+        type SerializeSeq = Impossible<Option<f64>, Unsupported>;
+        type SerializeTuple = Impossible<Option<f64>, Unsupported>;
+        type SerializeTupleStruct = Impossible<Option<f64>, Unsupported>;
+        type SerializeTupleVariant = Impossible<Option<f64>, Unsupported>;
+        type SerializeMap = Impossible<Option<f64>, Unsupported>;
+        type SerializeStruct = Impossible<Option<f64>, Unsupported>;
+        type SerializeStructVariant = Impossible<Option<f64>, Unsupported>;
+        fn serialize_f64(self, v: f64) -> Result<Option<f64>, Unsupported> {
+            Ok(Some(v))
+        }
+        fn serialize_bool(self, v: bool) -> Result<Option<f64>, Unsupported> {
+            Ok(Some(f64::from(u8::from(v))))
+        }
+        fn serialize_none(self) -> Result<Option<f64>, Unsupported> {
+            Ok(None)
+        }
+        fn serialize_some<T: ?Sized + Serialize>(self, v: &T) -> Result<Option<f64>, Unsupported> {
+            v.serialize(Number)
+        }
+        unsupported!(
+            serialize_i8(i8),
+            serialize_i16(i16),
+            serialize_i32(i32),
+            serialize_i64(i64),
+            serialize_u8(u8),
+            serialize_u16(u16),
+            serialize_u32(u32),
+            serialize_u64(u64),
+            serialize_f32(f32),
+            serialize_char(char),
+            serialize_str(&str),
+            serialize_bytes(&[u8]),
+            serialize_unit(),
+            serialize_unit_struct(&'static str),
+            serialize_unit_variant(&'static str, u32, &'static str),
+        );
+        fn serialize_newtype_struct<T: ?Sized + Serialize>(
+            self,
+            _: &'static str,
+            _: &T,
+        ) -> Result<Option<f64>, Unsupported> {
+            Err(Unsupported)
+        }
+        fn serialize_newtype_variant<T: ?Sized + Serialize>(
+            self,
+            _: &'static str,
+            _: u32,
+            _: &'static str,
+            _: &T,
+        ) -> Result<Option<f64>, Unsupported> {
+            Err(Unsupported)
+        }
+        fn serialize_seq(self, _: Option<usize>) -> Result<Self::SerializeSeq, Unsupported> {
+            Err(Unsupported)
+        }
+        fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, Unsupported> {
+            Err(Unsupported)
+        }
+        fn serialize_tuple_struct(
+            self,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Self::SerializeTupleStruct, Unsupported> {
+            Err(Unsupported)
+        }
+        fn serialize_tuple_variant(
+            self,
+            _: &'static str,
+            _: u32,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Self::SerializeTupleVariant, Unsupported> {
+            Err(Unsupported)
+        }
+        fn serialize_map(self, _: Option<usize>) -> Result<Self::SerializeMap, Unsupported> {
+            Err(Unsupported)
+        }
+        fn serialize_struct(
+            self,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Self::SerializeStruct, Unsupported> {
+            Err(Unsupported)
+        }
+        fn serialize_struct_variant(
+            self,
+            _: &'static str,
+            _: u32,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Self::SerializeStructVariant, Unsupported> {
+            Err(Unsupported)
+        }
+    }
+
+    impl<F: FnMut(&'static str, f64)> ser::SerializeStruct for &mut Collect<F> {
+        type Ok = ();
+        type Error = Unsupported;
+        fn serialize_field<T: ?Sized + Serialize>(
+            &mut self,
+            key: &'static str,
+            value: &T,
+        ) -> Result<(), Unsupported> {
+            if let Some(v) = value.serialize(Number)? {
+                (self.0)(key, v);
+            }
+            Ok(())
+        }
+        fn end(self) -> Result<(), Unsupported> {
+            Ok(())
+        }
+    }
+
+    impl<F: FnMut(&'static str, f64)> ser::Serializer for &mut Collect<F> {
+        type Ok = ();
+        type Error = Unsupported;
+        type SerializeSeq = Impossible<(), Unsupported>;
+        type SerializeTuple = Impossible<(), Unsupported>;
+        type SerializeTupleStruct = Impossible<(), Unsupported>;
+        type SerializeTupleVariant = Impossible<(), Unsupported>;
+        type SerializeMap = Impossible<(), Unsupported>;
+        type SerializeStruct = Self;
+        type SerializeStructVariant = Impossible<(), Unsupported>;
+        fn serialize_struct(self, _: &'static str, _: usize) -> Result<Self, Unsupported> {
+            Ok(self)
+        }
+        unsupported!(
+            serialize_bool(bool),
+            serialize_i8(i8),
+            serialize_i16(i16),
+            serialize_i32(i32),
+            serialize_i64(i64),
+            serialize_u8(u8),
+            serialize_u16(u16),
+            serialize_u32(u32),
+            serialize_u64(u64),
+            serialize_f32(f32),
+            serialize_f64(f64),
+            serialize_char(char),
+            serialize_str(&str),
+            serialize_bytes(&[u8]),
+            serialize_none(),
+            serialize_unit(),
+            serialize_unit_struct(&'static str),
+            serialize_unit_variant(&'static str, u32, &'static str),
+        );
+        fn serialize_some<T: ?Sized + Serialize>(self, _: &T) -> Result<(), Unsupported> {
+            Err(Unsupported)
+        }
+        fn serialize_newtype_struct<T: ?Sized + Serialize>(
+            self,
+            _: &'static str,
+            _: &T,
+        ) -> Result<(), Unsupported> {
+            Err(Unsupported)
+        }
+        fn serialize_newtype_variant<T: ?Sized + Serialize>(
+            self,
+            _: &'static str,
+            _: u32,
+            _: &'static str,
+            _: &T,
+        ) -> Result<(), Unsupported> {
+            Err(Unsupported)
+        }
+        fn serialize_seq(self, _: Option<usize>) -> Result<Self::SerializeSeq, Unsupported> {
+            Err(Unsupported)
+        }
+        fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, Unsupported> {
+            Err(Unsupported)
+        }
+        fn serialize_tuple_struct(
+            self,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Self::SerializeTupleStruct, Unsupported> {
+            Err(Unsupported)
+        }
+        fn serialize_tuple_variant(
+            self,
+            _: &'static str,
+            _: u32,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Self::SerializeTupleVariant, Unsupported> {
+            Err(Unsupported)
+        }
+        fn serialize_map(self, _: Option<usize>) -> Result<Self::SerializeMap, Unsupported> {
+            Err(Unsupported)
+        }
+        fn serialize_struct_variant(
+            self,
+            _: &'static str,
+            _: u32,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Self::SerializeStructVariant, Unsupported> {
+            Err(Unsupported)
+        }
+    }
+}
+
 /// Inputs to [`compute`] that are not in the samples.
 #[derive(Clone, Copy, Debug)]
 pub struct MetricContext {
@@ -387,18 +631,48 @@ pub fn settling_time(t: &[f64], z: &[f64], z_ref: f64, start_s: f64) -> (f64, bo
     }
 }
 
-/// The uniform samples that the sample-based metrics need (module docs).
-pub struct Samples<'a> {
-    /// Time [s].
-    pub t: &'a [f64],
-    /// Body displacement [m] (settling).
-    pub body_z: &'a [f64],
-    /// Body acceleration [m/s²] (Wk-weighted RMS).
-    pub body_a: &'a [f64],
+/// Settling per the module definition on samples `z[i]` at `t = i·dt`: (time, settled).
+pub fn settling_time_uniform(dt_s: f64, z: &[f64], z_ref: f64, start_s: f64) -> (f64, bool) {
+    let peak = z.iter().fold(0.0f64, |m, x| m.max((x - z_ref).abs()));
+    if peak == 0.0 {
+        return (0.0, true);
+    }
+    let band = 0.02 * peak;
+    match z.iter().rposition(|x| (x - z_ref).abs() > band) {
+        None => (0.0, true),
+        Some(i) => ((i as f64 * dt_s - start_s).max(0.0), i + 1 < z.len()),
+    }
 }
 
-/// Compute all metrics from the accumulated integration and the samples.
-pub fn compute(acc: &StepMetrics, s: &Samples<'_>, ctx: &MetricContext) -> Metrics {
+/// The metrics that come from the uniform samples (module docs): the Wk-weighted RMS and the
+/// settling, computed from the stored columns or streamed sample by sample — the same
+/// numbers either way.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sampled {
+    /// ISO 2631-1 Wk-weighted RMS body acceleration [m/s²].
+    pub wk_rms_m_s2: f64,
+    /// (settling time, settled), where the floor has a settling reference.
+    pub settling: Option<(f64, bool)>,
+}
+
+impl Sampled {
+    /// From the stored samples `body_z`, `body_a` at `t = i·dt`.
+    pub fn of(dt_s: f64, body_z: &[f64], body_a: &[f64], ctx: &MetricContext) -> Self {
+        Self {
+            wk_rms_m_s2: if body_a.len() > 1 {
+                crate::comfort::wk_weighted_rms(body_a, dt_s)
+            } else {
+                0.0
+            },
+            settling: ctx
+                .settle_reference_m
+                .map(|z_ref| settling_time_uniform(dt_s, body_z, z_ref, ctx.feature_start_s)),
+        }
+    }
+}
+
+/// Compute all metrics from the accumulated integration and the sample-based ones.
+pub fn compute(acc: &StepMetrics, s: &Sampled, ctx: &MetricContext) -> Metrics {
     let pb = acc.peak_body();
     let pw = acc.peak_wheel();
     let mx = |i: usize| acc.max[i];
@@ -413,11 +687,7 @@ pub fn compute(acc: &StepMetrics, s: &Samples<'_>, ctx: &MetricContext) -> Metri
         isolation_velocity_pct: isolation(pb[1], pw[1]),
         isolation_acceleration_pct: isolation(pb[2], pw[2]),
         rms_body_acceleration_m_s2: acc.rms_body_acceleration_m_s2(),
-        wk_rms_body_acceleration_m_s2: if s.t.len() > 1 {
-            crate::comfort::wk_weighted_rms(s.body_a, s.t[1] - s.t[0])
-        } else {
-            0.0
-        },
+        wk_rms_body_acceleration_m_s2: s.wk_rms_m_s2,
         max_stroke_m: mx(q::COMPRESSION).max(mx(q::EXTENSION)).max(0.0),
         max_compression_m: mx(q::COMPRESSION).max(0.0),
         max_extension_m: mx(q::EXTENSION).max(0.0),
@@ -426,8 +696,7 @@ pub fn compute(acc: &StepMetrics, s: &Samples<'_>, ctx: &MetricContext) -> Metri
         end_stop_contact: acc.end_stop,
         ..Metrics::default()
     };
-    if let Some(z_ref) = ctx.settle_reference_m {
-        let (ts, ok) = settling_time(s.t, s.body_z, z_ref, ctx.feature_start_s);
+    if let Some((ts, ok)) = s.settling {
         m.settling_time_s = Some(ts);
         m.settled = Some(ok);
     }
@@ -463,6 +732,33 @@ pub fn compute(acc: &StepMetrics, s: &Samples<'_>, ctx: &MetricContext) -> Metri
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn for_each_names_the_json_fields_with_their_values() {
+        let m = Metrics {
+            peak_body_acceleration_m_s2: 3.5,
+            cavitation: true,
+            min_contact_force_n: Some(12.0),
+            ..Metrics::default()
+        };
+        let json = serde_json::to_value(&m).expect("json");
+        let obj = json.as_object().expect("object");
+        let mut seen = Vec::new();
+        m.for_each(|k, v| seen.push((k, v)));
+        assert_eq!(seen.len(), obj.len());
+        for (k, v) in &seen {
+            let j = &obj[*k];
+            let want = j.as_f64().or(j.as_bool().map(|b| f64::from(u8::from(b))));
+            assert_eq!(Some(*v), want, "{k}");
+        }
+        // JSON order.
+        let keys: Vec<&str> = obj.keys().map(String::as_str).collect();
+        let mut ordered: Vec<&str> = seen.iter().map(|(k, _)| *k).collect();
+        ordered.sort_unstable();
+        let mut sorted = keys.clone();
+        sorted.sort_unstable();
+        assert_eq!(ordered, sorted);
+    }
 
     #[test]
     fn settling_of_a_decaying_exponential() {

@@ -11,7 +11,7 @@ use crate::actuators::{self, Actuators};
 use crate::concept::{Concept, Form, StrutModel};
 use crate::frame::{FrameKind, QuarterCar, Signals, state_len};
 use crate::method::{Method, Solver};
-use crate::metrics::{self, MetricContext, Metrics, Samples, StepMetrics};
+use crate::metrics::{self, MetricContext, Metrics, StepMetrics};
 use crate::road::{Road, RoadError, RoadSpec};
 use sdu_model::UnitParams;
 use sdu_model::strut::Strut;
@@ -342,6 +342,203 @@ pub fn series_bytes(n_samples: usize) -> u64 {
 
 /// Simulate one run.
 pub fn simulate(p: &UnitParams, spec: &RunSpec) -> Result<RunResult, SimError> {
+    let (road, strut, n_samples) = prepare(p, spec)?;
+    let mut cols = Columns(Vec::new());
+    // Columns, reserved up front (the widest layout; the unused ones are dropped below).
+    cols.0 = (0..ROW_LEN)
+        .map(|_| Vec::with_capacity(n_samples))
+        .collect();
+    let core = with_state_len!(
+        state_len(spec.frame, &strut),
+        run_n(p, spec, &road, strut, n_samples, &mut cols)
+    )?;
+    let mut columns = cols.0;
+    columns.truncate(core.names.len());
+    let series = TimeSeries {
+        names: core.names,
+        columns,
+    };
+    let col = |n: &str| series.column(n).unwrap_or(&[]);
+    let sampled = metrics::Sampled::of(
+        1.0 / spec.sample_rate_hz,
+        col("body_z_m"),
+        col("body_a_m_s2"),
+        &core.ctx,
+    );
+    let mut metrics = metrics::compute(&core.acc, &sampled, &core.ctx);
+    if core.actuated {
+        actuated_metrics(
+            &mut metrics,
+            p,
+            |n| series.column(n).and_then(|c| c.first().copied()),
+            |n| series.column(n).and_then(|c| c.last().copied()),
+            series
+                .column("stepper_alarm")
+                .map(|c| c.iter().any(|&a| a > 0.5)),
+        );
+    }
+    Ok(RunResult {
+        spec: spec.clone(),
+        road_label: spec.road.label(p),
+        series,
+        metrics,
+        events: core.events,
+        stats: core.stats,
+    })
+}
+
+/// Call `$f::<N>(args…)` with the const `N` equal to the runtime state length.
+macro_rules! with_state_len {
+    ($n:expr, $f:ident($($a:expr),*)) => {
+        match $n {
+            2 => $f::<2>($($a),*),
+            3 => $f::<3>($($a),*),
+            4 => $f::<4>($($a),*),
+            5 => $f::<5>($($a),*),
+            6 => $f::<6>($($a),*),
+            7 => $f::<7>($($a),*),
+            8 => $f::<8>($($a),*),
+            other => Err(SimError::Spec(format!("internal: unsupported state length {other}"))),
+        }
+    };
+}
+use with_state_len;
+
+/// Where the uniform samples of a run go: stored as columns ([`simulate`]) or streamed
+/// into the sample-based metrics ([`simulate_metrics`]).
+trait Recorder {
+    /// One sample row: the base columns, the strut's aux columns, the actuator columns (as
+    /// many as the run records).
+    fn push(&mut self, row: &[f64]);
+}
+
+/// Stored columns.
+struct Columns(Vec<Vec<f64>>);
+
+impl Recorder for Columns {
+    #[inline]
+    fn push(&mut self, row: &[f64]) {
+        for (c, v) in self.0.iter_mut().zip(row) {
+            c.push(*v);
+        }
+    }
+}
+
+/// Index of `body_z_m` and `body_a_m_s2` in [`BASE_COLUMNS`].
+const BODY_Z: usize = 3;
+const BODY_A: usize = 9;
+
+/// The row of the largest layout (base, three aux, actuators).
+const ROW_LEN: usize = MAX_COLUMNS as usize;
+
+/// Streamed samples: the Wk filter, the body displacement (for the settling, which needs
+/// the whole record: its band is 2 % of the run's peak), the first and the last row and
+/// whether a column was ever set (the actuated metrics).
+struct Streamed<'w> {
+    wk: crate::comfort::WkFilter,
+    body_z: &'w mut Vec<f64>,
+    first: Option<[f64; ROW_LEN]>,
+    last: [f64; ROW_LEN],
+    ever_set: [bool; ROW_LEN],
+    n: usize,
+}
+
+impl Recorder for Streamed<'_> {
+    #[inline]
+    fn push(&mut self, row: &[f64]) {
+        self.n += 1;
+        self.wk.push(row[BODY_A]);
+        self.body_z.push(row[BODY_Z]);
+        let k = row.len().min(ROW_LEN);
+        self.last[..k].copy_from_slice(&row[..k]);
+        for (e, v) in self.ever_set.iter_mut().zip(&row[..k]) {
+            *e |= *v > 0.5;
+        }
+        if self.first.is_none() {
+            self.first = Some(self.last);
+        }
+    }
+}
+
+/// What one integration leaves besides its samples.
+struct Core {
+    names: Vec<String>,
+    acc: StepMetrics,
+    ctx: MetricContext,
+    events: Vec<EventRecord>,
+    stats: SolverStats,
+    actuated: bool,
+}
+
+/// A run whose samples were streamed: its metrics and statistics.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MetricsRun {
+    /// Metrics, equal to [`simulate`]'s for the same run.
+    pub metrics: Metrics,
+    /// Located events.
+    pub events: usize,
+    /// Integrator statistics.
+    pub stats: SolverStats,
+}
+
+/// Scratch memory of [`simulate_metrics`], kept between runs so that a sweep's runs do not
+/// allocate once it has grown to the longest run.
+#[derive(Clone, Debug, Default)]
+pub struct MetricsScratch {
+    body_z: Vec<f64>,
+}
+
+/// The metrics of one run, its samples streamed and not stored: what a sweep needs. The
+/// metrics equal [`simulate`]'s (the same integration, the same samples); the memory is one
+/// column of the run (the body displacement for the settling) in `scratch`, reused.
+pub fn simulate_metrics(
+    p: &UnitParams,
+    spec: &RunSpec,
+    scratch: &mut MetricsScratch,
+) -> Result<MetricsRun, SimError> {
+    let (road, strut, n_samples) = prepare(p, spec)?;
+    scratch.body_z.clear();
+    scratch.body_z.reserve(n_samples);
+    let dt = 1.0 / spec.sample_rate_hz;
+    let mut rec = Streamed {
+        wk: crate::comfort::WkFilter::new(dt),
+        body_z: &mut scratch.body_z,
+        first: None,
+        last: [f64::NAN; ROW_LEN],
+        ever_set: [false; ROW_LEN],
+        n: 0,
+    };
+    let core = with_state_len!(
+        state_len(spec.frame, &strut),
+        run_n(p, spec, &road, strut, n_samples, &mut rec)
+    )?;
+    let sampled = metrics::Sampled {
+        wk_rms_m_s2: if rec.n > 1 { rec.wk.rms() } else { 0.0 },
+        settling: core.ctx.settle_reference_m.map(|z_ref| {
+            metrics::settling_time_uniform(dt, rec.body_z, z_ref, core.ctx.feature_start_s)
+        }),
+    };
+    let mut metrics = metrics::compute(&core.acc, &sampled, &core.ctx);
+    if core.actuated {
+        let at = |n: &str| core.names.iter().position(|x| x == n);
+        let first = rec.first;
+        actuated_metrics(
+            &mut metrics,
+            p,
+            |n| at(n).and_then(|i| first.map(|r| r[i])),
+            |n| at(n).map(|i| rec.last[i]).filter(|_| rec.n > 0),
+            at("stepper_alarm").map(|i| rec.ever_set[i]),
+        );
+    }
+    Ok(MetricsRun {
+        metrics,
+        events: core.events.len(),
+        stats: core.stats,
+    })
+}
+
+/// The floor, the strut and the number of samples of `spec`, checked.
+fn prepare(p: &UnitParams, spec: &RunSpec) -> Result<(Road, StrutModel, usize), SimError> {
     check_settings(
         spec.speed_m_s,
         spec.duration_s,
@@ -365,36 +562,35 @@ pub fn simulate(p: &UnitParams, spec: &RunSpec) -> Result<RunResult, SimError> {
             concept: spec.concept.name(),
             source,
         })?;
-    with_state_len!(
-        state_len(spec.frame, &strut),
-        simulate_n(p, spec, &road, strut, n_samples)
-    )
+    Ok((road, strut, n_samples))
 }
 
-/// Call `$f::<N>(args…)` with the const `N` equal to the runtime state length.
-macro_rules! with_state_len {
-    ($n:expr, $f:ident($($a:expr),*)) => {
-        match $n {
-            2 => $f::<2>($($a),*),
-            3 => $f::<3>($($a),*),
-            4 => $f::<4>($($a),*),
-            5 => $f::<5>($($a),*),
-            6 => $f::<6>($($a),*),
-            7 => $f::<7>($($a),*),
-            8 => $f::<8>($($a),*),
-            other => Err(SimError::Spec(format!("internal: unsupported state length {other}"))),
-        }
-    };
+/// The metrics of the actuated plant from the first and last sample of its columns.
+fn actuated_metrics(
+    m: &mut Metrics,
+    p: &UnitParams,
+    first: impl Fn(&str) -> Option<f64>,
+    last: impl Fn(&str) -> Option<f64>,
+    stepper_alarm: Option<bool>,
+) {
+    m.final_absolute_stroke_m = last("absolute_stroke_m");
+    m.gas_mass_initial_kg = first("gas_mass_kg");
+    m.gas_mass_final_kg = last("gas_mass_kg");
+    m.reservoir_pressure_final_bar = last("reservoir_pressure_gauge_pa").map(|p| p / 1e5);
+    m.stepper_alarm = stepper_alarm;
+    m.gas_pressure_above_valve_rating = m
+        .max_gas_pressure_bar
+        .map(|p_bar| p_bar * 1e5 > p.pneumatics.valve_max_pressure_gauge_pa);
 }
-use with_state_len;
 
-fn simulate_n<const N: usize>(
+fn run_n<const N: usize>(
     p: &UnitParams,
     spec: &RunSpec,
     road: &Road,
     strut: StrutModel,
     n_samples: usize,
-) -> Result<RunResult, SimError> {
+    rec: &mut dyn Recorder,
+) -> Result<Core, SimError> {
     let aux_names = strut.aux_names();
     let mut sys = QuarterCar::<N>::new(p, strut, spec.frame, road, spec.speed_m_s)
         .ok_or_else(|| SimError::Spec("internal: state length mismatch".into()))?;
@@ -414,7 +610,6 @@ fn simulate_n<const N: usize>(
         initial_area,
     );
 
-    // Columns, reserved up front.
     let mut names: Vec<String> = BASE_COLUMNS.iter().map(|s| s.to_string()).collect();
     names.extend(
         aux_names
@@ -428,9 +623,7 @@ fn simulate_n<const N: usize>(
     if with_act {
         names.extend(actuators::COLUMNS.iter().map(|s| s.to_string()));
     }
-    let mut cols: Vec<Vec<f64>> = (0..names.len())
-        .map(|_| Vec::with_capacity(n_samples))
-        .collect();
+    let width = names.len();
     let dt = 1.0 / spec.sample_rate_hz;
     let mut next_k: usize = 1;
 
@@ -448,15 +641,7 @@ fn simulate_n<const N: usize>(
     let mut y = sys.initial_state();
     act.advance(0.0, &mut sys, &y);
     let start_branch = sys.start_branch_t_s();
-    record(
-        &sys,
-        act.row(&sys, &y),
-        0.0,
-        &y,
-        start_branch,
-        &mut cols,
-        n_aux,
-    );
+    rec.push(&sample_row(&sys, act.row(&sys, &y), 0.0, &y, start_branch, n_aux)[..width]);
     let mut events = Vec::new();
     let mut stats = SolverStats::default();
     let mut contact_loss_event = false;
@@ -507,7 +692,7 @@ fn simulate_n<const N: usize>(
                         }
                         d.eval(tk.max(t0), &mut yk);
                         let row = Actuators::row_from(discrete, &snapshot, &yk);
-                        record(&snapshot, row, tk, &yk, branch, &mut cols, n_aux);
+                        rec.push(&sample_row(&snapshot, row, tk, &yk, branch, n_aux)[..width]);
                         next_k += 1;
                     }
                     Control::Continue
@@ -545,81 +730,47 @@ fn simulate_n<const N: usize>(
     }
     // The last grid point may sit a rounding error past the end.
     while next_k < n_samples {
-        record(
-            &sys,
-            act.row(&sys, &y),
-            next_k as f64 * dt,
-            &y,
-            t,
-            &mut cols,
-            n_aux,
-        );
+        rec.push(&sample_row(&sys, act.row(&sys, &y), next_k as f64 * dt, &y, t, n_aux)[..width]);
         next_k += 1;
     }
-
-    let series = TimeSeries {
-        names,
-        columns: cols,
-    };
-    let col = |n: &str| series.column(n).unwrap_or(&[]);
-    let samples = Samples {
-        t: col("time_s"),
-        body_z: col("body_z_m"),
-        body_a: col("body_a_m_s2"),
-    };
     let ctx = MetricContext {
         settle_reference_m: road.final_height_m(),
         feature_start_s: road.start_time_s(spec.speed_m_s),
         two_dof: spec.frame == FrameKind::TwoDof,
         static_contact_n: sys.static_contact_n(),
         static_pressure_gauge_pa: if spec.concept.has_pressure() {
-            strut.static_pressure_gauge_pa()
+            sys.strut.static_pressure_gauge_pa()
         } else {
             None
         },
         contact_loss_event,
         servo: spec.concept == Concept::Servo,
     };
-    let mut metrics = metrics::compute(&acc, &samples, &ctx);
-    if act.actuated() {
-        let first = |n: &str| series.column(n).and_then(|c| c.first().copied());
-        let lastv = |n: &str| series.column(n).and_then(|c| c.last().copied());
-        metrics.final_absolute_stroke_m = lastv("absolute_stroke_m");
-        metrics.gas_mass_initial_kg = first("gas_mass_kg");
-        metrics.gas_mass_final_kg = lastv("gas_mass_kg");
-        metrics.reservoir_pressure_final_bar =
-            lastv("reservoir_pressure_gauge_pa").map(|p| p / 1e5);
-        metrics.stepper_alarm = series
-            .column("stepper_alarm")
-            .map(|c| c.iter().any(|&a| a > 0.5));
-        metrics.gas_pressure_above_valve_rating = metrics
-            .max_gas_pressure_bar
-            .map(|p_bar| p_bar * 1e5 > p.pneumatics.valve_max_pressure_gauge_pa);
-    }
-    Ok(RunResult {
-        spec: spec.clone(),
-        road_label: spec.road.label(p),
-        series,
-        metrics,
+    Ok(Core {
+        names,
+        acc,
+        ctx,
         events,
         stats,
+        actuated: act.actuated(),
     })
 }
 
-/// Append one sample row (model signals, with the floor on the branch that holds at
-/// `branch_t_s`, then the aux and actuator columns).
-fn record<const N: usize>(
+/// One sample row (model signals, with the floor on the branch that holds at `branch_t_s`,
+/// then the aux and the actuator columns), in the largest layout; a run records its first
+/// `names.len()` values.
+fn sample_row<const N: usize>(
     model: &QuarterCar<'_, N>,
     act_row: [f64; 7],
     t: f64,
     y: &[f64; N],
     branch_t_s: f64,
-    cols: &mut [Vec<f64>],
     n_aux: usize,
-) {
+) -> [f64; ROW_LEN] {
     let mut scratch = [0.0; N];
     let s = model.evaluate_on(t, y, &mut scratch, branch_t_s);
-    let row = [
+    let mut row = [0.0; ROW_LEN];
+    let base = [
         t,
         s.floor.z_m,
         s.wheel[0],
@@ -639,17 +790,12 @@ fn record<const N: usize>(
         f64::from(u8::from(s.cavitating)),
         f64::from(u8::from(s.end_stop)),
     ];
-    let base = BASE_COLUMNS.len();
-    for (c, v) in cols.iter_mut().zip(row.iter()) {
-        c.push(*v);
-    }
-    for a in 0..n_aux {
-        cols[base + a].push(s.aux[a]);
-    }
-    // Absent actuator columns (not recorded for this run) are skipped.
-    for (c, v) in cols.iter_mut().skip(base + n_aux).zip(act_row.iter()) {
-        c.push(*v);
-    }
+    let nb = BASE_COLUMNS.len();
+    row[..nb].copy_from_slice(&base);
+    row[nb..nb + n_aux].copy_from_slice(&s.aux[..n_aux]);
+    let k = (ROW_LEN - nb - n_aux).min(act_row.len());
+    row[nb + n_aux..nb + n_aux + k].copy_from_slice(&act_row[..k]);
+    row
 }
 
 /// Only the integration (no sampling, no metrics): for benchmarks and speed comparisons.

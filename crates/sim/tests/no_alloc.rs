@@ -41,3 +41,25 @@ fn integration_allocates_nothing() {
         }
     }
 }
+
+/// A sweep's run (samples streamed into the metrics) allocates a fixed number of times for
+/// its setup (column names, the floor, the event names), none per step or per sample: a run
+/// four times as long, with its scratch warm, allocates as often.
+#[test]
+fn a_streamed_run_allocates_nothing_per_sample() {
+    let p = thesis_unit();
+    let mut scratch = sdu_sim::simulate::MetricsScratch::default();
+    let mut count = |duration_s: f64| {
+        let mut spec = RunSpec::thesis_bump(Concept::Coilover, Form::Thesis, FrameKind::TwoDof);
+        spec.duration_s = duration_s;
+        // Warm: the scratch has grown to this run's length.
+        sdu_sim::simulate::simulate_metrics(&p, &spec, &mut scratch).expect("runs");
+        let before = sdu_testkit::allocations();
+        sdu_sim::simulate::simulate_metrics(&p, &spec, &mut scratch).expect("runs");
+        sdu_testkit::allocations() - before
+    };
+    let long = count(2.0);
+    let short = count(0.5);
+    assert_eq!(short, long, "allocations grow with the run's length");
+    assert!(long < 64, "{long} allocations of setup");
+}

@@ -1,0 +1,95 @@
+//! A sweep's run streams its samples ([`simulate_metrics`]) and must report exactly the
+//! metrics of the same run with its samples stored ([`simulate`]): every concept, form and
+//! frame, on the bump, a step and an ISO 8608 floor, an actuated run with a load step, and at
+//! several sample rates (the sample-based metrics, Wk RMS and settling, see every sample).
+
+use sdu_model::UnitParams;
+use sdu_ode::Tolerances;
+use sdu_sim::actuation::{parse_actuation, parse_load};
+use sdu_sim::iso8608::RoughnessClass;
+use sdu_sim::method::Method;
+use sdu_sim::simulate::{MetricsScratch, simulate_metrics};
+use sdu_sim::{Concept, Form, FrameKind, RoadSpec, RunSpec, simulate};
+
+fn unit() -> UnitParams {
+    *sdu_config::Config::thesis_default()
+        .expect("default config")
+        .unit()
+}
+
+fn spec(concept: Concept, form: Form, frame: FrameKind, road: RoadSpec, rate: f64) -> RunSpec {
+    RunSpec {
+        road,
+        duration_s: 1.5,
+        sample_rate_hz: rate,
+        tol: Tolerances {
+            rtol: 1e-6,
+            atol: 1e-8,
+        },
+        method: Method::Dopri5,
+        ..RunSpec::thesis_bump(concept, form, frame)
+    }
+}
+
+#[track_caller]
+fn same(p: &UnitParams, s: &RunSpec, scratch: &mut MetricsScratch) {
+    let stored = simulate(p, s).expect("simulate");
+    let streamed = simulate_metrics(p, s, scratch).expect("simulate_metrics");
+    assert_eq!(streamed.metrics, stored.metrics, "{s:?}");
+    assert_eq!(streamed.stats, stored.stats);
+    assert_eq!(streamed.events, stored.events.len());
+}
+
+#[test]
+fn streamed_metrics_equal_the_stored_runs() {
+    let p = unit();
+    // One scratch for all: it is reused, as a sweep's worker reuses it.
+    let mut scratch = MetricsScratch::default();
+    for c in Concept::ALL {
+        for form in [Form::Thesis, Form::Physical] {
+            for frame in [FrameKind::OneDof, FrameKind::TwoDof] {
+                for road in [
+                    RoadSpec::Bump(None, None),
+                    RoadSpec::Iso8608(RoughnessClass::B, 3),
+                ] {
+                    same(&p, &spec(c, form, frame, road, 2000.0), &mut scratch);
+                }
+            }
+        }
+    }
+    for rate in [100.0, 10_000.0] {
+        same(
+            &p,
+            &spec(
+                Concept::Coilover,
+                Form::Thesis,
+                FrameKind::OneDof,
+                RoadSpec::Bump(None, None),
+                rate,
+            ),
+            &mut scratch,
+        );
+    }
+}
+
+#[test]
+fn streamed_metrics_of_an_actuated_run_equal_the_stored_run() {
+    let p = unit();
+    let mut s = spec(
+        Concept::Oleo,
+        Form::Physical,
+        FrameKind::TwoDof,
+        RoadSpec::Flat,
+        1000.0,
+    );
+    s.duration_s = 2.0;
+    s.actuation =
+        parse_actuation("0.2s:fill=on; 0.6s:fill=off; 1.0s:plunger=100", 250).expect("actuation");
+    s.load_steps = parse_load("0.5s:+50kg").expect("load");
+    let stored = simulate(&p, &s).expect("simulate");
+    assert!(
+        stored.metrics.gas_mass_final_kg.is_some(),
+        "an actuated run"
+    );
+    same(&p, &s, &mut MetricsScratch::default());
+}
