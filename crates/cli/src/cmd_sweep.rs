@@ -3,6 +3,7 @@
 
 use crate::args::{check_numbers, parse_concept, parse_form, parse_frame, parse_road};
 use crate::output::{persist, temp_beside};
+use crate::sil_run;
 use crate::{Failure, Format, GlobalOpts, load_config};
 use anyhow::anyhow;
 use clap::{Args, Subcommand};
@@ -11,6 +12,7 @@ use sdu_design::sweep::{
     Sampling, Shard, ShardHeader, SweepId, TopK,
 };
 use sdu_ode::Tolerances;
+use sdu_sil::scenario::{NoProgress, ScenarioName};
 use sdu_sim::simulate::{MetricsScratch, simulate_metrics};
 use sdu_sim::{Concept, Form, FrameKind, RoadSpec, RunSpec};
 use std::io::{BufReader, BufWriter, Write};
@@ -120,8 +122,22 @@ pub struct SweepRunArgs {
     #[arg(long = "param", value_name = "KEY=RANGE")]
     pub params: Vec<String>,
     /// Concept(s), comma separated: coilover, airspring, servo, hydropneumatic, oleo.
-    #[arg(long, required = true, value_delimiter = ',')]
+    #[arg(long, required_unless_present = "scenario", value_delimiter = ',')]
     pub concept: Vec<String>,
+    /// Sweep a SIL scenario (the full-vehicle twin with the controller: bump, twist,
+    /// load-change, accelerate, lateral-drift, iso-floor, faults) instead of the quarter
+    /// car: its criteria and metrics are the columns, choice and boolean keys may be swept
+    /// (`--param control.damping.law=passive,on-off-skyhook`), each run seeded from its run
+    /// id (`--seed`).
+    #[arg(
+        long,
+        value_name = "NAME",
+        conflicts_with_all = ["concept", "form", "frame", "road", "speed", "duration", "sample_rate", "rtol"]
+    )]
+    pub scenario: Option<String>,
+    /// With --scenario: the full-length scenario (default: the reduced form, the same criteria).
+    #[arg(long, requires = "scenario")]
+    pub full: bool,
     /// Model form(s): thesis, physical.
     #[arg(long, value_delimiter = ',', default_value = "physical")]
     pub form: Vec<String>,
@@ -339,6 +355,66 @@ fn sweep_failure(e: sweep::SweepError) -> Failure {
     })
 }
 
+/// A criterion's name as a column name: lower case, words joined by `_` (at most 60
+/// characters, cut at a word).
+fn criterion_slug(name: &str) -> String {
+    let mut out = String::new();
+    for w in name
+        .split(|c: char| !c.is_ascii_alphanumeric())
+        .filter(|w| !w.is_empty())
+    {
+        if out.len() + w.len() + 1 > 60 {
+            break;
+        }
+        if !out.is_empty() {
+            out.push('_');
+        }
+        out.push_str(&w.to_ascii_lowercase());
+    }
+    out
+}
+
+/// A choice or boolean key swept over names (`KEY=a,b,c`): its values and names, each
+/// checked against the key's allowed names.
+fn choice_axis(
+    arg: &str,
+    def: &'static sdu_config::KeyInfo,
+) -> Result<(&'static str, Vec<sdu_config::Value>, Vec<String>), Failure> {
+    let (_, list) = arg.split_once('=').unwrap_or((arg, ""));
+    let mut values = Vec::new();
+    let mut names = Vec::new();
+    for raw in list.split(',') {
+        let name = raw.trim();
+        let v = match def.leaf.kind {
+            sdu_config::Kind::Choice(allowed) => allowed
+                .iter()
+                .position(|n| *n == name)
+                .map(sdu_config::Value::Choice),
+            sdu_config::Kind::Boolean => match name {
+                "true" => Some(sdu_config::Value::Boolean(true)),
+                "false" => Some(sdu_config::Value::Boolean(false)),
+                _ => None,
+            },
+            _ => None,
+        }
+        .ok_or_else(|| {
+            Failure::input(anyhow!(
+                "--param {arg}: `{name}` is not a value of `{}`; allowed: {}",
+                def.key,
+                def.leaf.allowed()
+            ))
+        })?;
+        if names.iter().any(|n| n == name) {
+            return Err(Failure::input(anyhow!(
+                "--param {arg}: `{name}` is listed twice"
+            )));
+        }
+        values.push(v);
+        names.push(name.to_string());
+    }
+    Ok((def.key.as_str(), values, names))
+}
+
 thread_local! {
     /// Each worker's scratch memory for its runs (grown once to the longest run, reused).
     static SCRATCH: std::cell::RefCell<MetricsScratch> =
@@ -347,8 +423,19 @@ thread_local! {
 
 fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
     let base = load_config(g)?;
+    let scenario = match &a.scenario {
+        Some(n) => Some(ScenarioName::parse(n.trim()).ok_or_else(|| {
+            Failure::input(anyhow!(
+                "--scenario {n}: no such scenario; valid: {}",
+                ScenarioName::ALL.map(|s| s.name()).join(", ")
+            ))
+        })?),
+        None => None,
+    };
     // Plan.
     let mut params = Vec::new();
+    // Choice and boolean keys swept over their names (SIL sweeps): (key, values, names).
+    let mut choices: Vec<(&'static str, Vec<sdu_config::Value>, Vec<String>)> = Vec::new();
     for s in &a.params {
         // A key that cannot be swept is said so before its values are read (a choice key's
         // names are not "not a number": the key is not numeric).
@@ -362,8 +449,12 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
                 )
             })
         {
+            if scenario.is_some() {
+                choices.push(choice_axis(s, def)?);
+                continue;
+            }
             return Err(Failure::input(anyhow!(
-                "--param {s}: `{}` is a {} key ({}); a sweep axis takes real or integer keys — set a choice with --set, one sweep per value",
+                "--param {s}: `{}` is a {} key ({}); a quarter-car sweep takes real or integer keys — sweep a choice in a SIL scenario (--scenario NAME), or set it with --set, one sweep per value",
                 def.key,
                 match def.leaf.kind {
                     sdu_config::Kind::Boolean => "boolean",
@@ -418,13 +509,23 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
         }
         params.push(p);
     }
-    let parsed = Parsed {
-        concepts: parse_list("concept", &a.concept, parse_concept)?,
-        forms: parse_list("form", &a.form, parse_form)?,
-        frames: parse_list("frame", &a.frame, parse_frame)?,
-        roads: parse_list("road", &a.road, |s| parse_road(s).map(|r| r.spec))?,
+    let parsed = match scenario {
+        // A SIL sweep runs the scenario's own twin; the quarter-car options do not apply
+        // (clap refuses them with --scenario).
+        Some(_) => Parsed {
+            concepts: vec![Concept::Oleo],
+            forms: vec![Form::Physical],
+            frames: vec![FrameKind::TwoDof],
+            roads: vec![RoadSpec::Flat],
+        },
+        None => Parsed {
+            concepts: parse_list("concept", &a.concept, parse_concept)?,
+            forms: parse_list("form", &a.form, parse_form)?,
+            frames: parse_list("frame", &a.frame, parse_frame)?,
+            roads: parse_list("road", &a.road, |s| parse_road(s).map(|r| r.spec))?,
+        },
     };
-    let categories = vec![
+    let qc_categories = vec![
         Category {
             name: "concept".into(),
             values: parsed
@@ -446,6 +547,22 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
             values: a.road.iter().map(|r| r.trim().to_string()).collect(),
         },
     ];
+    let categories = match scenario {
+        Some(name) => std::iter::once(Category {
+            name: "scenario".into(),
+            values: vec![format!(
+                "{}{}",
+                name.name(),
+                if a.full { " (full)" } else { "" }
+            )],
+        })
+        .chain(choices.iter().map(|(key, _, names)| Category {
+            name: key.to_string(),
+            values: names.clone(),
+        }))
+        .collect(),
+        None => qc_categories,
+    };
     let sampling = match a.random {
         Some(runs) => Sampling::Random { runs, seed: a.seed },
         None => Sampling::Grid,
@@ -462,6 +579,7 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
     };
     let range = shard.range(total);
     let speed_check = a.speed.unwrap_or(1.0);
+    let mode = sil_run::mode(a.full);
     check_numbers(speed_check, a.duration, a.sample_rate, a.rtol)?;
     let constraints = a
         .constraints
@@ -514,10 +632,13 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
             )
         })
         .collect();
-    // One evaluation: typed tree → model → the run's metrics, its samples streamed.
+    // One evaluation, handing each of its figures to `put` by name: a SIL scenario (the
+    // configuration with the run's values and its seed) or the quarter car (typed tree →
+    // model → metrics, its samples streamed).
     let evaluate = |index: u64,
-                    scratch: &mut MetricsScratch|
-     -> Result<sdu_sim::simulate::MetricsRun, String> {
+                    scratch: &mut MetricsScratch,
+                    put: &mut dyn FnMut(&str, f64)|
+     -> Result<(), String> {
         let pt = plan.point(index);
         let values: Vec<f64> = pt
             .values
@@ -525,10 +646,53 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
             .zip(&integer)
             .map(|(v, &int)| if int { v.round() } else { *v })
             .collect();
+        if let Some(name) = scenario {
+            let mut cfg = base.clone();
+            for (p, v) in plan.params.iter().zip(&values) {
+                cfg.set_number(
+                    &p.key,
+                    *v,
+                    &format!("--param {}={}", p.key, sdu_config::Num(*v)),
+                )
+                .map_err(|e| e.to_string())?;
+            }
+            // Category 0 is the scenario; then the choice keys.
+            for ((key, vals, names), &k) in choices.iter().zip(&pt.categories[1..]) {
+                cfg.set_value(key, vals[k], &format!("--param {key}={}", names[k]))
+                    .map_err(|e| e.to_string())?;
+            }
+            let (setup, ratings) = sil_run::build_setup(&cfg, sweep::run_seed(a.seed, index))
+                .map_err(|e| format!("{:#}", e.error))?;
+            let out = sdu_sil::scenario::run(name, &setup, &ratings, mode, &mut NoProgress)
+                .map_err(|e| e.to_string())?;
+            put("pass", f64::from(u8::from(out.pass)));
+            put("criteria_held", out.held() as f64);
+            for (k, v) in &out.metrics {
+                put(k, *v);
+            }
+            let mut used: Vec<String> = Vec::new();
+            for c in &out.criteria {
+                // Unique within the scenario (the criteria come in a fixed order).
+                let mut slug = criterion_slug(&c.name);
+                let stem = slug.clone();
+                let mut k = 2;
+                while used.contains(&slug) {
+                    slug = format!("{stem}_{k}");
+                    k += 1;
+                }
+                used.push(slug.clone());
+                put(&format!("criterion.{slug}"), c.value);
+                put(
+                    &format!("criterion.{slug}.pass"),
+                    f64::from(u8::from(c.pass)),
+                );
+            }
+            return Ok(());
+        }
         let params = base.swept(&swept, &values).map_err(|e| e.to_string())?;
         let model = params.unit;
         let speed = a.speed.unwrap_or(model.vehicle.max_speed_m_s);
-        simulate_metrics(&model, &spec_of(&pt, speed), scratch).map_err(|e| {
+        let run = simulate_metrics(&model, &spec_of(&pt, speed), scratch).map_err(|e| {
             if let sdu_sim::SimError::Road(r) = &e {
                 // Name the option and the value the floor came from.
                 return format!("--road {}: {}", a.road[pt.categories[3]].trim(), r.detail());
@@ -540,7 +704,9 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
                 src = x.source();
             }
             s
-        })
+        })?;
+        run.metrics.for_each(&mut *put);
+        Ok(())
     };
 
     // Metric columns: the union over one probe run per category combination.
@@ -549,19 +715,19 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
     let mut metric_names: Vec<String> = Vec::new();
     let mut probe = MetricsScratch::default();
     for c in 0..combos {
-        if let Ok(r) = evaluate(c * nl, &mut probe) {
-            r.metrics.for_each(|k, _| {
-                if !metric_names.iter().any(|m| m == k) {
-                    metric_names.push(k.to_string());
-                }
-            });
-        }
+        let _ = evaluate(c * nl, &mut probe, &mut |k, _| {
+            if !metric_names.iter().any(|m| m == k) {
+                metric_names.push(k.to_string());
+            }
+        });
     }
     // Alphabetical, as the columns have always been (a shard of an older sweep merges).
     metric_names.sort_unstable();
     if metric_names.is_empty() {
         // Every probe failed: say why with the first.
-        let why = evaluate(0, &mut probe).err().unwrap_or_default();
+        let why = evaluate(0, &mut probe, &mut |_, _| {})
+            .err()
+            .unwrap_or_default();
         return Err(Failure::input(anyhow!(
             "the first run of the sweep fails: {why}"
         )));
@@ -639,19 +805,18 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
         .map(|(i, n)| (n.as_str(), i))
         .collect();
     let eval_row = |index: u64| -> Evaluated {
-        let run = SCRATCH.with(|s| evaluate(index, &mut s.borrow_mut()));
         let mut metrics = vec![f64::NAN; metric_names.len()];
-        let status = match run {
-            Ok(r) => {
-                r.metrics.for_each(|k, v| {
-                    if let Some(&i) = column_of.get(k) {
-                        metrics[i] = v;
-                    }
-                });
-                Ok(())
-            }
-            Err(e) => Err(e),
-        };
+        let status = SCRATCH.with(|s| {
+            evaluate(index, &mut s.borrow_mut(), &mut |k, v| {
+                if let Some(&i) = column_of.get(k) {
+                    metrics[i] = v;
+                }
+            })
+        });
+        if status.is_err() {
+            // A failed run reports no figures (none of a run that failed half way).
+            metrics.iter_mut().for_each(|m| *m = f64::NAN);
+        }
         let pt = plan.point(index);
         let cats: Vec<&str> = plan
             .categories

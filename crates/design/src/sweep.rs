@@ -387,6 +387,12 @@ impl Plan {
 }
 
 /// SplitMix64 finaliser.
+/// The seed of run `run` of a sweep seeded with `seed` (a SIL scenario's noise, faults…):
+/// distinct per run, the same on every shard and thread.
+pub fn run_seed(seed: u64, run: u64) -> u64 {
+    mix(seed ^ mix(run.wrapping_add(0x5eed)))
+}
+
 fn mix(mut z: u64) -> u64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);

@@ -580,3 +580,114 @@ fn sweep_objective_constraint_and_bad_input() {
         "a rejected sweep writes no CSV"
     );
 }
+
+/// A SIL sweep (`--scenario`) over a choice key: each row is the scenario's outcome for the
+/// run's values with the run's seed — the same figures `sdu sil` gives for those settings
+/// and that seed — and the file does not depend on the number of threads.
+#[test]
+fn a_sil_sweep_over_a_choice_key_equals_the_single_sil_runs() {
+    let d = TempDir::new("sweep-sil");
+    let (one, two) = (d.path("one.csv"), d.path("two.csv"));
+    let laws = "control.damping.law=passive,on-off-skyhook";
+    for (out, threads) in [(&one, "1"), (&two, "2")] {
+        sdu(&[
+            "sweep",
+            "--scenario",
+            "bump",
+            "--param",
+            laws,
+            "--seed",
+            "7",
+            "--threads",
+            threads,
+            "--no-progress",
+            "--out",
+            out,
+        ])
+        .expect_code(0);
+    }
+    assert_eq!(
+        std::fs::read(&one).expect("one"),
+        std::fs::read(&two).expect("two"),
+        "the threads change the file"
+    );
+    let (head, rows) = read_csv(&one);
+    let col = |n: &str| {
+        head.iter()
+            .position(|h| h == n)
+            .unwrap_or_else(|| panic!("no column {n} in {head:?}"))
+    };
+    assert_eq!(rows.len(), 2);
+    for (run, row) in rows.iter().enumerate() {
+        let law = &row[col("control.damping.law")];
+        assert_eq!(row[col("scenario")], "bump");
+        assert_eq!(row[col("status")], "ok");
+        let seed = sdu_design::sweep::run_seed(7, run as u64).to_string();
+        let sil = sdu(&[
+            "sil",
+            "--scenario",
+            "bump",
+            "--format",
+            "json",
+            "--seed",
+            &seed,
+            "--out",
+            &d.path(&format!("sil-{run}")),
+            "--set",
+            &format!("control.damping.law={law}"),
+        ]);
+        let j = sil.json();
+        let o = &j["scenarios"][0];
+        for m in ["oleo_peak_body_az_fl_m_s2", "oleo_min_contact_fl_n"] {
+            let want = o["metrics"][m].as_f64().expect("metric");
+            let got: f64 = row[col(m)].parse().expect("number");
+            assert_eq!(got, want, "run {run} ({law}) {m}");
+        }
+        let pass = if o["pass"].as_bool() == Some(true) {
+            "1"
+        } else {
+            "0"
+        };
+        assert_eq!(row[col("pass")], pass, "run {run}");
+    }
+    // Bad input: a name the key does not have; a choice key in a quarter-car sweep; the
+    // quarter car's options with --scenario.
+    sdu(&[
+        "sweep",
+        "--scenario",
+        "bump",
+        "--param",
+        "control.damping.law=gentle",
+        "--out",
+        &d.path("x.csv"),
+    ])
+    .expect_code(2)
+    .stderr_has(&[
+        "`gentle` is not a value of `control.damping.law`",
+        "passive",
+    ]);
+    sdu(&[
+        "sweep",
+        "--concept",
+        "oleo",
+        "--param",
+        laws,
+        "--out",
+        &d.path("y.csv"),
+    ])
+    .expect_code(2)
+    .stderr_has(&["--scenario"]);
+    sdu(&[
+        "sweep",
+        "--scenario",
+        "bump",
+        "--concept",
+        "oleo",
+        "--out",
+        &d.path("z.csv"),
+    ])
+    .expect_code(2);
+    sdu(&["sweep", "--scenario", "nope", "--out", &d.path("w.csv")])
+        .expect_code(2)
+        .stderr_has(&["no such scenario", "twist"]);
+}
