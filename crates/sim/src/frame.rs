@@ -239,6 +239,14 @@ impl<'a, const N: usize> QuarterCar<'a, N> {
     #[inline]
     pub fn evaluate_on(&self, t: f64, y: &[f64; N], dy: &mut [f64; N], branch_t_s: f64) -> Signals {
         let floor = self.road.at_time_on(t, branch_t_s, self.speed_m_s);
+        self.evaluate_under(floor, y, dy)
+    }
+
+    /// Evaluate derivatives and all signals at state `y` with the floor under the wheel
+    /// given (height, vertical velocity and acceleration): the model as a function of its
+    /// input, e.g. to linearise it ([`crate::linear`]).
+    #[inline]
+    pub fn evaluate_under(&self, floor: WheelPath, y: &[f64; N], dy: &mut [f64; N]) -> Signals {
         let (zb, vb) = (y[0], y[1]);
         let (zw, vw) = match self.frame {
             FrameKind::OneDof => (floor.z_m, floor.v_m_s),

@@ -11,6 +11,7 @@ pub mod compare;
 pub mod concept;
 pub mod frame;
 pub mod iso8608;
+pub mod linear;
 pub mod metrics;
 pub mod road;
 pub mod simulate;

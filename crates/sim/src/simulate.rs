@@ -402,7 +402,7 @@ macro_rules! with_state_len {
         }
     };
 }
-use with_state_len;
+pub(crate) use with_state_len;
 
 /// Where the uniform samples of a run go: stored as columns ([`simulate`]) or streamed
 /// into the sample-based metrics ([`simulate_metrics`]).

@@ -1,0 +1,164 @@
+//! The quarter car in the frequency domain: its modes (natural frequencies and damping
+//! ratios) and its transfer functions from the floor to the body acceleration, the stroke
+//! and the dynamic contact force, from the model linearised about its static equilibrium
+//! ([`sdu_sim::linear`]).
+//!
+//! Why: a suspension engineer reads a suspension in the frequency domain first —
+//! transmissibility of body acceleration (comfort), dynamic wheel load (road holding) and
+//! suspension travel over 0.5–50 Hz. The linearisation is the Jacobian of the same
+//! right-hand side the time simulation integrates, so the two cannot disagree about the
+//! model; amplitude-dependent behaviour (the oleo's quadratic orifice, friction) is what the
+//! linearisation leaves out.
+//!
+//! `H(jω) = C·(jω·I − A)⁻¹·b(jω) + d(jω)` with `b(jω) = B_z + jω·B_v − ω²·B_a` (likewise
+//! `d`), per unit floor height: the body acceleration in (m/s²)/m, the stroke in m/m, the
+//! contact force in N/m. Modes from the eigenvalues `λ` of `A` (`nalgebra`'s Schur
+//! decomposition): `f_n = |λ|/2π`, `ζ = −Re λ/|λ|`; a real eigenvalue is an overdamped
+//! (first-order) mode with `ζ = 1` and its time constant.
+
+use nalgebra::{Complex, DMatrix, DVector};
+use sdu_model::UnitParams;
+use sdu_sim::linear::{LinearModel, linearise};
+use sdu_sim::{Concept, Form, FrameKind};
+use serde::Serialize;
+use std::f64::consts::PI;
+
+/// Why a frequency analysis could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum FrequencyError {
+    /// The model could not be built or linearised.
+    #[error(transparent)]
+    Model(#[from] sdu_sim::SimError),
+    /// `jω·I − A` is singular at this frequency (a mode without damping exactly there).
+    #[error("the model has an undamped mode at {0} Hz: the response is unbounded there")]
+    Singular(f64),
+}
+
+/// One mode of the linear model.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Mode {
+    /// Undamped natural frequency `|λ|/2π` \[Hz\].
+    pub natural_frequency_hz: f64,
+    /// Damping ratio `−Re λ/|λ|` (1 for a real eigenvalue).
+    pub damping_ratio: f64,
+    /// Damped frequency `|Im λ|/2π` \[Hz\] (0 for a real eigenvalue).
+    pub damped_frequency_hz: f64,
+    /// The eigenvalue's real part \[1/s\].
+    pub real_per_s: f64,
+    /// Its imaginary part (≥ 0: one per conjugate pair) \[rad/s\].
+    pub imag_rad_s: f64,
+}
+
+/// The response of one output at one frequency.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Response {
+    /// |H| (per metre of floor height, in the output's unit).
+    pub magnitude: f64,
+    /// arg H \[deg\], in (−180, 180].
+    pub phase_deg: f64,
+}
+
+/// A linearised quarter car, ready for the frequency domain.
+#[derive(Clone, Debug)]
+pub struct Linear {
+    model: LinearModel,
+    a: DMatrix<f64>,
+}
+
+impl Linear {
+    /// Linearise `concept` in `form` on `frame` for the unit `p`.
+    pub fn of(
+        p: &UnitParams,
+        concept: Concept,
+        form: Form,
+        frame: FrameKind,
+    ) -> Result<Self, FrequencyError> {
+        let model = linearise(p, concept, form, frame)?;
+        let a = DMatrix::from_row_slice(model.n, model.n, &model.a);
+        Ok(Self { model, a })
+    }
+
+    /// The linear model (A, B, C, D).
+    pub fn model(&self) -> &LinearModel {
+        &self.model
+    }
+
+    /// The outputs' names, in [`Linear::response`] order.
+    pub fn output_names(&self) -> Vec<&'static str> {
+        self.model.outputs.iter().map(|o| o.name).collect()
+    }
+
+    /// The modes, by natural frequency (one per conjugate pair; real eigenvalues included;
+    /// a zero eigenvalue — a neutral state such as a gas mass held constant — is left out).
+    pub fn modes(&self) -> Vec<Mode> {
+        let ev = self.a.complex_eigenvalues();
+        let scale = self.a.norm().max(1.0);
+        let mut out: Vec<Mode> = ev
+            .iter()
+            .filter(|l| l.im >= 0.0 && l.norm() > 1e-9 * scale)
+            .map(|l| {
+                let w = l.norm();
+                Mode {
+                    natural_frequency_hz: w / (2.0 * PI),
+                    damping_ratio: -l.re / w,
+                    damped_frequency_hz: l.im.abs() / (2.0 * PI),
+                    real_per_s: l.re,
+                    imag_rad_s: l.im,
+                }
+            })
+            .collect();
+        out.sort_by(|x, y| x.natural_frequency_hz.total_cmp(&y.natural_frequency_hz));
+        out
+    }
+
+    /// The complex response of every output at `f_hz`, per unit floor height.
+    pub fn response_complex(&self, f_hz: f64) -> Result<Vec<Complex<f64>>, FrequencyError> {
+        let n = self.model.n;
+        let w = 2.0 * PI * f_hz;
+        let jw = Complex::new(0.0, w);
+        let m = DMatrix::<Complex<f64>>::from_fn(n, n, |i, j| {
+            let diag = if i == j { jw } else { Complex::new(0.0, 0.0) };
+            diag - Complex::new(self.a[(i, j)], 0.0)
+        });
+        let [bz, bv, ba] = &self.model.b;
+        let b = DVector::<Complex<f64>>::from_fn(n, |i, _| {
+            Complex::new(bz[i] - w * w * ba[i], w * bv[i])
+        });
+        let x = m.lu().solve(&b).ok_or(FrequencyError::Singular(f_hz))?;
+        Ok(self
+            .model
+            .outputs
+            .iter()
+            .map(|o| {
+                let cx: Complex<f64> = o.c.iter().zip(x.iter()).map(|(c, xi)| xi * *c).sum();
+                cx + Complex::new(o.d[0] - w * w * o.d[2], w * o.d[1])
+            })
+            .collect())
+    }
+
+    /// Magnitude and phase of every output at `f_hz`.
+    pub fn response(&self, f_hz: f64) -> Result<Vec<Response>, FrequencyError> {
+        Ok(self
+            .response_complex(f_hz)?
+            .into_iter()
+            .map(|h| Response {
+                magnitude: h.norm(),
+                phase_deg: h.arg().to_degrees(),
+            })
+            .collect())
+    }
+}
+
+/// `points` frequencies spaced logarithmically from `f_min_hz` to `f_max_hz`, both included.
+pub fn log_frequencies(f_min_hz: f64, f_max_hz: f64, points: usize) -> Vec<f64> {
+    match points {
+        0 => Vec::new(),
+        1 => vec![f_min_hz],
+        _ => {
+            let (a, b) = (f_min_hz.ln(), f_max_hz.ln());
+            (0..points)
+                .map(|k| (a + (b - a) * k as f64 / (points - 1) as f64).exp())
+                .collect()
+        }
+    }
+}
