@@ -60,9 +60,12 @@ pub fn linearise(
     with_state_len!(state_len(frame, &strut), linearise_n(p, strut, frame))
 }
 
+/// An output: name, unit, and its value from the signals and the static contact force.
+type OutputFn = (&'static str, &'static str, fn(&Signals, f64) -> f64);
+
 /// The outputs as functions of the signals.
-fn outputs(frame: FrameKind) -> Vec<(&'static str, &'static str, fn(&Signals, f64) -> f64)> {
-    let mut v: Vec<(&'static str, &'static str, fn(&Signals, f64) -> f64)> = vec![
+fn outputs(frame: FrameKind) -> Vec<OutputFn> {
+    let mut v: Vec<OutputFn> = vec![
         ("body_acceleration_m_s2", "m/s²", |s, _| s.body[2]),
         ("stroke_m", "m", |s, _| s.stroke[0]),
     ];
