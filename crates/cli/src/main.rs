@@ -12,6 +12,7 @@ mod args;
 mod cmd_compare;
 mod cmd_config;
 mod cmd_design;
+mod cmd_frequency;
 mod cmd_hil;
 mod cmd_io;
 mod cmd_replay;
@@ -104,6 +105,8 @@ enum Command {
     Config(cmd_config::ConfigCmd),
     /// Sizing calculations of the thesis and rating checks (`sdu design all`); a failed check exits 1.
     Design(cmd_design::DesignArgs),
+    /// The quarter car linearised: modes and transfer functions from the floor (Bode table, CSV, JSON).
+    Frequency(cmd_frequency::FrequencyArgs),
     /// Grid or random sweeps over configuration keys, in parallel, to one CSV; `sdu sweep merge` joins shards.
     Sweep(cmd_sweep::SweepArgs),
     /// Software-in-the-loop scenarios (controller against the vehicle twin) with pass criteria; a FAIL exits 1.
@@ -199,6 +202,7 @@ fn main() -> ExitCode {
         Command::Config(c) => cmd_config::run(&cli.global, &c),
         Command::Strut(c) => cmd_strut::run(&cli.global, &c),
         Command::Design(a) => cmd_design::run(&cli.global, &a),
+        Command::Frequency(a) => cmd_frequency::run(&cli.global, &a),
         Command::Sweep(a) => cmd_sweep::run(&cli.global, &a),
         Command::Sil(a) => cmd_sil::run(&cli.global, &a),
         Command::Report(a) => cmd_report::run(&cli.global, &a),

@@ -258,3 +258,57 @@ fn a_check_without_a_value_is_not_checkable_and_named() {
     assert!(c["capacity"].is_f64(), "{c}");
     assert!(c["status"] == "PASS" || c["status"] == "FAIL", "{c}");
 }
+
+/// `sdu frequency`: modes and the Bode table of the linearised quarter car, as JSON and
+/// CSV, the response at 0.5 Hz close to the static gain (a body that follows the floor:
+/// stroke → 0, body acceleration → −ω²·z); bad input exits 2 naming the flag.
+#[test]
+fn frequency_reports_modes_and_the_response() {
+    let d = crate::common::TempDir::new("frequency");
+    let csv = d.path("bode.csv");
+    let r = sdu(&[
+        "frequency",
+        "--concept",
+        "coilover",
+        "--form",
+        "thesis",
+        "--frame",
+        "2dof",
+        "--f-min",
+        "0.05",
+        "--f-max",
+        "50",
+        "--points",
+        "5",
+        "--format",
+        "json",
+        "--csv",
+        &csv,
+    ]);
+    r.expect_code(0);
+    let j = r.json();
+    let modes = j["modes"].as_array().expect("modes");
+    assert_eq!(modes.len(), 2, "{j}");
+    let resp = j["response"].as_array().expect("response");
+    assert_eq!(resp.len(), 5);
+    let first = &resp[0]["outputs"];
+    let w = 2.0 * std::f64::consts::PI * 0.05;
+    let acc = first[0]["magnitude"].as_f64().expect("|H|");
+    assert!((acc / (w * w) - 1.0).abs() < 0.01, "{acc}");
+    let text = std::fs::read_to_string(&csv).expect("csv");
+    let head = text.lines().next().expect("header");
+    assert!(
+        head.starts_with("frequency_hz,body_acceleration_m_s2_magnitude_per_m"),
+        "{head}"
+    );
+    assert_eq!(text.lines().count(), 6);
+    sdu(&["frequency", "--concept", "coilover", "--f-max", "1e9"])
+        .expect_code(2)
+        .stderr_has(&["--f-max"]);
+    sdu(&["frequency", "--concept", "nope"])
+        .expect_code(2)
+        .stderr_has(&["--concept"]);
+    sdu(&["frequency", "--concept", "coilover", "--points", "1"])
+        .expect_code(2)
+        .stderr_has(&["--points"]);
+}

@@ -1,0 +1,226 @@
+//! `sdu frequency`: the quarter car in the frequency domain, linearised about its static
+//! equilibrium (`sdu-frequency`): its modes and the transfer functions from the floor to the
+//! body acceleration, the stroke and (2-DOF) the dynamic contact force, per unit floor
+//! height, over a logarithmic frequency grid.
+
+use crate::args::{parse_concept, parse_form, parse_frame};
+use crate::output::{persist, temp_beside};
+use crate::{Failure, Format, GlobalOpts, load_config};
+use anyhow::anyhow;
+use clap::Args;
+use sdu_frequency::{Linear, log_frequencies};
+use std::io::Write;
+use std::path::PathBuf;
+
+/// The band the grid may span [Hz] (assumed: well below the slowest and above the fastest
+/// mode a unit has; the linear model itself has no limit).
+const F_RANGE_HZ: (f64, f64) = (1e-3, 1e4);
+
+/// Most grid points (a table per output is printed).
+const MAX_POINTS: usize = 10_000;
+
+#[derive(Args, Debug)]
+#[command(
+    after_help = "Linearised about the static equilibrium on a flat floor (the \
+Jacobian of the model's own right-hand side): modes (natural frequency, damping ratio) and \
+|H|, phase of body acceleration [(m/s²)/m], stroke [m/m] and dynamic contact force [N/m, \
+2-DOF] per metre of floor height. Amplitude-dependent effects (the oleo's quadratic orifice, \
+friction) are what a linearisation leaves out.
+
+Example:
+  sdu frequency --concept coilover --frame 2dof --f-min 0.5 --f-max 50 --points 60"
+)]
+pub struct FrequencyArgs {
+    /// Concept: coilover, airspring, servo, hydropneumatic, oleo.
+    #[arg(long)]
+    pub concept: String,
+    /// Model form: thesis, physical.
+    #[arg(long, default_value = "physical")]
+    pub form: String,
+    /// Frame: 1dof, 2dof.
+    #[arg(long, default_value = "2dof")]
+    pub frame: String,
+    /// Lowest frequency [Hz].
+    #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
+    pub f_min: f64,
+    /// Highest frequency [Hz].
+    #[arg(long, default_value_t = 50.0, allow_negative_numbers = true)]
+    pub f_max: f64,
+    /// Grid points, logarithmically spaced, both ends included.
+    #[arg(long, default_value_t = 40)]
+    pub points: usize,
+    /// Also write the response as CSV (frequency_hz, then |H| and phase per output).
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Output format of stdout.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}
+
+pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
+    let cfg = load_config(g)?;
+    let concept = parse_concept(&a.concept)
+        .map_err(|e| Failure::input(anyhow!("--concept {}: {e}", a.concept)))?;
+    let form =
+        parse_form(&a.form).map_err(|e| Failure::input(anyhow!("--form {}: {e}", a.form)))?;
+    let frame =
+        parse_frame(&a.frame).map_err(|e| Failure::input(anyhow!("--frame {}: {e}", a.frame)))?;
+    let (lo, hi) = F_RANGE_HZ;
+    for (flag, v) in [("--f-min", a.f_min), ("--f-max", a.f_max)] {
+        if !(v.is_finite() && (lo..=hi).contains(&v)) {
+            return Err(Failure::input(anyhow!(
+                "{flag} {}: allowed {lo} ..= {hi} Hz",
+                sdu_params::Num(v)
+            )));
+        }
+    }
+    if a.f_max <= a.f_min {
+        return Err(Failure::input(anyhow!(
+            "--f-max {} must be above --f-min {}",
+            sdu_params::Num(a.f_max),
+            sdu_params::Num(a.f_min)
+        )));
+    }
+    if !(2..=MAX_POINTS).contains(&a.points) {
+        return Err(Failure::input(anyhow!(
+            "--points {}: allowed 2 ..= {MAX_POINTS}",
+            a.points
+        )));
+    }
+    let lin = Linear::of(cfg.unit(), concept, form, frame).map_err(Failure::run)?;
+    let modes = lin.modes();
+    let names = lin.output_names();
+    let freqs = log_frequencies(a.f_min, a.f_max, a.points);
+    let mut rows = Vec::with_capacity(freqs.len());
+    for &f in &freqs {
+        rows.push((f, lin.response(f).map_err(Failure::run)?));
+    }
+    if let Some(path) = &a.csv {
+        let mut tmp = temp_beside(path).map_err(Failure::input)?;
+        let mut s = String::from("frequency_hz");
+        for n in &names {
+            s.push_str(&format!(",{n}_magnitude_per_m,{n}_phase_deg"));
+        }
+        s.push('\n');
+        for (f, r) in &rows {
+            s.push_str(&sdu_model::CsvNumber(*f).to_string());
+            for x in r {
+                s.push_str(&format!(
+                    ",{},{}",
+                    sdu_model::CsvNumber(x.magnitude),
+                    sdu_model::CsvNumber(x.phase_deg)
+                ));
+            }
+            s.push('\n');
+        }
+        tmp.as_file_mut()
+            .write_all(s.as_bytes())
+            .map_err(|e| Failure::run(anyhow!("cannot write {}: {e}", path.display())))?;
+        persist(tmp, path).map_err(Failure::run)?;
+    }
+    let title = format!(
+        "{} {} {} linearised about its static equilibrium",
+        concept.name(),
+        form.name(),
+        frame.name()
+    );
+    match a.format {
+        Format::Json => {
+            let doc = serde_json::json!({
+                "concept": concept.name(),
+                "form": form.name(),
+                "frame": frame.name(),
+                "modes": modes,
+                "outputs": names,
+                "response": rows.iter().map(|(f, r)| serde_json::json!({
+                    "frequency_hz": f,
+                    "outputs": r,
+                })).collect::<Vec<_>>(),
+            });
+            outln!(
+                "{}",
+                serde_json::to_string_pretty(&doc).map_err(Failure::run)?
+            );
+        }
+        Format::Text | Format::Markdown => {
+            let md = a.format == Format::Markdown;
+            outln!("{}{title}", if md { "## " } else { "" });
+            outln!();
+            outln!(
+                "{}",
+                table(
+                    md,
+                    &[
+                        "mode",
+                        "natural frequency [Hz]",
+                        "damping ratio",
+                        "damped frequency [Hz]"
+                    ],
+                    &modes
+                        .iter()
+                        .enumerate()
+                        .map(|(i, m)| vec![
+                            (i + 1).to_string(),
+                            format!("{:.3}", m.natural_frequency_hz),
+                            format!("{:.4}", m.damping_ratio),
+                            format!("{:.3}", m.damped_frequency_hz),
+                        ])
+                        .collect::<Vec<_>>()
+                )
+            );
+            let mut head = vec!["f [Hz]".to_string()];
+            for n in &names {
+                head.push(format!("|{n}| per m"));
+                head.push(format!("{n} phase [deg]"));
+            }
+            let head_ref: Vec<&str> = head.iter().map(String::as_str).collect();
+            let body: Vec<Vec<String>> = rows
+                .iter()
+                .map(|(f, r)| {
+                    let mut v = vec![format!("{f:.4}")];
+                    for x in r {
+                        v.push(format!("{:.6e}", x.magnitude));
+                        v.push(format!("{:.2}", x.phase_deg));
+                    }
+                    v
+                })
+                .collect();
+            outln!("{}", table(md, &head_ref, &body));
+        }
+    }
+    Ok(())
+}
+
+/// A plain or Markdown table.
+fn table(md: bool, head: &[&str], rows: &[Vec<String>]) -> String {
+    if md {
+        let mut s = format!("| {} |\n|{}\n", head.join(" | "), "---|".repeat(head.len()));
+        for r in rows {
+            s.push_str(&format!("| {} |\n", r.join(" | ")));
+        }
+        return s;
+    }
+    let w: Vec<usize> = (0..head.len())
+        .map(|i| {
+            rows.iter()
+                .map(|r| r[i].chars().count())
+                .chain([head[i].chars().count()])
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    let line = |v: Vec<&str>| {
+        v.iter()
+            .zip(&w)
+            .map(|(c, w)| format!("{c:>w$}"))
+            .collect::<Vec<_>>()
+            .join("  ")
+    };
+    let mut s = line(head.to_vec());
+    s.push('\n');
+    for r in rows {
+        s.push_str(&line(r.iter().map(String::as_str).collect()));
+        s.push('\n');
+    }
+    s
+}
