@@ -49,6 +49,10 @@ pub struct FrequencyArgs {
     /// Grid points, logarithmically spaced, both ends included.
     #[arg(long, default_value_t = 40)]
     pub points: usize,
+    /// Stepped sine (the nonlinear model) at these floor amplitudes too, e.g. `1mm,5mm`:
+    /// first harmonic and distortion (harmonics 2–5) per output, after a 6 s transient.
+    #[arg(long, value_delimiter = ',', value_name = "A")]
+    pub amplitude: Vec<String>,
     /// Also write the response as CSV (frequency_hz, then |H| and phase per output).
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
@@ -87,6 +91,26 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
             a.points
         )));
     }
+    let amplitudes = a
+        .amplitude
+        .iter()
+        .map(|s| parse_amplitude(s, cfg.unit()))
+        .collect::<Result<Vec<f64>, Failure>>()?;
+    let sine = sdu_frequency::SineOptions::default();
+    if !amplitudes.is_empty() {
+        // The floor's wavelength speed/f must be one the floor allows.
+        let (wl, wh) = (1e-3, 1e3);
+        if sine.speed_m_s / a.f_max < wl || sine.speed_m_s / a.f_min > wh {
+            return Err(Failure::input(anyhow!(
+                "--amplitude with --f-min {} --f-max {}: a stepped sine runs at {} m/s over a floor of wavelength speed/f, allowed {wl} ..= {wh} m (`road.sine.wavelength_m`): frequencies {} ..= {} Hz",
+                sdu_params::Num(a.f_min),
+                sdu_params::Num(a.f_max),
+                sine.speed_m_s,
+                sine.speed_m_s / wh,
+                sine.speed_m_s / wl
+            )));
+        }
+    }
     let lin = Linear::of(cfg.unit(), concept, form, frame).map_err(Failure::run)?;
     let modes = lin.modes();
     let names = lin.output_names();
@@ -95,14 +119,32 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
     for &f in &freqs {
         rows.push((f, lin.response(f).map_err(Failure::run)?));
     }
+    let mut stepped = Vec::new();
+    for &amp in &amplitudes {
+        let mut per_f = Vec::with_capacity(freqs.len());
+        for &f in &freqs {
+            let h = sdu_frequency::stepped_sine(cfg.unit(), concept, form, frame, amp, f, &sine)
+                .map_err(|e| Failure::run(anyhow!("stepped sine at {f} Hz, {amp} m: {e}")))?;
+            per_f.push(h);
+        }
+        stepped.push((amp, per_f));
+    }
     if let Some(path) = &a.csv {
         let mut tmp = temp_beside(path).map_err(Failure::input)?;
         let mut s = String::from("frequency_hz");
         for n in &names {
             s.push_str(&format!(",{n}_magnitude_per_m,{n}_phase_deg"));
         }
+        for (amp, _) in &stepped {
+            let mm = amp * 1e3;
+            for n in &names {
+                s.push_str(&format!(
+                    ",{n}_sine_{mm}mm_magnitude_per_m,{n}_sine_{mm}mm_phase_deg,{n}_sine_{mm}mm_distortion"
+                ));
+            }
+        }
         s.push('\n');
-        for (f, r) in &rows {
+        for (k, (f, r)) in rows.iter().enumerate() {
             s.push_str(&sdu_model::CsvNumber(*f).to_string());
             for x in r {
                 s.push_str(&format!(
@@ -110,6 +152,16 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
                     sdu_model::CsvNumber(x.magnitude),
                     sdu_model::CsvNumber(x.phase_deg)
                 ));
+            }
+            for (_, per_f) in &stepped {
+                for h in &per_f[k] {
+                    s.push_str(&format!(
+                        ",{},{},{}",
+                        sdu_model::CsvNumber(h.magnitude),
+                        sdu_model::CsvNumber(h.phase_deg),
+                        sdu_model::CsvNumber(h.distortion)
+                    ));
+                }
             }
             s.push('\n');
         }
@@ -135,6 +187,13 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
                 "response": rows.iter().map(|(f, r)| serde_json::json!({
                     "frequency_hz": f,
                     "outputs": r,
+                })).collect::<Vec<_>>(),
+                "stepped_sine": stepped.iter().map(|(amp, per_f)| serde_json::json!({
+                    "amplitude_m": amp,
+                    "response": freqs.iter().zip(per_f).map(|(f, h)| serde_json::json!({
+                        "frequency_hz": f,
+                        "outputs": h,
+                    })).collect::<Vec<_>>(),
                 })).collect::<Vec<_>>(),
             });
             outln!(
@@ -186,9 +245,70 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
                 })
                 .collect();
             outln!("{}", table(md, &head_ref, &body));
+            for (amp, per_f) in &stepped {
+                outln!(
+                    "{}stepped sine, floor amplitude {} mm (first harmonic per m of floor; distortion = harmonics 2–5 / first)",
+                    if md { "### " } else { "" },
+                    amp * 1e3
+                );
+                outln!();
+                let mut head = vec!["f [Hz]".to_string()];
+                for n in &names {
+                    head.push(format!("|{n}| per m"));
+                    head.push(format!("{n} distortion"));
+                }
+                let head_ref: Vec<&str> = head.iter().map(String::as_str).collect();
+                let body: Vec<Vec<String>> = freqs
+                    .iter()
+                    .zip(per_f)
+                    .map(|(f, h)| {
+                        let mut v = vec![format!("{f:.4}")];
+                        for x in h {
+                            v.push(format!("{:.6e}", x.magnitude));
+                            v.push(format!("{:.4}", x.distortion));
+                        }
+                        v
+                    })
+                    .collect();
+                outln!("{}", table(md, &head_ref, &body));
+            }
         }
     }
     Ok(())
+}
+
+/// A floor amplitude `1mm`, `0.5 mm` or `0.002m`, inside `road.sine.amplitude_m`'s range.
+fn parse_amplitude(s: &str, p: &sdu_model::UnitParams) -> Result<f64, Failure> {
+    let t = s.trim();
+    let (num, scale) = if let Some(n) = t.strip_suffix("mm") {
+        (n, 1e-3)
+    } else if let Some(n) = t.strip_suffix('m') {
+        (n, 1.0)
+    } else {
+        return Err(Failure::input(anyhow!(
+            "--amplitude {s}: give a length with its unit, e.g. 1mm or 0.002m"
+        )));
+    };
+    let v = num
+        .trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
+        .ok_or_else(|| {
+            Failure::input(anyhow!("--amplitude {s}: `{}` is not a number", num.trim()))
+        })?
+        * scale;
+    let leaf = sdu_params::lookup(sdu_params::Params::fields(p), "road.sine.amplitude_m")
+        .map(|l| l.2)
+        .ok_or_else(|| Failure::run(anyhow!("internal: road.sine.amplitude_m is not declared")))?;
+    if !leaf.range.contains(v) {
+        return Err(Failure::input(anyhow!(
+            "--amplitude {s}: {} m is outside the floor's amplitude range {} [m] (`road.sine.amplitude_m`)",
+            sdu_params::Num(v),
+            leaf.allowed()
+        )));
+    }
+    Ok(v)
 }
 
 /// A plain or Markdown table.

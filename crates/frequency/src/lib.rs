@@ -162,3 +162,107 @@ pub fn log_frequencies(f_min_hz: f64, f_max_hz: f64, points: usize) -> Vec<f64> 
         }
     }
 }
+
+/// How a stepped sine is run (see [`stepped_sine`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SineOptions {
+    /// Simulated time before the analysed cycles: the transient's decay \[s\].
+    pub settle_s: f64,
+    /// Whole cycles analysed at the end of the run.
+    pub cycles: u32,
+    /// Samples per cycle (the analysis and the output grid).
+    pub samples_per_cycle: u32,
+    /// Travel speed \[m/s\]; the floor's wavelength is `speed / f`.
+    pub speed_m_s: f64,
+    /// Integrator relative tolerance.
+    pub rtol: f64,
+}
+
+impl Default for SineOptions {
+    /// 6 s to settle (assumed: the slowest lightly damped mode of a unit, ζ ≈ 0.13 at
+    /// 2 Hz, decays to e⁻⁹ in 6 s), 10 cycles of 64 samples at 1 m/s, rtol 1e-8.
+    fn default() -> Self {
+        Self {
+            settle_s: 6.0,
+            cycles: 10,
+            samples_per_cycle: 64,
+            speed_m_s: 1.0,
+            rtol: 1e-8,
+        }
+    }
+}
+
+/// One output's steady response to a sine floor.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Harmonic {
+    /// First harmonic per unit floor height (the floor's own first harmonic).
+    #[serde(skip)]
+    pub h1: Complex<f64>,
+    /// |h1|.
+    pub magnitude: f64,
+    /// arg h1 \[deg\].
+    pub phase_deg: f64,
+    /// Harmonics 2–5 against the first, `√Σ|X_k|²/|X_1|` \[-\].
+    pub distortion: f64,
+}
+
+/// The nonlinear model under a sine floor of `amplitude_m` at `f_hz` (a stepped sine, one
+/// frequency): simulated until the transient has decayed, then the first harmonic of every
+/// output over whole cycles against the floor's (a DFT at the drive frequency), and the
+/// distortion from harmonics 2–5. For a linear model it is the linearisation's `H`.
+pub fn stepped_sine(
+    p: &UnitParams,
+    concept: Concept,
+    form: Form,
+    frame: FrameKind,
+    amplitude_m: f64,
+    f_hz: f64,
+    o: &SineOptions,
+) -> Result<Vec<Harmonic>, FrequencyError> {
+    let period = 1.0 / f_hz;
+    let duration = o.settle_s + f64::from(o.cycles) * period;
+    let spec = sdu_sim::RunSpec {
+        road: sdu_sim::RoadSpec::Sine(Some(amplitude_m), Some(o.speed_m_s / f_hz)),
+        speed_m_s: o.speed_m_s,
+        duration_s: duration,
+        sample_rate_hz: f64::from(o.samples_per_cycle) * f_hz,
+        tol: sdu_ode::Tolerances {
+            rtol: o.rtol,
+            atol: o.rtol * 1e-3,
+        },
+        ..sdu_sim::RunSpec::thesis_bump(concept, form, frame)
+    };
+    let run = sdu_sim::simulate(p, &spec)?;
+    let n = (o.cycles * o.samples_per_cycle) as usize;
+    let col = |name: &str| -> &[f64] {
+        let c = run.series.column(name).unwrap_or(&[]);
+        &c[c.len().saturating_sub(n)..]
+    };
+    let t = col("time_s");
+    let dft = |y: &[f64], m: f64| -> Complex<f64> {
+        y.iter()
+            .zip(t)
+            .map(|(v, tk)| Complex::from_polar(*v, -m * 2.0 * PI * f_hz * tk))
+            .sum()
+    };
+    let floor = dft(col("floor_z_m"), 1.0);
+    let mut names = vec!["body_a_m_s2", "stroke_m"];
+    if frame == FrameKind::TwoDof {
+        names.push("contact_force_n");
+    }
+    Ok(names
+        .into_iter()
+        .map(|name| {
+            let y = col(name);
+            let x1 = dft(y, 1.0);
+            let rest: f64 = (2..=5).map(|m| dft(y, f64::from(m)).norm_sqr()).sum();
+            let h1 = x1 / floor;
+            Harmonic {
+                h1,
+                magnitude: h1.norm(),
+                phase_deg: h1.arg().to_degrees(),
+                distortion: rest.sqrt() / x1.norm(),
+            }
+        })
+        .collect())
+}

@@ -160,3 +160,53 @@ fn every_concept_and_form_linearises_and_is_stable() {
         }
     }
 }
+
+/// The stepped sine of a linear model (the coil-over, 1 mm) agrees with its linearisation
+/// within 1 % in magnitude (and 1° in phase), with no distortion to speak of; the oleo's
+/// response depends on the amplitude (its orifice is quadratic).
+#[test]
+fn the_stepped_sine_of_a_linear_model_is_its_linearisation() {
+    let p = unit();
+    let o = sdu_frequency::SineOptions::default();
+    let lin = Linear::of(&p, Concept::Coilover, Form::Thesis, FrameKind::TwoDof).expect("linear");
+    for f in [0.7, 2.0, 5.0, 21.4, 40.0] {
+        let want = lin.response_complex(f).expect("regular");
+        let got = sdu_frequency::stepped_sine(
+            &p,
+            Concept::Coilover,
+            Form::Thesis,
+            FrameKind::TwoDof,
+            0.001,
+            f,
+            &o,
+        )
+        .expect("runs");
+        for (g, w) in got.iter().zip(&want) {
+            let rel = (g.h1.norm() - w.norm()).abs() / w.norm();
+            let dphase = (g.h1 / w).arg().to_degrees().abs();
+            assert!(
+                rel < 0.01 && dphase < 1.0,
+                "{f} Hz: {} vs {} ({rel:e}, {dphase}°)",
+                g.h1,
+                w
+            );
+            assert!(g.distortion < 1e-3, "{f} Hz: distortion {}", g.distortion);
+        }
+    }
+    // The physical oleo at 5 Hz: 1 mm and 5 mm give different transmissibilities.
+    let at = |a: f64| {
+        sdu_frequency::stepped_sine(
+            &p,
+            Concept::Oleo,
+            Form::Physical,
+            FrameKind::TwoDof,
+            a,
+            5.0,
+            &o,
+        )
+        .expect("runs")[0]
+            .magnitude
+    };
+    let (small, large) = (at(0.001), at(0.005));
+    assert!((small / large - 1.0).abs() > 0.02, "{small} {large}");
+}

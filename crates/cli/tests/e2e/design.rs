@@ -302,6 +302,47 @@ fn frequency_reports_modes_and_the_response() {
         "{head}"
     );
     assert_eq!(text.lines().count(), 6);
+    // The stepped sine of the linear coil-over: its first harmonic is the linear |H|.
+    let r = sdu(&[
+        "frequency",
+        "--concept",
+        "coilover",
+        "--form",
+        "thesis",
+        "--f-min",
+        "1",
+        "--f-max",
+        "8",
+        "--points",
+        "2",
+        "--amplitude",
+        "1mm",
+        "--format",
+        "json",
+    ]);
+    r.expect_code(0);
+    let j = r.json();
+    let lin = j["response"][1]["outputs"][0]["magnitude"]
+        .as_f64()
+        .expect("|H|");
+    let sine = &j["stepped_sine"][0];
+    assert_eq!(sine["amplitude_m"], 0.001);
+    let got = sine["response"][1]["outputs"][0]["magnitude"]
+        .as_f64()
+        .expect("|H1|");
+    assert!((got / lin - 1.0).abs() < 0.01, "{got} vs {lin}");
+    sdu(&[
+        "frequency",
+        "--concept",
+        "coilover",
+        "--amplitude",
+        "1 parsec",
+    ])
+    .expect_code(2)
+    .stderr_has(&["--amplitude"]);
+    sdu(&["frequency", "--concept", "coilover", "--amplitude", "2m"])
+        .expect_code(2)
+        .stderr_has(&["road.sine.amplitude_m"]);
     sdu(&["frequency", "--concept", "coilover", "--f-max", "1e9"])
         .expect_code(2)
         .stderr_has(&["--f-max"]);
