@@ -410,6 +410,13 @@ trait Recorder {
     /// One sample row: the base columns, the strut's aux columns, the actuator columns (as
     /// many as the run records).
     fn push(&mut self, row: &[f64]);
+    /// Whether the body's displacement and acceleration are all this recorder needs of a
+    /// sample ([`Recorder::push_body`] instead of whole rows).
+    fn body_only(&self) -> bool {
+        false
+    }
+    /// One sample's body displacement and acceleration (when [`Recorder::body_only`]).
+    fn push_body(&mut self, _z_m: f64, _a_m_s2: f64) {}
 }
 
 /// Stored columns.
@@ -441,9 +448,20 @@ struct Streamed<'w> {
     last: [f64; ROW_LEN],
     ever_set: [bool; ROW_LEN],
     n: usize,
+    /// Whole rows are needed (the actuated metrics read the first and the last).
+    rows: bool,
 }
 
 impl Recorder for Streamed<'_> {
+    fn body_only(&self) -> bool {
+        !self.rows
+    }
+    #[inline]
+    fn push_body(&mut self, z_m: f64, a_m_s2: f64) {
+        self.n += 1;
+        self.wk.push(a_m_s2);
+        self.body_z.push(z_m);
+    }
     #[inline]
     fn push(&mut self, row: &[f64]) {
         self.n += 1;
@@ -507,6 +525,7 @@ pub fn simulate_metrics(
         last: [f64::NAN; ROW_LEN],
         ever_set: [false; ROW_LEN],
         n: 0,
+        rows: strut.actuated().is_some(),
     };
     let core = with_state_len!(
         state_len(spec.frame, &strut),
@@ -624,6 +643,7 @@ fn run_n<const N: usize>(
         names.extend(actuators::COLUMNS.iter().map(|s| s.to_string()));
     }
     let width = names.len();
+    let body_only = rec.body_only();
     let dt = 1.0 / spec.sample_rate_hz;
     let mut next_k: usize = 1;
 
@@ -691,8 +711,13 @@ fn run_n<const N: usize>(
                             break;
                         }
                         d.eval(tk.max(t0), &mut yk);
-                        let row = Actuators::row_from(discrete, &snapshot, &yk);
-                        rec.push(&sample_row(&snapshot, row, tk, &yk, branch, n_aux)[..width]);
+                        if body_only {
+                            let s = snapshot.evaluate_on(tk, &yk, &mut scratch, branch);
+                            rec.push_body(s.body[0], s.body[2]);
+                        } else {
+                            let row = Actuators::row_from(discrete, &snapshot, &yk);
+                            rec.push(&sample_row(&snapshot, row, tk, &yk, branch, n_aux)[..width]);
+                        }
                         next_k += 1;
                     }
                     Control::Continue
