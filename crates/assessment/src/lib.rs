@@ -10,7 +10,7 @@
 //! `sdu_report::write_html`; `sdu simulate`, `sdu compare` and `sdu sil` draw their figures
 //! with [`figures`].
 //!
-//! Sections (stable ids): `summary`, `claims`, `comparison`, `design`, `scenarios` (one
+//! Sections (stable ids): `summary`, `claims`, `comparison`, `design`, `frequency`, `scenarios` (one
 //! subsection per scenario, id = the scenario's name), `assumptions`, `reproduce`. Every
 //! number in the report is computed in the run that writes it; the assumption lists are the
 //! crates' own (`ASSUMPTIONS.md` in `crates/sim`, `crates/control`, `crates/sil`).
@@ -19,6 +19,7 @@ pub mod assumptions;
 pub mod claims;
 pub mod design;
 pub mod figures;
+pub mod frequency;
 pub mod markdown;
 pub mod sections;
 
@@ -62,6 +63,8 @@ pub struct Inputs<'a> {
     pub compared: Result<&'a Compared, String>,
     /// The design reports ([`design::compute`]), or why they could not be computed.
     pub design: Result<&'a [sdu_design::Report], String>,
+    /// The five concepts linearised ([`frequency::compute`]), or why they could not be.
+    pub frequency: Result<&'a [frequency::ConceptResponse], String>,
     /// The SIL scenarios, in order.
     pub ran: &'a [Ran],
     /// Their totals.
@@ -88,11 +91,16 @@ pub fn build(inputs: &Inputs<'_>) -> Report {
         Ok(d) => sections::design(d),
         Err(e) => sections::failed("design", "Design tools", e),
     };
+    let freq = match &inputs.frequency {
+        Ok(r) => frequency::section(r),
+        Err(e) => sections::failed("frequency", "Frequency response (linearised)", e),
+    };
     Report::new("SDU suspension-drive unit — engineering report", subtitle)
         .with_section(sections::summary(inputs))
         .with_section(claims::section(inputs.ran, inputs.design.as_deref().ok()))
         .with_section(comparison)
         .with_section(design)
+        .with_section(freq)
         .with_section(sections::scenarios(inputs))
         .with_section(assumptions::section(inputs.setup))
         .with_section(sections::reproduce(inv))

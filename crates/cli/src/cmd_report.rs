@@ -95,12 +95,14 @@ pub fn run(g: &GlobalOpts, a: &ReportArgs) -> Result<(), Failure> {
         report_path: path.clone(),
     };
     let text = |f: &Failure| format!("{:#}", f.error);
+    let frequency = sdu_assessment::frequency::compute(cfg.unit());
     let report = sdu_assessment::build(&Inputs {
         invocation: &invocation,
         config: &cfg,
         setup: &setup,
         compared: compared.as_ref().map_err(text),
         design: design.as_ref().map(Vec::as_slice).map_err(text),
+        frequency: frequency.as_ref().map(Vec::as_slice).map_err(String::clone),
         ran: &ran,
         totals: &totals,
     });

@@ -319,11 +319,12 @@ fn sil_sprung_mass_changes_the_twin_and_a_contradiction_is_refused() {
 }
 
 /// The section ids `sdu report` promises.
-const SECTIONS: [&str; 7] = [
+const SECTIONS: [&str; 8] = [
     "summary",
     "claims",
     "comparison",
     "design",
+    "frequency",
     "scenarios",
     "assumptions",
     "reproduce",
@@ -361,6 +362,16 @@ fn report_writes_one_self_contained_html_file() {
         assert!(r.stdout.contains(s), "stdout does not list {s}");
     }
     assert!(html.contains("<svg"), "no inline figure");
+    // The frequency section: the five concepts' modes.
+    let freq = html
+        .split("<section id=\"frequency\">")
+        .nth(1)
+        .and_then(|t| t.split("</section>").next())
+        .expect("the frequency section");
+    for c in ["coilover", "airspring", "servo", "hydropneumatic", "oleo"] {
+        assert!(freq.contains(c), "no {c} in the frequency section");
+    }
+    assert!(freq.contains("Hz, ζ"), "no modes");
     assert!(
         !html.contains("http://") && !html.contains("https://"),
         "the report must not reference anything outside itself"
