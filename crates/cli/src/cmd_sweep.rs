@@ -44,9 +44,13 @@ gapless prefix of the runs) to --out with `state=interrupted done=A..C` in its f
 removes its temporary file and exits 130.
 
 Threads: all cores by default; --threads N or RAYON_NUM_THREADS=N.
-Several machines: run `--shard I/N` (1-based; e.g. I=$SLURM_ARRAY_TASK_ID) on each, then
-`sdu sweep merge shard-*.csv --out all.csv`; the merge equals the unsharded sweep, byte for
-byte, or is refused (`sdu sweep merge --help`).
+Several machines: run `--shard I/N` (1-based) on each, or under a job scheduler
+`--shard auto/N`, the shard from the task's index: a Slurm job array (`sbatch
+--array=0-(N-1)` or `1-N`; SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN, the array's task
+count must be N) or a Kubernetes Indexed Job (JOB_COMPLETION_INDEX, 0-based, completions N);
+a missing or bad variable is bad input. Then `sdu sweep merge shard-*.csv --out all.csv`;
+the merge equals the unsharded sweep, byte for byte, or is refused (`sdu sweep merge
+--help`). docs/cluster.md: sbatch and Kubernetes examples, sizing.
 
 Exit codes: 0 every run ok; 1 some run failed (its row says why); 2 bad input; 130
 interrupted (the finished rows are kept, marked).
@@ -136,8 +140,9 @@ pub struct SweepRunArgs {
     /// Seed of --random.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Run one slice I/N of the sweep (1-based).
-    #[arg(long, value_name = "I/N")]
+    /// Run one slice I/N of the sweep (1-based), or auto/N: I from the job scheduler's
+    /// task index (SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN, or JOB_COMPLETION_INDEX).
+    #[arg(long, value_name = "I/N|auto/N")]
     pub shard: Option<String>,
     /// Output CSV.
     #[arg(long, required = true)]
@@ -329,7 +334,7 @@ fn sweep_failure(e: sweep::SweepError) -> Failure {
     use sweep::SweepError as E;
     Failure::input(match e {
         E::BadParam { arg, why } => anyhow!("--param {arg}: {why}"),
-        E::BadShard { arg, why } => anyhow!("--shard {arg}: {why}"),
+        E::BadShard { arg, why } | E::ShardEnv { arg, why, .. } => anyhow!("--shard {arg}: {why}"),
         E::BadConstraint { arg, why } => anyhow!("--constraint {arg}: {why}"),
         E::NoRandomRuns => anyhow!("--random 0: {e}"),
         E::TooManyRuns => anyhow!("{e} (--random N)"),
@@ -469,7 +474,11 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
     };
     let total = plan.validate().map_err(sweep_failure)?;
     let shard = match &a.shard {
-        Some(s) => Shard::parse(s).map_err(sweep_failure)?,
+        // `I/N`, or `auto/N` with I from the scheduler (Slurm array task, Kubernetes index).
+        Some(s) => Shard::resolve(s, |k| {
+            std::env::var_os(k).map(|v| v.to_string_lossy().into_owned())
+        })
+        .map_err(sweep_failure)?,
         None => Shard::ALL,
     };
     let range = shard.range(total);

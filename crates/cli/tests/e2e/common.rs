@@ -95,14 +95,25 @@ pub fn shared<T>(f: impl FnOnce() -> T) -> T {
 
 /// Run `sdu args…`; checks it exited normally and did not panic.
 pub fn sdu<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> Run {
+    sdu_env(args, &[])
+}
+
+/// [`sdu`] with environment variables changed: `(NAME, Some(value))` sets one, `(NAME,
+/// None)` removes it (the rest of the test's environment is inherited).
+pub fn sdu_env<S: AsRef<std::ffi::OsStr>>(args: &[S], env: &[(&str, Option<&str>)]) -> Run {
     let _shared = (!ALONE.get()).then(|| {
         GATE.read()
             .unwrap_or_else(std::sync::PoisonError::into_inner)
     });
-    let out = Command::new(env!("CARGO_BIN_EXE_sdu"))
-        .args(args)
-        .output()
-        .expect("the sdu binary must start");
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_sdu"));
+    cmd.args(args);
+    for (name, value) in env {
+        match value {
+            Some(v) => cmd.env(name, v),
+            None => cmd.env_remove(name),
+        };
+    }
+    let out = cmd.output().expect("the sdu binary must start");
     // Arguments as failure messages show them: a long one cut, with its length.
     let shown: Vec<String> = args
         .iter()

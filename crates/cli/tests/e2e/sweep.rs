@@ -2,7 +2,8 @@
 //! `# sdu-sweep` first line; shards merging to the unsharded sweep byte for byte; merges
 //! refused (exit 2, naming the runs) for missing, duplicate, truncated, mismatched and
 //! interrupted shards and for files that are not sweep CSVs; `--out` checked before the
-//! first run; SIGINT keeping the finished rows, marked, exit 130.
+//! first run; SIGINT keeping the finished rows, marked, exit 130; `--shard auto/N` from a
+//! Slurm array's or a Kubernetes Indexed Job's variables, merging to the unsharded sweep.
 
 use super::common::*;
 use serde_json::Value;
@@ -221,6 +222,107 @@ fn shards_merge_to_the_unsharded_sweep_byte_for_byte_and_random_is_reproducible(
     let again = d.path("again.csv");
     sdu(&random_sweep(&again, &[])).expect_code(0);
     assert!(a == std::fs::read(&again).expect("again"));
+}
+
+/// Every variable `--shard auto/N` reads, removed (the tests may run inside a scheduler).
+const SCHEDULER: [&str; 5] = [
+    "SLURM_ARRAY_TASK_ID",
+    "SLURM_ARRAY_TASK_MIN",
+    "SLURM_ARRAY_TASK_MAX",
+    "SLURM_ARRAY_TASK_COUNT",
+    "JOB_COMPLETION_INDEX",
+];
+
+/// The environment of one task: the scheduler's variables removed, then `set`.
+fn task_env<'a>(set: &[(&'a str, &'a str)]) -> Vec<(&'a str, Option<&'a str>)> {
+    let mut env: Vec<_> = SCHEDULER.iter().map(|v| (*v, None)).collect();
+    env.extend(set.iter().map(|(k, v)| (*k, Some(*v))));
+    env
+}
+
+#[test]
+fn auto_shards_from_slurm_and_kubernetes_merge_to_the_unsharded_sweep() {
+    let d = TempDir::new("auto-shards");
+    let all = d.path("all.csv");
+    sdu_env(&random_sweep(&all, &[]), &task_env(&[])).expect_code(0);
+    let want = std::fs::read(&all).expect("all");
+    let id = first_line(&all)
+        .split_whitespace()
+        .find_map(|w| w.strip_prefix("sweep="))
+        .expect("sweep=")
+        .to_string();
+    // A Slurm array `--array=1-2` (ids from 1), and a Kubernetes Indexed Job (from 0).
+    let slurm = |id: &'static str| {
+        vec![
+            ("SLURM_ARRAY_TASK_ID", id),
+            ("SLURM_ARRAY_TASK_MIN", "1"),
+            ("SLURM_ARRAY_TASK_MAX", "2"),
+            ("SLURM_ARRAY_TASK_COUNT", "2"),
+        ]
+    };
+    let k8s = |i: &'static str| vec![("JOB_COMPLETION_INDEX", i)];
+    let tasks: [(&str, [Vec<(&str, &str)>; 2]); 2] = [
+        ("slurm", [slurm("1"), slurm("2")]),
+        ("k8s", [k8s("0"), k8s("1")]),
+    ];
+    for (name, envs) in &tasks {
+        let mut parts = Vec::new();
+        for (i, env) in envs.iter().enumerate() {
+            let p = d.path(&format!("{name}-{i}.csv"));
+            sdu_env(&random_sweep(&p, &["--shard", "auto/2"]), &task_env(env)).expect_code(0);
+            let runs = ["0..5", "5..11"][i];
+            assert_eq!(
+                first_line(&p),
+                format!(
+                    "# sdu-sweep format=1 sweep={id} shard={}/2 runs={runs} total=11 state=complete",
+                    i + 1
+                ),
+                "{name}"
+            );
+            parts.push(p);
+        }
+        let merged = d.path(&format!("{name}-all.csv"));
+        sdu(&["sweep", "merge", &parts[1], &parts[0], "--out", &merged]).expect_code(0);
+        assert!(
+            std::fs::read(&merged).expect("merged") == want,
+            "{name}: the merged auto shards must equal the unsharded sweep byte for byte"
+        );
+    }
+    // A missing, garbled or out-of-range variable is bad input naming it; nothing written.
+    let bad = d.path("bad.csv");
+    let refused = |env: &[(&str, &str)], needles: &[&str]| {
+        let r = sdu_env(&random_sweep(&bad, &["--shard", "auto/2"]), &task_env(env));
+        r.expect_code(2).stderr_has(&["error", "--shard auto/2"]);
+        r.stderr_has(needles);
+        assert!(r.stdout.is_empty(), "{}", r.stdout);
+        assert!(
+            !std::path::Path::new(&bad).exists(),
+            "a refused sweep writes no CSV"
+        );
+    };
+    refused(
+        &[],
+        &[
+            "SLURM_ARRAY_TASK_ID",
+            "JOB_COMPLETION_INDEX",
+            "neither is set",
+        ],
+    );
+    refused(
+        &[("SLURM_ARRAY_TASK_ID", "one")],
+        &["SLURM_ARRAY_TASK_ID=`one` is not a whole number"],
+    );
+    refused(
+        &[("JOB_COMPLETION_INDEX", "2")],
+        &["JOB_COMPLETION_INDEX=2", "allowed 0..=1"],
+    );
+    refused(
+        &[
+            ("SLURM_ARRAY_TASK_ID", "3"),
+            ("SLURM_ARRAY_TASK_COUNT", "4"),
+        ],
+        &["SLURM_ARRAY_TASK_COUNT=4", "auto/4"],
+    );
 }
 
 #[test]
