@@ -36,6 +36,21 @@ mismatch() {
 sdu=$(cd "$(dirname "$sdu")" && pwd)/$(basename "$sdu")
 [[ $(id -u) == 0 ]] || setup_failed "run as root (installs packages, runs slurmd and munged)"
 
+# --- docs/cluster.md shows the scripts this check submits, unchanged -----------------------
+if command -v python3 >/dev/null; then
+    python3 - "$root" <<'PY' || mismatch "docs/cluster.md does not show the scripts of scripts/cluster/ as they are"
+import pathlib, sys
+root = pathlib.Path(sys.argv[1])
+doc = (root / "docs/cluster.md").read_text()
+stale = [f.name for f in sorted((root / "scripts/cluster").iterdir()) if f.read_text() not in doc]
+for name in stale:
+    print(f"slurm-sweep-check: docs/cluster.md: scripts/cluster/{name} differs from its copy", file=sys.stderr)
+sys.exit(1 if stale else 0)
+PY
+else
+    echo "== python3 missing: docs/cluster.md not compared with scripts/cluster/"
+fi
+
 # --- packages ------------------------------------------------------------------------------
 need=()
 for tool in slurmctld slurmd sbatch squeue scontrol munged; do

@@ -8,7 +8,8 @@
 #          --param strut.oleo.orifice_radius_m=0.002..0.01:2
 # Prints `array=ID merge=ID`; the merged CSV is OUT_DIR/all.csv, the logs OUT_DIR/*.log.
 # $SDU (the binary, default `sdu`) and extra sbatch options in $SBATCH_OPTS (e.g. "-p long
-# -c 4") reach both jobs. OUT_DIR must be on a file system every node sees.
+# -c 4") reach both jobs; $MAX_RUNNING caps the tasks running at once (`--array=1-N%M`).
+# OUT_DIR must be on a file system every node sees.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 if (($# < 3)); then
@@ -20,7 +21,7 @@ shift 2
 mkdir -p "$out"
 out=$(cd "$out" && pwd)
 read -r -a extra <<<"${SBATCH_OPTS:-}"
-array=$(sbatch --parsable "${extra[@]}" --array=1-"$n" --output="$out/shard-%a.log" \
+array=$(sbatch --parsable "${extra[@]}" --array=1-"$n"${MAX_RUNNING:+%$MAX_RUNNING} --output="$out/shard-%a.log" \
     "$here/sweep-shard.sbatch" "$n" "$out" "$@")
 array=${array%%;*}
 merge=$(sbatch --parsable "${extra[@]}" --dependency=afterok:"$array" --output="$out/merge.log" \
