@@ -1837,7 +1837,7 @@ mod tests {
                     (SLURM_ARRAY_TASK_MIN, min),
                     (
                         SLURM_ARRAY_TASK_MAX,
-                        &(min.parse::<u64>().unwrap() + 3).to_string(),
+                        &(min.parse::<u64>().expect("min") + 3).to_string(),
                     ),
                     (SLURM_ARRAY_TASK_COUNT, "4"),
                 ],

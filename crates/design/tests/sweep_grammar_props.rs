@@ -4,7 +4,9 @@
 #![cfg(feature = "sweep")]
 
 use proptest::prelude::*;
-use sdu_design::sweep::{Axis, Constraint, Op, Plan, Sampling, Shard, SweepError, parse_param};
+use sdu_design::sweep::{
+    self, Axis, Constraint, Op, Plan, Sampling, Shard, SweepError, parse_param,
+};
 use sdu_testkit::strings::{finite_text, grammar_input};
 
 /// A bound on the reason a refusal gives (the argument itself is echoed beside it by
@@ -132,6 +134,50 @@ proptest! {
         match Shard::parse(&input) {
             Ok(s) => prop_assert!(s.index < s.count),
             Err(e) => short_reason(&e)?,
+        }
+    }
+
+    #[test]
+    fn any_scheduler_variables_give_a_shard_of_n_or_a_refusal_naming_one(
+        count in 1u64..10,
+        vars in proptest::collection::vec(
+            proptest::option::of(prop_oneof![
+                (0u64..12).prop_map(|v| v.to_string()),
+                grammar_input(SHARD_TOKENS),
+            ]),
+            5,
+        ),
+    ) {
+        let names = [
+            sweep::SLURM_ARRAY_TASK_ID,
+            sweep::SLURM_ARRAY_TASK_MIN,
+            sweep::SLURM_ARRAY_TASK_MAX,
+            sweep::SLURM_ARRAY_TASK_COUNT,
+            sweep::JOB_COMPLETION_INDEX,
+        ];
+        let get = |k: &str| names.iter().position(|n| *n == k).and_then(|i| vars[i].clone());
+        let num = |k: &str| get(k).and_then(|v| v.parse::<u64>().ok());
+        match Shard::resolve(&format!("auto/{count}"), get) {
+            Ok(s) => {
+                prop_assert!(s.index < s.count && s.count == count);
+                // From exactly one scheduler, by its rule.
+                match (get(sweep::SLURM_ARRAY_TASK_ID), get(sweep::JOB_COMPLETION_INDEX)) {
+                    (Some(_), None) => prop_assert_eq!(
+                        Some(s.index),
+                        num(sweep::SLURM_ARRAY_TASK_ID)
+                            .map(|id| id - num(sweep::SLURM_ARRAY_TASK_MIN).unwrap_or(0))
+                    ),
+                    (None, Some(_)) => {
+                        prop_assert_eq!(Some(s.index), num(sweep::JOB_COMPLETION_INDEX));
+                    }
+                    other => prop_assert!(false, "a shard from {:?}", other),
+                }
+            }
+            Err(SweepError::ShardEnv { var, why, .. }) => {
+                prop_assert!(why.contains(var.split('/').next().unwrap_or(var)), "{}: {}", var, why);
+                prop_assert!(why.chars().count() <= 300, "{}", why);
+            }
+            Err(e) => prop_assert!(false, "{}", e),
         }
     }
 

@@ -261,7 +261,9 @@ fn auto_shards_from_slurm_and_kubernetes_merge_to_the_unsharded_sweep() {
         ]
     };
     let k8s = |i: &'static str| vec![("JOB_COMPLETION_INDEX", i)];
-    let tasks: [(&str, [Vec<(&str, &str)>; 2]); 2] = [
+    /// The variables of the two tasks of one scheduler.
+    type Tasks<'a> = [Vec<(&'a str, &'a str)>; 2];
+    let tasks: [(&str, Tasks); 2] = [
         ("slurm", [slurm("1"), slurm("2")]),
         ("k8s", [k8s("0"), k8s("1")]),
     ];
