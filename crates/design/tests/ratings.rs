@@ -241,21 +241,24 @@ fn the_motor_and_its_controller_at_the_demand_speed_and_over_the_duty_cycle() {
     verdict(check(&small, "controller.current"), Status::Fail);
 }
 
+/// The checks that pass for the thesis unit and fail for the weak one below.
+const BOTH_WAYS: [&str; 10] = [
+    "bearings.a.static",
+    "bearings.b.static",
+    "bearings.b.axial",
+    "bearings.b.axial_locking",
+    "valve.strut_pressure",
+    "valve.reservoir_pressure",
+    "stepper.holding_torque",
+    "stepper.pull_out_at_max_rate",
+    "pot.dissipation",
+    "drive.slip",
+];
+
 #[test]
 fn bearings_valves_stepper_pot_and_slip_each_pass_and_fail() {
     let p = checks(Method::Physical, &[]);
-    for key in [
-        "bearings.a.static",
-        "bearings.b.static",
-        "bearings.b.axial",
-        "bearings.b.axial_locking",
-        "valve.strut_pressure",
-        "valve.reservoir_pressure",
-        "stepper.holding_torque",
-        "stepper.pull_out_at_max_rate",
-        "pot.dissipation",
-        "drive.slip",
-    ] {
+    for key in BOTH_WAYS {
         verdict(check(&p, key), Status::Pass);
     }
     verdict(check(&p, "pot.plc_range_worst_case"), Status::Fail);
@@ -280,18 +283,7 @@ fn bearings_valves_stepper_pot_and_slip_each_pass_and_fail() {
             "unit.static_friction=0.2",
         ],
     );
-    for key in [
-        "bearings.a.static",
-        "bearings.b.static",
-        "bearings.b.axial",
-        "bearings.b.axial_locking",
-        "valve.strut_pressure",
-        "valve.reservoir_pressure",
-        "stepper.holding_torque",
-        "stepper.pull_out_at_max_rate",
-        "pot.dissipation",
-        "drive.slip",
-    ] {
+    for key in BOTH_WAYS {
         verdict(check(&bad, key), Status::Fail);
     }
 }
