@@ -301,6 +301,7 @@ pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError>
         3,
         t,
     );
+    const AT_VMIN: &str = "the stroke velocity design.orifice.stroke_velocity_min_m_s";
     r.checks.push(
         Check::new(
             "thesis_orifice.zeta_at_vmax",
@@ -328,11 +329,7 @@ pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError>
             2,
             "Table 4.7",
         )
-        .on(
-            "the stroke velocity design.orifice.stroke_velocity_min_m_s",
-            DemandBasis::Continuous,
-            CapacityBasis::Limit,
-        ),
+        .on(AT_VMIN, DemandBasis::Continuous, CapacityBasis::Limit),
     );
     r.checks.push(
         Check::new(
@@ -344,11 +341,7 @@ pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError>
             2,
             "Table 4.7",
         )
-        .on(
-            "the stroke velocity design.orifice.stroke_velocity_min_m_s",
-            DemandBasis::Continuous,
-            CapacityBasis::Limit,
-        ),
+        .on(AT_VMIN, DemandBasis::Continuous, CapacityBasis::Limit),
     );
     r.checks.push(
         Check::new(
