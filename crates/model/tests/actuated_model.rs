@@ -137,7 +137,7 @@ fn accessors_and_initial_state_at_the_static_point() {
         ["absolute_stroke_m", "orifice_opening", "gas_mass_kg"]
     );
     close(
-        s.static_pressure_gauge_pa().unwrap(),
+        s.static_pressure_gauge_pa().expect("present"),
         W_N / a_out(),
         "static gauge",
     );
@@ -211,12 +211,12 @@ fn force_pressures_and_limits_follow_the_gas_state() {
         );
         close(f.min_pressure_gauge_pa, 2000.0 - ATM, "min pressure");
         close(
-            f.pressure_gauge_pa.unwrap(),
+            f.pressure_gauge_pa.expect("present"),
             pg + orifice_force(0.6, v) / a_out() - ATM,
             &format!("{at} chamber"),
         );
         close(
-            f.gas_pressure_gauge_pa.unwrap(),
+            f.gas_pressure_gauge_pa.expect("present"),
             pg - ATM,
             &format!("{at} gas"),
         );

@@ -56,8 +56,12 @@ fn force_is_polytropic_gas_times_effective_area_plus_damper() {
             &mut [],
         );
         close(f.force_n, spring - W_N + p.damping_n_s_per_m * v, "force");
-        close(f.pressure_gauge_pa.unwrap(), pg, "pressure");
-        close(f.gas_pressure_gauge_pa.unwrap(), pg, "gas pressure");
+        close(f.pressure_gauge_pa.expect("present"), pg, "pressure");
+        close(
+            f.gas_pressure_gauge_pa.expect("present"),
+            pg,
+            "gas pressure",
+        );
         close(f.aux[0], h, "bellows height");
         // Compression raises the pressure.
         assert_eq!(pg > pg0, s > 0.0, "s={s}");

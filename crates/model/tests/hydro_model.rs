@@ -102,7 +102,7 @@ fn thesis_force_and_pressures_follow_eq_f37() {
     close(h.damping_n_s_per_m, c, "damping");
     assert_eq!(h.static_pressure_gauge_pa(), Some(W_N / a));
     close(
-        h.static_pressure_gauge_pa().unwrap(),
+        h.static_pressure_gauge_pa().expect("present"),
         W_N / a,
         "static pressure",
     );
@@ -112,14 +112,14 @@ fn thesis_force_and_pressures_follow_eq_f37() {
         close(f.force_n, force, "force");
         close(f.inertance_kg, m, "inertance");
         close(
-            f.pressure_gauge_pa.unwrap(),
+            f.pressure_gauge_pa.expect("present"),
             (W_N + force) / a,
             "chamber pressure",
         );
         close(f.pressure_area_m2, a, "pressure area");
         // The gas carries the static load plus the bladder spring force only.
         close(
-            f.gas_pressure_gauge_pa.unwrap(),
+            f.gas_pressure_gauge_pa.expect("present"),
             (W_N + kb * s) / a,
             "gas pressure",
         );
@@ -127,9 +127,13 @@ fn thesis_force_and_pressures_follow_eq_f37() {
     // At rest: no dynamic force, the chamber at the static pressure.
     let f = h.evaluate(mo(0.0, 0.0), &[], &mut []);
     assert_eq!(f.force_n, 0.0);
-    close(f.pressure_gauge_pa.unwrap(), W_N / a, "rest pressure");
     close(
-        f.gas_pressure_gauge_pa.unwrap(),
+        f.pressure_gauge_pa.expect("present"),
+        W_N / a,
+        "rest pressure",
+    );
+    close(
+        f.gas_pressure_gauge_pa.expect("present"),
         W_N / a,
         "rest gas pressure",
     );
@@ -163,13 +167,13 @@ fn physical_force_and_pressures_follow_polytropic_gas_and_quadratic_throttle() {
         close(f.force_n, force, "force");
         close(f.inertance_kg, m, "inertance");
         close(
-            f.pressure_gauge_pa.unwrap(),
+            f.pressure_gauge_pa.expect("present"),
             (W_N + force) / a,
             "chamber pressure",
         );
         close(f.pressure_area_m2, a, "pressure area");
         close(
-            f.gas_pressure_gauge_pa.unwrap(),
+            f.gas_pressure_gauge_pa.expect("present"),
             W_N / a + p_gas - p0,
             "gas pressure",
         );
@@ -178,12 +182,16 @@ fn physical_force_and_pressures_follow_polytropic_gas_and_quadratic_throttle() {
     let g = |s: f64| {
         h.evaluate(mo(s, 0.0), &[], &mut [])
             .gas_pressure_gauge_pa
-            .unwrap()
+            .expect("present")
     };
     assert!(g(0.01) > W_N / a && g(-0.01) < W_N / a);
     let f = h.evaluate(mo(0.0, 0.0), &[], &mut []);
     assert_eq!(f.force_n, 0.0);
-    close(f.pressure_gauge_pa.unwrap(), W_N / a, "rest pressure");
+    close(
+        f.pressure_gauge_pa.expect("present"),
+        W_N / a,
+        "rest pressure",
+    );
 }
 
 #[test]
@@ -197,7 +205,7 @@ fn physical_gas_volume_is_floored_at_a_thousandth() {
     let f = h.evaluate(mo(s, 0.0), &[], &mut []);
     let p_gas = h.gas_static_abs_pa * 1000f64.powf(p.polytropic_exponent);
     close(
-        f.gas_pressure_gauge_pa.unwrap(),
+        f.gas_pressure_gauge_pa.expect("present"),
         W_N / a + p_gas - h.gas_static_abs_pa,
         "floored",
     );

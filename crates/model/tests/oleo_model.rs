@@ -104,13 +104,13 @@ fn thesis_force_and_pressures_follow_eq_h58() {
         close(f.force_n, force, "force");
         close(f.inertance_kg, 12.5, "inertance");
         close(
-            f.pressure_gauge_pa.unwrap(),
+            f.pressure_gauge_pa.expect("present"),
             6.37e5 + force / t.inner_area_m2,
             "pressure",
         );
         close(f.pressure_area_m2, t.inner_area_m2, "area");
         close(
-            f.gas_pressure_gauge_pa.unwrap(),
+            f.gas_pressure_gauge_pa.expect("present"),
             6.37e5 + spring / t.inner_area_m2,
             "gas",
         );
@@ -155,7 +155,7 @@ fn physical_force_pressures_and_aux_follow_spec_2_4() {
     let o = OleoPhysical::new(&p, &oil, W_N, ATM);
     let a_out = PI * 0.045 * 0.045;
     close(
-        o.static_pressure_gauge_pa().unwrap(),
+        o.static_pressure_gauge_pa().expect("present"),
         W_N / a_out,
         "static gauge",
     );
@@ -176,12 +176,12 @@ fn physical_force_pressures_and_aux_follow_spec_2_4() {
         let at = format!("s={s} v={v}");
         close(f.force_n, force, &format!("{at} force"));
         close(
-            f.gas_pressure_gauge_pa.unwrap(),
+            f.gas_pressure_gauge_pa.expect("present"),
             p_gas - ATM,
             &format!("{at} gas"),
         );
         close(
-            f.pressure_gauge_pa.unwrap(),
+            f.pressure_gauge_pa.expect("present"),
             p_ch - ATM,
             &format!("{at} chamber"),
         );
@@ -201,7 +201,11 @@ fn physical_force_pressures_and_aux_follow_spec_2_4() {
     // At rest the strut is in equilibrium: no force, the gas at the static pressure.
     let f = o.evaluate(mo(0.0, 0.0), &[], &mut []);
     assert_eq!(f.force_n, 0.0);
-    close(f.gas_pressure_gauge_pa.unwrap(), W_N / a_out, "rest gas");
+    close(
+        f.gas_pressure_gauge_pa.expect("present"),
+        W_N / a_out,
+        "rest gas",
+    );
 }
 
 #[test]
