@@ -237,7 +237,8 @@ fn sign_conventions_compression_rate_gives_negative_motor_speed_and_damping_forc
     // Motor friction resists: force (B/r²)·ṡ pushes apart in compression.
     close(f.force_n, 7.92e-4 / 4e-4 * 0.1, "viscous term");
     assert!(f.force_n > 0.0);
-    // Back-EMF: −K_b·ω = +K_b·ṡ/r raises di/dt... sign: V − K_b·ω, with V from kd·G·ṡ.
+    // Armature: L·di/dt = K_amp·u − K_b·ω with u = kd·G·ṡ (clamped); ω < 0 in compression, so
+    // the back-EMF term −K_b·ω adds to the drive.
     let u = (50.0f64 * 3.7 * 0.1).min(10.0);
     close(dx[0], (4.0 * u - 0.095 * omega) / 0.005, "di/dt");
 }
