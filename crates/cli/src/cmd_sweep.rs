@@ -1,8 +1,10 @@
 //! `sdu sweep`: grid or seeded random sweeps over configuration keys × concepts, forms,
-//! frames and floors, on all cores, streamed to one CSV; `sdu sweep merge` joins shards.
+//! frames and floors, on all cores, streamed to one CSV (or Parquet file, `sweep_out`);
+//! `sdu sweep merge` joins CSV shards.
 
 use crate::args::{check_numbers, parse_concept, parse_form, parse_frame, parse_road};
 use crate::output::{persist, temp_beside};
+use crate::sweep_out::{self, OutFormat, Row, SweepWriter};
 use crate::{Failure, Format, GlobalOpts, load_config};
 use anyhow::anyhow;
 use clap::{Args, Subcommand};
@@ -12,7 +14,7 @@ use sdu_design::sweep::{
 };
 use sdu_ode::Tolerances;
 use sdu_sim::{Concept, Form, FrameKind, RoadSpec, RunSpec};
-use std::io::{BufReader, BufWriter, Write};
+use std::io::{BufReader, BufWriter, Read, Seek, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
@@ -39,9 +41,19 @@ run options, the whole configuration, the sdu version); runs=A..B are runs A to 
 Results stream to the file as they complete; memory does not grow with the run count.
 --out is checked before the first run (a directory, or a missing directory, is refused).
 
+Parquet: --out FILE.parquet (or --out-format parquet for a name ending in neither .csv
+nor .parquet) writes the same table as Apache Parquet: run UInt64; concept, form, frame,
+road, status Utf8; parameters and metrics Float64, NaN where the CSV cell is empty (no
+nulls). The first line's facts go in the file's key-value metadata: sdu-sweep.header (the
+CSV's first line), sdu-sweep.sweep, .shard, .runs, .total, .state (complete or
+interrupted), .done (the runs held), .config (the configuration's hash), .format,
+.sdu_version. A contradiction (--out-format csv --out x.parquet) is refused. CSV is the
+default; `sweep merge` takes CSV shards (docs/design.md, `## sdu sweep`).
+
 SIGINT/SIGTERM: the sweep stops after the runs in progress, writes the finished rows (a
-gapless prefix of the runs) to --out with `state=interrupted done=A..C` in its first line,
-removes its temporary file and exits 130.
+gapless prefix of the runs) to --out with `state=interrupted done=A..C` in its first line
+(a Parquet file: a valid file, sdu-sweep.state=interrupted in its metadata), removes its
+temporary file and exits 130.
 
 Threads: all cores by default; --threads N or RAYON_NUM_THREADS=N.
 Several machines: run `--shard I/N` (1-based; e.g. I=$SLURM_ARRAY_TASK_ID) on each, then
@@ -71,7 +83,7 @@ pub struct SweepArgs {
 /// `sdu sweep merge`.
 #[derive(Subcommand, Debug)]
 pub enum SweepCmd {
-    /// Join the shard CSVs of one sweep into the CSV of the whole sweep (byte for byte what the unsharded sweep writes).
+    /// Join the shard CSVs (not Parquet files) of one sweep into the CSV of the whole sweep (byte for byte what the unsharded sweep writes).
     Merge(MergeArgs),
 }
 
@@ -82,8 +94,8 @@ fn merge_help() -> String {
 The shards (any order) must be complete shards of one sweep that together hold every run
 exactly once; the merge streams them row by row into --out. Refused (exit 2, --out not
 written), naming the file, the line and the run indices:
-  - a file that is not a sweep CSV (no `# sdu-sweep` first line), a directory, text that
-    is not UTF-8, a line longer than {max} bytes (1 MiB; sweep rows are a few hundred);
+  - a file that is not a sweep CSV (no `# sdu-sweep` first line), a Parquet file (merge
+    takes CSV shards; --out FILE.parquet is refused too), a directory, text that is not UTF-8, a line longer than {max} bytes (1 MiB; sweep rows are a few hundred);
   - shards of different sweeps (another `sweep=` hash: other parameters, sampling, seed,
     categories, run options, configuration or sdu version);
   - a missing shard (runs in no file), a duplicate (runs in two files), an interrupted
@@ -139,9 +151,13 @@ pub struct SweepRunArgs {
     /// Run one slice I/N of the sweep (1-based).
     #[arg(long, value_name = "I/N")]
     pub shard: Option<String>,
-    /// Output CSV.
+    /// Output file: CSV, or Apache Parquet when its name ends in .parquet (see --out-format).
     #[arg(long, required = true)]
     pub out: Option<PathBuf>,
+    /// Format of --out: csv (default) or parquet; needed only when the name ends in neither
+    /// .csv nor .parquet, and refused when it contradicts the name's extension.
+    #[arg(long, value_enum, value_name = "FORMAT")]
+    pub out_format: Option<OutFormat>,
     /// Metric to optimise for the best-runs table (minimised; see --maximize).
     #[arg(long, value_name = "METRIC")]
     pub objective: Option<String>,
@@ -179,8 +195,8 @@ pub struct SweepRunArgs {
 
 /// One evaluated run, ready to write.
 struct Evaluated {
-    /// The CSV line.
-    line: String,
+    /// The row, for the writer of --out's format.
+    row: Row,
     /// Why the run failed.
     error: Option<String>,
     /// A feasible candidate for the best-runs table.
@@ -218,6 +234,13 @@ fn stop_flag() -> Result<Arc<AtomicBool>, Failure> {
 }
 
 fn merge(m: &MergeArgs) -> Result<(), Failure> {
+    if OutFormat::of_extension(&m.out) == Some(OutFormat::Parquet) {
+        return Err(Failure::input(anyhow!(
+            "--out {}: `sdu sweep merge` writes CSV; give a .csv name (a merged Parquet file: \
+             run the sweep unsharded with --out FILE.parquet)",
+            m.out.display()
+        )));
+    }
     let mut inputs = Vec::new();
     for p in &m.inputs {
         if p.is_dir() {
@@ -227,8 +250,15 @@ fn merge(m: &MergeArgs) -> Result<(), Failure> {
                 p.display()
             )));
         }
-        let f = std::fs::File::open(p)
+        let mut f = std::fs::File::open(p)
             .map_err(|e| Failure::input(anyhow!("cannot read {}: {e}", p.display())))?;
+        if is_parquet(&mut f) {
+            return Err(Failure::input(anyhow!(
+                "{}: is a Parquet file; `sdu sweep merge` takes the CSV shards (write them with \
+                 --out shard-I.csv)",
+                p.display()
+            )));
+        }
         inputs.push((p.display().to_string(), BufReader::new(f)));
     }
     let stop = stop_flag()?;
@@ -259,6 +289,19 @@ fn merge(m: &MergeArgs) -> Result<(), Failure> {
     Ok(())
 }
 
+/// Whether `f`, a regular file, starts with Parquet's magic `PAR1` (it is left at its
+/// start; a pipe or device is not looked at, so that the merge reads all of it).
+fn is_parquet(f: &mut std::fs::File) -> bool {
+    if !f.metadata().is_ok_and(|m| m.is_file()) {
+        return false;
+    }
+    let mut magic = [0u8; 4];
+    let parquet = f.read_exact(&mut magic).is_ok() && &magic == b"PAR1";
+    // Were it not rewound, the merge would find no `# sdu-sweep` first line and refuse it.
+    let _ = f.rewind();
+    parquet
+}
+
 /// The identity of the sweep: its plan, the run options, every configuration value and
 /// the sdu version (the things that determine the runs' results).
 fn sweep_id(plan: &Plan, a: &SweepRunArgs, base: &sdu_config::Config) -> SweepId {
@@ -272,12 +315,20 @@ fn sweep_id(plan: &Plan, a: &SweepRunArgs, base: &sdu_config::Config) -> SweepId
         bits(a.sample_rate),
         bits(a.rtol)
     ));
+    d.push_str(&config_text(base));
+    SweepId::of(&d)
+}
+
+/// Every configuration value, one `config KEY=VALUE` line each: the configuration's part
+/// of the [`sweep_id`], and (hashed alone) the configuration hash of a Parquet file.
+fn config_text(base: &sdu_config::Config) -> String {
+    let mut d = String::new();
     for key in base.iter() {
         if let Some(v) = base.value_text(key) {
             d.push_str(&format!("config {key}={v}\n"));
         }
     }
-    SweepId::of(&d)
+    d
 }
 
 /// Keep the finished rows of an interrupted sweep: `header` (marked interrupted) and the
@@ -488,6 +539,8 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
     let Some(out_path) = a.out.clone() else {
         return Err(Failure::input(anyhow!("--out FILE.csv is required")));
     };
+    let format =
+        sweep_out::choose(a.out_format, &out_path).map_err(|e| Failure::input(anyhow!(e)))?;
     // From here on SIGINT/SIGTERM stop the sweep cleanly; --out is checked (and its
     // temporary file made) before the first run.
     let stop = stop_flag()?;
@@ -582,11 +635,9 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
     // dropped, on every error).
     let header = ShardHeader::new(id, shard, total);
     let first_line = header.line();
-    let mut w = BufWriter::with_capacity(1 << 20, tmp.as_file_mut());
     let io_err =
-        |e: std::io::Error| Failure::run(anyhow!("cannot write {}: {e}", out_path.display()));
-    w.write_all(first_line.as_bytes()).map_err(io_err)?;
-    w.write_all(layout.header().as_bytes()).map_err(io_err)?;
+        |e: anyhow::Error| Failure::run(anyhow!("cannot write {}: {e:#}", out_path.display()));
+    let mut w = SweepWriter::start(format, tmp.as_file_mut(), &header, &layout).map_err(io_err)?;
 
     let n = range.end - range.start;
     let bar = if a.no_progress {
@@ -643,7 +694,15 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
             Ok(()) => "ok".to_string(),
             Err(e) => format!("error: {e}"),
         };
-        let line = layout.row(index, &cats, &pt.values, &status_text, &metrics);
+        let row = Row::new(
+            format,
+            &layout,
+            index,
+            &cats,
+            &pt.values,
+            &status_text,
+            &metrics,
+        );
         let candidate = match obj_index {
             Some(oi)
                 if status.is_ok()
@@ -664,7 +723,7 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
         };
         bar.inc(1);
         Evaluated {
-            line,
+            row,
             error: status.err(),
             candidate,
         }
@@ -682,10 +741,10 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
                         first_error = Some((index, e));
                     }
                 }
-                w.write_all(ev.line.as_bytes()).map_err(io_err)?;
+                w.write(ev.row).map_err(io_err)?;
                 // The file grows chunk by chunk (`execute`'s chunks start at the range's start).
                 if (index + 1 - range.start) % chunk as u64 == 0 {
-                    w.flush().map_err(io_err)?;
+                    w.end_chunk().map_err(io_err)?;
                 }
                 if let Some(c) = ev.candidate {
                     top.offer(c);
@@ -696,17 +755,31 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
     });
     bar.finish_and_clear();
     let ended = res?;
-    w.flush().map_err(io_err)?;
-    drop(w);
-    if let Executed::Stopped { next } = ended {
-        let kept = ShardHeader {
+    let kept = match ended {
+        Executed::All => header.clone(),
+        Executed::Stopped { next } => ShardHeader {
             completion: Completion::Interrupted { next },
             ..header
+        },
+    };
+    // A Parquet file's metadata and footer say how the sweep ended.
+    let config_hash = SweepId::of(&config_text(&base)).to_string();
+    w.finish(&sweep_out::parquet_metadata(&kept, &config_hash))
+        .map_err(io_err)?;
+    if let Executed::Stopped { next } = ended {
+        let marked = match format {
+            OutFormat::Csv => {
+                keep_interrupted(tmp, first_line.len() as u64, &kept, &out_path)
+                    .map_err(Failure::run)?;
+                "its first line says state=interrupted"
+            }
+            OutFormat::Parquet => {
+                persist(tmp, &out_path).map_err(Failure::run)?;
+                "its metadata says sdu-sweep.state=interrupted"
+            }
         };
-        keep_interrupted(tmp, first_line.len() as u64, &kept, &out_path).map_err(Failure::run)?;
         return Err(Failure::interrupted(anyhow!(
-            "interrupted (SIGINT/SIGTERM): {} of the {} finished, kept in {} (its first line \
-             says state=interrupted); {} not run",
+            "interrupted (SIGINT/SIGTERM): {} of the {} finished, kept in {} ({marked}); {} not run",
             sweep::runs_text(&kept.held()),
             sweep::runs_text(&range),
             out_path.display(),
@@ -747,6 +820,7 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
                 "elapsed_s": secs,
                 "runs_per_s": rate,
                 "csv": out_path.display().to_string(),
+                "out_format": format.name(),
                 "objective": objective.as_ref().map(|o| o.metric.clone()),
                 "maximize": a.maximize,
                 "constraints": a.constraints,

@@ -26,6 +26,7 @@ mod message;
 mod owned;
 mod plots;
 mod sil_run;
+mod sweep_out;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;

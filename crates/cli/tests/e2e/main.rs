@@ -10,3 +10,4 @@ mod io;
 mod output;
 mod sil;
 mod sweep;
+mod sweep_parquet;
