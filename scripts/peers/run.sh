@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The independent peers of SDU (CI runs this), pinned, in a virtual environment this script
 # creates from PyPI: pymodbus as a client of `sdu hil serve` and as a server standing in for
-# the PLC under `sdu io read` and `sdu run`; the MCAP reader on a recording of `sdu sil`.
+# the PLC under `sdu io read` and `sdu run`; the MCAP reader on a recording of `sdu sil`;
+# pyarrow's Parquet reader on `sdu sweep --out FILE.parquet`, against the CSV of the same sweep.
 #
 #   scripts/peers/run.sh [SDU_BINARY]     # default: target/release/sdu, built if missing
 set -euo pipefail
@@ -22,3 +23,5 @@ echo "== pymodbus server standing in for the PLC"
 "$python" plc_stand_in.py "$sdu"
 echo "== the MCAP reader Foxglove publishes, on a recording of sdu sil --record"
 "$python" mcap_check.py "$sdu" "$work"
+echo "== pyarrow's Parquet reader on sdu sweep --out FILE.parquet, against the CSV"
+"$python" parquet_check.py "$sdu" "$work"

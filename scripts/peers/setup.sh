@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Creates the Python virtual environment of the independent Modbus peers and installs the
-# pinned packages of requirements.txt from PyPI into it. Idempotent.
+# Creates the Python virtual environment of the independent peers (Modbus, MCAP, Parquet)
+# and installs the pinned packages of requirements.txt from PyPI into it. Idempotent.
 #
 #   scripts/peers/setup.sh            # prints the environment's python
 #
@@ -14,7 +14,7 @@ python=${PYTHON:-python3}
 if [[ ! -x $venv/bin/python ]]; then
     "$python" -m venv "$venv" >&2
 fi
-if ! "$venv/bin/python" -c "import pymodbus, mcap, zstandard, sys; sys.exit(pymodbus.__version__ != \"3.16.1\")" 2>/dev/null; then
+if ! "$venv/bin/python" -c "import pymodbus, mcap, zstandard, pyarrow, sys; sys.exit(pymodbus.__version__ != \"3.16.1\" or pyarrow.__version__ != \"26.0.0\")" 2>/dev/null; then
     "$venv/bin/python" -m pip install --quiet --disable-pip-version-check -r "$here/requirements.txt" >&2
 fi
 echo "$venv/bin/python"
