@@ -19,7 +19,7 @@ fn columns() -> Columns {
 /// The row of run `i`: what the test writes and expects back.
 fn row(i: u64) -> (Vec<&'static str>, Vec<f64>, String, Vec<f64>) {
     let concept = ["coilover", "oleo", "air, \"spring\"\nnew line"][(i % 3) as usize];
-    let road = if i % 2 == 0 { "bump" } else { "iso8608:B:7" };
+    let road = if i.is_multiple_of(2) { "bump" } else { "iso8608:B:7" };
     let k = 20000.0 + i as f64 * 0.1;
     let (status, metrics) = match i % 5 {
         // A failed run: every metric NaN.
