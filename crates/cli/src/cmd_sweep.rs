@@ -95,7 +95,8 @@ The shards (any order) must be complete shards of one sweep that together hold e
 exactly once; the merge streams them row by row into --out. Refused (exit 2, --out not
 written), naming the file, the line and the run indices:
   - a file that is not a sweep CSV (no `# sdu-sweep` first line), a Parquet file (merge
-    takes CSV shards; --out FILE.parquet is refused too), a directory, text that is not UTF-8, a line longer than {max} bytes (1 MiB; sweep rows are a few hundred);
+    takes CSV shards; --out FILE.parquet is refused too), a directory, text that is not
+    UTF-8, a line longer than {max} bytes (1 MiB; sweep rows are a few hundred);
   - shards of different sweeps (another `sweep=` hash: other parameters, sampling, seed,
     categories, run options, configuration or sdu version);
   - a missing shard (runs in no file), a duplicate (runs in two files), an interrupted
