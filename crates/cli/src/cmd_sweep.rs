@@ -42,9 +42,9 @@ Results stream to the file as they complete; memory does not grow with the run c
 --out is checked before the first run (a directory, or a missing directory, is refused).
 
 Parquet: --out FILE.parquet (or --out-format parquet for a name ending in neither .csv
-nor .parquet) writes the same table as Apache Parquet: run UInt64; concept, form, frame,
-road, status Utf8; parameters and metrics Float64, NaN where the CSV cell is empty (no
-nulls). The first line's facts go in the file's key-value metadata: sdu-sweep.header (the
+nor .parquet) writes the same table as Apache Parquet: run unsigned INT64 (Arrow UInt64);
+concept, form, frame, road, status STRING (Utf8); parameters and metrics DOUBLE (Float64),
+NaN where the CSV cell is empty (no nulls). The first line's facts go in the file's key-value metadata: sdu-sweep.header (the
 CSV's first line), sdu-sweep.sweep, .shard, .runs, .total, .state (complete or
 interrupted), .done (the runs held), .config (the configuration's hash), .format,
 .sdu_version. A contradiction (--out-format csv --out x.parquet) is refused. CSV is the

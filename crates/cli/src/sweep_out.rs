@@ -135,7 +135,7 @@ pub fn parquet_metadata(header: &ShardHeader, config_hash: &str) -> Vec<(String,
 pub enum SweepWriter<'a> {
     /// CSV: the first line and the header written, rows appended as lines.
     Csv(BufWriter<&'a mut File>),
-    /// Parquet: rows buffered in record batches, the footer written by [`Self::finish`].
+    /// Parquet: rows buffered by row groups, the footer written by [`Self::finish`].
     Parquet(Box<ParquetSweepWriter<&'a mut File>>),
 }
 

@@ -1,50 +1,49 @@
 //! A sweep's result table written as Apache Parquet.
 //!
 //! Why a crate: one job, the columnar form of `sdu sweep`'s results, kept apart from the
-//! sweep engine and the CLI so that the Parquet and Arrow dependencies are built only where
-//! they are used, and so that the CLI only calls [`ParquetSweepWriter`].
+//! sweep engine and the CLI so that the Parquet dependency is built only where it is used,
+//! and so that the CLI only calls [`ParquetSweepWriter`].
 //!
 //! The table is the sweep CSV's, column for column and in the same order (names as given,
-//! units in the names):
+//! units in the names); every column is `REQUIRED` (no nulls):
 //!
-//! | column | Arrow type (Parquet physical type) | nullable |
+//! | column | Parquet physical type (logical type) | what Arrow readers see |
 //! | --- | --- | --- |
-//! | `run` | `UInt64` (INT64, unsigned) | no |
-//! | each category (`concept`, `form`, `frame`, `road`) | `Utf8` (BYTE_ARRAY, UTF-8) | no |
-//! | each swept parameter (configuration key) | `Float64` (DOUBLE) | no |
-//! | `status` | `Utf8` | no |
-//! | each metric | `Float64` | no |
+//! | `run` | INT64 (INTEGER(64, unsigned)) | `uint64` |
+//! | each category (`concept`, `form`, `frame`, `road`) | BYTE_ARRAY (STRING) | `string` |
+//! | each swept parameter (configuration key) | DOUBLE | `double` (`float64`) |
+//! | `status` | BYTE_ARRAY (STRING) | `string` |
+//! | each metric | DOUBLE | `double` |
 //!
-//! No cell is null: a metric a run did not produce, or every metric of a failed run, is
-//! NaN (the CSV's empty cell), and NaN and ±∞ are stored as they are. Rows are buffered in
-//! record batches of [`BATCH_ROWS`] rows and written in row groups of at most
-//! [`ROW_GROUP_ROWS`] rows (so memory stays bounded whatever the run count), Snappy
-//! compressed, dictionary encoded where the values repeat (the categories, the status).
+//! A metric a run did not produce, or every metric of a failed run, is NaN (the CSV's
+//! empty cell), and NaN and ±∞ are stored as they are. Rows are buffered and written in
+//! row groups of [`ROW_GROUP_ROWS`] rows (so memory stays bounded whatever the run
+//! count: one row group's values), Snappy compressed, dictionary encoded where the values
+//! repeat (the categories, the status).
+//!
+//! Written with the `parquet` crate's own column writers, without its Arrow layer: the
+//! Arrow writer (`arrow` feature, with `arrow-array`, `arrow-select`, `arrow-ipc`) took
+//! about 13 times the build time of the bare crate for the same file.
 //!
 //! What identifies the table (the sweep, the shard, its state) goes in the file's
 //! key-value metadata, given to [`ParquetSweepWriter::finish`]: it is written with the
 //! footer, so it can still say how the writing ended (e.g. that the sweep was
 //! interrupted). A file is valid Parquet only once `finish` has written the footer.
 
-use arrow_array::builder::{Float64Builder, StringBuilder, UInt64Builder};
-use arrow_array::{ArrayRef, RecordBatch};
-use arrow_schema::{DataType, Field, Schema, SchemaRef};
-use parquet::arrow::ArrowWriter;
-use parquet::basic::Compression;
+use parquet::basic::{Compression, ConvertedType, LogicalType, Repetition, Type as Physical};
+use parquet::data_type::{ByteArray, ByteArrayType, DataType, DoubleType, Int64Type};
 use parquet::file::metadata::KeyValue;
 use parquet::file::properties::WriterProperties;
+use parquet::file::writer::{SerializedFileWriter, SerializedRowGroupWriter};
+use parquet::schema::types::Type;
 use std::fs::File;
 use std::io::Write;
 use std::path::Path;
 use std::sync::Arc;
 
-/// Rows buffered before they are handed to the Parquet writer as one record batch.
-pub const BATCH_ROWS: usize = 4096;
-
-/// The most rows in one row group: 65 536 (16 batches). The Parquet writer holds a row
-/// group's encoded pages in memory until it is full (≈ 10 MB for a 30-column sweep
-/// before compression), so this bounds the memory a long sweep needs.
-pub const ROW_GROUP_ROWS: usize = 16 * BATCH_ROWS;
+/// The rows of one row group: 16 384. The writer holds them until the row group is full
+/// (≈ 4 MB for a 30-column sweep), which bounds the memory a long sweep needs.
+pub const ROW_GROUP_ROWS: usize = 16 * 1024;
 
 /// The column names of a sweep table besides `run` and `status`.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -68,17 +67,44 @@ impl Columns {
             .collect()
     }
 
-    /// The Arrow schema of the table (see the crate docs).
-    pub fn schema(&self) -> Schema {
-        let text = |n: &str| Field::new(n, DataType::Utf8, false);
-        let number = |n: &str| Field::new(n, DataType::Float64, false);
-        let fields: Vec<Field> = std::iter::once(Field::new("run", DataType::UInt64, false))
-            .chain(self.categories.iter().map(|n| text(n)))
-            .chain(self.params.iter().map(|n| number(n)))
-            .chain(std::iter::once(text("status")))
-            .chain(self.metrics.iter().map(|n| number(n)))
-            .collect();
-        Schema::new(fields)
+    /// The Parquet schema of the table (see the crate docs).
+    fn schema(&self) -> Result<Type, ColumnarError> {
+        let column = |name: &str, physical, logical: Option<LogicalType>, converted| {
+            Type::primitive_type_builder(name, physical)
+                .with_repetition(Repetition::REQUIRED)
+                .with_logical_type(logical)
+                .with_converted_type(converted)
+                .build()
+                .map(Arc::new)
+        };
+        let text = |n: &str| {
+            column(
+                n,
+                Physical::BYTE_ARRAY,
+                Some(LogicalType::String),
+                ConvertedType::UTF8,
+            )
+        };
+        let number = |n: &str| column(n, Physical::DOUBLE, None, ConvertedType::NONE);
+        let mut fields = vec![column(
+            "run",
+            Physical::INT64,
+            Some(LogicalType::integer(64, false)),
+            ConvertedType::UINT_64,
+        )?];
+        for n in &self.categories {
+            fields.push(text(n)?);
+        }
+        for n in &self.params {
+            fields.push(number(n)?);
+        }
+        fields.push(text("status")?);
+        for n in &self.metrics {
+            fields.push(number(n)?);
+        }
+        Ok(Type::group_type_builder("sdu_sweep")
+            .with_fields(fields)
+            .build()?)
     }
 }
 
@@ -108,20 +134,11 @@ pub enum ColumnarError {
     /// The Parquet writer failed (writing the file, encoding, the footer).
     #[error("cannot write the Parquet file: {0}")]
     Parquet(#[source] parquet::errors::ParquetError),
-    /// A record batch could not be built.
-    #[error("cannot build a record batch: {0}")]
-    Arrow(#[source] arrow_schema::ArrowError),
 }
 
 impl From<parquet::errors::ParquetError> for ColumnarError {
     fn from(e: parquet::errors::ParquetError) -> Self {
         ColumnarError::Parquet(e)
-    }
-}
-
-impl From<arrow_schema::ArrowError> for ColumnarError {
-    fn from(e: arrow_schema::ArrowError) -> Self {
-        ColumnarError::Arrow(e)
     }
 }
 
@@ -141,15 +158,13 @@ impl From<arrow_schema::ArrowError> for ColumnarError {
 /// # Ok(()) }
 /// ```
 pub struct ParquetSweepWriter<W: Write + Send> {
-    writer: ArrowWriter<W>,
-    schema: SchemaRef,
-    run: UInt64Builder,
-    categories: Vec<StringBuilder>,
-    params: Vec<Float64Builder>,
-    status: StringBuilder,
-    metrics: Vec<Float64Builder>,
-    /// Rows in the builders.
-    buffered: usize,
+    writer: SerializedFileWriter<W>,
+    /// The buffered row group, column by column (`run` as its bits in an INT64).
+    run: Vec<i64>,
+    categories: Vec<Vec<ByteArray>>,
+    params: Vec<Vec<f64>>,
+    status: Vec<ByteArray>,
+    metrics: Vec<Vec<f64>>,
     /// Rows written so far (buffered included).
     rows: u64,
 }
@@ -168,7 +183,6 @@ impl ParquetSweepWriter<File> {
 impl<W: Write + Send> ParquetSweepWriter<W> {
     /// Write the table with `columns` to `writer` (the Parquet writer buffers its writes).
     pub fn new(writer: W, columns: &Columns) -> Result<Self, ColumnarError> {
-        let schema = Arc::new(columns.schema());
         let props = WriterProperties::builder()
             .set_compression(Compression::SNAPPY)
             .set_max_row_group_row_count(Some(ROW_GROUP_ROWS))
@@ -177,18 +191,16 @@ impl<W: Write + Send> ParquetSweepWriter<W> {
                 env!("CARGO_PKG_VERSION")
             ))
             .build();
-        let writer = ArrowWriter::try_new(writer, Arc::clone(&schema), Some(props))?;
-        let text = || StringBuilder::with_capacity(BATCH_ROWS, BATCH_ROWS * 8);
-        let number = || Float64Builder::with_capacity(BATCH_ROWS);
+        let writer =
+            SerializedFileWriter::new(writer, Arc::new(columns.schema()?), Arc::new(props))?;
+        let numbers = |n: usize| vec![Vec::with_capacity(ROW_GROUP_ROWS); n];
         Ok(Self {
             writer,
-            schema,
-            run: UInt64Builder::with_capacity(BATCH_ROWS),
-            categories: columns.categories.iter().map(|_| text()).collect(),
-            params: columns.params.iter().map(|_| number()).collect(),
-            status: StringBuilder::with_capacity(BATCH_ROWS, BATCH_ROWS * 2),
-            metrics: columns.metrics.iter().map(|_| number()).collect(),
-            buffered: 0,
+            run: Vec::with_capacity(ROW_GROUP_ROWS),
+            categories: vec![Vec::with_capacity(ROW_GROUP_ROWS); columns.categories.len()],
+            params: numbers(columns.params.len()),
+            status: Vec::with_capacity(ROW_GROUP_ROWS),
+            metrics: numbers(columns.metrics.len()),
             rows: 0,
         })
     }
@@ -218,21 +230,21 @@ impl<W: Write + Send> ParquetSweepWriter<W> {
         shape("categories", categories.len(), self.categories.len())?;
         shape("parameters", params.len(), self.params.len())?;
         shape("metrics", metrics.len(), self.metrics.len())?;
-        self.run.append_value(run);
-        for (b, v) in self.categories.iter_mut().zip(categories) {
-            b.append_value(v);
+        // INT64 holds the run's 64 bits; the logical type says they are unsigned.
+        self.run.push(run as i64);
+        for (c, v) in self.categories.iter_mut().zip(categories) {
+            c.push(ByteArray::from(*v));
         }
-        for (b, v) in self.params.iter_mut().zip(params) {
-            b.append_value(*v);
+        for (c, v) in self.params.iter_mut().zip(params) {
+            c.push(*v);
         }
-        self.status.append_value(status);
-        for (b, v) in self.metrics.iter_mut().zip(metrics) {
-            b.append_value(*v);
+        self.status.push(ByteArray::from(status));
+        for (c, v) in self.metrics.iter_mut().zip(metrics) {
+            c.push(*v);
         }
-        self.buffered += 1;
         self.rows += 1;
-        if self.buffered >= BATCH_ROWS {
-            self.write_batch()?;
+        if self.run.len() >= ROW_GROUP_ROWS {
+            self.write_row_group()?;
         }
         Ok(())
     }
@@ -242,34 +254,37 @@ impl<W: Write + Send> ParquetSweepWriter<W> {
         self.rows
     }
 
-    /// Hand the buffered rows to the Parquet writer as one record batch.
-    fn write_batch(&mut self) -> Result<(), ColumnarError> {
-        if self.buffered == 0 {
+    /// Write the buffered rows as one row group, column after column in table order.
+    fn write_row_group(&mut self) -> Result<(), ColumnarError> {
+        if self.run.is_empty() {
             return Ok(());
         }
-        let mut cols: Vec<ArrayRef> = Vec::with_capacity(self.schema.fields().len());
-        cols.push(Arc::new(self.run.finish()));
-        for b in &mut self.categories {
-            cols.push(Arc::new(b.finish()));
+        let mut rg = self.writer.next_row_group()?;
+        column::<Int64Type, W>(&mut rg, &self.run)?;
+        for c in &self.categories {
+            column::<ByteArrayType, W>(&mut rg, c)?;
         }
-        for b in &mut self.params {
-            cols.push(Arc::new(b.finish()));
+        for c in &self.params {
+            column::<DoubleType, W>(&mut rg, c)?;
         }
-        cols.push(Arc::new(self.status.finish()));
-        for b in &mut self.metrics {
-            cols.push(Arc::new(b.finish()));
+        column::<ByteArrayType, W>(&mut rg, &self.status)?;
+        for c in &self.metrics {
+            column::<DoubleType, W>(&mut rg, c)?;
         }
-        let batch = RecordBatch::try_new(Arc::clone(&self.schema), cols)?;
-        self.writer.write(&batch)?;
-        self.buffered = 0;
+        rg.close()?;
+        self.run.clear();
+        self.categories.iter_mut().for_each(Vec::clear);
+        self.params.iter_mut().for_each(Vec::clear);
+        self.status.clear();
+        self.metrics.iter_mut().for_each(Vec::clear);
         Ok(())
     }
 
-    /// Write the buffered rows, `metadata` (key-value pairs, in this order, after the
-    /// `ARROW:schema` entry the Arrow writer adds) and the footer; returns the writer,
-    /// flushed (not synced to disk). The file is valid Parquet from here on.
+    /// Write the buffered rows, `metadata` (key-value pairs, in this order) and the
+    /// footer; returns the writer, flushed (not synced to disk). The file is valid Parquet
+    /// from here on.
     pub fn finish(mut self, metadata: &[(String, String)]) -> Result<W, ColumnarError> {
-        self.write_batch()?;
+        self.write_row_group()?;
         for (k, v) in metadata {
             self.writer
                 .append_key_value_metadata(KeyValue::new(k.clone(), v.clone()));
@@ -278,12 +293,28 @@ impl<W: Write + Send> ParquetSweepWriter<W> {
     }
 }
 
+/// Write `values` as the next column of the row group `rg` (of type `T`).
+fn column<T: DataType, W: Write + Send>(
+    rg: &mut SerializedRowGroupWriter<'_, W>,
+    values: &[T::T],
+) -> Result<(), ColumnarError> {
+    let Some(mut col) = rg.next_column()? else {
+        return Err(ColumnarError::Parquet(
+            parquet::errors::ParquetError::General(
+                "more columns written than the schema has (a bug of sdu-columnar)".into(),
+            ),
+        ));
+    };
+    col.typed::<T>().write_batch(values, None, None)?;
+    col.close()?;
+    Ok(())
+}
+
 impl<W: Write + Send> std::fmt::Debug for ParquetSweepWriter<W> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("ParquetSweepWriter")
-            .field("columns", &self.schema.fields().len())
             .field("rows", &self.rows)
-            .field("buffered", &self.buffered)
+            .field("buffered", &self.run.len())
             .finish_non_exhaustive()
     }
 }

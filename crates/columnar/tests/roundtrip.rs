@@ -1,11 +1,11 @@
 //! A table written by `ParquetSweepWriter`, read back with the parquet crate's own reader
-//! (Arrow record batches, and the file metadata): column names, order and types, every
+//! (file metadata, schema, rows): column names, order, physical and logical types, every
 //! value (NaN and ±∞ as written, nothing null), the row groups, the key-value metadata.
 
-use arrow_array::{Array, Float64Array, RecordBatch, StringArray, UInt64Array};
-use arrow_schema::DataType;
-use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
-use sdu_columnar::{BATCH_ROWS, ColumnarError, Columns, ParquetSweepWriter, ROW_GROUP_ROWS};
+use parquet::basic::{ConvertedType, LogicalType, Repetition, Type as Physical};
+use parquet::file::reader::{FileReader, SerializedFileReader};
+use parquet::record::Field;
+use sdu_columnar::{ColumnarError, Columns, ParquetSweepWriter, ROW_GROUP_ROWS};
 use std::fs::File;
 
 fn columns() -> Columns {
@@ -19,7 +19,11 @@ fn columns() -> Columns {
 /// The row of run `i`: what the test writes and expects back.
 fn row(i: u64) -> (Vec<&'static str>, Vec<f64>, String, Vec<f64>) {
     let concept = ["coilover", "oleo", "air, \"spring\"\nnew line"][(i % 3) as usize];
-    let road = if i.is_multiple_of(2) { "bump" } else { "iso8608:B:7" };
+    let road = if i.is_multiple_of(2) {
+        "bump"
+    } else {
+        "iso8608:B:7"
+    };
     let k = 20000.0 + i as f64 * 0.1;
     let (status, metrics) = match i % 5 {
         // A failed run: every metric NaN.
@@ -52,8 +56,8 @@ fn write(path: &std::path::Path, n: u64, metadata: &[(String, String)]) {
 fn a_table_reads_back_with_its_types_values_and_metadata() {
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("t.parquet");
-    // More rows than one batch and than one row group, and a partial last batch.
-    let n = ROW_GROUP_ROWS as u64 + BATCH_ROWS as u64 + 17;
+    // More rows than one row group, and a partial last one.
+    let n = ROW_GROUP_ROWS as u64 + 4113;
     let meta = vec![
         ("sdu-sweep.state".to_string(), "interrupted".to_string()),
         ("sdu-sweep.done".to_string(), format!("0..{n}")),
@@ -64,14 +68,13 @@ fn a_table_reads_back_with_its_types_values_and_metadata() {
     assert_eq!(&bytes[..4], b"PAR1");
     assert_eq!(&bytes[bytes.len() - 4..], b"PAR1");
 
-    let b = ParquetRecordBatchReaderBuilder::try_new(File::open(&path).expect("open"))
-        .expect("a Parquet file");
-    let md = b.metadata().clone();
+    let r = SerializedFileReader::new(File::open(&path).expect("open")).expect("a Parquet file");
+    let md = r.metadata();
     assert_eq!(md.file_metadata().num_rows(), n as i64);
     assert_eq!(
         md.num_row_groups(),
         2,
-        "row groups of at most {ROW_GROUP_ROWS} rows"
+        "row groups of {ROW_GROUP_ROWS} rows"
     );
     assert_eq!(md.row_group(0).num_rows(), ROW_GROUP_ROWS as i64);
     let kv = md
@@ -81,13 +84,10 @@ fn a_table_reads_back_with_its_types_values_and_metadata() {
     let get = |k: &str| kv.iter().find(|e| e.key == k).and_then(|e| e.value.clone());
     assert_eq!(get("sdu-sweep.state").as_deref(), Some("interrupted"));
     assert_eq!(get("sdu-sweep.done"), Some(format!("0..{n}")));
-    assert!(
-        get("ARROW:schema").is_some(),
-        "the Arrow schema for Arrow readers"
-    );
+    assert_eq!(kv.len(), 2, "the given metadata, nothing else");
 
-    let schema = b.schema().clone();
-    let names: Vec<&str> = schema.fields().iter().map(|f| f.name().as_str()).collect();
+    let schema = md.file_metadata().schema_descr();
+    let names: Vec<&str> = schema.columns().iter().map(|c| c.name()).collect();
     assert_eq!(names, columns().names());
     assert_eq!(
         names,
@@ -101,70 +101,110 @@ fn a_table_reads_back_with_its_types_values_and_metadata() {
             "max_stroke_m"
         ]
     );
-    let types: Vec<&DataType> = schema.fields().iter().map(|f| f.data_type()).collect();
+    let types: Vec<(Physical, Option<LogicalType>, ConvertedType)> = schema
+        .columns()
+        .iter()
+        .map(|c| {
+            (
+                c.physical_type(),
+                c.logical_type_ref().cloned(),
+                c.converted_type(),
+            )
+        })
+        .collect();
+    let run = (
+        Physical::INT64,
+        Some(LogicalType::integer(64, false)),
+        ConvertedType::UINT_64,
+    );
+    let text = (
+        Physical::BYTE_ARRAY,
+        Some(LogicalType::String),
+        ConvertedType::UTF8,
+    );
+    let number = (Physical::DOUBLE, None, ConvertedType::NONE);
     assert_eq!(
         types,
         [
-            &DataType::UInt64,
-            &DataType::Utf8,
-            &DataType::Utf8,
-            &DataType::Float64,
-            &DataType::Utf8,
-            &DataType::Float64,
-            &DataType::Float64
+            run,
+            text.clone(),
+            text.clone(),
+            number.clone(),
+            text,
+            number.clone(),
+            number
         ]
     );
-    assert!(schema.fields().iter().all(|f| !f.is_nullable()));
+    assert!(
+        schema
+            .columns()
+            .iter()
+            .all(|c| c.self_type().get_basic_info().repetition() == Repetition::REQUIRED),
+        "no column nullable"
+    );
 
     let mut next = 0u64;
-    for batch in b.build().expect("reader") {
-        let batch: RecordBatch = batch.expect("batch");
-        let col = |i: usize| batch.column(i).clone();
-        let run = col(0);
-        let run = run.as_any().downcast_ref::<UInt64Array>().expect("UInt64");
-        let text = |i: usize| {
-            col(i)
-                .as_any()
-                .downcast_ref::<StringArray>()
-                .expect("Utf8")
-                .clone()
+    for rec in r.get_row_iter(None).expect("rows") {
+        let rec = rec.expect("row");
+        let cells: Vec<&Field> = rec.get_column_iter().map(|(_, f)| f).collect();
+        let (c, p, s, m) = row(next);
+        let number = |f: &Field| match f {
+            Field::Double(v) => *v,
+            other => panic!("run {next}: {other:?} is not a DOUBLE"),
         };
-        let number = |i: usize| {
-            col(i)
-                .as_any()
-                .downcast_ref::<Float64Array>()
-                .expect("Float64")
-                .clone()
-        };
-        let (concept, road, k, status, m0, m1) =
-            (text(1), text(2), number(3), text(4), number(5), number(6));
+        assert_eq!(cells[0], &Field::ULong(next));
+        assert_eq!(cells[1], &Field::Str(c[0].to_string()));
+        assert_eq!(cells[2], &Field::Str(c[1].to_string()));
+        assert!(same(number(cells[3]), p[0]), "run {next}: {:?}", cells[3]);
+        assert_eq!(cells[4], &Field::Str(s));
         assert!(
-            batch.columns().iter().all(|c| c.null_count() == 0),
-            "no nulls"
+            same(number(cells[5]), m[0]),
+            "run {next}: {:?} {}",
+            cells[5],
+            m[0]
         );
-        for j in 0..batch.num_rows() {
-            let (c, p, s, m) = row(next);
-            assert_eq!(run.value(j), next);
-            assert_eq!(concept.value(j), c[0]);
-            assert_eq!(road.value(j), c[1]);
-            assert!(same(k.value(j), p[0]), "run {next}: {}", k.value(j));
-            assert_eq!(status.value(j), s);
-            assert!(
-                same(m0.value(j), m[0]),
-                "run {next}: {} {}",
-                m0.value(j),
-                m[0]
-            );
-            assert!(
-                same(m1.value(j), m[1]),
-                "run {next}: {} {}",
-                m1.value(j),
-                m[1]
-            );
-            next += 1;
-        }
+        assert!(
+            same(number(cells[6]), m[1]),
+            "run {next}: {:?} {}",
+            cells[6],
+            m[1]
+        );
+        next += 1;
     }
     assert_eq!(next, n, "every row, in order");
+}
+
+#[test]
+fn a_run_index_keeps_all_its_64_bits() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("big.parquet");
+    let mut w = ParquetSweepWriter::create(&path, &columns()).expect("create");
+    for run in [u64::MAX, 1 << 63, 0] {
+        w.write_row(run, &["a", "b"], &[1.0], "ok", &[1.0, 2.0])
+            .expect("write_row");
+    }
+    w.finish(&[]).expect("finish");
+    let r = SerializedFileReader::new(File::open(&path).expect("open")).expect("a Parquet file");
+    let runs: Vec<Field> = r
+        .get_row_iter(None)
+        .expect("rows")
+        .map(|rec| {
+            rec.expect("row")
+                .get_column_iter()
+                .next()
+                .expect("run")
+                .1
+                .clone()
+        })
+        .collect();
+    assert_eq!(
+        runs,
+        [
+            Field::ULong(u64::MAX),
+            Field::ULong(1 << 63),
+            Field::ULong(0)
+        ]
+    );
 }
 
 #[test]
@@ -172,10 +212,9 @@ fn an_empty_table_is_a_valid_file() {
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("empty.parquet");
     write(&path, 0, &[("k".into(), "v".into())]);
-    let b = ParquetRecordBatchReaderBuilder::try_new(File::open(&path).expect("open"))
-        .expect("a Parquet file");
-    assert_eq!(b.metadata().file_metadata().num_rows(), 0);
-    assert_eq!(b.schema().fields().len(), 7);
+    let r = SerializedFileReader::new(File::open(&path).expect("open")).expect("a Parquet file");
+    assert_eq!(r.metadata().file_metadata().num_rows(), 0);
+    assert_eq!(r.metadata().file_metadata().schema_descr().num_columns(), 7);
 }
 
 #[test]

@@ -5,8 +5,9 @@
 //! file marked interrupted, exit 130.
 
 use super::common::*;
-use arrow_array::{Array, Float64Array, StringArray, UInt64Array};
-use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+use parquet::basic::Repetition;
+use parquet::file::reader::{FileReader, SerializedFileReader};
+use parquet::record::Field;
 use std::collections::BTreeMap;
 
 const FAST: &[&str] = &["--duration", "0.3", "--sample-rate", "2000"];
@@ -56,11 +57,10 @@ fn read_parquet(path: &str) -> Table {
         b"PAR1",
         "{path}: the magic at the end"
     );
-    let b = ParquetRecordBatchReaderBuilder::try_new(std::fs::File::open(path).expect("open"))
+    let r = SerializedFileReader::new(std::fs::File::open(path).expect("open"))
         .expect("a Parquet file");
-    let meta = b
-        .metadata()
-        .file_metadata()
+    let fm = r.metadata().file_metadata();
+    let meta = fm
         .key_value_metadata()
         .map(|kv| {
             kv.iter()
@@ -68,35 +68,27 @@ fn read_parquet(path: &str) -> Table {
                 .collect()
         })
         .unwrap_or_default();
-    let names = b
-        .schema()
-        .fields()
-        .iter()
-        .map(|f| f.name().clone())
-        .collect();
+    let columns = fm.schema_descr().columns();
+    assert!(
+        columns
+            .iter()
+            .all(|c| c.self_type().get_basic_info().repetition() == Repetition::REQUIRED),
+        "no nullable column"
+    );
+    let names = columns.iter().map(|c| c.name().to_string()).collect();
     let mut rows = Vec::new();
-    for batch in b.build().expect("reader") {
-        let batch = batch.expect("batch");
-        for i in 0..batch.num_rows() {
-            let row = batch
-                .columns()
-                .iter()
-                .map(|c| {
-                    assert_eq!(c.null_count(), 0, "no nulls");
-                    let any = c.as_any();
-                    if let Some(a) = any.downcast_ref::<UInt64Array>() {
-                        Cell::Run(a.value(i))
-                    } else if let Some(a) = any.downcast_ref::<StringArray>() {
-                        Cell::Text(a.value(i).to_string())
-                    } else if let Some(a) = any.downcast_ref::<Float64Array>() {
-                        Cell::Number(a.value(i))
-                    } else {
-                        panic!("unexpected column type {:?}", c.data_type())
-                    }
-                })
-                .collect();
-            rows.push(row);
-        }
+    for rec in r.get_row_iter(None).expect("rows") {
+        let row = rec
+            .expect("row")
+            .get_column_iter()
+            .map(|(name, f)| match f {
+                Field::ULong(v) => Cell::Run(*v),
+                Field::Str(v) => Cell::Text(v.clone()),
+                Field::Double(v) => Cell::Number(*v),
+                other => panic!("{name}: unexpected cell {other:?}"),
+            })
+            .collect();
+        rows.push(row);
     }
     Table { names, rows, meta }
 }
