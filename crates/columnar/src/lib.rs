@@ -21,9 +21,10 @@
 //! count: one row group's values), Snappy compressed, dictionary encoded where the values
 //! repeat (the categories, the status).
 //!
-//! Written with the `parquet` crate's own column writers, without its Arrow layer: the
-//! Arrow writer (`arrow` feature, with `arrow-array`, `arrow-select`, `arrow-ipc`) took
-//! about 13 times the build time of the bare crate for the same file.
+//! Written with the `parquet` crate's own column writers, without its Arrow layer: with
+//! the Arrow writer (`arrow` feature: `arrow-array`, `arrow-select`, `arrow-cmp`,
+//! `arrow-ipc`, …) the new crates of a clean release build took about 520 s of compile
+//! time instead of about 51 s, for the same file (docs/design.md, `## sdu sweep`).
 //!
 //! What identifies the table (the sweep, the shard, its state) goes in the file's
 //! key-value metadata, given to [`ParquetSweepWriter::finish`]: it is written with the
