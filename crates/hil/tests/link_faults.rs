@@ -133,10 +133,45 @@ fn a_killed_server_stops_the_vehicle_at_once_and_after_its_restart_it_waits_for_
     through(Fault::ServerKilled);
 }
 
+/// Attempts of a scenario: a run in which an exchange failed outside the fault (the host
+/// missed a 4 ms deadline: this is not a real-time machine) says nothing about the fault's
+/// handling and is run again.
+const ATTEMPTS: usize = 3;
+
+/// Ticks after the fault's end whose failed exchanges still belong to it (the reconnect).
+const AFTER_FAULT_S: f64 = 0.5;
+
+/// The reset before the start (the script's first).
+const FIRST_RESET_S: f64 = 0.9;
+
 fn through(fault: Fault) {
     let _alone = ONE_AT_A_TIME
         .lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let mut voided = Vec::new();
+    for _ in 0..ATTEMPTS {
+        let seen = run_once(fault);
+        // A failed exchange before the fault, or after it and its reconnect: the machine's,
+        // not the fault's.
+        // (Before the first reset the connection's first exchanges may fail: the reset
+        // clears them, as an operator's start sequence does.)
+        let stray = seen.iter().find(|s| {
+            s.io_failed
+                && s.t_s >= FIRST_RESET_S
+                && !(STALL_FROM_S..STALL_FROM_S + STALL_S + AFTER_FAULT_S).contains(&s.t_s)
+        });
+        match stray {
+            Some(s) => voided.push(s.t_s),
+            None => return check(fault, &seen),
+        }
+    }
+    panic!(
+        "{fault:?}: every attempt had a failed exchange outside the fault (at {voided:?} s): the machine is too loaded for a wall-clock test"
+    );
+}
+
+/// One run of the scenario: what every tick saw.
+fn run_once(fault: Fault) -> Vec<Seen> {
     // Memory locked, as `sdu run --realtime` does: a freshly built test binary otherwise
     // takes page faults of several ms the first time a code path runs, longer than the
     // link's 4 ms timeout. Where the machine refuses, the test runs without.
@@ -186,7 +221,7 @@ fn through(fault: Fault) {
     let mut script = CommandScript::parse(&format!(
         // A reset before the start, as an operator's start sequence has it: whatever the
         // connection's first exchanges met is cleared.
-        "0s:vx=0; 0.9s:reset; 1s:start; 1.5s:vx=0.3; {RESET_AT_S}s:reset; {}s:start",
+        "0s:vx=0; {FIRST_RESET_S}s:reset; 1s:start; 1.5s:vx=0.3; {RESET_AT_S}s:reset; {}s:start",
         RESET_AT_S + 0.5
     ))
     .expect("script");
@@ -238,6 +273,11 @@ fn through(fault: Fault) {
         s.stop().expect("server");
     }
 
+    seen
+}
+
+/// The fault's handling in a run without stray failures (module docs).
+fn check(fault: Fault, seen: &[Seen]) {
     let drove = |from: f64, to: f64| {
         seen.iter()
             .filter(|s| (from..to).contains(&s.t_s))
