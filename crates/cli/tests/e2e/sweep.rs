@@ -476,12 +476,11 @@ fn an_out_that_is_a_directory_is_refused_before_the_first_run() {
     assert_eq!(entries(&d.0), ["part1.csv", "part2.csv", "part3.csv"]);
 }
 
-#[test]
-fn sigint_keeps_the_finished_rows_marked_interrupted_and_exits_130() {
+/// Start a long sweep writing `d/<file>`, wait until more than 8 kB of rows are in its
+/// hidden temporary file (at most `wait_s`), interrupt it with SIGINT and return how it
+/// ended. The sweep is killed if the test fails before it ends (it would run for minutes).
+pub(crate) fn interrupted_sweep(d: &TempDir, file: &str, wait_s: u64) -> std::process::Output {
     use std::process::{Command, Stdio};
-    let d = TempDir::new("sigint");
-    let out = d.path("s.csv");
-    /// Kills the sweep if the test fails before it ends (it would run for minutes).
     struct Reap(Option<std::process::Child>);
     impl Drop for Reap {
         fn drop(&mut self) {
@@ -491,8 +490,9 @@ fn sigint_keeps_the_finished_rows_marked_interrupted_and_exits_130() {
             }
         }
     }
+    let out = d.path(file);
     // A sweep on every core: not while a test that runs against the wall clock runs.
-    let res = shared(|| {
+    shared(|| {
         // Far more short runs than finish in the time the test waits.
         let child = Command::new(env!("CARGO_BIN_EXE_sdu"))
             .args([
@@ -518,17 +518,17 @@ fn sigint_keeps_the_finished_rows_marked_interrupted_and_exits_130() {
             .spawn()
             .expect("start sdu sweep");
         let mut child = Reap(Some(child));
-        // Wait until the first chunk of rows is on disk (in the hidden temporary file).
+        let hidden = format!(".{file}.");
         let t0 = std::time::Instant::now();
         loop {
             let grown = std::fs::read_dir(&d.0).expect("dir").flatten().any(|e| {
-                e.file_name().to_string_lossy().starts_with(".s.csv.")
+                e.file_name().to_string_lossy().starts_with(&hidden)
                     && e.metadata().is_ok_and(|m| m.len() > 8192)
             });
             if grown {
                 break;
             }
-            assert!(t0.elapsed().as_secs() < 120, "no rows written");
+            assert!(t0.elapsed().as_secs() < wait_s, "no rows written");
             std::thread::sleep(std::time::Duration::from_millis(50));
         }
         let pid = child
@@ -543,7 +543,14 @@ fn sigint_keeps_the_finished_rows_marked_interrupted_and_exits_130() {
         assert!(killed.success());
         let c = child.0.take().expect("child");
         c.wait_with_output().expect("exit")
-    });
+    })
+}
+
+#[test]
+fn sigint_keeps_the_finished_rows_marked_interrupted_and_exits_130() {
+    let d = TempDir::new("sigint");
+    let out = d.path("s.csv");
+    let res = interrupted_sweep(&d, "s.csv", 120);
     let stderr = String::from_utf8_lossy(&res.stderr);
     assert_eq!(res.status.code(), Some(130), "{stderr}");
     assert!(

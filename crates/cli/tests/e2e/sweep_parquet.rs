@@ -232,70 +232,9 @@ fn merge_takes_csv_shards_only() {
 
 #[test]
 fn sigint_leaves_a_valid_parquet_file_marked_interrupted_and_exits_130() {
-    use std::process::{Command, Stdio};
     let d = TempDir::new("parquet-sigint");
     let out = d.path("s.parquet");
-    /// Kills the sweep if the test fails before it ends (it would run for minutes).
-    struct Reap(Option<std::process::Child>);
-    impl Drop for Reap {
-        fn drop(&mut self) {
-            if let Some(c) = self.0.as_mut() {
-                let _ = c.kill();
-                let _ = c.wait();
-            }
-        }
-    }
-    let res = shared(|| {
-        let child = Command::new(env!("CARGO_BIN_EXE_sdu"))
-            .args([
-                "sweep",
-                "--concept",
-                "coilover",
-                "--frame",
-                "1dof",
-                "--random",
-                "5000000",
-                "--param",
-                "strut.coilover.stiffness_n_per_m=20000..60000:2",
-                "--duration",
-                "0.05",
-                "--sample-rate",
-                "1000",
-                "--no-progress",
-                "--out",
-                &out,
-            ])
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .expect("start sdu sweep");
-        let mut child = Reap(Some(child));
-        // Wait until the first row group is on disk (in the hidden temporary file).
-        let t0 = std::time::Instant::now();
-        loop {
-            let grown = std::fs::read_dir(&d.0).expect("dir").flatten().any(|e| {
-                e.file_name().to_string_lossy().starts_with(".s.parquet.")
-                    && e.metadata().is_ok_and(|m| m.len() > 8192)
-            });
-            if grown {
-                break;
-            }
-            assert!(t0.elapsed().as_secs() < 180, "no row group written");
-            std::thread::sleep(std::time::Duration::from_millis(50));
-        }
-        let pid = child
-            .0
-            .as_ref()
-            .map(std::process::Child::id)
-            .expect("child");
-        let killed = Command::new("kill")
-            .args(["-INT", &pid.to_string()])
-            .status()
-            .expect("kill");
-        assert!(killed.success());
-        let c = child.0.take().expect("child");
-        c.wait_with_output().expect("exit")
-    });
+    let res = crate::sweep::interrupted_sweep(&d, "s.parquet", 180);
     let stderr = String::from_utf8_lossy(&res.stderr);
     assert_eq!(res.status.code(), Some(130), "{stderr}");
     assert!(
