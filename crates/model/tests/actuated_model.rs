@@ -4,11 +4,13 @@
 //! `V = A_inner·(L − r·s_abs)`, `V̇ = −A_outer·ṡ`, `T_g = p·V/(m·R)`,
 //! `dp/dt = (n/V)·(R·T_in·ṁ_in − R·T_g·ṁ_out) − n·p·V̇/V`.
 
+mod common;
+use common::{close, mo};
 use core::f64::consts::PI;
 use sdu_model::params::{OilParams, OleoParams};
 use sdu_model::pneumatics::{Iso6358, R_AIR_J_PER_KG_K, Reservoir};
 use sdu_model::strut::actuated::{RestStop, compression_stop_m, end_stop};
-use sdu_model::strut::{ActuatedOleo, PneumaticParams, Strut, StrutMotion};
+use sdu_model::strut::{ActuatedOleo, PneumaticParams, Strut};
 
 const W_N: f64 = 2450.0;
 const ATM: f64 = 101_325.0;
@@ -60,20 +62,6 @@ fn pn() -> PneumaticParams {
 
 fn strut() -> ActuatedOleo {
     ActuatedOleo::new(&oleo(), &oil(), &pn(), W_N, ATM)
-}
-
-fn mo(s: f64, v: f64) -> StrutMotion {
-    StrutMotion {
-        stroke_m: s,
-        stroke_rate_m_s: v,
-    }
-}
-
-fn close(a: f64, b: f64, what: &str) {
-    assert!(
-        (a - b).abs() <= 1e-9 * (1.0 + b.abs()),
-        "{what}: got {a}, expected {b}"
-    );
 }
 
 fn a_out() -> f64 {

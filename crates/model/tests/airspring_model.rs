@@ -1,6 +1,8 @@
 //! Behaviour tests of the physical air spring (thesis §4.3, App. B): polytropic gas at a
 //! fixed charge, force = table effective area × gauge pressure, parallel linear damper.
 
+mod common;
+use common::close;
 use sdu_model::params::AirspringParams;
 use sdu_model::strut::airspring::{effective_area_m2, volume_m3};
 use sdu_model::strut::{AirspringPhysical, Strut, StrutMotion};
@@ -15,13 +17,6 @@ fn params() -> AirspringParams {
         design_height_m: 0.075,
         polytropic_exponent: 1.3,
     }
-}
-
-fn close(a: f64, b: f64, what: &str) {
-    assert!(
-        (a - b).abs() <= 1e-9 * (1.0 + b.abs()),
-        "{what}: got {a}, expected {b}"
-    );
 }
 
 #[test]

@@ -1,10 +1,12 @@
 //! Behaviour tests of the hydro-pneumatic strut (thesis §4.5, App. F, Table 4.6), expected
 //! values computed from the documented equations (F.8, F.13, F.17–F.20, F.26, F.37).
 
+mod common;
+use common::{close, mo};
 use core::f64::consts::PI;
 use sdu_model::params::{HydroParams, OilParams};
 use sdu_model::strut::hydro::HydroLumped;
-use sdu_model::strut::{HydroPhysical, HydroThesis, Strut, StrutMotion};
+use sdu_model::strut::{HydroPhysical, HydroThesis, Strut};
 
 const W_N: f64 = 2450.0;
 const G: f64 = 9.81;
@@ -31,20 +33,6 @@ fn params() -> (HydroParams, OilParams) {
             kinematic_viscosity_m2_s: 32.2e-6,
         },
     )
-}
-
-fn mo(s: f64, v: f64) -> StrutMotion {
-    StrutMotion {
-        stroke_m: s,
-        stroke_rate_m_s: v,
-    }
-}
-
-fn close(a: f64, b: f64, what: &str) {
-    assert!(
-        (a - b).abs() <= 1e-9 * (1.0 + b.abs()),
-        "{what}: got {a}, expected {b}"
-    );
 }
 
 fn area(r: f64) -> f64 {

@@ -1,10 +1,12 @@
 //! Behaviour tests of the oleo-pneumatic strut (thesis §4.6, App. H, Table 4.7; SPEC §2.4),
 //! expected values computed from the module's documented equations.
 
+mod common;
+use common::{close, mo};
 use core::f64::consts::PI;
 use sdu_model::params::{OilParams, OleoParams};
 use sdu_model::strut::oleo::{thesis_shock_loss_coefficient, trend_line};
-use sdu_model::strut::{OleoPhysical, OleoThesis, Strut, StrutMotion};
+use sdu_model::strut::{OleoPhysical, OleoThesis, Strut};
 
 const W_N: f64 = 2450.0;
 const ATM: f64 = 101_325.0;
@@ -37,20 +39,6 @@ fn table_4_7() -> (OleoParams, OilParams) {
             kinematic_viscosity_m2_s: 32.2e-6,
         },
     )
-}
-
-fn mo(s: f64, v: f64) -> StrutMotion {
-    StrutMotion {
-        stroke_m: s,
-        stroke_rate_m_s: v,
-    }
-}
-
-fn close(a: f64, b: f64, what: &str) {
-    assert!(
-        (a - b).abs() <= 1e-9 * (1.0 + b.abs()),
-        "{what}: got {a}, expected {b}"
-    );
 }
 
 #[test]

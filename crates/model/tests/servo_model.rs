@@ -5,9 +5,11 @@
 //! `L·di/dt = K_amp·u − R·i − K_b·ω` with `ω = −ṡ/r`, torque `T = K_m·i`, strut force
 //! `F = k·s + T/r + (B/r²)·ṡ`, effective mass `J/r²` (eq. D.6–D.12).
 
+mod common;
+use common::mo;
 use core::f64::consts::PI;
 use sdu_model::params::ServoParams;
-use sdu_model::strut::{ServoPhysical, ServoThesis, Strut, StrutMotion};
+use sdu_model::strut::{ServoPhysical, ServoThesis, Strut};
 
 /// Table 4.5 values, with the gains changed to values where `·`, `/` and `+` differ
 /// (a pot gain of 1 would hide `G·s` vs `s/G`).
@@ -29,13 +31,6 @@ fn params() -> ServoParams {
         ki: 10.0,
         kd: 50.0,
         derivative_filter_time_s: 0.001,
-    }
-}
-
-fn mo(s: f64, v: f64) -> StrutMotion {
-    StrutMotion {
-        stroke_m: s,
-        stroke_rate_m_s: v,
     }
 }
 
