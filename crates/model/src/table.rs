@@ -37,14 +37,30 @@ pub fn interpolate(
         let (a, b) = (point(i), point(i + 1));
         if a.0 <= b.0 { (a, b) } else { (b, a) }
     };
-    let inside = (0..n - 1)
-        .map(segment)
-        .find(|(lo, hi)| x >= lo.0 && x <= hi.0);
+    // The first segment that holds `x`, by bisection on the monotonic `x` (it runs inside the
+    // right-hand sides: a motor curve per wheel per evaluation): the first `i` whose far end
+    // has reached `x` is the only candidate, since every earlier segment ends short of it.
+    let ascending = point(0).0 <= point(n - 1).0;
+    let short_of = |i: usize| {
+        let far = point(i + 1).0;
+        if ascending { far < x } else { far > x }
+    };
+    let (mut lo_i, mut hi_i) = (0, n - 1);
+    while lo_i < hi_i {
+        let mid = lo_i + (hi_i - lo_i) / 2;
+        if short_of(mid) {
+            lo_i = mid + 1;
+        } else {
+            hi_i = mid;
+        }
+    }
+    let inside = (lo_i < n - 1)
+        .then(|| segment(lo_i))
+        .filter(|(lo, hi)| x >= lo.0 && x <= hi.0);
     let (lo, hi) = match (inside, outside) {
         (Some(s), _) => s,
         (None, Outside::Refuse) => return None,
         (None, Outside::Extend) => {
-            let ascending = point(0).0 <= point(n - 1).0;
             let (low_end, high_end) = if ascending {
                 (segment(0), segment(n - 2))
             } else {
@@ -118,5 +134,63 @@ mod tests {
         );
         let dup = [(1.0, 3.0), (1.0, 9.0)];
         assert_eq!(interpolate(2, |i| dup[i], 1.0, Outside::Refuse), Some(3.0));
+    }
+
+    extern crate std;
+    use std::vec::Vec;
+
+    /// The segment search as first written: the first segment, in order, that holds `x`.
+    fn linear_search(pts: &[(f64, f64)], x: f64, outside: Outside) -> Option<f64> {
+        let n = pts.len();
+        let seg = |i: usize| {
+            let (a, b) = (pts[i], pts[i + 1]);
+            if a.0 <= b.0 { (a, b) } else { (b, a) }
+        };
+        match (0..n - 1).map(seg).find(|(lo, hi)| x >= lo.0 && x <= hi.0) {
+            Some((lo, hi)) if hi.0 == lo.0 => Some(lo.1),
+            Some((lo, hi)) => Some(lo.1 + (x - lo.0) / (hi.0 - lo.0) * (hi.1 - lo.1)),
+            None if outside == Outside::Refuse => None,
+            None => interpolate(n, |i| pts[i], x, outside),
+        }
+    }
+
+    #[test]
+    fn the_bisection_finds_the_segment_the_linear_search_finds() {
+        // Tables with repeated x (steps), ascending and descending, probed at every node,
+        // between nodes, outside and at NaN: bit-identical to the linear search.
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for n in 2..12 {
+            for descending in [false, true] {
+                let mut x = 0.0;
+                let mut pts = Vec::new();
+                for _ in 0..n {
+                    if next() > 0.3 {
+                        x += next();
+                    }
+                    pts.push((x, next() * 10.0 - 5.0));
+                }
+                if descending {
+                    pts.reverse();
+                }
+                let mut probes: Vec<f64> = pts.iter().map(|p| p.0).collect();
+                probes.extend((0..40).map(|_| next() * (x + 2.0) - 1.0));
+                probes.push(f64::NAN);
+                for q in probes {
+                    let got = interpolate(n, |i| pts[i], q, Outside::Refuse);
+                    let want = linear_search(&pts, q, Outside::Refuse);
+                    assert_eq!(
+                        got.map(f64::to_bits),
+                        want.map(f64::to_bits),
+                        "{pts:?} at {q}"
+                    );
+                }
+            }
+        }
     }
 }

@@ -110,6 +110,15 @@ impl<const N: usize> Dopri5<N> {
         self.work.h_next
     }
 
+    /// The step to start the next call with when the last one reached its `t_end` and the
+    /// system goes on from there (e.g. a plant whose inputs are held piecewise constant):
+    /// [`suggested_step`](Self::suggested_step), unless the last step was shortened to land
+    /// on `t_end` — then the step the controller had proposed for it, so that a short last
+    /// step does not shrink the next call's first (NaN before any step).
+    pub fn restart_step(&self) -> f64 {
+        self.work.h_restart
+    }
+
     /// Work counters of the last call of `solve`.
     pub fn stats(&self) -> Stats {
         self.work.stats

@@ -98,6 +98,10 @@ pub(crate) struct Workspace<const N: usize> {
     sign_old: [i8; MAX_EVENTS],
     /// The step size proposed after the last accepted step (NaN before any).
     pub(crate) h_next: f64,
+    /// The step to restart with after a call that reached its end: [`Self::h_next`], or,
+    /// where the last step was shortened to land on the end, the step the controller had
+    /// proposed for it (NaN before any).
+    pub(crate) h_restart: f64,
     /// Work counters of the last call of [`solve`].
     pub(crate) stats: Stats,
 }
@@ -112,6 +116,7 @@ impl<const N: usize> Workspace<N> {
             g_tmp: [0.0; MAX_EVENTS],
             sign_old: [0; MAX_EVENTS],
             h_next: f64::NAN,
+            h_restart: f64::NAN,
             stats: Stats::default(),
         }
     }
@@ -235,6 +240,12 @@ where
 
         // Accepted.
         let h_new = accept::<N, M>(w, &opts, err, fac11, h_step, &mut facold, &mut reject);
+        let h_proposed = h.min(opts.h_max_s);
+        w.h_restart = if last && h_step < h_proposed {
+            h_proposed
+        } else {
+            h_new
+        };
         m.dense_coefficients(h_step);
         let rcont = m.rcont();
 

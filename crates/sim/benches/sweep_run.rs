@@ -54,10 +54,13 @@ struct Reference<'a> {
     m_kg: f64,
     k_n_per_m: f64,
     c_n_s_per_m: f64,
+    /// Right-hand-side calls (printed beside ours: the same problem, the step counts).
+    calls: &'a std::cell::Cell<u64>,
 }
 
 impl ODE<f64, [f64; 2]> for Reference<'_> {
     fn diff(&self, t: f64, y: &[f64; 2], dydt: &mut [f64; 2]) {
+        self.calls.set(self.calls.get() + 1);
         let w = self.road.at_time_on(t, self.branch_t_s, self.speed_m_s);
         dydt[0] = y[1];
         dydt[1] =
@@ -89,7 +92,7 @@ impl Solout<f64, [f64; 2]> for Nothing {
 }
 
 /// The reference solve, piece by piece between the breakpoints; the final state.
-fn reference(p: &UnitParams, road: &Road, s: &RunSpec) -> [f64; 2] {
+fn reference(p: &UnitParams, road: &Road, s: &RunSpec, calls: &std::cell::Cell<u64>) -> [f64; 2] {
     let mut bp = [0.0; 4];
     let n = road.breakpoint_times_into(s.speed_m_s, &mut bp);
     let mut stops: Vec<f64> = bp[..n]
@@ -108,6 +111,7 @@ fn reference(p: &UnitParams, road: &Road, s: &RunSpec) -> [f64; 2] {
             m_kg: p.sprung_mass_kg,
             k_n_per_m: p.coilover.stiffness_n_per_m,
             c_n_s_per_m: p.coilover.damping_n_s_per_m,
+            calls,
         };
         let sol = IVP::ode(&sys, t, stop, y)
             .method(ExplicitRungeKutta::dopri5().rtol(TOL.rtol).atol(TOL.atol))
@@ -137,11 +141,14 @@ fn main() {
 
     // The same problem: the reference's final state against ours.
     let (ours, st) = integrate_only(&p, &s10k, &road).expect("our solve");
-    let theirs = reference(&p, &road, &s10k);
+    let calls = std::cell::Cell::new(0);
+    let theirs = reference(&p, &road, &s10k, &calls);
     let diff = (ours[0] - theirs[0]).abs().max((ours[1] - theirs[1]).abs());
     println!(
-        "final state: ours {ours:?} ({} RHS calls), differential-equations {theirs:?}; largest difference {diff:.2e}",
-        st.rhs_evals
+        "final state: ours {ours:?} ({} RHS calls, {} steps), differential-equations {theirs:?} ({} RHS calls); largest difference {diff:.2e}",
+        st.rhs_evals,
+        st.accepted_steps + st.rejected_steps,
+        calls.get()
     );
     assert!(diff < 1e-6, "not the same problem: {diff}");
 
@@ -153,7 +160,7 @@ fn main() {
     {
         let mut g = c.benchmark_group("sweep_run");
         g.bench_function("reference-differential-equations-dopri5", |b| {
-            b.iter(|| reference(black_box(&p), black_box(&road), black_box(&s10k)))
+            b.iter(|| reference(black_box(&p), black_box(&road), black_box(&s10k), &calls))
         });
         g.bench_function("bare-solve", |b| {
             b.iter(|| integrate_only(black_box(&p), black_box(&s10k), black_box(&road)))

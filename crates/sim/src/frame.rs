@@ -247,6 +247,31 @@ impl<'a, const N: usize> QuarterCar<'a, N> {
     /// input, e.g. to linearise it ([`crate::linear`]).
     #[inline]
     pub fn evaluate_under(&self, floor: WheelPath, y: &[f64; N], dy: &mut [f64; N]) -> Signals {
+        let mut s = Signals::default();
+        self.evaluate_into(floor, y, dy, Some(&mut s));
+        s
+    }
+
+    /// The derivatives alone at (t, y) on the floor branch in use: the integrator's
+    /// right-hand side. The same body as [`Self::evaluate`], without the signals (the
+    /// chamber pressure and the record), which are evaluated where they are recorded.
+    #[inline]
+    pub fn derivatives(&self, t: f64, y: &[f64; N], dy: &mut [f64; N]) {
+        let floor = self
+            .road
+            .at_time_on(t, self.branch_t_s.unwrap_or(t), self.speed_m_s);
+        self.evaluate_into(floor, y, dy, None);
+    }
+
+    /// The one body of [`Self::evaluate_under`] and [`Self::derivatives`].
+    #[inline(always)]
+    fn evaluate_into(
+        &self,
+        floor: WheelPath,
+        y: &[f64; N],
+        dy: &mut [f64; N],
+        signals: Option<&mut Signals>,
+    ) {
         let (zb, vb) = (y[0], y[1]);
         let (zw, vw) = match self.frame {
             FrameKind::OneDof => (floor.z_m, floor.v_m_s),
@@ -301,6 +326,9 @@ impl<'a, const N: usize> QuarterCar<'a, N> {
             *dv = aw;
         }
         dy[off..off + n_int].copy_from_slice(&d_int[..n_int]);
+        let Some(signals) = signals else {
+            return;
+        };
         let pressure = match sf.pressure_gauge_pa {
             Some(p) if sf.pressure_area_m2 > 0.0 => (p + sf.inertance_kg * stroke_acc
                 / sf.pressure_area_m2)
@@ -308,7 +336,7 @@ impl<'a, const N: usize> QuarterCar<'a, N> {
             Some(p) => p,
             None => f64::NAN,
         };
-        Signals {
+        *signals = Signals {
             floor,
             body: [zb, vb, ab],
             wheel: [zw, vw, aw],
@@ -320,7 +348,7 @@ impl<'a, const N: usize> QuarterCar<'a, N> {
             cavitating,
             end_stop: sf.end_stop,
             aux: sf.aux,
-        }
+        };
     }
 
     /// Number of event functions: 2 for the 2-DOF contact plus the strut's.
@@ -354,7 +382,7 @@ fn wheel_states<const N: usize>(y: &[f64; N]) -> (f64, f64) {
 
 impl<const N: usize> OdeSystem<N> for QuarterCar<'_, N> {
     fn rhs(&mut self, t: f64, y: &[f64; N], dydt: &mut [f64; N]) {
-        self.evaluate(t, y, dydt);
+        self.derivatives(t, y, dydt);
     }
     fn enter_piece(&mut self, t_start: f64, t_end: f64) {
         self.branch_t_s = Some(0.5 * (t_start + t_end));

@@ -61,6 +61,13 @@ impl<const N: usize> Solver<N> {
             s.set_dense_output(on);
         }
     }
+    /// The step to start the next call with (see `sdu_ode::Dopri5::restart_step`).
+    pub fn restart_step(&self) -> f64 {
+        match self {
+            Solver::Dopri5(s) => s.restart_step(),
+            Solver::Dop853(s) => s.restart_step(),
+        }
+    }
     /// Statistics of the last `solve`.
     pub fn stats(&self) -> Stats {
         match self {

@@ -489,3 +489,41 @@ fn a_flat_started_floor_starts_at_zero_and_its_rms_is_that_of_the_samples() {
         );
     }
 }
+
+#[test]
+fn the_derivatives_alone_are_those_of_the_full_evaluation() {
+    // The right-hand side the integrator calls (`derivatives`) and the recorded evaluation
+    // (`evaluate`) are one body: bit-identical derivatives for every concept, form and frame,
+    // at a state away from equilibrium on a rough floor.
+    fn check<const N: usize>(p: &sdu_model::UnitParams, strut: StrutModel, frame: FrameKind) {
+        let iso = Iso8608Profile::new(&Iso8608Spec::new(RoughnessClass::C, 3)).expect("floor");
+        let road = Road::Iso(Box::new(iso));
+        let car = QuarterCar::<N>::new(p, strut, frame, &road, 1.3).expect("state length");
+        let mut y = car.initial_state();
+        for (k, v) in y.iter_mut().enumerate() {
+            *v += 1e-3 * (1.0 + k as f64).sin() * v.abs().max(1.0);
+        }
+        let (mut full, mut alone) = ([0.0; N], [f64::NAN; N]);
+        car.evaluate(0.41, &y, &mut full);
+        car.derivatives(0.41, &y, &mut alone);
+        assert_eq!(full.map(f64::to_bits), alone.map(f64::to_bits), "{frame:?}");
+    }
+    let p = thesis_unit();
+    for frame in [FrameKind::OneDof, FrameKind::TwoDof] {
+        for form in [Form::Thesis, Form::Physical] {
+            for c in Concept::ALL {
+                let strut = StrutModel::build(c, form, &p).expect("builds");
+                match state_len(frame, &strut) {
+                    2 => check::<2>(&p, strut, frame),
+                    3 => check::<3>(&p, strut, frame),
+                    4 => check::<4>(&p, strut, frame),
+                    5 => check::<5>(&p, strut, frame),
+                    6 => check::<6>(&p, strut, frame),
+                    7 => check::<7>(&p, strut, frame),
+                    8 => check::<8>(&p, strut, frame),
+                    n => panic!("unexpected state length {n}"),
+                }
+            }
+        }
+    }
+}

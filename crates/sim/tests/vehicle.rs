@@ -8,8 +8,8 @@ mod common;
 use common::thesis_unit;
 use sdu_sim::iso8608::{Iso8608Spec, RoughnessClass};
 use sdu_sim::vehicle::{
-    Corner, Floor, FloorFeature, InitialConditions, Suspension, VehicleModel, VehicleSignals,
-    VehicleSim, VehicleSimOptions, VehicleTwinParams,
+    Corner, Floor, FloorFeature, InitialConditions, STATE_LEN, Suspension, VehicleModel,
+    VehicleSignals, VehicleSim, VehicleSimOptions, VehicleTwinParams,
 };
 
 #[global_allocator]
@@ -566,4 +566,52 @@ fn iso8608_run_keeps_contact_and_allocates_nothing() {
     assert_eq!(after - before, 0, "the integration loop allocated");
     assert!((s.body_velocity_m_s[0] - 1.3).abs() < 0.05);
     assert!(s.corners.iter().all(|c| c.in_contact));
+}
+
+#[test]
+fn the_derivatives_alone_are_those_of_the_full_evaluation() {
+    // The integrator's right-hand side (`derivatives`, no signals) and the recorded
+    // evaluation (`evaluate`) are one body: bit-identical derivatives for every suspension,
+    // at states away from equilibrium, driving, with the wheels spinning and on a rough floor.
+    let p = params();
+    let floor = Floor::flat()
+        .with(
+            FloorFeature::iso8608(RoughnessClass::C, 3, 8608, 0.4, -0.4)
+                .expect("iso floor")
+                .tabulated(-2.0, 20.0),
+        )
+        .expect("floor");
+    for suspension in [
+        oleo(),
+        Suspension::Rigid,
+        Suspension::Struts {
+            concept: sdu_sim::Concept::Coilover,
+            form: sdu_sim::Form::Physical,
+        },
+    ] {
+        let mut model = VehicleModel::new(&p, suspension, &floor).expect("model");
+        let mut u = model.inputs();
+        u.motor_torque_cmd_n_m = [3.0, -2.0, 5.0, 1.5];
+        model.set_inputs(&u).expect("inputs");
+        let mut y = model.initial_state_with(&InitialConditions {
+            forward_velocity_m_s: 1.1,
+            lateral_velocity_m_s: 0.2,
+            yaw_rate_rad_s: 0.3,
+            ..InitialConditions::default()
+        });
+        for (k, v) in y.iter_mut().enumerate() {
+            *v += 1e-4 * ((k as f64) * 0.7).sin();
+        }
+        let (mut full, mut alone) = ([0.0; STATE_LEN], [f64::NAN; STATE_LEN]);
+        let sig = model.evaluate(0.37, &y, &mut full);
+        model.derivatives(0.37, &y, &mut alone);
+        assert!(sig.corners.iter().all(|c| c.contact_force_n.is_finite()));
+        for k in 0..STATE_LEN {
+            assert_eq!(
+                full[k].to_bits(),
+                alone[k].to_bits(),
+                "{suspension:?} state {k}"
+            );
+        }
+    }
 }

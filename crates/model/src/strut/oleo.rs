@@ -124,14 +124,16 @@ impl OrificeLaw {
         let (a_p, a_o) = (piston_m2, orifice_m2);
         let rho = oil.density_kg_m3;
         let mu = rho * oil.kinematic_viscosity_m2_s;
-        let d = 2.0 * crate::math::sqrt(a_o / core::f64::consts::PI);
+        // d⁴ of the orifice's diameter d = 2·√(a_o/π), as (d²)² (no power: it runs per step
+        // of the twin, whose orifice opening the plunger changes).
+        let d2 = 4.0 * a_o / core::f64::consts::PI;
         let cd = p.discharge_coefficient;
         Self {
             piston_m2: a_p,
             orifice_m2: a_o,
             quadratic_n_s2_per_m2: rho * a_p * a_p * a_p / (2.0 * cd * cd * a_o * a_o),
             laminar_n_s_per_m: a_p * a_p * 128.0 * mu * p.orifice_length_m
-                / (core::f64::consts::PI * crate::math::pow(d, 4.0)),
+                / (core::f64::consts::PI * d2 * d2),
             inertance_kg: rho * p.orifice_length_m * a_p * a_p / a_o,
         }
     }

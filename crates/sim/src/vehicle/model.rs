@@ -672,6 +672,32 @@ impl<'a> VehicleModel<'a> {
 
     /// Evaluate the derivatives at `(t, y)` into `dy` and return all signals. Allocation-free.
     pub fn evaluate(&self, t: f64, y: &VehicleState, dy: &mut VehicleState) -> VehicleSignals {
+        let mut sig = VehicleSignals {
+            t_s: t,
+            ..VehicleSignals::default()
+        };
+        self.evaluate_into(t, y, dy, Some(&mut sig));
+        sig
+    }
+
+    /// The derivatives at `(t, y)` alone: what the integrator needs at each of its stages.
+    /// The same equations as [`Self::evaluate`] (one body), without the signals — the bus
+    /// currents, utilisations and pressures that only a record reads (issue 12: the signals
+    /// are evaluated where they are recorded).
+    pub fn derivatives(&self, t: f64, y: &VehicleState, dy: &mut VehicleState) {
+        self.evaluate_into(t, y, dy, None);
+    }
+
+    /// The one body of [`Self::evaluate`] and [`Self::derivatives`]: the derivatives into
+    /// `dy`, and the signals into `sig` where there is one.
+    #[inline(always)]
+    fn evaluate_into(
+        &self,
+        t: f64,
+        y: &VehicleState,
+        dy: &mut VehicleState,
+        mut sig: Option<&mut VehicleSignals>,
+    ) {
         let (s_yaw, c_yaw) = y[idx::YAW].sin_cos();
         let dm = self.inputs.payload_change_kg;
         let m_body = self.m_b + dm;
@@ -682,10 +708,6 @@ impl<'a> VehicleModel<'a> {
         let mut qp = [0.0; 3]; // X, Y, yaw
         let mut qv = [0.0; 7]; // Z, roll, pitch, z_w1..4
         qv[0] -= m_body * g;
-        let mut sig = VehicleSignals {
-            t_s: t,
-            ..VehicleSignals::default()
-        };
         let mut kin = [Contact::default(); 4];
         let mut sf = [StrutForce::plain(0.0); 4];
         let mut grad = [[0.0; 7]; 4];
@@ -743,12 +765,6 @@ impl<'a> VehicleModel<'a> {
             let t_w = drive.gearbox.output_torque_n_m(t_m, omega);
             dy[base + idx::SPIN] = (t_w - self.r_w * f_e * e[0]) / self.spin_j;
             dy[base + idx::ANGLE] = omega;
-            let current = if t_m * omega >= 0.0 {
-                drive.motor.bus_current_a(t_m, motor_rpm)
-            } else {
-                0.0
-            };
-            sig.bus_current_a += current;
             // Strut.
             if let Some(st) = &self.struts {
                 let motion = self.strut_motion(&k);
@@ -765,6 +781,15 @@ impl<'a> VehicleModel<'a> {
                 grad[i][2] = mr * a;
                 grad[i][3 + i] = mr;
             }
+            let Some(sig) = sig.as_deref_mut() else {
+                continue;
+            };
+            let current = if t_m * omega >= 0.0 {
+                drive.motor.bus_current_a(t_m, motor_rpm)
+            } else {
+                0.0
+            };
+            sig.bus_current_a += current;
             sig.corners[i] = CornerSignals {
                 contact_position_m: k.p,
                 floor_z_m: k.floor.z_m,
@@ -887,8 +912,6 @@ impl<'a> VehicleModel<'a> {
             let base = idx::corner(i);
             let k = &kin[i];
             let [a, b] = self.xy[i];
-            let c = &mut sig.corners[i];
-            c.body_corner_az_m_s2 = qdd[0] + b * qdd[1] - a * qdd[2];
             if self.struts.is_some() {
                 dy[base + idx::WHEEL_Z] = k.vzw;
                 dy[base + idx::WHEEL_VZ] = qdd[3 + i];
@@ -897,6 +920,20 @@ impl<'a> VehicleModel<'a> {
                 for v in dy[off + self.n_int..base + idx::CORNER_LEN].iter_mut() {
                     *v = 0.0;
                 }
+            } else {
+                for v in dy[base..base + idx::CORNER_LEN].iter_mut().take(2) {
+                    *v = 0.0;
+                }
+                for v in dy[base + idx::INTERNAL..base + idx::CORNER_LEN].iter_mut() {
+                    *v = 0.0;
+                }
+            }
+            let Some(sig) = sig.as_deref_mut() else {
+                continue;
+            };
+            let c = &mut sig.corners[i];
+            c.body_corner_az_m_s2 = qdd[0] + b * qdd[1] - a * qdd[2];
+            if self.struts.is_some() {
                 c.wheel_az_m_s2 = qdd[3 + i];
                 let sdd: f64 = (0..7).map(|r| grad[i][r] * qdd[r]).sum();
                 let f = &sf[i];
@@ -921,15 +958,12 @@ impl<'a> VehicleModel<'a> {
                 };
                 c.gas_pressure_gauge_pa = f.gas_pressure_gauge_pa.unwrap_or(f64::NAN);
             } else {
-                for v in dy[base..base + idx::CORNER_LEN].iter_mut().take(2) {
-                    *v = 0.0;
-                }
-                for v in dy[base + idx::INTERNAL..base + idx::CORNER_LEN].iter_mut() {
-                    *v = 0.0;
-                }
                 c.wheel_az_m_s2 = c.body_corner_az_m_s2;
             }
         }
+        let Some(sig) = sig else {
+            return;
+        };
         sig.position_m = [y[idx::X], y[idx::Y], y[idx::Z]];
         sig.attitude_rad = [y[idx::ROLL], y[idx::PITCH], y[idx::YAW]];
         sig.velocity_m_s = [y[idx::VX], y[idx::VY], y[idx::VZ]];
@@ -944,7 +978,6 @@ impl<'a> VehicleModel<'a> {
             qdd[0],
         ];
         sig.angular_acceleration_rad_s2 = [qdd[1], qdd[2], dy[idx::YAW_RATE]];
-        sig
     }
 
     /// All signals at `(t, y)`.
@@ -1069,7 +1102,7 @@ impl<'a> VehicleModel<'a> {
 
 impl OdeSystem<STATE_LEN> for VehicleModel<'_> {
     fn rhs(&mut self, t: f64, y: &VehicleState, dydt: &mut VehicleState) {
-        self.evaluate(t, y, dydt);
+        self.derivatives(t, y, dydt);
     }
     fn event_count(&self) -> usize {
         self.event_len()

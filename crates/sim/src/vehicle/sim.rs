@@ -84,6 +84,10 @@ pub struct VehicleSim<'a> {
     y: VehicleState,
     events: Vec<VehicleEvent>,
     stats: SolverStats,
+    /// The first step of the next segment: the integrator's restart step of the last one (each
+    /// segment would otherwise choose its step afresh, costing an evaluation and, at a
+    /// tick's length, a rejected step in three; docs/benchmarks.md).
+    h_next_s: Option<f64>,
 }
 
 impl<'a> VehicleSim<'a> {
@@ -116,6 +120,7 @@ impl<'a> VehicleSim<'a> {
             y: y0,
             events: Vec::with_capacity(256),
             stats: SolverStats::default(),
+            h_next_s: None,
         })
     }
 
@@ -213,7 +218,10 @@ impl<'a> VehicleSim<'a> {
         if t_end_s == self.t_s {
             return Ok(());
         }
-        self.solver.set_options(Self::solver_options(&self.options));
+        self.solver.set_options(Dopri5Options {
+            h_initial_s: self.h_next_s,
+            ..Self::solver_options(&self.options)
+        });
         // The model is constant over the segment: sample with a snapshot.
         let snapshot = sample.as_ref().map(|_| self.model.clone());
         let mut next_k: i64 = match &sample {
@@ -228,6 +236,7 @@ impl<'a> VehicleSim<'a> {
             y,
             events,
             stats,
+            h_next_s,
         } = self;
         while *t_s < t_end_s {
             let sol = solver
@@ -253,6 +262,10 @@ impl<'a> VehicleSim<'a> {
             stats.rejected_steps += st.rejected;
             *t_s = sol.t;
             *y = sol.y;
+            let h = solver.restart_step();
+            if h.is_finite() && h > 0.0 {
+                *h_next_s = Some(h);
+            }
             match sol.reason {
                 StopReason::ReachedEnd | StopReason::ObserverStop => break,
                 StopReason::Event { index, rising } => {
