@@ -1,0 +1,135 @@
+//! Recovery: bench records generated from the twin with known parameters (different from the
+//! defaults the fit starts from) give those parameters back within their own stated standard
+//! errors; a parameter with no effect is reported as not identifiable.
+
+use sdu_config::Config;
+use sdu_identify::{BenchSpec, FitSpec, Noise, Programme, fit, generate};
+use sdu_sim::{Concept, Form};
+
+const KEYS: [&str; 3] = [
+    "strut.oleo.discharge_coefficient",
+    "strut.oleo.seal_friction_n",
+    "strut.oleo.polytropic_exponent",
+];
+/// The truth: each value differs from the embedded default (0.7, 40 N, 1.0).
+const TRUTH: [f64; 3] = [0.62, 65.0, 1.25];
+
+fn truth_config() -> Config {
+    let mut c = Config::thesis_default().expect("default");
+    for (k, v) in KEYS.iter().zip(TRUTH) {
+        c.set_number(k, v, "test truth").expect("truth in range");
+    }
+    c
+}
+
+fn spec(noise: Noise, seed: u64) -> BenchSpec {
+    BenchSpec {
+        concept: Concept::Oleo,
+        form: Form::Physical,
+        programme: Programme::Sine {
+            amplitude_m: 0.005,
+            frequencies_hz: vec![1.0, 2.0],
+            cycles: 4,
+        },
+        sample_rate_hz: 500.0,
+        noise,
+        seed,
+    }
+}
+
+fn fit_spec(keys: &[&str]) -> FitSpec {
+    FitSpec {
+        concept: Concept::Oleo,
+        form: Form::Physical,
+        keys: keys.iter().map(|k| k.to_string()).collect(),
+        window: sdu_identify::fit::DEFAULT_WINDOW,
+    }
+}
+
+/// Sensor noise of the recovery runs (assumed bench sensors: a load cell with 20 N noise,
+/// 0.5 % of 4 kN; a pressure transducer with 0.02 bar; a stroke sensor at 1 µm, the
+/// quantisation of a 16-bit reading over ±25 mm).
+const NOISE: Noise = Noise {
+    force_n: 20.0,
+    pressure_pa: 2000.0,
+    stroke_m: 1e-6,
+};
+
+/// Largest relative standard error that shows the record informs each parameter (10 %).
+const MAX_RELATIVE_SE: f64 = 0.10;
+
+#[test]
+fn noisy_records_give_the_truth_back_within_three_standard_errors() {
+    let truth = truth_config();
+    let start = Config::thesis_default().expect("default");
+    for seed in 1..=5 {
+        let data = generate(truth.unit(), &spec(NOISE, seed)).expect("bench test");
+        let r = fit(&start, &data, &fit_spec(&KEYS)).expect("fit");
+        assert!(r.converged, "seed {seed}: {}", r.termination);
+        assert!(
+            r.identifiability.identifiable,
+            "seed {seed}: {:?}",
+            r.identifiability
+        );
+        for (p, t) in r.parameters.iter().zip(TRUTH) {
+            let se = p.std_error.expect("standard error");
+            assert!(
+                (p.value - t).abs() <= 3.0 * se,
+                "seed {seed}: {} = {} ± {se}, truth {t}",
+                p.key,
+                p.value
+            );
+            assert!(
+                se / t < MAX_RELATIVE_SE,
+                "seed {seed}: {} se {se} vs {t}",
+                p.key
+            );
+        }
+        // Each channel's residual RMS is the noise that was put on it (within 10 %).
+        for c in &r.channels {
+            let sigma = if c.name == "force_n" {
+                NOISE.force_n
+            } else {
+                NOISE.pressure_pa
+            };
+            assert!(
+                (c.rms_fit / sigma - 1.0).abs() < 0.1,
+                "seed {seed}: {} rms {}",
+                c.name,
+                c.rms_fit
+            );
+        }
+    }
+}
+
+#[test]
+fn a_noise_free_record_gives_the_truth_back_closely() {
+    let truth = truth_config();
+    let start = Config::thesis_default().expect("default");
+    let data = generate(truth.unit(), &spec(Noise::default(), 0)).expect("bench test");
+    let r = fit(&start, &data, &fit_spec(&KEYS)).expect("fit");
+    assert!(r.converged, "{}", r.termination);
+    for (p, t) in r.parameters.iter().zip(TRUTH) {
+        assert!(
+            ((p.value - t) / t).abs() < 2e-4,
+            "{} = {}, truth {t}",
+            p.key,
+            p.value
+        );
+    }
+}
+
+#[test]
+fn a_parameter_without_effect_is_not_identifiable() {
+    // The end stops are never touched by a ±5 mm stroke about the static position.
+    let truth = truth_config();
+    let start = Config::thesis_default().expect("default");
+    let data = generate(truth.unit(), &spec(NOISE, 7)).expect("bench test");
+    let keys = [KEYS[0], "strut.oleo.end_stop_damping_n_s_per_m"];
+    let r = fit(&start, &data, &fit_spec(&keys)).expect("fit");
+    assert!(!r.identifiability.identifiable);
+    assert_eq!(
+        r.identifiability.named(),
+        vec!["strut.oleo.end_stop_damping_n_s_per_m".to_string()]
+    );
+}
