@@ -9,11 +9,13 @@
 #[macro_use]
 mod output;
 mod args;
+mod cmd_bench_test;
 mod cmd_compare;
 mod cmd_config;
 mod cmd_design;
 mod cmd_frequency;
 mod cmd_hil;
+mod cmd_identify;
 mod cmd_io;
 mod cmd_replay;
 mod cmd_report;
@@ -61,6 +63,10 @@ use std::process::ExitCode;
 ///   sdu sil --scenario twist --out out/sil      SIL scenario: ±10 mm, all wheels in contact
 ///   sdu report --out out                        everything above in out/report.html
 ///   sdu io map                                  the PLC register map (Modbus TCP)
+///   sdu bench-test --programme sine --amplitude 5mm --frequency 1,2 --out bench.csv
+///                                               a strut bench record from the twin
+///   sdu identify --data bench.csv --model oleo --fit strut.oleo.seal_friction_n
+///                                               fit strut parameters to a bench record
 #[derive(Parser, Debug)]
 #[command(name = "sdu", version, about, long_about, verbatim_doc_comment)]
 struct Cli {
@@ -124,6 +130,10 @@ enum Command {
     Hil(cmd_hil::HilCmd),
     /// Replay a recording (MCAP) against the controller; the first tick whose outputs differ.
     Replay(cmd_replay::ReplayArgs),
+    /// A strut bench record (CSV) generated from the twin: imposed stroke, force, gas pressure, noise.
+    BenchTest(cmd_bench_test::BenchTestArgs),
+    /// Fit strut parameters to a bench record; not identifiable or not converged exits 1.
+    Identify(cmd_identify::IdentifyArgs),
 }
 
 /// An error with its exit code.
@@ -211,6 +221,8 @@ fn main() -> ExitCode {
         Command::Run(a) => cmd_run::run(&cli.global, &a),
         Command::Hil(c) => cmd_hil::run(&cli.global, &c),
         Command::Replay(a) => cmd_replay::run(&cli.global, &a),
+        Command::BenchTest(a) => cmd_bench_test::run(&cli.global, &a),
+        Command::Identify(a) => cmd_identify::run(&cli.global, &a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -6,6 +6,7 @@ mod core;
 mod design;
 mod golden;
 mod hil;
+mod identify;
 mod io;
 mod output;
 mod sil;

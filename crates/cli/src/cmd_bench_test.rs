@@ -1,0 +1,264 @@
+//! `sdu bench-test`: a strut bench record from the twin (`sdu-identify`'s bench generator):
+//! the imposed stroke of a programme, the force and gas pressure the model answers with,
+//! sensor noise, to a CSV that `sdu identify` reads.
+
+use crate::args::{parse_concept, parse_form};
+use crate::output::{check_output_file, write_atomic};
+use crate::{Failure, Format, GlobalOpts, load_config};
+use anyhow::anyhow;
+use clap::Args;
+use sdu_identify::{BenchSpec, Noise, Programme};
+use std::path::PathBuf;
+
+#[derive(Args, Debug)]
+#[command(
+    after_help = "The stroke is imposed from the static position (+ compression); the \
+strut's internal states (the oleo's gas pressure) are integrated under it. CSV columns: \
+time_s, stroke_m, force_n (relative to the static preload, + pushing apart, oil inertance \
+included) and, where the model has a gas volume, gas_pressure_gauge_pa. The true parameters \
+are the configuration's (`--config`, `--set`). docs/identify.md.
+
+Examples:
+  sdu bench-test --programme sine --amplitude 5mm --frequency 1,2 --out bench.csv
+  sdu bench-test --programme sine --amplitude 5mm --sweep 0.5..3 --duration 8 --out chirp.csv
+  sdu bench-test --programme triangle --amplitude 5mm --speed 0.01,0.03 --force-noise-n 20 --out tri.csv"
+)]
+pub struct BenchTestArgs {
+    /// Strut concept on the bench: coilover, airspring, servo, hydropneumatic, oleo.
+    #[arg(long, alias = "concept", default_value = "oleo")]
+    pub model: String,
+    /// Model form: thesis, physical.
+    #[arg(long, default_value = "physical")]
+    pub form: String,
+    /// Programme: sine (a frequency list or a sweep), triangle (constant-velocity strokes).
+    #[arg(long, default_value = "sine")]
+    pub programme: String,
+    /// Stroke amplitude about the static position, with its unit: `5mm` or `0.005m`.
+    #[arg(long, default_value = "5mm")]
+    pub amplitude: String,
+    /// Sine: frequencies [Hz], played in order, e.g. `0.5,1,2`.
+    #[arg(long, value_delimiter = ',', value_name = "HZ")]
+    pub frequency: Vec<f64>,
+    /// Sine: a linear sweep `F0..F1` [Hz] over `--duration` instead of a frequency list.
+    #[arg(long, value_name = "F0..F1")]
+    pub sweep: Option<String>,
+    /// Sweep duration [s].
+    #[arg(long, value_name = "S")]
+    pub duration: Option<f64>,
+    /// Triangle: stroke speeds [m/s], played in order, e.g. `0.01,0.05`.
+    #[arg(long, value_delimiter = ',', value_name = "M_S")]
+    pub speed: Vec<f64>,
+    /// Cycles per frequency (sine, ≥ 3; default 4) or per speed (triangle, ≥ 1; default 2).
+    #[arg(long)]
+    pub cycles: Option<u32>,
+    /// Sample rate [Hz].
+    #[arg(long, default_value_t = 1000.0)]
+    pub sample_rate_hz: f64,
+    /// Force sensor noise, standard deviation [N] (Gaussian).
+    #[arg(long, default_value_t = 0.0)]
+    pub force_noise_n: f64,
+    /// Pressure sensor noise, standard deviation [Pa] (Gaussian).
+    #[arg(long, default_value_t = 0.0)]
+    pub pressure_noise_pa: f64,
+    /// Stroke sensor noise, standard deviation [m] (Gaussian).
+    #[arg(long, default_value_t = 0.0)]
+    pub stroke_noise_m: f64,
+    /// Seed of the noise (ChaCha8).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// The CSV to write.
+    #[arg(long, value_name = "FILE.csv")]
+    pub out: PathBuf,
+    /// Output format of the summary on stdout (text, markdown, json).
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}
+
+fn parse_length_m(flag: &str, s: &str) -> Result<f64, Failure> {
+    let t = s.trim();
+    let (num, scale) = if let Some(n) = t.strip_suffix("mm") {
+        (n, 1e-3)
+    } else if let Some(n) = t.strip_suffix('m') {
+        (n, 1.0)
+    } else {
+        return Err(Failure::input(anyhow!(
+            "{flag} {s}: give a length with its unit, e.g. 5mm or 0.005m"
+        )));
+    };
+    num.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .map(|v| v * scale)
+        .ok_or_else(|| {
+            Failure::input(anyhow!(
+                "{flag} {s}: `{}` is not a length above 0",
+                num.trim()
+            ))
+        })
+}
+
+fn refuse(flag: &str, programme: &str) -> Failure {
+    Failure::input(anyhow!("{flag} does not apply to --programme {programme}"))
+}
+
+pub fn run(g: &GlobalOpts, a: &BenchTestArgs) -> Result<(), Failure> {
+    let cfg = load_config(g)?;
+    let concept =
+        parse_concept(&a.model).map_err(|e| Failure::input(anyhow!("--model {}: {e}", a.model)))?;
+    let form =
+        parse_form(&a.form).map_err(|e| Failure::input(anyhow!("--form {}: {e}", a.form)))?;
+    let amplitude_m = parse_length_m("--amplitude", &a.amplitude)?;
+    let programme = match a.programme.trim() {
+        "sine" => {
+            if !a.speed.is_empty() {
+                return Err(refuse("--speed", "sine"));
+            }
+            match (&a.sweep, a.frequency.is_empty()) {
+                (Some(_), false) => {
+                    return Err(Failure::input(anyhow!(
+                        "--frequency and --sweep: give one (a list of frequencies or a sweep)"
+                    )));
+                }
+                (Some(sw), true) => {
+                    if a.cycles.is_some() {
+                        return Err(Failure::input(anyhow!(
+                            "--cycles does not apply to a sweep (its length is --duration)"
+                        )));
+                    }
+                    let (f0, f1) = sw
+                        .split_once("..")
+                        .and_then(|(x, y)| Some((x.trim().parse().ok()?, y.trim().parse().ok()?)))
+                        .ok_or_else(|| {
+                            Failure::input(anyhow!("--sweep {sw}: give F0..F1 in Hz, e.g. 0.5..3"))
+                        })?;
+                    let duration_s = a.duration.ok_or_else(|| {
+                        Failure::input(anyhow!("--sweep needs --duration (seconds)"))
+                    })?;
+                    Programme::Sweep {
+                        amplitude_m,
+                        f_start_hz: f0,
+                        f_end_hz: f1,
+                        duration_s,
+                    }
+                }
+                (None, _) => {
+                    if a.duration.is_some() {
+                        return Err(Failure::input(anyhow!(
+                            "--duration applies to --sweep only (a frequency list lasts --cycles per frequency)"
+                        )));
+                    }
+                    Programme::Sine {
+                        amplitude_m,
+                        frequencies_hz: if a.frequency.is_empty() {
+                            vec![1.0, 2.0]
+                        } else {
+                            a.frequency.clone()
+                        },
+                        cycles: a.cycles.unwrap_or(4),
+                    }
+                }
+            }
+        }
+        "triangle" => {
+            for (set, flag) in [
+                (!a.frequency.is_empty(), "--frequency"),
+                (a.sweep.is_some(), "--sweep"),
+                (a.duration.is_some(), "--duration"),
+            ] {
+                if set {
+                    return Err(refuse(flag, "triangle"));
+                }
+            }
+            Programme::Triangle {
+                amplitude_m,
+                speeds_m_s: if a.speed.is_empty() {
+                    vec![0.01, 0.03]
+                } else {
+                    a.speed.clone()
+                },
+                cycles: a.cycles.unwrap_or(2),
+            }
+        }
+        "drop" => {
+            return Err(Failure::input(anyhow!(
+                "--programme drop is not available yet: a drop test needs a 1-DOF mass on the strut (the stroke is then a result, not imposed); docs/identify.md"
+            )));
+        }
+        p => {
+            return Err(Failure::input(anyhow!(
+                "--programme {p}: allowed sine, triangle"
+            )));
+        }
+    };
+    check_output_file(&a.out)
+        .map_err(|e| Failure::input(anyhow!("--out {}: {e}", a.out.display())))?;
+    let spec = BenchSpec {
+        concept,
+        form,
+        programme,
+        sample_rate_hz: a.sample_rate_hz,
+        noise: Noise {
+            force_n: a.force_noise_n,
+            pressure_pa: a.pressure_noise_pa,
+            stroke_m: a.stroke_noise_m,
+        },
+        seed: a.seed,
+    };
+    let data = sdu_identify::generate(cfg.unit(), &spec).map_err(|e| match e {
+        sdu_identify::BenchError::Twin(_) => Failure::run(e),
+        _ => Failure::input(e),
+    })?;
+    write_atomic(&a.out, data.to_csv().as_bytes()).map_err(Failure::run)?;
+    let prefix = format!("strut.{}.", concept.name());
+    let truth: Vec<(&str, String)> = cfg
+        .iter()
+        .filter(|k| k.starts_with(&prefix))
+        .filter_map(|k| cfg.value_text(k).map(|v| (k, v)))
+        .collect();
+    let duration = data.time_s.last().copied().unwrap_or(0.0);
+    match a.format {
+        Format::Json => {
+            let doc = serde_json::json!({
+                "out": a.out.display().to_string(),
+                "concept": concept.name(),
+                "form": form.name(),
+                "samples": data.len(),
+                "duration_s": duration,
+                "sample_rate_hz": a.sample_rate_hz,
+                "columns": sdu_identify::data::COLUMNS.iter().take(if data.gas_pressure_gauge_pa.is_some() { 4 } else { 3 }).collect::<Vec<_>>(),
+                "noise": {"force_n": a.force_noise_n, "pressure_pa": a.pressure_noise_pa, "stroke_m": a.stroke_noise_m, "seed": a.seed},
+                "parameters": truth.iter().map(|(k, v)| (k.to_string(), serde_json::Value::String(v.clone()))).collect::<serde_json::Map<_, _>>(),
+            });
+            outln!(
+                "{}",
+                serde_json::to_string_pretty(&doc).map_err(Failure::run)?
+            );
+        }
+        Format::Text | Format::Markdown => {
+            let md = a.format == Format::Markdown;
+            outln!(
+                "{}bench test: {} {}, {} samples over {:.3} s at {} Hz -> {}",
+                if md { "## " } else { "" },
+                concept.name(),
+                form.name(),
+                data.len(),
+                duration,
+                a.sample_rate_hz,
+                a.out.display()
+            );
+            outln!(
+                "noise (1 sigma): force {} N, pressure {} Pa, stroke {} m, seed {}",
+                a.force_noise_n,
+                a.pressure_noise_pa,
+                a.stroke_noise_m,
+                a.seed
+            );
+            outln!("true parameters:");
+            for (k, v) in &truth {
+                outln!("{}{k} = {v}", if md { "- " } else { "  " });
+            }
+        }
+    }
+    Ok(())
+}
