@@ -104,7 +104,7 @@ pub fn run(g: &GlobalOpts, a: &IdentifyArgs) -> Result<(), Failure> {
         let j = serde_json::to_string_pretty(&doc).map_err(Failure::run)?;
         write_atomic(&dir.join("identify.json"), j.as_bytes()).map_err(Failure::run)?;
     }
-    let ok = r.identifiability.identifiable && r.converged;
+    let ok = r.identifiability.identifiable && r.identifiability.at_bound.is_empty() && r.converged;
     if let Some(p) = &a.write_config {
         if !ok {
             return Err(Failure::run(anyhow!(
@@ -133,6 +133,11 @@ fn verdict(r: &FitReport) -> String {
             "not identifiable from this record: {}",
             r.identifiability.named().join(", ")
         )
+    } else if !r.identifiability.at_bound.is_empty() {
+        format!(
+            "not identified: on a bound of the declared range: {}",
+            r.identifiability.at_bound.join(", ")
+        )
     } else if !r.converged {
         format!("the fit did not converge: {}", r.termination)
     } else {
@@ -149,6 +154,7 @@ fn json(r: &FitReport, data: &str) -> serde_json::Value {
         "identifiable": id.identifiable,
         "not_identifiable": id.named(),
         "no_effect": id.no_effect,
+        "at_bound": id.at_bound,
         "singular": id.singular,
         "correlated": id.correlated.iter().map(|(a, b, c)| serde_json::json!({"a": a, "b": b, "correlation": c})).collect::<Vec<_>>(),
         "reciprocal_condition": id.reciprocal_condition,

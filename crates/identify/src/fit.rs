@@ -24,12 +24,14 @@
 //!
 //! ## Standard errors, correlation, identifiability
 //! At the optimum the Jacobian `J` of the weighted residuals with respect to the parameters
-//! themselves (the chain rule through the map, `∂x/∂u = (hi − lo)·σ(1 − σ)`) gives
+//! themselves (central differences in x, one-sided at a bound — not through the map, whose
+//! `∂x/∂u` vanishes at a bound) gives
 //! `Cov = σ²·(JᵀJ)⁻¹` with `σ² = SSR/(n − p)`; standard errors are `√diag`, correlations
 //! `Cov_ij/(se_i·se_j)`. The set is **not identifiable** when a parameter has no effect (its
 //! column of J is zero), when `JᵀJ` with unit-scaled columns has a reciprocal condition
 //! number below [`RCOND_MIN`], or when a pair's |correlation| exceeds [`CORRELATION_MAX`];
-//! the report names the parameters. These standard errors assume independent residuals:
+//! the report names the parameters. A parameter that ends on a bound is named too
+//! ([`Identifiability::at_bound`]): the data push it out of its declared range. These standard errors assume independent residuals:
 //! stroke noise, smoothed over the derivative window, makes neighbouring force residuals
 //! correlated, which they do not account for (`docs/identify.md`).
 
@@ -208,7 +210,8 @@ pub struct Channel {
 /// Identifiability verdict.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Identifiability {
-    /// True when every parameter is identifiable.
+    /// True when every parameter is identifiable (the statistics: effect, conditioning,
+    /// correlation); see also [`Identifiability::at_bound`].
     pub identifiable: bool,
     /// Parameters with no effect on the data.
     pub no_effect: Vec<String>,
@@ -218,6 +221,9 @@ pub struct Identifiability {
     pub singular: Vec<String>,
     /// Reciprocal condition number of the unit-scaled JᵀJ.
     pub reciprocal_condition: f64,
+    /// Parameters that ended on a bound of their declared range: the data push them out of
+    /// it (or the start was in another valley); their standard errors do not hold.
+    pub at_bound: Vec<String>,
 }
 
 impl Identifiability {
@@ -227,6 +233,7 @@ impl Identifiability {
         let all = self
             .no_effect
             .iter()
+            .chain(self.at_bound.iter())
             .chain(self.singular.iter())
             .chain(self.correlated.iter().flat_map(|(a, b, _)| [a, b]));
         for k in all {
@@ -308,10 +315,6 @@ impl Bound {
         } else {
             self.hi - (self.hi - self.lo) * 1e-12
         }
-    }
-    fn dx_du(&self, u: f64) -> f64 {
-        let s = 1.0 / (1.0 + (-u).exp());
-        (self.hi - self.lo) * s * (1.0 - s)
     }
     fn u(&self, x: f64) -> f64 {
         let span = self.hi - self.lo;
@@ -504,6 +507,37 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
     }
 }
 
+/// Step of the Jacobian in x at the optimum, relative to |x| (assumed: 10⁻⁶, as
+/// [`JACOBIAN_STEP`]); at least 10⁻⁹ of the range for a value at 0.
+const X_STEP: f64 = 1e-6;
+
+/// The Jacobian of the weighted residuals with respect to the parameters themselves at `x`:
+/// central differences, one-sided where a step would leave the declared range (a value on
+/// a bound still has its own column, not the map's vanishing ∂x/∂u).
+fn jacobian_x(ctx: &Ctx<'_>, x: &[f64], sigma: (f64, f64)) -> Result<DMatrix<f64>, String> {
+    let eval = |x: &[f64]| -> Result<DVector<f64>, String> {
+        let c = ctx.model_at(x).map_err(|e| e.to_string())?;
+        ctx.weighted(&c, sigma)
+            .ok_or_else(|| "the residuals near the optimum are not finite".to_string())
+    };
+    let mut cols = Vec::with_capacity(x.len());
+    for (j, b) in ctx.setup.bounds.iter().enumerate() {
+        let h = X_STEP * x[j].abs().max(1e-3 * (b.hi - b.lo));
+        let (mut up, mut dn) = (x.to_vec(), x.to_vec());
+        up[j] += h;
+        dn[j] -= h;
+        let (hi_ok, lo_ok) = (b.range.contains(up[j]), b.range.contains(dn[j]));
+        let col = match (lo_ok, hi_ok) {
+            (true, true) => (eval(&up)? - eval(&dn)?) / (2.0 * h),
+            (false, true) => (eval(&up)? - eval(x)?) / h,
+            (true, false) => (eval(x)? - eval(&dn)?) / h,
+            (false, false) => return Err(format!("{}: no room for a step", ctx.setup.names[j])),
+        };
+        cols.push(col);
+    }
+    Ok(DMatrix::from_columns(&cols))
+}
+
 fn rms(v: impl Iterator<Item = f64>) -> f64 {
     let (mut s, mut n) = (0.0, 0usize);
     for x in v {
@@ -667,41 +701,18 @@ pub fn fit(cfg: &Config, data: &BenchData, spec: &FitSpec) -> Result<FitReport, 
     }
     let x = ctx.x_of(&u);
     let fin = ctx.model_at(&x)?;
-    let prob = Problem {
-        ctx: &ctx,
-        u: u.clone(),
-        sigma: sigma2,
-        jacobians: std::cell::Cell::new(0),
-        failure: std::cell::RefCell::new(None),
-    };
     let r = ctx
         .weighted(&fin, sigma2)
         .ok_or_else(|| FitError::Evaluation {
             message: "the residuals at the optimum are not finite".into(),
         })?;
-    let ju = prob.jacobian_at(&u).ok_or_else(|| FitError::Evaluation {
-        message: prob
-            .failure
-            .borrow()
-            .clone()
-            .unwrap_or_else(|| "the Jacobian at the optimum is not finite".into()),
-    })?;
-    // Jacobian with respect to the parameters themselves.
-    let mut jx = ju.clone();
-    for (j, b) in setup.bounds.iter().enumerate() {
-        let d = b.dx_du(u[j]);
-        let mut col = jx.column_mut(j);
-        if d > 0.0 {
-            col /= d;
-        } else {
-            col.fill(0.0);
-        }
-    }
+    let jx = jacobian_x(&ctx, &x, sigma2).map_err(|message| FitError::Evaluation { message })?;
     let nres = r.len();
     let ssr = r.norm_squared();
     let s2 = ssr / (nres.saturating_sub(p).max(1)) as f64;
     let stats = statistics(&jx, s2, &setup.names);
-    let parameters = (0..p)
+    let mut stats = stats;
+    let parameters: Vec<Fitted> = (0..p)
         .map(|j| {
             let b = setup.bounds[j];
             let span = b.hi - b.lo;
@@ -716,6 +727,11 @@ pub fn fit(cfg: &Config, data: &BenchData, spec: &FitSpec) -> Result<FitReport, 
                 at_bound: (x[j] - b.lo) < 1e-6 * span || (b.hi - x[j]) < 1e-6 * span,
             }
         })
+        .collect();
+    stats.verdict.at_bound = parameters
+        .iter()
+        .filter(|f| f.at_bound)
+        .map(|f| f.key.clone())
         .collect();
     let mut channels = vec![Channel {
         name: crate::data::FORCE,
@@ -851,6 +867,7 @@ fn statistics(jx: &DMatrix<f64>, s2: f64, names: &[String]) -> Stats {
             correlated,
             singular,
             reciprocal_condition: rcond,
+            at_bound: Vec::new(),
         },
     }
 }

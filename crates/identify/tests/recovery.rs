@@ -133,3 +133,60 @@ fn a_parameter_without_effect_is_not_identifiable() {
         vec!["strut.oleo.end_stop_damping_n_s_per_m".to_string()]
     );
 }
+
+#[test]
+fn triangle_and_sweep_records_give_the_truth_back_too() {
+    let truth = truth_config();
+    let start = Config::thesis_default().expect("default");
+    let programmes = [
+        Programme::Triangle {
+            amplitude_m: 0.005,
+            speeds_m_s: vec![0.01, 0.03],
+            cycles: 2,
+        },
+        Programme::Sweep {
+            amplitude_m: 0.005,
+            f_start_hz: 0.5,
+            f_end_hz: 3.0,
+            duration_s: 6.0,
+        },
+    ];
+    for (i, programme) in programmes.into_iter().enumerate() {
+        let mut s = spec(NOISE, 11 + i as u64);
+        s.programme = programme;
+        let data = generate(truth.unit(), &s).expect("bench test");
+        let r = fit(&start, &data, &fit_spec(&KEYS)).expect("fit");
+        assert!(
+            r.converged && r.identifiability.identifiable,
+            "{:?}",
+            s.programme
+        );
+        for (p, t) in r.parameters.iter().zip(TRUTH) {
+            let se = p.std_error.expect("standard error");
+            assert!(
+                (p.value - t).abs() <= 3.0 * se,
+                "{:?}: {} = {} ± {se}, truth {t}",
+                s.programme,
+                p.key,
+                p.value
+            );
+            assert!(se / t < MAX_RELATIVE_SE);
+        }
+    }
+}
+
+#[test]
+fn two_parameters_that_enter_as_a_product_are_not_identifiable() {
+    // The orifice area is π·r²·opening: radius and opening enter the model only through it.
+    let truth = truth_config();
+    let start = Config::thesis_default().expect("default");
+    let data = generate(truth.unit(), &spec(NOISE, 8)).expect("bench test");
+    let keys = ["strut.oleo.orifice_radius_m", "strut.oleo.orifice_opening"];
+    let r = fit(&start, &data, &fit_spec(&keys)).expect("fit");
+    assert!(!r.identifiability.identifiable, "{:?}", r.identifiability);
+    let named = r.identifiability.named();
+    assert!(
+        keys.iter().all(|k| named.iter().any(|n| n == k)),
+        "{named:?}"
+    );
+}
