@@ -63,7 +63,9 @@ pub struct IdentifyArgs {
 fn fit_failure(e: FitError) -> Failure {
     match e {
         FitError::Evaluation { .. } | FitError::Twin(_) | FitError::Model(_) => Failure::run(e),
-        _ => Failure::input(e),
+        FitError::Window { .. } => Failure::input(anyhow!("--window: {e}")),
+        FitError::TooFewSamples { .. } | FitError::Config(_) => Failure::input(e),
+        _ => Failure::input(anyhow!("--fit: {e}")),
     }
 }
 
@@ -73,7 +75,7 @@ pub fn run(g: &GlobalOpts, a: &IdentifyArgs) -> Result<(), Failure> {
         parse_concept(&a.model).map_err(|e| Failure::input(anyhow!("--model {}: {e}", a.model)))?;
     let form =
         parse_form(&a.form).map_err(|e| Failure::input(anyhow!("--form {}: {e}", a.form)))?;
-    let map = ColumnMap::parse(&a.column).map_err(Failure::input)?;
+    let map = ColumnMap::parse(&a.column).map_err(|e| Failure::input(anyhow!("--column: {e}")))?;
     if let Some(p) = &a.write_config {
         check_output_file(p)
             .map_err(|e| Failure::input(anyhow!("--write-config {}: {e}", p.display())))?;

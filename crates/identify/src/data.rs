@@ -98,7 +98,7 @@ impl ColumnMap {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DataError {
     /// A `--column` mapping that cannot apply.
-    #[error("--column {arg}: {why}")]
+    #[error("column mapping `{arg}`: {why}")]
     BadMapping {
         /// The argument.
         arg: String,

@@ -84,10 +84,10 @@ pub struct FitSpec {
 #[derive(Debug, thiserror::Error)]
 pub enum FitError {
     /// No keys.
-    #[error("--fit: give at least one key to fit")]
+    #[error("no keys to fit: give at least one")]
     NoKeys,
     /// A key the schema does not have.
-    #[error("--fit {key}: no such key{}", suggestion.as_ref().map(|s| format!("; did you mean `{s}`?")).unwrap_or_default())]
+    #[error("`{key}`: no such key{}", suggestion.as_ref().map(|s| format!("; did you mean `{s}`?")).unwrap_or_default())]
     UnknownKey {
         /// Key.
         key: String,
@@ -95,9 +95,7 @@ pub enum FitError {
         suggestion: Option<String>,
     },
     /// A key of another concept (or not a strut parameter).
-    #[error(
-        "--fit {key}: not a parameter of the {concept} strut (its keys start `strut.{concept}.`)"
-    )]
+    #[error("`{key}`: not a parameter of the {concept} strut (its keys start `strut.{concept}.`)")]
     OtherConcept {
         /// Key.
         key: String,
@@ -105,7 +103,7 @@ pub enum FitError {
         concept: String,
     },
     /// A key that is not a real number.
-    #[error("--fit {key}: is {kind}, not a real number; only real-valued keys can be fitted")]
+    #[error("`{key}`: is {kind}, not a real number; only real-valued keys can be fitted")]
     NotReal {
         /// Key.
         key: String,
@@ -113,13 +111,13 @@ pub enum FitError {
         kind: &'static str,
     },
     /// A key given twice.
-    #[error("--fit {key}: given twice")]
+    #[error("`{key}`: given twice")]
     Duplicate {
         /// Key.
         key: String,
     },
     /// A key whose declared range is unbounded.
-    #[error("--fit {key}: its declared range {range} is unbounded; the fit maps a bounded range")]
+    #[error("`{key}`: its declared range {range} is unbounded; the fit maps a bounded range")]
     Unbounded {
         /// Key.
         key: String,
@@ -127,9 +125,7 @@ pub enum FitError {
         range: String,
     },
     /// The derivative window.
-    #[error(
-        "--window {window}: the derivative window must be odd and at least {MIN_WINDOW} samples"
-    )]
+    #[error("derivative window {window}: it must be odd and at least {MIN_WINDOW} samples")]
     Window {
         /// Given.
         window: usize,
