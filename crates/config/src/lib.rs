@@ -273,6 +273,8 @@ pub struct Config {
 #[derive(Clone, Debug)]
 pub struct SweepKeys {
     keys: Vec<&'static KeyInfo>,
+    /// A key of the register map (`io.*`) is swept: each run checks the map.
+    touches_map: bool,
 }
 
 impl SweepKeys {
@@ -428,7 +430,11 @@ impl Config {
             };
             out.push(self.resolve_key(k, &at)?.0);
         }
-        Ok(SweepKeys { keys: out })
+        let touches_map = out.iter().any(|k| k.key.starts_with("io."));
+        Ok(SweepKeys {
+            keys: out,
+            touches_map,
+        })
     }
 
     /// The typed tree of one run of a sweep: this configuration with the swept keys set to
@@ -460,7 +466,7 @@ impl Config {
             })?;
         }
         rules::derive_swept(&mut p, keys, &at)?;
-        rules::check_swept(&p, &at())?;
+        rules::check_swept(&p, &at(), keys.touches_map)?;
         Ok(p)
     }
 

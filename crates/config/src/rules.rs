@@ -118,7 +118,7 @@ pub(crate) enum Violation {
 
 /// The rules between keys that are each valid, on the effective configuration.
 fn check(c: &Config) -> Result<(), ConfigError> {
-    match check_params(&c.params) {
+    match check_params(&c.params, true) {
         Ok(()) => Ok(()),
         Err(Violation::Rule { keys, message }) => Err(ConfigError::Inconsistent {
             at: c.blame(&keys),
@@ -197,9 +197,10 @@ pub(crate) fn derive_swept(
 }
 
 /// A sweep's run (`sdu sweep --param`): the rules on its typed tree, an error located at
-/// `at` (the swept values).
-pub(crate) fn check_swept(p: &SduParams, at: &Location) -> Result<(), ConfigError> {
-    check_params(p).map_err(|v| match v {
+/// `at` (the swept values); the register map only when `map` (a swept key is one of the
+/// map's, `io.*`: the loaded base configuration's map was checked, and nothing else feeds it).
+pub(crate) fn check_swept(p: &SduParams, at: &Location, map: bool) -> Result<(), ConfigError> {
+    check_params(p, map).map_err(|v| match v {
         Violation::Rule { keys, message } => ConfigError::Inconsistent {
             at: at.clone(),
             keys,
@@ -213,33 +214,36 @@ pub(crate) fn check_swept(p: &SduParams, at: &Location) -> Result<(), ConfigErro
     })
 }
 
-/// The rules between keys, on a typed tree (one declaration for the loader and the sweeps).
-pub(crate) fn check_params(p: &SduParams) -> Result<(), Violation> {
+/// The rules between keys, on a typed tree (one declaration for the loader and the sweeps),
+/// and the register map as a whole where `map`.
+pub(crate) fn check_params(p: &SduParams, map: bool) -> Result<(), Violation> {
     let g = |k: &'static str| sdu_params::get(p, k).map_or(f64::NAN, |v| v.as_f64());
-    let rule = |ok: bool, keys: &[&'static str], message: String| -> Result<(), Violation> {
-        if ok {
-            return Ok(());
-        }
-        Err(Violation::Rule {
-            keys: keys.to_vec(),
-            message,
-        })
-    };
+    // The message is built only for a broken rule (a sweep checks the rules on every run).
+    let rule =
+        |ok: bool, keys: &[&'static str], message: &dyn Fn() -> String| -> Result<(), Violation> {
+            if ok {
+                return Ok(());
+            }
+            Err(Violation::Rule {
+                keys: keys.to_vec(),
+                message: message(),
+            })
+        };
     let n = crate::Num;
     rule(
         g("strut.oleo.inner_radius_m") < g("strut.oleo.outer_radius_m"),
         &["strut.oleo.inner_radius_m", "strut.oleo.outer_radius_m"],
-        "the inner cylinder radius must be smaller than the outer cylinder radius".into(),
+        &|| "the inner cylinder radius must be smaller than the outer cylinder radius".into(),
     )?;
     rule(
         g("strut.oleo.orifice_radius_m") < g("strut.oleo.inner_radius_m"),
         &["strut.oleo.orifice_radius_m", "strut.oleo.inner_radius_m"],
-        "the orifice radius must be smaller than the inner cylinder radius".into(),
+        &|| "the orifice radius must be smaller than the inner cylinder radius".into(),
     )?;
     rule(
         g("strut.oleo.static_stroke_m") < g("strut.oleo.stroke_max_m"),
         &["strut.oleo.static_stroke_m", "strut.oleo.stroke_max_m"],
-        "the static stroke must lie inside the usable stroke (0 < static < max)".into(),
+        &|| "the static stroke must lie inside the usable stroke (0 < static < max)".into(),
     )?;
     // A gas column shorter than the travel to the bump stop is no contradiction: the floating
     // piston then closes the chamber first and the strut stops there (a hydraulic stop,
@@ -255,37 +259,45 @@ pub(crate) fn check_params(p: &SduParams) -> Result<(), Violation> {
             "drive.gearbox.ratio",
             "drive.gearbox.rating.input_speed_rpm",
         ],
-        format!(
-            "the controller's wheel-speed limit ({} rad/s) exceeds the gearbox's rated input speed through its ratio ({} rad/s = drive.gearbox.rating.input_speed_rpm × 2π/60 / drive.gearbox.ratio)",
-            n(g("control.wheel.max_wheel_speed_rad_s")),
-            n(rated_wheel_rad_s)
-        ),
+        &|| {
+            format!(
+                "the controller's wheel-speed limit ({} rad/s) exceeds the gearbox's rated input speed through its ratio ({} rad/s = drive.gearbox.rating.input_speed_rpm × 2π/60 / drive.gearbox.ratio)",
+                n(g("control.wheel.max_wheel_speed_rad_s")),
+                n(rated_wheel_rad_s)
+            )
+        },
     )?;
     rule(
         g("control.accel.window_low_v") < g("control.accel.window_high_v"),
         &["control.accel.window_low_v", "control.accel.window_high_v"],
-        format!(
-            "the accelerometer window low edge ({} V) must be below its high edge ({} V)",
-            n(g("control.accel.window_low_v")),
-            n(g("control.accel.window_high_v"))
-        ),
+        &|| {
+            format!(
+                "the accelerometer window low edge ({} V) must be below its high edge ({} V)",
+                n(g("control.accel.window_low_v")),
+                n(g("control.accel.window_high_v"))
+            )
+        },
     )?;
     // SIL hardware models (sdu-sil): what the rig would reject or silently clamp.
     rule(
         g("sil.command_period_s") >= g("control.rates.tick_period_s"),
         &["sil.command_period_s", "control.rates.tick_period_s"],
-        format!(
-            "the navigation's command period must be at least one controller tick ({} s)",
-            n(g("control.rates.tick_period_s"))
-        ),
+        &|| {
+            format!(
+                "the navigation's command period must be at least one controller tick ({} s)",
+                n(g("control.rates.tick_period_s"))
+            )
+        },
     )?;
     rule(
         g("sil.command_period_s") < g("control.command_timeout_s"),
         &["sil.command_period_s", "control.command_timeout_s"],
-        format!(
-            "the navigation's command period must be shorter than the command timeout ({} s), or every period would be a lost link",
-            n(g("control.command_timeout_s"))
-        ),
+        &|| {
+            format!(
+                "the navigation's command period must be shorter than the command timeout ({} s), or every period would be a lost link",
+                n(g("control.command_timeout_s"))
+            )
+        },
     )?;
     let travel_steps =
         (g("plunger.travel_m") / (g("plunger.lead_m") / g("stepper.steps_per_rev")) + 1e-9).floor();
@@ -297,21 +309,25 @@ pub(crate) fn check_params(p: &SduParams) -> Result<(), Violation> {
             "plunger.lead_m",
             "stepper.steps_per_rev",
         ],
-        format!(
-            "the plunger's power-up position must lie on its travel, 0 ..= {travel_steps} steps (plunger.travel_m / plunger.lead_m x stepper.steps_per_rev)"
-        ),
+        &|| {
+            format!(
+                "the plunger's power-up position must lie on its travel, 0 ..= {travel_steps} steps (plunger.travel_m / plunger.lead_m x stepper.steps_per_rev)"
+            )
+        },
     )?;
     rule(
         g("sil.vec200.brake_low_n_m") <= g("sil.vec200.brake_high_n_m"),
         &["sil.vec200.brake_low_n_m", "sil.vec200.brake_high_n_m"],
-        format!(
-            "brake LOW must not brake harder than brake HIGH ({} N·m)",
-            n(g("sil.vec200.brake_high_n_m"))
-        ),
+        &|| {
+            format!(
+                "brake LOW must not brake harder than brake HIGH ({} N·m)",
+                n(g("sil.vec200.brake_high_n_m"))
+            )
+        },
     )?;
     // The register map as a whole (sdu-io): every point in the register space, none on
     // another, the images apart.
-    if let Err(e) = p.io.map.validate() {
+    if map && let Err(e) = p.io.map.validate() {
         return Err(Violation::Map(e.to_string()));
     }
     Ok(())

@@ -56,6 +56,9 @@ fn swept_refusals_are_the_set_paths_and_name_the_values() {
         vec![("strut.oleo.inner_radius_m", 0.05)],
         // The derived one leaves its range.
         vec![("unit.sprung_mass_kg", 30_000.0)],
+        // The register map as a whole: the output image onto the input image (checked where
+        // an `io.*` key is swept).
+        vec![("io.map.outputs_start", 0.0)],
     ] {
         let a = via_set(&base, &kv).expect_err("set refuses");
         let b = via_swept(&base, &kv).expect_err("swept refuses");

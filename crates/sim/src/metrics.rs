@@ -7,9 +7,11 @@
 //! middle and the end of every accepted step, and at the interior maxima located from the
 //! dense output (where the parabola through the three values of a step puts a maximum above
 //! the running one, the signals are evaluated there). The RMS is the integral
-//! `sqrt(∫ a_body² dt / T)` by Simpson's rule on each step. Two metrics need the uniform
-//! samples and stay sample-based: the ISO 2631-1 Wk-weighted RMS (a digital filter at the
-//! sample rate) and the settling time (resolved to one sample interval).
+//! `sqrt(∫ a_body² dt / T)` by Simpson's rule on each step. The ISO 2631-1 Wk-weighted RMS
+//! carries the analogue filter's state through the steps ([`crate::comfort::WkStepwise`]),
+//! and the settling time is located on the steps ([`Settling`]): no metric reads the uniform
+//! samples, so a run that needs only its metrics (a sweep) takes none, and no metric depends
+//! on the sample rate (issue 12).
 //!
 //! Definitions (z up; body/wheel quantities are deviations from the static equilibrium on a
 //! flat floor):
@@ -22,8 +24,8 @@
 //!   starts. Absent for random or periodic floors. `settled` is false when the body is
 //!   still outside the band at the last sample (the settling time is then a lower bound).
 //! - `rms_body_acceleration_m_s2` = sqrt(∫ a_body² dt / T) over the whole run;
-//!   `wk_rms_body_acceleration_m_s2` the RMS of the samples after the ISO 2631-1 Wk
-//!   weighting ([`crate::comfort`]).
+//!   `wk_rms_body_acceleration_m_s2` = sqrt(∫ a_w² dt / T) of the acceleration after the
+//!   ISO 2631-1 Wk weighting ([`crate::comfort`]).
 //! - `max_stroke_m` = max |s| (suspension travel used, either direction, from static);
 //!   `max_compression_m` = max(s), `max_extension_m` = max(−s).
 //! - 2-DOF: `min_contact_force_n`, `max_contact_force_n` (total, incl. static weight), their
@@ -471,6 +473,161 @@ fn parabola_vertex(a: (f64, f64), b: (f64, f64), c: (f64, f64)) -> f64 {
     b.0 - 0.5 * ((b.0 - a.0) * p - (b.0 - c.0) * q) / den
 }
 
+/// One step kept by [`Settling`]: its start and length, the body displacement on it (the
+/// quintic Hermite interpolant of the values and slopes at its start, middle and end) and the
+/// largest |z − z_ref| on it. Opaque: the element of the buffer a sweep reuses from run to run.
+#[derive(Clone, Copy, Debug)]
+pub struct SettleStep {
+    t0_s: f64,
+    h_s: f64,
+    /// Newton coefficients on the nodes [`HERMITE_NODES`].
+    newton: [f64; 6],
+    max_dev_m: f64,
+}
+
+/// The nodes of the step's Hermite interpolant in θ (each twice: value and slope).
+const HERMITE_NODES: [f64; 6] = [0.0, 0.0, 0.5, 0.5, 1.0, 1.0];
+
+impl SettleStep {
+    /// The step of `h_s` from `t0_s` with z and v at its start, middle and end.
+    fn new(t0_s: f64, h_s: f64, [z0, zm, z1]: [f64; 3], v_m_s: [f64; 3]) -> Self {
+        let d = v_m_s.map(|v| v * h_s);
+        // Generalised divided differences, column by column, in place; `newton` keeps their
+        // tops.
+        let mut col = [d[0], 2.0 * (zm - z0), d[1], 2.0 * (z1 - zm), d[2]];
+        let mut newton = [z0; 6];
+        newton[1] = col[0];
+        for (k, t) in newton.iter_mut().enumerate().skip(2) {
+            for i in 0..6 - k {
+                col[i] = (col[i + 1] - col[i]) / (HERMITE_NODES[i + k] - HERMITE_NODES[i]);
+            }
+            *t = col[0];
+        }
+        Self {
+            t0_s,
+            h_s,
+            newton,
+            max_dev_m: 0.0,
+        }
+    }
+
+    /// z(θ) on the step (θ ∈ [0, 1]; exact for a quintic).
+    fn z_at(&self, theta: f64) -> f64 {
+        let mut p = self.newton[5];
+        for k in (0..5).rev() {
+            p = p * (theta - HERMITE_NODES[k]) + self.newton[k];
+        }
+        p
+    }
+}
+
+/// Sub-intervals of a step scanned for its largest deviation and for the last crossing of
+/// the band (assumed: a step resolves the body's motion, whose deviation has at most a few
+/// extrema on it; 16 points find them, then bisection refines the crossing).
+const SETTLE_SCAN: usize = 16;
+
+/// The settling time located on the integration steps, without samples (module docs). The
+/// band (2 % of the run's peak) is known only at the end, so the steps that may hold the
+/// last exceedance are kept: a step whose largest deviation is under 2 % of the running
+/// peak never can (the peak only grows), and an earlier step whose deviation a later one
+/// reaches is overtaken by it. What is left is a stack of steps with decreasing deviations,
+/// in `scratch` (reused from run to run).
+#[derive(Clone, Debug)]
+pub struct Settling {
+    z_ref_m: f64,
+    peak_m: f64,
+    stack: Vec<SettleStep>,
+    end_s: f64,
+    end_dev_m: f64,
+}
+
+impl Settling {
+    /// Nothing seen yet; `stack` is reused (its contents are dropped).
+    pub fn new(z_ref_m: f64, mut stack: Vec<SettleStep>) -> Self {
+        stack.clear();
+        Self {
+            z_ref_m,
+            peak_m: 0.0,
+            stack,
+            end_s: 0.0,
+            end_dev_m: 0.0,
+        }
+    }
+
+    /// Include a step of `h_s` from `t0_s` with the body displacement and velocity at its
+    /// start, middle and end.
+    pub fn step(&mut self, t0_s: f64, h_s: f64, z_m: [f64; 3], v_m_s: [f64; 3]) {
+        let dev = |x: f64| (x - self.z_ref_m).abs();
+        self.end_s = t0_s + h_s;
+        self.end_dev_m = dev(z_m[2]);
+        // A cheap bound first: a step whose nodes and slopes cannot reach 2 % of the peak
+        // (|z − z_ref| ≤ the nodes' largest plus a quarter step at the fastest node speed,
+        // doubled for the interpolant's bulge) changes nothing.
+        let node_max = z_m.iter().map(|&z| dev(z)).fold(0.0, f64::max);
+        let v_max = v_m_s.iter().map(|v| v.abs()).fold(0.0, f64::max);
+        if node_max + 0.5 * h_s * v_max <= 0.02 * self.peak_m {
+            return;
+        }
+        let mut st = SettleStep::new(t0_s, h_s, z_m, v_m_s);
+        st.max_dev_m = (0..=SETTLE_SCAN)
+            .map(|i| dev(st.z_at(i as f64 / SETTLE_SCAN as f64)))
+            .fold(0.0, f64::max);
+        self.peak_m = self.peak_m.max(st.max_dev_m);
+        if st.max_dev_m.is_nan() || st.max_dev_m <= 0.02 * self.peak_m {
+            return;
+        }
+        while self
+            .stack
+            .last()
+            .is_some_and(|l| l.max_dev_m <= st.max_dev_m)
+        {
+            self.stack.pop();
+        }
+        self.stack.push(st);
+    }
+
+    /// (settling time after `start_s`, settled) per the module definition.
+    pub fn result(&self, start_s: f64) -> (f64, bool) {
+        if self.peak_m == 0.0 {
+            return (0.0, true);
+        }
+        let band = 0.02 * self.peak_m;
+        let Some(st) = self.stack.iter().rev().find(|s| s.max_dev_m > band) else {
+            return (0.0, true);
+        };
+        if self.end_dev_m > band && st.t0_s + st.h_s >= self.end_s {
+            // Still outside at the end: a lower bound.
+            return ((self.end_s - start_s).max(0.0), false);
+        }
+        let out = |theta: f64| (st.z_at(theta) - self.z_ref_m).abs() > band;
+        // The last scanned point outside the band, then bisection to the crossing after it.
+        let n = SETTLE_SCAN as f64;
+        let last_out = (0..=SETTLE_SCAN).rev().find(|&i| out(i as f64 / n));
+        let theta = match last_out {
+            None => 0.0,
+            Some(i) if i == SETTLE_SCAN => 1.0,
+            Some(i) => {
+                let (mut a, mut b) = (i as f64 / n, (i + 1) as f64 / n);
+                for _ in 0..60 {
+                    let m = 0.5 * (a + b);
+                    if out(m) {
+                        a = m;
+                    } else {
+                        b = m;
+                    }
+                }
+                0.5 * (a + b)
+            }
+        };
+        ((st.t0_s + theta * st.h_s - start_s).max(0.0), true)
+    }
+
+    /// The stack's memory, for the next run.
+    pub fn into_buffer(self) -> Vec<SettleStep> {
+        self.stack
+    }
+}
+
 /// Metrics accumulated over the integration (module docs): running maxima of the tracked
 /// quantities, `∫ a_body² dt`, the integrated time and the airborne time. Fixed size; no
 /// allocation.
@@ -482,17 +639,20 @@ pub struct StepMetrics {
     airborne_s: f64,
     cavitation: bool,
     end_stop: bool,
+    wk: crate::comfort::WkStepwise,
+    settling: Option<Settling>,
 }
 
 impl Default for StepMetrics {
     fn default() -> Self {
-        Self::new()
+        Self::new(None, Vec::new())
     }
 }
 
 impl StepMetrics {
-    /// Nothing accumulated yet.
-    pub fn new() -> Self {
+    /// Nothing accumulated yet; the settling against `settle_reference_m` where the floor
+    /// has one, its kept steps in `buffer` (reused: see [`Self::into_buffer`]).
+    pub fn new(settle_reference_m: Option<f64>, buffer: Vec<SettleStep>) -> Self {
         Self {
             max: [f64::NEG_INFINITY; NQ],
             a2_integral_m2_s3: 0.0,
@@ -500,7 +660,14 @@ impl StepMetrics {
             airborne_s: 0.0,
             cavitation: false,
             end_stop: false,
+            wk: crate::comfort::WkStepwise::new(),
+            settling: settle_reference_m.map(|z| Settling::new(z, buffer)),
         }
+    }
+
+    /// The settling's buffer, for the next run.
+    pub fn into_buffer(self) -> Vec<SettleStep> {
+        self.settling.map(Settling::into_buffer).unwrap_or_default()
     }
 
     /// Include the signals of one instant in the extrema (the start of a piece, a step end,
@@ -515,9 +682,10 @@ impl StepMetrics {
         self.end_stop |= s.end_stop;
     }
 
-    /// Include an accepted step of length `h_s` from its signals at the start, the middle and
-    /// the end (all three on the step's floor branch): the extrema of the three, Simpson's
-    /// rule for `∫ a_body² dt`, and the step as airborne when the contact force is zero in
+    /// Include an accepted step of length `h_s` from `t0_s`, from its signals at the start, the
+    /// middle and the end (all three on the step's floor branch): the extrema of the three,
+    /// Simpson's rule for `∫ a_body² dt`, the Wk filter and the settling advanced over it, and
+    /// the step as airborne when the contact force is zero in
     /// its middle. Then, for each quantity whose parabola through the three values has its
     /// maximum inside the step and above the running maximum, the maximum is located by
     /// successive parabolic interpolation, evaluating the signals with `eval_at(θ)` at
@@ -526,9 +694,8 @@ impl StepMetrics {
     /// one at a step boundary is a step point.)
     pub fn step<E: FnMut(f64) -> Signals>(
         &mut self,
-        s0: &Signals,
-        sm: &Signals,
-        s1: &Signals,
+        t0_s: f64,
+        [s0, sm, s1]: [&Signals; 3],
         h_s: f64,
         mut eval_at: E,
     ) {
@@ -538,6 +705,15 @@ impl StepMetrics {
         let (a0, am, a1) = (s0.body[2], sm.body[2], s1.body[2]);
         self.a2_integral_m2_s3 += h_s / 6.0 * (a0 * a0 + 4.0 * am * am + a1 * a1);
         self.time_s += h_s;
+        self.wk.step(h_s, a0, am, a1);
+        if let Some(st) = self.settling.as_mut() {
+            st.step(
+                t0_s,
+                h_s,
+                [s0.body[0], sm.body[0], s1.body[0]],
+                [s0.body[1], sm.body[1], s1.body[1]],
+            );
+        }
         if sm.contact_force_n <= 0.0 {
             self.airborne_s += h_s;
         }
@@ -631,48 +807,8 @@ pub fn settling_time(t: &[f64], z: &[f64], z_ref: f64, start_s: f64) -> (f64, bo
     }
 }
 
-/// Settling per the module definition on samples `z[i]` at `t = i·dt`: (time, settled).
-pub fn settling_time_uniform(dt_s: f64, z: &[f64], z_ref: f64, start_s: f64) -> (f64, bool) {
-    let peak = z.iter().fold(0.0f64, |m, x| m.max((x - z_ref).abs()));
-    if peak == 0.0 {
-        return (0.0, true);
-    }
-    let band = 0.02 * peak;
-    match z.iter().rposition(|x| (x - z_ref).abs() > band) {
-        None => (0.0, true),
-        Some(i) => ((i as f64 * dt_s - start_s).max(0.0), i + 1 < z.len()),
-    }
-}
-
-/// The metrics that come from the uniform samples (module docs): the Wk-weighted RMS and the
-/// settling, computed from the stored columns or streamed sample by sample — the same
-/// numbers either way.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Sampled {
-    /// ISO 2631-1 Wk-weighted RMS body acceleration [m/s²].
-    pub wk_rms_m_s2: f64,
-    /// (settling time, settled), where the floor has a settling reference.
-    pub settling: Option<(f64, bool)>,
-}
-
-impl Sampled {
-    /// From the stored samples `body_z`, `body_a` at `t = i·dt`.
-    pub fn of(dt_s: f64, body_z: &[f64], body_a: &[f64], ctx: &MetricContext) -> Self {
-        Self {
-            wk_rms_m_s2: if body_a.len() > 1 {
-                crate::comfort::wk_weighted_rms(body_a, dt_s)
-            } else {
-                0.0
-            },
-            settling: ctx
-                .settle_reference_m
-                .map(|z_ref| settling_time_uniform(dt_s, body_z, z_ref, ctx.feature_start_s)),
-        }
-    }
-}
-
-/// Compute all metrics from the accumulated integration and the sample-based ones.
-pub fn compute(acc: &StepMetrics, s: &Sampled, ctx: &MetricContext) -> Metrics {
+/// Compute all metrics from the accumulated integration.
+pub fn compute(acc: &StepMetrics, ctx: &MetricContext) -> Metrics {
     let pb = acc.peak_body();
     let pw = acc.peak_wheel();
     let mx = |i: usize| acc.max[i];
@@ -687,7 +823,7 @@ pub fn compute(acc: &StepMetrics, s: &Sampled, ctx: &MetricContext) -> Metrics {
         isolation_velocity_pct: isolation(pb[1], pw[1]),
         isolation_acceleration_pct: isolation(pb[2], pw[2]),
         rms_body_acceleration_m_s2: acc.rms_body_acceleration_m_s2(),
-        wk_rms_body_acceleration_m_s2: s.wk_rms_m_s2,
+        wk_rms_body_acceleration_m_s2: acc.wk.rms(),
         max_stroke_m: mx(q::COMPRESSION).max(mx(q::EXTENSION)).max(0.0),
         max_compression_m: mx(q::COMPRESSION).max(0.0),
         max_extension_m: mx(q::EXTENSION).max(0.0),
@@ -696,7 +832,8 @@ pub fn compute(acc: &StepMetrics, s: &Sampled, ctx: &MetricContext) -> Metrics {
         end_stop_contact: acc.end_stop,
         ..Metrics::default()
     };
-    if let Some((ts, ok)) = s.settling {
+    if let Some(st) = &acc.settling {
+        let (ts, ok) = st.result(ctx.feature_start_s);
         m.settling_time_s = Some(ts);
         m.settled = Some(ok);
     }
@@ -732,6 +869,7 @@ pub fn compute(acc: &StepMetrics, s: &Sampled, ctx: &MetricContext) -> Metrics {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use core::f64::consts::PI;
 
     #[test]
     fn for_each_names_the_json_fields_with_their_values() {
@@ -770,6 +908,91 @@ mod tests {
         assert!(ok);
         let (ts2, ok2) = settling_time(&t[..3000], &z[..3000], 0.0, 0.5);
         assert!(!ok2 && (ts2 - (2.999 - 0.5)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_step_interpolant_is_exact_for_a_quintic() {
+        let z = |t: f64| {
+            0.3 - 2.0 * t + 5.0 * t.powi(2) + 1.5 * t.powi(3) - 4.0 * t.powi(4) + t.powi(5)
+        };
+        let v = |t: f64| -2.0 + 10.0 * t + 4.5 * t.powi(2) - 16.0 * t.powi(3) + 5.0 * t.powi(4);
+        let (t0, h) = (0.7, 0.4);
+        let st = SettleStep::new(
+            t0,
+            h,
+            [z(t0), z(t0 + 0.5 * h), z(t0 + h)],
+            [v(t0), v(t0 + 0.5 * h), v(t0 + h)],
+        );
+        for i in 0..=20 {
+            let th = i as f64 / 20.0;
+            assert!((st.z_at(th) - z(t0 + th * h)).abs() < 1e-13, "θ {th}");
+        }
+    }
+
+    /// Feed `Settling` with steps of `h` of the exact z(t), v(t) up to `t_end`.
+    fn settle_on(z: impl Fn(f64) -> f64, v: impl Fn(f64) -> f64, h: f64, t_end: f64) -> Settling {
+        let mut st = Settling::new(0.0, Vec::new());
+        let n = (t_end / h).round() as usize;
+        for i in 0..n {
+            let t = i as f64 * h;
+            st.step(
+                t,
+                h,
+                [z(t), z(t + 0.5 * h), z(t + h)],
+                [v(t), v(t + 0.5 * h), v(t + h)],
+            );
+        }
+        st
+    }
+
+    #[test]
+    fn settling_on_steps_of_a_decaying_exponential_is_ln_50() {
+        // z = e^{-t}: peak 1 at t = 0, band 0.02, the last time above it ln 50 = 3.912 s —
+        // exactly, not to a sample interval; steps of 50 ms.
+        let st = settle_on(|t| (-t).exp(), |t| -(-t).exp(), 0.05, 10.0);
+        let (ts, ok) = st.result(0.0);
+        assert!((ts - 50f64.ln()).abs() < 1e-9, "{ts}");
+        assert!(ok);
+        // After a feature starting at 0.5 s.
+        assert!((st.result(0.5).0 - (50f64.ln() - 0.5)).abs() < 1e-9);
+        // Cut at 3 s it is still outside: a lower bound, not settled.
+        let cut = settle_on(|t| (-t).exp(), |t| -(-t).exp(), 0.05, 3.0);
+        let (tc, okc) = cut.result(0.5);
+        assert!(!okc && (tc - 2.5).abs() < 1e-12, "{tc}");
+        // Kept: only steps above 2 % of the peak (79 of the 200), each below the one before.
+        assert!(st.stack.len() <= 79, "{}", st.stack.len());
+        assert!(st.stack.iter().all(|s| s.max_dev_m > 0.02));
+        assert!(st.stack.windows(2).all(|w| w[1].max_dev_m < w[0].max_dev_m));
+    }
+
+    #[test]
+    fn settling_of_a_decaying_oscillation_is_its_last_excursion() {
+        // z = e^{-t/2}·cos(2π·t): the band is 2 % of the peak (1 at t = 0); the last time
+        // |z| exceeds it is found by bisection on the exact function.
+        let z = |t: f64| (-0.5 * t).exp() * (2.0 * PI * t).cos();
+        let v = |t: f64| {
+            (-0.5 * t).exp() * (-0.5 * (2.0 * PI * t).cos() - 2.0 * PI * (2.0 * PI * t).sin())
+        };
+        let st = settle_on(z, v, 0.01, 12.0);
+        let band = 0.02;
+        // Independent: scan the exact function finely from the end, then bisect.
+        let dt = 1e-4;
+        let mut t = 12.0;
+        while z(t).abs() <= band {
+            t -= dt;
+        }
+        let (mut a, mut b) = (t, t + dt);
+        for _ in 0..60 {
+            let m = 0.5 * (a + b);
+            if z(m).abs() > band {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        let (ts, ok) = st.result(0.0);
+        assert!(ok);
+        assert!((ts - a).abs() < 1e-8, "{ts} vs {a}");
     }
 
     #[test]

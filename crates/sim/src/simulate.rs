@@ -350,7 +350,7 @@ pub fn simulate(p: &UnitParams, spec: &RunSpec) -> Result<RunResult, SimError> {
         .collect();
     let core = with_state_len!(
         state_len(spec.frame, &strut),
-        run_n(p, spec, &road, strut, n_samples, &mut cols)
+        run_n(p, spec, &road, strut, n_samples, &mut cols, Vec::new())
     )?;
     let mut columns = cols.0;
     columns.truncate(core.names.len());
@@ -358,14 +358,7 @@ pub fn simulate(p: &UnitParams, spec: &RunSpec) -> Result<RunResult, SimError> {
         names: core.names,
         columns,
     };
-    let col = |n: &str| series.column(n).unwrap_or(&[]);
-    let sampled = metrics::Sampled::of(
-        1.0 / spec.sample_rate_hz,
-        col("body_z_m"),
-        col("body_a_m_s2"),
-        &core.ctx,
-    );
-    let mut metrics = metrics::compute(&core.acc, &sampled, &core.ctx);
+    let mut metrics = metrics::compute(&core.acc, &core.ctx);
     if core.actuated {
         actuated_metrics(
             &mut metrics,
@@ -410,13 +403,11 @@ trait Recorder {
     /// One sample row: the base columns, the strut's aux columns, the actuator columns (as
     /// many as the run records).
     fn push(&mut self, row: &[f64]);
-    /// Whether the body's displacement and acceleration are all this recorder needs of a
-    /// sample ([`Recorder::push_body`] instead of whole rows).
-    fn body_only(&self) -> bool {
-        false
+    /// Whether this recorder takes the samples at all (a run that needs only its metrics,
+    /// which come from the integration, takes none).
+    fn wants_samples(&self) -> bool {
+        true
     }
-    /// One sample's body displacement and acceleration (when [`Recorder::body_only`]).
-    fn push_body(&mut self, _z_m: f64, _a_m_s2: f64) {}
 }
 
 /// Stored columns.
@@ -431,42 +422,28 @@ impl Recorder for Columns {
     }
 }
 
-/// Index of `body_z_m` and `body_a_m_s2` in [`BASE_COLUMNS`].
-const BODY_Z: usize = 3;
-const BODY_A: usize = 9;
-
 /// The row of the largest layout (base, three aux, actuators).
 const ROW_LEN: usize = MAX_COLUMNS as usize;
 
-/// Streamed samples: the Wk filter, the body displacement (for the settling, which needs
-/// the whole record: its band is 2 % of the run's peak), the first and the last row and
-/// whether a column was ever set (the actuated metrics).
-struct Streamed<'w> {
-    wk: crate::comfort::WkFilter,
-    body_z: &'w mut Vec<f64>,
+/// Streamed samples, where the actuated metrics need them: the first and the last row and
+/// whether a column was ever set (the stepper alarm). Every other metric comes from the
+/// integration: without the actuated plant no sample is taken.
+struct Streamed {
     first: Option<[f64; ROW_LEN]>,
     last: [f64; ROW_LEN],
     ever_set: [bool; ROW_LEN],
     n: usize,
-    /// Whole rows are needed (the actuated metrics read the first and the last).
+    /// The actuated metrics read the rows.
     rows: bool,
 }
 
-impl Recorder for Streamed<'_> {
-    fn body_only(&self) -> bool {
-        !self.rows
-    }
-    #[inline]
-    fn push_body(&mut self, z_m: f64, a_m_s2: f64) {
-        self.n += 1;
-        self.wk.push(a_m_s2);
-        self.body_z.push(z_m);
+impl Recorder for Streamed {
+    fn wants_samples(&self) -> bool {
+        self.rows
     }
     #[inline]
     fn push(&mut self, row: &[f64]) {
         self.n += 1;
-        self.wk.push(row[BODY_A]);
-        self.body_z.push(row[BODY_Z]);
         let k = row.len().min(ROW_LEN);
         self.last[..k].copy_from_slice(&row[..k]);
         for (e, v) in self.ever_set.iter_mut().zip(&row[..k]) {
@@ -500,44 +477,34 @@ pub struct MetricsRun {
 }
 
 /// Scratch memory of [`simulate_metrics`], kept between runs so that a sweep's runs do not
-/// allocate once it has grown to the longest run.
+/// allocate once it has grown to the longest run: the steps the settling keeps.
 #[derive(Clone, Debug, Default)]
 pub struct MetricsScratch {
-    body_z: Vec<f64>,
+    settle: Vec<metrics::SettleStep>,
 }
 
-/// The metrics of one run, its samples streamed and not stored: what a sweep needs. The
-/// metrics equal [`simulate`]'s (the same integration, the same samples); the memory is one
-/// column of the run (the body displacement for the settling) in `scratch`, reused.
+/// The metrics of one run, no samples stored: what a sweep needs. The metrics equal
+/// [`simulate`]'s (the same integration); no sample is taken unless the actuated plant's
+/// metrics need its rows; the settling's kept steps are in `scratch`, reused.
 pub fn simulate_metrics(
     p: &UnitParams,
     spec: &RunSpec,
     scratch: &mut MetricsScratch,
 ) -> Result<MetricsRun, SimError> {
     let (road, strut, n_samples) = prepare(p, spec)?;
-    scratch.body_z.clear();
-    scratch.body_z.reserve(n_samples);
-    let dt = 1.0 / spec.sample_rate_hz;
     let mut rec = Streamed {
-        wk: crate::comfort::WkFilter::new(dt),
-        body_z: &mut scratch.body_z,
         first: None,
         last: [f64::NAN; ROW_LEN],
         ever_set: [false; ROW_LEN],
         n: 0,
         rows: strut.actuated().is_some(),
     };
+    let buffer = core::mem::take(&mut scratch.settle);
     let core = with_state_len!(
         state_len(spec.frame, &strut),
-        run_n(p, spec, &road, strut, n_samples, &mut rec)
+        run_n(p, spec, &road, strut, n_samples, &mut rec, buffer)
     )?;
-    let sampled = metrics::Sampled {
-        wk_rms_m_s2: if rec.n > 1 { rec.wk.rms() } else { 0.0 },
-        settling: core.ctx.settle_reference_m.map(|z_ref| {
-            metrics::settling_time_uniform(dt, rec.body_z, z_ref, core.ctx.feature_start_s)
-        }),
-    };
-    let mut metrics = metrics::compute(&core.acc, &sampled, &core.ctx);
+    let mut metrics = metrics::compute(&core.acc, &core.ctx);
     if core.actuated {
         let at = |n: &str| core.names.iter().position(|x| x == n);
         let first = rec.first;
@@ -549,11 +516,13 @@ pub fn simulate_metrics(
             at("stepper_alarm").map(|i| rec.ever_set[i]),
         );
     }
-    Ok(MetricsRun {
+    let run = MetricsRun {
         metrics,
         events: core.events.len(),
         stats: core.stats,
-    })
+    };
+    scratch.settle = core.acc.into_buffer();
+    Ok(run)
 }
 
 /// The floor, the strut and the number of samples of `spec`, checked.
@@ -609,6 +578,7 @@ fn run_n<const N: usize>(
     strut: StrutModel,
     n_samples: usize,
     rec: &mut dyn Recorder,
+    settle_buffer: Vec<metrics::SettleStep>,
 ) -> Result<Core, SimError> {
     let aux_names = strut.aux_names();
     let mut sys = QuarterCar::<N>::new(p, strut, spec.frame, road, spec.speed_m_s)
@@ -643,7 +613,7 @@ fn run_n<const N: usize>(
         names.extend(actuators::COLUMNS.iter().map(|s| s.to_string()));
     }
     let width = names.len();
-    let body_only = rec.body_only();
+    let sampling = rec.wants_samples();
     let dt = 1.0 / spec.sample_rate_hz;
     let mut next_k: usize = 1;
 
@@ -661,11 +631,13 @@ fn run_n<const N: usize>(
     let mut y = sys.initial_state();
     act.advance(0.0, &mut sys, &y);
     let start_branch = sys.start_branch_t_s();
-    rec.push(&sample_row(&sys, act.row(&sys, &y), 0.0, &y, start_branch, n_aux)[..width]);
+    if sampling {
+        rec.push(&sample_row(&sys, act.row(&sys, &y), 0.0, &y, start_branch, n_aux)[..width]);
+    }
     let mut events = Vec::new();
     let mut stats = SolverStats::default();
     let mut contact_loss_event = false;
-    let mut acc = StepMetrics::new();
+    let mut acc = StepMetrics::new(road.final_height_m(), settle_buffer);
     while t < spec.duration_s {
         // The next discrete instant of the actuators, or the end; the floor's breakpoints
         // are the stops of the piecewise integration inside.
@@ -699,25 +671,20 @@ fn run_n<const N: usize>(
                     d.eval(branch, &mut yk);
                     let sm = snapshot.evaluate_on(branch, &yk, &mut scratch, branch);
                     let s1 = snapshot.evaluate_on(t1, d.y_end(), &mut scratch, branch);
-                    acc.step(&s0, &sm, &s1, t1 - t0, |theta| {
+                    acc.step(t0, [&s0, &sm, &s1], t1 - t0, |theta| {
                         let tr = t0 + theta * (t1 - t0);
                         d.eval(tr, &mut yk);
                         snapshot.evaluate_on(tr, &yk, &mut scratch, branch)
                     });
                     carry = Some((t1, s1));
-                    while next_k < n_samples {
+                    while sampling && next_k < n_samples {
                         let tk = next_k as f64 * dt;
                         if tk > t1 {
                             break;
                         }
                         d.eval(tk.max(t0), &mut yk);
-                        if body_only {
-                            let s = snapshot.evaluate_on(tk, &yk, &mut scratch, branch);
-                            rec.push_body(s.body[0], s.body[2]);
-                        } else {
-                            let row = Actuators::row_from(discrete, &snapshot, &yk);
-                            rec.push(&sample_row(&snapshot, row, tk, &yk, branch, n_aux)[..width]);
-                        }
+                        let row = Actuators::row_from(discrete, &snapshot, &yk);
+                        rec.push(&sample_row(&snapshot, row, tk, &yk, branch, n_aux)[..width]);
                         next_k += 1;
                     }
                     Control::Continue
@@ -754,7 +721,7 @@ fn run_n<const N: usize>(
         act.advance(t, &mut sys, &y);
     }
     // The last grid point may sit a rounding error past the end.
-    while next_k < n_samples {
+    while sampling && next_k < n_samples {
         rec.push(&sample_row(&sys, act.row(&sys, &y), next_k as f64 * dt, &y, t, n_aux)[..width]);
         next_k += 1;
     }
