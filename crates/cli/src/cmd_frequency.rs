@@ -4,7 +4,7 @@
 //! height, over a logarithmic frequency grid.
 
 use crate::args::{parse_concept, parse_form, parse_frame};
-use crate::output::{persist, temp_beside};
+use crate::output::{ensure_dir, persist, temp_beside, write_atomic};
 use crate::{Failure, Format, GlobalOpts, load_config};
 use anyhow::anyhow;
 use clap::Args;
@@ -56,6 +56,11 @@ pub struct FrequencyArgs {
     /// Also write the response as CSV (frequency_hz, then |H| and phase per output).
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
+    /// Output directory: a Bode plot per output, `bode_<output>.svg` (magnitude log–log
+    /// above the phase), with the stepped sine's first harmonic over it when `--amplitude`
+    /// is given.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
     /// Output format of stdout.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
@@ -176,6 +181,16 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
         form.name(),
         frame.name()
     );
+    if let Some(dir) = &a.out {
+        write_bode(
+            dir,
+            &format!("{} {} {}", concept.name(), form.name(), frame.name()),
+            &lin,
+            &rows,
+            &stepped,
+        )
+        .map_err(Failure::run)?;
+    }
     match a.format {
         Format::Json => {
             let doc = serde_json::json!({
@@ -272,6 +287,32 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
                     .collect();
                 outln!("{}", table(md, &head_ref, &body));
             }
+        }
+    }
+    Ok(())
+}
+
+/// The Bode plots into `dir` (created); a plot of an output this run does not have (the
+/// contact force of a 1-DOF run) must not survive from an earlier run in the same dir.
+fn write_bode(
+    dir: &std::path::Path,
+    title: &str,
+    lin: &Linear,
+    rows: &[(f64, Vec<sdu_frequency::Response>)],
+    stepped: &[(f64, Vec<Vec<sdu_frequency::Harmonic>>)],
+) -> anyhow::Result<()> {
+    use sdu_frequency::figures::{bode_file, bode_svg};
+    ensure_dir(dir)?;
+    let outs = &lin.model().outputs;
+    for (k, o) in outs.iter().enumerate() {
+        let svg = bode_svg(title, k, o.name, o.unit, rows, stepped)?;
+        write_atomic(&dir.join(bode_file(o.name)), svg.as_bytes())?;
+    }
+    for stale in sdu_sim::linear::OUTPUT_NAMES {
+        let path = dir.join(bode_file(stale));
+        if !outs.iter().any(|o| o.name == stale) && path.exists() {
+            std::fs::remove_file(&path)
+                .map_err(|e| anyhow!("cannot remove stale {}: {e}", path.display()))?;
         }
     }
     Ok(())

@@ -16,6 +16,8 @@
 //! decomposition): `f_n = |λ|/2π`, `ζ = −Re λ/|λ|`; a real eigenvalue is an overdamped
 //! (first-order) mode with `ζ = 1` and its time constant.
 
+pub mod figures;
+
 use nalgebra::{Complex, DMatrix, DVector};
 use sdu_model::UnitParams;
 use sdu_sim::linear::{LinearModel, linearise};

@@ -1,7 +1,7 @@
 //! Data preparation: validation, skipping non-finite points, clipping to the
 //! x range, axis ranges and decimation. Nothing here touches plotters.
 
-use crate::{Chart, LineStyle, PlotError};
+use crate::{Chart, LineStyle, PlotError, Scale};
 
 /// Upper bound (approximately, see [`decimate_min_max`]) on the number of
 /// points drawn per series. Longer series are decimated for drawing.
@@ -26,7 +26,7 @@ pub(crate) struct PreparedSeries {
     pub polylines: Vec<Vec<(f64, f64)>>,
 }
 
-/// A chart ready to draw.
+/// A chart ready to draw. Coordinates are in axis space: `log10 v` on a logarithmic axis.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct PreparedChart {
     pub x_range: (f64, f64),
@@ -36,6 +36,16 @@ pub(crate) struct PreparedChart {
 
 fn usable(v: f64) -> bool {
     v.is_finite() && v.abs() <= MAX_MAGNITUDE
+}
+
+/// `v` in the axis' own space: itself, or `log10 v` on a log axis (NaN, i.e. skipped, for a
+/// value that is not positive).
+pub(crate) fn to_axis(v: f64, scale: Scale) -> f64 {
+    match scale {
+        Scale::Linear => v,
+        Scale::Log10 if v > 0.0 => v.log10(),
+        Scale::Log10 => f64::NAN,
+    }
 }
 
 /// Validates a chart and computes everything needed to draw it.
@@ -62,25 +72,39 @@ pub(crate) fn prepare(chart: &Chart) -> Result<PreparedChart, PlotError> {
         }
     }
 
+    // Every series in axis space (a copy only where an axis is logarithmic).
+    fn axis(v: &[f64], scale: Scale) -> std::borrow::Cow<'_, [f64]> {
+        match scale {
+            Scale::Linear => std::borrow::Cow::Borrowed(v),
+            Scale::Log10 => v.iter().map(|&x| to_axis(x, scale)).collect(),
+        }
+    }
+    let xy: Vec<_> = chart
+        .series
+        .iter()
+        .map(|s| (axis(&s.x, chart.x_scale), axis(&s.y, chart.y_scale)))
+        .collect();
+
     let x_range = match chart.x_range {
-        Some((lo, hi)) => {
+        Some((lo_v, hi_v)) => {
+            let (lo, hi) = (to_axis(lo_v, chart.x_scale), to_axis(hi_v, chart.x_scale));
             if !(usable(lo) && usable(hi) && lo < hi) {
                 return Err(PlotError::InvalidXRange {
                     title: chart.title.clone(),
-                    lo,
-                    hi,
+                    lo: lo_v,
+                    hi: hi_v,
                 });
             }
             (lo, hi)
         }
-        None => data_x_range(chart),
+        None => data_x_range(&xy),
     };
 
     let mut series = Vec::with_capacity(chart.series.len());
     let mut y_min = f64::INFINITY;
     let mut y_max = f64::NEG_INFINITY;
-    for (index, s) in chart.series.iter().enumerate() {
-        let polylines = clip_polylines(&s.x, &s.y, x_range.0, x_range.1);
+    for (index, (s, (x, y))) in chart.series.iter().zip(&xy).enumerate() {
+        let polylines = clip_polylines(x, y, x_range.0, x_range.1);
         for &(_, y) in polylines.iter().flatten() {
             y_min = y_min.min(y);
             y_max = y_max.max(y);
@@ -104,12 +128,12 @@ pub(crate) fn prepare(chart: &Chart) -> Result<PreparedChart, PlotError> {
     })
 }
 
-/// The x extent of all usable points of the chart, made non-degenerate.
-fn data_x_range(chart: &Chart) -> (f64, f64) {
+/// The x extent of all usable points (in axis space), made non-degenerate.
+fn data_x_range<X: AsRef<[f64]>>(series: &[(X, X)]) -> (f64, f64) {
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
-    for s in &chart.series {
-        for (&x, &y) in s.x.iter().zip(&s.y) {
+    for (sx, sy) in series {
+        for (&x, &y) in sx.as_ref().iter().zip(sy.as_ref()) {
             if usable(x) && usable(y) {
                 lo = lo.min(x);
                 hi = hi.max(x);
@@ -438,6 +462,43 @@ mod tests {
         ] {
             let c = chart_with(Series::new("s", vec![1.0], vec![1.0])).x_range(lo, hi);
             assert!(matches!(prepare(&c), Err(PlotError::InvalidXRange { .. })));
+        }
+    }
+
+    #[test]
+    fn log_axes_work_in_decades_and_skip_non_positive_values() {
+        let x = vec![0.1, 1.0, 10.0, 100.0, -1.0, 1000.0];
+        let y = vec![1e-2, 1.0, 0.0, 1e2, 5.0, 1e4];
+        let c = chart_with(Series::new("s", x, y)).log_x().log_y();
+        let p = prepare(&c).expect("prepare");
+        // x spans the positive data: 10^-1 ..= 10^3, exactly.
+        assert_eq!(p.x_range, (-1.0, 3.0));
+        // y spans 10^-2 ..= 10^4 padded by 5 % of its 6 decades.
+        assert!((p.y_range.0 + 2.3).abs() < 1e-12, "{:?}", p.y_range);
+        assert!((p.y_range.1 - 4.3).abs() < 1e-12, "{:?}", p.y_range);
+        // The y = 0 point (x = 10) and the x = −1 point break the line.
+        let lines = &p.series[0].polylines;
+        assert_eq!(lines.len(), 3, "{lines:?}");
+        assert_eq!(lines[0], vec![(-1.0, -2.0), (0.0, 0.0)]);
+        assert_eq!(lines[1], vec![(2.0, 2.0)]);
+        assert_eq!(lines[2], vec![(3.0, 4.0)]);
+    }
+
+    #[test]
+    fn log_x_range_is_given_in_values_and_must_be_positive() {
+        let s = Series::new("s", vec![1.0, 10.0, 100.0], vec![1.0, 2.0, 3.0]);
+        let p = prepare(&chart_with(s.clone()).log_x().x_range(2.0, 50.0)).expect("prepare");
+        assert!((p.x_range.0 - 2f64.log10()).abs() < 1e-15);
+        assert!((p.x_range.1 - 50f64.log10()).abs() < 1e-15);
+        // Clipping interpolates along log10 x: at x = 2, y = 1 + log10 2.
+        let first = p.series[0].polylines[0][0];
+        assert!((first.1 - (1.0 + 2f64.log10())).abs() < 1e-12, "{first:?}");
+        for (lo, hi) in [(0.0, 10.0), (-1.0, 10.0)] {
+            let c = chart_with(s.clone()).log_x().x_range(lo, hi);
+            assert!(matches!(
+                prepare(&c),
+                Err(PlotError::InvalidXRange { lo: l, .. }) if l == lo
+            ));
         }
     }
 

@@ -65,6 +65,17 @@
 //!   error ([`PlotError::EmptySeries`], [`PlotError::LengthMismatch`]), never a
 //!   panic.
 //!
+//! # Logarithmic axes
+//!
+//! Either axis may be logarithmic ([`Scale::Log10`], [`Chart::log_x`], [`Chart::log_y`]), as
+//! a Bode plot's frequency and magnitude axes are. Everything above then happens in the
+//! axis' own space, `log10 v`: a value that is not positive has no place on a log axis and
+//! is skipped like a NaN (the line breaks there); clipping interpolates along `log10 x`,
+//! the y range is padded by 5 % of its span in decades, a fixed x range must be positive.
+//! Ticks sit at `1·10^k` (every decade, or every few decades when there are too many), with
+//! `2·10^k` and `5·10^k` added when they fit, and the labels print the value itself
+//! (`0.5`, `10`, `2e-4`), not its logarithm.
+//!
 //! Series colours come from a fixed palette (the ten "tab10" colours) picked
 //! by the series' index in its chart; the [`LineStyle`] picks solid, dashed
 //! or dotted lines, which keeps series apart in black-and-white prints.
@@ -96,6 +107,16 @@ pub enum LineStyle {
     Dashed,
     /// Short dots.
     Dotted,
+}
+
+/// How an axis maps values to positions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Scale {
+    /// Position proportional to the value.
+    #[default]
+    Linear,
+    /// Position proportional to `log10` of the value (positive values only).
+    Log10,
 }
 
 /// One line of a chart: `y[i]` plotted against `x[i]`.
@@ -146,6 +167,10 @@ pub struct Chart {
     pub series: Vec<Series>,
     /// Fixed x range `(lo, hi)` with `lo < hi`; `None` spans the data.
     pub x_range: Option<(f64, f64)>,
+    /// Scale of the x axis.
+    pub x_scale: Scale,
+    /// Scale of the y axis.
+    pub y_scale: Scale,
     /// Width of the SVG in pixels.
     pub width_px: u32,
     /// Height of the SVG in pixels (of this panel, in a stack).
@@ -165,6 +190,8 @@ impl Chart {
             y_label: y_label.into(),
             series: Vec::new(),
             x_range: None,
+            x_scale: Scale::Linear,
+            y_scale: Scale::Linear,
             width_px: DEFAULT_WIDTH_PX,
             height_px: DEFAULT_HEIGHT_PX,
         }
@@ -182,6 +209,20 @@ impl Chart {
     #[must_use]
     pub fn x_range(mut self, lo: f64, hi: f64) -> Self {
         self.x_range = Some((lo, hi));
+        self
+    }
+
+    /// The same chart with a logarithmic x axis (see the crate docs).
+    #[must_use]
+    pub fn log_x(mut self) -> Self {
+        self.x_scale = Scale::Log10;
+        self
+    }
+
+    /// The same chart with a logarithmic y axis (see the crate docs).
+    #[must_use]
+    pub fn log_y(mut self) -> Self {
+        self.y_scale = Scale::Log10;
         self
     }
 
@@ -227,8 +268,11 @@ pub enum PlotError {
         /// Length of `y`.
         y_len: usize,
     },
-    /// The chart's fixed x range is not finite or not increasing.
-    #[error("chart {title:?}: invalid x range {lo}..{hi} (need finite lo < hi)")]
+    /// The chart's fixed x range is not finite or not increasing (or, on a logarithmic x
+    /// axis, not positive).
+    #[error(
+        "chart {title:?}: invalid x range {lo}..{hi} (need finite lo < hi, both > 0 on a log axis)"
+    )]
     InvalidXRange {
         /// Title of the chart.
         title: String,

@@ -1,7 +1,11 @@
 //! Drawing prepared charts with plotters' SVG backend.
 
+use std::ops::Range;
+
 use plotters::backend::SVGBackend;
 use plotters::coord::Shift;
+use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::{
     BLACK, ChartBuilder, Color, DrawingArea, DrawingBackend, IntoDrawingArea, LineSeries,
     PathElement, RGBColor, SeriesLabelPosition, ShapeStyle, WHITE,
@@ -9,7 +13,7 @@ use plotters::prelude::{
 
 use crate::data::{PreparedChart, prepare};
 use crate::font::{FAMILY, ensure_registered};
-use crate::{Chart, LineStyle, PlotError};
+use crate::{Chart, LineStyle, PlotError, Scale};
 
 /// Largest accepted width or height of one chart, in pixels.
 pub(crate) const MAX_SIDE_PX: u32 = 20_000;
@@ -122,15 +126,16 @@ fn draw_chart<DB: DrawingBackend>(
 ) -> Result<(), PlotError> {
     let (x_lo, x_hi) = prep.x_range;
     let (y_lo, y_hi) = prep.y_range;
-    let x_fmt = move |v: &f64| format_tick(*v, x_lo, x_hi);
-    let y_fmt = move |v: &f64| format_tick(*v, y_lo, y_hi);
+    let (xs, ys) = (chart.x_scale, chart.y_scale);
+    let x_fmt = move |v: &f64| axis_tick(*v, x_lo, x_hi, xs);
+    let y_fmt = move |v: &f64| axis_tick(*v, y_lo, y_hi, ys);
 
     let mut cc = ChartBuilder::on(area)
         .caption(&chart.title, (FAMILY, TITLE_SIZE))
         .margin(12)
         .x_label_area_size(X_LABEL_AREA_PX)
-        .y_label_area_size(y_label_area_px(y_lo, y_hi))
-        .build_cartesian_2d(x_lo..x_hi, y_lo..y_hi)
+        .y_label_area_size(y_label_area_px(y_lo, y_hi, ys))
+        .build_cartesian_2d(Axis::new(x_lo, x_hi, xs), Axis::new(y_lo, y_hi, ys))
         .map_err(draw_err)?;
 
     cc.configure_mesh()
@@ -189,13 +194,132 @@ fn draw_chart<DB: DrawingBackend>(
     Ok(())
 }
 
+/// An axis in its own space (`log10 v` on a log axis, see [`crate::data::to_axis`]): mapped
+/// linearly to pixels; its ticks are plotters' linear ones, or on a log axis the decades and
+/// their 2× and 5× ([`log_ticks`]).
+struct Axis {
+    linear: RangedCoordf64,
+    lo: f64,
+    hi: f64,
+    scale: Scale,
+}
+
+impl Axis {
+    fn new(lo: f64, hi: f64, scale: Scale) -> Self {
+        Self {
+            linear: (lo..hi).into(),
+            lo,
+            hi,
+            scale,
+        }
+    }
+}
+
+impl Ranged for Axis {
+    type FormatOption = DefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        self.linear.map(value, limit)
+    }
+
+    fn key_points<Hint: KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        match self.scale {
+            Scale::Linear => self.linear.key_points(hint),
+            Scale::Log10 => log_ticks(self.lo, self.hi, hint.max_num_points()),
+        }
+    }
+
+    fn range(&self) -> Range<f64> {
+        self.lo..self.hi
+    }
+}
+
+/// Tick positions (in decades, `log10 v`) of a log axis spanning `lo..=hi` decades, at most
+/// `max_points` of them: `1·10^k` at every decade (every `m`-th decade when there are more
+/// than `max_points`), plus `2·10^k` and `5·10^k`, then all of `1..9·10^k`, when they fit.
+/// A span too short to hold two of those falls back to linear ticks of the values.
+pub(crate) fn log_ticks(lo: f64, hi: f64, max_points: usize) -> Vec<f64> {
+    if !(lo.is_finite() && hi.is_finite() && lo < hi) || max_points == 0 {
+        return Vec::new();
+    }
+    let ladder = |mantissas: &[f64], every: i64| -> Vec<f64> {
+        // Decades lo..hi are at most ±~1233 (usable f64), so the casts are exact.
+        let (k0, k1) = (lo.floor() as i64, hi.ceil() as i64);
+        let mut v = Vec::new();
+        for k in k0..=k1 {
+            if k.rem_euclid(every) != 0 {
+                continue;
+            }
+            for m in mantissas {
+                let t = k as f64 + m.log10();
+                // An end that is itself on the ladder (50 Hz) stays in despite rounding.
+                if t >= lo - 1e-12 && t <= hi + 1e-12 {
+                    v.push(t);
+                }
+            }
+        }
+        v
+    };
+    let sets: [&[f64]; 3] = [
+        &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0],
+        &[1.0, 2.0, 5.0],
+        &[1.0],
+    ];
+    for set in sets {
+        let t = ladder(set, 1);
+        if t.len() <= max_points && t.len() >= 2 {
+            return t;
+        }
+    }
+    let decades = ladder(&[1.0], 1);
+    if decades.len() > max_points {
+        let every = decades.len().div_ceil(max_points);
+        return ladder(&[1.0], i64::try_from(every).unwrap_or(i64::MAX));
+    }
+    // Less than two ticks of the ladder in the span: linear ticks of the values.
+    let (a, b) = (10f64.powf(lo), 10f64.powf(hi));
+    let lin: RangedCoordf64 = (a..b).into();
+    lin.key_points(max_points)
+        .into_iter()
+        .filter(|v| *v > 0.0)
+        .map(f64::log10)
+        .filter(|t| (lo..=hi).contains(t))
+        .collect()
+}
+
+/// A tick label: [`format_tick`] on a linear axis; on a log axis the value `10^t` itself,
+/// three significant digits at most (`0.5`, `20`, `2e-4`).
+fn axis_tick(t: f64, lo: f64, hi: f64, scale: Scale) -> String {
+    match scale {
+        Scale::Linear => format_tick(t, lo, hi),
+        Scale::Log10 => format_log_tick(10f64.powf(t)),
+    }
+}
+
+/// `v` (positive) with at most three significant digits: decimals between 10⁻³ and 10⁵,
+/// scientific notation outside.
+pub(crate) fn format_log_tick(v: f64) -> String {
+    if (1e-3..1e5).contains(&v) {
+        // Decimals so that three significant digits show; 0..=5 here, so the cast is exact.
+        let decimals = (2.0 - v.log10().floor()).clamp(0.0, 5.0) as usize;
+        trim_zeros(&format!("{v:.decimals$}")).to_string()
+    } else {
+        let s = format!("{v:.2e}");
+        match s.split_once('e') {
+            Some((mantissa, exp)) => format!("{}e{exp}", trim_zeros(mantissa)),
+            None => s,
+        }
+    }
+}
+
 /// Width of the y label area: room for the widest tick label plus the
 /// rotated axis description.
-fn y_label_area_px(lo: f64, hi: f64) -> u32 {
+fn y_label_area_px(lo: f64, hi: f64, scale: Scale) -> u32 {
     let mid = 0.5 * (lo + hi);
     let chars = [lo, mid, hi, lo + 0.1 * (hi - lo), hi - 0.1 * (hi - lo)]
         .iter()
-        .map(|&v| format_tick(v, lo, hi).chars().count())
+        .map(|&v| axis_tick(v, lo, hi, scale).chars().count())
         .max()
         .unwrap_or(4);
     let chars = u32::try_from(chars).unwrap_or(u32::MAX).min(20);
@@ -247,7 +371,48 @@ fn trim_zeros(s: &str) -> &str {
 
 #[cfg(test)]
 mod tests {
-    use super::format_tick;
+    use super::{format_log_tick, format_tick, log_ticks};
+
+    fn values(t: &[f64]) -> Vec<String> {
+        t.iter().map(|t| format_log_tick(10f64.powf(*t))).collect()
+    }
+
+    #[test]
+    fn log_ticks_are_decades_and_their_multiples() {
+        // 0.5 ..= 50 Hz: with room, 1..9 per decade; with less, 1-2-5; then decades.
+        let (lo, hi) = (0.5f64.log10(), 50f64.log10());
+        assert_eq!(values(&log_ticks(lo, hi, 100)).len(), 19);
+        assert_eq!(
+            values(&log_ticks(lo, hi, 10)),
+            ["0.5", "1", "2", "5", "10", "20", "50"]
+        );
+        assert_eq!(values(&log_ticks(lo, hi, 3)), ["1", "10"]);
+        // Twelve decades into five ticks: every third decade.
+        assert_eq!(
+            values(&log_ticks(-6.0, 6.0, 5)),
+            ["1e-6", "0.001", "1", "1000", "1e6"]
+        );
+        // Less than a 1-2-5 step: linear ticks of the values, all inside.
+        let t = log_ticks(1.1f64.log10(), 1.9f64.log10(), 10);
+        assert!(t.len() >= 2, "{t:?}");
+        assert!(
+            t.iter()
+                .all(|t| (1.1f64.log10()..=1.9f64.log10()).contains(t))
+        );
+        assert!(log_ticks(1.0, 1.0, 10).is_empty());
+        assert!(log_ticks(0.0, 1.0, 0).is_empty());
+    }
+
+    #[test]
+    fn log_tick_labels() {
+        assert_eq!(format_log_tick(0.5), "0.5");
+        assert_eq!(format_log_tick(1.0), "1");
+        assert_eq!(format_log_tick(20.0), "20");
+        assert_eq!(format_log_tick(0.001), "0.001");
+        assert_eq!(format_log_tick(2e-4), "2e-4");
+        assert_eq!(format_log_tick(3e5), "3e5");
+        assert_eq!(format_log_tick(10f64.powf(2f64.log10() + 1.0)), "20");
+    }
 
     #[test]
     fn tick_formatting() {

@@ -303,3 +303,28 @@ fn write_svg_writes_file_and_names_path_on_error() {
     let msg = err.to_string();
     assert!(msg.contains(&bad_path.display().to_string()), "{msg}");
 }
+
+#[test]
+fn log_log_chart_labels_its_decades() {
+    let f: Vec<f64> = (0..=40)
+        .map(|k| 10f64.powf(-1.0 + 0.1 * f64::from(k)))
+        .collect();
+    let h: Vec<f64> = f.iter().map(|f| 1.0 / (1.0 + f * f)).collect();
+    let svg = render_svg(
+        &Chart::new("Bode", "frequency [Hz]", "|H|")
+            .with_series(Series::new("H", f, h))
+            .log_x()
+            .log_y(),
+    )
+    .expect("render");
+    assert_svg_document(&svg);
+    let t = texts(&svg);
+    // x: 0.1 … 1000 Hz; y: 1e-6 … 1 (labels print the values, not their logarithms).
+    for label in ["0.1", "1", "10", "100", "1000", "1e-6"] {
+        assert!(t.iter().any(|s| s == label), "{label} not in {t:?}");
+    }
+    assert!(
+        !t.iter().any(|s| s == "-1"),
+        "a logarithm printed as a label: {t:?}"
+    );
+}

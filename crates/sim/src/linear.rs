@@ -60,19 +60,25 @@ pub fn linearise(
     with_state_len!(state_len(frame, &strut), linearise_n(p, strut, frame))
 }
 
+/// The names of every output a linear model can have (body acceleration, stroke, and the
+/// 2-DOF frame's dynamic contact force).
+pub const OUTPUT_NAMES: [&str; 3] = [
+    "body_acceleration_m_s2",
+    "stroke_m",
+    "dynamic_contact_force_n",
+];
+
 /// An output: name, unit, and its value from the signals and the static contact force.
 type OutputFn = (&'static str, &'static str, fn(&Signals, f64) -> f64);
 
 /// The outputs as functions of the signals.
 fn outputs(frame: FrameKind) -> Vec<OutputFn> {
     let mut v: Vec<OutputFn> = vec![
-        ("body_acceleration_m_s2", "m/s²", |s, _| s.body[2]),
-        ("stroke_m", "m", |s, _| s.stroke[0]),
+        (OUTPUT_NAMES[0], "m/s²", |s, _| s.body[2]),
+        (OUTPUT_NAMES[1], "m", |s, _| s.stroke[0]),
     ];
     if frame == FrameKind::TwoDof {
-        v.push(("dynamic_contact_force_n", "N", |s, f0| {
-            s.contact_force_n - f0
-        }));
+        v.push((OUTPUT_NAMES[2], "N", |s, f0| s.contact_force_n - f0));
     }
     v
 }

@@ -259,6 +259,63 @@ fn a_check_without_a_value_is_not_checkable_and_named() {
     assert!(c["status"] == "PASS" || c["status"] == "FAIL", "{c}");
 }
 
+/// `sdu frequency --out DIR`: a Bode plot per output (magnitude on log–log axes above the
+/// phase), the stepped sine overlaid where `--amplitude` is given; a 1-DOF run into the same
+/// directory leaves no contact-force plot of the earlier 2-DOF run behind.
+#[test]
+fn frequency_writes_bode_plots() {
+    let d = crate::common::TempDir::new("frequency-bode");
+    let out = d.path("bode");
+    sdu(&[
+        "frequency",
+        "--concept",
+        "coilover",
+        "--f-min",
+        "1",
+        "--f-max",
+        "10",
+        "--points",
+        "3",
+        "--amplitude",
+        "1mm",
+        "--out",
+        &out,
+    ])
+    .expect_code(0);
+    let dir = std::path::Path::new(&out);
+    for name in [
+        "body_acceleration_m_s2",
+        "stroke_m",
+        "dynamic_contact_force_n",
+    ] {
+        let svg = std::fs::read_to_string(dir.join(format!("bode_{name}.svg"))).expect("svg");
+        assert!(svg.starts_with("<svg"), "{name}");
+        for s in [
+            "linearised",
+            "stepped sine 1 mm",
+            "phase [deg]",
+            "frequency [Hz]",
+        ] {
+            assert!(svg.contains(s), "{name}: {s}");
+        }
+    }
+    sdu(&[
+        "frequency",
+        "--concept",
+        "coilover",
+        "--frame",
+        "1dof",
+        "--points",
+        "3",
+        "--out",
+        &out,
+    ])
+    .expect_code(0);
+    assert!(!dir.join("bode_dynamic_contact_force_n.svg").exists());
+    let svg = std::fs::read_to_string(dir.join("bode_stroke_m.svg")).expect("svg");
+    assert!(!svg.contains("stepped sine"));
+}
+
 /// `sdu frequency`: modes and the Bode table of the linearised quarter car, as JSON and
 /// CSV, the response at 0.5 Hz close to the static gain (a body that follows the floor:
 /// stroke → 0, body acceleration → −ω²·z); bad input exits 2 naming the flag.
