@@ -8,6 +8,9 @@ use crate::output::{ensure_dir, persist, temp_beside, write_atomic};
 use crate::{Failure, Format, GlobalOpts, load_config};
 use anyhow::anyhow;
 use clap::Args;
+use sdu_frequency::indices::{
+    BandIndex, FloorResponse, band_index_sampled, band_indices, iso8608_response,
+};
 use sdu_frequency::{Linear, log_frequencies};
 use std::io::Write;
 use std::path::PathBuf;
@@ -56,6 +59,14 @@ pub struct FrequencyArgs {
     /// Also write the response as CSV (frequency_hz, then |H| and phase per output).
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
+    /// Also the RMS response travelling over an ISO 8608 floor of this class (A–H) at
+    /// `--speed`: body acceleration (plain and ISO 2631-1 Wk-weighted), stroke, dynamic
+    /// contact force (and against the static load), `∫|H|²·G_z df`.
+    #[arg(long, value_name = "CLASS")]
+    pub floor_class: Option<String>,
+    /// Travel speed over the `--floor-class` floor [m/s] (default `vehicle.max_speed_m_s`).
+    #[arg(long, value_name = "M_S", allow_negative_numbers = true)]
+    pub speed: Option<f64>,
     /// Output directory: a Bode plot per output, `bode_<output>.svg` (magnitude log–log
     /// above the phase), with the stepped sine's first harmonic over it when `--amplitude`
     /// is given.
@@ -101,6 +112,7 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
         .iter()
         .map(|s| parse_amplitude(s, cfg.unit()))
         .collect::<Result<Vec<f64>, Failure>>()?;
+    let floor = parse_floor(a, cfg.unit())?;
     let sine = sdu_frequency::SineOptions::default();
     if !amplitudes.is_empty() {
         // The floor's wavelength speed/f must be one the floor allows.
@@ -124,6 +136,11 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
     for &f in &freqs {
         rows.push((f, lin.response(f).map_err(Failure::run)?));
     }
+    let indices = band_indices(&lin).map_err(Failure::run)?;
+    let floor_rms = floor
+        .map(|(class, v)| iso8608_response(&lin, class, v))
+        .transpose()
+        .map_err(Failure::run)?;
     let mut stepped = Vec::new();
     for &amp in &amplitudes {
         let mut per_f = Vec::with_capacity(freqs.len());
@@ -203,8 +220,16 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
                     "frequency_hz": f,
                     "outputs": r,
                 })).collect::<Vec<_>>(),
+                "band_indices": indices,
+                "floor": floor_rms,
                 "stepped_sine": stepped.iter().map(|(amp, per_f)| serde_json::json!({
                     "amplitude_m": amp,
+                    "band_indices": sampled_indices(&indices, &freqs, per_f).iter().map(|(i, v)| serde_json::json!({
+                        "output": i.output,
+                        "weighting": i.weighting,
+                        "band": i.band,
+                        "rms_transmissibility_per_m": v,
+                    })).collect::<Vec<_>>(),
                     "response": freqs.iter().zip(per_f).map(|(f, h)| serde_json::json!({
                         "frequency_hz": f,
                         "outputs": h,
@@ -242,6 +267,10 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
                         .collect::<Vec<_>>()
                 )
             );
+            outln!("{}", indices_table(md, &indices));
+            if let Some(fr) = &floor_rms {
+                outln!("{}", floor_text(md, fr));
+            }
             let mut head = vec!["f [Hz]".to_string()];
             for n in &names {
                 head.push(format!("|{n}| per m"));
@@ -286,10 +315,172 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
                     })
                     .collect();
                 outln!("{}", table(md, &head_ref, &body));
+                let rows: Vec<Vec<String>> = sampled_indices(&indices, &freqs, per_f)
+                    .iter()
+                    .map(|(i, v)| {
+                        vec![
+                            i.output.to_string(),
+                            i.weighting.to_string(),
+                            format!("{:.3}–{:.3}", i.band.f_lo_hz, i.band.f_hi_hz),
+                            v.map_or("- (under two grid points in the band)".into(), |v| {
+                                format!("{v:.4e}")
+                            }),
+                        ]
+                    })
+                    .collect();
+                outln!(
+                    "{}",
+                    table(
+                        md,
+                        &[
+                            "output",
+                            "weighting",
+                            "band [Hz]",
+                            "RMS over the grid's points in the band, per m"
+                        ],
+                        &rows
+                    )
+                );
             }
         }
     }
     Ok(())
+}
+
+/// The stepped sine's band indices: each linear index's output, weighting and band, from
+/// the first harmonics on the grid.
+fn sampled_indices<'a>(
+    indices: &'a [BandIndex],
+    freqs: &[f64],
+    per_f: &[Vec<sdu_frequency::Harmonic>],
+) -> Vec<(&'a BandIndex, Option<f64>)> {
+    indices
+        .iter()
+        .map(|i| {
+            let k = match i.output {
+                "body_acceleration_m_s2" => 0,
+                "stroke_m" => 1,
+                _ => 2,
+            };
+            let samples: Vec<(f64, f64)> = freqs
+                .iter()
+                .zip(per_f)
+                .filter_map(|(f, h)| h.get(k).map(|h| (*f, h.magnitude)))
+                .collect();
+            (i, band_index_sampled(&samples, i.weighting, i.band))
+        })
+        .collect()
+}
+
+/// The band indices as a table.
+fn indices_table(md: bool, indices: &[BandIndex]) -> String {
+    let rows: Vec<Vec<String>> = indices
+        .iter()
+        .map(|i| {
+            vec![
+                i.output.to_string(),
+                i.weighting.to_string(),
+                format!("{:.3}–{:.3}", i.band.f_lo_hz, i.band.f_hi_hz),
+                format!("{:.4e}", i.rms_transmissibility_per_m),
+                i.band.name.to_string(),
+            ]
+        })
+        .collect();
+    let mut sources: Vec<String> = Vec::new();
+    for i in indices {
+        let line = format!("- {}: {}", i.band.name, i.band.source);
+        if !sources.contains(&line) {
+            sources.push(line);
+        }
+    }
+    format!(
+        "{}band indices: RMS transmissibility √(∫|W·H|² df/(f₂−f₁)), per m of floor height\n\n{}\n{}\n",
+        if md { "### " } else { "" },
+        table(
+            md,
+            &["output", "weighting", "band [Hz]", "RMS per m", "band"],
+            &rows
+        ),
+        sources.join("\n")
+    )
+}
+
+/// The ISO 8608 floor's RMS response.
+fn floor_text(md: bool, f: &FloorResponse) -> String {
+    let force = match (
+        f.dynamic_contact_force_rms_n,
+        f.dynamic_contact_force_rms_pct_of_static,
+    ) {
+        (Some(n), Some(pct)) => format!("{n:.2} N ({pct:.2} % of static)"),
+        _ => "- (1-DOF frame: no contact force)".into(),
+    };
+    let rows = vec![
+        vec![
+            "floor height".into(),
+            format!("{:.3} mm", f.floor_rms_m * 1e3),
+        ],
+        vec![
+            "body acceleration".into(),
+            format!("{:.4} m/s²", f.body_acceleration_rms_m_s2),
+        ],
+        vec![
+            "body acceleration, Wk-weighted (ISO 2631-1 a_w)".into(),
+            format!("{:.4} m/s²", f.body_acceleration_wk_rms_m_s2),
+        ],
+        vec!["stroke".into(), format!("{:.3} mm", f.stroke_rms_m * 1e3)],
+        vec!["dynamic contact force".into(), force],
+    ];
+    format!(
+        "{}ISO 8608 class {} (G_d(n0) = {:e} m³) at {} m/s: RMS over {:.4}–{:.3} Hz (n = {}–{} cycles/m, the simulated floor's band)\n\n{}",
+        if md { "### " } else { "" },
+        f.class,
+        f.gd_n0_m3,
+        f.speed_m_s,
+        f.band_hz.0,
+        f.band_hz.1,
+        sdu_sim::iso8608::DEFAULT_N_MIN_CYCLES_PER_M,
+        sdu_sim::iso8608::DEFAULT_N_MAX_CYCLES_PER_M,
+        table(md, &["RMS of", "value"], &rows)
+    )
+}
+
+/// `--floor-class` and `--speed`: the class and the speed, or `None`; `--speed` alone is
+/// refused (it has no effect without a floor).
+fn parse_floor(
+    a: &FrequencyArgs,
+    p: &sdu_model::UnitParams,
+) -> Result<Option<(sdu_sim::iso8608::RoughnessClass, f64)>, Failure> {
+    let Some(c) = &a.floor_class else {
+        if let Some(v) = a.speed {
+            return Err(Failure::input(anyhow!(
+                "--speed {}: applies only with --floor-class (the speed over an ISO 8608 floor)",
+                sdu_params::Num(v)
+            )));
+        }
+        return Ok(None);
+    };
+    let mut chars = c.trim().chars();
+    let class = match (chars.next(), chars.next()) {
+        (Some(l), None) => sdu_sim::iso8608::RoughnessClass::from_letter(l),
+        _ => None,
+    }
+    .ok_or_else(|| {
+        Failure::input(anyhow!(
+            "--floor-class {c}: allowed A, B, C, D, E, F, G, H (ISO 8608)"
+        ))
+    })?;
+    let v = a.speed.unwrap_or(p.vehicle.max_speed_m_s);
+    let leaf = sdu_params::lookup(sdu_params::Params::fields(p), "vehicle.max_speed_m_s")
+        .map(|l| l.2)
+        .ok_or_else(|| Failure::run(anyhow!("internal: vehicle.max_speed_m_s is not declared")))?;
+    if !(v.is_finite() && v > 0.0 && leaf.range.contains(v)) {
+        return Err(Failure::input(anyhow!(
+            "--speed {}: allowed above 0 within {} [m/s] (`vehicle.max_speed_m_s`'s range)",
+            sdu_params::Num(v),
+            leaf.allowed()
+        )));
+    }
+    Ok(Some((class, v)))
 }
 
 /// The Bode plots into `dir` (created); a plot of an output this run does not have (the

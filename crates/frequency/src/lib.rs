@@ -17,6 +17,7 @@
 //! (first-order) mode with `ζ = 1` and its time constant.
 
 pub mod figures;
+pub mod indices;
 
 use nalgebra::{Complex, DMatrix, DVector};
 use sdu_model::UnitParams;

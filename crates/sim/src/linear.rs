@@ -44,6 +44,9 @@ pub struct LinearModel {
     pub outputs: Vec<LinearOutput>,
     /// The equilibrium the model is linearised about.
     pub y0: Vec<f64>,
+    /// The static contact force of the wheel on the floor \[N\] (the sprung and unsprung
+    /// weight), the reference of a relative dynamic contact force.
+    pub static_contact_n: f64,
 }
 
 /// Linearise `concept` in `form` on `frame` about its static equilibrium on a flat floor.
@@ -163,5 +166,6 @@ fn linearise_n<const N: usize>(
             .map(|(((name, unit, _), c), d)| LinearOutput { name, unit, c, d })
             .collect(),
         y0: y0.to_vec(),
+        static_contact_n: static_contact,
     })
 }

@@ -316,6 +316,69 @@ fn frequency_writes_bode_plots() {
     assert!(!svg.contains("stepped sine"));
 }
 
+/// `sdu frequency --floor-class`: the band indices and the RMS response over an ISO 8608
+/// floor in the JSON; a linear model's RMS doubles from class C to D (each class is 4× the
+/// PSD of the one before, ISO 8608 Table 3); `--speed` alone or a bad class exits 2.
+#[test]
+fn frequency_reports_band_and_floor_indices() {
+    let run = |class: &str| {
+        let r = sdu(&[
+            "frequency",
+            "--concept",
+            "coilover",
+            "--form",
+            "thesis",
+            "--points",
+            "2",
+            "--floor-class",
+            class,
+            "--speed",
+            "1",
+            "--format",
+            "json",
+        ]);
+        r.expect_code(0);
+        r.json()
+    };
+    let (c, d) = (run("C"), run("d"));
+    let idx = c["band_indices"].as_array().expect("band_indices");
+    assert_eq!(idx.len(), 3, "{c}");
+    assert_eq!(idx[0]["weighting"], "wk");
+    assert_eq!(idx[2]["band"]["name"], "wheel_hop");
+    for key in [
+        "body_acceleration_rms_m_s2",
+        "body_acceleration_wk_rms_m_s2",
+        "stroke_rms_m",
+        "dynamic_contact_force_rms_n",
+        "floor_rms_m",
+    ] {
+        let (x, y) = (
+            c["floor"][key].as_f64().expect(key),
+            d["floor"][key].as_f64().expect(key),
+        );
+        assert!((y / x - 2.0).abs() < 1e-9, "{key}: {x} {y}");
+    }
+    assert_eq!(c["floor"]["class"], "C");
+    assert_eq!(c["floor"]["speed_m_s"], 1.0);
+    sdu(&["frequency", "--concept", "coilover", "--speed", "1"])
+        .expect_code(2)
+        .stderr_has(&["--speed", "--floor-class"]);
+    sdu(&["frequency", "--concept", "coilover", "--floor-class", "Z"])
+        .expect_code(2)
+        .stderr_has(&["--floor-class"]);
+    sdu(&[
+        "frequency",
+        "--concept",
+        "coilover",
+        "--floor-class",
+        "C",
+        "--speed",
+        "-1",
+    ])
+    .expect_code(2)
+    .stderr_has(&["--speed"]);
+}
+
 /// `sdu frequency`: modes and the Bode table of the linearised quarter car, as JSON and
 /// CSV, the response at 0.5 Hz close to the static gain (a body that follows the floor:
 /// stroke → 0, body acceleration → −ω²·z); bad input exits 2 naming the flag.
