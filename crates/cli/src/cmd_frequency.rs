@@ -40,9 +40,18 @@ pub struct FrequencyArgs {
     /// Model form: thesis, physical.
     #[arg(long, default_value = "physical")]
     pub form: String,
-    /// Frame: 1dof, 2dof.
-    #[arg(long, default_value = "2dof")]
-    pub frame: String,
+    /// Frame: 1dof, 2dof (default 2dof; not with --vehicle).
+    #[arg(long)]
+    pub frame: Option<String>,
+    /// The full-vehicle twin instead of the quarter car: passive (valves closed, plunger at
+    /// its configured opening, no controller), linearised about its static equilibrium on a
+    /// flat floor; modes named heave, pitch, roll, wheel hop; the floor under `--corner`.
+    #[arg(long)]
+    pub vehicle: bool,
+    /// With --vehicle: the floor under this corner (fl, fr, rl, rr), the outputs at it; or
+    /// `all`: the same floor under all four in phase, the outputs at FL.
+    #[arg(long, value_name = "CORNER")]
+    pub corner: Option<String>,
     /// Lowest frequency [Hz].
     #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
     pub f_min: f64,
@@ -83,8 +92,10 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
         .map_err(|e| Failure::input(anyhow!("--concept {}: {e}", a.concept)))?;
     let form =
         parse_form(&a.form).map_err(|e| Failure::input(anyhow!("--form {}: {e}", a.form)))?;
+    let frame_arg = a.frame.as_deref().unwrap_or("2dof");
     let frame =
-        parse_frame(&a.frame).map_err(|e| Failure::input(anyhow!("--frame {}: {e}", a.frame)))?;
+        parse_frame(frame_arg).map_err(|e| Failure::input(anyhow!("--frame {frame_arg}: {e}")))?;
+    let vehicle = parse_vehicle(a)?;
     let (lo, hi) = F_RANGE_HZ;
     for (flag, v) in [("--f-min", a.f_min), ("--f-max", a.f_max)] {
         if !(v.is_finite() && (lo..=hi).contains(&v)) {
@@ -128,7 +139,16 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
             )));
         }
     }
-    let lin = Linear::of(cfg.unit(), concept, form, frame).map_err(Failure::run)?;
+    let lin = match vehicle {
+        Some((pattern, corner)) => Linear::of_vehicle(
+            &sdu_sim::vehicle::VehicleTwinParams::thesis_default(cfg.unit()),
+            sdu_sim::vehicle::Suspension::Struts { concept, form },
+            pattern,
+            corner,
+        ),
+        None => Linear::of(cfg.unit(), concept, form, frame),
+    }
+    .map_err(Failure::run)?;
     let modes = lin.modes();
     let names = lin.output_names();
     let freqs = log_frequencies(a.f_min, a.f_max, a.points);
@@ -192,28 +212,31 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
             .map_err(|e| Failure::run(anyhow!("cannot write {}: {e}", path.display())))?;
         persist(tmp, path).map_err(Failure::run)?;
     }
-    let title = format!(
-        "{} {} {} linearised about its static equilibrium",
-        concept.name(),
-        form.name(),
-        frame.name()
-    );
+    let what = match vehicle {
+        Some((pattern, corner)) => format!(
+            "{} {} vehicle (passive), floor under {}, at {}",
+            concept.name(),
+            form.name(),
+            if pattern == [1.0; 4] {
+                "all four corners in phase".to_string()
+            } else {
+                corner.name().to_uppercase()
+            },
+            corner.name().to_uppercase()
+        ),
+        None => format!("{} {} {}", concept.name(), form.name(), frame.name()),
+    };
+    let title = format!("{what} linearised about its static equilibrium");
     if let Some(dir) = &a.out {
-        write_bode(
-            dir,
-            &format!("{} {} {}", concept.name(), form.name(), frame.name()),
-            &lin,
-            &rows,
-            &stepped,
-        )
-        .map_err(Failure::run)?;
+        write_bode(dir, &what, &lin, &rows, &stepped).map_err(Failure::run)?;
     }
     match a.format {
         Format::Json => {
             let doc = serde_json::json!({
                 "concept": concept.name(),
                 "form": form.name(),
-                "frame": frame.name(),
+                "frame": if vehicle.is_some() { "vehicle" } else { frame.name() },
+                "corner": vehicle.map(|(p, c)| if p == [1.0; 4] { "all".to_string() } else { c.name().to_string() }),
                 "modes": modes,
                 "outputs": names,
                 "response": rows.iter().map(|(f, r)| serde_json::json!({
@@ -253,7 +276,8 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
                         "mode",
                         "natural frequency [Hz]",
                         "damping ratio",
-                        "damped frequency [Hz]"
+                        "damped frequency [Hz]",
+                        "dominant motion"
                     ],
                     &modes
                         .iter()
@@ -263,6 +287,7 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
                             format!("{:.3}", m.natural_frequency_hz),
                             format!("{:.4}", m.damping_ratio),
                             format!("{:.3}", m.damped_frequency_hz),
+                            m.label.unwrap_or("-").to_string(),
                         ])
                         .collect::<Vec<_>>()
                 )
@@ -412,7 +437,7 @@ fn floor_text(md: bool, f: &FloorResponse) -> String {
         f.dynamic_contact_force_rms_pct_of_static,
     ) {
         (Some(n), Some(pct)) => format!("{n:.2} N ({pct:.2} % of static)"),
-        _ => "- (1-DOF frame: no contact force)".into(),
+        _ => "- (the 1-DOF frame has no contact force)".into(),
     };
     let rows = vec![
         vec![
@@ -442,6 +467,48 @@ fn floor_text(md: bool, f: &FloorResponse) -> String {
         sdu_sim::iso8608::DEFAULT_N_MAX_CYCLES_PER_M,
         table(md, &["RMS of", "value"], &rows)
     )
+}
+
+/// `--vehicle` and `--corner`: the floor pattern (FL, FR, RL, RR) and the corner of the
+/// outputs, or `None` for the quarter car; a flag that cannot apply is refused.
+fn parse_vehicle(
+    a: &FrequencyArgs,
+) -> Result<Option<([f64; 4], sdu_sim::vehicle::Corner)>, Failure> {
+    use sdu_sim::vehicle::Corner;
+    if !a.vehicle {
+        if let Some(c) = &a.corner {
+            return Err(Failure::input(anyhow!(
+                "--corner {c}: applies only with --vehicle (the quarter car has one corner)"
+            )));
+        }
+        return Ok(None);
+    }
+    if let Some(f) = &a.frame {
+        return Err(Failure::input(anyhow!(
+            "--frame {f}: not with --vehicle (the vehicle twin is its own frame: body heave, pitch, roll and four wheels)"
+        )));
+    }
+    if !a.amplitude.is_empty() {
+        return Err(Failure::input(anyhow!(
+            "--amplitude: not with --vehicle (the stepped sine runs the quarter car; the vehicle's is not built, docs/frequency.md)"
+        )));
+    }
+    let c = a.corner.as_deref().unwrap_or("all");
+    let pick = |corner: Corner| {
+        let mut w = [0.0; 4];
+        w[corner.index()] = 1.0;
+        (w, corner)
+    };
+    match c.trim().to_ascii_lowercase().as_str() {
+        "all" => Ok(Some(([1.0; 4], Corner::Fl))),
+        "fl" => Ok(Some(pick(Corner::Fl))),
+        "fr" => Ok(Some(pick(Corner::Fr))),
+        "rl" => Ok(Some(pick(Corner::Rl))),
+        "rr" => Ok(Some(pick(Corner::Rr))),
+        _ => Err(Failure::input(anyhow!(
+            "--corner {c}: allowed fl, fr, rl, rr, all"
+        ))),
+    }
 }
 
 /// `--floor-class` and `--speed`: the class and the speed, or `None`; `--speed` alone is
@@ -499,9 +566,12 @@ fn write_bode(
         let svg = bode_svg(title, k, o.name, o.unit, rows, stepped)?;
         write_atomic(&dir.join(bode_file(o.name)), svg.as_bytes())?;
     }
-    for stale in sdu_sim::linear::OUTPUT_NAMES {
+    for stale in sdu_sim::linear::OUTPUT_NAMES
+        .iter()
+        .chain(&sdu_sim::vehicle::linear::BODY_OUTPUT_NAMES)
+    {
         let path = dir.join(bode_file(stale));
-        if !outs.iter().any(|o| o.name == stale) && path.exists() {
+        if !outs.iter().any(|o| o.name == *stale) && path.exists() {
             std::fs::remove_file(&path)
                 .map_err(|e| anyhow!("cannot remove stale {}: {e}", path.display()))?;
         }

@@ -9,7 +9,8 @@
 //! - stroke over the same 0.5–80 Hz, unweighted [m/m];
 //! - dynamic contact force over the wheel-hop band, unweighted [N/m] (2-DOF frame).
 //!   The band is assumed: one octave, `f_w/√2 … f_w·√2`, about the highest-frequency
-//!   oscillatory mode `f_w` (the wheel hop of a quarter car), which holds the resonance
+//!   oscillatory mode `f_w` (the wheel hop of a quarter car; of the vehicle, its highest
+//!   mode named wheel hop, where one is oscillatory), which holds the resonance
 //!   peak's half-power band `f_w·(1 ± ζ)` for ζ up to 0.29 — the wheel-hop peak is where the
 //!   dynamic wheel load, and so road holding, is worst.
 //!
@@ -92,12 +93,17 @@ pub struct FloorResponse {
 /// The wheel-hop band of `lin` (module docs): an octave about its highest oscillatory mode;
 /// `None` when it has none.
 pub fn wheel_hop_band(lin: &Linear) -> Option<Band> {
-    let f = lin
-        .modes()
-        .iter()
-        .filter(|m| m.damping_ratio < 1.0 && m.imag_rad_s > 0.0)
-        .map(|m| m.natural_frequency_hz)
-        .fold(None, |a: Option<f64>, f| Some(a.map_or(f, |a| a.max(f))))?;
+    let modes = lin.modes();
+    let highest = |named: bool| {
+        modes
+            .iter()
+            .filter(|m| m.damping_ratio < 1.0 && m.imag_rad_s > 0.0)
+            .filter(|m| !named || m.label == Some("wheel hop"))
+            .map(|m| m.natural_frequency_hz)
+            .fold(None, |a: Option<f64>, f| Some(a.map_or(f, |a| a.max(f))))
+    };
+    // A model that names its modes (the vehicle): its highest wheel-hop mode.
+    let f = highest(true).or_else(|| highest(false))?;
     Some(Band {
         name: "wheel_hop",
         f_lo_hz: f / std::f64::consts::SQRT_2,
@@ -257,7 +263,11 @@ pub fn iso8608_response(
     );
     let (ms, floor) = mean_squares(lin, band.0, band.1, |f| class.psd_m3(f / v) / v)?;
     let f0 = lin.model().static_contact_n;
-    let force = ms.get(2).filter(|_| ms.len() == 4).map(|m| m.sqrt());
+    let force = lin
+        .output_names()
+        .iter()
+        .position(|n| *n == sdu_sim::linear::OUTPUT_NAMES[2])
+        .map(|k| ms[k].sqrt());
     Ok(FloorResponse {
         class: class.letter(),
         gd_n0_m3: class.psd_m3(N0_CYCLES_PER_M),

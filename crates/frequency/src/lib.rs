@@ -32,6 +32,9 @@ pub enum FrequencyError {
     /// The model could not be built or linearised.
     #[error(transparent)]
     Model(#[from] sdu_sim::SimError),
+    /// The vehicle twin could not be built or linearised.
+    #[error(transparent)]
+    Vehicle(#[from] sdu_sim::vehicle::VehicleError),
     /// `jω·I − A` is singular at this frequency (a mode without damping exactly there).
     #[error("the model has an undamped mode at {0} Hz: the response is unbounded there")]
     Singular(f64),
@@ -50,6 +53,10 @@ pub struct Mode {
     pub real_per_s: f64,
     /// Its imaginary part (≥ 0: one per conjugate pair) \[rad/s\].
     pub imag_rad_s: f64,
+    /// The degree of freedom holding most of the mode's kinetic energy (`heave`, `pitch`,
+    /// `roll`, `wheel hop`, …), where the model names its degrees of freedom.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub label: Option<&'static str>,
 }
 
 /// The response of one output at one frequency.
@@ -60,6 +67,9 @@ pub struct Response {
     /// arg H \[deg\], in (−180, 180].
     pub phase_deg: f64,
 }
+
+/// The degrees of freedom of the body and the wheels (see [`Linear::modes`]'s labels).
+const VERTICAL_DOFS: [&str; 4] = ["heave", "pitch", "roll", "wheel hop"];
 
 /// A linearised quarter car, ready for the frequency domain.
 #[derive(Clone, Debug)]
@@ -76,9 +86,77 @@ impl Linear {
         form: Form,
         frame: FrameKind,
     ) -> Result<Self, FrequencyError> {
-        let model = linearise(p, concept, form, frame)?;
+        Ok(Self::from_model(linearise(p, concept, form, frame)?))
+    }
+
+    /// Linearise the passive vehicle twin (`sdu_sim::vehicle::linear`) with `suspension`,
+    /// driven by the floor `pattern` (FL, FR, RL, RR), with the outputs at `corner`.
+    pub fn of_vehicle(
+        p: &sdu_sim::vehicle::VehicleTwinParams,
+        suspension: sdu_sim::vehicle::Suspension,
+        pattern: [f64; 4],
+        corner: sdu_sim::vehicle::Corner,
+    ) -> Result<Self, FrequencyError> {
+        Ok(Self::from_model(sdu_sim::vehicle::linear::linearise(
+            p, suspension, pattern, corner,
+        )?))
+    }
+
+    /// A linear model made elsewhere.
+    pub fn from_model(model: LinearModel) -> Self {
         let a = DMatrix::from_row_slice(model.n, model.n, &model.a);
-        Ok(Self { model, a })
+        Self { model, a }
+    }
+
+    /// The name of the mode of eigenvalue `l` (see [`Mode::label`]): its eigenvector by
+    /// inverse iteration (two solves of `(A − μ·I)·x = x` with `μ` a hair off `l`), then the
+    /// degree of freedom with the largest kinetic energy.
+    fn label(&self, l: Complex<f64>) -> Option<&'static str> {
+        let dofs = &self.model.dofs;
+        if dofs.is_empty() {
+            return None;
+        }
+        let n = self.model.n;
+        let mu = l * (1.0 + 1e-9) + Complex::new(1e-12, 0.0);
+        let m = DMatrix::<Complex<f64>>::from_fn(n, n, |i, j| {
+            let diag = if i == j { mu } else { Complex::new(0.0, 0.0) };
+            Complex::new(self.a[(i, j)], 0.0) - diag
+        });
+        let lu = m.lu();
+        let mut x = DVector::<Complex<f64>>::from_element(n, Complex::new(1.0, 0.0));
+        for _ in 0..2 {
+            x = lu.solve(&x)?;
+            let norm = x.norm();
+            if !(norm.is_finite() && norm > 0.0) {
+                return None;
+            }
+            x /= Complex::new(norm, 0.0);
+        }
+        let mut energy: Vec<(&'static str, f64)> = Vec::new();
+        for d in dofs {
+            let e = d.weight * x[d.state].norm_sqr() * if d.velocity { 1.0 } else { l.norm_sqr() };
+            match energy.iter_mut().find(|(label, _)| *label == d.label) {
+                Some((_, sum)) => *sum += e,
+                None => energy.push((d.label, e)),
+            }
+        }
+        // A body or wheel motion names the mode when those hold a quarter of its energy or
+        // more (assumed: a roll mode that drags the vehicle sideways through the rollers is
+        // still the roll mode to a suspension engineer); else the largest of the rest.
+        let total: f64 = energy.iter().map(|e| e.1).sum();
+        let vertical = |l: &str| VERTICAL_DOFS.contains(&l);
+        let best = |v: bool| {
+            energy
+                .iter()
+                .filter(|e| vertical(e.0) == v)
+                .max_by(|a, b| a.1.total_cmp(&b.1))
+                .copied()
+        };
+        let v_sum: f64 = energy.iter().filter(|e| vertical(e.0)).map(|e| e.1).sum();
+        match best(true) {
+            Some((label, _)) if v_sum >= 0.25 * total => Some(label),
+            _ => best(false).or(best(true)).map(|e| e.0),
+        }
     }
 
     /// The linear model (A, B, C, D).
@@ -107,6 +185,7 @@ impl Linear {
                     damped_frequency_hz: l.im.abs() / (2.0 * PI),
                     real_per_s: l.re,
                     imag_rad_s: l.im,
+                    label: self.label(*l),
                 }
             })
             .collect();

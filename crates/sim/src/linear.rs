@@ -31,7 +31,22 @@ pub struct LinearOutput {
     pub d: [f64; 3],
 }
 
-/// The linearised quarter car (module docs).
+/// A degree of freedom of a linear model, for naming its modes: a mode is named after the
+/// degree of freedom that holds most of its kinetic energy (`weight·|λ·x_i|²` for a
+/// position state, `weight·|x_i|²` for a velocity state).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Dof {
+    /// The name a mode dominated by it gets: `heave`, `pitch`, `roll`, `wheel hop`, …
+    pub label: &'static str,
+    /// Its state's index.
+    pub state: usize,
+    /// Its mass or inertia \[kg or kg·m²\].
+    pub weight: f64,
+    /// The state is a velocity (else a position).
+    pub velocity: bool,
+}
+
+/// The linearised quarter car (module docs) or vehicle ([`crate::vehicle::linear`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct LinearModel {
     /// State length.
@@ -47,6 +62,10 @@ pub struct LinearModel {
     /// The static contact force of the wheel on the floor \[N\] (the sprung and unsprung
     /// weight), the reference of a relative dynamic contact force.
     pub static_contact_n: f64,
+    /// The degrees of freedom that name the modes (empty: modes are not named).
+    pub dofs: Vec<Dof>,
+    /// The states' names, in order.
+    pub state_names: Vec<String>,
 }
 
 /// Linearise `concept` in `form` on `frame` about its static equilibrium on a flat floor.
@@ -167,5 +186,7 @@ fn linearise_n<const N: usize>(
             .collect(),
         y0: y0.to_vec(),
         static_contact_n: static_contact,
+        dofs: Vec::new(),
+        state_names: (0..N).map(|j| format!("x{j}")).collect(),
     })
 }

@@ -379,6 +379,61 @@ fn frequency_reports_band_and_floor_indices() {
     .stderr_has(&["--speed"]);
 }
 
+/// `sdu frequency --vehicle`: the passive vehicle twin's modes named heave, pitch, roll and
+/// wheel hop; the floor under FL seen at FL is the floor under FR seen at FR (mirror
+/// symmetry); flags that cannot apply exit 2 with the reason.
+#[test]
+fn frequency_of_the_vehicle_twin() {
+    let run = |corner: &str| {
+        let r = sdu(&[
+            "frequency",
+            "--concept",
+            "coilover",
+            "--form",
+            "thesis",
+            "--vehicle",
+            "--corner",
+            corner,
+            "--points",
+            "3",
+            "--format",
+            "json",
+        ]);
+        r.expect_code(0);
+        r.json()
+    };
+    let (fl, fr) = (run("fl"), run("FR"));
+    assert_eq!(fl["frame"], "vehicle");
+    assert_eq!(fr["corner"], "fr");
+    let labels: Vec<&str> = fl["modes"]
+        .as_array()
+        .expect("modes")
+        .iter()
+        .filter_map(|m| m["label"].as_str())
+        .collect();
+    for l in ["heave", "pitch", "roll", "wheel hop"] {
+        assert!(labels.contains(&l), "{l} in {labels:?}");
+    }
+    for k in 0..3 {
+        let m = |j: &serde_json::Value| {
+            j["response"][1]["outputs"][k]["magnitude"]
+                .as_f64()
+                .expect("|H|")
+        };
+        assert!((m(&fl) / m(&fr) - 1.0).abs() < 1e-6, "output {k}");
+    }
+    for (args, flag) in [
+        (&["--corner", "fl"][..], "--corner"),
+        (&["--vehicle", "--frame", "2dof"][..], "--frame"),
+        (&["--vehicle", "--amplitude", "1mm"][..], "--amplitude"),
+        (&["--vehicle", "--corner", "middle"][..], "--corner"),
+    ] {
+        let mut a = vec!["frequency", "--concept", "coilover"];
+        a.extend_from_slice(args);
+        sdu(&a).expect_code(2).stderr_has(&[flag]);
+    }
+}
+
 /// `sdu frequency`: modes and the Bode table of the linearised quarter car, as JSON and
 /// CSV, the response at 0.5 Hz close to the static gain (a body that follows the floor:
 /// stroke → 0, body acceleration → −ω²·z); bad input exits 2 naming the flag.

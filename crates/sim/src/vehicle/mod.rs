@@ -22,6 +22,7 @@
 
 pub mod floor;
 mod linalg;
+pub mod linear;
 pub mod model;
 pub mod params;
 pub mod sim;

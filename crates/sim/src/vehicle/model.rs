@@ -297,6 +297,9 @@ pub struct VehicleModel<'a> {
     static_wheel_load_n: [f64; 4],
     n_int: usize,
     strut_events: bool,
+    /// Added to the floor's height and its rate of change under each corner: the floor input
+    /// of the linearisation ([`super::linear`]); zero otherwise.
+    floor_offset: [[f64; 2]; 4],
 }
 
 const TWO_PI: f64 = 2.0 * core::f64::consts::PI;
@@ -407,6 +410,7 @@ impl<'a> VehicleModel<'a> {
             static_wheel_load_n,
             n_int,
             strut_events,
+            floor_offset: [[0.0; 2]; 4],
         };
         // The inputs start as the struts are built (valves closed, configured opening).
         if let Some(s) = &model.struts {
@@ -421,6 +425,16 @@ impl<'a> VehicleModel<'a> {
             }
         }
         Ok(model)
+    }
+
+    /// Add `[height m, rate m/s]` to the floor under each corner (the linearisation's input).
+    pub(crate) fn set_floor_offset(&mut self, offset: [[f64; 2]; 4]) {
+        self.floor_offset = offset;
+    }
+
+    /// Number of internal states of each strut (0 when rigid).
+    pub fn strut_internal_len(&self) -> usize {
+        self.n_int
     }
 
     /// Parameters.
@@ -636,7 +650,9 @@ impl<'a> VehicleModel<'a> {
             y[idx::VY] + wz * ro[0] + s_yaw * dox + c_yaw * doy,
         ];
         let vh = [c_yaw * v[0] + s_yaw * v[1], -s_yaw * v[0] + c_yaw * v[1]];
-        let floor = self.floor.sample(p[0], p[1], t);
+        let mut floor = self.floor.sample(p[0], p[1], t);
+        floor.z_m += self.floor_offset[i][0];
+        floor.dz_dt_m_s += self.floor_offset[i][1];
         let zc = y[idx::Z] + b * y[idx::ROLL] - a * y[idx::PITCH];
         let vzc = y[idx::VZ] + b * y[idx::ROLL_RATE] - a * y[idx::PITCH_RATE];
         let base = idx::corner(i);
