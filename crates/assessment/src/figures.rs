@@ -506,3 +506,31 @@ pub fn sil_run_figure(
         .map(Some)
         .map_err(plotting(&f.title))
 }
+
+/// The PSD figure of an ISO 8608 run (`psd.svg`): body acceleration above contact force,
+/// log–log, the zero-frequency bin left out (a log axis has no place for it).
+pub fn psd_figure(p: &sdu_sim::psd::RunPsd, title: &str) -> Result<String, FigureError> {
+    let f = &p.frequency_hz[1..];
+    let panel = |what: &str, unit: &str, y: &[f64]| {
+        Chart::new(
+            format!(
+                "{title}: {what} PSD (Welch, Hann, {} samples, 50 % overlap)",
+                p.segment_len
+            ),
+            "frequency [Hz]",
+            format!("PSD [{unit}]"),
+        )
+        .log_x()
+        .log_y()
+        .with_series(Series::new(what, f.to_vec(), y[1..].to_vec()))
+    };
+    render_svg_stack(&[
+        panel(
+            "body acceleration",
+            "(m/s²)²/Hz",
+            &p.body_a_psd_m2_s4_per_hz,
+        ),
+        panel("contact force", "N²/Hz", &p.contact_force_psd_n2_per_hz),
+    ])
+    .map_err(plotting("psd.svg"))
+}

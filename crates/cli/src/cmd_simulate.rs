@@ -48,7 +48,8 @@ pub struct SimulateArgs {
     /// Load steps on the sprung mass, e.g. "1s:+100kg; 4s:=250kg" (+ add, - remove, = set).
     #[arg(long, allow_hyphen_values = true)]
     pub load: Option<String>,
-    /// Output directory (timeseries.csv, metrics.json, *.svg).
+    /// Output directory (timeseries.csv, metrics.json, *.svg; on an ISO 8608 floor also
+    /// psd.csv and psd.svg: body-acceleration and contact-force PSDs by Welch's method).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Format of the summary on stdout.
@@ -229,6 +230,7 @@ pub fn run(g: &GlobalOpts, a: &SimulateArgs) -> Result<(), Failure> {
         write_atomic(&dir.join("metrics.json"), format!("{text}\n").as_bytes())
             .map_err(Failure::run)?;
         plots::write_run(dir, &r).map_err(Failure::run)?;
+        write_psd(dir, &r)?;
     }
     match a.format {
         Format::Json => outln!(
@@ -242,5 +244,49 @@ pub fn run(g: &GlobalOpts, a: &SimulateArgs) -> Result<(), Failure> {
             }
         }
     }
+    Ok(())
+}
+
+/// On an ISO 8608 floor, the body-acceleration and contact-force PSDs (`sdu_sim::psd`) as
+/// `psd.csv` and `psd.svg` in `dir`; on any other floor an earlier run's are removed.
+fn write_psd(dir: &std::path::Path, r: &sdu_sim::RunResult) -> Result<(), Failure> {
+    let files = ["psd.csv", "psd.svg"];
+    if !matches!(r.spec.road, sdu_sim::RoadSpec::Iso8608(..)) {
+        for f in files {
+            let path = dir.join(f);
+            if path.exists() {
+                std::fs::remove_file(&path).map_err(|e| {
+                    Failure::run(anyhow::anyhow!(
+                        "cannot remove stale {}: {e}",
+                        path.display()
+                    ))
+                })?;
+            }
+        }
+        return Ok(());
+    }
+    let p = sdu_sim::psd::run_psd(r).map_err(|e| match e {
+        sdu_sim::psd::PsdError::TooShort { .. } => {
+            Failure::input(anyhow::anyhow!("--duration × --sample-rate: {e}"))
+        }
+        e => Failure::run(e),
+    })?;
+    let mut s = String::from("frequency_hz,body_a_psd_m2_s4_per_hz,contact_force_psd_n2_per_hz\n");
+    for ((f, a), c) in p
+        .frequency_hz
+        .iter()
+        .zip(&p.body_a_psd_m2_s4_per_hz)
+        .zip(&p.contact_force_psd_n2_per_hz)
+    {
+        s.push_str(&format!(
+            "{},{},{}\n",
+            sdu_model::CsvNumber(*f),
+            sdu_model::CsvNumber(*a),
+            sdu_model::CsvNumber(*c)
+        ));
+    }
+    write_atomic(&dir.join(files[0]), s.as_bytes()).map_err(Failure::run)?;
+    let svg = sdu_assessment::figures::psd_figure(&p, &r.road_label).map_err(Failure::run)?;
+    write_atomic(&dir.join(files[1]), svg.as_bytes()).map_err(Failure::run)?;
     Ok(())
 }

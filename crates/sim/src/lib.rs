@@ -13,6 +13,7 @@ pub mod frame;
 pub mod iso8608;
 pub mod linear;
 pub mod metrics;
+pub mod psd;
 pub mod road;
 pub mod simulate;
 pub mod vehicle;

@@ -1448,3 +1448,75 @@ fn strut_static_prints_ride_height_vs_load() {
         &["--height", "strut.oleo.stroke_max_m"],
     );
 }
+
+/// `sdu simulate --road iso8608:… --out`: psd.csv (Welch) and psd.svg; the body-acceleration
+/// PSD integrates to the variance of the same run's `body_a_m_s2` in timeseries.csv
+/// (Parseval, within 3 %: Welch loses the power below one segment's frequency); a run on
+/// another floor into the same directory removes them.
+#[test]
+fn simulate_writes_the_psd_on_iso_floors() {
+    let d = TempDir::new("sim-psd");
+    let out = d.arg("psd");
+    sdu(&[
+        "simulate",
+        "--concept",
+        "coilover",
+        "--form",
+        "thesis",
+        "--road",
+        "iso8608:C",
+        "--duration",
+        "40",
+        "--sample-rate",
+        "200",
+        "--rtol",
+        "1e-6",
+        "--out",
+        out.as_str(),
+    ])
+    .expect_code(0);
+    let dir = Path::new(&out);
+    let csv = read(&dir.join("psd.csv"));
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("frequency_hz,body_a_psd_m2_s4_per_hz,contact_force_psd_n2_per_hz")
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|c| c.parse().expect("number")).collect())
+        .collect();
+    // 8000 samples: segments of 512, 257 bins.
+    assert_eq!(rows.len(), 257);
+    let df = rows[1][0] - rows[0][0];
+    assert!((df - 200.0 / 512.0).abs() < 1e-12, "{df}");
+    let integral: f64 = rows.iter().map(|r| r[1]).sum::<f64>() * df;
+    let ts = read(&dir.join("timeseries.csv"));
+    let mut tl = ts.lines();
+    let header: Vec<&str> = tl.next().expect("header").split(',').collect();
+    let k = header
+        .iter()
+        .position(|h| *h == "body_a_m_s2")
+        .expect("body_a");
+    let a: Vec<f64> = tl
+        .map(|l| l.split(',').nth(k).expect("cell").parse().expect("number"))
+        .collect();
+    let m = a.iter().sum::<f64>() / a.len() as f64;
+    let var = a.iter().map(|v| (v - m).powi(2)).sum::<f64>() / a.len() as f64;
+    assert!(
+        (integral / var - 1.0).abs() < 0.03,
+        "∫PSD {integral}, variance {var}"
+    );
+    let svg = read(&dir.join("psd.svg"));
+    assert!(svg.contains("body acceleration PSD") && svg.contains("N²/Hz"));
+    sdu(&[
+        "simulate",
+        "--concept",
+        "coilover",
+        "--duration",
+        "0.5",
+        "--out",
+        out.as_str(),
+    ])
+    .expect_code(0);
+    assert!(!dir.join("psd.csv").exists() && !dir.join("psd.svg").exists());
+}
