@@ -68,6 +68,11 @@ pub struct FrequencyArgs {
     /// Also write the response as CSV (frequency_hz, then |H| and phase per output).
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
+    /// With --vehicle --amplitude: the controller's damping law in the loop (passive,
+    /// on-off-skyhook, …; default `control.damping.law`): the stepped sine runs the
+    /// software-in-the-loop rig on a shaker under `--corner`.
+    #[arg(long, value_name = "LAW")]
+    pub law: Option<String>,
     /// Also the RMS response travelling over an ISO 8608 floor of this class (A–H) at
     /// `--speed`: body acceleration (plain and ISO 2631-1 Wk-weighted), stroke, dynamic
     /// contact force (and against the static load), `∫|H|²·G_z df`.
@@ -87,7 +92,18 @@ pub struct FrequencyArgs {
 }
 
 pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
-    let cfg = load_config(g)?;
+    let mut cfg = load_config(g)?;
+    if let Some(l) = &a.law {
+        let names = <sdu_control::config::LawName as sdu_params::Choice>::NAMES;
+        if !names.contains(&l.as_str()) {
+            return Err(Failure::input(anyhow!(
+                "--law {l}: allowed {}",
+                names.join(", ")
+            )));
+        }
+        cfg.set(&format!("control.damping.law={l}"))
+            .map_err(Failure::input)?;
+    }
     let concept = parse_concept(&a.concept)
         .map_err(|e| Failure::input(anyhow!("--concept {}: {e}", a.concept)))?;
     let form =
@@ -125,7 +141,7 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
         .collect::<Result<Vec<f64>, Failure>>()?;
     let floor = parse_floor(a, cfg.unit())?;
     let sine = sdu_frequency::SineOptions::default();
-    if !amplitudes.is_empty() {
+    if !amplitudes.is_empty() && vehicle.is_none() {
         // The floor's wavelength speed/f must be one the floor allows.
         let (wl, wh) = (1e-3, 1e3);
         if sine.speed_m_s / a.f_max < wl || sine.speed_m_s / a.f_min > wh {
@@ -162,15 +178,68 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
         .transpose()
         .map_err(Failure::run)?;
     let mut stepped = Vec::new();
+    let sil = match vehicle {
+        Some(_) if !amplitudes.is_empty() => Some(cfg.sil_setup(1).map_err(Failure::input)?),
+        _ => None,
+    };
+    if let Some(setup) = &sil {
+        // The loop samples at the controller's tick: 20 samples a cycle at least (assumed:
+        // the first harmonic of a 20-sample cycle is within 0.5 % of the exact DFT's).
+        let dt = setup.control.rates.tick_period_s;
+        let f_top = 1.0 / (20.0 * dt);
+        if a.f_max > f_top {
+            return Err(Failure::input(anyhow!(
+                "--f-max {} with --vehicle --amplitude: the loop samples at the controller's tick ({} s, `control.rates.tick_period_s`), allowed up to {} Hz (20 samples a cycle)",
+                sdu_params::Num(a.f_max),
+                dt,
+                f_top
+            )));
+        }
+    }
+    let mut loop_faults: Vec<String> = Vec::new();
     for &amp in &amplitudes {
         let mut per_f = Vec::with_capacity(freqs.len());
         for &f in &freqs {
-            let h = sdu_frequency::stepped_sine(cfg.unit(), concept, form, frame, amp, f, &sine)
-                .map_err(|e| Failure::run(anyhow!("stepped sine at {f} Hz, {amp} m: {e}")))?;
+            let h = match (&sil, vehicle) {
+                (Some(setup), Some((_, corner))) => {
+                    let (h, faults) = sdu_frequency::stepped_sine_in_loop(
+                        setup,
+                        sdu_sim::vehicle::Suspension::Struts { concept, form },
+                        corner,
+                        amp,
+                        f,
+                        &sine,
+                    )
+                    .map_err(|e| {
+                        Failure::run(anyhow!("stepped sine in the loop at {f} Hz, {amp} m: {e}"))
+                    })?;
+                    for fault in faults {
+                        loop_faults.push(format!("{f} Hz, {amp} m: {fault}"));
+                    }
+                    h
+                }
+                _ => sdu_frequency::stepped_sine(cfg.unit(), concept, form, frame, amp, f, &sine)
+                    .map_err(|e| Failure::run(anyhow!("stepped sine at {f} Hz, {amp} m: {e}")))?,
+            };
             per_f.push(h);
         }
         stepped.push((amp, per_f));
     }
+    for w in &loop_faults {
+        crate::output::stderr(&format!(
+            "warning: the controller raised a fault in the stepped sine ({w}): that point is not a clean measurement\n"
+        ));
+    }
+    let law_in_loop = sil
+        .as_ref()
+        .map(|s| s.control.units[0].law.name().replace('_', "-"));
+    // The stepped sine's outputs: the first three (the vehicle's heave, pitch and roll are
+    // the linearisation's only).
+    let n_stepped = stepped
+        .first()
+        .and_then(|(_, per_f)| per_f.first())
+        .map_or(0, Vec::len)
+        .min(names.len());
     if let Some(path) = &a.csv {
         let mut tmp = temp_beside(path).map_err(Failure::input)?;
         let mut s = String::from("frequency_hz");
@@ -179,7 +248,7 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
         }
         for (amp, _) in &stepped {
             let mm = amp * 1e3;
-            for n in &names {
+            for n in &names[..n_stepped] {
                 s.push_str(&format!(
                     ",{n}_sine_{mm}mm_magnitude_per_m,{n}_sine_{mm}mm_phase_deg,{n}_sine_{mm}mm_distortion"
                 ));
@@ -245,6 +314,8 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
                 })).collect::<Vec<_>>(),
                 "band_indices": indices,
                 "floor": floor_rms,
+                "stepped_sine_law_in_loop": law_in_loop,
+                "stepped_sine_faults": loop_faults,
                 "stepped_sine": stepped.iter().map(|(amp, per_f)| serde_json::json!({
                     "amplitude_m": amp,
                     "band_indices": sampled_indices(&indices, &freqs, per_f).iter().map(|(i, v)| serde_json::json!({
@@ -316,13 +387,17 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
             outln!("{}", table(md, &head_ref, &body));
             for (amp, per_f) in &stepped {
                 outln!(
-                    "{}stepped sine, floor amplitude {} mm (first harmonic per m of floor; distortion = harmonics 2–5 / first)",
+                    "{}stepped sine, floor amplitude {} mm{} (first harmonic per m of floor; distortion = harmonics 2–5 / first)",
                     if md { "### " } else { "" },
-                    amp * 1e3
+                    amp * 1e3,
+                    law_in_loop.as_ref().map_or(String::new(), |l| format!(
+                        ", shaker under {}, the controller in the loop (law {l})",
+                        vehicle.map_or("-", |v| v.1.name()).to_uppercase()
+                    ))
                 );
                 outln!();
                 let mut head = vec!["f [Hz]".to_string()];
-                for n in &names {
+                for n in &names[..n_stepped] {
                     head.push(format!("|{n}| per m"));
                     head.push(format!("{n} distortion"));
                 }
@@ -475,6 +550,13 @@ fn parse_vehicle(
     a: &FrequencyArgs,
 ) -> Result<Option<([f64; 4], sdu_sim::vehicle::Corner)>, Failure> {
     use sdu_sim::vehicle::Corner;
+    if let Some(l) = &a.law
+        && (!a.vehicle || a.amplitude.is_empty())
+    {
+        return Err(Failure::input(anyhow!(
+            "--law {l}: applies only with --vehicle and --amplitude (the stepped sine with the controller in the loop)"
+        )));
+    }
     if !a.vehicle {
         if let Some(c) = &a.corner {
             return Err(Failure::input(anyhow!(
@@ -488,12 +570,12 @@ fn parse_vehicle(
             "--frame {f}: not with --vehicle (the vehicle twin is its own frame: body heave, pitch, roll and four wheels)"
         )));
     }
-    if !a.amplitude.is_empty() {
+    let c = a.corner.as_deref().unwrap_or("all");
+    if !a.amplitude.is_empty() && c.trim().eq_ignore_ascii_case("all") {
         return Err(Failure::input(anyhow!(
-            "--amplitude: not with --vehicle (the stepped sine runs the quarter car; the vehicle's is not built, docs/frequency.md)"
+            "--amplitude with --vehicle needs --corner fl|fr|rl|rr: the stepped sine with the controller drives a shaker under one wheel"
         )));
     }
-    let c = a.corner.as_deref().unwrap_or("all");
     let pick = |corner: Corner| {
         let mut w = [0.0; 4];
         w[corner.index()] = 1.0;

@@ -48,7 +48,12 @@ pub fn bode_svg(
     let mut phase = Chart::new("", "frequency [Hz]", "phase [deg]")
         .log_x()
         .with_series(Series::new("linearised", f.clone(), pick(&|r| r.phase_deg)));
-    for (i, (amp, per_f)) in stepped.iter().enumerate() {
+    // A stepped sine that did not measure this output (the vehicle's heave, pitch, roll)
+    // adds nothing.
+    let measured = stepped
+        .iter()
+        .filter(|(_, per_f)| per_f.iter().any(|h| h.len() > k));
+    for (i, (amp, per_f)) in measured.enumerate() {
         let style = if i % 2 == 0 {
             LineStyle::Dashed
         } else {

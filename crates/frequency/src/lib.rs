@@ -35,6 +35,9 @@ pub enum FrequencyError {
     /// The vehicle twin could not be built or linearised.
     #[error(transparent)]
     Vehicle(#[from] sdu_sim::vehicle::VehicleError),
+    /// The software-in-the-loop run failed.
+    #[error(transparent)]
+    Sil(#[from] sdu_sil::SilError),
     /// `jω·I − A` is singular at this frequency (a mode without damping exactly there).
     #[error("the model has an undamped mode at {0} Hz: the response is unbounded there")]
     Singular(f64),
@@ -320,22 +323,28 @@ pub fn stepped_sine(
         let c = run.series.column(name).unwrap_or(&[]);
         &c[c.len().saturating_sub(n)..]
     };
-    let t = col("time_s");
+    let mut names = vec!["body_a_m_s2", "stroke_m"];
+    if frame == FrameKind::TwoDof {
+        names.push("contact_force_n");
+    }
+    let outputs: Vec<&[f64]> = names.into_iter().map(col).collect();
+    Ok(harmonics(f_hz, col("time_s"), col("floor_z_m"), &outputs))
+}
+
+/// The first harmonic of each of `outputs` against the floor's, and its distortion, from
+/// samples at times `t` over whole cycles of `f_hz` (a DFT at the drive frequency and at
+/// its harmonics 2–5).
+fn harmonics(f_hz: f64, t: &[f64], floor: &[f64], outputs: &[&[f64]]) -> Vec<Harmonic> {
     let dft = |y: &[f64], m: f64| -> Complex<f64> {
         y.iter()
             .zip(t)
             .map(|(v, tk)| Complex::from_polar(*v, -m * 2.0 * PI * f_hz * tk))
             .sum()
     };
-    let floor = dft(col("floor_z_m"), 1.0);
-    let mut names = vec!["body_a_m_s2", "stroke_m"];
-    if frame == FrameKind::TwoDof {
-        names.push("contact_force_n");
-    }
-    Ok(names
-        .into_iter()
-        .map(|name| {
-            let y = col(name);
+    let floor = dft(floor, 1.0);
+    outputs
+        .iter()
+        .map(|y| {
             let x1 = dft(y, 1.0);
             let rest: f64 = (2..=5).map(|m| dft(y, f64::from(m)).norm_sqr()).sum();
             let h1 = x1 / floor;
@@ -346,5 +355,48 @@ pub fn stepped_sine(
                 distortion: rest.sqrt() / x1.norm(),
             }
         })
-        .collect())
+        .collect()
+}
+
+/// The stepped sine of the vehicle with its controller in the loop (one frequency): the
+/// software-in-the-loop rig of `setup` (its damping law, its sensors and actuators) with
+/// `suspension`, on a shaker of `amplitude_m` at `f_hz` under `corner`
+/// ([`sdu_sil::shaker`]); after `o.settle_s`, `o.cycles` whole cycles sampled at the
+/// controller's tick. Outputs at that corner, as [`Linear::of_vehicle`]'s first three: body
+/// acceleration, stroke, dynamic contact force (per unit floor height). Also the names of
+/// the faults the controller raised (a run with faults is not a clean measurement).
+/// `o.samples_per_cycle` and `o.speed_m_s` do not apply (the tick sets the sampling, the
+/// vehicle stands).
+pub fn stepped_sine_in_loop(
+    setup: &sdu_sil::SilSetup,
+    suspension: sdu_sim::vehicle::Suspension,
+    corner: sdu_sim::vehicle::Corner,
+    amplitude_m: f64,
+    f_hz: f64,
+    o: &SineOptions,
+) -> Result<(Vec<Harmonic>, Vec<&'static str>), FrequencyError> {
+    let analysed_s = f64::from(o.cycles) / f_hz;
+    let rec = sdu_sil::shaker::shaker_run(
+        setup,
+        suspension,
+        corner,
+        amplitude_m,
+        f_hz,
+        o.settle_s,
+        o.settle_s + analysed_s,
+    )?;
+    // Whole cycles at the tick: the last round(cycles/(f·dt)) samples.
+    let dt = setup.control.rates.tick_period_s;
+    let n = ((analysed_s / dt).round() as usize).min(rec.time_s.len());
+    let tail = |v: &[f64]| -> Vec<f64> { v[v.len() - n..].to_vec() };
+    let force = tail(&rec.contact_force_n);
+    let mean = force.iter().sum::<f64>() / n.max(1) as f64;
+    let force: Vec<f64> = force.iter().map(|f| f - mean).collect();
+    let h = harmonics(
+        f_hz,
+        &tail(&rec.time_s),
+        &tail(&rec.floor_z_m),
+        &[&tail(&rec.body_az_m_s2), &tail(&rec.stroke_m), &force],
+    );
+    Ok((h, rec.faults))
 }

@@ -17,6 +17,7 @@ pub mod record;
 pub mod rig;
 pub mod scenario;
 pub mod sensors;
+pub mod shaker;
 pub mod strut_io;
 pub mod vec200;
 

@@ -434,6 +434,83 @@ fn frequency_of_the_vehicle_twin() {
     }
 }
 
+/// `sdu frequency --vehicle --corner fl --amplitude … --law …`: the stepped sine with the
+/// controller in the loop (the SIL rig on a shaker under FL): the law is named in the JSON,
+/// no fault, the three corner outputs measured; combinations that cannot apply exit 2.
+#[test]
+fn frequency_stepped_sine_with_the_controller_in_the_loop() {
+    let r = sdu(&[
+        "frequency",
+        "--concept",
+        "oleo",
+        "--vehicle",
+        "--corner",
+        "fl",
+        "--amplitude",
+        "1mm",
+        "--law",
+        "passive",
+        "--f-min",
+        "3",
+        "--f-max",
+        "4",
+        "--points",
+        "2",
+        "--format",
+        "json",
+    ]);
+    r.expect_code(0);
+    let j = r.json();
+    assert_eq!(j["stepped_sine_law_in_loop"], "passive");
+    assert_eq!(
+        j["stepped_sine_faults"].as_array().map(Vec::len),
+        Some(0),
+        "{j}"
+    );
+    let outs = j["stepped_sine"][0]["response"][0]["outputs"]
+        .as_array()
+        .expect("outputs");
+    assert_eq!(outs.len(), 3);
+    // Near the linear twin at 3 Hz (1 mm: the oleo's quadratic orifice adds some 7 %).
+    let lin = j["response"][0]["outputs"][0]["magnitude"]
+        .as_f64()
+        .expect("lin");
+    let sine = outs[0]["magnitude"].as_f64().expect("sine");
+    assert!((sine / lin - 1.0).abs() < 0.15, "{sine} vs {lin}");
+    for (args, flag) in [
+        (&["--law", "passive"][..], "--law"),
+        (
+            &[
+                "--vehicle",
+                "--corner",
+                "fl",
+                "--amplitude",
+                "1mm",
+                "--law",
+                "bogus",
+            ][..],
+            "--law",
+        ),
+        (&["--vehicle", "--amplitude", "1mm"][..], "--corner"),
+        (
+            &[
+                "--vehicle",
+                "--corner",
+                "fl",
+                "--amplitude",
+                "1mm",
+                "--f-max",
+                "100",
+            ][..],
+            "--f-max",
+        ),
+    ] {
+        let mut a = vec!["frequency", "--concept", "oleo"];
+        a.extend_from_slice(args);
+        sdu(&a).expect_code(2).stderr_has(&[flag]);
+    }
+}
+
 /// `sdu frequency`: modes and the Bode table of the linearised quarter car, as JSON and
 /// CSV, the response at 0.5 Hz close to the static gain (a body that follows the floor:
 /// stroke → 0, body acceleration → −ω²·z); bad input exits 2 naming the flag.

@@ -11,6 +11,9 @@
 mod accelerate;
 mod bump;
 mod common;
+
+/// When a scenario presses Start \[s\].
+pub(crate) use common::T_START_S;
 mod faults;
 mod iso_floor;
 mod lateral_drift;

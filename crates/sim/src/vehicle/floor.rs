@@ -98,6 +98,25 @@ pub enum FloorFeature {
         /// Duration of the raised-cosine rise [s] (0: a step at `start_s`).
         ramp_s: f64,
     },
+    /// A round pad under one wheel moving up and down in time, `A·sin(2πf·(t − t₀))` from
+    /// `t₀` on (a shaker, as on a four-post rig): the stepped sine of the vehicle with its
+    /// controller (`sdu_sil::shaker`).
+    Shaker {
+        /// Centre x [m].
+        x_m: f64,
+        /// Centre y [m].
+        y_m: f64,
+        /// Radius of the flat top [m].
+        radius_m: f64,
+        /// Width of the raised-cosine skirt [m].
+        skirt_m: f64,
+        /// Amplitude [m].
+        amplitude_m: f64,
+        /// Frequency [Hz].
+        frequency_hz: f64,
+        /// When it starts (at zero height, rising) [s].
+        start_s: f64,
+    },
     /// Two ISO 8608 tracks along x.
     Iso8608 {
         /// Profile on the left track.
@@ -109,6 +128,33 @@ pub enum FloorFeature {
         /// y of the right track [m] (< `y_left_m`).
         y_right_m: f64,
     },
+}
+
+/// A round pad at offset `(dx, dy)` from its centre (flat top `radius`, raised-cosine skirt
+/// `skirt`) of height `z` rising at `dz_dt`.
+#[inline]
+fn pad(dx: f64, dy: f64, radius: f64, skirt: f64, z: f64, dz_dt: f64) -> FloorSample {
+    let rho = dx.hypot(dy);
+    let (w, dw_drho) = if rho <= radius {
+        (1.0, 0.0)
+    } else {
+        let (w, d) = rise(radius + skirt - rho, skirt);
+        (w, -d)
+    };
+    if w == 0.0 {
+        return FloorSample::default();
+    }
+    let (ux, uy) = if rho > 0.0 {
+        (dx / rho, dy / rho)
+    } else {
+        (0.0, 0.0)
+    };
+    FloorSample {
+        z_m: z * w,
+        dz_dx: z * dw_drho * ux,
+        dz_dy: z * dw_drho * uy,
+        dz_dt_m_s: dz_dt * w,
+    }
 }
 
 /// Raised-cosine rise from 0 at `xi = 0` to 1 at `xi = len`: (value, d/dxi).
@@ -208,6 +254,27 @@ impl FloorFeature {
             height_m,
             start_s,
             ramp_s,
+        }
+    }
+
+    /// A shaker pad centred at the contact point `(x_m, y_m)` of one wheel, of the twist
+    /// pad's size (flat top 0.1 m, skirt 0.2 m: clear of the other wheels), moving as
+    /// `amplitude_m·sin(2π·frequency_hz·(t − start_s))` from `start_s` on.
+    pub fn shaker_under(
+        x_m: f64,
+        y_m: f64,
+        amplitude_m: f64,
+        frequency_hz: f64,
+        start_s: f64,
+    ) -> Self {
+        FloorFeature::Shaker {
+            x_m,
+            y_m,
+            radius_m: 0.1,
+            skirt_m: 0.2,
+            amplitude_m,
+            frequency_hz,
+            start_s,
         }
     }
 
@@ -323,6 +390,32 @@ impl FloorFeature {
                 }
                 Ok(())
             }
+            FloorFeature::Shaker {
+                x_m,
+                y_m,
+                radius_m,
+                skirt_m,
+                amplitude_m,
+                frequency_hz,
+                start_s,
+            } => {
+                if [*x_m, *y_m, *amplitude_m, *start_s]
+                    .iter()
+                    .any(|v| !v.is_finite())
+                {
+                    return err("shaker: centre, amplitude and start must be finite");
+                }
+                if !(frequency_hz.is_finite() && *frequency_hz > 0.0) {
+                    return err("shaker: frequency must be > 0 Hz");
+                }
+                if !(radius_m.is_finite() && *radius_m >= 0.0) {
+                    return err("shaker: radius must be >= 0 m");
+                }
+                if !(skirt_m.is_finite() && *skirt_m > 0.0) {
+                    return err("shaker: skirt width must be > 0 m");
+                }
+                Ok(())
+            }
             FloorFeature::Iso8608 {
                 y_left_m,
                 y_right_m,
@@ -393,28 +486,37 @@ impl FloorFeature {
                 } else {
                     (0.0, 0.0)
                 };
-                let (dx, dy) = (x_m - cx, y_m - cy);
-                let rho = dx.hypot(dy);
-                let (w, dw_drho) = if rho <= *radius_m {
-                    (1.0, 0.0)
-                } else {
-                    let (w, d) = rise(radius_m + skirt_m - rho, *skirt_m);
-                    (w, -d)
-                };
-                if w == 0.0 {
+                pad(
+                    x_m - cx,
+                    y_m - cy,
+                    *radius_m,
+                    *skirt_m,
+                    height_m * tau,
+                    height_m * dtau,
+                )
+            }
+            FloorFeature::Shaker {
+                x_m: cx,
+                y_m: cy,
+                radius_m,
+                skirt_m,
+                amplitude_m,
+                frequency_hz,
+                start_s,
+            } => {
+                if t_s < *start_s {
                     return FloorSample::default();
                 }
-                let (ux, uy) = if rho > 0.0 {
-                    (dx / rho, dy / rho)
-                } else {
-                    (0.0, 0.0)
-                };
-                FloorSample {
-                    z_m: height_m * tau * w,
-                    dz_dx: height_m * tau * dw_drho * ux,
-                    dz_dy: height_m * tau * dw_drho * uy,
-                    dz_dt_m_s: height_m * dtau * w,
-                }
+                let w = 2.0 * PI * frequency_hz;
+                let (sn, cs) = (w * (t_s - start_s)).sin_cos();
+                pad(
+                    x_m - cx,
+                    y_m - cy,
+                    *radius_m,
+                    *skirt_m,
+                    amplitude_m * sn,
+                    amplitude_m * w * cs,
+                )
             }
             FloorFeature::Iso8608 {
                 left,
@@ -445,7 +547,7 @@ impl FloorFeature {
             FloorFeature::Strip {
                 profile, edge_m, ..
             } => profile.shortest_feature_m().min(*edge_m),
-            FloorFeature::Twist { skirt_m, .. } => *skirt_m,
+            FloorFeature::Twist { skirt_m, .. } | FloorFeature::Shaker { skirt_m, .. } => *skirt_m,
             FloorFeature::Iso8608 { left, right, .. } => left
                 .shortest_wavelength_m()
                 .min(right.shortest_wavelength_m()),
@@ -558,6 +660,7 @@ mod tests {
             &pts,
         );
         fd_check(&FloorFeature::twist_under(0.6, 0.4, 0.01, 0.1, 0.5), &pts);
+        fd_check(&FloorFeature::shaker_under(0.6, 0.4, 0.01, 3.0, 0.1), &pts);
         let iso = FloorFeature::iso8608(RoughnessClass::B, 1, 2, 0.4, -0.4).expect("iso");
         fd_check(&iso, &pts);
     }
@@ -568,6 +671,12 @@ mod tests {
         assert_eq!(plate.sample(1.5, 0.0, 0.0).z_m, 0.01);
         assert_eq!(plate.sample(0.97, 0.0, 0.0).z_m, 0.0);
         assert!((plate.sample(0.99, 0.0, 0.0).z_m - 0.005).abs() < 1e-15);
+        // The shaker: A·sin(2πf(t − t₀)) on its flat top from t₀ on, nothing before.
+        let shaker = FloorFeature::shaker_under(0.6, 0.4, 0.002, 5.0, 1.0);
+        assert_eq!(shaker.sample(0.6, 0.4, 0.9).z_m, 0.0);
+        assert!((shaker.sample(0.65, 0.4, 1.05).z_m - 0.002).abs() < 1e-15);
+        assert!((shaker.sample(0.6, 0.4, 1.0).dz_dt_m_s - 0.002 * 10.0 * PI).abs() < 1e-12);
+        assert_eq!(shaker.sample(1.0, 0.4, 1.05).z_m, 0.0);
         let twist = FloorFeature::twist_under(0.6, 0.4, -0.01, 0.5, 1.0);
         assert_eq!(twist.sample(0.6, 0.4, 0.0).z_m, 0.0);
         assert!((twist.sample(0.6, 0.4, 1.0).z_m + 0.005).abs() < 1e-15);
