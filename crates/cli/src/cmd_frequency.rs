@@ -30,8 +30,15 @@ Jacobian of the model's own right-hand side): modes (natural frequency, damping 
 2-DOF] per metre of floor height. Amplitude-dependent effects (the oleo's quadratic orifice, \
 friction) are what a linearisation leaves out.
 
-Example:
-  sdu frequency --concept coilover --frame 2dof --f-min 0.5 --f-max 50 --points 60"
+Also: band indices (ISO 2631-1 Wk body acceleration and stroke over 0.5-80 Hz, contact \
+force over the wheel-hop octave) and, with --floor-class, the RMS response on an ISO 8608 \
+floor at --speed. --vehicle: the passive vehicle twin, floor under --corner; with \
+--amplitude, the stepped sine on a shaker with the controller in the loop (--law).
+
+Examples:
+  sdu frequency --concept coilover --frame 2dof --f-min 0.5 --f-max 50 --points 60
+  sdu frequency --concept oleo --amplitude 1mm,5mm --floor-class C --out bode
+  sdu frequency --concept oleo --vehicle --corner fl --amplitude 1mm --law on-off-skyhook --f-max 20"
 )]
 pub struct FrequencyArgs {
     /// Concept: coilover, airspring, servo, hydropneumatic, oleo.
@@ -112,6 +119,16 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
     let frame =
         parse_frame(frame_arg).map_err(|e| Failure::input(anyhow!("--frame {frame_arg}: {e}")))?;
     let vehicle = parse_vehicle(a)?;
+    if vehicle.is_some()
+        && !a.amplitude.is_empty()
+        && (concept, form) != (sdu_sim::Concept::Oleo, sdu_sim::Form::Physical)
+    {
+        return Err(Failure::input(anyhow!(
+            "--amplitude with --vehicle and --concept {} --form {}: the stepped sine with the controller in the loop needs the actuated strut, --concept oleo --form physical (the controller drives its plunger and valves)",
+            concept.name(),
+            form.name()
+        )));
+    }
     let (lo, hi) = F_RANGE_HZ;
     for (flag, v) in [("--f-min", a.f_min), ("--f-max", a.f_max)] {
         if !(v.is_finite() && (lo..=hi).contains(&v)) {

@@ -504,6 +504,18 @@ fn frequency_stepped_sine_with_the_controller_in_the_loop() {
             ][..],
             "--f-max",
         ),
+        (
+            &[
+                "--vehicle",
+                "--corner",
+                "fl",
+                "--amplitude",
+                "1mm",
+                "--form",
+                "thesis",
+            ][..],
+            "--form physical",
+        ),
     ] {
         let mut a = vec!["frequency", "--concept", "oleo"];
         a.extend_from_slice(args);
