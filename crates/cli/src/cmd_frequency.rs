@@ -4,10 +4,13 @@
 //! height, over a logarithmic frequency grid.
 
 use crate::args::{parse_concept, parse_form, parse_frame};
-use crate::output::{persist, temp_beside};
+use crate::output::{ensure_dir, persist, temp_beside, write_atomic};
 use crate::{Failure, Format, GlobalOpts, load_config};
 use anyhow::anyhow;
 use clap::Args;
+use sdu_frequency::indices::{
+    BandIndex, FloorResponse, band_index_sampled, band_indices, iso8608_response,
+};
 use sdu_frequency::{Linear, log_frequencies};
 use std::io::Write;
 use std::path::PathBuf;
@@ -27,8 +30,15 @@ Jacobian of the model's own right-hand side): modes (natural frequency, damping 
 2-DOF] per metre of floor height. Amplitude-dependent effects (the oleo's quadratic orifice, \
 friction) are what a linearisation leaves out.
 
-Example:
-  sdu frequency --concept coilover --frame 2dof --f-min 0.5 --f-max 50 --points 60"
+Also: band indices (ISO 2631-1 Wk body acceleration and stroke over 0.5-80 Hz, contact \
+force over the wheel-hop octave) and, with --floor-class, the RMS response on an ISO 8608 \
+floor at --speed. --vehicle: the passive vehicle twin, floor under --corner; with \
+--amplitude, the stepped sine on a shaker with the controller in the loop (--law).
+
+Examples:
+  sdu frequency --concept coilover --frame 2dof --f-min 0.5 --f-max 50 --points 60
+  sdu frequency --concept oleo --amplitude 1mm,5mm --floor-class C --out bode
+  sdu frequency --concept oleo --vehicle --corner fl --amplitude 1mm --law on-off-skyhook --f-max 20"
 )]
 pub struct FrequencyArgs {
     /// Concept: coilover, airspring, servo, hydropneumatic, oleo.
@@ -37,9 +47,18 @@ pub struct FrequencyArgs {
     /// Model form: thesis, physical.
     #[arg(long, default_value = "physical")]
     pub form: String,
-    /// Frame: 1dof, 2dof.
-    #[arg(long, default_value = "2dof")]
-    pub frame: String,
+    /// Frame: 1dof, 2dof (default 2dof; not with --vehicle).
+    #[arg(long)]
+    pub frame: Option<String>,
+    /// The full-vehicle twin instead of the quarter car: passive (valves closed, plunger at
+    /// its configured opening, no controller), linearised about its static equilibrium on a
+    /// flat floor; modes named heave, pitch, roll, wheel hop; the floor under `--corner`.
+    #[arg(long)]
+    pub vehicle: bool,
+    /// With --vehicle: the floor under this corner (fl, fr, rl, rr), the outputs at it; or
+    /// `all`: the same floor under all four in phase, the outputs at FL.
+    #[arg(long, value_name = "CORNER")]
+    pub corner: Option<String>,
     /// Lowest frequency [Hz].
     #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
     pub f_min: f64,
@@ -56,19 +75,60 @@ pub struct FrequencyArgs {
     /// Also write the response as CSV (frequency_hz, then |H| and phase per output).
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
+    /// With --vehicle --amplitude: the controller's damping law in the loop (passive,
+    /// on-off-skyhook, …; default `control.damping.law`): the stepped sine runs the
+    /// software-in-the-loop rig on a shaker under `--corner`.
+    #[arg(long, value_name = "LAW")]
+    pub law: Option<String>,
+    /// Also the RMS response travelling over an ISO 8608 floor of this class (A–H) at
+    /// `--speed`: body acceleration (plain and ISO 2631-1 Wk-weighted), stroke, dynamic
+    /// contact force (and against the static load), `∫|H|²·G_z df`.
+    #[arg(long, value_name = "CLASS")]
+    pub floor_class: Option<String>,
+    /// Travel speed over the `--floor-class` floor [m/s] (default `vehicle.max_speed_m_s`).
+    #[arg(long, value_name = "M_S", allow_negative_numbers = true)]
+    pub speed: Option<f64>,
+    /// Output directory: a Bode plot per output, `bode_<output>.svg` (magnitude log–log
+    /// above the phase), with the stepped sine's first harmonic over it when `--amplitude`
+    /// is given.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
     /// Output format of stdout.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
 }
 
 pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
-    let cfg = load_config(g)?;
+    let mut cfg = load_config(g)?;
+    if let Some(l) = &a.law {
+        let names = <sdu_control::config::LawName as sdu_params::Choice>::NAMES;
+        if !names.contains(&l.as_str()) {
+            return Err(Failure::input(anyhow!(
+                "--law {l}: allowed {}",
+                names.join(", ")
+            )));
+        }
+        cfg.set(&format!("control.damping.law={l}"))
+            .map_err(Failure::input)?;
+    }
     let concept = parse_concept(&a.concept)
         .map_err(|e| Failure::input(anyhow!("--concept {}: {e}", a.concept)))?;
     let form =
         parse_form(&a.form).map_err(|e| Failure::input(anyhow!("--form {}: {e}", a.form)))?;
+    let frame_arg = a.frame.as_deref().unwrap_or("2dof");
     let frame =
-        parse_frame(&a.frame).map_err(|e| Failure::input(anyhow!("--frame {}: {e}", a.frame)))?;
+        parse_frame(frame_arg).map_err(|e| Failure::input(anyhow!("--frame {frame_arg}: {e}")))?;
+    let vehicle = parse_vehicle(a)?;
+    if vehicle.is_some()
+        && !a.amplitude.is_empty()
+        && (concept, form) != (sdu_sim::Concept::Oleo, sdu_sim::Form::Physical)
+    {
+        return Err(Failure::input(anyhow!(
+            "--amplitude with --vehicle and --concept {} --form {}: the stepped sine with the controller in the loop needs the actuated strut, --concept oleo --form physical (the controller drives its plunger and valves)",
+            concept.name(),
+            form.name()
+        )));
+    }
     let (lo, hi) = F_RANGE_HZ;
     for (flag, v) in [("--f-min", a.f_min), ("--f-max", a.f_max)] {
         if !(v.is_finite() && (lo..=hi).contains(&v)) {
@@ -96,8 +156,9 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
         .iter()
         .map(|s| parse_amplitude(s, cfg.unit()))
         .collect::<Result<Vec<f64>, Failure>>()?;
+    let floor = parse_floor(a, cfg.unit())?;
     let sine = sdu_frequency::SineOptions::default();
-    if !amplitudes.is_empty() {
+    if !amplitudes.is_empty() && vehicle.is_none() {
         // The floor's wavelength speed/f must be one the floor allows.
         let (wl, wh) = (1e-3, 1e3);
         if sine.speed_m_s / a.f_max < wl || sine.speed_m_s / a.f_min > wh {
@@ -111,7 +172,16 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
             )));
         }
     }
-    let lin = Linear::of(cfg.unit(), concept, form, frame).map_err(Failure::run)?;
+    let lin = match vehicle {
+        Some((pattern, corner)) => Linear::of_vehicle(
+            &sdu_sim::vehicle::VehicleTwinParams::thesis_default(cfg.unit()),
+            sdu_sim::vehicle::Suspension::Struts { concept, form },
+            pattern,
+            corner,
+        ),
+        None => Linear::of(cfg.unit(), concept, form, frame),
+    }
+    .map_err(Failure::run)?;
     let modes = lin.modes();
     let names = lin.output_names();
     let freqs = log_frequencies(a.f_min, a.f_max, a.points);
@@ -119,16 +189,74 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
     for &f in &freqs {
         rows.push((f, lin.response(f).map_err(Failure::run)?));
     }
+    let indices = band_indices(&lin).map_err(Failure::run)?;
+    let floor_rms = floor
+        .map(|(class, v)| iso8608_response(&lin, class, v))
+        .transpose()
+        .map_err(Failure::run)?;
     let mut stepped = Vec::new();
+    let sil = match vehicle {
+        Some(_) if !amplitudes.is_empty() => Some(cfg.sil_setup(1).map_err(Failure::input)?),
+        _ => None,
+    };
+    if let Some(setup) = &sil {
+        // The loop samples at the controller's tick: 20 samples a cycle at least (assumed:
+        // the first harmonic of a 20-sample cycle is within 0.5 % of the exact DFT's).
+        let dt = setup.control.rates.tick_period_s;
+        let f_top = 1.0 / (20.0 * dt);
+        if a.f_max > f_top {
+            return Err(Failure::input(anyhow!(
+                "--f-max {} with --vehicle --amplitude: the loop samples at the controller's tick ({} s, `control.rates.tick_period_s`), allowed up to {} Hz (20 samples a cycle)",
+                sdu_params::Num(a.f_max),
+                dt,
+                f_top
+            )));
+        }
+    }
+    let mut loop_faults: Vec<String> = Vec::new();
     for &amp in &amplitudes {
         let mut per_f = Vec::with_capacity(freqs.len());
         for &f in &freqs {
-            let h = sdu_frequency::stepped_sine(cfg.unit(), concept, form, frame, amp, f, &sine)
-                .map_err(|e| Failure::run(anyhow!("stepped sine at {f} Hz, {amp} m: {e}")))?;
+            let h = match (&sil, vehicle) {
+                (Some(setup), Some((_, corner))) => {
+                    let (h, faults) = sdu_frequency::stepped_sine_in_loop(
+                        setup,
+                        sdu_sim::vehicle::Suspension::Struts { concept, form },
+                        corner,
+                        amp,
+                        f,
+                        &sine,
+                    )
+                    .map_err(|e| {
+                        Failure::run(anyhow!("stepped sine in the loop at {f} Hz, {amp} m: {e}"))
+                    })?;
+                    for fault in faults {
+                        loop_faults.push(format!("{f} Hz, {amp} m: {fault}"));
+                    }
+                    h
+                }
+                _ => sdu_frequency::stepped_sine(cfg.unit(), concept, form, frame, amp, f, &sine)
+                    .map_err(|e| Failure::run(anyhow!("stepped sine at {f} Hz, {amp} m: {e}")))?,
+            };
             per_f.push(h);
         }
         stepped.push((amp, per_f));
     }
+    for w in &loop_faults {
+        crate::output::stderr(&format!(
+            "warning: the controller raised a fault in the stepped sine ({w}): that point is not a clean measurement\n"
+        ));
+    }
+    let law_in_loop = sil
+        .as_ref()
+        .map(|s| s.control.units[0].law.name().replace('_', "-"));
+    // The stepped sine's outputs: the first three (the vehicle's heave, pitch and roll are
+    // the linearisation's only).
+    let n_stepped = stepped
+        .first()
+        .and_then(|(_, per_f)| per_f.first())
+        .map_or(0, Vec::len)
+        .min(names.len());
     if let Some(path) = &a.csv {
         let mut tmp = temp_beside(path).map_err(Failure::input)?;
         let mut s = String::from("frequency_hz");
@@ -137,7 +265,7 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
         }
         for (amp, _) in &stepped {
             let mm = amp * 1e3;
-            for n in &names {
+            for n in &names[..n_stepped] {
                 s.push_str(&format!(
                     ",{n}_sine_{mm}mm_magnitude_per_m,{n}_sine_{mm}mm_phase_deg,{n}_sine_{mm}mm_distortion"
                 ));
@@ -170,26 +298,49 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
             .map_err(|e| Failure::run(anyhow!("cannot write {}: {e}", path.display())))?;
         persist(tmp, path).map_err(Failure::run)?;
     }
-    let title = format!(
-        "{} {} {} linearised about its static equilibrium",
-        concept.name(),
-        form.name(),
-        frame.name()
-    );
+    let what = match vehicle {
+        Some((pattern, corner)) => format!(
+            "{} {} vehicle (passive), floor under {}, at {}",
+            concept.name(),
+            form.name(),
+            if pattern == [1.0; 4] {
+                "all four corners in phase".to_string()
+            } else {
+                corner.name().to_uppercase()
+            },
+            corner.name().to_uppercase()
+        ),
+        None => format!("{} {} {}", concept.name(), form.name(), frame.name()),
+    };
+    let title = format!("{what} linearised about its static equilibrium");
+    if let Some(dir) = &a.out {
+        write_bode(dir, &what, &lin, &rows, &stepped).map_err(Failure::run)?;
+    }
     match a.format {
         Format::Json => {
             let doc = serde_json::json!({
                 "concept": concept.name(),
                 "form": form.name(),
-                "frame": frame.name(),
+                "frame": if vehicle.is_some() { "vehicle" } else { frame.name() },
+                "corner": vehicle.map(|(p, c)| if p == [1.0; 4] { "all".to_string() } else { c.name().to_string() }),
                 "modes": modes,
                 "outputs": names,
                 "response": rows.iter().map(|(f, r)| serde_json::json!({
                     "frequency_hz": f,
                     "outputs": r,
                 })).collect::<Vec<_>>(),
+                "band_indices": indices,
+                "floor": floor_rms,
+                "stepped_sine_law_in_loop": law_in_loop,
+                "stepped_sine_faults": loop_faults,
                 "stepped_sine": stepped.iter().map(|(amp, per_f)| serde_json::json!({
                     "amplitude_m": amp,
+                    "band_indices": sampled_indices(&indices, &freqs, per_f).iter().map(|(i, v)| serde_json::json!({
+                        "output": i.output,
+                        "weighting": i.weighting,
+                        "band": i.band,
+                        "rms_transmissibility_per_m": v,
+                    })).collect::<Vec<_>>(),
                     "response": freqs.iter().zip(per_f).map(|(f, h)| serde_json::json!({
                         "frequency_hz": f,
                         "outputs": h,
@@ -213,7 +364,8 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
                         "mode",
                         "natural frequency [Hz]",
                         "damping ratio",
-                        "damped frequency [Hz]"
+                        "damped frequency [Hz]",
+                        "dominant motion"
                     ],
                     &modes
                         .iter()
@@ -223,10 +375,15 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
                             format!("{:.3}", m.natural_frequency_hz),
                             format!("{:.4}", m.damping_ratio),
                             format!("{:.3}", m.damped_frequency_hz),
+                            m.label.unwrap_or("-").to_string(),
                         ])
                         .collect::<Vec<_>>()
                 )
             );
+            outln!("{}", indices_table(md, &indices));
+            if let Some(fr) = &floor_rms {
+                outln!("{}", floor_text(md, fr));
+            }
             let mut head = vec!["f [Hz]".to_string()];
             for n in &names {
                 head.push(format!("|{n}| per m"));
@@ -247,13 +404,17 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
             outln!("{}", table(md, &head_ref, &body));
             for (amp, per_f) in &stepped {
                 outln!(
-                    "{}stepped sine, floor amplitude {} mm (first harmonic per m of floor; distortion = harmonics 2–5 / first)",
+                    "{}stepped sine, floor amplitude {} mm{} (first harmonic per m of floor; distortion = harmonics 2–5 / first)",
                     if md { "### " } else { "" },
-                    amp * 1e3
+                    amp * 1e3,
+                    law_in_loop.as_ref().map_or(String::new(), |l| format!(
+                        ", shaker under {}, the controller in the loop (law {l})",
+                        vehicle.map_or("-", |v| v.1.name()).to_uppercase()
+                    ))
                 );
                 outln!();
                 let mut head = vec!["f [Hz]".to_string()];
-                for n in &names {
+                for n in &names[..n_stepped] {
                     head.push(format!("|{n}| per m"));
                     head.push(format!("{n} distortion"));
                 }
@@ -271,7 +432,247 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
                     })
                     .collect();
                 outln!("{}", table(md, &head_ref, &body));
+                let rows: Vec<Vec<String>> = sampled_indices(&indices, &freqs, per_f)
+                    .iter()
+                    .map(|(i, v)| {
+                        vec![
+                            i.output.to_string(),
+                            i.weighting.to_string(),
+                            format!("{:.3}–{:.3}", i.band.f_lo_hz, i.band.f_hi_hz),
+                            v.map_or("- (under two grid points in the band)".into(), |v| {
+                                format!("{v:.4e}")
+                            }),
+                        ]
+                    })
+                    .collect();
+                outln!(
+                    "{}",
+                    table(
+                        md,
+                        &[
+                            "output",
+                            "weighting",
+                            "band [Hz]",
+                            "RMS over the grid's points in the band, per m"
+                        ],
+                        &rows
+                    )
+                );
             }
+        }
+    }
+    Ok(())
+}
+
+/// The stepped sine's band indices: each linear index's output, weighting and band, from
+/// the first harmonics on the grid.
+fn sampled_indices<'a>(
+    indices: &'a [BandIndex],
+    freqs: &[f64],
+    per_f: &[Vec<sdu_frequency::Harmonic>],
+) -> Vec<(&'a BandIndex, Option<f64>)> {
+    indices
+        .iter()
+        .map(|i| {
+            let k = match i.output {
+                "body_acceleration_m_s2" => 0,
+                "stroke_m" => 1,
+                _ => 2,
+            };
+            let samples: Vec<(f64, f64)> = freqs
+                .iter()
+                .zip(per_f)
+                .filter_map(|(f, h)| h.get(k).map(|h| (*f, h.magnitude)))
+                .collect();
+            (i, band_index_sampled(&samples, i.weighting, i.band))
+        })
+        .collect()
+}
+
+/// The band indices as a table.
+fn indices_table(md: bool, indices: &[BandIndex]) -> String {
+    let rows: Vec<Vec<String>> = indices
+        .iter()
+        .map(|i| {
+            vec![
+                i.output.to_string(),
+                i.weighting.to_string(),
+                format!("{:.3}–{:.3}", i.band.f_lo_hz, i.band.f_hi_hz),
+                format!("{:.4e}", i.rms_transmissibility_per_m),
+                i.band.name.to_string(),
+            ]
+        })
+        .collect();
+    let mut sources: Vec<String> = Vec::new();
+    for i in indices {
+        let line = format!("- {}: {}", i.band.name, i.band.source);
+        if !sources.contains(&line) {
+            sources.push(line);
+        }
+    }
+    format!(
+        "{}band indices: RMS transmissibility √(∫|W·H|² df/(f₂−f₁)), per m of floor height\n\n{}\n{}\n",
+        if md { "### " } else { "" },
+        table(
+            md,
+            &["output", "weighting", "band [Hz]", "RMS per m", "band"],
+            &rows
+        ),
+        sources.join("\n")
+    )
+}
+
+/// The ISO 8608 floor's RMS response.
+fn floor_text(md: bool, f: &FloorResponse) -> String {
+    let force = match (
+        f.dynamic_contact_force_rms_n,
+        f.dynamic_contact_force_rms_pct_of_static,
+    ) {
+        (Some(n), Some(pct)) => format!("{n:.2} N ({pct:.2} % of static)"),
+        _ => "- (the 1-DOF frame has no contact force)".into(),
+    };
+    let rows = vec![
+        vec![
+            "floor height".into(),
+            format!("{:.3} mm", f.floor_rms_m * 1e3),
+        ],
+        vec![
+            "body acceleration".into(),
+            format!("{:.4} m/s²", f.body_acceleration_rms_m_s2),
+        ],
+        vec![
+            "body acceleration, Wk-weighted (ISO 2631-1 a_w)".into(),
+            format!("{:.4} m/s²", f.body_acceleration_wk_rms_m_s2),
+        ],
+        vec!["stroke".into(), format!("{:.3} mm", f.stroke_rms_m * 1e3)],
+        vec!["dynamic contact force".into(), force],
+    ];
+    format!(
+        "{}ISO 8608 class {} (G_d(n0) = {:e} m³) at {} m/s: RMS over {:.4}–{:.3} Hz (n = {}–{} cycles/m, the simulated floor's band)\n\n{}",
+        if md { "### " } else { "" },
+        f.class,
+        f.gd_n0_m3,
+        f.speed_m_s,
+        f.band_hz.0,
+        f.band_hz.1,
+        sdu_sim::iso8608::DEFAULT_N_MIN_CYCLES_PER_M,
+        sdu_sim::iso8608::DEFAULT_N_MAX_CYCLES_PER_M,
+        table(md, &["RMS of", "value"], &rows)
+    )
+}
+
+/// `--vehicle` and `--corner`: the floor pattern (FL, FR, RL, RR) and the corner of the
+/// outputs, or `None` for the quarter car; a flag that cannot apply is refused.
+fn parse_vehicle(
+    a: &FrequencyArgs,
+) -> Result<Option<([f64; 4], sdu_sim::vehicle::Corner)>, Failure> {
+    use sdu_sim::vehicle::Corner;
+    if let Some(l) = &a.law
+        && (!a.vehicle || a.amplitude.is_empty())
+    {
+        return Err(Failure::input(anyhow!(
+            "--law {l}: applies only with --vehicle and --amplitude (the stepped sine with the controller in the loop)"
+        )));
+    }
+    if !a.vehicle {
+        if let Some(c) = &a.corner {
+            return Err(Failure::input(anyhow!(
+                "--corner {c}: applies only with --vehicle (the quarter car has one corner)"
+            )));
+        }
+        return Ok(None);
+    }
+    if let Some(f) = &a.frame {
+        return Err(Failure::input(anyhow!(
+            "--frame {f}: not with --vehicle (the vehicle twin is its own frame: body heave, pitch, roll and four wheels)"
+        )));
+    }
+    let c = a.corner.as_deref().unwrap_or("all");
+    if !a.amplitude.is_empty() && c.trim().eq_ignore_ascii_case("all") {
+        return Err(Failure::input(anyhow!(
+            "--amplitude with --vehicle needs --corner fl|fr|rl|rr: the stepped sine with the controller drives a shaker under one wheel"
+        )));
+    }
+    let pick = |corner: Corner| {
+        let mut w = [0.0; 4];
+        w[corner.index()] = 1.0;
+        (w, corner)
+    };
+    match c.trim().to_ascii_lowercase().as_str() {
+        "all" => Ok(Some(([1.0; 4], Corner::Fl))),
+        "fl" => Ok(Some(pick(Corner::Fl))),
+        "fr" => Ok(Some(pick(Corner::Fr))),
+        "rl" => Ok(Some(pick(Corner::Rl))),
+        "rr" => Ok(Some(pick(Corner::Rr))),
+        _ => Err(Failure::input(anyhow!(
+            "--corner {c}: allowed fl, fr, rl, rr, all"
+        ))),
+    }
+}
+
+/// `--floor-class` and `--speed`: the class and the speed, or `None`; `--speed` alone is
+/// refused (it has no effect without a floor).
+fn parse_floor(
+    a: &FrequencyArgs,
+    p: &sdu_model::UnitParams,
+) -> Result<Option<(sdu_sim::iso8608::RoughnessClass, f64)>, Failure> {
+    let Some(c) = &a.floor_class else {
+        if let Some(v) = a.speed {
+            return Err(Failure::input(anyhow!(
+                "--speed {}: applies only with --floor-class (the speed over an ISO 8608 floor)",
+                sdu_params::Num(v)
+            )));
+        }
+        return Ok(None);
+    };
+    let mut chars = c.trim().chars();
+    let class = match (chars.next(), chars.next()) {
+        (Some(l), None) => sdu_sim::iso8608::RoughnessClass::from_letter(l),
+        _ => None,
+    }
+    .ok_or_else(|| {
+        Failure::input(anyhow!(
+            "--floor-class {c}: allowed A, B, C, D, E, F, G, H (ISO 8608)"
+        ))
+    })?;
+    let v = a.speed.unwrap_or(p.vehicle.max_speed_m_s);
+    let leaf = sdu_params::lookup(sdu_params::Params::fields(p), "vehicle.max_speed_m_s")
+        .map(|l| l.2)
+        .ok_or_else(|| Failure::run(anyhow!("internal: vehicle.max_speed_m_s is not declared")))?;
+    if !(v.is_finite() && v > 0.0 && leaf.range.contains(v)) {
+        return Err(Failure::input(anyhow!(
+            "--speed {}: allowed above 0 within {} [m/s] (`vehicle.max_speed_m_s`'s range)",
+            sdu_params::Num(v),
+            leaf.allowed()
+        )));
+    }
+    Ok(Some((class, v)))
+}
+
+/// The Bode plots into `dir` (created); a plot of an output this run does not have (the
+/// contact force of a 1-DOF run) must not survive from an earlier run in the same dir.
+fn write_bode(
+    dir: &std::path::Path,
+    title: &str,
+    lin: &Linear,
+    rows: &[(f64, Vec<sdu_frequency::Response>)],
+    stepped: &[(f64, Vec<Vec<sdu_frequency::Harmonic>>)],
+) -> anyhow::Result<()> {
+    use sdu_frequency::figures::{bode_file, bode_svg};
+    ensure_dir(dir)?;
+    let outs = &lin.model().outputs;
+    for (k, o) in outs.iter().enumerate() {
+        let svg = bode_svg(title, k, o.name, o.unit, rows, stepped)?;
+        write_atomic(&dir.join(bode_file(o.name)), svg.as_bytes())?;
+    }
+    for stale in sdu_sim::linear::OUTPUT_NAMES
+        .iter()
+        .chain(&sdu_sim::vehicle::linear::BODY_OUTPUT_NAMES)
+    {
+        let path = dir.join(bode_file(stale));
+        if !outs.iter().any(|o| o.name == *stale) && path.exists() {
+            std::fs::remove_file(&path)
+                .map_err(|e| anyhow!("cannot remove stale {}: {e}", path.display()))?;
         }
     }
     Ok(())

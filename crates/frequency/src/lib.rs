@@ -16,6 +16,9 @@
 //! decomposition): `f_n = |λ|/2π`, `ζ = −Re λ/|λ|`; a real eigenvalue is an overdamped
 //! (first-order) mode with `ζ = 1` and its time constant.
 
+pub mod figures;
+pub mod indices;
+
 use nalgebra::{Complex, DMatrix, DVector};
 use sdu_model::UnitParams;
 use sdu_sim::linear::{LinearModel, linearise};
@@ -29,6 +32,12 @@ pub enum FrequencyError {
     /// The model could not be built or linearised.
     #[error(transparent)]
     Model(#[from] sdu_sim::SimError),
+    /// The vehicle twin could not be built or linearised.
+    #[error(transparent)]
+    Vehicle(#[from] sdu_sim::vehicle::VehicleError),
+    /// The software-in-the-loop run failed.
+    #[error(transparent)]
+    Sil(#[from] sdu_sil::SilError),
     /// `jω·I − A` is singular at this frequency (a mode without damping exactly there).
     #[error("the model has an undamped mode at {0} Hz: the response is unbounded there")]
     Singular(f64),
@@ -47,6 +56,10 @@ pub struct Mode {
     pub real_per_s: f64,
     /// Its imaginary part (≥ 0: one per conjugate pair) \[rad/s\].
     pub imag_rad_s: f64,
+    /// The degree of freedom holding most of the mode's kinetic energy (`heave`, `pitch`,
+    /// `roll`, `wheel hop`, …), where the model names its degrees of freedom.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub label: Option<&'static str>,
 }
 
 /// The response of one output at one frequency.
@@ -57,6 +70,9 @@ pub struct Response {
     /// arg H \[deg\], in (−180, 180].
     pub phase_deg: f64,
 }
+
+/// The degrees of freedom of the body and the wheels (see [`Linear::modes`]'s labels).
+const VERTICAL_DOFS: [&str; 4] = ["heave", "pitch", "roll", "wheel hop"];
 
 /// A linearised quarter car, ready for the frequency domain.
 #[derive(Clone, Debug)]
@@ -73,9 +89,77 @@ impl Linear {
         form: Form,
         frame: FrameKind,
     ) -> Result<Self, FrequencyError> {
-        let model = linearise(p, concept, form, frame)?;
+        Ok(Self::from_model(linearise(p, concept, form, frame)?))
+    }
+
+    /// Linearise the passive vehicle twin (`sdu_sim::vehicle::linear`) with `suspension`,
+    /// driven by the floor `pattern` (FL, FR, RL, RR), with the outputs at `corner`.
+    pub fn of_vehicle(
+        p: &sdu_sim::vehicle::VehicleTwinParams,
+        suspension: sdu_sim::vehicle::Suspension,
+        pattern: [f64; 4],
+        corner: sdu_sim::vehicle::Corner,
+    ) -> Result<Self, FrequencyError> {
+        Ok(Self::from_model(sdu_sim::vehicle::linear::linearise(
+            p, suspension, pattern, corner,
+        )?))
+    }
+
+    /// A linear model made elsewhere.
+    pub fn from_model(model: LinearModel) -> Self {
         let a = DMatrix::from_row_slice(model.n, model.n, &model.a);
-        Ok(Self { model, a })
+        Self { model, a }
+    }
+
+    /// The name of the mode of eigenvalue `l` (see [`Mode::label`]): its eigenvector by
+    /// inverse iteration (two solves of `(A − μ·I)·x = x` with `μ` a hair off `l`), then the
+    /// degree of freedom with the largest kinetic energy.
+    fn label(&self, l: Complex<f64>) -> Option<&'static str> {
+        let dofs = &self.model.dofs;
+        if dofs.is_empty() {
+            return None;
+        }
+        let n = self.model.n;
+        let mu = l * (1.0 + 1e-9) + Complex::new(1e-12, 0.0);
+        let m = DMatrix::<Complex<f64>>::from_fn(n, n, |i, j| {
+            let diag = if i == j { mu } else { Complex::new(0.0, 0.0) };
+            Complex::new(self.a[(i, j)], 0.0) - diag
+        });
+        let lu = m.lu();
+        let mut x = DVector::<Complex<f64>>::from_element(n, Complex::new(1.0, 0.0));
+        for _ in 0..2 {
+            x = lu.solve(&x)?;
+            let norm = x.norm();
+            if !(norm.is_finite() && norm > 0.0) {
+                return None;
+            }
+            x /= Complex::new(norm, 0.0);
+        }
+        let mut energy: Vec<(&'static str, f64)> = Vec::new();
+        for d in dofs {
+            let e = d.weight * x[d.state].norm_sqr() * if d.velocity { 1.0 } else { l.norm_sqr() };
+            match energy.iter_mut().find(|(label, _)| *label == d.label) {
+                Some((_, sum)) => *sum += e,
+                None => energy.push((d.label, e)),
+            }
+        }
+        // A body or wheel motion names the mode when those hold a quarter of its energy or
+        // more (assumed: a roll mode that drags the vehicle sideways through the rollers is
+        // still the roll mode to a suspension engineer); else the largest of the rest.
+        let total: f64 = energy.iter().map(|e| e.1).sum();
+        let vertical = |l: &str| VERTICAL_DOFS.contains(&l);
+        let best = |v: bool| {
+            energy
+                .iter()
+                .filter(|e| vertical(e.0) == v)
+                .max_by(|a, b| a.1.total_cmp(&b.1))
+                .copied()
+        };
+        let v_sum: f64 = energy.iter().filter(|e| vertical(e.0)).map(|e| e.1).sum();
+        match best(true) {
+            Some((label, _)) if v_sum >= 0.25 * total => Some(label),
+            _ => best(false).or(best(true)).map(|e| e.0),
+        }
     }
 
     /// The linear model (A, B, C, D).
@@ -104,6 +188,7 @@ impl Linear {
                     damped_frequency_hz: l.im.abs() / (2.0 * PI),
                     real_per_s: l.re,
                     imag_rad_s: l.im,
+                    label: self.label(*l),
                 }
             })
             .collect();
@@ -238,22 +323,28 @@ pub fn stepped_sine(
         let c = run.series.column(name).unwrap_or(&[]);
         &c[c.len().saturating_sub(n)..]
     };
-    let t = col("time_s");
+    let mut names = vec!["body_a_m_s2", "stroke_m"];
+    if frame == FrameKind::TwoDof {
+        names.push("contact_force_n");
+    }
+    let outputs: Vec<&[f64]> = names.into_iter().map(col).collect();
+    Ok(harmonics(f_hz, col("time_s"), col("floor_z_m"), &outputs))
+}
+
+/// The first harmonic of each of `outputs` against the floor's, and its distortion, from
+/// samples at times `t` over whole cycles of `f_hz` (a DFT at the drive frequency and at
+/// its harmonics 2–5).
+fn harmonics(f_hz: f64, t: &[f64], floor: &[f64], outputs: &[&[f64]]) -> Vec<Harmonic> {
     let dft = |y: &[f64], m: f64| -> Complex<f64> {
         y.iter()
             .zip(t)
             .map(|(v, tk)| Complex::from_polar(*v, -m * 2.0 * PI * f_hz * tk))
             .sum()
     };
-    let floor = dft(col("floor_z_m"), 1.0);
-    let mut names = vec!["body_a_m_s2", "stroke_m"];
-    if frame == FrameKind::TwoDof {
-        names.push("contact_force_n");
-    }
-    Ok(names
-        .into_iter()
-        .map(|name| {
-            let y = col(name);
+    let floor = dft(floor, 1.0);
+    outputs
+        .iter()
+        .map(|y| {
             let x1 = dft(y, 1.0);
             let rest: f64 = (2..=5).map(|m| dft(y, f64::from(m)).norm_sqr()).sum();
             let h1 = x1 / floor;
@@ -264,5 +355,48 @@ pub fn stepped_sine(
                 distortion: rest.sqrt() / x1.norm(),
             }
         })
-        .collect())
+        .collect()
+}
+
+/// The stepped sine of the vehicle with its controller in the loop (one frequency): the
+/// software-in-the-loop rig of `setup` (its damping law, its sensors and actuators) with
+/// `suspension`, on a shaker of `amplitude_m` at `f_hz` under `corner`
+/// ([`sdu_sil::shaker`]); after `o.settle_s`, `o.cycles` whole cycles sampled at the
+/// controller's tick. Outputs at that corner, as [`Linear::of_vehicle`]'s first three: body
+/// acceleration, stroke, dynamic contact force (per unit floor height). Also the names of
+/// the faults the controller raised (a run with faults is not a clean measurement).
+/// `o.samples_per_cycle` and `o.speed_m_s` do not apply (the tick sets the sampling, the
+/// vehicle stands).
+pub fn stepped_sine_in_loop(
+    setup: &sdu_sil::SilSetup,
+    suspension: sdu_sim::vehicle::Suspension,
+    corner: sdu_sim::vehicle::Corner,
+    amplitude_m: f64,
+    f_hz: f64,
+    o: &SineOptions,
+) -> Result<(Vec<Harmonic>, Vec<&'static str>), FrequencyError> {
+    let analysed_s = f64::from(o.cycles) / f_hz;
+    let rec = sdu_sil::shaker::shaker_run(
+        setup,
+        suspension,
+        corner,
+        amplitude_m,
+        f_hz,
+        o.settle_s,
+        o.settle_s + analysed_s,
+    )?;
+    // Whole cycles at the tick: the last round(cycles/(f·dt)) samples.
+    let dt = setup.control.rates.tick_period_s;
+    let n = ((analysed_s / dt).round() as usize).min(rec.time_s.len());
+    let tail = |v: &[f64]| -> Vec<f64> { v[v.len() - n..].to_vec() };
+    let force = tail(&rec.contact_force_n);
+    let mean = force.iter().sum::<f64>() / n.max(1) as f64;
+    let force: Vec<f64> = force.iter().map(|f| f - mean).collect();
+    let h = harmonics(
+        f_hz,
+        &tail(&rec.time_s),
+        &tail(&rec.floor_z_m),
+        &[&tail(&rec.body_az_m_s2), &tail(&rec.stroke_m), &force],
+    );
+    Ok((h, rec.faults))
 }

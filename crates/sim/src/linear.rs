@@ -31,7 +31,22 @@ pub struct LinearOutput {
     pub d: [f64; 3],
 }
 
-/// The linearised quarter car (module docs).
+/// A degree of freedom of a linear model, for naming its modes: a mode is named after the
+/// degree of freedom that holds most of its kinetic energy (`weight·|λ·x_i|²` for a
+/// position state, `weight·|x_i|²` for a velocity state).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Dof {
+    /// The name a mode dominated by it gets: `heave`, `pitch`, `roll`, `wheel hop`, …
+    pub label: &'static str,
+    /// Its state's index.
+    pub state: usize,
+    /// Its mass or inertia \[kg or kg·m²\].
+    pub weight: f64,
+    /// The state is a velocity (else a position).
+    pub velocity: bool,
+}
+
+/// The linearised quarter car (module docs) or vehicle ([`crate::vehicle::linear`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct LinearModel {
     /// State length.
@@ -44,6 +59,13 @@ pub struct LinearModel {
     pub outputs: Vec<LinearOutput>,
     /// The equilibrium the model is linearised about.
     pub y0: Vec<f64>,
+    /// The static contact force of the wheel on the floor \[N\] (the sprung and unsprung
+    /// weight), the reference of a relative dynamic contact force.
+    pub static_contact_n: f64,
+    /// The degrees of freedom that name the modes (empty: modes are not named).
+    pub dofs: Vec<Dof>,
+    /// The states' names, in order.
+    pub state_names: Vec<String>,
 }
 
 /// Linearise `concept` in `form` on `frame` about its static equilibrium on a flat floor.
@@ -60,19 +82,25 @@ pub fn linearise(
     with_state_len!(state_len(frame, &strut), linearise_n(p, strut, frame))
 }
 
+/// The names of every output a linear model can have (body acceleration, stroke, and the
+/// 2-DOF frame's dynamic contact force).
+pub const OUTPUT_NAMES: [&str; 3] = [
+    "body_acceleration_m_s2",
+    "stroke_m",
+    "dynamic_contact_force_n",
+];
+
 /// An output: name, unit, and its value from the signals and the static contact force.
 type OutputFn = (&'static str, &'static str, fn(&Signals, f64) -> f64);
 
 /// The outputs as functions of the signals.
 fn outputs(frame: FrameKind) -> Vec<OutputFn> {
     let mut v: Vec<OutputFn> = vec![
-        ("body_acceleration_m_s2", "m/s²", |s, _| s.body[2]),
-        ("stroke_m", "m", |s, _| s.stroke[0]),
+        (OUTPUT_NAMES[0], "m/s²", |s, _| s.body[2]),
+        (OUTPUT_NAMES[1], "m", |s, _| s.stroke[0]),
     ];
     if frame == FrameKind::TwoDof {
-        v.push(("dynamic_contact_force_n", "N", |s, f0| {
-            s.contact_force_n - f0
-        }));
+        v.push((OUTPUT_NAMES[2], "N", |s, f0| s.contact_force_n - f0));
     }
     v
 }
@@ -157,5 +185,8 @@ fn linearise_n<const N: usize>(
             .map(|(((name, unit, _), c), d)| LinearOutput { name, unit, c, d })
             .collect(),
         y0: y0.to_vec(),
+        static_contact_n: static_contact,
+        dofs: Vec::new(),
+        state_names: (0..N).map(|j| format!("x{j}")).collect(),
     })
 }

@@ -259,6 +259,270 @@ fn a_check_without_a_value_is_not_checkable_and_named() {
     assert!(c["status"] == "PASS" || c["status"] == "FAIL", "{c}");
 }
 
+/// `sdu frequency --out DIR`: a Bode plot per output (magnitude on log–log axes above the
+/// phase), the stepped sine overlaid where `--amplitude` is given; a 1-DOF run into the same
+/// directory leaves no contact-force plot of the earlier 2-DOF run behind.
+#[test]
+fn frequency_writes_bode_plots() {
+    let d = crate::common::TempDir::new("frequency-bode");
+    let out = d.path("bode");
+    sdu(&[
+        "frequency",
+        "--concept",
+        "coilover",
+        "--f-min",
+        "1",
+        "--f-max",
+        "10",
+        "--points",
+        "3",
+        "--amplitude",
+        "1mm",
+        "--out",
+        &out,
+    ])
+    .expect_code(0);
+    let dir = std::path::Path::new(&out);
+    for name in [
+        "body_acceleration_m_s2",
+        "stroke_m",
+        "dynamic_contact_force_n",
+    ] {
+        let svg = std::fs::read_to_string(dir.join(format!("bode_{name}.svg"))).expect("svg");
+        assert!(svg.starts_with("<svg"), "{name}");
+        for s in [
+            "linearised",
+            "stepped sine 1 mm",
+            "phase [deg]",
+            "frequency [Hz]",
+        ] {
+            assert!(svg.contains(s), "{name}: {s}");
+        }
+    }
+    sdu(&[
+        "frequency",
+        "--concept",
+        "coilover",
+        "--frame",
+        "1dof",
+        "--points",
+        "3",
+        "--out",
+        &out,
+    ])
+    .expect_code(0);
+    assert!(!dir.join("bode_dynamic_contact_force_n.svg").exists());
+    let svg = std::fs::read_to_string(dir.join("bode_stroke_m.svg")).expect("svg");
+    assert!(!svg.contains("stepped sine"));
+}
+
+/// `sdu frequency --floor-class`: the band indices and the RMS response over an ISO 8608
+/// floor in the JSON; a linear model's RMS doubles from class C to D (each class is 4× the
+/// PSD of the one before, ISO 8608 Table 3); `--speed` alone or a bad class exits 2.
+#[test]
+fn frequency_reports_band_and_floor_indices() {
+    let run = |class: &str| {
+        let r = sdu(&[
+            "frequency",
+            "--concept",
+            "coilover",
+            "--form",
+            "thesis",
+            "--points",
+            "2",
+            "--floor-class",
+            class,
+            "--speed",
+            "1",
+            "--format",
+            "json",
+        ]);
+        r.expect_code(0);
+        r.json()
+    };
+    let (c, d) = (run("C"), run("d"));
+    let idx = c["band_indices"].as_array().expect("band_indices");
+    assert_eq!(idx.len(), 3, "{c}");
+    assert_eq!(idx[0]["weighting"], "wk");
+    assert_eq!(idx[2]["band"]["name"], "wheel_hop");
+    for key in [
+        "body_acceleration_rms_m_s2",
+        "body_acceleration_wk_rms_m_s2",
+        "stroke_rms_m",
+        "dynamic_contact_force_rms_n",
+        "floor_rms_m",
+    ] {
+        let (x, y) = (
+            c["floor"][key].as_f64().expect(key),
+            d["floor"][key].as_f64().expect(key),
+        );
+        assert!((y / x - 2.0).abs() < 1e-9, "{key}: {x} {y}");
+    }
+    assert_eq!(c["floor"]["class"], "C");
+    assert_eq!(c["floor"]["speed_m_s"], 1.0);
+    sdu(&["frequency", "--concept", "coilover", "--speed", "1"])
+        .expect_code(2)
+        .stderr_has(&["--speed", "--floor-class"]);
+    sdu(&["frequency", "--concept", "coilover", "--floor-class", "Z"])
+        .expect_code(2)
+        .stderr_has(&["--floor-class"]);
+    sdu(&[
+        "frequency",
+        "--concept",
+        "coilover",
+        "--floor-class",
+        "C",
+        "--speed",
+        "-1",
+    ])
+    .expect_code(2)
+    .stderr_has(&["--speed"]);
+}
+
+/// `sdu frequency --vehicle`: the passive vehicle twin's modes named heave, pitch, roll and
+/// wheel hop; the floor under FL seen at FL is the floor under FR seen at FR (mirror
+/// symmetry); flags that cannot apply exit 2 with the reason.
+#[test]
+fn frequency_of_the_vehicle_twin() {
+    let run = |corner: &str| {
+        let r = sdu(&[
+            "frequency",
+            "--concept",
+            "coilover",
+            "--form",
+            "thesis",
+            "--vehicle",
+            "--corner",
+            corner,
+            "--points",
+            "3",
+            "--format",
+            "json",
+        ]);
+        r.expect_code(0);
+        r.json()
+    };
+    let (fl, fr) = (run("fl"), run("FR"));
+    assert_eq!(fl["frame"], "vehicle");
+    assert_eq!(fr["corner"], "fr");
+    let labels: Vec<&str> = fl["modes"]
+        .as_array()
+        .expect("modes")
+        .iter()
+        .filter_map(|m| m["label"].as_str())
+        .collect();
+    for l in ["heave", "pitch", "roll", "wheel hop"] {
+        assert!(labels.contains(&l), "{l} in {labels:?}");
+    }
+    for k in 0..3 {
+        let m = |j: &serde_json::Value| {
+            j["response"][1]["outputs"][k]["magnitude"]
+                .as_f64()
+                .expect("|H|")
+        };
+        assert!((m(&fl) / m(&fr) - 1.0).abs() < 1e-6, "output {k}");
+    }
+    for (args, flag) in [
+        (&["--corner", "fl"][..], "--corner"),
+        (&["--vehicle", "--frame", "2dof"][..], "--frame"),
+        (&["--vehicle", "--amplitude", "1mm"][..], "--amplitude"),
+        (&["--vehicle", "--corner", "middle"][..], "--corner"),
+    ] {
+        let mut a = vec!["frequency", "--concept", "coilover"];
+        a.extend_from_slice(args);
+        sdu(&a).expect_code(2).stderr_has(&[flag]);
+    }
+}
+
+/// `sdu frequency --vehicle --corner fl --amplitude … --law …`: the stepped sine with the
+/// controller in the loop (the SIL rig on a shaker under FL): the law is named in the JSON,
+/// no fault, the three corner outputs measured; combinations that cannot apply exit 2.
+#[test]
+fn frequency_stepped_sine_with_the_controller_in_the_loop() {
+    let r = sdu(&[
+        "frequency",
+        "--concept",
+        "oleo",
+        "--vehicle",
+        "--corner",
+        "fl",
+        "--amplitude",
+        "1mm",
+        "--law",
+        "passive",
+        "--f-min",
+        "3",
+        "--f-max",
+        "4",
+        "--points",
+        "2",
+        "--format",
+        "json",
+    ]);
+    r.expect_code(0);
+    let j = r.json();
+    assert_eq!(j["stepped_sine_law_in_loop"], "passive");
+    assert_eq!(
+        j["stepped_sine_faults"].as_array().map(Vec::len),
+        Some(0),
+        "{j}"
+    );
+    let outs = j["stepped_sine"][0]["response"][0]["outputs"]
+        .as_array()
+        .expect("outputs");
+    assert_eq!(outs.len(), 3);
+    // Near the linear twin at 3 Hz (1 mm: the oleo's quadratic orifice adds some 7 %).
+    let lin = j["response"][0]["outputs"][0]["magnitude"]
+        .as_f64()
+        .expect("lin");
+    let sine = outs[0]["magnitude"].as_f64().expect("sine");
+    assert!((sine / lin - 1.0).abs() < 0.15, "{sine} vs {lin}");
+    for (args, flag) in [
+        (&["--law", "passive"][..], "--law"),
+        (
+            &[
+                "--vehicle",
+                "--corner",
+                "fl",
+                "--amplitude",
+                "1mm",
+                "--law",
+                "bogus",
+            ][..],
+            "--law",
+        ),
+        (&["--vehicle", "--amplitude", "1mm"][..], "--corner"),
+        (
+            &[
+                "--vehicle",
+                "--corner",
+                "fl",
+                "--amplitude",
+                "1mm",
+                "--f-max",
+                "100",
+            ][..],
+            "--f-max",
+        ),
+        (
+            &[
+                "--vehicle",
+                "--corner",
+                "fl",
+                "--amplitude",
+                "1mm",
+                "--form",
+                "thesis",
+            ][..],
+            "--form physical",
+        ),
+    ] {
+        let mut a = vec!["frequency", "--concept", "oleo"];
+        a.extend_from_slice(args);
+        sdu(&a).expect_code(2).stderr_has(&[flag]);
+    }
+}
+
 /// `sdu frequency`: modes and the Bode table of the linearised quarter car, as JSON and
 /// CSV, the response at 0.5 Hz close to the static gain (a body that follows the floor:
 /// stroke → 0, body acceleration → −ω²·z); bad input exits 2 naming the flag.
