@@ -203,7 +203,7 @@ echo "   node up after $(($(date +%s) - started)) s"
 sweep_args=(--concept coilover,airspring --form thesis --frame 1dof
     --param strut.coilover.stiffness_n_per_m=20000..60000:4
     --param strut.coilover.damping_n_s_per_m=500..3000:3
-    --duration 0.5 --sample-rate 1000)
+    --duration 0.5)
 export SDU=$sdu
 echo "== scripts/cluster/submit-sweep.sh 4 …: a 4-task array (ids 1-4) and the merge after it"
 ids=$("$root/scripts/cluster/submit-sweep.sh" 4 "$work/shards" "${sweep_args[@]}") \

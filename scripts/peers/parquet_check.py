@@ -23,7 +23,7 @@ from common import Fail, run_main, check
 GRID = ["--concept", "coilover,oleo", "--form", "thesis", "--frame", "1dof",
         "--param", "strut.coilover.stiffness_n_per_m=20000..60000:3",
         "--param", "strut.coilover.damping_n_s_per_m=500,1500,3000",
-        "--sample-rate", "1000", "--no-progress"]
+        "--no-progress"]
 
 CATEGORIES = ["concept", "form", "frame", "road"]
 PARAMS = ["strut.coilover.stiffness_n_per_m", "strut.coilover.damping_n_s_per_m"]

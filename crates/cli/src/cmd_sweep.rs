@@ -199,9 +199,12 @@ pub struct SweepRunArgs {
     /// Simulated time per run [s].
     #[arg(long, default_value_t = 3.0, allow_negative_numbers = true)]
     pub duration: f64,
-    /// Sample rate [Hz].
-    #[arg(long, default_value_t = 10_000.0, allow_negative_numbers = true)]
-    pub sample_rate: f64,
+    /// Sample rate [Hz] of the record the physical oleo's plant metrics are read from (final
+    /// stroke, gas masses, reservoir pressure, stepper alarm); default 10 kHz. No other
+    /// metric reads samples (they come from the integration), so it is refused unless the
+    /// sweep has a physical oleo.
+    #[arg(long, allow_negative_numbers = true)]
+    pub sample_rate: Option<f64>,
     /// Integrator relative tolerance.
     #[arg(long, default_value_t = 1e-8, allow_negative_numbers = true)]
     pub rtol: f64,
@@ -325,6 +328,10 @@ fn is_parquet(f: &mut std::fs::File) -> bool {
     parquet
 }
 
+/// The sample rate of the physical oleo's record without `--sample-rate` [Hz] (assumed: the
+/// record rate of `sdu simulate`, which resolves the 0.1 ms valve and stepper events).
+const SAMPLE_RATE_HZ: f64 = 10_000.0;
+
 /// The identity of the sweep: its plan, the run options, every configuration value and
 /// the sdu version (the things that determine the runs' results).
 fn sweep_id(plan: &Plan, a: &SweepRunArgs, base: &sdu_config::Config) -> SweepId {
@@ -335,7 +342,7 @@ fn sweep_id(plan: &Plan, a: &SweepRunArgs, base: &sdu_config::Config) -> SweepId
         "speed {}\nduration {}\nsample_rate {}\nrtol {}\n",
         a.speed.map_or("vehicle.max_speed_m_s".into(), bits),
         bits(a.duration),
-        bits(a.sample_rate),
+        bits(a.sample_rate.unwrap_or(SAMPLE_RATE_HZ)),
         bits(a.rtol)
     ));
     d.push_str(&config_text(base));
@@ -641,7 +648,15 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
     let range = shard.range(total);
     let speed_check = a.speed.unwrap_or(1.0);
     let mode = sil_run::mode(a.full);
-    check_numbers(speed_check, a.duration, a.sample_rate, a.rtol)?;
+    let sample_rate = a.sample_rate.unwrap_or(SAMPLE_RATE_HZ);
+    if a.sample_rate.is_some()
+        && !(parsed.concepts.contains(&Concept::Oleo) && parsed.forms.contains(&Form::Physical))
+    {
+        return Err(Failure::input(anyhow!(
+            "--sample-rate has no effect here: no metric of these runs reads samples (they come from the integration); it applies only to the physical oleo's plant metrics (--concept oleo --form physical)"
+        )));
+    }
+    check_numbers(speed_check, a.duration, sample_rate, a.rtol)?;
     let constraints = a
         .constraints
         .iter()
@@ -670,7 +685,7 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
         road: parsed.roads[pt.categories[3]].clone(),
         speed_m_s: speed,
         duration_s: a.duration,
-        sample_rate_hz: a.sample_rate,
+        sample_rate_hz: sample_rate,
         tol: Tolerances {
             rtol: a.rtol,
             atol: a.rtol * 1e-2,

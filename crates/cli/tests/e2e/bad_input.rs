@@ -589,6 +589,24 @@ const CASES: &[Case] = &[
         ],
         &["--param nonsense", "KEY=LO..HI:N or KEY=A,B,C"],
     ),
+    // No metric of a coil-over run reads samples: the sample rate cannot apply.
+    case(
+        &[
+            "sweep",
+            "--concept",
+            "coilover",
+            "--out",
+            "{D}/s.csv",
+            "--param",
+            "strut.coilover.stiffness_n_per_m=20000..40000:2",
+            "--sample-rate",
+            "1000",
+        ],
+        &[
+            "--sample-rate has no effect here",
+            "--concept oleo --form physical",
+        ],
+    ),
     case(
         &[
             "sweep",

@@ -49,7 +49,8 @@ fn entries(dir: &std::path::Path) -> Vec<String> {
     v
 }
 
-const FAST: &[&str] = &["--duration", "0.3", "--sample-rate", "2000"];
+/// Short runs (no metric reads samples: a sweep takes none, `--sample-rate` is refused).
+const FAST: &[&str] = &["--duration", "0.3"];
 
 #[test]
 fn sweep_rows_equal_single_simulate_runs() {
@@ -507,8 +508,6 @@ pub(crate) fn interrupted_sweep(d: &TempDir, file: &str, wait_s: u64) -> std::pr
                 "strut.coilover.stiffness_n_per_m=20000..60000:2",
                 "--duration",
                 "0.05",
-                "--sample-rate",
-                "1000",
                 "--no-progress",
                 "--out",
                 &out,
@@ -801,4 +800,60 @@ fn a_sil_sweep_over_a_choice_key_equals_the_single_sil_runs() {
     sdu(&["sweep", "--scenario", "nope", "--out", &d.path("w.csv")])
         .expect_code(2)
         .stderr_has(&["no such scenario", "twist"]);
+}
+
+#[test]
+fn the_sample_rate_applies_to_the_physical_oleo_and_nothing_else() {
+    // The physical oleo's plant metrics (final stroke, gas masses, stepper alarm) are read
+    // from its record: `--sample-rate` is accepted there, and its rows equal `sdu simulate`'s
+    // at that rate. (For any other run it is refused: bad_input.rs.)
+    let d = TempDir::new("sweep-rate");
+    let out = d.path("s.csv");
+    sdu(&[
+        "sweep",
+        "--concept",
+        "oleo",
+        "--form",
+        "physical",
+        "--param",
+        "strut.oleo.seal_friction_n=20,60",
+        "--duration",
+        "0.3",
+        "--sample-rate",
+        "2000",
+        "--out",
+        &out,
+        "--no-progress",
+    ])
+    .expect_code(0);
+    let (h, rows) = read_csv(&out);
+    assert_eq!(rows.len(), 2);
+    let col = |n: &str| h.iter().position(|x| x == n).expect(n);
+    let stroke = col("final_absolute_stroke_m");
+    for r in &rows {
+        let f = &r[col("strut.oleo.seal_friction_n")];
+        let s = sdu(&[
+            "simulate",
+            "--concept",
+            "oleo",
+            "--form",
+            "physical",
+            "--set",
+            &format!("strut.oleo.seal_friction_n={f}"),
+            "--duration",
+            "0.3",
+            "--sample-rate",
+            "2000",
+            "--format",
+            "json",
+            "--out",
+            &d.path(&format!("sim{f}")),
+        ]);
+        s.expect_code(0);
+        let want = s.json()["final_absolute_stroke_m"]
+            .as_f64()
+            .expect("final stroke");
+        let got: f64 = r[stroke].parse().expect("number");
+        assert_eq!(got.to_bits(), want.to_bits(), "{f}");
+    }
 }

@@ -10,7 +10,8 @@ use parquet::file::reader::{FileReader, SerializedFileReader};
 use parquet::record::Field;
 use std::collections::BTreeMap;
 
-const FAST: &[&str] = &["--duration", "0.3", "--sample-rate", "2000"];
+/// Short runs (no metric reads samples: a sweep takes none, `--sample-rate` is refused).
+const FAST: &[&str] = &["--duration", "0.3"];
 
 /// The arguments of a 6-run sweep (two frames × three stiffnesses) to `out`.
 fn small(out: &str, extra: &[&str]) -> Vec<String> {
