@@ -4,7 +4,7 @@
 //! height, over a logarithmic frequency grid.
 
 use crate::args::{parse_concept, parse_form, parse_frame};
-use crate::output::{ensure_dir, persist, temp_beside, write_atomic};
+use crate::output::{ensure_dir, persist, table, temp_beside, write_atomic};
 use crate::{Failure, Format, GlobalOpts, load_config};
 use anyhow::anyhow;
 use clap::Args;
@@ -710,38 +710,4 @@ fn parse_amplitude(s: &str, p: &sdu_model::UnitParams) -> Result<f64, Failure> {
         )));
     }
     Ok(v)
-}
-
-/// A plain or Markdown table.
-fn table(md: bool, head: &[&str], rows: &[Vec<String>]) -> String {
-    if md {
-        let mut s = format!("| {} |\n|{}\n", head.join(" | "), "---|".repeat(head.len()));
-        for r in rows {
-            s.push_str(&format!("| {} |\n", r.join(" | ")));
-        }
-        return s;
-    }
-    let w: Vec<usize> = (0..head.len())
-        .map(|i| {
-            rows.iter()
-                .map(|r| r[i].chars().count())
-                .chain([head[i].chars().count()])
-                .max()
-                .unwrap_or(0)
-        })
-        .collect();
-    let line = |v: Vec<&str>| {
-        v.iter()
-            .zip(&w)
-            .map(|(c, w)| format!("{c:>w$}"))
-            .collect::<Vec<_>>()
-            .join("  ")
-    };
-    let mut s = line(head.to_vec());
-    s.push('\n');
-    for r in rows {
-        s.push_str(&line(r.iter().map(String::as_str).collect()));
-        s.push('\n');
-    }
-    s
 }

@@ -5,7 +5,7 @@
 //! (a result: the report is printed), 2 bad input.
 
 use crate::args::{parse_concept, parse_form};
-use crate::output::{check_output_file, ensure_dir, write_atomic};
+use crate::output::{check_output_file, ensure_dir, table, write_atomic};
 use crate::{Failure, Format, GlobalOpts, load_config};
 use anyhow::anyhow;
 use clap::Args;
@@ -269,39 +269,6 @@ fn render(r: &FitReport, md: bool, data: &str) -> Result<(), Failure> {
     }
     outln!("{}", verdict(r));
     Ok(())
-}
-
-fn table(md: bool, head: &[&str], rows: &[Vec<String>]) -> String {
-    if md {
-        let mut s = format!("| {} |\n|{}\n", head.join(" | "), "---|".repeat(head.len()));
-        for r in rows {
-            s.push_str(&format!("| {} |\n", r.join(" | ")));
-        }
-        return s;
-    }
-    let w: Vec<usize> = (0..head.len())
-        .map(|i| {
-            rows.iter()
-                .map(|r| r.get(i).map_or(0, |c| c.chars().count()))
-                .chain([head[i].chars().count()])
-                .max()
-                .unwrap_or(0)
-        })
-        .collect();
-    let line = |v: Vec<&str>| {
-        v.iter()
-            .zip(&w)
-            .map(|(c, w)| format!("{c:>w$}"))
-            .collect::<Vec<_>>()
-            .join("  ")
-    };
-    let mut s = line(head.to_vec());
-    s.push('\n');
-    for r in rows {
-        s.push_str(&line(r.iter().map(String::as_str).collect()));
-        s.push('\n');
-    }
-    s
 }
 
 /// Measured vs fitted force and (where fitted) gas pressure over time, stacked.

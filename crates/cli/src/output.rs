@@ -150,6 +150,40 @@ macro_rules! outln {
     };
 }
 
+/// A plain (right-aligned columns) or Markdown table of `head` and `rows`.
+pub fn table(md: bool, head: &[&str], rows: &[Vec<String>]) -> String {
+    if md {
+        let mut s = format!("| {} |\n|{}\n", head.join(" | "), "---|".repeat(head.len()));
+        for r in rows {
+            s.push_str(&format!("| {} |\n", r.join(" | ")));
+        }
+        return s;
+    }
+    let w: Vec<usize> = (0..head.len())
+        .map(|i| {
+            rows.iter()
+                .map(|r| r.get(i).map_or(0, |c| c.chars().count()))
+                .chain([head[i].chars().count()])
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    let line = |v: Vec<&str>| {
+        v.iter()
+            .zip(&w)
+            .map(|(c, w)| format!("{c:>w$}"))
+            .collect::<Vec<_>>()
+            .join("  ")
+    };
+    let mut s = line(head.to_vec());
+    s.push('\n');
+    for r in rows {
+        s.push_str(&line(r.iter().map(String::as_str).collect()));
+        s.push('\n');
+    }
+    s
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
