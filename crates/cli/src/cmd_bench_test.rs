@@ -7,7 +7,11 @@ use crate::output::{check_output_file, write_atomic};
 use crate::{Failure, Format, GlobalOpts, load_config};
 use anyhow::anyhow;
 use clap::Args;
-use sdu_identify::{BenchSpec, Noise, Programme};
+use sdu_identify::{BenchSpec, DropTest, Noise, Programme};
+
+/// Record length after the release of a drop when `--duration` is not given [s] (assumed:
+/// 2 s, the oleo under the unit's load settles within about 1 s of a 20 mm drop).
+const DEFAULT_DROP_DURATION_S: f64 = 2.0;
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -21,7 +25,15 @@ are the configuration's (`--config`, `--set`). docs/identify.md.
 Examples:
   sdu bench-test --programme sine --amplitude 5mm --frequency 1,2 --out bench.csv
   sdu bench-test --programme sine --amplitude 5mm --sweep 0.5..3 --duration 8 --out chirp.csv
-  sdu bench-test --programme triangle --amplitude 5mm --speed 0.01,0.03 --force-noise-n 20 --out tri.csv"
+  sdu bench-test --programme triangle --amplitude 5mm --speed 0.01,0.03 --force-noise-n 20 --out tri.csv
+  sdu bench-test --programme drop --drop-height 20mm --duration 2 --out drop.csv
+
+Drop: the record starts at rest at the static position, the rig lifts the load off over 2 s \
+(the strut extends to full extension, where it carries nothing), the mass is released \
+--drop-height above the strut top and lands on it; the stroke is then the result of the mass \
+on the strut. Before contact the strut stands at full extension: stroke_m = its free stroke \
+(< 0), force_n = minus the static preload (an unloaded strut on a load cell tared at the \
+static load)."
 )]
 pub struct BenchTestArgs {
     /// Strut concept on the bench: coilover, airspring, servo, hydropneumatic, oleo.
@@ -30,21 +42,30 @@ pub struct BenchTestArgs {
     /// Model form: thesis, physical.
     #[arg(long, default_value = "physical")]
     pub form: String,
-    /// Programme: sine (a frequency list or a sweep), triangle (constant-velocity strokes).
+    /// Programme: sine (a frequency list or a sweep), triangle (constant-velocity strokes),
+    /// drop (a mass dropped onto the strut).
     #[arg(long, default_value = "sine")]
     pub programme: String,
-    /// Stroke amplitude about the static position, with its unit: `5mm` or `0.005m`.
-    #[arg(long, default_value = "5mm")]
-    pub amplitude: String,
+    /// Sine, triangle: stroke amplitude about the static position, with its unit: `5mm` or
+    /// `0.005m` [default: 5mm].
+    #[arg(long)]
+    pub amplitude: Option<String>,
     /// Sine: frequencies [Hz], played in order, e.g. `0.5,1,2`.
     #[arg(long, value_delimiter = ',', value_name = "HZ")]
     pub frequency: Vec<f64>,
     /// Sine: a linear sweep `F0..F1` [Hz] over `--duration` instead of a frequency list.
     #[arg(long, value_name = "F0..F1")]
     pub sweep: Option<String>,
-    /// Sweep duration [s].
+    /// Sweep duration [s]; drop: the record after the release [s] (default 2).
     #[arg(long, value_name = "S")]
     pub duration: Option<f64>,
+    /// Drop: free fall before contact, with its unit: `20mm` or `0.02m`, 0 ..= 1 m
+    /// [default: 20mm].
+    #[arg(long, value_name = "LENGTH")]
+    pub drop_height: Option<String>,
+    /// Drop: the dropped mass [kg], above 0, at most 1000 [default: unit.sprung_mass_kg].
+    #[arg(long, value_name = "KG")]
+    pub drop_mass: Option<f64>,
     /// Triangle: stroke speeds [m/s], played in order, e.g. `0.01,0.05`.
     #[arg(long, value_delimiter = ',', value_name = "M_S")]
     pub speed: Vec<f64>,
@@ -75,6 +96,11 @@ pub struct BenchTestArgs {
 }
 
 fn parse_length_m(flag: &str, s: &str) -> Result<f64, Failure> {
+    parse_length_from_m(flag, s, false)
+}
+
+/// A length with its unit; `zero_ok`: 0 allowed (a drop height).
+fn parse_length_from_m(flag: &str, s: &str, zero_ok: bool) -> Result<f64, Failure> {
     let t = s.trim();
     let (num, scale) = if let Some(n) = t.strip_suffix("mm") {
         (n, 1e-3)
@@ -88,12 +114,13 @@ fn parse_length_m(flag: &str, s: &str) -> Result<f64, Failure> {
     num.trim()
         .parse::<f64>()
         .ok()
-        .filter(|v| v.is_finite() && *v > 0.0)
+        .filter(|v| v.is_finite() && (*v > 0.0 || (zero_ok && *v == 0.0)))
         .map(|v| v * scale)
         .ok_or_else(|| {
             Failure::input(anyhow!(
-                "{flag} {s}: `{}` is not a length above 0",
-                num.trim()
+                "{flag} {s}: `{}` is not a length {}",
+                num.trim(),
+                if zero_ok { "of 0 or more" } else { "above 0" }
             ))
         })
 }
@@ -108,8 +135,19 @@ pub fn run(g: &GlobalOpts, a: &BenchTestArgs) -> Result<(), Failure> {
         parse_concept(&a.model).map_err(|e| Failure::input(anyhow!("--model {}: {e}", a.model)))?;
     let form =
         parse_form(&a.form).map_err(|e| Failure::input(anyhow!("--form {}: {e}", a.form)))?;
-    let amplitude_m = parse_length_m("--amplitude", &a.amplitude)?;
-    let programme = match a.programme.trim() {
+    let programme_name = a.programme.trim();
+    if programme_name != "drop" {
+        for (set, flag) in [
+            (a.drop_height.is_some(), "--drop-height"),
+            (a.drop_mass.is_some(), "--drop-mass"),
+        ] {
+            if set {
+                return Err(refuse(flag, programme_name));
+            }
+        }
+    }
+    let amplitude_m = parse_length_m("--amplitude", a.amplitude.as_deref().unwrap_or("5mm"))?;
+    let programme = match programme_name {
         "sine" => {
             if !a.speed.is_empty() {
                 return Err(refuse("--speed", "sine"));
@@ -181,13 +219,42 @@ pub fn run(g: &GlobalOpts, a: &BenchTestArgs) -> Result<(), Failure> {
             }
         }
         "drop" => {
-            return Err(Failure::input(anyhow!(
-                "--programme drop is not available yet: a drop test needs a 1-DOF mass on the strut (the stroke is then a result, not imposed); docs/identify.md"
-            )));
+            for (set, flag) in [
+                (a.amplitude.is_some(), "--amplitude"),
+                (!a.frequency.is_empty(), "--frequency"),
+                (a.sweep.is_some(), "--sweep"),
+                (!a.speed.is_empty(), "--speed"),
+                (a.cycles.is_some(), "--cycles"),
+            ] {
+                if set {
+                    return Err(refuse(flag, "drop (the stroke is a result, not imposed)"));
+                }
+            }
+            let height_m = parse_length_from_m(
+                "--drop-height",
+                a.drop_height.as_deref().unwrap_or("20mm"),
+                true,
+            )?;
+            let d = DropTest {
+                height_m,
+                mass_kg: a.drop_mass,
+                duration_s: a.duration.unwrap_or(DEFAULT_DROP_DURATION_S),
+            };
+            // Name the flag of a value out of range (the library names the value).
+            if let Err(e) = d.check() {
+                let sdu_identify::programme::ProgrammeError::Bad { what, .. } = &e;
+                let flag = match *what {
+                    sdu_identify::drop::HEIGHT => "--drop-height",
+                    sdu_identify::drop::MASS => "--drop-mass",
+                    _ => "--duration",
+                };
+                return Err(Failure::input(anyhow!("{flag}: {e}")));
+            }
+            Programme::Drop(d)
         }
         p => {
             return Err(Failure::input(anyhow!(
-                "--programme {p}: allowed sine, triangle"
+                "--programme {p}: allowed sine, triangle, drop"
             )));
         }
     };
@@ -205,10 +272,14 @@ pub fn run(g: &GlobalOpts, a: &BenchTestArgs) -> Result<(), Failure> {
         },
         seed: a.seed,
     };
-    let data = sdu_identify::generate(cfg.unit(), &spec).map_err(|e| match e {
-        sdu_identify::BenchError::Twin(_) => Failure::run(e),
-        _ => Failure::input(e),
-    })?;
+    let (data, drop_run) =
+        sdu_identify::bench::generate_run(cfg.unit(), &spec).map_err(|e| match e {
+            sdu_identify::BenchError::Twin(_)
+            | sdu_identify::BenchError::Drop(sdu_identify::drop::DropError::NonFinite { .. }) => {
+                Failure::run(e)
+            }
+            _ => Failure::input(e),
+        })?;
     write_atomic(&a.out, data.to_csv().as_bytes()).map_err(Failure::run)?;
     let prefix = format!("strut.{}.", concept.name());
     let truth: Vec<(&str, String)> = cfg
@@ -228,6 +299,16 @@ pub fn run(g: &GlobalOpts, a: &BenchTestArgs) -> Result<(), Failure> {
                 "sample_rate_hz": a.sample_rate_hz,
                 "columns": sdu_identify::data::COLUMNS.iter().take(if data.gas_pressure_gauge_pa.is_some() { 4 } else { 3 }).collect::<Vec<_>>(),
                 "noise": {"force_n": a.force_noise_n, "pressure_pa": a.pressure_noise_pa, "stroke_m": a.stroke_noise_m, "seed": a.seed},
+                "drop": drop_run.as_ref().map(|r| serde_json::json!({
+                    "mass_kg": r.mass_kg,
+                    "free_stroke_m": r.free_stroke_m,
+                    "release_s": sdu_identify::drop::LIFT_DURATION_S,
+                    "contact_s": r.contact_s,
+                    "landing_speed_m_s": r.landing_speed_m_s,
+                    "peak_stroke_m": r.peak_stroke_m,
+                    "peak_s": r.peak_s,
+                    "separations": r.separations,
+                })),
                 "parameters": truth.iter().map(|(k, v)| (k.to_string(), serde_json::Value::String(v.clone()))).collect::<serde_json::Map<_, _>>(),
             });
             outln!(
@@ -254,6 +335,19 @@ pub fn run(g: &GlobalOpts, a: &BenchTestArgs) -> Result<(), Failure> {
                 a.stroke_noise_m,
                 a.seed
             );
+            if let Some(r) = &drop_run {
+                outln!(
+                    "drop: {} kg released at {} s, lands at {:.4} s at {:.3} m/s on the strut at full extension ({:.2} mm from static); peak stroke {:.3} mm at {:.4} s; {} separation(s)",
+                    r.mass_kg,
+                    sdu_identify::drop::LIFT_DURATION_S,
+                    r.contact_s,
+                    r.landing_speed_m_s,
+                    r.free_stroke_m * 1e3,
+                    r.peak_stroke_m * 1e3,
+                    r.peak_s,
+                    r.separations
+                );
+            }
             outln!("true parameters:");
             for (k, v) in &truth {
                 outln!("{}{k} = {v}", if md { "- " } else { "  " });

@@ -1,15 +1,18 @@
 //! `sdu bench-test`: a strut bench record generated from the twin — the "measurement" whose
 //! true parameters are known, so the identification can be checked against them.
 //!
-//! The bench imposes the stroke of a [`Programme`] (from the static position, + compression);
+//! The bench imposes the stroke of a [`Programme`] (from the static position, + compression;
+//! for [`Programme::Drop`] the stroke is instead the result of a mass dropped onto the strut,
+//! [`crate::drop`]);
 //! the strut model integrates its internal states under it ([`crate::twin`]); the record
 //! samples the stroke, the force and (where the model has one) the gas pressure at
 //! `sample_rate_hz`, each with Gaussian sensor noise of its own standard deviation from a
 //! seeded ChaCha8 stream (Box–Muller), so a record is reproducible from its seed.
 
 use crate::data::BenchData;
+use crate::drop::{DropError, DropRun, DropTest};
 use crate::programme::{Plan, Programme, ProgrammeError};
-use crate::twin::{TwinError, simulate};
+use crate::twin::{Trace, TwinError, simulate};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use sdu_model::UnitParams;
@@ -73,6 +76,9 @@ pub enum BenchError {
     /// The simulation failed.
     #[error("simulation: {0}")]
     Twin(#[from] TwinError),
+    /// The drop could not be simulated.
+    #[error("drop: {0}")]
+    Drop(#[from] DropError),
 }
 
 /// One standard normal deviate (Box–Muller; `u1` in (0, 1]).
@@ -84,7 +90,27 @@ fn gauss(rng: &mut ChaCha8Rng) -> f64 {
 
 /// Generate the record of `spec` for the unit `unit`.
 pub fn generate(unit: &UnitParams, spec: &BenchSpec) -> Result<BenchData, BenchError> {
-    let plan: Plan = spec.programme.plan()?;
+    generate_run(unit, spec).map(|(d, _)| d)
+}
+
+/// Generate the record of `spec` and, for a drop, what happened in it ([`DropRun`]: the
+/// free stroke, the peak, the separations; its signals are the noise-free record).
+pub fn generate_run(
+    unit: &UnitParams,
+    spec: &BenchSpec,
+) -> Result<(BenchData, Option<DropRun>), BenchError> {
+    // An imposed stroke (Ok) or a drop (Err: no plan, the stroke is a result).
+    let source: Result<Plan, DropTest> = match &spec.programme {
+        Programme::Drop(d) => {
+            d.check()?;
+            Err(*d)
+        }
+        p => Ok(p.plan()?),
+    };
+    let duration_s = match &source {
+        Ok(p) => p.duration_s(),
+        Err(d) => d.total_duration_s(),
+    };
     let fs = spec.sample_rate_hz;
     if !(fs.is_finite() && fs > 0.0) {
         return Err(BenchError::Bad {
@@ -106,7 +132,7 @@ pub fn generate(unit: &UnitParams, spec: &BenchSpec) -> Result<BenchData, BenchE
             });
         }
     }
-    let samples_f = (plan.duration_s() * fs).floor() + 1.0;
+    let samples_f = (duration_s * fs).floor() + 1.0;
     if samples_f > MAX_SAMPLES as f64 {
         return Err(BenchError::Bad {
             what: "samples (duration × sample rate)",
@@ -118,7 +144,27 @@ pub fn generate(unit: &UnitParams, spec: &BenchSpec) -> Result<BenchData, BenchE
     let samples = samples_f as usize;
     let times: Vec<f64> = (0..samples).map(|i| i as f64 / fs).collect();
     let model = StrutModel::build(spec.concept, spec.form, unit)?;
-    let trace = simulate(&model, &plan, &times, MAX_STEP_S.min(1.0 / fs))?;
+    let (stroke, trace, run) = match &source {
+        Ok(plan) => {
+            let trace = simulate(&model, plan, &times, MAX_STEP_S.min(1.0 / fs))?;
+            let stroke: Vec<f64> = times.iter().map(|&t| plan.at(t).stroke_m).collect();
+            (stroke, trace, None)
+        }
+        Err(d) => {
+            // The strut's static preload: the sprung weight through the motion ratio, as
+            // `StrutModel::build` charges it.
+            let preload_n = unit.sprung_mass_kg * unit.gravity_m_s2 / unit.motion_ratio;
+            let mass_kg = d.mass_kg.unwrap_or(unit.sprung_mass_kg);
+            let mut run =
+                crate::drop::simulate(&model, preload_n, unit.gravity_m_s2, mass_kg, d, &times)?;
+            let trace = Trace {
+                force_n: core::mem::take(&mut run.force_n),
+                gas_pressure_gauge_pa: run.gas_pressure_gauge_pa.take(),
+            };
+            let stroke = core::mem::take(&mut run.stroke_m);
+            (stroke, trace, Some(run))
+        }
+    };
     let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
     let mut data = BenchData {
         time_s: times.clone(),
@@ -130,10 +176,8 @@ pub fn generate(unit: &UnitParams, spec: &BenchSpec) -> Result<BenchData, BenchE
             .map(|_| Vec::with_capacity(samples)),
     };
     let n = spec.noise;
-    for (i, &t) in times.iter().enumerate() {
-        let k = plan.at(t);
-        data.stroke_m
-            .push(k.stroke_m + n.stroke_m * gauss(&mut rng));
+    for (i, &s) in stroke.iter().enumerate() {
+        data.stroke_m.push(s + n.stroke_m * gauss(&mut rng));
         data.force_n
             .push(trace.force_n[i] + n.force_n * gauss(&mut rng));
         if let (Some(out), Some(p)) = (
@@ -143,5 +187,11 @@ pub fn generate(unit: &UnitParams, spec: &BenchSpec) -> Result<BenchData, BenchE
             out.push(p[i] + n.pressure_pa * gauss(&mut rng));
         }
     }
-    Ok(data)
+    let run = run.map(|mut r| {
+        r.stroke_m = stroke;
+        r.force_n = trace.force_n;
+        r.gas_pressure_gauge_pa = trace.gas_pressure_gauge_pa;
+        r
+    });
+    Ok((data, run))
 }

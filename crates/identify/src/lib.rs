@@ -8,6 +8,8 @@
 //!
 //! - [`programme`]: the bench's imposed stroke (sine blocks, a chirp, constant-velocity
 //!   strokes), in closed form;
+//! - [`drop`]: the drop test, a mass dropped onto the strut: the stroke a result of the
+//!   1-DOF mass on the strut, with unilateral contact;
 //! - [`twin`]: the strut model under an imposed stroke, its internal states integrated
 //!   (RK4 from `sdu-ode`), sampled as a bench samples;
 //! - [`bench`]: a synthetic bench record from the twin, with seeded Gaussian sensor noise;
@@ -25,11 +27,13 @@
 pub mod bench;
 pub mod data;
 pub mod derivative;
+pub mod drop;
 pub mod fit;
 pub mod programme;
 pub mod twin;
 
 pub use bench::{BenchError, BenchSpec, Noise, generate};
 pub use data::{BenchData, ColumnMap, DataError};
+pub use drop::DropTest;
 pub use fit::{FitError, FitReport, FitSpec, fit, overlay_toml};
 pub use programme::{Kinematics, Programme};

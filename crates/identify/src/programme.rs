@@ -66,6 +66,8 @@ pub enum Programme {
         /// Full strokes (down and up) per speed (≥ 1).
         cycles: u32,
     },
+    /// A drop test: the stroke is a result, not imposed ([`crate::drop`]).
+    Drop(crate::drop::DropTest),
 }
 
 /// One velocity segment: a raised-cosine change from `v0` to `v1` over `duration_s`
@@ -237,18 +239,27 @@ impl Plan {
 }
 
 impl Programme {
-    /// The largest stroke amplitude [m].
-    pub fn amplitude_m(&self) -> f64 {
+    /// The largest stroke amplitude [m] of an imposed programme (`None` for a drop).
+    pub fn amplitude_m(&self) -> Option<f64> {
         match self {
             Programme::Sine { amplitude_m, .. }
             | Programme::Sweep { amplitude_m, .. }
-            | Programme::Triangle { amplitude_m, .. } => *amplitude_m,
+            | Programme::Triangle { amplitude_m, .. } => Some(*amplitude_m),
+            Programme::Drop(_) => None,
         }
     }
 
-    /// Lay the programme out in time, checking its values.
+    /// Lay an imposed programme out in time, checking its values (a drop has no imposed
+    /// stroke: refused).
     pub fn plan(&self) -> Result<Plan, ProgrammeError> {
-        positive("amplitude [m]", self.amplitude_m())?;
+        let Some(amplitude_m) = self.amplitude_m() else {
+            return Err(bad(
+                "programme",
+                "drop",
+                "a drop test imposes no stroke (its stroke is a result: sdu_identify::drop)",
+            ));
+        };
+        positive("amplitude [m]", amplitude_m)?;
         let mut blocks = Vec::new();
         let mut t = 0.0;
         match self {
@@ -321,6 +332,7 @@ impl Programme {
                     blocks.push(Block::Segments(segs));
                 }
             }
+            Programme::Drop(_) => {}
         }
         Ok(Plan {
             blocks,
@@ -380,7 +392,7 @@ mod tests {
             let (a, b, c) = (plan.at(t - h), plan.at(t), plan.at(t + h));
             let rate = (c.stroke_m - a.stroke_m) / (2.0 * h);
             let acc = (c.stroke_rate_m_s - a.stroke_rate_m_s) / (2.0 * h);
-            let scale = p.amplitude_m();
+            let scale = p.amplitude_m().expect("imposed");
             assert!(
                 (rate - b.stroke_rate_m_s).abs() < 1e-6 * scale.max(1.0) * 100.0,
                 "rate at {t}"

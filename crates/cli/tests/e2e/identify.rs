@@ -166,3 +166,116 @@ fn a_parameter_without_effect_exits_1_named_and_writes_no_overlay() {
         .stderr_has(&["not written", "strut.oleo.end_stop_damping_n_s_per_m"]);
     assert!(!std::path::Path::new(&toml).exists());
 }
+
+#[test]
+fn a_drop_record_round_trips_through_identify() {
+    // A release from zero height (a step load: the stroke rate is continuous at contact,
+    // docs/identify.md "Drop records").
+    let dir = TempDir::new("identify-drop");
+    let data = dir.path("drop.csv");
+    let mut args: Vec<String> = [
+        "bench-test",
+        "--programme",
+        "drop",
+        "--drop-height",
+        "0mm",
+        "--duration",
+        "2",
+        "--force-noise-n",
+        "20",
+        "--pressure-noise-pa",
+        "2000",
+        "--stroke-noise-m",
+        "1e-6",
+        "--seed",
+        "3",
+        "--format",
+        "json",
+        "--out",
+        &data,
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    for (k, v) in TRUTH {
+        args.push("--set".into());
+        args.push(format!("{k}={v}"));
+    }
+    let b = sdu(&args);
+    b.expect_code(0);
+    let j = b.json();
+    assert_eq!(j["drop"]["mass_kg"], 250.0);
+    assert!(j["drop"]["free_stroke_m"].as_f64().expect("free stroke") < -0.02);
+    let r = sdu(&[
+        "identify", "--data", &data, "--fit", FIT, "--format", "json",
+    ]);
+    r.expect_code(0);
+    let j = r.json();
+    assert_eq!(j["identifiable"], true);
+    let params = j["parameters"].as_array().expect("parameters");
+    for ((key, truth), p) in TRUTH.iter().zip(params) {
+        let v = p["value"].as_f64().expect("value");
+        let se = p["std_error"].as_f64().expect("std error");
+        assert!(
+            (v - truth).abs() <= 3.0 * se,
+            "{key} = {v} ± {se}, truth {truth}"
+        );
+    }
+}
+
+#[test]
+fn drop_flags_out_of_range_or_with_another_programme_exit_2_naming_the_flag() {
+    let dir = TempDir::new("identify-drop-bad");
+    let out = dir.path("d.csv");
+    for (extra, needle) in [
+        (
+            &["--programme", "drop", "--drop-height", "2m"][..],
+            "--drop-height",
+        ),
+        (
+            &["--programme", "drop", "--drop-height=-1mm"][..],
+            "--drop-height",
+        ),
+        (
+            &["--programme", "drop", "--drop-height", "20"][..],
+            "--drop-height",
+        ),
+        (
+            &["--programme", "drop", "--drop-mass", "0"][..],
+            "--drop-mass",
+        ),
+        (
+            &["--programme", "drop", "--drop-mass", "1e4"][..],
+            "--drop-mass",
+        ),
+        (
+            &["--programme", "drop", "--duration", "0"][..],
+            "--duration",
+        ),
+        (
+            &["--programme", "drop", "--amplitude", "5mm"][..],
+            "--amplitude does not apply",
+        ),
+        (
+            &["--programme", "drop", "--frequency", "1"][..],
+            "--frequency does not apply",
+        ),
+        (
+            &["--programme", "drop", "--cycles", "3"][..],
+            "--cycles does not apply",
+        ),
+        (
+            &["--programme", "sine", "--drop-mass", "100"][..],
+            "--drop-mass does not apply",
+        ),
+        (
+            &["--programme", "triangle", "--drop-height", "1mm"][..],
+            "--drop-height does not apply",
+        ),
+    ] {
+        let mut args = vec!["bench-test"];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["--out", &out]);
+        bad_input(&args, &[needle]);
+    }
+}
