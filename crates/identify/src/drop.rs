@@ -160,7 +160,8 @@ pub struct DropRun {
     pub contact_s: f64,
     /// Landing speed [m/s], `√(2·g·h)`.
     pub landing_speed_m_s: f64,
-    /// Largest stroke after contact [m], tracked on every integration step.
+    /// Largest stroke after contact [m], tracked on every integration step (the full
+    /// extension when the record ends before contact).
     pub peak_stroke_m: f64,
     /// Time of the largest stroke [s].
     pub peak_s: f64,
@@ -181,6 +182,12 @@ pub enum DropError {
     NoFreeLength {
         /// The extension searched [m].
         max_m: f64,
+    },
+    /// The sample times are not strictly increasing.
+    #[error("sample times must be strictly increasing (sample {index})")]
+    Times {
+        /// Index of the offending sample.
+        index: usize,
     },
     /// The model gave a non-finite force or state.
     #[error("the model's force or state became non-finite at t = {t_s} s")]
@@ -348,8 +355,8 @@ impl OdeSystem<N> for Sys<'_> {
     }
 }
 
-/// The free stroke (full extension) of `model` under static preload `preload_n`, and the
-/// internal states there: march out of the static position at [`SEARCH_RATE_M_S`] until
+/// The free stroke (full extension) of the strut under its static preload: march out of
+/// the static position at [`SEARCH_RATE_M_S`], the internal states integrating, until
 /// `W + F(s, 0) ≤ 0`, then bisect inside the last step.
 fn free_stroke(sys: &mut Sys<'_>, y0: &[f64; N]) -> Result<f64, DropError> {
     struct March<'a, 'b> {
@@ -378,6 +385,7 @@ fn free_stroke(sys: &mut Sys<'_>, y0: &[f64; N]) -> Result<f64, DropError> {
         }
         if w + sys.force(y[S], 0.0, &y).force_n <= 0.0 {
             let (mut lo, mut hi) = (0.0, h);
+            // 50 halvings of the 1 µm step: 10⁻²¹ m, below f64's resolution of the stroke.
             for _ in 0..50 {
                 let mid = 0.5 * (lo + hi);
                 let mut z = prev;
@@ -433,7 +441,7 @@ pub fn simulate(
         mass_kg,
         contact_s,
         landing_speed_m_s: landing,
-        peak_stroke_m: f64::NEG_INFINITY,
+        peak_stroke_m: free_m,
         peak_s: contact_s,
         separations: 0,
     };
@@ -443,8 +451,8 @@ pub fn simulate(
     let mut t = 0.0;
     sys.mode = Mode::Lift { free_m };
     for (i, &ts) in times_s.iter().enumerate() {
-        if i > 0 && ts <= times_s[i - 1] {
-            return Err(DropError::NonFinite { t_s: ts });
+        if i > 0 && ts.partial_cmp(&times_s[i - 1]) != Some(core::cmp::Ordering::Greater) {
+            return Err(DropError::Times { index: i });
         }
         while t < ts {
             // The next phase boundary, if it falls before the sample.

@@ -211,6 +211,12 @@ fn a_drop_from_height_shows_in_the_force_residual_the_fit_cannot_follow_the_impa
             .iter()
             .find(|c| c.name == "force_n")
             .expect("force channel");
+        // The friction the smeared rates ask for is pushed onto its lower bound: reported.
+        assert!(
+            r.identifiability.at_bound == vec!["strut.oleo.seal_friction_n".to_string()],
+            "seed {seed}: {:?}",
+            r.identifiability
+        );
         assert!(
             force.rms_fit > 20.0 * NOISE.force_n,
             "seed {seed}: force rms {}",
