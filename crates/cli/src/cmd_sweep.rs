@@ -10,8 +10,8 @@ use crate::{Failure, Format, GlobalOpts, load_config};
 use anyhow::anyhow;
 use clap::{Args, Subcommand};
 use sdu_design::sweep::{
-    self, Axis, Candidate, Category, Completion, Constraint, CsvLayout, Executed, Objective, Plan,
-    Sampling, Shard, ShardHeader, SweepId, TopK,
+    self, Axis, Candidate, Category, ColumnKind, Completion, Constraint, CsvLayout, Executed,
+    Objective, Plan, Sampling, Shard, ShardHeader, SweepId, TopK,
 };
 use sdu_ode::Tolerances;
 use sdu_sil::scenario::{NoProgress, ScenarioName};
@@ -35,12 +35,13 @@ Parameters (--param, repeatable): any configuration key (`sdu config schema`):
 Categories (comma lists, crossed with the parameters): --concept, --form, --frame, --road.
 
 Output: a CSV whose first line is a comment that identifies it,
-  # sdu-sweep format=1 sweep=<16 hex digits> shard=I/N runs=A..B total=T state=complete
+  # sdu-sweep format=1 sweep=<16 hex> config=<16 hex> shard=I/N runs=A..B total=T state=complete
 (skip it: pandas `read_csv(f, skiprows=1)`, pyarrow `ReadOptions(skip_rows=1)`), then the
 header and one row per run, in run order: run, the categories, the parameters, status (ok
 or the error), then every metric of `sdu simulate` (SI, unit in the name). `sweep` is a
 hash of everything that determines the runs (parameters, sampling and seed, categories,
-run options, the whole configuration, the sdu version); runs=A..B are runs A to B-1.
+run options, the whole configuration, the sdu version), `config` of the configuration
+alone; runs=A..B are runs A to B-1.
 Results stream to the file as they complete; memory does not grow with the run count.
 --out is checked before the first run (a directory, or a missing directory, is refused).
 
@@ -51,7 +52,8 @@ NaN where the CSV cell is empty (no nulls). The first line's facts go in the fil
 CSV's first line), sdu-sweep.sweep, .shard, .runs, .total, .state (complete or
 interrupted), .done (the runs held), .config (the configuration's hash), .format,
 .sdu_version. A contradiction (--out-format csv --out x.parquet) is refused. CSV is the
-default; `sweep merge` takes CSV shards (docs/design.md, `## sdu sweep`).
+default; `sweep merge` takes CSV shards and writes CSV or, with --out FILE.parquet, this
+same Parquet file (docs/design.md, `## sdu sweep`).
 
 SIGINT/SIGTERM: the sweep stops after the runs in progress, writes the finished rows (a
 gapless prefix of the runs) to --out with `state=interrupted done=A..C` in its first line
@@ -63,9 +65,9 @@ Several machines: run `--shard I/N` (1-based) on each, or under a job scheduler
 `--shard auto/N`, the shard from the task's index: a Slurm job array (`sbatch
 --array=0-(N-1)` or `1-N`; SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN, the array's task
 count must be N) or a Kubernetes Indexed Job (JOB_COMPLETION_INDEX, 0-based, completions N);
-a missing or bad variable is bad input. Then `sdu sweep merge shard-*.csv --out all.csv`;
-the merge equals the unsharded sweep, byte for byte, or is refused (`sdu sweep merge
---help`). docs/cluster.md: sbatch and Kubernetes examples, sizing.
+a missing or bad variable is bad input. Then `sdu sweep merge shard-*.csv --out all.csv`
+(or --out all.parquet); the merge equals the unsharded sweep, byte for byte, or is
+refused (`sdu sweep merge --help`). docs/cluster.md: sbatch and Kubernetes examples, sizing.
 
 Exit codes: 0 every run ok; 1 some run failed (its row says why); 2 bad input; 130
 interrupted (the finished rows are kept, marked).
@@ -90,7 +92,7 @@ pub struct SweepArgs {
 /// `sdu sweep merge`.
 #[derive(Subcommand, Debug)]
 pub enum SweepCmd {
-    /// Join the shard CSVs (not Parquet files) of one sweep into the CSV of the whole sweep (byte for byte what the unsharded sweep writes).
+    /// Join the shard CSVs (not Parquet files) of one sweep into the CSV, or the Parquet file, of the whole sweep (byte for byte what the unsharded sweep writes).
     Merge(MergeArgs),
 }
 
@@ -99,23 +101,31 @@ fn merge_help() -> String {
     format!(
         "\
 The shards (any order) must be complete shards of one sweep that together hold every run
-exactly once; the merge streams them row by row into --out. Refused (exit 2, --out not
-written), naming the file, the line and the run indices:
+exactly once; the merge streams them row by row into --out: a CSV, or Apache Parquet when
+its name ends in .parquet (or --out-format parquet; the same rules as `sdu sweep`), the
+file the unsharded `sdu sweep --out FILE.parquet` writes (its columns and types from the
+shards' column header, every number read back exactly, an empty cell as NaN, the
+metadata from their first line). Refused (exit 2, --out not written), naming the file,
+the line and the run indices:
   - a file that is not a sweep CSV (no `# sdu-sweep` first line), a Parquet file (merge
-    takes CSV shards; --out FILE.parquet is refused too), a directory, text that is not
-    UTF-8, a line longer than {max} bytes (1 MiB; sweep rows are a few hundred);
+    takes CSV shards), a directory, text that is not UTF-8, a line longer than {max}
+    bytes (1 MiB; sweep rows are a few hundred);
   - shards of different sweeps (another `sweep=` hash: other parameters, sampling, seed,
     categories, run options, configuration or sdu version);
   - a missing shard (runs in no file), a duplicate (runs in two files), an interrupted
     shard (`state=interrupted`);
   - a truncated shard: fewer rows than its first line promises, a row cut off (too few
-    fields, or no line end), rows out of order.
+    fields, or no line end), rows out of order;
+  - for Parquet only: a cell that is not a number where the column is one, a column that
+    is neither a category nor a configuration key of this sdu, a first line without
+    `config=` (a shard of an older sdu: merge it to CSV).
 
 Exit codes: 0 merged; 1 a file could not be read or written; 2 bad input (above); 130
 interrupted by SIGINT/SIGTERM (--out not written, no temporary file left).
 
-Example:
-  sdu sweep merge oleo-1.csv oleo-2.csv oleo-3.csv oleo-4.csv --out oleo.csv",
+Examples:
+  sdu sweep merge oleo-1.csv oleo-2.csv oleo-3.csv oleo-4.csv --out oleo.csv
+  sdu sweep merge oleo-*.csv --out oleo.parquet",
         max = sweep::MAX_ROW_BYTES
     )
 }
@@ -127,9 +137,13 @@ pub struct MergeArgs {
     /// Shard CSVs, any order.
     #[arg(required = true)]
     pub inputs: Vec<PathBuf>,
-    /// Merged CSV.
+    /// Merged file: CSV, or Apache Parquet when its name ends in .parquet (see --out-format).
     #[arg(long)]
     pub out: PathBuf,
+    /// Format of --out: csv (default) or parquet; needed only when the name ends in neither
+    /// .csv nor .parquet, and refused when it contradicts the name's extension.
+    #[arg(long, value_enum, value_name = "FORMAT")]
+    pub out_format: Option<OutFormat>,
 }
 
 /// Arguments of a sweep run.
@@ -260,13 +274,7 @@ fn stop_flag() -> Result<Arc<AtomicBool>, Failure> {
 }
 
 fn merge(m: &MergeArgs) -> Result<(), Failure> {
-    if OutFormat::of_extension(&m.out) == Some(OutFormat::Parquet) {
-        return Err(Failure::input(anyhow!(
-            "--out {}: `sdu sweep merge` writes CSV; give a .csv name (a merged Parquet file: \
-             run the sweep unsharded with --out FILE.parquet)",
-            m.out.display()
-        )));
-    }
+    let format = sweep_out::choose(m.out_format, &m.out).map_err(|e| Failure::input(anyhow!(e)))?;
     let mut inputs = Vec::new();
     for p in &m.inputs {
         if p.is_dir() {
@@ -291,7 +299,14 @@ fn merge(m: &MergeArgs) -> Result<(), Failure> {
     // A temporary file beside the output, renamed over it only when the merge succeeded;
     // removed on every error and on an interrupt (when dropped).
     let mut tmp = out_file(&m.out)?;
-    let res = sweep::merge(inputs, BufWriter::new(tmp.as_file_mut()), &stop);
+    let res = match format {
+        OutFormat::Csv => sweep::merge(inputs, BufWriter::new(tmp.as_file_mut()), &stop),
+        OutFormat::Parquet => sweep::merge_into(
+            inputs,
+            &mut sweep_out::ParquetMerge::new(tmp.as_file_mut(), column_kind),
+            &stop,
+        ),
+    };
     let st = match res {
         Ok(st) => st,
         Err(e) => {
@@ -313,6 +328,37 @@ fn merge(m: &MergeArgs) -> Result<(), Failure> {
         m.out.display()
     );
     Ok(())
+}
+
+/// The names of the quarter car's category columns, in column order: the concept, the model
+/// form, the frame and the floor of each run.
+const QUARTER_CAR_CATEGORIES: [&str; 4] = ["concept", "form", "frame", "road"];
+
+/// The name of a SIL sweep's first category column (the scenario), before its choice keys.
+const SCENARIO_CATEGORY: &str = "scenario";
+
+/// Whether `def` can be a swept parameter (a number column): a real or integer key. Any
+/// other key (a choice, a boolean) is a category axis of a SIL sweep, or refused.
+fn numeric_key(def: &sdu_config::KeyInfo) -> bool {
+    matches!(
+        def.leaf.kind,
+        sdu_config::Kind::Real | sdu_config::Kind::Integer
+    )
+}
+
+/// What the sweep makes of a column `name` between `run` and `status` (the merge to
+/// Parquet types the shards' columns by it): a category named above or a choice or boolean
+/// key, a parameter of a numeric key; none for any other name.
+fn column_kind(name: &str) -> Option<ColumnKind> {
+    if QUARTER_CAR_CATEGORIES.contains(&name) || name == SCENARIO_CATEGORY {
+        return Some(ColumnKind::Category);
+    }
+    let def = sdu_config::keys::find(name)?;
+    Some(if numeric_key(def) {
+        ColumnKind::Param
+    } else {
+        ColumnKind::Category
+    })
 }
 
 /// Whether `f`, a regular file, starts with Parquet's magic `PAR1` (it is left at its
@@ -506,12 +552,7 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
         if let Some(def) = s
             .split_once('=')
             .and_then(|(k, _)| sdu_config::keys::find(k.trim()))
-            .filter(|d| {
-                !matches!(
-                    d.leaf.kind,
-                    sdu_config::Kind::Real | sdu_config::Kind::Integer
-                )
-            })
+            .filter(|d| !numeric_key(d))
         {
             if scenario.is_some() {
                 choices.push(choice_axis(s, def)?);
@@ -589,31 +630,27 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
             roads: parse_list("road", &a.road, |s| parse_road(s).map(|r| r.spec))?,
         },
     };
-    let qc_categories = vec![
-        Category {
-            name: "concept".into(),
-            values: parsed
-                .concepts
-                .iter()
-                .map(|c| c.name().to_string())
-                .collect(),
-        },
-        Category {
-            name: "form".into(),
-            values: parsed.forms.iter().map(|f| f.name().to_string()).collect(),
-        },
-        Category {
-            name: "frame".into(),
-            values: parsed.frames.iter().map(|f| f.name().to_string()).collect(),
-        },
-        Category {
-            name: "road".into(),
-            values: a.road.iter().map(|r| r.trim().to_string()).collect(),
-        },
+    let qc_values: [Vec<String>; 4] = [
+        parsed
+            .concepts
+            .iter()
+            .map(|c| c.name().to_string())
+            .collect(),
+        parsed.forms.iter().map(|f| f.name().to_string()).collect(),
+        parsed.frames.iter().map(|f| f.name().to_string()).collect(),
+        a.road.iter().map(|r| r.trim().to_string()).collect(),
     ];
+    let qc_categories = QUARTER_CAR_CATEGORIES
+        .iter()
+        .zip(qc_values)
+        .map(|(name, values)| Category {
+            name: name.to_string(),
+            values,
+        })
+        .collect();
     let categories = match scenario {
         Some(name) => std::iter::once(Category {
-            name: "scenario".into(),
+            name: SCENARIO_CATEGORY.into(),
             values: vec![format!(
                 "{}{}",
                 name.name(),
@@ -830,7 +867,11 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
 
     // Output file: the temporary file beside it, renamed over it at the end (removed, when
     // dropped, on every error).
-    let header = ShardHeader::new(id, shard, total);
+    let config_hash = SweepId::of(&config_text(&base));
+    let header = ShardHeader {
+        config: Some(config_hash),
+        ..ShardHeader::new(id, shard, total)
+    };
     let first_line = header.line();
     let io_err =
         |e: anyhow::Error| Failure::run(anyhow!("cannot write {}: {e:#}", out_path.display()));
@@ -973,8 +1014,7 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
         },
     };
     // A Parquet file's metadata and footer say how the sweep ended.
-    let config_hash = SweepId::of(&config_text(&base)).to_string();
-    w.finish(&sweep_out::parquet_metadata(&kept, &config_hash))
+    w.finish(&sweep_out::parquet_metadata(&kept, config_hash))
         .map_err(io_err)?;
     if let Executed::Stopped { next } = ended {
         let marked = match format {

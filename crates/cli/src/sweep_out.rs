@@ -5,7 +5,9 @@
 use anyhow::anyhow;
 use clap::ValueEnum;
 use sdu_columnar::{Columns, ParquetSweepWriter};
-use sdu_design::sweep::{self, Completion, CsvLayout, ShardHeader};
+use sdu_design::sweep::{
+    self, ColumnKind, Completion, CsvLayout, MergeSink, MergedRow, ShardHeader, SweepError, SweepId,
+};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::Path;
@@ -101,10 +103,19 @@ impl Row {
     }
 }
 
+/// The Parquet columns of a sweep table with `layout`'s columns (the CSV's, in its order).
+fn columns(layout: &CsvLayout) -> Columns {
+    Columns {
+        categories: layout.categories.clone(),
+        params: layout.params.clone(),
+        metrics: layout.metrics.clone(),
+    }
+}
+
 /// The key-value metadata of a Parquet sweep file: the facts of the CSV's `# sdu-sweep`
-/// first line one per key, that line itself, the held runs, the configuration's hash and
-/// the sdu version (keys listed in docs/design.md, `## sdu sweep`).
-pub fn parquet_metadata(header: &ShardHeader, config_hash: &str) -> Vec<(String, String)> {
+/// first line one per key, that line itself, the held runs, the configuration's hash
+/// `config` and the sdu version (keys listed in docs/design.md, `## sdu sweep`).
+pub fn parquet_metadata(header: &ShardHeader, config: SweepId) -> Vec<(String, String)> {
     let range = |r: &std::ops::Range<u64>| format!("{}..{}", r.start, r.end);
     let state = match header.completion {
         Completion::Complete => "complete",
@@ -123,7 +134,7 @@ pub fn parquet_metadata(header: &ShardHeader, config_hash: &str) -> Vec<(String,
         ("total", header.total.to_string()),
         ("state", state.to_string()),
         ("done", range(&header.held())),
-        ("config", config_hash.to_string()),
+        ("config", config.to_string()),
         ("sdu_version", env!("CARGO_PKG_VERSION").to_string()),
     ]
     .into_iter()
@@ -156,12 +167,7 @@ impl<'a> SweepWriter<'a> {
                 SweepWriter::Csv(w)
             }
             OutFormat::Parquet => {
-                let columns = Columns {
-                    categories: layout.categories.clone(),
-                    params: layout.params.clone(),
-                    metrics: layout.metrics.clone(),
-                };
-                SweepWriter::Parquet(Box::new(ParquetSweepWriter::new(file, &columns)?))
+                SweepWriter::Parquet(Box::new(ParquetSweepWriter::new(file, &columns(layout))?))
             }
         })
     }
@@ -210,6 +216,105 @@ impl<'a> SweepWriter<'a> {
     }
 }
 
+/// The Parquet file of `sdu sweep merge --out FILE.parquet`: the merged CSV rows read back
+/// to typed cells ([`CsvLayout::read_row`]) and written by the sweep's own Parquet writer,
+/// with the metadata of the unsharded sweep, so that the file is the one `sdu sweep --out
+/// FILE.parquet` writes.
+pub struct ParquetMerge<'a> {
+    /// The file, until [`MergeSink::begin`] starts the writer on it.
+    file: Option<&'a mut File>,
+    /// What each column between `run` and `status` is (the sweep's own declarations).
+    kind: fn(&str) -> Option<ColumnKind>,
+    /// The writer and what it needs, from [`MergeSink::begin`] on.
+    open: Option<OpenMerge<'a>>,
+}
+
+/// A [`ParquetMerge`] writing.
+struct OpenMerge<'a> {
+    writer: Box<ParquetSweepWriter<&'a mut File>>,
+    layout: CsvLayout,
+    header: ShardHeader,
+    config: SweepId,
+}
+
+/// A write of the merged Parquet file that failed.
+fn write_failed(e: impl std::fmt::Display) -> SweepError {
+    SweepError::Io {
+        what: "cannot write the merged Parquet file".into(),
+        source: std::io::Error::other(e.to_string()),
+    }
+}
+
+impl<'a> ParquetMerge<'a> {
+    /// The merge into `file`, its columns typed by `kind`.
+    pub fn new(file: &'a mut File, kind: fn(&str) -> Option<ColumnKind>) -> Self {
+        Self {
+            file: Some(file),
+            kind,
+            open: None,
+        }
+    }
+
+    fn open(&mut self) -> Result<&mut OpenMerge<'a>, SweepError> {
+        self.open
+            .as_mut()
+            .ok_or_else(|| write_failed("a row before the header (a bug of sdu)"))
+    }
+}
+
+impl MergeSink for ParquetMerge<'_> {
+    fn begin(
+        &mut self,
+        header: &ShardHeader,
+        names: &[String],
+        from: &str,
+    ) -> Result<(), SweepError> {
+        let Some(config) = header.config else {
+            return Err(SweepError::Merge(format!(
+                "{from}:1: the first line has no `config=` (the shard was written by an sdu \
+                 whose first line did not yet carry the configuration's hash), so the Parquet \
+                 file's sdu-sweep.config would be unknown; merge to CSV (--out FILE.csv), or \
+                 run the shards again with this sdu"
+            )));
+        };
+        let layout = CsvLayout::from_header(names, self.kind)
+            .map_err(|why| SweepError::Merge(format!("{from}:2: {why}")))?;
+        let file = self
+            .file
+            .take()
+            .ok_or_else(|| write_failed("begun twice (a bug of sdu)"))?;
+        let writer = ParquetSweepWriter::new(file, &columns(&layout)).map_err(write_failed)?;
+        self.open = Some(OpenMerge {
+            writer: Box::new(writer),
+            layout,
+            header: header.clone(),
+            config,
+        });
+        Ok(())
+    }
+
+    fn row(&mut self, row: MergedRow<'_>) -> Result<(), SweepError> {
+        let o = self.open()?;
+        let c = o.layout.read_row(row.fields()).map_err(SweepError::Merge)?;
+        let cats: Vec<&str> = c.categories.iter().map(String::as_str).collect();
+        o.writer
+            .write_row(c.run, &cats, &c.params, &c.status, &c.metrics)
+            .map_err(write_failed)
+    }
+
+    fn end(&mut self) -> Result<(), SweepError> {
+        let o = self
+            .open
+            .take()
+            .ok_or_else(|| write_failed("ended before the header (a bug of sdu)"))?;
+        // The writer's buffer is flushed into the file (synced by the rename).
+        o.writer
+            .finish(&parquet_metadata(&o.header, o.config))
+            .map_err(write_failed)?;
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -242,7 +347,7 @@ mod tests {
 
     #[test]
     fn the_metadata_says_what_the_first_line_of_a_csv_says() {
-        use sdu_design::sweep::{Shard, SweepId};
+        use sdu_design::sweep::Shard;
         let h = ShardHeader::new(
             SweepId(0x0123_4567_89ab_cdef),
             Shard { index: 1, count: 3 },
@@ -252,7 +357,7 @@ mod tests {
             completion: Completion::Interrupted { next: 5 },
             ..h.clone()
         };
-        let m = parquet_metadata(&kept, "00000000000000aa");
+        let m = parquet_metadata(&kept, SweepId(0xaa));
         let get = |k: &str| {
             m.iter()
                 .find(|(key, _)| key == &format!("sdu-sweep.{k}"))
@@ -272,7 +377,7 @@ mod tests {
         assert_eq!(get("state"), Some("interrupted"));
         assert_eq!(get("done"), Some("3..5"));
         assert_eq!(get("config"), Some("00000000000000aa"));
-        let m = parquet_metadata(&h, "00000000000000aa");
+        let m = parquet_metadata(&h, SweepId(0xaa));
         assert!(m.contains(&("sdu-sweep.state".into(), "complete".into())));
         assert!(m.contains(&("sdu-sweep.done".into(), "3..6".into())));
     }

@@ -772,11 +772,14 @@ pub enum Completion {
 /// The first line of every sweep CSV, a `#` comment that identifies the file:
 ///
 /// ```text
-/// # sdu-sweep format=1 sweep=9f3a0c1d2e4b5a67 shard=2/3 runs=33..66 total=100 state=complete
-/// # sdu-sweep format=1 sweep=9f3a0c1d2e4b5a67 shard=2/3 runs=33..66 total=100 state=interrupted done=33..51
+/// # sdu-sweep format=1 sweep=9f3a0c1d2e4b5a67 config=52c7d1e07a9f3b04 shard=2/3 runs=33..66 total=100 state=complete
+/// # sdu-sweep format=1 sweep=9f3a0c1d2e4b5a67 config=52c7d1e07a9f3b04 shard=2/3 runs=33..66 total=100 state=interrupted done=33..51
 /// ```
 ///
-/// `runs=A..B` are the run indices A to B − 1 (a half-open range, as the shard's slice of
+/// `config=` is the configuration's hash (the `sdu-sweep.config` of a Parquet sweep file),
+/// so that a merge of CSV shards can write the Parquet file of the unsharded sweep; a
+/// first line without it (files written before it was added) still reads, and merges to
+/// CSV. `runs=A..B` are the run indices A to B − 1 (a half-open range, as the shard's slice of
 /// `total`); `done=A..C` (interrupted files only) the ones the file holds. The column
 /// header follows on line 2. An unsharded sweep is `shard=1/1 runs=0..total`, and so is a
 /// merge, so that the two are byte-identical.
@@ -784,6 +787,9 @@ pub enum Completion {
 pub struct ShardHeader {
     /// The sweep.
     pub sweep: SweepId,
+    /// The configuration's hash ([`SweepId::of`] its text); none in the first line of a
+    /// file written before the line carried it.
+    pub config: Option<SweepId>,
     /// Which slice.
     pub shard: Shard,
     /// Its runs (`shard.range(total)`).
@@ -818,10 +824,12 @@ fn runs_verb(r: &Range<u64>, one: &str, many: &str) -> String {
 }
 
 impl ShardHeader {
-    /// The header of shard `shard` of a sweep of `total` runs, complete.
+    /// The header of shard `shard` of a sweep of `total` runs, complete, without a
+    /// configuration hash (set [`Self::config`]).
     pub fn new(sweep: SweepId, shard: Shard, total: u64) -> Self {
         Self {
             sweep,
+            config: None,
             shard,
             runs: shard.range(total),
             total,
@@ -845,8 +853,12 @@ impl ShardHeader {
                 format!("state=interrupted done={}..{next}", self.runs.start)
             }
         };
+        let config = self
+            .config
+            .map(|c| format!(" config={c}"))
+            .unwrap_or_default();
         format!(
-            "{HEADER_TAG} format={FORMAT} sweep={} shard={}/{} runs={}..{} total={} {state}\n",
+            "{HEADER_TAG} format={FORMAT} sweep={}{config} shard={}/{} runs={}..{} total={} {state}\n",
             self.sweep,
             self.shard.index + 1,
             self.shard.count,
@@ -903,10 +915,14 @@ impl ShardHeader {
                 "sweep CSV format {format}; this sdu reads format {FORMAT}"
             ));
         }
-        let sweep_text = get("sweep")?;
-        let sweep = match u64::from_str_radix(sweep_text, 16) {
-            Ok(v) if sweep_text.len() == 16 => SweepId(v),
-            _ => return Err(format!("`sweep={sweep_text}` is not 16 hex digits")),
+        let hash = |k: &str, text: &str| match u64::from_str_radix(text, 16) {
+            Ok(v) if text.len() == 16 => Ok(SweepId(v)),
+            _ => Err(format!("`{k}={text}` is not 16 hex digits")),
+        };
+        let sweep = hash("sweep", get("sweep")?)?;
+        let config = match fields.get("config") {
+            Some(text) => Some(hash("config", text)?),
+            None => None,
         };
         let shard = Shard::parse(get("shard")?).map_err(|e| format!("in the first line: {e}"))?;
         let runs = range("runs")?;
@@ -942,6 +958,7 @@ impl ShardHeader {
         };
         Ok(Self {
             sweep,
+            config,
             shard,
             runs,
             total,
@@ -1011,6 +1028,133 @@ impl CsvLayout {
             .chain(metrics.iter().map(num));
         csv_line(cells)
     }
+
+    /// The layout of a sweep CSV's column header `names` (line 2), the inverse of
+    /// [`Self::header`]: `run`, then the categories, the parameters, `status` and the
+    /// metrics. Which columns between `run` and `status` are categories and which are
+    /// parameters is what `kind` says of each name (the declarations the sweep builds its
+    /// columns from); a name it does not know, or a category after a parameter, is refused
+    /// (the error names the column).
+    pub fn from_header<S: AsRef<str>>(
+        names: &[S],
+        kind: impl Fn(&str) -> Option<ColumnKind>,
+    ) -> Result<Self, String> {
+        let names: Vec<&str> = names.iter().map(AsRef::as_ref).collect();
+        let expected = "a sweep's columns are run, the categories, the parameters, status, \
+                        then the metrics";
+        if names.first() != Some(&"run") {
+            return Err(format!(
+                "the first column is `{}`, not `run`; {expected}",
+                names.first().copied().unwrap_or_default()
+            ));
+        }
+        let Some(status) = names.iter().position(|n| *n == "status") else {
+            return Err(format!("no `status` column; {expected}"));
+        };
+        let mut layout = CsvLayout {
+            categories: Vec::new(),
+            params: Vec::new(),
+            metrics: names[status + 1..].iter().map(|n| n.to_string()).collect(),
+        };
+        for name in &names[1..status] {
+            match kind(name) {
+                Some(ColumnKind::Category) if layout.params.is_empty() => {
+                    layout.categories.push(name.to_string());
+                }
+                Some(ColumnKind::Category) => {
+                    return Err(format!(
+                        "column `{name}` (a category) after the parameter `{}`; {expected}",
+                        layout.params[layout.params.len() - 1]
+                    ));
+                }
+                Some(ColumnKind::Param) => layout.params.push(name.to_string()),
+                None => {
+                    return Err(format!(
+                        "column `{name}` is neither a category of `sdu sweep` nor a \
+                         configuration key of this sdu (`sdu config schema`); {expected}"
+                    ));
+                }
+            }
+        }
+        Ok(layout)
+    }
+
+    /// The typed cells of one row (the inverse of [`Self::row`]): the run index, the
+    /// category texts, the parameters, the status and the metrics, every number read back
+    /// exactly from its shortest round-trip text and an empty cell as NaN (a number that
+    /// was not finite: [`CsvNumber`] writes NaN and ±∞ alike). The error names the column.
+    pub fn read_row<'a>(&self, fields: impl IntoIterator<Item = &'a str>) -> Result<Cells, String> {
+        let mut fields = fields.into_iter();
+        let mut next = |name: &str| {
+            fields
+                .next()
+                .ok_or_else(|| format!("no `{name}` field (the row is cut short)"))
+        };
+        let number = |name: &str, text: &str| -> Result<f64, String> {
+            if text.is_empty() {
+                return Ok(f64::NAN);
+            }
+            match text.parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                _ => Err(format!(
+                    "column `{name}`: `{text}` is not a number as sdu writes one (a finite \
+                     decimal, or an empty cell for none)"
+                )),
+            }
+        };
+        let run_text = next("run")?;
+        let run = run_text
+            .parse::<u64>()
+            .map_err(|_| format!("column `run`: `{run_text}` is not a run index"))?;
+        let mut cells = Cells {
+            run,
+            categories: Vec::with_capacity(self.categories.len()),
+            params: Vec::with_capacity(self.params.len()),
+            status: String::new(),
+            metrics: Vec::with_capacity(self.metrics.len()),
+        };
+        for name in &self.categories {
+            cells.categories.push(next(name)?.to_string());
+        }
+        for name in &self.params {
+            cells.params.push(number(name, next(name)?)?);
+        }
+        cells.status = next("status")?.to_string();
+        for name in &self.metrics {
+            cells.metrics.push(number(name, next(name)?)?);
+        }
+        if fields.next().is_some() {
+            return Err(format!(
+                "more fields than the {} columns of the header",
+                2 + self.categories.len() + self.params.len() + self.metrics.len()
+            ));
+        }
+        Ok(cells)
+    }
+}
+
+/// What a column of a sweep CSV between `run` and `status` holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ColumnKind {
+    /// A category (text: a concept, a floor, a choice key's name).
+    Category,
+    /// A swept parameter (a number: a real or integer configuration key).
+    Param,
+}
+
+/// The typed cells of one sweep CSV row ([`CsvLayout::read_row`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cells {
+    /// Run index.
+    pub run: u64,
+    /// One text per category column.
+    pub categories: Vec<String>,
+    /// One number per parameter column.
+    pub params: Vec<f64>,
+    /// `ok` or the error.
+    pub status: String,
+    /// One number per metric column (NaN for an empty cell).
+    pub metrics: Vec<f64>,
 }
 
 /// What to optimise.
@@ -1315,6 +1459,114 @@ pub fn merge<R: BufRead, W: Write>(
     out: W,
     stop: &AtomicBool,
 ) -> Result<MergeStats, SweepError> {
+    merge_into(inputs, &mut CsvSink::Start(Some(out)), stop)
+}
+
+/// One checked row of a merge, as [`MergeSink::row`] gets it.
+pub struct MergedRow<'a>(&'a csv::ByteRecord);
+
+impl<'a> MergedRow<'a> {
+    /// Its fields, in column order (checked UTF-8 by the merge; never empty text in place of
+    /// bytes that are not).
+    pub fn fields(&self) -> impl Iterator<Item = &'a str> + 'a {
+        self.0
+            .iter()
+            .map(|f| std::str::from_utf8(f).unwrap_or_default())
+    }
+}
+
+/// Where [`merge_into`] writes the merged sweep: called only once every input is checked
+/// (one sweep, every run exactly once, none interrupted, the same column header), then row
+/// by row in run order; a row the merge refuses later (a truncated shard) ends it with the
+/// error, and the caller drops what was written.
+pub trait MergeSink {
+    /// The merged file's first line (`header`: the unsharded sweep's, `shard=1/1`) and its
+    /// column header (`columns`, line 2 of the file `from`, the same in every file).
+    fn begin(
+        &mut self,
+        header: &ShardHeader,
+        columns: &[String],
+        from: &str,
+    ) -> Result<(), SweepError>;
+    /// One row: the next run, with the header's number of fields. A [`SweepError::Merge`]
+    /// says what is wrong with the row; the merge names its file and line.
+    fn row(&mut self, row: MergedRow<'_>) -> Result<(), SweepError>;
+    /// After the last row.
+    fn end(&mut self) -> Result<(), SweepError>;
+}
+
+/// The CSV of a merge: byte for byte the unsharded sweep's.
+enum CsvSink<W: Write> {
+    /// Before [`MergeSink::begin`].
+    Start(Option<W>),
+    /// Writing (boxed: one per merge, and the writer is large).
+    Rows(Box<csv::Writer<W>>),
+}
+
+impl<W: Write> CsvSink<W> {
+    fn write_error(e: csv::Error) -> SweepError {
+        SweepError::Io {
+            what: "cannot write the merged CSV".into(),
+            source: match e.into_kind() {
+                csv::ErrorKind::Io(source) => source,
+                other => std::io::Error::other(format!("{other:?}")),
+            },
+        }
+    }
+    fn rows(&mut self) -> Result<&mut csv::Writer<W>, SweepError> {
+        match self {
+            CsvSink::Rows(w) => Ok(w),
+            CsvSink::Start(_) => Err(SweepError::Io {
+                what: "cannot write the merged CSV".into(),
+                source: std::io::Error::other("a row before the header (a bug of sdu)"),
+            }),
+        }
+    }
+}
+
+impl<W: Write> MergeSink for CsvSink<W> {
+    fn begin(
+        &mut self,
+        header: &ShardHeader,
+        columns: &[String],
+        _from: &str,
+    ) -> Result<(), SweepError> {
+        let CsvSink::Start(out) = self else {
+            return Ok(());
+        };
+        let Some(mut out) = out.take() else {
+            return Ok(());
+        };
+        out.write_all(header.line().as_bytes())
+            .map_err(|source| SweepError::Io {
+                what: "cannot write the merged CSV".into(),
+                source,
+            })?;
+        let mut out = csv::WriterBuilder::new().flexible(false).from_writer(out);
+        out.write_record(columns).map_err(Self::write_error)?;
+        *self = CsvSink::Rows(Box::new(out));
+        Ok(())
+    }
+    fn row(&mut self, row: MergedRow<'_>) -> Result<(), SweepError> {
+        self.rows()?
+            .write_byte_record(row.0)
+            .map_err(Self::write_error)
+    }
+    fn end(&mut self) -> Result<(), SweepError> {
+        self.rows()?.flush().map_err(|e| SweepError::Io {
+            what: "cannot write the merged CSV".into(),
+            source: e,
+        })
+    }
+}
+
+/// [`merge`] into any [`MergeSink`] (the CSV, or the CLI's Parquet writer): the same
+/// checks, the same refusals, the rows handed over one at a time in run order.
+pub fn merge_into<R: BufRead, S: MergeSink>(
+    inputs: Vec<(String, R)>,
+    sink: &mut S,
+    stop: &AtomicBool,
+) -> Result<MergeStats, SweepError> {
     if inputs.is_empty() {
         return Err(SweepError::Merge(
             "nothing to merge: give at least one CSV".into(),
@@ -1429,13 +1681,28 @@ pub fn merge<R: BufRead, W: Write>(
             )));
         }
         if let Some(first) = srcs.first()
-            && (first.header.sweep != header.sweep || first.header.total != header.total)
+            && (first.header.sweep != header.sweep
+                || first.header.total != header.total
+                || first.header.config != header.config)
         {
+            // The configuration hashes are named only where they differ (the sweep ids then
+            // differ too, unless a first line was edited).
+            let config = |h: &ShardHeader| match h.config {
+                Some(c) if first.header.config != header.config => format!(", config {c}"),
+                None if first.header.config != header.config => ", no config".into(),
+                _ => String::new(),
+            };
             return Err(SweepError::Merge(format!(
-                "{name} is from another sweep than {} (sweep {} of {} runs, not {} of {}): only \
-                 the shards of one sweep — the same parameters, sampling and seed, categories, \
-                 run options, configuration and sdu version — can be merged",
-                first.name, header.sweep, header.total, first.header.sweep, first.header.total
+                "{name} is from another sweep than {} (sweep {} of {} runs{}, not {} of {}{}): \
+                 only the shards of one sweep — the same parameters, sampling and seed, \
+                 categories, run options, configuration and sdu version — can be merged",
+                first.name,
+                header.sweep,
+                header.total,
+                config(&header),
+                first.header.sweep,
+                first.header.total,
+                config(&first.header)
             )));
         }
         let reader = csv::ReaderBuilder::new()
@@ -1540,22 +1807,15 @@ pub fn merge<R: BufRead, W: Write>(
     }
 
     // Stream the rows, file after file in run order.
-    let write_error = |e: csv::Error| SweepError::Io {
-        what: "cannot write the merged CSV".into(),
-        source: match e.into_kind() {
-            csv::ErrorKind::Io(source) => source,
-            other => std::io::Error::other(format!("{other:?}")),
-        },
+    let merged = ShardHeader {
+        config: srcs[0].header.config,
+        ..ShardHeader::new(sweep, Shard::ALL, total)
     };
-    let mut out = out;
-    out.write_all(ShardHeader::new(sweep, Shard::ALL, total).line().as_bytes())
-        .map_err(|source| SweepError::Io {
-            what: "cannot write the merged CSV".into(),
-            source,
-        })?;
-    let mut out = csv::WriterBuilder::new().flexible(false).from_writer(out);
-    let columns = srcs[0].record.clone();
-    out.write_byte_record(&columns).map_err(write_error)?;
+    let columns: Vec<String> = MergedRow(&srcs[0].record)
+        .fields()
+        .map(str::to_string)
+        .collect();
+    sink.begin(&merged, &columns, &srcs[0].name)?;
     let n_fields = columns.len();
     let files = srcs.len();
     let mut rows = 0;
@@ -1594,7 +1854,13 @@ pub fn merge<R: BufRead, W: Write>(
                 };
                 return Err(SweepError::Merge(format!("{}: {why}", at(s, pos.as_ref()))));
             }
-            out.write_byte_record(&s.record).map_err(write_error)?;
+            match sink.row(MergedRow(&s.record)) {
+                Ok(()) => {}
+                Err(SweepError::Merge(why)) => {
+                    return Err(SweepError::Merge(format!("{}: {why}", at(s, pos.as_ref()))));
+                }
+                Err(e) => return Err(e),
+            }
             expect += 1;
             rows += 1;
         }
@@ -1613,10 +1879,7 @@ pub fn merge<R: BufRead, W: Write>(
             )));
         }
     }
-    out.flush().map_err(|e| SweepError::Io {
-        what: "cannot write the merged CSV".into(),
-        source: e,
-    })?;
+    sink.end()?;
     Ok(MergeStats { files, rows, sweep })
 }
 
@@ -2187,6 +2450,166 @@ mod tests {
         ] {
             let e = ShardHeader::parse(&text).expect_err(&text);
             assert!(e.contains(why), "{text}: {e}");
+        }
+    }
+
+    #[test]
+    fn the_configuration_hash_follows_the_sweep_id_and_may_be_absent() {
+        let h = ShardHeader {
+            config: Some(SweepId(0x52c7_d1e0_7a9f_3b04)),
+            ..ShardHeader::new(SweepId(0x9f3a_0c1d_2e4b_5a67), Shard::ALL, 4)
+        };
+        assert_eq!(
+            h.line(),
+            "# sdu-sweep format=1 sweep=9f3a0c1d2e4b5a67 config=52c7d1e07a9f3b04 shard=1/1 \
+             runs=0..4 total=4 state=complete\n"
+        );
+        assert_eq!(ShardHeader::parse(h.line().trim_end()), Ok(h.clone()));
+        // A first line without it (files written before it was added) reads.
+        let old = "# sdu-sweep format=1 sweep=9f3a0c1d2e4b5a67 shard=1/1 runs=0..4 total=4 \
+                   state=complete";
+        let o = ShardHeader::parse(old).expect("old");
+        assert_eq!(o.config, None);
+        assert_eq!(o.line().trim_end(), old);
+        let e = ShardHeader::parse(&old.replace("shard=", "config=12 shard=")).expect_err("hex");
+        assert!(e.contains("`config=12` is not 16 hex digits"), "{e}");
+        // Shards of one sweep id with other configuration hashes are not merged.
+        let with = |c: Option<u64>, i: u64| {
+            let h = ShardHeader {
+                config: c.map(SweepId),
+                ..ShardHeader::new(SweepId(7), Shard { index: i, count: 2 }, 4)
+            };
+            let mut f = h.line() + "run,x\n";
+            for r in h.runs {
+                f.push_str(&format!("{r},v{r}\n"));
+            }
+            f
+        };
+        let (a, b) = (with(Some(1), 0), with(Some(2), 1));
+        let e = merge_texts(&[("a", &a), ("b", &b)]).expect_err("config");
+        assert!(
+            e.to_string().starts_with(
+                "b is from another sweep than a (sweep 0000000000000007 of 4 runs, config \
+                 0000000000000002, not 0000000000000007 of 4, config 0000000000000001)"
+            ),
+            "{e}"
+        );
+        let e = merge_texts(&[("a", &a), ("b", &with(None, 1))]).expect_err("none");
+        assert!(e.to_string().contains("runs, no config, not"), "{e}");
+        let merged = merge_texts(&[("b", &with(Some(1), 1)), ("a", &a)]).expect("merge");
+        assert!(
+            merged.starts_with(
+                "# sdu-sweep format=1 sweep=0000000000000007 config=0000000000000001 shard=1/1 "
+            ),
+            "{merged}"
+        );
+    }
+
+    #[test]
+    fn a_column_header_gives_back_the_layout_that_wrote_it() {
+        let kind = |n: &str| match n {
+            "concept" | "road" | "control.law" => Some(ColumnKind::Category),
+            "a.b" | "c.d" => Some(ColumnKind::Param),
+            _ => None,
+        };
+        let l = CsvLayout {
+            categories: vec!["concept".into(), "road".into(), "control.law".into()],
+            params: vec!["a.b".into(), "c.d".into()],
+            metrics: vec!["m_x".into(), "status_of_x".into()],
+        };
+        let names: Vec<String> = {
+            let header = l.header();
+            let mut r = csv::Reader::from_reader(header.as_bytes());
+            r.headers()
+                .expect("header")
+                .iter()
+                .map(str::to_string)
+                .collect()
+        };
+        assert_eq!(CsvLayout::from_header(&names, kind), Ok(l.clone()));
+        // No parameters, no metrics.
+        let bare = CsvLayout {
+            categories: vec!["road".into()],
+            params: vec![],
+            metrics: vec![],
+        };
+        assert_eq!(
+            CsvLayout::from_header(&["run", "road", "status"], kind),
+            Ok(bare)
+        );
+        for (names, why) in [
+            (vec!["x", "status"], "the first column is `x`, not `run`"),
+            (vec!["run", "road", "a.b"], "no `status` column"),
+            (
+                vec!["run", "a.b", "road", "status"],
+                "column `road` (a category) after the parameter `a.b`",
+            ),
+            (
+                vec!["run", "road", "e.f", "status"],
+                "column `e.f` is neither a category",
+            ),
+        ] {
+            let e = CsvLayout::from_header(&names, kind).expect_err(why);
+            assert!(e.contains(why), "{names:?}: {e}");
+        }
+    }
+
+    #[test]
+    fn a_row_reads_back_to_the_values_it_was_written_from() {
+        let l = layout();
+        let values = [
+            0.1,
+            1e-300,
+            123456789.123,
+            -0.0,
+            20000.0,
+            1.5e-7,
+            9.999999999999999e-5,
+            1e16,
+            -2.0 / 3.0 * 1e-7,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+        ];
+        for v in values {
+            let line = l.row(9, &["a, \"b\""], &[v], "error: x, y", &[v, f64::NAN]);
+            let mut r = csv::ReaderBuilder::new()
+                .has_headers(false)
+                .from_reader(line.as_bytes());
+            let rec = r.records().next().expect("a row").expect("csv");
+            let c = l.read_row(rec.iter()).expect("cells");
+            assert_eq!(c.run, 9);
+            assert_eq!(c.categories, ["a, \"b\""]);
+            assert_eq!(c.params[0].to_bits(), v.to_bits(), "{v}");
+            assert_eq!(c.status, "error: x, y");
+            assert_eq!(c.metrics[0].to_bits(), v.to_bits(), "{v}");
+            assert!(c.metrics[1].is_nan());
+        }
+        // ±∞ are empty cells, as NaN is: they read back as NaN.
+        let line = l.row(0, &["r"], &[1.0], "ok", &[f64::INFINITY, f64::NEG_INFINITY]);
+        assert_eq!(line, "0,r,1,ok,,\n");
+        for (cells, why) in [
+            (
+                vec!["x", "r", "1", "ok", "", ""],
+                "column `run`: `x` is not a run index",
+            ),
+            (vec!["-1", "r", "1", "ok", "", ""], "column `run`: `-1`"),
+            (
+                vec!["0", "r", "one", "ok", "", ""],
+                "column `a.b`: `one` is not a number",
+            ),
+            (
+                vec!["0", "r", "1", "ok", "inf", ""],
+                "column `m_x`: `inf` is not a number",
+            ),
+            (vec!["0", "r", "1", "ok", "NaN", ""], "column `m_x`: `NaN`"),
+            (vec!["0", "r", "1", "ok", ""], "no `m_y` field"),
+            (
+                vec!["0", "r", "1", "ok", "", "", ""],
+                "more fields than the 6 columns",
+            ),
+        ] {
+            let e = l.read_row(cells.iter().copied()).expect_err(why);
+            assert!(e.contains(why), "{cells:?}: {e}");
         }
     }
 

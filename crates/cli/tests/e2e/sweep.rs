@@ -198,6 +198,12 @@ fn shards_merge_to_the_unsharded_sweep_byte_for_byte_and_random_is_reproducible(
         .expect("sweep=")
         .to_string();
     assert_eq!(id.len(), 16);
+    let config = line
+        .split_whitespace()
+        .find_map(|w| w.strip_prefix("config="))
+        .expect("config=")
+        .to_string();
+    assert_eq!(config.len(), 16);
     assert!(
         line.ends_with("shard=1/1 runs=0..11 total=11 state=complete"),
         "{line}"
@@ -206,7 +212,8 @@ fn shards_merge_to_the_unsharded_sweep_byte_for_byte_and_random_is_reproducible(
         assert_eq!(
             first_line(p),
             format!(
-                "# sdu-sweep format=1 sweep={id} shard={i}/3 runs={runs} total=11 state=complete"
+                "# sdu-sweep format=1 sweep={id} config={config} shard={i}/3 runs={runs} \
+                 total=11 state=complete"
             )
         );
     }
@@ -247,11 +254,14 @@ fn auto_shards_from_slurm_and_kubernetes_merge_to_the_unsharded_sweep() {
     let all = d.path("all.csv");
     sdu_env(&random_sweep(&all, &[]), &task_env(&[])).expect_code(0);
     let want = std::fs::read(&all).expect("all");
-    let id = first_line(&all)
-        .split_whitespace()
-        .find_map(|w| w.strip_prefix("sweep="))
-        .expect("sweep=")
-        .to_string();
+    let line = first_line(&all);
+    let field = |k: &str| {
+        line.split_whitespace()
+            .find_map(|w| w.strip_prefix(k))
+            .expect(k)
+            .to_string()
+    };
+    let (id, config) = (field("sweep="), field("config="));
     // A Slurm array `--array=1-2` (ids from 1), and a Kubernetes Indexed Job (from 0).
     let slurm = |id: &'static str| {
         vec![
@@ -277,7 +287,8 @@ fn auto_shards_from_slurm_and_kubernetes_merge_to_the_unsharded_sweep() {
             assert_eq!(
                 first_line(&p),
                 format!(
-                    "# sdu-sweep format=1 sweep={id} shard={}/2 runs={runs} total=11 state=complete",
+                    "# sdu-sweep format=1 sweep={id} config={config} shard={}/2 runs={runs} \
+                     total=11 state=complete",
                     i + 1
                 ),
                 "{name}"

@@ -1,8 +1,9 @@
 //! `sdu sweep --out FILE.parquet`: a Parquet file (the `PAR1` magic at both ends) that the
 //! parquet crate's reader reads back as the CSV of the same sweep, with the sweep's
 //! identity in its metadata; `--out-format` and the extension, a contradiction refused
-//! (exit 2, naming both); `sweep merge` refusing Parquet; SIGINT leaving a valid Parquet
-//! file marked interrupted, exit 130.
+//! (exit 2, naming both); `sweep merge` of CSV shards writing the unsharded sweep's Parquet
+//! file (cell by cell, metadata and bytes), its refusals kept for Parquet, Parquet shards
+//! refused; SIGINT leaving a valid Parquet file marked interrupted, exit 130.
 
 use super::common::*;
 use parquet::basic::Repetition;
@@ -160,6 +161,10 @@ fn out_parquet_writes_the_table_of_the_csv_with_the_sweep_in_its_metadata() {
     assert_eq!(m("done"), Some("0..6"));
     let config = m("config").expect("the configuration hash");
     assert!(config.len() == 16 && config.bytes().all(|b| b.is_ascii_hexdigit()));
+    assert!(
+        first.contains(&format!(" config={config} ")),
+        "the CSV's first line carries the configuration hash: {first}"
+    );
     // Another configuration: another hash (and another sweep).
     let other = d.path("k.parquet");
     let mut args = small(&other, &["--shard", "2/3"]);
@@ -213,22 +218,210 @@ fn out_format_names_the_format_of_a_name_without_one_and_a_contradiction_is_refu
     assert_eq!(left, ["s.dat", "s.txt"]);
 }
 
+/// The arguments of a 36-run sweep (two concepts × two frames × nine coil-overs) to `out`:
+/// the oleo's pressure metrics are empty CSV cells (NaN) for the coil-over.
+fn mixed(out: &str, extra: &[&str]) -> Vec<String> {
+    let mut v: Vec<String> = [
+        "sweep",
+        "--concept",
+        "coilover,oleo",
+        "--form",
+        "thesis",
+        "--frame",
+        "1dof,2dof",
+        "--param",
+        "strut.coilover.stiffness_n_per_m=20000..60000:3",
+        "--param",
+        "strut.coilover.damping_n_s_per_m=500,1500,3000",
+        "--no-progress",
+        "--out",
+        out,
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    v.extend(FAST.iter().chain(extra).map(|s| s.to_string()));
+    v
+}
+
+/// Shards `1/n` … `n/n` of [`mixed`] as CSV, `stem1.csv` …
+fn mixed_shards(d: &TempDir, stem: &str, n: usize, extra: &[&str]) -> Vec<String> {
+    (1..=n)
+        .map(|i| {
+            let p = d.path(&format!("{stem}{i}.csv"));
+            let shard = format!("{i}/{n}");
+            let mut a = extra.to_vec();
+            a.extend(["--shard", shard.as_str()]);
+            sdu(&mixed(&p, &a)).expect_code(0);
+            p
+        })
+        .collect()
+}
+
+/// Cell by cell (numbers to the bit: NaN only where NaN), the same columns, the same
+/// metadata.
+fn assert_same_table(got: &Table, want: &Table) {
+    assert_eq!(got.names, want.names, "the columns, in order");
+    assert_eq!(got.rows.len(), want.rows.len(), "the rows");
+    let mut nan = 0;
+    for (k, (g, w)) in got.rows.iter().zip(&want.rows).enumerate() {
+        assert_eq!(g.len(), w.len(), "row {k}");
+        for ((a, b), name) in g.iter().zip(w).zip(&want.names) {
+            match (a, b) {
+                (Cell::Number(x), Cell::Number(y)) => {
+                    nan += usize::from(y.is_nan());
+                    assert_eq!(x.to_bits(), y.to_bits(), "row {k} {name}: {x} vs {y}");
+                }
+                _ => assert_eq!(a, b, "row {k} {name}"),
+            }
+        }
+    }
+    assert!(nan > 0, "the sweep has empty cells (NaN) to carry");
+    assert_eq!(got.meta, want.meta, "the key-value metadata");
+}
+
 #[test]
-fn merge_takes_csv_shards_only() {
-    let d = TempDir::new("parquet-merge");
+fn four_csv_shards_merge_to_the_parquet_file_of_the_unsharded_sweep() {
+    let d = TempDir::new("parquet-merge-eq");
+    let all = d.path("all.parquet");
+    sdu(&mixed(&all, &[])).expect_code(0);
+    let parts = mixed_shards(&d, "part", 4, &[]);
+    let merged = d.path("merged.parquet");
+    sdu(&[
+        "sweep", "merge", &parts[2], &parts[0], &parts[3], &parts[1], "--out", &merged,
+    ])
+    .expect_code(0)
+    .stdout_has(&["merged 4 file(s): runs 0..=35 of sweep ", "merged.parquet"]);
+    let want = read_parquet(&all);
+    assert_eq!(want.rows.len(), 36);
+    assert_same_table(&read_parquet(&merged), &want);
+    // The writer is deterministic (no time, no path in the file): the same bytes.
+    let bytes = std::fs::read(&all).expect("all");
+    assert!(
+        std::fs::read(&merged).expect("merged") == bytes,
+        "the merged Parquet file equals the unsharded sweep's byte for byte"
+    );
+    // --out-format parquet for a name without the extension: the same file.
+    let dat = d.path("merged.dat");
+    let mut a = vec!["sweep", "merge"];
+    a.extend(parts.iter().map(String::as_str));
+    a.extend(["--out", &dat, "--out-format", "parquet"]);
+    sdu(&a).expect_code(0);
+    assert!(std::fs::read(&dat).expect("dat") == bytes);
+    // A contradiction is refused as `sdu sweep` refuses it.
+    let x = d.path("x.csv");
+    let mut a = vec!["sweep", "merge"];
+    a.extend(parts.iter().map(String::as_str));
+    a.extend(["--out", &x, "--out-format", "parquet"]);
+    bad_input(
+        &a,
+        &["--out-format parquet", &format!("--out {x}"), "contradicts"],
+    );
+    assert!(!std::path::Path::new(&x).exists());
+}
+
+#[test]
+fn a_merge_to_parquet_keeps_the_refusals_and_writes_nothing_then() {
+    let d = TempDir::new("parquet-merge-refuse");
+    let p = mixed_shards(&d, "part", 4, &[]);
+    let out = d.path("out.parquet");
+    // What --out held before is kept (the merge writes a temporary file, renamed at the end).
+    std::fs::write(&out, "kept").expect("old out");
+    let merge = |files: &[&str], needles: &[&str]| {
+        let mut a = vec!["sweep", "merge"];
+        a.extend_from_slice(files);
+        a.extend(["--out", out.as_str()]);
+        bad_input(&a, needles);
+        assert_eq!(std::fs::read_to_string(&out).expect("out"), "kept");
+    };
+    merge(
+        &[&p[0], &p[1], &p[3]],
+        &[
+            "runs 18..=26 of the sweep's 36 are in none of the files",
+            "shard 3/4",
+        ],
+    );
+    let other = d.path("other.csv");
+    sdu(&mixed(
+        &other,
+        &["--shard", "3/4", "--set", "unit.sprung_mass_kg=180"],
+    ))
+    .expect_code(0);
+    merge(
+        &[&p[0], &p[1], &other, &p[3]],
+        &[&format!("{other} is from another sweep than")],
+    );
+    merge(&[&p[0], &p[1], &p[1], &p[2], &p[3]], &["are in both"]);
+    // Truncated at a row boundary: refused after rows were written, still nothing kept.
+    let text = std::fs::read_to_string(&p[3]).expect("part 4");
+    let last = text.trim_end().rfind('\n').expect("two lines") + 1;
+    let short = d.file_arg("short.csv", &text[..last]);
+    merge(
+        &[&p[0], &p[1], &p[2], &short],
+        &["short.csv: the file ends after run 34", "run 35 is missing"],
+    );
+    // A cell that is not a number where the column is one: named with its file, line and
+    // column (a CSV merge copies cells as they are).
+    let lines: Vec<&str> = text.lines().collect();
+    let header: Vec<&str> = lines[1].split(',').collect();
+    let k = header
+        .iter()
+        .position(|c| *c == "peak_body_acceleration_m_s2")
+        .expect("a metric");
+    let mut cells: Vec<&str> = lines[3].split(',').collect();
+    cells[k] = "fast";
+    let mut edited: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+    edited[3] = cells.join(",");
+    let bad = d.file_arg("bad.csv", &(edited.join("\n") + "\n"));
+    merge(
+        &[&p[0], &p[1], &p[2], &bad],
+        &["bad.csv:4: column `peak_body_acceleration_m_s2`: `fast` is not a number"],
+    );
+    // Shards whose first line has no `config=` (an older sdu): CSV only.
+    let old: Vec<String> = p
+        .iter()
+        .enumerate()
+        .map(|(i, f)| {
+            let t = std::fs::read_to_string(f).expect("shard");
+            let (first, rest) = t.split_once('\n').expect("first line");
+            let first: Vec<&str> = first
+                .split(' ')
+                .filter(|w| !w.starts_with("config="))
+                .collect();
+            d.file_arg(
+                &format!("old{i}.csv"),
+                &format!("{}\n{rest}", first.join(" ")),
+            )
+        })
+        .collect();
+    let old_args: Vec<&str> = old.iter().map(String::as_str).collect();
+    merge(
+        &old_args,
+        &[
+            "old0.csv:1: the first line has no `config=`",
+            "--out FILE.csv",
+        ],
+    );
+    let old_csv = d.path("old.csv");
+    let mut a = vec!["sweep", "merge"];
+    a.extend(old_args.iter().copied());
+    a.extend(["--out", &old_csv]);
+    sdu(&a).expect_code(0);
+    // A Parquet shard is refused, whatever the output.
     let pq = d.path("s.parquet");
     sdu(&small(&pq, &[])).expect_code(0);
+    merge(&[&pq], &[&pq, "is a Parquet file", "CSV shards"]);
     bad_input(
         &["sweep", "merge", &pq, "--out", &d.path("m.csv")],
         &[&pq, "is a Parquet file", "CSV shards"],
     );
-    let csv = d.path("s.csv");
-    sdu(&small(&csv, &[])).expect_code(0);
-    bad_input(
-        &["sweep", "merge", &csv, "--out", &d.path("m.parquet")],
-        &["--out", "m.parquet", "writes CSV"],
-    );
-    assert!(!d.0.join("m.csv").exists() && !d.0.join("m.parquet").exists());
+    assert!(!d.0.join("m.csv").exists());
+    let left: Vec<String> = std::fs::read_dir(&d.0)
+        .expect("dir")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('.'))
+        .collect();
+    assert!(left.is_empty(), "temporary files left: {left:?}");
 }
 
 #[test]
