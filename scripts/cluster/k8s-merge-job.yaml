@@ -3,6 +3,8 @@
 #   kubectl wait --for=condition=complete --timeout=24h job/sdu-sweep \
 #     && kubectl apply -f k8s-merge-job.yaml
 # It refuses (exit 2, naming them) missing, duplicate, interrupted or truncated shards.
+# `--out /shards/all.parquet` writes the sweep as Apache Parquet instead: the file of the
+# unsharded `sdu sweep … --out all.parquet`, byte for byte.
 apiVersion: batch/v1
 kind: Job
 metadata:

@@ -3,7 +3,8 @@ FILE.parquet`: the same sweep written once as CSV and once as Parquet must be th
 table, cell by cell (numbers exactly equal, bit for bit; the CSV's empty cell is NaN or
 ±inf), with the same column names in the same order and the documented column types, and
 the file's key-value metadata must carry the facts of the CSV's `# sdu-sweep` first line.
-Done for a whole sweep and for one shard of it.
+Done for a whole sweep, for one shard of it, and for `sdu sweep merge` of three CSV shards
+into Parquet (against the unsharded CSV, and the same bytes as the unsharded Parquet file).
 
   python parquet_check.py SDU_BINARY WORKDIR"""
 
@@ -86,10 +87,10 @@ def compare(csv_path, pq_path, runs):
     check(True, f"{cells} cells equal (numbers to the bit; {empty} empty CSV cells non-finite)")
 
     meta = {k.decode(): v.decode() for k, v in (pq.ParquetFile(pq_path).metadata.metadata or {}).items()}
-    m = re.fullmatch(r"# sdu-sweep format=(\d+) sweep=([0-9a-f]{16}) shard=(\d+/\d+) "
-                     r"runs=(\d+\.\.\d+) total=(\d+) state=(complete)", first)
+    m = re.fullmatch(r"# sdu-sweep format=(\d+) sweep=([0-9a-f]{16}) config=([0-9a-f]{16}) "
+                     r"shard=(\d+/\d+) runs=(\d+\.\.\d+) total=(\d+) state=(complete)", first)
     check(m is not None, "the CSV's first line parses")
-    fmt, sweep_id, shard, runs_text, total, state = m.groups()
+    fmt, sweep_id, config, shard, runs_text, total, state = m.groups()
     expected = {
         "sdu-sweep.header": first,
         "sdu-sweep.format": fmt,
@@ -99,6 +100,7 @@ def compare(csv_path, pq_path, runs):
         "sdu-sweep.total": total,
         "sdu-sweep.state": state,
         "sdu-sweep.done": runs_text,
+        "sdu-sweep.config": config,
     }
     for k, v in expected.items():
         if meta.get(k) != v:
@@ -115,6 +117,20 @@ def main(sdu, work):
     check(whole["sdu-sweep.sweep"] == part["sdu-sweep.sweep"]
           and whole["sdu-sweep.config"] == part["sdu-sweep.config"],
           "a shard carries its sweep's id and configuration hash")
+    print("- merge of 3 CSV shards --out merged.parquet")
+    shards = []
+    for i in (3, 1, 2):
+        s = os.path.join(work, f"part{i}.csv")
+        sweep(sdu, s, ["--shard", f"{i}/3"])
+        shards.append(s)
+    merged = os.path.join(work, "merged.parquet")
+    r = subprocess.run([sdu, "sweep", "merge", *shards, "--out", merged],
+                       capture_output=True, text=True)
+    check(r.returncode == 0, f"sdu sweep merge … --out merged.parquet exited 0 ({r.stderr.strip()[-300:]})")
+    meta = compare(os.path.join(work, "whole.csv"), merged, list(range(18)))
+    check(meta == whole, "the merged file's metadata is the unsharded sweep's")
+    with open(merged, "rb") as f, open(os.path.join(work, "whole.parquet"), "rb") as g:
+        check(f.read() == g.read(), "the merged Parquet file is the unsharded one, byte for byte")
 
 
 def compare_pair(sdu, work, stem, extra, runs):

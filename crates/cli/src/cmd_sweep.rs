@@ -104,9 +104,9 @@ The shards (any order) must be complete shards of one sweep that together hold e
 exactly once; the merge streams them row by row into --out: a CSV, or Apache Parquet when
 its name ends in .parquet (or --out-format parquet; the same rules as `sdu sweep`), the
 file the unsharded `sdu sweep --out FILE.parquet` writes (its columns and types from the
-shards' column header, every number read back exactly, an empty cell as NaN, the
-metadata from their first line). Refused (exit 2, --out not written), naming the file,
-the line and the run indices:
+shards' column header, every number read back exactly, an empty cell as NaN — the CSV
+writes ±∞ so too —, the metadata from their first line). Refused (exit 2, --out not
+written: an existing one is kept), naming the file, the line and the run indices:
   - a file that is not a sweep CSV (no `# sdu-sweep` first line), a Parquet file (merge
     takes CSV shards), a directory, text that is not UTF-8, a line longer than {max}
     bytes (1 MiB; sweep rows are a few hundred);
