@@ -1466,8 +1466,8 @@ pub fn merge<R: BufRead, W: Write>(
 pub struct MergedRow<'a>(&'a csv::ByteRecord);
 
 impl<'a> MergedRow<'a> {
-    /// Its fields, in column order (checked UTF-8 by the merge; never empty text in place of
-    /// bytes that are not).
+    /// Its fields, in column order (UTF-8: the merge refuses a row that is not, before it
+    /// hands the row over).
     pub fn fields(&self) -> impl Iterator<Item = &'a str> + 'a {
         self.0
             .iter()
@@ -1531,11 +1531,11 @@ impl<W: Write> MergeSink for CsvSink<W> {
         columns: &[String],
         _from: &str,
     ) -> Result<(), SweepError> {
-        let CsvSink::Start(out) = self else {
-            return Ok(());
-        };
-        let Some(mut out) = out.take() else {
-            return Ok(());
+        let CsvSink::Start(Some(mut out)) = std::mem::replace(self, CsvSink::Start(None)) else {
+            return Err(SweepError::Io {
+                what: "cannot write the merged CSV".into(),
+                source: std::io::Error::other("begun twice (a bug of sdu)"),
+            });
         };
         out.write_all(header.line().as_bytes())
             .map_err(|source| SweepError::Io {
