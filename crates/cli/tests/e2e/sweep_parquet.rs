@@ -321,6 +321,53 @@ fn four_csv_shards_merge_to_the_parquet_file_of_the_unsharded_sweep() {
 }
 
 #[test]
+fn a_sil_sweep_over_a_choice_key_merges_to_its_parquet_file() {
+    // The choice key is a category (text), as the sweep writes it.
+    let d = TempDir::new("parquet-merge-sil");
+    let args = |out: &str, extra: &[&str]| {
+        let mut v: Vec<String> = [
+            "sweep",
+            "--scenario",
+            "bump",
+            "--param",
+            "control.damping.law=passive,on-off-skyhook",
+            "--no-progress",
+            "--out",
+            out,
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        v.extend(extra.iter().map(|s| s.to_string()));
+        v
+    };
+    let all = d.path("all.parquet");
+    sdu(&args(&all, &[])).expect_code(0);
+    let parts: Vec<String> = (1..=2)
+        .map(|i| {
+            let p = d.path(&format!("sil{i}.csv"));
+            sdu(&args(&p, &["--shard", &format!("{i}/2")])).expect_code(0);
+            p
+        })
+        .collect();
+    let merged = d.path("merged.parquet");
+    sdu(&["sweep", "merge", &parts[1], &parts[0], "--out", &merged]).expect_code(0);
+    let (got, want) = (read_parquet(&merged), read_parquet(&all));
+    let law = want
+        .names
+        .iter()
+        .position(|n| n == "control.damping.law")
+        .expect("the choice key's column");
+    assert_eq!(want.rows[1][law], Cell::Text("on-off-skyhook".into()));
+    assert_eq!(got.names, want.names);
+    assert_eq!(got.meta, want.meta);
+    assert!(
+        std::fs::read(&merged).expect("merged") == std::fs::read(&all).expect("all"),
+        "the merged SIL sweep equals the unsharded Parquet file byte for byte"
+    );
+}
+
+#[test]
 fn a_merge_to_parquet_keeps_the_refusals_and_writes_nothing_then() {
     let d = TempDir::new("parquet-merge-refuse");
     let p = mixed_shards(&d, "part", 4, &[]);
@@ -352,6 +399,25 @@ fn a_merge_to_parquet_keeps_the_refusals_and_writes_nothing_then() {
         &[&format!("{other} is from another sweep than")],
     );
     merge(&[&p[0], &p[1], &p[1], &p[2], &p[3]], &["are in both"]);
+    // An interrupted shard (its first line says so, its last rows not there).
+    let text3 = std::fs::read_to_string(&p[2]).expect("part 3");
+    let (first3, rest3) = text3.split_once('\n').expect("first line");
+    let kept: Vec<&str> = rest3.lines().take(4).collect();
+    let cut = d.file_arg(
+        "cut.csv",
+        &format!(
+            "{}\n{}\n",
+            first3.replace("state=complete", "state=interrupted done=18..21"),
+            kept.join("\n")
+        ),
+    );
+    merge(
+        &[&p[0], &p[1], &cut, &p[3]],
+        &[
+            "cut.csv: shard 3/4 was interrupted",
+            "runs 21..=26 were not run",
+        ],
+    );
     // Truncated at a row boundary: refused after rows were written, still nothing kept.
     let text = std::fs::read_to_string(&p[3]).expect("part 4");
     let last = text.trim_end().rfind('\n').expect("two lines") + 1;
