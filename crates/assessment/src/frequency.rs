@@ -1,12 +1,15 @@
 //! The report's `frequency` section: the five concepts linearised about their static
-//! equilibrium (`sdu-frequency`, 2-DOF frame, physical form) — their modes, and the
-//! body-acceleration transmissibility over 0.5–50 Hz in one figure.
+//! equilibrium (`sdu-frequency`, 2-DOF frame, physical form) — their modes, their RMS
+//! response travelling over an ISO 8608 floor (comfort `a_w`, suspension travel, dynamic
+//! wheel load), and the body-acceleration transmissibility over 0.5–50 Hz in one figure.
 //!
 //! Why in the report: comfort and road holding are read in the frequency domain first; the
 //! modes say where a concept's body and wheel resonate and how well damped they are.
 
+use sdu_frequency::indices::{FloorResponse, iso8608_response};
 use sdu_frequency::{Linear, Mode, log_frequencies};
 use sdu_report::{Block, Cell, Section, Table};
+use sdu_sim::iso8608::RoughnessClass;
 use sdu_sim::{Concept, Form, FrameKind};
 
 /// One concept's linear response.
@@ -18,7 +21,13 @@ pub struct ConceptResponse {
     pub modes: Vec<Mode>,
     /// (frequency \[Hz\], |body acceleration| per m of floor \[(m/s²)/m\]).
     pub body_acceleration: Vec<(f64, f64)>,
+    /// The RMS response on the [`FLOOR_CLASS`] floor at the vehicle's top speed.
+    pub floor: FloorResponse,
 }
+
+/// The floor of the comfort and road-holding table: ISO 8608 class B, the class of the SIL's
+/// `iso-floor` scenario (the factory floor the report judges the vehicle on).
+pub const FLOOR_CLASS: RoughnessClass = RoughnessClass::B;
 
 /// The band of the figure \[Hz\] (the 0.5–50 Hz: the body and wheel modes and the
 /// ISO 2631-1 weighting's main band).
@@ -37,10 +46,13 @@ pub fn compute(p: &sdu_model::UnitParams) -> Result<Vec<ConceptResponse>, String
                 let r = lin.response(f).map_err(|e| format!("{}: {e}", c.name()))?;
                 body.push((f, r[0].magnitude));
             }
+            let floor = iso8608_response(&lin, FLOOR_CLASS, p.vehicle.max_speed_m_s)
+                .map_err(|e| format!("{}: {e}", c.name()))?;
             Ok(ConceptResponse {
                 concept: c,
                 modes: lin.modes(),
                 body_acceleration: body,
+                floor,
             })
         })
         .collect()
@@ -76,6 +88,46 @@ pub fn section(r: &[ConceptResponse]) -> Section {
             .to_vec(),
         rows,
     }));
+    if let Some(first) = r.first() {
+        let f = &first.floor;
+        let rows = r
+            .iter()
+            .map(|c| {
+                let fr = &c.floor;
+                vec![
+                    Cell::text(c.concept.name()),
+                    Cell::num(format!("{:.3}", fr.body_acceleration_wk_rms_m_s2)),
+                    Cell::num(format!("{:.3}", fr.body_acceleration_rms_m_s2)),
+                    Cell::num(format!("{:.2}", fr.stroke_rms_m * 1e3)),
+                    Cell::num(
+                        fr.dynamic_contact_force_rms_n
+                            .map_or("-".into(), |n| format!("{n:.0}")),
+                    ),
+                    Cell::num(
+                        fr.dynamic_contact_force_rms_pct_of_static
+                            .map_or("-".into(), |p| format!("{p:.1}")),
+                    ),
+                ]
+            })
+            .collect();
+        s = s.with_block(Block::Table(Table {
+            caption: format!(
+                "Comfort and road holding, linearised, travelling at {} m/s (vehicle.max_speed_m_s) over an ISO 8608 class {} floor (the SIL iso-floor scenario's), {:.3}–{:.2} Hz: RMS responses, a_w Wk-weighted per ISO 2631-1 (sdu frequency --floor-class)",
+                f.speed_m_s, f.class, f.band_hz.0, f.band_hz.1
+            ),
+            headers: [
+                "concept",
+                "a_w [m/s²]",
+                "body a RMS [m/s²]",
+                "stroke RMS [mm]",
+                "dyn. contact force RMS [N]",
+                "of static [%]",
+            ]
+            .map(String::from)
+            .to_vec(),
+            rows,
+        }));
+    }
     let mut chart = sdu_plot::Chart::new(
         "Body-acceleration transmissibility",
         "log10 frequency [Hz]",
@@ -102,4 +154,42 @@ pub fn section(r: &[ConceptResponse]) -> Section {
             text: format!("the figure could not be drawn: {e}"),
         },
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_floor_table_has_every_concept_and_the_road_holding_of_the_2dof_frame() {
+        let c = sdu_config::Config::thesis_default().expect("embedded default");
+        let r = compute(c.unit()).expect("linearises");
+        let sec = section(&r);
+        let table = sec
+            .blocks
+            .iter()
+            .find_map(|b| match b {
+                Block::Table(t) if t.caption.starts_with("Comfort and road holding") => Some(t),
+                _ => None,
+            })
+            .expect("the floor table");
+        assert_eq!(table.rows.len(), Concept::ALL.len());
+        assert!(table.caption.contains("class B"), "{}", table.caption);
+        for (row, cr) in table.rows.iter().zip(&r) {
+            // The a_w cell is the concept's own response at the vehicle's top speed.
+            let want = iso8608_response(
+                &Linear::of(c.unit(), cr.concept, Form::Physical, FrameKind::TwoDof)
+                    .expect("linear"),
+                FLOOR_CLASS,
+                c.unit().vehicle.max_speed_m_s,
+            )
+            .expect("floor");
+            assert_eq!(
+                row[1].text,
+                format!("{:.3}", want.body_acceleration_wk_rms_m_s2)
+            );
+            assert!(want.body_acceleration_wk_rms_m_s2 > 0.0);
+            assert!(want.dynamic_contact_force_rms_pct_of_static.is_some());
+        }
+    }
 }
