@@ -2,11 +2,12 @@
 // The kernel indexes rows and columns of one matrix with several indices.
 #![allow(clippy::needless_range_loop)]
 
-/// Solve `a·x = b` for symmetric positive-definite `a` (the first `n` rows/columns) by
-/// Cholesky; `b` is overwritten with `x`. Returns `false` (and leaves `b` unspecified) when
-/// `a` is not positive definite.
-pub(crate) fn solve_spd<const M: usize>(a: &mut [[f64; M]; M], b: &mut [f64; M], n: usize) -> bool {
-    let n = n.min(M);
+/// Solve `a·x = b` for symmetric positive-definite `a` by Cholesky; `b` is overwritten with
+/// `x`. Returns `false` (and leaves `b` unspecified) when `a` is not positive definite. The
+/// size is the array's (a constant: the loops unroll; it runs in the vehicle's right-hand
+/// side).
+pub(crate) fn solve_spd<const M: usize>(a: &mut [[f64; M]; M], b: &mut [f64; M]) -> bool {
+    let n = M;
     // In-place lower Cholesky factor L (a = L·Lᵀ) in the lower triangle.
     for j in 0..n {
         let mut d = a[j][j];
@@ -58,11 +59,11 @@ mod tests {
             b[i] = (0..3).map(|j| a0[i][j] * x[j]).sum();
         }
         let mut a = a0;
-        assert!(solve_spd(&mut a, &mut b, 3));
+        assert!(solve_spd(&mut a, &mut b));
         for i in 0..3 {
             assert!((b[i] - x[i]).abs() < 1e-12);
         }
         let mut bad = [[1.0, 2.0], [2.0, 1.0]];
-        assert!(!solve_spd(&mut bad, &mut [1.0, 1.0], 2));
+        assert!(!solve_spd(&mut bad, &mut [1.0, 1.0]));
     }
 }

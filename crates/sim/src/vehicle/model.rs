@@ -610,7 +610,7 @@ impl<'a> VehicleModel<'a> {
                     }
                 }
             }
-            if solve_spd(&mut m, &mut rhs, 3) {
+            if solve_spd(&mut m, &mut rhs) {
                 y[idx::Z] = rhs[0];
                 y[idx::ROLL] = rhs[1];
                 y[idx::PITCH] = rhs[2];
@@ -872,7 +872,7 @@ impl<'a> VehicleModel<'a> {
                         }
                     }
                 }
-                ok = solve_spd(&mut m, &mut rhs, 7);
+                ok = solve_spd(&mut m, &mut rhs);
                 qdd = rhs;
                 let mut changed = false;
                 for i in 0..4 {
@@ -904,7 +904,7 @@ impl<'a> VehicleModel<'a> {
                 }
             }
             let mut rhs = [qv[0], qv[1], qv[2]];
-            ok = solve_spd(&mut m, &mut rhs, 3);
+            ok = solve_spd(&mut m, &mut rhs);
             qdd[..3].copy_from_slice(&rhs);
         }
         if !ok {
