@@ -7,9 +7,17 @@
 /// size is the array's (a constant: the loops unroll; it runs in the vehicle's right-hand
 /// side).
 pub(crate) fn solve_spd<const M: usize>(a: &mut [[f64; M]; M], b: &mut [f64; M]) -> bool {
-    let n = M;
-    // In-place lower Cholesky factor L (a = L·Lᵀ) in the lower triangle.
-    for j in 0..n {
+    if !cholesky(a) {
+        return false;
+    }
+    solve_factored(a, b);
+    true
+}
+
+/// The lower Cholesky factor L of `a` (`a = L·Lᵀ`) in place, in its lower triangle;
+/// `false` when `a` is not positive definite.
+pub(crate) fn cholesky<const M: usize>(a: &mut [[f64; M]; M]) -> bool {
+    for j in 0..M {
         let mut d = a[j][j];
         for k in 0..j {
             d -= a[j][k] * a[j][k];
@@ -19,7 +27,7 @@ pub(crate) fn solve_spd<const M: usize>(a: &mut [[f64; M]; M], b: &mut [f64; M])
         }
         let d = d.sqrt();
         a[j][j] = d;
-        for i in j + 1..n {
+        for i in j + 1..M {
             let mut s = a[i][j];
             for k in 0..j {
                 s -= a[i][k] * a[j][k];
@@ -27,22 +35,25 @@ pub(crate) fn solve_spd<const M: usize>(a: &mut [[f64; M]; M], b: &mut [f64; M])
             a[i][j] = s / d;
         }
     }
-    // L·y = b, then Lᵀ·x = y.
-    for i in 0..n {
+    true
+}
+
+/// `L·Lᵀ·x = b` for the factor of [`cholesky`]: `L·y = b`, then `Lᵀ·x = y`; `b` becomes `x`.
+pub(crate) fn solve_factored<const M: usize>(l: &[[f64; M]; M], b: &mut [f64; M]) {
+    for i in 0..M {
         let mut s = b[i];
         for k in 0..i {
-            s -= a[i][k] * b[k];
+            s -= l[i][k] * b[k];
         }
-        b[i] = s / a[i][i];
+        b[i] = s / l[i][i];
     }
-    for i in (0..n).rev() {
+    for i in (0..M).rev() {
         let mut s = b[i];
-        for k in i + 1..n {
-            s -= a[k][i] * b[k];
+        for k in i + 1..M {
+            s -= l[k][i] * b[k];
         }
-        b[i] = s / a[i][i];
+        b[i] = s / l[i][i];
     }
-    true
 }
 
 #[cfg(test)]

@@ -55,7 +55,7 @@
 //! is clamped to it and its inertance dropped (active set, as the quarter car does).
 
 use super::floor::{Floor, FloorSample};
-use super::linalg::solve_spd;
+use super::linalg::{cholesky, solve_factored, solve_spd};
 use super::params::VehicleTwinParams;
 use super::{Corner, STATE_LEN, VehicleError, VehicleState, idx};
 use crate::concept::{Concept, Form, StrutModel};
@@ -269,6 +269,18 @@ struct Contact {
     ddelta: f64,
 }
 
+/// The Cholesky factor of the vertical mass matrix (body heave, roll, pitch and the four
+/// wheels, coupled by the struts' inertances), with what it was built from: the body mass and
+/// each strut's effective inertance (0 where none or clamped). Those change only when the
+/// payload or a plunger moves or a strut clamps, so most evaluations reuse the factor.
+#[derive(Clone, Copy, Debug)]
+struct MassFactor {
+    m_body_kg: f64,
+    inertance_kg: [f64; 4],
+    l: [[f64; 7]; 7],
+    positive_definite: bool,
+}
+
 /// The full vehicle as an ODE system over [`VehicleState`].
 #[derive(Clone, Debug)]
 pub struct VehicleModel<'a> {
@@ -300,6 +312,8 @@ pub struct VehicleModel<'a> {
     /// Added to the floor's height and its rate of change under each corner: the floor input
     /// of the linearisation ([`super::linear`]); zero otherwise.
     floor_offset: [[f64; 2]; 4],
+    /// The last mass-matrix factor (a cache: the right-hand side takes `&self`).
+    mass_factor: core::cell::Cell<Option<MassFactor>>,
 }
 
 const TWO_PI: f64 = 2.0 * core::f64::consts::PI;
@@ -377,6 +391,7 @@ impl<'a> VehicleModel<'a> {
             None => (0, false),
         };
         let mut model = Self {
+            mass_factor: core::cell::Cell::new(None),
             p: *params,
             suspension,
             struts,
@@ -844,13 +859,6 @@ impl<'a> VehicleModel<'a> {
         let mut ok = true;
         if self.struts.is_some() {
             for _pass in 0..5 {
-                let mut m = [[0.0; 7]; 7];
-                m[0][0] = m_body;
-                m[1][1] = self.ixx;
-                m[2][2] = self.iyy;
-                for i in 0..4 {
-                    m[3 + i][3 + i] = self.m_u;
-                }
                 let mut rhs = qv;
                 for i in 0..4 {
                     let gi = &grad[i];
@@ -863,16 +871,51 @@ impl<'a> VehicleModel<'a> {
                     for r in 0..7 {
                         rhs[r] -= f * gi[r];
                     }
+                }
+                let inertance: [f64; 4] = core::array::from_fn(|i| {
                     let mi = sf[i].inertance_kg;
-                    if !clamped[i] && mi > 0.0 {
-                        for r in 0..7 {
-                            for q in 0..7 {
-                                m[r][q] += mi * gi[r] * gi[q];
+                    if !clamped[i] && mi > 0.0 { mi } else { 0.0 }
+                });
+                let factor = match self.mass_factor.get() {
+                    Some(f)
+                        if f.m_body_kg.to_bits() == m_body.to_bits()
+                            && f.inertance_kg.map(f64::to_bits) == inertance.map(f64::to_bits) =>
+                    {
+                        f
+                    }
+                    _ => {
+                        let mut m = [[0.0; 7]; 7];
+                        m[0][0] = m_body;
+                        m[1][1] = self.ixx;
+                        m[2][2] = self.iyy;
+                        for i in 0..4 {
+                            m[3 + i][3 + i] = self.m_u;
+                        }
+                        for (i, &mi) in inertance.iter().enumerate() {
+                            if mi > 0.0 {
+                                let gi = &grad[i];
+                                for r in 0..7 {
+                                    for q in 0..7 {
+                                        m[r][q] += mi * gi[r] * gi[q];
+                                    }
+                                }
                             }
                         }
+                        let positive_definite = cholesky(&mut m);
+                        let f = MassFactor {
+                            m_body_kg: m_body,
+                            inertance_kg: inertance,
+                            l: m,
+                            positive_definite,
+                        };
+                        self.mass_factor.set(Some(f));
+                        f
                     }
+                };
+                ok = factor.positive_definite;
+                if ok {
+                    solve_factored(&factor.l, &mut rhs);
                 }
-                ok = solve_spd(&mut m, &mut rhs);
                 qdd = rhs;
                 let mut changed = false;
                 for i in 0..4 {
