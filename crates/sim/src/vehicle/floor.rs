@@ -184,6 +184,60 @@ fn window(x: f64, lo: f64, hi: f64, e: f64) -> (f64, f64) {
 }
 
 impl FloorFeature {
+    /// Where the feature is not exactly zero, as a box (module type `Support`), widened by
+    /// [`SUPPORT_MARGIN`] of its size: a plate or strip to its edges' outer ends, a pad to its
+    /// skirt's (a square around the circle), an ISO 8608 floor everywhere.
+    fn support(&self) -> Support {
+        let widen = |lo: f64, hi: f64| {
+            let m = SUPPORT_MARGIN * (hi - lo).abs().max(lo.abs()).max(hi.abs()).max(1.0);
+            (lo - m, hi + m)
+        };
+        let all = f64::INFINITY;
+        match self {
+            FloorFeature::Plate {
+                x_min_m,
+                x_max_m,
+                y_min_m,
+                y_max_m,
+                edge_m,
+                ..
+            } => {
+                let (x0, x1) = widen(x_min_m - edge_m, x_max_m + edge_m);
+                let (y0, y1) = widen(y_min_m - edge_m, y_max_m + edge_m);
+                [x0, x1, y0, y1]
+            }
+            FloorFeature::Strip {
+                y_min_m,
+                y_max_m,
+                edge_m,
+                ..
+            } => {
+                let (y0, y1) = widen(y_min_m - edge_m, y_max_m + edge_m);
+                [-all, all, y0, y1]
+            }
+            FloorFeature::Twist {
+                x_m,
+                y_m,
+                radius_m,
+                skirt_m,
+                ..
+            }
+            | FloorFeature::Shaker {
+                x_m,
+                y_m,
+                radius_m,
+                skirt_m,
+                ..
+            } => {
+                let r = radius_m + skirt_m;
+                let (x0, x1) = widen(x_m - r, x_m + r);
+                let (y0, y1) = widen(y_m - r, y_m + r);
+                [x0, x1, y0, y1]
+            }
+            FloorFeature::Iso8608 { .. } => [-all, all, -all, all],
+        }
+    }
+
     /// A raised plate over `[x_min, x_max] × [y_min, y_max]` with `edge_m` raised-cosine edges.
     pub fn plate(
         x_min_m: f64,
@@ -559,7 +613,20 @@ impl FloorFeature {
 #[derive(Clone, Debug, Default)]
 pub struct Floor {
     features: Vec<FloorFeature>,
+    /// Each feature's support (`FloorFeature::support`), beside it: a point outside is
+    /// skipped without evaluating the feature (a tiled floor has dozens, each wheel samples
+    /// them at every evaluation of the twin).
+    supports: Vec<Support>,
 }
+
+/// `[x_lo, x_hi, y_lo, y_hi]` \[m\]: a feature is exactly zero (height, slopes and rate) at
+/// every point with `x ≤ x_lo`, `x ≥ x_hi`, `y ≤ y_lo` or `y ≥ y_hi` (±∞ where unbounded).
+type Support = [f64; 4];
+
+/// Relative margin on a support's edges (assumed: far above the rounding of the edge
+/// arithmetic, `lo − e`, `r + s`, `hypot`, so a skipped point is one the feature gives
+/// exactly zero at).
+const SUPPORT_MARGIN: f64 = 1e-9;
 
 impl Floor {
     /// The flat floor `z = 0`.
@@ -572,12 +639,14 @@ impl Floor {
         for f in &features {
             f.validate()?;
         }
-        Ok(Self { features })
+        let supports = features.iter().map(FloorFeature::support).collect();
+        Ok(Self { features, supports })
     }
 
     /// This floor with one more feature (validated).
     pub fn with(mut self, feature: FloorFeature) -> Result<Self, VehicleError> {
         feature.validate()?;
+        self.supports.push(feature.support());
         self.features.push(feature);
         Ok(self)
     }
@@ -591,7 +660,12 @@ impl Floor {
     #[inline]
     pub fn sample(&self, x_m: f64, y_m: f64, t_s: f64) -> FloorSample {
         let mut s = FloorSample::default();
-        for f in &self.features {
+        for (f, b) in self.features.iter().zip(&self.supports) {
+            // Outside the support the feature adds exact zeros (±0, which leave a sum that
+            // starts at +0 unchanged): skipping it gives the same bits.
+            if x_m <= b[0] || x_m >= b[1] || y_m <= b[2] || y_m >= b[3] {
+                continue;
+            }
             s += f.sample(x_m, y_m, t_s);
         }
         s
@@ -620,6 +694,77 @@ impl Floor {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn skipping_features_outside_their_support_gives_the_same_bits() {
+        // Tiles (as the lateral-drift floor), a ramp, a track, a pit, a twist pad and a
+        // shaker: `Floor::sample` (which skips what is outside each support) against the
+        // plain sum over every feature, bit for bit, at random points and on every edge.
+        let mut features = Vec::new();
+        for k in 0..12 {
+            let y = -1.0 + 0.6 * k as f64;
+            let h = 0.01 * ((k as f64) * 1.7).sin();
+            features.push(FloorFeature::plate(0.4, 0.8, y + 0.075, y + 0.525, h, 0.15));
+        }
+        features.push(FloorFeature::ramp(2.0, 1.5, 0.02));
+        features.push(FloorFeature::track(
+            FloorProfile::Bump {
+                start_m: 1.0,
+                height_m: 0.01,
+                length_m: 0.02,
+            },
+            0.3,
+            0.1,
+            0.05,
+        ));
+        features.push(FloorFeature::pit(-0.5, -0.2, 0.1, 0.4, 0.005, 0.02));
+        features.push(FloorFeature::twist_under(0.6, -0.3, 0.01, 1.0, 0.5));
+        features.push(FloorFeature::Shaker {
+            x_m: -0.6,
+            y_m: 0.3,
+            radius_m: 0.1,
+            skirt_m: 0.2,
+            amplitude_m: 0.002,
+            frequency_hz: 3.0,
+            start_s: 0.5,
+        });
+        let floor = Floor::new(features.clone()).expect("floor");
+        let plain = |x: f64, y: f64, t: f64| {
+            let mut s = FloorSample::default();
+            for f in &features {
+                s += f.sample(x, y, t);
+            }
+            s
+        };
+        let bits = |s: FloorSample| [s.z_m, s.dz_dx, s.dz_dy, s.dz_dt_m_s].map(f64::to_bits);
+        let mut pts = Vec::new();
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..20_000 {
+            pts.push((-1.5 + 5.0 * next(), -1.5 + 7.0 * next(), 2.0 * next()));
+        }
+        // Every support edge, exactly, and one ulp either side.
+        for b in &floor.supports {
+            for &e in b.iter().filter(|e| e.is_finite()) {
+                for v in [e, e.next_up(), e.next_down()] {
+                    pts.push((v, 0.3, 1.2));
+                    pts.push((0.6, v, 1.2));
+                }
+            }
+        }
+        for (x, y, t) in pts {
+            assert_eq!(
+                bits(floor.sample(x, y, t)),
+                bits(plain(x, y, t)),
+                "({x}, {y}, {t})"
+            );
+        }
+    }
 
     fn fd_check(f: &FloorFeature, pts: &[(f64, f64, f64)]) {
         let h = 1e-7;
