@@ -1,7 +1,8 @@
 //! The report's `frequency` section: the five concepts linearised about their static
 //! equilibrium (`sdu-frequency`, 2-DOF frame, physical form) — their modes, their RMS
 //! response travelling over an ISO 8608 floor (comfort `a_w`, suspension travel, dynamic
-//! wheel load), and the body-acceleration transmissibility over 0.5–50 Hz in one figure.
+//! wheel load), the body-acceleration transmissibility over 0.5–50 Hz in one figure; and the
+//! modes of the full-vehicle twin (heave, pitch, roll, wheel hop) with the thesis strut.
 //!
 //! Why in the report: comfort and road holding are read in the frequency domain first; the
 //! modes say where a concept's body and wheel resonate and how well damped they are.
@@ -33,8 +34,34 @@ pub const FLOOR_CLASS: RoughnessClass = RoughnessClass::B;
 /// ISO 2631-1 weighting's main band).
 pub const BAND_HZ: (f64, f64) = (0.5, 50.0);
 
+/// What the section shows: the concepts on the quarter car and the vehicle twin's modes.
+#[derive(Clone, Debug)]
+pub struct Frequency {
+    /// Every concept, physical form, 2-DOF.
+    pub concepts: Vec<ConceptResponse>,
+    /// The passive vehicle twin with the physical oleo (`sdu frequency --vehicle`), its
+    /// modes by frequency.
+    pub vehicle_modes: Vec<Mode>,
+}
+
+/// The section's figures for the unit `p`; an error names the concept or the vehicle.
+pub fn compute(p: &sdu_model::UnitParams) -> Result<Frequency, String> {
+    let twin = sdu_sim::vehicle::VehicleTwinParams::thesis_default(p);
+    let vehicle = Linear::of_vehicle(
+        &twin,
+        sdu_sim::vehicle::Suspension::default(),
+        [1.0; 4],
+        sdu_sim::vehicle::Corner::Fl,
+    )
+    .map_err(|e| format!("the vehicle twin: {e}"))?;
+    Ok(Frequency {
+        concepts: concepts(p)?,
+        vehicle_modes: vehicle.modes(),
+    })
+}
+
 /// Every concept of `p`, physical form, 2-DOF; an error names the concept.
-pub fn compute(p: &sdu_model::UnitParams) -> Result<Vec<ConceptResponse>, String> {
+fn concepts(p: &sdu_model::UnitParams) -> Result<Vec<ConceptResponse>, String> {
     let freqs = log_frequencies(BAND_HZ.0, BAND_HZ.1, 120);
     Concept::ALL
         .iter()
@@ -58,8 +85,9 @@ pub fn compute(p: &sdu_model::UnitParams) -> Result<Vec<ConceptResponse>, String
         .collect()
 }
 
-/// The section for `r`.
-pub fn section(r: &[ConceptResponse]) -> Section {
+/// The section for `f`.
+pub fn section(f: &Frequency) -> Section {
+    let r = &f.concepts;
     let mut s = Section::new("frequency", "Frequency response (linearised)").with_block(
         Block::Paragraph(
             "Each concept in its physical form on the 2-DOF frame, linearised about its static equilibrium (the Jacobian of the model's own right-hand side; sdu frequency, docs/frequency.md): its modes, and the body-acceleration transmissibility per metre of floor height. A linearisation leaves out what depends on the amplitude (the oleo's quadratic orifice, friction): sdu frequency --amplitude runs the stepped sine.".into(),
@@ -128,6 +156,26 @@ pub fn section(r: &[ConceptResponse]) -> Section {
             rows,
         }));
     }
+    if !f.vehicle_modes.is_empty() {
+        let rows = f
+            .vehicle_modes
+            .iter()
+            .map(|m| {
+                vec![
+                    Cell::text(m.label.unwrap_or("-")),
+                    Cell::num(format!("{:.3}", m.natural_frequency_hz)),
+                    Cell::num(format!("{:.3}", m.damping_ratio)),
+                ]
+            })
+            .collect();
+        s = s.with_block(Block::Table(Table {
+            caption: "The vehicle twin's modes: passive (motors off, valves closed, plunger at its configured opening), physical oleo struts, linearised about the static equilibrium (sdu frequency --vehicle; a real eigenvalue is a first-order mode, ζ = 1)".into(),
+            headers: ["mode (most kinetic energy in)", "natural frequency [Hz]", "damping ratio"]
+                .map(String::from)
+                .to_vec(),
+            rows,
+        }));
+    }
     let mut chart = sdu_plot::Chart::new(
         "Body-acceleration transmissibility",
         "log10 frequency [Hz]",
@@ -163,8 +211,9 @@ mod tests {
     #[test]
     fn the_floor_table_has_every_concept_and_the_road_holding_of_the_2dof_frame() {
         let c = sdu_config::Config::thesis_default().expect("embedded default");
-        let r = compute(c.unit()).expect("linearises");
-        let sec = section(&r);
+        let f = compute(c.unit()).expect("linearises");
+        let sec = section(&f);
+        let r = &f.concepts;
         let table = sec
             .blocks
             .iter()
@@ -175,7 +224,7 @@ mod tests {
             .expect("the floor table");
         assert_eq!(table.rows.len(), Concept::ALL.len());
         assert!(table.caption.contains("class B"), "{}", table.caption);
-        for (row, cr) in table.rows.iter().zip(&r) {
+        for (row, cr) in table.rows.iter().zip(r) {
             // The a_w cell is the concept's own response at the vehicle's top speed.
             let want = iso8608_response(
                 &Linear::of(c.unit(), cr.concept, Form::Physical, FrameKind::TwoDof)
@@ -191,5 +240,32 @@ mod tests {
             assert!(want.body_acceleration_wk_rms_m_s2 > 0.0);
             assert!(want.dynamic_contact_force_rms_pct_of_static.is_some());
         }
+    }
+
+    #[test]
+    fn the_vehicle_modes_are_the_twins_and_include_its_heave() {
+        let c = sdu_config::Config::thesis_default().expect("embedded default");
+        let f = compute(c.unit()).expect("linearises");
+        let twin = sdu_sim::vehicle::VehicleTwinParams::thesis_default(c.unit());
+        let want = Linear::of_vehicle(
+            &twin,
+            sdu_sim::vehicle::Suspension::default(),
+            [1.0; 4],
+            sdu_sim::vehicle::Corner::Fl,
+        )
+        .expect("vehicle")
+        .modes();
+        assert_eq!(f.vehicle_modes, want);
+        assert!(f.vehicle_modes.iter().any(|m| m.label == Some("heave")));
+        let sec = section(&f);
+        let table = sec
+            .blocks
+            .iter()
+            .find_map(|b| match b {
+                Block::Table(t) if t.caption.starts_with("The vehicle twin's modes") => Some(t),
+                _ => None,
+            })
+            .expect("the vehicle table");
+        assert_eq!(table.rows.len(), want.len());
     }
 }

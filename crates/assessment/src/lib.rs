@@ -63,8 +63,9 @@ pub struct Inputs<'a> {
     pub compared: Result<&'a Compared, String>,
     /// The design reports ([`design::compute`]), or why they could not be computed.
     pub design: Result<&'a [sdu_design::Report], String>,
-    /// The five concepts linearised ([`frequency::compute`]), or why they could not be.
-    pub frequency: Result<&'a [frequency::ConceptResponse], String>,
+    /// The five concepts and the vehicle twin linearised ([`frequency::compute`]), or why
+    /// they could not be.
+    pub frequency: Result<&'a frequency::Frequency, String>,
     /// The SIL scenarios, in order.
     pub ran: &'a [Ran],
     /// Their totals.

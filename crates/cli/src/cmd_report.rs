@@ -102,7 +102,7 @@ pub fn run(g: &GlobalOpts, a: &ReportArgs) -> Result<(), Failure> {
         setup: &setup,
         compared: compared.as_ref().map_err(text),
         design: design.as_ref().map(Vec::as_slice).map_err(text),
-        frequency: frequency.as_ref().map(Vec::as_slice).map_err(String::clone),
+        frequency: frequency.as_ref().map_err(String::clone),
         ran: &ran,
         totals: &totals,
     });
