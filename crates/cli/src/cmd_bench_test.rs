@@ -280,6 +280,13 @@ pub fn run(g: &GlobalOpts, a: &BenchTestArgs) -> Result<(), Failure> {
             }
             _ => Failure::input(e),
         })?;
+    if data.len() < sdu_identify::data::MIN_SAMPLES {
+        return Err(Failure::input(anyhow!(
+            "the record would hold {} sample(s): `sdu identify` needs at least {} (raise --sample-rate-hz, or lengthen the programme: more --cycles or --duration, a lower --frequency or --speed)",
+            data.len(),
+            sdu_identify::data::MIN_SAMPLES
+        )));
+    }
     write_atomic(&a.out, data.to_csv().as_bytes()).map_err(Failure::run)?;
     let prefix = format!("strut.{}.", concept.name());
     let truth: Vec<(&str, String)> = cfg

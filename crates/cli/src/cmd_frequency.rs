@@ -99,6 +99,19 @@ pub struct FrequencyArgs {
 }
 
 pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
+    // The outputs first (bad input, exit 2): nothing is written before all of them can be.
+    if let Some(path) = &a.csv {
+        crate::output::check_output_file(path)
+            .map_err(|why| Failure::input(anyhow!("--csv {}: {why}", path.display())))?;
+    }
+    if let Some(dir) = &a.out
+        && std::fs::symlink_metadata(dir).is_ok_and(|m| !m.is_dir())
+    {
+        return Err(Failure::input(anyhow!(
+            "--out {}: exists and is not a directory; give a directory (created if missing)",
+            dir.display()
+        )));
+    }
     let mut cfg = load_config(g)?;
     if let Some(l) = &a.law {
         let names = <sdu_control::config::LawName as sdu_params::Choice>::NAMES;

@@ -224,13 +224,16 @@ pub fn run(g: &GlobalOpts, a: &SimulateArgs) -> Result<(), Failure> {
     let r = simulate(&p, &spec).map_err(|e| sim_failure(e, &a.road))?;
     let json = metrics_json(&r);
     if let Some(dir) = &a.out {
+        // Everything that can refuse the run before any file is written: a failed run leaves
+        // an earlier run's files as they were.
+        let psd = run_psd(&r)?;
         ensure_dir(dir).map_err(Failure::run)?;
         write_csv(&dir.join("timeseries.csv"), &r).map_err(Failure::run)?;
         let text = serde_json::to_string_pretty(&json).map_err(Failure::run)?;
         write_atomic(&dir.join("metrics.json"), format!("{text}\n").as_bytes())
             .map_err(Failure::run)?;
         plots::write_run(dir, &r).map_err(Failure::run)?;
-        write_psd(dir, &r)?;
+        write_psd(dir, &r, psd.as_ref())?;
     }
     match a.format {
         Format::Json => outln!(
@@ -247,11 +250,29 @@ pub fn run(g: &GlobalOpts, a: &SimulateArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-/// On an ISO 8608 floor, the body-acceleration and contact-force PSDs (`sdu_sim::psd`) as
-/// `psd.csv` and `psd.svg` in `dir`; on any other floor an earlier run's are removed.
-fn write_psd(dir: &std::path::Path, r: &sdu_sim::RunResult) -> Result<(), Failure> {
-    let files = ["psd.csv", "psd.svg"];
+/// On an ISO 8608 floor, the body-acceleration and contact-force PSDs (`sdu_sim::psd`);
+/// `None` on any other floor; refused (exit 2) where the run is too short for one.
+fn run_psd(r: &sdu_sim::RunResult) -> Result<Option<sdu_sim::psd::RunPsd>, Failure> {
     if !matches!(r.spec.road, sdu_sim::RoadSpec::Iso8608(..)) {
+        return Ok(None);
+    }
+    sdu_sim::psd::run_psd(r).map(Some).map_err(|e| match e {
+        sdu_sim::psd::PsdError::TooShort { .. } => {
+            Failure::input(anyhow::anyhow!("--duration × --sample-rate: {e}"))
+        }
+        e => Failure::run(e),
+    })
+}
+
+/// The PSDs `psd` as `psd.csv` and `psd.svg` in `dir`; without (not an ISO 8608 floor) an
+/// earlier run's are removed.
+fn write_psd(
+    dir: &std::path::Path,
+    r: &sdu_sim::RunResult,
+    psd: Option<&sdu_sim::psd::RunPsd>,
+) -> Result<(), Failure> {
+    let files = ["psd.csv", "psd.svg"];
+    let Some(p) = psd else {
         for f in files {
             let path = dir.join(f);
             if path.exists() {
@@ -264,13 +285,7 @@ fn write_psd(dir: &std::path::Path, r: &sdu_sim::RunResult) -> Result<(), Failur
             }
         }
         return Ok(());
-    }
-    let p = sdu_sim::psd::run_psd(r).map_err(|e| match e {
-        sdu_sim::psd::PsdError::TooShort { .. } => {
-            Failure::input(anyhow::anyhow!("--duration × --sample-rate: {e}"))
-        }
-        e => Failure::run(e),
-    })?;
+    };
     let mut s = String::from("frequency_hz,body_a_psd_m2_s4_per_hz,contact_force_psd_n2_per_hz\n");
     for ((f, a), c) in p
         .frequency_hz
@@ -286,7 +301,7 @@ fn write_psd(dir: &std::path::Path, r: &sdu_sim::RunResult) -> Result<(), Failur
         ));
     }
     write_atomic(&dir.join(files[0]), s.as_bytes()).map_err(Failure::run)?;
-    let svg = sdu_assessment::figures::psd_figure(&p, &r.road_label).map_err(Failure::run)?;
+    let svg = sdu_assessment::figures::psd_figure(p, &r.road_label).map_err(Failure::run)?;
     write_atomic(&dir.join(files[1]), svg.as_bytes()).map_err(Failure::run)?;
     Ok(())
 }

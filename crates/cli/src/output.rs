@@ -20,8 +20,8 @@ pub fn temp_beside(path: &Path) -> anyhow::Result<tempfile::NamedTempFile> {
 /// Whether a file can be written at `path` (checked before a long job, so that it is not
 /// found out at the end): not a directory, and in a directory that exists.
 pub fn check_output_file(path: &Path) -> Result<(), String> {
-    if path.is_dir() {
-        return Err("is a directory; give a file name".into());
+    if let Some(why) = sdu_files::not_replaceable(path) {
+        return Err(why.into());
     }
     let dir = path
         .parent()

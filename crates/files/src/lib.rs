@@ -122,8 +122,33 @@ pub fn temp_beside(path: &Path) -> std::io::Result<tempfile::NamedTempFile> {
     b.tempfile_in(dir)
 }
 
-/// Sync a temporary file from [`temp_beside`] to disk and rename it to `path`.
+/// Why an existing `path` is not one an output may replace: a symbolic link, a device, a
+/// FIFO or a socket (the rename would put a regular file in its place, and a write through
+/// the link would not happen); `None` for a regular file or no file.
+pub fn not_replaceable(path: &Path) -> Option<&'static str> {
+    let m = std::fs::symlink_metadata(path).ok()?;
+    let t = m.file_type();
+    if t.is_symlink() {
+        Some("is a symbolic link; give the file it points to, or another name")
+    } else if t.is_dir() {
+        Some("is a directory; give a file name")
+    } else if !t.is_file() {
+        Some("is not a regular file (a device, FIFO or socket); give a file name")
+    } else {
+        None
+    }
+}
+
+/// Sync a temporary file from [`temp_beside`] to disk and rename it to `path` — refused
+/// (an `InvalidInput` error, the temporary file removed) where `path` is not a regular file
+/// ([`not_replaceable`]).
 pub fn persist(tmp: tempfile::NamedTempFile, path: &Path) -> std::io::Result<()> {
+    if let Some(why) = not_replaceable(path) {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            format!("{}: {why}", path.display()),
+        ));
+    }
     tmp.as_file().sync_all()?;
     tmp.persist(path).map_err(|e| e.error)?;
     Ok(())
@@ -140,6 +165,53 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[cfg(unix)]
+    #[test]
+    fn an_output_never_replaces_a_link_a_fifo_or_a_directory() {
+        let dir = std::env::temp_dir().join(format!("sdu-files-{}-nodes", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(dir.join("sub")).expect("dir");
+        let real = dir.join("real.csv");
+        std::fs::write(&real, b"keep").expect("write");
+        let link = dir.join("link.csv");
+        std::os::unix::fs::symlink(&real, &link).expect("symlink");
+        let fifo = dir.join("fifo");
+        let ok = std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .is_ok_and(|s| s.success());
+        let mut targets = vec![link.clone(), dir.join("sub")];
+        if ok {
+            targets.push(fifo.clone());
+        }
+        for t in &targets {
+            let e = write_atomic(t, b"new").expect_err("refused");
+            assert_eq!(e.kind(), std::io::ErrorKind::InvalidInput, "{t:?}");
+            assert!(not_replaceable(t).is_some());
+        }
+        // The link is still a link, its file untouched; no temporary file left.
+        assert!(
+            std::fs::symlink_metadata(&link)
+                .expect("link")
+                .file_type()
+                .is_symlink()
+        );
+        assert_eq!(std::fs::read(&real).expect("real"), b"keep");
+        if ok {
+            assert!(!std::fs::symlink_metadata(&fifo).expect("fifo").is_file());
+        }
+        let left: Vec<_> = std::fs::read_dir(&dir)
+            .expect("dir")
+            .filter_map(Result::ok)
+            .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+            .collect();
+        assert!(left.is_empty(), "{left:?}");
+        // A regular file is replaced.
+        write_atomic(&real, b"new").expect("regular");
+        assert_eq!(std::fs::read(&real).expect("real"), b"new");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 
     fn temp(name: &str, bytes: &[u8]) -> std::path::PathBuf {
         let p = std::env::temp_dir().join(format!("sdu-files-{}-{name}", std::process::id()));

@@ -59,7 +59,7 @@ pub struct BenchSpec {
 pub enum BenchError {
     /// The programme's values.
     #[error("programme: {0}")]
-    Programme(#[from] ProgrammeError),
+    Programme(ProgrammeError),
     /// A value of the test that cannot apply.
     #[error("{what} = {value}: {why}")]
     Bad {
@@ -72,13 +72,39 @@ pub enum BenchError {
     },
     /// The model could not be built from the configuration.
     #[error("strut model: {0}")]
-    Model(#[from] sdu_model::ModelError),
+    Model(sdu_model::ModelError),
     /// The simulation failed.
     #[error("simulation: {0}")]
-    Twin(#[from] TwinError),
+    Twin(TwinError),
     /// The drop could not be simulated.
     #[error("drop: {0}")]
-    Drop(#[from] DropError),
+    Drop(DropError),
+}
+
+// The variants above carry their cause in the message (`{0}`), not as a `source`: a chain
+// printed in full (`{:#}`) would say it twice.
+impl From<ProgrammeError> for BenchError {
+    fn from(e: ProgrammeError) -> Self {
+        Self::Programme(e)
+    }
+}
+
+impl From<sdu_model::ModelError> for BenchError {
+    fn from(e: sdu_model::ModelError) -> Self {
+        Self::Model(e)
+    }
+}
+
+impl From<TwinError> for BenchError {
+    fn from(e: TwinError) -> Self {
+        Self::Twin(e)
+    }
+}
+
+impl From<DropError> for BenchError {
+    fn from(e: DropError) -> Self {
+        Self::Drop(e)
+    }
 }
 
 /// One standard normal deviate (Box–Muller; `u1` in (0, 1]).

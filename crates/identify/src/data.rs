@@ -80,6 +80,14 @@ impl ColumnMap {
                     why: format!("`{k}` is mapped twice"),
                 });
             }
+            if let Some((other, _)) = pairs.iter().find(|(_, h)| h == v) {
+                return Err(DataError::BadMapping {
+                    arg: a.to_string(),
+                    why: format!(
+                        "`{v}` is already the column of `{other}`: one column holds one signal"
+                    ),
+                });
+            }
             pairs.push((canon, v.to_string()));
         }
         Ok(Self { pairs })
@@ -110,6 +118,20 @@ pub enum DataError {
     Empty {
         /// File name.
         file: String,
+    },
+    /// A column name appears twice in the header.
+    #[error(
+        "{file}:{line}: column `{column}` is named twice in the header ({header}): which one holds the signal cannot be told; rename one"
+    )]
+    DuplicateColumn {
+        /// File name.
+        file: String,
+        /// Header line.
+        line: u64,
+        /// The name.
+        column: String,
+        /// The header as found.
+        header: String,
     },
     /// A required column is not in the header.
     #[error("{file}:{line}: no column `{column}`{mapped} (header: {header})")]
@@ -229,6 +251,17 @@ impl BenchData {
             });
         }
         let header_line = rdr.position().line().saturating_sub(1).max(1);
+        // A name twice in the header: which column is the signal cannot be told.
+        for (i, h) in headers.iter().enumerate() {
+            if !h.is_empty() && headers.iter().skip(i + 1).any(|x| x == h) {
+                return Err(DataError::DuplicateColumn {
+                    file: file.to_string(),
+                    line: header_line,
+                    column: h.to_string(),
+                    header: headers.iter().collect::<Vec<_>>().join(","),
+                });
+            }
+        }
         let find = |canon: &str, required: bool| -> Result<Option<usize>, DataError> {
             let h = map.header(canon);
             match headers.iter().position(|x| x == h) {

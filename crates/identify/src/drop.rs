@@ -174,7 +174,7 @@ pub struct DropRun {
 pub enum DropError {
     /// A value of the test.
     #[error("{0}")]
-    Programme(#[from] ProgrammeError),
+    Programme(ProgrammeError),
     /// The strut never unloads within [`MAX_FREE_EXTENSION_M`].
     #[error(
         "the strut still carries its static load {max_m} m extended from static: it has no full extension to drop onto"
@@ -195,6 +195,14 @@ pub enum DropError {
         /// Time [s].
         t_s: f64,
     },
+}
+
+// The variants above carry their cause in the message (`{0}`), not as a `source`: a chain
+// printed in full (`{:#}`) would say it twice.
+impl From<ProgrammeError> for DropError {
+    fn from(e: ProgrammeError) -> Self {
+        Self::Programme(e)
+    }
 }
 
 const N: usize = MAX_INTERNAL + 4;

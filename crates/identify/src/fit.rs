@@ -146,10 +146,10 @@ pub enum FitError {
     Config(Box<sdu_config::ConfigError>),
     /// The model could not be built.
     #[error("strut model: {0}")]
-    Model(#[from] sdu_model::ModelError),
+    Model(sdu_model::ModelError),
     /// The simulation failed.
     #[error("simulation: {0}")]
-    Twin(#[from] TwinError),
+    Twin(TwinError),
     /// The model could not be evaluated at a trial point (a cross-key rule refused it, the
     /// simulation diverged).
     #[error("the fit stopped: at a trial point {message}")]
@@ -157,6 +157,20 @@ pub enum FitError {
         /// What failed.
         message: String,
     },
+}
+
+// The variants above carry their cause in the message (`{0}`), not as a `source`: a chain
+// printed in full (`{:#}`) would say it twice.
+impl From<sdu_model::ModelError> for FitError {
+    fn from(e: sdu_model::ModelError) -> Self {
+        Self::Model(e)
+    }
+}
+
+impl From<TwinError> for FitError {
+    fn from(e: TwinError) -> Self {
+        Self::Twin(e)
+    }
 }
 
 impl From<sdu_config::ConfigError> for FitError {

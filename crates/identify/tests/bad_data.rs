@@ -150,3 +150,24 @@ fn fit_keys_that_cannot_apply_are_refused_with_the_reason() {
         Err(FitError::TooFewSamples { .. })
     ));
 }
+
+#[test]
+fn a_name_twice_in_the_header_or_one_column_for_two_signals_is_refused() {
+    // The probe's cases: `force_n` twice (the first one wins, silently), and two canonical
+    // columns mapped onto one header.
+    let mut r = rows(30);
+    r[0] = "time_s,stroke_m,force_n,force_n".into();
+    let e = parse(&r, &[]).expect_err("duplicate");
+    assert!(
+        matches!(&e, DataError::DuplicateColumn { line: 1, column, .. } if column == "force_n"),
+        "{e}"
+    );
+    assert!(e.to_string().contains("bench.csv:1"), "{e}");
+    let e = ColumnMap::parse(&["force_n=F", "stroke_m=F"]).expect_err("one column, two signals");
+    assert!(
+        e.to_string().contains("already the column of `force_n`"),
+        "{e}"
+    );
+    // One mapping per signal onto distinct columns is still fine.
+    assert!(ColumnMap::parse(&["force_n=F", "stroke_m=S"]).is_ok());
+}

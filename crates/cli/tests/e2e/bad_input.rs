@@ -1039,3 +1039,105 @@ fn long_values_are_echoed_cut_and_long_numbers_short() {
         .stderr_has(&["unit.sprung_mass_kg=1e308", "1 <= value <= 100000"]);
     assert!(r.stderr.len() < 300, "{}", r.stderr);
 }
+
+#[test]
+fn refusals_found_by_the_probe_keep_earlier_outputs_and_exit_2() {
+    let d = TempDir::new("probe-refusals");
+    // simulate: a PSD that cannot be made is refused before any file is written; the
+    // earlier run's files stay as they were.
+    let out = d.path("s5");
+    sdu(&[
+        "simulate",
+        "--concept",
+        "coilover",
+        "--frame",
+        "1dof",
+        "--form",
+        "thesis",
+        "--road",
+        "iso8608:C",
+        "--duration",
+        "0.5",
+        "--sample-rate",
+        "100",
+        "--out",
+        &out,
+    ])
+    .expect_code(0);
+    let before = snapshot(Path::new(&out));
+    sdu(&[
+        "simulate",
+        "--concept",
+        "coilover",
+        "--frame",
+        "1dof",
+        "--form",
+        "thesis",
+        "--road",
+        "iso8608:D",
+        "--duration",
+        "0.2",
+        "--sample-rate",
+        "10",
+        "--out",
+        &out,
+    ])
+    .expect_code(2)
+    .stderr_has(&["a PSD needs at least"]);
+    assert_eq!(snapshot(Path::new(&out)), before, "the earlier run is kept");
+    // frequency: --out that is a file is bad input, and --csv is not written first.
+    let csv = d.file("k.csv", "KEEP\n");
+    let afile = d.file("afile", "x");
+    sdu(&[
+        "frequency",
+        "--concept",
+        "coilover",
+        "--points",
+        "2",
+        "--f-min",
+        "10",
+        "--f-max",
+        "20",
+        "--csv",
+        csv.to_str().expect("utf-8"),
+        "--out",
+        afile.to_str().expect("utf-8"),
+    ])
+    .expect_code(2)
+    .stderr_has(&["--out", "not a directory"]);
+    assert_eq!(std::fs::read_to_string(&csv).expect("csv"), "KEEP\n");
+    // bench-test: a record too short for `sdu identify` is refused; a symlink is not replaced.
+    let rec = d.path("t.csv");
+    sdu(&[
+        "bench-test",
+        "--programme",
+        "sine",
+        "--frequency",
+        "600",
+        "--sample-rate-hz",
+        "100",
+        "--out",
+        &rec,
+    ])
+    .expect_code(2)
+    .stderr_has(&["1 sample(s)", "--sample-rate-hz"]);
+    assert!(!Path::new(&rec).exists());
+    #[cfg(unix)]
+    {
+        let real = d.file("real.csv", "KEEP\n");
+        let link = d.path("link.csv");
+        std::os::unix::fs::symlink(&real, &link).expect("symlink");
+        sdu(&[
+            "bench-test",
+            "--programme",
+            "sine",
+            "--frequency",
+            "1",
+            "--out",
+            &link,
+        ])
+        .expect_code(2)
+        .stderr_has(&["symbolic link"]);
+        assert_eq!(std::fs::read_to_string(&real).expect("real"), "KEEP\n");
+    }
+}
