@@ -2,9 +2,13 @@
 //! strut, the static stroke after settling), identification from a noisy drop record, and
 //! bad values refused.
 
+mod common;
+
+use common::{KEYS, NOISE, TRUTH, fit_spec, residuals_are_the_noise, truth_config};
+
 use sdu_config::Config;
 use sdu_identify::bench::generate_run;
-use sdu_identify::{BenchSpec, DropTest, FitSpec, Noise, Programme, fit};
+use sdu_identify::{BenchSpec, DropTest, Noise, Programme, fit};
 use sdu_sim::{Concept, Form};
 
 fn drop_spec(concept: Concept, drop: DropTest, fs: f64, noise: Noise, seed: u64) -> BenchSpec {
@@ -87,37 +91,6 @@ fn a_long_drop_settles_at_the_static_stroke() {
     }
 }
 
-const KEYS: [&str; 3] = [
-    "strut.oleo.discharge_coefficient",
-    "strut.oleo.seal_friction_n",
-    "strut.oleo.polytropic_exponent",
-];
-/// The truth: each value differs from the embedded default (0.7, 40 N, 1.0).
-const TRUTH: [f64; 3] = [0.62, 65.0, 1.25];
-/// Sensor noise (the bench sensors of `recovery.rs`: 20 N load cell, 0.02 bar, 1 µm).
-const NOISE: Noise = Noise {
-    force_n: 20.0,
-    pressure_pa: 2000.0,
-    stroke_m: 1e-6,
-};
-
-fn truth_config() -> Config {
-    let mut c = Config::thesis_default().expect("default");
-    for (k, v) in KEYS.iter().zip(TRUTH) {
-        c.set_number(k, v, "test truth").expect("truth in range");
-    }
-    c
-}
-
-fn fit_spec() -> FitSpec {
-    FitSpec {
-        concept: Concept::Oleo,
-        form: Form::Physical,
-        keys: KEYS.iter().map(|k| k.to_string()).collect(),
-        window: sdu_identify::fit::DEFAULT_WINDOW,
-    }
-}
-
 /// A release from zero height (the mass set on the strut top at full extension and let go:
 /// a step load, the stroke rate continuous at contact), 2 s after the release, 1 kHz.
 fn step_drop() -> DropTest {
@@ -136,7 +109,7 @@ fn a_noisy_drop_record_gives_the_oleo_parameters_back_within_three_standard_erro
     for seed in 2..=6 {
         let spec = drop_spec(Concept::Oleo, step_drop(), 1000.0, NOISE, seed);
         let (data, _) = generate_run(truth.unit(), &spec).expect("drop");
-        let r = fit(&start, &data, &fit_spec()).expect("fit");
+        let r = fit(&start, &data, &fit_spec(&KEYS)).expect("fit");
         assert!(r.converged, "seed {seed}: {}", r.termination);
         assert!(
             r.identifiability.identifiable,
@@ -153,19 +126,7 @@ fn a_noisy_drop_record_gives_the_oleo_parameters_back_within_three_standard_erro
             );
             assert!(se / t < 0.1, "seed {seed}: {} se {se}", p.key);
         }
-        for c in &r.channels {
-            let sigma = if c.name == "force_n" {
-                NOISE.force_n
-            } else {
-                NOISE.pressure_pa
-            };
-            assert!(
-                (c.rms_fit / sigma - 1.0).abs() < 0.1,
-                "seed {seed}: {} rms {}",
-                c.name,
-                c.rms_fit
-            );
-        }
+        residuals_are_the_noise(&r, seed);
     }
 }
 
@@ -174,7 +135,7 @@ fn a_noise_free_drop_record_gives_the_truth_back_closely() {
     let (truth, start) = (truth_config(), Config::thesis_default().expect("default"));
     let spec = drop_spec(Concept::Oleo, step_drop(), 1000.0, Noise::default(), 0);
     let (data, _) = generate_run(truth.unit(), &spec).expect("drop");
-    let r = fit(&start, &data, &fit_spec()).expect("fit");
+    let r = fit(&start, &data, &fit_spec(&KEYS)).expect("fit");
     assert!(r.converged, "{}", r.termination);
     for (p, t) in r.parameters.iter().zip(TRUTH) {
         assert!(
@@ -205,7 +166,7 @@ fn a_drop_from_height_shows_in_the_force_residual_the_fit_cannot_follow_the_impa
             &drop_spec(Concept::Oleo, d, 1000.0, NOISE, seed),
         )
         .expect("drop");
-        let r = fit(&start, &data, &fit_spec()).expect("fit");
+        let r = fit(&start, &data, &fit_spec(&KEYS)).expect("fit");
         let force = r
             .channels
             .iter()

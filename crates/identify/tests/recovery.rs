@@ -2,25 +2,13 @@
 //! defaults the fit starts from) give those parameters back within their own stated standard
 //! errors; a parameter with no effect is reported as not identifiable.
 
+mod common;
+
+use common::{KEYS, NOISE, TRUTH, fit_spec, residuals_are_the_noise, truth_config};
+
 use sdu_config::Config;
-use sdu_identify::{BenchSpec, FitSpec, Noise, Programme, fit, generate};
+use sdu_identify::{BenchSpec, Noise, Programme, fit, generate};
 use sdu_sim::{Concept, Form};
-
-const KEYS: [&str; 3] = [
-    "strut.oleo.discharge_coefficient",
-    "strut.oleo.seal_friction_n",
-    "strut.oleo.polytropic_exponent",
-];
-/// The truth: each value differs from the embedded default (0.7, 40 N, 1.0).
-const TRUTH: [f64; 3] = [0.62, 65.0, 1.25];
-
-fn truth_config() -> Config {
-    let mut c = Config::thesis_default().expect("default");
-    for (k, v) in KEYS.iter().zip(TRUTH) {
-        c.set_number(k, v, "test truth").expect("truth in range");
-    }
-    c
-}
 
 fn spec(noise: Noise, seed: u64) -> BenchSpec {
     BenchSpec {
@@ -36,24 +24,6 @@ fn spec(noise: Noise, seed: u64) -> BenchSpec {
         seed,
     }
 }
-
-fn fit_spec(keys: &[&str]) -> FitSpec {
-    FitSpec {
-        concept: Concept::Oleo,
-        form: Form::Physical,
-        keys: keys.iter().map(|k| k.to_string()).collect(),
-        window: sdu_identify::fit::DEFAULT_WINDOW,
-    }
-}
-
-/// Sensor noise of the recovery runs (assumed bench sensors: a load cell with 20 N noise,
-/// 0.5 % of 4 kN; a pressure transducer with 0.02 bar; a stroke sensor at 1 µm, the
-/// quantisation of a 16-bit reading over ±25 mm).
-const NOISE: Noise = Noise {
-    force_n: 20.0,
-    pressure_pa: 2000.0,
-    stroke_m: 1e-6,
-};
 
 /// Largest relative standard error that shows the record informs each parameter (10 %).
 const MAX_RELATIVE_SE: f64 = 0.10;
@@ -85,20 +55,7 @@ fn noisy_records_give_the_truth_back_within_three_standard_errors() {
                 p.key
             );
         }
-        // Each channel's residual RMS is the noise that was put on it (within 10 %).
-        for c in &r.channels {
-            let sigma = if c.name == "force_n" {
-                NOISE.force_n
-            } else {
-                NOISE.pressure_pa
-            };
-            assert!(
-                (c.rms_fit / sigma - 1.0).abs() < 0.1,
-                "seed {seed}: {} rms {}",
-                c.name,
-                c.rms_fit
-            );
-        }
+        residuals_are_the_noise(&r, seed);
     }
 }
 

@@ -200,3 +200,22 @@ impl Drop for TempDir {
         let _ = std::fs::remove_dir_all(&self.0);
     }
 }
+
+/// A sweep CSV as a user reads it: its first line (the `# sdu-sweep` comment), then a plain
+/// CSV reader (cells may be quoted): (first line, header, rows).
+pub fn read_sweep_csv(path: &str) -> (String, Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(path).expect("csv");
+    let (first, body) = text.split_once('\n').expect("first line");
+    let mut r = csv::Reader::from_reader(body.as_bytes());
+    let header = r
+        .headers()
+        .expect("header")
+        .iter()
+        .map(str::to_string)
+        .collect();
+    let rows = r
+        .records()
+        .map(|rec| rec.expect("row").iter().map(str::to_string).collect())
+        .collect();
+    (first.to_string(), header, rows)
+}

@@ -23,19 +23,7 @@ fn first_line(path: &str) -> String {
 /// `# sdu-sweep` comment), then a plain CSV reader (cells may be quoted).
 fn read_csv(path: &str) -> (Vec<String>, Vec<Vec<String>>) {
     first_line(path);
-    let text = std::fs::read_to_string(path).expect("csv");
-    let body = &text[text.find('\n').expect("first line") + 1..];
-    let mut r = csv::Reader::from_reader(body.as_bytes());
-    let header = r
-        .headers()
-        .expect("header")
-        .iter()
-        .map(str::to_string)
-        .collect();
-    let rows = r
-        .records()
-        .map(|rec| rec.expect("row").iter().map(str::to_string).collect())
-        .collect();
+    let (_, header, rows) = crate::common::read_sweep_csv(path);
     (header, rows)
 }
 

@@ -97,20 +97,7 @@ fn read_parquet(path: &str) -> Table {
 
 /// The first line, the header and the rows of a sweep CSV.
 fn read_csv(path: &str) -> (String, Vec<String>, Vec<Vec<String>>) {
-    let text = std::fs::read_to_string(path).expect("csv");
-    let (first, body) = text.split_once('\n').expect("first line");
-    let mut r = csv::Reader::from_reader(body.as_bytes());
-    let header = r
-        .headers()
-        .expect("header")
-        .iter()
-        .map(str::to_string)
-        .collect();
-    let rows = r
-        .records()
-        .map(|rec| rec.expect("row").iter().map(str::to_string).collect())
-        .collect();
-    (first.to_string(), header, rows)
+    crate::common::read_sweep_csv(path)
 }
 
 #[test]
