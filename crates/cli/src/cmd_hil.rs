@@ -36,12 +36,23 @@ The first line on stdout is `listening on ADDR` (with --listen 127.0.0.1:0 the p
 system chose). --scenario plays a scenario's main run: load-change, twist (moving), bump,
 accelerate (forward), lateral-drift, iso-floor, faults (the pot wire break).
 
+Lock step (--lockstep): instead of the wall clock, the controller's heartbeat paces the
+twin: every output image written with a new heartbeat advances it by one controller tick
+(--rate-hz, the rate `sdu run` runs at; a whole number of PLC cycles) before the write is
+answered, so the controller's next read sees the plant one tick later. Run the controller
+with `sdu run --lockstep`: both then run on one simulated clock over real TCP, and the same
+inputs give the same run on an idle or a loaded machine. Once the controller has
+disconnected, the twin runs on by itself, unpaced, to the duration (the PLC's watchdog is
+seen to trip); without a duration it waits for the next controller.
+
 Exit codes: 0 the world's duration (or --duration) is over, or SIGINT/SIGTERM; 1 the twin
 failed; 2 bad input (address in use, unknown scenario).
 
 Examples:
   sdu hil serve --listen 127.0.0.1:5020 --scenario load-change --commands-out lc.txt --log truth.csv
-  sdu run --io modbus://127.0.0.1:5020 --commands lc.txt --duration 27")]
+  sdu run --io modbus://127.0.0.1:5020 --commands lc.txt --duration 27
+  sdu hil serve --lockstep --scenario twist --commands-out tw.txt --log truth.csv &
+  sdu run --lockstep --io modbus://127.0.0.1:5020 --commands tw.txt --duration 12")]
 pub struct ServeArgs {
     /// Address to serve on (loopback by default).
     #[arg(long, default_value = "127.0.0.1:5020", value_name = "ADDR")]
@@ -69,10 +80,25 @@ pub struct ServeArgs {
         allow_negative_numbers = true
     )]
     pub log_rate_hz: f64,
+    /// Pace the twin by the controller's heartbeat (lock step with `sdu run --lockstep`),
+    /// not by the wall clock.
+    #[arg(long)]
+    pub lockstep: bool,
+    /// The controller's tick rate in lock step [Hz] (as `sdu run --rate-hz`).
+    #[arg(
+        long,
+        value_name = "HZ",
+        requires = "lockstep",
+        allow_negative_numbers = true
+    )]
+    pub rate_hz: Option<f64>,
     /// Write the scenario's command script for `sdu run --commands` here.
     #[arg(long, value_name = "FILE")]
     pub commands_out: Option<PathBuf>,
 }
+
+/// `sdu run`'s default rate, the lock step's default tick.
+const DEFAULT_RATE_HZ: f64 = 100.0;
 
 pub fn run(g: &GlobalOpts, cmd: &HilCmd) -> Result<(), Failure> {
     let HilCmd::Serve(a) = cmd;
@@ -110,6 +136,21 @@ pub fn run(g: &GlobalOpts, cmd: &HilCmd) -> Result<(), Failure> {
             a.log_rate_hz
         )));
     }
+    let cycles_per_tick = match (a.lockstep, a.rate_hz.unwrap_or(DEFAULT_RATE_HZ)) {
+        (false, _) => 0,
+        (true, hz) => {
+            let n = 1.0 / hz / io.plc.cycle_s;
+            if !(hz.is_finite() && hz > 0.0) || (n - n.round()).abs() > 1e-6 || n.round() < 1.0 {
+                return Err(Failure::input(anyhow!(
+                    "--rate-hz {}: in lock step a controller tick must be a whole number of PLC cycles (io.plc.cycle_s = {} s): e.g. --rate-hz {}",
+                    sdu_params::Num(hz),
+                    sdu_params::Num(io.plc.cycle_s),
+                    sdu_params::Num(DEFAULT_RATE_HZ)
+                )));
+            }
+            n.round() as u64
+        }
+    };
     if let Some(p) = &a.commands_out {
         write_atomic(p, world.command_script().as_bytes()).map_err(Failure::run)?;
     }
@@ -119,6 +160,8 @@ pub fn run(g: &GlobalOpts, cmd: &HilCmd) -> Result<(), Failure> {
         HilError::Map(_) => Failure::input(e),
         other => Failure::run(other),
     })?;
+    // In lock step from before the first connection: the controller's first write advances.
+    let events = a.lockstep.then(|| hil.lock_step());
     let listener = std::net::TcpListener::bind(a.listen)
         .map_err(|e| Failure::input(anyhow!("--listen {}: {e}", a.listen)))?;
     let server = sdu_io::server::Background::start(listener, bank).map_err(Failure::run)?;
@@ -139,18 +182,40 @@ pub fn run(g: &GlobalOpts, cmd: &HilCmd) -> Result<(), Failure> {
         w.write_record(TRUTH_HEADER).map_err(Failure::run)?;
     }
     let log_every = ((1.0 / a.log_rate_hz) / io.plc.cycle_s).round().max(1.0) as u64;
-    let result = hil.run_paced(
-        &mut sdu_runtime::MonotonicClock,
-        duration_s,
-        &stop,
-        log_every,
-        |t| {
-            if let Some(w) = log.as_mut() {
-                w.write_record(truth_row(t))?;
-            }
-            Ok(())
-        },
-    );
+    let mut write_log = |t: &sdu_hil::Truth| {
+        if let Some(w) = log.as_mut() {
+            w.write_record(truth_row(t))?;
+        }
+        Ok(())
+    };
+    let result = if let Some(events) = &events {
+        hil.run_lock_step(
+            events,
+            sdu_hil::LockStep {
+                cycles_per_tick,
+                duration_s,
+                free_run_when_alone: true,
+            },
+            &stop,
+            log_every,
+            &mut write_log,
+        )
+        .map(|s| {
+            format!(
+                "lock step: {} controller ticks followed, {} images repeated, {} PLC cycles after the controller left ({:?})\n",
+                s.ticks, s.repeated, s.free_cycles, s.ended
+            )
+        })
+    } else {
+        hil.run_paced(
+            &mut sdu_runtime::MonotonicClock,
+            duration_s,
+            &stop,
+            log_every,
+            &mut write_log,
+        )
+        .map(|s| s.text())
+    };
     // The log first: what was written is kept whatever follows.
     if let Some(mut w) = log.take() {
         w.flush().map_err(Failure::run)?;
@@ -160,7 +225,7 @@ pub fn run(g: &GlobalOpts, cmd: &HilCmd) -> Result<(), Failure> {
     let stats = result.map_err(Failure::run)?;
     served.map_err(|e| Failure::run(anyhow!("Modbus server: {e}")))?;
     let t = hil.truth();
-    out!("{}", stats.text());
+    out!("{stats}");
     outln!(
         "twin at t = {:.3} s: x = {:.3} m, y = {:.3} m, strokes from static [mm] FL {:.1} FR {:.1} RL {:.1} RR {:.1}; PLC watchdog tripped {} time(s), now {}",
         t.t_s,

@@ -7,10 +7,16 @@ use crate::sil_run::config_error;
 use crate::{Failure, GlobalOpts, load_config};
 use anyhow::anyhow;
 use clap::Args;
-use sdu_runtime::{AllOf, CommandScript, MonotonicClock, Runtime, UdpCommands};
+use sdu_runtime::{
+    AllOf, CommandScript, MonotonicClock, RunClock, Runtime, SteppedClock, UdpCommands,
+};
 use std::net::SocketAddr;
 use std::path::PathBuf;
 use std::time::Duration;
+
+/// The link's wall-clock timeout in lock step at least (a guard against a dead peer; the
+/// run's time is the simulated clock's, so a slow answer costs wall time only).
+const LOCKSTEP_TIMEOUT_S: f64 = 10.0;
 
 /// Arguments of `sdu run`.
 #[derive(Args, Debug)]
@@ -30,8 +36,17 @@ rates that work keep the drive (100 Hz) and levelling (10 Hz) periods whole: mul
 100 Hz. Two exchanges per tick must fit: 2 × io.modbus.timeout_s < the tick (1 kHz needs a
 timeout below 0.5 ms: a loopback HIL, not a PLC).
 
-Exit codes: 0 stopped (signal or --duration); 1 a run failure; 2 bad input (URL, unreachable
-host, invalid map, rate, script).
+Lock step (--lockstep): the loop runs on a simulated clock — each tick starts when the
+previous one has ended, its deadline the simulated time — against `sdu hil serve --lockstep`,
+which advances the twin one tick per heartbeat before it answers the write. The run is then
+the same on an idle and on a loaded machine (the end-to-end tests use it). Loopback only:
+on a real PLC a simulated clock would step the controller faster than time passes. In lock
+step the link's wall-clock timeout is raised to at least 10 s (a guard against a dead peer:
+a slow answer only slows the run) and the rule 2 × timeout < tick does not apply.
+
+Exit codes: 0 stopped (signal or --duration) with the controller not in Fault; 1 a run
+failure, or the controller ended in Fault (a latched fault: the last line names it); 2 bad
+input (URL, unreachable host, invalid map, rate, script).
 
 Examples:
   sdu run --io modbus://192.168.0.10:502
@@ -73,6 +88,9 @@ pub struct RunArgs {
     /// Record every tick (inputs, command, outputs) to this MCAP file; `sdu replay FILE`.
     #[arg(long, value_name = "FILE")]
     pub record: Option<PathBuf>,
+    /// Run on a simulated clock in lock step with `sdu hil serve --lockstep` (loopback only).
+    #[arg(long)]
+    pub lockstep: bool,
     /// At the end, write the loop's figures (wake-up latency, read and write times as
     /// histograms, overruns) to this JSON file.
     #[arg(long, value_name = "FILE")]
@@ -86,9 +104,22 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
     cfg.set_control_rate_hz(a.rate_hz, &format!("--rate-hz {}", a.rate_hz))
         .map_err(|e| Failure::input(anyhow!("--rate-hz {}: {e}", a.rate_hz)))?;
     let params = cfg.to_control().map_err(config_error)?;
-    let io = *cfg.io();
+    let mut io = *cfg.io();
     let tick_s = params.rates.tick_period_s;
-    if 2.0 * io.modbus.timeout_s >= tick_s {
+    if a.lockstep {
+        if !addr.ip().is_loopback() {
+            return Err(Failure::input(anyhow!(
+                "--lockstep with --io {}: a simulated clock runs only against a HIL in lock step on loopback (127.0.0.1 or ::1); on a real PLC it would step the controller faster than time passes",
+                a.io
+            )));
+        }
+        if a.realtime {
+            return Err(Failure::input(anyhow!(
+                "--lockstep with --realtime: a simulated clock does not sleep; real-time scheduling cannot apply"
+            )));
+        }
+        io.modbus.timeout_s = io.modbus.timeout_s.max(LOCKSTEP_TIMEOUT_S);
+    } else if 2.0 * io.modbus.timeout_s >= tick_s {
         let fits_hz = (0.5 / io.modbus.timeout_s / 100.0).floor() * 100.0;
         return Err(Failure::input(anyhow!(
             "--rate-hz {}: two exchanges per tick (read, write) may take 2 × io.modbus.timeout_s = {} s, not less than the tick of {} s; {}",
@@ -152,12 +183,22 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
         crate::output::stderr(&(sdu_runtime::realtime::setup(a.cpu).text() + "\n"));
     }
     let period = Duration::from_secs_f64(tick_s);
-    let mut rt = Runtime::new(controller, link, MonotonicClock, period);
+    let clock = if a.lockstep {
+        RunClock::Simulated(SteppedClock::default())
+    } else {
+        RunClock::Monotonic(MonotonicClock)
+    };
+    let mut rt = Runtime::new(controller, link, clock, period);
     rt.stop_on_signals().map_err(Failure::run)?;
     crate::output::stderr(&format!(
-        "sdu run: {} at {} Hz{}{}\n",
+        "sdu run: {} at {} Hz{}{}{}\n",
         addr,
         sdu_params::Num(1.0 / tick_s),
+        if a.lockstep {
+            " (lock step, simulated clock)"
+        } else {
+            ""
+        },
         a.commands.as_ref().map_or(String::new(), |p| format!(
             ", commands from {}",
             p.display()
@@ -182,6 +223,10 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
     };
     let mut record_error = None;
     let ended = rt.run(&mut sources, a.duration.map(Duration::from_secs_f64), |t| {
+        // A held tick is no step of the controller: a replay steps only on what it stepped on.
+        if t.held {
+            return;
+        }
         if let Some(r) = recorder.as_mut() {
             let ns = u64::try_from(t.deadline.as_nanos()).unwrap_or(u64::MAX);
             if let Err(e) = r.tick(t.tick, ns, t.dt_s, t.inputs, t.outputs) {
@@ -208,7 +253,7 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
     }
     out!("{}", rt.stats.text());
     outln!(
-        "ended: {ended:?}; controller: state {:?}, reaction {:?}, faults [{}], {} overruns seen; link: {} exchanges, {} failed ({} bridged), {} reconnects{}",
+        "ended: {ended:?}; controller: state {:?}, reaction {:?}, faults [{}], {} overruns seen; link: {} exchanges, {} failed ({} bridged; {} reads, {} writes), {} reconnects{}",
         s.state,
         s.reaction,
         faults.join(", "),
@@ -216,6 +261,8 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
         link.exchanges,
         link.failures,
         link.bridged,
+        link.read_failures,
+        link.write_failures,
         link.reconnects,
         rt.io
             .last_error()
@@ -230,6 +277,12 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
     }
     if let Some(e) = record_error {
         return Err(Failure::run(anyhow!("--record: {e}")));
+    }
+    if s.state == sdu_control::UnitState::Fault {
+        return Err(Failure::run(anyhow!(
+            "the controller ended in Fault (faults [{}]); the outputs were left safe",
+            faults.join(", ")
+        )));
     }
     Ok(())
 }

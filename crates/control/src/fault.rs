@@ -23,6 +23,8 @@
 //! | `EStop` | vehicle | e-stop input active | immediate stop | until reset with the e-stop released; then start |
 //! | `LoopOverrun` | vehicle | a tick longer than 1.5 × the period (or an invalid dt) | warn; counted | self-clearing |
 //! | `LoopOverrunPersistent` | vehicle | 5 consecutive overruns | controlled stop | until reset |
+//! | `PlcWatchdog` | vehicle | the PLC reports its heartbeat watchdog tripped (it has zeroed the outputs) after it had seen the controller's heartbeat | immediate stop | until reset |
+//! | `PlcHeartbeatLost` | vehicle | the PLC's heartbeat echo lags the heartbeat written by more than the link's bound (`io.modbus.echo_lag_max_ticks`): the outputs are not reaching it | immediate stop | until reset |
 //!
 //! Reactions, from mild to severe: *warn* (reported only), *degrade* (fail-safe damping on
 //! the unit with the fault, vehicle speed limited to 0.3 m/s), *controlled stop* (twist
@@ -125,6 +127,10 @@ pub enum FaultCode {
     LoopOverrun = 12,
     /// Consecutive overruns.
     LoopOverrunPersistent = 13,
+    /// The PLC's heartbeat watchdog tripped: it holds the outputs safe.
+    PlcWatchdog = 14,
+    /// The PLC does not echo the controller's heartbeat: the outputs are not reaching it.
+    PlcHeartbeatLost = 15,
 }
 
 /// Static description of a fault class.
@@ -142,7 +148,7 @@ pub struct FaultInfo {
 
 impl FaultCode {
     /// Every fault class, in discriminant order.
-    pub const ALL: [FaultCode; 14] = [
+    pub const ALL: [FaultCode; 16] = [
         FaultCode::PotOpen,
         FaultCode::PotShort,
         FaultCode::PotImplausible,
@@ -157,6 +163,8 @@ impl FaultCode {
         FaultCode::EStop,
         FaultCode::LoopOverrun,
         FaultCode::LoopOverrunPersistent,
+        FaultCode::PlcWatchdog,
+        FaultCode::PlcHeartbeatLost,
     ];
 
     /// The fault table (module docs).
@@ -193,6 +201,13 @@ impl FaultCode {
                 UntilReset,
                 Scope::Vehicle,
                 "loop_overrun_persistent",
+            ),
+            PlcWatchdog => (ImmediateStop, UntilReset, Scope::Vehicle, "plc_watchdog"),
+            PlcHeartbeatLost => (
+                ImmediateStop,
+                UntilReset,
+                Scope::Vehicle,
+                "plc_heartbeat_lost",
             ),
         };
         FaultInfo {
@@ -323,7 +338,7 @@ pub struct FaultSet {
     present: u16,
     latched: u16,
     motor: Option<Vec200Fault>,
-    occurrences: [u16; 14],
+    occurrences: [u16; 16],
 }
 
 impl FaultSet {
@@ -333,7 +348,7 @@ impl FaultSet {
             present: 0,
             latched: 0,
             motor: None,
-            occurrences: [0; 14],
+            occurrences: [0; 16],
         }
     }
 
@@ -440,7 +455,7 @@ impl FaultSet {
             present: 0,
             latched: cleared,
             motor: None,
-            occurrences: [0; 14],
+            occurrences: [0; 16],
         }
     }
 }

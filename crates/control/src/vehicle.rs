@@ -19,6 +19,7 @@ use crate::rates::{LoopTimer, Rates};
 use crate::supervisor::UnitState;
 use crate::unit::{UnitController, UnitDemand, UnitParams};
 use crate::{ConfigError, check_declared, check_leaf, check_range};
+pub use sdu_hal::PlcLink;
 use sdu_params::Schema;
 
 /// Vehicle parameters.
@@ -100,6 +101,8 @@ pub struct VehicleInputs {
     pub stop: bool,
     /// Fault reset request (rising edge).
     pub reset: bool,
+    /// The PLC's supervision of the link, as the link judged it (none without a PLC).
+    pub plc: PlcLink,
 }
 
 impl VehicleInputs {
@@ -112,6 +115,7 @@ impl VehicleInputs {
             start: false,
             stop: false,
             reset: false,
+            plc: PlcLink::HEALTHY,
         }
     }
 }
@@ -264,6 +268,8 @@ impl VehicleController {
         self.faults.set(EStop, inputs.estop);
         self.faults.set(LoopOverrun, timing.overrun);
         self.faults.set(LoopOverrunPersistent, timing.persistent);
+        self.faults.set(PlcWatchdog, inputs.plc.watchdog_tripped);
+        self.faults.set(PlcHeartbeatLost, inputs.plc.heartbeat_lost);
         if reset {
             self.faults.reset();
             self.run = false;

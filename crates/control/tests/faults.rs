@@ -386,6 +386,26 @@ fn e_stop_is_immediate_and_latched() {
 }
 
 #[test]
+fn the_plcs_watchdog_and_a_lost_heartbeat_are_immediate_and_latched() {
+    exercise(
+        FaultCode::PlcWatchdog,
+        Reaction::ImmediateStop,
+        0.001,
+        |h| h.inputs.plc.watchdog_tripped = true,
+        |h| h.inputs.plc.watchdog_tripped = false,
+        0.5,
+    );
+    exercise(
+        FaultCode::PlcHeartbeatLost,
+        Reaction::ImmediateStop,
+        0.001,
+        |h| h.inputs.plc.heartbeat_lost = true,
+        |h| h.inputs.plc.heartbeat_lost = false,
+        0.5,
+    );
+}
+
+#[test]
 fn overruns_warn_then_stop_when_persistent() {
     let mut h = moving();
     h.tick_dt(Some(GO), 0.002);

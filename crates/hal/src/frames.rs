@@ -97,3 +97,24 @@ impl UnitOutputs {
         e_lock: false,
     };
 }
+
+/// The PLC's own evidence about the link, as the I/O layer judges it each tick: its
+/// heartbeat watchdog, and whether it echoes the heartbeat the controller writes. The
+/// judgement (the grace after the first heartbeat, the bound on the echo's lag) is the
+/// link's (`sdu-io`); the reaction is the controller's (`PlcWatchdog`, `PlcHeartbeatLost`:
+/// immediate stop, latched until reset).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PlcLink {
+    /// The PLC reports its watchdog tripped, after it had seen the controller's heartbeat.
+    pub watchdog_tripped: bool,
+    /// The PLC's heartbeat echo lags the heartbeat written by more than the link's bound.
+    pub heartbeat_lost: bool,
+}
+
+impl PlcLink {
+    /// No PLC, or a PLC that sees every heartbeat.
+    pub const HEALTHY: Self = Self {
+        watchdog_tripped: false,
+        heartbeat_lost: false,
+    };
+}

@@ -46,6 +46,6 @@ mod pins;
 mod traits;
 
 pub use channel::{Channel, ChannelSet, IoErrorKind};
-pub use frames::{UnitInputs, UnitOutputs};
+pub use frames::{PlcLink, UnitInputs, UnitOutputs};
 pub use pins::UnitPins;
 pub use traits::{AnalogIn, AnalogOut, DigitalIn, DigitalOut, PulseCounter, PulseTrain, UnitIo};

@@ -10,12 +10,22 @@
 //!
 //! One PLC cycle (`io.plc.cycle_s`) at `t_k = k × cycle`: the scenario's plant events due at
 //! `t_k`; read the output image → the PLC program → actuate the twin; integrate to
-//! `t_{k+1}`; sense → write the input image. The cycles are paced to the monotonic clock
-//! (absolute deadlines); a cycle that runs late is counted.
+//! `t_{k+1}`; sense → write the input image.
+//!
+//! Two ways to pace the cycles:
+//! - [`Hil::run_paced`]: to the monotonic clock (absolute deadlines), as a PLC runs; a
+//!   cycle that runs late is counted. What the controller then meets depends on the host's
+//!   scheduling (a loaded machine delays one side or the other), as on a real link.
+//! - [`Hil::run_lock_step`]: on the controller's simulated clock, over real TCP. Every output
+//!   image the controller writes with a new heartbeat advances the twin by one controller
+//!   tick (`tick / cycle` PLC cycles) before the server answers the write, so the next read
+//!   sees the plant one tick later. Nothing depends on the wall clock: the same build,
+//!   configuration and command script give the same run on an idle or a loaded machine —
+//!   what the end-to-end tests need to judge the controller and the link, not the host.
 
 use sdu_hal::UnitOutputs;
 use sdu_io::map::ImageSpan;
-use sdu_io::server::RegisterBank;
+use sdu_io::server::{BankEvent, RegisterBank};
 use sdu_io::{Inputs, IoParams, PanelInputs, PlcProgram, PlcState, RegisterMap};
 use sdu_runtime::{Clock, LoopStats};
 use sdu_sil::{Plant, Scheduled, SilError, SilSetup, World};
@@ -246,6 +256,155 @@ impl<'a> Hil<'a> {
                 stats.overruns += 1;
             }
         }
+        Ok(stats)
+    }
+}
+
+/// How a lock-step run ([`Hil::run_lock_step`]) ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LockStepEnd {
+    /// The duration was reached.
+    Duration,
+    /// The stop flag was raised.
+    Stopped,
+    /// The server's side of the bank went away (no more events can come).
+    Closed,
+}
+
+/// How a lock-step run ([`Hil::run_lock_step`]) paces the twin.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LockStep {
+    /// PLC cycles per controller tick (the controller's tick over `io.plc.cycle_s`).
+    pub cycles_per_tick: u64,
+    /// The twin's time at which the run ends \[s\].
+    pub duration_s: f64,
+    /// Once a controller has connected and every connection has ended, run on by itself,
+    /// unpaced, to the duration (when it is finite). Off where a test drops the server
+    /// itself and a controller will connect again.
+    pub free_run_when_alone: bool,
+}
+
+/// What a lock-step run did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LockStepStats {
+    /// How it ended.
+    pub ended: LockStepEnd,
+    /// Output images written with a new heartbeat (controller ticks followed).
+    pub ticks: u64,
+    /// Writes that completed the image with the heartbeat unchanged (no time passed).
+    pub repeated: u64,
+    /// PLC cycles run after the last controller disconnected (to the duration, unpaced).
+    pub free_cycles: u64,
+}
+
+impl Hil<'_> {
+    /// Put the bank in lock step with this twin ([`RegisterBank::lock_step`] on the output
+    /// image's last register): the events [`Hil::run_lock_step`] follows.
+    pub fn lock_step(&self) -> std::sync::mpsc::Receiver<BankEvent> {
+        let s = self.outputs_span;
+        let last = (u32::from(s.start) + s.count.max(1) - 1).min(u32::from(u16::MAX));
+        self.bank.lock_step(last as u16)
+    }
+
+    /// Run in lock step with the controller (crate docs): every output image written with a
+    /// new heartbeat advances the twin by `cycles_per_tick` PLC cycles per heartbeat count
+    /// before the write is answered. Once a controller has connected and every connection
+    /// has ended, no more ticks can come: with `free_run_when_alone` the twin runs on by
+    /// itself to the duration, unpaced (so the PLC's watchdog is seen to trip after the
+    /// controller stopped), when the duration is finite; otherwise it waits for the next
+    /// controller. `events` is the bank's ([`RegisterBank::lock_step`]).
+    pub fn run_lock_step(
+        &mut self,
+        events: &std::sync::mpsc::Receiver<BankEvent>,
+        pace: LockStep,
+        stop: &Arc<AtomicBool>,
+        log_every: u64,
+        mut log: impl FnMut(&Truth) -> Result<(), HilError>,
+    ) -> Result<LockStepStats, HilError> {
+        /// A heartbeat that moves by more than this is a new controller's count, not ticks
+        /// missed: it advances one tick (assumed: no controller misses 1000 ticks in a row and
+        /// goes on; its link faults would have stopped it long before).
+        const MAX_TICKS_PER_WRITE: u16 = 1000;
+        let LockStep {
+            cycles_per_tick,
+            duration_s,
+            free_run_when_alone,
+        } = pace;
+        let end = |h: &Self| h.time_s() >= duration_s - 0.5 * h.cycle_s;
+        let mut stats = LockStepStats {
+            ended: LockStepEnd::Duration,
+            ticks: 0,
+            repeated: 0,
+            free_cycles: 0,
+        };
+        let span = self.outputs_span;
+        let map = self.map;
+        let mut last_hb = self.bank.with(|regs| {
+            let at = usize::from(span.start);
+            let r = regs.get(at..at + span.count as usize).unwrap_or(&[]);
+            map.decode_outputs(span.start, r).1
+        });
+        let (mut connected, mut ever) = (0u32, false);
+        let cycle = |h: &mut Self, log: &mut dyn FnMut(&Truth) -> Result<(), HilError>| {
+            h.cycle()?;
+            if log_every > 0 && h.k.is_multiple_of(log_every) {
+                log(&h.truth())?;
+            }
+            Ok::<(), HilError>(())
+        };
+        log(&self.truth())?;
+        stats.ended = loop {
+            if end(self) {
+                break LockStepEnd::Duration;
+            }
+            if stop.load(Ordering::Relaxed) {
+                break LockStepEnd::Stopped;
+            }
+            // The wall-clock wait only lets the stop flag be seen; it decides nothing.
+            let event = match events.recv_timeout(Duration::from_millis(100)) {
+                Ok(e) => e,
+                Err(std::sync::mpsc::RecvTimeoutError::Timeout) => continue,
+                Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => break LockStepEnd::Closed,
+            };
+            match event {
+                BankEvent::Connected => {
+                    connected += 1;
+                    ever = true;
+                }
+                BankEvent::Disconnected => {
+                    connected = connected.saturating_sub(1);
+                    if connected == 0 && ever && free_run_when_alone && duration_s.is_finite() {
+                        while !end(self) && !stop.load(Ordering::Relaxed) {
+                            cycle(self, &mut log)?;
+                            stats.free_cycles += 1;
+                        }
+                    }
+                }
+                BankEvent::ImageWritten { done } => {
+                    let hb = self.bank.with(|regs| {
+                        let at = usize::from(span.start);
+                        let r = regs.get(at..at + span.count as usize).unwrap_or(&[]);
+                        map.decode_outputs(span.start, r).1
+                    });
+                    let d = hb.wrapping_sub(last_hb);
+                    last_hb = hb;
+                    if d == 0 {
+                        stats.repeated += 1;
+                    } else {
+                        let ticks = if d > MAX_TICKS_PER_WRITE { 1 } else { d };
+                        stats.ticks += u64::from(ticks);
+                        for _ in 0..u64::from(ticks) * cycles_per_tick {
+                            if end(self) {
+                                break;
+                            }
+                            cycle(self, &mut log)?;
+                        }
+                    }
+                    // The server answers the write now (a controller gone is no error).
+                    let _ = done.send(());
+                }
+            }
+        };
         Ok(stats)
     }
 }

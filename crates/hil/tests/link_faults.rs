@@ -1,28 +1,39 @@
-//! The controller through a link fault, end to end and against the wall clock: the runtime
-//! (`sdu-runtime`, as `sdu run` runs it) with `ModbusUnitIo` over loopback TCP to the HIL
-//! (the twin behind the register map), driving at 0.3 m/s when, for 200 ms, the PLC stalls,
-//! answers every request with an exception, or its server is killed (and then restarted on
-//! the same port). One at a time: each runs against the wall clock.
+//! The controller through a link fault, end to end: the runtime (`sdu-runtime`, as `sdu
+//! run` runs it) with `ModbusUnitIo` over loopback TCP to the HIL (the twin behind the
+//! register map), driving at 0.3 m/s when the PLC stalls (answers nothing), answers every
+//! request with an exception, answers reads only with an exception, its server is killed
+//! (and then restarted on the same port), or — through a proxy that alters the responses —
+//! it answers for another unit id or with a length field that lies.
 //!
-//! What must happen (docs/io.md, the controller's fault table): the tick that sees the
-//! failed exchange reacts with the immediate stop; every tick of the outage writes the
-//! safe outputs again; the link comes back by itself; the vehicle does not drive again until
-//! a reset and a start (ISO 3691-4: no automatic restart), though the navigation keeps
-//! commanding 0.3 m/s throughout; after them it drives.
+//! In lock step (the default here): the runtime on a simulated clock, the twin advanced one
+//! tick per heartbeat (`Hil::run_lock_step`), the fault 50 ms of simulated time; a stall is
+//! a PLC that answers nothing, so each exchange of it fails by the link's timeout (0.5 s of
+//! wall clock here: far above any answer's latency on a loaded machine, so nothing else
+//! fails). Deterministic: what the test sees is the link and the controller, not the host.
+//! The same against the wall clock (200 ms faults, the 4 ms timeout, retried when the host
+//! missed a deadline outside the fault) is opt-in:
+//! `cargo test -p sdu-hil --test link_faults -- --ignored wall_clock`.
+//!
+//! What must happen (docs/io.md, the fault table): the tick that sees the failed exchange
+//! reacts with the immediate stop; every tick of the outage writes the safe outputs again,
+//! and where writes can reach the PLC (reads refused, a wrong unit id or a malformed answer
+//! to a write that was applied) the PLC holds the safe image from that very tick on; the link
+//! comes back by itself; the vehicle does not drive again until a reset and a start (ISO
+//! 3691-4: no automatic restart), though the navigation keeps commanding 0.3 m/s
+//! throughout; after them it drives.
 
 use sdu_control::fault::Reaction;
 use sdu_control::vehicle::VehicleController;
 use sdu_hal::UnitOutputs;
-use sdu_hil::{Hil, world_setup};
+use sdu_hil::{Hil, LockStep, world_setup};
 use sdu_io::ModbusUnitIo;
 use sdu_io::server::{LinkFaults, RegisterBank};
-use sdu_runtime::{CommandScript, MonotonicClock, Runtime};
+use sdu_runtime::{CommandScript, MonotonicClock, RunClock, Runtime, SteppedClock};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
 const STALL_FROM_S: f64 = 4.0;
-const STALL_S: f64 = 0.2;
 const RESET_AT_S: f64 = 8.0;
 const END_S: f64 = 11.0;
 
@@ -32,17 +43,39 @@ struct Seen {
     io_failed: bool,
     reaction: Reaction,
     outputs: [UnitOutputs; 4],
+    /// The output image the PLC holds after the tick, and its heartbeat.
+    at_plc: ([UnitOutputs; 4], u16),
+    /// The heartbeat the tick wrote.
+    heartbeat: u16,
+}
+
+/// How the two sides keep time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Pacing {
+    LockStep,
+    WallClock,
+}
+
+impl Pacing {
+    /// How long the fault lasts.
+    fn fault_s(self) -> f64 {
+        match self {
+            Pacing::LockStep => 0.05,
+            Pacing::WallClock => 0.2,
+        }
+    }
 }
 
 fn safe(o: &UnitOutputs) -> bool {
     o.throttle_v == 0.0 && o.brake_high && !o.e_lock
 }
 
-/// The fault for 200 ms from 4 s.
+/// The fault from 4 s.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Fault {
     Stall,
     Exception,
+    ReadExceptions,
     ServerKilled,
     WrongUnitId,
     Malformed,
@@ -109,28 +142,48 @@ fn proxy(server: std::net::SocketAddr, mode: ProxyMode) -> std::net::SocketAddr 
 static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 #[test]
-fn a_200_ms_stall_stops_the_vehicle_at_once_and_it_waits_for_reset_and_start() {
-    through(Fault::Stall);
+fn a_stall_stops_the_vehicle_at_once_and_it_waits_for_reset_and_start() {
+    through(Fault::Stall, Pacing::LockStep);
 }
 
 #[test]
 fn exception_responses_stop_the_vehicle_at_once_and_it_waits_for_reset_and_start() {
-    through(Fault::Exception);
+    through(Fault::Exception, Pacing::LockStep);
+}
+
+#[test]
+fn exceptions_on_reads_stop_the_vehicle_at_once_and_every_tick_writes_the_safe_image() {
+    through(Fault::ReadExceptions, Pacing::LockStep);
 }
 
 #[test]
 fn responses_for_another_unit_id_stop_the_vehicle_at_once_and_it_waits_for_reset_and_start() {
-    through(Fault::WrongUnitId);
+    through(Fault::WrongUnitId, Pacing::LockStep);
 }
 
 #[test]
 fn malformed_responses_stop_the_vehicle_at_once_and_it_waits_for_reset_and_start() {
-    through(Fault::Malformed);
+    through(Fault::Malformed, Pacing::LockStep);
 }
 
 #[test]
 fn a_killed_server_stops_the_vehicle_at_once_and_after_its_restart_it_waits_for_reset_and_start() {
-    through(Fault::ServerKilled);
+    through(Fault::ServerKilled, Pacing::LockStep);
+}
+
+#[test]
+#[ignore = "wall clock: judges the host's scheduling too; cargo test -p sdu-hil --test link_faults -- --ignored wall_clock"]
+fn wall_clock_link_faults_stop_the_vehicle_at_once() {
+    for f in [
+        Fault::Stall,
+        Fault::Exception,
+        Fault::ReadExceptions,
+        Fault::WrongUnitId,
+        Fault::Malformed,
+        Fault::ServerKilled,
+    ] {
+        through(f, Pacing::WallClock);
+    }
 }
 
 /// Attempts of a scenario: a run in which an exchange failed outside the fault (the host
@@ -144,13 +197,17 @@ const AFTER_FAULT_S: f64 = 0.5;
 /// The reset before the start (the script's first).
 const FIRST_RESET_S: f64 = 0.9;
 
-fn through(fault: Fault) {
+fn through(fault: Fault, pacing: Pacing) {
     let _alone = ONE_AT_A_TIME
         .lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner);
+    if pacing == Pacing::LockStep {
+        let seen = run_once(fault, pacing);
+        return check(fault, pacing, &seen);
+    }
     let mut voided = Vec::new();
     for _ in 0..ATTEMPTS {
-        let seen = run_once(fault);
+        let seen = run_once(fault, pacing);
         // A failed exchange before the fault, or after it and its reconnect: the machine's,
         // not the fault's.
         // (Before the first reset the connection's first exchanges may fail: the reset
@@ -158,11 +215,11 @@ fn through(fault: Fault) {
         let stray = seen.iter().find(|s| {
             s.io_failed
                 && s.t_s >= FIRST_RESET_S
-                && !(STALL_FROM_S..STALL_FROM_S + STALL_S + AFTER_FAULT_S).contains(&s.t_s)
+                && !(STALL_FROM_S..STALL_FROM_S + pacing.fault_s() + AFTER_FAULT_S).contains(&s.t_s)
         });
         match stray {
             Some(s) => voided.push(s.t_s),
-            None => return check(fault, &seen),
+            None => return check(fault, pacing, &seen),
         }
     }
     panic!(
@@ -171,16 +228,31 @@ fn through(fault: Fault) {
 }
 
 /// One run of the scenario: what every tick saw.
-fn run_once(fault: Fault) -> Vec<Seen> {
-    // Memory locked, as `sdu run --realtime` does: a freshly built test binary otherwise
-    // takes page faults of several ms the first time a code path runs, longer than the
-    // link's 4 ms timeout. Where the machine refuses, the test runs without.
-    if let Err(e) = sdu_runtime::realtime::lock_memory() {
-        eprintln!("memory not locked: {e}");
+fn run_once(fault: Fault, pacing: Pacing) -> Vec<Seen> {
+    let stall_s = pacing.fault_s();
+    if pacing == Pacing::WallClock {
+        // Memory locked, as `sdu run --realtime` does: a freshly built test binary otherwise
+        // takes page faults of several ms the first time a code path runs, longer than the
+        // link's 4 ms timeout. Where the machine refuses, the test runs without.
+        if let Err(e) = sdu_runtime::realtime::lock_memory() {
+            eprintln!("memory not locked: {e}");
+        }
     }
     let mut cfg = sdu_config::Config::thesis_default().expect("default");
     cfg.set_control_rate_hz(100.0, "test").expect("rate");
-    let io = *cfg.io();
+    let mut io = *cfg.io();
+    if pacing == Pacing::LockStep {
+        // A guard, not a deadline: only a PLC that answers nothing (or too little) meets it.
+        io.modbus.timeout_s = 0.5;
+    }
+    let (_, ospan) = io.map.images();
+    let at_plc = |bank: &RegisterBank| {
+        bank.with(|r| {
+            let at = usize::from(ospan.start);
+            io.map
+                .decode_outputs(ospan.start, &r[at..at + ospan.count as usize])
+        })
+    };
     let base = cfg.sil_setup(1).expect("setup");
     let control = base.control;
     let bank = RegisterBank::default();
@@ -192,6 +264,9 @@ fn run_once(fault: Fault) -> Vec<Seen> {
         Some(sdu_io::server::Background::start(listener, bank.clone()).expect("serve"));
     let addr = server.as_ref().map(|s| s.addr()).expect("addr");
     let (b, s) = (bank.clone(), stop.clone());
+    let events = (pacing == Pacing::LockStep)
+        .then(|| bank.lock_step((u32::from(ospan.start) + ospan.count - 1) as u16));
+    let cycles_per_tick = (0.01 / io.plc.cycle_s).round() as u64;
     let twin = std::thread::spawn(move || {
         let world = sdu_sil::World {
             name: "flat",
@@ -203,8 +278,26 @@ fn run_once(fault: Fault) -> Vec<Seen> {
         };
         let setup = world_setup(&base, &world);
         let mut hil = Hil::new(&setup, &world, &io, b).expect("hil");
-        hil.run_paced(&mut MonotonicClock, world.duration_s, &s, 0, |_| Ok(()))
-            .expect("twin");
+        match events {
+            Some(events) => {
+                hil.run_lock_step(
+                    &events,
+                    LockStep {
+                        cycles_per_tick,
+                        duration_s: world.duration_s,
+                        free_run_when_alone: false,
+                    },
+                    &s,
+                    0,
+                    |_| Ok(()),
+                )
+                .expect("twin");
+            }
+            None => {
+                hil.run_paced(&mut MonotonicClock, world.duration_s, &s, 0, |_| Ok(()))
+                    .expect("twin");
+            }
+        }
     });
 
     // The controller's side, as `sdu run` runs it (through the proxy for the faults that
@@ -217,7 +310,11 @@ fn run_once(fault: Fault) -> Vec<Seen> {
     };
     let link = ModbusUnitIo::connect(via, io.modbus, io.map, true).expect("connect");
     let controller = VehicleController::new(control).expect("controller");
-    let mut rt = Runtime::new(controller, link, MonotonicClock, Duration::from_millis(10));
+    let clock = match pacing {
+        Pacing::LockStep => RunClock::Simulated(SteppedClock::default()),
+        Pacing::WallClock => RunClock::Monotonic(MonotonicClock),
+    };
+    let mut rt = Runtime::new(controller, link, clock, Duration::from_millis(10));
     let mut script = CommandScript::parse(&format!(
         // A reset before the start, as an operator's start sequence has it: whatever the
         // connection's first exchanges met is cleared.
@@ -234,12 +331,21 @@ fn run_once(fault: Fault) -> Vec<Seen> {
         if !began && t_s >= STALL_FROM_S {
             began = true;
             match fault {
+                Fault::Stall if pacing == Pacing::LockStep => bank.set_faults(LinkFaults {
+                    silent: true,
+                    ..LinkFaults::default()
+                }),
                 Fault::Stall => bank.set_faults(LinkFaults {
-                    stall: Some(Duration::from_millis(200)),
+                    stall: Some(Duration::from_secs_f64(stall_s)),
                     ..LinkFaults::default()
                 }),
                 Fault::Exception => bank.set_faults(LinkFaults {
                     exception: Some(tokio_modbus::ExceptionCode::ServerDeviceFailure),
+                    ..LinkFaults::default()
+                }),
+                Fault::ReadExceptions => bank.set_faults(LinkFaults {
+                    exception: Some(tokio_modbus::ExceptionCode::IllegalDataAddress),
+                    exception_on_reads_only: true,
                     ..LinkFaults::default()
                 }),
                 Fault::ServerKilled => {
@@ -251,7 +357,7 @@ fn run_once(fault: Fault) -> Vec<Seen> {
                 Fault::Malformed => mode.store(2, Ordering::Relaxed),
             }
         }
-        if !ended && t_s >= STALL_FROM_S + STALL_S {
+        if !ended && t_s >= STALL_FROM_S + stall_s {
             ended = true;
             bank.set_faults(LinkFaults::default());
             mode.store(0, Ordering::Relaxed);
@@ -265,6 +371,9 @@ fn run_once(fault: Fault) -> Vec<Seen> {
             io_failed: t.inputs.units.iter().any(|u| !u.io_errors.is_empty()),
             reaction: t.status.reaction,
             outputs: *t.outputs,
+            at_plc: at_plc(&bank),
+            // One image per tick run, the heartbeat +1 each (the first tick writes 1).
+            heartbeat: (t.tick + 1) as u16,
         });
     });
     stop.store(true, Ordering::Relaxed);
@@ -277,7 +386,8 @@ fn run_once(fault: Fault) -> Vec<Seen> {
 }
 
 /// The fault's handling in a run without stray failures (module docs).
-fn check(fault: Fault, seen: &[Seen]) {
+fn check(fault: Fault, pacing: Pacing, seen: &[Seen]) {
+    let stall_s = pacing.fault_s();
     let drove = |from: f64, to: f64| {
         seen.iter()
             .filter(|s| (from..to).contains(&s.t_s))
@@ -299,6 +409,36 @@ fn check(fault: Fault, seen: &[Seen]) {
         "{fault:?}: seen at {} s (it began at {STALL_FROM_S} s)",
         first.t_s
     );
+    if pacing == Pacing::LockStep {
+        // In simulated time the fault is seen by the first exchange after it began (it is
+        // set after the 4.00 s tick's exchange: the 4.01 s tick sees it).
+        assert!(
+            first.t_s < STALL_FROM_S + 0.015,
+            "{fault:?}: seen at {} s",
+            first.t_s
+        );
+    }
+    // Where the writes reach the PLC, it holds the safe image from the first tick of the
+    // outage on, with that tick's heartbeat: the controller's own safe state on the wire, not
+    // only the PLC's watchdog 50 ms later.
+    if matches!(
+        fault,
+        Fault::ReadExceptions | Fault::WrongUnitId | Fault::Malformed
+    ) {
+        for s in seen
+            .iter()
+            .filter(|s| (first.t_s..STALL_FROM_S + stall_s).contains(&s.t_s))
+        {
+            assert!(
+                s.at_plc.0.iter().all(safe) && s.at_plc.1 == s.heartbeat,
+                "{fault:?}: at {} s the PLC holds {:?} (heartbeat {}, the tick wrote {})",
+                s.t_s,
+                s.at_plc.0,
+                s.at_plc.1,
+                s.heartbeat
+            );
+        }
+    }
     // The tick that sees it stops: immediate stop, safe outputs, on that very tick.
     assert_eq!(
         first.reaction,
@@ -321,7 +461,7 @@ fn check(fault: Fault, seen: &[Seen]) {
     // The link came back by itself.
     assert!(
         seen.iter()
-            .filter(|s| (STALL_FROM_S + 1.0..RESET_AT_S).contains(&s.t_s))
+            .filter(|s| (STALL_FROM_S + stall_s + AFTER_FAULT_S..RESET_AT_S).contains(&s.t_s))
             .all(|s| !s.io_failed),
         "{fault:?}: the link did not recover"
     );

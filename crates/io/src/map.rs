@@ -48,11 +48,11 @@ pub struct ModbusParams {
         source = "assumed: an S7-1200 answers within one PLC cycle (a few ms); below the controller's command timeout"
     )]
     pub timeout_s: f64,
-    /// After a failed exchange the link is closed and reopened no sooner than this.
+    /// After a failed connection attempt (nothing listening, host unreachable) the next one is made no sooner than this (0: at every exchange). A connection that fails is reopened at the next exchange at once, so that the safe image still goes out on the same tick.
     #[param(
         unit = "s",
         range = "[0, 60]",
-        source = "assumed: a few controller ticks, so a dead PLC does not cost a connect attempt every tick"
+        source = "assumed: 0, a connect attempt every exchange while the PLC is away (a refused one costs microseconds, an unreachable host one timeout: two fit the tick by the timeout rule)"
     )]
     pub reconnect_period_s: f64,
     /// For this long after the last good exchange a failed one is bridged: the controller reads the last good input image, the outputs go out again with the next tick's write, and the link reconnects at once; past it every failure is reported (0: at once).
@@ -62,6 +62,13 @@ pub struct ModbusParams {
         source = "assumed: 0 by default, the conservative choice (a lost frame stops the vehicle); at most the PLC watchdog's default 50 ms, beyond which the PLC zeroes the outputs anyway (docs/io.md)"
     )]
     pub hold_s: f64,
+    /// The PLC's heartbeat echo may lag the heartbeat written by at most this many ticks; more is the PlcHeartbeatLost fault (immediate stop). It is also the grace after the first heartbeat before the PLC's watchdog bit counts (PlcWatchdog).
+    #[param(
+        unit = "ticks",
+        range = "[1, 1000]",
+        source = "assumed: 5 ticks, the PLC watchdog's 50 ms at sdu run's 100 Hz (a PLC cycling within a tick echoes at once)"
+    )]
+    pub echo_lag_max_ticks: u16,
 }
 
 /// The analogue format (`io.map.analog.*`): S7 raw integers for a 0–10 V channel.

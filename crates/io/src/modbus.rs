@@ -6,28 +6,37 @@
 //! `tokio-modbus` synchronous client runs each request on its own current-thread runtime
 //! with the configured timeout, so a stalled PLC costs one timeout, not the loop.
 //!
-//! Fail safe: a request that fails (timeout, closed connection, exception response, a
-//! response for another unit id) drops the connection and marks every channel the image
-//! carries as failed — inputs read their fail-safe values (pot `NaN`, alarms active, the
-//! e-stop chain open), outputs are reported in the next read's `io_errors` — so the
-//! controller's own fault reactions apply. The link reconnects no sooner than
-//! `io.modbus.reconnect_period_s` later and keeps writing what the controller writes
-//! (after a fault: its safe outputs). Whether the vehicle drives again is the controller's
-//! decision (it needs a reset and a new command; ISO 3691-4 allows no automatic restart).
+//! Fail safe on the wire: the read and the write of a tick fail and recover independently.
+//! A failed read marks every input channel as failed (pot `NaN`, alarms active, the e-stop
+//! chain open) so the controller's own reactions apply, and the same tick's write still goes
+//! out — on the open connection, or on one reopened at once — carrying the safe image the
+//! controller computed from those inputs. An exception response is an answer from a
+//! healthy connection and keeps it; a transport failure (timeout, reset, a response for
+//! another unit id or one that does not parse) leaves the stream in an unknown state and
+//! closes it, to be reopened at the next exchange. Only a failed *connection attempt*
+//! (nothing listening, host unreachable) waits `io.modbus.reconnect_period_s` (0 by default)
+//! before the next. Whether the vehicle drives again is the controller's decision (it needs
+//! a reset and a new command; ISO 3691-4 allows no automatic restart).
+//!
+//! The PLC's evidence ([`sdu_hal::PlcLink`]): the PLC echoes the last heartbeat it received
+//! and reports its own watchdog. A read judges both: the echo may lag the heartbeat written
+//! by at most `io.modbus.echo_lag_max_ticks` ticks, and the watchdog bit counts once that
+//! many images have been written (before the first heartbeat the PLC holds the outputs safe
+//! by design).
 //!
 //! Bridging (`io.modbus.hold_s`, 0 by default): a link on a loaded host, or a PLC whose
 //! communication runs in a busy cycle, loses a frame now and then. For `hold_s` after the
-//! last good read (write) a failed one is not reported: the controller reads the last
-//! good image again, the next tick's write carries the whole output image, and the link
-//! reconnects at the next exchange. The price is inputs up to `hold_s` old, the e-stop
-//! chain's included (the hard-wired e-stop does not wait for them); past it the failure is
-//! reported as above.
+//! last good read a failed one is not reported: the frame is marked *held*
+//! ([`ModbusUnitIo::held`]) and the runtime holds the last outputs (no step of the
+//! controller on inputs that did not change, so no loop winds up on a frozen hall count);
+//! a failed write within `hold_s` of the last good one is not reported either (the next
+//! tick's write carries the whole image). Past `hold_s` every failure is reported as above.
 
 use crate::image::{Inputs, PanelInputs, PlcState};
 use crate::map::{
     ImageSpan, MAX_READ_REGISTERS, MAX_WRITE_REGISTERS, MapError, ModbusParams, RegisterMap, UNITS,
 };
-use sdu_hal::{Channel, ChannelSet, UnitInputs, UnitIo, UnitOutputs};
+use sdu_hal::{Channel, ChannelSet, PlcLink, UnitInputs, UnitIo, UnitOutputs};
 use std::net::SocketAddr;
 use std::time::{Duration, Instant};
 use tokio_modbus::client::sync::{self, Reader, Writer};
@@ -54,8 +63,8 @@ pub enum LinkError {
         /// Why.
         source: std::io::Error,
     },
-    /// No connection now (waiting for the reconnect period).
-    #[error("not connected (reconnecting)")]
+    /// No connection now (a connection attempt failed; the next after the reconnect period).
+    #[error("not connected (the last connection attempt failed; retrying)")]
     NotConnected,
     /// The server answered with a Modbus exception.
     #[error("{request} at register {address}: exception {code:?}")]
@@ -98,10 +107,16 @@ pub struct LinkStats {
     pub failures: u64,
     /// Connections opened after the first.
     pub reconnects: u64,
+    /// Connections closed after a transport failure.
+    pub disconnects: u64,
     /// Modbus requests sent.
     pub requests: u64,
     /// Of the failed exchanges, bridged by `io.modbus.hold_s` (not reported to the controller).
     pub bridged: u64,
+    /// Of the failed exchanges, reads.
+    pub read_failures: u64,
+    /// Of the failed exchanges, writes.
+    pub write_failures: u64,
 }
 
 /// The four units' I/O over Modbus TCP (see the module docs).
@@ -121,6 +136,11 @@ pub struct ModbusUnitIo {
     unencodable: [ChannelSet; UNITS],
     write_failed: [ChannelSet; UNITS],
     heartbeat: u16,
+    /// Output images written (attempted) since the connection was made.
+    images_written: u64,
+    /// The last read was bridged: the image is the last good one.
+    held: bool,
+    plc_link: PlcLink,
     stats: LinkStats,
     last_error: Option<String>,
     /// When the input image was last read, and the output image last written, in full.
@@ -214,6 +234,9 @@ impl ModbusUnitIo {
             unencodable: [ChannelSet::EMPTY; UNITS],
             write_failed: [ChannelSet::EMPTY; UNITS],
             heartbeat: 0,
+            images_written: 0,
+            held: false,
+            plc_link: PlcLink::HEALTHY,
             stats: LinkStats::default(),
             last_error: None,
             last_read: None,
@@ -241,16 +264,24 @@ impl ModbusUnitIo {
         Ok(ctx)
     }
 
-    /// The connection, reopened if the reconnect period is over.
+    /// The connection, reopened now if it was closed (a failed attempt waits the reconnect
+    /// period before the next).
     fn context(&mut self) -> Result<&mut sync::Context, LinkError> {
         if self.ctx.is_none() {
             let now = Instant::now();
             if now < self.next_connect {
                 return Err(LinkError::NotConnected);
             }
-            self.next_connect = now + Duration::from_secs_f64(self.link.reconnect_period_s);
-            self.ctx = Some(self.open()?);
-            self.stats.reconnects += 1;
+            match self.open() {
+                Ok(ctx) => {
+                    self.ctx = Some(ctx);
+                    self.stats.reconnects += 1;
+                }
+                Err(e) => {
+                    self.next_connect = now + Duration::from_secs_f64(self.link.reconnect_period_s);
+                    return Err(e);
+                }
+            }
         }
         self.ctx.as_mut().ok_or(LinkError::NotConnected)
     }
@@ -264,21 +295,22 @@ impl ModbusUnitIo {
             })
     }
 
-    /// Count a failed exchange and drop the connection; a bridged one reconnects at the
-    /// next exchange, any other no sooner than the reconnect period.
-    fn fail(&mut self, e: LinkError, bridged: bool) {
+    /// Count a failed exchange; a transport failure closes the connection (reopened at the
+    /// next exchange), an exception response keeps it (the server answered).
+    fn fail(&mut self, e: &LinkError, bridged: bool, write: bool) {
         self.stats.failures += 1;
+        if write {
+            self.stats.write_failures += 1;
+        } else {
+            self.stats.read_failures += 1;
+        }
         if bridged {
             self.stats.bridged += 1;
         }
         self.last_error = Some(e.to_string());
-        if self.ctx.take().is_some() {
-            let now = Instant::now();
-            self.next_connect = if bridged {
-                now
-            } else {
-                now + Duration::from_secs_f64(self.link.reconnect_period_s)
-            };
+        let keeps = matches!(e, LinkError::Exception { .. } | LinkError::NotConnected);
+        if !keeps && self.ctx.take().is_some() {
+            self.stats.disconnects += 1;
         }
     }
 
@@ -325,6 +357,7 @@ impl ModbusUnitIo {
 
     fn write_image(&mut self) -> Result<(), LinkError> {
         let span = self.output_span;
+        self.context()?;
         let ctx = self.ctx.as_mut().ok_or(LinkError::NotConnected)?;
         let mut requests = 0;
         for (start, count) in span.chunks(MAX_WRITE_REGISTERS) {
@@ -355,9 +388,11 @@ impl ModbusUnitIo {
 
     /// Read the whole input image (once per tick, before the controller steps). On failure
     /// every unit reads its fail-safe inputs with every channel in `io_errors` — unless
-    /// the failure is bridged (`io.modbus.hold_s`): then the last good image stands.
+    /// the failure is bridged (`io.modbus.hold_s`): then the last good image stands and the
+    /// frame is held ([`ModbusUnitIo::held`]).
     pub fn read_all(&mut self) -> &Inputs {
         self.stats.exchanges += 1;
+        self.held = false;
         match self.read_image() {
             Ok(()) => {
                 self.last_read = Some(Instant::now());
@@ -366,10 +401,14 @@ impl ModbusUnitIo {
                     &self.input_regs,
                     self.accel_fitted,
                 );
+                self.plc_link = self.judge_plc();
             }
-            Err(e) if self.bridges(self.last_read, Instant::now()) => self.fail(e, true),
+            Err(e) if self.bridges(self.last_read, Instant::now()) => {
+                self.fail(&e, true, false);
+                self.held = true;
+            }
             Err(e) => {
-                self.fail(e, false);
+                self.fail(&e, false, false);
                 for u in &mut self.inputs.units {
                     *u = lost_inputs(self.accel_fitted, u.hall_count);
                 }
@@ -377,6 +416,8 @@ impl ModbusUnitIo {
                     estop_open: true,
                     ..PanelInputs::default()
                 };
+                // What the PLC says is unknown; the lost channels stop the vehicle.
+                self.plc_link = PlcLink::HEALTHY;
             }
         }
         for (u, f) in self.inputs.units.iter_mut().enumerate() {
@@ -385,11 +426,27 @@ impl ModbusUnitIo {
         &self.inputs
     }
 
+    /// The PLC's evidence in the image just read (module docs).
+    fn judge_plc(&self) -> PlcLink {
+        let bound = u64::from(self.link.echo_lag_max_ticks);
+        let plc = self.inputs.plc;
+        // Ticks since the PLC last saw a heartbeat of ours: at most the images written
+        // (before the first it cannot have seen one, and that is no lag).
+        let lag =
+            u64::from(self.heartbeat.wrapping_sub(plc.heartbeat_echo)).min(self.images_written);
+        PlcLink {
+            watchdog_tripped: plc.watchdog_tripped && self.images_written > bound,
+            heartbeat_lost: lag > bound,
+        }
+    }
+
     /// Write the whole output image (once per tick, after the controller stepped), with the
-    /// heartbeat advanced. Returns the channels that failed, per unit.
+    /// heartbeat advanced, on the open connection or one reopened now. Returns the channels
+    /// that failed, per unit.
     pub fn write_all(&mut self) -> Result<(), [ChannelSet; UNITS]> {
         self.stats.exchanges += 1;
         self.heartbeat = self.heartbeat.wrapping_add(1);
+        self.images_written += 1;
         self.unencodable = self.map.encode_outputs(
             self.output_span.start,
             &mut self.output_regs,
@@ -404,11 +461,11 @@ impl ModbusUnitIo {
             }
             // The next tick's write carries the whole image again.
             Err(e) if self.bridges(self.last_write, Instant::now()) => {
-                self.fail(e, true);
+                self.fail(&e, true, true);
                 self.unencodable
             }
             Err(e) => {
-                self.fail(e, false);
+                self.fail(&e, false, true);
                 [output_channels(); UNITS]
             }
         };
@@ -417,6 +474,17 @@ impl ModbusUnitIo {
         } else {
             Err(self.write_failed)
         }
+    }
+
+    /// The last read was bridged (`io.modbus.hold_s`): the inputs are the last good image,
+    /// not this tick's; the loop holds its outputs instead of stepping on them.
+    pub fn held(&self) -> bool {
+        self.held
+    }
+
+    /// The PLC's evidence as the last good read judged it.
+    pub fn plc_link(&self) -> PlcLink {
+        self.plc_link
     }
 
     /// Stage unit `u`'s outputs for the next [`ModbusUnitIo::write_all`].

@@ -5,11 +5,19 @@
 //!
 //! Why here: the HIL server (`sdu hil serve`) puts the twin behind it, and the link tests
 //! stand it in for the PLC; both need the same server, and the faults a real link has
-//! (a stalled PLC, exception responses) injected on purpose ([`LinkFaults`]).
+//! (a stalled PLC, a silent one, exception responses) injected on purpose ([`LinkFaults`]).
+//!
+//! Lock step ([`RegisterBank::lock_step`]): the bank's owner (the HIL's twin) hears of every
+//! connection, every disconnection and every write that completes the output image, and the
+//! server answers such a write only once the owner has advanced the twin. The controller's
+//! next read then sees the plant one controller tick later, whatever the machine's load: the
+//! two sides run on one simulated clock over real TCP, and a test that judges them judges
+//! the code, not the host.
 
 use std::future::Future;
 use std::net::SocketAddr;
 use std::pin::Pin;
+use std::sync::mpsc;
 use std::sync::{Arc, Mutex, PoisonError};
 use std::time::Duration;
 use tokio::net::TcpListener;
@@ -21,8 +29,34 @@ use tokio_modbus::server::tcp::{Server, accept_tcp_connection};
 pub struct LinkFaults {
     /// Delay every answer by this long (a stalled PLC).
     pub stall: Option<Duration>,
-    /// Answer every request with this exception.
+    /// Answer every request with this exception (see `exception_on_reads_only`).
     pub exception: Option<ExceptionCode>,
+    /// The exception only on reads; writes are served (a PLC whose input area is blocked).
+    pub exception_on_reads_only: bool,
+    /// Answer nothing while set (a PLC that stopped serving): each request waits until the
+    /// fault is cleared and is answered then, too late for a client's timeout.
+    pub silent: bool,
+}
+
+/// What the owner of a bank in lock step hears from the server ([`RegisterBank::lock_step`]).
+#[derive(Debug)]
+pub enum BankEvent {
+    /// A client connected.
+    Connected,
+    /// A client's connection ended.
+    Disconnected,
+    /// A write that reaches the output image's last register was applied to the bank; the
+    /// server answers it once `done` is sent (or dropped).
+    ImageWritten {
+        /// Send (or drop) to let the server answer.
+        done: tokio::sync::oneshot::Sender<()>,
+    },
+}
+
+#[derive(Debug)]
+struct Gate {
+    last_register: u16,
+    events: mpsc::Sender<BankEvent>,
 }
 
 /// The register bank, shared between the server and its owner (the twin, a test).
@@ -30,6 +64,7 @@ pub struct LinkFaults {
 pub struct RegisterBank {
     regs: Arc<Mutex<Vec<u16>>>,
     faults: Arc<Mutex<LinkFaults>>,
+    gate: Arc<Mutex<Option<Gate>>>,
 }
 
 impl Default for RegisterBank {
@@ -44,7 +79,46 @@ impl RegisterBank {
         Self {
             regs: Arc::new(Mutex::new(vec![0; len.min(65536)])),
             faults: Arc::new(Mutex::new(LinkFaults::default())),
+            gate: Arc::new(Mutex::new(None)),
         }
+    }
+
+    /// Put the bank in lock step with its owner (module docs): from now on every connection,
+    /// disconnection and write reaching register `last_register` (the output image's last)
+    /// is reported on the returned channel, and such a write is answered only once the owner
+    /// lets it go. A second call replaces the first.
+    pub fn lock_step(&self, last_register: u16) -> mpsc::Receiver<BankEvent> {
+        let (tx, rx) = mpsc::channel();
+        *self.gate.lock().unwrap_or_else(PoisonError::into_inner) = Some(Gate {
+            last_register,
+            events: tx,
+        });
+        rx
+    }
+
+    /// Tell the lock-step owner, if any; the receiver that `done` waits on when asked.
+    fn notify(&self, event: impl FnOnce() -> BankEvent) {
+        if let Some(g) = self
+            .gate
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .as_ref()
+        {
+            // An owner that has gone (the twin's run is over) no longer holds anything up.
+            let _ = g.events.send(event());
+        }
+    }
+
+    /// Whether a write of `count` registers from `addr` completes the output image.
+    fn completes_image(&self, addr: u16, count: usize) -> bool {
+        self.gate
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .as_ref()
+            .is_some_and(|g| {
+                let (a, n) = (usize::from(addr), count);
+                n > 0 && (a..a + n).contains(&usize::from(g.last_register))
+            })
     }
 
     /// Run `f` on the registers (a poisoned lock is taken over: the registers are plain data).
@@ -94,6 +168,19 @@ impl RegisterBank {
 
 struct BankService(RegisterBank);
 
+impl BankService {
+    fn new(bank: RegisterBank) -> Self {
+        bank.notify(|| BankEvent::Connected);
+        Self(bank)
+    }
+}
+
+impl Drop for BankService {
+    fn drop(&mut self) {
+        self.0.notify(|| BankEvent::Disconnected);
+    }
+}
+
 type Answer = Pin<Box<dyn Future<Output = Result<Response, ExceptionCode>> + Send>>;
 
 impl tokio_modbus::server::Service for BankService {
@@ -109,10 +196,37 @@ impl tokio_modbus::server::Service for BankService {
             if let Some(d) = faults.stall {
                 tokio::time::sleep(d).await;
             }
-            if let Some(code) = faults.exception {
+            if faults.silent {
+                // Poll the fault: the answer goes out when it is cleared (long after any
+                // client's timeout), or never if the connection ends first.
+                while bank.faults().silent {
+                    tokio::time::sleep(Duration::from_millis(1)).await;
+                }
+            }
+            let is_write = matches!(
+                req,
+                Request::WriteSingleRegister(..) | Request::WriteMultipleRegisters(..)
+            );
+            if let Some(code) = faults.exception
+                && !(is_write && faults.exception_on_reads_only)
+            {
                 return Err(code);
             }
-            bank.answer(req)
+            let written = match &req {
+                Request::WriteSingleRegister(a, _) => Some((*a, 1)),
+                Request::WriteMultipleRegisters(a, v) => Some((*a, v.len())),
+                _ => None,
+            };
+            let answer = bank.answer(req)?;
+            if let Some((a, n)) = written
+                && bank.completes_image(a, n)
+            {
+                let (done, wait) = tokio::sync::oneshot::channel();
+                bank.notify(|| BankEvent::ImageWritten { done });
+                // Answered once the owner has advanced (or has gone: the sender dropped).
+                let _ = wait.await;
+            }
+            Ok(answer)
         })
     }
 }
@@ -125,7 +239,7 @@ pub async fn serve(
     stop: impl Future<Output = ()> + Send + Sync + 'static,
 ) -> std::io::Result<()> {
     let server = Server::new(listener);
-    let new_service = move |_addr: SocketAddr| Ok(Some(BankService(bank.clone())));
+    let new_service = move |_addr: SocketAddr| Ok(Some(BankService::new(bank.clone())));
     let on_connected = |stream, addr| {
         let svc = new_service.clone();
         async move { accept_tcp_connection(stream, addr, svc) }

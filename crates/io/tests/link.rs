@@ -253,7 +253,134 @@ fn an_exception_response_fails_every_channel_and_the_link_recovers() {
     assert!(got.units[0].io_errors.any_output());
     link.write_all().expect("recovered");
     assert!(link.read_all().units.iter().all(|u| u.io_errors.is_empty()));
-    assert!(link.stats().reconnects >= 1);
+    // An exception is an answer: the connection was healthy and is kept.
+    let s = link.stats();
+    assert_eq!((s.reconnects, s.disconnects), (0, 0), "{s:?}");
+    assert!(link.is_connected());
+}
+
+/// The output image as the PLC holds it: the units' outputs and the heartbeat.
+fn written(bank: &RegisterBank, io: &IoParams) -> ([UnitOutputs; 4], u16) {
+    let (_, span) = io.map.images();
+    bank.with(|regs| {
+        let at = usize::from(span.start);
+        io.map
+            .decode_outputs(span.start, &regs[at..at + span.count as usize])
+    })
+}
+
+#[test]
+fn exceptions_on_reads_only_still_let_every_tick_write_its_image() {
+    let io = defaults();
+    let plc = Plc::start(localhost(), RegisterBank::default());
+    load(&plc.bank, &io, &plc_inputs());
+    let mut link = ModbusUnitIo::connect(plc.addr, io.modbus, io.map, true).expect("connect");
+    plc.bank.set_faults(LinkFaults {
+        exception: Some(tokio_modbus::ExceptionCode::IllegalDataAddress),
+        exception_on_reads_only: true,
+        ..LinkFaults::default()
+    });
+    for tick in 1..=5u16 {
+        assert_lost(link.read_all(), true);
+        // The controller's answer to lost inputs: the safe image, on that very tick.
+        for u in 0..4 {
+            link.stage(u, &UnitOutputs::IMMEDIATE_STOP);
+        }
+        link.write_all().expect("the write is served");
+        let (out, hb) = written(&plc.bank, &io);
+        assert_eq!(hb, tick, "one image per tick reached the PLC");
+        assert_eq!(out, [UnitOutputs::IMMEDIATE_STOP; 4]);
+    }
+    let s = link.stats();
+    assert_eq!((s.read_failures, s.write_failures), (5, 0), "{s:?}");
+    assert_eq!(s.disconnects, 0, "{s:?}");
+}
+
+#[test]
+fn after_a_read_on_a_closed_connection_the_same_tick_writes_on_a_new_one() {
+    let mut io = defaults();
+    // However long the period, a dropped connection is reopened by the next exchange.
+    io.modbus.reconnect_period_s = 60.0;
+    let bank = RegisterBank::default();
+    let mut plc = Plc::start(localhost(), bank.clone());
+    let addr = plc.addr;
+    load(&bank, &io, &plc_inputs());
+    let mut link = ModbusUnitIo::connect(addr, io.modbus, io.map, true).expect("connect");
+    assert!(link.read_all().units[0].io_errors.is_empty());
+    link.write_all().expect("written");
+    // The PLC closes the connection (its server restarts); it listens again at once.
+    plc.kill();
+    let _plc = Plc::start(addr, bank.clone());
+    assert_lost(link.read_all(), true);
+    for u in 0..4 {
+        link.stage(u, &UnitOutputs::IMMEDIATE_STOP);
+    }
+    link.write_all()
+        .expect("the same tick's write goes out on a new connection");
+    assert_eq!(
+        written(&bank, &io),
+        ([UnitOutputs::IMMEDIATE_STOP; 4], 2),
+        "the safe image reached the PLC on the tick that lost the read"
+    );
+    let s = link.stats();
+    assert_eq!((s.disconnects, s.reconnects), (1, 1), "{s:?}");
+}
+
+#[test]
+fn the_plcs_watchdog_and_a_lagging_echo_are_judged_against_the_heartbeat() {
+    let mut io = defaults();
+    io.modbus.echo_lag_max_ticks = 3;
+    let plc = Plc::start(localhost(), RegisterBank::default());
+    let mut inputs = plc_inputs();
+    // Before the first heartbeat the PLC holds the outputs safe: no fault.
+    inputs.plc = PlcState {
+        watchdog_tripped: true,
+        heartbeat_echo: 4321,
+    };
+    load(&plc.bank, &io, &inputs);
+    let mut link = ModbusUnitIo::connect(plc.addr, io.modbus, io.map, true).expect("connect");
+    link.read_all();
+    assert_eq!(
+        link.plc_link(),
+        sdu_hal::PlcLink::HEALTHY,
+        "before any heartbeat"
+    );
+    // A PLC that echoes every heartbeat and releases its watchdog: healthy throughout.
+    for _ in 0..10 {
+        link.write_all().expect("write");
+        inputs.plc = PlcState {
+            watchdog_tripped: false,
+            heartbeat_echo: link.heartbeat(),
+        };
+        load(&plc.bank, &io, &inputs);
+        link.read_all();
+        assert_eq!(link.plc_link(), sdu_hal::PlcLink::HEALTHY);
+    }
+    // Its echo freezes: three ticks of lag are allowed, the fourth is the fault.
+    let frozen = link.heartbeat();
+    let mut lost_at = None;
+    for k in 1..=6u16 {
+        link.write_all().expect("write");
+        link.read_all();
+        if link.plc_link().heartbeat_lost && lost_at.is_none() {
+            lost_at = Some(k);
+        }
+    }
+    assert_eq!(lost_at, Some(4), "echo frozen at {frozen}");
+    // Its watchdog trips (after the grace): reported.
+    inputs.plc = PlcState {
+        watchdog_tripped: true,
+        heartbeat_echo: link.heartbeat(),
+    };
+    load(&plc.bank, &io, &inputs);
+    link.read_all();
+    assert_eq!(
+        link.plc_link(),
+        sdu_hal::PlcLink {
+            watchdog_tripped: true,
+            heartbeat_lost: false
+        }
+    );
 }
 
 #[test]
@@ -274,6 +401,10 @@ fn within_hold_s_a_failed_exchange_is_bridged_and_past_it_reported() {
         ..LinkFaults::default()
     });
     assert_eq!(*link.read_all(), good, "bridged: the last good image");
+    assert!(
+        link.held(),
+        "a bridged read is held: the loop holds its outputs"
+    );
     link.write_all().expect("a bridged write is not reported");
     let s = link.stats();
     assert_eq!((s.failures, s.bridged), (2, 2), "{s:?}");

@@ -65,6 +65,33 @@ impl Clock for SteppedClock {
     }
 }
 
+/// The clock a run was given: the kernel's, or a simulated one (lock step with a HIL on
+/// loopback: each tick starts when the previous one has ended, its deadline the
+/// simulated time; `sdu run --lockstep`).
+#[derive(Clone, Copy, Debug)]
+pub enum RunClock {
+    /// `CLOCK_MONOTONIC`.
+    Monotonic(MonotonicClock),
+    /// Jumps to each deadline.
+    Simulated(SteppedClock),
+}
+
+impl Clock for RunClock {
+    fn now(&mut self) -> Duration {
+        match self {
+            RunClock::Monotonic(c) => c.now(),
+            RunClock::Simulated(c) => c.now(),
+        }
+    }
+
+    fn sleep_until(&mut self, deadline: Duration) {
+        match self {
+            RunClock::Monotonic(c) => c.sleep_until(deadline),
+            RunClock::Simulated(c) => c.sleep_until(deadline),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -15,7 +15,7 @@ pub mod realtime;
 pub mod runloop;
 pub mod stats;
 
-pub use clock::{Clock, MonotonicClock, SteppedClock};
+pub use clock::{Clock, MonotonicClock, RunClock, SteppedClock};
 pub use commands::{AllOf, CommandScript, CommandSource, Polled, UdpCommands};
 pub use runloop::{Ended, Frame, Runtime, TickRecord, VehicleIo, stop_on_signals};
 pub use stats::{Histogram, LoopStats};

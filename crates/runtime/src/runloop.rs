@@ -5,12 +5,19 @@
 //! does not catch up with bursts of ticks). On a stop request (SIGINT/SIGTERM, or the
 //! caller's flag) it writes the immediate-stop outputs, waits one period, writes
 //! everything off, and returns.
+//!
+//! A *held* frame (the link bridged a lost read, `io.modbus.hold_s`) is not stepped on:
+//! its inputs are the last good image again, and a controller stepped on them would read
+//! a frozen hall count as a stopped wheel and wind its speed loop up. The tick writes the
+//! last outputs again with no stepper pulses (a burst repeated would be queued twice), so
+//! the PLC keeps seeing the heartbeat; the controller's next step is given the whole time
+//! since its last one.
 
 use crate::clock::Clock;
 use crate::commands::CommandSource;
 use crate::stats::LoopStats;
 use sdu_control::vehicle::{VehicleController, VehicleInputs, VehicleStatus};
-use sdu_hal::{UnitInputs, UnitOutputs};
+use sdu_hal::{PlcLink, UnitInputs, UnitOutputs};
 use sdu_io::{ModbusUnitIo, PanelInputs};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -29,6 +36,10 @@ pub struct Frame {
     pub units: [UnitInputs; 4],
     /// The operator panel and the safety relay.
     pub panel: PanelInputs,
+    /// The PLC's evidence about the link.
+    pub plc: PlcLink,
+    /// The inputs are not this tick's (the link bridged a lost read): hold the outputs.
+    pub held: bool,
 }
 
 /// The vehicle's I/O as the loop uses it: all inputs at once, all outputs at once. A
@@ -42,10 +53,12 @@ pub trait VehicleIo {
 
 impl VehicleIo for ModbusUnitIo {
     fn read(&mut self) -> Frame {
-        let i = self.read_all();
+        let i = *self.read_all();
         Frame {
             units: i.units,
             panel: i.panel,
+            plc: self.plc_link(),
+            held: self.held(),
         }
     }
 
@@ -56,6 +69,15 @@ impl VehicleIo for ModbusUnitIo {
         // A failed write is reported in the next read's `io_errors`.
         let _ = self.write_all();
     }
+}
+
+/// The outputs of a held tick: the last ones, without a new stepper burst.
+fn held_outputs(last: &[UnitOutputs; 4]) -> [UnitOutputs; 4] {
+    let mut o = *last;
+    for u in &mut o {
+        u.stepper_pulses = 0;
+    }
+    o
 }
 
 /// What one tick did, for a recorder or a monitor.
@@ -75,6 +97,9 @@ pub struct TickRecord<'a> {
     pub outputs: &'a [UnitOutputs; 4],
     /// Its status after the tick.
     pub status: &'a VehicleStatus,
+    /// The controller was not stepped: the frame was held (module docs) and the last
+    /// outputs went out again (`inputs` are the last ones stepped on).
+    pub held: bool,
 }
 
 /// Why the loop ended.
@@ -145,6 +170,9 @@ impl<C: Clock, I: VehicleIo> Runtime<C, I> {
         let mut k: u64 = 0;
         let mut prev_woke: Option<Duration> = None;
         let mut inputs = VehicleInputs::at_rest(0.0);
+        // Before the first step nothing may move: a held first frame writes this.
+        let mut last_out = [UnitOutputs::IMMEDIATE_STOP; 4];
+        let mut last_dt_s = self.period.as_secs_f64();
         let ended = loop {
             if self.stop.load(Ordering::Relaxed) {
                 break Ended::StopRequested;
@@ -156,37 +184,47 @@ impl<C: Clock, I: VehicleIo> Runtime<C, I> {
             self.clock.sleep_until(origin + deadline);
             let woke = self.clock.now().saturating_sub(origin);
             self.stats.wake(woke.saturating_sub(deadline));
-            let dt = match prev_woke {
-                Some(p) => woke.saturating_sub(p),
-                None => self.period,
-            };
-            prev_woke = Some(woke);
             let read_from = self.clock.now();
             let frame = self.io.read();
             self.stats
                 .read
                 .add(self.clock.now().saturating_sub(read_from));
-            let polled = commands.poll(deadline);
-            inputs.units = frame.units;
-            inputs.command = polled.command;
-            inputs.estop = frame.panel.estop_open || polled.estop_open;
-            inputs.start = frame.panel.start || polled.start;
-            inputs.stop = frame.panel.stop || polled.stop;
-            inputs.reset = frame.panel.reset || polled.reset;
-            let out = self.controller.step(&inputs, dt.as_secs_f64());
+            let out = if frame.held {
+                self.stats.held += 1;
+                held_outputs(&last_out)
+            } else {
+                let dt = match prev_woke {
+                    Some(p) => woke.saturating_sub(p),
+                    None => self.period,
+                };
+                prev_woke = Some(woke);
+                // Polled only on a stepped tick: a button press is not lost in a held one.
+                let polled = commands.poll(deadline);
+                inputs.units = frame.units;
+                inputs.command = polled.command;
+                inputs.estop = frame.panel.estop_open || polled.estop_open;
+                inputs.start = frame.panel.start || polled.start;
+                inputs.stop = frame.panel.stop || polled.stop;
+                inputs.reset = frame.panel.reset || polled.reset;
+                inputs.plc = frame.plc;
+                last_dt_s = dt.as_secs_f64();
+                self.controller.step(&inputs, last_dt_s).units
+            };
+            last_out = out;
             let write_from = self.clock.now();
-            self.io.write(&out.units);
+            self.io.write(&out);
             self.stats
                 .write
                 .add(self.clock.now().saturating_sub(write_from));
             each(&TickRecord {
                 tick: self.stats.ticks - 1,
-                dt_s: dt.as_secs_f64(),
+                dt_s: last_dt_s,
                 deadline,
                 woke,
                 inputs: &inputs,
-                outputs: &out.units,
+                outputs: &out,
                 status: self.controller.status(),
+                held: frame.held,
             });
             // Next deadline: the first one still ahead (an overrun skips the ones missed).
             let done = self.clock.now().saturating_sub(origin);

@@ -122,6 +122,8 @@ pub struct LoopStats {
     pub overruns: u64,
     /// Deadlines skipped because a tick ran past them.
     pub skipped: u64,
+    /// Ticks whose frame was held (the link bridged a lost read): outputs held, no step.
+    pub held: u64,
     /// Wake-up latency.
     pub wake: Histogram,
     /// Time to read the input image.
@@ -146,10 +148,11 @@ impl LoopStats {
     pub fn text(&self) -> String {
         let us = |d: Duration| d.as_secs_f64() * 1e6;
         let mut s = format!(
-            "{} ticks, {} overruns, {} deadlines skipped\nwake-up latency: {}\n",
+            "{} ticks, {} overruns, {} deadlines skipped, {} held\nwake-up latency: {}\n",
             self.ticks,
             self.overruns,
             self.skipped,
+            self.held,
             self.wake.summary()
         );
         if self.read.count > 0 {
@@ -176,6 +179,7 @@ impl LoopStats {
             "ticks": self.ticks,
             "overruns": self.overruns,
             "skipped": self.skipped,
+            "held": self.held,
             "wake_latency": self.wake.json(),
             "read": self.read.json(),
             "write": self.write.json(),

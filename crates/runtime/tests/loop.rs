@@ -17,14 +17,33 @@ struct PlantIo<'a> {
     t_s: f64,
     dt_s: f64,
     writes: Vec<[UnitOutputs; 4]>,
+    /// Reads in this window of the plant's time are lost and bridged by the link: the
+    /// last good frame again, held.
+    lost: std::ops::Range<f64>,
+    last: Option<Frame>,
+    /// Mark the bridged frames held (as `ModbusUnitIo` does); without, the loop steps on
+    /// them as on fresh ones (what it did before holding).
+    mark_held: bool,
 }
 
 impl VehicleIo for PlantIo<'_> {
     fn read(&mut self) -> Frame {
-        Frame {
+        if self.lost.contains(&self.t_s)
+            && let Some(f) = self.last
+        {
+            return Frame {
+                held: self.mark_held,
+                ..f
+            };
+        }
+        let f = Frame {
             units: self.plant.sense(self.t_s),
             panel: Default::default(),
-        }
+            plc: sdu_hal::PlcLink::HEALTHY,
+            held: false,
+        };
+        self.last = Some(f);
+        f
     }
 
     fn write(&mut self, outputs: &[UnitOutputs; 4]) {
@@ -60,6 +79,9 @@ fn the_loop_drives_the_twin_the_scripted_distance_and_ends_safe() {
         t_s: 0.0,
         dt_s,
         writes: Vec::new(),
+        lost: 0.0..0.0,
+        last: None,
+        mark_held: true,
     };
     let controller =
         sdu_control::vehicle::VehicleController::new(setup.control).expect("controller");
@@ -100,6 +122,8 @@ impl VehicleIo for Null {
         Frame {
             units: [sdu_hal::UnitInputs::at_rest(2.0); 4],
             panel: Default::default(),
+            plc: sdu_hal::PlcLink::HEALTHY,
+            held: false,
         }
     }
     fn write(&mut self, o: &[UnitOutputs; 4]) {
@@ -157,4 +181,116 @@ fn a_stop_request_ends_the_loop_with_the_safe_outputs() {
     assert_eq!(w.len(), 52);
     assert_eq!(w[50], [UnitOutputs::IMMEDIATE_STOP; 4]);
     assert_eq!(w[51], [UnitOutputs::OFF; 4]);
+}
+
+/// One tick as a test sees it: deadline, held, FL's outputs, the controller's tick.
+type Seen = (f64, bool, UnitOutputs, u64);
+
+/// Drive at 100 Hz (sdu run's rate) to 0.6 m/s with the reads in `lost` bridged.
+fn drive_with_lost_reads(
+    lost: std::ops::Range<f64>,
+    mark_held: bool,
+) -> (Vec<Seen>, u64, &'static str) {
+    let mut setup = setup();
+    setup.control.rates.tick_period_s = 0.01;
+    setup.control.rates.drive_divider = 1;
+    setup.control.rates.levelling_divider = 10;
+    for u in &mut setup.control.units {
+        u.rates = setup.control.rates;
+    }
+    let floor = Floor::flat();
+    let dt_s = setup.control.rates.tick_period_s;
+    let plant = Plant::new(
+        &setup,
+        Suspension::default(),
+        &floor,
+        &InitialConditions::default(),
+        dt_s,
+    )
+    .expect("plant");
+    let io = PlantIo {
+        plant,
+        t_s: 0.0,
+        dt_s,
+        writes: Vec::new(),
+        lost,
+        last: None,
+        mark_held,
+    };
+    let controller =
+        sdu_control::vehicle::VehicleController::new(setup.control).expect("controller");
+    let mut rt = Runtime::new(
+        controller,
+        io,
+        SteppedClock::default(),
+        Duration::from_secs_f64(dt_s),
+    );
+    let mut script = CommandScript::parse("0s:vx=0; 1s:start; 1.2s:vx=0.6").expect("script");
+    let mut seen = Vec::new();
+    rt.run(&mut script, Some(Duration::from_secs(3)), |t| {
+        seen.push((
+            t.deadline.as_secs_f64(),
+            t.held,
+            t.outputs[0],
+            t.status.tick,
+        ));
+    });
+    (seen, rt.stats.held, rt.controller.status().reaction.name())
+}
+
+#[test]
+fn a_bridged_stall_holds_the_outputs_and_the_speed_loop_does_not_wind_up() {
+    // 50 ms of lost reads (io.modbus.hold_s's largest value), while accelerating.
+    let (from, to) = (2.0, 2.05);
+    let lost = from - 1e-9..to - 1e-9;
+    let (seen, held_ticks, reaction) = drive_with_lost_reads(lost.clone(), true);
+    let (clean, _, _) = drive_with_lost_reads(0.0..0.0, true);
+    let (stepped, _, _) = drive_with_lost_reads(lost, false);
+    let held: Vec<_> = seen.iter().filter(|s| s.1).collect();
+    assert_eq!(held.len(), 5, "five ticks of 10 ms held");
+    assert_eq!(held_ticks, 5);
+    let before = seen
+        .iter()
+        .rev()
+        .find(|s| !s.1 && s.0 < from)
+        .expect("a tick before");
+    assert!(before.2.throttle_v > 0.1, "driving: {:?}", before.2);
+    for h in &held {
+        // The throttle (and every other output) as the last stepped tick wrote it, no new
+        // stepper burst, and the controller not stepped.
+        let mut want = before.2;
+        want.stepper_pulses = 0;
+        assert_eq!(h.2, want, "held at {} s", h.0);
+        assert_eq!(h.3, before.3, "the controller did not step at {} s", h.0);
+    }
+    // After the stall the controller steps again on fresh counts. The vehicle accelerated
+    // less while the throttle was held, so the loop asks for a little more than the run
+    // without a stall (measured: 1.57 against 1.43 V); a loop stepped on the frozen hall count
+    // instead reads a stopped wheel for 50 ms and winds up far beyond (measured: 7.46 V).
+    let at = |run: &[Seen], t: f64| {
+        run.iter()
+            .find(|s| (s.0 - t).abs() < 1e-9)
+            .map(|s| s.2.throttle_v)
+            .expect("the tick")
+    };
+    let after = seen
+        .iter()
+        .find(|s| !s.1 && s.0 >= to)
+        .expect("a tick after")
+        .0;
+    let (held_v, clean_v) = (at(&seen, after), at(&clean, after));
+    let wound_v = stepped
+        .iter()
+        .filter(|s| (from - 1e-9..after + 1e-9).contains(&s.0))
+        .map(|s| s.2.throttle_v)
+        .fold(0.0, f64::max);
+    assert!(
+        (held_v - clean_v).abs() <= 0.15 * clean_v,
+        "throttle {held_v} V after the stall, {clean_v} V at that time without it"
+    );
+    assert!(
+        wound_v - clean_v > 3.0 * (held_v - clean_v).abs(),
+        "stepping on the frozen count: {wound_v} V; held {held_v} V; no stall {clean_v} V"
+    );
+    assert_eq!(reaction, "none");
 }

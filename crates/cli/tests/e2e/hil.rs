@@ -3,27 +3,49 @@
 //! script) as two processes, for the load-change and twist worlds. The criteria are those
 //! of `sdu sil` for the same scenarios, judged on the HIL's ground-truth log.
 //!
-//! Differences from the in-process SIL, and why the bounds still apply: the controller
-//! ticks at 100 Hz here (`sdu run`'s default, a rate a real S7-1200 link sustains; `sdu sil` at 100 Hz passes both
-//! scenarios, docs/io.md), its ticks are not synchronous with the PLC cycles (1 kHz), and
-//! each exchange adds a loopback round trip of latency. The load-change run lasts 20 s of
-//! the reduced form's 27 (levelling settles within about 5 s of the load).
+//! In lock step (`--lockstep` on both): the controller's loop runs on a simulated clock and
+//! the twin advances one controller tick per heartbeat before it answers the write, so the
+//! two processes exchange over real TCP, through the real client, server and register map,
+//! and yet the run does not depend on the machine's load: the tests judge the controller
+//! and the link, not the host. Two runs of one world give the same ground truth byte for
+//! byte (tested).
 //!
-//! The link bridges single lost frames (`io.modbus.hold_s` = 50 ms, the PLC watchdog's
-//! time; the default 0 stops the vehicle at the first). On a shared 2-core machine
-//! (CI, a build running beside) an exchange now and then misses its 4 ms timeout because
-//! one of the two processes was not scheduled; without the hold each one stopped the
-//! vehicle for good (17 faults, 88–109 failed exchanges of 4000, with a release build
-//! running beside). What a lasting outage does is tested in `crates/hil/tests/link_faults.rs`.
+//! Differences from the in-process SIL, and why the bounds still apply: the controller
+//! ticks at 100 Hz here (`sdu run`'s default, a rate a real S7-1200 link sustains; `sdu
+//! sil` at 100 Hz passes both scenarios, docs/io.md), the PLC cycles at 1 kHz between the
+//! controller's ticks, and the sensor image is the one of the last PLC cycle. The
+//! load-change run lasts 20 s of the reduced form's 27 (levelling settles within about 5 s
+//! of the load).
+//!
+//! The same runs against the wall clock (each process paced by its own clock, as on the
+//! vehicle) judge the host as much as the code — on a loaded 2-core machine an exchange now
+//! and then misses its 4 ms timeout — so they are opt-in:
+//! `cargo test -p sdu-cli --test e2e -- --ignored wall_clock`. They bridge single lost
+//! frames (`io.modbus.hold_s` = 50 ms). What a lasting outage does is tested in
+//! `crates/hil/tests/link_faults.rs`.
 
 use crate::common::{TempDir, sdu};
 use std::io::{BufRead, BufReader};
 use std::process::{Child, Command, Stdio};
 
+/// How the two processes keep time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Pacing {
+    /// One simulated clock (`--lockstep` on both).
+    LockStep,
+    /// Each its own wall clock.
+    WallClock,
+}
+
 /// Start `sdu hil serve` on a free loopback port; returns the child and its address.
-fn serve(args: &[&str]) -> (Child, String) {
+fn serve(pacing: Pacing, args: &[&str]) -> (Child, String) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_sdu"))
         .args(["hil", "serve", "--listen", "127.0.0.1:0"])
+        .args(if pacing == Pacing::LockStep {
+            &["--lockstep"][..]
+        } else {
+            &[]
+        })
         .args(args)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -84,31 +106,41 @@ fn col(header: &[String], name: &str) -> usize {
 const CORNERS: [&str; 4] = ["fl", "fr", "rl", "rr"];
 
 /// `sdu run` against `addr` for `duration_s` at 100 Hz, recording to `record`; checks a
-/// clean end.
-fn run_controller(addr: &str, commands: &str, duration_s: &str, record: &str) {
-    let r = sdu(&[
+/// clean end: no fault, and no failed exchange in lock step (every failed one bridged
+/// against the wall clock).
+fn run_controller(pacing: Pacing, addr: &str, commands: &str, duration_s: &str, record: &str) {
+    let io = format!("modbus://{addr}");
+    let mut args = vec![
         "run",
         "--io",
-        &format!("modbus://{addr}"),
+        &io,
         "--commands",
         commands,
         "--duration",
         duration_s,
         "--record",
         record,
-        "--set",
-        "io.modbus.hold_s=0.05",
-    ]);
+    ];
+    match pacing {
+        Pacing::LockStep => args.push("--lockstep"),
+        Pacing::WallClock => args.extend(["--set", "io.modbus.hold_s=0.05"]),
+    }
+    let r = sdu(&args);
     r.expect_code(0)
         .stdout_has(&["ended: Duration", "faults [],"]);
-    // Every failed exchange was bridged: "…, F failed (B bridged), …" with F = B.
+    // "…, F failed (B bridged; …), …": none in lock step, every one bridged otherwise.
     let counts = r
         .stdout
         .split_once(" exchanges, ")
-        .and_then(|(_, rest)| rest.split_once(" bridged)"))
+        .and_then(|(_, rest)| rest.split_once(" bridged;"))
         .and_then(|(c, _)| c.split_once(" failed ("))
         .unwrap_or_else(|| panic!("no link counters in:\n{}", r.stdout));
-    assert_eq!(counts.0, counts.1, "unbridged link failures:\n{}", r.stdout);
+    match pacing {
+        Pacing::LockStep => assert_eq!(counts, ("0", "0"), "failed exchanges:\n{}", r.stdout),
+        Pacing::WallClock => {
+            assert_eq!(counts.0, counts.1, "unbridged link failures:\n{}", r.stdout);
+        }
+    }
     assert!(
         !r.stdout.contains("state Fault"),
         "the controller ended in a fault:\n{}",
@@ -118,22 +150,59 @@ fn run_controller(addr: &str, commands: &str, duration_s: &str, record: &str) {
 
 #[test]
 fn load_change_levels_over_modbus_as_in_the_sil() {
+    crate::common::shared(|| load_change(Pacing::LockStep));
+}
+
+#[test]
+#[ignore = "wall clock: judges the host's scheduling too; cargo test -p sdu-cli --test e2e -- --ignored wall_clock"]
+fn wall_clock_load_change_levels_over_modbus_as_in_the_sil() {
+    crate::common::alone(|| load_change(Pacing::WallClock));
+}
+
+#[test]
+fn twist_every_wheel_keeps_contact_over_modbus_as_in_the_sil() {
+    crate::common::shared(|| {
+        twist(Pacing::LockStep);
+    });
+}
+
+#[test]
+#[ignore = "wall clock: judges the host's scheduling too; cargo test -p sdu-cli --test e2e -- --ignored wall_clock"]
+fn wall_clock_twist_every_wheel_keeps_contact_over_modbus_as_in_the_sil() {
     crate::common::alone(|| {
+        twist(Pacing::WallClock);
+    });
+}
+
+#[test]
+fn a_lock_step_run_is_the_same_run_twice_byte_for_byte() {
+    crate::common::shared(|| {
+        let (a, b) = (twist(Pacing::LockStep), twist(Pacing::LockStep));
+        assert!(a.len() > 10_000, "a ground truth of {} bytes", a.len());
+        assert!(a == b, "two lock-step runs of the twist world differ");
+    });
+}
+
+fn load_change(pacing: Pacing) {
+    {
         let d = TempDir::new("hil-load-change");
         let (cmds, log) = (d.path("lc.txt"), d.path("truth.csv"));
-        let (hil, addr) = serve(&[
-            "--scenario",
-            "load-change",
-            "--commands-out",
-            &cmds,
-            "--log",
-            &log,
-            "--duration",
-            "21",
-        ]);
+        let (hil, addr) = serve(
+            pacing,
+            &[
+                "--scenario",
+                "load-change",
+                "--commands-out",
+                &cmds,
+                "--log",
+                &log,
+                "--duration",
+                "21",
+            ],
+        );
         let rec = d.path("run.mcap");
         // 20 s of the reduced form's 27: room for a second correction after an overshoot.
-        run_controller(&addr, &cmds, "20", &rec);
+        run_controller(pacing, &addr, &cmds, "20", &rec);
         finish(hil);
         // The run replays: the controller on the recorded inputs and time steps writes what it
         // wrote on the vehicle, tick by tick.
@@ -198,27 +267,30 @@ fn load_change_levels_over_modbus_as_in_the_sil() {
             1.0,
             "tripped after it stopped"
         );
-    })
+    }
 }
 
-#[test]
-fn twist_every_wheel_keeps_contact_over_modbus_as_in_the_sil() {
-    crate::common::alone(|| {
+/// The twist world over Modbus; its ground-truth log, as written.
+fn twist(pacing: Pacing) -> Vec<u8> {
+    {
         let d = TempDir::new("hil-twist");
         let (cmds, log) = (d.path("tw.txt"), d.path("truth.csv"));
-        let (hil, addr) = serve(&[
-            "--scenario",
-            "twist",
-            "--commands-out",
-            &cmds,
-            "--log",
-            &log,
-            "--log-rate-hz",
-            "1000",
-            "--duration",
-            "13",
-        ]);
-        run_controller(&addr, &cmds, "12.2", &d.path("run.mcap"));
+        let (hil, addr) = serve(
+            pacing,
+            &[
+                "--scenario",
+                "twist",
+                "--commands-out",
+                &cmds,
+                "--log",
+                &log,
+                "--log-rate-hz",
+                "1000",
+                "--duration",
+                "13",
+            ],
+        );
+        run_controller(pacing, &addr, &cmds, "12.2", &d.path("run.mcap"));
         finish(hil);
         let (h, rows) = truth(&log);
         let x = col(&h, "x_m");
@@ -233,7 +305,8 @@ fn twist_every_wheel_keeps_contact_over_modbus_as_in_the_sil() {
                 "{c}: a wheel left the floor (least contact force {min} N)"
             );
         }
-    })
+        std::fs::read(&log).expect("the ground truth")
+    }
 }
 
 #[test]
@@ -305,34 +378,65 @@ fn sdu_run_refuses_what_cannot_work_naming_the_flag() {
 
 #[test]
 fn sigterm_writes_the_safe_outputs_then_everything_off_and_exits_0() {
-    crate::common::alone(|| {
+    crate::common::shared(|| {
         use sdu_hal::UnitOutputs;
-        use sdu_io::server::RegisterBank;
+        use sdu_io::server::{BankEvent, RegisterBank};
+        use sdu_io::{Inputs, PanelInputs, PlcState};
         let io = *sdu_config::Config::thesis_default().expect("default").io();
         let bank = RegisterBank::default();
-        // The PLC's side in this process: a plain register bank, so the test reads what the
-        // controller wrote last.
+        // The PLC's side in this process: a register bank in lock step, so the test reads
+        // what the controller wrote last; a PLC program of three lines answers each image
+        // with the unit at rest and the heartbeat echoed (as `docs/io.md` asks of the PLC).
+        let (ispan, ospan) = io.map.images();
+        let events = bank.lock_step((u32::from(ospan.start) + ospan.count - 1) as u16);
+        let decode = move |r: &[u16]| {
+            let at = usize::from(ospan.start);
+            io.map
+                .decode_outputs(ospan.start, &r[at..at + ospan.count as usize])
+        };
+        let plc = {
+            let bank = bank.clone();
+            std::thread::spawn(move || {
+                let mut inputs = Inputs {
+                    units: [sdu_hal::UnitInputs::at_rest(5.0); 4],
+                    panel: PanelInputs::default(),
+                    plc: PlcState::default(),
+                };
+                let publish = |inputs: &Inputs| {
+                    bank.with(|r| {
+                        let at = usize::from(ispan.start);
+                        io.map.encode_inputs(
+                            ispan.start,
+                            &mut r[at..at + ispan.count as usize],
+                            inputs,
+                        );
+                    });
+                };
+                publish(&inputs);
+                while let Ok(e) = events.recv() {
+                    if let BankEvent::ImageWritten { done } = e {
+                        inputs.plc.heartbeat_echo = bank.with(|r| decode(r).1);
+                        publish(&inputs);
+                        let _ = done.send(());
+                    }
+                }
+            })
+        };
         let listener = std::net::TcpListener::bind("127.0.0.1:0").expect("bind");
         let server = sdu_io::server::Background::start(listener, bank.clone()).expect("serve");
         let addr = server.addr();
+        // In lock step: the ticks follow each other at once, none can miss its timeout.
         let child = Command::new(env!("CARGO_BIN_EXE_sdu"))
-            .args(["run", "--io", &format!("modbus://{addr}")])
+            .args(["run", "--lockstep", "--io", &format!("modbus://{addr}")])
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
             .spawn()
             .expect("start sdu run");
-        let (_, ospan) = io.map.images();
-        let heartbeat = || {
-            bank.with(|r| {
-                let at = usize::from(ospan.start);
-                io.map
-                    .decode_outputs(ospan.start, &r[at..at + ospan.count as usize])
-            })
-        };
+        let heartbeat = || bank.with(|r| decode(r));
         // Running: the heartbeat moves.
         let t0 = std::time::Instant::now();
         while heartbeat().1 < 20 {
-            assert!(t0.elapsed().as_secs() < 10, "the controller never wrote");
+            assert!(t0.elapsed().as_secs() < 60, "the controller never wrote");
             std::thread::sleep(std::time::Duration::from_millis(20));
         }
         let killed = Command::new("kill")
@@ -349,9 +453,14 @@ fn sigterm_writes_the_safe_outputs_then_everything_off_and_exits_0() {
             String::from_utf8_lossy(&out.stderr)
         );
         assert!(stdout.contains("ended: StopRequested"), "{stdout}");
+        // Exit 0 is "not in Fault" (the command timeout of a run with no commands is a
+        // controlled stop, no fault state).
+        assert!(!stdout.contains("state Fault"), "{stdout}");
         let (last, _) = heartbeat();
         assert_eq!(last, [UnitOutputs::OFF; 4], "everything off at the end");
         server.stop().expect("server");
+        drop(bank);
+        let _ = plc;
     })
 }
 
