@@ -14,7 +14,7 @@ use std::net::SocketAddr;
 use std::path::PathBuf;
 use std::time::Duration;
 
-/// The link's wall-clock timeout in lock step at least (a guard against a dead peer; the
+/// The link's wall-clock timeout in lock step by default (a guard against a dead peer; the
 /// run's time is the simulated clock's, so a slow answer costs wall time only).
 const LOCKSTEP_TIMEOUT_S: f64 = 10.0;
 
@@ -41,8 +41,9 @@ previous one has ended, its deadline the simulated time — against `sdu hil ser
 which advances the twin one tick per heartbeat before it answers the write. The run is then
 the same on an idle and on a loaded machine (the end-to-end tests use it). Loopback only:
 on a real PLC a simulated clock would step the controller faster than time passes. In lock
-step the link's wall-clock timeout is raised to at least 10 s (a guard against a dead peer:
-a slow answer only slows the run) and the rule 2 × timeout < tick does not apply.
+step the link's wall-clock timeout is --lockstep-timeout (10 s by default: a guard against a
+dead peer; a slow answer only slows the run) instead of io.modbus.timeout_s, and the rule
+2 × timeout < tick does not apply.
 
 Exit codes: 0 stopped (signal or --duration) with the controller not in Fault; 1 a run
 failure, or the controller ended in Fault (a latched fault: the last line names it); 2 bad
@@ -91,6 +92,14 @@ pub struct RunArgs {
     /// Run on a simulated clock in lock step with `sdu hil serve --lockstep` (loopback only).
     #[arg(long)]
     pub lockstep: bool,
+    /// In lock step, the link's wall-clock timeout [s] (a guard against a dead peer).
+    #[arg(
+        long,
+        value_name = "S",
+        requires = "lockstep",
+        allow_negative_numbers = true
+    )]
+    pub lockstep_timeout: Option<f64>,
     /// At the end, write the loop's figures (wake-up latency, read and write times as
     /// histograms, overruns) to this JSON file.
     #[arg(long, value_name = "FILE")]
@@ -118,7 +127,13 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
                 "--lockstep with --realtime: a simulated clock does not sleep; real-time scheduling cannot apply"
             )));
         }
-        io.modbus.timeout_s = io.modbus.timeout_s.max(LOCKSTEP_TIMEOUT_S);
+        let guard = a.lockstep_timeout.unwrap_or(LOCKSTEP_TIMEOUT_S);
+        if !(guard.is_finite() && (0.001..=600.0).contains(&guard)) {
+            return Err(Failure::input(anyhow!(
+                "--lockstep-timeout {guard}: a timeout in seconds, 0.001 to 600"
+            )));
+        }
+        io.modbus.timeout_s = guard;
     } else if 2.0 * io.modbus.timeout_s >= tick_s {
         let fits_hz = (0.5 / io.modbus.timeout_s / 100.0).floor() * 100.0;
         return Err(Failure::input(anyhow!(

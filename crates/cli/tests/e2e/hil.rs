@@ -337,6 +337,31 @@ fn sdu_run_refuses_what_cannot_work_naming_the_flag() {
         &["--rate-hz 150", "multiples of 100 Hz"],
     );
     bad_input(
+        &["run", "--io", "modbus://192.0.2.10:502", "--lockstep"],
+        &["--lockstep", "loopback", "faster than time passes"],
+    );
+    bad_input(
+        &[
+            "run",
+            "--io",
+            "modbus://127.0.0.1:502",
+            "--lockstep",
+            "--lockstep-timeout",
+            "0",
+        ],
+        &["--lockstep-timeout 0", "0.001 to 600"],
+    );
+    bad_input(
+        &[
+            "run",
+            "--io",
+            "modbus://127.0.0.1:502",
+            "--lockstep",
+            "--realtime",
+        ],
+        &["--lockstep with --realtime"],
+    );
+    bad_input(
         &["run", "--io", "modbus://127.0.0.1:502", "--rate-hz", "1000"],
         &[
             "--rate-hz 1000",
@@ -373,6 +398,10 @@ fn sdu_run_refuses_what_cannot_work_naming_the_flag() {
     bad_input(
         &["hil", "serve", "--scenario", "nope"],
         &["no such scenario"],
+    );
+    bad_input(
+        &["hil", "serve", "--lockstep", "--rate-hz", "300"],
+        &["--rate-hz 300", "whole number of PLC cycles"],
     );
 }
 
