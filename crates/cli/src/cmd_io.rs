@@ -5,6 +5,7 @@ use crate::output::stdout;
 use crate::{Failure, GlobalOpts, load_config};
 use clap::{Subcommand, ValueEnum};
 use sdu_io::{Direction, Point};
+use sdu_params::Choice;
 
 /// Output format of `sdu io map`.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
@@ -53,7 +54,7 @@ const HEADERS: [&str; 8] = [
     "point", "channel", "dir", "register", "words", "type", "encoding", "meaning",
 ];
 
-fn row(p: &Point) -> [String; 8] {
+fn row(map: &sdu_io::RegisterMap, p: &Point) -> [String; 8] {
     [
         p.label(),
         p.channel.map_or("-".into(), |c| c.name().to_string()),
@@ -65,7 +66,7 @@ fn row(p: &Point) -> [String; 8] {
         p.address.to_string(),
         p.format.registers().to_string(),
         p.format.plc_type().into(),
-        p.format.to_string(),
+        map.encoding(p),
         p.meaning.into(),
     ]
 }
@@ -206,11 +207,11 @@ fn map(g: &GlobalOpts, format: MapFormat) -> Result<(), Failure> {
     let cfg = load_config(g)?;
     let map = &cfg.io().map;
     let points = map.points();
-    let rows: Vec<[String; 8]> = points.iter().map(row).collect();
+    let rows: Vec<[String; 8]> = points.iter().map(|p| row(map, p)).collect();
     let (inputs, outputs) = map.images();
     let requests = |count: u32, max: u16| count.div_ceil(u32::from(max));
     let summary = format!(
-        "input image: registers {}..{} ({} words, {} read request(s)); output image: registers {}..{} ({} words, {} write request(s)); Modbus unit id {}, timeout {} s\n",
+        "input image: registers {}..{} ({} words, {} read request(s)); output image: registers {}..{} ({} words, {} write request(s)); word order {}, byte order {}; Modbus unit id {}, timeout {} s\n",
         inputs.start,
         u32::from(inputs.start) + inputs.count,
         inputs.count,
@@ -219,6 +220,8 @@ fn map(g: &GlobalOpts, format: MapFormat) -> Result<(), Failure> {
         u32::from(outputs.start) + outputs.count,
         outputs.count,
         requests(outputs.count, sdu_io::map::MAX_WRITE_REGISTERS),
+        map.word_order.name(),
+        map.byte_order.name(),
         cfg.io().modbus.unit_id,
         sdu_params::Num(cfg.io().modbus.timeout_s),
     );
@@ -230,6 +233,8 @@ fn map(g: &GlobalOpts, format: MapFormat) -> Result<(), Failure> {
             let v = serde_json::json!({
                 "inputs": inputs,
                 "outputs": outputs,
+                "word_order": map.word_order,
+                "byte_order": map.byte_order,
                 "modbus": cfg.io().modbus,
                 "points": points,
             });

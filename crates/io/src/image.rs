@@ -7,6 +7,10 @@
 //! does a channel the PLC flags in the unit's diagnostics word. Encoding refuses what the
 //! PLC cannot represent (a throttle outside 0..full scale, a pulse rate beyond 65535) by
 //! writing the safe value (0) and reporting the channel.
+//!
+//! Word and byte order (`io.map.word_order`, `io.map.byte_order`) are applied here, on
+//! both sides and in both directions, so that the client, the HIL server and the test
+//! peers cannot disagree about them.
 
 use crate::map::{RegisterMap, UNITS};
 use sdu_hal::{Channel, ChannelSet, UnitInputs, UnitOutputs};
@@ -82,7 +86,7 @@ impl RegisterMap {
     pub fn decode_inputs(&self, start: u16, regs: &[u16], accel_fitted: bool) -> Inputs {
         let word = |addr: u32| -> Option<u16> {
             let i = addr.checked_sub(u32::from(start))? as usize;
-            regs.get(i).copied()
+            regs.get(i).map(|&w| self.byte_order.apply(w))
         };
         let vi = &self.vehicle_inputs;
         let b = &self.bits;
@@ -128,9 +132,7 @@ impl RegisterMap {
                 errors = ChannelSet(errors.0 & !ChannelSet::EMPTY.with(Channel::Accel).0);
             }
             match (w(ui.hall), w(ui.hall.wrapping_add(1))) {
-                (Some(hi), Some(lo)) => {
-                    f.hall_count = ((u32::from(hi) << 16) | u32::from(lo)) as i32
-                }
+                (Some(first), Some(second)) => f.hall_count = self.word_order.join([first, second]),
                 _ => errors.insert(Channel::Hall),
             }
             match w(ui.status) {
@@ -163,12 +165,13 @@ impl RegisterMap {
         outputs: &[UnitOutputs; UNITS],
         heartbeat: u16,
     ) -> [ChannelSet; UNITS] {
+        let order = self.byte_order;
         let mut put = |addr: u32, v: u16| {
             if let Some(r) = addr
                 .checked_sub(u32::from(start))
                 .and_then(|i| regs.get_mut(i as usize))
             {
-                *r = v;
+                *r = order.apply(v);
             }
         };
         put(
@@ -217,8 +220,7 @@ impl RegisterMap {
         let word = |addr: u32| -> u16 {
             addr.checked_sub(u32::from(start))
                 .and_then(|i| regs.get(i as usize))
-                .copied()
-                .unwrap_or(0)
+                .map_or(0, |&w| self.byte_order.apply(w))
         };
         let heartbeat =
             word(u32::from(self.outputs_start) + u32::from(self.vehicle_outputs.heartbeat));
@@ -245,12 +247,13 @@ impl RegisterMap {
 
     /// Encode an input image (the PLC's side).
     pub fn encode_inputs(&self, start: u16, regs: &mut [u16], inputs: &Inputs) {
+        let order = self.byte_order;
         let mut put = |addr: u32, v: u16| {
             if let Some(r) = addr
                 .checked_sub(u32::from(start))
                 .and_then(|i| regs.get_mut(i as usize))
             {
-                *r = v;
+                *r = order.apply(v);
             }
         };
         let vi = &self.vehicle_inputs;
@@ -276,9 +279,9 @@ impl RegisterMap {
                 self.unit_input(u, ui.accel),
                 f.accel_v.map_or(OVERFLOW, raw),
             );
-            let h = f.hall_count as u32;
-            put(self.unit_input(u, ui.hall), (h >> 16) as u16);
-            put(self.unit_input(u, ui.hall.wrapping_add(1)), h as u16);
+            let [first, second] = self.word_order.split(f.hall_count);
+            put(self.unit_input(u, ui.hall), first);
+            put(self.unit_input(u, ui.hall.wrapping_add(1)), second);
             let mut s = 0;
             set_bit(&mut s, b.stepper_monitor, f.stepper_monitor);
             set_bit(&mut s, b.stepper_alarm, f.stepper_alarm);
@@ -292,6 +295,7 @@ impl RegisterMap {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::map::{ByteOrder, WordOrder};
 
     fn map() -> RegisterMap {
         let mut m = RegisterMap::default();
@@ -345,5 +349,153 @@ mod tests {
         let short = m2.decode_inputs(0, &regs[..2], false);
         assert!(short.panel.estop_open);
         assert!(short.units[3].stepper_alarm && short.units[3].io_errors.contains(Channel::Hall));
+    }
+
+    /// The default layout of `thesis-unit.toml`, built here so that these tests stand alone.
+    fn layout(word_order: WordOrder, byte_order: ByteOrder) -> RegisterMap {
+        let mut m = map();
+        m.outputs_start = 40;
+        m.unit_inputs_first = 4;
+        m.unit_inputs_stride = 8;
+        m.unit_outputs_first = 2;
+        m.unit_outputs_stride = 4;
+        m.word_order = word_order;
+        m.byte_order = byte_order;
+        m.vehicle_inputs.heartbeat_echo = 1;
+        m.vehicle_inputs.panel = 2;
+        m.unit_inputs.accel = 1;
+        m.unit_inputs.hall = 2;
+        m.unit_inputs.status = 4;
+        m.unit_inputs.diagnostics = 5;
+        m.unit_outputs.pulses = 1;
+        m.unit_outputs.rate = 2;
+        m.unit_outputs.control = 3;
+        let b = &mut m.bits;
+        (b.start, b.stop, b.reset) = (1, 2, 3);
+        (b.stepper_alarm, b.motor_fault_led) = (1, 2);
+        (
+            b.stepper_enable,
+            b.fill_valve,
+            b.vent_valve,
+            b.motor_reverse,
+        ) = (1, 2, 3, 4);
+        (b.brake_low, b.brake_high, b.e_lock) = (5, 6, 7);
+        m.validate().expect("the default layout");
+        m
+    }
+
+    const ORDERS: [(WordOrder, ByteOrder); 4] = [
+        (WordOrder::HighFirst, ByteOrder::BigEndian),
+        (WordOrder::LowFirst, ByteOrder::BigEndian),
+        (WordOrder::HighFirst, ByteOrder::Swapped),
+        (WordOrder::LowFirst, ByteOrder::Swapped),
+    ];
+
+    #[test]
+    fn both_images_round_trip_in_every_word_and_byte_order() {
+        let mut inputs = Inputs {
+            units: [UnitInputs::at_rest(2.5); UNITS],
+            panel: PanelInputs {
+                estop_open: false,
+                start: true,
+                stop: false,
+                reset: true,
+            },
+            plc: PlcState {
+                watchdog_tripped: true,
+                heartbeat_echo: 0xBEEF,
+            },
+        };
+        for (u, f) in inputs.units.iter_mut().enumerate() {
+            // Counts whose words and bytes all differ, one of them negative.
+            f.hall_count = [0x1234_5678, -0x0102_0304, 70_000, -1][u];
+            f.accel_v = Some(1.25 * u as f64);
+            f.stepper_alarm = u % 2 == 1;
+            f.motor_fault_led = u == 2;
+        }
+        let mut outputs = [UnitOutputs::IMMEDIATE_STOP; UNITS];
+        outputs[1].stepper_pulses = 0x0302;
+        outputs[1].stepper_rate_steps_per_s = 1500.0;
+        outputs[1].stepper_closing = true;
+        outputs[2].fill_valve = true;
+        outputs[3].throttle_v = 7.5;
+        outputs[3].e_lock = true;
+        for (wo, bo) in ORDERS {
+            let m = layout(wo, bo);
+            let mut regs = vec![0u16; 34];
+            m.encode_inputs(0, &mut regs, &inputs);
+            let got = m.decode_inputs(0, &regs, true);
+            assert_eq!(got.panel, inputs.panel, "{wo:?} {bo:?}");
+            assert_eq!(got.plc, inputs.plc, "{wo:?} {bo:?}");
+            for (g, w) in got.units.iter().zip(&inputs.units) {
+                assert_eq!(g.hall_count, w.hall_count, "{wo:?} {bo:?}");
+                assert!((g.pot_v - w.pot_v).abs() < 1e-3, "{wo:?} {bo:?}");
+                assert!((g.accel_v.unwrap_or(f64::NAN) - w.accel_v.unwrap_or(0.0)).abs() < 1e-3);
+                assert_eq!(
+                    (g.stepper_alarm, g.motor_fault_led, g.io_errors),
+                    (w.stepper_alarm, w.motor_fault_led, ChannelSet::EMPTY),
+                    "{wo:?} {bo:?}"
+                );
+            }
+            let mut out = vec![0u16; 18];
+            let failed = m.encode_outputs(40, &mut out, &outputs, 0x0102);
+            assert!(failed.iter().all(|f| f.is_empty()));
+            let (back, hb) = m.decode_outputs(40, &out);
+            assert_eq!(hb, 0x0102, "{wo:?} {bo:?}");
+            for (g, w) in back.iter().zip(&outputs) {
+                assert!((g.throttle_v - w.throttle_v).abs() < 1e-3, "{wo:?} {bo:?}");
+                assert_eq!(
+                    (
+                        g.stepper_pulses,
+                        g.stepper_rate_steps_per_s,
+                        g.stepper_closing
+                    ),
+                    (
+                        w.stepper_pulses,
+                        w.stepper_rate_steps_per_s,
+                        w.stepper_closing
+                    )
+                );
+                assert_eq!(
+                    (g.fill_valve, g.brake_high, g.e_lock, g.stepper_enable),
+                    (w.fill_valve, w.brake_high, w.e_lock, w.stepper_enable)
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_bytes_of_a_dint_land_in_the_registers_the_orders_say() {
+        let mut inputs = Inputs {
+            units: [UnitInputs::at_rest(0.0); UNITS],
+            panel: PanelInputs::default(),
+            plc: PlcState::default(),
+        };
+        inputs.units[0].hall_count = 0x1234_5678;
+        let mut outputs = [UnitOutputs::OFF; UNITS];
+        outputs[0].fill_valve = true; // bit 2 of fl's control word (register 45)
+        let want = [
+            // (registers 6 and 7: fl.hall), register 45
+            ([0x1234, 0x5678], 0x0004),
+            ([0x5678, 0x1234], 0x0004),
+            ([0x3412, 0x7856], 0x0400),
+            ([0x7856, 0x3412], 0x0400),
+        ];
+        for ((wo, bo), (hall, control)) in ORDERS.into_iter().zip(want) {
+            let m = layout(wo, bo);
+            let mut regs = vec![0u16; 34];
+            m.encode_inputs(0, &mut regs, &inputs);
+            assert_eq!(regs[6..8], hall, "{wo:?} {bo:?}: {:04x?}", &regs[6..8]);
+            let mut out = vec![0u16; 18];
+            m.encode_outputs(40, &mut out, &outputs, 0);
+            assert_eq!(out[45 - 40], control, "{wo:?} {bo:?}");
+            // Read in the other word order, the count is another number.
+            let other = match wo {
+                WordOrder::HighFirst => WordOrder::LowFirst,
+                WordOrder::LowFirst => WordOrder::HighFirst,
+            };
+            let wrong = layout(other, bo).decode_inputs(0, &regs, false);
+            assert_eq!(wrong.units[0].hall_count, 0x5678_1234, "{wo:?} {bo:?}");
+        }
     }
 }

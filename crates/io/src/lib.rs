@@ -31,7 +31,10 @@ pub mod plc;
 pub mod server;
 
 pub use image::{Inputs, PanelInputs, PlcState};
-pub use map::{Direction, Format, IoParams, MapError, ModbusParams, PlcParams, Point, RegisterMap};
+pub use map::{
+    ByteOrder, Direction, Format, IoParams, MapError, ModbusParams, PlcParams, Point, RegisterMap,
+    WordOrder,
+};
 #[cfg(feature = "modbus")]
 pub use modbus::{LinkError, LinkStats, ModbusUnitIo, UnitPort};
 pub use plc::PlcProgram;

@@ -13,10 +13,74 @@
 //! buttons; the controller's heartbeat), then one block per unit (FL, FR, RL, RR) at a
 //! fixed stride; a channel's address is `image start + first unit block + unit × stride +
 //! the channel's offset`. Every register is one 16-bit word; a counter is two words, high
-//! word first (an S7 `DINT` in a data block).
+//! word first (an S7 `DINT` in a data block) unless `io.map.word_order` says the low word
+//! comes first, and every word goes over the wire as Modbus has it (high byte first) unless
+//! `io.map.byte_order` says the device swaps the two bytes. Why both are keys: an S7 data
+//! block is big-endian throughout, but remote-I/O couplers and gateways differ, and a
+//! wrong order is only seen on commissioning (`sdu io read`), as a hall count that jumps by
+//! 65536 or a pot that reads 256 times its value.
 
 use sdu_hal::Channel;
-use sdu_params::Params;
+use sdu_params::{Choice, Params};
+
+/// Which word of a 32-bit value (the hall counter) comes first (`io.map.word_order`).
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Choice, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum WordOrder {
+    /// The high word in the lower register, as an S7 data block stores a DINT.
+    #[default]
+    HighFirst,
+    /// The low word in the lower register (some couplers and gateways).
+    LowFirst,
+}
+
+/// The order of the two bytes of every register as the device holds them
+/// (`io.map.byte_order`).
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Choice, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum ByteOrder {
+    /// High byte first, as Modbus sends a register and an S7 stores a word.
+    #[default]
+    BigEndian,
+    /// The two bytes of every register swapped (a little-endian device behind a gateway
+    /// that copies bytes): every word, bit words included, is swapped on both sides.
+    Swapped,
+}
+
+impl WordOrder {
+    /// The two registers of `v`, in register order.
+    pub const fn split(self, v: i32) -> [u16; 2] {
+        let v = v as u32;
+        let (hi, lo) = ((v >> 16) as u16, v as u16);
+        match self {
+            WordOrder::HighFirst => [hi, lo],
+            WordOrder::LowFirst => [lo, hi],
+        }
+    }
+
+    /// The value of two registers `r` (in register order).
+    pub const fn join(self, r: [u16; 2]) -> i32 {
+        let (hi, lo) = match self {
+            WordOrder::HighFirst => (r[0], r[1]),
+            WordOrder::LowFirst => (r[1], r[0]),
+        };
+        (((hi as u32) << 16) | lo as u32) as i32
+    }
+}
+
+impl ByteOrder {
+    /// A register as the wire has it ↔ the word the device means (the same swap both ways).
+    pub const fn apply(self, w: u16) -> u16 {
+        match self {
+            ByteOrder::BigEndian => w,
+            ByteOrder::Swapped => w.swap_bytes(),
+        }
+    }
+}
 
 /// The number of units a vehicle carries (FL, FR, RL, RR).
 pub const UNITS: usize = 4;
@@ -364,6 +428,18 @@ pub struct RegisterMap {
         source = "assumed: 4, the block's size"
     )]
     pub unit_outputs_stride: u16,
+    /// Which word of a 32-bit counter (the hall count) sits in the lower register.
+    #[param(
+        choice,
+        source = "assumed: high-first, as an S7 data block stores a DINT; low-first for couplers that put the low word first"
+    )]
+    pub word_order: WordOrder,
+    /// Byte order within every register (bit words included).
+    #[param(
+        choice,
+        source = "Modbus application protocol v1.1b3 §4.2 (big-endian registers, as an S7 stores a word); swapped for a device that holds its words little-endian"
+    )]
+    pub byte_order: ByteOrder,
     /// The analogue format.
     #[param(group)]
     pub analog: AnalogFormat,
@@ -452,8 +528,11 @@ pub enum Format {
         /// Volts at full scale.
         full_scale_v: f64,
     },
-    /// A signed 32-bit counter in two registers, high word first.
-    Counter32,
+    /// A signed 32-bit counter in two registers.
+    Counter32 {
+        /// Which word comes first.
+        word_order: WordOrder,
+    },
     /// An unsigned 16-bit number with a unit.
     Unsigned {
         /// The unit of one count.
@@ -479,7 +558,12 @@ impl core::fmt::Display for Format {
                 "raw = V × {raw_full_scale}/{}",
                 sdu_params::Num(*full_scale_v)
             ),
-            Format::Counter32 => f.write_str("high word, then low word"),
+            Format::Counter32 {
+                word_order: WordOrder::HighFirst,
+            } => f.write_str("high word, then low word"),
+            Format::Counter32 {
+                word_order: WordOrder::LowFirst,
+            } => f.write_str("low word, then high word"),
             Format::Unsigned { unit } => write!(f, "1 = 1 {unit}"),
             Format::Bit { bit } => write!(f, "bit {bit}"),
             Format::ChannelFlags => f.write_str("bit n = channel n"),
@@ -491,7 +575,7 @@ impl Format {
     /// The registers the format takes.
     pub const fn registers(self) -> u16 {
         match self {
-            Format::Counter32 => 2,
+            Format::Counter32 { .. } => 2,
             _ => 1,
         }
     }
@@ -500,7 +584,7 @@ impl Format {
     pub const fn plc_type(self) -> &'static str {
         match self {
             Format::Analog { .. } => "INT",
-            Format::Counter32 => "DINT",
+            Format::Counter32 { .. } => "DINT",
             Format::Unsigned { .. } => "UINT",
             Format::Bit { .. } => "WORD (bit)",
             Format::ChannelFlags => "WORD",
@@ -704,7 +788,9 @@ impl RegisterMap {
                 Some(Channel::Hall),
                 Input,
                 inp(ui.hall),
-                Format::Counter32,
+                Format::Counter32 {
+                    word_order: self.word_order,
+                },
                 "hall edge count, signed, wrapping",
             );
             for (name, channel, bit, meaning) in [
@@ -906,6 +992,15 @@ impl RegisterMap {
             .collect()
     }
 
+    /// How point `p` is encoded in its register(s), the byte order included (the
+    /// encoding column of `sdu io map`).
+    pub fn encoding(&self, p: &Point) -> String {
+        match self.byte_order {
+            ByteOrder::BigEndian => p.format.to_string(),
+            ByteOrder::Swapped => format!("{}, bytes swapped", p.format),
+        }
+    }
+
     /// The registers each image spans (first, count): what one exchange reads and writes.
     pub fn images(&self) -> (ImageSpan, ImageSpan) {
         let pts = self.raw_points();
@@ -956,6 +1051,8 @@ mod tests {
             unit_inputs_stride: 8,
             unit_outputs_first: 2,
             unit_outputs_stride: 4,
+            word_order: WordOrder::HighFirst,
+            byte_order: ByteOrder::BigEndian,
             analog: AnalogFormat {
                 raw_full_scale: 27648,
                 full_scale_v: 10.0,
