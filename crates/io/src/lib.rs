@@ -16,17 +16,24 @@
 //! - [`image`]: the codec between frames and registers (both sides: the controller's, and
 //!   the PLC's that the HIL server and the test peers play).
 //! - `modbus` (feature `modbus`, on by default): [`ModbusUnitIo`], the Modbus TCP client.
+//! - `commission` (feature `modbus`): a plain register client for commissioning — both
+//!   images read back (`sdu io read`), one output jogged with the heartbeat kept moving
+//!   (`sdu io force`).
+//! - [`plc_source`]: the PLC-side source that matches the map (`sdu io plc-source`).
 //! - `server` (feature `server`): the PLC's side, a Modbus TCP server over a register bank
 //!   with injectable link faults (the HIL server and the link tests).
 //!
 //! The PLC-side behaviour the map assumes (watchdog, safe outputs, pulse release) is in
 //! `docs/io.md`.
 
+#[cfg(feature = "modbus")]
+pub mod commission;
 pub mod image;
 pub mod map;
 #[cfg(feature = "modbus")]
 pub mod modbus;
 pub mod plc;
+pub mod plc_source;
 #[cfg(feature = "server")]
 pub mod server;
 

@@ -1038,12 +1038,12 @@ impl ImageSpan {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// A layout built here, the same as `thesis-unit.toml`'s default, so that these tests
     /// stand alone (the link tests in `tests/link.rs` run on the loaded default).
-    fn map() -> RegisterMap {
+    pub(crate) fn map() -> RegisterMap {
         RegisterMap {
             inputs_start: 0,
             outputs_start: 40,

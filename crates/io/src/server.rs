@@ -25,11 +25,16 @@ pub struct LinkFaults {
     pub exception: Option<ExceptionCode>,
 }
 
+/// One write request a bank received: its first register and the words.
+pub type Write = (u16, Vec<u16>);
+
 /// The register bank, shared between the server and its owner (the twin, a test).
 #[derive(Clone, Debug)]
 pub struct RegisterBank {
     regs: Arc<Mutex<Vec<u16>>>,
     faults: Arc<Mutex<LinkFaults>>,
+    /// Every write (first register, words) since [`RegisterBank::log_writes`], if on.
+    writes: Arc<Mutex<Option<Vec<Write>>>>,
 }
 
 impl Default for RegisterBank {
@@ -44,6 +49,26 @@ impl RegisterBank {
         Self {
             regs: Arc::new(Mutex::new(vec![0; len.min(65536)])),
             faults: Arc::new(Mutex::new(LinkFaults::default())),
+            writes: Arc::new(Mutex::new(None)),
+        }
+    }
+
+    /// Keep every write from now on (`true`) or stop keeping them: a test sees each frame a
+    /// client wrote, not only the last one, however slowly it polls.
+    pub fn log_writes(&self, on: bool) {
+        *self.writes.lock().unwrap_or_else(PoisonError::into_inner) = on.then(Vec::new);
+    }
+
+    /// The writes kept since the last call (first register, words), oldest first.
+    pub fn take_writes(&self) -> Vec<Write> {
+        let mut g = self.writes.lock().unwrap_or_else(PoisonError::into_inner);
+        g.as_mut().map(std::mem::take).unwrap_or_default()
+    }
+
+    fn logged(&self, start: u16, words: &[u16]) {
+        let mut g = self.writes.lock().unwrap_or_else(PoisonError::into_inner);
+        if let Some(log) = g.as_mut() {
+            log.push((start, words.to_vec()));
         }
     }
 
@@ -67,6 +92,11 @@ impl RegisterBank {
             let a = usize::from(addr);
             (n > 0 && a + n <= len).then_some(a..a + n)
         };
+        if let Request::WriteMultipleRegisters(addr, values) = &req {
+            self.logged(*addr, values);
+        } else if let Request::WriteSingleRegister(addr, v) = &req {
+            self.logged(*addr, &[*v]);
+        }
         self.with(|regs| match req {
             Request::ReadHoldingRegisters(addr, cnt) => {
                 if cnt > crate::map::MAX_READ_REGISTERS {
