@@ -8,6 +8,7 @@ mod golden;
 mod hil;
 mod identify;
 mod io;
+mod io_commission;
 mod output;
 mod sil;
 mod sweep;
