@@ -125,3 +125,28 @@ fn a_truncated_or_foreign_file_is_an_error_not_a_panic() {
     assert!(read(&dir.path().join("missing.mcap")).is_err());
     let _ = UnitInputs::at_rest(0.0);
 }
+
+/// A schema-1 file (`tests/fixtures/v1.mcap`, written by the schema-1 writer: a SIL run of
+/// 0.15 s, the default configuration) still reads and replays.
+#[test]
+fn a_schema_1_recording_still_reads_and_replays() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/v1.mcap");
+    let r = read(&path).expect("the v1 fixture reads");
+    assert_eq!(r.source, "schema-1 fixture (SIL, 0.15 s)");
+    assert!(r.config_toml.contains("[control"), "{}", r.config_toml);
+    assert_eq!(r.ticks.len(), 150);
+    for (k, t) in r.ticks.iter().enumerate() {
+        assert_eq!(t.tick, k as u64);
+        assert_eq!(t.dt_s, r.ticks[0].dt_s);
+    }
+    assert!(r.ticks[0].dt_s > 0.0 && r.ticks[0].dt_s < 0.1);
+    let mut cfg = sdu_config::Config::thesis_default().expect("default");
+    cfg.overlay_str("v1 fixture", &r.config_toml)
+        .expect("config");
+    let mut c = VehicleController::new(cfg.to_control().expect("controller")).expect("controller");
+    assert_eq!(
+        replay(&r, &mut c),
+        None,
+        "the same controller: no difference"
+    );
+}
