@@ -175,8 +175,13 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
     }
     let mut recorder = match &a.record {
         Some(p) => Some(
-            sdu_record::Recorder::create(p, &cfg.to_toml(false), &format!("sdu run --io {}", a.io))
-                .map_err(|e| Failure::input(anyhow!("--record: {e}")))?,
+            sdu_record::Recorder::create(
+                p,
+                &cfg.to_toml(false),
+                &format!("sdu run --io {}", a.io),
+                sdu_record::RecorderOptions::starting_now(),
+            )
+            .map_err(|e| Failure::input(anyhow!("--record: {e}")))?,
         ),
         None => None,
     };

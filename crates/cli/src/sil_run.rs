@@ -215,7 +215,10 @@ impl<P: Progress> Progress for Recording<'_, P> {
         }
         let path = dir.join(name);
         let source = format!("sdu sil --scenario {} (run {index})", scenario.name());
-        match sdu_record::Recorder::create(&path, &self.config_toml, &source) {
+        // A fixed start (the epoch): the same run gives the same file, its log times the
+        // simulated time.
+        let options = sdu_record::RecorderOptions::starting_at(sdu_record::StartTime::EPOCH);
+        match sdu_record::Recorder::create(&path, &self.config_toml, &source, options) {
             Ok(r) => {
                 self.files.push(path);
                 self.current = Some((r, 0));

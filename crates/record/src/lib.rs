@@ -27,13 +27,15 @@ use sdu_control::drive::Twist;
 use sdu_control::vehicle::{VehicleController, VehicleInputs};
 use sdu_hal::{ChannelSet, UnitInputs, UnitOutputs};
 use serde::{Deserialize, Serialize};
-use std::borrow::Cow;
 use std::collections::BTreeMap;
 use std::io::{Seek, Write};
 use std::path::Path;
 
+mod recover;
+pub use recover::{SkipReason, Skipped};
+
 /// The file format's version (the metadata's `schema_version`).
-pub const SCHEMA_VERSION: u32 = 1;
+pub const SCHEMA_VERSION: u32 = 2;
 
 /// A recording that cannot be written or read.
 #[derive(Debug, thiserror::Error)]
@@ -69,7 +71,19 @@ pub enum RecordError {
     /// The file could not be read (missing, a directory, over the size limit).
     #[error(transparent)]
     File(#[from] sdu_files::ReadError),
-    /// Not a recording of this format.
+    /// The stored configuration does not match its hash.
+    #[error(
+        "{path}: the stored configuration is damaged (hash {computed}, the file says {stored})"
+    )]
+    ConfigDamaged {
+        /// Which file.
+        path: String,
+        /// The hash the metadata holds.
+        stored: String,
+        /// The hash of the configuration it holds.
+        computed: String,
+    },
+    /// Not a recording of this format, or impossible contents (a corrupt file).
     #[error("{path}: {message}")]
     Format {
         /// Which file.
@@ -305,12 +319,105 @@ fn schema(topic: &str) -> serde_json::Value {
     }
 }
 
+/// When a recording started: log times are `realtime_ns` plus the tick's deadline.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct StartTime {
+    /// CLOCK_REALTIME at the start \[ns since the Unix epoch\].
+    pub realtime_ns: u64,
+    /// CLOCK_MONOTONIC at the start \[ns\] (the clock `sdu run`'s deadlines are kept on).
+    pub monotonic_ns: u64,
+}
+
+impl StartTime {
+    /// A fixed start, the epoch on both clocks: what `sdu sil --record` uses, so that a SIL
+    /// recording is the same file run after run (log times = simulated time).
+    pub const EPOCH: Self = Self {
+        realtime_ns: 0,
+        monotonic_ns: 0,
+    };
+
+    /// Both clocks now.
+    pub fn now() -> Self {
+        let realtime_ns = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| u64::try_from(d.as_nanos()).unwrap_or(u64::MAX));
+        // CLOCK_MONOTONIC cannot fail on Linux for a valid clock id; zero if it ever did.
+        let monotonic_ns = nix::time::clock_gettime(nix::time::ClockId::CLOCK_MONOTONIC)
+            .map_or(0, |t| {
+                u64::try_from(std::time::Duration::from(t).as_nanos()).unwrap_or(u64::MAX)
+            });
+        Self {
+            realtime_ns,
+            monotonic_ns,
+        }
+    }
+}
+
+/// The default [`RecorderOptions::flush_interval_ns`]: 1 s of recorded time.
+pub const DEFAULT_FLUSH_INTERVAL_NS: u64 = 1_000_000_000;
+
+/// The largest chunk [bytes of uncompressed messages]: a chunk is also closed once it holds
+/// this much, whatever the flush interval (about 0.5 s at 1 kHz).
+pub const MAX_CHUNK_BYTES: usize = 1 << 20;
+
+/// How a [`Recorder`] writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RecorderOptions {
+    /// The open chunk is closed and handed to the OS after the first tick whose deadline is
+    /// at least this long after the chunk's first tick \[ns of recorded time\]: a crash loses
+    /// at most this plus one tick. Recorded time, not the wall clock, so that the file is
+    /// deterministic.
+    pub flush_interval_ns: u64,
+    /// When the recording started.
+    pub start: StartTime,
+}
+
+impl RecorderOptions {
+    /// Starting at `start`, flushing every [`DEFAULT_FLUSH_INTERVAL_NS`].
+    pub fn starting_at(start: StartTime) -> Self {
+        Self {
+            flush_interval_ns: DEFAULT_FLUSH_INTERVAL_NS,
+            start,
+        }
+    }
+
+    /// Starting now ([`StartTime::now`]), flushing every [`DEFAULT_FLUSH_INTERVAL_NS`].
+    pub fn starting_now() -> Self {
+        Self::starting_at(StartTime::now())
+    }
+
+    /// The same, flushing every `ns` of recorded time.
+    pub fn flush_interval_ns(self, ns: u64) -> Self {
+        Self {
+            flush_interval_ns: ns,
+            ..self
+        }
+    }
+}
+
+/// The SHA-256 of `text`, as `sha256:` and 64 hex digits (the metadata's `config_sha256`).
+pub fn config_hash(text: &str) -> String {
+    use sha2::Digest;
+    let d = sha2::Sha256::digest(text.as_bytes());
+    let mut s = String::with_capacity(7 + 64);
+    s.push_str("sha256:");
+    for b in d.iter() {
+        s.push_str(&format!("{b:02x}"));
+    }
+    s
+}
+
 /// Writes a recording, one tick at a time.
 pub struct Recorder<W: Write + Seek> {
     path: String,
     out: mcap::Writer<W>,
     channels: [u16; 3],
     sequence: u32,
+    options: RecorderOptions,
+    /// The deadline of the open chunk's first tick (None: no chunk open).
+    chunk_start_ns: Option<u64>,
+    /// The bytes of messages in the open chunk.
+    chunk_bytes: usize,
     /// One message's JSON, reused tick after tick (no allocation per tick once grown).
     buf: Vec<u8>,
 }
@@ -318,24 +425,47 @@ pub struct Recorder<W: Write + Seek> {
 impl Recorder<std::io::BufWriter<std::fs::File>> {
     /// Create `path`; `config_toml` is the effective configuration (stored for replay),
     /// `source` says what records.
-    pub fn create(path: &Path, config_toml: &str, source: &str) -> Result<Self, RecordError> {
+    pub fn create(
+        path: &Path,
+        config_toml: &str,
+        source: &str,
+        options: RecorderOptions,
+    ) -> Result<Self, RecordError> {
         let p = path.display().to_string();
         let file = std::fs::File::create(path).map_err(|source| RecordError::Io {
             path: p.clone(),
             source,
         })?;
-        Self::new(std::io::BufWriter::new(file), &p, config_toml, source)
+        Self::new(
+            std::io::BufWriter::new(file),
+            &p,
+            config_toml,
+            source,
+            options,
+        )
     }
 }
 
 impl<W: Write + Seek> Recorder<W> {
     /// A recorder writing to `w` (`name` in messages).
-    pub fn new(w: W, name: &str, config_toml: &str, source: &str) -> Result<Self, RecordError> {
+    pub fn new(
+        w: W,
+        name: &str,
+        config_toml: &str,
+        source: &str,
+        options: RecorderOptions,
+    ) -> Result<Self, RecordError> {
         let mcap_err = |source| RecordError::Mcap {
             path: name.to_string(),
             source,
         };
-        let mut out = mcap::Writer::new(w).map_err(mcap_err)?;
+        // Chunks are closed here (flush interval, MAX_CHUNK_BYTES), always between two
+        // ticks, so a chunk holds whole ticks; each is kept in memory until it is closed and
+        // then written whole (`disable_seeking`), so a crash leaves at most one cut record.
+        let opts = mcap::WriteOptions::new()
+            .chunk_size(None)
+            .disable_seeking(true);
+        let mut out = mcap::Writer::with_options(w, opts).map_err(mcap_err)?;
         let mut channels = [0u16; 3];
         for (i, (topic, schema_name)) in [
             (INPUTS_TOPIC, "sdu.Inputs"),
@@ -361,22 +491,41 @@ impl<W: Write + Seek> Recorder<W> {
         );
         meta.insert("source".to_string(), source.to_string());
         meta.insert("config".to_string(), config_toml.to_string());
+        meta.insert("config_sha256".to_string(), config_hash(config_toml));
+        meta.insert(
+            "start_realtime_ns".to_string(),
+            options.start.realtime_ns.to_string(),
+        );
+        meta.insert(
+            "start_monotonic_ns".to_string(),
+            options.start.monotonic_ns.to_string(),
+        );
+        meta.insert(
+            "flush_interval_ns".to_string(),
+            options.flush_interval_ns.to_string(),
+        );
         out.write_metadata(&mcap::records::Metadata {
             name: "sdu".to_string(),
             metadata: meta,
         })
         .map_err(mcap_err)?;
+        // The channels and the metadata reach the OS before the first tick.
+        out.flush().map_err(mcap_err)?;
         Ok(Self {
             path: name.to_string(),
             out,
             channels,
             sequence: 0,
+            options,
+            chunk_start_ns: None,
+            chunk_bytes: 0,
             buf: Vec::with_capacity(2048),
         })
     }
 
-    /// Record one tick: `t_ns` its deadline since the start, `dt_s` the step the controller
-    /// was given, what it read and what it wrote.
+    /// Record one tick: `t_ns` its deadline since the start (its log time is the start's
+    /// CLOCK_REALTIME plus that), `dt_s` the step the controller was given, what it read and
+    /// what it wrote. Closes the chunk and flushes the file when the flush interval is up.
     pub fn tick(
         &mut self,
         tick: u64,
@@ -406,6 +555,11 @@ impl<W: Write + Seek> Recorder<W> {
             tick,
             units: outputs.each_ref().map(UnitOutputsMsg::from),
         };
+        let log_time = self.options.start.realtime_ns.saturating_add(t_ns);
+        let mcap_err = |source| RecordError::Mcap {
+            path: self.path.clone(),
+            source,
+        };
         for (i, ch) in self.channels.into_iter().enumerate() {
             self.buf.clear();
             // Plain data with finite-or-null numbers into a Vec: serialising cannot fail.
@@ -419,27 +573,42 @@ impl<W: Write + Seek> Recorder<W> {
                     &mcap::records::MessageHeader {
                         channel_id: ch,
                         sequence: self.sequence,
-                        log_time: t_ns,
-                        publish_time: t_ns,
+                        log_time,
+                        publish_time: log_time,
                     },
                     &self.buf,
                 )
-                .map_err(|source| RecordError::Mcap {
-                    path: self.path.clone(),
-                    source,
-                })?;
+                .map_err(mcap_err)?;
+            // The message record: its header (31 bytes) and data.
+            self.chunk_bytes += 31 + self.buf.len();
         }
         self.sequence = self.sequence.wrapping_add(1);
+        let first = *self.chunk_start_ns.get_or_insert(t_ns);
+        if t_ns.saturating_sub(first) >= self.options.flush_interval_ns
+            || self.chunk_bytes >= MAX_CHUNK_BYTES
+        {
+            self.out.flush().map_err(mcap_err)?;
+            self.chunk_start_ns = None;
+            self.chunk_bytes = 0;
+        }
         Ok(())
     }
 
-    /// Finish the file (its summary and footer).
+    /// Finish the file (its last chunk, summary and footer).
     pub fn finish(mut self) -> Result<(), RecordError> {
-        self.out.finish().map_err(|source| RecordError::Mcap {
+        let mcap_err = |source| RecordError::Mcap {
             path: self.path.clone(),
             source,
-        })?;
-        Ok(())
+        };
+        self.out.finish().map_err(mcap_err)?;
+        // The buffered tail reaches the OS here, its error reported (a drop would lose it).
+        self.out
+            .into_inner()
+            .flush()
+            .map_err(|source| RecordError::Io {
+                path: self.path.clone(),
+                source,
+            })
     }
 }
 
@@ -448,6 +617,8 @@ impl<W: Write + Seek> Recorder<W> {
 pub struct RecordedTick {
     /// Tick number.
     pub tick: u64,
+    /// Its deadline since the start \[ns\] (schema 1: the log time itself).
+    pub t_ns: u64,
     /// The time step the controller was given \[s\].
     pub dt_s: f64,
     /// What it read.
@@ -459,19 +630,46 @@ pub struct RecordedTick {
 /// A recording read back.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Recording {
+    /// The file's schema version (1 or 2).
+    pub schema_version: u32,
     /// What recorded it.
     pub source: String,
     /// The effective configuration (TOML).
     pub config_toml: String,
-    /// The ticks, in order.
+    /// When it started (schema 2; schema 1 recorded none).
+    pub start: Option<StartTime>,
+    /// The ticks recovered, in order.
     pub ticks: Vec<RecordedTick>,
+    /// The regions of the file that were skipped (damaged or cut short), in file order.
+    pub skipped: Vec<Skipped>,
+    /// Ticks that lost some of their messages to a skipped region (left out of `ticks`).
+    pub incomplete_ticks: Vec<u64>,
+    /// The file ends with its summary and footer (the recorder was finished).
+    pub finished: bool,
+}
+
+impl Recording {
+    /// The ticks a replay can run: from tick 0 up to the first gap in the tick numbers (a
+    /// chunk lost in the middle; the controller's state cannot be carried across it).
+    pub fn replayable(&self) -> &[RecordedTick] {
+        if self.ticks.first().is_none_or(|t| t.tick != 0) {
+            return &[];
+        }
+        let n = self
+            .ticks
+            .windows(2)
+            .position(|w| w[1].tick != w[0].tick + 1)
+            .map_or(self.ticks.len(), |k| k + 1);
+        &self.ticks[..n]
+    }
 }
 
 /// The largest recording [`read`] takes [bytes]: 2 GiB, held in memory whole (assumed:
 /// far past a day's bench run of compressed JSON, and within an engineering laptop's memory).
 pub const MAX_RECORDING_BYTES: u64 = 2 << 30;
 
-/// Read a recording (at most [`MAX_RECORDING_BYTES`]).
+/// Read a recording (at most [`MAX_RECORDING_BYTES`]), recovering every verified chunk of
+/// a damaged or unfinished file ([`Recording::skipped`] says what was left out).
 pub fn read(path: &Path) -> Result<Recording, RecordError> {
     let p = path.display().to_string();
     // The magic first, so that a wrong file (or `/dev/zero`) is refused before it is read.
@@ -494,72 +692,154 @@ pub fn read(path: &Path) -> Result<Recording, RecordError> {
     read_bytes(&bytes, &p)
 }
 
+/// The channel ids this writer gives (schema 1 and 2): the fallback for a file whose
+/// channel records were lost with a damaged chunk.
+const WRITER_CHANNELS: [(u16, &str); 3] =
+    [(1, INPUTS_TOPIC), (2, COMMAND_TOPIC), (3, OUTPUTS_TOPIC)];
+
 /// Read a recording from memory (`name` in messages).
 pub fn read_bytes(bytes: &[u8], name: &str) -> Result<Recording, RecordError> {
-    let mcap_err = |source| RecordError::Mcap {
-        path: name.to_string(),
-        source,
-    };
     let format = |message: String| RecordError::Format {
         path: name.to_string(),
         message,
     };
-    let mut meta: Option<BTreeMap<String, String>> = None;
-    for rec in mcap::read::LinearReader::new(bytes).map_err(mcap_err)? {
-        if let mcap::records::Record::Metadata(m) = rec.map_err(mcap_err)?
-            && m.name == "sdu"
-        {
-            meta = Some(m.metadata);
-        }
+    if !bytes.starts_with(mcap::MAGIC) {
+        return Err(format(
+            "not an MCAP recording (it does not start with the MCAP magic)".into(),
+        ));
     }
-    let meta =
-        meta.ok_or_else(|| format("no `sdu` metadata record: not an SDU recording".into()))?;
-    match meta.get("schema_version").map(String::as_str) {
-        Some(v) if v == SCHEMA_VERSION.to_string() => {}
+    let walk = recover::walk(bytes);
+    let meta = walk
+        .metadata
+        .iter()
+        .find(|(n, _)| n == "sdu")
+        .map(|(_, m)| m)
+        .ok_or_else(|| {
+            format(if walk.skipped.is_empty() {
+                "no `sdu` metadata record: not an SDU recording".into()
+            } else {
+                format!(
+                    "no `sdu` metadata record (the file is damaged: {})",
+                    skipped_text(&walk.skipped)
+                )
+            })
+        })?;
+    let schema_version = match meta.get("schema_version").map(String::as_str) {
+        Some("1") => 1,
+        Some("2") => 2,
         other => {
             return Err(format(format!(
-                "schema version {other:?}; this build reads version {SCHEMA_VERSION}"
+                "schema version {other:?}; this build reads versions 1 and {SCHEMA_VERSION}"
             )));
         }
+    };
+    let config_toml = meta.get("config").cloned().unwrap_or_default();
+    let mut start = None;
+    if schema_version >= 2 {
+        let stored = meta.get("config_sha256").map_or("none", String::as_str);
+        let computed = config_hash(&config_toml);
+        if stored != computed {
+            return Err(RecordError::ConfigDamaged {
+                path: name.to_string(),
+                stored: stored.to_string(),
+                computed,
+            });
+        }
+        let ns = |key: &str| {
+            meta.get(key)
+                .and_then(|v| v.parse::<u64>().ok())
+                .ok_or_else(|| format(format!("metadata `{key}` missing or not a whole number")))
+        };
+        start = Some(StartTime {
+            realtime_ns: ns("start_realtime_ns")?,
+            monotonic_ns: ns("start_monotonic_ns")?,
+        });
     }
-    let mut inputs: BTreeMap<u64, InputsMsg> = BTreeMap::new();
+    let origin_ns = start.map_or(0, |s| s.realtime_ns);
+    let mut topics = walk.channels.clone();
+    for (id, topic) in WRITER_CHANNELS {
+        if !topics.values().any(|t| t == topic) {
+            topics.entry(id).or_insert_with(|| topic.to_string());
+        }
+    }
+    let mut inputs: BTreeMap<u64, (u64, InputsMsg)> = BTreeMap::new();
     let mut commands: BTreeMap<u64, CommandMsg> = BTreeMap::new();
     let mut outputs: BTreeMap<u64, OutputsMsg> = BTreeMap::new();
-    for (index, msg) in mcap::MessageStream::new(bytes)
-        .map_err(mcap_err)?
-        .enumerate()
-    {
-        let msg = msg.map_err(mcap_err)?;
-        let topic = msg.channel.topic.clone();
-        let data: Cow<'_, [u8]> = msg.data;
+    let mut last: [Option<u64>; 3] = [None; 3];
+    for (index, msg) in walk.messages.iter().enumerate() {
+        let Some(topic) = topics.get(&msg.channel_id) else {
+            continue;
+        };
         let bad = |source| RecordError::Message {
             path: name.to_string(),
             index,
             topic: topic.clone(),
             source,
         };
-        match topic.as_str() {
+        let (slot, tick) = match topic.as_str() {
             INPUTS_TOPIC => {
-                let m: InputsMsg = serde_json::from_slice(&data).map_err(bad)?;
-                inputs.insert(m.tick, m);
+                let m: InputsMsg = serde_json::from_slice(&msg.data).map_err(bad)?;
+                if !(m.dt_s.is_finite() && m.dt_s > 0.0) {
+                    return Err(format(format!(
+                        "tick {}: recorded time step dt_s = {} is not finite and positive: a corrupt file",
+                        m.tick, m.dt_s
+                    )));
+                }
+                let Some(t_ns) = msg.log_time.checked_sub(origin_ns) else {
+                    return Err(format(format!(
+                        "tick {}: log time {} ns before the recorded start {origin_ns} ns: a corrupt file",
+                        m.tick, msg.log_time
+                    )));
+                };
+                let tick = m.tick;
+                inputs.insert(tick, (t_ns, m));
+                (0, tick)
             }
             COMMAND_TOPIC => {
-                let m: CommandMsg = serde_json::from_slice(&data).map_err(bad)?;
-                commands.insert(m.tick, m);
+                let m: CommandMsg = serde_json::from_slice(&msg.data).map_err(bad)?;
+                let tick = m.tick;
+                commands.insert(tick, m);
+                (1, tick)
             }
             OUTPUTS_TOPIC => {
-                let m: OutputsMsg = serde_json::from_slice(&data).map_err(bad)?;
-                outputs.insert(m.tick, m);
+                let m: OutputsMsg = serde_json::from_slice(&msg.data).map_err(bad)?;
+                let tick = m.tick;
+                outputs.insert(tick, m);
+                (2, tick)
             }
-            _ => {}
+            _ => continue,
+        };
+        if let Some(prev) = last[slot].replace(tick)
+            && tick <= prev
+        {
+            return Err(format(format!(
+                "{topic}: tick {tick} after tick {prev} (ticks must strictly increase): a corrupt file"
+            )));
         }
     }
     let mut ticks = Vec::with_capacity(inputs.len());
-    for (tick, i) in inputs {
-        let (Some(c), Some(o)) = (commands.remove(&tick), outputs.remove(&tick)) else {
-            return Err(format(format!(
-                "tick {tick} has inputs but not its command and outputs (a truncated file?)"
-            )));
+    let mut incomplete_ticks = Vec::new();
+    let mut all: Vec<u64> = inputs
+        .keys()
+        .chain(commands.keys())
+        .chain(outputs.keys())
+        .copied()
+        .collect();
+    all.sort_unstable();
+    all.dedup();
+    for tick in all {
+        let (Some((t_ns, i)), Some(c), Some(o)) = (
+            inputs.remove(&tick),
+            commands.remove(&tick),
+            outputs.remove(&tick),
+        ) else {
+            if walk.skipped.is_empty() {
+                return Err(format(format!(
+                    "tick {tick} is missing from one of the three channels, and no part of the file is damaged: a corrupt file"
+                )));
+            }
+            incomplete_ticks.push(tick);
+            continue;
         };
         let mut vi = VehicleInputs::at_rest(0.0);
         vi.units = i.units.each_ref().map(UnitInputs::from);
@@ -574,16 +854,38 @@ pub fn read_bytes(bytes: &[u8], name: &str) -> Result<Recording, RecordError> {
         vi.reset = c.reset;
         ticks.push(RecordedTick {
             tick,
+            t_ns,
             dt_s: i.dt_s,
             inputs: vi,
             outputs: o.units.each_ref().map(UnitOutputs::from),
         });
     }
+    if ticks.is_empty() {
+        return Err(format(if walk.skipped.is_empty() {
+            "no tick recorded".into()
+        } else {
+            format!(
+                "no complete tick could be recovered ({})",
+                skipped_text(&walk.skipped)
+            )
+        }));
+    }
     Ok(Recording {
+        schema_version,
         source: meta.get("source").cloned().unwrap_or_default(),
-        config_toml: meta.get("config").cloned().unwrap_or_default(),
+        config_toml,
+        start,
         ticks,
+        skipped: walk.skipped,
+        incomplete_ticks,
+        finished: walk.finished,
     })
+}
+
+/// The skipped regions in one line.
+pub fn skipped_text(skipped: &[Skipped]) -> String {
+    let list: Vec<String> = skipped.iter().map(ToString::to_string).collect();
+    format!("skipped {}", list.join("; "))
 }
 
 /// The first difference a replay found.
@@ -615,21 +917,101 @@ fn same(a: &UnitOutputs, b: &UnitOutputs) -> bool {
         && a.e_lock == b.e_lock
 }
 
-/// Run `controller` on the recording's inputs and time steps; the first tick whose outputs
-/// differ from the recorded ones, if any.
+/// Run `controller` on the recording's replayable ticks ([`Recording::replayable`]); the
+/// first tick whose outputs differ from the recorded ones, if any.
 pub fn replay(rec: &Recording, controller: &mut VehicleController) -> Option<Difference> {
-    for t in &rec.ticks {
+    for t in rec.replayable() {
         let out = controller.step(&t.inputs, t.dt_s);
-        for (unit, (r, n)) in t.outputs.iter().zip(out.units.iter()).enumerate() {
-            if !same(r, n) {
-                return Some(Difference {
-                    tick: t.tick,
-                    unit,
-                    recorded: *r,
-                    replayed: *n,
-                });
-            }
+        if let Some(d) = first_difference(t, &out.units) {
+            return Some(d);
         }
     }
     None
+}
+
+fn first_difference(t: &RecordedTick, replayed: &[UnitOutputs; 4]) -> Option<Difference> {
+    t.outputs
+        .iter()
+        .zip(replayed.iter())
+        .enumerate()
+        .find(|(_, (r, n))| !same(r, n))
+        .map(|(unit, (r, n))| Difference {
+            tick: t.tick,
+            unit,
+            recorded: *r,
+            replayed: *n,
+        })
+}
+
+/// What [`replay_all`] found.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReplaySummary {
+    /// Ticks replayed.
+    pub ticks: usize,
+    /// Ticks whose outputs differ from the recorded ones.
+    pub differing: usize,
+    /// The first of them.
+    pub first: Option<Difference>,
+}
+
+/// Run `controller` on every replayable tick, not stopping at a difference; `each` sees
+/// every tick with what the controller wrote now (an alternative trace).
+pub fn replay_all(
+    rec: &Recording,
+    controller: &mut VehicleController,
+    mut each: impl FnMut(&RecordedTick, &[UnitOutputs; 4]),
+) -> ReplaySummary {
+    let mut s = ReplaySummary {
+        ticks: 0,
+        differing: 0,
+        first: None,
+    };
+    for t in rec.replayable() {
+        let out = controller.step(&t.inputs, t.dt_s);
+        each(t, &out.units);
+        s.ticks += 1;
+        if let Some(d) = first_difference(t, &out.units) {
+            s.differing += 1;
+            s.first.get_or_insert(d);
+        }
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_tick_missing_from_one_channel_is_a_corrupt_file() {
+        let mut buf = std::io::Cursor::new(Vec::new());
+        let opts = RecorderOptions::starting_at(StartTime::EPOCH);
+        let mut rec = Recorder::new(&mut buf, "memory", "# c", "test", opts).expect("recorder");
+        let vi = VehicleInputs::at_rest(1.0);
+        rec.tick(0, 0, 1e-3, &vi, &[UnitOutputs::OFF; 4])
+            .expect("tick");
+        // Tick 1 on /sdu/inputs only.
+        let msg = InputsMsg {
+            tick: 1,
+            dt_s: 1e-3,
+            units: vi.units.each_ref().map(UnitInputsMsg::from),
+        };
+        let data = serde_json::to_vec(&msg).expect("json");
+        let header = mcap::records::MessageHeader {
+            channel_id: rec.channels[0],
+            sequence: 1,
+            log_time: 1_000_000,
+            publish_time: 1_000_000,
+        };
+        rec.out
+            .write_to_known_channel(&header, &data)
+            .expect("message");
+        rec.finish().expect("finish");
+        let e = read_bytes(&buf.into_inner(), "one-sided").expect_err("corrupt");
+        assert!(
+            e.to_string()
+                .contains("tick 1 is missing from one of the three channels"),
+            "{e}"
+        );
+    }
 }
