@@ -7,9 +7,10 @@
 //! first tick whose outputs differ. For the same build and parameters there is none: the
 //! controller is deterministic and every number reads back bit for bit.
 //!
-//! ## The file (schema version 1)
+//! ## The file (schema version 2)
 //! MCAP, JSON messages with JSON-schema schemas (Foxglove opens it), one message per tick on
-//! each channel, `log_time` = the tick's deadline since the start \[ns\]:
+//! each channel, `log_time` = `start_realtime_ns` + the tick's deadline since the start
+//! \[ns\] (so a run lines up with a PLC trace and a viewer shows the real date):
 //!
 //! | topic | schema | what |
 //! |---|---|---|
@@ -19,13 +20,45 @@
 //!
 //! Units FL, FR, RL, RR in that order; volts, m/s, rad/s, steps/s; `io_errors` is the
 //! `sdu_hal::ChannelSet` bit mask (bit n = channel n). A real number that is not finite (an
-//! unreadable pot reads NaN) is `null`. Metadata record `sdu`: `schema_version`,
-//! `sdu_version`, `source` (what recorded it), `config` (the effective configuration as TOML,
-//! `sdu config show`).
+//! unreadable pot reads NaN) is `null`. Metadata record `sdu`:
+//!
+//! | key | what |
+//! |---|---|
+//! | `schema_version` | `2` |
+//! | `sdu_version` | the writer's version |
+//! | `source` | what recorded it (`sdu run --io …`, `sdu sil --scenario … (run k)`) |
+//! | `config` | the effective configuration as TOML (`sdu config show`) |
+//! | `config_sha256` | `sha256:` and the 64 hex digits of `config`'s SHA-256; a mismatch on read is [`RecordError::ConfigDamaged`] |
+//! | `start_realtime_ns` | CLOCK_REALTIME at the start \[ns since the Unix epoch\] (`sdu run`: when the recorder was created, just before the run loop; `sdu sil`: 0, see [`StartTime::EPOCH`]) |
+//! | `start_monotonic_ns` | CLOCK_MONOTONIC at the same moment \[ns\], the clock of `sdu run`'s deadlines |
+//! | `flush_interval_ns` | [`RecorderOptions::flush_interval_ns`] |
+//!
+//! Schema 1 (still read; `tests/fixtures/v1.mcap`) had no `config_sha256`, no start, and
+//! `log_time` = the deadline since the start.
+//!
+//! ## Crashes and damage
+//! Why: a field recording is most wanted after something went wrong, which is when the
+//! process is least likely to finish its file. The recorder closes its chunk and hands it to
+//! the OS after the first tick at least [`RecorderOptions::flush_interval_ns`] (default 1 s
+//! of recorded time, not the wall clock, so a file is deterministic) after the chunk's first,
+//! and at [`MAX_CHUNK_BYTES`]; a chunk is kept in memory until then and written whole, and
+//! always holds whole ticks. A SIGKILL (or a power cut, once the OS has written its cache;
+//! no fsync is done) loses the open chunk: at most the flush interval plus one tick. Every
+//! chunk carries the CRC of its contents.
+//!
+//! [`read`] walks the file record by record and keeps every chunk whose CRC matches; a chunk
+//! that fails, a record the file ends inside, garbage after the last good record are
+//! skipped and listed ([`Recording::skipped`], byte offsets and why), and the walk resumes
+//! at the next chunk it can verify. A file without summary or footer (not finished) reads
+//! as far as it goes. Refused as a corrupt file (not replayed): no tick recovered, a
+//! configuration that fails its hash, a `dt_s` that is not finite and positive, tick numbers
+//! that do not strictly increase on a channel, a tick missing from one of the three channels
+//! where nothing was skipped. [`replay`] runs from tick 0 to the first gap in the tick
+//! numbers (a chunk lost in the middle: the controller's state cannot be carried across).
 
 use sdu_control::drive::Twist;
 use sdu_control::vehicle::{VehicleController, VehicleInputs};
-use sdu_hal::{ChannelSet, UnitInputs, UnitOutputs};
+use sdu_hal::{ChannelSet, UnitInputs};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::io::{Seek, Write};
@@ -33,6 +66,8 @@ use std::path::Path;
 
 mod recover;
 pub use recover::{SkipReason, Skipped};
+/// The output frame the recording holds (re-exported: [`replay_all`] hands them out).
+pub use sdu_hal::UnitOutputs;
 
 /// The file format's version (the metadata's `schema_version`).
 pub const SCHEMA_VERSION: u32 = 2;
@@ -955,11 +990,12 @@ pub struct ReplaySummary {
 }
 
 /// Run `controller` on every replayable tick, not stopping at a difference; `each` sees
-/// every tick with what the controller wrote now (an alternative trace).
+/// every tick with what the controller wrote now (an alternative trace) and whether that
+/// differs from the recorded outputs (bit for bit, a NaN equal to a NaN).
 pub fn replay_all(
     rec: &Recording,
     controller: &mut VehicleController,
-    mut each: impl FnMut(&RecordedTick, &[UnitOutputs; 4]),
+    mut each: impl FnMut(&RecordedTick, &[UnitOutputs; 4], bool),
 ) -> ReplaySummary {
     let mut s = ReplaySummary {
         ticks: 0,
@@ -968,9 +1004,10 @@ pub fn replay_all(
     };
     for t in rec.replayable() {
         let out = controller.step(&t.inputs, t.dt_s);
-        each(t, &out.units);
+        let d = first_difference(t, &out.units);
+        each(t, &out.units, d.is_some());
         s.ticks += 1;
-        if let Some(d) = first_difference(t, &out.units) {
+        if let Some(d) = d {
             s.differing += 1;
             s.first.get_or_insert(d);
         }

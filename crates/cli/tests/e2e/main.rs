@@ -9,6 +9,7 @@ mod hil;
 mod identify;
 mod io;
 mod output;
+mod record;
 mod sil;
 mod sweep;
 mod sweep_parquet;
