@@ -1,11 +1,13 @@
 """The MCAP reader Foxglove's team publishes (PyPI `mcap`), not SDU's, on a recording
 `sdu sil --record` wrote: the three documented channels with JSON messages and JSON-schema
 schemas, one message per tick on each, every message carrying exactly its schema's
-properties, the `sdu` metadata with the configuration; and `sdu replay` of the same file
+properties, the `sdu` metadata with the configuration and its SHA-256 (schema 2), a chunk at least every
+second; and `sdu replay` of the same file
 finds no difference.
 
   python mcap_check.py SDU_BINARY WORKDIR"""
 
+import hashlib
 import json
 import os
 import subprocess
@@ -38,8 +40,16 @@ def main(sdu, work):
         n = set(counts.values())
         check(len(n) == 1, f"one message per tick on each channel: {counts}")
         meta = {m.name: m.metadata for m in reader.iter_metadata()}
-        check("sdu" in meta and meta["sdu"]["schema_version"] == "1"
-              and "[control" in meta["sdu"]["config"], "the sdu metadata with the configuration")
+        sdu_meta = meta.get("sdu", {})
+        check(sdu_meta.get("schema_version") == "2"
+              and "[control" in sdu_meta.get("config", ""), "the sdu metadata with the configuration")
+        digest = "sha256:" + hashlib.sha256(sdu_meta["config"].encode()).hexdigest()
+        check(sdu_meta.get("config_sha256") == digest,
+              f"config_sha256 is the configuration's SHA-256 ({digest[:19]}…)")
+        start = int(sdu_meta.get("start_realtime_ns", "-1"))
+        check(start == 0, "a SIL recording starts at 0 (start_realtime_ns)")
+        check(summary.statistics.chunk_count >= 27,
+              f"a chunk closed at least every second of the 27 s run: {summary.statistics.chunk_count} chunks")
         last = {}
         for _, channel, message in reader.iter_messages():
             d = json.loads(message.data)
