@@ -6,7 +6,7 @@ use sdu_control::vehicle::{VehicleController, VehicleInputs};
 use sdu_hal::{UnitInputs, UnitOutputs};
 use sdu_record::{
     RecordError, Recorder, RecorderOptions, Recording, SkipReason, StartTime, read, read_bytes,
-    replay,
+    replay, replay_all,
 };
 
 fn params() -> sdu_control::vehicle::VehicleParams {
@@ -476,5 +476,48 @@ fn a_file_with_no_recoverable_tick_is_an_error() {
     assert!(
         e.to_string().contains("the file ends inside a record"),
         "{e}"
+    );
+}
+
+#[test]
+fn replay_all_runs_past_the_first_difference_and_counts_every_differing_tick() {
+    let (bytes, _) = record(3.0);
+    let r = read_bytes(&bytes, "memory").expect("read");
+    let first = replay(
+        &r,
+        &mut VehicleController::new(other_params()).expect("controller"),
+    )
+    .expect("a difference");
+    let mut flagged = Vec::new();
+    let s = replay_all(
+        &r,
+        &mut VehicleController::new(other_params()).expect("controller"),
+        |t, out, differs| {
+            assert_eq!(differs, t.outputs != *out, "tick {}", t.tick);
+            if differs {
+                flagged.push(t.tick);
+            }
+        },
+    );
+    assert_eq!(
+        s.ticks,
+        r.ticks.len(),
+        "every tick, not only up to the first difference"
+    );
+    assert_eq!(s.first.as_ref(), Some(&first));
+    assert_eq!(s.differing, flagged.len());
+    assert_eq!(flagged.first(), Some(&first.tick));
+    assert!(s.differing > 1, "{}", s.differing);
+    // The same controller: none.
+    let same = replay_all(
+        &r,
+        &mut VehicleController::new(params()).expect("c"),
+        |_, _, d| {
+            assert!(!d);
+        },
+    );
+    assert_eq!(
+        (same.ticks, same.differing, same.first),
+        (r.ticks.len(), 0, None)
     );
 }
