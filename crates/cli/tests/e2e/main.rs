@@ -10,6 +10,7 @@ mod identify;
 mod io;
 mod io_commission;
 mod output;
+mod record;
 mod sil;
 mod sweep;
 mod sweep_parquet;
