@@ -249,7 +249,7 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
         }
         if let Some(r) = recorder.as_mut() {
             let ns = u64::try_from(t.deadline.as_nanos()).unwrap_or(u64::MAX);
-            if let Err(e) = r.tick(t.tick, ns, t.dt_s, t.inputs, t.outputs) {
+            if let Err(e) = r.tick(t.status.tick, ns, t.dt_s, t.inputs, t.outputs) {
                 record_error.get_or_insert(e);
                 recorder = None;
             }

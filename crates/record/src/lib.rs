@@ -15,7 +15,7 @@
 //! | topic | schema | what |
 //! |---|---|---|
 //! | `/sdu/inputs` | `sdu.Inputs` | `tick`, `dt_s` (the time step the controller was given), `units`: four of `{pot_v, accel_fitted, accel_v, hall_count, stepper_monitor, stepper_alarm, motor_fault_led, io_errors}` |
-//! | `/sdu/command` | `sdu.Command` | `tick`, `command` (`{vx_m_s, vy_m_s, wz_rad_s}` or null: none this tick), `estop`, `start`, `stop`, `reset` |
+//! | `/sdu/command` | `sdu.Command` | `tick`, `command` (`{vx_m_s, vy_m_s, wz_rad_s}` or null: none this tick), `estop`, `start`, `stop`, `reset`, `plc_watchdog_tripped`, `plc_heartbeat_lost` (the PLC's evidence as the link judged it; schema 2, false when absent) |
 //! | `/sdu/outputs` | `sdu.Outputs` | `tick`, `units`: four of `{stepper_pulses, stepper_rate_steps_per_s, stepper_closing, stepper_enable, fill_valve, vent_valve, throttle_v, motor_reverse, brake_low, brake_high, e_lock}` |
 //!
 //! Units FL, FR, RL, RR in that order; volts, m/s, rad/s, steps/s; `io_errors` is the
@@ -307,6 +307,13 @@ pub struct CommandMsg {
     pub stop: bool,
     /// Reset request.
     pub reset: bool,
+    /// The PLC reports its watchdog tripped (the link's judgement; schema 2: absent in a
+    /// version 1 file, which had no PLC supervision: false).
+    #[serde(default)]
+    pub plc_watchdog_tripped: bool,
+    /// The PLC's heartbeat echo lags beyond its bound (schema 2; absent: false).
+    #[serde(default)]
+    pub plc_heartbeat_lost: bool,
 }
 
 /// `/sdu/outputs`.
@@ -348,7 +355,9 @@ fn schema(topic: &str) -> serde_json::Value {
             "command": {"type": ["object", "null"], "properties": {
                 "vx_m_s": real, "vy_m_s": real, "wz_rad_s": real}},
             "estop": {"type": "boolean"}, "start": {"type": "boolean"},
-            "stop": {"type": "boolean"}, "reset": {"type": "boolean"}}}),
+            "stop": {"type": "boolean"}, "reset": {"type": "boolean"},
+            "plc_watchdog_tripped": {"type": "boolean"},
+            "plc_heartbeat_lost": {"type": "boolean"}}}),
         _ => json!({"type": "object", "properties": {
             "tick": {"type": "integer"}, "units": four(unit_out)}}),
     }
@@ -585,6 +594,8 @@ impl<W: Write + Seek> Recorder<W> {
             start: inputs.start,
             stop: inputs.stop,
             reset: inputs.reset,
+            plc_watchdog_tripped: inputs.plc.watchdog_tripped,
+            plc_heartbeat_lost: inputs.plc.heartbeat_lost,
         };
         let outputs_msg = OutputsMsg {
             tick,
@@ -887,6 +898,10 @@ pub fn read_bytes(bytes: &[u8], name: &str) -> Result<Recording, RecordError> {
         vi.start = c.start;
         vi.stop = c.stop;
         vi.reset = c.reset;
+        vi.plc = sdu_hal::PlcLink {
+            watchdog_tripped: c.plc_watchdog_tripped,
+            heartbeat_lost: c.plc_heartbeat_lost,
+        };
         ticks.push(RecordedTick {
             tick,
             t_ns,
