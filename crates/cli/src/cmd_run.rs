@@ -18,6 +18,46 @@ use std::time::Duration;
 /// run's time is the simulated clock's, so a slow answer costs wall time only).
 const LOCKSTEP_TIMEOUT_S: f64 = 10.0;
 
+/// How `sdu run` writes its log.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum LogFormat {
+    /// One line of text per event.
+    Text,
+    /// One JSON object per line.
+    Json,
+}
+
+/// Send the run's log to stderr in `format` (once per process; a second call keeps the first).
+fn init_log(format: LogFormat) {
+    let b = tracing_subscriber::fmt()
+        .with_writer(std::io::stderr)
+        .with_target(false)
+        .with_ansi(false)
+        .with_max_level(tracing::Level::INFO);
+    let _ = match format {
+        LogFormat::Text => b.try_init(),
+        LogFormat::Json => b.json().flatten_event(false).try_init(),
+    };
+}
+
+/// Log one event at its level.
+fn log_event(e: &sdu_runtime::RunEvent, t_s: f64, tick: u64) {
+    let kind = match e {
+        sdu_runtime::RunEvent::State { .. } => "state",
+        sdu_runtime::RunEvent::FaultRaised { .. } => "fault_raised",
+        sdu_runtime::RunEvent::FaultCleared { .. } => "fault_cleared",
+        sdu_runtime::RunEvent::LinkLost { .. } => "link_lost",
+        sdu_runtime::RunEvent::LinkBack { .. } => "link_back",
+        sdu_runtime::RunEvent::Reconnected { .. } => "reconnected",
+    };
+    let text = e.text();
+    match e.level() {
+        "error" => tracing::error!(kind, t_s, tick, "{text}"),
+        "warn" => tracing::warn!(kind, t_s, tick, "{text}"),
+        _ => tracing::info!(kind, t_s, tick, "{text}"),
+    }
+}
+
 /// Arguments of `sdu run`.
 #[derive(Args, Debug)]
 #[command(after_help = "\
@@ -44,6 +84,16 @@ on a real PLC a simulated clock would step the controller faster than time passe
 step the link's wall-clock timeout is --lockstep-timeout (10 s by default: a guard against a
 dead peer; a slow answer only slows the run) instead of io.modbus.timeout_s, and the rule
 2 × timeout < tick does not apply.
+
+Dry run (--dry-run): read the PLC and step the controller every tick, write nothing — not even
+the heartbeat, so the PLC's watchdog holds every output safe throughout; with --record the
+recording holds what the controller would have written. For checking the inputs, the
+calibration and the command path on a vehicle that must not move.
+
+Log: each state change, fault raised or cleared (with its reaction), link loss, link back
+and reconnect goes to stderr as it happens, with the run's time (t_s, simulated in lock step)
+and the tick: text lines, or JSON lines with --log-format json (one object per line:
+timestamp, level, fields {message, kind, t_s, tick}).
 
 Exit codes: 0 stopped (signal or --duration) with the controller not in Fault; 1 a run
 failure, or the controller ended in Fault (a latched fault: the last line names it); 2 bad
@@ -92,6 +142,12 @@ pub struct RunArgs {
     /// Run on a simulated clock in lock step with `sdu hil serve --lockstep` (loopback only).
     #[arg(long)]
     pub lockstep: bool,
+    /// Read and step, write nothing (the PLC's watchdog holds its outputs safe).
+    #[arg(long)]
+    pub dry_run: bool,
+    /// The run's log on stderr: text or json (one JSON object per line).
+    #[arg(long, value_enum, default_value_t = LogFormat::Text, value_name = "FORMAT")]
+    pub log_format: LogFormat,
     /// In lock step, the link's wall-clock timeout [s] (a guard against a dead peer).
     #[arg(
         long,
@@ -203,16 +259,23 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
     } else {
         RunClock::Monotonic(MonotonicClock)
     };
-    let mut rt = Runtime::new(controller, link, clock, period);
+    init_log(a.log_format);
+    let mut rt = Runtime::new(
+        controller,
+        sdu_runtime::DryRun::new(link, a.dry_run),
+        clock,
+        period,
+    );
     rt.stop_on_signals().map_err(Failure::run)?;
     crate::output::stderr(&format!(
         "sdu run: {} at {} Hz{}{}{}\n",
         addr,
         sdu_params::Num(1.0 / tick_s),
-        if a.lockstep {
-            " (lock step, simulated clock)"
-        } else {
-            ""
+        match (a.lockstep, a.dry_run) {
+            (true, true) => " (lock step, simulated clock; dry run: nothing written)",
+            (true, false) => " (lock step, simulated clock)",
+            (false, true) => " (dry run: nothing written)",
+            (false, false) => "",
         },
         a.commands.as_ref().map_or(String::new(), |p| format!(
             ", commands from {}",
@@ -242,7 +305,9 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
         None => None,
     };
     let mut record_error = None;
+    let mut watch = sdu_runtime::EventWatch::new();
     let ended = rt.run(&mut sources, a.duration.map(Duration::from_secs_f64), |t| {
+        watch.observe(t, |e| log_event(&e, t.deadline.as_secs_f64(), t.tick));
         // A held tick is no step of the controller: a replay steps only on what it stepped on.
         if t.held {
             return;
@@ -259,7 +324,7 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
         r.finish().map_err(Failure::run)?;
     }
     let s = rt.controller.status();
-    let link = rt.io.stats();
+    let link = rt.io.io.stats();
     let mut faults: Vec<String> = rt
         .controller
         .faults()
@@ -272,6 +337,12 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
         }
     }
     out!("{}", rt.stats.text());
+    if a.dry_run {
+        outln!(
+            "dry run: {} output frames withheld, nothing written to the PLC",
+            rt.io.withheld
+        );
+    }
     outln!(
         "ended: {ended:?}; controller: state {:?}, reaction {:?}, faults [{}], {} overruns seen; link: {} exchanges, {} failed ({} bridged; {} reads, {} writes), {} reconnects{}",
         s.state,
@@ -285,6 +356,7 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
         link.write_failures,
         link.reconnects,
         rt.io
+            .io
             .last_error()
             .map_or(String::new(), |e| format!(", last error: {e}"))
     );

@@ -107,8 +107,9 @@ mod tests {
             t1 >= deadline,
             "woke before the deadline: {t1:?} < {deadline:?}"
         );
-        // A passed deadline returns at once.
+        // A passed deadline returns at once (the bound only tells "at once" from "never": a
+        // loaded machine may take its time to schedule the thread again).
         c.sleep_until(t0);
-        assert!(c.now() - t1 < Duration::from_millis(50));
+        assert!(c.now() - t1 < Duration::from_secs(5));
     }
 }

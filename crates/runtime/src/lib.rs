@@ -5,17 +5,22 @@
 //! thread and no protocol; the runtime owns exactly those (ros2_control's split): the
 //! clock ([`clock`]: `clock_nanosleep` on `CLOCK_MONOTONIC` with `TIMER_ABSTIME`), the loop
 //! ([`runloop`]: read every input, step, write every output), the command sources
-//! ([`commands`]: a timed script, loopback UDP JSON), the statistics ([`stats`]: wake-up
+//! ([`commands`]: a timed script, loopback UDP JSON), what a run's log reports ([`events`]:
+//! state changes, faults raised and cleared, the link lost and back), the statistics ([`stats`]: wake-up
 //! latency histogram, overruns) and the real-time setup ([`realtime`]: SCHED_FIFO,
 //! `mlockall`, CPU pinning; never required).
 
 pub mod clock;
 pub mod commands;
+pub mod events;
 pub mod realtime;
 pub mod runloop;
 pub mod stats;
 
 pub use clock::{Clock, MonotonicClock, RunClock, SteppedClock};
 pub use commands::{AllOf, CommandScript, CommandSource, Polled, UdpCommands};
-pub use runloop::{Ended, Frame, Runtime, TickRecord, VehicleIo, stop_on_signals};
+pub use events::{EventWatch, RunEvent};
+pub use runloop::{
+    DryRun, Ended, Frame, LinkCounters, Runtime, TickRecord, VehicleIo, stop_on_signals,
+};
 pub use stats::{Histogram, LoopStats};

@@ -16,6 +16,7 @@
 use crate::clock::Clock;
 use crate::commands::CommandSource;
 use crate::stats::LoopStats;
+use sdu_control::FaultSet;
 use sdu_control::vehicle::{VehicleController, VehicleInputs, VehicleStatus};
 use sdu_hal::{PlcLink, UnitInputs, UnitOutputs};
 use sdu_io::{ModbusUnitIo, PanelInputs};
@@ -49,6 +50,75 @@ pub trait VehicleIo {
     fn read(&mut self) -> Frame;
     /// Write every output.
     fn write(&mut self, outputs: &[UnitOutputs; 4]);
+    /// The link's counters (an I/O without a link: all zero, connected).
+    fn link(&self) -> LinkCounters {
+        LinkCounters {
+            connected: true,
+            ..LinkCounters::default()
+        }
+    }
+    /// The link's last failure, as text.
+    fn last_error(&self) -> Option<&str> {
+        None
+    }
+}
+
+/// The counters of a link, as the loop reports them with each tick.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct LinkCounters {
+    /// Connected now.
+    pub connected: bool,
+    /// Failed exchanges so far (bridged ones included).
+    pub failures: u64,
+    /// Of them, bridged.
+    pub bridged: u64,
+    /// Connections reopened.
+    pub reconnects: u64,
+}
+
+/// An I/O that, when `active`, reads and never writes (`sdu run --dry-run`): the
+/// controller reads the real inputs and steps, its outputs go nowhere. On a PLC the
+/// watchdog then holds every output safe throughout (no heartbeat ever comes), and the PLC's
+/// evidence stays neutral (no image written, so no echo to lag and no watchdog grace to
+/// end). Inactive, it passes everything through.
+#[derive(Debug)]
+pub struct DryRun<I> {
+    /// The I/O read from (and written to when inactive).
+    pub io: I,
+    /// Withhold every write.
+    pub active: bool,
+    /// Output frames withheld.
+    pub withheld: u64,
+}
+
+impl<I> DryRun<I> {
+    /// `io`, withholding its writes when `active`.
+    pub fn new(io: I, active: bool) -> Self {
+        Self {
+            io,
+            active,
+            withheld: 0,
+        }
+    }
+}
+
+impl<I: VehicleIo> VehicleIo for DryRun<I> {
+    fn read(&mut self) -> Frame {
+        self.io.read()
+    }
+    fn write(&mut self, outputs: &[UnitOutputs; 4]) {
+        if self.active {
+            self.withheld += 1;
+        } else {
+            self.io.write(outputs);
+        }
+    }
+    fn link(&self) -> LinkCounters {
+        self.io.link()
+    }
+    fn last_error(&self) -> Option<&str> {
+        self.io.last_error()
+    }
 }
 
 impl VehicleIo for ModbusUnitIo {
@@ -68,6 +138,20 @@ impl VehicleIo for ModbusUnitIo {
         }
         // A failed write is reported in the next read's `io_errors`.
         let _ = self.write_all();
+    }
+
+    fn link(&self) -> LinkCounters {
+        let s = self.stats();
+        LinkCounters {
+            connected: self.is_connected(),
+            failures: s.failures,
+            bridged: s.bridged,
+            reconnects: s.reconnects,
+        }
+    }
+
+    fn last_error(&self) -> Option<&str> {
+        ModbusUnitIo::last_error(self)
     }
 }
 
@@ -100,6 +184,14 @@ pub struct TickRecord<'a> {
     /// The controller was not stepped: the frame was held (module docs) and the last
     /// outputs went out again (`inputs` are the last ones stepped on).
     pub held: bool,
+    /// The vehicle's faults after the tick.
+    pub vehicle_faults: &'a FaultSet,
+    /// Each unit's faults after the tick, FL, FR, RL, RR.
+    pub unit_faults: [FaultSet; 4],
+    /// The link's counters after the tick.
+    pub link: LinkCounters,
+    /// The link's last failure.
+    pub link_error: Option<&'a str>,
 }
 
 /// Why the loop ended.
@@ -225,6 +317,14 @@ impl<C: Clock, I: VehicleIo> Runtime<C, I> {
                 outputs: &out,
                 status: self.controller.status(),
                 held: frame.held,
+                vehicle_faults: self.controller.faults(),
+                unit_faults: core::array::from_fn(|k| {
+                    self.controller
+                        .unit(k)
+                        .map_or_else(FaultSet::new, |u| *u.faults())
+                }),
+                link: self.io.link(),
+                link_error: self.io.last_error(),
             });
             // Next deadline: the first one still ahead (an overrun skips the ones missed).
             let done = self.clock.now().saturating_sub(origin);

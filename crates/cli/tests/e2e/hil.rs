@@ -516,3 +516,141 @@ fn a_sil_recording_replays_identically_and_another_parameter_set_differs() {
         .stdout_has(&["first difference at tick"]);
     crate::common::bad_input(&["replay", &d.file_arg("x.mcap", "not mcap")], &["x.mcap"]);
 }
+
+/// A PLC stand-in in this process: a register bank served on loopback, in lock step with a
+/// thread that answers each written image with the unit at rest — echoing the heartbeat
+/// when `echo` — and keeps every write. Returns the server, the bank and the thread.
+fn bank_plc(
+    echo: bool,
+) -> (
+    sdu_io::server::Background,
+    sdu_io::server::RegisterBank,
+    std::thread::JoinHandle<()>,
+) {
+    use sdu_io::server::{BankEvent, RegisterBank};
+    use sdu_io::{Inputs, PanelInputs, PlcState};
+    let io = *sdu_config::Config::thesis_default().expect("default").io();
+    let bank = RegisterBank::default();
+    bank.log_writes(true);
+    let (ispan, ospan) = io.map.images();
+    let events = bank.lock_step((u32::from(ospan.start) + ospan.count - 1) as u16);
+    let b = bank.clone();
+    let plc = std::thread::spawn(move || {
+        let mut inputs = Inputs {
+            units: [sdu_hal::UnitInputs::at_rest(5.0); 4],
+            panel: PanelInputs::default(),
+            plc: PlcState::default(),
+        };
+        let publish = |inputs: &Inputs| {
+            b.with(|r| {
+                let at = usize::from(ispan.start);
+                io.map
+                    .encode_inputs(ispan.start, &mut r[at..at + ispan.count as usize], inputs);
+            });
+        };
+        publish(&inputs);
+        while let Ok(e) = events.recv() {
+            if let BankEvent::ImageWritten { done } = e {
+                if echo {
+                    inputs.plc.heartbeat_echo = b.with(|r| {
+                        let at = usize::from(ospan.start);
+                        io.map
+                            .decode_outputs(ospan.start, &r[at..at + ospan.count as usize])
+                            .1
+                    });
+                }
+                publish(&inputs);
+                let _ = done.send(());
+            }
+        }
+    });
+    let listener = std::net::TcpListener::bind("127.0.0.1:0").expect("bind");
+    let server = sdu_io::server::Background::start(listener, bank.clone()).expect("serve");
+    (server, bank, plc)
+}
+
+/// The JSON lines of `sdu run --log-format json` on stderr.
+fn log_lines(stderr: &str) -> Vec<serde_json::Value> {
+    stderr
+        .lines()
+        .filter(|l| l.starts_with('{'))
+        .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("{e}: {l}")))
+        .collect()
+}
+
+#[test]
+fn a_plc_that_never_echoes_the_heartbeat_stops_the_vehicle_and_the_run_exits_1_saying_so() {
+    crate::common::shared(|| {
+        let (server, _bank, _plc) = bank_plc(false);
+        let r = sdu(&[
+            "run",
+            "--lockstep",
+            "--io",
+            &format!("modbus://{}", server.addr()),
+            "--duration",
+            "0.5",
+            "--log-format",
+            "json",
+        ]);
+        r.expect_code(1)
+            .stdout_has(&["state Fault", "PlcHeartbeatLost"]);
+        let lines = log_lines(&r.stderr);
+        // (With no command script the command timeout is raised too, a controlled stop.)
+        let raised = lines
+            .iter()
+            .find(|l| {
+                l["fields"]["kind"] == "fault_raised"
+                    && l["fields"]["message"]
+                        .as_str()
+                        .is_some_and(|m| m.contains("PlcHeartbeatLost"))
+            })
+            .unwrap_or_else(|| panic!("no PlcHeartbeatLost in the log:\n{}", r.stderr));
+        assert_eq!(raised["level"], "ERROR", "{raised}");
+        let msg = raised["fields"]["message"].as_str().expect("message");
+        assert!(
+            msg.contains("PlcHeartbeatLost") && msg.contains("immediate_stop"),
+            "{msg}"
+        );
+        // Bound 5 ticks: the sixth image without an echo is the fault (tick 6, 60 ms).
+        assert_eq!(raised["fields"]["tick"], 6, "{raised}");
+        assert!(
+            lines.iter().any(|l| l["fields"]["kind"] == "state"
+                && l["fields"]["message"]
+                    .as_str()
+                    .is_some_and(|m| m.ends_with("Fault"))),
+            "{}",
+            r.stderr
+        );
+        server.stop().expect("server");
+    })
+}
+
+#[test]
+fn a_dry_run_reads_and_steps_and_writes_nothing() {
+    crate::common::shared(|| {
+        let (server, bank, _plc) = bank_plc(true);
+        let d = TempDir::new("dry-run");
+        let rec = d.path("dry.mcap");
+        let r = sdu(&[
+            "run",
+            "--io",
+            &format!("modbus://{}", server.addr()),
+            "--dry-run",
+            "--duration",
+            "0.3",
+            "--record",
+            &rec,
+        ]);
+        r.expect_code(0)
+            .stdout_has(&["dry run: 32 output frames withheld", "ended: Duration"]);
+        assert!(
+            bank.take_writes().is_empty(),
+            "nothing may reach the PLC in a dry run"
+        );
+        // What it would have written is recorded, and replays.
+        sdu(&["replay", &rec])
+            .expect_code(0)
+            .stdout_has(&["30 ticks replayed"]);
+        server.stop().expect("server");
+    })
+}
