@@ -1,7 +1,9 @@
 """pymodbus standing in for the PLC: a Modbus TCP server whose holding registers hold an
 input image this script encodes itself from the documented map; SDU's client must decode
 exactly that (`sdu io read`), and `sdu run` must write a moving heartbeat and end with
-every output off.
+every output off. Like the PLC program docs/io.md asks for, it echoes every heartbeat it
+receives in `heartbeat_echo` (the controller supervises the echo: PlcHeartbeatLost) and
+leaves `watchdog_tripped` clear.
 
   python plc_stand_in.py SDU_BINARY"""
 
@@ -12,8 +14,8 @@ import threading
 import time
 
 from pymodbus.client import ModbusTcpClient
-from pymodbus.datastore import ModbusDeviceContext, ModbusSequentialDataBlock, ModbusServerContext
 from pymodbus.server import StartTcpServer
+from pymodbus.simulator import DataType, SimData, SimDevice
 
 from common import Fail, run_main, check, free_port, sdu_map
 
@@ -23,11 +25,24 @@ UNITS = ("fl", "fr", "rl", "rr")
 def main(sdu):
     points, inputs, outputs = sdu_map(sdu)
     size = max(inputs["start"] + inputs["count"], outputs["start"] + outputs["count"])
-    # pymodbus numbers a block from 1: protocol address 0 is the block's first value.
-    block = ModbusSequentialDataBlock(1, [0] * size)
-    ctx = ModbusServerContext(devices=ModbusDeviceContext(hr=block), single=True)
+    hb_at = points[(None, "heartbeat")]["address"]
+    echo_at = points[(None, "heartbeat_echo")]["address"]
+    echoed = []
+
+    async def plc_program(func_code, start, address, count, registers, values):
+        # The PLC program's heartbeat echo: a write that carries the heartbeat puts the same
+        # value into heartbeat_echo before the next request is served (docs/io.md).
+        if values is not None and address <= hb_at < address + len(values):
+            registers[echo_at - start] = values[hb_at - address]
+            echoed.append(values[hb_at - address])
+        return None
+
+    # One shared block of holding registers, protocol address n = register n; device id 0
+    # answers every unit id (SDU's default is 255).
+    device = SimDevice(0, simdata=SimData(0, count=size, values=0, datatype=DataType.REGISTERS),
+                       action=plc_program)
     port = free_port()
-    threading.Thread(target=lambda: StartTcpServer(context=ctx, address=("127.0.0.1", port)),
+    threading.Thread(target=lambda: StartTcpServer(context=device, address=("127.0.0.1", port)),
                      daemon=True).start()
     client = ModbusTcpClient("127.0.0.1", port=port)
     for _ in range(100):
@@ -78,6 +93,10 @@ def main(sdu):
     at = lambda p: regs[p["address"] - outputs["start"]]
     hb = at(points[(None, "heartbeat")])
     check(hb >= 40, f"the heartbeat moved every tick: {hb} after 0.5 s at 100 Hz")
+    regs_in = client.read_holding_registers(inputs["start"], count=inputs["count"]).registers
+    at_in = lambda p: regs_in[p["address"] - inputs["start"]]
+    check(at_in(points[(None, "heartbeat_echo")]) == hb and len(echoed) >= 40,
+          f"the stand-in echoed every heartbeat ({len(echoed)} writes, last echo {at_in(points[(None, 'heartbeat_echo')])})")
     for u in UNITS:
         check(at(points[(u, "e_lock")]) == 0 and at(points[(u, "throttle")]) == 0
               and at(points[(u, "pulses")]) == 0, f"{u}: every output off at the end")
