@@ -14,9 +14,65 @@ use std::net::SocketAddr;
 use std::path::PathBuf;
 use std::time::Duration;
 
+/// The most controller ticks per exchange (`--io-rate-hz`): the inputs are then up to 10
+/// ticks old (assumed: 100 ms at 100 Hz, the levelling's period; slower than that the drive
+/// loop would run on samples older than its own time constant).
+const MAX_TICKS_PER_EXCHANGE: u64 = 10;
+
 /// The link's wall-clock timeout in lock step by default (a guard against a dead peer; the
 /// run's time is the simulated clock's, so a slow answer costs wall time only).
 const LOCKSTEP_TIMEOUT_S: f64 = 10.0;
+
+/// The link as the loop drives it: on the loop's thread, or on its own (an exchange at a
+/// lower rate than the tick, on the wall clock).
+#[allow(clippy::large_enum_variant)] // reason: one value per run, never moved in a loop; boxing the link would only add an indirection per tick
+enum Link {
+    Direct(sdu_io::ModbusUnitIo),
+    Task(sdu_runtime::IoTask<sdu_io::ModbusUnitIo>),
+}
+
+impl Link {
+    /// The Modbus link back, its thread (if any) stopped after a last exchange.
+    fn into_modbus(self) -> Option<sdu_io::ModbusUnitIo> {
+        match self {
+            Link::Direct(m) => Some(m),
+            Link::Task(t) => t.finish(),
+        }
+    }
+}
+
+impl sdu_runtime::VehicleIo for Link {
+    fn read(&mut self) -> sdu_runtime::Frame {
+        match self {
+            Link::Direct(m) => m.read(),
+            Link::Task(t) => t.read(),
+        }
+    }
+    fn write(&mut self, outputs: &[sdu_hal::UnitOutputs; 4]) {
+        match self {
+            Link::Direct(m) => m.write(outputs),
+            Link::Task(t) => t.write(outputs),
+        }
+    }
+    fn link(&self) -> sdu_runtime::LinkCounters {
+        match self {
+            Link::Direct(m) => m.link(),
+            Link::Task(t) => t.link(),
+        }
+    }
+    fn last_error(&self) -> Option<&str> {
+        match self {
+            Link::Direct(m) => sdu_runtime::VehicleIo::last_error(m),
+            Link::Task(t) => t.last_error(),
+        }
+    }
+    fn flush(&mut self) {
+        match self {
+            Link::Direct(m) => m.flush(),
+            Link::Task(t) => t.flush(),
+        }
+    }
+}
 
 /// How `sdu run` writes its log.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -73,8 +129,13 @@ stands (the command timeout holds it).
 
 Rates: --rate-hz (default 100 Hz) sets the controller's tick (control.rates.tick_period_s);
 rates that work keep the drive (100 Hz) and levelling (10 Hz) periods whole: multiples of
-100 Hz. Two exchanges per tick must fit: 2 × io.modbus.timeout_s < the tick (1 kHz needs a
-timeout below 0.5 ms: a loopback HIL, not a PLC).
+100 Hz. --io-rate-hz (default: the tick rate) sets how often it exchanges with the PLC: the
+tick rate over a whole number (at most 10). Two requests per exchange must fit its period:
+2 × io.modbus.timeout_s < 1 / io-rate (1 kHz needs a timeout below 0.5 ms: a loopback HIL,
+not a PLC). A PLC that answers in one of its own 10 ms cycles needs a timeout of about 15 ms
+and --io-rate-hz 25: the controller still ticks at 100 Hz on inputs up to 4 ticks old; its
+estimators take each sample once, and the stepper bursts of the ticks between go out
+merged with the next write.
 
 Lock step (--lockstep): the loop runs on a simulated clock — each tick starts when the
 previous one has ended, its deadline the simulated time — against `sdu hil serve --lockstep`,
@@ -116,6 +177,11 @@ pub struct RunArgs {
         allow_negative_numbers = true
     )]
     pub rate_hz: f64,
+    /// Exchange with the PLC at this rate [Hz] (default: every tick): the tick rate over a
+    /// whole number, for a PLC that cannot answer a read and a write within one tick; the
+    /// controller keeps its rates.
+    #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
+    pub io_rate_hz: Option<f64>,
     /// SCHED_FIFO, mlockall (and --cpu pinning) for the loop; reported if refused, never required.
     #[arg(long)]
     pub realtime: bool,
@@ -190,25 +256,47 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
             )));
         }
         io.modbus.timeout_s = guard;
-    } else if 2.0 * io.modbus.timeout_s >= tick_s {
-        let fits_hz = (0.5 / io.modbus.timeout_s / 100.0).floor() * 100.0;
+    }
+    // The exchange every `every` ticks (--io-rate-hz): a whole number of ticks.
+    let rate_hz = 1.0 / tick_s;
+    let io_rate_hz = a.io_rate_hz.unwrap_or(rate_hz);
+    let every_f = rate_hz / io_rate_hz;
+    if !(io_rate_hz.is_finite() && io_rate_hz > 0.0)
+        || every_f < 1.0 - 1e-9
+        || (every_f - every_f.round()).abs() > 1e-6
+        || every_f.round() > MAX_TICKS_PER_EXCHANGE as f64
+    {
         return Err(Failure::input(anyhow!(
-            "--rate-hz {}: two exchanges per tick (read, write) may take 2 × io.modbus.timeout_s = {} s, not less than the tick of {} s; {}",
+            "--io-rate-hz {}: the exchange runs every whole number of controller ticks, at most {MAX_TICKS_PER_EXCHANGE}: the tick rate {} Hz over 1, 2, 3, … (e.g. {} Hz)",
+            sdu_params::Num(io_rate_hz),
+            sdu_params::Num(rate_hz),
+            sdu_params::Num(rate_hz / 2.0)
+        )));
+    }
+    let every = every_f.round() as u64;
+    let io_period_s = every as f64 * tick_s;
+    if !a.lockstep && 2.0 * io.modbus.timeout_s >= io_period_s {
+        // The fewest ticks per exchange whose period holds two timeouts.
+        let need = (2.0 * io.modbus.timeout_s / tick_s).floor() as u64 + 1;
+        let fits = if need <= MAX_TICKS_PER_EXCHANGE {
+            format!(
+                "exchange at --io-rate-hz {} or lower (the controller keeps its {} Hz; the tick rate over {need} or more), or set io.modbus.timeout_s below {} s",
+                sdu_params::Num(rate_hz / need as f64),
+                sdu_params::Num(rate_hz),
+                sdu_params::Num(io_period_s / 2.0)
+            )
+        } else {
+            format!(
+                "set io.modbus.timeout_s below {} s",
+                sdu_params::Num(io_period_s / 2.0)
+            )
+        };
+        return Err(Failure::input(anyhow!(
+            "--rate-hz {} with --io-rate-hz {}: an exchange (read, write) may take 2 × io.modbus.timeout_s = {} s, not less than its period of {} s; {fits}",
             sdu_params::Num(a.rate_hz),
+            sdu_params::Num(io_rate_hz),
             sdu_params::Num(2.0 * io.modbus.timeout_s),
-            sdu_params::Num(tick_s),
-            if fits_hz >= 100.0 {
-                format!(
-                    "run at --rate-hz {} or lower, or set io.modbus.timeout_s below {} s",
-                    sdu_params::Num(fits_hz),
-                    sdu_params::Num(tick_s / 2.0)
-                )
-            } else {
-                format!(
-                    "set io.modbus.timeout_s below {} s",
-                    sdu_params::Num(tick_s / 2.0)
-                )
-            }
+            sdu_params::Num(io_period_s),
         )));
     }
     if let Some(d) = a.duration
@@ -260,17 +348,31 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
         RunClock::Monotonic(MonotonicClock)
     };
     init_log(a.log_format);
+    // Exchanging at a lower rate on the wall clock: the link on its own thread, so the loop
+    // keeps its deadlines; in lock step it stays on the loop's (deterministic).
+    let (link, every_tick) = if every > 1 && !a.lockstep {
+        let task = sdu_runtime::IoTask::start(link, period * every as u32).map_err(Failure::run)?;
+        (Link::Task(task), 1)
+    } else {
+        (Link::Direct(link), every)
+    };
     let mut rt = Runtime::new(
         controller,
         sdu_runtime::DryRun::new(link, a.dry_run),
         clock,
         period,
-    );
+    )
+    .with_exchange_every(every_tick);
     rt.stop_on_signals().map_err(Failure::run)?;
     crate::output::stderr(&format!(
-        "sdu run: {} at {} Hz{}{}{}\n",
+        "sdu run: {} at {} Hz{}{}{}{}\n",
         addr,
         sdu_params::Num(1.0 / tick_s),
+        if every > 1 {
+            format!(", exchanging at {} Hz", sdu_params::Num(io_rate_hz))
+        } else {
+            String::new()
+        },
         match (a.lockstep, a.dry_run) {
             (true, true) => " (lock step, simulated clock; dry run: nothing written)",
             (true, false) => " (lock step, simulated clock)",
@@ -323,8 +425,7 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
     if let Some(r) = recorder {
         r.finish().map_err(Failure::run)?;
     }
-    let s = rt.controller.status();
-    let link = rt.io.io.stats();
+    let s = *rt.controller.status();
     let mut faults: Vec<String> = rt
         .controller
         .faults()
@@ -337,12 +438,29 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
         }
     }
     out!("{}", rt.stats.text());
+    let loop_stats = rt.stats.json();
     if a.dry_run {
         outln!(
             "dry run: {} output frames withheld, nothing written to the PLC",
             rt.io.withheld
         );
     }
+    let exchange_times = match &rt.io.io {
+        Link::Task(t) => Some(t.exchange_times()),
+        Link::Direct(_) => None,
+    };
+    if let Some((r, w)) = &exchange_times {
+        outln!(
+            "exchange on the I/O thread: read of the input image: {}; write of the output image: {}",
+            r.summary(),
+            w.summary()
+        );
+    }
+    let modbus = rt.into_io().io.into_modbus();
+    let link = modbus
+        .as_ref()
+        .map(sdu_io::ModbusUnitIo::stats)
+        .unwrap_or_default();
     outln!(
         "ended: {ended:?}; controller: state {:?}, reaction {:?}, faults [{}], {} overruns seen; link: {} exchanges, {} failed ({} bridged; {} reads, {} writes), {} reconnects{}",
         s.state,
@@ -355,13 +473,18 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
         link.read_failures,
         link.write_failures,
         link.reconnects,
-        rt.io
-            .io
-            .last_error()
+        modbus
+            .as_ref()
+            .and_then(sdu_io::ModbusUnitIo::last_error)
             .map_or(String::new(), |e| format!(", last error: {e}"))
     );
     if let Some(p) = &a.stats {
-        let mut doc = rt.stats.json();
+        let mut doc = loop_stats;
+        if let Some((r, w)) = &exchange_times {
+            // The loop's read and write only hand over; the exchange's own times.
+            doc["exchange_read"] = r.json();
+            doc["exchange_write"] = w.json();
+        }
         doc["rate_hz"] = serde_json::json!(1.0 / tick_s);
         doc["link"] = serde_json::json!(link);
         let text = serde_json::to_string_pretty(&doc).map_err(Failure::run)? + "\n";

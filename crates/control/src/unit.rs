@@ -272,6 +272,10 @@ pub struct UnitController {
     drive_acc_s: f64,
     drive_dt_s: f64,
     level_acc_s: f64,
+    /// Time since the last fresh sample (the pot, accelerometer, alarm and LED estimators').
+    sample_acc_s: f64,
+    /// Drive time since the hall estimator's last sample.
+    hall_acc_s: f64,
     monitor: bool,
     body: Option<BodyMotion>,
     drive: DriveOutput,
@@ -303,6 +307,8 @@ impl UnitController {
             drive_acc_s: 0.0,
             drive_dt_s: 0.0,
             level_acc_s: 0.0,
+            sample_acc_s: 0.0,
+            hall_acc_s: 0.0,
             monitor: false,
             body: None,
             drive: wheel.last(),
@@ -337,7 +343,7 @@ impl UnitController {
         self.faults.set(FaultCode::LoopOverrun, timing.overrun);
         self.faults
             .set(FaultCode::LoopOverrunPersistent, timing.persistent);
-        self.sense(inputs, demand.reset, timing.dt_s, sched);
+        self.sense(inputs, demand.reset, timing.dt_s, sched, true);
         let out = self.act(demand, timing.dt_s, sched);
         self.tick = self.tick.wrapping_add(1);
         out
@@ -346,37 +352,59 @@ impl UnitController {
     /// Phase 1 of a tick: condition the inputs, update the unit's fault conditions and, on
     /// a `reset` request (edge), clear the latches whose conditions are gone (re-homing the
     /// plunger after a stepper fault). Returns the worst reaction of the unit's own faults.
-    pub fn sense(&mut self, i: &UnitInputs, reset: bool, dt_s: f64, sched: Schedule) -> Reaction {
+    ///
+    /// `fresh`: the frame was read this tick. On a tick without a new sample (the I/O
+    /// exchanges at a lower rate than the controller ticks, `sdu run --io-rate-hz`) the
+    /// sample-based estimators — pot, accelerometer, alarm and LED counts, hall speed — are
+    /// not fed the repeated values (a repeated hall count would read as a stopped wheel, a
+    /// pot jump spread over several ticks as an implausible one); the next fresh sample is
+    /// taken with the whole time since the last. The tasks themselves keep their rates.
+    pub fn sense(
+        &mut self,
+        i: &UnitInputs,
+        reset: bool,
+        dt_s: f64,
+        sched: Schedule,
+        fresh: bool,
+    ) -> Reaction {
         use FaultCode::*;
-        let stroke = self.pot.update(i.pot_v, dt_s);
-        let ps = self.pot.status();
-        self.faults.set(PotOpen, ps.open);
-        self.faults.set(PotShort, ps.short);
-        self.faults.set(PotImplausible, ps.implausible);
-        self.body = match self.accel.as_mut() {
-            Some(a) => a.update(i.accel_v, dt_s),
-            None => None,
-        };
-        let accel_bad = match &self.accel {
-            Some(a) => {
-                a.out_of_range() || i.accel_v.is_none() || i.io_errors.contains(Channel::Accel)
-            }
-            None => false,
-        };
-        self.faults.set(AccelOutOfRange, accel_bad);
-        self.alarm_count = if i.stepper_alarm {
-            self.alarm_count.saturating_add(1)
+        self.sample_acc_s += dt_s;
+        let stroke = if fresh {
+            let sample_dt_s = self.sample_acc_s;
+            self.sample_acc_s = 0.0;
+            let stroke = self.pot.update(i.pot_v, sample_dt_s);
+            let ps = self.pot.status();
+            self.faults.set(PotOpen, ps.open);
+            self.faults.set(PotShort, ps.short);
+            self.faults.set(PotImplausible, ps.implausible);
+            self.body = match self.accel.as_mut() {
+                Some(a) => a.update(i.accel_v, sample_dt_s),
+                None => None,
+            };
+            let accel_bad = match &self.accel {
+                Some(a) => {
+                    a.out_of_range() || i.accel_v.is_none() || i.io_errors.contains(Channel::Accel)
+                }
+                None => false,
+            };
+            self.faults.set(AccelOutOfRange, accel_bad);
+            self.alarm_count = if i.stepper_alarm {
+                self.alarm_count.saturating_add(1)
+            } else {
+                0
+            };
+            self.faults.set(
+                StepperAlarm,
+                self.alarm_count >= self.params.stepper_alarm_samples.max(1),
+            );
+            let motor = self.blink.update(i.motor_fault_led, sample_dt_s);
+            self.faults.set_motor(motor);
+            stroke
         } else {
-            0
+            self.status.stroke
         };
-        self.faults.set(
-            StepperAlarm,
-            self.alarm_count >= self.params.stepper_alarm_samples.max(1),
-        );
         self.faults
             .set(StepperPositionLost, self.stepper.position_lost());
-        let motor = self.blink.update(i.motor_fault_led, dt_s);
-        self.faults.set_motor(motor);
         self.faults
             .set(LevellingTimeout, self.levelling.timed_out());
         let io = i.io_errors.contains(Channel::Hall)
@@ -389,8 +417,10 @@ impl UnitController {
         if sched.drive {
             self.drive_dt_s = self.drive_acc_s;
             self.drive_acc_s = 0.0;
-            if !i.io_errors.contains(Channel::Hall) {
-                self.hall.update(i.hall_count, self.drive_dt_s);
+            self.hall_acc_s += self.drive_dt_s;
+            if fresh && !i.io_errors.contains(Channel::Hall) {
+                self.hall.update(i.hall_count, self.hall_acc_s);
+                self.hall_acc_s = 0.0;
             }
         }
         self.status.stroke = stroke;

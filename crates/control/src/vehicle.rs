@@ -103,6 +103,9 @@ pub struct VehicleInputs {
     pub reset: bool,
     /// The PLC's supervision of the link, as the link judged it (none without a PLC).
     pub plc: PlcLink,
+    /// The unit frames were read this tick (false: the I/O exchanges at a lower rate and
+    /// these are the last ones read; see `UnitController::sense`).
+    pub fresh: bool,
 }
 
 impl VehicleInputs {
@@ -116,6 +119,7 @@ impl VehicleInputs {
             stop: false,
             reset: false,
             plc: PlcLink::HEALTHY,
+            fresh: true,
         }
     }
 }
@@ -278,7 +282,7 @@ impl VehicleController {
         // Units sense; combined reaction.
         let mut reaction = self.faults.reaction();
         for (u, ui) in self.units.iter_mut().zip(inputs.units.iter()) {
-            reaction = reaction.max(u.sense(ui, reset, dt, sched));
+            reaction = reaction.max(u.sense(ui, reset, dt, sched, inputs.fresh));
         }
 
         // Run request.

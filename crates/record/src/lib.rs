@@ -14,7 +14,7 @@
 //!
 //! | topic | schema | what |
 //! |---|---|---|
-//! | `/sdu/inputs` | `sdu.Inputs` | `tick`, `dt_s` (the time step the controller was given), `units`: four of `{pot_v, accel_fitted, accel_v, hall_count, stepper_monitor, stepper_alarm, motor_fault_led, io_errors}` |
+//! | `/sdu/inputs` | `sdu.Inputs` | `tick`, `dt_s` (the time step the controller was given), `fresh` (read this tick; false between exchanges at a lower I/O rate; schema 2, true when absent), `units`: four of `{pot_v, accel_fitted, accel_v, hall_count, stepper_monitor, stepper_alarm, motor_fault_led, io_errors}` |
 //! | `/sdu/command` | `sdu.Command` | `tick`, `command` (`{vx_m_s, vy_m_s, wz_rad_s}` or null: none this tick), `estop`, `start`, `stop`, `reset`, `plc_watchdog_tripped`, `plc_heartbeat_lost` (the PLC's evidence as the link judged it; schema 2, false when absent) |
 //! | `/sdu/outputs` | `sdu.Outputs` | `tick`, `units`: four of `{stepper_pulses, stepper_rate_steps_per_s, stepper_closing, stepper_enable, fill_valve, vent_valve, throttle_v, motor_reverse, brake_low, brake_high, e_lock}` |
 //!
@@ -289,6 +289,15 @@ pub struct InputsMsg {
     pub dt_s: f64,
     /// FL, FR, RL, RR.
     pub units: [UnitInputsMsg; 4],
+    /// The frames were read this tick (schema 2; absent in a version 1 file, where every
+    /// tick read: true). False on the ticks between exchanges (`sdu run --io-rate-hz`).
+    #[serde(default = "read_this_tick")]
+    pub fresh: bool,
+}
+
+/// A version 1 tick read its frames.
+fn read_this_tick() -> bool {
+    true
 }
 
 /// `/sdu/command`.
@@ -349,7 +358,8 @@ fn schema(topic: &str) -> serde_json::Value {
     let four = |item: serde_json::Value| json!({"type": "array", "items": item, "minItems": 4, "maxItems": 4});
     match topic {
         INPUTS_TOPIC => json!({"type": "object", "properties": {
-            "tick": {"type": "integer"}, "dt_s": {"type": "number"}, "units": four(unit_in)}}),
+            "tick": {"type": "integer"}, "dt_s": {"type": "number"}, "units": four(unit_in),
+            "fresh": {"type": "boolean"}}}),
         COMMAND_TOPIC => json!({"type": "object", "properties": {
             "tick": {"type": "integer"},
             "command": {"type": ["object", "null"], "properties": {
@@ -582,6 +592,7 @@ impl<W: Write + Seek> Recorder<W> {
             tick,
             dt_s,
             units: inputs.units.each_ref().map(UnitInputsMsg::from),
+            fresh: inputs.fresh,
         };
         let command_msg = CommandMsg {
             tick,
@@ -889,6 +900,7 @@ pub fn read_bytes(bytes: &[u8], name: &str) -> Result<Recording, RecordError> {
         };
         let mut vi = VehicleInputs::at_rest(0.0);
         vi.units = i.units.each_ref().map(UnitInputs::from);
+        vi.fresh = i.fresh;
         vi.command = c.command.map(|t| Twist {
             vx_m_s: t.vx_m_s,
             vy_m_s: t.vy_m_s,
@@ -1047,6 +1059,7 @@ mod tests {
             tick: 1,
             dt_s: 1e-3,
             units: vi.units.each_ref().map(UnitInputsMsg::from),
+            fresh: true,
         };
         let data = serde_json::to_vec(&msg).expect("json");
         let header = mcap::records::MessageHeader {

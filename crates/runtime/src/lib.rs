@@ -13,6 +13,7 @@
 pub mod clock;
 pub mod commands;
 pub mod events;
+pub mod io_task;
 pub mod realtime;
 pub mod runloop;
 pub mod stats;
@@ -20,6 +21,7 @@ pub mod stats;
 pub use clock::{Clock, MonotonicClock, RunClock, SteppedClock};
 pub use commands::{AllOf, CommandScript, CommandSource, Polled, UdpCommands};
 pub use events::{EventWatch, RunEvent};
+pub use io_task::IoTask;
 pub use runloop::{
     DryRun, Ended, Frame, LinkCounters, Runtime, TickRecord, VehicleIo, stop_on_signals,
 };

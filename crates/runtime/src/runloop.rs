@@ -6,6 +6,14 @@
 //! caller's flag) it writes the immediate-stop outputs, waits one period, writes
 //! everything off, and returns.
 //!
+//! The exchange may run at a lower rate than the controller (`with_exchange_every(n)`:
+//! a PLC that answers in one of its own 10–20 ms cycles cannot do a read and a write in a
+//! 10 ms tick): every `n`-th tick reads, steps and writes; the ticks between step the
+//! controller at its rate on the last frame, marked not fresh (its estimators take no
+//! repeated sample: `UnitController::sense`), and their stepper bursts go out with the next
+//! write, merged. The controller's rates stay; its inputs are up to `n` ticks old, its outputs
+//! reach the PLC up to `n − 1` ticks late.
+//!
 //! A *held* frame (the link bridged a lost read, `io.modbus.hold_s`) is not stepped on:
 //! its inputs are the last good image again, and a controller stepped on them would read
 //! a frozen hall count as a stopped wheel and wind its speed loop up. The tick writes the
@@ -41,6 +49,9 @@ pub struct Frame {
     pub plc: PlcLink,
     /// The inputs are not this tick's (the link bridged a lost read): hold the outputs.
     pub held: bool,
+    /// A new frame (false: the last one again, from an I/O that exchanges at its own rate,
+    /// [`crate::IoTask`]); the controller takes no repeated sample.
+    pub fresh: bool,
 }
 
 /// The vehicle's I/O as the loop uses it: all inputs at once, all outputs at once. A
@@ -61,6 +72,9 @@ pub trait VehicleIo {
     fn last_error(&self) -> Option<&str> {
         None
     }
+    /// Return once every output written so far has reached the I/O (an I/O that writes on
+    /// a thread of its own waits for it; the others have written already).
+    fn flush(&mut self) {}
 }
 
 /// The counters of a link, as the loop reports them with each tick.
@@ -119,6 +133,9 @@ impl<I: VehicleIo> VehicleIo for DryRun<I> {
     fn last_error(&self) -> Option<&str> {
         self.io.last_error()
     }
+    fn flush(&mut self) {
+        self.io.flush();
+    }
 }
 
 impl VehicleIo for ModbusUnitIo {
@@ -129,6 +146,7 @@ impl VehicleIo for ModbusUnitIo {
             panel: i.panel,
             plc: self.plc_link(),
             held: self.held(),
+            fresh: true,
         }
     }
 
@@ -153,6 +171,28 @@ impl VehicleIo for ModbusUnitIo {
     fn last_error(&self) -> Option<&str> {
         ModbusUnitIo::last_error(self)
     }
+}
+
+/// `now`'s outputs carrying, per unit, the stepper pulses of `pending` too (the bursts of the
+/// ticks since the last write): the net count in its direction, at the faster rate. The
+/// PLC emits the sum in one burst, so the plunger ends where the ticks' bursts would have
+/// put it.
+pub(crate) fn merge_bursts(pending: &[UnitOutputs; 4], now: &[UnitOutputs; 4]) -> [UnitOutputs; 4] {
+    let mut o = *now;
+    for (u, p) in o.iter_mut().zip(pending) {
+        if p.stepper_pulses == 0 {
+            continue;
+        }
+        let signed = |x: &UnitOutputs| {
+            let n = i32::from(x.stepper_pulses);
+            if x.stepper_closing { n } else { -n }
+        };
+        let net = signed(p) + signed(u);
+        u.stepper_closing = net > 0 || (net == 0 && u.stepper_closing);
+        u.stepper_pulses = u16::try_from(net.unsigned_abs()).unwrap_or(u16::MAX);
+        u.stepper_rate_steps_per_s = u.stepper_rate_steps_per_s.max(p.stepper_rate_steps_per_s);
+    }
+    o
 }
 
 /// The outputs of a held tick: the last ones, without a new stepper burst.
@@ -214,6 +254,7 @@ pub struct Runtime<C: Clock, I: VehicleIo> {
     stop: Arc<AtomicBool>,
     /// Latency and overrun counters.
     pub stats: LoopStats,
+    exchange_every: u64,
 }
 
 /// Raise `flag` on SIGINT and SIGTERM instead of ending the process: the one way every
@@ -237,6 +278,7 @@ impl<C: Clock, I: VehicleIo> Runtime<C, I> {
             period,
             stop: Arc::new(AtomicBool::new(false)),
             stats: LoopStats::default(),
+            exchange_every: 1,
         }
     }
 
@@ -265,6 +307,15 @@ impl<C: Clock, I: VehicleIo> Runtime<C, I> {
         // Before the first step nothing may move: a held first frame writes this.
         let mut last_out = [UnitOutputs::IMMEDIATE_STOP; 4];
         let mut last_dt_s = self.period.as_secs_f64();
+        let mut ran: u64 = 0;
+        let mut last_frame = Frame {
+            units: [UnitInputs::at_rest(f64::NAN); 4],
+            panel: PanelInputs::default(),
+            plc: PlcLink::HEALTHY,
+            held: false,
+            fresh: false,
+        };
+        let mut pending = [UnitOutputs::OFF; 4];
         let ended = loop {
             if self.stop.load(Ordering::Relaxed) {
                 break Ended::StopRequested;
@@ -276,11 +327,23 @@ impl<C: Clock, I: VehicleIo> Runtime<C, I> {
             self.clock.sleep_until(origin + deadline);
             let woke = self.clock.now().saturating_sub(origin);
             self.stats.wake(woke.saturating_sub(deadline));
-            let read_from = self.clock.now();
-            let frame = self.io.read();
-            self.stats
-                .read
-                .add(self.clock.now().saturating_sub(read_from));
+            // The exchange ticks: every `exchange_every`-th tick run (module docs).
+            let exchange = ran.is_multiple_of(self.exchange_every);
+            ran += 1;
+            let frame = if exchange {
+                let read_from = self.clock.now();
+                let f = self.io.read();
+                self.stats
+                    .read
+                    .add(self.clock.now().saturating_sub(read_from));
+                last_frame = f;
+                f
+            } else {
+                Frame {
+                    held: false,
+                    ..last_frame
+                }
+            };
             let out = if frame.held {
                 self.stats.held += 1;
                 held_outputs(&last_out)
@@ -299,15 +362,23 @@ impl<C: Clock, I: VehicleIo> Runtime<C, I> {
                 inputs.stop = frame.panel.stop || polled.stop;
                 inputs.reset = frame.panel.reset || polled.reset;
                 inputs.plc = frame.plc;
+                inputs.fresh = exchange && frame.fresh;
                 last_dt_s = dt.as_secs_f64();
                 self.controller.step(&inputs, last_dt_s).units
             };
             last_out = out;
-            let write_from = self.clock.now();
-            self.io.write(&out);
-            self.stats
-                .write
-                .add(self.clock.now().saturating_sub(write_from));
+            // Between exchanges the tick's stepper bursts are kept for the next write.
+            let burst = merge_bursts(&pending, &out);
+            if exchange {
+                let write_from = self.clock.now();
+                self.io.write(&burst);
+                self.stats
+                    .write
+                    .add(self.clock.now().saturating_sub(write_from));
+                pending = [UnitOutputs::OFF; 4];
+            } else {
+                pending = burst;
+            }
             each(&TickRecord {
                 tick: self.stats.ticks - 1,
                 dt_s: last_dt_s,
@@ -341,11 +412,61 @@ impl<C: Clock, I: VehicleIo> Runtime<C, I> {
         ended
     }
 
-    /// The immediate-stop outputs, one period, then everything off.
+    /// Exchange with the I/O only every `n`-th tick (module docs; `sdu run --io-rate-hz`);
+    /// 1 (the default) is every tick.
+    pub fn with_exchange_every(mut self, n: u64) -> Self {
+        self.exchange_every = n.max(1);
+        self
+    }
+
+    /// The immediate-stop outputs, one period, then everything off (each written through).
     pub fn shutdown(&mut self) {
         self.io.write(&[UnitOutputs::IMMEDIATE_STOP; 4]);
+        self.io.flush();
         let now = self.clock.now();
         self.clock.sleep_until(now + self.period);
         self.io.write(&[UnitOutputs::OFF; 4]);
+        self.io.flush();
+    }
+
+    /// The I/O back (after [`Runtime::run`]).
+    pub fn into_io(self) -> I {
+        self.io
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn burst(pulses: u16, closing: bool, rate: f64) -> [UnitOutputs; 4] {
+        let mut o = [UnitOutputs::OFF; 4];
+        o[0].stepper_pulses = pulses;
+        o[0].stepper_closing = closing;
+        o[0].stepper_rate_steps_per_s = rate;
+        o
+    }
+
+    #[test]
+    fn bursts_between_exchanges_merge_to_their_net_count_at_the_faster_rate() {
+        // Same direction: the sum.
+        let m = merge_bursts(&burst(7, true, 800.0), &burst(5, true, 1000.0));
+        assert_eq!(
+            (
+                m[0].stepper_pulses,
+                m[0].stepper_closing,
+                m[0].stepper_rate_steps_per_s
+            ),
+            (12, true, 1000.0)
+        );
+        // Opposite directions: the net, in the direction of the larger.
+        let m = merge_bursts(&burst(7, true, 800.0), &burst(10, false, 600.0));
+        assert_eq!((m[0].stepper_pulses, m[0].stepper_closing), (3, false));
+        // Nothing pending: this tick's burst as it is; other units untouched.
+        let now = burst(4, false, 500.0);
+        assert_eq!(merge_bursts(&[UnitOutputs::OFF; 4], &now), now);
+        let m = merge_bursts(&burst(3, true, 900.0), &[UnitOutputs::OFF; 4]);
+        assert_eq!((m[0].stepper_pulses, m[0].stepper_closing), (3, true));
+        assert_eq!(m[1], UnitOutputs::OFF);
     }
 }

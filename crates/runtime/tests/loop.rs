@@ -41,6 +41,7 @@ impl VehicleIo for PlantIo<'_> {
             panel: Default::default(),
             plc: sdu_hal::PlcLink::HEALTHY,
             held: false,
+            fresh: true,
         };
         self.last = Some(f);
         f
@@ -124,6 +125,7 @@ impl VehicleIo for Null {
             panel: Default::default(),
             plc: sdu_hal::PlcLink::HEALTHY,
             held: false,
+            fresh: true,
         }
     }
     fn write(&mut self, o: &[UnitOutputs; 4]) {
@@ -293,4 +295,54 @@ fn a_bridged_stall_holds_the_outputs_and_the_speed_loop_does_not_wind_up() {
         "stepping on the frozen count: {wound_v} V; held {held_v} V; no stall {clean_v} V"
     );
     assert_eq!(reaction, "none");
+}
+
+/// An I/O that counts its reads and keeps its writes.
+#[derive(Default)]
+struct Counting {
+    reads: u64,
+    writes: Vec<[UnitOutputs; 4]>,
+}
+
+impl VehicleIo for Counting {
+    fn read(&mut self) -> Frame {
+        self.reads += 1;
+        Frame {
+            units: [sdu_hal::UnitInputs::at_rest(5.0); 4],
+            panel: Default::default(),
+            plc: sdu_hal::PlcLink::HEALTHY,
+            held: false,
+            fresh: true,
+        }
+    }
+    fn write(&mut self, o: &[UnitOutputs; 4]) {
+        self.writes.push(*o);
+    }
+}
+
+#[test]
+fn exchanging_every_fourth_tick_reads_and_writes_once_per_four_and_the_controller_keeps_its_rate() {
+    let setup = setup();
+    let controller =
+        sdu_control::vehicle::VehicleController::new(setup.control).expect("controller");
+    let mut rt = Runtime::new(
+        controller,
+        Counting::default(),
+        SteppedClock::default(),
+        Duration::from_millis(1),
+    )
+    .with_exchange_every(4);
+    let mut script = CommandScript::parse("0s:vx=0").expect("script");
+    let mut fresh = Vec::new();
+    rt.run(&mut script, Some(Duration::from_millis(100)), |t| {
+        fresh.push(t.inputs.fresh);
+    });
+    // 100 ticks stepped (the controller's rate), 25 exchanges, plus the stop's two writes.
+    assert_eq!(fresh.len(), 100);
+    assert_eq!(rt.controller.tick(), 100);
+    assert_eq!(rt.io.reads, 25);
+    assert_eq!(rt.io.writes.len(), 25 + 2);
+    for (k, f) in fresh.iter().enumerate() {
+        assert_eq!(*f, k % 4 == 0, "tick {k}");
+    }
 }

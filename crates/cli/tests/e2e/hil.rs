@@ -31,20 +31,25 @@ use std::process::{Child, Command, Stdio};
 /// How the two processes keep time.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Pacing {
-    /// One simulated clock (`--lockstep` on both).
-    LockStep,
+    /// One simulated clock (`--lockstep` on both), the controller at 100 Hz exchanging with
+    /// the PLC at this rate [Hz] (`sdu run --io-rate-hz`; the HIL's `--rate-hz`).
+    LockStep(u32),
     /// Each its own wall clock.
     WallClock,
 }
+
+/// The lock step at sdu run's defaults: an exchange every 10 ms tick.
+const LOCK_STEP: Pacing = Pacing::LockStep(100);
 
 /// Start `sdu hil serve` on a free loopback port; returns the child and its address.
 fn serve(pacing: Pacing, args: &[&str]) -> (Child, String) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_sdu"))
         .args(["hil", "serve", "--listen", "127.0.0.1:0"])
-        .args(if pacing == Pacing::LockStep {
-            &["--lockstep"][..]
-        } else {
-            &[]
+        .args(match pacing {
+            Pacing::LockStep(hz) => {
+                vec!["--lockstep".to_string(), "--rate-hz".into(), hz.to_string()]
+            }
+            Pacing::WallClock => vec![],
         })
         .args(args)
         .stdout(Stdio::piped())
@@ -121,8 +126,12 @@ fn run_controller(pacing: Pacing, addr: &str, commands: &str, duration_s: &str, 
         "--record",
         record,
     ];
+    let io_hz = match pacing {
+        Pacing::LockStep(hz) => hz.to_string(),
+        Pacing::WallClock => String::new(),
+    };
     match pacing {
-        Pacing::LockStep => args.push("--lockstep"),
+        Pacing::LockStep(_) => args.extend(["--lockstep", "--io-rate-hz", &io_hz]),
         Pacing::WallClock => args.extend(["--set", "io.modbus.hold_s=0.05"]),
     }
     let r = sdu(&args);
@@ -136,7 +145,9 @@ fn run_controller(pacing: Pacing, addr: &str, commands: &str, duration_s: &str, 
         .and_then(|(c, _)| c.split_once(" failed ("))
         .unwrap_or_else(|| panic!("no link counters in:\n{}", r.stdout));
     match pacing {
-        Pacing::LockStep => assert_eq!(counts, ("0", "0"), "failed exchanges:\n{}", r.stdout),
+        Pacing::LockStep(_) => {
+            assert_eq!(counts, ("0", "0"), "failed exchanges:\n{}", r.stdout);
+        }
         Pacing::WallClock => {
             assert_eq!(counts.0, counts.1, "unbridged link failures:\n{}", r.stdout);
         }
@@ -150,7 +161,14 @@ fn run_controller(pacing: Pacing, addr: &str, commands: &str, duration_s: &str, 
 
 #[test]
 fn load_change_levels_over_modbus_as_in_the_sil() {
-    crate::common::shared(|| load_change(Pacing::LockStep));
+    crate::common::shared(|| load_change(LOCK_STEP));
+}
+
+/// A PLC too slow for a read and a write in a 10 ms tick (one of its own 10 ms cycles per
+/// answer) is exchanged with at 25 Hz; the controller keeps its 100 Hz (docs/io.md).
+#[test]
+fn load_change_levels_with_the_plc_exchanged_at_25_hz() {
+    crate::common::shared(|| load_change(Pacing::LockStep(25)));
 }
 
 #[test]
@@ -162,7 +180,14 @@ fn wall_clock_load_change_levels_over_modbus_as_in_the_sil() {
 #[test]
 fn twist_every_wheel_keeps_contact_over_modbus_as_in_the_sil() {
     crate::common::shared(|| {
-        twist(Pacing::LockStep);
+        twist(LOCK_STEP);
+    });
+}
+
+#[test]
+fn twist_keeps_every_wheel_in_contact_with_the_plc_exchanged_at_25_hz() {
+    crate::common::shared(|| {
+        twist(Pacing::LockStep(25));
     });
 }
 
@@ -177,7 +202,7 @@ fn wall_clock_twist_every_wheel_keeps_contact_over_modbus_as_in_the_sil() {
 #[test]
 fn a_lock_step_run_is_the_same_run_twice_byte_for_byte() {
     crate::common::shared(|| {
-        let (a, b) = (twist(Pacing::LockStep), twist(Pacing::LockStep));
+        let (a, b) = (twist(LOCK_STEP), twist(LOCK_STEP));
         assert!(a.len() > 10_000, "a ground truth of {} bytes", a.len());
         assert!(a == b, "two lock-step runs of the twist world differ");
     });
@@ -366,9 +391,28 @@ fn sdu_run_refuses_what_cannot_work_naming_the_flag() {
         &[
             "--rate-hz 1000",
             "io.modbus.timeout_s",
-            "--rate-hz 100 or lower",
+            "--io-rate-hz 111.1",
+            "the tick rate over 9 or more",
         ],
     );
+    // A PLC that needs 5 ms an answer at 100 Hz: exchange at 50 Hz (the rate given is not
+    // what is suggested, and lower exchange rates are allowed).
+    bad_input(
+        &[
+            "run",
+            "--io",
+            "modbus://127.0.0.1:502",
+            "--set",
+            "io.modbus.timeout_s=0.005",
+        ],
+        &["--io-rate-hz 50 or lower", "keeps its 100 Hz"],
+    );
+    for bad in ["30", "0", "200", "-25", "nan", "5"] {
+        bad_input(
+            &["run", "--io", "modbus://127.0.0.1:502", "--io-rate-hz", bad],
+            &["--io-rate-hz", "whole number of controller ticks"],
+        );
+    }
     bad_input(
         &[
             "run",
