@@ -145,7 +145,11 @@ pub fn run(g: &GlobalOpts, cmd: &HilCmd) -> Result<(), Failure> {
                     "--rate-hz {}: in lock step a controller tick must be a whole number of PLC cycles (io.plc.cycle_s = {} s): e.g. --rate-hz {}",
                     sdu_params::Num(hz),
                     sdu_params::Num(io.plc.cycle_s),
-                    sdu_params::Num(DEFAULT_RATE_HZ)
+                    // The rate nearest the default whose tick is whole cycles.
+                    sdu_params::Num(
+                        1.0 / ((1.0 / DEFAULT_RATE_HZ / io.plc.cycle_s).round().max(1.0)
+                            * io.plc.cycle_s)
+                    )
                 )));
             }
             n.round() as u64

@@ -54,6 +54,12 @@ pub fn run(g: &GlobalOpts, a: &ReplayArgs) -> Result<(), Failure> {
                 p.display()
             )));
         }
+        if crate::output::same_file(p, &a.file) {
+            return Err(Failure::input(anyhow!(
+                "--out {}: the same file as the recording; it would be replaced",
+                p.display()
+            )));
+        }
     }
     let rec = sdu_record::read(&a.file).map_err(Failure::input)?;
     let name = a.file.display();

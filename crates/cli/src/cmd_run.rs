@@ -14,6 +14,10 @@ use std::net::SocketAddr;
 use std::path::PathBuf;
 use std::time::Duration;
 
+/// The longest `--duration` [s]: 1e10 s, 317 years (the loop counts its deadlines in
+/// nanoseconds, 584 years; anything longer is "until stopped", which is the default).
+const MAX_DURATION_S: f64 = 1e10;
+
 /// The most controller ticks per exchange (`--io-rate-hz`): the inputs are then up to 10
 /// ticks old (assumed: 100 ms at 100 Hz, the levelling's period; slower than that the drive
 /// loop would run on samples older than its own time constant).
@@ -83,10 +87,26 @@ pub enum LogFormat {
     Json,
 }
 
+/// stderr for the log: a line that cannot be written (a closed pipe, a full disk) is
+/// dropped — the daemon goes on controlling the vehicle and ends with its safe outputs; a
+/// log reader that goes away must not stop it (tracing would otherwise fall back to
+/// `eprintln!`, which panics on a closed pipe).
+struct LogSink;
+
+impl std::io::Write for LogSink {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let _ = std::io::Write::write_all(&mut std::io::stderr(), buf);
+        Ok(buf.len())
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
 /// Send the run's log to stderr in `format` (once per process; a second call keeps the first).
 fn init_log(format: LogFormat) {
     let b = tracing_subscriber::fmt()
-        .with_writer(std::io::stderr)
+        .with_writer(|| LogSink)
         .with_target(false)
         .with_ansi(false)
         .with_max_level(tracing::Level::INFO);
@@ -249,6 +269,14 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
                 "--lockstep with --realtime: a simulated clock does not sleep; real-time scheduling cannot apply"
             )));
         }
+        if let Some(o) = cfg.origin("io.modbus.timeout_s")
+            && !matches!(o, sdu_config::Origin::Default)
+        {
+            return Err(Failure::input(anyhow!(
+                "io.modbus.timeout_s (set by {o}) with --lockstep: in lock step the link's wall-clock timeout is --lockstep-timeout (default {} s), not io.modbus.timeout_s",
+                sdu_params::Num(LOCKSTEP_TIMEOUT_S)
+            )));
+        }
         let guard = a.lockstep_timeout.unwrap_or(LOCKSTEP_TIMEOUT_S);
         if !(guard.is_finite() && (0.001..=600.0).contains(&guard)) {
             return Err(Failure::input(anyhow!(
@@ -300,10 +328,11 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
         )));
     }
     if let Some(d) = a.duration
-        && !(d.is_finite() && d > 0.0)
+        && !(d.is_finite() && d > 0.0 && d <= MAX_DURATION_S)
     {
         return Err(Failure::input(anyhow!(
-            "--duration {d}: must be a positive number of seconds"
+            "--duration {d}: a positive number of seconds, at most {} (leave it out to run until SIGINT/SIGTERM)",
+            sdu_params::Num(MAX_DURATION_S)
         )));
     }
     let mut script = match &a.commands {
@@ -332,6 +361,32 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
     if let Some(p) = &a.record {
         crate::output::check_output_file(p)
             .map_err(|e| Failure::input(anyhow!("--record {}: {e}", p.display())))?;
+    }
+    if let Some(p) = &a.stats {
+        crate::output::check_output_file(p)
+            .map_err(|e| Failure::input(anyhow!("--stats {}: {e}", p.display())))?;
+    }
+    // No output onto an input or onto the other output (the input would be lost).
+    let inputs = [
+        ("--commands", a.commands.as_deref()),
+        ("--config", g.config.as_deref()),
+    ];
+    let outputs = [
+        ("--record", a.record.as_deref()),
+        ("--stats", a.stats.as_deref()),
+    ];
+    for (k, (oflag, o)) in outputs.iter().enumerate() {
+        let Some(o) = o else { continue };
+        for (iflag, i) in inputs.iter().chain(&outputs[k + 1..]) {
+            if let Some(i) = i
+                && crate::output::same_file(o, i)
+            {
+                return Err(Failure::input(anyhow!(
+                    "{oflag} {}: the same file as {iflag}; it would be replaced",
+                    o.display()
+                )));
+            }
+        }
     }
     let controller = sdu_control::vehicle::VehicleController::new(params)
         .map_err(|e| Failure::input(anyhow!("the controller's parameters: {e}")))?;

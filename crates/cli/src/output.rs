@@ -19,6 +19,16 @@ pub fn temp_beside(path: &Path) -> anyhow::Result<tempfile::NamedTempFile> {
 
 /// Whether a file can be written at `path` (checked before a long job, so that it is not
 /// found out at the end): not a directory, and in a directory that exists.
+/// Whether `a` and `b` name one file: the same inode where both exist, else the same
+/// absolute path (so an output that would replace an input is refused before anything runs).
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    match (std::fs::metadata(a), std::fs::metadata(b)) {
+        (Ok(x), Ok(y)) => x.dev() == y.dev() && x.ino() == y.ino(),
+        _ => std::path::absolute(a).ok() == std::path::absolute(b).ok(),
+    }
+}
+
 pub fn check_output_file(path: &Path) -> Result<(), String> {
     if let Some(why) = sdu_files::not_replaceable(path) {
         return Err(why.into());

@@ -729,6 +729,17 @@ pub const MAX_RECORDING_BYTES: u64 = 2 << 30;
 /// a damaged or unfinished file ([`Recording::skipped`] says what was left out).
 pub fn read(path: &Path) -> Result<Recording, RecordError> {
     let p = path.display().to_string();
+    // The file's type before it is opened: opening a FIFO blocks until a writer comes, and a
+    // device or a FIFO would be read twice below (the magic, then the whole).
+    if let Ok(m) = std::fs::metadata(path)
+        && !m.is_file()
+        && !m.is_dir()
+    {
+        return Err(RecordError::Format {
+            path: p,
+            message: "not a regular file (a recording is read from a file)".into(),
+        });
+    }
     // The magic first, so that a wrong file (or `/dev/zero`) is refused before it is read.
     let mut magic = [0u8; 8];
     std::io::Read::read_exact(

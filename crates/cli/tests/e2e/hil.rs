@@ -387,6 +387,17 @@ fn sdu_run_refuses_what_cannot_work_naming_the_flag() {
         &["--lockstep with --realtime"],
     );
     bad_input(
+        &[
+            "run",
+            "--io",
+            "modbus://127.0.0.1:502",
+            "--lockstep",
+            "--set",
+            "io.modbus.timeout_s=0.5",
+        ],
+        &["io.modbus.timeout_s (set by --set", "--lockstep-timeout"],
+    );
+    bad_input(
         &["run", "--io", "modbus://127.0.0.1:502", "--rate-hz", "1000"],
         &[
             "--rate-hz 1000",
@@ -446,6 +457,17 @@ fn sdu_run_refuses_what_cannot_work_naming_the_flag() {
     bad_input(
         &["hil", "serve", "--lockstep", "--rate-hz", "300"],
         &["--rate-hz 300", "whole number of PLC cycles"],
+    );
+    // The suggestion works for the cycle configured (3 ms: 3 cycles, 111.1 Hz).
+    bad_input(
+        &[
+            "hil",
+            "serve",
+            "--lockstep",
+            "--set",
+            "io.plc.cycle_s=0.003",
+        ],
+        &["--rate-hz 100", "e.g. --rate-hz 111.1"],
     );
 }
 
@@ -695,6 +717,84 @@ fn a_dry_run_reads_and_steps_and_writes_nothing() {
         sdu(&["replay", &rec])
             .expect_code(0)
             .stdout_has(&["30 ticks replayed"]);
+        server.stop().expect("server");
+    })
+}
+
+#[test]
+fn sdu_run_and_replay_refuse_to_replace_their_inputs_and_impossible_durations() {
+    use crate::common::bad_input;
+    let d = TempDir::new("run-same-file");
+    let script = d.file_arg("c.txt", "0s:vx=0\n");
+    let io = ["run", "--io", "modbus://127.0.0.1:502"];
+    for extra in [
+        vec!["--commands", &script, "--record", &script],
+        vec!["--commands", &script, "--stats", &script],
+    ] {
+        let args: Vec<&str> = io.iter().copied().chain(extra).collect();
+        bad_input(&args, &["the same file as --commands", "would be replaced"]);
+    }
+    let both = d.path("r.mcap");
+    bad_input(
+        &[&io[..], &["--record", &both, "--stats", &both]].concat(),
+        &["--record", "the same file as --stats"],
+    );
+    // The place of --stats is checked before the run, as --record's is.
+    bad_input(
+        &[&io[..], &["--stats", "/nonexistent-sdu-dir/s.json"]].concat(),
+        &["--stats /nonexistent-sdu-dir/s.json"],
+    );
+    for long in ["1e20", "1e300", "2e10"] {
+        bad_input(
+            &[&io[..], &["--duration", long]].concat(),
+            &["--duration", "at most 1e10"],
+        );
+    }
+    // replay: the trace onto the recording, and a FIFO (which must not block).
+    let rec = d.file_arg("x.csv", "not a recording");
+    bad_input(
+        &["replay", &rec, "--out", &rec],
+        &["the same file as the recording"],
+    );
+    let fifo = d.path("f.mcap");
+    let made = Command::new("mkfifo").arg(&fifo).status().expect("mkfifo");
+    assert!(made.success());
+    bad_input(&["replay", &fifo], &["not a regular file"]);
+}
+
+#[test]
+fn a_closed_log_pipe_does_not_stop_the_daemon_it_ends_with_its_safe_outputs() {
+    crate::common::shared(|| {
+        let (server, bank, _plc) = bank_plc(true);
+        let mut child = Command::new(env!("CARGO_BIN_EXE_sdu"))
+            .args([
+                "run",
+                "--lockstep",
+                "--io",
+                &format!("modbus://{}", server.addr()),
+                "--duration",
+                "2",
+            ])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("start sdu run");
+        // The log's reader goes away at once: every line written after is a closed pipe.
+        drop(child.stderr.take());
+        let out = child.wait_with_output().expect("exit");
+        assert_ne!(out.status.code(), Some(101), "a panic");
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(stdout.contains("ended: Duration"), "{stdout}");
+        let writes = bank.take_writes();
+        let io = *sdu_config::Config::thesis_default().expect("default").io();
+        let (_, ospan) = io.map.images();
+        let last = writes.last().expect("writes");
+        let (o, _) = io.map.decode_outputs(ospan.start, &last.1);
+        assert_eq!(
+            o,
+            [sdu_hal::UnitOutputs::OFF; 4],
+            "everything off at the end"
+        );
         server.stop().expect("server");
     })
 }
