@@ -44,8 +44,10 @@ mod channel;
 mod frames;
 mod pins;
 mod traits;
+mod vehicle;
 
 pub use channel::{Channel, ChannelSet, IoErrorKind};
 pub use frames::{PlcLink, UnitInputs, UnitOutputs};
 pub use pins::UnitPins;
 pub use traits::{AnalogIn, AnalogOut, DigitalIn, DigitalOut, PulseCounter, PulseTrain, UnitIo};
+pub use vehicle::{Frame, LinkCounters, PanelInputs, VehicleIo};

@@ -15,18 +15,7 @@
 use crate::map::{RegisterMap, UNITS};
 use sdu_hal::{Channel, ChannelSet, UnitInputs, UnitOutputs};
 
-/// The vehicle-level inputs the PLC serves beside the units'.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub struct PanelInputs {
-    /// The e-stop chain is open.
-    pub estop_open: bool,
-    /// Start request.
-    pub start: bool,
-    /// Stop request.
-    pub stop: bool,
-    /// Fault reset request.
-    pub reset: bool,
-}
+pub use sdu_hal::PanelInputs;
 
 /// The PLC's own state, from the input image.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]

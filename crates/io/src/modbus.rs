@@ -552,3 +552,40 @@ impl UnitIo for UnitPort<'_> {
         if bad.is_empty() { Ok(()) } else { Err(bad) }
     }
 }
+
+/// The link as a control loop drives it (`sdu-runtime`): the whole image read, the whole
+/// image written, once per exchange.
+impl sdu_hal::VehicleIo for ModbusUnitIo {
+    fn read(&mut self) -> sdu_hal::Frame {
+        let i = *self.read_all();
+        sdu_hal::Frame {
+            units: i.units,
+            panel: i.panel,
+            plc: self.plc_link(),
+            held: self.held(),
+            fresh: true,
+        }
+    }
+
+    fn write(&mut self, outputs: &[UnitOutputs; 4]) {
+        for (u, o) in outputs.iter().enumerate() {
+            self.stage(u, o);
+        }
+        // A failed write is reported in the next read's `io_errors`.
+        let _ = self.write_all();
+    }
+
+    fn link(&self) -> sdu_hal::LinkCounters {
+        let s = self.stats();
+        sdu_hal::LinkCounters {
+            connected: self.is_connected(),
+            failures: s.failures,
+            bridged: s.bridged,
+            reconnects: s.reconnects,
+        }
+    }
+
+    fn last_error(&self) -> Option<&str> {
+        ModbusUnitIo::last_error(self)
+    }
+}

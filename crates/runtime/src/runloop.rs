@@ -26,8 +26,8 @@ use crate::commands::CommandSource;
 use crate::stats::LoopStats;
 use sdu_control::FaultSet;
 use sdu_control::vehicle::{VehicleController, VehicleInputs, VehicleStatus};
+pub use sdu_hal::{Frame, LinkCounters, PanelInputs, VehicleIo};
 use sdu_hal::{PlcLink, UnitInputs, UnitOutputs};
-use sdu_io::{ModbusUnitIo, PanelInputs};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
@@ -36,58 +36,6 @@ use std::time::Duration;
 fn tick_time(period: Duration, k: u64) -> Duration {
     let ns = u64::try_from(period.as_nanos()).unwrap_or(u64::MAX);
     Duration::from_nanos(ns.saturating_mul(k))
-}
-
-/// One read of the whole vehicle's inputs.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Frame {
-    /// The four units' frames, FL, FR, RL, RR.
-    pub units: [UnitInputs; 4],
-    /// The operator panel and the safety relay.
-    pub panel: PanelInputs,
-    /// The PLC's evidence about the link.
-    pub plc: PlcLink,
-    /// The inputs are not this tick's (the link bridged a lost read): hold the outputs.
-    pub held: bool,
-    /// A new frame (false: the last one again, from an I/O that exchanges at its own rate,
-    /// [`crate::IoTask`]); the controller takes no repeated sample.
-    pub fresh: bool,
-}
-
-/// The vehicle's I/O as the loop uses it: all inputs at once, all outputs at once. A
-/// failure is not an error here: it is in the frames (`io_errors`, fail-safe values).
-pub trait VehicleIo {
-    /// Read every input.
-    fn read(&mut self) -> Frame;
-    /// Write every output.
-    fn write(&mut self, outputs: &[UnitOutputs; 4]);
-    /// The link's counters (an I/O without a link: all zero, connected).
-    fn link(&self) -> LinkCounters {
-        LinkCounters {
-            connected: true,
-            ..LinkCounters::default()
-        }
-    }
-    /// The link's last failure, as text.
-    fn last_error(&self) -> Option<&str> {
-        None
-    }
-    /// Return once every output written so far has reached the I/O (an I/O that writes on
-    /// a thread of its own waits for it; the others have written already).
-    fn flush(&mut self) {}
-}
-
-/// The counters of a link, as the loop reports them with each tick.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct LinkCounters {
-    /// Connected now.
-    pub connected: bool,
-    /// Failed exchanges so far (bridged ones included).
-    pub failures: u64,
-    /// Of them, bridged.
-    pub bridged: u64,
-    /// Connections reopened.
-    pub reconnects: u64,
 }
 
 /// An I/O that, when `active`, reads and never writes (`sdu run --dry-run`): the
@@ -135,41 +83,6 @@ impl<I: VehicleIo> VehicleIo for DryRun<I> {
     }
     fn flush(&mut self) {
         self.io.flush();
-    }
-}
-
-impl VehicleIo for ModbusUnitIo {
-    fn read(&mut self) -> Frame {
-        let i = *self.read_all();
-        Frame {
-            units: i.units,
-            panel: i.panel,
-            plc: self.plc_link(),
-            held: self.held(),
-            fresh: true,
-        }
-    }
-
-    fn write(&mut self, outputs: &[UnitOutputs; 4]) {
-        for (u, o) in outputs.iter().enumerate() {
-            self.stage(u, o);
-        }
-        // A failed write is reported in the next read's `io_errors`.
-        let _ = self.write_all();
-    }
-
-    fn link(&self) -> LinkCounters {
-        let s = self.stats();
-        LinkCounters {
-            connected: self.is_connected(),
-            failures: s.failures,
-            bridged: s.bridged,
-            reconnects: s.reconnects,
-        }
-    }
-
-    fn last_error(&self) -> Option<&str> {
-        ModbusUnitIo::last_error(self)
     }
 }
 
