@@ -912,9 +912,10 @@ const CASES: &[Case] = &[
         &["replay", "{D}/notmcap.mcap"],
         &["{D}/notmcap.mcap", "not an MCAP recording"],
     ),
+    // A device (or a FIFO) is refused by its type, before it is opened or read.
     case(
         &["replay", "/dev/zero"],
-        &["/dev/zero", "not an MCAP recording"],
+        &["/dev/zero", "not a regular file"],
     ),
     case(&["replay", "{D}/adir"], &["{D}/adir", "is a directory"]),
     // --- every input file has a size limit
