@@ -182,6 +182,9 @@ class Plc:
                 self.active = None
         return (None if response is None else self.framer.buildFrame(response)), close
 
+    # Seconds every answer waits (0 here; slow_plc.py's PLC answers late).
+    delay_s = 0.0
+
     async def connection(self, reader, writer):
         conn = self.conns
         self.conns += 1
@@ -202,6 +205,8 @@ class Plc:
                         self.log.append({"seq": len(self.log), "conn": conn, "undecodable": frame.hex()})
                         continue
                     out, close = self.handle(conn, uid, tid, pdu)
+                    if self.delay_s > 0:
+                        await asyncio.sleep(self.delay_s)
                     if out is not None:
                         writer.write(out)
                         await writer.drain()

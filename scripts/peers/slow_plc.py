@@ -31,34 +31,6 @@ class SlowPlc(Plc):
         self.schedule = []
         self.delay_s = delay_s
 
-    async def connection(self, reader, writer):
-        conn = self.conns
-        self.conns += 1
-        buf = b""
-        try:
-            while True:
-                data = await reader.read(4096)
-                if not data:
-                    return
-                buf += data
-                while True:
-                    used, uid, tid, frame = self.framer.decode(buf)
-                    if not used:
-                        break
-                    buf = buf[used:]
-                    pdu = self.framer.decoder.decode(frame)
-                    if pdu is None:
-                        continue
-                    out, _ = self.handle(conn, uid, tid, pdu)
-                    await asyncio.sleep(self.delay_s)
-                    if out is not None:
-                        writer.write(out)
-                        await writer.drain()
-        except ConnectionError:
-            return
-        finally:
-            writer.close()
-
 
 def serve(plc, port):
     async def main():

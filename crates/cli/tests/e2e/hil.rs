@@ -475,50 +475,17 @@ fn sdu_run_refuses_what_cannot_work_naming_the_flag() {
 fn sigterm_writes_the_safe_outputs_then_everything_off_and_exits_0() {
     crate::common::shared(|| {
         use sdu_hal::UnitOutputs;
-        use sdu_io::server::{BankEvent, RegisterBank};
-        use sdu_io::{Inputs, PanelInputs, PlcState};
-        let io = *sdu_config::Config::thesis_default().expect("default").io();
-        let bank = RegisterBank::default();
         // The PLC's side in this process: a register bank in lock step, so the test reads
-        // what the controller wrote last; a PLC program of three lines answers each image
+        // what the controller wrote last; a PLC program of a few lines answers each image
         // with the unit at rest and the heartbeat echoed (as `docs/io.md` asks of the PLC).
-        let (ispan, ospan) = io.map.images();
-        let events = bank.lock_step((u32::from(ospan.start) + ospan.count - 1) as u16);
+        let (server, bank, _plc) = bank_plc(true);
+        let io = *sdu_config::Config::thesis_default().expect("default").io();
+        let (_, ospan) = io.map.images();
         let decode = move |r: &[u16]| {
             let at = usize::from(ospan.start);
             io.map
                 .decode_outputs(ospan.start, &r[at..at + ospan.count as usize])
         };
-        let plc = {
-            let bank = bank.clone();
-            std::thread::spawn(move || {
-                let mut inputs = Inputs {
-                    units: [sdu_hal::UnitInputs::at_rest(5.0); 4],
-                    panel: PanelInputs::default(),
-                    plc: PlcState::default(),
-                };
-                let publish = |inputs: &Inputs| {
-                    bank.with(|r| {
-                        let at = usize::from(ispan.start);
-                        io.map.encode_inputs(
-                            ispan.start,
-                            &mut r[at..at + ispan.count as usize],
-                            inputs,
-                        );
-                    });
-                };
-                publish(&inputs);
-                while let Ok(e) = events.recv() {
-                    if let BankEvent::ImageWritten { done } = e {
-                        inputs.plc.heartbeat_echo = bank.with(|r| decode(r).1);
-                        publish(&inputs);
-                        let _ = done.send(());
-                    }
-                }
-            })
-        };
-        let listener = std::net::TcpListener::bind("127.0.0.1:0").expect("bind");
-        let server = sdu_io::server::Background::start(listener, bank.clone()).expect("serve");
         let addr = server.addr();
         // In lock step: the ticks follow each other at once, none can miss its timeout.
         let child = Command::new(env!("CARGO_BIN_EXE_sdu"))
@@ -554,8 +521,6 @@ fn sigterm_writes_the_safe_outputs_then_everything_off_and_exits_0() {
         let (last, _) = heartbeat();
         assert_eq!(last, [UnitOutputs::OFF; 4], "everything off at the end");
         server.stop().expect("server");
-        drop(bank);
-        let _ = plc;
     })
 }
 
