@@ -604,6 +604,12 @@ fn force(g: &GlobalOpts, a: &ForceArgs) -> Result<(), Failure> {
     let r = sdu_io::commission::force(&mut client, &io.map, unit, &jog, hold, frame, hb, &stop)
         .map_err(|e| Failure::run(anyhow::anyhow!("--io {}: {label}: {e}", a.io)))?;
     let what = match jog {
+        Jog::Line { on, .. } if r.stopped => format!(
+            "{label} forced {} for about {} s of the {} s asked (stopped early)",
+            if on { "on" } else { "off" },
+            sdu_params::Num(r.frames as f64 * frame.as_secs_f64()),
+            sdu_params::Num(hold.as_secs_f64())
+        ),
         Jog::Line { on, .. } => format!(
             "{label} forced {} for {} s",
             if on { "on" } else { "off" },

@@ -277,6 +277,12 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
                 sdu_params::Num(LOCKSTEP_TIMEOUT_S)
             )));
         }
+        if io.modbus.hold_s > 0.0 {
+            return Err(Failure::input(anyhow!(
+                "io.modbus.hold_s = {} with --lockstep: bridging is judged on the wall clock, which a lock-step run does not follow (its result would depend on the machine's load); in lock step leave it 0",
+                sdu_params::Num(io.modbus.hold_s)
+            )));
+        }
         let guard = a.lockstep_timeout.unwrap_or(LOCKSTEP_TIMEOUT_S);
         if !(guard.is_finite() && (0.001..=600.0).contains(&guard)) {
             return Err(Failure::input(anyhow!(
@@ -498,6 +504,14 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
         outln!(
             "dry run: {} output frames withheld, nothing written to the PLC",
             rt.io.withheld
+        );
+    }
+    drop(sources);
+    if let Some(u) = &udp {
+        outln!(
+            "UDP commands: {} accepted, {} rejected (not a JSON twist of the documented fields)",
+            u.accepted,
+            u.rejected
         );
     }
     let exchange_times = match &rt.io.io {

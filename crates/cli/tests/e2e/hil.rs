@@ -398,6 +398,17 @@ fn sdu_run_refuses_what_cannot_work_naming_the_flag() {
         &["io.modbus.timeout_s (set by --set", "--lockstep-timeout"],
     );
     bad_input(
+        &[
+            "run",
+            "--io",
+            "modbus://127.0.0.1:502",
+            "--lockstep",
+            "--set",
+            "io.modbus.hold_s=0.05",
+        ],
+        &["io.modbus.hold_s = 0.05 with --lockstep", "wall clock"],
+    );
+    bad_input(
         &["run", "--io", "modbus://127.0.0.1:502", "--rate-hz", "1000"],
         &[
             "--rate-hz 1000",
@@ -760,6 +771,56 @@ fn a_closed_log_pipe_does_not_stop_the_daemon_it_ends_with_its_safe_outputs() {
             [sdu_hal::UnitOutputs::OFF; 4],
             "everything off at the end"
         );
+        server.stop().expect("server");
+    })
+}
+
+#[test]
+fn sdu_run_counts_the_udp_commands_it_accepted_and_rejected() {
+    crate::common::shared(|| {
+        let (server, _bank, _plc) = bank_plc(true);
+        let udp = std::net::UdpSocket::bind("127.0.0.1:0").expect("a free port");
+        let port = udp.local_addr().expect("addr").port();
+        drop(udp);
+        let child = Command::new(env!("CARGO_BIN_EXE_sdu"))
+            .args([
+                "run",
+                "--io",
+                &format!("modbus://{}", server.addr()),
+                "--udp",
+                &format!("127.0.0.1:{port}"),
+                "--duration",
+                "3",
+            ])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("start sdu run");
+        let tx = std::net::UdpSocket::bind("127.0.0.1:0").expect("bind");
+        // Sent until the run ends; whatever arrives is counted, one way or the other.
+        let to = format!("127.0.0.1:{port}");
+        let mut sent = 0;
+        while sent < 40 {
+            let _ = tx.send_to(br#"{"vx_m_s": 0.1}"#, &to);
+            let _ = tx.send_to(b"notjson", &to);
+            let _ = tx.send_to(br#"{"vx_m_s": 0.1, "speed": 3}"#, &to);
+            sent += 1;
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        let out = child.wait_with_output().expect("exit");
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        let line = stdout
+            .lines()
+            .find(|l| l.starts_with("UDP commands: "))
+            .unwrap_or_else(|| panic!("no UDP count:\n{stdout}"));
+        let n: Vec<u64> = line
+            .split(|c: char| !c.is_ascii_digit())
+            .filter_map(|w| w.parse().ok())
+            .collect();
+        // Two bad datagrams for every good one that arrived (the first ones may come
+        // before the socket is bound: those are lost, not counted).
+        assert!(n[0] > 0 && n[1] > 0, "{line}");
+        assert!(n[1] >= n[0] && n[1] <= 2 * n[0] + 2, "{line}");
         server.stop().expect("server");
     })
 }
