@@ -673,8 +673,10 @@ fn a_dry_run_reads_and_steps_and_writes_nothing() {
         let (server, bank, _plc) = bank_plc(true);
         let d = TempDir::new("dry-run");
         let rec = d.path("dry.mcap");
+        // In lock step: every tick runs (on the wall clock a loaded machine skips some).
         let r = sdu(&[
             "run",
+            "--lockstep",
             "--io",
             &format!("modbus://{}", server.addr()),
             "--dry-run",
