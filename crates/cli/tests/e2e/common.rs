@@ -165,8 +165,13 @@ pub fn bad_input<S: AsRef<std::ffi::OsStr>>(args: &[S], needles: &[&str]) -> Run
 pub struct TempDir(pub PathBuf);
 
 impl TempDir {
+    /// A fresh directory of its own: two tests (or two calls in one test) with the same name
+    /// never share one, whatever runs in parallel.
     pub fn new(test: &str) -> Self {
-        let p = std::env::temp_dir().join(format!("sdu-cli-test-{}-{test}", std::process::id()));
+        static MADE: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+        let n = MADE.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let p =
+            std::env::temp_dir().join(format!("sdu-cli-test-{}-{test}-{n}", std::process::id()));
         let _ = std::fs::remove_dir_all(&p);
         std::fs::create_dir_all(&p).expect("create temporary directory");
         TempDir(p)
