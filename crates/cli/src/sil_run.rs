@@ -157,7 +157,7 @@ pub fn totals_text(ran: &[Ran], t: &Totals) -> String {
 }
 
 /// A progress display that also records every run tick by tick (`sdu sil --record`):
-/// DIR/<scenario>/run-<k>.mcap, `k` the run's number within its scenario (listed in the
+/// `DIR/<scenario>/run-<k>.mcap`, `k` the run's number within its scenario (listed in the
 /// directory's manifest, `crate::owned`). A file that cannot
 /// be written ends the recording of that run; the first such error is kept for the end.
 pub struct Recording<'a, P: Progress> {

@@ -721,7 +721,7 @@ impl Recording {
     }
 }
 
-/// The largest recording [`read`] takes [bytes]: 2 GiB, held in memory whole (assumed:
+/// The largest recording [`read`] takes \[bytes\]: 2 GiB, held in memory whole (assumed:
 /// far past a day's bench run of compressed JSON, and within an engineering laptop's memory).
 pub const MAX_RECORDING_BYTES: u64 = 2 << 30;
 
