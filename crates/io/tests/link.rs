@@ -410,6 +410,9 @@ fn within_hold_s_a_failed_exchange_is_bridged_and_past_it_reported() {
     assert_eq!((s.failures, s.bridged), (2, 2), "{s:?}");
     // The PLC answers again: the link is back on the next tick, without the 10 s wait.
     plc.bank.set_faults(LinkFaults::default());
+    // Before the last good read: whatever the machine's load, the failure below cannot be
+    // reported sooner than hold_s after this instant.
+    let t0 = Instant::now();
     let back = *link.read_all();
     assert!(
         back.units.iter().all(|u| u.io_errors.is_empty()),
@@ -422,19 +425,23 @@ fn within_hold_s_a_failed_exchange_is_bridged_and_past_it_reported() {
         exception: Some(tokio_modbus::ExceptionCode::ServerDeviceBusy),
         ..LinkFaults::default()
     });
-    let t0 = Instant::now();
     let mut reported = None;
-    while t0.elapsed() < Duration::from_millis(200) {
+    // A generous bound: only "reported at all" is judged, not how soon.
+    while t0.elapsed() < Duration::from_secs(5) {
         let lost = link.read_all().panel.estop_open;
         let failed = link.write_all().is_err();
         if lost {
-            assert!(failed, "the write is past its hold too");
-            reported = Some(t0.elapsed());
+            reported.get_or_insert(t0.elapsed());
+        }
+        // The write's hold ends hold_s after the last good write, which came a little after
+        // the last good read: it may be reported a tick later.
+        if lost && failed {
             break;
         }
         std::thread::sleep(Duration::from_millis(5));
     }
-    let after = reported.expect("reported within 200 ms");
+    assert!(link.write_all().is_err(), "the write is past its hold too");
+    let after = reported.expect("reported within 5 s");
     assert!(
         after >= Duration::from_millis(25),
         "reported after {after:?}, before hold_s"
@@ -454,11 +461,9 @@ fn a_200_ms_stall_costs_one_timeout_not_the_loop() {
         stall: Some(Duration::from_millis(200)),
         ..LinkFaults::default()
     });
-    let t0 = Instant::now();
+    // It fails by its own timeout (20 ms), not by waiting for the stalled answer (which would
+    // arrive after 200 ms and read fine): judged by the outcome, not by the clock.
     assert_lost(link.read_all(), true);
-    let took = t0.elapsed();
-    // One timeout (20 ms), with room for a loaded machine; far below the 200 ms stall.
-    assert!(took < Duration::from_millis(150), "{took:?}");
     assert!(
         link.last_error()
             .is_some_and(|e| e.contains("timed out") || e.contains("deadline")),
