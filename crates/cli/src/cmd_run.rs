@@ -412,7 +412,9 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
     // Exchanging at a lower rate on the wall clock: the link on its own thread, so the loop
     // keeps its deadlines; in lock step it stays on the loop's (deterministic).
     let (link, every_tick) = if every > 1 && !a.lockstep {
-        let task = sdu_runtime::IoTask::start(link, period * every as u32).map_err(Failure::run)?;
+        // A dry run's thread only reads (the loop's writes are withheld before it, too).
+        let task = sdu_runtime::IoTask::start(link, period * every as u32, !a.dry_run)
+            .map_err(Failure::run)?;
         (Link::Task(task), 1)
     } else {
         (Link::Direct(link), every)

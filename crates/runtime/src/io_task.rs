@@ -57,8 +57,9 @@ fn lock(m: &Mutex<Shared>) -> std::sync::MutexGuard<'_, Shared> {
 
 impl<I: VehicleIo + Send + 'static> IoTask<I> {
     /// Read `io` once (the first frame), then exchange every `period` on a thread of its own,
-    /// writing what was posted (the immediate stop until the controller posts).
-    pub fn start(mut io: I, period: Duration) -> std::io::Result<Self> {
+    /// writing what was posted (the immediate stop until the controller posts) — or, with
+    /// `writes` false (`sdu run --dry-run`), only reading: nothing is ever written.
+    pub fn start(mut io: I, period: Duration, writes: bool) -> std::io::Result<Self> {
         let first = io.read();
         let shared = Arc::new((
             Mutex::new(Shared {
@@ -96,12 +97,16 @@ impl<I: VehicleIo + Send + 'static> IoTask<I> {
                     let t0 = clock.now();
                     let frame = io.read();
                     let t1 = clock.now();
-                    io.write(&outputs);
+                    if writes {
+                        io.write(&outputs);
+                    }
                     let t2 = clock.now();
                     {
                         let mut g = lock(&s.0);
                         g.read.add(t1.saturating_sub(t0));
-                        g.write.add(t2.saturating_sub(t1));
+                        if writes {
+                            g.write.add(t2.saturating_sub(t1));
+                        }
                         g.frame = frame;
                         g.seq += 1;
                         g.written = upto;

@@ -45,7 +45,7 @@ fn burst(pulses: u16) -> [UnitOutputs; 4] {
 #[test]
 fn what_the_loop_posts_reaches_the_io_with_every_burst_once_and_flush_waits_for_it() {
     let seen = Seen::default();
-    let mut task = IoTask::start(seen.clone(), Duration::from_millis(5)).expect("start");
+    let mut task = IoTask::start(seen.clone(), Duration::from_millis(5), true).expect("start");
     let first = task.read();
     assert!(first.fresh, "the first frame is new");
     let mut fresh = 1;
@@ -70,4 +70,21 @@ fn what_the_loop_posts_reaches_the_io_with_every_burst_once_and_flush_waits_for_
     let writes = io.writes.lock().expect("writes").clone();
     assert!(writes.len() > n);
     assert_eq!(writes.last().expect("a write")[2].stepper_pulses, 0);
+}
+
+#[test]
+fn a_read_only_task_reads_and_never_writes() {
+    let seen = Seen::default();
+    let mut task = IoTask::start(seen.clone(), Duration::from_millis(2), false).expect("start");
+    for k in 1..=10u16 {
+        task.write(&burst(k));
+        let _ = task.read();
+    }
+    task.flush();
+    let io = task.finish().expect("the I/O back");
+    assert!(io.reads.load(Ordering::SeqCst) >= 2, "it read");
+    assert!(
+        io.writes.lock().expect("writes").is_empty(),
+        "a dry run writes nothing"
+    );
 }

@@ -695,6 +695,27 @@ fn a_dry_run_reads_and_steps_and_writes_nothing() {
         sdu(&["replay", &rec])
             .expect_code(0)
             .stdout_has(&["30 ticks replayed"]);
+        // With the exchange on its own thread (a lower I/O rate, the wall clock) too: the
+        // thread only reads (how many ticks ran is the machine's business, not judged).
+        let r = sdu(&[
+            "run",
+            "--io",
+            &format!("modbus://{}", server.addr()),
+            "--dry-run",
+            "--io-rate-hz",
+            "25",
+            "--duration",
+            "0.3",
+        ]);
+        assert!(
+            r.stdout.contains("nothing written to the PLC"),
+            "{}",
+            r.stdout
+        );
+        assert!(
+            bank.take_writes().is_empty(),
+            "nothing may reach the PLC in a dry run at a lower I/O rate"
+        );
         server.stop().expect("server");
     })
 }
