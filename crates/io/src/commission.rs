@@ -415,7 +415,7 @@ pub const SAFE_FRAMES: u64 = 2;
 
 /// How long [`idle_heartbeat`] watches the heartbeat: twice the PLC's watchdog time, and at
 /// least half a second — a controller whose link is down for its reconnect period
-/// (`io.modbus.reconnect_period_s`, 0.1 s by default) writes nothing for that long, and
+/// (`io.modbus.reconnect_period_s`, 0 by default, up to 60 s) writes nothing for that long, and
 /// would come back to fight the jog.
 pub fn idle_wait(plc: &PlcParams) -> Duration {
     Duration::from_secs_f64((2.0 * plc.watchdog_timeout_s).max(0.5))

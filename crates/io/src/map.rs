@@ -119,7 +119,7 @@ pub struct ModbusParams {
         source = "assumed: 0, a connect attempt every exchange while the PLC is away (a refused one costs microseconds, an unreachable host one timeout: two fit the tick by the timeout rule)"
     )]
     pub reconnect_period_s: f64,
-    /// For this long after the last good exchange a failed one is bridged: the controller reads the last good input image, the outputs go out again with the next tick's write, and the link reconnects at once; past it every failure is reported (0: at once).
+    /// For this long after the last good exchange a failed one is bridged: the frame is held (the controller is not stepped on the repeated image and its last outputs go out again, without a new stepper burst), and the link reconnects at once; past it every failure is reported (0: at once).
     #[param(
         unit = "s",
         range = "[0, 0.05]",
