@@ -661,14 +661,24 @@ fn plc_source(g: &GlobalOpts, out: &std::path::Path) -> Result<(), Failure> {
     ];
     crate::output::ensure_dir(out).map_err(Failure::input)?;
     for (path, _) in &files {
-        crate::output::check_output_file(path)
-            .map_err(|e| Failure::input(anyhow::anyhow!("--out {}: {e}", out.display())))?;
+        crate::output::check_output_file(path).map_err(|e| {
+            Failure::input(anyhow::anyhow!(
+                "--out {}: {}: {e}",
+                out.display(),
+                path.display()
+            ))
+        })?;
     }
-    let mut said = String::new();
-    for (path, text) in &files {
-        crate::output::write_atomic(path, text.as_bytes()).map_err(Failure::run)?;
-        said.push_str(&format!("wrote {}\n", path.display()));
-    }
+    // The data block and the SCL belong together: both written, or neither.
+    let both: Vec<(&std::path::Path, &[u8])> = files
+        .iter()
+        .map(|(p, t)| (p.as_path(), t.as_bytes()))
+        .collect();
+    crate::output::write_all_atomic(&both).map_err(Failure::run)?;
+    let said: String = files
+        .iter()
+        .map(|(p, _)| format!("wrote {}\n", p.display()))
+        .collect();
     stdout(&said)
 }
 

@@ -59,6 +59,24 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     persist(tmp, path)
 }
 
+/// Write every one of `files` or none: each to a temporary file beside it first, renamed
+/// into place only when all are written (a full disk leaves the old set whole, not half new).
+pub fn write_all_atomic(files: &[(&Path, &[u8])]) -> anyhow::Result<()> {
+    use std::io::Write as _;
+    let mut staged = Vec::with_capacity(files.len());
+    for (path, bytes) in files {
+        let mut tmp = temp_beside(path)?;
+        tmp.write_all(bytes)
+            .and_then(|()| tmp.flush())
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        staged.push((tmp, *path));
+    }
+    for (tmp, path) in staged {
+        persist(tmp, path)?;
+    }
+    Ok(())
+}
+
 /// Create the output directory.
 pub fn ensure_dir(dir: &Path) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir)
@@ -229,5 +247,32 @@ mod tests {
         let mut r = csv::Reader::from_reader(text.as_bytes());
         assert_eq!(r.headers().expect("header").get(1), Some(names[1].as_str()));
         assert_eq!(r.records().count(), vals.len());
+    }
+}
+
+#[cfg(test)]
+mod write_all_tests {
+    use super::*;
+
+    #[test]
+    fn a_set_of_files_is_written_whole_or_not_at_all() {
+        let d = tempfile::tempdir().expect("temporary directory");
+        let first = d.path().join("a.db");
+        std::fs::write(&first, "old").expect("old file");
+        // The second cannot be written (its directory does not exist): the first stays old.
+        let second = d.path().join("missing-dir").join("b.scl");
+        let r = write_all_atomic(&[(&first, b"new"), (&second, b"new")]);
+        assert!(r.is_err());
+        assert_eq!(std::fs::read_to_string(&first).expect("read"), "old");
+        assert_eq!(
+            std::fs::read_dir(d.path()).expect("list").count(),
+            1,
+            "no temporary file left behind"
+        );
+        // Both writable: both new.
+        let second = d.path().join("b.scl");
+        write_all_atomic(&[(&first, b"new"), (&second, b"new too")]).expect("written");
+        assert_eq!(std::fs::read_to_string(&first).expect("read"), "new");
+        assert_eq!(std::fs::read_to_string(&second).expect("read"), "new too");
     }
 }
