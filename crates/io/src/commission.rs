@@ -21,15 +21,13 @@
 //! write the image, so the link belongs on loopback or a closed plant network, and the
 //! command that moves hardware asks for the operator's confirmation (the CLI's concern).
 
-use crate::map::{
-    ImageSpan, MAX_READ_REGISTERS, MAX_WRITE_REGISTERS, PlcParams, RegisterMap, UNITS,
-};
+use crate::map::{ImageSpan, PlcParams, RegisterMap, UNITS};
 use crate::modbus::LinkError;
 use sdu_hal::UnitOutputs;
 use std::net::SocketAddr;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
-use tokio_modbus::client::sync::{self, Reader, Writer};
+use tokio_modbus::client::sync;
 
 /// The frame period of a jog: the output image is written this often.
 pub const FRAME: Duration = Duration::from_millis(10);
@@ -72,67 +70,14 @@ impl RegisterClient {
 
     /// Read the registers of `span` (in requests of at most 125).
     pub fn read(&mut self, span: ImageSpan) -> Result<Vec<u16>, LinkError> {
-        let mut out = Vec::with_capacity(span.count as usize);
-        for (start, count) in span.chunks(MAX_READ_REGISTERS) {
-            self.requests += 1;
-            let regs = match self.ctx.read_holding_registers(start, count) {
-                Ok(Ok(r)) => r,
-                Ok(Err(code)) => {
-                    return Err(LinkError::Exception {
-                        request: "read holding registers",
-                        address: start,
-                        code,
-                    });
-                }
-                Err(source) => {
-                    return Err(LinkError::Transport {
-                        request: "read holding registers",
-                        address: start,
-                        source,
-                    });
-                }
-            };
-            if regs.len() != usize::from(count) {
-                return Err(LinkError::ShortRead {
-                    address: start,
-                    asked: count,
-                    got: regs.len(),
-                });
-            }
-            out.extend_from_slice(&regs);
-        }
+        let mut out = vec![0; span.count as usize];
+        crate::modbus::read_span(&mut self.ctx, span, &mut out, &mut self.requests)?;
         Ok(out)
     }
 
     /// Write `words` from register `start` on (in requests of at most 123).
     pub fn write(&mut self, start: u16, words: &[u16]) -> Result<(), LinkError> {
-        let span = ImageSpan {
-            start,
-            count: words.len() as u32,
-        };
-        for (at, count) in span.chunks(MAX_WRITE_REGISTERS) {
-            self.requests += 1;
-            let i = usize::from(at - start);
-            let part = &words[i..i + usize::from(count)];
-            match self.ctx.write_multiple_registers(at, part) {
-                Ok(Ok(())) => {}
-                Ok(Err(code)) => {
-                    return Err(LinkError::Exception {
-                        request: "write multiple registers",
-                        address: at,
-                        code,
-                    });
-                }
-                Err(source) => {
-                    return Err(LinkError::Transport {
-                        request: "write multiple registers",
-                        address: at,
-                        source,
-                    });
-                }
-            }
-        }
-        Ok(())
+        crate::modbus::write_span(&mut self.ctx, start, words, &mut self.requests)
     }
 }
 

@@ -192,6 +192,82 @@ fn lost_inputs(accel_fitted: bool, last_hall: i32) -> UnitInputs {
     }
 }
 
+/// Read `span` into `out` (its length `span.count`) in requests of at most 125 registers,
+/// counting them in `requests` (the link's and the commissioning client's one reader).
+pub(crate) fn read_span(
+    ctx: &mut sync::Context,
+    span: ImageSpan,
+    out: &mut [u16],
+    requests: &mut u64,
+) -> Result<(), LinkError> {
+    for (start, count) in span.chunks(MAX_READ_REGISTERS) {
+        *requests += 1;
+        let regs = match ctx.read_holding_registers(start, count) {
+            Ok(Ok(r)) => r,
+            Ok(Err(code)) => {
+                return Err(LinkError::Exception {
+                    request: "read holding registers",
+                    address: start,
+                    code,
+                });
+            }
+            Err(source) => {
+                return Err(LinkError::Transport {
+                    request: "read holding registers",
+                    address: start,
+                    source,
+                });
+            }
+        };
+        if regs.len() != usize::from(count) {
+            return Err(LinkError::ShortRead {
+                address: start,
+                asked: count,
+                got: regs.len(),
+            });
+        }
+        let at = usize::from(start - span.start);
+        out[at..at + regs.len()].copy_from_slice(&regs);
+    }
+    Ok(())
+}
+
+/// Write `words` from register `start` on in requests of at most 123 registers, counting
+/// them in `requests`.
+pub(crate) fn write_span(
+    ctx: &mut sync::Context,
+    start: u16,
+    words: &[u16],
+    requests: &mut u64,
+) -> Result<(), LinkError> {
+    let span = ImageSpan {
+        start,
+        count: words.len() as u32,
+    };
+    for (at, count) in span.chunks(MAX_WRITE_REGISTERS) {
+        *requests += 1;
+        let i = usize::from(at - start);
+        match ctx.write_multiple_registers(at, &words[i..i + usize::from(count)]) {
+            Ok(Ok(())) => {}
+            Ok(Err(code)) => {
+                return Err(LinkError::Exception {
+                    request: "write multiple registers",
+                    address: at,
+                    code,
+                });
+            }
+            Err(source) => {
+                return Err(LinkError::Transport {
+                    request: "write multiple registers",
+                    address: at,
+                    source,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
 impl ModbusUnitIo {
     /// Connect to the PLC at `addr` (a failure here is the caller's bad input: wrong
     /// address, nothing listening). `accel_fitted` follows `control.accel.fitted`.
@@ -315,75 +391,29 @@ impl ModbusUnitIo {
     }
 
     fn read_image(&mut self) -> Result<(), LinkError> {
-        let span = self.input_span;
-        let mut requests = 0;
         self.context()?;
         let Self {
-            ctx, input_regs, ..
+            ctx,
+            input_regs,
+            input_span,
+            stats,
+            ..
         } = self;
         let ctx = ctx.as_mut().ok_or(LinkError::NotConnected)?;
-        for (start, count) in span.chunks(MAX_READ_REGISTERS) {
-            requests += 1;
-            let regs = match ctx.read_holding_registers(start, count) {
-                Ok(Ok(r)) => r,
-                Ok(Err(code)) => {
-                    return Err(LinkError::Exception {
-                        request: "read holding registers",
-                        address: start,
-                        code,
-                    });
-                }
-                Err(source) => {
-                    return Err(LinkError::Transport {
-                        request: "read holding registers",
-                        address: start,
-                        source,
-                    });
-                }
-            };
-            if regs.len() != usize::from(count) {
-                return Err(LinkError::ShortRead {
-                    address: start,
-                    asked: count,
-                    got: regs.len(),
-                });
-            }
-            let at = usize::from(start - span.start);
-            input_regs[at..at + regs.len()].copy_from_slice(&regs);
-        }
-        self.stats.requests += requests;
-        Ok(())
+        read_span(ctx, *input_span, input_regs, &mut stats.requests)
     }
 
     fn write_image(&mut self) -> Result<(), LinkError> {
-        let span = self.output_span;
         self.context()?;
-        let ctx = self.ctx.as_mut().ok_or(LinkError::NotConnected)?;
-        let mut requests = 0;
-        for (start, count) in span.chunks(MAX_WRITE_REGISTERS) {
-            requests += 1;
-            let at = usize::from(start - span.start);
-            let words = &self.output_regs[at..at + usize::from(count)];
-            match ctx.write_multiple_registers(start, words) {
-                Ok(Ok(())) => {}
-                Ok(Err(code)) => {
-                    return Err(LinkError::Exception {
-                        request: "write multiple registers",
-                        address: start,
-                        code,
-                    });
-                }
-                Err(source) => {
-                    return Err(LinkError::Transport {
-                        request: "write multiple registers",
-                        address: start,
-                        source,
-                    });
-                }
-            }
-        }
-        self.stats.requests += requests;
-        Ok(())
+        let Self {
+            ctx,
+            output_regs,
+            output_span,
+            stats,
+            ..
+        } = self;
+        let ctx = ctx.as_mut().ok_or(LinkError::NotConnected)?;
+        write_span(ctx, output_span.start, output_regs, &mut stats.requests)
     }
 
     /// Read the whole input image (once per tick, before the controller steps). On failure
