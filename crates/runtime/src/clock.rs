@@ -3,6 +3,8 @@
 //! (`clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME)`), so a late wake-up never shifts the
 //! following deadlines; a test's clock advances by itself.
 
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Duration;
 
 /// A monotonic clock the loop sleeps on.
@@ -65,6 +67,31 @@ impl Clock for SteppedClock {
     }
 }
 
+/// A stepped clock whose time others can read: the simulated time of a software-in-the-loop
+/// run, which the plant reads to know the tick it is sensed and actuated at (copper-rs's
+/// simulation mode: the loop is the vehicle's, the clock the simulation's). Clones share
+/// one time.
+#[derive(Clone, Debug, Default)]
+pub struct SharedClock(Arc<AtomicU64>);
+
+impl SharedClock {
+    /// Now, as every clone reads it.
+    pub fn time(&self) -> Duration {
+        Duration::from_nanos(self.0.load(Ordering::Relaxed))
+    }
+}
+
+impl Clock for SharedClock {
+    fn now(&mut self) -> Duration {
+        self.time()
+    }
+
+    fn sleep_until(&mut self, deadline: Duration) {
+        let ns = u64::try_from(deadline.as_nanos()).unwrap_or(u64::MAX);
+        self.0.fetch_max(ns, Ordering::Relaxed);
+    }
+}
+
 /// The clock a run was given: the kernel's, or a simulated one (lock step with a HIL on
 /// loopback: each tick starts when the previous one has ended, its deadline the
 /// simulated time; `sdu run --lockstep`).
@@ -111,5 +138,16 @@ mod tests {
         // loaded machine may take its time to schedule the thread again).
         c.sleep_until(t0);
         assert!(c.now() - t1 < Duration::from_secs(5));
+    }
+
+    #[test]
+    fn a_shared_clock_jumps_to_each_deadline_and_every_clone_reads_it() {
+        let mut c = SharedClock::default();
+        let reader = c.clone();
+        c.sleep_until(Duration::from_millis(3));
+        assert_eq!(reader.time(), Duration::from_millis(3));
+        // A passed deadline does not turn it back.
+        c.sleep_until(Duration::from_millis(1));
+        assert_eq!(c.now(), Duration::from_millis(3));
     }
 }

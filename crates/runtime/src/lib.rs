@@ -18,7 +18,7 @@ pub mod realtime;
 pub mod runloop;
 pub mod stats;
 
-pub use clock::{Clock, MonotonicClock, RunClock, SteppedClock};
+pub use clock::{Clock, MonotonicClock, RunClock, SharedClock, SteppedClock};
 pub use commands::{AllOf, CommandScript, CommandSource, Polled, UdpCommands};
 pub use events::{EventWatch, RunEvent};
 pub use io_task::IoTask;

@@ -168,6 +168,56 @@ pub struct Runtime<C: Clock, I: VehicleIo> {
     /// Latency and overrun counters.
     pub stats: LoopStats,
     exchange_every: u64,
+    state: LoopState,
+}
+
+/// What the loop carries from one turn to the next.
+#[derive(Clone, Copy, Debug)]
+struct LoopState {
+    /// The clock's time at the first turn (deadlines count from it); none before it.
+    origin: Option<Duration>,
+    /// The next deadline's number (`k × period`).
+    k: u64,
+    /// The skip past the deadlines an overrun missed is done for deadline `k`.
+    accounted: bool,
+    /// When the last stepped tick woke (its `dt` is measured from it).
+    prev_woke: Option<Duration>,
+    /// The controller's inputs at its last step.
+    inputs: VehicleInputs,
+    /// The outputs of the last tick.
+    last_out: [UnitOutputs; 4],
+    /// The time step of the last step \[s\].
+    last_dt_s: f64,
+    /// Turns run (the exchange ticks are every `exchange_every`-th of them).
+    ran: u64,
+    /// The last frame read.
+    last_frame: Frame,
+    /// Stepper bursts of the ticks since the last write.
+    pending: [UnitOutputs; 4],
+}
+
+impl LoopState {
+    fn new(period: Duration) -> Self {
+        Self {
+            origin: None,
+            k: 0,
+            accounted: false,
+            prev_woke: None,
+            inputs: VehicleInputs::at_rest(0.0),
+            // Before the first step nothing may move: a held first frame writes this.
+            last_out: [UnitOutputs::IMMEDIATE_STOP; 4],
+            last_dt_s: period.as_secs_f64(),
+            ran: 0,
+            last_frame: Frame {
+                units: [UnitInputs::at_rest(f64::NAN); 4],
+                panel: PanelInputs::default(),
+                plc: PlcLink::HEALTHY,
+                held: false,
+                fresh: false,
+            },
+            pending: [UnitOutputs::OFF; 4],
+        }
+    }
 }
 
 /// Raise `flag` on SIGINT and SIGTERM instead of ending the process: the one way every
@@ -192,6 +242,7 @@ impl<C: Clock, I: VehicleIo> Runtime<C, I> {
             stop: Arc::new(AtomicBool::new(false)),
             stats: LoopStats::default(),
             exchange_every: 1,
+            state: LoopState::new(period),
         }
     }
 
@@ -206,123 +257,158 @@ impl<C: Clock, I: VehicleIo> Runtime<C, I> {
         stop_on_signals(&self.stop)
     }
 
-    /// Run until `duration` (none: until stopped), calling `each` after every tick.
+    /// Run until `duration` (none: until stopped), calling `each` after every tick, then
+    /// shut down ([`Runtime::shutdown`]): `sdu run`.
     pub fn run(
         &mut self,
         commands: &mut dyn CommandSource,
         duration: Option<Duration>,
+        each: impl FnMut(&TickRecord<'_>),
+    ) -> Ended {
+        let ended = self.run_ticks(commands, duration, each);
+        self.shutdown();
+        ended
+    }
+
+    /// Turn the loop ([`Runtime::tick`]) until the next deadline is at or past `until`
+    /// (none: until stopped), calling `each` after every tick; the outputs stay as the last
+    /// tick wrote them. A later call goes on from the next deadline.
+    pub fn run_ticks(
+        &mut self,
+        commands: &mut dyn CommandSource,
+        until: Option<Duration>,
         mut each: impl FnMut(&TickRecord<'_>),
     ) -> Ended {
-        let origin = self.clock.now();
-        let mut k: u64 = 0;
-        let mut prev_woke: Option<Duration> = None;
-        let mut inputs = VehicleInputs::at_rest(0.0);
-        // Before the first step nothing may move: a held first frame writes this.
-        let mut last_out = [UnitOutputs::IMMEDIATE_STOP; 4];
-        let mut last_dt_s = self.period.as_secs_f64();
-        let mut ran: u64 = 0;
-        let mut last_frame = Frame {
-            units: [UnitInputs::at_rest(f64::NAN); 4],
-            panel: PanelInputs::default(),
-            plc: PlcLink::HEALTHY,
-            held: false,
-            fresh: false,
-        };
-        let mut pending = [UnitOutputs::OFF; 4];
-        let ended = loop {
+        loop {
             if self.stop.load(Ordering::Relaxed) {
-                break Ended::StopRequested;
+                return Ended::StopRequested;
             }
-            let deadline = tick_time(self.period, k);
-            if duration.is_some_and(|d| deadline >= d) {
-                break Ended::Duration;
+            if until.is_some_and(|d| self.next_deadline() >= d) {
+                return Ended::Duration;
             }
-            self.clock.sleep_until(origin + deadline);
-            let woke = self.clock.now().saturating_sub(origin);
-            self.stats.wake(woke.saturating_sub(deadline));
-            // The exchange ticks: every `exchange_every`-th tick run (module docs).
-            let exchange = ran.is_multiple_of(self.exchange_every);
-            ran += 1;
-            let frame = if exchange {
-                let read_from = self.clock.now();
-                let f = self.io.read();
-                self.stats
-                    .read
-                    .add(self.clock.now().saturating_sub(read_from));
-                last_frame = f;
-                f
-            } else {
-                Frame {
-                    held: false,
-                    ..last_frame
-                }
-            };
-            let out = if frame.held {
-                self.stats.held += 1;
-                held_outputs(&last_out)
-            } else {
-                let dt = match prev_woke {
-                    Some(p) => woke.saturating_sub(p),
-                    None => self.period,
-                };
-                prev_woke = Some(woke);
-                // Polled only on a stepped tick: a button press is not lost in a held one.
-                let polled = commands.poll(deadline);
-                inputs.units = frame.units;
-                inputs.command = polled.command;
-                inputs.estop = frame.panel.estop_open || polled.estop_open;
-                inputs.start = frame.panel.start || polled.start;
-                inputs.stop = frame.panel.stop || polled.stop;
-                inputs.reset = frame.panel.reset || polled.reset;
-                inputs.plc = frame.plc;
-                inputs.fresh = exchange && frame.fresh;
-                last_dt_s = dt.as_secs_f64();
-                self.controller.step(&inputs, last_dt_s).units
-            };
-            last_out = out;
-            // Between exchanges the tick's stepper bursts are kept for the next write.
-            let burst = merge_bursts(&pending, &out);
-            if exchange {
-                let write_from = self.clock.now();
-                self.io.write(&burst);
-                self.stats
-                    .write
-                    .add(self.clock.now().saturating_sub(write_from));
-                pending = [UnitOutputs::OFF; 4];
-            } else {
-                pending = burst;
-            }
-            each(&TickRecord {
-                tick: self.stats.ticks - 1,
-                dt_s: last_dt_s,
-                deadline,
-                woke,
-                inputs: &inputs,
-                outputs: &out,
-                status: self.controller.status(),
-                held: frame.held,
-                vehicle_faults: self.controller.faults(),
-                unit_faults: core::array::from_fn(|k| {
-                    self.controller
-                        .unit(k)
-                        .map_or_else(FaultSet::new, |u| *u.faults())
-                }),
-                link: self.io.link(),
-                link_error: self.io.last_error(),
-            });
-            // Next deadline: the first one still ahead (an overrun skips the ones missed).
-            let done = self.clock.now().saturating_sub(origin);
-            k += 1;
-            if done > tick_time(self.period, k) {
+            each(&self.tick(commands));
+        }
+    }
+
+    /// The next tick's deadline since the run's start: the first one still ahead when the
+    /// last tick ended (an overrun skips the deadlines it missed; counted once per tick).
+    pub fn next_deadline(&mut self) -> Duration {
+        let now = self.clock.now();
+        let s = &mut self.state;
+        let Some(origin) = s.origin else {
+            s.origin = Some(now);
+            s.accounted = true;
+            return Duration::ZERO;
+        };
+        if !s.accounted {
+            s.accounted = true;
+            let done = now.saturating_sub(origin);
+            if done > tick_time(self.period, s.k) {
                 self.stats.overruns += 1;
                 let period_ns = self.period.as_nanos().max(1);
                 let ahead = u64::try_from(done.as_nanos() / period_ns + 1).unwrap_or(u64::MAX);
-                self.stats.skipped += ahead - k;
-                k = ahead;
+                self.stats.skipped += ahead - s.k;
+                s.k = ahead;
+            }
+        }
+        tick_time(self.period, s.k)
+    }
+
+    /// One turn of the loop, the one piece of code every loop of SDU runs (`sdu run` on the
+    /// wall clock, `sdu sil` on the twin's): sleep until the next deadline, read every
+    /// input, step the controller with the time since its last step, write every output,
+    /// and account the deadline (module docs: exchanges at a lower rate, held frames).
+    pub fn tick(&mut self, commands: &mut dyn CommandSource) -> TickRecord<'_> {
+        let deadline = self.next_deadline();
+        let origin = self.state.origin.unwrap_or_default();
+        self.clock.sleep_until(origin + deadline);
+        let woke = self.clock.now().saturating_sub(origin);
+        self.stats.wake(woke.saturating_sub(deadline));
+        let s = &mut self.state;
+        // The exchange ticks: every `exchange_every`-th tick run (module docs).
+        let exchange = s.ran.is_multiple_of(self.exchange_every);
+        s.ran += 1;
+        let frame = if exchange {
+            let read_from = self.clock.now();
+            let f = self.io.read();
+            self.stats
+                .read
+                .add(self.clock.now().saturating_sub(read_from));
+            s.last_frame = f;
+            f
+        } else {
+            Frame {
+                held: false,
+                ..s.last_frame
             }
         };
-        self.shutdown();
-        ended
+        let out = if frame.held {
+            self.stats.held += 1;
+            held_outputs(&s.last_out)
+        } else {
+            let dt = match s.prev_woke {
+                Some(p) => woke.saturating_sub(p),
+                None => self.period,
+            };
+            s.prev_woke = Some(woke);
+            // Polled only on a stepped tick: a button press is not lost in a held one.
+            let polled = commands.poll(deadline);
+            let inputs = &mut s.inputs;
+            inputs.units = frame.units;
+            inputs.command = polled.command;
+            inputs.estop = frame.panel.estop_open || polled.estop_open;
+            inputs.start = frame.panel.start || polled.start;
+            inputs.stop = frame.panel.stop || polled.stop;
+            inputs.reset = frame.panel.reset || polled.reset;
+            inputs.plc = frame.plc;
+            inputs.fresh = exchange && frame.fresh;
+            s.last_dt_s = dt.as_secs_f64();
+            self.controller.step(inputs, s.last_dt_s).units
+        };
+        s.last_out = out;
+        // Between exchanges the tick's stepper bursts are kept for the next write.
+        let burst = merge_bursts(&s.pending, &out);
+        if exchange {
+            let write_from = self.clock.now();
+            self.io.write(&burst);
+            self.stats
+                .write
+                .add(self.clock.now().saturating_sub(write_from));
+            s.pending = [UnitOutputs::OFF; 4];
+        } else {
+            s.pending = burst;
+        }
+        s.k += 1;
+        s.accounted = false;
+        let s = &self.state;
+        TickRecord {
+            tick: self.stats.ticks - 1,
+            dt_s: s.last_dt_s,
+            deadline,
+            woke,
+            inputs: &s.inputs,
+            outputs: &s.last_out,
+            status: self.controller.status(),
+            held: frame.held,
+            vehicle_faults: self.controller.faults(),
+            unit_faults: core::array::from_fn(|k| {
+                self.controller
+                    .unit(k)
+                    .map_or_else(FaultSet::new, |u| *u.faults())
+            }),
+            link: self.io.link(),
+            link_error: self.io.last_error(),
+        }
+    }
+
+    /// The controller's inputs at its last step.
+    pub fn inputs(&self) -> &VehicleInputs {
+        &self.state.inputs
+    }
+
+    /// The outputs of the last tick (before merging bursts for a lower-rate exchange).
+    pub fn outputs(&self) -> &[UnitOutputs; 4] {
+        &self.state.last_out
     }
 
     /// Exchange with the I/O only every `n`-th tick (module docs; `sdu run --io-rate-hz`);

@@ -3,8 +3,8 @@
 //! error and does not stop the others, so that every output can name it.
 
 use crate::SilError;
-use crate::rig::SilSetup;
 use crate::scenario::{self, Mode, Progress, Ratings, ScenarioName, ScenarioOutcome};
+use crate::setup::SilSetup;
 
 /// One scenario's result.
 #[derive(Debug)]

@@ -6,24 +6,32 @@
 //! objectives (SPEC §5), each with stated pass criteria and measured figures.
 //!
 //! Layout: [`sensors`], [`vec200`] and [`strut_io`] are the hardware models; [`corner`]
-//! puts one unit's hardware behind [`sdu_hal::UnitIo`]; [`rig`] is the loop; [`record`]
+//! puts one unit's hardware behind [`sdu_hal::UnitIo`]; [`plant`] the twin and its
+//! hardware as the vehicle's I/O; [`rig`] the runtime's loop on the twin's clock; [`script`]
+//! the world's timed actions; [`setup`] what a run is made of; [`record`]
 //! the recorded trace; [`scenario`] the scenarios and their verdicts; [`campaign`] a list of
 //! scenarios run one after the other, with totals.
 
 pub mod campaign;
 pub mod corner;
 pub mod params;
+pub mod plant;
 pub mod record;
 pub mod rig;
 pub mod scenario;
+pub mod script;
 pub mod sensors;
+pub mod setup;
 pub mod shaker;
 pub mod strut_io;
 pub mod vec200;
 
 pub use params::{PlantParams, SilParams};
-pub use rig::{Action, Plant, Rig, Scheduled, SilSetup};
+pub use plant::{Plant, PlantIo};
+pub use rig::{Navigation, Rig};
 pub use scenario::{Criterion, Mode, ScenarioName, ScenarioOutcome, World};
+pub use script::{Action, Scheduled};
+pub use setup::SilSetup;
 
 /// What the software-in-the-loop assumes besides the twin and the controller: the Markdown
 /// of `crates/sil/ASSUMPTIONS.md` (its `## Assumptions` list is what the engineering report

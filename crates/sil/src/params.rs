@@ -9,16 +9,12 @@
 //! the SIL then shows (a pot gain error moves the levelled ride height, a wrong hall count
 //! the odometry).
 //!
-//! [`SilSetup::from_params`] builds a run's setup from these, the unit's parameters and the
+//! [`crate::SilSetup::from_params`] builds a run's setup from these, the unit's parameters and the
 //! controller's; nothing else in SDU maps them.
 
-use sdu_model::UnitParams;
 use sdu_params::Params;
 
-use crate::rig::SilSetup;
-use crate::sensors::{Adc, SensorSpec};
 use crate::vec200::Vec200Params;
-use sdu_sim::vehicle::VehicleTwinParams;
 
 /// The PLC's analogue input (`sil.adc.*`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
@@ -142,44 +138,4 @@ pub struct PlantParams {
     /// Stepper driver.
     #[param(group)]
     pub stepper: PlantStepper,
-}
-
-impl SilSetup {
-    /// A run's setup: the twin from the unit's parameters, the controller as given, the
-    /// sensors from the unit's hardware (`pot.*`) and `plant`, the world from `sil`.
-    /// `adc_full_scale_v` is the PLC input span (the pot divider's design value); the
-    /// VEC200's full-throttle torque is the HPM3000B's peak of the unit's motor table.
-    pub fn from_params(
-        unit: &UnitParams,
-        control: sdu_control::VehicleParams,
-        sil: &SilParams,
-        plant: &PlantParams,
-        adc_full_scale_v: f64,
-        seed: u64,
-    ) -> Self {
-        let twin = VehicleTwinParams::thesis_default(unit);
-        let mut setup = SilSetup::new(twin, control);
-        setup.sensors = SensorSpec {
-            adc: (sil.adc.bits > 0).then_some(Adc {
-                bits: sil.adc.bits,
-                full_scale_v: adc_full_scale_v,
-            }),
-            pot_noise_v: sil.pot.noise_v,
-            pot_linearity: unit.pot.linearity_pct / 100.0,
-            accel_noise_v: sil.accel.noise_v,
-        };
-        setup.vec200 = Vec200Params {
-            throttle_full_scale_v: control.units[0].wheel.throttle_full_scale_v,
-            peak_torque_n_m: sdu_model::motor::HPM3000B_FULL_THROTTLE
-                .iter()
-                .map(|p| p.torque_n_m)
-                .fold(0.0, f64::max),
-            ..sil.vec200
-        };
-        setup.plant = *plant;
-        setup.command_period_s = sil.command_period_s;
-        setup.plunger_start_steps = sil.plunger_start_steps;
-        setup.seed = seed;
-        setup
-    }
 }

@@ -14,8 +14,9 @@
 use sdu_control::drive::Twist;
 use sdu_sim::vehicle::{Corner, Floor, FloorFeature, InitialConditions, Suspension};
 
-use crate::rig::{Action, Rig, Scheduled};
+use crate::rig::Rig;
 use crate::scenario::T_START_S;
+use crate::script::{Action, Scheduled};
 use crate::{SilError, SilSetup};
 
 /// When the pad starts to move \[s\]: 1.5, as the `twist` scenario's pad (assumed: the

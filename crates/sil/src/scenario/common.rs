@@ -8,7 +8,9 @@ use sdu_sim::vehicle::{Floor, InitialConditions, Suspension, VehicleEvent, Vehic
 use super::{Mode, Progress, ScenarioName};
 use crate::SilError;
 use crate::record::Trace;
-use crate::rig::{Action, FaultLog, Rig, Scheduled, SilSetup};
+use crate::rig::{FaultLog, Rig};
+use crate::script::{Action, Scheduled};
+use crate::setup::SilSetup;
 
 /// Start button time \[s\]: homing (300 steps at 500 steps/s = 0.6 s) is done by then.
 pub const T_START_S: f64 = 1.0;

@@ -10,7 +10,7 @@ use super::common::{Ctx, RunSummary, T_START_S, drive_script, forward, stopping}
 use super::{Criterion, Mode, RecordedRun, Relation, ScenarioOutcome};
 use crate::SilError;
 use crate::record::Trace;
-use crate::rig::{Action, Scheduled};
+use crate::script::{Action, Scheduled};
 
 /// The fault appears 0.5 s after the ramp to 1.3 m/s has ended \[s\].
 const T_FAULT_S: f64 = T_START_S + 2.5;

@@ -12,7 +12,7 @@ use sdu_sim::vehicle::{Floor, FloorFeature, InitialConditions, Suspension, Vehic
 use super::common::{Ctx, Stat, T_START_S};
 use super::{Criterion, Mode, RecordedRun, Relation, ScenarioOutcome};
 use crate::SilError;
-use crate::rig::{Action, Scheduled};
+use crate::script::{Action, Scheduled};
 
 /// Tile size along the path \[m\] and raised-cosine edge \[m\]. Assumed: floor slabs with
 /// settled joints, 0.6 m apart.

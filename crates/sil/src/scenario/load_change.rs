@@ -12,7 +12,7 @@ use sdu_sim::vehicle::{Floor, InitialConditions, Suspension, VehicleEventKind};
 use super::common::{Ctx, T_START_S};
 use super::{Criterion, Mode, RecordedRun, Relation, ScenarioOutcome};
 use crate::SilError;
-use crate::rig::{Action, Scheduled};
+use crate::script::{Action, Scheduled};
 
 /// Payload \[kg\]: 1000 − 600 (SPEC §5).
 const PAYLOAD_KG: f64 = 400.0;

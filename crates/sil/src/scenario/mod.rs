@@ -27,7 +27,7 @@ use serde::Serialize;
 
 use crate::SilError;
 use crate::record::Trace;
-use crate::rig::SilSetup;
+use crate::setup::SilSetup;
 
 pub use common::Ratings;
 
@@ -121,7 +121,7 @@ pub struct World {
     /// Vehicle mass at the start \[kg\].
     pub mass_kg: f64,
     /// The script.
-    pub script: Vec<crate::rig::Scheduled>,
+    pub script: Vec<crate::script::Scheduled>,
     /// Duration \[s\].
     pub duration_s: f64,
     /// The integrator's step cap for the floor's features \[s\].
@@ -133,7 +133,7 @@ impl World {
     /// grammar (`sdu run --commands`; docs/io.md): commands, buttons, the e-stop chain,
     /// the command link. The plant's events are not in it.
     pub fn command_script(&self) -> String {
-        use crate::rig::Action;
+        use crate::script::Action;
         let mut lines = Vec::new();
         for s in &self.script {
             let t = format!("{}s", sdu_params::Num(s.t_s));

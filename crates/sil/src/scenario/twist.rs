@@ -10,7 +10,7 @@ use sdu_sim::vehicle::{Floor, FloorFeature, InitialConditions, Suspension, Vehic
 use super::common::{Ctx, T_START_S, drive_script, forward};
 use super::{Criterion, Mode, RecordedRun, Relation, ScenarioOutcome};
 use crate::SilError;
-use crate::rig::{Action, Scheduled};
+use crate::script::{Action, Scheduled};
 use sdu_control::drive::Twist;
 
 /// Objective 3's deviation \[m\] (§2.4, §2.6 "will not exceed 10 mm up or down").
