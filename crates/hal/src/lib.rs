@@ -46,7 +46,7 @@ mod pins;
 mod traits;
 mod vehicle;
 
-pub use channel::{Channel, ChannelSet, IoErrorKind};
+pub use channel::{Channel, ChannelSet, ChannelSetBits, IoErrorKind};
 pub use frames::{PlcLink, UnitInputs, UnitOutputs};
 pub use pins::UnitPins;
 pub use traits::{AnalogIn, AnalogOut, DigitalIn, DigitalOut, PulseCounter, PulseTrain, UnitIo};

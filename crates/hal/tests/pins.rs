@@ -213,6 +213,12 @@ fn channel_set_operations() {
     let all = Channel::ALL
         .iter()
         .fold(ChannelSet::EMPTY, |acc, &c| acc.with(c));
-    assert_eq!(all.0, u16::MAX);
+    assert_eq!(all.0.count_ones() as usize, Channel::COUNT);
+    assert_eq!(all.0, (1 << Channel::COUNT) - 1, "bits 0 .. COUNT, no gap");
+    // The names are the table's, each once.
+    let mut names: Vec<&str> = Channel::ALL.iter().map(|c| c.name()).collect();
+    names.sort_unstable();
+    names.dedup();
+    assert_eq!(names.len(), Channel::COUNT);
     assert_eq!(Channel::ALL.iter().filter(|c| c.is_output()).count(), 10);
 }

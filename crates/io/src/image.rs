@@ -104,7 +104,7 @@ impl RegisterMap {
         for (u, f) in units.iter_mut().enumerate() {
             let w = |off| word(self.unit_input(u, off));
             let mut errors = match w(ui.diagnostics) {
-                Some(d) => ChannelSet(d),
+                Some(d) => ChannelSet(d.into()),
                 None => ChannelSet::EMPTY,
             };
             let mut analog = |off, c: Channel| match w(off).and_then(|r| self.raw_to_v(r)) {
@@ -276,9 +276,24 @@ impl RegisterMap {
             set_bit(&mut s, b.stepper_alarm, f.stepper_alarm);
             set_bit(&mut s, b.motor_fault_led, f.motor_fault_led);
             put(self.unit_input(u, ui.status), s);
-            put(self.unit_input(u, ui.diagnostics), f.io_errors.0);
+            put(
+                self.unit_input(u, ui.diagnostics),
+                diagnostics_word(f.io_errors),
+            );
         }
     }
+}
+
+// The PLC's per-unit diagnostic word is one register: bit n flags channel n.
+const _: () = assert!(
+    sdu_hal::Channel::COUNT <= 16,
+    "a unit has more channels than its diagnostic register holds: add a second word to the map"
+);
+
+/// A unit's failed channels as its diagnostic register (every channel fits: checked above).
+fn diagnostics_word(set: ChannelSet) -> u16 {
+    // Bits above 15 name no channel (the table has at most 16, asserted).
+    (set.0 & 0xFFFF) as u16
 }
 
 #[cfg(test)]
@@ -325,7 +340,7 @@ mod tests {
         m2.unit_inputs.diagnostics = 5;
         let mut regs = [0u16; 40];
         regs[4] = 13824; // fl pot = 5 V
-        regs[4 + 5] = ChannelSet::EMPTY.with(Channel::Pot).0; // ... flagged by the PLC
+        regs[4 + 5] = diagnostics_word(ChannelSet::EMPTY.with(Channel::Pot)); // ... flagged by the PLC
         regs[12] = 32767; // fr pot: wire break
         let got = m2.decode_inputs(0, &regs, false);
         assert!(got.units[0].pot_v.is_nan());

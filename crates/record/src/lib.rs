@@ -166,7 +166,7 @@ pub struct UnitInputsMsg {
     /// VEC200 fault LED.
     pub motor_fault_led: bool,
     /// Failed channels (bit n = channel n).
-    pub io_errors: u16,
+    pub io_errors: sdu_hal::ChannelSetBits,
 }
 
 impl From<&UnitInputs> for UnitInputsMsg {
