@@ -109,7 +109,8 @@ pub fn run(g: &GlobalOpts, cmd: &HilCmd) -> Result<(), Failure> {
         Some(name) => {
             let n = ScenarioName::parse(name.trim()).ok_or_else(|| {
                 Failure::input(anyhow!(
-                    "--scenario {name:?}: no such scenario; scenarios: bump, twist, load-change, accelerate, lateral-drift, iso-floor, faults"
+                    "--scenario {name:?}: no such scenario; scenarios: {}",
+                    ScenarioName::ALL.map(ScenarioName::name).join(", ")
                 ))
             })?;
             sdu_sil::scenario::world(n, &base, mode(a.full))

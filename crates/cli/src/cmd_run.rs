@@ -7,6 +7,7 @@ use crate::sil_run::config_error;
 use crate::{Failure, GlobalOpts, load_config};
 use anyhow::anyhow;
 use clap::Args;
+use sdu_runtime::exchange::{ExchangeError, MAX_TICKS_PER_EXCHANGE};
 use sdu_runtime::{
     AllOf, CommandScript, MonotonicClock, RunClock, Runtime, SteppedClock, UdpCommands,
 };
@@ -17,11 +18,6 @@ use std::time::Duration;
 /// The longest `--duration` [s]: 1e10 s, 317 years (the loop counts its deadlines in
 /// nanoseconds, 584 years; anything longer is "until stopped", which is the default).
 const MAX_DURATION_S: f64 = 1e10;
-
-/// The most controller ticks per exchange (`--io-rate-hz`): the inputs are then up to 10
-/// ticks old (assumed: 100 ms at 100 Hz, the levelling's period; slower than that the drive
-/// loop would run on samples older than its own time constant).
-const MAX_TICKS_PER_EXCHANGE: u64 = 10;
 
 /// The link's wall-clock timeout in lock step by default (a guard against a dead peer; the
 /// run's time is the simulated clock's, so a slow answer costs wall time only).
@@ -291,48 +287,46 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
         }
         io.modbus.timeout_s = guard;
     }
-    // The exchange every `every` ticks (--io-rate-hz): a whole number of ticks.
+    // The exchange every `every` ticks (--io-rate-hz): the runtime's rule.
     let rate_hz = 1.0 / tick_s;
     let io_rate_hz = a.io_rate_hz.unwrap_or(rate_hz);
-    let every_f = rate_hz / io_rate_hz;
-    if !(io_rate_hz.is_finite() && io_rate_hz > 0.0)
-        || every_f < 1.0 - 1e-9
-        || (every_f - every_f.round()).abs() > 1e-6
-        || every_f.round() > MAX_TICKS_PER_EXCHANGE as f64
-    {
-        return Err(Failure::input(anyhow!(
-            "--io-rate-hz {}: the exchange runs every whole number of controller ticks, at most {MAX_TICKS_PER_EXCHANGE}: the tick rate {} Hz over 1, 2, 3, … (e.g. {} Hz)",
-            sdu_params::Num(io_rate_hz),
-            sdu_params::Num(rate_hz),
-            sdu_params::Num(rate_hz / 2.0)
-        )));
-    }
-    let every = every_f.round() as u64;
-    let io_period_s = every as f64 * tick_s;
-    if !a.lockstep && 2.0 * io.modbus.timeout_s >= io_period_s {
-        // The fewest ticks per exchange whose period holds two timeouts.
-        let need = (2.0 * io.modbus.timeout_s / tick_s).floor() as u64 + 1;
-        let fits = if need <= MAX_TICKS_PER_EXCHANGE {
-            format!(
-                "exchange at --io-rate-hz {} or lower (the controller keeps its {} Hz; the tick rate over {need} or more), or set io.modbus.timeout_s below {} s",
-                sdu_params::Num(rate_hz / need as f64),
+    let timeout_s = (!a.lockstep).then_some(io.modbus.timeout_s);
+    let every = match sdu_runtime::exchange::plan(tick_s, a.io_rate_hz, timeout_s) {
+        Ok(p) => p.ticks,
+        Err(ExchangeError::NotWholeTicks { .. }) => {
+            return Err(Failure::input(anyhow!(
+                "--io-rate-hz {}: the exchange runs every whole number of controller ticks, at most {MAX_TICKS_PER_EXCHANGE}: the tick rate {} Hz over 1, 2, 3, … (e.g. {} Hz)",
+                sdu_params::Num(io_rate_hz),
                 sdu_params::Num(rate_hz),
-                sdu_params::Num(io_period_s / 2.0)
-            )
-        } else {
-            format!(
-                "set io.modbus.timeout_s below {} s",
-                sdu_params::Num(io_period_s / 2.0)
-            )
-        };
-        return Err(Failure::input(anyhow!(
-            "--rate-hz {} with --io-rate-hz {}: an exchange (read, write) may take 2 × io.modbus.timeout_s = {} s, not less than its period of {} s; {fits}",
-            sdu_params::Num(a.rate_hz),
-            sdu_params::Num(io_rate_hz),
-            sdu_params::Num(2.0 * io.modbus.timeout_s),
-            sdu_params::Num(io_period_s),
-        )));
-    }
+                sdu_params::Num(rate_hz / 2.0)
+            )));
+        }
+        Err(ExchangeError::TimeoutTooLong {
+            timeout_s,
+            period_s,
+            fewest_ticks,
+        }) => {
+            let fits = match fewest_ticks {
+                Some(need) => format!(
+                    "exchange at --io-rate-hz {} or lower (the controller keeps its {} Hz; the tick rate over {need} or more), or set io.modbus.timeout_s below {} s",
+                    sdu_params::Num(rate_hz / need as f64),
+                    sdu_params::Num(rate_hz),
+                    sdu_params::Num(period_s / 2.0)
+                ),
+                None => format!(
+                    "set io.modbus.timeout_s below {} s",
+                    sdu_params::Num(period_s / 2.0)
+                ),
+            };
+            return Err(Failure::input(anyhow!(
+                "--rate-hz {} with --io-rate-hz {}: an exchange (read, write) may take 2 × io.modbus.timeout_s = {} s, not less than its period of {} s; {fits}",
+                sdu_params::Num(a.rate_hz),
+                sdu_params::Num(io_rate_hz),
+                sdu_params::Num(2.0 * timeout_s),
+                sdu_params::Num(period_s),
+            )));
+        }
+    };
     if let Some(d) = a.duration
         && !(d.is_finite() && d > 0.0 && d <= MAX_DURATION_S)
     {

@@ -8,9 +8,12 @@
 //! the heartbeat watchdog, the pulse release); the unit part is the SIL's plant (the same
 //! sensor, VEC200, valve and stepper models as `sdu sil`).
 //!
-//! One PLC cycle (`io.plc.cycle_s`) at `t_k = k × cycle`: the scenario's plant events due at
-//! `t_k`; read the output image → the PLC program → actuate the twin; integrate to
-//! `t_{k+1}`; sense → write the input image.
+//! One PLC cycle (`io.plc.cycle_s`) at `t_k = k × cycle`: read the output image → the PLC
+//! program → write the outputs to the plant (`sdu_sil::PlantIo`, the SIL's plant as an I/O:
+//! it actuates the twin and integrates to `t_{k+1}`); the plant's clock to `t_{k+1}`; read
+//! the plant (the scenario's plant events due at `t_{k+1}`, then the sensors) → write the
+//! input image. The plant is the one `sdu sil` steps; only the side that reads and writes it
+//! differs (the PLC's registers here, the controller there).
 //!
 //! Two ways to pace the cycles:
 //! - [`Hil::run_paced`]: to the monotonic clock (absolute deadlines), as a PLC runs; a
@@ -23,12 +26,12 @@
 //!   configuration and command script give the same run on an idle or a loaded machine —
 //!   what the end-to-end tests need to judge the controller and the link, not the host.
 
-use sdu_hal::UnitOutputs;
+use sdu_hal::{UnitOutputs, VehicleIo};
 use sdu_io::map::ImageSpan;
 use sdu_io::server::{BankEvent, RegisterBank};
 use sdu_io::{Inputs, IoParams, PanelInputs, PlcProgram, PlcState, RegisterMap};
-use sdu_runtime::{Clock, LoopStats};
-use sdu_sil::{Plant, Scheduled, SilError, SilSetup, World};
+use sdu_runtime::{Clock, LoopStats, SharedClock};
+use sdu_sil::{Plant, PlantIo, SilError, SilSetup, World};
 use sdu_sim::vehicle::{Corner, InitialConditions, Suspension};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -82,14 +85,14 @@ pub struct Truth {
 
 /// The HIL: the plant, the PLC program and the registers.
 pub struct Hil<'a> {
-    plant: Plant<'a>,
+    plant: PlantIo<'a>,
+    clock: SharedClock,
+    period: Duration,
     plc: PlcProgram,
     map: RegisterMap,
     bank: RegisterBank,
     inputs_span: ImageSpan,
     outputs_span: ImageSpan,
-    script: Vec<Scheduled>,
-    next_action: usize,
     cycle_s: f64,
     k: u64,
     applied: [UnitOutputs; 4],
@@ -118,21 +121,28 @@ impl<'a> Hil<'a> {
         let (inputs_span, outputs_span) = io.map.images();
         let mut script = world.script.clone();
         script.sort_by(|a, b| a.t_s.total_cmp(&b.t_s));
+        // Buttons and commands are the controller side's (`World::command_script`).
+        script.retain(|s| s.action.acts_on_plant());
+        // The configuration's checks bound the cycle (positive, finite).
+        let period = Duration::try_from_secs_f64(cycle_s)
+            .map_err(|e| SilError::Setup(format!("PLC cycle {cycle_s} s: {e}")))?;
+        let clock = SharedClock::default();
         let mut hil = Self {
-            plant,
+            plant: PlantIo::new(plant, clock.clone(), period, cycle_s, script),
+            clock,
+            period,
             plc: PlcProgram::new(io.plc),
             map: io.map,
             bank,
             inputs_span,
             outputs_span,
-            script,
-            next_action: 0,
             cycle_s,
             k: 0,
             applied: [UnitOutputs::OFF; 4],
             sensed: [sdu_hal::UnitInputs::at_rest(0.0); 4],
         };
-        let units = hil.plant.sense(0.0);
+        let units = hil.plant.read().units;
+        hil.check()?;
         hil.publish(units);
         Ok(hil)
     }
@@ -162,19 +172,17 @@ impl<'a> Hil<'a> {
         self.k as f64 * self.cycle_s
     }
 
+    /// The plant's failure, if it failed.
+    fn check(&mut self) -> Result<(), HilError> {
+        match self.plant.take_error() {
+            Some(e) => Err(e.into()),
+            None => Ok(()),
+        }
+    }
+
     /// One PLC cycle (see the crate docs).
     pub fn cycle(&mut self) -> Result<(), HilError> {
         let t = self.time_s();
-        while let Some(s) = self
-            .script
-            .get(self.next_action)
-            .copied()
-            .filter(|s| s.t_s <= t + 1e-12)
-        {
-            // Buttons and commands are the controller side's (`World::command_script`).
-            self.plant.apply(s.action, t);
-            self.next_action += 1;
-        }
         let span = self.outputs_span;
         let map = self.map;
         let (written, heartbeat) = self.bank.with(|regs| {
@@ -183,19 +191,22 @@ impl<'a> Hil<'a> {
             map.decode_outputs(span.start, r)
         });
         self.applied = self.plc.cycle(t, &written, heartbeat);
-        self.plant.actuate(&self.applied)?;
+        self.plant.write(&self.applied);
+        self.check()?;
         self.k += 1;
-        let t_next = self.time_s();
-        self.plant.advance_to(t_next)?;
-        let units = self.plant.sense(t_next);
+        let period_ns = u64::try_from(self.period.as_nanos()).unwrap_or(u64::MAX);
+        self.clock
+            .sleep_until(Duration::from_nanos(period_ns.saturating_mul(self.k)));
+        let units = self.plant.read().units;
+        self.check()?;
         self.publish(units);
         Ok(())
     }
 
     /// The ground truth now.
     pub fn truth(&self) -> Truth {
-        let s = self.plant.signals();
-        let p = &self.plant;
+        let p = self.plant.plant();
+        let s = p.signals();
         Truth {
             t_s: s.t_s,
             position_m: [s.position_m[0], s.position_m[1]],

@@ -8,11 +8,13 @@
 //! ([`commands`]: a timed script, loopback UDP JSON), what a run's log reports ([`events`]:
 //! state changes, faults raised and cleared, the link lost and back), the statistics ([`stats`]: wake-up
 //! latency histogram, overruns) and the real-time setup ([`realtime`]: SCHED_FIFO,
-//! `mlockall`, CPU pinning; never required).
+//! `mlockall`, CPU pinning; never required) and the rule of a lower-rate exchange
+//! ([`exchange`]).
 
 pub mod clock;
 pub mod commands;
 pub mod events;
+pub mod exchange;
 pub mod io_task;
 pub mod realtime;
 pub mod runloop;
