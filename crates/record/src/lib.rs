@@ -58,8 +58,7 @@
 
 use sdu_control::drive::Twist;
 use sdu_control::vehicle::{VehicleController, VehicleInputs};
-use sdu_hal::{ChannelSet, UnitInputs};
-use serde::{Deserialize, Serialize};
+use sdu_hal::UnitInputs;
 use std::collections::BTreeMap;
 use std::io::{Seek, Write};
 use std::path::Path;
@@ -128,248 +127,19 @@ pub enum RecordError {
     },
 }
 
-mod finite {
-    //! A real number as JSON: finite as itself, anything else as `null` (read back as NaN).
-    use serde::{Deserialize, Deserializer, Serializer};
-
-    pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
-        if v.is_finite() {
-            s.serialize_f64(*v)
-        } else {
-            s.serialize_none()
-        }
-    }
-
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
-        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
-    }
-}
-
-/// One unit's inputs as recorded.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct UnitInputsMsg {
-    /// Stroke pot \[V\] (null: unreadable).
-    #[serde(with = "finite")]
-    pub pot_v: f64,
-    /// An accelerometer is fitted.
-    pub accel_fitted: bool,
-    /// Its output \[V\] (null: unreadable or not fitted).
-    #[serde(with = "finite")]
-    pub accel_v: f64,
-    /// Hall edge count.
-    pub hall_count: i32,
-    /// Stepper phase-origin monitor.
-    pub stepper_monitor: bool,
-    /// Stepper alarm.
-    pub stepper_alarm: bool,
-    /// VEC200 fault LED.
-    pub motor_fault_led: bool,
-    /// Failed channels (bit n = channel n).
-    pub io_errors: sdu_hal::ChannelSetBits,
-}
-
-impl From<&UnitInputs> for UnitInputsMsg {
-    fn from(u: &UnitInputs) -> Self {
-        Self {
-            pot_v: u.pot_v,
-            accel_fitted: u.accel_v.is_some(),
-            accel_v: u.accel_v.unwrap_or(f64::NAN),
-            hall_count: u.hall_count,
-            stepper_monitor: u.stepper_monitor,
-            stepper_alarm: u.stepper_alarm,
-            motor_fault_led: u.motor_fault_led,
-            io_errors: u.io_errors.0,
-        }
-    }
-}
-
-impl From<&UnitInputsMsg> for UnitInputs {
-    fn from(m: &UnitInputsMsg) -> Self {
-        Self {
-            pot_v: m.pot_v,
-            accel_v: m.accel_fitted.then_some(m.accel_v),
-            stepper_monitor: m.stepper_monitor,
-            stepper_alarm: m.stepper_alarm,
-            hall_count: m.hall_count,
-            motor_fault_led: m.motor_fault_led,
-            io_errors: ChannelSet(m.io_errors),
-        }
-    }
-}
-
-/// One unit's outputs as recorded.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct UnitOutputsMsg {
-    /// Stepper pulses this tick.
-    pub stepper_pulses: u16,
-    /// Their rate \[steps/s\].
-    #[serde(with = "finite")]
-    pub stepper_rate_steps_per_s: f64,
-    /// Stepper direction: closing.
-    pub stepper_closing: bool,
-    /// Stepper driver enabled.
-    pub stepper_enable: bool,
-    /// Fill valve open.
-    pub fill_valve: bool,
-    /// Vent valve open.
-    pub vent_valve: bool,
-    /// Throttle \[V\].
-    #[serde(with = "finite")]
-    pub throttle_v: f64,
-    /// Motor reverse.
-    pub motor_reverse: bool,
-    /// Brake LOW.
-    pub brake_low: bool,
-    /// Brake HIGH.
-    pub brake_high: bool,
-    /// E-lock.
-    pub e_lock: bool,
-}
-
-impl From<&UnitOutputs> for UnitOutputsMsg {
-    fn from(o: &UnitOutputs) -> Self {
-        Self {
-            stepper_pulses: o.stepper_pulses,
-            stepper_rate_steps_per_s: o.stepper_rate_steps_per_s,
-            stepper_closing: o.stepper_closing,
-            stepper_enable: o.stepper_enable,
-            fill_valve: o.fill_valve,
-            vent_valve: o.vent_valve,
-            throttle_v: o.throttle_v,
-            motor_reverse: o.motor_reverse,
-            brake_low: o.brake_low,
-            brake_high: o.brake_high,
-            e_lock: o.e_lock,
-        }
-    }
-}
-
-impl From<&UnitOutputsMsg> for UnitOutputs {
-    fn from(m: &UnitOutputsMsg) -> Self {
-        Self {
-            stepper_pulses: m.stepper_pulses,
-            stepper_rate_steps_per_s: m.stepper_rate_steps_per_s,
-            stepper_closing: m.stepper_closing,
-            stepper_enable: m.stepper_enable,
-            fill_valve: m.fill_valve,
-            vent_valve: m.vent_valve,
-            throttle_v: m.throttle_v,
-            motor_reverse: m.motor_reverse,
-            brake_low: m.brake_low,
-            brake_high: m.brake_high,
-            e_lock: m.e_lock,
-        }
-    }
-}
-
-/// A twist as recorded.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TwistMsg {
-    /// Forward \[m/s\].
-    #[serde(with = "finite")]
-    pub vx_m_s: f64,
-    /// Leftward \[m/s\].
-    #[serde(with = "finite")]
-    pub vy_m_s: f64,
-    /// Yaw rate \[rad/s\].
-    #[serde(with = "finite")]
-    pub wz_rad_s: f64,
-}
-
-/// `/sdu/inputs`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct InputsMsg {
-    /// Tick number.
-    pub tick: u64,
-    /// The time step the controller was given \[s\].
-    pub dt_s: f64,
-    /// FL, FR, RL, RR.
-    pub units: [UnitInputsMsg; 4],
-    /// The frames were read this tick (schema 2; absent in a version 1 file, where every
-    /// tick read: true). False on the ticks between exchanges (`sdu run --io-rate-hz`).
-    #[serde(default = "read_this_tick")]
-    pub fresh: bool,
-}
-
-/// A version 1 tick read its frames.
-fn read_this_tick() -> bool {
-    true
-}
-
-/// `/sdu/command`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct CommandMsg {
-    /// Tick number.
-    pub tick: u64,
-    /// The command received this tick.
-    pub command: Option<TwistMsg>,
-    /// E-stop chain open.
-    pub estop: bool,
-    /// Start request.
-    pub start: bool,
-    /// Stop request.
-    pub stop: bool,
-    /// Reset request.
-    pub reset: bool,
-    /// The PLC reports its watchdog tripped (the link's judgement; schema 2: absent in a
-    /// version 1 file, which had no PLC supervision: false).
-    #[serde(default)]
-    pub plc_watchdog_tripped: bool,
-    /// The PLC's heartbeat echo lags beyond its bound (schema 2; absent: false).
-    #[serde(default)]
-    pub plc_heartbeat_lost: bool,
-}
-
-/// `/sdu/outputs`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct OutputsMsg {
-    /// Tick number.
-    pub tick: u64,
-    /// FL, FR, RL, RR.
-    pub units: [UnitOutputsMsg; 4],
-}
+mod messages;
+pub use messages::{CommandMsg, InputsMsg, OutputsMsg, TwistMsg, UnitInputsMsg, UnitOutputsMsg};
 
 const INPUTS_TOPIC: &str = "/sdu/inputs";
 const COMMAND_TOPIC: &str = "/sdu/command";
 const OUTPUTS_TOPIC: &str = "/sdu/outputs";
 
-/// The JSON schemas of the three channels (draft 2020-12).
+/// The JSON schemas of the three channels (draft 2020-12), from the messages' declarations.
 fn schema(topic: &str) -> serde_json::Value {
-    use serde_json::json;
-    let real = json!({"type": ["number", "null"]});
-    let unit_in = json!({"type": "object", "properties": {
-        "pot_v": real, "accel_fitted": {"type": "boolean"}, "accel_v": real,
-        "hall_count": {"type": "integer"}, "stepper_monitor": {"type": "boolean"},
-        "stepper_alarm": {"type": "boolean"}, "motor_fault_led": {"type": "boolean"},
-        "io_errors": {"type": "integer"}}});
-    let unit_out = json!({"type": "object", "properties": {
-        "stepper_pulses": {"type": "integer"}, "stepper_rate_steps_per_s": real,
-        "stepper_closing": {"type": "boolean"}, "stepper_enable": {"type": "boolean"},
-        "fill_valve": {"type": "boolean"}, "vent_valve": {"type": "boolean"},
-        "throttle_v": real, "motor_reverse": {"type": "boolean"},
-        "brake_low": {"type": "boolean"}, "brake_high": {"type": "boolean"},
-        "e_lock": {"type": "boolean"}}});
-    let four = |item: serde_json::Value| json!({"type": "array", "items": item, "minItems": 4, "maxItems": 4});
     match topic {
-        INPUTS_TOPIC => json!({"type": "object", "properties": {
-            "tick": {"type": "integer"}, "dt_s": {"type": "number"}, "units": four(unit_in),
-            "fresh": {"type": "boolean"}}}),
-        COMMAND_TOPIC => json!({"type": "object", "properties": {
-            "tick": {"type": "integer"},
-            "command": {"type": ["object", "null"], "properties": {
-                "vx_m_s": real, "vy_m_s": real, "wz_rad_s": real}},
-            "estop": {"type": "boolean"}, "start": {"type": "boolean"},
-            "stop": {"type": "boolean"}, "reset": {"type": "boolean"},
-            "plc_watchdog_tripped": {"type": "boolean"},
-            "plc_heartbeat_lost": {"type": "boolean"}}}),
-        _ => json!({"type": "object", "properties": {
-            "tick": {"type": "integer"}, "units": four(unit_out)}}),
+        INPUTS_TOPIC => InputsMsg::schema(),
+        COMMAND_TOPIC => CommandMsg::schema(),
+        _ => OutputsMsg::schema(),
     }
 }
 
