@@ -3,7 +3,7 @@
 
 use crate::{Failure, Format, GlobalOpts, load_config};
 use clap::{Args, Subcommand};
-use sdu_model::strut::ActuatedOleo;
+use sdu_sim::ride_height::{MAX_GAS_CHARGE_KG, RestStop, RideHeightError};
 
 #[derive(Subcommand, Debug)]
 pub enum StrutCmd {
@@ -83,53 +83,46 @@ pub fn run(g: &GlobalOpts, cmd: &StrutCmd) -> Result<(), Failure> {
         .2;
     let loads =
         parse_loads(&a.load, a.points, mass).map_err(|m| Failure::input(anyhow::anyhow!(m)))?;
-    let target = a.height.unwrap_or(p.oleo.static_stroke_m);
-    if !(target.is_finite() && target >= 0.0 && target <= p.oleo.stroke_max_m) {
-        return Err(Failure::input(anyhow::anyhow!(
-            "--height {target}: allowed 0 ..= {} m (strut.oleo.stroke_max_m)",
-            p.oleo.stroke_max_m
-        )));
-    }
-    let w0 = p.sprung_mass_kg * p.gravity_m_s2 / p.motion_ratio;
-    let strut = ActuatedOleo::new(
-        &p.oleo,
-        &p.oil,
-        &sdu_sim::concept::pneumatic_params(&p),
-        w0,
-        p.atmosphere_abs_pa,
-    );
-    let charge = match a.gas_mass {
-        None => strut.initial_gas_mass_kg(),
-        Some(m) if m.is_finite() && m > 0.0 && m <= 1.0 => m,
-        Some(m) => {
+    let table = match sdu_sim::ride_height::ride_height_table(&p, &loads, a.height, a.gas_mass) {
+        Ok(t) => t,
+        Err(RideHeightError::TargetOutsideStroke {
+            target_m,
+            stroke_max_m,
+        }) => {
             return Err(Failure::input(anyhow::anyhow!(
-                "--gas-mass {m}: the gas charge must be a positive mass, allowed 0 < value <= 1 kg (the thesis strut holds about 0.001 kg)"
+                "--height {target_m}: allowed 0 ..= {stroke_max_m} m (strut.oleo.stroke_max_m)"
+            )));
+        }
+        Err(RideHeightError::GasCharge { charge_kg }) => {
+            return Err(Failure::input(anyhow::anyhow!(
+                "--gas-mass {charge_kg}: the gas charge must be a positive mass, allowed 0 < value <= {} kg (the thesis strut holds about 0.001 kg)",
+                sdu_params::Num(MAX_GAS_CHARGE_KG)
             )));
         }
     };
-    let rows: Vec<serde_json::Value> = loads
+    let (charge, target) = (table.gas_charge_kg, table.target_ride_height_m);
+    let rows: Vec<serde_json::Value> = table
+        .rows
         .iter()
-        .map(|&m| {
-            let w = m * p.gravity_m_s2 / p.motion_ratio;
-            let rest = strut.at_rest(w, charge);
-            let status = match rest.stop {
-                Some(sdu_model::strut::actuated::RestStop::TopOut) => "top-out stop",
-                Some(sdu_model::strut::actuated::RestStop::Compression) => "compression stop",
+        .map(|r| {
+            let status = match r.stop {
+                Some(RestStop::TopOut) => "top-out stop",
+                Some(RestStop::Compression) => "compression stop",
                 None => "in stroke",
             };
             serde_json::json!({
-                "load_kg": m,
-                "ride_height_m": rest.ride_height_m,
+                "load_kg": r.load_kg,
+                "ride_height_m": r.ride_height_m,
                 "status": status,
-                "pressure_bar": rest.gas_pressure_gauge_pa / 1e5,
-                "gas_mass_for_target_kg": strut.gas_mass_for_stroke_kg(w, target),
+                "pressure_bar": r.gas_pressure_gauge_pa / 1e5,
+                "gas_mass_for_target_kg": r.gas_mass_for_target_kg,
             })
         })
         .collect();
     let doc = serde_json::json!({
         "gas_charge_kg": charge,
-        "charged_for_load_kg": p.sprung_mass_kg,
-        "charged_ride_height_m": p.oleo.static_stroke_m,
+        "charged_for_load_kg": table.charged_for_load_kg,
+        "charged_ride_height_m": table.charged_ride_height_m,
         "target_ride_height_m": target,
         "rows": rows,
     });

@@ -14,6 +14,7 @@ pub mod iso8608;
 pub mod linear;
 pub mod metrics;
 pub mod psd;
+pub mod ride_height;
 pub mod road;
 pub mod simulate;
 pub mod vehicle;
