@@ -19,6 +19,7 @@
 #![allow(clippy::result_large_err)]
 
 mod control;
+pub mod generate;
 pub mod keys;
 mod rules;
 pub mod schema;
@@ -31,7 +32,8 @@ pub use keys::KeyInfo;
 pub use sdu_params::{Kind, Leaf, Num, Range, Value};
 pub use tree::SduParams;
 
-/// The embedded default configuration text (the thesis unit).
+/// The embedded default configuration text (the thesis unit), generated from the
+/// declarations ([`generate::thesis_unit_toml`]; a test keeps the two equal).
 pub const THESIS_UNIT_TOML: &str = include_str!("../thesis-unit.toml");
 
 /// The name used for the embedded default in messages.
@@ -285,16 +287,26 @@ impl SweepKeys {
 }
 
 impl Config {
-    /// The embedded thesis unit.
+    /// The thesis unit: every key at its declared default ([`SduParams::THESIS`], the
+    /// values of the embedded `configs/thesis-unit.toml`, which is generated from them).
     pub fn thesis_default() -> Result<Self, ConfigError> {
         let mut c = Config {
-            params: SduParams::default(),
-            origins: BTreeMap::new(),
+            params: SduParams::THESIS,
+            origins: keys::all()
+                .iter()
+                .map(|k| (static_key(k), Origin::Default))
+                .collect(),
             file_layers: BTreeMap::new(),
             overlays: 0,
             warnings: Vec::new(),
         };
-        c.overlay_toml(EMBEDDED_NAME, THESIS_UNIT_TOML)?;
+        sdu_params::check_ranges(&c.params).map_err(|e| {
+            let key = keys::find(&e.key.to_string());
+            match key {
+                Some(info) => out_of_range(info, &Location::Effective, e.value),
+                None => ConfigError::Missing("(a declared default out of range)"),
+            }
+        })?;
         if let Some(k) = keys::all()
             .iter()
             .find(|k| !c.origins.contains_key(k.key.as_str()))

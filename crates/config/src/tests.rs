@@ -27,10 +27,102 @@ fn every_default_line_names_its_source() {
                 || comment.contains("SPEC")
                 || comment.contains("ISO")
                 || comment.contains("Modbus")
-                || comment.contains("S7-1200"),
+                || comment.contains("S7-1200")
+                || comment.contains("Siemens"),
             "line without source: {l}"
         );
     }
+}
+
+/// `configs/thesis-unit.toml` is generated from the declarations: it must be what they
+/// give today. `SDU_REGEN_THESIS_UNIT=1` writes it instead (`scripts/regen-thesis-unit.sh`).
+#[test]
+fn the_embedded_file_is_generated_from_the_declarations() {
+    let generated = crate::generate::thesis_unit_toml();
+    if std::env::var_os("SDU_REGEN_THESIS_UNIT").is_some() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/thesis-unit.toml");
+        std::fs::write(path, &generated).expect("write thesis-unit.toml");
+        return;
+    }
+    if generated != THESIS_UNIT_TOML {
+        let first = generated
+            .lines()
+            .zip(THESIS_UNIT_TOML.lines())
+            .position(|(a, b)| a != b)
+            .map_or(
+                generated
+                    .lines()
+                    .count()
+                    .min(THESIS_UNIT_TOML.lines().count()),
+                |i| i,
+            );
+        panic!(
+            "configs/thesis-unit.toml differs from the declarations from line {}: run scripts/regen-thesis-unit.sh\n  declared: {:?}\n  file:     {:?}",
+            first + 1,
+            generated.lines().nth(first),
+            THESIS_UNIT_TOML.lines().nth(first)
+        );
+    }
+}
+
+/// The embedded file, loaded as any file onto an empty tree, gives exactly the declared
+/// defaults: every key present, each value bit for bit.
+#[test]
+fn the_embedded_file_loads_to_the_declared_defaults() {
+    let mut c = Config {
+        params: SduParams::default(),
+        origins: BTreeMap::new(),
+        file_layers: BTreeMap::new(),
+        overlays: 0,
+        warnings: Vec::new(),
+    };
+    c.overlay_toml(EMBEDDED_NAME, THESIS_UNIT_TOML)
+        .expect("the embedded file loads");
+    assert_eq!(c.origins.len(), keys::all().len(), "every key in the file");
+    let thesis = SduParams::THESIS;
+    for k in keys::all() {
+        let (a, b) = (
+            sdu_params::get(&c.params, &k.key),
+            sdu_params::get(&thesis, &k.key),
+        );
+        match (a, b) {
+            (Some(Value::Real(x)), Some(Value::Real(y))) => {
+                assert_eq!(
+                    x.to_bits(),
+                    y.to_bits(),
+                    "{}: file {x}, declared {y}",
+                    k.key
+                )
+            }
+            _ => assert_eq!(a, b, "{}", k.key),
+        }
+    }
+    // And the default configuration is the declared tree.
+    let d = Config::thesis_default().expect("default");
+    assert_eq!(d.params, thesis);
+    sdu_params::check_ranges(&thesis).expect("every declared default in its range");
+}
+
+/// The values the controller and the design tools take from the unit (`#[param(skip)]`
+/// fields, `PlantValues`) are, in their declared defaults, what the loader builds from the
+/// unit's defaults: the repeated thesis values cannot drift apart.
+#[test]
+fn the_shared_defaults_are_the_units() {
+    let c = Config::thesis_default().expect("default");
+    assert_eq!(c.plant_values(), sdu_control::config::PlantValues::THESIS);
+    assert_eq!(
+        c.to_control().expect("controller"),
+        sdu_control::VehicleParams::THESIS
+    );
+    assert_eq!(
+        c.design_inputs(),
+        sdu_design::inputs::DesignInputs::THESIS,
+        "the design inputs' shared fields"
+    );
+    assert_eq!(
+        c.params().control,
+        sdu_control::config::ControlParams::THESIS
+    );
 }
 
 #[test]
@@ -225,7 +317,7 @@ fn with(sets: &[&str]) -> Config {
 #[test]
 fn defaults_equal_the_thesis_controller() {
     let p = default().to_control().expect("default converts");
-    assert_eq!(p, VehicleParams::thesis_default());
+    assert_eq!(p, VehicleParams::THESIS);
 }
 
 #[test]
@@ -266,7 +358,7 @@ fn set_and_overlay_change_the_right_fields() {
         "stepper.steps_per_rev=400",
     ]);
     let p = c.to_control().expect("valid");
-    let t = VehicleParams::thesis_default();
+    let t = VehicleParams::THESIS;
     assert_eq!(p.rates.drive_divider, 20);
     assert_eq!(p.limits.max_speed_m_s, 1.0);
     assert_eq!(p.limits.accel_m_s2, 0.25);
@@ -475,8 +567,8 @@ fn the_embedded_config_maps_to_exactly_the_code_defaults_of_sdu_sil() {
     // The library's defaults (its tests use them) and the embedded configuration must
     // not drift apart: equality, not closeness.
     let s = setup_with(&[]);
-    assert_eq!(s.sensors, SensorSpec::thesis_default());
-    assert_eq!(s.vec200, Vec200Params::thesis_default());
+    assert_eq!(s.sensors, SensorSpec::THESIS);
+    assert_eq!(s.vec200, Vec200Params::THESIS);
     let c = Config::thesis_default().expect("default");
     let unit = *c.unit();
     let d = SilSetup::new(

@@ -43,7 +43,7 @@ fn inputs_at(k: u64, base: &VehicleInputs) -> VehicleInputs {
 /// A vehicle homed, started and driving, with `laws` on FL, FR, RL, RR; stepped until its
 /// next tick is a multiple of 100 (all tasks due).
 fn driving(laws: [DampingLaw; 4]) -> (VehicleController, VehicleInputs) {
-    let mut p = VehicleParams::thesis_default();
+    let mut p = VehicleParams::THESIS;
     for (u, l) in p.units.iter_mut().zip(laws) {
         u.law = l;
     }
@@ -94,10 +94,10 @@ fn bench(c: &mut Criterion) {
         });
     }
     let mixed = [
-        DampingLaw::OnOffSkyhook(OnOffSkyhook::thesis_default()),
-        DampingLaw::ShAdd(ShAdd::thesis_default()),
-        DampingLaw::Add(Add::thesis_default()),
-        DampingLaw::ContinuousSkyhook(ContinuousSkyhook::thesis_default()),
+        DampingLaw::OnOffSkyhook(OnOffSkyhook::THESIS),
+        DampingLaw::ShAdd(ShAdd::THESIS),
+        DampingLaw::Add(Add::THESIS),
+        DampingLaw::ContinuousSkyhook(ContinuousSkyhook::THESIS),
     ];
     let (ctl, inp) = driving(mixed);
     g.bench_function(BenchmarkId::new("worst", "mixed"), |b| {

@@ -11,6 +11,7 @@ use sdu_params::Params;
 pub struct PotParams {
     /// The controller's pot calibration: stroke per volt (the sensor as it is: pot.*).
     #[param(
+        default = 0.005,
         unit = "m/V",
         range = "[1e-06, 1]",
         source = "thesis eq. 7.2: d[mm] = 5·V (LP-50FP, 50 mm over 10 V)"
@@ -18,19 +19,21 @@ pub struct PotParams {
     pub stroke_per_volt_m_per_v: f64,
     /// Stroke-pot voltage at zero stroke (fully extended).
     #[param(
+        default = 0.0,
         unit = "V",
         range = "[0, 10]",
         source = "assumed: compression raises the voltage"
     )]
     pub zero_stroke_v: f64,
     /// Below this the pot wiper or supply is open (wire break); <= short_above_v.
-    #[param(unit = "V", range = "[0, 24]", source = "SPEC §4.5")]
+    #[param(default = 0.25, unit = "V", range = "[0, 24]", source = "SPEC §4.5")]
     pub open_below_v: f64,
     /// Above this the pot is shorted to the supply; >= open_below_v.
-    #[param(unit = "V", range = "[0, 24]", source = "SPEC §4.5")]
+    #[param(default = 9.75, unit = "V", range = "[0, 24]", source = "SPEC §4.5")]
     pub short_above_v: f64,
     /// Consecutive out-of-window samples before PotOpen / PotShort.
     #[param(
+        default = 5,
         unit = "-",
         range = "[1, 65535]",
         source = "assumed: rejects single-sample glitches"
@@ -38,6 +41,7 @@ pub struct PotParams {
     pub window_samples: u16,
     /// Fastest plausible stroke rate (jump check).
     #[param(
+        default = 5.0,
         unit = "m/s",
         range = "[0.01, 100]",
         source = "assumed: 3x the peak stroke rate of the thesis bump"
@@ -45,16 +49,18 @@ pub struct PotParams {
     pub max_stroke_rate_m_s: f64,
     /// Noise allowance of the jump check.
     #[param(
+        default = 0.0005,
         unit = "m",
         range = "[0, 1]",
         source = "assumed: 1 % linearity of 50 mm (thesis App. S)"
     )]
     pub jump_noise_m: f64,
     /// Consecutive rejected jumps before PotImplausible.
-    #[param(unit = "-", range = "[1, 65535]", source = "assumed")]
+    #[param(default = 5, unit = "-", range = "[1, 65535]", source = "assumed")]
     pub implausible_samples: u16,
     /// Time constant of the stroke-rate derivative filter.
     #[param(
+        default = 0.003,
         unit = "s",
         range = "[0, 1]",
         source = "assumed: above the 22 Hz wheel-hop mode"
@@ -63,21 +69,6 @@ pub struct PotParams {
 }
 
 impl PotParams {
-    /// LP-50FP on the S7-1200 0–10 V input (thesis §7.2.3, eq. 7.2) with SPEC §4.5 windows.
-    pub const fn thesis_default() -> Self {
-        Self {
-            stroke_per_volt_m_per_v: 0.005,
-            zero_stroke_v: 0.0,
-            open_below_v: 0.25,
-            short_above_v: 9.75,
-            window_samples: 5,
-            max_stroke_rate_m_s: 5.0,
-            jump_noise_m: 0.0005,
-            implausible_samples: 5,
-            rate_filter_tau_s: 0.003,
-        }
-    }
-
     /// Stroke \[m\] for a pot voltage (eq. 7.2).
     pub fn stroke_m(&self, volts: f64) -> f64 {
         (volts - self.zero_stroke_v) * self.stroke_per_volt_m_per_v
@@ -231,6 +222,7 @@ impl PotConditioner {
 pub struct AccelParams {
     /// Accelerometer output at 0 m/s².
     #[param(
+        default = 5.0,
         unit = "V",
         range = "[0, 24]",
         source = "assumed: ±5 g sensor centred in 0-10 V"
@@ -238,6 +230,7 @@ pub struct AccelParams {
     pub zero_v: f64,
     /// Accelerometer sensitivity.
     #[param(
+        default = 0.1019367991845056,
         unit = "V/(m/s²)",
         range = "[1e-06, 100]",
         source = "assumed: ±5 g over ±5 V = 5/(5·9.81); a ±2 g part saturates on the thesis bump (docs/sil.md)"
@@ -245,6 +238,7 @@ pub struct AccelParams {
     pub sensitivity_v_per_m_s2: f64,
     /// Accelerometer plausibility window, low edge.
     #[param(
+        default = 0.25,
         unit = "V",
         range = "[0, 24]",
         source = "assumed, as the pot (SPEC §4.5)"
@@ -252,47 +246,39 @@ pub struct AccelParams {
     pub window_low_v: f64,
     /// Accelerometer plausibility window, high edge.
     #[param(
+        default = 9.75,
         unit = "V",
         range = "[0, 24]",
         source = "assumed, as the pot (SPEC §4.5)"
     )]
     pub window_high_v: f64,
     /// Consecutive out-of-window samples before AccelOutOfRange.
-    #[param(unit = "-", range = "[1, 65535]", source = "assumed")]
+    #[param(default = 5, unit = "-", range = "[1, 65535]", source = "assumed")]
     pub window_samples: u16,
     /// High-pass time constant removing gravity and offset drift.
     #[param(
+        default = 0.32,
         unit = "s",
         range = "[0.001, 100]",
         source = "assumed: 0.5 Hz (Rao et al. via thesis §3.2.5)"
     )]
     pub high_pass_tau_s: f64,
     /// Roll-off of the jerk derivative.
-    #[param(unit = "s", range = "[0, 1]", source = "assumed: ≈ 32 Hz")]
+    #[param(
+        default = 0.005,
+        unit = "s",
+        range = "[0, 1]",
+        source = "assumed: ≈ 32 Hz"
+    )]
     pub jerk_tau_s: f64,
     /// Forgetting time of the body-velocity leaky integrator.
     #[param(
+        default = 0.5,
         unit = "s",
         range = "[0.001, 100]",
         source = "assumed: 0.32 Hz, under the body mode"
     )]
     pub velocity_tau_s: f64,
-}
-
-impl AccelParams {
-    /// A ±5 g, 0–10 V sensor with the filter values above (all assumed).
-    pub const fn thesis_default() -> Self {
-        Self {
-            zero_v: 5.0,
-            sensitivity_v_per_m_s2: 5.0 / (5.0 * 9.81),
-            window_low_v: 0.25,
-            window_high_v: 9.75,
-            window_samples: 5,
-            high_pass_tau_s: 0.32,
-            jerk_tau_s: 0.005,
-            velocity_tau_s: 0.5,
-        }
-    }
 }
 
 /// Body motion estimated from the accelerometer (z up).
@@ -368,6 +354,7 @@ impl AccelConditioner {
 pub struct HallParams {
     /// Hall edges per motor revolution.
     #[param(
+        default = 24.0,
         integer,
         unit = "-",
         range = "[1, 10000]",
@@ -375,26 +362,20 @@ pub struct HallParams {
     )]
     pub edges_per_motor_rev: f64,
     /// Gearbox ratio motor:wheel \[-\]: 20. Thesis App. R (1:20 worm gearbox).
-    #[param(skip)]
+    #[param(skip, default = crate::config::PlantValues::THESIS.gear_ratio)]
     pub gear_ratio: f64,
     /// Hall speed window in drive periods (at most 8).
-    #[param(unit = "-", range = "[1, 8]", source = "assumed: 50 ms at 100 Hz")]
+    #[param(
+        default = 5,
+        unit = "-",
+        range = "[1, 8]",
+        source = "assumed: 50 ms at 100 Hz"
+    )]
     pub window_periods: usize,
 }
 
 /// Largest hall window \[drive periods\].
 pub const HALL_WINDOW_MAX: usize = 8;
-
-impl HallParams {
-    /// HPM3000B + 1:20 gearbox (App. Q, R), assumed pole count.
-    pub const fn thesis_default() -> Self {
-        Self {
-            edges_per_motor_rev: 24.0,
-            gear_ratio: 20.0,
-            window_periods: 5,
-        }
-    }
-}
 
 /// Wheel speed from a hall edge counter over a sliding window of drive periods.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -467,7 +448,7 @@ mod tests {
 
     #[test]
     fn eq_7_2_five_millimetres_per_volt() {
-        let p = PotParams::thesis_default();
+        let p = PotParams::THESIS;
         assert!((p.stroke_m(5.0) - 0.025).abs() < 1e-15);
         assert!((p.stroke_m(10.0) - 0.050).abs() < 1e-15);
         let mut c = PotConditioner::new(p);
@@ -477,7 +458,7 @@ mod tests {
 
     #[test]
     fn window_edges_and_debounce() {
-        let p = PotParams::thesis_default();
+        let p = PotParams::THESIS;
         let mut c = PotConditioner::new(p);
         assert!(c.update(0.25, DT).valid, "0.25 V is inside the window");
         let mut c = PotConditioner::new(p);
@@ -505,7 +486,7 @@ mod tests {
 
     #[test]
     fn stroke_rate_follows_a_ramp() {
-        let mut c = PotConditioner::new(PotParams::thesis_default());
+        let mut c = PotConditioner::new(PotParams::THESIS);
         // 0.1 m/s = 20 V/s compression.
         let mut e = StrokeEstimate::default();
         for k in 0..200 {
@@ -520,7 +501,7 @@ mod tests {
 
     #[test]
     fn a_single_spike_is_rejected_a_sustained_jump_is_implausible() {
-        let mut c = PotConditioner::new(PotParams::thesis_default());
+        let mut c = PotConditioner::new(PotParams::THESIS);
         for _ in 0..10 {
             c.update(5.0, DT);
         }
@@ -542,7 +523,7 @@ mod tests {
 
     #[test]
     fn accelerometer_removes_gravity_and_differentiates() {
-        let p = AccelParams::thesis_default();
+        let p = AccelParams::THESIS;
         let mut a = AccelConditioner::new(p);
         let g_v = p.zero_v + 9.81 * p.sensitivity_v_per_m_s2;
         let mut m = BodyMotion::default();
@@ -575,7 +556,7 @@ mod tests {
 
     #[test]
     fn hall_speed_closed_form_and_wrap() {
-        let p = HallParams::thesis_default();
+        let p = HallParams::THESIS;
         let mut w = WheelSpeedEstimator::new(p);
         // 1.3 m/s on a 0.095 m wheel: ω = 13.684 rad/s → edges/s = ω·24·20/(2π).
         let omega = 1.3 / 0.095;

@@ -60,12 +60,14 @@ pub enum LawName {
 pub struct DampingConfig {
     /// Semi-active damping law of every unit.
     #[param(
+        default = LawName::OnOffSkyhook,
         choice,
         source = "thesis §3.2.5 (on-off skyhook chosen for industrial use)"
     )]
     pub law: LawName,
     /// Fail-safe orifice opening, fraction of the full area (at least plunger.min_area_fraction).
     #[param(
+        default = 1.0,
         unit = "-",
         range = "(0, 1]",
         source = "assumed: full open is the softest setting"
@@ -73,6 +75,7 @@ pub struct DampingConfig {
     pub fail_safe_opening: f64,
     /// Orifice opening of the passive law (at least plunger.min_area_fraction).
     #[param(
+        default = 1.0,
         unit = "-",
         range = "(0, 1]",
         source = "thesis Table 4.7 (full 5 mm orifice)"
@@ -80,6 +83,7 @@ pub struct DampingConfig {
     pub passive_opening: f64,
     /// High damping state B_max of the on-off laws, at the wheel.
     #[param(
+        default = 10000.0,
         unit = "N·s/m",
         range = "[0, 1e7]",
         source = "assumed: ≈ critical for 94.7 kN/m and 250 kg"
@@ -87,6 +91,7 @@ pub struct DampingConfig {
     pub high_n_s_per_m: f64,
     /// Low damping state B_min (continuous skyhook: its lowest coefficient).
     #[param(
+        default = 0.0,
         unit = "N·s/m",
         range = "[0, 1e7]",
         source = "thesis eq. 3.7, 3.8 (as close to zero as possible)"
@@ -94,6 +99,7 @@ pub struct DampingConfig {
     pub low_n_s_per_m: f64,
     /// Set value alpha of limited relative displacement (eq. 3.7).
     #[param(
+        default = 0.005,
         unit = "m",
         range = "[0, 0.1]",
         source = "assumed: half the 10 mm deviation (thesis §2.4 obj. 3)"
@@ -101,6 +107,7 @@ pub struct DampingConfig {
     pub threshold_m: f64,
     /// Skyhook gain B_sky of continuous skyhook (eq. 3.12).
     #[param(
+        default = 5000.0,
         unit = "N·s/m",
         range = "[0, 1e7]",
         source = "assumed: zeta ≈ 0.5 of the body mode"
@@ -108,6 +115,7 @@ pub struct DampingConfig {
     pub sky_n_s_per_m: f64,
     /// Highest coefficient of continuous skyhook.
     #[param(
+        default = 20000.0,
         unit = "N·s/m",
         range = "[0, 1e7]",
         source = "assumed: 2x the on-off high state"
@@ -115,6 +123,7 @@ pub struct DampingConfig {
     pub max_n_s_per_m: f64,
     /// SH-ADD crossover frequency.
     #[param(
+        default = 3.1,
         unit = "Hz",
         range = "[0.01, 1000]",
         source = "assumed: body mode (Savaresi & Spelta 2007)"
@@ -123,8 +132,13 @@ pub struct DampingConfig {
 }
 
 impl DampingConfig {
+    /// The law `law` with these coefficients (whatever [`Self::law`] names).
+    pub const fn law_named(&self, law: LawName) -> DampingLaw {
+        DampingConfig { law, ..*self }.damping_law()
+    }
+
     /// The law [`Self::law`] names, with its coefficients.
-    pub fn damping_law(&self) -> DampingLaw {
+    pub const fn damping_law(&self) -> DampingLaw {
         let (high_n_s_per_m, low_n_s_per_m) = (self.high_n_s_per_m, self.low_n_s_per_m);
         match self.law {
             LawName::Passive => DampingLaw::Passive(Passive {
@@ -172,7 +186,7 @@ impl DampingConfig {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct AccelConfig {
     /// The body accelerometer is fitted (every law except passive and limited relative displacement needs it).
-    #[param(source = "assumed (SPEC §4.1: optional sensor)")]
+    #[param(default = true, source = "assumed (SPEC §4.1: optional sensor)")]
     pub fitted: bool,
     /// Its calibration and plausibility window.
     #[param(group, key = "")]
@@ -185,13 +199,14 @@ pub struct AccelConfig {
 pub struct ControlParams {
     /// No valid command for this long: controlled stop.
     #[param(
+        default = 0.5,
         unit = "s",
         range = "[0.001, 60]",
         source = "assumed (issue default; ros2_controllers reference timeout)"
     )]
     pub command_timeout_s: f64,
     /// Consecutive stepper-alarm samples before the StepperAlarm fault.
-    #[param(unit = "-", range = "[1, 65535]", source = "assumed")]
+    #[param(default = 3, unit = "-", range = "[1, 65535]", source = "assumed")]
     pub stepper_alarm_samples: u16,
     /// Loop rates.
     #[param(group)]
@@ -238,47 +253,102 @@ pub struct PlantValues {
     #[param(group, key = "")]
     pub geometry: MecanumGeometry,
     /// Top speed of the vehicle.
-    #[param(unit = "m/s", range = "(0, 10]", source = "thesis Table 5.1")]
+    #[param(
+        default = 1.3,
+        unit = "m/s",
+        range = "(0, 10]",
+        source = "thesis Table 5.1"
+    )]
     pub max_speed_m_s: f64,
     /// Time from rest to top speed (the acceleration limit is their ratio).
-    #[param(unit = "s", range = "(0, 600]", source = "thesis Table 5.1")]
+    #[param(
+        default = 2.0,
+        unit = "s",
+        range = "(0, 600]",
+        source = "thesis Table 5.1"
+    )]
     pub accel_time_s: f64,
     /// Gearbox ratio, motor turns per wheel turn.
-    #[param(unit = "-", range = "[0.01, 1000]", source = "thesis App. R")]
+    #[param(
+        default = 20.0,
+        unit = "-",
+        range = "[0.01, 1000]",
+        source = "thesis App. R"
+    )]
     pub gear_ratio: f64,
     /// VEC200 throttle input at full throttle (the PLC's 0–10 V through the ½ divider).
-    #[param(unit = "V", range = "[0.05, 5]", source = "thesis §7.3.1, App. Q")]
+    #[param(
+        default = 5.0,
+        unit = "V",
+        range = "[0.05, 5]",
+        source = "thesis §7.3.1, App. Q"
+    )]
     pub throttle_max_v: f64,
     /// Strut stroke per wheel travel.
-    #[param(unit = "-", range = "[0.1, 10]", source = "thesis §3.2.2; assumed")]
+    #[param(
+        default = 1.0,
+        unit = "-",
+        range = "[0.1, 10]",
+        source = "thesis §3.2.2; assumed"
+    )]
     pub motion_ratio: f64,
     /// Stroke at static load, the levelling target.
-    #[param(unit = "m", range = "(0, 0.2]", source = "assumed: mid travel")]
+    #[param(
+        default = 0.025,
+        unit = "m",
+        range = "(0, 0.2]",
+        source = "assumed: mid travel"
+    )]
     pub static_stroke_m: f64,
     /// Orifice and oil of the inverse strut model.
     #[param(group, key = "")]
     pub orifice: OrificeParams,
     /// Lead-screw lead.
-    #[param(unit = "m/rev", range = "[1e-5, 0.1]", source = "thesis App. M")]
+    #[param(
+        default = 0.002,
+        unit = "m/rev",
+        range = "[1e-5, 0.1]",
+        source = "thesis App. M"
+    )]
     pub lead_m: f64,
     /// Stepper full steps per revolution.
-    #[param(unit = "steps/rev", range = "[1, 100000]", source = "thesis App. N")]
+    #[param(
+        default = 200,
+        unit = "steps/rev",
+        range = "[1, 100000]",
+        source = "thesis App. N"
+    )]
     pub steps_per_rev: u32,
     /// Plunger travel.
-    #[param(unit = "m", range = "[1e-5, 0.1]", source = "SPEC §1; law assumed")]
+    #[param(
+        default = 0.0025,
+        unit = "m",
+        range = "[1e-5, 0.1]",
+        source = "SPEC §1; law assumed"
+    )]
     pub travel_m: f64,
     /// Highest step rate of the pulse generator.
-    #[param(unit = "steps/s", range = "[1, 1e6]", source = "assumed")]
+    #[param(
+        default = 2000.0,
+        unit = "steps/s",
+        range = "[1, 1e6]",
+        source = "assumed"
+    )]
     pub max_rate_steps_per_s: f64,
     /// Step-rate ramp.
-    #[param(unit = "steps/s²", range = "(0, 1e8]", source = "assumed")]
+    #[param(
+        default = 20_000.0,
+        unit = "steps/s²",
+        range = "(0, 1e8]",
+        source = "assumed"
+    )]
     pub accel_steps_per_s2: f64,
 }
 
 impl ControlParams {
     /// The vehicle parameters: four identical units from these parameters and the unit's
     /// hardware values. Check them with [`VehicleParams::validate`].
-    pub fn vehicle_params(&self, plant: &PlantValues) -> VehicleParams {
+    pub const fn vehicle_params(&self, plant: &PlantValues) -> VehicleParams {
         let mut pl = self.plunger;
         pl.lead_m = plant.lead_m;
         pl.steps_per_rev = plant.steps_per_rev;
@@ -297,7 +367,11 @@ impl ControlParams {
         let unit = UnitParams {
             rates: self.rates,
             pot: self.pot,
-            accel: self.accel.fitted.then_some(self.accel.sensor),
+            accel: if self.accel.fitted {
+                Some(self.accel.sensor)
+            } else {
+                None
+            },
             hall,
             orifice: plant.orifice,
             plunger: pl,

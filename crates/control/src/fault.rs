@@ -465,37 +465,32 @@ impl FaultSet {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct BlinkParams {
     /// Shortest accepted VEC200 LED on or off phase.
-    #[param(unit = "s", range = "(0, 60]", source = "assumed: glitch filter")]
+    #[param(
+        default = 0.05,
+        unit = "s",
+        range = "(0, 60]",
+        source = "assumed: glitch filter"
+    )]
     pub min_phase_s: f64,
     /// An LED off phase this long ends a burst of blinks.
     #[param(
+        default = 1.2,
         unit = "s",
         range = "(0, 60]",
         source = "assumed: between the 0.5 s blink gap and the 2 s burst pause"
     )]
     pub burst_gap_s: f64,
     /// LED lit this long without blinking: steadily lit.
-    #[param(unit = "s", range = "(0, 60]", source = "assumed")]
+    #[param(default = 3.0, unit = "s", range = "(0, 60]", source = "assumed")]
     pub steady_on_s: f64,
     /// No blink for this long: the code is gone.
     #[param(
+        default = 4.0,
         unit = "s",
         range = "(0, 60]",
         source = "assumed: one pause plus one blink"
     )]
     pub clear_after_s: f64,
-}
-
-impl BlinkParams {
-    /// The assumed timing above.
-    pub const fn thesis_default() -> Self {
-        Self {
-            min_phase_s: 0.05,
-            burst_gap_s: 1.2,
-            steady_on_s: 3.0,
-            clear_after_s: 4.0,
-        }
-    }
 }
 
 /// Counts LED blinks into bursts; a code is confirmed when two consecutive bursts agree.
@@ -612,7 +607,7 @@ mod tests {
         for (n, f) in table {
             assert_eq!(Vec200Fault::from_blinks(n), f);
             assert_eq!(f.blinks(), n);
-            let mut d = BlinkDecoder::new(BlinkParams::thesis_default());
+            let mut d = BlinkDecoder::new(BlinkParams::THESIS);
             assert_eq!(blink(&mut d, n, 1), None, "one burst is not enough");
             assert_eq!(blink(&mut d, n, 1), Some(f), "{n} blinks");
         }
@@ -621,7 +616,7 @@ mod tests {
 
     #[test]
     fn glitches_steady_light_and_clearing() {
-        let p = BlinkParams::thesis_default();
+        let p = BlinkParams::THESIS;
         let mut d = BlinkDecoder::new(p);
         // 20 ms glitches are ignored.
         for _ in 0..20 {
@@ -798,7 +793,7 @@ mod tests {
     fn a_led_phase_counts_from_the_minimum_phase_length_on() {
         // 10 ms samples, 50 ms minimum phase: blinks of 5 samples on and 5 off are blinks,
         // of 4 on and 4 off glitches. Bursts of 3, then a 2 s pause; two bursts confirm.
-        let p = BlinkParams::thesis_default();
+        let p = BlinkParams::THESIS;
         let dt = 0.01;
         let samples = libm::round(p.min_phase_s / dt) as usize;
         assert_eq!(samples, 5);

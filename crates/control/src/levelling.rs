@@ -34,73 +34,73 @@ use sdu_params::Params;
 pub struct LevellingParams {
     /// Target stroke (ride height) \[m\]: 0.025, mid travel (`strut.oleo.static_stroke_m`,
     /// assumed). Range 0–0.05.
-    #[param(skip)]
+    #[param(default = crate::config::PlantValues::THESIS.static_stroke_m, skip)]
     pub target_stroke_m: f64,
     /// Stroke low-pass time constant of the levelling.
     #[param(
+        default = 1.0,
         unit = "s",
         range = "[0, 100]",
         source = "assumed: a twentieth of the body mode"
     )]
     pub filter_tau_s: f64,
     /// Deadband half-width: start correcting beyond it.
-    #[param(unit = "m", range = "[0, 0.05]", source = "assumed: 4 % of the travel")]
+    #[param(
+        default = 0.002,
+        unit = "m",
+        range = "[0, 0.05]",
+        source = "assumed: 4 % of the travel"
+    )]
     pub deadband_m: f64,
     /// Settle band half-width: stop correcting inside it (<= deadband_m).
-    #[param(unit = "m", range = "[0, 0.05]", source = "assumed: hysteresis")]
+    #[param(
+        default = 0.0012,
+        unit = "m",
+        range = "[0, 0.05]",
+        source = "assumed: hysteresis"
+    )]
     pub settle_band_m: f64,
     /// Time the error must stay beyond the deadband before a correction.
-    #[param(unit = "s", range = "[0, 600]", source = "assumed")]
+    #[param(default = 1.0, unit = "s", range = "[0, 600]", source = "assumed")]
     pub confirm_s: f64,
     /// Fill pulse length per metre of error.
     #[param(
+        default = 8.0,
         unit = "s/m",
         range = "[0, 10000]",
         source = "assumed: 75 % of ≈ 11 s/m at a 3 g/s restrictor"
     )]
     pub fill_s_per_m: f64,
     /// Vent pulse length per metre of error.
-    #[param(unit = "s/m", range = "[0, 10000]", source = "assumed: as fill")]
+    #[param(
+        default = 8.0,
+        unit = "s/m",
+        range = "[0, 10000]",
+        source = "assumed: as fill"
+    )]
     pub vent_s_per_m: f64,
     /// Minimum valve on time (<= max_on_s).
     #[param(
+        default = 0.025,
         unit = "s",
         range = "[0, 60]",
         source = "assumed: above the 20 ms switching-on time (thesis App. T)"
     )]
     pub min_on_s: f64,
     /// Maximum single valve pulse.
-    #[param(unit = "s", range = "[0, 60]", source = "assumed")]
+    #[param(default = 0.3, unit = "s", range = "[0, 60]", source = "assumed")]
     pub max_on_s: f64,
     /// Minimum valve off time between pulses.
     #[param(
+        default = 3.0,
         unit = "s",
         range = "[0, 600]",
         source = "assumed: 3 filter time constants"
     )]
     pub min_off_s: f64,
     /// A correction not settled after this long is a LevellingTimeout.
-    #[param(unit = "s", range = "[0.1, 3600]", source = "assumed")]
+    #[param(default = 30.0, unit = "s", range = "[0.1, 3600]", source = "assumed")]
     pub timeout_s: f64,
-}
-
-impl LevellingParams {
-    /// Defaults above.
-    pub const fn thesis_default() -> Self {
-        Self {
-            target_stroke_m: 0.025,
-            filter_tau_s: 1.0,
-            deadband_m: 0.002,
-            settle_band_m: 0.0012,
-            confirm_s: 1.0,
-            fill_s_per_m: 8.0,
-            vent_s_per_m: 8.0,
-            min_on_s: 0.025,
-            max_on_s: 0.3,
-            min_off_s: 3.0,
-            timeout_s: 30.0,
-        }
-    }
 }
 
 /// Valve commands.

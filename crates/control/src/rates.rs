@@ -19,37 +19,27 @@ use sdu_params::Params;
 pub struct Rates {
     /// Nominal controller tick period (1 kHz).
     #[param(
+        default = 0.001,
         unit = "s",
         range = "[1e-05, 0.1]",
         source = "assumed: damping-law rate, 2 plunger steps per tick"
     )]
     pub tick_period_s: f64,
     /// Drive tasks (hall speed, wheel PI, kinematics, odometry) every this many ticks.
-    #[param(unit = "-", range = "[1, 1000]", source = "assumed")]
+    #[param(default = 10, unit = "-", range = "[1, 1000]", source = "assumed")]
     pub drive_divider: u32,
     /// Levelling decisions every this many ticks.
-    #[param(unit = "-", range = "[1, 100000]", source = "assumed")]
+    #[param(default = 100, unit = "-", range = "[1, 100000]", source = "assumed")]
     pub levelling_divider: u32,
     /// A tick longer than this multiple of the period is an overrun.
-    #[param(unit = "-", range = "[1, 100]", source = "assumed")]
+    #[param(default = 1.5, unit = "-", range = "[1, 100]", source = "assumed")]
     pub overrun_factor: f64,
     /// Consecutive overruns that make a persistent overrun (controlled stop).
-    #[param(unit = "-", range = "[1, 1000000.0]", source = "assumed")]
+    #[param(default = 5, unit = "-", range = "[1, 1000000.0]", source = "assumed")]
     pub persistent_overruns: u32,
 }
 
 impl Rates {
-    /// 1 kHz / 100 Hz / 10 Hz.
-    pub const fn thesis_default() -> Self {
-        Self {
-            tick_period_s: 0.001,
-            drive_divider: 10,
-            levelling_divider: 100,
-            overrun_factor: 1.5,
-            persistent_overruns: 5,
-        }
-    }
-
     /// These rates with the tick at `rate_hz`, the slower tasks keeping their periods (the
     /// drive tasks every `tick_period_s × drive_divider`, 10 ms by default; levelling every
     /// `tick_period_s × levelling_divider`, 100 ms): what a runtime on a slower link (or a
@@ -192,7 +182,7 @@ mod tests {
 
     #[test]
     fn another_tick_rate_keeps_the_task_periods_or_is_refused() {
-        let base = Rates::thesis_default();
+        let base = Rates::THESIS;
         let r = base.at_rate_hz(100.0).expect("100 Hz");
         assert_eq!((r.drive_divider, r.levelling_divider), (1, 10));
         assert!((r.tick_period_s - 0.01).abs() < 1e-15);
@@ -218,7 +208,7 @@ mod tests {
 
     #[test]
     fn schedule_dividers() {
-        let r = Rates::thesis_default();
+        let r = Rates::THESIS;
         let drive = (0..1000).filter(|&t| r.schedule(t).drive).count();
         let lev = (0..1000).filter(|&t| r.schedule(t).levelling).count();
         assert_eq!((drive, lev), (100, 10));
@@ -228,7 +218,7 @@ mod tests {
 
     #[test]
     fn overruns_are_counted_and_become_persistent() {
-        let r = Rates::thesis_default();
+        let r = Rates::THESIS;
         let mut t = LoopTimer::new();
         assert!(!t.check(&r, 0.001).overrun);
         assert!(!t.check(&r, 0.0015).overrun, "1.5× is the limit, inclusive");

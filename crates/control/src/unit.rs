@@ -22,6 +22,7 @@ use crate::fault::{BlinkDecoder, BlinkParams, FaultCode, FaultSet, Reaction};
 use crate::levelling::{Levelling, LevellingParams, ValveCommand};
 use crate::rates::{LoopTimer, Rates, Schedule};
 use crate::supervisor::{SupervisorInputs, UnitState, next_state};
+use crate::vehicle::VehicleParams;
 use crate::{ConfigError, check_declared, check_leaf, check_range};
 use sdu_params::Schema;
 
@@ -63,23 +64,7 @@ pub struct UnitParams {
 impl UnitParams {
     /// The thesis unit with an accelerometer and on-off skyhook (eq. 3.8), the law the
     /// thesis chose for industrial use (§3.2.5).
-    pub const fn thesis_default() -> Self {
-        Self {
-            rates: Rates::thesis_default(),
-            pot: PotParams::thesis_default(),
-            accel: Some(AccelParams::thesis_default()),
-            hall: HallParams::thesis_default(),
-            orifice: OrificeParams::thesis_default(),
-            plunger: PlungerParams::thesis_default(),
-            law: DampingLaw::OnOffSkyhook(crate::damping::OnOffSkyhook::thesis_default()),
-            fail_safe_opening: 1.0,
-            motion_ratio: 1.0,
-            levelling: LevellingParams::thesis_default(),
-            wheel: WheelDriveParams::thesis_default(),
-            blink: BlinkParams::thesis_default(),
-            stepper_alarm_samples: 3,
-        }
-    }
+    pub const THESIS: Self = VehicleParams::THESIS.units[0];
 
     /// Check ranges and consistency. The controller's own values are held to their declared
     /// ranges (the same the configuration applies, `crate::config`); the values it takes

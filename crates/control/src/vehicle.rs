@@ -39,16 +39,9 @@ pub struct VehicleParams {
 }
 
 impl VehicleParams {
-    /// The thesis vehicle: four identical thesis units.
-    pub const fn thesis_default() -> Self {
-        Self {
-            rates: Rates::thesis_default(),
-            geometry: MecanumGeometry::thesis_default(),
-            limits: TwistLimits::thesis_default(),
-            command_timeout_s: 0.5,
-            units: [UnitParams::thesis_default(); 4],
-        }
-    }
+    /// The thesis vehicle: four identical thesis units, from the declared defaults
+    /// ([`ControlParams::THESIS`] and [`PlantValues::THESIS`]).
+    pub const THESIS: Self = ControlParams::THESIS.vehicle_params(&PlantValues::THESIS);
 
     /// Check ranges and consistency.
     pub fn validate(&self) -> Result<(), ConfigError> {

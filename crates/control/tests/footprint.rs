@@ -21,7 +21,7 @@ fn the_vehicle_controller_fits_in_16_kib() {
 fn a_copy_is_an_independent_replica() {
     // The state is plain data: a copy stepped with the same inputs gives bit-identical
     // outputs (determinism; no hidden global or heap state).
-    let mut a = VehicleController::new(VehicleParams::thesis_default()).expect("valid");
+    let mut a = VehicleController::new(VehicleParams::THESIS).expect("valid");
     let mut inputs = VehicleInputs::at_rest(5.0);
     for u in inputs.units.iter_mut() {
         u.accel_v = Some(7.5);

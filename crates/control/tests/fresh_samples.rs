@@ -7,7 +7,7 @@ use sdu_hal::UnitInputs;
 
 #[test]
 fn a_wheel_sampled_every_other_drive_period_reads_its_true_speed() {
-    let p = UnitParams::thesis_default();
+    let p = UnitParams::THESIS;
     let mut u = UnitController::new(p).expect("unit");
     let dt = p.rates.tick_period_s;
     let edges_per_rad = p.hall.edges_per_motor_rev * p.hall.gear_ratio / std::f64::consts::TAU;

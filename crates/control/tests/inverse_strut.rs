@@ -12,35 +12,15 @@ use sdu_model::strut::OleoPhysical;
 /// Table 4.7 strut with a given orifice opening (the model's own parameter set).
 fn oleo(opening: f64) -> OleoPhysical {
     let p = OleoParams {
-        outer_radius_m: 0.045,
-        inner_radius_m: 0.035,
-        gas_column_m: 0.03,
-        orifice_radius_m: 0.0025,
-        orifice_length_m: 0.01,
-        flow_type_coefficient: 1.05,
-        discharge_coefficient: 0.7,
-        polytropic_exponent: 1.0,
-        seal_friction_n: 40.0,
-        friction_smoothing_velocity_m_s: 0.002,
-        stroke_max_m: 0.05,
-        static_stroke_m: 0.025,
-        end_stop_stiffness_n_per_m: 5e6,
-        end_stop_damping_n_s_per_m: 5000.0,
-        vapour_pressure_abs_pa: 2000.0,
         orifice_opening: opening,
-        thesis_linearisation_point_m: 0.0,
-        thesis_fit_velocity_max_m_s: 2.0,
-        thesis_fit_samples: 1001,
+        ..OleoParams::THESIS
     };
-    let oil = OilParams {
-        density_kg_m3: 868.0,
-        kinematic_viscosity_m2_s: 32.2e-6,
-    };
+    let oil = OilParams::THESIS;
     OleoPhysical::new(&p, &oil, 250.0 * 9.8, 101_325.0)
 }
 
 fn inverse() -> InverseStrut {
-    InverseStrut::new(&OrificeParams::thesis_default())
+    InverseStrut::new(&OrificeParams::THESIS)
 }
 
 proptest! {
@@ -78,7 +58,7 @@ proptest! {
         rate in 0.001f64..1.0,
     ) {
         let inv = inverse();
-        let pl = PlungerParams::thesis_default();
+        let pl = PlungerParams::THESIS;
         let cmd = inv.command(DampingRequest::Coefficient(c_req), rate, 1.0);
         let steps = pl.steps_for_fraction(cmd.fraction, 0.1);
         let f = pl.fraction_for_steps(steps, 0.1);

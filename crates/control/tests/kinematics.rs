@@ -5,7 +5,7 @@ use proptest::prelude::*;
 use sdu_control::drive::{FL, FR, MecanumGeometry, RL, RR, Twist, saturate_wheels};
 
 fn geo() -> MecanumGeometry {
-    MecanumGeometry::thesis_default()
+    MecanumGeometry::THESIS
 }
 
 fn close(a: &Twist, b: &Twist, tol: f64) -> bool {

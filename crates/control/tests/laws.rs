@@ -32,7 +32,7 @@ const CASES: [(f64, f64, bool); 4] = [
 
 #[test]
 fn on_off_skyhook_eq_3_8_four_cases() {
-    let law = DampingLaw::OnOffSkyhook(OnOffSkyhook::thesis_default());
+    let law = DampingLaw::OnOffSkyhook(OnOffSkyhook::THESIS);
     for (k, &(zs, zu, high)) in CASES.iter().enumerate() {
         let c = coeff(&law, &inputs(zs, zu));
         assert_eq!(c, if high { HIGH } else { 0.0 }, "case {}", k + 1);
@@ -49,7 +49,7 @@ fn on_off_skyhook_eq_3_8_four_cases() {
 
 #[test]
 fn continuous_skyhook_eq_3_12_cases_and_clipping() {
-    let p = ContinuousSkyhook::thesis_default();
+    let p = ContinuousSkyhook::THESIS;
     let law = DampingLaw::ContinuousSkyhook(p);
     for (k, &(zs, zu, high)) in CASES.iter().enumerate() {
         let c = coeff(&law, &inputs(zs, zu));
@@ -79,7 +79,7 @@ fn continuous_skyhook_eq_3_12_cases_and_clipping() {
 
 #[test]
 fn limited_relative_displacement_eq_3_7() {
-    let p = LimitedRelativeDisplacement::thesis_default();
+    let p = LimitedRelativeDisplacement::THESIS;
     let law = DampingLaw::LimitedRelativeDisplacement(p);
     let at = |d: f64| {
         coeff(
@@ -100,7 +100,7 @@ fn limited_relative_displacement_eq_3_7() {
 
 #[test]
 fn modified_skyhook_eq_3_17_uses_jerk_not_velocity() {
-    let law = DampingLaw::ModifiedSkyhook(ModifiedSkyhook::thesis_default());
+    let law = DampingLaw::ModifiedSkyhook(ModifiedSkyhook::THESIS);
     let mk = |jerk: f64, v_rel: f64| DampingInputs {
         rel_velocity_m_s: v_rel,
         body_jerk_m_s3: Some(jerk),
@@ -119,7 +119,7 @@ fn modified_skyhook_eq_3_17_uses_jerk_not_velocity() {
 
 #[test]
 fn groundhook_damps_the_wheel() {
-    let law = DampingLaw::Groundhook(Groundhook::thesis_default());
+    let law = DampingLaw::Groundhook(Groundhook::THESIS);
     // High when −ż_u·(ż_s − ż_u) ≥ 0: the strut force on the wheel, +B·v_rel, opposes ż_u.
     for &(zs, zu) in &[
         (0.0, 0.3),
@@ -141,7 +141,7 @@ fn groundhook_damps_the_wheel() {
 
 #[test]
 fn add_switches_on_acceleration_times_relative_velocity() {
-    let law = DampingLaw::Add(Add::thesis_default());
+    let law = DampingLaw::Add(Add::THESIS);
     let mk = |acc: f64, v_rel: f64| DampingInputs {
         rel_velocity_m_s: v_rel,
         body_accel_m_s2: Some(acc),
@@ -165,7 +165,7 @@ fn add_switches_on_acceleration_times_relative_velocity() {
 
 #[test]
 fn sh_add_picks_skyhook_at_low_and_add_at_high_frequency() {
-    let p = ShAdd::thesis_default();
+    let p = ShAdd::THESIS;
     let law = DampingLaw::ShAdd(p);
     let w = 2.0 * core::f64::consts::PI * p.crossover_hz;
     assert!((p.alpha_s() - 1.0 / w).abs() < 1e-15);
@@ -234,11 +234,11 @@ fn at_zero_relative_velocity_the_non_strict_laws_are_high_and_the_strict_ones_lo
         body_jerk_m_s3: Some(jerk),
         ..DampingInputs::default()
     };
-    let on_off = DampingLaw::OnOffSkyhook(OnOffSkyhook::thesis_default());
-    let modified = DampingLaw::ModifiedSkyhook(ModifiedSkyhook::thesis_default());
-    let ground = DampingLaw::Groundhook(Groundhook::thesis_default());
-    let add = DampingLaw::Add(Add::thesis_default());
-    let sh_add = ShAdd::thesis_default();
+    let on_off = DampingLaw::OnOffSkyhook(OnOffSkyhook::THESIS);
+    let modified = DampingLaw::ModifiedSkyhook(ModifiedSkyhook::THESIS);
+    let ground = DampingLaw::Groundhook(Groundhook::THESIS);
+    let add = DampingLaw::Add(Add::THESIS);
+    let sh_add = ShAdd::THESIS;
     let w = 1.0 / sh_add.alpha_s();
     let sh_add = DampingLaw::ShAdd(sh_add);
     for s in [1.0, -1.0, 0.0] {

@@ -49,8 +49,8 @@ impl Strut {
 fn unit() -> UnitController {
     let p = UnitParams {
         accel: None,
-        law: DampingLaw::Passive(Passive::thesis_default()),
-        ..UnitParams::thesis_default()
+        law: DampingLaw::Passive(Passive::THESIS),
+        ..UnitParams::THESIS
     };
     UnitController::new(p).expect("valid")
 }

@@ -13,7 +13,7 @@ use sdu_hal::UnitInputs;
 const DT: f64 = 1e-3;
 
 fn unit(law: DampingLaw, accel: bool) -> UnitController {
-    let d = UnitParams::thesis_default();
+    let d = UnitParams::THESIS;
     UnitController::new(UnitParams {
         law,
         accel: if accel { d.accel } else { None },
@@ -36,7 +36,7 @@ fn settle(u: &mut UnitController, pot_v: f64, seconds: f64) -> u32 {
 /// Plunger steps for strut coefficient `c` at stroke rate 0, evaluated here from the orifice
 /// law: c = A_p²·8πμl/A² → A = A_p·√(8πμl/c); steps = round((1 − A/A_full)/0.9 · 250).
 fn steps_at_rest(c: f64) -> i32 {
-    let o = OrificeParams::thesis_default();
+    let o = OrificeParams::THESIS;
     let pi = core::f64::consts::PI;
     let a_p = pi * o.piston_radius_m * o.piston_radius_m;
     let a_full = pi * o.orifice_radius_m * o.orifice_radius_m;
@@ -49,7 +49,7 @@ fn steps_at_rest(c: f64) -> i32 {
 #[test]
 fn law_inverse_plunger_chain_matches_the_closed_form() {
     let mut u = unit(
-        DampingLaw::LimitedRelativeDisplacement(LimitedRelativeDisplacement::thesis_default()),
+        DampingLaw::LimitedRelativeDisplacement(LimitedRelativeDisplacement::THESIS),
         false,
     );
     // 32 mm stroke: 7 mm from the 25 mm ride height ≥ α = 5 mm → B_max = 10 kN·s/m.
@@ -104,7 +104,7 @@ fn plunger_moves_at_the_rate_limit_in_the_right_direction() {
 fn pot_wire_break_gives_fail_safe_damping_within_five_samples() {
     let mut u = unit(DampingLaw::Passive(Passive { opening: 0.4 }), false);
     settle(&mut u, 5.0, 1.2);
-    let target = PlungerParams::thesis_default().steps_for_fraction(0.4, 0.1);
+    let target = PlungerParams::THESIS.steps_for_fraction(0.4, 0.1);
     assert_eq!(u.status().plunger_steps, target);
     for k in 1..=5 {
         u.step(&UnitInputs::at_rest(0.0), &UnitDemand::IDLE, DT);
@@ -123,11 +123,11 @@ fn continuous_skyhook_in_the_loop_follows_eq_3_12() {
     // Body at rest (accelerometer at 1 g), pot compressing at 0.05 m/s: ż_s = 0 → cases 3/4
     // boundary → minimum → full open; the law runs and the saturation is "softest".
     let mut u = unit(
-        DampingLaw::ContinuousSkyhook(ContinuousSkyhook::thesis_default()),
+        DampingLaw::ContinuousSkyhook(ContinuousSkyhook::THESIS),
         true,
     );
     // +1 g at rest on the default sensor (it reads specific force).
-    let a = AccelParams::thesis_default();
+    let a = AccelParams::THESIS;
     let g_v = a.zero_v + 9.81 * a.sensitivity_v_per_m_s2;
     let mut i = UnitInputs::at_rest(5.0);
     i.accel_v = Some(g_v);
@@ -154,7 +154,7 @@ fn a_ready_or_stopped_unit_holds_its_motor_whatever_wheel_speed_is_demanded() {
     // Ready and Stopped hold the motor (supervisor docs): throttle 0, brake LOW, e-lock on
     // (the hold row of the VEC200 table), even when a wheel speed arrives without a run
     // request. A running unit given the same demand drives (throttle > 0).
-    let mut u = unit(DampingLaw::Passive(Passive::thesis_default()), false);
+    let mut u = unit(DampingLaw::Passive(Passive::THESIS), false);
     settle(&mut u, 5.0, 1.2);
     assert_eq!(u.state(), UnitState::Ready);
     let fast = UnitDemand {
@@ -193,7 +193,7 @@ fn a_ready_or_stopped_unit_holds_its_motor_whatever_wheel_speed_is_demanded() {
 
 #[test]
 fn invalid_parameters_are_typed_errors() {
-    let d = UnitParams::thesis_default();
+    let d = UnitParams::THESIS;
     let bad_pot = UnitParams {
         pot: sdu_control::conditioning::PotParams {
             open_below_v: 9.9,

@@ -385,7 +385,7 @@ mod garbage {
                 300..600,
             )
         ) {
-            let mut c = VehicleController::new(VehicleParams::thesis_default()).expect("valid");
+            let mut c = VehicleController::new(VehicleParams::THESIS).expect("valid");
             let mut i = VehicleInputs::at_rest(5.0);
             for u in i.units.iter_mut() {
                 u.accel_v = Some(7.5);

@@ -22,37 +22,38 @@ use sdu_params::Params;
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct VehicleInputs {
     /// `vehicle.mass_kg`: total mass incl. payload [kg].
-    #[param(skip)]
+    #[param(skip, default = UnitParams::THESIS.vehicle.mass_kg)]
     pub mass_kg: f64,
     /// `vehicle.max_speed_m_s`: travel speed [m/s] (0 allowed in the library: at rest).
-    #[param(skip)]
+    #[param(skip, default = UnitParams::THESIS.vehicle.max_speed_m_s)]
     pub max_speed_m_s: f64,
     /// `vehicle.accel_time_s`: time 0 → max speed [s].
-    #[param(skip)]
+    #[param(skip, default = UnitParams::THESIS.vehicle.accel_time_s)]
     pub accel_time_s: f64,
     /// `vehicle.wheelbase_m` [m].
-    #[param(skip)]
+    #[param(skip, default = UnitParams::THESIS.vehicle.wheelbase_m)]
     pub wheelbase_m: f64,
     /// `vehicle.track_m` [m].
-    #[param(skip)]
+    #[param(skip, default = UnitParams::THESIS.vehicle.track_m)]
     pub track_m: f64,
     /// `vehicle.cg_height_m` [m].
-    #[param(skip)]
+    #[param(skip, default = UnitParams::THESIS.vehicle.cg_height_m)]
     pub cg_height_m: f64,
     /// `unit.gravity_m_s2` [m/s²] (the thesis uses 9.8).
-    #[param(skip)]
+    #[param(skip, default = UnitParams::THESIS.gravity_m_s2)]
     pub gravity_m_s2: f64,
     /// `unit.wheel_radius_m` [m].
-    #[param(skip)]
+    #[param(skip, default = UnitParams::THESIS.wheel.radius_m)]
     pub wheel_radius_m: f64,
     /// `unit.rolling_friction` [-].
-    #[param(skip)]
+    #[param(skip, default = UnitParams::THESIS.wheel.rolling_friction)]
     pub rolling_friction: f64,
     /// `unit.static_friction` [-].
-    #[param(skip)]
+    #[param(skip, default = UnitParams::THESIS.wheel.static_friction)]
     pub static_friction: f64,
     /// Duration printed for diagonal constant motion.
     #[param(
+        default = 30.0,
         key = "design.drive.diagonal_constant_duration_s",
         unit = "s",
         range = "(0, 1e6]",
@@ -62,6 +63,7 @@ pub struct VehicleInputs {
     /// Rolling resistance coefficient of the small rollers, where they alone carry the
     /// motion (the idle wheels in diagonal motion).
     #[param(
+        default = 0.06,
         key = "design.drive.roller_rolling_friction",
         unit = "-",
         range = "[0, 1]",
@@ -69,10 +71,10 @@ pub struct VehicleInputs {
     )]
     pub roller_rolling_friction: f64,
     /// `control.limits.max_yaw_rate_rad_s`: the rotation state's yaw rate [rad/s].
-    #[param(skip)]
+    #[param(skip, default = 1.0)] // control.limits.max_yaw_rate_rad_s (sdu-config checks)
     pub yaw_rate_rad_s: f64,
     /// `control.limits.yaw_accel_rad_s2`: the rotation state's yaw acceleration [rad/s²].
-    #[param(skip)]
+    #[param(skip, default = 0.65)] // control.limits.yaw_accel_rad_s2 (sdu-config checks)
     pub yaw_accel_rad_s2: f64,
 }
 
@@ -83,16 +85,23 @@ pub struct VehicleInputs {
 pub struct DutyInputs {
     /// Time at full speed forward.
     #[param(
+        default = 77.0,
         unit = "s",
         range = "[0, 1e5]",
         source = "assumed: a 100 m leg at 1.3 m/s"
     )]
     pub forward_s: f64,
     /// Time at full speed sideways.
-    #[param(unit = "s", range = "[0, 1e5]", source = "assumed: docking moves")]
+    #[param(
+        default = 10.0,
+        unit = "s",
+        range = "[0, 1e5]",
+        source = "assumed: docking moves"
+    )]
     pub lateral_s: f64,
     /// Time rotating in place at the yaw-rate limit.
     #[param(
+        default = 6.3,
         unit = "s",
         range = "[0, 1e5]",
         source = "assumed: two half turns at 1 rad/s"
@@ -100,6 +109,7 @@ pub struct DutyInputs {
     pub rotation_s: f64,
     /// Time at rest (loading, waiting), drawing no drive power.
     #[param(
+        default = 60.0,
         unit = "s",
         range = "[0, 1e6]",
         source = "assumed: loading and unloading"
@@ -111,19 +121,30 @@ pub struct DutyInputs {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct GearboxInputs {
     /// `drive.gearbox.ratio` [-].
-    #[param(skip)]
+    #[param(skip, default = UnitParams::THESIS.drive.gearbox_ratio)]
     pub ratio: f64,
     /// `drive.gearbox.efficiency` [-].
-    #[param(skip)]
+    #[param(skip, default = UnitParams::THESIS.drive.gearbox_efficiency)]
     pub efficiency: f64,
     /// Gearbox rated output torque.
-    #[param(unit = "N·m", range = "(0, 100000]", source = "thesis App. R")]
+    #[param(
+        default = 61.53,
+        unit = "N·m",
+        range = "(0, 100000]",
+        source = "thesis App. R"
+    )]
     pub rated_output_torque_n_m: f64,
     /// Gearbox service factor.
-    #[param(unit = "-", range = "(0, 100]", source = "thesis App. R")]
+    #[param(
+        default = 1.8,
+        unit = "-",
+        range = "(0, 100]",
+        source = "thesis App. R"
+    )]
     pub service_factor: f64,
     /// Input power the gearbox rating is stated for (design checks).
     #[param(
+        default = 1100.0,
         key = "rating.requested_power_w",
         unit = "W",
         range = "(0, 1e7]",
@@ -132,6 +153,7 @@ pub struct GearboxInputs {
     pub requested_power_w: f64,
     /// Gearbox thermal power rating (design checks).
     #[param(
+        default = 1930.0,
         key = "rating.thermal_power_w",
         unit = "W",
         range = "(0, 1e7]",
@@ -140,6 +162,7 @@ pub struct GearboxInputs {
     pub thermal_power_w: f64,
     /// Input speed the gearbox's ratings are quoted at (design checks: above it they are not checkable).
     #[param(
+        default = 3000.0,
         key = "rating.input_speed_rpm",
         unit = "rpm",
         range = "(0, 100000]",
@@ -152,10 +175,11 @@ pub struct GearboxInputs {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct MotorInputs {
     /// `drive.motor.voltage_v` [V].
-    #[param(skip)]
+    #[param(skip, default = UnitParams::THESIS.drive.motor_voltage_v)]
     pub voltage_v: f64,
     /// Motor controller rated current (design checks).
     #[param(
+        default = 70.0,
         key = "drive.controller.rating.rated_current_a",
         unit = "A",
         range = "(0, 10000]",
@@ -169,6 +193,7 @@ pub struct MotorInputs {
 pub struct HydraulicInputs {
     /// Hydraulic coupling efficiency e of eq. K.2.
     #[param(
+        default = 0.7,
         unit = "-",
         range = "(0, 1]",
         source = "SPEC §3 (reproduces thesis Table 5.8)"
@@ -176,21 +201,33 @@ pub struct HydraulicInputs {
     pub efficiency: f64,
     /// Hydraulic fluid-friction pressure loss.
     #[param(
+        default = 5.0e5,
         unit = "Pa",
         range = "[0, 1e8]",
         source = "SPEC §3 (reproduces thesis Table 5.8)"
     )]
     pub pressure_loss_pa: f64,
     /// Hydraulic motor displacement (89 cc).
-    #[param(unit = "m³/rev", range = "(0, 1]", source = "thesis Table 5.8")]
+    #[param(
+        default = 89.0e-6,
+        unit = "m³/rev",
+        range = "(0, 1]",
+        source = "thesis Table 5.8"
+    )]
     pub motor_displacement_m3: f64,
     /// Electric motor = hydraulic pump speed.
-    #[param(unit = "rpm", range = "(0, 100000]", source = "thesis Table 5.8")]
+    #[param(
+        default = 3000.0,
+        unit = "rpm",
+        range = "(0, 100000]",
+        source = "thesis Table 5.8"
+    )]
     pub pump_speed_rpm: f64,
 }
 
-/// Basic ratings of one bearing.
+/// Basic ratings of one bearing (the values are each bearing's: `BearingInputs`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
+#[param(defaults_per_use)]
 pub struct BearingRating {
     /// Basic dynamic load rating C.
     #[param(
@@ -220,6 +257,7 @@ pub struct BearingRating {
 pub struct BearingInputs {
     /// Axial distance from bearing A to the wheel plane.
     #[param(
+        default = 0.221,
         key = "design.bearings.wheel_plane_from_a_m",
         unit = "m",
         range = "(0, 10]",
@@ -228,6 +266,7 @@ pub struct BearingInputs {
     pub wheel_plane_from_a_m: f64,
     /// Axial distance between the wheel-shaft bearings A and B.
     #[param(
+        default = 0.280,
         key = "design.bearings.spacing_m",
         unit = "m",
         range = "(0, 10]",
@@ -236,6 +275,7 @@ pub struct BearingInputs {
     pub spacing_m: f64,
     /// Required static safety C0/P0 of the wheel-shaft bearings.
     #[param(
+        default = 1.0,
         key = "design.bearings.static_safety_factor_min",
         unit = "-",
         range = "(0, 100]",
@@ -243,10 +283,26 @@ pub struct BearingInputs {
     )]
     pub static_safety_factor_min: f64,
     /// `bearings.radial.*`: bearing A, FY 20 TF (YAR 204-2F insert).
-    #[param(group, key = "bearings.radial")]
+    #[param(
+        group,
+        key = "bearings.radial",
+        default = BearingRating {
+            dynamic_rating_n: 12700.0,
+            static_rating_n: 6550.0,
+            calc_factor_f0: 13.0,
+        }
+    )]
     pub radial: BearingRating,
     /// `bearings.thrust.*`: bearing B, FY 25 TF (YAR 205-2F insert).
-    #[param(group, key = "bearings.thrust")]
+    #[param(
+        group,
+        key = "bearings.thrust",
+        default = BearingRating {
+            dynamic_rating_n: 14000.0,
+            static_rating_n: 7800.0,
+            calc_factor_f0: 14.0,
+        }
+    )]
     pub thrust: BearingRating,
 }
 
@@ -254,10 +310,20 @@ pub struct BearingInputs {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct StepperInputs {
     /// Fluid velocity at the plunger head for the drag load.
-    #[param(unit = "m/s", range = "[0, 100]", source = "thesis App. M (Fig. 4.29)")]
+    #[param(
+        default = 3.0,
+        unit = "m/s",
+        range = "[0, 100]",
+        source = "thesis App. M (Fig. 4.29)"
+    )]
     pub fluid_velocity_m_s: f64,
     /// E of the (1 + e) torque multiplier of the thesis method.
-    #[param(unit = "-", range = "[0, 10]", source = "thesis App. M eq. M.14")]
+    #[param(
+        default = 0.42,
+        unit = "-",
+        range = "[0, 10]",
+        source = "thesis App. M eq. M.14"
+    )]
     pub thesis_efficiency_factor: f64,
 }
 
@@ -265,16 +331,32 @@ pub struct StepperInputs {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct DividerInputs {
     /// Pot voltage-divider supply.
-    #[param(unit = "V", range = "(0, 1000]", source = "thesis §7.3.1")]
+    #[param(
+        default = 24.0,
+        unit = "V",
+        range = "(0, 1000]",
+        source = "thesis §7.3.1"
+    )]
     pub supply_v: f64,
     /// Top of the PLC analogue input range.
-    #[param(unit = "V", range = "(0, 1000]", source = "thesis §7.3.1")]
+    #[param(
+        default = 10.0,
+        unit = "V",
+        range = "(0, 1000]",
+        source = "thesis §7.3.1"
+    )]
     pub plc_input_max_v: f64,
     /// Stroke-pot total resistance.
-    #[param(unit = "Ω", range = "(0, 1e9]", source = "thesis App. S")]
+    #[param(
+        default = 1000.0,
+        unit = "Ω",
+        range = "(0, 1e9]",
+        source = "thesis App. S"
+    )]
     pub sensor_resistance_ohm: f64,
     /// Divider supply tolerance.
     #[param(
+        default = 5.0,
         unit = "%",
         range = "[0, 50]",
         source = "assumed: industrial 24 V supply ±5 %"
@@ -282,6 +364,7 @@ pub struct DividerInputs {
     pub supply_tolerance_pct: f64,
     /// Series resistor tolerance.
     #[param(
+        default = 1.0,
         unit = "%",
         range = "[0, 50]",
         source = "assumed: 1 % metal-film resistor"
@@ -289,16 +372,22 @@ pub struct DividerInputs {
     pub resistor_tolerance_pct: f64,
     /// Pot total-resistance tolerance.
     #[param(
+        default = 15.0,
         unit = "%",
         range = "[0, 50]",
         source = "assumed: typical conductive-plastic pot (not in App. S)"
     )]
     pub sensor_resistance_tolerance_pct: f64,
     /// Stroke-pot rated dissipation.
-    #[param(unit = "W", range = "(0, 10000]", source = "thesis App. S")]
+    #[param(
+        default = 1.5,
+        unit = "W",
+        range = "(0, 10000]",
+        source = "thesis App. S"
+    )]
     pub pot_rated_dissipation_w: f64,
     /// `pot.travel_m`: electrical travel of the pot [m].
-    #[param(skip)]
+    #[param(skip, default = UnitParams::THESIS.pot.travel_m)]
     pub pot_travel_m: f64,
 }
 
@@ -307,6 +396,7 @@ pub struct DividerInputs {
 pub struct OrificeInputs {
     /// Low edge of the target damping-ratio band.
     #[param(
+        default = 0.2,
         unit = "-",
         range = "(0, 100]",
         source = "assumed: ride-comfort range 0.2-0.4"
@@ -314,6 +404,7 @@ pub struct OrificeInputs {
     pub damping_ratio_min: f64,
     /// High edge of the target damping-ratio band.
     #[param(
+        default = 0.4,
         unit = "-",
         range = "(0, 100]",
         source = "assumed: ride-comfort range 0.2-0.4"
@@ -321,6 +412,7 @@ pub struct OrificeInputs {
     pub damping_ratio_max: f64,
     /// Slowest stroke velocity the orifice must damp.
     #[param(
+        default = 0.05,
         unit = "m/s",
         range = "(0, 100]",
         source = "assumed: slow floor undulation"
@@ -328,6 +420,7 @@ pub struct OrificeInputs {
     pub stroke_velocity_min_m_s: f64,
     /// Fastest stroke velocity the orifice must damp.
     #[param(
+        default = 2.0,
         unit = "m/s",
         range = "(0, 100]",
         source = "assumed: ≈ π·h·v/L = 2.04 m/s of the thesis bump at 1.3 m/s"
@@ -339,7 +432,12 @@ pub struct OrificeInputs {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct CheckInputs {
     /// Strut peak pressure the thesis expects (9.17 bar), thesis-method valve check.
-    #[param(unit = "Pa", range = "[0, 1e9]", source = "thesis §7.2.3")]
+    #[param(
+        default = 9.17e5,
+        unit = "Pa",
+        range = "[0, 1e9]",
+        source = "thesis §7.2.3"
+    )]
     pub thesis_peak_pressure_gauge_pa: f64,
 }
 
@@ -377,10 +475,11 @@ pub struct DesignInputs {
     #[param(group, key = "design.duty")]
     pub duty: DutyInputs,
     /// The unit's model parameters (strut, plunger, stepper, valves, pot, deviation).
-    #[param(skip)]
+    #[param(skip, default = UnitParams::THESIS)]
     pub unit: UnitParams,
     /// Floor deviation the suspension must absorb (a design target, not a property of the unit).
     #[param(
+        default = 0.01,
         key = "design.deviation_to_absorb_m",
         renamed_from = "unit.deviation_to_absorb_m",
         unit = "m",

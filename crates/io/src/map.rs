@@ -100,6 +100,7 @@ pub const UNIT_NAMES: [&str; UNITS] = ["fl", "fr", "rl", "rr"];
 pub struct ModbusParams {
     /// Modbus unit identifier of the server (the S7-1200 MB_SERVER answers any; a coupler or gateway checks it).
     #[param(
+        default = 255,
         unit = "-",
         range = "[0, 255]",
         source = "Modbus messaging on TCP/IP v1.0b §4.4.2: 255 (or 0) addresses the server itself"
@@ -107,6 +108,7 @@ pub struct ModbusParams {
     pub unit_id: u8,
     /// An exchange (one request and its response) later than this fails: its channels go into io_errors for that tick.
     #[param(
+        default = 0.004,
         unit = "s",
         range = "[0.0001, 10]",
         source = "assumed: an S7-1200 answers within one PLC cycle (a few ms); below the controller's command timeout"
@@ -114,6 +116,7 @@ pub struct ModbusParams {
     pub timeout_s: f64,
     /// After a failed connection attempt (nothing listening, host unreachable) the next one is made no sooner than this (0: at every exchange). A connection that fails is reopened at the next exchange at once, so that the safe image still goes out on the same tick.
     #[param(
+        default = 0.0,
         unit = "s",
         range = "[0, 60]",
         source = "assumed: 0, a connect attempt every exchange while the PLC is away (a refused one costs microseconds, an unreachable host one timeout: two fit the tick by the timeout rule)"
@@ -121,6 +124,7 @@ pub struct ModbusParams {
     pub reconnect_period_s: f64,
     /// For this long after the last good exchange a failed one is bridged: the frame is held (the controller is not stepped on the repeated image and its last outputs go out again, without a new stepper burst), and the link reconnects at once; past it every failure is reported (0: at once).
     #[param(
+        default = 0.0,
         unit = "s",
         range = "[0, 0.05]",
         source = "assumed: 0 by default, the conservative choice (a lost frame stops the vehicle); at most the PLC watchdog's default 50 ms, beyond which the PLC zeroes the outputs anyway (docs/io.md)"
@@ -128,6 +132,7 @@ pub struct ModbusParams {
     pub hold_s: f64,
     /// The PLC's heartbeat echo may lag the heartbeat written by at most this many ticks; more is the PlcHeartbeatLost fault (immediate stop). It is also the grace after the first heartbeat before the PLC's watchdog bit counts (PlcWatchdog).
     #[param(
+        default = 5,
         unit = "ticks",
         range = "[1, 1000]",
         source = "assumed: 5 ticks, the PLC watchdog's 50 ms at sdu run's 100 Hz (a PLC cycling within a tick echoes at once)"
@@ -140,6 +145,7 @@ pub struct ModbusParams {
 pub struct AnalogFormat {
     /// Raw value at the channel's full-scale voltage (the rated range's end).
     #[param(
+        default = 27648,
         unit = "-",
         range = "[1, 32767]",
         source = "Siemens S7-1200 system manual, analogue value representation: 27648 = 10 V"
@@ -147,6 +153,7 @@ pub struct AnalogFormat {
     pub raw_full_scale: u16,
     /// Voltage at raw_full_scale.
     #[param(
+        default = 10.0,
         unit = "V",
         range = "(0, 100]",
         source = "S7-1200 SM 1231/1232, 0–10 V range"
@@ -154,6 +161,7 @@ pub struct AnalogFormat {
     pub full_scale_v: f64,
     /// Largest raw input value that is still a measurement; above it the PLC reports overflow (32767) or a wire break.
     #[param(
+        default = 32511,
         unit = "-",
         range = "[1, 32767]",
         source = "Siemens S7-1200 system manual: 27649..32511 is the overshoot range, 32767 overflow"
@@ -167,6 +175,7 @@ pub struct AnalogFormat {
 pub struct VehicleInputWords {
     /// PLC status word (bit: io.map.bits.watchdog_tripped).
     #[param(
+        default = 0,
         unit = "register",
         range = "[0, 65535]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -174,6 +183,7 @@ pub struct VehicleInputWords {
     pub plc_status: u16,
     /// The last controller heartbeat the PLC saw (its watchdog's view).
     #[param(
+        default = 1,
         unit = "register",
         range = "[0, 65535]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -181,6 +191,7 @@ pub struct VehicleInputWords {
     pub heartbeat_echo: u16,
     /// Operator panel and safety-relay word (bits: io.map.bits.estop_open, start, stop, reset).
     #[param(
+        default = 2,
         unit = "register",
         range = "[0, 65535]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -193,6 +204,7 @@ pub struct VehicleInputWords {
 pub struct VehicleOutputWords {
     /// Controller heartbeat: +1 every tick; the PLC's watchdog zeroes the outputs when it stops changing, and a new value releases that tick's stepper pulses.
     #[param(
+        default = 0,
         unit = "register",
         range = "[0, 65535]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -205,6 +217,7 @@ pub struct VehicleOutputWords {
 pub struct UnitInputWords {
     /// Stroke pot, S7 analogue raw (io.map.analog).
     #[param(
+        default = 0,
         unit = "register",
         range = "[0, 65535]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -212,6 +225,7 @@ pub struct UnitInputWords {
     pub pot: u16,
     /// Body accelerometer, S7 analogue raw (read only where control.accel.fitted).
     #[param(
+        default = 1,
         unit = "register",
         range = "[0, 65535]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -219,6 +233,7 @@ pub struct UnitInputWords {
     pub accel: u16,
     /// Hall edge counter, signed 32 bit, high word here and low word in the next register (S7 DINT).
     #[param(
+        default = 2,
         unit = "register",
         range = "[0, 65534]",
         source = "assumed: SDU's data block layout (docs/io.md); the PLC's high-speed counter"
@@ -226,6 +241,7 @@ pub struct UnitInputWords {
     pub hall: u16,
     /// Digital inputs (bits: io.map.bits.stepper_monitor, stepper_alarm, motor_fault_led).
     #[param(
+        default = 4,
         unit = "register",
         range = "[0, 65535]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -233,6 +249,7 @@ pub struct UnitInputWords {
     pub status: u16,
     /// PLC channel diagnostics: bit n set = channel n failed on the PLC side (module fault, wire break), in sdu_hal::Channel order.
     #[param(
+        default = 5,
         unit = "register",
         range = "[0, 65535]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -245,6 +262,7 @@ pub struct UnitInputWords {
 pub struct UnitOutputWords {
     /// Throttle, S7 analogue raw (io.map.analog).
     #[param(
+        default = 0,
         unit = "register",
         range = "[0, 65535]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -252,6 +270,7 @@ pub struct UnitOutputWords {
     pub throttle: u16,
     /// Stepper pulses to emit this tick (unsigned); the PLC's pulse-train output starts them when the heartbeat changes.
     #[param(
+        default = 1,
         unit = "register",
         range = "[0, 65535]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -259,6 +278,7 @@ pub struct UnitOutputWords {
     pub pulses: u16,
     /// Stepper pulse rate, whole steps/s (unsigned).
     #[param(
+        default = 2,
         unit = "register",
         range = "[0, 65535]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -266,6 +286,7 @@ pub struct UnitOutputWords {
     pub rate: u16,
     /// Digital outputs (bits: io.map.bits.stepper_closing ... e_lock).
     #[param(
+        default = 3,
         unit = "register",
         range = "[0, 65535]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -278,6 +299,7 @@ pub struct UnitOutputWords {
 pub struct Bits {
     /// PLC status: the PLC's watchdog has tripped (outputs zeroed by the PLC).
     #[param(
+        default = 0,
         unit = "bit",
         range = "[0, 15]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -285,6 +307,7 @@ pub struct Bits {
     pub watchdog_tripped: u8,
     /// Panel: the e-stop chain is open (safety relay monitoring contact).
     #[param(
+        default = 0,
         unit = "bit",
         range = "[0, 15]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -292,6 +315,7 @@ pub struct Bits {
     pub estop_open: u8,
     /// Panel: start request.
     #[param(
+        default = 1,
         unit = "bit",
         range = "[0, 15]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -299,6 +323,7 @@ pub struct Bits {
     pub start: u8,
     /// Panel: stop request.
     #[param(
+        default = 2,
         unit = "bit",
         range = "[0, 15]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -306,6 +331,7 @@ pub struct Bits {
     pub stop: u8,
     /// Panel: fault reset request.
     #[param(
+        default = 3,
         unit = "bit",
         range = "[0, 15]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -313,6 +339,7 @@ pub struct Bits {
     pub reset: u8,
     /// Unit status: stepper phase-origin monitor active.
     #[param(
+        default = 0,
         unit = "bit",
         range = "[0, 15]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -320,6 +347,7 @@ pub struct Bits {
     pub stepper_monitor: u8,
     /// Unit status: stepper alarm active.
     #[param(
+        default = 1,
         unit = "bit",
         range = "[0, 15]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -327,6 +355,7 @@ pub struct Bits {
     pub stepper_alarm: u8,
     /// Unit status: VEC200 fault LED lit.
     #[param(
+        default = 2,
         unit = "bit",
         range = "[0, 15]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -334,6 +363,7 @@ pub struct Bits {
     pub motor_fault_led: u8,
     /// Unit control: stepper direction, set = closing (firmer).
     #[param(
+        default = 0,
         unit = "bit",
         range = "[0, 15]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -341,6 +371,7 @@ pub struct Bits {
     pub stepper_closing: u8,
     /// Unit control: stepper driver enabled.
     #[param(
+        default = 1,
         unit = "bit",
         range = "[0, 15]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -348,6 +379,7 @@ pub struct Bits {
     pub stepper_enable: u8,
     /// Unit control: fill valve open.
     #[param(
+        default = 2,
         unit = "bit",
         range = "[0, 15]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -355,6 +387,7 @@ pub struct Bits {
     pub fill_valve: u8,
     /// Unit control: vent valve open.
     #[param(
+        default = 3,
         unit = "bit",
         range = "[0, 15]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -362,6 +395,7 @@ pub struct Bits {
     pub vent_valve: u8,
     /// Unit control: motor direction reverse.
     #[param(
+        default = 4,
         unit = "bit",
         range = "[0, 15]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -369,6 +403,7 @@ pub struct Bits {
     pub motor_reverse: u8,
     /// Unit control: VEC200 brake LOW.
     #[param(
+        default = 5,
         unit = "bit",
         range = "[0, 15]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -376,6 +411,7 @@ pub struct Bits {
     pub brake_low: u8,
     /// Unit control: VEC200 brake HIGH.
     #[param(
+        default = 6,
         unit = "bit",
         range = "[0, 15]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -383,6 +419,7 @@ pub struct Bits {
     pub brake_high: u8,
     /// Unit control: VEC200 e-lock (controller enabled).
     #[param(
+        default = 7,
         unit = "bit",
         range = "[0, 15]",
         source = "assumed: SDU's data block layout (docs/io.md)"
@@ -395,6 +432,7 @@ pub struct Bits {
 pub struct RegisterMap {
     /// Holding register address of the input image's first word (PLC → controller).
     #[param(
+        default = 0,
         unit = "register",
         range = "[0, 65535]",
         source = "assumed: data block word 0 (MB_SERVER MB_HOLD_REG at the DB's start)"
@@ -402,6 +440,7 @@ pub struct RegisterMap {
     pub inputs_start: u16,
     /// Holding register address of the output image's first word (controller → PLC).
     #[param(
+        default = 40,
         unit = "register",
         range = "[0, 65535]",
         source = "assumed: right after the input image in the same data block"
@@ -409,6 +448,7 @@ pub struct RegisterMap {
     pub outputs_start: u16,
     /// Offset of unit FL's input block from the input image's start.
     #[param(
+        default = 4,
         unit = "register",
         range = "[0, 65535]",
         source = "assumed: after the vehicle words"
@@ -416,6 +456,7 @@ pub struct RegisterMap {
     pub unit_inputs_first: u16,
     /// Registers from one unit's input block to the next.
     #[param(
+        default = 8,
         unit = "register",
         range = "[1, 16384]",
         source = "assumed: 8, room to grow"
@@ -423,6 +464,7 @@ pub struct RegisterMap {
     pub unit_inputs_stride: u16,
     /// Offset of unit FL's output block from the output image's start.
     #[param(
+        default = 2,
         unit = "register",
         range = "[0, 65535]",
         source = "assumed: after the vehicle words"
@@ -430,6 +472,7 @@ pub struct RegisterMap {
     pub unit_outputs_first: u16,
     /// Registers from one unit's output block to the next.
     #[param(
+        default = 4,
         unit = "register",
         range = "[1, 16384]",
         source = "assumed: 4, the block's size"
@@ -437,12 +480,14 @@ pub struct RegisterMap {
     pub unit_outputs_stride: u16,
     /// Which word of a 32-bit counter (the hall count) sits in the lower register.
     #[param(
+        default = WordOrder::HighFirst,
         choice,
         source = "assumed: high-first, as an S7 data block stores a DINT; low-first for couplers that put the low word first"
     )]
     pub word_order: WordOrder,
     /// Byte order within every register (bit words included).
     #[param(
+        default = ByteOrder::BigEndian,
         choice,
         source = "Modbus application protocol v1.1b3 §4.2 (big-endian registers, as an S7 stores a word); swapped for a device that holds its words little-endian"
     )]
@@ -472,6 +517,7 @@ pub struct RegisterMap {
 pub struct PlcParams {
     /// PLC cycle: the input image is refreshed and the outputs applied once per cycle.
     #[param(
+        default = 0.001,
         unit = "s",
         range = "[0.0001, 0.1]",
         source = "assumed: an S7-1200 cycle of about 1 ms with a small program"
@@ -479,6 +525,7 @@ pub struct PlcParams {
     pub cycle_s: f64,
     /// The PLC zeroes the outputs (safe state) when the controller's heartbeat has not changed for this long.
     #[param(
+        default = 0.05,
         unit = "s",
         range = "[0.001, 10]",
         source = "assumed: a few controller ticks at 100 Hz, well below the controller's command timeout"
@@ -486,6 +533,7 @@ pub struct PlcParams {
     pub watchdog_timeout_s: f64,
     /// The pulse-train outputs ramp between frequencies at this rate (a burst asked faster than the output runs waits in its queue).
     #[param(
+        default = 20000.0,
         unit = "steps/s²",
         range = "(0, 10000000]",
         source = "assumed: the controller's own ramp (control.plunger.accel_steps_per_s2), as an S7-1200 axis configured alike"
@@ -493,6 +541,7 @@ pub struct PlcParams {
     pub pulse_accel_steps_per_s2: f64,
     /// From rest (or at a reversal) a pulse-train output starts at no more than this frequency, then ramps.
     #[param(
+        default = 500.0,
         unit = "steps/s",
         range = "(0, 1000000]",
         source = "assumed: the stepper's start/stop rate as the controller has it (control.plunger.start_stop_rate_steps_per_s), as an S7-1200 axis configured alike"

@@ -14,9 +14,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
 fn defaults() -> IoParams {
-    *sdu_config::Config::thesis_default()
-        .expect("default configuration")
-        .io()
+    sdu_io::IoParams::THESIS
 }
 
 /// A generous timeout: a loaded machine must not turn a round trip into a failure.

@@ -12,9 +12,7 @@ use std::net::{SocketAddr, TcpListener as StdListener};
 use std::time::{Duration, Instant};
 
 fn defaults() -> IoParams {
-    let mut io = *sdu_config::Config::thesis_default()
-        .expect("default configuration")
-        .io();
+    let mut io = sdu_io::IoParams::THESIS;
     // A generous timeout where a test is not about timeouts: a loaded test machine must not
     // turn a round trip into a fault.
     io.modbus.timeout_s = 0.5;

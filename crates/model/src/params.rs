@@ -16,6 +16,7 @@ use sdu_params::Params;
 pub struct UnitParams {
     /// Sprung mass carried by one unit (quarter car).
     #[param(
+        default = 250.0,
         key = "unit.sprung_mass_kg",
         unit = "kg",
         range = "[1, 100000]",
@@ -24,6 +25,7 @@ pub struct UnitParams {
     pub sprung_mass_kg: f64,
     /// Wheel, gearbox, motor and arm.
     #[param(
+        default = 30.0,
         key = "unit.unsprung_mass_kg",
         unit = "kg",
         range = "(0, 10000]",
@@ -32,6 +34,7 @@ pub struct UnitParams {
     pub unsprung_mass_kg: f64,
     /// Gravitational acceleration (the thesis uses 9.8).
     #[param(
+        default = 9.8,
         key = "unit.gravity_m_s2",
         unit = "m/s²",
         range = "(0, 100]",
@@ -40,6 +43,7 @@ pub struct UnitParams {
     pub gravity_m_s2: f64,
     /// Strut stroke per unit of wheel travel.
     #[param(
+        default = 1.0,
         key = "unit.motion_ratio",
         unit = "-",
         range = "[0.1, 10]",
@@ -54,6 +58,7 @@ pub struct UnitParams {
     pub wheel: WheelParams,
     /// Ambient absolute pressure.
     #[param(
+        default = 101325.0,
         key = "atmosphere.pressure_abs_pa",
         unit = "Pa",
         range = "(0, 200000]",
@@ -114,13 +119,28 @@ pub struct UnitParams {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PotParams {
     /// Potentiometer electrical travel.
-    #[param(unit = "m", range = "(0, 10]", source = "thesis §7.2.3, App. S")]
+    #[param(
+        default = 0.05,
+        unit = "m",
+        range = "(0, 10]",
+        source = "thesis §7.2.3, App. S"
+    )]
     pub travel_m: f64,
     /// Output at full travel.
-    #[param(unit = "V", range = "(0, 100]", source = "thesis eq. 7.2")]
+    #[param(
+        default = 10.0,
+        unit = "V",
+        range = "(0, 100]",
+        source = "thesis eq. 7.2"
+    )]
     pub full_scale_v: f64,
     /// Independent linearity.
-    #[param(unit = "%", range = "[0, 100]", source = "thesis App. S")]
+    #[param(
+        default = 1.0,
+        unit = "%",
+        range = "[0, 100]",
+        source = "thesis App. S"
+    )]
     pub linearity_pct: f64,
 }
 
@@ -130,6 +150,7 @@ pub struct PotParams {
 pub struct PneumaticsParams {
     /// Standard nominal flow of the solenoid valves.
     #[param(
+        default = 170.0,
         key = "valve.nominal_flow_l_min",
         unit = "l/min (ANR)",
         range = "(0, 100000]",
@@ -138,6 +159,7 @@ pub struct PneumaticsParams {
     pub valve_nominal_flow_l_min: f64,
     /// ISO 6358 critical pressure ratio b.
     #[param(
+        default = 0.3,
         key = "valve.critical_pressure_ratio",
         unit = "-",
         range = "(0, 0.999]",
@@ -146,6 +168,7 @@ pub struct PneumaticsParams {
     pub valve_critical_ratio: f64,
     /// Switching-on time.
     #[param(
+        default = 0.020,
         key = "valve.on_delay_s",
         unit = "s",
         range = "[0, 10]",
@@ -154,6 +177,7 @@ pub struct PneumaticsParams {
     pub valve_on_delay_s: f64,
     /// Switching-off time.
     #[param(
+        default = 0.018,
         key = "valve.off_delay_s",
         unit = "s",
         range = "[0, 10]",
@@ -162,6 +186,7 @@ pub struct PneumaticsParams {
     pub valve_off_delay_s: f64,
     /// Valve medium pressure rating.
     #[param(
+        default = 22.0e5,
         key = "valve.max_pressure_gauge_pa",
         unit = "Pa",
         range = "(0, 1e8]",
@@ -170,6 +195,7 @@ pub struct PneumaticsParams {
     pub valve_max_pressure_gauge_pa: f64,
     /// Initial reservoir pressure.
     #[param(
+        default = 12.0e5,
         key = "reservoir.pressure_gauge_pa",
         unit = "Pa",
         range = "[0, 1e8]",
@@ -178,6 +204,7 @@ pub struct PneumaticsParams {
     pub reservoir_pressure_gauge_pa: f64,
     /// Reservoir volume.
     #[param(
+        default = 0.005,
         key = "reservoir.volume_m3",
         unit = "m³",
         range = "(0, 10]",
@@ -186,6 +213,7 @@ pub struct PneumaticsParams {
     pub reservoir_volume_m3: f64,
     /// Ambient and gas temperature at rest.
     #[param(
+        default = 293.15,
         key = "atmosphere.temperature_k",
         unit = "K",
         range = "[200, 400]",
@@ -200,13 +228,19 @@ pub struct PneumaticsParams {
 pub struct RollerParams {
     /// Roller-floor contact stiffness (2-DOF frame).
     #[param(
+        default = 500000.0,
         unit = "N/m",
         range = "(0, 1e10]",
         source = "assumed: polyurethane roller"
     )]
     pub contact_stiffness_n_per_m: f64,
     /// Roller-floor contact damping (2-DOF frame).
-    #[param(unit = "N·s/m", range = "[0, 1e8]", source = "assumed")]
+    #[param(
+        default = 500.0,
+        unit = "N·s/m",
+        range = "[0, 1e8]",
+        source = "assumed"
+    )]
     pub contact_damping_n_s_per_m: f64,
 }
 
@@ -216,6 +250,7 @@ pub struct RollerParams {
 pub struct OilParams {
     /// Hydraulic oil density (ISO VG 32).
     #[param(
+        default = 868.0,
         unit = "kg/m³",
         range = "[100, 2000]",
         source = "thesis Tables 4.6, 4.7"
@@ -223,6 +258,7 @@ pub struct OilParams {
     pub density_kg_m3: f64,
     /// Hydraulic oil kinematic viscosity.
     #[param(
+        default = 32.2e-6,
         unit = "m²/s",
         range = "[1e-7, 1e-2]",
         source = "thesis Tables 4.6, 4.7"
@@ -235,10 +271,16 @@ pub struct OilParams {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct BumpParams {
     /// Height of the 1-cos bump.
-    #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.1")]
+    #[param(
+        default = 0.01,
+        unit = "m",
+        range = "(0, 1]",
+        source = "thesis Table 4.1"
+    )]
     pub height_m: f64,
     /// Length of the 1-cos bump.
     #[param(
+        default = 0.02,
         unit = "m",
         range = "[1e-3, 100]",
         source = "thesis Table 4.1; range assumed: below 1 mm a bump is shorter than the \
@@ -254,6 +296,7 @@ pub struct BumpParams {
 pub struct StepParams {
     /// Step height (negative: a step down).
     #[param(
+        default = 0.01,
         unit = "m",
         range = "[-0.1, 0.1]",
         source = "the unit's deviation to absorb, 10 mm (thesis §2.4 obj. 3); range assumed: \
@@ -262,6 +305,7 @@ pub struct StepParams {
     pub height_m: f64,
     /// Horizontal length over which the step rises.
     #[param(
+        default = 0.005,
         unit = "m",
         range = "[1e-4, 10]",
         source = "assumed: a sharp floor-plate edge, 5 mm"
@@ -275,13 +319,19 @@ pub struct StepParams {
 pub struct RampParams {
     /// Height gained over the ramp (negative: down).
     #[param(
+        default = 0.01,
         unit = "m",
         range = "[-1, 1]",
         source = "assumed: 10 mm, a levelling test; ±1 m bounds a factory ramp"
     )]
     pub height_m: f64,
     /// Horizontal length of the ramp.
-    #[param(unit = "m", range = "[1e-3, 1000]", source = "assumed: 0.5 m")]
+    #[param(
+        default = 0.5,
+        unit = "m",
+        range = "[1e-3, 1000]",
+        source = "assumed: 0.5 m"
+    )]
     pub length_m: f64,
 }
 
@@ -290,10 +340,20 @@ pub struct RampParams {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SineParams {
     /// Amplitude A (the floor rises 0 … 2A).
-    #[param(unit = "m", range = "(0, 0.5]", source = "assumed: 5 mm, a worn floor")]
+    #[param(
+        default = 0.005,
+        unit = "m",
+        range = "(0, 0.5]",
+        source = "assumed: 5 mm, a worn floor"
+    )]
     pub amplitude_m: f64,
     /// Wavelength λ.
-    #[param(unit = "m", range = "[1e-3, 1000]", source = "assumed: 0.5 m")]
+    #[param(
+        default = 0.5,
+        unit = "m",
+        range = "[1e-3, 1000]",
+        source = "assumed: 0.5 m"
+    )]
     pub wavelength_m: f64,
 }
 
@@ -302,10 +362,20 @@ pub struct SineParams {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct LinearStrutParams {
     /// Spring rate.
-    #[param(unit = "N/m", range = "(0, 1e9]", source = "thesis Table 4.3")]
+    #[param(
+        default = 43200.0,
+        unit = "N/m",
+        range = "(0, 1e9]",
+        source = "thesis Table 4.3"
+    )]
     pub stiffness_n_per_m: f64,
     /// Damping coefficient.
-    #[param(unit = "N·s/m", range = "[0, 1e8]", source = "thesis Table 4.3")]
+    #[param(
+        default = 1000.0,
+        unit = "N·s/m",
+        range = "[0, 1e8]",
+        source = "thesis Table 4.3"
+    )]
     pub damping_n_s_per_m: f64,
 }
 
@@ -314,16 +384,36 @@ pub struct LinearStrutParams {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct AirspringParams {
     /// Linear spring rate (thesis form).
-    #[param(unit = "N/m", range = "(0, 1e9]", source = "thesis Table 4.4")]
+    #[param(
+        default = 43200.0,
+        unit = "N/m",
+        range = "(0, 1e9]",
+        source = "thesis Table 4.4"
+    )]
     pub stiffness_n_per_m: f64,
     /// Parallel damper coefficient.
-    #[param(unit = "N·s/m", range = "[0, 1e8]", source = "thesis Table 4.4")]
+    #[param(
+        default = 1000.0,
+        unit = "N·s/m",
+        range = "[0, 1e8]",
+        source = "thesis Table 4.4"
+    )]
     pub damping_n_s_per_m: f64,
     /// Static height of the SK 37-8 (inside its table, 65-95 mm).
-    #[param(unit = "m", range = "[0.065, 0.095]", source = "thesis App. B")]
+    #[param(
+        default = 0.075,
+        unit = "m",
+        range = "[0.065, 0.095]",
+        source = "thesis App. B"
+    )]
     pub design_height_m: f64,
     /// Gas polytropic exponent (physical form).
-    #[param(unit = "-", range = "[1, 1.4]", source = "SPEC §1; assumed")]
+    #[param(
+        default = 1.0,
+        unit = "-",
+        range = "[1, 1.4]",
+        source = "SPEC §1; assumed"
+    )]
     pub polytropic_exponent: f64,
 }
 
@@ -332,52 +422,127 @@ pub struct AirspringParams {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ServoParams {
     /// Parallel mechanical spring.
-    #[param(unit = "N/m", range = "(0, 1e9]", source = "thesis Table 4.5")]
+    #[param(
+        default = 43200.0,
+        unit = "N/m",
+        range = "(0, 1e9]",
+        source = "thesis Table 4.5"
+    )]
     pub spring_stiffness_n_per_m: f64,
     /// Motor viscous friction B_m.
-    #[param(unit = "N·m·s/rad", range = "[0, 10]", source = "thesis Table 4.5")]
+    #[param(
+        default = 7.92e-4,
+        unit = "N·m·s/rad",
+        range = "[0, 10]",
+        source = "thesis Table 4.5"
+    )]
     pub motor_damping_n_m_s_per_rad: f64,
     /// Rotor inertia J_m.
-    #[param(unit = "kg·m²", range = "[0, 10]", source = "thesis Table 4.5")]
+    #[param(
+        default = 21.4e-6,
+        unit = "kg·m²",
+        range = "[0, 10]",
+        source = "thesis Table 4.5"
+    )]
     pub motor_inertia_kg_m2: f64,
     /// Armature inductance L_a.
-    #[param(unit = "H", range = "(0, 10]", source = "thesis Table 4.5")]
+    #[param(
+        default = 0.005,
+        unit = "H",
+        range = "(0, 10]",
+        source = "thesis Table 4.5"
+    )]
     pub armature_inductance_h: f64,
     /// Armature resistance R_a.
-    #[param(unit = "Ω", range = "(0, 10000]", source = "thesis Table 4.5")]
+    #[param(
+        default = 7.8,
+        unit = "Ω",
+        range = "(0, 10000]",
+        source = "thesis Table 4.5"
+    )]
     pub armature_resistance_ohm: f64,
     /// Motor torque constant K_m.
-    #[param(unit = "N·m/A", range = "(0, 100]", source = "thesis Table 4.5")]
+    #[param(
+        default = 0.09,
+        unit = "N·m/A",
+        range = "(0, 100]",
+        source = "thesis Table 4.5"
+    )]
     pub torque_constant_n_m_per_a: f64,
     /// Back-EMF constant K_b.
-    #[param(unit = "V·s/rad", range = "[0, 100]", source = "thesis Table 4.5")]
+    #[param(
+        default = 0.095,
+        unit = "V·s/rad",
+        range = "[0, 100]",
+        source = "thesis Table 4.5"
+    )]
     pub back_emf_v_s_per_rad: f64,
     /// Power amplifier gain K_amp.
-    #[param(unit = "V/V", range = "(0, 1000]", source = "thesis Table 4.5")]
+    #[param(
+        default = 4.0,
+        unit = "V/V",
+        range = "(0, 1000]",
+        source = "thesis Table 4.5"
+    )]
     pub amplifier_gain: f64,
     /// Armature current clamp.
-    #[param(unit = "A", range = "(0, 1000]", source = "thesis Table 4.5")]
+    #[param(
+        default = 5.0,
+        unit = "A",
+        range = "(0, 1000]",
+        source = "thesis Table 4.5"
+    )]
     pub current_limit_a: f64,
     /// PLC analogue output saturation ±V.
-    #[param(unit = "V", range = "(0, 1000]", source = "thesis App. D")]
+    #[param(
+        default = 10.0,
+        unit = "V",
+        range = "(0, 1000]",
+        source = "thesis App. D"
+    )]
     pub plc_voltage_limit_v: f64,
     /// Stroke sensor gain.
-    #[param(unit = "V/m", range = "(0, 1e6]", source = "thesis Table 4.5")]
+    #[param(
+        default = 1.0,
+        unit = "V/m",
+        range = "(0, 1e6]",
+        source = "thesis Table 4.5"
+    )]
     pub pot_gain_v_per_m: f64,
     /// Rack-and-pinion pinion radius.
-    #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.5")]
+    #[param(
+        default = 0.02,
+        unit = "m",
+        range = "(0, 1]",
+        source = "thesis Table 4.5"
+    )]
     pub pinion_radius_m: f64,
     /// PID proportional gain.
-    #[param(unit = "-", range = "[0, 1e7]", source = "thesis Table 4.5")]
+    #[param(
+        default = 100.0,
+        unit = "-",
+        range = "[0, 1e7]",
+        source = "thesis Table 4.5"
+    )]
     pub kp: f64,
     /// PID integral gain.
-    #[param(unit = "1/s", range = "[0, 1e7]", source = "thesis Table 4.5")]
+    #[param(
+        default = 10.0,
+        unit = "1/s",
+        range = "[0, 1e7]",
+        source = "thesis Table 4.5"
+    )]
     pub ki: f64,
     /// PID derivative gain.
-    #[param(unit = "s", range = "[0, 1e7]", source = "thesis Table 4.5")]
+    #[param(
+        default = 500.0,
+        unit = "s",
+        range = "[0, 1e7]",
+        source = "thesis Table 4.5"
+    )]
     pub kd: f64,
     /// First-order filter on the D term (physical form).
-    #[param(unit = "s", range = "(0, 1]", source = "assumed")]
+    #[param(default = 0.001, unit = "s", range = "(0, 1]", source = "assumed")]
     pub derivative_filter_time_s: f64,
 }
 
@@ -386,38 +551,84 @@ pub struct ServoParams {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct HydroParams {
     /// Air bladder spring constant.
-    #[param(unit = "N/m", range = "(0, 1e9]", source = "thesis Table 4.6")]
+    #[param(
+        default = 43200.0,
+        unit = "N/m",
+        range = "(0, 1e9]",
+        source = "thesis Table 4.6"
+    )]
     pub bladder_stiffness_n_per_m: f64,
     /// Hydraulic cylinder radius.
-    #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.6")]
+    #[param(
+        default = 0.08,
+        unit = "m",
+        range = "(0, 1]",
+        source = "thesis Table 4.6"
+    )]
     pub cylinder_radius_m: f64,
     /// Air bladder cylinder radius.
-    #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.6")]
+    #[param(
+        default = 0.08,
+        unit = "m",
+        range = "(0, 1]",
+        source = "thesis Table 4.6"
+    )]
     pub bladder_cylinder_radius_m: f64,
     /// Open throttling reservoir radius.
-    #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.6")]
+    #[param(
+        default = 0.01,
+        unit = "m",
+        range = "(0, 1]",
+        source = "thesis Table 4.6"
+    )]
     pub reservoir_radius_m: f64,
     /// Bladder-cylinder pipe length l1.
-    #[param(unit = "m", range = "[0, 10]", source = "thesis Table 4.6")]
+    #[param(
+        default = 0.05,
+        unit = "m",
+        range = "[0, 10]",
+        source = "thesis Table 4.6"
+    )]
     pub pipe1_length_m: f64,
     /// Reservoir-cylinder pipe length l2.
-    #[param(unit = "m", range = "[0, 10]", source = "thesis Table 4.6")]
+    #[param(
+        default = 0.05,
+        unit = "m",
+        range = "[0, 10]",
+        source = "thesis Table 4.6"
+    )]
     pub pipe2_length_m: f64,
     /// Radius of pipe l1.
-    #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.6")]
+    #[param(
+        default = 0.008,
+        unit = "m",
+        range = "(0, 1]",
+        source = "thesis Table 4.6"
+    )]
     pub pipe1_radius_m: f64,
     /// Radius of pipe l2.
-    #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.6")]
+    #[param(
+        default = 0.008,
+        unit = "m",
+        range = "(0, 1]",
+        source = "thesis Table 4.6"
+    )]
     pub pipe2_radius_m: f64,
     /// Throttle coefficient R in Δp = R·(ρq)^n.
     #[param(
+        default = 2000.0,
         unit = "N·s/m⁵ (as printed)",
         range = "[0, 1e12]",
         source = "thesis Table 4.6, eq. F.19"
     )]
     pub throttle_resistance: f64,
     /// Bladder gas exponent (physical form).
-    #[param(unit = "-", range = "[1, 1.4]", source = "SPEC §1; assumed")]
+    #[param(
+        default = 1.0,
+        unit = "-",
+        range = "[1, 1.4]",
+        source = "SPEC §1; assumed"
+    )]
     pub polytropic_exponent: f64,
 }
 
@@ -428,57 +639,128 @@ pub struct OleoParams {
     /// Internal radius of the outer cylinder: its bore holds the seal, so the inner
     /// cylinder's end is a piston of this radius — the load-bearing, oil-displacing area
     /// A_outer (SPEC §2.4, thesis §7.2.1, Fig. 7.3–7.5).
-    #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.7")]
+    #[param(
+        default = 0.045,
+        unit = "m",
+        range = "(0, 1]",
+        source = "thesis Table 4.7"
+    )]
     pub outer_radius_m: f64,
     /// Internal radius of the inner cylinder: the gas chamber and floating piston, area
     /// A_inner; a stroke s moves the floating piston by (A_outer/A_inner)·s (SPEC §2.4).
-    #[param(unit = "m", range = "[1e-3, 1]", source = "thesis Table 4.7")]
+    #[param(
+        default = 0.035,
+        unit = "m",
+        range = "[1e-3, 1]",
+        source = "thesis Table 4.7"
+    )]
     pub inner_radius_m: f64,
     /// Gas column length at static load (at `static_stroke_m`), in the gas chamber of area
     /// A_inner: the static gas volume is A_inner·gas_column_m.
-    #[param(unit = "m", range = "(0, 1]", source = "thesis Table 4.7")]
+    #[param(
+        default = 0.03,
+        unit = "m",
+        range = "(0, 1]",
+        source = "thesis Table 4.7"
+    )]
     pub gas_column_m: f64,
     /// Orifice radius (full opening).
-    #[param(unit = "m", range = "[1e-5, 0.5]", source = "thesis Table 4.7")]
+    #[param(
+        default = 0.0025,
+        unit = "m",
+        range = "[1e-5, 0.5]",
+        source = "thesis Table 4.7"
+    )]
     pub orifice_radius_m: f64,
     /// Orifice length.
-    #[param(unit = "m", range = "[1e-4, 1]", source = "thesis Table 4.7")]
+    #[param(
+        default = 0.01,
+        unit = "m",
+        range = "[1e-4, 1]",
+        source = "thesis Table 4.7"
+    )]
     pub orifice_length_m: f64,
     /// Α of the shock-loss term (thesis form).
-    #[param(unit = "-", range = "(0, 10]", source = "thesis Table 4.7")]
+    #[param(
+        default = 1.05,
+        unit = "-",
+        range = "(0, 10]",
+        source = "thesis Table 4.7"
+    )]
     pub flow_type_coefficient: f64,
     /// Orifice discharge coefficient Cd (physical form).
-    #[param(unit = "-", range = "[0.1, 1]", source = "SPEC §1; assumed")]
+    #[param(
+        default = 0.7,
+        unit = "-",
+        range = "[0.1, 1]",
+        source = "SPEC §1; assumed"
+    )]
     pub discharge_coefficient: f64,
     /// Gas polytropic exponent.
-    #[param(unit = "-", range = "[1, 1.4]", source = "SPEC §1; App. C")]
+    #[param(
+        default = 1.0,
+        unit = "-",
+        range = "[1, 1.4]",
+        source = "SPEC §1; App. C"
+    )]
     pub polytropic_exponent: f64,
     /// Coulomb seal friction.
-    #[param(unit = "N", range = "[0, 100000]", source = "SPEC §1; assumed")]
+    #[param(
+        default = 40.0,
+        unit = "N",
+        range = "[0, 100000]",
+        source = "SPEC §1; assumed"
+    )]
     pub seal_friction_n: f64,
     /// Tanh smoothing velocity of the seal friction.
-    #[param(unit = "m/s", range = "(0, 1]", source = "assumed")]
+    #[param(default = 0.002, unit = "m/s", range = "(0, 1]", source = "assumed")]
     pub friction_smoothing_velocity_m_s: f64,
     /// Usable stroke between the end stops.
-    #[param(unit = "m", range = "(0, 1]", source = "thesis §7.2.3 (LP-50FP)")]
+    #[param(
+        default = 0.05,
+        unit = "m",
+        range = "(0, 1]",
+        source = "thesis §7.2.3 (LP-50FP)"
+    )]
     pub stroke_max_m: f64,
     /// Stroke at static load (must lie inside the stroke).
-    #[param(unit = "m", range = "(0, 0.2]", source = "assumed: mid travel")]
+    #[param(
+        default = 0.025,
+        unit = "m",
+        range = "(0, 0.2]",
+        source = "assumed: mid travel"
+    )]
     pub static_stroke_m: f64,
     /// End-stop contact stiffness.
-    #[param(unit = "N/m", range = "(0, 1e11]", source = "assumed")]
+    #[param(default = 5.0e6, unit = "N/m", range = "(0, 1e11]", source = "assumed")]
     pub end_stop_stiffness_n_per_m: f64,
     /// End-stop contact damping.
-    #[param(unit = "N·s/m", range = "[0, 1e9]", source = "assumed")]
+    #[param(
+        default = 5000.0,
+        unit = "N·s/m",
+        range = "[0, 1e9]",
+        source = "assumed"
+    )]
     pub end_stop_damping_n_s_per_m: f64,
     /// Lowest rebound-chamber pressure (cavitation clamp).
-    #[param(unit = "Pa", range = "[0, 100000]", source = "assumed")]
+    #[param(
+        default = 2000.0,
+        unit = "Pa",
+        range = "[0, 100000]",
+        source = "assumed"
+    )]
     pub vapour_pressure_abs_pa: f64,
     /// Fixed orifice opening as a fraction of the full area.
-    #[param(unit = "-", range = "[0.1, 1]", source = "SPEC §1, thesis §7.2.1")]
+    #[param(
+        default = 1.0,
+        unit = "-",
+        range = "[0.1, 1]",
+        source = "SPEC §1, thesis §7.2.1"
+    )]
     pub orifice_opening: f64,
     /// Linearisation point a of eq. H.9-H.15.
     #[param(
+        default = 0.0,
         unit = "m",
         range = "[-0.1, 0.1]",
         source = "assumed: thesis code not published"
@@ -486,13 +768,14 @@ pub struct OleoParams {
     pub thesis_linearisation_point_m: f64,
     /// Trend-line fit range ±v of eq. H.24-H.35.
     #[param(
+        default = 2.0,
         unit = "m/s",
         range = "(0, 100]",
         source = "assumed: VelSetUp.mdl not published"
     )]
     pub thesis_fit_velocity_max_m_s: f64,
     /// Samples n of the trend-line fits.
-    #[param(unit = "-", range = "[2, 1e6]", source = "assumed")]
+    #[param(default = 1001, unit = "-", range = "[2, 1e6]", source = "assumed")]
     pub thesis_fit_samples: usize,
 }
 
@@ -503,50 +786,76 @@ pub struct OleoParams {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct VehicleParams {
     /// Maximum vehicle mass including payload.
-    #[param(unit = "kg", range = "(0, 100000]", source = "thesis §2.4 obj. 1")]
+    #[param(
+        default = 1000.0,
+        unit = "kg",
+        range = "(0, 100000]",
+        source = "thesis §2.4 obj. 1"
+    )]
     pub mass_kg: f64,
     /// Maximum travel speed.
-    #[param(unit = "m/s", range = "(0, 10]", source = "thesis Table 5.1")]
+    #[param(
+        default = 1.3,
+        unit = "m/s",
+        range = "(0, 10]",
+        source = "thesis Table 5.1"
+    )]
     pub max_speed_m_s: f64,
     /// Time to accelerate from 0 to max speed.
-    #[param(unit = "s", range = "(0, 600]", source = "thesis Table 5.1")]
+    #[param(
+        default = 2.0,
+        unit = "s",
+        range = "(0, 600]",
+        source = "thesis Table 5.1"
+    )]
     pub accel_time_s: f64,
     /// Front-rear wheel distance.
-    #[param(unit = "m", range = "[0.01, 20]", source = "assumed")]
+    #[param(default = 1.2, unit = "m", range = "[0.01, 20]", source = "assumed")]
     pub wheelbase_m: f64,
     /// Left-right wheel distance.
-    #[param(unit = "m", range = "[0.01, 20]", source = "assumed")]
+    #[param(default = 0.8, unit = "m", range = "[0.01, 20]", source = "assumed")]
     pub track_m: f64,
     /// Centre of gravity above the floor.
-    #[param(unit = "m", range = "[0, 10]", source = "assumed")]
+    #[param(default = 0.4, unit = "m", range = "[0, 10]", source = "assumed")]
     pub cg_height_m: f64,
     /// CG ahead of the centre of the wheel rectangle (full-vehicle twin).
-    #[param(unit = "m", range = "[-10, 10]", source = "assumed: centred load")]
+    #[param(
+        default = 0.0,
+        unit = "m",
+        range = "[-10, 10]",
+        source = "assumed: centred load"
+    )]
     pub cg_offset_x_m: f64,
     /// CG left of the centre of the wheel rectangle (full-vehicle twin).
-    #[param(unit = "m", range = "[-10, 10]", source = "assumed: centred load")]
+    #[param(
+        default = 0.0,
+        unit = "m",
+        range = "[-10, 10]",
+        source = "assumed: centred load"
+    )]
     pub cg_offset_y_m: f64,
     /// Length of the inertia box.
-    #[param(unit = "m", range = "(0, 20]", source = "assumed")]
+    #[param(default = 1.6, unit = "m", range = "(0, 20]", source = "assumed")]
     pub body_length_m: f64,
     /// Width of the inertia box.
-    #[param(unit = "m", range = "(0, 20]", source = "assumed")]
+    #[param(default = 1.0, unit = "m", range = "(0, 20]", source = "assumed")]
     pub body_width_m: f64,
     /// Height of the inertia box.
-    #[param(unit = "m", range = "(0, 20]", source = "assumed")]
+    #[param(default = 0.6, unit = "m", range = "(0, 20]", source = "assumed")]
     pub body_height_m: f64,
     /// Roller-axis slip velocity at which the traction reaches tanh(1) of mu·N.
     #[param(
+        default = 0.02,
         unit = "m/s",
         range = "(0, 1]",
         source = "assumed: stiff polyurethane roller"
     )]
     pub slip_reference_velocity_m_s: f64,
     /// Speed over which the rolling resistance builds up from zero at rest.
-    #[param(unit = "m/s", range = "(0, 1]", source = "assumed")]
+    #[param(default = 0.01, unit = "m/s", range = "(0, 1]", source = "assumed")]
     pub rolling_smoothing_velocity_m_s: f64,
     /// Traction utilisation |F|/(mu·N) from which a wheel is reported as slipping.
-    #[param(unit = "-", range = "(0, 1]", source = "assumed")]
+    #[param(default = 0.95, unit = "-", range = "(0, 1]", source = "assumed")]
     pub slip_utilisation: f64,
 }
 
@@ -570,6 +879,7 @@ pub fn box_yaw_inertia_kg_m2(mass_kg: f64, length_m: f64, width_m: f64) -> f64 {
 pub struct WheelParams {
     /// Mecanum wheel radius.
     #[param(
+        default = 0.095,
         key = "wheel_radius_m",
         unit = "m",
         range = "[0.01, 1]",
@@ -578,6 +888,7 @@ pub struct WheelParams {
     pub radius_m: f64,
     /// Spin inertia of the mecanum wheel (hub + rollers) about its axle.
     #[param(
+        default = 0.02,
         key = "wheel_inertia_kg_m2",
         unit = "kg·m²",
         range = "[0, 100]",
@@ -585,10 +896,15 @@ pub struct WheelParams {
     )]
     pub inertia_kg_m2: f64,
     /// Static friction coefficient wheel-concrete.
-    #[param(unit = "-", range = "(0, 3]", source = "thesis App. I")]
+    #[param(default = 0.7, unit = "-", range = "(0, 3]", source = "thesis App. I")]
     pub static_friction: f64,
     /// Rolling resistance coefficient wheel-concrete.
-    #[param(unit = "-", range = "[0, 1]", source = "thesis Table 5.1, App. I")]
+    #[param(
+        default = 0.06,
+        unit = "-",
+        range = "[0, 1]",
+        source = "thesis Table 5.1, App. I"
+    )]
     pub rolling_friction: f64,
 }
 
@@ -598,6 +914,7 @@ pub struct WheelParams {
 pub struct DrivetrainParams {
     /// Motor supply voltage.
     #[param(
+        default = 48.0,
         key = "motor.voltage_v",
         unit = "V",
         range = "(0, 1000]",
@@ -606,6 +923,7 @@ pub struct DrivetrainParams {
     pub motor_voltage_v: f64,
     /// Motor rotor inertia.
     #[param(
+        default = 1.0e-3,
         key = "motor.rotor_inertia_kg_m2",
         unit = "kg·m²",
         range = "[0, 10]",
@@ -614,6 +932,7 @@ pub struct DrivetrainParams {
     pub motor_rotor_inertia_kg_m2: f64,
     /// Gearbox reduction ratio.
     #[param(
+        default = 20.0,
         key = "gearbox.ratio",
         unit = "-",
         range = "[0.01, 1000]",
@@ -622,6 +941,7 @@ pub struct DrivetrainParams {
     pub gearbox_ratio: f64,
     /// Gearbox efficiency.
     #[param(
+        default = 0.82,
         key = "gearbox.efficiency",
         unit = "-",
         range = "(0, 1]",
@@ -630,6 +950,7 @@ pub struct DrivetrainParams {
     pub gearbox_efficiency: f64,
     /// Gearbox inertia at its input.
     #[param(
+        default = 1.07e-4,
         key = "gearbox.inertia_kg_m2",
         unit = "kg·m²",
         range = "[0, 10]",
@@ -638,6 +959,7 @@ pub struct DrivetrainParams {
     pub gearbox_inertia_kg_m2: f64,
     /// Back-driving output speed over which the driving law blends into the back-driving law.
     #[param(
+        default = 0.1,
         key = "gearbox.blend_speed_rad_s",
         unit = "rad/s",
         range = "(0, 100]",
@@ -646,6 +968,7 @@ pub struct DrivetrainParams {
     pub gearbox_blend_speed_rad_s: f64,
     /// VEC200 throttle input full scale.
     #[param(
+        default = 5.0,
         key = "controller.throttle_max_v",
         unit = "V",
         range = "[0.05, 5]",

@@ -32,6 +32,7 @@ use sdu_params::Params;
 pub struct PlungerParams {
     /// Lead-screw lead.
     #[param(
+        default = 0.002,
         key = "plunger.lead_m",
         unit = "m/rev",
         range = "[1e-5, 0.1]",
@@ -40,6 +41,7 @@ pub struct PlungerParams {
     pub lead_m: f64,
     /// Lead-screw major diameter.
     #[param(
+        default = 0.01,
         key = "plunger.screw_major_diameter_m",
         unit = "m",
         range = "(0, 0.1]",
@@ -48,6 +50,7 @@ pub struct PlungerParams {
     pub screw_major_diameter_m: f64,
     /// Thread friction coefficient.
     #[param(
+        default = 0.35,
         key = "plunger.screw_friction",
         unit = "-",
         range = "[0, 1]",
@@ -56,6 +59,7 @@ pub struct PlungerParams {
     pub screw_friction: f64,
     /// Plunger travel from full to minimum orifice area.
     #[param(
+        default = 0.0025,
         key = "plunger.travel_m",
         unit = "m",
         range = "[1e-5, 0.1]",
@@ -64,6 +68,7 @@ pub struct PlungerParams {
     pub travel_m: f64,
     /// Orifice area at full travel over full area.
     #[param(
+        default = 0.1,
         key = "plunger.min_area_fraction",
         unit = "-",
         range = "[0.01, 0.99]",
@@ -72,6 +77,7 @@ pub struct PlungerParams {
     pub min_area_fraction: f64,
     /// Full steps per revolution.
     #[param(
+        default = 200.0,
         key = "stepper.steps_per_rev",
         integer,
         unit = "steps/rev",
@@ -81,6 +87,7 @@ pub struct PlungerParams {
     pub steps_per_rev: f64,
     /// Holding torque.
     #[param(
+        default = 0.083,
         key = "stepper.holding_torque_n_m",
         unit = "N·m",
         range = "(0, 100]",
@@ -89,6 +96,7 @@ pub struct PlungerParams {
     pub holding_torque_n_m: f64,
     /// Maximum step rate.
     #[param(
+        default = 2000.0,
         key = "stepper.max_rate_steps_per_s",
         unit = "steps/s",
         range = "[1, 1e6]",
@@ -97,6 +105,7 @@ pub struct PlungerParams {
     pub max_rate_steps_per_s: f64,
     /// Pulse-generator acceleration ramp.
     #[param(
+        default = 20000.0,
         key = "stepper.accel_steps_per_s2",
         unit = "steps/s²",
         range = "(0, 1e8]",
@@ -105,6 +114,7 @@ pub struct PlungerParams {
     pub accel_steps_per_s2: f64,
     /// Step rate where the pull-out torque reaches zero.
     #[param(
+        default = 4000.0,
         key = "stepper.pull_out_zero_rate_steps_per_s",
         unit = "steps/s",
         range = "(0, 1e6]",
@@ -113,6 +123,7 @@ pub struct PlungerParams {
     pub pull_out_zero_rate_steps_per_s: f64,
     /// Rotor inertia.
     #[param(
+        default = 0.015e-4,
         key = "stepper.inertia_kg_m2",
         unit = "kg·m²",
         range = "[0, 1]",
@@ -121,6 +132,7 @@ pub struct PlungerParams {
     pub inertia_kg_m2: f64,
     /// Moving plunger mass.
     #[param(
+        default = 0.12,
         key = "plunger.mass_kg",
         unit = "kg",
         range = "[0, 100]",
@@ -129,6 +141,7 @@ pub struct PlungerParams {
     pub plunger_mass_kg: f64,
     /// Motor mass moved with the plunger.
     #[param(
+        default = 0.086,
         key = "stepper.mass_kg",
         unit = "kg",
         range = "[0, 100]",
@@ -137,6 +150,7 @@ pub struct PlungerParams {
     pub motor_mass_kg: f64,
     /// Plunger head diameter (drag area).
     #[param(
+        default = 0.024,
         key = "plunger.head_diameter_m",
         unit = "m",
         range = "[0, 0.5]",
@@ -145,6 +159,7 @@ pub struct PlungerParams {
     pub head_diameter_m: f64,
     /// Drag coefficient of the head.
     #[param(
+        default = 1.1,
         key = "plunger.drag_coefficient",
         unit = "-",
         range = "[0, 10]",
@@ -153,6 +168,7 @@ pub struct PlungerParams {
     pub drag_coefficient: f64,
     /// Rod diameter loaded by the gas pressure.
     #[param(
+        default = 0.005,
         key = "plunger.rod_diameter_m",
         unit = "m",
         range = "[0, 0.1]",

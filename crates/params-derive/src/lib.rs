@@ -52,6 +52,7 @@ struct FieldAttrs {
     range: Option<(String, Span)>,
     source: Option<String>,
     key: Option<String>,
+    default: Option<syn::Expr>,
     renamed_from: Vec<String>,
     group: bool,
     choice: bool,
@@ -100,6 +101,8 @@ fn field_attrs(field: &syn::Field) -> syn::Result<FieldAttrs> {
                 out.source = Some(text(&m)?);
             } else if m.path.is_ident("key") {
                 out.key = Some(text(&m)?);
+            } else if m.path.is_ident("default") {
+                out.default = Some(m.value()?.parse::<syn::Expr>()?);
             } else if m.path.is_ident("renamed_from") {
                 out.renamed_from.push(text(&m)?);
             } else if m.path.is_ident("group") {
@@ -112,7 +115,7 @@ fn field_attrs(field: &syn::Field) -> syn::Result<FieldAttrs> {
                 out.skip = true;
             } else {
                 return Err(m.error(
-                    "unknown param attribute; allowed: unit, range, source, key, renamed_from, group, choice, integer, skip",
+                    "unknown param attribute; allowed: unit, range, source, default, key, renamed_from, group, choice, integer, skip",
                 ));
             }
             Ok(())
@@ -157,6 +160,90 @@ fn parse_range(text: &str, span: Span) -> syn::Result<(f64, bool, f64, bool)> {
         return Err(err("the interval is empty"));
     }
     Ok((min, min_exclusive, max, max_exclusive))
+}
+
+/// Whether the struct says `#[param(defaults_per_use)]`: its fields carry no defaults and
+/// each use of it as a group gives its value (one struct, several tables).
+fn struct_per_use(attrs: &[syn::Attribute]) -> syn::Result<bool> {
+    let mut per_use = false;
+    for a in attrs {
+        if !a.path().is_ident("param") {
+            continue;
+        }
+        a.parse_nested_meta(|m| {
+            if m.path.is_ident("defaults_per_use") {
+                per_use = true;
+                Ok(())
+            } else {
+                Err(m.error("unknown struct attribute; allowed: defaults_per_use"))
+            }
+        })?;
+    }
+    Ok(per_use)
+}
+
+/// A literal number, possibly negated (`0.7`, `-10`, `5e6`), as an `f64`.
+fn literal_number(e: &syn::Expr) -> Option<f64> {
+    match e {
+        syn::Expr::Lit(syn::ExprLit { lit, .. }) => match lit {
+            syn::Lit::Float(f) => f.base10_parse::<f64>().ok(),
+            syn::Lit::Int(i) => i.base10_parse::<f64>().ok(),
+            _ => None,
+        },
+        syn::Expr::Unary(syn::ExprUnary {
+            op: syn::UnOp::Neg(_),
+            expr,
+            ..
+        }) => literal_number(expr).map(|v| -v),
+        syn::Expr::Group(g) => literal_number(&g.expr),
+        syn::Expr::Paren(p) => literal_number(&p.expr),
+        _ => None,
+    }
+}
+
+/// The range check of a number's default: a literal is checked here (the error points at
+/// it), any other expression by a constant assertion (a compile error all the same).
+fn default_check(
+    default: &syn::Expr,
+    what: &str,
+    range_text: &str,
+    (min, min_ex, max, max_ex): (f64, bool, f64, bool),
+    real: bool,
+) -> syn::Result<TokenStream2> {
+    if let Some(v) = literal_number(default) {
+        let inside =
+            (if min_ex { v > min } else { v >= min }) && (if max_ex { v < max } else { v <= max });
+        if !inside {
+            return Err(Error::new_spanned(
+                default,
+                format!("the default {v} is outside the declared range {range_text}"),
+            ));
+        }
+        if !real && (v.abs() >= 9.0e15 || (v as i64) as f64 != v) {
+            return Err(Error::new_spanned(
+                default,
+                format!("the default {v} of a whole-number parameter is not whole"),
+            ));
+        }
+    }
+    let message = format!("the default of `{what}` is outside its declared range {range_text}");
+    let lo = if min_ex {
+        quote! { v > #min }
+    } else {
+        quote! { v >= #min }
+    };
+    let hi = if max_ex {
+        quote! { v < #max }
+    } else {
+        quote! { v <= #max }
+    };
+    Ok(quote! {
+        const _: () = {
+            #[allow(clippy::unnecessary_cast)]
+            let v = (#default) as f64;
+            ::core::assert!(#lo && #hi, #message);
+        };
+    })
 }
 
 enum Class {
@@ -212,15 +299,43 @@ fn params(input: &DeriveInput) -> syn::Result<TokenStream2> {
     let mut children = Vec::new();
     let mut children_mut = Vec::new();
     let mut index = 0usize;
+    let per_use = struct_per_use(&input.attrs)?;
+    // The initialisers of `THESIS` and the compile-time range checks of the defaults.
+    let mut inits = Vec::new();
+    let mut checks = Vec::new();
     for f in &named.named {
         let a = field_attrs(f)?;
-        if a.skip {
-            continue;
-        }
         let ident = f
             .ident
             .as_ref()
             .ok_or_else(|| Error::new_spanned(f, "unnamed field"))?;
+        if !a.group {
+            match (&a.default, per_use) {
+                (Some(d), false) => inits.push(quote! { #ident: #d }),
+                (None, false) => {
+                    return Err(Error::new_spanned(
+                        ident,
+                        "every field needs `default = …`, its thesis value (or mark the struct `#[param(defaults_per_use)]`)",
+                    ));
+                }
+                (Some(d), true) => {
+                    return Err(Error::new_spanned(
+                        d,
+                        "a `#[param(defaults_per_use)]` struct takes its defaults where it is used (`#[param(group, default = …)]`), not on its fields",
+                    ));
+                }
+                (None, true) => {}
+            }
+        }
+        if a.skip {
+            if a.unit.is_some() || a.range.is_some() || a.source.is_some() {
+                return Err(Error::new_spanned(
+                    ident,
+                    "a skipped field takes only `default` (it is no parameter: no unit, range or source)",
+                ));
+            }
+            continue;
+        }
         let fname = ident.to_string();
         let key = a.key.clone().unwrap_or_else(|| fname.clone());
         let doc = doc_of(&f.attrs);
@@ -267,6 +382,10 @@ fn params(input: &DeriveInput) -> syn::Result<TokenStream2> {
                         "a group takes no unit, range or source (its fields do)",
                     ));
                 }
+                match &a.default {
+                    Some(d) => inits.push(quote! { #ident: #d }),
+                    None => inits.push(quote! { #ident: <#ty>::THESIS }),
+                }
                 children.push(quote! { #i => ::core::option::Option::Some(&self.#ident) });
                 children_mut.push(quote! { #i => ::core::option::Option::Some(&mut self.#ident) });
                 quote! { ::sdu_params::Item::Group(<#ty as ::sdu_params::Schema>::FIELDS) }
@@ -283,6 +402,15 @@ fn params(input: &DeriveInput) -> syn::Result<TokenStream2> {
                     .clone()
                     .ok_or_else(|| Error::new_spanned(ident, "a number needs `range = \"...\"`"))?;
                 let (min, min_ex, max, max_ex) = parse_range(&rt, span)?;
+                if let Some(d) = &a.default {
+                    checks.push(default_check(
+                        d,
+                        &format!("{name}.{fname}"),
+                        &rt,
+                        (min, min_ex, max, max_ex),
+                        matches!(class, Class::Real),
+                    )?);
+                }
                 let range = quote! {
                     ::sdu_params::Range {
                         min: #min,
@@ -387,7 +515,21 @@ fn params(input: &DeriveInput) -> syn::Result<TokenStream2> {
             }
         });
     }
+    let thesis = if per_use {
+        quote! {}
+    } else {
+        quote! {
+            impl #impl_g #name #ty_g #where_g {
+                /// The thesis unit's values: each field's `#[param(default = …)]` (the
+                /// sources are in the schema, `Schema::FIELDS`).
+                #[allow(dead_code)] // a struct used only inside a larger tree
+                pub const THESIS: Self = Self { #(#inits),* };
+            }
+            #(#checks)*
+        }
+    };
     Ok(quote! {
+        #thesis
         impl #impl_g ::sdu_params::Schema for #name #ty_g #where_g {
             const FIELDS: &'static [::sdu_params::Field] = &[#(#decls),*];
         }

@@ -24,6 +24,7 @@ enum Law {
 struct Wheel {
     /// Radius.
     #[param(
+        default = 0.095,
         key = "wheel_radius_m",
         unit = "m",
         range = "(0, 5]",
@@ -31,7 +32,7 @@ struct Wheel {
     )]
     radius_m: f64,
     /// Edges.
-    #[param(unit = "-", range = "[1, 10000]", source = "assumed")]
+    #[param(default = 24, unit = "-", range = "[1, 10000]", source = "assumed")]
     edges: u16,
 }
 
@@ -40,6 +41,7 @@ struct Wheel {
 struct Drive {
     /// Voltage.
     #[param(
+        default = 48.0,
         key = "motor.voltage_v",
         unit = "V",
         range = "(0, 1000]",
@@ -48,6 +50,7 @@ struct Drive {
     motor_voltage_v: f64,
     /// Ratio.
     #[param(
+        default = 20.0,
         key = "gearbox.ratio",
         unit = "-",
         range = "(0, 1e4)",
@@ -61,6 +64,7 @@ struct Drive {
 struct Root {
     /// Mass.
     #[param(
+        default = 250.0,
         key = "unit.sprung_mass_kg",
         unit = "kg",
         range = "(0, 1e4]",
@@ -75,13 +79,13 @@ struct Root {
     #[param(group)]
     drive: Drive,
     /// Law.
-    #[param(choice, source = "thesis §3.2.5")]
+    #[param(choice, default = Law::OnOffSkyhook, source = "thesis §3.2.5")]
     law: Law,
     /// Fitted.
-    #[param(source = "assumed")]
+    #[param(default = true, source = "assumed")]
     fitted: bool,
     /// Not a parameter.
-    #[param(skip)]
+    #[param(skip, default = 0.0)]
     scratch: f64,
 }
 
@@ -243,7 +247,13 @@ fn a_tree_built_in_code_is_held_to_the_same_ranges() {
 #[derive(Clone, Copy, Debug, PartialEq, Default, Params)]
 struct Steps {
     /// Steps per revolution.
-    #[param(integer, unit = "-", range = "[1, 1000]", source = "assumed")]
+    #[param(
+        integer,
+        default = 200.0,
+        unit = "-",
+        range = "[1, 1000]",
+        source = "assumed"
+    )]
     steps_per_rev: f64,
 }
 
@@ -267,4 +277,48 @@ fn a_fraction_in_an_integer_field_built_in_code_is_refused() {
         })
         .is_err()
     );
+}
+
+/// The generated thesis constant holds every declared default, groups included, and is a
+/// constant (usable in `const` items, as on the controller's target).
+#[test]
+fn the_thesis_constant_holds_the_declared_defaults() {
+    const R: Root = Root::THESIS;
+    assert_eq!(R.mass_kg, 250.0);
+    assert_eq!(R.wheel, Wheel::THESIS);
+    assert_eq!(R.wheel.radius_m, 0.095);
+    assert_eq!(R.wheel.edges, 24);
+    assert_eq!(R.drive.motor_voltage_v, 48.0);
+    assert_eq!(R.drive.gearbox_ratio, 20.0);
+    assert_eq!(R.law, Law::OnOffSkyhook);
+    const { assert!(R.fitted) };
+    assert_eq!(R.scratch, 0.0);
+    assert_eq!(check_ranges(&R), Ok(()));
+    assert_eq!(Steps::THESIS.steps_per_rev, 200.0);
+}
+
+/// Two tables of one struct: the defaults are given where it is used.
+#[derive(Clone, Copy, Debug, PartialEq, Default, Params)]
+#[param(defaults_per_use)]
+struct Bearing {
+    /// Rating.
+    #[param(unit = "N", range = "(0, 1e8]", source = "assumed")]
+    rating_n: f64,
+}
+
+/// The two bearings.
+#[derive(Clone, Copy, Debug, PartialEq, Default, Params)]
+struct Bearings {
+    /// Bearing A.
+    #[param(group, default = Bearing { rating_n: 12700.0 })]
+    a: Bearing,
+    /// Bearing B.
+    #[param(group, default = Bearing { rating_n: 14000.0 })]
+    b: Bearing,
+}
+
+#[test]
+fn a_struct_used_twice_takes_its_defaults_per_use() {
+    assert_eq!(Bearings::THESIS.a.rating_n, 12700.0);
+    assert_eq!(Bearings::THESIS.b.rating_n, 14000.0);
 }

@@ -197,7 +197,7 @@ mod tests {
 
     /// Feed `ticks` (link counters, error, vehicle faults) through a watch; the events.
     fn watch(ticks: &[(LinkCounters, Option<&str>, FaultSet)]) -> Vec<(u64, RunEvent)> {
-        let ctl = VehicleController::new(VehicleParams::thesis_default()).expect("controller");
+        let ctl = VehicleController::new(VehicleParams::THESIS).expect("controller");
         let inputs = VehicleInputs::at_rest(5.0);
         let outputs = [UnitOutputs::OFF; 4];
         let mut w = EventWatch::new();

@@ -25,6 +25,7 @@ use sdu_sim::vehicle::VehicleTwinParams;
 pub struct AdcParams {
     /// PLC analogue input resolution over 0 ..= design.divider.plc_input_max_v; 0 = ideal (no quantisation).
     #[param(
+        default = 12,
         unit = "bit",
         range = "[0, 24]",
         source = "assumed: issue 6, S7-1200 SM 1231 class"
@@ -32,8 +33,9 @@ pub struct AdcParams {
     pub bits: u32,
 }
 
-/// Noise of one analogue sensor.
+/// Noise of one analogue sensor (the values are each sensor's: `SilParams`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
+#[param(defaults_per_use)]
 pub struct NoiseParams {
     /// Output noise, standard deviation.
     #[param(
@@ -48,10 +50,16 @@ pub struct NoiseParams {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct SilParams {
     /// Navigation twist command period, rounded to whole ticks (at least one controller tick, below control.command_timeout_s).
-    #[param(unit = "s", range = "[0.001, 1]", source = "assumed: 20 Hz navigation")]
+    #[param(
+        default = 0.05,
+        unit = "s",
+        range = "[0.001, 1]",
+        source = "assumed: 20 Hz navigation"
+    )]
     pub command_period_s: f64,
     /// Plunger position at power-up from the open end (on the travel).
     #[param(
+        default = 40,
         unit = "steps",
         range = "[0, 100000]",
         source = "assumed: unknown, homing must find the end"
@@ -61,10 +69,10 @@ pub struct SilParams {
     #[param(group)]
     pub adc: AdcParams,
     /// Stroke pot noise.
-    #[param(group)]
+    #[param(group, default = NoiseParams { noise_v: 0.002 })]
     pub pot: NoiseParams,
     /// Accelerometer noise.
-    #[param(group)]
+    #[param(group, default = NoiseParams { noise_v: 0.01 })]
     pub accel: NoiseParams,
     /// The VEC200 motor controllers.
     #[param(group)]
@@ -76,6 +84,7 @@ pub struct SilParams {
 pub struct PlantPot {
     /// Pot output at zero stroke (fully extended); its gain is pot.full_scale_v / pot.travel_m.
     #[param(
+        default = 0.0,
         unit = "V",
         range = "[0, 10]",
         source = "assumed: as the controller's calibration (control.pot.zero_stroke_v)"
@@ -88,6 +97,7 @@ pub struct PlantPot {
 pub struct PlantAccel {
     /// Accelerometer output at 0 m/s².
     #[param(
+        default = 5.0,
         unit = "V",
         range = "[0, 24]",
         source = "assumed: as the controller's calibration (control.accel.zero_v)"
@@ -95,6 +105,7 @@ pub struct PlantAccel {
     pub zero_v: f64,
     /// Accelerometer sensitivity.
     #[param(
+        default = 0.1019367991845056,
         unit = "V/(m/s²)",
         range = "[1e-6, 100]",
         source = "assumed: as the controller's calibration (control.accel.sensitivity_v_per_m_s2)"
@@ -107,6 +118,7 @@ pub struct PlantAccel {
 pub struct PlantHall {
     /// Hall edges per motor revolution.
     #[param(
+        default = 24.0,
         integer,
         unit = "-",
         range = "[1, 10000]",
@@ -120,6 +132,7 @@ pub struct PlantHall {
 pub struct PlantStepper {
     /// Full steps per phase-origin monitor pulse (thesis App. O; 0: the driver has no monitor output).
     #[param(
+        default = 4,
         unit = "steps",
         range = "[0, 10000]",
         source = "assumed: as the controller's calibration (control.plunger.monitor_period_steps), 2-phase full step"

@@ -61,7 +61,7 @@ impl SilSetup {
         let u = &control.units[0];
         let accel = u
             .accel
-            .unwrap_or(sdu_control::conditioning::AccelParams::thesis_default());
+            .unwrap_or(sdu_control::conditioning::AccelParams::THESIS);
         let plant = PlantParams {
             pot: PlantPot {
                 zero_stroke_v: u.pot.zero_stroke_v,
@@ -81,8 +81,8 @@ impl SilSetup {
             plant,
             twin,
             control,
-            sensors: SensorSpec::thesis_default(),
-            vec200: Vec200Params::thesis_default(),
+            sensors: SensorSpec::THESIS,
+            vec200: Vec200Params::THESIS,
             seed: 1,
             command_period_s: 0.05,
             plunger_start_steps: 40,

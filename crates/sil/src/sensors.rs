@@ -104,15 +104,14 @@ pub struct SensorSpec {
 }
 
 impl SensorSpec {
-    /// The defaults above: 12-bit ADC, noise, 1 % pot linearity.
-    pub const fn thesis_default() -> Self {
-        Self {
-            adc: Some(Adc::twelve_bit_10v()),
-            pot_noise_v: 0.002,
-            pot_linearity: 0.01,
-            accel_noise_v: 0.01,
-        }
-    }
+    /// The thesis sensors: 12-bit ADC, the noise of `sil.pot` and `sil.accel`, the pot's
+    /// linearity (`pot.linearity_pct`), all from the declared defaults.
+    pub const THESIS: Self = Self {
+        adc: Some(Adc::twelve_bit_10v()),
+        pot_noise_v: crate::SilParams::THESIS.pot.noise_v,
+        pot_linearity: sdu_model::UnitParams::THESIS.pot.linearity_pct / 100.0,
+        accel_noise_v: crate::SilParams::THESIS.accel.noise_v,
+    };
 
     /// No quantisation, noise or linearity error.
     pub const fn ideal() -> Self {
@@ -127,7 +126,7 @@ impl SensorSpec {
 
 impl Default for SensorSpec {
     fn default() -> Self {
-        Self::thesis_default()
+        Self::THESIS
     }
 }
 
@@ -301,7 +300,7 @@ mod tests {
     fn pot_error_is_bounded_by_its_linearity_and_zero_at_the_ends() {
         let spec = SensorSpec {
             pot_noise_v: 0.0,
-            ..SensorSpec::thesis_default()
+            ..SensorSpec::THESIS
         };
         for seed in 0..20 {
             let p = PotSensor::new(0.005, 0.0, 0.05, &spec, seed);
@@ -320,7 +319,7 @@ mod tests {
 
     #[test]
     fn a_broken_pot_wire_reads_zero_volts() {
-        let mut p = PotSensor::new(0.005, 0.0, 0.05, &SensorSpec::thesis_default(), 1);
+        let mut p = PotSensor::new(0.005, 0.0, 0.05, &SensorSpec::THESIS, 1);
         assert!(p.output_v(0.025) > 4.0);
         p.wire_broken = true;
         assert_eq!(p.output_v(0.025), 0.0);

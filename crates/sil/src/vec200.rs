@@ -16,14 +16,15 @@ use sdu_params::Params;
 pub struct Vec200Params {
     /// Throttle full scale at the PLC output \[V\]: 10 (the VEC200 sees half, 5 V; thesis
     /// §7.3.1).
-    #[param(skip)]
+    #[param(default = sdu_control::config::THROTTLE_DIVIDER * sdu_model::UnitParams::THESIS.drive.controller_throttle_max_v, skip)]
     pub throttle_full_scale_v: f64,
     /// Torque at full throttle \[N·m\]: 14.2, the HPM3000B's peak (Table Q.2; the
     /// controller's own assumption, `docs/controller.md`).
-    #[param(skip)]
+    #[param(default = 14.2, skip)]
     pub peak_torque_n_m: f64,
     /// First-order lag of the VEC200 torque response (0 = none).
     #[param(
+        default = 0.005,
         unit = "s",
         range = "[0, 1]",
         source = "assumed: current loop and throttle filter of a hobby-class BLDC controller"
@@ -31,6 +32,7 @@ pub struct Vec200Params {
     pub torque_time_constant_s: f64,
     /// Motor torque of brake LOW against the motor speed (<= brake_high_n_m).
     #[param(
+        default = 4.26,
         unit = "N·m",
         range = "[0, 100]",
         source = "assumed: 30 % of the 14.2 N·m peak (regenerative)"
@@ -38,6 +40,7 @@ pub struct Vec200Params {
     pub brake_low_n_m: f64,
     /// Motor torque of brake HIGH against the motor speed.
     #[param(
+        default = 14.2,
         unit = "N·m",
         range = "[0, 100]",
         source = "assumed: 100 % of the 14.2 N·m peak"
@@ -45,6 +48,7 @@ pub struct Vec200Params {
     pub brake_high_n_m: f64,
     /// Motor speed below which the brake torque fades linearly to zero.
     #[param(
+        default = 30.0,
         unit = "rad/s",
         range = "(0, 1000]",
         source = "assumed: regenerative braking fades with the back-EMF (≈ 290 rpm)"
@@ -52,6 +56,7 @@ pub struct Vec200Params {
     pub brake_fade_rad_s: f64,
     /// Fault LED on time and off time of one blink.
     #[param(
+        default = 0.5,
         unit = "s",
         range = "(0, 60]",
         source = "assumed: the fault decoder's assumption (docs/controller.md)"
@@ -59,6 +64,7 @@ pub struct Vec200Params {
     pub blink_phase_s: f64,
     /// Fault LED dark pause between two bursts of blinks.
     #[param(
+        default = 2.0,
         unit = "s",
         range = "[0, 60]",
         source = "assumed: the fault decoder's assumption (docs/controller.md)"
@@ -66,25 +72,9 @@ pub struct Vec200Params {
     pub blink_pause_s: f64,
 }
 
-impl Vec200Params {
-    /// The values above.
-    pub const fn thesis_default() -> Self {
-        Self {
-            throttle_full_scale_v: 10.0,
-            peak_torque_n_m: 14.2,
-            torque_time_constant_s: 0.005,
-            brake_low_n_m: 0.3 * 14.2,
-            brake_high_n_m: 14.2,
-            brake_fade_rad_s: 30.0,
-            blink_phase_s: 0.5,
-            blink_pause_s: 2.0,
-        }
-    }
-}
-
 impl Default for Vec200Params {
     fn default() -> Self {
-        Self::thesis_default()
+        Self::THESIS
     }
 }
 
@@ -221,7 +211,7 @@ mod tests {
 
     #[test]
     fn throttle_share_is_torque_share_with_a_first_order_response() {
-        let mut v = Vec200::new(Vec200Params::thesis_default());
+        let mut v = Vec200::new(Vec200Params::THESIS);
         v.write_lines(&lines(5.0, false));
         let mut t = 0.0;
         let mut tq = 0.0;
@@ -244,7 +234,7 @@ mod tests {
 
     #[test]
     fn brakes_oppose_motion_and_fade_at_standstill() {
-        let mut v = Vec200::new(Vec200Params::thesis_default());
+        let mut v = Vec200::new(Vec200Params::THESIS);
         v.write_lines(&UnitOutputs {
             brake_low: true,
             throttle_v: 10.0,
@@ -267,14 +257,14 @@ mod tests {
 
     #[test]
     fn e_lock_off_is_no_torque_even_with_brake_high() {
-        let mut v = Vec200::new(Vec200Params::thesis_default());
+        let mut v = Vec200::new(Vec200Params::THESIS);
         v.write_lines(&UnitOutputs::IMMEDIATE_STOP);
         assert_eq!(v.torque_n_m(0.0, 1e-3, 200.0), 0.0);
     }
 
     #[test]
     fn an_injected_fault_cuts_torque_blinks_its_code_and_clears_on_a_power_cycle() {
-        let mut v = Vec200::new(Vec200Params::thesis_default());
+        let mut v = Vec200::new(Vec200Params::THESIS);
         v.inject(InjectedMotorFault {
             from_s: 1.0,
             fault: Vec200Fault::MotorOverCurrent,

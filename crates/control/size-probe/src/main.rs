@@ -22,7 +22,7 @@ fn panic(_: &PanicInfo) -> ! {
 /// Entry point (the linker's default entry symbol).
 #[unsafe(no_mangle)]
 pub extern "C" fn _start() -> ! {
-    let mut p = VehicleParams::thesis_default();
+    let mut p = VehicleParams::THESIS;
     // Every law reachable: the law of each unit comes from an opaque index.
     let pick = black_box(0usize);
     for (k, u) in p.units.iter_mut().enumerate() {

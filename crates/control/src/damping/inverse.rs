@@ -32,48 +32,60 @@ pub struct OrificeParams {
     /// Radius of the load-bearing, oil-displacing piston — the outer cylinder's bore, where
     /// the seal sits (`strut.oleo.outer_radius_m`): 0.045 m.
     #[param(
+        default = 0.045,
         unit = "m",
         range = "(0, 1]",
         source = "thesis Table 4.7, §7.2.1; SPEC §2.4"
     )]
     pub piston_radius_m: f64,
     /// Orifice radius at full opening: 0.0025 m.
-    #[param(unit = "m", range = "[1e-5, 0.5]", source = "thesis Table 4.7")]
+    #[param(
+        default = 0.0025,
+        unit = "m",
+        range = "[1e-5, 0.5]",
+        source = "thesis Table 4.7"
+    )]
     pub orifice_radius_m: f64,
     /// Orifice length: 0.010 m.
-    #[param(unit = "m", range = "[1e-4, 1]", source = "thesis Table 4.7")]
+    #[param(
+        default = 0.01,
+        unit = "m",
+        range = "[1e-4, 1]",
+        source = "thesis Table 4.7"
+    )]
     pub orifice_length_m: f64,
     /// Discharge coefficient Cd: 0.7 (below 0.1 the sharp-edged orifice model does not hold).
-    #[param(unit = "-", range = "[0.1, 1]", source = "SPEC §1, assumed")]
+    #[param(
+        default = 0.7,
+        unit = "-",
+        range = "[0.1, 1]",
+        source = "SPEC §1, assumed"
+    )]
     pub discharge_coefficient: f64,
     /// Oil density: 868 kg/m³ (ISO VG 32).
-    #[param(unit = "kg/m³", range = "[100, 2000]", source = "thesis Table 4.7")]
+    #[param(
+        default = 868.0,
+        unit = "kg/m³",
+        range = "[100, 2000]",
+        source = "thesis Table 4.7"
+    )]
     pub oil_density_kg_m3: f64,
     /// Oil kinematic viscosity: 32.2e-6 m²/s (ISO VG 32, 40 °C).
-    #[param(unit = "m²/s", range = "[1e-7, 1e-2]", source = "thesis Table 4.7")]
+    #[param(
+        default = 32.2e-6,
+        unit = "m²/s",
+        range = "[1e-7, 1e-2]",
+        source = "thesis Table 4.7"
+    )]
     pub oil_kinematic_viscosity_m2_s: f64,
     /// Smallest orifice area at full plunger travel, fraction of full: 0.1 (never closed, never full).
     #[param(
+        default = 0.1,
         unit = "-",
         range = "[0.01, 0.99]",
         source = "SPEC §1, §7.2.1, App. M; law assumed"
     )]
     pub min_area_fraction: f64,
-}
-
-impl OrificeParams {
-    /// The thesis strut.
-    pub const fn thesis_default() -> Self {
-        Self {
-            piston_radius_m: 0.045,
-            orifice_radius_m: 0.0025,
-            orifice_length_m: 0.01,
-            discharge_coefficient: 0.7,
-            oil_density_kg_m3: 868.0,
-            oil_kinematic_viscosity_m2_s: 32.2e-6,
-            min_area_fraction: 0.1,
-        }
-    }
 }
 
 /// Whether a request was clipped by the orifice's range.
@@ -201,7 +213,7 @@ mod tests {
 
     #[test]
     fn closed_form_numbers_of_the_thesis_orifice() {
-        let s = InverseStrut::new(&OrificeParams::thesis_default());
+        let s = InverseStrut::new(&OrificeParams::THESIS);
         // A_p/A_o = (45/2.5)² = 324 (the outer bore over the orifice, SPEC §2.4).
         assert!((s.piston_area_m2 / s.full_area_m2 - 324.0).abs() < 1e-9);
         // Full open at 0.1 m/s: A_p²/A_o²·(ρ·A_p·0.1/(2·0.49) + 8π·ρν·l), with A_p = π·45².
@@ -220,7 +232,7 @@ mod tests {
 
     #[test]
     fn inverse_is_exact_within_range() {
-        let s = InverseStrut::new(&OrificeParams::thesis_default());
+        let s = InverseStrut::new(&OrificeParams::THESIS);
         for &rate in &[-0.5, -0.02, 0.0, 0.003, 0.1, 1.0] {
             for &f in &[0.1001, 0.25, 0.5, 0.999] {
                 let c = s.coefficient_n_s_per_m(f * s.full_area_m2, rate);
@@ -234,7 +246,7 @@ mod tests {
 
     #[test]
     fn clipping_and_motion_ratio() {
-        let s = InverseStrut::new(&OrificeParams::thesis_default());
+        let s = InverseStrut::new(&OrificeParams::THESIS);
         let soft = s.command(DampingRequest::Coefficient(0.0), 0.1, 1.0);
         assert_eq!((soft.fraction, soft.saturation), (1.0, Saturation::Softest));
         let soft = s.command(DampingRequest::Coefficient(f64::NAN), 0.1, 1.0);

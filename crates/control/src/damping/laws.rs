@@ -1,5 +1,7 @@
 //! The damping laws. Signs: see the module documentation of [`crate::damping`].
 
+use crate::config::{DampingConfig, LawName};
+
 /// What a law sees (quarter-car, z up, at the wheel).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct DampingInputs {
@@ -35,10 +37,11 @@ pub struct Passive {
 }
 
 impl Passive {
-    /// The thesis orifice fully open.
-    pub const fn thesis_default() -> Self {
-        Self { opening: 1.0 }
-    }
+    /// The thesis coefficients: `control.damping.*` ([`DampingConfig::THESIS`]).
+    pub const THESIS: Self = match DampingConfig::THESIS.law_named(LawName::Passive) {
+        DampingLaw::Passive(l) => l,
+        _ => panic!("law_named gives the law named"),
+    };
 }
 
 /// Limited relative displacement control, eq. 3.7:
@@ -54,14 +57,12 @@ pub struct LimitedRelativeDisplacement {
 }
 
 impl LimitedRelativeDisplacement {
-    /// Defaults above.
-    pub const fn thesis_default() -> Self {
-        Self {
-            threshold_m: 0.005,
-            high_n_s_per_m: 10_000.0,
-            low_n_s_per_m: 0.0,
-        }
-    }
+    /// The thesis coefficients: `control.damping.*` ([`DampingConfig::THESIS`]).
+    pub const THESIS: Self =
+        match DampingConfig::THESIS.law_named(LawName::LimitedRelativeDisplacement) {
+            DampingLaw::LimitedRelativeDisplacement(l) => l,
+            _ => panic!("law_named gives the law named"),
+        };
 
     /// Eq. 3.7.
     pub fn coefficient(&self, i: &DampingInputs) -> f64 {
@@ -83,13 +84,11 @@ pub struct OnOffSkyhook {
 }
 
 impl OnOffSkyhook {
-    /// Defaults above.
-    pub const fn thesis_default() -> Self {
-        Self {
-            high_n_s_per_m: 10_000.0,
-            low_n_s_per_m: 0.0,
-        }
-    }
+    /// The thesis coefficients: `control.damping.*` ([`DampingConfig::THESIS`]).
+    pub const THESIS: Self = match DampingConfig::THESIS.law_named(LawName::OnOffSkyhook) {
+        DampingLaw::OnOffSkyhook(l) => l,
+        _ => panic!("law_named gives the law named"),
+    };
 
     /// Eq. 3.8 for body velocity `zs_dot` and relative velocity `v_rel`.
     pub fn coefficient(&self, zs_dot: f64, v_rel: f64) -> f64 {
@@ -115,14 +114,11 @@ pub struct ContinuousSkyhook {
 }
 
 impl ContinuousSkyhook {
-    /// Defaults above.
-    pub const fn thesis_default() -> Self {
-        Self {
-            sky_n_s_per_m: 5_000.0,
-            min_n_s_per_m: 0.0,
-            max_n_s_per_m: 20_000.0,
-        }
-    }
+    /// The thesis coefficients: `control.damping.*` ([`DampingConfig::THESIS`]).
+    pub const THESIS: Self = match DampingConfig::THESIS.law_named(LawName::ContinuousSkyhook) {
+        DampingLaw::ContinuousSkyhook(l) => l,
+        _ => panic!("law_named gives the law named"),
+    };
 
     /// Eq. 3.12 clipped, without dividing by a vanishing `v_rel`.
     pub fn coefficient(&self, zs_dot: f64, v_rel: f64) -> f64 {
@@ -150,13 +146,11 @@ pub struct ModifiedSkyhook {
 }
 
 impl ModifiedSkyhook {
-    /// Defaults above.
-    pub const fn thesis_default() -> Self {
-        Self {
-            high_n_s_per_m: 10_000.0,
-            low_n_s_per_m: 0.0,
-        }
-    }
+    /// The thesis coefficients: `control.damping.*` ([`DampingConfig::THESIS`]).
+    pub const THESIS: Self = match DampingConfig::THESIS.law_named(LawName::ModifiedSkyhook) {
+        DampingLaw::ModifiedSkyhook(l) => l,
+        _ => panic!("law_named gives the law named"),
+    };
 
     /// Eq. 3.17 for jerk `jerk` and relative velocity `v_rel`.
     pub fn coefficient(&self, jerk: f64, v_rel: f64) -> f64 {
@@ -181,13 +175,11 @@ pub struct Groundhook {
 }
 
 impl Groundhook {
-    /// Defaults above.
-    pub const fn thesis_default() -> Self {
-        Self {
-            high_n_s_per_m: 10_000.0,
-            low_n_s_per_m: 0.0,
-        }
-    }
+    /// The thesis coefficients: `control.damping.*` ([`DampingConfig::THESIS`]).
+    pub const THESIS: Self = match DampingConfig::THESIS.law_named(LawName::Groundhook) {
+        DampingLaw::Groundhook(l) => l,
+        _ => panic!("law_named gives the law named"),
+    };
 
     /// The switching law for wheel velocity `zu_dot` and relative velocity `v_rel`.
     pub fn coefficient(&self, zu_dot: f64, v_rel: f64) -> f64 {
@@ -212,13 +204,11 @@ pub struct Add {
 }
 
 impl Add {
-    /// Defaults above.
-    pub const fn thesis_default() -> Self {
-        Self {
-            high_n_s_per_m: 10_000.0,
-            low_n_s_per_m: 0.0,
-        }
-    }
+    /// The thesis coefficients: `control.damping.*` ([`DampingConfig::THESIS`]).
+    pub const THESIS: Self = match DampingConfig::THESIS.law_named(LawName::Add) {
+        DampingLaw::Add(l) => l,
+        _ => panic!("law_named gives the law named"),
+    };
 
     /// The ADD switching law.
     pub fn coefficient(&self, zs_ddot: f64, v_rel: f64) -> f64 {
@@ -248,14 +238,11 @@ pub struct ShAdd {
 }
 
 impl ShAdd {
-    /// Defaults above.
-    pub const fn thesis_default() -> Self {
-        Self {
-            high_n_s_per_m: 10_000.0,
-            low_n_s_per_m: 0.0,
-            crossover_hz: 3.1,
-        }
-    }
+    /// The thesis coefficients: `control.damping.*` ([`DampingConfig::THESIS`]).
+    pub const THESIS: Self = match DampingConfig::THESIS.law_named(LawName::ShAdd) {
+        DampingLaw::ShAdd(l) => l,
+        _ => panic!("law_named gives the law named"),
+    };
 
     /// α = 1/(2π·f_cross) \[s\].
     pub fn alpha_s(&self) -> f64 {
@@ -302,14 +289,14 @@ pub enum DampingLaw {
 impl DampingLaw {
     /// Every law with its defaults, in the order of the module table.
     pub const ALL_DEFAULTS: [DampingLaw; 8] = [
-        DampingLaw::Passive(Passive::thesis_default()),
-        DampingLaw::LimitedRelativeDisplacement(LimitedRelativeDisplacement::thesis_default()),
-        DampingLaw::OnOffSkyhook(OnOffSkyhook::thesis_default()),
-        DampingLaw::ContinuousSkyhook(ContinuousSkyhook::thesis_default()),
-        DampingLaw::ModifiedSkyhook(ModifiedSkyhook::thesis_default()),
-        DampingLaw::Groundhook(Groundhook::thesis_default()),
-        DampingLaw::Add(Add::thesis_default()),
-        DampingLaw::ShAdd(ShAdd::thesis_default()),
+        DampingLaw::Passive(Passive::THESIS),
+        DampingLaw::LimitedRelativeDisplacement(LimitedRelativeDisplacement::THESIS),
+        DampingLaw::OnOffSkyhook(OnOffSkyhook::THESIS),
+        DampingLaw::ContinuousSkyhook(ContinuousSkyhook::THESIS),
+        DampingLaw::ModifiedSkyhook(ModifiedSkyhook::THESIS),
+        DampingLaw::Groundhook(Groundhook::THESIS),
+        DampingLaw::Add(Add::THESIS),
+        DampingLaw::ShAdd(ShAdd::THESIS),
     ];
 
     /// A short snake_case name.

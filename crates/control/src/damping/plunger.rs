@@ -28,25 +28,26 @@ use sdu_params::Params;
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PlungerParams {
     /// Lead-screw lead \[m/rev\]: 0.002. Thesis App. M.
-    #[param(skip)]
+    #[param(default = crate::config::PlantValues::THESIS.lead_m, skip)]
     pub lead_m: f64,
     /// Full steps per revolution \[-\]: 200. Thesis App. N.
-    #[param(skip)]
+    #[param(default = crate::config::PlantValues::THESIS.steps_per_rev, skip)]
     pub steps_per_rev: u32,
     /// Plunger travel from full to minimum area \[m\]: 0.0025. SPEC §1 (law assumed).
-    #[param(skip)]
+    #[param(default = crate::config::PlantValues::THESIS.travel_m, skip)]
     pub travel_m: f64,
     /// Maximum step rate \[steps/s\]: 2000. SPEC §1, assumed.
-    #[param(skip)]
+    #[param(default = crate::config::PlantValues::THESIS.max_rate_steps_per_s, skip)]
     pub max_rate_steps_per_s: f64,
     /// Step-rate acceleration limit \[steps/s²\]: 20 000 (`stepper.accel_steps_per_s2`,
     /// assumed, the twin's pulse-generator ramp). Without a ramp, a jump from rest to the
     /// maximum rate in one 1 ms tick needs 0.094 N·m of rotor torque alone, more than the
     /// 0.083 N·m holding torque (App. N): the stepper stalls (found in the SIL).
-    #[param(skip)]
+    #[param(default = crate::config::PlantValues::THESIS.accel_steps_per_s2, skip)]
     pub accel_steps_per_s2: f64,
     /// Step rate the plunger stepper may jump to from rest (and back) in one tick.
     #[param(
+        default = 500.0,
         unit = "steps/s",
         range = "[0, 1000000.0]",
         source = "assumed: the homing rate"
@@ -54,6 +55,7 @@ pub struct PlungerParams {
     pub start_stop_rate_steps_per_s: f64,
     /// Plunger homing step rate.
     #[param(
+        default = 500.0,
         unit = "steps/s",
         range = "[1, 1000000.0]",
         source = "assumed: a quarter of the maximum rate"
@@ -61,6 +63,7 @@ pub struct PlungerParams {
     pub homing_rate_steps_per_s: f64,
     /// Extra homing steps beyond the full travel.
     #[param(
+        default = 50,
         unit = "steps",
         range = "[0, 1000000.0]",
         source = "assumed: 20 % of the travel"
@@ -68,33 +71,23 @@ pub struct PlungerParams {
     pub homing_margin_steps: u32,
     /// Full steps per phase-origin monitor pulse (thesis App. O).
     #[param(
+        default = 4,
         unit = "steps",
         range = "[0, 10000]",
         source = "assumed: 2-phase full step (0 disables the check)"
     )]
     pub monitor_period_steps: u32,
     /// At-rest samples of monitor disagreement before StepperPositionLost.
-    #[param(unit = "-", range = "[1, 65535]", source = "assumed: 20 ms")]
+    #[param(
+        default = 20,
+        unit = "-",
+        range = "[1, 65535]",
+        source = "assumed: 20 ms"
+    )]
     pub monitor_mismatch_ticks: u16,
 }
 
 impl PlungerParams {
-    /// The thesis plunger and stepper.
-    pub const fn thesis_default() -> Self {
-        Self {
-            lead_m: 0.002,
-            steps_per_rev: 200,
-            travel_m: 0.0025,
-            max_rate_steps_per_s: 2000.0,
-            accel_steps_per_s2: 20_000.0,
-            start_stop_rate_steps_per_s: 500.0,
-            homing_rate_steps_per_s: 500.0,
-            homing_margin_steps: 50,
-            monitor_period_steps: 4,
-            monitor_mismatch_ticks: 20,
-        }
-    }
-
     /// Plunger travel per step \[m\].
     pub fn step_m(&self) -> f64 {
         self.lead_m / self.steps_per_rev as f64
@@ -395,7 +388,7 @@ mod tests {
     const DT: f64 = 1e-3;
 
     fn homed() -> StepperDrive {
-        let mut s = StepperDrive::new(PlungerParams::thesis_default());
+        let mut s = StepperDrive::new(PlungerParams::THESIS);
         let mut n = 0;
         while !s.is_homed() {
             s.update(0, true, false, DT);
@@ -407,7 +400,7 @@ mod tests {
 
     #[test]
     fn geometry_is_250_steps_of_10_um() {
-        let p = PlungerParams::thesis_default();
+        let p = PlungerParams::THESIS;
         assert!((p.step_m() - 1e-5).abs() < 1e-18);
         assert_eq!(p.travel_steps(), 250);
         assert_eq!(p.steps_for_fraction(1.0, 0.1), 0);
@@ -419,7 +412,7 @@ mod tests {
 
     #[test]
     fn homing_drives_open_travel_plus_margin_at_the_homing_rate() {
-        let mut s = StepperDrive::new(PlungerParams::thesis_default());
+        let mut s = StepperDrive::new(PlungerParams::THESIS);
         let mut total = 0u32;
         let mut ticks = 0;
         while !s.is_homed() {
@@ -445,7 +438,7 @@ mod tests {
 
     #[test]
     fn full_travel_follows_the_trapezoidal_rate_profile() {
-        let p = PlungerParams::thesis_default();
+        let p = PlungerParams::THESIS;
         let mut s = homed();
         let mut ticks = 0;
         let mut prev_rate = 0.0;
@@ -485,7 +478,7 @@ mod tests {
 
     #[test]
     fn a_target_reversal_brakes_before_turning() {
-        let p = PlungerParams::thesis_default();
+        let p = PlungerParams::THESIS;
         let mut s = homed();
         // Get up to speed towards 250.
         let mut c = StepperCommand::default();
@@ -599,7 +592,7 @@ mod tests {
 
     #[test]
     fn homing_reports_itself_and_its_pulse_train_runs_at_the_homing_rate() {
-        let p = PlungerParams::thesis_default();
+        let p = PlungerParams::THESIS;
         let mut s = StepperDrive::new(p);
         assert!(s.is_homing() && !s.is_homed());
         let mut pulses = 0u32;
@@ -693,7 +686,7 @@ mod tests {
         // Up to speed one way, then a target the other way: the signed rate falls at the
         // acceleration limit, passes through a tick at rest — in which the direction line
         // already points at the new target — and only then do pulses go the other way.
-        let p = PlungerParams::thesis_default();
+        let p = PlungerParams::THESIS;
         for (start, away, back) in [(0, 250, 0), (250, 0, 250)] {
             let mut s = homed();
             move_to(&mut s, start, DT);
@@ -816,7 +809,7 @@ mod tests {
         // rest, the position is never "lost" (and nothing divides by the zero period).
         let p = PlungerParams {
             monitor_period_steps: 0,
-            ..PlungerParams::thesis_default()
+            ..PlungerParams::THESIS
         };
         let mut s = StepperDrive::new(p);
         while !s.is_homed() {

@@ -86,26 +86,32 @@ pub const RR: usize = 3;
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct MecanumGeometry {
     /// Wheel radius r: 0.095 m (the thesis's "95 mm diameter" is a radius).
-    #[param(unit = "m", range = "[0.01, 1]", source = "thesis §5, Table 5.1")]
+    #[param(
+        default = 0.095,
+        unit = "m",
+        range = "[0.01, 1]",
+        source = "thesis §5, Table 5.1"
+    )]
     pub wheel_radius_m: f64,
     /// Wheelbase, front–rear axle distance: 1.2 m.
-    #[param(unit = "m", range = "[0.01, 20]", source = "SPEC §1, assumed")]
+    #[param(
+        default = 1.2,
+        unit = "m",
+        range = "[0.01, 20]",
+        source = "SPEC §1, assumed"
+    )]
     pub wheelbase_m: f64,
     /// Track, left–right wheel distance: 0.8 m.
-    #[param(unit = "m", range = "[0.01, 20]", source = "SPEC §1, assumed")]
+    #[param(
+        default = 0.8,
+        unit = "m",
+        range = "[0.01, 20]",
+        source = "SPEC §1, assumed"
+    )]
     pub track_m: f64,
 }
 
 impl MecanumGeometry {
-    /// The thesis vehicle (SPEC §1).
-    pub const fn thesis_default() -> Self {
-        Self {
-            wheel_radius_m: 0.095,
-            wheelbase_m: 1.2,
-            track_m: 0.8,
-        }
-    }
-
     /// `k = lx + ly` \[m\].
     pub fn k_m(&self) -> f64 {
         0.5 * (self.wheelbase_m + self.track_m)

@@ -15,46 +15,39 @@ use sdu_params::Params;
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TwistLimits {
     /// Maximum linear speed \[m/s\]: 1.3. Thesis Table 5.1 (`vehicle.max_speed_m_s`).
-    #[param(skip)]
+    #[param(default = crate::config::PlantValues::THESIS.max_speed_m_s, skip)]
     pub max_speed_m_s: f64,
     /// Linear acceleration limit \[m/s²\]: 0.65 = 1.3 m/s / 2 s. Thesis Table 5.1
     /// (`vehicle.accel_time_s`).
-    #[param(skip)]
+    #[param(default = crate::config::PlantValues::THESIS.max_speed_m_s / crate::config::PlantValues::THESIS.accel_time_s, skip)]
     pub accel_m_s2: f64,
     /// Linear deceleration of a controlled stop.
     #[param(
+        default = 0.65,
         unit = "m/s²",
         range = "[0.001, 20]",
         source = "assumed: as the acceleration (thesis Table 5.1)"
     )]
     pub stop_decel_m_s2: f64,
     /// Maximum yaw rate.
-    #[param(unit = "rad/s", range = "[0, 10]", source = "assumed")]
+    #[param(default = 1.0, unit = "rad/s", range = "[0, 10]", source = "assumed")]
     pub max_yaw_rate_rad_s: f64,
     /// Yaw acceleration limit.
     #[param(
+        default = 0.65,
         unit = "rad/s²",
         range = "[0.001, 20]",
         source = "assumed: 0.65 m/s² at the 1 m lever"
     )]
     pub yaw_accel_rad_s2: f64,
     /// Linear speed limit while degraded (<= vehicle.max_speed_m_s).
-    #[param(unit = "m/s", range = "[0, 10]", source = "assumed: walking pace / 4")]
+    #[param(
+        default = 0.3,
+        unit = "m/s",
+        range = "[0, 10]",
+        source = "assumed: walking pace / 4"
+    )]
     pub degraded_speed_m_s: f64,
-}
-
-impl TwistLimits {
-    /// Thesis Table 5.1 values and the assumptions above.
-    pub const fn thesis_default() -> Self {
-        Self {
-            max_speed_m_s: 1.3,
-            accel_m_s2: 1.3 / 2.0,
-            stop_decel_m_s2: 1.3 / 2.0,
-            max_yaw_rate_rad_s: 1.0,
-            yaw_accel_rad_s2: 0.65,
-            degraded_speed_m_s: 0.3,
-        }
-    }
 }
 
 /// Clamp the linear speed to `max_speed` (vector scaling) and the yaw rate to `max_yaw`.
@@ -140,7 +133,7 @@ impl TwistRamp {
 mod tests {
     use super::*;
 
-    const L: TwistLimits = TwistLimits::thesis_default();
+    const L: TwistLimits = TwistLimits::THESIS;
     /// The drive period \[s\] (100 Hz, `rates`).
     const DT_S: f64 = 0.01;
 

@@ -28,6 +28,7 @@ use sdu_params::Params;
 pub struct WheelDriveParams {
     /// Highest wheel speed (wheel saturation).
     #[param(
+        default = 15.707963267948966,
         unit = "rad/s",
         range = "[0.1, 1000]",
         source = "thesis Table 7.4, App. R: 3000 rpm / 20"
@@ -35,10 +36,11 @@ pub struct WheelDriveParams {
     pub max_wheel_speed_rad_s: f64,
     /// Throttle full scale at the PLC output \[V\]: 10 (the VEC200 sees 5 V through the ½
     /// divider). Thesis §7.3.1.
-    #[param(skip)]
+    #[param(default = crate::config::THROTTLE_DIVIDER * crate::config::PlantValues::THESIS.throttle_max_v, skip)]
     pub throttle_full_scale_v: f64,
     /// Wheel speed PI proportional gain, throttle fraction per rad/s.
     #[param(
+        default = 0.1,
         unit = "1/(rad/s)",
         range = "[0, 100]",
         source = "assumed: ≈ 10 rad/s speed loop"
@@ -46,6 +48,7 @@ pub struct WheelDriveParams {
     pub kp_per_rad_s: f64,
     /// Wheel speed PI integral gain, throttle fraction per rad.
     #[param(
+        default = 0.3,
         unit = "1/rad",
         range = "[0, 1000]",
         source = "assumed: PI zero at 3 rad/s"
@@ -53,6 +56,7 @@ pub struct WheelDriveParams {
     pub ki_per_rad: f64,
     /// Rolling-resistance feed-forward, throttle fraction.
     #[param(
+        default = 0.06,
         unit = "-",
         range = "[0, 1]",
         source = "assumed: 0.06·250 kg·9.8 at r through 20 x 0.82 over 14.2 N·m"
@@ -60,33 +64,18 @@ pub struct WheelDriveParams {
     pub rolling_feedforward: f64,
     /// Below this wheel speed the wheel is at rest.
     #[param(
+        default = 0.3,
         unit = "rad/s",
         range = "[0, 100]",
         source = "assumed: ≈ one hall edge per 50 ms"
     )]
     pub standstill_rad_s: f64,
     /// Braking demand (throttle fraction) that applies brake LOW.
-    #[param(unit = "-", range = "[0, 1]", source = "assumed")]
+    #[param(default = 0.05, unit = "-", range = "[0, 1]", source = "assumed")]
     pub brake_threshold: f64,
     /// The motor's forward turns the wheel backwards (mirrored mounting).
-    #[param(source = "assumed")]
+    #[param(default = false, source = "assumed")]
     pub reverse_mounting: bool,
-}
-
-impl WheelDriveParams {
-    /// HPM3000B + 1:20 gearbox on a 0.095 m wheel; gains assumed (tune in SIL).
-    pub const fn thesis_default() -> Self {
-        Self {
-            max_wheel_speed_rad_s: 3000.0 / 20.0 * 2.0 * core::f64::consts::PI / 60.0,
-            throttle_full_scale_v: 10.0,
-            kp_per_rad_s: 0.1,
-            ki_per_rad: 0.3,
-            rolling_feedforward: 0.06,
-            standstill_rad_s: 0.3,
-            brake_threshold: 0.05,
-            reverse_mounting: false,
-        }
-    }
 }
 
 /// What the wheel drive should do this period.
@@ -263,7 +252,7 @@ mod tests {
 
     #[test]
     fn max_speed_is_150_rpm_at_the_wheel() {
-        let p = WheelDriveParams::thesis_default();
+        let p = WheelDriveParams::THESIS;
         assert!(
             (p.max_wheel_speed_rad_s * 60.0 / (2.0 * core::f64::consts::PI) - 150.0).abs() < 1e-9
         );
@@ -271,7 +260,7 @@ mod tests {
 
     #[test]
     fn drives_brakes_and_never_reverses_at_speed() {
-        let mut w = WheelSpeedController::new(WheelDriveParams::thesis_default());
+        let mut w = WheelSpeedController::new(WheelDriveParams::THESIS);
         // Forward from rest.
         let o = w.update(5.0, 0.0, DriveMode::Run, 0.01);
         assert!(o.throttle_v > 0.0 && !o.motor_reverse && !o.brake_low && o.e_lock);
@@ -297,7 +286,7 @@ mod tests {
 
     #[test]
     fn safe_modes() {
-        let mut w = WheelSpeedController::new(WheelDriveParams::thesis_default());
+        let mut w = WheelSpeedController::new(WheelDriveParams::THESIS);
         w.update(5.0, 0.0, DriveMode::Run, 0.01);
         let o = w.update(5.0, 3.0, DriveMode::ImmediateStop, 0.01);
         assert_eq!(
@@ -312,7 +301,7 @@ mod tests {
 
     #[test]
     fn saturation_does_not_wind_up() {
-        let mut w = WheelSpeedController::new(WheelDriveParams::thesis_default());
+        let mut w = WheelSpeedController::new(WheelDriveParams::THESIS);
         for _ in 0..1000 {
             let o = w.update(15.0, 0.0, DriveMode::Run, 0.01);
             assert!(o.throttle_v <= 10.0);
@@ -330,7 +319,7 @@ mod tests {
     fn reverse_mounting_inverts_the_pin() {
         let p = WheelDriveParams {
             reverse_mounting: true,
-            ..WheelDriveParams::thesis_default()
+            ..WheelDriveParams::THESIS
         };
         let mut w = WheelSpeedController::new(p);
         assert!(w.update(5.0, 0.0, DriveMode::Run, 0.01).motor_reverse);

@@ -11,7 +11,7 @@ pub const DT: f64 = 1e-3;
 pub const POT_MID_V: f64 = 5.0;
 /// Accelerometer output at rest (+1 g, z up) with the default sensor (±5 g over 0–10 V).
 pub const ACCEL_1G_V: f64 = {
-    let a = sdu_control::conditioning::AccelParams::thesis_default();
+    let a = sdu_control::conditioning::AccelParams::THESIS;
     a.zero_v + 9.81 * a.sensitivity_v_per_m_s2
 };
 
@@ -98,7 +98,7 @@ impl Harness {
     }
 
     pub fn thesis() -> Self {
-        Self::new(VehicleParams::thesis_default())
+        Self::new(VehicleParams::THESIS)
     }
 
     /// One tick with `command` (None: nothing new this tick).

@@ -360,33 +360,7 @@ mod tests {
     use super::*;
 
     pub(crate) fn table_4_7() -> (OleoParams, OilParams) {
-        (
-            OleoParams {
-                outer_radius_m: 0.045,
-                inner_radius_m: 0.035,
-                gas_column_m: 0.03,
-                orifice_radius_m: 0.0025,
-                orifice_length_m: 0.01,
-                flow_type_coefficient: 1.05,
-                discharge_coefficient: 0.7,
-                polytropic_exponent: 1.0,
-                seal_friction_n: 40.0,
-                friction_smoothing_velocity_m_s: 0.002,
-                stroke_max_m: 0.05,
-                static_stroke_m: 0.025,
-                end_stop_stiffness_n_per_m: 5e6,
-                end_stop_damping_n_s_per_m: 5000.0,
-                vapour_pressure_abs_pa: 2000.0,
-                orifice_opening: 1.0,
-                thesis_linearisation_point_m: 0.0,
-                thesis_fit_velocity_max_m_s: 2.0,
-                thesis_fit_samples: 1001,
-            },
-            OilParams {
-                density_kg_m3: 868.0,
-                kinematic_viscosity_m2_s: 32.2e-6,
-            },
-        )
+        (OleoParams::THESIS, OilParams::THESIS)
     }
 
     /// Independent areas from the Table 4.7 radii (not through [`OleoAreas`]).

@@ -11,7 +11,7 @@ pub fn setup() -> SilSetup {
     let unit = *c.unit();
     SilSetup::new(
         VehicleTwinParams::thesis_default(&unit),
-        sdu_control::vehicle::VehicleParams::thesis_default(),
+        sdu_control::vehicle::VehicleParams::THESIS,
     )
 }
 
