@@ -9,14 +9,14 @@ use crate::sweep_out::{self, OutFormat, Row, SweepWriter};
 use crate::{Failure, Format, GlobalOpts, load_config};
 use anyhow::anyhow;
 use clap::{Args, Subcommand};
-use sdu_design::sweep::{
-    self, Axis, Candidate, Category, ColumnKind, Completion, Constraint, CsvLayout, Executed,
-    Objective, Plan, Sampling, Shard, ShardHeader, SweepId, TopK,
-};
 use sdu_ode::Tolerances;
 use sdu_sil::scenario::{NoProgress, ScenarioName};
 use sdu_sim::simulate::{MetricsScratch, simulate_metrics};
 use sdu_sim::{Concept, Form, FrameKind, RoadSpec, RunSpec};
+use sdu_study::{
+    self as sweep, Axis, Candidate, Category, ColumnKind, Completion, Constraint, CsvLayout,
+    Executed, Objective, Plan, Sampling, Shard, ShardHeader, SweepId, TopK,
+};
 use std::io::{BufReader, BufWriter, Read, Seek, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;

@@ -5,8 +5,9 @@
 use anyhow::anyhow;
 use clap::ValueEnum;
 use sdu_columnar::{Columns, ParquetSweepWriter};
-use sdu_design::sweep::{
-    self, ColumnKind, Completion, CsvLayout, MergeSink, MergedRow, ShardHeader, SweepError, SweepId,
+use sdu_study::{
+    self as sweep, ColumnKind, Completion, CsvLayout, MergeSink, MergedRow, ShardHeader,
+    SweepError, SweepId,
 };
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -347,7 +348,7 @@ mod tests {
 
     #[test]
     fn the_metadata_says_what_the_first_line_of_a_csv_says() {
-        use sdu_design::sweep::Shard;
+        use sdu_study::Shard;
         let h = ShardHeader::new(
             SweepId(0x0123_4567_89ab_cdef),
             Shard { index: 1, count: 3 },

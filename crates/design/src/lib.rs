@@ -1,7 +1,8 @@
 //! Design tools of the SDU suspension-drive unit: every sizing calculation of the thesis
 //! (§5, §6, §7.2, §7.3; App. I, J, K, M, P, Q, R), parameterised and reproduced; the rating
-//! checks the thesis missed; orifice sizing from the physical oleo model; and the
-//! design-space sweep engine (feature `sweep`).
+//! checks the thesis missed; and orifice sizing from the physical oleo model. (The
+//! design-space sweep, which used to live here, is `sdu-study`: a study is not a sizing
+//! calculation, and it evaluates the simulation and the SIL, which this crate knows nothing of.)
 //!
 //! Each calculation takes [`DesignInputs`] (built from the unit configuration by
 //! `sdu_config::Config::design_inputs`) and, where it needs tables, [`data::DesignData`] (motor list,
@@ -37,8 +38,6 @@ pub mod merit;
 pub mod orifice;
 pub mod report;
 pub mod stepper;
-#[cfg(feature = "sweep")]
-pub mod sweep;
 
 pub use data::DesignData;
 pub use inputs::DesignInputs;

@@ -731,7 +731,7 @@ fn a_sil_sweep_over_a_choice_key_equals_the_single_sil_runs() {
         let law = &row[col("control.damping.law")];
         assert_eq!(row[col("scenario")], "bump");
         assert_eq!(row[col("status")], "ok");
-        let seed = sdu_design::sweep::run_seed(7, run as u64).to_string();
+        let seed = sdu_study::run_seed(7, run as u64).to_string();
         let sil = sdu(&[
             "sil",
             "--scenario",

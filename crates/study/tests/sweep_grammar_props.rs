@@ -1,11 +1,10 @@
 //! Property tests of the sweep grammars (`sdu sweep --param`, `--shard`, `--constraint`):
 //! any text parses or is refused with a short reason, a parsed plan's points lie on their
 //! axes, shards partition the runs, and text written from parts parses back to them.
-#![cfg(feature = "sweep")]
 
 use proptest::prelude::*;
-use sdu_design::sweep::{
-    self, Axis, Constraint, Op, Plan, Sampling, Shard, SweepError, parse_param,
+use sdu_study::{
+    self as sweep, Axis, Constraint, Op, Plan, Sampling, Shard, SweepError, parse_param,
 };
 use sdu_testkit::strings::{finite_text, grammar_input};
 
