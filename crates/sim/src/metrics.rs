@@ -45,353 +45,169 @@
 use crate::frame::Signals;
 use serde::Serialize;
 
-/// The metrics of a run. `None` fields are omitted from JSON.
-#[derive(Clone, Debug, Default, PartialEq, Serialize)]
-pub struct Metrics {
+/// One metric of [`Metrics`]: its name (the JSON field and the sweep's column) and its
+/// unit (SI, or the engineering unit the name ends in: `bar`, `rpm`, `pct`; `0/1` for a
+/// flag, `-` for a ratio).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct MetricName {
+    /// The name, e.g. `max_stroke_m`.
+    pub name: &'static str,
+    /// The unit, e.g. `m`.
+    pub unit: &'static str,
+}
+
+/// The number a metric field holds: a value as itself, a flag as 0 or 1, `None` as none.
+trait MetricValue {
+    fn number(&self) -> Option<f64>;
+}
+impl MetricValue for f64 {
+    fn number(&self) -> Option<f64> {
+        Some(*self)
+    }
+}
+impl MetricValue for bool {
+    fn number(&self) -> Option<f64> {
+        Some(f64::from(u8::from(*self)))
+    }
+}
+impl<T: MetricValue> MetricValue for Option<T> {
+    fn number(&self) -> Option<f64> {
+        self.as_ref().and_then(MetricValue::number)
+    }
+}
+
+/// Declares [`Metrics`] once: each field with its doc, serde attributes, type and unit;
+/// from that one list come the struct (its JSON, by serde), [`Metrics::NAMES`] (the
+/// schema: name and unit, in declaration order) and [`Metrics::for_each`] (the values by
+/// name, what a sweep writes) — a new metric is one line here.
+macro_rules! metrics {
+    ($($(#[$attr:meta])* $name:ident: $ty:ty => $unit:literal,)*) => {
+        /// The metrics of a run. `None` fields are omitted from JSON.
+        #[derive(Clone, Debug, Default, PartialEq, Serialize)]
+        pub struct Metrics {
+            $($(#[$attr])* pub $name: $ty,)*
+        }
+
+        impl Metrics {
+            /// Every metric a run can report, with its unit, in declaration order (the
+            /// order of the JSON fields): the schema a sweep's metric columns are drawn from.
+            pub const NAMES: &'static [MetricName] = &[
+                $(MetricName { name: stringify!($name), unit: $unit },)*
+            ];
+
+            /// Each metric that has a value, by name (the JSON field names, in declaration
+            /// order), as a number (a flag as 0 or 1) — what a sweep writes per run, without
+            /// building a JSON value. Absent metrics (`None`) are left out, as in JSON.
+            pub fn for_each(&self, mut f: impl FnMut(&'static str, f64)) {
+                $(if let Some(v) = MetricValue::number(&self.$name) {
+                    f(stringify!($name), v);
+                })*
+            }
+        }
+    };
+}
+
+metrics! {
     /// max |z_body| [m].
-    pub peak_body_displacement_m: f64,
+    peak_body_displacement_m: f64 => "m",
     /// max |z_wheel| [m].
-    pub peak_wheel_displacement_m: f64,
+    peak_wheel_displacement_m: f64 => "m",
     /// max |v_body| [m/s].
-    pub peak_body_velocity_m_s: f64,
+    peak_body_velocity_m_s: f64 => "m/s",
     /// max |v_wheel| [m/s].
-    pub peak_wheel_velocity_m_s: f64,
+    peak_wheel_velocity_m_s: f64 => "m/s",
     /// max |a_body| [m/s²].
-    pub peak_body_acceleration_m_s2: f64,
+    peak_body_acceleration_m_s2: f64 => "m/s²",
     /// max |a_wheel| [m/s²].
-    pub peak_wheel_acceleration_m_s2: f64,
+    peak_wheel_acceleration_m_s2: f64 => "m/s²",
     /// Displacement isolation [%].
-    pub isolation_displacement_pct: f64,
+    isolation_displacement_pct: f64 => "%",
     /// Velocity isolation [%].
-    pub isolation_velocity_pct: f64,
+    isolation_velocity_pct: f64 => "%",
     /// Acceleration isolation [%].
-    pub isolation_acceleration_pct: f64,
+    isolation_acceleration_pct: f64 => "%",
     /// 2 % settling time after the feature start [s].
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub settling_time_s: Option<f64>,
+    settling_time_s: Option<f64> => "s",
     /// Whether the body ended inside the 2 % band.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub settled: Option<bool>,
+    settled: Option<bool> => "0/1",
     /// RMS body acceleration [m/s²].
-    pub rms_body_acceleration_m_s2: f64,
+    rms_body_acceleration_m_s2: f64 => "m/s²",
     /// ISO 2631-1 Wk-weighted RMS body acceleration a_w [m/s²].
-    pub wk_rms_body_acceleration_m_s2: f64,
+    wk_rms_body_acceleration_m_s2: f64 => "m/s²",
     /// max |stroke| [m].
-    pub max_stroke_m: f64,
+    max_stroke_m: f64 => "m",
     /// max compression [m].
-    pub max_compression_m: f64,
+    max_compression_m: f64 => "m",
     /// max extension [m].
-    pub max_extension_m: f64,
+    max_extension_m: f64 => "m",
     /// Peak |strut force| (dynamic part) [N].
-    pub peak_strut_force_n: f64,
+    peak_strut_force_n: f64 => "N",
     /// Minimum contact force [N] (2-DOF).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub min_contact_force_n: Option<f64>,
+    min_contact_force_n: Option<f64> => "N",
     /// Maximum contact force [N] (2-DOF).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub max_contact_force_n: Option<f64>,
+    max_contact_force_n: Option<f64> => "N",
     /// min / static contact force [-] (2-DOF).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub min_contact_force_ratio: Option<f64>,
+    min_contact_force_ratio: Option<f64> => "-",
     /// max / static contact force [-] (2-DOF).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub max_contact_force_ratio: Option<f64>,
+    max_contact_force_ratio: Option<f64> => "-",
     /// The wheel lost contact (2-DOF).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub contact_lost: Option<bool>,
+    contact_lost: Option<bool> => "0/1",
     /// Time without contact [s] (2-DOF).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub airborne_time_s: Option<f64>,
+    airborne_time_s: Option<f64> => "s",
     /// Static load-chamber pressure, gauge [bar].
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub static_pressure_bar: Option<f64>,
+    static_pressure_bar: Option<f64> => "bar",
     /// Maximum load-chamber pressure, gauge [bar].
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub max_pressure_bar: Option<f64>,
+    max_pressure_bar: Option<f64> => "bar",
     /// Minimum load-chamber pressure, gauge [bar].
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub min_pressure_bar: Option<f64>,
+    min_pressure_bar: Option<f64> => "bar",
     /// Maximum gas pressure, gauge [bar].
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub max_gas_pressure_bar: Option<f64>,
+    max_gas_pressure_bar: Option<f64> => "bar",
     /// Minimum gas pressure, gauge [bar].
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub min_gas_pressure_bar: Option<f64>,
+    min_gas_pressure_bar: Option<f64> => "bar",
     /// Rebound chamber reached vapour pressure.
-    pub cavitation: bool,
+    cavitation: bool => "0/1",
     /// An end stop was hit.
-    pub end_stop_contact: bool,
+    end_stop_contact: bool => "0/1",
     /// Absolute strut stroke at the end [m] (oleo physical: the ride height if at rest).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub final_absolute_stroke_m: Option<f64>,
+    final_absolute_stroke_m: Option<f64> => "m",
     /// Gas mass at the start [kg] (oleo physical).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub gas_mass_initial_kg: Option<f64>,
+    gas_mass_initial_kg: Option<f64> => "kg",
     /// Gas mass at the end [kg] (oleo physical).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub gas_mass_final_kg: Option<f64>,
+    gas_mass_final_kg: Option<f64> => "kg",
     /// Reservoir pressure at the end, gauge [bar] (oleo physical).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub reservoir_pressure_final_bar: Option<f64>,
+    reservoir_pressure_final_bar: Option<f64> => "bar",
     /// The stepper driver raised its alarm (oleo physical).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub stepper_alarm: Option<bool>,
+    stepper_alarm: Option<bool> => "0/1",
     /// The gas pressure exceeded the valves' medium-pressure rating (App. T, 22 bar).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub gas_pressure_above_valve_rating: Option<bool>,
+    gas_pressure_above_valve_rating: Option<bool> => "0/1",
     /// Peak |motor torque| [N·m] (servo).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub peak_motor_torque_n_m: Option<f64>,
+    peak_motor_torque_n_m: Option<f64> => "N·m",
     /// Peak |motor speed| [rpm] (servo).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub peak_motor_speed_rpm: Option<f64>,
+    peak_motor_speed_rpm: Option<f64> => "rpm",
     /// Peak |motor current| [A] (servo).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub peak_motor_current_a: Option<f64>,
-}
-
-impl Metrics {
-    /// Each metric that has a value, by name (the JSON field names, in declaration order),
-    /// as a number (a flag as 0 or 1) — what a sweep writes per run, without building a JSON
-    /// value. Absent metrics (`None`) are left out, as in JSON.
-    pub fn for_each(&self, f: impl FnMut(&'static str, f64)) {
-        // Serialization only calls the collector: it cannot fail.
-        let _ = self.serialize(&mut named::Collect(f));
-    }
-}
-
-/// A `serde` serializer that hands each numeric field of a flat struct to a closure.
-mod named {
-    use serde::ser::{self, Impossible, Serialize};
-
-    #[derive(Debug)]
-    pub(super) struct Unsupported;
-    impl core::fmt::Display for Unsupported {
-        fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-            f.write_str("not a flat struct of numbers")
-        }
-    }
-    impl std::error::Error for Unsupported {}
-    impl ser::Error for Unsupported {
-        fn custom<T: core::fmt::Display>(_: T) -> Self {
-            Unsupported
-        }
-    }
-
-    pub(super) struct Collect<F>(pub F);
-
-    /// The number a field holds (`None`: none).
-    struct Number;
-
-    macro_rules! unsupported {
-        ($($f:ident($($t:ty),*)),* $(,)?) => {
-            $(fn $f(self, $(_: $t),*) -> Result<Self::Ok, Self::Error> { Err(Unsupported) })*
-        };
-    }
-
-    impl ser::Serializer for Number {
-        type Ok = Option<f64>;
-        type Error = Unsupported;
-        type SerializeSeq = Impossible<Option<f64>, Unsupported>;
-        type SerializeTuple = Impossible<Option<f64>, Unsupported>;
-        type SerializeTupleStruct = Impossible<Option<f64>, Unsupported>;
-        type SerializeTupleVariant = Impossible<Option<f64>, Unsupported>;
-        type SerializeMap = Impossible<Option<f64>, Unsupported>;
-        type SerializeStruct = Impossible<Option<f64>, Unsupported>;
-        type SerializeStructVariant = Impossible<Option<f64>, Unsupported>;
-        fn serialize_f64(self, v: f64) -> Result<Option<f64>, Unsupported> {
-            Ok(Some(v))
-        }
-        fn serialize_bool(self, v: bool) -> Result<Option<f64>, Unsupported> {
-            Ok(Some(f64::from(u8::from(v))))
-        }
-        fn serialize_none(self) -> Result<Option<f64>, Unsupported> {
-            Ok(None)
-        }
-        fn serialize_some<T: ?Sized + Serialize>(self, v: &T) -> Result<Option<f64>, Unsupported> {
-            v.serialize(Number)
-        }
-        unsupported!(
-            serialize_i8(i8),
-            serialize_i16(i16),
-            serialize_i32(i32),
-            serialize_i64(i64),
-            serialize_u8(u8),
-            serialize_u16(u16),
-            serialize_u32(u32),
-            serialize_u64(u64),
-            serialize_f32(f32),
-            serialize_char(char),
-            serialize_str(&str),
-            serialize_bytes(&[u8]),
-            serialize_unit(),
-            serialize_unit_struct(&'static str),
-            serialize_unit_variant(&'static str, u32, &'static str),
-        );
-        fn serialize_newtype_struct<T: ?Sized + Serialize>(
-            self,
-            _: &'static str,
-            _: &T,
-        ) -> Result<Option<f64>, Unsupported> {
-            Err(Unsupported)
-        }
-        fn serialize_newtype_variant<T: ?Sized + Serialize>(
-            self,
-            _: &'static str,
-            _: u32,
-            _: &'static str,
-            _: &T,
-        ) -> Result<Option<f64>, Unsupported> {
-            Err(Unsupported)
-        }
-        fn serialize_seq(self, _: Option<usize>) -> Result<Self::SerializeSeq, Unsupported> {
-            Err(Unsupported)
-        }
-        fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, Unsupported> {
-            Err(Unsupported)
-        }
-        fn serialize_tuple_struct(
-            self,
-            _: &'static str,
-            _: usize,
-        ) -> Result<Self::SerializeTupleStruct, Unsupported> {
-            Err(Unsupported)
-        }
-        fn serialize_tuple_variant(
-            self,
-            _: &'static str,
-            _: u32,
-            _: &'static str,
-            _: usize,
-        ) -> Result<Self::SerializeTupleVariant, Unsupported> {
-            Err(Unsupported)
-        }
-        fn serialize_map(self, _: Option<usize>) -> Result<Self::SerializeMap, Unsupported> {
-            Err(Unsupported)
-        }
-        fn serialize_struct(
-            self,
-            _: &'static str,
-            _: usize,
-        ) -> Result<Self::SerializeStruct, Unsupported> {
-            Err(Unsupported)
-        }
-        fn serialize_struct_variant(
-            self,
-            _: &'static str,
-            _: u32,
-            _: &'static str,
-            _: usize,
-        ) -> Result<Self::SerializeStructVariant, Unsupported> {
-            Err(Unsupported)
-        }
-    }
-
-    impl<F: FnMut(&'static str, f64)> ser::SerializeStruct for &mut Collect<F> {
-        type Ok = ();
-        type Error = Unsupported;
-        fn serialize_field<T: ?Sized + Serialize>(
-            &mut self,
-            key: &'static str,
-            value: &T,
-        ) -> Result<(), Unsupported> {
-            if let Some(v) = value.serialize(Number)? {
-                (self.0)(key, v);
-            }
-            Ok(())
-        }
-        fn end(self) -> Result<(), Unsupported> {
-            Ok(())
-        }
-    }
-
-    impl<F: FnMut(&'static str, f64)> ser::Serializer for &mut Collect<F> {
-        type Ok = ();
-        type Error = Unsupported;
-        type SerializeSeq = Impossible<(), Unsupported>;
-        type SerializeTuple = Impossible<(), Unsupported>;
-        type SerializeTupleStruct = Impossible<(), Unsupported>;
-        type SerializeTupleVariant = Impossible<(), Unsupported>;
-        type SerializeMap = Impossible<(), Unsupported>;
-        type SerializeStruct = Self;
-        type SerializeStructVariant = Impossible<(), Unsupported>;
-        fn serialize_struct(self, _: &'static str, _: usize) -> Result<Self, Unsupported> {
-            Ok(self)
-        }
-        unsupported!(
-            serialize_bool(bool),
-            serialize_i8(i8),
-            serialize_i16(i16),
-            serialize_i32(i32),
-            serialize_i64(i64),
-            serialize_u8(u8),
-            serialize_u16(u16),
-            serialize_u32(u32),
-            serialize_u64(u64),
-            serialize_f32(f32),
-            serialize_f64(f64),
-            serialize_char(char),
-            serialize_str(&str),
-            serialize_bytes(&[u8]),
-            serialize_none(),
-            serialize_unit(),
-            serialize_unit_struct(&'static str),
-            serialize_unit_variant(&'static str, u32, &'static str),
-        );
-        fn serialize_some<T: ?Sized + Serialize>(self, _: &T) -> Result<(), Unsupported> {
-            Err(Unsupported)
-        }
-        fn serialize_newtype_struct<T: ?Sized + Serialize>(
-            self,
-            _: &'static str,
-            _: &T,
-        ) -> Result<(), Unsupported> {
-            Err(Unsupported)
-        }
-        fn serialize_newtype_variant<T: ?Sized + Serialize>(
-            self,
-            _: &'static str,
-            _: u32,
-            _: &'static str,
-            _: &T,
-        ) -> Result<(), Unsupported> {
-            Err(Unsupported)
-        }
-        fn serialize_seq(self, _: Option<usize>) -> Result<Self::SerializeSeq, Unsupported> {
-            Err(Unsupported)
-        }
-        fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, Unsupported> {
-            Err(Unsupported)
-        }
-        fn serialize_tuple_struct(
-            self,
-            _: &'static str,
-            _: usize,
-        ) -> Result<Self::SerializeTupleStruct, Unsupported> {
-            Err(Unsupported)
-        }
-        fn serialize_tuple_variant(
-            self,
-            _: &'static str,
-            _: u32,
-            _: &'static str,
-            _: usize,
-        ) -> Result<Self::SerializeTupleVariant, Unsupported> {
-            Err(Unsupported)
-        }
-        fn serialize_map(self, _: Option<usize>) -> Result<Self::SerializeMap, Unsupported> {
-            Err(Unsupported)
-        }
-        fn serialize_struct_variant(
-            self,
-            _: &'static str,
-            _: u32,
-            _: &'static str,
-            _: usize,
-        ) -> Result<Self::SerializeStructVariant, Unsupported> {
-            Err(Unsupported)
-        }
-    }
+    peak_motor_current_a: Option<f64> => "A",
 }
 
 /// Inputs to [`compute`] that are not in the samples.
@@ -870,6 +686,75 @@ pub fn compute(acc: &StepMetrics, ctx: &MetricContext) -> Metrics {
 mod tests {
     use super::*;
     use core::f64::consts::PI;
+
+    #[test]
+    fn the_schema_names_every_json_field_in_order_with_the_unit_its_name_ends_in() {
+        // Every optional metric present: the JSON has every field, in declaration order.
+        let m = Metrics {
+            settling_time_s: Some(1.0),
+            settled: Some(true),
+            min_contact_force_n: Some(1.0),
+            max_contact_force_n: Some(1.0),
+            min_contact_force_ratio: Some(1.0),
+            max_contact_force_ratio: Some(1.0),
+            contact_lost: Some(false),
+            airborne_time_s: Some(0.0),
+            static_pressure_bar: Some(1.0),
+            max_pressure_bar: Some(1.0),
+            min_pressure_bar: Some(1.0),
+            max_gas_pressure_bar: Some(1.0),
+            min_gas_pressure_bar: Some(1.0),
+            final_absolute_stroke_m: Some(0.0),
+            gas_mass_initial_kg: Some(1.0),
+            gas_mass_final_kg: Some(1.0),
+            reservoir_pressure_final_bar: Some(1.0),
+            stepper_alarm: Some(false),
+            gas_pressure_above_valve_rating: Some(false),
+            peak_motor_torque_n_m: Some(1.0),
+            peak_motor_speed_rpm: Some(1.0),
+            peak_motor_current_a: Some(1.0),
+            ..Metrics::default()
+        };
+        let json = serde_json::to_value(&m).expect("json");
+        let keys: Vec<&str> = json
+            .as_object()
+            .expect("object")
+            .keys()
+            .map(String::as_str)
+            .collect();
+        let mut names: Vec<&str> = Metrics::NAMES.iter().map(|n| n.name).collect();
+        let mut sorted = keys.clone();
+        sorted.sort_unstable();
+        names.sort_unstable();
+        assert_eq!(
+            names, sorted,
+            "serde_json's map is sorted; NAMES holds the same set"
+        );
+        let mut seen = Vec::new();
+        m.for_each(|k, _| seen.push(k));
+        let declared: Vec<&str> = Metrics::NAMES.iter().map(|n| n.name).collect();
+        assert_eq!(seen, declared, "for_each follows the declaration order");
+        // Units in names (the convention): the unit says what the suffix says.
+        for n in Metrics::NAMES {
+            let suffix = match n.unit {
+                "m" => "_m",
+                "m/s" => "_m_s",
+                "m/s²" => "_m_s2",
+                "%" => "_pct",
+                "s" => "_s",
+                "N" => "_n",
+                "bar" => "_bar",
+                "kg" => "_kg",
+                "N·m" => "_n_m",
+                "rpm" => "_rpm",
+                "A" => "_a",
+                "-" => "_ratio",
+                "0/1" => "",
+                other => panic!("{}: unit {other} has no suffix rule", n.name),
+            };
+            assert!(n.name.ends_with(suffix), "{} [{}]", n.name, n.unit);
+        }
+    }
 
     #[test]
     fn for_each_names_the_json_fields_with_their_values() {
