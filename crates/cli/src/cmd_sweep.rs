@@ -1,27 +1,25 @@
 //! `sdu sweep`: grid or seeded random sweeps over configuration keys × concepts, forms,
-//! frames and floors, on all cores, streamed to one CSV (or Parquet file, `sweep_out`);
-//! `sdu sweep merge` joins CSV shards.
+//! frames and floors, on all cores, streamed to one CSV (or Parquet file); `sdu sweep merge`
+//! joins CSV shards. The arguments and the summary are here; the sweep is `sdu-study`.
 
 use crate::args::{check_numbers, parse_concept, parse_form, parse_frame, parse_road};
 use crate::output::{persist, temp_beside};
-use crate::sil_run;
-use crate::sweep_out::{self, OutFormat, Row, SweepWriter};
 use crate::{Failure, Format, GlobalOpts, load_config};
 use anyhow::anyhow;
-use clap::{Args, Subcommand};
-use sdu_ode::Tolerances;
-use sdu_sil::scenario::{NoProgress, ScenarioName};
-use sdu_sim::simulate::{MetricsScratch, simulate_metrics};
-use sdu_sim::{Concept, Form, FrameKind, RoadSpec, RunSpec};
+use clap::{Args, Subcommand, ValueEnum};
+use sdu_sil::scenario::ScenarioName;
+use sdu_sim::{Concept, Form};
+use sdu_study::eval::{QuarterCar, Scenario};
+use sdu_study::sink::{self, ParquetMerge};
+use sdu_study::sweep::{Best, Output, QuarterCarSettings, SAMPLE_RATE_HZ, Subject, Sweep};
 use sdu_study::{
-    self as sweep, Axis, Candidate, Category, ColumnKind, Completion, Constraint, CsvLayout,
-    Executed, Objective, Plan, Sampling, Shard, ShardHeader, SweepId, TopK,
+    self as sweep, Completion, Constraint, Executed, Objective, Sampling, Shard, ShardHeader,
+    StudyError, SweepId,
 };
 use std::io::{BufReader, BufWriter, Read, Seek, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
-use std::time::Instant;
 
 /// Arguments of `sdu sweep`.
 #[derive(Args, Debug)]
@@ -233,14 +231,29 @@ pub struct SweepRunArgs {
     pub format: Format,
 }
 
-/// One evaluated run, ready to write.
-struct Evaluated {
-    /// The row, for the writer of --out's format.
-    row: Row,
-    /// Why the run failed.
-    error: Option<String>,
-    /// A feasible candidate for the best-runs table.
-    candidate: Option<Candidate>,
+/// The file format of `sdu sweep --out` (the choices of `--out-format`; the sinks are
+/// `sdu_study::sink`).
+#[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
+pub enum OutFormat {
+    /// CSV with the `# sdu-sweep` first line (the default).
+    Csv,
+    /// Apache Parquet, the sweep's identity in the file's key-value metadata.
+    Parquet,
+}
+
+impl From<OutFormat> for sink::OutFormat {
+    fn from(f: OutFormat) -> Self {
+        match f {
+            OutFormat::Csv => sink::OutFormat::Csv,
+            OutFormat::Parquet => sink::OutFormat::Parquet,
+        }
+    }
+}
+
+/// The format of `--out` under `--out-format` ([`sink::choose`]); a contradiction is bad
+/// input.
+fn out_format(flag: Option<OutFormat>, out: &Path) -> Result<sink::OutFormat, Failure> {
+    sink::choose(flag.map(Into::into), out).map_err(Failure::input)
 }
 
 /// Run `sdu sweep`.
@@ -274,7 +287,7 @@ fn stop_flag() -> Result<Arc<AtomicBool>, Failure> {
 }
 
 fn merge(m: &MergeArgs) -> Result<(), Failure> {
-    let format = sweep_out::choose(m.out_format, &m.out).map_err(|e| Failure::input(anyhow!(e)))?;
+    let format = out_format(m.out_format, &m.out)?;
     let mut inputs = Vec::new();
     for p in &m.inputs {
         if p.is_dir() {
@@ -300,10 +313,10 @@ fn merge(m: &MergeArgs) -> Result<(), Failure> {
     // removed on every error and on an interrupt (when dropped).
     let mut tmp = out_file(&m.out)?;
     let res = match format {
-        OutFormat::Csv => sweep::merge(inputs, BufWriter::new(tmp.as_file_mut()), &stop),
-        OutFormat::Parquet => sweep::merge_into(
+        sink::OutFormat::Csv => sweep::merge(inputs, BufWriter::new(tmp.as_file_mut()), &stop),
+        sink::OutFormat::Parquet => sweep::merge_into(
             inputs,
-            &mut sweep_out::ParquetMerge::new(tmp.as_file_mut(), column_kind),
+            &mut ParquetMerge::new(tmp.as_file_mut(), sdu_study::sweep::column_kind),
             &stop,
         ),
     };
@@ -330,37 +343,6 @@ fn merge(m: &MergeArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-/// The names of the quarter car's category columns, in column order: the concept, the model
-/// form, the frame and the floor of each run.
-const QUARTER_CAR_CATEGORIES: [&str; 4] = ["concept", "form", "frame", "road"];
-
-/// The name of a SIL sweep's first category column (the scenario), before its choice keys.
-const SCENARIO_CATEGORY: &str = "scenario";
-
-/// Whether `def` can be a swept parameter (a number column): a real or integer key. Any
-/// other key (a choice, a boolean) is a category axis of a SIL sweep, or refused.
-fn numeric_key(def: &sdu_config::KeyInfo) -> bool {
-    matches!(
-        def.leaf.kind,
-        sdu_config::Kind::Real | sdu_config::Kind::Integer
-    )
-}
-
-/// What the sweep makes of a column `name` between `run` and `status` (the merge to
-/// Parquet types the shards' columns by it): a category named above or a choice or boolean
-/// key, a parameter of a numeric key; none for any other name.
-fn column_kind(name: &str) -> Option<ColumnKind> {
-    if QUARTER_CAR_CATEGORIES.contains(&name) || name == SCENARIO_CATEGORY {
-        return Some(ColumnKind::Category);
-    }
-    let def = sdu_config::keys::find(name)?;
-    Some(if numeric_key(def) {
-        ColumnKind::Param
-    } else {
-        ColumnKind::Category
-    })
-}
-
 /// Whether `f`, a regular file, starts with Parquet's magic `PAR1` (it is left at its
 /// start; a pipe or device is not looked at, so that the merge reads all of it).
 fn is_parquet(f: &mut std::fs::File) -> bool {
@@ -372,39 +354,6 @@ fn is_parquet(f: &mut std::fs::File) -> bool {
     // Were it not rewound, the merge would find no `# sdu-sweep` first line and refuse it.
     let _ = f.rewind();
     parquet
-}
-
-/// The sample rate of the physical oleo's record without `--sample-rate` [Hz] (assumed: the
-/// record rate of `sdu simulate`, which resolves the 0.1 ms valve and stepper events).
-const SAMPLE_RATE_HZ: f64 = 10_000.0;
-
-/// The identity of the sweep: its plan, the run options, every configuration value and
-/// the sdu version (the things that determine the runs' results).
-fn sweep_id(plan: &Plan, a: &SweepRunArgs, base: &sdu_config::Config) -> SweepId {
-    let mut d = format!("sdu {}\n", env!("CARGO_PKG_VERSION"));
-    d.push_str(&plan.describe());
-    let bits = |v: f64| format!("{:016x}", v.to_bits());
-    d.push_str(&format!(
-        "speed {}\nduration {}\nsample_rate {}\nrtol {}\n",
-        a.speed.map_or("vehicle.max_speed_m_s".into(), bits),
-        bits(a.duration),
-        bits(a.sample_rate.unwrap_or(SAMPLE_RATE_HZ)),
-        bits(a.rtol)
-    ));
-    d.push_str(&config_text(base));
-    SweepId::of(&d)
-}
-
-/// Every configuration value, one `config KEY=VALUE` line each: the configuration's part
-/// of the [`sweep_id`], and (hashed alone) the configuration hash of a Parquet file.
-fn config_text(base: &sdu_config::Config) -> String {
-    let mut d = String::new();
-    for key in base.iter() {
-        if let Some(v) = base.value_text(key) {
-            d.push_str(&format!("config {key}={v}\n"));
-        }
-    }
-    d
 }
 
 /// Keep the finished rows of an interrupted sweep: `header` (marked interrupted) and the
@@ -426,13 +375,6 @@ fn keep_interrupted(
     f.seek(SeekFrom::Start(skip)).with_context(what)?;
     std::io::copy(f, kept.as_file_mut()).with_context(what)?;
     persist(kept, out)
-}
-
-struct Parsed {
-    concepts: Vec<Concept>,
-    forms: Vec<Form>,
-    frames: Vec<FrameKind>,
-    roads: Vec<RoadSpec>,
 }
 
 fn parse_list<T>(
@@ -465,70 +407,14 @@ fn sweep_failure(e: sweep::SweepError) -> Failure {
     })
 }
 
-/// A criterion's name as a column name: lower case, words joined by `_` (at most 60
-/// characters, cut at a word).
-fn criterion_slug(name: &str) -> String {
-    let mut out = String::new();
-    for w in name
-        .split(|c: char| !c.is_ascii_alphanumeric())
-        .filter(|w| !w.is_empty())
-    {
-        if out.len() + w.len() + 1 > 60 {
-            break;
-        }
-        if !out.is_empty() {
-            out.push('_');
-        }
-        out.push_str(&w.to_ascii_lowercase());
+/// A sweep that cannot be set up or written, as the user sees it: the engine's refusals
+/// name their option ([`sweep_failure`]); other bad input exits 2, a failed write 1.
+fn study_failure(e: StudyError) -> Failure {
+    match e {
+        StudyError::Sweep(e) => sweep_failure(e),
+        e if e.is_input() => Failure::input(e),
+        e => Failure::run(e),
     }
-    out
-}
-
-/// A choice or boolean key swept over names (`KEY=a,b,c`): its values and names, each
-/// checked against the key's allowed names.
-fn choice_axis(
-    arg: &str,
-    def: &'static sdu_config::KeyInfo,
-) -> Result<(&'static str, Vec<sdu_config::Value>, Vec<String>), Failure> {
-    let (_, list) = arg.split_once('=').unwrap_or((arg, ""));
-    let mut values = Vec::new();
-    let mut names = Vec::new();
-    for raw in list.split(',') {
-        let name = raw.trim();
-        let v = match def.leaf.kind {
-            sdu_config::Kind::Choice(allowed) => allowed
-                .iter()
-                .position(|n| *n == name)
-                .map(sdu_config::Value::Choice),
-            sdu_config::Kind::Boolean => match name {
-                "true" => Some(sdu_config::Value::Boolean(true)),
-                "false" => Some(sdu_config::Value::Boolean(false)),
-                _ => None,
-            },
-            _ => None,
-        }
-        .ok_or_else(|| {
-            Failure::input(anyhow!(
-                "--param {arg}: `{name}` is not a value of `{}`; allowed: {}",
-                def.key,
-                def.leaf.allowed()
-            ))
-        })?;
-        if names.iter().any(|n| n == name) {
-            return Err(Failure::input(anyhow!(
-                "--param {arg}: `{name}` is listed twice"
-            )));
-        }
-        values.push(v);
-        names.push(name.to_string());
-    }
-    Ok((def.key.as_str(), values, names))
-}
-
-thread_local! {
-    /// Each worker's scratch memory for its runs (grown once to the longest run, reused).
-    static SCRATCH: std::cell::RefCell<MetricsScratch> =
-        std::cell::RefCell::new(MetricsScratch::default());
 }
 
 fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
@@ -543,133 +429,36 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
         None => None,
     };
     // Plan.
-    let mut params = Vec::new();
-    // Choice and boolean keys swept over their names (SIL sweeps): (key, values, names).
-    let mut choices: Vec<(&'static str, Vec<sdu_config::Value>, Vec<String>)> = Vec::new();
-    for s in &a.params {
-        // A key that cannot be swept is said so before its values are read (a choice key's
-        // names are not "not a number": the key is not numeric).
-        if let Some(def) = s
-            .split_once('=')
-            .and_then(|(k, _)| sdu_config::keys::find(k.trim()))
-            .filter(|d| !numeric_key(d))
-        {
-            if scenario.is_some() {
-                choices.push(choice_axis(s, def)?);
-                continue;
-            }
-            return Err(Failure::input(anyhow!(
-                "--param {s}: `{}` is a {} key ({}); a quarter-car sweep takes real or integer keys — sweep a choice in a SIL scenario (--scenario NAME), or set it with --set, one sweep per value",
-                def.key,
-                match def.leaf.kind {
-                    sdu_config::Kind::Boolean => "boolean",
-                    _ => "choice",
-                },
-                def.leaf.allowed()
-            )));
-        }
-        let p = sweep::parse_param(s).map_err(|e| match (&e, s.split_once('=')) {
-            (sweep::SweepError::BadParam { why, .. }, Some((k, _))) => {
-                match sdu_config::keys::find(k.trim()) {
-                    // A value that is not a number for a numeric key: name the key's type.
-                    Some(def) => Failure::input(anyhow!(
-                        "--param {s}: {why}; `{}` takes {} numbers [{}], {}",
-                        def.key,
-                        match def.leaf.kind {
-                            sdu_config::Kind::Integer => "whole",
-                            _ => "real",
-                        },
-                        def.leaf.unit,
-                        def.leaf.range
-                    )),
-                    None => sweep_failure(e),
-                }
-            }
-            _ => sweep_failure(e),
-        })?;
-        let Some(def) = sdu_config::keys::find(&p.key) else {
-            return Err(Failure::input(anyhow!(
-                "--param {s}: unknown key `{}`{}; `sdu config schema` lists the keys",
-                p.key,
-                sdu_config::keys::suggest(&p.key)
-                    .map(|h| format!(" (did you mean `{h}`?)"))
-                    .unwrap_or_default()
-            )));
-        };
-        // Every value the sweep can take must be allowed by the schema.
-        let (lo, hi) = match &p.axis {
-            Axis::Range { lo, hi, .. } => (*lo, *hi),
-            Axis::List(v) => (
-                v.iter().copied().fold(f64::INFINITY, f64::min),
-                v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-            ),
-        };
-        if !def.leaf.range.contains(lo) || !def.leaf.range.contains(hi) {
-            return Err(Failure::input(anyhow!(
-                "--param {s}: values {lo}..{hi} [{}] leave the allowed range of `{}`: {}",
-                def.leaf.unit,
-                def.key,
-                def.leaf.range
-            )));
-        }
-        params.push(p);
-    }
-    let parsed = match scenario {
+    let (params, choices) =
+        sdu_study::sweep::plan_params(&a.params, scenario.is_some()).map_err(study_failure)?;
+    let sample_rate = a.sample_rate.unwrap_or(SAMPLE_RATE_HZ);
+    let subject = match scenario {
         // A SIL sweep runs the scenario's own twin; the quarter-car options do not apply
         // (clap refuses them with --scenario).
-        Some(_) => Parsed {
-            concepts: vec![Concept::Oleo],
-            forms: vec![Form::Physical],
-            frames: vec![FrameKind::TwoDof],
-            roads: vec![RoadSpec::Flat],
-        },
-        None => Parsed {
+        Some(name) => Subject::Scenario(Scenario {
+            name,
+            full: a.full,
+            seed: a.seed,
+            choices,
+        }),
+        None => Subject::QuarterCar(QuarterCar {
             concepts: parse_list("concept", &a.concept, parse_concept)?,
             forms: parse_list("form", &a.form, parse_form)?,
             frames: parse_list("frame", &a.frame, parse_frame)?,
             roads: parse_list("road", &a.road, |s| parse_road(s).map(|r| r.spec))?,
-        },
-    };
-    let qc_values: [Vec<String>; 4] = [
-        parsed
-            .concepts
-            .iter()
-            .map(|c| c.name().to_string())
-            .collect(),
-        parsed.forms.iter().map(|f| f.name().to_string()).collect(),
-        parsed.frames.iter().map(|f| f.name().to_string()).collect(),
-        a.road.iter().map(|r| r.trim().to_string()).collect(),
-    ];
-    let qc_categories = QUARTER_CAR_CATEGORIES
-        .iter()
-        .zip(qc_values)
-        .map(|(name, values)| Category {
-            name: name.to_string(),
-            values,
-        })
-        .collect();
-    let categories = match scenario {
-        Some(name) => std::iter::once(Category {
-            name: SCENARIO_CATEGORY.into(),
-            values: vec![format!(
-                "{}{}",
-                name.name(),
-                if a.full { " (full)" } else { "" }
-            )],
-        })
-        .chain(choices.iter().map(|(key, _, names)| Category {
-            name: key.to_string(),
-            values: names.clone(),
-        }))
-        .collect(),
-        None => qc_categories,
+            road_names: a.road.iter().map(|r| r.trim().to_string()).collect(),
+            speed_m_s: a.speed,
+            duration_s: a.duration,
+            sample_rate_hz: sample_rate,
+            rtol: a.rtol,
+        }),
     };
     let sampling = match a.random {
         Some(runs) => Sampling::Random { runs, seed: a.seed },
         None => Sampling::Grid,
     };
-    let plan = Plan {
-        categories,
+    let plan = sdu_study::Plan {
+        categories: subject.categories(),
         params,
         sampling,
     };
@@ -683,17 +472,19 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
         None => Shard::ALL,
     };
     let range = shard.range(total);
-    let speed_check = a.speed.unwrap_or(1.0);
-    let mode = sil_run::mode(a.full);
-    let sample_rate = a.sample_rate.unwrap_or(SAMPLE_RATE_HZ);
-    if a.sample_rate.is_some()
-        && !(parsed.concepts.contains(&Concept::Oleo) && parsed.forms.contains(&Form::Physical))
-    {
+    let physical_oleo = match &subject {
+        Subject::QuarterCar(q) => {
+            q.concepts.contains(&Concept::Oleo) && q.forms.contains(&Form::Physical)
+        }
+        // The scenario's twin is the physical oleo.
+        Subject::Scenario(_) => true,
+    };
+    if a.sample_rate.is_some() && !physical_oleo {
         return Err(Failure::input(anyhow!(
             "--sample-rate has no effect here: no metric of these runs reads samples (they come from the integration); it applies only to the physical oleo's plant metrics (--concept oleo --form physical)"
         )));
     }
-    check_numbers(speed_check, a.duration, sample_rate, a.rtol)?;
+    check_numbers(a.speed.unwrap_or(1.0), a.duration, sample_rate, a.rtol)?;
     let constraints = a
         .constraints
         .iter()
@@ -707,175 +498,35 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
     let Some(out_path) = a.out.clone() else {
         return Err(Failure::input(anyhow!("--out FILE.csv is required")));
     };
-    let format =
-        sweep_out::choose(a.out_format, &out_path).map_err(|e| Failure::input(anyhow!(e)))?;
+    let format = out_format(a.out_format, &out_path)?;
     // From here on SIGINT/SIGTERM stop the sweep cleanly; --out is checked (and its
     // temporary file made) before the first run.
     let stop = stop_flag()?;
     let mut tmp = out_file(&out_path)?;
-    let id = sweep_id(&plan, a, &base);
-
-    let spec_of = |pt: &sweep::Point, speed: f64| RunSpec {
-        concept: parsed.concepts[pt.categories[0]],
-        form: parsed.forms[pt.categories[1]],
-        frame: parsed.frames[pt.categories[2]],
-        road: parsed.roads[pt.categories[3]].clone(),
-        speed_m_s: speed,
+    let settings = QuarterCarSettings {
+        speed_m_s: a.speed,
         duration_s: a.duration,
-        sample_rate_hz: sample_rate,
-        tol: Tolerances {
-            rtol: a.rtol,
-            atol: a.rtol * 1e-2,
-        },
-        method: sdu_sim::method::Method::Dopri5,
-        actuation: Vec::new(),
-        load_steps: Vec::new(),
+        sample_rate_hz: a.sample_rate,
+        rtol: a.rtol,
     };
-    // The swept keys, resolved once; each run sets their typed fields on the base tree
-    // (the declared ranges and the rules checked, as --set would; no configuration built).
-    let keys: Vec<&str> = plan.params.iter().map(|p| p.key.as_str()).collect();
-    let swept = base
-        .sweep_keys(&keys)
-        .map_err(|e| Failure::input(anyhow!("{e}")))?;
-    let integer: Vec<bool> = plan
-        .params
-        .iter()
-        .map(|p| {
-            matches!(
-                sdu_config::keys::find(&p.key).map(|d| d.leaf.kind),
-                Some(sdu_config::Kind::Integer)
-            )
-        })
-        .collect();
-    // One evaluation, handing each of its figures to `put` by name: a SIL scenario (the
-    // configuration with the run's values and its seed) or the quarter car (typed tree →
-    // model → metrics, its samples streamed).
-    let evaluate = |index: u64,
-                    scratch: &mut MetricsScratch,
-                    put: &mut dyn FnMut(&str, f64)|
-     -> Result<(), String> {
-        let pt = plan.point(index);
-        let values: Vec<f64> = pt
-            .values
-            .iter()
-            .zip(&integer)
-            .map(|(v, &int)| if int { v.round() } else { *v })
-            .collect();
-        if let Some(name) = scenario {
-            let mut cfg = base.clone();
-            for (p, v) in plan.params.iter().zip(&values) {
-                cfg.set_number(
-                    &p.key,
-                    *v,
-                    &format!("--param {}={}", p.key, sdu_config::Num(*v)),
-                )
-                .map_err(|e| e.to_string())?;
-            }
-            // Category 0 is the scenario; then the choice keys.
-            for ((key, vals, names), &k) in choices.iter().zip(&pt.categories[1..]) {
-                cfg.set_value(key, vals[k], &format!("--param {key}={}", names[k]))
-                    .map_err(|e| e.to_string())?;
-            }
-            let (setup, ratings) = sil_run::build_setup(&cfg, sweep::run_seed(a.seed, index))
-                .map_err(|e| format!("{:#}", e.error))?;
-            let out = sdu_sil::scenario::run(name, &setup, &ratings, mode, &mut NoProgress)
-                .map_err(|e| e.to_string())?;
-            put("pass", f64::from(u8::from(out.pass)));
-            put("criteria_held", out.held() as f64);
-            for (k, v) in &out.metrics {
-                put(k, *v);
-            }
-            let mut used: Vec<String> = Vec::new();
-            for c in &out.criteria {
-                // Unique within the scenario (the criteria come in a fixed order).
-                let mut slug = criterion_slug(&c.name);
-                let stem = slug.clone();
-                let mut k = 2;
-                while used.contains(&slug) {
-                    slug = format!("{stem}_{k}");
-                    k += 1;
-                }
-                used.push(slug.clone());
-                put(&format!("criterion.{slug}"), c.value);
-                put(
-                    &format!("criterion.{slug}.pass"),
-                    f64::from(u8::from(c.pass)),
-                );
-            }
-            return Ok(());
-        }
-        let params = base.swept(&swept, &values).map_err(|e| e.to_string())?;
-        let model = params.unit;
-        let speed = a.speed.unwrap_or(model.vehicle.max_speed_m_s);
-        let run = simulate_metrics(&model, &spec_of(&pt, speed), scratch).map_err(|e| {
-            if let sdu_sim::SimError::Road(r) = &e {
-                // Name the option and the value the floor came from.
-                return format!("--road {}: {}", a.road[pt.categories[3]].trim(), r.detail());
-            }
-            let mut s = e.to_string();
-            let mut src = std::error::Error::source(&e);
-            while let Some(x) = src {
-                s.push_str(&format!(": {x}"));
-                src = x.source();
-            }
-            s
-        })?;
-        run.metrics.for_each(&mut *put);
-        Ok(())
+    let id = sdu_study::sweep::sweep_id(&plan, &settings, &base);
+    let best = Best {
+        objective: objective.clone(),
+        constraints: constraints.clone(),
+        top: a.top,
     };
-
-    // Metric columns: the union over one probe run per category combination.
-    let nl = plan.numeric_len().map_err(Failure::input)?.max(1);
-    let combos = total / nl;
-    let mut metric_names: Vec<String> = Vec::new();
-    let mut probe = MetricsScratch::default();
-    for c in 0..combos {
-        let _ = evaluate(c * nl, &mut probe, &mut |k, _| {
-            if !metric_names.iter().any(|m| m == k) {
-                metric_names.push(k.to_string());
-            }
-        });
-    }
-    // Alphabetical, as the columns have always been (a shard of an older sweep merges).
-    metric_names.sort_unstable();
-    if metric_names.is_empty() {
-        // Every probe failed: say why with the first.
-        let why = evaluate(0, &mut probe, &mut |_, _| {})
-            .err()
-            .unwrap_or_default();
-        return Err(Failure::input(anyhow!(
-            "the first run of the sweep fails: {why}"
-        )));
-    }
-    for name in objective
-        .iter()
-        .map(|o| &o.metric)
-        .chain(constraints.iter().map(|c| &c.metric))
-    {
-        if !metric_names.contains(name) {
-            return Err(Failure::input(anyhow!(
-                "unknown metric `{name}`; the runs report: {}",
-                metric_names.join(", ")
-            )));
-        }
-    }
-    let layout = CsvLayout {
-        categories: plan.categories.iter().map(|c| c.name.clone()).collect(),
-        params: plan.params.iter().map(|p| p.key.clone()).collect(),
-        metrics: metric_names.clone(),
-    };
+    let sweep = Sweep::new(&base, plan, subject, best).map_err(study_failure)?;
+    let plan = &sweep.plan;
+    let metric_names = &sweep.metrics;
 
     // Output file: the temporary file beside it, renamed over it at the end (removed, when
     // dropped, on every error).
-    let config_hash = SweepId::of(&config_text(&base));
+    let config_hash = SweepId::of(&sdu_study::sweep::config_text(&base));
     let header = ShardHeader {
         config: Some(config_hash),
         ..ShardHeader::new(id, shard, total)
     };
     let first_line = header.line();
-    let io_err =
-        |e: anyhow::Error| Failure::run(anyhow!("cannot write {}: {e:#}", out_path.display()));
-    let mut w = SweepWriter::start(format, tmp.as_file_mut(), &header, &layout).map_err(io_err)?;
 
     let n = range.end - range.start;
     let bar = if a.no_progress {
@@ -892,138 +543,34 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
         }
         b
     };
-    let obj_index = objective
-        .as_ref()
-        .and_then(|o| metric_names.iter().position(|m| *m == o.metric));
-    let con_index: Vec<usize> = constraints
-        .iter()
-        .filter_map(|c| metric_names.iter().position(|m| *m == c.metric))
-        .collect();
-    let mut top = TopK::new(a.top, a.maximize);
-    let mut failed: u64 = 0;
-    let mut first_error: Option<(u64, String)> = None;
-    let started = Instant::now();
-
-    let pool = {
-        let mut b = rayon::ThreadPoolBuilder::new();
-        if let Some(t) = a.threads {
-            b = b.num_threads(t);
-        }
-        b.build()
-            .map_err(|e| Failure::run(anyhow!("cannot start the worker threads: {e}")))?
-    };
-    let threads = pool.current_num_threads();
-    let chunk = (64 * threads).max(256);
-    // Everything per run happens on the workers (simulation, metrics, the CSV line); the
-    // writer thread only appends the finished lines in run order.
-    let column_of: std::collections::HashMap<&str, usize> = metric_names
-        .iter()
-        .enumerate()
-        .map(|(i, n)| (n.as_str(), i))
-        .collect();
-    let eval_row = |index: u64| -> Evaluated {
-        let mut metrics = vec![f64::NAN; metric_names.len()];
-        let status = SCRATCH.with(|s| {
-            evaluate(index, &mut s.borrow_mut(), &mut |k, v| {
-                if let Some(&i) = column_of.get(k) {
-                    metrics[i] = v;
-                }
-            })
-        });
-        if status.is_err() {
-            // A failed run reports no figures (none of a run that failed half way).
-            metrics.iter_mut().for_each(|m| *m = f64::NAN);
-        }
-        let pt = plan.point(index);
-        let cats: Vec<&str> = plan
-            .categories
-            .iter()
-            .zip(&pt.categories)
-            .map(|(c, &k)| c.values[k].as_str())
-            .collect();
-        let status_text = match &status {
-            Ok(()) => "ok".to_string(),
-            Err(e) => format!("error: {e}"),
-        };
-        let row = Row::new(
+    let res = sweep.run(
+        range.clone(),
+        a.threads,
+        Output {
+            file: tmp.as_file_mut(),
+            path: &out_path,
             format,
-            &layout,
-            index,
-            &cats,
-            &pt.values,
-            &status_text,
-            &metrics,
-        );
-        let candidate = match obj_index {
-            Some(oi)
-                if status.is_ok()
-                    && con_index
-                        .iter()
-                        .zip(&constraints)
-                        .all(|(&ci, c)| c.holds(metrics[ci])) =>
-            {
-                Some(Candidate {
-                    run: index,
-                    objective: metrics[oi],
-                    categories: cats.iter().map(|s| s.to_string()).collect(),
-                    params: pt.values,
-                    metrics,
-                })
-            }
-            _ => None,
-        };
-        bar.inc(1);
-        Evaluated {
-            row,
-            error: status.err(),
-            candidate,
-        }
-    };
-    let res: Result<Executed, Failure> = pool.install(|| {
-        sweep::execute(
-            range.clone(),
-            chunk,
-            &stop,
-            eval_row,
-            |index, ev: Evaluated| {
-                if let Some(e) = ev.error {
-                    failed += 1;
-                    if first_error.is_none() {
-                        first_error = Some((index, e));
-                    }
-                }
-                w.write(ev.row).map_err(io_err)?;
-                // The file grows chunk by chunk (`execute`'s chunks start at the range's start).
-                if (index + 1 - range.start) % chunk as u64 == 0 {
-                    w.end_chunk().map_err(io_err)?;
-                }
-                if let Some(c) = ev.candidate {
-                    top.offer(c);
-                }
-                Ok(())
-            },
-        )
-    });
+            header: &header,
+            config: config_hash,
+        },
+        &|| bar.inc(1),
+        &stop,
+    );
     bar.finish_and_clear();
-    let ended = res?;
-    let kept = match ended {
-        Executed::All => header.clone(),
-        Executed::Stopped { next } => ShardHeader {
+    let outcome = res.map_err(study_failure)?;
+    let (failed, threads, top) = (outcome.failed, outcome.threads, &outcome.top);
+    if let Executed::Stopped { next } = outcome.executed {
+        let kept = ShardHeader {
             completion: Completion::Interrupted { next },
             ..header
-        },
-    };
-    // A Parquet file's metadata and footer say how the sweep ended.
-    w.finish(&sweep_out::parquet_metadata(&kept, config_hash))
-        .map_err(io_err)?;
-    if let Executed::Stopped { next } = ended {
+        };
         let marked = match format {
-            OutFormat::Csv => {
+            sink::OutFormat::Csv => {
                 keep_interrupted(tmp, first_line.len() as u64, &kept, &out_path)
                     .map_err(Failure::run)?;
                 "its first line says state=interrupted"
             }
-            OutFormat::Parquet => {
+            sink::OutFormat::Parquet => {
                 persist(tmp, &out_path).map_err(Failure::run)?;
                 "its metadata says sdu-sweep.state=interrupted"
             }
@@ -1037,7 +584,7 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
         )));
     }
     persist(tmp, &out_path).map_err(Failure::run)?;
-    let secs = started.elapsed().as_secs_f64();
+    let secs = outcome.elapsed_s;
     let rate = if secs > 0.0 { n as f64 / secs } else { 0.0 };
 
     // Summary.
@@ -1145,7 +692,7 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
         }
     }
     if failed > 0 {
-        let (i, e) = first_error.unwrap_or_default();
+        let (i, e) = outcome.first_error.unwrap_or_default();
         return Err(Failure::run(anyhow!(
             "{failed} run(s) failed (first: run {i}: {e}); see the status column"
         )));

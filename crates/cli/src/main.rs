@@ -34,7 +34,6 @@ mod message;
 mod owned;
 mod plots;
 mod sil_run;
-mod sweep_out;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;

@@ -1,6 +1,7 @@
-//! The errors of the sweep engine ([`SweepError`]): one enum for the plan, the shard, the
+//! The errors of the sweep engine ([`SweepError`]: one enum for the plan, the shard, the
 //! constraints and the merge, each variant with the argument it refuses and why, so that a
-//! caller can name the option it came from (the CLI prefixes `--param`, `--shard`, …).
+//! caller can name the option it came from; the CLI prefixes `--param`, `--shard`, …) and
+//! of the sweep over the configuration ([`StudyError`]).
 
 use crate::MAX_RUNS;
 
@@ -67,4 +68,58 @@ pub enum SweepError {
     /// Stopped by SIGINT/SIGTERM (the stop flag).
     #[error("interrupted (SIGINT/SIGTERM)")]
     Interrupted,
+}
+
+/// A sweep that cannot be set up or written.
+#[derive(Debug, thiserror::Error)]
+pub enum StudyError {
+    /// A `--param` that cannot be swept: `--param ARG: why`.
+    #[error("--param {arg}: {why}")]
+    Param {
+        /// The argument as given.
+        arg: String,
+        /// What is wrong and what is allowed.
+        why: String,
+    },
+    /// Input that cannot be used, the sentence naming what (the first run fails, an
+    /// unknown metric, a key the configuration cannot sweep).
+    #[error("{0}")]
+    Input(String),
+    /// The engine refused (a plan, a shard, a constraint) or failed to read or write.
+    #[error(transparent)]
+    Sweep(#[from] SweepError),
+    /// The sweep's file could not be written: `cannot write PATH: why` (the whole chain of
+    /// causes in `why`).
+    #[error("cannot write {path}: {why}")]
+    Write {
+        /// The file.
+        path: String,
+        /// Why, with its causes.
+        why: String,
+    },
+    /// The worker threads could not be started.
+    #[error("cannot start the worker threads: {0}")]
+    Threads(String),
+}
+
+impl StudyError {
+    /// Whether this is bad input (exit 2 in the CLI) rather than a failure to run or write.
+    pub fn is_input(&self) -> bool {
+        match self {
+            StudyError::Param { .. } | StudyError::Input(_) => true,
+            StudyError::Sweep(e) => !matches!(e, SweepError::Io { .. }),
+            StudyError::Write { .. } | StudyError::Threads(_) => false,
+        }
+    }
+}
+
+/// An error with its causes, `outer: cause: cause`, as the CLI prints errors.
+pub(crate) fn chain(e: &dyn std::error::Error) -> String {
+    let mut s = e.to_string();
+    let mut src = e.source();
+    while let Some(x) = src {
+        s.push_str(&format!(": {x}"));
+        src = x.source();
+    }
+    s
 }

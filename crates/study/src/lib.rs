@@ -21,24 +21,38 @@
 //!
 //! Random sampling is a pure function of (seed, numeric index, parameter index) — the same
 //! run index gives the same point in every shard and on every machine.
+//!
+//! Over the configuration ([`sweep`]): the swept keys checked against the schema, the
+//! subject of the runs (the quarter car or a SIL scenario) and its evaluator ([`eval`]),
+//! the metric columns ([`metrics`]: the quarter car's schema, `Metrics::NAMES`, found
+//! present by one probe run per category combination), the sinks ([`sink`]: CSV and
+//! Parquet, and the Parquet side of the merge), and the run of a shard on all cores.
+//!
+//! The stepped sine of `sdu frequency` is a study too (a grid of amplitudes × frequencies),
+//! but it lives in `sdu-frequency` (`sdu_frequency::study`): every step of it is a frequency-domain
+//! analysis of that crate, and it shares nothing with a sweep's shards, columns or sinks.
 
 pub mod best;
 pub mod cluster;
 pub mod error;
+pub mod eval;
 #[cfg(feature = "parallel")]
 pub mod execute;
 pub mod header;
 pub mod layout;
 pub mod merge;
+pub mod metrics;
 pub mod plan;
 pub mod shard;
+pub mod sink;
+pub mod sweep;
 
 pub use best::{Candidate, Constraint, Objective, Op, TopK};
 pub use cluster::{
     JOB_COMPLETION_INDEX, SLURM_ARRAY_TASK_COUNT, SLURM_ARRAY_TASK_ID, SLURM_ARRAY_TASK_MAX,
     SLURM_ARRAY_TASK_MIN,
 };
-pub use error::SweepError;
+pub use error::{StudyError, SweepError};
 #[cfg(feature = "parallel")]
 pub use execute::{Executed, execute};
 pub use header::{Completion, FORMAT, HEADER_TAG, ShardHeader, SweepId, runs_text};

@@ -1,0 +1,230 @@
+//! The evaluators of one run of a sweep: the quarter car (the typed tree with the run's
+//! values → the model → [`sdu_sim::simulate::simulate_metrics`], its samples streamed, not
+//! kept) and a SIL scenario (the configuration with the run's values and its own seed → the
+//! scenario's outcome: pass, criteria, metrics). Each hands its figures to a closure by
+//! name, so the sweep writes any evaluator's figures into its columns the same way.
+
+use crate::error::{StudyError, chain};
+use crate::sweep::ChoiceAxis;
+use crate::{Plan, run_seed};
+use sdu_config::{Config, SweepKeys};
+use sdu_ode::Tolerances;
+use sdu_sil::scenario::{Mode, NoProgress, Ratings, ScenarioName};
+use sdu_sim::simulate::{MetricsScratch, simulate_metrics};
+use sdu_sim::{Concept, Form, FrameKind, RoadSpec, RunSpec};
+
+/// The quarter car's categories and run settings.
+#[derive(Clone, Debug)]
+pub struct QuarterCar {
+    /// Concepts (category `concept`).
+    pub concepts: Vec<Concept>,
+    /// Model forms (category `form`).
+    pub forms: Vec<Form>,
+    /// Frames (category `frame`).
+    pub frames: Vec<FrameKind>,
+    /// Floors (category `road`).
+    pub roads: Vec<RoadSpec>,
+    /// The floors as given (the `road` column's values, and the option a floor's error names).
+    pub road_names: Vec<String>,
+    /// Travel speed [m/s]; none: each run's `vehicle.max_speed_m_s`.
+    pub speed_m_s: Option<f64>,
+    /// Simulated time per run [s].
+    pub duration_s: f64,
+    /// The record's sample rate [Hz] (the physical oleo's plant metrics read it).
+    pub sample_rate_hz: f64,
+    /// Integrator relative tolerance (the absolute one is 1 % of it).
+    pub rtol: f64,
+}
+
+/// A SIL scenario and its swept choice keys.
+#[derive(Clone, Debug)]
+pub struct Scenario {
+    /// The scenario.
+    pub name: ScenarioName,
+    /// The full-length scenario (else the reduced form).
+    pub full: bool,
+    /// The sweep's seed; each run's is [`run_seed`] of it and the run index.
+    pub seed: u64,
+    /// The choice and boolean keys swept over names (categories after the scenario).
+    pub choices: Vec<ChoiceAxis>,
+}
+
+/// What [`Evaluator::evaluate`] evaluates.
+enum Kind {
+    QuarterCar(QuarterCar),
+    Scenario(Scenario),
+}
+
+/// One run of a sweep, from its index: the subject, the configuration, the swept keys.
+pub struct Evaluator {
+    base: Config,
+    kind: Kind,
+    /// The swept keys, resolved once; each run sets their typed fields on the base tree.
+    swept: SweepKeys,
+    /// Whether each swept key is an integer (its values rounded).
+    integer: Vec<bool>,
+}
+
+impl Evaluator {
+    /// The evaluator of `plan`'s runs of `subject` on `base`: the swept keys resolved (the
+    /// declared ranges and the rules checked, as --set would; no configuration built).
+    pub fn new(
+        base: &Config,
+        plan: &Plan,
+        subject: crate::sweep::Subject,
+    ) -> Result<Self, StudyError> {
+        let keys: Vec<&str> = plan.params.iter().map(|p| p.key.as_str()).collect();
+        let swept = base
+            .sweep_keys(&keys)
+            .map_err(|e| StudyError::Input(e.to_string()))?;
+        let integer = plan
+            .params
+            .iter()
+            .map(|p| {
+                matches!(
+                    sdu_config::keys::find(&p.key).map(|d| d.leaf.kind),
+                    Some(sdu_config::Kind::Integer)
+                )
+            })
+            .collect();
+        let kind = match subject {
+            crate::sweep::Subject::QuarterCar(q) => Kind::QuarterCar(q),
+            crate::sweep::Subject::Scenario(s) => Kind::Scenario(s),
+        };
+        Ok(Self {
+            base: base.clone(),
+            kind,
+            swept,
+            integer,
+        })
+    }
+
+    /// Evaluate run `index` of `plan`, handing each of its figures to `put` by name; the
+    /// error says why the run failed (the row's status).
+    pub fn evaluate(
+        &self,
+        plan: &Plan,
+        index: u64,
+        scratch: &mut MetricsScratch,
+        put: &mut dyn FnMut(&str, f64),
+    ) -> Result<(), String> {
+        let pt = plan.point(index);
+        let values: Vec<f64> = pt
+            .values
+            .iter()
+            .zip(&self.integer)
+            .map(|(v, &int)| if int { v.round() } else { *v })
+            .collect();
+        match &self.kind {
+            Kind::Scenario(s) => {
+                let mut cfg = self.base.clone();
+                for (p, v) in plan.params.iter().zip(&values) {
+                    cfg.set_number(
+                        &p.key,
+                        *v,
+                        &format!("--param {}={}", p.key, sdu_config::Num(*v)),
+                    )
+                    .map_err(|e| e.to_string())?;
+                }
+                // Category 0 is the scenario; then the choice keys.
+                for (c, &k) in s.choices.iter().zip(&pt.categories[1..]) {
+                    cfg.set_value(
+                        c.key,
+                        c.values[k],
+                        &format!("--param {}={}", c.key, c.names[k]),
+                    )
+                    .map_err(|e| e.to_string())?;
+                }
+                // The twin the configuration builds, checked (a twin it cannot build is
+                // the run's error, as `sdu sil` makes it bad input).
+                let setup = cfg
+                    .sil_setup(run_seed(s.seed, index))
+                    .map_err(|e| chain(&e))?;
+                setup.twin.validate().map_err(|e| chain(&e))?;
+                let ratings = Ratings::from_design(&cfg.design_inputs());
+                let mode = if s.full { Mode::Full } else { Mode::Reduced };
+                let out = sdu_sil::scenario::run(s.name, &setup, &ratings, mode, &mut NoProgress)
+                    .map_err(|e| e.to_string())?;
+                put("pass", f64::from(u8::from(out.pass)));
+                put("criteria_held", out.held() as f64);
+                for (k, v) in &out.metrics {
+                    put(k, *v);
+                }
+                let mut used: Vec<String> = Vec::new();
+                for c in &out.criteria {
+                    // Unique within the scenario (the criteria come in a fixed order).
+                    let mut slug = criterion_slug(&c.name);
+                    let stem = slug.clone();
+                    let mut k = 2;
+                    while used.contains(&slug) {
+                        slug = format!("{stem}_{k}");
+                        k += 1;
+                    }
+                    used.push(slug.clone());
+                    put(&format!("criterion.{slug}"), c.value);
+                    put(
+                        &format!("criterion.{slug}.pass"),
+                        f64::from(u8::from(c.pass)),
+                    );
+                }
+                Ok(())
+            }
+            Kind::QuarterCar(q) => {
+                let params = self
+                    .base
+                    .swept(&self.swept, &values)
+                    .map_err(|e| e.to_string())?;
+                let model = params.unit;
+                let speed = q.speed_m_s.unwrap_or(model.vehicle.max_speed_m_s);
+                let spec = RunSpec {
+                    concept: q.concepts[pt.categories[0]],
+                    form: q.forms[pt.categories[1]],
+                    frame: q.frames[pt.categories[2]],
+                    road: q.roads[pt.categories[3]].clone(),
+                    speed_m_s: speed,
+                    duration_s: q.duration_s,
+                    sample_rate_hz: q.sample_rate_hz,
+                    tol: Tolerances {
+                        rtol: q.rtol,
+                        atol: q.rtol * 1e-2,
+                    },
+                    method: sdu_sim::method::Method::Dopri5,
+                    actuation: Vec::new(),
+                    load_steps: Vec::new(),
+                };
+                let run = simulate_metrics(&model, &spec, scratch).map_err(|e| {
+                    if let sdu_sim::SimError::Road(r) = &e {
+                        // Name the option and the value the floor came from.
+                        return format!(
+                            "--road {}: {}",
+                            q.road_names[pt.categories[3]].trim(),
+                            r.detail()
+                        );
+                    }
+                    chain(&e)
+                })?;
+                run.metrics.for_each(&mut *put);
+                Ok(())
+            }
+        }
+    }
+}
+
+/// A criterion's name as a column name: lower case, words joined by `_` (at most 60
+/// characters, cut at a word).
+pub fn criterion_slug(name: &str) -> String {
+    let mut out = String::new();
+    for w in name
+        .split(|c: char| !c.is_ascii_alphanumeric())
+        .filter(|w| !w.is_empty())
+    {
+        if out.len() + w.len() + 1 > 60 {
+            break;
+        }
+        if !out.is_empty() {
+            out.push('_');
+        }
+        out.push_str(&w.to_ascii_lowercase());
+    }
+    out
+}
