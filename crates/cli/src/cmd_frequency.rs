@@ -8,19 +8,11 @@ use crate::output::{ensure_dir, persist, table, temp_beside, write_atomic};
 use crate::{Failure, Format, GlobalOpts, load_config};
 use anyhow::anyhow;
 use clap::Args;
-use sdu_frequency::indices::{
-    BandIndex, FloorResponse, band_index_sampled, band_indices, iso8608_response,
-};
-use sdu_frequency::{Linear, log_frequencies};
+use sdu_frequency::Linear;
+use sdu_frequency::indices::{BandIndex, FloorResponse};
+use sdu_frequency::study::{F_RANGE_HZ, MAX_POINTS, Plan, Study, StudyError, Subject};
 use std::io::Write;
 use std::path::PathBuf;
-
-/// The band the grid may span [Hz] (assumed: well below the slowest and above the fastest
-/// mode a unit has; the linear model itself has no limit).
-const F_RANGE_HZ: (f64, f64) = (1e-3, 1e4);
-
-/// Most grid points (a table per output is printed).
-const MAX_POINTS: usize = 10_000;
 
 #[derive(Args, Debug)]
 #[command(
@@ -185,129 +177,57 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
             )));
         }
     }
-    let lin = match vehicle {
-        Some((pattern, corner)) => Linear::of_vehicle(
-            &sdu_sim::vehicle::VehicleTwinParams::thesis_default(cfg.unit()),
-            sdu_sim::vehicle::Suspension::Struts { concept, form },
-            pattern,
-            corner,
-        ),
-        None => Linear::of(cfg.unit(), concept, form, frame),
-    }
-    .map_err(Failure::run)?;
-    let modes = lin.modes();
-    let names = lin.output_names();
-    let freqs = log_frequencies(a.f_min, a.f_max, a.points);
-    let mut rows = Vec::with_capacity(freqs.len());
-    for &f in &freqs {
-        rows.push((f, lin.response(f).map_err(Failure::run)?));
-    }
-    let indices = band_indices(&lin).map_err(Failure::run)?;
-    let floor_rms = floor
-        .map(|(class, v)| iso8608_response(&lin, class, v))
-        .transpose()
-        .map_err(Failure::run)?;
-    let mut stepped = Vec::new();
+    // The stepped sine on the vehicle runs the SIL rig with the controller in the loop.
     let sil = match vehicle {
         Some(_) if !amplitudes.is_empty() => Some(cfg.sil_setup(1).map_err(Failure::input)?),
         _ => None,
     };
-    if let Some(setup) = &sil {
-        // The loop samples at the controller's tick: 20 samples a cycle at least (assumed:
-        // the first harmonic of a 20-sample cycle is within 0.5 % of the exact DFT's).
-        let dt = setup.control.rates.tick_period_s;
-        let f_top = 1.0 / (20.0 * dt);
-        if a.f_max > f_top {
-            return Err(Failure::input(anyhow!(
-                "--f-max {} with --vehicle --amplitude: the loop samples at the controller's tick ({} s, `control.rates.tick_period_s`), allowed up to {} Hz (20 samples a cycle)",
-                sdu_params::Num(a.f_max),
-                dt,
-                f_top
-            )));
-        }
-    }
-    let mut loop_faults: Vec<String> = Vec::new();
-    for &amp in &amplitudes {
-        let mut per_f = Vec::with_capacity(freqs.len());
-        for &f in &freqs {
-            let h = match (&sil, vehicle) {
-                (Some(setup), Some((_, corner))) => {
-                    let (h, faults) = sdu_frequency::stepped_sine_in_loop(
-                        setup,
-                        sdu_sim::vehicle::Suspension::Struts { concept, form },
-                        corner,
-                        amp,
-                        f,
-                        &sine,
-                    )
-                    .map_err(|e| {
-                        Failure::run(anyhow!("stepped sine in the loop at {f} Hz, {amp} m: {e}"))
-                    })?;
-                    for fault in faults {
-                        loop_faults.push(format!("{f} Hz, {amp} m: {fault}"));
-                    }
-                    h
-                }
-                _ => sdu_frequency::stepped_sine(cfg.unit(), concept, form, frame, amp, f, &sine)
-                    .map_err(|e| Failure::run(anyhow!("stepped sine at {f} Hz, {amp} m: {e}")))?,
-            };
-            per_f.push(h);
-        }
-        stepped.push((amp, per_f));
-    }
-    for w in &loop_faults {
+    let study = sdu_frequency::study::run(&Plan {
+        unit: cfg.unit(),
+        concept,
+        form,
+        subject: match vehicle {
+            Some((pattern, corner)) => Subject::Vehicle { pattern, corner },
+            None => Subject::QuarterCar(frame),
+        },
+        f_min_hz: a.f_min,
+        f_max_hz: a.f_max,
+        points: a.points,
+        amplitudes_m: amplitudes,
+        floor,
+        in_loop: sil.as_ref(),
+        sine,
+    })
+    .map_err(|e| match e {
+        StudyError::AboveLoopRate { .. } => Failure::input(anyhow!(
+            "--f-max {} with --vehicle --amplitude: {e}",
+            sdu_params::Num(a.f_max)
+        )),
+        e => Failure::run(e),
+    })?;
+    for w in &study.loop_faults {
         crate::output::stderr(&format!(
             "warning: the controller raised a fault in the stepped sine ({w}): that point is not a clean measurement\n"
         ));
     }
-    let law_in_loop = sil
-        .as_ref()
-        .map(|s| s.control.units[0].law.name().replace('_', "-"));
-    // The stepped sine's outputs: the first three (the vehicle's heave, pitch and roll are
-    // the linearisation's only).
-    let n_stepped = stepped
-        .first()
-        .and_then(|(_, per_f)| per_f.first())
-        .map_or(0, Vec::len)
-        .min(names.len());
+    let Study {
+        lin,
+        modes,
+        names,
+        freqs,
+        rows,
+        indices,
+        floor: floor_rms,
+        stepped,
+        loop_faults,
+        law_in_loop,
+        n_stepped,
+    } = &study;
+    let n_stepped = *n_stepped;
     if let Some(path) = &a.csv {
         let mut tmp = temp_beside(path).map_err(Failure::input)?;
-        let mut s = String::from("frequency_hz");
-        for n in &names {
-            s.push_str(&format!(",{n}_magnitude_per_m,{n}_phase_deg"));
-        }
-        for (amp, _) in &stepped {
-            let mm = amp * 1e3;
-            for n in &names[..n_stepped] {
-                s.push_str(&format!(
-                    ",{n}_sine_{mm}mm_magnitude_per_m,{n}_sine_{mm}mm_phase_deg,{n}_sine_{mm}mm_distortion"
-                ));
-            }
-        }
-        s.push('\n');
-        for (k, (f, r)) in rows.iter().enumerate() {
-            s.push_str(&sdu_model::CsvNumber(*f).to_string());
-            for x in r {
-                s.push_str(&format!(
-                    ",{},{}",
-                    sdu_model::CsvNumber(x.magnitude),
-                    sdu_model::CsvNumber(x.phase_deg)
-                ));
-            }
-            for (_, per_f) in &stepped {
-                for h in &per_f[k] {
-                    s.push_str(&format!(
-                        ",{},{},{}",
-                        sdu_model::CsvNumber(h.magnitude),
-                        sdu_model::CsvNumber(h.phase_deg),
-                        sdu_model::CsvNumber(h.distortion)
-                    ));
-                }
-            }
-            s.push('\n');
-        }
         tmp.as_file_mut()
-            .write_all(s.as_bytes())
+            .write_all(study.csv().as_bytes())
             .map_err(|e| Failure::run(anyhow!("cannot write {}: {e}", path.display())))?;
         persist(tmp, path).map_err(Failure::run)?;
     }
@@ -327,7 +247,7 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
     };
     let title = format!("{what} linearised about its static equilibrium");
     if let Some(dir) = &a.out {
-        write_bode(dir, &what, &lin, &rows, &stepped).map_err(Failure::run)?;
+        write_bode(dir, &what, lin, rows, stepped).map_err(Failure::run)?;
     }
     match a.format {
         Format::Json => {
@@ -348,7 +268,7 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
                 "stepped_sine_faults": loop_faults,
                 "stepped_sine": stepped.iter().map(|(amp, per_f)| serde_json::json!({
                     "amplitude_m": amp,
-                    "band_indices": sampled_indices(&indices, &freqs, per_f).iter().map(|(i, v)| serde_json::json!({
+                    "band_indices": study.sampled_indices(per_f).iter().map(|(i, v)| serde_json::json!({
                         "output": i.output,
                         "weighting": i.weighting,
                         "band": i.band,
@@ -393,12 +313,12 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
                         .collect::<Vec<_>>()
                 )
             );
-            outln!("{}", indices_table(md, &indices));
+            outln!("{}", indices_table(md, indices));
             if let Some(fr) = &floor_rms {
                 outln!("{}", floor_text(md, fr));
             }
             let mut head = vec!["f [Hz]".to_string()];
-            for n in &names {
+            for n in names {
                 head.push(format!("|{n}| per m"));
                 head.push(format!("{n} phase [deg]"));
             }
@@ -415,7 +335,7 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
                 })
                 .collect();
             outln!("{}", table(md, &head_ref, &body));
-            for (amp, per_f) in &stepped {
+            for (amp, per_f) in stepped {
                 outln!(
                     "{}stepped sine, floor amplitude {} mm{} (first harmonic per m of floor; distortion = harmonics 2–5 / first)",
                     if md { "### " } else { "" },
@@ -445,7 +365,8 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
                     })
                     .collect();
                 outln!("{}", table(md, &head_ref, &body));
-                let rows: Vec<Vec<String>> = sampled_indices(&indices, &freqs, per_f)
+                let rows: Vec<Vec<String>> = study
+                    .sampled_indices(per_f)
                     .iter()
                     .map(|(i, v)| {
                         vec![
@@ -475,31 +396,6 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
         }
     }
     Ok(())
-}
-
-/// The stepped sine's band indices: each linear index's output, weighting and band, from
-/// the first harmonics on the grid.
-fn sampled_indices<'a>(
-    indices: &'a [BandIndex],
-    freqs: &[f64],
-    per_f: &[Vec<sdu_frequency::Harmonic>],
-) -> Vec<(&'a BandIndex, Option<f64>)> {
-    indices
-        .iter()
-        .map(|i| {
-            let k = match i.output {
-                "body_acceleration_m_s2" => 0,
-                "stroke_m" => 1,
-                _ => 2,
-            };
-            let samples: Vec<(f64, f64)> = freqs
-                .iter()
-                .zip(per_f)
-                .filter_map(|(f, h)| h.get(k).map(|h| (*f, h.magnitude)))
-                .collect();
-            (i, band_index_sampled(&samples, i.weighting, i.band))
-        })
-        .collect()
 }
 
 /// The band indices as a table.

@@ -18,6 +18,7 @@
 
 pub mod figures;
 pub mod indices;
+pub mod study;
 
 use nalgebra::{Complex, DMatrix, DVector};
 use sdu_model::UnitParams;
