@@ -3,7 +3,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use sdu_design::sweep::{Axis, Constraint, Plan, Sampling, Shard, parse_param};
+use sdu_study::{Axis, Constraint, Plan, Sampling, Shard, parse_param};
 
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {
