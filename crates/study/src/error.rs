@@ -11,7 +11,7 @@ pub enum SweepError {
     /// A swept parameter that cannot be parsed or swept.
     #[error("sweep parameter `{arg}`: {why}")]
     BadParam {
-        /// The argument (or, from [`Plan::validate`], the key).
+        /// The argument (or, from [`crate::Plan::validate`], the key).
         arg: String,
         /// What is wrong and what is allowed.
         why: String,

@@ -7,7 +7,7 @@ use std::ops::Range;
 
 /// mistakes, not against forgery).
 /// The identity of a sweep: the 64-bit FNV-1a hash of a text that describes everything
-/// that determines its runs (see [`Plan::describe`]; the caller appends the run options,
+/// that determines its runs (see [`crate::Plan::describe`]; the caller appends the run options,
 /// the configuration and the program version). Shown as 16 hex digits. Two shards with the
 /// same id come from the same sweep; FNV-1a is not a cryptographic hash (it guards against
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -12,8 +12,8 @@
 //!   seeded random), categories, and the map run index → point ([`Plan::point`]);
 //! - sharding ([`Shard`]: contiguous slices of the run indices, so shard files concatenate
 //!   in order), with the Slurm and Kubernetes side in [`cluster`] (`--shard auto/N`), and
-//!   [`merge`] (a streaming k-way merge by run index that checks headers and duplicates);
-//! - parallel execution in fixed-size chunks with rayon ([`execute`], feature `parallel`):
+//!   [`merge()`] (a streaming k-way merge by run index that checks headers and duplicates);
+//! - parallel execution in fixed-size chunks with rayon ([`execute()`], feature `parallel`):
 //!   results are written in run order as each chunk completes, so memory stays flat in the
 //!   number of runs;
 //! - CSV rows ([`CsvLayout`]), objectives and constraints ([`Objective`], [`Constraint`])

@@ -339,7 +339,7 @@ pub fn uniform(seed: u64, run: u64, param: u64) -> f64 {
 impl Plan {
     /// A canonical text of the plan (categories with their values, parameters with their
     /// axes as exact bit patterns, the sampling with its seed), one item per line: the
-    /// plan's part of a [`SweepId`].
+    /// plan's part of a [`crate::SweepId`].
     pub fn describe(&self) -> String {
         let mut s = String::new();
         for c in &self.categories {

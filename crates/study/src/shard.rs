@@ -1,5 +1,5 @@
 //! Sharding: a [`Shard`] is a contiguous slice of the run indices, so that the shard files
-//! of one sweep concatenate in run order and [`crate::merge`] can check that they tile it.
+//! of one sweep concatenate in run order and [`crate::merge()`] can check that they tile it.
 
 use crate::SweepError;
 use std::ops::Range;
