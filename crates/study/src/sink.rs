@@ -1,19 +1,33 @@
-//! The output side of `sdu sweep`: which format `--out` is written in (CSV, the default,
-//! or Apache Parquet through `sdu-columnar`), one finished row in the form its writer
-//! takes, and the writer of each format.
+//! The sinks of a sweep: which format its file is written in (CSV, the default, or Apache
+//! Parquet through `sdu-columnar`), one finished row in the form its writer takes, the
+//! writer of each format, and the Parquet side of the merge ([`ParquetMerge`]). Here, not
+//! in the CLI, so that every study writes the same two files the same way.
 
-use anyhow::anyhow;
-use clap::ValueEnum;
-use sdu_columnar::{Columns, ParquetSweepWriter};
-use sdu_design::sweep::{
-    self, ColumnKind, Completion, CsvLayout, MergeSink, MergedRow, ShardHeader, SweepError, SweepId,
+use crate::{
+    ColumnKind, Completion, CsvLayout, FORMAT, MergeSink, MergedRow, ShardHeader, SweepError,
+    SweepId,
 };
+use sdu_columnar::{ColumnarError, Columns, ParquetSweepWriter};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::Path;
 
-/// The file format of `sdu sweep --out`.
-#[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
+/// A sweep file that could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum SinkError {
+    /// Writing the file failed.
+    #[error(transparent)]
+    Io(#[from] std::io::Error),
+    /// The Parquet writer failed.
+    #[error(transparent)]
+    Parquet(#[from] ColumnarError),
+    /// A row made for the other format (a bug).
+    #[error("a row of the other format (a bug of sdu)")]
+    OtherFormat,
+}
+
+/// The file format of a sweep (`sdu sweep --out`).
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub enum OutFormat {
     /// CSV with the `# sdu-sweep` first line (the default).
     Csv,
@@ -40,20 +54,35 @@ impl OutFormat {
     }
 }
 
+/// `--out-format` that contradicts the extension of `--out`.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "--out-format {} contradicts --out {} (a .{} name); give a file name ending in .{} or leave --out-format out",
+    flag.name(),
+    out.display(),
+    extension.name(),
+    flag.name()
+)]
+pub struct FormatClash {
+    /// The format asked for.
+    pub flag: OutFormat,
+    /// The file.
+    pub out: std::path::PathBuf,
+    /// The format its extension names.
+    pub extension: OutFormat,
+}
+
 /// The format of `--out PATH` under `--out-format FLAG`: the flag when given (and the
 /// extension names no format, or the same one); else the format the extension names
 /// (`.parquet`, `.csv`); else CSV. A flag that contradicts the extension
 /// (`--out-format csv --out x.parquet`) is refused, naming both.
-pub fn choose(flag: Option<OutFormat>, out: &Path) -> Result<OutFormat, String> {
+pub fn choose(flag: Option<OutFormat>, out: &Path) -> Result<OutFormat, FormatClash> {
     match (flag, OutFormat::of_extension(out)) {
-        (Some(f), Some(e)) if f != e => Err(format!(
-            "--out-format {} contradicts --out {} (a .{} name); give a file name ending in .{} \
-             or leave --out-format out",
-            f.name(),
-            out.display(),
-            e.name(),
-            f.name()
-        )),
+        (Some(f), Some(e)) if f != e => Err(FormatClash {
+            flag: f,
+            out: out.to_path_buf(),
+            extension: e,
+        }),
         (Some(f), _) => Ok(f),
         (None, Some(e)) => Ok(e),
         (None, None) => Ok(OutFormat::Csv),
@@ -124,7 +153,7 @@ pub fn parquet_metadata(header: &ShardHeader, config: SweepId) -> Vec<(String, S
     let line = header.line();
     [
         ("header", line.trim_end().to_string()),
-        ("format", sweep::FORMAT.to_string()),
+        ("format", FORMAT.to_string()),
         ("sweep", header.sweep.to_string()),
         (
             "shard",
@@ -158,7 +187,7 @@ impl<'a> SweepWriter<'a> {
         file: &'a mut File,
         header: &ShardHeader,
         layout: &CsvLayout,
-    ) -> anyhow::Result<Self> {
+    ) -> Result<Self, SinkError> {
         Ok(match format {
             OutFormat::Csv => {
                 let mut w = BufWriter::with_capacity(1 << 20, file);
@@ -173,7 +202,7 @@ impl<'a> SweepWriter<'a> {
     }
 
     /// Append one row (rows come in run order).
-    pub fn write(&mut self, row: Row) -> anyhow::Result<()> {
+    pub fn write(&mut self, row: Row) -> Result<(), SinkError> {
         match (self, row) {
             (SweepWriter::Csv(w), Row::Csv(line)) => w.write_all(line.as_bytes())?,
             (
@@ -189,14 +218,14 @@ impl<'a> SweepWriter<'a> {
                 let cats: Vec<&str> = categories.iter().map(String::as_str).collect();
                 w.write_row(run, &cats, &params, &status, &metrics)?;
             }
-            _ => return Err(anyhow!("a row of the other format (a bug of sdu)")),
+            _ => return Err(SinkError::OtherFormat),
         }
         Ok(())
     }
 
     /// The end of a chunk of runs: a CSV's rows so far go to the file (a Parquet file
     /// grows by row groups, as they fill).
-    pub fn end_chunk(&mut self) -> anyhow::Result<()> {
+    pub fn end_chunk(&mut self) -> Result<(), SinkError> {
         if let SweepWriter::Csv(w) = self {
             w.flush()?;
         }
@@ -206,7 +235,7 @@ impl<'a> SweepWriter<'a> {
     /// Finish the file: a CSV's rows flushed (its first line is rewritten by the caller
     /// when the sweep was interrupted); a Parquet file's last rows, `metadata` and footer
     /// written, so it is a valid Parquet file whether the sweep ended or was interrupted.
-    pub fn finish(self, metadata: &[(String, String)]) -> anyhow::Result<()> {
+    pub fn finish(self, metadata: &[(String, String)]) -> Result<(), SinkError> {
         match self {
             SweepWriter::Csv(mut w) => w.flush()?,
             // The writer's buffer is flushed into the file (synced by the rename).
@@ -333,12 +362,16 @@ mod tests {
         assert_eq!(choose(Some(Parquet), &p("s.dat")), Ok(Parquet));
         assert_eq!(choose(Some(Csv), &p("s.csv")), Ok(Csv));
         assert_eq!(choose(Some(Parquet), &p("s.parquet")), Ok(Parquet));
-        let e = choose(Some(Csv), &p("x.parquet")).expect_err("contradiction");
+        let e = choose(Some(Csv), &p("x.parquet"))
+            .expect_err("contradiction")
+            .to_string();
         assert!(
             e.contains("--out-format csv") && e.contains("--out x.parquet"),
             "{e}"
         );
-        let e = choose(Some(Parquet), &p("x.csv")).expect_err("contradiction");
+        let e = choose(Some(Parquet), &p("x.csv"))
+            .expect_err("contradiction")
+            .to_string();
         assert!(
             e.contains("--out-format parquet") && e.contains("--out x.csv"),
             "{e}"
@@ -347,7 +380,7 @@ mod tests {
 
     #[test]
     fn the_metadata_says_what_the_first_line_of_a_csv_says() {
-        use sdu_design::sweep::Shard;
+        use crate::Shard;
         let h = ShardHeader::new(
             SweepId(0x0123_4567_89ab_cdef),
             Shard { index: 1, count: 3 },
