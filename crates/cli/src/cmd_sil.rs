@@ -5,7 +5,9 @@
 
 use crate::output::{ensure_dir, write_atomic};
 use crate::owned::{self, MANIFEST, Owned};
-use crate::sil_run::{Bar, build_setup, mode, run_errors, timing_text, totals_text};
+use crate::sil_run::{
+    Bar, build_setup, file_stem, mode, run_errors, scenario_dir, timing_text, totals_text,
+};
 use crate::{Failure, GlobalOpts, load_config};
 use anyhow::{Context, anyhow};
 use clap::{Args, ValueEnum};
@@ -211,30 +213,6 @@ pub fn json_doc(ran: &[Ran], t: &Totals, mode: Mode, seed: u64) -> serde_json::V
     })
 }
 
-/// A run name as a file name (anything but `[A-Za-z0-9._-]` becomes `_`).
-fn file_stem(name: &str) -> String {
-    let s: String = name
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-') {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect();
-    if s.is_empty() || s.starts_with('.') {
-        format!("run{s}")
-    } else {
-        s
-    }
-}
-
-/// The directory of a scenario's files under `--out DIR`.
-pub fn scenario_dir(dir: &Path, scenario: &str) -> PathBuf {
-    dir.join(file_stem(scenario))
-}
-
 /// Refuse (exit 2), before anything runs, a scenario directory that holds files `sdu sil`
 /// did not write ([`owned::foreign`]), naming them.
 fn check_owned(dir: &Path, names: &[ScenarioName]) -> Result<(), Failure> {
@@ -438,13 +416,5 @@ mod tests {
         assert_eq!(e.code, 2);
         assert!(e.error.to_string().contains(&valid_names()));
         assert_eq!(select(None).err().map(|e| e.code), Some(2));
-    }
-
-    #[test]
-    fn run_names_become_safe_file_names() {
-        assert_eq!(file_stem("static_up_oleo"), "static_up_oleo");
-        assert_eq!(file_stem("a/b c"), "a_b_c");
-        assert_eq!(file_stem(".."), "run..");
-        assert_eq!(file_stem(""), "run");
     }
 }

@@ -9,6 +9,7 @@ use sdu_sil::campaign::{Ran, Totals};
 use sdu_sil::scenario::{self, Mode, Progress, Ratings, ScenarioName, num};
 use sdu_sil::{SilError, SilSetup};
 use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
 
 /// A configuration error: bad input, except an internal missing key.
 pub fn config_error(e: sdu_config::ConfigError) -> Failure {
@@ -163,13 +164,13 @@ pub fn totals_text(ran: &[Ran], t: &Totals) -> String {
 pub struct Recording<'a, P: Progress> {
     /// The display it wraps.
     pub inner: &'a mut P,
-    dir: std::path::PathBuf,
+    dir: PathBuf,
     config_toml: String,
     current: Option<(sdu_record::Recorder<std::io::BufWriter<std::fs::File>>, u64)>,
     /// The first error.
     pub error: Option<sdu_record::RecordError>,
     /// The files written.
-    pub files: Vec<std::path::PathBuf>,
+    pub files: Vec<PathBuf>,
 }
 
 impl<'a, P: Progress> Recording<'a, P> {
@@ -202,7 +203,7 @@ impl<P: Progress> Progress for Recording<'_, P> {
     }
 
     fn run_begins(&mut self, scenario: ScenarioName, index: usize) {
-        let dir = crate::cmd_sil::scenario_dir(&self.dir, scenario.name());
+        let dir = scenario_dir(&self.dir, scenario.name());
         let name = format!("run-{index}.mcap");
         // Listed in the directory's manifest before it is created (`crate::owned`).
         let claimed = crate::owned::Owned::open(&dir).and_then(|mut o| o.claim([name.as_str()]));
@@ -247,5 +248,42 @@ impl<P: Progress> Progress for Recording<'_, P> {
         {
             self.keep(e);
         }
+    }
+}
+
+/// A run name as a file name (anything but `[A-Za-z0-9._-]` becomes `_`).
+pub fn file_stem(name: &str) -> String {
+    let s: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if s.is_empty() || s.starts_with('.') {
+        format!("run{s}")
+    } else {
+        s
+    }
+}
+
+/// The directory of a scenario's files under `--out DIR`.
+pub fn scenario_dir(dir: &Path, scenario: &str) -> PathBuf {
+    dir.join(file_stem(scenario))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn run_names_become_safe_file_names() {
+        assert_eq!(file_stem("static_up_oleo"), "static_up_oleo");
+        assert_eq!(file_stem("a/b c"), "a_b_c");
+        assert_eq!(file_stem(".."), "run..");
+        assert_eq!(file_stem(""), "run");
     }
 }

@@ -5,13 +5,77 @@
 //! name, so the sweep writes any evaluator's figures into its columns the same way.
 
 use crate::error::{StudyError, chain};
-use crate::sweep::ChoiceAxis;
-use crate::{Plan, run_seed};
-use sdu_config::{Config, SweepKeys};
+use crate::{Category, Plan, run_seed};
+use sdu_config::{Config, SweepKeys, Value};
 use sdu_ode::Tolerances;
 use sdu_sil::scenario::{Mode, NoProgress, Ratings, ScenarioName};
 use sdu_sim::simulate::{MetricsScratch, simulate_metrics};
 use sdu_sim::{Concept, Form, FrameKind, RoadSpec, RunSpec};
+
+/// The names of the quarter car's category columns, in column order: the concept, the model
+/// form, the frame and the floor of each run.
+pub const QUARTER_CAR_CATEGORIES: [&str; 4] = ["concept", "form", "frame", "road"];
+
+/// The name of a SIL sweep's first category column (the scenario), before its choice keys.
+pub const SCENARIO_CATEGORY: &str = "scenario";
+
+/// A choice or boolean key of a SIL sweep, swept over names (`KEY=a,b,c`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ChoiceAxis {
+    /// The key.
+    pub key: &'static str,
+    /// Its values, in the order given.
+    pub values: Vec<Value>,
+    /// Their names, as given.
+    pub names: Vec<String>,
+}
+
+/// What each run of a sweep evaluates.
+#[derive(Clone, Debug)]
+pub enum Subject {
+    /// The quarter car (`sdu simulate`'s model), over concepts × forms × frames × floors.
+    QuarterCar(QuarterCar),
+    /// A SIL scenario (the full-vehicle twin with the controller), over choice keys.
+    Scenario(Scenario),
+}
+
+impl Subject {
+    /// The categories of the plan, outermost first: the quarter car's four (concept, form,
+    /// frame, road), or the scenario and then each swept choice key.
+    pub fn categories(&self) -> Vec<Category> {
+        match self {
+            Subject::QuarterCar(q) => {
+                let values: [Vec<String>; 4] = [
+                    q.concepts.iter().map(|c| c.name().to_string()).collect(),
+                    q.forms.iter().map(|f| f.name().to_string()).collect(),
+                    q.frames.iter().map(|f| f.name().to_string()).collect(),
+                    q.road_names.clone(),
+                ];
+                QUARTER_CAR_CATEGORIES
+                    .iter()
+                    .zip(values)
+                    .map(|(name, values)| Category {
+                        name: name.to_string(),
+                        values,
+                    })
+                    .collect()
+            }
+            Subject::Scenario(s) => std::iter::once(Category {
+                name: SCENARIO_CATEGORY.into(),
+                values: vec![format!(
+                    "{}{}",
+                    s.name.name(),
+                    if s.full { " (full)" } else { "" }
+                )],
+            })
+            .chain(s.choices.iter().map(|c| Category {
+                name: c.key.to_string(),
+                values: c.names.clone(),
+            }))
+            .collect(),
+        }
+    }
+}
 
 /// The quarter car's categories and run settings.
 #[derive(Clone, Debug)]
@@ -68,11 +132,7 @@ pub struct Evaluator {
 impl Evaluator {
     /// The evaluator of `plan`'s runs of `subject` on `base`: the swept keys resolved (the
     /// declared ranges and the rules checked, as --set would; no configuration built).
-    pub fn new(
-        base: &Config,
-        plan: &Plan,
-        subject: crate::sweep::Subject,
-    ) -> Result<Self, StudyError> {
+    pub fn new(base: &Config, plan: &Plan, subject: Subject) -> Result<Self, StudyError> {
         let keys: Vec<&str> = plan.params.iter().map(|p| p.key.as_str()).collect();
         let swept = base
             .sweep_keys(&keys)
@@ -88,8 +148,8 @@ impl Evaluator {
             })
             .collect();
         let kind = match subject {
-            crate::sweep::Subject::QuarterCar(q) => Kind::QuarterCar(q),
-            crate::sweep::Subject::Scenario(s) => Kind::Scenario(s),
+            Subject::QuarterCar(q) => Kind::QuarterCar(q),
+            Subject::Scenario(s) => Kind::Scenario(s),
         };
         Ok(Self {
             base: base.clone(),

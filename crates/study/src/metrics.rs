@@ -10,8 +10,8 @@
 //! sweep still merges).
 
 use crate::Plan;
+use crate::error::StudyError;
 use crate::eval::Evaluator;
-use crate::sweep::StudyError;
 use sdu_sim::simulate::MetricsScratch;
 
 /// The metric columns of `plan`'s runs (`total` of them): the union of the names reported

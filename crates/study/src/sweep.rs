@@ -12,13 +12,14 @@
 pub use crate::error::StudyError;
 #[cfg(feature = "parallel")]
 use crate::error::chain;
-use crate::eval::{Evaluator, QuarterCar, Scenario};
+use crate::eval::Evaluator;
+pub use crate::eval::{ChoiceAxis, QUARTER_CAR_CATEGORIES, SCENARIO_CATEGORY, Subject};
 use crate::sink::OutFormat;
 #[cfg(feature = "parallel")]
 use crate::sink::{Row, SinkError, SweepWriter};
 use crate::{
-    Axis, Category, ColumnKind, Constraint, CsvLayout, Objective, Param, Plan, ShardHeader,
-    SweepError, SweepId,
+    Axis, ColumnKind, Constraint, CsvLayout, Objective, Param, Plan, ShardHeader, SweepError,
+    SweepId,
 };
 #[cfg(feature = "parallel")]
 use crate::{Candidate, Executed, TopK};
@@ -31,13 +32,6 @@ use std::ops::Range;
 use std::sync::atomic::AtomicBool;
 #[cfg(feature = "parallel")]
 use std::time::Instant;
-
-/// The names of the quarter car's category columns, in column order: the concept, the model
-/// form, the frame and the floor of each run.
-pub const QUARTER_CAR_CATEGORIES: [&str; 4] = ["concept", "form", "frame", "road"];
-
-/// The name of a SIL sweep's first category column (the scenario), before its choice keys.
-pub const SCENARIO_CATEGORY: &str = "scenario";
 
 /// The sample rate of the physical oleo's record without `--sample-rate` [Hz] (assumed: the
 /// record rate of `sdu simulate`, which resolves the 0.1 ms valve and stepper events).
@@ -62,17 +56,6 @@ pub fn column_kind(name: &str) -> Option<ColumnKind> {
     } else {
         ColumnKind::Category
     })
-}
-
-/// A choice or boolean key of a SIL sweep, swept over names (`KEY=a,b,c`).
-#[derive(Clone, Debug, PartialEq)]
-pub struct ChoiceAxis {
-    /// The key.
-    pub key: &'static str,
-    /// Its values, in the order given.
-    pub values: Vec<Value>,
-    /// Their names, as given.
-    pub names: Vec<String>,
 }
 
 /// A choice or boolean key swept over names (`KEY=a,b,c`): its values and names, each
@@ -197,53 +180,6 @@ pub fn plan_params(
         params.push(p);
     }
     Ok((params, choices))
-}
-
-/// What each run of a sweep evaluates.
-#[derive(Clone, Debug)]
-pub enum Subject {
-    /// The quarter car (`sdu simulate`'s model), over concepts × forms × frames × floors.
-    QuarterCar(QuarterCar),
-    /// A SIL scenario (the full-vehicle twin with the controller), over choice keys.
-    Scenario(Scenario),
-}
-
-impl Subject {
-    /// The categories of the plan, outermost first: the quarter car's four (concept, form,
-    /// frame, road), or the scenario and then each swept choice key.
-    pub fn categories(&self) -> Vec<Category> {
-        match self {
-            Subject::QuarterCar(q) => {
-                let values: [Vec<String>; 4] = [
-                    q.concepts.iter().map(|c| c.name().to_string()).collect(),
-                    q.forms.iter().map(|f| f.name().to_string()).collect(),
-                    q.frames.iter().map(|f| f.name().to_string()).collect(),
-                    q.road_names.clone(),
-                ];
-                QUARTER_CAR_CATEGORIES
-                    .iter()
-                    .zip(values)
-                    .map(|(name, values)| Category {
-                        name: name.to_string(),
-                        values,
-                    })
-                    .collect()
-            }
-            Subject::Scenario(s) => std::iter::once(Category {
-                name: SCENARIO_CATEGORY.into(),
-                values: vec![format!(
-                    "{}{}",
-                    s.name.name(),
-                    if s.full { " (full)" } else { "" }
-                )],
-            })
-            .chain(s.choices.iter().map(|c| Category {
-                name: c.key.to_string(),
-                values: c.names.clone(),
-            }))
-            .collect(),
-        }
-    }
 }
 
 /// Every configuration value, one `config KEY=VALUE` line each: the configuration's part
