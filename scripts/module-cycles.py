@@ -23,6 +23,20 @@ for src in sorted(root.glob("crates/*/src")):
         if parts in (["lib"], ["main"]):
             parts = []
         mods[tuple(parts)] = f
+    # Items the crate root re-exports (`pub use a::b::{X, Y}` in lib.rs): `crate::X` is
+    # a reference to the module that defines it.
+    reexport = {}
+    lib = mods.get(())
+    if lib is not None:
+        for path, items in re.findall(
+            r"pub use ((?:\w+::)*\w+)::\{([^}]*)\}", lib.read_text()
+        ):
+            for item in items.split(","):
+                name = item.strip().split(" as ")[-1].strip()
+                if name:
+                    reexport[name] = path.split("::")
+        for path, name in re.findall(r"pub use ((?:\w+::)*\w+)::(\w+);", lib.read_text()):
+            reexport[name] = path.split("::")
     edges = {m: set() for m in mods}
     for m, f in mods.items():
         text = f.read_text()
@@ -44,6 +58,8 @@ for src in sorted(root.glob("crates/*/src")):
                 if item:
                     refs.append(item.split("::"))
         for r in refs:
+            if len(r) >= 1 and r[0] in reexport and tuple(r[:1]) not in mods:
+                r = reexport[r[0]] + r[1:]
             for n in range(len(r), 0, -1):
                 t = tuple(r[:n])
                 if t in mods:

@@ -401,7 +401,7 @@ fn sweep_failure(e: sweep::SweepError) -> Failure {
         E::BadShard { arg, why } | E::ShardEnv { arg, why, .. } => anyhow!("--shard {arg}: {why}"),
         E::BadConstraint { arg, why } => anyhow!("--constraint {arg}: {why}"),
         E::NoRandomRuns => anyhow!("--random 0: {e}"),
-        E::TooManyRuns => anyhow!("{e} (--random N)"),
+        E::TooManyRuns { .. } => anyhow!("{e} (--random N)"),
         E::Io { .. } => return Failure::run(e),
         other => anyhow!(other),
     })

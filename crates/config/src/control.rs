@@ -165,7 +165,8 @@ impl Config {
     /// [`ConfigError::Controller`] naming the key(s) it comes from, where they were set, and
     /// what is allowed.
     pub fn to_control(&self) -> Result<VehicleParams, ConfigError> {
-        let p = self.params.control.vehicle_params(&self.plant_values());
+        let p =
+            sdu_control::VehicleParams::from_control(&self.params.control, &self.plant_values());
         p.validate().map_err(|e| self.controller_error(&e))?;
         Ok(p)
     }

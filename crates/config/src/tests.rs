@@ -420,10 +420,7 @@ fn a_value_the_controller_rejects_names_the_key_and_the_allowed_range() {
     let c = default();
     let mut plant = c.plant_values();
     plant.orifice.discharge_coefficient = 0.05;
-    let err = c
-        .params()
-        .control
-        .vehicle_params(&plant)
+    let err = sdu_control::VehicleParams::from_control(&c.params().control, &plant)
         .validate()
         .expect_err("Cd below 0.1");
     assert!(
@@ -846,7 +843,7 @@ fn the_controllers_validation_applies_the_declared_ranges() {
             if sdu_params::set_unchecked(&mut cp, rel, value).is_err() {
                 continue; // beyond the field's integer type: cannot be built at all
             }
-            let p = cp.vehicle_params(&base.plant_values());
+            let p = sdu_control::VehicleParams::from_control(&cp, &base.plant_values());
             assert!(
                 p.validate().is_err(),
                 "{} = {value:?} (outside {}) passes the controller's validation",
@@ -864,8 +861,7 @@ fn the_controllers_validation_applies_the_declared_ranges() {
     // A declared-range rejection names the key through the controller's own error.
     let mut cp = base.params().control;
     cp.rates.tick_period_s = 0.5;
-    let e = cp
-        .vehicle_params(&base.plant_values())
+    let e = sdu_control::VehicleParams::from_control(&cp, &base.plant_values())
         .validate()
         .expect_err("2 Hz");
     assert!(

@@ -362,7 +362,7 @@ pub struct HallParams {
     )]
     pub edges_per_motor_rev: f64,
     /// Gearbox ratio motor:wheel \[-\]: 20. Thesis App. R (1:20 worm gearbox).
-    #[param(skip, default = crate::config::PlantValues::THESIS.gear_ratio)]
+    #[param(skip, default = crate::plant_values::PlantValues::THESIS.gear_ratio)]
     pub gear_ratio: f64,
     /// Hall speed window in drive periods (at most 8).
     #[param(

@@ -9,21 +9,22 @@
 //! speed limit, the levelling target — has one truth, the unit's own parameters, and comes
 //! in as [`PlantValues`] (filled by whoever holds the unit's parameters: `sdu-config`).
 //!
-//! [`ControlParams::vehicle_params`] builds the runtime [`VehicleParams`] (four identical
-//! units) without allocation, so a target with its parameters in flash can do the same.
+//! [`crate::VehicleParams::from_control`] builds the runtime parameters (four identical
+//! units, each [`crate::UnitParams::from_control`]) without allocation, so a target with its
+//! parameters in flash can do the same.
 
 use sdu_params::{Choice, Params};
 
 use crate::conditioning::{AccelParams, HallParams, PotParams};
 use crate::damping::{
     Add, ContinuousSkyhook, DampingLaw, Groundhook, LimitedRelativeDisplacement, ModifiedSkyhook,
-    OnOffSkyhook, OrificeParams, Passive, PlungerParams, ShAdd,
+    OnOffSkyhook, Passive, PlungerParams, ShAdd,
 };
-use crate::drive::{MecanumGeometry, TwistLimits, WheelDriveParams};
+use crate::drive::{TwistLimits, WheelDriveParams};
 use crate::fault::BlinkParams;
 use crate::levelling::LevellingParams;
+pub use crate::plant_values::PlantValues;
 use crate::rates::Rates;
-use crate::{UnitParams, VehicleParams};
 
 /// The PLC's 0–10 V throttle output reaches the VEC200's 0–5 V input through a ½ divider
 /// (thesis §7.3.1): the controller's full scale is this × the VEC200's full-throttle input.
@@ -238,159 +239,6 @@ pub struct ControlParams {
     /// Twist limits.
     #[param(group)]
     pub limits: TwistLimits,
-}
-
-/// The values the controller takes from the unit's hardware: one truth, the unit's own
-/// parameters (in SDU: the `unit.*`, `vehicle.*`, `drive.*`, `strut.oleo.*`, `oil.*`,
-/// `plunger.*`, `stepper.*` keys). The ranges declared here are what the controller's
-/// models need of the hardware; [`VehicleParams::validate`] holds a built parameter set to
-/// them, and the unit's own declarations of the same quantities are equal (a test in
-/// `sdu-config` walks both).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct PlantValues {
-    /// Mecanum geometry.
-    #[param(group, key = "")]
-    pub geometry: MecanumGeometry,
-    /// Top speed of the vehicle.
-    #[param(
-        default = 1.3,
-        unit = "m/s",
-        range = "(0, 10]",
-        source = "thesis Table 5.1"
-    )]
-    pub max_speed_m_s: f64,
-    /// Time from rest to top speed (the acceleration limit is their ratio).
-    #[param(
-        default = 2.0,
-        unit = "s",
-        range = "(0, 600]",
-        source = "thesis Table 5.1"
-    )]
-    pub accel_time_s: f64,
-    /// Gearbox ratio, motor turns per wheel turn.
-    #[param(
-        default = 20.0,
-        unit = "-",
-        range = "[0.01, 1000]",
-        source = "thesis App. R"
-    )]
-    pub gear_ratio: f64,
-    /// VEC200 throttle input at full throttle (the PLC's 0–10 V through the ½ divider).
-    #[param(
-        default = 5.0,
-        unit = "V",
-        range = "[0.05, 5]",
-        source = "thesis §7.3.1, App. Q"
-    )]
-    pub throttle_max_v: f64,
-    /// Strut stroke per wheel travel.
-    #[param(
-        default = 1.0,
-        unit = "-",
-        range = "[0.1, 10]",
-        source = "thesis §3.2.2; assumed"
-    )]
-    pub motion_ratio: f64,
-    /// Stroke at static load, the levelling target.
-    #[param(
-        default = 0.025,
-        unit = "m",
-        range = "(0, 0.2]",
-        source = "assumed: mid travel"
-    )]
-    pub static_stroke_m: f64,
-    /// Orifice and oil of the inverse strut model.
-    #[param(group, key = "")]
-    pub orifice: OrificeParams,
-    /// Lead-screw lead.
-    #[param(
-        default = 0.002,
-        unit = "m/rev",
-        range = "[1e-5, 0.1]",
-        source = "thesis App. M"
-    )]
-    pub lead_m: f64,
-    /// Stepper full steps per revolution.
-    #[param(
-        default = 200,
-        unit = "steps/rev",
-        range = "[1, 100000]",
-        source = "thesis App. N"
-    )]
-    pub steps_per_rev: u32,
-    /// Plunger travel.
-    #[param(
-        default = 0.0025,
-        unit = "m",
-        range = "[1e-5, 0.1]",
-        source = "SPEC §1; law assumed"
-    )]
-    pub travel_m: f64,
-    /// Highest step rate of the pulse generator.
-    #[param(
-        default = 2000.0,
-        unit = "steps/s",
-        range = "[1, 1e6]",
-        source = "assumed"
-    )]
-    pub max_rate_steps_per_s: f64,
-    /// Step-rate ramp.
-    #[param(
-        default = 20_000.0,
-        unit = "steps/s²",
-        range = "(0, 1e8]",
-        source = "assumed"
-    )]
-    pub accel_steps_per_s2: f64,
-}
-
-impl ControlParams {
-    /// The vehicle parameters: four identical units from these parameters and the unit's
-    /// hardware values. Check them with [`VehicleParams::validate`].
-    pub const fn vehicle_params(&self, plant: &PlantValues) -> VehicleParams {
-        let mut pl = self.plunger;
-        pl.lead_m = plant.lead_m;
-        pl.steps_per_rev = plant.steps_per_rev;
-        pl.travel_m = plant.travel_m;
-        pl.max_rate_steps_per_s = plant.max_rate_steps_per_s;
-        pl.accel_steps_per_s2 = plant.accel_steps_per_s2;
-        let mut hall = self.hall;
-        hall.gear_ratio = plant.gear_ratio;
-        let mut levelling = self.levelling;
-        levelling.target_stroke_m = plant.static_stroke_m;
-        let mut wheel = self.wheel;
-        wheel.throttle_full_scale_v = THROTTLE_DIVIDER * plant.throttle_max_v;
-        let mut limits = self.limits;
-        limits.max_speed_m_s = plant.max_speed_m_s;
-        limits.accel_m_s2 = plant.max_speed_m_s / plant.accel_time_s;
-        let unit = UnitParams {
-            rates: self.rates,
-            pot: self.pot,
-            accel: if self.accel.fitted {
-                Some(self.accel.sensor)
-            } else {
-                None
-            },
-            hall,
-            orifice: plant.orifice,
-            plunger: pl,
-            law: self.damping.damping_law(),
-            fail_safe_opening: self.damping.fail_safe_opening,
-            motion_ratio: plant.motion_ratio,
-            levelling,
-            wheel,
-            blink: self.blink,
-            stepper_alarm_samples: self.stepper_alarm_samples,
-        };
-        VehicleParams {
-            rates: self.rates,
-            geometry: plant.geometry,
-            limits,
-            command_timeout_s: self.command_timeout_s,
-            units: [unit; 4],
-        }
-    }
 }
 
 #[cfg(test)]

@@ -34,7 +34,7 @@ use sdu_params::Params;
 pub struct LevellingParams {
     /// Target stroke (ride height) \[m\]: 0.025, mid travel (`strut.oleo.static_stroke_m`,
     /// assumed). Range 0–0.05.
-    #[param(default = crate::config::PlantValues::THESIS.static_stroke_m, skip)]
+    #[param(default = crate::plant_values::PlantValues::THESIS.static_stroke_m, skip)]
     pub target_stroke_m: f64,
     /// Stroke low-pass time constant of the levelling.
     #[param(

@@ -31,6 +31,7 @@ pub mod drive;
 pub mod fault;
 pub mod filter;
 pub mod levelling;
+pub mod plant_values;
 pub mod rates;
 pub mod supervisor;
 pub mod unit;

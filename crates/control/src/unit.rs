@@ -12,7 +12,7 @@ use crate::conditioning::{
     AccelConditioner, AccelParams, BodyMotion, HallParams, PotConditioner, PotParams,
     StrokeEstimate, WheelSpeedEstimator,
 };
-use crate::config::{ControlParams, DampingConfig, PlantValues, THROTTLE_DIVIDER};
+use crate::config::{ControlParams, DampingConfig, THROTTLE_DIVIDER};
 use crate::damping::{
     DampingInputs, DampingLaw, DampingRequest, InverseStrut, OpeningCommand, OrificeParams,
     PlungerParams, Saturation, StepperDrive,
@@ -20,9 +20,9 @@ use crate::damping::{
 use crate::drive::{DriveMode, DriveOutput, WheelDriveParams, WheelSpeedController};
 use crate::fault::{BlinkDecoder, BlinkParams, FaultCode, FaultSet, Reaction};
 use crate::levelling::{Levelling, LevellingParams, ValveCommand};
+use crate::plant_values::PlantValues;
 use crate::rates::{LoopTimer, Rates, Schedule};
 use crate::supervisor::{SupervisorInputs, UnitState, next_state};
-use crate::vehicle::VehicleParams;
 use crate::{ConfigError, check_declared, check_leaf, check_range};
 use sdu_params::Schema;
 
@@ -64,11 +64,11 @@ pub struct UnitParams {
 impl UnitParams {
     /// The thesis unit with an accelerometer and on-off skyhook (eq. 3.8), the law the
     /// thesis chose for industrial use (§3.2.5).
-    pub const THESIS: Self = VehicleParams::THESIS.units[0];
+    pub const THESIS: Self = Self::from_control(&ControlParams::THESIS, &PlantValues::THESIS);
 
     /// Check ranges and consistency. The controller's own values are held to their declared
     /// ranges (the same the configuration applies, `crate::config`); the values it takes
-    /// from the hardware ([`crate::config::PlantValues`]) to what its models need.
+    /// from the hardware ([`crate::plant_values::PlantValues`]) to what its models need.
     pub fn validate(&self) -> Result<(), ConfigError> {
         check_declared("rates", &self.rates)?;
         let p = &self.pot;
@@ -167,6 +167,44 @@ impl UnitParams {
                 law("crossover_hz", l.crossover_hz)?;
                 check_coefficients(l.low_n_s_per_m, l.high_n_s_per_m)
             }
+        }
+    }
+}
+
+impl UnitParams {
+    /// One unit's parameters from the controller's parameters and the unit's hardware
+    /// values (no allocation: `const`). Check them with [`UnitParams::validate`].
+    pub const fn from_control(control: &ControlParams, plant: &PlantValues) -> Self {
+        let mut pl = control.plunger;
+        pl.lead_m = plant.lead_m;
+        pl.steps_per_rev = plant.steps_per_rev;
+        pl.travel_m = plant.travel_m;
+        pl.max_rate_steps_per_s = plant.max_rate_steps_per_s;
+        pl.accel_steps_per_s2 = plant.accel_steps_per_s2;
+        let mut hall = control.hall;
+        hall.gear_ratio = plant.gear_ratio;
+        let mut levelling = control.levelling;
+        levelling.target_stroke_m = plant.static_stroke_m;
+        let mut wheel = control.wheel;
+        wheel.throttle_full_scale_v = THROTTLE_DIVIDER * plant.throttle_max_v;
+        UnitParams {
+            rates: control.rates,
+            pot: control.pot,
+            accel: if control.accel.fitted {
+                Some(control.accel.sensor)
+            } else {
+                None
+            },
+            hall,
+            orifice: plant.orifice,
+            plunger: pl,
+            law: control.damping.damping_law(),
+            fail_safe_opening: control.damping.fail_safe_opening,
+            motion_ratio: plant.motion_ratio,
+            levelling,
+            wheel,
+            blink: control.blink,
+            stepper_alarm_samples: control.stepper_alarm_samples,
         }
     }
 }

@@ -10,11 +10,12 @@
 
 use sdu_hal::{UnitInputs, UnitOutputs};
 
-use crate::config::{ControlParams, PlantValues};
+use crate::config::ControlParams;
 use crate::drive::{
     MecanumGeometry, Odometry, Twist, TwistLimits, TwistRamp, clamp_twist, saturate_wheels,
 };
 use crate::fault::{FaultCode, FaultSet, Reaction};
+use crate::plant_values::PlantValues;
 use crate::rates::{LoopTimer, Rates};
 use crate::supervisor::UnitState;
 use crate::unit::{UnitController, UnitDemand, UnitParams};
@@ -41,7 +42,7 @@ pub struct VehicleParams {
 impl VehicleParams {
     /// The thesis vehicle: four identical thesis units, from the declared defaults
     /// ([`ControlParams::THESIS`] and [`PlantValues::THESIS`]).
-    pub const THESIS: Self = ControlParams::THESIS.vehicle_params(&PlantValues::THESIS);
+    pub const THESIS: Self = Self::from_control(&ControlParams::THESIS, &PlantValues::THESIS);
 
     /// Check ranges and consistency.
     pub fn validate(&self) -> Result<(), ConfigError> {
@@ -76,6 +77,24 @@ impl VehicleParams {
             }
         }
         Ok(())
+    }
+}
+
+impl VehicleParams {
+    /// The vehicle parameters: four identical units ([`UnitParams::from_control`]) from the
+    /// controller's parameters and the unit's hardware values (no allocation: `const`).
+    /// Check them with [`VehicleParams::validate`].
+    pub const fn from_control(control: &ControlParams, plant: &PlantValues) -> Self {
+        let mut limits = control.limits;
+        limits.max_speed_m_s = plant.max_speed_m_s;
+        limits.accel_m_s2 = plant.max_speed_m_s / plant.accel_time_s;
+        VehicleParams {
+            rates: control.rates,
+            geometry: plant.geometry,
+            limits,
+            command_timeout_s: control.command_timeout_s,
+            units: [UnitParams::from_control(control, plant); 4],
+        }
     }
 }
 

@@ -3,8 +3,6 @@
 //! caller can name the option it came from; the CLI prefixes `--param`, `--shard`, …) and
 //! of the sweep over the configuration ([`StudyError`]).
 
-use crate::MAX_RUNS;
-
 /// A sweep that cannot be set up or run.
 #[derive(Debug, thiserror::Error)]
 pub enum SweepError {
@@ -46,11 +44,14 @@ pub enum SweepError {
     /// A random sweep of no runs.
     #[error("a random sweep needs at least 1 run")]
     NoRandomRuns,
-    /// More than [`MAX_RUNS`] runs.
+    /// More than `max` runs (`crate::MAX_RUNS`).
     #[error(
-        "the sweep has more than {MAX_RUNS} runs; split it into smaller sweeps or sample it at random"
+        "the sweep has more than {max} runs; split it into smaller sweeps or sample it at random"
     )]
-    TooManyRuns,
+    TooManyRuns {
+        /// The most runs a sweep may have.
+        max: u64,
+    },
     /// The plan is empty or too large.
     #[error("{0}")]
     BadPlan(String),

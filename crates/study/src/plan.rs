@@ -243,13 +243,13 @@ impl Plan {
         for c in &self.categories {
             n = n
                 .checked_mul(c.values.len() as u64)
-                .ok_or(SweepError::TooManyRuns)?;
+                .ok_or(SweepError::TooManyRuns { max: MAX_RUNS })?;
         }
         n = n
             .checked_mul(self.numeric_len()?)
-            .ok_or(SweepError::TooManyRuns)?;
+            .ok_or(SweepError::TooManyRuns { max: MAX_RUNS })?;
         if n > MAX_RUNS {
-            return Err(SweepError::TooManyRuns);
+            return Err(SweepError::TooManyRuns { max: MAX_RUNS });
         }
         Ok(n)
     }
@@ -480,7 +480,10 @@ mod tests {
         big.params.push(parse_param("y=0..1:1048576").expect("y"));
         big.params.push(parse_param("z=0..1:2").expect("z"));
         let e = big.validate().expect_err("too many");
-        assert!(matches!(e, SweepError::TooManyRuns), "{e:?}");
+        assert!(
+            matches!(e, SweepError::TooManyRuns { max: MAX_RUNS }),
+            "{e:?}"
+        );
         assert!(!e.to_string().contains("--"), "{e}");
     }
 

@@ -25,7 +25,7 @@ use sdu_params::Params;
 use super::DampingRequest;
 
 /// Orifice and oil, as the twin's physical strut (thesis Table 4.7, SPEC §1). The ranges
-/// are what the inverse model needs of the hardware (`crate::config::PlantValues`).
+/// are what the inverse model needs of the hardware (`crate::plant_values::PlantValues`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct OrificeParams {

@@ -28,22 +28,22 @@ use sdu_params::Params;
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PlungerParams {
     /// Lead-screw lead \[m/rev\]: 0.002. Thesis App. M.
-    #[param(default = crate::config::PlantValues::THESIS.lead_m, skip)]
+    #[param(default = crate::plant_values::PlantValues::THESIS.lead_m, skip)]
     pub lead_m: f64,
     /// Full steps per revolution \[-\]: 200. Thesis App. N.
-    #[param(default = crate::config::PlantValues::THESIS.steps_per_rev, skip)]
+    #[param(default = crate::plant_values::PlantValues::THESIS.steps_per_rev, skip)]
     pub steps_per_rev: u32,
     /// Plunger travel from full to minimum area \[m\]: 0.0025. SPEC §1 (law assumed).
-    #[param(default = crate::config::PlantValues::THESIS.travel_m, skip)]
+    #[param(default = crate::plant_values::PlantValues::THESIS.travel_m, skip)]
     pub travel_m: f64,
     /// Maximum step rate \[steps/s\]: 2000. SPEC §1, assumed.
-    #[param(default = crate::config::PlantValues::THESIS.max_rate_steps_per_s, skip)]
+    #[param(default = crate::plant_values::PlantValues::THESIS.max_rate_steps_per_s, skip)]
     pub max_rate_steps_per_s: f64,
     /// Step-rate acceleration limit \[steps/s²\]: 20 000 (`stepper.accel_steps_per_s2`,
     /// assumed, the twin's pulse-generator ramp). Without a ramp, a jump from rest to the
     /// maximum rate in one 1 ms tick needs 0.094 N·m of rotor torque alone, more than the
     /// 0.083 N·m holding torque (App. N): the stepper stalls (found in the SIL).
-    #[param(default = crate::config::PlantValues::THESIS.accel_steps_per_s2, skip)]
+    #[param(default = crate::plant_values::PlantValues::THESIS.accel_steps_per_s2, skip)]
     pub accel_steps_per_s2: f64,
     /// Step rate the plunger stepper may jump to from rest (and back) in one tick.
     #[param(

@@ -81,7 +81,7 @@ pub const RL: usize = 2;
 pub const RR: usize = 3;
 
 /// Geometry of the mecanum base (the ranges: what the kinematics accept of the hardware,
-/// `crate::config::PlantValues`).
+/// `crate::plant_values::PlantValues`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, sdu_params::Params)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct MecanumGeometry {

@@ -15,11 +15,11 @@ use sdu_params::Params;
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TwistLimits {
     /// Maximum linear speed \[m/s\]: 1.3. Thesis Table 5.1 (`vehicle.max_speed_m_s`).
-    #[param(default = crate::config::PlantValues::THESIS.max_speed_m_s, skip)]
+    #[param(default = crate::plant_values::PlantValues::THESIS.max_speed_m_s, skip)]
     pub max_speed_m_s: f64,
     /// Linear acceleration limit \[m/s²\]: 0.65 = 1.3 m/s / 2 s. Thesis Table 5.1
     /// (`vehicle.accel_time_s`).
-    #[param(default = crate::config::PlantValues::THESIS.max_speed_m_s / crate::config::PlantValues::THESIS.accel_time_s, skip)]
+    #[param(default = crate::plant_values::PlantValues::THESIS.max_speed_m_s / crate::plant_values::PlantValues::THESIS.accel_time_s, skip)]
     pub accel_m_s2: f64,
     /// Linear deceleration of a controlled stop.
     #[param(

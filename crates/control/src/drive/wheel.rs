@@ -36,7 +36,7 @@ pub struct WheelDriveParams {
     pub max_wheel_speed_rad_s: f64,
     /// Throttle full scale at the PLC output \[V\]: 10 (the VEC200 sees 5 V through the ½
     /// divider). Thesis §7.3.1.
-    #[param(default = crate::config::THROTTLE_DIVIDER * crate::config::PlantValues::THESIS.throttle_max_v, skip)]
+    #[param(default = crate::config::THROTTLE_DIVIDER * crate::plant_values::PlantValues::THESIS.throttle_max_v, skip)]
     pub throttle_full_scale_v: f64,
     /// Wheel speed PI proportional gain, throttle fraction per rad/s.
     #[param(
