@@ -203,18 +203,27 @@ mod tests {
 
     #[test]
     fn a_claim_takes_exactly_the_criteria_tagged_with_its_objective() {
-        use sdu_sil::scenario::Relation;
+        use sdu_sil::scenario::{Relation, SourceKind};
         let tagged = Criterion::new(
             "a wheel keeps contact",
             Relation::Above,
             0.0,
             -1.0,
             "N",
+            SourceKind::ThesisObjective,
             "s",
         )
         .because("lifted")
         .objective(3);
-        let other = Criterion::new("comfort", Relation::AtMost, 1.0, 9.0, "m/s²", "s");
+        let other = Criterion::new(
+            "comfort",
+            Relation::AtMost,
+            1.0,
+            9.0,
+            "m/s²",
+            SourceKind::Assumed,
+            "s",
+        );
         let outcome = sdu_sil::ScenarioOutcome {
             scenario: "twist".into(),
             mode: "reduced",

@@ -22,10 +22,14 @@ pub fn summary(i: &Inputs<'_>) -> Section {
             Ok(o) => Block::Verdict {
                 pass: o.pass,
                 text: format!(
-                    "{}: {}/{} criteria hold — {}",
+                    "{}: {}/{} criteria hold{} — {}",
                     r.name.name(),
                     o.held(),
                     o.criteria.len(),
+                    match o.failures_text() {
+                        t if t.is_empty() => String::new(),
+                        t => format!(" ({t})"),
+                    },
                     r.name.summary()
                 ),
             },
@@ -59,6 +63,24 @@ pub fn summary(i: &Inputs<'_>) -> Section {
             pass: false,
             text: format!("five-concept comparison: could not be computed — {e}"),
         });
+    }
+    // The failures of every scenario that ran, counted by who set the bound: an assumed
+    // bound is ours, and a reader weighs it apart from the thesis's, a standard's or a
+    // datasheet's.
+    let failed = sdu_sil::scenario::failed_by_kind(
+        ran.iter()
+            .filter_map(|r| r.result.as_ref().ok())
+            .flat_map(|o| o.criteria.iter()),
+    );
+    if !failed.is_empty() {
+        let parts: Vec<String> = failed
+            .iter()
+            .map(|(k, n)| format!("{n} {}", k.label()))
+            .collect();
+        s = s.with_block(Block::Paragraph(format!(
+            "SIL criteria that fail, by who set the bound: {}.",
+            parts.join(", ")
+        )));
     }
     let overall = if totals.pass {
         format!("overall: all {} SIL scenarios pass", ran.len())
@@ -300,6 +322,7 @@ fn scenario(name: ScenarioName, o: &ScenarioOutcome) -> Section {
             "bound",
             "unit",
             "verdict",
+            "bound set by",
             "source",
             "why it fails",
         ]
@@ -315,6 +338,7 @@ fn scenario(name: ScenarioName, o: &ScenarioOutcome) -> Section {
                     Cell::num(c.bound_text()),
                     Cell::text(&c.unit),
                     Cell::pass(c.pass),
+                    Cell::text(c.source_kind.label()),
                     Cell::text(&c.source),
                     Cell::text(&c.why),
                 ]

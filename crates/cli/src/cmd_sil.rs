@@ -117,14 +117,20 @@ fn verdict(pass: bool) -> &'static str {
 /// Text rendering of one outcome.
 pub fn outcome_text(o: &ScenarioOutcome, summary: &str) -> String {
     let held = o.held();
+    let failures = o.failures_text();
     let mut s = format!(
-        "== {} ({}): {} — {held}/{} criteria hold\n   {summary}\n",
+        "== {} ({}): {} — {held}/{} criteria hold{}\n   {summary}\n",
         o.scenario,
         o.mode,
         verdict(o.pass),
-        o.criteria.len()
+        o.criteria.len(),
+        if failures.is_empty() {
+            String::new()
+        } else {
+            format!(" ({failures})")
+        }
     );
-    let rows: Vec<[String; 5]> = o
+    let rows: Vec<[String; 6]> = o
         .criteria
         .iter()
         .map(|c| {
@@ -134,11 +140,19 @@ pub fn outcome_text(o: &ScenarioOutcome, summary: &str) -> String {
                 c.bound_text(),
                 c.unit.clone(),
                 verdict(c.pass).to_string(),
+                c.source_kind.label().to_string(),
             ]
         })
         .collect();
-    let heads = ["criterion", "value", "bound", "unit", "verdict"];
-    let w: Vec<usize> = (0..5)
+    let heads = [
+        "criterion",
+        "value",
+        "bound",
+        "unit",
+        "verdict",
+        "bound set by",
+    ];
+    let w: Vec<usize> = (0..6)
         .map(|i| {
             rows.iter()
                 .map(|r| r[i].chars().count())
@@ -147,23 +161,25 @@ pub fn outcome_text(o: &ScenarioOutcome, summary: &str) -> String {
                 .max(heads[i].chars().count())
         })
         .collect();
-    let line = |v: [&str; 5]| -> String {
+    let line = |v: [&str; 6]| -> String {
         format!(
-            "  {:<w0$}  {:>w1$}  {:<w2$}  {:<w3$}  {}\n",
+            "  {:<w0$}  {:>w1$}  {:<w2$}  {:<w3$}  {:<w4$}  {}\n",
             v[0],
             v[1],
             v[2],
             v[3],
             v[4],
+            v[5],
             w0 = w[0],
             w1 = w[1],
             w2 = w[2],
-            w3 = w[3]
+            w3 = w[3],
+            w4 = w[4]
         )
     };
     s.push_str(&line(heads));
     for (r, c) in rows.iter().zip(&o.criteria) {
-        s.push_str(&line([&r[0], &r[1], &r[2], &r[3], &r[4]]));
+        s.push_str(&line([&r[0], &r[1], &r[2], &r[3], &r[4], &r[5]]));
         if !c.pass && !c.why.is_empty() {
             s.push_str(&format!("      why: {}\n", c.why));
         }

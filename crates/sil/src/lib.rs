@@ -29,7 +29,7 @@ pub mod vec200;
 pub use params::{PlantParams, SilParams};
 pub use plant::{Plant, PlantIo};
 pub use rig::{Navigation, Rig};
-pub use scenario::{Criterion, Mode, ScenarioName, ScenarioOutcome, World};
+pub use scenario::{Criterion, Mode, ScenarioName, ScenarioOutcome, SourceKind, World};
 pub use script::{Action, Scheduled};
 pub use setup::SilSetup;
 

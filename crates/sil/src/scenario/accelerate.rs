@@ -7,7 +7,7 @@ use sdu_control::drive::Twist;
 use sdu_sim::vehicle::{Floor, InitialConditions, Suspension};
 
 use super::common::{Ctx, Stat, T_START_S, drive_script};
-use super::{Criterion, Mode, RecordedRun, Relation, ScenarioOutcome};
+use super::{Criterion, Mode, RecordedRun, Relation, ScenarioOutcome, SourceKind};
 use crate::SilError;
 
 const HOLD_S: f64 = 2.0;
@@ -126,7 +126,8 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 0.95 * v,
                 max_until(&trace, T_START_S + accel_s + 0.5),
                 "m/s",
-                "95 % of the 1.3 m/s of thesis objective 4 (§2.4), Table 5.1",
+                SourceKind::ThesisObjective,
+            "95 % of the 1.3 m/s of thesis objective 4 (§2.4), Table 5.1",
             ).objective(4)
             .because(if v_cap < v {
                 format!(
@@ -149,6 +150,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 v_allowed,
                 speed.max,
                 "m/s",
+                SourceKind::ThesisObjective,
                 "control.limits.max_speed_m_s (thesis objective 4), or the wheel speed limit \
                  ω_max·r/(|cx| + |cy|) where lower: a maximum, not a target",
             )
@@ -168,6 +170,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 r.gearbox_rated_output_torque_n_m,
                 wheel_torque.abs_max(),
                 "N·m",
+                SourceKind::Datasheet,
                 "App. R rated output torque",
             )
             .objective(4)
@@ -180,6 +183,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 0.0,
                 limited_s,
                 "s",
+                SourceKind::Datasheet,
                 "HPM3000B curve, Table Q.1/Q.2: the demand stays inside it",
             )
             .objective(4)
@@ -192,6 +196,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 r.controller_rated_current_a,
                 current.max,
                 "A",
+                SourceKind::Datasheet,
                 "Table Q.3 rated current",
             )
             .objective(4)
@@ -204,6 +209,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 r.gearbox_input_speed_rpm,
                 motor_rpm.abs_max(),
                 "rpm",
+                SourceKind::Datasheet,
                 "App. R rated input speed",
             )
             .objective(4)
@@ -216,6 +222,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 0.0,
                 slip_s,
                 "s",
+                SourceKind::Assumed,
                 "no slip: traction below the friction limit μ·N (μ = 0.7)",
             )
             .objective(4)

@@ -8,7 +8,7 @@ use sdu_model::floor::FloorProfile;
 use sdu_sim::vehicle::{Floor, FloorFeature, InitialConditions, Suspension, VehicleEventKind};
 
 use super::common::{Ctx, Stat, T_START_S, drive_script, forward};
-use super::{Criterion, Mode, RecordedRun, Relation, ScenarioOutcome};
+use super::{Criterion, Mode, RecordedRun, Relation, ScenarioOutcome, SourceKind};
 use crate::SilError;
 
 /// Where the bump starts \[m\]: the front wheel reaches it 0.5 s after the ramp to 1.3 m/s
@@ -152,6 +152,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 0.0,
                 o.min_contact_n[i],
                 "N",
+                SourceKind::ThesisObjective,
                 "thesis objective 3 (§2.4): every wheel keeps contact",
             )
             .objective(3)
@@ -165,6 +166,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             ctx.ratings.valve_max_pressure_gauge_pa / 1e5,
             o.peak_gas_pa / 1e5,
             "bar",
+            SourceKind::Datasheet,
             "App. T: valve medium pressure 0–22 bar",
         )
         .objective(1)
@@ -177,6 +179,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             0.0,
             o.end_stops as f64,
             "-",
+            SourceKind::Assumed,
             "the bump is absorbed within the strut's travel (strut.oleo.stroke_max_m)",
         )
         .because("the strut runs out of travel"),
@@ -189,6 +192,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             0.0,
             o.accel_faults as f64,
             "-",
+            SourceKind::Specification,
             "SPEC §4.5: the sensors the damping law needs stay valid in normal driving",
         )
         .because(match a {
@@ -210,6 +214,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             r.corner_az.abs_max(),
             o.corner_az.abs_max(),
             "m/s²",
+            SourceKind::Assumed,
             "assumed requirement: a suspension must isolate the body better than the rigid vehicle on its compliant rollers",
         )
         .because("over this bump the oleo strut transmits more than the compliant rollers alone"),

@@ -7,7 +7,7 @@ use sdu_control::fault::{FaultCode, Reaction, Vec200Fault};
 use sdu_sim::vehicle::{Corner, Floor, InitialConditions, Suspension};
 
 use super::common::{Ctx, RunSummary, T_START_S, drive_script, forward, stopping};
-use super::{Criterion, Mode, RecordedRun, Relation, ScenarioOutcome};
+use super::{Criterion, Mode, RecordedRun, Relation, ScenarioOutcome, SourceKind};
 use crate::SilError;
 use crate::record::Trace;
 use crate::script::{Action, Scheduled};
@@ -184,6 +184,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             f64::from(c.units[0].pot.window_samples + 1) * dt,
             detect,
             "s",
+            SourceKind::Specification,
             "SPEC §4.5; control.pot.window_samples samples + 1 tick",
         )
         .objective(5)
@@ -196,6 +197,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             ramp_s + TRACKING_S,
             slow_s,
             "s",
+            SourceKind::Specification,
             "SPEC §4.5 degrade: speed limit control.limits.degraded_speed_m_s, reached at control.limits.stop_decel_m_s2 (+0.1 s tracking, assumed)",
         ).objective(5)
         .because("the vehicle did not slow to the degraded limit"),
@@ -207,6 +209,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             0.0,
             f64::from(r.fl_valve_openings),
             "-",
+            SourceKind::Specification,
             "SPEC §4.3/§4.5: no levelling on a unit without its height sensor",
         )
         .objective(5)
@@ -219,6 +222,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             0.0,
             fl_steps,
             "steps",
+            SourceKind::Specification,
             "SPEC §4.5 degrade: fail-safe damping on the faulty unit (control.damping.fail_safe_opening = 1)",
         ).objective(5)
         .because("the faulty unit's orifice did not go to its fail-safe opening"),
@@ -230,6 +234,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             0.0,
             r.min_contact_n,
             "N",
+            SourceKind::ThesisObjective,
             "thesis objective 3 (§2.4)",
         )
         .objective(3)
@@ -286,6 +291,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             detect_bound,
             detect,
             "s",
+            SourceKind::Specification,
             "docs/controller.md blink decoder: a code is confirmed by two agreeing bursts",
         )
         .objective(5)
@@ -298,6 +304,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             f64::from(Reaction::ImmediateStop as u8),
             f64::from(r.reaction_after as u8),
             "level",
+            SourceKind::Specification,
             "docs/controller.md Table: code 3 (phase short) → immediate stop",
         )
         .objective(5)
@@ -310,6 +317,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             LANE_M,
             r.max_lateral_driving_m,
             "m",
+            SourceKind::Assumed,
             "assumed lane tolerance ±0.1 m",
         ).objective(5)
         .because(format!(
@@ -346,6 +354,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             c.command_timeout_s + period + dt,
             detect,
             "s",
+            SourceKind::Specification,
             "control.command_timeout_s after the last command (sent every command period)",
         )
         .objective(5)
@@ -358,6 +367,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             f64::from(Reaction::ControlledStop as u8),
             f64::from(r.reaction_after as u8),
             "level",
+            SourceKind::Specification,
             "SPEC §4.5 / docs/controller.md: command timeout → controlled stop",
         )
         .objective(5)
@@ -370,6 +380,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             allowed_d,
             stop_d,
             "m",
+            SourceKind::Specification,
             "v·(timeout + command period + 0.1 s tracking) + v²/(2·stop deceleration)",
         )
         .objective(5)
@@ -404,6 +415,7 @@ fn check_immediate_stop(out: &mut ScenarioOutcome, name: &str, controlled_d: f64
             controlled_d,
             stop_d,
             "m",
+            SourceKind::Assumed,
             "assumed requirement: an immediate stop stops no longer than a controlled stop (v²/2a at control.limits.stop_decel_m_s2)",
         )
         .objective(5)

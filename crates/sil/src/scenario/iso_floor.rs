@@ -11,7 +11,7 @@ use sdu_sim::iso8608::RoughnessClass;
 use sdu_sim::vehicle::{Floor, FloorFeature, InitialConditions, Suspension};
 
 use super::common::{Ctx, T_START_S, drive_script, forward};
-use super::{Criterion, Mode, RecordedRun, Relation, ScenarioOutcome};
+use super::{Criterion, Mode, RecordedRun, Relation, ScenarioOutcome, SourceKind};
 use crate::SilError;
 
 /// Floor seeds of the left and right tracks (fixed: every law sees the same floor).
@@ -179,6 +179,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 COMFORT_M_S2,
                 *wk,
                 "m/s²",
+                SourceKind::Standard,
                 "ISO 2631-1 Annex C: < 0.315 m/s² not uncomfortable (applied to the load; assumed)",
             )
             .because("the body vibrates more than the comfort bound on a class B floor"),
@@ -190,6 +191,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 0.0,
                 *min_contact,
                 "N",
+                SourceKind::ThesisObjective,
                 "thesis objective 3 (§2.4)",
             )
             .objective(3)
@@ -202,6 +204,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 0.0,
                 *stalls as f64,
                 "-",
+                SourceKind::Datasheet,
                 "App. N: the BS1D200P10 must follow the law's plunger demand",
             )
             .because("the plunger stepper cannot follow this law's switching (bandwidth, load)"),
@@ -213,7 +216,8 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 10.0,
                 100.0 * lag,
                 "%",
-                "assumed requirement: the law gets the opening it asks for within 10 % of the plunger travel on average",
+                SourceKind::Assumed,
+            "assumed requirement: the law gets the opening it asks for within 10 % of the plunger travel on average",
             )
             .because("the stepper's rate and acceleration limits (full travel ≈ 0.18 s) are too slow for this law's switching: it spends its time travelling between the extremes"),
         );

@@ -10,7 +10,7 @@ use sdu_control::drive::Twist;
 use sdu_sim::vehicle::{Floor, FloorFeature, InitialConditions, Suspension, VehicleEventKind};
 
 use super::common::{Ctx, Stat, T_START_S};
-use super::{Criterion, Mode, RecordedRun, Relation, ScenarioOutcome};
+use super::{Criterion, Mode, RecordedRun, Relation, ScenarioOutcome, SourceKind};
 use crate::SilError;
 use crate::script::{Action, Scheduled};
 
@@ -172,6 +172,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             0.01 * d,
             o.0,
             "m",
+            SourceKind::Assumed,
             "assumed requirement: 1 % of the distance (the odometry accuracy asked of the twin, issue 6)",
         )
         .because("the vehicle drifts while driving sideways"),
@@ -183,6 +184,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             1.0,
             o.1.to_degrees(),
             "°",
+            SourceKind::Assumed,
             "assumed requirement: 1° (≈ 17 mm at the 1 m half-length of the vehicle)",
         )
         .because("the vehicle yaws while driving sideways"),
@@ -194,6 +196,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             0.99 * d,
             o.2,
             "m",
+            SourceKind::Assumed,
             "1 % of the commanded distance",
         )
         .because("the wheels slip: the vehicle falls short"),

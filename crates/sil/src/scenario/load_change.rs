@@ -10,7 +10,7 @@ use sdu_control::fault::FaultCode;
 use sdu_sim::vehicle::{Floor, InitialConditions, Suspension, VehicleEventKind};
 
 use super::common::{Ctx, T_START_S};
-use super::{Criterion, Mode, RecordedRun, Relation, ScenarioOutcome};
+use super::{Criterion, Mode, RecordedRun, Relation, ScenarioOutcome, SourceKind};
 use crate::SilError;
 use crate::script::{Action, Scheduled};
 
@@ -150,7 +150,8 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 timeout,
                 settle_s,
                 "s",
-                "SPEC §4.3 levelling deadband and timeout (control.levelling.*)",
+                SourceKind::Specification,
+            "SPEC §4.3 levelling deadband and timeout (control.levelling.*)",
             ).objective(1)
             .because("levelling did not bring every corner back into its deadband"),
         );
@@ -161,6 +162,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 deadband * 1e3,
                 worst_final * 1e3,
                 "mm",
+                SourceKind::Specification,
                 "SPEC §4.3 levelling deadband",
             )
             .objective(1)
@@ -173,6 +175,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                 0.0,
                 if timeout_seen.is_some() { 1.0 } else { 0.0 },
                 "-",
+                SourceKind::Specification,
                 "SPEC §4.5: a levelling timeout means the correction failed",
             )
             .objective(1)

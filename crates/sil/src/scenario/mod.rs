@@ -219,6 +219,90 @@ impl Relation {
     }
 }
 
+/// Who set a criterion's bound: the thesis, a standard, a datasheet, SDU's specification of
+/// the controller, or SDU by assumption. Why typed: a summary that mixes them reads an
+/// assumed bound as if it were a requirement; with the kind, a reader (and the report) sees
+/// which failures are against the thesis's objectives or a component's rating, and which
+/// only against a bound of ours.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SourceKind {
+    /// One of the thesis's seven objectives (§2.4), or a bound derived from one.
+    ThesisObjective,
+    /// A standard, with its clause in the source text.
+    Standard,
+    /// A component's rating from its datasheet (the thesis's appendices, a catalogue).
+    Datasheet,
+    /// SDU's specification of the controller's behaviour (SPEC.md, docs/controller.md).
+    Specification,
+    /// A bound SDU assumed; the source text gives the reason.
+    Assumed,
+}
+
+impl SourceKind {
+    /// Every kind, in the order a summary lists them.
+    pub const ALL: [SourceKind; 5] = [
+        SourceKind::ThesisObjective,
+        SourceKind::Standard,
+        SourceKind::Datasheet,
+        SourceKind::Specification,
+        SourceKind::Assumed,
+    ];
+
+    /// The kind as JSON writes it.
+    pub const fn name(self) -> &'static str {
+        match self {
+            SourceKind::ThesisObjective => "thesis_objective",
+            SourceKind::Standard => "standard",
+            SourceKind::Datasheet => "datasheet",
+            SourceKind::Specification => "specification",
+            SourceKind::Assumed => "assumed",
+        }
+    }
+
+    /// The kind as a reader's label.
+    pub const fn label(self) -> &'static str {
+        match self {
+            SourceKind::ThesisObjective => "thesis objective",
+            SourceKind::Standard => "standard",
+            SourceKind::Datasheet => "datasheet rating",
+            SourceKind::Specification => "SDU specification",
+            SourceKind::Assumed => "assumed",
+        }
+    }
+}
+
+/// How many of `criteria` fail, per kind of source ([`SourceKind::ALL`]'s order; kinds with
+/// none left out).
+pub fn failed_by_kind<'a>(
+    criteria: impl IntoIterator<Item = &'a Criterion> + Clone,
+) -> Vec<(SourceKind, usize)> {
+    SourceKind::ALL
+        .iter()
+        .map(|&k| {
+            let n = criteria
+                .clone()
+                .into_iter()
+                .filter(|c| !c.pass && c.source_kind == k)
+                .count();
+            (k, n)
+        })
+        .filter(|(_, n)| *n > 0)
+        .collect()
+}
+
+/// Failures by kind as a phrase: `failing: 1 thesis objective, 2 assumed` (empty: none).
+pub fn failures_text(failed: &[(SourceKind, usize)]) -> String {
+    if failed.is_empty() {
+        return String::new();
+    }
+    let parts: Vec<String> = failed
+        .iter()
+        .map(|(k, n)| format!("{n} {}", k.label()))
+        .collect();
+    format!("failing: {}", parts.join(", "))
+}
+
 /// One pass/fail check.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Criterion {
@@ -236,6 +320,8 @@ pub struct Criterion {
     pub pass: bool,
     /// Where the bound comes from.
     pub source: String,
+    /// Who set the bound.
+    pub source_kind: SourceKind,
     /// Why it fails (empty when it passes).
     #[serde(skip_serializing_if = "String::is_empty")]
     pub why: String,
@@ -252,6 +338,7 @@ impl Criterion {
         bound: f64,
         value: f64,
         unit: &str,
+        source_kind: SourceKind,
         source: &str,
     ) -> Self {
         let pass = value.is_finite()
@@ -268,6 +355,7 @@ impl Criterion {
             unit: unit.to_string(),
             pass,
             source: source.to_string(),
+            source_kind,
             why: String::new(),
             objective: None,
         }
@@ -375,6 +463,28 @@ impl ScenarioOutcome {
         self.criteria.iter().filter(|c| c.pass).count()
     }
 
+    /// How many criteria fail, per kind of source ([`SourceKind::ALL`]'s order; kinds with
+    /// none left out).
+    pub fn failed_by_kind(&self) -> Vec<(SourceKind, usize)> {
+        failed_by_kind(&self.criteria)
+    }
+
+    /// It fails, and only on bounds SDU assumed (none of the thesis's, a standard's, a
+    /// datasheet's or the specification's).
+    pub fn fails_only_on_assumed(&self) -> bool {
+        let failed = self.failed_by_kind();
+        !failed.is_empty() && failed.iter().all(|(k, _)| *k == SourceKind::Assumed)
+    }
+
+    /// The failures by kind as a reader's phrase (`1 thesis objective, 2 assumed`), or empty
+    /// when every criterion holds; "only on assumed bounds" when that is so.
+    pub fn failures_text(&self) -> String {
+        if self.fails_only_on_assumed() {
+            return "fails only on assumed bounds".to_string();
+        }
+        failures_text(&self.failed_by_kind())
+    }
+
     fn metric(&mut self, key: &str, value: f64) {
         self.metrics.insert(key.to_string(), value);
     }
@@ -479,8 +589,52 @@ mod tests {
     }
 
     #[test]
+    fn failures_are_counted_by_who_set_the_bound_and_assumed_only_is_said() {
+        let c = |pass_value: f64, kind| {
+            Criterion::new("c", Relation::AtMost, 1.0, pass_value, "-", kind, "s")
+        };
+        let mut o = ScenarioOutcome {
+            scenario: "x".into(),
+            mode: "reduced",
+            pass: false,
+            criteria: vec![
+                c(2.0, SourceKind::Assumed),
+                c(0.0, SourceKind::ThesisObjective),
+                c(3.0, SourceKind::Assumed),
+            ],
+            metrics: Default::default(),
+            notes: vec![],
+            simulated_s: 0.0,
+            wall_s: 0.0,
+            real_time_factor: 0.0,
+            runs: vec![],
+        };
+        assert_eq!(o.failed_by_kind(), vec![(SourceKind::Assumed, 2)]);
+        assert!(o.fails_only_on_assumed());
+        assert_eq!(o.failures_text(), "fails only on assumed bounds");
+        o.criteria.push(c(5.0, SourceKind::Datasheet));
+        assert!(!o.fails_only_on_assumed());
+        assert_eq!(
+            o.failed_by_kind(),
+            vec![(SourceKind::Datasheet, 1), (SourceKind::Assumed, 2)]
+        );
+        assert_eq!(o.failures_text(), "failing: 1 datasheet rating, 2 assumed");
+        // Every criterion holding: nothing to say.
+        o.criteria.retain(|c| c.pass);
+        assert!(o.failures_text().is_empty() && !o.fails_only_on_assumed());
+    }
+
+    #[test]
     fn a_bound_prints_its_relation_and_number() {
-        let c = Criterion::new("comfort", Relation::AtMost, 22.0, 9.0, "m/s²", "s");
+        let c = Criterion::new(
+            "comfort",
+            Relation::AtMost,
+            22.0,
+            9.0,
+            "m/s²",
+            SourceKind::Assumed,
+            "s",
+        );
         assert_eq!(c.bound_text(), "≤ 22");
     }
 }

@@ -8,7 +8,7 @@
 use sdu_sim::vehicle::{Floor, FloorFeature, InitialConditions, Suspension, VehicleEventKind};
 
 use super::common::{Ctx, T_START_S, drive_script, forward};
-use super::{Criterion, Mode, RecordedRun, Relation, ScenarioOutcome};
+use super::{Criterion, Mode, RecordedRun, Relation, ScenarioOutcome, SourceKind};
 use crate::SilError;
 use crate::script::{Action, Scheduled};
 use sdu_control::drive::Twist;
@@ -137,6 +137,7 @@ fn check_contact(out: &mut ScenarioOutcome, case: &str, r: &Result1) {
             0.0,
             r.min_force(),
             "N",
+            SourceKind::ThesisObjective,
             "thesis objective 3 (§2.4)",
         )
         .objective(3)
@@ -149,6 +150,7 @@ fn check_contact(out: &mut ScenarioOutcome, case: &str, r: &Result1) {
             0.0,
             r.lost as f64,
             "-",
+            SourceKind::ThesisObjective,
             "thesis objective 3 (§2.4)",
         )
         .objective(3)
