@@ -507,14 +507,15 @@ fn parse_vehicle(
         w[corner.index()] = 1.0;
         (w, corner)
     };
-    match c.trim().to_ascii_lowercase().as_str() {
-        "all" => Ok(Some(([1.0; 4], Corner::Fl))),
-        "fl" => Ok(Some(pick(Corner::Fl))),
-        "fr" => Ok(Some(pick(Corner::Fr))),
-        "rl" => Ok(Some(pick(Corner::Rl))),
-        "rr" => Ok(Some(pick(Corner::Rr))),
-        _ => Err(Failure::input(anyhow!(
-            "--corner {c}: allowed fl, fr, rl, rr, all"
+    let name = c.trim().to_ascii_lowercase();
+    if name == "all" {
+        return Ok(Some(([1.0; 4], Corner::Fl)));
+    }
+    match Corner::ALL.into_iter().find(|k| k.name() == name) {
+        Some(k) => Ok(Some(pick(k))),
+        None => Err(Failure::input(anyhow!(
+            "--corner {c}: allowed {}, all",
+            Corner::ALL.map(Corner::name).join(", ")
         ))),
     }
 }
@@ -540,8 +541,13 @@ fn parse_floor(
         _ => None,
     }
     .ok_or_else(|| {
+        let letters: Vec<String> = sdu_sim::iso8608::RoughnessClass::ALL
+            .iter()
+            .map(|k| k.letter().to_string())
+            .collect();
         Failure::input(anyhow!(
-            "--floor-class {c}: allowed A, B, C, D, E, F, G, H (ISO 8608)"
+            "--floor-class {c}: allowed {} (ISO 8608)",
+            letters.join(", ")
         ))
     })?;
     let v = a.speed.unwrap_or(p.vehicle.max_speed_m_s);
