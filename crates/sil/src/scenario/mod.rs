@@ -99,7 +99,7 @@ impl ScenarioName {
                 "sideways over an uneven floor: heading and cross-track error, suspended against rigid (the VWSA problem)"
             }
             ScenarioName::IsoFloor => {
-                "ISO 8608 class B at 1.3 m/s: ISO 2631-1 Wk comfort, road holding, stepper stalls and plunger lag for each damping law"
+                "ISO 8608 class B at 1.3 m/s: ISO 2631-1 Wk comfort, road holding, stepper stalls and plunger lag for each damping law (a road standard: its band ends at 2.83 cycles/m, so nothing above 3.7 Hz is excited — not wheel hop, not the roller modes)"
             }
             ScenarioName::Faults => {
                 "pot wire break, motor-controller fault and lost commands while driving: detection, reaction, stopping distance"
@@ -622,6 +622,21 @@ mod tests {
         // Every criterion holding: nothing to say.
         o.criteria.retain(|c| c.pass);
         assert!(o.failures_text().is_empty() && !o.fails_only_on_assumed());
+    }
+
+    #[test]
+    fn the_iso_floor_summary_states_the_band_the_floor_excites() {
+        // 2.83 cycles/m (the synthesised band's end) at the thesis's 1.3 m/s.
+        let f_max_hz = sdu_sim::iso8608::DEFAULT_N_MAX_CYCLES_PER_M
+            * sdu_control::vehicle::VehicleParams::THESIS
+                .limits
+                .max_speed_m_s;
+        let text = ScenarioName::IsoFloor.summary();
+        assert!(
+            text.contains(&format!("{f_max_hz:.1} Hz")),
+            "{f_max_hz} Hz: {text}"
+        );
+        assert!(text.contains("2.83 cycles/m"), "{text}");
     }
 
     #[test]
