@@ -8,7 +8,7 @@
 //! window), far below the noise of the data this crate fits (`docs/identify.md`).
 
 use crate::programme::Kinematics;
-use nalgebra::{SMatrix, SVector};
+use nalgebra_lm::{SMatrix, SVector};
 
 /// Degree of the local polynomial (assumed: 4 — the first derivative of a symmetric
 /// degree-3 and degree-4 fit are the same, the second derivative then has an O(h²) bias).

@@ -40,7 +40,7 @@ use crate::derivative::{MIN_WINDOW, Sampled, kinematics};
 use crate::programme::Kinematics;
 use crate::twin::{TwinError, simulate};
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationReason};
-use nalgebra::{DMatrix, DVector, Dyn, Owned};
+use nalgebra_lm::{DMatrix, DVector, Dyn, Owned};
 use sdu_config::{Config, Kind, SweepKeys};
 use sdu_sim::concept::StrutModel;
 use sdu_sim::{Concept, Form};
