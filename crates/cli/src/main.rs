@@ -30,13 +30,14 @@ mod cmd_simulate;
 mod cmd_strut;
 mod cmd_sweep;
 mod compare_args;
+mod help_text;
 mod message;
 mod owned;
 mod plots;
 mod sil_run;
 mod sweep_out;
 
-use clap::{Args, Parser, Subcommand, ValueEnum};
+use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -200,7 +201,12 @@ pub fn load_config(g: &GlobalOpts) -> Result<sdu_config::Config, Failure> {
 }
 
 fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    // The doc comments' escapes for rustdoc (`\[s\]`) removed from the help (help_text.rs).
+    let mut cmd = help_text::unescaped(Cli::command());
+    let parsed = cmd
+        .try_get_matches_from_mut(std::env::args_os())
+        .and_then(|mut m| Cli::from_arg_matches_mut(&mut m).map_err(|e| e.format(&mut cmd)));
+    let cli = match parsed {
         Ok(c) => c,
         Err(e) => {
             if !e.use_stderr() {

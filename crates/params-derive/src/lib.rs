@@ -59,6 +59,17 @@ struct FieldAttrs {
     skip: bool,
 }
 
+/// A doc comment as people read it. Doc comments write a unit's brackets and a placeholder's
+/// angle brackets escaped, `\[m\]` and `\<name\>`, so that rustdoc reads no link or tag
+/// (scripts/fix-doc-brackets.py); rustdoc renders them plain, and so does the schema (`sdu config
+/// schema`, `config show`).
+fn unescape_doc(line: &str) -> String {
+    line.replace("\\[", "[")
+        .replace("\\]", "]")
+        .replace("\\<", "<")
+        .replace("\\>", ">")
+}
+
 fn doc_of(attrs: &[syn::Attribute]) -> String {
     let mut parts = Vec::new();
     for a in attrs {
@@ -74,7 +85,7 @@ fn doc_of(attrs: &[syn::Attribute]) -> String {
             let line = s.value();
             let line = line.trim();
             if !line.is_empty() {
-                parts.push(line.to_string());
+                parts.push(unescape_doc(line));
             }
         }
     }
