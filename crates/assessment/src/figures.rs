@@ -318,7 +318,7 @@ pub fn compare_figures(runs: &[RunResult]) -> Result<Vec<(String, String)>, Figu
 /// Corner column prefixes and labels, in the wheel order FL, FR, RL, RR.
 const CORNERS: [(&str, &str); 4] = [("fl", "FL"), ("fr", "FR"), ("rl", "RL"), ("rr", "RR")];
 
-/// Height of one panel of the stack [px].
+/// Height of one panel of the stack \[px\].
 const PANEL_HEIGHT_PX: u32 = 300;
 
 struct Figure<'a> {

@@ -9,7 +9,7 @@ use anyhow::anyhow;
 use clap::Args;
 use sdu_identify::{BenchSpec, DropTest, Noise, Programme};
 
-/// Record length after the release of a drop when `--duration` is not given [s] (assumed:
+/// Record length after the release of a drop when `--duration` is not given \[s\] (assumed:
 /// 2 s, the oleo under the unit's load settles within about 1 s of a 20 mm drop).
 const DEFAULT_DROP_DURATION_S: f64 = 2.0;
 use std::path::PathBuf;
@@ -50,20 +50,20 @@ pub struct BenchTestArgs {
     /// `0.005m` [default: 5mm].
     #[arg(long)]
     pub amplitude: Option<String>,
-    /// Sine: frequencies [Hz], played in order, e.g. `0.5,1,2`.
+    /// Sine: frequencies \[Hz\], played in order, e.g. `0.5,1,2`.
     #[arg(long, value_delimiter = ',', value_name = "HZ")]
     pub frequency: Vec<f64>,
-    /// Sine: a linear sweep `F0..F1` [Hz] over `--duration` instead of a frequency list.
+    /// Sine: a linear sweep `F0..F1` \[Hz\] over `--duration` instead of a frequency list.
     #[arg(long, value_name = "F0..F1")]
     pub sweep: Option<String>,
-    /// Sweep duration [s]; drop: the record after the release [s] (default 2).
+    /// Sweep duration \[s\]; drop: the record after the release \[s\] (default 2).
     #[arg(long, value_name = "S")]
     pub duration: Option<f64>,
     /// Drop: free fall before contact, with its unit: `20mm` or `0.02m`, 0 ..= 1 m
     /// [default: 20mm].
     #[arg(long, value_name = "LENGTH")]
     pub drop_height: Option<String>,
-    /// Drop: the dropped mass [kg], above 0, at most 1000 [default: unit.sprung_mass_kg].
+    /// Drop: the dropped mass \[kg\], above 0, at most 1000 [default: unit.sprung_mass_kg].
     #[arg(long, value_name = "KG")]
     pub drop_mass: Option<f64>,
     /// Triangle: stroke speeds [m/s], played in order, e.g. `0.01,0.05`.
@@ -72,16 +72,16 @@ pub struct BenchTestArgs {
     /// Cycles per frequency (sine, ≥ 3; default 4) or per speed (triangle, ≥ 1; default 2).
     #[arg(long)]
     pub cycles: Option<u32>,
-    /// Sample rate [Hz].
+    /// Sample rate \[Hz\].
     #[arg(long, default_value_t = 1000.0)]
     pub sample_rate_hz: f64,
-    /// Force sensor noise, standard deviation [N] (Gaussian).
+    /// Force sensor noise, standard deviation \[N\] (Gaussian).
     #[arg(long, default_value_t = 0.0)]
     pub force_noise_n: f64,
-    /// Pressure sensor noise, standard deviation [Pa] (Gaussian).
+    /// Pressure sensor noise, standard deviation \[Pa\] (Gaussian).
     #[arg(long, default_value_t = 0.0)]
     pub pressure_noise_pa: f64,
-    /// Stroke sensor noise, standard deviation [m] (Gaussian).
+    /// Stroke sensor noise, standard deviation \[m\] (Gaussian).
     #[arg(long, default_value_t = 0.0)]
     pub stroke_noise_m: f64,
     /// Seed of the noise (ChaCha8).

@@ -15,7 +15,7 @@ use sdu_frequency::{Linear, log_frequencies};
 use std::io::Write;
 use std::path::PathBuf;
 
-/// The band the grid may span [Hz] (assumed: well below the slowest and above the fastest
+/// The band the grid may span \[Hz\] (assumed: well below the slowest and above the fastest
 /// mode a unit has; the linear model itself has no limit).
 const F_RANGE_HZ: (f64, f64) = (1e-3, 1e4);
 
@@ -59,10 +59,10 @@ pub struct FrequencyArgs {
     /// `all`: the same floor under all four in phase, the outputs at FL.
     #[arg(long, value_name = "CORNER")]
     pub corner: Option<String>,
-    /// Lowest frequency [Hz].
+    /// Lowest frequency \[Hz\].
     #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
     pub f_min: f64,
-    /// Highest frequency [Hz].
+    /// Highest frequency \[Hz\].
     #[arg(long, default_value_t = 50.0, allow_negative_numbers = true)]
     pub f_max: f64,
     /// Grid points, logarithmically spaced, both ends included.

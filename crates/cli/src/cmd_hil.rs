@@ -66,7 +66,7 @@ pub struct ServeArgs {
     /// Seed of the sensor noise.
     #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     pub seed: u64,
-    /// Stop after this long [s] (default: the scenario's duration; without one, until a signal).
+    /// Stop after this long \[s\] (default: the scenario's duration; without one, until a signal).
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub duration: Option<f64>,
     /// Write the ground truth (CSV, units in the names) here while running.
@@ -84,7 +84,7 @@ pub struct ServeArgs {
     /// not by the wall clock.
     #[arg(long)]
     pub lockstep: bool,
-    /// The controller's tick rate in lock step [Hz] (as `sdu run --rate-hz`).
+    /// The controller's tick rate in lock step \[Hz\] (as `sdu run --rate-hz`).
     #[arg(
         long,
         value_name = "HZ",

@@ -14,7 +14,7 @@ use sdu_identify::fit::{DEFAULT_WINDOW, FitReport};
 use sdu_identify::{FitError, FitSpec};
 use std::path::PathBuf;
 
-/// Largest bench CSV read [bytes] (assumed: 512 MiB, ~10⁷ rows of four columns).
+/// Largest bench CSV read \[bytes\] (assumed: 512 MiB, ~10⁷ rows of four columns).
 const MAX_DATA_BYTES: u64 = 512 << 20;
 
 #[derive(Args, Debug)]

@@ -67,7 +67,7 @@ Examples:
         /// Output format: text or json (csv and markdown are the map's: they are refused).
         #[arg(long, value_enum, default_value_t = MapFormat::Text)]
         format: MapFormat,
-        /// The connect and each request fail after this long [s]: (0, 60].
+        /// The connect and each request fail after this long \[s\]: (0, 60].
         #[arg(
             long,
             value_name = "S",
@@ -196,7 +196,7 @@ pub struct ForceArgs {
     /// The output (the map's point name).
     #[arg(long, value_enum)]
     pub output: ForceOutput,
-    /// How long to hold a line [s]: (0, 60] (a trailing `s` is allowed: 0.2s).
+    /// How long to hold a line \[s\]: (0, 60] (a trailing `s` is allowed: 0.2s).
     #[arg(long = "for", value_name = "S", value_parser = parse_seconds, allow_negative_numbers = true)]
     pub for_s: Option<f64>,
     /// The line's state while forced (default on).
@@ -214,7 +214,7 @@ pub struct ForceArgs {
     /// Confirm that you are at the vehicle, it is secured, and the hardware may move.
     #[arg(long)]
     pub i_am_at_the_vehicle: bool,
-    /// The connect and each request fail after this long [s]: (0, 60].
+    /// The connect and each request fail after this long \[s\]: (0, 60].
     #[arg(
         long,
         value_name = "S",

@@ -14,7 +14,7 @@ use std::net::SocketAddr;
 use std::path::PathBuf;
 use std::time::Duration;
 
-/// The longest `--duration` [s]: 1e10 s, 317 years (the loop counts its deadlines in
+/// The longest `--duration` \[s\]: 1e10 s, 317 years (the loop counts its deadlines in
 /// nanoseconds, 584 years; anything longer is "until stopped", which is the default).
 const MAX_DURATION_S: f64 = 1e10;
 
@@ -188,7 +188,7 @@ pub struct RunArgs {
     /// The PLC: modbus://HOST:PORT.
     #[arg(long, value_name = "URL")]
     pub io: String,
-    /// Controller tick rate [Hz]: a multiple of 100 Hz; 100 Hz is what an S7-1200's Modbus
+    /// Controller tick rate \[Hz\]: a multiple of 100 Hz; 100 Hz is what an S7-1200's Modbus
     /// server sustains (the SIL scenarios pass at 100 Hz, docs/io.md).
     #[arg(
         long,
@@ -197,7 +197,7 @@ pub struct RunArgs {
         allow_negative_numbers = true
     )]
     pub rate_hz: f64,
-    /// Exchange with the PLC at this rate [Hz] (default: every tick): the tick rate over a
+    /// Exchange with the PLC at this rate \[Hz\] (default: every tick): the tick rate over a
     /// whole number, for a PLC that cannot answer a read and a write within one tick; the
     /// controller keeps its rates.
     #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
@@ -219,7 +219,7 @@ pub struct RunArgs {
     /// A loopback UDP address taking JSON twists.
     #[arg(long, value_name = "ADDR")]
     pub udp: Option<SocketAddr>,
-    /// Stop after this long [s] (default: until SIGINT/SIGTERM).
+    /// Stop after this long \[s\] (default: until SIGINT/SIGTERM).
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub duration: Option<f64>,
     /// Record every tick (inputs, command, outputs) to this MCAP file; `sdu replay FILE`.
@@ -234,7 +234,7 @@ pub struct RunArgs {
     /// The run's log on stderr: text or json (one JSON object per line).
     #[arg(long, value_enum, default_value_t = LogFormat::Text, value_name = "FORMAT")]
     pub log_format: LogFormat,
-    /// In lock step, the link's wall-clock timeout [s] (a guard against a dead peer).
+    /// In lock step, the link's wall-clock timeout \[s\] (a guard against a dead peer).
     #[arg(
         long,
         value_name = "S",

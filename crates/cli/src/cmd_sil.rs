@@ -76,7 +76,7 @@ pub struct SilArgs {
     #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     pub seed: u64,
     /// Record every tick of every run (the controller's inputs, command, outputs) to
-    /// DIR/<scenario>/run-<k>.mcap; `sdu replay FILE` replays one.
+    /// DIR/\<scenario\>/run-\<k\>.mcap; `sdu replay FILE` replays one.
     #[arg(long)]
     pub record: bool,
 }

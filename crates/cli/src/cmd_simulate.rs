@@ -22,16 +22,16 @@ pub struct SimulateArgs {
     /// Quarter-car frame: `1dof` (wheel follows the floor, thesis) or `2dof` (roller contact).
     #[arg(long, value_parser = parse_frame, default_value = "2dof")]
     pub frame: FrameKind,
-    /// Floor: bump[:H[:L]], step[:H[:RISE]], ramp[:H[:L]], sine[:A[:WAVELENGTH]], iso8608:A..H[:SEED], flat (metres).
+    /// Floor: bump\[:H\[:L\]\], step\[:H\[:RISE\]\], ramp\[:H\[:L\]\], sine\[:A\[:WAVELENGTH\]\], iso8608:A..H\[:SEED\], flat (metres).
     #[arg(long, value_parser = parse_road, default_value = "bump")]
     pub road: RoadArg,
     /// Travel speed [m/s]; default `vehicle.max_speed_m_s` (1.3 m/s).
     #[arg(long, allow_negative_numbers = true)]
     pub speed: Option<f64>,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     #[arg(long, default_value_t = 3.0, allow_negative_numbers = true)]
     pub duration: f64,
-    /// Output sample rate [Hz].
+    /// Output sample rate \[Hz\].
     #[arg(long, default_value_t = 10_000.0, allow_negative_numbers = true)]
     pub sample_rate: f64,
     /// Integrator relative tolerance.

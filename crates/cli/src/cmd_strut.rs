@@ -19,10 +19,10 @@ pub struct StaticArgs {
     /// Number of loads in the range.
     #[arg(long, default_value_t = 9, allow_negative_numbers = true)]
     pub points: usize,
-    /// Target ride height (absolute stroke from full extension) [m]; default `strut.oleo.static_stroke_m`.
+    /// Target ride height (absolute stroke from full extension) \[m\]; default `strut.oleo.static_stroke_m`.
     #[arg(long, allow_negative_numbers = true)]
     pub height: Option<f64>,
-    /// Gas charge [kg] to evaluate instead of the configured one (sized for
+    /// Gas charge \[kg\] to evaluate instead of the configured one (sized for
     /// `unit.sprung_mass_kg` at `strut.oleo.static_stroke_m`).
     #[arg(long, allow_negative_numbers = true)]
     pub gas_mass: Option<f64>,

@@ -24,10 +24,10 @@ pub struct CompareArgs {
     /// Travel speed [m/s]; default `vehicle.max_speed_m_s`.
     #[arg(long, allow_negative_numbers = true)]
     pub speed: Option<f64>,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     #[arg(long, default_value_t = 3.0, allow_negative_numbers = true)]
     pub duration: f64,
-    /// Sample rate [Hz].
+    /// Sample rate \[Hz\].
     #[arg(long, default_value_t = 10_000.0, allow_negative_numbers = true)]
     pub sample_rate: f64,
     /// Output directory: comparison.txt, comparison.md, comparison.json and overlay plots per form.

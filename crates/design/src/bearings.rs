@@ -33,7 +33,7 @@ use crate::inputs::{BearingRating, DesignInputs};
 use crate::report::Report;
 use crate::{DesignError, Method, r2};
 
-/// Loads on the two bearings [N] (the force the shaft applies), App. P axes.
+/// Loads on the two bearings \[N\] (the force the shaft applies), App. P axes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BearingLoads {
     /// Bearing A (x, y, z).
@@ -53,8 +53,8 @@ impl BearingLoads {
     }
 }
 
-/// Eq. P.3–P.8 for contact-point forces `f_drive`, `f_g`, `f_slip` [N], wheel radius
-/// `rad`, wheel plane at `d` from A, bearings `l` apart [m].
+/// Eq. P.3–P.8 for contact-point forces `f_drive`, `f_g`, `f_slip` \[N\], wheel radius
+/// `rad`, wheel plane at `d` from A, bearings `l` apart \[m\].
 pub fn loads(f_drive: f64, f_g: f64, f_slip: f64, rad: f64, d: f64, l: f64) -> BearingLoads {
     let bx = d * (-f_drive) / l;
     let by = (rad * f_slip - d * f_g) / l;
@@ -65,12 +65,12 @@ pub fn loads(f_drive: f64, f_g: f64, f_slip: f64, rad: f64, d: f64, l: f64) -> B
     }
 }
 
-/// SKF static equivalent load `P0 = 0.6·F_r + 0.5·F_a`, not less than `F_r` [N].
+/// SKF static equivalent load `P0 = 0.6·F_r + 0.5·F_a`, not less than `F_r` \[N\].
 pub fn static_equivalent(fr: f64, fa: f64) -> f64 {
     (0.6 * fr + 0.5 * fa).max(fr)
 }
 
-/// SKF equivalent dynamic load of a deep-groove (Y-) bearing, normal clearance [N].
+/// SKF equivalent dynamic load of a deep-groove (Y-) bearing, normal clearance \[N\].
 pub fn dynamic_equivalent(fr: f64, fa: f64, r: &BearingRating) -> f64 {
     // SKF table: f0·Fa/C0 → (e, Y), X = 0.56 when Fa/Fr > e.
     const T: [(f64, f64, f64); 9] = [
@@ -105,7 +105,7 @@ pub fn dynamic_equivalent(fr: f64, fa: f64, r: &BearingRating) -> f64 {
     }
 }
 
-/// L10 life in hours at `rpm` under equivalent load `p` [N].
+/// L10 life in hours at `rpm` under equivalent load `p` \[N\].
 pub fn l10_hours(r: &BearingRating, p: f64, rpm: f64) -> f64 {
     if p <= 0.0 || rpm <= 0.0 {
         return f64::INFINITY;
@@ -116,11 +116,11 @@ pub fn l10_hours(r: &BearingRating, p: f64, rpm: f64) -> f64 {
 /// The governing load case of one bearing.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Governing {
-    /// Radial load [N].
+    /// Radial load \[N\].
     pub radial_n: f64,
-    /// Axial load [N].
+    /// Axial load \[N\].
     pub axial_n: f64,
-    /// Static equivalent load [N].
+    /// Static equivalent load \[N\].
     pub p0_n: f64,
     /// Where it happens (`diagonal_accelerating.fr`).
     pub case: &'static str,
@@ -144,7 +144,7 @@ pub struct BearingResult {
     pub b_axial: Governing,
     /// Continuous (straight, constant speed) loads, for the L10 life.
     pub continuous: BearingLoads,
-    /// Wheel speed at constant speed [rpm].
+    /// Wheel speed at constant speed \[rpm\].
     pub continuous_rpm: f64,
 }
 

@@ -15,7 +15,7 @@ use crate::inputs::DesignInputs;
 use crate::report::Report;
 use crate::{DesignError, Method};
 
-/// Shaft lengths for `stroke_m` and the joint angle `max_deg` [m].
+/// Shaft lengths for `stroke_m` and the joint angle `max_deg` \[m\].
 pub fn lengths(stroke_m: f64, max_deg: f64, method: Method) -> (f64, f64, f64) {
     let max = max_deg.to_radians();
     let h = match method {
@@ -26,7 +26,7 @@ pub fn lengths(stroke_m: f64, max_deg: f64, method: Method) -> (f64, f64, f64) {
     (h, x, h - x)
 }
 
-/// Half the 45° maximum universal-joint angle (§5.2.3, ref. [38]).
+/// Half the 45° maximum universal-joint angle (§5.2.3, ref. \[38\]).
 pub const MAX_JOINT_ANGLE_DEG: f64 = 22.5;
 
 /// The `cv-joint` report.

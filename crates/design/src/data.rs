@@ -24,11 +24,11 @@ pub struct MotorCandidate {
     pub designation: String,
     /// Manufacturer.
     pub manufacturer: String,
-    /// Rated power [W].
+    /// Rated power \[W\].
     pub power_w: f64,
-    /// Rated voltage [V].
+    /// Rated voltage \[V\].
     pub voltage_v: f64,
-    /// Rated speed [rpm].
+    /// Rated speed \[rpm\].
     pub speed_rpm: f64,
     /// Rated torque [N·m].
     pub torque_n_m: f64,
@@ -49,17 +49,17 @@ pub struct MotorList {
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MotorPoint {
-    /// Supply voltage [V].
+    /// Supply voltage \[V\].
     pub voltage_v: f64,
-    /// Supply current [A].
+    /// Supply current \[A\].
     pub current_a: f64,
-    /// Electrical input power [W].
+    /// Electrical input power \[W\].
     pub power_in_w: f64,
     /// Shaft torque [N·m].
     pub torque_n_m: f64,
-    /// Speed [rpm].
+    /// Speed \[rpm\].
     pub speed_rpm: f64,
-    /// Mechanical output power [W].
+    /// Mechanical output power \[W\].
     pub power_out_w: f64,
     /// Efficiency [%].
     pub efficiency_pct: f64,
@@ -100,7 +100,7 @@ impl MotorTable {
         )
     }
     /// Electrical losses at shaft torque `torque_n_m` (input − output power of the test
-    /// point, linear in torque) [W]; below the lowest tested torque the lowest point's
+    /// point, linear in torque) \[W\]; below the lowest tested torque the lowest point's
     /// (the losses of a lightly loaded motor are mostly its no-load losses); `None` above
     /// the highest.
     pub fn loss_at_torque(&self, torque_n_m: f64) -> Option<f64> {
@@ -115,7 +115,7 @@ impl MotorTable {
             torque_n_m.max(lowest.torque_n_m),
         )
     }
-    /// Lowest and highest tested speed [rpm].
+    /// Lowest and highest tested speed \[rpm\].
     pub fn speed_range(&self) -> (f64, f64) {
         let lo = self
             .points
@@ -125,7 +125,7 @@ impl MotorTable {
         let hi = self.points.iter().map(|p| p.speed_rpm).fold(0.0, f64::max);
         (lo, hi)
     }
-    /// The test point with the largest torque: (torque [N·m], speed [rpm]).
+    /// The test point with the largest torque: (torque [N·m], speed \[rpm\]).
     pub fn peak_torque_point(&self) -> (f64, f64) {
         self.points
             .iter()

@@ -19,17 +19,17 @@ use crate::{DesignError, Method};
 /// Divider results.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Divider {
-    /// Series resistor [Ω].
+    /// Series resistor \[Ω\].
     pub r1_ohm: f64,
-    /// Nominal pot voltage [V].
+    /// Nominal pot voltage \[V\].
     pub v_out_v: f64,
-    /// Worst-case highest pot voltage [V].
+    /// Worst-case highest pot voltage \[V\].
     pub v_out_max_v: f64,
-    /// Worst-case lowest pot voltage [V].
+    /// Worst-case lowest pot voltage \[V\].
     pub v_out_min_v: f64,
-    /// Nominal pot dissipation [W].
+    /// Nominal pot dissipation \[W\].
     pub pot_power_w: f64,
-    /// Worst-case pot dissipation [W].
+    /// Worst-case pot dissipation \[W\].
     pub pot_power_max_w: f64,
 }
 

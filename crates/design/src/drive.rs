@@ -162,7 +162,7 @@ impl MotionState {
 /// Loads of one wheel in one state.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct WheelLoad {
-    /// Normal force [N].
+    /// Normal force \[N\].
     pub normal_n: f64,
     /// Whether the wheel is driven in this state.
     pub driving: bool,
@@ -173,15 +173,15 @@ pub struct WheelLoad {
     /// Torque at the motor shaft [N·m]: `torque/(i·η)` plus the rotor and gearbox inertia
     /// when accelerating (the thesis method: `torque/(i·η)`).
     pub motor_torque_n_m: f64,
-    /// Wheel speed at the end of the state (an accelerating state: its top speed) [rpm].
+    /// Wheel speed at the end of the state (an accelerating state: its top speed) \[rpm\].
     pub wheel_rpm: f64,
-    /// Horizontal radial force on the shaft, in the wheel plane [N].
+    /// Horizontal radial force on the shaft, in the wheel plane \[N\].
     pub drive_force_n: f64,
-    /// Axial force on the shaft [N].
+    /// Axial force on the shaft \[N\].
     pub thrust_n: f64,
-    /// Contact force friction must carry [N].
+    /// Contact force friction must carry \[N\].
     pub traction_n: f64,
-    /// Friction limit μ_s·N [N].
+    /// Friction limit μ_s·N \[N\].
     pub friction_limit_n: f64,
 }
 
@@ -192,19 +192,19 @@ pub struct StateResult {
     pub state: MotionState,
     /// `forward`, `lateral`, `diagonal` or `rotation`.
     pub direction: &'static str,
-    /// Speed of the driven wheels [rpm].
+    /// Speed of the driven wheels \[rpm\].
     pub wheel_rpm: f64,
     /// Torque of a driven wheel [N·m].
     pub wheel_torque_n_m: f64,
-    /// Horizontal radial shaft force of the reported wheel [N].
+    /// Horizontal radial shaft force of the reported wheel \[N\].
     pub radial_horizontal_n: f64,
-    /// Vertical radial shaft force of the reported wheel [N].
+    /// Vertical radial shaft force of the reported wheel \[N\].
     pub radial_vertical_n: f64,
-    /// Vector sum [N].
+    /// Vector sum \[N\].
     pub radial_n: f64,
-    /// Thrust [N].
+    /// Thrust \[N\].
     pub thrust_n: f64,
-    /// Duration [s]; `None` is continuous.
+    /// Duration \[s\]; `None` is continuous.
     pub duration_s: Option<f64>,
     /// Which wheel the shaft forces are reported for (the most loaded driven wheel).
     pub reported_wheel: usize,
@@ -213,7 +213,7 @@ pub struct StateResult {
 }
 
 impl StateResult {
-    /// Wheel power T·ω [W].
+    /// Wheel power T·ω \[W\].
     pub fn power_w(&self) -> f64 {
         self.wheel_torque_n_m * self.wheel_rpm * 2.0 * PI / 60.0
     }
@@ -250,11 +250,11 @@ impl DriveResult {
         }
         best
     }
-    /// Highest wheel speed of any state [rpm].
+    /// Highest wheel speed of any state \[rpm\].
     pub fn max_rpm(&self) -> f64 {
         self.states.iter().map(|s| s.wheel_rpm).fold(0.0, f64::max)
     }
-    /// Highest wheel power of any state [W].
+    /// Highest wheel power of any state \[W\].
     pub fn max_power_w(&self) -> f64 {
         self.states
             .iter()
@@ -477,7 +477,7 @@ fn finish(
     }
 }
 
-/// A driven wheel whose contact carries `in_plane` [N] in the wheel plane (and as much
+/// A driven wheel whose contact carries `in_plane` \[N\] in the wheel plane (and as much
 /// along the axle: 45° rollers) while spinning up at `alpha`.
 fn driven(
     v: &VehicleInputs,

@@ -33,27 +33,27 @@ pub struct Segment {
     pub constant: StateResult,
     /// The accelerating case (also the braking ramp).
     pub ramp: StateResult,
-    /// Time at full speed [s].
+    /// Time at full speed \[s\].
     pub constant_s: f64,
-    /// One ramp's time [s] (there are two: accelerating and braking).
+    /// One ramp's time \[s\] (there are two: accelerating and braking).
     pub ramp_s: f64,
 }
 
 /// The figures of the duty cycle.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Duty {
-    /// The whole mission [s].
+    /// The whole mission \[s\].
     pub cycle_s: f64,
-    /// The largest mean gearbox input (motor shaft) power of any wheel [W].
+    /// The largest mean gearbox input (motor shaft) power of any wheel \[W\].
     pub mean_input_power_w: f64,
     /// Its wheel (FL, FR, RL, RR = 0..4).
     pub power_wheel: usize,
-    /// The largest RMS supply current of any wheel's motor [A]; `None` when a torque lies
+    /// The largest RMS supply current of any wheel's motor \[A\]; `None` when a torque lies
     /// above the motor table.
     pub rms_current_a: Option<f64>,
     /// Its wheel.
     pub current_wheel: usize,
-    /// The highest motor speed in the mission [rpm].
+    /// The highest motor speed in the mission \[rpm\].
     pub max_motor_rpm: f64,
 }
 

@@ -30,9 +30,9 @@ use core::f64::consts::PI;
 pub struct DesignPoint {
     /// Wheel torque [N·m].
     pub wheel_torque_n_m: f64,
-    /// Wheel speed [rpm].
+    /// Wheel speed \[rpm\].
     pub wheel_rpm: f64,
-    /// Wheel power [W].
+    /// Wheel power \[W\].
     pub wheel_power_w: f64,
 }
 
@@ -215,11 +215,11 @@ const TABLE_7_5: [(&str, f64, f64, f64, f64); 5] = [
 pub struct Pairing {
     /// Chosen ratio, or `None` when no standard ratio works.
     pub ratio: Option<f64>,
-    /// Gearbox output speed [rpm].
+    /// Gearbox output speed \[rpm\].
     pub output_rpm: f64,
     /// Gearbox output torque [N·m].
     pub output_torque_n_m: f64,
-    /// Rated power minus required power [W].
+    /// Rated power minus required power \[W\].
     pub unused_power_w: f64,
 }
 

@@ -2,8 +2,8 @@
 //! (thesis §5.4.1, Table 5.8, App. K).
 //!
 //! ## `thesis` method (eq. K.1–K.7)
-//! - `q = V_m·n_m/1000` [l/min] (V_m in cc), `p = 2π·T/V_m·[(1 − e) + 1]` [bar],
-//!   `V_p = 1000·q/n_p` [cc], `T_p = (p + p_loss)·V_p/(2π)`, `P_pump = T_p·ω_p`,
+//! - `q = V_m·n_m/1000` [l/min] (V_m in cc), `p = 2π·T/V_m·[(1 − e) + 1]` \[bar\],
+//!   `V_p = 1000·q/n_p` \[cc\], `T_p = (p + p_loss)·V_p/(2π)`, `P_pump = T_p·ω_p`,
 //!   `P_motor = T·ω_m`, `P_lost = P_pump − P_motor`; with the design point as printed
 //!   (146.91 N·m, 130.67 rpm), e = 0.7, p_loss = 5 bar, 89 cc, 3000 rpm.
 //! - Eq. K.4 as printed has a factor 1000 where bar·cc → N·m needs 10⁵·10⁻⁶ = 0.1;
@@ -24,19 +24,19 @@ use core::f64::consts::PI;
 pub struct Coupling {
     /// Flow [m³/s].
     pub flow_m3_s: f64,
-    /// Working pressure [Pa].
+    /// Working pressure \[Pa\].
     pub pressure_pa: f64,
     /// Pump displacement [m³/rev].
     pub pump_displacement_m3: f64,
     /// Pump (= electric motor) torque [N·m].
     pub pump_torque_n_m: f64,
-    /// Pump input power [W].
+    /// Pump input power \[W\].
     pub pump_power_w: f64,
-    /// Hydraulic motor output power [W].
+    /// Hydraulic motor output power \[W\].
     pub motor_power_w: f64,
 }
 
-/// Size the coupling for wheel torque `t` [N·m] at `n` [rpm].
+/// Size the coupling for wheel torque `t` [N·m] at `n` \[rpm\].
 pub fn coupling(inp: &DesignInputs, t: f64, n: f64, method: Method) -> Coupling {
     let h = &inp.hydraulic;
     let vm = h.motor_displacement_m3;

@@ -21,28 +21,28 @@ use sdu_params::Params;
 /// The vehicle and its wheels.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct VehicleInputs {
-    /// `vehicle.mass_kg`: total mass incl. payload [kg].
+    /// `vehicle.mass_kg`: total mass incl. payload \[kg\].
     #[param(skip)]
     pub mass_kg: f64,
     /// `vehicle.max_speed_m_s`: travel speed [m/s] (0 allowed in the library: at rest).
     #[param(skip)]
     pub max_speed_m_s: f64,
-    /// `vehicle.accel_time_s`: time 0 → max speed [s].
+    /// `vehicle.accel_time_s`: time 0 → max speed \[s\].
     #[param(skip)]
     pub accel_time_s: f64,
-    /// `vehicle.wheelbase_m` [m].
+    /// `vehicle.wheelbase_m` \[m\].
     #[param(skip)]
     pub wheelbase_m: f64,
-    /// `vehicle.track_m` [m].
+    /// `vehicle.track_m` \[m\].
     #[param(skip)]
     pub track_m: f64,
-    /// `vehicle.cg_height_m` [m].
+    /// `vehicle.cg_height_m` \[m\].
     #[param(skip)]
     pub cg_height_m: f64,
     /// `unit.gravity_m_s2` [m/s²] (the thesis uses 9.8).
     #[param(skip)]
     pub gravity_m_s2: f64,
-    /// `unit.wheel_radius_m` [m].
+    /// `unit.wheel_radius_m` \[m\].
     #[param(skip)]
     pub wheel_radius_m: f64,
     /// `unit.rolling_friction` [-].
@@ -151,7 +151,7 @@ pub struct GearboxInputs {
 /// Motor and controller ratings beyond the motor table.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct MotorInputs {
-    /// `drive.motor.voltage_v` [V].
+    /// `drive.motor.voltage_v` \[V\].
     #[param(skip)]
     pub voltage_v: f64,
     /// Motor controller rated current (design checks).
@@ -297,7 +297,7 @@ pub struct DividerInputs {
     /// Stroke-pot rated dissipation.
     #[param(unit = "W", range = "(0, 10000]", source = "thesis App. S")]
     pub pot_rated_dissipation_w: f64,
-    /// `pot.travel_m`: electrical travel of the pot [m].
+    /// `pot.travel_m`: electrical travel of the pot \[m\].
     #[param(skip)]
     pub pot_travel_m: f64,
 }

@@ -209,10 +209,10 @@ pub enum DesignError {
 /// Values computed outside this crate that some calculations use.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct External {
-    /// Peak gas (valve-side) pressure of the oleo strut over the thesis bump, gauge [Pa],
+    /// Peak gas (valve-side) pressure of the oleo strut over the thesis bump, gauge \[Pa\],
     /// from a physical-form simulation (`sdu_assessment::design` runs it for `checks`).
     pub strut_peak_gas_pressure_gauge_pa: Option<f64>,
-    /// Peak oil (load-chamber) pressure from the same run, gauge [Pa].
+    /// Peak oil (load-chamber) pressure from the same run, gauge \[Pa\].
     pub strut_peak_oil_pressure_gauge_pa: Option<f64>,
 }
 

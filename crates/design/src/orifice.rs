@@ -26,7 +26,7 @@ use crate::{DesignError, Method};
 use core::f64::consts::PI;
 use sdu_model::strut::OleoPhysical;
 
-/// The oleo strut with orifice radius `r` [m], fully open.
+/// The oleo strut with orifice radius `r` \[m\], fully open.
 fn strut(inp: &DesignInputs, r: f64) -> OleoPhysical {
     let mut p = inp.unit.oleo;
     p.orifice_radius_m = r;
@@ -46,7 +46,7 @@ pub fn gas_rate_n_per_m(inp: &DesignInputs) -> f64 {
     (s.gas_pressure_abs_pa(h) - s.gas_pressure_abs_pa(-h)) / (2.0 * h) * s.areas.piston_m2
 }
 
-/// Damping ratio at stroke velocity `v` [m/s] with orifice radius `r` [m].
+/// Damping ratio at stroke velocity `v` [m/s] with orifice radius `r` \[m\].
 pub fn damping_ratio(inp: &DesignInputs, r: f64, v: f64) -> f64 {
     let s = strut(inp, r);
     let c = s.orifice.force_n(v) / v;
@@ -54,7 +54,7 @@ pub fn damping_ratio(inp: &DesignInputs, r: f64, v: f64) -> f64 {
     c * inp.unit.motion_ratio / (2.0 * (k * inp.unit.sprung_mass_kg).sqrt())
 }
 
-/// Orifice radius [m] giving damping ratio `zeta` at velocity `v` (bisection; ζ falls
+/// Orifice radius \[m\] giving damping ratio `zeta` at velocity `v` (bisection; ζ falls
 /// monotonically with the radius; the orifice plate closes the inner cylinder, so its radius
 /// stays below `inner_radius_m`).
 pub fn radius_for(inp: &DesignInputs, zeta: f64, v: f64) -> f64 {

@@ -26,11 +26,11 @@ use sdu_model::strut::OleoAreas;
 /// Stepper demand.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepperDemand {
-    /// Axial plunger load [N].
+    /// Axial plunger load \[N\].
     pub load_n: f64,
     /// Motor torque the method asks for [N·m].
     pub torque_n_m: f64,
-    /// Gas pressure on the rod (physical), gauge [Pa].
+    /// Gas pressure on the rod (physical), gauge \[Pa\].
     pub gas_pressure_gauge_pa: f64,
 }
 

@@ -11,7 +11,7 @@
 use std::io::Read;
 use std::path::Path;
 
-/// The largest text input (configuration, design data, command script) [bytes]: 1 MiB,
+/// The largest text input (configuration, design data, command script) \[bytes\]: 1 MiB,
 /// a hundred times the largest such file SDU ships.
 pub const MAX_TEXT_BYTES: u64 = 1 << 20;
 
@@ -39,7 +39,7 @@ pub enum ReadError {
         path: String,
         /// What the file is, e.g. `a command script`.
         what: &'static str,
-        /// The limit [bytes].
+        /// The limit \[bytes\].
         limit: u64,
     },
     /// Not UTF-8 text.

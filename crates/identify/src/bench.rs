@@ -19,7 +19,7 @@ use sdu_model::UnitParams;
 use sdu_sim::concept::StrutModel;
 use sdu_sim::{Concept, Form};
 
-/// Longest RK4 step of the generator [s] (assumed: 0.1 ms, at least ten steps per sample at
+/// Longest RK4 step of the generator \[s\] (assumed: 0.1 ms, at least ten steps per sample at
 /// the 1 kHz default; the gas state is smooth on that scale).
 pub const MAX_STEP_S: f64 = 1e-4;
 
@@ -29,11 +29,11 @@ pub const MAX_SAMPLES: usize = 10_000_000;
 /// Sensor noise, standard deviations (0 for none).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Noise {
-    /// Force [N].
+    /// Force \[N\].
     pub force_n: f64,
-    /// Gas pressure [Pa].
+    /// Gas pressure \[Pa\].
     pub pressure_pa: f64,
-    /// Stroke [m].
+    /// Stroke \[m\].
     pub stroke_m: f64,
 }
 
@@ -46,7 +46,7 @@ pub struct BenchSpec {
     pub form: Form,
     /// The imposed stroke.
     pub programme: Programme,
-    /// Sample rate [Hz].
+    /// Sample rate \[Hz\].
     pub sample_rate_hz: f64,
     /// Sensor noise.
     pub noise: Noise,

@@ -2,11 +2,11 @@
 //! column, and written the same way `sdu bench-test` writes it.
 //!
 //! Columns (names carry their units; `docs/identify.md`):
-//! - `time_s` — sample time [s], strictly increasing;
-//! - `stroke_m` — compression from the static position [m], + compression;
-//! - `force_n` — strut force relative to the static preload [N] (load cell tared at the
+//! - `time_s` — sample time \[s\], strictly increasing;
+//! - `stroke_m` — compression from the static position \[m\], + compression;
+//! - `force_n` — strut force relative to the static preload \[N\] (load cell tared at the
 //!   static position), + pushing apart;
-//! - `gas_pressure_gauge_pa` — gas pressure, gauge [Pa] (optional: fitted when present and
+//! - `gas_pressure_gauge_pa` — gas pressure, gauge \[Pa\] (optional: fitted when present and
 //!   the model has a gas volume).
 //!
 //! Other columns are ignored; a file's own names map onto these with [`ColumnMap`].
@@ -33,13 +33,13 @@ pub const MIN_SAMPLES: usize = 20;
 /// One bench record.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BenchData {
-    /// Sample times [s].
+    /// Sample times \[s\].
     pub time_s: Vec<f64>,
-    /// Stroke from static [m] (+ compression).
+    /// Stroke from static \[m\] (+ compression).
     pub stroke_m: Vec<f64>,
-    /// Force relative to the static preload [N] (+ pushing apart).
+    /// Force relative to the static preload \[N\] (+ pushing apart).
     pub force_n: Vec<f64>,
-    /// Gas pressure, gauge [Pa], when recorded.
+    /// Gas pressure, gauge \[Pa\], when recorded.
     pub gas_pressure_gauge_pa: Option<Vec<f64>>,
 }
 
@@ -184,9 +184,9 @@ pub enum DataError {
         line: u64,
         /// Column name.
         column: String,
-        /// This time [s].
+        /// This time \[s\].
         this: String,
-        /// Previous time [s].
+        /// Previous time \[s\].
         previous: String,
     },
     /// A malformed record (wrong number of cells, broken quoting).

@@ -14,7 +14,7 @@ use nalgebra_lm::{SMatrix, SVector};
 /// degree-3 and degree-4 fit are the same, the second derivative then has an O(h²) bias).
 pub const DEGREE: usize = 4;
 
-/// Smallest window [samples] (DEGREE + 3: a fit with some averaging).
+/// Smallest window \[samples\] (DEGREE + 3: a fit with some averaging).
 pub const MIN_WINDOW: usize = DEGREE + 3;
 
 const NC: usize = DEGREE + 1;
@@ -71,7 +71,7 @@ pub fn kinematics(times_s: &[f64], stroke_m: &[f64], window: usize) -> Vec<Kinem
 /// A sampled motion, linearly interpolated inside each sample interval.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Sampled<'a> {
-    /// Sample times [s].
+    /// Sample times \[s\].
     pub times_s: &'a [f64],
     /// Kinematics at each sample.
     pub at: &'a [Kinematics],

@@ -47,12 +47,12 @@ use sdu_ode::{OdeSystem, Rk4};
 use sdu_sim::concept::StrutModel;
 
 /// Time the rig takes to lift the load off the strut, from the static position to full
-/// extension [s] (assumed: 2 s, slow: the oleo's peak rate `2·|s_free|/T` ≈ 25 mm/s gives an
+/// extension \[s\] (assumed: 2 s, slow: the oleo's peak rate `2·|s_free|/T` ≈ 25 mm/s gives an
 /// orifice force ≈ 0.4 kN, well clear of the rebound chamber's cavitation at ≈ −0.6 kN
 /// below −W).
 pub const LIFT_DURATION_S: f64 = 2.0;
 
-/// Longest RK4 step of the drop [s] (assumed: 10 µs; the oleo's orifice nearly locks on
+/// Longest RK4 step of the drop \[s\] (assumed: 10 µs; the oleo's orifice nearly locks on
 /// impact, the landing speed halves in ≈ 0.7 ms from a 20 mm drop: ≥ 70 steps).
 pub const MAX_STEP_S: f64 = 1e-5;
 
@@ -60,15 +60,15 @@ pub const MAX_STEP_S: f64 = 1e-5;
 /// undamped strut, which would spring back at once; a damped one is far slower).
 pub const MAX_EXTENSION_RATE_M_S: f64 = 10.0;
 
-/// Highest drop height [m] (assumed: 1 m, a drop tower's height; the landing speed
+/// Highest drop height \[m\] (assumed: 1 m, a drop tower's height; the landing speed
 /// √(2·g·h) = 4.4 m/s is far beyond any floor step the AGV meets).
 pub const MAX_HEIGHT_M: f64 = 1.0;
 
-/// Heaviest drop mass [kg] (assumed: the whole 1000 kg AGV on one strut, the worst a rig
+/// Heaviest drop mass \[kg\] (assumed: the whole 1000 kg AGV on one strut, the worst a rig
 /// would test).
 pub const MAX_MASS_KG: f64 = 1000.0;
 
-/// Longest full extension searched from the static position [m] (assumed: 1 m, far past
+/// Longest full extension searched from the static position \[m\] (assumed: 1 m, far past
 /// any strut of this unit; a strut still carrying its load there is refused).
 pub const MAX_FREE_EXTENSION_M: f64 = 1.0;
 
@@ -80,11 +80,11 @@ const SEARCH_RATE_M_S: f64 = 0.01;
 /// A drop test.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DropTest {
-    /// Free fall before contact [m] (0 ..= [`MAX_HEIGHT_M`]).
+    /// Free fall before contact \[m\] (0 ..= [`MAX_HEIGHT_M`]).
     pub height_m: f64,
-    /// Dropped mass [kg]; `None`: the unit's sprung mass `unit.sprung_mass_kg`.
+    /// Dropped mass \[kg\]; `None`: the unit's sprung mass `unit.sprung_mass_kg`.
     pub mass_kg: Option<f64>,
-    /// Record length after the release [s].
+    /// Record length after the release \[s\].
     pub duration_s: f64,
 }
 
@@ -132,12 +132,12 @@ impl DropTest {
         Ok(())
     }
 
-    /// Release time [s] (the end of the lift).
+    /// Release time \[s\] (the end of the lift).
     pub fn release_s(&self) -> f64 {
         LIFT_DURATION_S
     }
 
-    /// Total record length [s]: the lift and the drop.
+    /// Total record length \[s\]: the lift and the drop.
     pub fn total_duration_s(&self) -> f64 {
         LIFT_DURATION_S + self.duration_s
     }
@@ -146,24 +146,24 @@ impl DropTest {
 /// A simulated drop: the true signals at the sample times and what happened.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DropRun {
-    /// Stroke from static [m] (+ compression).
+    /// Stroke from static \[m\] (+ compression).
     pub stroke_m: Vec<f64>,
-    /// Measured force relative to the static preload [N].
+    /// Measured force relative to the static preload \[N\].
     pub force_n: Vec<f64>,
-    /// Gas pressure, gauge [Pa], where the model has one.
+    /// Gas pressure, gauge \[Pa\], where the model has one.
     pub gas_pressure_gauge_pa: Option<Vec<f64>>,
-    /// Full extension: the unloaded strut's stroke from static [m] (< 0).
+    /// Full extension: the unloaded strut's stroke from static \[m\] (< 0).
     pub free_stroke_m: f64,
-    /// Dropped mass [kg].
+    /// Dropped mass \[kg\].
     pub mass_kg: f64,
-    /// First contact [s].
+    /// First contact \[s\].
     pub contact_s: f64,
     /// Landing speed [m/s], `√(2·g·h)`.
     pub landing_speed_m_s: f64,
-    /// Largest stroke after contact [m], tracked on every integration step (the full
+    /// Largest stroke after contact \[m\], tracked on every integration step (the full
     /// extension when the record ends before contact).
     pub peak_stroke_m: f64,
-    /// Time of the largest stroke [s].
+    /// Time of the largest stroke \[s\].
     pub peak_s: f64,
     /// How often the mass left the strut.
     pub separations: usize,
@@ -180,7 +180,7 @@ pub enum DropError {
         "the strut still carries its static load {max_m} m extended from static: it has no full extension to drop onto"
     )]
     NoFreeLength {
-        /// The extension searched [m].
+        /// The extension searched \[m\].
         max_m: f64,
     },
     /// The sample times are not strictly increasing.
@@ -192,7 +192,7 @@ pub enum DropError {
     /// The model gave a non-finite force or state.
     #[error("the model's force or state became non-finite at t = {t_s} s")]
     NonFinite {
-        /// Time [s].
+        /// Time \[s\].
         t_s: f64,
     },
 }
@@ -251,7 +251,7 @@ struct Eval {
     f: StrutForce,
     rate_m_s: f64,
     acc_m_s2: f64,
-    /// Measured force relative to the static preload [N].
+    /// Measured force relative to the static preload \[N\].
     measured_n: f64,
 }
 
@@ -413,7 +413,7 @@ fn free_stroke(sys: &mut Sys<'_>, y0: &[f64; N]) -> Result<f64, DropError> {
 }
 
 /// Simulate the drop `test` of `model` (built for a unit with static preload `preload_n`
-/// [N] and gravity `gravity_m_s2`), sampled at `times_s` (strictly increasing from 0);
+/// \[N\] and gravity `gravity_m_s2`), sampled at `times_s` (strictly increasing from 0);
 /// `mass_kg` is the dropped mass (the default filled in by the caller).
 pub fn simulate(
     model: &StrutModel,

@@ -64,7 +64,7 @@ pub const JACOBIAN_STEP: f64 = 1e-6;
 /// about one unit of u at first, i.e. a factor e in a bound's tail).
 pub const LM_STEP_BOUND: f64 = 0.1;
 
-/// Default derivative window [samples] (assumed: 21, ±10 ms at 1 kHz).
+/// Default derivative window \[samples\] (assumed: 21, ±10 ms at 1 kHz).
 pub const DEFAULT_WINDOW: usize = 21;
 
 /// What to fit.
@@ -76,7 +76,7 @@ pub struct FitSpec {
     pub form: Form,
     /// Keys to fit (`strut.<concept>.<name>`, real-valued).
     pub keys: Vec<String>,
-    /// Derivative window [samples] (odd, ≥ [`MIN_WINDOW`]).
+    /// Derivative window \[samples\] (odd, ≥ [`MIN_WINDOW`]).
     pub window: usize,
 }
 
@@ -282,7 +282,7 @@ pub struct FitReport {
     pub residuals: usize,
     /// σ² = SSR/(n − p) of the weighted residuals.
     pub sigma2: f64,
-    /// Derivative window [samples].
+    /// Derivative window \[samples\].
     pub window: usize,
     /// Remarks (a pressure column the model cannot use, …).
     pub notes: Vec<String>,
@@ -294,15 +294,15 @@ pub struct FitReport {
 /// Measured and fitted channels over time.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Traces {
-    /// Time [s].
+    /// Time \[s\].
     pub time_s: Vec<f64>,
-    /// Measured force [N].
+    /// Measured force \[N\].
     pub force_measured_n: Vec<f64>,
-    /// Fitted force [N].
+    /// Fitted force \[N\].
     pub force_fitted_n: Vec<f64>,
-    /// Measured gas pressure, gauge [Pa] (when fitted).
+    /// Measured gas pressure, gauge \[Pa\] (when fitted).
     pub pressure_measured_pa: Option<Vec<f64>>,
-    /// Fitted gas pressure, gauge [Pa].
+    /// Fitted gas pressure, gauge \[Pa\].
     pub pressure_fitted_pa: Option<Vec<f64>>,
 }
 

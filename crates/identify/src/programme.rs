@@ -26,7 +26,7 @@ pub const TURN_FRACTION: f64 = 0.1;
 /// Stroke, rate and acceleration at one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Kinematics {
-    /// Compression from the static position [m] (+ compression).
+    /// Compression from the static position \[m\] (+ compression).
     pub stroke_m: f64,
     /// Compression rate [m/s].
     pub stroke_rate_m_s: f64,
@@ -39,27 +39,27 @@ pub struct Kinematics {
 pub enum Programme {
     /// Sine blocks, one per frequency.
     Sine {
-        /// Stroke amplitude [m].
+        /// Stroke amplitude \[m\].
         amplitude_m: f64,
-        /// Frequencies [Hz], played in order.
+        /// Frequencies \[Hz\], played in order.
         frequencies_hz: Vec<f64>,
         /// Cycles per frequency (≥ 3: one up, one or more full, one down).
         cycles: u32,
     },
     /// A linear chirp.
     Sweep {
-        /// Stroke amplitude [m].
+        /// Stroke amplitude \[m\].
         amplitude_m: f64,
-        /// Start frequency [Hz].
+        /// Start frequency \[Hz\].
         f_start_hz: f64,
-        /// End frequency [Hz].
+        /// End frequency \[Hz\].
         f_end_hz: f64,
-        /// Duration [s].
+        /// Duration \[s\].
         duration_s: f64,
     },
     /// Constant-velocity strokes, one block per speed.
     Triangle {
-        /// Stroke amplitude [m].
+        /// Stroke amplitude \[m\].
         amplitude_m: f64,
         /// Stroke speeds [m/s], played in order.
         speeds_m_s: Vec<f64>,
@@ -223,7 +223,7 @@ pub struct Plan {
 }
 
 impl Plan {
-    /// Total duration [s].
+    /// Total duration \[s\].
     pub fn duration_s(&self) -> f64 {
         self.duration_s
     }
@@ -239,7 +239,7 @@ impl Plan {
 }
 
 impl Programme {
-    /// The largest stroke amplitude [m] of an imposed programme (`None` for a drop).
+    /// The largest stroke amplitude \[m\] of an imposed programme (`None` for a drop).
     pub fn amplitude_m(&self) -> Option<f64> {
         match self {
             Programme::Sine { amplitude_m, .. }

@@ -18,9 +18,9 @@ use sdu_sim::concept::StrutModel;
 /// The measured channels of a run, one value per sample time.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Trace {
-    /// Strut force relative to the static preload [N] (+ pushing apart), inertance included.
+    /// Strut force relative to the static preload \[N\] (+ pushing apart), inertance included.
     pub force_n: Vec<f64>,
-    /// Gas pressure, gauge [Pa], where the model has one.
+    /// Gas pressure, gauge \[Pa\], where the model has one.
     pub gas_pressure_gauge_pa: Option<Vec<f64>>,
 }
 
@@ -76,7 +76,7 @@ pub enum TwinError {
     /// The model gave a non-finite force or state.
     #[error("the model's force or internal state became non-finite at t = {t_s} s")]
     NonFinite {
-        /// Time [s].
+        /// Time \[s\].
         t_s: f64,
     },
 }

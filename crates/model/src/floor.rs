@@ -1,6 +1,6 @@
 //! Analytic floor inputs along the wheel's path (SPEC §2.1).
 //!
-//! Heights are z-up [m] as a function of the distance x travelled [m]. Every profile is C¹
+//! Heights are z-up \[m\] as a function of the distance x travelled \[m\]. Every profile is C¹
 //! (continuous slope) so that the wheel velocity of the 1-DOF frame is continuous and its
 //! acceleration finite — the thesis forms need the wheel acceleration (eq. A.8). Each profile
 //! reports its breakpoints (where the second derivative jumps), which the simulation gives the
@@ -21,7 +21,7 @@ use core::f64::consts::PI;
 /// Height and its spatial derivatives at one point.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct FloorPoint {
-    /// Height z [m].
+    /// Height z \[m\].
     pub z_m: f64,
     /// Slope dz/dx [-].
     pub slope: f64,
@@ -36,40 +36,40 @@ pub enum FloorProfile {
     Flat,
     /// 1 − cos bump.
     Bump {
-        /// Start [m].
+        /// Start \[m\].
         start_m: f64,
-        /// Height [m].
+        /// Height \[m\].
         height_m: f64,
-        /// Length [m].
+        /// Length \[m\].
         length_m: f64,
     },
     /// Raised-cosine step.
     Step {
-        /// Start [m].
+        /// Start \[m\].
         start_m: f64,
-        /// Height [m] (negative for a step down).
+        /// Height \[m\] (negative for a step down).
         height_m: f64,
-        /// Length of the rise [m].
+        /// Length of the rise \[m\].
         rise_m: f64,
     },
     /// Ramp with parabolic blends.
     Ramp {
-        /// Start [m].
+        /// Start \[m\].
         start_m: f64,
-        /// Total rise [m].
+        /// Total rise \[m\].
         height_m: f64,
-        /// Total length including the blends [m].
+        /// Total length including the blends \[m\].
         length_m: f64,
-        /// Length of each blend [m] (< length/2).
+        /// Length of each blend \[m\] (< length/2).
         blend_m: f64,
     },
     /// Periodic `A·(1 − cos)` undulation.
     Sine {
-        /// Start [m].
+        /// Start \[m\].
         start_m: f64,
-        /// Amplitude A [m].
+        /// Amplitude A \[m\].
         amplitude_m: f64,
-        /// Wavelength λ [m].
+        /// Wavelength λ \[m\].
         wavelength_m: f64,
     },
 }
@@ -292,7 +292,7 @@ impl FloorProfile {
         n
     }
 
-    /// The shortest length over which the profile changes [m] (∞ for a flat floor); the
+    /// The shortest length over which the profile changes \[m\] (∞ for a flat floor); the
     /// simulation caps its step so that it resolves this feature.
     pub fn shortest_feature_m(&self) -> f64 {
         match *self {
@@ -304,7 +304,7 @@ impl FloorProfile {
         }
     }
 
-    /// Height after the feature (the level the body settles to) [m].
+    /// Height after the feature (the level the body settles to) \[m\].
     pub fn final_height_m(&self) -> f64 {
         match *self {
             FloorProfile::Step { height_m, .. } | FloorProfile::Ramp { height_m, .. } => height_m,
@@ -312,7 +312,7 @@ impl FloorProfile {
         }
     }
 
-    /// Where the feature starts [m] (0 for a flat floor).
+    /// Where the feature starts \[m\] (0 for a flat floor).
     pub fn start_m(&self) -> f64 {
         match *self {
             FloorProfile::Flat => 0.0,

@@ -33,17 +33,17 @@
 /// One row of the full-throttle load test.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MotorPoint {
-    /// Supply voltage [V].
+    /// Supply voltage \[V\].
     pub voltage_v: f64,
-    /// Supply (bus) current [A].
+    /// Supply (bus) current \[A\].
     pub current_a: f64,
-    /// Electrical input power [W].
+    /// Electrical input power \[W\].
     pub power_in_w: f64,
     /// Shaft torque [N·m].
     pub torque_n_m: f64,
-    /// Shaft speed [rpm].
+    /// Shaft speed \[rpm\].
     pub speed_rpm: f64,
-    /// Shaft power [W].
+    /// Shaft power \[W\].
     pub power_out_w: f64,
     /// Efficiency [%].
     pub efficiency_pct: f64,
@@ -180,7 +180,7 @@ impl MotorCurve {
         &self.points[self.len.saturating_sub(1)]
     }
 
-    /// No-load speed [rpm]: the torque of the two fastest rows extrapolated to zero.
+    /// No-load speed \[rpm\]: the torque of the two fastest rows extrapolated to zero.
     pub fn no_load_speed_rpm(&self) -> f64 {
         let (a, b) = (&self.points[0], &self.points[1]);
         let slope = (b.torque_n_m - a.torque_n_m) / (a.speed_rpm - b.speed_rpm); // N·m per rpm drop
@@ -221,7 +221,7 @@ impl MotorCurve {
         }
     }
 
-    /// Bus current at full throttle at `speed_rpm` (either sign) [A].
+    /// Bus current at full throttle at `speed_rpm` (either sign) \[A\].
     pub fn full_throttle_current_a(&self, speed_rpm: f64) -> f64 {
         let n = crate::math::fabs(speed_rpm);
         if let Some(i) = self.interpolate(n, |p| p.current_a) {
@@ -235,7 +235,7 @@ impl MotorCurve {
         self.first().current_a
     }
 
-    /// Bus current [A] at shaft torque `torque_n_m` and speed `speed_rpm` while the motor
+    /// Bus current \[A\] at shaft torque `torque_n_m` and speed `speed_rpm` while the motor
     /// drives (see the module docs: linear in torque at the given speed). `torque_n_m` above
     /// the available torque is taken at the available torque.
     pub fn bus_current_a(&self, torque_n_m: f64, speed_rpm: f64) -> f64 {

@@ -162,7 +162,7 @@ pub struct PlungerParams {
 }
 
 impl PlungerParams {
-    /// Linear plunger travel per full step [m].
+    /// Linear plunger travel per full step \[m\].
     pub fn step_m(&self) -> f64 {
         self.lead_m / self.steps_per_rev
     }
@@ -175,7 +175,7 @@ impl PlungerParams {
         let x = (position_steps as f64 * self.step_m() / self.travel_m).clamp(0.0, 1.0);
         1.0 - (1.0 - self.min_area_fraction) * x
     }
-    /// Axial load on the plunger [N] (module docs) at fluid velocity `v_m_s` and gas gauge
+    /// Axial load on the plunger \[N\] (module docs) at fluid velocity `v_m_s` and gas gauge
     /// pressure `p_gas_gauge_pa`.
     pub fn load_n(
         &self,
@@ -226,7 +226,7 @@ pub struct StepCommand {
 /// State of the stepper + plunger.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PlungerDrive {
-    /// Position [steps] from the full-open end.
+    /// Position \[steps\] from the full-open end.
     pub position_steps: i64,
     /// Step rate of the last tick (signed, + closing) [steps/s].
     pub rate_steps_per_s: f64,
@@ -266,9 +266,9 @@ impl PlungerDrive {
 /// and an acceleration ramp, emitting whole pulses per tick (the PLC's pulse-train output).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PulseGenerator {
-    /// Target position [steps].
+    /// Target position \[steps\].
     pub target_steps: i64,
-    /// Planned position (may run ahead of the motor if it stalls) [steps].
+    /// Planned position (may run ahead of the motor if it stalls) \[steps\].
     pub planned_steps: f64,
     /// Planned signed rate [steps/s].
     pub rate_steps_per_s: f64,

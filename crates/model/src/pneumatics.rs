@@ -19,9 +19,9 @@
 
 /// Specific gas constant of dry air [J/(kg·K)].
 pub const R_AIR_J_PER_KG_K: f64 = 287.05;
-/// ISO 8778 reference temperature [K].
+/// ISO 8778 reference temperature \[K\].
 pub const T_REF_K: f64 = 293.15;
-/// ISO 8778 reference pressure [Pa].
+/// ISO 8778 reference pressure \[Pa\].
 pub const P_REF_PA: f64 = 100_000.0;
 /// ISO 8778 reference density [kg/m³].
 pub const RHO_REF_KG_M3: f64 = 1.185;
@@ -63,7 +63,7 @@ impl Iso6358 {
         }
     }
 
-    /// Mass flow [kg/s] from `p_a` to `p_b` (absolute [Pa]); negative when it flows from b to a.
+    /// Mass flow [kg/s] from `p_a` to `p_b` (absolute \[Pa\]); negative when it flows from b to a.
     /// `t_up_k` is the upstream gas temperature.
     pub fn mass_flow_kg_s(&self, p_a_pa: f64, p_b_pa: f64, t_up_k: f64) -> f64 {
         let (p1, p2, sign) = if p_a_pa >= p_b_pa {
@@ -95,9 +95,9 @@ pub fn sonic_conductance_from_kv(kv_m3_h: f64) -> f64 {
 pub struct SwitchingValve {
     /// Flow element when open.
     pub flow: Iso6358,
-    /// Delay from command on to open [s].
+    /// Delay from command on to open \[s\].
     pub on_delay_s: f64,
-    /// Delay from command off to closed [s].
+    /// Delay from command off to closed \[s\].
     pub off_delay_s: f64,
     commanded: bool,
     open: bool,
@@ -156,7 +156,7 @@ impl SwitchingValve {
     pub fn is_commanded(&self) -> bool {
         self.commanded
     }
-    /// Time of the pending state change [s] (∞ when none).
+    /// Time of the pending state change \[s\] (∞ when none).
     pub fn pending_switch_s(&self) -> f64 {
         self.switch_at_s
     }
@@ -165,18 +165,18 @@ impl SwitchingValve {
 /// An isothermal air reservoir: `p = m·R·T/V`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Reservoir {
-    /// Volume [m³].
+    /// Volume \[m³\].
     pub volume_m3: f64,
-    /// Gas temperature [K].
+    /// Gas temperature \[K\].
     pub temperature_k: f64,
 }
 
 impl Reservoir {
-    /// Absolute pressure [Pa] of `mass_kg` of air.
+    /// Absolute pressure \[Pa\] of `mass_kg` of air.
     pub fn pressure_abs_pa(&self, mass_kg: f64) -> f64 {
         mass_kg * R_AIR_J_PER_KG_K * self.temperature_k / self.volume_m3
     }
-    /// Mass [kg] at absolute pressure `p_abs_pa`.
+    /// Mass \[kg\] at absolute pressure `p_abs_pa`.
     pub fn mass_kg(&self, p_abs_pa: f64) -> f64 {
         p_abs_pa * self.volume_m3 / (R_AIR_J_PER_KG_K * self.temperature_k)
     }

@@ -67,7 +67,7 @@ pub struct Dopri5<const N: usize> {
 /// The DOPRI5 stages, state and dense-output coefficients (the [`Method`] of the driver).
 #[derive(Clone, Debug)]
 struct Stepper<const N: usize> {
-    /// Stages k1..k7 (k[0] is f at the step start, k[6] f at the step end).
+    /// Stages k1..k7 (k\[0\] is f at the step start, k\[6\] f at the step end).
     k: [[f64; N]; 7],
     y: [f64; N],
     y_new: [f64; N],

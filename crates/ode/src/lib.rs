@@ -222,7 +222,7 @@ pub trait OdeSystem<const N: usize> {
     /// two ends included, sees the one-sided values of the piece (the branch extended
     /// smoothly up to the end points). Default: nothing.
     fn enter_piece(&mut self, _t_start: f64, _t_end: f64) {}
-    /// A step-size cap for the piece `[t_start, t_end]` [s] (the smaller of it and
+    /// A step-size cap for the piece `[t_start, t_end]` \[s\] (the smaller of it and
     /// [`Dopri5Options::h_max_s`] holds on the piece), e.g. to resolve a short feature of the
     /// forcing. Default: `f64::INFINITY` (no cap of its own).
     fn piece_h_max_s(&self, _t_start: f64, _t_end: f64) -> f64 {

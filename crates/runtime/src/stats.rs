@@ -83,7 +83,7 @@ impl Histogram {
         }
     }
 
-    /// One line: mean, p50, p99, p99.9, max [µs].
+    /// One line: mean, p50, p99, p99.9, max \[µs\].
     pub fn summary(&self) -> String {
         let us = |d: Duration| d.as_secs_f64() * 1e6;
         format!(
@@ -96,7 +96,7 @@ impl Histogram {
         )
     }
 
-    /// As JSON: the summary figures [µs] and the non-empty bins (lower edge µs, count).
+    /// As JSON: the summary figures \[µs\] and the non-empty bins (lower edge µs, count).
     pub fn json(&self) -> serde_json::Value {
         let us = |d: Duration| d.as_secs_f64() * 1e6;
         serde_json::json!({

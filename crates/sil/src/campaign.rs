@@ -43,9 +43,9 @@ pub fn run_scenarios(
 /// Totals over the scenarios of one campaign.
 #[derive(Clone, Copy, Debug)]
 pub struct Totals {
-    /// Simulated time of the scenarios that ran [s].
+    /// Simulated time of the scenarios that ran \[s\].
     pub simulated_s: f64,
-    /// Wall time [s] (of all scenarios, those that failed to run included).
+    /// Wall time \[s\] (of all scenarios, those that failed to run included).
     pub wall_s: f64,
     /// Simulated over wall time.
     pub real_time_factor: f64,

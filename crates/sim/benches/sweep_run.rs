@@ -187,7 +187,7 @@ fn main() {
     print_ratios();
 }
 
-/// The median of one case from criterion's estimates [ns].
+/// The median of one case from criterion's estimates \[ns\].
 fn median_ns(dir: &std::path::Path, case: &str) -> Option<f64> {
     let text = std::fs::read_to_string(dir.join(case).join("new/estimates.json")).ok()?;
     let v: serde_json::Value = serde_json::from_str(&text).ok()?;

@@ -23,9 +23,9 @@ use sdu_sim::simulate::integrate_only;
 use sdu_sim::{Concept, Form, FrameKind, RunSpec, simulate};
 use serde_json::json;
 
-/// Output times [s].
+/// Output times \[s\].
 const TIMES_S: [f64; 7] = [0.02, 0.05, 0.1, 0.5, 1.0, 2.0, 3.0];
-/// Sample rate that puts a sample on each output time [Hz].
+/// Sample rate that puts a sample on each output time \[Hz\].
 const SAMPLE_RATE_HZ: f64 = 1000.0;
 
 struct Args {

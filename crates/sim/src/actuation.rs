@@ -32,7 +32,7 @@ pub enum ActuatorAction {
     Fill(bool),
     /// Vent valve on/off.
     Vent(bool),
-    /// Plunger target [steps].
+    /// Plunger target \[steps\].
     Plunger(i64),
     /// Stepper driver enable.
     Stepper(bool),
@@ -41,7 +41,7 @@ pub enum ActuatorAction {
 /// A timed action.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct ActuatorCommand {
-    /// Time [s].
+    /// Time \[s\].
     pub t_s: f64,
     /// What.
     pub action: ActuatorAction,
@@ -50,16 +50,16 @@ pub struct ActuatorCommand {
 /// A sprung-mass change.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub enum LoadChange {
-    /// Add (negative: remove) [kg].
+    /// Add (negative: remove) \[kg\].
     Add(f64),
-    /// Set the sprung mass [kg].
+    /// Set the sprung mass \[kg\].
     Set(f64),
 }
 
 /// A timed load change.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct LoadStep {
-    /// Time [s].
+    /// Time \[s\].
     pub t_s: f64,
     /// What.
     pub change: LoadChange,
@@ -234,9 +234,9 @@ pub enum ScheduleError {
         mass_kg = sdu_params::Num(*mass_kg)
     )]
     Mass {
-        /// When [s].
+        /// When \[s\].
         t_s: f64,
-        /// The mass it would leave [kg].
+        /// The mass it would leave \[kg\].
         mass_kg: f64,
         /// The declared range, as printed.
         allowed: String,
@@ -250,9 +250,9 @@ pub enum ScheduleError {
     AfterEnd {
         /// `load step` or `actuator command`.
         what: &'static str,
-        /// When [s].
+        /// When \[s\].
         t_s: f64,
-        /// The run's duration [s].
+        /// The run's duration \[s\].
         duration_s: f64,
     },
     /// Two commands for one actuator at one instant (which one wins is not defined).
@@ -263,7 +263,7 @@ pub enum ScheduleError {
     SameTime {
         /// `fill`, `vent`, `plunger` or `stepper`.
         actuator: &'static str,
-        /// When [s].
+        /// When \[s\].
         t_s: f64,
     },
     /// Two load steps at one instant.
@@ -272,7 +272,7 @@ pub enum ScheduleError {
         t_s = sdu_params::Num(*t_s)
     )]
     SameTimeLoad {
-        /// When [s].
+        /// When \[s\].
         t_s: f64,
     },
 }

@@ -10,7 +10,7 @@ use sdu_model::plunger::{PlungerDrive, PlungerParams, PulseGenerator, StepComman
 use sdu_model::pneumatics::SwitchingValve;
 use sdu_model::strut::actuated::{RESERVOIR_MASS, VENTED_MASS};
 
-/// Update period of the stepper pulse generator [s] (a PLC pulse-train output updated every
+/// Update period of the stepper pulse generator \[s\] (a PLC pulse-train output updated every
 /// 1 ms, the S7-1200's typical cycle; assumed).
 pub const STEPPER_TICK_S: f64 = 1e-3;
 

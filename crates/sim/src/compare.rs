@@ -20,9 +20,9 @@ pub struct CompareSpec {
     pub road: RoadSpec,
     /// Speed [m/s].
     pub speed_m_s: f64,
-    /// Duration [s].
+    /// Duration \[s\].
     pub duration_s: f64,
-    /// Sample rate [Hz].
+    /// Sample rate \[Hz\].
     pub sample_rate_hz: f64,
 }
 
@@ -52,9 +52,9 @@ pub struct ComparisonSpec {
     pub road: RoadSpec,
     /// Speed [m/s].
     pub speed_m_s: f64,
-    /// Duration [s].
+    /// Duration \[s\].
     pub duration_s: f64,
-    /// Sample rate [Hz].
+    /// Sample rate \[Hz\].
     pub sample_rate_hz: f64,
 }
 

@@ -97,13 +97,13 @@ pub struct Signals {
     pub wheel: [f64; 3],
     /// Strut stroke deviation, rate, acceleration (+ compression) [m, m/s, m/s²].
     pub stroke: [f64; 3],
-    /// Total dynamic strut force (incl. inertance, after the cavitation clamp) [N].
+    /// Total dynamic strut force (incl. inertance, after the cavitation clamp) \[N\].
     pub strut_force_n: f64,
-    /// Roller contact force (total, 2-DOF; static weight in 1-DOF) [N].
+    /// Roller contact force (total, 2-DOF; static weight in 1-DOF) \[N\].
     pub contact_force_n: f64,
-    /// Load-chamber gauge pressure [Pa] (NaN when the concept has none).
+    /// Load-chamber gauge pressure \[Pa\] (NaN when the concept has none).
     pub pressure_gauge_pa: f64,
-    /// Gas gauge pressure [Pa] (NaN when none).
+    /// Gas gauge pressure \[Pa\] (NaN when none).
     pub gas_pressure_gauge_pa: f64,
     /// The strut force hit its lower limit (rebound chamber at vapour pressure).
     pub cavitating: bool,
@@ -134,12 +134,12 @@ pub struct QuarterCar<'a, const N: usize> {
     off: usize,
     n_int: usize,
     gravity_m_s2: f64,
-    /// Sprung mass added since the start (load steps) [kg]; its weight acts on the body.
+    /// Sprung mass added since the start (load steps) \[kg\]; its weight acts on the body.
     pub extra_sprung_mass_kg: f64,
-    /// The floor's breakpoints as times [s], sorted (the first `n_breakpoints`).
+    /// The floor's breakpoints as times \[s\], sorted (the first `n_breakpoints`).
     breakpoints_s: [f64; 4],
     n_breakpoints: usize,
-    /// Step cap inside the floor's feature [s] (everywhere on random and periodic floors).
+    /// Step cap inside the floor's feature \[s\] (everywhere on random and periodic floors).
     feature_cap_s: f64,
     /// The floor branch in use: the time whose branch holds on the piece being integrated
     /// (`None`: the branch at the evaluation time itself).
@@ -184,12 +184,12 @@ impl<'a, const N: usize> QuarterCar<'a, N> {
         })
     }
 
-    /// Static (total) contact force [N].
+    /// Static (total) contact force \[N\].
     pub fn static_contact_n(&self) -> f64 {
         self.static_contact_n
     }
 
-    /// The floor's breakpoints as times [s], sorted: the stop points of the integration.
+    /// The floor's breakpoints as times \[s\], sorted: the stop points of the integration.
     pub fn breakpoints_s(&self) -> &[f64] {
         &self.breakpoints_s[..self.n_breakpoints]
     }

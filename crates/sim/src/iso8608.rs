@@ -146,13 +146,13 @@ impl RoughnessClass {
         self as usize
     }
 
-    /// Geometric-mean displacement PSD at `n0 = 0.1` cycles/m, `Gd(n0)` [m³]
+    /// Geometric-mean displacement PSD at `n0 = 0.1` cycles/m, `Gd(n0)` \[m³\]
     /// (ISO 8608:2016 Table 3; A = 16e-6 m³ … H = 262144e-6 m³).
     pub fn gd_n0_m3(self) -> f64 {
         GD_N0_GEOMEAN_1E6_M3[self.index()] * 1e-6
     }
 
-    /// Class range of `Gd(n0)` [m³] as `(lower, upper)`: the geometric mean ÷2 and ×2, with
+    /// Class range of `Gd(n0)` \[m³\] as `(lower, upper)`: the geometric mean ÷2 and ×2, with
     /// `lower = 0` for A and `upper = +∞` for H. A value belongs to the class when
     /// `lower <= Gd(n0) < upper`.
     pub fn bounds_m3(self) -> (f64, f64) {
@@ -170,7 +170,7 @@ impl RoughnessClass {
         (lower, upper)
     }
 
-    /// The class whose range ([`RoughnessClass::bounds_m3`]) contains `gd_n0_m3` [m³];
+    /// The class whose range ([`RoughnessClass::bounds_m3`]) contains `gd_n0_m3` \[m³\];
     /// `None` for a negative or non-finite value.
     pub fn from_gd_n0_m3(gd_n0_m3: f64) -> Option<Self> {
         if !gd_n0_m3.is_finite() || gd_n0_m3 < 0.0 {
@@ -180,7 +180,7 @@ impl RoughnessClass {
         Self::ALL.into_iter().find(|c| gd_n0_m3 < c.bounds_m3().1)
     }
 
-    /// The ISO 8608 model PSD of this class, `Gd(n) = Gd(n0)·(n/n0)^-2` [m³], unbounded in
+    /// The ISO 8608 model PSD of this class, `Gd(n) = Gd(n0)·(n/n0)^-2` \[m³\], unbounded in
     /// frequency; `+∞` at `n = 0` and `NaN` for negative or non-finite `n`.
     pub fn psd_m3(self, n_cycles_per_m: f64) -> f64 {
         if n_cycles_per_m.is_nan() || n_cycles_per_m < 0.0 {
@@ -267,7 +267,7 @@ pub enum Iso8608Error {
     /// The sample spacing is not finite and positive.
     #[error("invalid sample spacing {dx_m} m: must be finite and > 0")]
     InvalidSpacing {
-        /// Rejected spacing [m].
+        /// Rejected spacing \[m\].
         dx_m: f64,
     },
     /// The Welch segment length is not a power of two of at least [`MIN_SEGMENT_LEN`].
@@ -356,11 +356,11 @@ pub struct Iso8608Profile {
     class: RoughnessClass,
     n_min_cycles_per_m: f64,
     n_max_cycles_per_m: f64,
-    /// Amplitudes `sqrt(2·Gd(n_i)·Δn)` [m].
+    /// Amplitudes `sqrt(2·Gd(n_i)·Δn)` \[m\].
     amplitudes_m: Vec<f64>,
     /// Angular spatial frequencies `k_i = 2π n_i` [rad/m].
     wavenumbers_rad_per_m: Vec<f64>,
-    /// Phases `φ_i` [rad].
+    /// Phases `φ_i` \[rad\].
     phases_rad: Vec<f64>,
     /// Optional cubic Hermite table of the realisation over a stretch of path.
     table: Option<HermiteTable>,
@@ -494,7 +494,7 @@ impl Iso8608Profile {
         self.amplitudes_m.len()
     }
 
-    /// Height z [m] at distance `x_m` [m] along the path.
+    /// Height z \[m\] at distance `x_m` \[m\] along the path.
     pub fn height_m(&self, x_m: f64) -> f64 {
         self.amplitudes_m
             .iter()
@@ -504,7 +504,7 @@ impl Iso8608Profile {
             .sum()
     }
 
-    /// Height z [m] at distance `x_m` [m] and its first and second spatial derivatives:
+    /// Height z \[m\] at distance `x_m` \[m\] and its first and second spatial derivatives:
     /// `(z [m], dz/dx [-], d²z/dx² [1/m])`, evaluated analytically — or, inside a stretch
     /// prepared by [`Self::tabulate`], from its cubic table. Does not allocate.
     pub fn derivatives(&self, x_m: f64) -> (f64, f64, f64) {
@@ -528,7 +528,7 @@ impl Iso8608Profile {
         (z, dz, d2z)
     }
 
-    /// Heights [m] at `x0_m + j·dx_m` for `j = 0..count`, equal to [`Self::height_m`] up to
+    /// Heights \[m\] at `x0_m + j·dx_m` for `j = 0..count`, equal to [`Self::height_m`] up to
     /// rounding (|difference| ≲ 1e-12 of the RMS height) but much cheaper: each harmonic is
     /// advanced by a complex rotation per sample and re-anchored exactly every 256 samples.
     /// Non-finite `x0_m` or `dx_m` give NaN heights.
@@ -556,7 +556,7 @@ impl Iso8608Profile {
         out
     }
 
-    /// The target one-sided PSD of this profile, `Gd(n) = Gd(n0)·(n/n0)^-2` [m³], inside the
+    /// The target one-sided PSD of this profile, `Gd(n) = Gd(n0)·(n/n0)^-2` \[m³\], inside the
     /// synthesised band `[n_min, n_max]` and 0 outside it (the profile has no power there).
     pub fn target_psd_m3(&self, n_cycles_per_m: f64) -> f64 {
         if n_cycles_per_m >= self.n_min_cycles_per_m && n_cycles_per_m <= self.n_max_cycles_per_m {
@@ -566,13 +566,13 @@ impl Iso8608Profile {
         }
     }
 
-    /// RMS height of the profile [m]: `sqrt(Σ a_i² / 2)`, the exact standard deviation of
+    /// RMS height of the profile \[m\]: `sqrt(Σ a_i² / 2)`, the exact standard deviation of
     /// the realisation over an infinite path.
     pub fn rms_height_m(&self) -> f64 {
         (0.5 * self.amplitudes_m.iter().map(|a| a * a).sum::<f64>()).sqrt()
     }
 
-    /// Shortest wavelength in the profile [m], `1/n_max`; lets the caller cap the integrator
+    /// Shortest wavelength in the profile \[m\], `1/n_max`; lets the caller cap the integrator
     /// step (resolve it with several steps at the travel speed).
     pub fn shortest_wavelength_m(&self) -> f64 {
         1.0 / self.n_max_cycles_per_m

@@ -48,9 +48,9 @@ use serde::Serialize;
 /// The metrics of a run. `None` fields are omitted from JSON.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct Metrics {
-    /// max |z_body| [m].
+    /// max |z_body| \[m\].
     pub peak_body_displacement_m: f64,
-    /// max |z_wheel| [m].
+    /// max |z_wheel| \[m\].
     pub peak_wheel_displacement_m: f64,
     /// max |v_body| [m/s].
     pub peak_body_velocity_m_s: f64,
@@ -66,7 +66,7 @@ pub struct Metrics {
     pub isolation_velocity_pct: f64,
     /// Acceleration isolation [%].
     pub isolation_acceleration_pct: f64,
-    /// 2 % settling time after the feature start [s].
+    /// 2 % settling time after the feature start \[s\].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub settling_time_s: Option<f64>,
     /// Whether the body ended inside the 2 % band.
@@ -76,18 +76,18 @@ pub struct Metrics {
     pub rms_body_acceleration_m_s2: f64,
     /// ISO 2631-1 Wk-weighted RMS body acceleration a_w [m/s²].
     pub wk_rms_body_acceleration_m_s2: f64,
-    /// max |stroke| [m].
+    /// max |stroke| \[m\].
     pub max_stroke_m: f64,
-    /// max compression [m].
+    /// max compression \[m\].
     pub max_compression_m: f64,
-    /// max extension [m].
+    /// max extension \[m\].
     pub max_extension_m: f64,
-    /// Peak |strut force| (dynamic part) [N].
+    /// Peak |strut force| (dynamic part) \[N\].
     pub peak_strut_force_n: f64,
-    /// Minimum contact force [N] (2-DOF).
+    /// Minimum contact force \[N\] (2-DOF).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub min_contact_force_n: Option<f64>,
-    /// Maximum contact force [N] (2-DOF).
+    /// Maximum contact force \[N\] (2-DOF).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_contact_force_n: Option<f64>,
     /// min / static contact force [-] (2-DOF).
@@ -99,38 +99,38 @@ pub struct Metrics {
     /// The wheel lost contact (2-DOF).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub contact_lost: Option<bool>,
-    /// Time without contact [s] (2-DOF).
+    /// Time without contact \[s\] (2-DOF).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub airborne_time_s: Option<f64>,
-    /// Static load-chamber pressure, gauge [bar].
+    /// Static load-chamber pressure, gauge \[bar\].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub static_pressure_bar: Option<f64>,
-    /// Maximum load-chamber pressure, gauge [bar].
+    /// Maximum load-chamber pressure, gauge \[bar\].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_pressure_bar: Option<f64>,
-    /// Minimum load-chamber pressure, gauge [bar].
+    /// Minimum load-chamber pressure, gauge \[bar\].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub min_pressure_bar: Option<f64>,
-    /// Maximum gas pressure, gauge [bar].
+    /// Maximum gas pressure, gauge \[bar\].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_gas_pressure_bar: Option<f64>,
-    /// Minimum gas pressure, gauge [bar].
+    /// Minimum gas pressure, gauge \[bar\].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub min_gas_pressure_bar: Option<f64>,
     /// Rebound chamber reached vapour pressure.
     pub cavitation: bool,
     /// An end stop was hit.
     pub end_stop_contact: bool,
-    /// Absolute strut stroke at the end [m] (oleo physical: the ride height if at rest).
+    /// Absolute strut stroke at the end \[m\] (oleo physical: the ride height if at rest).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub final_absolute_stroke_m: Option<f64>,
-    /// Gas mass at the start [kg] (oleo physical).
+    /// Gas mass at the start \[kg\] (oleo physical).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub gas_mass_initial_kg: Option<f64>,
-    /// Gas mass at the end [kg] (oleo physical).
+    /// Gas mass at the end \[kg\] (oleo physical).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub gas_mass_final_kg: Option<f64>,
-    /// Reservoir pressure at the end, gauge [bar] (oleo physical).
+    /// Reservoir pressure at the end, gauge \[bar\] (oleo physical).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub reservoir_pressure_final_bar: Option<f64>,
     /// The stepper driver raised its alarm (oleo physical).
@@ -142,10 +142,10 @@ pub struct Metrics {
     /// Peak |motor torque| [N·m] (servo).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub peak_motor_torque_n_m: Option<f64>,
-    /// Peak |motor speed| [rpm] (servo).
+    /// Peak |motor speed| \[rpm\] (servo).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub peak_motor_speed_rpm: Option<f64>,
-    /// Peak |motor current| [A] (servo).
+    /// Peak |motor current| \[A\] (servo).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub peak_motor_current_a: Option<f64>,
 }
@@ -397,15 +397,15 @@ mod named {
 /// Inputs to [`compute`] that are not in the samples.
 #[derive(Clone, Copy, Debug)]
 pub struct MetricContext {
-    /// Body reference height for settling [m]; `None` for no settling metric.
+    /// Body reference height for settling \[m\]; `None` for no settling metric.
     pub settle_reference_m: Option<f64>,
-    /// Time the floor feature starts [s].
+    /// Time the floor feature starts \[s\].
     pub feature_start_s: f64,
     /// 2-DOF frame.
     pub two_dof: bool,
-    /// Static contact force [N].
+    /// Static contact force \[N\].
     pub static_contact_n: f64,
-    /// Static chamber pressure, gauge [Pa], for gas struts.
+    /// Static chamber pressure, gauge \[Pa\], for gas struts.
     pub static_pressure_gauge_pa: Option<f64>,
     /// A located contact-loss event happened (between samples).
     pub contact_loss_event: bool,
@@ -779,7 +779,7 @@ impl StepMetrics {
         q::WHEEL.map(|i| self.max[i].max(0.0))
     }
 
-    /// (min, max) of the contact force [N] (±∞ before any instant).
+    /// (min, max) of the contact force \[N\] (±∞ before any instant).
     pub fn contact_range_n(&self) -> (f64, f64) {
         (-self.max[q::CONTACT_MIN], self.max[q::CONTACT_MAX])
     }

@@ -19,7 +19,7 @@ use sdu_model::UnitParams;
 use sdu_model::floor::FloorProfile;
 use sdu_script::token;
 
-/// Time of travel before an analytic feature starts [s].
+/// Time of travel before an analytic feature starts \[s\].
 pub const LEAD_IN_S: f64 = 0.01;
 
 /// A parsed `--road` argument (before the speed is known).
@@ -27,13 +27,13 @@ pub const LEAD_IN_S: f64 = 0.01;
 pub enum RoadSpec {
     /// Flat floor.
     Flat,
-    /// 1 − cos bump (height, length) [m]; `None` = configuration default.
+    /// 1 − cos bump (height, length) \[m\]; `None` = configuration default.
     Bump(Option<f64>, Option<f64>),
-    /// Step (height, rise) [m].
+    /// Step (height, rise) \[m\].
     Step(Option<f64>, Option<f64>),
-    /// Ramp (height, length) [m].
+    /// Ramp (height, length) \[m\].
     Ramp(Option<f64>, Option<f64>),
-    /// Sine (amplitude, wavelength) [m].
+    /// Sine (amplitude, wavelength) \[m\].
     Sine(Option<f64>, Option<f64>),
     /// ISO 8608 class and seed.
     Iso8608(RoughnessClass, u64),
@@ -293,7 +293,7 @@ pub enum Road {
 /// Height and its time derivatives under a wheel moving at constant speed.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct WheelPath {
-    /// Floor height [m].
+    /// Floor height \[m\].
     pub z_m: f64,
     /// dz/dt [m/s].
     pub v_m_s: f64,
@@ -327,7 +327,7 @@ impl Road {
         }
     }
 
-    /// Stop times where the profile's curvature jumps [s] (sorted), without allocating;
+    /// Stop times where the profile's curvature jumps \[s\] (sorted), without allocating;
     /// returns how many of `out` are filled.
     pub fn breakpoint_times_into(&self, speed_m_s: f64, out: &mut [f64; 4]) -> usize {
         match self {
@@ -342,7 +342,7 @@ impl Road {
         }
     }
 
-    /// Step-size cap inside the feature [s], so the integrator resolves it.
+    /// Step-size cap inside the feature \[s\], so the integrator resolves it.
     pub fn feature_step_cap_s(&self, speed_m_s: f64) -> f64 {
         let len = match self {
             Road::Analytic(p) => p.shortest_feature_m(),
@@ -359,7 +359,7 @@ impl Road {
         )
     }
 
-    /// Body reference height at the end (the floor level after the feature) [m]; `None` for a
+    /// Body reference height at the end (the floor level after the feature) \[m\]; `None` for a
     /// random floor (no settling defined).
     pub fn final_height_m(&self) -> Option<f64> {
         match self {
@@ -368,7 +368,7 @@ impl Road {
         }
     }
 
-    /// When the feature starts [s].
+    /// When the feature starts \[s\].
     pub fn start_time_s(&self, speed_m_s: f64) -> f64 {
         match self {
             Road::Analytic(p) => p.start_m() / speed_m_s,

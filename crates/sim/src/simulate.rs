@@ -31,9 +31,9 @@ pub struct RunSpec {
     pub road: RoadSpec,
     /// Travel speed [m/s].
     pub speed_m_s: f64,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub duration_s: f64,
-    /// Output sample rate [Hz].
+    /// Output sample rate \[Hz\].
     pub sample_rate_hz: f64,
     /// Integrator tolerances.
     pub tol: Tolerances,
@@ -221,11 +221,11 @@ pub enum SimError {
         max_sample_rate_hz.floor()
     )]
     Memory {
-        /// Estimated size of the series [bytes].
+        /// Estimated size of the series \[bytes\].
         bytes: u64,
         /// Samples it would hold.
         samples: usize,
-        /// The highest sample rate that fits for the run's duration [Hz].
+        /// The highest sample rate that fits for the run's duration \[Hz\].
         max_sample_rate_hz: f64,
     },
     /// The actuator or load script cannot apply to this run.
@@ -241,7 +241,7 @@ pub enum SimError {
 /// A located event.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct EventRecord {
-    /// Time [s].
+    /// Time \[s\].
     pub t_s: f64,
     /// What happened, e.g. `contact_lost`, `wheel_landed`, `strut_bump_stop`.
     pub name: String,
@@ -326,7 +326,7 @@ pub const BASE_COLUMNS: [&str; 18] = [
 
 const MAX_EVENTS: usize = 100_000;
 
-/// The most memory one run's time series may take [bytes]: 1 GiB. Assumed: an engineering
+/// The most memory one run's time series may take \[bytes\]: 1 GiB. Assumed: an engineering
 /// laptop of 8 GB runs a sweep of a few such runs at once; a longer record than fits is a
 /// recording job (`sdu sil --record`), not a time series held in memory.
 pub const SERIES_BUDGET_BYTES: u64 = 1 << 30;
@@ -335,7 +335,7 @@ pub const SERIES_BUDGET_BYTES: u64 = 1 << 30;
 /// actuator columns.
 pub const MAX_COLUMNS: u64 = (BASE_COLUMNS.len() + 3 + crate::actuators::COLUMNS.len()) as u64;
 
-/// Upper bound of the memory a series of `n_samples` takes [bytes], before it is allocated.
+/// Upper bound of the memory a series of `n_samples` takes \[bytes\], before it is allocated.
 pub fn series_bytes(n_samples: usize) -> u64 {
     (n_samples as u64).saturating_mul(8 * MAX_COLUMNS)
 }

@@ -8,7 +8,7 @@ use sdu_sim::iso8608::{
     Iso8608Error, Iso8608Profile, Iso8608Spec, MAX_HARMONICS, RoughnessClass, classify, welch_psd,
 };
 
-/// Profile length [m], sample spacing [m] (Nyquist 5 cycles/m > n_max = 2.83: no aliasing),
+/// Profile length \[m\], sample spacing \[m\] (Nyquist 5 cycles/m > n_max = 2.83: no aliasing),
 /// Welch segment (409.6 m, Δf = 0.00244 cycles/m, 8 segments per profile), seeds per class.
 const LENGTH_M: f64 = 2000.0;
 const DX_M: f64 = 0.1;

@@ -32,7 +32,7 @@ use std::process::{Child, Command, Stdio};
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Pacing {
     /// One simulated clock (`--lockstep` on both), the controller at 100 Hz exchanging with
-    /// the PLC at this rate [Hz] (`sdu run --io-rate-hz`; the HIL's `--rate-hz`).
+    /// the PLC at this rate \[Hz\] (`sdu run --io-rate-hz`; the HIL's `--rate-hz`).
     LockStep(u32),
     /// Each its own wall clock.
     WallClock,

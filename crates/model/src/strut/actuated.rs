@@ -47,7 +47,7 @@ pub const VENTED_MASS: usize = 3;
 /// Parameters of the pneumatic side.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PneumaticParams {
-    /// Gas and reservoir temperature [K].
+    /// Gas and reservoir temperature \[K\].
     pub temperature_k: f64,
     /// Fill valve flow.
     pub fill: Iso6358,
@@ -55,7 +55,7 @@ pub struct PneumaticParams {
     pub vent: Iso6358,
     /// Reservoir.
     pub reservoir: Reservoir,
-    /// Initial reservoir pressure, gauge [Pa].
+    /// Initial reservoir pressure, gauge \[Pa\].
     pub reservoir_gauge_pa: f64,
 }
 
@@ -108,7 +108,7 @@ impl ActuatedOleo {
         s
     }
 
-    /// Load-bearing, oil-displacing area A_outer [m²].
+    /// Load-bearing, oil-displacing area A_outer \[m²\].
     pub fn piston_area_m2(&self) -> f64 {
         self.areas.piston_m2
     }
@@ -116,19 +116,19 @@ impl ActuatedOleo {
     pub fn areas(&self) -> OleoAreas {
         self.areas
     }
-    /// Gas column length at full extension `L` [m].
+    /// Gas column length at full extension `L` \[m\].
     pub fn column_full_extension_m(&self) -> f64 {
         self.column_full_extension_m
     }
-    /// Initial gas charge [kg].
+    /// Initial gas charge \[kg\].
     pub fn initial_gas_mass_kg(&self) -> f64 {
         self.initial_gas_mass_kg
     }
-    /// Static load the initial charge was sized for [N].
+    /// Static load the initial charge was sized for \[N\].
     pub fn static_force_n(&self) -> f64 {
         self.static_force_n
     }
-    /// Gas volume at absolute stroke `s_abs_m` [m³]: `A_inner·(L − r·s_abs)`, the column
+    /// Gas volume at absolute stroke `s_abs_m` \[m³\]: `A_inner·(L − r·s_abs)`, the column
     /// floored at 10⁻³ of the static one.
     pub fn gas_volume_m3(&self, s_abs_m: f64) -> f64 {
         self.areas.gas_m2
@@ -137,13 +137,13 @@ impl ActuatedOleo {
                 .gas_column_after_m(self.column_full_extension_m, s_abs_m)
                 .max(1e-3 * self.p.gas_column_m)
     }
-    /// Static absolute stroke [m] of `gas_mass_kg` under `load_n` (isothermal at T0).
+    /// Static absolute stroke \[m\] of `gas_mass_kg` under `load_n` (isothermal at T0).
     pub fn static_stroke_m(&self, load_n: f64, gas_mass_kg: f64) -> f64 {
         let p = self.areas.static_gauge_pa(load_n) + self.atmosphere_abs_pa;
         let v = gas_mass_kg * R_AIR_J_PER_KG_K * self.pn.temperature_k / p;
         (self.column_full_extension_m - v / self.areas.gas_m2) / self.areas.floating_piston_ratio()
     }
-    /// Gas mass [kg] that puts `load_n` at absolute stroke `s_abs_m`.
+    /// Gas mass \[kg\] that puts `load_n` at absolute stroke `s_abs_m`.
     pub fn gas_mass_for_stroke_kg(&self, load_n: f64, s_abs_m: f64) -> f64 {
         let p = self.areas.static_gauge_pa(load_n) + self.atmosphere_abs_pa;
         p * self.areas.gas_m2
@@ -152,7 +152,7 @@ impl ActuatedOleo {
                 .gas_column_after_m(self.column_full_extension_m, s_abs_m)
             / (R_AIR_J_PER_KG_K * self.pn.temperature_k)
     }
-    /// Static gauge pressure under `load_n` [Pa] (independent of the charge): `W/A_outer`.
+    /// Static gauge pressure under `load_n` \[Pa\] (independent of the charge): `W/A_outer`.
     pub fn static_gauge_pa(&self, load_n: f64) -> f64 {
         self.areas.static_gauge_pa(load_n)
     }
@@ -181,11 +181,11 @@ impl ActuatedOleo {
             gas_pressure_gauge_pa: gas_abs - self.atmosphere_abs_pa,
         }
     }
-    /// Reservoir absolute pressure [Pa] for a reservoir mass.
+    /// Reservoir absolute pressure \[Pa\] for a reservoir mass.
     pub fn reservoir_pressure_abs_pa(&self, mass_kg: f64) -> f64 {
         self.pn.reservoir.pressure_abs_pa(mass_kg)
     }
-    /// Ambient absolute pressure [Pa].
+    /// Ambient absolute pressure \[Pa\].
     pub fn atmosphere_abs_pa(&self) -> f64 {
         self.atmosphere_abs_pa
     }
@@ -200,12 +200,12 @@ impl ActuatedOleo {
         OrificeLaw::new(&self.p, &self.oil, self.areas.piston_m2, a_o)
     }
 
-    /// Damping force of the orifice at `rate_m_s` with the current opening [N].
+    /// Damping force of the orifice at `rate_m_s` with the current opening \[N\].
     pub fn orifice_force_n(&self, rate_m_s: f64) -> f64 {
         self.orifice().force_n(rate_m_s)
     }
 
-    /// Static absolute gas pressure [Pa] that carries the configured load.
+    /// Static absolute gas pressure \[Pa\] that carries the configured load.
     fn static_abs_pa(&self) -> f64 {
         self.areas.static_gauge_pa(self.static_force_n) + self.atmosphere_abs_pa
     }
@@ -313,15 +313,15 @@ pub enum RestStop {
 /// A strut at rest ([`ActuatedOleo::at_rest`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AtRest {
-    /// Absolute stroke from full extension [m], within `0 ..= compression_stop_m`.
+    /// Absolute stroke from full extension \[m\], within `0 ..= compression_stop_m`.
     pub ride_height_m: f64,
     /// The stop it sits on, if any.
     pub stop: Option<RestStop>,
-    /// Gas pressure, gauge [Pa].
+    /// Gas pressure, gauge \[Pa\].
     pub gas_pressure_gauge_pa: f64,
 }
 
-/// The absolute stroke [m] at which compression stops: the bump stop at `stroke_max_m`, or
+/// The absolute stroke \[m\] at which compression stops: the bump stop at `stroke_max_m`, or
 /// sooner where the floating piston reaches the end of the gas chamber first. The chamber is
 /// `gas_column_m` long at `static_stroke_m` and shortens by A_outer/A_inner per unit stroke
 /// (SPEC §2.4), so it closes at `static + column·A_inner/A_outer`; past that the oil is
@@ -334,7 +334,7 @@ pub fn compression_stop_m(p: &OleoParams) -> f64 {
         .min(p.static_stroke_m + p.gas_column_m / ratio)
 }
 
-/// End-stop force at absolute stroke `s_abs` [N] (top-out at 0, the compression stop of
+/// End-stop force at absolute stroke `s_abs` \[N\] (top-out at 0, the compression stop of
 /// [`compression_stop_m`]), and whether a stop is in contact.
 pub fn end_stop(p: &OleoParams, s_abs: f64, rate: f64) -> (f64, bool) {
     let k = p.end_stop_stiffness_n_per_m;

@@ -17,20 +17,20 @@ use crate::params::AirspringParams;
 /// The thesis form: a linear spring-damper.
 pub type AirspringThesis = LinearStrut;
 
-/// Table heights [m], App. B Fig. B.1 (static characteristic), ascending.
+/// Table heights \[m\], App. B Fig. B.1 (static characteristic), ascending.
 pub const TABLE_HEIGHT_M: [f64; 4] = [0.065, 0.075, 0.085, 0.095];
-/// Table gauge pressures [Pa] (3 … 8 bar), App. B.
+/// Table gauge pressures \[Pa\] (3 … 8 bar), App. B.
 pub const TABLE_PRESSURE_PA: [f64; 6] = [3e5, 4e5, 5e5, 6e5, 7e5, 8e5];
-/// Table forces [N], rows = heights (65, 75, 85, 95 mm), columns = pressures. App. B Fig. B.1.
+/// Table forces \[N\], rows = heights (65, 75, 85, 95 mm), columns = pressures. App. B Fig. B.1.
 pub const TABLE_FORCE_N: [[f64; 6]; 4] = [
     [1130.0, 1510.0, 1900.0, 2290.0, 2680.0, 3080.0],
     [1090.0, 1460.0, 1830.0, 2210.0, 2600.0, 2980.0],
     [1050.0, 1400.0, 1750.0, 2110.0, 2500.0, 2850.0],
     [950.0, 1250.0, 1570.0, 1840.0, 2200.0, 2510.0],
 ];
-/// Bellows volume at each table height [m³] (0.21 … 0.30 l), App. B Fig. B.1.
+/// Bellows volume at each table height \[m³\] (0.21 … 0.30 l), App. B Fig. B.1.
 pub const TABLE_VOLUME_M3: [f64; 4] = [0.21e-3, 0.24e-3, 0.27e-3, 0.30e-3];
-/// Datasheet dynamic characteristic at the design height 75 mm (App. B): (force [N],
+/// Datasheet dynamic characteristic at the design height 75 mm (App. B): (force \[N\],
 /// dynamic spring rate [N/m]) for 3 … 8 bar. Used to check the physical model.
 pub const DATASHEET_DYNAMIC_RATE: [(f64, f64); 6] = [
     (1100.0, 30200.0),
@@ -49,7 +49,7 @@ pub fn interp1(xs: &[f64], ys: &[f64], x: f64) -> f64 {
         .unwrap_or(f64::NAN)
 }
 
-/// Effective area `A_e = F/p` [m²] at height `h_m` and gauge pressure `p_pa`: bilinear in the
+/// Effective area `A_e = F/p` \[m²\] at height `h_m` and gauge pressure `p_pa`: bilinear in the
 /// table, with height and pressure clamped to the table (constant area outside it).
 pub fn effective_area_m2(h_m: f64, p_pa: f64) -> f64 {
     let h = h_m.clamp(TABLE_HEIGHT_M[0], TABLE_HEIGHT_M[3]);
@@ -65,7 +65,7 @@ pub fn effective_area_m2(h_m: f64, p_pa: f64) -> f64 {
     interp1(&TABLE_HEIGHT_M, &col, h)
 }
 
-/// Bellows volume at height `h_m` [m³] (linear in the table, extrapolated, never below 1 % of
+/// Bellows volume at height `h_m` \[m³\] (linear in the table, extrapolated, never below 1 % of
 /// the smallest table volume).
 pub fn volume_m3(h_m: f64) -> f64 {
     interp1(&TABLE_HEIGHT_M, &TABLE_VOLUME_M3, h_m).max(0.01 * TABLE_VOLUME_M3[0])
@@ -125,7 +125,7 @@ impl AirspringPhysical {
         })
     }
 
-    /// Spring force (no damper) at compression deviation `stroke_m` [N], and gauge pressure [Pa].
+    /// Spring force (no damper) at compression deviation `stroke_m` \[N\], and gauge pressure \[Pa\].
     pub fn spring_force_n(&self, stroke_m: f64) -> (f64, f64) {
         let h = self.design_height_m - stroke_m;
         let p_abs = self.static_abs_pa

@@ -11,7 +11,7 @@
 //!   with the kinematic viscosity of Table 4.6), the throttle term `A²·ρ·R_thr·ṡ` (F.37 drops
 //!   the exponent n = 2 that F.20 introduced), the bladder rate `A²·k/A_b²` (F.8) and the
 //!   reservoir capacitance `A²/C`. The thesis gives no value for C; we use the standard
-//!   capacitance of an open tank `C = A_res/(ρ·g)` (the thesis' ref. [18]), marked assumed.
+//!   capacitance of an open tank `C = A_res/(ρ·g)` (the thesis' ref. \[18\]), marked assumed.
 //! - `physical` form ([`HydroPhysical`]): the bladder is a polytropic gas volume charged to
 //!   carry the static load, sized so that its small-stroke rate equals `A²·k/A_b²`; pipe
 //!   friction by Hagen–Poiseuille `128·μ·l/(π·d⁴)` with `μ = ρ·ν`; the throttle quadratic in
@@ -24,15 +24,15 @@ use crate::params::{HydroParams, OilParams};
 /// Geometry and lumped coefficients shared by both forms.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HydroLumped {
-    /// Cylinder area A [m²].
+    /// Cylinder area A \[m²\].
     pub cylinder_area_m2: f64,
-    /// Effective mass of the pipe oil on the stroke [kg].
+    /// Effective mass of the pipe oil on the stroke \[kg\].
     pub inertance_kg: f64,
     /// Stiffness from the open reservoir head, A²·ρ·g/A_res [N/m].
     pub reservoir_stiffness_n_per_m: f64,
     /// Bladder rate seen at the cylinder, A²·k/A_b² [N/m].
     pub bladder_rate_n_per_m: f64,
-    /// Static load [N].
+    /// Static load \[N\].
     pub static_force_n: f64,
 }
 
@@ -111,9 +111,9 @@ pub struct HydroPhysical {
     pub laminar_n_s_per_m: f64,
     /// Throttle coefficient: F = A·R·ρ²·A²·ṡ|ṡ| [N·s²/m²].
     pub throttle_n_s2_per_m2: f64,
-    /// Static absolute gas pressure [Pa].
+    /// Static absolute gas pressure \[Pa\].
     pub gas_static_abs_pa: f64,
-    /// Gas volume at static [m³].
+    /// Gas volume at static \[m³\].
     pub gas_volume_m3: f64,
     /// Polytropic exponent.
     pub exponent: f64,

@@ -35,7 +35,7 @@ pub const MAX_INTERNAL: usize = 4;
 /// Kinematic input of a strut evaluation.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StrutMotion {
-    /// Compression deviation from static [m] (+ compression).
+    /// Compression deviation from static \[m\] (+ compression).
     pub stroke_m: f64,
     /// Compression rate [m/s].
     pub stroke_rate_m_s: f64,
@@ -44,21 +44,21 @@ pub struct StrutMotion {
 /// Output of a strut evaluation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StrutForce {
-    /// Dynamic force (total minus static preload), + pushing apart [N], excluding the
+    /// Dynamic force (total minus static preload), + pushing apart \[N\], excluding the
     /// inertance term.
     pub force_n: f64,
-    /// Effective mass on the stroke acceleration [kg] (0 for none).
+    /// Effective mass on the stroke acceleration \[kg\] (0 for none).
     pub inertance_kg: f64,
-    /// Lowest total dynamic force the strut can produce [N] (`-inf` when unbounded).
+    /// Lowest total dynamic force the strut can produce \[N\] (`-inf` when unbounded).
     pub min_force_n: f64,
-    /// Pressure of the load-carrying chamber, gauge [Pa], where the concept has one,
+    /// Pressure of the load-carrying chamber, gauge \[Pa\], where the concept has one,
     /// excluding the inertial part (the frame adds `inertance_kg·s̈ / pressure_area_m2`).
     pub pressure_gauge_pa: Option<f64>,
-    /// Area that converts the inertial force into chamber pressure [m²] (0 when none).
+    /// Area that converts the inertial force into chamber pressure \[m²\] (0 when none).
     pub pressure_area_m2: f64,
-    /// Lowest chamber pressure, gauge [Pa] (vapour pressure; `-inf` when none).
+    /// Lowest chamber pressure, gauge \[Pa\] (vapour pressure; `-inf` when none).
     pub min_pressure_gauge_pa: f64,
-    /// Gas pressure, gauge [Pa], where the concept has a gas volume.
+    /// Gas pressure, gauge \[Pa\], where the concept has a gas volume.
     pub gas_pressure_gauge_pa: Option<f64>,
     /// True when an end stop is in contact.
     pub end_stop: bool,
@@ -95,7 +95,7 @@ pub trait Strut {
     /// Must not allocate (it runs inside the ODE right-hand side).
     fn evaluate(&self, motion: StrutMotion, internal: &[f64], d_internal: &mut [f64])
     -> StrutForce;
-    /// Gauge pressure of the load chamber at static load [Pa], where there is one.
+    /// Gauge pressure of the load chamber at static load \[Pa\], where there is one.
     fn static_pressure_gauge_pa(&self) -> Option<f64> {
         None
     }
@@ -110,7 +110,7 @@ pub trait Strut {
     }
 }
 
-/// Area of a circle of radius `r` [m²].
+/// Area of a circle of radius `r` \[m²\].
 pub fn circle_area_m2(radius_m: f64) -> f64 {
     core::f64::consts::PI * radius_m * radius_m
 }

@@ -57,10 +57,10 @@ use crate::params::{OilParams, OleoParams};
 /// the one declaration the twin, the design tools and the controller's configuration use.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct OleoAreas {
-    /// Load-bearing and oil-displacing area A_outer = π·`outer_radius_m`² [m²] (the seal
+    /// Load-bearing and oil-displacing area A_outer = π·`outer_radius_m`² \[m²\] (the seal
     /// sits in the outer cylinder's bore).
     pub piston_m2: f64,
-    /// Gas-chamber (floating piston) area A_inner = π·`inner_radius_m`² [m²].
+    /// Gas-chamber (floating piston) area A_inner = π·`inner_radius_m`² \[m²\].
     pub gas_m2: f64,
 }
 
@@ -78,17 +78,17 @@ impl OleoAreas {
         self.piston_m2 / self.gas_m2
     }
 
-    /// Gauge pressure [Pa] that carries `load_n` on the piston: `load/A_outer`.
+    /// Gauge pressure \[Pa\] that carries `load_n` on the piston: `load/A_outer`.
     pub fn static_gauge_pa(&self, load_n: f64) -> f64 {
         load_n / self.piston_m2
     }
 
-    /// The thesis' static gauge pressure P1 = `load/A_inner` [Pa] (eq. H.4).
+    /// The thesis' static gauge pressure P1 = `load/A_inner` \[Pa\] (eq. H.4).
     pub fn thesis_static_gauge_pa(&self, load_n: f64) -> f64 {
         load_n / self.gas_m2
     }
 
-    /// Gas column length [m] after a compression `stroke_m` from a point where the column is
+    /// Gas column length \[m\] after a compression `stroke_m` from a point where the column is
     /// `column_m`: `column − (A_outer/A_inner)·stroke` (not floored).
     pub fn gas_column_after_m(&self, column_m: f64, stroke_m: f64) -> f64 {
         column_m - self.floating_piston_ratio() * stroke_m
@@ -106,15 +106,15 @@ impl OleoAreas {
 /// `d = 2·√(A_o/π)`, `μ = ρ·ν`, the force `Δp·A_p`, and the oil inertance `ρ·l/A_o` on `Q̇`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct OrificeLaw {
-    /// Piston (oil-displacing) area A_p [m²].
+    /// Piston (oil-displacing) area A_p \[m²\].
     pub piston_m2: f64,
-    /// Orifice area A_o [m²].
+    /// Orifice area A_o \[m²\].
     pub orifice_m2: f64,
     /// Quadratic coefficient ρ·A_p³/(2·Cd²·A_o²) [N·s²/m²].
     pub quadratic_n_s2_per_m2: f64,
     /// Laminar coefficient A_p²·128·μ·l/(π·d⁴) [N·s/m].
     pub laminar_n_s_per_m: f64,
-    /// Oil inertance on the stroke ρ·l·A_p²/A_o [kg].
+    /// Oil inertance on the stroke ρ·l·A_p²/A_o \[kg\].
     pub inertance_kg: f64,
 }
 
@@ -138,13 +138,13 @@ impl OrificeLaw {
         }
     }
 
-    /// Orifice force on the stroke [N] at stroke rate `rate_m_s` (no inertance).
+    /// Orifice force on the stroke \[N\] at stroke rate `rate_m_s` (no inertance).
     pub fn force_n(&self, rate_m_s: f64) -> f64 {
         self.quadratic_n_s2_per_m2 * rate_m_s * crate::math::fabs(rate_m_s)
             + self.laminar_n_s_per_m * rate_m_s
     }
 
-    /// Orifice pressure drop [Pa] at stroke rate `rate_m_s` (no inertance).
+    /// Orifice pressure drop \[Pa\] at stroke rate `rate_m_s` (no inertance).
     pub fn dp_pa(&self, rate_m_s: f64) -> f64 {
         self.force_n(rate_m_s) / self.piston_m2
     }
@@ -179,9 +179,9 @@ pub fn thesis_shock_loss_coefficient(p: &OleoParams) -> f64 {
 /// The published linearised oleo model.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct OleoThesis {
-    /// Static gauge pressure P1 = m·g/A_inner [Pa] (eq. H.4).
+    /// Static gauge pressure P1 = m·g/A_inner \[Pa\] (eq. H.4).
     pub p1_gauge_pa: f64,
-    /// Inner cylinder area A_inner [m²], on which the thesis carries the load.
+    /// Inner cylinder area A_inner \[m²\], on which the thesis carries the load.
     pub inner_area_m2: f64,
     /// Linearised gas-spring rate (H.15) [N/m].
     pub stiffness_n_per_m: f64,
@@ -191,9 +191,9 @@ pub struct OleoThesis {
     pub grad_shock_n_s_per_m: f64,
     /// Friction trend-line slope GRAD2 [N·s/m].
     pub grad_friction_n_s_per_m: f64,
-    /// Constant force term of H.60 (initial-condition term) [N].
+    /// Constant force term of H.60 (initial-condition term) \[N\].
     pub constant_n: f64,
-    /// Orifice inertance on the stroke (H.39) [kg].
+    /// Orifice inertance on the stroke (H.39) \[kg\].
     pub inertance_kg: f64,
 }
 
@@ -255,9 +255,9 @@ pub struct OleoPhysical {
     pub areas: OleoAreas,
     /// Orifice law at the configured opening, on the piston area A_outer.
     pub orifice: OrificeLaw,
-    /// Static gas pressure, absolute [Pa]: `W/A_outer + p_atm`.
+    /// Static gas pressure, absolute \[Pa\]: `W/A_outer + p_atm`.
     pub gas_static_abs_pa: f64,
-    /// Static load [N].
+    /// Static load \[N\].
     pub static_force_n: f64,
     p: OleoParams,
     atmosphere_abs_pa: f64,
@@ -283,31 +283,31 @@ impl OleoPhysical {
         }
     }
 
-    /// Gas column length [m] at compression deviation `stroke_m` (floored at 10⁻³ of the
+    /// Gas column length \[m\] at compression deviation `stroke_m` (floored at 10⁻³ of the
     /// static column so the volume stays positive).
     pub fn gas_column_m(&self, stroke_m: f64) -> f64 {
         let l1 = self.p.gas_column_m;
         self.areas.gas_column_after_m(l1, stroke_m).max(1e-3 * l1)
     }
 
-    /// Gas volume [m³] at compression deviation `stroke_m`: `A_inner·l`.
+    /// Gas volume \[m³\] at compression deviation `stroke_m`: `A_inner·l`.
     pub fn gas_volume_m3(&self, stroke_m: f64) -> f64 {
         self.areas.gas_m2 * self.gas_column_m(stroke_m)
     }
 
-    /// Gas pressure, absolute [Pa], at compression deviation `stroke_m`.
+    /// Gas pressure, absolute \[Pa\], at compression deviation `stroke_m`.
     pub fn gas_pressure_abs_pa(&self, stroke_m: f64) -> f64 {
         let l1 = self.p.gas_column_m;
         self.gas_static_abs_pa
             * crate::math::pow(l1 / self.gas_column_m(stroke_m), self.p.polytropic_exponent)
     }
 
-    /// Orifice pressure drop [Pa] at stroke rate `rate_m_s` (quadratic + laminar, no inertance).
+    /// Orifice pressure drop \[Pa\] at stroke rate `rate_m_s` (quadratic + laminar, no inertance).
     pub fn orifice_dp_pa(&self, rate_m_s: f64) -> f64 {
         self.orifice.dp_pa(rate_m_s)
     }
 
-    /// Absolute stroke [m] (0 = fully extended) for a deviation from static.
+    /// Absolute stroke \[m\] (0 = fully extended) for a deviation from static.
     pub fn absolute_stroke_m(&self, stroke_m: f64) -> f64 {
         self.p.static_stroke_m + stroke_m
     }

@@ -3,7 +3,7 @@
 
 use sdu_model::strut::StrutMotion;
 
-/// The strut's motion: stroke [m] and stroke rate [m/s].
+/// The strut's motion: stroke \[m\] and stroke rate [m/s].
 pub fn mo(s: f64, v: f64) -> StrutMotion {
     StrutMotion {
         stroke_m: s,

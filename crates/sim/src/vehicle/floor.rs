@@ -33,7 +33,7 @@ use sdu_model::floor::FloorProfile;
 /// Floor height and its derivatives at one point and time.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct FloorSample {
-    /// Height z [m].
+    /// Height z \[m\].
     pub z_m: f64,
     /// ∂z/∂x [-].
     pub dz_dx: f64,
@@ -57,64 +57,64 @@ impl core::ops::AddAssign for FloorSample {
 pub enum FloorFeature {
     /// Raised (or, with negative height, sunk) rectangle.
     Plate {
-        /// Rear edge of the full-height area [m].
+        /// Rear edge of the full-height area \[m\].
         x_min_m: f64,
-        /// Front edge [m].
+        /// Front edge \[m\].
         x_max_m: f64,
-        /// Right edge [m].
+        /// Right edge \[m\].
         y_min_m: f64,
-        /// Left edge [m].
+        /// Left edge \[m\].
         y_max_m: f64,
-        /// Height (negative: pit depth) [m].
+        /// Height (negative: pit depth) \[m\].
         height_m: f64,
-        /// Width of the raised-cosine edge outside the rectangle [m].
+        /// Width of the raised-cosine edge outside the rectangle \[m\].
         edge_m: f64,
     },
     /// An analytic profile along x over a lateral band.
     Strip {
         /// The profile (its `start_m` is a world x).
         profile: FloorProfile,
-        /// Right edge of the band [m] (`-inf`: unbounded).
+        /// Right edge of the band \[m\] (`-inf`: unbounded).
         y_min_m: f64,
-        /// Left edge of the band [m] (`inf`: unbounded).
+        /// Left edge of the band \[m\] (`inf`: unbounded).
         y_max_m: f64,
-        /// Width of the raised-cosine side edges outside the band [m].
+        /// Width of the raised-cosine side edges outside the band \[m\].
         edge_m: f64,
     },
     /// A round pad rising in time (floor twist under one wheel).
     Twist {
-        /// Centre x [m].
+        /// Centre x \[m\].
         x_m: f64,
-        /// Centre y [m].
+        /// Centre y \[m\].
         y_m: f64,
-        /// Radius of the flat top [m].
+        /// Radius of the flat top \[m\].
         radius_m: f64,
-        /// Width of the raised-cosine skirt [m].
+        /// Width of the raised-cosine skirt \[m\].
         skirt_m: f64,
-        /// Final height (negative: the corner sinks) [m].
+        /// Final height (negative: the corner sinks) \[m\].
         height_m: f64,
-        /// When the rise starts [s].
+        /// When the rise starts \[s\].
         start_s: f64,
-        /// Duration of the raised-cosine rise [s] (0: a step at `start_s`).
+        /// Duration of the raised-cosine rise \[s\] (0: a step at `start_s`).
         ramp_s: f64,
     },
     /// A round pad under one wheel moving up and down in time, `A·sin(2πf·(t − t₀))` from
     /// `t₀` on (a shaker, as on a four-post rig): the stepped sine of the vehicle with its
     /// controller (`sdu_sil::shaker`).
     Shaker {
-        /// Centre x [m].
+        /// Centre x \[m\].
         x_m: f64,
-        /// Centre y [m].
+        /// Centre y \[m\].
         y_m: f64,
-        /// Radius of the flat top [m].
+        /// Radius of the flat top \[m\].
         radius_m: f64,
-        /// Width of the raised-cosine skirt [m].
+        /// Width of the raised-cosine skirt \[m\].
         skirt_m: f64,
-        /// Amplitude [m].
+        /// Amplitude \[m\].
         amplitude_m: f64,
-        /// Frequency [Hz].
+        /// Frequency \[Hz\].
         frequency_hz: f64,
-        /// When it starts (at zero height, rising) [s].
+        /// When it starts (at zero height, rising) \[s\].
         start_s: f64,
     },
     /// Two ISO 8608 tracks along x.
@@ -123,9 +123,9 @@ pub enum FloorFeature {
         left: Box<Iso8608Profile>,
         /// Profile on the right track.
         right: Box<Iso8608Profile>,
-        /// y of the left track [m].
+        /// y of the left track \[m\].
         y_left_m: f64,
-        /// y of the right track [m] (< `y_left_m`).
+        /// y of the right track \[m\] (< `y_left_m`).
         y_right_m: f64,
     },
 }
@@ -594,7 +594,7 @@ impl FloorFeature {
         }
     }
 
-    /// The shortest length over which the feature changes [m] (∞ when none).
+    /// The shortest length over which the feature changes \[m\] (∞ when none).
     pub fn shortest_feature_m(&self) -> f64 {
         match self {
             FloorFeature::Plate { edge_m, .. } => *edge_m,
@@ -671,7 +671,7 @@ impl Floor {
         s
     }
 
-    /// The shortest length over which the floor changes [m] (∞ for a flat floor).
+    /// The shortest length over which the floor changes \[m\] (∞ for a flat floor).
     pub fn shortest_feature_m(&self) -> f64 {
         self.features
             .iter()

@@ -116,17 +116,17 @@ pub type VehicleState = [f64; STATE_LEN];
 /// internal states (as many as the strut has, at most [`sdu_model::strut::MAX_INTERNAL`];
 /// the rest zero).
 pub mod idx {
-    /// World x of the body CG [m].
+    /// World x of the body CG \[m\].
     pub const X: usize = 0;
-    /// World y of the body CG [m].
+    /// World y of the body CG \[m\].
     pub const Y: usize = 1;
-    /// Height of the body CG above the floor datum [m].
+    /// Height of the body CG above the floor datum \[m\].
     pub const Z: usize = 2;
-    /// Roll [rad] (+ lifts the left side; small-angle).
+    /// Roll \[rad\] (+ lifts the left side; small-angle).
     pub const ROLL: usize = 3;
-    /// Pitch [rad] (+ nose down; small-angle).
+    /// Pitch \[rad\] (+ nose down; small-angle).
     pub const PITCH: usize = 4;
-    /// Yaw [rad] (+ counter-clockwise from above; any angle).
+    /// Yaw \[rad\] (+ counter-clockwise from above; any angle).
     pub const YAW: usize = 5;
     /// World x velocity [m/s].
     pub const VX: usize = 6;
@@ -144,13 +144,13 @@ pub mod idx {
     pub const CORNER_BASE: usize = 12;
     /// States per corner.
     pub const CORNER_LEN: usize = 4 + sdu_model::strut::MAX_INTERNAL;
-    /// Offset in a corner: wheel-centre height [m].
+    /// Offset in a corner: wheel-centre height \[m\].
     pub const WHEEL_Z: usize = 0;
     /// Offset in a corner: wheel-centre vertical velocity [m/s].
     pub const WHEEL_VZ: usize = 1;
     /// Offset in a corner: wheel spin [rad/s] (+ rolls the vehicle forward).
     pub const SPIN: usize = 2;
-    /// Offset in a corner: wheel angle [rad].
+    /// Offset in a corner: wheel angle \[rad\].
     pub const ANGLE: usize = 3;
     /// Offset in a corner: first strut internal state.
     pub const INTERNAL: usize = 4;

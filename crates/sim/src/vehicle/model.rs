@@ -106,7 +106,7 @@ pub struct VehicleInputs {
     pub motor_torque_cmd_n_m: [f64; 4],
     /// Strut actuators per corner.
     pub struts: [StrutActuation; 4],
-    /// Mass added to the body at its CG since the start [kg] (load change; its weight acts,
+    /// Mass added to the body at its CG since the start \[kg\] (load change; its weight acts,
     /// the struts' static preloads stay; inertia unchanged).
     pub payload_change_kg: f64,
 }
@@ -114,11 +114,11 @@ pub struct VehicleInputs {
 /// Start pose and velocity (heading-frame twist); the wheels spin without slip.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct InitialConditions {
-    /// World x of the body CG [m].
+    /// World x of the body CG \[m\].
     pub x_m: f64,
-    /// World y of the body CG [m].
+    /// World y of the body CG \[m\].
     pub y_m: f64,
-    /// Yaw [rad].
+    /// Yaw \[rad\].
     pub yaw_rad: f64,
     /// Forward velocity [m/s].
     pub forward_velocity_m_s: f64,
@@ -131,29 +131,29 @@ pub struct InitialConditions {
 /// Everything observable at one corner.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct CornerSignals {
-    /// World position of the contact point [m].
+    /// World position of the contact point \[m\].
     pub contact_position_m: [f64; 2],
-    /// Floor height under the wheel [m].
+    /// Floor height under the wheel \[m\].
     pub floor_z_m: f64,
-    /// Height of the body point above the wheel (`Z + b·φ − a·θ`) [m].
+    /// Height of the body point above the wheel (`Z + b·φ − a·θ`) \[m\].
     pub body_corner_z_m: f64,
     /// Vertical acceleration of that body point [m/s²] (a corner accelerometer).
     pub body_corner_az_m_s2: f64,
-    /// Wheel-centre height [m].
+    /// Wheel-centre height \[m\].
     pub wheel_z_m: f64,
     /// Wheel-centre vertical velocity [m/s].
     pub wheel_vz_m_s: f64,
     /// Wheel-centre vertical acceleration [m/s²].
     pub wheel_az_m_s2: f64,
-    /// Strut stroke deviation from static (+ compression) [m] (0 when rigid).
+    /// Strut stroke deviation from static (+ compression) \[m\] (0 when rigid).
     pub stroke_m: f64,
     /// Stroke rate [m/s].
     pub stroke_rate_m_s: f64,
-    /// Total strut force incl. the static preload (+ pushing apart) [N] (NaN when rigid).
+    /// Total strut force incl. the static preload (+ pushing apart) \[N\] (NaN when rigid).
     pub strut_force_n: f64,
-    /// Load-chamber gauge pressure [Pa] (NaN when none).
+    /// Load-chamber gauge pressure \[Pa\] (NaN when none).
     pub pressure_gauge_pa: f64,
-    /// Gas gauge pressure [Pa] (NaN when none).
+    /// Gas gauge pressure \[Pa\] (NaN when none).
     pub gas_pressure_gauge_pa: f64,
     /// The strut force is at its lower limit (cavitation).
     pub cavitating: bool,
@@ -161,13 +161,13 @@ pub struct CornerSignals {
     pub end_stop: bool,
     /// Concept-specific strut signals (the strut's `aux_names`).
     pub strut_aux: [f64; 3],
-    /// Roller penetration [m] (negative: off the floor).
+    /// Roller penetration \[m\] (negative: off the floor).
     pub penetration_m: f64,
-    /// Normal contact force [N].
+    /// Normal contact force \[N\].
     pub contact_force_n: f64,
     /// The wheel touches the floor with a positive force.
     pub in_contact: bool,
-    /// Traction along the roller axis, on the vehicle [N].
+    /// Traction along the roller axis, on the vehicle \[N\].
     pub traction_n: f64,
     /// |traction| / (μ·N) [-] (0 off the floor).
     pub traction_utilisation: f64,
@@ -175,16 +175,16 @@ pub struct CornerSignals {
     pub slip_velocity_m_s: f64,
     /// Traction saturated (utilisation ≥ `mecanum.slip_utilisation`): the wheel slips.
     pub slipping: bool,
-    /// Rolling-resistance force magnitude [N].
+    /// Rolling-resistance force magnitude \[N\].
     pub rolling_resistance_n: f64,
     /// Horizontal floor force on the vehicle in the heading frame (traction, rolling
-    /// resistance, slope part of the normal force) [N]: forward, left.
+    /// resistance, slope part of the normal force) \[N\]: forward, left.
     pub floor_force_n: [f64; 2],
     /// Wheel spin [rad/s] (+ forward).
     pub wheel_speed_rad_s: f64,
-    /// Wheel angle [rad].
+    /// Wheel angle \[rad\].
     pub wheel_angle_rad: f64,
-    /// Motor speed [rpm] (signed).
+    /// Motor speed \[rpm\] (signed).
     pub motor_speed_rpm: f64,
     /// Motor torque command [N·m].
     pub motor_torque_cmd_n_m: f64,
@@ -196,18 +196,18 @@ pub struct CornerSignals {
     pub torque_limited: bool,
     /// Torque at the wheel [N·m].
     pub wheel_torque_n_m: f64,
-    /// Battery current of this motor [A].
+    /// Battery current of this motor \[A\].
     pub bus_current_a: f64,
 }
 
 /// Everything observable at one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct VehicleSignals {
-    /// Time [s].
+    /// Time \[s\].
     pub t_s: f64,
-    /// Body CG: world x, y and height z [m].
+    /// Body CG: world x, y and height z \[m\].
     pub position_m: [f64; 3],
-    /// Roll, pitch, yaw [rad].
+    /// Roll, pitch, yaw \[rad\].
     pub attitude_rad: [f64; 3],
     /// Body CG velocity, world frame [m/s].
     pub velocity_m_s: [f64; 3],
@@ -221,7 +221,7 @@ pub struct VehicleSignals {
     pub angular_acceleration_rad_s2: [f64; 3],
     /// The four corners, FL, FR, RL, RR.
     pub corners: [CornerSignals; 4],
-    /// Battery current of the four motors [A].
+    /// Battery current of the four motors \[A\].
     pub bus_current_a: f64,
 }
 
@@ -229,20 +229,20 @@ pub struct VehicleSignals {
 /// and a moving floor feed it.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct VehicleEnergy {
-    /// Kinetic: planar, vertical, strut inertance, wheel spin [J].
+    /// Kinetic: planar, vertical, strut inertance, wheel spin \[J\].
     pub kinetic_j: f64,
-    /// Gravitational potential of body and wheels above the floor datum z = 0 [J].
+    /// Gravitational potential of body and wheels above the floor datum z = 0 \[J\].
     pub gravity_j: f64,
-    /// Elastic energy in the roller contacts, `½·k·δ²` [J].
+    /// Elastic energy in the roller contacts, `½·k·δ²` \[J\].
     pub contact_j: f64,
     /// Stored strut energy relative to the static stroke (preload work, spring, gas, end
-    /// stops) [J]: 0 when rigid; `None` for strut models without a stored-energy expression
+    /// stops) \[J\]: 0 when rigid; `None` for strut models without a stored-energy expression
     /// (only the linear and the physical oleo struts have one).
     pub strut_j: Option<f64>,
 }
 
 impl VehicleEnergy {
-    /// The sum, when every part is known [J].
+    /// The sum, when every part is known \[J\].
     pub fn total_j(&self) -> Option<f64> {
         self.strut_j
             .map(|s| self.kinetic_j + self.gravity_j + self.contact_j + s)
@@ -252,9 +252,9 @@ impl VehicleEnergy {
 /// Kinematics of one contact.
 #[derive(Clone, Copy, Debug, Default)]
 struct Contact {
-    /// World offset of the contact point from the body CG (R·o) [m].
+    /// World offset of the contact point from the body CG (R·o) \[m\].
     ro: [f64; 2],
-    /// World contact position [m].
+    /// World contact position \[m\].
     p: [f64; 2],
     /// Heading-frame contact velocity [m/s].
     vh: [f64; 2],
@@ -478,15 +478,15 @@ impl<'a> VehicleModel<'a> {
             .as_ref()
             .is_some_and(|s| s[0].actuated().is_some())
     }
-    /// Vehicle mass incl. the payload change [kg].
+    /// Vehicle mass incl. the payload change \[kg\].
     pub fn mass_kg(&self) -> f64 {
         self.m_total + self.inputs.payload_change_kg
     }
-    /// Body (sprung) mass at the start: vehicle mass − 4 × unsprung mass [kg].
+    /// Body (sprung) mass at the start: vehicle mass − 4 × unsprung mass \[kg\].
     pub fn body_mass_kg(&self) -> f64 {
         self.m_b
     }
-    /// Nominal height of the body CG (struts at static stroke, rollers undeformed) [m].
+    /// Nominal height of the body CG (struts at static stroke, rollers undeformed) \[m\].
     pub fn body_cg_height_m(&self) -> f64 {
         self.h_b
     }
@@ -498,15 +498,15 @@ impl<'a> VehicleModel<'a> {
     pub fn wheel_spin_inertia_kg_m2(&self) -> f64 {
         self.spin_j
     }
-    /// Corner position relative to the body CG in the body frame [m].
+    /// Corner position relative to the body CG in the body frame \[m\].
     pub fn corner_offset_m(&self, c: Corner) -> [f64; 2] {
         self.xy[c.index()]
     }
-    /// Static contact forces (lever rule) [N].
+    /// Static contact forces (lever rule) \[N\].
     pub fn static_contact_forces_n(&self) -> [f64; 4] {
         self.static_contact_n
     }
-    /// Static load each strut carries at wheel level, `N_i − m_u·g` [N].
+    /// Static load each strut carries at wheel level, `N_i − m_u·g` \[N\].
     pub fn static_strut_loads_n(&self) -> [f64; 4] {
         self.static_wheel_load_n
     }

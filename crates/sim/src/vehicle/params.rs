@@ -48,7 +48,7 @@ pub struct DriveParams {
     /// Wheel (hub + rollers) spin inertia [kg·m²]: 0.02, `unit.wheel_inertia_kg_m2`, assumed
     /// (≈ 4.4 kg disc of r = 0.095 m).
     pub wheel_inertia_kg_m2: f64,
-    /// Battery bus voltage [V]: 48, `drive.motor.voltage_v` (App. Q).
+    /// Battery bus voltage \[V\]: 48, `drive.motor.voltage_v` (App. Q).
     pub bus_voltage_v: f64,
 }
 
@@ -68,27 +68,27 @@ pub struct VehicleTwinParams {
     /// `sprung_mass_kg` is not used: each corner's sprung load follows from the vehicle mass
     /// and the CG position.
     pub unit: UnitParams,
-    /// Vehicle mass incl. payload and the four units [kg]: 1000, `vehicle.mass_kg` (§2.4).
+    /// Vehicle mass incl. payload and the four units \[kg\]: 1000, `vehicle.mass_kg` (§2.4).
     pub mass_kg: f64,
-    /// Front–rear axle distance [m]: 1.2, `vehicle.wheelbase_m` (assumed).
+    /// Front–rear axle distance \[m\]: 1.2, `vehicle.wheelbase_m` (assumed).
     pub wheelbase_m: f64,
-    /// Left–right wheel distance [m]: 0.8, `vehicle.track_m` (assumed).
+    /// Left–right wheel distance \[m\]: 0.8, `vehicle.track_m` (assumed).
     pub track_m: f64,
-    /// Height of the vehicle's (total) centre of gravity above the floor [m]: 0.4,
+    /// Height of the vehicle's (total) centre of gravity above the floor \[m\]: 0.4,
     /// `vehicle.cg_height_m` (assumed).
     pub cg_height_m: f64,
-    /// CG ahead of the centre of the wheel rectangle [m]: 0, `vehicle.cg_offset_x_m` (assumed;
+    /// CG ahead of the centre of the wheel rectangle \[m\]: 0, `vehicle.cg_offset_x_m` (assumed;
     /// the lever rule sets the front/rear split).
     pub cg_offset_x_m: f64,
-    /// CG left of the centre of the wheel rectangle [m]: 0, `vehicle.cg_offset_y_m` (assumed).
+    /// CG left of the centre of the wheel rectangle \[m\]: 0, `vehicle.cg_offset_y_m` (assumed).
     pub cg_offset_y_m: f64,
-    /// Inertia box length [m]: 1.6, `vehicle.body_length_m` (SPEC §1, assumed).
+    /// Inertia box length \[m\]: 1.6, `vehicle.body_length_m` (SPEC §1, assumed).
     pub box_length_m: f64,
-    /// Inertia box width [m]: 1.0, `vehicle.body_width_m`.
+    /// Inertia box width \[m\]: 1.0, `vehicle.body_width_m`.
     pub box_width_m: f64,
-    /// Inertia box height [m]: 0.6, `vehicle.body_height_m`.
+    /// Inertia box height \[m\]: 0.6, `vehicle.body_height_m`.
     pub box_height_m: f64,
-    /// Wheel radius [m]: 0.095, `unit.wheel_radius_m` (§5, Table 5.1).
+    /// Wheel radius \[m\]: 0.095, `unit.wheel_radius_m` (§5, Table 5.1).
     pub wheel_radius_m: f64,
     /// Wheel–floor contact.
     pub mecanum: MecanumParams,
@@ -137,7 +137,7 @@ impl VehicleTwinParams {
         }
     }
 
-    /// Sprung (body) mass: the vehicle mass less the four unsprung masses [kg].
+    /// Sprung (body) mass: the vehicle mass less the four unsprung masses \[kg\].
     pub fn body_mass_kg(&self) -> f64 {
         self.mass_kg - 4.0 * self.unit.unsprung_mass_kg
     }

@@ -29,7 +29,7 @@ pub struct VehicleSimOptions {
     pub method: Method,
     /// Tolerances (default rtol 1e-7, atol 1e-9).
     pub tol: Tolerances,
-    /// Step-size cap [s] (default 5 ms; use [`crate::vehicle::Floor::step_cap_s`] to resolve
+    /// Step-size cap \[s\] (default 5 ms; use [`crate::vehicle::Floor::step_cap_s`] to resolve
     /// short floor features at speed).
     pub h_max_s: f64,
     /// Most events recorded before the run is declared chattering.
@@ -67,7 +67,7 @@ pub enum VehicleEventKind {
 /// A located event.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct VehicleEvent {
-    /// Time [s].
+    /// Time \[s\].
     pub t_s: f64,
     /// Corner.
     pub corner: Corner,
@@ -132,7 +132,7 @@ impl<'a> VehicleSim<'a> {
         }
     }
 
-    /// Current time [s].
+    /// Current time \[s\].
     pub fn time_s(&self) -> f64 {
         self.t_s
     }
