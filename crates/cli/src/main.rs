@@ -6,11 +6,6 @@
 //! `sweep merge`: what was finished is kept, temporary files are removed). Errors go to
 //! stderr; a panic is a bug.
 
-// The argument structs' doc comments are the `--help` text, where a unit is written in
-// brackets ("[s]", "[Hz]") and a path pattern in angle brackets ("DIR/<scenario>"): for
-// rustdoc those read as links and HTML tags.
-#![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
-
 #[macro_use]
 mod output;
 mod args;

@@ -5,7 +5,7 @@
 //! crate whose domain it is (`sdu-params`): unit, range, source, doc. The keys are the
 //! paths of those fields ([`keys`]); this crate only reads TOML (keeping the file, line and
 //! key of every value for messages and `config show --origins`), checks each value against
-//! its declaration, applies the cross-key rules ([`rules`]) and hands out typed parameters:
+//! its declaration, applies the cross-key rules (`rules.rs`) and hands out typed parameters:
 //! [`Config::unit`], [`Config::design_inputs`], [`Config::to_control`],
 //! [`Config::sil_setup`]. `--set` and sweeps set typed fields through the same check
 //! ([`Config::set`], [`Config::set_value`]), with no text round trip.
@@ -55,7 +55,7 @@ pub enum Origin {
     },
     /// A `--set key=value` argument (the whole argument).
     Set(String),
-    /// Derived from another key that was set (one truth per quantity, [`rules`]).
+    /// Derived from another key that was set (one truth per quantity, `rules.rs`).
     Derived {
         /// The key it follows.
         from: &'static str,

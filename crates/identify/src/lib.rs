@@ -8,14 +8,14 @@
 //!
 //! - [`programme`]: the bench's imposed stroke (sine blocks, a chirp, constant-velocity
 //!   strokes), in closed form;
-//! - [`drop`]: the drop test, a mass dropped onto the strut: the stroke a result of the
+//! - [`mod@drop`]: the drop test, a mass dropped onto the strut: the stroke a result of the
 //!   1-DOF mass on the strut, with unilateral contact;
 //! - [`twin`]: the strut model under an imposed stroke, its internal states integrated
 //!   (RK4 from `sdu-ode`), sampled as a bench samples;
-//! - [`bench`]: a synthetic bench record from the twin, with seeded Gaussian sensor noise;
+//! - [`mod@bench`]: a synthetic bench record from the twin, with seeded Gaussian sensor noise;
 //! - [`data`]: the bench CSV, read with every error naming its line and column;
 //! - [`derivative`]: stroke rate and acceleration from the sampled stroke;
-//! - [`fit`]: bounded Levenberg–Marquardt over any real `strut.<concept>.*` key, with standard
+//! - [`mod@fit`]: bounded Levenberg–Marquardt over any real `strut.<concept>.*` key, with standard
 //!   errors, correlations and an identifiability verdict, and the fitted keys as a TOML
 //!   overlay.
 //!

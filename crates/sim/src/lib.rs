@@ -2,7 +2,7 @@
 //! concepts, events, metrics — the plant side of the future software-in-the-loop.
 //!
 //! Integration uses `sdu-ode` (DOPRI5 with dense output and event location). A run
-//! ([`simulate`]) reserves its sample storage at setup; the step loop allocates nothing.
+//! ([`simulate()`]) reserves its sample storage at setup; the step loop allocates nothing.
 
 pub mod actuation;
 pub mod actuators;
