@@ -40,7 +40,7 @@
 //! static position (+ compression), `force_n` relative to the static preload (+ pushing
 //! apart, inertance included), `gas_pressure_gauge_pa`.
 
-use crate::programme::ProgrammeError;
+use crate::error::{ProgrammeError, bad};
 use core::f64::consts::TAU;
 use sdu_model::strut::{MAX_INTERNAL, Strut, StrutForce, StrutMotion};
 use sdu_ode::{OdeSystem, Rk4};
@@ -93,14 +93,6 @@ pub const HEIGHT: &str = "drop height [m]";
 /// The name [`DropTest::check`] gives the mass in its errors.
 pub const MASS: &str = "drop mass [kg]";
 
-fn bad(what: &'static str, value: f64, why: &str) -> ProgrammeError {
-    ProgrammeError::Bad {
-        what,
-        value: value.to_string(),
-        why: why.into(),
-    }
-}
-
 impl DropTest {
     /// Check the values (each error names the value and what is allowed).
     pub fn check(&self) -> Result<(), ProgrammeError> {
@@ -109,7 +101,7 @@ impl DropTest {
             return Err(bad(
                 HEIGHT,
                 h,
-                &format!("must be 0 ..= {MAX_HEIGHT_M} m (a drop tower's height, assumed)"),
+                format!("must be 0 ..= {MAX_HEIGHT_M} m (a drop tower's height, assumed)"),
             ));
         }
         if let Some(m) = self.mass_kg
@@ -118,7 +110,7 @@ impl DropTest {
             return Err(bad(
                 MASS,
                 m,
-                &format!("must be above 0 and at most {MAX_MASS_KG} kg (the whole AGV)"),
+                format!("must be above 0 and at most {MAX_MASS_KG} kg (the whole AGV)"),
             ));
         }
         let d = self.duration_s;

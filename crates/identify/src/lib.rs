@@ -28,6 +28,7 @@ pub mod bench;
 pub mod data;
 pub mod derivative;
 pub mod drop;
+mod error;
 pub mod fit;
 pub mod programme;
 pub mod twin;

@@ -17,6 +17,8 @@
 //!   amplitude (acceleration continuous), starting and ending with a raised-cosine velocity
 //!   ramp from and to rest at `s = 0`.
 
+pub use crate::error::ProgrammeError;
+use crate::error::bad;
 use core::f64::consts::PI;
 
 /// Part of the amplitude a triangle stroke spends turning round (assumed: 10 %, a bench
@@ -177,33 +179,6 @@ fn envelope(tau: f64, big_t: f64, ramp_in: f64, ramp_out: f64) -> (f64, f64, f64
         half_cos(big_t - tau, ramp_out, -1.0)
     } else {
         (1.0, 0.0, 0.0)
-    }
-}
-
-/// Why a programme cannot be played.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ProgrammeError {
-    /// A value outside what the programme can use.
-    #[error("{what} = {value}: {why}")]
-    Bad {
-        /// Which value.
-        what: &'static str,
-        /// The value as given.
-        value: String,
-        /// What is allowed and why.
-        why: String,
-    },
-}
-
-fn bad(
-    what: &'static str,
-    value: impl core::fmt::Display,
-    why: impl Into<String>,
-) -> ProgrammeError {
-    ProgrammeError::Bad {
-        what,
-        value: value.to_string(),
-        why: why.into(),
     }
 }
 
