@@ -321,7 +321,7 @@ impl Strut for OleoPhysical {
         let friction = self.p.seal_friction_n
             * crate::math::tanh(m.stroke_rate_m_s / self.p.friction_smoothing_velocity_m_s);
         let s_abs = self.absolute_stroke_m(m.stroke_m);
-        let (stop, in_stop) = super::actuated::end_stop(&self.p, s_abs, m.stroke_rate_m_s);
+        let (stop, in_stop) = end_stop(&self.p, s_abs, m.stroke_rate_m_s);
         let others = friction + stop;
         // Relative to the static gas pressure, which carries the static load exactly: this
         // keeps the force at rest exactly zero (no W − W rounding residue).
@@ -350,8 +350,36 @@ impl Strut for OleoPhysical {
         }
         let s_abs = self.absolute_stroke_m(m.stroke_m);
         out[0] = s_abs; // top-out stop contact
-        out[1] = super::actuated::compression_stop_m(&self.p) - s_abs; // compression stop
+        out[1] = compression_stop_m(&self.p) - s_abs; // compression stop
         2
+    }
+}
+
+/// The absolute stroke \[m\] at which compression stops: the bump stop at `stroke_max_m`, or
+/// sooner where the floating piston reaches the end of the gas chamber first. The chamber is
+/// `gas_column_m` long at `static_stroke_m` and shortens by A_outer/A_inner per unit stroke
+/// (SPEC §2.4), so it closes at `static + column·A_inner/A_outer`; past that the oil is
+/// locked between the piston and the closed chamber (a hydraulic stop, modelled as stiff as
+/// the bump stop). The thesis unit's 30 mm column closes at 43.1 mm, 6.9 mm before its
+/// 50 mm stop (`docs/models.md`).
+pub fn compression_stop_m(p: &OleoParams) -> f64 {
+    let ratio = OleoAreas::of(p).floating_piston_ratio();
+    p.stroke_max_m
+        .min(p.static_stroke_m + p.gas_column_m / ratio)
+}
+
+/// End-stop force at absolute stroke `s_abs` \[N\] (top-out at 0, the compression stop of
+/// [`compression_stop_m`]), and whether a stop is in contact.
+pub fn end_stop(p: &OleoParams, s_abs: f64, rate: f64) -> (f64, bool) {
+    let k = p.end_stop_stiffness_n_per_m;
+    let c = p.end_stop_damping_n_s_per_m;
+    let s_max = compression_stop_m(p);
+    if s_abs < 0.0 {
+        ((k * s_abs + c * rate).min(0.0), true)
+    } else if s_abs > s_max {
+        ((k * (s_abs - s_max) + c * rate).max(0.0), true)
+    } else {
+        (0.0, false)
     }
 }
 
