@@ -28,11 +28,14 @@
 //!   would the nominal pot voltage against the PLC's range (the divider is sized to it):
 //!   neither is a check; the pot's tolerances are.
 
-use crate::bearings::{self, static_equivalent};
-use crate::divider::divider;
+use crate::bearings::{self, BearingResult, static_equivalent};
+use crate::data::MotorTable;
+use crate::divider::{Divider, divider};
 use crate::drive::{self, DriveResult, StateResult, WHEELS, WheelLoad};
-use crate::gearbox::design_point;
+use crate::duty::Duty;
+use crate::gearbox::{DesignPoint, design_point};
 use crate::report::{CapacityBasis, Check, DemandBasis, Report};
+use crate::stepper::StepperDemand;
 use crate::{DesignData, DesignError, DesignInputs, External, Method, duty, stepper};
 use core::f64::consts::PI;
 use sdu_model::strut::OleoAreas;
@@ -91,36 +94,177 @@ pub fn wheel_cases(d: &DriveResult) -> impl Iterator<Item = WheelCase> + '_ {
         .flat_map(|c| (0..4).map(|wheel| WheelCase { case: *c, wheel }))
 }
 
-/// The `checks` report.
+/// The `checks` report: the demand rows, then every check of [`CHECKS`] that applies, in
+/// that order.
 pub fn report(
     inp: &DesignInputs,
     data: &DesignData,
     method: Method,
     ext: &External,
 ) -> Result<Report, DesignError> {
-    let gb = &inp.gearbox;
-    inp.validate()?;
-    let p = design_point(inp, method)?;
-    let dr = drive::drive(inp, method)?;
+    let d = Demands::of(inp, data, method, ext)?;
     let mut r = Report::new(
         "checks",
         method,
         "Component ratings against the demands (the checks the thesis missed)",
     );
-    let eta = gb.efficiency;
-    let i = gb.ratio;
-    let tbl = &data.motor_table;
-    let motor = tbl.designation.as_str();
-    let volts = inp.motor.voltage_v;
-    let rating_rpm = gb.input_speed_rpm;
-    let rated_at = CapacityBasis::RatedAt("3000 rpm input (App. R)");
-    let above = |rpm: f64| {
+    demand_rows(&d, &mut r);
+    for (key, check) in CHECKS {
+        if let Some(c) = check(&d) {
+            debug_assert_eq!(c.key, *key, "a check's key is its entry's");
+            r.checks.push(c);
+        }
+    }
+    r.note(match method {
+        Method::Thesis => "Demands of the thesis method (Table 5.5 as printed: 146.91 N·m at 130.67 rpm); the ratings are the datasheets'. Power and current demands include the gearbox efficiency.",
+        Method::Physical => "Demands of the physical method (largest physical wheel torque and speed); the ratings are the datasheets'.",
+    });
+    r.note("Bearing ratings: SKF YAR 204-2F (FY 20 TF) C = 12.7 kN, C0 = 6.55 kN; YAR 205-2F (FY 25 TF) C = 14 kN, C0 = 7.8 kN (SKF product data; configuration keys bearings.*). Axial limits per SKF: Fa ≤ 0.25·C0, grub-screw locking ≈ 0.2·C.");
+    Ok(r)
+}
+
+/// One rating check: the check of the demands, or `None` where it does not apply (a
+/// physical-method check under the thesis method, a case the drive model does not have).
+pub type CheckFn = fn(&Demands) -> Option<Check>;
+
+/// Every rating check, in report order, with its key. A new check is a function and a line.
+pub const CHECKS: &[(&str, CheckFn)] = &[
+    ("gearbox.output_torque", gearbox_output_torque),
+    (
+        "gearbox.output_torque_service_factor",
+        gearbox_output_torque_service_factor,
+    ),
+    ("gearbox.rating_speed", gearbox_rating_speed),
+    ("gearbox.motor_peak_torque", gearbox_motor_peak_torque),
+    ("gearbox.motor_stall_torque", gearbox_motor_stall_torque),
+    ("gearbox.input_power", gearbox_input_power),
+    ("gearbox.thermal_power", gearbox_thermal_power),
+    ("motor.torque_at_speed", motor_torque_at_speed),
+    ("motor.speed", motor_speed),
+    ("controller.peak_current", controller_peak_current),
+    ("controller.current", controller_current),
+    ("bearings.a.static", bearings_a_static),
+    ("bearings.b.static", bearings_b_static),
+    ("bearings.b.axial", bearings_b_axial),
+    ("bearings.b.axial_locking", bearings_b_axial_locking),
+    ("valve.strut_pressure", valve_strut_pressure),
+    ("valve.reservoir_pressure", valve_reservoir_pressure),
+    ("stepper.holding_torque", stepper_holding_torque),
+    ("stepper.pull_out_at_max_rate", stepper_pull_out_at_max_rate),
+    ("pot.plc_range_worst_case", pot_plc_range_worst_case),
+    ("pot.dissipation", pot_dissipation),
+    ("drive.slip", drive_slip),
+];
+
+/// What the checks compare with the ratings: the inputs and the calculations' results,
+/// computed once (in the order whose first error [`report`] returns).
+pub struct Demands<'a> {
+    inp: &'a DesignInputs,
+    data: &'a DesignData,
+    method: Method,
+    ext: &'a External,
+    p: DesignPoint,
+    dr: DriveResult,
+    /// The wheel and case with the largest output torque.
+    torque_case: WheelCase,
+    du: Duty,
+    b: BearingResult,
+    sd: StepperDemand,
+    dv: Divider,
+}
+
+impl<'a> Demands<'a> {
+    /// The demands of `method` for the unit of `inp`.
+    pub fn of(
+        inp: &'a DesignInputs,
+        data: &'a DesignData,
+        method: Method,
+        ext: &'a External,
+    ) -> Result<Self, DesignError> {
+        inp.validate()?;
+        let p = design_point(inp, method)?;
+        let dr = drive::drive(inp, method)?;
+        // Gearbox: the output torque of the case with the largest one.
+        let torque_case =
+            governing(wheel_cases(&dr), |w| -w.load().torque_n_m).ok_or(DesignError::Invalid {
+                key: "design.drive",
+                value: f64::NAN,
+                allowed: "at least one drive case",
+            })?;
+        let du = duty::duty(inp, &dr, &data.motor_table);
+        let b = bearings::bearings(inp, method)?;
+        let sd = stepper::demand(inp, method, ext)?;
+        let dv = divider(inp)?;
+        Ok(Self {
+            inp,
+            data,
+            method,
+            ext,
+            p,
+            dr,
+            torque_case,
+            du,
+            b,
+            sd,
+            dv,
+        })
+    }
+
+    fn tbl(&self) -> &MotorTable {
+        &self.data.motor_table
+    }
+
+    fn motor(&self) -> &str {
+        self.tbl().designation.as_str()
+    }
+
+    /// The gear ratio.
+    fn i(&self) -> f64 {
+        self.inp.gearbox.ratio
+    }
+
+    /// The input speed the gearbox's ratings are quoted at \[rpm\].
+    fn rating_rpm(&self) -> f64 {
+        self.inp.gearbox.input_speed_rpm
+    }
+
+    /// The highest motor speed of any wheel in any case \[rpm\].
+    fn max_motor_rpm(&self) -> f64 {
+        self.dr
+            .cases
+            .iter()
+            .flat_map(|c| c.wheels.iter().map(|w| w.wheel_rpm))
+            .fold(0.0, f64::max)
+            * self.i()
+    }
+
+    /// Why a gearbox check at `rpm` input is not checkable.
+    fn above(&self, rpm: f64) -> String {
+        let rating_rpm = self.rating_rpm();
         format!(
             "the datasheet quotes the gearbox's ratings at {rating_rpm:.0} rpm input; this case runs it at {rpm:.0} rpm, where its rating is not given"
         )
-    };
+    }
 
-    // Demand rows.
+    /// A wheel case's motor supply current \[A\], if the motor table reaches its torque.
+    fn supply_current(&self, w: &WheelCase) -> Option<f64> {
+        let l = w.load();
+        duty::supply_current_a(
+            self.tbl(),
+            l.motor_torque_n_m,
+            l.wheel_rpm * self.i(),
+            self.inp.motor.voltage_v,
+        )
+    }
+}
+
+/// The gearbox's ratings hold at the rating speed of App. R.
+const RATED_AT: CapacityBasis = CapacityBasis::RatedAt("3000 rpm input (App. R)");
+
+/// The rows of the demands the checks use, in report order.
+fn demand_rows(d: &Demands, r: &mut Report) {
+    let p = &d.p;
+    let (i, eta) = (d.i(), d.inp.gearbox.efficiency);
     r.push(
         "demand.wheel_torque",
         "design wheel torque",
@@ -161,56 +305,94 @@ pub fn report(
         3,
         "eq. 5.2",
     );
-
-    // Gearbox: the output torque of the case with the largest one.
-    let torque_case =
-        governing(wheel_cases(&dr), |w| -w.load().torque_n_m).ok_or(DesignError::Invalid {
-            key: "design.drive",
-            value: f64::NAN,
-            allowed: "at least one drive case",
-        })?;
-    let tw = torque_case.load();
-    let t_rpm = tw.wheel_rpm.max(torque_case.case.wheel_rpm) * i;
-    for (key, label, capacity, note) in [
-        (
-            "gearbox.output_torque",
-            "gearbox rated output torque ≥ wheel shaft torque".to_string(),
-            gb.rated_output_torque_n_m,
-            None,
-        ),
-        (
-            "gearbox.output_torque_service_factor",
-            "rated output torque × service factor ≥ wheel shaft torque".to_string(),
-            gb.rated_output_torque_n_m * gb.service_factor,
-            Some(
-                "the most the datasheet allows, if 61.53 N·m is the application torque at fs = 1.8 (open: 1.1 kW at 0.82 gives 57.4 N·m at 150 rpm)",
-            ),
-        ),
-    ] {
-        let mut c = Check::new(
-            key,
-            label,
-            tw.torque_n_m,
-            capacity,
-            "N·m",
+    r.push(
+        "demand.duty_cycle",
+        "duty cycle (forward, lateral, diagonal, rotation, standstill)",
+        d.du.cycle_s,
+        "s",
+        1,
+        "design.duty",
+    );
+    r.push(
+        "demand.duty_mean_input_power",
+        "mean gearbox input power over the duty cycle (most loaded wheel)",
+        d.du.mean_input_power_w,
+        "W",
+        1,
+        "design.duty",
+    );
+    if let Some(oil) = d.ext.strut_peak_oil_pressure_gauge_pa {
+        r.push(
+            "demand.strut_peak_oil_pressure",
+            "strut peak oil pressure (bump simulation)",
+            oil / 1e5,
+            "bar",
             2,
-            "App. R, App. I",
-        )
-        .on(torque_case.name(), torque_case.basis(), rated_at);
-        if let Some(n) = note {
-            c = c.with_note(n);
-        }
-        if t_rpm > rating_rpm {
-            c = c.not_checkable(above(t_rpm));
-        }
-        r.checks.push(c);
+            "§4.6.3",
+        );
     }
-    let max_rpm = dr
-        .cases
-        .iter()
-        .flat_map(|c| c.wheels.iter().map(|w| w.wheel_rpm))
-        .fold(0.0, f64::max)
-        * i;
+    // The nominal divider is sized to put the full stroke at the top of the PLC's range
+    // (R1 from eq. 7.3): compared with it, it would pass by construction. A row, not a
+    // check; the tolerances are what can fail.
+    r.push(
+        "demand.pot_full_stroke_nominal",
+        "pot full-stroke voltage, nominal (the divider is sized to the PLC's range)",
+        d.dv.v_out_v,
+        "V",
+        3,
+        "eq. 7.3",
+    );
+}
+
+/// A gearbox output-torque check against `capacity`, in the case with the largest torque.
+fn gearbox_torque(d: &Demands, key: &str, label: &str, capacity: f64, note: Option<&str>) -> Check {
+    let w = d.torque_case;
+    let tw = w.load();
+    let t_rpm = tw.wheel_rpm.max(w.case.wheel_rpm) * d.i();
+    let mut c = Check::new(
+        key,
+        label,
+        tw.torque_n_m,
+        capacity,
+        "N·m",
+        2,
+        "App. R, App. I",
+    )
+    .on(w.name(), w.basis(), RATED_AT);
+    if let Some(n) = note {
+        c = c.with_note(n);
+    }
+    if t_rpm > d.rating_rpm() {
+        c = c.not_checkable(d.above(t_rpm));
+    }
+    c
+}
+
+fn gearbox_output_torque(d: &Demands) -> Option<Check> {
+    Some(gearbox_torque(
+        d,
+        "gearbox.output_torque",
+        "gearbox rated output torque ≥ wheel shaft torque",
+        d.inp.gearbox.rated_output_torque_n_m,
+        None,
+    ))
+}
+
+fn gearbox_output_torque_service_factor(d: &Demands) -> Option<Check> {
+    let gb = &d.inp.gearbox;
+    Some(gearbox_torque(
+        d,
+        "gearbox.output_torque_service_factor",
+        "rated output torque × service factor ≥ wheel shaft torque",
+        gb.rated_output_torque_n_m * gb.service_factor,
+        Some(
+            "the most the datasheet allows, if 61.53 N·m is the application torque at fs = 1.8 (open: 1.1 kW at 0.82 gives 57.4 N·m at 150 rpm)",
+        ),
+    ))
+}
+
+fn gearbox_rating_speed(d: &Demands) -> Option<Check> {
+    let (max_rpm, rating_rpm) = (d.max_motor_rpm(), d.rating_rpm());
     let mut c = Check::new(
         "gearbox.rating_speed",
         "the gearbox's ratings hold at the highest motor speed (quoted at the rating speed)",
@@ -220,18 +402,22 @@ pub fn report(
         0,
         "App. R",
     )
-    .on("the fastest case", DemandBasis::Peak, rated_at);
+    .on("the fastest case", DemandBasis::Peak, RATED_AT);
     if max_rpm > rating_rpm {
         c = c.not_checkable(format!(
             "the gearbox's ratings at {max_rpm:.0} rpm input (App. R quotes them at {rating_rpm:.0} rpm)"
         ));
     }
-    r.checks.push(c);
-    let (peak_t, peak_n) = tbl.peak_torque_point();
+    Some(c)
+}
+
+fn gearbox_motor_peak_torque(d: &Demands) -> Option<Check> {
+    let (gb, motor) = (&d.inp.gearbox, d.motor());
+    let (peak_t, peak_n) = d.tbl().peak_torque_point();
     let mut c = Check::new(
         "gearbox.motor_peak_torque",
         format!("gearbox rated output torque ≥ {motor} highest tested torque × i × η"),
-        peak_t * i * eta,
+        peak_t * d.i() * gb.efficiency,
         gb.rated_output_torque_n_m,
         "N·m",
         2,
@@ -240,30 +426,38 @@ pub fn report(
     .on(
         format!("{motor} full throttle, {peak_t} N·m at {peak_n:.0} rpm"),
         DemandBasis::Peak,
-        rated_at,
+        RATED_AT,
     )
     .with_note("the motor running at full throttle against a load that holds it there; needs a controller current limit");
-    if peak_n > rating_rpm {
-        c = c.not_checkable(above(peak_n));
+    if peak_n > d.rating_rpm() {
+        c = c.not_checkable(d.above(peak_n));
     }
-    r.checks.push(c);
-    r.checks.push(
+    Some(c)
+}
+
+fn gearbox_motor_stall_torque(d: &Demands) -> Option<Check> {
+    let motor = d.motor();
+    Some(
         Check::new(
             "gearbox.motor_stall_torque",
             format!("gearbox rated output torque ≥ {motor} stall torque × i × η (a blocked wheel)"),
             f64::NAN,
-            gb.rated_output_torque_n_m,
+            d.inp.gearbox.rated_output_torque_n_m,
             "N·m",
             2,
             "App. Q, App. R",
         )
-        .on("a blocked wheel at full throttle", DemandBasis::Peak, rated_at)
+        .on("a blocked wheel at full throttle", DemandBasis::Peak, RATED_AT)
         .not_checkable(format!(
             "the motor's stall torque (App. Q's lowest tested speed is {:.0} rpm) and the gearbox's starting efficiency",
-            tbl.speed_range().0
+            d.tbl().speed_range().0
         )),
-    );
-    let power_case = governing(wheel_cases(&dr), |w| {
+    )
+}
+
+fn gearbox_input_power(d: &Demands) -> Option<Check> {
+    let i = d.i();
+    let power_case = governing(wheel_cases(&d.dr), |w| {
         -(w.load().motor_torque_n_m * w.load().wheel_rpm * i * 2.0 * PI / 60.0)
     });
     let (pw, pname, pbasis) = power_case.map_or((0.0, String::new(), DemandBasis::Peak), |w| {
@@ -274,12 +468,12 @@ pub fn report(
             w.basis(),
         )
     });
-    r.checks.push(
+    Some(
         Check::new(
             "gearbox.input_power",
             "gearbox input power rating ≥ motor shaft power",
             pw,
-            gb.requested_power_w,
+            d.inp.gearbox.requested_power_w,
             "W",
             1,
             "App. R Table R.1",
@@ -288,13 +482,16 @@ pub fn report(
         .not_checkable(
             "a rated input power: App. R's 1.1 kW is the power the gearbox was selected for (\"requested power\"), not a rating",
         ),
-    );
-    let du = duty::duty(inp, &dr, tbl);
+    )
+}
+
+fn gearbox_thermal_power(d: &Demands) -> Option<Check> {
+    let du = &d.du;
     let mut c = Check::new(
         "gearbox.thermal_power",
         "gearbox thermal power ≥ mean input power over the duty cycle",
         du.mean_input_power_w,
-        gb.thermal_power_w,
+        d.inp.gearbox.thermal_power_w,
         "W",
         1,
         "App. R Table R.1, design.duty",
@@ -306,30 +503,17 @@ pub fn report(
             WHEELS[du.power_wheel].to_uppercase()
         ),
         DemandBasis::Continuous,
-        rated_at,
+        RATED_AT,
     );
-    if du.max_motor_rpm > rating_rpm {
-        c = c.not_checkable(above(du.max_motor_rpm));
+    if du.max_motor_rpm > d.rating_rpm() {
+        c = c.not_checkable(d.above(du.max_motor_rpm));
     }
-    r.checks.push(c);
-    r.push(
-        "demand.duty_cycle",
-        "duty cycle (forward, lateral, diagonal, rotation, standstill)",
-        du.cycle_s,
-        "s",
-        1,
-        "design.duty",
-    );
-    r.push(
-        "demand.duty_mean_input_power",
-        "mean gearbox input power over the duty cycle (most loaded wheel)",
-        du.mean_input_power_w,
-        "W",
-        1,
-        "design.duty",
-    );
+    Some(c)
+}
 
-    // Motor: torque available at each case's speed against the motor torque it needs.
+/// Motor: torque available at each case's speed against the motor torque it needs.
+fn motor_torque_at_speed(d: &Demands) -> Option<Check> {
+    let (tbl, i, motor) = (d.tbl(), d.i(), d.motor());
     let (lo, hi) = tbl.speed_range();
     let avail = |w: &WheelCase| {
         let l = w.load();
@@ -339,37 +523,40 @@ pub fn report(
         tbl.torque_at_speed_or_slower(l.wheel_rpm * i)
             .map_or(f64::NAN, |t| t / l.motor_torque_n_m)
     };
-    if let Some(w) = governing(wheel_cases(&dr), avail) {
-        let l = w.load();
-        let n = l.wheel_rpm * i;
-        let available = tbl.torque_at_speed_or_slower(n);
-        let mut c = Check::new(
-            "motor.torque_at_speed",
-            format!("{motor} full-throttle torque at the case's speed ≥ motor torque"),
-            l.motor_torque_n_m,
-            available.unwrap_or(f64::NAN),
-            "N·m",
-            3,
-            "App. Q (Tables Q.1/Q.2)",
-        )
-        .on(w.name(), w.basis(), CapacityBasis::TestPoint);
-        if available.is_none() {
-            c = c.with_note(format!(
-                "{n:.0} rpm is above the tested {lo:.0}–{hi:.0} rpm"
-            ));
-        } else if n < lo {
-            c = c.with_note(format!(
-                "{n:.0} rpm is below the tested {lo:.0}–{hi:.0} rpm: the {lo:.0} rpm point's torque (assumed: no less as the motor slows under its current limit)"
-            ));
-        }
-        r.checks.push(c);
+    let w = governing(wheel_cases(&d.dr), avail)?;
+    let l = w.load();
+    let n = l.wheel_rpm * i;
+    let available = tbl.torque_at_speed_or_slower(n);
+    let mut c = Check::new(
+        "motor.torque_at_speed",
+        format!("{motor} full-throttle torque at the case's speed ≥ motor torque"),
+        l.motor_torque_n_m,
+        available.unwrap_or(f64::NAN),
+        "N·m",
+        3,
+        "App. Q (Tables Q.1/Q.2)",
+    )
+    .on(w.name(), w.basis(), CapacityBasis::TestPoint);
+    if available.is_none() {
+        c = c.with_note(format!(
+            "{n:.0} rpm is above the tested {lo:.0}–{hi:.0} rpm"
+        ));
+    } else if n < lo {
+        c = c.with_note(format!(
+            "{n:.0} rpm is below the tested {lo:.0}–{hi:.0} rpm: the {lo:.0} rpm point's torque (assumed: no less as the motor slows under its current limit)"
+        ));
     }
-    r.checks.push(
+    Some(c)
+}
+
+fn motor_speed(d: &Demands) -> Option<Check> {
+    let motor = d.motor();
+    Some(
         Check::new(
             "motor.speed",
             format!("{motor} highest tested speed (full throttle, lightest load) ≥ motor speed"),
-            max_rpm,
-            hi,
+            d.max_motor_rpm(),
+            d.tbl().speed_range().1,
             "rpm",
             0,
             "App. Q",
@@ -379,38 +566,40 @@ pub fn report(
             DemandBasis::Peak,
             CapacityBasis::TestPoint,
         ),
-    );
-    let current = |w: &WheelCase| {
-        let l = w.load();
-        duty::supply_current_a(tbl, l.motor_torque_n_m, l.wheel_rpm * i, volts)
-    };
-    let rated_a = inp.motor.controller_rated_current_a;
+    )
+}
+
+fn controller_peak_current(d: &Demands) -> Option<Check> {
+    let rated_a = d.inp.motor.controller_rated_current_a;
     let missing_current = "a short-time supply-current rating of the VEC200 (Table Q.3 gives the rated 70 A and a 200 A maximum phase current)";
-    if let Some(w) = governing(wheel_cases(&dr), |w| {
-        current(w).map_or(f64::NAN, |a| rated_a / a)
-    }) {
-        let a = current(&w);
-        let mut c = Check::new(
-            "controller.peak_current",
-            "VEC200 rated current ≥ motor supply current in the governing case, at its speed",
-            a.unwrap_or(f64::NAN),
-            rated_a,
-            "A",
-            1,
-            "App. Q (Tables Q.1–Q.3)",
-        )
-        .on(w.name(), w.basis(), CapacityBasis::Rated)
-        .against_continuous_rating(missing_current);
-        if a.is_none() {
-            c = c.with_note("the motor torque is above the motor table");
-        }
-        r.checks.push(c);
+    let w = governing(wheel_cases(&d.dr), |w| {
+        d.supply_current(w).map_or(f64::NAN, |a| rated_a / a)
+    })?;
+    let a = d.supply_current(&w);
+    let mut c = Check::new(
+        "controller.peak_current",
+        "VEC200 rated current ≥ motor supply current in the governing case, at its speed",
+        a.unwrap_or(f64::NAN),
+        rated_a,
+        "A",
+        1,
+        "App. Q (Tables Q.1–Q.3)",
+    )
+    .on(w.name(), w.basis(), CapacityBasis::Rated)
+    .against_continuous_rating(missing_current);
+    if a.is_none() {
+        c = c.with_note("the motor torque is above the motor table");
     }
+    Some(c)
+}
+
+fn controller_current(d: &Demands) -> Option<Check> {
+    let du = &d.du;
     let mut c = Check::new(
         "controller.current",
         "VEC200 rated current ≥ RMS motor supply current over the duty cycle",
         du.rms_current_a.unwrap_or(f64::NAN),
-        rated_a,
+        d.inp.motor.controller_rated_current_a,
         "A",
         1,
         "App. Q (Tables Q.1–Q.3), design.duty",
@@ -427,45 +616,66 @@ pub fn report(
     if du.rms_current_a.is_none() {
         c = c.with_note("a motor torque of the duty cycle is above the motor table");
     }
-    r.checks.push(c);
+    Some(c)
+}
 
-    // Bearings.
-    let b = bearings::bearings(inp, method)?;
-    let bi = &inp.bearings;
-    let s0 = bi.static_safety_factor_min;
-    let bcase = |g: &bearings::Governing| format!("{} ({})", g.case, g.wheel.to_uppercase());
-    let short = |case: &str| {
-        if case.contains("accelerating") {
-            DemandBasis::ShortTime(inp.vehicle.accel_time_s)
-        } else {
-            DemandBasis::Peak
-        }
-    };
-    r.checks.push(
+/// A bearing check's case: `forward_accelerating (FL)`.
+fn bearing_case(g: &bearings::Governing) -> String {
+    format!("{} ({})", g.case, g.wheel.to_uppercase())
+}
+
+/// A bearing load's basis: short-time while accelerating, else a peak.
+fn bearing_basis(d: &Demands, case: &str) -> DemandBasis {
+    if case.contains("accelerating") {
+        DemandBasis::ShortTime(d.inp.vehicle.accel_time_s)
+    } else {
+        DemandBasis::Peak
+    }
+}
+
+fn bearings_a_static(d: &Demands) -> Option<Check> {
+    let (b, bi) = (&d.b, &d.inp.bearings);
+    Some(
         Check::new(
             "bearings.a.static",
             "FY 20 TF (A): C0/s0 ≥ static equivalent load",
             b.a.p0_n,
-            bi.radial.static_rating_n / s0,
+            bi.radial.static_rating_n / bi.static_safety_factor_min,
             "N",
             1,
             "Table 7.2, SKF",
         )
-        .on(bcase(&b.a), short(b.a.case), CapacityBasis::Rated),
-    );
-    r.checks.push(
+        .on(
+            bearing_case(&b.a),
+            bearing_basis(d, b.a.case),
+            CapacityBasis::Rated,
+        ),
+    )
+}
+
+fn bearings_b_static(d: &Demands) -> Option<Check> {
+    let (b, bi) = (&d.b, &d.inp.bearings);
+    Some(
         Check::new(
             "bearings.b.static",
             "FY 25 TF (B): C0/s0 ≥ static equivalent load",
             static_equivalent(b.b.radial_n, b.b.axial_n),
-            bi.thrust.static_rating_n / s0,
+            bi.thrust.static_rating_n / bi.static_safety_factor_min,
             "N",
             1,
             "Table 7.2, SKF",
         )
-        .on(bcase(&b.b), short(b.b.case), CapacityBasis::Rated),
-    );
-    r.checks.push(
+        .on(
+            bearing_case(&b.b),
+            bearing_basis(d, b.b.case),
+            CapacityBasis::Rated,
+        ),
+    )
+}
+
+fn bearings_b_axial(d: &Demands) -> Option<Check> {
+    let (b, bi) = (&d.b, &d.inp.bearings);
+    Some(
         Check::new(
             "bearings.b.axial",
             "FY 25 TF (B): 0.25·C0 ≥ largest axial load",
@@ -476,12 +686,16 @@ pub fn report(
             "SKF",
         )
         .on(
-            bcase(&b.b_axial),
-            short(b.b_axial.case),
+            bearing_case(&b.b_axial),
+            bearing_basis(d, b.b_axial.case),
             CapacityBasis::Derived("SKF's Fa ≤ 0.25·C0 for Y-bearings"),
         ),
-    );
-    r.checks.push(
+    )
+}
+
+fn bearings_b_axial_locking(d: &Demands) -> Option<Check> {
+    let (b, bi) = (&d.b, &d.inp.bearings);
+    Some(
         Check::new(
             "bearings.b.axial_locking",
             "FY 25 TF (B): grub-screw locking ≈ 0.2·C ≥ largest axial load",
@@ -492,23 +706,26 @@ pub fn report(
             "SKF",
         )
         .on(
-            bcase(&b.b_axial),
-            short(b.b_axial.case),
+            bearing_case(&b.b_axial),
+            bearing_basis(d, b.b_axial.case),
             CapacityBasis::Derived("SKF's ≈ 0.2·C for grub-screw locking"),
         ),
-    );
-    // Valves.
+    )
+}
+
+fn valve_strut_pressure(d: &Demands) -> Option<Check> {
+    let inp = d.inp;
     // The load on the outer bore (SPEC §2.4), the twin's areas.
     let static_gauge = OleoAreas::of(&inp.unit.oleo)
         .static_gauge_pa(inp.unit.sprung_mass_kg * inp.unit.gravity_m_s2);
-    let (peak, note, case, basis) = match method {
+    let (peak, note, case, basis) = match d.method {
         Method::Thesis => (
             inp.checks.thesis_peak_pressure_gauge_pa,
             "the thesis's expected maximum dynamic pressure (§7.2.3)".to_string(),
             "the thesis's expected bump",
             DemandBasis::Peak,
         ),
-        Method::Physical => match ext.strut_peak_gas_pressure_gauge_pa {
+        Method::Physical => match d.ext.strut_peak_gas_pressure_gauge_pa {
             Some(pk) => (
                 pk,
                 "peak gas pressure of the physical bump simulation (2-DOF)".to_string(),
@@ -523,26 +740,29 @@ pub fn report(
             ),
         },
     };
-    let vmax = inp.unit.pneumatics.valve_max_pressure_gauge_pa;
-    r.checks.push(
+    Some(
         Check::new(
             "valve.strut_pressure",
             "valve medium pressure rating ≥ strut peak gas pressure",
             peak / 1e5,
-            vmax / 1e5,
+            inp.unit.pneumatics.valve_max_pressure_gauge_pa / 1e5,
             "bar",
             2,
             "App. T, §7.2.3",
         )
         .on(case, basis, CapacityBasis::Rated)
         .with_note(note),
-    );
-    r.checks.push(
+    )
+}
+
+fn valve_reservoir_pressure(d: &Demands) -> Option<Check> {
+    let pn = &d.inp.unit.pneumatics;
+    Some(
         Check::new(
             "valve.reservoir_pressure",
             "fill-valve medium pressure rating ≥ reservoir pressure",
-            inp.unit.pneumatics.reservoir_pressure_gauge_pa / 1e5,
-            vmax / 1e5,
+            pn.reservoir_pressure_gauge_pa / 1e5,
+            pn.valve_max_pressure_gauge_pa / 1e5,
             "bar",
             2,
             "App. T",
@@ -552,27 +772,16 @@ pub fn report(
             DemandBasis::Continuous,
             CapacityBasis::Rated,
         ),
-    );
-    if let Some(oil) = ext.strut_peak_oil_pressure_gauge_pa {
-        r.push(
-            "demand.strut_peak_oil_pressure",
-            "strut peak oil pressure (bump simulation)",
-            oil / 1e5,
-            "bar",
-            2,
-            "§4.6.3",
-        );
-    }
+    )
+}
 
-    // Stepper.
-    let sd = stepper::demand(inp, method, ext)?;
-    let pl = &inp.unit.plunger;
-    r.checks.push(
+fn stepper_holding_torque(d: &Demands) -> Option<Check> {
+    Some(
         Check::new(
             "stepper.holding_torque",
             "SS2421 holding torque ≥ App. M torque demand",
-            sd.torque_n_m,
-            pl.holding_torque_n_m,
+            d.sd.torque_n_m,
+            d.inp.unit.plunger.holding_torque_n_m,
             "N·m",
             4,
             "App. M, App. N",
@@ -582,46 +791,39 @@ pub fn report(
             DemandBasis::Peak,
             CapacityBasis::Rated,
         ),
-    );
-    if method == Method::Physical {
-        r.checks.push(
-            Check::new(
-                "stepper.pull_out_at_max_rate",
-                "pull-out torque at the pulse-rate limit ≥ torque demand",
-                sd.torque_n_m,
-                pl.pull_out_torque_n_m(pl.max_rate_steps_per_s),
-                "N·m",
-                4,
-                "App. N",
-            )
-            .on(
-                "the plunger against the orifice flow, at the pulse-rate limit",
-                DemandBasis::Peak,
-                CapacityBasis::Derived("linear pull-out model (assumed)"),
-            ),
-        );
-    }
+    )
+}
 
-    // Pot.
-    let dv = divider(inp)?;
-    let plc = inp.divider.plc_input_max_v;
-    // The nominal divider is sized to put the full stroke at the top of the PLC's range
-    // (R1 from eq. 7.3): compared with it, it would pass by construction. A row, not a
-    // check; the tolerances are what can fail.
-    r.push(
-        "demand.pot_full_stroke_nominal",
-        "pot full-stroke voltage, nominal (the divider is sized to the PLC's range)",
-        dv.v_out_v,
-        "V",
-        3,
-        "eq. 7.3",
-    );
-    r.checks.push(
+fn stepper_pull_out_at_max_rate(d: &Demands) -> Option<Check> {
+    if d.method != Method::Physical {
+        return None;
+    }
+    let pl = &d.inp.unit.plunger;
+    Some(
+        Check::new(
+            "stepper.pull_out_at_max_rate",
+            "pull-out torque at the pulse-rate limit ≥ torque demand",
+            d.sd.torque_n_m,
+            pl.pull_out_torque_n_m(pl.max_rate_steps_per_s),
+            "N·m",
+            4,
+            "App. N",
+        )
+        .on(
+            "the plunger against the orifice flow, at the pulse-rate limit",
+            DemandBasis::Peak,
+            CapacityBasis::Derived("linear pull-out model (assumed)"),
+        ),
+    )
+}
+
+fn pot_plc_range_worst_case(d: &Demands) -> Option<Check> {
+    Some(
         Check::new(
             "pot.plc_range_worst_case",
             "PLC input range ≥ pot full-stroke voltage (supply, resistor, pot tolerances)",
-            dv.v_out_max_v,
-            plc,
+            d.dv.v_out_max_v,
+            d.inp.divider.plc_input_max_v,
             "V",
             3,
             "eq. 7.3, App. S",
@@ -632,13 +834,16 @@ pub fn report(
             CapacityBasis::Limit,
         )
         .with_note("the nominal design sits exactly at the top of the range"),
-    );
-    r.checks.push(
+    )
+}
+
+fn pot_dissipation(d: &Demands) -> Option<Check> {
+    Some(
         Check::new(
             "pot.dissipation",
             "LP-50FP rated dissipation ≥ pot dissipation (worst case)",
-            dv.pot_power_max_w,
-            inp.divider.pot_rated_dissipation_w,
+            d.dv.pot_power_max_w,
+            d.inp.divider.pot_rated_dissipation_w,
             "W",
             3,
             "App. S",
@@ -648,9 +853,11 @@ pub fn report(
             DemandBasis::Continuous,
             CapacityBasis::Rated,
         ),
-    );
+    )
+}
 
-    // Wheel slip: the wheel with the smallest friction margin in any case.
+/// Wheel slip: the wheel with the smallest friction margin in any case.
+fn drive_slip(d: &Demands) -> Option<Check> {
     let slip = |w: &WheelCase| {
         let l = w.load();
         if l.traction_n > 0.0 {
@@ -659,26 +866,18 @@ pub fn report(
             f64::INFINITY
         }
     };
-    if let Some(w) = governing(wheel_cases(&dr), slip) {
-        let l = w.load();
-        r.checks.push(
-            Check::new(
-                "drive.slip",
-                "friction limit μs·N ≥ contact force of the wheel with the smallest margin",
-                l.traction_n,
-                l.friction_limit_n,
-                "N",
-                1,
-                w.case.state.table(),
-            )
-            .on(w.name(), w.basis(), CapacityBasis::Limit),
-        );
-    }
-
-    r.note(match method {
-        Method::Thesis => "Demands of the thesis method (Table 5.5 as printed: 146.91 N·m at 130.67 rpm); the ratings are the datasheets'. Power and current demands include the gearbox efficiency.",
-        Method::Physical => "Demands of the physical method (largest physical wheel torque and speed); the ratings are the datasheets'.",
-    });
-    r.note("Bearing ratings: SKF YAR 204-2F (FY 20 TF) C = 12.7 kN, C0 = 6.55 kN; YAR 205-2F (FY 25 TF) C = 14 kN, C0 = 7.8 kN (SKF product data; configuration keys bearings.*). Axial limits per SKF: Fa ≤ 0.25·C0, grub-screw locking ≈ 0.2·C.");
-    Ok(r)
+    let w = governing(wheel_cases(&d.dr), slip)?;
+    let l = w.load();
+    Some(
+        Check::new(
+            "drive.slip",
+            "friction limit μs·N ≥ contact force of the wheel with the smallest margin",
+            l.traction_n,
+            l.friction_limit_n,
+            "N",
+            1,
+            w.case.state.table(),
+        )
+        .on(w.name(), w.basis(), CapacityBasis::Limit),
+    )
 }
