@@ -30,7 +30,6 @@ mod message;
 mod owned;
 mod plots;
 mod sil_run;
-mod sweep_out;
 
 use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;

@@ -8,7 +8,7 @@ use sdu_params::{Params, Schema, lookup};
 #[derive(Clone, Copy, Debug, PartialEq, Default, Params)]
 struct Strut {
     /// Stroke at the static position \[m\], d\[mm\] = 5·V, under DIR/\<unit\>.
-    #[param(unit = "m", range = "[0, 1]", source = "assumed")]
+    #[param(default = 0.1, unit = "m", range = "[0, 1]", source = "assumed")]
     stroke_m: f64,
 }
 
