@@ -51,10 +51,10 @@ pub struct FrequencyArgs {
     /// `all`: the same floor under all four in phase, the outputs at FL.
     #[arg(long, value_name = "CORNER")]
     pub corner: Option<String>,
-    /// Lowest frequency [Hz].
+    /// Lowest frequency \[Hz\].
     #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
     pub f_min: f64,
-    /// Highest frequency [Hz].
+    /// Highest frequency \[Hz\].
     #[arg(long, default_value_t = 50.0, allow_negative_numbers = true)]
     pub f_max: f64,
     /// Grid points, logarithmically spaced, both ends included.

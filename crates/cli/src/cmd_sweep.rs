@@ -208,10 +208,10 @@ pub struct SweepRunArgs {
     /// Travel speed [m/s]; default each run's `vehicle.max_speed_m_s`.
     #[arg(long, allow_negative_numbers = true)]
     pub speed: Option<f64>,
-    /// Simulated time per run [s].
+    /// Simulated time per run \[s\].
     #[arg(long, default_value_t = 3.0, allow_negative_numbers = true)]
     pub duration: f64,
-    /// Sample rate [Hz] of the record the physical oleo's plant metrics are read from (final
+    /// Sample rate \[Hz\] of the record the physical oleo's plant metrics are read from (final
     /// stroke, gas masses, reservoir pressure, stepper alarm); default 10 kHz. No other
     /// metric reads samples (they come from the integration), so it is refused unless the
     /// sweep has a physical oleo.

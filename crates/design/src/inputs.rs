@@ -21,28 +21,28 @@ use sdu_params::Params;
 /// The vehicle and its wheels.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct VehicleInputs {
-    /// `vehicle.mass_kg`: total mass incl. payload [kg].
+    /// `vehicle.mass_kg`: total mass incl. payload \[kg\].
     #[param(skip, default = UnitParams::THESIS.vehicle.mass_kg)]
     pub mass_kg: f64,
     /// `vehicle.max_speed_m_s`: travel speed [m/s] (0 allowed in the library: at rest).
     #[param(skip, default = UnitParams::THESIS.vehicle.max_speed_m_s)]
     pub max_speed_m_s: f64,
-    /// `vehicle.accel_time_s`: time 0 → max speed [s].
+    /// `vehicle.accel_time_s`: time 0 → max speed \[s\].
     #[param(skip, default = UnitParams::THESIS.vehicle.accel_time_s)]
     pub accel_time_s: f64,
-    /// `vehicle.wheelbase_m` [m].
+    /// `vehicle.wheelbase_m` \[m\].
     #[param(skip, default = UnitParams::THESIS.vehicle.wheelbase_m)]
     pub wheelbase_m: f64,
-    /// `vehicle.track_m` [m].
+    /// `vehicle.track_m` \[m\].
     #[param(skip, default = UnitParams::THESIS.vehicle.track_m)]
     pub track_m: f64,
-    /// `vehicle.cg_height_m` [m].
+    /// `vehicle.cg_height_m` \[m\].
     #[param(skip, default = UnitParams::THESIS.vehicle.cg_height_m)]
     pub cg_height_m: f64,
     /// `unit.gravity_m_s2` [m/s²] (the thesis uses 9.8).
     #[param(skip, default = UnitParams::THESIS.gravity_m_s2)]
     pub gravity_m_s2: f64,
-    /// `unit.wheel_radius_m` [m].
+    /// `unit.wheel_radius_m` \[m\].
     #[param(skip, default = UnitParams::THESIS.wheel.radius_m)]
     pub wheel_radius_m: f64,
     /// `unit.rolling_friction` [-].
@@ -174,7 +174,7 @@ pub struct GearboxInputs {
 /// Motor and controller ratings beyond the motor table.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct MotorInputs {
-    /// `drive.motor.voltage_v` [V].
+    /// `drive.motor.voltage_v` \[V\].
     #[param(skip, default = UnitParams::THESIS.drive.motor_voltage_v)]
     pub voltage_v: f64,
     /// Motor controller rated current (design checks).
@@ -386,7 +386,7 @@ pub struct DividerInputs {
         source = "thesis App. S"
     )]
     pub pot_rated_dissipation_w: f64,
-    /// `pot.travel_m`: electrical travel of the pot [m].
+    /// `pot.travel_m`: electrical travel of the pot \[m\].
     #[param(skip, default = UnitParams::THESIS.pot.travel_m)]
     pub pot_travel_m: f64,
 }

@@ -22,7 +22,7 @@ use sdu_sim::iso8608::RoughnessClass;
 use sdu_sim::vehicle::{Corner, Suspension, VehicleTwinParams};
 use sdu_sim::{Concept, Form, FrameKind};
 
-/// The band the grid may span [Hz] (assumed: well below the slowest and above the fastest
+/// The band the grid may span \[Hz\] (assumed: well below the slowest and above the fastest
 /// mode a unit has; the linear model itself has no limit).
 pub const F_RANGE_HZ: (f64, f64) = (1e-3, 1e4);
 
@@ -58,13 +58,13 @@ pub struct Plan<'a> {
     pub form: Form,
     /// The quarter car or the vehicle.
     pub subject: Subject,
-    /// Lowest grid frequency [Hz].
+    /// Lowest grid frequency \[Hz\].
     pub f_min_hz: f64,
-    /// Highest grid frequency [Hz].
+    /// Highest grid frequency \[Hz\].
     pub f_max_hz: f64,
     /// Grid points (logarithmic, both ends included).
     pub points: usize,
-    /// Floor amplitudes of the stepped sine [m] (none: no stepped sine).
+    /// Floor amplitudes of the stepped sine \[m\] (none: no stepped sine).
     pub amplitudes_m: Vec<f64>,
     /// The ISO 8608 floor class and speed [m/s] of the RMS response, if any.
     pub floor: Option<(RoughnessClass, f64)>,
@@ -85,11 +85,11 @@ pub enum StudyError {
         "the loop samples at the controller's tick ({tick_period_s} s, `control.rates.tick_period_s`), allowed up to {f_top_hz} Hz (20 samples a cycle)"
     )]
     AboveLoopRate {
-        /// The grid's top [Hz].
+        /// The grid's top \[Hz\].
         f_max_hz: f64,
-        /// The controller's tick [s].
+        /// The controller's tick \[s\].
         tick_period_s: f64,
-        /// The highest frequency allowed [Hz].
+        /// The highest frequency allowed \[Hz\].
         f_top_hz: f64,
     },
     /// A stepped sine failed.
@@ -97,9 +97,9 @@ pub enum StudyError {
     SteppedSine {
         /// With the controller in the loop.
         in_loop: bool,
-        /// The frequency [Hz].
+        /// The frequency \[Hz\].
         f_hz: f64,
-        /// The floor amplitude [m].
+        /// The floor amplitude \[m\].
         amplitude_m: f64,
         /// Why.
         why: String,
@@ -125,7 +125,7 @@ pub struct Study {
     pub modes: Vec<Mode>,
     /// Its outputs' names.
     pub names: Vec<&'static str>,
-    /// The grid [Hz].
+    /// The grid \[Hz\].
     pub freqs: Vec<f64>,
     /// The linear response at each grid frequency.
     pub rows: Vec<(f64, Vec<Response>)>,

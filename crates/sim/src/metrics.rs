@@ -108,9 +108,9 @@ macro_rules! metrics {
 }
 
 metrics! {
-    /// max |z_body| [m].
+    /// max |z_body| \[m\].
     peak_body_displacement_m: f64 => "m",
-    /// max |z_wheel| [m].
+    /// max |z_wheel| \[m\].
     peak_wheel_displacement_m: f64 => "m",
     /// max |v_body| [m/s].
     peak_body_velocity_m_s: f64 => "m/s",
@@ -126,7 +126,7 @@ metrics! {
     isolation_velocity_pct: f64 => "%",
     /// Acceleration isolation [%].
     isolation_acceleration_pct: f64 => "%",
-    /// 2 % settling time after the feature start [s].
+    /// 2 % settling time after the feature start \[s\].
     #[serde(skip_serializing_if = "Option::is_none")]
     settling_time_s: Option<f64> => "s",
     /// Whether the body ended inside the 2 % band.
@@ -136,18 +136,18 @@ metrics! {
     rms_body_acceleration_m_s2: f64 => "m/s²",
     /// ISO 2631-1 Wk-weighted RMS body acceleration a_w [m/s²].
     wk_rms_body_acceleration_m_s2: f64 => "m/s²",
-    /// max |stroke| [m].
+    /// max |stroke| \[m\].
     max_stroke_m: f64 => "m",
-    /// max compression [m].
+    /// max compression \[m\].
     max_compression_m: f64 => "m",
-    /// max extension [m].
+    /// max extension \[m\].
     max_extension_m: f64 => "m",
-    /// Peak |strut force| (dynamic part) [N].
+    /// Peak |strut force| (dynamic part) \[N\].
     peak_strut_force_n: f64 => "N",
-    /// Minimum contact force [N] (2-DOF).
+    /// Minimum contact force \[N\] (2-DOF).
     #[serde(skip_serializing_if = "Option::is_none")]
     min_contact_force_n: Option<f64> => "N",
-    /// Maximum contact force [N] (2-DOF).
+    /// Maximum contact force \[N\] (2-DOF).
     #[serde(skip_serializing_if = "Option::is_none")]
     max_contact_force_n: Option<f64> => "N",
     /// min / static contact force [-] (2-DOF).
@@ -159,38 +159,38 @@ metrics! {
     /// The wheel lost contact (2-DOF).
     #[serde(skip_serializing_if = "Option::is_none")]
     contact_lost: Option<bool> => "0/1",
-    /// Time without contact [s] (2-DOF).
+    /// Time without contact \[s\] (2-DOF).
     #[serde(skip_serializing_if = "Option::is_none")]
     airborne_time_s: Option<f64> => "s",
-    /// Static load-chamber pressure, gauge [bar].
+    /// Static load-chamber pressure, gauge \[bar\].
     #[serde(skip_serializing_if = "Option::is_none")]
     static_pressure_bar: Option<f64> => "bar",
-    /// Maximum load-chamber pressure, gauge [bar].
+    /// Maximum load-chamber pressure, gauge \[bar\].
     #[serde(skip_serializing_if = "Option::is_none")]
     max_pressure_bar: Option<f64> => "bar",
-    /// Minimum load-chamber pressure, gauge [bar].
+    /// Minimum load-chamber pressure, gauge \[bar\].
     #[serde(skip_serializing_if = "Option::is_none")]
     min_pressure_bar: Option<f64> => "bar",
-    /// Maximum gas pressure, gauge [bar].
+    /// Maximum gas pressure, gauge \[bar\].
     #[serde(skip_serializing_if = "Option::is_none")]
     max_gas_pressure_bar: Option<f64> => "bar",
-    /// Minimum gas pressure, gauge [bar].
+    /// Minimum gas pressure, gauge \[bar\].
     #[serde(skip_serializing_if = "Option::is_none")]
     min_gas_pressure_bar: Option<f64> => "bar",
     /// Rebound chamber reached vapour pressure.
     cavitation: bool => "0/1",
     /// An end stop was hit.
     end_stop_contact: bool => "0/1",
-    /// Absolute strut stroke at the end [m] (oleo physical: the ride height if at rest).
+    /// Absolute strut stroke at the end \[m\] (oleo physical: the ride height if at rest).
     #[serde(skip_serializing_if = "Option::is_none")]
     final_absolute_stroke_m: Option<f64> => "m",
-    /// Gas mass at the start [kg] (oleo physical).
+    /// Gas mass at the start \[kg\] (oleo physical).
     #[serde(skip_serializing_if = "Option::is_none")]
     gas_mass_initial_kg: Option<f64> => "kg",
-    /// Gas mass at the end [kg] (oleo physical).
+    /// Gas mass at the end \[kg\] (oleo physical).
     #[serde(skip_serializing_if = "Option::is_none")]
     gas_mass_final_kg: Option<f64> => "kg",
-    /// Reservoir pressure at the end, gauge [bar] (oleo physical).
+    /// Reservoir pressure at the end, gauge \[bar\] (oleo physical).
     #[serde(skip_serializing_if = "Option::is_none")]
     reservoir_pressure_final_bar: Option<f64> => "bar",
     /// The stepper driver raised its alarm (oleo physical).
@@ -202,10 +202,10 @@ metrics! {
     /// Peak |motor torque| [N·m] (servo).
     #[serde(skip_serializing_if = "Option::is_none")]
     peak_motor_torque_n_m: Option<f64> => "N·m",
-    /// Peak |motor speed| [rpm] (servo).
+    /// Peak |motor speed| \[rpm\] (servo).
     #[serde(skip_serializing_if = "Option::is_none")]
     peak_motor_speed_rpm: Option<f64> => "rpm",
-    /// Peak |motor current| [A] (servo).
+    /// Peak |motor current| \[A\] (servo).
     #[serde(skip_serializing_if = "Option::is_none")]
     peak_motor_current_a: Option<f64> => "A",
 }
@@ -213,15 +213,15 @@ metrics! {
 /// Inputs to [`compute`] that are not in the samples.
 #[derive(Clone, Copy, Debug)]
 pub struct MetricContext {
-    /// Body reference height for settling [m]; `None` for no settling metric.
+    /// Body reference height for settling \[m\]; `None` for no settling metric.
     pub settle_reference_m: Option<f64>,
-    /// Time the floor feature starts [s].
+    /// Time the floor feature starts \[s\].
     pub feature_start_s: f64,
     /// 2-DOF frame.
     pub two_dof: bool,
-    /// Static contact force [N].
+    /// Static contact force \[N\].
     pub static_contact_n: f64,
-    /// Static chamber pressure, gauge [Pa], for gas struts.
+    /// Static chamber pressure, gauge \[Pa\], for gas struts.
     pub static_pressure_gauge_pa: Option<f64>,
     /// A located contact-loss event happened (between samples).
     pub contact_loss_event: bool,
@@ -595,7 +595,7 @@ impl StepMetrics {
         q::WHEEL.map(|i| self.max[i].max(0.0))
     }
 
-    /// (min, max) of the contact force [N] (±∞ before any instant).
+    /// (min, max) of the contact force \[N\] (±∞ before any instant).
     pub fn contact_range_n(&self) -> (f64, f64) {
         (-self.max[q::CONTACT_MIN], self.max[q::CONTACT_MAX])
     }

@@ -28,9 +28,9 @@ pub struct QuarterCar {
     pub road_names: Vec<String>,
     /// Travel speed [m/s]; none: each run's `vehicle.max_speed_m_s`.
     pub speed_m_s: Option<f64>,
-    /// Simulated time per run [s].
+    /// Simulated time per run \[s\].
     pub duration_s: f64,
-    /// The record's sample rate [Hz] (the physical oleo's plant metrics read it).
+    /// The record's sample rate \[Hz\] (the physical oleo's plant metrics read it).
     pub sample_rate_hz: f64,
     /// Integrator relative tolerance (the absolute one is 1 % of it).
     pub rtol: f64,
