@@ -33,7 +33,7 @@ use std::sync::atomic::AtomicBool;
 #[cfg(feature = "parallel")]
 use std::time::Instant;
 
-/// The sample rate of the physical oleo's record without `--sample-rate` [Hz] (assumed: the
+/// The sample rate of the physical oleo's record without `--sample-rate` \[Hz\] (assumed: the
 /// record rate of `sdu simulate`, which resolves the 0.1 ms valve and stepper events).
 pub const SAMPLE_RATE_HZ: f64 = 10_000.0;
 
@@ -218,9 +218,9 @@ pub fn sweep_id(plan: &Plan, q: &QuarterCarSettings, base: &Config) -> SweepId {
 pub struct QuarterCarSettings {
     /// Travel speed [m/s]; none: each run's `vehicle.max_speed_m_s`.
     pub speed_m_s: Option<f64>,
-    /// Simulated time per run [s].
+    /// Simulated time per run \[s\].
     pub duration_s: f64,
-    /// The record's sample rate [Hz]; none: [`SAMPLE_RATE_HZ`].
+    /// The record's sample rate \[Hz\]; none: [`SAMPLE_RATE_HZ`].
     pub sample_rate_hz: Option<f64>,
     /// Integrator relative tolerance.
     pub rtol: f64,
@@ -264,7 +264,7 @@ pub struct Outcome {
     pub top: TopK,
     /// Worker threads used.
     pub threads: usize,
-    /// Wall time of the runs [s].
+    /// Wall time of the runs \[s\].
     pub elapsed_s: f64,
 }
 
