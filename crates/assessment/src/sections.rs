@@ -46,8 +46,26 @@ pub fn summary(i: &Inputs<'_>) -> Section {
             s = s.with_block(Block::Verdict {
                 pass: checks_ok == checks.len(),
                 text: format!(
-                    "design rating checks (sdu design checks): {checks_ok}/{} hold",
-                    checks.len()
+                    "design rating checks (sdu design checks): {checks_ok}/{} hold{}",
+                    checks.len(),
+                    {
+                        // The checks that do not hold, by who set the capacity.
+                        let parts: Vec<String> = sdu_design::SourceKind::ALL
+                            .iter()
+                            .filter_map(|k| {
+                                let n = checks
+                                    .iter()
+                                    .filter(|c| c.status != Status::Pass && c.source_kind == *k)
+                                    .count();
+                                (n > 0).then(|| format!("{n} {}", k.label()))
+                            })
+                            .collect();
+                        if parts.is_empty() {
+                            String::new()
+                        } else {
+                            format!(" (not holding: {})", parts.join(", "))
+                        }
+                    }
                 ),
             });
         }
@@ -267,6 +285,7 @@ pub fn design(design: &[sdu_design::Report]) -> Section {
                     "capacity",
                     "unit",
                     "margin",
+                    "capacity set by",
                     "ref",
                 ]
                 .map(String::from)
@@ -285,6 +304,7 @@ pub fn design(design: &[sdu_design::Report]) -> Section {
                             Cell::num(c.capacity_text()),
                             Cell::text(&c.unit),
                             Cell::num(c.margin_text()),
+                            Cell::text(c.source_kind.label()),
                             Cell::text(&c.reference),
                         ]
                     })

@@ -199,12 +199,13 @@ pub fn text(r: &Report) -> String {
         s.push_str("  checks:\n");
         for c in &r.checks {
             s.push_str(&format!(
-                "    {}  {}: demand {} {u}, capacity {} {u}, margin {}  [{}]{}\n      case {}\n",
+                "    {}  {}: demand {} {u}, capacity {} {u}, margin {}  [{}: {}]{}\n      case {}\n",
                 c.status.name(),
                 c.key,
                 c.demand_text(),
                 c.capacity_text(),
                 c.margin_text(),
+                c.source_kind.label(),
                 c.reference,
                 c.note.as_ref().map_or(String::new(), |n| format!(" ({n})")),
                 c.basis_text(),
@@ -247,11 +248,11 @@ pub fn markdown(r: &Report) -> String {
         ));
     }
     if !r.checks.is_empty() {
-        s.push_str("\n| check | | case; basis | demand | capacity | unit | margin | ref |\n|---|---|---|---:|---:|---|---:|---|\n");
+        s.push_str("\n| check | | case; basis | demand | capacity | unit | margin | capacity set by | ref |\n|---|---|---|---:|---:|---|---:|---|---|\n");
         for c in &r.checks {
             let label = c.label_text();
             s.push_str(&format!(
-                "| **{}** `{}` | {} | {} | {} | {} | {} | {} | {} |\n",
+                "| **{}** `{}` | {} | {} | {} | {} | {} | {} | {} | {} |\n",
                 c.status.name(),
                 c.key,
                 md(&label),
@@ -260,6 +261,7 @@ pub fn markdown(r: &Report) -> String {
                 c.capacity_text(),
                 md(&c.unit),
                 c.margin_text(),
+                c.source_kind.label(),
                 md(&c.reference)
             ));
         }

@@ -34,7 +34,7 @@ use crate::divider::{Divider, divider};
 use crate::drive::{self, DriveResult, StateResult, WHEELS, WheelLoad};
 use crate::duty::Duty;
 use crate::gearbox::{DesignPoint, design_point};
-use crate::report::{CapacityBasis, Check, DemandBasis, Report};
+use crate::report::{CapacityBasis, Check, DemandBasis, Report, SourceKind};
 use crate::stepper::StepperDemand;
 use crate::{DesignData, DesignError, DesignInputs, External, Method, duty, stepper};
 use core::f64::consts::PI;
@@ -878,6 +878,7 @@ fn drive_slip(d: &Demands) -> Option<Check> {
             1,
             w.case.state.table(),
         )
+        .set_by(SourceKind::Thesis)
         .on(w.name(), w.basis(), CapacityBasis::Limit),
     )
 }

@@ -37,7 +37,7 @@
 //!   (a failed check).
 
 use crate::inputs::VehicleInputs;
-use crate::report::{CapacityBasis, Check, DemandBasis, Report};
+use crate::report::{CapacityBasis, Check, DemandBasis, Report, SourceKind};
 use crate::{DesignError, DesignInputs, Method};
 use core::f64::consts::{FRAC_1_SQRT_2, PI};
 
@@ -788,6 +788,7 @@ pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError>
                 1,
                 t,
             )
+            .set_by(SourceKind::Thesis)
             .on(
                 format!("{k} ({})", wn.to_uppercase()),
                 st.duration_s

@@ -41,7 +41,7 @@ pub mod stepper;
 
 pub use data::DesignData;
 pub use inputs::DesignInputs;
-pub use report::{Check, Report, Row, Status, Value, rating_checks};
+pub use report::{Check, Report, Row, SourceKind, Status, Value, rating_checks};
 
 use serde::Serialize;
 

@@ -21,7 +21,7 @@
 //!   plunger's `min_area_fraction`.
 
 use crate::inputs::{DesignInputs, require};
-use crate::report::{CapacityBasis, Check, DemandBasis, Report};
+use crate::report::{CapacityBasis, Check, DemandBasis, Report, SourceKind};
 use crate::{DesignError, Method};
 use core::f64::consts::PI;
 use sdu_model::strut::OleoPhysical;
@@ -312,6 +312,7 @@ pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError>
             2,
             "Table 4.7",
         )
+        .set_by(SourceKind::Thesis)
         .on(
             "the stroke velocity design.orifice.stroke_velocity_max_m_s",
             DemandBasis::Peak,
@@ -329,6 +330,7 @@ pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError>
             2,
             "Table 4.7",
         )
+        .set_by(SourceKind::Thesis)
         .on(AT_VMIN, DemandBasis::Continuous, CapacityBasis::Limit),
     );
     r.checks.push(
@@ -341,6 +343,7 @@ pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError>
             2,
             "Table 4.7",
         )
+        .set_by(SourceKind::Thesis)
         .on(AT_VMIN, DemandBasis::Continuous, CapacityBasis::Limit),
     );
     r.checks.push(
@@ -353,6 +356,7 @@ pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError>
             2,
             "§7.2.1",
         )
+        .set_by(SourceKind::Thesis)
         .on(
             "the damping band over the stroke velocities",
             DemandBasis::Continuous,

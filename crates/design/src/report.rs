@@ -202,6 +202,65 @@ fn as_text<T: core::fmt::Display, S: serde::Serializer>(v: &T, s: S) -> Result<S
     s.collect_str(v)
 }
 
+/// Who set a bound (a rating check's capacity, a SIL criterion's bound): the thesis, a standard, a datasheet, SDU's specification of
+/// the controller, or SDU by assumption. Why typed: a summary that mixes them reads an
+/// assumed bound as if it were a requirement; with the kind, a reader (and the report) sees
+/// which failures are against the thesis's objectives or a component's rating, and which
+/// only against a bound of ours.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SourceKind {
+    /// One of the thesis's seven objectives (§2.4), or a bound derived from one.
+    ThesisObjective,
+    /// A design value of the thesis other than its objectives (a target of a table, its
+    /// friction coefficient), with the table or section in the source text.
+    Thesis,
+    /// A standard, with its clause in the source text.
+    Standard,
+    /// A component's rating from its datasheet (the thesis's appendices, a catalogue).
+    Datasheet,
+    /// SDU's specification of the controller's behaviour (SPEC.md, docs/controller.md).
+    Specification,
+    /// A bound SDU assumed; the source text gives the reason.
+    Assumed,
+}
+
+impl SourceKind {
+    /// Every kind, in the order a summary lists them.
+    pub const ALL: [SourceKind; 6] = [
+        SourceKind::ThesisObjective,
+        SourceKind::Thesis,
+        SourceKind::Standard,
+        SourceKind::Datasheet,
+        SourceKind::Specification,
+        SourceKind::Assumed,
+    ];
+
+    /// The kind as JSON writes it.
+    pub const fn name(self) -> &'static str {
+        match self {
+            SourceKind::ThesisObjective => "thesis_objective",
+            SourceKind::Thesis => "thesis",
+            SourceKind::Standard => "standard",
+            SourceKind::Datasheet => "datasheet",
+            SourceKind::Specification => "specification",
+            SourceKind::Assumed => "assumed",
+        }
+    }
+
+    /// The kind as a reader's label.
+    pub const fn label(self) -> &'static str {
+        match self {
+            SourceKind::ThesisObjective => "thesis objective",
+            SourceKind::Thesis => "thesis design value",
+            SourceKind::Standard => "standard",
+            SourceKind::Datasheet => "datasheet rating",
+            SourceKind::Specification => "SDU specification",
+            SourceKind::Assumed => "assumed",
+        }
+    }
+}
+
 /// A rating check: `demand <= capacity`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Check {
@@ -224,6 +283,8 @@ pub struct Check {
     /// Where the rating and the demand come from.
     #[serde(rename = "ref")]
     pub reference: String,
+    /// Who set the capacity: a datasheet rating unless said otherwise ([`Check::set_by`]).
+    pub source_kind: SourceKind,
     /// The demand's case: the motion state and the wheel or bearing it comes from (the
     /// governing one where several were searched), or what else sets it.
     pub case: String,
@@ -274,12 +335,18 @@ impl Check {
             status,
             margin_pct,
             reference: reference.to_string(),
+            source_kind: SourceKind::Datasheet,
             case: String::new(),
             demand_basis: DemandBasis::Peak,
             capacity_basis: CapacityBasis::Rated,
             note: None,
             digits,
         }
+    }
+    /// Who set the capacity, where it is not a datasheet's rating.
+    pub fn set_by(mut self, kind: SourceKind) -> Self {
+        self.source_kind = kind;
+        self
     }
     /// The demand's case and basis, and the capacity's basis (every check states them).
     pub fn on(

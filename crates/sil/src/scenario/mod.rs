@@ -219,58 +219,7 @@ impl Relation {
     }
 }
 
-/// Who set a criterion's bound: the thesis, a standard, a datasheet, SDU's specification of
-/// the controller, or SDU by assumption. Why typed: a summary that mixes them reads an
-/// assumed bound as if it were a requirement; with the kind, a reader (and the report) sees
-/// which failures are against the thesis's objectives or a component's rating, and which
-/// only against a bound of ours.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum SourceKind {
-    /// One of the thesis's seven objectives (§2.4), or a bound derived from one.
-    ThesisObjective,
-    /// A standard, with its clause in the source text.
-    Standard,
-    /// A component's rating from its datasheet (the thesis's appendices, a catalogue).
-    Datasheet,
-    /// SDU's specification of the controller's behaviour (SPEC.md, docs/controller.md).
-    Specification,
-    /// A bound SDU assumed; the source text gives the reason.
-    Assumed,
-}
-
-impl SourceKind {
-    /// Every kind, in the order a summary lists them.
-    pub const ALL: [SourceKind; 5] = [
-        SourceKind::ThesisObjective,
-        SourceKind::Standard,
-        SourceKind::Datasheet,
-        SourceKind::Specification,
-        SourceKind::Assumed,
-    ];
-
-    /// The kind as JSON writes it.
-    pub const fn name(self) -> &'static str {
-        match self {
-            SourceKind::ThesisObjective => "thesis_objective",
-            SourceKind::Standard => "standard",
-            SourceKind::Datasheet => "datasheet",
-            SourceKind::Specification => "specification",
-            SourceKind::Assumed => "assumed",
-        }
-    }
-
-    /// The kind as a reader's label.
-    pub const fn label(self) -> &'static str {
-        match self {
-            SourceKind::ThesisObjective => "thesis objective",
-            SourceKind::Standard => "standard",
-            SourceKind::Datasheet => "datasheet rating",
-            SourceKind::Specification => "SDU specification",
-            SourceKind::Assumed => "assumed",
-        }
-    }
-}
+pub use sdu_design::SourceKind;
 
 /// How many of `criteria` fail, per kind of source ([`SourceKind::ALL`]'s order; kinds with
 /// none left out).
