@@ -9,6 +9,7 @@ pub mod actuators;
 pub mod comfort;
 pub mod compare;
 pub mod concept;
+pub mod factory_floor;
 pub mod frame;
 pub mod iso8608;
 pub mod linear;

@@ -9,11 +9,16 @@
 //!   length); defaults 10 mm over 0.5 m (assumed).
 //! - `sine[:AMPLITUDE[:WAVELENGTH]]` — `A·(1 − cos)`; defaults 5 mm, 0.5 m (assumed).
 //! - `iso8608:CLASS[:SEED]` — ISO 8608 class A–H, seed default 1.
+//! - `din18202:ROW[:SEED]` — a random floor meeting DIN 18202 table 3 row 2, 3 or 4
+//!   ([`crate::factory_floor`]), seed default 1.
+//! - `factory:ROW[:SEED]` — the same floor with the default joints, crack field, a door
+//!   threshold and a cable cover ([`FactoryFloorSpec::with_default_features`]).
 //! - `flat`.
 //!
 //! Every analytic feature starts after a lead-in of [`LEAD_IN_S`] of travel, so the plots show
 //! the quiet state before it.
 
+use crate::factory_floor::{FactoryFloor, FactoryFloorSpec, FlatnessRow};
 use crate::iso8608::{Iso8608Profile, Iso8608Spec, RoughnessClass};
 use sdu_model::UnitParams;
 use sdu_model::floor::FloorProfile;
@@ -37,10 +42,14 @@ pub enum RoadSpec {
     Sine(Option<f64>, Option<f64>),
     /// ISO 8608 class and seed.
     Iso8608(RoughnessClass, u64),
+    /// DIN 18202 table 3 row and seed: the flatness profile alone.
+    Din18202(FlatnessRow, u64),
+    /// DIN 18202 table 3 row and seed with the default joints, cracks and thresholds.
+    Factory(FlatnessRow, u64),
 }
 
 /// The road grammar, as error messages list it.
-pub const GRAMMAR: &str = "bump[:H[:L]], step[:H[:RISE]], ramp[:H[:L]], sine[:A[:WAVELENGTH]], iso8608:A..H[:SEED], flat (metres)";
+pub const GRAMMAR: &str = "bump[:H[:L]], step[:H[:RISE]], ramp[:H[:L]], sine[:A[:WAVELENGTH]], iso8608:A..H[:SEED], din18202:2..4[:SEED], factory:2..4[:SEED], flat (metres)";
 
 /// What went wrong with a road argument.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -143,6 +152,31 @@ impl core::str::FromStr for RoadSpec {
                 };
                 Ok(RoadSpec::Iso8608(class, seed))
             }
+            "din18202" | "factory" => {
+                max_params(2)?;
+                let row_text = rest.first().ok_or_else(|| {
+                    err(format!(
+                        "{kind} needs a DIN 18202 table 3 row, e.g. {kind}:3"
+                    ))
+                })?;
+                let row: FlatnessRow = row_text.parse().map_err(|_| {
+                    err(format!(
+                        "unknown DIN 18202 table 3 row `{}`: rows 2, 3, 4",
+                        token(original.get(1).unwrap_or(row_text))
+                    ))
+                })?;
+                let seed = match rest.get(1) {
+                    None => 1,
+                    Some(s) => s.parse::<u64>().map_err(|_| {
+                        err(format!("seed `{}` is not a non-negative integer", token(s)))
+                    })?,
+                };
+                Ok(if kind == "factory" {
+                    RoadSpec::Factory(row, seed)
+                } else {
+                    RoadSpec::Din18202(row, seed)
+                })
+            }
             other => Err(err(format!("unknown road kind `{}`", token(other)))),
         }
     }
@@ -184,6 +218,12 @@ impl RoadSpec {
             }
             _ => match self {
                 RoadSpec::Iso8608(c, s) => format!("ISO 8608 class {c} (seed {s})"),
+                RoadSpec::Din18202(r, s) => format!("DIN 18202 table 3 row {r} (seed {s})"),
+                RoadSpec::Factory(r, s) => {
+                    format!(
+                        "factory floor: DIN 18202 row {r}, joints, cracks, thresholds (seed {s})"
+                    )
+                }
                 _ => "flat".into(),
             },
         }
@@ -245,6 +285,16 @@ impl RoadSpec {
                     .map_err(|e| RoadError::Invalid(e.to_string()))?;
                 return Ok(Road::Iso(Box::new(prof)));
             }
+            RoadSpec::Din18202(row, seed) | RoadSpec::Factory(row, seed) => {
+                let spec = if matches!(self, RoadSpec::Factory(..)) {
+                    FactoryFloorSpec::with_default_features(row, seed)
+                } else {
+                    FactoryFloorSpec::flatness_only(row, seed)
+                };
+                let floor =
+                    FactoryFloor::new(&spec).map_err(|e| RoadError::Invalid(e.to_string()))?;
+                return Ok(Road::Factory(Box::new(floor)));
+            }
         };
         profile
             .validate()
@@ -288,6 +338,8 @@ pub enum Road {
     Analytic(FloorProfile),
     /// An ISO 8608 random profile.
     Iso(Box<Iso8608Profile>),
+    /// A factory floor (DIN 18202 flatness and discrete features).
+    Factory(Box<FactoryFloor>),
 }
 
 /// Height and its time derivatives under a wheel moving at constant speed.
@@ -319,6 +371,7 @@ impl Road {
                 (f.z_m, f.slope, f.curvature_per_m)
             }
             Road::Iso(p) => p.derivatives(x),
+            Road::Factory(p) => p.derivatives(x),
         };
         WheelPath {
             z_m: z,
@@ -338,7 +391,7 @@ impl Road {
                 }
                 n
             }
-            Road::Iso(_) => 0,
+            Road::Iso(_) | Road::Factory(_) => 0,
         }
     }
 
@@ -347,6 +400,7 @@ impl Road {
         let len = match self {
             Road::Analytic(p) => p.shortest_feature_m(),
             Road::Iso(p) => p.shortest_wavelength_m(),
+            Road::Factory(p) => p.shortest_feature_m(),
         };
         len / speed_m_s / 8.0
     }
@@ -355,7 +409,7 @@ impl Road {
     pub fn cap_everywhere(&self) -> bool {
         matches!(
             self,
-            Road::Iso(_) | Road::Analytic(FloorProfile::Sine { .. })
+            Road::Iso(_) | Road::Factory(_) | Road::Analytic(FloorProfile::Sine { .. })
         )
     }
 
@@ -363,7 +417,7 @@ impl Road {
     /// random floor (no settling defined).
     pub fn final_height_m(&self) -> Option<f64> {
         match self {
-            Road::Analytic(FloorProfile::Sine { .. }) | Road::Iso(_) => None,
+            Road::Analytic(FloorProfile::Sine { .. }) | Road::Iso(_) | Road::Factory(_) => None,
             Road::Analytic(p) => Some(p.final_height_m()),
         }
     }
@@ -372,7 +426,7 @@ impl Road {
     pub fn start_time_s(&self, speed_m_s: f64) -> f64 {
         match self {
             Road::Analytic(p) => p.start_m() / speed_m_s,
-            Road::Iso(_) => 0.0,
+            Road::Iso(_) | Road::Factory(_) => 0.0,
         }
     }
 }
@@ -408,6 +462,56 @@ mod tests {
             let e = bad.parse::<RoadSpec>();
             assert!(matches!(e, Err(RoadError::Syntax { .. })), "{bad}: {e:?}");
         }
+    }
+
+    #[test]
+    fn din18202_and_factory_floors_parse_and_build() {
+        assert_eq!(
+            "din18202:3".parse::<RoadSpec>(),
+            Ok(RoadSpec::Din18202(FlatnessRow::Row3, 1))
+        );
+        assert_eq!(
+            "DIN18202:row2:9".parse::<RoadSpec>(),
+            Ok(RoadSpec::Din18202(FlatnessRow::Row2, 9))
+        );
+        assert_eq!(
+            "factory:4:2".parse::<RoadSpec>(),
+            Ok(RoadSpec::Factory(FlatnessRow::Row4, 2))
+        );
+        for bad in [
+            "din18202",
+            "din18202:5",
+            "factory:B",
+            "din18202:3:-1",
+            "din18202:3:1:2",
+        ] {
+            let e = bad.parse::<RoadSpec>();
+            assert!(matches!(e, Err(RoadError::Syntax { .. })), "{bad}: {e:?}");
+        }
+        let e = "din18202:5".parse::<RoadSpec>().expect_err("no row 5");
+        assert_eq!(
+            e.detail(),
+            format!("unknown DIN 18202 table 3 row `5`: rows 2, 3, 4; allowed: {GRAMMAR}")
+        );
+        let p = *sdu_config::Config::thesis_default()
+            .expect("embedded default loads")
+            .unit();
+        let spec = RoadSpec::Factory(FlatnessRow::Row3, 1);
+        assert_eq!(
+            spec.label(&p),
+            "factory floor: DIN 18202 row 3, joints, cracks, thresholds (seed 1)"
+        );
+        let road = spec.build(&p, 1.3).expect("builds");
+        assert!(matches!(road, Road::Factory(_)));
+        assert!(road.cap_everywhere());
+        assert_eq!(road.final_height_m(), None);
+        // At 1.3 m/s the wheel reaches the door threshold's top (10.025 m .. 10.085 m).
+        let on_threshold = road.at_time(10.05 / 1.3, 1.3).z_m;
+        let Road::Factory(floor) = &road else {
+            unreachable!()
+        };
+        assert!((on_threshold - floor.height_m(10.05)).abs() < 1e-15);
+        assert!(on_threshold - floor.flatness().height_m(10.05) > 0.004);
     }
 
     #[test]
