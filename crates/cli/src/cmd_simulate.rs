@@ -22,7 +22,7 @@ pub struct SimulateArgs {
     /// Quarter-car frame: `1dof` (wheel follows the floor, thesis) or `2dof` (roller contact).
     #[arg(long, value_parser = parse_frame, default_value = "2dof")]
     pub frame: FrameKind,
-    /// Floor: bump[:H[:L]], step[:H[:RISE]], ramp[:H[:L]], sine[:A[:WAVELENGTH]], iso8608:A..H[:SEED], flat (metres).
+    /// Floor: bump[:H[:L]], step[:H[:RISE]], ramp[:H[:L]], sine[:A[:WAVELENGTH]], iso8608:A..H[:SEED], flat, din18202:2..4[:SEED] (DIN 18202 table 3 row), factory:2..4[:SEED] (that floor with joints, cracks, a threshold and a cable cover) (metres).
     #[arg(long, value_parser = parse_road, default_value = "bump")]
     pub road: RoadArg,
     /// Travel speed [m/s]; default `vehicle.max_speed_m_s` (1.3 m/s).

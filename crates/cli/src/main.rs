@@ -52,7 +52,8 @@ use std::process::ExitCode;
 /// Forms (--form): thesis (as published), physical (default).
 /// Frames (--frame): 1dof (wheel follows the floor), 2dof (roller contact, default).
 /// Floors (--road, metres): bump[:H[:L]], step[:H[:RISE]], ramp[:H[:L]],
-///   sine[:A[:WAVELENGTH]], iso8608:A..H[:SEED], flat.
+///   sine[:A[:WAVELENGTH]], iso8608:A..H[:SEED], flat, din18202:2..4[:SEED],
+///   factory:2..4[:SEED].
 /// Exit codes: 0 success, 1 a run failed, 2 bad input, 130 interrupted (SIGINT/SIGTERM).
 ///
 /// Examples:

@@ -49,7 +49,7 @@ pub enum RoadSpec {
 }
 
 /// The road grammar, as error messages list it.
-pub const GRAMMAR: &str = "bump[:H[:L]], step[:H[:RISE]], ramp[:H[:L]], sine[:A[:WAVELENGTH]], iso8608:A..H[:SEED], din18202:2..4[:SEED], factory:2..4[:SEED], flat (metres)";
+pub const GRAMMAR: &str = "bump[:H[:L]], step[:H[:RISE]], ramp[:H[:L]], sine[:A[:WAVELENGTH]], iso8608:A..H[:SEED], flat, din18202:2..4[:SEED], factory:2..4[:SEED] (metres)";
 
 /// What went wrong with a road argument.
 #[derive(Debug, thiserror::Error, PartialEq)]

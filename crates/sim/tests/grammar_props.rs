@@ -26,7 +26,7 @@ const MAX_MESSAGE_CHARS: usize = 400;
 
 const ROAD_TOKENS: &[&str] = &[
     "bump", "step", "ramp", "sine", "iso8608", "flat", "BUMP", "Iso8608", "a", "B", "h", "I",
-    "0.01", "0.02", "0.5", "1e-3",
+    "0.01", "0.02", "0.5", "1e-3", "din18202", "factory", "3", "5",
 ];
 const ACTUATE_TOKENS: &[&str] = &[
     "fill",
