@@ -624,15 +624,10 @@ impl Joints {
         let centre = self.first_m + k * self.spacing_m;
         let half_top = 0.5 * self.width_m + self.chamfer_m;
         // Slab levels: slab i (after joint i - 1) stands `step_m` proud when i is odd.
-        let before = if (k as u64) % 2 == 1 {
-            self.step_m
+        let (before, after) = if (k as u64).is_multiple_of(2) {
+            (0.0, self.step_m)
         } else {
-            0.0
-        };
-        let after = if (k as u64) % 2 == 0 {
-            self.step_m
-        } else {
-            0.0
+            (self.step_m, 0.0)
         };
         let (s, ds, d2s) = raised_cosine((x - (centre - half_top)) / (2.0 * half_top));
         let w = 2.0 * half_top;
