@@ -203,7 +203,7 @@ pub struct GaugeReading {
     pub gauge_length_m: f64,
     /// The worst step measure found [m].
     pub worst_step_m: f64,
-    /// Where the middle point of the worst reading lies [m].
+    /// Where the middle point of the worst reading lies, from the line's first point [m].
     pub at_m: f64,
     /// The class's limit at this gauge length [m].
     pub limit_m: f64,
