@@ -42,6 +42,7 @@ pub mod header;
 pub mod layout;
 pub mod merge;
 pub mod metrics;
+pub mod optimise;
 pub mod plan;
 pub mod shard;
 pub mod sink;
