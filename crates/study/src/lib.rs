@@ -28,6 +28,12 @@
 //! present by one probe run per category combination), the sinks ([`sink`]: CSV and
 //! Parquet, and the Parquet side of the merge), and the run of a shard on all cores.
 //!
+//! The optimiser ([`optimise`]): a constrained design search over continuous keys (CMA-ES,
+//! the `cmaes` crate, chosen by measurement in docs/optimise.md) and choice keys
+//! (enumerated), the [`Objective`] and [`Constraint`]s of a sweep handled by Deb's
+//! feasibility rules, seeded, each generation evaluated in parallel (feature `parallel`),
+//! every evaluation a sweep row that the sinks write.
+//!
 //! The stepped sine of `sdu frequency` is a study too (a grid of amplitudes × frequencies),
 //! but it lives in `sdu-frequency` (`sdu_frequency::study`): every step of it is a frequency-domain
 //! analysis of that crate, and it shares nothing with a sweep's shards, columns or sinks.
