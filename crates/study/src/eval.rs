@@ -127,6 +127,8 @@ pub struct Evaluator {
     swept: SweepKeys,
     /// Whether each swept key is an integer (its values rounded).
     integer: Vec<bool>,
+    /// The swept keys, in the plan's order.
+    keys: Vec<String>,
 }
 
 impl Evaluator {
@@ -156,6 +158,7 @@ impl Evaluator {
             kind,
             swept,
             integer,
+            keys: keys.iter().map(|k| (*k).to_string()).collect(),
         })
     }
 
@@ -169,8 +172,36 @@ impl Evaluator {
         put: &mut dyn FnMut(&str, f64),
     ) -> Result<(), String> {
         let pt = plan.point(index);
-        let values: Vec<f64> = pt
-            .values
+        self.evaluate_at(&pt.values, &pt.categories, index, scratch, put)
+    }
+
+    /// Evaluate one point given by its values, not by a plan's run index (the optimiser's
+    /// entry): `values` one per swept key of the plan the evaluator was made for (integer
+    /// keys rounded), `categories` the index of each category's value (the plan's
+    /// categories: the quarter car's four, or the scenario's `0` and then each choice key),
+    /// `index` the run index (a SIL run's seed is [`run_seed`] of the sweep's and it).
+    pub fn evaluate_at(
+        &self,
+        values: &[f64],
+        categories: &[usize],
+        index: u64,
+        scratch: &mut MetricsScratch,
+        put: &mut dyn FnMut(&str, f64),
+    ) -> Result<(), String> {
+        let want = match &self.kind {
+            Kind::QuarterCar(_) => QUARTER_CAR_CATEGORIES.len(),
+            Kind::Scenario(s) => 1 + s.choices.len(),
+        };
+        if values.len() != self.keys.len() || categories.len() != want {
+            return Err(format!(
+                "{} values and {} categories for the {} swept keys and {want} categories \
+                 (a bug of sdu)",
+                values.len(),
+                categories.len(),
+                self.keys.len()
+            ));
+        }
+        let values: Vec<f64> = values
             .iter()
             .zip(&self.integer)
             .map(|(v, &int)| if int { v.round() } else { *v })
@@ -178,16 +209,16 @@ impl Evaluator {
         match &self.kind {
             Kind::Scenario(s) => {
                 let mut cfg = self.base.clone();
-                for (p, v) in plan.params.iter().zip(&values) {
-                    cfg.set_number(
-                        &p.key,
-                        *v,
-                        &format!("--param {}={}", p.key, sdu_config::Num(*v)),
-                    )
-                    .map_err(|e| e.to_string())?;
+                for (key, v) in self.keys.iter().zip(&values) {
+                    cfg.set_number(key, *v, &format!("--param {}={}", key, sdu_config::Num(*v)))
+                        .map_err(|e| e.to_string())?;
                 }
                 // Category 0 is the scenario; then the choice keys.
-                for (c, &k) in s.choices.iter().zip(&pt.categories[1..]) {
+                for (c, &k) in s
+                    .choices
+                    .iter()
+                    .zip(categories.get(1..).unwrap_or_default())
+                {
                     cfg.set_value(
                         c.key,
                         c.values[k],
@@ -237,10 +268,10 @@ impl Evaluator {
                 let model = params.unit;
                 let speed = q.speed_m_s.unwrap_or(model.vehicle.max_speed_m_s);
                 let spec = RunSpec {
-                    concept: q.concepts[pt.categories[0]],
-                    form: q.forms[pt.categories[1]],
-                    frame: q.frames[pt.categories[2]],
-                    road: q.roads[pt.categories[3]].clone(),
+                    concept: q.concepts[categories[0]],
+                    form: q.forms[categories[1]],
+                    frame: q.frames[categories[2]],
+                    road: q.roads[categories[3]].clone(),
                     speed_m_s: speed,
                     duration_s: q.duration_s,
                     sample_rate_hz: q.sample_rate_hz,
@@ -257,7 +288,7 @@ impl Evaluator {
                         // Name the option and the value the floor came from.
                         return format!(
                             "--road {}: {}",
-                            q.road_names[pt.categories[3]].trim(),
+                            q.road_names[categories[3]].trim(),
                             r.detail()
                         );
                     }

@@ -17,8 +17,10 @@
 //! ranks the points of a generation and uses nothing but the ranks, so the scalar is exact):
 //! a feasible point is ranked by its objective; any infeasible point ranks after every
 //! feasible one, by its total violation (each constraint's shortfall over the magnitude of
-//! its bound); a failed run (an error, or a NaN objective) after every infeasible one; a
-//! point outside the box after those, by its distance to the box, and it is not evaluated.
+//! its bound); a failed run (an error, or a NaN objective) after every infeasible one. A
+//! point outside the box is evaluated at its projection onto the box (each key clamped), its
+//! fitness nudged worse with its distance (so a boundary optimum is reached exactly), and a
+//! point already evaluated in an earlier generation is not evaluated again.
 //! Why not a penalty: a penalty's weight is a guess per problem and a finite one puts the
 //! optimum slightly outside an active constraint; the feasibility rule has no weight and the
 //! search converges onto the active constraint from the feasible side.
@@ -34,8 +36,9 @@ use crate::plan::{Category, run_seed};
 use crate::sink::{OutFormat, Row, SinkError, SweepWriter, parquet_metadata};
 use crate::{CsvLayout, Shard, ShardHeader, SweepId};
 use cmaes::{CMAESOptions, DVector};
+use std::collections::HashMap;
 use std::fs::File;
-use std::sync::Mutex;
+use std::sync::{Mutex, RwLock};
 
 /// Fitness of an infeasible point with violation `v`: `INFEASIBLE · (1 + v)`, above any
 /// feasible objective. A product, not a sum: `1e100 + 0.5` is `1e100` in `f64`, and CMA-ES
@@ -44,9 +47,13 @@ use std::sync::Mutex;
 const INFEASIBLE: f64 = 1e100;
 /// Fitness of a failed run: above any infeasible point (violations are capped at 1e100).
 const FAILED: f64 = 1e250;
-/// Fitness of a point outside the box, `OUTSIDE · (1 + d)` at distance `d` (at most the
-/// box's scaled diagonal and a few steps): above any failed run.
+/// Fitness of a point with a NaN coordinate: above any failed run.
 const OUTSIDE: f64 = 1e280;
+/// A point outside the box is evaluated at its projection onto the box, its fitness made
+/// worse by this fraction of its magnitude per unit of (scaled) distance, so that of two
+/// points with the same projection the nearer one ranks first and the search stays at a
+/// boundary optimum instead of drifting out along the plateau.
+const OUTSIDE_NUDGE: f64 = 1e-9;
 
 /// A continuous key searched over `lo..=hi`.
 #[derive(Clone, Debug, PartialEq)]
@@ -339,19 +346,43 @@ where
                 .continuous
                 .iter()
                 .zip(u)
-                .map(|(b, &u)| b.lo + u * (b.hi - b.lo))
+                .map(|(b, &u)| {
+                    if u >= 1.0 {
+                        b.hi
+                    } else {
+                        b.lo + u * (b.hi - b.lo)
+                    }
+                })
                 .collect()
         };
-        let batch: Mutex<Vec<Evaluation>> = Mutex::new(Vec::new());
+        // This generation's evaluations, each with its scaled point's bits.
+        let batch: Mutex<Vec<(Vec<u64>, Evaluation)>> = Mutex::new(Vec::new());
+        // The fitness of every point of the earlier generations (a point's projection is
+        // often one already evaluated); written between generations only, so whether a
+        // point is evaluated does not depend on the threads' timing.
+        let memo: RwLock<HashMap<Vec<u64>, f64>> = RwLock::new(HashMap::new());
         let objective = |u: &DVector<f64>| -> f64 {
-            let outside: f64 = u.iter().map(|&x| (-x).max(0.0) + (x - 1.0).max(0.0)).sum();
-            if outside > 0.0 || u.iter().any(|x| x.is_nan()) {
-                return OUTSIDE * (1.0 + outside.min(1e10));
+            if u.iter().any(|x| x.is_nan()) {
+                return OUTSIDE;
             }
-            let e = run_one(choices, to_params(u.as_slice()));
-            let f = cols.fitness(&e);
-            batch.lock().unwrap_or_else(|p| p.into_inner()).push(e);
-            f
+            let outside: f64 = u.iter().map(|&x| (-x).max(0.0) + (x - 1.0).max(0.0)).sum();
+            let inside: Vec<f64> = u.iter().map(|x| x.clamp(0.0, 1.0)).collect();
+            let bits: Vec<u64> = inside.iter().map(|x| x.to_bits()).collect();
+            let known = memo
+                .read()
+                .unwrap_or_else(|p| p.into_inner())
+                .get(&bits)
+                .copied();
+            let f = known.unwrap_or_else(|| {
+                let e = run_one(choices, to_params(&inside));
+                let f = cols.fitness(&e);
+                batch
+                    .lock()
+                    .unwrap_or_else(|p| p.into_inner())
+                    .push((bits, e));
+                f
+            });
+            f + outside.min(1e6) * OUTSIDE_NUDGE * f.abs().max(f64::MIN_POSITIVE)
         };
         let mut opts = CMAESOptions::new(DVector::from_element(n, 0.5), settings.sigma)
             .seed(run_seed(settings.seed, k as u64))
@@ -369,6 +400,15 @@ where
             #[cfg(not(feature = "parallel"))]
             let ended = cma.next();
             let done = std::mem::take(&mut *batch.lock().unwrap_or_else(|p| p.into_inner()));
+            let mut m = memo.write().unwrap_or_else(|p| p.into_inner());
+            let done = done
+                .into_iter()
+                .map(|(bits, e)| {
+                    m.insert(bits, cols.fitness(&e));
+                    e
+                })
+                .collect();
+            drop(m);
             if !push(done) {
                 stopped = true;
                 break;

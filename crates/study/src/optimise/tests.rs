@@ -322,3 +322,76 @@ fn the_evaluations_are_written_as_a_parquet_file() {
     let text = String::from_utf8_lossy(&bytes);
     assert!(text.contains("sdu-sweep.config") && text.contains("0000000000000002"));
 }
+
+/// The optimiser on the quarter car through the sweep's own evaluator: the spring rate
+/// that minimises the peak body acceleration over a bump, with the stroke bounded, is at
+/// least as good as the best feasible point of a 9-point grid over the same box.
+#[test]
+fn the_quarter_car_through_the_sweep_evaluator_beats_a_grid() {
+    use crate::eval::{Evaluator, QuarterCar, Subject};
+    use crate::plan::{Plan, Sampling, parse_param};
+    use sdu_sim::{Concept, Form, FrameKind, RoadSpec};
+    let key = "strut.coilover.stiffness_n_per_m";
+    let base = sdu_config::Config::thesis_default().expect("thesis unit");
+    let subject = Subject::QuarterCar(QuarterCar {
+        concepts: vec![Concept::Coilover],
+        forms: vec![Form::Physical],
+        frames: vec![FrameKind::TwoDof],
+        roads: vec![RoadSpec::Bump(None, None)],
+        road_names: vec!["bump".into()],
+        speed_m_s: None,
+        duration_s: 1.5,
+        sample_rate_hz: 1000.0,
+        rtol: 1e-6,
+    });
+    let plan = Plan {
+        categories: subject.categories(),
+        params: vec![parse_param(&format!("{key}=20000..60000:9")).expect("param")],
+        sampling: Sampling::Grid,
+    };
+    let evaluator = Evaluator::new(&base, &plan, subject).expect("evaluator");
+    let metrics: Vec<String> = ["peak_body_acceleration_m_s2", "max_stroke_m"]
+        .map(String::from)
+        .to_vec();
+    let bound = Constraint::parse("max_stroke_m<=0.02").expect("constraint");
+    let problem = Problem {
+        continuous: vec![bounds(key, 20000.0, 60000.0)],
+        choices: vec![],
+        metrics: metrics.clone(),
+        objective: minimise("peak_body_acceleration_m_s2"),
+        constraints: vec![bound.clone()],
+    };
+    let out = optimise(&problem, &settings(1, 80), |_, x, put| {
+        let mut scratch = sdu_sim::simulate::MetricsScratch::default();
+        evaluator.evaluate_at(x, &[0, 0, 0, 0], 0, &mut scratch, put)
+    })
+    .expect("runs");
+    assert!(out.evaluations.iter().all(|e| e.status == "ok"), "{out:?}");
+    // The grid through the plan's own entry.
+    let mut grid_best = f64::INFINITY;
+    for i in 0..plan.len() {
+        let (mut acc, mut stroke) = (f64::NAN, f64::NAN);
+        let mut scratch = sdu_sim::simulate::MetricsScratch::default();
+        evaluator
+            .evaluate(&plan, i, &mut scratch, &mut |n, v| match n {
+                "peak_body_acceleration_m_s2" => acc = v,
+                "max_stroke_m" => stroke = v,
+                _ => {}
+            })
+            .expect("grid run");
+        if bound.holds(stroke) {
+            grid_best = grid_best.min(acc);
+        }
+    }
+    let best = out.best.expect("best");
+    assert!(grid_best.is_finite(), "no feasible grid point");
+    assert!(best.feasible);
+    assert!(
+        best.objective <= grid_best * (1.0 + 1e-9),
+        "optimiser {} against grid {grid_best}",
+        best.objective
+    );
+    // Softer is better here all the way to the box's edge: the optimum is the lower bound
+    // (reached exactly: points outside are evaluated at their projection).
+    assert_eq!(out.evaluations[best.index].params, [20000.0]);
+}
