@@ -22,10 +22,14 @@ pub fn summary(i: &Inputs<'_>) -> Section {
             Ok(o) => Block::Verdict {
                 pass: o.pass,
                 text: format!(
-                    "{}: {}/{} criteria hold — {}",
+                    "{}: {}/{} criteria hold{} — {}",
                     r.name.name(),
                     o.held(),
                     o.criteria.len(),
+                    match o.failures_text() {
+                        t if t.is_empty() => String::new(),
+                        t => format!(" ({t})"),
+                    },
                     r.name.summary()
                 ),
             },
@@ -42,8 +46,26 @@ pub fn summary(i: &Inputs<'_>) -> Section {
             s = s.with_block(Block::Verdict {
                 pass: checks_ok == checks.len(),
                 text: format!(
-                    "design rating checks (sdu design checks): {checks_ok}/{} hold",
-                    checks.len()
+                    "design rating checks (sdu design checks): {checks_ok}/{} hold{}",
+                    checks.len(),
+                    {
+                        // The checks that do not hold, by who set the capacity.
+                        let parts: Vec<String> = sdu_design::SourceKind::ALL
+                            .iter()
+                            .filter_map(|k| {
+                                let n = checks
+                                    .iter()
+                                    .filter(|c| c.status != Status::Pass && c.source_kind == *k)
+                                    .count();
+                                (n > 0).then(|| format!("{n} {}", k.label()))
+                            })
+                            .collect();
+                        if parts.is_empty() {
+                            String::new()
+                        } else {
+                            format!(" (not holding: {})", parts.join(", "))
+                        }
+                    }
                 ),
             });
         }
@@ -59,6 +81,24 @@ pub fn summary(i: &Inputs<'_>) -> Section {
             pass: false,
             text: format!("five-concept comparison: could not be computed — {e}"),
         });
+    }
+    // The failures of every scenario that ran, counted by who set the bound: an assumed
+    // bound is ours, and a reader weighs it apart from the thesis's, a standard's or a
+    // datasheet's.
+    let failed = sdu_sil::scenario::failed_by_kind(
+        ran.iter()
+            .filter_map(|r| r.result.as_ref().ok())
+            .flat_map(|o| o.criteria.iter()),
+    );
+    if !failed.is_empty() {
+        let parts: Vec<String> = failed
+            .iter()
+            .map(|(k, n)| format!("{n} {}", k.label()))
+            .collect();
+        s = s.with_block(Block::Paragraph(format!(
+            "SIL criteria that fail, by who set the bound: {}.",
+            parts.join(", ")
+        )));
     }
     let overall = if totals.pass {
         format!("overall: all {} SIL scenarios pass", ran.len())
@@ -245,6 +285,7 @@ pub fn design(design: &[sdu_design::Report]) -> Section {
                     "capacity",
                     "unit",
                     "margin",
+                    "capacity set by",
                     "ref",
                 ]
                 .map(String::from)
@@ -263,6 +304,7 @@ pub fn design(design: &[sdu_design::Report]) -> Section {
                             Cell::num(c.capacity_text()),
                             Cell::text(&c.unit),
                             Cell::num(c.margin_text()),
+                            Cell::text(c.source_kind.label()),
                             Cell::text(&c.reference),
                         ]
                     })
@@ -300,6 +342,7 @@ fn scenario(name: ScenarioName, o: &ScenarioOutcome) -> Section {
             "bound",
             "unit",
             "verdict",
+            "bound set by",
             "source",
             "why it fails",
         ]
@@ -315,6 +358,7 @@ fn scenario(name: ScenarioName, o: &ScenarioOutcome) -> Section {
                     Cell::num(c.bound_text()),
                     Cell::text(&c.unit),
                     Cell::pass(c.pass),
+                    Cell::text(c.source_kind.label()),
                     Cell::text(&c.source),
                     Cell::text(&c.why),
                 ]

@@ -6,11 +6,6 @@
 //! `sweep merge`: what was finished is kept, temporary files are removed). Errors go to
 //! stderr; a panic is a bug.
 
-// The argument structs' doc comments are the `--help` text, where a unit is written in
-// brackets ("[s]", "[Hz]") and a path pattern in angle brackets ("DIR/<scenario>"): for
-// rustdoc those read as links and HTML tags.
-#![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
-
 #[macro_use]
 mod output;
 mod args;
@@ -30,12 +25,13 @@ mod cmd_simulate;
 mod cmd_strut;
 mod cmd_sweep;
 mod compare_args;
+mod help_text;
 mod message;
 mod owned;
 mod plots;
 mod sil_run;
 
-use clap::{Args, Parser, Subcommand, ValueEnum};
+use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -51,8 +47,8 @@ use std::process::ExitCode;
 /// Concepts (--concept): coilover, airspring, servo, hydropneumatic, oleo.
 /// Forms (--form): thesis (as published), physical (default).
 /// Frames (--frame): 1dof (wheel follows the floor), 2dof (roller contact, default).
-/// Floors (--road, metres): bump[:H[:L]], step[:H[:RISE]], ramp[:H[:L]],
-///   sine[:A[:WAVELENGTH]], iso8608:A..H[:SEED], flat.
+/// Floors (--road, metres): bump\[:H\[:L\]\], step\[:H\[:RISE\]\], ramp\[:H\[:L\]\],
+///   sine\[:A\[:WAVELENGTH\]\], iso8608:A..H\[:SEED\], flat.
 /// Exit codes: 0 success, 1 a run failed, 2 bad input, 130 interrupted (SIGINT/SIGTERM).
 ///
 /// Examples:
@@ -199,7 +195,12 @@ pub fn load_config(g: &GlobalOpts) -> Result<sdu_config::Config, Failure> {
 }
 
 fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    // The doc comments' escapes for rustdoc (`\[s\]`) removed from the help (help_text.rs).
+    let mut cmd = help_text::unescaped(Cli::command());
+    let parsed = cmd
+        .try_get_matches_from_mut(std::env::args_os())
+        .and_then(|mut m| Cli::from_arg_matches_mut(&mut m).map_err(|e| e.format(&mut cmd)));
+    let cli = match parsed {
         Ok(c) => c,
         Err(e) => {
             if !e.use_stderr() {

@@ -17,6 +17,8 @@
 //!   amplitude (acceleration continuous), starting and ending with a raised-cosine velocity
 //!   ramp from and to rest at `s = 0`.
 
+pub use crate::error::ProgrammeError;
+use crate::error::bad;
 use core::f64::consts::PI;
 
 /// Part of the amplitude a triangle stroke spends turning round (assumed: 10 %, a bench
@@ -26,7 +28,7 @@ pub const TURN_FRACTION: f64 = 0.1;
 /// Stroke, rate and acceleration at one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Kinematics {
-    /// Compression from the static position [m] (+ compression).
+    /// Compression from the static position \[m\] (+ compression).
     pub stroke_m: f64,
     /// Compression rate [m/s].
     pub stroke_rate_m_s: f64,
@@ -39,27 +41,27 @@ pub struct Kinematics {
 pub enum Programme {
     /// Sine blocks, one per frequency.
     Sine {
-        /// Stroke amplitude [m].
+        /// Stroke amplitude \[m\].
         amplitude_m: f64,
-        /// Frequencies [Hz], played in order.
+        /// Frequencies \[Hz\], played in order.
         frequencies_hz: Vec<f64>,
         /// Cycles per frequency (≥ 3: one up, one or more full, one down).
         cycles: u32,
     },
     /// A linear chirp.
     Sweep {
-        /// Stroke amplitude [m].
+        /// Stroke amplitude \[m\].
         amplitude_m: f64,
-        /// Start frequency [Hz].
+        /// Start frequency \[Hz\].
         f_start_hz: f64,
-        /// End frequency [Hz].
+        /// End frequency \[Hz\].
         f_end_hz: f64,
-        /// Duration [s].
+        /// Duration \[s\].
         duration_s: f64,
     },
     /// Constant-velocity strokes, one block per speed.
     Triangle {
-        /// Stroke amplitude [m].
+        /// Stroke amplitude \[m\].
         amplitude_m: f64,
         /// Stroke speeds [m/s], played in order.
         speeds_m_s: Vec<f64>,
@@ -180,33 +182,6 @@ fn envelope(tau: f64, big_t: f64, ramp_in: f64, ramp_out: f64) -> (f64, f64, f64
     }
 }
 
-/// Why a programme cannot be played.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ProgrammeError {
-    /// A value outside what the programme can use.
-    #[error("{what} = {value}: {why}")]
-    Bad {
-        /// Which value.
-        what: &'static str,
-        /// The value as given.
-        value: String,
-        /// What is allowed and why.
-        why: String,
-    },
-}
-
-fn bad(
-    what: &'static str,
-    value: impl core::fmt::Display,
-    why: impl Into<String>,
-) -> ProgrammeError {
-    ProgrammeError::Bad {
-        what,
-        value: value.to_string(),
-        why: why.into(),
-    }
-}
-
 fn positive(what: &'static str, v: f64) -> Result<(), ProgrammeError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
@@ -223,7 +198,7 @@ pub struct Plan {
 }
 
 impl Plan {
-    /// Total duration [s].
+    /// Total duration \[s\].
     pub fn duration_s(&self) -> f64 {
         self.duration_s
     }
@@ -239,7 +214,7 @@ impl Plan {
 }
 
 impl Programme {
-    /// The largest stroke amplitude [m] of an imposed programme (`None` for a drop).
+    /// The largest stroke amplitude \[m\] of an imposed programme (`None` for a drop).
     pub fn amplitude_m(&self) -> Option<f64> {
         match self {
             Programme::Sine { amplitude_m, .. }
