@@ -119,7 +119,7 @@ pub fn run(g: &GlobalOpts, cmd: &HilCmd) -> Result<(), Failure> {
         None => World {
             name: "flat floor, no events",
             floor: sdu_sim::vehicle::Floor::flat(),
-            mass_kg: base.twin.mass_kg,
+            mass_kg: base.twin.unit.vehicle.mass_kg,
             script: Vec::new(),
             duration_s: f64::INFINITY,
             step_cap_s: f64::INFINITY,

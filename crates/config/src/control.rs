@@ -6,123 +6,143 @@
 //! [`VehicleParams::validate`](sdu_control::VehicleParams::validate) then checks the
 //! result; a rejection is mapped back onto the key(s) a parameter comes from: a declared
 //! controller value is `control.<group>.<key>` by construction, a value from the hardware
-//! is named in [`PLANT_FIELD_KEYS`], a rule between values in `RULE_KEYS`.
+//! is named in [`PLANT_KEYS`], a rule between values ([`sdu_control::Rule`]) in `rule_keys`.
 
 use sdu_control::config::PlantValues;
 use sdu_control::damping::OrificeParams;
 use sdu_control::drive::MecanumGeometry;
-use sdu_control::{ConfigError as ControlError, VehicleParams};
+use sdu_control::{ConfigError as ControlError, Group, Rule, VehicleParams};
+use sdu_params::Key;
 
+use crate::keys::key;
 use crate::{Config, ConfigError, Location, Num, keys};
 
-/// The unit's key of every value the controller takes from the hardware, by its field in
+/// The unit's key of every value the controller takes from the hardware, by its key in
 /// [`PlantValues`] (the declarations there and the unit's are equal: a test).
-pub const PLANT_FIELD_KEYS: &[(&str, &str)] = &[
-    ("wheel_radius_m", "unit.wheel_radius_m"),
-    ("wheelbase_m", "vehicle.wheelbase_m"),
-    ("track_m", "vehicle.track_m"),
-    ("max_speed_m_s", "vehicle.max_speed_m_s"),
-    ("accel_time_s", "vehicle.accel_time_s"),
-    ("gear_ratio", "drive.gearbox.ratio"),
-    ("throttle_max_v", "drive.controller.throttle_max_v"),
-    ("motion_ratio", "unit.motion_ratio"),
-    ("static_stroke_m", "strut.oleo.static_stroke_m"),
-    ("piston_radius_m", "strut.oleo.outer_radius_m"),
-    ("orifice_radius_m", "strut.oleo.orifice_radius_m"),
-    ("orifice_length_m", "strut.oleo.orifice_length_m"),
-    ("discharge_coefficient", "strut.oleo.discharge_coefficient"),
-    ("oil_density_kg_m3", "oil.density_kg_m3"),
-    (
-        "oil_kinematic_viscosity_m2_s",
-        "oil.kinematic_viscosity_m2_s",
-    ),
-    ("min_area_fraction", "plunger.min_area_fraction"),
-    ("lead_m", "plunger.lead_m"),
-    ("steps_per_rev", "stepper.steps_per_rev"),
-    ("travel_m", "plunger.travel_m"),
-    ("max_rate_steps_per_s", "stepper.max_rate_steps_per_s"),
-    ("accel_steps_per_s2", "stepper.accel_steps_per_s2"),
-];
+pub const PLANT_KEYS: &[(Key, Key)] = {
+    let p = PlantValues::KEYS;
+    &[
+        (p.geometry.wheel_radius_m, key!(unit.wheel.radius_m)),
+        (p.geometry.wheelbase_m, key!(unit.vehicle.wheelbase_m)),
+        (p.geometry.track_m, key!(unit.vehicle.track_m)),
+        (p.max_speed_m_s, key!(unit.vehicle.max_speed_m_s)),
+        (p.accel_time_s, key!(unit.vehicle.accel_time_s)),
+        (p.gear_ratio, key!(unit.drive.gearbox_ratio)),
+        (p.throttle_max_v, key!(unit.drive.controller_throttle_max_v)),
+        (p.motion_ratio, key!(unit.motion_ratio)),
+        (p.static_stroke_m, key!(unit.oleo.static_stroke_m)),
+        (p.orifice.piston_radius_m, key!(unit.oleo.outer_radius_m)),
+        (p.orifice.orifice_radius_m, key!(unit.oleo.orifice_radius_m)),
+        (p.orifice.orifice_length_m, key!(unit.oleo.orifice_length_m)),
+        (
+            p.orifice.discharge_coefficient,
+            key!(unit.oleo.discharge_coefficient),
+        ),
+        (p.orifice.oil_density_kg_m3, key!(unit.oil.density_kg_m3)),
+        (
+            p.orifice.oil_kinematic_viscosity_m2_s,
+            key!(unit.oil.kinematic_viscosity_m2_s),
+        ),
+        (
+            p.orifice.min_area_fraction,
+            key!(unit.plunger.min_area_fraction),
+        ),
+        (p.lead_m, key!(unit.plunger.lead_m)),
+        (p.steps_per_rev, key!(unit.plunger.steps_per_rev)),
+        (p.travel_m, key!(unit.plunger.travel_m)),
+        (
+            p.max_rate_steps_per_s,
+            key!(unit.plunger.max_rate_steps_per_s),
+        ),
+        (p.accel_steps_per_s2, key!(unit.plunger.accel_steps_per_s2)),
+    ]
+};
 
-/// The keys of the controller's rules between values (by the name `validate` gives them):
-/// whether the parameter is the first key's value itself (else it is computed from the
-/// keys), and the keys; the others bound it.
-const RULE_KEYS: &[(&str, bool, &[&str])] = &[
-    (
-        "pot.open_below_v",
-        true,
-        &["control.pot.open_below_v", "control.pot.short_above_v"],
-    ),
-    (
-        "orifice.orifice_radius_m",
-        true,
-        &["strut.oleo.orifice_radius_m", "strut.oleo.outer_radius_m"],
-    ),
-    (
-        "plunger.travel_steps",
-        false,
-        &[
-            "plunger.travel_m",
-            "plunger.lead_m",
-            "stepper.steps_per_rev",
-        ],
-    ),
-    (
-        "fail_safe_opening",
-        true,
-        &[
-            "control.damping.fail_safe_opening",
-            "plunger.min_area_fraction",
-        ],
-    ),
-    (
-        "levelling.settle_band_m",
-        true,
-        &[
-            "control.levelling.settle_band_m",
-            "control.levelling.deadband_m",
-        ],
-    ),
-    (
-        "levelling.min_on_s",
-        true,
-        &["control.levelling.min_on_s", "control.levelling.max_on_s"],
-    ),
-    (
-        "law.opening",
-        true,
-        &[
-            "control.damping.passive_opening",
-            "plunger.min_area_fraction",
-        ],
-    ),
-    (
-        "law.min_n_s_per_m",
-        true,
-        &[
-            "control.damping.low_n_s_per_m",
-            "control.damping.max_n_s_per_m",
-        ],
-    ),
-    (
-        "law.low_n_s_per_m",
-        true,
-        &[
-            "control.damping.low_n_s_per_m",
-            "control.damping.high_n_s_per_m",
-        ],
-    ),
-    (
-        "limits.accel_m_s2",
-        false,
-        &["vehicle.max_speed_m_s", "vehicle.accel_time_s"],
-    ),
-    (
-        "limits.degraded_speed_m_s",
-        true,
-        &["control.limits.degraded_speed_m_s", "vehicle.max_speed_m_s"],
-    ),
-];
+/// The keys of the controller's rule `rule` between values: whether the parameter is the
+/// first key's value itself (else it is computed from the keys), and the keys; the others
+/// bound it.
+fn rule_keys(rule: Rule) -> (bool, Vec<Key>) {
+    match rule {
+        Rule::PotOpenBelow => (
+            true,
+            vec![
+                key!(control.pot.open_below_v),
+                key!(control.pot.short_above_v),
+            ],
+        ),
+        Rule::OrificeRadius => (
+            true,
+            vec![
+                key!(unit.oleo.orifice_radius_m),
+                key!(unit.oleo.outer_radius_m),
+            ],
+        ),
+        Rule::PlungerTravelSteps => (
+            false,
+            vec![
+                key!(unit.plunger.travel_m),
+                key!(unit.plunger.lead_m),
+                key!(unit.plunger.steps_per_rev),
+            ],
+        ),
+        Rule::FailSafeOpening => (
+            true,
+            vec![
+                key!(control.damping.fail_safe_opening),
+                key!(unit.plunger.min_area_fraction),
+            ],
+        ),
+        Rule::LevellingSettleBand => (
+            true,
+            vec![
+                key!(control.levelling.settle_band_m),
+                key!(control.levelling.deadband_m),
+            ],
+        ),
+        Rule::LevellingMinOn => (
+            true,
+            vec![
+                key!(control.levelling.min_on_s),
+                key!(control.levelling.max_on_s),
+            ],
+        ),
+        Rule::LawOpening => (
+            true,
+            vec![
+                key!(control.damping.passive_opening),
+                key!(unit.plunger.min_area_fraction),
+            ],
+        ),
+        Rule::LawMinDamping => (
+            true,
+            vec![
+                key!(control.damping.low_n_s_per_m),
+                key!(control.damping.max_n_s_per_m),
+            ],
+        ),
+        Rule::LawLowDamping => (
+            true,
+            vec![
+                key!(control.damping.low_n_s_per_m),
+                key!(control.damping.high_n_s_per_m),
+            ],
+        ),
+        Rule::LimitsAccel => (
+            false,
+            vec![
+                key!(unit.vehicle.max_speed_m_s),
+                key!(unit.vehicle.accel_time_s),
+            ],
+        ),
+        Rule::LimitsDegradedSpeed => (
+            true,
+            vec![
+                key!(control.limits.degraded_speed_m_s),
+                key!(unit.vehicle.max_speed_m_s),
+            ],
+        ),
+    }
+}
 
 impl Config {
     /// What the controller takes from the unit's hardware.
@@ -200,12 +220,12 @@ impl Config {
                 leaf,
             } => {
                 let full = match group {
-                    "" => format!("control.{key}"),
-                    "plant" => PLANT_FIELD_KEYS
+                    Group::Control => format!("control.{key}"),
+                    Group::Plant => PLANT_KEYS
                         .iter()
-                        .find(|(f, _)| *f == key)
+                        .find(|(p, _)| p.field().key == key)
                         .map_or(format!("control.plant.{key}"), |(_, k)| k.to_string()),
-                    _ => format!("control.{group}.{key}"),
+                    _ => format!("control.{}.{key}", group.name()),
                 };
                 let k = keys::find(&full).map(|i| i.key.as_str());
                 ConfigError::Controller {
@@ -221,26 +241,20 @@ impl Config {
                 }
             }
             ControlError::OutOfRange {
-                name,
+                rule,
                 value,
                 min,
                 max,
             } => {
-                let rule = RULE_KEYS.iter().find(|(n, _, _)| *n == name);
-                let is_value = rule.is_some_and(|(_, v, _)| *v);
-                let keys: Vec<&'static str> = rule
-                    .map(|(_, _, ks)| {
-                        ks.iter()
-                            .filter_map(|k| keys::find(k).map(|i| i.key.as_str()))
-                            .collect()
-                    })
-                    .unwrap_or_default();
+                let name = rule.name();
+                let (is_value, typed) = rule_keys(rule);
+                let keys = keys::names(&typed);
                 let allowed = format!("{} <= value <= {}", Num(min), Num(max));
-                let message = match keys.first() {
+                let message = match (keys.first(), typed.first()) {
                     // The parameter is the value of the first key itself (same name, same
                     // value): name it with its unit.
-                    Some(k) if is_value && self.number(k) == Some(value) => {
-                        let unit = keys::find(k).map_or("-", |i| i.leaf.unit);
+                    (Some(k), Some(first)) if is_value && self.number(k) == Some(value) => {
+                        let unit = first.unit();
                         format!(
                             "key `{k}` = {} [{unit}] is out of range for the controller; allowed: {allowed} [{unit}] (controller parameter `{name}`{})",
                             Num(value),
@@ -251,12 +265,12 @@ impl Config {
                             }
                         )
                     }
-                    Some(_) => format!(
+                    (Some(_), _) => format!(
                         "the controller parameter `{name}` = {} built from {} is out of range; allowed: {allowed}",
                         Num(value),
                         quoted(&keys)
                     ),
-                    None => format!(
+                    (None, _) => format!(
                         "the controller parameter `{name}` = {} is out of range; allowed: {allowed}",
                         Num(value)
                     ),
@@ -268,15 +282,13 @@ impl Config {
                 }
             }
             ControlError::LawNeedsAccelerometer { law } => {
-                let keys = vec!["control.damping.law", "control.accel.fitted"]
-                    .into_iter()
-                    .filter_map(|k| keys::find(k).map(|i| i.key.as_str()))
-                    .collect::<Vec<_>>();
+                let (law_k, fitted_k) = (key!(control.damping.law), key!(control.accel.fitted));
+                let keys = keys::names(&[law_k, fitted_k]);
                 ConfigError::Controller {
                     at: self.blame(&keys),
                     keys,
                     message: format!(
-                        "key `control.damping.law` = \"{}\" needs the body accelerometer, but `control.accel.fitted` = false; allowed without it: passive, limited-relative-displacement",
+                        "key `{law_k}` = \"{}\" needs the body accelerometer, but `{fitted_k}` = false; allowed without it: passive, limited-relative-displacement",
                         law.replace('_', "-")
                     ),
                 }

@@ -1,11 +1,70 @@
 //! The keys of the parameter tree, generated once from the declarations: lookup, renamed
 //! keys, tables, and "did you mean" suggestions.
 
-use sdu_params::{Field, Leaf, Schema};
+use sdu_params::{Field, Key, Leaf, Schema};
 use std::collections::BTreeMap;
 use std::sync::OnceLock;
 
 use crate::tree::SduParams;
+
+/// The typed key of a field of the tree by its Rust path, `key!(unit.oleo.outer_radius_m)`
+/// ([`SduParams::KEYS`]): a misspelt path does not compile. A constant (evaluated once, at
+/// compile time).
+macro_rules! key {
+    ($($f:ident).+) => {{
+        const K: ::sdu_params::Key = $crate::SduParams::KEYS.$($f).+;
+        K
+    }};
+}
+pub(crate) use key;
+
+/// A value of the typed tree and its key, by the field's Rust path:
+/// `at!(params, unit.vehicle.mass_kg)` is `(params.unit.vehicle.mass_kg as f64,
+/// key!(unit.vehicle.mass_kg))` — the value read and the key named from the same path.
+macro_rules! at {
+    ($root:expr, $($f:ident).+) => {
+        (
+            $crate::keys::Number::number($root.$($f).+),
+            $crate::keys::key!($($f).+),
+        )
+    };
+}
+pub(crate) use at;
+
+/// A number of the tree as the rules compute with it (a whole number as a real).
+pub(crate) trait Number: Copy {
+    /// The value as an `f64`.
+    fn number(self) -> f64;
+}
+
+impl Number for f64 {
+    fn number(self) -> f64 {
+        self
+    }
+}
+
+impl Number for i64 {
+    fn number(self) -> f64 {
+        self as f64
+    }
+}
+
+impl Number for u32 {
+    fn number(self) -> f64 {
+        f64::from(self)
+    }
+}
+
+/// The full key of `k`, with the index's lifetime (a key of [`SduParams::KEYS`] is always in
+/// the index: a test).
+pub fn name(k: &Key) -> &'static str {
+    find(&k.to_string()).map_or("", |i| i.key.as_str())
+}
+
+/// The full keys of `ks`, as [`name`].
+pub fn names(ks: &[Key]) -> Vec<&'static str> {
+    ks.iter().map(name).collect()
+}
 
 /// One key of the tree and its declaration.
 #[derive(Clone, Debug)]

@@ -18,6 +18,9 @@
 //!   ([`crate::Config::to_control`]); the HPM3000B table has one source
 //!   (`sdu_model::motor`, tied to `configs/design/hpm3000b.toml` by a test).
 
+use sdu_params::Key;
+
+use crate::keys::{at, key};
 use crate::{Config, ConfigError, Location, Origin, SduParams, Value, keys};
 
 /// The relative tolerance of "agree" for a derived pair.
@@ -25,6 +28,11 @@ const AGREE_REL: f64 = 1e-9;
 
 /// The quarter-car sprung mass per kilogram of vehicle (thesis Table 4.2: 250 of 1000 kg).
 const CORNERS: f64 = 4.0;
+
+/// The derived pair: the vehicle's mass (the whole) and the quarter car's sprung mass (a
+/// part), `whole = part × CORNERS`.
+const WHOLE: Key = key!(unit.vehicle.mass_kg);
+const PART: Key = key!(unit.sprung_mass_kg);
 
 /// Apply the derivations and check the rules on the effective configuration.
 pub(crate) fn resolve(c: &mut Config) -> Result<(), ConfigError> {
@@ -35,21 +43,24 @@ pub(crate) fn resolve(c: &mut Config) -> Result<(), ConfigError> {
     {
         return Ok(());
     }
-    derive_pair(c, "vehicle.mass_kg", "unit.sprung_mass_kg", CORNERS)?;
+    let (whole, part) = (
+        at!(c.params, unit.vehicle.mass_kg),
+        at!(c.params, unit.sprung_mass_kg),
+    );
+    derive_pair(c, whole, part, CORNERS)?;
     check(c)
 }
 
 /// `whole = per_part × parts`: the one set at the higher layer (`--set` over a later file
 /// over an earlier one over the default) determines the other; two set at the same layer
-/// must agree.
+/// must agree. Each of `whole` and `part` is a value and its key.
 fn derive_pair(
     c: &mut Config,
-    whole: &'static str,
-    part: &'static str,
+    (w, whole): (f64, Key),
+    (p, part): (f64, Key),
     parts: f64,
 ) -> Result<(), ConfigError> {
-    let (w, p) = (num(c, whole), num(c, part));
-    let (rw, rp) = (c.layer(whole), c.layer(part));
+    let (rw, rp) = (c.layer(keys::name(&whole)), c.layer(keys::name(&part)));
     if rw > rp {
         return set_derived(c, part, w / parts, whole);
     }
@@ -57,9 +68,10 @@ fn derive_pair(
         return set_derived(c, whole, p * parts, part);
     }
     if (w - p * parts).abs() > AGREE_REL * w.abs().max(1.0) {
+        let keys = keys::names(&[part, whole]);
         return Err(ConfigError::Inconsistent {
-            at: c.blame(&[part, whole]),
-            keys: vec![part, whole],
+            at: c.blame(&keys),
+            keys,
             message: format!(
                 "`{part}` ({}) must be 1/{parts} of `{whole}` ({}): the quarter car carries a quarter of the vehicle (thesis Table 4.2); set one of them and the other follows",
                 crate::Num(p),
@@ -70,13 +82,9 @@ fn derive_pair(
     Ok(())
 }
 
-fn set_derived(
-    c: &mut Config,
-    key: &'static str,
-    v: f64,
-    from: &'static str,
-) -> Result<(), ConfigError> {
-    let info = keys::find(key).ok_or(ConfigError::Missing(key))?;
+fn set_derived(c: &mut Config, key: Key, v: f64, from: Key) -> Result<(), ConfigError> {
+    let info = keys::find(&key.to_string()).ok_or(ConfigError::Missing(keys::name(&key)))?;
+    let from = keys::name(&from);
     let at = c.location_of(from);
     c.store(info, Value::Real(v), Origin::Derived { from }, &at)
         .map_err(|e| match e {
@@ -98,17 +106,13 @@ fn set_derived(
         })
 }
 
-fn num(c: &Config, key: &'static str) -> f64 {
-    c.number(key).unwrap_or(f64::NAN)
-}
-
 /// A broken rule between keys that are each valid: the keys and why.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) enum Violation {
     /// A rule between these keys.
     Rule {
         /// The keys the rule is between.
-        keys: Vec<&'static str>,
+        keys: Vec<Key>,
         /// What is wrong.
         message: String,
     },
@@ -120,11 +124,14 @@ pub(crate) enum Violation {
 fn check(c: &Config) -> Result<(), ConfigError> {
     match check_params(&c.params, true) {
         Ok(()) => Ok(()),
-        Err(Violation::Rule { keys, message }) => Err(ConfigError::Inconsistent {
-            at: c.blame(&keys),
-            keys,
-            message,
-        }),
+        Err(Violation::Rule { keys, message }) => {
+            let keys = keys::names(&keys);
+            Err(ConfigError::Inconsistent {
+                at: c.blame(&keys),
+                keys,
+                message,
+            })
+        }
         Err(Violation::Map(e)) => {
             let map_keys: Vec<&'static str> = keys::all()
                 .iter()
@@ -158,16 +165,15 @@ pub(crate) fn derive_swept(
     keys: &crate::SweepKeys,
     at: &dyn Fn() -> Location,
 ) -> Result<(), ConfigError> {
-    let (whole, part) = ("vehicle.mass_kg", "unit.sprung_mass_kg");
-    let swept = |k: &str| keys.keys().any(|x| x == k);
-    let get = |p: &SduParams, k: &str| sdu_params::get(p, k).map_or(f64::NAN, |v| v.as_f64());
-    let (w, q) = (get(p, whole), get(p, part));
+    let (whole, part) = (WHOLE, PART);
+    let swept = |k: Key| keys.keys().any(|x| k.is(x));
+    let (w, q) = (p.unit.vehicle.mass_kg, p.unit.sprung_mass_kg);
     let (key, v, from) = match (swept(whole), swept(part)) {
         (true, true) => {
             if (w - q * CORNERS).abs() > AGREE_REL * w.abs().max(1.0) {
                 return Err(ConfigError::Inconsistent {
                     at: at(),
-                    keys: vec![part, whole],
+                    keys: keys::names(&[part, whole]),
                     message: format!(
                         "`{part}` ({}) must be 1/{CORNERS} of `{whole}` ({}): sweep one of them",
                         crate::Num(q),
@@ -181,13 +187,11 @@ pub(crate) fn derive_swept(
         (false, true) => (whole, q * CORNERS, part),
         (false, false) => return Ok(()),
     };
-    sdu_params::set(p, key, Value::Real(v)).map_err(|_| {
-        let (unit, allowed) = keys::find(key).map_or(("", String::new()), |i| {
-            (i.leaf.unit, i.leaf.allowed().to_string())
-        });
+    sdu_params::set(p, &key.to_string(), Value::Real(v)).map_err(|_| {
+        let (unit, allowed) = (key.unit(), key.leaf().allowed());
         ConfigError::Inconsistent {
             at: at(),
-            keys: vec![from, key],
+            keys: keys::names(&[from, key]),
             message: format!(
                 "`{from}` makes `{key}` = {} [{unit}], outside its allowed {allowed} [{unit}]",
                 crate::Num(v)
@@ -203,7 +207,7 @@ pub(crate) fn check_swept(p: &SduParams, at: &Location, map: bool) -> Result<(),
     check_params(p, map).map_err(|v| match v {
         Violation::Rule { keys, message } => ConfigError::Inconsistent {
             at: at.clone(),
-            keys,
+            keys: keys::names(&keys),
             message,
         },
         Violation::Map(e) => ConfigError::Inconsistent {
@@ -217,111 +221,98 @@ pub(crate) fn check_swept(p: &SduParams, at: &Location, map: bool) -> Result<(),
 /// The rules between keys, on a typed tree (one declaration for the loader and the sweeps),
 /// and the register map as a whole where `map`.
 pub(crate) fn check_params(p: &SduParams, map: bool) -> Result<(), Violation> {
-    let g = |k: &'static str| sdu_params::get(p, k).map_or(f64::NAN, |v| v.as_f64());
     // The message is built only for a broken rule (a sweep checks the rules on every run).
-    let rule =
-        |ok: bool, keys: &[&'static str], message: &dyn Fn() -> String| -> Result<(), Violation> {
-            if ok {
-                return Ok(());
-            }
-            Err(Violation::Rule {
-                keys: keys.to_vec(),
-                message: message(),
-            })
-        };
+    let rule = |ok: bool, keys: &[Key], message: &dyn Fn() -> String| -> Result<(), Violation> {
+        if ok {
+            return Ok(());
+        }
+        Err(Violation::Rule {
+            keys: keys.to_vec(),
+            message: message(),
+        })
+    };
     let n = crate::Num;
-    rule(
-        g("strut.oleo.inner_radius_m") < g("strut.oleo.outer_radius_m"),
-        &["strut.oleo.inner_radius_m", "strut.oleo.outer_radius_m"],
-        &|| "the inner cylinder radius must be smaller than the outer cylinder radius".into(),
-    )?;
-    rule(
-        g("strut.oleo.orifice_radius_m") < g("strut.oleo.inner_radius_m"),
-        &["strut.oleo.orifice_radius_m", "strut.oleo.inner_radius_m"],
-        &|| "the orifice radius must be smaller than the inner cylinder radius".into(),
-    )?;
-    rule(
-        g("strut.oleo.static_stroke_m") < g("strut.oleo.stroke_max_m"),
-        &["strut.oleo.static_stroke_m", "strut.oleo.stroke_max_m"],
-        &|| "the static stroke must lie inside the usable stroke (0 < static < max)".into(),
-    )?;
+    let (inner, inner_k) = at!(p, unit.oleo.inner_radius_m);
+    let (outer, outer_k) = at!(p, unit.oleo.outer_radius_m);
+    let (orifice, orifice_k) = at!(p, unit.oleo.orifice_radius_m);
+    rule(inner < outer, &[inner_k, outer_k], &|| {
+        "the inner cylinder radius must be smaller than the outer cylinder radius".into()
+    })?;
+    rule(orifice < inner, &[orifice_k, inner_k], &|| {
+        "the orifice radius must be smaller than the inner cylinder radius".into()
+    })?;
+    let (stat, stat_k) = at!(p, unit.oleo.static_stroke_m);
+    let (max, max_k) = at!(p, unit.oleo.stroke_max_m);
+    rule(stat < max, &[stat_k, max_k], &|| {
+        "the static stroke must lie inside the usable stroke (0 < static < max)".into()
+    })?;
     // A gas column shorter than the travel to the bump stop is no contradiction: the floating
     // piston then closes the chamber first and the strut stops there (a hydraulic stop,
     // `sdu_model::strut::actuated::compression_stop_m`), as the thesis unit's does.
     // The controller's wheel-speed limit against the gearbox rating (one truth, module docs).
-    let rated_wheel_rad_s = g("drive.gearbox.rating.input_speed_rpm") * core::f64::consts::TAU
-        / 60.0
-        / g("drive.gearbox.ratio");
+    let (rpm, rpm_k) = at!(p, design.gearbox.input_speed_rpm);
+    let (ratio, ratio_k) = at!(p, unit.drive.gearbox_ratio);
+    let (wheel, wheel_k) = at!(p, control.wheel.max_wheel_speed_rad_s);
+    let rated_wheel_rad_s = rpm * core::f64::consts::TAU / 60.0 / ratio;
     rule(
-        g("control.wheel.max_wheel_speed_rad_s") <= rated_wheel_rad_s * (1.0 + AGREE_REL),
-        &[
-            "control.wheel.max_wheel_speed_rad_s",
-            "drive.gearbox.ratio",
-            "drive.gearbox.rating.input_speed_rpm",
-        ],
+        wheel <= rated_wheel_rad_s * (1.0 + AGREE_REL),
+        &[wheel_k, ratio_k, rpm_k],
         &|| {
             format!(
-                "the controller's wheel-speed limit ({} rad/s) exceeds the gearbox's rated input speed through its ratio ({} rad/s = drive.gearbox.rating.input_speed_rpm × 2π/60 / drive.gearbox.ratio)",
-                n(g("control.wheel.max_wheel_speed_rad_s")),
+                "the controller's wheel-speed limit ({} rad/s) exceeds the gearbox's rated input speed through its ratio ({} rad/s = {rpm_k} × 2π/60 / {ratio_k})",
+                n(wheel),
                 n(rated_wheel_rad_s)
             )
         },
     )?;
-    rule(
-        g("control.accel.window_low_v") < g("control.accel.window_high_v"),
-        &["control.accel.window_low_v", "control.accel.window_high_v"],
-        &|| {
-            format!(
-                "the accelerometer window low edge ({} V) must be below its high edge ({} V)",
-                n(g("control.accel.window_low_v")),
-                n(g("control.accel.window_high_v"))
-            )
-        },
-    )?;
+    let (low, low_k) = at!(p, control.accel.sensor.window_low_v);
+    let (high, high_k) = at!(p, control.accel.sensor.window_high_v);
+    rule(low < high, &[low_k, high_k], &|| {
+        format!(
+            "the accelerometer window low edge ({} V) must be below its high edge ({} V)",
+            n(low),
+            n(high)
+        )
+    })?;
     // SIL hardware models (sdu-sil): what the rig would reject or silently clamp.
+    let (period, period_k) = at!(p, sil.command_period_s);
+    let (tick, tick_k) = at!(p, control.rates.tick_period_s);
+    let (timeout, timeout_k) = at!(p, control.command_timeout_s);
+    rule(period >= tick, &[period_k, tick_k], &|| {
+        format!(
+            "the navigation's command period must be at least one controller tick ({} s)",
+            n(tick)
+        )
+    })?;
+    rule(period < timeout, &[period_k, timeout_k], &|| {
+        format!(
+            "the navigation's command period must be shorter than the command timeout ({} s), or every period would be a lost link",
+            n(timeout)
+        )
+    })?;
+    let (travel, travel_k) = at!(p, unit.plunger.travel_m);
+    let (lead, lead_k) = at!(p, unit.plunger.lead_m);
+    let (steps, steps_k) = at!(p, unit.plunger.steps_per_rev);
+    let (start, start_k) = at!(p, sil.plunger_start_steps);
+    let travel_steps = (travel / (lead / steps) + 1e-9).floor();
     rule(
-        g("sil.command_period_s") >= g("control.rates.tick_period_s"),
-        &["sil.command_period_s", "control.rates.tick_period_s"],
+        start <= travel_steps,
+        &[start_k, travel_k, lead_k, steps_k],
         &|| {
             format!(
-                "the navigation's command period must be at least one controller tick ({} s)",
-                n(g("control.rates.tick_period_s"))
+                "the plunger's power-up position must lie on its travel, 0 ..= {travel_steps} steps ({travel_k} / {lead_k} x {steps_k})"
             )
         },
     )?;
+    let (brake_low, brake_low_k) = at!(p, sil.vec200.brake_low_n_m);
+    let (brake_high, brake_high_k) = at!(p, sil.vec200.brake_high_n_m);
     rule(
-        g("sil.command_period_s") < g("control.command_timeout_s"),
-        &["sil.command_period_s", "control.command_timeout_s"],
-        &|| {
-            format!(
-                "the navigation's command period must be shorter than the command timeout ({} s), or every period would be a lost link",
-                n(g("control.command_timeout_s"))
-            )
-        },
-    )?;
-    let travel_steps =
-        (g("plunger.travel_m") / (g("plunger.lead_m") / g("stepper.steps_per_rev")) + 1e-9).floor();
-    rule(
-        g("sil.plunger_start_steps") <= travel_steps,
-        &[
-            "sil.plunger_start_steps",
-            "plunger.travel_m",
-            "plunger.lead_m",
-            "stepper.steps_per_rev",
-        ],
-        &|| {
-            format!(
-                "the plunger's power-up position must lie on its travel, 0 ..= {travel_steps} steps (plunger.travel_m / plunger.lead_m x stepper.steps_per_rev)"
-            )
-        },
-    )?;
-    rule(
-        g("sil.vec200.brake_low_n_m") <= g("sil.vec200.brake_high_n_m"),
-        &["sil.vec200.brake_low_n_m", "sil.vec200.brake_high_n_m"],
+        brake_low <= brake_high,
+        &[brake_low_k, brake_high_k],
         &|| {
             format!(
                 "brake LOW must not brake harder than brake HIGH ({} N·m)",
-                n(g("sil.vec200.brake_high_n_m"))
+                n(brake_high)
             )
         },
     )?;

@@ -430,7 +430,7 @@ fn a_value_the_controller_rejects_names_the_key_and_the_allowed_range() {
         matches!(
             err,
             sdu_control::ConfigError::Declared {
-                group: "plant",
+                group: sdu_control::Group::Plant,
                 key: "discharge_coefficient",
                 ..
             }
@@ -682,7 +682,10 @@ fn the_sprung_mass_and_the_vehicle_mass_are_one_quantity() {
         })
     );
     let s = c.sil_setup(1).expect("setup");
-    assert_eq!(s.twin.mass_kg, 720.0, "sdu sil runs the lighter vehicle");
+    assert_eq!(
+        s.twin.unit.vehicle.mass_kg, 720.0,
+        "sdu sil runs the lighter vehicle"
+    );
     assert_eq!(c.design_inputs().vehicle.mass_kg, 720.0);
     // Set the vehicle's mass: the quarter car follows.
     let c = with(&["vehicle.mass_kg=800"]);
@@ -742,12 +745,12 @@ fn the_wheel_radius_and_the_gear_ratio_have_one_truth_for_twin_and_controller() 
     let p = c.to_control().expect("valid");
     let s = c.sil_setup(1).expect("setup");
     assert_eq!(p.geometry.wheel_radius_m, 0.1);
-    assert_eq!(s.twin.wheel_radius_m, 0.1);
+    assert_eq!(s.twin.unit.wheel.radius_m, 0.1);
     assert_eq!(c.design_inputs().vehicle.wheel_radius_m, 0.1);
     for u in &p.units {
         assert_eq!(u.hall.gear_ratio, 15.0);
     }
-    assert_eq!(s.twin.drive.gearbox.ratio, 15.0);
+    assert_eq!(s.twin.drive().gearbox.ratio, 15.0);
     assert_eq!(c.design_inputs().gearbox.ratio, 15.0);
     // The controller's wheel-speed limit may not exceed the gearbox's rated speed.
     let e = default()
@@ -872,7 +875,7 @@ fn the_controllers_validation_applies_the_declared_ranges() {
         matches!(
             e,
             sdu_control::ConfigError::Declared {
-                group: "rates",
+                group: sdu_control::Group::Rates,
                 key: "tick_period_s",
                 ..
             }
@@ -932,13 +935,12 @@ fn the_controllers_needs_of_the_hardware_equal_the_units_declarations() {
     let mut n = 0;
     sdu_params::visit_schema(
         sdu_control::config::PlantValues::FIELDS,
-        &mut |path, field, leaf| {
-            let key = crate::control::PLANT_FIELD_KEYS
+        &mut |path, _, leaf| {
+            let (_, key) = crate::control::PLANT_KEYS
                 .iter()
-                .find(|(f, _)| *f == field.name)
-                .map(|(_, k)| *k)
+                .find(|(p, _)| p.path() == path)
                 .unwrap_or_else(|| panic!("{path}: no unit key"));
-            let unit = keys::find(key).unwrap_or_else(|| panic!("{key}: not a key"));
+            let unit = keys::find(&key.to_string()).unwrap_or_else(|| panic!("{key}: not a key"));
             assert_eq!(
                 unit.leaf.range,
                 leaf.range,
@@ -950,5 +952,60 @@ fn the_controllers_needs_of_the_hardware_equal_the_units_declarations() {
             n += 1;
         },
     );
-    assert_eq!(n, crate::control::PLANT_FIELD_KEYS.len());
+    assert_eq!(n, crate::control::PLANT_KEYS.len());
+}
+
+/// Each hardware value the controller takes is the unit key the table names: a changed
+/// key changes that value and no other.
+#[test]
+fn each_plant_value_follows_the_unit_key_the_table_names() {
+    let base = default().plant_values();
+    for (plant_key, unit_key) in crate::control::PLANT_KEYS {
+        let mut c = default();
+        let old = c.number(&unit_key.to_string()).expect("a number");
+        let new = if matches!(unit_key.leaf().kind, Kind::Integer) {
+            old + 1.0
+        } else {
+            old * 0.999
+        };
+        let v = Value::from_f64(unit_key.leaf().kind, new).expect("kind");
+        sdu_params::set(&mut c.params, &unit_key.to_string(), v).expect("in range");
+        let plant = c.plant_values();
+        let got = sdu_params::get(&plant, &plant_key.to_string()).expect("a plant key");
+        assert_eq!(got.as_f64(), new, "{plant_key} <- {unit_key}");
+        let mut changed = 0;
+        sdu_params::visit(&plant, &mut |path, _, _, v| {
+            if Some(v) != sdu_params::get(&base, &path.to_string()) {
+                changed += 1;
+            }
+        });
+        assert_eq!(changed, 1, "{unit_key} changes only {plant_key}");
+    }
+}
+
+/// The typed keys the rules and the controller's mapping name are the keys of the tree
+/// (spelt out here once, against the schema).
+#[test]
+fn typed_keys_spell_the_tree_keys() {
+    use crate::keys::key;
+    for (k, want) in [
+        (key!(unit.vehicle.mass_kg), "vehicle.mass_kg"),
+        (key!(unit.sprung_mass_kg), "unit.sprung_mass_kg"),
+        (key!(unit.oleo.inner_radius_m), "strut.oleo.inner_radius_m"),
+        (
+            key!(design.gearbox.input_speed_rpm),
+            "drive.gearbox.rating.input_speed_rpm",
+        ),
+        (key!(unit.drive.gearbox_ratio), "drive.gearbox.ratio"),
+        (
+            key!(control.accel.sensor.window_low_v),
+            "control.accel.window_low_v",
+        ),
+        (key!(unit.plunger.steps_per_rev), "stepper.steps_per_rev"),
+        (key!(sil.vec200.brake_low_n_m), "sil.vec200.brake_low_n_m"),
+        (key!(control.damping.law), "control.damping.law"),
+    ] {
+        assert_eq!(k.to_string(), want);
+        assert_eq!(keys::name(&k), want);
+    }
 }

@@ -51,11 +51,11 @@ pub use vehicle::{VehicleController, VehicleInputs, VehicleOutputs, VehicleParam
 /// A parameter set the controller cannot run with.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 pub enum ConfigError {
-    /// A value outside its allowed range (or not finite).
-    #[error("{name} = {value} is outside {min} ..= {max}")]
+    /// A value outside the bounds a rule between values sets (or not finite).
+    #[error("{} = {value} is outside {min} ..= {max}", .rule.name())]
     OutOfRange {
-        /// Parameter path, e.g. `pot.open_below_v`.
-        name: &'static str,
+        /// The rule, e.g. [`Rule::PotOpenBelow`] (`pot.open_below_v`).
+        rule: Rule,
         /// The value.
         value: f64,
         /// Lowest allowed value.
@@ -72,16 +72,17 @@ pub enum ConfigError {
     /// A value outside the range declared for it (`sdu-params`): the same range the
     /// configuration loader applies to the key `control.<group>.<key>`.
     #[error(
-        "{group}{}{key} = {} [{}] is out of range; allowed: {}",
-        if .group.is_empty() { "" } else { "." },
+        "{}{}{key} = {} [{}] is out of range; allowed: {}",
+        .group.name(),
+        if .group.name().is_empty() { "" } else { "." },
         sdu_params::Num(*.value),
         .leaf.unit,
         .leaf.allowed()
     )]
     Declared {
-        /// The group of [`config::ControlParams`] (`pot`, `rates`, ...).
-        group: &'static str,
-        /// The field's key in its group.
+        /// The group of [`config::ControlParams`] (or the hardware's values).
+        group: Group,
+        /// The field's key in its group (its declaration's).
         key: &'static str,
         /// The value.
         value: f64,
@@ -92,14 +93,137 @@ pub enum ConfigError {
     #[error("inconsistent parameters: {what}")]
     Inconsistent {
         /// What is wrong.
-        what: &'static str,
+        what: Inconsistency,
     },
+}
+
+/// Where a declared value of the controller sits: a group of [`config::ControlParams`]
+/// (`control.<group>.*`), its top level, or the values it takes from the hardware
+/// ([`config::PlantValues`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Group {
+    /// The top level of [`config::ControlParams`] (`control.*`).
+    Control,
+    /// `control.rates`.
+    Rates,
+    /// `control.pot`.
+    Pot,
+    /// `control.accel`.
+    Accel,
+    /// `control.hall`.
+    Hall,
+    /// `control.damping`.
+    Damping,
+    /// `control.plunger`.
+    Plunger,
+    /// `control.levelling`.
+    Levelling,
+    /// `control.wheel`.
+    Wheel,
+    /// `control.blink`.
+    Blink,
+    /// `control.limits`.
+    Limits,
+    /// A value from the hardware ([`config::PlantValues`]; the configuration names the
+    /// unit's key it comes from).
+    Plant,
+}
+
+impl Group {
+    /// The group's key in [`config::ControlParams`] (empty for the top level), `plant` for
+    /// the hardware's values.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Group::Control => "",
+            Group::Rates => "rates",
+            Group::Pot => "pot",
+            Group::Accel => "accel",
+            Group::Hall => "hall",
+            Group::Damping => "damping",
+            Group::Plunger => "plunger",
+            Group::Levelling => "levelling",
+            Group::Wheel => "wheel",
+            Group::Blink => "blink",
+            Group::Limits => "limits",
+            Group::Plant => "plant",
+        }
+    }
+}
+
+/// A rule of the controller between its values: the bounds of one value set by others (or
+/// by what the controller's models can hold).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rule {
+    /// The pot's open-circuit threshold in `0 ..= short_above_v`.
+    PotOpenBelow,
+    /// The orifice radius in `1e-5 ..= piston_radius_m`.
+    OrificeRadius,
+    /// The plunger's travel in steps (travel / lead × steps per rev) in `1 ..= 60000`.
+    PlungerTravelSteps,
+    /// The fail-safe opening in `min_area_fraction ..= 1`.
+    FailSafeOpening,
+    /// The levelling settle band in `0 ..= deadband_m`.
+    LevellingSettleBand,
+    /// The levelling minimum on-time in `0 ..= max_on_s`.
+    LevellingMinOn,
+    /// The passive law's opening in `min_area_fraction ..= 1`.
+    LawOpening,
+    /// The continuous skyhook's minimum in `0 ..= max_n_s_per_m`.
+    LawMinDamping,
+    /// An on-off law's low state in `0 ..= high_n_s_per_m`.
+    LawLowDamping,
+    /// The acceleration limit (max speed / accel time) in `1e-3 ..= 10` m/s².
+    LimitsAccel,
+    /// The degraded speed in `0 ..= max_speed_m_s`.
+    LimitsDegradedSpeed,
+}
+
+impl Rule {
+    /// Every rule.
+    pub const ALL: [Rule; 11] = [
+        Rule::PotOpenBelow,
+        Rule::OrificeRadius,
+        Rule::PlungerTravelSteps,
+        Rule::FailSafeOpening,
+        Rule::LevellingSettleBand,
+        Rule::LevellingMinOn,
+        Rule::LawOpening,
+        Rule::LawMinDamping,
+        Rule::LawLowDamping,
+        Rule::LimitsAccel,
+        Rule::LimitsDegradedSpeed,
+    ];
+
+    /// The bound parameter's name as messages print it (`pot.open_below_v`).
+    pub const fn name(self) -> &'static str {
+        match self {
+            Rule::PotOpenBelow => "pot.open_below_v",
+            Rule::OrificeRadius => "orifice.orifice_radius_m",
+            Rule::PlungerTravelSteps => "plunger.travel_steps",
+            Rule::FailSafeOpening => "fail_safe_opening",
+            Rule::LevellingSettleBand => "levelling.settle_band_m",
+            Rule::LevellingMinOn => "levelling.min_on_s",
+            Rule::LawOpening => "law.opening",
+            Rule::LawMinDamping => "law.min_n_s_per_m",
+            Rule::LawLowDamping => "law.low_n_s_per_m",
+            Rule::LimitsAccel => "limits.accel_m_s2",
+            Rule::LimitsDegradedSpeed => "limits.degraded_speed_m_s",
+        }
+    }
+}
+
+/// Parameters that contradict each other as a whole.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum Inconsistency {
+    /// A unit runs at other rates than the vehicle.
+    #[error("every unit's rates must equal the vehicle's rates")]
+    UnitRates,
 }
 
 /// Every declared field of `params`, the group `group` of [`config::ControlParams`], within
 /// its declared range.
 pub(crate) fn check_declared(
-    group: &'static str,
+    group: Group,
     params: &dyn sdu_params::Params,
 ) -> Result<(), ConfigError> {
     sdu_params::check_ranges(params).map_err(|e| ConfigError::Declared {
@@ -110,25 +234,20 @@ pub(crate) fn check_declared(
     })
 }
 
-/// `value` within the range declared for `key` in `fields` (the group `group`): for values
-/// the runtime structs hold in another shape than the declaration (the damping laws).
+/// `value` within the range declared for `key` (in the group `group`): for values the
+/// runtime structs hold in another shape than the declaration (the damping laws).
 pub(crate) fn check_leaf(
-    group: &'static str,
-    fields: &'static [sdu_params::Field],
-    key: &'static str,
+    group: Group,
+    key: sdu_params::Key,
     value: f64,
 ) -> Result<(), ConfigError> {
-    let Some((_, _, leaf)) = sdu_params::lookup(fields, key) else {
-        return Err(ConfigError::Inconsistent {
-            what: "internal: a checked parameter has no declaration",
-        });
-    };
+    let leaf = key.leaf();
     if value.is_finite() && leaf.range.contains(value) {
         Ok(())
     } else {
         Err(ConfigError::Declared {
             group,
-            key,
+            key: key.field().key,
             value,
             leaf,
         })
@@ -136,17 +255,12 @@ pub(crate) fn check_leaf(
 }
 
 /// `Ok` when `value` is finite and in `min..=max`.
-pub(crate) fn check_range(
-    name: &'static str,
-    value: f64,
-    min: f64,
-    max: f64,
-) -> Result<(), ConfigError> {
+pub(crate) fn check_range(rule: Rule, value: f64, min: f64, max: f64) -> Result<(), ConfigError> {
     if value.is_finite() && value >= min && value <= max {
         Ok(())
     } else {
         Err(ConfigError::OutOfRange {
-            name,
+            rule,
             value,
             min,
             max,

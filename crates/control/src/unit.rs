@@ -23,8 +23,7 @@ use crate::levelling::{Levelling, LevellingParams, ValveCommand};
 use crate::rates::{LoopTimer, Rates, Schedule};
 use crate::supervisor::{SupervisorInputs, UnitState, next_state};
 use crate::vehicle::VehicleParams;
-use crate::{ConfigError, check_declared, check_leaf, check_range};
-use sdu_params::Schema;
+use crate::{ConfigError, Group, Rule, check_declared, check_leaf, check_range};
 
 /// Everything one unit needs (each field documents its sources; the `control.*`
 /// configuration keys and the keys they mirror are listed in `docs/controller.md`).
@@ -70,101 +69,101 @@ impl UnitParams {
     /// ranges (the same the configuration applies, `crate::config`); the values it takes
     /// from the hardware ([`crate::config::PlantValues`]) to what its models need.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        check_declared("rates", &self.rates)?;
+        check_declared(Group::Rates, &self.rates)?;
         let p = &self.pot;
-        check_declared("pot", p)?;
-        check_range("pot.open_below_v", p.open_below_v, 0.0, p.short_above_v)?;
+        check_declared(Group::Pot, p)?;
+        check_range(Rule::PotOpenBelow, p.open_below_v, 0.0, p.short_above_v)?;
         if let Some(a) = &self.accel {
-            check_declared("accel", a)?;
+            check_declared(Group::Accel, a)?;
         } else if self.law.needs_accelerometer() {
             return Err(ConfigError::LawNeedsAccelerometer {
                 law: self.law.name(),
             });
         }
         let h = &self.hall;
-        check_declared("hall", h)?;
+        check_declared(Group::Hall, h)?;
         // The values from the hardware, against what the controller's models need of them.
-        let plant = |key, v| check_leaf("plant", PlantValues::FIELDS, key, v);
-        plant("gear_ratio", h.gear_ratio)?;
+        let plant = |key, v| check_leaf(Group::Plant, key, v);
+        let pk = PlantValues::KEYS;
+        plant(pk.gear_ratio, h.gear_ratio)?;
         let o = &self.orifice;
-        check_declared("plant", o)?;
+        check_declared(Group::Plant, o)?;
         check_range(
-            "orifice.orifice_radius_m",
+            Rule::OrificeRadius,
             o.orifice_radius_m,
             1e-5,
             o.piston_radius_m,
         )?;
         let pl = &self.plunger;
-        check_declared("plunger", pl)?;
-        plant("lead_m", pl.lead_m)?;
-        plant("steps_per_rev", f64::from(pl.steps_per_rev))?;
-        plant("travel_m", pl.travel_m)?;
-        plant("max_rate_steps_per_s", pl.max_rate_steps_per_s)?;
-        plant("accel_steps_per_s2", pl.accel_steps_per_s2)?;
+        check_declared(Group::Plunger, pl)?;
+        plant(pk.lead_m, pl.lead_m)?;
+        plant(pk.steps_per_rev, f64::from(pl.steps_per_rev))?;
+        plant(pk.travel_m, pl.travel_m)?;
+        plant(pk.max_rate_steps_per_s, pl.max_rate_steps_per_s)?;
+        plant(pk.accel_steps_per_s2, pl.accel_steps_per_s2)?;
         check_range(
-            "plunger.travel_steps",
+            Rule::PlungerTravelSteps,
             pl.travel_steps() as f64,
             1.0,
             60_000.0,
         )?;
-        plant("motion_ratio", self.motion_ratio)?;
-        plant("static_stroke_m", self.levelling.target_stroke_m)?;
+        plant(pk.motion_ratio, self.motion_ratio)?;
+        plant(pk.static_stroke_m, self.levelling.target_stroke_m)?;
         plant(
-            "throttle_max_v",
+            pk.throttle_max_v,
             self.wheel.throttle_full_scale_v / THROTTLE_DIVIDER,
         )?;
         check_leaf(
-            "damping",
-            DampingConfig::FIELDS,
-            "fail_safe_opening",
+            Group::Damping,
+            DampingConfig::KEYS.fail_safe_opening,
             self.fail_safe_opening,
         )?;
         check_range(
-            "fail_safe_opening",
+            Rule::FailSafeOpening,
             self.fail_safe_opening,
             o.min_area_fraction,
             1.0,
         )?;
         let l = &self.levelling;
-        check_declared("levelling", l)?;
+        check_declared(Group::Levelling, l)?;
         check_range(
-            "levelling.settle_band_m",
+            Rule::LevellingSettleBand,
             l.settle_band_m,
             0.0,
             l.deadband_m,
         )?;
-        check_range("levelling.min_on_s", l.min_on_s, 0.0, l.max_on_s)?;
+        check_range(Rule::LevellingMinOn, l.min_on_s, 0.0, l.max_on_s)?;
         let w = &self.wheel;
-        check_declared("wheel", w)?;
-        check_declared("blink", &self.blink)?;
+        check_declared(Group::Wheel, w)?;
+        check_declared(Group::Blink, &self.blink)?;
         check_leaf(
-            "",
-            ControlParams::FIELDS,
-            "stepper_alarm_samples",
-            self.stepper_alarm_samples as f64,
+            Group::Control,
+            ControlParams::KEYS.stepper_alarm_samples,
+            f64::from(self.stepper_alarm_samples),
         )?;
-        let law = |key, v| check_leaf("damping", DampingConfig::FIELDS, key, v);
+        let law = |key, v| check_leaf(Group::Damping, key, v);
+        let dk = DampingConfig::KEYS;
         match self.law {
             DampingLaw::Passive(p) => {
-                law("passive_opening", p.opening)?;
-                check_range("law.opening", p.opening, o.min_area_fraction, 1.0)
+                law(dk.passive_opening, p.opening)?;
+                check_range(Rule::LawOpening, p.opening, o.min_area_fraction, 1.0)
             }
             DampingLaw::LimitedRelativeDisplacement(l) => {
-                law("threshold_m", l.threshold_m)?;
+                law(dk.threshold_m, l.threshold_m)?;
                 check_coefficients(l.low_n_s_per_m, l.high_n_s_per_m)
             }
             DampingLaw::OnOffSkyhook(l) => check_coefficients(l.low_n_s_per_m, l.high_n_s_per_m),
             DampingLaw::ContinuousSkyhook(l) => {
-                law("sky_n_s_per_m", l.sky_n_s_per_m)?;
-                law("max_n_s_per_m", l.max_n_s_per_m)?;
-                law("low_n_s_per_m", l.min_n_s_per_m)?;
-                check_range("law.min_n_s_per_m", l.min_n_s_per_m, 0.0, l.max_n_s_per_m)
+                law(dk.sky_n_s_per_m, l.sky_n_s_per_m)?;
+                law(dk.max_n_s_per_m, l.max_n_s_per_m)?;
+                law(dk.low_n_s_per_m, l.min_n_s_per_m)?;
+                check_range(Rule::LawMinDamping, l.min_n_s_per_m, 0.0, l.max_n_s_per_m)
             }
             DampingLaw::ModifiedSkyhook(l) => check_coefficients(l.low_n_s_per_m, l.high_n_s_per_m),
             DampingLaw::Groundhook(l) => check_coefficients(l.low_n_s_per_m, l.high_n_s_per_m),
             DampingLaw::Add(l) => check_coefficients(l.low_n_s_per_m, l.high_n_s_per_m),
             DampingLaw::ShAdd(l) => {
-                law("crossover_hz", l.crossover_hz)?;
+                law(dk.crossover_hz, l.crossover_hz)?;
                 check_coefficients(l.low_n_s_per_m, l.high_n_s_per_m)
             }
         }
@@ -173,9 +172,10 @@ impl UnitParams {
 
 /// The two states of an on-off law: each within its declaration, low not above high.
 fn check_coefficients(low: f64, high: f64) -> Result<(), ConfigError> {
-    check_leaf("damping", DampingConfig::FIELDS, "low_n_s_per_m", low)?;
-    check_leaf("damping", DampingConfig::FIELDS, "high_n_s_per_m", high)?;
-    check_range("law.low_n_s_per_m", low, 0.0, high)
+    let dk = DampingConfig::KEYS;
+    check_leaf(Group::Damping, dk.low_n_s_per_m, low)?;
+    check_leaf(Group::Damping, dk.high_n_s_per_m, high)?;
+    check_range(Rule::LawLowDamping, low, 0.0, high)
 }
 
 /// What the vehicle asks of a unit this tick.

@@ -18,9 +18,8 @@ use crate::fault::{FaultCode, FaultSet, Reaction};
 use crate::rates::{LoopTimer, Rates};
 use crate::supervisor::UnitState;
 use crate::unit::{UnitController, UnitDemand, UnitParams};
-use crate::{ConfigError, check_declared, check_leaf, check_range};
+use crate::{ConfigError, Group, Inconsistency, Rule, check_declared, check_leaf, check_range};
 pub use sdu_hal::PlcLink;
-use sdu_params::Schema;
 
 /// Vehicle parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -45,33 +44,31 @@ impl VehicleParams {
 
     /// Check ranges and consistency.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        check_declared("plant", &self.geometry)?;
+        check_declared(Group::Plant, &self.geometry)?;
         let l = &self.limits;
-        check_declared("limits", l)?;
+        check_declared(Group::Limits, l)?;
         check_leaf(
-            "plant",
-            PlantValues::FIELDS,
-            "max_speed_m_s",
+            Group::Plant,
+            PlantValues::KEYS.max_speed_m_s,
             l.max_speed_m_s,
         )?;
-        check_range("limits.accel_m_s2", l.accel_m_s2, 1e-3, 10.0)?;
+        check_range(Rule::LimitsAccel, l.accel_m_s2, 1e-3, 10.0)?;
         check_range(
-            "limits.degraded_speed_m_s",
+            Rule::LimitsDegradedSpeed,
             l.degraded_speed_m_s,
             0.0,
             l.max_speed_m_s,
         )?;
         check_leaf(
-            "",
-            ControlParams::FIELDS,
-            "command_timeout_s",
+            Group::Control,
+            ControlParams::KEYS.command_timeout_s,
             self.command_timeout_s,
         )?;
         for u in &self.units {
             u.validate()?;
             if u.rates != self.rates {
                 return Err(ConfigError::Inconsistent {
-                    what: "every unit's rates must equal the vehicle's rates",
+                    what: Inconsistency::UnitRates,
                 });
             }
         }

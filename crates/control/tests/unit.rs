@@ -205,7 +205,7 @@ fn invalid_parameters_are_typed_errors() {
     assert!(matches!(
         UnitController::new(bad_pot),
         Err(ConfigError::OutOfRange {
-            name: "pot.open_below_v",
+            rule: sdu_control::Rule::PotOpenBelow,
             ..
         })
     ));

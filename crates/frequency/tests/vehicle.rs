@@ -29,13 +29,13 @@ fn in_phase_heave_is_the_quarter_car() {
     let p = unit();
     let vp = VehicleTwinParams::thesis_default(&p);
     assert_eq!(
-        (vp.cg_offset_x_m, vp.cg_offset_y_m),
+        (vp.unit.vehicle.cg_offset_x_m, vp.unit.vehicle.cg_offset_y_m),
         (0.0, 0.0),
         "a symmetric load"
     );
     let veh = Linear::of_vehicle(&vp, COILOVER, [1.0; 4], Corner::Fl).expect("vehicle");
     let mut q = p;
-    q.sprung_mass_kg = vp.mass_kg / 4.0 - p.unsprung_mass_kg;
+    q.sprung_mass_kg = vp.unit.vehicle.mass_kg / 4.0 - p.unsprung_mass_kg;
     let qc = Linear::of(&q, Concept::Coilover, Form::Thesis, FrameKind::TwoDof).expect("qc");
     let heave = veh
         .modes()

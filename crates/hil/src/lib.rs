@@ -423,7 +423,7 @@ impl Hil<'_> {
 /// `setup` for `world`: its starting mass and the step cap its floor needs.
 pub fn world_setup(setup: &SilSetup, world: &World) -> SilSetup {
     let mut s = setup.clone();
-    s.twin.mass_kg = world.mass_kg;
+    s.twin.unit.vehicle.mass_kg = world.mass_kg;
     s.sim.h_max_s = s.sim.h_max_s.min(world.step_cap_s);
     s
 }

@@ -271,7 +271,7 @@ fn run_once(fault: Fault, pacing: Pacing) -> Vec<Seen> {
         let world = sdu_sil::World {
             name: "flat",
             floor: sdu_sim::vehicle::Floor::flat(),
-            mass_kg: base.twin.mass_kg,
+            mass_kg: base.twin.unit.vehicle.mass_kg,
             script: Vec::new(),
             duration_s: END_S + 2.0,
             step_cap_s: f64::INFINITY,

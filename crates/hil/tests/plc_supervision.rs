@@ -40,7 +40,7 @@ fn run(failure: Failure) -> (Option<u64>, VehicleController) {
     let world = sdu_sil::World {
         name: "flat",
         floor: sdu_sim::vehicle::Floor::flat(),
-        mass_kg: base.twin.mass_kg,
+        mass_kg: base.twin.unit.vehicle.mass_kg,
         script: Vec::new(),
         duration_s: 10.0,
         step_cap_s: f64::INFINITY,

@@ -21,7 +21,7 @@
 
 use proc_macro::TokenStream;
 use proc_macro2::{Span, TokenStream as TokenStream2};
-use quote::quote;
+use quote::{format_ident, quote};
 use syn::{Data, DeriveInput, Error, Fields, LitStr, Type, parse_macro_input};
 
 /// Derive `sdu_params::Params` and `sdu_params::Schema` for a struct with named fields.
@@ -303,6 +303,9 @@ fn params(input: &DeriveInput) -> syn::Result<TokenStream2> {
     // The initialisers of `THESIS` and the compile-time range checks of the defaults.
     let mut inits = Vec::new();
     let mut checks = Vec::new();
+    // The fields of the typed keys struct (`<Name>Keys`) and their initialisers.
+    let mut key_fields = Vec::new();
+    let mut key_inits = Vec::new();
     for f in &named.named {
         let a = field_attrs(f)?;
         let ident = f
@@ -355,6 +358,26 @@ fn params(input: &DeriveInput) -> syn::Result<TokenStream2> {
         let renamed = &a.renamed_from;
         let i = index;
         index += 1;
+        if matches!(class, Class::Group) {
+            let kdoc = format!("The keys of `{fname}`: {doc}");
+            key_fields.push(quote! {
+                #[doc = #kdoc]
+                pub #ident: <#ty as ::sdu_params::Schema>::Keys
+            });
+            key_inits.push(quote! { #ident: <#ty>::__keys_at(prefix.child(#key)) });
+        } else {
+            let kdoc = format!("The key of `{fname}`: {doc}");
+            key_fields.push(quote! {
+                #[doc = #kdoc]
+                pub #ident: ::sdu_params::Key
+            });
+            key_inits.push(quote! {
+                #ident: ::sdu_params::Key::new(
+                    prefix.child(#key),
+                    &<Self as ::sdu_params::Schema>::FIELDS[#i],
+                )
+            });
+        }
         let leaf = |kind: TokenStream2,
                     range: TokenStream2,
                     unit: String|
@@ -528,10 +551,33 @@ fn params(input: &DeriveInput) -> syn::Result<TokenStream2> {
             #(#checks)*
         }
     };
+    let vis = &input.vis;
+    let keys_name = format_ident!("{}Keys", name);
+    let keys_doc = format!(
+        "The typed keys of [`{name}`]'s fields, under their Rust names (`{name}::KEYS`): a misspelt key does not compile."
+    );
     Ok(quote! {
         #thesis
+        #[doc = #keys_doc]
+        #[derive(Clone, Copy, Debug)]
+        #vis struct #keys_name {
+            #(#key_fields,)*
+        }
+        impl #impl_g #name #ty_g #where_g {
+            /// The typed keys of the fields, rooted at this struct (a tree that mounts it
+            /// elsewhere has its own `KEYS` with the full paths).
+            #[allow(dead_code)] // a struct used only inside a larger tree
+            pub const KEYS: #keys_name = Self::__keys_at(::sdu_params::KeyPath::ROOT);
+            /// The typed keys of the fields below `prefix` (how a parent builds its keys).
+            #[doc(hidden)]
+            #[allow(dead_code, unused_variables)] // a struct without fields
+            pub const fn __keys_at(prefix: ::sdu_params::KeyPath) -> #keys_name {
+                #keys_name { #(#key_inits,)* }
+            }
+        }
         impl #impl_g ::sdu_params::Schema for #name #ty_g #where_g {
             const FIELDS: &'static [::sdu_params::Field] = &[#(#decls),*];
+            type Keys = #keys_name;
         }
         impl #impl_g ::sdu_params::Params for #name #ty_g #where_g {
             fn fields(&self) -> &'static [::sdu_params::Field] {

@@ -282,6 +282,10 @@ pub trait Params {
 pub trait Schema: Params {
     /// The declared fields, in order.
     const FIELDS: &'static [Field];
+    /// The typed keys of the struct's fields: a struct with one [`Key`] per leaf field and
+    /// the group fields' `Keys` per group, under the Rust field names (generated as
+    /// `<Name>Keys`; the struct's `KEYS` constant is rooted at the struct itself).
+    type Keys: Copy + 'static;
 }
 
 /// The deepest nesting of key segments a tree may have.
@@ -304,7 +308,7 @@ impl KeyPath {
 
     /// This path with `segment` appended (ignored beyond [`MAX_DEPTH`], which a test of
     /// every tree rules out).
-    pub fn child(&self, segment: &'static str) -> KeyPath {
+    pub const fn child(&self, segment: &'static str) -> KeyPath {
         let mut p = *self;
         if segment.is_empty() {
             return p;
@@ -373,6 +377,70 @@ impl fmt::Display for KeyPath {
 impl PartialEq<str> for KeyPath {
     fn eq(&self, other: &str) -> bool {
         self.is(other)
+    }
+}
+
+/// A typed key: the full path of one leaf of a tree and its declaration, named in code
+/// through the generated `KEYS` constants (`SduParams::KEYS.unit.oleo.outer_radius_m`), so
+/// a misspelt key does not compile. `Display` writes the full key.
+#[derive(Clone, Copy, Debug)]
+pub struct Key {
+    path: KeyPath,
+    field: &'static Field,
+    leaf: &'static Leaf,
+}
+
+impl Key {
+    /// The key of leaf `field` at `path` (the derive's constructor; `field` must be a leaf,
+    /// which is checked at compile time where the key is a constant).
+    pub const fn new(path: KeyPath, field: &'static Field) -> Key {
+        let leaf = match &field.item {
+            Item::Leaf(l) => l,
+            Item::Group(_) => panic!("a key names a leaf, not a group"),
+        };
+        Key { path, field, leaf }
+    }
+
+    /// The full path.
+    pub const fn path(&self) -> &KeyPath {
+        &self.path
+    }
+
+    /// The declared field (name, doc, renames).
+    pub const fn field(&self) -> &'static Field {
+        self.field
+    }
+
+    /// Unit, kind, range, source.
+    pub const fn leaf(&self) -> &'static Leaf {
+        self.leaf
+    }
+
+    /// The declared range.
+    pub const fn range(&self) -> Range {
+        self.leaf.range
+    }
+
+    /// The declared unit.
+    pub const fn unit(&self) -> &'static str {
+        self.leaf.unit
+    }
+
+    /// Whether this key spells `key`.
+    pub fn is(&self, key: &str) -> bool {
+        self.path.is(key)
+    }
+}
+
+impl PartialEq for Key {
+    fn eq(&self, other: &Key) -> bool {
+        self.path == other.path
+    }
+}
+
+impl fmt::Display for Key {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.path.fmt(f)
     }
 }
 

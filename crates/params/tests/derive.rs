@@ -322,3 +322,39 @@ fn a_struct_used_twice_takes_its_defaults_per_use() {
     assert_eq!(Bearings::THESIS.a.rating_n, 12700.0);
     assert_eq!(Bearings::THESIS.b.rating_n, 14000.0);
 }
+
+#[test]
+fn typed_keys_name_the_full_paths_and_declarations() {
+    // Rust field names lead to the full keys; a group mounted with `key = "unit"` or a
+    // dotted key composes like the schema walk.
+    const RATIO: sdu_params::Key = Root::KEYS.drive.gearbox_ratio;
+    assert_eq!(RATIO.to_string(), "drive.gearbox.ratio");
+    assert!(RATIO.is("drive.gearbox.ratio"));
+    assert_eq!(RATIO.range().to_string(), "0 < value < 10000");
+    assert_eq!(RATIO.unit(), "-");
+    assert_eq!(RATIO.field().name, "gearbox_ratio");
+    assert_eq!(Root::KEYS.mass_kg.to_string(), "unit.sprung_mass_kg");
+    assert_eq!(Root::KEYS.wheel.radius_m.to_string(), "unit.wheel_radius_m");
+    assert_eq!(Root::KEYS.wheel.edges.leaf().kind, Kind::Integer);
+    assert_eq!(Root::KEYS.law.to_string(), "law");
+    assert_eq!(Root::KEYS.fitted.leaf().kind, Kind::Boolean);
+    // A group's own KEYS are rooted at the group.
+    assert_eq!(Drive::KEYS.gearbox_ratio.to_string(), "gearbox.ratio");
+    // Every key of the tree is reachable (the order of the schema walk).
+    let k = Root::KEYS;
+    let typed = [
+        k.mass_kg,
+        k.wheel.radius_m,
+        k.wheel.edges,
+        k.drive.motor_voltage_v,
+        k.drive.gearbox_ratio,
+        k.law,
+        k.fitted,
+    ];
+    let names: Vec<String> = typed.iter().map(|k| k.to_string()).collect();
+    assert_eq!(names, keys());
+    for t in typed {
+        let (_, _, leaf) = lookup(Root::FIELDS, &t.to_string()).expect("declared");
+        assert_eq!(*leaf, *t.leaf());
+    }
+}

@@ -37,7 +37,7 @@ fn script() -> Vec<Scheduled> {
 fn bench(c: &mut Criterion) {
     let setup = setup();
     let flat = Floor::flat();
-    let half_track = 0.5 * setup.twin.track_m;
+    let half_track = 0.5 * setup.twin.unit.vehicle.track_m;
     let iso = Floor::flat()
         .with(
             FloorFeature::iso8608(RoughnessClass::B, 2631, 8608, half_track, -half_track)

@@ -82,7 +82,7 @@ impl<'a> Plant<'a> {
             sim,
             corners,
             static_stroke_m: unit.oleo.static_stroke_m,
-            gear_ratio: twin.drive.gearbox.ratio,
+            gear_ratio: twin.drive().gearbox.ratio,
             payload_kg: 0.0,
             signals,
             plant_inputs,

@@ -59,8 +59,8 @@ pub fn shaker_run(
     }
     let t = &setup.twin;
     let (x, y) = (
-        corner.sign_x() * 0.5 * t.wheelbase_m - t.cg_offset_x_m,
-        corner.sign_y() * 0.5 * t.track_m - t.cg_offset_y_m,
+        corner.sign_x() * 0.5 * t.unit.vehicle.wheelbase_m - t.unit.vehicle.cg_offset_x_m,
+        corner.sign_y() * 0.5 * t.unit.vehicle.track_m - t.unit.vehicle.cg_offset_y_m,
     );
     let floor = Floor::flat().with(FloorFeature::shaker_under(
         x,

@@ -26,7 +26,7 @@ fn levelled(sets: &[&str]) -> [(f64, f64); 4] {
         c.set(s).unwrap_or_else(|e| panic!("{s}: {e}"));
     }
     let mut setup = c.sil_setup(1).expect("setup");
-    setup.twin.mass_kg -= 400.0;
+    setup.twin.unit.vehicle.mass_kg -= 400.0;
     let target_m = setup.control.units[0].levelling.target_stroke_m;
     let floor = Floor::flat();
     let script = vec![

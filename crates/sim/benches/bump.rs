@@ -45,9 +45,7 @@ const TIGHT_TOL: Tolerances = Tolerances {
 
 /// The embedded default (thesis) unit.
 fn unit() -> UnitParams {
-    let cfg =
-        sdu_config::Config::thesis_default().expect("the embedded thesis configuration must load");
-    *cfg.unit()
+    UnitParams::THESIS
 }
 
 /// The thesis bump run at the benchmark tolerances with DOPRI5.

@@ -74,8 +74,7 @@ fn parse_args() -> Result<Args, String> {
 }
 
 fn run(args: &Args) -> Result<serde_json::Value, String> {
-    let cfg = sdu_config::Config::thesis_default().map_err(|e| e.to_string())?;
-    let p = *cfg.unit();
+    let p = sdu_model::UnitParams::THESIS;
     let spec = RunSpec {
         sample_rate_hz: SAMPLE_RATE_HZ,
         tol: Tolerances {

@@ -7,19 +7,8 @@
 use sdu_model::UnitParams;
 use sdu_sim::{Concept, Form, FrameKind, RunSpec, simulate};
 
-fn thesis_unit() -> Result<UnitParams, String> {
-    let c = sdu_config::Config::thesis_default().map_err(|e| e.to_string())?;
-    Ok(*c.unit())
-}
-
 fn main() {
-    let p = match thesis_unit() {
-        Ok(p) => p,
-        Err(e) => {
-            eprintln!("error: {e}");
-            std::process::exit(1);
-        }
-    };
+    let p = UnitParams::THESIS;
     println!(
         "{:<15} {:<9} {:<5} {:>9} {:>9} {:>8} {:>8} {:>9} {:>9} {:>9} {:>7}",
         "concept",

@@ -217,9 +217,7 @@ mod tests {
 
     #[test]
     fn a_comparison_runs_every_concept_per_form_and_a_column_per_figure() {
-        let p = *sdu_config::Config::thesis_default()
-            .expect("embedded default")
-            .unit();
+        let p = sdu_model::UnitParams::THESIS;
         let spec = ComparisonSpec {
             forms: vec![Form::Thesis, Form::Physical],
             frame: FrameKind::TwoDof,

@@ -421,9 +421,7 @@ mod tests {
             e.detail(),
             format!("parameter 1 `x` is not a finite number; allowed: {GRAMMAR}")
         );
-        let p = *sdu_config::Config::thesis_default()
-            .expect("embedded default loads")
-            .unit();
+        let p = sdu_model::UnitParams::THESIS;
         let e = RoadSpec::Bump(Some(0.01), Some(0.0))
             .build(&p, 1.0)
             .expect_err("zero length");
@@ -440,9 +438,7 @@ mod tests {
     /// configuration key holding its default — read here from the declaration itself.
     #[test]
     fn every_given_dimension_is_held_to_its_keys_declared_range() {
-        let p = *sdu_config::Config::thesis_default()
-            .expect("embedded default loads")
-            .unit();
+        let p = sdu_model::UnitParams::THESIS;
         let range = |key: &str| {
             let mut found = None;
             sdu_params::visit(&p, &mut |path, _, leaf, _| {

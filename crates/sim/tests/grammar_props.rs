@@ -52,11 +52,12 @@ fn unit() -> &'static UnitParams {
     UNIT.get_or_init(thesis_unit)
 }
 
-/// The declared range of a configuration key, e.g. `road.bump.height_m`.
+/// The declared range of a configuration key of the unit, e.g. `road.bump.height_m`.
 fn range_of(key: &str) -> sdu_params::Range {
-    sdu_config::keys::find(key)
+    use sdu_params::Schema;
+    sdu_params::lookup(UnitParams::FIELDS, key)
         .unwrap_or_else(|| panic!("`{key}` is declared"))
-        .leaf
+        .2
         .range
 }
 
@@ -304,9 +305,7 @@ fn action(travel_steps: i64) -> impl Strategy<Value = (ActuatorAction, String)> 
 }
 
 fn mass_leaf() -> &'static sdu_params::Leaf {
-    sdu_config::keys::find("unit.sprung_mass_kg")
-        .expect("declared")
-        .leaf
+    UnitParams::KEYS.sprung_mass_kg.leaf()
 }
 
 /// Regression (found by the properties above): a long bad token was quoted whole in the

@@ -6,9 +6,7 @@
 use sdu_sim::ride_height::{RideHeightError, ride_height_table};
 
 fn unit() -> sdu_model::UnitParams {
-    *sdu_config::Config::thesis_default()
-        .expect("the embedded default")
-        .unit()
+    sdu_model::UnitParams::THESIS
 }
 
 #[test]

@@ -18,7 +18,7 @@ fn variance(y: &[f64]) -> f64 {
 /// 0.6 %.
 #[test]
 fn iso_run_psd_integrates_to_the_variance() {
-    let p = *sdu_config::Config::thesis_default().expect("cfg").unit();
+    let p = sdu_model::UnitParams::THESIS;
     let spec = RunSpec {
         road: RoadSpec::Iso8608(RoughnessClass::C, 1),
         speed_m_s: 1.3,

@@ -14,9 +14,7 @@ use sdu_sim::simulate::{MetricsScratch, simulate_metrics};
 use sdu_sim::{Concept, Form, FrameKind, RoadSpec, RunSpec, simulate};
 
 fn unit() -> UnitParams {
-    *sdu_config::Config::thesis_default()
-        .expect("default config")
-        .unit()
+    UnitParams::THESIS
 }
 
 fn spec(concept: Concept, form: Form, frame: FrameKind, road: RoadSpec, rate: f64) -> RunSpec {

@@ -37,28 +37,16 @@ fn slope(x: &[f64], y: &[f64]) -> f64 {
 }
 
 #[test]
-fn defaults_match_the_embedded_configuration() {
-    // The twin's parameters are read from the configuration's values.
-    let c = sdu_config::Config::thesis_default().expect("embedded default loads");
+fn the_twin_reads_the_units_values() {
+    // The twin holds the unit; its contact and drive-train views are the unit's values.
     let p = params();
-    let key = |k: &'static str| c.number(k).expect(k);
-    for (k, v) in [
-        ("vehicle.mass_kg", p.mass_kg),
-        ("vehicle.wheelbase_m", p.wheelbase_m),
-        ("vehicle.track_m", p.track_m),
-        ("vehicle.cg_height_m", p.cg_height_m),
-        ("vehicle.body_length_m", p.box_length_m),
-        ("vehicle.body_width_m", p.box_width_m),
-        ("vehicle.body_height_m", p.box_height_m),
-        ("unit.wheel_radius_m", p.wheel_radius_m),
-        ("unit.static_friction", p.mecanum.static_friction),
-        ("unit.rolling_friction", p.mecanum.rolling_friction),
-        ("drive.gearbox.ratio", p.drive.gearbox.ratio),
-        ("drive.gearbox.efficiency", p.drive.gearbox.efficiency),
-        ("drive.motor.voltage_v", p.drive.bus_voltage_v),
-    ] {
-        assert_eq!(key(k), v, "{k}");
-    }
+    let (u, mec, drive) = (thesis_unit(), p.mecanum(), p.drive());
+    assert_eq!(p.unit, u);
+    assert_eq!(mec.static_friction, u.wheel.static_friction);
+    assert_eq!(mec.rolling_friction, u.wheel.rolling_friction);
+    assert_eq!(drive.gearbox.ratio, u.drive.gearbox_ratio);
+    assert_eq!(drive.gearbox.efficiency, u.drive.gearbox_efficiency);
+    assert_eq!(drive.bus_voltage_v, u.drive.motor_voltage_v);
     // Body mass = vehicle mass − 4 × unsprung mass.
     assert_eq!(p.body_mass_kg(), 1000.0 - 4.0 * 30.0);
 }
@@ -69,7 +57,7 @@ fn static_loads_follow_the_lever_rule_and_the_body_stays_put() {
     for suspension in [oleo(), Suspension::Rigid] {
         for cg_forward_m in [0.0, 0.03] {
             let mut p = params();
-            p.cg_offset_x_m = cg_forward_m;
+            p.unit.vehicle.cg_offset_x_m = cg_forward_m;
             let model = VehicleModel::new(&p, suspension, &floor).expect("model");
             let mut sim = VehicleSim::new(model, VehicleSimOptions::default()).expect("sim");
             let s0 = sim.signals();
@@ -130,10 +118,10 @@ fn coast_down_loses_momentum_to_rolling_resistance_only() {
         ..InitialConditions::default()
     });
     let j = model.wheel_spin_inertia_kg_m2();
-    let r = p.wheel_radius_m;
+    let r = p.unit.wheel.radius_m;
     let mut sim =
         VehicleSim::with_state(model, VehicleSimOptions::default(), 0.0, y0).expect("sim");
-    let (m, g, crr) = (1000.0, p.unit.gravity_m_s2, p.mecanum.rolling_friction);
+    let (m, g, crr) = (1000.0, p.unit.gravity_m_s2, p.mecanum().rolling_friction);
     let (mut t, mut p_vehicle, mut p_total, mut energy) = (vec![], vec![], vec![], vec![]);
     let dt = 1e-3;
     for k in 1..=1000 {
@@ -192,8 +180,10 @@ fn energy_is_conserved_when_nothing_dissipates() {
     let mut p = params();
     p.unit.coilover.damping_n_s_per_m = 0.0;
     p.unit.roller.contact_damping_n_s_per_m = 0.0;
-    p.mecanum.rolling_friction = 0.0;
-    p.mecanum.static_friction = 0.0;
+    p.unit.wheel.rolling_friction = 0.0;
+    // The declaration excludes a frictionless floor (μ > 0); the smallest positive μ
+    // transmits forces far below the last bit of the others: no traction, as μ = 0.
+    p.unit.wheel.static_friction = f64::MIN_POSITIVE;
     let floor = Floor::flat()
         .with(FloorFeature::ramp(0.9, 0.5, 0.01))
         .and_then(|f| {
@@ -289,8 +279,8 @@ fn drive(
 #[test]
 fn mecanum_torque_patterns_move_the_vehicle_as_the_kinematics_say() {
     let p = params();
-    let (m, g, crr) = (1000.0, p.unit.gravity_m_s2, p.mecanum.rolling_friction);
-    let r = p.wheel_radius_m;
+    let (m, g, crr) = (1000.0, p.unit.gravity_m_s2, p.mecanum().rolling_friction);
+    let r = p.unit.wheel.radius_m;
     let (lx, ly) = (0.6, 0.4);
     let k = lx + ly;
     let floor = Floor::flat();
@@ -309,7 +299,7 @@ fn mecanum_torque_patterns_move_the_vehicle_as_the_kinematics_say() {
         ]
     };
     let t_m = 2.0;
-    let t_w = t_m * p.drive.gearbox.ratio * p.drive.gearbox.efficiency;
+    let t_w = t_m * p.drive().gearbox.ratio * p.drive().gearbox.efficiency;
     let n = m * g / 4.0;
 
     // Forward: a = (4·T_w/r − Crr·m·g)/(m + 4·J/r²).
@@ -324,7 +314,7 @@ fn mecanum_torque_patterns_move_the_vehicle_as_the_kinematics_say() {
     assert!(s.attitude_rad[2].abs() < 1e-6);
     assert!((a[0] / hand - 1.0).abs() < 0.02, "{}", a[0]);
     // Load transfer from the CG height: ΔN = ∓m·a·h/(2·L) per front/rear wheel.
-    let dn_hand = m * a[0] * p.cg_height_m / (2.0 * 1.2);
+    let dn_hand = m * a[0] * p.unit.vehicle.cg_height_m / (2.0 * 1.2);
     let dn: Vec<f64> = s.corners.iter().map(|c| c.contact_force_n - n).collect();
     println!(
         "forward: load transfer ΔN FL {:+.1} FR {:+.1} RL {:+.1} RR {:+.1} N (hand ∓{dn_hand:.1})",
@@ -397,7 +387,7 @@ fn mecanum_torque_patterns_move_the_vehicle_as_the_kinematics_say() {
     // 2417 N forward, against μ·N·cos 45° = 1213 N). Hand: a = (4·μ·N/√2 − Crr·m·g)/m (the
     // wheels spin up freely, their inertia no longer loads the vehicle), while the motors
     // run up the motor curve (the available torque falls with speed).
-    let mu = p.mecanum.static_friction;
+    let mu = p.mecanum().static_friction;
     let model = VehicleModel::new(&p, oleo(), &floor).expect("model");
     let mut sim = VehicleSim::new(model, VehicleSimOptions::default()).expect("sim");
     let mut u = sim.inputs();

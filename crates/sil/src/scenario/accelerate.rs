@@ -30,7 +30,7 @@ pub fn world(setup: &crate::SilSetup, mode: Mode) -> super::World {
     super::World {
         name: "accelerate (0 to full speed forward at 1000 kg)",
         floor: Floor::flat(),
-        mass_kg: setup.twin.mass_kg,
+        mass_kg: setup.twin.unit.vehicle.mass_kg,
         script: drive_script(
             Twist {
                 vx_m_s: v,
@@ -58,7 +58,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
     let t_end = duration(ctx.mode);
     let mut diagonal = (f64::NAN, f64::NAN, f64::NAN);
     let r = ctx.ratings;
-    let gb = &setup.twin.drive.gearbox;
+    let gb = &setup.twin.drive().gearbox;
     for (name, cx, cy) in cases {
         let cmd = Twist {
             vx_m_s: v * cx,

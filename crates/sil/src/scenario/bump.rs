@@ -41,7 +41,7 @@ fn bump_floor(setup: &crate::SilSetup) -> Result<Floor, SilError> {
             height_m: unit.bump.height_m,
             length_m: unit.bump.length_m,
         },
-        0.5 * setup.twin.track_m,
+        0.5 * setup.twin.unit.vehicle.track_m,
         0.1,
         0.05,
     ))?)
@@ -55,7 +55,7 @@ pub fn world(setup: &crate::SilSetup) -> Result<super::World, SilError> {
         name: "bump (the thesis bump under the left wheels at full speed)",
         step_cap_s: floor.step_cap_s(v),
         floor,
-        mass_kg: setup.twin.mass_kg,
+        mass_kg: setup.twin.unit.vehicle.mass_kg,
         script: drive_script(forward(v), T_START_S),
         duration_s: END_S,
     })
@@ -71,7 +71,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
     // 0.5 s (t = 0 at rest; the ramp ends at T_START + v/a).
     let t_ramp_end = T_START_S + v / setup.control.limits.accel_m_s2;
     let x_front_at_ramp_end =
-        0.5 * setup.twin.wheelbase_m + 0.5 * v * (v / setup.control.limits.accel_m_s2);
+        0.5 * setup.twin.unit.vehicle.wheelbase_m + 0.5 * v * (v / setup.control.limits.accel_m_s2);
     let t_front = t_ramp_end + (BUMP_X_M - x_front_at_ramp_end) / v;
     let window = (t_front - 0.2, END_S);
     let mut figs = Vec::new();

@@ -67,7 +67,7 @@ pub fn world(setup: &crate::SilSetup, mode: Mode) -> super::World {
     super::World {
         name: "faults (the FL pot wire breaks while driving at full speed)",
         floor: Floor::flat(),
-        mass_kg: setup.twin.mass_kg,
+        mass_kg: setup.twin.unit.vehicle.mass_kg,
         script: script(setup, Some(Action::PotWireBreak(Corner::Fl))),
         duration_s: ends(mode)[0],
         step_cap_s: f64::INFINITY,

@@ -44,7 +44,7 @@ pub fn planned_s(mode: Mode) -> f64 {
 /// in `end_s` (the CG from 0 to at most v·end, the axles 0.6 m either side).
 fn iso_floor(setup: &crate::SilSetup, end_s: f64) -> Result<Floor, SilError> {
     let v = setup.control.limits.max_speed_m_s;
-    let half_track = 0.5 * setup.twin.track_m;
+    let half_track = 0.5 * setup.twin.unit.vehicle.track_m;
     Ok(Floor::flat().with(
         FloorFeature::iso8608(RoughnessClass::B, SEEDS.0, SEEDS.1, half_track, -half_track)?
             .tabulated(-2.0, v * end_s + 2.0),
@@ -58,7 +58,7 @@ pub fn world(setup: &crate::SilSetup, mode: Mode) -> Result<super::World, SilErr
     Ok(super::World {
         name: "iso-floor (ISO 8608 class B at full speed)",
         floor: iso_floor(setup, end)?,
-        mass_kg: setup.twin.mass_kg,
+        mass_kg: setup.twin.unit.vehicle.mass_kg,
         script: drive_script(forward(v), T_START_S),
         duration_s: end,
         // As `run` below: ≈ 25 steps per wheel-hop period.

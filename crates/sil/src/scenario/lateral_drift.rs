@@ -88,12 +88,16 @@ pub fn world(setup: &crate::SilSetup, mode: Mode) -> Result<super::World, SilErr
     let v = c.limits.max_speed_m_s;
     let d = distance_m(mode);
     let (t_zero, t_end) = timing(d, v, c.limits.accel_m_s2);
-    let floor = floor(d, setup.twin.wheelbase_m, setup.twin.track_m)?;
+    let floor = floor(
+        d,
+        setup.twin.unit.vehicle.wheelbase_m,
+        setup.twin.unit.vehicle.track_m,
+    )?;
     Ok(super::World {
         name: "lateral-drift (sideways over an uneven floor)",
         step_cap_s: floor.step_cap_s(v),
         floor,
-        mass_kg: setup.twin.mass_kg,
+        mass_kg: setup.twin.unit.vehicle.mass_kg,
         script: script(v, t_zero),
         duration_s: t_end,
     })
@@ -105,7 +109,11 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
     let v = c.limits.max_speed_m_s;
     let d = distance_m(ctx.mode);
     let (t_zero, t_end) = timing(d, v, c.limits.accel_m_s2);
-    let floor = floor(d, setup.twin.wheelbase_m, setup.twin.track_m)?;
+    let floor = floor(
+        d,
+        setup.twin.unit.vehicle.wheelbase_m,
+        setup.twin.unit.vehicle.track_m,
+    )?;
     setup.sim.h_max_s = setup.sim.h_max_s.min(floor.step_cap_s(v));
     let script = script(v, t_zero);
     let mut results = Vec::new();

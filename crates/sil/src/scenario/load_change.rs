@@ -47,7 +47,7 @@ pub fn world(setup: &crate::SilSetup, mode: Mode) -> super::World {
     super::World {
         name: "load-change (400 kg set down on the 600 kg vehicle)",
         floor: Floor::flat(),
-        mass_kg: setup.twin.mass_kg - PAYLOAD_KG,
+        mass_kg: setup.twin.unit.vehicle.mass_kg - PAYLOAD_KG,
         script: script(PAYLOAD_KG),
         duration_s: end_s(mode),
         step_cap_s: f64::INFINITY,
@@ -55,7 +55,7 @@ pub fn world(setup: &crate::SilSetup, mode: Mode) -> super::World {
 }
 
 pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError> {
-    let full_mass = ctx.setup.twin.mass_kg;
+    let full_mass = ctx.setup.twin.unit.vehicle.mass_kg;
     let mut cases = vec![("load", full_mass - PAYLOAD_KG, PAYLOAD_KG)];
     if ctx.mode == Mode::Full {
         cases.push(("unload", full_mass, -PAYLOAD_KG));
@@ -66,7 +66,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
     let floor = Floor::flat();
     for (name, start_mass, change) in cases {
         let mut setup = ctx.setup.clone();
-        setup.twin.mass_kg = start_mass;
+        setup.twin.unit.vehicle.mass_kg = start_mass;
         let script = script(change);
         let mut peak_err: f64 = 0.0;
         let mut last_outside = LOAD_AT_S;

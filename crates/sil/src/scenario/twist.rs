@@ -160,8 +160,8 @@ fn check_contact(out: &mut ScenarioOutcome, case: &str, r: &Result1) {
 /// track, 0.3 m wide, 0.2 m ramps.
 fn moving_floor(t: &sdu_sim::vehicle::VehicleTwinParams) -> Result<Floor, SilError> {
     let (fl_x, fl_y) = (
-        0.5 * t.wheelbase_m - t.cg_offset_x_m,
-        0.5 * t.track_m - t.cg_offset_y_m,
+        0.5 * t.unit.vehicle.wheelbase_m - t.unit.vehicle.cg_offset_x_m,
+        0.5 * t.unit.vehicle.track_m - t.unit.vehicle.cg_offset_y_m,
     );
     let (y0, y1) = (fl_y - 0.15, fl_y + 0.15);
     Ok(Floor::flat()
@@ -190,7 +190,7 @@ pub fn world(setup: &crate::SilSetup, mode: Mode) -> Result<super::World, SilErr
         name: "twist (moving over a plate and a pit)",
         step_cap_s: floor.step_cap_s(MOVING_SPEED_M_S),
         floor,
-        mass_kg: setup.twin.mass_kg,
+        mass_kg: setup.twin.unit.vehicle.mass_kg,
         script: drive_script(forward(MOVING_SPEED_M_S), T_START_S),
         duration_s: moving_end(mode),
     })
@@ -199,8 +199,8 @@ pub fn world(setup: &crate::SilSetup, mode: Mode) -> Result<super::World, SilErr
 pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError> {
     let t = ctx.setup.twin;
     let (fl_x, fl_y) = (
-        0.5 * t.wheelbase_m - t.cg_offset_x_m,
-        0.5 * t.track_m - t.cg_offset_y_m,
+        0.5 * t.unit.vehicle.wheelbase_m - t.unit.vehicle.cg_offset_x_m,
+        0.5 * t.unit.vehicle.track_m - t.unit.vehicle.cg_offset_y_m,
     );
     let standing = vec![
         Scheduled::at(0.0, Action::Command(Twist::ZERO)),

@@ -164,11 +164,14 @@ pub mod idx {
 /// What went wrong building or running the vehicle twin.
 #[derive(Debug, thiserror::Error)]
 pub enum VehicleError {
-    /// A parameter is out of range.
-    #[error("vehicle parameter `{name}` = {value}: {reason}")]
+    /// A parameter outside its declared range.
+    #[error("vehicle parameter {0}")]
+    OutOfRange(Box<sdu_params::RangeError>),
+    /// Parameters that are each in range but do not make a vehicle.
+    #[error("vehicle parameter `{key}` = {value}: {reason}")]
     InvalidParameter {
-        /// Parameter (future configuration key).
-        name: &'static str,
+        /// The key of the parameter.
+        key: Box<sdu_params::Key>,
         /// Its value.
         value: f64,
         /// What is allowed.

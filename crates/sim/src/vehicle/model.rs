@@ -56,7 +56,7 @@
 
 use super::floor::{Floor, FloorSample};
 use super::linalg::{cholesky, solve_factored, solve_spd};
-use super::params::VehicleTwinParams;
+use super::params::{DriveParams, MecanumParams, VehicleTwinParams};
 use super::{Corner, STATE_LEN, VehicleError, VehicleState, idx};
 use crate::concept::{Concept, Form, StrutModel};
 use sdu_model::strut::actuated::GAS_PRESSURE;
@@ -285,6 +285,10 @@ struct MassFactor {
 #[derive(Clone, Debug)]
 pub struct VehicleModel<'a> {
     p: VehicleTwinParams,
+    /// The wheel–floor contact ([`VehicleTwinParams::mecanum`]), built once.
+    mecanum: MecanumParams,
+    /// The drive train ([`VehicleTwinParams::drive`]), built once.
+    drive: DriveParams,
     suspension: Suspension,
     struts: Option<[StrutModel; 4]>,
     floor: &'a Floor,
@@ -335,16 +339,17 @@ impl<'a> VehicleModel<'a> {
         params.validate()?;
         let u = &params.unit;
         let g = u.gravity_m_s2;
-        let m_total = params.mass_kg;
+        let v = &u.vehicle;
+        let m_total = v.mass_kg;
         let m_u = u.unsprung_mass_kg;
         let m_b = params.body_mass_kg();
-        let (ax, by) = (0.5 * params.wheelbase_m, 0.5 * params.track_m);
-        let (xc, yc) = (params.cg_offset_x_m, params.cg_offset_y_m);
+        let (ax, by) = (0.5 * v.wheelbase_m, 0.5 * v.track_m);
+        let (xc, yc) = (v.cg_offset_x_m, v.cg_offset_y_m);
         let (xb, yb) = (xc * m_total / m_b, yc * m_total / m_b);
-        let r_w = params.wheel_radius_m;
-        let h = params.cg_height_m;
+        let r_w = u.wheel.radius_m;
+        let h = v.cg_height_m;
         let h_b = (m_total * h - 4.0 * m_u * r_w) / m_b;
-        let (bl, bw, bh) = (params.box_length_m, params.box_width_m, params.box_height_m);
+        let (bl, bw, bh) = (v.body_length_m, v.body_width_m, v.body_height_m);
         let scale = m_b / m_total;
         let mut xy = [[0.0; 2]; 4];
         let mut axes = [[0.0; 2]; 4];
@@ -393,6 +398,8 @@ impl<'a> VehicleModel<'a> {
         let mut model = Self {
             mass_factor: core::cell::Cell::new(None),
             p: *params,
+            mecanum: params.mecanum(),
+            drive: params.drive(),
             suspension,
             struts,
             floor,
@@ -418,7 +425,7 @@ impl<'a> VehicleModel<'a> {
             mr: u.motion_ratio,
             k_t: u.roller.contact_stiffness_n_per_m,
             c_t: u.roller.contact_damping_n_s_per_m,
-            spin_j: params.drive.wheel_spin_inertia_kg_m2(),
+            spin_j: params.drive().wheel_spin_inertia_kg_m2(),
             xy,
             axes,
             static_contact_n,
@@ -734,8 +741,8 @@ impl<'a> VehicleModel<'a> {
         let m_body = self.m_b + dm;
         let m_planar = self.m_total + dm;
         let g = self.g;
-        let mec = &self.p.mecanum;
-        let drive = &self.p.drive;
+        let mec = &self.mecanum;
+        let drive = &self.drive;
         let mut qp = [0.0; 3]; // X, Y, yaw
         let mut qv = [0.0; 7]; // Z, roll, pitch, z_w1..4
         qv[0] -= m_body * g;

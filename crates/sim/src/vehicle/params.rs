@@ -1,14 +1,16 @@
 //! Parameters of the full-vehicle twin, with the thesis defaults.
 //!
-//! [`VehicleTwinParams::thesis_default`] builds them from [`sdu_model::UnitParams`]: masses,
-//! gravity, roller contact, struts and motion ratio, and its `vehicle`, `wheel` and `drive`
-//! parts, each from a configuration key (`vehicle.*`, `unit.wheel_*`, `drive.*`; defaults in
-//! `configs/thesis-unit.toml`, listed in `docs/vehicle.md`). Only the motor's full-throttle
-//! table is fixed: [`MotorCurve::hpm3000b`] (the same rows as `configs/design/hpm3000b.toml`).
+//! [`VehicleTwinParams`] holds [`sdu_model::UnitParams`] as it is: masses, gravity, roller
+//! contact, struts and motion ratio, and its `vehicle`, `wheel` and `drive` parts, each a
+//! configuration key (`vehicle.*`, `unit.wheel_*`, `drive.*`; defaults declared on the
+//! fields, listed in `docs/vehicle.md`); [`MecanumParams`] and [`DriveParams`] are views of
+//! it. Only the motor's full-throttle table is fixed: [`MotorCurve::hpm3000b`] (the same
+//! rows as `configs/design/hpm3000b.toml`).
 
 use super::VehicleError;
 use sdu_model::UnitParams;
 use sdu_model::motor::{Gearbox, MotorCurve};
+use sdu_params::Key;
 
 /// Mecanum wheel–floor contact: friction limit, rolling resistance and their smoothing.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -61,206 +63,109 @@ impl DriveParams {
     }
 }
 
-/// Everything the full-vehicle twin needs.
+/// Everything the full-vehicle twin needs: the unit's parameters as they are (its
+/// `vehicle`, `wheel` and `drive` parts, the masses, gravity, roller contact, struts and
+/// motion ratio, each declared once in `sdu-model` with its range) and the motor's table.
+/// The unit's `sprung_mass_kg` is not used: each corner's sprung load follows from the
+/// vehicle mass and the CG position.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct VehicleTwinParams {
-    /// The unit: unsprung mass, gravity, motion ratio, roller contact, strut parameters. Its
-    /// `sprung_mass_kg` is not used: each corner's sprung load follows from the vehicle mass
-    /// and the CG position.
+    /// The unit and the vehicle around it.
     pub unit: UnitParams,
-    /// Vehicle mass incl. payload and the four units [kg]: 1000, `vehicle.mass_kg` (§2.4).
-    pub mass_kg: f64,
-    /// Front–rear axle distance [m]: 1.2, `vehicle.wheelbase_m` (assumed).
-    pub wheelbase_m: f64,
-    /// Left–right wheel distance [m]: 0.8, `vehicle.track_m` (assumed).
-    pub track_m: f64,
-    /// Height of the vehicle's (total) centre of gravity above the floor [m]: 0.4,
-    /// `vehicle.cg_height_m` (assumed).
-    pub cg_height_m: f64,
-    /// CG ahead of the centre of the wheel rectangle [m]: 0, `vehicle.cg_offset_x_m` (assumed;
-    /// the lever rule sets the front/rear split).
-    pub cg_offset_x_m: f64,
-    /// CG left of the centre of the wheel rectangle [m]: 0, `vehicle.cg_offset_y_m` (assumed).
-    pub cg_offset_y_m: f64,
-    /// Inertia box length [m]: 1.6, `vehicle.body_length_m` (SPEC §1, assumed).
-    pub box_length_m: f64,
-    /// Inertia box width [m]: 1.0, `vehicle.body_width_m`.
-    pub box_width_m: f64,
-    /// Inertia box height [m]: 0.6, `vehicle.body_height_m`.
-    pub box_height_m: f64,
-    /// Wheel radius [m]: 0.095, `unit.wheel_radius_m` (§5, Table 5.1).
-    pub wheel_radius_m: f64,
-    /// Wheel–floor contact.
-    pub mecanum: MecanumParams,
-    /// Drive train.
-    pub drive: DriveParams,
+    /// Full-throttle motor curve (HPM3000B, thesis App. Q; fixed, not a configuration key).
+    pub motor: MotorCurve,
 }
 
 impl VehicleTwinParams {
-    /// The vehicle around the unit `unit`: every value from `unit` (its `vehicle`, `wheel`
-    /// and `drive` parts; the configuration keys are named in the field docs), the motor
-    /// table from [`MotorCurve::hpm3000b`]. With the embedded configuration this is the
-    /// thesis vehicle.
+    /// The vehicle around the unit `unit`, the motor table from [`MotorCurve::hpm3000b`].
+    /// With the embedded configuration this is the thesis vehicle.
     pub fn thesis_default(unit: &UnitParams) -> Self {
-        let (v, w, d) = (&unit.vehicle, &unit.wheel, &unit.drive);
         Self {
             unit: *unit,
-            mass_kg: v.mass_kg,
-            wheelbase_m: v.wheelbase_m,
-            track_m: v.track_m,
-            cg_height_m: v.cg_height_m,
-            cg_offset_x_m: v.cg_offset_x_m,
-            cg_offset_y_m: v.cg_offset_y_m,
-            box_length_m: v.body_length_m,
-            box_width_m: v.body_width_m,
-            box_height_m: v.body_height_m,
-            wheel_radius_m: w.radius_m,
-            mecanum: MecanumParams {
-                static_friction: w.static_friction,
-                rolling_friction: w.rolling_friction,
-                slip_reference_velocity_m_s: v.slip_reference_velocity_m_s,
-                rolling_smoothing_velocity_m_s: v.rolling_smoothing_velocity_m_s,
-                slip_utilisation: v.slip_utilisation,
+            motor: MotorCurve::hpm3000b(),
+        }
+    }
+
+    /// The wheel–floor contact, from the unit's `wheel` and `vehicle` parts.
+    pub fn mecanum(&self) -> MecanumParams {
+        let (v, w) = (&self.unit.vehicle, &self.unit.wheel);
+        MecanumParams {
+            static_friction: w.static_friction,
+            rolling_friction: w.rolling_friction,
+            slip_reference_velocity_m_s: v.slip_reference_velocity_m_s,
+            rolling_smoothing_velocity_m_s: v.rolling_smoothing_velocity_m_s,
+            slip_utilisation: v.slip_utilisation,
+        }
+    }
+
+    /// The drive train, from the unit's `drive` and `wheel` parts and the motor table.
+    pub fn drive(&self) -> DriveParams {
+        let (d, w) = (&self.unit.drive, &self.unit.wheel);
+        DriveParams {
+            motor: self.motor,
+            gearbox: Gearbox {
+                ratio: d.gearbox_ratio,
+                efficiency: d.gearbox_efficiency,
+                blend_speed_rad_s: d.gearbox_blend_speed_rad_s,
             },
-            drive: DriveParams {
-                motor: MotorCurve::hpm3000b(),
-                gearbox: Gearbox {
-                    ratio: d.gearbox_ratio,
-                    efficiency: d.gearbox_efficiency,
-                    blend_speed_rad_s: d.gearbox_blend_speed_rad_s,
-                },
-                rotor_inertia_kg_m2: d.motor_rotor_inertia_kg_m2,
-                gearbox_inertia_kg_m2: d.gearbox_inertia_kg_m2,
-                wheel_inertia_kg_m2: w.inertia_kg_m2,
-                bus_voltage_v: d.motor_voltage_v,
-            },
+            rotor_inertia_kg_m2: d.motor_rotor_inertia_kg_m2,
+            gearbox_inertia_kg_m2: d.gearbox_inertia_kg_m2,
+            wheel_inertia_kg_m2: w.inertia_kg_m2,
+            bus_voltage_v: d.motor_voltage_v,
         }
     }
 
     /// Sprung (body) mass: the vehicle mass less the four unsprung masses [kg].
     pub fn body_mass_kg(&self) -> f64 {
-        self.mass_kg - 4.0 * self.unit.unsprung_mass_kg
+        self.unit.vehicle.mass_kg - 4.0 * self.unit.unsprung_mass_kg
     }
 
-    /// Check every value; the first bad one is named.
+    /// Check every value: each within its declared range (the declarations of
+    /// [`UnitParams`], the ranges the configuration applies), then the rules between them
+    /// that the twin needs; the first bad one is named.
     pub fn validate(&self) -> Result<(), VehicleError> {
-        let bad = |name: &'static str, value: f64, reason: &'static str| {
+        let u = &self.unit;
+        sdu_params::check_ranges(u).map_err(|e| VehicleError::OutOfRange(Box::new(e)))?;
+        let k = UnitParams::KEYS;
+        let bad = |key: Key, value: f64, reason: &'static str| {
             Err(VehicleError::InvalidParameter {
-                name,
+                key: Box::new(key),
                 value,
                 reason,
             })
         };
-        let positive = [
-            ("vehicle.mass_kg", self.mass_kg),
-            ("vehicle.wheelbase_m", self.wheelbase_m),
-            ("vehicle.track_m", self.track_m),
-            ("vehicle.cg_height_m", self.cg_height_m),
-            ("vehicle.body_length_m", self.box_length_m),
-            ("vehicle.body_width_m", self.box_width_m),
-            ("vehicle.body_height_m", self.box_height_m),
-            ("unit.wheel_radius_m", self.wheel_radius_m),
-            ("unit.unsprung_mass_kg", self.unit.unsprung_mass_kg),
-            ("unit.gravity_m_s2", self.unit.gravity_m_s2),
-            ("unit.motion_ratio", self.unit.motion_ratio),
-            (
-                "unit.roller.contact_stiffness_n_per_m",
-                self.unit.roller.contact_stiffness_n_per_m,
-            ),
-            (
-                "vehicle.slip_reference_velocity_m_s",
-                self.mecanum.slip_reference_velocity_m_s,
-            ),
-            (
-                "vehicle.rolling_smoothing_velocity_m_s",
-                self.mecanum.rolling_smoothing_velocity_m_s,
-            ),
-            ("drive.gearbox.ratio", self.drive.gearbox.ratio),
-            ("drive.gearbox.efficiency", self.drive.gearbox.efficiency),
-            (
-                "drive.gearbox.blend_speed_rad_s",
-                self.drive.gearbox.blend_speed_rad_s,
-            ),
-            ("drive.motor.voltage_v", self.drive.bus_voltage_v),
-        ];
-        for (name, v) in positive {
-            if !(v.is_finite() && v > 0.0) {
-                return bad(name, v, "must be finite and > 0");
-            }
-        }
-        let non_negative = [
-            (
-                "unit.roller.contact_damping_n_s_per_m",
-                self.unit.roller.contact_damping_n_s_per_m,
-            ),
-            ("unit.static_friction", self.mecanum.static_friction),
-            ("unit.rolling_friction", self.mecanum.rolling_friction),
-            (
-                "drive.motor.rotor_inertia_kg_m2",
-                self.drive.rotor_inertia_kg_m2,
-            ),
-            (
-                "drive.gearbox.inertia_kg_m2",
-                self.drive.gearbox_inertia_kg_m2,
-            ),
-            ("unit.wheel_inertia_kg_m2", self.drive.wheel_inertia_kg_m2),
-        ];
-        for (name, v) in non_negative {
-            if !(v.is_finite() && v >= 0.0) {
-                return bad(name, v, "must be finite and >= 0");
-            }
-        }
-        if self.drive.gearbox.efficiency > 1.0 {
+        let v = &u.vehicle;
+        if self.drive().wheel_spin_inertia_kg_m2() <= 0.0 {
             return bad(
-                "drive.gearbox.efficiency",
-                self.drive.gearbox.efficiency,
-                "must be <= 1",
-            );
-        }
-        if self.drive.wheel_spin_inertia_kg_m2() <= 0.0 {
-            return bad(
-                "unit.wheel_inertia_kg_m2",
-                self.drive.wheel_inertia_kg_m2,
+                k.wheel.inertia_kg_m2,
+                u.wheel.inertia_kg_m2,
                 "the wheel's spin inertia (wheel + reflected rotor and gearbox) must be > 0",
             );
         }
-        let u = self.mecanum.slip_utilisation;
-        if !(u > 0.0 && u <= 1.0) {
-            return bad("vehicle.slip_utilisation", u, "must be in (0, 1]");
-        }
         if self.body_mass_kg() <= 0.0 {
             return bad(
-                "vehicle.mass_kg",
-                self.mass_kg,
+                k.vehicle.mass_kg,
+                v.mass_kg,
                 "must exceed four unsprung masses (the body mass is the rest)",
             );
         }
-        if self.cg_height_m <= self.wheel_radius_m {
+        if v.cg_height_m <= u.wheel.radius_m {
             return bad(
-                "vehicle.cg_height_m",
-                self.cg_height_m,
+                k.vehicle.cg_height_m,
+                v.cg_height_m,
                 "must be above the wheel centre (unit.wheel_radius_m)",
             );
         }
         // Every wheel must carry a positive static load (lever rule, `VehicleModel` docs).
-        let (ax, by) = (0.5 * self.wheelbase_m, 0.5 * self.track_m);
-        for (name, off) in [
-            ("vehicle.cg_offset_x_m", self.cg_offset_x_m),
-            ("vehicle.cg_offset_y_m", self.cg_offset_y_m),
-        ] {
-            if !off.is_finite() {
-                return bad(name, off, "must be finite");
-            }
-        }
-        let share = |sx: f64, sy: f64| {
-            0.25 * (1.0 + self.cg_offset_x_m * sx / ax + self.cg_offset_y_m * sy / by)
-        };
+        let (ax, by) = (0.5 * v.wheelbase_m, 0.5 * v.track_m);
+        let share =
+            |sx: f64, sy: f64| 0.25 * (1.0 + v.cg_offset_x_m * sx / ax + v.cg_offset_y_m * sy / by);
         for (sx, sy) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
-            let n = share(sx, sy) * self.mass_kg * self.unit.gravity_m_s2;
-            if n <= self.unit.unsprung_mass_kg * self.unit.gravity_m_s2 {
+            let n = share(sx, sy) * v.mass_kg * u.gravity_m_s2;
+            if n <= u.unsprung_mass_kg * u.gravity_m_s2 {
                 return bad(
-                    "vehicle.cg_offset_x_m",
-                    self.cg_offset_x_m,
+                    k.vehicle.cg_offset_x_m,
+                    v.cg_offset_x_m,
                     "the CG is so far off centre that a corner's static load does not exceed its unsprung weight",
                 );
             }
@@ -273,108 +178,106 @@ impl VehicleTwinParams {
 mod tests {
     use super::*;
 
-    fn config_unit(sets: &[&str]) -> UnitParams {
-        let mut c = sdu_config::Config::thesis_default().expect("embedded default loads");
-        for s in sets {
-            c.set(s).unwrap_or_else(|e| panic!("{s}: {e}"));
-        }
-        *c.unit()
-    }
-
     #[test]
-    fn the_embedded_configuration_gives_the_thesis_vehicle() {
-        let unit = config_unit(&[]);
+    fn the_thesis_unit_gives_the_thesis_vehicle() {
         // The values this function hard-coded before the keys existed.
-        let thesis = VehicleTwinParams {
-            unit,
-            mass_kg: 1000.0,
-            wheelbase_m: 1.2,
-            track_m: 0.8,
-            cg_height_m: 0.4,
-            cg_offset_x_m: 0.0,
-            cg_offset_y_m: 0.0,
-            box_length_m: 1.6,
-            box_width_m: 1.0,
-            box_height_m: 0.6,
-            wheel_radius_m: 0.095,
-            mecanum: MecanumParams {
+        let p = VehicleTwinParams::thesis_default(&UnitParams::THESIS);
+        let v = &p.unit.vehicle;
+        let got = [
+            v.mass_kg,
+            v.wheelbase_m,
+            v.track_m,
+            v.cg_height_m,
+            v.cg_offset_x_m,
+            v.cg_offset_y_m,
+            v.body_length_m,
+            v.body_width_m,
+            v.body_height_m,
+            p.unit.wheel.radius_m,
+        ];
+        assert_eq!(got, [1000.0, 1.2, 0.8, 0.4, 0.0, 0.0, 1.6, 1.0, 0.6, 0.095]);
+        assert_eq!(
+            p.mecanum(),
+            MecanumParams {
                 static_friction: 0.7,
                 rolling_friction: 0.06,
                 slip_reference_velocity_m_s: 0.02,
                 rolling_smoothing_velocity_m_s: 0.01,
                 slip_utilisation: 0.95,
-            },
-            drive: DriveParams {
+            }
+        );
+        assert_eq!(
+            p.drive(),
+            DriveParams {
                 motor: MotorCurve::hpm3000b(),
                 gearbox: Gearbox::thesis_default(),
                 rotor_inertia_kg_m2: 1.0e-3,
                 gearbox_inertia_kg_m2: 1.07e-4,
                 wheel_inertia_kg_m2: 0.02,
                 bus_voltage_v: 48.0,
-            },
-        };
-        let p = VehicleTwinParams::thesis_default(&unit);
-        assert_eq!(p, thesis);
+            }
+        );
         assert!(p.validate().is_ok());
     }
 
     #[test]
-    fn every_twin_value_follows_its_key() {
-        let p = VehicleTwinParams::thesis_default(&config_unit(&[
-            "vehicle.mass_kg=900",
-            "vehicle.wheelbase_m=1.3",
-            "vehicle.track_m=0.7",
-            "vehicle.cg_height_m=0.5",
-            "vehicle.cg_offset_x_m=0.1",
-            "vehicle.cg_offset_y_m=-0.05",
-            "vehicle.body_length_m=1.5",
-            "vehicle.body_width_m=0.9",
-            "vehicle.body_height_m=0.7",
-            "vehicle.slip_reference_velocity_m_s=0.03",
-            "vehicle.rolling_smoothing_velocity_m_s=0.02",
-            "vehicle.slip_utilisation=0.9",
-            "unit.wheel_radius_m=0.1",
-            "unit.wheel_inertia_kg_m2=0.03",
-            "unit.static_friction=0.6",
-            "unit.rolling_friction=0.05",
-            "drive.motor.voltage_v=36",
-            "drive.motor.rotor_inertia_kg_m2=2e-3",
-            "control.wheel.max_wheel_speed_rad_s=12",
-            "drive.gearbox.ratio=25",
-            "drive.gearbox.efficiency=0.8",
-            "drive.gearbox.inertia_kg_m2=2e-4",
-            "drive.gearbox.blend_speed_rad_s=0.2",
-        ]));
+    fn every_view_value_follows_the_unit() {
+        let mut u = UnitParams::THESIS;
+        u.vehicle.slip_reference_velocity_m_s = 0.03;
+        u.vehicle.rolling_smoothing_velocity_m_s = 0.02;
+        u.vehicle.slip_utilisation = 0.9;
+        u.wheel.inertia_kg_m2 = 0.03;
+        u.wheel.static_friction = 0.6;
+        u.wheel.rolling_friction = 0.05;
+        u.drive.motor_voltage_v = 36.0;
+        u.drive.motor_rotor_inertia_kg_m2 = 2e-3;
+        u.drive.gearbox_ratio = 25.0;
+        u.drive.gearbox_efficiency = 0.8;
+        u.drive.gearbox_inertia_kg_m2 = 2e-4;
+        u.drive.gearbox_blend_speed_rad_s = 0.2;
+        let p = VehicleTwinParams::thesis_default(&u);
+        let (m, d) = (p.mecanum(), p.drive());
         let got = [
-            p.mass_kg,
-            p.wheelbase_m,
-            p.track_m,
-            p.cg_height_m,
-            p.cg_offset_x_m,
-            p.cg_offset_y_m,
-            p.box_length_m,
-            p.box_width_m,
-            p.box_height_m,
-            p.mecanum.slip_reference_velocity_m_s,
-            p.mecanum.rolling_smoothing_velocity_m_s,
-            p.mecanum.slip_utilisation,
-            p.wheel_radius_m,
-            p.drive.wheel_inertia_kg_m2,
-            p.mecanum.static_friction,
-            p.mecanum.rolling_friction,
-            p.drive.bus_voltage_v,
-            p.drive.rotor_inertia_kg_m2,
-            p.drive.gearbox.ratio,
-            p.drive.gearbox.efficiency,
-            p.drive.gearbox_inertia_kg_m2,
-            p.drive.gearbox.blend_speed_rad_s,
+            m.slip_reference_velocity_m_s,
+            m.rolling_smoothing_velocity_m_s,
+            m.slip_utilisation,
+            d.wheel_inertia_kg_m2,
+            m.static_friction,
+            m.rolling_friction,
+            d.bus_voltage_v,
+            d.rotor_inertia_kg_m2,
+            d.gearbox.ratio,
+            d.gearbox.efficiency,
+            d.gearbox_inertia_kg_m2,
+            d.gearbox.blend_speed_rad_s,
         ];
         let want = [
-            900.0, 1.3, 0.7, 0.5, 0.1, -0.05, 1.5, 0.9, 0.7, 0.03, 0.02, 0.9, 0.1, 0.03, 0.6, 0.05,
-            36.0, 2e-3, 25.0, 0.8, 2e-4, 0.2,
+            0.03, 0.02, 0.9, 0.03, 0.6, 0.05, 36.0, 2e-3, 25.0, 0.8, 2e-4, 0.2,
         ];
         assert_eq!(got, want);
-        assert_eq!(p.drive.motor, MotorCurve::hpm3000b());
+        assert_eq!(d.motor, MotorCurve::hpm3000b());
         assert!(p.validate().is_ok());
+    }
+
+    #[test]
+    fn a_value_outside_its_declaration_or_the_rules_is_named_by_its_key() {
+        let mut u = UnitParams::THESIS;
+        u.vehicle.slip_utilisation = 1.5;
+        let e = VehicleTwinParams::thesis_default(&u)
+            .validate()
+            .expect_err("out of range");
+        assert!(
+            matches!(&e, VehicleError::OutOfRange(r) if r.key == *UnitParams::KEYS.vehicle.slip_utilisation.path()),
+            "{e}"
+        );
+        let mut u = UnitParams::THESIS;
+        u.vehicle.cg_height_m = 0.05;
+        let e = VehicleTwinParams::thesis_default(&u)
+            .validate()
+            .expect_err("below the wheel centre");
+        assert_eq!(
+            e.to_string(),
+            "vehicle parameter `vehicle.cg_height_m` = 0.05: must be above the wheel centre (unit.wheel_radius_m)"
+        );
     }
 }

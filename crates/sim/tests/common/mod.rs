@@ -3,8 +3,7 @@
 
 use sdu_model::UnitParams;
 
-/// Parameters of the embedded default configuration.
+/// The thesis unit (the declared defaults, the embedded configuration's values).
 pub fn thesis_unit() -> UnitParams {
-    let c = sdu_config::Config::thesis_default().expect("embedded default loads");
-    *c.unit()
+    UnitParams::THESIS
 }

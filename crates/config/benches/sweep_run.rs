@@ -16,7 +16,7 @@
 //!   does).
 //!
 //! At the end the ratios of the medians are printed (`ratio A / B = …`) from criterion's
-//! estimates. Run: `cargo bench -p sdu-sim --bench sweep_run` (about a minute).
+//! estimates. Run: `cargo bench -p sdu-config --bench sweep_run` (about a minute).
 
 use std::hint::black_box;
 use std::time::Duration;
