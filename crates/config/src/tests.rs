@@ -1009,3 +1009,24 @@ fn typed_keys_spell_the_tree_keys() {
         assert_eq!(keys::name(&k), want);
     }
 }
+
+/// The design crate's tests build their inputs from the declarations
+/// (`DesignInputs::THESIS.with_unit(&UnitParams::THESIS)`): what the embedded configuration
+/// gives.
+#[test]
+fn the_declared_design_inputs_are_the_embedded_configurations() {
+    let d = sdu_design::inputs::DesignInputs::THESIS.with_unit(&sdu_model::UnitParams::THESIS);
+    assert_eq!(default().design_inputs(), d);
+}
+
+/// The SIL's and the runtime's tests build their setup from the declarations
+/// (`SilSetup::thesis`): what the embedded configuration gives.
+#[test]
+fn the_declared_sil_setup_is_the_embedded_configurations() {
+    let (c, d) = (default().sil_setup(7).expect("setup"), SilSetup::thesis(7));
+    assert_eq!(format!("{c:?}"), format!("{d:?}"));
+    assert_eq!(
+        default().to_control().expect("control"),
+        VehicleParams::THESIS
+    );
+}

@@ -4,14 +4,26 @@
 use sdu_design::drive::{MotionState, drive, normal_forces};
 use sdu_design::inputs::DesignInputs;
 use sdu_design::{Calc, DesignData, External, Method, Status, run};
+use sdu_model::UnitParams;
 use std::f64::consts::{FRAC_1_SQRT_2, PI};
 
-fn config(sets: &[&str]) -> DesignInputs {
-    let mut c = sdu_config::Config::thesis_default().expect("default config");
-    for s in sets {
-        c.set(s).expect("valid --set");
-    }
-    c.design_inputs()
+/// A change of the thesis unit and of the design tools' own values.
+type Change = fn(&mut UnitParams, &mut DesignInputs);
+
+/// The design inputs of the thesis unit after `change` (to the unit's and the design tools'
+/// values; the rotation state's yaw limits are the design inputs' copies of the
+/// controller's), as the configuration builds them (`Config::design_inputs`).
+fn config(change: Change) -> DesignInputs {
+    let (mut u, mut d) = (UnitParams::THESIS, DesignInputs::THESIS);
+    change(&mut u, &mut d);
+    d.with_unit(&u)
+}
+
+/// A vehicle of `kg` and its quarter car (one truth: the configuration derives the one from
+/// the other).
+fn vehicle_mass(u: &mut UnitParams, kg: f64) {
+    u.vehicle.mass_kg = kg;
+    u.sprung_mass_kg = kg / 4.0;
 }
 
 fn close(a: f64, b: f64, tol: f64) -> bool {
@@ -22,10 +34,10 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
 fn a_vehicle_at_rest_stands_on_its_static_loads() {
     // A nanometre per second: rest in all but name (0 is outside the declared
     // `vehicle.max_speed_m_s` range, which the library applies as the loader does).
-    let mut inp = config(&[
-        "vehicle.max_speed_m_s=1e-9",
-        "control.limits.max_yaw_rate_rad_s=0",
-    ]);
+    let mut inp = config(|u, d| {
+        u.vehicle.max_speed_m_s = 1e-9;
+        d.vehicle.yaw_rate_rad_s = 0.0;
+    });
     let d = drive(&inp, Method::Physical).expect("drive");
     for s in &d.states {
         assert!(s.wheel_rpm.abs() < 1e-6, "{:?}", s.state);
@@ -48,8 +60,13 @@ fn a_vehicle_at_rest_stands_on_its_static_loads() {
 #[test]
 fn torque_is_linear_in_mass_at_fixed_acceleration() {
     // Without the wheel's own spin inertia (which does not scale with the vehicle).
-    let a = config(&["unit.wheel_inertia_kg_m2=0"]);
-    let b = config(&["unit.wheel_inertia_kg_m2=0", "vehicle.mass_kg=2500"]);
+    let a = config(|u, _| {
+        u.wheel.inertia_kg_m2 = 0.0;
+    });
+    let b = config(|u, _| {
+        u.wheel.inertia_kg_m2 = 0.0;
+        vehicle_mass(u, 2500.0);
+    });
     let da = drive(&a, Method::Physical).expect("a");
     let db = drive(&b, Method::Physical).expect("b");
     for (x, y) in da.cases.iter().zip(&db.cases) {
@@ -61,7 +78,7 @@ fn torque_is_linear_in_mass_at_fixed_acceleration() {
     }
     // The spin inertia adds J·α at the wheel shaft and (J_rotor + J_gearbox)·i·α at the
     // motor, α the wheel's angular acceleration: a/r straight, √2·a/r diagonal.
-    let full = drive(&config(&[]), Method::Physical).expect("with inertia");
+    let full = drive(&config(|_, _| {}), Method::Physical).expect("with inertia");
     let (jw, jm, i, eta, r, acc) = (0.02, 1.0e-3 + 1.07e-4, 20.0, 0.82, 0.095, 1.3 / 2.0);
     for (s, alpha) in [
         (MotionState::StraightAccelerating, acc / r),
@@ -84,7 +101,7 @@ fn torque_is_linear_in_mass_at_fixed_acceleration() {
 
 #[test]
 fn load_transfer_sums_to_the_weight_and_matches_the_moment_balance() {
-    let inp = config(&[]);
+    let inp = config(|_, _| {});
     let v = &inp.vehicle;
     let (ax, ay) = (0.7, -0.4);
     let n = normal_forces(v, ax, ay);
@@ -108,7 +125,7 @@ fn load_transfer_sums_to_the_weight_and_matches_the_moment_balance() {
 
 #[test]
 fn diagonal_acceleration_by_hand() {
-    let inp = config(&[]);
+    let inp = config(|_, _| {});
     let d = drive(&inp, Method::Physical).expect("drive");
     let s = d.state(MotionState::DiagonalAccelerating);
     // m = 1000, g = 9.8, μr = 0.06, a = 1.3/2; two driven wheels share μr·m·g + m·a along
@@ -144,7 +161,9 @@ fn diagonal_acceleration_by_hand() {
     assert!(close(s.wheels[1].torque_n_m, s.wheels[2].torque_n_m, 1e-12));
     // The rollers' coefficient is its own key: doubling it doubles the holding torque.
     let rr = drive(
-        &config(&["design.drive.roller_rolling_friction=0.12"]),
+        &config(|_, d| {
+            d.vehicle.roller_rolling_friction = 0.12;
+        }),
         Method::Physical,
     )
     .expect("drive");
@@ -161,7 +180,9 @@ fn slip_is_flagged_when_traction_exceeds_the_friction_limit() {
     let data = DesignData::embedded().expect("data");
     // μs = 0.1: the driven wheel's contact force 619 N (hand: (588 + 650)/2) exceeds
     // 0.1·N ≈ 249 N.
-    let inp = config(&["unit.static_friction=0.1"]);
+    let inp = config(|u, _| {
+        u.wheel.static_friction = 0.1;
+    });
     let r = run(
         Calc::Drive,
         Method::Physical,
@@ -176,7 +197,7 @@ fn slip_is_flagged_when_traction_exceeds_the_friction_limit() {
     let ok = run(
         Calc::Drive,
         Method::Physical,
-        &config(&[]),
+        &config(|_, _| {}),
         &data,
         &External::default(),
     )
@@ -187,11 +208,11 @@ fn slip_is_flagged_when_traction_exceeds_the_friction_limit() {
 #[test]
 fn another_vehicle_changes_the_answers() {
     // 2000 kg, 1.0 m/s, 3 s (N = 2000·9.8/4 = 4900 N, a = 1/3 m/s²).
-    let inp = config(&[
-        "vehicle.mass_kg=2000",
-        "vehicle.max_speed_m_s=1.0",
-        "vehicle.accel_time_s=3",
-    ]);
+    let inp = config(|u, _| {
+        vehicle_mass(u, 2000.0);
+        u.vehicle.max_speed_m_s = 1.0;
+        u.vehicle.accel_time_s = 3.0;
+    });
     let data = DesignData::embedded().expect("data");
     let n = 2000.0 * 9.8 / 4.0;
     let a = 1.0 / 3.0;
@@ -291,7 +312,7 @@ fn another_vehicle_changes_the_answers() {
 #[test]
 fn invalid_inputs_are_errors_naming_the_key() {
     let data = DesignData::embedded().expect("data");
-    let mut inp = config(&[]);
+    let mut inp = config(|_, _| {});
     inp.vehicle.wheel_radius_m = 0.0;
     let e = run(
         Calc::Drive,
@@ -302,7 +323,7 @@ fn invalid_inputs_are_errors_naming_the_key() {
     )
     .expect_err("zero radius");
     assert!(e.to_string().contains("unit.wheel_radius_m"), "{e}");
-    let mut inp = config(&[]);
+    let mut inp = config(|_, _| {});
     inp.vehicle.mass_kg = -5.0;
     let e = run(
         Calc::Checks,
@@ -320,7 +341,7 @@ fn invalid_inputs_are_errors_naming_the_key() {
 
 #[test]
 fn physical_gearbox_hydraulic_cv_stepper_divider_by_hand() {
-    let inp = config(&[]);
+    let inp = config(|_, _| {});
     let data = DesignData::embedded().expect("data");
     let ext = External::default();
     let d = drive(&inp, Method::Physical).expect("drive");
@@ -362,7 +383,7 @@ fn physical_gearbox_hydraulic_cv_stepper_divider_by_hand() {
 
 #[test]
 fn orifice_damping_ratio_by_hand_and_the_sized_orifice() {
-    let inp = config(&[]);
+    let inp = config(|_, _| {});
     let data = DesignData::embedded().expect("data");
     let r = run(
         Calc::Orifice,
@@ -414,7 +435,7 @@ fn orifice_damping_ratio_by_hand_and_the_sized_orifice() {
 
 #[test]
 fn bearing_physical_case_includes_the_adverse_thrust_sign() {
-    let inp = config(&[]);
+    let inp = config(|_, _| {});
     let data = DesignData::embedded().expect("data");
     let r = run(
         Calc::Bearings,
@@ -438,7 +459,7 @@ fn the_library_holds_its_inputs_to_the_declared_ranges_and_the_units_values() {
     let data = DesignData::embedded().expect("data");
     let ext = External::default();
     // A design value outside its declaration, built in code (no loader involved).
-    let mut inp = config(&[]);
+    let mut inp = config(|_, _| {});
     inp.hydraulic.efficiency = 1.5;
     let e = run(Calc::Hydraulic, Method::Physical, &inp, &data, &ext).expect_err("e > 1");
     assert!(
@@ -448,7 +469,7 @@ fn the_library_holds_its_inputs_to_the_declared_ranges_and_the_units_values() {
         "{e}"
     );
     // A gearbox rating is named by its full key.
-    let mut inp = config(&[]);
+    let mut inp = config(|_, _| {});
     inp.gearbox.service_factor = 0.0;
     let e = run(Calc::Gearbox, Method::Physical, &inp, &data, &ext).expect_err("zero");
     assert!(
@@ -456,7 +477,7 @@ fn the_library_holds_its_inputs_to_the_declared_ranges_and_the_units_values() {
         "{e}"
     );
     // A shared value that is not the unit's: one truth, refused.
-    let mut inp = config(&[]);
+    let mut inp = config(|_, _| {});
     inp.gearbox.ratio = 25.0;
     let e = run(Calc::Gearbox, Method::Physical, &inp, &data, &ext).expect_err("two ratios");
     assert!(e.to_string().contains("DesignInputs::with_unit"), "{e}");
@@ -469,7 +490,7 @@ fn the_library_holds_its_inputs_to_the_declared_ranges_and_the_units_values() {
 
 #[test]
 fn every_shared_value_is_the_units_and_a_different_one_is_refused_by_its_key() {
-    let inp = config(&[]);
+    let inp = config(|_, _| {});
     inp.validate().expect("the default is consistent");
     type Field = fn(&mut DesignInputs) -> &mut f64;
     let shared: [(&str, Field); 5] = [

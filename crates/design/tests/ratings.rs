@@ -14,22 +14,34 @@ use sdu_design::drive::{MotionState, drive};
 use sdu_design::inputs::DesignInputs;
 use sdu_design::report::{CapacityBasis, DemandBasis};
 use sdu_design::{Calc, Check, DesignData, External, Method, Report, Status, run};
+use sdu_model::UnitParams;
 use std::f64::consts::PI;
 
-fn config(sets: &[&str]) -> DesignInputs {
-    let mut c = sdu_config::Config::thesis_default().expect("default config");
-    for s in sets {
-        c.set(s).unwrap_or_else(|e| panic!("--set {s}: {e}"));
-    }
-    c.design_inputs()
+/// A change of the thesis unit and of the design tools' own values.
+type Change = fn(&mut UnitParams, &mut DesignInputs);
+
+/// The design inputs of the thesis unit after `change` (to the unit's and the design tools'
+/// values; the rotation state's yaw limits are the design inputs' copies of the
+/// controller's), as the configuration builds them (`Config::design_inputs`).
+fn config(change: Change) -> DesignInputs {
+    let (mut u, mut d) = (UnitParams::THESIS, DesignInputs::THESIS);
+    change(&mut u, &mut d);
+    d.with_unit(&u)
 }
 
-fn checks(method: Method, sets: &[&str]) -> Report {
+/// A vehicle of `kg` and its quarter car (one truth: the configuration derives the one from
+/// the other).
+fn vehicle_mass(u: &mut UnitParams, kg: f64) {
+    u.vehicle.mass_kg = kg;
+    u.sprung_mass_kg = kg / 4.0;
+}
+
+fn checks(method: Method, change: Change) -> Report {
     let data = DesignData::embedded().expect("data");
     run(
         Calc::Checks,
         method,
-        &config(sets),
+        &config(change),
         &data,
         &External::default(),
     )
@@ -67,7 +79,7 @@ fn verdict(c: &Check, want: Status) {
 #[test]
 fn every_check_states_its_case_bases_and_source() {
     let data = DesignData::embedded().expect("data");
-    let inp = config(&[]);
+    let inp = config(|_, _| {});
     for method in [Method::Physical, Method::Thesis] {
         for calc in Calc::ALL {
             let Ok(r) = run(calc, method, &inp, &data, &External::default()) else {
@@ -88,7 +100,7 @@ fn every_check_states_its_case_bases_and_source() {
     }
     // The pot's travel against the strut's stroke and the nominal pot voltage against the
     // PLC's range passed by construction: gone.
-    let r = checks(Method::Physical, &[]);
+    let r = checks(Method::Physical, |_, _| {});
     assert!(r.check("pot.travel").is_none() && r.check("pot.plc_range_nominal").is_none());
 }
 
@@ -96,7 +108,7 @@ fn every_check_states_its_case_bases_and_source() {
 fn gearbox_torque_is_checked_only_where_its_rating_is_quoted() {
     // Thesis: 146.91 N·m at 2613 rpm input (below the 3000 rpm of the rating): FAIL; a
     // gearbox rated 150 N·m: PASS.
-    let t = checks(Method::Thesis, &[]);
+    let t = checks(Method::Thesis, |_, _| {});
     let c = check(&t, "gearbox.output_torque");
     verdict(c, Status::Fail);
     assert!(
@@ -108,10 +120,9 @@ fn gearbox_torque_is_checked_only_where_its_rating_is_quoted() {
         CapacityBasis::RatedAt("3000 rpm input (App. R)")
     );
     assert_eq!(c.demand_basis, DemandBasis::ShortTime(2.0));
-    let t = checks(
-        Method::Thesis,
-        &["drive.gearbox.rated_output_torque_n_m=150"],
-    );
+    let t = checks(Method::Thesis, |_, d| {
+        d.gearbox.rated_output_torque_n_m = 150.0;
+    });
     verdict(check(&t, "gearbox.output_torque"), Status::Pass);
     verdict(
         check(&t, "gearbox.output_torque_service_factor"),
@@ -119,7 +130,7 @@ fn gearbox_torque_is_checked_only_where_its_rating_is_quoted() {
     );
     // Physical: the diagonal runs the motor at √2·1.3/0.095 rad/s × 20 = 3696 rpm, where
     // the datasheet gives no rating: not checkable, naming the speed.
-    let p = checks(Method::Physical, &[]);
+    let p = checks(Method::Physical, |_, _| {});
     for key in [
         "gearbox.output_torque",
         "gearbox.output_torque_service_factor",
@@ -134,34 +145,32 @@ fn gearbox_torque_is_checked_only_where_its_rating_is_quoted() {
         );
     }
     // At 1.0 m/s the diagonal needs 2843 rpm: within the rating's speed, and checked.
-    let slow = checks(Method::Physical, &["vehicle.max_speed_m_s=1.0"]);
+    let slow = checks(Method::Physical, |u, _| {
+        u.vehicle.max_speed_m_s = 1.0;
+    });
     verdict(check(&slow, "gearbox.output_torque"), Status::Pass);
     verdict(check(&slow, "gearbox.rating_speed"), Status::Pass);
     verdict(check(&slow, "gearbox.thermal_power"), Status::Pass);
-    let weak = checks(
-        Method::Physical,
-        &[
-            "vehicle.max_speed_m_s=1.0",
-            "drive.gearbox.rated_output_torque_n_m=20",
-            "drive.gearbox.rating.thermal_power_w=50",
-        ],
-    );
+    let weak = checks(Method::Physical, |u, d| {
+        u.vehicle.max_speed_m_s = 1.0;
+        d.gearbox.rated_output_torque_n_m = 20.0;
+        d.gearbox.thermal_power_w = 50.0;
+    });
     verdict(check(&weak, "gearbox.output_torque"), Status::Fail);
     verdict(check(&weak, "gearbox.thermal_power"), Status::Fail);
 }
 
 #[test]
 fn the_motor_against_the_gearbox_selection_point_and_stall() {
-    let p = checks(Method::Physical, &[]);
+    let p = checks(Method::Physical, |_, _| {});
     // The highest tested torque, 14.2 N·m at 2135 rpm (Table Q.2), × 20 × 0.82.
     let c = check(&p, "gearbox.motor_peak_torque");
     verdict(c, Status::Fail);
     assert!(close(c.demand, 14.2 * 20.0 * 0.82, 1e-12), "{}", c.demand);
     assert!(c.case.contains("2135 rpm"), "{}", c.case);
-    let strong = checks(
-        Method::Physical,
-        &["drive.gearbox.rated_output_torque_n_m=250"],
-    );
+    let strong = checks(Method::Physical, |_, d| {
+        d.gearbox.rated_output_torque_n_m = 250.0;
+    });
     verdict(check(&strong, "gearbox.motor_peak_torque"), Status::Pass);
     // No stall torque in the motor's data; 1.1 kW is a selection point, not a rating.
     let c = check(&p, "gearbox.motor_stall_torque");
@@ -176,20 +185,24 @@ fn the_motor_against_the_gearbox_selection_point_and_stall() {
 fn the_motor_and_its_controller_at_the_demand_speed_and_over_the_duty_cycle() {
     let data = DesignData::embedded().expect("data");
     let tbl = &data.motor_table;
-    let p = checks(Method::Physical, &[]);
+    let p = checks(Method::Physical, |_, _| {});
     verdict(check(&p, "motor.torque_at_speed"), Status::Pass);
     verdict(check(&p, "motor.speed"), Status::Pass);
     // Accelerating in 0.3 s the diagonal needs more motor torque than the motor gives at
     // 3696 rpm.
     let c = check(
-        &checks(Method::Physical, &["vehicle.accel_time_s=0.3"]),
+        &checks(Method::Physical, |u, _| {
+            u.vehicle.accel_time_s = 0.3;
+        }),
         "motor.torque_at_speed",
     )
     .clone();
     verdict(&c, Status::Fail);
     assert!(c.case.starts_with("diagonal_accelerating"), "{}", c.case);
     // At 2 m/s the diagonal needs 5686 rpm: beyond the motor's 4757 rpm.
-    let fast = checks(Method::Physical, &["vehicle.max_speed_m_s=2.0"]);
+    let fast = checks(Method::Physical, |u, _| {
+        u.vehicle.max_speed_m_s = 2.0;
+    });
     let c = check(&fast, "motor.speed");
     verdict(c, Status::Fail);
     assert!(close(
@@ -201,7 +214,7 @@ fn the_motor_and_its_controller_at_the_demand_speed_and_over_the_duty_cycle() {
     // diagonal's 2.55 N·m and 3696 rpm, (T·ω + losses at that torque)/48 V.
     let c = check(&p, "controller.peak_current");
     verdict(c, Status::Pass);
-    let inp = config(&[]);
+    let inp = config(|_, _| {});
     let d = drive(&inp, Method::Physical).expect("drive");
     let w = d.state(MotionState::DiagonalAccelerating).wheels[1];
     let t = w.motor_torque_n_m;
@@ -221,12 +234,14 @@ fn the_motor_and_its_controller_at_the_demand_speed_and_over_the_duty_cycle() {
     let want = (t * n * 2.0 * PI / 60.0 + loss) / 48.0;
     assert!(close(c.demand, want, 1e-9), "{} vs {want}", c.demand);
     // Far below the thesis method's 88 A of the full-throttle table at that torque.
-    let th = checks(Method::Thesis, &[]);
+    let th = checks(Method::Thesis, |_, _| {});
     let c = check(&th, "controller.peak_current");
     verdict(c, Status::Pass);
     assert!(c.demand < 70.0 && c.demand > 55.0, "{}", c.demand);
     // A short-time demand above the continuous 70 A has no short-time rating to meet.
-    let hard = checks(Method::Physical, &["vehicle.accel_time_s=0.4"]);
+    let hard = checks(Method::Physical, |u, _| {
+        u.vehicle.accel_time_s = 0.4;
+    });
     let c = check(&hard, "controller.peak_current");
     verdict(c, Status::NotCheckable);
     assert!(c.demand > 70.0 && c.note.as_ref().is_some_and(|n| n.contains("short-time")));
@@ -234,10 +249,9 @@ fn the_motor_and_its_controller_at_the_demand_speed_and_over_the_duty_cycle() {
     let c = check(&p, "controller.current");
     verdict(c, Status::Pass);
     assert_eq!(c.demand_basis, DemandBasis::Continuous);
-    let small = checks(
-        Method::Physical,
-        &["drive.controller.rating.rated_current_a=5"],
-    );
+    let small = checks(Method::Physical, |_, d| {
+        d.motor.controller_rated_current_a = 5.0;
+    });
     verdict(check(&small, "controller.current"), Status::Fail);
 }
 
@@ -257,32 +271,26 @@ const BOTH_WAYS: [&str; 10] = [
 
 #[test]
 fn bearings_valves_stepper_pot_and_slip_each_pass_and_fail() {
-    let p = checks(Method::Physical, &[]);
+    let p = checks(Method::Physical, |_, _| {});
     for key in BOTH_WAYS {
         verdict(check(&p, key), Status::Pass);
     }
     verdict(check(&p, "pot.plc_range_worst_case"), Status::Fail);
-    let exact = checks(
-        Method::Physical,
-        &[
-            "design.divider.supply_tolerance_pct=0",
-            "design.divider.resistor_tolerance_pct=0",
-            "design.divider.sensor_resistance_tolerance_pct=0",
-        ],
-    );
+    let exact = checks(Method::Physical, |_, d| {
+        d.divider.supply_tolerance_pct = 0.0;
+        d.divider.resistor_tolerance_pct = 0.0;
+        d.divider.sensor_resistance_tolerance_pct = 0.0;
+    });
     verdict(check(&exact, "pot.plc_range_worst_case"), Status::Pass);
-    let bad = checks(
-        Method::Physical,
-        &[
-            "bearings.radial.static_rating_n=500",
-            "bearings.thrust.static_rating_n=1000",
-            "bearings.thrust.dynamic_rating_n=1000",
-            "valve.max_pressure_gauge_pa=1e5",
-            "stepper.holding_torque_n_m=0.01",
-            "design.divider.pot_rated_dissipation_w=0.01",
-            "unit.static_friction=0.2",
-        ],
-    );
+    let bad = checks(Method::Physical, |u, d| {
+        d.bearings.radial.static_rating_n = 500.0;
+        d.bearings.thrust.static_rating_n = 1000.0;
+        d.bearings.thrust.dynamic_rating_n = 1000.0;
+        u.pneumatics.valve_max_pressure_gauge_pa = 1e5;
+        u.plunger.holding_torque_n_m = 0.01;
+        d.divider.pot_rated_dissipation_w = 0.01;
+        u.wheel.static_friction = 0.2;
+    });
     for key in BOTH_WAYS {
         verdict(check(&bad, key), Status::Fail);
     }
@@ -290,7 +298,7 @@ fn bearings_valves_stepper_pot_and_slip_each_pass_and_fail() {
 
 #[test]
 fn slip_is_limited_by_the_least_loaded_driven_wheel() {
-    let p = checks(Method::Physical, &[]);
+    let p = checks(Method::Physical, |_, _| {});
     let c = check(&p, "drive.slip");
     // The diagonal, accelerating: FR and RL each carry (μr·m·g + m·a)/2 = 619 N along the
     // roller axis; the lighter of them has μs·N = 1688.2 N: +172.7 %.
@@ -298,7 +306,7 @@ fn slip_is_limited_by_the_least_loaded_driven_wheel() {
     let m = c.margin_pct.expect("margin");
     assert!((m - 172.7).abs() < 0.05, "{m}");
     assert!(c.case.starts_with("diagonal_accelerating"), "{}", c.case);
-    let inp = config(&[]);
+    let inp = config(|_, _| {});
     let d = drive(&inp, Method::Physical).expect("drive");
     let s = d.state(MotionState::DiagonalAccelerating);
     let lightest = [1, 2]
@@ -310,7 +318,7 @@ fn slip_is_limited_by_the_least_loaded_driven_wheel() {
 
 #[test]
 fn bearing_b_axial_checks_take_the_largest_axial_load() {
-    let p = checks(Method::Physical, &[]);
+    let p = checks(Method::Physical, |_, _| {});
     // 619 N along the roller axis, its axial half 619/√2 = 437.7 N (diagonal,
     // accelerating), not the axial load of the case with the largest P0.
     for key in ["bearings.b.axial", "bearings.b.axial_locking"] {
@@ -322,13 +330,13 @@ fn bearing_b_axial_checks_take_the_largest_axial_load() {
 
 #[test]
 fn rotor_and_gearbox_inertia_add_about_8_5_percent_when_accelerating_straight() {
-    let with = drive(&config(&[]), Method::Physical).expect("drive");
+    let with = drive(&config(|_, _| {}), Method::Physical).expect("drive");
     let without = drive(
-        &config(&[
-            "unit.wheel_inertia_kg_m2=0",
-            "drive.motor.rotor_inertia_kg_m2=0",
-            "drive.gearbox.inertia_kg_m2=0",
-        ]),
+        &config(|u, _| {
+            u.wheel.inertia_kg_m2 = 0.0;
+            u.drive.motor_rotor_inertia_kg_m2 = 0.0;
+            u.drive.gearbox_inertia_kg_m2 = 0.0;
+        }),
         Method::Physical,
     )
     .expect("drive");
@@ -351,7 +359,7 @@ fn rotor_and_gearbox_inertia_add_about_8_5_percent_when_accelerating_straight() 
 
 #[test]
 fn the_rotation_state_turns_at_the_controllers_limits() {
-    let inp = config(&[]);
+    let inp = config(|_, _| {});
     let d = drive(&inp, Method::Physical).expect("drive");
     let r = d.state(MotionState::RotationAccelerating);
     // a + b = (1.2 + 0.8)/2 = 1 m: each wheel at 1 m × 1 rad/s / 0.095 m.
@@ -368,7 +376,9 @@ fn the_rotation_state_turns_at_the_controllers_limits() {
     assert_eq!(r.duration_s, Some(1.0 / 0.65));
     // The controller's limit moves the state.
     let slow = drive(
-        &config(&["control.limits.max_yaw_rate_rad_s=0.5"]),
+        &config(|_, d| {
+            d.vehicle.yaw_rate_rad_s = 0.5;
+        }),
         Method::Physical,
     )
     .expect("drive");
@@ -381,23 +391,29 @@ fn the_rotation_state_turns_at_the_controllers_limits() {
 #[test]
 fn governing_cases_match_a_brute_force_enumeration() {
     let data = DesignData::embedded().expect("data");
-    let vehicles: [&[&str]; 5] = [
-        &[],
-        &["vehicle.cg_height_m=0.9", "vehicle.track_m=0.5"],
-        &["vehicle.wheelbase_m=0.6", "vehicle.accel_time_s=1"],
-        &[
-            "vehicle.mass_kg=1800",
-            "vehicle.max_speed_m_s=0.8",
-            "control.limits.yaw_accel_rad_s2=3",
-        ],
-        &[
-            "vehicle.cg_height_m=0.05",
-            "vehicle.track_m=1.6",
-            "design.drive.roller_rolling_friction=0.3",
-        ],
+    let vehicles: [Change; 5] = [
+        |_, _| {},
+        |u, _| {
+            u.vehicle.cg_height_m = 0.9;
+            u.vehicle.track_m = 0.5;
+        },
+        |u, _| {
+            u.vehicle.wheelbase_m = 0.6;
+            u.vehicle.accel_time_s = 1.0;
+        },
+        |u, d| {
+            vehicle_mass(u, 1800.0);
+            u.vehicle.max_speed_m_s = 0.8;
+            d.vehicle.yaw_accel_rad_s2 = 3.0;
+        },
+        |u, d| {
+            u.vehicle.cg_height_m = 0.05;
+            u.vehicle.track_m = 1.6;
+            d.vehicle.roller_rolling_friction = 0.3;
+        },
     ];
-    for sets in vehicles {
-        let inp = config(sets);
+    for (i, change) in vehicles.into_iter().enumerate() {
+        let inp = config(change);
         let d = drive(&inp, Method::Physical).expect("drive");
         // Every motion and phase is among the cases.
         for (state, dir) in [
@@ -455,7 +471,7 @@ fn governing_cases_match_a_brute_force_enumeration() {
         let slip = check(&r, "drive.slip");
         assert!(
             close(slip.capacity / slip.demand, min_slip, 1e-12),
-            "{sets:?}"
+            "vehicle {i}"
         );
         assert!(close(
             check(&r, "gearbox.output_torque").demand,
@@ -464,15 +480,15 @@ fn governing_cases_match_a_brute_force_enumeration() {
         ));
         assert!(
             close(check(&r, "bearings.a.static").demand, max_a, 1e-12),
-            "{sets:?}"
+            "vehicle {i}"
         );
         assert!(
             close(check(&r, "bearings.b.static").demand, max_b, 1e-12),
-            "{sets:?}"
+            "vehicle {i}"
         );
         assert!(
             close(check(&r, "bearings.b.axial").demand, max_axial, 1e-12),
-            "{sets:?}"
+            "vehicle {i}"
         );
     }
 }

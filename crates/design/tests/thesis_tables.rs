@@ -7,9 +7,10 @@
 
 use sdu_design::{Calc, DesignData, DesignInputs, External, Method, Report, run};
 
+/// The thesis unit's design inputs (the declared defaults, as the embedded configuration
+/// gives them).
 fn inputs() -> DesignInputs {
-    let c = sdu_config::Config::thesis_default().expect("default config");
-    c.design_inputs()
+    DesignInputs::THESIS.with_unit(&sdu_model::UnitParams::THESIS)
 }
 
 fn report(calc: Calc) -> Report {

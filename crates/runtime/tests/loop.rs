@@ -8,11 +8,8 @@ use sdu_runtime::{CommandScript, Ended, Frame, Runtime, SteppedClock, VehicleIo}
 use std::time::Duration;
 
 fn controller() -> sdu_control::vehicle::VehicleController {
-    let setup = sdu_config::Config::thesis_default()
-        .expect("default")
-        .sil_setup(1)
-        .expect("setup");
-    sdu_control::vehicle::VehicleController::new(setup.control).expect("controller")
+    sdu_control::vehicle::VehicleController::new(sdu_control::VehicleParams::THESIS)
+        .expect("controller")
 }
 
 /// An I/O that records writes and reads at rest.

@@ -15,10 +15,10 @@ use sdu_sim::iso8608::RoughnessClass;
 use sdu_sim::vehicle::{Floor, FloorFeature, InitialConditions, Suspension, VehicleTwinParams};
 
 fn setup() -> SilSetup {
-    let c = sdu_config::Config::thesis_default().expect("embedded default");
-    let unit = *c.unit();
-    let control = c.to_control().expect("controller parameters");
-    SilSetup::new(VehicleTwinParams::thesis_default(&unit), control)
+    SilSetup::new(
+        VehicleTwinParams::thesis_default(&sdu_model::UnitParams::THESIS),
+        sdu_control::VehicleParams::THESIS,
+    )
 }
 
 fn script() -> Vec<Scheduled> {

@@ -72,6 +72,22 @@ impl SilSetup {
 }
 
 impl SilSetup {
+    /// The thesis unit's setup of a run with noise seed `seed`, from the declared defaults
+    /// ([`SilSetup::from_params`] of the `THESIS` constants): what the embedded
+    /// configuration gives (`sdu_config::Config::sil_setup`, a test there).
+    pub fn thesis(seed: u64) -> Self {
+        Self::from_params(
+            &UnitParams::THESIS,
+            sdu_control::VehicleParams::THESIS,
+            &SilParams::THESIS,
+            &PlantParams::THESIS,
+            sdu_design::inputs::DesignInputs::THESIS
+                .divider
+                .plc_input_max_v,
+            seed,
+        )
+    }
+
     /// A run's setup: the twin from the unit's parameters, the controller as given, the
     /// sensors from the unit's hardware (`pot.*`) and `plant`, the world from `sil`.
     /// `adc_full_scale_v` is the PLC input span (the pot divider's design value); the

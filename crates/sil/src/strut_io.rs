@@ -170,8 +170,7 @@ mod tests {
     use super::*;
 
     fn thesis_unit() -> UnitParams {
-        let c = sdu_config::Config::thesis_default().expect("embedded default");
-        *c.unit()
+        UnitParams::THESIS
     }
 
     fn pulses(n: u16, closing: bool) -> UnitOutputs {

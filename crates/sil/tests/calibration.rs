@@ -7,25 +7,30 @@
 //! switched off so the relation is exact but for the levelling's settle band.
 
 use sdu_control::drive::Twist;
-use sdu_sil::{Action, Rig, Scheduled};
+use sdu_model::UnitParams;
+use sdu_sil::{Action, PlantParams, Rig, Scheduled, SilParams, SilSetup};
 use sdu_sim::vehicle::{Floor, InitialConditions, Suspension};
 
 /// (true absolute stroke, believed stroke) per corner after a 400 kg payload has been
-/// levelled out, with `sets` on top of an ideal-sensor configuration.
-fn levelled(sets: &[&str]) -> [(f64, f64); 4] {
-    let mut c = sdu_config::Config::thesis_default().expect("embedded default");
-    for s in [
-        "pot.linearity_pct=0",
-        "sil.pot.noise_v=0",
-        "sil.accel.noise_v=0",
-        "sil.adc.bits=0",
-    ]
-    .iter()
-    .chain(sets)
-    {
-        c.set(s).unwrap_or_else(|e| panic!("{s}: {e}"));
-    }
-    let mut setup = c.sil_setup(1).expect("setup");
+/// levelled out, with `change` of the thesis unit on top of ideal sensors.
+fn levelled(change: fn(&mut UnitParams)) -> [(f64, f64); 4] {
+    let mut unit = UnitParams::THESIS;
+    unit.pot.linearity_pct = 0.0;
+    change(&mut unit);
+    let mut sil = SilParams::THESIS;
+    sil.pot.noise_v = 0.0;
+    sil.accel.noise_v = 0.0;
+    sil.adc.bits = 0;
+    let mut setup = SilSetup::from_params(
+        &unit,
+        sdu_control::VehicleParams::THESIS,
+        &sil,
+        &PlantParams::THESIS,
+        sdu_design::inputs::DesignInputs::THESIS
+            .divider
+            .plc_input_max_v,
+        1,
+    );
     setup.twin.unit.vehicle.mass_kg -= 400.0;
     let target_m = setup.control.units[0].levelling.target_stroke_m;
     let floor = Floor::flat();
@@ -58,9 +63,9 @@ fn levelled(sets: &[&str]) -> [(f64, f64); 4] {
 
 #[test]
 fn a_three_percent_pot_gain_error_moves_the_levelled_ride_height_as_predicted() {
-    let calibrated = levelled(&[]);
+    let calibrated = levelled(|_| {});
     // The pot as built has 3 % more travel per volt than the controller believes.
-    let miscalibrated = levelled(&["pot.travel_m=0.0515"]);
+    let miscalibrated = levelled(|u| u.pot.travel_m = 0.0515);
     for (i, (&(t_cal, b_cal), &(t_mis, b_mis))) in calibrated.iter().zip(&miscalibrated).enumerate()
     {
         // Calibrated: belief is truth.

@@ -13,10 +13,7 @@ use sdu_sim::vehicle::{Floor, InitialConditions, Suspension};
 use std::time::Duration;
 
 fn setup() -> SilSetup {
-    sdu_config::Config::thesis_default()
-        .expect("default")
-        .sil_setup(1)
-        .expect("setup")
+    SilSetup::thesis(1)
 }
 
 /// The plant as the loop's I/O, with the reads in `lost` (of the clock's time) lost and

@@ -5,18 +5,17 @@ use sdu_sil::SilSetup;
 use sdu_sil::scenario::Ratings;
 use sdu_sim::vehicle::VehicleTwinParams;
 
-/// The embedded default configuration as a SIL setup.
+/// The thesis unit (the declared defaults) as a SIL setup.
 pub fn setup() -> SilSetup {
-    let c = sdu_config::Config::thesis_default().expect("embedded default loads");
-    let unit = *c.unit();
     SilSetup::new(
-        VehicleTwinParams::thesis_default(&unit),
+        VehicleTwinParams::thesis_default(&sdu_model::UnitParams::THESIS),
         sdu_control::vehicle::VehicleParams::THESIS,
     )
 }
 
-/// The design ratings of the embedded default.
+/// The design ratings of the thesis unit.
 pub fn ratings() -> Ratings {
-    let c = sdu_config::Config::thesis_default().expect("embedded default loads");
-    Ratings::from_design(&c.design_inputs())
+    Ratings::from_design(
+        &sdu_design::inputs::DesignInputs::THESIS.with_unit(&sdu_model::UnitParams::THESIS),
+    )
 }
