@@ -1,0 +1,11 @@
+use sdu_params::Params;
+
+/// A strut.
+#[derive(Params)]
+struct Strut {
+    /// Stroke.
+    #[param(unit = "m", range = "(0, 1]", source = "assumed")]
+    stroke_m: f64,
+}
+
+fn main() {}
