@@ -686,7 +686,7 @@ fn the_sprung_mass_and_the_vehicle_mass_are_one_quantity() {
         s.twin.unit.vehicle.mass_kg, 720.0,
         "sdu sil runs the lighter vehicle"
     );
-    assert_eq!(c.design_inputs().vehicle.mass_kg, 720.0);
+    assert_eq!(c.design_inputs().unit.vehicle.mass_kg, 720.0);
     // Set the vehicle's mass: the quarter car follows.
     let c = with(&["vehicle.mass_kg=800"]);
     assert_eq!(c.number("unit.sprung_mass_kg"), Some(200.0));
@@ -746,12 +746,12 @@ fn the_wheel_radius_and_the_gear_ratio_have_one_truth_for_twin_and_controller() 
     let s = c.sil_setup(1).expect("setup");
     assert_eq!(p.geometry.wheel_radius_m, 0.1);
     assert_eq!(s.twin.unit.wheel.radius_m, 0.1);
-    assert_eq!(c.design_inputs().vehicle.wheel_radius_m, 0.1);
+    assert_eq!(c.design_inputs().unit.wheel.radius_m, 0.1);
     for u in &p.units {
         assert_eq!(u.hall.gear_ratio, 15.0);
     }
     assert_eq!(s.twin.drive().gearbox.ratio, 15.0);
-    assert_eq!(c.design_inputs().gearbox.ratio, 15.0);
+    assert_eq!(c.design_inputs().unit.drive.gearbox_ratio, 15.0);
     // The controller's wheel-speed limit may not exceed the gearbox's rated speed.
     let e = default()
         .set("drive.gearbox.ratio=25")

@@ -191,7 +191,7 @@ pub fn case_key(st: &drive::StateResult) -> &'static str {
 pub fn bearings(inp: &DesignInputs, method: Method) -> Result<BearingResult, DesignError> {
     let g = &inp.bearings;
     inp.validate()?;
-    let rad = inp.vehicle.wheel_radius_m;
+    let rad = inp.unit.wheel.radius_m;
     let (d, l) = (g.wheel_plane_from_a_m, g.spacing_m);
     let dr = drive::drive(inp, method)?;
     let sc = dr.state(MotionState::StraightConstant);
@@ -282,7 +282,7 @@ pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError>
     r.push(
         "geometry.contact_offset",
         "contact point below the axle (wheel radius) rad",
-        inp.vehicle.wheel_radius_m,
+        inp.unit.wheel.radius_m,
         "m",
         3,
         "App. P",

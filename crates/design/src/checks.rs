@@ -107,11 +107,11 @@ pub fn report(
         method,
         "Component ratings against the demands (the checks the thesis missed)",
     );
-    let eta = gb.efficiency;
-    let i = gb.ratio;
+    let eta = inp.unit.drive.gearbox_efficiency;
+    let i = inp.unit.drive.gearbox_ratio;
     let tbl = &data.motor_table;
     let motor = tbl.designation.as_str();
-    let volts = inp.motor.voltage_v;
+    let volts = inp.unit.drive.motor_voltage_v;
     let rating_rpm = gb.input_speed_rpm;
     let rated_at = CapacityBasis::RatedAt("3000 rpm input (App. R)");
     let above = |rpm: f64| {
@@ -436,7 +436,7 @@ pub fn report(
     let bcase = |g: &bearings::Governing| format!("{} ({})", g.case, g.wheel.to_uppercase());
     let short = |case: &str| {
         if case.contains("accelerating") {
-            DemandBasis::ShortTime(inp.vehicle.accel_time_s)
+            DemandBasis::ShortTime(inp.unit.vehicle.accel_time_s)
         } else {
             DemandBasis::Peak
         }

@@ -155,7 +155,7 @@ pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError>
         r.push(
             "full_scale_error_max",
             "stroke error at full travel from the nominal calibration (worst case high)",
-            (x.v_out_max_v / d.plc_input_max_v - 1.0) * d.pot_travel_m * 1e3,
+            (x.v_out_max_v / d.plc_input_max_v - 1.0) * inp.unit.pot.travel_m * 1e3,
             "mm",
             2,
             "eq. 7.2",

@@ -36,10 +36,10 @@
 //! - Per-wheel friction limit `μ_s·N`; a traction demand above it is flagged as wheel slip
 //!   (a failed check).
 
-use crate::inputs::VehicleInputs;
 use crate::report::{CapacityBasis, Check, DemandBasis, Report};
 use crate::{DesignError, DesignInputs, Method};
 use core::f64::consts::{FRAC_1_SQRT_2, PI};
+use sdu_model::UnitParams;
 
 /// Wheel names in the order FL, FR, RL, RR.
 pub const WHEELS: [&str; 4] = ["fl", "fr", "rl", "rr"];
@@ -270,10 +270,10 @@ pub fn rpm_of(v_m_s: f64, r_m: f64) -> f64 {
 
 /// Per-wheel normal forces with load transfer for a vehicle acceleration `(a_x, a_y)`
 /// (x forward, y left), FL, FR, RL, RR. They sum to `m·g` exactly in real arithmetic.
-pub fn normal_forces(v: &VehicleInputs, a_x: f64, a_y: f64) -> [f64; 4] {
-    let base = v.mass_kg * v.gravity_m_s2 / 4.0;
-    let dx = v.mass_kg * a_x * v.cg_height_m / (2.0 * v.wheelbase_m);
-    let dy = v.mass_kg * a_y * v.cg_height_m / (2.0 * v.track_m);
+pub fn normal_forces(u: &UnitParams, a_x: f64, a_y: f64) -> [f64; 4] {
+    let base = u.vehicle.mass_kg * u.gravity_m_s2 / 4.0;
+    let dx = u.vehicle.mass_kg * a_x * u.vehicle.cg_height_m / (2.0 * u.vehicle.wheelbase_m);
+    let dy = u.vehicle.mass_kg * a_y * u.vehicle.cg_height_m / (2.0 * u.vehicle.track_m);
     [
         base - dx - dy, // FL: front unloads forward, left unloads leftward
         base - dx + dy, // FR
@@ -286,19 +286,24 @@ pub fn normal_forces(v: &VehicleInputs, a_x: f64, a_y: f64) -> [f64; 4] {
 pub fn drive(inp: &DesignInputs, method: Method) -> Result<DriveResult, DesignError> {
     inp.validate()?;
     Ok(match method {
-        Method::Thesis => thesis(&inp.vehicle, inp.gearbox.ratio * inp.gearbox.efficiency),
+        Method::Thesis => thesis(
+            inp,
+            inp.unit.drive.gearbox_ratio * inp.unit.drive.gearbox_efficiency,
+        ),
         Method::Physical => physical(inp),
     })
 }
 
-fn duration(v: &VehicleInputs, s: MotionState) -> Option<f64> {
+fn duration(v: &DesignInputs, s: MotionState) -> Option<f64> {
     match s {
         MotionState::StraightConstant | MotionState::RotationConstant => None,
         MotionState::StraightAccelerating | MotionState::DiagonalAccelerating => {
-            Some(v.accel_time_s)
+            Some(v.unit.vehicle.accel_time_s)
         }
-        MotionState::DiagonalConstant => Some(v.diagonal_constant_duration_s),
-        MotionState::RotationAccelerating => Some(v.yaw_rate_rad_s / v.yaw_accel_rad_s2),
+        MotionState::DiagonalConstant => Some(v.vehicle.diagonal_constant_duration_s),
+        MotionState::RotationAccelerating => {
+            Some(v.vehicle.yaw_rate_rad_s / v.vehicle.yaw_accel_rad_s2)
+        }
     }
 }
 
@@ -317,8 +322,8 @@ impl Train {
     fn of(inp: &DesignInputs) -> Self {
         let d = &inp.unit.drive;
         Self {
-            ratio: inp.gearbox.ratio,
-            efficiency: inp.gearbox.efficiency,
+            ratio: inp.unit.drive.gearbox_ratio,
+            efficiency: inp.unit.drive.gearbox_efficiency,
             wheel_j: inp.unit.wheel.inertia_kg_m2,
             motor_j: d.motor_rotor_inertia_kg_m2 + d.gearbox_inertia_kg_m2,
         }
@@ -333,24 +338,24 @@ impl Train {
     }
 }
 
-fn thesis(v: &VehicleInputs, i_eta: f64) -> DriveResult {
-    let n = v.mass_kg * v.gravity_m_s2 / 4.0;
-    let ff = v.rolling_friction * n;
-    let fsr = v.static_friction * n;
-    let fma = v.mass_kg * v.max_speed_m_s / v.accel_time_s;
-    let rpm = rpm_of(v.max_speed_m_s, v.wheel_radius_m);
-    let limit = v.static_friction * n;
+fn thesis(v: &DesignInputs, i_eta: f64) -> DriveResult {
+    let n = v.unit.vehicle.mass_kg * v.unit.gravity_m_s2 / 4.0;
+    let ff = v.unit.wheel.rolling_friction * n;
+    let fsr = v.unit.wheel.static_friction * n;
+    let fma = v.unit.vehicle.mass_kg * v.unit.vehicle.max_speed_m_s / v.unit.vehicle.accel_time_s;
+    let rpm = rpm_of(v.unit.vehicle.max_speed_m_s, v.unit.wheel.radius_m);
+    let limit = v.unit.wheel.static_friction * n;
     let states = MotionState::THESIS.map(|s| {
         let inertia = if s.accelerating() { fma } else { 0.0 };
         // Force of one driven wheel in its driving direction and the torque.
         let (f_wheel, torque) = if s.diagonal() {
             let f_wheel = (2.0 * fsr + 2.0 * ff + inertia) / 2.0;
-            (f_wheel, f_wheel * FRAC_1_SQRT_2 * v.wheel_radius_m)
+            (f_wheel, f_wheel * FRAC_1_SQRT_2 * v.unit.wheel.radius_m)
         } else {
             let f_wheel = (4.0 * ff + inertia) / 4.0;
-            (f_wheel, f_wheel * v.wheel_radius_m)
+            (f_wheel, f_wheel * v.unit.wheel.radius_m)
         };
-        let horizontal = torque / v.wheel_radius_m * FRAC_1_SQRT_2;
+        let horizontal = torque / v.unit.wheel.radius_m * FRAC_1_SQRT_2;
         let mut wheels = [WheelLoad::default(); 4];
         for (i, w) in wheels.iter_mut().enumerate() {
             let driving = !s.diagonal() || i == 1 || i == 2;
@@ -389,10 +394,10 @@ fn thesis(v: &VehicleInputs, i_eta: f64) -> DriveResult {
 }
 
 fn physical(inp: &DesignInputs) -> DriveResult {
-    let v = &inp.vehicle;
+    let v = inp;
     let train = Train::of(inp);
-    let a = v.max_speed_m_s / v.accel_time_s;
-    let moving = v.max_speed_m_s > 0.0;
+    let a = v.unit.vehicle.max_speed_m_s / v.unit.vehicle.accel_time_s;
+    let moving = v.unit.vehicle.max_speed_m_s > 0.0;
     let mut states = Vec::with_capacity(6);
     let mut cases = Vec::with_capacity(8);
     for s in MotionState::ALL {
@@ -403,7 +408,7 @@ fn physical(inp: &DesignInputs) -> DriveResult {
             cases.push(d);
         } else if s.rotation() {
             let yaw_acc = if s.accelerating() {
-                v.yaw_accel_rad_s2
+                v.vehicle.yaw_accel_rad_s2
             } else {
                 0.0
             };
@@ -454,7 +459,7 @@ fn report_wheel(wheels: &[WheelLoad; 4]) -> usize {
 }
 
 fn finish(
-    v: &VehicleInputs,
+    v: &DesignInputs,
     s: MotionState,
     direction: &'static str,
     rpm: f64,
@@ -480,14 +485,14 @@ fn finish(
 /// A driven wheel whose contact carries `in_plane` [N] in the wheel plane (and as much
 /// along the axle: 45° rollers) while spinning up at `alpha`.
 fn driven(
-    v: &VehicleInputs,
+    v: &DesignInputs,
     train: &Train,
     n: f64,
     in_plane: f64,
     alpha: f64,
     rpm: f64,
 ) -> WheelLoad {
-    let (torque, motor) = train.torques(in_plane * v.wheel_radius_m, alpha);
+    let (torque, motor) = train.torques(in_plane * v.unit.wheel.radius_m, alpha);
     WheelLoad {
         normal_n: n,
         driving: true,
@@ -497,12 +502,12 @@ fn driven(
         drive_force_n: in_plane,
         thrust_n: in_plane, // tan 45° = 1
         traction_n: in_plane / FRAC_1_SQRT_2,
-        friction_limit_n: v.static_friction * n,
+        friction_limit_n: v.unit.wheel.static_friction * n,
     }
 }
 
 fn straight_state(
-    v: &VehicleInputs,
+    v: &DesignInputs,
     train: &Train,
     s: MotionState,
     acc: f64,
@@ -510,18 +515,21 @@ fn straight_state(
     lateral: bool,
 ) -> StateResult {
     let (ax, ay) = if lateral { (0.0, acc) } else { (acc, 0.0) };
-    let normals = normal_forces(v, ax, ay);
+    let normals = normal_forces(&v.unit, ax, ay);
     let rolling: f64 = if moving {
-        normals.iter().map(|n| v.rolling_friction * n).sum()
+        normals
+            .iter()
+            .map(|n| v.unit.wheel.rolling_friction * n)
+            .sum()
     } else {
         0.0
     };
     // Each wheel's share of the force along the motion, equal for identical motors.
     // 45° rollers: in-plane component = share (forward) or share·cot 45° (lateral) — equal.
-    let in_plane = (rolling + v.mass_kg * acc) / 4.0;
+    let in_plane = (rolling + v.unit.vehicle.mass_kg * acc) / 4.0;
     // Forward and lateral alike, the wheels turn at v/r.
-    let rpm = rpm_of(v.max_speed_m_s, v.wheel_radius_m);
-    let alpha = acc / v.wheel_radius_m;
+    let rpm = rpm_of(v.unit.vehicle.max_speed_m_s, v.unit.wheel.radius_m);
+    let alpha = acc / v.unit.wheel.radius_m;
     let wheels = normals.map(|n| driven(v, train, n, in_plane, alpha, rpm));
     finish(
         v,
@@ -533,14 +541,14 @@ fn straight_state(
 }
 
 fn diagonal_state(
-    v: &VehicleInputs,
+    v: &DesignInputs,
     train: &Train,
     s: MotionState,
     acc: f64,
     moving: bool,
 ) -> StateResult {
     let ad = acc * FRAC_1_SQRT_2;
-    let normals = normal_forces(v, ad, ad);
+    let normals = normal_forces(&v.unit, ad, ad);
     // FR and RL drive; FL and RR stand still and their rollers carry the motion alone,
     // so they resist with the rollers' rolling coefficient.
     let driving = |i: usize| i == 1 || i == 2;
@@ -548,18 +556,21 @@ fn diagonal_state(
         if !moving {
             0.0
         } else if driving(i) {
-            v.rolling_friction
+            v.unit.wheel.rolling_friction
         } else {
-            v.roller_rolling_friction
+            v.vehicle.roller_rolling_friction
         }
     };
     let rolling: f64 = (0..4).map(|i| mu(i) * normals[i]).sum();
     // The driven wheels' roller axes lie along the motion, so each carries half of the
     // total resistance plus inertia as a roller-axis force.
-    let f = (rolling + v.mass_kg * acc) / 2.0;
+    let f = (rolling + v.unit.vehicle.mass_kg * acc) / 2.0;
     // v_x = v_y = v/√2 -> driven wheels at (v_x + v_y)/r = √2·v/r.
-    let rpm = rpm_of(v.max_speed_m_s * 2.0f64.sqrt(), v.wheel_radius_m);
-    let alpha = acc * 2.0f64.sqrt() / v.wheel_radius_m;
+    let rpm = rpm_of(
+        v.unit.vehicle.max_speed_m_s * 2.0f64.sqrt(),
+        v.unit.wheel.radius_m,
+    );
+    let alpha = acc * 2.0f64.sqrt() / v.unit.wheel.radius_m;
     let wheels: [WheelLoad; 4] = core::array::from_fn(|i| {
         let n = normals[i];
         if driving(i) {
@@ -568,7 +579,7 @@ fn diagonal_state(
             // The rollers' rolling resistance along the motion, split into the shaft's two
             // directions; its in-plane half would turn the wheel: the motor holds it.
             let rr = mu(i) * n;
-            let hold = rr * FRAC_1_SQRT_2 * v.wheel_radius_m;
+            let hold = rr * FRAC_1_SQRT_2 * v.unit.wheel.radius_m;
             WheelLoad {
                 normal_n: n,
                 driving: false,
@@ -580,7 +591,7 @@ fn diagonal_state(
                 drive_force_n: rr * FRAC_1_SQRT_2,
                 thrust_n: rr * FRAC_1_SQRT_2,
                 traction_n: rr,
-                friction_limit_n: v.static_friction * n,
+                friction_limit_n: v.unit.wheel.static_friction * n,
             }
         }
     });
@@ -593,20 +604,27 @@ fn diagonal_state(
 /// moment `F·(a + b)`, so `4·F·(a + b) = J_z·ψ̈ + Σ μr·N·√(a² + b²)` (rolling resistance
 /// against each hub's motion, tangential at `√(a² + b²)`).
 fn rotation_state(inp: &DesignInputs, train: &Train, s: MotionState, yaw_acc: f64) -> StateResult {
-    let v = &inp.vehicle;
-    let (a, b) = (v.wheelbase_m / 2.0, v.track_m / 2.0);
-    let normals = normal_forces(v, 0.0, 0.0);
-    let moving = v.yaw_rate_rad_s > 0.0;
+    let v = inp;
+    let (a, b) = (
+        v.unit.vehicle.wheelbase_m / 2.0,
+        v.unit.vehicle.track_m / 2.0,
+    );
+    let normals = normal_forces(&v.unit, 0.0, 0.0);
+    let moving = v.vehicle.yaw_rate_rad_s > 0.0;
     let rolling_moment: f64 = if moving {
-        normals.iter().map(|n| v.rolling_friction * n).sum::<f64>() * a.hypot(b)
+        normals
+            .iter()
+            .map(|n| v.unit.wheel.rolling_friction * n)
+            .sum::<f64>()
+            * a.hypot(b)
     } else {
         0.0
     };
     let moment = inp.unit.vehicle.yaw_inertia_kg_m2() * yaw_acc + rolling_moment;
     let in_plane = moment / (4.0 * (a + b));
-    let omega = (a + b) * v.yaw_rate_rad_s / v.wheel_radius_m;
+    let omega = (a + b) * v.vehicle.yaw_rate_rad_s / v.unit.wheel.radius_m;
     let rpm = omega * 60.0 / (2.0 * PI);
-    let alpha = (a + b) * yaw_acc / v.wheel_radius_m;
+    let alpha = (a + b) * yaw_acc / v.unit.wheel.radius_m;
     let wheels = normals.map(|n| driven(v, train, n, in_plane, alpha, rpm));
     finish(v, s, "rotation", rpm, wheels)
 }

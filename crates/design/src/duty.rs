@@ -67,7 +67,7 @@ pub fn supply_current_a(table: &MotorTable, torque_n_m: f64, rpm: f64, volts: f6
 /// The mission's segments for `d` (the thesis method has no lateral or rotation state of
 /// its own: both run as its straight state).
 pub fn segments(inp: &DesignInputs, d: &DriveResult) -> [Segment; 4] {
-    let v = &inp.vehicle;
+    let v = inp;
     let du = &inp.duty;
     let find = |state: MotionState, dir: &str| {
         d.cases
@@ -81,7 +81,7 @@ pub fn segments(inp: &DesignInputs, d: &DriveResult) -> [Segment; 4] {
         constant: find(MotionState::StraightConstant, dir),
         ramp: find(MotionState::StraightAccelerating, dir),
         constant_s: t,
-        ramp_s: v.accel_time_s,
+        ramp_s: v.unit.vehicle.accel_time_s,
     };
     let rotation = match d.method {
         Method::Physical => Segment {
@@ -89,7 +89,7 @@ pub fn segments(inp: &DesignInputs, d: &DriveResult) -> [Segment; 4] {
             constant: *d.state(MotionState::RotationConstant),
             ramp: *d.state(MotionState::RotationAccelerating),
             constant_s: du.rotation_s,
-            ramp_s: v.yaw_rate_rad_s / v.yaw_accel_rad_s2,
+            ramp_s: v.vehicle.yaw_rate_rad_s / v.vehicle.yaw_accel_rad_s2,
         },
         Method::Thesis => Segment {
             motion: "rotation",
@@ -103,8 +103,8 @@ pub fn segments(inp: &DesignInputs, d: &DriveResult) -> [Segment; 4] {
             motion: "diagonal",
             constant: *d.state(MotionState::DiagonalConstant),
             ramp: *d.state(MotionState::DiagonalAccelerating),
-            constant_s: v.diagonal_constant_duration_s,
-            ramp_s: v.accel_time_s,
+            constant_s: v.vehicle.diagonal_constant_duration_s,
+            ramp_s: v.unit.vehicle.accel_time_s,
         },
         rotation,
     ]
@@ -113,8 +113,8 @@ pub fn segments(inp: &DesignInputs, d: &DriveResult) -> [Segment; 4] {
 /// The duty figures of `d` over the mission of `inp`.
 pub fn duty(inp: &DesignInputs, d: &DriveResult, table: &MotorTable) -> Duty {
     let segs = segments(inp, d);
-    let i = inp.gearbox.ratio;
-    let volts = inp.motor.voltage_v;
+    let i = inp.unit.drive.gearbox_ratio;
+    let volts = inp.unit.drive.motor_voltage_v;
     let cycle_s = inp.duty.standstill_s
         + segs
             .iter()

@@ -95,7 +95,7 @@ pub fn report(
 ) -> Result<Report, DesignError> {
     inp.validate()?;
     let p = design_point(inp, method)?;
-    let eta = inp.gearbox.efficiency;
+    let eta = inp.unit.drive.gearbox_efficiency;
     let mut r = Report::new(
         "gearbox",
         method,
@@ -128,7 +128,7 @@ pub fn report(
         "eq. 5.1",
     )
     .thesis(2010.28);
-    let i0 = inp.gearbox.ratio;
+    let i0 = inp.unit.drive.gearbox_ratio;
     let (n0, t0) = motor_requirement(&p, i0, eta, method);
     let row = r.push(
         "configured.ratio",
@@ -269,7 +269,7 @@ pub fn pairing_report(
 ) -> Result<Report, DesignError> {
     inp.validate()?;
     let p = design_point(inp, method)?;
-    let eta = inp.gearbox.efficiency;
+    let eta = inp.unit.drive.gearbox_efficiency;
     let mut r = Report::new(
         "pairing",
         method,

@@ -4,12 +4,12 @@
 //! The design tools' own parameters (ratings, design targets, divider tolerances) are
 //! declared here, each once with its unit, range and source (`#[param(...)]`); the values
 //! the calculations share with the twin (masses, geometry, gearbox ratio, pot travel) are
-//! *not* parameters of the design tools (`#[param(skip)]`): [`DesignInputs::with_unit`]
-//! copies them from the unit's model parameters, so each quantity has one truth.
+//! the unit's own, read from [`DesignInputs::unit`] ([`DesignInputs::with_unit`]), so each
+//! quantity has one truth.
 //!
 //! Every calculation first checks its inputs ([`DesignInputs::validate`]): each value against
 //! its declared range — the same the configuration loader applies, so a value built in code
-//! meets the same limit as one loaded from a file — and the shared values against the unit's.
+//! meets the same limit as one loaded from a file, the unit's values against the unit's.
 //! A value outside is a [`DesignError::OutOfRange`] naming the key and the declared range;
 //! a rule between values (e.g. `damping_ratio_max > damping_ratio_min`) a
 //! [`DesignError::Invalid`]; never a panic.
@@ -21,36 +21,6 @@ use sdu_params::Params;
 /// The vehicle and its wheels.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct VehicleInputs {
-    /// `vehicle.mass_kg`: total mass incl. payload [kg].
-    #[param(skip, default = UnitParams::THESIS.vehicle.mass_kg)]
-    pub mass_kg: f64,
-    /// `vehicle.max_speed_m_s`: travel speed [m/s] (0 allowed in the library: at rest).
-    #[param(skip, default = UnitParams::THESIS.vehicle.max_speed_m_s)]
-    pub max_speed_m_s: f64,
-    /// `vehicle.accel_time_s`: time 0 → max speed [s].
-    #[param(skip, default = UnitParams::THESIS.vehicle.accel_time_s)]
-    pub accel_time_s: f64,
-    /// `vehicle.wheelbase_m` [m].
-    #[param(skip, default = UnitParams::THESIS.vehicle.wheelbase_m)]
-    pub wheelbase_m: f64,
-    /// `vehicle.track_m` [m].
-    #[param(skip, default = UnitParams::THESIS.vehicle.track_m)]
-    pub track_m: f64,
-    /// `vehicle.cg_height_m` [m].
-    #[param(skip, default = UnitParams::THESIS.vehicle.cg_height_m)]
-    pub cg_height_m: f64,
-    /// `unit.gravity_m_s2` [m/s²] (the thesis uses 9.8).
-    #[param(skip, default = UnitParams::THESIS.gravity_m_s2)]
-    pub gravity_m_s2: f64,
-    /// `unit.wheel_radius_m` [m].
-    #[param(skip, default = UnitParams::THESIS.wheel.radius_m)]
-    pub wheel_radius_m: f64,
-    /// `unit.rolling_friction` [-].
-    #[param(skip, default = UnitParams::THESIS.wheel.rolling_friction)]
-    pub rolling_friction: f64,
-    /// `unit.static_friction` [-].
-    #[param(skip, default = UnitParams::THESIS.wheel.static_friction)]
-    pub static_friction: f64,
     /// Duration printed for diagonal constant motion.
     #[param(
         default = 30.0,
@@ -120,12 +90,6 @@ pub struct DutyInputs {
 /// The worm gearbox (App. R).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct GearboxInputs {
-    /// `drive.gearbox.ratio` [-].
-    #[param(skip, default = UnitParams::THESIS.drive.gearbox_ratio)]
-    pub ratio: f64,
-    /// `drive.gearbox.efficiency` [-].
-    #[param(skip, default = UnitParams::THESIS.drive.gearbox_efficiency)]
-    pub efficiency: f64,
     /// Gearbox rated output torque.
     #[param(
         default = 61.53,
@@ -174,9 +138,6 @@ pub struct GearboxInputs {
 /// Motor and controller ratings beyond the motor table.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params, serde::Serialize, serde::Deserialize)]
 pub struct MotorInputs {
-    /// `drive.motor.voltage_v` [V].
-    #[param(skip, default = UnitParams::THESIS.drive.motor_voltage_v)]
-    pub voltage_v: f64,
     /// Motor controller rated current (design checks).
     #[param(
         default = 70.0,
@@ -386,9 +347,6 @@ pub struct DividerInputs {
         source = "thesis App. S"
     )]
     pub pot_rated_dissipation_w: f64,
-    /// `pot.travel_m`: electrical travel of the pot [m].
-    #[param(skip, default = UnitParams::THESIS.pot.travel_m)]
-    pub pot_travel_m: f64,
 }
 
 /// Orifice sizing targets.
@@ -474,7 +432,9 @@ pub struct DesignInputs {
     /// The duty cycle (the diagonal segment: `design.drive.diagonal_constant_duration_s`).
     #[param(group, key = "design.duty")]
     pub duty: DutyInputs,
-    /// The unit's model parameters (strut, plunger, stepper, valves, pot, deviation).
+    /// The unit's model parameters: the values the design tools share with the twin
+    /// (masses, geometry, wheel, gearbox, motor voltage, pot travel) and the strut, plunger,
+    /// stepper and valves.
     #[param(skip, default = UnitParams::THESIS)]
     pub unit: UnitParams,
     /// Floor deviation the suspension must absorb (a design target, not a property of the unit).
@@ -489,45 +449,14 @@ pub struct DesignInputs {
     pub deviation_to_absorb_m: f64,
 }
 
-/// The shared quantities: each `#[param(skip)]` field of the design inputs and the unit's
-/// field that is its one truth, listed once and copied either way.
-macro_rules! shared_with_unit {
-    ($( $($inp:ident).+ = $($unit:ident).+ ;)*) => {
-        impl DesignInputs {
-            /// These design parameters for `unit`: the shared quantities (the
-            /// `#[param(skip)]` fields) taken from the unit's model parameters.
-            pub fn with_unit(mut self, unit: &UnitParams) -> Self {
-                $( self.$($inp).+ = unit.$($unit).+; )*
-                self.unit = *unit;
-                self
-            }
-
-            /// `unit` with the shared quantities these inputs hold (the inverse of
-            /// [`DesignInputs::with_unit`]): what the unit would be if these values were
-            /// its own, to check them against the unit's declarations.
-            fn shared_into(&self, mut unit: UnitParams) -> UnitParams {
-                $( unit.$($unit).+ = self.$($inp).+; )*
-                unit
-            }
-        }
-    };
-}
-
-shared_with_unit! {
-    vehicle.mass_kg = vehicle.mass_kg;
-    vehicle.max_speed_m_s = vehicle.max_speed_m_s;
-    vehicle.accel_time_s = vehicle.accel_time_s;
-    vehicle.wheelbase_m = vehicle.wheelbase_m;
-    vehicle.track_m = vehicle.track_m;
-    vehicle.cg_height_m = vehicle.cg_height_m;
-    vehicle.gravity_m_s2 = gravity_m_s2;
-    vehicle.wheel_radius_m = wheel.radius_m;
-    vehicle.rolling_friction = wheel.rolling_friction;
-    vehicle.static_friction = wheel.static_friction;
-    gearbox.ratio = drive.gearbox_ratio;
-    gearbox.efficiency = drive.gearbox_efficiency;
-    motor.voltage_v = drive.motor_voltage_v;
-    divider.pot_travel_m = pot.travel_m;
+impl DesignInputs {
+    /// These design parameters for `unit`: the calculations read the values they share
+    /// with the twin (masses, geometry, gearbox, motor voltage, pot travel) from `unit`
+    /// itself ([`DesignInputs::unit`]), so each quantity has one truth.
+    pub fn with_unit(mut self, unit: &UnitParams) -> Self {
+        self.unit = *unit;
+        self
+    }
 }
 
 /// `value` must satisfy `ok`; otherwise an error naming `key` and `allowed`.
@@ -553,28 +482,11 @@ pub(crate) fn positive(key: &'static str, v: f64) -> Result<(), DesignError> {
 }
 
 impl DesignInputs {
-    /// Check every input against its declared range — the design tools' own and the unit's
-    /// — and that the shared values are the unit's ([`DesignInputs::with_unit`]). The rules
-    /// between values are the calculations' own.
+    /// Check every input against its declared range — the design tools' own and the unit's.
+    /// The rules between values are the calculations' own.
     pub fn validate(&self) -> Result<(), DesignError> {
-        // The shared values first, against the unit's declarations of them: a wrong one is
-        // named by its key, not as a mismatch.
-        let shared = self.shared_into(self.unit);
-        sdu_params::check_ranges(&shared).map_err(declared)?;
         sdu_params::check_ranges(self).map_err(declared)?;
         sdu_params::check_ranges(&self.unit).map_err(declared)?;
-        if shared != self.unit {
-            let mut first: Option<(String, f64, f64)> = None;
-            sdu_params::visit(&shared, &mut |key, _, _, v| {
-                let unit = sdu_params::get(&self.unit, &key.to_string());
-                if first.is_none() && unit != Some(v) {
-                    let n = |x: Option<sdu_params::Value>| x.map_or(f64::NAN, |x| x.as_f64());
-                    first = Some((key.to_string(), v.as_f64(), n(unit)));
-                }
-            });
-            let (key, value, unit) = first.unwrap_or_default();
-            return Err(DesignError::NotTheUnits { key, value, unit });
-        }
         // The controller's limits (Config::design_inputs copies them).
         require(
             self.vehicle.yaw_rate_rad_s >= 0.0,

@@ -181,21 +181,6 @@ pub enum DesignError {
         /// The declared range.
         allowed: String,
     },
-    /// A shared quantity that differs from the unit's own value of it (the design inputs
-    /// take those from the unit: [`DesignInputs::with_unit`]).
-    #[error(
-        "`{key}` = {} in the design inputs but {} in the unit: the design tools take the unit's value (build the inputs with DesignInputs::with_unit)",
-        sdu_params::Num(*.value),
-        sdu_params::Num(*.unit)
-    )]
-    NotTheUnits {
-        /// The unit's configuration key.
-        key: String,
-        /// The design inputs' value.
-        value: f64,
-        /// The unit's value.
-        unit: f64,
-    },
     /// A data file that cannot be used.
     #[error("{file}: {message}")]
     Data {

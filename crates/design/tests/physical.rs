@@ -44,17 +44,9 @@ fn a_vehicle_at_rest_stands_on_its_static_loads() {
         // At rest the normal forces are the static quarter loads.
         assert!(s.wheels.iter().all(|w| close(w.normal_n, 2450.0, 1e-9)));
     }
-    inp.vehicle.max_speed_m_s = 0.0;
+    inp.unit.vehicle.max_speed_m_s = 0.0;
     let e = drive(&inp, Method::Physical).expect_err("outside the declaration");
     assert!(e.to_string().contains("`vehicle.max_speed_m_s` = 0"), "{e}");
-    // Inside the declaration but not the unit's value: refused, naming the unit's key.
-    inp.vehicle.max_speed_m_s = 1.0;
-    let e = drive(&inp, Method::Physical).expect_err("not the unit's value");
-    assert!(
-        e.to_string()
-            .contains("`vehicle.max_speed_m_s` = 1 in the design inputs but 1e-9 in the unit"),
-        "{e}"
-    );
 }
 
 #[test]
@@ -102,10 +94,10 @@ fn torque_is_linear_in_mass_at_fixed_acceleration() {
 #[test]
 fn load_transfer_sums_to_the_weight_and_matches_the_moment_balance() {
     let inp = config(|_, _| {});
-    let v = &inp.vehicle;
+    let v = &inp.unit.vehicle;
     let (ax, ay) = (0.7, -0.4);
-    let n = normal_forces(v, ax, ay);
-    let w = v.mass_kg * v.gravity_m_s2;
+    let n = normal_forces(&inp.unit, ax, ay);
+    let w = v.mass_kg * inp.unit.gravity_m_s2;
     assert!(close(n.iter().sum::<f64>(), w, 1e-14));
     // Pitch: (rear − front)·L/2·2 = m·a_x·h  →  (N_RL + N_RR − N_FL − N_FR)·L/2 = m·a_x·h.
     let pitch = (n[2] + n[3] - n[0] - n[1]) * v.wheelbase_m / 2.0;
@@ -313,7 +305,7 @@ fn another_vehicle_changes_the_answers() {
 fn invalid_inputs_are_errors_naming_the_key() {
     let data = DesignData::embedded().expect("data");
     let mut inp = config(|_, _| {});
-    inp.vehicle.wheel_radius_m = 0.0;
+    inp.unit.wheel.radius_m = 0.0;
     let e = run(
         Calc::Drive,
         Method::Physical,
@@ -324,7 +316,7 @@ fn invalid_inputs_are_errors_naming_the_key() {
     .expect_err("zero radius");
     assert!(e.to_string().contains("unit.wheel_radius_m"), "{e}");
     let mut inp = config(|_, _| {});
-    inp.vehicle.mass_kg = -5.0;
+    inp.unit.vehicle.mass_kg = -5.0;
     let e = run(
         Calc::Checks,
         Method::Thesis,
@@ -476,35 +468,29 @@ fn the_library_holds_its_inputs_to_the_declared_ranges_and_the_units_values() {
         e.to_string().contains("`drive.gearbox.service_factor` = 0"),
         "{e}"
     );
-    // A shared value that is not the unit's: one truth, refused.
+    // A value the design tools share with the twin is the unit's own: a change of it is a
+    // change of the unit.
     let mut inp = config(|_, _| {});
-    inp.gearbox.ratio = 25.0;
-    let e = run(Calc::Gearbox, Method::Physical, &inp, &data, &ext).expect_err("two ratios");
-    assert!(e.to_string().contains("DesignInputs::with_unit"), "{e}");
-    // The same change through the unit is accepted.
-    let mut unit = inp.unit;
-    unit.drive.gearbox_ratio = 25.0;
-    let inp = inp.with_unit(&unit);
+    inp.unit.drive.gearbox_ratio = 25.0;
     run(Calc::Gearbox, Method::Physical, &inp, &data, &ext).expect("one ratio");
 }
 
 #[test]
-fn every_shared_value_is_the_units_and_a_different_one_is_refused_by_its_key() {
+fn a_shared_value_outside_the_units_declaration_is_refused_by_its_key() {
     let inp = config(|_, _| {});
     inp.validate().expect("the default is consistent");
-    type Field = fn(&mut DesignInputs) -> &mut f64;
+    type Field = fn(&mut UnitParams) -> &mut f64;
     let shared: [(&str, Field); 5] = [
-        ("vehicle.mass_kg", |d| &mut d.vehicle.mass_kg),
-        ("unit.wheel_radius_m", |d| &mut d.vehicle.wheel_radius_m),
-        ("drive.gearbox.ratio", |d| &mut d.gearbox.ratio),
-        ("drive.motor.voltage_v", |d| &mut d.motor.voltage_v),
-        ("pot.travel_m", |d| &mut d.divider.pot_travel_m),
+        ("vehicle.mass_kg", |u| &mut u.vehicle.mass_kg),
+        ("unit.wheel_radius_m", |u| &mut u.wheel.radius_m),
+        ("drive.gearbox.ratio", |u| &mut u.drive.gearbox_ratio),
+        ("drive.motor.voltage_v", |u| &mut u.drive.motor_voltage_v),
+        ("pot.travel_m", |u| &mut u.pot.travel_m),
     ];
     for (key, field) in shared {
         let mut d = inp;
-        *field(&mut d) *= 1.01;
+        *field(&mut d.unit) = -1.0;
         let e = d.validate().expect_err(key).to_string();
-        assert!(e.starts_with(&format!("`{key}` = ")), "{key}: {e}");
-        assert!(e.contains("in the unit"), "{key}: {e}");
+        assert!(e.starts_with(&format!("`{key}` = -1")), "{key}: {e}");
     }
 }

@@ -457,7 +457,7 @@ fn governing_cases_match_a_brute_force_enumeration() {
                             sd * w.drive_force_n,
                             w.normal_n,
                             ss * w.thrust_n,
-                            inp.vehicle.wheel_radius_m,
+                            inp.unit.wheel.radius_m,
                             g.wheel_plane_from_a_m,
                             g.spacing_m,
                         );
