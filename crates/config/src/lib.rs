@@ -505,19 +505,19 @@ impl Config {
             .map_err(RateOrConfig::Rate)?;
         for (key, v) in [
             (
-                "control.rates.tick_period_s",
+                keys::key!(control.rates.tick_period_s),
                 Value::Real(rates.tick_period_s),
             ),
             (
-                "control.rates.drive_divider",
+                keys::key!(control.rates.drive_divider),
                 Value::Integer(i64::from(rates.drive_divider)),
             ),
             (
-                "control.rates.levelling_divider",
+                keys::key!(control.rates.levelling_divider),
                 Value::Integer(i64::from(rates.levelling_divider)),
             ),
         ] {
-            self.set_value(key, v, origin)
+            self.set_value(&key.to_string(), v, origin)
                 .map_err(RateOrConfig::Config)?;
         }
         Ok(())

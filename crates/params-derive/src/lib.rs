@@ -16,6 +16,10 @@
 //! - `renamed_from = "old.full.key"` (repeatable): keys users may still write.
 //! - `skip`: not a parameter (computed or runtime state).
 //!
+//! Generated beside the schema: `THESIS` (the defaults) and the typed keys, a struct
+//! `<Name>Keys` with one `sdu_params::Key` per leaf field and the group's `Keys` per group
+//! field, under the Rust field names (`Name::KEYS.oleo.outer_radius_m`).
+//!
 //! Integer fields are any of the primitive integer types (the value must be whole and fit),
 //! or an `f64` marked `#[param(integer)]` (a whole number the model computes with as a real).
 

@@ -7,7 +7,9 @@
 //! (`#[derive(Params)]`, see `sdu-params-derive`) in the crate whose domain it is, and
 //! everything else is generated from it: the schema ([`Schema::FIELDS`]), key lookup and
 //! typed `set` by key ([`set`]), the range check of a whole tree ([`check_ranges`]), and the
-//! printed documentation (`sdu config schema`).
+//! printed documentation (`sdu config schema`), and the typed keys ([`Key`]: each struct's
+//! `KEYS` constant names every field's full key, declaration and range, so code names a key
+//! without a string and a misspelt one does not compile).
 //!
 //! Keys: a field's key is its name, or `#[param(key = "...")]` (one or more dotted segments,
 //! relative to the parent; `""` mounts a group's fields in the parent's table). A key of the
