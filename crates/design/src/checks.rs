@@ -220,7 +220,7 @@ impl<'a> Demands<'a> {
 
     /// The gear ratio.
     fn i(&self) -> f64 {
-        self.inp.gearbox.ratio
+        self.inp.unit.drive.gearbox_ratio
     }
 
     /// The input speed the gearbox's ratings are quoted at \[rpm\].
@@ -253,7 +253,7 @@ impl<'a> Demands<'a> {
             self.tbl(),
             l.motor_torque_n_m,
             l.wheel_rpm * self.i(),
-            self.inp.motor.voltage_v,
+            self.inp.unit.drive.motor_voltage_v,
         )
     }
 }
@@ -264,7 +264,7 @@ const RATED_AT: CapacityBasis = CapacityBasis::RatedAt("3000 rpm input (App. R)"
 /// The rows of the demands the checks use, in report order.
 fn demand_rows(d: &Demands, r: &mut Report) {
     let p = &d.p;
-    let (i, eta) = (d.i(), d.inp.gearbox.efficiency);
+    let (i, eta) = (d.i(), d.inp.unit.drive.gearbox_efficiency);
     r.push(
         "demand.wheel_torque",
         "design wheel torque",
@@ -417,7 +417,7 @@ fn gearbox_motor_peak_torque(d: &Demands) -> Option<Check> {
     let mut c = Check::new(
         "gearbox.motor_peak_torque",
         format!("gearbox rated output torque ≥ {motor} highest tested torque × i × η"),
-        peak_t * d.i() * gb.efficiency,
+        peak_t * d.i() * d.inp.unit.drive.gearbox_efficiency,
         gb.rated_output_torque_n_m,
         "N·m",
         2,
@@ -627,7 +627,7 @@ fn bearing_case(g: &bearings::Governing) -> String {
 /// A bearing load's basis: short-time while accelerating, else a peak.
 fn bearing_basis(d: &Demands, case: &str) -> DemandBasis {
     if case.contains("accelerating") {
-        DemandBasis::ShortTime(d.inp.vehicle.accel_time_s)
+        DemandBasis::ShortTime(d.inp.unit.vehicle.accel_time_s)
     } else {
         DemandBasis::Peak
     }
