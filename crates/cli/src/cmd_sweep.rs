@@ -412,6 +412,7 @@ fn sweep_failure(e: sweep::SweepError) -> Failure {
 fn study_failure(e: StudyError) -> Failure {
     match e {
         StudyError::Sweep(e) => sweep_failure(e),
+        StudyError::Param { arg, why } => Failure::input(anyhow!("--param {arg}: {why}")),
         e if e.is_input() => Failure::input(e),
         e => Failure::run(e),
     }

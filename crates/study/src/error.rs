@@ -74,8 +74,8 @@ pub enum SweepError {
 /// A sweep that cannot be set up or written.
 #[derive(Debug, thiserror::Error)]
 pub enum StudyError {
-    /// A `--param` that cannot be swept: `--param ARG: why`.
-    #[error("--param {arg}: {why}")]
+    /// A swept parameter that cannot be swept: `ARG: why` (the command names its option).
+    #[error("{arg}: {why}")]
     Param {
         /// The argument as given.
         arg: String,
