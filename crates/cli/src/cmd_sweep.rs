@@ -253,7 +253,15 @@ impl From<OutFormat> for sink::OutFormat {
 /// The format of `--out` under `--out-format` ([`sink::choose`]); a contradiction is bad
 /// input.
 fn out_format(flag: Option<OutFormat>, out: &Path) -> Result<sink::OutFormat, Failure> {
-    sink::choose(flag.map(Into::into), out).map_err(Failure::input)
+    sink::choose(flag.map(Into::into), out).map_err(|c| {
+        Failure::input(anyhow!(
+            "--out-format {} contradicts --out {} (a .{} name); give a file name ending in .{} or leave --out-format out",
+            c.flag.name(),
+            c.out.display(),
+            c.extension.name(),
+            c.flag.name()
+        ))
+    })
 }
 
 /// Run `sdu sweep`.

@@ -54,14 +54,14 @@ impl OutFormat {
     }
 }
 
-/// `--out-format` that contradicts the extension of `--out`.
+/// A format asked for that contradicts the extension of the output file (the command names
+/// its options).
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "--out-format {} contradicts --out {} (a .{} name); give a file name ending in .{} or leave --out-format out",
+    "the format {} contradicts the file {} (a .{} name)",
     flag.name(),
     out.display(),
-    extension.name(),
-    flag.name()
+    extension.name()
 )]
 pub struct FormatClash {
     /// The format asked for.
@@ -362,20 +362,11 @@ mod tests {
         assert_eq!(choose(Some(Parquet), &p("s.dat")), Ok(Parquet));
         assert_eq!(choose(Some(Csv), &p("s.csv")), Ok(Csv));
         assert_eq!(choose(Some(Parquet), &p("s.parquet")), Ok(Parquet));
-        let e = choose(Some(Csv), &p("x.parquet"))
-            .expect_err("contradiction")
-            .to_string();
-        assert!(
-            e.contains("--out-format csv") && e.contains("--out x.parquet"),
-            "{e}"
-        );
-        let e = choose(Some(Parquet), &p("x.csv"))
-            .expect_err("contradiction")
-            .to_string();
-        assert!(
-            e.contains("--out-format parquet") && e.contains("--out x.csv"),
-            "{e}"
-        );
+        let e = choose(Some(Csv), &p("x.parquet")).expect_err("contradiction");
+        assert_eq!((e.flag, e.extension), (Csv, Parquet), "{e}");
+        assert!(e.to_string().contains("x.parquet"), "{e}");
+        let e = choose(Some(Parquet), &p("x.csv")).expect_err("contradiction");
+        assert_eq!((e.flag, e.extension), (Parquet, Csv), "{e}");
     }
 
     #[test]
