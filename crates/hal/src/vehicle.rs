@@ -37,6 +37,21 @@ pub struct Frame {
     pub fresh: bool,
 }
 
+impl Frame {
+    /// A fresh, healthy frame of four units at rest at `pot_v` (no accelerometer, no
+    /// alarm, zero counts), the panel idle and the PLC link healthy: what a test I/O or a
+    /// bench reads when nothing happens.
+    pub fn at_rest(pot_v: f64) -> Self {
+        Self {
+            units: [UnitInputs::at_rest(pot_v); 4],
+            panel: PanelInputs::default(),
+            plc: PlcLink::HEALTHY,
+            held: false,
+            fresh: true,
+        }
+    }
+}
+
 /// The vehicle's I/O as the loop uses it: all inputs at once, all outputs at once. A
 /// failure is not an error here: it is in the frames (`io_errors`, fail-safe values).
 pub trait VehicleIo {

@@ -20,13 +20,7 @@ struct Seen {
 impl VehicleIo for Seen {
     fn read(&mut self) -> Frame {
         self.reads.fetch_add(1, Ordering::SeqCst);
-        Frame {
-            units: [sdu_hal::UnitInputs::at_rest(5.0); 4],
-            panel: Default::default(),
-            plc: sdu_hal::PlcLink::HEALTHY,
-            held: false,
-            fresh: true,
-        }
+        Frame::at_rest(5.0)
     }
     fn write(&mut self, o: &[UnitOutputs; 4]) {
         self.writes.lock().expect("writes").push(*o);

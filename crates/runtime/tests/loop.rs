@@ -20,13 +20,7 @@ struct Null {
 
 impl VehicleIo for Null {
     fn read(&mut self) -> Frame {
-        Frame {
-            units: [sdu_hal::UnitInputs::at_rest(2.0); 4],
-            panel: Default::default(),
-            plc: sdu_hal::PlcLink::HEALTHY,
-            held: false,
-            fresh: true,
-        }
+        Frame::at_rest(2.0)
     }
     fn write(&mut self, o: &[UnitOutputs; 4]) {
         self.writes.push(*o);
@@ -91,13 +85,7 @@ struct Counting {
 impl VehicleIo for Counting {
     fn read(&mut self) -> Frame {
         self.reads += 1;
-        Frame {
-            units: [sdu_hal::UnitInputs::at_rest(5.0); 4],
-            panel: Default::default(),
-            plc: sdu_hal::PlcLink::HEALTHY,
-            held: false,
-            fresh: true,
-        }
+        Frame::at_rest(5.0)
     }
     fn write(&mut self, o: &[UnitOutputs; 4]) {
         self.writes.push(*o);
@@ -176,13 +164,7 @@ impl VehicleIo for FakeIo {
         let mut l = self.log.borrow_mut();
         let now = l.0;
         l.1.push(Seen::Read(ms(now)));
-        Frame {
-            units: [sdu_hal::UnitInputs::at_rest(5.0); 4],
-            panel: Default::default(),
-            plc: sdu_hal::PlcLink::HEALTHY,
-            held: false,
-            fresh: true,
-        }
+        Frame::at_rest(5.0)
     }
     fn write(&mut self, o: &[UnitOutputs; 4]) {
         let mut l = self.log.borrow_mut();
