@@ -17,7 +17,7 @@ pub fn parse_frame(s: &str) -> Result<FrameKind, String> {
     s.parse()
 }
 pub fn parse_method(s: &str) -> Result<sdu_sim::method::Method, String> {
-    s.parse()
+    s.parse().map_err(|e| format!("unknown method `{s}`; {e}"))
 }
 
 /// A `--road` value: the text as given (for messages) and the floor it describes.

@@ -14,11 +14,9 @@
 //! coefficients of the dense-output polynomials 4..7 (`CONTD8`); stages 14..16 exist only for
 //! the dense output.
 
-use crate::driver::{self, Method, Workspace};
-use crate::{
-    Control, DenseStep, Dopri5Options, OdeError, OdeSystem, Rcont, Solution, Stats, Tolerances,
-    all_finite,
-};
+use crate::Integrator;
+use crate::driver::EmbeddedPair;
+use crate::{OdeSystem, Rcont, Stats, Tolerances, all_finite};
 
 // ---------------------------------------------------------------------------------------------
 // DOP853 coefficients (see the module documentation for the source).
@@ -228,26 +226,37 @@ fn dot<const N: usize, const M: usize>(
 }
 
 /// Adaptive Dormand–Prince 8(5,3) integrator (Hairer's `DOP853`) with 7th-order dense output
-/// and event location.
-///
-/// Same interface as [`Dopri5`](crate::Dopri5), so a caller can switch by type; it takes the
-/// same options ([`Dopri5Options`], alias [`Dop853Options`](crate::Dop853Options)). An
-/// accepted step costs 12 RHS evaluations (11 stages plus the FSAL stage at the new point,
-/// reused as the first stage of the next step) plus 3 for the dense output; a rejected step
-/// costs 11. See the crate documentation for the error estimator and the step-size control.
-///
-/// All workspace arrays are stored inline; the struct can be reused for many calls of
-/// [`solve`](Self::solve) without any allocation.
-#[derive(Clone, Debug)]
-pub struct Dop853<const N: usize> {
-    options: Dopri5Options,
-    stepper: Stepper<N>,
-    work: Workspace<N>,
+/// and event location: the [`Integrator`] with the DOP853 stepper (its calls are documented
+/// there), so a caller switches from [`Dopri5`](crate::Dopri5) by type; it takes the same
+/// options ([`Dopri5Options`](crate::Dopri5Options), alias
+/// [`Dop853Options`](crate::Dop853Options)). An accepted step costs 12 RHS evaluations (11
+/// stages plus the FSAL stage at the new point, reused as the first stage of the next step)
+/// plus 3 for the dense output; a rejected step costs 11. See the crate documentation for the
+/// error estimator and the step-size control. The 7th-order dense output is on when created;
+/// see [`set_dense_output`](Integrator::set_dense_output).
+pub type Dop853<const N: usize> = Integrator<Stepper<N>, N>;
+
+impl<const N: usize> Dop853<N> {
+    /// Switch the 7th-order dense output on (the default) or off.
+    ///
+    /// It costs three extra RHS evaluations per accepted step (15 instead of 12). An observer
+    /// that only looks at [`DenseStep::t_end`](crate::DenseStep::t_end) and [`DenseStep::y_end`](crate::DenseStep::y_end) does not need it:
+    /// with it off, [`DenseStep::eval`](crate::DenseStep::eval) gives the cubic Hermite interpolant of the step
+    /// ([`DenseStep::order`](crate::DenseStep::order) 3, exact at both ends). Event location is not affected: a step
+    /// in which an event function changes sign always gets the 7th-order dense output.
+    pub fn set_dense_output(&mut self, on: bool) {
+        self.stepper.dense_output = on;
+    }
+
+    /// Whether the 7th-order dense output is computed for every step.
+    pub fn dense_output(&self) -> bool {
+        self.stepper.dense_output
+    }
 }
 
-/// The DOP853 stages, state and dense-output coefficients (the [`Method`] of the driver).
+/// The DOP853 stages, state and dense-output coefficients (the [`EmbeddedPair`] of the driver).
 #[derive(Clone, Debug)]
-struct Stepper<const N: usize> {
+pub struct Stepper<const N: usize> {
     /// Compute the 7th-order dense output for every accepted step (else only for steps with
     /// an event sign change).
     dense_output: bool,
@@ -263,160 +272,6 @@ struct Stepper<const N: usize> {
     /// 8th- minus 3rd-order solution, divided by `h`.
     err3: [f64; N],
     cont: [[f64; N]; 8],
-}
-
-impl<const N: usize> Dop853<N> {
-    /// Create an integrator with the given options (they are validated by each `solve`).
-    /// The 7th-order dense output is on; see [`set_dense_output`](Self::set_dense_output).
-    pub fn new(options: Dopri5Options) -> Self {
-        Self {
-            options,
-            stepper: Stepper {
-                dense_output: true,
-                dense7: false,
-                k: [[0.0; N]; STAGES],
-                y: [0.0; N],
-                y_new: [0.0; N],
-                y_stage: [0.0; N],
-                err5: [0.0; N],
-                err3: [0.0; N],
-                cont: [[0.0; N]; 8],
-            },
-            work: Workspace::new(),
-        }
-    }
-
-    /// The options in use.
-    pub fn options(&self) -> &Dopri5Options {
-        &self.options
-    }
-
-    /// Replace the options (e.g. to pass [`suggested_step`](Self::suggested_step) as the next
-    /// initial step).
-    pub fn set_options(&mut self, options: Dopri5Options) {
-        self.options = options;
-    }
-
-    /// Switch the 7th-order dense output on (the default) or off.
-    ///
-    /// It costs three extra RHS evaluations per accepted step (15 instead of 12). An observer
-    /// that only looks at [`DenseStep::t_end`] and [`DenseStep::y_end`] does not need it:
-    /// with it off, [`DenseStep::eval`] gives the cubic Hermite interpolant of the step
-    /// ([`DenseStep::order`] 3, exact at both ends). Event location is not affected: a step
-    /// in which an event function changes sign always gets the 7th-order dense output.
-    pub fn set_dense_output(&mut self, on: bool) {
-        self.stepper.dense_output = on;
-    }
-
-    /// Whether the 7th-order dense output is computed for every step.
-    pub fn dense_output(&self) -> bool {
-        self.stepper.dense_output
-    }
-
-    /// The step size the controller proposed after the last accepted step of the last call of
-    /// `solve` (NaN before any step). Useful as `h_initial_s` when restarting after an event.
-    pub fn suggested_step(&self) -> f64 {
-        self.work.h_next
-    }
-
-    /// The step to start the next call with when the last one reached its `t_end` and the
-    /// system goes on from there (e.g. a plant whose inputs are held piecewise constant):
-    /// [`suggested_step`](Self::suggested_step), unless the last step was shortened to land
-    /// on `t_end` — then the step the controller had proposed for it, so that a short last
-    /// step does not shrink the next call's first (NaN before any step).
-    pub fn restart_step(&self) -> f64 {
-        self.work.h_restart
-    }
-
-    /// Work counters of the last call of `solve`.
-    pub fn stats(&self) -> Stats {
-        self.work.stats
-    }
-
-    /// Integrate from (t0, y0) towards t_end (t_end > t0), exactly as
-    /// [`Dopri5::solve`](crate::Dopri5::solve): returns at t_end exactly, at the first located
-    /// event (all events are terminal), or when the observer returns Stop. The observer is
-    /// called after every accepted step with the dense output of that step (truncated at the
-    /// event time when an event was found in it).
-    ///
-    /// The details (observer answer on event steps, events near `t_end`, per-call [`Stats`],
-    /// fresh start on each call) are those of [`Dopri5::solve`](crate::Dopri5::solve).
-    ///
-    /// # Errors
-    ///
-    /// [`OdeError::InvalidOptions`], [`OdeError::InvalidInterval`],
-    /// [`OdeError::StepSizeUnderflow`], [`OdeError::TooManySteps`] or [`OdeError::NonFinite`],
-    /// as described in the crate documentation.
-    pub fn solve<S: OdeSystem<N>, F: FnMut(&DenseStep<'_, N>) -> Control>(
-        &mut self,
-        sys: &mut S,
-        t0: f64,
-        y0: &[f64; N],
-        t_end: f64,
-        observer: F,
-    ) -> Result<Solution<N>, OdeError> {
-        driver::solve(
-            &mut self.stepper,
-            &mut self.work,
-            self.options,
-            sys,
-            t0,
-            y0,
-            t_end,
-            observer,
-        )
-    }
-
-    /// Integrate from (t0, y0) towards t_end piece by piece between the `breakpoints`,
-    /// exactly as [`Dopri5::solve_piecewise`](crate::Dopri5::solve_piecewise): no step
-    /// straddles a breakpoint, the integration restarts at each one after
-    /// [`OdeSystem::enter_piece`], and [`OdeSystem::piece_h_max_s`] caps the steps of each
-    /// piece.
-    ///
-    /// # Errors
-    ///
-    /// Those of [`Dopri5::solve_piecewise`](crate::Dopri5::solve_piecewise).
-    pub fn solve_piecewise<S: OdeSystem<N>, F: FnMut(&DenseStep<'_, N>) -> Control>(
-        &mut self,
-        sys: &mut S,
-        t0: f64,
-        y0: &[f64; N],
-        t_end: f64,
-        breakpoints: &[f64],
-        observer: F,
-    ) -> Result<Solution<N>, OdeError> {
-        driver::solve_piecewise(
-            &mut self.stepper,
-            &mut self.work,
-            self.options,
-            sys,
-            t0,
-            y0,
-            t_end,
-            breakpoints,
-            observer,
-        )
-    }
-
-    /// Take one DOP853 step of size `h` from `(t, y)` without error control (the 8th-order
-    /// solution replaces `y`) and return the combined 5th/3rd-order error estimate (with the
-    /// tolerances of the options; the quantity the controller compares with 1). Costs twelve
-    /// RHS evaluations (`f(t, y)` and eleven stages; no FSAL reuse, no dense output).
-    /// Intended for convergence-order tests and fixed-step use.
-    pub fn step_fixed<S: OdeSystem<N>>(
-        &mut self,
-        sys: &mut S,
-        t: f64,
-        y: &mut [f64; N],
-        h: f64,
-    ) -> f64 {
-        let s = &mut self.stepper;
-        s.y = *y;
-        sys.rhs(t, &s.y, &mut s.k[0]);
-        s.stages(sys, t, h);
-        *y = s.y_new;
-        s.error_norm(h, self.options.tol)
-    }
 }
 
 impl<const N: usize> Stepper<N> {
@@ -573,7 +428,38 @@ impl<const N: usize> Stepper<N> {
     }
 }
 
-impl<const N: usize> Method<N> for Stepper<N> {
+impl<const N: usize> EmbeddedPair<N> for Stepper<N> {
+    fn fresh() -> Self {
+        Self {
+            dense_output: true,
+            dense7: false,
+            k: [[0.0; N]; STAGES],
+            y: [0.0; N],
+            y_new: [0.0; N],
+            y_stage: [0.0; N],
+            err5: [0.0; N],
+            err3: [0.0; N],
+            cont: [[0.0; N]; 8],
+        }
+    }
+
+    // The 8th-order solution replaces `y`; the combined 5th/3rd-order error estimate;
+    // twelve RHS evaluations (`f(t, y)` and eleven stages; no FSAL reuse, no dense output).
+    fn step_fixed<S: OdeSystem<N>>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        y: &mut [f64; N],
+        h: f64,
+        tol: Tolerances,
+    ) -> f64 {
+        self.y = *y;
+        sys.rhs(t, &self.y, &mut self.k[0]);
+        self.stages(sys, t, h);
+        *y = self.y_new;
+        self.error_norm(h, tol)
+    }
+
     // Step-size controller (Hairer's DOP853 defaults: SAFE = 0.9, FAC1 = 0.333, FAC2 = 6,
     // BETA = 0, i.e. a plain I-controller with exponent 1/8).
     const SAFETY: f64 = 0.9;
@@ -664,6 +550,7 @@ impl<const N: usize> Method<N> for Stepper<N> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::{DenseStep, Dopri5Options};
 
     /// The Butcher tableau as (c_i, [(stage j, a_ij)]) for the stages 2..16 (1-based `j`).
     #[rustfmt::skip]

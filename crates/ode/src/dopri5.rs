@@ -1,10 +1,8 @@
 //! Dormand–Prince 5(4) integrator ([`Dopri5`]).
 
-use crate::driver::{self, Method, Workspace};
-use crate::{
-    Control, DenseStep, Dopri5Options, OdeError, OdeSystem, Rcont, Solution, Stats, Tolerances,
-    all_finite,
-};
+use crate::Integrator;
+use crate::driver::EmbeddedPair;
+use crate::{OdeSystem, Rcont, Stats, Tolerances, all_finite};
 
 // ---------------------------------------------------------------------------------------------
 // Dormand–Prince 5(4) coefficients (Dormand & Prince 1980; Hairer's DOPRI5).
@@ -53,20 +51,16 @@ const D5: f64 = 701980252875.0 / 199316789632.0;
 const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
-/// Adaptive Dormand–Prince 5(4) integrator with dense output and event location.
+/// Adaptive Dormand–Prince 5(4) integrator with dense output and event location: the
+/// [`Integrator`] with the DOPRI5 stepper (its calls are documented there).
 ///
 /// All workspace arrays are stored inline; the struct can be reused for many calls of
-/// [`solve`](Self::solve) without any allocation.
-#[derive(Clone, Debug)]
-pub struct Dopri5<const N: usize> {
-    options: Dopri5Options,
-    stepper: Stepper<N>,
-    work: Workspace<N>,
-}
+/// [`solve`](Integrator::solve) without any allocation.
+pub type Dopri5<const N: usize> = Integrator<Stepper<N>, N>;
 
-/// The DOPRI5 stages, state and dense-output coefficients (the [`Method`] of the driver).
+/// The DOPRI5 stages, state and dense-output coefficients (the [`EmbeddedPair`] of the driver).
 #[derive(Clone, Debug)]
-struct Stepper<const N: usize> {
+pub struct Stepper<const N: usize> {
     /// Stages k1..k7 (k\[0\] is f at the step start, k\[6\] f at the step end).
     k: [[f64; N]; 7],
     y: [f64; N],
@@ -74,160 +68,6 @@ struct Stepper<const N: usize> {
     y_stage: [f64; N],
     err: [f64; N],
     rcont: [[f64; N]; 5],
-}
-
-impl<const N: usize> Dopri5<N> {
-    /// Create an integrator with the given options (they are validated by each `solve`).
-    pub fn new(options: Dopri5Options) -> Self {
-        Self {
-            options,
-            stepper: Stepper {
-                k: [[0.0; N]; 7],
-                y: [0.0; N],
-                y_new: [0.0; N],
-                y_stage: [0.0; N],
-                err: [0.0; N],
-                rcont: [[0.0; N]; 5],
-            },
-            work: Workspace::new(),
-        }
-    }
-
-    /// The options in use.
-    pub fn options(&self) -> &Dopri5Options {
-        &self.options
-    }
-
-    /// Replace the options (e.g. to pass [`suggested_step`](Self::suggested_step) as the next
-    /// initial step).
-    pub fn set_options(&mut self, options: Dopri5Options) {
-        self.options = options;
-    }
-
-    /// The step size the controller proposed after the last accepted step of the last call of
-    /// `solve` (NaN before any step). Useful as `h_initial_s` when restarting after an event.
-    pub fn suggested_step(&self) -> f64 {
-        self.work.h_next
-    }
-
-    /// The step to start the next call with when the last one reached its `t_end` and the
-    /// system goes on from there (e.g. a plant whose inputs are held piecewise constant):
-    /// [`suggested_step`](Self::suggested_step), unless the last step was shortened to land
-    /// on `t_end` — then the step the controller had proposed for it, so that a short last
-    /// step does not shrink the next call's first (NaN before any step).
-    pub fn restart_step(&self) -> f64 {
-        self.work.h_restart
-    }
-
-    /// Work counters of the last call of `solve`.
-    pub fn stats(&self) -> Stats {
-        self.work.stats
-    }
-
-    /// Integrate from (t0, y0) towards t_end (t_end > t0). Returns at t_end exactly (the last step is shortened to land on it),
-    /// or at the first located event (all events are "terminal": the caller decides what to do and calls solve again from
-    /// the returned t, y), or when the observer returns Stop. The observer is called after every accepted step
-    /// (with the dense output of that step, truncated at the event time when an event was found in it).
-    ///
-    /// Details:
-    /// * The observer's answer for a step that ends in an event is ignored (the event is
-    ///   returned anyway). On the final step, `Stop` takes precedence and gives
-    ///   [`StopReason::ObserverStop`](crate::StopReason::ObserverStop) at `t_end`.
-    /// * An event located within `event_tol_s` of `t_end` is reported as an event at (or just
-    ///   before) `t_end`; a caller that restarts should check `sol.t < t_end` first, since
-    ///   `solve(.., t, .., t_end)` with `t == t_end` is [`OdeError::InvalidInterval`].
-    /// * [`Stats`] are counted per call (also available through [`stats`](Self::stats) after
-    ///   an error). Each call starts afresh: it evaluates `f(t0, y0)` and the events at `t0`,
-    ///   and chooses its initial step (automatic unless `h_initial_s` is set).
-    ///
-    /// # Errors
-    ///
-    /// [`OdeError::InvalidOptions`], [`OdeError::InvalidInterval`],
-    /// [`OdeError::StepSizeUnderflow`], [`OdeError::TooManySteps`] or [`OdeError::NonFinite`],
-    /// as described in the crate documentation.
-    pub fn solve<S: OdeSystem<N>, F: FnMut(&DenseStep<'_, N>) -> Control>(
-        &mut self,
-        sys: &mut S,
-        t0: f64,
-        y0: &[f64; N],
-        t_end: f64,
-        observer: F,
-    ) -> Result<Solution<N>, OdeError> {
-        driver::solve(
-            &mut self.stepper,
-            &mut self.work,
-            self.options,
-            sys,
-            t0,
-            y0,
-            t_end,
-            observer,
-        )
-    }
-
-    /// Integrate from (t0, y0) towards t_end piece by piece between the `breakpoints` (times
-    /// where the right-hand side or one of its derivatives is discontinuous, sorted ascending;
-    /// those outside `(t0, t_end)` are ignored, so the same slice can be passed again after
-    /// an event). No step straddles a breakpoint: the step before it is cut to land on it
-    /// exactly, and the integration restarts there (`f` evaluated afresh at the breakpoint,
-    /// after [`OdeSystem::enter_piece`] of the new piece, with the step the controller
-    /// proposed last as its first step). Before each piece the system's
-    /// [`OdeSystem::enter_piece`] is called and its [`OdeSystem::piece_h_max_s`] caps the
-    /// steps of that piece. Without the stop, an adaptive step that straddles a jump is
-    /// rejected and shrunk until it is small enough that the jump's error passes the test,
-    /// which costs steps and leaves an error of the order of the tolerance times the jump.
-    ///
-    /// Returns like [`solve`](Self::solve): at `t_end`, at the first located event (call it
-    /// again from the returned `t`, `y` with the same breakpoints to go on), or when the
-    /// observer returns Stop. [`Stats`] are the totals over the pieces of this call. Event
-    /// functions are evaluated afresh at each breakpoint: a jump of an event function across
-    /// zero exactly at a breakpoint is not reported.
-    ///
-    /// # Errors
-    ///
-    /// Those of [`solve`](Self::solve), and [`OdeError::InvalidBreakpoints`] when the
-    /// breakpoints are not finite and sorted ascending, [`OdeError::InvalidOptions`] when a
-    /// piece's cap is not positive.
-    pub fn solve_piecewise<S: OdeSystem<N>, F: FnMut(&DenseStep<'_, N>) -> Control>(
-        &mut self,
-        sys: &mut S,
-        t0: f64,
-        y0: &[f64; N],
-        t_end: f64,
-        breakpoints: &[f64],
-        observer: F,
-    ) -> Result<Solution<N>, OdeError> {
-        driver::solve_piecewise(
-            &mut self.stepper,
-            &mut self.work,
-            self.options,
-            sys,
-            t0,
-            y0,
-            t_end,
-            breakpoints,
-            observer,
-        )
-    }
-
-    /// Take one DOPRI5 step of size `h` from `(t, y)` without error control (the 5th-order
-    /// solution replaces `y`) and return the weighted RMS norm of the embedded error estimate
-    /// (with the tolerances of the options). Costs seven RHS evaluations (no FSAL reuse).
-    /// Intended for convergence-order tests and fixed-step use.
-    pub fn step_fixed<S: OdeSystem<N>>(
-        &mut self,
-        sys: &mut S,
-        t: f64,
-        y: &mut [f64; N],
-        h: f64,
-    ) -> f64 {
-        let s = &mut self.stepper;
-        s.y = *y;
-        sys.rhs(t, &s.y, &mut s.k[0]);
-        s.stages(sys, t, h, t + h);
-        *y = s.y_new;
-        s.error_norm(self.options.tol)
-    }
 }
 
 impl<const N: usize> Stepper<N> {
@@ -319,7 +159,35 @@ impl<const N: usize> Stepper<N> {
     }
 }
 
-impl<const N: usize> Method<N> for Stepper<N> {
+impl<const N: usize> EmbeddedPair<N> for Stepper<N> {
+    fn fresh() -> Self {
+        Self {
+            k: [[0.0; N]; 7],
+            y: [0.0; N],
+            y_new: [0.0; N],
+            y_stage: [0.0; N],
+            err: [0.0; N],
+            rcont: [[0.0; N]; 5],
+        }
+    }
+
+    // The 5th-order solution replaces `y`; the weighted RMS norm of the embedded error
+    // estimate; seven RHS evaluations (no FSAL reuse).
+    fn step_fixed<S: OdeSystem<N>>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        y: &mut [f64; N],
+        h: f64,
+        tol: Tolerances,
+    ) -> f64 {
+        self.y = *y;
+        sys.rhs(t, &self.y, &mut self.k[0]);
+        self.stages(sys, t, h, t + h);
+        *y = self.y_new;
+        self.error_norm(tol)
+    }
+
     // Step-size controller (Hairer's DOPRI5 defaults).
     const SAFETY: f64 = 0.9;
     const FAC_MIN: f64 = 0.2;
@@ -395,6 +263,7 @@ impl<const N: usize> Method<N> for Stepper<N> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::{DenseStep, Dopri5Options};
 
     #[test]
     fn butcher_tableau_is_consistent() {

@@ -2,7 +2,7 @@
 //! step-size control, the `h_max`/`h_min`/`max_steps` guards, the retry after non-finite
 //! values, initial step selection, event detection and location on the dense output, observer
 //! calls and landing on `t_end`; and the piecewise driver that integrates between breakpoints.
-//! The methods plug in through the private [`Method`] trait.
+//! The methods plug in through the private [`EmbeddedPair`] trait.
 
 use crate::{
     Control, DenseStep, Dopri5Options, MAX_EVENTS, MAX_NONFINITE_RETRIES, NONFINITE_SHRINK,
@@ -14,7 +14,7 @@ use crate::{
 ///
 /// The method owns the state `y` at the start of the step, the proposed `y_new`, its stages
 /// (stage 1 is `f(t, y)`) and its dense-output coefficients.
-pub(crate) trait Method<const N: usize> {
+pub(crate) trait EmbeddedPair<const N: usize> {
     /// Safety factor of the step-size controller.
     const SAFETY: f64;
     /// Smallest step-size ratio `h_new / h`.
@@ -39,6 +39,21 @@ pub(crate) trait Method<const N: usize> {
     /// Set `y := y0` and stage 1 to `f(t, y0)` (one RHS evaluation); `false` if that is not
     /// finite.
     fn start<S: OdeSystem<N>>(&mut self, sys: &mut S, t: f64, y0: &[f64; N]) -> bool;
+
+    /// A stepper with zeroed stages (before any `solve`).
+    fn fresh() -> Self;
+
+    /// One step of size `h` from `(t, y)` without error control, `y` replaced by the
+    /// method's solution; the error norm of the step (see
+    /// [`Integrator::step_fixed`](crate::Integrator::step_fixed)).
+    fn step_fixed<S: OdeSystem<N>>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        y: &mut [f64; N],
+        h: f64,
+        tol: Tolerances,
+    ) -> f64;
 
     /// `(y, stage 1, stage-state scratch, stage 2 scratch)` for the initial step selection.
     fn hinit_parts(&mut self) -> (&[f64; N], &[f64; N], &mut [f64; N], &mut [f64; N]);
@@ -137,7 +152,7 @@ pub(crate) fn solve<const N: usize, M, S, F>(
     mut observer: F,
 ) -> Result<Solution<N>, OdeError>
 where
-    M: Method<N>,
+    M: EmbeddedPair<N>,
     S: OdeSystem<N>,
     F: FnMut(&DenseStep<'_, N>) -> Control,
 {
@@ -377,7 +392,7 @@ pub(crate) fn solve_piecewise<const N: usize, M, S, F>(
     mut observer: F,
 ) -> Result<Solution<N>, OdeError>
 where
-    M: Method<N>,
+    M: EmbeddedPair<N>,
     S: OdeSystem<N>,
     F: FnMut(&DenseStep<'_, N>) -> Control,
 {
@@ -426,7 +441,7 @@ where
 /// Bookkeeping of an accepted step of size `h_step` with error norm `err`
 /// (`fac11 = err^EXPO1`): count it, update the controller memory and return the next step
 /// size (also stored as the suggested step).
-fn accept<const N: usize, M: Method<N>>(
+fn accept<const N: usize, M: EmbeddedPair<N>>(
     w: &mut Workspace<N>,
     opts: &Dopri5Options,
     err: f64,
@@ -452,7 +467,7 @@ fn accept<const N: usize, M: Method<N>>(
 /// Hairer's initial step size selection (`HINIT` with `IORD = 1 / HINIT_EXPONENT`), from `y`
 /// and stage 1 of `m`. Costs one RHS evaluation. The result is capped by `h_max_s` and
 /// `t_end - t`.
-fn initial_step<const N: usize, M: Method<N>, S: OdeSystem<N>>(
+fn initial_step<const N: usize, M: EmbeddedPair<N>, S: OdeSystem<N>>(
     m: &mut M,
     sys: &mut S,
     opts: &Dopri5Options,

@@ -9,8 +9,10 @@
 //!
 //! # Choosing a method
 //!
-//! [`Dopri5`] and [`Dop853`] have the same interface (`new`, `solve`, `step_fixed`, options,
-//! stats, [`DenseStep`], events), so a caller switches by changing the type.
+//! [`Dopri5`] and [`Dop853`] are one type, [`Integrator`], with their own stepper: the same
+//! calls (`new`, `solve`, `solve_piecewise`, `step_fixed`, options, stats, [`DenseStep`],
+//! events), so a caller switches by changing the type, or at run time with [`Solver`] and
+//! its [`Method`] (the choice a configuration or a `--method` flag names).
 //!
 //! * **[`Dop853`]** for tight tolerances (`rtol` ≲ 1e-8) on smooth problems: with its 8th-order
 //!   solution it takes far fewer, longer steps. On the damped oscillator of the tests
@@ -191,11 +193,13 @@
 mod dop853;
 mod dopri5;
 mod driver;
+mod integrator;
 mod math;
 mod rk4;
 
 pub use dop853::Dop853;
 pub use dopri5::Dopri5;
+pub use integrator::{Integrator, Method, Solver, UnknownMethod};
 pub use rk4::Rk4;
 
 /// Maximum number of event functions a system may define.

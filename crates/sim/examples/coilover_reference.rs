@@ -54,7 +54,11 @@ fn parse_args() -> Result<Args, String> {
         };
         match flag.as_str() {
             "--rtol" => a.rtol = num()?,
-            "--method" => a.method = value.parse()?,
+            "--method" => {
+                a.method = value
+                    .parse()
+                    .map_err(|e| format!("unknown method `{value}`; {e}"))?
+            }
             "--atol" => a.atol = num()?,
             "--reps" => {
                 a.reps = value
