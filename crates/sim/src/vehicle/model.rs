@@ -281,6 +281,43 @@ struct MassFactor {
     positive_definite: bool,
 }
 
+/// One corner's loads at `(t, y)`, the parts of [`VehicleModel::evaluate`] the generalised
+/// forces, the derivatives and the signals are made of.
+#[derive(Clone, Copy, Debug)]
+struct CornerLoads {
+    k: Contact,
+    /// Floor contact force (normal) \[N\].
+    n: f64,
+    /// Wheel spin \[rad/s\].
+    omega: f64,
+    /// Slip velocity along the roller axis \[m/s\].
+    v_s: f64,
+    /// Friction limit `μ·N` \[N\].
+    mu_n: f64,
+    /// Traction along the roller axis \[N\].
+    f_e: f64,
+    /// Rolling-resistance coefficient over the smoothed speed \[N·s/m\].
+    rr: f64,
+    /// Contact speed squared \[m²/s²\].
+    speed2: f64,
+    /// Horizontal floor force, world frame \[N\].
+    fw: [f64; 2],
+    /// Horizontal floor force, heading frame \[N\].
+    fh_tot: [f64; 2],
+    /// Motor speed \[rpm\].
+    motor_rpm: f64,
+    /// Motor torque limit at that speed \[N·m\].
+    t_lim: f64,
+    /// Commanded motor torque \[N·m\].
+    t_cmd: f64,
+    /// Motor torque after the limit \[N·m\].
+    t_m: f64,
+    /// Wheel torque through the gearbox \[N·m\].
+    t_w: f64,
+    /// The strut's force and its gradient in the vertical coordinates (None: rigid).
+    strut: Option<(StrutForce, [f64; 7])>,
+}
+
 /// The full vehicle as an ODE system over [`VehicleState`].
 #[derive(Clone, Debug)]
 pub struct VehicleModel<'a> {
@@ -727,7 +764,11 @@ impl<'a> VehicleModel<'a> {
     }
 
     /// The one body of [`Self::evaluate`] and [`Self::derivatives`]: the derivatives into
-    /// `dy`, and the signals into `sig` where there is one.
+    /// `dy`, and the signals into `sig` where there is one. In four parts: each corner's
+    /// loads ([`Self::corner_loads`]) summed into the generalised forces, the vertical
+    /// accelerations ([`Self::vertical_accelerations`]), the derivatives
+    /// ([`Self::write_derivatives`]) and the signals ([`Self::corner_signals`],
+    /// [`Self::strut_signals`], [`Self::body_signals`]).
     #[inline(always)]
     fn evaluate_into(
         &self,
@@ -740,127 +781,157 @@ impl<'a> VehicleModel<'a> {
         let dm = self.inputs.payload_change_kg;
         let m_body = self.m_b + dm;
         let m_planar = self.m_total + dm;
-        let g = self.g;
-        let mec = &self.mecanum;
-        let drive = &self.drive;
         let mut qp = [0.0; 3]; // X, Y, yaw
         let mut qv = [0.0; 7]; // Z, roll, pitch, z_w1..4
-        qv[0] -= m_body * g;
+        qv[0] -= m_body * self.g;
         let mut kin = [Contact::default(); 4];
         let mut sf = [StrutForce::plain(0.0); 4];
         let mut grad = [[0.0; 7]; 4];
         let mut d_int = [[0.0; MAX_INTERNAL]; 4];
         for i in 0..4 {
+            let c = self.corner_loads(i, t, y, s_yaw, c_yaw, &mut d_int[i]);
+            self.add_corner_loads(i, &c, &mut qp, &mut qv);
             let base = idx::corner(i);
-            let k = self.contact(i, t, y, s_yaw, c_yaw);
-            kin[i] = k;
-            let [a, b] = self.xy[i];
-            let n = if k.delta > 0.0 {
-                (self.k_t * k.delta + self.c_t * k.ddelta).max(0.0)
-            } else {
-                0.0
-            };
-            // Traction along the roller axis.
-            let e = self.axes[i];
-            let omega = y[base + idx::SPIN];
-            let v_s = k.vh[0] * e[0] + k.vh[1] * e[1] - self.r_w * omega * e[0];
-            let mu_n = mec.static_friction * n;
-            let f_e = -mu_n * (v_s / mec.slip_reference_velocity_m_s).tanh();
-            // Rolling resistance against the contact velocity.
-            let speed2 = k.vh[0] * k.vh[0] + k.vh[1] * k.vh[1];
-            let v0 = mec.rolling_smoothing_velocity_m_s;
-            let rr = mec.rolling_friction * n / (speed2 + v0 * v0).sqrt();
-            let frr = [-rr * k.vh[0], -rr * k.vh[1]];
-            // Horizontal floor force: heading frame, then world with the slope part of N.
-            let fh = [f_e * e[0] + frr[0], f_e * e[1] + frr[1]];
-            let fw = [
-                c_yaw * fh[0] - s_yaw * fh[1] - n * k.floor.dz_dx,
-                s_yaw * fh[0] + c_yaw * fh[1] - n * k.floor.dz_dy,
-            ];
-            qp[0] += fw[0];
-            qp[1] += fw[1];
-            qp[2] += k.ro[0] * fw[1] - k.ro[1] * fw[0];
-            let fh_tot = [
-                c_yaw * fw[0] + s_yaw * fw[1],
-                -s_yaw * fw[0] + c_yaw * fw[1],
-            ];
-            qv[1] += self.h * fh_tot[1];
-            qv[2] -= self.h * fh_tot[0];
-            // Vertical: contact and wheel weight.
-            let net = n - self.m_u * g;
-            if self.struts.is_some() {
-                qv[3 + i] += net;
-            } else {
-                qv[0] += net;
-                qv[1] += net * b;
-                qv[2] -= net * a;
+            dy[base + idx::SPIN] = (c.t_w - self.r_w * c.f_e * self.axes[i][0]) / self.spin_j;
+            dy[base + idx::ANGLE] = c.omega;
+            kin[i] = c.k;
+            if let Some((force, g)) = c.strut {
+                sf[i] = force;
+                grad[i] = g;
             }
-            // Drive.
-            let motor_rpm = omega * drive.gearbox.ratio * 60.0 / TWO_PI;
-            let t_lim = drive.motor.max_torque_n_m(motor_rpm);
-            let t_cmd = self.inputs.motor_torque_cmd_n_m[i];
-            let t_m = t_cmd.clamp(-t_lim, t_lim);
-            let t_w = drive.gearbox.output_torque_n_m(t_m, omega);
-            dy[base + idx::SPIN] = (t_w - self.r_w * f_e * e[0]) / self.spin_j;
-            dy[base + idx::ANGLE] = omega;
-            // Strut.
-            if let Some(st) = &self.struts {
-                let motion = self.strut_motion(&k);
-                let off = base + idx::INTERNAL;
-                sf[i] = st[i].evaluate(
-                    motion,
-                    &y[off..off + self.n_int],
-                    &mut d_int[i][..self.n_int],
-                );
-                let mr = self.mr;
-                grad[i] = [0.0; 7];
-                grad[i][0] = -mr;
-                grad[i][1] = -mr * b;
-                grad[i][2] = mr * a;
-                grad[i][3 + i] = mr;
+            if let Some(sig) = sig.as_deref_mut() {
+                self.corner_signals(i, y, &c, sig);
             }
-            let Some(sig) = sig.as_deref_mut() else {
-                continue;
-            };
-            let current = if t_m * omega >= 0.0 {
-                drive.motor.bus_current_a(t_m, motor_rpm)
-            } else {
-                0.0
-            };
-            sig.bus_current_a += current;
-            sig.corners[i] = CornerSignals {
-                contact_position_m: k.p,
-                floor_z_m: k.floor.z_m,
-                body_corner_z_m: k.zc,
-                wheel_z_m: k.zw,
-                wheel_vz_m_s: k.vzw,
-                penetration_m: k.delta,
-                contact_force_n: n,
-                in_contact: n > 0.0,
-                traction_n: f_e,
-                traction_utilisation: if mu_n > 0.0 { f_e.abs() / mu_n } else { 0.0 },
-                slip_velocity_m_s: v_s,
-                slipping: mu_n > 0.0 && f_e.abs() >= mec.slip_utilisation * mu_n,
-                rolling_resistance_n: rr * speed2.sqrt(),
-                floor_force_n: fh_tot,
-                wheel_speed_rad_s: omega,
-                wheel_angle_rad: y[base + idx::ANGLE],
-                motor_speed_rpm: motor_rpm,
-                motor_torque_cmd_n_m: t_cmd,
-                motor_torque_n_m: t_m,
-                motor_torque_limit_n_m: t_lim,
-                torque_limited: t_cmd.abs() > t_lim,
-                wheel_torque_n_m: t_w,
-                bus_current_a: current,
-                strut_force_n: f64::NAN,
-                pressure_gauge_pa: f64::NAN,
-                gas_pressure_gauge_pa: f64::NAN,
-                strut_aux: [f64::NAN; 3],
-                ..CornerSignals::default()
-            };
         }
+        let (qdd, clamped) = self.vertical_accelerations(m_body, qv, &sf, &grad);
+        let (ax_w, ay_w) = (qp[0] / m_planar, qp[1] / m_planar);
+        self.write_derivatives(y, dy, &kin, &d_int, &qdd, [ax_w, ay_w, qp[2] / self.izz]);
+        let Some(sig) = sig else {
+            return;
+        };
+        self.strut_signals(&kin, &sf, &grad, &qdd, &clamped, sig);
+        self.body_signals(y, s_yaw, c_yaw, [ax_w, ay_w], &qdd, dy[idx::YAW_RATE], sig);
+    }
 
-        // Vertical accelerations.
+    /// Corner `i`'s contact, floor forces, drive and strut at `(t, y)`; the strut's internal
+    /// derivatives into `d_int`.
+    #[inline(always)]
+    fn corner_loads(
+        &self,
+        i: usize,
+        t: f64,
+        y: &VehicleState,
+        s_yaw: f64,
+        c_yaw: f64,
+        d_int: &mut [f64; MAX_INTERNAL],
+    ) -> CornerLoads {
+        let mec = &self.mecanum;
+        let drive = &self.drive;
+        let base = idx::corner(i);
+        let k = self.contact(i, t, y, s_yaw, c_yaw);
+        let [a, b] = self.xy[i];
+        let n = if k.delta > 0.0 {
+            (self.k_t * k.delta + self.c_t * k.ddelta).max(0.0)
+        } else {
+            0.0
+        };
+        // Traction along the roller axis.
+        let e = self.axes[i];
+        let omega = y[base + idx::SPIN];
+        let v_s = k.vh[0] * e[0] + k.vh[1] * e[1] - self.r_w * omega * e[0];
+        let mu_n = mec.static_friction * n;
+        let f_e = -mu_n * (v_s / mec.slip_reference_velocity_m_s).tanh();
+        // Rolling resistance against the contact velocity.
+        let speed2 = k.vh[0] * k.vh[0] + k.vh[1] * k.vh[1];
+        let v0 = mec.rolling_smoothing_velocity_m_s;
+        let rr = mec.rolling_friction * n / (speed2 + v0 * v0).sqrt();
+        let frr = [-rr * k.vh[0], -rr * k.vh[1]];
+        // Horizontal floor force: heading frame, then world with the slope part of N.
+        let fh = [f_e * e[0] + frr[0], f_e * e[1] + frr[1]];
+        let fw = [
+            c_yaw * fh[0] - s_yaw * fh[1] - n * k.floor.dz_dx,
+            s_yaw * fh[0] + c_yaw * fh[1] - n * k.floor.dz_dy,
+        ];
+        let fh_tot = [
+            c_yaw * fw[0] + s_yaw * fw[1],
+            -s_yaw * fw[0] + c_yaw * fw[1],
+        ];
+        // Drive.
+        let motor_rpm = omega * drive.gearbox.ratio * 60.0 / TWO_PI;
+        let t_lim = drive.motor.max_torque_n_m(motor_rpm);
+        let t_cmd = self.inputs.motor_torque_cmd_n_m[i];
+        let t_m = t_cmd.clamp(-t_lim, t_lim);
+        let t_w = drive.gearbox.output_torque_n_m(t_m, omega);
+        // Strut.
+        let strut = self.struts.as_ref().map(|st| {
+            let motion = self.strut_motion(&k);
+            let off = base + idx::INTERNAL;
+            let force = st[i].evaluate(motion, &y[off..off + self.n_int], &mut d_int[..self.n_int]);
+            let mr = self.mr;
+            let mut g = [0.0; 7];
+            g[0] = -mr;
+            g[1] = -mr * b;
+            g[2] = mr * a;
+            g[3 + i] = mr;
+            (force, g)
+        });
+        CornerLoads {
+            k,
+            n,
+            omega,
+            v_s,
+            mu_n,
+            f_e,
+            rr,
+            speed2,
+            fw,
+            fh_tot,
+            motor_rpm,
+            t_lim,
+            t_cmd,
+            t_m,
+            t_w,
+            strut,
+        }
+    }
+
+    /// Add corner `i`'s loads to the planar (`qp`: X, Y, yaw) and vertical (`qv`: Z, roll,
+    /// pitch, the four wheels) generalised forces.
+    #[inline(always)]
+    fn add_corner_loads(&self, i: usize, c: &CornerLoads, qp: &mut [f64; 3], qv: &mut [f64; 7]) {
+        let [a, b] = self.xy[i];
+        let (fw, fh_tot) = (c.fw, c.fh_tot);
+        qp[0] += fw[0];
+        qp[1] += fw[1];
+        qp[2] += c.k.ro[0] * fw[1] - c.k.ro[1] * fw[0];
+        qv[1] += self.h * fh_tot[1];
+        qv[2] -= self.h * fh_tot[0];
+        // Vertical: contact and wheel weight.
+        let net = c.n - self.m_u * self.g;
+        if self.struts.is_some() {
+            qv[3 + i] += net;
+        } else {
+            qv[0] += net;
+            qv[1] += net * b;
+            qv[2] -= net * a;
+        }
+    }
+
+    /// The vertical accelerations (Z, roll, pitch, the four wheels) from the generalised
+    /// forces `qv` and the struts' forces `sf` along their gradients `grad`, and which struts
+    /// are clamped at their least force (cavitation): the strut forces are added, the mass
+    /// matrix (with the struts' fluid inertance) is factored — once per body mass and
+    /// inertance, cached — and solved, and a strut whose force with its inertance term falls
+    /// below its least is clamped and the solve repeated (at most five passes). NaN when the
+    /// mass matrix is not positive definite (the integrator rejects the step).
+    #[inline(always)]
+    fn vertical_accelerations(
+        &self,
+        m_body: f64,
+        qv: [f64; 7],
+        sf: &[StrutForce; 4],
+        grad: &[[f64; 7]; 4],
+    ) -> ([f64; 7], [bool; 4]) {
         let mut qdd = [0.0; 7];
         let mut clamped = [false; 4];
         let mut ok = true;
@@ -883,42 +954,7 @@ impl<'a> VehicleModel<'a> {
                     let mi = sf[i].inertance_kg;
                     if !clamped[i] && mi > 0.0 { mi } else { 0.0 }
                 });
-                let factor = match self.mass_factor.get() {
-                    Some(f)
-                        if f.m_body_kg.to_bits() == m_body.to_bits()
-                            && f.inertance_kg.map(f64::to_bits) == inertance.map(f64::to_bits) =>
-                    {
-                        f
-                    }
-                    _ => {
-                        let mut m = [[0.0; 7]; 7];
-                        m[0][0] = m_body;
-                        m[1][1] = self.ixx;
-                        m[2][2] = self.iyy;
-                        for i in 0..4 {
-                            m[3 + i][3 + i] = self.m_u;
-                        }
-                        for (i, &mi) in inertance.iter().enumerate() {
-                            if mi > 0.0 {
-                                let gi = &grad[i];
-                                for r in 0..7 {
-                                    for q in 0..7 {
-                                        m[r][q] += mi * gi[r] * gi[q];
-                                    }
-                                }
-                            }
-                        }
-                        let positive_definite = cholesky(&mut m);
-                        let f = MassFactor {
-                            m_body_kg: m_body,
-                            inertance_kg: inertance,
-                            l: m,
-                            positive_definite,
-                        };
-                        self.mass_factor.set(Some(f));
-                        f
-                    }
-                };
+                let factor = self.factored_mass(m_body, inertance, grad);
                 ok = factor.positive_definite;
                 if ok {
                     solve_factored(&factor.l, &mut rhs);
@@ -960,26 +996,80 @@ impl<'a> VehicleModel<'a> {
         if !ok {
             qdd = [f64::NAN; 7]; // the integrator rejects the step
         }
+        (qdd, clamped)
+    }
 
+    /// The Cholesky factor of the vertical mass matrix for a body mass and the struts'
+    /// inertances: the cached one when both are bit for bit those it was made for, else a
+    /// new one (cached).
+    #[inline(always)]
+    fn factored_mass(&self, m_body: f64, inertance: [f64; 4], grad: &[[f64; 7]; 4]) -> MassFactor {
+        match self.mass_factor.get() {
+            Some(f)
+                if f.m_body_kg.to_bits() == m_body.to_bits()
+                    && f.inertance_kg.map(f64::to_bits) == inertance.map(f64::to_bits) =>
+            {
+                f
+            }
+            _ => {
+                let mut m = [[0.0; 7]; 7];
+                m[0][0] = m_body;
+                m[1][1] = self.ixx;
+                m[2][2] = self.iyy;
+                for i in 0..4 {
+                    m[3 + i][3 + i] = self.m_u;
+                }
+                for (i, &mi) in inertance.iter().enumerate() {
+                    if mi > 0.0 {
+                        let gi = &grad[i];
+                        for r in 0..7 {
+                            for q in 0..7 {
+                                m[r][q] += mi * gi[r] * gi[q];
+                            }
+                        }
+                    }
+                }
+                let positive_definite = cholesky(&mut m);
+                let f = MassFactor {
+                    m_body_kg: m_body,
+                    inertance_kg: inertance,
+                    l: m,
+                    positive_definite,
+                };
+                self.mass_factor.set(Some(f));
+                f
+            }
+        }
+    }
+
+    /// The body's and the corners' derivatives (the wheels' spin and angle are the corners'
+    /// own, written with their loads): `planar` is the world X, Y and the yaw accelerations.
+    #[inline(always)]
+    fn write_derivatives(
+        &self,
+        y: &VehicleState,
+        dy: &mut VehicleState,
+        kin: &[Contact; 4],
+        d_int: &[[f64; MAX_INTERNAL]; 4],
+        qdd: &[f64; 7],
+        planar: [f64; 3],
+    ) {
         dy[idx::X] = y[idx::VX];
         dy[idx::Y] = y[idx::VY];
         dy[idx::Z] = y[idx::VZ];
         dy[idx::ROLL] = y[idx::ROLL_RATE];
         dy[idx::PITCH] = y[idx::PITCH_RATE];
         dy[idx::YAW] = y[idx::YAW_RATE];
-        let (ax_w, ay_w) = (qp[0] / m_planar, qp[1] / m_planar);
-        dy[idx::VX] = ax_w;
-        dy[idx::VY] = ay_w;
+        dy[idx::VX] = planar[0];
+        dy[idx::VY] = planar[1];
         dy[idx::VZ] = qdd[0];
         dy[idx::ROLL_RATE] = qdd[1];
         dy[idx::PITCH_RATE] = qdd[2];
-        dy[idx::YAW_RATE] = qp[2] / self.izz;
+        dy[idx::YAW_RATE] = planar[2];
         for i in 0..4 {
             let base = idx::corner(i);
-            let k = &kin[i];
-            let [a, b] = self.xy[i];
             if self.struts.is_some() {
-                dy[base + idx::WHEEL_Z] = k.vzw;
+                dy[base + idx::WHEEL_Z] = kin[i].vzw;
                 dy[base + idx::WHEEL_VZ] = qdd[3 + i];
                 let off = base + idx::INTERNAL;
                 dy[off..off + self.n_int].copy_from_slice(&d_int[i][..self.n_int]);
@@ -994,9 +1084,76 @@ impl<'a> VehicleModel<'a> {
                     *v = 0.0;
                 }
             }
-            let Some(sig) = sig.as_deref_mut() else {
-                continue;
-            };
+        }
+    }
+
+    /// Corner `i`'s contact, traction and drive signals (its strut's follow the vertical
+    /// solve, [`Self::strut_signals`]), and its bus current added to the vehicle's.
+    #[inline(always)]
+    fn corner_signals(
+        &self,
+        i: usize,
+        y: &VehicleState,
+        c: &CornerLoads,
+        sig: &mut VehicleSignals,
+    ) {
+        let drive = &self.drive;
+        let k = &c.k;
+        let current = if c.t_m * c.omega >= 0.0 {
+            drive.motor.bus_current_a(c.t_m, c.motor_rpm)
+        } else {
+            0.0
+        };
+        sig.bus_current_a += current;
+        sig.corners[i] = CornerSignals {
+            contact_position_m: k.p,
+            floor_z_m: k.floor.z_m,
+            body_corner_z_m: k.zc,
+            wheel_z_m: k.zw,
+            wheel_vz_m_s: k.vzw,
+            penetration_m: k.delta,
+            contact_force_n: c.n,
+            in_contact: c.n > 0.0,
+            traction_n: c.f_e,
+            traction_utilisation: if c.mu_n > 0.0 {
+                c.f_e.abs() / c.mu_n
+            } else {
+                0.0
+            },
+            slip_velocity_m_s: c.v_s,
+            slipping: c.mu_n > 0.0 && c.f_e.abs() >= self.mecanum.slip_utilisation * c.mu_n,
+            rolling_resistance_n: c.rr * c.speed2.sqrt(),
+            floor_force_n: c.fh_tot,
+            wheel_speed_rad_s: c.omega,
+            wheel_angle_rad: y[idx::corner(i) + idx::ANGLE],
+            motor_speed_rpm: c.motor_rpm,
+            motor_torque_cmd_n_m: c.t_cmd,
+            motor_torque_n_m: c.t_m,
+            motor_torque_limit_n_m: c.t_lim,
+            torque_limited: c.t_cmd.abs() > c.t_lim,
+            wheel_torque_n_m: c.t_w,
+            bus_current_a: current,
+            strut_force_n: f64::NAN,
+            pressure_gauge_pa: f64::NAN,
+            gas_pressure_gauge_pa: f64::NAN,
+            strut_aux: [f64::NAN; 3],
+            ..CornerSignals::default()
+        };
+    }
+
+    /// The corners' accelerations and strut signals after the vertical solve.
+    #[inline(always)]
+    fn strut_signals(
+        &self,
+        kin: &[Contact; 4],
+        sf: &[StrutForce; 4],
+        grad: &[[f64; 7]; 4],
+        qdd: &[f64; 7],
+        clamped: &[bool; 4],
+        sig: &mut VehicleSignals,
+    ) {
+        for i in 0..4 {
+            let [a, b] = self.xy[i];
             let c = &mut sig.corners[i];
             c.body_corner_az_m_s2 = qdd[0] + b * qdd[1] - a * qdd[2];
             if self.struts.is_some() {
@@ -1008,7 +1165,7 @@ impl<'a> VehicleModel<'a> {
                 } else {
                     f.force_n + f.inertance_kg * sdd
                 };
-                let motion = self.strut_motion(k);
+                let motion = self.strut_motion(&kin[i]);
                 c.stroke_m = motion.stroke_m;
                 c.stroke_rate_m_s = motion.stroke_rate_m_s;
                 c.strut_force_n = self.static_wheel_load_n[i] / self.mr + dynamic;
@@ -1027,9 +1184,23 @@ impl<'a> VehicleModel<'a> {
                 c.wheel_az_m_s2 = c.body_corner_az_m_s2;
             }
         }
-        let Some(sig) = sig else {
-            return;
-        };
+    }
+
+    /// The body's pose, velocities and accelerations (body frame where the name says so);
+    /// `a_world` is the planar acceleration in the world frame.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)] // the parts of one evaluation, passed, not recomputed
+    fn body_signals(
+        &self,
+        y: &VehicleState,
+        s_yaw: f64,
+        c_yaw: f64,
+        a_world: [f64; 2],
+        qdd: &[f64; 7],
+        yaw_acceleration_rad_s2: f64,
+        sig: &mut VehicleSignals,
+    ) {
+        let [ax_w, ay_w] = a_world;
         sig.position_m = [y[idx::X], y[idx::Y], y[idx::Z]];
         sig.attitude_rad = [y[idx::ROLL], y[idx::PITCH], y[idx::YAW]];
         sig.velocity_m_s = [y[idx::VX], y[idx::VY], y[idx::VZ]];
@@ -1043,7 +1214,7 @@ impl<'a> VehicleModel<'a> {
             -s_yaw * ax_w + c_yaw * ay_w,
             qdd[0],
         ];
-        sig.angular_acceleration_rad_s2 = [qdd[1], qdd[2], dy[idx::YAW_RATE]];
+        sig.angular_acceleration_rad_s2 = [qdd[1], qdd[2], yaw_acceleration_rad_s2];
     }
 
     /// All signals at `(t, y)`.
