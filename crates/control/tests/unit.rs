@@ -3,10 +3,12 @@
 
 use proptest::prelude::*;
 use sdu_control::conditioning::AccelParams;
+use sdu_control::config::ControlParams;
 use sdu_control::damping::{
-    ContinuousSkyhook, DampingLaw, LimitedRelativeDisplacement, OrificeParams, Passive,
-    PlungerParams,
+    ContinuousSkyhook, DampingLaw, LimitedRelativeDisplacement, OnOffSkyhook, OrificeParams,
+    Passive, PlungerParams,
 };
+use sdu_control::plant_values::PlantValues;
 use sdu_control::{ConfigError, FaultCode, UnitController, UnitDemand, UnitParams, UnitState};
 use sdu_hal::UnitInputs;
 
@@ -230,6 +232,49 @@ fn invalid_parameters_are_typed_errors() {
         UnitController::new(closed).is_err(),
         "below the never-closed 10 %"
     );
+}
+
+#[test]
+fn an_on_off_law_whose_low_state_is_above_its_high_state_is_refused_by_rule() {
+    let d = UnitParams::THESIS;
+    let swapped = UnitParams {
+        law: DampingLaw::OnOffSkyhook(OnOffSkyhook {
+            high_n_s_per_m: 1_000.0,
+            low_n_s_per_m: 2_000.0,
+        }),
+        ..d
+    };
+    assert!(matches!(
+        UnitController::new(swapped),
+        Err(ConfigError::OutOfRange {
+            rule: sdu_control::Rule::LawLowDamping,
+            ..
+        })
+    ));
+    // Equal states are a (degenerate) passive law, allowed.
+    let equal = UnitParams {
+        law: DampingLaw::OnOffSkyhook(OnOffSkyhook {
+            high_n_s_per_m: 1_500.0,
+            low_n_s_per_m: 1_500.0,
+        }),
+        ..d
+    };
+    assert!(UnitController::new(equal).is_ok());
+}
+
+#[test]
+fn the_units_throttle_full_scale_is_the_vec200s_maximum_through_the_halving_divider() {
+    // Thesis §7.3.1: the PLC's 0–10 V output is halved before the VEC200's 0–5 V input, so
+    // the VEC200's full throttle is reached at twice its input voltage.
+    for throttle_max_v in [5.0, 4.0, 0.5] {
+        let plant = PlantValues {
+            throttle_max_v,
+            ..PlantValues::THESIS
+        };
+        let u = UnitParams::from_control(&ControlParams::THESIS, &plant);
+        assert_eq!(u.wheel.throttle_full_scale_v, 2.0 * throttle_max_v);
+        assert!(UnitController::new(u).is_ok(), "{throttle_max_v} V");
+    }
 }
 
 proptest! {
