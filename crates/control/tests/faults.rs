@@ -191,6 +191,28 @@ fn accelerometer_out_of_range_warns_and_falls_back() {
 }
 
 #[test]
+fn a_fitted_accelerometer_that_reads_nothing_or_fails_its_channel_is_a_fault_each_on_its_own() {
+    // Unreadable (no value, no channel error): the frame's way of saying the sensor is gone.
+    exercise(
+        FaultCode::AccelOutOfRange,
+        Reaction::Warn,
+        0.5,
+        |h| h.inputs.units[1].accel_v = None,
+        |h| h.inputs.units[1].accel_v = Some(common::ACCEL_1G_V),
+        0.5,
+    );
+    // A plausible value on a channel whose read failed: the value is not this tick's.
+    exercise(
+        FaultCode::AccelOutOfRange,
+        Reaction::Warn,
+        0.5,
+        |h| h.inputs.units[1].io_errors = sdu_hal::ChannelSet::EMPTY.with(Channel::Accel),
+        |h| h.inputs.units[1].io_errors = sdu_hal::ChannelSet::EMPTY,
+        0.5,
+    );
+}
+
+#[test]
 fn stepper_alarm_disables_the_driver_and_rehomes_after_reset() {
     exercise(
         FaultCode::StepperAlarm,
