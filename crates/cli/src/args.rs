@@ -20,6 +20,62 @@ pub fn parse_method(s: &str) -> Result<sdu_sim::method::Method, String> {
     s.parse().map_err(|e| format!("unknown method `{s}`; {e}"))
 }
 
+/// A value of a typed choice key (`control.damping.law` and the others) by its name: the
+/// error lists the names.
+pub fn parse_choice<C: sdu_params::Choice + Send + Sync + 'static>(s: &str) -> Result<C, String> {
+    let t = s.trim();
+    C::NAMES
+        .iter()
+        .position(|n| *n == t)
+        .and_then(C::from_index)
+        .ok_or_else(|| format!("allowed {}", C::NAMES.join(", ")))
+}
+
+/// An ISO 8608 roughness class, `A`..`H`.
+pub fn parse_roughness_class(s: &str) -> Result<sdu_sim::iso8608::RoughnessClass, String> {
+    use sdu_sim::iso8608::RoughnessClass;
+    s.parse::<RoughnessClass>().map_err(|_| {
+        let letters: Vec<String> = RoughnessClass::ALL
+            .iter()
+            .map(|k| k.letter().to_string())
+            .collect();
+        format!("allowed {} (ISO 8608)", letters.join(", "))
+    })
+}
+
+/// A `--corner` value: one corner of the vehicle, or all four.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CornerChoice {
+    /// All four corners (in phase).
+    All,
+    /// One corner.
+    One(sdu_sim::vehicle::Corner),
+}
+
+impl CornerChoice {
+    /// The value as the user writes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            CornerChoice::All => "all",
+            CornerChoice::One(c) => c.name(),
+        }
+    }
+}
+
+/// `fl`, `fr`, `rl`, `rr` or `all`, in any case.
+pub fn parse_corner(s: &str) -> Result<CornerChoice, String> {
+    use sdu_sim::vehicle::Corner;
+    let name = s.trim().to_ascii_lowercase();
+    if name == "all" {
+        return Ok(CornerChoice::All);
+    }
+    Corner::ALL
+        .into_iter()
+        .find(|k| k.name() == name)
+        .map(CornerChoice::One)
+        .ok_or_else(|| format!("allowed {}, all", Corner::ALL.map(Corner::name).join(", ")))
+}
+
 /// A `--road` value: the text as given (for messages) and the floor it describes.
 #[derive(Clone, Debug)]
 pub struct RoadArg {

@@ -3,11 +3,15 @@
 //! body acceleration, the stroke and (2-DOF) the dynamic contact force, per unit floor
 //! height, over a logarithmic frequency grid.
 
-use crate::args::{parse_concept, parse_form, parse_frame};
+use crate::args::{
+    CornerChoice, parse_choice, parse_concept, parse_corner, parse_form, parse_frame,
+    parse_roughness_class,
+};
 use crate::output::{ensure_dir, persist, table, temp_beside, write_atomic};
 use crate::{Failure, Format, GlobalOpts, load_config};
 use anyhow::anyhow;
 use clap::Args;
+use sdu_control::config::LawName;
 use sdu_frequency::Linear;
 use sdu_frequency::indices::{BandIndex, FloorResponse};
 use sdu_frequency::study::{F_RANGE_HZ, MAX_POINTS, Plan, Study, StudyError, Subject};
@@ -34,14 +38,14 @@ Examples:
 )]
 pub struct FrequencyArgs {
     /// Concept: coilover, airspring, servo, hydropneumatic, oleo.
-    #[arg(long)]
-    pub concept: String,
+    #[arg(long, value_parser = parse_concept)]
+    pub concept: sdu_sim::Concept,
     /// Model form: thesis, physical.
-    #[arg(long, default_value = "physical")]
-    pub form: String,
+    #[arg(long, value_parser = parse_form, default_value = "physical")]
+    pub form: sdu_sim::Form,
     /// Frame: 1dof, 2dof (default 2dof; not with --vehicle).
-    #[arg(long)]
-    pub frame: Option<String>,
+    #[arg(long, value_parser = parse_frame)]
+    pub frame: Option<sdu_sim::FrameKind>,
     /// The full-vehicle twin instead of the quarter car: passive (valves closed, plunger at
     /// its configured opening, no controller), linearised about its static equilibrium on a
     /// flat floor; modes named heave, pitch, roll, wheel hop; the floor under `--corner`.
@@ -49,8 +53,8 @@ pub struct FrequencyArgs {
     pub vehicle: bool,
     /// With --vehicle: the floor under this corner (fl, fr, rl, rr), the outputs at it; or
     /// `all`: the same floor under all four in phase, the outputs at FL.
-    #[arg(long, value_name = "CORNER")]
-    pub corner: Option<String>,
+    #[arg(long, value_name = "CORNER", value_parser = parse_corner)]
+    pub corner: Option<CornerChoice>,
     /// Lowest frequency \[Hz\].
     #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
     pub f_min: f64,
@@ -70,13 +74,13 @@ pub struct FrequencyArgs {
     /// With --vehicle --amplitude: the controller's damping law in the loop (passive,
     /// on-off-skyhook, …; default `control.damping.law`): the stepped sine runs the
     /// software-in-the-loop rig on a shaker under `--corner`.
-    #[arg(long, value_name = "LAW")]
-    pub law: Option<String>,
+    #[arg(long, value_name = "LAW", value_parser = parse_choice::<LawName>)]
+    pub law: Option<LawName>,
     /// Also the RMS response travelling over an ISO 8608 floor of this class (A–H) at
     /// `--speed`: body acceleration (plain and ISO 2631-1 Wk-weighted), stroke, dynamic
     /// contact force (and against the static load), `∫|H|²·G_z df`.
-    #[arg(long, value_name = "CLASS")]
-    pub floor_class: Option<String>,
+    #[arg(long, value_name = "CLASS", value_parser = parse_roughness_class)]
+    pub floor_class: Option<sdu_sim::iso8608::RoughnessClass>,
     /// Travel speed over the `--floor-class` floor [m/s] (default `vehicle.max_speed_m_s`).
     #[arg(long, value_name = "M_S", allow_negative_numbers = true)]
     pub speed: Option<f64>,
@@ -105,24 +109,15 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
         )));
     }
     let mut cfg = load_config(g)?;
-    if let Some(l) = &a.law {
-        let names = <sdu_control::config::LawName as sdu_params::Choice>::NAMES;
-        if !names.contains(&l.as_str()) {
-            return Err(Failure::input(anyhow!(
-                "--law {l}: allowed {}",
-                names.join(", ")
-            )));
-        }
-        cfg.set(&format!("control.damping.law={l}"))
-            .map_err(Failure::input)?;
+    if let Some(l) = a.law {
+        cfg.set(&format!(
+            "control.damping.law={}",
+            sdu_params::Choice::name(l)
+        ))
+        .map_err(Failure::input)?;
     }
-    let concept = parse_concept(&a.concept)
-        .map_err(|e| Failure::input(anyhow!("--concept {}: {e}", a.concept)))?;
-    let form =
-        parse_form(&a.form).map_err(|e| Failure::input(anyhow!("--form {}: {e}", a.form)))?;
-    let frame_arg = a.frame.as_deref().unwrap_or("2dof");
-    let frame =
-        parse_frame(frame_arg).map_err(|e| Failure::input(anyhow!("--frame {frame_arg}: {e}")))?;
+    let (concept, form) = (a.concept, a.form);
+    let frame = a.frame.unwrap_or(sdu_sim::FrameKind::TwoDof);
     let vehicle = parse_vehicle(a)?;
     if vehicle.is_some()
         && !a.amplitude.is_empty()
@@ -476,28 +471,31 @@ fn parse_vehicle(
     a: &FrequencyArgs,
 ) -> Result<Option<([f64; 4], sdu_sim::vehicle::Corner)>, Failure> {
     use sdu_sim::vehicle::Corner;
-    if let Some(l) = &a.law
+    if let Some(l) = a.law
         && (!a.vehicle || a.amplitude.is_empty())
     {
         return Err(Failure::input(anyhow!(
-            "--law {l}: applies only with --vehicle and --amplitude (the stepped sine with the controller in the loop)"
+            "--law {}: applies only with --vehicle and --amplitude (the stepped sine with the controller in the loop)",
+            sdu_params::Choice::name(l)
         )));
     }
     if !a.vehicle {
-        if let Some(c) = &a.corner {
+        if let Some(c) = a.corner {
             return Err(Failure::input(anyhow!(
-                "--corner {c}: applies only with --vehicle (the quarter car has one corner)"
+                "--corner {}: applies only with --vehicle (the quarter car has one corner)",
+                c.name()
             )));
         }
         return Ok(None);
     }
-    if let Some(f) = &a.frame {
+    if let Some(f) = a.frame {
         return Err(Failure::input(anyhow!(
-            "--frame {f}: not with --vehicle (the vehicle twin is its own frame: body heave, pitch, roll and four wheels)"
+            "--frame {}: not with --vehicle (the vehicle twin is its own frame: body heave, pitch, roll and four wheels)",
+            f.name()
         )));
     }
-    let c = a.corner.as_deref().unwrap_or("all");
-    if !a.amplitude.is_empty() && c.trim().eq_ignore_ascii_case("all") {
+    let c = a.corner.unwrap_or(CornerChoice::All);
+    if !a.amplitude.is_empty() && c == CornerChoice::All {
         return Err(Failure::input(anyhow!(
             "--amplitude with --vehicle needs --corner fl|fr|rl|rr: the stepped sine with the controller drives a shaker under one wheel"
         )));
@@ -507,17 +505,10 @@ fn parse_vehicle(
         w[corner.index()] = 1.0;
         (w, corner)
     };
-    let name = c.trim().to_ascii_lowercase();
-    if name == "all" {
-        return Ok(Some(([1.0; 4], Corner::Fl)));
-    }
-    match Corner::ALL.into_iter().find(|k| k.name() == name) {
-        Some(k) => Ok(Some(pick(k))),
-        None => Err(Failure::input(anyhow!(
-            "--corner {c}: allowed {}, all",
-            Corner::ALL.map(Corner::name).join(", ")
-        ))),
-    }
+    Ok(Some(match c {
+        CornerChoice::All => ([1.0; 4], Corner::Fl),
+        CornerChoice::One(k) => pick(k),
+    }))
 }
 
 /// `--floor-class` and `--speed`: the class and the speed, or `None`; `--speed` alone is
@@ -526,7 +517,7 @@ fn parse_floor(
     a: &FrequencyArgs,
     p: &sdu_model::UnitParams,
 ) -> Result<Option<(sdu_sim::iso8608::RoughnessClass, f64)>, Failure> {
-    let Some(c) = &a.floor_class else {
+    let Some(class) = a.floor_class else {
         if let Some(v) = a.speed {
             return Err(Failure::input(anyhow!(
                 "--speed {}: applies only with --floor-class (the speed over an ISO 8608 floor)",
@@ -535,21 +526,6 @@ fn parse_floor(
         }
         return Ok(None);
     };
-    let mut chars = c.trim().chars();
-    let class = match (chars.next(), chars.next()) {
-        (Some(l), None) => sdu_sim::iso8608::RoughnessClass::from_letter(l),
-        _ => None,
-    }
-    .ok_or_else(|| {
-        let letters: Vec<String> = sdu_sim::iso8608::RoughnessClass::ALL
-            .iter()
-            .map(|k| k.letter().to_string())
-            .collect();
-        Failure::input(anyhow!(
-            "--floor-class {c}: allowed {} (ISO 8608)",
-            letters.join(", ")
-        ))
-    })?;
     let v = a.speed.unwrap_or(p.vehicle.max_speed_m_s);
     let leaf = sdu_params::lookup(sdu_params::Params::fields(p), "vehicle.max_speed_m_s")
         .map(|l| l.2)
