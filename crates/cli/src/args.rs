@@ -20,6 +20,39 @@ pub fn parse_method(s: &str) -> Result<sdu_sim::method::Method, String> {
     s.parse().map_err(|e| format!("unknown method `{s}`; {e}"))
 }
 
+/// A length with its unit, `5mm` or `0.005m`, 0 or more, in metres.
+pub fn parse_length_m(s: &str) -> Result<f64, String> {
+    length_m(s, true)
+}
+
+/// A length with its unit, `5mm` or `0.005m`, above 0, in metres.
+pub fn parse_length_above_zero_m(s: &str) -> Result<f64, String> {
+    length_m(s, false)
+}
+
+fn length_m(s: &str, zero_ok: bool) -> Result<f64, String> {
+    let t = s.trim();
+    let (num, scale) = if let Some(n) = t.strip_suffix("mm") {
+        (n, 1e-3)
+    } else if let Some(n) = t.strip_suffix('m') {
+        (n, 1.0)
+    } else {
+        return Err("give a length with its unit, e.g. 5mm or 0.005m".to_string());
+    };
+    num.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite() && (*v > 0.0 || (zero_ok && *v == 0.0)))
+        .map(|v| v * scale)
+        .ok_or_else(|| {
+            format!(
+                "`{}` is not a length {}",
+                num.trim(),
+                if zero_ok { "of 0 or more" } else { "above 0" }
+            )
+        })
+}
+
 /// A value of a typed choice key (`control.damping.law` and the others) by its name: the
 /// error lists the names.
 pub fn parse_choice<C: sdu_params::Choice + Send + Sync + 'static>(s: &str) -> Result<C, String> {

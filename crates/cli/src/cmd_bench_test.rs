@@ -2,7 +2,7 @@
 //! the imposed stroke of a programme, the force and gas pressure the model answers with,
 //! sensor noise, to a CSV that `sdu identify` reads.
 
-use crate::args::{parse_concept, parse_form};
+use crate::args::{parse_concept, parse_form, parse_length_above_zero_m, parse_length_m};
 use crate::output::{check_output_file, write_atomic};
 use crate::{Failure, Format, GlobalOpts, load_config};
 use anyhow::anyhow;
@@ -12,6 +12,12 @@ use sdu_identify::{BenchSpec, DropTest, Noise, Programme};
 /// Record length after the release of a drop when `--duration` is not given \[s\] (assumed:
 /// 2 s, the oleo under the unit's load settles within about 1 s of a 20 mm drop).
 const DEFAULT_DROP_DURATION_S: f64 = 2.0;
+/// Stroke amplitude of sine and triangle when `--amplitude` is not given \[m\] (assumed: 5 mm,
+/// a fifth of the oleo's 25 mm either side of its static position).
+const DEFAULT_AMPLITUDE_M: f64 = 5e-3;
+/// Free fall before contact when `--drop-height` is not given \[m\] (assumed: 20 mm, a wheel
+/// dropping off a step of the height of a cable cover or door threshold).
+const DEFAULT_DROP_HEIGHT_M: f64 = 20e-3;
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -37,32 +43,31 @@ static load)."
 )]
 pub struct BenchTestArgs {
     /// Strut concept on the bench: coilover, airspring, servo, hydropneumatic, oleo.
-    #[arg(long, alias = "concept", default_value = "oleo")]
-    pub model: String,
+    #[arg(long, alias = "concept", default_value = "oleo", value_parser = parse_concept)]
+    pub model: sdu_sim::Concept,
     /// Model form: thesis, physical.
-    #[arg(long, default_value = "physical")]
-    pub form: String,
-    /// Programme: sine (a frequency list or a sweep), triangle (constant-velocity strokes),
-    /// drop (a mass dropped onto the strut).
-    #[arg(long, default_value = "sine")]
-    pub programme: String,
+    #[arg(long, default_value = "physical", value_parser = parse_form)]
+    pub form: sdu_sim::Form,
+    /// Programme.
+    #[arg(long, value_enum, default_value_t = ProgrammeName::Sine)]
+    pub programme: ProgrammeName,
     /// Sine, triangle: stroke amplitude about the static position, with its unit: `5mm` or
     /// `0.005m` [default: 5mm].
-    #[arg(long)]
-    pub amplitude: Option<String>,
+    #[arg(long, value_parser = parse_length_above_zero_m)]
+    pub amplitude: Option<f64>,
     /// Sine: frequencies \[Hz\], played in order, e.g. `0.5,1,2`.
     #[arg(long, value_delimiter = ',', value_name = "HZ")]
     pub frequency: Vec<f64>,
     /// Sine: a linear sweep `F0..F1` \[Hz\] over `--duration` instead of a frequency list.
-    #[arg(long, value_name = "F0..F1")]
-    pub sweep: Option<String>,
+    #[arg(long, value_name = "F0..F1", value_parser = parse_hz_range)]
+    pub sweep: Option<(f64, f64)>,
     /// Sweep duration \[s\]; drop: the record after the release \[s\] (default 2).
     #[arg(long, value_name = "S")]
     pub duration: Option<f64>,
     /// Drop: free fall before contact, with its unit: `20mm` or `0.02m`, 0 ..= 1 m
     /// [default: 20mm].
-    #[arg(long, value_name = "LENGTH")]
-    pub drop_height: Option<String>,
+    #[arg(long, value_name = "LENGTH", value_parser = parse_length_m)]
+    pub drop_height: Option<f64>,
     /// Drop: the dropped mass \[kg\], above 0, at most 1000 [default: unit.sprung_mass_kg].
     #[arg(long, value_name = "KG")]
     pub drop_mass: Option<f64>,
@@ -95,148 +100,111 @@ pub struct BenchTestArgs {
     pub format: Format,
 }
 
-fn parse_length_m(flag: &str, s: &str) -> Result<f64, Failure> {
-    parse_length_from_m(flag, s, false)
+/// A bench programme.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum ProgrammeName {
+    /// A frequency list or a sweep of sines.
+    Sine,
+    /// Constant-velocity strokes.
+    Triangle,
+    /// A mass dropped onto the strut.
+    Drop,
 }
 
-/// A length with its unit; `zero_ok`: 0 allowed (a drop height).
-fn parse_length_from_m(flag: &str, s: &str, zero_ok: bool) -> Result<f64, Failure> {
-    let t = s.trim();
-    let (num, scale) = if let Some(n) = t.strip_suffix("mm") {
-        (n, 1e-3)
-    } else if let Some(n) = t.strip_suffix('m') {
-        (n, 1.0)
-    } else {
-        return Err(Failure::input(anyhow!(
-            "{flag} {s}: give a length with its unit, e.g. 5mm or 0.005m"
-        )));
-    };
-    num.trim()
-        .parse::<f64>()
-        .ok()
-        .filter(|v| v.is_finite() && (*v > 0.0 || (zero_ok && *v == 0.0)))
-        .map(|v| v * scale)
-        .ok_or_else(|| {
-            Failure::input(anyhow!(
-                "{flag} {s}: `{}` is not a length {}",
-                num.trim(),
-                if zero_ok { "of 0 or more" } else { "above 0" }
-            ))
-        })
+use ProgrammeName::{Drop, Sine, Triangle};
+
+impl ProgrammeName {
+    /// The name as written after `--programme`, and what a refused flag's message adds.
+    fn describe(self) -> &'static str {
+        match self {
+            Sine => "sine",
+            Triangle => "triangle",
+            Drop => "drop (the stroke is a result, not imposed)",
+        }
+    }
 }
 
-fn refuse(flag: &str, programme: &str) -> Failure {
-    Failure::input(anyhow!("{flag} does not apply to --programme {programme}"))
+/// A sweep's `F0..F1` in Hz.
+fn parse_hz_range(s: &str) -> Result<(f64, f64), String> {
+    s.split_once("..")
+        .and_then(|(x, y)| Some((x.trim().parse().ok()?, y.trim().parse().ok()?)))
+        .ok_or_else(|| "give F0..F1 in Hz, e.g. 0.5..3".to_string())
+}
+
+/// The programme-specific flags: each flag, whether it was given, and the programmes it
+/// applies to (one table: a flag given for a programme it does not apply to is refused).
+fn programme_flags(a: &BenchTestArgs) -> [(&'static str, bool, &'static [ProgrammeName]); 8] {
+    [
+        ("--amplitude", a.amplitude.is_some(), &[Sine, Triangle]),
+        ("--frequency", !a.frequency.is_empty(), &[Sine]),
+        ("--sweep", a.sweep.is_some(), &[Sine]),
+        ("--speed", !a.speed.is_empty(), &[Triangle]),
+        ("--cycles", a.cycles.is_some(), &[Sine, Triangle]),
+        ("--duration", a.duration.is_some(), &[Sine, Drop]),
+        ("--drop-height", a.drop_height.is_some(), &[Drop]),
+        ("--drop-mass", a.drop_mass.is_some(), &[Drop]),
+    ]
 }
 
 pub fn run(g: &GlobalOpts, a: &BenchTestArgs) -> Result<(), Failure> {
     let cfg = load_config(g)?;
-    let concept =
-        parse_concept(&a.model).map_err(|e| Failure::input(anyhow!("--model {}: {e}", a.model)))?;
-    let form =
-        parse_form(&a.form).map_err(|e| Failure::input(anyhow!("--form {}: {e}", a.form)))?;
-    let programme_name = a.programme.trim();
-    if programme_name != "drop" {
-        for (set, flag) in [
-            (a.drop_height.is_some(), "--drop-height"),
-            (a.drop_mass.is_some(), "--drop-mass"),
-        ] {
-            if set {
-                return Err(refuse(flag, programme_name));
-            }
+    let (concept, form) = (a.model, a.form);
+    for (flag, given, applies) in programme_flags(a) {
+        if given && !applies.contains(&a.programme) {
+            return Err(Failure::input(anyhow!(
+                "{flag} does not apply to --programme {}",
+                a.programme.describe()
+            )));
         }
     }
-    let amplitude_m = parse_length_m("--amplitude", a.amplitude.as_deref().unwrap_or("5mm"))?;
-    let programme = match programme_name {
-        "sine" => {
-            if !a.speed.is_empty() {
-                return Err(refuse("--speed", "sine"));
+    let amplitude_m = a.amplitude.unwrap_or(DEFAULT_AMPLITUDE_M);
+    let programme = match a.programme {
+        Sine => match a.sweep {
+            Some(_) if !a.frequency.is_empty() => {
+                return Err(Failure::input(anyhow!(
+                    "--frequency and --sweep: give one (a list of frequencies or a sweep)"
+                )));
             }
-            match (&a.sweep, a.frequency.is_empty()) {
-                (Some(_), false) => {
-                    return Err(Failure::input(anyhow!(
-                        "--frequency and --sweep: give one (a list of frequencies or a sweep)"
-                    )));
-                }
-                (Some(sw), true) => {
-                    if a.cycles.is_some() {
-                        return Err(Failure::input(anyhow!(
-                            "--cycles does not apply to a sweep (its length is --duration)"
-                        )));
-                    }
-                    let (f0, f1) = sw
-                        .split_once("..")
-                        .and_then(|(x, y)| Some((x.trim().parse().ok()?, y.trim().parse().ok()?)))
-                        .ok_or_else(|| {
-                            Failure::input(anyhow!("--sweep {sw}: give F0..F1 in Hz, e.g. 0.5..3"))
-                        })?;
-                    let duration_s = a.duration.ok_or_else(|| {
-                        Failure::input(anyhow!("--sweep needs --duration (seconds)"))
-                    })?;
-                    Programme::Sweep {
-                        amplitude_m,
-                        f_start_hz: f0,
-                        f_end_hz: f1,
-                        duration_s,
-                    }
-                }
-                (None, _) => {
-                    if a.duration.is_some() {
-                        return Err(Failure::input(anyhow!(
-                            "--duration applies to --sweep only (a frequency list lasts --cycles per frequency)"
-                        )));
-                    }
-                    Programme::Sine {
-                        amplitude_m,
-                        frequencies_hz: if a.frequency.is_empty() {
-                            vec![1.0, 2.0]
-                        } else {
-                            a.frequency.clone()
-                        },
-                        cycles: a.cycles.unwrap_or(4),
-                    }
-                }
+            Some(_) if a.cycles.is_some() => {
+                return Err(Failure::input(anyhow!(
+                    "--cycles does not apply to a sweep (its length is --duration)"
+                )));
             }
-        }
-        "triangle" => {
-            for (set, flag) in [
-                (!a.frequency.is_empty(), "--frequency"),
-                (a.sweep.is_some(), "--sweep"),
-                (a.duration.is_some(), "--duration"),
-            ] {
-                if set {
-                    return Err(refuse(flag, "triangle"));
-                }
-            }
-            Programme::Triangle {
+            Some((f_start_hz, f_end_hz)) => Programme::Sweep {
                 amplitude_m,
-                speeds_m_s: if a.speed.is_empty() {
-                    vec![0.01, 0.03]
+                f_start_hz,
+                f_end_hz,
+                duration_s: a
+                    .duration
+                    .ok_or_else(|| Failure::input(anyhow!("--sweep needs --duration (seconds)")))?,
+            },
+            None if a.duration.is_some() => {
+                return Err(Failure::input(anyhow!(
+                    "--duration applies to --sweep only (a frequency list lasts --cycles per frequency)"
+                )));
+            }
+            None => Programme::Sine {
+                amplitude_m,
+                frequencies_hz: if a.frequency.is_empty() {
+                    vec![1.0, 2.0]
                 } else {
-                    a.speed.clone()
+                    a.frequency.clone()
                 },
-                cycles: a.cycles.unwrap_or(2),
-            }
-        }
-        "drop" => {
-            for (set, flag) in [
-                (a.amplitude.is_some(), "--amplitude"),
-                (!a.frequency.is_empty(), "--frequency"),
-                (a.sweep.is_some(), "--sweep"),
-                (!a.speed.is_empty(), "--speed"),
-                (a.cycles.is_some(), "--cycles"),
-            ] {
-                if set {
-                    return Err(refuse(flag, "drop (the stroke is a result, not imposed)"));
-                }
-            }
-            let height_m = parse_length_from_m(
-                "--drop-height",
-                a.drop_height.as_deref().unwrap_or("20mm"),
-                true,
-            )?;
+                cycles: a.cycles.unwrap_or(4),
+            },
+        },
+        Triangle => Programme::Triangle {
+            amplitude_m,
+            speeds_m_s: if a.speed.is_empty() {
+                vec![0.01, 0.03]
+            } else {
+                a.speed.clone()
+            },
+            cycles: a.cycles.unwrap_or(2),
+        },
+        Drop => {
             let d = DropTest {
-                height_m,
+                height_m: a.drop_height.unwrap_or(DEFAULT_DROP_HEIGHT_M),
                 mass_kg: a.drop_mass,
                 duration_s: a.duration.unwrap_or(DEFAULT_DROP_DURATION_S),
             };
@@ -251,11 +219,6 @@ pub fn run(g: &GlobalOpts, a: &BenchTestArgs) -> Result<(), Failure> {
                 return Err(Failure::input(anyhow!("{flag}: {e}")));
             }
             Programme::Drop(d)
-        }
-        p => {
-            return Err(Failure::input(anyhow!(
-                "--programme {p}: allowed sine, triangle, drop"
-            )));
         }
     };
     check_output_file(&a.out)

@@ -35,11 +35,11 @@ pub struct IdentifyArgs {
     #[arg(long, value_name = "FILE.csv")]
     pub data: PathBuf,
     /// Strut concept: coilover, airspring, servo, hydropneumatic, oleo.
-    #[arg(long, alias = "concept", default_value = "oleo")]
-    pub model: String,
+    #[arg(long, alias = "concept", default_value = "oleo", value_parser = parse_concept)]
+    pub model: sdu_sim::Concept,
     /// Model form: thesis, physical.
-    #[arg(long, default_value = "physical")]
-    pub form: String,
+    #[arg(long, default_value = "physical", value_parser = parse_form)]
+    pub form: sdu_sim::Form,
     /// Keys to fit, comma-separated: real-valued `strut.<model>.*` keys.
     #[arg(long, value_delimiter = ',', required = true, value_name = "KEY")]
     pub fit: Vec<String>,
@@ -71,10 +71,7 @@ fn fit_failure(e: FitError) -> Failure {
 
 pub fn run(g: &GlobalOpts, a: &IdentifyArgs) -> Result<(), Failure> {
     let cfg = load_config(g)?;
-    let concept =
-        parse_concept(&a.model).map_err(|e| Failure::input(anyhow!("--model {}: {e}", a.model)))?;
-    let form =
-        parse_form(&a.form).map_err(|e| Failure::input(anyhow!("--form {}: {e}", a.form)))?;
+    let (concept, form) = (a.model, a.form);
     let map = ColumnMap::parse(&a.column).map_err(|e| Failure::input(anyhow!("--column: {e}")))?;
     if let Some(p) = &a.write_config {
         check_output_file(p)
