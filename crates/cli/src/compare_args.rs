@@ -9,12 +9,23 @@ use sdu_sim::compare::{Compared, ComparisonSpec, compare_forms};
 use sdu_sim::{Form, FrameKind};
 use std::path::PathBuf;
 
+/// The forms `sdu compare` runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum FormChoice {
+    /// The thesis's published equations.
+    Thesis,
+    /// The physical model.
+    Physical,
+    /// Both, side by side.
+    Both,
+}
+
 /// Arguments of `sdu compare`.
 #[derive(Args, Debug)]
 pub struct CompareArgs {
-    /// Model form: thesis, physical, or both (default: both, so published and physical sit side by side).
-    #[arg(long, default_value = "both", value_parser = ["thesis", "physical", "both"])]
-    pub form: String,
+    /// Model form, or both (default: both, so published and physical sit side by side).
+    #[arg(long, value_enum, default_value_t = FormChoice::Both)]
+    pub form: FormChoice,
     /// Quarter-car frame: 1dof (thesis) or 2dof.
     #[arg(long, value_parser = parse_frame, default_value = "2dof")]
     pub frame: FrameKind,
@@ -56,10 +67,10 @@ pub fn default_args() -> Result<CompareArgs, Failure> {
 pub fn compute(p: &sdu_model::UnitParams, a: &CompareArgs) -> Result<Compared, Failure> {
     let speed = a.speed.unwrap_or(p.vehicle.max_speed_m_s);
     check_numbers(speed, a.duration, a.sample_rate, 1e-8)?;
-    let forms = match a.form.as_str() {
-        "thesis" => vec![Form::Thesis],
-        "physical" => vec![Form::Physical],
-        _ => vec![Form::Thesis, Form::Physical],
+    let forms = match a.form {
+        FormChoice::Thesis => vec![Form::Thesis],
+        FormChoice::Physical => vec![Form::Physical],
+        FormChoice::Both => vec![Form::Thesis, Form::Physical],
     };
     let spec = ComparisonSpec {
         forms,
