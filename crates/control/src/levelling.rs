@@ -24,9 +24,87 @@
 //!
 //! Sign: stroke + compression. Stroke above target (sagging under load) → fill; below →
 //! vent.
+//!
+//! What is levelled ([`LevellingMode`]): each unit its own stroke (`corner`, the SPEC §4.3
+//! levelling), or the body (`body`): the vehicle fits the body's heave, pitch and roll to
+//! the units' stroke errors by least squares ([`fit_body_plane`], any number of units at
+//! any positions, at least three not in a line) and each unit levels the fitted plane at
+//! its own position. Four wheels have one more degree of freedom than the plane: the warp
+//! (FL and RR against FR and RL), which a twisted floor imposes. Levelling each corner to
+//! its target on such a floor fills the two struts on the low diagonal and vents the two on
+//! the high one until the strokes are equal — the body cannot twist, so it only moves load
+//! onto one diagonal (the floor's twist becomes a wheel-load imbalance, the opposite of what
+//! the suspension is for). The fit leaves the warp alone.
 
 use crate::filter::LowPass;
-use sdu_params::Params;
+use sdu_params::{Choice, Params};
+
+/// What the levelling holds at its target (`control.levelling.mode`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Choice)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
+pub enum LevellingMode {
+    /// Each unit its own stroke (SPEC §4.3).
+    #[default]
+    Corner,
+    /// The body's heave, pitch and roll, fitted to the units' strokes by least squares; a
+    /// floor twist (what the plane does not explain) is left alone.
+    Body,
+}
+
+/// The body plane through the units' stroke errors: `e ≈ z + p·x + r·y` fitted by least
+/// squares to the units whose `valid` is set (heave `z`, and the pitch and roll slopes `p`,
+/// `r` \[m/m\]), unit `i` at (`x_m[i]`, `y_m[i]`) in the body frame (x forward, y left). The
+/// plane at each unit's position is written to `fitted_m` (every unit, valid or not).
+/// Returns false, writing nothing, when fewer than three valid units are given or they lie
+/// in a line (the plane is not determined). The slices must have the same length (any
+/// number of units); a shorter one limits the units taken.
+pub fn fit_body_plane(
+    x_m: &[f64],
+    y_m: &[f64],
+    e_m: &[f64],
+    valid: &[bool],
+    fitted_m: &mut [f64],
+) -> bool {
+    let units = || {
+        x_m.iter()
+            .zip(y_m)
+            .zip(e_m)
+            .zip(valid)
+            .filter(|(_, v)| **v)
+            .map(|(((x, y), e), _)| (*x, *y, *e))
+    };
+    if units().count() < 3 {
+        return false;
+    }
+    // Centred coordinates: the normal equations of the slopes decouple from the heave.
+    let n = units().count() as f64;
+    let (mx, my, me) = units().fold((0.0, 0.0, 0.0), |(a, b, c), (x, y, e)| {
+        (a + x / n, b + y / n, c + e / n)
+    });
+    let (mut sxx, mut sxy, mut syy, mut sxe, mut sye) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for (x, y, e) in units() {
+        let (dx, dy, de) = (x - mx, y - my, e - me);
+        sxx += dx * dx;
+        sxy += dx * dy;
+        syy += dy * dy;
+        sxe += dx * de;
+        sye += dy * de;
+    }
+    let det = sxx * syy - sxy * sxy;
+    // In a line: the 2×2 moment matrix is singular (relative to its own size).
+    // (Written so that a NaN moment, a NaN position of a valid unit, refuses too.)
+    let tolerance = 1e-12 * (sxx + syy) * (sxx + syy);
+    if det.is_nan() || det <= tolerance || tolerance.is_nan() {
+        return false;
+    }
+    let p = (syy * sxe - sxy * sye) / det;
+    let r = (sxx * sye - sxy * sxe) / det;
+    for ((f, x), y) in fitted_m.iter_mut().zip(x_m).zip(y_m) {
+        *f = me + p * (x - mx) + r * (y - my);
+    }
+    true
+}
 
 /// Levelling parameters (configuration keys `control.levelling.*`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Params)]
@@ -101,6 +179,14 @@ pub struct LevellingParams {
     /// A correction not settled after this long is a LevellingTimeout.
     #[param(default = 30.0, unit = "s", range = "[0.1, 3600]", source = "assumed")]
     pub timeout_s: f64,
+    /// What is levelled: each unit's own stroke (corner), or the body's heave, pitch and roll
+    /// fitted to all of them by least squares, a floor twist left alone (body).
+    #[param(
+        default = LevellingMode::Corner,
+        choice,
+        source = "SPEC §4.3 (corner); body: issue 23, a floor twist left alone"
+    )]
+    pub mode: LevellingMode,
 }
 
 /// Valve commands.
@@ -154,7 +240,10 @@ impl Levelling {
 
     /// One tick. `stroke_m`/`valid`: the conditioned stroke; `enabled`: levelling allowed
     /// (no fault forbids it); `decide`: this is a levelling-rate tick; `dt_s`: tick length;
-    /// `decide_dt_s`: time since the previous levelling decision.
+    /// `decide_dt_s`: time since the previous levelling decision; `error_m`: the error to
+    /// level, when the vehicle gives one (the body plane at this unit, [`fit_body_plane`]),
+    /// else (`None`) this unit's filtered stroke minus its target.
+    #[allow(clippy::too_many_arguments)] // one tick's inputs, each a different signal
     pub fn update(
         &mut self,
         stroke_m: f64,
@@ -163,6 +252,7 @@ impl Levelling {
         decide: bool,
         dt_s: f64,
         decide_dt_s: f64,
+        error_m: Option<f64>,
     ) -> ValveCommand {
         let p = self.params;
         if valid {
@@ -213,7 +303,7 @@ impl Levelling {
         if !decide {
             return ValveCommand::default();
         }
-        let e = self.filter.value() - p.target_stroke_m;
+        let e = error_m.unwrap_or_else(|| self.error_m());
         if self.correcting {
             if e.abs() <= p.settle_band_m {
                 self.correcting = false;
@@ -259,6 +349,16 @@ impl Levelling {
     /// The filtered stroke \[m\].
     pub const fn filtered_stroke_m(&self) -> f64 {
         self.filter.value()
+    }
+
+    /// This unit's own error: the filtered stroke minus the target \[m\] (+ sagging).
+    pub fn error_m(&self) -> f64 {
+        self.filter.value() - self.params.target_stroke_m
+    }
+
+    /// True once the stroke filter has a value (the error means something).
+    pub const fn primed(&self) -> bool {
+        self.filter.is_primed()
     }
 
     /// True when a correction timed out (condition held until [`Levelling::reset`]).
@@ -313,12 +413,13 @@ mod tests {
             max_on_s: 1.0,
             min_off_s: 0.5,
             timeout_s: 30.0,
+            mode: LevellingMode::Corner,
         })
     }
 
     /// One tick, a levelling decision every tick, stroke valid, levelling enabled.
     fn tick(l: &mut Levelling, stroke_m: f64) -> ValveCommand {
-        l.update(stroke_m, true, true, true, DT_S, DT_S)
+        l.update(stroke_m, true, true, true, DT_S, DT_S, None)
     }
 
     const SHUT: ValveCommand = ValveCommand {
@@ -419,7 +520,7 @@ mod tests {
         // Disabled (a fault forbids levelling) with the stroke valid and still sagging.
         for k in 0..40 {
             assert_eq!(
-                l.update(sag, true, false, true, DT_S, DT_S),
+                l.update(sag, true, false, true, DT_S, DT_S, None),
                 SHUT,
                 "tick {k}"
             );
@@ -441,7 +542,7 @@ mod tests {
         // The pot fails: the filter keeps the sagging value, but nothing is done with it.
         for k in 0..40 {
             assert_eq!(
-                l.update(sag, false, true, true, DT_S, DT_S),
+                l.update(sag, false, true, true, DT_S, DT_S, None),
                 SHUT,
                 "tick {k}"
             );
@@ -449,5 +550,82 @@ mod tests {
         }
         assert_eq!(l.filtered_stroke_m(), sag, "the last valid stroke");
         assert_eq!(l.pulses(), 1);
+    }
+
+    /// The thesis vehicle's unit positions (wheelbase 1.2 m, track 0.8 m), FL, FR, RL, RR.
+    const X_M: [f64; 4] = [0.6, 0.6, -0.6, -0.6];
+    const Y_M: [f64; 4] = [0.4, -0.4, 0.4, -0.4];
+
+    #[test]
+    fn the_fit_reproduces_a_plane_and_leaves_a_pure_warp_alone() {
+        let (z, p, r) = (0.004, -0.01, 0.02);
+        let plane: [f64; 4] = core::array::from_fn(|i| z + p * X_M[i] + r * Y_M[i]);
+        let warp = [0.003, -0.003, -0.003, 0.003]; // FL, RR against FR, RL
+        let e: [f64; 4] = core::array::from_fn(|i| plane[i] + warp[i]);
+        let mut fitted = [f64::NAN; 4];
+        assert!(fit_body_plane(&X_M, &Y_M, &e, &[true; 4], &mut fitted));
+        for i in 0..4 {
+            assert!((fitted[i] - plane[i]).abs() < 1e-15, "{i}: {fitted:?}");
+        }
+        // A pure warp (a floor twist) fits to the flat plane: nothing to level.
+        assert!(fit_body_plane(&X_M, &Y_M, &warp, &[true; 4], &mut fitted));
+        assert!(fitted.iter().all(|f| f.abs() < 1e-15), "{fitted:?}");
+    }
+
+    #[test]
+    fn three_valid_units_determine_the_plane_and_the_fourth_gets_its_value() {
+        let (z, p, r) = (-0.002, 0.005, 0.0);
+        let plane: [f64; 4] = core::array::from_fn(|i| z + p * X_M[i] + r * Y_M[i]);
+        let mut e = plane;
+        e[3] = f64::NAN; // RR unreadable
+        let mut fitted = [0.0; 4];
+        assert!(fit_body_plane(
+            &X_M,
+            &Y_M,
+            &e,
+            &[true, true, true, false],
+            &mut fitted
+        ));
+        assert!((fitted[3] - plane[3]).abs() < 1e-15, "{fitted:?}");
+        // Two valid units do not determine a plane: nothing written.
+        let mut untouched = [7.0; 4];
+        assert!(!fit_body_plane(
+            &X_M,
+            &Y_M,
+            &e,
+            &[true, false, true, false],
+            &mut untouched
+        ));
+        assert_eq!(untouched, [7.0; 4]);
+    }
+
+    #[test]
+    fn units_in_a_line_are_refused_and_six_units_fit_like_four() {
+        // Three units along the left track: the roll is not determined.
+        let mut f = [0.0; 3];
+        assert!(!fit_body_plane(
+            &[0.6, 0.0, -0.6],
+            &[0.4; 3],
+            &[0.0, 0.001, 0.002],
+            &[true; 3],
+            &mut f
+        ));
+        // Six units (a long vehicle: three axles): the least-squares plane of a plane with
+        // a warp of zero mean along each axle and track is the plane itself.
+        let x = [1.0, 1.0, 0.0, 0.0, -1.0, -1.0];
+        let y = [0.4, -0.4, 0.4, -0.4, 0.4, -0.4];
+        let (z, p, r) = (0.001, 0.002, -0.003);
+        let noise = [0.0005, -0.0005, -0.001, 0.001, 0.0005, -0.0005];
+        let e: [f64; 6] = core::array::from_fn(|i| z + p * x[i] + r * y[i] + noise[i]);
+        let mut fitted = [0.0; 6];
+        assert!(fit_body_plane(&x, &y, &e, &[true; 6], &mut fitted));
+        for i in 0..6 {
+            let want = z + p * x[i] + r * y[i];
+            assert!(
+                (fitted[i] - want).abs() < 1e-15,
+                "{i}: {} vs {want}",
+                fitted[i]
+            );
+        }
     }
 }

@@ -227,6 +227,10 @@ pub struct UnitDemand {
     pub run: bool,
     /// A reset request this tick (edge).
     pub reset: bool,
+    /// The ride-height error to level \[m\] (+ sagging) when the vehicle levels the body
+    /// (the fitted plane at this unit, `control.levelling.mode = body`); `None`: the unit
+    /// levels its own stroke.
+    pub levelling_error_m: Option<f64>,
 }
 
 impl UnitDemand {
@@ -236,6 +240,7 @@ impl UnitDemand {
         vehicle_reaction: Reaction::None,
         run: false,
         reset: false,
+        levelling_error_m: None,
     };
 }
 
@@ -530,6 +535,7 @@ impl UnitController {
             sched.levelling,
             dt_s,
             level_dt,
+            d.levelling_error_m,
         );
 
         // Drive: safety modes at once, speed control at the drive rate.
@@ -600,6 +606,18 @@ impl UnitController {
             self.faults.set(LevellingTimeout, false);
         }
         self.faults.reset();
+    }
+
+    /// This unit's ride-height error for the body levelling \[m\] (+ sagging): its filtered
+    /// stroke minus its target, `None` while it cannot be trusted (the filter unprimed, a
+    /// pot fault).
+    pub fn levelling_error_m(&self) -> Option<f64> {
+        use FaultCode::*;
+        let pot_ok = !(self.faults.is_active(PotOpen)
+            || self.faults.is_active(PotShort)
+            || self.faults.is_active(PotImplausible));
+        (pot_ok && self.status.stroke.valid && self.levelling.primed())
+            .then(|| self.levelling.error_m())
     }
 
     /// The supervisor state.

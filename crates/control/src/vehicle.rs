@@ -15,6 +15,7 @@ use crate::drive::{
     MecanumGeometry, Odometry, Twist, TwistLimits, TwistRamp, clamp_twist, saturate_wheels,
 };
 use crate::fault::{FaultCode, FaultSet, Reaction};
+use crate::levelling::{LevellingMode, fit_body_plane};
 use crate::plant_values::PlantValues;
 use crate::rates::{LoopTimer, Rates};
 use crate::supervisor::UnitState;
@@ -36,6 +37,9 @@ pub struct VehicleParams {
     pub command_timeout_s: f64,
     /// The four units, FL, FR, RL, RR.
     pub units: [UnitParams; 4],
+    /// What the levelling holds: each unit's stroke, or the body plane fitted to all
+    /// (`control.levelling.mode`).
+    pub levelling_mode: LevellingMode,
 }
 
 impl VehicleParams {
@@ -91,6 +95,7 @@ impl VehicleParams {
             limits,
             command_timeout_s: control.command_timeout_s,
             units: [UnitParams::from_control(control, plant); 4],
+            levelling_mode: control.levelling.mode,
         }
     }
 }
@@ -174,6 +179,7 @@ pub struct VehicleController {
     geometry: MecanumGeometry,
     limits: TwistLimits,
     command_timeout_s: f64,
+    levelling_mode: LevellingMode,
     units: [UnitController; 4],
     faults: FaultSet,
     timer: LoopTimer,
@@ -212,6 +218,7 @@ impl VehicleController {
             geometry: p.geometry,
             limits: p.limits,
             command_timeout_s: p.command_timeout_s,
+            levelling_mode: p.levelling_mode,
             units,
             faults: FaultSet::new(),
             timer: LoopTimer::new(),
@@ -243,6 +250,29 @@ impl VehicleController {
                 unit_states: [UnitState::Init; 4],
             },
         })
+    }
+
+    /// With `control.levelling.mode = body`: the body plane fitted to the units' ride-height
+    /// errors (as filtered up to the last tick; the filter's 1 s constant makes a tick's
+    /// lag nothing), evaluated at each unit; `None` in corner mode, or when fewer than three
+    /// units have a trusted stroke (each unit then levels its own).
+    fn body_levelling_errors(&self) -> Option<[f64; 4]> {
+        if self.levelling_mode != LevellingMode::Body {
+            return None;
+        }
+        let (a, b) = (0.5 * self.geometry.wheelbase_m, 0.5 * self.geometry.track_m);
+        // FL, FR, RL, RR in the body frame (x forward, y left).
+        let x_m = [a, a, -a, -a];
+        let y_m = [b, -b, b, -b];
+        let own = [
+            self.units[0].levelling_error_m(),
+            self.units[1].levelling_error_m(),
+            self.units[2].levelling_error_m(),
+            self.units[3].levelling_error_m(),
+        ];
+        let e_m = own.map(|e| e.unwrap_or(f64::NAN));
+        let mut fitted = [0.0; 4];
+        fit_body_plane(&x_m, &y_m, &e_m, &own.map(|e| e.is_some()), &mut fitted).then_some(fitted)
     }
 
     /// One tick: `inputs` read this tick, `dt_s` the time since the previous tick.
@@ -366,6 +396,7 @@ impl VehicleController {
 
         // Units act.
         let targets = self.status.wheel_targets_rad_s;
+        let levelling = self.body_levelling_errors();
         let mut out = [UnitOutputs::IMMEDIATE_STOP; 4];
         for (k, u) in self.units.iter_mut().enumerate() {
             out[k] = u.act(
@@ -374,6 +405,7 @@ impl VehicleController {
                     vehicle_reaction: reaction,
                     run: self.run,
                     reset,
+                    levelling_error_m: levelling.map(|e| e[k]),
                 },
                 dt,
                 sched,

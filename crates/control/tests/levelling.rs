@@ -249,3 +249,71 @@ fn empty_reservoir_times_out_and_reset_re_enables() {
     run(&mut u, &mut s, 40.0, |_| 0.0);
     assert!((s.stroke_m() - 0.025).abs() <= 0.002);
 }
+
+/// Four units held at fixed strokes (a standing vehicle whose strokes do not move): how
+/// many ticks each unit's fill and vent valve is open over `seconds`, with the levelling in
+/// `mode`. The pot reads 0.2 V per mm (thesis eq. 7.2: d = 5·V mm).
+fn valve_ticks(
+    mode: sdu_control::levelling::LevellingMode,
+    strokes_mm: [f64; 4],
+    seconds: f64,
+) -> [(u32, u32); 4] {
+    use sdu_control::vehicle::{VehicleController, VehicleInputs, VehicleParams};
+    let mut v = VehicleController::new(VehicleParams {
+        levelling_mode: mode,
+        ..VehicleParams::THESIS
+    })
+    .expect("valid");
+    let mut inputs = VehicleInputs::at_rest(5.0);
+    for (u, s) in inputs.units.iter_mut().zip(strokes_mm) {
+        u.pot_v = s / 5.0;
+        // The thesis law (on-off skyhook) needs its accelerometer: reading no acceleration.
+        u.accel_v = Some(sdu_control::conditioning::AccelParams::THESIS.zero_v);
+    }
+    let mut open = [(0, 0); 4];
+    for _ in 0..(seconds / DT) as usize {
+        let o = v.step(&inputs, DT);
+        for (n, u) in open.iter_mut().zip(&o.units) {
+            n.0 += u32::from(u.fill_valve);
+            n.1 += u32::from(u.vent_valve);
+        }
+    }
+    open
+}
+
+#[test]
+fn body_levelling_leaves_a_twist_alone_and_levels_heave_pitch_and_roll() {
+    use sdu_control::levelling::LevellingMode::{Body, Corner};
+    // A twist: FL and RR 3 mm compressed, FR and RL 3 mm extended (beyond the 2 mm deadband).
+    let twist = [28.0, 22.0, 22.0, 28.0];
+    let corner = valve_ticks(Corner, twist, 6.0);
+    // Each corner corrects its own stroke: FL and RR fill (sagging), FR and RL vent.
+    for k in [0, 3] {
+        assert!(
+            corner[k].0 > 0 && corner[k].1 == 0,
+            "corner {k}: {corner:?}"
+        );
+    }
+    for k in [1, 2] {
+        assert!(
+            corner[k].1 > 0 && corner[k].0 == 0,
+            "corner {k}: {corner:?}"
+        );
+    }
+    // The body: the plane through a twist is flat, so no valve opens.
+    assert_eq!(valve_ticks(Body, twist, 6.0), [(0, 0); 4]);
+    // Heave (all 3 mm compressed): every unit fills, as in corner mode.
+    let heave = valve_ticks(Body, [28.0; 4], 6.0);
+    assert!(heave.iter().all(|&(f, v)| f > 0 && v == 0), "{heave:?}");
+    // Pitch (front compressed, rear extended): the front fills, the rear vents.
+    let pitch = valve_ticks(Body, [28.0, 28.0, 22.0, 22.0], 6.0);
+    assert!(pitch[0].0 > 0 && pitch[1].0 > 0, "{pitch:?}");
+    assert!(pitch[2].1 > 0 && pitch[3].1 > 0, "{pitch:?}");
+    // A twist on top of a heave: the units level the heave only, all alike.
+    let both = valve_ticks(Body, [31.0, 25.0, 25.0, 31.0], 6.0);
+    assert!(both.iter().all(|&(f, v)| f > 0 && v == 0), "{both:?}");
+    assert!(
+        both.iter().all(|&(f, _)| f == both[0].0),
+        "same plane error: {both:?}"
+    );
+}

@@ -109,9 +109,59 @@ fn twist() {
     }
     // A rigid lift needs 4·N/k = 19.6 mm: at 20 mm two wheels leave the floor.
     assert!(metric(&o, "static_up20_rigid_contact_losses") >= 1.0);
-    // All of it is evidence for objective 3 (the report's claims table picks by this tag).
-    assert!(o.criteria.iter().all(|c| c.objective == Some(3)));
+    // The contact criteria are evidence for objective 3 (the report's claims table picks by
+    // this tag); the diagonal-load criteria are ours (assumed), tagged with no objective.
+    for c in &o.criteria {
+        match c.source_kind {
+            sdu_sil::SourceKind::ThesisObjective => assert_eq!(c.objective, Some(3), "{}", c.name),
+            _ => assert_eq!(c.objective, None, "{}", c.name),
+        }
+    }
     assert_eq!(metric(&o, "static_up_oleo_contact_losses"), 0.0);
+    // In the reduced form the levelling has not acted yet: the loads are the suspension's.
+    for dir in ["up", "down"] {
+        let shift = metric(&o, &format!("static_{dir}_oleo_diagonal_shift"));
+        assert!((shift - 1.0).abs() < 0.02, "{dir}: {shift}");
+    }
+}
+
+/// The full twist with each levelling mode: levelling every corner to its own target on a
+/// twisted floor fills the low diagonal and vents the high one (the body cannot twist), so
+/// the floor's twist ends up in the wheel loads; levelling the body's plane leaves it alone.
+/// The wheel loads are the twin's, independent of the controller's fit.
+#[test]
+fn on_a_twisted_floor_corner_levelling_loads_a_diagonal_and_body_levelling_does_not() {
+    use sdu_control::levelling::LevellingMode;
+    let with = |mode: LevellingMode| {
+        let mut setup = common::setup();
+        setup.control.levelling_mode = mode;
+        scenario::run(
+            ScenarioName::Twist,
+            &setup,
+            &common::ratings(),
+            Mode::Full,
+            &mut NoProgress,
+        )
+        .expect("twist runs")
+    };
+    let (corner, body) = (with(LevellingMode::Corner), with(LevellingMode::Body));
+    well_formed(&corner);
+    well_formed(&body);
+    for dir in ["up", "down"] {
+        let key = format!("static_{dir}_oleo_diagonal_shift");
+        let (c, b) = (metric(&corner, &key), metric(&body, &key));
+        // Corner: the levelling more than doubles the suspension's own diagonal imbalance.
+        assert!(c > 2.0, "{dir}: corner {c}");
+        // Body: the plane of a pure twist is flat; no valve moves.
+        assert!((b - 1.0).abs() < 0.02, "{dir}: body {b}");
+        // And the least load stays higher.
+        let least = format!("static_{dir}_oleo_min_contact_n");
+        assert!(
+            metric(&body, &least) > metric(&corner, &least) + 300.0,
+            "{dir}"
+        );
+    }
+    assert!(body.pass, "body levelling passes the twist scenario");
 }
 
 #[test]

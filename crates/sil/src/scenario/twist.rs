@@ -42,8 +42,25 @@ pub fn planned_s(mode: Mode) -> f64 {
 struct Result1 {
     min_n: [f64; 4],
     static_n: [f64; 4],
+    /// Contact forces once the pad has settled, before the levelling could act
+    /// ([`LEVELLING_FREE_S`]).
+    settled_n: [f64; 4],
     final_n: [f64; 4],
     lost: usize,
+}
+
+/// Time after the pad's ramp at which the contact forces are the suspension's own answer to
+/// the twist \[s\]: 0.5 s, inside the levelling's confirmation time (1 s,
+/// `control.levelling.confirm_s`), so no valve has moved yet. Assumed.
+const LEVELLING_FREE_S: f64 = 0.5;
+
+/// A levelling that fights a twist may shift at most this much more load onto a diagonal
+/// than the suspension itself does (assumed: 10 % for the gas's slow settling).
+const DIAGONAL_SHIFT_BOUND: f64 = 1.1;
+
+/// Half the difference between the two diagonals' loads (FL + RR against FR + RL) \[N\].
+fn diagonal_imbalance_n(n: &[f64; 4]) -> f64 {
+    0.5 * ((n[0] + n[3]) - (n[1] + n[2])).abs()
 }
 
 impl Result1 {
@@ -54,6 +71,10 @@ impl Result1 {
     }
     fn min_force(&self) -> f64 {
         self.min_n.iter().copied().fold(f64::INFINITY, f64::min)
+    }
+    /// The final diagonal imbalance over the settled one (1: the levelling shifted nothing).
+    fn diagonal_shift(&self) -> f64 {
+        diagonal_imbalance_n(&self.final_n) / diagonal_imbalance_n(&self.settled_n)
     }
 }
 
@@ -73,6 +94,8 @@ fn one(
     let mut min_n = [f64::INFINITY; 4];
     let mut static_n = [f64::NAN; 4];
     let mut final_n = [f64::NAN; 4];
+    let mut settled_n = [f64::NAN; 4];
+    let settled_at_s = PAD_START_S + PAD_RAMP_S + LEVELLING_FREE_S;
     let (trace, summary) = ctx.run(
         &setup,
         susp,
@@ -96,11 +119,15 @@ fn one(
             for (f, c) in final_n.iter_mut().zip(&s.corners) {
                 *f = c.contact_force_n;
             }
+            if settled_n[0].is_nan() && s.t_s >= settled_at_s {
+                settled_n = final_n;
+            }
         },
     )?;
     let r = Result1 {
         min_n,
         static_n,
+        settled_n,
         final_n,
         lost: summary.count(VehicleEventKind::ContactLost),
     };
@@ -230,7 +257,24 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
         }
     }
     for (label, r) in &suspended_static {
-        check_contact(out, &format!("standing, FL {label} 10 mm"), r);
+        let case = format!("standing, FL {label} 10 mm");
+        check_contact(out, &case, r);
+        out.metric(
+            &format!("static_{label}_oleo_diagonal_shift"),
+            r.diagonal_shift(),
+        );
+        out.check(
+            Criterion::new(
+                format!("{case}: the levelling loads no diagonal (final diagonal imbalance over the suspension's own)"),
+                Relation::AtMost,
+                DIAGONAL_SHIFT_BOUND,
+                r.diagonal_shift(),
+                "-",
+                SourceKind::Assumed,
+                "assumed: levelling each corner on a twisted floor moves load onto one diagonal (issue 23); 10 % for the gas settling",
+            )
+            .because("the levelling pumped the floor's twist into the wheel loads (control.levelling.mode = body levels the body and leaves a twist alone)"),
+        );
     }
     // Lift-off of the rigid vehicle: twice the deviation.
     let floor20 = Floor::flat().with(FloorFeature::twist_under(
