@@ -277,6 +277,79 @@ fn the_units_throttle_full_scale_is_the_vec200s_maximum_through_the_halving_divi
     }
 }
 
+#[test]
+fn the_law_sees_the_wheel_relative_displacement_through_the_motion_ratio() {
+    // Motion ratio 2 (the stroke is twice the wheel's travel, `unit.motion_ratio`): a stroke
+    // deviation d from the target is a wheel-relative displacement of d / 2. Eq. 3.7
+    // switches at the threshold.
+    let lrd = LimitedRelativeDisplacement::THESIS;
+    let t = lrd.threshold_m;
+    let request_at = |deviation_m: f64| {
+        let mut u = UnitController::new(UnitParams {
+            law: DampingLaw::LimitedRelativeDisplacement(lrd),
+            motion_ratio: 2.0,
+            ..UnitParams::THESIS
+        })
+        .expect("valid");
+        // The pot: 5 mm per volt (eq. 7.2); the target is 25 mm (5 V).
+        let pot_v = (0.025 + deviation_m) * 1e3 / 5.0;
+        settle(&mut u, pot_v, 1.2);
+        u.status().request
+    };
+    let (high, low) = (lrd.high_n_s_per_m, lrd.low_n_s_per_m);
+    use sdu_control::damping::DampingRequest::Coefficient;
+    assert_eq!(request_at(0.0), Coefficient(low), "at the target");
+    assert_eq!(
+        request_at(1.5 * t),
+        Coefficient(low),
+        "d = 1.5 t is 0.75 t at the wheel"
+    );
+    assert_eq!(request_at(-1.5 * t), Coefficient(low));
+    assert_eq!(
+        request_at(2.5 * t),
+        Coefficient(high),
+        "d = 2.5 t is 1.25 t at the wheel"
+    );
+    assert_eq!(request_at(-2.5 * t), Coefficient(high));
+}
+
+#[test]
+fn on_off_skyhook_is_firm_when_the_body_rises_and_the_strut_extends_and_soft_when_it_compresses() {
+    // Eq. 3.8: B_max when ż_s·(ż_s − ż_u) ≥ 0. The body rising (ż_s > 0) while the strut
+    // extends (stroke falling: the body moves away from the wheel, ż_s − ż_u > 0) is firm;
+    // rising while it compresses (the wheel rises faster) is soft.
+    let law = OnOffSkyhook::THESIS;
+    let request_with = |pot_rate_v_per_s: f64| {
+        let mut u = unit(DampingLaw::OnOffSkyhook(law), true);
+        let a = AccelParams::THESIS;
+        let mut i = UnitInputs::at_rest(5.0);
+        i.accel_v = Some(a.zero_v + 9.81 * a.sensitivity_v_per_m_s2);
+        for _ in 0..1000 {
+            u.step(&i, &UnitDemand::IDLE, DT);
+        }
+        // 1 m/s² upwards for 50 ms: ż_s ≈ +0.05 m/s; the pot ramps meanwhile.
+        i.accel_v = Some(a.zero_v + (9.81 + 1.0) * a.sensitivity_v_per_m_s2);
+        for k in 0..50 {
+            i.pot_v = 5.0 + pot_rate_v_per_s * DT * k as f64;
+            u.step(&i, &UnitDemand::IDLE, DT);
+        }
+        let s = u.status();
+        assert!(s.body.expect("fitted").velocity_m_s > 0.0, "the body rises");
+        s.request
+    };
+    use sdu_control::damping::DampingRequest::Coefficient;
+    assert_eq!(
+        request_with(-10.0),
+        Coefficient(law.high_n_s_per_m),
+        "extending: firm"
+    );
+    assert_eq!(
+        request_with(10.0),
+        Coefficient(law.low_n_s_per_m),
+        "compressing: soft"
+    );
+}
+
 proptest! {
     #![proptest_config(ProptestConfig {
         cases: 64,
