@@ -350,6 +350,43 @@ fn on_off_skyhook_is_firm_when_the_body_rises_and_the_strut_extends_and_soft_whe
     );
 }
 
+#[test]
+fn continuous_skyhook_sees_the_wheel_relative_velocity_through_the_motion_ratio() {
+    // Eq. 3.12: B = B_sky·ż_s/(ż_s − ż_u). The same stroke rate is half the wheel-relative
+    // velocity at motion ratio 2, so the unclipped coefficient doubles.
+    let law = ContinuousSkyhook {
+        sky_n_s_per_m: 1_000.0,
+        max_n_s_per_m: 1e6,
+        min_n_s_per_m: 0.0,
+    };
+    let coefficient = |motion_ratio: f64| {
+        let mut u = UnitController::new(UnitParams {
+            law: DampingLaw::ContinuousSkyhook(law),
+            motion_ratio,
+            ..UnitParams::THESIS
+        })
+        .expect("valid");
+        let a = AccelParams::THESIS;
+        let mut i = UnitInputs::at_rest(5.0);
+        i.accel_v = Some(a.zero_v + 9.81 * a.sensitivity_v_per_m_s2);
+        for _ in 0..1000 {
+            u.step(&i, &UnitDemand::IDLE, DT);
+        }
+        i.accel_v = Some(a.zero_v + (9.81 + 1.0) * a.sensitivity_v_per_m_s2);
+        for k in 0..50 {
+            i.pot_v = 5.0 - 10.0 * DT * k as f64; // extending at 0.05 m/s
+            u.step(&i, &UnitDemand::IDLE, DT);
+        }
+        match u.status().request {
+            sdu_control::damping::DampingRequest::Coefficient(c) => c,
+            r => panic!("{r:?}"),
+        }
+    };
+    let (one, two) = (coefficient(1.0), coefficient(2.0));
+    assert!(one > 0.0 && one < law.max_n_s_per_m, "unclipped: {one}");
+    assert!((two / one - 2.0).abs() < 1e-9, "{one} {two}");
+}
+
 proptest! {
     #![proptest_config(ProptestConfig {
         cases: 64,
