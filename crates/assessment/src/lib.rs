@@ -22,6 +22,7 @@ pub mod figures;
 pub mod frequency;
 pub mod markdown;
 pub mod sections;
+pub mod side_by_side;
 
 pub use figures::FigureError;
 

@@ -389,6 +389,90 @@ fn report_writes_one_self_contained_html_file() {
 }
 
 #[test]
+fn report_compare_puts_both_units_side_by_side_and_writes_the_candidates_own_report() {
+    let t = TempDir::new("report-compare");
+    let overlay = t.0.join("body.toml");
+    std::fs::write(&overlay, "[control.levelling]\nmode = \"body\"\n").expect("write");
+    let r = sdu(&[
+        "report",
+        "--out",
+        &t.arg("out"),
+        "--compare",
+        overlay.to_str().expect("utf-8"),
+    ]);
+    if r.code != 0 {
+        r.expect_code(1).stderr_has(&["could not run"]);
+    }
+    // Both units' verdicts on stdout, each named.
+    r.stdout_has(&["thesis unit: bump", "body.toml: bump", "report written to"]);
+    let html = std::fs::read_to_string(t.0.join("out/report.html")).expect("report.html");
+    let side = html
+        .split("<section id=\"side-by-side\">")
+        .nth(1)
+        .and_then(|t| t.split("</section>").next())
+        .expect("the side-by-side section");
+    // The change, with both values; every scenario's criteria; the rating checks; the
+    // frequency indices.
+    assert!(side.contains("control.levelling.mode"), "the changed key");
+    assert!(side.contains("&quot;corner&quot;") || side.contains("\"corner\""));
+    for s in [
+        "bump",
+        "twist",
+        "load-change",
+        "accelerate",
+        "lateral-drift",
+        "iso-floor",
+        "faults",
+    ] {
+        assert!(side.contains(s), "no {s} row");
+    }
+    assert!(
+        side.contains("gearbox.motor_peak_torque"),
+        "the rating checks"
+    );
+    assert!(side.contains("Wk"), "the frequency indices");
+    // The body levelling keeps more load on the moving twist's least-loaded wheel: the same
+    // criterion with two different values (1652 N and 1777 N in the reduced form).
+    let row = side
+        .split("<tr>")
+        .find(|r| r.contains("driving over a") && r.contains("least contact force"))
+        .expect("the moving twist's contact row");
+    let cells: Vec<&str> = row.split("<td").collect();
+    assert!(cells.len() >= 10, "{row}");
+    assert_ne!(cells[6], cells[8], "the two units differ: {row}");
+    // The candidate's own report beside it.
+    let own = std::fs::read_to_string(t.0.join("out/candidate/report.html")).expect("candidate");
+    assert!(own.contains("id=\"scenarios\""));
+    // A compare file that does not load is bad input, named, before any work.
+    bad_input(
+        &[
+            "report",
+            "--out",
+            &t.arg("bad"),
+            "--compare",
+            &t.arg("missing.toml"),
+        ],
+        &["--compare", "missing.toml"],
+    );
+    std::fs::write(
+        t.0.join("typo.toml"),
+        "[control.levelling]\nmood = \"body\"\n",
+    )
+    .expect("write");
+    bad_input(
+        &[
+            "report",
+            "--out",
+            &t.arg("bad"),
+            "--compare",
+            &t.arg("typo.toml"),
+        ],
+        &["--compare", "mood"],
+    );
+    assert!(!t.0.join("bad/report.html").exists());
+}
+
+#[test]
 fn report_rejects_bad_input() {
     let t = TempDir::new("report-bad");
     bad_input(
