@@ -4,9 +4,12 @@
 
 use crate::args::{check_numbers, parse_concept, parse_form, parse_frame, parse_road};
 use crate::output::{persist, temp_beside};
+use crate::study_args::{
+    OutFormat, out_file, out_format, parse_list, stop_flag, study_failure, sweep_failure,
+};
 use crate::{Failure, Format, GlobalOpts, load_config};
 use anyhow::anyhow;
-use clap::{Args, Subcommand, ValueEnum};
+use clap::{Args, Subcommand};
 use sdu_sil::scenario::ScenarioName;
 use sdu_sim::{Concept, Form};
 use sdu_study::eval::{QuarterCar, Scenario};
@@ -14,12 +17,10 @@ use sdu_study::sink::{self, ParquetMerge};
 use sdu_study::sweep::{Best, Output, QuarterCarSettings, SAMPLE_RATE_HZ, Subject, Sweep};
 use sdu_study::{
     self as sweep, Completion, Constraint, Executed, Objective, Sampling, Shard, ShardHeader,
-    StudyError, SweepId,
+    SweepId,
 };
 use std::io::{BufReader, BufWriter, Read, Seek, Write};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
-use std::sync::atomic::AtomicBool;
 
 /// Arguments of `sdu sweep`.
 #[derive(Args, Debug)]
@@ -231,67 +232,12 @@ pub struct SweepRunArgs {
     pub format: Format,
 }
 
-/// The file format of `sdu sweep --out` (the choices of `--out-format`; the sinks are
-/// `sdu_study::sink`).
-#[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
-pub enum OutFormat {
-    /// CSV with the `# sdu-sweep` first line (the default).
-    Csv,
-    /// Apache Parquet, the sweep's identity in the file's key-value metadata.
-    Parquet,
-}
-
-impl From<OutFormat> for sink::OutFormat {
-    fn from(f: OutFormat) -> Self {
-        match f {
-            OutFormat::Csv => sink::OutFormat::Csv,
-            OutFormat::Parquet => sink::OutFormat::Parquet,
-        }
-    }
-}
-
-/// The format of `--out` under `--out-format` ([`sink::choose`]); a contradiction is bad
-/// input.
-fn out_format(flag: Option<OutFormat>, out: &Path) -> Result<sink::OutFormat, Failure> {
-    sink::choose(flag.map(Into::into), out).map_err(|c| {
-        Failure::input(anyhow!(
-            "--out-format {} contradicts --out {} (a .{} name); give a file name ending in .{} or leave --out-format out",
-            c.flag.name(),
-            c.out.display(),
-            c.extension.name(),
-            c.flag.name()
-        ))
-    })
-}
-
 /// Run `sdu sweep`.
 pub fn run(g: &GlobalOpts, a: &SweepArgs) -> Result<(), Failure> {
     match &a.cmd {
         Some(SweepCmd::Merge(m)) => merge(m),
         None => sweep_run(g, &a.run),
     }
-}
-
-/// Check `--out FILE` before any work and make the temporary file beside it (removed when
-/// dropped, renamed over FILE by [`persist`]): a directory, a name ending in `/`, or a
-/// directory that does not exist or cannot be written is bad input (exit 2).
-fn out_file(path: &Path) -> Result<tempfile::NamedTempFile, Failure> {
-    let text = path.display().to_string();
-    if path.is_dir() || text.ends_with('/') {
-        return Err(Failure::input(anyhow!(
-            "--out {text}: is a directory; give the CSV file's name, e.g. --out {}",
-            path.join("sweep.csv").display()
-        )));
-    }
-    temp_beside(path).map_err(|e| Failure::input(anyhow!("--out {text}: {e:#}")))
-}
-
-/// The flag SIGINT/SIGTERM raise from now on (the process no longer ends on them).
-fn stop_flag() -> Result<Arc<AtomicBool>, Failure> {
-    let stop = Arc::new(AtomicBool::new(false));
-    sdu_runtime::stop_on_signals(&stop)
-        .map_err(|e| Failure::run(anyhow!("cannot handle SIGINT/SIGTERM: {e}")))?;
-    Ok(stop)
 }
 
 fn merge(m: &MergeArgs) -> Result<(), Failure> {
@@ -383,47 +329,6 @@ fn keep_interrupted(
     f.seek(SeekFrom::Start(skip)).with_context(what)?;
     std::io::copy(f, kept.as_file_mut()).with_context(what)?;
     persist(kept, out)
-}
-
-fn parse_list<T>(
-    what: &str,
-    v: &[String],
-    f: impl Fn(&str) -> Result<T, String>,
-) -> Result<Vec<T>, Failure> {
-    let mut out = Vec::new();
-    for s in v {
-        out.push(f(s.trim()).map_err(|e| Failure::input(anyhow!("--{what} {s}: {e}")))?);
-    }
-    if out.is_empty() {
-        return Err(Failure::input(anyhow!("--{what}: give at least one value")));
-    }
-    Ok(out)
-}
-
-/// A sweep that cannot be set up, as the user sees it: bad input names the option (and the
-/// value) it came from; reading or writing failed exits 1.
-fn sweep_failure(e: sweep::SweepError) -> Failure {
-    use sweep::SweepError as E;
-    Failure::input(match e {
-        E::BadParam { arg, why } => anyhow!("--param {arg}: {why}"),
-        E::BadShard { arg, why } | E::ShardEnv { arg, why, .. } => anyhow!("--shard {arg}: {why}"),
-        E::BadConstraint { arg, why } => anyhow!("--constraint {arg}: {why}"),
-        E::NoRandomRuns => anyhow!("--random 0: {e}"),
-        E::TooManyRuns { .. } => anyhow!("{e} (--random N)"),
-        E::Io { .. } => return Failure::run(e),
-        other => anyhow!(other),
-    })
-}
-
-/// A sweep that cannot be set up or written, as the user sees it: the engine's refusals
-/// name their option ([`sweep_failure`]); other bad input exits 2, a failed write 1.
-fn study_failure(e: StudyError) -> Failure {
-    match e {
-        StudyError::Sweep(e) => sweep_failure(e),
-        StudyError::Param { arg, why } => Failure::input(anyhow!("--param {arg}: {why}")),
-        e if e.is_input() => Failure::input(e),
-        e => Failure::run(e),
-    }
 }
 
 fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {

@@ -17,6 +17,7 @@ mod cmd_frequency;
 mod cmd_hil;
 mod cmd_identify;
 mod cmd_io;
+mod cmd_optimise;
 mod cmd_replay;
 mod cmd_report;
 mod cmd_run;
@@ -30,6 +31,7 @@ mod message;
 mod owned;
 mod plots;
 mod sil_run;
+mod study_args;
 
 use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -117,6 +119,8 @@ enum Command {
     Frequency(cmd_frequency::FrequencyArgs),
     /// Grid or random sweeps over configuration keys, in parallel, to one CSV; `sdu sweep merge` joins shards.
     Sweep(cmd_sweep::SweepArgs),
+    /// Constrained design search (CMA-ES) over configuration keys, every evaluation to a resumable sweep file.
+    Optimise(cmd_optimise::OptimiseArgs),
     /// Software-in-the-loop scenarios (controller against the vehicle twin) with pass criteria; a FAIL exits 1.
     Sil(cmd_sil::SilArgs),
     /// Comparison, design tools and every SIL scenario in one self-contained HTML report.
@@ -221,6 +225,7 @@ fn main() -> ExitCode {
         Command::Design(a) => cmd_design::run(&cli.global, &a),
         Command::Frequency(a) => cmd_frequency::run(&cli.global, &a),
         Command::Sweep(a) => cmd_sweep::run(&cli.global, &a),
+        Command::Optimise(a) => cmd_optimise::run(&cli.global, &a),
         Command::Sil(a) => cmd_sil::run(&cli.global, &a),
         Command::Report(a) => cmd_report::run(&cli.global, &a),
         Command::Io(c) => cmd_io::run(&cli.global, &c),

@@ -188,6 +188,25 @@ impl Evaluator {
         scratch: &mut MetricsScratch,
         put: &mut dyn FnMut(&str, f64),
     ) -> Result<(), String> {
+        let seed = match &self.kind {
+            Kind::Scenario(s) => run_seed(s.seed, index),
+            Kind::QuarterCar(_) => 0,
+        };
+        self.evaluate_seeded(values, categories, seed, scratch, put)
+    }
+
+    /// [`Self::evaluate_at`] with the SIL run's seed given (`sil_seed`, as `sdu sil --seed`
+    /// takes it) instead of derived from a run index: the optimiser runs every point with
+    /// one seed, so that a point's figures do not depend on when it was evaluated and
+    /// `sdu sil --seed S` reproduces them. The quarter car has no seed (ignored).
+    pub fn evaluate_seeded(
+        &self,
+        values: &[f64],
+        categories: &[usize],
+        sil_seed: u64,
+        scratch: &mut MetricsScratch,
+        put: &mut dyn FnMut(&str, f64),
+    ) -> Result<(), String> {
         let want = match &self.kind {
             Kind::QuarterCar(_) => QUARTER_CAR_CATEGORIES.len(),
             Kind::Scenario(s) => 1 + s.choices.len(),
@@ -228,9 +247,7 @@ impl Evaluator {
                 }
                 // The twin the configuration builds, checked (a twin it cannot build is
                 // the run's error, as `sdu sil` makes it bad input).
-                let setup = cfg
-                    .sil_setup(run_seed(s.seed, index))
-                    .map_err(|e| chain(&e))?;
+                let setup = cfg.sil_setup(sil_seed).map_err(|e| chain(&e))?;
                 setup.twin.validate().map_err(|e| chain(&e))?;
                 let ratings = Ratings::from_design(&cfg.design_inputs());
                 let mode = if s.full { Mode::Full } else { Mode::Reduced };

@@ -32,7 +32,9 @@
 //! the `cmaes` crate, chosen by measurement in docs/optimise.md) and choice keys
 //! (enumerated), the [`Objective`] and [`Constraint`]s of a sweep handled by Deb's
 //! feasibility rules, seeded, each generation evaluated in parallel (feature `parallel`),
-//! every evaluation a sweep row that the sinks write.
+//! every evaluation a sweep row that the sinks write; [`search`] is that optimiser over
+//! the configuration (`sdu optimise`: the keys checked, the sweep's evaluators, the file,
+//! resume).
 //!
 //! The stepped sine of `sdu frequency` is a study too (a grid of amplitudes × frequencies),
 //! but it lives in `sdu-frequency` (`sdu_frequency::study`): every step of it is a frequency-domain
@@ -50,6 +52,7 @@ pub mod merge;
 pub mod metrics;
 pub mod optimise;
 pub mod plan;
+pub mod search;
 pub mod shard;
 pub mod sink;
 pub mod sweep;

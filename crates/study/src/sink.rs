@@ -188,10 +188,22 @@ impl<'a> SweepWriter<'a> {
         header: &ShardHeader,
         layout: &CsvLayout,
     ) -> Result<Self, SinkError> {
+        Self::start_line(format, file, &header.line(), layout)
+    }
+
+    /// [`Self::start`] with the CSV's first line given whole (with its line end): the
+    /// optimiser's is a [`ShardHeader`]'s line with its search's facts appended (which
+    /// [`ShardHeader::parse`] passes over).
+    pub fn start_line(
+        format: OutFormat,
+        file: &'a mut File,
+        first_line: &str,
+        layout: &CsvLayout,
+    ) -> Result<Self, SinkError> {
         Ok(match format {
             OutFormat::Csv => {
                 let mut w = BufWriter::with_capacity(1 << 20, file);
-                w.write_all(header.line().as_bytes())?;
+                w.write_all(first_line.as_bytes())?;
                 w.write_all(layout.header().as_bytes())?;
                 SweepWriter::Csv(w)
             }

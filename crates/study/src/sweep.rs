@@ -60,7 +60,7 @@ pub fn column_kind(name: &str) -> Option<ColumnKind> {
 
 /// A choice or boolean key swept over names (`KEY=a,b,c`): its values and names, each
 /// checked against the key's allowed names.
-fn choice_axis(arg: &str, def: &'static KeyInfo) -> Result<ChoiceAxis, StudyError> {
+pub(crate) fn choice_axis(arg: &str, def: &'static KeyInfo) -> Result<ChoiceAxis, StudyError> {
     let (_, list) = arg.split_once('=').unwrap_or((arg, ""));
     let bad = |why: String| StudyError::Param {
         arg: arg.to_string(),
@@ -154,15 +154,6 @@ pub fn plan_params(
             }
             _ => StudyError::Sweep(e),
         })?;
-        let Some(def) = sdu_config::keys::find(&p.key) else {
-            return Err(bad(format!(
-                "unknown key `{}`{}; `sdu config schema` lists the keys",
-                p.key,
-                sdu_config::keys::suggest(&p.key)
-                    .map(|h| format!(" (did you mean `{h}`?)"))
-                    .unwrap_or_default()
-            )));
-        };
         // Every value the sweep can take must be allowed by the schema.
         let (lo, hi) = match &p.axis {
             Axis::Range { lo, hi, .. } => (*lo, *hi),
@@ -171,15 +162,40 @@ pub fn plan_params(
                 v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
             ),
         };
-        if !def.leaf.range.contains(lo) || !def.leaf.range.contains(hi) {
-            return Err(bad(format!(
-                "values {lo}..{hi} [{}] leave the allowed range of `{}`: {}",
-                def.leaf.unit, def.key, def.leaf.range
-            )));
-        }
+        known_in_range(s, &p.key, lo, hi)?;
         params.push(p);
     }
     Ok((params, choices))
+}
+
+/// The declaration of the numeric key `key` of argument `arg`, whose values `lo..hi` must
+/// lie in its declared range: an unknown key (with a suggestion) or values outside the
+/// range are refused, naming the range.
+pub(crate) fn known_in_range(
+    arg: &str,
+    key: &str,
+    lo: f64,
+    hi: f64,
+) -> Result<&'static KeyInfo, StudyError> {
+    let bad = |why: String| StudyError::Param {
+        arg: arg.to_string(),
+        why,
+    };
+    let Some(def) = sdu_config::keys::find(key) else {
+        return Err(bad(format!(
+            "unknown key `{key}`{}; `sdu config schema` lists the keys",
+            sdu_config::keys::suggest(key)
+                .map(|h| format!(" (did you mean `{h}`?)"))
+                .unwrap_or_default()
+        )));
+    };
+    if !def.leaf.range.contains(lo) || !def.leaf.range.contains(hi) {
+        return Err(bad(format!(
+            "values {lo}..{hi} [{}] leave the allowed range of `{}`: {}",
+            def.leaf.unit, def.key, def.leaf.range
+        )));
+    }
+    Ok(def)
 }
 
 /// Every configuration value, one `config KEY=VALUE` line each: the configuration's part

@@ -1,0 +1,754 @@
+//! `sdu optimise`: a constrained design search over configuration keys (CMA-ES on `KEY=LO..HI`
+//! boxes, choice keys enumerated), each point evaluated by the sweep's evaluators (the
+//! quarter car of `sdu simulate`, or a SIL scenario), every evaluation a row of a sweep file,
+//! resumable. The arguments and the summary are here; the search is `sdu_study::search`.
+
+use crate::args::{check_numbers, parse_concept, parse_form, parse_frame, parse_road};
+use crate::output::{persist, temp_beside};
+use crate::study_args::{OutFormat, out_file, out_format, parse_list, stop_flag, study_failure};
+use crate::{Failure, Format, GlobalOpts, load_config};
+use anyhow::anyhow;
+use clap::{Args, ValueEnum};
+use sdu_model::CsvNumber;
+use sdu_sil::scenario::ScenarioName;
+use sdu_study::eval::{QuarterCar, Scenario};
+use sdu_study::optimise::{Evaluation, Settings};
+use sdu_study::search::{
+    Fact, Resume, Role, Search, SearchError, Spec, constraint_text, margin, parse_params,
+};
+use sdu_study::sweep::{QuarterCarSettings, SAMPLE_RATE_HZ, Subject};
+use sdu_study::{Completion, Constraint, Objective, sink};
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::Ordering;
+use std::time::{Duration, Instant};
+
+/// Arguments of `sdu optimise`.
+#[derive(Args, Debug)]
+#[command(after_help = "\
+Keys (--param, repeatable; any configuration key, `sdu config schema`):
+  KEY=LO..HI   a real or integer key searched in [LO, HI] (inside the key's declared range;
+               an integer key's values are rounded)
+  KEY=a,b,c    a choice or boolean key (--evaluator sil): every combination is searched,
+               each with an equal share of --max-evals
+The quarter car's --concept, --form, --frame and --road lists are choices too.
+
+The method (docs/optimise.md): CMA-ES on the continuous keys, each scaled to its box,
+started at the box's centre with a step of --sigma of the box; constraints by Deb's
+feasibility rules (any feasible point ranks before any infeasible one, infeasible ones by
+their violation); a point outside the box is evaluated at its projection. A generation's
+points are evaluated in parallel (--jobs); the rows, their order and the result depend on
+--seed only, not on the number of threads. A SIL point runs with --sil-seed (as `sdu sil
+--seed`), the same for every point, so `sdu sil --scenario NAME --set KEY=VALUE ...` at the
+reported point gives the reported figures (the summary prints that command).
+
+Output (--out): every evaluation as a row of a sweep file (CSV with the `# sdu-sweep` first
+line, or --out FILE.parquet): run, the choices, the keys, status (ok or the error), every
+metric (the sweep's columns: `sdu sweep --help`). The first line also carries the search's
+facts: optimise=1 seed=S objective=min:METRIC constraints=C;C box=KEY:LO..HI;... eval=HASH
+(a Parquet file: sdu-sweep.optimise.* metadata). `sdu sweep merge FILE.csv --out x.parquet`
+reads it. While it runs, the rows so far are written to --out every few seconds, marked
+state=interrupted.
+
+Resume (--resume [FILE], default --out): the search runs again from its start and every
+point whose row is in FILE (a CSV) is taken from it instead of being evaluated, so the rows
+and the best are those of an uninterrupted search with the same arguments, and only the
+points after FILE's last row are evaluated (a larger --max-evals goes on with the same
+search). FILE must be this search's: other keys, --seed, --objective/--maximize,
+--constraint, boxes, configuration or evaluator options are refused (exit 2), naming what
+differs.
+
+Exit codes: 0 a feasible best point was found; 1 no evaluated point meets every constraint
+(the least infeasible is reported), or every evaluation failed, or a file could not be
+written; 2 bad input; 130 interrupted by SIGINT/SIGTERM (the rows so far kept in --out,
+marked interrupted; --resume goes on from them). A failed evaluation is a row with its
+error (status), ranked after every other; it alone does not make the exit code 1.
+
+Examples:
+  sdu optimise --concept coilover --frame 2dof --road bump \\
+      --param strut.coilover.stiffness_n_per_m=20000..60000 \\
+      --objective peak_body_acceleration_m_s2 --constraint max_stroke_m<=0.02 \\
+      --max-evals 80 --out coil.csv
+  sdu optimise --evaluator sil --scenario bump \\
+      --param strut.oleo.orifice_radius_m=0.0015..0.004 --param plunger.travel_m=0.001..0.004 \\
+      --objective oleo_peak_body_az_fl_m_s2 \\
+      --constraint oleo_min_contact_fl_n>0 --constraint oleo_min_contact_rl_n>0 \\
+      --max-evals 60 --out bump-opt.csv
+  sdu optimise ... --out bump-opt.csv --resume        (after an interrupt, or with more --max-evals)")]
+pub struct OptimiseArgs {
+    /// Searched key, KEY=LO..HI or KEY=a,b,c (repeatable).
+    #[arg(long = "param", value_name = "KEY=LO..HI", required = true)]
+    pub params: Vec<String>,
+    /// Metric to optimise (minimised; see --maximize): a metric of the evaluations.
+    #[arg(long, value_name = "METRIC", required = true)]
+    pub objective: String,
+    /// Maximise the objective instead.
+    #[arg(long)]
+    pub maximize: bool,
+    /// Constraint, METRIC<=VALUE (also >=, <, >; repeatable).
+    #[arg(long = "constraint", value_name = "METRIC<=VALUE")]
+    pub constraints: Vec<String>,
+    /// What evaluates a point: simulate (the quarter car of `sdu simulate`) or sil (a SIL
+    /// scenario, --scenario); default sil with --scenario, else simulate.
+    #[arg(long, value_enum)]
+    pub evaluator: Option<EvaluatorKind>,
+    /// The SIL scenario (bump, twist, load-change, accelerate, lateral-drift, iso-floor,
+    /// factory-floor, faults) of --evaluator sil; its criteria and metrics are the columns.
+    #[arg(long, value_name = "NAME")]
+    pub scenario: Option<String>,
+    /// With --scenario: the full-length scenario (default: the reduced form).
+    #[arg(long)]
+    pub full: bool,
+    /// Seed of every SIL run (sensor noise, pot errors), as `sdu sil --seed`.
+    #[arg(long, default_value_t = 1)]
+    pub sil_seed: u64,
+    /// Concept(s) of --evaluator simulate, comma separated: coilover, airspring, servo,
+    /// hydropneumatic, oleo.
+    #[arg(long, value_delimiter = ',')]
+    pub concept: Vec<String>,
+    /// Model form(s) of --evaluator simulate: thesis, physical (default physical).
+    #[arg(long, value_delimiter = ',')]
+    pub form: Vec<String>,
+    /// Frame(s) of --evaluator simulate: 1dof, 2dof (default 2dof).
+    #[arg(long, value_delimiter = ',')]
+    pub frame: Vec<String>,
+    /// Floor(s) of --evaluator simulate (see `sdu simulate --help`; default bump).
+    #[arg(long, value_delimiter = ',')]
+    pub road: Vec<String>,
+    /// Travel speed [m/s] of --evaluator simulate; default `vehicle.max_speed_m_s`.
+    #[arg(long, allow_negative_numbers = true)]
+    pub speed: Option<f64>,
+    /// Simulated time per point \[s\] of --evaluator simulate (default 3).
+    #[arg(long, allow_negative_numbers = true)]
+    pub duration: Option<f64>,
+    /// Sample rate \[Hz\] of the physical oleo's plant metrics (--evaluator simulate; default 10 kHz).
+    #[arg(long, allow_negative_numbers = true)]
+    pub sample_rate: Option<f64>,
+    /// Integrator relative tolerance of --evaluator simulate (default 1e-8).
+    #[arg(long, allow_negative_numbers = true)]
+    pub rtol: Option<f64>,
+    /// The most evaluations (shared equally by the choice combinations; the last generation
+    /// may pass it by a few).
+    #[arg(long, default_value_t = 200)]
+    pub max_evals: usize,
+    /// Seed of the search.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Points per generation (default CMA-ES's, 4 + ⌊3 ln n⌋ for n continuous keys).
+    #[arg(long)]
+    pub population: Option<usize>,
+    /// Initial step, as a fraction of each key's box.
+    #[arg(long, default_value_t = 0.3, allow_negative_numbers = true)]
+    pub sigma: f64,
+    /// Worker threads (default: all cores, or RAYON_NUM_THREADS).
+    #[arg(long, visible_alias = "threads")]
+    pub jobs: Option<usize>,
+    /// Output file: CSV, or Apache Parquet when its name ends in .parquet (see --out-format).
+    #[arg(long, required = true)]
+    pub out: PathBuf,
+    /// Format of --out: csv (default) or parquet; needed only when the name ends in neither
+    /// .csv nor .parquet, and refused when it contradicts the name's extension.
+    #[arg(long, value_enum, value_name = "FORMAT")]
+    pub out_format: Option<OutFormat>,
+    /// Resume from the rows of FILE (a CSV this search wrote; default --out): those points
+    /// are not evaluated again.
+    #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "")]
+    pub resume: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(long, visible_alias = "quiet")]
+    pub no_progress: bool,
+    /// Format of the summary on stdout.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}
+
+/// What evaluates a point.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
+pub enum EvaluatorKind {
+    /// The quarter car (`sdu simulate`'s model and metrics).
+    Simulate,
+    /// A SIL scenario (`sdu sil`'s twin, controller, criteria and metrics).
+    Sil,
+}
+
+/// A search that cannot be set up, resumed or written, as the user sees it: each refusal
+/// names the option it came from.
+fn search_failure(e: SearchError) -> Failure {
+    match e {
+        SearchError::Study(e) => study_failure(e),
+        SearchError::UnknownMetric { ref role, .. } => {
+            let flag = match role {
+                Role::Objective => "--objective".to_string(),
+                Role::Constraint(c) => format!("--constraint {c}"),
+            };
+            Failure::input(anyhow!("{flag}: {e}"))
+        }
+        SearchError::Resume { .. } => Failure::input(anyhow!("--resume {e}")),
+        SearchError::Mismatch { what, .. } => {
+            let flags = match what {
+                Fact::Keys | Fact::Box => "--param",
+                Fact::Seed => "--seed",
+                Fact::Objective => "--objective, --maximize",
+                Fact::Constraints => "--constraint",
+                Fact::Configuration => "--config, --set",
+                Fact::Evaluator => {
+                    "--evaluator, --scenario, --full, --sil-seed, --concept, --form, --frame, \
+                     --road, --speed, --duration, --sample-rate, --rtol"
+                }
+                Fact::Settings => "--sigma, --population, the choices' values",
+            };
+            Failure::input(anyhow!(
+                "--resume: {e}; give this search's {flags} or another --out (without --resume)"
+            ))
+        }
+    }
+}
+
+/// The evaluator's subject and the quarter car's run options from the arguments.
+fn subject(a: &OptimiseArgs) -> Result<(Subject, QuarterCarSettings, bool), Failure> {
+    let kind = a.evaluator.unwrap_or(if a.scenario.is_some() {
+        EvaluatorKind::Sil
+    } else {
+        EvaluatorKind::Simulate
+    });
+    let q = QuarterCarSettings {
+        speed_m_s: a.speed,
+        duration_s: a.duration.unwrap_or(3.0),
+        sample_rate_hz: a.sample_rate,
+        rtol: a.rtol.unwrap_or(1e-8),
+    };
+    match kind {
+        EvaluatorKind::Sil => {
+            let qc_flags = [
+                ("--concept", !a.concept.is_empty()),
+                ("--form", !a.form.is_empty()),
+                ("--frame", !a.frame.is_empty()),
+                ("--road", !a.road.is_empty()),
+                ("--speed", a.speed.is_some()),
+                ("--duration", a.duration.is_some()),
+                ("--sample-rate", a.sample_rate.is_some()),
+                ("--rtol", a.rtol.is_some()),
+            ];
+            if let Some((flag, _)) = qc_flags.iter().find(|(_, given)| *given) {
+                return Err(Failure::input(anyhow!(
+                    "{flag} applies to --evaluator simulate (the quarter car); a SIL scenario \
+                     runs its own twin and floor"
+                )));
+            }
+            let Some(n) = &a.scenario else {
+                return Err(Failure::input(anyhow!(
+                    "--evaluator sil needs --scenario NAME; valid: {}",
+                    ScenarioName::ALL.map(|s| s.name()).join(", ")
+                )));
+            };
+            let name = ScenarioName::parse(n.trim()).ok_or_else(|| {
+                Failure::input(anyhow!(
+                    "--scenario {n}: no such scenario; valid: {}",
+                    ScenarioName::ALL.map(|s| s.name()).join(", ")
+                ))
+            })?;
+            Ok((
+                Subject::Scenario(Scenario {
+                    name,
+                    full: a.full,
+                    seed: a.sil_seed,
+                    choices: Vec::new(),
+                }),
+                q,
+                true,
+            ))
+        }
+        EvaluatorKind::Simulate => {
+            if a.scenario.is_some() || a.full {
+                return Err(Failure::input(anyhow!(
+                    "--scenario and --full apply to --evaluator sil"
+                )));
+            }
+            if a.concept.is_empty() {
+                return Err(Failure::input(anyhow!(
+                    "--evaluator simulate needs --concept (coilover, airspring, servo, \
+                     hydropneumatic, oleo; a list is searched as a choice)"
+                )));
+            }
+            let or = |v: &[String], d: &str| {
+                if v.is_empty() {
+                    vec![d.to_string()]
+                } else {
+                    v.to_vec()
+                }
+            };
+            let (form, frame, road) = (
+                or(&a.form, "physical"),
+                or(&a.frame, "2dof"),
+                or(&a.road, "bump"),
+            );
+            let concepts = parse_list("concept", &a.concept, parse_concept)?;
+            let forms = parse_list("form", &form, parse_form)?;
+            let physical_oleo = concepts.contains(&sdu_sim::Concept::Oleo)
+                && forms.contains(&sdu_sim::Form::Physical);
+            if a.sample_rate.is_some() && !physical_oleo {
+                return Err(Failure::input(anyhow!(
+                    "--sample-rate has no effect here: it applies only to the physical oleo's \
+                     plant metrics (--concept oleo --form physical)"
+                )));
+            }
+            check_numbers(
+                q.speed_m_s.unwrap_or(1.0),
+                q.duration_s,
+                a.sample_rate.unwrap_or(SAMPLE_RATE_HZ),
+                q.rtol,
+            )?;
+            Ok((
+                Subject::QuarterCar(QuarterCar {
+                    concepts,
+                    forms,
+                    frames: parse_list("frame", &frame, parse_frame)?,
+                    roads: parse_list("road", &road, |s| parse_road(s).map(|r| r.spec))?,
+                    road_names: road.iter().map(|r| r.trim().to_string()).collect(),
+                    speed_m_s: a.speed,
+                    duration_s: q.duration_s,
+                    sample_rate_hz: a.sample_rate.unwrap_or(SAMPLE_RATE_HZ),
+                    rtol: q.rtol,
+                }),
+                q,
+                false,
+            ))
+        }
+    }
+}
+
+/// The rows of `path` for `--resume` (a CSV; a Parquet file is refused).
+fn read_resume(search: &Search, path: &Path) -> Result<Resume, Failure> {
+    let shown = path.display().to_string();
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|mut f| f.read_to_end(&mut bytes))
+        .map_err(|e| Failure::input(anyhow!("--resume {shown}: cannot read it: {e}")))?;
+    if bytes.starts_with(b"PAR1") {
+        return Err(Failure::input(anyhow!(
+            "--resume {shown}: is a Parquet file; --resume reads the CSV an optimiser wrote \
+             (run with --out FILE.csv to resume later)"
+        )));
+    }
+    let text = String::from_utf8(bytes)
+        .map_err(|_| Failure::input(anyhow!("--resume {shown}: is not UTF-8 text")))?;
+    search.read_resume(&shown, &text).map_err(search_failure)
+}
+
+/// Write `rows` to `out` (through a temporary file beside it), marked `completion`.
+fn write_rows(
+    search: &Search,
+    rows: &[Evaluation],
+    format: sink::OutFormat,
+    out: &Path,
+    completion: Completion,
+) -> anyhow::Result<()> {
+    let mut tmp = temp_beside(out)?;
+    search
+        .write(
+            &search.layout(),
+            rows,
+            format,
+            tmp.as_file_mut(),
+            completion,
+        )
+        .map_err(|e| {
+            anyhow!(
+                "cannot write {}: {}",
+                out.display(),
+                sdu_study::search::sink_text(&e)
+            )
+        })?;
+    persist(tmp, out)
+}
+
+/// `sdu sil`/`sdu simulate` at a point: the command that reproduces its figures.
+fn reproduce(search: &Search, g: &GlobalOpts, a: &OptimiseArgs, e: &Evaluation) -> String {
+    let mut cmd = match &search.spec.subject {
+        Subject::Scenario(s) => format!(
+            "sdu sil --scenario {}{} --seed {} --out DIR",
+            s.name.name(),
+            if s.full { " --full" } else { "" },
+            search.spec.sil_seed
+        ),
+        Subject::QuarterCar(_) => {
+            let cats: Vec<&str> = search
+                .choices()
+                .iter()
+                .zip(&e.choices)
+                .map(|(c, &k)| c.values[k].as_str())
+                .collect();
+            let mut s = format!(
+                "sdu simulate --concept {} --form {} --frame {} --road {}",
+                cats[0], cats[1], cats[2], cats[3]
+            );
+            for (flag, v) in [
+                ("--speed", a.speed),
+                ("--duration", a.duration),
+                ("--sample-rate", a.sample_rate),
+                ("--rtol", a.rtol),
+            ] {
+                if let Some(v) = v {
+                    s.push_str(&format!(" {flag} {}", CsvNumber(v)));
+                }
+            }
+            s.push_str(" --out DIR");
+            s
+        }
+    };
+    if let Some(c) = &g.config {
+        cmd.push_str(&format!(" --config {}", c.display()));
+    }
+    for s in &g.set {
+        cmd.push_str(&format!(" --set {s}"));
+    }
+    if let Subject::Scenario(_) = &search.spec.subject {
+        for (c, &k) in search.choices().iter().zip(&e.choices).skip(1) {
+            cmd.push_str(&format!(" --set {}={}", c.name, c.values[k]));
+        }
+    }
+    for (b, v) in search.spec.continuous.iter().zip(&e.params) {
+        cmd.push_str(&format!(" --set {}={}", b.key, CsvNumber(*v)));
+    }
+    cmd
+}
+
+/// Run `sdu optimise`.
+pub fn run(g: &GlobalOpts, a: &OptimiseArgs) -> Result<(), Failure> {
+    let base = load_config(g)?;
+    let (mut subject, quarter_car, scenario) = subject(a)?;
+    let (continuous, choices) = parse_params(&a.params, scenario).map_err(study_failure)?;
+    if let Subject::Scenario(s) = &mut subject {
+        s.choices = choices;
+    }
+    let constraints = a
+        .constraints
+        .iter()
+        .map(|c| Constraint::parse(c))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(crate::study_args::sweep_failure)?;
+    if a.max_evals == 0 {
+        return Err(Failure::input(anyhow!(
+            "--max-evals 0: the search needs at least 1 evaluation"
+        )));
+    }
+    if !(a.sigma > 0.0 && a.sigma <= 1.0) {
+        return Err(Failure::input(anyhow!(
+            "--sigma {}: the initial step is a fraction of the box, in (0, 1]",
+            a.sigma
+        )));
+    }
+    if a.population.is_some_and(|p| p < 2) {
+        return Err(Failure::input(anyhow!(
+            "--population: at least 2 points per generation"
+        )));
+    }
+    let format = out_format(a.out_format, &a.out)?;
+    // --out is checked (a directory, a directory that cannot be written) before any work.
+    drop(out_file(&a.out)?);
+    let spec = Spec {
+        subject,
+        quarter_car,
+        sil_seed: a.sil_seed,
+        continuous,
+        objective: Objective {
+            metric: a.objective.trim().to_string(),
+            maximize: a.maximize,
+        },
+        constraints: constraints.clone(),
+        settings: Settings {
+            seed: a.seed,
+            max_evals: a.max_evals,
+            population: a.population,
+            sigma: a.sigma,
+            ..Settings::default()
+        },
+    };
+    let mut search = Search::new(&base, spec).map_err(search_failure)?;
+    let resume = match &a.resume {
+        None => None,
+        Some(p) => {
+            let path = if p.as_os_str().is_empty() {
+                a.out.clone()
+            } else {
+                p.clone()
+            };
+            Some(read_resume(&search, &path)?)
+        }
+    };
+    search
+        .columns(resume.as_ref().map(Resume::metrics))
+        .map_err(search_failure)?;
+
+    let stop = stop_flag()?;
+    let bar = if a.no_progress {
+        indicatif::ProgressBar::hidden()
+    } else {
+        let b = indicatif::ProgressBar::with_draw_target(
+            Some(a.max_evals as u64),
+            indicatif::ProgressDrawTarget::stderr(),
+        );
+        if let Ok(st) = indicatif::ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} evaluations  {msg}  eta {eta}",
+        ) {
+            b.set_style(st);
+        }
+        b
+    };
+    // The rows so far, written to --out every few seconds (marked interrupted) so that a
+    // killed search can be resumed.
+    let mut so_far: Vec<Evaluation> = Vec::new();
+    let mut last_write = Instant::now();
+    let mut checkpoint_error: Option<anyhow::Error> = None;
+    let objective_col = search
+        .problem
+        .metrics
+        .iter()
+        .position(|m| *m == search.spec.objective.metric);
+    let cons: Vec<(usize, &Constraint)> = constraints
+        .iter()
+        .filter_map(|c| {
+            search
+                .problem
+                .metrics
+                .iter()
+                .position(|m| *m == c.metric)
+                .map(|i| (i, c))
+        })
+        .collect();
+    let mut best_so_far: Option<f64> = None;
+    let ran = search
+        .run(resume.as_ref(), a.jobs, &mut |rows, evaluated| {
+            for e in rows {
+                if let Some(oi) = objective_col {
+                    let v = e.metrics[oi];
+                    let feasible = e.status == "ok"
+                        && !v.is_nan()
+                        && cons.iter().all(|(i, c)| c.holds(e.metrics[*i]));
+                    if feasible {
+                        let better = match best_so_far {
+                            None => true,
+                            Some(b) => {
+                                if a.maximize {
+                                    v > b
+                                } else {
+                                    v < b
+                                }
+                            }
+                        };
+                        if better {
+                            best_so_far = Some(v);
+                        }
+                    }
+                }
+            }
+            so_far.extend_from_slice(rows);
+            bar.set_position(so_far.len() as u64);
+            bar.set_message(format!(
+                "{evaluated} run, best {}",
+                best_so_far.map_or("none feasible".into(), |b| format!("{b:.6}"))
+            ));
+            if last_write.elapsed() >= Duration::from_secs(5) && checkpoint_error.is_none() {
+                let n = so_far.len() as u64;
+                if let Err(e) = write_rows(
+                    &search,
+                    &so_far,
+                    format,
+                    &a.out,
+                    Completion::Interrupted { next: n },
+                ) {
+                    checkpoint_error = Some(e);
+                }
+                last_write = Instant::now();
+            }
+            !stop.load(Ordering::Relaxed)
+        })
+        .map_err(search_failure)?;
+    bar.finish_and_clear();
+    if let Some(e) = checkpoint_error {
+        return Err(Failure::run(e));
+    }
+    let outcome = &ran.outcome;
+    let n = outcome.evaluations.len();
+    if outcome.stopped {
+        write_rows(
+            &search,
+            &outcome.evaluations,
+            format,
+            &a.out,
+            Completion::Interrupted { next: n as u64 },
+        )
+        .map_err(Failure::run)?;
+        return Err(Failure::interrupted(anyhow!(
+            "interrupted (SIGINT/SIGTERM): the {n} evaluations so far are kept in {} (marked \
+             state=interrupted); run the same command with --resume to go on",
+            a.out.display()
+        )));
+    }
+    write_rows(
+        &search,
+        &outcome.evaluations,
+        format,
+        &a.out,
+        Completion::Complete,
+    )
+    .map_err(Failure::run)?;
+    let failed = outcome
+        .evaluations
+        .iter()
+        .filter(|e| e.status != "ok")
+        .count();
+    let best = outcome.best.map(|b| (b, &outcome.evaluations[b.index]));
+    let evaluator = match &search.spec.subject {
+        Subject::Scenario(_) => "sil",
+        Subject::QuarterCar(_) => "simulate",
+    };
+    let scenario_name = match &search.spec.subject {
+        Subject::Scenario(s) => Some(s.name.name()),
+        Subject::QuarterCar(_) => None,
+    };
+    let metric = |e: &Evaluation, name: &str| {
+        search
+            .problem
+            .metrics
+            .iter()
+            .position(|m| m == name)
+            .map_or(f64::NAN, |i| e.metrics[i])
+    };
+    let reproduction = best.map(|(_, e)| reproduce(&search, g, a, e));
+    match a.format {
+        Format::Json => {
+            let best_json = best.map(|(b, e)| {
+                let mut choices = serde_json::Map::new();
+                for (c, &k) in search.choices().iter().zip(&e.choices) {
+                    choices.insert(c.name.clone(), c.values[k].clone().into());
+                }
+                let mut params = serde_json::Map::new();
+                for (bnd, v) in search.spec.continuous.iter().zip(&e.params) {
+                    params.insert(bnd.key.clone(), (*v).into());
+                }
+                let cons: Vec<serde_json::Value> = constraints
+                    .iter()
+                    .map(|c| {
+                        let v = metric(e, &c.metric);
+                        serde_json::json!({
+                            "constraint": constraint_text(c),
+                            "metric": c.metric,
+                            "value": v,
+                            "bound": c.value,
+                            "margin": margin(c, v),
+                            "holds": c.holds(v),
+                        })
+                    })
+                    .collect();
+                serde_json::json!({
+                    "run": e.run,
+                    "feasible": b.feasible,
+                    "objective": b.objective,
+                    "choices": choices,
+                    "params": params,
+                    "constraints": cons,
+                    "reproduce": reproduction,
+                })
+            });
+            let v = serde_json::json!({
+                "evaluator": evaluator,
+                "scenario": scenario_name,
+                "evaluations": n,
+                "evaluated": ran.evaluated,
+                "resumed": ran.resumed,
+                "failed": failed,
+                "max_evals": a.max_evals,
+                "seed": a.seed,
+                "threads": ran.threads,
+                "elapsed_s": ran.elapsed_s,
+                "out": a.out.display().to_string(),
+                "out_format": format.name(),
+                "objective": {"metric": search.spec.objective.metric, "maximize": a.maximize},
+                "constraints": constraints.iter().map(constraint_text).collect::<Vec<_>>(),
+                "best": best_json,
+            });
+            outln!(
+                "{}",
+                serde_json::to_string_pretty(&v).map_err(Failure::run)?
+            );
+        }
+        Format::Text | Format::Markdown => {
+            let md = a.format == Format::Markdown;
+            outln!(
+                "optimise: {n} evaluations ({} run, {} read from the resume file) on {} \
+                 thread(s) in {:.2} s; {failed} failed → {}",
+                ran.evaluated,
+                ran.resumed,
+                ran.threads,
+                ran.elapsed_s,
+                a.out.display()
+            );
+            match best {
+                None => outln!("no evaluation succeeded"),
+                Some((b, e)) => {
+                    outln!(
+                        "best: run {} ({}), {} {} = {}",
+                        e.run,
+                        if b.feasible {
+                            "feasible"
+                        } else {
+                            "NOT feasible: the least infeasible"
+                        },
+                        if a.maximize { "max" } else { "min" },
+                        search.spec.objective.metric,
+                        CsvNumber(b.objective)
+                    );
+                    let mut rows: Vec<Vec<String>> = Vec::new();
+                    for (c, &k) in search.choices().iter().zip(&e.choices) {
+                        if c.values.len() > 1 {
+                            rows.push(vec![c.name.clone(), c.values[k].clone(), String::new()]);
+                        }
+                    }
+                    for (bnd, v) in search.spec.continuous.iter().zip(&e.params) {
+                        rows.push(vec![
+                            bnd.key.clone(),
+                            CsvNumber(*v).to_string(),
+                            format!("box {}..{}", CsvNumber(bnd.lo), CsvNumber(bnd.hi)),
+                        ]);
+                    }
+                    for c in &constraints {
+                        let v = metric(e, &c.metric);
+                        rows.push(vec![
+                            constraint_text(c),
+                            CsvNumber(v).to_string(),
+                            format!(
+                                "margin {} ({})",
+                                CsvNumber(margin(c, v)),
+                                if c.holds(v) { "holds" } else { "VIOLATED" }
+                            ),
+                        ]);
+                    }
+                    if md {
+                        let table = crate::output::table(true, &["", "value", ""], &rows);
+                        out!("{table}");
+                    } else {
+                        let w = rows.iter().map(|r| r[0].chars().count()).max().unwrap_or(0);
+                        for r in &rows {
+                            outln!("  {:<w$}  {}  {}", r[0], r[1], r[2]);
+                        }
+                    }
+                    if let Some(r) = &reproduction {
+                        outln!("reproduce: {r}");
+                    }
+                }
+            }
+        }
+    }
+    match best {
+        Some((b, _)) if b.feasible => Ok(()),
+        Some(_) => Err(Failure::run(anyhow!(
+            "no evaluated point meets every constraint (the least infeasible is shown); widen \
+             the boxes, loosen the constraints or give more --max-evals"
+        ))),
+        None => Err(Failure::run(anyhow!(
+            "every evaluation failed (see the status column of {})",
+            a.out.display()
+        ))),
+    }
+}
