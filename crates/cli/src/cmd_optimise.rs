@@ -152,8 +152,8 @@ pub struct OptimiseArgs {
     pub out_format: Option<OutFormat>,
     /// Resume from the rows of FILE (a CSV this search wrote; default --out): those points
     /// are not evaluated again.
-    #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "")]
-    pub resume: Option<PathBuf>,
+    #[arg(long, value_name = "FILE")]
+    pub resume: Option<Option<PathBuf>>,
     /// No progress bar.
     #[arg(long, visible_alias = "quiet")]
     pub no_progress: bool,
@@ -467,14 +467,7 @@ pub fn run(g: &GlobalOpts, a: &OptimiseArgs) -> Result<(), Failure> {
     let mut search = Search::new(&base, spec).map_err(search_failure)?;
     let resume = match &a.resume {
         None => None,
-        Some(p) => {
-            let path = if p.as_os_str().is_empty() {
-                a.out.clone()
-            } else {
-                p.clone()
-            };
-            Some(read_resume(&search, &path)?)
-        }
+        Some(p) => Some(read_resume(&search, p.as_ref().unwrap_or(&a.out))?),
     };
     search
         .columns(resume.as_ref().map(Resume::metrics))

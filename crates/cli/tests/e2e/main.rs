@@ -9,6 +9,7 @@ mod hil;
 mod identify;
 mod io;
 mod io_commission;
+mod optimise;
 mod output;
 mod record;
 mod sil;
