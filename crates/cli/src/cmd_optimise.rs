@@ -93,7 +93,7 @@ pub struct OptimiseArgs {
     #[arg(long, value_enum)]
     pub evaluator: Option<EvaluatorKind>,
     /// The SIL scenario (bump, twist, load-change, accelerate, lateral-drift, iso-floor,
-    /// factory-floor, faults) of --evaluator sil; its criteria and metrics are the columns.
+    /// faults) of --evaluator sil; its criteria and metrics are the columns.
     #[arg(long, value_name = "NAME")]
     pub scenario: Option<String>,
     /// With --scenario: the full-length scenario (default: the reduced form).

@@ -816,3 +816,142 @@ impl Search {
 pub fn sink_text(e: &SinkError) -> String {
     chain(e)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(v: &[&str]) -> Vec<String> {
+        v.iter().map(|s| s.to_string()).collect()
+    }
+
+    #[test]
+    fn keys_are_boxes_or_choices_checked_against_the_schema() {
+        let (b, c) = parse_params(
+            &args(&[
+                "strut.oleo.orifice_radius_m=0.001..0.004",
+                "control.damping.law=passive,on-off-skyhook",
+            ]),
+            true,
+        )
+        .expect("keys");
+        assert_eq!(
+            b,
+            [Bounds {
+                key: "strut.oleo.orifice_radius_m".into(),
+                lo: 0.001,
+                hi: 0.004
+            }]
+        );
+        assert_eq!(c.len(), 1);
+        assert_eq!(c[0].names, ["passive", "on-off-skyhook"]);
+        let refused = |a: &str, scenario: bool, needle: &str| {
+            let e = parse_params(&args(&[a]), scenario)
+                .expect_err(a)
+                .to_string();
+            assert!(e.contains(needle), "{a}: {e}");
+        };
+        refused("plunger.travel_m=0.001..0.2", false, "1e-5 <= value <= 0.1");
+        refused(
+            "plunger.travel_m=0.004..0.001",
+            false,
+            "LO must be below HI",
+        );
+        refused(
+            "plunger.travel_m=0.001..0.004:3",
+            false,
+            "drop the number of points",
+        );
+        refused("plunger.travel_m=0.001,0.002", false, "KEY=LO..HI");
+        refused(
+            "plunger.travl_m=0.001..0.002",
+            false,
+            "did you mean `plunger.travel_m`",
+        );
+        refused("control.damping.law=passive", false, "choice key");
+        refused("control.damping.law=nope", true, "allowed");
+        let twice = parse_params(
+            &args(&[
+                "plunger.travel_m=0.001..0.002",
+                "plunger.travel_m=0.002..0.003",
+            ]),
+            false,
+        )
+        .expect_err("twice")
+        .to_string();
+        assert!(twice.contains("searched twice"), "{twice}");
+    }
+
+    #[test]
+    fn margins_are_positive_when_met_and_constraints_print_as_parsed() {
+        for (text, v, m) in [
+            ("a<=2", 1.5, 0.5),
+            ("a<2", 2.5, -0.5),
+            ("a>=1", 3.0, 2.0),
+            ("a>0", -1.0, -1.0),
+        ] {
+            let c = Constraint::parse(text).expect("constraint");
+            assert_eq!(constraint_text(&c), text);
+            assert_eq!(margin(&c, v), m, "{text} at {v}");
+            assert_eq!(c.holds(v), m > 0.0, "{text} at {v}");
+        }
+    }
+
+    #[test]
+    fn the_first_line_is_a_sweep_header_with_the_facts_after_it() {
+        let base = Config::thesis_default().expect("thesis unit");
+        let spec = Spec {
+            subject: Subject::Scenario(crate::eval::Scenario {
+                name: sdu_sil::scenario::ScenarioName::Bump,
+                full: false,
+                seed: 1,
+                choices: Vec::new(),
+            }),
+            quarter_car: QuarterCarSettings {
+                speed_m_s: None,
+                duration_s: 3.0,
+                sample_rate_hz: None,
+                rtol: 1e-8,
+            },
+            sil_seed: 1,
+            continuous: vec![Bounds {
+                key: "plunger.travel_m".into(),
+                lo: 0.001,
+                hi: 0.004,
+            }],
+            objective: Objective {
+                metric: "m".into(),
+                maximize: true,
+            },
+            constraints: vec![Constraint::parse("c>=1").expect("c")],
+            settings: Settings {
+                seed: 7,
+                ..Settings::default()
+            },
+        };
+        let s = Search::new(&base, spec.clone()).expect("search");
+        let line = s.first_line(3, Completion::Interrupted { next: 3 });
+        let h = ShardHeader::parse(line.trim_end()).expect("a sweep's first line");
+        assert_eq!(h.sweep, s.id);
+        assert_eq!(h.config, Some(s.config));
+        assert_eq!(h.completion, Completion::Interrupted { next: 3 });
+        assert!(
+            line.ends_with(&format!(
+                " optimise=1 seed=7 objective=max:m constraints=c>=1 box=plunger.travel_m:0.001..0.004 eval={}\n",
+                s.eval
+            )),
+            "{line}"
+        );
+        // Every fact is in the search's identity; the budget is not.
+        let mut other = spec.clone();
+        other.settings.seed = 8;
+        assert_ne!(Search::new(&base, other).expect("s").id, s.id);
+        let mut other = spec.clone();
+        other.sil_seed = 2;
+        let o = Search::new(&base, other).expect("s");
+        assert_ne!((o.id, o.eval), (s.id, s.eval));
+        let mut other = spec;
+        other.settings.max_evals += 1;
+        assert_eq!(Search::new(&base, other).expect("s").id, s.id);
+    }
+}
