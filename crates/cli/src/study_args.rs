@@ -46,7 +46,7 @@ pub fn out_format(flag: Option<OutFormat>, out: &Path) -> Result<sink::OutFormat
 }
 
 /// Check `--out FILE` before any work and make the temporary file beside it (removed when
-/// dropped, renamed over FILE by [`persist`]): a directory, a name ending in `/`, or a
+/// dropped, renamed over FILE by [`persist`](crate::output::persist)): a directory, a name ending in `/`, or a
 /// directory that does not exist or cannot be written is bad input (exit 2).
 pub fn out_file(path: &Path) -> Result<tempfile::NamedTempFile, Failure> {
     let text = path.display().to_string();
