@@ -48,7 +48,7 @@ metric (the sweep's columns: `sdu sweep --help`). The first line also carries th
 facts: optimise=1 seed=S objective=min:METRIC constraints=C;C box=KEY:LO..HI;... eval=HASH
 (a Parquet file: sdu-sweep.optimise.* metadata). `sdu sweep merge FILE.csv --out x.parquet`
 reads it. While it runs, the rows so far are written to --out every few seconds, marked
-state=interrupted.
+state=interrupted. An existing --out is replaced (with --resume, after its rows are read).
 
 Resume (--resume [FILE], default --out): the search runs again from its start and every
 point whose row is in FILE (a CSV) is taken from it instead of being evaluated, so the rows
