@@ -9,7 +9,9 @@ use sdu_control::damping::{
     Passive, PlungerParams,
 };
 use sdu_control::plant_values::PlantValues;
-use sdu_control::{ConfigError, FaultCode, UnitController, UnitDemand, UnitParams, UnitState};
+use sdu_control::{
+    ConfigError, FaultCode, Reaction, UnitController, UnitDemand, UnitParams, UnitState,
+};
 use sdu_hal::UnitInputs;
 
 const DT: f64 = 1e-3;
@@ -118,6 +120,66 @@ fn pot_wire_break_gives_fail_safe_damping_within_five_samples() {
     assert_eq!(u.status().plunger_steps, 0);
     // Levelling is off without a stroke.
     assert!(!u.status().valves.fill && !u.status().valves.vent);
+}
+
+#[test]
+fn each_pot_fault_alone_gives_fail_safe_damping_and_stops_the_levelling() {
+    // Open (< 0.25 V), short (> 9.75 V), implausible (jumping faster than 5 m/s for 5
+    // samples: ±2 V a sample is 10 mm per ms), each on its own.
+    let short = |_: usize| 9.9;
+    let jumping = |k: usize| if k.is_multiple_of(2) { 3.0 } else { 7.0 };
+    for (code, pot_v) in [
+        (FaultCode::PotShort, &short as &dyn Fn(usize) -> f64),
+        (FaultCode::PotImplausible, &jumping),
+    ] {
+        let mut u = unit(DampingLaw::Passive(Passive { opening: 0.4 }), false);
+        settle(&mut u, 5.0, 1.2);
+        assert!(u.status().law_active);
+        for k in 0..20 {
+            u.step(&UnitInputs::at_rest(pot_v(k)), &UnitDemand::IDLE, DT);
+        }
+        assert!(u.faults().is_active(code), "{code:?}");
+        for other in [
+            FaultCode::PotOpen,
+            FaultCode::PotShort,
+            FaultCode::PotImplausible,
+        ] {
+            assert_eq!(
+                u.faults().is_active(other),
+                other == code,
+                "{code:?}: {other:?}"
+            );
+        }
+        let s = u.status();
+        assert!(!s.law_active, "{code:?}: the law is off");
+        assert_eq!(s.opening.fraction, 1.0, "{code:?}: fail-safe opening");
+        assert!(!s.valves.fill && !s.valves.vent, "{code:?}: no levelling");
+    }
+}
+
+#[test]
+fn a_unit_in_fault_does_not_level_a_sagging_stroke() {
+    // 5 mm sag (beyond the 2 mm deadband) for 10 s: a healthy unit fills; a unit held in
+    // Fault by an immediate stop elsewhere in the vehicle does not.
+    let fills = |reaction: Reaction| {
+        let mut u = unit(DampingLaw::Passive(Passive { opening: 0.4 }), false);
+        settle(&mut u, 5.0, 1.2);
+        let d = UnitDemand {
+            vehicle_reaction: reaction,
+            ..UnitDemand::IDLE
+        };
+        let mut open = 0;
+        for _ in 0..10_000 {
+            let o = u.step(&UnitInputs::at_rest(6.0), &d, DT);
+            open += u32::from(o.fill_valve || o.vent_valve);
+        }
+        (open, u.state())
+    };
+    let (healthy, _) = fills(Reaction::None);
+    assert!(healthy > 0, "a healthy unit levels");
+    let (faulted, state) = fills(Reaction::ImmediateStop);
+    assert_eq!(state, UnitState::Fault);
+    assert_eq!(faulted, 0, "no valve opens in Fault");
 }
 
 #[test]
