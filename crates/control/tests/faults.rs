@@ -396,6 +396,32 @@ fn command_faults_are_controlled_stops_that_clear_themselves() {
 }
 
 #[test]
+fn the_command_timeout_trips_on_the_tick_its_half_second_is_reached_and_invalid_commands_count() {
+    // 0.5 s after the last valid command: on the 500th tick of 1 ms (500 × 0.001 sums to
+    // 0.5000000000000003 in floating point; the comparison allows 1e-12 either way), not
+    // the 499th or the 501st.
+    let mut h = moving();
+    h.tick(Some(GO));
+    for _ in 0..499 {
+        h.tick(None);
+    }
+    assert!(!active(&h, FaultCode::CommandTimeout), "after 499 ms");
+    h.tick(None);
+    assert!(active(&h, FaultCode::CommandTimeout), "after 500 ms");
+    // Invalid commands are no commands: they do not hold the timeout off.
+    let mut h = moving();
+    h.tick(Some(GO));
+    for _ in 0..500 {
+        h.tick(Some(Twist::new(f64::NAN, 0.0, 0.0)));
+    }
+    assert!(
+        active(&h, FaultCode::CommandTimeout),
+        "invalid commands for 500 ms"
+    );
+    assert!(active(&h, FaultCode::CommandInvalid));
+}
+
+#[test]
 fn e_stop_is_immediate_and_latched() {
     exercise(
         FaultCode::EStop,
