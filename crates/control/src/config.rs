@@ -18,7 +18,7 @@ use sdu_params::{Choice, Params};
 use crate::conditioning::{AccelParams, HallParams, PotParams};
 use crate::damping::{
     Add, ContinuousSkyhook, DampingLaw, Groundhook, LimitedRelativeDisplacement, ModifiedSkyhook,
-    OnOffSkyhook, Passive, PlungerParams, ShAdd,
+    OnOffSkyhook, PacingParams, Passive, PlungerParams, ShAdd,
 };
 use crate::drive::{TwistLimits, WheelDriveParams};
 use crate::fault::BlinkParams;
@@ -130,6 +130,9 @@ pub struct DampingConfig {
         source = "assumed: body mode (Savaresi & Spelta 2007)"
     )]
     pub crossover_hz: f64,
+    /// The plunger's rest band and dwell (`crate::damping::Pacer`).
+    #[param(group, key = "")]
+    pub pacing: PacingParams,
 }
 
 impl DampingConfig {

@@ -15,7 +15,7 @@ use crate::conditioning::{
 use crate::config::{ControlParams, DampingConfig, THROTTLE_DIVIDER};
 use crate::damping::{
     DampingInputs, DampingLaw, DampingRequest, InverseStrut, OpeningCommand, OrificeParams,
-    PlungerParams, Saturation, StepperDrive,
+    Pacer, PacingParams, PlungerParams, Saturation, StepperDrive,
 };
 use crate::drive::{DriveMode, DriveOutput, WheelDriveParams, WheelSpeedController};
 use crate::fault::{BlinkDecoder, BlinkParams, FaultCode, FaultSet, Reaction};
@@ -44,6 +44,8 @@ pub struct UnitParams {
     pub plunger: PlungerParams,
     /// The damping law.
     pub law: DampingLaw,
+    /// Its plunger pacing (rest band, dwell; off in the thesis unit).
+    pub pacing: PacingParams,
     /// Fail-safe orifice opening \[-\]: 1.0 (full open, the thesis design point). Assumed:
     /// with this strut even full open is firm at bump velocities (module docs of
     /// [`crate::damping`]), so the fail-safe is the softest setting, not a firm one.
@@ -141,6 +143,7 @@ impl UnitParams {
             ControlParams::KEYS.stepper_alarm_samples,
             f64::from(self.stepper_alarm_samples),
         )?;
+        check_declared(Group::Damping, &self.pacing)?;
         let law = |key, v| check_leaf(Group::Damping, key, v);
         let dk = DampingConfig::KEYS;
         match self.law {
@@ -198,6 +201,7 @@ impl UnitParams {
             orifice: plant.orifice,
             plunger: pl,
             law: control.damping.damping_law(),
+            pacing: control.damping.pacing,
             fail_safe_opening: control.damping.fail_safe_opening,
             motion_ratio: plant.motion_ratio,
             levelling,
@@ -284,6 +288,7 @@ pub struct UnitController {
     accel: Option<AccelConditioner>,
     hall: WheelSpeedEstimator,
     stepper: StepperDrive,
+    pacer: Pacer,
     levelling: Levelling,
     wheel: WheelSpeedController,
     blink: BlinkDecoder,
@@ -319,6 +324,7 @@ impl UnitController {
             accel: params.accel.map(AccelConditioner::new),
             hall: WheelSpeedEstimator::new(params.hall),
             stepper: StepperDrive::new(params.plunger),
+            pacer: Pacer::new(params.pacing),
             levelling: Levelling::new(params.levelling),
             wheel,
             blink: BlinkDecoder::new(params.blink),
@@ -505,9 +511,15 @@ impl UnitController {
         let request = law_request.unwrap_or(fail_safe);
         let rate = if pot_ok { stroke.stroke_rate_m_s } else { 0.0 };
         let opening = self.inverse.command(request, rate, mr);
-        let target = p
+        let law_target = p
             .plunger
             .steps_for_fraction(opening.fraction, p.orifice.min_area_fraction);
+        let target = self.pacer.update(
+            law_target,
+            inputs.rel_velocity_m_s,
+            law_request.is_some(),
+            dt_s,
+        );
         let step = self
             .stepper
             .update(target, !stepper_faulted, self.monitor, dt_s);

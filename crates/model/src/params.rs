@@ -758,6 +758,25 @@ pub struct OleoParams {
         source = "SPEC §1, thesis §7.2.1"
     )]
     pub orifice_opening: f64,
+    /// Cracking pressure of the pressure-relief (blow-off) valve in the piston: the
+    /// pressure difference across the orifice plate above which the relief opens beside the
+    /// orifice, in compression and in rebound. Used only when the flow gain is positive.
+    #[param(
+        default = 1.0e6,
+        unit = "Pa",
+        range = "[0, 1e9]",
+        source = "assumed: no relief in the thesis design (Table 4.7, §7.2.1); inactive at zero flow gain"
+    )]
+    pub relief_cracking_pressure_pa: f64,
+    /// Flow gain of the relief valve: its flow per pressure above cracking,
+    /// `Q_r = g·(|Δp| − p_crack)` (0 = no relief valve, the thesis unit).
+    #[param(
+        default = 0.0,
+        unit = "m³/(s·Pa)",
+        range = "[0, 1e-3]",
+        source = "thesis Table 4.7, §7.2.1: the thesis strut has no relief valve"
+    )]
+    pub relief_flow_gain_m3_per_s_pa: f64,
     /// Linearisation point a of eq. H.9-H.15.
     #[param(
         default = 0.0,

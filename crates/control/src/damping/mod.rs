@@ -39,6 +39,7 @@
 //! A law outputs a [`DampingRequest`]: a coefficient at the wheel (the strut coefficient is
 //! `c / motion_ratio²`) or a fixed opening. [`InverseStrut`] turns a coefficient into an
 //! orifice area at the present stroke rate, clipped to what the orifice can do;
+//! [`Pacer`] holds the target inside a rest band and for a dwell (off in the thesis unit);
 //! [`StepperDrive`] moves the plunger there at the stepper's rate limit.
 //!
 //! ## Default coefficients
@@ -53,6 +54,7 @@
 
 mod inverse;
 mod laws;
+mod pacing;
 mod plunger;
 
 pub use inverse::{InverseStrut, OpeningCommand, OrificeParams, Saturation};
@@ -60,4 +62,5 @@ pub use laws::{
     Add, ContinuousSkyhook, DampingInputs, DampingLaw, DampingRequest, Groundhook,
     LimitedRelativeDisplacement, ModifiedSkyhook, OnOffSkyhook, Passive, ShAdd,
 };
+pub use pacing::{Pacer, PacingParams};
 pub use plunger::{PlungerParams, StepperCommand, StepperDrive};

@@ -275,7 +275,7 @@ impl Strut for ActuatedOleo {
         let f = (p_chamber - p_static) * a + others;
         let p_min_gauge = self.p.vapour_pressure_abs_pa - self.atmosphere_abs_pa;
         let mut out = StrutForce::plain(f);
-        out.inertance_kg = orifice.inertance_kg;
+        out.inertance_kg = orifice.inertance_at_kg(m.stroke_rate_m_s);
         out.min_force_n = (self.p.vapour_pressure_abs_pa - p_static) * a + others;
         out.pressure_gauge_pa = Some(p_chamber - self.atmosphere_abs_pa);
         out.pressure_area_m2 = a;

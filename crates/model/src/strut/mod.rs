@@ -26,7 +26,7 @@ pub use actuated::{ActuatedOleo, PneumaticParams};
 pub use airspring::{AirspringPhysical, AirspringThesis};
 pub use coilover::LinearStrut;
 pub use hydro::{HydroPhysical, HydroThesis};
-pub use oleo::{OleoAreas, OleoPhysical, OleoThesis, OrificeLaw};
+pub use oleo::{OleoAreas, OleoPhysical, OleoThesis, OrificeLaw, Relief, ReliefSplit};
 pub use servo::{ServoPhysical, ServoThesis};
 
 /// Most internal states any strut model uses.

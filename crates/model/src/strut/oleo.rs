@@ -116,6 +116,83 @@ pub struct OrificeLaw {
     pub laminar_n_s_per_m: f64,
     /// Oil inertance on the stroke ρ·l·A_p²/A_o \[kg\].
     pub inertance_kg: f64,
+    /// The pressure-relief valve beside the orifice (none in the thesis unit).
+    pub relief: Relief,
+}
+
+/// A pressure-relief (blow-off) valve in the piston, in parallel with the orifice
+/// (`strut.oleo.relief_*`): closed while the pressure difference across the orifice plate
+/// stays at or below the cracking pressure, above it a flow `Q_r = g·(|Δp| − p_crack)`
+/// (the linear pressure-override characteristic of a spring-loaded relief valve), in
+/// compression and in rebound. With `g = 0` there is no relief valve (the thesis unit).
+///
+/// With the orifice's `Δp = a·Q_o·|Q_o| + b·Q_o` and the total flow `Q = Q_o + Q_r` fixed by the
+/// stroke, the open valve's orifice flow solves `g·a·x² + (1 + g·b)·x − (|Q| + g·p_crack) = 0`
+/// (x = |Q_o|) in closed form ([`Relief::split`]). The pressure is continuous at cracking
+/// (there `Q_r = 0`) and grows with slope `1/(g + 1/r_o)` above it instead of the orifice's
+/// `r_o = 2·a·|Q_o| + b`.
+///
+/// The oil inertance is the orifice's (`ρ·l/A_o`) on its share of the flow
+/// `φ = Q_o/Q` (1 while the valve is closed, so the force stays continuous): the relief's
+/// own passage is taken as short and wide (no inertance of its own) and `φ̇` is neglected
+/// (quasi-static split) — assumed, see `docs/improved-unit.md`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Relief {
+    /// Cracking pressure p_crack \[Pa\].
+    pub cracking_pa: f64,
+    /// Flow gain g \[m³/(s·Pa)\] (0: no relief valve).
+    pub gain_m3_per_s_pa: f64,
+}
+
+/// The pressure across the orifice plate with the relief valve ([`Relief::split`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ReliefSplit {
+    /// Pressure difference \[Pa\] (the sign of the flow).
+    pub dp_pa: f64,
+    /// Share of the flow through the orifice, `Q_o/Q` \[-\] (1 with the valve closed).
+    pub orifice_share: f64,
+    /// Flow through the relief valve \[m³/s\] (the sign of the flow).
+    pub relief_flow_m3_s: f64,
+}
+
+impl Relief {
+    /// The valve of a strut's parameters.
+    pub fn of(p: &OleoParams) -> Self {
+        Self {
+            cracking_pa: p.relief_cracking_pressure_pa,
+            gain_m3_per_s_pa: p.relief_flow_gain_m3_per_s_pa,
+        }
+    }
+
+    /// True when the strut has a relief valve (positive flow gain).
+    pub fn fitted(&self) -> bool {
+        self.gain_m3_per_s_pa > 0.0
+    }
+
+    /// Split the total flow `q_m3_s` between an orifice of law `Δp = a·Q·|Q| + b·Q`
+    /// (`a` \[Pa·s²/m⁶\], `b` \[Pa·s/m³\]) and the valve; `dp_closed_pa` is that law at `q`
+    /// (the pressure with the valve closed, computed by the caller).
+    pub fn split(&self, q_m3_s: f64, dp_closed_pa: f64, a: f64, b: f64) -> ReliefSplit {
+        let g = self.gain_m3_per_s_pa;
+        if g <= 0.0 || crate::math::fabs(dp_closed_pa) <= self.cracking_pa {
+            return ReliefSplit {
+                dp_pa: dp_closed_pa,
+                orifice_share: 1.0,
+                relief_flow_m3_s: 0.0,
+            };
+        }
+        let q = crate::math::fabs(q_m3_s);
+        let (qa, qb, qc) = (g * a, 1.0 + g * b, q + g * self.cracking_pa);
+        // x = (−B + √(B² + 4·A·C))/(2·A), written without the cancellation (and for A = 0).
+        let x = 2.0 * qc / (qb + crate::math::sqrt(qb * qb + 4.0 * qa * qc));
+        let dp = a * x * x + b * x;
+        let sign = if q_m3_s < 0.0 { -1.0 } else { 1.0 };
+        ReliefSplit {
+            dp_pa: sign * dp,
+            orifice_share: if q > 0.0 { (x / q).min(1.0) } else { 1.0 },
+            relief_flow_m3_s: sign * (q - x).max(0.0),
+        }
+    }
 }
 
 impl OrificeLaw {
@@ -135,18 +212,45 @@ impl OrificeLaw {
             laminar_n_s_per_m: a_p * a_p * 128.0 * mu * p.orifice_length_m
                 / (core::f64::consts::PI * d2 * d2),
             inertance_kg: rho * p.orifice_length_m * a_p * a_p / a_o,
+            relief: Relief::of(p),
         }
     }
 
-    /// Orifice force on the stroke \[N\] at stroke rate `rate_m_s` (no inertance).
+    /// Orifice force on the stroke \[N\] at stroke rate `rate_m_s` (no inertance), the
+    /// relief valve (if fitted) open beside it above its cracking pressure.
     pub fn force_n(&self, rate_m_s: f64) -> f64 {
-        self.quadratic_n_s2_per_m2 * rate_m_s * crate::math::fabs(rate_m_s)
-            + self.laminar_n_s_per_m * rate_m_s
+        let closed = self.quadratic_n_s2_per_m2 * rate_m_s * crate::math::fabs(rate_m_s)
+            + self.laminar_n_s_per_m * rate_m_s;
+        if !self.relief.fitted() {
+            return closed;
+        }
+        self.split(rate_m_s).dp_pa * self.piston_m2
     }
 
     /// Orifice pressure drop \[Pa\] at stroke rate `rate_m_s` (no inertance).
     pub fn dp_pa(&self, rate_m_s: f64) -> f64 {
         self.force_n(rate_m_s) / self.piston_m2
+    }
+
+    /// The flow split with the relief valve at stroke rate `rate_m_s` ([`Relief::split`]).
+    pub fn split(&self, rate_m_s: f64) -> ReliefSplit {
+        let a_p = self.piston_m2;
+        // The law in the flow Q = A_p·ṡ: Δp = a·Q·|Q| + b·Q.
+        let a = self.quadratic_n_s2_per_m2 / (a_p * a_p * a_p);
+        let b = self.laminar_n_s_per_m / (a_p * a_p);
+        let q = a_p * rate_m_s;
+        let closed = self.quadratic_n_s2_per_m2 * rate_m_s * crate::math::fabs(rate_m_s)
+            + self.laminar_n_s_per_m * rate_m_s;
+        self.relief.split(q, closed / a_p, a, b)
+    }
+
+    /// The oil inertance on the stroke at stroke rate `rate_m_s` \[kg\]: the orifice's on its
+    /// share of the flow (all of it with the valve closed).
+    pub fn inertance_at_kg(&self, rate_m_s: f64) -> f64 {
+        if !self.relief.fitted() {
+            return self.inertance_kg;
+        }
+        self.inertance_kg * self.split(rate_m_s).orifice_share
     }
 }
 
@@ -195,6 +299,10 @@ pub struct OleoThesis {
     pub constant_n: f64,
     /// Orifice inertance on the stroke (H.39) \[kg\].
     pub inertance_kg: f64,
+    /// Piston area A_outer of the published flow and inertance terms \[m²\].
+    pub piston_m2: f64,
+    /// The pressure-relief valve beside the (linearised) orifice (none in the thesis unit).
+    pub relief: Relief,
 }
 
 impl OleoThesis {
@@ -228,16 +336,38 @@ impl OleoThesis {
             grad_friction_n_s_per_m: g2,
             constant_n: f_at_a - k * a + y1 + y2,
             inertance_kg: rho * p.orifice_length_m / a_o * a_out * a_out,
+            piston_m2: a_out,
+            relief: Relief::of(p),
         }
+    }
+
+    /// The damping force \[N\] and the inertance \[kg\] at stroke rate `rate_m_s`: the
+    /// trend-line damping `c·ṡ`, a linear orifice `Δp = (c/A_outer²)·Q` with `Q = A_outer·ṡ`,
+    /// and the relief valve beside it above its cracking pressure ([`Relief::split`] with
+    /// `a = 0`; the inertance on the orifice's share of the flow).
+    pub fn damping_n(&self, rate_m_s: f64) -> (f64, f64) {
+        let linear = self.damping_n_s_per_m * rate_m_s;
+        if !self.relief.fitted() {
+            return (linear, self.inertance_kg);
+        }
+        let a = self.piston_m2;
+        let split = self.relief.split(
+            a * rate_m_s,
+            linear / a,
+            0.0,
+            self.damping_n_s_per_m / (a * a),
+        );
+        (split.dp_pa * a, self.inertance_kg * split.orifice_share)
     }
 }
 
 impl Strut for OleoThesis {
     fn evaluate(&self, m: StrutMotion, _i: &[f64], _d: &mut [f64]) -> StrutForce {
         let spring = self.stiffness_n_per_m * m.stroke_m;
-        let f = spring + self.constant_n + self.damping_n_s_per_m * m.stroke_rate_m_s;
+        let (damping, inertance_kg) = self.damping_n(m.stroke_rate_m_s);
+        let f = spring + self.constant_n + damping;
         let mut out = StrutForce::plain(f);
-        out.inertance_kg = self.inertance_kg;
+        out.inertance_kg = inertance_kg;
         out.pressure_gauge_pa = Some(self.p1_gauge_pa + f / self.inner_area_m2);
         out.pressure_area_m2 = self.inner_area_m2;
         out.gas_pressure_gauge_pa = Some(self.p1_gauge_pa + spring / self.inner_area_m2);
@@ -328,7 +458,7 @@ impl Strut for OleoPhysical {
         let f = (p_chamber - self.gas_static_abs_pa) * a + others;
         let p_min_gauge = self.p.vapour_pressure_abs_pa - self.atmosphere_abs_pa;
         let mut out = StrutForce::plain(f);
-        out.inertance_kg = self.orifice.inertance_kg;
+        out.inertance_kg = self.orifice.inertance_at_kg(m.stroke_rate_m_s);
         out.min_force_n = (self.p.vapour_pressure_abs_pa - self.gas_static_abs_pa) * a + others;
         out.pressure_gauge_pa = Some(p_chamber - self.atmosphere_abs_pa);
         out.pressure_area_m2 = a;
@@ -623,5 +753,141 @@ mod tests {
         let ratio = k_phys / k_gauge_boyle;
         assert!((ratio - (p_gauge + ATM) / p_gauge).abs() < 1e-6, "{ratio}");
         assert!((ratio - 1.263).abs() < 0.001, "{ratio}");
+    }
+
+    /// The thesis strut with a relief valve: cracking at `crack_pa`, flow gain `g`.
+    fn with_relief(crack_pa: f64, g: f64) -> (OleoParams, OilParams) {
+        let (mut p, oil) = table_4_7();
+        p.relief_cracking_pressure_pa = crack_pa;
+        p.relief_flow_gain_m3_per_s_pa = g;
+        (p, oil)
+    }
+
+    /// The pressure across the plate for a total flow `q` by bisection on Δp, from the two
+    /// laws alone (independent of the closed form): `Q_o(Δp)` inverts `Δp = a·Q_o² + b·Q_o`,
+    /// `Q_r = g·(Δp − p_crack)⁺`, and `Q_o + Q_r = q` (q ≥ 0).
+    fn dp_by_bisection(q: f64, a: f64, b: f64, crack: f64, g: f64) -> f64 {
+        let q_o = |dp: f64| {
+            if a == 0.0 {
+                dp / b
+            } else {
+                (-b + (b * b + 4.0 * a * dp).sqrt()) / (2.0 * a)
+            }
+        };
+        let total = |dp: f64| q_o(dp) + g * (dp - crack).max(0.0);
+        let (mut lo, mut hi) = (0.0, 1e12);
+        for _ in 0..400 {
+            let mid = 0.5 * (lo + hi);
+            if total(mid) < q { lo = mid } else { hi = mid }
+        }
+        0.5 * (lo + hi)
+    }
+
+    #[test]
+    fn no_relief_flow_below_the_cracking_pressure() {
+        // 10 bar cracking: below it the orifice law alone, the whole flow through the orifice.
+        let (p, oil) = with_relief(10e5, 2.5e-8);
+        let s = OleoPhysical::new(&p, &oil, 250.0 * G, ATM);
+        let (bare_p, _) = table_4_7();
+        let bare = OleoPhysical::new(&bare_p, &oil, 250.0 * G, ATM);
+        // The orifice reaches 10 bar near ṡ = √(10/929.8) = 0.104 m/s.
+        for v in [-0.09, -0.01, 0.0, 0.01, 0.05, 0.09] {
+            let split = s.orifice.split(v);
+            assert!(split.dp_pa.abs() <= 10e5, "{v}: {}", split.dp_pa);
+            assert_eq!(split.relief_flow_m3_s, 0.0, "{v}");
+            assert_eq!(split.orifice_share, 1.0, "{v}");
+            assert_eq!(s.orifice_dp_pa(v), bare.orifice_dp_pa(v), "{v}");
+            assert_eq!(force(&s, 0.0, v), force(&bare, 0.0, v), "{v}");
+        }
+    }
+
+    #[test]
+    fn above_cracking_the_flows_add_up_to_the_displaced_oil_at_the_closed_form_pressure() {
+        // Q = A_outer·ṡ = Q_o + Q_r with Δp = a·Q_o² + b·Q_o and Q_r = g·(Δp − p_crack),
+        // against a bisection on Δp of the same two laws.
+        let (crack, g) = (10e5, 2.5e-8);
+        let (p, oil) = with_relief(crack, g);
+        let s = OleoPhysical::new(&p, &oil, 250.0 * G, ATM);
+        let a_o = core::f64::consts::PI * 0.0025 * 0.0025;
+        let a = 868.0 / (2.0 * 0.49 * a_o * a_o);
+        let b = 128.0 * 868.0 * 32.2e-6 * 0.01 / (core::f64::consts::PI * 0.005f64.powi(4));
+        for v in [0.2, 0.5, 1.0, 2.0, -0.3, -2.0] {
+            let q = a_outer() * v;
+            let split = s.orifice.split(v);
+            let dp = dp_by_bisection(q.abs(), a, b, crack, g);
+            assert!((split.dp_pa.abs() / dp - 1.0).abs() < 1e-9, "{v}: {} vs {dp}", split.dp_pa);
+            assert_eq!(split.dp_pa.signum(), v.signum(), "{v}");
+            let q_r = g * (dp - crack);
+            assert!((split.relief_flow_m3_s.abs() / q_r - 1.0).abs() < 1e-6, "{v}");
+            let q_o = q.abs() - q_r;
+            assert!((split.orifice_share - q_o / q.abs()).abs() < 1e-6, "{v}");
+            // The force is that pressure on A_outer (plus the seal friction).
+            let friction = 40.0 * libm::tanh(v / 0.002);
+            assert!((force(&s, 0.0, v) - split.dp_pa * a_outer() - friction).abs() < 1e-6);
+            // Far below the orifice alone: at 2 m/s ≈ 3700 bar without the valve.
+            assert!(split.dp_pa.abs() < s.orifice_dp_pa(0.0).abs() + crack + q.abs() / g);
+        }
+        let locked = OleoPhysical::new(&table_4_7().0, &oil, 250.0 * G, ATM);
+        assert!(locked.orifice_dp_pa(2.0) / 1e5 > 3000.0);
+        assert!(s.orifice_dp_pa(2.0) / 1e5 < 10.0 + a_outer() * 2.0 / g / 1e5);
+    }
+
+    #[test]
+    fn the_force_and_the_inertance_are_continuous_at_cracking() {
+        // The rate at which the orifice alone reaches the cracking pressure, by bisection;
+        // just below and above it force and inertance agree to first order in the step.
+        let (crack, g) = (10e5, 2.5e-8);
+        let (p, oil) = with_relief(crack, g);
+        let s = OleoPhysical::new(&p, &oil, 250.0 * G, ATM);
+        let (bare_p, _) = table_4_7();
+        let bare = OleoPhysical::new(&bare_p, &oil, 250.0 * G, ATM);
+        for sign in [1.0, -1.0] {
+            let (mut lo, mut hi) = (0.0, 1.0);
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if bare.orifice_dp_pa(mid) < crack { lo = mid } else { hi = mid }
+            }
+            let v_c = sign * 0.5 * (lo + hi);
+            let h = 1e-7;
+            let (below, above) = (v_c - sign * h, v_c + sign * h);
+            let ev = |v: f64| s.evaluate(StrutMotion { stroke_m: 0.0, stroke_rate_m_s: v }, &[], &mut []);
+            let (fb, fa) = (ev(below), ev(above));
+            // The slope of the closed law there is ≈ 2·K·v_c ≈ 2·10⁵ N per m/s: h of it.
+            assert!((fa.force_n - fb.force_n).abs() < 1.0, "{sign}: {} vs {}", fb.force_n, fa.force_n);
+            assert!((fa.inertance_kg - fb.inertance_kg).abs() < 1e-3, "{sign}");
+            assert_eq!(fb.inertance_kg, bare.orifice.inertance_kg);
+            // Well above cracking the relief takes most of the flow, and the inertance with it.
+            let far = ev(sign * 2.0);
+            assert!(far.inertance_kg < 0.2 * bare.orifice.inertance_kg, "{}", far.inertance_kg);
+        }
+    }
+
+    #[test]
+    fn the_thesis_form_with_a_relief_is_the_linear_closed_form() {
+        // Linear orifice (a = 0): Q_o = Δp/R with R = c/A_outer², so above cracking
+        // Δp = (Q + g·p_crack)/(1/R + g), the force Δp·A_outer; below it c·ṡ.
+        let (crack, g) = (2e5, 1e-8);
+        let (p, oil) = with_relief(crack, g);
+        let t = OleoThesis::new(&p, &oil, 250.0 * G);
+        let bare = OleoThesis::new(&table_4_7().0, &oil, 250.0 * G);
+        let c = t.damping_n_s_per_m;
+        let r = c / (a_outer() * a_outer());
+        for v in [0.001, 0.01, 0.1, 0.5, -0.5] {
+            let q = a_outer() * v;
+            let dp_lin = r * q;
+            let expect = if dp_lin.abs() <= crack {
+                dp_lin
+            } else {
+                v.signum() * (q.abs() + g * crack) / (1.0 / r + g)
+            };
+            let (f, m) = t.damping_n(v);
+            assert!((f - expect * a_outer()).abs() < 1e-9 * f.abs().max(1.0), "{v}: {f}");
+            let share = (expect.abs() / r) / q.abs();
+            assert!((m - bare.inertance_kg * share.min(1.0)).abs() < 1e-9, "{v}");
+            let d = |x: &OleoThesis| x.evaluate(StrutMotion { stroke_m: 0.0, stroke_rate_m_s: v }, &[], &mut []).force_n;
+            assert!((d(&t) - d(&bare) - (f - c * v)).abs() < 1e-6, "{v}");
+        }
+        // Without the valve the published term exactly.
+        assert_eq!(bare.damping_n(0.3), (bare.damping_n_s_per_m * 0.3, bare.inertance_kg));
     }
 }

@@ -2,7 +2,9 @@
 //! controller running its damping law; the rigid vehicle over the same floor beside it.
 //! Checks road holding (both left wheels keep contact), the gas pressure against the
 //! valves' rating (App. T), the strut travel (no end stop), and that the suspension lowers
-//! the body acceleration at the corner compared with the rigid vehicle.
+//! the body acceleration at the corner compared with the rigid vehicle; and that the plunger
+//! rests on the flat approach (from the start of the drive to the bump window), where the
+//! damper has nothing to do (issue 23).
 
 use sdu_model::floor::FloorProfile;
 use sdu_sim::vehicle::{Floor, FloorFeature, InitialConditions, Suspension, VehicleEventKind};
@@ -15,6 +17,19 @@ use crate::SilError;
 /// ends (the CG starts at x = 0, the front axle 0.6 m ahead).
 const BUMP_X_M: f64 = 2.6;
 const END_S: f64 = 5.5;
+
+/// Bound of the flat-approach plunger activity \[full travels per metre driven\]: assumed
+/// (the criterion's text says why).
+const FLAT_TRAVELS_PER_M: f64 = 0.1;
+
+/// Plunger travel of the four units on the flat approach, in full travels per unit and metre.
+fn flat_travels_per_m(f: &Figures, travel_steps: f64) -> f64 {
+    if f.flat_distance_m > 0.0 && travel_steps > 0.0 {
+        f.flat_steps as f64 / 4.0 / travel_steps / f.flat_distance_m
+    } else {
+        0.0
+    }
+}
 
 pub fn planned_s(_mode: Mode) -> f64 {
     2.0 * END_S
@@ -30,6 +45,11 @@ struct Figures {
     lift_offs: usize,
     faults: String,
     accel_faults: usize,
+    /// Plunger steps of the four units on the flat approach (drive start to the bump window).
+    flat_steps: u64,
+    /// Distance the CG covered on the flat approach \[m\].
+    flat_distance_m: f64,
+    flat_x0_m: Option<f64>,
 }
 
 /// The thesis bump (Table 4.1) under the left track, BUMP_X_M ahead of the CG's start.
@@ -74,6 +94,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
         0.5 * setup.twin.unit.vehicle.wheelbase_m + 0.5 * v * (v / setup.control.limits.accel_m_s2);
     let t_front = t_ramp_end + (BUMP_X_M - x_front_at_ramp_end) / v;
     let window = (t_front - 0.2, END_S);
+    let travel_steps = f64::from(setup.control.units[0].plunger.travel_steps());
     let mut figs = Vec::new();
     for (name, susp) in [
         ("oleo", Suspension::default()),
@@ -93,6 +114,16 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             1,
             |rig| {
                 let s = rig.signals();
+                if s.t_s >= T_START_S && s.t_s < window.0 {
+                    // The flat approach: what the plunger does where there is nothing to damp.
+                    let x0 = *f.flat_x0_m.get_or_insert(s.position_m[0]);
+                    f.flat_distance_m = s.position_m[0] - x0;
+                    f.flat_steps += rig
+                        .unit_outputs()
+                        .iter()
+                        .map(|o| u64::from(o.stepper_pulses))
+                        .sum::<u64>();
+                }
                 if s.t_s < window.0 || s.t_s > window.1 {
                     return;
                 }
@@ -130,6 +161,10 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
         if name == "oleo" {
             out.metric("oleo_peak_gas_pressure_gauge_bar", f.peak_gas_pa / 1e5);
             out.metric("oleo_end_stop_contacts", f.end_stops as f64);
+            out.metric(
+                "oleo_flat_plunger_travels_per_m",
+                flat_travels_per_m(&f, travel_steps),
+            );
         }
         out.note(format!("{name}: faults seen: {}", f.faults));
         out.runs.push(RecordedRun {
@@ -183,6 +218,18 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             "the bump is absorbed within the strut's travel (strut.oleo.stroke_max_m)",
         )
         .because("the strut runs out of travel"),
+    );
+    out.check(
+        Criterion::new(
+            "plunger travel on the flat approach (full travels per metre)",
+            Relation::AtMost,
+            FLAT_TRAVELS_PER_M,
+            flat_travels_per_m(o, travel_steps),
+            "1/m",
+            SourceKind::Assumed,
+            "assumed requirement: on a flat floor the damper has nothing to do; the plunger moves at most a tenth of its travel per metre (stepper and screw wear, noise, energy)",
+        )
+        .because("the damping law switches on sensor noise: the plunger cycles on a flat floor"),
     );
     let a = ctx.setup.control.units[0].accel;
     out.check(
