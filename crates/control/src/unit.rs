@@ -14,8 +14,8 @@ use crate::conditioning::{
 };
 use crate::config::{ControlParams, DampingConfig, THROTTLE_DIVIDER};
 use crate::damping::{
-    DampingInputs, DampingLaw, DampingRequest, InverseStrut, OpeningCommand, OrificeParams,
-    Pacer, PacingParams, PlungerParams, Saturation, StepperDrive,
+    DampingInputs, DampingLaw, DampingRequest, InverseStrut, OpeningCommand, OrificeParams, Pacer,
+    PacingParams, PlungerParams, Saturation, StepperDrive,
 };
 use crate::drive::{DriveMode, DriveOutput, WheelDriveParams, WheelSpeedController};
 use crate::fault::{BlinkDecoder, BlinkParams, FaultCode, FaultSet, Reaction};

@@ -63,7 +63,10 @@ fn the_overlay_passes_the_bump_where_the_thesis_unit_locks_its_orifice() {
     let a = &criteria(&improved, accel)[0];
     assert!(a.1 < 0.9 * a.2, "suspended {} against rigid {}", a.1, a.2);
     let f = &criteria(&improved, flat)[0];
-    assert!(f.1 <= f.2 && f.1 < 0.1 * criteria(&thesis, flat)[0].1, "{f:?}");
+    assert!(
+        f.1 <= f.2 && f.1 < 0.1 * criteria(&thesis, flat)[0].1,
+        "{f:?}"
+    );
     // The rigid vehicle does not see the strut: its figure is the same in both runs.
     assert_eq!(
         improved["metrics"]["rigid_peak_body_az_fl_m_s2"],

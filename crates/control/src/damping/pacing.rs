@@ -90,8 +90,8 @@ impl Pacer {
             Some(h) if law_active => h,
             _ => return self.take(law_target_steps),
         };
-        let resting = libm::fabs(rel_velocity_m_s) < p.rest_velocity_m_s
-            || rel_velocity_m_s.is_nan();
+        let resting =
+            libm::fabs(rel_velocity_m_s) < p.rest_velocity_m_s || rel_velocity_m_s.is_nan();
         if law_target_steps == held || resting || self.since_s < p.dwell_s {
             held
         } else {
@@ -141,9 +141,17 @@ mod tests {
         // A law flipping between 0 and 160 steps on noise of ±4 mm/s: with a 10 mm/s band
         // the plunger keeps the first target; a real stroke velocity moves it.
         let mut p = pacer(0.01, 0.0);
-        assert_eq!(p.update(160, 0.004, true, DT), 160, "the first target passes");
+        assert_eq!(
+            p.update(160, 0.004, true, DT),
+            160,
+            "the first target passes"
+        );
         for k in 0..1000 {
-            let (t, v) = if k % 2 == 0 { (0, -0.004) } else { (160, 0.004) };
+            let (t, v) = if k % 2 == 0 {
+                (0, -0.004)
+            } else {
+                (160, 0.004)
+            };
             assert_eq!(p.update(t, v, true, DT), 160, "tick {k}");
         }
         assert_eq!(p.update(0, 0.02, true, DT), 0, "outside the band");

@@ -815,10 +815,17 @@ mod tests {
             let q = a_outer() * v;
             let split = s.orifice.split(v);
             let dp = dp_by_bisection(q.abs(), a, b, crack, g);
-            assert!((split.dp_pa.abs() / dp - 1.0).abs() < 1e-9, "{v}: {} vs {dp}", split.dp_pa);
+            assert!(
+                (split.dp_pa.abs() / dp - 1.0).abs() < 1e-9,
+                "{v}: {} vs {dp}",
+                split.dp_pa
+            );
             assert_eq!(split.dp_pa.signum(), v.signum(), "{v}");
             let q_r = g * (dp - crack);
-            assert!((split.relief_flow_m3_s.abs() / q_r - 1.0).abs() < 1e-6, "{v}");
+            assert!(
+                (split.relief_flow_m3_s.abs() / q_r - 1.0).abs() < 1e-6,
+                "{v}"
+            );
             let q_o = q.abs() - q_r;
             assert!((split.orifice_share - q_o / q.abs()).abs() < 1e-6, "{v}");
             // The force is that pressure on A_outer (plus the seal friction).
@@ -845,20 +852,42 @@ mod tests {
             let (mut lo, mut hi) = (0.0, 1.0);
             for _ in 0..200 {
                 let mid = 0.5 * (lo + hi);
-                if bare.orifice_dp_pa(mid) < crack { lo = mid } else { hi = mid }
+                if bare.orifice_dp_pa(mid) < crack {
+                    lo = mid
+                } else {
+                    hi = mid
+                }
             }
             let v_c = sign * 0.5 * (lo + hi);
             let h = 1e-7;
             let (below, above) = (v_c - sign * h, v_c + sign * h);
-            let ev = |v: f64| s.evaluate(StrutMotion { stroke_m: 0.0, stroke_rate_m_s: v }, &[], &mut []);
+            let ev = |v: f64| {
+                s.evaluate(
+                    StrutMotion {
+                        stroke_m: 0.0,
+                        stroke_rate_m_s: v,
+                    },
+                    &[],
+                    &mut [],
+                )
+            };
             let (fb, fa) = (ev(below), ev(above));
             // The slope of the closed law there is ≈ 2·K·v_c ≈ 2·10⁵ N per m/s: h of it.
-            assert!((fa.force_n - fb.force_n).abs() < 1.0, "{sign}: {} vs {}", fb.force_n, fa.force_n);
+            assert!(
+                (fa.force_n - fb.force_n).abs() < 1.0,
+                "{sign}: {} vs {}",
+                fb.force_n,
+                fa.force_n
+            );
             assert!((fa.inertance_kg - fb.inertance_kg).abs() < 1e-3, "{sign}");
             assert_eq!(fb.inertance_kg, bare.orifice.inertance_kg);
             // Well above cracking the relief takes most of the flow, and the inertance with it.
             let far = ev(sign * 2.0);
-            assert!(far.inertance_kg < 0.2 * bare.orifice.inertance_kg, "{}", far.inertance_kg);
+            assert!(
+                far.inertance_kg < 0.2 * bare.orifice.inertance_kg,
+                "{}",
+                far.inertance_kg
+            );
         }
     }
 
@@ -881,13 +910,29 @@ mod tests {
                 v.signum() * (q.abs() + g * crack) / (1.0 / r + g)
             };
             let (f, m) = t.damping_n(v);
-            assert!((f - expect * a_outer()).abs() < 1e-9 * f.abs().max(1.0), "{v}: {f}");
+            assert!(
+                (f - expect * a_outer()).abs() < 1e-9 * f.abs().max(1.0),
+                "{v}: {f}"
+            );
             let share = (expect.abs() / r) / q.abs();
             assert!((m - bare.inertance_kg * share.min(1.0)).abs() < 1e-9, "{v}");
-            let d = |x: &OleoThesis| x.evaluate(StrutMotion { stroke_m: 0.0, stroke_rate_m_s: v }, &[], &mut []).force_n;
+            let d = |x: &OleoThesis| {
+                x.evaluate(
+                    StrutMotion {
+                        stroke_m: 0.0,
+                        stroke_rate_m_s: v,
+                    },
+                    &[],
+                    &mut [],
+                )
+                .force_n
+            };
             assert!((d(&t) - d(&bare) - (f - c * v)).abs() < 1e-6, "{v}");
         }
         // Without the valve the published term exactly.
-        assert_eq!(bare.damping_n(0.3), (bare.damping_n_s_per_m * 0.3, bare.inertance_kg));
+        assert_eq!(
+            bare.damping_n(0.3),
+            (bare.damping_n_s_per_m * 0.3, bare.inertance_kg)
+        );
     }
 }
