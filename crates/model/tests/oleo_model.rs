@@ -63,6 +63,8 @@ fn thesis_force_and_pressures_follow_eq_h58() {
         grad_friction_n_s_per_m: 300.0,
         constant_n: 37.0,
         inertance_kg: 12.5,
+        piston_m2: PI * 0.045 * 0.045,
+        relief: Default::default(),
     };
     assert_eq!(t.static_pressure_gauge_pa(), Some(6.37e5));
     for &(s, v) in &[(0.01, 0.3), (-0.012, 0.2), (0.004, -0.5), (-0.003, -0.1)] {
