@@ -481,6 +481,42 @@ mod tests {
     }
 
     #[test]
+    fn the_twins_strut_has_the_relief_valve_of_the_orifice_law() {
+        // The SIL's strut: with a valve (3 bar, 5e-8 m³/(s·Pa)) its force at the static
+        // point is the split's pressure on A_outer plus the seal friction, its inertance the
+        // orifice's share; without one, the orifice law alone (the thesis unit).
+        let bare = strut(1.0);
+        let mut s = bare;
+        s.p.relief_cracking_pressure_pa = 3e5;
+        s.p.relief_flow_gain_m3_per_s_pa = 5e-8;
+        let mut x = [0.0; 4];
+        s.init_internal(&mut x);
+        for v in [-2.0, -0.5, 0.02, 0.5, 2.0] {
+            let m = StrutMotion {
+                stroke_m: 0.0,
+                stroke_rate_m_s: v,
+            };
+            let f = s.evaluate(m, &x, &mut [0.0; 4]);
+            let fb = bare.evaluate(m, &x, &mut [0.0; 4]);
+            let split = s.orifice().split(v);
+            let friction = 40.0 * libm::tanh(v / 0.002);
+            assert!((f.force_n - split.dp_pa * A_OUTER - friction).abs() < 1e-6 * f.force_n.abs());
+            let inertance = bare.orifice().inertance_kg * split.orifice_share;
+            assert!((f.inertance_kg - inertance).abs() < 1e-12, "{v}");
+            if v.abs() < 0.05 {
+                assert_eq!(f.force_n, fb.force_n, "{v}: below cracking");
+            } else {
+                assert!(
+                    f.force_n.abs() < 0.05 * fb.force_n.abs(),
+                    "{v}: {} vs {}",
+                    f.force_n,
+                    fb.force_n
+                );
+            }
+        }
+    }
+
+    #[test]
     fn ride_height_round_trip() {
         let s = strut(1.0);
         // Up to 40 mm: the column closes at 43.1 mm (above).
