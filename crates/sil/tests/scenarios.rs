@@ -96,6 +96,37 @@ fn bump() {
     assert!(metric(&o, "oleo_peak_gas_pressure_gauge_bar") > p_static_bar);
 }
 
+/// A unit whose plunger is still homing when the drive starts (6 mm of travel: (600 + 50)
+/// steps at 500 steps/s take 1.3 s, the drive starts at 1 s) never moves: the bump scenario
+/// must not pass on a vehicle at rest.
+#[test]
+fn bump_fails_when_the_vehicle_never_reaches_the_bump() {
+    let mut setup = common::setup();
+    for u in &mut setup.control.units {
+        u.plunger.travel_m = 0.006;
+    }
+    let o = scenario::run(
+        ScenarioName::Bump,
+        &setup,
+        &common::ratings(),
+        Mode::Reduced,
+        &mut NoProgress,
+    )
+    .expect("bump runs");
+    well_formed(&o);
+    assert!(metric(&o, "rear_wheels_past_bump_m") < 0.0);
+    let c = o
+        .criteria
+        .iter()
+        .find(|c| c.name.starts_with("the vehicle drove over the bump"))
+        .expect("the criterion");
+    assert!(!c.pass && !o.pass);
+    // On the thesis unit it drives over: the rear wheels end past the bump by about
+    // 5.5 s · 1.3 m/s less the ramp, the start and the wheelbase.
+    let thesis = run(ScenarioName::Bump, Mode::Reduced);
+    assert!(metric(&thesis, "rear_wheels_past_bump_m") > 1.0);
+}
+
 #[test]
 fn twist() {
     let o = run(ScenarioName::Twist, Mode::Reduced);

@@ -50,6 +50,8 @@ struct Figures {
     /// Distance the CG covered on the flat approach \[m\].
     flat_distance_m: f64,
     flat_x0_m: Option<f64>,
+    /// The CG's forward position at the end of the run \[m\].
+    final_x_m: f64,
 }
 
 /// The thesis bump (Table 4.1) under the left track, BUMP_X_M ahead of the CG's start.
@@ -114,6 +116,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             1,
             |rig| {
                 let s = rig.signals();
+                f.final_x_m = s.position_m[0];
                 if s.t_s >= T_START_S && s.t_s < window.0 {
                     // The flat approach: what the plunger does where there is nothing to damp.
                     let x0 = *f.flat_x0_m.get_or_insert(s.position_m[0]);
@@ -174,6 +177,25 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
         figs.push(f);
     }
     let (o, r) = (&figs[0], &figs[1]);
+    // The run judges the bump only if the vehicle drove over it: the rear wheels (half the
+    // wheelbase behind the CG) past its end, in both runs.
+    let past_bump_m = |f: &Figures| {
+        f.final_x_m - 0.5 * unit.vehicle.wheelbase_m - (BUMP_X_M + unit.bump.length_m)
+    };
+    let past_m = past_bump_m(o).min(past_bump_m(r));
+    out.metric("rear_wheels_past_bump_m", past_m);
+    out.check(
+        Criterion::new(
+            "the vehicle drove over the bump (rear wheels past its end, both runs)",
+            Relation::Above,
+            0.0,
+            past_m,
+            "m",
+            SourceKind::Specification,
+            "the scenario's definition (docs/sil.md): the vehicle crosses the bump at full speed; a run that does not judges nothing",
+        )
+        .because("the vehicle did not reach or cross the bump (it did not start driving: e.g. the plunger still homing when the drive command came), so the other criteria judge a vehicle at rest"),
+    );
     let bump_txt = format!(
         "{:.0} mm × {:.0} mm bump",
         unit.bump.height_m * 1e3,
