@@ -620,6 +620,7 @@ fn every_sil_key_and_every_derived_key_reaches_the_setup() {
             brake_low_n_m: 3.0,
             brake_high_n_m: 12.0,
             brake_fade_rad_s: 40.0,
+            parking_brake_n_m: 0.0,
             blink_phase_s: 0.25,
             blink_pause_s: 1.5,
         }

@@ -47,6 +47,7 @@
 //! | 12 | throttle input abnormal | immediate stop |
 //! | 13 | motor over-heat | controlled stop |
 //! | other, or steadily lit | unrecognised | immediate stop |
+//! | — (wheel-speed plausibility, `control.wheel.plausibility_error_rad_s` > 0) | the wheel does not follow its demand | immediate stop |
 
 use sdu_params::Params;
 /// How the vehicle reacts to a fault, ordered from mild to severe.
@@ -250,6 +251,10 @@ pub enum Vec200Fault {
     MotorOverheat,
     /// A count not in the tables (0 = LED steadily lit).
     Unrecognised(u8),
+    /// Not an LED code: the controller's wheel-speed plausibility check found the wheel
+    /// lagging its target while driven towards it (the VEC200 gives no torque), long
+    /// before the LED's code is decoded (`control.wheel.plausibility_error_rad_s`).
+    WheelNotFollowing,
 }
 
 impl Vec200Fault {
@@ -286,6 +291,8 @@ impl Vec200Fault {
             Vec200Fault::Throttle => 12,
             Vec200Fault::MotorOverheat => 13,
             Vec200Fault::Unrecognised(n) => n,
+            // Not an LED code (the controller's own finding): no blinks.
+            Vec200Fault::WheelNotFollowing => 0,
         }
     }
 
@@ -304,7 +311,8 @@ impl Vec200Fault {
             | Vec200Fault::PhaseDisconnect
             | Vec200Fault::SelfCheck
             | Vec200Fault::Throttle
-            | Vec200Fault::Unrecognised(_) => Reaction::ImmediateStop,
+            | Vec200Fault::Unrecognised(_)
+            | Vec200Fault::WheelNotFollowing => Reaction::ImmediateStop,
         }
     }
 
@@ -327,6 +335,9 @@ impl Vec200Fault {
             Vec200Fault::Throttle => "throttle input is abnormal",
             Vec200Fault::MotorOverheat => "motor temperature is higher than default value",
             Vec200Fault::Unrecognised(_) => "blink code not in Tables Q.4/Q.5",
+            Vec200Fault::WheelNotFollowing => {
+                "the wheel does not follow its torque demand (wheel-speed plausibility)"
+            }
         }
     }
 }

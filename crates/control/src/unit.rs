@@ -18,7 +18,7 @@ use crate::damping::{
     PlungerParams, Saturation, StepperDrive,
 };
 use crate::drive::{DriveMode, DriveOutput, WheelDriveParams, WheelSpeedController};
-use crate::fault::{BlinkDecoder, BlinkParams, FaultCode, FaultSet, Reaction};
+use crate::fault::{BlinkDecoder, BlinkParams, FaultCode, FaultSet, Reaction, Vec200Fault};
 use crate::levelling::{Levelling, LevellingParams, ValveCommand};
 use crate::plant_values::PlantValues;
 use crate::rates::{LoopTimer, Rates, Schedule};
@@ -309,7 +309,8 @@ impl UnitController {
     /// A unit in `Init` (homing first), after checking the parameters.
     pub fn new(params: UnitParams) -> Result<Self, ConfigError> {
         params.validate()?;
-        let wheel = WheelSpeedController::new(params.wheel);
+        let wheel = WheelSpeedController::new(params.wheel)
+            .with_measurement_window(params.hall.window_periods);
         let inverse = InverseStrut::new(&params.orifice);
         let opening = inverse.command(DampingRequest::Opening(params.fail_safe_opening), 0.0, 1.0);
         Ok(Self {
@@ -421,7 +422,13 @@ impl UnitController {
                 self.alarm_count >= self.params.stepper_alarm_samples.max(1),
             );
             let motor = self.blink.update(i.motor_fault_led, sample_dt_s);
-            self.faults.set_motor(motor);
+            // The LED's code, or (faster) the wheel-speed plausibility of the last drive
+            // period: the VEC200 is not giving the torque asked of it.
+            let implausible = self
+                .wheel
+                .implausible()
+                .then_some(Vec200Fault::WheelNotFollowing);
+            self.faults.set_motor(motor.or(implausible));
             stroke
         } else {
             self.status.stroke
@@ -548,9 +555,13 @@ impl UnitController {
             0.0
         };
         if mode != DriveMode::Run || sched.drive {
-            self.drive = self
-                .wheel
-                .update(target_speed, speed, mode, self.drive_dt_s);
+            // The safety modes run every tick, on the tick's time (the stop's brake timer).
+            let dt = if mode == DriveMode::Run {
+                self.drive_dt_s
+            } else {
+                dt_s
+            };
+            self.drive = self.wheel.update(target_speed, speed, mode, dt);
         }
 
         self.status = UnitStatus {

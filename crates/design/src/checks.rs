@@ -228,6 +228,12 @@ impl<'a> Demands<'a> {
         self.inp.gearbox.input_speed_rpm
     }
 
+    /// Whether `rpm` is above the rating speed (beyond rounding: a case sized to run at the
+    /// rating speed, `design.drive.diagonal_at_wheel_speed_limit`, is at it).
+    fn beyond_rating(&self, rpm: f64) -> bool {
+        rpm > self.rating_rpm() * (1.0 + 1e-9)
+    }
+
     /// The highest motor speed of any wheel in any case \[rpm\].
     fn max_motor_rpm(&self) -> f64 {
         self.dr
@@ -362,7 +368,7 @@ fn gearbox_torque(d: &Demands, key: &str, label: &str, capacity: f64, note: Opti
     if let Some(n) = note {
         c = c.with_note(n);
     }
-    if t_rpm > d.rating_rpm() {
+    if d.beyond_rating(t_rpm) {
         c = c.not_checkable(d.above(t_rpm));
     }
     c
@@ -403,7 +409,7 @@ fn gearbox_rating_speed(d: &Demands) -> Option<Check> {
         "App. R",
     )
     .on("the fastest case", DemandBasis::Peak, RATED_AT);
-    if max_rpm > rating_rpm {
+    if d.beyond_rating(max_rpm) {
         c = c.not_checkable(format!(
             "the gearbox's ratings at {max_rpm:.0} rpm input (App. R quotes them at {rating_rpm:.0} rpm)"
         ));
@@ -413,7 +419,32 @@ fn gearbox_rating_speed(d: &Demands) -> Option<Check> {
 
 fn gearbox_motor_peak_torque(d: &Demands) -> Option<Check> {
     let (gb, motor) = (&d.inp.gearbox, d.motor());
-    let (peak_t, peak_n) = d.tbl().peak_torque_point();
+    let (table_t, table_n) = d.tbl().peak_torque_point();
+    let limit_t = d.inp.unit.drive.controller_torque_limit_n_m;
+    if limit_t < table_t {
+        // The controller's current limit holds the motor below its highest tested torque:
+        // that limit is the most the motor gives, at any speed (the rating speed's case).
+        let mut c = Check::new(
+            "gearbox.motor_peak_torque",
+            format!("gearbox rated output torque ≥ {motor} torque at the VEC200 current limit × i × η"),
+            limit_t * d.i() * d.inp.unit.drive.gearbox_efficiency,
+            gb.rated_output_torque_n_m,
+            "N·m",
+            2,
+            "drive.controller.torque_limit_n_m, App. R",
+        )
+        .on(
+            format!("{motor} at the current limit, {limit_t} N·m"),
+            DemandBasis::Peak,
+            RATED_AT,
+        )
+        .with_note("the VEC200's current limit (drive.controller.torque_limit_n_m) caps the motor torque below its highest tested one");
+        if d.beyond_rating(d.max_motor_rpm()) {
+            c = c.not_checkable(d.above(d.max_motor_rpm()));
+        }
+        return Some(c);
+    }
+    let (peak_t, peak_n) = (table_t, table_n);
     let mut c = Check::new(
         "gearbox.motor_peak_torque",
         format!("gearbox rated output torque ≥ {motor} highest tested torque × i × η"),
@@ -429,7 +460,7 @@ fn gearbox_motor_peak_torque(d: &Demands) -> Option<Check> {
         RATED_AT,
     )
     .with_note("the motor running at full throttle against a load that holds it there; needs a controller current limit");
-    if peak_n > d.rating_rpm() {
+    if d.beyond_rating(peak_n) {
         c = c.not_checkable(d.above(peak_n));
     }
     Some(c)
@@ -505,7 +536,7 @@ fn gearbox_thermal_power(d: &Demands) -> Option<Check> {
         DemandBasis::Continuous,
         RATED_AT,
     );
-    if du.max_motor_rpm > d.rating_rpm() {
+    if d.beyond_rating(du.max_motor_rpm) {
         c = c.not_checkable(d.above(du.max_motor_rpm));
     }
     Some(c)
@@ -515,18 +546,20 @@ fn gearbox_thermal_power(d: &Demands) -> Option<Check> {
 fn motor_torque_at_speed(d: &Demands) -> Option<Check> {
     let (tbl, i, motor) = (d.tbl(), d.i(), d.motor());
     let (lo, hi) = tbl.speed_range();
+    // The VEC200's current limit caps what full throttle gives (drive.controller.torque_limit_n_m).
+    let limit = d.inp.unit.drive.controller_torque_limit_n_m;
     let avail = |w: &WheelCase| {
         let l = w.load();
         if l.motor_torque_n_m <= 0.0 {
             return f64::INFINITY;
         }
         tbl.torque_at_speed_or_slower(l.wheel_rpm * i)
-            .map_or(f64::NAN, |t| t / l.motor_torque_n_m)
+            .map_or(f64::NAN, |t| t.min(limit) / l.motor_torque_n_m)
     };
     let w = governing(wheel_cases(&d.dr), avail)?;
     let l = w.load();
     let n = l.wheel_rpm * i;
-    let available = tbl.torque_at_speed_or_slower(n);
+    let available = tbl.torque_at_speed_or_slower(n).map(|t| t.min(limit));
     let mut c = Check::new(
         "motor.torque_at_speed",
         format!("{motor} full-throttle torque at the case's speed ≥ motor torque"),
@@ -833,7 +866,11 @@ fn pot_plc_range_worst_case(d: &Demands) -> Option<Check> {
             DemandBasis::Static,
             CapacityBasis::Limit,
         )
-        .with_note("the nominal design sits exactly at the top of the range"),
+        .with_note(if d.inp.divider.size_for_worst_case {
+            "R_1 sized for the worst case (design.divider.size_for_worst_case)"
+        } else {
+            "the nominal design sits exactly at the top of the range"
+        }),
     )
 }
 

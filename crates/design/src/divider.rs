@@ -11,6 +11,11 @@
 //! `V_i⁺·R_s⁺/(R_1⁻ + R_s⁺)` … `V_i⁻·R_s⁻/(R_1⁺ + R_s⁻)`; nominally it sits exactly at the
 //! top of the input range, so any upward tolerance drives the full-stroke reading past it.
 //! The calibration `d = 5·V` (eq. 7.2) also shifts with the full-scale voltage.
+//!
+//! With `design.divider.size_for_worst_case`, R_1 is sized for the worst case instead
+//! ([`r1_for_worst_case`]), rounded up to the next E96 value ([`e96_at_least`]): the worst
+//! case high then sits just inside the range and the nominal full stroke below it (the
+//! pot's calibration `pot.full_scale_v` follows).
 
 use crate::inputs::{DesignInputs, require};
 use crate::report::Report;
@@ -44,10 +49,21 @@ pub fn divider(inp: &DesignInputs) -> Result<Divider, DesignError> {
         ">= design.divider.plc_input_max_v (a divider only lowers the voltage)",
     )?;
     let rs = d.sensor_resistance_ohm;
-    let r1 = rs * (d.supply_v / d.plc_input_max_v) - rs;
     let ts = d.supply_tolerance_pct / 100.0;
     let tr = d.resistor_tolerance_pct / 100.0;
     let tp = d.sensor_resistance_tolerance_pct / 100.0;
+    let r1 = if d.size_for_worst_case {
+        e96_at_least(r1_for_worst_case(
+            d.supply_v,
+            d.plc_input_max_v,
+            rs,
+            ts,
+            tr,
+            tp,
+        ))
+    } else {
+        rs * (d.supply_v / d.plc_input_max_v) - rs
+    };
     let vo = |vi: f64, r1: f64, rs: f64| vi * rs / (r1 + rs);
     let v_nom = vo(d.supply_v, r1, rs);
     let v_max = vo(d.supply_v * (1.0 + ts), r1 * (1.0 - tr), rs * (1.0 + tp));
@@ -66,6 +82,41 @@ pub fn divider(inp: &DesignInputs) -> Result<Divider, DesignError> {
         pot_power_w: v_nom * v_nom / rs,
         pot_power_max_w: p_max,
     })
+}
+
+/// The series resistor whose worst case high (supply `+ts`, R_1 `−tr`, pot `+tp`) puts the
+/// pot's full stroke exactly at `v_max`: from `V_i⁺·R_s⁺/(R_1⁻ + R_s⁺) = V_max`,
+/// `R_1 = R_s·(1 + tp)·(V_i·(1 + ts)/V_max − 1)/(1 − tr)`.
+pub fn r1_for_worst_case(supply_v: f64, v_max: f64, rs: f64, ts: f64, tr: f64, tp: f64) -> f64 {
+    rs * (1.0 + tp) * (supply_v * (1.0 + ts) / v_max - 1.0) / (1.0 - tr)
+}
+
+/// The E96 series (IEC 60063, the 1 % resistor values) per decade.
+const E96: [f64; 96] = [
+    100., 102., 105., 107., 110., 113., 115., 118., 121., 124., 127., 130., 133., 137., 140., 143.,
+    147., 150., 154., 158., 162., 165., 169., 174., 178., 182., 187., 191., 196., 200., 205., 210.,
+    215., 221., 226., 232., 237., 243., 249., 255., 261., 267., 274., 280., 287., 294., 301., 309.,
+    316., 324., 332., 340., 348., 357., 365., 374., 383., 392., 402., 412., 422., 432., 442., 453.,
+    464., 475., 487., 499., 511., 523., 536., 549., 562., 576., 590., 604., 619., 634., 649., 665.,
+    681., 698., 715., 732., 750., 768., 787., 806., 825., 845., 866., 887., 909., 931., 953., 976.,
+];
+
+/// The smallest E96 value not below `r_ohm` (a larger R_1 only lowers the pot voltage);
+/// `r_ohm` itself where it is not positive and finite.
+pub fn e96_at_least(r_ohm: f64) -> f64 {
+    if !(r_ohm.is_finite() && r_ohm > 0.0) {
+        return r_ohm;
+    }
+    let mut decade = 10f64.powi(r_ohm.log10().floor() as i32 - 2);
+    loop {
+        for v in E96 {
+            // A relative tolerance so that an exact series value is kept.
+            if v * decade >= r_ohm * (1.0 - 1e-12) {
+                return v * decade;
+            }
+        }
+        decade *= 10.0;
+    }
 }
 
 /// The `divider` report.
@@ -169,6 +220,9 @@ pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError>
             3,
             "App. S",
         );
+        if d.size_for_worst_case {
+            r.note("R_1 sized for the worst case (design.divider.size_for_worst_case): R_1 = R_s·(1 + tp)·(V_i·(1 + ts)/V_max − 1)/(1 − tr), rounded up to E96; set pot.full_scale_v to the nominal pot voltage.");
+        }
         r.note("Physical: the nominal divider puts the pot's full-stroke voltage exactly at the top of the PLC input; supply, resistor and pot tolerances push it past. A regulated 10 V reference, or a ratiometric reading (the PLC measuring the pot supply too), removes the dependence.");
     } else {
         r.note("Eq. 7.4 as printed: R_1 = R_s·V_i/V_o − R_s.");

@@ -540,6 +540,18 @@ fn straight_state(
     )
 }
 
+/// The speed of the diagonal states: the top speed, or with
+/// `design.drive.diagonal_at_wheel_speed_limit` the speed at which the driven wheels reach
+/// the gearbox's rating speed, `ω_max·r/√2` with `ω_max = n_rated/i`, where lower.
+pub fn diagonal_speed_m_s(v: &DesignInputs) -> f64 {
+    let top = v.unit.vehicle.max_speed_m_s;
+    if !v.vehicle.diagonal_at_wheel_speed_limit {
+        return top;
+    }
+    let wheel_rad_s = v.gearbox.input_speed_rpm * 2.0 * PI / 60.0 / v.unit.drive.gearbox_ratio;
+    top.min(wheel_rad_s * v.unit.wheel.radius_m * FRAC_1_SQRT_2)
+}
+
 fn diagonal_state(
     v: &DesignInputs,
     train: &Train,
@@ -566,10 +578,7 @@ fn diagonal_state(
     // total resistance plus inertia as a roller-axis force.
     let f = (rolling + v.unit.vehicle.mass_kg * acc) / 2.0;
     // v_x = v_y = v/√2 -> driven wheels at (v_x + v_y)/r = √2·v/r.
-    let rpm = rpm_of(
-        v.unit.vehicle.max_speed_m_s * 2.0f64.sqrt(),
-        v.unit.wheel.radius_m,
-    );
+    let rpm = rpm_of(diagonal_speed_m_s(v) * 2.0f64.sqrt(), v.unit.wheel.radius_m);
     let alpha = acc * 2.0f64.sqrt() / v.unit.wheel.radius_m;
     let wheels: [WheelLoad; 4] = core::array::from_fn(|i| {
         let n = normals[i];

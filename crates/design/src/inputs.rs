@@ -40,6 +40,17 @@ pub struct VehicleInputs {
         source = "assumed: the wheel's coefficient (unit.rolling_friction, thesis Table 5.1); no datum for the rollers"
     )]
     pub roller_rolling_friction: f64,
+    /// Physical method: the diagonal runs at the speed the wheel-speed limit allows, the
+    /// gearbox's rating speed over its ratio (`drive.gearbox.rating.input_speed_rpm`, as the
+    /// controller's `control.wheel.max_wheel_speed_rad_s` = 3000 rpm / 20): `ω_max·r/√2`
+    /// where below the top speed (false: the top speed along the diagonal too, which needs
+    /// √2 × the wheel speed and runs the gearbox above its rating; the thesis unit).
+    #[param(
+        default = false,
+        key = "design.drive.diagonal_at_wheel_speed_limit",
+        source = "thesis unit: false; true: the controller's wheel saturation caps the diagonal (SPEC §4.4)"
+    )]
+    pub diagonal_at_wheel_speed_limit: bool,
     /// `control.limits.max_yaw_rate_rad_s`: the rotation state's yaw rate [rad/s].
     #[param(skip, default = 1.0)] // control.limits.max_yaw_rate_rad_s (sdu-config checks)
     pub yaw_rate_rad_s: f64,
@@ -347,6 +358,15 @@ pub struct DividerInputs {
         source = "thesis App. S"
     )]
     pub pot_rated_dissipation_w: f64,
+    /// Size the series resistor R_1 so that the worst-case pot voltage (supply +, R_1 −,
+    /// pot +) reaches the top of the PLC's range, not the nominal one (false: eq. 7.4 as
+    /// printed, the thesis unit). The pot's calibration (`pot.full_scale_v`) must then be
+    /// the divider's nominal full-stroke voltage (`sdu design divider`).
+    #[param(
+        default = false,
+        source = "thesis unit: eq. 7.4 (nominal); true: the worst case of the tolerances above"
+    )]
+    pub size_for_worst_case: bool,
 }
 
 /// Orifice sizing targets.

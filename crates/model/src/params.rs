@@ -975,4 +975,31 @@ pub struct DrivetrainParams {
         source = "thesis §7.3.1, App. Q"
     )]
     pub controller_throttle_max_v: f64,
+    /// VEC200 current limit, as the motor torque it allows at full throttle (the throttle's
+    /// full scale then commands this torque; the brakes are held to it too).
+    #[param(
+        default = 14.2,
+        key = "controller.torque_limit_n_m",
+        unit = "N·m",
+        range = "(0, 1000]",
+        source = "thesis App. Q Table Q.2: the HPM3000B's highest tested torque (the thesis unit sets no lower limit)"
+    )]
+    pub controller_torque_limit_n_m: f64,
+    /// A spring-applied (power-off) parking brake on the motor shaft: applied while the
+    /// VEC200 is unpowered (e-lock off), released while it is powered.
+    #[param(
+        default = false,
+        key = "parking_brake.fitted",
+        source = "thesis unit: none"
+    )]
+    pub parking_brake_fitted: bool,
+    /// Parking-brake torque at the motor shaft (dynamic, while slipping).
+    #[param(
+        default = 2.0,
+        key = "parking_brake.torque_n_m",
+        unit = "N·m",
+        range = "[0, 100]",
+        source = "assumed: 40 N·m at the wheel through 1:20, below the gearbox's 61.53 N·m; 0.65 m/s² at 1000 kg needs 0.77 N·m per motor (docs/improved-unit.md, Stopping)"
+    )]
+    pub parking_brake_torque_n_m: f64,
 }

@@ -91,7 +91,8 @@ impl SilSetup {
     /// A run's setup: the twin from the unit's parameters, the controller as given, the
     /// sensors from the unit's hardware (`pot.*`) and `plant`, the world from `sil`.
     /// `adc_full_scale_v` is the PLC input span (the pot divider's design value); the
-    /// VEC200's full-throttle torque is the HPM3000B's peak of the unit's motor table.
+    /// VEC200's full-throttle torque is the HPM3000B's peak of the unit's motor table, or the
+    /// controller's current limit (`drive.controller.torque_limit_n_m`) where lower.
     pub fn from_params(
         unit: &UnitParams,
         control: sdu_control::VehicleParams,
@@ -113,10 +114,25 @@ impl SilSetup {
         };
         setup.vec200 = Vec200Params {
             throttle_full_scale_v: control.units[0].wheel.throttle_full_scale_v,
+            // The motor's peak, or less where the VEC200's current limit holds it lower.
             peak_torque_n_m: sdu_model::motor::HPM3000B_FULL_THROTTLE
                 .iter()
                 .map(|p| p.torque_n_m)
-                .fold(0.0, f64::max),
+                .fold(0.0, f64::max)
+                .min(unit.drive.controller_torque_limit_n_m),
+            brake_low_n_m: sil
+                .vec200
+                .brake_low_n_m
+                .min(unit.drive.controller_torque_limit_n_m),
+            brake_high_n_m: sil
+                .vec200
+                .brake_high_n_m
+                .min(unit.drive.controller_torque_limit_n_m),
+            parking_brake_n_m: if unit.drive.parking_brake_fitted {
+                unit.drive.parking_brake_torque_n_m
+            } else {
+                0.0
+            },
             ..sil.vec200
         };
         setup.plant = *plant;

@@ -54,6 +54,10 @@ pub struct Vec200Params {
         source = "assumed: regenerative braking fades with the back-EMF (≈ 290 rpm)"
     )]
     pub brake_fade_rad_s: f64,
+    /// Parking-brake torque at the motor shaft while the VEC200 is unpowered (0 = none
+    /// fitted): `drive.parking_brake.*` of the unit.
+    #[param(default = 0.0, skip)]
+    pub parking_brake_n_m: f64,
     /// Fault LED on time and off time of one blink.
     #[param(
         default = 0.5,
@@ -77,6 +81,11 @@ impl Default for Vec200Params {
         Self::THESIS
     }
 }
+
+/// Motor speed below which the parking brake's torque fades to zero \[rad/s\]. Assumed:
+/// 5 rad/s (48 rpm), slow enough to hold the vehicle at a creep (0.03 m/s), with a time
+/// constant (≈ 17 ms at the thesis unit's inertia) well above the 1 ms tick.
+pub const PARKING_BRAKE_SLIP_RAD_S: f64 = 5.0;
 
 /// An injected VEC200 fault: from `from_s` the controller stops driving and blinks `fault`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -192,7 +201,18 @@ impl Vec200 {
             let a = 1.0 - (-dt_s / self.p.torque_time_constant_s).exp();
             self.torque_n_m += a * (target - self.torque_n_m);
         }
-        self.torque_n_m
+        self.torque_n_m + self.parking_brake_torque_n_m(motor_rad_s)
+    }
+
+    /// The parking brake's torque on the motor shaft: applied while the e-lock is off (a
+    /// power-off brake), against the motion, fading linearly below
+    /// [`PARKING_BRAKE_SLIP_RAD_S`] (Coulomb friction made continuous so the tick's
+    /// zero-order hold cannot chatter).
+    fn parking_brake_torque_n_m(&self, motor_rad_s: f64) -> f64 {
+        if self.p.parking_brake_n_m <= 0.0 || self.lines.e_lock {
+            return 0.0;
+        }
+        -self.p.parking_brake_n_m * (motor_rad_s / PARKING_BRAKE_SLIP_RAD_S).clamp(-1.0, 1.0)
     }
 }
 

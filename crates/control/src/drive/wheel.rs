@@ -76,6 +76,46 @@ pub struct WheelDriveParams {
     /// The motor's forward turns the wheel backwards (mirrored mounting).
     #[param(default = false, source = "assumed")]
     pub reverse_mounting: bool,
+    /// Acceleration feed-forward: throttle fraction per rad/s² of the wheel-speed target's
+    /// rate of change (0 = none, the thesis unit). With it the PI's integrator need not
+    /// charge to follow the ramp, so it has nothing to unwind (the overshoot) when the ramp
+    /// ends at the limit. Sized as the inertia at the wheel over the full-throttle wheel
+    /// torque, `J_wheel/(T_full·i·η)` (docs/improved-unit.md).
+    #[param(
+        default = 0.0,
+        unit = "1/(rad/s²)",
+        range = "[0, 10]",
+        source = "thesis unit: none; sized in docs/improved-unit.md (Drive)"
+    )]
+    pub accel_feedforward_s2: f64,
+    /// Immediate stop: brake HIGH with the e-lock still on for this long, or until the
+    /// wheel is at rest, before the VEC200 loses power (0 = power off at once, the thesis
+    /// unit: stop category 0).
+    #[param(
+        default = 0.0,
+        unit = "s",
+        range = "[0, 10]",
+        source = "thesis unit: 0 (category 0); > 0 is IEC 60204-1 §9.2.2 stop category 1 (power removed once stopped)"
+    )]
+    pub stop_brake_s: f64,
+    /// Wheel-speed plausibility: the wheel lagging its target by more than this while the
+    /// demand drives it towards the target is a motor-controller fault (0 = off, the thesis
+    /// unit: the VEC200 fault is seen only from its LED).
+    #[param(
+        default = 0.0,
+        unit = "rad/s",
+        range = "[0, 1000]",
+        source = "thesis unit: off; sized in docs/improved-unit.md (Faults)"
+    )]
+    pub plausibility_error_rad_s: f64,
+    /// Wheel-speed plausibility: how long the lag must last before the fault.
+    #[param(
+        default = 0.1,
+        unit = "s",
+        range = "[0, 10]",
+        source = "assumed: 10 drive periods, longer than the speed loop's lag after a step"
+    )]
+    pub plausibility_time_s: f64,
 }
 
 /// What the wheel drive should do this period.
@@ -106,6 +146,9 @@ pub struct DriveOutput {
     pub e_lock: bool,
 }
 
+/// Targets kept for the reference model: the hall window's longest (8 periods) + 1.
+const HISTORY: usize = 9;
+
 /// Speed PI with anti-windup and the VEC200 mapping.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WheelSpeedController {
@@ -115,6 +158,13 @@ pub struct WheelSpeedController {
     direction: f64,
     demand: f64,
     last: DriveOutput,
+    prev_target: f64,
+    /// The last targets, newest first (the reference model of the feed-forward).
+    history: [f64; HISTORY],
+    window: usize,
+    stop_s: f64,
+    lag_s: f64,
+    implausible: bool,
 }
 
 impl WheelSpeedController {
@@ -132,7 +182,38 @@ impl WheelSpeedController {
                 brake_high: false,
                 e_lock: true,
             },
+            prev_target: 0.0,
+            history: [0.0; HISTORY],
+            window: 1,
+            stop_s: 0.0,
+            lag_s: 0.0,
+            implausible: false,
         }
+    }
+
+    /// The measured speed is a mean over `periods` drive periods (the hall window,
+    /// `control.hall.window_periods`): the feed-forward's reference model averages the
+    /// same way. At most 8; 1 by default.
+    #[must_use]
+    pub const fn with_measurement_window(mut self, periods: usize) -> Self {
+        self.window = if periods < 1 {
+            1
+        } else if periods > HISTORY - 1 {
+            HISTORY - 1
+        } else {
+            periods
+        };
+        self
+    }
+
+    /// The reference model's speed: what the hall estimate reads when the wheel follows the
+    /// target one drive period late (the feed-forward's aim): the mean over the window of
+    /// the delayed target, linear within each period (a trapezoid over the last targets).
+    fn model_rad_s(&self) -> f64 {
+        let n = self.window;
+        let h = &self.history;
+        let sum: f64 = (0..n).map(|j| 0.5 * (h[j] + h[j + 1])).sum();
+        sum / n as f64
     }
 
     /// One drive period: wheel-speed `target_rad_s`, hall `measured_rad_s`, `mode`, `dt_s`.
@@ -152,14 +233,35 @@ impl WheelSpeedController {
             brake_high: false,
             e_lock: true,
         };
+        let dt = if dt_s.is_finite() { dt_s.max(0.0) } else { 0.0 };
+        if mode == DriveMode::ImmediateStop {
+            self.stop_s += dt;
+        } else {
+            self.stop_s = 0.0;
+        }
+        if mode != DriveMode::Run {
+            self.lag_s = 0.0;
+            self.implausible = false;
+            self.prev_target = 0.0;
+            self.history = [0.0; HISTORY];
+        }
         let out = match mode {
             DriveMode::ImmediateStop => {
                 self.integral = 0.0;
                 self.demand = 0.0;
+                // Stop category 1: brake while the VEC200 is still powered, then cut it.
+                let at_rest =
+                    measured_rad_s.is_finite() && measured_rad_s.abs() <= p.standstill_rad_s;
+                let braking =
+                    p.stop_brake_s > 0.0 && self.stop_s <= p.stop_brake_s + 1e-9 && !at_rest;
+                if !braking {
+                    // Once cut, the power stays off until the mode changes.
+                    self.stop_s = f64::INFINITY;
+                }
                 DriveOutput {
                     brake_low: false,
                     brake_high: true,
-                    e_lock: false,
+                    e_lock: braking,
                     ..still
                 }
             }
@@ -197,19 +299,47 @@ impl WheelSpeedController {
             self.demand = 0.0;
             return still;
         }
-        let e = target - measured;
+        // With the feed-forward the loop follows a reference model: the target one drive
+        // period late (where the feed-forward puts the wheel), seen through the hall
+        // window; without it (the thesis unit) the target itself.
+        let feedforward = p.accel_feedforward_s2 > 0.0;
+        let e = if feedforward {
+            self.model_rad_s() - measured
+        } else {
+            target - measured
+        };
+        let ramping = target != self.prev_target;
         let ff = if target != 0.0 {
             p.rolling_feedforward * target.signum()
         } else {
             0.0
         };
-        let u_raw = ff + p.kp_per_rad_s * e + self.integral;
-        // Conditional integration: do not wind further into saturation.
-        if !(u_raw.abs() >= 1.0 && e * u_raw > 0.0) {
+        // The target's rate over the drive period (the ramp's acceleration) feeds forward.
+        let accel_ff = if dt > 0.0 {
+            p.accel_feedforward_s2 * (target - self.prev_target) / dt
+        } else {
+            0.0
+        };
+        self.prev_target = target;
+        self.history.copy_within(0..HISTORY - 1, 1);
+        self.history[0] = target;
+        let u_raw = ff + accel_ff + p.kp_per_rad_s * e + self.integral;
+        // Conditional integration: do not wind further into saturation; with the
+        // feed-forward, not while the target ramps either (the feed-forward carries the
+        // ramp; an integral charged on it would overshoot the limit where the ramp ends).
+        let winding = u_raw.abs() >= 1.0 && e * u_raw > 0.0;
+        if !(winding || (feedforward && ramping)) {
             self.integral = (self.integral + p.ki_per_rad * e * dt).clamp(-1.0, 1.0);
         }
         let u = u_raw.clamp(-1.0, 1.0);
         self.demand = u;
+        // Plausibility: the wheel lags its target while the demand drives it that way.
+        let lagging = p.plausibility_error_rad_s > 0.0
+            && target != 0.0
+            && e * target.signum() > p.plausibility_error_rad_s
+            && u * target.signum() > 0.0;
+        self.lag_s = if lagging { self.lag_s + dt } else { 0.0 };
+        self.implausible = lagging && self.lag_s >= p.plausibility_time_s - 1e-12;
         if moving {
             self.direction = measured.signum();
         } else if target != 0.0 {
@@ -233,6 +363,12 @@ impl WheelSpeedController {
                 e_lock: true,
             }
         }
+    }
+
+    /// The wheel has lagged its target for the plausibility time while driven towards it
+    /// (the motor controller is not giving the torque asked of it).
+    pub const fn implausible(&self) -> bool {
+        self.implausible
     }
 
     /// The last signed torque demand `u` \[throttle fraction\].
@@ -313,6 +449,158 @@ mod tests {
             n += 1;
             assert!(n < 3);
         }
+    }
+
+    /// A wheel on the thesis vehicle as a rigid first-order plant, `J·ω' = G·u − d`: a
+    /// quarter of 1000 kg at r = 0.095 m plus the rotor and gearbox inertia reflected
+    /// through 1:20 at η = 0.82 (`(1e-3 + 1.07e-4)·20²/0.82`), the full-throttle torque
+    /// `G = 14.2·20·0.82` and the rolling torque `0.06·250·9.81·r`.
+    struct Plant {
+        j: f64,
+        g: f64,
+        d: f64,
+    }
+
+    const PLANT: Plant = Plant {
+        j: 250.0 * 0.095 * 0.095 + (1e-3 + 1.07e-4) * 400.0 / 0.82,
+        g: 14.2 * 20.0 * 0.82,
+        d: 0.06 * 250.0 * 9.81 * 0.095,
+    };
+
+    /// The vehicle's ramp to 1.3 m/s at 0.65 m/s² as wheel-speed targets at 100 Hz (one
+    /// period late, as the vehicle gives them), the plant integrated at 1 kHz and measured
+    /// as the hall estimator does (the mean over the last `window` drive periods); returns
+    /// the peak true speed over the limit − 1 and the speed at the end.
+    fn ramp_to_the_limit(p: WheelDriveParams, plant: &Plant, window: usize) -> (f64, f64) {
+        let limit = 1.3 / 0.095;
+        let alpha = 0.65 / 0.095;
+        let mut w = WheelSpeedController::new(p).with_measurement_window(window);
+        let (mut omega, mut u, mut peak) = (0.0f64, 0.0f64, 0.0f64);
+        let mut means = [0.0f64; 8];
+        let mut acc = 0.0;
+        for n in 0..8000u32 {
+            if n % 10 == 0 {
+                // The window's mean speed (each period's mean of the 1 kHz samples).
+                means.copy_within(0..7, 1);
+                means[0] = acc / 10.0;
+                acc = 0.0;
+                let measured = means[..window].iter().sum::<f64>() / window as f64;
+                let t = f64::from(n) * 1e-3;
+                let target = (alpha * (t - 0.01).max(0.0)).min(limit);
+                w.update(target, measured, DriveMode::Run, 0.01);
+                u = w.demand();
+            }
+            omega += (plant.g * u - plant.d) / plant.j * 1e-3;
+            acc += omega;
+            peak = peak.max(omega);
+        }
+        (peak / limit - 1.0, omega / limit - 1.0)
+    }
+
+    /// The feed-forward gain of the plant: its inertia over the full-throttle torque.
+    fn matched(plant: &Plant) -> WheelDriveParams {
+        WheelDriveParams {
+            accel_feedforward_s2: plant.j / plant.g,
+            ..WheelDriveParams::THESIS
+        }
+    }
+
+    #[test]
+    fn the_thesis_pi_overshoots_a_ramp_that_ends_at_the_limit() {
+        // The type-2 loop (PI on an integrating plant) charges its integrator to follow
+        // the ramp and must unwind it past the target: the SIL's 1.362 m/s of 1.3.
+        let (over, _) = ramp_to_the_limit(WheelDriveParams::THESIS, &PLANT, 5);
+        assert!(over > 0.03, "overshoot {over}");
+    }
+
+    #[test]
+    fn with_the_matched_feed_forward_the_speed_never_passes_the_limit() {
+        // Closed form: with u_ff = ff + (J/G)·α the plant follows the target one period
+        // late, which the reference model predicts, so the error and the integral stay
+        // zero and ω(t) ≤ ω_limit; the rolling feed-forward (0.06·G = 13.97 N·m) matches
+        // d = 13.98 N·m to 0.1 %, which the integral takes after the ramp.
+        for window in [1, 5, 8] {
+            let (over, end) = ramp_to_the_limit(matched(&PLANT), &PLANT, window);
+            assert!(over <= 1e-4, "window {window}: overshoot {over}");
+            assert!(
+                end.abs() < 1e-3,
+                "window {window}: settles at the limit ({end})"
+            );
+        }
+    }
+
+    #[test]
+    fn a_heavier_plant_than_the_feed_forward_assumes_does_not_overshoot_either() {
+        // 20 % more inertia: the wheel lags, the P term catches up, the integrator waits
+        // for the end of the ramp, and the approach to the limit is from below (0.3 %).
+        let heavy = Plant {
+            j: 1.2 * PLANT.j,
+            ..PLANT
+        };
+        let (over, end) = ramp_to_the_limit(matched(&PLANT), &heavy, 5);
+        assert!(over <= 5e-3, "overshoot {over}");
+        assert!(end.abs() < 2e-3, "{end}");
+    }
+
+    #[test]
+    fn the_immediate_stop_brakes_powered_until_rest_or_the_delay_then_cuts_the_power() {
+        let p = WheelDriveParams {
+            stop_brake_s: 0.5,
+            ..WheelDriveParams::THESIS
+        };
+        let mut w = WheelSpeedController::new(p);
+        // Moving: brake HIGH with the e-lock on, every tick of the delay.
+        for _ in 0..400 {
+            let o = w.update(0.0, 10.0, DriveMode::ImmediateStop, 1e-3);
+            assert!(o.brake_high && o.e_lock && o.throttle_v == 0.0);
+        }
+        // At rest: the power goes, and stays off even if the wheel rolls again.
+        let o = w.update(0.0, 0.1, DriveMode::ImmediateStop, 1e-3);
+        assert!(o.brake_high && !o.e_lock);
+        let o = w.update(0.0, 10.0, DriveMode::ImmediateStop, 1e-3);
+        assert!(!o.e_lock, "cut for good");
+        // Still moving at the end of the delay: cut then.
+        let mut w = WheelSpeedController::new(p);
+        let mut n = 0;
+        while w.update(0.0, 10.0, DriveMode::ImmediateStop, 1e-3).e_lock {
+            n += 1;
+        }
+        assert_eq!(n, 500, "0.5 s of 1 ms ticks");
+        // The thesis unit: cut at once.
+        let mut w = WheelSpeedController::new(WheelDriveParams::THESIS);
+        assert!(!w.update(0.0, 10.0, DriveMode::ImmediateStop, 1e-3).e_lock);
+    }
+
+    #[test]
+    fn a_wheel_that_lags_while_driven_is_implausible_after_the_set_time() {
+        let p = WheelDriveParams {
+            plausibility_error_rad_s: 3.0,
+            plausibility_time_s: 0.1,
+            ..WheelDriveParams::THESIS
+        };
+        let mut w = WheelSpeedController::new(p);
+        // Tracking within 3 rad/s: never.
+        for _ in 0..100 {
+            w.update(13.0, 11.0, DriveMode::Run, 0.01);
+            assert!(!w.implausible());
+        }
+        // 5 rad/s behind and driven forward: after 10 periods (0.1 s), not before.
+        for k in 1..=10 {
+            w.update(13.0, 8.0, DriveMode::Run, 0.01);
+            assert_eq!(w.implausible(), k == 10, "period {k}");
+        }
+        // Braking (target below the speed) is not a lag.
+        let mut w = WheelSpeedController::new(p);
+        for _ in 0..50 {
+            w.update(0.5, 8.0, DriveMode::Run, 0.01);
+        }
+        assert!(!w.implausible());
+        // Off by default (the thesis unit).
+        let mut w = WheelSpeedController::new(WheelDriveParams::THESIS);
+        for _ in 0..50 {
+            w.update(13.0, 0.0, DriveMode::Run, 0.01);
+        }
+        assert!(!w.implausible());
     }
 
     #[test]
