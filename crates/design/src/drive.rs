@@ -549,7 +549,9 @@ pub fn diagonal_speed_m_s(v: &DesignInputs) -> f64 {
         return top;
     }
     let wheel_rad_s = v.gearbox.input_speed_rpm * 2.0 * PI / 60.0 / v.unit.drive.gearbox_ratio;
-    top.min(wheel_rad_s * v.unit.wheel.radius_m * FRAC_1_SQRT_2)
+    // A part in 10¹² below, so that the round trip through the wheel rpm lands at the
+    // rating speed, not a rounding error above it (a rating check compares demand ≤ rating).
+    top.min(wheel_rad_s * v.unit.wheel.radius_m * FRAC_1_SQRT_2 * (1.0 - 1e-12))
 }
 
 fn diagonal_state(
