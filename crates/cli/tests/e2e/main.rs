@@ -7,6 +7,7 @@ mod design;
 mod golden;
 mod hil;
 mod identify;
+mod improved_drive;
 mod io;
 mod io_commission;
 mod output;

@@ -1,0 +1,145 @@
+//! `configs/improved-drive.toml` (issue 23, item 4) through the binary: the overlay meets
+//! the accelerate criteria it targets (every one but the diagonal's 95 % of 1.3 m/s, which
+//! the 3000 rpm wheel-speed limit caps at 1.055 m/s: docs/improved-unit.md), the `faults`
+//! scenario passes, and `sdu design checks` passes the gearbox and pot checks the thesis
+//! unit fails or cannot make. The thesis unit's verdicts are checked alongside.
+
+use crate::common::{TempDir, sdu};
+use serde_json::Value;
+
+const OVERLAY: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../configs/improved-drive.toml"
+);
+
+/// The criteria of one scenario's run: (name, pass).
+fn criteria(j: &Value) -> Vec<(String, bool)> {
+    j["scenarios"][0]["criteria"]
+        .as_array()
+        .expect("criteria")
+        .iter()
+        .map(|c| {
+            (
+                c["name"].as_str().expect("name").to_string(),
+                c["pass"].as_bool().expect("pass"),
+            )
+        })
+        .collect()
+}
+
+fn sil(scenario: &str, overlay: bool) -> Value {
+    let t = TempDir::new(&format!("improved-{scenario}-{overlay}"));
+    let out = t.arg("");
+    let mut args = vec![
+        "sil",
+        "--scenario",
+        scenario,
+        "--format",
+        "json",
+        "--out",
+        &out,
+    ];
+    if overlay {
+        args.extend(["--config", OVERLAY]);
+    }
+    sdu(&args).json()
+}
+
+#[test]
+fn the_overlay_stays_within_the_speed_and_gearbox_limits_while_accelerating() {
+    let failing = |j: &Value| -> Vec<String> {
+        criteria(j)
+            .into_iter()
+            .filter(|(_, pass)| !pass)
+            .map(|(n, _)| n)
+            .collect()
+    };
+    let with = sil("accelerate", true);
+    assert_eq!(
+        failing(&with),
+        ["diagonal: speed reached within 2.5 s of the command"],
+        "only the diagonal's unreachable 95 % of 1.3 m/s fails"
+    );
+    let m = &with["scenarios"][0]["metrics"];
+    for k in ["forward", "lateral"] {
+        let v = m[format!("{k}_peak_speed_m_s")].as_f64().expect("peak");
+        assert!(v <= 1.3 && v >= 0.95 * 1.3, "{k}: {v} m/s");
+    }
+    let rpm = m["diagonal_peak_motor_speed_rpm"].as_f64().expect("rpm");
+    assert!(rpm <= 3000.0, "diagonal: {rpm} rpm");
+    // The thesis unit overshoots the limit forward, sideways and at the gearbox.
+    let thesis = failing(&sil("accelerate", false));
+    for name in [
+        "forward: peak speed within the speed limit",
+        "lateral: peak speed within the speed limit",
+        "diagonal: gearbox input speed within its rating",
+    ] {
+        assert!(thesis.iter().any(|n| n == name), "{name} in {thesis:?}");
+    }
+}
+
+#[test]
+fn with_the_overlay_the_faults_scenario_passes_and_detects_the_motor_fault_in_under_a_second() {
+    let with = sil("faults", true);
+    assert_eq!(with["pass"], true, "{:?}", criteria(&with));
+    let m = &with["scenarios"][0]["metrics"];
+    let detect = m["motor_detection_s"].as_f64().expect("detection");
+    assert!(detect < 1.0, "detected after {detect} s");
+    let lane = m["motor_max_lateral_deviation_driving_m"]
+        .as_f64()
+        .expect("lane");
+    assert!(lane <= 0.1, "{lane} m");
+    let stop = m["motor_stopping_distance_m"].as_f64().expect("stop");
+    // Within the controlled stop's v²/(2·0.65 m/s²) from 1.3 m/s.
+    assert!(stop <= 1.3 * 1.3 / 1.3, "{stop} m");
+    let thesis = sil("faults", false);
+    assert_eq!(thesis["pass"], false);
+}
+
+#[test]
+fn with_the_overlay_the_gearbox_and_pot_rating_checks_pass() {
+    let status = |overlay: bool| -> Vec<(String, String)> {
+        let mut args = vec!["design", "checks", "--format", "json"];
+        if overlay {
+            args.extend(["--config", OVERLAY]);
+        }
+        let j = sdu(&args).json();
+        let checks = j["checks"]
+            .as_array()
+            .or_else(|| j["reports"][0]["checks"].as_array())
+            .cloned()
+            .unwrap_or_else(|| panic!("no checks in {j}"));
+        checks
+            .iter()
+            .map(|c| {
+                (
+                    c["key"].as_str().expect("key").to_string(),
+                    c["status"].as_str().expect("status").to_string(),
+                )
+            })
+            .collect()
+    };
+    let of = |v: &[(String, String)], key: &str| {
+        v.iter()
+            .find(|(k, _)| k == key)
+            .map(|(_, s)| s.clone())
+            .unwrap_or_else(|| panic!("{key} missing"))
+    };
+    let with = status(true);
+    let thesis = status(false);
+    for key in [
+        "gearbox.output_torque",
+        "gearbox.output_torque_service_factor",
+        "gearbox.rating_speed",
+        "gearbox.motor_peak_torque",
+        "gearbox.thermal_power",
+        "pot.plc_range_worst_case",
+    ] {
+        assert_eq!(of(&with, key), "PASS", "{key} with the overlay");
+        assert_ne!(of(&thesis, key), "PASS", "{key} on the thesis unit");
+    }
+    assert!(
+        with.iter().all(|(_, s)| s != "FAIL"),
+        "no check fails: {with:?}"
+    );
+}
