@@ -63,7 +63,7 @@ fn the_overlay_stays_within_the_speed_and_gearbox_limits_while_accelerating() {
     let m = &with["scenarios"][0]["metrics"];
     for k in ["forward", "lateral"] {
         let v = m[format!("{k}_peak_speed_m_s")].as_f64().expect("peak");
-        assert!(v <= 1.3 && v >= 0.95 * 1.3, "{k}: {v} m/s");
+        assert!((0.95 * 1.3..=1.3).contains(&v), "{k}: {v} m/s");
     }
     let rpm = m["diagonal_peak_motor_speed_rpm"].as_f64().expect("rpm");
     assert!(rpm <= 3000.0, "diagonal: {rpm} rpm");
