@@ -64,6 +64,30 @@
 //! texture is bridged by a wheel's contact patch. The period, 51.2 m by default, is assumed:
 //! over three times the longest gauge length, so the 15 m readings are not one sample.
 //!
+//! # Evaluation: a table of one period
+//!
+//! Summing the 1024 harmonics at every call costs a cosine each; the twin samples the floor
+//! under every wheel at every right-hand-side evaluation. So [`FlatnessProfile::new`]
+//! tabulates one period: nodes `(z, dz/dx)` at `dx = P/N`, N the power of two at or above
+//! [`TABLE_NODES_PER_SHORTEST_WAVELENGTH`] × the harmonic count (51.2 m / 65 536 =
+//! 0.78 mm with the defaults), computed exactly by two FFTs (the harmonics sit on the
+//! DFT's frequencies `i/P`), and [`FlatnessProfile::derivatives`] reads a cubic Hermite
+//! interpolant that wraps at the period (1 MiB per profile). Its error against the sum
+//! ([`FlatnessProfile::harmonic_derivatives`]) is bounded at every x by
+//! [`FlatnessProfile::table_error_bound`] (the Hermite remainders with `‖z⁗‖ ≤ Σ a·k⁴`):
+//! at most 1.1 nm in height and 4.3e-6 in slope with the defaults (row 2, the roughest;
+//! measured: 0.15 nm, 5.2e-7), against the 20 % of the tolerance (≥ 0.2 mm) the generator
+//! leaves, so a floor that passes the survey of its harmonic sum passes it on the table.
+//!
+//! Only the flatness profile is tabulated. The discrete features below stay analytic (a
+//! joint is one raised cosine, a crack one dip found by bisection among the sorted
+//! centres): their edges are far shorter than the profile's shortest wavelength — the
+//! crack's half-width is 1 mm, the joint's chamfer 3 mm — and a table that resolved the
+//! crack's half-width to the same relative accuracy (64 nodes on it) would need a node
+//! every 16 µm, 3.3 million per 51.2 m period, for a feature that is exact in closed form.
+//! The crack half-width limits the integrator's step instead
+//! ([`FactoryFloor::shortest_feature_m`]), not the table's.
+//!
 //! # Discrete features
 //!
 //! Joints, cracks, thresholds and cable covers are not part of the flatness class (the
@@ -107,6 +131,11 @@ pub const DEFAULT_SHORTEST_WAVELENGTH_M: f64 = 0.05;
 /// Default spacing of the generator's own survey \[m\]: 1/16 of the 0.1 m gauge length, so
 /// every half gauge length is a whole number of steps.
 pub const DEFAULT_SURVEY_DX_M: f64 = 0.1 / 16.0;
+
+/// Table nodes per shortest wavelength, at least (so the height error bound,
+/// `(2π/64)⁴/384 ≈ 2.4e-7` of the summed amplitudes, is far below any limit of table 3;
+/// see [`FlatnessProfile::table_error_bound`]).
+pub const TABLE_NODES_PER_SHORTEST_WAVELENGTH: usize = 64;
 
 /// Gauss–Seidel sweeps of the band-power fit (it converges in a few; the coupling from long
 /// bands to short gauge lengths is small).
@@ -389,6 +418,62 @@ pub struct FlatnessProfile {
     phases_rad: Vec<f64>,
     /// The generator's own survey of one period (after scaling).
     survey: Survey,
+    /// One period tabulated for [`FlatnessProfile::derivatives`] (see the module docs).
+    table: PeriodicTable,
+}
+
+/// One period of the profile as nodes `(z, dz/dx)` at `x = j·dx`, `j = 0..N` (N a power of
+/// two), read by cubic Hermite interpolation, wrapping at the period.
+#[derive(Clone, Debug)]
+struct PeriodicTable {
+    dx_m: f64,
+    nodes: Vec<(f64, f64)>,
+}
+
+impl PeriodicTable {
+    /// `(z, dz/dx, d²z/dx²)` at `x` (any x: the table wraps).
+    #[inline]
+    fn eval(&self, x_m: f64) -> (f64, f64, f64) {
+        let n = self.nodes.len();
+        let u = x_m / self.dx_m;
+        let fl = u.floor();
+        let t = u - fl;
+        // rem_euclid of a float index: exact for |u| < 2^53.
+        let j = (fl.rem_euclid(n as f64) as usize).min(n - 1);
+        let h = self.dx_m;
+        let (z0, m0) = self.nodes[j];
+        let (z1, m1) = self.nodes[if j + 1 == n { 0 } else { j + 1 }];
+        let (t2, t3) = (t * t, t * t * t);
+        let z = (2.0 * t3 - 3.0 * t2 + 1.0) * z0
+            + (t3 - 2.0 * t2 + t) * h * m0
+            + (-2.0 * t3 + 3.0 * t2) * z1
+            + (t3 - t2) * h * m1;
+        let dz = ((6.0 * t2 - 6.0 * t) * z0
+            + (3.0 * t2 - 4.0 * t + 1.0) * h * m0
+            + (-6.0 * t2 + 6.0 * t) * z1
+            + (3.0 * t2 - 2.0 * t) * h * m1)
+            / h;
+        let d2z = ((12.0 * t - 6.0) * z0
+            + (6.0 * t - 4.0) * h * m0
+            + (-12.0 * t + 6.0) * z1
+            + (6.0 * t - 2.0) * h * m1)
+            / (h * h);
+        (z, dz, d2z)
+    }
+}
+
+/// Bounds on the error of the tabulated profile against its harmonic sum, everywhere
+/// ([`FlatnessProfile::table_error_bound`]).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct TableErrorBound {
+    /// Node spacing of the table \[m\].
+    pub dx_m: f64,
+    /// Height \[m\]: `dx⁴/384 · Σ a·k⁴`.
+    pub height_m: f64,
+    /// Slope [-]: `√3/216 · dx³ · Σ a·k⁴`.
+    pub slope: f64,
+    /// Curvature [1/m]: `dx²/12 · Σ a·k⁴`.
+    pub curvature_per_m: f64,
 }
 
 impl FlatnessProfile {
@@ -475,6 +560,10 @@ impl FlatnessProfile {
                 row: spec.row,
                 readings: Vec::new(),
             },
+            table: PeriodicTable {
+                dx_m: spec.period_m,
+                nodes: Vec::new(),
+            },
         };
         let heights = profile.sample_period(samples);
         let raw = survey(&heights, spec.survey_dx_m, spec.row, true)?;
@@ -488,7 +577,61 @@ impl FlatnessProfile {
         }
         let heights: Vec<f64> = heights.iter().map(|h| h * scale).collect();
         profile.survey = survey(&heights, spec.survey_dx_m, spec.row, true)?;
+        profile.table = profile.tabulate();
         Ok(profile)
+    }
+
+    /// The table of one period: nodes `(z, dz/dx)` at `N` = the power of two at or above
+    /// [`TABLE_NODES_PER_SHORTEST_WAVELENGTH`] × the harmonic count, so `dx ≤ λ_min / 64`.
+    /// The harmonics sit at `i/P` (i = 1..count < N/2), so the nodes are an N-point DFT of
+    /// the harmonic table: two FFTs (heights, slopes) give every node exactly (to rounding),
+    /// instead of `N × count` cosines.
+    fn tabulate(&self) -> PeriodicTable {
+        let count = self.amplitudes_m.len();
+        let n = (TABLE_NODES_PER_SHORTEST_WAVELENGTH * count).next_power_of_two();
+        let fft = crate::iso8608::Fft::new(n);
+        // Forward DFT Σ_i c_i e^{-2πi·im/N} with c_i = a_i e^{-iφ_i}: its real part is
+        // Σ a_i cos(2π i m/N + φ_i) = z(m·dx); with c_i = a_i k_i e^{-iφ_i} its imaginary
+        // part is −Σ a_i k_i sin(…) = dz/dx(m·dx).
+        let spectrum = |gain: &dyn Fn(usize) -> f64| {
+            let mut re = vec![0.0; n];
+            let mut im = vec![0.0; n];
+            for (i, (&a, &phi)) in self.amplitudes_m.iter().zip(&self.phases_rad).enumerate() {
+                let (s, c) = phi.sin_cos();
+                let g = a * gain(i);
+                re[i + 1] = g * c;
+                im[i + 1] = -g * s;
+            }
+            fft.forward(&mut re, &mut im);
+            (re, im)
+        };
+        let (z, _) = spectrum(&|_| 1.0);
+        let (_, dz) = spectrum(&|i| self.wavenumbers_rad_per_m[i]);
+        PeriodicTable {
+            dx_m: self.spec.period_m / n as f64,
+            nodes: z.into_iter().zip(dz).collect(),
+        }
+    }
+
+    /// Bounds on the table's error against the harmonic sum, at every x: the cubic Hermite
+    /// remainders of Birkhoff & Priver ("Hermite interpolation errors for derivatives",
+    /// J. Math. and Physics 46, 1967: `‖e‖ ≤ h⁴/384·‖f⁗‖`, `‖e′‖ ≤ √3/216·h³·‖f⁗‖`,
+    /// `‖e″‖ ≤ h²/12·‖f⁗‖`) with `‖f⁗‖ ≤ Σ a·k⁴` and exact nodes (the FFT's rounding,
+    /// ~1e-16 of Σ a, is far below them).
+    pub fn table_error_bound(&self) -> TableErrorBound {
+        let h = self.table.dx_m;
+        let d4: f64 = self
+            .amplitudes_m
+            .iter()
+            .zip(&self.wavenumbers_rad_per_m)
+            .map(|(a, k)| a * k.powi(4))
+            .sum();
+        TableErrorBound {
+            dx_m: h,
+            height_m: h.powi(4) / 384.0 * d4,
+            slope: 3f64.sqrt() / 216.0 * h.powi(3) * d4,
+            curvature_per_m: h * h / 12.0 * d4,
+        }
     }
 
     /// One period sampled at `samples` equal steps from x = 0 (rotation recurrence per
@@ -536,8 +679,16 @@ impl FlatnessProfile {
         self.derivatives(x_m).0
     }
 
-    /// `(z, dz/dx, d²z/dx²)` at `x_m`.
+    /// `(z, dz/dx, d²z/dx²)` at `x_m`, from the table of one period (one cubic; within
+    /// [`Self::table_error_bound`] of [`Self::harmonic_derivatives`]). Does not allocate.
+    #[inline]
     pub fn derivatives(&self, x_m: f64) -> (f64, f64, f64) {
+        self.table.eval(x_m)
+    }
+
+    /// `(z, dz/dx, d²z/dx²)` at `x_m`, summed over every harmonic (the reference the table
+    /// is checked against; a cosine per harmonic).
+    pub fn harmonic_derivatives(&self, x_m: f64) -> (f64, f64, f64) {
         let (mut z, mut dz, mut d2z) = (0.0, 0.0, 0.0);
         for ((&a, &k), &phi) in self
             .amplitudes_m
@@ -825,6 +976,31 @@ impl FactoryFloor {
         })
     }
 
+    /// The same discrete features — joints, the same crack centres, thresholds — on another
+    /// flatness profile: the other wheel track of a floor whose joints, cracks and
+    /// thresholds run across the path.
+    pub fn with_flatness(&self, flatness: &FlatnessSpec) -> Result<Self, FloorError> {
+        Ok(Self {
+            flatness: FlatnessProfile::new(flatness)?,
+            ..self.clone()
+        })
+    }
+
+    /// Joints, if any.
+    pub fn joints(&self) -> Option<&Joints> {
+        self.joints.as_ref()
+    }
+
+    /// The crack field, if any.
+    pub fn crack_field(&self) -> Option<&CrackField> {
+        self.crack.as_ref()
+    }
+
+    /// Door thresholds and cable covers.
+    pub fn thresholds(&self) -> &[Threshold] {
+        &self.thresholds
+    }
+
     /// The flatness profile.
     pub fn flatness(&self) -> &FlatnessProfile {
         &self.flatness
@@ -931,6 +1107,46 @@ mod tests {
             survey(&h, 0.03, FlatnessRow::Row2, false),
             Err(FloorError::Spacing { .. })
         ));
+    }
+
+    #[test]
+    fn the_table_is_within_its_stated_bound_of_the_harmonic_sum() {
+        for row in FlatnessRow::ALL {
+            let p = FlatnessProfile::new(&FlatnessSpec::new(row, 7)).expect("floor");
+            let b = p.table_error_bound();
+            // 51.2 m / 65 536 nodes.
+            assert!(
+                (b.dx_m - DEFAULT_PERIOD_M / 65_536.0).abs() < 1e-15,
+                "{b:?}"
+            );
+            // The bound itself: far below the tightest limit of the row (1 mm or more).
+            assert!(b.height_m < 1e-6 * row.limits_m()[0], "{b:?}");
+            let (mut ez, mut es, mut ec) = (0.0f64, 0.0f64, 0.0f64);
+            let mut zmax = 0.0f64;
+            // Points off the nodes (an irrational step), over a period and beyond it, and
+            // below zero (the table wraps).
+            for i in 0..20_000 {
+                let x = -60.0 + 0.007_213_1 * i as f64 * 1.000_37;
+                let (z, dz, d2z) = p.harmonic_derivatives(x);
+                let (zt, dzt, d2zt) = p.derivatives(x);
+                ez = ez.max((z - zt).abs());
+                es = es.max((dz - dzt).abs());
+                ec = ec.max((d2z - d2zt).abs());
+                zmax = zmax.max(z.abs());
+            }
+            eprintln!(
+                "row {row}: dx {:.3e} m; height {ez:.2e} ≤ {:.2e} m, slope {es:.2e} ≤ {:.2e}, curvature {ec:.2e} ≤ {:.2e} 1/m",
+                b.dx_m, b.height_m, b.slope, b.curvature_per_m
+            );
+            assert!(ez <= b.height_m, "row {row}: {ez:e} > {:e}", b.height_m);
+            assert!(es <= b.slope, "row {row}: {es:e} > {:e}", b.slope);
+            assert!(ec <= b.curvature_per_m, "row {row}: {ec:e}");
+            // The comparison is not trivial: the profile has millimetres of height.
+            assert!(zmax > 1e-3, "{zmax}");
+            // On a node the table is the sum (to rounding).
+            let x = 1234.0 * b.dx_m;
+            assert!((p.derivatives(x).0 - p.harmonic_derivatives(x).0).abs() < 1e-15);
+        }
     }
 
     #[test]

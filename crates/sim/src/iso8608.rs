@@ -742,7 +742,7 @@ pub fn classify(samples: &[f64], dx_m: f64) -> Result<(RoughnessClass, f64), Iso
 
 /// Plain iterative radix-2 decimation-in-time complex FFT (forward, unnormalised:
 /// `X_k = Σ_j x_j · e^{-2πi jk/N}`), on split real/imaginary arrays.
-struct Fft {
+pub(crate) struct Fft {
     len: usize,
     /// `e^{-2πi j/N}` for `j = 0..N/2`, as (cos, -sin).
     twiddle_re: Vec<f64>,
@@ -751,7 +751,7 @@ struct Fft {
 
 impl Fft {
     /// `len` must be a power of two (checked by the callers).
-    fn new(len: usize) -> Self {
+    pub(crate) fn new(len: usize) -> Self {
         let half = len / 2;
         let (twiddle_re, twiddle_im) = (0..half)
             .map(|j| {
@@ -766,7 +766,7 @@ impl Fft {
         }
     }
 
-    fn forward(&self, re: &mut [f64], im: &mut [f64]) {
+    pub(crate) fn forward(&self, re: &mut [f64], im: &mut [f64]) {
         let n = self.len;
         debug_assert!(n.is_power_of_two() && re.len() == n && im.len() == n);
         if n < 2 {

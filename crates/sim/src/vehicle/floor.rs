@@ -20,12 +20,24 @@
 //!   This is a two-track floor, not a 2-D random surface: the lateral coherence of real
 //!   floors is not modelled (documented assumption). The profiles own their harmonic tables
 //!   (allocated once at setup); sampling allocates nothing.
+//! - [`FloorFeature::Factory`]: two factory-floor tracks ([`crate::factory_floor`]), blended
+//!   across and outside the tracks as the ISO 8608 floor is. The choice: each track's
+//!   flatness profile is seeded on its own (independent, like the ISO floor's tracks),
+//!   while the joints, the cracks and the thresholds are the same on both (the same x). Why:
+//!   DIN 18202 table 3 limits the step measure along each measuring line and says nothing
+//!   of how two lines 0.8 m apart relate, so each track meets its row by itself; saw-cut
+//!   joints, door thresholds and cable covers are laid across an aisle, and the cracks are
+//!   taken as transverse shrinkage cracks across it (assumed). Independent profiles give
+//!   the body roll and the strut twist the most input a row allows (correlated ones would
+//!   only heave it); the height difference across the tracks is not bounded (DIN 15185-1
+//!   limits it for narrow aisles; not modelled).
 //!
 //! Samples give the height, its slopes and its time rate ([`FloorSample`]). The wheel is a
 //! point follower: the roller's radius does not filter short features (a pit narrower than
 //! the wheel is followed to its bottom).
 
 use super::VehicleError;
+use crate::factory_floor::{FactoryFloor, FactoryFloorSpec, FlatnessSpec};
 use crate::iso8608::{Iso8608Profile, Iso8608Spec, RoughnessClass};
 use core::f64::consts::PI;
 use sdu_model::floor::FloorProfile;
@@ -128,6 +140,41 @@ pub enum FloorFeature {
         /// y of the right track \[m\] (< `y_left_m`).
         y_right_m: f64,
     },
+    /// Two factory-floor tracks along x (their own flatness profiles, the same joints,
+    /// cracks and thresholds).
+    Factory {
+        /// Floor on the left track.
+        left: Box<FactoryFloor>,
+        /// Floor on the right track.
+        right: Box<FactoryFloor>,
+        /// y of the left track \[m\].
+        y_left_m: f64,
+        /// y of the right track \[m\] (< `y_left_m`).
+        y_right_m: f64,
+    },
+}
+
+/// Two tracks' `(z, dz/dx)` blended across y with a smoothstep between the tracks (C¹,
+/// zero lateral slope on them), constant in y outside them.
+#[inline]
+fn two_tracks(
+    left: (f64, f64),
+    right: (f64, f64),
+    y_m: f64,
+    y_left_m: f64,
+    y_right_m: f64,
+) -> FloorSample {
+    let ((zl, sl), (zr, sr)) = (left, right);
+    let span = y_left_m - y_right_m;
+    let u = ((y_m - y_right_m) / span).clamp(0.0, 1.0);
+    let s = u * u * (3.0 - 2.0 * u);
+    let ds = 6.0 * u * (1.0 - u) / span;
+    FloorSample {
+        z_m: zr + (zl - zr) * s,
+        dz_dx: sr + (sl - sr) * s,
+        dz_dy: (zl - zr) * ds,
+        dz_dt_m_s: 0.0,
+    }
 }
 
 /// A round pad at offset `(dx, dy)` from its centre (flat top `radius`, raised-cosine skirt
@@ -234,7 +281,7 @@ impl FloorFeature {
                 let (y0, y1) = widen(y_m - r, y_m + r);
                 [x0, x1, y0, y1]
             }
-            FloorFeature::Iso8608 { .. } => [-all, all, -all, all],
+            FloorFeature::Iso8608 { .. } | FloorFeature::Factory { .. } => [-all, all, -all, all],
         }
     }
 
@@ -366,6 +413,31 @@ impl FloorFeature {
         })
     }
 
+    /// Two factory-floor tracks: `spec` on the left (its flatness seed, its joints, cracks
+    /// and thresholds), the same features on a flatness profile seeded `right_seed` on the
+    /// right (see the module docs for the choice).
+    pub fn factory(
+        spec: &FactoryFloorSpec,
+        right_seed: u64,
+        y_left_m: f64,
+        y_right_m: f64,
+    ) -> Result<Self, VehicleError> {
+        let bad = |e: crate::factory_floor::FloorError| VehicleError::InvalidFloor(e.to_string());
+        let left = FactoryFloor::new(spec).map_err(bad)?;
+        let right = left
+            .with_flatness(&FlatnessSpec {
+                seed: right_seed,
+                ..spec.flatness
+            })
+            .map_err(bad)?;
+        Ok(FloorFeature::Factory {
+            left: Box::new(left),
+            right: Box::new(right),
+            y_left_m,
+            y_right_m,
+        })
+    }
+
     /// Tabulate the ISO 8608 tracks of this feature over `x_min_m..x_max_m` (a stretch of
     /// path the vehicle covers), so that sampling costs one cubic per track instead of a sum
     /// over every harmonic ([`Iso8608Profile::tabulate`]); other features are unchanged.
@@ -480,6 +552,16 @@ impl FloorFeature {
                 }
                 Ok(())
             }
+            FloorFeature::Factory {
+                y_left_m,
+                y_right_m,
+                ..
+            } => {
+                if !(y_left_m.is_finite() && y_right_m.is_finite() && y_left_m > y_right_m) {
+                    return err("factory: need finite track positions with y_left > y_right");
+                }
+                Ok(())
+            }
         }
     }
 
@@ -580,16 +662,17 @@ impl FloorFeature {
             } => {
                 let (zl, sl, _) = left.derivatives(x_m);
                 let (zr, sr, _) = right.derivatives(x_m);
-                let span = y_left_m - y_right_m;
-                let u = ((y_m - y_right_m) / span).clamp(0.0, 1.0);
-                let s = u * u * (3.0 - 2.0 * u);
-                let ds = 6.0 * u * (1.0 - u) / span;
-                FloorSample {
-                    z_m: zr + (zl - zr) * s,
-                    dz_dx: sr + (sl - sr) * s,
-                    dz_dy: (zl - zr) * ds,
-                    dz_dt_m_s: 0.0,
-                }
+                two_tracks((zl, sl), (zr, sr), y_m, *y_left_m, *y_right_m)
+            }
+            FloorFeature::Factory {
+                left,
+                right,
+                y_left_m,
+                y_right_m,
+            } => {
+                let (zl, sl, _) = left.derivatives(x_m);
+                let (zr, sr, _) = right.derivatives(x_m);
+                two_tracks((zl, sl), (zr, sr), y_m, *y_left_m, *y_right_m)
             }
         }
     }
@@ -605,6 +688,9 @@ impl FloorFeature {
             FloorFeature::Iso8608 { left, right, .. } => left
                 .shortest_wavelength_m()
                 .min(right.shortest_wavelength_m()),
+            FloorFeature::Factory { left, right, .. } => {
+                left.shortest_feature_m().min(right.shortest_feature_m())
+            }
         }
     }
 }
@@ -808,6 +894,17 @@ mod tests {
         fd_check(&FloorFeature::shaker_under(0.6, 0.4, 0.01, 3.0, 0.1), &pts);
         let iso = FloorFeature::iso8608(RoughnessClass::B, 1, 2, 0.4, -0.4).expect("iso");
         fd_check(&iso, &pts);
+        let factory = FloorFeature::factory(
+            &crate::factory_floor::FactoryFloorSpec::with_default_features(
+                crate::factory_floor::FlatnessRow::Row2,
+                1,
+            ),
+            2,
+            0.4,
+            -0.4,
+        )
+        .expect("factory");
+        fd_check(&factory, &pts);
     }
 
     #[test]
@@ -845,6 +942,40 @@ mod tests {
             assert!((l.height_m(x) - r.height_m(x)).abs() > 1e-6);
         }
         assert!(Floor::new(vec![FloorFeature::plate(2.0, 1.0, 0.0, 1.0, 0.01, 0.01)]).is_err());
+        // Factory: each track its own flatness profile, the same features on both.
+        use crate::factory_floor::{FactoryFloorSpec, FlatnessRow, FlatnessSpec};
+        let spec = FactoryFloorSpec::with_default_features(FlatnessRow::Row3, 5);
+        let f = FloorFeature::factory(&spec, 6, 0.4, -0.4).expect("factory");
+        let FloorFeature::Factory { left, right, .. } = &f else {
+            unreachable!()
+        };
+        let right_alone = FactoryFloor::new(&FactoryFloorSpec {
+            flatness: FlatnessSpec::new(FlatnessRow::Row3, 6),
+            ..spec.clone()
+        })
+        .expect("right");
+        assert_eq!(left.crack_centres_m(), right.crack_centres_m());
+        assert_ne!(right.crack_centres_m(), right_alone.crack_centres_m());
+        for x in [0.3, 3.0, 10.05, 20.07, 33.3] {
+            let (zl, zr) = (left.height_m(x), right.height_m(x));
+            assert!((f.sample(x, 0.4, 0.0).z_m - zl).abs() < 1e-15);
+            assert!((f.sample(x, 1.2, 0.0).z_m - zl).abs() < 1e-15);
+            assert!((f.sample(x, -0.4, 0.0).z_m - zr).abs() < 1e-15);
+            assert!((zl - zr).abs() > 1e-6, "independent profiles at {x}");
+            // The features: the same on both tracks.
+            let feat = |t: &FactoryFloor| t.height_m(x) - t.flatness().height_m(x);
+            assert!((feat(left) - feat(right)).abs() < 1e-15, "{x}");
+        }
+        // On the door threshold's top (10.025–10.085 m) both tracks stand 5 mm proud.
+        let feat = |t: &FactoryFloor| t.height_m(10.05) - t.flatness().height_m(10.05);
+        assert!(feat(left) > 0.0049 && feat(right) > 0.0049);
+        assert!(
+            FloorFeature::factory(&spec, 6, -0.4, 0.4)
+                .expect("builds")
+                .validate()
+                .is_err()
+        );
+        assert!(f.shortest_feature_m() <= 0.001);
         assert!(Floor::flat().step_cap_s(1.0).is_infinite());
     }
 }
