@@ -6,7 +6,9 @@
 
 mod common;
 
-use sdu_sil::scenario::{self, Mode, NoProgress, Relation, ScenarioName, ScenarioOutcome};
+use sdu_sil::scenario::{
+    self, Mode, NoProgress, Relation, ScenarioName, ScenarioOutcome, SourceKind,
+};
 
 fn run(name: ScenarioName, mode: Mode) -> ScenarioOutcome {
     scenario::run(
@@ -155,6 +157,106 @@ fn iso_floor() {
     assert!(metric(&o, "passive_dynamic_load_ratio") < metric(&o, "rigid_dynamic_load_ratio"));
     // A fixed opening does not move the plunger.
     assert_eq!(metric(&o, "passive_stepper_pulses_per_unit_s"), 0.0);
+}
+
+#[test]
+fn factory_floor() {
+    let o = run(ScenarioName::FactoryFloor, Mode::Reduced);
+    well_formed(&o);
+    // Comfort, wheel contact and the dynamic load ratio, each labelled with who set it.
+    let kinds: Vec<_> = o.criteria.iter().map(|c| c.source_kind).collect();
+    assert_eq!(
+        kinds,
+        [
+            SourceKind::Standard,
+            SourceKind::ThesisObjective,
+            SourceKind::Assumed
+        ],
+        "{:?}",
+        o.criteria
+    );
+    for c in &o.criteria {
+        assert!(
+            c.value.is_finite() && c.value >= 0.0,
+            "{}: {}",
+            c.name,
+            c.value
+        );
+        println!(
+            "  {}: {} {} {} → {}",
+            c.name,
+            c.value,
+            c.relation.symbol(),
+            c.bound,
+            if c.pass { "pass" } else { "FAIL" }
+        );
+    }
+    for n in &o.notes {
+        println!("  {n}");
+    }
+    // What the criteria judged: both axles crossed a joint, a crack and the threshold.
+    for k in ["joints_crossed", "cracks_crossed", "thresholds_crossed"] {
+        assert!(metric(&o, k) >= 1.0, "{k}: {}", metric(&o, k));
+    }
+    // The rigid vehicle beside it: its wheels carry the floor's features unfiltered.
+    assert!(metric(&o, "oleo_dynamic_load_ratio_max") < metric(&o, "rigid_dynamic_load_ratio_max"));
+    // The ratio is a ratio: the worst wheel's is the largest of the four.
+    let worst = ["fl", "fr", "rl", "rr"]
+        .iter()
+        .map(|k| metric(&o, &format!("oleo_dynamic_load_ratio_{k}")))
+        .fold(0.0, f64::max);
+    assert_eq!(worst, metric(&o, "oleo_dynamic_load_ratio_max"));
+}
+
+/// The floor the factory-floor scenario drives on meets its DIN 18202 row, each track
+/// measured the way a surveyor would (every triple at every gauge length of table 3, on a
+/// line levelled between the table's nodes over two periods), and uses a real part of it.
+#[test]
+fn the_factory_floor_scenarios_floor_meets_its_din_18202_row() {
+    use sdu_sim::factory_floor::{DEFAULT_SURVEY_DX_M, FlatnessRow, survey};
+    use sdu_sim::vehicle::FloorFeature;
+    let world = scenario::world(ScenarioName::FactoryFloor, &common::setup(), Mode::Reduced)
+        .expect("world");
+    let tracks: Vec<_> = world
+        .floor
+        .features()
+        .iter()
+        .filter_map(|f| match f {
+            FloorFeature::Factory { left, right, .. } => Some([left, right]),
+            _ => None,
+        })
+        .flatten()
+        .collect();
+    assert_eq!(tracks.len(), 2, "two factory-floor tracks");
+    // The row the summary names.
+    let row = tracks[0].flatness().spec().row;
+    assert_eq!(row, FlatnessRow::Row3);
+    assert!(ScenarioName::FactoryFloor.summary().contains("row 3"));
+    let dx = DEFAULT_SURVEY_DX_M;
+    for t in &tracks {
+        let p = t.flatness();
+        let count = (2.0 * p.spec().period_m / dx) as usize;
+        let h: Vec<f64> = (0..count)
+            .map(|i| p.height_m(0.43 * dx + i as f64 * dx))
+            .collect();
+        let s = survey(&h, dx, row, false).expect("survey");
+        assert_eq!(s.readings.len(), 5);
+        assert!(s.meets(), "{s:?}");
+        assert!(s.worst_utilisation() > 0.7, "{s:?}");
+        // And not the next tighter row.
+        assert!(
+            !survey(&h, dx, FlatnessRow::Row4, false)
+                .expect("survey")
+                .meets()
+        );
+    }
+    // The tracks differ (their own seeds) but share the features.
+    assert_ne!(
+        tracks[0].flatness().height_m(1.0),
+        tracks[1].flatness().height_m(1.0)
+    );
+    assert_eq!(tracks[0].crack_centres_m(), tracks[1].crack_centres_m());
+    assert_eq!(tracks[0].thresholds(), tracks[1].thresholds());
 }
 
 #[test]

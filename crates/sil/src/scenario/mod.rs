@@ -11,6 +11,7 @@
 mod accelerate;
 mod bump;
 mod common;
+mod factory_floor;
 
 /// When a scenario presses Start \[s\].
 pub(crate) use common::T_START_S;
@@ -46,19 +47,23 @@ pub enum ScenarioName {
     LateralDrift,
     /// ISO 8608 class B at 1.3 m/s: ISO 2631-1 comfort and road holding per damping law.
     IsoFloor,
+    /// A DIN 18202 factory floor with joints, cracks and a door threshold at 1.3 m/s:
+    /// comfort and wheel load.
+    FactoryFloor,
     /// Pot wire break, motor-controller fault, lost commands.
     Faults,
 }
 
 impl ScenarioName {
     /// All, in report order.
-    pub const ALL: [ScenarioName; 7] = [
+    pub const ALL: [ScenarioName; 8] = [
         ScenarioName::Bump,
         ScenarioName::Twist,
         ScenarioName::LoadChange,
         ScenarioName::Accelerate,
         ScenarioName::LateralDrift,
         ScenarioName::IsoFloor,
+        ScenarioName::FactoryFloor,
         ScenarioName::Faults,
     ];
 
@@ -71,6 +76,7 @@ impl ScenarioName {
             ScenarioName::Accelerate => "accelerate",
             ScenarioName::LateralDrift => "lateral-drift",
             ScenarioName::IsoFloor => "iso-floor",
+            ScenarioName::FactoryFloor => "factory-floor",
             ScenarioName::Faults => "faults",
         }
     }
@@ -78,6 +84,18 @@ impl ScenarioName {
     /// From the CLI name.
     pub fn parse(s: &str) -> Option<Self> {
         Self::ALL.iter().copied().find(|n| n.name() == s)
+    }
+
+    /// The run [`world`] gives the HIL server, where the scenario has several (empty: its
+    /// one run).
+    pub const fn world_run(self) -> &'static str {
+        match self {
+            ScenarioName::Twist => "moving",
+            ScenarioName::Accelerate => "forward",
+            ScenarioName::IsoFloor | ScenarioName::FactoryFloor => "the configured law",
+            ScenarioName::Faults => "the pot wire break",
+            ScenarioName::Bump | ScenarioName::LoadChange | ScenarioName::LateralDrift => "",
+        }
     }
 
     /// What it checks, in one sentence.
@@ -100,6 +118,9 @@ impl ScenarioName {
             }
             ScenarioName::IsoFloor => {
                 "ISO 8608 class B at 1.3 m/s: ISO 2631-1 Wk comfort, road holding, stepper stalls and plunger lag for each damping law (a road standard: its band ends at 2.83 cycles/m, so nothing above 3.7 Hz is excited — not wheel hop, not the roller modes)"
+            }
+            ScenarioName::FactoryFloor => {
+                "a DIN 18202 table 3 row 3 floor at 1.3 m/s (two tracks; wavelengths 0.05–51.2 m, 0.025–26 Hz: wheel hop is excited) with sawn joints every 6 m, a crack field and a door threshold (edges of 1–25 mm, broadband): ISO 2631-1 Wk comfort, least contact force and dynamic load ratio, the rigid vehicle beside it"
             }
             ScenarioName::Faults => {
                 "pot wire break, motor-controller fault and lost commands while driving: detection, reaction, stopping distance"
@@ -161,7 +182,7 @@ impl World {
 
 /// A scenario's world for the HIL server: its main run (load-change: the load; twist:
 /// driving over the plate and the pit; bump: the suspended vehicle; accelerate: forward;
-/// iso-floor: the configured damping law; faults: the pot wire break; lateral-drift: the
+/// iso-floor and factory-floor: the configured damping law; faults: the pot wire break; lateral-drift: the
 /// suspended vehicle).
 pub fn world(name: ScenarioName, setup: &SilSetup, mode: Mode) -> Result<World, SilError> {
     match name {
@@ -171,6 +192,7 @@ pub fn world(name: ScenarioName, setup: &SilSetup, mode: Mode) -> Result<World, 
         ScenarioName::Bump => bump::world(setup),
         ScenarioName::Accelerate => Ok(accelerate::world(setup, mode)),
         ScenarioName::IsoFloor => iso_floor::world(setup, mode),
+        ScenarioName::FactoryFloor => factory_floor::world(setup, mode),
         ScenarioName::Faults => Ok(faults::world(setup, mode)),
     }
 }
@@ -493,6 +515,7 @@ pub fn run(
         ScenarioName::Accelerate => accelerate::run(&mut ctx, &mut out)?,
         ScenarioName::LateralDrift => lateral_drift::run(&mut ctx, &mut out)?,
         ScenarioName::IsoFloor => iso_floor::run(&mut ctx, &mut out)?,
+        ScenarioName::FactoryFloor => factory_floor::run(&mut ctx, &mut out)?,
         ScenarioName::Faults => faults::run(&mut ctx, &mut out)?,
     }
     out.pass = !out.criteria.is_empty() && out.criteria.iter().all(|c| c.pass);
@@ -515,6 +538,7 @@ pub fn planned_s(name: ScenarioName, mode: Mode) -> f64 {
         ScenarioName::Accelerate => accelerate::planned_s(mode),
         ScenarioName::LateralDrift => lateral_drift::planned_s(mode),
         ScenarioName::IsoFloor => iso_floor::planned_s(mode),
+        ScenarioName::FactoryFloor => factory_floor::planned_s(mode),
         ScenarioName::Faults => faults::planned_s(mode),
     }
 }
@@ -586,6 +610,26 @@ mod tests {
             "{f_max_hz} Hz: {text}"
         );
         assert!(text.contains("2.83 cycles/m"), "{text}");
+    }
+
+    #[test]
+    fn the_factory_floor_summary_states_the_band_the_floor_excites() {
+        use sdu_sim::factory_floor::{DEFAULT_PERIOD_M, DEFAULT_SHORTEST_WAVELENGTH_M};
+        let v = sdu_control::vehicle::VehicleParams::THESIS
+            .limits
+            .max_speed_m_s;
+        let text = ScenarioName::FactoryFloor.summary();
+        let (f_lo, f_hi) = (v / DEFAULT_PERIOD_M, v / DEFAULT_SHORTEST_WAVELENGTH_M);
+        assert!(
+            text.contains(&format!(
+                "wavelengths {DEFAULT_SHORTEST_WAVELENGTH_M}–{DEFAULT_PERIOD_M} m, {f_lo:.3}–{f_hi:.0} Hz"
+            )),
+            "{f_lo}–{f_hi} Hz: {text}"
+        );
+        assert!(
+            text.contains(&format!("row {}", factory_floor::ROW)),
+            "{text}"
+        );
     }
 
     #[test]
