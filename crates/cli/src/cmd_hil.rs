@@ -23,9 +23,20 @@ pub enum HilCmd {
     Serve(ServeArgs),
 }
 
-/// Arguments of `sdu hil serve`.
-#[derive(Args, Debug)]
-#[command(after_help = "\
+/// The text after `sdu hil serve --help`'s options: the scenario list from
+/// `ScenarioName::ALL` (each with the run the server plays).
+fn serve_help() -> String {
+    let scenarios: Vec<String> = ScenarioName::ALL
+        .iter()
+        .map(|n| match n.world_run() {
+            "" => n.name().to_string(),
+            run => format!("{} ({run})", n.name()),
+        })
+        .collect();
+    SERVE_HELP.replace("{SCENARIOS}", &scenarios.join(", "))
+}
+
+const SERVE_HELP: &str = "\
 The twin runs one PLC cycle (io.plc.cycle_s) per cycle of wall-clock time: it reads the
 output image, applies it through the PLC program's model (the heartbeat watchdog zeroes the
 outputs when the heartbeat stops for io.plc.watchdog_timeout_s; stepper pulses are released
@@ -33,8 +44,7 @@ once per new heartbeat), integrates, and writes the sensors' readings into the i
 the same sensor, VEC200, valve and stepper models as `sdu sil`.
 
 The first line on stdout is `listening on ADDR` (with --listen 127.0.0.1:0 the port the
-system chose). --scenario plays a scenario's main run: load-change, twist (moving), bump,
-accelerate (forward), lateral-drift, iso-floor, faults (the pot wire break).
+system chose). --scenario plays a scenario's main run: {SCENARIOS}.
 
 Lock step (--lockstep): instead of the wall clock, the controller's heartbeat paces the
 twin: every output image written with a new heartbeat advances it by one controller tick
@@ -52,7 +62,11 @@ Examples:
   sdu hil serve --listen 127.0.0.1:5020 --scenario load-change --commands-out lc.txt --log truth.csv
   sdu run --io modbus://127.0.0.1:5020 --commands lc.txt --duration 27
   sdu hil serve --lockstep --scenario twist --commands-out tw.txt --log truth.csv &
-  sdu run --lockstep --io modbus://127.0.0.1:5020 --commands tw.txt --duration 12")]
+  sdu run --lockstep --io modbus://127.0.0.1:5020 --commands tw.txt --duration 12";
+
+/// Arguments of `sdu hil serve`.
+#[derive(Args, Debug)]
+#[command(after_help = serve_help())]
 pub struct ServeArgs {
     /// Address to serve on (loopback by default).
     #[arg(long, default_value = "127.0.0.1:5020", value_name = "ADDR")]

@@ -21,6 +21,15 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
+/// `--scenario`'s help: the scenarios from `ScenarioName::ALL`.
+fn scenario_arg_help() -> String {
+    let names: Vec<&str> = ScenarioName::ALL.iter().map(|n| n.name()).collect();
+    format!(
+        "Sweep a SIL scenario (the full-vehicle twin with the controller: {}) instead of the quarter car: its criteria and metrics are the columns, choice and boolean keys may be swept (`--param control.damping.law=passive,on-off-skyhook`), each run seeded from its run id (`--seed`).",
+        names.join(", ")
+    )
+}
+
 /// Arguments of `sdu sweep`.
 #[derive(Args, Debug)]
 #[command(
@@ -153,14 +162,12 @@ pub struct SweepRunArgs {
     /// Concept(s), comma separated: coilover, airspring, servo, hydropneumatic, oleo.
     #[arg(long, required_unless_present = "scenario", value_delimiter = ',')]
     pub concept: Vec<String>,
-    /// Sweep a SIL scenario (the full-vehicle twin with the controller: bump, twist,
-    /// load-change, accelerate, lateral-drift, iso-floor, faults) instead of the quarter
-    /// car: its criteria and metrics are the columns, choice and boolean keys may be swept
-    /// (`--param control.damping.law=passive,on-off-skyhook`), each run seeded from its run
-    /// id (`--seed`).
+    /// Sweep a SIL scenario instead of the quarter car (the help lists them from
+    /// `ScenarioName::ALL`).
     #[arg(
         long,
         value_name = "NAME",
+        help = scenario_arg_help(),
         conflicts_with_all = ["concept", "form", "frame", "road", "speed", "duration", "sample_rate", "rtol"]
     )]
     pub scenario: Option<String>,

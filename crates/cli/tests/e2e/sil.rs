@@ -129,6 +129,47 @@ fn sil_bump_exit_code_follows_its_verdict() {
 }
 
 #[test]
+fn sil_factory_floor_json_judges_comfort_and_wheel_load_with_their_sources() {
+    sil_json("factory-floor");
+    let t = TempDir::new("sil-factory-floor-kinds");
+    let r = sdu(&[
+        "sil",
+        "--scenario",
+        "factory-floor",
+        "--format",
+        "json",
+        "--out",
+        &t.arg(""),
+    ]);
+    let j = r.json();
+    let o = &j["scenarios"][0];
+    let kinds: Vec<&str> = o["criteria"]
+        .as_array()
+        .expect("criteria")
+        .iter()
+        .map(|c| c["source_kind"].as_str().expect("source_kind"))
+        .collect();
+    assert_eq!(kinds, ["standard", "thesis_objective", "assumed"], "{o}");
+    for k in [
+        "oleo_wk_rms_m_s2",
+        "oleo_min_contact_n",
+        "oleo_dynamic_load_ratio_max",
+        "rigid_wk_rms_m_s2",
+        "rigid_dynamic_load_ratio_max",
+        "cracks_crossed",
+    ] {
+        assert!(
+            o["metrics"][k].as_f64().is_some_and(f64::is_finite),
+            "{k}: {o}"
+        );
+    }
+    // The runs: the configured law and the rigid vehicle.
+    let mut runs = check_run_files(&t.0.join("factory-floor"));
+    runs.sort();
+    assert_eq!(runs, ["oleo", "rigid"]);
+}
+
+#[test]
 fn sil_text_shows_the_criteria_table_and_the_totals() {
     let t = TempDir::new("sil-text");
     let r = sdu(&["sil", "--scenario", "twist", "--out", &t.arg("")]);
@@ -166,6 +207,7 @@ fn sil_rejects_an_unknown_scenario_listing_the_valid_names() {
                 "accelerate",
                 "lateral-drift",
                 "iso-floor",
+                "factory-floor",
                 "faults",
                 "all",
             ],
@@ -339,7 +381,8 @@ fn report_writes_one_self_contained_html_file() {
     if r.code != 0 {
         r.expect_code(1).stderr_has(&["could not run"]);
     }
-    r.stdout_has(&["report written to", "total: 7 scenario(s)"]);
+    let total = format!("total: {} scenario(s)", sdu_sil::ScenarioName::ALL.len());
+    r.stdout_has(&["report written to", &total]);
     let path = t.0.join("report.html");
     let html = std::fs::read_to_string(&path).expect("report.html");
     assert!(html.starts_with("<!DOCTYPE html>"));
@@ -353,6 +396,7 @@ fn report_writes_one_self_contained_html_file() {
         "accelerate",
         "lateral-drift",
         "iso-floor",
+        "factory-floor",
         "faults",
     ] {
         assert!(
@@ -549,6 +593,7 @@ fn report_opens_in_headless_chromium() {
             "accelerate",
             "lateral-drift",
             "iso-floor",
+            "factory-floor",
             "faults",
         ]
         .iter()

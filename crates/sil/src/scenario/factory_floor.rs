@@ -46,6 +46,19 @@ const CREST_FACTOR_MAX: f64 = 9.0;
 /// checked against a source here).
 const DYNAMIC_LOAD_RATIO_MAX: f64 = 1.0 / 3.0;
 
+/// The integrator's step cap for the suspended vehicle \[s\]: DOPRI5's widest gap between
+/// the points where a step evaluates the floor is half the step (stages at 0.3 and 0.8 of
+/// it), 0.33 mm of travel at 1.3 m/s — a sixth of a crack's 2 mm width — so no step passes
+/// over a crack or a joint without sampling inside it, and the tolerance (rtol 1e-7)
+/// refines the step there. Chosen by measurement against `Floor::step_cap_s` (8 steps on
+/// the crack's 1 mm half-width, 96 µs, 3–4× slower): the suspended figures agree within
+/// 0.1 % (reduced: Wk RMS 1.1435 against 1.1438 m/s², dynamic load ratio 0.18279 against
+/// 0.18268; full: 0.56644 against 0.56635 m/s², 0.11397 against 0.11401). The rigid
+/// vehicle does not: its wheels leave the floor and land at every feature, and at 0.5 ms
+/// its full-form Wk RMS moved by 6.5 % and its dynamic load ratio by 26 %, so it keeps the
+/// floor's cap.
+const STEP_CAP_S: f64 = 0.0005;
+
 /// Measured length after the run-up \[m\].
 fn length_m(mode: Mode) -> f64 {
     match mode {
@@ -95,7 +108,7 @@ pub fn world(setup: &crate::SilSetup, mode: Mode) -> Result<super::World, SilErr
     let floor = factory_floor(setup)?;
     Ok(super::World {
         name: "factory-floor (DIN 18202 row 3, joints, cracks, a door threshold at full speed)",
-        step_cap_s: floor.step_cap_s(v),
+        step_cap_s: STEP_CAP_S,
         floor,
         mass_kg: setup.twin.unit.vehicle.mass_kg,
         script: drive_script(forward(v), T_START_S),
@@ -133,8 +146,13 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
         ("rigid", Suspension::Rigid),
     ] {
         let mut setup = base.clone();
-        // Resolve the shortest feature (the crack's 1 mm half-width) with 8 steps.
-        setup.sim.h_max_s = setup.sim.h_max_s.min(floor.step_cap_s(v));
+        // The rigid vehicle's wheels leave the floor and land again at the features: it
+        // runs at the floor's own cap (see STEP_CAP_S).
+        let cap = match susp {
+            Suspension::Rigid => floor.step_cap_s(v),
+            _ => STEP_CAP_S,
+        };
+        setup.sim.h_max_s = setup.sim.h_max_s.min(cap);
         let dt = setup.control.rates.tick_period_s;
         let mut az = Vec::with_capacity(((end - t0) / dt) as usize + 2);
         let mut min_contact = f64::INFINITY;
