@@ -33,7 +33,29 @@ fn serve_help() -> String {
             run => format!("{} ({run})", n.name()),
         })
         .collect();
-    SERVE_HELP.replace("{SCENARIOS}", &scenarios.join(", "))
+    // The line holding the list wrapped at 90 characters, as the text around it.
+    let mut out = Vec::new();
+    for line in SERVE_HELP.lines() {
+        if !line.contains("{SCENARIOS}") {
+            out.push(line.to_string());
+            continue;
+        }
+        let mut cur = String::new();
+        for word in line
+            .replace("{SCENARIOS}", &scenarios.join(", "))
+            .split(' ')
+        {
+            if !cur.is_empty() && cur.chars().count() + 1 + word.chars().count() > 90 {
+                out.push(std::mem::take(&mut cur));
+            }
+            if !cur.is_empty() {
+                cur.push(' ');
+            }
+            cur.push_str(word);
+        }
+        out.push(cur);
+    }
+    out.join("\n")
 }
 
 const SERVE_HELP: &str = "\

@@ -170,6 +170,27 @@ fn sil_factory_floor_json_judges_comfort_and_wheel_load_with_their_sources() {
 }
 
 #[test]
+fn every_help_that_lists_the_scenarios_lists_every_one() {
+    for args in [
+        &["sil", "--help"][..],
+        &["hil", "serve", "--help"],
+        &["sweep", "--help"],
+    ] {
+        let r = sdu(args);
+        r.expect_code(0);
+        // The help may wrap a name's hyphen onto the next line: compare without line breaks.
+        let text = r.stdout.replace('\n', " ");
+        for n in sdu_sil::ScenarioName::ALL {
+            assert!(
+                text.contains(n.name()),
+                "{args:?} does not list {}",
+                n.name()
+            );
+        }
+    }
+}
+
+#[test]
 fn sil_text_shows_the_criteria_table_and_the_totals() {
     let t = TempDir::new("sil-text");
     let r = sdu(&["sil", "--scenario", "twist", "--out", &t.arg("")]);
