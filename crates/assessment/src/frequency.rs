@@ -27,7 +27,8 @@ pub struct ConceptResponse {
 }
 
 /// The floor of the comfort and road-holding table: ISO 8608 class B, the class of the SIL's
-/// `iso-floor` scenario (the factory floor the report judges the vehicle on).
+/// `iso-floor` scenario (a road standard's floor, its band ending at 2.83 cycles/m; the
+/// factory floors of DIN 18202 are the `factory-floor` scenario's).
 pub const FLOOR_CLASS: RoughnessClass = RoughnessClass::B;
 
 /// The band of the figure \[Hz\] (the 0.5–50 Hz: the body and wheel modes and the
