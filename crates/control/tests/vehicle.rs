@@ -179,6 +179,59 @@ fn nan_command_ramps_to_zero_then_brakes() {
 }
 
 #[test]
+fn a_start_while_the_e_stop_is_pressed_sets_no_run_request() {
+    let mut h = Harness::thesis();
+    h.start();
+    assert!(h.ctl.status().run);
+    h.inputs.start = false;
+    h.inputs.estop = true;
+    h.tick(None);
+    assert!(!h.ctl.status().run, "the e-stop clears the run request");
+    // A start edge while the chain is open: refused on that very tick.
+    h.inputs.start = true;
+    h.tick(None);
+    assert!(
+        !h.ctl.status().run,
+        "no run request under an immediate stop"
+    );
+}
+
+#[test]
+fn vehicle_parameters_out_of_their_declaration_are_refused_by_the_controller() {
+    use sdu_control::vehicle::{VehicleController, VehicleParams};
+    let d = VehicleParams::THESIS;
+    let no_accel = VehicleParams {
+        limits: sdu_control::drive::TwistLimits {
+            accel_m_s2: 0.0,
+            ..d.limits
+        },
+        ..d
+    };
+    assert!(matches!(
+        VehicleController::new(no_accel),
+        Err(sdu_control::ConfigError::OutOfRange {
+            rule: sdu_control::Rule::LimitsAccel,
+            ..
+        })
+    ));
+    let nan_track = VehicleParams {
+        geometry: sdu_control::drive::MecanumGeometry {
+            track_m: f64::NAN,
+            ..d.geometry
+        },
+        ..d
+    };
+    let e = VehicleController::new(nan_track).expect_err("refused");
+    assert!(e.to_string().contains("track_m"), "{e}");
+    let mut other_rates = d;
+    other_rates.units[2].rates.levelling_divider = 50;
+    assert!(
+        VehicleController::new(other_rates).is_err(),
+        "one rate for all units"
+    );
+}
+
+#[test]
 fn e_stop_needs_an_explicit_reset_then_a_start() {
     let mut h = Harness::thesis();
     h.start();
