@@ -69,6 +69,23 @@ struct Parts {
     totals: sdu_sil::campaign::Totals,
 }
 
+impl Parts {
+    /// The engineering report of these parts.
+    fn report(&self, cfg: &sdu_config::Config, invocation: &Invocation) -> sdu_report::Report {
+        let text = |f: &Failure| format!("{:#}", f.error);
+        sdu_assessment::build(&Inputs {
+            invocation,
+            config: cfg,
+            setup: &self.setup,
+            compared: self.compared.as_ref().map_err(text),
+            design: self.design.as_ref().map(Vec::as_slice).map_err(text),
+            frequency: self.frequency.as_ref().map_err(String::clone),
+            ran: &self.ran,
+            totals: &self.totals,
+        })
+    }
+}
+
 /// Compute every part of the report for `cfg`; `bar` shows the progress (its stages named
 /// after `who` when two units are computed).
 fn compute(
@@ -186,12 +203,10 @@ pub fn run(g: &GlobalOpts, a: &ReportArgs) -> Result<(), Failure> {
     };
     bar.clear();
     let Parts {
-        setup,
-        compared,
         design,
         frequency,
         ran,
-        totals,
+        ..
     } = &parts;
 
     let path = a.out.join("report.html");
@@ -205,16 +220,7 @@ pub fn run(g: &GlobalOpts, a: &ReportArgs) -> Result<(), Failure> {
         report_path: path.clone(),
     };
     let text = |f: &Failure| format!("{:#}", f.error);
-    let mut report = sdu_assessment::build(&Inputs {
-        invocation: &invocation,
-        config: &cfg,
-        setup,
-        compared: compared.as_ref().map_err(text),
-        design: design.as_ref().map(Vec::as_slice).map_err(text),
-        frequency: frequency.as_ref().map_err(String::clone),
-        ran,
-        totals,
-    });
+    let mut report = parts.report(&cfg, &invocation);
     if let Some((name, c, p)) = &candidate {
         let (base_design_err, cand_design_err) = (
             design.as_ref().err().map(text),
@@ -248,19 +254,13 @@ pub fn run(g: &GlobalOpts, a: &ReportArgs) -> Result<(), Failure> {
         // The candidate's own report beside it, every section of it.
         let dir = a.out.join("candidate");
         ensure_dir(&dir).map_err(Failure::run)?;
-        let candidate_report = sdu_assessment::build(&Inputs {
-            invocation: &Invocation {
+        let candidate_report = p.report(
+            c,
+            &Invocation {
                 report_path: dir.join("report.html"),
                 ..invocation.clone()
             },
-            config: c,
-            setup: &p.setup,
-            compared: p.compared.as_ref().map_err(text),
-            design: p.design.as_ref().map(Vec::as_slice).map_err(text),
-            frequency: p.frequency.as_ref().map_err(String::clone),
-            ran: &p.ran,
-            totals: &p.totals,
-        });
+        );
         sdu_report::write_html(&candidate_report, &dir.join("report.html"))
             .map_err(Failure::run)?;
     }

@@ -375,6 +375,23 @@ fn the_law_sees_the_wheel_relative_displacement_through_the_motion_ratio() {
     assert_eq!(request_at(-2.5 * t), Coefficient(high));
 }
 
+/// 1 s at rest (the accelerometer at +1 g), then the body accelerating upwards at 1 m/s² for
+/// 50 ms (ż_s ≈ +0.05 m/s) while the pot ramps from 5 V at `pot_rate_v_per_s` (10 V/s is
+/// 0.05 m/s of compression).
+fn rise_while_the_pot_ramps(u: &mut UnitController, pot_rate_v_per_s: f64) {
+    let a = AccelParams::THESIS;
+    let mut i = UnitInputs::at_rest(5.0);
+    i.accel_v = Some(a.zero_v + 9.81 * a.sensitivity_v_per_m_s2);
+    for _ in 0..1000 {
+        u.step(&i, &UnitDemand::IDLE, DT);
+    }
+    i.accel_v = Some(a.zero_v + (9.81 + 1.0) * a.sensitivity_v_per_m_s2);
+    for k in 0..50 {
+        i.pot_v = 5.0 + pot_rate_v_per_s * DT * k as f64;
+        u.step(&i, &UnitDemand::IDLE, DT);
+    }
+}
+
 #[test]
 fn on_off_skyhook_is_firm_when_the_body_rises_and_the_strut_extends_and_soft_when_it_compresses() {
     // Eq. 3.8: B_max when ż_s·(ż_s − ż_u) ≥ 0. The body rising (ż_s > 0) while the strut
@@ -383,18 +400,7 @@ fn on_off_skyhook_is_firm_when_the_body_rises_and_the_strut_extends_and_soft_whe
     let law = OnOffSkyhook::THESIS;
     let request_with = |pot_rate_v_per_s: f64| {
         let mut u = unit(DampingLaw::OnOffSkyhook(law), true);
-        let a = AccelParams::THESIS;
-        let mut i = UnitInputs::at_rest(5.0);
-        i.accel_v = Some(a.zero_v + 9.81 * a.sensitivity_v_per_m_s2);
-        for _ in 0..1000 {
-            u.step(&i, &UnitDemand::IDLE, DT);
-        }
-        // 1 m/s² upwards for 50 ms: ż_s ≈ +0.05 m/s; the pot ramps meanwhile.
-        i.accel_v = Some(a.zero_v + (9.81 + 1.0) * a.sensitivity_v_per_m_s2);
-        for k in 0..50 {
-            i.pot_v = 5.0 + pot_rate_v_per_s * DT * k as f64;
-            u.step(&i, &UnitDemand::IDLE, DT);
-        }
+        rise_while_the_pot_ramps(&mut u, pot_rate_v_per_s);
         let s = u.status();
         assert!(s.body.expect("fitted").velocity_m_s > 0.0, "the body rises");
         s.request
@@ -428,17 +434,7 @@ fn continuous_skyhook_sees_the_wheel_relative_velocity_through_the_motion_ratio(
             ..UnitParams::THESIS
         })
         .expect("valid");
-        let a = AccelParams::THESIS;
-        let mut i = UnitInputs::at_rest(5.0);
-        i.accel_v = Some(a.zero_v + 9.81 * a.sensitivity_v_per_m_s2);
-        for _ in 0..1000 {
-            u.step(&i, &UnitDemand::IDLE, DT);
-        }
-        i.accel_v = Some(a.zero_v + (9.81 + 1.0) * a.sensitivity_v_per_m_s2);
-        for k in 0..50 {
-            i.pot_v = 5.0 - 10.0 * DT * k as f64; // extending at 0.05 m/s
-            u.step(&i, &UnitDemand::IDLE, DT);
-        }
+        rise_while_the_pot_ramps(&mut u, -10.0); // extending at 0.05 m/s
         match u.status().request {
             sdu_control::damping::DampingRequest::Coefficient(c) => c,
             r => panic!("{r:?}"),

@@ -443,23 +443,6 @@ impl<const N: usize> EmbeddedPair<N> for Stepper<N> {
         }
     }
 
-    // The 8th-order solution replaces `y`; the combined 5th/3rd-order error estimate;
-    // twelve RHS evaluations (`f(t, y)` and eleven stages; no FSAL reuse, no dense output).
-    fn step_fixed<S: OdeSystem<N>>(
-        &mut self,
-        sys: &mut S,
-        t: f64,
-        y: &mut [f64; N],
-        h: f64,
-        tol: Tolerances,
-    ) -> f64 {
-        self.y = *y;
-        sys.rhs(t, &self.y, &mut self.k[0]);
-        self.stages(sys, t, h);
-        *y = self.y_new;
-        self.error_norm(h, tol)
-    }
-
     // Step-size controller (Hairer's DOP853 defaults: SAFE = 0.9, FAC1 = 0.333, FAC2 = 6,
     // BETA = 0, i.e. a plain I-controller with exponent 1/8).
     const SAFETY: f64 = 0.9;

@@ -171,23 +171,6 @@ impl<const N: usize> EmbeddedPair<N> for Stepper<N> {
         }
     }
 
-    // The 5th-order solution replaces `y`; the weighted RMS norm of the embedded error
-    // estimate; seven RHS evaluations (no FSAL reuse).
-    fn step_fixed<S: OdeSystem<N>>(
-        &mut self,
-        sys: &mut S,
-        t: f64,
-        y: &mut [f64; N],
-        h: f64,
-        tol: Tolerances,
-    ) -> f64 {
-        self.y = *y;
-        sys.rhs(t, &self.y, &mut self.k[0]);
-        self.stages(sys, t, h, t + h);
-        *y = self.y_new;
-        self.error_norm(tol)
-    }
-
     // Step-size controller (Hairer's DOPRI5 defaults).
     const SAFETY: f64 = 0.9;
     const FAC_MIN: f64 = 0.2;

@@ -45,7 +45,8 @@ pub(crate) trait EmbeddedPair<const N: usize> {
 
     /// One step of size `h` from `(t, y)` without error control, `y` replaced by the
     /// method's solution; the error norm of the step (see
-    /// [`Integrator::step_fixed`](crate::Integrator::step_fixed)).
+    /// [`Integrator::step_fixed`](crate::Integrator::step_fixed)): `f(t, y)` and the
+    /// stages, `1 + STEP_EVALS` RHS evaluations, no FSAL reuse, no dense output.
     fn step_fixed<S: OdeSystem<N>>(
         &mut self,
         sys: &mut S,
@@ -53,7 +54,12 @@ pub(crate) trait EmbeddedPair<const N: usize> {
         y: &mut [f64; N],
         h: f64,
         tol: Tolerances,
-    ) -> f64;
+    ) -> f64 {
+        self.start(sys, t, y);
+        let (err, _) = self.step(sys, t, h, t + h, tol);
+        *y = *self.y_new();
+        err
+    }
 
     /// `(y, stage 1, stage-state scratch, stage 2 scratch)` for the initial step selection.
     fn hinit_parts(&mut self) -> (&[f64; N], &[f64; N], &mut [f64; N], &mut [f64; N]);
