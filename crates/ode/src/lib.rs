@@ -196,11 +196,13 @@ mod driver;
 mod integrator;
 mod math;
 mod rk4;
+mod solver;
 
 pub use dop853::Dop853;
 pub use dopri5::Dopri5;
-pub use integrator::{Integrator, Method, Solver, UnknownMethod};
+pub use integrator::Integrator;
 pub use rk4::Rk4;
+pub use solver::{Method, Solver, UnknownMethod};
 
 /// Maximum number of event functions a system may define.
 pub const MAX_EVENTS: usize = 8;
