@@ -201,5 +201,48 @@ mod tests {
         assert_eq!(p.update(200, 0.5, true, DT), 200, "after 1 s");
     }
 
+    #[test]
+    fn the_band_and_the_dwell_end_exactly_at_their_values() {
+        // Binary-exact values: a band of 1/64 m/s, a dwell of 0.5 s in ticks of 0.25 s.
+        let band = 0.015_625;
+        let mut p = pacer(band, 0.0);
+        assert_eq!(p.update(40, 1.0, true, 0.25), 40);
+        assert_eq!(p.held_steps(), Some(40));
+        assert_eq!(
+            p.update(80, band, true, 0.25),
+            80,
+            "at the band's edge: moving"
+        );
+        assert_eq!(p.held_steps(), Some(80));
+        assert_eq!(
+            p.update(120, -band * 0.5, true, 0.25),
+            80,
+            "inside: resting"
+        );
+        let mut p = pacer(0.0, 0.5);
+        assert_eq!(p.update(40, 1.0, true, 0.25), 40);
+        assert_eq!(
+            p.update(80, 1.0, true, 0.25),
+            40,
+            "0.25 s: within the dwell"
+        );
+        assert_eq!(
+            p.update(80, 1.0, true, 0.25),
+            80,
+            "0.5 s: the dwell is over"
+        );
+    }
+
+    #[test]
+    fn a_tick_of_no_finite_length_does_not_end_the_dwell() {
+        let mut p = pacer(0.0, 0.5);
+        assert_eq!(p.update(40, 1.0, true, 0.25), 40);
+        assert_eq!(p.update(80, 1.0, true, f64::INFINITY), 40);
+        assert_eq!(p.update(80, 1.0, true, f64::NAN), 40);
+        assert_eq!(p.update(80, 1.0, true, -1.0), 40);
+        assert_eq!(p.update(80, 1.0, true, 0.25), 40, "0.25 s of real ticks");
+        assert_eq!(p.update(80, 1.0, true, 0.25), 80, "0.5 s of real ticks");
+    }
+
     extern crate std;
 }
