@@ -604,6 +604,45 @@ mod tests {
     }
 
     #[test]
+    fn the_measurement_window_is_clamped_to_one_to_eight_periods() {
+        let w = |n: usize| {
+            WheelSpeedController::new(WheelDriveParams::THESIS)
+                .with_measurement_window(n)
+                .window
+        };
+        assert_eq!(w(0), 1);
+        assert_eq!(w(1), 1);
+        assert_eq!(w(5), 5);
+        assert_eq!(w(HISTORY - 1), HISTORY - 1);
+        assert_eq!(w(HISTORY), HISTORY - 1);
+        assert_eq!(w(usize::MAX), HISTORY - 1);
+    }
+
+    #[test]
+    fn holding_keeps_the_direction_pin_of_the_last_drive_and_the_mounting_inverts_it() {
+        for reverse_mounting in [false, true] {
+            let p = WheelDriveParams {
+                reverse_mounting,
+                ..WheelDriveParams::THESIS
+            };
+            let mut w = WheelSpeedController::new(p);
+            // Held from the start: forward, as mounted.
+            assert_eq!(
+                w.update(0.0, 0.0, DriveMode::Hold, 0.01).motor_reverse,
+                reverse_mounting
+            );
+            // After driving backwards from rest, holding keeps the reverse pin.
+            w.update(-5.0, 0.0, DriveMode::Run, 0.01);
+            let held = w.update(0.0, 0.0, DriveMode::Hold, 0.01);
+            assert_eq!(
+                held.motor_reverse, !reverse_mounting,
+                "mounted reversed: {reverse_mounting}"
+            );
+            assert!(held.throttle_v == 0.0 && held.brake_low && held.e_lock);
+        }
+    }
+
+    #[test]
     fn reverse_mounting_inverts_the_pin() {
         let p = WheelDriveParams {
             reverse_mounting: true,
