@@ -443,22 +443,7 @@ impl PeriodicTable {
         let h = self.dx_m;
         let (z0, m0) = self.nodes[j];
         let (z1, m1) = self.nodes[if j + 1 == n { 0 } else { j + 1 }];
-        let (t2, t3) = (t * t, t * t * t);
-        let z = (2.0 * t3 - 3.0 * t2 + 1.0) * z0
-            + (t3 - 2.0 * t2 + t) * h * m0
-            + (-2.0 * t3 + 3.0 * t2) * z1
-            + (t3 - t2) * h * m1;
-        let dz = ((6.0 * t2 - 6.0 * t) * z0
-            + (3.0 * t2 - 4.0 * t + 1.0) * h * m0
-            + (-6.0 * t2 + 6.0 * t) * z1
-            + (3.0 * t2 - 2.0 * t) * h * m1)
-            / h;
-        let d2z = ((12.0 * t - 6.0) * z0
-            + (6.0 * t - 4.0) * h * m0
-            + (-12.0 * t + 6.0) * z1
-            + (6.0 * t - 2.0) * h * m1)
-            / (h * h);
-        (z, dz, d2z)
+        crate::iso8608::hermite(t, h, (z0, m0), (z1, m1))
     }
 }
 

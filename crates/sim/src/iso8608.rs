@@ -388,22 +388,7 @@ impl HermiteTable {
         let h = self.dx_m;
         let (z0, m0) = self.nodes[j];
         let (z1, m1) = self.nodes[j + 1];
-        let (t2, t3) = (t * t, t * t * t);
-        let z = (2.0 * t3 - 3.0 * t2 + 1.0) * z0
-            + (t3 - 2.0 * t2 + t) * h * m0
-            + (-2.0 * t3 + 3.0 * t2) * z1
-            + (t3 - t2) * h * m1;
-        let dz = ((6.0 * t2 - 6.0 * t) * z0
-            + (3.0 * t2 - 4.0 * t + 1.0) * h * m0
-            + (-6.0 * t2 + 6.0 * t) * z1
-            + (3.0 * t2 - 2.0 * t) * h * m1)
-            / h;
-        let d2z = ((12.0 * t - 6.0) * z0
-            + (6.0 * t - 4.0) * h * m0
-            + (-12.0 * t + 6.0) * z1
-            + (6.0 * t - 2.0) * h * m1)
-            / (h * h);
-        Some((z, dz, d2z))
+        Some(hermite(t, h, (z0, m0), (z1, m1)))
     }
 }
 
@@ -801,6 +786,34 @@ impl Fft {
             size *= 2;
         }
     }
+}
+
+/// The cubic Hermite interpolant between two nodes `(height, slope)` a step `h` apart, at
+/// the fraction `t` of the step: height, slope and curvature (the tabulated floors of this
+/// module and of `factory_floor` read their tables through it).
+#[inline]
+pub(crate) fn hermite(
+    t: f64,
+    h: f64,
+    (z0, m0): (f64, f64),
+    (z1, m1): (f64, f64),
+) -> (f64, f64, f64) {
+    let (t2, t3) = (t * t, t * t * t);
+    let z = (2.0 * t3 - 3.0 * t2 + 1.0) * z0
+        + (t3 - 2.0 * t2 + t) * h * m0
+        + (-2.0 * t3 + 3.0 * t2) * z1
+        + (t3 - t2) * h * m1;
+    let dz = ((6.0 * t2 - 6.0 * t) * z0
+        + (3.0 * t2 - 4.0 * t + 1.0) * h * m0
+        + (-6.0 * t2 + 6.0 * t) * z1
+        + (3.0 * t2 - 2.0 * t) * h * m1)
+        / h;
+    let d2z = ((12.0 * t - 6.0) * z0
+        + (6.0 * t - 4.0) * h * m0
+        + (-12.0 * t + 6.0) * z1
+        + (6.0 * t - 2.0) * h * m1)
+        / (h * h);
+    (z, dz, d2z)
 }
 
 #[cfg(test)]
