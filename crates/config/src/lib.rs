@@ -536,6 +536,10 @@ impl Config {
         let limits = &self.params.control.limits;
         d.vehicle.yaw_rate_rad_s = limits.max_yaw_rate_rad_s;
         d.vehicle.yaw_accel_rad_s2 = limits.yaw_accel_rad_s2;
+        // The pot's end stops are judged against the controller's plausibility window.
+        let pot = &self.params.control.pot;
+        d.divider.controller_open_below_v = pot.open_below_v;
+        d.divider.controller_short_above_v = pot.short_above_v;
         d
     }
 

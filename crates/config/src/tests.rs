@@ -1016,6 +1016,18 @@ fn the_declared_design_inputs_are_the_embedded_configurations() {
     assert_eq!(default().design_inputs(), d);
 }
 
+/// The design checks judge the pot against the controller's own plausibility window.
+#[test]
+fn the_design_inputs_carry_the_controllers_pot_window() {
+    let d = with(&[
+        "control.pot.open_below_v=0.4",
+        "control.pot.short_above_v=9.5",
+    ])
+    .design_inputs();
+    assert_eq!(d.divider.controller_open_below_v, 0.4);
+    assert_eq!(d.divider.controller_short_above_v, 9.5);
+}
+
 /// The SIL's and the runtime's tests build their setup from the declarations
 /// (`SilSetup::thesis`): what the embedded configuration gives.
 #[test]

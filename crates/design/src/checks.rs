@@ -152,6 +152,14 @@ pub const CHECKS: &[(&str, CheckFn)] = &[
     ("stepper.holding_torque", stepper_holding_torque),
     ("stepper.pull_out_at_max_rate", stepper_pull_out_at_max_rate),
     ("pot.plc_range_worst_case", pot_plc_range_worst_case),
+    (
+        "pot.short_threshold_worst_case",
+        pot_short_threshold_worst_case,
+    ),
+    (
+        "pot.open_threshold_worst_case",
+        pot_open_threshold_worst_case,
+    ),
     ("pot.dissipation", pot_dissipation),
     ("drive.slip", drive_slip),
 ];
@@ -870,6 +878,56 @@ fn pot_plc_range_worst_case(d: &Demands) -> Option<Check> {
             "R_1 sized for the worst case (design.divider.size_for_worst_case)"
         } else {
             "the nominal design sits exactly at the top of the range"
+        }),
+    )
+}
+
+/// The pot at its end stop must not read as a short: above `control.pot.short_above_v`
+/// for the debounce window the controller faults the unit (SPEC §4.5).
+fn pot_short_threshold_worst_case(d: &Demands) -> Option<Check> {
+    Some(
+        Check::new(
+            "pot.short_threshold_worst_case",
+            "controller short threshold ≥ pot full-stroke voltage (supply, resistor, pot tolerances)",
+            d.dv.v_out_max_v,
+            d.inp.divider.controller_short_above_v,
+            "V",
+            3,
+            "SPEC §4.5 (control.pot.short_above_v), eq. 7.3",
+        )
+        .set_by(SourceKind::Specification)
+        .on(
+            "the pot at full stroke (the compression end stop)",
+            DemandBasis::Static,
+            CapacityBasis::Limit,
+        ),
+    )
+}
+
+/// The pot at full extension must not read as a broken wire: below
+/// `control.pot.open_below_v` the controller faults the unit (SPEC §4.5). The demand is the
+/// threshold, the capacity the lowest reading the divider can give there.
+fn pot_open_threshold_worst_case(d: &Demands) -> Option<Check> {
+    Some(
+        Check::new(
+            "pot.open_threshold_worst_case",
+            "pot zero-stroke voltage (supply, resistor, pot tolerances) ≥ controller open threshold",
+            d.inp.divider.controller_open_below_v,
+            d.dv.v_zero_min_v,
+            "V",
+            3,
+            "SPEC §4.5 (control.pot.open_below_v), eq. 7.3",
+        )
+        .set_by(SourceKind::Specification)
+        .on(
+            "the pot at zero stroke (the rebound end stop)",
+            DemandBasis::Static,
+            CapacityBasis::Limit,
+        )
+        .with_note(if d.inp.divider.live_zero {
+            "R_2 below the pot lifts the zero (design.divider.live_zero)"
+        } else {
+            "the pot's foot at 0 V: a fully extended strut reads as a broken wire"
         }),
     )
 }

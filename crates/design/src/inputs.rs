@@ -367,6 +367,34 @@ pub struct DividerInputs {
         source = "thesis unit: eq. 7.4 (nominal); true: the worst case of the tolerances above"
     )]
     pub size_for_worst_case: bool,
+    /// A resistor R_2 below the pot, sized with R_1 for the worst case
+    /// (`size_for_worst_case` must be on), so that the pot at zero stroke reads above the
+    /// controller's open threshold (`control.pot.open_below_v`): a live zero, as the 4 mA
+    /// of a 4–20 mA loop, so that a broken wire and a fully extended strut read apart
+    /// (false: the pot's foot at 0 V, the thesis unit).
+    #[param(
+        default = false,
+        source = "thesis unit: false (eq. 7.3, the pot's foot at 0 V); true: SPEC §4.5's open threshold at full extension"
+    )]
+    pub live_zero: bool,
+    /// How far inside the controller's plausibility window (`control.pot.open_below_v` …
+    /// `short_above_v`) the worst case is sized (with `size_for_worst_case`): the pot's
+    /// noise must not trip the debounced open or short fault at an end stop.
+    #[param(
+        default = 0.05,
+        unit = "V",
+        range = "[0, 5]",
+        source = "assumed: 25 σ of the pot's 2 mV noise (sil.pot.noise_v) and 20 LSB of a 12-bit 0-10 V input"
+    )]
+    pub window_margin_v: f64,
+    /// `control.pot.open_below_v`: the controller's open (wire-break) threshold \[V\].
+    #[param(skip, default = 0.25)]
+    // control.pot.open_below_v (Config::design_inputs copies it; sdu-config checks)
+    pub controller_open_below_v: f64,
+    /// `control.pot.short_above_v`: the controller's short threshold \[V\].
+    #[param(skip, default = 9.75)]
+    // control.pot.short_above_v (Config::design_inputs copies it; sdu-config checks)
+    pub controller_short_above_v: f64,
 }
 
 /// Orifice sizing targets.

@@ -4,7 +4,9 @@
 //! gearbox rating check can be made. The thesis unit's verdicts are checked alongside, so a
 //! test fails if a key's default stops being the thesis unit.
 
-use sdu_design::divider::{divider, e96_at_least, r1_for_worst_case};
+use sdu_design::divider::{
+    divider, e96_at_least, r1_for_worst_case, r1_for_worst_case_with, r2_for_worst_case,
+};
 use sdu_design::{Calc, DesignData, DesignInputs, External, Method, Status, run};
 use sdu_model::UnitParams;
 
@@ -19,6 +21,7 @@ fn improved() -> DesignInputs {
     let mut d = DesignInputs::THESIS;
     d.vehicle.diagonal_at_wheel_speed_limit = true;
     d.divider.size_for_worst_case = true;
+    d.divider.live_zero = true;
     d.with_unit(&u)
 }
 
@@ -36,9 +39,8 @@ fn checks(inp: &DesignInputs) -> sdu_design::report::Report {
 
 #[test]
 fn the_worst_case_divider_keeps_the_pot_inside_the_plc_range() {
-    // Hand: R1 = Rs·(1 + 15 %)·(24 V·(1 + 5 %)/10 V − 1)/(1 − 1 %) = 1150·1.52/0.99
-    // = 1765.66 Ω → E96 1.78 kΩ; worst case high 25.2·1150/(1780·0.99 + 1150) = 9.951 V;
-    // nominal 24·1000/2780 = 8.633 V. The thesis's 1.4 kΩ: 25.2·1150/(1386 + 1150) = 11.427 V.
+    // Hand, the bound the PLC's 10 V alone: R1 = Rs·(1 + 15 %)·(24 V·(1 + 5 %)/10 V − 1)/(1 − 1 %)
+    // = 1150·1.52/0.99 = 1765.66 Ω → E96 1.78 kΩ.
     let r1 = r1_for_worst_case(24.0, 10.0, 1000.0, 0.05, 0.01, 0.15);
     assert!(close(r1, 1150.0 * 1.52 / 0.99, 1e-12), "{r1}");
     assert_eq!(e96_at_least(r1), 1780.0);
@@ -49,24 +51,120 @@ fn the_worst_case_divider_keeps_the_pot_inside_the_plc_range() {
         "past 9.76 kΩ: the next decade"
     );
     assert_eq!(e96_at_least(1766.0), 1780.0);
-    let x = divider(&improved()).expect("divider");
-    assert_eq!(x.r1_ohm, 1780.0);
+    // The controller's short threshold 9.75 V less the 0.05 V margin is lower than the
+    // PLC's 10 V, so it governs: R1 = 1150·(25.2/9.7 − 1)/0.99 = 1856.2 Ω → E96 1.87 kΩ;
+    // worst case high 25.2·1150/(1870·0.99 + 1150) = 9.6565 V; nominal 24·1000/2870 V.
+    let mut no_zero = improved();
+    no_zero.divider.live_zero = false;
+    let x = divider(&no_zero).expect("divider");
+    assert_eq!(x.r1_ohm, 1870.0);
+    assert_eq!(x.r2_ohm, 0.0);
     assert!(
-        close(x.v_out_max_v, 28980.0 / 2912.2, 1e-12),
+        close(x.v_out_max_v, 28980.0 / (1870.0 * 0.99 + 1150.0), 1e-12),
         "{}",
         x.v_out_max_v
     );
-    assert!(close(x.v_out_v, 24000.0 / 2780.0, 1e-12), "{}", x.v_out_v);
+    assert!(x.v_out_max_v <= 9.7);
+    assert!(close(x.v_out_v, 24000.0 / 2870.0, 1e-12), "{}", x.v_out_v);
     let thesis = divider(&DesignInputs::THESIS).expect("divider");
     assert!(close(thesis.r1_ohm, 1400.0, 1e-12));
     assert!(close(thesis.v_out_max_v, 28980.0 / 2536.0, 1e-12));
+    assert_eq!(thesis.v_zero_min_v, 0.0);
 
-    let c = checks(&improved());
-    let pot = c.check("pot.plc_range_worst_case").expect("check");
-    assert_eq!(pot.status, Status::Pass);
+    let c = checks(&no_zero);
+    for key in ["pot.plc_range_worst_case", "pot.short_threshold_worst_case"] {
+        assert_eq!(c.check(key).expect("check").status, Status::Pass, "{key}");
+    }
+    // Without the live zero the fully extended strut still reads as a broken wire.
+    let open = c.check("pot.open_threshold_worst_case").expect("check");
+    assert_eq!(open.status, Status::Fail);
+    // The thesis unit's 10 V nominal full stroke is above the short threshold already.
     let c = checks(&DesignInputs::THESIS);
-    let pot = c.check("pot.plc_range_worst_case").expect("check");
-    assert_eq!(pot.status, Status::Fail);
+    for key in [
+        "pot.plc_range_worst_case",
+        "pot.short_threshold_worst_case",
+        "pot.open_threshold_worst_case",
+    ] {
+        assert_eq!(c.check(key).expect("check").status, Status::Fail, "{key}");
+    }
+}
+
+#[test]
+fn the_live_zero_keeps_both_end_stops_inside_the_controllers_window() {
+    // Hand: V_max = 9.75 − 0.05, V_min = 0.25 + 0.05; k = (25.2/9.7 − 1)/0.99 = 1.614083;
+    // R2 = 0.3·1150·(1 + 1.01·k)/(0.99·(22.8 − 0.3) − 0.3·k·1.01²) = 41.66 Ω → E96 42.2 Ω;
+    // R1 = (25.2/9.7 − 1)·(1150 + 42.2·1.01)/0.99 = 1925.0 Ω → E96 1.96 kΩ.
+    let k = (25.2 / 9.7 - 1.0) / 0.99;
+    let r2_hand = 0.3 * 1150.0 * (1.0 + 1.01 * k) / (0.99 * 22.5 - 0.3 * k * 1.01 * 1.01);
+    let r2 = r2_for_worst_case(24.0, 9.7, 0.3, 1000.0, 0.05, 0.01, 0.15);
+    assert!(close(r2, r2_hand, 1e-12), "{r2} against {r2_hand}");
+    assert!(close(r2, 41.66, 1e-3), "{r2}");
+    let r1 = r1_for_worst_case_with(24.0, 9.7, 1000.0, 42.2, 0.05, 0.01, 0.15);
+    assert!(close(
+        r1,
+        (25.2 / 9.7 - 1.0) * (1150.0 + 42.2 * 1.01) / 0.99,
+        1e-12
+    ));
+    assert_eq!(
+        r1_for_worst_case_with(24.0, 9.7, 1000.0, 0.0, 0.05, 0.01, 0.15),
+        r1_for_worst_case(24.0, 9.7, 1000.0, 0.05, 0.01, 0.15)
+    );
+
+    let inp = improved();
+    let x = divider(&inp).expect("divider");
+    assert_eq!((x.r1_ohm, x.r2_ohm), (1960.0, 42.2));
+    // The two worst cases, each from the divider equation by hand.
+    let zero_min = 22.8 * 42.2 * 0.99 / (1960.0 * 1.01 + 1150.0 + 42.2 * 0.99);
+    let full_max = 25.2 * (1150.0 + 42.2 * 1.01) / (1960.0 * 0.99 + 1150.0 + 42.2 * 1.01);
+    assert!(close(x.v_zero_min_v, zero_min, 1e-12), "{}", x.v_zero_min_v);
+    assert!(close(x.v_out_max_v, full_max, 1e-12), "{}", x.v_out_max_v);
+    assert!(x.v_zero_min_v >= 0.3 && x.v_out_max_v <= 9.7);
+    assert!(close(x.v_zero_v, 24.0 * 42.2 / 3002.2, 1e-12));
+    assert!(close(x.v_out_v, 24.0 * 1042.2 / 3002.2, 1e-12));
+    assert!(close(
+        x.stroke_per_volt_m_per_v(0.05),
+        0.05 / (24.0 * 1000.0 / 3002.2),
+        1e-12
+    ));
+    let c = checks(&inp);
+    for key in [
+        "pot.plc_range_worst_case",
+        "pot.short_threshold_worst_case",
+        "pot.open_threshold_worst_case",
+    ] {
+        assert_eq!(c.check(key).expect("check").status, Status::Pass, "{key}");
+    }
+    // The checks follow the controller's window: a short threshold below the worst case fails.
+    let mut tight = inp;
+    tight.divider.controller_short_above_v = 9.5;
+    let c = checks(&tight);
+    // (sized again for 9.45 V, so it still passes) ...
+    assert_eq!(
+        c.check("pot.short_threshold_worst_case")
+            .expect("check")
+            .status,
+        Status::Pass
+    );
+    // ... while the same resistors against a lower threshold do not.
+    let mut fixed = DesignInputs::THESIS.with_unit(&UnitParams::THESIS);
+    fixed.divider.controller_short_above_v = 9.0;
+    let c = checks(&fixed);
+    let k = c.check("pot.short_threshold_worst_case").expect("check");
+    assert_eq!((k.capacity, k.status), (9.0, Status::Fail));
+}
+
+#[test]
+fn a_divider_that_cannot_be_built_is_refused_with_the_key() {
+    // The live zero needs the worst-case sizing.
+    let mut inp = DesignInputs::THESIS.with_unit(&UnitParams::THESIS);
+    inp.divider.live_zero = true;
+    let e = divider(&inp).expect_err("refused").to_string();
+    assert!(e.contains("design.divider.live_zero"), "{e}");
+    // A margin that closes the window.
+    let mut inp = improved();
+    inp.divider.window_margin_v = 4.8;
+    let e = divider(&inp).expect_err("refused").to_string();
+    assert!(e.contains("design.divider.window_margin_v"), "{e}");
 }
 
 #[test]

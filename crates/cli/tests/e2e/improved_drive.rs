@@ -28,7 +28,11 @@ fn criteria(j: &Value) -> Vec<(String, bool)> {
 }
 
 fn sil(scenario: &str, overlay: bool) -> Value {
-    let t = TempDir::new(&format!("improved-{scenario}-{overlay}"));
+    sil_with(scenario, overlay, &[])
+}
+
+fn sil_with(scenario: &str, overlay: bool, set: &[&str]) -> Value {
+    let t = TempDir::new(&format!("improved-{scenario}-{overlay}-{}", set.len()));
     let out = t.arg("");
     let mut args = vec![
         "sil",
@@ -42,7 +46,41 @@ fn sil(scenario: &str, overlay: bool) -> Value {
     if overlay {
         args.extend(["--config", OVERLAY]);
     }
+    for kv in set {
+        args.extend(["--set", kv]);
+    }
     sdu(&args).json()
+}
+
+/// The vehicle travels what was commanded sideways: with the thesis's 5 % brake threshold
+/// the non-overshooting speed loop over-brakes on the decel ramp (brake LOW is a fixed
+/// 114 % of the limited throttle) and falls short of the 99 % bound; with 0.3 it does not.
+#[test]
+fn with_the_overlays_brake_threshold_the_vehicle_travels_the_commanded_distance() {
+    let travel = |j: &Value| {
+        j["scenarios"][0]["metrics"]["oleo_lateral_travel_m"]
+            .as_f64()
+            .expect("travel")
+    };
+    let with = sil("lateral-drift", true);
+    assert_eq!(
+        with["scenarios"][0]["pass"], true,
+        "{}",
+        with["scenarios"][0]["criteria"]
+    );
+    // Commanded: 4 m at 1.3 m/s with 0.65 m/s² ramps on a 1 ms tick, 4.004 m.
+    assert!((travel(&with) - 4.004).abs() < 0.02, "{}", travel(&with));
+    let thesis_threshold = sil_with(
+        "lateral-drift",
+        true,
+        &["control.wheel.brake_threshold=0.05"],
+    );
+    assert_eq!(thesis_threshold["scenarios"][0]["pass"], false);
+    assert!(
+        travel(&thesis_threshold) < 0.99 * 4.0,
+        "{}",
+        travel(&thesis_threshold)
+    );
 }
 
 #[test]
@@ -134,6 +172,8 @@ fn with_the_overlay_the_gearbox_and_pot_rating_checks_pass() {
         "gearbox.motor_peak_torque",
         "gearbox.thermal_power",
         "pot.plc_range_worst_case",
+        "pot.short_threshold_worst_case",
+        "pot.open_threshold_worst_case",
     ] {
         assert_eq!(of(&with, key), "PASS", "{key} with the overlay");
         assert_ne!(of(&thesis, key), "PASS", "{key} on the thesis unit");
