@@ -309,6 +309,13 @@ fn the_factory_floor_scenarios_floor_meets_its_din_18202_row() {
         .flatten()
         .collect();
     assert_eq!(tracks.len(), 2, "two factory-floor tracks");
+    // Both as the unit's wheels see them (their envelope, not a point follower's floor).
+    for t in &tracks {
+        assert_eq!(
+            t.wheel_envelope_radius_m(),
+            Some(common::setup().twin.unit.wheel.radius_m)
+        );
+    }
     // The row the summary names.
     let row = tracks[0].flatness().spec().row;
     assert_eq!(row, FlatnessRow::Row3);

@@ -919,7 +919,46 @@ pub struct FactoryFloor {
     crack_centres_m: Vec<f64>,
     crack: Option<CrackField>,
     thresholds: Vec<Threshold>,
+    /// The floor as a rigid wheel rolling on it sees it, near the discrete features
+    /// ([`FactoryFloor::with_wheel_envelope`]); `None`: a point follower.
+    envelope: Option<WheelEnvelope>,
 }
+
+/// The envelope of a rigid wheel of radius R over the floor near its discrete features,
+/// tabulated: the height of the wheel's lowest point when its centre is above x, `h_e(x) =
+/// max_|u|≤R [h(x + u) − (R − √(R² − u²))]` (the wheel touches the floor where that maximum
+/// is; Zegelaar's "effective road surface" of a rigid ring, the geometric filter of
+/// tyre-model texts), with its slope `h'(x + u*)` (the envelope theorem).
+#[derive(Clone, Debug)]
+struct WheelEnvelope {
+    radius_m: f64,
+    /// The stretch it was made for \[m\].
+    span_m: (f64, f64),
+    regions: Vec<EnvelopeRegion>,
+}
+
+/// One stretch `[x0, x0 + (n − 1)·dx]` around a feature: nodes `(h_e, slope)`.
+#[derive(Clone, Debug)]
+struct EnvelopeRegion {
+    x0_m: f64,
+    dx_m: f64,
+    nodes: Vec<(f64, f64)>,
+}
+
+/// Grid of the tabulated envelope near a feature \[m\] (assumed: a twentieth of the
+/// narrowest feature, the 2 mm crack, which the wheel bridges on two arcs of its radius
+/// that meet in a kink; each node carries the exact slope, and a test holds the cubics
+/// between the nodes to a brute-force envelope within 0.5 µm).
+const ENVELOPE_FEATURE_DX_M: f64 = 0.0001;
+/// Grid of the tabulated envelope elsewhere, over the flatness profile \[m\] (assumed: a
+/// fiftieth of its 50 mm shortest wavelength).
+const ENVELOPE_DX_M: f64 = 0.001;
+/// Samples across a feature's extent, widened by its width on each side, in the envelope's
+/// search (then refined by golden section).
+const ENVELOPE_SAMPLES: usize = 100;
+/// Samples across the whole footprint (the flatness profile: 1 mm apart for the 95 mm
+/// wheel, against its 50 mm shortest wavelength), then refined by golden section.
+const ENVELOPE_FOOTPRINT_SAMPLES: usize = 190;
 
 impl FactoryFloor {
     /// Build the floor: the flatness profile and the crack positions (uniform over the
@@ -958,6 +997,7 @@ impl FactoryFloor {
             crack_centres_m,
             crack: spec.cracks,
             thresholds: spec.thresholds.clone(),
+            envelope: None,
         })
     }
 
@@ -965,10 +1005,179 @@ impl FactoryFloor {
     /// flatness profile: the other wheel track of a floor whose joints, cracks and
     /// thresholds run across the path.
     pub fn with_flatness(&self, flatness: &FlatnessSpec) -> Result<Self, FloorError> {
-        Ok(Self {
+        let floor = Self {
             flatness: FlatnessProfile::new(flatness)?,
+            envelope: None,
             ..self.clone()
-        })
+        };
+        match &self.envelope {
+            // The envelope is the floor's: made again on the new profile.
+            Some(e) => floor.with_wheel_envelope(e.radius_m, e.span_m.0, e.span_m.1),
+            None => Ok(floor),
+        }
+    }
+
+    /// The floor as a rigid wheel of radius `radius_m` sees it over `x_min_m..x_max_m` (the
+    /// stretch the wheel centres cover): the height is the wheel's envelope
+    /// ([`WheelEnvelope`]), so the wheel bridges a crack or a joint groove narrower than its
+    /// footprint and rolls over a threshold's edge on its rim instead of following the
+    /// edge's kink; on the flatness profile it touches under its centre except at crests and
+    /// troughs sharper than itself. Tabulated on a 0.1 mm grid near the features and 1 mm
+    /// elsewhere (made once; a lookup is one cubic). Outside the stretch: the surface.
+    pub fn with_wheel_envelope(
+        mut self,
+        radius_m: f64,
+        x_min_m: f64,
+        x_max_m: f64,
+    ) -> Result<Self, FloorError> {
+        if !(radius_m.is_finite() && radius_m > 0.0 && x_min_m.is_finite() && x_max_m > x_min_m) {
+            return Err(FloorError::Invalid(format!(
+                "wheel envelope: radius {radius_m} m over {x_min_m}..{x_max_m} m"
+            )));
+        }
+        self.envelope = None;
+        let extents = self.feature_extents_m(x_min_m - radius_m, x_max_m + radius_m);
+        // Fine regions where the wheel can touch a feature (its extent widened by the
+        // radius, merged where they overlap), then the whole stretch on a coarse grid for
+        // the flatness profile; a lookup takes the first region that holds x.
+        let mut spans: Vec<(f64, f64, f64)> = Vec::new();
+        for &(a, b) in &extents {
+            let (lo, hi) = ((a - radius_m).max(x_min_m), (b + radius_m).min(x_max_m));
+            if hi <= lo {
+                continue;
+            }
+            match spans.last_mut() {
+                Some(last) if lo <= last.1 => last.1 = last.1.max(hi),
+                _ => spans.push((lo, hi, ENVELOPE_FEATURE_DX_M)),
+            }
+        }
+        spans.push((x_min_m, x_max_m, ENVELOPE_DX_M));
+        let regions = spans
+            .into_iter()
+            .map(|(lo, hi, step)| {
+                let n = ((hi - lo) / step).ceil().max(1.0) as usize + 1;
+                let dx = (hi - lo) / (n - 1) as f64;
+                // The features within reach of each node: a window over the sorted extents.
+                let mut first = 0;
+                let nodes = (0..n)
+                    .map(|i| {
+                        let x = lo + i as f64 * dx;
+                        while first < extents.len()
+                            && extents[first].1 + 2.0 * (extents[first].1 - extents[first].0)
+                                < x - radius_m
+                        {
+                            first += 1;
+                        }
+                        self.envelope_at(x, radius_m, &extents[first..])
+                    })
+                    .collect();
+                EnvelopeRegion {
+                    x0_m: lo,
+                    dx_m: dx,
+                    nodes,
+                }
+            })
+            .collect();
+        self.envelope = Some(WheelEnvelope {
+            radius_m,
+            span_m: (x_min_m, x_max_m),
+            regions,
+        });
+        Ok(self)
+    }
+
+    /// The wheel's radius of the envelope, if the floor has one.
+    pub fn wheel_envelope_radius_m(&self) -> Option<f64> {
+        self.envelope.as_ref().map(|e| e.radius_m)
+    }
+
+    /// The extents `[a, b]` of the joints, cracks and thresholds that overlap `lo..hi`,
+    /// sorted by `a`.
+    fn feature_extents_m(&self, lo: f64, hi: f64) -> Vec<(f64, f64)> {
+        let mut v = Vec::new();
+        if let Some(j) = &self.joints {
+            let half_top = 0.5 * j.width_m + j.chamfer_m;
+            let k0 = ((lo - j.first_m) / j.spacing_m).floor().max(0.0) as u64;
+            let mut k = k0;
+            loop {
+                let c = j.first_m + k as f64 * j.spacing_m;
+                if c - half_top > hi {
+                    break;
+                }
+                if c + half_top >= lo {
+                    v.push((c - half_top, c + half_top));
+                }
+                k += 1;
+            }
+        }
+        if let Some(c) = &self.crack {
+            let half = 0.5 * c.width_m;
+            for &m in &self.crack_centres_m {
+                if m + half >= lo && m - half <= hi {
+                    v.push((m - half, m + half));
+                }
+            }
+        }
+        for t in &self.thresholds {
+            if t.end_m() >= lo && t.start_m <= hi {
+                v.push((t.start_m, t.end_m()));
+            }
+        }
+        v.sort_by(|a, b| a.0.total_cmp(&b.0));
+        v
+    }
+
+    /// The envelope's `(h_e, slope)` at `x`: the wheel's lowest point over the surface, the
+    /// maximum of `h(x + u) − (R − √(R² − u²))` over the wheel's footprint: sampled across
+    /// the footprint and, finer, across each feature within reach, widened by its own width
+    /// on both sides (a dip's maximum lies on its edges), each best sample refined by golden
+    /// section.
+    fn envelope_at(&self, x: f64, r: f64, extents: &[(f64, f64)]) -> (f64, f64) {
+        let g = |u: f64| self.surface(x + u).0 - (r - (r * r - u * u).max(0.0).sqrt());
+        let (mut best_u, mut best) = (0.0, g(0.0));
+        // The whole footprint (the flatness profile), then each feature within reach.
+        let footprint = core::iter::once((-r, r, ENVELOPE_FOOTPRINT_SAMPLES));
+        // Sorted by their start: none past the widest one's reach is within reach.
+        let widest = extents.iter().map(|&(a, b)| b - a).fold(0.0, f64::max);
+        let features = extents
+            .iter()
+            .take_while(|&&(a, _)| a - widest - x <= r)
+            .map(|&(a, b)| {
+                let w = b - a;
+                ((a - w - x).max(-r), (b + w - x).min(r), ENVELOPE_SAMPLES)
+            });
+        for (lo, hi, samples) in footprint.chain(features) {
+            if hi <= lo {
+                continue;
+            }
+            let du = (hi - lo) / samples as f64;
+            let mut local = (lo, g(lo));
+            for i in 1..=samples {
+                let u = lo + i as f64 * du;
+                let v = g(u);
+                if v > local.1 {
+                    local = (u, v);
+                }
+            }
+            // Golden-section refinement inside the neighbouring samples.
+            let (mut p, mut q) = ((local.0 - du).max(lo), (local.0 + du).min(hi));
+            let phi = 0.5 * (5f64.sqrt() - 1.0);
+            for _ in 0..40 {
+                let (m1, m2) = (q - phi * (q - p), p + phi * (q - p));
+                if g(m1) < g(m2) {
+                    p = m1;
+                } else {
+                    q = m2;
+                }
+            }
+            let um = 0.5 * (p + q);
+            let vm = g(um);
+            let (u, v) = if vm > local.1 { (um, vm) } else { local };
+            if v > best {
+                (best_u, best) = (u, v);
+            }
+        }
+        (best, self.surface(x + best_u).1)
     }
 
     /// Joints, if any.
@@ -996,13 +1205,25 @@ impl FactoryFloor {
         &self.crack_centres_m
     }
 
-    /// Height at `x_m` \[m\].
+    /// Height at `x_m` \[m\] (the wheel's envelope where the floor has one).
     pub fn height_m(&self, x_m: f64) -> f64 {
         self.derivatives(x_m).0
     }
 
-    /// `(z, dz/dx, d²z/dx²)` at `x_m`.
+    /// `(z, dz/dx, d²z/dx²)` at `x_m`: of the wheel's envelope where the floor has one
+    /// ([`FactoryFloor::with_wheel_envelope`]) and `x_m` is near a feature, else of the
+    /// surface.
     pub fn derivatives(&self, x_m: f64) -> (f64, f64, f64) {
+        if let Some(e) = &self.envelope
+            && let Some(v) = e.at(x_m)
+        {
+            return v;
+        }
+        self.surface(x_m)
+    }
+
+    /// `(z, dz/dx, d²z/dx²)` of the surface itself at `x_m` (what a point follower sees).
+    pub fn surface(&self, x_m: f64) -> (f64, f64, f64) {
         let (mut z, mut dz, mut d2z) = self.flatness.derivatives(x_m);
         let mut add = |(a, b, c): (f64, f64, f64)| {
             z += a;
@@ -1043,6 +1264,38 @@ impl FactoryFloor {
             len = len.min(t.ramp_m);
         }
         len
+    }
+}
+
+impl WheelEnvelope {
+    /// The tabulated envelope at `x_m`, if a region holds it.
+    fn at(&self, x_m: f64) -> Option<(f64, f64, f64)> {
+        // The fine regions (sorted, all but the last), then the whole stretch.
+        let (background, fine) = self.regions.split_last()?;
+        let k = fine.partition_point(|r| r.x0_m <= x_m);
+        if let Some(v) = k.checked_sub(1).and_then(|k| fine[k].at(x_m)) {
+            return Some(v);
+        }
+        background.at(x_m)
+    }
+}
+
+impl EnvelopeRegion {
+    fn at(&self, x_m: f64) -> Option<(f64, f64, f64)> {
+        let f = (x_m - self.x0_m) / self.dx_m;
+        if !(f >= 0.0) {
+            return None;
+        }
+        let i = f.floor() as usize;
+        if i + 1 >= self.nodes.len() {
+            return None;
+        }
+        Some(crate::iso8608::hermite(
+            f - i as f64,
+            self.dx_m,
+            self.nodes[i],
+            self.nodes[i + 1],
+        ))
     }
 }
 

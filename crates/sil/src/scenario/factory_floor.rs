@@ -11,9 +11,11 @@
 //! body's vertical acceleration, as `iso-floor`) and the wheel load (least contact force of
 //! every wheel, the dynamic load ratio).
 //!
-//! The wheel is a point follower (`sdu_sim::vehicle::floor`): it follows a 2 mm wide crack to its
-//! 1 mm depth where a real roller would bridge most of it, so the cracks' effect here is an
-//! upper bound.
+//! The wheel is rigid and round, not a point: the floor it sees is its envelope
+//! (`FactoryFloor::with_wheel_envelope`, the unit's wheel radius), so it bridges the 2 mm
+//! cracks (5 µm of sag instead of their 1 mm depth) and the 11 mm joint grooves and rolls
+//! over the threshold's edges on its rim. Its rollers' own compliance is the twin's contact
+//! spring; the rollers' polygon (a mecanum wheel is not a perfect circle) is not modelled.
 
 use sdu_sim::comfort::{wk_filter, wk_weighted_rms};
 use sdu_sim::factory_floor::{
@@ -91,21 +93,24 @@ pub fn floor_spec() -> FactoryFloorSpec {
     }
 }
 
-/// The factory floor under both tracks.
-fn factory_floor(setup: &crate::SilSetup) -> Result<Floor, SilError> {
-    let half_track = 0.5 * setup.twin.unit.vehicle.track_m;
-    Ok(Floor::flat().with(FloorFeature::factory(
-        &floor_spec(),
-        SEEDS.1,
-        half_track,
-        -half_track,
-    )?)?)
+/// The factory floor under both tracks, as the unit's wheels see it (their envelope over
+/// the stretch the wheels cover: from behind the rear axle at the start to past the front
+/// axle at the top speed's reach, plus a wheel's radius).
+fn factory_floor(setup: &crate::SilSetup, mode: Mode) -> Result<Floor, SilError> {
+    let unit = &setup.twin.unit;
+    let half_track = 0.5 * unit.vehicle.track_m;
+    let half_base = 0.5 * unit.vehicle.wheelbase_m;
+    let r = unit.wheel.radius_m;
+    let reach = setup.control.limits.max_speed_m_s * end_s(mode);
+    let feature = FloorFeature::factory(&floor_spec(), SEEDS.1, half_track, -half_track)?
+        .with_wheel_envelope(r, -half_base - 2.0 * r, reach + half_base + 2.0 * r)?;
+    Ok(Floor::flat().with(feature)?)
 }
 
 /// The run with the configured damping law as a world (the HIL server plays it).
 pub fn world(setup: &crate::SilSetup, mode: Mode) -> Result<super::World, SilError> {
     let v = setup.control.limits.max_speed_m_s;
-    let floor = factory_floor(setup)?;
+    let floor = factory_floor(setup, mode)?;
     Ok(super::World {
         name: "factory-floor (DIN 18202 row 3, joints, cracks, a door threshold at full speed)",
         step_cap_s: STEP_CAP_S,
@@ -132,7 +137,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
     let base = ctx.setup.clone();
     let v = base.control.limits.max_speed_m_s;
     let end = end_s(ctx.mode);
-    let floor = factory_floor(&base)?;
+    let floor = factory_floor(&base, ctx.mode)?;
     let t0 = t_measure_s();
     let law = base.control.units[0].law;
     let spec = floor_spec();

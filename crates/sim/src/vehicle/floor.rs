@@ -438,6 +438,30 @@ impl FloorFeature {
         })
     }
 
+    /// A factory floor as the vehicle's rigid wheels of radius `radius_m` see it over
+    /// `x_min_m..x_max_m` ([`FactoryFloor::with_wheel_envelope`], both tracks); other
+    /// features are unchanged (their edges are wider than a wheel's reach, or they are
+    /// analytic test floors).
+    pub fn with_wheel_envelope(
+        mut self,
+        radius_m: f64,
+        x_min_m: f64,
+        x_max_m: f64,
+    ) -> Result<Self, VehicleError> {
+        if let FloorFeature::Factory { left, right, .. } = &mut self {
+            let bad =
+                |e: crate::factory_floor::FloorError| VehicleError::InvalidFloor(e.to_string());
+            let envelope = |f: &FactoryFloor| {
+                f.clone()
+                    .with_wheel_envelope(radius_m, x_min_m, x_max_m)
+                    .map_err(bad)
+            };
+            **left = envelope(left)?;
+            **right = envelope(right)?;
+        }
+        Ok(self)
+    }
+
     /// Tabulate the ISO 8608 tracks of this feature over `x_min_m..x_max_m` (a stretch of
     /// path the vehicle covers), so that sampling costs one cubic per track instead of a sum
     /// over every harmonic ([`Iso8608Profile::tabulate`]); other features are unchanged.
