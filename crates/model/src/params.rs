@@ -758,9 +758,10 @@ pub struct OleoParams {
         source = "SPEC §1, thesis §7.2.1"
     )]
     pub orifice_opening: f64,
-    /// Cracking pressure of the pressure-relief (blow-off) valve in the piston: the
-    /// pressure difference across the orifice plate above which the relief opens beside the
-    /// orifice, in compression and in rebound. Used only when the flow gain is positive.
+    /// Cracking pressure of the pressure-relief (blow-off) valve in the piston in
+    /// compression: the pressure difference across the orifice plate above which the relief
+    /// opens beside the orifice while the strut compresses. Used only when the flow gain is
+    /// positive.
     #[param(
         default = 1.0e6,
         unit = "Pa",
@@ -768,6 +769,16 @@ pub struct OleoParams {
         source = "assumed: no relief in the thesis design (Table 4.7, §7.2.1); inactive at zero flow gain"
     )]
     pub relief_cracking_pressure_pa: f64,
+    /// Cracking pressure of the relief valve in rebound (the strut extending): a damper's
+    /// compression and rebound valves are separate shims, so the two may differ. Used only
+    /// when the flow gain is positive.
+    #[param(
+        default = 1.0e6,
+        unit = "Pa",
+        range = "[0, 1e9]",
+        source = "assumed: no relief in the thesis design (Table 4.7, §7.2.1); inactive at zero flow gain"
+    )]
+    pub relief_rebound_cracking_pressure_pa: f64,
     /// Flow gain of the relief valve: its flow per pressure above cracking,
     /// `Q_r = g·(|Δp| − p_crack)` (0 = no relief valve, the thesis unit).
     #[param(

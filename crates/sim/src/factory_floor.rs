@@ -1283,7 +1283,8 @@ impl WheelEnvelope {
 impl EnvelopeRegion {
     fn at(&self, x_m: f64) -> Option<(f64, f64, f64)> {
         let f = (x_m - self.x0_m) / self.dx_m;
-        if !(f >= 0.0) {
+        // Before the region, or not a number.
+        if f.is_nan() || f < 0.0 {
             return None;
         }
         let i = f.floor() as usize;

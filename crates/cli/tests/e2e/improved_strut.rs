@@ -15,11 +15,18 @@ fn overlay() -> String {
 
 /// `sdu sil --scenario NAME --format json`, with the overlay or without: the outcome.
 fn outcome(scenario: &str, improved: bool) -> Value {
-    let t = TempDir::new(&format!("improved-{scenario}-{improved}"));
+    outcome_with(scenario, improved, &[])
+}
+
+fn outcome_with(scenario: &str, improved: bool, set: &[&str]) -> Value {
+    let t = TempDir::new(&format!("improved-{scenario}-{improved}-{}", set.len()));
     let mut args = vec!["sil", "--scenario", scenario, "--format", "json"];
     let cfg = overlay();
     if improved {
         args.extend(["--config", &cfg]);
+    }
+    for kv in set {
+        args.extend(["--set", kv]);
     }
     let out = t.arg("");
     args.extend(["--out", &out]);
@@ -98,4 +105,26 @@ fn the_overlay_paces_every_switching_laws_plunger_within_the_lag_bound() {
             .expect("pulses")
     };
     assert!(pulses(&improved) < 0.2 * pulses(&thesis));
+}
+
+/// The rebound relief keeps the wheel on the floor where it drops off the door threshold:
+/// with the overlay every wheel keeps contact on the factory floor; with the rebound valve
+/// cracking at the compression valve's 3 bar, the wheel lifts off there, as on the thesis
+/// unit.
+#[test]
+fn the_overlays_rebound_relief_keeps_every_wheel_on_the_factory_floor() {
+    let contact = |o: &Value| criteria(o, "every wheel keeps contact");
+    let with = outcome("factory-floor", true);
+    let c = contact(&with);
+    assert_eq!(c.len(), 1);
+    assert!(c[0].3 && c[0].1 > 200.0, "{c:?}");
+    let symmetric = outcome_with(
+        "factory-floor",
+        true,
+        &["strut.oleo.relief_rebound_cracking_pressure_pa=3e5"],
+    );
+    let c = contact(&symmetric);
+    assert!(!c[0].3, "{c:?}");
+    let thesis = outcome("factory-floor", false);
+    assert!(!contact(&thesis)[0].3);
 }

@@ -488,6 +488,7 @@ mod tests {
         let bare = strut(1.0);
         let mut s = bare;
         s.p.relief_cracking_pressure_pa = 3e5;
+        s.p.relief_rebound_cracking_pressure_pa = 3e5;
         s.p.relief_flow_gain_m3_per_s_pa = 5e-8;
         let mut x = [0.0; 4];
         s.init_internal(&mut x);

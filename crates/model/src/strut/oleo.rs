@@ -124,7 +124,8 @@ pub struct OrificeLaw {
 /// (`strut.oleo.relief_*`): closed while the pressure difference across the orifice plate
 /// stays at or below the cracking pressure, above it a flow `Q_r = g·(|Δp| − p_crack)`
 /// (the linear pressure-override characteristic of a spring-loaded relief valve), in
-/// compression and in rebound. With `g = 0` there is no relief valve (the thesis unit).
+/// compression and in rebound, each with its own cracking pressure (a damper's compression
+/// and rebound shims are separate). With `g = 0` there is no relief valve (the thesis unit).
 ///
 /// With the orifice's `Δp = a·Q_o·|Q_o| + b·Q_o` and the total flow `Q = Q_o + Q_r` fixed by the
 /// stroke, the open valve's orifice flow solves `g·a·x² + (1 + g·b)·x − (|Q| + g·p_crack) = 0`
@@ -138,8 +139,10 @@ pub struct OrificeLaw {
 /// (quasi-static split) — assumed, see `docs/improved-unit.md`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Relief {
-    /// Cracking pressure p_crack \[Pa\].
+    /// Cracking pressure p_crack in compression (positive flow) \[Pa\].
     pub cracking_pa: f64,
+    /// Cracking pressure in rebound (negative flow) \[Pa\].
+    pub rebound_cracking_pa: f64,
     /// Flow gain g \[m³/(s·Pa)\] (0: no relief valve).
     pub gain_m3_per_s_pa: f64,
 }
@@ -160,6 +163,7 @@ impl Relief {
     pub fn of(p: &OleoParams) -> Self {
         Self {
             cracking_pa: p.relief_cracking_pressure_pa,
+            rebound_cracking_pa: p.relief_rebound_cracking_pressure_pa,
             gain_m3_per_s_pa: p.relief_flow_gain_m3_per_s_pa,
         }
     }
@@ -174,7 +178,12 @@ impl Relief {
     /// (the pressure with the valve closed, computed by the caller).
     pub fn split(&self, q_m3_s: f64, dp_closed_pa: f64, a: f64, b: f64) -> ReliefSplit {
         let g = self.gain_m3_per_s_pa;
-        if g <= 0.0 || crate::math::fabs(dp_closed_pa) <= self.cracking_pa {
+        let crack = if q_m3_s < 0.0 {
+            self.rebound_cracking_pa
+        } else {
+            self.cracking_pa
+        };
+        if g <= 0.0 || crate::math::fabs(dp_closed_pa) <= crack {
             return ReliefSplit {
                 dp_pa: dp_closed_pa,
                 orifice_share: 1.0,
@@ -182,7 +191,7 @@ impl Relief {
             };
         }
         let q = crate::math::fabs(q_m3_s);
-        let (qa, qb, qc) = (g * a, 1.0 + g * b, q + g * self.cracking_pa);
+        let (qa, qb, qc) = (g * a, 1.0 + g * b, q + g * crack);
         // x = (−B + √(B² + 4·A·C))/(2·A), written without the cancellation (and for A = 0).
         let x = 2.0 * qc / (qb + crate::math::sqrt(qb * qb + 4.0 * qa * qc));
         let dp = a * x * x + b * x;
@@ -759,6 +768,7 @@ mod tests {
     fn with_relief(crack_pa: f64, g: f64) -> (OleoParams, OilParams) {
         let (mut p, oil) = table_4_7();
         p.relief_cracking_pressure_pa = crack_pa;
+        p.relief_rebound_cracking_pressure_pa = crack_pa;
         p.relief_flow_gain_m3_per_s_pa = g;
         (p, oil)
     }
