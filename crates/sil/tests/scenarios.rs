@@ -279,6 +279,17 @@ fn factory_floor() {
     for k in ["joints_crossed", "cracks_crossed", "thresholds_crossed"] {
         assert!(metric(&o, k) >= 1.0, "{k}: {}", metric(&o, k));
     }
+    // The door threshold is a shock: away from it the weighted RMS is lower.
+    for v in ["oleo", "rigid"] {
+        let (all, off) = (
+            metric(&o, &format!("{v}_wk_rms_m_s2")),
+            metric(&o, &format!("{v}_wk_rms_off_threshold_m_s2")),
+        );
+        assert!(
+            off.is_finite() && off > 0.0 && off < all,
+            "{v}: {off} against {all}"
+        );
+    }
     // The rigid vehicle beside it: its wheels carry the floor's features unfiltered.
     assert!(metric(&o, "oleo_dynamic_load_ratio_max") < metric(&o, "rigid_dynamic_load_ratio_max"));
     // The ratio is a ratio: the worst wheel's is the largest of the four.

@@ -124,6 +124,8 @@ pub fn world(setup: &crate::SilSetup, mode: Mode) -> Result<super::World, SilErr
 /// What one run measured.
 struct Figures {
     wk_m_s2: f64,
+    /// The same, over the samples with no axle near a door threshold.
+    wk_off_threshold_m_s2: f64,
     /// Peak of the Wk-weighted acceleration over its RMS (ISO 2631-1 §6.2.1).
     crest_factor: f64,
     min_contact_n: f64,
@@ -160,6 +162,8 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
         setup.sim.h_max_s = setup.sim.h_max_s.min(cap);
         let dt = setup.control.rates.tick_period_s;
         let mut az = Vec::with_capacity(((end - t0) / dt) as usize + 2);
+        // Per sample: is an axle near a door threshold (its shock, apart from the floor's)?
+        let mut at_threshold = Vec::with_capacity(az.capacity());
         let mut min_contact = f64::INFINITY;
         let mut min_at = (0usize, f64::NAN);
         let half_base = 0.5 * base.twin.unit.vehicle.wheelbase_m;
@@ -180,6 +184,12 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
                     return;
                 }
                 az.push(s.acceleration_m_s2[2]);
+                let x = s.position_m[0];
+                at_threshold.push(
+                    [x + half_base, x - half_base]
+                        .iter()
+                        .any(|&xa| near_threshold(&spec, xa)),
+                );
                 for (k, c) in s.corners.iter().enumerate() {
                     if c.contact_force_n < min_contact {
                         min_contact = c.contact_force_n;
@@ -202,17 +212,33 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             var.sqrt() / mean
         });
         let wk = wk_weighted_rms(&az, dt);
-        let peak = wk_filter(&az, dt)
+        let weighted = wk_filter(&az, dt);
+        let peak = weighted.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+        // The weighted signal's RMS over the samples with no axle near a threshold (filtered
+        // as one signal, so the filter's state runs through the gaps).
+        let (sq, count) = weighted
             .iter()
-            .fold(0.0f64, |m, a| m.max(a.abs()));
+            .zip(&at_threshold)
+            .filter(|(_, near)| !**near)
+            .fold((0.0, 0usize), |(sq, n), (a, _)| (sq + a * a, n + 1));
+        let wk_off = if count > 0 {
+            (sq / count as f64).sqrt()
+        } else {
+            f64::NAN
+        };
         let f = Figures {
             wk_m_s2: wk,
+            wk_off_threshold_m_s2: wk_off,
             crest_factor: peak / wk,
             min_contact_n: min_contact,
             min_contact_at: min_at,
             load_ratio,
         };
         out.metric(&format!("{name}_wk_rms_m_s2"), f.wk_m_s2);
+        out.metric(
+            &format!("{name}_wk_rms_off_threshold_m_s2"),
+            f.wk_off_threshold_m_s2,
+        );
         out.metric(&format!("{name}_wk_crest_factor"), f.crest_factor);
         out.metric(&format!("{name}_min_contact_n"), f.min_contact_n);
         out.metric(
@@ -252,8 +278,8 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             "ISO 2631-1 Annex C: < 0.315 m/s² not uncomfortable (applied to the load; assumed)",
         )
         .because(format!(
-            "the body vibrates more than the comfort bound on this floor (crest factor {:.1})",
-            s.crest_factor
+            "the body vibrates more than the comfort bound on this floor (crest factor {:.1}; {:.3} m/s² while no axle is within {NEAR_M} m of the door threshold)",
+            s.crest_factor, s.wk_off_threshold_m_s2
         )),
     );
     out.check(
@@ -309,15 +335,21 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
     Ok(())
 }
 
-/// `", on the door threshold"` (or a joint, or a crack) when `x_m` is within 0.15 m of one
-/// (about a contact patch and the wheel's rebound), else empty.
-fn feature_near(spec: &FactoryFloorSpec, cracks_m: &[f64], x_m: f64) -> &'static str {
-    const NEAR_M: f64 = 0.15;
-    if spec
-        .thresholds
+/// How near a feature a wheel is "at" it \[m\] (assumed: about a contact patch and the
+/// wheel's rebound).
+const NEAR_M: f64 = 0.15;
+
+/// A wheel at `x_m` is within [`NEAR_M`] of a door threshold.
+fn near_threshold(spec: &FactoryFloorSpec, x_m: f64) -> bool {
+    spec.thresholds
         .iter()
         .any(|t| x_m > t.start_m - NEAR_M && x_m < t.start_m + 2.0 * t.ramp_m + t.top_m + NEAR_M)
-    {
+}
+
+/// `", on the door threshold"` (or a joint, or a crack) when `x_m` is within [`NEAR_M`] of
+/// one, else empty.
+fn feature_near(spec: &FactoryFloorSpec, cracks_m: &[f64], x_m: f64) -> &'static str {
+    if near_threshold(spec, x_m) {
         return ", at the door threshold";
     }
     if let Some(j) = spec.joints {
