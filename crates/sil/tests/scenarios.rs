@@ -228,6 +228,15 @@ fn lateral_drift() {
     // The VWSA observation: the rigid vehicle drifts more than the suspended one.
     assert!(metric(&o, "rigid_max_cross_track_m") > metric(&o, "oleo_max_cross_track_m"));
     assert!(metric(&o, "rigid_contact_losses") > 0.0);
+    // Wheel contact is judged (objective 3), on the suspended vehicle's least contact force.
+    let c = o
+        .criteria
+        .iter()
+        .find(|c| c.name.contains("every wheel keeps contact"))
+        .expect("contact criterion");
+    assert_eq!(c.value, metric(&o, "oleo_min_contact_n"));
+    assert_eq!(c.source_kind, SourceKind::ThesisObjective);
+    assert_eq!(c.pass, c.value > 0.0);
 }
 
 #[test]

@@ -170,7 +170,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             name: name.to_string(),
             trace,
         });
-        results.push((cross.abs_max(), yaw.abs_max(), travelled));
+        results.push((cross.abs_max(), yaw.abs_max(), travelled, min_contact));
     }
     let (o, r) = (results[0], results[1]);
     out.check(
@@ -208,6 +208,19 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
             "1 % of the commanded distance",
         )
         .because("the wheels slip: the vehicle falls short"),
+    );
+    out.check(
+        Criterion::new(
+            "suspended: every wheel keeps contact (least contact force)",
+            Relation::Above,
+            0.0,
+            o.3,
+            "N",
+            SourceKind::ThesisObjective,
+            "thesis objective 3 (§2.4): the wheels keep contact over the floor's ±10 mm",
+        )
+        .objective(3)
+        .because("a wheel leaves the floor: it cannot drive the vehicle while it is off"),
     );
     out.note(format!(
         "rigid vehicle over the same floor: cross-track {:.3} m, heading {:.2}°, travelled {:.3} m",
