@@ -183,3 +183,45 @@ fn with_the_overlay_the_gearbox_and_pot_rating_checks_pass() {
         "no check fails: {with:?}"
     );
 }
+
+/// The levelling gains retuned for the hardware areas (`configs/improved-unit.toml`): on
+/// loading, one valve pulse per unit levels the vehicle; with the thesis unit's 8 s/m the
+/// fill over-corrects and more pulses follow, and it takes longer.
+#[test]
+fn the_retuned_levelling_settles_a_load_in_one_pulse_per_unit() {
+    let unit = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../configs/improved-unit.toml"
+    );
+    let run = |set: &[&str]| -> Value {
+        let t = TempDir::new(&format!("improved-levelling-{}", set.len()));
+        let out = t.arg("");
+        let mut args = vec![
+            "sil",
+            "--scenario",
+            "load-change",
+            "--format",
+            "json",
+            "--out",
+            &out,
+            "--config",
+            unit,
+        ];
+        for kv in set {
+            args.extend(["--set", kv]);
+        }
+        sdu(&args).json()["scenarios"][0]["metrics"].clone()
+    };
+    let tuned = run(&[]);
+    let thesis_gains = run(&[
+        "control.levelling.fill_s_per_m=8",
+        "control.levelling.vent_s_per_m=8",
+    ]);
+    let f = |m: &Value, k: &str| m[k].as_f64().unwrap_or_else(|| panic!("{k} in {m}"));
+    assert_eq!(f(&tuned, "load_valve_pulses"), 4.0, "{tuned}");
+    assert!(
+        f(&thesis_gains, "load_valve_pulses") > 4.0,
+        "{thesis_gains}"
+    );
+    assert!(f(&tuned, "load_settle_time_s") < f(&thesis_gains, "load_settle_time_s"));
+}
