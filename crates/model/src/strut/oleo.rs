@@ -850,6 +850,36 @@ mod tests {
     }
 
     #[test]
+    fn compression_and_rebound_crack_at_their_own_pressures() {
+        // 10 bar in compression, 2 bar in rebound: at ±0.09 m/s the orifice alone makes
+        // ≈ 7.5 bar (under 10, over 2), so only the rebound valve opens, at the pressure of
+        // the bisection with the rebound's cracking pressure.
+        let (crack, rebound, g) = (10e5, 2e5, 2.5e-8);
+        let (mut p, oil) = with_relief(crack, g);
+        p.relief_rebound_cracking_pressure_pa = rebound;
+        let s = OleoPhysical::new(&p, &oil, 250.0 * G, ATM);
+        let (bare_p, _) = table_4_7();
+        let bare = OleoPhysical::new(&bare_p, &oil, 250.0 * G, ATM);
+        let a_o = core::f64::consts::PI * 0.0025 * 0.0025;
+        let a = 868.0 / (2.0 * 0.49 * a_o * a_o);
+        let b = 128.0 * 868.0 * 32.2e-6 * 0.01 / (core::f64::consts::PI * 0.005f64.powi(4));
+        let v = 0.09;
+        assert!(bare.orifice_dp_pa(v).abs() > rebound && bare.orifice_dp_pa(v).abs() < crack);
+        let up = s.orifice.split(v);
+        assert_eq!(up.relief_flow_m3_s, 0.0);
+        assert_eq!(up.dp_pa, bare.orifice.split(v).dp_pa);
+        let down = s.orifice.split(-v);
+        assert!(down.relief_flow_m3_s < 0.0, "{down:?}");
+        let dp = dp_by_bisection(a_outer() * v, a, b, rebound, g);
+        assert!(
+            (down.dp_pa / -dp - 1.0).abs() < 1e-9,
+            "{} vs {dp}",
+            down.dp_pa
+        );
+        assert!(down.dp_pa.abs() < bare.orifice_dp_pa(-v).abs());
+    }
+
+    #[test]
     fn the_force_and_the_inertance_are_continuous_at_cracking() {
         // The rate at which the orifice alone reaches the cracking pressure, by bisection;
         // just below and above it force and inertance agree to first order in the step.
