@@ -3,7 +3,8 @@
 //! that no command imports another.
 
 use crate::Failure;
-use anyhow::anyhow;
+use clap::builder::{PossibleValuesParser, TypedValueParser};
+use sdu_sil::scenario::ScenarioName;
 use sdu_sim::{Concept, Form, FrameKind, RoadSpec, SimError};
 use std::net::SocketAddr;
 
@@ -218,30 +219,142 @@ fn setting_failure(e: &SimError) -> Option<Failure> {
     }
 }
 
-/// `--io modbus://HOST:PORT` → the first address it resolves to.
-pub fn parse_modbus_url(url: &str) -> Result<SocketAddr, Failure> {
-    let rest = url.strip_prefix("modbus://").ok_or_else(|| {
-        Failure::input(anyhow!(
-            "--io {url:?}: expected modbus://HOST:PORT (the only transport is Modbus TCP)"
-        ))
-    })?;
+/// `--io modbus://HOST:PORT`: the URL as given and the first address it resolves to. The
+/// error omits the flag and the value, which clap names.
+pub fn parse_modbus_url(url: &str) -> Result<ModbusUrl, String> {
+    let rest = url
+        .strip_prefix("modbus://")
+        .ok_or("expected modbus://HOST:PORT (the only transport is Modbus TCP)")?;
     let rest = rest.trim_end_matches('/');
     if !rest.contains(':') {
-        return Err(Failure::input(anyhow!(
-            "--io {url:?}: the port is missing (modbus://HOST:PORT; a PLC's MB_SERVER listens on 502)"
-        )));
+        return Err(
+            "the port is missing (modbus://HOST:PORT; a PLC's MB_SERVER listens on 502)".into(),
+        );
     }
     let port = rest.rsplit_once(':').map_or("", |(_, p)| p);
     match port.parse::<u16>() {
         Ok(p) if p >= 1 => {}
         _ => {
-            return Err(Failure::input(anyhow!(
-                "--io {url:?}: port `{port}` is not a TCP port; allowed: 1 ..= 65535 (a PLC's MB_SERVER listens on 502)"
-            )));
+            return Err(format!(
+                "port `{port}` is not a TCP port; allowed: 1 ..= 65535 (a PLC's MB_SERVER listens on 502)"
+            ));
         }
     }
-    std::net::ToSocketAddrs::to_socket_addrs(rest)
-        .map_err(|e| Failure::input(anyhow!("--io {url:?}: {e}")))?
+    let addr = std::net::ToSocketAddrs::to_socket_addrs(rest)
+        .map_err(|e| e.to_string())?
         .next()
-        .ok_or_else(|| Failure::input(anyhow!("--io {url:?}: the host resolves to no address")))
+        .ok_or("the host resolves to no address")?;
+    Ok(Given {
+        text: url.to_string(),
+        value: addr,
+    })
+}
+
+/// A `--io` value: the URL as given (for messages) and its address.
+pub type ModbusUrl = Given<SocketAddr>;
+
+/// A value as the user wrote it (messages and echoes show the text) and as parsed.
+#[derive(Clone, Debug)]
+pub struct Given<T> {
+    /// The argument as given.
+    pub text: String,
+    /// The parsed value.
+    pub value: T,
+}
+
+impl<T> std::fmt::Display for Given<T> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.text)
+    }
+}
+
+/// A clap value parser that keeps the text beside what `parse` makes of it.
+pub fn given<T, E>(
+    parse: fn(&str) -> Result<T, E>,
+) -> impl Fn(&str) -> Result<Given<T>, E> + Clone + Send + Sync + 'static
+where
+    T: Clone + Send + Sync + 'static,
+    E: 'static,
+{
+    move |s: &str| {
+        parse(s).map(|value| Given {
+            text: s.to_string(),
+            value,
+        })
+    }
+}
+
+/// A `--scenario` value: one of `ScenarioName::ALL`, by name (any case). clap refuses any
+/// other and lists the names.
+pub fn scenario_parser() -> impl TypedValueParser<Value = ScenarioName> {
+    PossibleValuesParser::new(ScenarioName::ALL.map(ScenarioName::name))
+        .try_map(|s| ScenarioName::parse(&s.to_ascii_lowercase()).ok_or("not a scenario name"))
+}
+
+/// `sdu sil --scenario`: one scenario, or every one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ScenarioChoice {
+    /// `all`: every scenario of `ScenarioName::ALL`, in that order.
+    All,
+    /// One scenario.
+    One(ScenarioName),
+}
+
+impl ScenarioChoice {
+    /// The scenarios chosen.
+    pub fn names(self) -> Vec<ScenarioName> {
+        match self {
+            ScenarioChoice::All => ScenarioName::ALL.to_vec(),
+            ScenarioChoice::One(n) => vec![n],
+        }
+    }
+}
+
+/// A `--scenario NAME|all` value: the names of `ScenarioName::ALL` and `all`, any case.
+pub fn scenario_or_all_parser() -> impl TypedValueParser<Value = ScenarioChoice> {
+    let names = ScenarioName::ALL
+        .map(ScenarioName::name)
+        .into_iter()
+        .chain(["all"]);
+    PossibleValuesParser::new(names).try_map(|s| {
+        let s = s.to_ascii_lowercase();
+        if s == "all" {
+            return Ok(ScenarioChoice::All);
+        }
+        ScenarioName::parse(&s)
+            .map(ScenarioChoice::One)
+            .ok_or("not a scenario name")
+    })
+}
+
+/// A configuration key of the schema (`sdu config schema`); an unknown one is refused with
+/// the closest key.
+pub fn parse_key(s: &str) -> Result<&'static sdu_config::keys::KeyInfo, String> {
+    let k = s.trim();
+    sdu_config::keys::find(k).ok_or_else(|| {
+        format!(
+            "`{k}`: no such key{}; `sdu config schema` lists the keys",
+            sdu_config::keys::suggest(k)
+                .map(|h| format!(" (did you mean `{h}`?)"))
+                .unwrap_or_default()
+        )
+    })
+}
+
+/// A constraint `METRIC<=VALUE` (also `>=`, `<`, `>`), as the study reads it; the error is
+/// why, without the value (clap names the flag and the value).
+pub fn parse_constraint(s: &str) -> Result<sdu_study::Constraint, String> {
+    s.parse::<sdu_study::Constraint>().map_err(|e| match e {
+        sdu_study::SweepError::BadConstraint { why, .. } => why,
+        other => other.to_string(),
+    })
+}
+
+/// A `--shard` value, `I/N` or `auto/N` (the index from the job scheduler, read when the
+/// sweep starts).
+pub fn parse_shard(s: &str) -> Result<sdu_study::ShardSpec, String> {
+    s.parse::<sdu_study::ShardSpec>().map_err(|e| match e {
+        sdu_study::SweepError::BadShard { why, .. } => why,
+        other => other.to_string(),
+    })
 }

@@ -66,8 +66,8 @@ pub struct FrequencyArgs {
     pub points: usize,
     /// Stepped sine (the nonlinear model) at these floor amplitudes too, e.g. `1mm,5mm`:
     /// first harmonic and distortion (harmonics 2–5) per output, after a 6 s transient.
-    #[arg(long, value_delimiter = ',', value_name = "A")]
-    pub amplitude: Vec<String>,
+    #[arg(long, value_delimiter = ',', value_name = "A", value_parser = parse_amplitude)]
+    pub amplitude: Vec<f64>,
     /// Also write the response as CSV (frequency_hz, then |H| and phase per output).
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
@@ -151,11 +151,7 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
             a.points
         )));
     }
-    let amplitudes = a
-        .amplitude
-        .iter()
-        .map(|s| parse_amplitude(s, cfg.unit()))
-        .collect::<Result<Vec<f64>, Failure>>()?;
+    let amplitudes = a.amplitude.clone();
     let floor = parse_floor(a, cfg.unit())?;
     let sine = sdu_frequency::SineOptions::default();
     if !amplitudes.is_empty() && vehicle.is_none() {
@@ -569,36 +565,37 @@ fn write_bode(
     Ok(())
 }
 
-/// A floor amplitude `1mm`, `0.5 mm` or `0.002m`, inside `road.sine.amplitude_m`'s range.
-fn parse_amplitude(s: &str, p: &sdu_model::UnitParams) -> Result<f64, Failure> {
+/// A floor amplitude `1mm`, `0.5 mm` or `0.002m`, inside `road.sine.amplitude_m`'s declared
+/// range (a declaration, the same for every configuration); clap names the option and the
+/// value.
+fn parse_amplitude(s: &str) -> Result<f64, String> {
     let t = s.trim();
     let (num, scale) = if let Some(n) = t.strip_suffix("mm") {
         (n, 1e-3)
     } else if let Some(n) = t.strip_suffix('m') {
         (n, 1.0)
     } else {
-        return Err(Failure::input(anyhow!(
-            "--amplitude {s}: give a length with its unit, e.g. 1mm or 0.002m"
-        )));
+        return Err("give a length with its unit, e.g. 1mm or 0.002m".into());
     };
     let v = num
         .trim()
         .parse::<f64>()
         .ok()
         .filter(|v| v.is_finite())
-        .ok_or_else(|| {
-            Failure::input(anyhow!("--amplitude {s}: `{}` is not a number", num.trim()))
-        })?
+        .ok_or_else(|| format!("`{}` is not a number", num.trim()))?
         * scale;
-    let leaf = sdu_params::lookup(sdu_params::Params::fields(p), "road.sine.amplitude_m")
-        .map(|l| l.2)
-        .ok_or_else(|| Failure::run(anyhow!("internal: road.sine.amplitude_m is not declared")))?;
+    let leaf = sdu_params::lookup(
+        sdu_params::Params::fields(&sdu_model::UnitParams::THESIS),
+        "road.sine.amplitude_m",
+    )
+    .map(|l| l.2)
+    .ok_or("internal: road.sine.amplitude_m is not declared")?;
     if !leaf.range.contains(v) {
-        return Err(Failure::input(anyhow!(
-            "--amplitude {s}: {} m is outside the floor's amplitude range {} [m] (`road.sine.amplitude_m`)",
+        return Err(format!(
+            "{} m is outside the floor's amplitude range {} [m] (`road.sine.amplitude_m`)",
             sdu_params::Num(v),
             leaf.allowed()
-        )));
+        ));
     }
     Ok(v)
 }

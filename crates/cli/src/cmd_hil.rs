@@ -3,6 +3,7 @@
 //! the PLC program's watchdog; `--scenario` plays a scenario's floor and plant events and
 //! writes the matching command script for `sdu run`.
 
+use crate::args::scenario_parser;
 use crate::output::write_atomic;
 use crate::sil_run::{mode, sil_setup};
 use crate::{Failure, GlobalOpts, load_config};
@@ -94,8 +95,8 @@ pub struct ServeArgs {
     #[arg(long, default_value = "127.0.0.1:5020", value_name = "ADDR")]
     pub listen: SocketAddr,
     /// Play this scenario's world (floor, starting mass, plant events).
-    #[arg(long, value_name = "NAME")]
-    pub scenario: Option<String>,
+    #[arg(long, value_name = "NAME", value_parser = scenario_parser(), ignore_case = true)]
+    pub scenario: Option<ScenarioName>,
     /// The scenario's full-length form.
     #[arg(long)]
     pub full: bool,
@@ -141,17 +142,9 @@ pub fn run(g: &GlobalOpts, cmd: &HilCmd) -> Result<(), Failure> {
     let cfg = load_config(g)?;
     let io = *cfg.io();
     let base = sil_setup(&cfg, a.seed)?;
-    let world = match &a.scenario {
-        Some(name) => {
-            let n = ScenarioName::parse(name.trim()).ok_or_else(|| {
-                Failure::input(anyhow!(
-                    "--scenario {name:?}: no such scenario; scenarios: {}",
-                    ScenarioName::ALL.map(ScenarioName::name).join(", ")
-                ))
-            })?;
-            sdu_sil::scenario::world(n, &base, mode(a.full))
-                .map_err(|e| Failure::input(anyhow!("--scenario {name}: {e}")))?
-        }
+    let world = match a.scenario {
+        Some(n) => sdu_sil::scenario::world(n, &base, mode(a.full))
+            .map_err(|e| Failure::input(anyhow!("--scenario {}: {e}", n.name())))?,
         None => World {
             name: "flat floor, no events",
             floor: sdu_sim::vehicle::Floor::flat(),

@@ -4,12 +4,13 @@
 //! measured and fitted traces as SVG. Exit 0 identified, 1 not identifiable or not converged
 //! (a result: the report is printed), 2 bad input.
 
-use crate::args::{parse_concept, parse_form};
+use crate::args::{parse_concept, parse_form, parse_key};
 use crate::output::{check_output_file, ensure_dir, table, write_atomic};
 use crate::{Failure, Format, GlobalOpts, load_config};
 use anyhow::anyhow;
 use clap::Args;
-use sdu_identify::data::{BenchData, ColumnMap};
+use sdu_config::keys::KeyInfo;
+use sdu_identify::data::{BenchData, ColumnMap, ColumnMapping};
 use sdu_identify::fit::{DEFAULT_WINDOW, FitReport};
 use sdu_identify::{FitError, FitSpec};
 use std::path::PathBuf;
@@ -41,11 +42,13 @@ pub struct IdentifyArgs {
     #[arg(long, default_value = "physical", value_parser = parse_form)]
     pub form: sdu_sim::Form,
     /// Keys to fit, comma-separated: real-valued `strut.<model>.*` keys.
-    #[arg(long, value_delimiter = ',', required = true, value_name = "KEY")]
-    pub fit: Vec<String>,
+    // Two stages: clap reads keys of the schema; which of them this --model's fit can take
+    // (its `strut.<model>.*` real keys) is `sdu_identify::fit`'s to say.
+    #[arg(long, value_delimiter = ',', required = true, value_name = "KEY", value_parser = parse_key)]
+    pub fit: Vec<&'static KeyInfo>,
     /// The file's column for a canonical one, e.g. `force_n=F_meas` (repeatable).
-    #[arg(long, value_name = "COLUMN=HEADER")]
-    pub column: Vec<String>,
+    #[arg(long, value_name = "COLUMN=HEADER", value_parser = parse_column)]
+    pub column: Vec<ColumnMapping>,
     /// Window of the stroke's local polynomial fit for rate and acceleration [samples, odd].
     #[arg(long, default_value_t = DEFAULT_WINDOW)]
     pub window: usize,
@@ -60,6 +63,14 @@ pub struct IdentifyArgs {
     pub format: Format,
 }
 
+/// A `--column` mapping; the error says why (clap names the option and the value).
+fn parse_column(s: &str) -> Result<ColumnMapping, String> {
+    s.parse::<ColumnMapping>().map_err(|e| match e {
+        sdu_identify::DataError::BadMapping { why, .. } => why,
+        other => other.to_string(),
+    })
+}
+
 fn fit_failure(e: FitError) -> Failure {
     match e {
         FitError::Evaluation { .. } | FitError::Twin(_) | FitError::Model(_) => Failure::run(e),
@@ -72,7 +83,7 @@ fn fit_failure(e: FitError) -> Failure {
 pub fn run(g: &GlobalOpts, a: &IdentifyArgs) -> Result<(), Failure> {
     let cfg = load_config(g)?;
     let (concept, form) = (a.model, a.form);
-    let map = ColumnMap::parse(&a.column).map_err(|e| Failure::input(anyhow!("--column: {e}")))?;
+    let map = ColumnMap::new(&a.column).map_err(|e| Failure::input(anyhow!("--column: {e}")))?;
     if let Some(p) = &a.write_config {
         check_output_file(p)
             .map_err(|e| Failure::input(anyhow!("--write-config {}: {e}", p.display())))?;
@@ -84,7 +95,7 @@ pub fn run(g: &GlobalOpts, a: &IdentifyArgs) -> Result<(), Failure> {
     let spec = FitSpec {
         concept,
         form,
-        keys: a.fit.clone(),
+        keys: a.fit.iter().map(|k| k.key.clone()).collect(),
         window: a.window,
     };
     let r = sdu_identify::fit(&cfg, &data, &spec).map_err(fit_failure)?;

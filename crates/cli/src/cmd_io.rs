@@ -7,6 +7,7 @@
 //! it reads the output image too (is a controller writing?), waits patiently (`--timeout`,
 //! 1 s by default, against the loop's 4 ms) and reports every failure as it is.
 
+use crate::args::{ModbusUrl, parse_modbus_url};
 use crate::output::stdout;
 use crate::{Failure, GlobalOpts, load_config};
 use clap::{Subcommand, ValueEnum};
@@ -62,8 +63,8 @@ Examples:
   sdu io read --io modbus://127.0.0.1:5020 --format json --timeout 0.5")]
     Read {
         /// The PLC: modbus://HOST:PORT.
-        #[arg(long, value_name = "URL")]
-        io: String,
+        #[arg(long, value_name = "URL", value_parser = parse_modbus_url)]
+        io: ModbusUrl,
         /// Output format: text or json (csv and markdown are the map's: they are refused).
         #[arg(long, value_enum, default_value_t = MapFormat::Text)]
         format: MapFormat,
@@ -188,8 +189,8 @@ pub enum OnOff {
 #[derive(clap::Args, Debug)]
 pub struct ForceArgs {
     /// The PLC: modbus://HOST:PORT.
-    #[arg(long, value_name = "URL")]
-    pub io: String,
+    #[arg(long, value_name = "URL", value_parser = parse_modbus_url)]
+    pub io: ModbusUrl,
     /// The unit.
     #[arg(long, value_enum, ignore_case = true)]
     pub unit: UnitName,
@@ -326,11 +327,10 @@ const MAX_TIMEOUT_S: f64 = 60.0;
 
 fn connect(
     cfg: &sdu_config::Config,
-    url: &str,
+    url: &ModbusUrl,
     timeout: Duration,
 ) -> Result<RegisterClient, Failure> {
-    let addr = crate::args::parse_modbus_url(url)?;
-    RegisterClient::connect(addr, cfg.io().modbus.unit_id, timeout)
+    RegisterClient::connect(url.value, cfg.io().modbus.unit_id, timeout)
         .map_err(|e| Failure::input(anyhow::anyhow!("--io {url}: {e}")))
 }
 
@@ -355,7 +355,7 @@ fn outputs_json(o: &UnitOutputs, name: &str) -> serde_json::Value {
     })
 }
 
-fn read(g: &GlobalOpts, url: &str, format: MapFormat, timeout: f64) -> Result<(), Failure> {
+fn read(g: &GlobalOpts, url: &ModbusUrl, format: MapFormat, timeout: f64) -> Result<(), Failure> {
     if matches!(format, MapFormat::Csv | MapFormat::Markdown) {
         return Err(Failure::input(anyhow::anyhow!(
             "--format {}: `sdu io read` prints one decoded image, as text or json; a table of points is the map's (`sdu io map --format {0}`)",

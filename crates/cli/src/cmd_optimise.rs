@@ -3,14 +3,18 @@
 //! quarter car of `sdu simulate`, or a SIL scenario), every evaluation a row of a sweep file,
 //! resumable. The arguments and the summary are here; the search is `sdu_study::search`.
 
-use crate::args::{check_numbers, parse_concept, parse_form, parse_frame, parse_road};
+use crate::args::{
+    RoadArg, check_numbers, parse_concept, parse_constraint, parse_form, parse_frame, parse_road,
+    scenario_parser,
+};
 use crate::output::{persist, temp_beside};
-use crate::study_args::{OutFormat, out_file, out_format, parse_list, stop_flag, study_failure};
+use crate::study_args::{OutFormat, out_file, out_format, stop_flag, study_failure};
 use crate::{Failure, Format, GlobalOpts, load_config};
 use anyhow::anyhow;
 use clap::{Args, ValueEnum};
 use sdu_model::CsvNumber;
 use sdu_sil::scenario::ScenarioName;
+use sdu_sim::{Concept, Form, FrameKind};
 use sdu_study::eval::{QuarterCar, Scenario};
 use sdu_study::optimise::{Evaluation, Settings};
 use sdu_study::search::{
@@ -77,25 +81,29 @@ Examples:
   sdu optimise ... --out bump-opt.csv --resume        (after an interrupt, or with more --max-evals)")]
 pub struct OptimiseArgs {
     /// Searched key, KEY=LO..HI or KEY=a,b,c (repeatable).
+    // Text: what the values are depends on the key's declared type (a numeric key's box, a
+    // choice or boolean key's names) and on the evaluator (a quarter-car search takes
+    // numeric keys only), so `sdu_study::search::parse_params` reads it with both.
     #[arg(long = "param", value_name = "KEY=LO..HI", required = true)]
     pub params: Vec<String>,
     /// Metric to optimise (minimised; see --maximize): a metric of the evaluations.
+    // Text: the metrics are the evaluator's columns, known once its subject is.
     #[arg(long, value_name = "METRIC", required = true)]
     pub objective: String,
     /// Maximise the objective instead.
     #[arg(long)]
     pub maximize: bool,
     /// Constraint, METRIC<=VALUE (also >=, <, >; repeatable).
-    #[arg(long = "constraint", value_name = "METRIC<=VALUE")]
-    pub constraints: Vec<String>,
+    #[arg(long = "constraint", value_name = "METRIC<=VALUE", value_parser = parse_constraint)]
+    pub constraints: Vec<Constraint>,
     /// What evaluates a point: simulate (the quarter car of `sdu simulate`) or sil (a SIL
     /// scenario, --scenario); default sil with --scenario, else simulate.
     #[arg(long, value_enum)]
     pub evaluator: Option<EvaluatorKind>,
-    /// The SIL scenario (bump, twist, load-change, accelerate, lateral-drift, iso-floor,
-    /// faults) of --evaluator sil; its criteria and metrics are the columns.
-    #[arg(long, value_name = "NAME")]
-    pub scenario: Option<String>,
+    /// The SIL scenario of --evaluator sil (the names: `sdu sil --help`); its criteria and
+    /// metrics are the columns.
+    #[arg(long, value_name = "NAME", value_parser = scenario_parser(), ignore_case = true)]
+    pub scenario: Option<ScenarioName>,
     /// With --scenario: the full-length scenario (default: the reduced form).
     #[arg(long)]
     pub full: bool,
@@ -104,17 +112,17 @@ pub struct OptimiseArgs {
     pub sil_seed: u64,
     /// Concept(s) of --evaluator simulate, comma separated: coilover, airspring, servo,
     /// hydropneumatic, oleo.
-    #[arg(long, value_delimiter = ',')]
-    pub concept: Vec<String>,
+    #[arg(long, value_delimiter = ',', value_parser = parse_concept)]
+    pub concept: Vec<Concept>,
     /// Model form(s) of --evaluator simulate: thesis, physical (default physical).
-    #[arg(long, value_delimiter = ',')]
-    pub form: Vec<String>,
+    #[arg(long, value_delimiter = ',', value_parser = parse_form)]
+    pub form: Vec<Form>,
     /// Frame(s) of --evaluator simulate: 1dof, 2dof (default 2dof).
-    #[arg(long, value_delimiter = ',')]
-    pub frame: Vec<String>,
+    #[arg(long, value_delimiter = ',', value_parser = parse_frame)]
+    pub frame: Vec<FrameKind>,
     /// Floor(s) of --evaluator simulate (see `sdu simulate --help`; default bump).
-    #[arg(long, value_delimiter = ',')]
-    pub road: Vec<String>,
+    #[arg(long, value_delimiter = ',', value_parser = parse_road)]
+    pub road: Vec<RoadArg>,
     /// Travel speed [m/s] of --evaluator simulate; default `vehicle.max_speed_m_s`.
     #[arg(long, allow_negative_numbers = true)]
     pub speed: Option<f64>,
@@ -235,18 +243,12 @@ fn subject(a: &OptimiseArgs) -> Result<(Subject, QuarterCarSettings, bool), Fail
                      runs its own twin and floor"
                 )));
             }
-            let Some(n) = &a.scenario else {
+            let Some(name) = a.scenario else {
                 return Err(Failure::input(anyhow!(
                     "--evaluator sil needs --scenario NAME; valid: {}",
                     ScenarioName::ALL.map(|s| s.name()).join(", ")
                 )));
             };
-            let name = ScenarioName::parse(n.trim()).ok_or_else(|| {
-                Failure::input(anyhow!(
-                    "--scenario {n}: no such scenario; valid: {}",
-                    ScenarioName::ALL.map(|s| s.name()).join(", ")
-                ))
-            })?;
             Ok((
                 Subject::Scenario(Scenario {
                     name,
@@ -266,26 +268,20 @@ fn subject(a: &OptimiseArgs) -> Result<(Subject, QuarterCarSettings, bool), Fail
             }
             if a.concept.is_empty() {
                 return Err(Failure::input(anyhow!(
-                    "--evaluator simulate needs --concept (coilover, airspring, servo, \
-                     hydropneumatic, oleo; a list is searched as a choice)"
+                    "--evaluator simulate needs --concept ({}; a list is searched as a choice)",
+                    Concept::ALL.map(Concept::name).join(", ")
                 )));
             }
-            let or = |v: &[String], d: &str| {
-                if v.is_empty() {
-                    vec![d.to_string()]
-                } else {
-                    v.to_vec()
-                }
-            };
-            let (form, frame, road) = (
-                or(&a.form, "physical"),
-                or(&a.frame, "2dof"),
-                or(&a.road, "bump"),
-            );
-            let concepts = parse_list("concept", &a.concept, parse_concept)?;
-            let forms = parse_list("form", &form, parse_form)?;
-            let physical_oleo = concepts.contains(&sdu_sim::Concept::Oleo)
-                && forms.contains(&sdu_sim::Form::Physical);
+            fn or<T: Clone>(v: &[T], d: T) -> Vec<T> {
+                if v.is_empty() { vec![d] } else { v.to_vec() }
+            }
+            let bump = parse_road("bump")
+                .map_err(|e| Failure::run(anyhow!("internal: the default floor: {e}")))?;
+            let (frames, road) = (or(&a.frame, FrameKind::TwoDof), or(&a.road, bump));
+            let concepts = a.concept.clone();
+            let forms = or(&a.form, Form::Physical);
+            let physical_oleo =
+                concepts.contains(&Concept::Oleo) && forms.contains(&Form::Physical);
             if a.sample_rate.is_some() && !physical_oleo {
                 return Err(Failure::input(anyhow!(
                     "--sample-rate has no effect here: it applies only to the physical oleo's \
@@ -302,9 +298,9 @@ fn subject(a: &OptimiseArgs) -> Result<(Subject, QuarterCarSettings, bool), Fail
                 Subject::QuarterCar(QuarterCar {
                     concepts,
                     forms,
-                    frames: parse_list("frame", &frame, parse_frame)?,
-                    roads: parse_list("road", &road, |s| parse_road(s).map(|r| r.spec))?,
-                    road_names: road.iter().map(|r| r.trim().to_string()).collect(),
+                    frames,
+                    roads: road.iter().map(|r| r.spec.clone()).collect(),
+                    road_names: road.iter().map(|r| r.text.trim().to_string()).collect(),
                     speed_m_s: a.speed,
                     duration_s: q.duration_s,
                     sample_rate_hz: a.sample_rate.unwrap_or(SAMPLE_RATE_HZ),
@@ -421,12 +417,7 @@ pub fn run(g: &GlobalOpts, a: &OptimiseArgs) -> Result<(), Failure> {
     if let Subject::Scenario(s) = &mut subject {
         s.choices = choices;
     }
-    let constraints = a
-        .constraints
-        .iter()
-        .map(|c| Constraint::parse(c))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(crate::study_args::sweep_failure)?;
+    let constraints = a.constraints.clone();
     if a.max_evals == 0 {
         return Err(Failure::input(anyhow!(
             "--max-evals 0: the search needs at least 1 evaluation"

@@ -2,7 +2,7 @@
 //! deadlines, until SIGINT/SIGTERM or `--duration`; the safe outputs are written before it
 //! exits, then the loop's latency and overrun figures are printed.
 
-use crate::args::parse_modbus_url;
+use crate::args::{ModbusUrl, parse_modbus_url};
 use crate::sil_run::config_error;
 use crate::{Failure, GlobalOpts, load_config};
 use anyhow::anyhow;
@@ -182,8 +182,8 @@ Examples:
   sdu run --io modbus://127.0.0.1:5020 --udp 127.0.0.1:7010 --realtime --cpu 1")]
 pub struct RunArgs {
     /// The PLC: modbus://HOST:PORT.
-    #[arg(long, value_name = "URL")]
-    pub io: String,
+    #[arg(long, value_name = "URL", value_parser = parse_modbus_url)]
+    pub io: ModbusUrl,
     /// Controller tick rate \[Hz\]: a multiple of 100 Hz; 100 Hz is what an S7-1200's Modbus
     /// server sustains (the SIL scenarios pass at 100 Hz, docs/io.md).
     #[arg(
@@ -247,7 +247,7 @@ pub struct RunArgs {
 /// Run `sdu run`.
 pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
     let mut cfg = load_config(g)?;
-    let addr = parse_modbus_url(&a.io)?;
+    let addr = a.io.value;
     cfg.set_control_rate_hz(a.rate_hz, &format!("--rate-hz {}", a.rate_hz))
         .map_err(|e| Failure::input(anyhow!("--rate-hz {}: {e}", a.rate_hz)))?;
     let params = cfg.to_control().map_err(config_error)?;

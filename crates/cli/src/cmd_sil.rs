@@ -3,6 +3,7 @@
 //! through the hardware models of `sdu-sil` — with their pass criteria, measured figures,
 //! CSV traces and plots.
 
+use crate::args::{ScenarioChoice, scenario_or_all_parser};
 use crate::output::{ensure_dir, write_atomic};
 use crate::owned::{self, MANIFEST, Owned};
 use crate::sil_run::{
@@ -63,8 +64,8 @@ Examples:
 #[command(after_help = scenario_help())]
 pub struct SilArgs {
     /// Scenario (see the list below), or `all`.
-    #[arg(long, value_name = "NAME|all")]
-    pub scenario: Option<String>,
+    #[arg(long, value_name = "NAME|all", value_parser = scenario_or_all_parser(), ignore_case = true)]
+    pub scenario: Option<ScenarioChoice>,
     /// Output directory (required): traces, plots and summaries per scenario.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -90,21 +91,11 @@ pub fn valid_names() -> String {
     v.join(", ")
 }
 
-/// The scenarios `--scenario` names.
-pub fn select(name: Option<&str>) -> Result<Vec<ScenarioName>, Failure> {
-    let Some(raw) = name else {
-        return Err(Failure::input(anyhow!(
-            "--scenario NAME|all is required; scenarios: {}",
-            valid_names()
-        )));
-    };
-    let s = raw.trim().to_ascii_lowercase();
-    if s == "all" {
-        return Ok(ScenarioName::ALL.to_vec());
-    }
-    ScenarioName::parse(&s).map(|n| vec![n]).ok_or_else(|| {
+/// The scenarios `--scenario` names (clap read the name); without one, bad input.
+pub fn select(choice: Option<ScenarioChoice>) -> Result<Vec<ScenarioName>, Failure> {
+    choice.map(ScenarioChoice::names).ok_or_else(|| {
         Failure::input(anyhow!(
-            "--scenario {raw:?}: no such scenario; valid: {}",
+            "--scenario NAME|all is required; scenarios: {}",
             valid_names()
         ))
     })
@@ -300,7 +291,7 @@ pub fn write_outcome(dir: &Path, o: &ScenarioOutcome, recorded: &[String]) -> an
 pub fn run(g: &GlobalOpts, a: &SilArgs) -> Result<(), Failure> {
     let cfg = load_config(g)?;
     let (setup, ratings) = build_setup(&cfg, a.seed)?;
-    let names = select(a.scenario.as_deref())?;
+    let names = select(a.scenario)?;
     let Some(dir) = a.out.as_ref() else {
         return Err(Failure::input(anyhow!(
             "--out DIR is required (traces, plots and summaries are written there)"
@@ -417,20 +408,35 @@ mod tests {
         assert!(run_errors(&[]).is_none());
     }
 
+    /// `sdu sil`'s arguments as clap reads them.
+    fn parse(args: &[&str]) -> Result<SilArgs, clap::Error> {
+        use clap::{Args, FromArgMatches};
+        let cmd = SilArgs::augment_args(clap::Command::new("sil"));
+        let m = cmd.try_get_matches_from(std::iter::once("sil").chain(args.iter().copied()))?;
+        SilArgs::from_arg_matches(&m)
+    }
+
     #[test]
     fn scenario_names_parse_and_list() {
+        let chosen = |args: &[&str]| parse(args).ok().and_then(|a| select(a.scenario).ok());
         assert_eq!(
-            select(Some("Twist")).ok().map(|v| v.len()),
-            Some(1),
+            chosen(&["--scenario", "Twist"]),
+            Some(vec![ScenarioName::Twist]),
             "case-insensitive"
         );
         assert_eq!(
-            select(Some("all")).ok().map(|v| v.len()),
-            Some(ScenarioName::ALL.len())
+            chosen(&["--scenario", "all"]),
+            Some(ScenarioName::ALL.to_vec())
         );
-        let e = select(Some("nope")).expect_err("rejected");
-        assert_eq!(e.code, 2);
-        assert!(e.error.to_string().contains(&valid_names()));
+        for n in ScenarioName::ALL {
+            assert_eq!(chosen(&["--scenario", n.name()]), Some(vec![n]));
+        }
+        let e = parse(&["--scenario", "nope"]).expect_err("rejected");
+        assert_eq!(e.kind(), clap::error::ErrorKind::InvalidValue);
+        let text = e.to_string();
+        for n in valid_names().split(", ") {
+            assert!(text.contains(n), "{n} not listed in {text}");
+        }
         assert_eq!(select(None).err().map(|e| e.code), Some(2));
     }
 }

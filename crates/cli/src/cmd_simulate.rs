@@ -1,13 +1,16 @@
 //! `sdu simulate`: one concept, one floor.
 
 use crate::args::{
-    RoadArg, check_numbers, parse_concept, parse_form, parse_frame, parse_method, parse_road,
-    sim_failure,
+    Given, RoadArg, check_numbers, given, parse_concept, parse_form, parse_frame, parse_method,
+    parse_road, sim_failure,
 };
 use crate::output::{ensure_dir, metrics_json, write_atomic, write_csv};
 use crate::{Failure, Format, GlobalOpts, load_config, plots};
 use clap::Args;
 use sdu_ode::Tolerances;
+use sdu_sim::actuation::{
+    ActuatorCommand, LoadStep, parse_actuation, parse_actuation_grammar, parse_load,
+};
 use sdu_sim::{Concept, Form, FrameKind, RunResult, RunSpec, simulate};
 use std::path::PathBuf;
 
@@ -43,11 +46,13 @@ pub struct SimulateArgs {
     /// Actuator script for the oleo strut (physical form), e.g.
     /// "0.5s:fill=on; 2.5s:fill=off; 3s:plunger=150". Actions: fill=on|off, vent=on|off,
     /// plunger=STEPS (0 = full open .. travel), stepper=on|off; times in s or ms.
-    #[arg(long, allow_hyphen_values = true)]
-    pub actuate: Option<String>,
+    // Two stages: clap reads the grammar; the plunger targets' range, the travel of the
+    // configuration (`plunger.travel_m`, --config/--set), is checked once it is loaded.
+    #[arg(long, allow_hyphen_values = true, value_parser = given(actuation_grammar))]
+    pub actuate: Option<Given<Vec<ActuatorCommand>>>,
     /// Load steps on the sprung mass, e.g. "1s:+100kg; 4s:=250kg" (+ add, - remove, = set).
-    #[arg(long, allow_hyphen_values = true)]
-    pub load: Option<String>,
+    #[arg(long, allow_hyphen_values = true, value_parser = load_script)]
+    pub load: Option<LoadScript>,
     /// Output directory (timeseries.csv, metrics.json, *.svg; on an ISO 8608 floor also
     /// psd.csv and psd.svg: body-acceleration and contact-force PSDs by Welch's method).
     #[arg(long)]
@@ -55,6 +60,20 @@ pub struct SimulateArgs {
     /// Format of the summary on stdout.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
+}
+
+/// A `--load` script, parsed (its steps in their order).
+#[derive(Clone, Debug)]
+pub struct LoadScript(pub Vec<LoadStep>);
+
+/// `--load`: where and what is wrong (clap names the option and the value).
+fn load_script(s: &str) -> Result<LoadScript, String> {
+    parse_load(s).map(LoadScript).map_err(|e| e.detail())
+}
+
+/// `--actuate`'s grammar, the travel left to the configuration (see [`SimulateArgs`]).
+fn actuation_grammar(s: &str) -> Result<Vec<ActuatorCommand>, String> {
+    parse_actuation_grammar(s).map_err(|e| e.detail())
 }
 
 /// A script option's error: the option and its value, then where and what is wrong.
@@ -209,17 +228,13 @@ pub fn run(g: &GlobalOpts, a: &SimulateArgs) -> Result<(), Failure> {
             atol: a.rtol * 1e-2,
         },
         method: a.method,
+        // The second stage: the grammar was clap's, the travel is the configuration's.
         actuation: match &a.actuate {
-            Some(text) => sdu_sim::actuation::parse_actuation(text, p.plunger.travel_steps())
+            Some(script) => parse_actuation(&script.text, p.plunger.travel_steps())
                 .map_err(|e| script_failure("--actuate", e))?,
             None => Vec::new(),
         },
-        load_steps: match &a.load {
-            Some(text) => {
-                sdu_sim::actuation::parse_load(text).map_err(|e| script_failure("--load", e))?
-            }
-            None => Vec::new(),
-        },
+        load_steps: a.load.as_ref().map(|l| l.0.clone()).unwrap_or_default(),
     };
     let r = simulate(&p, &spec).map_err(|e| sim_failure(e, &a.road))?;
     let json = metrics_json(&r);

@@ -14,8 +14,8 @@ pub enum StrutCmd {
 #[derive(Args, Debug)]
 pub struct StaticArgs {
     /// Sprung load per unit: a range `150..350kg` or one value `250kg`.
-    #[arg(long, default_value = "150..350kg")]
-    pub load: String,
+    #[arg(long, default_value = "150..350kg", value_parser = parse_load_span)]
+    pub load: LoadSpan,
     /// Number of loads in the range.
     #[arg(long, default_value_t = 9, allow_negative_numbers = true)]
     pub points: usize,
@@ -31,26 +31,55 @@ pub struct StaticArgs {
     pub format: Format,
 }
 
-/// The loads of `--load`, each inside the declared range of `unit.sprung_mass_kg` (`mass`).
-fn parse_loads(
-    text: &str,
-    points: usize,
-    mass: &'static sdu_params::Leaf,
-) -> Result<Vec<f64>, String> {
+/// `--load`: one sprung load per unit, or a range of them \[kg\].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LoadSpan {
+    /// `250kg`.
+    One(f64),
+    /// `150..350kg`, rising: `--points` loads from the first to the last.
+    Range(f64, f64),
+}
+
+impl LoadSpan {
+    /// The loads, `points` of a range (2 ..= 1000, else the message naming --points).
+    fn loads(self, points: usize) -> Result<Vec<f64>, String> {
+        match self {
+            LoadSpan::One(v) => Ok(vec![v]),
+            LoadSpan::Range(lo, hi) => {
+                if !(2..=1000).contains(&points) {
+                    return Err(format!("--points {points}: allowed 2 ..= 1000"));
+                }
+                Ok((0..points)
+                    .map(|i| lo + (hi - lo) * i as f64 / (points - 1) as f64)
+                    .collect())
+            }
+        }
+    }
+}
+
+/// A `--load` value, each load inside the declared range of `unit.sprung_mass_kg` (a
+/// declaration, the same for every configuration); clap names the option and the value.
+fn parse_load_span(text: &str) -> Result<LoadSpan, String> {
     let t = text.trim();
     let num = t
         .strip_suffix("kg")
-        .ok_or_else(|| format!("--load `{text}`: give kg, e.g. 150..350kg or 250kg"))?;
+        .ok_or("give kg, e.g. 150..350kg or 250kg")?;
+    let mass = sdu_params::lookup(
+        sdu_params::Params::fields(&sdu_model::UnitParams::THESIS),
+        "unit.sprung_mass_kg",
+    )
+    .ok_or("internal: unit.sprung_mass_kg is not declared")?
+    .2;
     let parse = |s: &str| -> Result<f64, String> {
         let v = s
             .trim()
             .parse::<f64>()
             .ok()
             .filter(|v| v.is_finite())
-            .ok_or_else(|| format!("--load `{text}`: `{s}` is not a number of kg"))?;
+            .ok_or_else(|| format!("`{}` is not a number of kg", s.trim()))?;
         if !mass.range.contains(v) {
             return Err(format!(
-                "--load `{text}`: {} kg is outside the range of a unit's sprung mass; allowed: {} [kg] (`unit.sprung_mass_kg`)",
+                "{} kg is outside the range of a unit's sprung mass; allowed: {} [kg] (`unit.sprung_mass_kg`)",
                 sdu_params::Num(v),
                 mass.allowed()
             ));
@@ -61,16 +90,11 @@ fn parse_loads(
         Some((a, b)) => {
             let (lo, hi) = (parse(a)?, parse(b)?);
             if hi <= lo {
-                return Err(format!("--load `{text}`: the range must rise (lo < hi)"));
+                return Err("the range must rise (lo < hi)".into());
             }
-            if !(2..=1000).contains(&points) {
-                return Err(format!("--points {points}: allowed 2 ..= 1000"));
-            }
-            Ok((0..points)
-                .map(|i| lo + (hi - lo) * i as f64 / (points - 1) as f64)
-                .collect())
+            Ok(LoadSpan::Range(lo, hi))
         }
-        None => Ok(vec![parse(num)?]),
+        None => Ok(LoadSpan::One(parse(num)?)),
     }
 }
 
@@ -78,11 +102,10 @@ pub fn run(g: &GlobalOpts, cmd: &StrutCmd) -> Result<(), Failure> {
     let StrutCmd::Static(a) = cmd;
     let cfg = load_config(g)?;
     let p = *cfg.unit();
-    let mass = sdu_params::lookup(sdu_params::Params::fields(&p), "unit.sprung_mass_kg")
-        .ok_or_else(|| Failure::run(anyhow::anyhow!("unit.sprung_mass_kg is not declared")))?
-        .2;
-    let loads =
-        parse_loads(&a.load, a.points, mass).map_err(|m| Failure::input(anyhow::anyhow!(m)))?;
+    let loads = a
+        .load
+        .loads(a.points)
+        .map_err(|m| Failure::input(anyhow::anyhow!(m)))?;
     let table = match sdu_sim::ride_height::ride_height_table(&p, &loads, a.height, a.gas_mass) {
         Ok(t) => t,
         Err(RideHeightError::TargetOutsideStroke {

@@ -2,22 +2,25 @@
 //! frames and floors, on all cores, streamed to one CSV (or Parquet file); `sdu sweep merge`
 //! joins CSV shards. The arguments and the summary are here; the sweep is `sdu-study`.
 
-use crate::args::{check_numbers, parse_concept, parse_form, parse_frame, parse_road};
+use crate::args::{
+    Given, RoadArg, check_numbers, given, parse_concept, parse_constraint, parse_form, parse_frame,
+    parse_road, parse_shard, scenario_parser,
+};
 use crate::output::{persist, temp_beside};
 use crate::study_args::{
-    OutFormat, out_file, out_format, parse_list, stop_flag, study_failure, sweep_failure,
+    OutFormat, non_empty, out_file, out_format, stop_flag, study_failure, sweep_failure,
 };
 use crate::{Failure, Format, GlobalOpts, load_config};
 use anyhow::anyhow;
 use clap::{Args, Subcommand};
 use sdu_sil::scenario::ScenarioName;
-use sdu_sim::{Concept, Form};
+use sdu_sim::{Concept, Form, FrameKind};
 use sdu_study::eval::{QuarterCar, Scenario};
 use sdu_study::sink::{self, ParquetMerge};
 use sdu_study::sweep::{Best, Output, QuarterCarSettings, SAMPLE_RATE_HZ, Subject, Sweep};
 use sdu_study::{
     self as sweep, Completion, Constraint, Executed, Objective, Sampling, Shard, ShardHeader,
-    SweepId,
+    ShardSpec, SweepId,
 };
 use std::io::{BufReader, BufWriter, Read, Seek, Write};
 use std::path::{Path, PathBuf};
@@ -158,32 +161,37 @@ pub struct MergeArgs {
 #[derive(Args, Debug)]
 pub struct SweepRunArgs {
     /// Swept parameter, KEY=LO..HI:N or KEY=A,B,C (repeatable).
+    // Text: what the values are depends on the key's declared type (a real, integer, choice
+    // or boolean key) and on --scenario (a quarter-car sweep takes numeric keys only), so
+    // `sdu_study::sweep::plan_params` reads it with both, naming the argument.
     #[arg(long = "param", value_name = "KEY=RANGE")]
     pub params: Vec<String>,
     /// Concept(s), comma separated: coilover, airspring, servo, hydropneumatic, oleo.
-    #[arg(long, required_unless_present = "scenario", value_delimiter = ',')]
-    pub concept: Vec<String>,
+    #[arg(long, required_unless_present = "scenario", value_delimiter = ',', value_parser = parse_concept)]
+    pub concept: Vec<Concept>,
     /// Sweep a SIL scenario instead of the quarter car (the help lists them from
     /// `ScenarioName::ALL`).
     #[arg(
         long,
         value_name = "NAME",
         help = scenario_arg_help(),
+        value_parser = scenario_parser(),
+        ignore_case = true,
         conflicts_with_all = ["concept", "form", "frame", "road", "speed", "duration", "sample_rate", "rtol"]
     )]
-    pub scenario: Option<String>,
+    pub scenario: Option<ScenarioName>,
     /// With --scenario: the full-length scenario (default: the reduced form, the same criteria).
     #[arg(long, requires = "scenario")]
     pub full: bool,
     /// Model form(s): thesis, physical.
-    #[arg(long, value_delimiter = ',', default_value = "physical")]
-    pub form: Vec<String>,
+    #[arg(long, value_delimiter = ',', default_value = "physical", value_parser = parse_form)]
+    pub form: Vec<Form>,
     /// Frame(s): 1dof, 2dof.
-    #[arg(long, value_delimiter = ',', default_value = "2dof")]
-    pub frame: Vec<String>,
+    #[arg(long, value_delimiter = ',', default_value = "2dof", value_parser = parse_frame)]
+    pub frame: Vec<FrameKind>,
     /// Floor(s), comma separated (see `sdu simulate --help`).
-    #[arg(long, value_delimiter = ',', default_value = "bump")]
-    pub road: Vec<String>,
+    #[arg(long, value_delimiter = ',', default_value = "bump", value_parser = parse_road)]
+    pub road: Vec<RoadArg>,
     /// Seeded random sweep of N points (per category combination) instead of the grid.
     #[arg(long, value_name = "N")]
     pub random: Option<u64>,
@@ -192,8 +200,8 @@ pub struct SweepRunArgs {
     pub seed: u64,
     /// Run one slice I/N of the sweep (1-based), or auto/N: I from the job scheduler's
     /// task index (SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN, or JOB_COMPLETION_INDEX).
-    #[arg(long, value_name = "I/N|auto/N")]
-    pub shard: Option<String>,
+    #[arg(long, value_name = "I/N|auto/N", value_parser = parse_shard)]
+    pub shard: Option<ShardSpec>,
     /// Output file: CSV, or Apache Parquet when its name ends in .parquet (see --out-format).
     #[arg(long, required = true)]
     pub out: Option<PathBuf>,
@@ -202,14 +210,16 @@ pub struct SweepRunArgs {
     #[arg(long, value_enum, value_name = "FORMAT")]
     pub out_format: Option<OutFormat>,
     /// Metric to optimise for the best-runs table (minimised; see --maximize).
+    // Text: the metrics are the sweep's columns, known once its subject is (the quarter
+    // car's found present by probe runs, a scenario's criteria and metrics).
     #[arg(long, value_name = "METRIC")]
     pub objective: Option<String>,
     /// Maximise the objective instead.
     #[arg(long)]
     pub maximize: bool,
     /// Constraint on the best runs, METRIC<=VALUE (also >=, <, >; repeatable).
-    #[arg(long = "constraint", value_name = "METRIC<=VALUE")]
-    pub constraints: Vec<String>,
+    #[arg(long = "constraint", value_name = "METRIC<=VALUE", value_parser = given(parse_constraint))]
+    pub constraints: Vec<Given<Constraint>>,
     /// How many best runs to print.
     #[arg(long, default_value_t = 10)]
     pub top: usize,
@@ -340,15 +350,7 @@ fn keep_interrupted(
 
 fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
     let base = load_config(g)?;
-    let scenario = match &a.scenario {
-        Some(n) => Some(ScenarioName::parse(n.trim()).ok_or_else(|| {
-            Failure::input(anyhow!(
-                "--scenario {n}: no such scenario; valid: {}",
-                ScenarioName::ALL.map(|s| s.name()).join(", ")
-            ))
-        })?),
-        None => None,
-    };
+    let scenario = a.scenario;
     // Plan.
     let (params, choices) =
         sdu_study::sweep::plan_params(&a.params, scenario.is_some()).map_err(study_failure)?;
@@ -363,11 +365,14 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
             choices,
         }),
         None => Subject::QuarterCar(QuarterCar {
-            concepts: parse_list("concept", &a.concept, parse_concept)?,
-            forms: parse_list("form", &a.form, parse_form)?,
-            frames: parse_list("frame", &a.frame, parse_frame)?,
-            roads: parse_list("road", &a.road, |s| parse_road(s).map(|r| r.spec))?,
-            road_names: a.road.iter().map(|r| r.trim().to_string()).collect(),
+            concepts: non_empty("concept", &a.concept)?,
+            forms: non_empty("form", &a.form)?,
+            frames: non_empty("frame", &a.frame)?,
+            roads: non_empty("road", &a.road)?
+                .into_iter()
+                .map(|r| r.spec)
+                .collect(),
+            road_names: a.road.iter().map(|r| r.text.trim().to_string()).collect(),
             speed_m_s: a.speed,
             duration_s: a.duration,
             sample_rate_hz: sample_rate,
@@ -384,12 +389,11 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
         sampling,
     };
     let total = plan.validate().map_err(sweep_failure)?;
-    let shard = match &a.shard {
+    let shard = match a.shard {
         // `I/N`, or `auto/N` with I from the scheduler (Slurm array task, Kubernetes index).
-        Some(s) => Shard::resolve(s, |k| {
-            std::env::var_os(k).map(|v| v.to_string_lossy().into_owned())
-        })
-        .map_err(sweep_failure)?,
+        Some(s) => s
+            .resolve(|k| std::env::var_os(k).map(|v| v.to_string_lossy().into_owned()))
+            .map_err(sweep_failure)?,
         None => Shard::ALL,
     };
     let range = shard.range(total);
@@ -406,12 +410,8 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
         )));
     }
     check_numbers(a.speed.unwrap_or(1.0), a.duration, sample_rate, a.rtol)?;
-    let constraints = a
-        .constraints
-        .iter()
-        .map(|c| Constraint::parse(c))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(sweep_failure)?;
+    let constraints: Vec<Constraint> = a.constraints.iter().map(|c| c.value.clone()).collect();
+    let constraint_texts: Vec<&str> = a.constraints.iter().map(|c| c.text.as_str()).collect();
     let objective = a.objective.as_ref().map(|m| Objective {
         metric: m.clone(),
         maximize: a.maximize,
@@ -541,7 +541,7 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
                 "out_format": format.name(),
                 "objective": objective.as_ref().map(|o| o.metric.clone()),
                 "maximize": a.maximize,
-                "constraints": a.constraints,
+                "constraints": constraint_texts,
                 "best": best_json,
             });
             outln!(
@@ -566,7 +566,7 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
                     if a.constraints.is_empty() {
                         String::new()
                     } else {
-                        format!(", subject to {}", a.constraints.join(", "))
+                        format!(", subject to {}", constraint_texts.join(", "))
                     }
                 );
                 let mut metric_cols: Vec<String> = vec![o.metric.clone()];

@@ -86,6 +86,9 @@ pub struct GlobalOpts {
     #[arg(long, global = true, value_name = "FILE")]
     pub config: Option<PathBuf>,
     /// Override one key, e.g. `--set unit.sprung_mass_kg=180` (repeatable; applied after --config).
+    // Text: the loader (`sdu_config::Config::set`) reads it against the key's declaration,
+    // after --config's file, and keeps it as the value's origin (`config show --origins`)
+    // and in the reproduction commands as given.
     #[arg(long = "set", global = true, value_name = "KEY=VALUE")]
     pub set: Vec<String>,
 }

@@ -67,19 +67,14 @@ pub fn stop_flag() -> Result<Arc<AtomicBool>, Failure> {
     Ok(stop)
 }
 
-pub fn parse_list<T>(
-    what: &str,
-    v: &[String],
-    f: impl Fn(&str) -> Result<T, String>,
-) -> Result<Vec<T>, Failure> {
-    let mut out = Vec::new();
-    for s in v {
-        out.push(f(s.trim()).map_err(|e| Failure::input(anyhow!("--{what} {s}: {e}")))?);
-    }
-    if out.is_empty() {
+/// The values of a list option (clap parsed each), refused when there are none
+/// (`--concept ""`... gives one empty value, which its parser refuses; this is the list
+/// clap leaves empty).
+pub fn non_empty<T: Clone>(what: &str, v: &[T]) -> Result<Vec<T>, Failure> {
+    if v.is_empty() {
         return Err(Failure::input(anyhow!("--{what}: give at least one value")));
     }
-    Ok(out)
+    Ok(v.to_vec())
 }
 
 /// A sweep that cannot be set up, as the user sees it: bad input names the option (and the

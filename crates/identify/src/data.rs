@@ -49,44 +49,71 @@ pub struct ColumnMap {
     pairs: Vec<(&'static str, String)>,
 }
 
+/// One mapping of `--column`, `canonical=header`: the file's `header` holds the canonical
+/// column `canonical` (one of [`COLUMNS`]).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ColumnMapping {
+    /// The canonical column.
+    pub canonical: &'static str,
+    /// The file's name for it (not empty).
+    pub header: String,
+}
+
+impl core::str::FromStr for ColumnMapping {
+    type Err = DataError;
+    /// `canonical=header`; an unknown canonical name or an empty header is refused.
+    fn from_str(a: &str) -> Result<Self, DataError> {
+        let bad = |why: String| DataError::BadMapping {
+            arg: a.to_string(),
+            why,
+        };
+        let Some((k, v)) = a.split_once('=') else {
+            return Err(bad("give CANONICAL=HEADER, e.g. force_n=F_meas".into()));
+        };
+        let (k, v) = (k.trim(), v.trim());
+        let Some(canon) = COLUMNS.iter().find(|c| **c == k) else {
+            return Err(bad(format!(
+                "`{k}` is not a column; allowed: {}",
+                COLUMNS.join(", ")
+            )));
+        };
+        if v.is_empty() {
+            return Err(bad("the header name is empty".into()));
+        }
+        Ok(ColumnMapping {
+            canonical: canon,
+            header: v.to_string(),
+        })
+    }
+}
+
 impl ColumnMap {
     /// Parse `canonical=header` mappings; an unknown canonical name or a repeated one is refused.
     pub fn parse<S: AsRef<str>>(args: &[S]) -> Result<Self, DataError> {
+        let mappings = args
+            .iter()
+            .map(|a| a.as_ref().parse())
+            .collect::<Result<Vec<ColumnMapping>, _>>()?;
+        Self::new(&mappings)
+    }
+
+    /// The map of `mappings`, each parsed ([`ColumnMapping`]): a canonical column mapped
+    /// twice, or one header for two canonical columns, is refused.
+    pub fn new(mappings: &[ColumnMapping]) -> Result<Self, DataError> {
         let mut pairs: Vec<(&'static str, String)> = Vec::new();
-        for a in args {
-            let a = a.as_ref();
-            let Some((k, v)) = a.split_once('=') else {
-                return Err(DataError::BadMapping {
-                    arg: a.to_string(),
-                    why: "give CANONICAL=HEADER, e.g. force_n=F_meas".into(),
-                });
+        for m in mappings {
+            let (canon, v) = (m.canonical, m.header.as_str());
+            let bad = |why: String| DataError::BadMapping {
+                arg: format!("{canon}={v}"),
+                why,
             };
-            let (k, v) = (k.trim(), v.trim());
-            let Some(canon) = COLUMNS.iter().find(|c| **c == k) else {
-                return Err(DataError::BadMapping {
-                    arg: a.to_string(),
-                    why: format!("`{k}` is not a column; allowed: {}", COLUMNS.join(", ")),
-                });
-            };
-            if v.is_empty() {
-                return Err(DataError::BadMapping {
-                    arg: a.to_string(),
-                    why: "the header name is empty".into(),
-                });
-            }
-            if pairs.iter().any(|(c, _)| c == canon) {
-                return Err(DataError::BadMapping {
-                    arg: a.to_string(),
-                    why: format!("`{k}` is mapped twice"),
-                });
+            if pairs.iter().any(|(c, _)| *c == canon) {
+                return Err(bad(format!("`{canon}` is mapped twice")));
             }
             if let Some((other, _)) = pairs.iter().find(|(_, h)| h == v) {
-                return Err(DataError::BadMapping {
-                    arg: a.to_string(),
-                    why: format!(
-                        "`{v}` is already the column of `{other}`: one column holds one signal"
-                    ),
-                });
+                return Err(bad(format!(
+                    "`{v}` is already the column of `{other}`: one column holds one signal"
+                )));
             }
             pairs.push((canon, v.to_string()));
         }
@@ -384,5 +411,41 @@ fn cell(file: &str, line: u64, column: &str, text: &str) -> Result<f64, DataErro
             column: column.to_string(),
             text: t.to_string(),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_mapping_reads_alone_and_the_map_refuses_repeats() {
+        let m: ColumnMapping = " force_n = F_meas ".parse().expect("mapping");
+        assert_eq!(
+            m,
+            ColumnMapping {
+                canonical: FORCE,
+                header: "F_meas".into()
+            }
+        );
+        for (bad, why) in [
+            ("force_n", "CANONICAL=HEADER"),
+            ("forces=F", "`forces` is not a column"),
+            ("force_n=", "the header name is empty"),
+        ] {
+            let e = bad.parse::<ColumnMapping>().expect_err(bad);
+            assert!(e.to_string().contains(why), "{bad}: {e}");
+        }
+        let parsed = |a: &str| a.parse::<ColumnMapping>().expect("mapping");
+        let twice = ColumnMap::new(&[parsed("force_n=A"), parsed("force_n=B")]);
+        assert!(
+            twice
+                .expect_err("mapped twice")
+                .to_string()
+                .contains("`force_n` is mapped twice")
+        );
+        let map = ColumnMap::new(&[parsed("force_n=A"), parsed("stroke_m=B")]).expect("map");
+        assert_eq!((map.header(FORCE), map.header(STROKE)), ("A", "B"));
+        assert_eq!(map.header(TIME), TIME, "unmapped: its own name");
     }
 }

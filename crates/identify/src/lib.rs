@@ -34,7 +34,7 @@ pub mod programme;
 pub mod twin;
 
 pub use bench::{BenchError, BenchSpec, Noise, generate};
-pub use data::{BenchData, ColumnMap, DataError};
+pub use data::{BenchData, ColumnMap, ColumnMapping, DataError};
 pub use drop::DropTest;
 pub use fit::{FitError, FitReport, FitSpec, fit, overlay_toml};
 pub use programme::{Kinematics, Programme};

@@ -77,6 +77,21 @@ pub fn parse_actuation(
     input: &str,
     travel_steps: i64,
 ) -> Result<Vec<ActuatorCommand>, ScriptError> {
+    parse_actuation_in(input, Some(travel_steps))
+}
+
+/// Parse an `--actuate` script's grammar alone: plunger targets must be whole numbers of 0
+/// or more, the travel they must stay inside (`plunger.travel_m`, a configuration value) is
+/// not checked. The first of two stages: the command line checks the grammar as it reads
+/// its arguments, then [`parse_actuation`] with the configured travel.
+pub fn parse_actuation_grammar(input: &str) -> Result<Vec<ActuatorCommand>, ScriptError> {
+    parse_actuation_in(input, None)
+}
+
+fn parse_actuation_in(
+    input: &str,
+    travel_steps: Option<i64>,
+) -> Result<Vec<ActuatorCommand>, ScriptError> {
     const WHAT: &str = "actuation script";
     let mut out = Vec::new();
     for (at, item) in pieces(input, 0, ';') {
@@ -112,26 +127,40 @@ pub fn parse_actuation(
                 "fill" => ActuatorAction::Fill(on_off(WHAT, input, v_at, value)?),
                 "vent" => ActuatorAction::Vent(on_off(WHAT, input, v_at, value)?),
                 "stepper" => ActuatorAction::Stepper(on_off(WHAT, input, v_at, value)?),
-                "plunger" => match value.parse::<i64>() {
-                    Ok(n) if (0..=travel_steps).contains(&n) => ActuatorAction::Plunger(n),
-                    Ok(n) => {
+                "plunger" => match (value.parse::<i64>(), travel_steps) {
+                    (Ok(n), Some(travel)) if (0..=travel).contains(&n) => {
+                        ActuatorAction::Plunger(n)
+                    }
+                    (Ok(n), None) if n >= 0 => ActuatorAction::Plunger(n),
+                    (Ok(n), Some(travel)) => {
                         return Err(error(
                             WHAT,
                             input,
                             v_at,
                             format!(
-                                "plunger target {n} steps is beyond the travel: allowed 0 ..= {travel_steps} steps"
+                                "plunger target {n} steps is beyond the travel: allowed 0 ..= {travel} steps"
                             ),
                         ));
                     }
-                    Err(_) => {
+                    (Ok(n), None) => {
                         return Err(error(
                             WHAT,
                             input,
                             v_at,
                             format!(
-                                "plunger target `{}` is not a whole number of steps (0 ..= {travel_steps})",
-                                token(value)
+                                "plunger target {n} steps is below full open: allowed 0 ..= the travel (`plunger.travel_m`) in steps"
+                            ),
+                        ));
+                    }
+                    (Err(_), travel) => {
+                        return Err(error(
+                            WHAT,
+                            input,
+                            v_at,
+                            format!(
+                                "plunger target `{}` is not a whole number of steps (0 ..= {})",
+                                token(value),
+                                travel.map_or("the travel".to_string(), |t| t.to_string())
                             ),
                         ));
                     }
@@ -441,6 +470,23 @@ mod tests {
                 .contains("allowed: fill, vent, plunger, stepper")
         );
         assert!(parse_actuation("1s fill=on", 250).is_err());
+    }
+
+    #[test]
+    fn the_grammar_alone_leaves_the_travel_to_the_configuration() {
+        // Beyond a 250-step travel, but the grammar does not know the travel.
+        let cmds = parse_actuation_grammar("0.5s:fill=on; 3s:plunger=300").expect("grammar");
+        assert_eq!(
+            cmds,
+            parse_actuation("0.5s:fill=on; 3s:plunger=300", 300).expect("ok")
+        );
+        assert!(parse_actuation("0.5s:fill=on; 3s:plunger=300", 250).is_err());
+        let e = parse_actuation_grammar("1s:plunger=-1").expect_err("negative");
+        assert_eq!(e.column, 12, "{e}");
+        assert!(e.to_string().contains("below full open"), "{e}");
+        let e = parse_actuation_grammar("1s:plunger=x").expect_err("not a number");
+        assert!(e.to_string().contains("(0 ..= the travel)"), "{e}");
+        assert!(parse_actuation_grammar("0.5s:fill=onn").is_err());
     }
 
     #[test]

@@ -76,6 +76,14 @@ impl Constraint {
     }
 }
 
+impl core::str::FromStr for Constraint {
+    type Err = SweepError;
+    /// [`Constraint::parse`].
+    fn from_str(s: &str) -> Result<Self, SweepError> {
+        Constraint::parse(s)
+    }
+}
+
 /// A candidate for the best-runs table.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Candidate {

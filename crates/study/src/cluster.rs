@@ -18,11 +18,23 @@ pub const SLURM_ARRAY_TASK_COUNT: &str = "SLURM_ARRAY_TASK_COUNT";
 /// Kubernetes' 0-based index of a pod of an Indexed Job (`completionMode: Indexed`).
 pub const JOB_COMPLETION_INDEX: &str = "JOB_COMPLETION_INDEX";
 
-impl Shard {
-    /// Parse the `--shard` argument: `I/N` (1-based, [`Shard::parse`]) or `auto/N`, whose
-    /// index comes from the scheduler that started this process ([`Shard::from_scheduler`]);
-    /// `env` looks a variable up (`std::env::var` in the CLI, a table in tests).
-    pub fn resolve(arg: &str, env: impl Fn(&str) -> Option<String>) -> Result<Self, SweepError> {
+/// The `--shard` argument as read, before the scheduler is asked: `I/N`, or `auto/N` whose
+/// index the job scheduler gives when the sweep starts ([`ShardSpec::resolve`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ShardSpec {
+    /// `I/N`.
+    Fixed(Shard),
+    /// `auto/N`: N shards, this one's index from the scheduler.
+    Auto {
+        /// Number of shards.
+        count: u64,
+    },
+}
+
+impl core::str::FromStr for ShardSpec {
+    type Err = SweepError;
+    /// `I/N` (1-based, [`Shard::parse`]) or `auto/N` (N >= 1); the scheduler is not asked.
+    fn from_str(arg: &str) -> Result<Self, SweepError> {
         let bad = |why: &str| SweepError::BadShard {
             arg: arg.to_string(),
             why: why.to_string(),
@@ -36,11 +48,7 @@ impl Shard {
                 if count == 0 {
                     return Err(bad("need N >= 1"));
                 }
-                Self::from_scheduler(count, env).map_err(|(var, why)| SweepError::ShardEnv {
-                    arg: arg.to_string(),
-                    var,
-                    why,
-                })
+                Ok(ShardSpec::Auto { count })
             }
             None if arg.trim() == "auto" => Err(bad(
                 "give the number of shards too: auto/N (N = the array's task count or the \
@@ -49,8 +57,52 @@ impl Shard {
             None => Err(bad(
                 "expected I/N with 1 <= I <= N, e.g. 2/8, or auto/N (I from the scheduler)",
             )),
-            Some(_) => Self::parse(arg),
+            Some(_) => Shard::parse(arg).map(ShardSpec::Fixed),
         }
+    }
+}
+
+impl core::fmt::Display for ShardSpec {
+    /// As the argument is written: `I/N` (1-based) or `auto/N`.
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            ShardSpec::Fixed(s) => write!(f, "{}/{}", s.index + 1, s.count),
+            ShardSpec::Auto { count } => write!(f, "auto/{count}"),
+        }
+    }
+}
+
+impl ShardSpec {
+    /// The shard: a fixed one as it is, `auto/N`'s index from the scheduler that started
+    /// this process ([`Shard::from_scheduler`]; `env` looks a variable up).
+    pub fn resolve(self, env: impl Fn(&str) -> Option<String>) -> Result<Shard, SweepError> {
+        match self {
+            ShardSpec::Fixed(s) => Ok(s),
+            ShardSpec::Auto { count } => {
+                Shard::from_scheduler(count, env).map_err(|(var, why)| SweepError::ShardEnv {
+                    arg: self.to_string(),
+                    var,
+                    why,
+                })
+            }
+        }
+    }
+}
+
+impl Shard {
+    /// Parse the `--shard` argument: `I/N` (1-based, [`Shard::parse`]) or `auto/N`, whose
+    /// index comes from the scheduler that started this process ([`Shard::from_scheduler`]);
+    /// `env` looks a variable up (`std::env::var` in the CLI, a table in tests).
+    pub fn resolve(arg: &str, env: impl Fn(&str) -> Option<String>) -> Result<Self, SweepError> {
+        arg.parse::<ShardSpec>()?.resolve(env).map_err(|e| match e {
+            // The argument as given, not as [`ShardSpec`] writes it.
+            SweepError::ShardEnv { var, why, .. } => SweepError::ShardEnv {
+                arg: arg.to_string(),
+                var,
+                why,
+            },
+            e => e,
+        })
     }
 
     /// Shard `?` of `count`, the 0-based index taken from the scheduler's environment (`env`
@@ -195,6 +247,34 @@ mod tests {
         match resolve_with(arg, vars) {
             Err(e @ SweepError::ShardEnv { var, .. }) => (var, e.to_string()),
             other => panic!("{arg} with {vars:?}: {other:?}"),
+        }
+    }
+
+    #[test]
+    fn the_spec_reads_the_grammar_and_asks_the_scheduler_only_on_resolve() {
+        let spec: ShardSpec = "auto/4".parse().expect("auto");
+        assert_eq!(spec, ShardSpec::Auto { count: 4 });
+        assert_eq!(spec.to_string(), "auto/4");
+        let fixed: ShardSpec = " 2/8".parse().expect("fixed");
+        assert_eq!(fixed, ShardSpec::Fixed(Shard { index: 1, count: 8 }));
+        assert_eq!(fixed.to_string(), "2/8");
+        // A fixed shard never looks at the environment.
+        assert_eq!(
+            fixed.resolve(|_| panic!("asked the scheduler")).ok(),
+            Some(Shard { index: 1, count: 8 })
+        );
+        let env = |k: &str| (k == JOB_COMPLETION_INDEX).then(|| "3".to_string());
+        assert_eq!(spec.resolve(env).ok(), Some(Shard { index: 3, count: 4 }));
+        for bad in ["auto", "auto/0", "auto/x", "3/2", "x", "0/1"] {
+            assert!(
+                matches!(bad.parse::<ShardSpec>(), Err(SweepError::BadShard { .. })),
+                "{bad}"
+            );
+        }
+        // Without a variable: the scheduler's refusal names the argument.
+        match spec.resolve(|_| None) {
+            Err(SweepError::ShardEnv { arg, .. }) => assert_eq!(arg, "auto/4"),
+            other => panic!("{other:?}"),
         }
     }
 

@@ -60,7 +60,7 @@ pub mod sweep;
 pub use best::{Candidate, Constraint, Objective, Op, TopK};
 pub use cluster::{
     JOB_COMPLETION_INDEX, SLURM_ARRAY_TASK_COUNT, SLURM_ARRAY_TASK_ID, SLURM_ARRAY_TASK_MAX,
-    SLURM_ARRAY_TASK_MIN,
+    SLURM_ARRAY_TASK_MIN, ShardSpec,
 };
 pub use error::{StudyError, SweepError};
 #[cfg(feature = "parallel")]

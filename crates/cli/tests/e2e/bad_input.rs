@@ -518,22 +518,28 @@ const CASES: &[Case] = &[
     case(
         &["strut", "static", "--load", "1e308kg"],
         &[
-            "--load `1e308kg`",
+            "invalid value '1e308kg' for '--load",
             "1 <= value <= 100000 [kg]",
             "unit.sprung_mass_kg",
         ],
     ),
     case(
         &["strut", "static", "--load", "0kg"],
-        &["--load `0kg`", "1 <= value <= 100000 [kg]"],
+        &[
+            "invalid value '0kg' for '--load",
+            "1 <= value <= 100000 [kg]",
+        ],
     ),
     case(
         &["strut", "static", "--load", "150..1e6kg"],
-        &["--load `150..1e6kg`", "1 <= value <= 100000 [kg]"],
+        &[
+            "invalid value '150..1e6kg' for '--load",
+            "1 <= value <= 100000 [kg]",
+        ],
     ),
     case(
         &["strut", "static", "--load", "350..150kg"],
-        &["--load `350..150kg`", "must rise"],
+        &["invalid value '350..150kg' for '--load", "must rise"],
     ),
     case(
         &["strut", "static", "--load", "150..350kg", "--points", "1"],
@@ -553,7 +559,7 @@ const CASES: &[Case] = &[
     ),
     case(
         &["strut", "static", "--load", "250"],
-        &["--load `250`", "give kg"],
+        &["invalid value '250' for '--load", "give kg"],
     ),
     // --- design
     case(
@@ -682,7 +688,7 @@ const CASES: &[Case] = &[
             "--shard",
             "0/4",
         ],
-        &["--shard 0/4", "1 <= I <= N"],
+        &["invalid value '0/4' for '--shard", "1 <= I <= N"],
     ),
     case(
         &[
@@ -696,7 +702,7 @@ const CASES: &[Case] = &[
             "--shard",
             "5/4",
         ],
-        &["--shard 5/4", "1 <= I <= N"],
+        &["invalid value '5/4' for '--shard", "1 <= I <= N"],
     ),
     case(
         &[
@@ -710,7 +716,7 @@ const CASES: &[Case] = &[
             "--constraint",
             "bogus",
         ],
-        &["--constraint bogus", "METRIC<=VALUE"],
+        &["invalid value 'bogus' for '--constraint", "METRIC<=VALUE"],
     ),
     case(
         &[
@@ -781,7 +787,11 @@ const CASES: &[Case] = &[
     // --- sil, report
     case(
         &["sil", "--scenario", "bogus", "--out", "{D}/sil"],
-        &["--scenario \"bogus\"", "bump, twist, load-change"],
+        &[
+            "invalid value 'bogus' for '--scenario",
+            "bump, twist, load-change",
+            "faults, all",
+        ],
     ),
     case(
         &[
@@ -802,7 +812,10 @@ const CASES: &[Case] = &[
     ),
     case(
         &["io", "read", "--io", "http://localhost:502"],
-        &["--io \"http://localhost:502\"", "modbus://HOST:PORT"],
+        &[
+            "invalid value 'http://localhost:502' for '--io",
+            "modbus://HOST:PORT",
+        ],
     ),
     case(
         &["io", "read", "--io", "modbus://localhost:notaport"],
@@ -890,7 +903,10 @@ const CASES: &[Case] = &[
     ),
     case(
         &["hil", "serve", "--scenario", "bogus"],
-        &["--scenario \"bogus\"", "bump, twist, load-change"],
+        &[
+            "invalid value 'bogus' for '--scenario",
+            "bump, twist, load-change",
+        ],
     ),
     case(
         &["hil", "serve", "--log-rate-hz", "0"],

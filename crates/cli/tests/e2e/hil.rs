@@ -463,7 +463,10 @@ fn sdu_run_refuses_what_cannot_work_naming_the_flag() {
     );
     bad_input(
         &["hil", "serve", "--scenario", "nope"],
-        &["no such scenario"],
+        &[
+            "invalid value 'nope' for '--scenario",
+            "possible values: bump",
+        ],
     );
     bad_input(
         &["hil", "serve", "--lockstep", "--rate-hz", "300"],

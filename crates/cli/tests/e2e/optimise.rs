@@ -269,7 +269,10 @@ fn bad_input_exits_2_naming_the_flag() {
             "--out",
             &out,
         ],
-        &["--scenario nope", "no such scenario"],
+        &[
+            "invalid value 'nope' for '--scenario",
+            "possible values: bump",
+        ],
     );
     bad_input(
         &[

@@ -798,7 +798,7 @@ fn a_sil_sweep_over_a_choice_key_equals_the_single_sil_runs() {
     .expect_code(2);
     sdu(&["sweep", "--scenario", "nope", "--out", &d.path("w.csv")])
         .expect_code(2)
-        .stderr_has(&["no such scenario", "twist"]);
+        .stderr_has(&["invalid value 'nope' for '--scenario", "twist"]);
 }
 
 #[test]
