@@ -18,11 +18,11 @@ use sdu_sim::{Concept, Form, FrameKind};
 use sdu_study::eval::{QuarterCar, Scenario};
 use sdu_study::optimise::{Evaluation, Settings};
 use sdu_study::search::{
-    Fact, Resume, Role, Search, SearchError, Spec, constraint_text, margin, parse_params,
+    Fact, Resume, Role, Search, SearchError, Spec, constraint_text, parse_params,
 };
+use sdu_study::summary::{BestSoFar, Invocation};
 use sdu_study::sweep::{QuarterCarSettings, SAMPLE_RATE_HZ, Subject};
 use sdu_study::{Completion, Constraint, Objective, sink};
-use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
@@ -313,24 +313,6 @@ fn subject(a: &OptimiseArgs) -> Result<(Subject, QuarterCarSettings, bool), Fail
     }
 }
 
-/// The rows of `path` for `--resume` (a CSV; a Parquet file is refused).
-fn read_resume(search: &Search, path: &Path) -> Result<Resume, Failure> {
-    let shown = path.display().to_string();
-    let mut bytes = Vec::new();
-    std::fs::File::open(path)
-        .and_then(|mut f| f.read_to_end(&mut bytes))
-        .map_err(|e| Failure::input(anyhow!("--resume {shown}: cannot read it: {e}")))?;
-    if bytes.starts_with(b"PAR1") {
-        return Err(Failure::input(anyhow!(
-            "--resume {shown}: is a Parquet file; --resume reads the CSV an optimiser wrote \
-             (run with --out FILE.csv to resume later)"
-        )));
-    }
-    let text = String::from_utf8(bytes)
-        .map_err(|_| Failure::input(anyhow!("--resume {shown}: is not UTF-8 text")))?;
-    search.read_resume(&shown, &text).map_err(search_failure)
-}
-
 /// Write `rows` to `out` (through a temporary file beside it), marked `completion`.
 fn write_rows(
     search: &Search,
@@ -356,57 +338,6 @@ fn write_rows(
             )
         })?;
     persist(tmp, out)
-}
-
-/// `sdu sil`/`sdu simulate` at a point: the command that reproduces its figures.
-fn reproduce(search: &Search, g: &GlobalOpts, a: &OptimiseArgs, e: &Evaluation) -> String {
-    let mut cmd = match &search.spec.subject {
-        Subject::Scenario(s) => format!(
-            "sdu sil --scenario {}{} --seed {} --out DIR",
-            s.name.name(),
-            if s.full { " --full" } else { "" },
-            search.spec.sil_seed
-        ),
-        Subject::QuarterCar(_) => {
-            let cats: Vec<&str> = search
-                .choices()
-                .iter()
-                .zip(&e.choices)
-                .map(|(c, &k)| c.values[k].as_str())
-                .collect();
-            let mut s = format!(
-                "sdu simulate --concept {} --form {} --frame {} --road {}",
-                cats[0], cats[1], cats[2], cats[3]
-            );
-            for (flag, v) in [
-                ("--speed", a.speed),
-                ("--duration", a.duration),
-                ("--sample-rate", a.sample_rate),
-                ("--rtol", a.rtol),
-            ] {
-                if let Some(v) = v {
-                    s.push_str(&format!(" {flag} {}", CsvNumber(v)));
-                }
-            }
-            s.push_str(" --out DIR");
-            s
-        }
-    };
-    if let Some(c) = &g.config {
-        cmd.push_str(&format!(" --config {}", c.display()));
-    }
-    for s in &g.set {
-        cmd.push_str(&format!(" --set {s}"));
-    }
-    if let Subject::Scenario(_) = &search.spec.subject {
-        for (c, &k) in search.choices().iter().zip(&e.choices).skip(1) {
-            cmd.push_str(&format!(" --set {}={}", c.name, c.values[k]));
-        }
-    }
-    for (b, v) in search.spec.continuous.iter().zip(&e.params) {
-        cmd.push_str(&format!(" --set {}={}", b.key, CsvNumber(*v)));
-    }
-    cmd
 }
 
 /// Run `sdu optimise`.
@@ -458,7 +389,11 @@ pub fn run(g: &GlobalOpts, a: &OptimiseArgs) -> Result<(), Failure> {
     let mut search = Search::new(&base, spec).map_err(search_failure)?;
     let resume = match &a.resume {
         None => None,
-        Some(p) => Some(read_resume(&search, p.as_ref().unwrap_or(&a.out))?),
+        Some(p) => Some(
+            search
+                .read_resume_file(p.as_ref().unwrap_or(&a.out))
+                .map_err(search_failure)?,
+        ),
     };
     search
         .columns(resume.as_ref().map(Resume::metrics))
@@ -484,53 +419,17 @@ pub fn run(g: &GlobalOpts, a: &OptimiseArgs) -> Result<(), Failure> {
     let mut so_far: Vec<Evaluation> = Vec::new();
     let mut last_write = Instant::now();
     let mut checkpoint_error: Option<anyhow::Error> = None;
-    let objective_col = search
-        .problem
-        .metrics
-        .iter()
-        .position(|m| *m == search.spec.objective.metric);
-    let cons: Vec<(usize, &Constraint)> = constraints
-        .iter()
-        .filter_map(|c| {
-            search
-                .problem
-                .metrics
-                .iter()
-                .position(|m| *m == c.metric)
-                .map(|i| (i, c))
-        })
-        .collect();
-    let mut best_so_far: Option<f64> = None;
+    let mut best_so_far = BestSoFar::new(&search);
     let ran = search
         .run(resume.as_ref(), a.jobs, &mut |rows, evaluated| {
-            for e in rows {
-                if let Some(oi) = objective_col {
-                    let v = e.metrics[oi];
-                    let feasible = e.status == "ok"
-                        && !v.is_nan()
-                        && cons.iter().all(|(i, c)| c.holds(e.metrics[*i]));
-                    if feasible {
-                        let better = match best_so_far {
-                            None => true,
-                            Some(b) => {
-                                if a.maximize {
-                                    v > b
-                                } else {
-                                    v < b
-                                }
-                            }
-                        };
-                        if better {
-                            best_so_far = Some(v);
-                        }
-                    }
-                }
-            }
+            best_so_far.offer(rows);
             so_far.extend_from_slice(rows);
             bar.set_position(so_far.len() as u64);
             bar.set_message(format!(
                 "{evaluated} run, best {}",
-                best_so_far.map_or("none feasible".into(), |b| format!("{b:.6}"))
+                best_so_far
+                    .value()
+                    .map_or("none feasible".into(), |b| format!("{b:.6}"))
             ));
             if last_write.elapsed() >= Duration::from_secs(5) && checkpoint_error.is_none() {
                 let n = so_far.len() as u64;
@@ -577,58 +476,50 @@ pub fn run(g: &GlobalOpts, a: &OptimiseArgs) -> Result<(), Failure> {
         Completion::Complete,
     )
     .map_err(Failure::run)?;
-    let failed = outcome
-        .evaluations
-        .iter()
-        .filter(|e| e.status != "ok")
-        .count();
-    let best = outcome.best.map(|b| (b, &outcome.evaluations[b.index]));
-    let evaluator = match &search.spec.subject {
-        Subject::Scenario(_) => "sil",
-        Subject::QuarterCar(_) => "simulate",
+    let summary = search.summary(&outcome.evaluations, outcome.best);
+    let how = Invocation {
+        config: g.config.as_deref(),
+        sets: &g.set,
+        speed_m_s: a.speed,
+        duration_s: a.duration,
+        sample_rate_hz: a.sample_rate,
+        rtol: a.rtol,
     };
-    let scenario_name = match &search.spec.subject {
-        Subject::Scenario(s) => Some(s.name.name()),
-        Subject::QuarterCar(_) => None,
-    };
-    let metric = |e: &Evaluation, name: &str| {
-        search
-            .problem
-            .metrics
-            .iter()
-            .position(|m| m == name)
-            .map_or(f64::NAN, |i| e.metrics[i])
-    };
-    let reproduction = best.map(|(_, e)| reproduce(&search, g, a, e));
+    let reproduction = outcome
+        .best
+        .map(|b| search.reproduction(&how, &outcome.evaluations[b.index]));
+    let failed = summary.failed;
     match a.format {
         Format::Json => {
-            let best_json = best.map(|(b, e)| {
-                let mut choices = serde_json::Map::new();
-                for (c, &k) in search.choices().iter().zip(&e.choices) {
-                    choices.insert(c.name.clone(), c.values[k].clone().into());
-                }
-                let mut params = serde_json::Map::new();
-                for (bnd, v) in search.spec.continuous.iter().zip(&e.params) {
-                    params.insert(bnd.key.clone(), (*v).into());
-                }
-                let cons: Vec<serde_json::Value> = constraints
+            let best_json = summary.best.as_ref().map(|p| {
+                let choices: serde_json::Map<String, serde_json::Value> = p
+                    .choices
+                    .iter()
+                    .map(|c| (c.name.clone(), c.value.clone().into()))
+                    .collect();
+                let params: serde_json::Map<String, serde_json::Value> = p
+                    .params
+                    .iter()
+                    .map(|(b, v)| (b.key.clone(), (*v).into()))
+                    .collect();
+                let cons: Vec<serde_json::Value> = p
+                    .constraints
                     .iter()
                     .map(|c| {
-                        let v = metric(e, &c.metric);
                         serde_json::json!({
-                            "constraint": constraint_text(c),
+                            "constraint": c.text,
                             "metric": c.metric,
-                            "value": v,
-                            "bound": c.value,
-                            "margin": margin(c, v),
-                            "holds": c.holds(v),
+                            "value": c.value,
+                            "bound": c.bound,
+                            "margin": c.margin,
+                            "holds": c.holds,
                         })
                     })
                     .collect();
                 serde_json::json!({
-                    "run": e.run,
-                    "feasible": b.feasible,
-                    "objective": b.objective,
+                    "run": p.run,
+                    "feasible": p.feasible,
+                    "objective": p.objective,
                     "choices": choices,
                     "params": params,
                     "constraints": cons,
@@ -636,8 +527,8 @@ pub fn run(g: &GlobalOpts, a: &OptimiseArgs) -> Result<(), Failure> {
                 })
             });
             let v = serde_json::json!({
-                "evaluator": evaluator,
-                "scenario": scenario_name,
+                "evaluator": summary.evaluator,
+                "scenario": summary.scenario,
                 "evaluations": n,
                 "evaluated": ran.evaluated,
                 "resumed": ran.resumed,
@@ -668,46 +559,22 @@ pub fn run(g: &GlobalOpts, a: &OptimiseArgs) -> Result<(), Failure> {
                 ran.elapsed_s,
                 a.out.display()
             );
-            match best {
+            match &summary.best {
                 None => outln!("no evaluation succeeded"),
-                Some((b, e)) => {
+                Some(p) => {
                     outln!(
                         "best: run {} ({}), {} {} = {}",
-                        e.run,
-                        if b.feasible {
+                        p.run,
+                        if p.feasible {
                             "feasible"
                         } else {
                             "NOT feasible: the least infeasible"
                         },
                         if a.maximize { "max" } else { "min" },
                         search.spec.objective.metric,
-                        CsvNumber(b.objective)
+                        CsvNumber(p.objective)
                     );
-                    let mut rows: Vec<Vec<String>> = Vec::new();
-                    for (c, &k) in search.choices().iter().zip(&e.choices) {
-                        if c.values.len() > 1 {
-                            rows.push(vec![c.name.clone(), c.values[k].clone(), String::new()]);
-                        }
-                    }
-                    for (bnd, v) in search.spec.continuous.iter().zip(&e.params) {
-                        rows.push(vec![
-                            bnd.key.clone(),
-                            CsvNumber(*v).to_string(),
-                            format!("box {}..{}", CsvNumber(bnd.lo), CsvNumber(bnd.hi)),
-                        ]);
-                    }
-                    for c in &constraints {
-                        let v = metric(e, &c.metric);
-                        rows.push(vec![
-                            constraint_text(c),
-                            CsvNumber(v).to_string(),
-                            format!(
-                                "margin {} ({})",
-                                CsvNumber(margin(c, v)),
-                                if c.holds(v) { "holds" } else { "VIOLATED" }
-                            ),
-                        ]);
-                    }
+                    let rows: Vec<Vec<String>> = p.rows().into_iter().map(Vec::from).collect();
                     if md {
                         let table = crate::output::table(true, &["", "value", ""], &rows);
                         out!("{table}");
@@ -724,8 +591,8 @@ pub fn run(g: &GlobalOpts, a: &OptimiseArgs) -> Result<(), Failure> {
             }
         }
     }
-    match best {
-        Some((b, _)) if b.feasible => Ok(()),
+    match outcome.best {
+        Some(b) if b.feasible => Ok(()),
         Some(_) => Err(Failure::run(anyhow!(
             "no evaluated point meets every constraint (the least infeasible is shown); widen \
              the boxes, loosen the constraints or give more --max-evals"

@@ -15,6 +15,7 @@ use anyhow::anyhow;
 use clap::{Args, Subcommand};
 use sdu_sil::scenario::ScenarioName;
 use sdu_sim::{Concept, Form, FrameKind};
+use sdu_study::best::BestTable;
 use sdu_study::eval::{QuarterCar, Scenario};
 use sdu_study::sink::{self, ParquetMerge};
 use sdu_study::sweep::{Best, Output, QuarterCarSettings, SAMPLE_RATE_HZ, Subject, Sweep};
@@ -22,7 +23,7 @@ use sdu_study::{
     self as sweep, Completion, Constraint, Executed, Objective, Sampling, Shard, ShardHeader,
     ShardSpec, SweepId,
 };
-use std::io::{BufReader, BufWriter, Read, Seek, Write};
+use std::io::{BufReader, BufWriter};
 use std::path::{Path, PathBuf};
 
 /// `--scenario`'s help: the scenarios from `ScenarioName::ALL`.
@@ -270,7 +271,7 @@ fn merge(m: &MergeArgs) -> Result<(), Failure> {
         }
         let mut f = std::fs::File::open(p)
             .map_err(|e| Failure::input(anyhow!("cannot read {}: {e}", p.display())))?;
-        if is_parquet(&mut f) {
+        if sink::is_parquet(&mut f) {
             return Err(Failure::input(anyhow!(
                 "{}: is a Parquet file; `sdu sweep merge` takes the CSV shards (write them with \
                  --out shard-I.csv)",
@@ -314,19 +315,6 @@ fn merge(m: &MergeArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-/// Whether `f`, a regular file, starts with Parquet's magic `PAR1` (it is left at its
-/// start; a pipe or device is not looked at, so that the merge reads all of it).
-fn is_parquet(f: &mut std::fs::File) -> bool {
-    if !f.metadata().is_ok_and(|m| m.is_file()) {
-        return false;
-    }
-    let mut magic = [0u8; 4];
-    let parquet = f.read_exact(&mut magic).is_ok() && &magic == b"PAR1";
-    // Were it not rewound, the merge would find no `# sdu-sweep` first line and refuse it.
-    let _ = f.rewind();
-    parquet
-}
-
 /// Keep the finished rows of an interrupted sweep: `header` (marked interrupted) and the
 /// rows of `tmp` after its first `skip` bytes (its own first line) go to `out` through a
 /// second temporary file; both temporary files are gone afterwards.
@@ -337,14 +325,9 @@ fn keep_interrupted(
     out: &Path,
 ) -> anyhow::Result<()> {
     use anyhow::Context;
-    use std::io::{Seek, SeekFrom};
     let mut kept = temp_beside(out)?;
-    let what = || format!("cannot write {}", out.display());
-    kept.write_all(header.line().as_bytes())
-        .with_context(what)?;
-    let f = tmp.as_file_mut();
-    f.seek(SeekFrom::Start(skip)).with_context(what)?;
-    std::io::copy(f, kept.as_file_mut()).with_context(what)?;
+    sink::copy_marked(header, tmp.as_file_mut(), skip, kept.as_file_mut())
+        .with_context(|| format!("cannot write {}", out.display()))?;
     persist(kept, out)
 }
 
@@ -569,40 +552,14 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
                         format!(", subject to {}", constraint_texts.join(", "))
                     }
                 );
-                let mut metric_cols: Vec<String> = vec![o.metric.clone()];
-                for c in &constraints {
-                    if !metric_cols.contains(&c.metric) {
-                        metric_cols.push(c.metric.clone());
-                    }
-                }
-                let mut head: Vec<String> = vec!["run".into()];
-                head.extend(
-                    plan.categories
-                        .iter()
-                        .filter(|c| c.values.len() > 1)
-                        .map(|c| c.name.clone()),
-                );
-                head.extend(plan.params.iter().map(|p| p.key.clone()));
-                head.extend(metric_cols.iter().cloned());
+                let table = BestTable::new(plan, metric_names, o, &constraints, best);
                 if md {
-                    outln!("| {} |", head.join(" | "));
-                    outln!("|{}", "---|".repeat(head.len()));
+                    outln!("| {} |", table.head.join(" | "));
+                    outln!("|{}", "---|".repeat(table.head.len()));
                 } else {
-                    outln!("  {}", head.join("  "));
+                    outln!("  {}", table.head.join("  "));
                 }
-                for c in best {
-                    let mut cells = vec![c.run.to_string()];
-                    for (cat, v) in plan.categories.iter().zip(&c.categories) {
-                        if cat.values.len() > 1 {
-                            cells.push(v.clone());
-                        }
-                    }
-                    cells.extend(c.params.iter().map(|v| format!("{v}")));
-                    for name in &metric_cols {
-                        if let Some(i) = metric_names.iter().position(|m| m == name) {
-                            cells.push(format!("{:.6}", c.metrics[i]));
-                        }
-                    }
+                for cells in &table.rows {
                     if md {
                         outln!("| {} |", cells.join(" | "));
                     } else {

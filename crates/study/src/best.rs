@@ -2,7 +2,7 @@
 //! best-`k` table ([`TopK`]) fed one candidate at a time in run order (memory: `k` rows).
 
 use crate::SweepError;
-use crate::plan::token;
+use crate::plan::{Plan, token};
 
 /// What to optimise.
 #[derive(Clone, Debug, PartialEq)]
@@ -148,9 +148,111 @@ impl TopK {
     }
 }
 
+/// The best-runs table of a sweep's summary.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct BestTable {
+    /// The column names: `run`, each category with more than one value, each parameter,
+    /// the objective's metric, then each constraint's metric not already there.
+    pub head: Vec<String>,
+    /// One row per run, best first: the run index, those categories' values, the
+    /// parameters' values (shortest text), the metrics to 6 decimals.
+    pub rows: Vec<Vec<String>>,
+}
+
+impl BestTable {
+    /// The table of `best` (best first, [`TopK::items`]) in a sweep of `plan` whose metric
+    /// columns are `metrics`.
+    pub fn new(
+        plan: &Plan,
+        metrics: &[String],
+        objective: &Objective,
+        constraints: &[Constraint],
+        best: &[Candidate],
+    ) -> Self {
+        let mut metric_cols: Vec<&str> = vec![objective.metric.as_str()];
+        for c in constraints {
+            if !metric_cols.contains(&c.metric.as_str()) {
+                metric_cols.push(&c.metric);
+            }
+        }
+        let mut head: Vec<String> = vec!["run".into()];
+        head.extend(
+            plan.categories
+                .iter()
+                .filter(|c| c.values.len() > 1)
+                .map(|c| c.name.clone()),
+        );
+        head.extend(plan.params.iter().map(|p| p.key.clone()));
+        head.extend(metric_cols.iter().map(|m| m.to_string()));
+        let rows = best
+            .iter()
+            .map(|c| {
+                let mut cells = vec![c.run.to_string()];
+                for (cat, v) in plan.categories.iter().zip(&c.categories) {
+                    if cat.values.len() > 1 {
+                        cells.push(v.clone());
+                    }
+                }
+                cells.extend(c.params.iter().map(|v| format!("{v}")));
+                for name in &metric_cols {
+                    if let Some(i) = metrics.iter().position(|m| m == name) {
+                        cells.push(format!("{:.6}", c.metrics[i]));
+                    }
+                }
+                cells
+            })
+            .collect();
+        BestTable { head, rows }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::plan::{Axis, Category, Param, Sampling};
+
+    #[test]
+    fn the_best_table_shows_what_varies_the_objective_and_each_constrained_metric_once() {
+        let plan = Plan {
+            categories: vec![
+                Category {
+                    name: "concept".into(),
+                    values: vec!["coilover".into(), "oleo".into()],
+                },
+                Category {
+                    name: "frame".into(),
+                    values: vec!["2dof".into()],
+                },
+            ],
+            params: vec![Param {
+                key: "k".into(),
+                axis: Axis::List(vec![1.0, 2.5]),
+            }],
+            sampling: Sampling::Grid,
+        };
+        let metrics = ["a".to_string(), "b".into(), "c".into()];
+        let objective = Objective {
+            metric: "b".into(),
+            maximize: false,
+        };
+        let constraints = [
+            Constraint::parse("c<=1").expect("c"),
+            Constraint::parse("b>0").expect("b"),
+        ];
+        let best = [Candidate {
+            run: 7,
+            objective: 0.25,
+            categories: vec!["oleo".into(), "2dof".into()],
+            params: vec![2.5],
+            metrics: vec![9.0, 0.25, 1.0 / 3.0],
+        }];
+        let t = BestTable::new(&plan, &metrics, &objective, &constraints, &best);
+        assert_eq!(t.head, ["run", "concept", "k", "b", "c"]);
+        assert_eq!(t.rows, [["7", "oleo", "2.5", "0.250000", "0.333333"]]);
+        let empty = BestTable::new(&plan, &metrics, &objective, &[], &[]);
+        assert_eq!(empty.head, ["run", "concept", "k", "b"]);
+        assert!(empty.rows.is_empty());
+    }
 
     #[test]
     fn constraints_and_topk() {

@@ -34,7 +34,8 @@
 //! feasibility rules, seeded, each generation evaluated in parallel (feature `parallel`),
 //! every evaluation a sweep row that the sinks write; [`search`] is that optimiser over
 //! the configuration (`sdu optimise`: the keys checked, the sweep's evaluators, the file,
-//! resume).
+//! resume), and [`summary`] what a search reports (the best point, its constraints'
+//! margins, the command that reproduces it), so that `sdu optimise` only prints it.
 //!
 //! The stepped sine of `sdu frequency` is a study too (a grid of amplitudes × frequencies),
 //! but it lives in `sdu-frequency` (`sdu_frequency::study`): every step of it is a frequency-domain
@@ -55,6 +56,7 @@ pub mod plan;
 pub mod search;
 pub mod shard;
 pub mod sink;
+pub mod summary;
 pub mod sweep;
 
 pub use best::{Candidate, Constraint, Objective, Op, TopK};

@@ -356,9 +356,76 @@ impl MergeSink for ParquetMerge<'_> {
     }
 }
 
+/// Whether `f`, a regular file, starts with Parquet's magic `PAR1` (it is left at its
+/// start; a pipe or device is not looked at, so that a reader after this reads all of it).
+pub fn is_parquet(f: &mut File) -> bool {
+    use std::io::{Read, Seek};
+    if !f.metadata().is_ok_and(|m| m.is_file()) {
+        return false;
+    }
+    let mut magic = [0u8; 4];
+    let parquet = f.read_exact(&mut magic).is_ok() && &magic == b"PAR1";
+    // Were it not rewound, the merge would find no `# sdu-sweep` first line and refuse it.
+    let _ = f.rewind();
+    parquet
+}
+
+/// The finished rows of an interrupted CSV sweep under their new first line: `header`'s
+/// line (marked interrupted), then the rows of `from` after its first `skip` bytes (its
+/// own first line), to `to`.
+pub fn copy_marked(
+    header: &ShardHeader,
+    from: &mut File,
+    skip: u64,
+    to: &mut impl Write,
+) -> std::io::Result<()> {
+    use std::io::{Seek, SeekFrom};
+    to.write_all(header.line().as_bytes())?;
+    from.seek(SeekFrom::Start(skip))?;
+    std::io::copy(from, to)?;
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn parquet_is_told_by_its_magic_and_the_file_is_left_at_its_start() {
+        use std::io::{Read, Seek};
+        let mut f = tempfile::tempfile().expect("file");
+        f.write_all(b"PAR1rest").expect("write");
+        f.rewind().expect("rewind");
+        assert!(is_parquet(&mut f));
+        let mut all = String::new();
+        f.read_to_string(&mut all).expect("read");
+        assert_eq!(all, "PAR1rest", "read from its start");
+        let mut csv = tempfile::tempfile().expect("file");
+        csv.write_all(b"# sdu-sweep").expect("write");
+        csv.rewind().expect("rewind");
+        assert!(!is_parquet(&mut csv));
+        let mut short = tempfile::tempfile().expect("file");
+        assert!(!is_parquet(&mut short), "empty");
+    }
+
+    #[test]
+    fn an_interrupted_csv_keeps_its_rows_under_the_marked_first_line() {
+        use crate::{Shard, SweepId};
+        let header = ShardHeader::new(SweepId(0xab), Shard::ALL, 4);
+        let first = header.line();
+        let mut f = tempfile::tempfile().expect("file");
+        f.write_all(format!("{first}run,x\n0,1\n1,2\n").as_bytes())
+            .expect("write");
+        let kept = ShardHeader {
+            completion: Completion::Interrupted { next: 2 },
+            ..header
+        };
+        let mut out = Vec::new();
+        copy_marked(&kept, &mut f, first.len() as u64, &mut out).expect("copy");
+        let text = String::from_utf8(out).expect("utf-8");
+        assert_eq!(text, format!("{}run,x\n0,1\n1,2\n", kept.line()));
+        assert!(kept.line().contains("state=interrupted"), "{}", kept.line());
+    }
     use std::path::PathBuf;
 
     #[test]
