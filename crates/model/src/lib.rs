@@ -9,7 +9,8 @@
 
 mod csv_number;
 pub mod floor;
-mod math;
+// The elementary functions, std or libm (one copy for the model and the integrators).
+use sdu_math as math;
 pub mod motor;
 pub mod params;
 pub mod plunger;

@@ -194,7 +194,8 @@ mod dop853;
 mod dopri5;
 mod driver;
 mod integrator;
-mod math;
+// The elementary functions, std or libm (one copy for the model and the integrators).
+use sdu_math as math;
 mod rk4;
 mod solver;
 
