@@ -8,14 +8,59 @@ use sdu_sil::scenario::ScenarioName;
 use sdu_sim::{Concept, Form, FrameKind, RoadSpec, SimError};
 use std::net::SocketAddr;
 
-pub fn parse_concept(s: &str) -> Result<Concept, String> {
-    s.parse()
+/// A choice of the domain read by its name: the domain's `FromStr` reads it (its error lists
+/// the names), and the names of its `ALL` are clap's possible values (the help lists them).
+#[derive(Clone)]
+pub struct NamedParser<T> {
+    names: Vec<&'static str>,
+    parse: fn(&str) -> Result<T, String>,
 }
-pub fn parse_form(s: &str) -> Result<Form, String> {
-    s.parse()
+
+impl<T: Clone + Send + Sync + 'static> TypedValueParser for NamedParser<T> {
+    type Value = T;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &std::ffi::OsStr,
+    ) -> Result<T, clap::Error> {
+        // clap's own reading of a `fn(&str) -> Result<T, String>`: its message names the
+        // option and the value.
+        self.parse.parse_ref(cmd, arg, value)
+    }
+
+    fn possible_values(
+        &self,
+    ) -> Option<Box<dyn Iterator<Item = clap::builder::PossibleValue> + '_>> {
+        Some(Box::new(
+            self.names
+                .iter()
+                .map(|n| clap::builder::PossibleValue::new(*n)),
+        ))
+    }
 }
-pub fn parse_frame(s: &str) -> Result<FrameKind, String> {
-    s.parse()
+
+/// `--concept`: the names of `Concept::ALL`.
+pub fn parse_concept() -> NamedParser<Concept> {
+    NamedParser {
+        names: Concept::ALL.map(Concept::name).to_vec(),
+        parse: |s| s.parse(),
+    }
+}
+/// `--form`: the names of `Form::ALL`.
+pub fn parse_form() -> NamedParser<Form> {
+    NamedParser {
+        names: Form::ALL.map(Form::name).to_vec(),
+        parse: |s| s.parse(),
+    }
+}
+/// `--frame`: the names of `FrameKind::ALL`.
+pub fn parse_frame() -> NamedParser<FrameKind> {
+    NamedParser {
+        names: FrameKind::ALL.map(FrameKind::name).to_vec(),
+        parse: |s| s.parse(),
+    }
 }
 pub fn parse_method(s: &str) -> Result<sdu_sim::method::Method, String> {
     s.parse().map_err(|e| format!("unknown method `{s}`; {e}"))

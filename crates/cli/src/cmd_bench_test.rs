@@ -42,11 +42,11 @@ on the strut. Before contact the strut stands at full extension: stroke_m = its 
 static load)."
 )]
 pub struct BenchTestArgs {
-    /// Strut concept on the bench: coilover, airspring, servo, hydropneumatic, oleo.
-    #[arg(long, alias = "concept", default_value = "oleo", value_parser = parse_concept)]
+    /// Strut concept on the bench.
+    #[arg(long, alias = "concept", default_value = "oleo", value_parser = parse_concept())]
     pub model: sdu_sim::Concept,
-    /// Model form: thesis, physical.
-    #[arg(long, default_value = "physical", value_parser = parse_form)]
+    /// Model form.
+    #[arg(long, default_value = "physical", value_parser = parse_form())]
     pub form: sdu_sim::Form,
     /// Programme.
     #[arg(long, value_enum, default_value_t = ProgrammeName::Sine)]

@@ -37,14 +37,14 @@ Examples:
   sdu frequency --concept oleo --vehicle --corner fl --amplitude 1mm --law on-off-skyhook --f-max 20"
 )]
 pub struct FrequencyArgs {
-    /// Concept: coilover, airspring, servo, hydropneumatic, oleo.
-    #[arg(long, value_parser = parse_concept)]
+    /// Concept.
+    #[arg(long, value_parser = parse_concept())]
     pub concept: sdu_sim::Concept,
-    /// Model form: thesis, physical.
-    #[arg(long, value_parser = parse_form, default_value = "physical")]
+    /// Model form.
+    #[arg(long, value_parser = parse_form(), default_value = "physical")]
     pub form: sdu_sim::Form,
-    /// Frame: 1dof, 2dof (default 2dof; not with --vehicle).
-    #[arg(long, value_parser = parse_frame)]
+    /// Frame (default 2dof; not with --vehicle).
+    #[arg(long, value_parser = parse_frame())]
     pub frame: Option<sdu_sim::FrameKind>,
     /// The full-vehicle twin instead of the quarter car: passive (valves closed, plunger at
     /// its configured opening, no controller), linearised about its static equilibrium on a

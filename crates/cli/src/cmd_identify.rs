@@ -35,11 +35,11 @@ pub struct IdentifyArgs {
     /// The bench record (CSV: time_s, stroke_m, force_n, optional gas_pressure_gauge_pa).
     #[arg(long, value_name = "FILE.csv")]
     pub data: PathBuf,
-    /// Strut concept: coilover, airspring, servo, hydropneumatic, oleo.
-    #[arg(long, alias = "concept", default_value = "oleo", value_parser = parse_concept)]
+    /// Strut concept.
+    #[arg(long, alias = "concept", default_value = "oleo", value_parser = parse_concept())]
     pub model: sdu_sim::Concept,
-    /// Model form: thesis, physical.
-    #[arg(long, default_value = "physical", value_parser = parse_form)]
+    /// Model form.
+    #[arg(long, default_value = "physical", value_parser = parse_form())]
     pub form: sdu_sim::Form,
     /// Keys to fit, comma-separated: real-valued `strut.<model>.*` keys.
     // Two stages: clap reads keys of the schema; which of them this --model's fit can take

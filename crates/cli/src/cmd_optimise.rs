@@ -110,15 +110,14 @@ pub struct OptimiseArgs {
     /// Seed of every SIL run (sensor noise, pot errors), as `sdu sil --seed`.
     #[arg(long, default_value_t = 1)]
     pub sil_seed: u64,
-    /// Concept(s) of --evaluator simulate, comma separated: coilover, airspring, servo,
-    /// hydropneumatic, oleo.
-    #[arg(long, value_delimiter = ',', value_parser = parse_concept)]
+    /// Concept(s) of --evaluator simulate, comma separated.
+    #[arg(long, value_delimiter = ',', value_parser = parse_concept())]
     pub concept: Vec<Concept>,
-    /// Model form(s) of --evaluator simulate: thesis, physical (default physical).
-    #[arg(long, value_delimiter = ',', value_parser = parse_form)]
+    /// Model form(s) of --evaluator simulate (default physical).
+    #[arg(long, value_delimiter = ',', value_parser = parse_form())]
     pub form: Vec<Form>,
-    /// Frame(s) of --evaluator simulate: 1dof, 2dof (default 2dof).
-    #[arg(long, value_delimiter = ',', value_parser = parse_frame)]
+    /// Frame(s) of --evaluator simulate (default 2dof).
+    #[arg(long, value_delimiter = ',', value_parser = parse_frame())]
     pub frame: Vec<FrameKind>,
     /// Floor(s) of --evaluator simulate (see `sdu simulate --help`; default bump).
     #[arg(long, value_delimiter = ',', value_parser = parse_road)]

@@ -16,14 +16,14 @@ use std::path::PathBuf;
 
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
-    /// Spring-damper concept: coilover, airspring, servo, hydropneumatic, oleo.
-    #[arg(long, value_parser = parse_concept)]
+    /// Spring-damper concept.
+    #[arg(long, value_parser = parse_concept())]
     pub concept: Concept,
     /// Model form: `thesis` (as published) or `physical` (correct nonlinear physics).
-    #[arg(long, value_parser = parse_form, default_value = "physical")]
+    #[arg(long, value_parser = parse_form(), default_value = "physical")]
     pub form: Form,
     /// Quarter-car frame: `1dof` (wheel follows the floor, thesis) or `2dof` (roller contact).
-    #[arg(long, value_parser = parse_frame, default_value = "2dof")]
+    #[arg(long, value_parser = parse_frame(), default_value = "2dof")]
     pub frame: FrameKind,
     /// Floor: bump\[:H\[:L\]\], step\[:H\[:RISE\]\], ramp\[:H\[:L\]\], sine\[:A\[:WAVELENGTH\]\], iso8608:A..H\[:SEED\], flat, din18202:2..4\[:SEED\] (DIN 18202 table 3 row), factory:2..4\[:SEED\] (that floor with joints, cracks, a threshold and a cable cover) (metres).
     #[arg(long, value_parser = parse_road, default_value = "bump")]

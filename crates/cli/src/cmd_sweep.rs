@@ -167,8 +167,8 @@ pub struct SweepRunArgs {
     // `sdu_study::sweep::plan_params` reads it with both, naming the argument.
     #[arg(long = "param", value_name = "KEY=RANGE")]
     pub params: Vec<String>,
-    /// Concept(s), comma separated: coilover, airspring, servo, hydropneumatic, oleo.
-    #[arg(long, required_unless_present = "scenario", value_delimiter = ',', value_parser = parse_concept)]
+    /// Concept(s), comma separated.
+    #[arg(long, required_unless_present = "scenario", value_delimiter = ',', value_parser = parse_concept())]
     pub concept: Vec<Concept>,
     /// Sweep a SIL scenario instead of the quarter car (the help lists them from
     /// `ScenarioName::ALL`).
@@ -184,11 +184,11 @@ pub struct SweepRunArgs {
     /// With --scenario: the full-length scenario (default: the reduced form, the same criteria).
     #[arg(long, requires = "scenario")]
     pub full: bool,
-    /// Model form(s): thesis, physical.
-    #[arg(long, value_delimiter = ',', default_value = "physical", value_parser = parse_form)]
+    /// Model form(s).
+    #[arg(long, value_delimiter = ',', default_value = "physical", value_parser = parse_form())]
     pub form: Vec<Form>,
-    /// Frame(s): 1dof, 2dof.
-    #[arg(long, value_delimiter = ',', default_value = "2dof", value_parser = parse_frame)]
+    /// Frame(s).
+    #[arg(long, value_delimiter = ',', default_value = "2dof", value_parser = parse_frame())]
     pub frame: Vec<FrameKind>,
     /// Floor(s), comma separated (see `sdu simulate --help`).
     #[arg(long, value_delimiter = ',', default_value = "bump", value_parser = parse_road)]

@@ -27,7 +27,7 @@ pub struct CompareArgs {
     #[arg(long, value_enum, default_value_t = FormChoice::Both)]
     pub form: FormChoice,
     /// Quarter-car frame: 1dof (thesis) or 2dof.
-    #[arg(long, value_parser = parse_frame, default_value = "2dof")]
+    #[arg(long, value_parser = parse_frame(), default_value = "2dof")]
     pub frame: FrameKind,
     /// Floor (see `sdu simulate --help`).
     #[arg(long, value_parser = parse_road, default_value = "bump")]

@@ -67,7 +67,12 @@ impl core::str::FromStr for Concept {
         Concept::ALL
             .into_iter()
             .find(|c| c.name() == s.trim().to_ascii_lowercase())
-            .ok_or_else(|| format!("unknown concept `{s}`; allowed: coilover, airspring, servo, hydropneumatic, oleo"))
+            .ok_or_else(|| {
+                format!(
+                    "unknown concept `{s}`; allowed: {}",
+                    Concept::ALL.map(Concept::name).join(", ")
+                )
+            })
     }
 }
 
@@ -82,6 +87,9 @@ pub enum Form {
 }
 
 impl Form {
+    /// Both, the published form first.
+    pub const ALL: [Form; 2] = [Form::Thesis, Form::Physical];
+
     /// The command-line name.
     pub fn name(self) -> &'static str {
         match self {
@@ -94,11 +102,16 @@ impl Form {
 impl core::str::FromStr for Form {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s.trim().to_ascii_lowercase().as_str() {
-            "thesis" => Ok(Form::Thesis),
-            "physical" => Ok(Form::Physical),
-            _ => Err(format!("unknown form `{s}`; allowed: thesis, physical")),
-        }
+        let name = s.trim().to_ascii_lowercase();
+        Form::ALL
+            .into_iter()
+            .find(|f| f.name() == name)
+            .ok_or_else(|| {
+                format!(
+                    "unknown form `{s}`; allowed: {}",
+                    Form::ALL.map(Form::name).join(", ")
+                )
+            })
     }
 }
 
@@ -247,5 +260,40 @@ impl Strut for StrutModel {
     }
     fn events(&self, m: StrutMotion, out: &mut [f64]) -> usize {
         dispatch!(self, s => s.events(m, out))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::FrameKind;
+
+    #[test]
+    fn every_name_of_all_parses_back_in_any_case_and_an_unknown_one_lists_them() {
+        for c in Concept::ALL {
+            assert_eq!(c.name().parse::<Concept>(), Ok(c));
+            assert_eq!(format!(" {} ", c.name().to_uppercase()).parse(), Ok(c));
+        }
+        for f in Form::ALL {
+            assert_eq!(f.name().parse::<Form>(), Ok(f));
+        }
+        for k in FrameKind::ALL {
+            assert_eq!(k.name().to_uppercase().parse::<FrameKind>(), Ok(k));
+        }
+        assert_eq!(
+            "x".parse::<Concept>(),
+            Err(
+                "unknown concept `x`; allowed: coilover, airspring, servo, hydropneumatic, oleo"
+                    .into()
+            )
+        );
+        assert_eq!(
+            "x".parse::<Form>(),
+            Err("unknown form `x`; allowed: thesis, physical".into())
+        );
+        assert_eq!(
+            "3dof".parse::<FrameKind>(),
+            Err("unknown frame `3dof`; allowed: 1dof, 2dof".into())
+        );
     }
 }

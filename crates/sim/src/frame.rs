@@ -66,6 +66,9 @@ pub enum FrameKind {
 }
 
 impl FrameKind {
+    /// Both, the thesis's first.
+    pub const ALL: [FrameKind; 2] = [FrameKind::OneDof, FrameKind::TwoDof];
+
     /// The command-line name.
     pub fn name(self) -> &'static str {
         match self {
@@ -78,11 +81,16 @@ impl FrameKind {
 impl core::str::FromStr for FrameKind {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        match s.trim().to_ascii_lowercase().as_str() {
-            "1dof" => Ok(FrameKind::OneDof),
-            "2dof" => Ok(FrameKind::TwoDof),
-            _ => Err(format!("unknown frame `{s}`; allowed: 1dof, 2dof")),
-        }
+        let name = s.trim().to_ascii_lowercase();
+        FrameKind::ALL
+            .into_iter()
+            .find(|f| f.name() == name)
+            .ok_or_else(|| {
+                format!(
+                    "unknown frame `{s}`; allowed: {}",
+                    FrameKind::ALL.map(FrameKind::name).join(", ")
+                )
+            })
     }
 }
 
