@@ -15,7 +15,7 @@ use clap::{Args, ValueEnum};
 use sdu_model::CsvNumber;
 use sdu_sil::scenario::ScenarioName;
 use sdu_sim::{Concept, Form, FrameKind};
-use sdu_study::eval::{QuarterCar, Scenario};
+use sdu_study::eval::{Design, QuarterCar, Scenario};
 use sdu_study::optimise::{Evaluation, Settings};
 use sdu_study::search::{
     Fact, Resume, Role, Search, SearchError, Spec, constraint_text, parse_params,
@@ -78,6 +78,9 @@ Examples:
       --objective oleo_peak_body_az_fl_m_s2 \\
       --constraint oleo_min_contact_fl_n>0 --constraint oleo_min_contact_rl_n>0 \\
       --max-evals 60 --out bump-opt.csv
+  sdu optimise --evaluator design --param drive.controller.torque_limit_n_m=1..14 --maximize \
+      --objective check.gearbox.motor_peak_torque.demand \
+      --constraint check.gearbox.motor_peak_torque.margin_pct>=0 --out torque.csv
   sdu optimise ... --out bump-opt.csv --resume        (after an interrupt, or with more --max-evals)")]
 pub struct OptimiseArgs {
     /// Searched key, KEY=LO..HI or KEY=a,b,c (repeatable).
@@ -96,8 +99,9 @@ pub struct OptimiseArgs {
     /// Constraint, METRIC<=VALUE (also >=, <, >; repeatable).
     #[arg(long = "constraint", value_name = "METRIC<=VALUE", value_parser = parse_constraint)]
     pub constraints: Vec<Constraint>,
-    /// What evaluates a point: simulate (the quarter car of `sdu simulate`) or sil (a SIL
-    /// scenario, --scenario); default sil with --scenario, else simulate.
+    /// What evaluates a point: simulate (the quarter car of `sdu simulate`), sil (a SIL
+    /// scenario, --scenario) or design (the design tools' figures and rating checks);
+    /// default sil with --scenario, else simulate.
     #[arg(long, value_enum)]
     pub evaluator: Option<EvaluatorKind>,
     /// The SIL scenario of --evaluator sil (the names: `sdu sil --help`); its criteria and
@@ -176,6 +180,10 @@ pub enum EvaluatorKind {
     Simulate,
     /// A SIL scenario (`sdu sil`'s twin, controller, criteria and metrics).
     Sil,
+    /// The design tools (`sdu design all --method physical`): every calculation's figures
+    /// (`CALC.ROW`) and every rating check (`check.KEY.demand|capacity|margin_pct|pass`,
+    /// `checks_failed`, `pass`).
+    Design,
 }
 
 /// A search that cannot be set up, resumed or written, as the user sees it: each refusal
@@ -224,18 +232,38 @@ fn subject(a: &OptimiseArgs) -> Result<(Subject, QuarterCarSettings, bool), Fail
         sample_rate_hz: a.sample_rate,
         rtol: a.rtol.unwrap_or(1e-8),
     };
+    let qc_flags = [
+        ("--concept", !a.concept.is_empty()),
+        ("--form", !a.form.is_empty()),
+        ("--frame", !a.frame.is_empty()),
+        ("--road", !a.road.is_empty()),
+        ("--speed", a.speed.is_some()),
+        ("--duration", a.duration.is_some()),
+        ("--sample-rate", a.sample_rate.is_some()),
+        ("--rtol", a.rtol.is_some()),
+    ];
     match kind {
+        EvaluatorKind::Design => {
+            if let Some((flag, _)) = qc_flags.iter().find(|(_, given)| *given) {
+                return Err(Failure::input(anyhow!(
+                    "{flag} applies to --evaluator simulate (the quarter car), not to the design tools"
+                )));
+            }
+            if a.scenario.is_some() || a.full {
+                return Err(Failure::input(anyhow!(
+                    "--scenario and --full apply to --evaluator sil, not to the design tools"
+                )));
+            }
+            Ok((
+                Subject::Design(Design {
+                    choices: Vec::new(),
+                    simulate_bump: true,
+                }),
+                q,
+                true,
+            ))
+        }
         EvaluatorKind::Sil => {
-            let qc_flags = [
-                ("--concept", !a.concept.is_empty()),
-                ("--form", !a.form.is_empty()),
-                ("--frame", !a.frame.is_empty()),
-                ("--road", !a.road.is_empty()),
-                ("--speed", a.speed.is_some()),
-                ("--duration", a.duration.is_some()),
-                ("--sample-rate", a.sample_rate.is_some()),
-                ("--rtol", a.rtol.is_some()),
-            ];
             if let Some((flag, _)) = qc_flags.iter().find(|(_, given)| *given) {
                 return Err(Failure::input(anyhow!(
                     "{flag} applies to --evaluator simulate (the quarter car); a SIL scenario \
@@ -344,8 +372,8 @@ pub fn run(g: &GlobalOpts, a: &OptimiseArgs) -> Result<(), Failure> {
     let base = load_config(g)?;
     let (mut subject, quarter_car, scenario) = subject(a)?;
     let (continuous, choices) = parse_params(&a.params, scenario).map_err(study_failure)?;
-    if let Subject::Scenario(s) = &mut subject {
-        s.choices = choices;
+    if let Some(c) = subject.choices_mut() {
+        *c = choices;
     }
     let constraints = a.constraints.clone();
     if a.max_evals == 0 {

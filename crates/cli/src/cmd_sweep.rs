@@ -16,7 +16,7 @@ use clap::{Args, Subcommand};
 use sdu_sil::scenario::ScenarioName;
 use sdu_sim::{Concept, Form, FrameKind};
 use sdu_study::best::BestTable;
-use sdu_study::eval::{QuarterCar, Scenario};
+use sdu_study::eval::{Design, QuarterCar, Scenario};
 use sdu_study::sink::{self, ParquetMerge};
 use sdu_study::sweep::{Best, Output, QuarterCarSettings, SAMPLE_RATE_HZ, Subject, Sweep};
 use sdu_study::{
@@ -168,8 +168,18 @@ pub struct SweepRunArgs {
     #[arg(long = "param", value_name = "KEY=RANGE")]
     pub params: Vec<String>,
     /// Concept(s), comma separated.
-    #[arg(long, required_unless_present = "scenario", value_delimiter = ',', value_parser = parse_concept())]
+    #[arg(long, required_unless_present_any = ["scenario", "design"], value_delimiter = ',', value_parser = parse_concept())]
     pub concept: Vec<Concept>,
+    /// Sweep the design tools instead of the quarter car (`sdu design all --method
+    /// physical` at each point): every calculation's figures (`CALC.ROW`, e.g.
+    /// `divider.v_out_max`) and every rating check (`check.KEY.demand`, `.capacity`,
+    /// `.margin_pct`, `.pass`: 1 PASS, 0 FAIL, NaN NOT CHECKABLE), `checks_failed` and `pass`
+    /// are the columns; choice and boolean keys may be swept.
+    #[arg(
+        long,
+        conflicts_with_all = ["concept", "form", "frame", "road", "speed", "duration", "sample_rate", "rtol", "scenario"]
+    )]
+    pub design: bool,
     /// Sweep a SIL scenario instead of the quarter car (the help lists them from
     /// `ScenarioName::ALL`).
     #[arg(
@@ -336,9 +346,14 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
     let scenario = a.scenario;
     // Plan.
     let (params, choices) =
-        sdu_study::sweep::plan_params(&a.params, scenario.is_some()).map_err(study_failure)?;
+        sdu_study::sweep::plan_params(&a.params, scenario.is_some() || a.design)
+            .map_err(study_failure)?;
     let sample_rate = a.sample_rate.unwrap_or(SAMPLE_RATE_HZ);
     let subject = match scenario {
+        None if a.design => Subject::Design(Design {
+            choices,
+            simulate_bump: true,
+        }),
         // A SIL sweep runs the scenario's own twin; the quarter-car options do not apply
         // (clap refuses them with --scenario).
         Some(name) => Subject::Scenario(Scenario {
@@ -386,6 +401,7 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
         }
         // The scenario's twin is the physical oleo.
         Subject::Scenario(_) => true,
+        Subject::Design(_) => false,
     };
     if a.sample_rate.is_some() && !physical_oleo {
         return Err(Failure::input(anyhow!(

@@ -30,6 +30,12 @@ pub struct ChoiceAxis {
     pub names: Vec<String>,
 }
 
+/// The name of a design study's first category column (its one value: [`DESIGN_VALUE`]),
+/// before its choice keys.
+pub const DESIGN_CATEGORY: &str = "evaluator";
+/// That column's value.
+pub const DESIGN_VALUE: &str = "design";
+
 /// What each run of a sweep evaluates.
 #[derive(Clone, Debug)]
 pub enum Subject {
@@ -37,6 +43,9 @@ pub enum Subject {
     QuarterCar(QuarterCar),
     /// A SIL scenario (the full-vehicle twin with the controller), over choice keys.
     Scenario(Scenario),
+    /// The design tools (`sdu design all --method physical`): every calculation's figures
+    /// and every rating check, over choice keys.
+    Design(Design),
 }
 
 impl Subject {
@@ -73,8 +82,42 @@ impl Subject {
                 values: c.names.clone(),
             }))
             .collect(),
+            Subject::Design(d) => std::iter::once(Category {
+                name: DESIGN_CATEGORY.into(),
+                values: vec![DESIGN_VALUE.into()],
+            })
+            .chain(d.choices.iter().map(|c| Category {
+                name: c.key.to_string(),
+                values: c.names.clone(),
+            }))
+            .collect(),
         }
     }
+
+    /// The swept choice keys (none for the quarter car, whose categories are its own).
+    pub fn choices_mut(&mut self) -> Option<&mut Vec<ChoiceAxis>> {
+        match self {
+            Subject::QuarterCar(_) => None,
+            Subject::Scenario(s) => Some(&mut s.choices),
+            Subject::Design(d) => Some(&mut d.choices),
+        }
+    }
+}
+
+/// A design study: the physical method's calculations and rating checks at each point.
+///
+/// Its figures, by name: `CALC.ROW` for every number a calculation reports (`divider.r1`,
+/// `drive.…`: the keys of `sdu design all --format json`), and for every rating check
+/// `check.KEY.demand`, `check.KEY.capacity`, `check.KEY.margin_pct` and `check.KEY.pass`
+/// (1 PASS, 0 FAIL, NaN NOT CHECKABLE), then `checks_failed`, `checks_not_checkable` and
+/// `pass` (1 when no check fails).
+#[derive(Clone, Debug)]
+pub struct Design {
+    /// The choice and boolean keys swept over names (categories after the first).
+    pub choices: Vec<ChoiceAxis>,
+    /// Run the oleo bump simulation for the strut's peak pressures (`sdu design`'s default;
+    /// false: `--no-simulation`, the static pressure stands in).
+    pub simulate_bump: bool,
 }
 
 /// The quarter car's categories and run settings.
@@ -117,6 +160,7 @@ pub struct Scenario {
 enum Kind {
     QuarterCar(QuarterCar),
     Scenario(Scenario),
+    Design(Design, Box<sdu_design::DesignData>),
 }
 
 /// One run of a sweep, from its index: the subject, the configuration, the swept keys.
@@ -152,6 +196,13 @@ impl Evaluator {
         let kind = match subject {
             Subject::QuarterCar(q) => Kind::QuarterCar(q),
             Subject::Scenario(s) => Kind::Scenario(s),
+            Subject::Design(d) => Kind::Design(
+                d,
+                Box::new(
+                    sdu_design::DesignData::embedded()
+                        .map_err(|e| StudyError::Input(e.to_string()))?,
+                ),
+            ),
         };
         Ok(Self {
             base: base.clone(),
@@ -190,7 +241,7 @@ impl Evaluator {
     ) -> Result<(), String> {
         let seed = match &self.kind {
             Kind::Scenario(s) => run_seed(s.seed, index),
-            Kind::QuarterCar(_) => 0,
+            Kind::QuarterCar(_) | Kind::Design(..) => 0,
         };
         self.evaluate_seeded(values, categories, seed, scratch, put)
     }
@@ -210,6 +261,7 @@ impl Evaluator {
         let want = match &self.kind {
             Kind::QuarterCar(_) => QUARTER_CAR_CATEGORIES.len(),
             Kind::Scenario(s) => 1 + s.choices.len(),
+            Kind::Design(d, _) => 1 + d.choices.len(),
         };
         if values.len() != self.keys.len() || categories.len() != want {
             return Err(format!(
@@ -226,25 +278,25 @@ impl Evaluator {
             .map(|(v, &int)| if int { v.round() } else { *v })
             .collect();
         match &self.kind {
+            Kind::Design(d, data) => {
+                let cfg = self.configured(&values, &d.choices, categories)?;
+                let request = sdu_assessment::design::DesignRequest {
+                    calcs: sdu_design::Calc::ALL.to_vec(),
+                    method: sdu_design::Method::Physical,
+                    simulate_bump: d.simulate_bump,
+                };
+                let reports = sdu_assessment::design::compute(
+                    &request,
+                    &cfg.design_inputs(),
+                    cfg.unit(),
+                    data,
+                )
+                .map_err(|e| chain(&e))?;
+                put_design_figures(&reports, put);
+                Ok(())
+            }
             Kind::Scenario(s) => {
-                let mut cfg = self.base.clone();
-                for (key, v) in self.keys.iter().zip(&values) {
-                    cfg.set_number(key, *v, &format!("--param {}={}", key, sdu_config::Num(*v)))
-                        .map_err(|e| e.to_string())?;
-                }
-                // Category 0 is the scenario; then the choice keys.
-                for (c, &k) in s
-                    .choices
-                    .iter()
-                    .zip(categories.get(1..).unwrap_or_default())
-                {
-                    cfg.set_value(
-                        c.key,
-                        c.values[k],
-                        &format!("--param {}={}", c.key, c.names[k]),
-                    )
-                    .map_err(|e| e.to_string())?;
-                }
+                let cfg = self.configured(&values, &s.choices, categories)?;
                 // The twin the configuration builds, checked (a twin it cannot build is
                 // the run's error, as `sdu sil` makes it bad input).
                 let setup = cfg.sil_setup(sil_seed).map_err(|e| chain(&e))?;
@@ -316,6 +368,74 @@ impl Evaluator {
             }
         }
     }
+}
+
+impl Evaluator {
+    /// The base configuration with the point's continuous `values` and, after the first
+    /// category (the scenario, or the design study's), its `choices` set as `--param` sets
+    /// them.
+    fn configured(
+        &self,
+        values: &[f64],
+        choices: &[ChoiceAxis],
+        categories: &[usize],
+    ) -> Result<Config, String> {
+        let mut cfg = self.base.clone();
+        for (key, v) in self.keys.iter().zip(values) {
+            cfg.set_number(key, *v, &format!("--param {}={}", key, sdu_config::Num(*v)))
+                .map_err(|e| e.to_string())?;
+        }
+        for (c, &k) in choices.iter().zip(categories.get(1..).unwrap_or_default()) {
+            cfg.set_value(
+                c.key,
+                c.values[k],
+                &format!("--param {}={}", c.key, c.names[k]),
+            )
+            .map_err(|e| e.to_string())?;
+        }
+        Ok(cfg)
+    }
+}
+
+/// The figures of a design study's point ([`Design`]): every calculation's numbers by
+/// `CALC.ROW`, every rating check's (`check.KEY.*`; a calculation's own checks, such as the
+/// orifice's damping ratios, by `CALC.check.KEY.*`), and the rating checks' counts, as
+/// `sdu design` counts them.
+pub fn put_design_figures(reports: &[sdu_design::Report], put: &mut dyn FnMut(&str, f64)) {
+    use sdu_design::report::Status;
+    let rating = sdu_design::Calc::Checks.name();
+    let (mut failed, mut unchecked) = (0usize, 0usize);
+    for r in reports {
+        for row in &r.rows {
+            if let Some(v) = row.value.as_f64() {
+                put(&format!("{}.{}", r.calc, row.key), v);
+            }
+        }
+        for c in &r.checks {
+            let stem = if r.calc == rating {
+                format!("check.{}", c.key)
+            } else {
+                format!("{}.check.{}", r.calc, c.key)
+            };
+            let k = |what: &str| format!("{stem}.{what}");
+            put(&k("demand"), c.demand);
+            put(&k("capacity"), c.capacity);
+            put(&k("margin_pct"), c.margin_pct.unwrap_or(f64::NAN));
+            let pass = match c.status {
+                Status::Pass => 1.0,
+                Status::Fail => 0.0,
+                Status::NotCheckable => f64::NAN,
+            };
+            put(&k("pass"), pass);
+            if r.calc == rating {
+                failed += usize::from(c.status == Status::Fail);
+                unchecked += usize::from(c.status == Status::NotCheckable);
+            }
+        }
+    }
+    put("checks_failed", failed as f64);
+    put("checks_not_checkable", unchecked as f64);
+    put("pass", f64::from(u8::from(failed == 0)));
 }
 
 /// A criterion's name as a column name: lower case, words joined by `_` (at most 60

@@ -185,6 +185,7 @@ impl Search {
         let (evaluator, scenario) = match &self.spec.subject {
             Subject::Scenario(s) => ("sil", Some(s.name.name())),
             Subject::QuarterCar(_) => ("simulate", None),
+            Subject::Design(_) => ("design", None),
         };
         Summary {
             evaluator,
@@ -250,6 +251,14 @@ impl Search {
     /// keys and continuous keys as `--set`s (output to `DIR`).
     pub fn reproduction(&self, how: &Invocation<'_>, e: &Evaluation) -> String {
         let mut cmd = match &self.spec.subject {
+            Subject::Design(d) => format!(
+                "sdu design all --method physical{} --format json",
+                if d.simulate_bump {
+                    ""
+                } else {
+                    " --no-simulation"
+                }
+            ),
             Subject::Scenario(s) => format!(
                 "sdu sil --scenario {}{} --seed {} --out DIR",
                 s.name.name(),
@@ -287,8 +296,8 @@ impl Search {
         for s in how.sets {
             cmd.push_str(&format!(" --set {s}"));
         }
-        if let Subject::Scenario(_) = &self.spec.subject {
-            // The first category is the scenario itself.
+        if let Subject::Scenario(_) | Subject::Design(_) = &self.spec.subject {
+            // The first category is the scenario itself (or the design study's).
             for (c, &k) in self.choices().iter().zip(&e.choices).skip(1) {
                 cmd.push_str(&format!(" --set {}={}", c.name, c.values[k]));
             }

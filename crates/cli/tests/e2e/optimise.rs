@@ -754,3 +754,70 @@ fn sigint_keeps_the_rows_so_far_and_resume_gives_the_uninterrupted_search() {
         std::fs::read_to_string(&fresh).expect("fresh")
     );
 }
+
+/// A design search with a closed-form optimum: the largest VEC200 torque limit whose peak
+/// motor torque the gearbox still takes, `T = T_rated,out/(i·η)` (61.53 N·m/(20 × 0.82) =
+/// 3.7518 N·m, App. R): the constraint active at the optimum, within 0.2 %, and the
+/// reported point reproduced by `sdu design checks`.
+#[test]
+fn a_design_search_finds_the_torque_limit_the_gearbox_takes() {
+    let d = TempDir::new("opt-design");
+    let out = d.path("torque.csv");
+    let overlay = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../configs/improved-drive.toml"
+    );
+    let r = sdu(&[
+        "optimise",
+        "--evaluator",
+        "design",
+        "--config",
+        overlay,
+        "--param",
+        "drive.controller.torque_limit_n_m=1..14",
+        "--maximize",
+        "--objective",
+        "check.gearbox.motor_peak_torque.demand",
+        "--constraint",
+        "check.gearbox.motor_peak_torque.margin_pct>=0",
+        "--max-evals",
+        "150",
+        "--no-progress",
+        "--format",
+        "json",
+        "--out",
+        &out,
+    ]);
+    r.expect_code(0);
+    let j = r.json();
+    assert_eq!(j["evaluator"], "design");
+    let best = &j["best"];
+    assert_eq!(best["feasible"], true, "{j}");
+    let t = best["params"]["drive.controller.torque_limit_n_m"]
+        .as_f64()
+        .expect("point");
+    let exact = 61.53 / (20.0 * 0.82);
+    assert!((t / exact - 1.0).abs() < 2e-3, "{t} against {exact}");
+    assert!(t <= exact * (1.0 + 1e-12), "the constraint holds: {t}");
+    // `sdu design checks` at the point: the same demand.
+    let c = sdu(&[
+        "design",
+        "checks",
+        "--config",
+        overlay,
+        "--set",
+        &format!("drive.controller.torque_limit_n_m={t}"),
+        "--format",
+        "json",
+    ]);
+    let checks = c.json();
+    let k = checks["checks"]
+        .as_array()
+        .expect("checks")
+        .iter()
+        .find(|k| k["key"] == "gearbox.motor_peak_torque")
+        .cloned()
+        .expect("the check");
+    assert_eq!(k["status"], "PASS");
+    assert_eq!(k["demand"].as_f64(), best["objective"].as_f64(), "{k}");
+}

@@ -856,3 +856,85 @@ fn the_sample_rate_applies_to_the_physical_oleo_and_nothing_else() {
         assert_eq!(got.to_bits(), want.to_bits(), "{f}");
     }
 }
+
+/// `sdu sweep --design`: each row holds what `sdu design all --method physical` reports at
+/// its point — a calculation's number, every rating check's status and the counts, as the
+/// design command counts them — and a swept choice key (the live-zero divider) takes effect.
+#[test]
+fn a_design_sweeps_rows_are_the_design_tools_figures() {
+    let d = TempDir::new("sweep-design");
+    let out = d.path("design.csv");
+    sdu(&[
+        "sweep",
+        "--design",
+        "--param",
+        "design.divider.size_for_worst_case=false,true",
+        "--param",
+        "drive.controller.torque_limit_n_m=3.75,14.2",
+        "--no-progress",
+        "--out",
+        &out,
+    ])
+    .expect_code(0);
+    let (header, rows) = read_csv(&out);
+    assert_eq!(rows.len(), 4);
+    let col = |row: &[String], name: &str| -> String {
+        let i = header
+            .iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("no column {name} in {header:?}"));
+        row[i].clone()
+    };
+    for row in &rows {
+        let sized = col(row, "design.divider.size_for_worst_case");
+        let torque = col(row, "drive.controller.torque_limit_n_m");
+        let design = sdu(&[
+            "design",
+            "all",
+            "--method",
+            "physical",
+            "--format",
+            "json",
+            "--set",
+            &format!("design.divider.size_for_worst_case={sized}"),
+            "--set",
+            &format!("drive.controller.torque_limit_n_m={torque}"),
+        ])
+        .json();
+        let reports = design["reports"].as_array().expect("reports");
+        let checks: Vec<&Value> = reports
+            .iter()
+            .filter(|r| r["calc"] == "checks")
+            .flat_map(|r| r["checks"].as_array().expect("checks"))
+            .collect();
+        let count = |s: &str| checks.iter().filter(|c| c["status"] == s).count();
+        assert_eq!(
+            col(row, "checks_failed"),
+            count("FAIL").to_string(),
+            "{sized} {torque}"
+        );
+        assert_eq!(
+            col(row, "checks_not_checkable"),
+            count("NOT CHECKABLE").to_string()
+        );
+        for c in &checks {
+            let key = c["key"].as_str().expect("key");
+            let want = match c["status"].as_str() {
+                Some("PASS") => "1",
+                Some("FAIL") => "0",
+                _ => "",
+            };
+            assert_eq!(col(row, &format!("check.{key}.pass")), want, "{key}");
+        }
+        let r1 = reports
+            .iter()
+            .find(|r| r["calc"] == "divider")
+            .and_then(|r| r["rows"].as_array())
+            .and_then(|rows| rows.iter().find(|x| x["key"] == "r1"))
+            .and_then(|x| x["value"].as_f64())
+            .expect("r1");
+        assert_eq!(col(row, "divider.r1").parse::<f64>().ok(), Some(r1));
+        // The sized divider's R_1 is the E96 value above 1.4 kΩ.
+        assert_eq!(r1 > 1400.0, sized == "true", "{sized}: {r1}");
+    }
+}
