@@ -478,7 +478,7 @@ proptest! {
                     stepper_alarm: alarm,
                     hall_count: hall,
                     motor_fault_led: led,
-                    io_errors: Default::default(),
+                    ..UnitInputs::REST
                 };
                 let d = UnitDemand { wheel_speed_rad_s: w, run, reset, ..UnitDemand::IDLE };
                 let o = u.step(&i, &d, dt);

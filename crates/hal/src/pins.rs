@@ -7,17 +7,10 @@ use crate::{
 
 /// One unit's channels, each a capability implementation, assembled into a [`UnitIo`].
 ///
-/// Fail-safe substitutions for a failed read (the channel is also listed in
-/// [`UnitInputs::io_errors`]):
-///
-/// | channel | substituted value | what the controller then does |
-/// |---|---|---|
-/// | pot | `NaN` | treated as a wire break (pot open) |
-/// | accelerometer | `Some(NaN)` | accelerometer out of range: laws that need it fall back |
-/// | stepper alarm | `true` | stepper alarm |
-/// | stepper monitor | `false` | plunger position check may trip |
-/// | hall counter | last good count | I/O channel fault (speed unknown) |
-/// | motor fault LED | `false` | I/O channel fault (motor supervision lost) |
+/// A failed read is replaced by the channel's fail-safe value from the channel table
+/// ([`UnitInputs::substitute`]: the pot `NaN`, a wire break; the accelerometer `Some(NaN)`;
+/// the alarm lines active; the monitor inactive; the hall counter its last good count), and
+/// the channel is listed in [`UnitInputs::io_errors`].
 ///
 /// Outputs are written in a safe order: throttle first, then brakes, direction, e-lock,
 /// valves and the stepper. Every channel is attempted even when an earlier one fails.
@@ -55,7 +48,7 @@ pub struct UnitPins<Ai, Ao, Di, Do, Pt, Pc> {
     pub brake_high: Do,
     /// E-lock relay (pin 13).
     pub e_lock: Do,
-    last_hall_count: i32,
+    last: UnitInputs,
     failed_writes: ChannelSet,
 }
 
@@ -110,7 +103,7 @@ where
             brake_low,
             brake_high,
             e_lock,
-            last_hall_count: 0,
+            last: UnitInputs::REST,
             failed_writes: ChannelSet::EMPTY,
         }
     }
@@ -126,48 +119,37 @@ where
     Pc: PulseCounter,
 {
     fn read_inputs(&mut self) -> UnitInputs {
-        let mut errors = self.failed_writes;
-        let pot_v = self.pot.read_v().unwrap_or_else(|_| {
-            errors.insert(Channel::Pot);
-            f64::NAN
-        });
-        let accel_v = self.accel.as_mut().map(|a| {
-            a.read_v().unwrap_or_else(|_| {
-                errors.insert(Channel::Accel);
-                f64::NAN
-            })
-        });
-        let stepper_monitor = self.stepper_monitor.is_active().unwrap_or_else(|_| {
-            errors.insert(Channel::StepperMonitor);
-            false
-        });
-        let stepper_alarm = self.stepper_alarm.is_active().unwrap_or_else(|_| {
-            errors.insert(Channel::StepperAlarm);
-            true
-        });
-        let motor_fault_led = self.motor_fault_led.is_active().unwrap_or_else(|_| {
-            errors.insert(Channel::MotorFaultLed);
-            false
-        });
-        let hall_count = match self.hall.count() {
-            Ok(c) => {
-                self.last_hall_count = c;
-                c
-            }
-            Err(_) => {
-                errors.insert(Channel::Hall);
-                self.last_hall_count
-            }
+        let last = self.last;
+        let mut u = UnitInputs {
+            io_errors: self.failed_writes,
+            ..UnitInputs::REST
         };
-        UnitInputs {
-            pot_v,
-            accel_v,
-            stepper_monitor,
-            stepper_alarm,
-            hall_count,
-            motor_fault_led,
-            io_errors: errors,
+        // Each channel's value, or its fail-safe value and its bit in `io_errors`.
+        if self.pot.read_v().map(|v| u.pot_v = v).is_err() {
+            u.substitute(Channel::Pot, &last);
         }
+        if let Some(a) = self.accel.as_mut()
+            && a.read_v().map(|v| u.accel_v = Some(v)).is_err()
+        {
+            u.substitute(Channel::Accel, &last);
+        }
+        let monitor = self.stepper_monitor.is_active();
+        if monitor.map(|v| u.stepper_monitor = v).is_err() {
+            u.substitute(Channel::StepperMonitor, &last);
+        }
+        let alarm = self.stepper_alarm.is_active();
+        if alarm.map(|v| u.stepper_alarm = v).is_err() {
+            u.substitute(Channel::StepperAlarm, &last);
+        }
+        let led = self.motor_fault_led.is_active();
+        if led.map(|v| u.motor_fault_led = v).is_err() {
+            u.substitute(Channel::MotorFaultLed, &last);
+        }
+        if self.hall.count().map(|v| u.hall_count = v).is_err() {
+            u.substitute(Channel::Hall, &last);
+        }
+        self.last = u;
+        u
     }
 
     fn write_outputs(&mut self, o: &UnitOutputs) -> Result<(), ChannelSet> {

@@ -121,7 +121,7 @@ fn healthy_channels_map_to_the_frame() {
             stepper_alarm: false,
             hall_count: 1234,
             motor_fault_led: true,
-            io_errors: ChannelSet::EMPTY,
+            ..UnitInputs::REST
         }
     );
     let o = UnitOutputs {
@@ -130,12 +130,11 @@ fn healthy_channels_map_to_the_frame() {
         stepper_closing: true,
         stepper_enable: true,
         fill_valve: true,
-        vent_valve: false,
         throttle_v: 7.5,
         motor_reverse: true,
-        brake_low: false,
         brake_high: true,
         e_lock: true,
+        ..UnitOutputs::OFF
     };
     assert_eq!(r.pins.write_outputs(&o), Ok(()));
     assert_eq!(r.throttle.get(), Ok(7.5));

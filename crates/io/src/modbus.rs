@@ -178,18 +178,17 @@ fn output_channels() -> ChannelSet {
     s
 }
 
-/// What a unit reads when the image could not be read: every channel failed, fail-safe values.
-fn lost_inputs(accel_fitted: bool, last_hall: i32) -> UnitInputs {
-    UnitInputs {
-        pot_v: f64::NAN,
-        accel_v: accel_fitted.then_some(f64::NAN),
-        stepper_monitor: false,
-        stepper_alarm: true,
-        // The last count: a counter that jumps would read as wheel motion.
-        hall_count: last_hall,
-        motor_fault_led: true,
-        io_errors: input_channels(accel_fitted),
+/// What a unit reads when the image could not be read: every channel failed, its
+/// fail-safe value (the channel table's, `UnitInputs::lost`; the hall counter its last
+/// count `last`, since a counter that jumps would read as wheel motion).
+fn lost_inputs(accel_fitted: bool, last: &UnitInputs) -> UnitInputs {
+    let mut u = UnitInputs::lost(last);
+    if !accel_fitted {
+        // A channel that is not there has no value and no fault.
+        u.accel_v = None;
     }
+    u.io_errors = input_channels(accel_fitted);
+    u
 }
 
 /// Read `span` into `out` (its length `span.count`) in requests of at most 125 registers,
@@ -299,7 +298,7 @@ impl ModbusUnitIo {
             input_regs: vec![0; input_span.count as usize],
             output_regs: vec![0; output_span.count as usize],
             inputs: Inputs {
-                units: [lost_inputs(accel_fitted, 0); UNITS],
+                units: [lost_inputs(accel_fitted, &UnitInputs::REST); UNITS],
                 panel: PanelInputs {
                     estop_open: true,
                     ..PanelInputs::default()
@@ -440,7 +439,7 @@ impl ModbusUnitIo {
             Err(e) => {
                 self.fail(&e, false, false);
                 for u in &mut self.inputs.units {
-                    *u = lost_inputs(self.accel_fitted, u.hall_count);
+                    *u = lost_inputs(self.accel_fitted, u);
                 }
                 self.inputs.panel = PanelInputs {
                     estop_open: true,

@@ -95,8 +95,8 @@ fn outputs(u: usize) -> UnitOutputs {
         throttle_v: 0.5 + 2.0 * u as f64,
         motor_reverse: u == 3,
         brake_low: u == 1,
-        brake_high: false,
         e_lock: true,
+        ..UnitOutputs::OFF
     }
 }
 

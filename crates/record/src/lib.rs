@@ -14,9 +14,9 @@
 //!
 //! | topic | schema | what |
 //! |---|---|---|
-//! | `/sdu/inputs` | `sdu.Inputs` | `tick`, `dt_s` (the time step the controller was given), `fresh` (read this tick; false between exchanges at a lower I/O rate; schema 2, true when absent), `units`: four of `{pot_v, accel_fitted, accel_v, hall_count, stepper_monitor, stepper_alarm, motor_fault_led, io_errors}` |
+//! | `/sdu/inputs` | `sdu.Inputs` | `tick`, `dt_s` (the time step the controller was given), `fresh` (read this tick; false between exchanges at a lower I/O rate; schema 2, true when absent), `units`: four `sdu_hal::UnitInputs`, each an object of its columns (`sdu_hal::Recorded::COLUMNS`, from the hal's channel table: `pot_v`, `accel_fitted`, `accel_v`, … `io_errors`) |
 //! | `/sdu/command` | `sdu.Command` | `tick`, `command` (`{vx_m_s, vy_m_s, wz_rad_s}` or null: none this tick), `estop`, `start`, `stop`, `reset`, `plc_watchdog_tripped`, `plc_heartbeat_lost` (the PLC's evidence as the link judged it; schema 2, false when absent) |
-//! | `/sdu/outputs` | `sdu.Outputs` | `tick`, `units`: four of `{stepper_pulses, stepper_rate_steps_per_s, stepper_closing, stepper_enable, fill_valve, vent_valve, throttle_v, motor_reverse, brake_low, brake_high, e_lock}` |
+//! | `/sdu/outputs` | `sdu.Outputs` | `tick`, `units`: four `sdu_hal::UnitOutputs`, each an object of its columns (`stepper_pulses`, `stepper_rate_steps_per_s`, … `e_lock`) |
 //!
 //! Units FL, FR, RL, RR in that order; volts, m/s, rad/s, steps/s; `io_errors` is the
 //! `sdu_hal::ChannelSet` bit mask (bit n = channel n). A real number that is not finite (an
@@ -58,7 +58,6 @@
 
 use sdu_control::drive::Twist;
 use sdu_control::vehicle::{VehicleController, VehicleInputs};
-use sdu_hal::UnitInputs;
 use std::collections::BTreeMap;
 use std::io::{Seek, Write};
 use std::path::Path;
@@ -128,7 +127,7 @@ pub enum RecordError {
 }
 
 mod messages;
-pub use messages::{CommandMsg, InputsMsg, OutputsMsg, TwistMsg, UnitInputsMsg, UnitOutputsMsg};
+pub use messages::{CommandMsg, InputsMsg, OutputsMsg, TwistMsg};
 
 const INPUTS_TOPIC: &str = "/sdu/inputs";
 const COMMAND_TOPIC: &str = "/sdu/command";
@@ -361,7 +360,7 @@ impl<W: Write + Seek> Recorder<W> {
         let inputs_msg = InputsMsg {
             tick,
             dt_s,
-            units: inputs.units.each_ref().map(UnitInputsMsg::from),
+            units: inputs.units,
             fresh: inputs.fresh,
         };
         let command_msg = CommandMsg {
@@ -380,7 +379,7 @@ impl<W: Write + Seek> Recorder<W> {
         };
         let outputs_msg = OutputsMsg {
             tick,
-            units: outputs.each_ref().map(UnitOutputsMsg::from),
+            units: *outputs,
         };
         let log_time = self.options.start.realtime_ns.saturating_add(t_ns);
         let mcap_err = |source| RecordError::Mcap {
@@ -680,7 +679,7 @@ pub fn read_bytes(bytes: &[u8], name: &str) -> Result<Recording, RecordError> {
             continue;
         };
         let mut vi = VehicleInputs::at_rest(0.0);
-        vi.units = i.units.each_ref().map(UnitInputs::from);
+        vi.units = i.units;
         vi.fresh = i.fresh;
         vi.command = c.command.map(|t| Twist {
             vx_m_s: t.vx_m_s,
@@ -700,7 +699,7 @@ pub fn read_bytes(bytes: &[u8], name: &str) -> Result<Recording, RecordError> {
             t_ns,
             dt_s: i.dt_s,
             inputs: vi,
-            outputs: o.units.each_ref().map(UnitOutputs::from),
+            outputs: o.units,
         });
     }
     if ticks.is_empty() {
@@ -839,7 +838,7 @@ mod tests {
         let msg = InputsMsg {
             tick: 1,
             dt_s: 1e-3,
-            units: vi.units.each_ref().map(UnitInputsMsg::from),
+            units: vi.units,
             fresh: true,
         };
         let data = serde_json::to_vec(&msg).expect("json");

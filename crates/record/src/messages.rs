@@ -1,10 +1,12 @@
 //! The recorded messages, each declared once: its fields (name, type, doc, serde form) and
 //! each field's JSON-schema type on one row, from which the struct and its schema
 //! ([`InputsMsg::schema`] and the others, written into the file for Foxglove and any other
-//! reader) both follow — a field cannot be in one and not the other. A test checks each
-//! schema against what serde writes.
+//! reader) both follow — a field cannot be in one and not the other. A unit's inputs and
+//! outputs are the hal's frames themselves, recorded as their columns (`sdu_hal::Recorded`,
+//! from the hal's channel table): a new channel is recorded, and in the schema, without a
+//! line here. A test checks each schema against what serde writes.
 
-use sdu_hal::{ChannelSet, UnitInputs, UnitOutputs};
+use sdu_hal::{ColumnKind, Recorded, UnitInputs, UnitOutputs};
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 
@@ -59,6 +61,20 @@ fn integer() -> Value {
     json!({"type": "integer"})
 }
 
+/// A frame's schema: an object of its columns (the hal's channel table).
+fn columns<T: Recorded>() -> Value {
+    let mut properties = serde_json::Map::new();
+    for c in T::COLUMNS {
+        let kind = match c.kind {
+            ColumnKind::Real => real(),
+            ColumnKind::Bool => boolean(),
+            ColumnKind::Integer => integer(),
+        };
+        properties.insert(c.name.to_string(), kind);
+    }
+    json!({"type": "object", "properties": properties})
+}
+
 /// Four of `item`: FL, FR, RL, RR.
 fn four(item: Value) -> Value {
     json!({"type": "array", "items": item, "minItems": 4, "maxItems": 4})
@@ -88,127 +104,6 @@ pub(crate) mod finite {
 }
 
 recorded! {
-    /// One unit's inputs as recorded.
-    #[derive(Clone, Copy, Debug, PartialEq)]
-    pub struct UnitInputsMsg {
-        /// Stroke pot \[V\] (null: unreadable).
-        #[serde(with = "finite")]
-        pub pot_v: f64 => real(),
-        /// An accelerometer is fitted.
-        pub accel_fitted: bool => boolean(),
-        /// Its output \[V\] (null: unreadable or not fitted).
-        #[serde(with = "finite")]
-        pub accel_v: f64 => real(),
-        /// Hall edge count.
-        pub hall_count: i32 => integer(),
-        /// Stepper phase-origin monitor.
-        pub stepper_monitor: bool => boolean(),
-        /// Stepper alarm.
-        pub stepper_alarm: bool => boolean(),
-        /// VEC200 fault LED.
-        pub motor_fault_led: bool => boolean(),
-        /// Failed channels (bit n = channel n).
-        pub io_errors: sdu_hal::ChannelSetBits => integer(),
-    }
-}
-
-impl From<&UnitInputs> for UnitInputsMsg {
-    fn from(u: &UnitInputs) -> Self {
-        Self {
-            pot_v: u.pot_v,
-            accel_fitted: u.accel_v.is_some(),
-            accel_v: u.accel_v.unwrap_or(f64::NAN),
-            hall_count: u.hall_count,
-            stepper_monitor: u.stepper_monitor,
-            stepper_alarm: u.stepper_alarm,
-            motor_fault_led: u.motor_fault_led,
-            io_errors: u.io_errors.0,
-        }
-    }
-}
-
-impl From<&UnitInputsMsg> for UnitInputs {
-    fn from(m: &UnitInputsMsg) -> Self {
-        Self {
-            pot_v: m.pot_v,
-            accel_v: m.accel_fitted.then_some(m.accel_v),
-            stepper_monitor: m.stepper_monitor,
-            stepper_alarm: m.stepper_alarm,
-            hall_count: m.hall_count,
-            motor_fault_led: m.motor_fault_led,
-            io_errors: ChannelSet(m.io_errors),
-        }
-    }
-}
-
-recorded! {
-    /// One unit's outputs as recorded.
-    #[derive(Clone, Copy, Debug, PartialEq)]
-    pub struct UnitOutputsMsg {
-        /// Stepper pulses this tick.
-        pub stepper_pulses: u16 => integer(),
-        /// Their rate \[steps/s\].
-        #[serde(with = "finite")]
-        pub stepper_rate_steps_per_s: f64 => real(),
-        /// Stepper direction: closing.
-        pub stepper_closing: bool => boolean(),
-        /// Stepper driver enabled.
-        pub stepper_enable: bool => boolean(),
-        /// Fill valve open.
-        pub fill_valve: bool => boolean(),
-        /// Vent valve open.
-        pub vent_valve: bool => boolean(),
-        /// Throttle \[V\].
-        #[serde(with = "finite")]
-        pub throttle_v: f64 => real(),
-        /// Motor reverse.
-        pub motor_reverse: bool => boolean(),
-        /// Brake LOW.
-        pub brake_low: bool => boolean(),
-        /// Brake HIGH.
-        pub brake_high: bool => boolean(),
-        /// E-lock.
-        pub e_lock: bool => boolean(),
-    }
-}
-
-impl From<&UnitOutputs> for UnitOutputsMsg {
-    fn from(o: &UnitOutputs) -> Self {
-        Self {
-            stepper_pulses: o.stepper_pulses,
-            stepper_rate_steps_per_s: o.stepper_rate_steps_per_s,
-            stepper_closing: o.stepper_closing,
-            stepper_enable: o.stepper_enable,
-            fill_valve: o.fill_valve,
-            vent_valve: o.vent_valve,
-            throttle_v: o.throttle_v,
-            motor_reverse: o.motor_reverse,
-            brake_low: o.brake_low,
-            brake_high: o.brake_high,
-            e_lock: o.e_lock,
-        }
-    }
-}
-
-impl From<&UnitOutputsMsg> for UnitOutputs {
-    fn from(m: &UnitOutputsMsg) -> Self {
-        Self {
-            stepper_pulses: m.stepper_pulses,
-            stepper_rate_steps_per_s: m.stepper_rate_steps_per_s,
-            stepper_closing: m.stepper_closing,
-            stepper_enable: m.stepper_enable,
-            fill_valve: m.fill_valve,
-            vent_valve: m.vent_valve,
-            throttle_v: m.throttle_v,
-            motor_reverse: m.motor_reverse,
-            brake_low: m.brake_low,
-            brake_high: m.brake_high,
-            e_lock: m.e_lock,
-        }
-    }
-}
-
-recorded! {
     /// A twist as recorded.
     #[derive(Clone, Copy, Debug, PartialEq)]
     pub struct TwistMsg {
@@ -233,7 +128,7 @@ recorded! {
         /// The time step the controller was given \[s\].
         pub dt_s: f64 => number(),
         /// FL, FR, RL, RR.
-        pub units: [UnitInputsMsg; 4] => four(UnitInputsMsg::schema()),
+        pub units: [UnitInputs; 4] => four(columns::<UnitInputs>()),
         /// The frames were read this tick (schema 2; absent in a version 1 file, where every
         /// tick read: true). False on the ticks between exchanges (`sdu run --io-rate-hz`).
         #[serde(default = "read_this_tick")]
@@ -279,7 +174,7 @@ recorded! {
         /// Tick number.
         pub tick: u64 => integer(),
         /// FL, FR, RL, RR.
-        pub units: [UnitOutputsMsg; 4] => four(UnitOutputsMsg::schema()),
+        pub units: [UnitOutputs; 4] => four(columns::<UnitOutputs>()),
     }
 }
 
@@ -332,8 +227,8 @@ mod tests {
     fn each_schema_describes_exactly_what_serde_writes() {
         let mut unit = UnitInputs::at_rest(2.5);
         unit.accel_v = Some(f64::NAN);
-        let mut units = [UnitInputsMsg::from(&unit); 4];
-        units[1] = UnitInputsMsg::from(&UnitInputs::at_rest(f64::NAN));
+        let mut units = [unit; 4];
+        units[1] = UnitInputs::at_rest(f64::NAN);
         let inputs = InputsMsg {
             tick: 7,
             dt_s: 0.001,
@@ -357,7 +252,7 @@ mod tests {
         };
         let outputs = OutputsMsg {
             tick: 7,
-            units: [UnitOutputsMsg::from(&UnitOutputs::IMMEDIATE_STOP); 4],
+            units: [UnitOutputs::IMMEDIATE_STOP; 4],
         };
         let json = |v: Result<Value, serde_json::Error>| v.expect("serialises");
         let written = [
@@ -385,5 +280,91 @@ mod tests {
         for (name, value, schema) in &written {
             conforms(name, value, schema);
         }
+    }
+
+    /// The bytes a version 2 file holds, as the hand-written messages wrote them before the
+    /// frames were recorded from the hal's channel table (schemas and one tick of
+    /// `sdu sil --scenario faults --record`, copied from such a file): the change kept them.
+    #[test]
+    fn the_schemas_and_a_tick_are_the_bytes_version_2_wrote() {
+        let text = |v: &Value| serde_json::to_string(v).expect("json");
+        assert_eq!(
+            text(&InputsMsg::schema()),
+            r#"{"properties":{"dt_s":{"type":"number"},"fresh":{"type":"boolean"},"tick":{"type":"integer"},"units":{"items":{"properties":{"accel_fitted":{"type":"boolean"},"accel_v":{"type":["number","null"]},"hall_count":{"type":"integer"},"io_errors":{"type":"integer"},"motor_fault_led":{"type":"boolean"},"pot_v":{"type":["number","null"]},"stepper_alarm":{"type":"boolean"},"stepper_monitor":{"type":"boolean"}},"type":"object"},"maxItems":4,"minItems":4,"type":"array"}},"type":"object"}"#
+        );
+        assert_eq!(
+            text(&OutputsMsg::schema()),
+            r#"{"properties":{"tick":{"type":"integer"},"units":{"items":{"properties":{"brake_high":{"type":"boolean"},"brake_low":{"type":"boolean"},"e_lock":{"type":"boolean"},"fill_valve":{"type":"boolean"},"motor_reverse":{"type":"boolean"},"stepper_closing":{"type":"boolean"},"stepper_enable":{"type":"boolean"},"stepper_pulses":{"type":"integer"},"stepper_rate_steps_per_s":{"type":["number","null"]},"throttle_v":{"type":["number","null"]},"vent_valve":{"type":"boolean"}},"type":"object"},"maxItems":4,"minItems":4,"type":"array"}},"type":"object"}"#
+        );
+        let unit = UnitInputs {
+            pot_v: 4.94993894993895,
+            accel_v: Some(6.014652014652015),
+            stepper_monitor: true,
+            ..UnitInputs::REST
+        };
+        let mut lost = UnitInputs::lost(&unit);
+        lost.io_errors = sdu_hal::ChannelSet(0x4001);
+        let inputs = InputsMsg {
+            tick: 0,
+            dt_s: 0.001,
+            units: [unit, lost, UnitInputs::at_rest(5.0), unit],
+            fresh: true,
+        };
+        let unit_text = r#"{"pot_v":4.94993894993895,"accel_fitted":true,"accel_v":6.014652014652015,"hall_count":0,"stepper_monitor":true,"stepper_alarm":false,"motor_fault_led":false,"io_errors":0}"#;
+        let want = format!(
+            r#"{{"tick":0,"dt_s":0.001,"units":[{unit_text},{},{},{unit_text}],"fresh":true}}"#,
+            r#"{"pot_v":null,"accel_fitted":true,"accel_v":null,"hall_count":0,"stepper_monitor":false,"stepper_alarm":true,"motor_fault_led":true,"io_errors":16385}"#,
+            r#"{"pot_v":5.0,"accel_fitted":false,"accel_v":null,"hall_count":0,"stepper_monitor":false,"stepper_alarm":false,"motor_fault_led":false,"io_errors":0}"#,
+        );
+        assert_eq!(serde_json::to_string(&inputs).expect("json"), want);
+        let back: InputsMsg = serde_json::from_str(&want).expect("reads back");
+        assert_eq!(back.units[0], unit);
+        assert!(back.units[1].pot_v.is_nan() && back.units[1].accel_v.is_some_and(f64::is_nan));
+        assert_eq!(back.units[2], UnitInputs::at_rest(5.0));
+        let out = UnitOutputs {
+            stepper_rate_steps_per_s: 500.0,
+            stepper_enable: true,
+            brake_low: true,
+            e_lock: true,
+            ..UnitOutputs::OFF
+        };
+        let out_text = r#"{"stepper_pulses":0,"stepper_rate_steps_per_s":500.0,"stepper_closing":false,"stepper_enable":true,"fill_valve":false,"vent_valve":false,"throttle_v":0.0,"motor_reverse":false,"brake_low":true,"brake_high":false,"e_lock":true}"#;
+        let outputs = OutputsMsg {
+            tick: 0,
+            units: [out; 4],
+        };
+        assert_eq!(
+            serde_json::to_string(&outputs).expect("json"),
+            format!(r#"{{"tick":0,"units":[{out_text},{out_text},{out_text},{out_text}]}}"#)
+        );
+    }
+
+    /// A message with a column too many, one missing or one twice is refused, as serde's
+    /// derive refused it (`deny_unknown_fields`, required fields).
+    #[test]
+    fn a_unit_with_an_unknown_missing_or_repeated_column_is_refused() {
+        let good = r#"{"pot_v":5.0,"accel_fitted":false,"accel_v":null,"hall_count":-3,"stepper_monitor":false,"stepper_alarm":false,"motor_fault_led":false,"io_errors":0}"#;
+        let u: UnitInputs = serde_json::from_str(good).expect("reads");
+        assert_eq!(u.hall_count, -3);
+        let err = |t: &str| {
+            serde_json::from_str::<UnitInputs>(t)
+                .expect_err(t)
+                .to_string()
+        };
+        assert!(
+            err(&good.replace(r#""io_errors":0"#, r#""io_errors":0,"strain_v":1.0"#))
+                .contains("unknown field `strain_v`")
+        );
+        assert!(
+            err(&good.replace(r#""hall_count":-3,"#, "")).contains("missing field `hall_count`")
+        );
+        assert!(
+            err(&good.replace(r#""io_errors":0"#, r#""io_errors":0,"pot_v":1.0"#))
+                .contains("duplicate field `pot_v`")
+        );
+        assert!(
+            err(&good.replace(r#""hall_count":-3"#, r#""hall_count":3000000000"#))
+                .contains("out of its field's range")
+        );
     }
 }
