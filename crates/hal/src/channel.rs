@@ -398,6 +398,40 @@ const _: () = {
     );
 };
 
+impl Cells for ChannelSet {
+    const KINDS: &'static [crate::columns::ColumnKind] = &[crate::columns::ColumnKind::Integer];
+    fn cell(&self, k: usize) -> crate::columns::Cell {
+        self.0.cell(k)
+    }
+    fn set_cell(
+        &mut self,
+        k: usize,
+        c: crate::columns::Cell,
+    ) -> Result<(), crate::columns::CellError> {
+        self.0.set_cell(k, c)
+    }
+}
+
+/// The frames' serde form: a JSON object of their columns, in order (what `sdu-record`
+/// writes; `crate::columns`).
+#[cfg(feature = "serde")]
+macro_rules! serde_by_columns {
+    ($($t:ty),*) => {$(
+        impl serde::Serialize for $t {
+            fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                crate::columns::serde_form::serialize(self, s)
+            }
+        }
+        impl<'de> serde::Deserialize<'de> for $t {
+            fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                crate::columns::serde_form::deserialize(d)
+            }
+        }
+    )*};
+}
+#[cfg(feature = "serde")]
+serde_by_columns!(UnitInputs, UnitOutputs);
+
 /// The integer a [`ChannelSet`] is held in (room for 32 channels; the table has
 /// [`Channel::COUNT`]).
 pub type ChannelSetBits = u32;

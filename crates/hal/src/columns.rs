@@ -6,8 +6,6 @@
 //! accelerometer is `accel_fitted` and `accel_v`), and a real number that is not finite is
 //! recorded as `null`; the columns say so once, for the schema and the serde form alike.
 
-use crate::ChannelSet;
-
 /// The type of one recorded column.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ColumnKind {
@@ -166,16 +164,6 @@ impl Cells for Option<f64> {
     }
 }
 
-impl Cells for ChannelSet {
-    const KINDS: &'static [ColumnKind] = &[ColumnKind::Integer];
-    fn cell(&self, k: usize) -> Cell {
-        self.0.cell(k)
-    }
-    fn set_cell(&mut self, k: usize, c: Cell) -> Result<(), CellError> {
-        self.0.set_cell(k, c)
-    }
-}
-
 /// The most columns a frame may have (the buffers below).
 pub(crate) const MAX_COLUMNS: usize = 64;
 
@@ -225,10 +213,9 @@ pub(crate) const fn names<const N: usize>(columns: &[Column]) -> [&'static str; 
 }
 
 #[cfg(feature = "serde")]
-mod serde_form {
+pub(crate) mod serde_form {
     //! A frame as a JSON object of its columns, in order (what `sdu-record` writes).
     use super::{Cell, ColumnKind, MAX_COLUMNS, Recorded};
-    use crate::{UnitInputs, UnitOutputs};
     use core::marker::PhantomData;
     use serde::de::{self, DeserializeSeed, Deserializer, MapAccess, Visitor};
     use serde::ser::{SerializeStruct, Serializer};
@@ -246,7 +233,8 @@ mod serde_form {
         }
     }
 
-    fn serialize<T: Recorded, S: Serializer>(v: &T, s: S) -> Result<S::Ok, S::Error> {
+    /// `v` as a JSON object of its columns.
+    pub(crate) fn serialize<T: Recorded, S: Serializer>(v: &T, s: S) -> Result<S::Ok, S::Error> {
         let n = T::COLUMNS.len();
         let mut cells = [Cell::Bool(false); MAX_COLUMNS];
         v.write_cells(&mut cells[..n]);
@@ -311,23 +299,8 @@ mod serde_form {
         }
     }
 
-    fn deserialize<'de, T: Recorded, D: Deserializer<'de>>(d: D) -> Result<T, D::Error> {
+    /// A frame from a JSON object of its columns.
+    pub(crate) fn deserialize<'de, T: Recorded, D: Deserializer<'de>>(d: D) -> Result<T, D::Error> {
         d.deserialize_struct(T::NAME, T::NAMES, Frame::<T>(PhantomData))
     }
-
-    macro_rules! serde_by_columns {
-        ($($t:ty),*) => {$(
-            impl serde::Serialize for $t {
-                fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-                    serialize(self, s)
-                }
-            }
-            impl<'de> serde::Deserialize<'de> for $t {
-                fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-                    deserialize(d)
-                }
-            }
-        )*};
-    }
-    serde_by_columns!(UnitInputs, UnitOutputs);
 }

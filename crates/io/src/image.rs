@@ -1,5 +1,6 @@
 //! The I/O image codec: the four units' frames and the vehicle words to and from the
-//! registers of the map, with no protocol in sight (the Modbus client moves the words; the
+//! registers of the map (a unit's block by the map's own codec, `map.rs`, beside the
+//! block's offsets and bits), with no protocol in sight (the Modbus client moves the words; the
 //! HIL server and the tests use the same codec from the PLC's side).
 //!
 //! Fail-safe decoding: an analogue raw value above `raw_max_valid` (the S7 overflow 32767
@@ -12,8 +13,8 @@
 //! both sides and in both directions, so that the client, the HIL server and the test
 //! peers cannot disagree about them.
 
-use crate::map::{RegisterMap, UNITS};
-use sdu_hal::{Channel, ChannelSet, UnitInputs, UnitOutputs};
+use crate::map::{RegisterMap, UNITS, bit, set_bit};
+use sdu_hal::{ChannelSet, UnitInputs, UnitOutputs};
 
 pub use sdu_hal::PanelInputs;
 
@@ -37,38 +38,7 @@ pub struct Inputs {
     pub plc: PlcState,
 }
 
-fn bit(word: u16, b: u8) -> bool {
-    word & (1 << (b & 15)) != 0
-}
-
-fn set_bit(word: &mut u16, b: u8, on: bool) {
-    if on {
-        *word |= 1 << (b & 15);
-    } else {
-        *word &= !(1 << (b & 15));
-    }
-}
-
 impl RegisterMap {
-    /// Volts of an S7 analogue raw value; `None` when it is no measurement.
-    pub fn raw_to_v(&self, raw: u16) -> Option<f64> {
-        let r = raw as i16;
-        if r < 0 || raw > self.analog.raw_max_valid {
-            return None;
-        }
-        Some(f64::from(r) * self.analog.full_scale_v / f64::from(self.analog.raw_full_scale))
-    }
-
-    /// The S7 raw value of `v` volts (rounded to the nearest count); `None` outside 0..=full
-    /// scale or not finite.
-    pub fn v_to_raw(&self, v: f64) -> Option<u16> {
-        let fs = self.analog.full_scale_v;
-        if !(0.0..=fs).contains(&v) {
-            return None;
-        }
-        Some((v / fs * f64::from(self.analog.raw_full_scale)).round() as u16)
-    }
-
     /// Decode the input image `regs` (starting at register `start`). `accel_fitted`: read
     /// the accelerometer (else `accel_v` is `None`). A register outside `regs` reads as a
     /// failed channel.
@@ -99,47 +69,9 @@ impl RegisterMap {
             watchdog_tripped: bit(status, b.watchdog_tripped),
             heartbeat_echo: vin(vi.heartbeat_echo).unwrap_or(0),
         };
-        let ui = &self.unit_inputs;
         let mut units = [UnitInputs::at_rest(f64::NAN); UNITS];
         for (u, f) in units.iter_mut().enumerate() {
-            let w = |off| word(self.unit_input(u, off));
-            let mut errors = match w(ui.diagnostics) {
-                Some(d) => ChannelSet(d.into()),
-                None => ChannelSet::EMPTY,
-            };
-            let mut analog = |off, c: Channel| match w(off).and_then(|r| self.raw_to_v(r)) {
-                Some(v) if !errors.contains(c) => v,
-                _ => {
-                    errors.insert(c);
-                    f64::NAN
-                }
-            };
-            f.pot_v = analog(ui.pot, Channel::Pot);
-            f.accel_v = accel_fitted.then(|| analog(ui.accel, Channel::Accel));
-            if !accel_fitted {
-                // A channel that is not there has no fault.
-                errors = ChannelSet(errors.0 & !ChannelSet::EMPTY.with(Channel::Accel).0);
-            }
-            match (w(ui.hall), w(ui.hall.wrapping_add(1))) {
-                (Some(first), Some(second)) => f.hall_count = self.word_order.join([first, second]),
-                _ => errors.insert(Channel::Hall),
-            }
-            match w(ui.status) {
-                Some(s) => {
-                    f.stepper_monitor = bit(s, b.stepper_monitor);
-                    f.stepper_alarm = bit(s, b.stepper_alarm);
-                    f.motor_fault_led = bit(s, b.motor_fault_led);
-                }
-                None => {
-                    // Unreadable: the alarm lines read active (fail safe).
-                    f.stepper_alarm = true;
-                    f.motor_fault_led = true;
-                    errors.insert(Channel::StepperMonitor);
-                    errors.insert(Channel::StepperAlarm);
-                    errors.insert(Channel::MotorFaultLed);
-                }
-            }
-            f.io_errors = errors;
+            *f = self.decode_unit_inputs(|off| word(self.unit_input(u, off)), accel_fitted);
         }
         Inputs { units, panel, plc }
     }
@@ -167,39 +99,9 @@ impl RegisterMap {
             u32::from(self.outputs_start) + u32::from(self.vehicle_outputs.heartbeat),
             heartbeat,
         );
-        let uo = &self.unit_outputs;
-        let b = &self.bits;
         let mut failed = [ChannelSet::EMPTY; UNITS];
         for (u, o) in outputs.iter().enumerate() {
-            let throttle = self.v_to_raw(o.throttle_v).unwrap_or_else(|| {
-                failed[u].insert(Channel::Throttle);
-                0
-            });
-            // The direction is its own bit: the rate goes out as a magnitude.
-            let rate = o.stepper_rate_steps_per_s.abs().round();
-            let (pulses, rate) = if (0.0..=65535.0).contains(&rate) {
-                (o.stepper_pulses, rate as u16)
-            } else {
-                failed[u].insert(Channel::StepperPulses);
-                (0, 0)
-            };
-            let mut control = 0u16;
-            for (on, bit) in [
-                (o.stepper_closing, b.stepper_closing),
-                (o.stepper_enable, b.stepper_enable),
-                (o.fill_valve, b.fill_valve),
-                (o.vent_valve, b.vent_valve),
-                (o.motor_reverse, b.motor_reverse),
-                (o.brake_low, b.brake_low),
-                (o.brake_high, b.brake_high),
-                (o.e_lock, b.e_lock),
-            ] {
-                set_bit(&mut control, bit, on);
-            }
-            put(self.unit_output(u, uo.throttle), throttle);
-            put(self.unit_output(u, uo.pulses), pulses);
-            put(self.unit_output(u, uo.rate), rate);
-            put(self.unit_output(u, uo.control), control);
+            failed[u] = self.encode_unit_outputs(o, |off, v| put(self.unit_output(u, off), v));
         }
         failed
     }
@@ -213,23 +115,9 @@ impl RegisterMap {
         };
         let heartbeat =
             word(u32::from(self.outputs_start) + u32::from(self.vehicle_outputs.heartbeat));
-        let uo = &self.unit_outputs;
-        let b = &self.bits;
         let mut out = [UnitOutputs::OFF; UNITS];
         for (u, o) in out.iter_mut().enumerate() {
-            let c = word(self.unit_output(u, uo.control));
-            let raw = word(self.unit_output(u, uo.throttle));
-            o.throttle_v = self.raw_to_v(raw).unwrap_or(0.0);
-            o.stepper_pulses = word(self.unit_output(u, uo.pulses));
-            o.stepper_rate_steps_per_s = f64::from(word(self.unit_output(u, uo.rate)));
-            o.stepper_closing = bit(c, b.stepper_closing);
-            o.stepper_enable = bit(c, b.stepper_enable);
-            o.fill_valve = bit(c, b.fill_valve);
-            o.vent_valve = bit(c, b.vent_valve);
-            o.motor_reverse = bit(c, b.motor_reverse);
-            o.brake_low = bit(c, b.brake_low);
-            o.brake_high = bit(c, b.brake_high);
-            o.e_lock = bit(c, b.e_lock);
+            *o = self.decode_unit_outputs(|off| word(self.unit_output(u, off)));
         }
         (out, heartbeat)
     }
@@ -258,48 +146,17 @@ impl RegisterMap {
         set_bit(&mut panel, b.stop, inputs.panel.stop);
         set_bit(&mut panel, b.reset, inputs.panel.reset);
         put(vin(vi.panel), panel);
-        let ui = &self.unit_inputs;
-        // What a wire break reads as on an S7 analogue input.
-        const OVERFLOW: u16 = 32767;
         for (u, f) in inputs.units.iter().enumerate() {
-            let raw = |v: f64| self.v_to_raw(v.max(0.0)).unwrap_or(OVERFLOW);
-            put(self.unit_input(u, ui.pot), raw(f.pot_v));
-            put(
-                self.unit_input(u, ui.accel),
-                f.accel_v.map_or(OVERFLOW, raw),
-            );
-            let [first, second] = self.word_order.split(f.hall_count);
-            put(self.unit_input(u, ui.hall), first);
-            put(self.unit_input(u, ui.hall.wrapping_add(1)), second);
-            let mut s = 0;
-            set_bit(&mut s, b.stepper_monitor, f.stepper_monitor);
-            set_bit(&mut s, b.stepper_alarm, f.stepper_alarm);
-            set_bit(&mut s, b.motor_fault_led, f.motor_fault_led);
-            put(self.unit_input(u, ui.status), s);
-            put(
-                self.unit_input(u, ui.diagnostics),
-                diagnostics_word(f.io_errors),
-            );
+            self.encode_unit_inputs(f, |off, v| put(self.unit_input(u, off), v));
         }
     }
-}
-
-// The PLC's per-unit diagnostic word is one register: bit n flags channel n.
-const _: () = assert!(
-    sdu_hal::Channel::COUNT <= 16,
-    "a unit has more channels than its diagnostic register holds: add a second word to the map"
-);
-
-/// A unit's failed channels as its diagnostic register (every channel fits: checked above).
-fn diagnostics_word(set: ChannelSet) -> u16 {
-    // Bits above 15 name no channel (the table has at most 16, asserted).
-    (set.0 & 0xFFFF) as u16
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::map::{ByteOrder, WordOrder};
+    use crate::map::{ByteOrder, WordOrder, diagnostics_word};
+    use sdu_hal::Channel;
 
     fn map() -> RegisterMap {
         let mut m = RegisterMap::default();

@@ -20,7 +20,7 @@
 //! wrong order is only seen on commissioning (`sdu io read`), as a hall count that jumps by
 //! 65536 or a pot that reads 256 times its value.
 
-use sdu_hal::Channel;
+use sdu_hal::{Channel, ChannelSet, UnitInputs, UnitOutputs};
 use sdu_params::{Choice, Params};
 
 /// Which word of a 32-bit value (the hall counter) comes first (`io.map.word_order`).
@@ -1090,6 +1090,190 @@ impl ImageSpan {
             let count = (self.count - first).min(max);
             ((u32::from(self.start) + first) as u16, count as u16)
         })
+    }
+}
+
+/// Whether bit `b` of `word` is set.
+pub(crate) fn bit(word: u16, b: u8) -> bool {
+    word & (1 << (b & 15)) != 0
+}
+
+/// Set or clear bit `b` of `word`.
+pub(crate) fn set_bit(word: &mut u16, b: u8, on: bool) {
+    if on {
+        *word |= 1 << (b & 15);
+    } else {
+        *word &= !(1 << (b & 15));
+    }
+}
+
+// The PLC's per-unit diagnostic word is one register: bit n flags channel n.
+const _: () = assert!(
+    Channel::COUNT <= 16,
+    "a unit has more channels than its diagnostic register holds: add a second word to the map"
+);
+
+/// A unit's failed channels as its diagnostic register (every channel fits: checked above).
+pub(crate) fn diagnostics_word(set: ChannelSet) -> u16 {
+    // Bits above 15 name no channel (the table has at most 16, asserted).
+    (set.0 & 0xFFFF) as u16
+}
+
+/// One unit's block, channel by channel: its codec. Why here, beside the block's offsets,
+/// bits and points: a channel's register is declared, listed and coded in one file
+/// (`image.rs` moves whole images and the vehicle words). Each function sees the block
+/// through its offsets (`io.map.unit_inputs`, `io.map.unit_outputs`); the word and byte
+/// orders are the image's.
+impl RegisterMap {
+    /// Volts of an S7 analogue raw value; `None` when it is no measurement.
+    pub fn raw_to_v(&self, raw: u16) -> Option<f64> {
+        let r = raw as i16;
+        if r < 0 || raw > self.analog.raw_max_valid {
+            return None;
+        }
+        Some(f64::from(r) * self.analog.full_scale_v / f64::from(self.analog.raw_full_scale))
+    }
+
+    /// The S7 raw value of `v` volts (rounded to the nearest count); `None` outside 0..=full
+    /// scale or not finite.
+    pub fn v_to_raw(&self, v: f64) -> Option<u16> {
+        let fs = self.analog.full_scale_v;
+        if !(0.0..=fs).contains(&v) {
+            return None;
+        }
+        Some((v / fs * f64::from(self.analog.raw_full_scale)).round() as u16)
+    }
+
+    /// One unit's inputs from its block (`w`: the word at an offset, `None` outside the
+    /// image read). `accel_fitted`: read the accelerometer (else `accel_v` is `None`).
+    pub(crate) fn decode_unit_inputs(
+        &self,
+        w: impl Fn(u16) -> Option<u16>,
+        accel_fitted: bool,
+    ) -> UnitInputs {
+        let ui = &self.unit_inputs;
+        let b = &self.bits;
+        let mut f = UnitInputs::at_rest(f64::NAN);
+        let mut errors = match w(ui.diagnostics) {
+            Some(d) => ChannelSet(d.into()),
+            None => ChannelSet::EMPTY,
+        };
+        let mut analog = |off, c: Channel| match w(off).and_then(|r| self.raw_to_v(r)) {
+            Some(v) if !errors.contains(c) => v,
+            _ => {
+                errors.insert(c);
+                f64::NAN
+            }
+        };
+        f.pot_v = analog(ui.pot, Channel::Pot);
+        f.accel_v = accel_fitted.then(|| analog(ui.accel, Channel::Accel));
+        if !accel_fitted {
+            // A channel that is not there has no fault.
+            errors = ChannelSet(errors.0 & !ChannelSet::EMPTY.with(Channel::Accel).0);
+        }
+        match (w(ui.hall), w(ui.hall.wrapping_add(1))) {
+            (Some(first), Some(second)) => f.hall_count = self.word_order.join([first, second]),
+            _ => errors.insert(Channel::Hall),
+        }
+        match w(ui.status) {
+            Some(s) => {
+                f.stepper_monitor = bit(s, b.stepper_monitor);
+                f.stepper_alarm = bit(s, b.stepper_alarm);
+                f.motor_fault_led = bit(s, b.motor_fault_led);
+            }
+            None => {
+                // Unreadable: the alarm lines read active (fail safe).
+                f.stepper_alarm = true;
+                f.motor_fault_led = true;
+                errors.insert(Channel::StepperMonitor);
+                errors.insert(Channel::StepperAlarm);
+                errors.insert(Channel::MotorFaultLed);
+            }
+        }
+        f.io_errors = errors;
+        f
+    }
+
+    /// One unit's inputs into its block (the PLC's side; `put(offset, word)`).
+    pub(crate) fn encode_unit_inputs(&self, f: &UnitInputs, mut put: impl FnMut(u16, u16)) {
+        let ui = &self.unit_inputs;
+        let b = &self.bits;
+        // What a wire break reads as on an S7 analogue input.
+        const OVERFLOW: u16 = 32767;
+        let raw = |v: f64| self.v_to_raw(v.max(0.0)).unwrap_or(OVERFLOW);
+        put(ui.pot, raw(f.pot_v));
+        put(ui.accel, f.accel_v.map_or(OVERFLOW, raw));
+        let [first, second] = self.word_order.split(f.hall_count);
+        put(ui.hall, first);
+        put(ui.hall.wrapping_add(1), second);
+        let mut s = 0;
+        set_bit(&mut s, b.stepper_monitor, f.stepper_monitor);
+        set_bit(&mut s, b.stepper_alarm, f.stepper_alarm);
+        set_bit(&mut s, b.motor_fault_led, f.motor_fault_led);
+        put(ui.status, s);
+        put(ui.diagnostics, diagnostics_word(f.io_errors));
+    }
+
+    /// One unit's outputs into its block (`put(offset, word)`); the channels that could not
+    /// be represented (written as 0 instead).
+    pub(crate) fn encode_unit_outputs(
+        &self,
+        o: &UnitOutputs,
+        mut put: impl FnMut(u16, u16),
+    ) -> ChannelSet {
+        let uo = &self.unit_outputs;
+        let b = &self.bits;
+        let mut failed = ChannelSet::EMPTY;
+        let throttle = self.v_to_raw(o.throttle_v).unwrap_or_else(|| {
+            failed.insert(Channel::Throttle);
+            0
+        });
+        // The direction is its own bit: the rate goes out as a magnitude.
+        let rate = o.stepper_rate_steps_per_s.abs().round();
+        let (pulses, rate) = if (0.0..=65535.0).contains(&rate) {
+            (o.stepper_pulses, rate as u16)
+        } else {
+            failed.insert(Channel::StepperPulses);
+            (0, 0)
+        };
+        let mut control = 0u16;
+        for (on, bit) in [
+            (o.stepper_closing, b.stepper_closing),
+            (o.stepper_enable, b.stepper_enable),
+            (o.fill_valve, b.fill_valve),
+            (o.vent_valve, b.vent_valve),
+            (o.motor_reverse, b.motor_reverse),
+            (o.brake_low, b.brake_low),
+            (o.brake_high, b.brake_high),
+            (o.e_lock, b.e_lock),
+        ] {
+            set_bit(&mut control, bit, on);
+        }
+        put(uo.throttle, throttle);
+        put(uo.pulses, pulses);
+        put(uo.rate, rate);
+        put(uo.control, control);
+        failed
+    }
+
+    /// One unit's outputs from its block (the PLC's side; `word(offset)`, 0 outside the image).
+    pub(crate) fn decode_unit_outputs(&self, word: impl Fn(u16) -> u16) -> UnitOutputs {
+        let uo = &self.unit_outputs;
+        let b = &self.bits;
+        let mut o = UnitOutputs::OFF;
+        let c = word(uo.control);
+        o.throttle_v = self.raw_to_v(word(uo.throttle)).unwrap_or(0.0);
+        o.stepper_pulses = word(uo.pulses);
+        o.stepper_rate_steps_per_s = f64::from(word(uo.rate));
+        o.stepper_closing = bit(c, b.stepper_closing);
+        o.stepper_enable = bit(c, b.stepper_enable);
+        o.fill_valve = bit(c, b.fill_valve);
+        o.vent_valve = bit(c, b.vent_valve);
+        o.motor_reverse = bit(c, b.motor_reverse);
+        o.brake_low = bit(c, b.brake_low);
+        o.brake_high = bit(c, b.brake_high);
+        o.e_lock = bit(c, b.e_lock);
+        o
     }
 }
 
