@@ -20,7 +20,7 @@
 //! wrong order is only seen on commissioning (`sdu io read`), as a hall count that jumps by
 //! 65536 or a pot that reads 256 times its value.
 
-use sdu_hal::{Channel, ChannelSet, UnitInputs, UnitOutputs};
+use sdu_hal::{Channel, ChannelSet, ChannelSetBits, UnitInputs, UnitOutputs};
 use sdu_params::{Choice, Params};
 
 /// Which word of a 32-bit value (the hall counter) comes first (`io.map.word_order`).
@@ -601,6 +601,8 @@ pub enum Format {
     },
     /// A whole word of flags, bit n = [`Channel`] n.
     ChannelFlags,
+    /// The second word of flags (a unit of more than 16 channels), bit n = [`Channel`] 16 + n.
+    ChannelFlagsHigh,
 }
 
 impl core::fmt::Display for Format {
@@ -623,6 +625,7 @@ impl core::fmt::Display for Format {
             Format::Unsigned { unit } => write!(f, "1 = 1 {unit}"),
             Format::Bit { bit } => write!(f, "bit {bit}"),
             Format::ChannelFlags => f.write_str("bit n = channel n"),
+            Format::ChannelFlagsHigh => f.write_str("bit n = channel 16 + n"),
         }
     }
 }
@@ -643,7 +646,7 @@ impl Format {
             Format::Counter32 { .. } => "DINT",
             Format::Unsigned { .. } => "UINT",
             Format::Bit { .. } => "WORD (bit)",
-            Format::ChannelFlags => "WORD",
+            Format::ChannelFlags | Format::ChannelFlagsHigh => "WORD",
         }
     }
 }
@@ -886,6 +889,16 @@ impl RegisterMap {
                 Format::ChannelFlags,
                 "PLC-side channel faults",
             );
+            if DIAGNOSTIC_WORDS > 1 {
+                point(
+                    "diagnostics_high",
+                    None,
+                    Input,
+                    inp(ui.diagnostics.wrapping_add(1)),
+                    Format::ChannelFlagsHigh,
+                    "PLC-side channel faults, channels 16 and up",
+                );
+            }
             point(
                 "throttle",
                 Some(Channel::Throttle),
@@ -1107,15 +1120,19 @@ pub(crate) fn set_bit(word: &mut u16, b: u8, on: bool) {
     }
 }
 
-// The PLC's per-unit diagnostic word is one register: bit n flags channel n.
+/// The registers of a unit's PLC channel diagnostics: bit n of the word at
+/// `io.map.unit_inputs.diagnostics` flags channel n; a unit of more than 16 channels has a
+/// second word right after it (`diagnostics_high`, bit n = channel 16 + n), which the map
+/// lists and checks like any other point.
+pub const DIAGNOSTIC_WORDS: u16 = Channel::COUNT.div_ceil(16) as u16;
+
 const _: () = assert!(
-    Channel::COUNT <= 16,
-    "a unit has more channels than its diagnostic register holds: add a second word to the map"
+    DIAGNOSTIC_WORDS <= 2,
+    "more channels than two diagnostic words hold (a ChannelSet holds 32)"
 );
 
-/// A unit's failed channels as its diagnostic register (every channel fits: checked above).
+/// A unit's failed channels 0–15 as its diagnostic register.
 pub(crate) fn diagnostics_word(set: ChannelSet) -> u16 {
-    // Bits above 15 name no channel (the table has at most 16, asserted).
     (set.0 & 0xFFFF) as u16
 }
 
@@ -1158,6 +1175,11 @@ impl RegisterMap {
             Some(d) => ChannelSet(d.into()),
             None => ChannelSet::EMPTY,
         };
+        if DIAGNOSTIC_WORDS > 1
+            && let Some(d) = w(ui.diagnostics.wrapping_add(1))
+        {
+            errors = errors.union(ChannelSet(ChannelSetBits::from(d) << 16));
+        }
         let mut analog = |off, c: Channel| match w(off).and_then(|r| self.raw_to_v(r)) {
             Some(v) if !errors.contains(c) => v,
             _ => {
@@ -1212,6 +1234,9 @@ impl RegisterMap {
         set_bit(&mut s, b.motor_fault_led, f.motor_fault_led);
         put(ui.status, s);
         put(ui.diagnostics, diagnostics_word(f.io_errors));
+        if DIAGNOSTIC_WORDS > 1 {
+            put(ui.diagnostics.wrapping_add(1), (f.io_errors.0 >> 16) as u16);
+        }
     }
 
     /// One unit's outputs into its block (`put(offset, word)`); the channels that could not

@@ -151,7 +151,10 @@ fn members(map: &RegisterMap) -> Vec<Member> {
                     }
                 }
             }
-            Format::Analog { .. } | Format::Unsigned { .. } | Format::ChannelFlags => {
+            Format::Analog { .. }
+            | Format::Unsigned { .. }
+            | Format::ChannelFlags
+            | Format::ChannelFlagsHigh => {
                 let ty = match p.format {
                     Format::Analog { .. } => "Int",
                     Format::Unsigned { .. } => "UInt",
