@@ -24,7 +24,7 @@
 //!
 //! | key | what |
 //! |---|---|
-//! | `schema_version` | `2` |
+//! | `schema_version` | `2` ([`SCHEMA_VERSION`]: a column added since, with its `since`, raises it) |
 //! | `sdu_version` | the writer's version |
 //! | `source` | what recorded it (`sdu run --io …`, `sdu sil --scenario … (run k)`) |
 //! | `config` | the effective configuration as TOML (`sdu config show`) |
@@ -66,9 +66,30 @@ mod recover;
 pub use recover::{SkipReason, Skipped};
 /// The output frame the recording holds (re-exported: [`replay_all`] hands them out).
 pub use sdu_hal::UnitOutputs;
+use sdu_hal::{Recorded, UnitInputs};
 
-/// The file format's version (the metadata's `schema_version`).
-pub const SCHEMA_VERSION: u32 = 2;
+/// The file format's version (the metadata's `schema_version`): 2, or the newest `since`
+/// of a frame's recorded column (a field added to the hal's channel table with `since 3`
+/// makes the files this build writes version 3; it reads every version up to its own, a
+/// column absent from an older file at its rest value).
+pub const SCHEMA_VERSION: u32 = newest_since(
+    newest_since(2, <UnitInputs as Recorded>::COLUMNS),
+    <UnitOutputs as Recorded>::COLUMNS,
+);
+
+/// The larger of `v` and the newest `since` of `columns`.
+const fn newest_since(mut v: u32, columns: &[sdu_hal::Column]) -> u32 {
+    let mut k = 0;
+    while k < columns.len() {
+        if let Some(n) = columns[k].since
+            && n > v
+        {
+            v = n;
+        }
+        k += 1;
+    }
+    v
+}
 
 /// A recording that cannot be written or read.
 #[derive(Debug, thiserror::Error)]
@@ -561,12 +582,12 @@ pub fn read_bytes(bytes: &[u8], name: &str) -> Result<Recording, RecordError> {
                 )
             })
         })?;
-    let schema_version = match meta.get("schema_version").map(String::as_str) {
-        Some("1") => 1,
-        Some("2") => 2,
-        other => {
+    let schema_version = match meta.get("schema_version").map(|v| v.parse::<u32>()) {
+        Some(Ok(v)) if (1..=SCHEMA_VERSION).contains(&v) => v,
+        _ => {
+            let other = meta.get("schema_version");
             return Err(format(format!(
-                "schema version {other:?}; this build reads versions 1 and {SCHEMA_VERSION}"
+                "schema version {other:?}; this build reads versions 1 to {SCHEMA_VERSION}"
             )));
         }
     };
