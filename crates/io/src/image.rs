@@ -212,35 +212,14 @@ mod tests {
         assert!(short.units[3].stepper_alarm && short.units[3].io_errors.contains(Channel::Hall));
     }
 
-    /// The default layout of `thesis-unit.toml`, built here so that these tests stand alone.
+    /// The default layout (`thesis-unit.toml`'s: the map's declared defaults) in the given
+    /// word and byte orders.
     fn layout(word_order: WordOrder, byte_order: ByteOrder) -> RegisterMap {
-        let mut m = map();
-        m.outputs_start = 40;
-        m.unit_inputs_first = 4;
-        m.unit_inputs_stride = 8;
-        m.unit_outputs_first = 2;
-        m.unit_outputs_stride = 4;
-        m.word_order = word_order;
-        m.byte_order = byte_order;
-        m.vehicle_inputs.heartbeat_echo = 1;
-        m.vehicle_inputs.panel = 2;
-        m.unit_inputs.accel = 1;
-        m.unit_inputs.hall = 2;
-        m.unit_inputs.status = 4;
-        m.unit_inputs.diagnostics = 5;
-        m.unit_outputs.pulses = 1;
-        m.unit_outputs.rate = 2;
-        m.unit_outputs.control = 3;
-        let b = &mut m.bits;
-        (b.start, b.stop, b.reset) = (1, 2, 3);
-        (b.stepper_alarm, b.motor_fault_led) = (1, 2);
-        (
-            b.stepper_enable,
-            b.fill_valve,
-            b.vent_valve,
-            b.motor_reverse,
-        ) = (1, 2, 3, 4);
-        (b.brake_low, b.brake_high, b.e_lock) = (5, 6, 7);
+        let m = RegisterMap {
+            word_order,
+            byte_order,
+            ..RegisterMap::THESIS
+        };
         m.validate().expect("the default layout");
         m
     }

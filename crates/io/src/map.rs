@@ -1306,61 +1306,10 @@ impl RegisterMap {
 pub(crate) mod tests {
     use super::*;
 
-    /// A layout built here, the same as `thesis-unit.toml`'s default, so that these tests
-    /// stand alone (the link tests in `tests/link.rs` run on the loaded default).
+    /// The default layout: the map's declared defaults (`thesis-unit.toml` is generated
+    /// from them; the link tests in `tests/link.rs` run on the loaded file).
     pub(crate) fn map() -> RegisterMap {
-        RegisterMap {
-            inputs_start: 0,
-            outputs_start: 40,
-            unit_inputs_first: 4,
-            unit_inputs_stride: 8,
-            unit_outputs_first: 2,
-            unit_outputs_stride: 4,
-            word_order: WordOrder::HighFirst,
-            byte_order: ByteOrder::BigEndian,
-            analog: AnalogFormat {
-                raw_full_scale: 27648,
-                full_scale_v: 10.0,
-                raw_max_valid: 32511,
-            },
-            vehicle_inputs: VehicleInputWords {
-                plc_status: 0,
-                heartbeat_echo: 1,
-                panel: 2,
-            },
-            vehicle_outputs: VehicleOutputWords { heartbeat: 0 },
-            unit_inputs: UnitInputWords {
-                pot: 0,
-                accel: 1,
-                hall: 2,
-                status: 4,
-                diagnostics: 5,
-            },
-            unit_outputs: UnitOutputWords {
-                throttle: 0,
-                pulses: 1,
-                rate: 2,
-                control: 3,
-            },
-            bits: Bits {
-                watchdog_tripped: 0,
-                estop_open: 0,
-                start: 1,
-                stop: 2,
-                reset: 3,
-                stepper_monitor: 0,
-                stepper_alarm: 1,
-                motor_fault_led: 2,
-                stepper_closing: 0,
-                stepper_enable: 1,
-                fill_valve: 2,
-                vent_valve: 3,
-                motor_reverse: 4,
-                brake_low: 5,
-                brake_high: 6,
-                e_lock: 7,
-            },
-        }
+        RegisterMap::THESIS
     }
 
     #[test]
