@@ -262,7 +262,8 @@ mod tests {
         outputs[3].e_lock = true;
         for (wo, bo) in ORDERS {
             let m = layout(wo, bo);
-            let mut regs = vec![0u16; 34];
+            let (ins, outs) = m.images();
+            let mut regs = vec![0u16; ins.count as usize];
             m.encode_inputs(0, &mut regs, &inputs);
             let got = m.decode_inputs(0, &regs, true);
             assert_eq!(got.panel, inputs.panel, "{wo:?} {bo:?}");
@@ -277,7 +278,7 @@ mod tests {
                     "{wo:?} {bo:?}"
                 );
             }
-            let mut out = vec![0u16; 18];
+            let mut out = vec![0u16; outs.count as usize];
             let failed = m.encode_outputs(40, &mut out, &outputs, 0x0102);
             assert!(failed.iter().all(|f| f.is_empty()));
             let (back, hb) = m.decode_outputs(40, &out);
@@ -323,10 +324,11 @@ mod tests {
         ];
         for ((wo, bo), (hall, control)) in ORDERS.into_iter().zip(want) {
             let m = layout(wo, bo);
-            let mut regs = vec![0u16; 34];
+            let (ins, outs) = m.images();
+            let mut regs = vec![0u16; ins.count as usize];
             m.encode_inputs(0, &mut regs, &inputs);
             assert_eq!(regs[6..8], hall, "{wo:?} {bo:?}: {:04x?}", &regs[6..8]);
-            let mut out = vec![0u16; 18];
+            let mut out = vec![0u16; outs.count as usize];
             m.encode_outputs(40, &mut out, &outputs, 0);
             assert_eq!(out[45 - 40], control, "{wo:?} {bo:?}");
             // Read in the other word order, the count is another number.
