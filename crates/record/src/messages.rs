@@ -282,12 +282,47 @@ mod tests {
         }
     }
 
+    /// The columns recorded since a later version (`since`): what a version 2 file lacks.
+    fn newer_columns() -> Vec<&'static str> {
+        let newer = |c: &&sdu_hal::Column| c.since.is_some();
+        let inputs = UnitInputs::COLUMNS.iter().filter(newer);
+        let outputs = UnitOutputs::COLUMNS.iter().filter(newer);
+        inputs.chain(outputs).map(|c| c.name).collect()
+    }
+
+    /// `text` (a message as written) without the newer columns: `,"name":value` cut out (the
+    /// values of a frame's columns are numbers, booleans or null, without a comma).
+    fn without_newer(text: &str) -> String {
+        let mut t = text.to_string();
+        for name in newer_columns() {
+            let key = format!(r#","{name}":"#);
+            while let Some(at) = t.find(&key) {
+                let rest = &t[at + key.len()..];
+                let end = rest.find([',', '}']).expect("a value ends");
+                t.replace_range(at..at + key.len() + end, "");
+            }
+        }
+        t
+    }
+
+    /// A schema without the newer columns.
+    fn schema_without_newer(mut schema: Value) -> Value {
+        let props = &mut schema["properties"]["units"]["items"]["properties"];
+        for name in newer_columns() {
+            props.as_object_mut().map(|p| p.remove(name));
+        }
+        schema
+    }
+
     /// The bytes a version 2 file holds, as the hand-written messages wrote them before the
     /// frames were recorded from the hal's channel table (schemas and one tick of
     /// `sdu sil --scenario faults --record`, copied from such a file): the change kept them.
+    /// A column added since (`since` in the table) is left out of the comparison, and a
+    /// version 2 message, which lacks it, still reads.
     #[test]
     fn the_schemas_and_a_tick_are_the_bytes_version_2_wrote() {
-        let text = |v: &Value| serde_json::to_string(v).expect("json");
+        let text =
+            |v: &Value| serde_json::to_string(&schema_without_newer(v.clone())).expect("json");
         assert_eq!(
             text(&InputsMsg::schema()),
             r#"{"properties":{"dt_s":{"type":"number"},"fresh":{"type":"boolean"},"tick":{"type":"integer"},"units":{"items":{"properties":{"accel_fitted":{"type":"boolean"},"accel_v":{"type":["number","null"]},"hall_count":{"type":"integer"},"io_errors":{"type":"integer"},"motor_fault_led":{"type":"boolean"},"pot_v":{"type":["number","null"]},"stepper_alarm":{"type":"boolean"},"stepper_monitor":{"type":"boolean"}},"type":"object"},"maxItems":4,"minItems":4,"type":"array"}},"type":"object"}"#
@@ -316,7 +351,10 @@ mod tests {
             r#"{"pot_v":null,"accel_fitted":true,"accel_v":null,"hall_count":0,"stepper_monitor":false,"stepper_alarm":true,"motor_fault_led":true,"io_errors":16385}"#,
             r#"{"pot_v":5.0,"accel_fitted":false,"accel_v":null,"hall_count":0,"stepper_monitor":false,"stepper_alarm":false,"motor_fault_led":false,"io_errors":0}"#,
         );
-        assert_eq!(serde_json::to_string(&inputs).expect("json"), want);
+        assert_eq!(
+            without_newer(&serde_json::to_string(&inputs).expect("json")),
+            want
+        );
         let back: InputsMsg = serde_json::from_str(&want).expect("reads back");
         assert_eq!(back.units[0], unit);
         assert!(back.units[1].pot_v.is_nan() && back.units[1].accel_v.is_some_and(f64::is_nan));
@@ -334,7 +372,7 @@ mod tests {
             units: [out; 4],
         };
         assert_eq!(
-            serde_json::to_string(&outputs).expect("json"),
+            without_newer(&serde_json::to_string(&outputs).expect("json")),
             format!(r#"{{"tick":0,"units":[{out_text},{out_text},{out_text},{out_text}]}}"#)
         );
     }
