@@ -27,8 +27,11 @@ fn register(rows: &[csv::StringRecord], point: &str) -> u32 {
 #[test]
 fn every_channel_of_every_unit_has_one_place_and_the_configuration_moves_it() {
     let rows = csv_rows(&["io", "map", "--format", "csv"]);
-    // 7 vehicle points; per unit 3 words + 3 status bits + diagnostics + 3 words + 8 bits.
-    assert_eq!(rows.len(), 7 + 4 * 18);
+    // 7 vehicle points; per unit one point per channel (the thesis unit's 16: 3 words + 3
+    // status bits, 3 words + 8 bits, the pulse channel's rate a second word) and its
+    // diagnostics word(s).
+    let per_unit = sdu_hal::Channel::COUNT + 1 + usize::from(sdu_io::map::DIAGNOSTIC_WORDS);
+    assert_eq!(rows.len(), 7 + 4 * per_unit);
     for (u, unit) in ["fl", "fr", "rl", "rr"].iter().enumerate() {
         assert_eq!(register(&rows, &format!("{unit}.pot")), 4 + 8 * u as u32);
         assert_eq!(
