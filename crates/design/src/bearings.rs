@@ -249,7 +249,7 @@ pub fn bearings(inp: &DesignInputs, method: Method) -> Result<BearingResult, Des
             }
             let (Some((a, la)), Some((b, ld)), Some(b_axial)) = (best_a, best_b, best_axial) else {
                 return Err(DesignError::Invalid {
-                    key: "design.bearings",
+                    key: "design.bearings".into(),
                     value: f64::NAN,
                     allowed: "at least one load case",
                 });

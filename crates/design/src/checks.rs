@@ -195,7 +195,7 @@ impl<'a> Demands<'a> {
         // Gearbox: the output torque of the case with the largest one.
         let torque_case =
             governing(wheel_cases(&dr), |w| -w.load().torque_n_m).ok_or(DesignError::Invalid {
-                key: "design.drive",
+                key: "design.drive".into(),
                 value: f64::NAN,
                 allowed: "at least one drive case",
             })?;

@@ -110,13 +110,13 @@ pub fn divider(inp: &DesignInputs) -> Result<Divider, DesignError> {
     inp.validate()?;
     require(
         d.supply_v >= d.plc_input_max_v,
-        "design.divider.supply_v",
+        DesignInputs::KEYS.divider.supply_v,
         d.supply_v,
         ">= design.divider.plc_input_max_v (a divider only lowers the voltage)",
     )?;
     require(
         !d.live_zero || d.size_for_worst_case,
-        "design.divider.live_zero",
+        DesignInputs::KEYS.divider.live_zero,
         1.0,
         "false unless design.divider.size_for_worst_case is true (R_2 is sized for the worst case)",
     )?;
@@ -181,7 +181,7 @@ fn size_for_worst_case(d: &DividerInputs, c: Chain) -> Result<(f64, f64), Design
         .min(d.controller_short_above_v - d.window_margin_v);
     require(
         v_high > 0.0 && v_high < c.vi * (1.0 + c.ts),
-        "design.divider.window_margin_v",
+        DesignInputs::KEYS.divider.window_margin_v,
         d.window_margin_v,
         "below control.pot.short_above_v, and the window below the supply",
     )?;
@@ -193,7 +193,7 @@ fn size_for_worst_case(d: &DividerInputs, c: Chain) -> Result<(f64, f64), Design
     let r2 = r2_for_worst_case(c.vi, v_high, v_low, c.rs, c.ts, c.tr, c.tp);
     require(
         r2.is_finite() && r2 > 0.0,
-        "design.divider.window_margin_v",
+        DesignInputs::KEYS.divider.window_margin_v,
         d.window_margin_v,
         "a window (control.pot.open_below_v + margin … short_above_v − margin) that the supply's and resistors' tolerances fit in",
     )?;
@@ -211,7 +211,7 @@ fn size_for_worst_case(d: &DividerInputs, c: Chain) -> Result<(f64, f64), Design
         r2 = e96_at_least(r2 * 1.001);
     }
     Err(DesignError::Invalid {
-        key: "design.divider.window_margin_v",
+        key: DesignInputs::KEYS.divider.window_margin_v.to_string(),
         value: d.window_margin_v,
         allowed: "a window that E96 resistors can meet",
     })

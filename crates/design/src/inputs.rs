@@ -507,10 +507,11 @@ impl DesignInputs {
     }
 }
 
-/// `value` must satisfy `ok`; otherwise an error naming `key` and `allowed`.
+/// `value` must satisfy `ok`; otherwise an error naming `key` (a typed key,
+/// `DesignInputs::KEYS…`, or an option's name) and `allowed`.
 pub(crate) fn require(
     ok: bool,
-    key: &'static str,
+    key: impl core::fmt::Display,
     value: f64,
     allowed: &'static str,
 ) -> Result<(), DesignError> {
@@ -518,14 +519,14 @@ pub(crate) fn require(
         Ok(())
     } else {
         Err(DesignError::Invalid {
-            key,
+            key: key.to_string(),
             value,
             allowed,
         })
     }
 }
 
-pub(crate) fn positive(key: &'static str, v: f64) -> Result<(), DesignError> {
+pub(crate) fn positive(key: impl core::fmt::Display, v: f64) -> Result<(), DesignError> {
     require(v > 0.0, key, v, "> 0")
 }
 

@@ -160,8 +160,9 @@ pub enum DesignError {
     /// An input outside what the calculation accepts.
     #[error("`{key}` = {value} is not allowed here; allowed: {allowed}")]
     Invalid {
-        /// The configuration key (or option) the value comes from.
-        key: &'static str,
+        /// The configuration key (or option) the value comes from (a typed key's path
+        /// where there is one: `DesignInputs::KEYS…`).
+        key: String,
         /// The value.
         value: f64,
         /// What is allowed.

@@ -76,13 +76,13 @@ pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError>
     inp.validate()?;
     require(
         o.damping_ratio_max > o.damping_ratio_min,
-        "design.orifice.damping_ratio_max",
+        DesignInputs::KEYS.orifice.damping_ratio_max,
         o.damping_ratio_max,
         "> design.orifice.damping_ratio_min",
     )?;
     require(
         o.stroke_velocity_max_m_s > o.stroke_velocity_min_m_s,
-        "design.orifice.stroke_velocity_max_m_s",
+        DesignInputs::KEYS.orifice.stroke_velocity_max_m_s,
         o.stroke_velocity_max_m_s,
         "> design.orifice.stroke_velocity_min_m_s",
     )?;

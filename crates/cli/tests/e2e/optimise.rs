@@ -278,7 +278,7 @@ fn bad_input_exits_2_naming_the_flag() {
         &[
             "optimise",
             "--evaluator",
-            "design",
+            "hil",
             "--param",
             "plunger.travel_m=0.001..0.004",
             "--objective",
@@ -286,7 +286,38 @@ fn bad_input_exits_2_naming_the_flag() {
             "--out",
             &out,
         ],
-        &["--evaluator", "simulate, sil"],
+        &["--evaluator", "simulate, sil, design"],
+    );
+    // The design tools take no quarter-car or scenario options, and name the unknown metric.
+    bad_input(
+        &[
+            "optimise",
+            "--evaluator",
+            "design",
+            "--scenario",
+            "bump",
+            "--param",
+            "plunger.travel_m=0.001..0.004",
+            "--objective",
+            "x",
+            "--out",
+            &out,
+        ],
+        &["--scenario", "design tools"],
+    );
+    bad_input(
+        &[
+            "optimise",
+            "--evaluator",
+            "design",
+            "--param",
+            "plunger.travel_m=0.001..0.004",
+            "--objective",
+            "check.pot.dissipation.margn_pct",
+            "--out",
+            &out,
+        ],
+        &["--objective", "check.pot.dissipation.margin_pct", "more"],
     );
     assert!(!std::path::Path::new(&out).exists(), "no file written");
 }
