@@ -161,7 +161,7 @@ pub struct OptimiseArgs {
     /// .csv nor .parquet, and refused when it contradicts the name's extension.
     #[arg(long, value_enum, value_name = "FORMAT")]
     pub out_format: Option<OutFormat>,
-    /// Resume from the rows of FILE (a CSV this search wrote; default --out): those points
+    /// Resume from the rows of FILE (a CSV or Parquet file this search wrote; default --out): those points
     /// are not evaluated again.
     #[arg(long, value_name = "FILE")]
     pub resume: Option<Option<PathBuf>>,

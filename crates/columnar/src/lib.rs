@@ -30,6 +30,9 @@
 //! key-value metadata, given to [`ParquetSweepWriter::finish`]: it is written with the
 //! footer, so it can still say how the writing ended (e.g. that the sweep was
 //! interrupted). A file is valid Parquet only once `finish` has written the footer.
+//!
+//! [`read_table`] reads such a file back (the optimiser resumes from it), with the
+//! `parquet` crate's row reader, again without Arrow.
 
 use parquet::basic::{Compression, ConvertedType, LogicalType, Repetition, Type as Physical};
 use parquet::data_type::{ByteArray, ByteArrayType, DataType, DoubleType, Int64Type};
@@ -109,7 +112,89 @@ impl Columns {
     }
 }
 
-/// Why a sweep table could not be written.
+/// A sweep table read back ([`read_table`]): its key-value metadata, its column names in
+/// table order and its rows, one cell per column.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Table {
+    /// The file's key-value metadata, in file order (a key without a value is left out).
+    pub metadata: Vec<(String, String)>,
+    /// The column names, in table order.
+    pub names: Vec<String>,
+    /// The rows, in file order.
+    pub rows: Vec<Vec<Cell>>,
+}
+
+/// One cell of a [`Table`]: `run` is an integer, the categories and `status` text, the
+/// parameters and metrics numbers.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Cell {
+    /// An integer (`run`).
+    Int(u64),
+    /// A number (a parameter, a metric; NaN where the CSV's cell is empty).
+    Num(f64),
+    /// A text (a category, `status`).
+    Text(String),
+}
+
+/// Read a sweep table that [`ParquetSweepWriter`] wrote (any Parquet file of those column
+/// types: INT64, DOUBLE, STRING). A column of another type, or a file that is not
+/// Parquet, is an error naming it.
+pub fn read_table(path: &Path) -> Result<Table, ColumnarError> {
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    use parquet::record::Field;
+    let file = File::open(path).map_err(|source| ColumnarError::Open {
+        path: path.display().to_string(),
+        source,
+    })?;
+    let reader = SerializedFileReader::new(file).map_err(ColumnarError::Read)?;
+    let meta = reader.metadata().file_metadata();
+    let metadata = meta
+        .key_value_metadata()
+        .map(|kv| {
+            kv.iter()
+                .filter_map(|k| k.value.as_ref().map(|v| (k.key.clone(), v.clone())))
+                .collect()
+        })
+        .unwrap_or_default();
+    let names: Vec<String> = meta
+        .schema_descr()
+        .columns()
+        .iter()
+        .map(|c| c.name().to_string())
+        .collect();
+    let mut rows = Vec::new();
+    for row in reader.get_row_iter(None).map_err(ColumnarError::Read)? {
+        let row = row.map_err(ColumnarError::Read)?;
+        let cells = row
+            .get_column_iter()
+            .map(|(name, f)| match f {
+                Field::ULong(v) => Ok(Cell::Int(*v)),
+                Field::Long(v) => {
+                    u64::try_from(*v)
+                        .map(Cell::Int)
+                        .map_err(|_| ColumnarError::Column {
+                            name: name.clone(),
+                            why: format!("a negative run number {v}"),
+                        })
+                }
+                Field::Double(v) => Ok(Cell::Num(*v)),
+                Field::Str(s) => Ok(Cell::Text(s.clone())),
+                other => Err(ColumnarError::Column {
+                    name: name.clone(),
+                    why: format!("a cell of an unexpected type ({other})"),
+                }),
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        rows.push(cells);
+    }
+    Ok(Table {
+        metadata,
+        names,
+        rows,
+    })
+}
+
+/// Why a sweep table could not be written or read.
 #[derive(Debug, thiserror::Error)]
 pub enum ColumnarError {
     /// The file could not be created.
@@ -135,6 +220,26 @@ pub enum ColumnarError {
     /// The Parquet writer failed (writing the file, encoding, the footer).
     #[error("cannot write the Parquet file: {0}")]
     Parquet(#[source] parquet::errors::ParquetError),
+    /// A file to read is not a Parquet file the reader can read.
+    #[error("cannot read it as Parquet: {0}")]
+    Read(#[source] parquet::errors::ParquetError),
+    /// A file to read could not be opened.
+    #[error("cannot open {path}: {source}")]
+    Open {
+        /// The file as named.
+        path: String,
+        /// Why.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A column of a file read holds what no sweep table does.
+    #[error("column `{name}`: {why}")]
+    Column {
+        /// The column.
+        name: String,
+        /// What is wrong.
+        why: String,
+    },
 }
 
 impl From<parquet::errors::ParquetError> for ColumnarError {

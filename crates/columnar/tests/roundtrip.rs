@@ -257,3 +257,45 @@ fn a_missing_directory_is_a_create_error() {
     assert!(matches!(e, ColumnarError::Create { .. }));
     assert!(e.to_string().starts_with("cannot create "), "{e}");
 }
+
+/// `read_table` gives back what was written: the metadata, the names in table order, every
+/// cell (NaN and ±∞ as written; the texts with their commas, quotes and line ends).
+#[test]
+fn read_table_gives_back_every_cell_and_the_metadata() {
+    let dir = tempfile::tempdir().expect("dir");
+    let path = dir.path().join("t.parquet");
+    let meta = vec![(
+        "sdu-sweep.header".to_string(),
+        "# sdu-sweep x=1".to_string(),
+    )];
+    let n = 7;
+    write(&path, n, &meta);
+    let t = sdu_columnar::read_table(&path).expect("read");
+    assert_eq!(t.metadata, meta);
+    assert_eq!(t.names, columns().names());
+    assert_eq!(t.rows.len(), n as usize);
+    for (i, cells) in t.rows.iter().enumerate() {
+        let (cats, params, status, metrics) = row(i as u64);
+        assert_eq!(cells[0], sdu_columnar::Cell::Int(i as u64));
+        for (k, c) in cats.iter().enumerate() {
+            assert_eq!(cells[1 + k], sdu_columnar::Cell::Text(c.to_string()));
+        }
+        let num = |c: &sdu_columnar::Cell| match c {
+            sdu_columnar::Cell::Num(v) => *v,
+            other => panic!("{other:?}"),
+        };
+        assert!(same(num(&cells[3]), params[0]));
+        assert_eq!(cells[4], sdu_columnar::Cell::Text(status));
+        for (k, m) in metrics.iter().enumerate() {
+            assert!(same(num(&cells[5 + k]), *m), "run {i} metric {k}");
+        }
+    }
+    // Not Parquet: an error naming what it is not, no panic.
+    let bad = dir.path().join("x.csv");
+    std::fs::write(&bad, "run,status\n").expect("write");
+    let e = sdu_columnar::read_table(&bad)
+        .expect_err("not parquet")
+        .to_string();
+    assert!(e.contains("Parquet"), "{e}");
+    assert!(sdu_columnar::read_table(&dir.path().join("missing")).is_err());
+}

@@ -308,8 +308,8 @@ impl Search {
         cmd
     }
 
-    /// The rows of the resume file `path` (a CSV this search wrote; a Parquet file, a file
-    /// that cannot be read or is not UTF-8 is refused, naming it).
+    /// The rows of the resume file `path`: a CSV or a Parquet file this search wrote (a file
+    /// that cannot be read, is not UTF-8 or not Parquet is refused, naming it).
     pub fn read_resume_file(&self, path: &Path) -> Result<Resume, SearchError> {
         let shown = path.display().to_string();
         let err = |why: String| SearchError::Resume {
@@ -318,16 +318,46 @@ impl Search {
         };
         let bytes = std::fs::read(path).map_err(|e| err(format!("cannot read it: {e}")))?;
         if bytes.starts_with(b"PAR1") {
-            return Err(err(
-                "is a Parquet file; --resume reads the CSV an optimiser wrote (run with --out \
-                 FILE.csv to resume later)"
-                    .into(),
-            ));
+            let text = parquet_as_csv(path).map_err(err)?;
+            return self.read_resume(&shown, &text);
         }
         let text = String::from_utf8(bytes).map_err(|_| err("is not UTF-8 text".into()))?;
         self.read_resume(&shown, &text)
     }
 }
+
+/// A Parquet search file as the CSV the same search writes: its first line (the file's
+/// `sdu-sweep.header` metadata, the search's facts included), the column names, each cell
+/// as the CSV sink writes it (a number by [`CsvNumber`], NaN an empty cell), so that
+/// resuming from either form reads the same rows.
+fn parquet_as_csv(path: &Path) -> Result<String, String> {
+    use sdu_columnar::Cell;
+    let t = sdu_columnar::read_table(path).map_err(|e| e.to_string())?;
+    let first = t
+        .metadata
+        .iter()
+        .find(|(k, _)| k == "sdu-sweep.header")
+        .map(|(_, v)| v.clone())
+        .ok_or("a Parquet file without sdu-sweep.header metadata: not a file sdu wrote")?;
+    let mut w = csv::WriterBuilder::new()
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_writer(Vec::new());
+    let io = |e: csv::Error| e.to_string();
+    w.write_record(&t.names).map_err(io)?;
+    for row in &t.rows {
+        w.write_record(row.iter().map(|c| match c {
+            Cell::Int(v) => v.to_string(),
+            Cell::Num(v) => CsvNumber(*v).to_string(),
+            Cell::Text(s) => s.clone(),
+        }))
+        .map_err(io)?;
+    }
+    let body = w.into_inner().map_err(|e| e.to_string())?;
+    let body = String::from_utf8(body).map_err(|e| e.to_string())?;
+    Ok(format!("{}\n{body}", first.trim_end()))
+}
+
+impl Search {}
 
 #[cfg(test)]
 mod tests {
@@ -472,7 +502,7 @@ mod tests {
     }
 
     #[test]
-    fn a_resume_file_that_is_parquet_missing_or_not_text_is_refused_by_name() {
+    fn a_resume_file_that_is_damaged_parquet_missing_or_not_text_is_refused_by_name() {
         let s = search();
         let dir = std::env::temp_dir().join(format!("sdu-study-resume-{}", std::process::id()));
         std::fs::create_dir_all(&dir).expect("dir");
@@ -490,7 +520,10 @@ mod tests {
             }
         };
         assert!(why("missing.csv", None).starts_with("cannot read it"));
-        assert!(why("x.parquet", Some(b"PAR1\0\0")).starts_with("is a Parquet file"));
+        assert!(
+            why("x.parquet", Some(b"PAR1\0\0")).starts_with("cannot read it as Parquet"),
+            "a damaged Parquet file"
+        );
         assert_eq!(why("bin.csv", Some(&[0xff, 0xfe])), "is not UTF-8 text");
         let _ = std::fs::remove_dir_all(&dir);
     }

@@ -390,7 +390,38 @@ fn the_file_reads_back_with_sweep_merge_and_does_not_depend_on_the_threads() {
             && text.contains("min:peak_body_acceleration_m_s2"),
         "metadata"
     );
-    // A Parquet file is not a resume file.
+    // Resumed from the Parquet file, the search reads its 30 rows, runs none, and writes the
+    // CSV the uninterrupted search writes, byte for byte.
+    let from_parquet = d.path("r.csv");
+    let r = sdu(&args(
+        QC,
+        &[
+            "--max-evals",
+            "30",
+            "--out",
+            &from_parquet,
+            "--resume",
+            &own,
+            "--format",
+            "json",
+        ],
+    ));
+    r.expect_code(0);
+    let j = r.json();
+    assert_eq!(
+        (j["resumed"].as_u64(), j["evaluated"].as_u64()),
+        (Some(30), Some(0)),
+        "{j}"
+    );
+    let whole = d.path("whole.csv");
+    sdu(&args(QC, &["--max-evals", "30", "--out", &whole])).expect_code(0);
+    assert_eq!(
+        std::fs::read(&from_parquet).expect("resumed"),
+        std::fs::read(&whole).expect("whole")
+    );
+    // A damaged one is refused, naming it.
+    let damaged = d.path("damaged.parquet");
+    std::fs::write(&damaged, b"PAR1 not really").expect("write");
     bad_input(
         &args(
             QC,
@@ -398,12 +429,12 @@ fn the_file_reads_back_with_sweep_merge_and_does_not_depend_on_the_threads() {
                 "--max-evals",
                 "30",
                 "--out",
-                &d.path("r.csv"),
+                &d.path("r2.csv"),
                 "--resume",
-                &own,
+                &damaged,
             ],
         ),
-        &["--resume", "is a Parquet file"],
+        &["--resume", "damaged.parquet", "Parquet"],
     );
 }
 
