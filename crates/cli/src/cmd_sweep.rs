@@ -279,7 +279,7 @@ fn merge(m: &MergeArgs) -> Result<(), Failure> {
                 p.display()
             )));
         }
-        let mut f = std::fs::File::open(p)
+        let mut f = sdu_files::open_input(p)
             .map_err(|e| Failure::input(anyhow!("cannot read {}: {e}", p.display())))?;
         if sink::is_parquet(&mut f) {
             return Err(Failure::input(anyhow!(

@@ -52,16 +52,40 @@ pub enum ReadError {
     },
 }
 
+/// Open the input `path` for reading without blocking on a named pipe: `File::open` of a
+/// FIFO waits until a writer opens it, for ever if none does. A FIFO is opened
+/// non-blocking and then set back to blocking reads, so its data is read as a writer
+/// sends it (process substitution, `--config <(…)`), and with no writer the read ends at
+/// once with no bytes. Every other file opens as `File::open` opens it.
+pub fn open_input(path: &Path) -> std::io::Result<std::fs::File> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::{FileTypeExt, OpenOptionsExt};
+        if std::fs::metadata(path)?.file_type().is_fifo() {
+            use nix::fcntl::{FcntlArg, OFlag, fcntl};
+            let f = std::fs::OpenOptions::new()
+                .read(true)
+                .custom_flags(nix::libc::O_NONBLOCK)
+                .open(path)?;
+            let flags = OFlag::from_bits_truncate(fcntl(&f, FcntlArg::F_GETFL)?);
+            fcntl(&f, FcntlArg::F_SETFL(flags - OFlag::O_NONBLOCK))?;
+            return Ok(f);
+        }
+    }
+    std::fs::File::open(path)
+}
+
 /// The bytes of `path`, refused when it is a directory or holds more than `limit` bytes
 /// (read up to `limit + 1` bytes, never more, so a file that never ends is refused too).
-/// `what` names the kind of file in the message.
+/// A named pipe with no writer reads as empty ([`open_input`]). `what` names the kind of
+/// file in the message.
 pub fn read_bytes(path: &Path, limit: u64, what: &'static str) -> Result<Vec<u8>, ReadError> {
     let name = path.display().to_string();
     let io = |source| ReadError::Io {
         path: name.clone(),
         source,
     };
-    let file = std::fs::File::open(path).map_err(io)?;
+    let file = open_input(path).map_err(io)?;
     if file.metadata().map_err(io)?.is_dir() {
         return Err(ReadError::Directory { path: name });
     }
@@ -164,6 +188,44 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 
 #[cfg(test)]
 mod tests {
+    #[cfg(unix)]
+    #[test]
+    fn a_named_pipe_without_a_writer_reads_as_empty_and_with_one_as_its_data() {
+        let dir = tempfile::tempdir().expect("dir");
+        let p = dir.path().join("fifo");
+        nix::unistd::mkfifo(&p, nix::sys::stat::Mode::S_IRWXU).expect("mkfifo");
+        // No writer: at once, no bytes (File::open would wait for ever).
+        assert_eq!(read_bytes(&p, 100, "a test file").expect("read"), b"");
+        // A writer: its bytes.
+        let q = p.clone();
+        let writer = std::thread::spawn(move || {
+            use std::io::Write;
+            // Opening for writing waits for a reader; a reader that found no writer yet and
+            // closed again breaks the pipe: then write again to the next one.
+            for _ in 0..200 {
+                let mut w = std::fs::OpenOptions::new()
+                    .write(true)
+                    .open(&q)
+                    .expect("writer");
+                if w.write_all(b"a = 1\n").is_ok() {
+                    return;
+                }
+            }
+            panic!("no reader took the bytes");
+        });
+        // The reader may open before the writer: then it reads nothing, so retry briefly.
+        let mut got = Vec::new();
+        for _ in 0..200 {
+            got = read_bytes(&p, 100, "a test file").expect("read");
+            if !got.is_empty() {
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+        writer.join().expect("writer");
+        assert_eq!(got, b"a = 1\n");
+    }
+
     use super::*;
 
     #[cfg(unix)]

@@ -1158,3 +1158,45 @@ fn refusals_found_by_the_probe_keep_earlier_outputs_and_exit_2() {
         assert_eq!(std::fs::read_to_string(&real).expect("real"), "KEEP\n");
     }
 }
+
+/// A named pipe with no writer, given as an input file, does not hang the command (opening
+/// a FIFO blocks until a writer comes): `--config` reads it as an empty overlay and exits 0,
+/// a sweep shard is refused (not a regular file), a command script reads as empty. The
+/// deadline only guards against the hang; a correct run takes well under a second.
+#[cfg(unix)]
+#[test]
+fn a_named_pipe_without_a_writer_does_not_hang_an_input() {
+    let d = TempDir::new("fifo-input");
+    let fifo = d.path("pipe");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .expect("mkfifo");
+    assert!(made.success());
+    let run = |args: &[&str]| -> i32 {
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_sdu"))
+            .args(args)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .expect("sdu starts");
+        for _ in 0..600 {
+            if let Some(s) = child.try_wait().expect("wait") {
+                return s.code().unwrap_or(-1);
+            }
+            std::thread::sleep(std::time::Duration::from_millis(100));
+        }
+        let _ = child.kill();
+        panic!(
+            "`sdu {}` still running after 60 s: it blocks on the pipe",
+            args.join(" ")
+        );
+    };
+    assert_eq!(run(&["config", "show", "--config", &fifo]), 0);
+    assert_eq!(
+        run(&["sweep", "merge", &fifo, "--out", &d.path("m.csv")]),
+        2
+    );
+    // Design data read from an empty pipe: no motors, refused.
+    assert_eq!(run(&["design", "pairing", "--motors", &fifo]), 2);
+}
