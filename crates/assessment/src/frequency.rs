@@ -57,7 +57,9 @@ pub fn compute(p: &sdu_model::UnitParams) -> Result<Frequency, String> {
     .map_err(|e| format!("the vehicle twin: {e}"))?;
     Ok(Frequency {
         concepts: concepts(p)?,
-        vehicle_modes: vehicle.modes(),
+        vehicle_modes: vehicle
+            .modes()
+            .map_err(|e| format!("the vehicle twin: {e}"))?,
     })
 }
 
@@ -78,7 +80,7 @@ fn concepts(p: &sdu_model::UnitParams) -> Result<Vec<ConceptResponse>, String> {
                 .map_err(|e| format!("{}: {e}", c.name()))?;
             Ok(ConceptResponse {
                 concept: c,
-                modes: lin.modes(),
+                modes: lin.modes().map_err(|e| format!("{}: {e}", c.name()))?,
                 body_acceleration: body,
                 floor,
             })
@@ -255,7 +257,8 @@ mod tests {
             sdu_sim::vehicle::Corner::Fl,
         )
         .expect("vehicle")
-        .modes();
+        .modes()
+        .expect("modes");
         assert_eq!(f.vehicle_modes, want);
         assert!(f.vehicle_modes.iter().any(|m| m.label == Some("heave")));
         let sec = section(&f);

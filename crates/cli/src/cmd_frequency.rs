@@ -194,6 +194,8 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
             "--f-max {} with --vehicle --amplitude: {e}",
             sdu_params::Num(a.f_max)
         )),
+        // A model too degenerate to have modes comes from the values given: bad input.
+        StudyError::Frequency(sdu_frequency::FrequencyError::Modes(_)) => Failure::input(e),
         e => Failure::run(e),
     })?;
     for w in &study.loop_faults {

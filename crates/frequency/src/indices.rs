@@ -91,9 +91,9 @@ pub struct FloorResponse {
 }
 
 /// The wheel-hop band of `lin` (module docs): an octave about its highest oscillatory mode;
-/// `None` when it has none.
-pub fn wheel_hop_band(lin: &Linear) -> Option<Band> {
-    let modes = lin.modes();
+/// `None` when it has none; an error when its modes cannot be found.
+pub fn wheel_hop_band(lin: &Linear) -> Result<Option<Band>, FrequencyError> {
+    let modes = lin.modes()?;
     let highest = |named: bool| {
         modes
             .iter()
@@ -103,13 +103,15 @@ pub fn wheel_hop_band(lin: &Linear) -> Option<Band> {
             .fold(None, |a: Option<f64>, f| Some(a.map_or(f, |a| a.max(f))))
     };
     // A model that names its modes (the vehicle): its highest wheel-hop mode.
-    let f = highest(true).or_else(|| highest(false))?;
-    Some(Band {
+    let Some(f) = highest(true).or_else(|| highest(false)) else {
+        return Ok(None);
+    };
+    Ok(Some(Band {
         name: "wheel_hop",
         f_lo_hz: f / std::f64::consts::SQRT_2,
         f_hi_hz: f * std::f64::consts::SQRT_2,
         source: "assumed: one octave about the highest oscillatory mode (the wheel hop), holding its half-power band for damping ratios up to 0.29",
-    })
+    }))
 }
 
 /// The ISO 2631-1 band.
@@ -178,7 +180,7 @@ pub fn band_indices(lin: &Linear) -> Result<Vec<BandIndex>, FrequencyError> {
     let mut v = Vec::new();
     v.extend(band_index(lin, 0, "wk", iso2631_band())?);
     v.extend(band_index(lin, 1, "none", iso2631_band())?);
-    if let Some(b) = wheel_hop_band(lin) {
+    if let Some(b) = wheel_hop_band(lin)? {
         v.extend(band_index(lin, 2, "none", b)?);
     }
     Ok(v)

@@ -42,7 +42,21 @@ pub enum FrequencyError {
     /// `jω·I − A` is singular at this frequency (a mode without damping exactly there).
     #[error("the model has an undamped mode at {0} Hz: the response is unbounded there")]
     Singular(f64),
+    /// The modes could not be found: the linear model holds a value that is not a finite
+    /// number, or its eigenvalue iteration did not converge within its limit (a degenerate
+    /// model, e.g. a mass of 1e-300 kg beside a stiff spring: the time scales are too far
+    /// apart for the arithmetic).
+    #[error(
+        "the linear model's modes could not be found ({0}): the parameters make a degenerate model (a mass, stiffness or length far from the unit's; check the --set and --config values)"
+    )]
+    Modes(&'static str),
 }
+
+/// The most QR sweeps of the eigenvalue solve (nalgebra's Schur decomposition; its default
+/// is no limit). Assumed: a few hundred per eigenvalue converge any well-posed model of
+/// this size (the 44-state vehicle converges in under 200 in total); 100 000 bounds the
+/// solve of a degenerate one to well under a second.
+pub const MAX_SCHUR_ITERATIONS: usize = 100_000;
 
 /// One mode of the linear model.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -175,8 +189,18 @@ impl Linear {
 
     /// The modes, by natural frequency (one per conjugate pair; real eigenvalues included;
     /// a zero eigenvalue — a neutral state such as a gas mass held constant — is left out).
-    pub fn modes(&self) -> Vec<Mode> {
-        let ev = self.a.complex_eigenvalues();
+    pub fn modes(&self) -> Result<Vec<Mode>, FrequencyError> {
+        if !self.a.iter().all(|v| v.is_finite()) {
+            return Err(FrequencyError::Modes(
+                "a state matrix entry is not a finite number",
+            ));
+        }
+        let ev =
+            nalgebra::linalg::Schur::try_new(self.a.clone(), f64::EPSILON, MAX_SCHUR_ITERATIONS)
+                .ok_or(FrequencyError::Modes(
+                    "the eigenvalue iteration did not converge",
+                ))?
+                .complex_eigenvalues();
         let scale = self.a.norm().max(1.0);
         let mut out: Vec<Mode> = ev
             .iter()
@@ -194,7 +218,7 @@ impl Linear {
             })
             .collect();
         out.sort_by(|x, y| x.natural_frequency_hz.total_cmp(&y.natural_frequency_hz));
-        out
+        Ok(out)
     }
 
     /// The complex response of every output at `f_hz`, per unit floor height.

@@ -159,7 +159,7 @@ pub fn run(plan: &Plan<'_>) -> Result<Study, StudyError> {
         ),
         Subject::QuarterCar(frame) => Linear::of(plan.unit, plan.concept, plan.form, frame),
     }?;
-    let modes = lin.modes();
+    let modes = lin.modes()?;
     let names = lin.output_names();
     let freqs = log_frequencies(plan.f_min_hz, plan.f_max_hz, plan.points);
     let mut rows = Vec::with_capacity(freqs.len());

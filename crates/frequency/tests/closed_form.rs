@@ -91,7 +91,7 @@ fn the_modes_are_the_roots_of_the_characteristic_quartic() {
     let p = unit();
     let qc = QuarterCar::of(&p);
     let lin = Linear::of(&p, Concept::Coilover, Form::Thesis, FrameKind::TwoDof).expect("linear");
-    let modes = lin.modes();
+    let modes = lin.modes().expect("modes");
     assert_eq!(modes.len(), 2, "{modes:?}");
     // The four eigenvalues (each pair and its conjugate).
     let roots: Vec<C> = modes
@@ -148,7 +148,7 @@ fn every_concept_and_form_linearises_and_is_stable() {
             for frame in [FrameKind::OneDof, FrameKind::TwoDof] {
                 let lin = Linear::of(&p, c, form, frame)
                     .unwrap_or_else(|e| panic!("{c:?} {form:?} {frame:?}: {e}"));
-                for m in lin.modes() {
+                for m in lin.modes().expect("modes") {
                     assert!(
                         m.real_per_s <= 1e-9 * m.natural_frequency_hz.max(1.0),
                         "{c:?} {form:?} {frame:?}: unstable mode {m:?}"
@@ -209,4 +209,38 @@ fn the_stepped_sine_of_a_linear_model_is_its_linearisation() {
     };
     let (small, large) = (at(0.001), at(0.005));
     assert!((small / large - 1.0).abs() > 0.02, "{small} {large}");
+}
+
+/// A degenerate model (a wheel of 1e-300 kg: its time scale 150 orders of magnitude below
+/// the body's) has no modes the arithmetic can find: an error, at once, not an eigenvalue
+/// iteration without end (nalgebra's Schur decomposition is unbounded by default).
+#[test]
+fn a_degenerate_model_is_refused_not_iterated_for_ever() {
+    for m in [1e-300, 1e-150, 1e-30] {
+        let mut p = sdu_model::UnitParams::THESIS;
+        p.unsprung_mass_kg = m;
+        let lin = Linear::of(&p, Concept::Oleo, Form::Physical, FrameKind::TwoDof);
+        // Either the linearisation refuses it, or the modes do; neither hangs. Whatever modes
+        // come back are numbers.
+        let refused = match lin {
+            Err(_) => true,
+            Ok(lin) => match lin.modes() {
+                Ok(modes) => {
+                    assert!(
+                        modes.iter().all(|x| x.natural_frequency_hz.is_finite()),
+                        "{m}"
+                    );
+                    false
+                }
+                Err(e) => {
+                    assert!(e.to_string().contains("degenerate"), "{e}");
+                    true
+                }
+            },
+        };
+        // 1e-300 kg overflows the state matrix: refused.
+        if m == 1e-300 {
+            assert!(refused, "a 1e-300 kg wheel");
+        }
+    }
 }

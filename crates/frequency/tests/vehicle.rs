@@ -39,10 +39,11 @@ fn in_phase_heave_is_the_quarter_car() {
     let qc = Linear::of(&q, Concept::Coilover, Form::Thesis, FrameKind::TwoDof).expect("qc");
     let heave = veh
         .modes()
+        .expect("modes")
         .into_iter()
         .find(|m| m.label == Some("heave") && m.damping_ratio < 1.0)
         .expect("a heave mode");
-    let body = qc.modes()[0];
+    let body = qc.modes().expect("modes")[0];
     for (what, v, q) in [
         ("f_n", heave.natural_frequency_hz, body.natural_frequency_hz),
         ("zeta", heave.damping_ratio, body.damping_ratio),
@@ -54,10 +55,11 @@ fn in_phase_heave_is_the_quarter_car() {
     }
     let wheel_hop = veh
         .modes()
+        .expect("modes")
         .into_iter()
         .filter(|m| m.label == Some("wheel hop"))
         .count();
-    assert_eq!(wheel_hop, 4, "{:?}", veh.modes());
+    assert_eq!(wheel_hop, 4, "{:?}", veh.modes().expect("modes"));
     // Body acceleration, stroke, contact force at the corner; heave = corner acceleration;
     // no pitch, no roll.
     for f in log_frequencies(0.5, 50.0, 25) {
@@ -99,7 +101,7 @@ fn left_and_right_corners_mirror() {
     ] {
         let fl = Linear::of_vehicle(&vp, s, [1.0, 0.0, 0.0, 0.0], Corner::Fl).expect("fl");
         let fr = Linear::of_vehicle(&vp, s, [0.0, 1.0, 0.0, 0.0], Corner::Fr).expect("fr");
-        let (ml, mr) = (fl.modes(), fr.modes());
+        let (ml, mr) = (fl.modes().expect("modes"), fr.modes().expect("modes"));
         assert_eq!(ml.len(), mr.len());
         for (a, b) in ml.iter().zip(&mr) {
             assert!((a.natural_frequency_hz / b.natural_frequency_hz - 1.0).abs() < 1e-6);

@@ -65,6 +65,17 @@ fn snapshot(dir: &Path) -> BTreeMap<String, Vec<u8>> {
 }
 
 const CASES: &[Case] = &[
+    // --- a degenerate model: refused at once, not an eigenvalue iteration without end
+    case(
+        &[
+            "frequency",
+            "--concept",
+            "oleo",
+            "--set",
+            "unit.unsprung_mass_kg=1e-300",
+        ],
+        &["modes could not be found", "degenerate"],
+    ),
     // --- configuration files (every command loads them the same way; `config show` here)
     case(
         &["config", "show", "--config", "{D}/missing.toml"],
