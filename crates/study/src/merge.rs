@@ -551,7 +551,8 @@ pub fn merge_into<R: BufRead, S: MergeSink>(
                     at(s, pos.as_ref())
                 )));
             };
-            if run != expect {
+            // A row past the promised runs is refused even where it follows on (run = end).
+            if run != expect || run >= s.header.runs.end {
                 let why = if run >= s.header.runs.end {
                     format!(
                         "run {run} is not one of the file's {}",
@@ -640,6 +641,28 @@ pub(crate) mod tests {
             &AtomicBool::new(false),
         )?;
         Ok(String::from_utf8(out).expect("utf8"))
+    }
+
+    #[test]
+    fn a_row_past_a_shards_promised_runs_is_refused() {
+        // Shard 1/2 of 6 promises runs 0..=2; a fourth row, run 3 (the next shard's first,
+        // following on), is refused, naming the file's runs, though run 3 comes in order.
+        let mut p1 = shard_file(7, 1, 2, 6, None);
+        p1.push_str("3,v3\n");
+        let p2 = shard_file(7, 2, 2, 6, None);
+        let e = merge_texts(&[("p1", &p1), ("p2", &p2)]).expect_err("refused");
+        let e = e.to_string();
+        assert!(
+            e.contains("p1") && e.contains("run 3 is not one of the file's runs 0..=2"),
+            "{e}"
+        );
+        // And the whole sweep with one row too many.
+        let mut whole = shard_file(7, 1, 1, 6, None);
+        whole.push_str("6,v6\n");
+        let e = merge_texts(&[("w", &whole)])
+            .expect_err("refused")
+            .to_string();
+        assert!(e.contains("run 6 is not one of the file's"), "{e}");
     }
 
     #[test]
