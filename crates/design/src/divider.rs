@@ -147,16 +147,19 @@ pub fn divider(inp: &DesignInputs) -> Result<Divider, DesignError> {
     // The voltage across the pot's track: `V_i·R_s/(R_1 + R_s + R_2)`.
     let across = |vi: f64, r1: f64, rs: f64, r2: f64| vi * rs / (r1 + rs + r2);
     let v_across = across(d.supply_v, r1, rs, r2);
-    // Highest dissipation: highest supply, lowest resistors around the lowest pot.
+    // Highest dissipation: highest supply, lowest resistors beside the pot, and the pot's
+    // resistance where `P = V_i²·R_s/(R_o + R_s)²` (R_o = R_1 + R_2) peaks on its tolerance
+    // band: it rises with R_s while R_s < R_o, so at R_s = R_o clamped to the band.
     let p_max = {
-        let rsm = rs * (1.0 - tp);
+        let others = r1 * (1.0 - tr) + r2 * (1.0 - tr);
+        let rsp = others.clamp(rs * (1.0 - tp), rs * (1.0 + tp));
         let v = across(
             d.supply_v * (1.0 + ts),
             r1 * (1.0 - tr),
-            rsm,
+            rsp,
             r2 * (1.0 - tr),
         );
-        v * v / rsm
+        v * v / rsp
     };
     Ok(Divider {
         r1_ohm: r1,
@@ -278,6 +281,10 @@ pub fn e96_at_least(r_ohm: f64) -> f64 {
         return r_ohm;
     }
     let mut decade = 10f64.powi(r_ohm.log10().floor() as i32 - 2);
+    // So small or large a value that its decade is not a normal number: no series value.
+    if !(decade.is_normal() && (decade * 1e3).is_finite()) {
+        return r_ohm;
+    }
     loop {
         for v in E96 {
             // A relative tolerance so that an exact series value is kept.
@@ -348,7 +355,7 @@ pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError>
     r.push(
         "current",
         "divider current",
-        d.supply_v / (x.r1_ohm + d.sensor_resistance_ohm) * 1e3,
+        d.supply_v / (x.r1_ohm + d.sensor_resistance_ohm + x.r2_ohm) * 1e3,
         "mA",
         2,
         "eq. 7.3",
@@ -357,7 +364,7 @@ pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError>
         "r1_power",
         "R_1 dissipation",
         {
-            let i = d.supply_v / (x.r1_ohm + d.sensor_resistance_ohm);
+            let i = d.supply_v / (x.r1_ohm + d.sensor_resistance_ohm + x.r2_ohm);
             i * i * x.r1_ohm
         },
         "W",
@@ -381,7 +388,11 @@ pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError>
             3,
             "eq. 7.3",
         )
-        .note("supply +, R_1 −, pot +");
+        .note(if d.live_zero {
+            "supply +, R_1 −, pot +, R_2 +"
+        } else {
+            "supply +, R_1 −, pot +"
+        });
         r.push(
             "v_out_min",
             "pot voltage, worst case low",
@@ -390,7 +401,11 @@ pub fn report(inp: &DesignInputs, method: Method) -> Result<Report, DesignError>
             3,
             "eq. 7.3",
         )
-        .note("supply −, R_1 +, pot −");
+        .note(if d.live_zero {
+            "supply −, R_1 +, pot −, R_2 −"
+        } else {
+            "supply −, R_1 +, pot −"
+        });
         if d.live_zero {
             r.push(
                 "v_zero_min",

@@ -215,3 +215,54 @@ fn at_the_wheel_speed_limit_every_gearbox_rating_can_be_checked_and_passes() {
     assert!(close(speed.demand, 3696.0, 1e-3), "{}", speed.demand);
     assert_eq!(speed.status, Status::NotCheckable);
 }
+
+#[test]
+fn the_pots_worst_dissipation_is_at_the_resistance_it_peaks_on() {
+    // P = V_i²·R_s/(R_o + R_s)² rises with R_s while R_s < R_o = R_1 + R_2: the thesis's
+    // R_1⁻ = 1386 Ω is above the pot's R_s⁺ = 1150 Ω, so the worst case is at R_s⁺:
+    // 25.2²·1150/(1386 + 1150)² = 0.11356 W (not at R_s⁻ = 850 Ω: 0.10796 W).
+    let x = divider(&DesignInputs::THESIS).expect("divider");
+    let hand = 25.2f64.powi(2) * 1150.0 / (1386.0f64 + 1150.0).powi(2);
+    assert!(
+        close(x.pot_power_max_w, hand, 1e-12),
+        "{}",
+        x.pot_power_max_w
+    );
+    // Every other corner of the tolerance box dissipates less.
+    for (ts, tr, tp) in [(1.05, 0.99, 0.85), (1.05, 1.01, 1.15), (0.95, 0.99, 1.15)] {
+        let (vi, r1, rs) = (24.0 * ts, 1400.0 * tr, 1000.0 * tp);
+        let p = vi * vi * rs / (r1 + rs) / (r1 + rs);
+        assert!(p <= x.pot_power_max_w, "{ts} {tr} {tp}: {p}");
+    }
+    // The live-zero divider's current and R_1 power count R_2.
+    let r = run(
+        Calc::Divider,
+        Method::Physical,
+        &improved(),
+        &DesignData::embedded().expect("data"),
+        &External::default(),
+    )
+    .expect("report");
+    let row = |k: &str| {
+        r.rows
+            .iter()
+            .find(|x| x.key == k)
+            .and_then(|x| x.value.as_f64())
+            .unwrap_or_else(|| panic!("{k}"))
+    };
+    assert!(
+        close(row("current"), 24.0 / 3002.2 * 1e3, 1e-12),
+        "{}",
+        row("current")
+    );
+}
+
+#[test]
+fn a_resistance_too_small_for_a_series_value_comes_back_as_it_is() {
+    // Its decade underflows: no E96 value, and no loop without end.
+    assert_eq!(e96_at_least(1e-310), 1e-310);
+    assert_eq!(e96_at_least(f64::MIN_POSITIVE), f64::MIN_POSITIVE);
+    // A large one still gets its series value (or itself where the next decade overflows).
+    let big = e96_at_least(1e307);
+    assert!(big.is_finite() && big >= 1e307, "{big}");
+}

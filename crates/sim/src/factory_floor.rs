@@ -953,6 +953,12 @@ const ENVELOPE_FEATURE_DX_M: f64 = 0.0001;
 /// Grid of the tabulated envelope elsewhere, over the flatness profile \[m\] (assumed: a
 /// fiftieth of its 50 mm shortest wavelength).
 const ENVELOPE_DX_M: f64 = 0.001;
+/// The most nodes of the background grid (10 km of floor at 1 mm): a bound on the table's
+/// memory, 160 MB.
+const MAX_ENVELOPE_NODES: usize = 10_000_000;
+/// Golden-section iterations refining a sampled maximum (each shrinks the bracket by
+/// 0.618: 40 take two sample spacings to below 1e-8 of one).
+const GOLDEN_ITERATIONS: usize = 40;
 /// Samples across a feature's extent, widened by its width on each side, in the envelope's
 /// search (then refined by golden section).
 const ENVELOPE_SAMPLES: usize = 100;
@@ -1030,7 +1036,13 @@ impl FactoryFloor {
         x_min_m: f64,
         x_max_m: f64,
     ) -> Result<Self, FloorError> {
-        if !(radius_m.is_finite() && radius_m > 0.0 && x_min_m.is_finite() && x_max_m > x_min_m) {
+        if !(radius_m.is_finite()
+            && radius_m > 0.0
+            && x_min_m.is_finite()
+            && x_max_m.is_finite()
+            && x_max_m > x_min_m
+            && (x_max_m - x_min_m) / ENVELOPE_DX_M <= MAX_ENVELOPE_NODES as f64)
+        {
             return Err(FloorError::Invalid(format!(
                 "wheel envelope: radius {radius_m} m over {x_min_m}..{x_max_m} m"
             )));
@@ -1151,28 +1163,39 @@ impl FactoryFloor {
                 continue;
             }
             let du = (hi - lo) / samples as f64;
-            let mut local = (lo, g(lo));
+            // The two best samples (two near-equal peaks on the footprint: the sampling could
+            // rank them wrong, so both are refined).
+            let (mut top, mut second) = ((lo, g(lo)), (f64::NAN, f64::NEG_INFINITY));
             for i in 1..=samples {
                 let u = lo + i as f64 * du;
                 let v = g(u);
-                if v > local.1 {
-                    local = (u, v);
+                if v > top.1 {
+                    second = top;
+                    top = (u, v);
+                } else if v > second.1 {
+                    second = (u, v);
                 }
             }
-            // Golden-section refinement inside the neighbouring samples.
-            let (mut p, mut q) = ((local.0 - du).max(lo), (local.0 + du).min(hi));
-            let phi = 0.5 * (5f64.sqrt() - 1.0);
-            for _ in 0..40 {
-                let (m1, m2) = (q - phi * (q - p), p + phi * (q - p));
-                if g(m1) < g(m2) {
-                    p = m1;
-                } else {
-                    q = m2;
+            let refine = |(u0, v0): (f64, f64)| -> (f64, f64) {
+                if !u0.is_finite() {
+                    return (u0, v0);
                 }
-            }
-            let um = 0.5 * (p + q);
-            let vm = g(um);
-            let (u, v) = if vm > local.1 { (um, vm) } else { local };
+                let (mut p, mut q) = ((u0 - du).max(lo), (u0 + du).min(hi));
+                let phi = 0.5 * (5f64.sqrt() - 1.0);
+                for _ in 0..GOLDEN_ITERATIONS {
+                    let (m1, m2) = (q - phi * (q - p), p + phi * (q - p));
+                    if g(m1) < g(m2) {
+                        p = m1;
+                    } else {
+                        q = m2;
+                    }
+                }
+                let um = 0.5 * (p + q);
+                let vm = g(um);
+                if vm > v0 { (um, vm) } else { (u0, v0) }
+            };
+            let (a1, a2) = (refine(top), refine(second));
+            let (u, v) = if a2.1 > a1.1 { a2 } else { a1 };
             if v > best {
                 (best_u, best) = (u, v);
             }
@@ -1283,8 +1306,9 @@ impl WheelEnvelope {
 impl EnvelopeRegion {
     fn at(&self, x_m: f64) -> Option<(f64, f64, f64)> {
         let f = (x_m - self.x0_m) / self.dx_m;
-        // Before the region, or not a number.
-        if f.is_nan() || f < 0.0 {
+        // Before the region, past its last node, or not a number (checked before the cast,
+        // which would saturate).
+        if !(f >= 0.0 && f < (self.nodes.len() - 1) as f64) {
             return None;
         }
         let i = f.floor() as usize;

@@ -47,7 +47,10 @@ pub fn numeric_key(def: &KeyInfo) -> bool {
 /// Parquet types the shards' columns by it): a category named above or a choice or boolean
 /// key, a parameter of a numeric key; none for any other name.
 pub fn column_kind(name: &str) -> Option<ColumnKind> {
-    if QUARTER_CAR_CATEGORIES.contains(&name) || name == SCENARIO_CATEGORY {
+    if QUARTER_CAR_CATEGORIES.contains(&name)
+        || name == SCENARIO_CATEGORY
+        || name == crate::eval::DESIGN_CATEGORY
+    {
         return Some(ColumnKind::Category);
     }
     let def = sdu_config::keys::find(name)?;
