@@ -91,7 +91,7 @@ fn the_worst_case_divider_keeps_the_pot_inside_the_plc_range() {
 
 #[test]
 fn the_live_zero_keeps_both_end_stops_inside_the_controllers_window() {
-    // Hand: V_max = 9.75 − 0.05, V_min = 0.25 + 0.05; k = (25.2/9.7 − 1)/0.99 = 1.614083;
+    // Hand: V_max = 9.75 − 0.05, V_min = 0.25 + 0.05; k = (25.2/9.7 − 1)/0.99 = 1.614079;
     // R2 = 0.3·1150·(1 + 1.01·k)/(0.99·(22.8 − 0.3) − 0.3·k·1.01²) = 41.66 Ω → E96 42.2 Ω;
     // R1 = (25.2/9.7 − 1)·(1150 + 42.2·1.01)/0.99 = 1925.0 Ω → E96 1.96 kΩ.
     let k = (25.2 / 9.7 - 1.0) / 0.99;
@@ -134,23 +134,15 @@ fn the_live_zero_keeps_both_end_stops_inside_the_controllers_window() {
     ] {
         assert_eq!(c.check(key).expect("check").status, Status::Pass, "{key}");
     }
-    // The checks follow the controller's window: a short threshold below the worst case fails.
-    let mut tight = inp;
-    tight.divider.controller_short_above_v = 9.5;
-    let c = checks(&tight);
-    // (sized again for 9.45 V, so it still passes) ...
-    assert_eq!(
-        c.check("pot.short_threshold_worst_case")
-            .expect("check")
-            .status,
-        Status::Pass
-    );
-    // ... while the same resistors against a lower threshold do not.
-    let mut fixed = DesignInputs::THESIS.with_unit(&UnitParams::THESIS);
-    fixed.divider.controller_short_above_v = 9.0;
-    let c = checks(&fixed);
-    let k = c.check("pot.short_threshold_worst_case").expect("check");
-    assert_eq!((k.capacity, k.status), (9.0, Status::Fail));
+    // The check follows the controller's window: the thesis divider's worst case (11.427 V)
+    // passes a short threshold above it and fails one just below it.
+    for (threshold, want) in [(11.5, Status::Pass), (11.4, Status::Fail)] {
+        let mut fixed = DesignInputs::THESIS.with_unit(&UnitParams::THESIS);
+        fixed.divider.controller_short_above_v = threshold;
+        let c = checks(&fixed);
+        let k = c.check("pot.short_threshold_worst_case").expect("check");
+        assert_eq!((k.capacity, k.status), (threshold, want));
+    }
 }
 
 #[test]

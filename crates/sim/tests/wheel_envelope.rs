@@ -191,11 +191,27 @@ fn a_bad_envelope_is_refused() {
     assert!(featured().with_wheel_envelope(0.0, 0.0, 1.0).is_err());
     assert!(featured().with_wheel_envelope(R, 1.0, 1.0).is_err());
     assert!(featured().with_wheel_envelope(f64::NAN, 0.0, 1.0).is_err());
-    assert!(featured().with_wheel_envelope(R, 0.0, f64::INFINITY).is_err());
-    assert!(featured().with_wheel_envelope(R, 0.0, 1e9).is_err(), "a table too large");
+    assert!(
+        featured()
+            .with_wheel_envelope(R, 0.0, f64::INFINITY)
+            .is_err()
+    );
+    assert!(
+        featured().with_wheel_envelope(R, 0.0, 1e9).is_err(),
+        "a table too large"
+    );
     // A diverging simulation's position: the surface's value, no panic.
-    let w = featured().with_wheel_envelope(R, 0.0, 10.0).expect("envelope");
-    for x in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN, 1e300, 10.0, 10.0 - 1e-12] {
+    let w = featured()
+        .with_wheel_envelope(R, 0.0, 10.0)
+        .expect("envelope");
+    for x in [
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NAN,
+        1e300,
+        10.0,
+        10.0 - 1e-12,
+    ] {
         let _ = w.derivatives(x);
     }
     // The other track keeps the envelope, made on its own profile.

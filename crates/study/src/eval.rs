@@ -1,8 +1,10 @@
 //! The evaluators of one run of a sweep: the quarter car (the typed tree with the run's
 //! values → the model → [`sdu_sim::simulate::simulate_metrics`], its samples streamed, not
-//! kept) and a SIL scenario (the configuration with the run's values and its own seed → the
-//! scenario's outcome: pass, criteria, metrics). Each hands its figures to a closure by
-//! name, so the sweep writes any evaluator's figures into its columns the same way.
+//! kept), a SIL scenario (the configuration with the run's values and its own seed → the
+//! scenario's outcome: pass, criteria, metrics) and the design tools (the configuration →
+//! every calculation of `sdu design all --method physical` and its rating checks). Each
+//! hands its figures to a closure by name, so the sweep writes any evaluator's figures into
+//! its columns the same way.
 
 use crate::error::{StudyError, chain};
 use crate::{Category, Plan, run_seed};

@@ -340,8 +340,8 @@ impl Sweep {
         {
             if !metrics.contains(name) {
                 return Err(StudyError::Input(format!(
-                    "unknown metric `{name}`; the runs report: {}",
-                    metrics.join(", ")
+                    "unknown metric `{name}`; the runs report, nearest first: {}",
+                    crate::search::nearest_names(&metrics, name)
                 )));
             }
         }

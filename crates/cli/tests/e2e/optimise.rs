@@ -882,4 +882,35 @@ fn a_design_search_finds_the_torque_limit_the_gearbox_takes() {
         .expect("the check");
     assert_eq!(k["status"], "PASS");
     assert_eq!(k["demand"].as_f64(), best["objective"].as_f64(), "{k}");
+    // Resumed from its own file: every row read, none run again, the same best.
+    let again = sdu(&[
+        "optimise",
+        "--evaluator",
+        "design",
+        "--config",
+        overlay,
+        "--param",
+        "drive.controller.torque_limit_n_m=1..14",
+        "--maximize",
+        "--objective",
+        "check.gearbox.motor_peak_torque.demand",
+        "--constraint",
+        "check.gearbox.motor_peak_torque.margin_pct>=0",
+        "--max-evals",
+        "150",
+        "--no-progress",
+        "--format",
+        "json",
+        "--out",
+        &out,
+        "--resume",
+    ]);
+    again.expect_code(0);
+    let a = again.json();
+    assert_eq!(a["evaluated"], 0, "{a}");
+    assert_eq!(a["resumed"], j["evaluations"]);
+    assert_eq!(a["best"]["params"], best["params"]);
+    // And its file merges to Parquet (the `evaluator` column typed as a category).
+    let pq = d.path("torque.parquet");
+    sdu(&["sweep", "merge", &out, "--out", &pq]).expect_code(0);
 }

@@ -215,7 +215,9 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
         let weighted = wk_filter(&az, dt);
         let peak = weighted.iter().fold(0.0f64, |m, a| m.max(a.abs()));
         // The weighted signal's RMS over the samples with no axle near a threshold (filtered
-        // as one signal, so the filter's state runs through the gaps).
+        // as one signal, so the filter's state runs through the gaps). The body's ring-down
+        // after the threshold (its heave mode, ~0.5 s) is not left out: the figure still
+        // holds part of the shock, an upper bound on the floor's own share.
         let (sq, count) = weighted
             .iter()
             .zip(&at_threshold)
