@@ -1025,7 +1025,7 @@ impl FactoryFloor {
 
     /// The floor as a rigid wheel of radius `radius_m` sees it over `x_min_m..x_max_m` (the
     /// stretch the wheel centres cover): the height is the wheel's envelope
-    /// ([`WheelEnvelope`]), so the wheel bridges a crack or a joint groove narrower than its
+    /// (the wheel's envelope table), so the wheel bridges a crack or a joint groove narrower than its
     /// footprint and rolls over a threshold's edge on its rim instead of following the
     /// edge's kink; on the flatness profile it touches under its centre except at crests and
     /// troughs sharper than itself. Tabulated on a 0.1 mm grid near the features and 1 mm
