@@ -52,6 +52,35 @@ pub fn unit_of(name: &str) -> Option<&'static str> {
         .map(|m| m.unit)
 }
 
+/// At most [`NEAREST`] of `names`, those sharing the longest start with `asked` first (then
+/// in their order), comma separated, and how many more there are: a design study reports
+/// several hundred metrics, too many for one message.
+pub fn nearest_names(names: &[String], asked: &str) -> String {
+    let shared = |n: &str| {
+        n.chars()
+            .zip(asked.chars())
+            .take_while(|(a, b)| a == b)
+            .count()
+    };
+    let mut ranked: Vec<&String> = names.iter().collect();
+    if ranked.len() > NEAREST {
+        ranked.sort_by_key(|n| core::cmp::Reverse(shared(n)));
+    }
+    let shown: Vec<&str> = ranked.iter().take(NEAREST).map(|n| n.as_str()).collect();
+    let more = names.len().saturating_sub(NEAREST);
+    if more > 0 {
+        format!(
+            "{} … and {more} more (every column: `sdu sweep` of the same subject with one point)",
+            shown.join(", ")
+        )
+    } else {
+        shown.join(", ")
+    }
+}
+
+/// How many metric names an unknown-metric message lists.
+pub const NEAREST: usize = 24;
+
 #[cfg(test)]
 mod tests {
     use super::*;

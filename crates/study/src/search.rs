@@ -332,35 +332,6 @@ impl Spec {
     }
 }
 
-/// At most [`NEAREST`] of `names`, those sharing the longest start with `asked` first (then
-/// in their order), comma separated, and how many more there are: a design study reports
-/// several hundred metrics, too many for one message.
-pub fn nearest_names(names: &[String], asked: &str) -> String {
-    let shared = |n: &str| {
-        n.chars()
-            .zip(asked.chars())
-            .take_while(|(a, b)| a == b)
-            .count()
-    };
-    let mut ranked: Vec<&String> = names.iter().collect();
-    if ranked.len() > NEAREST {
-        ranked.sort_by_key(|n| core::cmp::Reverse(shared(n)));
-    }
-    let shown: Vec<&str> = ranked.iter().take(NEAREST).map(|n| n.as_str()).collect();
-    let more = names.len().saturating_sub(NEAREST);
-    if more > 0 {
-        format!(
-            "{} … and {more} more (every column: `sdu sweep` of the same subject with one point)",
-            shown.join(", ")
-        )
-    } else {
-        shown.join(", ")
-    }
-}
-
-/// How many metric names an unknown-metric message lists.
-pub const NEAREST: usize = 24;
-
 /// A point of the search: its choices' names and its parameters' bits.
 type PointKey = (Vec<String>, Vec<u64>);
 
@@ -485,7 +456,7 @@ impl Search {
             Some(m) => m,
             None => self.discover()?,
         };
-        let known = |asked: &str| nearest_names(&self.problem.metrics, asked);
+        let known = |asked: &str| crate::metrics::nearest_names(&self.problem.metrics, asked);
         if !self.problem.metrics.contains(&self.spec.objective.metric) {
             return Err(SearchError::UnknownMetric {
                 role: Role::Objective,

@@ -341,7 +341,7 @@ impl Sweep {
             if !metrics.contains(name) {
                 return Err(StudyError::Input(format!(
                     "unknown metric `{name}`; the runs report, nearest first: {}",
-                    crate::search::nearest_names(&metrics, name)
+                    crate::metrics::nearest_names(&metrics, name)
                 )));
             }
         }
