@@ -339,9 +339,11 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
         Some(p) => {
             let text = sdu_files::read_text(p, sdu_files::MAX_TEXT_BYTES, "a command script")
                 .map_err(|e| Failure::input(anyhow!("--commands {e}")))?;
-            Some(CommandScript::parse(&text).map_err(|e| {
-                Failure::input(anyhow!("--commands {}: {}", p.display(), e.detail()))
-            })?)
+            Some(
+                CommandScript::parse_within(&text, Some(&params.limits)).map_err(|e| {
+                    Failure::input(anyhow!("--commands {}: {}", p.display(), e.detail()))
+                })?,
+            )
         }
         None => None,
     };

@@ -14,7 +14,10 @@
 //!                                                    command timeout then applies)
 //! ```
 //! Example: `0s:vx=0; 0.1s:start; 1s:vx=0.5; 6s:vx=0; 8s:stop`. The script's twist is sent
-//! every tick while sending is on.
+//! every tick while sending is on. `sdu run` reads it with the controller's limits
+//! ([`CommandScript::parse_within`]): a speed above `control.limits.max_speed_m_s` or a yaw
+//! rate above `max_yaw_rate_rad_s` is refused (the controller would clamp it without a
+//! word), and so is one axis or button given twice at one instant.
 //!
 //! ## UDP
 //! One JSON object per datagram, on a loopback address by default:
@@ -84,21 +87,63 @@ const WHAT: &str = "command script";
 
 impl CommandScript {
     /// Parse a script (see the module docs). Lines are items (`;` also separates them);
-    /// `#` starts a comment to the end of its line.
+    /// `#` starts a comment to the end of its line. Any finite speed is taken; see
+    /// [`Self::parse_within`] for the controller's limits.
     pub fn parse(text: &str) -> Result<Self, ScriptError> {
+        Self::parse_within(text, None)
+    }
+
+    /// [`Self::parse`], refusing what the controller would not do as written: with
+    /// `limits`, a speed above `max_speed_m_s` or a yaw rate above `max_yaw_rate_rad_s` (the
+    /// controller would clamp it without a word), naming the limit's key; and always one
+    /// axis (or one button) given twice at the same instant (the last would win).
+    pub fn parse_within(
+        text: &str,
+        limits: Option<&sdu_control::drive::TwistLimits>,
+    ) -> Result<Self, ScriptError> {
         let joined: String = text
             .lines()
             .map(|l| l.split_once('#').map_or(l, |(a, _)| a))
             .collect::<Vec<_>>()
             .join(";");
         let mut actions = Vec::new();
+        // Every (instant, action) so far: one value per axis (or button) and instant, also
+        // across items that name the same instant.
+        let mut given: std::collections::HashSet<(u64, String)> = Default::default();
         for (t, _, acts) in sdu_script::items(WHAT, &joined, "0.1s:start")? {
             for a in acts {
+                if !given.insert((t.to_bits(), a.key.to_string())) {
+                    return Err(ScriptError::at(
+                        WHAT,
+                        &joined,
+                        a.at,
+                        format!(
+                            "`{}` is given twice at {t} s: one value per axis and instant",
+                            token(a.key),
+                        ),
+                    ));
+                }
+                // The limit of an axis: its key and the largest magnitude the controller takes.
+                let bound = |key: &str| -> Option<(&'static str, f64, &'static str)> {
+                    let l = limits?;
+                    match key {
+                        "vx" | "vy" => {
+                            Some(("control.limits.max_speed_m_s", l.max_speed_m_s, "m/s"))
+                        }
+                        "wz" => Some((
+                            "control.limits.max_yaw_rate_rad_s",
+                            l.max_yaw_rate_rad_s,
+                            "rad/s",
+                        )),
+                        _ => None,
+                    }
+                };
                 let num = |v: Option<(usize, &str)>| -> Result<f64, ScriptError> {
                     let (at, s) = v.ok_or_else(|| {
                         ScriptError::at(WHAT, &joined, a.at, format!("`{}` needs =VALUE", a.key))
                     })?;
-                    s.parse::<f64>()
+                    let x = s
+                        .parse::<f64>()
                         .ok()
                         .filter(|x| x.is_finite())
                         .ok_or_else(|| {
@@ -108,7 +153,22 @@ impl CommandScript {
                                 at,
                                 format!("`{}` is not a number", token(s)),
                             )
-                        })
+                        })?;
+                    if let Some((key, max, unit)) = bound(a.key)
+                        && x.abs() > max
+                    {
+                        return Err(ScriptError::at(
+                            WHAT,
+                            &joined,
+                            at,
+                            format!(
+                                "`{}={}` is beyond the controller's limit of ±{max} {unit} (`{key}`); allowed: -{max} ..= {max}",
+                                a.key,
+                                token(s),
+                            ),
+                        ));
+                    }
+                    Ok(x)
                 };
                 let flag = |v: Option<(usize, &str)>| -> Result<bool, ScriptError> {
                     let (at, s) = v.ok_or_else(|| {
@@ -297,6 +357,48 @@ mod tests {
 
     fn at(s: f64) -> Duration {
         Duration::from_secs_f64(s)
+    }
+
+    #[test]
+    fn speeds_beyond_the_controllers_limits_and_an_axis_given_twice_are_refused() {
+        let limits = sdu_control::drive::TwistLimits::THESIS;
+        let within = |t: &str| CommandScript::parse_within(t, Some(&limits));
+        // At the limit: taken.
+        within(&format!(
+            "1s:vx={}, vy=-{}",
+            limits.max_speed_m_s, limits.max_speed_m_s
+        ))
+        .expect("at the limit");
+        within(&format!("1s:wz={}", limits.max_yaw_rate_rad_s)).expect("at the limit");
+        // Beyond it: refused, naming the key and the allowed span, at the value's column.
+        let e = within("1s:vx=1e308").expect_err("beyond");
+        assert!(
+            e.message.contains("control.limits.max_speed_m_s")
+                && e.message.contains("allowed: -1.3 ..= 1.3"),
+            "{e}"
+        );
+        assert_eq!(e.column, 7, "{e}");
+        let e = within("0s:vy=-1.31").expect_err("beyond");
+        assert!(e.message.contains("max_speed_m_s"), "{e}");
+        let e = within("0s:wz=1e9").expect_err("beyond");
+        assert!(
+            e.message.contains("control.limits.max_yaw_rate_rad_s"),
+            "{e}"
+        );
+        // Without limits any finite speed is taken (the UDP path and the old callers).
+        CommandScript::parse("1s:vx=1e308").expect("no limits");
+        // One axis twice at one instant: refused, with or without limits.
+        for e in [
+            CommandScript::parse("1s:vx=0.2, vx=0.3").expect_err("twice"),
+            within("1s:start, start").expect_err("twice"),
+        ] {
+            assert!(e.message.contains("given twice at 1 s"), "{e}");
+        }
+        // The same axis at two instants, or two axes at one: fine.
+        within("1s:vx=0.2; 2s:vx=0.3; 2s:vy=0.1").expect("distinct");
+        // Across items naming the same instant, too.
+        let e = within("2s:vx=0.3; 2s:vx=0.1").expect_err("twice");
+        assert!(e.message.contains("given twice at 2 s"), "{e}");
     }
 
     #[test]

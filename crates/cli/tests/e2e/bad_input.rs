@@ -40,6 +40,8 @@ fn prepare(d: &TempDir) {
     d.file("notmcap.mcap", "not an MCAP file");
     d.file("badcmd.txt", "1s:start; 2x:stop\n");
     d.file("lostcmd.txt", "1s:jump\n");
+    d.file("fastcmd.txt", "0s:vx=0\n1s:vx=1e308\n");
+    d.file("twicecmd.txt", "1s:vx=0.2; 1s:vx=0.3\n");
     std::fs::create_dir_all(d.0.join("adir")).expect("mkdir");
 }
 
@@ -887,6 +889,31 @@ const CASES: &[Case] = &[
             "{D}/lostcmd.txt",
         ],
         &["--commands {D}/lostcmd.txt", "jump"],
+    ),
+    // A speed the controller would clamp without a word, and one axis twice at an instant.
+    case(
+        &[
+            "run",
+            "--io",
+            "modbus://127.0.0.1:1",
+            "--commands",
+            "{D}/fastcmd.txt",
+        ],
+        &[
+            "--commands {D}/fastcmd.txt",
+            "control.limits.max_speed_m_s",
+            "allowed: -1.3 ..= 1.3",
+        ],
+    ),
+    case(
+        &[
+            "run",
+            "--io",
+            "modbus://127.0.0.1:1",
+            "--commands",
+            "{D}/twicecmd.txt",
+        ],
+        &["--commands {D}/twicecmd.txt", "given twice at 1 s"],
     ),
     case(
         &["run", "--io", "modbus://127.0.0.1:1", "--duration", "-1"],
