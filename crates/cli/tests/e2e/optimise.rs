@@ -829,27 +829,33 @@ fn a_design_search_finds_the_torque_limit_the_gearbox_takes() {
         env!("CARGO_MANIFEST_DIR"),
         "/../../configs/improved-drive.toml"
     );
-    let r = sdu(&[
-        "optimise",
-        "--evaluator",
-        "design",
-        "--config",
-        overlay,
-        "--param",
-        "drive.controller.torque_limit_n_m=1..14",
-        "--maximize",
-        "--objective",
-        "check.gearbox.motor_peak_torque.demand",
-        "--constraint",
-        "check.gearbox.motor_peak_torque.margin_pct>=0",
-        "--max-evals",
-        "150",
-        "--no-progress",
-        "--format",
-        "json",
-        "--out",
-        &out,
-    ]);
+    // The search, as the resume below repeats it.
+    let search = |extra: &[&str]| {
+        let mut a = vec![
+            "optimise",
+            "--evaluator",
+            "design",
+            "--config",
+            overlay,
+            "--param",
+            "drive.controller.torque_limit_n_m=1..14",
+            "--maximize",
+            "--objective",
+            "check.gearbox.motor_peak_torque.demand",
+            "--constraint",
+            "check.gearbox.motor_peak_torque.margin_pct>=0",
+            "--max-evals",
+            "150",
+            "--no-progress",
+            "--format",
+            "json",
+            "--out",
+            &out,
+        ];
+        a.extend_from_slice(extra);
+        sdu(&a)
+    };
+    let r = search(&[]);
     r.expect_code(0);
     let j = r.json();
     assert_eq!(j["evaluator"], "design");
@@ -883,28 +889,7 @@ fn a_design_search_finds_the_torque_limit_the_gearbox_takes() {
     assert_eq!(k["status"], "PASS");
     assert_eq!(k["demand"].as_f64(), best["objective"].as_f64(), "{k}");
     // Resumed from its own file: every row read, none run again, the same best.
-    let again = sdu(&[
-        "optimise",
-        "--evaluator",
-        "design",
-        "--config",
-        overlay,
-        "--param",
-        "drive.controller.torque_limit_n_m=1..14",
-        "--maximize",
-        "--objective",
-        "check.gearbox.motor_peak_torque.demand",
-        "--constraint",
-        "check.gearbox.motor_peak_torque.margin_pct>=0",
-        "--max-evals",
-        "150",
-        "--no-progress",
-        "--format",
-        "json",
-        "--out",
-        &out,
-        "--resume",
-    ]);
+    let again = search(&["--resume"]);
     again.expect_code(0);
     let a = again.json();
     assert_eq!(a["evaluated"], 0, "{a}");
