@@ -44,3 +44,22 @@ impl PlcLink {
         heartbeat_lost: false,
     };
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn at_rest_is_the_rest_frame_with_the_pot_at_the_given_voltage() {
+        let u = UnitInputs::at_rest(4.2);
+        assert_eq!(u.pot_v, 4.2);
+        assert_eq!(
+            UnitInputs {
+                pot_v: 4.2,
+                ..UnitInputs::REST
+            },
+            u
+        );
+        assert_ne!(UnitInputs::REST.pot_v, 4.2);
+    }
+}
