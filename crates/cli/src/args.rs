@@ -372,6 +372,26 @@ pub fn scenario_or_all_parser() -> impl TypedValueParser<Value = ScenarioChoice>
     })
 }
 
+/// The scenarios a comma-separated `--scenario` list names, in the order given: `all` alone
+/// (every scenario), or names with none twice. `flag` names the option in the message.
+pub fn scenario_list(flag: &str, given: &[ScenarioChoice]) -> Result<Vec<ScenarioName>, String> {
+    if given.len() > 1 && given.contains(&ScenarioChoice::All) {
+        return Err(format!(
+            "{flag}: `all` already names every scenario; give it alone, or a list of names"
+        ));
+    }
+    let mut names = Vec::new();
+    for c in given {
+        for n in c.names() {
+            if names.contains(&n) {
+                return Err(format!("{flag}: `{}` is named twice", n.name()));
+            }
+            names.push(n);
+        }
+    }
+    Ok(names)
+}
+
 /// A configuration key of the schema (`sdu config schema`); an unknown one is refused with
 /// the closest key.
 pub fn parse_key(s: &str) -> Result<&'static sdu_config::keys::KeyInfo, String> {

@@ -4,8 +4,8 @@
 //! resumable. The arguments and the summary are here; the search is `sdu_study::search`.
 
 use crate::args::{
-    RoadArg, check_numbers, parse_concept, parse_constraint, parse_form, parse_frame, parse_road,
-    scenario_parser,
+    RoadArg, ScenarioChoice, check_numbers, parse_concept, parse_constraint, parse_form,
+    parse_frame, parse_road, scenario_list, scenario_or_all_parser,
 };
 use crate::output::{persist, temp_beside};
 use crate::study_args::{OutFormat, out_file, out_format, stop_flag, study_failure};
@@ -105,9 +105,10 @@ pub struct OptimiseArgs {
     #[arg(long, value_enum)]
     pub evaluator: Option<EvaluatorKind>,
     /// The SIL scenario of --evaluator sil (the names: `sdu sil --help`); its criteria and
-    /// metrics are the columns.
-    #[arg(long, value_name = "NAME", value_parser = scenario_parser(), ignore_case = true)]
-    pub scenario: Option<ScenarioName>,
+    /// metrics are the columns. A comma-separated list (or `all`) runs each at every point,
+    /// each figure named `SCENARIO.FIGURE` beside the totals `pass` and `criteria_held`.
+    #[arg(long, value_name = "NAME[,NAME...]|all", value_delimiter = ',', value_parser = scenario_or_all_parser(), ignore_case = true)]
+    pub scenario: Vec<ScenarioChoice>,
     /// With --scenario: the full-length scenario (default: the reduced form).
     #[arg(long)]
     pub full: bool,
@@ -221,7 +222,7 @@ fn search_failure(e: SearchError) -> Failure {
 
 /// The evaluator's subject and the quarter car's run options from the arguments.
 fn subject(a: &OptimiseArgs) -> Result<(Subject, QuarterCarSettings, bool), Failure> {
-    let kind = a.evaluator.unwrap_or(if a.scenario.is_some() {
+    let kind = a.evaluator.unwrap_or(if !a.scenario.is_empty() {
         EvaluatorKind::Sil
     } else {
         EvaluatorKind::Simulate
@@ -249,7 +250,7 @@ fn subject(a: &OptimiseArgs) -> Result<(Subject, QuarterCarSettings, bool), Fail
                     "{flag} applies to --evaluator simulate (the quarter car), not to the design tools"
                 )));
             }
-            if a.scenario.is_some() || a.full {
+            if !a.scenario.is_empty() || a.full {
                 return Err(Failure::input(anyhow!(
                     "--scenario and --full apply to --evaluator sil, not to the design tools"
                 )));
@@ -270,15 +271,17 @@ fn subject(a: &OptimiseArgs) -> Result<(Subject, QuarterCarSettings, bool), Fail
                      runs its own twin and floor"
                 )));
             }
-            let Some(name) = a.scenario else {
+            if a.scenario.is_empty() {
                 return Err(Failure::input(anyhow!(
                     "--evaluator sil needs --scenario NAME; valid: {}",
                     ScenarioName::ALL.map(|s| s.name()).join(", ")
                 )));
-            };
+            }
+            let names =
+                scenario_list("--scenario", &a.scenario).map_err(|e| Failure::input(anyhow!(e)))?;
             Ok((
                 Subject::Scenario(Scenario {
-                    name,
+                    names,
                     full: a.full,
                     seed: a.sil_seed,
                     choices: Vec::new(),
@@ -288,7 +291,7 @@ fn subject(a: &OptimiseArgs) -> Result<(Subject, QuarterCarSettings, bool), Fail
             ))
         }
         EvaluatorKind::Simulate => {
-            if a.scenario.is_some() || a.full {
+            if !a.scenario.is_empty() || a.full {
                 return Err(Failure::input(anyhow!(
                     "--scenario and --full apply to --evaluator sil"
                 )));

@@ -3,7 +3,7 @@
 //! through the hardware models of `sdu-sil` — with their pass criteria, measured figures,
 //! CSV traces and plots.
 
-use crate::args::{ScenarioChoice, scenario_or_all_parser};
+use crate::args::{ScenarioChoice, scenario_list, scenario_or_all_parser};
 use crate::output::{ensure_dir, write_atomic};
 use crate::owned::{self, MANIFEST, Owned};
 use crate::sil_run::{
@@ -63,9 +63,10 @@ Examples:
 #[derive(Args, Debug)]
 #[command(after_help = scenario_help())]
 pub struct SilArgs {
-    /// Scenario (see the list below), or `all`.
-    #[arg(long, value_name = "NAME|all", value_parser = scenario_or_all_parser(), ignore_case = true)]
-    pub scenario: Option<ScenarioChoice>,
+    /// Scenario (see the list below), a comma-separated list of them (run in that order), or
+    /// `all`.
+    #[arg(long, value_name = "NAME[,NAME...]|all", value_delimiter = ',', value_parser = scenario_or_all_parser(), ignore_case = true)]
+    pub scenario: Vec<ScenarioChoice>,
     /// Output directory (required): traces, plots and summaries per scenario.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -91,14 +92,16 @@ pub fn valid_names() -> String {
     v.join(", ")
 }
 
-/// The scenarios `--scenario` names (clap read the name); without one, bad input.
-pub fn select(choice: Option<ScenarioChoice>) -> Result<Vec<ScenarioName>, Failure> {
-    choice.map(ScenarioChoice::names).ok_or_else(|| {
-        Failure::input(anyhow!(
+/// The scenarios `--scenario` names (clap read the names); without one, or with one named
+/// twice, bad input.
+pub fn select(choice: &[ScenarioChoice]) -> Result<Vec<ScenarioName>, Failure> {
+    if choice.is_empty() {
+        return Err(Failure::input(anyhow!(
             "--scenario NAME|all is required; scenarios: {}",
             valid_names()
-        ))
-    })
+        )));
+    }
+    scenario_list("--scenario", choice).map_err(|e| Failure::input(anyhow!(e)))
 }
 
 fn verdict(pass: bool) -> &'static str {
@@ -291,7 +294,7 @@ pub fn write_outcome(dir: &Path, o: &ScenarioOutcome, recorded: &[String]) -> an
 pub fn run(g: &GlobalOpts, a: &SilArgs) -> Result<(), Failure> {
     let cfg = load_config(g)?;
     let (setup, ratings) = build_setup(&cfg, a.seed)?;
-    let names = select(a.scenario)?;
+    let names = select(&a.scenario)?;
     let Some(dir) = a.out.as_ref() else {
         return Err(Failure::input(anyhow!(
             "--out DIR is required (traces, plots and summaries are written there)"
@@ -418,7 +421,7 @@ mod tests {
 
     #[test]
     fn scenario_names_parse_and_list() {
-        let chosen = |args: &[&str]| parse(args).ok().and_then(|a| select(a.scenario).ok());
+        let chosen = |args: &[&str]| parse(args).ok().and_then(|a| select(&a.scenario).ok());
         assert_eq!(
             chosen(&["--scenario", "Twist"]),
             Some(vec![ScenarioName::Twist]),
@@ -437,6 +440,16 @@ mod tests {
         for n in valid_names().split(", ") {
             assert!(text.contains(n), "{n} not listed in {text}");
         }
-        assert_eq!(select(None).err().map(|e| e.code), Some(2));
+        assert_eq!(select(&[]).err().map(|e| e.code), Some(2));
+        assert_eq!(
+            chosen(&["--scenario", "factory-floor,bump"]),
+            Some(vec![ScenarioName::FactoryFloor, ScenarioName::Bump]),
+            "a list runs in the order given"
+        );
+        for twice in ["bump,Bump", "all,bump", "bump,all"] {
+            let a = parse(&["--scenario", twice]).expect("clap reads the list");
+            let e = select(&a.scenario).expect_err(twice);
+            assert_eq!(e.code, 2, "{twice}");
+        }
     }
 }

@@ -357,7 +357,7 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
         // A SIL sweep runs the scenario's own twin; the quarter-car options do not apply
         // (clap refuses them with --scenario).
         Some(name) => Subject::Scenario(Scenario {
-            name,
+            names: vec![name],
             full: a.full,
             seed: a.seed,
             choices,

@@ -75,7 +75,7 @@ impl Subject {
                 name: SCENARIO_CATEGORY.into(),
                 values: vec![format!(
                     "{}{}",
-                    s.name.name(),
+                    s.label(),
                     if s.full { " (full)" } else { "" }
                 )],
             })
@@ -145,11 +145,19 @@ pub struct QuarterCar {
     pub rtol: f64,
 }
 
-/// A SIL scenario and its swept choice keys.
+/// The SIL scenarios of each point and the swept choice keys.
+///
+/// One scenario names its figures as `sdu sil` does (`pass`, `criteria_held`, each metric,
+/// `criterion.SLUG` and `criterion.SLUG.pass`). Several run one after another on the same
+/// configuration and seed, each figure named `SCENARIO.FIGURE` (`bump.oleo_min_contact_fl_n`,
+/// `factory-floor.pass`), beside the totals `pass` (1 when every scenario passed) and
+/// `criteria_held`: so one search can minimise a figure of one scenario with the criteria
+/// of another as constraints (a design that is better on one floor and worse on another
+/// is found out in the same evaluation).
 #[derive(Clone, Debug)]
 pub struct Scenario {
-    /// The scenario.
-    pub name: ScenarioName,
+    /// The scenarios, in run order (at least one, none twice).
+    pub names: Vec<ScenarioName>,
     /// The full-length scenario (else the reduced form).
     pub full: bool,
     /// The sweep's seed; each run's is [`run_seed`] of it and the run index.
@@ -305,29 +313,29 @@ impl Evaluator {
                 setup.twin.validate().map_err(|e| chain(&e))?;
                 let ratings = Ratings::from_design(&cfg.design_inputs());
                 let mode = if s.full { Mode::Full } else { Mode::Reduced };
-                let out = sdu_sil::scenario::run(s.name, &setup, &ratings, mode, &mut NoProgress)
-                    .map_err(|e| e.to_string())?;
-                put("pass", f64::from(u8::from(out.pass)));
-                put("criteria_held", out.held() as f64);
-                for (k, v) in &out.metrics {
-                    put(k, *v);
+                let several = s.names.len() > 1;
+                let (mut all_pass, mut held) = (true, 0usize);
+                for &name in &s.names {
+                    let out = sdu_sil::scenario::run(name, &setup, &ratings, mode, &mut NoProgress)
+                        .map_err(|e| {
+                            if several {
+                                format!("{}: {e}", name.name())
+                            } else {
+                                e.to_string()
+                            }
+                        })?;
+                    all_pass &= out.pass;
+                    held += out.held();
+                    let prefix = if several {
+                        format!("{}.", name.name())
+                    } else {
+                        String::new()
+                    };
+                    put_scenario_figures(&out, &prefix, put);
                 }
-                let mut used: Vec<String> = Vec::new();
-                for c in &out.criteria {
-                    // Unique within the scenario (the criteria come in a fixed order).
-                    let mut slug = criterion_slug(&c.name);
-                    let stem = slug.clone();
-                    let mut k = 2;
-                    while used.contains(&slug) {
-                        slug = format!("{stem}_{k}");
-                        k += 1;
-                    }
-                    used.push(slug.clone());
-                    put(&format!("criterion.{slug}"), c.value);
-                    put(
-                        &format!("criterion.{slug}.pass"),
-                        f64::from(u8::from(c.pass)),
-                    );
+                if several {
+                    put("pass", f64::from(u8::from(all_pass)));
+                    put("criteria_held", held as f64);
                 }
                 Ok(())
             }
@@ -369,6 +377,18 @@ impl Evaluator {
                 Ok(())
             }
         }
+    }
+}
+
+impl Scenario {
+    /// The scenarios' names joined by `+` (`bump`, `bump+factory-floor`): the category
+    /// value, and the search file's header line.
+    pub fn label(&self) -> String {
+        self.names
+            .iter()
+            .map(|n| n.name())
+            .collect::<Vec<_>>()
+            .join("+")
     }
 }
 
@@ -440,6 +460,37 @@ pub fn put_design_figures(reports: &[sdu_design::Report], put: &mut dyn FnMut(&s
     put("pass", f64::from(u8::from(failed == 0)));
 }
 
+/// One scenario's figures, each name after `prefix`: `pass`, `criteria_held`, the metrics,
+/// and per criterion `criterion.SLUG` (its value) and `criterion.SLUG.pass`.
+fn put_scenario_figures(
+    out: &sdu_sil::scenario::ScenarioOutcome,
+    prefix: &str,
+    put: &mut dyn FnMut(&str, f64),
+) {
+    put(&format!("{prefix}pass"), f64::from(u8::from(out.pass)));
+    put(&format!("{prefix}criteria_held"), out.held() as f64);
+    for (k, v) in &out.metrics {
+        put(&format!("{prefix}{k}"), *v);
+    }
+    let mut used: Vec<String> = Vec::new();
+    for c in &out.criteria {
+        // Unique within the scenario (the criteria come in a fixed order).
+        let mut slug = criterion_slug(&c.name);
+        let stem = slug.clone();
+        let mut k = 2;
+        while used.contains(&slug) {
+            slug = format!("{stem}_{k}");
+            k += 1;
+        }
+        used.push(slug.clone());
+        put(&format!("{prefix}criterion.{slug}"), c.value);
+        put(
+            &format!("{prefix}criterion.{slug}.pass"),
+            f64::from(u8::from(c.pass)),
+        );
+    }
+}
+
 /// A criterion's name as a column name: lower case, words joined by `_` (at most 60
 /// characters, cut at a word).
 pub fn criterion_slug(name: &str) -> String {
@@ -457,4 +508,76 @@ pub fn criterion_slug(name: &str) -> String {
         out.push_str(&w.to_ascii_lowercase());
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plan::{Plan, Sampling, parse_param};
+    use std::collections::BTreeMap;
+
+    /// The figures of one point of `names` (the thesis unit, the key at `value`).
+    fn figures(names: &[ScenarioName], key: &str, value: f64) -> BTreeMap<String, f64> {
+        let base = Config::thesis_default().expect("thesis unit");
+        let subject = Subject::Scenario(Scenario {
+            names: names.to_vec(),
+            full: false,
+            seed: 1,
+            choices: Vec::new(),
+        });
+        let plan = Plan {
+            categories: subject.categories(),
+            params: vec![parse_param(&format!("{key}={value}")).expect("param")],
+            sampling: Sampling::Grid,
+        };
+        let evaluator = Evaluator::new(&base, &plan, subject).expect("evaluator");
+        let mut out = BTreeMap::new();
+        evaluator
+            .evaluate_seeded(
+                &[value],
+                &[0],
+                7,
+                &mut MetricsScratch::default(),
+                &mut |k, v| {
+                    assert!(out.insert(k.to_string(), v).is_none(), "{k} twice");
+                },
+            )
+            .expect("runs");
+        out
+    }
+
+    /// Two scenarios at one point give each scenario's own figures (as it gives them run
+    /// alone, bit for bit) under its name, and the totals: passes only when both pass,
+    /// holds the criteria both hold.
+    #[test]
+    fn several_scenarios_give_each_ones_figures_under_its_name_and_the_totals() {
+        let key = "strut.oleo.relief_flow_gain_m3_per_s_pa";
+        let (a, b) = (ScenarioName::Twist, ScenarioName::Bump);
+        let both = figures(&[a, b], key, 0.0);
+        let mut held = 0.0;
+        let mut pass = 1.0;
+        for n in [a, b] {
+            let alone = figures(&[n], key, 0.0);
+            assert!(alone.len() > 10, "{alone:?}");
+            for (k, v) in &alone {
+                let named = format!("{}.{k}", n.name());
+                let got = both
+                    .get(&named)
+                    .unwrap_or_else(|| panic!("{named} missing"));
+                assert_eq!(got.to_bits(), v.to_bits(), "{named}");
+            }
+            held += alone["criteria_held"];
+            pass *= alone["pass"];
+        }
+        assert_eq!(both["criteria_held"], held);
+        assert_eq!(both["pass"], pass);
+        // The thesis unit passes the twist and fails the bump (docs/improved-unit.md).
+        assert_eq!(
+            (both["twist.pass"], both["bump.pass"], both["pass"]),
+            (1.0, 0.0, 0.0)
+        );
+        // Nothing else: every figure is a scenario's or one of the two totals.
+        let alone: usize = [a, b].map(|n| figures(&[n], key, 0.0).len()).iter().sum();
+        assert_eq!(both.len(), alone + 2);
+    }
 }

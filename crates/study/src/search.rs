@@ -320,7 +320,7 @@ impl Spec {
             }
             Subject::Scenario(s) => format!(
                 "evaluator sil\nscenario {}\nfull {}\nsil_seed {}\n",
-                s.name.name(),
+                s.label(),
                 s.full,
                 self.sil_seed
             ),
@@ -906,7 +906,7 @@ mod tests {
         let base = Config::thesis_default().expect("thesis unit");
         let spec = Spec {
             subject: Subject::Scenario(crate::eval::Scenario {
-                name: sdu_sil::scenario::ScenarioName::Bump,
+                names: vec![sdu_sil::scenario::ScenarioName::Bump],
                 full: false,
                 seed: 1,
                 choices: Vec::new(),

@@ -96,8 +96,8 @@ impl BestPoint {
 pub struct Summary {
     /// `simulate` (the quarter car) or `sil`.
     pub evaluator: &'static str,
-    /// The SIL scenario's name.
-    pub scenario: Option<&'static str>,
+    /// The SIL scenarios' names, joined by `+` ([`crate::eval::Scenario::label`]).
+    pub scenario: Option<String>,
     /// Evaluations in the file.
     pub evaluations: usize,
     /// Evaluations whose status is not `ok`.
@@ -183,7 +183,7 @@ impl Search {
     /// optimiser's best ([`crate::optimise::Outcome`]'s).
     pub fn summary(&self, evaluations: &[Evaluation], best: Option<Best>) -> Summary {
         let (evaluator, scenario) = match &self.spec.subject {
-            Subject::Scenario(s) => ("sil", Some(s.name.name())),
+            Subject::Scenario(s) => ("sil", Some(s.label())),
             Subject::QuarterCar(_) => ("simulate", None),
             Subject::Design(_) => ("design", None),
         };
@@ -261,7 +261,11 @@ impl Search {
             ),
             Subject::Scenario(s) => format!(
                 "sdu sil --scenario {}{} --seed {} --out DIR",
-                s.name.name(),
+                s.names
+                    .iter()
+                    .map(|n| n.name())
+                    .collect::<Vec<_>>()
+                    .join(","),
                 if s.full { " --full" } else { "" },
                 self.spec.sil_seed
             ),
@@ -375,7 +379,7 @@ mod tests {
         let base = Config::thesis_default().expect("thesis unit");
         let spec = Spec {
             subject: Subject::Scenario(Scenario {
-                name: ScenarioName::Bump,
+                names: vec![ScenarioName::Bump],
                 full: false,
                 seed: 1,
                 choices: Vec::new(),
@@ -449,7 +453,7 @@ mod tests {
         let sum = s.summary(&rows, Some(best));
         assert_eq!(
             (sum.evaluator, sum.scenario, sum.evaluations, sum.failed),
-            ("sil", Some("bump"), 3, 1)
+            ("sil", Some("bump".to_string()), 3, 1)
         );
         let p = sum.best.expect("a best point");
         assert_eq!((p.run, p.feasible, p.objective), (2, false, 2.0));

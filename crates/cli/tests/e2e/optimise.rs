@@ -673,6 +673,117 @@ fn a_sil_search_is_reproduced_by_sdu_sil_at_the_point_it_reports() {
     }
 }
 
+/// A search over two scenarios: the objective one's figure, a constraint the other's; each
+/// figure named `SCENARIO.FIGURE`, and the point reproduced by `sdu sil` over both.
+#[test]
+fn a_search_over_two_scenarios_is_reproduced_by_sdu_sil_over_both() {
+    let d = TempDir::new("opt-two");
+    let out = d.path("two.csv");
+    let r = sdu(&[
+        "optimise",
+        "--scenario",
+        "bump,twist",
+        "--param",
+        "strut.oleo.orifice_radius_m=0.0015..0.004",
+        "--objective",
+        "bump.oleo_peak_body_az_fl_m_s2",
+        "--constraint",
+        "twist.criteria_held>=1",
+        "--constraint",
+        "bump.oleo_min_contact_fl_n>0",
+        "--max-evals",
+        "4",
+        "--no-progress",
+        "--out",
+        &out,
+        "--format",
+        "json",
+    ]);
+    r.expect_code(0);
+    let j = r.json();
+    assert_eq!(j["scenario"], "bump+twist");
+    let best = &j["best"];
+    let rep = best["reproduce"].as_str().expect("reproduce");
+    let dir = d.arg("sil");
+    let mut words: Vec<String> = rep
+        .split_whitespace()
+        .skip(1)
+        .map(|w| if w == "DIR" { dir.clone() } else { w.into() })
+        .collect();
+    assert_eq!(words[..3], ["sil", "--scenario", "bump,twist"], "{rep}");
+    words.extend(["--format".into(), "json".into()]);
+    let s = sdu(&words);
+    assert!(s.code == 0 || s.code == 1, "{}", s.stderr);
+    let sil = s.json();
+    let scenarios = sil["scenarios"].as_array().expect("scenarios");
+    let names: Vec<&str> = scenarios
+        .iter()
+        .map(|x| x["scenario"].as_str().unwrap_or(""))
+        .collect();
+    assert_eq!(names, ["bump", "twist"]);
+    let figure = |name: &str| -> Option<f64> {
+        let (scenario, metric) = name.split_once('.')?;
+        let o = scenarios.iter().find(|x| x["scenario"] == scenario)?;
+        match metric {
+            "criteria_held" => o["criteria"]
+                .as_array()
+                .map(|c| c.iter().filter(|c| c["pass"] == true).count() as f64),
+            _ => o["metrics"][metric].as_f64(),
+        }
+    };
+    assert_eq!(
+        figure("bump.oleo_peak_body_az_fl_m_s2"),
+        best["objective"].as_f64(),
+        "{rep}"
+    );
+    for c in best["constraints"].as_array().expect("constraints") {
+        let name = c["metric"].as_str().expect("metric");
+        assert_eq!(figure(name), c["value"].as_f64(), "{name}: {rep}");
+    }
+    // The file's columns carry the scenario's name, and the totals.
+    let text = std::fs::read_to_string(&out).expect("file");
+    let header = text.lines().nth(1).expect("columns");
+    for col in [
+        "bump.oleo_min_contact_fl_n",
+        "twist.pass",
+        "pass",
+        "criteria_held",
+    ] {
+        assert!(header.split(',').any(|h| h == col), "{col} not in {header}");
+    }
+}
+
+/// A scenario named twice, or `all` beside a name, is refused before anything runs.
+#[test]
+fn a_scenario_list_naming_one_twice_is_refused() {
+    let d = TempDir::new("opt-twice");
+    let out = d.path("x.csv");
+    for (list, says) in [
+        ("bump,Bump", "`bump` is named twice"),
+        ("all,twist", "`all` already names every scenario"),
+    ] {
+        bad_input(
+            &[
+                "optimise",
+                "--scenario",
+                list,
+                "--param",
+                "plunger.travel_m=0.001..0.004",
+                "--objective",
+                "x",
+                "--out",
+                &out,
+            ],
+            &["--scenario", says],
+        );
+        bad_input(
+            &["sil", "--scenario", list, "--out", &d.arg("sil")],
+            &["--scenario", says],
+        );
+    }
+    assert!(!std::path::Path::new(&out).exists());
+}
+
 /// The answer docs/optimise.md reports for the real question (`## The real question`):
 /// its best point and its figures, as the optimiser printed them.
 const REPORTED_ORIFICE_M: &str = "0.0005032844102523213";
