@@ -9,10 +9,13 @@
 
 mod csv_number;
 pub mod floor;
+pub mod layout;
+pub mod load_sharing;
 // The elementary functions, std or libm (one copy for the model and the integrators).
 use sdu_math as math;
 pub mod motor;
 pub mod params;
+mod plane;
 pub mod plunger;
 pub mod pneumatics;
 pub mod strut;
