@@ -27,7 +27,6 @@
 //! The load's centre must lie inside the polygon of the supports, or the body tips.
 
 use crate::layout::MAX_UNITS;
-use crate::math::fabs;
 use crate::plane;
 
 /// One support: a vertical spring under the body.
@@ -72,10 +71,6 @@ impl BodyLoad {
             -self.moment_y_n_m / self.force_n,
             self.moment_x_n_m / self.force_n,
         ]
-    }
-
-    fn as_vector(&self) -> [f64; 3] {
-        [self.force_n, self.moment_x_n_m, self.moment_y_n_m]
     }
 }
 
@@ -325,22 +320,90 @@ fn row(s: &Support) -> [f64; 3] {
 }
 
 /// `q` of the supports in `active`: `(Σ K_i·A_iᵀ·A_i)·q = w`; `None` when they are fewer than
-/// three or on one line (the matrix is singular).
+/// three or on one line (singular to within rounding).
+///
+/// Solved without forming `AᵀKA`, whose condition number is the square of the problem's:
+/// the rows `√K_i·A_i` are taken about the stiffness-weighted centroid `p̄` (which decouples
+/// the heave from the tilts) and factored `B = Q·R` (modified Gram–Schmidt, twice); then
+/// `AᵀKA = RᵀR` and `q = R⁻¹·R⁻ᵀ·w`, with `w` moved to `p̄` and `q` moved back.
 fn solve_active(
     supports: &[Support],
     active: &[bool; MAX_UNITS],
     load: &BodyLoad,
 ) -> Option<[f64; 3]> {
-    let mut m = [[0.0; 3]; 3];
+    let (mut k_sum, mut kx, mut ky) = (0.0, 0.0, 0.0);
     for (s, _) in supports.iter().zip(active).filter(|(_, a)| **a) {
-        let a = row(s);
-        for (i, mi) in m.iter_mut().enumerate() {
-            for (j, mij) in mi.iter_mut().enumerate() {
-                *mij += s.stiffness_n_per_m * a[i] * a[j];
+        k_sum += s.stiffness_n_per_m;
+        kx += s.stiffness_n_per_m * s.x_m;
+        ky += s.stiffness_n_per_m * s.y_m;
+    }
+    if !(k_sum > 0.0) {
+        return None;
+    }
+    let (xb, yb) = (kx / k_sum, ky / k_sum);
+    // The columns of B (rows of inactive supports zero).
+    let mut col = [[0.0; MAX_UNITS]; 3];
+    for (i, (s, _)) in supports
+        .iter()
+        .zip(active)
+        .enumerate()
+        .filter(|(_, (_, a))| **a)
+    {
+        let r = crate::math::sqrt(s.stiffness_n_per_m);
+        col[0][i] = r;
+        col[1][i] = r * (s.y_m - yb);
+        col[2][i] = -r * (s.x_m - xb);
+    }
+    let dot = |a: &[f64; MAX_UNITS], b: &[f64; MAX_UNITS]| {
+        a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>()
+    };
+    let mut rm = [[0.0; 3]; 3];
+    for j in 0..3 {
+        let norm0 = crate::math::sqrt(dot(&col[j], &col[j]));
+        for _ in 0..2 {
+            for i in 0..j {
+                let (qi, cj) = (col[i], &mut col[j]);
+                let p = dot(&qi, cj);
+                rm[i][j] += p;
+                for (c, q) in cj.iter_mut().zip(qi) {
+                    *c -= p * q;
+                }
             }
         }
+        let norm = crate::math::sqrt(dot(&col[j], &col[j]));
+        if !(norm > 1e-12 * norm0) {
+            return None;
+        }
+        rm[j][j] = norm;
+        for c in col[j].iter_mut() {
+            *c /= norm;
+        }
     }
-    solve_spd3(&m, &load.as_vector())
+    // w about p̄: the moments of the same forces about the centroid.
+    let w = [
+        load.force_n,
+        load.moment_x_n_m - yb * load.force_n,
+        load.moment_y_n_m + xb * load.force_n,
+    ];
+    // Rᵀ·z = w, then R·q' = z.
+    let mut z = [0.0; 3];
+    for i in 0..3 {
+        let mut sum = w[i];
+        for k in 0..i {
+            sum -= rm[k][i] * z[k];
+        }
+        z[i] = sum / rm[i][i];
+    }
+    let mut qc = [0.0; 3];
+    for i in (0..3).rev() {
+        let mut sum = z[i];
+        for k in i + 1..3 {
+            sum -= rm[i][k] * qc[k];
+        }
+        qc[i] = sum / rm[i][i];
+    }
+    // δ = c' + (y − ȳ)·r_x − (x − x̄)·r_y = (c' − ȳ·r_x + x̄·r_y) + y·r_x − x·r_y.
+    Some([qc[0] - yb * qc[1] + xb * qc[2], qc[1], qc[2]])
 }
 
 /// The forces of the active supports and every support's compression under `q`.
@@ -359,45 +422,6 @@ fn forces(
         }
     }
     (f, c)
-}
-
-/// Solve `m·x = b` for a symmetric positive definite 3×3 `m` by Cholesky; `None` when a pivot
-/// falls below 1e-12 of its diagonal entry (singular to within rounding).
-fn solve_spd3(m: &[[f64; 3]; 3], b: &[f64; 3]) -> Option<[f64; 3]> {
-    let mut l = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..=i {
-            let mut sum = m[i][j];
-            for k in 0..j {
-                sum -= l[i][k] * l[j][k];
-            }
-            if i == j {
-                if !(sum > 1e-12 * fabs(m[i][i])) {
-                    return None;
-                }
-                l[i][i] = crate::math::sqrt(sum);
-            } else {
-                l[i][j] = sum / l[j][j];
-            }
-        }
-    }
-    let mut y = [0.0; 3];
-    for i in 0..3 {
-        let mut sum = b[i];
-        for k in 0..i {
-            sum -= l[i][k] * y[k];
-        }
-        y[i] = sum / l[i][i];
-    }
-    let mut x = [0.0; 3];
-    for i in (0..3).rev() {
-        let mut sum = y[i];
-        for k in i + 1..3 {
-            sum -= l[k][i] * x[k];
-        }
-        x[i] = sum / l[i][i];
-    }
-    Some(x)
 }
 
 #[cfg(test)]
@@ -431,16 +455,14 @@ mod tests {
     }
 
     #[test]
-    fn the_cholesky_solve_inverts_a_known_matrix_and_refuses_a_singular_one() {
-        let m = [[4.0, 2.0, 0.6], [2.0, 5.0, 1.0], [0.6, 1.0, 3.0]];
-        let x = [1.0, -2.0, 0.5];
-        let b: [f64; 3] = core::array::from_fn(|i| (0..3).map(|j| m[i][j] * x[j]).sum());
-        let got = solve_spd3(&m, &b).expect("spd");
-        for i in 0..3 {
-            assert!((got[i] - x[i]).abs() < 1e-14, "{got:?}");
-        }
-        let singular = [[1.0, 1.0, 0.0], [1.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
-        assert_eq!(solve_spd3(&singular, &b), None);
+    fn the_solve_refuses_supports_on_one_line() {
+        let s = [
+            support(1.0, 0.2, 1e5),
+            support(0.0, 0.2, 3e5),
+            support(-1.0, 0.2, 1e5),
+        ];
+        let load = BodyLoad::of_weight(100.0, 10.0, 0.0, 0.2);
+        assert_eq!(solve_active(&s, &[true; MAX_UNITS], &load), None);
     }
 
     #[test]
