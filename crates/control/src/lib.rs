@@ -11,7 +11,7 @@
 //! | [`filter`] | first-order low-pass, high-pass, derivative, leaky integrator |
 //! | [`damping`] | the eight damping laws (§3.2.5, eq. 3.7–3.17, groundhook, ADD, SH-ADD), inverse strut model, plunger stepper |
 //! | [`levelling`] | ride-height levelling (SPEC §4.3) |
-//! | [`drive`] | mecanum kinematics (ros2_controllers equations), twist limits, wheel speed PI → VEC200 lines, odometry |
+//! | [`drive`] | mecanum kinematics (ros2_controllers equations; any layout of 3 to 8 wheels: [`drive::MecanumLayout`], not yet used by the vehicle), twist limits, wheel speed PI → VEC200 lines, odometry |
 //! | [`fault`] | typed faults, reactions, latching, VEC200 blink codes (App. Q) |
 //! | [`supervisor`] | the unit state machine |
 //! | [`rates`] | the loop contract: tick counter, 1 kHz / 100 Hz / 10 Hz, overruns |

@@ -27,6 +27,9 @@ use crate::plane;
 /// every per-unit table are sized by it, so a larger maximum costs memory in every build.
 pub const MAX_UNITS: usize = 8;
 
+// The plane geometry's buffers hold every unit.
+const _: () = assert!(plane::CAPACITY == MAX_UNITS);
+
 /// The fewest units a layout holds: 3, the fewest points a rigid body stands on.
 pub const MIN_UNITS: usize = 3;
 

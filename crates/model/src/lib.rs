@@ -1,5 +1,7 @@
 //! Physics of the SDU suspension-drive unit: parameters, the five spring-damper concepts
-//! (thesis §4) in `thesis` and `physical` form, and the analytic floor inputs.
+//! (thesis §4) in `thesis` and `physical` form, the analytic floor inputs, the vehicle layout
+//! (which units, where: [`layout`]) and the static load sharing of a body on N supports
+//! ([`load_sharing`]).
 //!
 //! `#![no_std]`: the model runs unchanged inside simulations, the software-in-the-loop twin
 //! and, where wanted, on a microcontroller. It knows no integrator and no I/O; SI units

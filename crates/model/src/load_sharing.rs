@@ -229,7 +229,7 @@ pub fn static_loads(
     }
     let [x_m, y_m] = load.centre_m();
     let depth_m = plane::depth_inside_hull_m(&points[..count], [x_m, y_m]);
-    if !(depth_m > EDGE_TOLERANCE_M) {
+    if depth_m.is_nan() || depth_m <= EDGE_TOLERANCE_M {
         return Err(LoadSharingError::CentreOutside { x_m, y_m, depth_m });
     }
     let tol_n = FORCE_TOLERANCE * load.force_n;
@@ -337,7 +337,7 @@ fn solve_active(
         kx += s.stiffness_n_per_m * s.x_m;
         ky += s.stiffness_n_per_m * s.y_m;
     }
-    if !(k_sum > 0.0) {
+    if k_sum.is_nan() || k_sum <= 0.0 {
         return None;
     }
     let (xb, yb) = (kx / k_sum, ky / k_sum);
@@ -371,7 +371,7 @@ fn solve_active(
             }
         }
         let norm = crate::math::sqrt(dot(&col[j], &col[j]));
-        if !(norm > 1e-12 * norm0) {
+        if norm.is_nan() || norm <= 1e-12 * norm0 {
             return None;
         }
         rm[j][j] = norm;

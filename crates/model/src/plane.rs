@@ -1,10 +1,13 @@
-//! Plane geometry of at most [`MAX_UNITS`](crate::layout::MAX_UNITS) points, without
-//! allocation: the support polygon (convex hull) and how far a point lies inside it, and how
-//! far a set of points is from lying on one line. The layout's validation and the static load
-//! sharing both ask these questions of the units' positions, so they are answered once here.
+//! Plane geometry of at most [`CAPACITY`] points, without allocation: the support polygon
+//! (convex hull) and how far a point lies inside it, and how far a set of points is from
+//! lying on one line. The layout's validation and the static load sharing both ask these
+//! questions of the units' positions, so they are answered once here.
 
-use crate::layout::MAX_UNITS;
 use crate::math::{fabs, sqrt};
+
+/// The most points looked at: the layout's maximum, 8 (`layout` asserts it at compile time;
+/// the constant is not imported from there, which would make the two files import each other).
+pub(crate) const CAPACITY: usize = 8;
 
 /// `(b − a) × (c − a)`: twice the signed area of the triangle a, b, c (> 0 counter-clockwise).
 fn cross(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
@@ -18,9 +21,9 @@ fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
 
 /// How far the points are from one line \[m\]: the largest distance of a point from the line
 /// through the two points farthest apart (0 when all lie on one line or coincide). Only the
-/// first [`MAX_UNITS`] points are looked at.
+/// first [`CAPACITY`] points are looked at.
 pub(crate) fn width_off_line_m(points: &[[f64; 2]]) -> f64 {
-    let points = &points[..points.len().min(MAX_UNITS)];
+    let points = &points[..points.len().min(CAPACITY)];
     let (mut a, mut b, mut span) = ([0.0; 2], [0.0; 2], 0.0);
     for (i, &p) in points.iter().enumerate() {
         for &q in &points[i + 1..] {
@@ -41,10 +44,10 @@ pub(crate) fn width_off_line_m(points: &[[f64; 2]]) -> f64 {
 
 /// The convex hull of the points, counter-clockwise, without repeated or collinear vertices
 /// (Andrew's monotone chain); the vertices are in `out[..n]`, `n` returned. Only the first
-/// [`MAX_UNITS`] points are looked at.
-pub(crate) fn convex_hull(points: &[[f64; 2]], out: &mut [[f64; 2]; MAX_UNITS]) -> usize {
-    let n = points.len().min(MAX_UNITS);
-    let mut sorted = [[0.0; 2]; MAX_UNITS];
+/// [`CAPACITY`] points are looked at.
+pub(crate) fn convex_hull(points: &[[f64; 2]], out: &mut [[f64; 2]; CAPACITY]) -> usize {
+    let n = points.len().min(CAPACITY);
+    let mut sorted = [[0.0; 2]; CAPACITY];
     sorted[..n].copy_from_slice(&points[..n]);
     let sorted = &mut sorted[..n];
     sorted.sort_unstable_by(|p, q| p[0].total_cmp(&q[0]).then(p[1].total_cmp(&q[1])));
@@ -53,7 +56,7 @@ pub(crate) fn convex_hull(points: &[[f64; 2]], out: &mut [[f64; 2]; MAX_UNITS]) 
         return n;
     }
     // Lower then upper chain into one buffer of at most 2n points.
-    let mut chain = [[0.0; 2]; 2 * MAX_UNITS];
+    let mut chain = [[0.0; 2]; 2 * CAPACITY];
     let mut k = 0;
     for &p in sorted.iter() {
         while k >= 2 && cross(chain[k - 2], chain[k - 1], p) <= 0.0 {
@@ -71,7 +74,7 @@ pub(crate) fn convex_hull(points: &[[f64; 2]], out: &mut [[f64; 2]; MAX_UNITS]) 
         k += 1;
     }
     // The last point repeats the first.
-    let m = (k - 1).min(MAX_UNITS);
+    let m = (k - 1).min(CAPACITY);
     out[..m].copy_from_slice(&chain[..m]);
     m
 }
@@ -81,7 +84,7 @@ pub(crate) fn convex_hull(points: &[[f64; 2]], out: &mut [[f64; 2]; MAX_UNITS]) 
 /// beyond an edge's line: the distance to the polygon where its nearest point is on an edge). `f64::NEG_INFINITY` when the points do not
 /// span an area (fewer than three off one line): no polygon to be inside.
 pub(crate) fn depth_inside_hull_m(points: &[[f64; 2]], p: [f64; 2]) -> f64 {
-    let mut hull = [[0.0; 2]; MAX_UNITS];
+    let mut hull = [[0.0; 2]; CAPACITY];
     let n = convex_hull(points, &mut hull);
     if n < 3 {
         return f64::NEG_INFINITY;
@@ -120,7 +123,7 @@ mod tests {
             [-0.6, 0.4],
             [-0.6, -0.4],
         ];
-        let mut hull = [[0.0; 2]; MAX_UNITS];
+        let mut hull = [[0.0; 2]; CAPACITY];
         let n = convex_hull(&pts, &mut hull);
         assert_eq!(n, 4);
         assert_eq!(

@@ -452,11 +452,15 @@ proptest! {
         prop_assert!(rel(fz, w, w) < 1e-9, "ΣF {} vs W {}", fz, w);
         prop_assert!(rel(mx, load.moment_x_n_m, w) < 1e-9, "M_x {} vs {}", mx, load.moment_x_n_m);
         prop_assert!(rel(my, load.moment_y_n_m, w) < 1e-9, "M_y {} vs {}", my, load.moment_y_n_m);
-        for i in 0..s.len() {
-            if got.in_contact()[i] {
-                prop_assert!(f[i] >= -1e-9 * w, "unit {} pulls: {}", i, f[i]);
+        for (i, (&fi, (&contact, &c))) in f
+            .iter()
+            .zip(got.in_contact().iter().zip(got.compressions_m()))
+            .enumerate()
+        {
+            if contact {
+                prop_assert!(fi >= -1e-9 * w, "unit {} pulls: {}", i, fi);
             } else {
-                prop_assert!(f[i] == 0.0 && got.compressions_m()[i] <= 1e-12, "unit {} lifted", i);
+                prop_assert!(fi == 0.0 && c <= 1e-12, "unit {} lifted", i);
             }
         }
         let want = brute_force(&s, vector(&load)).expect("a contact set");

@@ -185,7 +185,8 @@ impl MecanumLayout {
             }
         }
         let conditioning = conditioning(wheels);
-        if !(conditioning >= MIN_MECANUM_CONDITIONING) {
+        // `conditioning` is never NaN (0 for non-finite sums).
+        if conditioning < MIN_MECANUM_CONDITIONING {
             return Err(KinematicsError::RankDeficient { conditioning });
         }
         let mut all = [wheels[0]; MAX_WHEELS];
@@ -402,6 +403,8 @@ mod tests {
     }
 
     #[test]
+    // i, j, k are the indices of the matrix product, written as in the formula.
+    #[allow(clippy::needless_range_loop)]
     fn the_inverse_of_a_known_matrix_and_a_singular_one() {
         let m = [[2.0, 1.0, 0.0], [1.0, 3.0, 1.0], [0.0, 1.0, 4.0]];
         let inv = invert3(&m).expect("regular");
