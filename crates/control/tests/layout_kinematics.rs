@@ -50,6 +50,12 @@ fn close(a: &Twist, b: &Twist, tol: f64) -> bool {
 
 #[test]
 fn the_thesis_layout_gives_what_the_four_wheel_equations_give() {
+    let g = MecanumGeometry::THESIS;
+    assert_eq!(
+        0.5 * g.wheelbase_m + 0.5 * g.track_m,
+        g.k_m(),
+        "the bit-for-bit case below is met"
+    );
     for g in geometries() {
         let l = MecanumLayout::thesis(&g).expect("valid");
         for t in twist_grid() {
@@ -58,6 +64,14 @@ fn the_thesis_layout_gives_what_the_four_wheel_equations_give() {
             assert_eq!(got.len(), 4);
             for (k, (a, b)) in got.as_slice().iter().zip(want).enumerate() {
                 assert!((a - b).abs() <= 1e-12, "{g:?} {t:?} wheel {k}: {a} vs {b}");
+            }
+            // Where `lx + ly` rounds as `(wheelbase + track)/2` does (the thesis's 0.6 + 0.4
+            // and 1.2 + 0.8 are both exact), the same operations give the same bits: wiring
+            // the layout in for the thesis vehicle leaves its wheel targets as they are.
+            let (lx, ly) = (0.5 * g.wheelbase_m, 0.5 * g.track_m);
+            if lx + ly == g.k_m() {
+                let bits = |w: &[f64]| w.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(got.as_slice()), bits(&want), "{g:?} {t:?}");
             }
             // Odometry of the same wheel speeds, and of speeds no twist gives (a warp).
             for w in [

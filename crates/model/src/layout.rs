@@ -342,10 +342,17 @@ pub enum LayoutError {
 }
 
 /// Where a vehicle's units are: 3 to [`MAX_UNITS`] [`UnitMount`]s in a fixed array.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Two layouts are equal when their units are, in order (the unused slots do not count).
+#[derive(Clone, Copy, Debug)]
 pub struct VehicleLayout {
     units: [UnitMount; MAX_UNITS],
     count: usize,
+}
+
+impl PartialEq for VehicleLayout {
+    fn eq(&self, other: &Self) -> bool {
+        self.units() == other.units()
+    }
 }
 
 impl VehicleLayout {
@@ -419,7 +426,7 @@ impl VehicleLayout {
         self.count == 0
     }
 
-    /// The units' positions `[x, y]` \[m\] in `out[..len]`.
+    /// The units' positions `[x, y]` \[m\]: the first [`Self::len`] entries (the rest 0).
     pub fn positions_m(&self) -> [[f64; 2]; MAX_UNITS] {
         let mut out = [[0.0; 2]; MAX_UNITS];
         for (o, u) in out.iter_mut().zip(self.units()) {
@@ -575,6 +582,8 @@ mod tests {
             assert_eq!(UnitName::new(u.name.as_str()), Ok(u.name));
         }
         assert_eq!(t.validate(&bounds()), Ok(()));
+        // The unused slots do not count.
+        assert_eq!(VehicleLayout::from_units(t.units()), Ok(t));
         // Orthogonal columns, det(JᵀJ) = 4·4·4·k² with k = 0.6 + 0.4; the bound
         // 4²·2·4·(0.6² + 0.4²).
         let expected = 64.0 / (16.0 * 8.0 * 0.52);

@@ -157,14 +157,13 @@ pub enum LoadSharingError {
         /// How far inside the polygon it is \[m\] (≤ 0; −∞ when the supports lie on one line).
         depth_m: f64,
     },
-    /// Fewer than three supports off one line stay in contact: no equilibrium.
+    /// No set of three or more supports off one line carries the load with every support
+    /// pushing. Not met with the load's centre inside the polygon (the energy then has a
+    /// minimum, whose contact set is one); kept so that a failure is an error, not a panic.
     #[error(
-        "only {count} supports stay in contact, or they lie on one line: the body cannot stand on them"
+        "no three or more supports off one line carry the load with every one pushing: the body cannot stand on them"
     )]
-    TooFewInContact {
-        /// How many were in contact when it failed.
-        count: usize,
-    },
+    NoContactSet,
 }
 
 /// A centre of load closer than this to the support polygon's edge counts as on it \[m\]:
@@ -295,7 +294,7 @@ fn search_active_sets(
             }
         }
     }
-    Err(LoadSharingError::TooFewInContact { count: 0 })
+    Err(LoadSharingError::NoContactSet)
 }
 
 fn result(

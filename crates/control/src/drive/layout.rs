@@ -153,8 +153,10 @@ pub struct MecanumLayout {
     wheel_radius_m: f64,
     wheels: [WheelMount; MAX_WHEELS],
     count: usize,
-    /// Rows of `J`, wheel speed per twist component (the `1/r` included).
-    jacobian: [[f64; 3]; MAX_WHEELS],
+    /// Rows of `r·J`, rim speed per twist component `[1, s_i, s_i·x_i − y_i]` (the wheel
+    /// speed divides by `r` last, as [`MecanumGeometry::inverse`] does, so the thesis layout
+    /// gives its bits).
+    rim: [[f64; 3]; MAX_WHEELS],
     /// `(JᵀJ)⁻¹Jᵀ`, 3 × count.
     pseudo_inverse: [[f64; MAX_WHEELS]; 3],
     conditioning: f64,
@@ -191,11 +193,11 @@ impl MecanumLayout {
         }
         let mut all = [wheels[0]; MAX_WHEELS];
         all[..count].copy_from_slice(wheels);
-        let mut jacobian = [[0.0; 3]; MAX_WHEELS];
+        let mut rim = [[0.0; 3]; MAX_WHEELS];
         let mut g = [[0.0; 3]; 3];
-        for (row, w) in jacobian.iter_mut().zip(wheels) {
+        for (row, w) in rim.iter_mut().zip(wheels) {
             let s = w.handedness.axis_sign();
-            *row = [1.0, s, s * w.x_m - w.y_m].map(|v| v / wheel_radius_m);
+            *row = [1.0, s, s * w.x_m - w.y_m];
             for i in 0..3 {
                 for j in 0..3 {
                     g[i][j] += row[i] * row[j];
@@ -204,17 +206,18 @@ impl MecanumLayout {
         }
         // Conditioning ≥ 1e-6 keeps the 3 × 3 inverse well away from singular.
         let g_inv = invert3(&g).ok_or(KinematicsError::RankDeficient { conditioning })?;
+        // J = rim/r, so (JᵀJ)⁻¹Jᵀ = r·(rimᵀrim)⁻¹rimᵀ.
         let mut pseudo_inverse = [[0.0; MAX_WHEELS]; 3];
         for (i, p) in pseudo_inverse.iter_mut().enumerate() {
-            for (k, row) in jacobian.iter().take(count).enumerate() {
-                p[k] = (0..3).map(|j| g_inv[i][j] * row[j]).sum();
+            for (k, row) in rim.iter().take(count).enumerate() {
+                p[k] = wheel_radius_m * (0..3).map(|j| g_inv[i][j] * row[j]).sum::<f64>();
             }
         }
         Ok(Self {
             wheel_radius_m,
             wheels: all,
             count,
-            jacobian,
+            rim,
             pseudo_inverse,
             conditioning,
         })
@@ -265,8 +268,9 @@ impl MecanumLayout {
     /// Inverse kinematics: twist → each wheel's speed \[rad/s\].
     pub fn inverse(&self, t: &Twist) -> WheelSpeeds {
         let mut rad_s = [0.0; MAX_WHEELS];
-        for (w, row) in rad_s.iter_mut().zip(&self.jacobian).take(self.count) {
-            *w = row[0] * t.vx_m_s + row[1] * t.vy_m_s + row[2] * t.wz_rad_s;
+        for (w, row) in rad_s.iter_mut().zip(&self.rim).take(self.count) {
+            *w =
+                (row[0] * t.vx_m_s + row[1] * t.vy_m_s + row[2] * t.wz_rad_s) / self.wheel_radius_m;
         }
         WheelSpeeds {
             rad_s,
