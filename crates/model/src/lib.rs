@@ -1,5 +1,7 @@
 //! Physics of the SDU suspension-drive unit: parameters, the five spring-damper concepts
-//! (thesis §4) in `thesis` and `physical` form, and the analytic floor inputs.
+//! (thesis §4) in `thesis` and `physical` form, the analytic floor inputs, the vehicle layout
+//! (which units, where: [`layout`]) and the static load sharing of a body on N supports
+//! ([`load_sharing`]).
 //!
 //! `#![no_std]`: the model runs unchanged inside simulations, the software-in-the-loop twin
 //! and, where wanted, on a microcontroller. It knows no integrator and no I/O; SI units
@@ -9,10 +11,13 @@
 
 mod csv_number;
 pub mod floor;
+pub mod layout;
+pub mod load_sharing;
 // The elementary functions, std or libm (one copy for the model and the integrators).
 use sdu_math as math;
 pub mod motor;
 pub mod params;
+mod plane;
 pub mod plunger;
 pub mod pneumatics;
 pub mod strut;
