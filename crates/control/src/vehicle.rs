@@ -362,6 +362,17 @@ impl VehicleController {
             } else {
                 (Twist::ZERO, l.stop_decel_m_s2)
             };
+            // With a jerk limit the ramp aims at the twist the wheels can reach (the target
+            // scaled by the wheel-speed limit, as the saturation below would scale the
+            // reference), so that its S-curve ends where the wheels saturate instead of the
+            // saturation cutting the acceleration off at once. Without one, the thesis
+            // unit's order: the ramp, then the saturation.
+            let target = if l.jerk_m_s3 > 0.0 {
+                let mut wheels = self.geometry.inverse(&target);
+                target.scaled(saturate_wheels(&mut wheels, self.max_wheel_rad_s))
+            } else {
+                target
+            };
             // A degraded limit below the present speed decelerates at the stop rate.
             let accel = if target.speed_m_s() < self.ramp.current().speed_m_s() {
                 accel.max(l.stop_decel_m_s2)
@@ -371,9 +382,13 @@ impl VehicleController {
             // The ramp integrates the target that held over the period just ended (one
             // drive period of latency), so that |v(t)| ≤ accel·(t − t_command) holds for
             // the held reference at every instant, not only at the drive ticks.
-            let mut reference =
-                self.ramp
-                    .step(&self.held_target, self.held_accel, l.yaw_accel_rad_s2, ddt);
+            let mut reference = self.ramp.step_jerk(
+                &self.held_target,
+                self.held_accel,
+                l.yaw_accel_rad_s2,
+                l.jerk_m_s3,
+                ddt,
+            );
             self.held_target = target;
             self.held_accel = accel;
             let mut wheels = self.geometry.inverse(&reference);

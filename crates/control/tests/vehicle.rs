@@ -481,3 +481,54 @@ fn the_status_reports_the_tick_just_run_and_the_last_valid_command() {
     h.tick(Some(Twist::new(f64::NAN, 0.0, 0.0)));
     assert_eq!(h.ctl.status().command, cmd, "NaN is not a valid command");
 }
+
+/// With a jerk limit the reference's acceleration moves by at most jerk·dt per drive
+/// period, also where the wheels saturate: forward (1.3 m/s, the speed limit) and along the
+/// diagonal (the wheel-speed limit, 1.055 m/s) the ramp aims at the twist the wheels can
+/// reach, so the saturation never has to cut the acceleration off (its scale stays 1), the
+/// direction is kept, and the final speed is the same as without the limit.
+#[test]
+fn a_jerk_limited_ramp_ends_smoothly_at_the_speed_and_the_wheel_limits() {
+    use sdu_control::vehicle::VehicleParams;
+    let jerk = 1.0;
+    let mut p = VehicleParams::THESIS;
+    p.limits.jerk_m_s3 = jerk;
+    let w_max = 3000.0 / 20.0 * 2.0 * core::f64::consts::PI / 60.0;
+    for (cmd, v_final) in [
+        (Twist::new(5.0, 0.0, 0.0), 1.3),
+        (Twist::new(3.0, 3.0, 0.0), w_max * 0.095 / libm::sqrt(2.0)),
+    ] {
+        let mut h = common::Harness::new(p);
+        h.start();
+        let dir = (cmd.vx_m_s / cmd.speed_m_s(), cmd.vy_m_s / cmd.speed_m_s());
+        let (mut v_prev, mut a_prev) = (0.0f64, 0.0f64);
+        let mut n = 0usize;
+        while h.t_s < 6.0 {
+            h.tick(if n.is_multiple_of(20) {
+                Some(cmd)
+            } else {
+                None
+            });
+            n += 1;
+            let s = h.ctl.status();
+            assert_eq!(s.saturation_scale, 1.0, "{cmd:?} at {} s", h.t_s);
+            let r = s.twist_reference;
+            let v = r.speed_m_s();
+            if v != v_prev {
+                // A new drive period (10 ms, 100 Hz): the acceleration over it, and its
+                // change from the period before, at most jerk × 10 ms.
+                let a = (v - v_prev) / 0.01;
+                assert!(
+                    (a - a_prev).abs() <= jerk * 0.01 * (1.0 + 1e-6) + 1e-9,
+                    "{cmd:?} at {} s: {a_prev} → {a} m/s²",
+                    h.t_s
+                );
+                assert!(a <= ACCEL + 1e-9, "{a}");
+                assert!((r.vx_m_s / v - dir.0).abs() < 1e-9 && (r.vy_m_s / v - dir.1).abs() < 1e-9);
+                (v_prev, a_prev) = (v, a);
+            }
+        }
+        let v = h.ctl.status().twist_reference.speed_m_s();
+        assert!((v - v_final).abs() < 1e-9, "{cmd:?}: {v} against {v_final}");
+    }
+}

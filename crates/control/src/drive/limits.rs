@@ -6,6 +6,15 @@
 //! fraction of the remaining change is taken, so the twist moves along a straight line.
 //! Hence `|v(t)| ≤ accel·t` from rest: with the default `accel = 1.3 m/s / 2 s` the
 //! 0→1.3 m/s step takes 2 s, never less.
+//!
+//! A jerk limit (`jerk_m_s3 > 0`; the thesis unit has none) makes the ramp an S-curve: the
+//! acceleration along the line rises and falls by at most `jerk·dt` per period, and falls
+//! back to zero as the reference reaches its target (it starts doing so when what is left
+//! of the change is what a fall at the jerk limit covers, `a²/(2·jerk)`). Why: a step in
+//! the acceleration sets the body swaying on its suspension, and the sway carries the body
+//! (and the load) past the wheels' speed; a soft suspension sways more (docs/improved-unit.md).
+//! The limit acts on the magnitude of the acceleration along the line: a target that turns
+//! the line mid-ramp turns the acceleration at once (not limited).
 
 use super::Twist;
 use sdu_params::Params;
@@ -48,6 +57,16 @@ pub struct TwistLimits {
         source = "assumed: walking pace / 4"
     )]
     pub degraded_speed_m_s: f64,
+    /// Jerk limit of the linear ramp (and of the yaw rate's, in proportion): the
+    /// acceleration rises to its limit and falls back to zero at the target by at most this
+    /// per second (0 = none: the acceleration steps, the thesis unit).
+    #[param(
+        default = 0.0,
+        unit = "m/s³",
+        range = "[0, 1000]",
+        source = "thesis unit: none (the acceleration steps); > 0 sized in docs/improved-unit.md (Drive)"
+    )]
+    pub jerk_m_s3: f64,
 }
 
 /// Clamp the linear speed to `max_speed` (vector scaling) and the yaw rate to `max_yaw`.
@@ -69,6 +88,9 @@ pub fn clamp_twist(t: &Twist, max_speed_m_s: f64, max_yaw_rad_s: f64) -> Twist {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TwistRamp {
     current: Twist,
+    /// The acceleration along the line in the last period \[m/s²\] (with a jerk limit; zero
+    /// at rest, at the target and after [`TwistRamp::set`]).
+    accel_m_s2: f64,
 }
 
 impl Default for TwistRamp {
@@ -82,6 +104,7 @@ impl TwistRamp {
     pub const fn new() -> Self {
         Self {
             current: Twist::ZERO,
+            accel_m_s2: 0.0,
         }
     }
 
@@ -96,19 +119,69 @@ impl TwistRamp {
         yaw_accel_rad_s2: f64,
         dt_s: f64,
     ) -> Twist {
+        self.step_jerk(target, accel_m_s2, yaw_accel_rad_s2, 0.0, dt_s)
+    }
+
+    /// [`TwistRamp::step`] with a jerk limit `jerk_m_s3` (0, or not finite: none, exactly
+    /// `step`): the acceleration along the line moves by at most `jerk·dt` per period, up
+    /// to the limits, and back down to zero as the reference reaches `target`.
+    pub fn step_jerk(
+        &mut self,
+        target: &Twist,
+        accel_m_s2: f64,
+        yaw_accel_rad_s2: f64,
+        jerk_m_s3: f64,
+        dt_s: f64,
+    ) -> Twist {
         let dt = if dt_s.is_finite() { dt_s.max(0.0) } else { 0.0 };
         let dvx = target.vx_m_s - self.current.vx_m_s;
         let dvy = target.vy_m_s - self.current.vy_m_s;
         let dw = target.wz_rad_s - self.current.wz_rad_s;
         let dv = libm::hypot(dvx, dvy);
-        let max_dv = accel_m_s2.max(0.0) * dt;
-        let max_dw = yaw_accel_rad_s2.max(0.0) * dt;
+        let a_max = accel_m_s2.max(0.0);
+        let yaw_max = yaw_accel_rad_s2.max(0.0);
+        // The fraction of the acceleration limits this period may use: 1 without a jerk limit.
+        let fraction = if jerk_m_s3 > 0.0 && jerk_m_s3.is_finite() && a_max > 0.0 {
+            // What is left of the change in the linear part's units (the yaw's at the rate
+            // the common fraction gives it when the yaw limit binds).
+            let left = if yaw_max > 0.0 {
+                dv.max(dw.abs() * a_max / yaw_max)
+            } else {
+                dv
+            };
+            let a = self.accel_m_s2;
+            let change = jerk_m_s3 * dt;
+            // The largest of rising by one jerk step, holding and falling by one after which
+            // a fall at the jerk limit still ends at the target: from x the fall's periods
+            // use x − c, x − 2c, …, c (c = jerk·dt) and cover (x² − x·c)/(2·jerk), this
+            // period x·dt. The floor of one step keeps the last periods moving (the target
+            // is reached, not approached for ever).
+            let fits = |x: f64| x * dt + (x * x - x * change) / (2.0 * jerk_m_s3) <= left;
+            let rise = (a + change).min(a_max);
+            let next = if fits(rise) {
+                rise
+            } else if fits(a) {
+                a
+            } else {
+                (a - change).max(change.min(a_max))
+            };
+            self.accel_m_s2 = next;
+            next / a_max
+        } else {
+            1.0
+        };
+        let max_dv = a_max * fraction * dt;
+        let max_dw = yaw_max * fraction * dt;
         let mut s: f64 = 1.0;
         if dv > max_dv {
             s = s.min(max_dv / dv);
         }
         if dw.abs() > max_dw {
             s = s.min(max_dw / dw.abs());
+        }
+        if s >= 1.0 {
+            // At the target: the acceleration is over.
+            self.accel_m_s2 = 0.0;
         }
         self.current = Twist::new(
             self.current.vx_m_s + dvx * s,
@@ -123,9 +196,11 @@ impl TwistRamp {
         self.current
     }
 
-    /// Force the reference (e.g. to the scaled value after wheel saturation).
+    /// Force the reference (e.g. to the scaled value after wheel saturation, or to rest
+    /// under an immediate stop); the acceleration starts again from zero.
     pub fn set(&mut self, t: Twist) {
         self.current = t;
+        self.accel_m_s2 = 0.0;
     }
 }
 
@@ -233,5 +308,87 @@ mod tests {
         let fast = clamp_twist(&Twist::new(3.0, -4.0, 2.0), 1.3, 1.0);
         assert!((fast.vx_m_s - 0.78).abs() < 1e-12 && (fast.vy_m_s + 1.04).abs() < 1e-12);
         assert_eq!(fast.wz_rad_s, 1.0);
+    }
+
+    /// The S-curve from rest to 1.3 m/s at 0.65 m/s² and 2 m/s³: the acceleration (the
+    /// change per period over dt) rises and falls by at most jerk·dt per period, never
+    /// passes the limit, the speed never passes the target, and the ramp takes the closed
+    /// form's v/a + a/J (2 s + 0.325 s; the acceleration's plateau exists since v > a²/J),
+    /// within two periods; back to rest alike.
+    #[test]
+    fn a_jerk_limit_gives_the_s_curve_of_the_closed_form() {
+        let (a_max, jerk) = (L.accel_m_s2, 2.0);
+        for (from, to) in [(0.0, 1.3), (1.3, 0.0)] {
+            let mut r = TwistRamp::new();
+            r.set(Twist::new(from, 0.0, 0.0));
+            let target = Twist::new(to, 0.0, 0.0);
+            let (mut v, mut a, mut n) = (from, 0.0f64, 0u32);
+            let mut peak_a = 0.0f64;
+            while v != to {
+                n += 1;
+                assert!(n < 1000, "never reached {to}: {v}");
+                let t = r.step_jerk(&target, a_max, L.yaw_accel_rad_s2, jerk, DT_S);
+                let a_now = (t.vx_m_s - v).abs() / DT_S;
+                assert!(a_now <= a_max * (1.0 + 1e-12), "period {n}: {a_now} m/s²");
+                assert!(
+                    (a_now - a).abs() <= jerk * DT_S * (1.0 + 1e-9),
+                    "period {n}: the acceleration moved from {a} to {a_now}"
+                );
+                assert!(
+                    t.vx_m_s >= from.min(to) && t.vx_m_s <= from.max(to),
+                    "period {n}: {} past {to}",
+                    t.vx_m_s
+                );
+                peak_a = peak_a.max(a_now);
+                (v, a) = (t.vx_m_s, a_now);
+            }
+            let took_s = f64::from(n) * DT_S;
+            let closed = 1.3 / a_max + a_max / jerk;
+            assert!(
+                (took_s - closed).abs() <= 2.0 * DT_S,
+                "{from} → {to}: {took_s} s against {closed} s"
+            );
+            assert!((peak_a - a_max).abs() < 1e-9, "the plateau: {peak_a}");
+            // Held at the target, and the next ramp starts from zero acceleration.
+            assert_eq!(
+                r.step_jerk(&target, a_max, L.yaw_accel_rad_s2, jerk, DT_S),
+                target
+            );
+            let t = r.step_jerk(&Twist::new(from, 0.0, 0.0), a_max, 1.0, jerk, DT_S);
+            assert!(
+                ((t.vx_m_s - to).abs() / DT_S - jerk * DT_S).abs() < 1e-9,
+                "{t:?}"
+            );
+        }
+    }
+
+    /// Without a jerk limit (0, or not finite) `step_jerk` is `step`, bit for bit.
+    #[test]
+    fn no_jerk_limit_is_the_plain_ramp() {
+        for jerk in [0.0, f64::INFINITY, f64::NAN, -1.0] {
+            let (mut a, mut b) = (TwistRamp::new(), TwistRamp::new());
+            let target = Twist::new(1.3, -0.4, 0.7);
+            for _ in 0..300 {
+                let x = a.step(&target, L.accel_m_s2, L.yaw_accel_rad_s2, DT_S);
+                let y = b.step_jerk(&target, L.accel_m_s2, L.yaw_accel_rad_s2, jerk, DT_S);
+                assert_eq!(x, y, "jerk {jerk}");
+            }
+        }
+    }
+
+    /// With the jerk limit the twist still moves along the straight line to its target
+    /// (the yaw in proportion), and reaches it.
+    #[test]
+    fn the_jerk_limited_ramp_keeps_the_straight_line() {
+        let mut r = TwistRamp::new();
+        let target = Twist::new(0.9, 0.6, 0.5);
+        let mut reached = false;
+        for _ in 0..500 {
+            let t = r.step_jerk(&target, L.accel_m_s2, L.yaw_accel_rad_s2, 1.5, DT_S);
+            let k = t.vx_m_s / 0.9;
+            assert!((t.vy_m_s - 0.6 * k).abs() < 1e-12 && (t.wz_rad_s - 0.5 * k).abs() < 1e-12);
+            reached |= t == target;
+        }
+        assert!(reached);
     }
 }
