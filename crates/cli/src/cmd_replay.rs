@@ -3,9 +3,14 @@
 //! `--out`, the whole alternative trace.
 //!
 //! A recording cut short by a crash or with a damaged chunk is replayed from what could be
-//! recovered (`sdu_record::read`); what was skipped is said on stderr, so a clean exit 0 is
-//! never mistaken for a whole file. A damaged configuration, impossible contents or no tick
-//! at all is exit 2: that is a bad file, not a behaviour difference.
+//! recovered (`sdu_record::Reader`); what was skipped is said on stderr, so a clean exit 0
+//! is never mistaken for a whole file. A damaged configuration, impossible contents (a time
+//! step that is not positive and finite or longer than the deadlines allow, ticks out of
+//! order, a tick missing where nothing was lost), a chunk too large to be a recording's (a
+//! decompression bomb) or no tick at all is exit 2: that is a bad file, not a behaviour
+//! difference. The file is read as it is replayed, one chunk in memory at a time
+//! (`sdu_record::MAX_CHUNK_READ_BYTES`), and read to its end before anything is said, so
+//! a file damaged after the first difference is still refused as damaged.
 
 use crate::{Failure, GlobalOpts};
 use anyhow::{Context, anyhow};
@@ -25,9 +30,15 @@ A file that was not finished (the recorder was killed) or has damaged chunks is 
 the chunks that could be recovered; each skipped region is a warning on stderr. The replay
 stops at the first tick after a lost region (the controller's state cannot cross it).
 
+The file is read as it is replayed, one chunk in memory at a time; a chunk that declares more
+than 16 MiB (a damaged header, or a decompression bomb) is refused unread. Every tick is read
+and checked, after the first difference too.
+
 Exit codes: 0 the outputs are the recorded ones at every replayed tick; 1 a tick differs (the
 first is printed); 2 the file is not a recording, is damaged beyond use (its configuration
-fails its hash, impossible contents, no tick recovered), the parameters are invalid, or --out
+fails its hash, a chunk over the bound, impossible contents: a time step that is not positive
+and finite or longer than its deadlines allow, ticks or deadlines out of order, a tick missing
+where no part of the file is damaged; no tick recovered), the parameters are invalid, or --out
 cannot be written.
 
 Examples:
@@ -61,42 +72,15 @@ pub fn run(g: &GlobalOpts, a: &ReplayArgs) -> Result<(), Failure> {
             )));
         }
     }
-    let rec = sdu_record::read(&a.file).map_err(Failure::input)?;
+    // The header (the stored configuration) first: the controller is built before the
+    // first tick is read, then stepped as the ticks come, one chunk in memory at a time.
+    let mut rec = sdu_record::Reader::open(&a.file).map_err(Failure::input)?;
     let name = a.file.display();
-    if !rec.finished {
-        crate::output::stderr(&format!(
-            "warning: {name}: not finished (no summary or footer: the recorder stopped without closing the file); {} ticks recovered\n",
-            rec.ticks.len()
-        ));
-    }
-    for s in &rec.skipped {
-        crate::output::stderr(&format!("warning: {name}: skipped {s}\n"));
-    }
-    if !rec.incomplete_ticks.is_empty() {
-        crate::output::stderr(&format!(
-            "warning: {name}: {} tick(s) lost some of their messages to a skipped region and were left out (from tick {})\n",
-            rec.incomplete_ticks.len(),
-            rec.incomplete_ticks[0]
-        ));
-    }
-    let ticks = rec.replayable();
-    if ticks.is_empty() {
-        return Err(Failure::input(anyhow!(
-            "{name}: the run's first tick (tick 0) was not recovered: a replay needs the run from its start"
-        )));
-    }
-    if ticks.len() < rec.ticks.len() {
-        crate::output::stderr(&format!(
-            "warning: {name}: the replay stops after tick {}: tick {} follows a lost region; {} recovered tick(s) not replayed\n",
-            ticks[ticks.len() - 1].tick,
-            rec.ticks[ticks.len()].tick,
-            rec.ticks.len() - ticks.len()
-        ));
-    }
+    let header = rec.header().clone();
     let mut cfg = sdu_config::Config::thesis_default().map_err(Failure::run)?;
     cfg.overlay_str(
         &format!("{name} (recorded configuration)"),
-        &rec.config_toml,
+        &header.config_toml,
     )
     .map_err(Failure::input)?;
     if let Some(p) = &g.config {
@@ -108,23 +92,82 @@ pub fn run(g: &GlobalOpts, a: &ReplayArgs) -> Result<(), Failure> {
     let params = cfg.to_control().map_err(Failure::input)?;
     let mut controller = sdu_control::vehicle::VehicleController::new(params)
         .map_err(|e| Failure::input(anyhow!("the controller's parameters: {e}")))?;
-    let n = ticks.len();
-    let position = |tick: u64| ticks.iter().position(|t| t.tick == tick).unwrap_or(0) + 1;
+    let mut trace = match &a.out {
+        Some(out) => Some(Trace::create(out).map_err(Failure::run)?),
+        None => None,
+    };
+    // Every tick is read and checked (a corrupt file is exit 2 wherever it is damaged); the
+    // controller steps on the replayable ones, without --out only up to the first difference.
+    let mut n = 0usize;
+    let mut differing = 0usize;
+    let mut first: Option<(sdu_record::Difference, usize)> = None;
+    while let Some(r) = rec.next_tick().map_err(Failure::input)? {
+        if !r.replayable {
+            continue;
+        }
+        n += 1;
+        if trace.is_none() && first.is_some() {
+            continue;
+        }
+        let (replayed, d) = sdu_record::replay_tick(&mut controller, &r.tick);
+        if let Some(t) = trace.as_mut() {
+            t.row(&r.tick, &replayed, d.is_some());
+        }
+        if let Some(d) = d {
+            differing += 1;
+            first.get_or_insert((d, n));
+        }
+    }
+    let end = rec.ending();
+    if !end.finished {
+        crate::output::stderr(&format!(
+            "warning: {name}: not finished (no summary or footer: the recorder stopped without closing the file); {} ticks recovered\n",
+            end.recovered
+        ));
+    }
+    const LISTED: usize = 10;
+    for s in end.skipped.iter().take(LISTED) {
+        crate::output::stderr(&format!("warning: {name}: skipped {s}\n"));
+    }
+    if end.skipped.len() > LISTED {
+        crate::output::stderr(&format!(
+            "warning: {name}: and {} more skipped region(s)\n",
+            end.skipped.len() - LISTED
+        ));
+    }
+    if !end.incomplete_ticks.is_empty() {
+        crate::output::stderr(&format!(
+            "warning: {name}: {} tick(s) lost some of their messages to a skipped region and were left out (from tick {})\n",
+            end.incomplete_ticks.len(),
+            end.incomplete_ticks[0]
+        ));
+    }
+    if n == 0 {
+        return Err(Failure::input(anyhow!(
+            "{name}: the run's first tick (tick 0) was not recovered: a replay needs the run from its start"
+        )));
+    }
+    if let Some((last, next)) = end.stops {
+        crate::output::stderr(&format!(
+            "warning: {name}: the replay stops after tick {last}: tick {next} follows a lost region; {} recovered tick(s) not replayed\n",
+            end.recovered - end.replayable
+        ));
+    }
+    let unit = |d: &sdu_record::Difference| sdu_io::map::UNIT_NAMES[d.unit.min(3)];
     let Some(out) = &a.out else {
-        return match sdu_record::replay(&rec, &mut controller) {
+        return match first {
             None => {
                 outln!(
                     "{name}: {n} ticks replayed ({}): every output as recorded",
-                    rec.source
+                    header.source
                 );
                 Ok(())
             }
-            Some(d) => {
+            Some((d, at)) => {
                 outln!(
-                    "{name}: first difference at tick {} ({} of {n}), unit {}:\n  recorded {:?}\n  replayed {:?}",
+                    "{name}: first difference at tick {} ({at} of {n}), unit {}:\n  recorded {:?}\n  replayed {:?}",
                     d.tick,
-                    position(d.tick),
-                    sdu_io::map::UNIT_NAMES[d.unit.min(3)],
+                    unit(&d),
                     d.recorded,
                     d.replayed
                 );
@@ -135,34 +178,29 @@ pub fn run(g: &GlobalOpts, a: &ReplayArgs) -> Result<(), Failure> {
             }
         };
     };
-    let mut trace = Trace::create(out).map_err(Failure::run)?;
-    let s = sdu_record::replay_all(&rec, &mut controller, |t, replayed, differs| {
-        trace.row(t, replayed, differs);
-    });
-    trace.finish(out).map_err(Failure::run)?;
+    if let Some(t) = trace {
+        t.finish(out).map_err(Failure::run)?;
+    }
     outln!(
         "{name}: {n} ticks replayed ({}), trace in {}",
-        rec.source,
+        header.source,
         out.display()
     );
-    match s.first {
+    match first {
         None => {
             outln!("every output as recorded");
             Ok(())
         }
-        Some(d) => {
+        Some((d, at)) => {
             outln!(
-                "{} of {n} ticks differ; the first at tick {} ({} of {n}), unit {}:\n  recorded {:?}\n  replayed {:?}",
-                s.differing,
+                "{differing} of {n} ticks differ; the first at tick {} ({at} of {n}), unit {}:\n  recorded {:?}\n  replayed {:?}",
                 d.tick,
-                position(d.tick),
-                sdu_io::map::UNIT_NAMES[d.unit.min(3)],
+                unit(&d),
                 d.recorded,
                 d.replayed
             );
             Err(Failure::run(anyhow!(
-                "the replay differs from the recording at {} of {n} ticks",
-                s.differing
+                "the replay differs from the recording at {differing} of {n} ticks"
             )))
         }
     }

@@ -161,16 +161,32 @@ pub fn totals_text(ran: &[Ran], t: &Totals) -> String {
 /// `DIR/<scenario>/run-<k>.mcap`, `k` the run's number within its scenario (listed in the
 /// directory's manifest, `crate::owned`). A file that cannot
 /// be written ends the recording of that run; the first such error is kept for the end.
+///
+/// Each recording is written under a temporary name beside its place (`.run-<k>.mcap.…tmp`)
+/// and renamed there when it is finished, so that a run killed part-way (SIGTERM, SIGINT,
+/// SIGKILL: `sdu sil` has no run to stop cleanly, it ends where it is) never leaves a
+/// truncated file under the listed name — that name holds a whole recording or none. What
+/// the killed run had flushed stays in the temporary file (`sdu replay` recovers it, as it
+/// recovers any cut recording), until the next `sdu sil` into the directory removes it
+/// (`crate::owned`: a temporary file of a listed name is sdu's).
 pub struct Recording<'a, P: Progress> {
     /// The display it wraps.
     pub inner: &'a mut P,
     dir: PathBuf,
     config_toml: String,
-    current: Option<(sdu_record::Recorder<std::io::BufWriter<std::fs::File>>, u64)>,
+    current: Option<Current>,
     /// The first error.
     pub error: Option<sdu_record::RecordError>,
     /// The files written.
     pub files: Vec<PathBuf>,
+}
+
+/// The recording of the run in progress: its recorder (on a temporary file), the next tick
+/// number, and the file's place.
+struct Current {
+    recorder: sdu_record::Recorder<std::io::BufWriter<tempfile::NamedTempFile>>,
+    tick: u64,
+    path: PathBuf,
 }
 
 impl<'a, P: Progress> Recording<'a, P> {
@@ -219,23 +235,48 @@ impl<P: Progress> Progress for Recording<'_, P> {
         // A fixed start (the epoch): the same run gives the same file, its log times the
         // simulated time.
         let options = sdu_record::RecorderOptions::starting_at(sdu_record::StartTime::EPOCH);
-        match sdu_record::Recorder::create(&path, &self.config_toml, &source, options) {
-            Ok(r) => {
-                self.files.push(path);
-                self.current = Some((r, 0));
+        let tmp = match crate::output::temp_beside(&path) {
+            Ok(t) => t,
+            Err(e) => {
+                self.keep(sdu_record::RecordError::Io {
+                    path: path.display().to_string(),
+                    source: std::io::Error::other(format!("{e:#}")),
+                });
+                return;
+            }
+        };
+        match sdu_record::Recorder::new(
+            std::io::BufWriter::new(tmp),
+            &path.display().to_string(),
+            &self.config_toml,
+            &source,
+            options,
+        ) {
+            Ok(recorder) => {
+                self.current = Some(Current {
+                    recorder,
+                    tick: 0,
+                    path,
+                });
             }
             Err(e) => self.keep(e),
         }
     }
 
     fn tick(&mut self, rig: &sdu_sil::Rig<'_>) {
-        let Some((rec, k)) = self.current.as_mut() else {
+        let Some(c) = self.current.as_mut() else {
             return;
         };
         let dt = rig.tick_s();
-        let t_ns = (*k as f64 * dt * 1e9).round() as u64;
-        let r = rec.tick(*k, t_ns, dt, rig.controller_inputs(), rig.unit_outputs());
-        *k += 1;
+        let t_ns = (c.tick as f64 * dt * 1e9).round() as u64;
+        let r = c.recorder.tick(
+            c.tick,
+            t_ns,
+            dt,
+            rig.controller_inputs(),
+            rig.unit_outputs(),
+        );
+        c.tick += 1;
         if let Err(e) = r {
             self.current = None;
             self.keep(e);
@@ -243,10 +284,23 @@ impl<P: Progress> Progress for Recording<'_, P> {
     }
 
     fn run_ends(&mut self) {
-        if let Some((rec, _)) = self.current.take()
-            && let Err(e) = rec.finish()
-        {
-            self.keep(e);
+        let Some(c) = self.current.take() else {
+            return;
+        };
+        // Finished, then renamed into place: only a whole recording takes the name.
+        let placed = c.recorder.finish().and_then(|w| {
+            let tmp = w.into_inner().map_err(|e| sdu_record::RecordError::Io {
+                path: c.path.display().to_string(),
+                source: e.into_error(),
+            })?;
+            crate::output::persist(tmp, &c.path).map_err(|e| sdu_record::RecordError::Io {
+                path: c.path.display().to_string(),
+                source: std::io::Error::other(format!("{e:#}")),
+            })
+        });
+        match placed {
+            Ok(()) => self.files.push(c.path),
+            Err(e) => self.keep(e),
         }
     }
 }

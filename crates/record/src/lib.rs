@@ -46,15 +46,23 @@
 //! no fsync is done) loses the open chunk: at most the flush interval plus one tick. Every
 //! chunk carries the CRC of its contents.
 //!
-//! [`read`] walks the file record by record and keeps every chunk whose CRC matches; a chunk
-//! that fails, a record the file ends inside, garbage after the last good record are
+//! A [`Reader`] walks the file record by record, one chunk in memory at a time (at most
+//! [`MAX_CHUNK_READ_BYTES`]; a chunk declaring more is refused unread, as a decompression
+//! bomb would be), and keeps every chunk whose CRC matches (a chunk reached in sequence
+//! that carries none, CRC 0, is read unverified, as the MCAP specification allows); a
+//! chunk that fails, a record the file ends inside, garbage after the last good record are
 //! skipped and listed ([`Recording::skipped`], byte offsets and why), and the walk resumes
 //! at the next chunk it can verify. A file without summary or footer (not finished) reads
-//! as far as it goes. Refused as a corrupt file (not replayed): no tick recovered, a
-//! configuration that fails its hash, a `dt_s` that is not finite and positive, tick numbers
-//! that do not strictly increase on a channel, a tick missing from one of the three channels
-//! where nothing was skipped. [`replay`] runs from tick 0 to the first gap in the tick
-//! numbers (a chunk lost in the middle: the controller's state cannot be carried across).
+//! as far as it goes. Refused as a corrupt file (not replayed): no `sdu` metadata before
+//! the first message, a configuration that fails its hash, a `dt_s` that is not finite and
+//! positive or is longer than the time between the deadlines around its tick
+//! ([`Reader`]'s `hand_on`: the loop's own bound), tick numbers or deadlines that do not
+//! strictly increase on a channel, and — where no part of the file is damaged — a tick
+//! missing from one of the three channels, a missing tick number, a first tick other than
+//! 0, or no tick at all. [`replay`] runs from tick 0 to the first gap in the tick numbers
+//! (a chunk lost in the middle: the controller's state cannot be carried across).
+//! [`read`] and [`read_bytes`] collect every tick into a [`Recording`]; `sdu replay`
+//! steps the controller tick by tick as the [`Reader`] hands them on.
 
 use sdu_control::drive::Twist;
 use sdu_control::vehicle::{VehicleController, VehicleInputs};
@@ -62,8 +70,10 @@ use std::collections::BTreeMap;
 use std::io::{Seek, Write};
 use std::path::Path;
 
+mod parse;
 mod recover;
-pub use recover::{SkipReason, Skipped};
+pub use recover::{FileSource, SkipReason, Skipped, Source};
+use recover::{Item, WalkError};
 /// The output frame the recording holds (re-exported: [`replay_all`] hands them out).
 pub use sdu_hal::UnitOutputs;
 use sdu_hal::{Recorded, UnitInputs};
@@ -122,9 +132,24 @@ pub enum RecordError {
         /// Why.
         source: serde_json::Error,
     },
-    /// The file could not be read (missing, a directory, over the size limit).
-    #[error(transparent)]
-    File(#[from] sdu_files::ReadError),
+    /// A chunk or record larger than a recording's ([`MAX_CHUNK_READ_BYTES`]): a damaged
+    /// header or a decompression bomb, refused before it is read or decompressed.
+    #[error(
+        "{path}: the {what} at byte {offset} {}, over the {MAX_CHUNK_READ_BYTES} bytes a recording's chunk may hold (docs/limits.md): refused unread (a damaged header, or a decompression bomb)",
+        size_text(*.declared, *.decompressed)
+    )]
+    TooLarge {
+        /// Which file.
+        path: String,
+        /// Where the chunk or record starts \[byte offset\].
+        offset: u64,
+        /// `chunk` or `record`.
+        what: &'static str,
+        /// `declared` is the size of its records once decompressed (else its own length).
+        decompressed: bool,
+        /// The bytes it declares.
+        declared: u64,
+    },
     /// The stored configuration does not match its hash.
     #[error(
         "{path}: the stored configuration is damaged (hash {computed}, the file says {stored})"
@@ -145,6 +170,15 @@ pub enum RecordError {
         /// What is wrong.
         message: String,
     },
+}
+
+/// What a [`RecordError::TooLarge`] declares.
+fn size_text(declared: u64, decompressed: bool) -> String {
+    if decompressed {
+        format!("declares {declared} bytes once decompressed")
+    } else {
+        format!("is {declared} bytes long")
+    }
 }
 
 mod messages;
@@ -441,21 +475,21 @@ impl<W: Write + Seek> Recorder<W> {
         Ok(())
     }
 
-    /// Finish the file (its last chunk, summary and footer).
-    pub fn finish(mut self) -> Result<(), RecordError> {
+    /// Finish the file (its last chunk, summary and footer); the writer is handed back,
+    /// flushed (`sdu sil` renames its temporary file into place).
+    pub fn finish(mut self) -> Result<W, RecordError> {
         let mcap_err = |source| RecordError::Mcap {
             path: self.path.clone(),
             source,
         };
         self.out.finish().map_err(mcap_err)?;
         // The buffered tail reaches the OS here, its error reported (a drop would lose it).
-        self.out
-            .into_inner()
-            .flush()
-            .map_err(|source| RecordError::Io {
-                path: self.path.clone(),
-                source,
-            })
+        let mut w = self.out.into_inner();
+        w.flush().map_err(|source| RecordError::Io {
+            path: self.path.clone(),
+            source,
+        })?;
+        Ok(w)
     }
 }
 
@@ -474,7 +508,21 @@ pub struct RecordedTick {
     pub outputs: [UnitOutputs; 4],
 }
 
-/// A recording read back.
+/// What a recording says of itself (its `sdu` metadata), read before its first tick.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Header {
+    /// The file's schema version (1 or 2).
+    pub schema_version: u32,
+    /// What recorded it.
+    pub source: String,
+    /// The effective configuration (TOML).
+    pub config_toml: String,
+    /// When it started (schema 2; schema 1 recorded none).
+    pub start: Option<StartTime>,
+}
+
+/// A recording read back whole ([`read`], [`read_bytes`]: every tick in memory; `sdu
+/// replay` streams them with a [`Reader`] instead).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Recording {
     /// The file's schema version (1 or 2).
@@ -511,193 +559,72 @@ impl Recording {
     }
 }
 
-/// The largest recording [`read`] takes \[bytes\]: 2 GiB, held in memory whole (assumed:
-/// far past a day's bench run of compressed JSON, and within an engineering laptop's memory).
-pub const MAX_RECORDING_BYTES: u64 = 2 << 30;
+/// The largest chunk a recording is read with \[bytes\], decompressed and compressed alike,
+/// and the largest record outside chunks: 16 MiB, 16 times the largest chunk this writer
+/// closes ([`MAX_CHUNK_BYTES`] and one tick's messages, about 3 KiB), so that a later
+/// writer's larger chunks (a longer flush interval at a higher rate) still read. A chunk
+/// is decompressed whole (its CRC covers all of it), so this bounds a replay's memory: at
+/// most two chunks' bytes (compressed and decompressed) and an index of their messages,
+/// tens of megabytes whatever the file's size. A chunk declaring more is refused unread
+/// ([`RecordError::TooLarge`]): a damaged header, or a decompression bomb (a few kilobytes
+/// of zstd that declare gigabytes of zeros).
+pub const MAX_CHUNK_READ_BYTES: u64 = 16 * MAX_CHUNK_BYTES as u64;
 
-/// Read a recording (at most [`MAX_RECORDING_BYTES`]), recovering every verified chunk of
-/// a damaged or unfinished file ([`Recording::skipped`] says what was left out).
-pub fn read(path: &Path) -> Result<Recording, RecordError> {
-    let p = path.display().to_string();
-    // The file's type before it is opened: opening a FIFO blocks until a writer comes, and a
-    // device or a FIFO would be read twice below (the magic, then the whole).
-    if let Ok(m) = std::fs::metadata(path)
-        && !m.is_file()
-        && !m.is_dir()
-    {
-        return Err(RecordError::Format {
-            path: p,
-            message: "not a regular file (a recording is read from a file)".into(),
-        });
-    }
-    // The magic first, so that a wrong file (or `/dev/zero`) is refused before it is read.
-    let mut magic = [0u8; 8];
-    std::io::Read::read_exact(
-        &mut std::fs::File::open(path).map_err(|source| RecordError::Io {
-            path: p.clone(),
-            source,
-        })?,
-        &mut magic,
-    )
-    .ok();
-    if magic != *mcap::MAGIC && !path.is_dir() {
-        return Err(RecordError::Format {
-            path: p,
-            message: "not an MCAP recording (it does not start with the MCAP magic)".into(),
-        });
-    }
-    let bytes = sdu_files::read_bytes(path, MAX_RECORDING_BYTES, "a recording")?;
-    read_bytes(&bytes, &p)
+/// The most ticks held while they wait for a message on another channel: a tick's three
+/// messages are written one after the other (in one chunk), so more than this waiting means
+/// a channel's messages are lost, and the oldest is left out as incomplete (a bound on the
+/// memory a file that lacks a channel can take; assumed: 1 s of ticks at 1 kHz).
+const MAX_PENDING_TICKS: usize = 1024;
+
+/// A recovered tick, and whether a replay runs it (it is in the run from tick 0 up to the
+/// first gap: [`Recording::replayable`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Recovered {
+    /// The tick.
+    pub tick: RecordedTick,
+    /// In the replayable run.
+    pub replayable: bool,
 }
 
-/// The channel ids this writer gives (schema 1 and 2): the fallback for a file whose
-/// channel records were lost with a damaged chunk.
-const WRITER_CHANNELS: [(u16, &str); 3] =
-    [(1, INPUTS_TOPIC), (2, COMMAND_TOPIC), (3, OUTPUTS_TOPIC)];
+/// What a [`Reader`] found besides the ticks, once they are all read.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ending {
+    /// The regions of the file that were skipped (damaged or cut short), in file order.
+    pub skipped: Vec<Skipped>,
+    /// Ticks that lost some of their messages to a skipped region (left out).
+    pub incomplete_ticks: Vec<u64>,
+    /// The file ends with its summary and footer (the recorder was finished).
+    pub finished: bool,
+    /// The ticks recovered.
+    pub recovered: usize,
+    /// The ticks a replay runs (from tick 0 to the first gap).
+    pub replayable: usize,
+    /// The replayable run ends at a gap after a lost region: its last tick, and the next
+    /// tick recovered.
+    pub stops: Option<(u64, u64)>,
+}
 
-/// Read a recording from memory (`name` in messages).
-pub fn read_bytes(bytes: &[u8], name: &str) -> Result<Recording, RecordError> {
-    let format = |message: String| RecordError::Format {
-        path: name.to_string(),
-        message,
-    };
-    if !bytes.starts_with(mcap::MAGIC) {
-        return Err(format(
-            "not an MCAP recording (it does not start with the MCAP magic)".into(),
-        ));
-    }
-    let walk = recover::walk(bytes);
-    let meta = walk
-        .metadata
-        .iter()
-        .find(|(n, _)| n == "sdu")
-        .map(|(_, m)| m)
-        .ok_or_else(|| {
-            format(if walk.skipped.is_empty() {
-                "no `sdu` metadata record: not an SDU recording".into()
-            } else {
-                format!(
-                    "no `sdu` metadata record (the file is damaged: {})",
-                    skipped_text(&walk.skipped)
-                )
-            })
-        })?;
-    let schema_version = match meta.get("schema_version").map(|v| v.parse::<u32>()) {
-        Some(Ok(v)) if (1..=SCHEMA_VERSION).contains(&v) => v,
-        _ => {
-            let other = meta.get("schema_version");
-            return Err(format(format!(
-                "schema version {other:?}; this build reads versions 1 to {SCHEMA_VERSION}"
-            )));
-        }
-    };
-    let config_toml = meta.get("config").cloned().unwrap_or_default();
-    let mut start = None;
-    if schema_version >= 2 {
-        let stored = meta.get("config_sha256").map_or("none", String::as_str);
-        let computed = config_hash(&config_toml);
-        if stored != computed {
-            return Err(RecordError::ConfigDamaged {
-                path: name.to_string(),
-                stored: stored.to_string(),
-                computed,
-            });
-        }
-        let ns = |key: &str| {
-            meta.get(key)
-                .and_then(|v| v.parse::<u64>().ok())
-                .ok_or_else(|| format(format!("metadata `{key}` missing or not a whole number")))
-        };
-        start = Some(StartTime {
-            realtime_ns: ns("start_realtime_ns")?,
-            monotonic_ns: ns("start_monotonic_ns")?,
-        });
-    }
-    let origin_ns = start.map_or(0, |s| s.realtime_ns);
-    let mut topics = walk.channels.clone();
-    for (id, topic) in WRITER_CHANNELS {
-        if !topics.values().any(|t| t == topic) {
-            topics.entry(id).or_insert_with(|| topic.to_string());
+/// A tick's messages as they are found.
+#[derive(Default)]
+struct Partial {
+    inputs: Option<(u64, InputsMsg)>,
+    command: Option<CommandMsg>,
+    outputs: Option<OutputsMsg>,
+}
+
+impl Partial {
+    fn has(&self, slot: usize) -> bool {
+        match slot {
+            0 => self.inputs.is_some(),
+            1 => self.command.is_some(),
+            _ => self.outputs.is_some(),
         }
     }
-    let mut inputs: BTreeMap<u64, (u64, InputsMsg)> = BTreeMap::new();
-    let mut commands: BTreeMap<u64, CommandMsg> = BTreeMap::new();
-    let mut outputs: BTreeMap<u64, OutputsMsg> = BTreeMap::new();
-    let mut last: [Option<u64>; 3] = [None; 3];
-    for (index, msg) in walk.messages.iter().enumerate() {
-        let Some(topic) = topics.get(&msg.channel_id) else {
-            continue;
-        };
-        let bad = |source| RecordError::Message {
-            path: name.to_string(),
-            index,
-            topic: topic.clone(),
-            source,
-        };
-        let (slot, tick) = match topic.as_str() {
-            INPUTS_TOPIC => {
-                let m: InputsMsg = serde_json::from_slice(&msg.data).map_err(bad)?;
-                if !(m.dt_s.is_finite() && m.dt_s > 0.0) {
-                    return Err(format(format!(
-                        "tick {}: recorded time step dt_s = {} is not finite and positive: a corrupt file",
-                        m.tick, m.dt_s
-                    )));
-                }
-                let Some(t_ns) = msg.log_time.checked_sub(origin_ns) else {
-                    return Err(format(format!(
-                        "tick {}: log time {} ns before the recorded start {origin_ns} ns: a corrupt file",
-                        m.tick, msg.log_time
-                    )));
-                };
-                let tick = m.tick;
-                inputs.insert(tick, (t_ns, m));
-                (0, tick)
-            }
-            COMMAND_TOPIC => {
-                let m: CommandMsg = serde_json::from_slice(&msg.data).map_err(bad)?;
-                let tick = m.tick;
-                commands.insert(tick, m);
-                (1, tick)
-            }
-            OUTPUTS_TOPIC => {
-                let m: OutputsMsg = serde_json::from_slice(&msg.data).map_err(bad)?;
-                let tick = m.tick;
-                outputs.insert(tick, m);
-                (2, tick)
-            }
-            _ => continue,
-        };
-        if let Some(prev) = last[slot].replace(tick)
-            && tick <= prev
-        {
-            return Err(format(format!(
-                "{topic}: tick {tick} after tick {prev} (ticks must strictly increase): a corrupt file"
-            )));
-        }
-    }
-    let mut ticks = Vec::with_capacity(inputs.len());
-    let mut incomplete_ticks = Vec::new();
-    let mut all: Vec<u64> = inputs
-        .keys()
-        .chain(commands.keys())
-        .chain(outputs.keys())
-        .copied()
-        .collect();
-    all.sort_unstable();
-    all.dedup();
-    for tick in all {
-        let (Some((t_ns, i)), Some(c), Some(o)) = (
-            inputs.remove(&tick),
-            commands.remove(&tick),
-            outputs.remove(&tick),
-        ) else {
-            if walk.skipped.is_empty() {
-                return Err(format(format!(
-                    "tick {tick} is missing from one of the three channels, and no part of the file is damaged: a corrupt file"
-                )));
-            }
-            incomplete_ticks.push(tick);
-            continue;
+
+    /// The tick, if all three messages are there.
+    fn into_tick(self, tick: u64) -> Option<RecordedTick> {
+        let (Some((t_ns, i)), Some(c), Some(o)) = (self.inputs, self.command, self.outputs) else {
+            return None;
         };
         let mut vi = VehicleInputs::at_rest(0.0);
         vi.units = i.units;
@@ -715,40 +642,528 @@ pub fn read_bytes(bytes: &[u8], name: &str) -> Result<Recording, RecordError> {
             watchdog_tripped: c.plc_watchdog_tripped,
             heartbeat_lost: c.plc_heartbeat_lost,
         };
-        ticks.push(RecordedTick {
+        Some(RecordedTick {
             tick,
             t_ns,
             dt_s: i.dt_s,
             inputs: vi,
             outputs: o.units,
-        });
+        })
     }
-    if ticks.is_empty() {
-        return Err(format(if walk.skipped.is_empty() {
-            "no tick recorded".into()
-        } else {
-            format!(
-                "no complete tick could be recovered ({})",
-                skipped_text(&walk.skipped)
-            )
-        }));
-    }
-    Ok(Recording {
-        schema_version,
-        source: meta.get("source").cloned().unwrap_or_default(),
-        config_toml,
-        start,
-        ticks,
-        skipped: walk.skipped,
-        incomplete_ticks,
-        finished: walk.finished,
-    })
 }
 
-/// The skipped regions in one line.
+const TOPICS: [&str; 3] = [INPUTS_TOPIC, COMMAND_TOPIC, OUTPUTS_TOPIC];
+
+/// The channel ids this writer gives (schema 1 and 2): the fallback for a file whose
+/// channel records were lost with a damaged chunk.
+const WRITER_CHANNELS: [(u16, &str); 3] =
+    [(1, INPUTS_TOPIC), (2, COMMAND_TOPIC), (3, OUTPUTS_TOPIC)];
+
+/// A number as a message shows it: plain, or in exponent form when very large or small
+/// (`1e308`, not 309 digits).
+fn num(v: f64) -> String {
+    if v != 0.0 && !(1e-4..1e9).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+/// Reads a recording tick by tick, one chunk in memory at a time ([`MAX_CHUNK_READ_BYTES`]),
+/// checking it as it goes (module docs: what is refused as a corrupt file). Its header (the
+/// `sdu` metadata) is read and checked when it is opened, before the first tick.
+pub struct Reader<S> {
+    name: String,
+    walker: recover::Walker<S>,
+    header: Header,
+    origin_ns: u64,
+    topics: BTreeMap<u16, String>,
+    /// Messages seen (the index in errors).
+    index: usize,
+    /// The last tick seen on each channel.
+    last: [Option<u64>; 3],
+    pending: BTreeMap<u64, Partial>,
+    /// The last complete tick, held until the next one bounds its time step.
+    held: Option<RecordedTick>,
+    /// The deadline of the tick handed out last \[ns\].
+    prev_ns: Option<u64>,
+    ready: std::collections::VecDeque<Recovered>,
+    skipped: Vec<Skipped>,
+    incomplete: Vec<u64>,
+    first: Option<u64>,
+    last_out: Option<u64>,
+    replaying: bool,
+    stops: Option<(u64, u64)>,
+    recovered: usize,
+    replayable: usize,
+    done: bool,
+}
+
+impl Reader<FileSource> {
+    /// Open the recording `path` and read its header.
+    pub fn open(path: &Path) -> Result<Self, RecordError> {
+        let p = path.display().to_string();
+        let io = |source| RecordError::Io {
+            path: p.clone(),
+            source,
+        };
+        // The file's type before it is opened: opening a FIFO blocks until a writer comes,
+        // and a recording is read where the walk is (positional reads: a regular file).
+        let m = std::fs::metadata(path).map_err(io)?;
+        if !m.is_file() {
+            return Err(RecordError::Format {
+                path: p,
+                message: if m.is_dir() {
+                    "is a directory, not a recording".into()
+                } else {
+                    "not a regular file (a recording is read from a file)".into()
+                },
+            });
+        }
+        let file = std::fs::File::open(path).map_err(io)?;
+        let src = FileSource::new(file).map_err(io)?;
+        Self::start(src, p)
+    }
+}
+
+impl<'a> Reader<&'a [u8]> {
+    /// A recording in memory (`name` in messages), its header read.
+    pub fn from_bytes(bytes: &'a [u8], name: &str) -> Result<Self, RecordError> {
+        Self::start(bytes, name.to_string())
+    }
+}
+
+impl<S: Source> Reader<S> {
+    fn start(src: S, name: String) -> Result<Self, RecordError> {
+        let format = |message: String| RecordError::Format {
+            path: name.clone(),
+            message,
+        };
+        let mut magic = [0u8; 8];
+        if src.size() < 8 || src.read_at(0, &mut magic).is_err() || magic != *mcap::MAGIC {
+            return Err(format(
+                "not an MCAP recording (it does not start with the MCAP magic)".into(),
+            ));
+        }
+        let mut walker = recover::Walker::new(src);
+        let mut topics = BTreeMap::new();
+        let mut skipped = Vec::new();
+        // The metadata comes before the first tick (the writer writes it when it is created).
+        let meta = loop {
+            let item = walker.next().map_err(|e| walk_error(&name, e))?;
+            let ticks_first = match item {
+                Some(Item::Metadata(n, m)) if n == "sdu" => break m,
+                Some(Item::Channel(id, topic)) => {
+                    topics.entry(id).or_insert(topic);
+                    false
+                }
+                Some(Item::Skipped(s)) => {
+                    skipped.push(s);
+                    false
+                }
+                Some(Item::Chunk(c)) => {
+                    let mut messages = false;
+                    for r in c.records {
+                        match r {
+                            recover::InChunk::Channel(id, topic) => {
+                                topics.entry(id).or_insert(topic);
+                            }
+                            recover::InChunk::Message { .. } => messages = true,
+                        }
+                    }
+                    messages
+                }
+                Some(Item::Message(..)) | None => true,
+                Some(Item::Metadata(..)) => false,
+            };
+            if ticks_first {
+                return Err(format(if skipped.is_empty() {
+                    "no `sdu` metadata record before its messages: not an SDU recording".into()
+                } else {
+                    format!(
+                        "no `sdu` metadata record (the file is damaged: {})",
+                        skipped_text(&skipped)
+                    )
+                }));
+            }
+        };
+        let schema_version = match meta.get("schema_version").map(|v| v.parse::<u32>()) {
+            Some(Ok(v)) if (1..=SCHEMA_VERSION).contains(&v) => v,
+            _ => {
+                let other = meta.get("schema_version").map(|v| parse::shown(v));
+                return Err(format(format!(
+                    "schema version {}; this build reads versions 1 to {SCHEMA_VERSION}",
+                    other.as_deref().unwrap_or("missing")
+                )));
+            }
+        };
+        let config_toml = meta.get("config").cloned().unwrap_or_default();
+        let mut start = None;
+        if schema_version >= 2 {
+            let stored = meta.get("config_sha256").map_or("none", String::as_str);
+            let computed = config_hash(&config_toml);
+            if stored != computed {
+                return Err(RecordError::ConfigDamaged {
+                    path: name,
+                    stored: parse::shown(stored),
+                    computed,
+                });
+            }
+            let ns = |key: &str| {
+                meta.get(key)
+                    .and_then(|v| v.parse::<u64>().ok())
+                    .ok_or_else(|| {
+                        format(format!("metadata `{key}` missing or not a whole number"))
+                    })
+            };
+            start = Some(StartTime {
+                realtime_ns: ns("start_realtime_ns")?,
+                monotonic_ns: ns("start_monotonic_ns")?,
+            });
+        }
+        Ok(Self {
+            origin_ns: start.map_or(0, |s| s.realtime_ns),
+            header: Header {
+                schema_version,
+                source: meta.get("source").cloned().unwrap_or_default(),
+                config_toml,
+                start,
+            },
+            name,
+            walker,
+            topics,
+            index: 0,
+            last: [None; 3],
+            pending: BTreeMap::new(),
+            held: None,
+            prev_ns: None,
+            ready: std::collections::VecDeque::new(),
+            skipped,
+            incomplete: Vec::new(),
+            first: None,
+            last_out: None,
+            replaying: true,
+            stops: None,
+            recovered: 0,
+            replayable: 0,
+            done: false,
+        })
+    }
+
+    /// What the recording says of itself.
+    pub fn header(&self) -> &Header {
+        &self.header
+    }
+
+    /// The next recovered tick, in order; none after the last. An impossible content is an
+    /// error when it is met (a time step, a tick number out of order); a missing tick or
+    /// message in a file with no damaged region, or no tick at all, when the file ends.
+    pub fn next_tick(&mut self) -> Result<Option<Recovered>, RecordError> {
+        loop {
+            if let Some(r) = self.ready.pop_front() {
+                return Ok(Some(r));
+            }
+            if self.done {
+                return Ok(None);
+            }
+            match self.walker.next().map_err(|e| walk_error(&self.name, e))? {
+                None => self.end()?,
+                Some(Item::Skipped(s)) => self.skipped.push(s),
+                Some(Item::Channel(id, topic)) => {
+                    self.topics.entry(id).or_insert(topic);
+                }
+                Some(Item::Metadata(..)) => {}
+                Some(Item::Message(ch, log_time, data)) => self.message(ch, log_time, &data)?,
+                Some(Item::Chunk(c)) => {
+                    for r in c.records {
+                        match r {
+                            recover::InChunk::Channel(id, topic) => {
+                                self.topics.entry(id).or_insert(topic);
+                            }
+                            recover::InChunk::Message {
+                                channel_id,
+                                log_time,
+                                data,
+                            } => self.message(channel_id, log_time, &c.data[data])?,
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// What was found besides the ticks (complete once [`Reader::next_tick`] gave none).
+    pub fn ending(&self) -> Ending {
+        Ending {
+            skipped: self.skipped.clone(),
+            incomplete_ticks: self.incomplete.clone(),
+            finished: self.walker.finished,
+            recovered: self.recovered,
+            replayable: self.replayable,
+            stops: self.stops,
+        }
+    }
+
+    fn format(&self, message: String) -> RecordError {
+        RecordError::Format {
+            path: self.name.clone(),
+            message,
+        }
+    }
+
+    /// The channel's slot (0 inputs, 1 command, 2 outputs), if it is one of the three.
+    fn slot(&self, channel: u16) -> Option<usize> {
+        let topic = match self.topics.get(&channel) {
+            Some(t) => t.as_str(),
+            None => WRITER_CHANNELS
+                .iter()
+                .find(|(id, t)| *id == channel && !self.topics.values().any(|v| v == t))
+                .map(|(_, t)| *t)?,
+        };
+        TOPICS.iter().position(|t| *t == topic)
+    }
+
+    fn message(&mut self, channel: u16, log_time: u64, data: &[u8]) -> Result<(), RecordError> {
+        let index = self.index;
+        self.index += 1;
+        let Some(slot) = self.slot(channel) else {
+            return Ok(());
+        };
+        let bad = |source| RecordError::Message {
+            path: self.name.clone(),
+            index,
+            topic: TOPICS[slot].to_string(),
+            source,
+        };
+        let tick = match slot {
+            0 => {
+                let m: InputsMsg = serde_json::from_slice(data).map_err(bad)?;
+                if !(m.dt_s.is_finite() && m.dt_s > 0.0) {
+                    return Err(self.format(format!(
+                        "tick {}: recorded time step dt_s = {} is not finite and positive: a corrupt file",
+                        m.tick,
+                        num(m.dt_s)
+                    )));
+                }
+                let Some(t_ns) = log_time.checked_sub(self.origin_ns) else {
+                    return Err(self.format(format!(
+                        "tick {}: log time {log_time} ns before the recorded start {} ns: a corrupt file",
+                        m.tick, self.origin_ns
+                    )));
+                };
+                let tick = m.tick;
+                self.pending.entry(tick).or_default().inputs = Some((t_ns, m));
+                tick
+            }
+            1 => {
+                let m: CommandMsg = serde_json::from_slice(data).map_err(bad)?;
+                let tick = m.tick;
+                self.pending.entry(tick).or_default().command = Some(m);
+                tick
+            }
+            _ => {
+                let m: OutputsMsg = serde_json::from_slice(data).map_err(bad)?;
+                let tick = m.tick;
+                self.pending.entry(tick).or_default().outputs = Some(m);
+                tick
+            }
+        };
+        if let Some(prev) = self.last[slot].replace(tick)
+            && tick <= prev
+        {
+            return Err(self.format(format!(
+                "{}: tick {tick} after tick {prev} (ticks must strictly increase): a corrupt file",
+                TOPICS[slot]
+            )));
+        }
+        self.settle(false)
+    }
+
+    /// Hand on the waiting ticks that are complete, in order, and leave out as incomplete
+    /// those a channel has gone past without their message (all of them at the end).
+    fn settle(&mut self, at_end: bool) -> Result<(), RecordError> {
+        loop {
+            let crowded = self.pending.len() > MAX_PENDING_TICKS;
+            let Some(entry) = self.pending.first_entry() else {
+                break;
+            };
+            let tick = *entry.key();
+            let p = entry.get();
+            let complete = (0..3).all(|s| p.has(s));
+            let passed = (0..3).all(|s| p.has(s) || self.last[s].is_some_and(|l| l > tick));
+            if !(complete || passed || at_end || crowded) {
+                break;
+            }
+            match entry.remove().into_tick(tick) {
+                Some(t) => self.complete(t)?,
+                None => self.incomplete.push(tick),
+            }
+        }
+        Ok(())
+    }
+
+    /// A complete tick: the one before it is handed on, its time step bounded by this
+    /// one's deadline.
+    fn complete(&mut self, t: RecordedTick) -> Result<(), RecordError> {
+        if let Some(prev) = self.held.take() {
+            if t.t_ns <= prev.t_ns {
+                return Err(self.format(format!(
+                    "tick {}: its deadline {} ns is not after tick {}'s ({} ns): a corrupt file",
+                    t.tick, t.t_ns, prev.tick, prev.t_ns
+                )));
+            }
+            self.hand_on(prev, Some(&t))?;
+        }
+        self.held = Some(t);
+        Ok(())
+    }
+
+    /// Check `t`'s time step against the deadlines around it, and hand it on.
+    ///
+    /// Why this bound: the loop sleeps until a tick's deadline and steps the controller
+    /// with the time since its previous wake, and a tick ends before the next deadline it
+    /// keeps (an overrun skips the missed ones: `sdu_runtime`); so a tick's step is at most
+    /// the time from the previous tick's deadline to the next one's (`sdu sil`: two
+    /// periods). For the last tick no next deadline is known: at most what a recording's
+    /// clock counts (2⁶⁴ ns). 1 ns of slack: a SIL deadline is rounded to the nanosecond.
+    fn hand_on(&mut self, t: RecordedTick, next: Option<&RecordedTick>) -> Result<(), RecordError> {
+        let from_ns = self.prev_ns.unwrap_or(0);
+        let bound_ns = next.map_or(u64::MAX, |n| n.t_ns - from_ns);
+        if t.dt_s * 1e9 > bound_ns as f64 + 1.0 {
+            let what = match next {
+                Some(n) => format!(
+                    "the {} s from the deadline before it to tick {}'s",
+                    num(bound_ns as f64 * 1e-9),
+                    n.tick
+                ),
+                None => "the 584 years (2^64 ns) a recording's clock counts".into(),
+            };
+            return Err(self.format(format!(
+                "tick {}: recorded time step dt_s = {} s is longer than {what}: a corrupt file",
+                t.tick,
+                num(t.dt_s)
+            )));
+        }
+        self.prev_ns = Some(t.t_ns);
+        self.first.get_or_insert(t.tick);
+        let replayable = self.replaying
+            && match self.last_out {
+                None => t.tick == 0,
+                Some(p) => t.tick == p + 1,
+            };
+        if self.replaying && !replayable {
+            self.replaying = false;
+            self.stops = self.last_out.map(|p| (p, t.tick));
+        }
+        self.last_out = Some(t.tick);
+        self.recovered += 1;
+        self.replayable += usize::from(replayable);
+        self.ready.push_back(Recovered {
+            tick: t,
+            replayable,
+        });
+        Ok(())
+    }
+
+    /// The file is over: the waiting ticks handed on, and what can only be judged now.
+    fn end(&mut self) -> Result<(), RecordError> {
+        self.done = true;
+        self.settle(true)?;
+        if let Some(t) = self.held.take() {
+            self.hand_on(t, None)?;
+        }
+        if self.skipped.is_empty() {
+            if let Some(&t) = self.incomplete.first() {
+                return Err(self.format(format!(
+                    "tick {t} is missing from one of the three channels, and no part of the file is damaged: a corrupt file"
+                )));
+            }
+            if let Some(t) = self.first.filter(|&t| t != 0) {
+                return Err(self.format(format!(
+                    "its first tick is tick {t}, not 0, and no part of the file is damaged: a corrupt file"
+                )));
+            }
+            if let Some((a, b)) = self.stops {
+                return Err(self.format(format!(
+                    "tick {} is missing (tick {b} follows tick {a}), and no part of the file is damaged: a corrupt file",
+                    a + 1
+                )));
+            }
+        }
+        if self.recovered == 0 {
+            return Err(self.format(if self.skipped.is_empty() {
+                "no tick recorded".into()
+            } else {
+                format!(
+                    "no complete tick could be recovered ({})",
+                    skipped_text(&self.skipped)
+                )
+            }));
+        }
+        Ok(())
+    }
+
+    /// Every tick, into a [`Recording`].
+    fn collect(mut self) -> Result<Recording, RecordError> {
+        let mut ticks = Vec::new();
+        while let Some(r) = self.next_tick()? {
+            ticks.push(r.tick);
+        }
+        let e = self.ending();
+        Ok(Recording {
+            schema_version: self.header.schema_version,
+            source: self.header.source,
+            config_toml: self.header.config_toml,
+            start: self.header.start,
+            ticks,
+            skipped: e.skipped,
+            incomplete_ticks: e.incomplete_ticks,
+            finished: e.finished,
+        })
+    }
+}
+
+fn walk_error(name: &str, e: WalkError) -> RecordError {
+    match e {
+        WalkError::Io(source) => RecordError::Io {
+            path: name.to_string(),
+            source,
+        },
+        WalkError::TooLarge {
+            offset,
+            what,
+            decompressed,
+            declared,
+        } => RecordError::TooLarge {
+            path: name.to_string(),
+            offset,
+            what,
+            decompressed,
+            declared,
+        },
+    }
+}
+
+/// Read a recording whole, recovering every verified chunk of a damaged or unfinished file
+/// ([`Recording::skipped`] says what was left out).
+pub fn read(path: &Path) -> Result<Recording, RecordError> {
+    Reader::open(path)?.collect()
+}
+
+/// Read a recording from memory (`name` in messages).
+pub fn read_bytes(bytes: &[u8], name: &str) -> Result<Recording, RecordError> {
+    Reader::from_bytes(bytes, name)?.collect()
+}
+
+/// The skipped regions in one line (the first three, and how many more).
 pub fn skipped_text(skipped: &[Skipped]) -> String {
-    let list: Vec<String> = skipped.iter().map(ToString::to_string).collect();
-    format!("skipped {}", list.join("; "))
+    let list: Vec<String> = skipped.iter().take(3).map(ToString::to_string).collect();
+    let more = skipped.len().saturating_sub(3);
+    if more > 0 {
+        format!("skipped {}; and {more} more region(s)", list.join("; "))
+    } else {
+        format!("skipped {}", list.join("; "))
+    }
 }
 
 /// The first difference a replay found.
@@ -783,13 +1198,19 @@ fn same(a: &UnitOutputs, b: &UnitOutputs) -> bool {
 /// Run `controller` on the recording's replayable ticks ([`Recording::replayable`]); the
 /// first tick whose outputs differ from the recorded ones, if any.
 pub fn replay(rec: &Recording, controller: &mut VehicleController) -> Option<Difference> {
-    for t in rec.replayable() {
-        let out = controller.step(&t.inputs, t.dt_s);
-        if let Some(d) = first_difference(t, &out.units) {
-            return Some(d);
-        }
-    }
-    None
+    rec.replayable()
+        .iter()
+        .find_map(|t| replay_tick(controller, t).1)
+}
+
+/// Step `controller` on one recorded tick: what it wrote now, and how that differs from the
+/// recorded outputs (bit for bit, a NaN equal to a NaN), if it does.
+pub fn replay_tick(
+    controller: &mut VehicleController,
+    t: &RecordedTick,
+) -> ([UnitOutputs; 4], Option<Difference>) {
+    let out = controller.step(&t.inputs, t.dt_s);
+    (out.units, first_difference(t, &out.units))
 }
 
 fn first_difference(t: &RecordedTick, replayed: &[UnitOutputs; 4]) -> Option<Difference> {
@@ -831,9 +1252,8 @@ pub fn replay_all(
         first: None,
     };
     for t in rec.replayable() {
-        let out = controller.step(&t.inputs, t.dt_s);
-        let d = first_difference(t, &out.units);
-        each(t, &out.units, d.is_some());
+        let (out, d) = replay_tick(controller, t);
+        each(t, &out, d.is_some());
         s.ticks += 1;
         if let Some(d) = d {
             s.differing += 1;

@@ -388,9 +388,10 @@ fn synthetic(ticks: &[(u64, u64, f64)]) -> Vec<u8> {
 
 #[test]
 fn impossible_contents_are_refused_as_a_corrupt_file() {
+    const MS: u64 = 1_000_000;
     for (ticks, needle) in [
         (
-            vec![(0, 0, 1e-3), (1, 1_000_000, 0.0)],
+            vec![(0, 0, 1e-3), (1, MS, 0.0)],
             "dt_s = 0 is not finite and positive",
         ),
         (
@@ -398,23 +399,48 @@ fn impossible_contents_are_refused_as_a_corrupt_file() {
             "dt_s = -0.001 is not finite and positive",
         ),
         (
-            vec![(0, 0, 1e-3), (2, 1, 1e-3), (1, 2, 1e-3)],
+            vec![(0, 0, 1e-3), (2, MS, 1e-3), (1, 2 * MS, 1e-3)],
             "tick 1 after tick 2",
         ),
-        (vec![(0, 0, 1e-3), (0, 1, 1e-3)], "tick 0 after tick 0"),
+        (vec![(0, 0, 1e-3), (0, MS, 1e-3)], "tick 0 after tick 0"),
         (vec![], "no tick recorded"),
+        // A gap where nothing was lost: a corrupt file, not the end of a replay.
+        (
+            vec![(0, 0, 1e-3), (1, MS, 1e-3), (5, 2 * MS, 1e-3)],
+            "tick 2 is missing (tick 5 follows tick 1), and no part of the file is damaged",
+        ),
+        (
+            vec![(3, 0, 1e-3), (4, MS, 1e-3)],
+            "its first tick is tick 3, not 0",
+        ),
+        // Deadlines that do not increase.
+        (
+            vec![(0, 0, 1e-3), (1, MS, 1e-3), (2, MS, 1e-3)],
+            "tick 2: its deadline 1000000 ns is not after tick 1's",
+        ),
+        // A step longer than the time between the deadlines around it.
+        (
+            vec![(0, 0, 1e-3), (1, MS, 2.5e-3), (2, 2 * MS, 1e-3)],
+            "tick 1: recorded time step dt_s = 0.0025 s is longer than the 0.002 s from the deadline before it to tick 2's",
+        ),
+        (
+            vec![(0, 0, 1e-3), (1, MS, 1e308)],
+            "tick 1: recorded time step dt_s = 1e308 s is longer than the 584 years",
+        ),
     ] {
         let e = read_bytes(&synthetic(&ticks), "bad").expect_err(needle);
         assert!(matches!(e, RecordError::Format { .. }), "{e}");
         assert!(e.to_string().contains(needle), "{e}");
+        assert!(e.to_string().starts_with("bad: "), "{e}");
     }
-    // Gaps are not impossible (a lost chunk): the replay stops at them.
+    // The largest steps the loop can give pass: the first tick's up to the next deadline,
+    // a later one's up to the span from the deadline before it to the one after.
     let r = read_bytes(
-        &synthetic(&[(0, 0, 1e-3), (1, 1, 1e-3), (5, 2, 1e-3)]),
-        "gap",
+        &synthetic(&[(0, 0, 1e-3), (1, MS, 2e-3), (2, 2 * MS, 1e-3)]),
+        "edge",
     )
     .expect("read");
-    assert_eq!(r.replayable().len(), 2);
+    assert_eq!(r.ticks.len(), 3);
 }
 
 #[test]

@@ -565,7 +565,7 @@ fn a_sil_recording_replays_identically_and_another_parameter_set_differs() {
 /// A PLC stand-in in this process: a register bank served on loopback, in lock step with a
 /// thread that answers each written image with the unit at rest — echoing the heartbeat
 /// when `echo` — and keeps every write. Returns the server, the bank and the thread.
-fn bank_plc(
+pub(crate) fn bank_plc(
     echo: bool,
 ) -> (
     sdu_io::server::Background,

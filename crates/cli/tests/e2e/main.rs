@@ -14,6 +14,7 @@ mod io_commission;
 mod optimise;
 mod output;
 mod record;
+mod replay_hostile;
 mod sil;
 mod sweep;
 mod sweep_parquet;

@@ -222,11 +222,26 @@ fn replay_out_writes_the_whole_alternative_trace_and_counts_the_differing_ticks(
     assert!(differing >= 2, "{differing}");
 }
 
+/// The temporary file a recording of `sdu sil` is written to before it is renamed into
+/// place (`.run-0.mcap.XXXXXX.tmp` in `dir`), if there is one.
+pub(crate) fn temp_recording(dir: &std::path::Path) -> Option<std::path::PathBuf> {
+    std::fs::read_dir(dir)
+        .ok()?
+        .flatten()
+        .map(|e| e.path())
+        .find(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with(".run-0.mcap.") && n.ends_with(".tmp"))
+        })
+}
+
 #[test]
 fn a_sil_recording_killed_mid_run_replays_up_to_its_last_flushed_chunk() {
     let d = TempDir::new("record-killed");
+    let dir = std::path::PathBuf::from(d.path("sil/load-change"));
     let file = d.path("sil/load-change/run-0.mcap");
-    crate::common::shared(|| {
+    let tmp = crate::common::shared(|| {
         let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_sdu"))
             .args(["sil", "--scenario", "load-change", "--record", "--out"])
             .arg(d.arg("sil"))
@@ -236,10 +251,14 @@ fn a_sil_recording_killed_mid_run_replays_up_to_its_last_flushed_chunk() {
             .expect("sdu sil starts");
         // SIGKILL once a few chunks are in the file (no destructor, no summary, no footer).
         let t0 = std::time::Instant::now();
-        loop {
-            let size = std::fs::metadata(&file).map_or(0, |m| m.len());
+        let tmp = loop {
+            let tmp = temp_recording(&dir);
+            let size = tmp
+                .as_ref()
+                .and_then(|p| std::fs::metadata(p).ok())
+                .map_or(0, |m| m.len());
             if size > 300_000 {
-                break;
+                break tmp.expect("the recording");
             }
             assert!(
                 child.try_wait().expect("wait").is_none(),
@@ -247,14 +266,32 @@ fn a_sil_recording_killed_mid_run_replays_up_to_its_last_flushed_chunk() {
             );
             assert!(t0.elapsed().as_secs() < 120, "no recording after 2 min");
             std::thread::sleep(std::time::Duration::from_millis(5));
-        }
+        };
         child.kill().expect("SIGKILL");
         child.wait().expect("reaped");
+        tmp
     });
-    let r = sdu(&["replay", &file]);
+    // The listed name never holds a cut recording; the temporary file holds what was
+    // flushed, and replays up to there.
+    assert!(!std::path::Path::new(&file).exists(), "{file} exists");
+    let r = sdu(&["replay", &tmp.display().to_string()]);
     r.expect_code(0)
         .stdout_has(&["every output as recorded"])
         .stderr_has(&["warning:", "not finished"]);
     let n = replayed(&r.stdout);
     assert!((1000..27_000).contains(&n), "{n} ticks replayed");
+    // The next run into the directory removes it, and writes the recording whole.
+    sdu(&[
+        "sil",
+        "--scenario",
+        "load-change",
+        "--record",
+        "--out",
+        &d.arg("sil"),
+    ])
+    .expect_code(0);
+    assert!(!tmp.exists(), "{} left", tmp.display());
+    sdu(&["replay", &file])
+        .expect_code(0)
+        .stdout_has(&["27000 ticks replayed"]);
 }
