@@ -31,8 +31,8 @@ the chunks that could be recovered; each skipped region is a warning on stderr. 
 stops at the first tick after a lost region (the controller's state cannot cross it).
 
 The file is read as it is replayed, one chunk in memory at a time; a chunk that declares more
-than 16 MiB (a damaged header, or a decompression bomb) is refused unread. Every tick is read
-and checked, after the first difference too.
+than a recording's chunk may hold (docs/limits.md: a damaged header, or a decompression bomb)
+is refused unread. Every tick is read and checked, after the first difference too.
 
 Exit codes: 0 the outputs are the recorded ones at every replayed tick; 1 a tick differs (the
 first is printed); 2 the file is not a recording, is damaged beyond use (its configuration

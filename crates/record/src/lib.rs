@@ -112,13 +112,14 @@ pub enum RecordError {
         /// Why.
         source: std::io::Error,
     },
-    /// MCAP.
-    #[error("{path}: not a readable MCAP recording")]
-    Mcap {
-        /// Which.
+    /// The MCAP writer failed for another reason than the file's I/O (those are
+    /// [`RecordError::Io`]).
+    #[error("{path}: cannot write the recording: {message}")]
+    Write {
+        /// Which file.
         path: String,
-        /// Why.
-        source: mcap::McapError,
+        /// Why, in one line.
+        message: String,
     },
     /// A message that is not what its schema says.
     #[error("{path}: message {index} on {topic}: {source}")]
@@ -170,6 +171,25 @@ pub enum RecordError {
         /// What is wrong.
         message: String,
     },
+}
+
+/// A writer's error as a [`RecordError`]: the I/O error it carries, if any (a full disk),
+/// else its one-line text (the chain of `mcap`'s encoder error is `binrw`'s backtrace).
+fn write_error(path: &str, e: mcap::McapError) -> RecordError {
+    let mut cause: Option<&(dyn std::error::Error + 'static)> = Some(&e);
+    while let Some(c) = cause {
+        if let Some(io) = c.downcast_ref::<std::io::Error>() {
+            return RecordError::Io {
+                path: path.to_string(),
+                source: std::io::Error::new(io.kind(), io.to_string()),
+            };
+        }
+        cause = c.source();
+    }
+    RecordError::Write {
+        path: path.to_string(),
+        message: e.to_string(),
+    }
 }
 
 /// What a [`RecordError::TooLarge`] declares.
@@ -333,10 +353,7 @@ impl<W: Write + Seek> Recorder<W> {
         source: &str,
         options: RecorderOptions,
     ) -> Result<Self, RecordError> {
-        let mcap_err = |source| RecordError::Mcap {
-            path: name.to_string(),
-            source,
-        };
+        let mcap_err = |e| write_error(name, e);
         // Chunks are closed here (flush interval, MAX_CHUNK_BYTES), always between two
         // ticks, so a chunk holds whole ticks; each is kept in memory until it is closed and
         // then written whole (`disable_seeking`), so a crash leaves at most one cut record.
@@ -437,10 +454,7 @@ impl<W: Write + Seek> Recorder<W> {
             units: *outputs,
         };
         let log_time = self.options.start.realtime_ns.saturating_add(t_ns);
-        let mcap_err = |source| RecordError::Mcap {
-            path: self.path.clone(),
-            source,
-        };
+        let mcap_err = |e| write_error(&self.path, e);
         for (i, ch) in self.channels.into_iter().enumerate() {
             self.buf.clear();
             // Plain data with finite-or-null numbers into a Vec: serialising cannot fail.
@@ -478,10 +492,7 @@ impl<W: Write + Seek> Recorder<W> {
     /// Finish the file (its last chunk, summary and footer); the writer is handed back,
     /// flushed (`sdu sil` renames its temporary file into place).
     pub fn finish(mut self) -> Result<W, RecordError> {
-        let mcap_err = |source| RecordError::Mcap {
-            path: self.path.clone(),
-            source,
-        };
+        let mcap_err = |e| write_error(&self.path, e);
         self.out.finish().map_err(mcap_err)?;
         // The buffered tail reaches the OS here, its error reported (a drop would lose it).
         let mut w = self.out.into_inner();
@@ -1266,6 +1277,68 @@ pub fn replay_all(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A disk that fills after `room` bytes.
+    struct Full {
+        room: usize,
+        at: u64,
+    }
+
+    impl std::io::Write for Full {
+        fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
+            if b.len() > self.room {
+                return Err(std::io::Error::from(std::io::ErrorKind::StorageFull));
+            }
+            self.room -= b.len();
+            self.at += b.len() as u64;
+            Ok(b.len())
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    impl std::io::Seek for Full {
+        fn seek(&mut self, _: std::io::SeekFrom) -> std::io::Result<u64> {
+            Ok(self.at)
+        }
+    }
+
+    #[test]
+    fn a_full_disk_is_an_io_error_of_one_line_whichever_record_it_stops() {
+        let vi = VehicleInputs::at_rest(1.0);
+        let opts = RecorderOptions::starting_at(StartTime::EPOCH).flush_interval_ns(1);
+        let mut seen = 0;
+        for room in [0, 10, 200, 2_000, 20_000, 200_000] {
+            let full = Full { room, at: 0 };
+            let e = match Recorder::new(full, "full.mcap", "# c", "test", opts) {
+                Err(e) => e,
+                Ok(mut r) => match (0..1000)
+                    .map(|k| r.tick(k, k * 1_000_000, 1e-3, &vi, &[UnitOutputs::OFF; 4]))
+                    .find_map(Result::err)
+                {
+                    Some(e) => e,
+                    None => continue,
+                },
+            };
+            seen += 1;
+            assert!(
+                matches!(&e, RecordError::Io { source, .. }
+                    if source.kind() == std::io::ErrorKind::StorageFull),
+                "{e:?}"
+            );
+            // The text with its whole chain, as the CLI prints it.
+            let mut text = e.to_string();
+            let mut cause = std::error::Error::source(&e);
+            while let Some(c) = cause {
+                text.push_str(&format!(": {c}"));
+                cause = c.source();
+            }
+            assert!(text.starts_with("full.mcap: "), "{text}");
+            assert!(!text.contains('\n') && !text.contains("binrw"), "{text}");
+        }
+        assert!(seen >= 5, "{seen} of the disks filled");
+    }
 
     #[test]
     fn a_tick_missing_from_one_channel_is_a_corrupt_file() {

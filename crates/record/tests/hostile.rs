@@ -270,3 +270,72 @@ fn a_streaming_read_takes_the_memory_of_a_chunk_whatever_the_file_length() {
         "{p_long} bytes for 100 000 ticks, {p_short} for 10 000"
     );
 }
+
+#[test]
+#[ignore = "long: 10^6 ticks of the SIL, a few minutes; cargo test -p sdu-record --test hostile -- --ignored long (SDU_LONG_RECORDING=FILE keeps the file)"]
+fn a_long_sil_recording_streams_and_replays_in_the_memory_of_a_chunk() {
+    use sdu_control::drive::Twist;
+    use sdu_control::vehicle::VehicleController;
+    use sdu_sil::{Action, Rig, Scheduled};
+    use sdu_sim::vehicle::{Floor, InitialConditions, Suspension};
+    let cfg = sdu_config::Config::thesis_default().expect("default");
+    let setup = cfg.sil_setup(1).expect("setup");
+    let floor = Floor::flat();
+    // Start, drive a slow circle, stop and start again now and then: every task at work.
+    let mut script = vec![Scheduled::at(0.0, Action::Command(Twist::ZERO))];
+    for k in 0..50 {
+        let t = 20.0 * f64::from(k);
+        script.push(Scheduled::at(t + 1.0, Action::Start));
+        script.push(Scheduled::at(
+            t + 1.2,
+            Action::Command(Twist {
+                vx_m_s: 0.3,
+                vy_m_s: 0.0,
+                wz_rad_s: 0.05,
+            }),
+        ));
+        script.push(Scheduled::at(t + 15.0, Action::Stop));
+    }
+    let mut rig = Rig::new(
+        &setup,
+        Suspension::default(),
+        &floor,
+        &InitialConditions::default(),
+        script,
+    )
+    .expect("rig");
+    let dir = tempfile::tempdir().expect("dir");
+    let path = std::env::var_os("SDU_LONG_RECORDING")
+        .map_or_else(|| dir.path().join("long.mcap"), std::path::PathBuf::from);
+    let opts = RecorderOptions::starting_at(StartTime::EPOCH);
+    let mut rec = Recorder::create(&path, &cfg.to_toml(false), "long SIL", opts).expect("create");
+    let dt = rig.tick_s();
+    let mut k = 0u64;
+    rig.run_until(1000.0, |r| {
+        let t_ns = (k as f64 * dt * 1e9).round() as u64;
+        rec.tick(k, t_ns, dt, r.controller_inputs(), r.unit_outputs())
+            .expect("tick");
+        k += 1;
+    })
+    .expect("run");
+    rec.finish().expect("finish");
+    let size = std::fs::metadata(&path).expect("file").len();
+    let mut c = VehicleController::new(cfg.to_control().expect("controller")).expect("params");
+    sdu_testkit::reset_peak();
+    let before = sdu_testkit::live_bytes();
+    let mut r = Reader::open(&path).expect("header");
+    let mut n = 0u64;
+    while let Some(t) = r.next_tick().expect("tick") {
+        assert!(t.replayable);
+        let (_, d) = sdu_record::replay_tick(&mut c, &t.tick);
+        assert_eq!(d, None, "tick {}", t.tick.tick);
+        n += 1;
+    }
+    let peak = sdu_testkit::peak_bytes() - before;
+    assert_eq!(n, k);
+    assert!(n >= 1_000_000, "{n} ticks");
+    assert!(
+        peak < 3 * MAX_CHUNK_BYTES as isize,
+        "{peak} bytes at the peak for a file of {size} bytes"
+    );
+}
