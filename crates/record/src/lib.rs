@@ -784,12 +784,22 @@ impl<S: Source> Reader<S> {
                     }
                     messages
                 }
-                Some(Item::Message(..)) | None => true,
+                Some(Item::Message(..)) => true,
+                None => {
+                    return Err(format(if skipped.is_empty() {
+                        "no `sdu` metadata record: not an SDU recording".into()
+                    } else {
+                        format!(
+                            "no `sdu` metadata record (the file is damaged: {})",
+                            skipped_text(&skipped)
+                        )
+                    }));
+                }
                 Some(Item::Metadata(..)) => false,
             };
             if ticks_first {
                 return Err(format(if skipped.is_empty() {
-                    "no `sdu` metadata record before its messages: not an SDU recording".into()
+                    "no `sdu` metadata record before its first message: not an SDU recording".into()
                 } else {
                     format!(
                         "no `sdu` metadata record (the file is damaged: {})",

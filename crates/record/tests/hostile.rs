@@ -339,3 +339,38 @@ fn a_long_sil_recording_streams_and_replays_in_the_memory_of_a_chunk() {
         "{peak} bytes at the peak for a file of {size} bytes"
     );
 }
+
+#[test]
+fn an_mcap_file_that_is_not_an_sdu_recording_is_refused_saying_so() {
+    // Another program's MCAP: a channel and messages, no `sdu` metadata.
+    let mut buf = std::io::Cursor::new(Vec::new());
+    let mut w = mcap::Writer::new(&mut buf).expect("writer");
+    let ch = w
+        .add_channel(0, "/other", "json", &Default::default())
+        .expect("channel");
+    let header = mcap::records::MessageHeader {
+        channel_id: ch,
+        sequence: 0,
+        log_time: 0,
+        publish_time: 0,
+    };
+    w.write_to_known_channel(&header, b"{}").expect("message");
+    w.finish().expect("finish");
+    drop(w);
+    let e = read_bytes(&buf.into_inner(), "other").expect_err("not ours");
+    assert_eq!(
+        e.to_string(),
+        "other: no `sdu` metadata record before its first message: not an SDU recording"
+    );
+    // An empty one.
+    let mut buf = std::io::Cursor::new(Vec::new());
+    mcap::Writer::new(&mut buf)
+        .expect("writer")
+        .finish()
+        .expect("finish");
+    let e = read_bytes(&buf.into_inner(), "empty").expect_err("not ours");
+    assert_eq!(
+        e.to_string(),
+        "empty: no `sdu` metadata record: not an SDU recording"
+    );
+}
