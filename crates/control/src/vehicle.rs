@@ -382,11 +382,19 @@ impl VehicleController {
             // The ramp integrates the target that held over the period just ended (one
             // drive period of latency), so that |v(t)| ≤ accel·(t − t_command) holds for
             // the held reference at every instant, not only at the drive ticks.
+            // The jerk limit shapes a rise (or a hold) of the speed, never a stop or a
+            // slowdown: those decelerate at their rate at once, as short as the thesis
+            // unit's.
+            let jerk = if self.held_target.speed_m_s() < self.ramp.current().speed_m_s() {
+                0.0
+            } else {
+                l.jerk_m_s3
+            };
             let mut reference = self.ramp.step_jerk(
                 &self.held_target,
                 self.held_accel,
                 l.yaw_accel_rad_s2,
-                l.jerk_m_s3,
+                jerk,
                 ddt,
             );
             self.held_target = target;

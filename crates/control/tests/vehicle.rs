@@ -530,5 +530,25 @@ fn a_jerk_limited_ramp_ends_smoothly_at_the_speed_and_the_wheel_limits() {
         }
         let v = h.ctl.status().twist_reference.speed_m_s();
         assert!((v - v_final).abs() < 1e-9, "{cmd:?}: {v} against {v_final}");
+        // A stop decelerates at the stop rate from its first period (the limit shapes
+        // rises only): the controlled stop is as short as without it.
+        let mut n = 0usize;
+        let first = loop {
+            h.tick(if n.is_multiple_of(20) {
+                Some(Twist::ZERO)
+            } else {
+                None
+            });
+            n += 1;
+            let v = h.ctl.status().twist_reference.speed_m_s();
+            if v < v_final - 1e-12 || n > 100 {
+                break v;
+            }
+        };
+        let decel = (v_final - first) / 0.01;
+        assert!(
+            (decel - p.limits.stop_decel_m_s2).abs() < 1e-9,
+            "{cmd:?}: the stop's first period at {decel} m/s²"
+        );
     }
 }

@@ -14,7 +14,9 @@
 //! the acceleration sets the body swaying on its suspension, and the sway carries the body
 //! (and the load) past the wheels' speed; a soft suspension sways more (docs/improved-unit.md).
 //! The limit acts on the magnitude of the acceleration along the line: a target that turns
-//! the line mid-ramp turns the acceleration at once (not limited).
+//! the line mid-ramp turns the acceleration at once (not limited). The vehicle applies it
+//! only while the speed rises or holds (`VehicleController`): a stop, or a slowdown to a
+//! degraded limit, decelerates at its rate at once, as short as without the limit.
 
 use super::Twist;
 use sdu_params::Params;
@@ -168,6 +170,9 @@ impl TwistRamp {
             self.accel_m_s2 = next;
             next / a_max
         } else {
+            // Without the limit the acceleration steps: a jerk-limited ramp that follows
+            // starts from zero.
+            self.accel_m_s2 = 0.0;
             1.0
         };
         let max_dv = a_max * fraction * dt;
