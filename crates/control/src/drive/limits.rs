@@ -71,6 +71,26 @@ pub struct TwistLimits {
     pub jerk_m_s3: f64,
 }
 
+impl TwistLimits {
+    /// How long the vehicle's ramp takes from rest to the speed `v_m_s` \[s\]: `v/a`, and
+    /// with a jerk limit the S-curve's `v/a + a/J` (`2·√(v/J)` below `v = a²/J`, where the
+    /// acceleration never reaches its limit). Either covers `v·t/2` (the rise is symmetric
+    /// about its middle): the scenarios time their windows and distances by it. Without a
+    /// jerk limit exactly `v/a`.
+    pub fn rise_time_s(&self, v_m_s: f64) -> f64 {
+        let (v, a, jerk) = (v_m_s.abs(), self.accel_m_s2, self.jerk_m_s3);
+        if jerk > 0.0 && jerk.is_finite() {
+            if v >= a * a / jerk {
+                v / a + a / jerk
+            } else {
+                2.0 * libm::sqrt(v / jerk)
+            }
+        } else {
+            v / a
+        }
+    }
+}
+
 /// Clamp the linear speed to `max_speed` (vector scaling) and the yaw rate to `max_yaw`.
 pub fn clamp_twist(t: &Twist, max_speed_m_s: f64, max_yaw_rad_s: f64) -> Twist {
     let v = t.speed_m_s();
@@ -349,6 +369,11 @@ mod tests {
             }
             let took_s = f64::from(n) * DT_S;
             let closed = 1.3 / a_max + a_max / jerk;
+            let limits = TwistLimits {
+                jerk_m_s3: jerk,
+                ..L
+            };
+            assert_eq!(limits.rise_time_s(1.3), closed);
             assert!(
                 (took_s - closed).abs() <= 2.0 * DT_S,
                 "{from} → {to}: {took_s} s against {closed} s"
@@ -395,5 +420,28 @@ mod tests {
             reached |= t == target;
         }
         assert!(reached);
+    }
+
+    /// The rise time: `v/a` without a jerk limit (bit for bit), and below `a²/J` the
+    /// triangular S-curve `2·√(v/J)`, which the ramp takes within two periods.
+    #[test]
+    fn the_rise_time_is_the_ramps() {
+        assert_eq!(L.rise_time_s(1.3), 1.3 / L.accel_m_s2);
+        let limits = TwistLimits {
+            jerk_m_s3: 2.0,
+            ..L
+        };
+        // a²/J = 0.21 m/s: 0.1 m/s never reaches the acceleration limit.
+        let v = 0.1;
+        let mut r = TwistRamp::new();
+        let mut n = 0u32;
+        while r.current().vx_m_s != v {
+            n += 1;
+            assert!(n < 1000);
+            r.step_jerk(&Twist::new(v, 0.0, 0.0), L.accel_m_s2, L.yaw_accel_rad_s2, 2.0, DT_S);
+        }
+        let closed = 2.0 * libm::sqrt(v / 2.0);
+        assert!((limits.rise_time_s(v) - closed).abs() < 1e-15);
+        assert!((f64::from(n) * DT_S - closed).abs() <= 2.0 * DT_S, "{n} periods against {closed} s");
     }
 }

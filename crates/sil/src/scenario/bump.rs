@@ -90,10 +90,11 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
     let floor = bump_floor(&setup)?;
     setup.sim.h_max_s = setup.sim.h_max_s.min(floor.step_cap_s(v));
     // The bump window: from the front wheel's arrival until the rear wheel has left it by
-    // 0.5 s (t = 0 at rest; the ramp ends at T_START + v/a).
-    let t_ramp_end = T_START_S + v / setup.control.limits.accel_m_s2;
-    let x_front_at_ramp_end =
-        0.5 * setup.twin.unit.vehicle.wheelbase_m + 0.5 * v * (v / setup.control.limits.accel_m_s2);
+    // 0.5 s (t = 0 at rest; the ramp ends at T_START + v/a, or later with a jerk limit: its
+    // rise time, over which it covers v·t/2).
+    let rise_s = setup.control.limits.rise_time_s(v);
+    let t_ramp_end = T_START_S + rise_s;
+    let x_front_at_ramp_end = 0.5 * setup.twin.unit.vehicle.wheelbase_m + 0.5 * v * rise_s;
     let t_front = t_ramp_end + (BUMP_X_M - x_front_at_ramp_end) / v;
     let window = (t_front - 0.2, END_S);
     let travel_steps = f64::from(setup.control.units[0].plunger.travel_steps());

@@ -69,17 +69,19 @@ fn length_m(mode: Mode) -> f64 {
     }
 }
 
-fn t_measure_s() -> f64 {
-    // Ramp 2 s after the start, plus 0.5 s for the speed to settle.
-    T_START_S + 2.5
+/// When the measured stretch starts: the ramp's 2 s after the start, what a jerk limit adds
+/// to it (its S-curve; nothing without one), plus 0.5 s for the speed to settle.
+fn t_measure_s(limits: &sdu_control::drive::TwistLimits) -> f64 {
+    let v = limits.max_speed_m_s;
+    T_START_S + 2.5 + (limits.rise_time_s(v) - v / limits.accel_m_s2)
 }
 
-fn end_s(mode: Mode) -> f64 {
-    t_measure_s() + length_m(mode) / 1.3
+fn end_s(mode: Mode, limits: &sdu_control::drive::TwistLimits) -> f64 {
+    t_measure_s(limits) + length_m(mode) / 1.3
 }
 
 pub fn planned_s(mode: Mode) -> f64 {
-    2.0 * end_s(mode)
+    2.0 * end_s(mode, &sdu_control::drive::TwistLimits::THESIS)
 }
 
 /// The floor's specification for the left track (the right track: the same features, its
@@ -101,7 +103,7 @@ fn factory_floor(setup: &crate::SilSetup, mode: Mode) -> Result<Floor, SilError>
     let half_track = 0.5 * unit.vehicle.track_m;
     let half_base = 0.5 * unit.vehicle.wheelbase_m;
     let r = unit.wheel.radius_m;
-    let reach = setup.control.limits.max_speed_m_s * end_s(mode);
+    let reach = setup.control.limits.max_speed_m_s * end_s(mode, &setup.control.limits);
     let feature = FloorFeature::factory(&floor_spec(), SEEDS.1, half_track, -half_track)?
         .with_wheel_envelope(r, -half_base - 2.0 * r, reach + half_base + 2.0 * r)?;
     Ok(Floor::flat().with(feature)?)
@@ -117,7 +119,7 @@ pub fn world(setup: &crate::SilSetup, mode: Mode) -> Result<super::World, SilErr
         floor,
         mass_kg: setup.twin.unit.vehicle.mass_kg,
         script: drive_script(forward(v), T_START_S),
-        duration_s: end_s(mode),
+        duration_s: end_s(mode, &setup.control.limits),
     })
 }
 
@@ -138,9 +140,9 @@ struct Figures {
 pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError> {
     let base = ctx.setup.clone();
     let v = base.control.limits.max_speed_m_s;
-    let end = end_s(ctx.mode);
+    let end = end_s(ctx.mode, &ctx.setup.control.limits);
     let floor = factory_floor(&base, ctx.mode)?;
-    let t0 = t_measure_s();
+    let t0 = t_measure_s(&ctx.setup.control.limits);
     let law = base.control.units[0].law;
     let spec = floor_spec();
     let cracks: Vec<f64> = sdu_sim::factory_floor::FactoryFloor::new(&spec)

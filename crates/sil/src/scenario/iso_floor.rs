@@ -27,17 +27,19 @@ fn length_m(mode: Mode) -> f64 {
     }
 }
 
-fn t_measure_s() -> f64 {
-    // Ramp 2 s after the start, plus 0.5 s for the speed to settle.
-    T_START_S + 2.5
+/// When the measured stretch starts: the ramp's 2 s after the start, what a jerk limit adds
+/// to it (its S-curve; nothing without one), plus 0.5 s for the speed to settle.
+fn t_measure_s(limits: &sdu_control::drive::TwistLimits) -> f64 {
+    let v = limits.max_speed_m_s;
+    T_START_S + 2.5 + (limits.rise_time_s(v) - v / limits.accel_m_s2)
 }
 
-fn end_s(mode: Mode) -> f64 {
-    t_measure_s() + length_m(mode) / 1.3
+fn end_s(mode: Mode, limits: &sdu_control::drive::TwistLimits) -> f64 {
+    t_measure_s(limits) + length_m(mode) / 1.3
 }
 
 pub fn planned_s(mode: Mode) -> f64 {
-    9.0 * end_s(mode)
+    9.0 * end_s(mode, &sdu_control::drive::TwistLimits::THESIS)
 }
 
 /// The ISO 8608 class B floor under both tracks, tabulated over the path the wheels cover
@@ -54,7 +56,7 @@ fn iso_floor(setup: &crate::SilSetup, end_s: f64) -> Result<Floor, SilError> {
 /// The run with the configured damping law as a world (the HIL server plays it).
 pub fn world(setup: &crate::SilSetup, mode: Mode) -> Result<super::World, SilError> {
     let v = setup.control.limits.max_speed_m_s;
-    let end = end_s(mode);
+    let end = end_s(mode, &setup.control.limits);
     Ok(super::World {
         name: "iso-floor (ISO 8608 class B at full speed)",
         floor: iso_floor(setup, end)?,
@@ -69,11 +71,11 @@ pub fn world(setup: &crate::SilSetup, mode: Mode) -> Result<super::World, SilErr
 pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError> {
     let base = ctx.setup.clone();
     let v = base.control.limits.max_speed_m_s;
-    let end = end_s(ctx.mode);
+    let end = end_s(ctx.mode, &ctx.setup.control.limits);
     // Tabulated over the path the wheels cover (the CG from 0 to at most v·end, the axles
     // 0.6 m either side).
     let floor = iso_floor(&base, end)?;
-    let t0 = t_measure_s();
+    let t0 = t_measure_s(&ctx.setup.control.limits);
     let mut cases: Vec<(String, Suspension, Option<DampingLaw>)> = DampingLaw::ALL_DEFAULTS
         .iter()
         .map(|l| (l.name().to_string(), Suspension::default(), Some(*l)))

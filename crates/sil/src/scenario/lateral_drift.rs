@@ -32,15 +32,23 @@ fn distance_m(mode: Mode) -> f64 {
 
 /// (time the zero command is sent, end of the run) for a distance `d` at speed `v` with
 /// accel/decel `a`: ramp up, cruise, ramp down, 1 s at rest.
-fn timing(d: f64, v: f64, a: f64) -> (f64, f64) {
-    let ramp_s = v / a;
-    let cruise_s = ((d - v * ramp_s) / v).max(0.0);
-    let t_zero = T_START_S + ramp_s + cruise_s;
+fn timing(d: f64, v: f64, limits: &sdu_control::drive::TwistLimits) -> (f64, f64) {
+    let ramp_s = v / limits.accel_m_s2;
+    // What a jerk limit adds to the rise (the S-curve; zero without one): the rise covers
+    // v·(ramp + extra)/2, the stop v·ramp/2.
+    let extra_s = limits.rise_time_s(v) - ramp_s;
+    let cruise_s = ((d - v * ramp_s - 0.5 * v * extra_s) / v).max(0.0);
+    let t_zero = T_START_S + ramp_s + extra_s + cruise_s;
     (t_zero, t_zero + ramp_s + 1.0)
 }
 
 pub fn planned_s(mode: Mode) -> f64 {
-    2.0 * timing(distance_m(mode), 1.3, 0.65).1
+    2.0 * timing(
+        distance_m(mode),
+        1.3,
+        &sdu_control::drive::TwistLimits::THESIS,
+    )
+    .1
 }
 
 fn floor(d: f64, wheelbase: f64, track: f64) -> Result<Floor, SilError> {
@@ -87,7 +95,7 @@ pub fn world(setup: &crate::SilSetup, mode: Mode) -> Result<super::World, SilErr
     let c = setup.control;
     let v = c.limits.max_speed_m_s;
     let d = distance_m(mode);
-    let (t_zero, t_end) = timing(d, v, c.limits.accel_m_s2);
+    let (t_zero, t_end) = timing(d, v, &c.limits);
     let floor = floor(
         d,
         setup.twin.unit.vehicle.wheelbase_m,
@@ -108,7 +116,7 @@ pub fn run(ctx: &mut Ctx<'_>, out: &mut ScenarioOutcome) -> Result<(), SilError>
     let c = setup.control;
     let v = c.limits.max_speed_m_s;
     let d = distance_m(ctx.mode);
-    let (t_zero, t_end) = timing(d, v, c.limits.accel_m_s2);
+    let (t_zero, t_end) = timing(d, v, &c.limits);
     let floor = floor(
         d,
         setup.twin.unit.vehicle.wheelbase_m,
