@@ -174,6 +174,32 @@ pub fn parse_road(s: &str) -> Result<RoadArg, String> {
         .map_err(|e: sdu_sim::road::RoadError| e.detail())
 }
 
+/// Whether `e`, or a cause in its chain, is a strut model that cannot be built from the
+/// configuration's values (`sdu_model::ModelError`: a load outside a datasheet table, a bad
+/// floor parameter). Such a failure is bad input (exit 2) whichever command built the model
+/// and however deep the error that carries it: the one judgement of `simulate`, `compare`,
+/// `frequency`, `bench-test` and `identify` (the air spring's load table gave 2 from
+/// `simulate` and 1 from `frequency`).
+pub fn from_model_values(e: &(dyn std::error::Error + 'static)) -> bool {
+    let mut cause = Some(e);
+    while let Some(c) = cause {
+        if c.is::<sdu_model::ModelError>()
+            || matches!(
+                c.downcast_ref::<sdu_identify::FitError>(),
+                Some(sdu_identify::FitError::Model(_))
+            )
+            || matches!(
+                c.downcast_ref::<sdu_identify::BenchError>(),
+                Some(sdu_identify::BenchError::Model(_))
+            )
+        {
+            return true;
+        }
+        cause = c.source();
+    }
+    false
+}
+
 /// A failed simulation as the user sees it: bad input (exit 2) names the option and value it
 /// came from; a run that failed exits 1.
 pub fn sim_failure(e: SimError, road: &RoadArg) -> Failure {
@@ -199,7 +225,8 @@ pub fn sim_failure(e: SimError, road: &RoadArg) -> Failure {
         SimError::Setting { .. } | SimError::Memory { .. } => {
             setting_failure(&e).unwrap_or_else(|| Failure::input(e))
         }
-        SimError::Model { .. } | SimError::Spec(_) => Failure::input(e),
+        SimError::Spec(_) => Failure::input(e),
+        e if from_model_values(&e) => Failure::input(e),
         other => Failure::run(other),
     }
 }

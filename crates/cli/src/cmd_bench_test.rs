@@ -3,7 +3,7 @@
 //! sensor noise, to a CSV that `sdu identify` reads.
 
 use crate::args::{parse_concept, parse_form, parse_length_above_zero_m, parse_length_m};
-use crate::output::{check_output_file, write_atomic};
+use crate::output::{OutKind, check_outputs, write_atomic};
 use crate::{Failure, Format, GlobalOpts, load_config};
 use anyhow::anyhow;
 use clap::Args;
@@ -221,8 +221,7 @@ pub fn run(g: &GlobalOpts, a: &BenchTestArgs) -> Result<(), Failure> {
             Programme::Drop(d)
         }
     };
-    check_output_file(&a.out)
-        .map_err(|e| Failure::input(anyhow!("--out {}: {e}", a.out.display())))?;
+    check_outputs(g, &[("--out", Some(&a.out), OutKind::File)], &[])?;
     let spec = BenchSpec {
         concept,
         form,
@@ -237,6 +236,11 @@ pub fn run(g: &GlobalOpts, a: &BenchTestArgs) -> Result<(), Failure> {
     };
     let (data, drop_run) =
         sdu_identify::bench::generate_run(cfg.unit(), &spec).map_err(|e| match e {
+            e if crate::args::from_model_values(&e) => Failure::input(e),
+            sdu_identify::BenchError::Travel(t) => Failure::input(anyhow!(
+                "--amplitude {} m: {t}",
+                sdu_params::Num(amplitude_m)
+            )),
             sdu_identify::BenchError::Twin(_)
             | sdu_identify::BenchError::Drop(sdu_identify::drop::DropError::NonFinite { .. }) => {
                 Failure::run(e)

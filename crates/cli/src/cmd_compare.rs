@@ -61,6 +61,11 @@ fn table_markdown(runs: &[RunResult]) -> String {
 
 /// Run `sdu compare`.
 pub fn run(g: &GlobalOpts, a: &CompareArgs) -> Result<(), Failure> {
+    crate::output::check_outputs(
+        g,
+        &[("--out", a.out.as_deref(), crate::output::OutKind::Dir)],
+        &[],
+    )?;
     let cfg = load_config(g)?;
     let p = *cfg.unit();
     let Compared {

@@ -96,18 +96,14 @@ pub struct FrequencyArgs {
 
 pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
     // The outputs first (bad input, exit 2): nothing is written before all of them can be.
-    if let Some(path) = &a.csv {
-        crate::output::check_output_file(path)
-            .map_err(|why| Failure::input(anyhow!("--csv {}: {why}", path.display())))?;
-    }
-    if let Some(dir) = &a.out
-        && std::fs::symlink_metadata(dir).is_ok_and(|m| !m.is_dir())
-    {
-        return Err(Failure::input(anyhow!(
-            "--out {}: exists and is not a directory; give a directory (created if missing)",
-            dir.display()
-        )));
-    }
+    crate::output::check_outputs(
+        g,
+        &[
+            ("--csv", a.csv.as_deref(), crate::output::OutKind::File),
+            ("--out", a.out.as_deref(), crate::output::OutKind::Dir),
+        ],
+        &[],
+    )?;
     let mut cfg = load_config(g)?;
     if let Some(l) = a.law {
         cfg.set(&format!(
@@ -196,6 +192,7 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
         )),
         // A model too degenerate to have modes comes from the values given: bad input.
         StudyError::Frequency(sdu_frequency::FrequencyError::Modes(_)) => Failure::input(e),
+        e if crate::args::from_model_values(&e) => Failure::input(e),
         e => Failure::run(e),
     })?;
     for w in &study.loop_faults {

@@ -4,7 +4,7 @@
 //! writes the matching command script for `sdu run`.
 
 use crate::args::scenario_parser;
-use crate::output::write_atomic;
+use crate::output::{OutKind, write_atomic};
 use crate::sil_run::{mode, sil_setup};
 use crate::{Failure, GlobalOpts, load_config};
 use anyhow::anyhow;
@@ -185,9 +185,15 @@ pub fn run(g: &GlobalOpts, cmd: &HilCmd) -> Result<(), Failure> {
             n.round() as u64
         }
     };
-    if let Some(p) = &a.commands_out {
-        write_atomic(p, world.command_script().as_bytes()).map_err(Failure::run)?;
-    }
+    // Every output checked before anything is bound, written or printed.
+    crate::output::check_outputs(
+        g,
+        &[
+            ("--commands-out", a.commands_out.as_deref(), OutKind::File),
+            ("--log", a.log.as_deref(), OutKind::File),
+        ],
+        &[],
+    )?;
     let setup = world_setup(&base, &world);
     let bank = RegisterBank::default();
     let mut hil = Hil::new(&setup, &world, &io, bank.clone()).map_err(|e| match e {
@@ -196,8 +202,23 @@ pub fn run(g: &GlobalOpts, cmd: &HilCmd) -> Result<(), Failure> {
     })?;
     // In lock step from before the first connection: the controller's first write advances.
     let events = a.lockstep.then(|| hil.lock_step());
+    // The address bound before any file is written: a port in use leaves the user's files
+    // as they were.
     let listener = std::net::TcpListener::bind(a.listen)
         .map_err(|e| Failure::input(anyhow!("--listen {}: {e}", a.listen)))?;
+    if let Some(p) = &a.commands_out {
+        write_atomic(p, world.command_script().as_bytes()).map_err(Failure::run)?;
+    }
+    let mut log = match &a.log {
+        Some(p) => Some(
+            csv::Writer::from_path(p)
+                .map_err(|e| Failure::run(anyhow!("--log {}: {e}", p.display())))?,
+        ),
+        None => None,
+    };
+    if let Some(w) = log.as_mut() {
+        w.write_record(TRUTH_HEADER).map_err(Failure::run)?;
+    }
     let server = sdu_io::server::Background::start(listener, bank).map_err(Failure::run)?;
     let addr = server.addr();
     let stop = Arc::new(AtomicBool::new(false));
@@ -205,16 +226,6 @@ pub fn run(g: &GlobalOpts, cmd: &HilCmd) -> Result<(), Failure> {
     outln!("listening on {addr}");
     outln!("world: {}; {} s", world.name, sdu_params::Num(duration_s));
     let _ = std::io::stdout().flush();
-    let mut log = match &a.log {
-        Some(p) => Some(
-            csv::Writer::from_path(p)
-                .map_err(|e| Failure::input(anyhow!("--log {}: {e}", p.display())))?,
-        ),
-        None => None,
-    };
-    if let Some(w) = log.as_mut() {
-        w.write_record(TRUTH_HEADER).map_err(Failure::run)?;
-    }
     let log_every = ((1.0 / a.log_rate_hz) / io.plc.cycle_s).round().max(1.0) as u64;
     let mut write_log = |t: &sdu_hil::Truth| {
         if let Some(w) = log.as_mut() {

@@ -5,7 +5,7 @@
 //! (a result: the report is printed), 2 bad input.
 
 use crate::args::{parse_concept, parse_form, parse_key};
-use crate::output::{check_output_file, ensure_dir, table, write_atomic};
+use crate::output::{OutKind, check_outputs, ensure_dir, table, write_atomic};
 use crate::{Failure, Format, GlobalOpts, load_config};
 use anyhow::anyhow;
 use clap::Args;
@@ -71,9 +71,11 @@ fn parse_column(s: &str) -> Result<ColumnMapping, String> {
     })
 }
 
-fn fit_failure(e: FitError) -> Failure {
+fn fit_failure(e: FitError, data: &str) -> Failure {
     match e {
-        FitError::Evaluation { .. } | FitError::Twin(_) | FitError::Model(_) => Failure::run(e),
+        FitError::Travel(_) => Failure::input(anyhow!("--data {data}: {e}")),
+        e if crate::args::from_model_values(&e) => Failure::input(e),
+        FitError::Evaluation { .. } | FitError::Twin(_) => Failure::run(e),
         FitError::Window { .. } => Failure::input(anyhow!("--window: {e}")),
         FitError::TooFewSamples { .. } | FitError::Config(_) => Failure::input(e),
         _ => Failure::input(anyhow!("--fit: {e}")),
@@ -84,10 +86,14 @@ pub fn run(g: &GlobalOpts, a: &IdentifyArgs) -> Result<(), Failure> {
     let cfg = load_config(g)?;
     let (concept, form) = (a.model, a.form);
     let map = ColumnMap::new(&a.column).map_err(|e| Failure::input(anyhow!("--column: {e}")))?;
-    if let Some(p) = &a.write_config {
-        check_output_file(p)
-            .map_err(|e| Failure::input(anyhow!("--write-config {}: {e}", p.display())))?;
-    }
+    check_outputs(
+        g,
+        &[
+            ("--write-config", a.write_config.as_deref(), OutKind::File),
+            ("--out", a.out.as_deref(), OutKind::Dir),
+        ],
+        &[("--data", Some(&a.data))],
+    )?;
     let name = a.data.display().to_string();
     let text = sdu_files::read_text(&a.data, MAX_DATA_BYTES, "a bench CSV")
         .map_err(|e| Failure::input(anyhow!("--data {e}")))?;
@@ -98,7 +104,7 @@ pub fn run(g: &GlobalOpts, a: &IdentifyArgs) -> Result<(), Failure> {
         keys: a.fit.iter().map(|k| k.key.clone()).collect(),
         window: a.window,
     };
-    let r = sdu_identify::fit(&cfg, &data, &spec).map_err(fit_failure)?;
+    let r = sdu_identify::fit(&cfg, &data, &spec).map_err(|e| fit_failure(e, &name))?;
     let doc = json(&r, &name);
     match a.format {
         Format::Json => outln!(
@@ -108,7 +114,7 @@ pub fn run(g: &GlobalOpts, a: &IdentifyArgs) -> Result<(), Failure> {
         Format::Text | Format::Markdown => render(&r, a.format == Format::Markdown, &name)?,
     }
     if let Some(dir) = &a.out {
-        ensure_dir(dir).map_err(Failure::input)?;
+        ensure_dir(dir).map_err(Failure::run)?;
         let svg = figure(&r).map_err(Failure::run)?;
         write_atomic(&dir.join("identify.svg"), svg.as_bytes()).map_err(Failure::run)?;
         let j = serde_json::to_string_pretty(&doc).map_err(Failure::run)?;

@@ -643,12 +643,7 @@ fn plc_source(g: &GlobalOpts, out: &std::path::Path) -> Result<(), Failure> {
     let io = cfg.io();
     let src = sdu_io::plc_source::generate(&io.map, &io.plc)
         .map_err(|e| Failure::input(anyhow::anyhow!("{e}")))?;
-    if out.exists() && !out.is_dir() {
-        return Err(Failure::input(anyhow::anyhow!(
-            "--out {}: not a directory",
-            out.display()
-        )));
-    }
+    crate::output::check_outputs(g, &[("--out", Some(out), crate::output::OutKind::Dir)], &[])?;
     let files = [
         (
             out.join(format!("{}.db", sdu_io::plc_source::DB_NAME)),
@@ -659,16 +654,16 @@ fn plc_source(g: &GlobalOpts, out: &std::path::Path) -> Result<(), Failure> {
             &src.scl,
         ),
     ];
-    crate::output::ensure_dir(out).map_err(Failure::input)?;
     for (path, _) in &files {
-        crate::output::check_output_file(path).map_err(|e| {
-            Failure::input(anyhow::anyhow!(
+        if let Some(e) = sdu_files::not_replaceable(path) {
+            return Err(Failure::input(anyhow::anyhow!(
                 "--out {}: {}: {e}",
                 out.display(),
                 path.display()
-            ))
-        })?;
+            )));
+        }
     }
+    crate::output::ensure_dir(out).map_err(Failure::run)?;
     // The data block and the SCL belong together: both written, or neither.
     let both: Vec<(&std::path::Path, &[u8])> = files
         .iter()

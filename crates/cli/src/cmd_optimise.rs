@@ -395,6 +395,11 @@ pub fn run(g: &GlobalOpts, a: &OptimiseArgs) -> Result<(), Failure> {
     let format = out_format(a.out_format, &a.out)?;
     // --out is checked (a directory, a directory that cannot be written) before any work.
     drop(out_file(&a.out)?);
+    crate::output::check_outputs(
+        g,
+        &[("--out", Some(&a.out), crate::output::OutKind::File)],
+        &[],
+    )?;
     let spec = Spec {
         subject,
         quarter_car,

@@ -166,6 +166,11 @@ fn summarise(who: &str, p: Parts, failed: &mut Vec<Failure>) -> Result<(), Failu
 
 /// Run `sdu report`.
 pub fn run(g: &GlobalOpts, a: &ReportArgs) -> Result<(), Failure> {
+    crate::output::check_outputs(
+        g,
+        &[("--out", Some(&a.out), crate::output::OutKind::Dir)],
+        &[],
+    )?;
     let cfg = load_config(g)?;
     // The candidate of --compare: the base overlaid by the file (bad input before any work).
     let candidate_cfg = match &a.compare {

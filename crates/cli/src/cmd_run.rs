@@ -358,38 +358,21 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
         }
         None => None,
     };
-    // The recording's place is checked before the PLC is touched (the file itself is made
-    // once the link is up, so a refused connection leaves nothing behind).
-    if let Some(p) = &a.record {
-        crate::output::check_output_file(p)
-            .map_err(|e| Failure::input(anyhow!("--record {}: {e}", p.display())))?;
-    }
-    if let Some(p) = &a.stats {
-        crate::output::check_output_file(p)
-            .map_err(|e| Failure::input(anyhow!("--stats {}: {e}", p.display())))?;
-    }
-    // No output onto an input or onto the other output (the input would be lost).
-    let inputs = [
-        ("--commands", a.commands.as_deref()),
-        ("--config", g.config.as_deref()),
-    ];
-    let outputs = [
-        ("--record", a.record.as_deref()),
-        ("--stats", a.stats.as_deref()),
-    ];
-    for (k, (oflag, o)) in outputs.iter().enumerate() {
-        let Some(o) = o else { continue };
-        for (iflag, i) in inputs.iter().chain(&outputs[k + 1..]) {
-            if let Some(i) = i
-                && crate::output::same_file(o, i)
-            {
-                return Err(Failure::input(anyhow!(
-                    "{oflag} {}: the same file as {iflag}; it would be replaced",
-                    o.display()
-                )));
-            }
-        }
-    }
+    // The outputs' places are checked before the PLC is touched (the recording itself is
+    // made once the link is up, so a refused connection leaves nothing behind; the figures
+    // at the end, so they are not lost to a bad --stats after the whole run).
+    crate::output::check_outputs(
+        g,
+        &[
+            (
+                "--record",
+                a.record.as_deref(),
+                crate::output::OutKind::File,
+            ),
+            ("--stats", a.stats.as_deref(), crate::output::OutKind::File),
+        ],
+        &[("--commands", a.commands.as_deref())],
+    )?;
     let controller = sdu_control::vehicle::VehicleController::new(params)
         .map_err(|e| Failure::input(anyhow!("the controller's parameters: {e}")))?;
     let link =

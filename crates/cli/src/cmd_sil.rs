@@ -297,6 +297,7 @@ pub fn run(g: &GlobalOpts, a: &SilArgs) -> Result<(), Failure> {
             "--out DIR is required (traces, plots and summaries are written there)"
         )));
     };
+    crate::output::check_outputs(g, &[("--out", Some(dir), crate::output::OutKind::Dir)], &[])?;
     ensure_dir(dir).map_err(Failure::run)?;
     check_owned(dir, &names)?;
     let mode = mode(a.full);

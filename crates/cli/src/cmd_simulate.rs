@@ -211,6 +211,11 @@ pub fn summary_text(r: &RunResult) -> String {
 }
 
 pub fn run(g: &GlobalOpts, a: &SimulateArgs) -> Result<(), Failure> {
+    crate::output::check_outputs(
+        g,
+        &[("--out", a.out.as_deref(), crate::output::OutKind::Dir)],
+        &[],
+    )?;
     let cfg = load_config(g)?;
     let p = *cfg.unit();
     let speed = a.speed.unwrap_or(p.vehicle.max_speed_m_s);

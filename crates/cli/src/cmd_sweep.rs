@@ -263,13 +263,24 @@ pub struct SweepRunArgs {
 /// Run `sdu sweep`.
 pub fn run(g: &GlobalOpts, a: &SweepArgs) -> Result<(), Failure> {
     match &a.cmd {
-        Some(SweepCmd::Merge(m)) => merge(m),
+        Some(SweepCmd::Merge(m)) => merge(g, m),
         None => sweep_run(g, &a.run),
     }
 }
 
-fn merge(m: &MergeArgs) -> Result<(), Failure> {
+fn merge(g: &GlobalOpts, m: &MergeArgs) -> Result<(), Failure> {
     let format = out_format(m.out_format, &m.out)?;
+    drop(out_file(&m.out)?);
+    let shards: Vec<(&str, Option<&Path>)> = m
+        .inputs
+        .iter()
+        .map(|p| ("a shard", Some(p.as_path())))
+        .collect();
+    crate::output::check_outputs(
+        g,
+        &[("--out", Some(&m.out), crate::output::OutKind::File)],
+        &shards,
+    )?;
     let mut inputs = Vec::new();
     for p in &m.inputs {
         if p.is_dir() {
@@ -423,6 +434,11 @@ fn sweep_run(g: &GlobalOpts, a: &SweepRunArgs) -> Result<(), Failure> {
     // temporary file made) before the first run.
     let stop = stop_flag()?;
     let mut tmp = out_file(&out_path)?;
+    crate::output::check_outputs(
+        g,
+        &[("--out", Some(&out_path), crate::output::OutKind::File)],
+        &[],
+    )?;
     let settings = QuarterCarSettings {
         speed_m_s: a.speed,
         duration_s: a.duration,

@@ -17,8 +17,6 @@ pub fn temp_beside(path: &Path) -> anyhow::Result<tempfile::NamedTempFile> {
     })
 }
 
-/// Whether a file can be written at `path` (checked before a long job, so that it is not
-/// found out at the end): not a directory, and in a directory that exists.
 /// Whether `a` and `b` name one file: the same inode where both exist, else the same
 /// absolute path (so an output that would replace an input is refused before anything runs).
 pub fn same_file(a: &Path, b: &Path) -> bool {
@@ -29,16 +27,136 @@ pub fn same_file(a: &Path, b: &Path) -> bool {
     }
 }
 
+/// The directory a file `path` is written in (`.` for a bare name).
+fn parent_dir(path: &Path) -> &Path {
+    path.parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."))
+}
+
+/// Why `dir` cannot take new files, if it cannot ([`sdu_files::writable_dir`]).
+fn unwritable(dir: &Path) -> Option<String> {
+    sdu_files::writable_dir(dir)
+        .err()
+        .map(|e| format!("cannot write in {}: {e}", dir.display()))
+}
+
+/// Whether a file can be written at `path` (checked before a long job, so that it is not
+/// found out at the end): a regular file or none (not a directory, link, device or FIFO:
+/// [`sdu_files::not_replaceable`]), in a directory that exists and can be written.
 pub fn check_output_file(path: &Path) -> Result<(), String> {
+    if path.as_os_str().as_encoded_bytes().ends_with(b"/") {
+        return Err("ends in `/`: give a file name".into());
+    }
     if let Some(why) = sdu_files::not_replaceable(path) {
         return Err(why.into());
     }
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
+    let dir = parent_dir(path);
     if !dir.is_dir() {
         return Err(format!("the directory {} does not exist", dir.display()));
+    }
+    unwritable(dir).map_or(Ok(()), Err)
+}
+
+/// Whether `path` can be an output directory (created, with its parents, if missing): a
+/// directory that can be written, or no file at all under a directory that can.
+pub fn check_output_dir(path: &Path) -> Result<(), String> {
+    match std::fs::metadata(path) {
+        Ok(m) if m.is_dir() => return unwritable(path).map_or(Ok(()), Err),
+        Ok(_) => {
+            return Err(
+                "exists and is not a directory; give a directory (created if missing)".into(),
+            );
+        }
+        // Missing, or under a file (ENOTDIR: named below).
+        Err(e)
+            if !matches!(
+                e.kind(),
+                std::io::ErrorKind::NotFound | std::io::ErrorKind::NotADirectory
+            ) =>
+        {
+            return Err(e.to_string());
+        }
+        Err(_) if std::fs::symlink_metadata(path).is_ok() => {
+            return Err("is a symbolic link to nothing; give a directory".into());
+        }
+        Err(_) => {}
+    }
+    // Missing: the nearest part of it that exists must be a directory that can be written.
+    let mut up = path.parent();
+    while let Some(p) = up {
+        let p = if p.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            p
+        };
+        match std::fs::metadata(p) {
+            Ok(m) if m.is_dir() => return unwritable(p).map_or(Ok(()), Err),
+            Ok(_) => return Err(format!("{} is not a directory", p.display())),
+            Err(e)
+                if !matches!(
+                    e.kind(),
+                    std::io::ErrorKind::NotFound | std::io::ErrorKind::NotADirectory
+                ) =>
+            {
+                return Err(format!("{}: {e}", p.display()));
+            }
+            Err(_) => up = p.parent(),
+        }
+    }
+    Ok(())
+}
+
+/// What an output option names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OutKind {
+    /// A file, written whole ([`check_output_file`]).
+    File,
+    /// A directory the command writes files into ([`check_output_dir`]).
+    Dir,
+}
+
+/// Every output of a command, checked before any work starts and before the first byte
+/// reaches stdout or a file (one check for all commands: a refusal is bad input, exit 2,
+/// naming the option and what it must be). `outputs` are `(option, path, kind)`; an output
+/// file may not be an input (`--config` and `inputs`, `(option, path)`) nor another output
+/// file: it would replace it.
+pub fn check_outputs(
+    g: &crate::GlobalOpts,
+    outputs: &[(&str, Option<&Path>, OutKind)],
+    inputs: &[(&str, Option<&Path>)],
+) -> Result<(), crate::Failure> {
+    let refuse = |flag: &str, path: &Path, why: String| {
+        crate::Failure::input(anyhow::anyhow!("{flag} {}: {why}", path.display()))
+    };
+    let inputs: Vec<(&str, &Path)> = [("--config", g.config.as_deref())]
+        .iter()
+        .chain(inputs)
+        .filter_map(|(f, p)| p.map(|p| (*f, p)))
+        .collect();
+    for (k, (flag, path, kind)) in outputs.iter().enumerate() {
+        let Some(path) = path else { continue };
+        let checked = match kind {
+            OutKind::File => check_output_file(path),
+            OutKind::Dir => check_output_dir(path),
+        };
+        checked.map_err(|why| refuse(flag, path, why))?;
+        if *kind == OutKind::Dir {
+            continue;
+        }
+        let later = outputs[k + 1..]
+            .iter()
+            .filter(|(_, _, kind)| *kind == OutKind::File)
+            .filter_map(|(f, p, _)| p.map(|p| (*f, p)));
+        for (other, p) in inputs.iter().copied().chain(later) {
+            if same_file(path, p) {
+                return Err(refuse(
+                    flag,
+                    path,
+                    format!("the same file as {other}; it would be replaced"),
+                ));
+            }
+        }
     }
     Ok(())
 }

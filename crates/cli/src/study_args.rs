@@ -56,6 +56,8 @@ pub fn out_file(path: &Path) -> Result<tempfile::NamedTempFile, Failure> {
             path.join("sweep.csv").display()
         )));
     }
+    crate::output::check_output_file(path)
+        .map_err(|why| Failure::input(anyhow!("--out {text}: {why}")))?;
     temp_beside(path).map_err(|e| Failure::input(anyhow!("--out {text}: {e:#}")))
 }
 

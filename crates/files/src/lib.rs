@@ -163,6 +163,28 @@ pub fn not_replaceable(path: &Path) -> Option<&'static str> {
     }
 }
 
+/// Whether the directory `dir` can be written (a file created in it): `access(2)` with
+/// `W_OK`, so a read-only file system or a directory without write permission is found
+/// before a command starts, not when its first file is renamed into place. Writes nothing.
+pub fn writable_dir(dir: &Path) -> std::io::Result<()> {
+    #[cfg(unix)]
+    {
+        nix::unistd::access(
+            dir,
+            nix::unistd::AccessFlags::W_OK | nix::unistd::AccessFlags::X_OK,
+        )
+        .map_err(std::io::Error::from)
+    }
+    #[cfg(not(unix))]
+    {
+        let m = std::fs::metadata(dir)?;
+        if m.permissions().readonly() {
+            return Err(std::io::Error::from(std::io::ErrorKind::PermissionDenied));
+        }
+        Ok(())
+    }
+}
+
 /// Sync a temporary file from [`temp_beside`] to disk and rename it to `path` — refused
 /// (an `InvalidInput` error, the temporary file removed) where `path` is not a regular file
 /// ([`not_replaceable`]).

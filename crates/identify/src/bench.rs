@@ -12,6 +12,7 @@
 use crate::data::BenchData;
 use crate::drop::{DropError, DropRun, DropTest};
 use crate::programme::{Plan, Programme, ProgrammeError};
+use crate::travel::TravelError;
 use crate::twin::{Trace, TwinError, simulate};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -79,6 +80,9 @@ pub enum BenchError {
     /// The drop could not be simulated.
     #[error("drop: {0}")]
     Drop(DropError),
+    /// The programme's stroke is beyond the strut's travel.
+    #[error("programme: {0}")]
+    Travel(TravelError),
 }
 
 // The variants above carry their cause in the message (`{0}`), not as a `source`: a chain
@@ -172,8 +176,10 @@ pub fn generate_run(
     let model = StrutModel::build(spec.concept, spec.form, unit)?;
     let (stroke, trace, run) = match &source {
         Ok(plan) => {
-            let trace = simulate(&model, plan, &times, MAX_STEP_S.min(1.0 / fs))?;
             let stroke: Vec<f64> = times.iter().map(|&t| plan.at(t).stroke_m).collect();
+            crate::travel::check(spec.concept, unit, stroke.iter().copied())
+                .map_err(BenchError::Travel)?;
+            let trace = simulate(&model, plan, &times, MAX_STEP_S.min(1.0 / fs))?;
             (stroke, trace, None)
         }
         Err(d) => {

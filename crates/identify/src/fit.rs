@@ -150,6 +150,9 @@ pub enum FitError {
     /// The simulation failed.
     #[error("simulation: {0}")]
     Twin(TwinError),
+    /// The record's stroke is beyond the strut's travel (at the start values).
+    #[error("the record's stroke_m: {0}")]
+    Travel(crate::travel::TravelError),
     /// The model could not be evaluated at a trial point (a cross-key rule refused it, the
     /// simulation diverged).
     #[error("the fit stopped: at a trial point {message}")]
@@ -623,6 +626,9 @@ pub fn fit(cfg: &Config, data: &BenchData, spec: &FitSpec) -> Result<FitReport, 
     let mut notes = Vec::new();
     let start_model = {
         let p0 = cfg.swept(&setup.keys, &start_x)?;
+        // Before any integration: a stroke the strut cannot make (a record in km).
+        crate::travel::check(spec.concept, &p0.unit, data.stroke_m.iter().copied())
+            .map_err(FitError::Travel)?;
         StrutModel::build(spec.concept, spec.form, &p0.unit)?
     };
     let has_gas = {

@@ -31,6 +31,7 @@ pub mod drop;
 mod error;
 pub mod fit;
 pub mod programme;
+pub mod travel;
 pub mod twin;
 
 pub use bench::{BenchError, BenchSpec, Noise, generate};
@@ -38,3 +39,4 @@ pub use data::{BenchData, ColumnMap, ColumnMapping, DataError};
 pub use drop::DropTest;
 pub use fit::{FitError, FitReport, FitSpec, fit, overlay_toml};
 pub use programme::{Kinematics, Programme};
+pub use travel::TravelError;

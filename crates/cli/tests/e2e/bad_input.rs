@@ -42,6 +42,21 @@ fn prepare(d: &TempDir) {
     d.file("lostcmd.txt", "1s:jump\n");
     d.file("fastcmd.txt", "0s:vx=0\n1s:vx=1e308\n");
     d.file("twicecmd.txt", "1s:vx=0.2; 1s:vx=0.3\n");
+    d.file("afile", "KEEP\n");
+    d.file("empty.toml", "");
+    // A bench record in kilometres (a stroke column written in the wrong unit, ×10⁶).
+    let km: String = (0..40)
+        .map(|i| {
+            format!(
+                "{},{},0\n",
+                f64::from(i) * 1e-3,
+                5e3 * (f64::from(i) * 0.1).sin()
+            )
+        })
+        .collect();
+    d.file("km.csv", &format!("time_s,stroke_m,force_n\n{km}"));
+    d.file("okcmd.txt", "1s:vx=0.1\n");
+    d.file("shard.csv", "KEEP\n");
     std::fs::create_dir_all(d.0.join("adir")).expect("mkdir");
 }
 
@@ -972,6 +987,210 @@ const CASES: &[Case] = &[
         &["/dev/zero", "not a regular file"],
     ),
     case(&["replay", "{D}/adir"], &["{D}/adir", "is a directory"]),
+    // --- every output checked (a file, a directory, not an input) before any work or
+    // any byte on stdout, by one check shared by every command (`output::check_outputs`)
+    case(
+        &[
+            "hil",
+            "serve",
+            "--listen",
+            "127.0.0.1:0",
+            "--log",
+            "{D}/adir",
+        ],
+        &["--log {D}/adir", "is a directory; give a file name"],
+    ),
+    case(
+        &["hil", "serve", "--commands-out", "{D}/adir"],
+        &[
+            "--commands-out {D}/adir",
+            "is a directory; give a file name",
+        ],
+    ),
+    case(
+        &["hil", "serve", "--commands-out", "/dev/full"],
+        &["--commands-out /dev/full", "not a regular file"],
+    ),
+    case(
+        &["hil", "serve", "--log", "{D}/nowhere/t.csv"],
+        &["--log {D}/nowhere/t.csv", "does not exist"],
+    ),
+    case(
+        &[
+            "hil",
+            "serve",
+            "--commands-out",
+            "{D}/afile",
+            "--log",
+            "{D}/afile",
+        ],
+        &["--commands-out {D}/afile", "the same file as --log"],
+    ),
+    case(
+        &[
+            "identify",
+            "--data",
+            "{D}/afile",
+            "--fit",
+            "strut.oleo.seal_friction_n",
+            "--out",
+            "{D}/afile",
+        ],
+        &["--out {D}/afile", "not a directory", "give a directory"],
+    ),
+    case(
+        &[
+            "identify",
+            "--data",
+            "{D}/afile",
+            "--fit",
+            "strut.oleo.seal_friction_n",
+            "--write-config",
+            "{D}/afile",
+        ],
+        &["--write-config {D}/afile", "the same file as --data"],
+    ),
+    case(
+        &[
+            "identify",
+            "--data",
+            "{D}/afile",
+            "--fit",
+            "strut.oleo.seal_friction_n",
+            "--out",
+            "{D}/afile/sub",
+        ],
+        &["--out {D}/afile/sub", "{D}/afile is not a directory"],
+    ),
+    case(
+        &["run", "--io", "modbus://127.0.0.1:1", "--stats", "{D}/adir"],
+        &["--stats {D}/adir", "is a directory"],
+    ),
+    case(
+        &[
+            "run",
+            "--io",
+            "modbus://127.0.0.1:1",
+            "--commands",
+            "{D}/okcmd.txt",
+            "--stats",
+            "{D}/okcmd.txt",
+        ],
+        &["--stats {D}/okcmd.txt", "the same file as --commands"],
+    ),
+    case(
+        &["bench-test", "--out", "{D}/adir"],
+        &["--out {D}/adir", "is a directory"],
+    ),
+    case(
+        &["bench-test", "--out", "/dev/full"],
+        &["--out /dev/full", "not a regular file"],
+    ),
+    case(
+        &[
+            "bench-test",
+            "--config",
+            "{D}/empty.toml",
+            "--out",
+            "{D}/empty.toml",
+        ],
+        &["--out {D}/empty.toml", "the same file as --config"],
+    ),
+    case(
+        &["frequency", "--concept", "oleo", "--csv", "{D}/adir"],
+        &["--csv {D}/adir", "is a directory"],
+    ),
+    case(
+        &["simulate", "--concept", "oleo", "--out", "{D}/afile"],
+        &["--out {D}/afile", "not a directory"],
+    ),
+    case(
+        &["compare", "--out", "{D}/afile/sub"],
+        &["--out {D}/afile/sub", "is not a directory"],
+    ),
+    case(
+        &["sil", "--scenario", "bump", "--out", "{D}/afile"],
+        &["--out {D}/afile", "not a directory"],
+    ),
+    case(
+        &["report", "--out", "{D}/afile"],
+        &["--out {D}/afile", "not a directory"],
+    ),
+    case(
+        &["io", "plc-source", "--out", "{D}/afile"],
+        &["--out {D}/afile", "not a directory"],
+    ),
+    case(
+        &["sweep", "merge", "{D}/shard.csv", "--out", "{D}/shard.csv"],
+        &["--out {D}/shard.csv", "the same file as a shard"],
+    ),
+    case(
+        &[
+            "sweep",
+            "--concept",
+            "oleo",
+            "--param",
+            "unit.sprung_mass_kg=200,210",
+            "--out",
+            "/dev/full",
+        ],
+        &["--out /dev/full", "not a regular file"],
+    ),
+    // --- a model's values refused as bad input on every command that builds it (one
+    // judgement: `args::from_model_values`), and a stroke beyond the strut's travel refused
+    // before anything is integrated
+    case(
+        &[
+            "frequency",
+            "--concept",
+            "airspring",
+            "--set",
+            "unit.sprung_mass_kg=2000",
+        ],
+        &[
+            "air spring static load",
+            "outside the datasheet table",
+            "363 .. 3725 N",
+        ],
+    ),
+    case(
+        &[
+            "identify",
+            "--model",
+            "airspring",
+            "--data",
+            "{D}/km.csv",
+            "--fit",
+            "strut.airspring.damping_n_s_per_m",
+            "--set",
+            "unit.sprung_mass_kg=2000",
+        ],
+        &["air spring static load", "363 .. 3725 N"],
+    ),
+    case(
+        &["bench-test", "--amplitude", "0.04m", "--out", "{D}/b.csv"],
+        &[
+            "--amplitude 0.04 m",
+            "beyond the oleo strut's travel",
+            "full extension at -25.0 mm and the compression stop at 18.1 mm",
+            "strut.oleo.stroke_max_m",
+        ],
+    ),
+    case(
+        &[
+            "identify",
+            "--data",
+            "{D}/km.csv",
+            "--fit",
+            "strut.oleo.seal_friction_n",
+        ],
+        &[
+            "--data {D}/km.csv",
+            "beyond the oleo strut's travel",
+            "full extension at -25.0 mm and the compression stop at 18.1 mm",
+            "strut.oleo.static_stroke_m",
+        ],
+    ),
     // --- every input file has a size limit
     case(
         &["design", "all", "--motors", "/dev/zero"],
@@ -1237,4 +1456,84 @@ fn a_named_pipe_without_a_writer_does_not_hang_an_input() {
     );
     // Design data read from an empty pipe: no motors, refused.
     assert_eq!(run(&["design", "pairing", "--motors", &fifo]), 2);
+}
+
+/// `hil serve` binds `--listen` before it writes anything: with the port in use it exits 2
+/// and the user's `--commands-out` and `--log` files are as they were.
+#[test]
+fn hil_serve_on_a_port_in_use_writes_nothing() {
+    let d = TempDir::new("hil-port-in-use");
+    let taken = std::net::TcpListener::bind("127.0.0.1:0").expect("a port");
+    let addr = taken.local_addr().expect("addr").to_string();
+    let cmds = d.file("cmds.txt", "KEEP\n");
+    let log = d.file("truth.csv", "KEEP\n");
+    let before = snapshot(&d.0);
+    let r = sdu(&[
+        "hil",
+        "serve",
+        "--listen",
+        &addr,
+        "--scenario",
+        "bump",
+        "--commands-out",
+        cmds.to_str().expect("utf-8"),
+        "--log",
+        log.to_str().expect("utf-8"),
+    ]);
+    r.expect_code(2).stderr_has(&[&format!("--listen {addr}")]);
+    assert!(r.stdout.is_empty(), "{}", r.stdout);
+    assert_eq!(snapshot(&d.0), before, "nothing written or replaced");
+}
+
+/// A named pipe given as an output is refused by its type before it is opened (opening a
+/// FIFO for writing blocks until a reader comes, and `hil serve --log FIFO` then ignored
+/// SIGTERM): every output is a regular file written whole. The deadline only guards
+/// against the hang.
+#[cfg(unix)]
+#[test]
+fn a_named_pipe_as_an_output_is_refused_at_once() {
+    let d = TempDir::new("fifo-output");
+    let fifo = d.path("pipe");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .expect("mkfifo");
+    assert!(made.success());
+    for args in [
+        &["hil", "serve", "--listen", "127.0.0.1:0", "--log", &fifo][..],
+        &[
+            "hil",
+            "serve",
+            "--listen",
+            "127.0.0.1:0",
+            "--commands-out",
+            &fifo,
+        ],
+        &["bench-test", "--out", &fifo],
+        &["run", "--io", "modbus://127.0.0.1:1", "--record", &fifo],
+    ] {
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_sdu"))
+            .args(args)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("sdu starts");
+        let mut code = None;
+        for _ in 0..600 {
+            if let Some(s) = child.try_wait().expect("wait") {
+                code = s.code();
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(100));
+        }
+        if code.is_none() {
+            let _ = child.kill();
+            panic!("`sdu {}` still running after 60 s", args.join(" "));
+        }
+        let out = child.wait_with_output().expect("output");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(code, Some(2), "`sdu {}`: {stderr}", args.join(" "));
+        assert!(out.stdout.is_empty(), "`sdu {}`", args.join(" "));
+        assert!(stderr.contains("not a regular file"), "{stderr}");
+    }
 }
