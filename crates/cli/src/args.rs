@@ -174,6 +174,24 @@ pub fn parse_road(s: &str) -> Result<RoadArg, String> {
         .map_err(|e: sdu_sim::road::RoadError| e.detail())
 }
 
+/// An unauthenticated endpoint's address (`run --udp`, `hil serve --listen`): loopback only
+/// (127.0.0.1 or ::1), else bad input naming `flag`, what it serves, and the option that
+/// allows more where there is one (`unless`). The one rule of every listening socket.
+pub fn loopback_only(
+    flag: &str,
+    addr: std::net::SocketAddr,
+    what: &str,
+    unless: Option<&str>,
+) -> Result<(), Failure> {
+    if addr.ip().is_loopback() {
+        return Ok(());
+    }
+    Err(Failure::input(anyhow::anyhow!(
+        "{flag} {addr}: {what} is not authenticated; it binds to loopback only (127.0.0.1 or ::1){}",
+        unless.map_or(String::new(), |u| format!(" unless {u} is given"))
+    )))
+}
+
 /// Whether `e`, or a cause in its chain, is a strut model that cannot be built from the
 /// configuration's values (`sdu_model::ModelError`: a load outside a datasheet table, a bad
 /// floor parameter). Such a failure is bad input (exit 2) whichever command built the model

@@ -91,9 +91,14 @@ Examples:
 #[derive(Args, Debug)]
 #[command(after_help = serve_help())]
 pub struct ServeArgs {
-    /// Address to serve on (loopback by default).
+    /// Address to serve on (loopback by default; another needs --public).
     #[arg(long, default_value = "127.0.0.1:5020", value_name = "ADDR")]
     pub listen: SocketAddr,
+    /// Serve --listen on an address that is not loopback: the register bank is not
+    /// authenticated, and any client that reaches it can write the output image and move
+    /// the twin.
+    #[arg(long)]
+    pub public: bool,
     /// Play this scenario's world (floor, starting mass, plant events).
     #[arg(long, value_name = "NAME", value_parser = scenario_parser(), ignore_case = true)]
     pub scenario: Option<ScenarioName>,
@@ -139,6 +144,19 @@ const DEFAULT_RATE_HZ: f64 = 100.0;
 
 pub fn run(g: &GlobalOpts, cmd: &HilCmd) -> Result<(), Failure> {
     let HilCmd::Serve(a) = cmd;
+    if !a.public {
+        crate::args::loopback_only(
+            "--listen",
+            a.listen,
+            "the Modbus TCP register bank (any client can write the output image and move the twin)",
+            Some("--public"),
+        )?;
+    } else if a.listen.ip().is_loopback() {
+        return Err(Failure::input(anyhow!(
+            "--public with --listen {}: a loopback address is not reachable from another host; --public applies only to one that is",
+            a.listen
+        )));
+    }
     let cfg = load_config(g)?;
     let io = *cfg.io();
     let base = sil_setup(&cfg, a.seed)?;
@@ -223,6 +241,11 @@ pub fn run(g: &GlobalOpts, cmd: &HilCmd) -> Result<(), Failure> {
     let addr = server.addr();
     let stop = Arc::new(AtomicBool::new(false));
     sdu_runtime::stop_on_signals(&stop).map_err(Failure::run)?;
+    if a.public {
+        crate::output::stderr(&format!(
+            "warning: --public: serving on {addr} (reachable from other hosts) an unauthenticated Modbus TCP register bank: any client that connects can write the output image and move the twin\n"
+        ));
+    }
     outln!("listening on {addr}");
     outln!("world: {}; {} s", world.name, sdu_params::Num(duration_s));
     let _ = std::io::stdout().flush();

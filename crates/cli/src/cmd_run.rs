@@ -348,12 +348,8 @@ pub fn run(g: &GlobalOpts, a: &RunArgs) -> Result<(), Failure> {
         None => None,
     };
     let mut udp = match a.udp {
-        Some(u) if !u.ip().is_loopback() => {
-            return Err(Failure::input(anyhow!(
-                "--udp {u}: the command endpoint is not authenticated; it binds to loopback only (127.0.0.1 or ::1)"
-            )));
-        }
         Some(u) => {
+            crate::args::loopback_only("--udp", u, "the command endpoint", None)?;
             Some(UdpCommands::bind(u).map_err(|e| Failure::input(anyhow!("--udp {u}: {e}")))?)
         }
         None => None,

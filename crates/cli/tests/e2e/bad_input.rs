@@ -969,6 +969,25 @@ const CASES: &[Case] = &[
         &["hil", "serve", "--duration", "0"],
         &["--duration 0", "positive"],
     ),
+    // An unauthenticated register bank on every interface needs --public (the rule of
+    // `run --udp`, one function: `args::loopback_only`).
+    case(
+        &["hil", "serve", "--listen", "0.0.0.0:0"],
+        &[
+            "--listen 0.0.0.0:0",
+            "Modbus TCP register bank",
+            "not authenticated",
+            "loopback only (127.0.0.1 or ::1) unless --public is given",
+        ],
+    ),
+    case(
+        &["hil", "serve", "--listen", "[::]:0"],
+        &["--listen [::]:0", "unless --public is given"],
+    ),
+    case(
+        &["hil", "serve", "--listen", "127.0.0.1:0", "--public"],
+        &["--public with --listen 127.0.0.1:0", "applies only"],
+    ),
     case(
         &["hil", "serve", "--listen", "notanaddress"],
         &["--listen", "notanaddress"],

@@ -850,3 +850,28 @@ fn sdu_run_counts_the_udp_commands_it_accepted_and_rejected() {
         server.stop().expect("server");
     })
 }
+
+/// `--public` serves the register bank on a non-loopback address and says on stderr what it
+/// exposes (without it the address is refused: the bad-input matrix).
+#[test]
+fn public_serves_on_every_interface_saying_what_it_exposes() {
+    let r = sdu(&[
+        "hil",
+        "serve",
+        "--listen",
+        "0.0.0.0:0",
+        "--public",
+        "--duration",
+        "0.05",
+    ]);
+    r.expect_code(0).stderr_has(&[
+        "warning: --public",
+        "unauthenticated Modbus TCP register bank",
+        "move the twin",
+    ]);
+    assert!(
+        r.stdout.starts_with("listening on 0.0.0.0:"),
+        "{}",
+        r.stdout
+    );
+}
