@@ -148,6 +148,12 @@ pub fn run(g: &GlobalOpts, a: &FrequencyArgs) -> Result<(), Failure> {
         )));
     }
     let amplitudes = a.amplitude.clone();
+    if let Some(r) = sdu_study::plan::first_repeat(&amplitudes) {
+        return Err(Failure::input(anyhow!(
+            "--amplitude: {} m is listed twice; give each amplitude once",
+            sdu_params::Num(*r)
+        )));
+    }
     let floor = parse_floor(a, cfg.unit())?;
     let sine = sdu_frequency::SineOptions::default();
     if !amplitudes.is_empty() && vehicle.is_none() {

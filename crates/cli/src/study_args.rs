@@ -88,6 +88,13 @@ pub fn sweep_failure(e: sweep::SweepError) -> Failure {
         E::BadShard { arg, why } | E::ShardEnv { arg, why, .. } => anyhow!("--shard {arg}: {why}"),
         E::BadConstraint { arg, why } => anyhow!("--constraint {arg}: {why}"),
         E::NoRandomRuns => anyhow!("--random 0: {e}"),
+        // The quarter car's categories are named as their options (`concept`: --concept).
+        E::Repeated {
+            ref category,
+            ref value,
+        } if !category.contains('.') => {
+            anyhow!("--{category}: `{value}` is listed twice; give each value once")
+        }
         E::TooManyRuns { .. } => anyhow!("{e} (--random N)"),
         E::Io { .. } => return Failure::run(e),
         other => anyhow!(other),

@@ -55,6 +55,15 @@ pub enum SweepError {
     /// The plan is empty or too large.
     #[error("{0}")]
     BadPlan(String),
+    /// A category (`concept`, `road`, a choice key) lists a value twice: its runs would be
+    /// run twice under one name ([`crate::plan::first_repeat`]).
+    #[error("`{value}` is listed twice in `{category}`")]
+    Repeated {
+        /// The category's name (the quarter car's are its options' names).
+        category: String,
+        /// The value given twice.
+        value: String,
+    },
     /// Reading or writing failed.
     #[error("{what}")]
     Io {

@@ -88,6 +88,18 @@ pub(crate) fn token(s: &str) -> String {
     format!("{head}… ({n} characters)")
 }
 
+/// The first value of `values` that an earlier one equals, if any: the one check for a
+/// value listed twice, in every list a study or a command takes (a choice key's names, a
+/// numeric key's values, a category such as `--concept`, `sdu frequency --amplitude`), so
+/// a duplicate is refused alike everywhere rather than run twice without a word.
+pub fn first_repeat<T: PartialEq>(values: &[T]) -> Option<&T> {
+    values
+        .iter()
+        .enumerate()
+        .find(|(i, v)| values[..*i].contains(v))
+        .map(|(_, v)| v)
+}
+
 /// One swept parameter (a configuration key).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Param {
@@ -152,12 +164,20 @@ pub fn parse_param(arg: &str) -> Result<Param, SweepError> {
         if hi < lo {
             return Err(bad("HI must not be below LO"));
         }
+        if n > 1 && lo == hi {
+            return Err(bad(&format!(
+                "LO = HI with N = {n} is one value listed {n} times; give N = 1, or HI above LO"
+            )));
+        }
         Axis::Range { lo, hi, n }
     } else {
         let v = spec
             .split(',')
             .map(num)
             .collect::<Result<Vec<f64>, SweepError>>()?;
+        if let Some(r) = first_repeat(&v) {
+            return Err(bad(&format!("`{}` is listed twice", sdu_params::Num(*r))));
+        }
         Axis::List(v)
     };
     Ok(Param {
@@ -215,13 +235,25 @@ pub struct Point {
 pub const MAX_RUNS: u64 = 1 << 40;
 
 impl Plan {
-    /// Check the plan and return the number of runs.
-    pub fn validate(&self) -> Result<u64, SweepError> {
+    /// Check the categories: each with values, none listed twice.
+    pub fn check_categories(&self) -> Result<(), SweepError> {
         for c in &self.categories {
             if c.values.is_empty() {
                 return Err(SweepError::BadPlan(format!("`{}` has no values", c.name)));
             }
+            if let Some(r) = first_repeat(&c.values) {
+                return Err(SweepError::Repeated {
+                    category: c.name.clone(),
+                    value: r.clone(),
+                });
+            }
         }
+        Ok(())
+    }
+
+    /// Check the plan and return the number of runs.
+    pub fn validate(&self) -> Result<u64, SweepError> {
+        self.check_categories()?;
         for (i, p) in self.params.iter().enumerate() {
             if p.axis.grid_len() == 0 {
                 return Err(SweepError::BadParam {
@@ -379,6 +411,31 @@ impl Plan {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_value_listed_twice_is_refused_in_every_list() {
+        assert_eq!(first_repeat(&[1.0, 2.0, 1.0]), Some(&1.0));
+        assert_eq!(first_repeat(&[1e-3, 0.001]), Some(&0.001), "equal numbers");
+        assert_eq!(first_repeat::<f64>(&[1.0, 2.0, 3.0]), None);
+        let e = parse_param("k=1000,1000").expect_err("twice");
+        assert!(e.to_string().contains("`1000` is listed twice"), "{e}");
+        let e = parse_param("k=5..5:3").expect_err("one value thrice");
+        assert!(e.to_string().contains("LO = HI with N = 3"), "{e}");
+        assert!(parse_param("k=5..5:1").is_ok());
+        let plan = Plan {
+            categories: vec![Category {
+                name: "concept".into(),
+                values: vec!["oleo".into(), "servo".into(), "oleo".into()],
+            }],
+            params: Vec::new(),
+            sampling: Sampling::Grid,
+        };
+        let e = plan.validate().expect_err("twice");
+        assert!(
+            matches!(&e, SweepError::Repeated { category, value } if category == "concept" && value == "oleo"),
+            "{e}"
+        );
+    }
     use crate::*;
 
     #[test]

@@ -416,6 +416,7 @@ impl Search {
                 .collect(),
             sampling: Sampling::Grid,
         };
+        plan.check_categories().map_err(StudyError::Sweep)?;
         let evaluator = Evaluator::new(base, &plan, spec.subject.clone())?;
         let config_text = crate::sweep::config_text(base);
         let eval_text = spec.eval_text();

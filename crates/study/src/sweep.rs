@@ -89,11 +89,11 @@ pub(crate) fn choice_axis(arg: &str, def: &'static KeyInfo) -> Result<ChoiceAxis
                 def.leaf.allowed()
             ))
         })?;
-        if names.iter().any(|n| n == name) {
-            return Err(bad(format!("`{name}` is listed twice")));
-        }
         values.push(v);
         names.push(name.to_string());
+        if let Some(r) = crate::plan::first_repeat(&names) {
+            return Err(bad(format!("`{r}` is listed twice")));
+        }
     }
     Ok(ChoiceAxis {
         key: def.key.as_str(),

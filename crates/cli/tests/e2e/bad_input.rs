@@ -1210,6 +1210,99 @@ const CASES: &[Case] = &[
             "strut.oleo.static_stroke_m",
         ],
     ),
+    // --- a value listed twice is refused in every list alike (`sdu_study::plan::first_repeat`)
+    case(
+        &[
+            "sweep",
+            "--concept",
+            "oleo",
+            "--concept",
+            "oleo",
+            "--param",
+            "unit.sprung_mass_kg=200,210",
+            "--out",
+            "{D}/s.csv",
+        ],
+        &["--concept: `oleo` is listed twice"],
+    ),
+    case(
+        &[
+            "sweep",
+            "--concept",
+            "oleo",
+            "--road",
+            "bump,bump",
+            "--param",
+            "unit.sprung_mass_kg=200,210",
+            "--out",
+            "{D}/s.csv",
+        ],
+        &["--road: `bump` is listed twice"],
+    ),
+    case(
+        &[
+            "sweep",
+            "--concept",
+            "oleo",
+            "--param",
+            "strut.oleo.seal_friction_n=1000,1000",
+            "--out",
+            "{D}/s.csv",
+        ],
+        &[
+            "--param strut.oleo.seal_friction_n=1000,1000",
+            "`1000` is listed twice",
+        ],
+    ),
+    case(
+        &[
+            "sweep",
+            "--concept",
+            "oleo",
+            "--param",
+            "strut.oleo.seal_friction_n=10..10:3",
+            "--out",
+            "{D}/s.csv",
+        ],
+        &[
+            "--param strut.oleo.seal_friction_n=10..10:3",
+            "LO = HI with N = 3",
+            "give N = 1",
+        ],
+    ),
+    case(
+        &[
+            "optimise",
+            "--concept",
+            "oleo,oleo",
+            "--param",
+            "strut.oleo.seal_friction_n=10..100",
+            "--objective",
+            "max_stroke_m",
+            "--out",
+            "{D}/o.csv",
+        ],
+        &["--concept: `oleo` is listed twice"],
+    ),
+    case(
+        &["frequency", "--concept", "oleo", "--amplitude", "1mm,1mm"],
+        &["--amplitude: 0.001 m is listed twice"],
+    ),
+    case(
+        &[
+            "sweep",
+            "--scenario",
+            "bump",
+            "--param",
+            "control.damping.law=passive,passive",
+            "--out",
+            "{D}/s.csv",
+        ],
+        &[
+            "--param control.damping.law=passive,passive",
+            "`passive` is listed twice",
+        ],
+    ),
     // --- every input file has a size limit
     case(
         &["design", "all", "--motors", "/dev/zero"],
