@@ -228,25 +228,37 @@ proptest! {
 }
 
 /// An axis and its text: `LO..HI:N` (LO ≤ HI, N ≥ 2, or N = 1 with LO = HI) or a list.
+/// An axis and its text, with no value twice (a list of distinct values, a range of N ≥ 2
+/// with HI above LO): a value listed twice is refused (`sdu_study::plan::first_repeat`).
 fn axis_text() -> impl Strategy<Value = (Axis, String)> {
     prop_oneof![
-        (finite_text(), finite_text(), 2usize..50).prop_map(|((a, ta), (b, tb), n)| {
-            let ((lo, tlo), (hi, thi)) = if a <= b {
-                ((a, ta), (b, tb))
-            } else {
-                ((b, tb), (a, ta))
-            };
-            (Axis::Range { lo, hi, n }, format!("{tlo}..{thi}:{n}"))
-        }),
+        (finite_text(), finite_text(), 2usize..50)
+            .prop_filter(
+                "LO = HI with N >= 2 lists one value N times",
+                |((a, _), (b, _), _)| a != b
+            )
+            .prop_map(|((a, ta), (b, tb), n)| {
+                let ((lo, tlo), (hi, thi)) = if a <= b {
+                    ((a, ta), (b, tb))
+                } else {
+                    ((b, tb), (a, ta))
+                };
+                (Axis::Range { lo, hi, n }, format!("{tlo}..{thi}:{n}"))
+            }),
         finite_text()
             .prop_map(|(v, t)| (Axis::Range { lo: v, hi: v, n: 1 }, format!("{t}..{t}:1"))),
-        prop::collection::vec(finite_text(), 1..5).prop_map(|vs| {
-            let text = vs
-                .iter()
-                .map(|(_, t)| t.as_str())
-                .collect::<Vec<_>>()
-                .join(", ");
-            (Axis::List(vs.into_iter().map(|(v, _)| v).collect()), text)
-        }),
+        prop::collection::vec(finite_text(), 1..5)
+            .prop_filter("a value listed twice", |vs| {
+                let v: Vec<f64> = vs.iter().map(|(v, _)| *v).collect();
+                sdu_study::plan::first_repeat(&v).is_none()
+            })
+            .prop_map(|vs| {
+                let text = vs
+                    .iter()
+                    .map(|(_, t)| t.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                (Axis::List(vs.into_iter().map(|(v, _)| v).collect()), text)
+            }),
     ]
 }
