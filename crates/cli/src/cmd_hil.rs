@@ -144,6 +144,11 @@ const DEFAULT_RATE_HZ: f64 = 100.0;
 
 pub fn run(g: &GlobalOpts, cmd: &HilCmd) -> Result<(), Failure> {
     let HilCmd::Serve(a) = cmd;
+    if a.full && a.scenario.is_none() {
+        return Err(Failure::input(anyhow!(
+            "--full applies only with --scenario NAME (the scenario's full-length world); without one the twin stands on a flat floor with no events, which has no full form"
+        )));
+    }
     if !a.public {
         crate::args::loopback_only(
             "--listen",

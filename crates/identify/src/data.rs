@@ -117,7 +117,24 @@ impl ColumnMap {
             }
             pairs.push((canon, v.to_string()));
         }
-        Ok(Self { pairs })
+        let map = Self { pairs };
+        // A header that an unmapped canonical column keeps as its own name (`force_n=time_s`
+        // while `time_s` is still read from `time_s`).
+        for m in mappings {
+            if let Some(other) = COLUMNS
+                .iter()
+                .find(|c| **c != m.canonical && map.header(c) == m.header)
+            {
+                return Err(DataError::BadMapping {
+                    arg: format!("{}={}", m.canonical, m.header),
+                    why: format!(
+                        "`{}` is also the column of `{other}` (its own name, not mapped elsewhere): one column holds one signal; map `{other}` to its column too (`{other}=HEADER`)",
+                        m.header
+                    ),
+                });
+            }
+        }
+        Ok(map)
     }
 
     /// The header that holds canonical column `c`.
@@ -447,5 +464,10 @@ mod tests {
         let map = ColumnMap::new(&[parsed("force_n=A"), parsed("stroke_m=B")]).expect("map");
         assert_eq!((map.header(FORCE), map.header(STROKE)), ("A", "B"));
         assert_eq!(map.header(TIME), TIME, "unmapped: its own name");
+        // One column as both time and force: the unmapped time keeps its own name.
+        let e = ColumnMap::new(&[parsed("force_n=time_s")]).expect_err("one column, two signals");
+        assert!(e.to_string().contains("also the column of `time_s`"), "{e}");
+        // Moved out of the way, the name is free.
+        ColumnMap::new(&[parsed("force_n=time_s"), parsed("time_s=t")]).expect("swapped");
     }
 }

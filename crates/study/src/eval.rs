@@ -158,6 +158,43 @@ pub struct Scenario {
     pub choices: Vec<ChoiceAxis>,
 }
 
+/// Refuse a swept `strut.<concept>.*` key that no run of `subject` reads: every run would
+/// be the same (the coil-over quarter car has no oleo strut, the SIL's twin runs the oleo
+/// strut only). The design tools read keys of several struts: not checked.
+fn strut_keys_apply(keys: &[&str], subject: &Subject) -> Result<(), StudyError> {
+    let (concepts, sil) = match subject {
+        Subject::QuarterCar(q) => (q.concepts.clone(), false),
+        Subject::Scenario(_) => (vec![Concept::Oleo], true),
+        Subject::Design(_) => return Ok(()),
+    };
+    for key in keys {
+        let group = key.strip_prefix("strut.").and_then(|r| r.split('.').next());
+        let Some(owner) = Concept::ALL.iter().find(|c| Some(c.name()) == group) else {
+            continue;
+        };
+        if !concepts.contains(owner) {
+            let names: Vec<&str> = concepts.iter().map(|c| c.name()).collect();
+            let why = if sil {
+                format!(
+                    "a key of the {} strut; the SIL's vehicle twin has the oleo strut only: every run would be the same; leave the key out",
+                    owner.name()
+                )
+            } else {
+                format!(
+                    "a key of the {} strut, which the concepts swept ({}) do not have: every run would be the same; add the {0} concept or leave the key out",
+                    owner.name(),
+                    names.join(", ")
+                )
+            };
+            return Err(StudyError::Param {
+                arg: (*key).to_string(),
+                why,
+            });
+        }
+    }
+    Ok(())
+}
+
 /// What [`Evaluator::evaluate`] evaluates.
 enum Kind {
     QuarterCar(QuarterCar),
@@ -185,6 +222,7 @@ impl Evaluator {
         let swept = base
             .sweep_keys(&keys)
             .map_err(|e| StudyError::Input(e.to_string()))?;
+        strut_keys_apply(&keys, &subject)?;
         let integer = plan
             .params
             .iter()

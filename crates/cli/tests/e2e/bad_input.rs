@@ -1303,6 +1303,88 @@ const CASES: &[Case] = &[
             "`passive` is listed twice",
         ],
     ),
+    // --- options that cannot apply, refused with the reason
+    case(
+        &[
+            "sweep",
+            "--concept",
+            "coilover",
+            "--param",
+            "strut.oleo.seal_friction_n=10,20",
+            "--out",
+            "{D}/s.csv",
+        ],
+        &[
+            "--param strut.oleo.seal_friction_n",
+            "a key of the oleo strut",
+            "concepts swept (coilover)",
+            "every run would be the same",
+        ],
+    ),
+    case(
+        &[
+            "optimise",
+            "--concept",
+            "coilover",
+            "--param",
+            "strut.oleo.seal_friction_n=10..100",
+            "--objective",
+            "max_stroke_m",
+            "--out",
+            "{D}/o.csv",
+        ],
+        &[
+            "--param strut.oleo.seal_friction_n",
+            "a key of the oleo strut",
+        ],
+    ),
+    case(
+        &[
+            "sweep",
+            "--scenario",
+            "bump",
+            "--param",
+            "strut.coilover.stiffness_n_per_m=20000,30000",
+            "--out",
+            "{D}/s.csv",
+        ],
+        &[
+            "--param strut.coilover.stiffness_n_per_m",
+            "has the oleo strut only",
+        ],
+    ),
+    case(
+        &["hil", "serve", "--full"],
+        &["--full applies only with --scenario"],
+    ),
+    case(
+        &[
+            "io",
+            "read",
+            "--io",
+            "modbus://127.0.0.1:1",
+            "--format",
+            "markdown",
+        ],
+        &["--format markdown", "text or json"],
+    ),
+    case(
+        &[
+            "identify",
+            "--data",
+            "{D}/km.csv",
+            "--fit",
+            "strut.oleo.seal_friction_n",
+            "--column",
+            "force_n=time_s",
+        ],
+        &[
+            "--column",
+            "force_n=time_s",
+            "also the column of `time_s`",
+            "one column holds one signal",
+        ],
+    ),
     // --- every input file has a size limit
     case(
         &["design", "all", "--motors", "/dev/zero"],
@@ -1336,7 +1418,7 @@ const MAX_MESSAGE_BYTES: usize = 1200;
 
 #[test]
 fn every_bad_input_is_refused_naming_the_place_and_the_allowed_values() {
-    assert!(CASES.len() >= 80, "the matrix has {} cases", CASES.len());
+    assert!(CASES.len() >= 170, "the matrix has {} cases", CASES.len());
     let mut failures = Vec::new();
     for (i, c) in CASES.iter().enumerate() {
         let d = TempDir::new(&format!("bad-input-{i}"));
