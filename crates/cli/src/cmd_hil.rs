@@ -4,7 +4,7 @@
 //! writes the matching command script for `sdu run`.
 
 use crate::args::scenario_parser;
-use crate::output::write_atomic;
+use crate::output::{OutKind, write_atomic};
 use crate::sil_run::{mode, sil_setup};
 use crate::{Failure, GlobalOpts, load_config};
 use anyhow::anyhow;
@@ -91,9 +91,14 @@ Examples:
 #[derive(Args, Debug)]
 #[command(after_help = serve_help())]
 pub struct ServeArgs {
-    /// Address to serve on (loopback by default).
+    /// Address to serve on (loopback by default; another needs --public).
     #[arg(long, default_value = "127.0.0.1:5020", value_name = "ADDR")]
     pub listen: SocketAddr,
+    /// Serve --listen on an address that is not loopback: the register bank is not
+    /// authenticated, and any client that reaches it can write the output image and move
+    /// the twin.
+    #[arg(long)]
+    pub public: bool,
     /// Play this scenario's world (floor, starting mass, plant events).
     #[arg(long, value_name = "NAME", value_parser = scenario_parser(), ignore_case = true)]
     pub scenario: Option<ScenarioName>,
@@ -139,6 +144,24 @@ const DEFAULT_RATE_HZ: f64 = 100.0;
 
 pub fn run(g: &GlobalOpts, cmd: &HilCmd) -> Result<(), Failure> {
     let HilCmd::Serve(a) = cmd;
+    if a.full && a.scenario.is_none() {
+        return Err(Failure::input(anyhow!(
+            "--full applies only with --scenario NAME (the scenario's full-length world); without one the twin stands on a flat floor with no events, which has no full form"
+        )));
+    }
+    if !a.public {
+        crate::args::loopback_only(
+            "--listen",
+            a.listen,
+            "the Modbus TCP register bank (any client can write the output image and move the twin)",
+            Some("--public"),
+        )?;
+    } else if a.listen.ip().is_loopback() {
+        return Err(Failure::input(anyhow!(
+            "--public with --listen {}: a loopback address is not reachable from another host; --public applies only to one that is",
+            a.listen
+        )));
+    }
     let cfg = load_config(g)?;
     let io = *cfg.io();
     let base = sil_setup(&cfg, a.seed)?;
@@ -185,9 +208,15 @@ pub fn run(g: &GlobalOpts, cmd: &HilCmd) -> Result<(), Failure> {
             n.round() as u64
         }
     };
-    if let Some(p) = &a.commands_out {
-        write_atomic(p, world.command_script().as_bytes()).map_err(Failure::run)?;
-    }
+    // Every output checked before anything is bound, written or printed.
+    crate::output::check_outputs(
+        g,
+        &[
+            ("--commands-out", a.commands_out.as_deref(), OutKind::File),
+            ("--log", a.log.as_deref(), OutKind::File),
+        ],
+        &[],
+    )?;
     let setup = world_setup(&base, &world);
     let bank = RegisterBank::default();
     let mut hil = Hil::new(&setup, &world, &io, bank.clone()).map_err(|e| match e {
@@ -196,25 +225,35 @@ pub fn run(g: &GlobalOpts, cmd: &HilCmd) -> Result<(), Failure> {
     })?;
     // In lock step from before the first connection: the controller's first write advances.
     let events = a.lockstep.then(|| hil.lock_step());
+    // The address bound before any file is written: a port in use leaves the user's files
+    // as they were.
     let listener = std::net::TcpListener::bind(a.listen)
         .map_err(|e| Failure::input(anyhow!("--listen {}: {e}", a.listen)))?;
-    let server = sdu_io::server::Background::start(listener, bank).map_err(Failure::run)?;
-    let addr = server.addr();
-    let stop = Arc::new(AtomicBool::new(false));
-    sdu_runtime::stop_on_signals(&stop).map_err(Failure::run)?;
-    outln!("listening on {addr}");
-    outln!("world: {}; {} s", world.name, sdu_params::Num(duration_s));
-    let _ = std::io::stdout().flush();
+    if let Some(p) = &a.commands_out {
+        write_atomic(p, world.command_script().as_bytes()).map_err(Failure::run)?;
+    }
     let mut log = match &a.log {
         Some(p) => Some(
             csv::Writer::from_path(p)
-                .map_err(|e| Failure::input(anyhow!("--log {}: {e}", p.display())))?,
+                .map_err(|e| Failure::run(anyhow!("--log {}: {e}", p.display())))?,
         ),
         None => None,
     };
     if let Some(w) = log.as_mut() {
         w.write_record(TRUTH_HEADER).map_err(Failure::run)?;
     }
+    let server = sdu_io::server::Background::start(listener, bank).map_err(Failure::run)?;
+    let addr = server.addr();
+    let stop = Arc::new(AtomicBool::new(false));
+    sdu_runtime::stop_on_signals(&stop).map_err(Failure::run)?;
+    if a.public {
+        crate::output::stderr(&format!(
+            "warning: --public: serving on {addr} (reachable from other hosts) an unauthenticated Modbus TCP register bank: any client that connects can write the output image and move the twin\n"
+        ));
+    }
+    outln!("listening on {addr}");
+    outln!("world: {}; {} s", world.name, sdu_params::Num(duration_s));
+    let _ = std::io::stdout().flush();
     let log_every = ((1.0 / a.log_rate_hz) / io.plc.cycle_s).round().max(1.0) as u64;
     let mut write_log = |t: &sdu_hil::Truth| {
         if let Some(w) = log.as_mut() {
