@@ -184,9 +184,12 @@ fn with_the_overlay_the_gearbox_and_pot_rating_checks_pass() {
     );
 }
 
-/// The levelling gains retuned for the hardware areas (`configs/improved-unit.toml`): on
-/// loading, one valve pulse per unit levels the vehicle; with the thesis unit's 8 s/m the
-/// fill over-corrects and more pulses follow, and it takes longer.
+/// The levelling gains retuned for the hardware areas (`configs/improved-unit.toml`), on
+/// the gas spring they were tuned for (the thesis's 30 mm column with the first strut
+/// sizing, configs/improved-strut.toml; the comfort search's 0.12 m column came after and
+/// under-corrects with them, docs/improved-unit.md): on loading, one valve pulse per unit
+/// levels the vehicle; with the thesis unit's 8 s/m the fill over-corrects and more pulses
+/// follow, and it takes longer.
 #[test]
 fn the_retuned_levelling_settles_a_load_in_one_pulse_per_unit() {
     let unit = concat!(
@@ -207,7 +210,14 @@ fn the_retuned_levelling_settles_a_load_in_one_pulse_per_unit() {
             "--config",
             unit,
         ];
-        for kv in set {
+        let first_sizing = [
+            "strut.oleo.gas_column_m=0.03",
+            "strut.oleo.orifice_radius_m=0.0025",
+            "strut.oleo.relief_cracking_pressure_pa=3e5",
+            "strut.oleo.relief_rebound_cracking_pressure_pa=0.5e5",
+            "strut.oleo.relief_flow_gain_m3_per_s_pa=5e-8",
+        ];
+        for kv in first_sizing.iter().chain(set) {
             args.extend(["--set", kv]);
         }
         sdu(&args).json()["scenarios"][0]["metrics"].clone()

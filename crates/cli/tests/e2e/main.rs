@@ -9,6 +9,7 @@ mod hil;
 mod identify;
 mod improved_drive;
 mod improved_strut;
+mod improved_unit;
 mod io;
 mod io_commission;
 mod optimise;

@@ -438,10 +438,49 @@ mod tests {
         while r.current().vx_m_s != v {
             n += 1;
             assert!(n < 1000);
-            r.step_jerk(&Twist::new(v, 0.0, 0.0), L.accel_m_s2, L.yaw_accel_rad_s2, 2.0, DT_S);
+            r.step_jerk(
+                &Twist::new(v, 0.0, 0.0),
+                L.accel_m_s2,
+                L.yaw_accel_rad_s2,
+                2.0,
+                DT_S,
+            );
         }
         let closed = 2.0 * libm::sqrt(v / 2.0);
         assert!((limits.rise_time_s(v) - closed).abs() < 1e-15);
-        assert!((f64::from(n) * DT_S - closed).abs() <= 2.0 * DT_S, "{n} periods against {closed} s");
+        assert!(
+            (f64::from(n) * DT_S - closed).abs() <= 2.0 * DT_S,
+            "{n} periods against {closed} s"
+        );
+    }
+
+    /// A pure rotation under the jerk limit: what is left is counted at the yaw's rate, so
+    /// the yaw rate's S-curve takes ω/α + a/J (the fraction of the limits rises at J/a per
+    /// second), never passes its target, and its acceleration moves by at most
+    /// α·(J/a)·dt per period.
+    #[test]
+    fn a_rotation_under_the_jerk_limit_is_an_s_curve_at_the_yaw_rate() {
+        let (a, yaw_a, jerk, w) = (L.accel_m_s2, 0.5, 2.0, 1.0);
+        let mut r = TwistRamp::new();
+        let target = Twist::new(0.0, 0.0, w);
+        let (mut prev, mut acc, mut n) = (0.0f64, 0.0f64, 0u32);
+        while r.current().wz_rad_s != w {
+            n += 1;
+            assert!(n < 1000, "never reached: {:?}", r.current());
+            let t = r.step_jerk(&target, a, yaw_a, jerk, DT_S);
+            assert!(t.wz_rad_s <= w && t.wz_rad_s >= prev, "period {n}: {t:?}");
+            let acc_now = (t.wz_rad_s - prev) / DT_S;
+            assert!(acc_now <= yaw_a * (1.0 + 1e-12), "period {n}: {acc_now}");
+            assert!(
+                (acc_now - acc).abs() <= yaw_a * jerk / a * DT_S * (1.0 + 1e-9),
+                "period {n}: {acc} → {acc_now} rad/s²"
+            );
+            (prev, acc) = (t.wz_rad_s, acc_now);
+        }
+        let closed = w / yaw_a + a / jerk;
+        assert!(
+            (f64::from(n) * DT_S - closed).abs() <= 2.0 * DT_S,
+            "{n} periods against {closed} s"
+        );
     }
 }
