@@ -632,6 +632,14 @@ const BUMP: &[&str] = &[
     "--no-progress",
 ];
 
+/// The arguments of a summary's `reproduce:` command (after `sdu`), its output at `dir`.
+fn reproduction_args(rep: &str, dir: &str) -> Vec<String> {
+    rep.split_whitespace()
+        .skip(1)
+        .map(|w| if w == "DIR" { dir.into() } else { w.into() })
+        .collect()
+}
+
 /// The SIL metrics of `sdu sil --format json` (its one scenario).
 fn sil_metrics(args: &[String]) -> Value {
     let r = sdu(args);
@@ -653,12 +661,7 @@ fn a_sil_search_is_reproduced_by_sdu_sil_at_the_point_it_reports() {
     assert_eq!(j["scenario"], "bump");
     let best = &j["best"];
     let rep = best["reproduce"].as_str().expect("reproduce");
-    let dir = d.arg("sil");
-    let mut words: Vec<String> = rep
-        .split_whitespace()
-        .skip(1)
-        .map(|w| if w == "DIR" { dir.clone() } else { w.into() })
-        .collect();
+    let mut words = reproduction_args(rep, &d.arg("sil"));
     assert_eq!(words[..5], ["sil", "--scenario", "bump", "--seed", "1"]);
     words.extend(["--format".into(), "json".into()]);
     let m = sil_metrics(&words);
@@ -704,12 +707,7 @@ fn a_search_over_two_scenarios_is_reproduced_by_sdu_sil_over_both() {
     assert_eq!(j["scenario"], "bump+twist");
     let best = &j["best"];
     let rep = best["reproduce"].as_str().expect("reproduce");
-    let dir = d.arg("sil");
-    let mut words: Vec<String> = rep
-        .split_whitespace()
-        .skip(1)
-        .map(|w| if w == "DIR" { dir.clone() } else { w.into() })
-        .collect();
+    let mut words = reproduction_args(rep, &d.arg("sil"));
     assert_eq!(words[..3], ["sil", "--scenario", "bump,twist"], "{rep}");
     words.extend(["--format".into(), "json".into()]);
     let s = sdu(&words);
