@@ -448,6 +448,12 @@ mod tests {
         }
         let closed = 2.0 * libm::sqrt(v / 2.0);
         assert!((limits.rise_time_s(v) - closed).abs() < 1e-15);
+        // Just above a²/J the plateau form holds (v/a + a/J), not the triangle's.
+        let above = 0.3;
+        assert_eq!(
+            limits.rise_time_s(above),
+            above / L.accel_m_s2 + L.accel_m_s2 / 2.0
+        );
         assert!(
             (f64::from(n) * DT_S - closed).abs() <= 2.0 * DT_S,
             "{n} periods against {closed} s"
@@ -482,5 +488,16 @@ mod tests {
             (f64::from(n) * DT_S - closed).abs() <= 2.0 * DT_S,
             "{n} periods against {closed} s"
         );
+    }
+
+    /// No acceleration allowed (a limit of zero, which the controller's rules refuse): the
+    /// jerk-limited ramp does not move either, as the plain one does not.
+    #[test]
+    fn a_zero_acceleration_limit_holds_the_reference_with_a_jerk_limit_too() {
+        let mut r = TwistRamp::new();
+        for _ in 0..10 {
+            let t = r.step_jerk(&Twist::new(1.0, 0.0, 0.0), 0.0, 0.0, 2.0, DT_S);
+            assert_eq!(t, Twist::ZERO);
+        }
     }
 }
